@@ -1,0 +1,9 @@
+"""Inverse kinematics (placeholder: being written)."""
+
+
+class IKSolutions:
+    pass
+
+
+def ik(robot, position, **kw):
+    raise NotImplementedError

@@ -1,0 +1,9 @@
+"""Robot descriptions: data only, frozen, validated on construction."""
+
+from ._validate import ModelError
+from .link import INERTIA_MODELS, JOINT_TYPES, Inertial, Link, bar_inertia, wrap_angle
+from .presets import planar_2r, puma560, rrr
+from .robot import CONVENTIONS, Frame, Robot
+
+__all__ = ["CONVENTIONS", "INERTIA_MODELS", "JOINT_TYPES", "Frame", "Inertial", "Link",
+           "ModelError", "Robot", "bar_inertia", "planar_2r", "puma560", "rrr", "wrap_angle"]

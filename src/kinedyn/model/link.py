@@ -1,0 +1,264 @@
+"""One joint and the link it moves: DH parameters, joint type, limits and inertial data."""
+
+from __future__ import annotations
+
+import math
+import warnings
+from dataclasses import InitVar, dataclass, field
+
+import numpy as np
+
+from ._validate import ModelError, finite_array, finite_float, readonly
+
+JOINT_TYPES = ("revolute", "prismatic")
+INERTIA_MODELS = ("isotropic", "rod", "cylinder", "tensor")
+
+_JOINT_ALIASES = {"r": "revolute", "revolute": "revolute", "p": "prismatic", "prismatic": "prismatic"}
+
+
+def bar_inertia(mass: float, length: float, model: str, radius: float = 0.0) -> np.ndarray:
+    """Inertia tensor (3, 3) about the centre of a uniform bar whose axis is local x.
+
+    ``model`` is "rod" (slender: m L^2/12 across, nothing along), "isotropic" (m L^2/12 on every
+    axis, the original report's choice) or "cylinder" (m (3 r^2 + L^2)/12 across, m r^2/2 along).
+    """
+    across = mass * length**2 / 12.0
+    if model == "rod":
+        return np.diag([0.0, across, across])
+    if model == "isotropic":
+        return np.diag([across, across, across])
+    if model == "cylinder":
+        across = mass * (3.0 * radius**2 + length**2) / 12.0
+        return np.diag([mass * radius**2 / 2.0, across, across])
+    raise ModelError(f"unknown inertia model {model!r}; expected one of {INERTIA_MODELS}")
+
+
+def _align_x_to(direction: np.ndarray) -> np.ndarray:
+    """A rotation (3, 3) whose first column is the unit vector ``direction``."""
+    x = direction / np.linalg.norm(direction)
+    helper = np.array([0.0, 0.0, 1.0]) if abs(x[2]) < 0.9 else np.array([1.0, 0.0, 0.0])
+    y = np.cross(helper, x)
+    y /= np.linalg.norm(y)
+    z = np.cross(x, y)
+    return np.column_stack([x, y, z])
+
+
+@dataclass(frozen=True, eq=False)
+class Inertial:
+    """Mass properties of one link, expressed in that link's frame.
+
+    Parameters
+    ----------
+    mass : float
+        Mass in kg, >= 0.
+    com : array_like, shape (3,)
+        Centre of mass in the link's frame, m.
+    inertia : array_like, shape (3, 3)
+        Inertia tensor about the centre of mass, axes of the link's frame, kg m^2. Symmetric and
+        positive semi-definite; one that breaks the triangle inequality gives a warning only.
+    model : str
+        How the tensor was obtained: "tensor" (given), or a shorthand "isotropic", "rod",
+        "cylinder" (see :meth:`from_spec`). Kept so that a saved file says what the user wrote.
+    radius : float
+        The cylinder radius when ``model == "cylinder"``.
+    """
+
+    mass: float
+    com: np.ndarray
+    inertia: np.ndarray
+    model: str = "tensor"
+    radius: float = 0.0
+    where: InitVar[str] = "inertial"
+
+    def __post_init__(self, where):
+        m = finite_float(self.mass, f"{where}: mass")
+        if m < 0:
+            raise ModelError(f"{where}: mass must be >= 0, got {m:g}")
+        object.__setattr__(self, "mass", m)
+        object.__setattr__(self, "com", finite_array(self.com, (3,), f"{where}: com"))
+        inertia = finite_array(self.inertia, (3, 3), f"{where}: inertia")
+        if not np.allclose(inertia, inertia.T, rtol=1e-12, atol=1e-15):
+            raise ModelError(f"{where}: inertia must be symmetric, got {inertia.tolist()}")
+        eig = np.linalg.eigvalsh(0.5 * (inertia + inertia.T))
+        scale = max(float(np.max(np.abs(eig))), 1e-300)
+        if eig[0] < -1e-12 * scale:
+            raise ModelError(
+                f"{where}: inertia must be positive semi-definite, smallest eigenvalue {eig[0]:.6g}"
+            )
+        tol = 1e-9 * scale
+        if eig[0] + eig[1] < eig[2] - tol:
+            warnings.warn(
+                f"{where}: inertia principal moments {eig.round(12).tolist()} break the triangle "
+                "inequality (no real body has them); kept as given",
+                stacklevel=3,
+            )
+        object.__setattr__(self, "inertia", inertia)
+        if self.model not in INERTIA_MODELS:
+            raise ModelError(f"{where}: inertia model must be one of {INERTIA_MODELS}, got {self.model!r}")
+        object.__setattr__(self, "radius", finite_float(self.radius, f"{where}: cylinder radius"))
+
+    @classmethod
+    def from_spec(cls, mass, com, spec="isotropic", *, where: str = "inertial") -> Inertial:
+        """Build mass properties from a shorthand or a full tensor.
+
+        ``spec`` is "isotropic", "rod", ``{"cylinder": radius}`` or a 3x3 tensor about the com.
+        The shorthands describe a uniform bar from the link frame's origin to twice ``com``
+        (so its length is ``2 |com|``), as explained in docs/conventions.md.
+        """
+        m = finite_float(mass, f"{where}: mass")
+        if m < 0:
+            raise ModelError(f"{where}: mass must be >= 0, got {m:g}")
+        c = finite_array(com, (3,), f"{where}: com")
+        if isinstance(spec, str) or isinstance(spec, dict):
+            if isinstance(spec, dict):
+                if set(spec) != {"cylinder"}:
+                    raise ModelError(
+                        f"{where}: inertia table must be {{cylinder = radius}}, got keys {sorted(spec)}"
+                    )
+                model = "cylinder"
+                radius = finite_float(spec["cylinder"], f"{where}: inertia.cylinder")
+                if radius < 0:
+                    raise ModelError(f"{where}: inertia.cylinder radius must be >= 0, got {radius:g}")
+            else:
+                model, radius = spec, 0.0
+                if model not in ("isotropic", "rod"):
+                    raise ModelError(
+                        f"{where}: inertia must be 'isotropic', 'rod', {{cylinder = r}} or a 3x3 "
+                        f"tensor, got {spec!r}"
+                    )
+            length = 2.0 * float(np.linalg.norm(c))
+            local = bar_inertia(m, length, model, radius)
+            if length > 0:
+                R = _align_x_to(c)
+                tensor = R @ local @ R.T
+            else:
+                tensor = local
+            # Exact symmetry (rounding in R @ I @ R.T can leave 1e-18 asymmetries).
+            tensor = 0.5 * (tensor + tensor.T)
+            return cls(m, c, tensor, model, radius, where=where)
+        return cls(m, c, spec, "tensor", 0.0, where=where)
+
+    @property
+    def spec(self):
+        """The shorthand this was built from: a string, ``{"cylinder": r}`` or the tensor as lists."""
+        if self.model in ("isotropic", "rod"):
+            return self.model
+        if self.model == "cylinder":
+            return {"cylinder": self.radius}
+        return self.inertia.tolist()
+
+    def __eq__(self, other):
+        if not isinstance(other, Inertial):
+            return NotImplemented
+        return (
+            self.mass == other.mass
+            and np.array_equal(self.com, other.com)
+            and np.array_equal(self.inertia, other.inertia)
+            and self.model == other.model
+            and self.radius == other.radius
+        )
+
+    def __hash__(self):
+        return hash((self.mass, self.com.tobytes(), self.inertia.tobytes(), self.model, self.radius))
+
+
+@dataclass(frozen=True, eq=False)
+class Link:
+    """One row of a DH table: the joint and the link it moves.
+
+    With modified (Craig) DH, row i is ``Rx(alpha) Tx(a) Rz(theta) Tz(d)`` (alpha, a belong to the
+    previous axis); with standard DH it is ``Rz(theta) Tz(d) Tx(a) Rx(alpha)``. The joint variable
+    ``q`` is added, with ``offset``, to ``theta`` for a revolute joint and to ``d`` for a prismatic
+    one: a revolute joint has theta = theta + q + offset, a prismatic one d = d + q + offset.
+
+    Parameters
+    ----------
+    alpha, a, d, theta, offset : float
+        DH parameters (rad, m). DH lengths may be negative (the PUMA 560's table has some).
+    joint : {"revolute", "prismatic"}
+        Joint type ("R" and "P" are accepted).
+    limits : (float, float) or None
+        Joint limits (rad or m), lower <= upper.
+    inertial : Inertial or None
+        Mass properties in this link's frame; needed only for dynamics.
+    viscous, coulomb : float
+        Joint friction, N m s/rad (N s/m) and N m (N); >= 0. Off by default.
+    motor_inertia, gear_ratio : float
+        Rotor inertia (kg m^2, motor side) and gear ratio; the reflected inertia
+        ``motor_inertia * gear_ratio**2`` adds to the joint's diagonal of M(q).
+    """
+
+    alpha: float = 0.0
+    a: float = 0.0
+    d: float = 0.0
+    offset: float = 0.0
+    joint: str = "revolute"
+    limits: tuple[float, float] | None = None
+    inertial: Inertial | None = None
+    theta: float = 0.0
+    viscous: float = 0.0
+    coulomb: float = 0.0
+    motor_inertia: float = 0.0
+    gear_ratio: float = 1.0
+    name: str = field(default="")
+
+    def __post_init__(self):
+        where = self.name or "link"
+        for key in ("alpha", "a", "d", "offset", "theta", "viscous", "coulomb", "motor_inertia",
+                    "gear_ratio"):
+            object.__setattr__(self, key, finite_float(getattr(self, key), f"{where}: {key}"))
+        for key in ("viscous", "coulomb", "motor_inertia"):
+            if getattr(self, key) < 0:
+                raise ModelError(f"{where}: {key} must be >= 0, got {getattr(self, key):g}")
+        if self.gear_ratio == 0:
+            raise ModelError(f"{where}: gear_ratio must be non-zero")
+        joint = _JOINT_ALIASES.get(str(self.joint).lower()) if isinstance(self.joint, str) else None
+        if joint is None:
+            raise ModelError(f"{where}: joint must be 'revolute' or 'prismatic', got {self.joint!r}")
+        object.__setattr__(self, "joint", joint)
+        if self.limits is not None:
+            lim = self.limits
+            if not hasattr(lim, "__len__") or len(lim) != 2:
+                raise ModelError(f"{where}: limits must be [lower, upper], got {lim!r}")
+            lo = finite_float(lim[0], f"{where}: limits[0]")
+            hi = finite_float(lim[1], f"{where}: limits[1]")
+            if lo > hi:
+                raise ModelError(f"{where}: limits must be ordered lower <= upper, got [{lo:g}, {hi:g}]")
+            object.__setattr__(self, "limits", (lo, hi))
+        if self.inertial is not None and not isinstance(self.inertial, Inertial):
+            raise ModelError(f"{where}: inertial must be an Inertial, got {type(self.inertial).__name__}")
+
+    @property
+    def is_revolute(self) -> bool:
+        return self.joint == "revolute"
+
+    @property
+    def mass(self) -> float | None:
+        return None if self.inertial is None else self.inertial.mass
+
+    def replace(self, **changes) -> Link:
+        """A copy with some fields changed (the link itself never changes)."""
+        import dataclasses
+
+        return dataclasses.replace(self, **changes)
+
+    def _key(self):
+        return (self.alpha, self.a, self.d, self.offset, self.joint, self.limits, self.inertial,
+                self.theta, self.viscous, self.coulomb, self.motor_inertia, self.gear_ratio, self.name)
+
+    def __eq__(self, other):
+        if not isinstance(other, Link):
+            return NotImplemented
+        return self._key() == other._key()
+
+    def __hash__(self):
+        return hash(self._key())
+
+
+def wrap_angle(x):
+    """Wrap angles to (-pi, pi]."""
+    y = np.remainder(np.asarray(x, dtype=float) + math.pi, 2.0 * math.pi) - math.pi
+    return np.where(y == -math.pi, math.pi, y)
+
+
+__all__ = ["Inertial", "Link", "bar_inertia", "wrap_angle", "readonly"]

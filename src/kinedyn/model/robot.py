@@ -1,0 +1,287 @@
+"""The robot description: an ordered chain of links plus base, tool and gravity. Frozen."""
+
+from __future__ import annotations
+
+import dataclasses
+import html
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..transforms import dh_matrix, matrix_to_rpy, xyz_rpy_to_matrix
+from ._validate import ModelError, finite_array, finite_float, readonly
+from .link import Inertial, Link
+
+CONVENTIONS = ("mdh", "dh")
+
+
+@dataclass(frozen=True, eq=False)
+class Frame:
+    """A fixed transform (the tool or the base), remembering how it was written.
+
+    Build it with :meth:`from_dh`, :meth:`from_xyz_rpy` or :meth:`from_matrix`; ``.matrix`` is
+    the (4, 4) pose.
+    """
+
+    kind: str
+    values: tuple
+    matrix: np.ndarray
+
+    @classmethod
+    def identity(cls) -> Frame:
+        return cls.from_xyz_rpy()
+
+    @classmethod
+    def from_dh(cls, alpha=0.0, a=0.0, theta=0.0, d=0.0, convention="mdh", where="tool") -> Frame:
+        """One more DH row: MDH ``Rx(alpha) Tx(a) Rz(theta) Tz(d)`` (or standard DH)."""
+        vals = tuple(finite_float(v, f"{where}: {k}") for k, v in
+                     zip(("alpha", "a", "theta", "d"), (alpha, a, theta, d), strict=True))
+        return cls("dh", vals + (convention,), readonly(dh_matrix(*vals, convention=convention)))
+
+    @classmethod
+    def from_xyz_rpy(cls, xyz=(0.0, 0.0, 0.0), rpy=(0.0, 0.0, 0.0), where="tool") -> Frame:
+        """Translation and URDF roll-pitch-yaw, ``R = Rz(yaw) Ry(pitch) Rx(roll)``."""
+        p = finite_array(xyz, (3,), f"{where}: xyz")
+        r = finite_array(rpy, (3,), f"{where}: rpy")
+        return cls("xyz", (tuple(p.tolist()), tuple(r.tolist())), readonly(xyz_rpy_to_matrix(p, r)))
+
+    @classmethod
+    def from_matrix(cls, T, where="tool") -> Frame:
+        """A rigid transform given as a (4, 4) matrix (checked to be a rotation and translation)."""
+        T = finite_array(T, (4, 4), where)
+        R = T[:3, :3]
+        if not (np.allclose(R @ R.T, np.eye(3), atol=1e-9) and np.linalg.det(R) > 0
+                and np.allclose(T[3], [0, 0, 0, 1])):
+            raise ModelError(f"{where}: matrix must be a rigid transform (rotation + translation)")
+        return cls("matrix", (), T)
+
+    def as_xyz_rpy(self) -> tuple[list[float], list[float]]:
+        if self.kind == "xyz":
+            return list(self.values[0]), list(self.values[1])
+        return self.matrix[:3, 3].tolist(), matrix_to_rpy(self.matrix[:3, :3]).tolist()
+
+    @property
+    def is_identity(self) -> bool:
+        return bool(np.array_equal(self.matrix, np.eye(4)))
+
+    def __eq__(self, other):
+        if not isinstance(other, Frame):
+            return NotImplemented
+        return self.kind == other.kind and self.values == other.values and np.array_equal(
+            self.matrix, other.matrix)
+
+    def __hash__(self):
+        return hash((self.kind, self.values, self.matrix.tobytes()))
+
+
+def _as_frame(value, where: str) -> Frame:
+    if value is None:
+        return Frame.identity()
+    if isinstance(value, Frame):
+        return value
+    return Frame.from_matrix(value, where=where)
+
+
+@dataclass(frozen=True, eq=False)
+class Robot:
+    """A serial arm: links base to tip, a tool frame, a base frame and gravity.
+
+    Parameters
+    ----------
+    links : sequence of Link
+        One per joint, base to tip.
+    convention : {"mdh", "dh"}
+        Modified (Craig) or standard DH, for every row.
+    tool : Frame or array_like (4, 4), optional
+        Pose of the tool point in the last link's frame (identity by default).
+    base : Frame or array_like (4, 4), optional
+        Pose of the arm's base frame in the world (identity by default).
+    gravity : array_like (3,)
+        Gravity acceleration in the world frame, m/s^2; default (0, 0, -9.81).
+    name : str
+    payload : Inertial or None
+        A rigid payload fixed to the tool frame (expressed in the tool frame).
+
+    Attributes ``alpha, a, d, theta, offset`` are (n,) arrays of the DH columns, and ``revolute``
+    an (n,) bool mask, all read-only. A Robot never changes; methods such as
+    :meth:`with_payload` return a new one.
+    """
+
+    links: tuple
+    convention: str = "mdh"
+    tool: Frame | np.ndarray | None = None
+    base: Frame | np.ndarray | None = None
+    gravity: np.ndarray = (0.0, 0.0, -9.81)
+    name: str = "robot"
+    payload: Inertial | None = None
+
+    def __post_init__(self):
+        if self.convention not in CONVENTIONS:
+            raise ModelError(f"convention must be 'mdh' or 'dh', got {self.convention!r}")
+        links = tuple(self.links)
+        if not links:
+            raise ModelError("a robot needs at least one link")
+        named = []
+        for i, link in enumerate(links, 1):
+            if not isinstance(link, Link):
+                raise ModelError(f"link {i}: expected a Link, got {type(link).__name__}")
+            named.append(link if link.name else dataclasses.replace(link, name=f"link {i}"))
+        object.__setattr__(self, "links", tuple(named))
+        object.__setattr__(self, "tool", _as_frame(self.tool, "tool"))
+        object.__setattr__(self, "base", _as_frame(self.base, "base"))
+        object.__setattr__(self, "gravity", finite_array(self.gravity, (3,), "gravity"))
+        object.__setattr__(self, "name", str(self.name))
+        if self.payload is not None and not isinstance(self.payload, Inertial):
+            raise ModelError("payload must be an Inertial")
+        for key in ("alpha", "a", "d", "theta", "offset"):
+            object.__setattr__(self, key, readonly([getattr(lk, key) for lk in named]))
+        mask = np.array([lk.is_revolute for lk in named])
+        mask.setflags(write=False)
+        object.__setattr__(self, "revolute", mask)
+
+    # -- shape -----------------------------------------------------------------------------------
+    @property
+    def dof(self) -> int:
+        """Number of joints n."""
+        return len(self.links)
+
+    n = dof
+
+    @property
+    def T_tool(self) -> np.ndarray:
+        """Pose (4, 4) of the tool in the last link's frame."""
+        return self.tool.matrix
+
+    @property
+    def T_world_base(self) -> np.ndarray:
+        """Pose (4, 4) of the arm's base frame in the world."""
+        return self.base.matrix
+
+    @property
+    def joint_limits(self) -> np.ndarray:
+        """(n, 2) lower and upper limits; -inf/inf where a joint has none."""
+        out = np.array([lk.limits if lk.limits is not None else (-math.inf, math.inf)
+                        for lk in self.links], dtype=float)
+        out.setflags(write=False)
+        return out
+
+    @property
+    def has_inertia(self) -> bool:
+        """True when every link has mass properties (needed for dynamics)."""
+        return all(lk.inertial is not None for lk in self.links)
+
+    @property
+    def reach(self) -> float:
+        """An upper bound on the distance from the base origin to the tool point (m), revolute part."""
+        total = sum(abs(lk.a) + abs(lk.d) for lk in self.links)
+        return float(total + np.linalg.norm(self.T_tool[:3, 3]))
+
+    # -- new robots from this one ------------------------------------------------------------------
+    def replace(self, **changes) -> Robot:
+        """A new robot with some fields changed."""
+        return dataclasses.replace(self, **changes)
+
+    def with_payload(self, mass, com=(0.0, 0.0, 0.0), inertia=None) -> Robot:
+        """A new robot carrying a payload fixed to the tool frame.
+
+        ``com`` is in the tool frame; ``inertia`` (3, 3) about the com (a point mass by default).
+        """
+        inertia = np.zeros((3, 3)) if inertia is None else inertia
+        return self.replace(payload=Inertial(mass, com, inertia, where="payload"))
+
+    # -- display ---------------------------------------------------------------------------------
+    def dh_rows(self) -> list[dict]:
+        """The DH table as a list of dicts (one per joint, then the tool row when it is DH)."""
+        rows = []
+        for i, lk in enumerate(self.links, 1):
+            rows.append(dict(i=i, alpha=lk.alpha, a=lk.a, d=lk.d, theta=lk.theta, offset=lk.offset,
+                             joint=lk.joint))
+        return rows
+
+    def _table_lines(self) -> list[str]:
+        def num(x):
+            for frac, label in ((1, "pi"), (0.5, "pi/2"), (1 / 3, "pi/3"), (0.25, "pi/4"),
+                                (1 / 6, "pi/6")):
+                if abs(abs(x) - frac * math.pi) < 1e-12:
+                    return ("-" if x < 0 else "") + label
+            return f"{x:.6g}"
+
+        mdh = self.convention == "mdh"
+        head = ("i", "alpha_{i-1}", "a_{i-1}", "d_i", "theta_i", "type", "limits", "mass",
+                "inertia") if mdh else ("i", "theta_i", "d_i", "a_i", "alpha_i", "type", "limits",
+                                        "mass", "inertia")
+        body = []
+        for i, lk in enumerate(self.links, 1):
+            if lk.is_revolute:
+                th = f"q{i}" + (f" + {num(lk.offset + lk.theta)}" if lk.offset + lk.theta else "")
+                d = num(lk.d)
+            else:
+                th = num(lk.theta)
+                d = f"q{i}" + (f" + {num(lk.offset + lk.d)}" if lk.offset + lk.d else "")
+            lim = "-" if lk.limits is None else f"[{num(lk.limits[0])}, {num(lk.limits[1])}]"
+            mass = "-" if lk.inertial is None else f"{lk.inertial.mass:g}"
+            inert = "-" if lk.inertial is None else (
+                lk.inertial.model if lk.inertial.model != "cylinder"
+                else f"cylinder r={lk.inertial.radius:g}")
+            if mdh:
+                row = (str(i), num(lk.alpha), num(lk.a), d, th)
+            else:
+                row = (str(i), th, d, num(lk.a), num(lk.alpha))
+            body.append(row + ("R" if lk.is_revolute else "P", lim, mass, inert))
+        if self.tool.kind == "dh" and self.tool.values[4] == self.convention:
+            al, a, th, d = self.tool.values[:4]
+            tool_row = (("tool", num(al), num(a), num(d), num(th)) if mdh
+                        else ("tool", num(th), num(d), num(a), num(al)))
+            body.append(tool_row + ("fixed", "-", "-", "-"))
+        widths = [max(len(r[k]) for r in [head] + body) for k in range(len(head))]
+        fmt = "  ".join(f"{{:>{w}}}" for w in widths)
+        lines = [fmt.format(*head), fmt.format(*("-" * w for w in widths))]
+        lines += [fmt.format(*r) for r in body]
+        return lines
+
+    def __str__(self) -> str:
+        conv = "modified DH (Craig)" if self.convention == "mdh" else "standard DH"
+        out = [f"{self.name}: {self.dof} joints, {conv}"]
+        out += ["  " + line for line in self._table_lines()]
+        if self.tool.kind != "dh" and not self.tool.is_identity:
+            xyz, rpy = self.tool.as_xyz_rpy()
+            out.append(f"  tool: xyz = {_fmt_vec(xyz)}, rpy = {_fmt_vec(rpy)}")
+        if not self.base.is_identity:
+            xyz, rpy = self.base.as_xyz_rpy()
+            out.append(f"  base: xyz = {_fmt_vec(xyz)}, rpy = {_fmt_vec(rpy)}")
+        out.append(f"  gravity: {_fmt_vec(self.gravity)} m/s^2")
+        if self.payload is not None:
+            out.append(f"  payload: {self.payload.mass:g} kg at {_fmt_vec(self.payload.com)} (tool frame)")
+        return "\n".join(out)
+
+    def __repr__(self) -> str:
+        return f"Robot(name={self.name!r}, dof={self.dof}, convention={self.convention!r})"
+
+    def _repr_html_(self) -> str:
+        lines = self._table_lines()
+        head = [c.strip() for c in lines[0].split("  ") if c.strip()]
+        rows = [[c for c in ln.split("  ") if c.strip()] for ln in lines[2:]]
+        th = "".join(f"<th>{html.escape(h)}</th>" for h in head)
+        trs = "".join("<tr>" + "".join(f"<td>{html.escape(c.strip())}</td>" for c in r) + "</tr>"
+                      for r in rows)
+        conv = "modified DH (Craig)" if self.convention == "mdh" else "standard DH"
+        return (f"<div><b>{html.escape(self.name)}</b>: {self.dof} joints, {conv}"
+                f"<table><thead><tr>{th}</tr></thead><tbody>{trs}</tbody></table></div>")
+
+    # -- equality --------------------------------------------------------------------------------
+    def _key(self):
+        return (self.links, self.convention, self.tool, self.base, self.gravity.tobytes(), self.name,
+                self.payload)
+
+    def __eq__(self, other):
+        if not isinstance(other, Robot):
+            return NotImplemented
+        return self._key() == other._key()
+
+    def __hash__(self):
+        return hash(self._key())
+
+
+def _fmt_vec(v) -> str:
+    return "(" + ", ".join(f"{float(x):.6g}" for x in v) + ")"
