@@ -7,6 +7,8 @@ over the batch.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from ._input import joint_array
@@ -17,74 +19,109 @@ _CHUNK = 4096
 def _chain(robot, q2, frames_out=None, axes_out=None):
     """Walk the chain for q2 of shape (N, n).
 
-    Returns (R, p): R of shape (3, 3, N) (R[:, j] is column j) and p (3, N), the tool pose in the
-    world. If ``frames_out`` (N, n+2, 4, 4) is given, it is filled with base, joint frames, tool.
+    Returns the tool pose in the world as four (3, N) arrays: the rotation's columns and the
+    origin. If ``frames_out`` (N, n+2, 4, 4) is given, it is filled with base, joint frames, tool.
     If ``axes_out`` = (z, o) arrays of shape (n, 3, N) are given, they receive each joint's axis
     direction and a point on it (world frame).
+
+    The rotation is kept as three column arrays that start as constant (3, 1) columns and become
+    (3, N) through broadcasting, so a constant prefix of the chain costs nothing per configuration.
     """
     N = q2.shape[0]
     B = robot.T_world_base
-    R = np.empty((3, 3, N))
-    R[:] = B[:3, :3, None]
-    p = np.empty((3, N))
-    p[:] = B[:3, 3, None]
+    c0, c1, c2 = (B[:3, j, None].copy() for j in range(3))
+    p = B[:3, 3, None].copy()
     if frames_out is not None:
         frames_out[:, 0] = B
     mdh = robot.convention == "mdh"
     for i, link in enumerate(robot.links):
         qi = q2[:, i]
-        if link.is_revolute:
-            theta = qi + (link.offset + link.theta)
-            d = link.d
-        else:
-            theta = link.theta
-            d = qi + (link.offset + link.d)
         ca, sa = np.cos(link.alpha), np.sin(link.alpha)
         if mdh:
             if link.a:
-                p += link.a * R[:, 0]
+                p = p + link.a * c0
             if link.alpha:
-                c1 = ca * R[:, 1] + sa * R[:, 2]
-                R[:, 2] = ca * R[:, 2] - sa * R[:, 1]
-                R[:, 1] = c1
+                c1, c2 = ca * c1 + sa * c2, ca * c2 - sa * c1
             if axes_out is not None:
-                axes_out[0][i] = R[:, 2]
+                axes_out[0][i] = c2
                 axes_out[1][i] = p
         elif axes_out is not None:
-            axes_out[0][i] = R[:, 2]
+            axes_out[0][i] = c2
             axes_out[1][i] = p
-        ct, st = np.cos(theta), np.sin(theta)
-        c0 = R[:, 0] * ct + R[:, 1] * st
-        R[:, 1] = R[:, 1] * ct - R[:, 0] * st
-        R[:, 0] = c0
-        p += R[:, 2] * d
+        if link.is_revolute:
+            theta = qi + (link.offset + link.theta)
+            ct, st = np.cos(theta), np.sin(theta)
+            c0, c1 = c0 * ct + c1 * st, c1 * ct - c0 * st
+            if link.d:
+                p = p + link.d * c2
+        else:
+            if link.theta:
+                ct, st = np.cos(link.theta), np.sin(link.theta)
+                c0, c1 = c0 * ct + c1 * st, c1 * ct - c0 * st
+            p = p + c2 * (qi + (link.offset + link.d))
         if not mdh:
             if link.a:
-                p += link.a * R[:, 0]
+                p = p + link.a * c0
             if link.alpha:
-                c1 = ca * R[:, 1] + sa * R[:, 2]
-                R[:, 2] = ca * R[:, 2] - sa * R[:, 1]
-                R[:, 1] = c1
+                c1, c2 = ca * c1 + sa * c2, ca * c2 - sa * c1
         if frames_out is not None:
-            _store(frames_out[:, i + 1], R, p)
+            _store_cols(frames_out[:, i + 1], np.broadcast_arrays(c0, c1, c2, p))
     T = robot.T_tool
-    if not np.array_equal(T[:3, 3], np.zeros(3)):
-        p += R[:, 0] * T[0, 3] + R[:, 1] * T[1, 3] + R[:, 2] * T[2, 3]
+    if T[0, 3] or T[1, 3] or T[2, 3]:
+        p = p + c0 * T[0, 3] + c1 * T[1, 3] + c2 * T[2, 3]
     if not np.array_equal(T[:3, :3], np.eye(3)):
-        Rt = T[:3, :3]
-        R = np.stack([R[:, 0] * Rt[0, j] + R[:, 1] * Rt[1, j] + R[:, 2] * Rt[2, j]
-                      for j in range(3)], axis=1)
+        c0, c1, c2 = (c0 * T[0, j] + c1 * T[1, j] + c2 * T[2, j] for j in range(3))
+    cols = np.broadcast_arrays(c0, c1, c2, np.broadcast_to(p, (3, N)))
     if frames_out is not None:
-        _store(frames_out[:, -1], R, p)
-    return R, p
+        _store_cols(frames_out[:, -1], cols)
+    return cols
 
 
-def _store(out, R, p):
-    """Write R (3, 3, N), p (3, N) into out (N, 4, 4)."""
-    out[:, :3, :3] = np.moveaxis(R, -1, 0)
-    out[:, :3, 3] = p.T
+def _store_cols(out, cols):
+    """Write four (3, N) column arrays (rotation columns, origin) into out (N, 4, 4)."""
+    for j, col in enumerate(cols):
+        out[:, :3, j] = col.T
     out[:, 3, :3] = 0.0
     out[:, 3, 3] = 1.0
+
+
+def _pose_single(robot, q: list) -> np.ndarray:
+    """The same walk as :func:`_chain` for one configuration, in Python floats (no numpy overhead)."""
+    B = robot.T_world_base.tolist()
+    x0, y0, z0 = B[0][0], B[1][0], B[2][0]  # column 0
+    x1, y1, z1 = B[0][1], B[1][1], B[2][1]  # column 1
+    x2, y2, z2 = B[0][2], B[1][2], B[2][2]  # column 2
+    px, py, pz = B[0][3], B[1][3], B[2][3]
+    mdh = robot.convention == "mdh"
+    cos, sin = math.cos, math.sin
+    for link, qi in zip(robot.links, q, strict=True):
+        alpha, a = link.alpha, link.a
+        if mdh:
+            if a:
+                px, py, pz = px + a * x0, py + a * y0, pz + a * z0
+            if alpha:
+                c, s = cos(alpha), sin(alpha)
+                x1, y1, z1, x2, y2, z2 = (c * x1 + s * x2, c * y1 + s * y2, c * z1 + s * z2,
+                                          c * x2 - s * x1, c * y2 - s * y1, c * z2 - s * z1)
+        if link.is_revolute:
+            theta, d = qi + link.offset + link.theta, link.d
+        else:
+            theta, d = link.theta, qi + link.offset + link.d
+        if theta:
+            c, s = cos(theta), sin(theta)
+            x0, y0, z0, x1, y1, z1 = (c * x0 + s * x1, c * y0 + s * y1, c * z0 + s * z1,
+                                      c * x1 - s * x0, c * y1 - s * y0, c * z1 - s * z0)
+        if d:
+            px, py, pz = px + d * x2, py + d * y2, pz + d * z2
+        if not mdh:
+            if a:
+                px, py, pz = px + a * x0, py + a * y0, pz + a * z0
+            if alpha:
+                c, s = cos(alpha), sin(alpha)
+                x1, y1, z1, x2, y2, z2 = (c * x1 + s * x2, c * y1 + s * y2, c * z1 + s * z2,
+                                          c * x2 - s * x1, c * y2 - s * y1, c * z2 - s * z1)
+    T = np.array(((x0, x1, x2, px), (y0, y1, y2, py), (z0, z1, z2, pz), (0.0, 0.0, 0.0, 1.0)))
+    return T if robot.tool.kind == "identity" else T @ robot.T_tool
 
 
 def forward_kinematics(robot, q) -> np.ndarray:
@@ -102,13 +139,14 @@ def forward_kinematics(robot, q) -> np.ndarray:
         ``T_world_tool``: base transform, every joint, then the tool transform.
     """
     q = joint_array(robot, q)
+    if q.ndim == 1:
+        return _pose_single(robot, q.tolist())
     batch = q.shape[:-1]
     q2 = q.reshape(-1, robot.dof)
     N = q2.shape[0]
     out = np.empty((N, 4, 4))
     for s in range(0, N, _CHUNK):
-        R, p = _chain(robot, q2[s:s + _CHUNK])
-        _store(out[s:s + _CHUNK], R, p)
+        _store_cols(out[s:s + _CHUNK], _chain(robot, q2[s:s + _CHUNK]))
     return out.reshape(batch + (4, 4))
 
 
@@ -145,6 +183,5 @@ def tool_position(robot, q) -> np.ndarray:
     q2 = q.reshape(-1, robot.dof)
     out = np.empty((q2.shape[0], 3))
     for s in range(0, q2.shape[0], _CHUNK):
-        _, p = _chain(robot, q2[s:s + _CHUNK])
-        out[s:s + _CHUNK] = p.T
+        out[s:s + _CHUNK] = _chain(robot, q2[s:s + _CHUNK])[3].T
     return out.reshape(batch + (3,))

@@ -34,7 +34,7 @@ def jacobian(robot, q) -> np.ndarray:
         B = qc.shape[0]
         z = np.empty((n, 3, B))
         o = np.empty((n, 3, B))
-        _, p = _chain(robot, qc, axes_out=(z, o))
+        p = _chain(robot, qc, axes_out=(z, o))[3]
         r = p[None] - o  # (n, 3, B)
         lin = np.where(rev[:, None, None], np.cross(z, r, axis=1), z)
         ang = np.where(rev[:, None, None], z, 0.0)

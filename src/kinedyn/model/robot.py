@@ -30,7 +30,8 @@ class Frame:
 
     @classmethod
     def identity(cls) -> Frame:
-        return cls.from_xyz_rpy()
+        """No transform (kind "identity")."""
+        return cls("identity", (), readonly(np.eye(4)))
 
     @classmethod
     def from_dh(cls, alpha=0.0, a=0.0, theta=0.0, d=0.0, convention="mdh", where="tool") -> Frame:
@@ -57,6 +58,8 @@ class Frame:
         return cls("matrix", (), T)
 
     def as_xyz_rpy(self) -> tuple[list[float], list[float]]:
+        if self.kind == "identity":
+            return [0.0, 0.0, 0.0], [0.0, 0.0, 0.0]
         if self.kind == "xyz":
             return list(self.values[0]), list(self.values[1])
         return self.matrix[:3, 3].tolist(), matrix_to_rpy(self.matrix[:3, :3]).tolist()
