@@ -78,11 +78,17 @@ def _chain(robot, q2, frames_out=None, axes_out=None):
 
 
 def _store_cols(out, cols):
-    """Write four (3, N) column arrays (rotation columns, origin) into out (N, 4, 4)."""
+    """Write four (3, N) column arrays (rotation columns, origin) into out (N, 4, 4).
+
+    Filled as a contiguous (4, 4, N) block first and transposed in one copy: faster than four
+    strided column writes.
+    """
+    block = np.empty((4, 4, out.shape[0]))
     for j, col in enumerate(cols):
-        out[:, :3, j] = col.T
-    out[:, 3, :3] = 0.0
-    out[:, 3, 3] = 1.0
+        block[:3, j] = col
+    block[3, :3] = 0.0
+    block[3, 3] = 1.0
+    out[...] = block.transpose(2, 0, 1)
 
 
 def _pose_single(robot, q: list) -> np.ndarray:
