@@ -1,0 +1,18 @@
+"""`import kinedyn` stays light: no plotting, symbolic or integration libraries at import time."""
+
+import subprocess
+import sys
+
+
+def test_import_kinedyn_is_light():
+    code = ("import sys, kinedyn; heavy = [m for m in ('matplotlib', 'sympy', 'plotly', 'scipy.integrate',"
+            " 'rich', 'PIL') if m in sys.modules]; print(','.join(heavy))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "", f"import kinedyn pulled in: {out.stdout.strip()}"
+
+
+def test_public_api_is_explicit():
+    import kinedyn
+
+    for name in kinedyn.__all__:
+        assert hasattr(kinedyn, name), name
