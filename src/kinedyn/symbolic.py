@@ -1,0 +1,105 @@
+"""Symbolic forward kinematics with sympy (imported here only, never by ``import kinedyn``).
+
+``symbolic_fk(kinedyn.rrr(), names=REPORT_NAMES)`` gives the report's 0T4 in q1, q2, q3 and L1, L2, L3,
+simplified; :func:`short_latex` writes it with the c1, s23 shorthand used in textbooks.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+
+#: Symbol names for the report's arm: d of row 1 is L1, a of row 3 is L2, the tool's a is L3.
+REPORT_NAMES = {(1, "d"): "L1", (3, "a"): "L2", ("tool", "a"): "L3"}
+
+
+def _number(x: float):
+    """A float as an exact sympy number where it is a simple rational multiple of pi or a short decimal."""
+    import sympy as sp
+
+    if x == 0:
+        return sp.Integer(0)
+    for den in (1, 2, 3, 4, 6, 12):
+        k = x / math.pi * den
+        if abs(k - round(k)) < 1e-12:
+            return sp.Rational(round(k), den) * sp.pi
+    return sp.nsimplify(x, rational=True, tolerance=1e-12)
+
+
+def _dh(alpha, a, theta, d, convention):
+    import sympy as sp
+
+    ca, sa, ct, st = sp.cos(alpha), sp.sin(alpha), sp.cos(theta), sp.sin(theta)
+    if convention == "mdh":
+        return sp.Matrix([[ct, -st, 0, a], [st * ca, ct * ca, -sa, -sa * d], [st * sa, ct * sa, ca, ca * d],
+                          [0, 0, 0, 1]])
+    return sp.Matrix([[ct, -st * ca, st * sa, a * ct], [st, ct * ca, -ct * sa, a * st], [0, sa, ca, d],
+                      [0, 0, 0, 1]])
+
+
+def symbolic_fk(robot, names: dict | None = None, simplify: bool = True):
+    """The tool pose as a sympy Matrix (4, 4) in joint symbols q1..qn.
+
+    Parameters
+    ----------
+    robot : Robot
+    names : dict, optional
+        Parameters to keep as symbols: keys ``(row, field)`` with row 1..n or ``"tool"`` and field one
+        of "alpha", "a", "d", "theta"; values the symbol names. Other parameters enter as exact numbers.
+        ``REPORT_NAMES`` gives the report's L1, L2, L3.
+    simplify : bool
+        Apply ``trigsimp`` to every entry (a few seconds for 6 joints, instant for 3).
+
+    Returns
+    -------
+    (T, q) : the sympy Matrix and the tuple of joint symbols.
+    """
+    import sympy as sp
+
+    names = names or {}
+    q = sp.symbols(f"q1:{robot.dof + 1}", real=True)
+
+    def par(row, field, value):
+        if (row, field) in names:
+            return sp.Symbol(names[(row, field)], positive=True)
+        return _number(value)
+
+    T = sp.eye(4)
+    if not robot.base.is_identity:
+        T = sp.Matrix(robot.T_world_base.tolist()).applyfunc(lambda v: _number(float(v)))
+    for i, link in enumerate(robot.links, 1):
+        alpha, a = par(i, "alpha", link.alpha), par(i, "a", link.a)
+        theta, d = par(i, "theta", link.theta), par(i, "d", link.d)
+        if link.is_revolute:
+            theta = theta + q[i - 1] + _number(link.offset)
+        else:
+            d = d + q[i - 1] + _number(link.offset)
+        T = T * _dh(alpha, a, theta, d, robot.convention)
+    tool = robot.tool
+    if tool.kind == "dh":
+        al, a, th, d, conv = tool.values
+        T = T * _dh(par("tool", "alpha", al), par("tool", "a", a), par("tool", "theta", th),
+                    par("tool", "d", d), conv)
+    elif not tool.is_identity:
+        T = T * sp.Matrix(robot.T_tool.tolist()).applyfunc(lambda v: _number(float(v)))
+    if simplify:
+        T = T.applyfunc(lambda e: sp.trigsimp(sp.expand_trig(sp.simplify(e))))
+        T = T.applyfunc(sp.simplify)
+    return T, q
+
+
+def short_latex(expr) -> str:
+    r"""LaTeX with the textbook shorthand: ``\sin(q_1) -> s_{1}``, ``\cos(q_2 + q_3) -> c_{23}``."""
+    import sympy as sp
+
+    text = sp.latex(expr)
+
+    def repl(m):
+        fn, arg = m.group(1), m.group(2)
+        idx = re.findall(r"q_\{(\d+)\}", arg)
+        rest = re.sub(r"q_\{\d+\}|\+|\s", "", arg)
+        if not idx or rest:
+            return m.group(0)
+        return f"{fn[0]}_{{{''.join(idx)}}}"
+
+    return re.sub(r"\\(sin|cos)\{\\left\(([^()]*?)\s*\\right\)\}", repl, text)

@@ -1,0 +1,41 @@
+"""Symbolic FK agrees with the numeric FK, and shows where the report's printed 0T4 is wrong."""
+
+import numpy as np
+import pytest
+import sympy as sp
+from robots import random_robot
+
+import kinedyn as kd
+from kinedyn.symbolic import REPORT_NAMES, short_latex, symbolic_fk
+
+
+def test_report_arm_symbolic_matches_numeric(rng):
+    T, q = symbolic_fk(kd.rrr(), REPORT_NAMES)
+    L1, L2, L3 = sp.symbols("L1 L2 L3", positive=True)
+    f = sp.lambdify((*q, L1, L2, L3), T, "numpy")
+    for qq in rng.uniform(-np.pi, np.pi, (20, 3)):
+        lengths = rng.uniform(0.5, 3, 3)
+        np.testing.assert_allclose(np.array(f(*qq, *lengths), dtype=float),
+                                   kd.fk(kd.rrr(*lengths), qq), atol=1e-12)
+
+
+def test_report_arm_entries_and_the_reports_errors():
+    T, (q1, q2, q3) = symbolic_fk(kd.rrr(), REPORT_NAMES)
+    L1, L2, L3 = sp.symbols("L1 L2 L3", positive=True)
+    s1, c1 = sp.sin(q1), sp.cos(q1)
+    # The report's printed (2,1) entry is -s1 c3 s2 - c1 c2 s3: c1 appears where s1 belongs (errata 2).
+    reported_21 = -s1 * sp.cos(q3) * sp.sin(q2) - c1 * sp.cos(q2) * sp.sin(q3)
+    assert sp.simplify(T[1, 0] - (-s1 * sp.sin(q2 + q3))) == 0
+    assert sp.simplify(T[1, 0] - reported_21) != 0
+    # The report's (3,4) entry has -c2 L2; the correct one is +L2 c2.
+    assert sp.simplify(T[2, 3] - (L1 + L2 * sp.cos(q2) + L3 * sp.cos(q2 + q3))) == 0
+    assert short_latex(T[2, 3]) == "L_{1} + L_{2} c_{2} + L_{3} c_{23}"
+
+
+@pytest.mark.parametrize("convention", ["mdh", "dh"])
+def test_random_arm_symbolic_matches_numeric(rng, convention):
+    robot = random_robot(rng, 3, convention, inertia=False, base=True)
+    T, q = symbolic_fk(robot, simplify=False)
+    f = sp.lambdify(q, T, "numpy")
+    for qq in rng.uniform(-np.pi, np.pi, (5, 3)):
+        np.testing.assert_allclose(np.array(f(*qq), dtype=float), kd.fk(robot, qq), atol=1e-9)
