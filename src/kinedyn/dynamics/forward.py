@@ -1,0 +1,503 @@
+"""Forward dynamics qdd = M(q)^-1 (tau - C(q, qd) qd - g(q) - friction(qd)), batched, and
+time simulation with scipy's ``solve_ivp`` under a torque function or a controller."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .rnea import (
+    CHUNK,
+    _broadcast,
+    _kin,
+    _Model,
+    _rows,
+    gravity_vector,
+    joint_friction,
+)
+from .terms import _bias_chunk, _mass_chunk
+
+#: A pivot of the mass matrix's LDL^T factorisation below this fraction of its largest diagonal
+#: entry counts as singular (rounding noise in M is ~1e-16 of it).
+SINGULAR_RTOL = 1e-12
+
+
+class SingularMassMatrixError(ValueError):
+    """M(q) is singular (some joint motion needs no torque): forward dynamics is undefined."""
+
+
+def _ldl_solve(M, b, n, where):
+    """Solve M x = b per state with an unrolled LDL^T on component arrays (B,).
+
+    ``where(k, index, pivot, scale)`` builds the error raised when pivot k of state ``index``
+    is not positive.
+    """
+    scale = M[0][0]
+    for j in range(1, n):
+        scale = np.maximum(scale, M[j][j])
+    tol = SINGULAR_RTOL * scale
+    D = [None] * n
+    L = [[None] * n for _ in range(n)]
+    for j in range(n):
+        dj = M[j][j]
+        for k in range(j):
+            dj = dj - L[j][k] * L[j][k] * D[k]
+        bad = ~(dj > tol)
+        if np.any(bad):
+            idx = int(np.argmax(bad))
+            raise where(j, idx, float(dj[idx]), float(scale[idx]))
+        D[j] = dj
+        inv = 1.0 / dj
+        for i in range(j + 1, n):
+            x = M[i][j]
+            for k in range(j):
+                x = x - L[i][k] * L[j][k] * D[k]
+            L[i][j] = x * inv
+    y = [None] * n
+    for i in range(n):
+        x = b[i]
+        for k in range(i):
+            x = x - L[i][k] * y[k]
+        y[i] = x
+    xs = [None] * n
+    for i in range(n - 1, -1, -1):
+        x = y[i] / D[i]
+        for k in range(i + 1, n):
+            x = x - L[k][i] * xs[k]
+        xs[i] = x
+    return xs
+
+
+def _singular_error(batch, q2, offset):
+    def build(k, idx, pivot, scale):
+        flat = offset + idx
+        index = tuple(int(v) for v in np.unravel_index(flat, batch)) if batch else ()
+        qs = np.array2string(q2[flat], precision=6, separator=", ")
+        return SingularMassMatrixError(
+            f"mass matrix is singular at q = {qs} (state index {index}): pivot {k + 1} of its "
+            f"LDL^T factorisation is {pivot:.3g} against a largest diagonal entry {scale:.3g}; "
+            f"the arm has no inertia against some motion there (e.g. a slender rod turning "
+            f"about its own axis), so qdd is undefined")
+    return build
+
+
+def forward_dynamics(robot, q, qd, tau, gravity=None):
+    """Joint accelerations produced by joint torques.
+
+    Solves ``M(q) qdd = tau - C(q, qd) qd - g(q) - friction(qd)`` (the inverse of
+    :func:`kinedyn.dynamics.rnea`, without a tool wrench).
+
+    Parameters
+    ----------
+    q, qd : array_like, shape (..., n)
+        Joint positions (rad, m) and velocities (rad/s, m/s).
+    tau : array_like, shape (..., n)
+        Joint torques (N m) / forces (N). The three batch shapes broadcast.
+    gravity : array_like (3,), optional
+        World-frame gravity, m/s^2 (default ``robot.gravity``).
+
+    Returns
+    -------
+    qdd : ndarray, shape (..., n)
+        rad/s^2, m/s^2.
+
+    Raises
+    ------
+    SingularMassMatrixError (a ValueError)
+        When M(q) is singular at some state; the message gives the state.
+    """
+    model = _Model(robot)
+    batch, (q2, qd2, tau2) = _broadcast(robot, (("q", q), ("qd", qd), ("tau", tau)))
+    n = robot.dof
+    a0 = model.a0(gravity_vector(robot, gravity))
+    rhs_all = tau2 - joint_friction(model, qd2) if (np.any(model.viscous) or np.any(model.coulomb)) \
+        else tau2
+    N = q2.shape[0]
+    out = np.empty((N, n))
+    for s in range(0, N, CHUNK):
+        e = min(s + CHUNK, N)
+        kin = _kin(model, _rows(q2[s:e]))
+        bias = _bias_chunk(model, kin, _rows(qd2[s:e]), a0)
+        rhs = _rows(rhs_all[s:e])
+        b = [rhs[i] - bias[i] for i in range(n)]
+        M = _mass_chunk(model, kin, e - s)
+        x = _ldl_solve(M, b, n, _singular_error(batch, q2, s))
+        for i in range(n):
+            out[s:e, i] = x[i]
+    return out.reshape(batch + (n,))
+
+
+# ---------------------------------------------------------------------------------------------
+# One state at a time, in Python floats (the simulator's right-hand side calls this thousands of
+# times; numpy's per-call overhead would dominate on arrays of one element).
+
+class _Scalar:
+    """Dynamics of one state with Python floats; same recursion as the batched path."""
+
+    def __init__(self, robot, gravity=None):
+        self.robot = robot
+        self.model = _Model(robot)
+        self.n = robot.dof
+        self.a0 = self.model.a0(gravity_vector(robot, gravity))
+        self.friction = bool(np.any(self.model.viscous) or np.any(self.model.coulomb))
+
+    def _kin(self, q):
+        return _kin(self.model, [float(x) for x in q])
+
+    def _friction(self, qd):
+        m = self.model
+        return [m.viscous[i] * qd[i] + (m.coulomb[i] * np.sign(qd[i]) if m.coulomb[i] else 0.0)
+                for i in range(self.n)]
+
+    def rnea(self, q, qd, qdd):
+        from .rnea import _core
+
+        qd = [float(x) for x in qd]
+        qdd = [float(x) for x in qdd]
+        tau = _core(self.model, self._kin(q), qd, qdd, self.a0)
+        out = np.array([float(t) for t in tau]) + self.model.rotor * np.array(qdd)
+        if self.friction:
+            out += self._friction(qd)
+        return out
+
+    def gravity(self, q):
+        from .rnea import _core
+
+        z = [0.0] * self.n
+        return np.array([float(t) for t in _core(self.model, self._kin(q), z, z, self.a0)])
+
+    def forward(self, q, qd, tau):
+        qd = [float(x) for x in qd]
+        kin = self._kin(q)
+        bias = _bias_chunk(self.model, kin, qd, self.a0)
+        b = [float(tau[i]) - float(bias[i]) for i in range(self.n)]
+        if self.friction:
+            f = self._friction(qd)
+            b = [b[i] - f[i] for i in range(self.n)]
+        M = _mass_chunk(self.model, kin, None)
+        return np.array(_ldl_scalar(M, b, self.n, q))
+
+
+def _ldl_scalar(M, b, n, q):
+    scale = max(M[j][j] for j in range(n))
+    tol = SINGULAR_RTOL * scale
+    D = [0.0] * n
+    L = [[0.0] * n for _ in range(n)]
+    for j in range(n):
+        dj = M[j][j] - sum(L[j][k] * L[j][k] * D[k] for k in range(j))
+        if not dj > tol:
+            qs = np.array2string(np.asarray(q, dtype=float), precision=6, separator=", ")
+            raise SingularMassMatrixError(
+                f"mass matrix is singular at q = {qs}: pivot {j + 1} of its LDL^T factorisation "
+                f"is {dj:.3g} against a largest diagonal entry {scale:.3g}; the arm has no inertia "
+                f"against some motion there, so qdd is undefined")
+        D[j] = dj
+        for i in range(j + 1, n):
+            L[i][j] = (M[i][j] - sum(L[i][k] * L[j][k] * D[k] for k in range(j))) / dj
+    y = [0.0] * n
+    for i in range(n):
+        y[i] = b[i] - sum(L[i][k] * y[k] for k in range(i))
+    x = [0.0] * n
+    for i in range(n - 1, -1, -1):
+        x[i] = y[i] / D[i] - sum(L[k][i] * x[k] for k in range(i + 1, n))
+    return x
+
+
+# ---------------------------------------------------------------------------------------------
+# Controllers: callables controller(robot, t, q, qd) -> tau (n,).
+
+def _vector(value, n, name):
+    arr = np.asarray(value, dtype=float)
+    if arr.ndim == 0:
+        arr = np.full(n, float(arr))
+    if arr.shape != (n,):
+        raise ValueError(f"{name} must be a number or a vector of {n} values, got shape {arr.shape}")
+    if not np.all(np.isfinite(arr)):
+        raise ValueError(f"{name} must be finite, got {arr.tolist()}")
+    return arr
+
+
+def _reference(trajectory, t):
+    """(q, qd, qdd) of a trajectory at time t (held at its ends)."""
+    duration = getattr(trajectory, "duration", None)
+    if duration is not None:
+        t = min(max(t, 0.0), float(duration))
+    q, qd, qdd = trajectory.sample(np.array([t]))
+    return np.asarray(q, float).reshape(-1), np.asarray(qd, float).reshape(-1), \
+        np.asarray(qdd, float).reshape(-1)
+
+
+class Controller:
+    """Base class: ``controller(robot, t, q, qd) -> tau`` (n,) in N m / N."""
+
+    def __call__(self, robot, t, q, qd):
+        return self._torque(_Scalar(robot), float(t), np.asarray(q, float), np.asarray(qd, float))
+
+    def _torque(self, dyn, t, q, qd):  # pragma: no cover - abstract
+        raise NotImplementedError
+
+
+class ZeroTorque(Controller):
+    """No actuation: the arm falls under gravity (and friction)."""
+
+    def _torque(self, dyn, t, q, qd):
+        return np.zeros(dyn.n)
+
+    def __repr__(self):
+        return "ZeroTorque()"
+
+
+class GravityCompensation(Controller):
+    """tau = g(q): an arm at rest stays at rest; a moving one coasts (friction aside)."""
+
+    def _torque(self, dyn, t, q, qd):
+        return dyn.gravity(q)
+
+    def __repr__(self):
+        return "GravityCompensation()"
+
+
+class PD(Controller):
+    """Joint-space PD: ``tau = kp (q_ref - q) + kd (qd_ref - qd) [+ g(q)]``.
+
+    Parameters
+    ----------
+    kp, kd : float or array_like (n,)
+        Gains, N m/rad and N m s/rad (N/m, N s/m for prismatic joints).
+    target : array_like (n,) or trajectory
+        A fixed joint target (qd_ref = 0), or any object with ``.sample(t) -> (q, qd, qdd)``.
+    gravity_compensation : bool
+        Add g(q) (default True), so that the arm settles exactly on a fixed target.
+    """
+
+    def __init__(self, kp, kd, target, gravity_compensation=True):
+        self.kp, self.kd, self.target = kp, kd, target
+        self.gravity_compensation = bool(gravity_compensation)
+
+    def _torque(self, dyn, t, q, qd):
+        kp, kd = _vector(self.kp, dyn.n, "kp"), _vector(self.kd, dyn.n, "kd")
+        if hasattr(self.target, "sample"):
+            qr, qdr, _ = _reference(self.target, t)
+        else:
+            qr, qdr = _vector(self.target, dyn.n, "target"), np.zeros(dyn.n)
+        tau = kp * (qr - q) + kd * (qdr - qd)
+        if self.gravity_compensation:
+            tau = tau + dyn.gravity(q)
+        return tau
+
+    def __repr__(self):
+        return f"PD(kp={self.kp!r}, kd={self.kd!r})"
+
+
+class ComputedTorque(Controller):
+    """Computed torque (inverse dynamics) tracking of a trajectory.
+
+    ``tau = rnea(q, qd, qdd_ref + kd (qd_ref - qd) + kp (q_ref - q))``: with an exact model the
+    tracking error obeys ``e'' + kd e' + kp e = 0`` on every joint.
+
+    Parameters
+    ----------
+    trajectory : object with ``.sample(t) -> (q, qd, qdd)``, each (len(t), n)
+        Held at its final sample after ``trajectory.duration`` (if it has one).
+    kp, kd : float or array_like (n,)
+        Gains, 1/s^2 and 1/s (default 100 and 20: critically damped at 10 rad/s).
+    """
+
+    def __init__(self, trajectory, kp=100.0, kd=20.0):
+        if not hasattr(trajectory, "sample"):
+            raise ValueError("trajectory must have a .sample(t) -> (q, qd, qdd) method, got "
+                             f"{type(trajectory).__name__}")
+        self.trajectory, self.kp, self.kd = trajectory, kp, kd
+
+    def _torque(self, dyn, t, q, qd):
+        kp, kd = _vector(self.kp, dyn.n, "kp"), _vector(self.kd, dyn.n, "kd")
+        qr, qdr, qddr = _reference(self.trajectory, t)
+        return dyn.rnea(q, qd, qddr + kd * (qdr - qd) + kp * (qr - q))
+
+    def __repr__(self):
+        return f"ComputedTorque(kp={self.kp!r}, kd={self.kd!r})"
+
+
+_NAMED = {"zero": ZeroTorque, "none": ZeroTorque, "gravity": GravityCompensation,
+          "gravity-compensation": GravityCompensation}
+
+
+# ---------------------------------------------------------------------------------------------
+
+class SimulationError(RuntimeError):
+    """The simulation could not continue (diverged, singular M, integrator failure).
+
+    ``.result`` holds the samples computed before it stopped (or None).
+    """
+
+    def __init__(self, message, result=None):
+        super().__init__(message)
+        self.result = result
+
+
+class SimulationResult:
+    """Samples of a simulation, time first (read-only arrays).
+
+    Attributes
+    ----------
+    t : ndarray (T,)
+        s.
+    q, qd, qdd : ndarray (T, n)
+        Joint positions, velocities, accelerations.
+    tau : ndarray (T, n)
+        The applied joint torques (N m) / forces (N).
+    message : str
+        The integrator's closing message.
+    """
+
+    __slots__ = ("t", "q", "qd", "qdd", "tau", "message")
+
+    def __init__(self, t, q, qd, qdd, tau, message=""):
+        for key, val in (("t", t), ("q", q), ("qd", qd), ("qdd", qdd), ("tau", tau)):
+            arr = np.array(val, dtype=float)
+            arr.setflags(write=False)
+            object.__setattr__(self, key, arr)
+        object.__setattr__(self, "message", str(message))
+
+    def __setattr__(self, key, value):
+        raise AttributeError("SimulationResult is read-only")
+
+    def __repr__(self):
+        return f"SimulationResult(samples={len(self.t)}, duration={self.t[-1] if len(self.t) else 0:g} s)"
+
+
+def _positive(value, name):
+    try:
+        x = float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be a positive number, got {value!r}") from None
+    if not np.isfinite(x) or x <= 0:
+        raise ValueError(f"{name} must be a positive finite number, got {value!r}")
+    return x
+
+
+def simulate(robot, q0, qd0=None, duration=1.0, torque=None, controller=None, *, dt=0.01,
+             rtol=1e-8, atol=1e-10, method="DOP853", gravity=None, max_speed=1e4, progress=None):
+    """Integrate the arm's equation of motion in time with ``scipy.integrate.solve_ivp``.
+
+    Parameters
+    ----------
+    q0, qd0 : array_like (n,)
+        Initial joint positions (rad, m) and velocities (default zero).
+    duration : float
+        Simulated time, s.
+    torque : callable ``torque(t, q, qd) -> (n,)`` or array_like (n,), optional
+        Applied joint torques. Give this or ``controller``, not both; neither means zero torque.
+    controller : Controller, callable ``controller(robot, t, q, qd) -> (n,)`` or str, optional
+        ``ZeroTorque()``, ``GravityCompensation()``, ``PD(kp, kd, target)``,
+        ``ComputedTorque(trajectory, kp, kd)``, or the names "zero", "gravity".
+    dt : float
+        Output sample spacing, s (the integrator picks its own steps).
+    rtol, atol : float
+        Integrator tolerances.
+    method : str
+        A ``solve_ivp`` method (default "DOP853").
+    gravity : array_like (3,), optional
+        World-frame gravity, m/s^2 (default ``robot.gravity``).
+    max_speed : float
+        A joint speed (rad/s, m/s) above which the simulation counts as diverged.
+    progress : callable ``progress(t, duration)``, optional
+        Called as the integration advances (at most about 100 times).
+
+    Returns
+    -------
+    SimulationResult
+        ``t`` (T,), ``q``, ``qd``, ``qdd``, ``tau`` (T, n), time first.
+
+    Raises
+    ------
+    SimulationError
+        When the motion diverges (a speed passes ``max_speed`` or the state stops being finite),
+        M(q) becomes singular, or the integrator fails; ``err.result`` has the samples before.
+    """
+    from scipy.integrate import solve_ivp
+
+    dyn = _Scalar(robot, gravity)
+    n = robot.dof
+    q0 = _vector(q0, n, "q0")
+    qd0 = np.zeros(n) if qd0 is None else _vector(qd0, n, "qd0")
+    duration = _positive(duration, "duration")
+    dt = _positive(dt, "dt")
+    max_speed = _positive(max_speed, "max_speed")
+    if torque is not None and controller is not None:
+        raise ValueError("give either torque or controller, not both")
+    if isinstance(controller, str):
+        key = controller.lower()
+        if key not in _NAMED:
+            raise ValueError(f"controller must be one of {sorted(_NAMED)} or a Controller, "
+                             f"got {controller!r}")
+        controller = _NAMED[key]()
+    if torque is None and controller is None:
+        controller = ZeroTorque()
+    if controller is not None:
+        if isinstance(controller, Controller):
+            def applied(t, q, qd):
+                return controller._torque(dyn, t, q, qd)
+        elif callable(controller):
+            def applied(t, q, qd):
+                return controller(robot, t, q, qd)
+        else:
+            raise ValueError(f"controller must be callable, got {type(controller).__name__}")
+    elif callable(torque):
+        applied = torque
+    else:
+        const = _vector(torque, n, "torque")
+
+        def applied(t, q, qd):
+            return const
+
+    def tau_at(t, q, qd):
+        tau = np.asarray(applied(t, q, qd), dtype=float)
+        if tau.shape != (n,):
+            raise ValueError(f"the torque function must return shape ({n},), got {tau.shape}")
+        if not np.all(np.isfinite(tau)):
+            raise SimulationError(f"simulation diverged at t = {t:.6g} s: the torque is not "
+                                  f"finite ({tau.tolist()})")
+        return tau
+
+    last = [0.0]
+    step = duration / 100.0
+
+    def rhs(t, y):
+        q, qd = y[:n], y[n:]
+        if not np.all(np.isfinite(y)):
+            raise SimulationError(f"simulation diverged at t = {t:.6g} s: the state is not finite")
+        if progress is not None and t - last[0] >= step:
+            last[0] = t
+            progress(t, duration)
+        try:
+            qdd = dyn.forward(q, qd, tau_at(t, q, qd))
+        except SingularMassMatrixError as exc:
+            raise SimulationError(f"simulation stopped at t = {t:.6g} s: {exc}") from None
+        return np.concatenate([qd, qdd])
+
+    def too_fast(t, y):
+        return max_speed - np.max(np.abs(y[n:]))
+
+    too_fast.terminal = True
+    count = int(np.floor(duration / dt + 1e-9))
+    t_eval = np.arange(count + 1) * dt
+    if t_eval[-1] < duration - 1e-12 * duration:
+        t_eval = np.append(t_eval, duration)
+    sol = solve_ivp(rhs, (0.0, duration), np.concatenate([q0, qd0]), method=method, t_eval=t_eval,
+                    rtol=rtol, atol=atol, events=too_fast)
+    ts, ys = sol.t, sol.y.T
+    qs, qds = ys[:, :n], ys[:, n:]
+    taus = np.array([tau_at(t, q, qd) for t, q, qd in zip(ts, qs, qds, strict=True)]).reshape(-1, n)
+    qdds = np.array([dyn.forward(q, qd, tau) for q, qd, tau in zip(qs, qds, taus, strict=True)]
+                    ).reshape(-1, n)
+    result = SimulationResult(ts, qs, qds, qdds, taus, sol.message)
+    if sol.status == 1:
+        te = float(sol.t_events[0][0])
+        raise SimulationError(f"simulation diverged at t = {te:.6g} s: a joint speed reached "
+                              f"{max_speed:g} (max_speed)", result)
+    if sol.status != 0:
+        raise SimulationError(f"integration failed at t = {ts[-1] if len(ts) else 0.0:.6g} s: "
+                              f"{sol.message}", result)
+    if progress is not None:
+        progress(duration, duration)
+    return result

@@ -1,0 +1,234 @@
+"""The terms of the equation of motion, tau = M(q) qdd + C(q, qd) qd + g(q) (+ friction), and
+the energies. Batched over leading axes; every function takes the robot first."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..kinematics._input import joint_array
+from . import _ops as o
+from .rnea import (
+    CHUNK,
+    _broadcast,
+    _core,
+    _full,
+    _kin,
+    _Model,
+    _rows,
+    _velocities,
+    gravity_vector,
+    joint_friction,
+)
+
+
+def _mass_chunk(model, kin, B):
+    """Lower triangle M[i][j] (i >= j) as (B,) arrays, rotor inertia included."""
+    n = model.n
+    zeros = [0.0] * n
+    M = [[None] * n for _ in range(n)]
+    for j in range(n):
+        qdd = [0.0] * n
+        qdd[j] = 1.0
+        col = _core(model, kin, zeros, qdd, (0.0, 0.0, 0.0), start=j, stop=j)
+        for i in range(j, n):
+            M[i][j] = col[i]
+        if model.links[j].rotor:
+            M[j][j] = o.add(M[j][j], model.links[j].rotor)
+    for i in range(n):
+        for j in range(i + 1):
+            M[i][j] = _full(M[i][j], B)
+            M[j][i] = M[i][j]
+    return M
+
+
+def mass_matrix(robot, q):
+    """Joint-space inertia matrix M(q).
+
+    Parameters
+    ----------
+    q : array_like, shape (..., n)
+        Joint positions (rad, m).
+
+    Returns
+    -------
+    M : ndarray, shape (..., n, n)
+        Symmetric positive (semi-)definite, kg m^2 (revolute rows/columns) and kg (prismatic);
+        includes each joint's reflected rotor inertia ``motor_inertia * gear_ratio**2`` on the
+        diagonal.
+    """
+    model = _Model(robot)
+    q = joint_array(robot, q, "q")
+    n = robot.dof
+    batch = q.shape[:-1]
+    q2 = q.reshape(-1, n)
+    N = q2.shape[0]
+    out = np.empty((N, n, n))
+    for s in range(0, N, CHUNK):
+        e = min(s + CHUNK, N)
+        M = _mass_chunk(model, _kin(model, _rows(q2[s:e])), e - s)
+        for i in range(n):
+            for j in range(n):
+                out[s:e, i, j] = M[i][j]
+    return out.reshape(batch + (n, n))
+
+
+def _bias_chunk(model, kin, qd, a0):
+    """C(q, qd) qd + g(q) on one chunk (no rotor, no friction)."""
+    return _core(model, kin, qd, [0.0] * model.n, a0)
+
+
+def gravity_torque(robot, q, gravity=None):
+    """The joint torques that hold the arm still at q against gravity.
+
+    Parameters
+    ----------
+    q : array_like, shape (..., n)
+    gravity : array_like (3,), optional
+        World-frame gravity, m/s^2 (default ``robot.gravity``).
+
+    Returns
+    -------
+    g : ndarray, shape (..., n)
+        N m (revolute), N (prismatic); ``g = dV/dq`` with V the potential energy.
+    """
+    model = _Model(robot)
+    q = joint_array(robot, q, "q")
+    n = robot.dof
+    batch = q.shape[:-1]
+    q2 = q.reshape(-1, n)
+    a0 = model.a0(gravity_vector(robot, gravity))
+    out = np.zeros((q2.shape[0], n))
+    for s in range(0, q2.shape[0], CHUNK):
+        e = min(s + CHUNK, q2.shape[0])
+        tau = _core(model, _kin(model, _rows(q2[s:e])), [0.0] * n, [0.0] * n, a0)
+        for i in range(n):
+            out[s:e, i] = tau[i]
+    return out.reshape(batch + (n,))
+
+
+def coriolis_matrix(robot, q, qd):
+    """Coriolis and centrifugal matrix C(q, qd) in the Christoffel form.
+
+    ``C_ij = sum_k Gamma_ijk qd_k`` with ``Gamma_ijk = (dM_ij/dq_k + dM_ik/dq_j - dM_jk/dq_i) / 2``,
+    so that ``dM/dt - 2 C`` is skew-symmetric. Computed exactly (no finite differences) from the
+    velocity terms h(v) = C(q, v) v of the Newton-Euler recursion, which are a quadratic form in
+    v: ``C(q, qd) e_j = [h(qd + s e_j) - h(qd - s e_j)] / (4 s)``.
+
+    Parameters
+    ----------
+    q, qd : array_like, shape (..., n)
+        Joint positions and velocities; batch shapes broadcast.
+
+    Returns
+    -------
+    C : ndarray, shape (..., n, n)
+        N m s (revolute rows); ``C @ qd`` is the Coriolis/centrifugal torque.
+    """
+    model = _Model(robot)
+    batch, (q2, qd2) = _broadcast(robot, (("q", q), ("qd", qd)))
+    n = robot.dof
+    N = q2.shape[0]
+    out = np.empty((N, n, n))
+    zero = (0.0, 0.0, 0.0)
+    for s in range(0, N, CHUNK):
+        e = min(s + CHUNK, N)
+        kin = _kin(model, _rows(q2[s:e]))
+        v = qd2[s:e]
+        scale = np.max(np.abs(v), axis=1)
+        scale = np.where(scale > 0, scale, 1.0)
+        rows_v = _rows(v)
+        for j in range(n):
+            plus = list(rows_v)
+            minus = list(rows_v)
+            plus[j] = rows_v[j] + scale
+            minus[j] = rows_v[j] - scale
+            hp = _bias_chunk(model, kin, plus, zero)
+            hm = _bias_chunk(model, kin, minus, zero)
+            for i in range(n):
+                out[s:e, i, j] = (hp[i] - hm[i]) / (4.0 * scale)
+    return out.reshape(batch + (n, n))
+
+
+def kinetic_energy(robot, q, qd):
+    """Kinetic energy of the links, the payload and the rotors, J, shape (...,).
+
+    Computed from each link's velocity (``sum m v_c^2 / 2 + w^T I_c w / 2``) plus the rotors'
+    ``motor_inertia * gear_ratio**2 * qd^2 / 2``; equals ``qd^T M(q) qd / 2``.
+    """
+    model = _Model(robot)
+    batch, (q2, qd2) = _broadcast(robot, (("q", q), ("qd", qd)))
+    N = q2.shape[0]
+    out = np.empty(N)
+    for s in range(0, N, CHUNK):
+        e = min(s + CHUNK, N)
+        kin = _kin(model, _rows(q2[s:e]))
+        vel = _velocities(model, kin, _rows(qd2[s:e]))
+        total = 0.0
+        for L, (w, v) in zip(model.links, vel, strict=True):
+            if not L.has_mass:
+                continue
+            # m v.v + 2 v.(w x h) + w.I w, about the frame origin
+            e2 = o.add(o.add(o.mul(L.m, o.dot(v, v)), o.mul(2.0, o.dot(v, o.cross(w, L.h)))),
+                       o.dot(w, o.matvec(L.I, w)))
+            total = o.add(total, e2)
+        out[s:e] = 0.5 * _full(total, e - s)
+    out += 0.5 * np.sum(model.rotor * qd2**2, axis=1)
+    return out.reshape(batch)
+
+
+def potential_energy(robot, q, gravity=None):
+    """Gravitational potential energy ``-sum_i m_i g . p_ci`` (world frame), J, shape (...,).
+
+    The zero is the world origin; the payload counts. Computed from the frames of
+    :func:`kinedyn.fk_frames` (link frames as the DH table defines them).
+    """
+    from ..kinematics.forward import fk_frames
+
+    _Model(robot)  # validates the inertias
+    g = gravity_vector(robot, gravity)
+    frames = fk_frames(robot, q)
+    V = np.zeros(frames.shape[:-3])
+    bodies = [(i + 1, lk.inertial) for i, lk in enumerate(robot.links)]
+    if robot.payload is not None:
+        bodies.append((robot.dof + 1, robot.payload))
+    for k, inertial in bodies:
+        if inertial.mass == 0:
+            continue
+        T = frames[..., k, :, :]
+        p = T[..., :3, :3] @ inertial.com + T[..., :3, 3]
+        V -= inertial.mass * (p @ g)
+    return V
+
+
+def torque_components(robot, q, qd, qdd, gravity=None):
+    """The joint torque split into the parts the equation of motion adds up.
+
+    Returns
+    -------
+    parts : dict of ndarray, each shape (..., n)
+        ``"inertial"`` M(q) qdd (rotor inertia included), ``"coriolis"`` C(q, qd) qd,
+        ``"gravity"`` g(q), ``"friction"`` viscous qd + coulomb sign(qd), and ``"total"``, their
+        sum (equal to :func:`rnea`). N m (revolute), N (prismatic).
+    """
+    model = _Model(robot)
+    batch, (q2, qd2, qdd2) = _broadcast(robot, (("q", q), ("qd", qd), ("qdd", qdd)))
+    n = robot.dof
+    N = q2.shape[0]
+    a0 = model.a0(gravity_vector(robot, gravity))
+    parts = {k: np.empty((N, n)) for k in ("inertial", "coriolis", "gravity")}
+    zero3 = (0.0, 0.0, 0.0)
+    for s in range(0, N, CHUNK):
+        e = min(s + CHUNK, N)
+        kin = _kin(model, _rows(q2[s:e]))
+        zeros = [0.0] * n
+        inert = _core(model, kin, zeros, _rows(qdd2[s:e]), zero3)
+        cor = _core(model, kin, _rows(qd2[s:e]), zeros, zero3)
+        grav = _core(model, kin, zeros, zeros, a0)
+        for i in range(n):
+            parts["inertial"][s:e, i] = inert[i]
+            parts["coriolis"][s:e, i] = cor[i]
+            parts["gravity"][s:e, i] = grav[i]
+    parts["inertial"] += model.rotor * qdd2
+    parts["friction"] = joint_friction(model, qd2)
+    parts["total"] = parts["inertial"] + parts["coriolis"] + parts["gravity"] + parts["friction"]
+    return {k: v.reshape(batch + (n,)) for k, v in parts.items()}
