@@ -1,0 +1,332 @@
+"""The trajectory result objects and the input checks shared by every profile.
+
+Every joint-space profile (cubic, quintic, trapezoid, spline, quintic blend) is a piecewise
+polynomial in time: ``breakpoints`` (m + 1,) with ``breakpoints[0] = 0`` and
+``breakpoints[-1] = duration``, and ``pieces`` (m, n, d + 1) holding, for piece k and joint i, the
+coefficients in ascending powers of the local time ``tau = t - breakpoints[k]``. Sampling is one
+``searchsorted`` plus three Horner evaluations, batched over all instants and joints.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+
+# --------------------------------------------------------------------------------------- inputs
+def as_vector(x, name: str, n: int | None = None) -> np.ndarray:
+    """``x`` as a finite 1-D float array (of length ``n`` if given; a scalar broadcasts to n)."""
+    try:
+        arr = np.array(x, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be numbers, got {x!r}") from None
+    if arr.ndim == 0 and n is not None:
+        arr = np.full(n, float(arr))
+    if arr.ndim != 1:
+        raise ValueError(f"{name} must be a 1-D array of joint values, got shape {arr.shape}")
+    if n is not None and arr.shape[0] != n:
+        raise ValueError(f"{name} must have {n} values (one per joint), got {arr.shape[0]}")
+    if arr.shape[0] == 0:
+        raise ValueError(f"{name} must not be empty")
+    if not np.all(np.isfinite(arr)):
+        raise ValueError(f"{name} must be finite, got {arr.tolist()}")
+    return arr
+
+
+def as_duration(T, name: str = "duration") -> float:
+    """A finite, strictly positive duration in seconds."""
+    try:
+        T = float(T)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be a number of seconds, got {T!r}") from None
+    if not math.isfinite(T) or T <= 0:
+        raise ValueError(f"{name} must be a finite duration > 0 s, got {T}")
+    return T
+
+
+def as_limits(x, name: str, n: int) -> np.ndarray:
+    """Per-joint limits: a scalar or n values, finite and > 0."""
+    arr = as_vector(x, name, n)
+    if np.any(arr <= 0):
+        raise ValueError(f"{name} must be > 0 for every joint, got {arr.tolist()}")
+    return arr
+
+
+def as_times(t) -> tuple[np.ndarray, bool]:
+    """Sample times as a finite 1-D array, and whether a scalar was given."""
+    try:
+        arr = np.asarray(t, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(f"t must be a time or a 1-D array of times in s, got {t!r}") from None
+    scalar = arr.ndim == 0
+    if arr.ndim > 1:
+        raise ValueError(f"t must be a time or a 1-D array of times, got shape {arr.shape}")
+    arr = arr.reshape(-1)
+    if not np.all(np.isfinite(arr)):
+        raise ValueError("t must be finite, got NaN or inf")
+    return arr, scalar
+
+
+def time_grid(duration: float, dt: float) -> np.ndarray:
+    """Instants 0, dt, 2 dt, ... up to and including ``duration`` (appended if not a multiple)."""
+    dt = as_duration(dt, "dt")
+    steps = duration / dt
+    k = round(steps)
+    if abs(steps - k) <= 1e-9 * max(1.0, steps):
+        return np.linspace(0.0, duration, k + 1)
+    t = np.arange(0.0, duration, dt)
+    return np.append(t, duration)
+
+
+def readonly(a) -> np.ndarray:
+    a = np.array(a, dtype=float)
+    a.setflags(write=False)
+    return a
+
+
+# ------------------------------------------------------------------------------ polynomial help
+def shift_poly(c: np.ndarray, a) -> np.ndarray:
+    """Coefficients of p(a + tau) in tau, given p's ascending coefficients ``c`` (..., d + 1)."""
+    c = np.asarray(c, dtype=float)
+    d = c.shape[-1] - 1
+    out = np.zeros_like(c)
+    for k in range(d + 1):
+        for j in range(k, d + 1):
+            out[..., k] += math.comb(j, k) * c[..., j] * np.asarray(a) ** (j - k)
+    return out
+
+
+def _deriv(c: np.ndarray) -> np.ndarray:
+    d = c.shape[-1] - 1
+    if d == 0:
+        return np.zeros_like(c)
+    return c[..., 1:] * np.arange(1, d + 1)
+
+
+def _horner(c: np.ndarray, tau: np.ndarray) -> np.ndarray:
+    """Evaluate coefficients ``c`` (n, d+1) (shared) or (N, n, d+1)-like list at tau (N, 1)."""
+    d = c.shape[-1] - 1
+    out = np.empty(np.broadcast_shapes(c.shape[:-1], tau.shape))
+    out[...] = c[..., d]
+    for k in range(d - 1, -1, -1):
+        out *= tau
+        out += c[..., k]
+    return out
+
+
+# --------------------------------------------------------------------------------- base classes
+@dataclass(frozen=True, eq=False)
+class Trajectory:
+    """A joint motion over ``0 <= t <= duration``.
+
+    Sample times outside [0, duration] hold the end state: the arm stands still at the first
+    (t < 0) or last (t > duration) position, with zero velocity and acceleration.
+    """
+
+    duration: float
+
+    @property
+    def n(self) -> int:
+        """Number of joints."""
+        raise NotImplementedError
+
+    def sample(self, t) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Positions, velocities and accelerations at the times ``t``.
+
+        Parameters
+        ----------
+        t : float or array_like, shape (N,)
+            Times in s.
+
+        Returns
+        -------
+        q, qd, qdd : ndarray, shape (N, n) (or (n,) for a scalar t)
+            rad, rad/s, rad/s^2 for revolute joints (m, m/s, m/s^2 for prismatic ones).
+        """
+        raise NotImplementedError
+
+    def __call__(self, t) -> np.ndarray:
+        """Positions only: ``traj(t)`` is ``traj.sample(t)[0]``."""
+        return self.sample(t)[0]
+
+    def time_grid(self, dt: float) -> np.ndarray:
+        """Instants 0, dt, ... up to and including ``duration``, shape (N,)."""
+        return time_grid(self.duration, dt)
+
+    def scaled(self, factor: float) -> Trajectory:
+        """The same path in ``factor`` times the duration (velocities / factor, accelerations
+        / factor^2)."""
+        raise NotImplementedError
+
+    @property
+    def q_start(self) -> np.ndarray:
+        return self.sample(0.0)[0]
+
+    @property
+    def q_end(self) -> np.ndarray:
+        return self.sample(self.duration)[0]
+
+
+@dataclass(frozen=True, eq=False)
+class PiecewiseTrajectory(Trajectory):
+    """A piecewise polynomial joint motion (trapezoids, splines, quintic blends).
+
+    Attributes
+    ----------
+    duration : float
+        s.
+    breakpoints : ndarray, shape (m + 1,)
+        Piece boundaries in s, from 0 to ``duration``.
+    pieces : ndarray, shape (m, n, d + 1)
+        Piece k, joint i: ascending coefficients in the local time ``t - breakpoints[k]``.
+    kind : str
+        Which profile built it.
+    """
+
+    breakpoints: np.ndarray = None
+    pieces: np.ndarray = None
+    kind: str = "piecewise"
+
+    def __post_init__(self):
+        b = np.asarray(self.breakpoints, dtype=float)
+        p = np.asarray(self.pieces, dtype=float)
+        if p.ndim != 3 or b.shape != (p.shape[0] + 1,):
+            raise ValueError(f"pieces (m, n, d+1) and breakpoints (m+1,) do not match: "
+                             f"{p.shape}, {b.shape}")
+        object.__setattr__(self, "breakpoints", readonly(b))
+        object.__setattr__(self, "pieces", readonly(p))
+        for f in dataclasses.fields(self):
+            v = getattr(self, f.name)
+            if isinstance(v, np.ndarray) and v.flags.writeable:
+                object.__setattr__(self, f.name, readonly(v))
+
+    @property
+    def coefficients(self) -> np.ndarray:
+        """Shape (m, n, d + 1): per piece and joint, ascending powers of the local time."""
+        return self.pieces
+
+    @property
+    def n(self) -> int:
+        return self.pieces.shape[1]
+
+    @property
+    def degree(self) -> int:
+        return self.pieces.shape[2] - 1
+
+    def sample(self, t):
+        t, scalar = as_times(t)
+        T = self.duration
+        tau = np.clip(t, 0.0, T)
+        m = self.pieces.shape[0]
+        c0 = self.pieces
+        c1 = _deriv(c0)
+        c2 = _deriv(c1)
+        if m == 1:
+            tcol = tau[:, None]
+            q, qd, qdd = _horner(c0[0], tcol), _horner(c1[0], tcol), _horner(c2[0], tcol)
+        else:
+            idx = np.searchsorted(self.breakpoints[1:-1], tau, side="right")
+            tcol = (tau - self.breakpoints[idx])[:, None]
+            q, qd, qdd = (_gathered_horner(c, idx, tcol) for c in (c0, c1, c2))
+        outside = (t < 0.0) | (t > T)
+        if outside.any():
+            qd[outside] = 0.0
+            qdd[outside] = 0.0
+        if scalar:
+            return q[0], qd[0], qdd[0]
+        return q, qd, qdd
+
+    def scaled(self, factor: float) -> PiecewiseTrajectory:
+        k = as_duration(factor, "factor")
+        powers = k ** -np.arange(self.pieces.shape[2], dtype=float)
+        return dataclasses.replace(self, duration=self.duration * k,
+                                   breakpoints=self.breakpoints * k,
+                                   pieces=self.pieces * powers, **self._scaled_extra(k))
+
+    def _scaled_extra(self, k: float) -> dict:
+        return {}
+
+    def peaks(self, order: int = 1) -> tuple[np.ndarray, np.ndarray]:
+        """Exact peak of |d^order q / dt^order| per joint over [0, duration], and when.
+
+        Found from the roots of the next derivative on every piece (and the piece ends, so a
+        jump in acceleration between pieces counts with both one-sided values).
+
+        Returns
+        -------
+        peak : ndarray, shape (n,)
+        time : ndarray, shape (n,), s
+        """
+        c = self.pieces
+        for _ in range(order):
+            c = _deriv(c)
+        dc = _deriv(c)
+        m, n = c.shape[:2]
+        best = np.zeros(n)
+        when = np.zeros(n)
+        h = np.diff(self.breakpoints)
+        for k in range(m):
+            for i in range(n):
+                cand = [0.0, h[k]]
+                dci = np.trim_zeros(dc[k, i], "b")
+                if dci.size > 1:
+                    r = np.polynomial.polynomial.polyroots(dci)
+                    r = r.real[(np.abs(r.imag) <= 1e-12 * max(1.0, h[k]))]
+                    cand.extend(r[(r > 0) & (r < h[k])].tolist())
+                cand = np.asarray(cand)
+                vals = np.abs(np.polynomial.polynomial.polyval(cand, c[k, i]))
+                j = int(np.argmax(vals))
+                if vals[j] > best[i]:
+                    best[i] = vals[j]
+                    when[i] = self.breakpoints[k] + cand[j]
+        return best, when
+
+    def peak_velocity(self) -> np.ndarray:
+        """Exact max |q'| per joint, shape (n,)."""
+        return self.peaks(1)[0]
+
+    def peak_acceleration(self) -> np.ndarray:
+        """Exact max |q''| per joint, shape (n,)."""
+        return self.peaks(2)[0]
+
+
+def _gathered_horner(c: np.ndarray, idx: np.ndarray, tcol: np.ndarray) -> np.ndarray:
+    d = c.shape[-1] - 1
+    out = c[idx, :, d].copy()
+    for k in range(d - 1, -1, -1):
+        out *= tcol
+        out += c[idx, :, k]
+    return out
+
+
+@dataclass(frozen=True, eq=False)
+class PolynomialTrajectory(PiecewiseTrajectory):
+    """One polynomial per joint over the whole motion (cubic or quintic).
+
+    ``coefficients`` has shape (n, d + 1): row i holds joint i's a_i0, a_i1, ... in ascending
+    powers of t (s), so ``q_i(t) = sum_k a_ik t^k`` for 0 <= t <= duration.
+    """
+
+    kind: str = "polynomial"
+
+    @property
+    def coefficients(self) -> np.ndarray:
+        return self.pieces[0]
+
+
+def check_points(points, name: str = "points") -> np.ndarray:
+    """Via points (m + 1, n), at least two, finite."""
+    try:
+        P = np.array(points, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be an array of numbers of shape (m + 1, n), got {points!r}") from None
+    if P.ndim == 1:
+        P = P[:, None]
+    if P.ndim != 2 or P.shape[0] < 2:
+        raise ValueError(f"{name} must have shape (m + 1, n) with at least 2 rows, got shape {P.shape}")
+    if not np.all(np.isfinite(P)):
+        raise ValueError(f"{name} must be finite, got NaN or inf")
+    return P

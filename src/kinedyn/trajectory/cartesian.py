@@ -1,0 +1,544 @@
+"""Cartesian paths of the hand (straight lines, circular arcs) through the analytic IK.
+
+The hand point follows ``p(s)``, ``s = s(t)`` a rest-to-rest time scaling from 0 to 1 (cubic,
+quintic or trapezoidal). At every instant the joint positions come from the analytic IK on one
+branch, unwrapped along the path (no 2 pi jumps); the velocities and accelerations are exact:
+
+    J_v(q) qd = p'(s) s',    J_v(q) qdd = p''(s) s'^2 + p'(s) s'' - Jdot_v(q, qd) qd
+
+with ``Jdot`` the analytic time derivative of the Jacobian (:func:`jacobian_dot`).
+
+Before a path is returned it is checked on a fine grid: if it leaves the workspace, loses its
+IK branch, or crosses a singularity, :class:`PathError` says when (bisected to ~1e-12 s) and
+where.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..kinematics._input import joint_array, point_array
+from ._base import Trajectory, as_duration, as_times
+
+PROFILES = ("cubic", "quintic", "trapezoidal")
+_CHECK_SAMPLES = 2001
+
+
+class PathError(ValueError):
+    """A Cartesian path that cannot be followed: it leaves the workspace, the chosen IK branch
+    or crosses a singularity. ``time`` (s), ``position`` (3,) and ``reason`` say where and why.
+    """
+
+    def __init__(self, message, time=None, position=None, reason=None):
+        super().__init__(message)
+        self.time = time
+        self.position = None if position is None else np.asarray(position, dtype=float)
+        self.reason = reason
+
+
+# ------------------------------------------------------------------------------ Jacobian rate
+def jacobian_dot(robot, q, qd) -> np.ndarray:
+    """Time derivative of the geometric Jacobian along the motion (q, qd), analytic.
+
+    For a revolute joint i with axis z_i through o_i and the tool point p:
+    ``d/dt [z_i x (p - o_i); z_i] = [zd_i x (p - o_i) + z_i x (pd - od_i); zd_i]`` with
+    ``zd_i = w_i x z_i``, ``w_i`` the angular velocity of the link carrying the axis; for a
+    prismatic joint ``d/dt [z_i; 0] = [zd_i; 0]``.
+
+    Parameters
+    ----------
+    q, qd : array_like, shape (..., n)
+        Joint positions and velocities.
+
+    Returns
+    -------
+    Jdot : ndarray, shape (..., 6, n)
+        Rows [v; w] like :func:`kinedyn.kinematics.jacobian`, units of J per second.
+    """
+    from ..kinematics import fk_frames
+
+    q = joint_array(robot, q)
+    qd = joint_array(robot, qd, "qd")
+    q, qd = np.broadcast_arrays(q, qd)
+    n = robot.dof
+    batch = q.shape[:-1]
+    q2 = q.reshape(-1, n)
+    qd2 = qd.reshape(-1, n)
+    N = q2.shape[0]
+    F = fk_frames(robot, q2)  # (N, n + 2, 4, 4): base, joint frames, tool
+    # joint i moves about the z axis of frame i + 1 (modified DH) or frame i (standard DH)
+    k = np.arange(n) + (1 if robot.convention == "mdh" else 0)
+    Fk = F[:, k]  # (N, n, 4, 4)
+    z = np.moveaxis(Fk[..., :3, 2], 0, -1)  # (n, 3, N)
+    o = np.moveaxis(Fk[..., :3, 3], 0, -1)
+    p = F[:, -1, :3, 3].T
+    rev = robot.revolute
+
+    def point_velocity(x, upto):
+        v = np.zeros((3, N))
+        for j in range(upto):
+            col = np.cross(z[j], x - o[j], axis=0) if rev[j] else z[j]
+            v += col * qd2[:, j]
+        return v
+
+    pdot = point_velocity(p, n)
+    out = np.zeros((N, 6, n))
+    w = np.zeros((3, N))
+    for i in range(n):
+        zd = np.cross(w, z[i], axis=0)
+        if rev[i]:
+            od = point_velocity(o[i], i)
+            lin = np.cross(zd, p - o[i], axis=0) + np.cross(z[i], pdot - od, axis=0)
+            out[:, :3, i] = lin.T
+            out[:, 3:, i] = zd.T
+            w = w + z[i] * qd2[:, i]
+        else:
+            out[:, :3, i] = zd.T
+    return out.reshape(batch + (6, n))
+
+
+# ------------------------------------------------------------------------------------- paths
+@dataclass(frozen=True, eq=False)
+class LinePath:
+    """``p(s) = start + s (end - start)``, 0 <= s <= 1."""
+
+    start: np.ndarray
+    end: np.ndarray
+
+    def __call__(self, s):
+        d = self.end - self.start
+        s = s[:, None]
+        return self.start + s * d, np.broadcast_to(d, s.shape[:1] + (3,)), np.zeros(s.shape[:1] + (3,))
+
+    @property
+    def length(self) -> float:
+        return float(np.linalg.norm(self.end - self.start))
+
+
+@dataclass(frozen=True, eq=False)
+class ArcPath:
+    """``p(s) = center + radius (cos phi e1 + sin phi e2)``, ``phi = start_angle + sweep s``.
+
+    ``e1, e2`` span the plane normal to ``normal`` with ``e1 x e2 = normal`` (so positive sweep
+    turns counterclockwise seen from the tip of ``normal``).
+    """
+
+    center: np.ndarray
+    radius: float
+    e1: np.ndarray
+    e2: np.ndarray
+    start_angle: float
+    sweep: float
+
+    @property
+    def normal(self) -> np.ndarray:
+        return np.cross(self.e1, self.e2)
+
+    def __call__(self, s):
+        phi = (self.start_angle + self.sweep * s)[:, None]
+        c, sn = np.cos(phi), np.sin(phi)
+        r, S = self.radius, self.sweep
+        p = self.center + r * (c * self.e1 + sn * self.e2)
+        dp = r * S * (-sn * self.e1 + c * self.e2)
+        ddp = -r * S**2 * (c * self.e1 + sn * self.e2)
+        return p, dp, ddp
+
+    @property
+    def length(self) -> float:
+        return abs(self.radius * self.sweep)
+
+
+def plane_basis(normal) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Unit normal and an in-plane basis (e1, e2): e1 is the world x axis projected onto the
+    plane (the world y axis when the normal is along x), e2 = normal x e1."""
+    nrm = point_array(normal, "normal").reshape(3)
+    size = np.linalg.norm(nrm)
+    if size == 0:
+        raise ValueError("normal must be a non-zero vector, got (0, 0, 0)")
+    nrm = nrm / size
+    ref = np.array([1.0, 0.0, 0.0]) if abs(nrm[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
+    e1 = ref - ref.dot(nrm) * nrm
+    e1 /= np.linalg.norm(e1)
+    return nrm, e1, np.cross(nrm, e1)
+
+
+# ------------------------------------------------------------------------------- trajectory
+@dataclass(frozen=True, eq=False)
+class CartesianTrajectory(Trajectory):
+    """A hand path followed through the IK on one branch.
+
+    Attributes
+    ----------
+    duration : float
+        s.
+    robot : Robot
+    path : LinePath or ArcPath
+        The hand position as a function of the path parameter s in [0, 1].
+    profile : PolynomialTrajectory or TrapezoidalTrajectory
+        The one-joint time scaling s(t), rest to rest from 0 to 1.
+    branch : str
+        IK branch label kept along the whole path.
+    kind : str
+        "line" or "arc".
+    """
+
+    robot: object = None
+    path: object = None
+    profile: object = None
+    branch: str = None
+    kind: str = "line"
+    reference_t: np.ndarray = None
+    reference_q: np.ndarray = None
+
+    @property
+    def n(self) -> int:
+        return self.robot.dof
+
+    def sample_path(self, t):
+        """Hand position, velocity and acceleration in the world frame, each (N, 3) (m, m/s,
+        m/s^2) (or (3,) for a scalar t)."""
+        t, scalar = as_times(t)
+        p, pd, pdd = self._path(t)
+        if scalar:
+            return p[0], pd[0], pdd[0]
+        return p, pd, pdd
+
+    def _path(self, t):
+        s, sd, sdd = self.profile.sample(t)
+        s, sd, sdd = s[:, 0], sd[:, 0:1], sdd[:, 0:1]
+        p, dp, ddp = self.path(s)
+        return p, dp * sd, ddp * sd**2 + dp * sdd
+
+    def sample(self, t):
+        t, scalar = as_times(t)
+        p, pd, pdd = self._path(t)
+        q, ok = _ik_branch(self.robot, p, self.branch)
+        if not np.all(ok):
+            j = int(np.flatnonzero(~ok)[0])
+            raise PathError(f"branch {self.branch} has no IK solution at t = {t[j]:.6g} s, "
+                            f"p = {_fmt(p[j])}", t[j], p[j], "branch lost")
+        q = self._unwrap(t, q)
+        qd, qdd = joint_rates(self.robot, q, pd, pdd)
+        if scalar:
+            return q[0], qd[0], qdd[0]
+        return q, qd, qdd
+
+    def _unwrap(self, t, q):
+        rev = self.robot.revolute
+        if not rev.any():
+            return q
+        tc = np.clip(t, 0.0, self.duration)
+        for i in np.flatnonzero(rev):
+            ref = np.interp(tc, self.reference_t, self.reference_q[:, i])
+            q[:, i] += 2 * np.pi * np.round((ref - q[:, i]) / (2 * np.pi))
+        return q
+
+    def scaled(self, factor: float) -> CartesianTrajectory:
+        k = as_duration(factor, "factor")
+        return dataclasses.replace(self, duration=self.duration * k, profile=self.profile.scaled(k),
+                                   reference_t=self.reference_t * k)
+
+    def peaks(self, order: int = 1, samples: int = 4001) -> tuple[np.ndarray, np.ndarray]:
+        """Peak |d^order q / dt^order| per joint (n,) and when (n,), s: the largest of
+        ``samples`` uniform samples, refined by a bounded scalar search around it."""
+        from scipy.optimize import minimize_scalar
+
+        t = np.linspace(0.0, self.duration, samples)
+        vals = np.abs(self.sample(t)[order])
+        best = vals.max(axis=0)
+        when = t[vals.argmax(axis=0)]
+        dt = t[1] - t[0]
+        for i in range(self.n):
+            lo, hi = max(0.0, when[i] - dt), min(self.duration, when[i] + dt)
+            res = minimize_scalar(lambda x, i=i: -abs(self.sample(x)[order][i]), bounds=(lo, hi),
+                                  method="bounded", options={"xatol": 1e-12})
+            if -res.fun > best[i]:
+                best[i], when[i] = -res.fun, res.x
+        return best, when
+
+    def peak_velocity(self) -> np.ndarray:
+        return self.peaks(1)[0]
+
+    def peak_acceleration(self) -> np.ndarray:
+        return self.peaks(2)[0]
+
+
+def joint_rates(robot, q, pd, pdd, tol: float = 1e-9):
+    """Joint velocities and accelerations (N, n) that give the hand velocity and acceleration
+    pd, pdd (N, 3), from the translational Jacobian rows and their time derivative (n = 3)."""
+    from ..kinematics import jacobian
+
+    Jv = jacobian(robot, q)[:, :3, :]
+    qd = np.linalg.solve(Jv, pd[..., None])[..., 0]
+    acc = pdd - np.einsum("nij,nj->ni", jacobian_dot(robot, q, qd)[:, :3, :], qd)
+    qdd = np.linalg.solve(Jv, acc[..., None])[..., 0]
+    return qd, qdd
+
+
+def _fmt(p) -> str:
+    return "(" + ", ".join(f"{x:.6g}" for x in p) + ")"
+
+
+def _ik_branch(robot, p, branch):
+    from ..kinematics import ik
+
+    sol = ik(robot, p)
+    q, ok = sol.branch(branch)
+    return np.array(q, dtype=float), np.asarray(ok, dtype=bool) & np.all(np.isfinite(q), axis=-1)
+
+
+def _labels(robot, p0):
+    from ..kinematics import ik
+
+    return list(ik(robot, p0).branches)
+
+
+def _profile(kind: str, duration: float):
+    from .polynomial import cubic, quintic
+    from .trapezoidal import trapezoidal
+
+    if kind not in PROFILES:
+        raise ValueError(f"profile must be one of {PROFILES}, got {kind!r}")
+    T = as_duration(duration)
+    return {"cubic": cubic, "quintic": quintic, "trapezoidal": trapezoidal}[kind]([0.0], [1.0], T)
+
+
+def _follow(robot, path, duration, profile, branch, kind, samples=_CHECK_SAMPLES):
+    """Build and check a Cartesian trajectory (see module docstring)."""
+    if robot.dof != 3:
+        raise ValueError(f"Cartesian hand paths need a 3-joint position arm, got {robot.dof} joints")
+    prof = _profile(profile, duration)
+    T = prof.duration
+    t = np.linspace(0.0, T, int(samples))
+    p, pd, pdd = _path_of(path, prof, t)
+    labels = _labels(robot, p[0])
+    if branch is None:
+        candidates = labels
+    elif isinstance(branch, str):
+        if branch not in labels:
+            raise ValueError(f"branch must be one of {labels}, got {branch!r}")
+        candidates = [branch]
+    else:
+        from ..kinematics import ik
+
+        q_ref = joint_array(robot, branch, "branch")
+        sol = ik(robot, p[0])
+        qs, valid = np.asarray(sol.q), np.asarray(sol.valid)
+        if not valid.any():
+            candidates = labels[:1]
+        else:
+            dist = np.linalg.norm(_wrapdiff(robot, qs - q_ref), axis=-1)
+            dist[~valid] = np.inf
+            candidates = [labels[int(np.argmin(dist))]]
+    errors = []
+    for lab in candidates:
+        try:
+            return _check(robot, path, prof, lab, kind, t, p)
+        except PathError as exc:
+            errors.append(exc)
+    if len(errors) == 1:
+        raise errors[0]
+    last = max(errors, key=lambda e: e.time if e.time is not None else -1.0)
+    raise PathError("no IK branch can follow the whole path: "
+                    + "; ".join(f"{lab}: {e}" for lab, e in zip(candidates, errors, strict=True)),
+                    last.time, last.position, last.reason)
+
+
+def _path_of(path, prof, t):
+    s, sd, sdd = prof.sample(t)
+    s, sd, sdd = s[:, 0], sd[:, 0:1], sdd[:, 0:1]
+    p, dp, ddp = path(s)
+    return p, dp * sd, ddp * sd**2 + dp * sdd
+
+
+def _wrapdiff(robot, dq):
+    dq = np.array(dq, dtype=float)
+    rev = robot.revolute
+    dq[..., rev] = np.remainder(dq[..., rev] + np.pi, 2 * np.pi) - np.pi
+    return dq
+
+
+def _check(robot, path, prof, label, kind, t, p):
+    """Follow ``label`` on the grid t; PathError at the first time the path cannot be followed."""
+    from ..kinematics import jacobian
+
+    T = prof.duration
+    q, ok = _ik_branch(robot, p, label)
+
+    def fail_at(pred_bad, j, what):
+        # bisect the first bad time between t[j-1] (good) and t[j] (bad)
+        if j == 0:
+            tb = 0.0
+        else:
+            lo, hi = t[j - 1], t[j]
+            for _ in range(200):
+                mid = 0.5 * (lo + hi)
+                if mid in (lo, hi):
+                    break
+                if pred_bad(mid):
+                    hi = mid
+                else:
+                    lo = mid
+            tb = hi
+        pb = _path_of(path, prof, np.array([tb]))[0][0]
+        raise PathError(f"the {kind} {what} at t = {tb:.10g} s of {T:.6g} s, at p = {_fmt(pb)}",
+                        tb, pb, what)
+
+    if not ok.all():
+        j = int(np.flatnonzero(~ok)[0])
+        reach = _reachable(robot, p[j:j + 1])[0]
+        what = "leaves the workspace" if not reach else f"loses IK branch {label}"
+
+        def bad(x):
+            pp = _path_of(path, prof, np.array([x]))[0]
+            return not _ik_branch(robot, pp, label)[1][0]
+
+        fail_at(bad, j, what)
+    # unwrap along the path: the reference for sampling at any t
+    rev = robot.revolute
+    qu = q.copy()
+    qu[:, rev] = np.unwrap(q[:, rev], axis=0)
+    # singularities: det J_v changes sign, or sigma_min tiny
+    Jv = jacobian(robot, qu)[:, :3, :]
+    det = np.linalg.det(Jv)
+    scale = max(robot.reach, 1e-12) if hasattr(robot, "reach") else 1.0
+    sigma = np.linalg.svd(Jv, compute_uv=False)[:, -1]
+    tiny = sigma < 1e-7 * scale
+    flips = np.flatnonzero(np.sign(det[1:]) * np.sign(det[:-1]) < 0) + 1
+    bad_idx = sorted(set(np.flatnonzero(tiny).tolist()) | set(flips.tolist()))
+    if bad_idx:
+        j = bad_idx[0]
+        d0 = det[j - 1] if j > 0 else det[0]
+
+        def crossed(x):
+            pp = _path_of(path, prof, np.array([x]))[0]
+            qq, okk = _ik_branch(robot, pp, label)
+            if not okk[0]:
+                return True
+            J = jacobian(robot, qq)[:, :3, :]
+            dd = np.linalg.det(J)[0]
+            return bool(np.sign(dd) != np.sign(d0) or np.linalg.svd(J, compute_uv=False)[0, -1]
+                        < 1e-7 * scale)
+
+        fail_at(crossed, j, "crosses a singularity")
+    # a jump between neighbouring samples is a branch switch the labels did not show
+    steps = np.abs(np.diff(qu, axis=0))
+    if steps.size:
+        typical = np.median(steps, axis=0) + 1e-12
+        jump = np.flatnonzero(np.any(steps > np.maximum(0.5, 50 * typical), axis=1))
+        if jump.size:
+            j = int(jump[0]) + 1
+            pb = p[j]
+            raise PathError(f"the {kind} jumps between IK solutions near t = {t[j]:.6g} s, at "
+                            f"p = {_fmt(pb)}", float(t[j]), pb, "branch jump")
+    return CartesianTrajectory(duration=T, robot=robot, path=path, profile=prof, branch=label,
+                               kind=kind, reference_t=t, reference_q=qu)
+
+
+def _reachable(robot, p):
+    from ..kinematics import ik
+
+    return np.asarray(ik(robot, p).reachable, dtype=bool).reshape(-1)
+
+
+def cartesian_line(robot, start, end, duration, profile="quintic", branch=None) -> CartesianTrajectory:
+    """The hand on a straight line from ``start`` to ``end``.
+
+    Parameters
+    ----------
+    robot : Robot
+        A 3-joint arm the analytic IK solves (position only).
+    start, end : array_like, shape (3,)
+        Hand positions in the world frame, m.
+    duration : float
+        s, > 0.
+    profile : {"cubic", "quintic", "trapezoidal"}
+        Rest-to-rest time scaling s(t) along the line.
+    branch : str or array_like (n,), optional
+        IK branch label to keep (see ``ik(...).branches``), or joint values whose nearest IK
+        solution at ``start`` picks the branch. None: the first branch, in the IK's order,
+        that can follow the whole line.
+
+    Returns
+    -------
+    CartesianTrajectory
+
+    Raises
+    ------
+    PathError (a ValueError)
+        The line leaves the workspace, loses the branch or crosses a singularity; ``.time``,
+        ``.position`` say where. An unreachable end point fails at t = 0 or t = duration.
+    """
+    a = point_array(start, "start").reshape(-1)
+    b = point_array(end, "end").reshape(-1)
+    if a.shape != (3,) or b.shape != (3,):
+        raise ValueError(f"start and end must be single points (3,), got {a.shape} and {b.shape}")
+    return _follow(robot, LinePath(a, b), duration, profile, branch, "line")
+
+
+def cartesian_arc(robot, center, radius, normal, duration, start_angle=0.0, sweep=2 * math.pi,
+                  profile="quintic", branch=None) -> CartesianTrajectory:
+    """The hand on a circular arc (a full circle by default).
+
+    ``p = center + radius (cos phi e1 + sin phi e2)``, ``phi = start_angle + sweep s(t)``, with
+    e1 the world x axis projected onto the plane (world y if ``normal`` is along x) and
+    ``e2 = normal x e1`` (see :func:`plane_basis`).
+
+    Parameters
+    ----------
+    center : array_like, shape (3,)
+        m.
+    radius : float
+        m, > 0.
+    normal : array_like, shape (3,)
+        Plane normal (any length); positive sweep turns counterclockwise about it.
+    duration : float
+        s.
+    start_angle, sweep : float
+        rad. ``sweep`` must be non-zero.
+    profile, branch : see :func:`cartesian_line`.
+    """
+    c = point_array(center, "center").reshape(-1)
+    r = float(radius)
+    if not math.isfinite(r) or r <= 0:
+        raise ValueError(f"radius must be a finite length > 0 m, got {radius}")
+    for name, v in (("start_angle", start_angle), ("sweep", sweep)):
+        if not math.isfinite(float(v)):
+            raise ValueError(f"{name} must be finite, got {v}")
+    if float(sweep) == 0:
+        raise ValueError("sweep must be non-zero, got 0")
+    _, e1, e2 = plane_basis(normal)
+    path = ArcPath(c, r, e1, e2, float(start_angle), float(sweep))
+    return _follow(robot, path, duration, profile, branch, "arc")
+
+
+def circle_through(p0, p1, p2) -> ArcPath:
+    """The arc from p0 through p1 to p2 (each (3,)), m; ValueError if they are collinear."""
+    a, b, c = (point_array(x, name).reshape(3) for x, name in ((p0, "p0"), (p1, "p1"), (p2, "p2")))
+    u, v = b - a, c - a
+    w = np.cross(u, v)
+    ww = w.dot(w)
+    if ww <= 1e-24 * max(u.dot(u) * v.dot(v), 1e-300):
+        raise ValueError("the three points are collinear (or coincide): no circle passes through them")
+    center = a + (np.cross(w, u) * v.dot(v) + np.cross(v, w) * u.dot(u)) / (2 * ww)
+    nrm = w / np.sqrt(ww)
+    e1 = a - center
+    r = float(np.linalg.norm(e1))
+    e1 /= r
+    e2 = np.cross(nrm, e1)
+    d = c - center
+    sweep = math.atan2(d.dot(e2), d.dot(e1)) % (2 * math.pi)
+    return ArcPath(center, r, e1, e2, 0.0, sweep)
+
+
+def cartesian_arc_through(robot, start, via, end, duration, profile="quintic",
+                          branch=None) -> CartesianTrajectory:
+    """The hand on the circular arc from ``start`` through ``via`` to ``end`` (each (3,), m).
+
+    See :func:`cartesian_arc` for the other arguments and the errors.
+    """
+    return _follow(robot, circle_through(start, via, end), duration, profile, branch, "arc")
