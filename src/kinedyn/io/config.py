@@ -1,0 +1,593 @@
+"""Robot descriptions in TOML: :func:`load_robot` and :func:`save_robot`, with an exact round trip.
+
+The schema (a public contract, see the README and docs/conventions.md)::
+
+    name = "my arm"
+    convention = "mdh"           # or "dh"
+    angle_unit = "rad"           # or "deg": alpha, theta, rpy, and offset/limits of revolute joints
+    gravity = [0.0, 0.0, -9.81]  # m/s^2, world frame
+    [[link]]                     # one table per joint, base to tip
+    alpha = 0.0                  # required: alpha, a, d
+    a = 0.0
+    d = 1.0
+    offset = 0.0                 # optional (default 0)
+    joint = "revolute"           # or "prismatic" (default "revolute")
+    limits = [-3.14159, 3.14159] # optional
+    mass = 0.05                  # optional; once given, com and inertia are required too
+    com = [0.0, 0.0, -0.5]       # in this link's frame
+    inertia = "isotropic"        # or "rod", {cylinder = 0.02}, or a 3x3 tensor about the com
+    [tool]                       # a DH row (alpha, a, theta, d; MDH unless convention = "dh"),
+    alpha = 0.0                  # or xyz = [...] with optional rpy = [...], or matrix = 4x4
+    a = 3.0
+    d = 0.0
+
+Optional keys beyond that: per link ``theta`` (fixed angle, used by prismatic joints), ``viscous``,
+``coulomb``, ``motor_inertia``, ``gear_ratio`` and ``name``; a ``[base]`` table (same forms as
+``[tool]``) and a ``[payload]`` table (``mass``, ``com`` and ``inertia``, by default a point mass at
+the tool point). Unknown keys are errors. Every error is a :class:`ConfigError` with one line that
+names the file, the table and the key, e.g. ``my_arm.toml: link 2: mass must be >= 0, got -1``.
+
+:func:`save_robot` writes every float with ``repr`` and angles in radians, so
+``load_robot(p) == robot`` after ``save_robot(robot, p)``, bit for bit.
+"""
+
+from __future__ import annotations
+
+import difflib
+import math
+import os
+import re
+import tempfile
+import tomllib
+import warnings
+from pathlib import Path
+
+from ..model import CONVENTIONS, Frame, Inertial, Link, ModelError, Robot
+
+__all__ = ["ConfigError", "init_template", "load_robot", "robot_from_dict", "robot_from_toml",
+           "robot_to_dict", "robot_to_toml", "save_robot"]
+
+
+class ConfigError(ValueError):
+    """A robot description is invalid. The one-line message names the file, the table and the key."""
+
+
+_TOP_KEYS = ("name", "convention", "angle_unit", "gravity", "link", "tool", "base", "payload")
+_LINK_KEYS = ("alpha", "a", "d", "offset", "joint", "limits", "mass", "com", "inertia", "theta",
+              "viscous", "coulomb", "motor_inertia", "gear_ratio", "name")
+_DH_KEYS = ("alpha", "a", "theta", "d")
+_FRAME_KEYS = _DH_KEYS + ("convention", "xyz", "rpy", "matrix")
+_PAYLOAD_KEYS = ("mass", "com", "inertia")
+_JOINTS = {"revolute": "revolute", "r": "revolute", "prismatic": "prismatic", "p": "prismatic"}
+_INERTIA_HINT = '"isotropic", "rod", {cylinder = radius} or a 3x3 tensor'
+_DEFAULT_GRAVITY = (0.0, 0.0, -9.81)
+
+
+# ------------------------------------------------------------------------------------------------
+# reading
+# ------------------------------------------------------------------------------------------------
+def load_robot(path) -> Robot:
+    """Read a robot description from a TOML file.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The file. Without a ``name`` key the robot is named after the file (its stem).
+
+    Returns
+    -------
+    Robot
+
+    Raises
+    ------
+    ConfigError
+        Malformed TOML or an invalid description: one line naming the file, table and key.
+    OSError
+        The file cannot be read.
+    """
+    path = Path(os.fspath(path))
+    raw = path.read_bytes()
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise ConfigError(f"{path}: not UTF-8 text (bad byte at offset {exc.start})") from None
+    return robot_from_toml(text, source=str(path), default_name=path.stem)
+
+
+_TOML_WHERE = re.compile(r"\s*\((?:at line (\d+), column (\d+)|at end of document)\)\s*$")
+
+
+def robot_from_toml(text: str, source: str = "<string>", default_name: str = "robot") -> Robot:
+    """Parse TOML text into a Robot; ``source`` names it in error messages."""
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        msg = " ".join(str(exc).split())
+        m = _TOML_WHERE.search(msg)
+        if m is None:
+            raise ConfigError(f"{source}: TOML syntax error: {msg}") from None
+        where = f"line {m[1]}, column {m[2]}" if m[1] else "end of file"
+        raise ConfigError(f"{source}: {where}: TOML syntax error: {msg[:m.start()]}") from None
+    return robot_from_dict(data, source=source, default_name=default_name)
+
+
+def robot_from_dict(data: dict, source: str = "<dict>", default_name: str = "robot") -> Robot:
+    """Build a Robot from a parsed description (the dict ``tomllib`` returns for the schema).
+
+    ``source`` prefixes every error message (the file name when called by :func:`load_robot`).
+    Warnings from the model (an inertia that breaks the triangle inequality) are re-issued with
+    the same prefix.
+    """
+    ctx = _Context(source)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        try:
+            robot = _robot(ctx, data, default_name)
+        except ModelError as exc:
+            raise ConfigError(f"{source}: {exc}") from None
+    for w in caught:
+        warnings.warn(f"{source}: {w.message}", w.category, stacklevel=2)
+    return robot
+
+
+class _Context:
+    def __init__(self, source: str):
+        self.source = source
+        self.scale = None  # radians per angle unit, set once angle_unit is read
+
+    def fail(self, where: str | None, message: str):
+        raise ConfigError(f"{self.source}: {where}: {message}" if where else f"{self.source}: {message}")
+
+
+def _show(v) -> str:
+    """A value as it is spelled in TOML (for error messages)."""
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, str):
+        return _toml_str(v)
+    if isinstance(v, list):
+        return "[" + ", ".join(_show(x) for x in v) + "]"
+    if isinstance(v, dict):
+        return "{" + ", ".join(f"{k} = {_show(x)}" for k, x in v.items()) + "}"
+    return str(v)
+
+
+def _check_keys(ctx, table: dict, allowed, where: str | None) -> None:
+    for key in table:
+        if key not in allowed:
+            close = difflib.get_close_matches(key, allowed, n=1, cutoff=0.6)
+            hint = f"did you mean '{close[0]}'?" if close else "allowed: " + ", ".join(allowed)
+            label = "unknown key" if where else "unknown top-level key"
+            ctx.fail(where, f"{label} '{key}' ({hint})")
+
+
+def _is_number(v) -> bool:
+    return isinstance(v, int | float) and not isinstance(v, bool)
+
+
+def _number(ctx, table, key, where, default=None, angle=False, label=None) -> float:
+    label = label or key
+    if key not in table:
+        if default is None:
+            ctx.fail(where, f"missing required key '{label}'")
+        return float(default)
+    v = table[key]
+    if not _is_number(v):
+        ctx.fail(where, f"{label} must be a number, got {_show(v)}")
+    x = float(v)
+    if not math.isfinite(x):
+        ctx.fail(where, f"{label} must be finite, got {_show(v)}")
+    return math.radians(x) if angle and ctx.scale == "deg" else x
+
+
+def _vector(ctx, table, key, where, n, angle=False) -> list[float]:
+    v = table[key]
+    if not isinstance(v, list) or len(v) != n or not all(_is_number(x) for x in v):
+        ctx.fail(where, f"{key} must be a list of {n} numbers, got {_show(v)}")
+    if not all(math.isfinite(x) for x in v):
+        ctx.fail(where, f"{key} must be finite, got {_show(v)}")
+    out = [float(x) for x in v]
+    return [math.radians(x) for x in out] if angle and ctx.scale == "deg" else out
+
+
+def _matrix(ctx, v, key, where, n) -> list[list[float]]:
+    ok = (isinstance(v, list) and len(v) == n
+          and all(isinstance(r, list) and len(r) == n and all(_is_number(x) for x in r) for r in v))
+    if not ok:
+        ctx.fail(where, f"{key} must be a {n}x{n} list of lists of numbers, got {_show(v)}")
+    if not all(math.isfinite(x) for r in v for x in r):
+        ctx.fail(where, f"{key} must be finite, got {_show(v)}")
+    return [[float(x) for x in r] for r in v]
+
+
+def _choice(ctx, table, key, where, choices, default):
+    v = table.get(key, default)
+    if not isinstance(v, str) or v not in choices:
+        close = difflib.get_close_matches(v, choices, n=1, cutoff=0.5) if isinstance(v, str) else []
+        hint = f" (did you mean {_toml_str(close[0])}?)" if close else ""
+        ctx.fail(where, f"{key} must be one of {', '.join(_toml_str(c) for c in choices)}, "
+                        f"got {_show(v)}{hint}")
+    return v
+
+
+def _robot(ctx, data, default_name) -> Robot:
+    if not isinstance(data, dict):
+        ctx.fail(None, f"a robot description must be a table, got {type(data).__name__}")
+    _check_keys(ctx, data, _TOP_KEYS, None)
+    ctx.scale = _choice(ctx, data, "angle_unit", None, ("rad", "deg"), "rad")
+    convention = _choice(ctx, data, "convention", None, CONVENTIONS, "mdh")
+    name = data.get("name", default_name)
+    if not isinstance(name, str):
+        ctx.fail(None, f"name must be a string, got {_show(name)}")
+    gravity = _vector(ctx, data, "gravity", None, 3) if "gravity" in data else list(_DEFAULT_GRAVITY)
+    tables = data.get("link")
+    if tables is None:
+        ctx.fail(None, "no [[link]] tables: describe at least one joint")
+    if isinstance(tables, dict):
+        ctx.fail(None, "link must be an array of tables: write [[link]] (double brackets), one per joint")
+    if not isinstance(tables, list) or not tables:
+        ctx.fail(None, f"link must be [[link]] tables, one per joint, got {_show(tables)}")
+    links = [_link(ctx, i, t) for i, t in enumerate(tables, 1)]
+    tool = _frame(ctx, data["tool"], "tool") if "tool" in data else None
+    base = _frame(ctx, data["base"], "base") if "base" in data else None
+    payload = _payload(ctx, data["payload"]) if "payload" in data else None
+    return Robot(links, convention=convention, tool=tool, base=base, gravity=gravity, name=name,
+                 payload=payload)
+
+
+def _link(ctx, i, t) -> Link:
+    where = f"link {i}"
+    if not isinstance(t, dict):
+        ctx.fail(where, f"must be a table of keys, got {_show(t)}")
+    _check_keys(ctx, t, _LINK_KEYS, where)
+    for key in ("alpha", "a", "d"):
+        if key not in t:
+            ctx.fail(where, f"missing required key '{key}' (every DH row needs alpha, a and d)")
+    joint = t.get("joint", "revolute")
+    if not isinstance(joint, str) or joint.lower() not in _JOINTS:
+        close = difflib.get_close_matches(joint, ("revolute", "prismatic"), n=1, cutoff=0.5) \
+            if isinstance(joint, str) else []
+        hint = f" (did you mean {_toml_str(close[0])}?)" if close else ""
+        ctx.fail(where, f'joint must be "revolute" or "prismatic", got {_show(joint)}{hint}')
+    joint = _JOINTS[joint.lower()]
+    revolute = joint == "revolute"
+    kw = dict(
+        alpha=_number(ctx, t, "alpha", where, angle=True),
+        a=_number(ctx, t, "a", where),
+        d=_number(ctx, t, "d", where),
+        offset=_number(ctx, t, "offset", where, default=0.0, angle=revolute),
+        theta=_number(ctx, t, "theta", where, default=0.0, angle=True),
+        joint=joint,
+        viscous=_number(ctx, t, "viscous", where, default=0.0),
+        coulomb=_number(ctx, t, "coulomb", where, default=0.0),
+        motor_inertia=_number(ctx, t, "motor_inertia", where, default=0.0),
+        gear_ratio=_number(ctx, t, "gear_ratio", where, default=1.0),
+    )
+    if "limits" in t:
+        raw = t["limits"]
+        lo, hi = _vector(ctx, t, "limits", where, 2)
+        if lo > hi:
+            ctx.fail(where, f"limits must be ordered [lower, upper], got {_show(raw)}")
+        kw["limits"] = tuple(_vector(ctx, t, "limits", where, 2, angle=revolute))
+    kw["inertial"] = _inertial(ctx, t, where, "mass is given but {key} is not")
+    name = t.get("name", where)
+    if not isinstance(name, str):
+        ctx.fail(where, f"name must be a string, got {_show(name)}")
+    link = Link(**kw, name=where)  # ModelError messages then start with "link i:"
+    return link if name == where else link.replace(name=name)
+
+
+def _inertial(ctx, t, where, missing) -> Inertial | None:
+    if "mass" not in t:
+        for key in ("com", "inertia"):
+            if key in t:
+                ctx.fail(where, f"{key} is given but mass is not (add mass = <kg>)")
+        return None
+    mass = _number(ctx, t, "mass", where)
+    if "com" not in t:
+        ctx.fail(where, missing.format(key="com") + " (com = [x, y, z] in this link's frame, m)")
+    com = _vector(ctx, t, "com", where, 3)
+    if "inertia" not in t:
+        ctx.fail(where, missing.format(key="inertia") + f" (inertia = {_INERTIA_HINT})")
+    return Inertial.from_spec(mass, com, _inertia_spec(ctx, t["inertia"], where), where=where)
+
+
+def _inertia_spec(ctx, v, where):
+    if isinstance(v, str):
+        if v in ("isotropic", "rod"):
+            return v
+        if v == "cylinder":
+            ctx.fail(where, 'inertia "cylinder" needs a radius: write inertia = {cylinder = <radius in m>}')
+        close = difflib.get_close_matches(v, ("isotropic", "rod", "cylinder"), n=1, cutoff=0.5)
+        hint = f" (did you mean {_toml_str(close[0])}?)" if close else ""
+        ctx.fail(where, f"inertia must be {_INERTIA_HINT}, got {_show(v)}{hint}")
+    if isinstance(v, dict):
+        if list(v) != ["cylinder"]:
+            ctx.fail(where, f"inertia table must be {{cylinder = radius}}, got {_show(v)}")
+        r = _number(ctx, v, "cylinder", where, label="inertia.cylinder")
+        if r < 0:
+            ctx.fail(where, f"inertia.cylinder radius must be >= 0, got {_show(v['cylinder'])}")
+        return {"cylinder": r}
+    if isinstance(v, list):
+        return _matrix(ctx, v, "inertia", where, 3)
+    ctx.fail(where, f"inertia must be {_INERTIA_HINT}, got {_show(v)}")
+
+
+def _frame(ctx, t, where) -> Frame:
+    if not isinstance(t, dict):
+        ctx.fail(None, f"{where} must be a table [{where}], got {_show(t)}")
+    _check_keys(ctx, t, _FRAME_KEYS, where)
+    forms = [name for name, keys in (("a DH row", _DH_KEYS + ("convention",)), ("xyz/rpy", ("xyz", "rpy")),
+                                      ("matrix", ("matrix",))) if any(k in t for k in keys)]
+    if not forms:
+        ctx.fail(where, "empty table: give a DH row (alpha, a, theta, d), xyz = [x, y, z] with "
+                        "optional rpy = [roll, pitch, yaw], or matrix = 4x4")
+    if len(forms) > 1:
+        ctx.fail(where, f"give one form only, got {' and '.join(forms)} (keys {', '.join(t)})")
+    if forms[0] == "a DH row":
+        conv = _choice(ctx, t, "convention", where, CONVENTIONS, "mdh")
+        vals = [_number(ctx, t, k, where, default=0.0, angle=k in ("alpha", "theta")) for k in _DH_KEYS]
+        return Frame.from_dh(*vals, convention=conv, where=where)
+    if forms[0] == "xyz/rpy":
+        xyz = _vector(ctx, t, "xyz", where, 3) if "xyz" in t else [0.0, 0.0, 0.0]
+        rpy = _vector(ctx, t, "rpy", where, 3, angle=True) if "rpy" in t else [0.0, 0.0, 0.0]
+        return Frame.from_xyz_rpy(xyz, rpy, where=where)
+    return Frame.from_matrix(_matrix(ctx, t["matrix"], "matrix", where, 4), where=where)
+
+
+def _payload(ctx, t) -> Inertial:
+    where = "payload"
+    if not isinstance(t, dict):
+        ctx.fail(None, f"payload must be a table [payload], got {_show(t)}")
+    _check_keys(ctx, t, _PAYLOAD_KEYS, where)
+    if "mass" not in t:
+        ctx.fail(where, "missing required key 'mass'")
+    t = dict(t)
+    t.setdefault("com", [0.0, 0.0, 0.0])
+    t.setdefault("inertia", [[0.0] * 3 for _ in range(3)])
+    return _inertial(ctx, t, where, "{key} missing")
+
+
+# ------------------------------------------------------------------------------------------------
+# writing
+# ------------------------------------------------------------------------------------------------
+def robot_to_dict(robot: Robot) -> dict:
+    """The description of ``robot`` as plain data (the schema's tables; angles in radians).
+
+    Optional keys are written only where they differ from their defaults, so the result is what a
+    person would write; :func:`robot_from_dict` builds an equal robot from it.
+    """
+    if not isinstance(robot, Robot):
+        raise TypeError(f"robot must be a kinedyn Robot, got {type(robot).__name__}")
+    out = {"name": robot.name, "convention": robot.convention, "angle_unit": "rad",
+           "gravity": [float(g) for g in robot.gravity]}
+    links = []
+    for i, lk in enumerate(robot.links, 1):
+        row = {"alpha": lk.alpha, "a": lk.a, "d": lk.d, "offset": lk.offset, "joint": lk.joint}
+        if lk.theta != 0.0:
+            row["theta"] = lk.theta
+        if lk.limits is not None:
+            row["limits"] = [float(lk.limits[0]), float(lk.limits[1])]
+        if lk.inertial is not None:
+            row.update(_inertial_to_dict(lk.inertial))
+        for key, default in (("viscous", 0.0), ("coulomb", 0.0), ("motor_inertia", 0.0),
+                             ("gear_ratio", 1.0)):
+            if getattr(lk, key) != default:
+                row[key] = getattr(lk, key)
+        if lk.name != f"link {i}":
+            row["name"] = lk.name
+        links.append(row)
+    out["link"] = links
+    for key in ("tool", "base"):
+        frame = _frame_to_dict(getattr(robot, key))
+        if frame is not None:
+            out[key] = frame
+    if robot.payload is not None:
+        out["payload"] = _inertial_to_dict(robot.payload)
+    return out
+
+
+def _inertial_to_dict(inertial: Inertial) -> dict:
+    spec = inertial.spec
+    if not isinstance(spec, list):
+        # A shorthand is written as such only if it rebuilds the very same tensor.
+        rebuilt = Inertial.from_spec(inertial.mass, inertial.com, spec)
+        if rebuilt != inertial:
+            spec = inertial.inertia.tolist()
+    return {"mass": inertial.mass, "com": inertial.com.tolist(), "inertia": spec}
+
+
+def _frame_to_dict(frame: Frame) -> dict | None:
+    if frame == Frame.identity():
+        return None
+    if frame.kind == "dh":
+        alpha, a, theta, d, convention = frame.values
+        out = {"alpha": alpha, "a": a, "theta": theta, "d": d}
+        if convention != "mdh":
+            out["convention"] = convention
+        return out
+    if frame.kind == "xyz":
+        xyz, rpy = frame.values
+        out = {"xyz": list(xyz)}
+        if any(r != 0.0 for r in rpy):
+            out["rpy"] = list(rpy)
+        return out
+    return {"matrix": frame.matrix.tolist()}
+
+
+def _toml_str(s: str) -> str:
+    out = ['"']
+    for ch in s:
+        if ch == '"':
+            out.append('\\"')
+        elif ch == "\\":
+            out.append("\\\\")
+        elif ch == "\n":
+            out.append("\\n")
+        elif ch == "\t":
+            out.append("\\t")
+        elif ord(ch) < 0x20 or ord(ch) == 0x7F:
+            out.append(f"\\u{ord(ch):04x}")
+        else:
+            out.append(ch)
+    out.append('"')
+    return "".join(out)
+
+
+def _toml_value(v) -> str:
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, int | float):
+        x = float(v)
+        if not math.isfinite(x):
+            raise ValueError(f"cannot write a non-finite number {x} to a robot description")
+        return repr(x)
+    if isinstance(v, str):
+        return _toml_str(v)
+    if isinstance(v, list | tuple):
+        return "[" + ", ".join(_toml_value(x) for x in v) + "]"
+    if isinstance(v, dict):
+        return "{" + ", ".join(f"{k} = {_toml_value(x)}" for k, x in v.items()) + "}"
+    raise TypeError(f"cannot write {type(v).__name__} to TOML")
+
+
+def robot_to_toml(robot: Robot) -> str:
+    """The TOML text :func:`save_robot` writes (floats with ``repr``, angles in radians)."""
+    data = robot_to_dict(robot)
+    lines = ["# kinedyn robot description (written by kinedyn.save_robot; SI units, angles in rad)", ""]
+    lines += [f"{key} = {_toml_value(data[key])}" for key in ("name", "convention", "angle_unit",
+                                                                 "gravity")]
+    for row in data["link"]:
+        lines += ["", "[[link]]"] + [f"{k} = {_toml_value(v)}" for k, v in row.items()]
+    for key in ("tool", "base", "payload"):
+        if key in data:
+            lines += ["", f"[{key}]"] + [f"{k} = {_toml_value(v)}" for k, v in data[key].items()]
+    return "\n".join(lines) + "\n"
+
+
+def save_robot(robot: Robot, path) -> Path:
+    """Write ``robot`` to a TOML file that :func:`load_robot` reads back exactly.
+
+    The file is written atomically (a temporary file in the same folder, then a rename); an
+    existing file is replaced. Returns the path.
+    """
+    text = robot_to_toml(robot)
+    path = Path(os.fspath(path))
+    folder = path.parent if str(path.parent) else Path(".")
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=folder)
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as fh:
+            fh.write(text)
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+    return path
+
+
+# ------------------------------------------------------------------------------------------------
+# the template `kinedyn init` writes
+# ------------------------------------------------------------------------------------------------
+_TEMPLATE = '''\
+# kinedyn robot description: the arm of the original report, an RRR waist-shoulder-elbow arm
+# (the first three joints of a PUMA 560), written by `kinedyn init`. Edit it, then use it with
+#     kinedyn robot --robot FILE        kinedyn ik 1.3 1.3 1.3 --robot FILE
+# or in Python:  robot = kinedyn.load_robot("FILE")
+#
+# Units are SI: m, kg, kg m^2. Angles are in radians, or in degrees with angle_unit = "deg"
+# (which then applies to alpha, theta, rpy, and to offset and limits of revolute joints).
+# Unknown keys are errors, so a typo never goes unnoticed.
+
+name = "report RRR arm"
+convention = "mdh"           # "mdh": modified (Craig) DH, row i = Rx(alpha) Tx(a) Rz(theta) Tz(d)
+                             # "dh":  standard DH,        row i = Rz(theta) Tz(d) Tx(a) Rx(alpha)
+angle_unit = "rad"           # or "deg"
+gravity = [0.0, 0.0, -9.81]  # m/s^2, in the world frame
+
+# One [[link]] table per joint, base to tip. Required keys: alpha, a, d (in MDH alpha and a
+# belong to the previous axis: the row is alpha_{i-1}, a_{i-1}, d_i, theta_i).
+# The joint variable q_i is added to theta (revolute) or to d (prismatic), together with offset.
+# Optional keys:
+#   joint = "revolute"        or "prismatic"
+#   offset = 0.0              added to the joint variable (rad, or m for a prismatic joint)
+#   theta = 0.0               a fixed angle (what a prismatic joint uses for theta)
+#   limits = [lower, upper]   joint limits (rad, or m for a prismatic joint)
+#   name = "shoulder"
+#   mass, com, inertia        needed only for dynamics; once mass is given, com and inertia
+#                             are required too:
+#     mass = 0.05             kg
+#     com = [x, y, z]         centre of mass in this link's frame (MDH: the frame at joint i;
+#                             standard DH: the frame at the link's far end), m
+#     inertia = "isotropic"   about the com, one of
+#         "isotropic"         m L^2/12 about every axis (the report's model)
+#         "rod"               a slender rod: m L^2/12 across it, nothing along it
+#         {cylinder = 0.02}   a solid cylinder of that radius
+#         [[Ixx, Ixy, Ixz], [Ixy, Iyy, Iyz], [Ixz, Iyz, Izz]]   a full tensor, kg m^2
+#                             The shorthands describe a uniform bar from the frame origin
+#                             through the com, of length L = 2 |com|.
+#   viscous = 0.0             joint viscous friction, N m s/rad (N s/m)
+#   coulomb = 0.0             joint Coulomb friction, N m (N)
+#   motor_inertia = 0.0       rotor inertia on the motor side, kg m^2
+#   gear_ratio = 1.0          the reflected inertia motor_inertia * gear_ratio^2 adds to M(q)
+
+# Link 1: the waist, on top of a pedestal of height L1 = 1 m.
+[[link]]
+alpha = 0.0
+a = 0.0
+d = 1.0
+offset = 0.0
+joint = "revolute"
+mass = 0.05
+com = [0.0, 0.0, -0.5]       # frame 1 sits on top of the pedestal; its middle is below
+inertia = "isotropic"
+
+# Link 2: the shoulder and the upper arm, L2 = 3 m.
+[[link]]
+alpha = 1.5707963267948966   # pi/2
+a = 0.0
+d = 0.0
+offset = 1.5707963267948966  # pi/2: at q = 0 the arm stands straight up
+joint = "revolute"
+mass = 0.05
+com = [1.5, 0.0, 0.0]
+inertia = "isotropic"
+
+# Link 3: the elbow and the forearm, L3 = 3 m.
+[[link]]
+alpha = 0.0
+a = 3.0                      # L2
+d = 0.0
+offset = 0.0
+joint = "revolute"
+mass = 0.05
+com = [1.5, 0.0, 0.0]
+inertia = "isotropic"
+
+# The tool point, fixed in the last link's frame. One of:
+#   one more DH row (alpha, a, theta, d), MDH: Rx(alpha) Tx(a) Rz(theta) Tz(d)
+#       (add convention = "dh" for a standard DH row);
+#   xyz = [x, y, z] with optional rpy = [roll, pitch, yaw] (URDF order: R = Rz(yaw) Ry(pitch) Rx(roll));
+#   matrix = [[...], [...], [...], [...]] (4x4).
+[tool]
+alpha = 0.0
+a = 3.0                      # L3: the hand is 3 m along the forearm
+theta = 0.0
+d = 0.0
+
+# Optional: where the arm's base sits in the world (same forms as [tool]; identity if absent).
+# [base]
+# xyz = [0.0, 0.0, 0.0]
+# rpy = [0.0, 0.0, 0.0]
+
+# Optional: a payload fixed to the tool frame; com (tool frame) and inertia (about the com)
+# default to a point mass at the tool point.
+# [payload]
+# mass = 0.5
+# com = [0.0, 0.0, 0.0]
+# inertia = [[0.0, 0.0, 0.0], [0.0, 0.0, 0.0], [0.0, 0.0, 0.0]]
+'''
+
+
+def init_template() -> str:
+    """The commented TOML text ``kinedyn init`` writes: the report's arm, loading to ``kinedyn.rrr()``."""
+    return _TEMPLATE
