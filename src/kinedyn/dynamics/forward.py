@@ -67,11 +67,15 @@ def _ldl_solve(M, b, n, where):
     return xs
 
 
+def _fmt_q(q) -> str:
+    return "[" + ", ".join(f"{float(x):.6g}" for x in np.ravel(q)) + "]"
+
+
 def _singular_error(batch, q2, offset):
     def build(k, idx, pivot, scale):
         flat = offset + idx
         index = tuple(int(v) for v in np.unravel_index(flat, batch)) if batch else ()
-        qs = np.array2string(q2[flat], precision=6, separator=", ")
+        qs = _fmt_q(q2[flat])
         return SingularMassMatrixError(
             f"mass matrix is singular at q = {qs} (state index {index}): pivot {k + 1} of its "
             f"LDL^T factorisation is {pivot:.3g} against a largest diagonal entry {scale:.3g}; "
@@ -185,7 +189,7 @@ def _ldl_scalar(M, b, n, q):
     for j in range(n):
         dj = M[j][j] - sum(L[j][k] * L[j][k] * D[k] for k in range(j))
         if not dj > tol:
-            qs = np.array2string(np.asarray(q, dtype=float), precision=6, separator=", ")
+            qs = _fmt_q(q)
             raise SingularMassMatrixError(
                 f"mass matrix is singular at q = {qs}: pivot {j + 1} of its LDL^T factorisation "
                 f"is {dj:.3g} against a largest diagonal entry {scale:.3g}; the arm has no inertia "
