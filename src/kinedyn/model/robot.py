@@ -210,6 +210,9 @@ class Robot:
                     return ("-" if x < 0 else "") + label
             return f"{x:.6g}"
 
+        def plus(x):  # " + 0.5", " - pi/2", or "" for 0
+            return "" if not x else (f" - {num(-x)}" if x < 0 else f" + {num(x)}")
+
         mdh = self.convention == "mdh"
         head = ("i", "alpha_{i-1}", "a_{i-1}", "d_i", "theta_i", "type", "limits", "mass",
                 "inertia") if mdh else ("i", "theta_i", "d_i", "a_i", "alpha_i", "type", "limits",
@@ -217,11 +220,11 @@ class Robot:
         body = []
         for i, lk in enumerate(self.links, 1):
             if lk.is_revolute:
-                th = f"q{i}" + (f" + {num(lk.offset + lk.theta)}" if lk.offset + lk.theta else "")
+                th = f"q{i}" + plus(lk.offset + lk.theta)
                 d = num(lk.d)
             else:
                 th = num(lk.theta)
-                d = f"q{i}" + (f" + {num(lk.offset + lk.d)}" if lk.offset + lk.d else "")
+                d = f"q{i}" + plus(lk.offset + lk.d)
             lim = "-" if lk.limits is None else f"[{num(lk.limits[0])}, {num(lk.limits[1])}]"
             mass = "-" if lk.inertial is None else f"{lk.inertial.mass:g}"
             inert = "-" if lk.inertial is None else (
@@ -247,7 +250,8 @@ class Robot:
         conv = "modified DH (Craig)" if self.convention == "mdh" else "standard DH"
         out = [f"{self.name}: {self.dof} joints, {conv}"]
         out += ["  " + line for line in self._table_lines()]
-        if self.tool.kind != "dh" and not self.tool.is_identity:
+        tool_in_table = self.tool.kind == "dh" and self.tool.values[4] == self.convention
+        if not tool_in_table and not self.tool.is_identity:
             xyz, rpy = self.tool.as_xyz_rpy()
             out.append(f"  tool: xyz = {_fmt_vec(xyz)}, rpy = {_fmt_vec(rpy)}")
         if not self.base.is_identity:
