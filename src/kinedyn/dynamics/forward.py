@@ -221,10 +221,8 @@ def _vector(value, n, name):
 
 
 def _reference(trajectory, t):
-    """(q, qd, qdd) of a trajectory at time t (held at its ends)."""
-    duration = getattr(trajectory, "duration", None)
-    if duration is not None:
-        t = min(max(t, 0.0), float(duration))
+    """(q, qd, qdd) of a trajectory at time t (the trajectory decides what happens past its end:
+    kinedyn's trajectories hold the end state at rest)."""
     q, qd, qdd = trajectory.sample(np.array([t]))
     return np.asarray(q, float).reshape(-1), np.asarray(qd, float).reshape(-1), \
         np.asarray(qdd, float).reshape(-1)
@@ -301,7 +299,8 @@ class ComputedTorque(Controller):
     Parameters
     ----------
     trajectory : object with ``.sample(t) -> (q, qd, qdd)``, each (len(t), n)
-        Held at its final sample after ``trajectory.duration`` (if it has one).
+        Sampled at every integrator time, also past its end (kinedyn's trajectories then hold
+        the end position at rest).
     kp, kd : float or array_like (n,)
         Gains, 1/s^2 and 1/s (default 100 and 20: critically damped at 10 rad/s).
     """
