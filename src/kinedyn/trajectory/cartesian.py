@@ -342,6 +342,10 @@ def _follow(robot, path, duration, profile, branch, kind, samples=_CHECK_SAMPLES
             errors.append(exc)
     if len(errors) == 1:
         raise errors[0]
+    e0 = errors[0]
+    if all(e.reason == e0.reason and e.time is not None and e0.time is not None
+           and abs(e.time - e0.time) <= 1e-9 * max(1.0, T) for e in errors):
+        raise PathError(f"{e0} (on every IK branch)", e0.time, e0.position, e0.reason)
     last = max(errors, key=lambda e: e.time if e.time is not None else -1.0)
     raise PathError("no IK branch can follow the whole path: "
                     + "; ".join(f"{lab}: {e}" for lab, e in zip(candidates, errors, strict=True)),
@@ -409,21 +413,34 @@ def _check(robot, path, prof, label, kind, t, p):
     sigma = np.linalg.svd(Jv, compute_uv=False)[:, -1]
     tiny = sigma < 1e-7 * scale
     flips = np.flatnonzero(np.sign(det[1:]) * np.sign(det[:-1]) < 0) + 1
-    bad_idx = sorted(set(np.flatnonzero(tiny).tolist()) | set(flips.tolist()))
-    if bad_idx:
-        j = bad_idx[0]
+    first_tiny = int(np.flatnonzero(tiny)[0]) if tiny.any() else len(t)
+    first_flip = int(flips[0]) if flips.size else len(t)
+    if min(first_tiny, first_flip) < len(t):
+        # a sign change of det J_v is bisected to the crossing itself; a touch without one
+        # to where sigma_min becomes tiny
+        flip = first_flip <= first_tiny + 1
+        j = first_flip if flip else first_tiny
         d0 = det[j - 1] if j > 0 else det[0]
+
+        after = np.flatnonzero(~tiny[j:])
+        k = j + int(after[0]) if (not flip and after.size and j > 0) else None
 
         def crossed(x):
             pp = _path_of(path, prof, np.array([x]))[0]
             qq, okk = _ik_branch(robot, pp, label)
             if not okk[0]:
                 return True
+            if k is not None:  # through the singular region: which side's solution is it on?
+                d_before = np.linalg.norm(_wrapdiff(robot, qq[0] - q[j - 1]))
+                d_after = np.linalg.norm(_wrapdiff(robot, qq[0] - q[k]))
+                return bool(d_after < d_before)
             J = jacobian(robot, qq)[:, :3, :]
-            dd = np.linalg.det(J)[0]
-            return bool(np.sign(dd) != np.sign(d0) or np.linalg.svd(J, compute_uv=False)[0, -1]
-                        < 1e-7 * scale)
+            if flip:
+                return bool(np.sign(np.linalg.det(J)[0]) != np.sign(d0))
+            return bool(np.linalg.svd(J, compute_uv=False)[0, -1] < 1e-7 * scale)
 
+        if k is not None:
+            t = np.concatenate([t[:j], t[k:]])  # fail_at bisects over [t[j-1], t[k]]
         fail_at(crossed, j, "crosses a singularity")
     # a jump between neighbouring samples is a branch switch the labels did not show
     steps = np.abs(np.diff(qu, axis=0))

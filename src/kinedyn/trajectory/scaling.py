@@ -74,46 +74,86 @@ def scale_to_limits(traj, vmax=None, amax=None, stretch_only=False):
 
 
 def torque_limit_factor(robot, traj, tau_max, samples: int = 2001) -> float:
-    """The smallest uniform stretch factor k for which ``|tau| <= tau_max`` along ``traj``.
+    """The smallest uniform stretch factor k such that ``|tau| <= tau_max`` along ``traj`` for
+    this k and every slower one.
 
-    Uses inverse dynamics (``kinedyn.dynamics.rnea``): per sample, ``g = rnea(q, 0, 0)`` and
-    ``tau_1 = rnea(q, qd, qdd)``; then ``tau_k = g + x (tau_1 - g)`` with ``x = 1 / k^2`` and
-    the admissible x form an interval per sample and joint, solved exactly. Only the samples
-    are checked (``samples`` instants, uniformly spread over [0, duration]).
+    Played k times slower, the same path has ``qd / k`` and ``qdd / k^2``; with y = 1 / k the
+    inverse dynamics (``kinedyn.dynamics.rnea``, rotor inertia and friction included) is exactly
+    ``tau(y) = c0 + y c1 + y^2 c2`` per sample and joint: c0 = gravity + Coulomb friction,
+    c1 = viscous friction, c2 = M qdd + C qd qd. The three are recovered from three RNEA calls
+    (y = 1, 1/2, 1/4) and the first y at which some |tau| reaches its limit is the smallest root
+    of two quadratics, solved in closed form. Only the ``samples`` instants (uniform over
+    [0, duration]) are checked.
+
+    Parameters
+    ----------
+    robot : Robot
+        With mass properties.
+    traj : Trajectory
+        A joint trajectory for this robot.
+    tau_max : float or array_like, shape (n,)
+        Torque (N m) or force (N) limits, > 0.
 
     Raises
     ------
     ValueError
-        If gravity alone exceeds a torque limit somewhere (no duration is slow enough), or the
-        trajectory does not move.
+        Gravity and Coulomb friction alone exceed a limit somewhere (no duration is slow
+        enough; the message says where), or the trajectory does not move.
     """
     from ..dynamics import rnea
 
-    tau_max = as_limits(tau_max, "tau_max", traj.n)
+    if traj.n != robot.dof:
+        raise ValueError(f"traj has {traj.n} joints but the robot has {robot.dof}")
+    tau_max = as_limits(tau_max, "tau_max", robot.dof)
     t = np.linspace(0.0, traj.duration, int(samples))
     q, qd, qdd = traj.sample(t)
-    g = rnea(robot, q, np.zeros_like(q), np.zeros_like(q))
-    dyn = rnea(robot, q, qd, qdd) - g  # the part that scales with 1 / k^2
-    over = np.abs(g) > tau_max
+    t1, th, tq = (rnea(robot, q, y * qd, y * y * qdd) for y in (1.0, 0.5, 0.25))
+    # tau(y) = c0 + c1 y + c2 y^2 through y = 1, 1/2, 1/4
+    c2 = (8 * t1 - 24 * th + 16 * tq) / 3
+    c1 = (4 * (t1 - tq) - 3.75 * c2) / 3
+    c0 = t1 - c1 - c2
+    over = np.abs(c0) > tau_max
     if np.any(over):
         s, i = np.argwhere(over)[0]
-        raise ValueError(f"gravity alone needs {abs(g[s, i]):.6g} N m at joint {i + 1} at "
-                         f"t = {t[s]:.6g} s, above tau_max = {tau_max[i]:.6g}: no time scaling helps")
-    # need -tau_max <= g + x dyn <= tau_max, x > 0: x <= (sign(dyn) tau_max - g) / dyn
-    with np.errstate(divide="ignore", invalid="ignore"):
-        bound = np.where(dyn > 0, (tau_max - g) / dyn, np.where(dyn < 0, (-tau_max - g) / dyn, np.inf))
-    x = float(np.min(bound))
-    if not np.isfinite(x):
+        raise ValueError(f"gravity (and Coulomb friction) alone need {abs(c0[s, i]):.6g} at joint "
+                         f"{i + 1} at t = {t[s]:.6g} s, above tau_max = {tau_max[i]:.6g}: "
+                         f"no time scaling helps")
+    y = np.full(c0.shape, np.inf)
+    for bound in (tau_max, -tau_max):
+        y = np.minimum(y, _first_positive_root(c2, c1, c0 - bound))
+    ymin = float(np.min(y))
+    if not np.isfinite(ymin) or ymin <= 0:
         raise ValueError("the trajectory does not move: no time scaling can reach the torque limits")
-    return 1.0 / np.sqrt(x)
+    return 1.0 / ymin
+
+
+def _first_positive_root(a, b, c):
+    """Smallest root y > 0 of a y^2 + b y + c = 0 (elementwise), inf where there is none."""
+    a, b, c = np.broadcast_arrays(*(np.asarray(x, dtype=float) for x in (a, b, c)))
+    out = np.full(a.shape, np.inf)
+    scale = np.abs(a) + np.abs(b) + np.abs(c)
+    quad = np.abs(a) > 1e-14 * scale
+    with np.errstate(divide="ignore", invalid="ignore"):
+        disc = b * b - 4 * a * c
+        sq = np.sqrt(np.where(disc >= 0, disc, np.nan))
+        qq = -0.5 * (b + np.copysign(sq, b))
+        r1 = qq / a
+        r2 = c / qq
+        lin = -c / b
+    for r in (r1, r2):
+        ok = quad & (disc >= 0) & np.isfinite(r) & (r > 0)
+        out = np.where(ok, np.minimum(out, r), out)
+    ok = ~quad & np.isfinite(lin) & (lin > 0)
+    return np.where(ok, np.minimum(out, lin), out)
 
 
 def scale_to_torque_limits(robot, traj, tau_max, samples: int = 2001, stretch_only=False):
     """The uniformly time-scaled copy of ``traj`` with the shortest duration whose inverse-
-    dynamics torques stay inside ``tau_max`` (N m or N per joint) at ``samples`` instants.
+    dynamics torques stay inside ``tau_max`` (N m or N per joint) at ``samples`` instants
+    (and stay inside for every slower playback).
 
-    See :func:`torque_limit_factor`. The binding joint reaches its limit at its binding
-    sample; returns ``traj.scaled(k)``.
+    See :func:`torque_limit_factor`; returns ``traj.scaled(k)``. The binding joint reaches its
+    limit exactly at its binding sample.
     """
     k = torque_limit_factor(robot, traj, tau_max, samples)
     if stretch_only and k <= 1.0:

@@ -1,0 +1,401 @@
+"""``kinedyn traj``: plan a motion (joint space, Cartesian line or circle) and print or save it."""
+
+from __future__ import annotations
+
+import math
+
+from ._common import UsageError, add_robot_option, dumps, load_robot_arg, write_atomic
+
+REPORT_FROM = (1.3, 1.3, 1.3)
+REPORT_TO = (2.0, 2.5, 2.5)
+# the report's printed cubic (section "Joint-Space Trajectory Planning"), rows a_i0..a_i3
+REPORT_COEFFS = ((0.7854, 0.0, 0.3320, -0.2213), (3.1416, 0.0, -14.1372, 9.4248),
+                 (2.5102, 0.0, -1.8867, 1.2578))
+
+
+def add_parser(subparsers) -> None:
+    p = subparsers.add_parser(
+        "traj", help="plan a motion: joint-space profile, Cartesian line or circle",
+        description="Plan a motion and print the IK solutions at both ends, the polynomial "
+        "coefficients and the peak joint rates; --csv/--json/--npz write the samples. With no "
+        "motion given: the report's cubic from (1.3, 1.3, 1.3) to (2, 2.5, 2.5) in 1 s.")
+    add_robot_option(p)
+    m = p.add_argument_group("motion (one of)")
+    m.add_argument("--from", dest="start", nargs=3, type=float, metavar=("X", "Y", "Z"),
+                   help="start hand position, m (default the report's 1.3 1.3 1.3)")
+    m.add_argument("--to", dest="end", nargs=3, type=float, metavar=("X", "Y", "Z"),
+                   help="end hand position, m (default the report's 2 2.5 2.5)")
+    m.add_argument("--from-q", dest="from_q", nargs="+", type=float, metavar="Q",
+                   help="start joint positions (rad, m for prismatic joints)")
+    m.add_argument("--to-q", dest="to_q", nargs="+", type=float, metavar="Q",
+                   help="end joint positions")
+    m.add_argument("--line", nargs="*", type=float, metavar="X",
+                   help="Cartesian straight line of the hand: X0 Y0 Z0 X1 Y1 Z1 (or use --from/--to)")
+    m.add_argument("--circle", action="store_true", help="Cartesian circle (--center, --radius, --normal)")
+    m.add_argument("--center", nargs=3, type=float, metavar=("X", "Y", "Z"), help="circle centre, m")
+    m.add_argument("--radius", type=float, help="circle radius, m")
+    m.add_argument("--normal", nargs=3, type=float, metavar=("X", "Y", "Z"), default=(0.0, 0.0, 1.0),
+                   help="circle plane normal (default 0 0 1); positive sweep turns about it")
+    m.add_argument("--start-angle", type=float, default=0.0, help="circle start angle, rad (default 0)")
+    m.add_argument("--sweep", type=float, default=2 * math.pi, help="circle sweep, rad (default 2 pi)")
+    t = p.add_argument_group("timing")
+    t.add_argument("--profile", choices=("cubic", "quintic", "trapezoidal"), default="cubic",
+                   help="time profile (default cubic, the report's)")
+    t.add_argument("--duration", type=float, help="s (default 1; with --vmax/--amax: from the limits)")
+    t.add_argument("--vmax", nargs="+", type=float, metavar="V",
+                   help="joint velocity limits (one or one per joint): scale the motion to them")
+    t.add_argument("--amax", nargs="+", type=float, metavar="A", help="joint acceleration limits")
+    t.add_argument("--dt", type=float, default=0.01, help="sample step, s (default 0.01)")
+    p.add_argument("--branch", help="IK branch (front-up, front-down, back-up, back-down); default: "
+                   "the report's (q3 > 0, theta1 = atan2(y, x))")
+    o = p.add_argument_group("output")
+    o.add_argument("--csv", metavar="FILE", help="write t, q, q', q'', hand x y z as CSV ('-': stdout)")
+    o.add_argument("--json", metavar="FILE", nargs="?", const="-",
+                   help="write everything as JSON (no FILE: to stdout instead of the text)")
+    o.add_argument("--npz", metavar="FILE", help="write the arrays as a numpy .npz file")
+    o.add_argument("--force", action="store_true", help="overwrite existing output files")
+    p.set_defaults(run=run)
+
+
+# --------------------------------------------------------------------------------------- run
+def run(args) -> int:
+    import numpy as np
+
+    from ..trajectory.cartesian import PathError
+
+    robot = load_robot_arg(args)
+    _check_outputs(args)
+    try:
+        plan = _plan(args, robot)
+    except PathError as exc:
+        import sys
+
+        print(f"kinedyn: error: {' '.join(str(exc).split())}", file=sys.stderr)
+        return 1
+    if plan is None:
+        return 1
+    traj = plan["traj"]
+    t = traj.time_grid(args.dt)
+    q, qd, qdd = traj.sample(t)
+    from ..kinematics import tool_position
+
+    hand = tool_position(robot, q)
+    plan.update(t=t, q=q, qd=qd, qdd=qdd, hand=hand)
+    to_stdout = args.json == "-" or args.csv == "-"
+    if args.csv:
+        _write(args.csv, _csv(plan, robot.dof), args.force)
+    if args.json:
+        _write(args.json, dumps(_json(plan, args)) + "\n", args.force)
+    if args.npz:
+        import io
+
+        buf = io.BytesIO()
+        np.savez(buf, t=t, q=q, qd=qd, qdd=qdd, hand=hand)
+        write_atomic(args.npz, buf.getvalue(), args.force)
+    if not to_stdout:
+        print(_text(plan, args, robot))
+        for name in ("csv", "json", "npz"):
+            if getattr(args, name):
+                print(f"wrote {getattr(args, name)} ({t.size} samples)")
+    return 0
+
+
+def _check_outputs(args):
+    from pathlib import Path
+
+    if args.json == "-" and args.csv == "-":
+        raise UsageError("only one of --json and --csv can go to stdout")
+    if args.npz == "-":
+        raise UsageError("--npz needs a file name")
+    for name in ("csv", "json", "npz"):
+        path = getattr(args, name)
+        if path and path != "-" and Path(path).exists() and not args.force:
+            raise UsageError(f"{path} exists; use --force to overwrite it")
+    if not (math.isfinite(args.dt) and args.dt > 0):
+        raise UsageError(f"--dt must be a step > 0 s, got {args.dt}")
+    if args.duration is not None and not (math.isfinite(args.duration) and args.duration > 0):
+        raise UsageError(f"--duration must be > 0 s, got {args.duration}")
+
+
+def _write(path, text, force):
+    if path == "-":
+        print(text, end="")
+    else:
+        write_atomic(path, text, force)
+
+
+# -------------------------------------------------------------------------------- planning
+def _plan(args, robot):
+    cart = args.line is not None or args.circle
+    joint_q = args.from_q is not None or args.to_q is not None
+    if cart and joint_q:
+        raise UsageError("--from-q/--to-q plan in joint space; they do not go with --line or --circle")
+    if args.line is not None and args.circle:
+        raise UsageError("give one of --line and --circle")
+    if args.circle or args.line is not None:
+        return _plan_cartesian(args, robot)
+    if joint_q:
+        if args.from_q is None or args.to_q is None:
+            raise UsageError("--from-q and --to-q go together")
+        if args.start or args.end:
+            raise UsageError("give --from/--to (hand positions) or --from-q/--to-q, not both")
+        return _plan_joint(args, robot, args.from_q, args.to_q, None)
+    start = tuple(args.start) if args.start else (REPORT_FROM if args.end is None else None)
+    end = tuple(args.end) if args.end else (REPORT_TO if args.start is None else None)
+    if start is None or end is None:
+        raise UsageError("--from and --to go together")
+    ends = _ik_ends(robot, start, end, args.branch)
+    return _plan_joint(args, robot, ends["start"]["q"], ends["end"]["q"], ends)
+
+
+def _limits(args):
+    return (None if args.vmax is None else _lim(args.vmax, "--vmax"),
+            None if args.amax is None else _lim(args.amax, "--amax"))
+
+
+def _lim(vals, name):
+    if any(not (math.isfinite(v) and v > 0) for v in vals):
+        raise UsageError(f"{name} values must be > 0, got {vals}")
+    return vals[0] if len(vals) == 1 else vals
+
+
+def _plan_joint(args, robot, q0, qf, ends):
+    import numpy as np
+
+    from ..trajectory import cubic, quintic, scale_to_limits, trapezoidal
+
+    n = robot.dof
+    for name, q in (("--from-q", q0), ("--to-q", qf)):
+        if len(q) != n:
+            raise UsageError(f"{name} needs {n} values for this {n}-joint robot, got {len(q)}")
+    vmax, amax = _limits(args)
+    T = args.duration
+    if args.profile == "trapezoidal" and T is None and vmax is not None and amax is not None:
+        traj = trapezoidal(q0, qf, vmax=vmax, amax=amax)
+    else:
+        T = 1.0 if T is None else T
+        if args.profile == "trapezoidal":
+            traj = trapezoidal(q0, qf, T, vmax=vmax, amax=amax) if args.duration else trapezoidal(q0, qf, T)
+        else:
+            traj = (cubic if args.profile == "cubic" else quintic)(q0, qf, T)
+            if (vmax is not None or amax is not None) and np.any(np.asarray(qf) != np.asarray(q0)):
+                traj = scale_to_limits(traj, vmax=vmax, amax=amax)
+    return {"traj": traj, "kind": "joint", "ends": ends, "q0": np.asarray(q0, float),
+            "qf": np.asarray(qf, float)}
+
+
+def _report_branch(robot, sol, p):
+    """The label of the solution the report chose: q3 > 0 and theta1 = atan2(y, x)."""
+    import numpy as np
+
+    for i, lab in enumerate(sol.branches):
+        q = sol.q[i]
+        front = abs(math.remainder(q[0] - math.atan2(p[1], p[0]), 2 * math.pi)) < 1e-9
+        if sol.valid[i] and q[2] > 0 and front:
+            return lab
+    valid = np.flatnonzero(sol.valid)
+    return sol.branches[int(valid[0])] if valid.size else sol.branches[0]
+
+
+def _ik_ends(robot, start, end, branch):
+    from ..kinematics import ik
+
+    out = {}
+    label = branch
+    for key, p in (("start", start), ("end", end)):
+        sol = ik(robot, p)
+        if not bool(sol.reachable) or not sol.valid.any():
+            from ..trajectory.cartesian import PathError
+
+            raise PathError(f"the {key} point ({', '.join(f'{x:g}' for x in p)}) cannot be reached: "
+                            f"{sol.reason}", position=p, reason="unreachable")
+        if label is None:
+            label = _report_branch(robot, sol, p)
+        if label not in sol.branches:
+            raise UsageError(f"--branch must be one of {', '.join(sol.branches)}, got {label!r}")
+        q, ok = sol.branch(label)
+        if not ok:
+            from ..trajectory.cartesian import PathError
+
+            raise PathError(f"branch {label} has no solution at the {key} point "
+                            f"({', '.join(f'{x:g}' for x in p)}): {sol.reason}", position=p,
+                            reason="branch")
+        out[key] = {"position": list(p), "q": q.tolist(), "solutions": sol, "branch": label}
+    return out
+
+
+def _plan_cartesian(args, robot):
+    from ..trajectory import scale_to_limits
+    from ..trajectory.cartesian import cartesian_arc, cartesian_line
+
+    T = 1.0 if args.duration is None else args.duration
+    branch = args.branch
+    if args.circle:
+        if args.center is None or args.radius is None:
+            raise UsageError("--circle needs --center X Y Z and --radius R")
+        if args.start or args.end:
+            raise UsageError("--from/--to do not go with --circle")
+        if branch is None:
+            branch = _default_branch(robot, _arc_start(args))
+        traj = cartesian_arc(robot, args.center, args.radius, args.normal, T, args.start_angle,
+                             args.sweep, profile=args.profile, branch=branch)
+    else:
+        if len(args.line) == 6:
+            a, b = args.line[:3], args.line[3:]
+            if args.start or args.end:
+                raise UsageError("give the line as --line X0 Y0 Z0 X1 Y1 Z1 or with --from/--to, not both")
+        elif len(args.line) == 0:
+            if not (args.start and args.end):
+                raise UsageError("--line needs six numbers or --from and --to")
+            a, b = args.start, args.end
+        else:
+            raise UsageError(f"--line takes six numbers X0 Y0 Z0 X1 Y1 Z1, got {len(args.line)}")
+        if branch is None:
+            branch = _default_branch(robot, a)
+        traj = cartesian_line(robot, a, b, T, profile=args.profile, branch=branch)
+    vmax, amax = _limits(args)
+    if vmax is not None or amax is not None:
+        traj = scale_to_limits(traj, vmax=vmax, amax=amax)
+    return {"traj": traj, "kind": "arc" if args.circle else "line", "ends": None}
+
+
+def _arc_start(args):
+    import numpy as np
+
+    from ..trajectory.cartesian import plane_basis
+
+    _, e1, e2 = plane_basis(args.normal)
+    a = args.start_angle
+    return np.asarray(args.center) + args.radius * (math.cos(a) * e1 + math.sin(a) * e2)
+
+
+def _default_branch(robot, p):
+    from ..kinematics import ik
+
+    sol = ik(robot, p)
+    if not sol.valid.any():
+        return None  # let the path check report it
+    return _report_branch(robot, sol, p)
+
+
+# ---------------------------------------------------------------------------------- output
+def _fmtv(v, digits=4):
+    return "(" + ", ".join(f"{x:.{digits}f}" for x in v) + ")"
+
+
+def _text(plan, args, robot) -> str:
+    import numpy as np
+
+    traj = plan["traj"]
+    n = robot.dof
+    t = plan["t"]
+    lines = []
+    kind = plan["kind"]
+    title = {"joint": "Joint-space", "line": "Cartesian line", "arc": "Cartesian arc"}[kind]
+    lines.append(f"{title} motion, {args.profile} profile, {robot.name}: duration "
+                 f"{traj.duration:.6g} s, rest to rest, {t.size} samples (dt = {args.dt:g} s)")
+    ends = plan.get("ends")
+    if ends:
+        for key in ("start", "end"):
+            e = ends[key]
+            sol = e["solutions"]
+            lines.append("")
+            lines.append(f"IK at the {key} {_fmtv(e['position'], 4)} m: chosen branch {e['branch']}"
+                         + (" (the report's: q3 > 0, theta1 = atan2(y, x))"
+                            if args.branch is None else ""))
+            for i, lab in enumerate(sol.branches):
+                mark = "->" if lab == e["branch"] else "  "
+                state = "" if sol.valid[i] else "   (not valid)"
+                lines.append(f"  {mark} {lab:<11} q = {_fmtv(sol.q[i])} rad{state}")
+    elif kind == "joint":
+        lines.append(f"q0 = {_fmtv(plan['q0'])}, qf = {_fmtv(plan['qf'])}")
+    else:
+        p0, _, _ = traj.sample_path(0.0)
+        p1, _, _ = traj.sample_path(traj.duration)
+        lines.append(f"hand from {_fmtv(p0)} to {_fmtv(p1)} m, path length {traj.path.length:.6g} m, "
+                     f"IK branch {traj.branch} kept all along (unwrapped, no 2 pi jumps)")
+        if kind == "arc":
+            pa = traj.path
+            lines.append(f"circle: centre {_fmtv(pa.center)} m, radius {pa.radius:g} m, normal "
+                         f"{_fmtv(pa.normal)}, start angle {pa.start_angle:g} rad, sweep {pa.sweep:.6g} rad")
+        lines.append(f"q(0) = {_fmtv(plan['q'][0])}, q(T) = {_fmtv(plan['q'][-1])} rad")
+        lines.append("joint rates from the Jacobian: J_v q' = p', J_v q'' = p'' - J_v' q' (exact)")
+    coeffs = getattr(traj, "coefficients", None)
+    if kind == "joint" and getattr(traj, "kind", "") in ("cubic", "quintic"):
+        d = coeffs.shape[1]
+        lines.append("")
+        powers = " + ".join(f"a_i{k} t^{k}" if k > 1 else (f"a_i{k} t" if k else f"a_i{k}")
+                            for k in range(d))
+        lines.append(f"Coefficients, q_i(t) = {powers}  (t in s)")
+        lines.append("  joint" + "".join(f"{'a_i' + str(k):>11}" for k in range(d)))
+        for i in range(n):
+            lines.append(f"  {i + 1:>5}" + "".join(f"{c:>11.4f}" for c in coeffs[i]))
+        if _is_report_case(plan, args, robot):
+            lines.append("")
+            lines.append("The report's coefficients beside ours (report: theta2 from a singular "
+                         "Cramer's rule, DESIGN errata 5):")
+            lines.append("  joint   source" + "".join(f"{'a_i' + str(k):>11}" for k in range(4)))
+            for i in range(n):
+                for src, row in (("report", REPORT_COEFFS[i]), ("kinedyn", coeffs[i])):
+                    lines.append(f"  {i + 1:>5}   {src:<7}" + "".join(f"{c:>11.4f}" for c in row))
+            lines.append("  joints 1 and 3 agree; joint 2 is -2.6642 + 1.7726 t^2 - 1.1817 t^3, "
+                         "not 3.1416 - 14.1372 t^2 + 9.4248 t^3")
+    elif kind == "joint":
+        if getattr(traj, "kind", "") == "trapezoidal":
+            lines.append("")
+            lines.append("  joint  cruise q'   blend acc   blend time [s]")
+            for i in range(n):
+                lines.append(f"  {i + 1:>5} {traj.cruise_velocity[i]:>10.4f} {traj.acceleration[i]:>11.4f}"
+                             f" {traj.blend_time[i]:>12.4f}")
+    pv, tv = traj.peaks(1)
+    pa, ta = traj.peaks(2)
+    lines.append("")
+    unit = "rad" if np.all(robot.revolute) else "rad or m"
+    how = "exact" if kind == "joint" else "sampled, then refined"
+    lines.append(f"Peaks over the motion ({unit}/s, {unit}/s^2; {how}; with the time they occur)")
+    lines.append("  joint     max |q'|     at t     max |q''|     at t")
+    for i in range(n):
+        lines.append(f"  {i + 1:>5} {pv[i]:>12.4f} {tv[i]:>8.3f} {pa[i]:>13.4f} {ta[i]:>8.3f}")
+    return "\n".join(lines)
+
+
+def _is_report_case(plan, args, robot) -> bool:
+    ends = plan.get("ends")
+    return (args.robot is None and ends is not None and args.profile == "cubic"
+            and tuple(ends["start"]["position"]) == REPORT_FROM
+            and tuple(ends["end"]["position"]) == REPORT_TO
+            and abs(plan["traj"].duration - 1.0) < 1e-12)
+
+
+def _csv(plan, n) -> str:
+    import io
+
+    import numpy as np
+
+    cols = (["t"] + [f"q{i + 1}" for i in range(n)] + [f"qd{i + 1}" for i in range(n)]
+            + [f"qdd{i + 1}" for i in range(n)] + ["x", "y", "z"])
+    data = np.column_stack([plan["t"], plan["q"], plan["qd"], plan["qdd"], plan["hand"]])
+    buf = io.StringIO()
+    np.savetxt(buf, data, delimiter=",", header=",".join(cols), comments="", fmt="%.10g")
+    return buf.getvalue()
+
+
+def _json(plan, args) -> dict:
+    traj = plan["traj"]
+    out = {"motion": plan["kind"], "profile": args.profile, "duration": traj.duration, "dt": args.dt}
+    ends = plan.get("ends")
+    if ends:
+        out["branch"] = ends["start"]["branch"]
+        for key in ("start", "end"):
+            sol = ends[key]["solutions"]
+            out[key] = {"position": ends[key]["position"], "q": ends[key]["q"],
+                        "solutions": {lab: {"q": sol.q[i], "valid": bool(sol.valid[i])}
+                                      for i, lab in enumerate(sol.branches)}}
+    if plan["kind"] != "joint":
+        out["branch"] = traj.branch
+    if plan["kind"] == "joint" and getattr(traj, "kind", "") in ("cubic", "quintic"):
+        out["coefficients"] = traj.coefficients
+    out["peak_velocity"] = traj.peaks(1)[0]
+    out["peak_acceleration"] = traj.peaks(2)[0]
+    out.update(t=plan["t"], q=plan["q"], qd=plan["qd"], qdd=plan["qdd"], hand=plan["hand"])
+    return out

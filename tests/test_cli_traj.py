@@ -1,0 +1,121 @@
+"""``kinedyn traj`` in-process: the report's case, files, exit codes."""
+
+import json
+
+import numpy as np
+import pytest
+
+from kinedyn import fk, rrr
+from kinedyn.cli import main
+
+
+def run(capsys, *argv):
+    code = main(["traj", *argv])
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def test_report_case_by_default(capsys):
+    code, out, err = run(capsys)
+    assert code == 0 and err == ""
+    assert "front-down" in out and "q3 > 0" in out
+    assert "(0.7854, -2.6642, 2.5102)" in out and "(0.8961, -2.0733, 1.8813)" in out
+    rows = {tuple(line.split()[:2]): [float(x) for x in line.split()[2:]]
+            for line in out.splitlines() if line.strip().startswith(("1 ", "2 ", "3 "))
+            and len(line.split()) == 6}
+    assert rows[("2", "report")] == [3.1416, 0.0, -14.1372, 9.4248]
+    assert rows[("2", "kinedyn")] == [-2.6642, 0.0, 1.7726, -1.1817]
+    assert rows[("1", "kinedyn")] == rows[("1", "report")] == [0.7854, 0.0, 0.3320, -0.2213]
+    assert rows[("3", "kinedyn")] == rows[("3", "report")] == [2.5102, 0.0, -1.8867, 1.2578]
+    assert "101 samples" in out
+    # peak |q'| of a rest-to-rest cubic: 1.5 |D| / T at mid-time; |q''| = 6 |D| / T^2 at the ends
+    D = np.array([0.8961 - 0.7854, -2.0733 + 2.6642, 1.8813 - 2.5102])
+    peaks = [line.split() for line in out.splitlines()[-3:]]
+    np.testing.assert_allclose([float(p[1]) for p in peaks], 1.5 * np.abs(D), atol=2e-4)
+    np.testing.assert_allclose([float(p[3]) for p in peaks], 6 * np.abs(D), atol=1e-3)
+
+
+def test_joint_space_csv(tmp_path, capsys):
+    path = tmp_path / "motion.csv"
+    code, out, _ = run(capsys, "--from-q", "0", "0", "0", "--to-q", "1", "-0.5", "0.3",
+                       "--profile", "quintic", "--dt", "0.001", "--csv", str(path))
+    assert code == 0 and f"wrote {path}" in out
+    data = np.loadtxt(path, delimiter=",", skiprows=1)
+    assert data.shape == (1001, 13)
+    t, q = data[:, 0], data[:, 1:4]
+    np.testing.assert_allclose(t[[0, -1]], [0, 1])
+    np.testing.assert_allclose(q[-1], [1, -0.5, 0.3], atol=1e-9)
+    s = 10 * t**3 - 15 * t**4 + 6 * t**5
+    np.testing.assert_allclose(q, np.outer(s, [1, -0.5, 0.3]), atol=1e-9)
+    np.testing.assert_allclose(data[:, 10:13], fk(rrr(), q)[:, :3, 3], atol=1e-8)
+    # refuses to overwrite: exit 2, file untouched
+    before = path.read_bytes()
+    code, _, err = run(capsys, "--from-q", "0", "0", "0", "--to-q", "1", "1", "1", "--csv", str(path))
+    assert code == 2 and "exists" in err and "--force" in err
+    assert path.read_bytes() == before
+    code, _, _ = run(capsys, "--from-q", "0", "0", "0", "--to-q", "1", "1", "1", "--csv", str(path),
+                     "--force")
+    assert code == 0 and np.loadtxt(path, delimiter=",", skiprows=1).shape == (101, 13)
+
+
+def test_line_json_to_stdout(capsys):
+    code, out, err = run(capsys, "--line", "1.3", "1.3", "1.3", "2", "2.5", "2.5", "--duration", "2",
+                         "--branch", "front-up", "--json")
+    assert code == 0 and err == ""
+    doc = json.loads(out)
+    assert doc["motion"] == "line" and doc["branch"] == "front-up"
+    hand = np.array(doc["hand"])
+    t = np.array(doc["t"])
+    s = 3 * (t / 2) ** 2 - 2 * (t / 2) ** 3  # CLI default profile: cubic
+    a, b = np.array([1.3, 1.3, 1.3]), np.array([2, 2.5, 2.5])
+    np.testing.assert_allclose(hand, a + np.outer(s, b - a), atol=1e-9)
+    assert np.array(doc["q"]).shape == (201, 3)
+
+
+def test_circle_and_npz(tmp_path, capsys):
+    path = tmp_path / "c.npz"
+    code, out, _ = run(capsys, "--circle", "--center", "1.5", "1.5", "2", "--radius", "0.3",
+                       "--normal", "0", "0", "1", "--duration", "4", "--npz", str(path))
+    assert code == 0 and "Cartesian arc" in out
+    with np.load(path) as z:
+        np.testing.assert_allclose(np.linalg.norm(z["hand"] - [1.5, 1.5, 2], axis=1), 0.3, atol=1e-9)
+        assert z["q"].shape == (401, 3)
+
+
+def test_npz_json_files(tmp_path, capsys):
+    j = tmp_path / "m.json"
+    code, out, _ = run(capsys, "--profile", "trapezoidal", "--json", str(j))
+    assert code == 0 and "blend" in out
+    doc = json.loads(j.read_text())
+    assert doc["branch"] == "front-down"
+    np.testing.assert_allclose(doc["q"][0], [0.7854, -2.6642, 2.5102], atol=1e-4)
+
+
+def test_path_that_leaves_the_workspace_exits_1(capsys, tmp_path):
+    path = tmp_path / "x.csv"
+    code, out, err = run(capsys, "--line", "1", "1", "2", "10", "1", "2", "--csv", str(path))
+    assert code == 1
+    assert "leaves the workspace at t = " in err and err.count("\n") == 1
+    assert not path.exists()
+
+
+def test_unreachable_end_point_exits_1(capsys):
+    code, _, err = run(capsys, "--from", "1.3", "1.3", "1.3", "--to", "9", "9", "9")
+    assert code == 1 and "cannot be reached" in err
+
+
+@pytest.mark.parametrize("argv, match", [
+    (["--duration", "0"], "--duration"),
+    (["--dt", "-1"], "--dt"),
+    (["--from-q", "0", "0", "--to-q", "1", "1"], "needs 3 values"),
+    (["--from-q", "0", "0", "0"], "go together"),
+    (["--line", "1", "2", "3"], "six numbers"),
+    (["--circle", "--radius", "1"], "--center"),
+    (["--branch", "sideways"], "--branch must be one of"),
+    (["--profile", "septic"], "invalid choice"),
+    (["--vmax", "0"], "--vmax"),
+])
+def test_bad_input_exits_2(capsys, argv, match):
+    code, out, err = run(capsys, *argv)
+    assert code == 2 and match in err and err.startswith("kinedyn: error:")
+    assert "Traceback" not in err and err.count("\n") == 1

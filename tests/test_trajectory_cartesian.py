@@ -1,0 +1,183 @@
+"""Cartesian lines and arcs through the IK: on the path, on one branch, exact rates, failures."""
+
+import numpy as np
+import pytest
+
+from kinedyn import fk, rrr
+from kinedyn.kinematics import ik
+from kinedyn.trajectory import cubic, quintic, scale_to_limits
+from kinedyn.trajectory.cartesian import (
+    PathError,
+    cartesian_arc,
+    cartesian_arc_through,
+    cartesian_line,
+    circle_through,
+)
+
+ROBOT = rrr()
+LABELS = ("front-up", "front-down", "back-up", "back-down")
+
+
+def assert_on_branch(traj, q):
+    """Each sample is, up to 2 pi, the IK solution of the kept branch at its hand position."""
+    p = fk(ROBOT, q)[:, :3, 3]
+    qb, ok = ik(ROBOT, p).branch(traj.branch)
+    assert ok.all()
+    d = np.remainder(q - qb + np.pi, 2 * np.pi) - np.pi
+    np.testing.assert_allclose(d, 0, atol=1e-9)
+
+
+def assert_exact_rates(traj, t, h=1e-5):
+    q, qd, qdd = traj.sample(t)
+    qd_fd = (traj(t + h) - traj(t - h)) / (2 * h)
+    qdd_fd = (traj(t + h) - 2 * q + traj(t - h)) / h**2
+    np.testing.assert_allclose(qd, qd_fd, atol=1e-7)
+    np.testing.assert_allclose(qdd, qdd_fd, atol=2e-4)
+    # and the hand velocity / acceleration they give match the path's (chain rule through FK)
+    p, pd, pdd = traj.sample_path(t)
+    p_fd = (fk(ROBOT, traj(t + h))[:, :3, 3] - fk(ROBOT, traj(t - h))[:, :3, 3]) / (2 * h)
+    np.testing.assert_allclose(pd, p_fd, atol=1e-7)
+
+
+@pytest.mark.parametrize("label", LABELS)
+def test_line_follows_the_path_on_its_branch(label):
+    a, b = np.array([1.3, 1.3, 1.3]), np.array([2.0, 2.5, 2.5])
+    tr = cartesian_line(ROBOT, a, b, 2.0, profile="quintic", branch=label)
+    assert tr.branch == label
+    t = np.linspace(0, 2, 2001)
+    q, qd, qdd = tr.sample(t)
+    p = fk(ROBOT, q)[:, :3, 3]
+    s = quintic([0.0], [1.0], 2.0)(t)
+    np.testing.assert_allclose(p, a + s * (b - a), atol=1e-9)
+    assert_on_branch(tr, q)
+    assert np.abs(np.diff(q, axis=0)).max() < 0.01  # no jumps
+    np.testing.assert_allclose(qd[[0, -1]], 0, atol=1e-12)  # rest to rest
+    assert_exact_rates(tr, np.linspace(0.05, 1.95, 23))
+
+
+def test_line_ends_are_the_ik_solutions():
+    tr = cartesian_line(ROBOT, [1.3, 1.3, 1.3], [2, 2.5, 2.5], 1.0, profile="cubic",
+                        branch="front-down")
+    # DESIGN errata 5: the correct angles on the report's branch
+    np.testing.assert_allclose(tr(0.0), [0.7854, -2.6642, 2.5102], atol=1e-4)
+    np.testing.assert_allclose(tr(1.0), [0.8961, -2.0733, 1.8813], atol=1e-4)
+
+
+def test_circle_on_the_path_no_wraps_and_closed():
+    c, r, nrm = np.array([1.5, 1.5, 2.0]), 0.3, np.array([0.0, 0.0, 1.0])
+    tr = cartesian_arc(ROBOT, c, r, nrm, 4.0, branch="front-down")
+    t = np.linspace(0, 4, 4001)
+    q = tr(t)
+    p = fk(ROBOT, q)[:, :3, 3]
+    np.testing.assert_allclose(np.linalg.norm(p - c, axis=1), r, atol=1e-9)
+    np.testing.assert_allclose((p - c) @ nrm, 0, atol=1e-9)
+    # the hand at the profile's angle
+    phi = 2 * np.pi * quintic([0.0], [1.0], 4.0)(t)[:, 0]
+    np.testing.assert_allclose(p, c + r * np.column_stack([np.cos(phi), np.sin(phi), 0 * phi]),
+                               atol=1e-9)
+    assert_on_branch(tr, q)
+    np.testing.assert_allclose(q[-1], q[0], atol=1e-9)  # full circle: the arm comes back
+    assert np.abs(np.diff(q, axis=0)).max() < 0.01
+    assert_exact_rates(tr, np.linspace(0.1, 3.9, 17))
+
+
+def test_circle_around_the_waist_unwraps_q1():
+    # a horizontal circle around the waist axis: q1 turns a full 2 pi, never wrapped back
+    tr = cartesian_arc(ROBOT, [0, 0, 3], 2.0, [0, 0, 1], 6.0, start_angle=3.0, branch="front-up")
+    q = tr(np.linspace(0, 6, 3001))
+    assert np.abs(np.diff(q, axis=0)).max() < 0.02
+    assert q[-1, 0] - q[0, 0] == pytest.approx(2 * np.pi, abs=1e-9)
+    np.testing.assert_allclose(q[-1, 1:], q[0, 1:], atol=1e-9)
+
+
+def test_arc_through_three_points():
+    p0, p1, p2 = np.array([1.0, 1.0, 2.0]), np.array([1.5, 1.6, 2.3]), np.array([2.2, 1.2, 2.6])
+    arc = circle_through(p0, p1, p2)
+    tr = cartesian_arc_through(ROBOT, p0, p1, p2, 3.0, profile="trapezoidal", branch="back-up")
+    q = tr(np.linspace(0, 3, 3001))
+    p = fk(ROBOT, q)[:, :3, 3]
+    np.testing.assert_allclose(p[0], p0, atol=1e-9)
+    np.testing.assert_allclose(p[-1], p2, atol=1e-9)
+    np.testing.assert_allclose(np.linalg.norm(p - arc.center, axis=1), arc.radius, atol=1e-9)
+    assert np.min(np.linalg.norm(p - p1, axis=1)) < 1e-3  # passes the via point
+    # the via point comes before the end: it is hit at a sweep fraction inside (0, 1)
+    v = p1 - arc.center
+    frac = np.arctan2(v @ arc.e2, v @ arc.e1) % (2 * np.pi) / arc.sweep
+    assert 0 < frac < 1
+    with pytest.raises(ValueError, match="collinear"):
+        circle_through([0, 0, 0], [1, 1, 1], [2, 2, 2])
+
+
+def _exit_time(a, b, T, profile):
+    """Independent: when the line leaves the ball |p - shoulder| <= L2 + L3 (the workspace
+    of the report's arm, L2 = L3 so there is no hole), from the profile polynomial's roots."""
+    S = np.array([0.0, 0.0, 1.0])
+    d, e = b - a, a - S
+    # |e + s d|^2 = 36: s^2 |d|^2 + 2 s e.d + |e|^2 - 36 = 0
+    s_exit = max(np.roots([d @ d, 2 * e @ d, e @ e - 36.0]).real)
+    c = profile([0.0], [1.0], T).coefficients[0].copy()
+    c[0] -= s_exit
+    r = np.polynomial.polynomial.polyroots(c)
+    r = r.real[(abs(r.imag) < 1e-9) & (r.real > 0) & (r.real < T)]
+    return float(r.min()), a + s_exit * d
+
+
+@pytest.mark.parametrize("profile", [cubic, quintic])
+def test_leaving_the_workspace_is_reported_at_the_right_time(profile):
+    a, b = np.array([1.0, 1.0, 2.0]), np.array([10.0, 1.0, 2.0])
+    with pytest.raises(PathError, match="leaves the workspace") as info:
+        cartesian_line(ROBOT, a, b, 2.0, profile=profile.__name__, branch="front-up")
+    t_exit, p_exit = _exit_time(a, b, 2.0, profile)
+    assert info.value.time == pytest.approx(t_exit, abs=1e-9)
+    np.testing.assert_allclose(info.value.position, p_exit, atol=1e-8)
+    assert isinstance(info.value, ValueError)
+
+
+def test_unreachable_end_point_fails_at_the_end():
+    with pytest.raises(PathError, match="leaves the workspace") as info:
+        cartesian_line(ROBOT, [1, 1, 2], [7, 1, 2], 1.0)  # |end - shoulder| = 7.14 > 6
+    assert 0 < info.value.time < 1.0
+    with pytest.raises(PathError, match=r"t = 0 s") as info:
+        cartesian_line(ROBOT, [9, 0, 0], [1, 1, 2], 1.0)
+    assert info.value.time == 0.0
+
+
+def test_crossing_the_waist_axis_is_a_singularity_at_its_time():
+    # the line passes the waist axis (x = y = 0) half way; quintic is symmetric, so at t = T/2
+    with pytest.raises(PathError, match="singularity") as info:
+        cartesian_line(ROBOT, [1, 1, 3], [-1, -1, 3], 2.0, branch="front-down")
+    assert info.value.time == pytest.approx(1.0, abs=1e-6)
+    np.testing.assert_allclose(info.value.position[:2], 0, atol=1e-6)
+
+
+def test_branch_by_joint_values_and_default():
+    a, b = [1.3, 1.3, 1.3], [2, 2.5, 2.5]
+    tr = cartesian_line(ROBOT, a, b, 1.0, branch=[0.8, -2.6, 2.5])
+    assert tr.branch == "front-down"
+    assert cartesian_line(ROBOT, a, b, 1.0).branch in LABELS
+    with pytest.raises(ValueError, match="branch must be one of"):
+        cartesian_line(ROBOT, a, b, 1.0, branch="elbow-up")
+
+
+def test_scaling_a_cartesian_path():
+    tr = cartesian_line(ROBOT, [1.3, 1.3, 1.3], [2, 2.5, 2.5], 1.0, branch="front-down")
+    s = scale_to_limits(tr, vmax=0.2, amax=0.5)
+    pv, pa = s.peak_velocity(), s.peak_acceleration()
+    assert np.all(pv <= 0.2 * (1 + 1e-7)) and np.all(pa <= 0.5 * (1 + 1e-7))
+    assert max(pv.max() / 0.2, pa.max() / 0.5) == pytest.approx(1, rel=1e-6)
+    t = np.linspace(0, 1, 11)
+    np.testing.assert_allclose(s(t * s.duration), tr(t), atol=1e-12)
+
+
+@pytest.mark.parametrize("call, match", [
+    (lambda: cartesian_line(ROBOT, [1, 1, 2], [1, np.nan, 2], 1), "end must be finite"),
+    (lambda: cartesian_line(ROBOT, [1, 1], [1, 1, 2], 1), "start must have shape"),
+    (lambda: cartesian_line(ROBOT, [1, 1, 2], [1, 1.2, 2], 0), "duration"),
+    (lambda: cartesian_line(ROBOT, [1, 1, 2], [1, 1.2, 2], 1, profile="linear"), "profile"),
+    (lambda: cartesian_arc(ROBOT, [1, 1, 2], 0, [0, 0, 1], 1), "radius"),
+    (lambda: cartesian_arc(ROBOT, [1, 1, 2], 0.2, [0, 0, 0], 1), "normal"),
+    (lambda: cartesian_arc(ROBOT, [1, 1, 2], 0.2, [0, 0, 1], 1, sweep=0), "sweep"),
+])
+def test_bad_input(call, match):
+    with pytest.raises(ValueError, match=match):
+        call()
