@@ -1,0 +1,106 @@
+"""``kinedyn fk Q1 Q2 ...``: the tool pose (and, with --frames, every frame's origin) for one q."""
+
+from __future__ import annotations
+
+import re
+
+from ._common import UsageError, add_robot_option, dumps, load_robot_arg
+
+# argparse reads "-0.7" as a number only in the forms -1 and -.5; accept -1e-3 and -1.5E+2 too.
+_NEGATIVE_NUMBER = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$")
+
+
+def allow_negative_numbers(parser) -> None:
+    """Let positional values such as ``-0.7`` or ``-1e-3`` through as numbers, not options."""
+    if hasattr(parser, "_negative_number_matcher"):
+        parser._negative_number_matcher = _NEGATIVE_NUMBER
+
+
+def load_robot_warn(args):
+    """The ``--robot`` robot; model warnings (e.g. the triangle inequality) become one stderr line each."""
+    import sys
+    import warnings
+
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        robot = load_robot_arg(args)
+    for w in caught:
+        print(f"kinedyn: warning: {' '.join(str(w.message).split())}", file=sys.stderr)
+    return robot
+
+
+def add_parser(subparsers) -> None:
+    p = subparsers.add_parser(
+        "fk", help="forward kinematics: the tool pose for joint values Q1 Q2 ...",
+        description="Forward kinematics: the tool pose (4x4 matrix, position, roll-pitch-yaw) for "
+                    "one set of joint values. Negative values are fine: kinedyn fk 0.3 -0.7 1.1")
+    p.add_argument("q", metavar="Q", nargs="+", type=float,
+                   help="joint values, one per joint (rad, or deg with --deg; m for prismatic joints)")
+    add_robot_option(p)
+    p.add_argument("--deg", action="store_true",
+                   help="revolute joint values in degrees (and print angles in degrees)")
+    p.add_argument("--frames", action="store_true", help="also print every joint frame's origin")
+    p.add_argument("--json", action="store_true", help="print JSON (always SI: m, rad)")
+    allow_negative_numbers(p)
+    p.set_defaults(run=run)
+
+
+def joint_values(robot, values, deg: bool):
+    """Command-line joint values as a (n,) array in SI units; UsageError on a wrong count."""
+    import numpy as np
+
+    if len(values) != robot.dof:
+        raise UsageError(f"expected {robot.dof} joint values for {robot.name!r} ({robot.dof} joints), "
+                         f"got {len(values)}")
+    q = np.array(values, dtype=float)
+    if not np.all(np.isfinite(q)):
+        raise UsageError(f"joint values must be finite numbers, got {' '.join(map(str, values))}")
+    if deg:
+        q = np.where(robot.revolute, np.radians(q), q)
+    return q
+
+
+def pose_facts(T) -> dict:
+    """Position and URDF roll-pitch-yaw of a (4, 4) pose."""
+    from ..transforms import matrix_to_rpy
+
+    return {"T": T, "position": T[:3, 3], "rpy": matrix_to_rpy(T[:3, :3])}
+
+
+def run(args) -> int:
+    import numpy as np
+
+    from ..kinematics import fk_frames
+
+    robot = load_robot_warn(args)
+    q = joint_values(robot, args.q, args.deg)
+    frames = fk_frames(robot, q)
+    tool = pose_facts(frames[-1])
+    names = ["base"] + [f"joint {i}" for i in range(1, robot.dof + 1)] + ["tool"]
+    if args.json:
+        out = {"robot": robot.name, "q": q, **tool}
+        if args.frames:
+            out["frames"] = [{"frame": n, "origin": T[:3, 3], "T": T}
+                             for n, T in zip(names, frames, strict=True)]
+        print(dumps(out))
+        return 0
+
+    unit = "deg" if args.deg else "rad"
+    show_q = np.where(robot.revolute, np.degrees(q), q) if args.deg else q
+    rpy = np.degrees(tool["rpy"]) if args.deg else tool["rpy"]
+    x, y, z = tool["position"]
+    lines = [f"{robot.name}: q = ({', '.join(f'{v:.6g}' for v in show_q)}) "
+             f"({unit}{', m for prismatic joints' if not robot.revolute.all() else ''})",
+             f"tool position (m):  x = {x:.6f}  y = {y:.6f}  z = {z:.6f}",
+             f"tool rpy ({unit}):     roll = {rpy[0]:.6f}  pitch = {rpy[1]:.6f}  yaw = {rpy[2]:.6f}"
+             "   (R = Rz(yaw) Ry(pitch) Rx(roll))",
+             "tool pose T_world_tool:"]
+    for row in frames[-1]:
+        lines.append("  [" + "  ".join(f"{v:10.6f}" for v in row) + " ]")
+    if args.frames:
+        lines.append("frame origins in the world (m):")
+        w = max(len(n) for n in names)
+        for n, T in zip(names, frames, strict=True):
+            lines.append(f"  {n:<{w}}  " + "  ".join(f"{v:10.6f}" for v in T[:3, 3]))
+    print("\n".join(line.replace("-0.000000", " 0.000000") for line in lines))
+    return 0

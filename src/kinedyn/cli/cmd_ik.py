@@ -1,0 +1,94 @@
+"""``kinedyn ik X Y Z``: every joint solution that puts the tool point at (X, Y, Z), labelled."""
+
+from __future__ import annotations
+
+import difflib
+
+from ._common import UsageError, add_robot_option, dumps
+from .cmd_fk import allow_negative_numbers, load_robot_warn
+
+
+def add_parser(subparsers) -> None:
+    p = subparsers.add_parser(
+        "ik", help="inverse kinematics: every joint solution reaching the point X Y Z",
+        description="Inverse kinematics for a tool position: every solution, labelled by branch, "
+                    "each checked by forward kinematics (the residual is the distance from the "
+                    "target, m). Exit code 1 when the point cannot be reached.")
+    p.add_argument("xyz", metavar="X Y Z", nargs="+", type=float,
+                   help="target position of the tool point, m (world frame)")
+    add_robot_option(p)
+    p.add_argument("--branch", metavar="LABEL", help="print only this branch, e.g. front-up")
+    p.add_argument("--deg", action="store_true", help="print revolute joint angles in degrees")
+    p.add_argument("--json", action="store_true", help="print JSON (always SI: m, rad)")
+    allow_negative_numbers(p)
+    p.set_defaults(run=run)
+
+
+def _fmt(x: float) -> str:
+    s = f"{x:.6f}"
+    return "0.000000" if s == "-0.000000" else s
+
+
+def run(args) -> int:
+    import math
+
+    import numpy as np
+
+    from ..report.study import ik_table
+
+    robot = load_robot_warn(args)
+    if len(args.xyz) != 3:
+        raise UsageError(f"expected 3 coordinates X Y Z, got {len(args.xyz)}")
+    target = np.array(args.xyz, dtype=float)
+    if not np.all(np.isfinite(target)):
+        raise UsageError(f"X Y Z must be finite numbers, got {' '.join(map(str, args.xyz))}")
+    table = ik_table(robot, target)
+    rows = table["solutions"]
+    if args.branch is not None:
+        labels = [r["branch"] for r in rows]
+        if args.branch not in labels:
+            close = difflib.get_close_matches(args.branch, labels, n=1)
+            hint = f" (did you mean {close[0]!r}?)" if close else ""
+            raise UsageError(f"--branch: unknown branch {args.branch!r}{hint}; this robot's branches are "
+                             + ", ".join(labels))
+        rows = [r for r in rows if r["branch"] == args.branch]
+        table = dict(table, solutions=rows)
+    ok = table["reachable"] and any(r["valid"] for r in rows)
+
+    if args.json:
+        print(dumps({"robot": robot.name, **table}))
+        return 0 if ok else 1
+
+    where = "(" + ", ".join(f"{v:g}" for v in target) + ") m"
+    if not table["reachable"]:
+        print(f"{robot.name}: tool point at {where}: unreachable: {table['reason']}")
+        return 1
+    n_valid = sum(r["valid"] for r in rows)
+    head = f"{robot.name}: tool point at {where}: {n_valid} valid solution{'s' * (n_valid != 1)}"
+    if table["method"]:
+        head += f" ({table['method']})"
+    lines = [head]
+    if table["reason"]:
+        lines.append(f"  {table['reason']}")
+    unit = "deg" if args.deg else "rad"
+    head_cells = ["branch"] + [f"q{i} ({unit if lk.is_revolute else 'm'})"
+                               for i, lk in enumerate(robot.links, 1)] + ["valid", "FK residual (m)"]
+    body = []
+    for r in rows:
+        q = np.asarray(r["q"], dtype=float)
+        if args.deg:
+            q = np.where(robot.revolute, np.degrees(q), q)
+        cells = [_fmt(v) if math.isfinite(v) else "-" for v in q]
+        res = "-" if r["residual"] is None else f"{r['residual']:.2e}"
+        body.append([r["branch"], *cells, "yes" if r["valid"] else "no", res])
+    widths = [max(len(c[k]) for c in (head_cells, *body)) for k in range(len(head_cells))]
+    for cells in (head_cells, *body):
+        lines.append("  " + "  ".join(c.ljust(w) if k in (0, len(cells) - 1) else c.rjust(w)
+                                      for k, (c, w) in enumerate(zip(cells, widths, strict=True))).rstrip())
+    if not table["reason"]:  # the solver's reason already describes these cases
+        if table["boundary"]:
+            lines.append("  on the workspace boundary (arm stretched or folded): two branches coincide")
+        if table["waist_axis"]:
+            lines.append("  on the waist axis: q1 is free (a chosen value is shown)")
+    print("\n".join(lines))
+    return 0 if ok else 1

@@ -1,0 +1,107 @@
+"""``kinedyn robot``: the robot's DH table, segment lengths, masses and inertia model."""
+
+from __future__ import annotations
+
+from ._common import add_robot_option, dumps
+from .cmd_fk import load_robot_warn
+
+
+def add_parser(subparsers) -> None:
+    p = subparsers.add_parser(
+        "robot", help="print a robot: DH table, lengths, masses, inertia model",
+        description="Print a robot description: its DH table (like the report's Table 1), the "
+                    "distances between consecutive frames, the hand at q = 0, and each link's mass, "
+                    "centre of mass and inertia model.")
+    add_robot_option(p)
+    p.add_argument("--json", action="store_true", help="print JSON instead of text")
+    p.set_defaults(run=run)
+
+
+def describe(robot) -> dict:
+    """The facts ``kinedyn robot`` prints, as plain data (SI units, angles in rad)."""
+    import numpy as np
+
+    from ..kinematics import fk_frames
+
+    frames = fk_frames(robot, np.zeros(robot.dof))
+    origins = frames[:, :3, 3]
+    names = ["base"] + [str(i) for i in range(1, robot.dof + 1)] + ["tool"]
+    segments = [{"from": names[k], "to": names[k + 1],
+                 "length": float(np.linalg.norm(origins[k + 1] - origins[k]))}
+                for k in range(len(names) - 1)]
+    links = []
+    for i, lk in enumerate(robot.links, 1):
+        row = {"i": i, "name": lk.name, "joint": lk.joint, "alpha": lk.alpha, "a": lk.a, "d": lk.d,
+               "theta": lk.theta, "offset": lk.offset,
+               "limits": None if lk.limits is None else list(lk.limits)}
+        if lk.inertial is None:
+            row.update(mass=None, com=None, inertia=None, inertia_model=None)
+        else:
+            ine = lk.inertial
+            row.update(mass=ine.mass, com=ine.com, inertia=ine.inertia, inertia_model=ine.model)
+            if ine.model != "tensor":
+                row["bar_length"] = 2.0 * float(np.linalg.norm(ine.com))
+            if ine.model == "cylinder":
+                row["radius"] = ine.radius
+        links.append(row)
+    return {
+        "name": robot.name, "dof": robot.dof, "convention": robot.convention, "links": links,
+        "T_tool": robot.T_tool, "T_world_base": robot.T_world_base, "gravity": robot.gravity,
+        "segments_at_q0": segments, "hand_at_q0": origins[-1], "has_inertia": robot.has_inertia,
+        "payload": None if robot.payload is None else {
+            "mass": robot.payload.mass, "com": robot.payload.com, "inertia": robot.payload.inertia},
+    }
+
+
+def _g(x) -> str:
+    x = float(x)
+    return "0" if x == 0 else f"{x:.6g}"
+
+
+def _vec(v) -> str:
+    return "(" + ", ".join(_g(x) for x in v) + ")"
+
+
+def render(robot, info: dict) -> str:
+    out = [str(robot), ""]
+    seg = ", ".join(f"{s['from']}->{s['to']} {_g(s['length'])}" for s in info["segments_at_q0"])
+    out.append(f"distances between frame origins at q = 0 (m): {seg}")
+    hand = [0.0 if abs(v) < 1e-12 * max(1.0, robot.reach) else v for v in info["hand_at_q0"]]
+    out.append(f"hand at q = 0: {_vec(hand)} m")
+    if any(row["mass"] is not None for row in info["links"]):
+        out += ["", "mass properties (link frame; inertia about the com, kg m^2):"]
+        head = ("link", "mass kg", "com m", "inertia model", "Ixx", "Iyy", "Izz")
+        rows = []
+        for row in info["links"]:
+            if row["mass"] is None:
+                rows.append((str(row["i"]), "-", "-", "none (kinematics only)", "-", "-", "-"))
+                continue
+            model = row["inertia_model"]
+            if model == "isotropic":
+                model = f"isotropic m L^2/12, L = {_g(row['bar_length'])}"
+            elif model == "rod":
+                model = f"slender rod, L = {_g(row['bar_length'])}"
+            elif model == "cylinder":
+                model = f"cylinder r = {_g(row['radius'])}, L = {_g(row['bar_length'])}"
+            else:
+                model = "full tensor"
+            inertia = row["inertia"]
+            rows.append((str(row["i"]), _g(row["mass"]), _vec(row["com"]), model,
+                         *(_g(inertia[k][k]) for k in range(3))))
+        widths = [max(len(r[k]) for r in (head, *rows)) for k in range(len(head))]
+        for r in (head, *rows):
+            cells = [c.rjust(w) if k != 3 else c.ljust(w) for k, (c, w) in enumerate(zip(r, widths,
+                                                                                          strict=True))]
+            out.append("  " + "  ".join(cells).rstrip())
+        if not info["has_inertia"]:
+            out.append("  (dynamics need a mass on every link)")
+    else:
+        out.append("no mass properties: kinematics only")
+    return "\n".join(out)
+
+
+def run(args) -> int:
+    robot = load_robot_warn(args)
+    info = describe(robot)
+    print(dumps(info) if args.json else render(robot, info))
+    return 0

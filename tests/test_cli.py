@@ -1,0 +1,345 @@
+"""The kinematics commands: robot, fk, ik, init, analyze. In-process through kinedyn.cli.main, plus
+one subprocess run of the installed console script."""
+
+from __future__ import annotations
+
+import json
+import math
+import shutil
+import subprocess
+
+import numpy as np
+import pytest
+
+import kinedyn as kd
+from kinedyn import Link, Robot
+from kinedyn.cli import main
+from kinedyn.io import init_template, load_robot, save_robot
+from kinedyn.transforms import rpy_to_matrix
+
+L1, L2, L3 = 1.0, 3.0, 3.0
+START, END = (1.3, 1.3, 1.3), (2.0, 2.5, 2.5)
+# DESIGN.md errata 5: the correct joint angles on the report's branch (4 decimals as published).
+CORRECT = {"start": (0.7854, -2.6642, 2.5102), "end": (0.8961, -2.0733, 1.8813)}
+BRANCHES = {"front-up", "front-down", "back-up", "back-down"}
+
+
+def cli(capsys, *argv):
+    code = main([str(a) for a in argv])
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def cli_json(capsys, *argv, expect=0):
+    code, out, err = cli(capsys, *argv, "--json")
+    assert code == expect, err
+    return json.loads(out)
+
+
+def assert_one_line_error(code, out, err, *fragments):
+    assert code == 2
+    assert err.startswith("kinedyn: error: ") and err.endswith("\n") and err.count("\n") == 1, err
+    assert "Traceback" not in err and out == ""
+    for f in fragments:
+        assert f in err, (f, err)
+
+
+def hand_closed_form(q):
+    """The report's hand position (IK section, corrected): DESIGN.md section 5."""
+    c1, s1 = math.cos(q[0]), math.sin(q[0])
+    s2, c2 = math.sin(q[1]), math.cos(q[1])
+    s23, c23 = math.sin(q[1] + q[2]), math.cos(q[1] + q[2])
+    return np.array([-c1 * (L2 * s2 + L3 * s23), -s1 * (L2 * s2 + L3 * s23), L1 + L2 * c2 + L3 * c23])
+
+
+@pytest.fixture
+def bad_file(tmp_path):
+    p = tmp_path / "my_arm.toml"
+    p.write_text(init_template().replace("mass = 0.05\ncom = [1.5", "mass = -1\ncom = [1.5", 1))
+    return p
+
+
+# -- kinedyn robot -----------------------------------------------------------------------------------
+def test_robot_prints_the_dh_table_lengths_and_masses(capsys):
+    code, out, err = cli(capsys, "robot")
+    assert code == 0 and err == ""
+    assert out.startswith("report RRR arm: 3 joints, modified DH (Craig)")
+    rows = [line.split() for line in out.splitlines()]
+    assert ["2", "pi/2", "0", "0", "q2", "+", "pi/2"] in [r[:7] for r in rows]
+    assert ["tool", "0", "3", "0", "0", "fixed"] in [r[:6] for r in rows]
+    assert "distances between frame origins at q = 0 (m): base->1 1, 1->2 0, 2->3 3, 3->tool 3" in out
+    assert "hand at q = 0: (0, 0, 7) m" in out
+    # isotropic m L^2/12 with m = 0.05: L = 1 -> 0.00416667, L = 3 -> 0.0375 on every axis
+    link1 = next(r for r in rows if r[:2] == ["1", "0.05"])
+    assert "L = 1" in " ".join(link1) and link1[-3:] == ["0.00416667"] * 3
+    link3 = next(r for r in rows if r[:2] == ["3", "0.05"])
+    assert "isotropic" in link3 and link3[-3:] == ["0.0375"] * 3
+
+
+def test_robot_json_equals_the_library(capsys):
+    data = cli_json(capsys, "robot")
+    robot = kd.rrr()
+    assert data["name"] == robot.name and data["dof"] == 3 and data["convention"] == "mdh"
+    for row, lk in zip(data["links"], robot.links, strict=True):
+        assert (row["alpha"], row["a"], row["d"], row["offset"], row["joint"]) == (
+            lk.alpha, lk.a, lk.d, lk.offset, lk.joint)
+        assert row["mass"] == lk.inertial.mass and row["inertia_model"] == "isotropic"
+        assert np.array_equal(row["inertia"], lk.inertial.inertia)
+        assert np.array_equal(row["com"], lk.inertial.com)
+    assert [s["length"] for s in data["segments_at_q0"]] == pytest.approx([L1, 0.0, L2, L3], abs=1e-12)
+    assert data["hand_at_q0"] == pytest.approx([0, 0, L1 + L2 + L3], abs=1e-12)
+    assert np.array_equal(data["T_tool"], robot.T_tool)
+    assert [r["bar_length"] for r in data["links"]] == pytest.approx([L1, L2, L3])
+
+
+def test_robot_from_files(capsys, tmp_path):
+    p = tmp_path / "arm.toml"
+    p.write_text(init_template())
+    assert cli_json(capsys, "robot", "--robot", p) == cli_json(capsys, "robot")
+    bare = save_robot(kd.rrr(masses=None), tmp_path / "bare.toml")
+    code, out, err = cli(capsys, "robot", "--robot", bare)
+    assert code == 0 and "no mass properties: kinematics only" in out
+    puma = save_robot(kd.puma560(), tmp_path / "puma.toml")
+    code, out, err = cli(capsys, "robot", "--robot", puma)
+    assert code == 0 and out.startswith("PUMA 560: 6 joints, standard DH")
+    # published inertias that break the triangle inequality: one warning line each, not an error
+    warns = err.splitlines()
+    assert len(warns) == 2 and all(w.startswith(f"kinedyn: warning: {puma}: link ") for w in warns)
+
+
+# -- kinedyn fk --------------------------------------------------------------------------------------
+def test_fk_json_equals_the_library_and_the_closed_form(capsys):
+    q = [0.3, -0.7, 1.1]
+    data = cli_json(capsys, "fk", *q)  # negative values as positional arguments
+    T = np.array(data["T"])
+    assert np.array_equal(T, kd.fk(kd.rrr(), q))
+    assert data["q"] == q
+    assert np.array_equal(data["position"], T[:3, 3])
+    assert np.allclose(data["position"], hand_closed_form(q), atol=1e-12)
+    assert np.allclose(rpy_to_matrix(data["rpy"]), T[:3, :3], atol=1e-12)
+    assert "frames" not in data
+
+
+def test_fk_text(capsys):
+    q = [0.3, -0.7, 1.1]
+    code, out, err = cli(capsys, "fk", *q)
+    assert code == 0 and err == ""
+    x, y, z = hand_closed_form(q)
+    assert f"x = {x:.6f}  y = {y:.6f}  z = {z:.6f}" in out
+    assert "tool pose T_world_tool:" in out and out.count("[") == 4
+
+
+def test_fk_frames_and_degrees(capsys):
+    deg = [30, -45, 60]
+    data = cli_json(capsys, "fk", *deg, "--deg", "--frames")
+    q = np.radians(deg)
+    assert data["q"] == pytest.approx(q.tolist(), abs=0)
+    frames = kd.fk_frames(kd.rrr(), q)
+    assert [f["frame"] for f in data["frames"]] == ["base", "joint 1", "joint 2", "joint 3", "tool"]
+    assert np.array_equal([f["T"] for f in data["frames"]], frames)
+    assert np.array_equal([f["origin"] for f in data["frames"]], frames[:, :3, 3])
+    code, out, err = cli(capsys, "fk", *deg, "--deg", "--frames")
+    assert code == 0 and "(deg)" in out and "frame origins in the world (m):" in out
+    assert "joint 3" in out and f"{frames[3, 0, 3]:10.6f}" in out
+    # scientific notation and a leading dot are numbers too, even when negative
+    data = cli_json(capsys, "fk", "-1e-3", "-.5", "2E-1")
+    assert data["q"] == [-1e-3, -0.5, 0.2]
+
+
+def test_fk_prismatic_joints_stay_in_metres_with_deg(capsys, tmp_path):
+    robot = Robot([Link(joint="prismatic", alpha=0.2), Link(a=1.0)], name="slider")
+    p = save_robot(robot, tmp_path / "slider.toml")
+    data = cli_json(capsys, "fk", "0.5", "90", "--deg", "--robot", p)
+    assert data["q"] == [0.5, math.pi / 2]
+    assert np.array_equal(data["T"], kd.fk(robot, [0.5, math.pi / 2]))
+
+
+@pytest.mark.parametrize("argv, fragments", [
+    (["fk", "0.3", "-0.7"], ["expected 3 joint values", "got 2"]),
+    (["fk", "0.3", "-0.7", "1", "2"], ["expected 3 joint values", "got 4"]),
+    (["fk", "0.3", "-0.7", "nan"], ["finite"]),
+    (["fk", "0.3", "-0.7", "inf"], ["finite"]),
+    (["fk", "0.3", "x", "1"], ["invalid float value: 'x'"]),
+    (["fk"], ["required"]),
+    (["fk", "1", "2", "3", "--bogus"], ["unrecognized arguments: --bogus"]),
+])
+def test_fk_bad_input(capsys, argv, fragments):
+    assert_one_line_error(*cli(capsys, *argv), *fragments)
+
+
+# -- kinedyn ik --------------------------------------------------------------------------------------
+def test_ik_json_every_solution_checked_by_fk(capsys):
+    robot = kd.rrr()
+    for label, target in (("start", START), ("end", END)):
+        data = cli_json(capsys, "ik", *target)
+        assert data["reachable"] is True and data["method"] == "analytic"
+        sols = data["solutions"]
+        assert {s["branch"] for s in sols} == BRANCHES and all(s["valid"] for s in sols)
+        qs = np.array([s["q"] for s in sols])
+        # independent FK check, closed form and library
+        for s, q in zip(sols, qs, strict=True):
+            assert np.linalg.norm(hand_closed_form(q) - target) < 1e-9
+            assert s["residual"] == pytest.approx(np.linalg.norm(kd.fk(robot, q)[:3, 3] - target), abs=1e-15)
+        # four distinct solutions, and the report's (corrected) angles are among them
+        assert len({tuple(np.round(q, 9)) for q in qs}) == 4
+        assert np.min(np.abs(qs - CORRECT[label]).max(axis=1)) < 5e-5
+        assert np.all((qs > -math.pi) & (qs <= math.pi))
+
+
+def test_ik_text_and_degrees(capsys):
+    code, out, err = cli(capsys, "ik", *START)
+    assert code == 0 and err == ""
+    lines = out.splitlines()
+    assert lines[0] == "report RRR arm: tool point at (1.3, 1.3, 1.3) m: 4 valid solutions (analytic)"
+    assert sum(line.split()[0] in BRANCHES for line in lines[1:]) == 4
+    assert "-2.664157" in out and "2.510227" in out  # the report's branch, corrected
+    code, out, err = cli(capsys, "ik", *START, "--deg")
+    assert code == 0 and "45.000000" in out and "q1 (deg)" in out
+    assert f"{math.degrees(2.5102270589634497):.6f}" in out
+
+
+def test_ik_one_branch(capsys):
+    data = cli_json(capsys, "ik", *START, "--branch", "front-down")
+    assert [s["branch"] for s in data["solutions"]] == ["front-down"]
+    q = data["solutions"][0]["q"]
+    assert np.linalg.norm(hand_closed_form(q) - START) < 1e-9
+    code, out, err = cli(capsys, "ik", *START, "--branch", "front-dwn")
+    assert_one_line_error(code, out, err, "unknown branch 'front-dwn'", "did you mean 'front-down'?",
+                          "front-up, front-down, back-up, back-down")
+
+
+def test_ik_unreachable_exits_1_with_the_reason(capsys):
+    code, out, err = cli(capsys, "ik", "10", "0", "0")
+    assert code == 1 and err == ""
+    assert "unreachable" in out and "out of reach" in out
+    data = cli_json(capsys, "ik", "10", "0", "0", expect=1)
+    assert data["reachable"] is False and not any(s["valid"] for s in data["solutions"])
+    # 10.05 m from the shoulder at (0, 0, 1), the stretched arm reaches 6 m: out by 4.05 m
+    assert "4.05" in data["reason"]
+
+
+def test_ik_special_cases(capsys):
+    data = cli_json(capsys, "ik", "0", "0", "5")  # on the waist axis
+    assert data["waist_axis"] is True and "waist axis" in data["reason"]
+    for s in data["solutions"]:
+        assert np.linalg.norm(hand_closed_form(s["q"]) - [0, 0, 5]) < 1e-9
+    data = cli_json(capsys, "ik", "-1.3", "-1.3", "1.3")  # negative coordinates
+    assert all(np.linalg.norm(hand_closed_form(s["q"]) - [-1.3, -1.3, 1.3]) < 1e-9
+               for s in data["solutions"])
+
+
+@pytest.mark.parametrize("argv, fragments", [
+    (["ik", "1", "2"], ["expected 3 coordinates X Y Z, got 2"]),
+    (["ik", "1", "2", "3", "4"], ["expected 3 coordinates X Y Z, got 4"]),
+    (["ik"], ["required"]),
+    (["ik", "1", "2", "nan"], ["finite"]),
+    (["ik", "1", "two", "3"], ["invalid float value: 'two'"]),
+])
+def test_ik_bad_input(capsys, argv, fragments):
+    assert_one_line_error(*cli(capsys, *argv), *fragments)
+
+
+# -- kinedyn init ------------------------------------------------------------------------------------
+def test_init_writes_the_template_and_refuses_to_overwrite(capsys, tmp_path):
+    p = tmp_path / "my_arm.toml"
+    code, out, err = cli(capsys, "init", p)
+    assert code == 0 and str(p) in out and err == ""
+    assert p.read_text() == init_template()
+    assert load_robot(p) == kd.rrr()
+    p.write_text("# edited by hand\n")
+    assert_one_line_error(*cli(capsys, "init", p), f"{p} exists; use --force")
+    assert p.read_text() == "# edited by hand\n"
+    code, out, err = cli(capsys, "init", p, "--force")
+    assert code == 0 and p.read_text() == init_template()
+    assert sorted(x.name for x in tmp_path.iterdir()) == ["my_arm.toml"]  # no temporary left
+    assert_one_line_error(*cli(capsys, "init", tmp_path / "nowhere" / "a.toml"), "does not exist")
+    assert not (tmp_path / "nowhere").exists()
+
+
+# -- kinedyn analyze ---------------------------------------------------------------------------------
+def test_analyze_text(capsys):
+    code, out, err = cli(capsys, "analyze")
+    assert code == 0 and err == ""
+    assert "Hand at q = 0: (0, 0, 7) m" in out
+    assert out.count("<- the report's branch") == 2
+    lines = out.splitlines()
+    start = next(line for line in lines if line.split()[:1] == ["start"] and "3.1416" in line)
+    end = next(line for line in lines if line.split()[:1] == ["end"] and "-1.5708" in line)
+    assert start.split()[1:3] == ["3.1416", "-2.6642"] and end.split()[1:3] == ["-1.5708", "-2.0733"]
+    assert "= pi" in out and "= -pi/2" in out  # the report's Cramer's rule, re-run
+    assert out.count("q2 + pi/2") == 1  # the DH table
+    code2, out2, _ = cli(capsys)  # no command: the study
+    assert code2 == 0 and out2 == out
+
+
+def test_analyze_json(capsys):
+    data = cli_json(capsys, "analyze")
+    robot = kd.rrr()
+    assert data["robot"] == robot.name
+    assert data["hand_at_q0"] == pytest.approx([0, 0, 7], abs=1e-12)
+    diff = {row["point"]: row for row in data["report_differs"]["points"]}
+    for label, target in (("start", START), ("end", END)):
+        row = diff[label]
+        assert row["theta2"] == pytest.approx(CORRECT[label][1], abs=5e-5)
+        assert np.allclose(row["q"], CORRECT[label], atol=5e-5)
+        assert np.linalg.norm(hand_closed_form(row["q"]) - target) < 1e-9
+        # the report's angles miss the target; where they put the hand is FK of them
+        assert np.allclose(row["report_hand"], hand_closed_form(row["report_q"]), atol=1e-12)
+        assert row["report_miss"] == pytest.approx(np.linalg.norm(hand_closed_form(row["report_q"]) - target))
+        assert row["report_miss"] > 0.5
+        # re-running the report's Cramer's rule reproduces its wrong theta2 (pi and -pi/2)
+        assert row["cramer"]["theta2"] == pytest.approx(row["report_theta2"], abs=1e-4)
+        # ... while its theta1 and theta3 are right
+        assert row["cramer"]["theta1"] == pytest.approx(row["q"][0], abs=1e-12)
+        assert row["cramer"]["theta3"] == pytest.approx(row["q"][2], abs=1e-12)
+        branch = data["points"][label]["report_branch"]
+        assert branch == row["branch"] and branch in BRANCHES
+    assert diff["start"]["report_theta2"] == 3.1416 and diff["end"]["report_theta2"] == -1.5708
+
+
+def test_cramer_rule_is_singular_as_the_errata_say():
+    from kinedyn.report.study import kinematic_study, report_cramer_theta2
+
+    start, end = report_cramer_theta2(START), report_cramer_theta2(END)
+    # start: x = y, so both rows of the (typo'd) matrix are equal: a determinant of rounding noise
+    assert abs(start["det"]) < 1e-14 and start["det_s2"] == 0.0
+    assert start["theta2"] == pytest.approx(math.pi)
+    # end: x s1 - y c1 = 0 makes the c2 numerator vanish, so theta2 = atan2(s2, 0) = -pi/2
+    assert abs(end["det_c2"]) < 1e-14 and end["theta2"] == pytest.approx(-math.pi / 2)
+    # the fixed formula of DESIGN.md erratum 5 gives the right theta2
+    for target, c, label in ((START, start, "start"), (END, end, "end")):
+        x, y, z = target
+        c1, s1 = math.cos(c["theta1"]), math.sin(c["theta1"])
+        u, w = -(x * c1 + y * s1), z - L1
+        t2 = math.atan2(u, w) - math.atan2(L3 * c["s3"], L2 + L3 * c["c3"])
+        assert t2 == pytest.approx(CORRECT[label][1], abs=5e-5)
+    # another arm gets the kinematic study without the report's errata
+    other = kinematic_study(kd.rrr(L1=1.0, L2=3.0, L3=3.5))
+    assert other["report_differs"] is None and other["points"]["start"]["reachable"]
+
+
+# -- bad robot files, through every command -----------------------------------------------------------
+@pytest.mark.parametrize("argv", [["robot"], ["fk", "0", "0", "0"], ["ik", "1.3", "1.3", "1.3"]])
+def test_bad_robot_file_is_one_line_exit_2(capsys, bad_file, tmp_path, argv):
+    code, out, err = cli(capsys, *argv, "--robot", bad_file)
+    assert_one_line_error(code, out, err)
+    assert err == f"kinedyn: error: {bad_file}: link 2: mass must be >= 0, got -1\n"
+    syntax = tmp_path / "syntax.toml"
+    syntax.write_text('name = "x"\n[[link]]\nalpha = 0\na = = 0\n')
+    assert_one_line_error(*cli(capsys, *argv, "--robot", syntax), f"{syntax}: line 4, column",
+                          "TOML syntax error")
+    typo = tmp_path / "typo.toml"
+    typo.write_text(init_template().replace("\nmass = 0.05\n", "\nmas = 0.05\n", 1))
+    assert_one_line_error(*cli(capsys, *argv, "--robot", typo),
+                          f"{typo}: link 1: unknown key 'mas' (did you mean 'mass'?)")
+    assert_one_line_error(*cli(capsys, *argv, "--robot", tmp_path / "missing.toml"),
+                          "missing.toml", "No such file")
+
+
+def test_console_script_is_installed():
+    exe = shutil.which("kinedyn")
+    assert exe is not None, "the kinedyn console script is not on PATH (pip install -e .)"
+    proc = subprocess.run([exe, "--help"], capture_output=True, text=True, timeout=60)
+    assert proc.returncode == 0 and proc.stderr == ""
+    for command in ("analyze", "robot", "fk", "ik", "init"):
+        assert command in proc.stdout
