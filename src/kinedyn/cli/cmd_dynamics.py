@@ -1,0 +1,100 @@
+"""``kinedyn dynamics --q ... --qd ... --qdd ...``: tau and its parts, M, C, g at one state."""
+
+from __future__ import annotations
+
+from ._common import UsageError, add_robot_option, dumps
+
+
+def add_parser(subparsers) -> None:
+    from .cmd_fk import allow_negative_numbers
+
+    p = subparsers.add_parser(
+        "dynamics", help="inverse dynamics at one state: tau = M q'' + C q' + g (+ friction)",
+        description="Joint torques at one state, split into inertial (M q''), Coriolis/centrifugal "
+        "(C q') and gravity (g) parts (and friction when the robot has it), with M(q), C(q, q') "
+        "and g(q). q' and q'' default to zero.")
+    p.add_argument("--q", nargs="+", type=float, required=True, metavar="Q",
+                   help="joint positions (rad, m for prismatic joints)")
+    p.add_argument("--qd", nargs="+", type=float, metavar="QD", help="joint velocities (rad/s, m/s)")
+    p.add_argument("--qdd", nargs="+", type=float, metavar="QDD", help="joint accelerations (rad/s^2)")
+    add_robot_option(p)
+    p.add_argument("--json", action="store_true", help="print JSON: M, C, C q', g, friction, tau")
+    allow_negative_numbers(p)
+    p.set_defaults(run=run)
+
+
+def joint_vector(robot, values, name, default_zero=True):
+    import numpy as np
+
+    if values is None:
+        if default_zero:
+            return np.zeros(robot.dof)
+        raise UsageError(f"{name} is required")
+    if len(values) != robot.dof:
+        raise UsageError(f"{name} needs {robot.dof} values for {robot.name!r} ({robot.dof} joints), "
+                         f"got {len(values)}")
+    q = np.array(values, dtype=float)
+    if not np.all(np.isfinite(q)):
+        raise UsageError(f"{name} values must be finite numbers, got {' '.join(map(str, values))}")
+    return q
+
+
+def inertia_note(robot) -> str:
+    models = sorted({lk.inertial.model if lk.inertial.model != "cylinder"
+                     else f"cylinder r={lk.inertial.radius:g}" for lk in robot.links
+                     if lk.inertial is not None})
+    extras = []
+    if robot.payload is not None:
+        extras.append(f"payload {robot.payload.mass:g} kg")
+    if any(lk.motor_inertia for lk in robot.links):
+        extras.append("rotor inertia Jm G^2 on M's diagonal")
+    if any(lk.viscous or lk.coulomb for lk in robot.links):
+        extras.append("joint friction")
+    return "inertia model: " + ", ".join(models) + ("; " + ", ".join(extras) if extras else "")
+
+
+def run(args) -> int:
+    import numpy as np
+
+    from ..dynamics import coriolis_matrix, gravity_torque, mass_matrix, torque_components
+    from .cmd_fk import load_robot_warn
+
+    robot = load_robot_warn(args)
+    q = joint_vector(robot, args.q, "--q")
+    qd = joint_vector(robot, args.qd, "--qd")
+    qdd = joint_vector(robot, args.qdd, "--qdd")
+    parts = torque_components(robot, q, qd, qdd)
+    M = mass_matrix(robot, q)
+    C = coriolis_matrix(robot, q, qd)
+    g = gravity_torque(robot, q)
+    if args.json:
+        print(dumps({"robot": robot.name, "q": q, "qd": qd, "qdd": qdd, "M": M, "C": C,
+                     "C_qd": parts["coriolis"], "g": g, "M_qdd": parts["inertial"],
+                     "friction": parts["friction"], "tau": parts["total"],
+                     "units": "SI: N m (revolute) / N (prismatic); M in kg m^2 / kg"}))
+        return 0
+    n = robot.dof
+    unit = ["N m" if r else "N" for r in robot.revolute]
+    out = [f"Inverse dynamics of {robot.name} ({inertia_note(robot)})",
+           f"  q   = {_v(q)}", f"  q'  = {_v(qd)}", f"  q'' = {_v(qdd)}", "",
+           "tau = M(q) q'' + C(q, q') q' + g(q)" + (" + friction" if np.any(parts["friction"]) else ""),
+           f"{'joint':>6}{'inertial':>13}{'Coriolis':>13}{'gravity':>13}"
+           + (f"{'friction':>13}" if np.any(parts["friction"]) else "") + f"{'tau':>13}"]
+    for i in range(n):
+        row = f"{i + 1:>6}" + "".join(f"{parts[k][i]:>13.6g}" for k in ("inertial", "coriolis", "gravity"))
+        if np.any(parts["friction"]):
+            row += f"{parts['friction'][i]:>13.6g}"
+        out.append(row + f"{parts['total'][i]:>13.6g}  {unit[i]}")
+    out += ["", "M(q) (symmetric positive definite):"] + [_row(r) for r in M]
+    out += ["", "C(q, q') (Christoffel form: dM/dt - 2C is skew-symmetric):"] + [_row(r) for r in C]
+    out += ["", f"g(q) = {_v(g)}  (the torque that holds the arm still)"]
+    print("\n".join(out))
+    return 0
+
+
+def _v(x) -> str:
+    return "(" + ", ".join(f"{v:.6g}" for v in x) + ")"
+
+
+def _row(r) -> str:
+    return "  " + "".join(f"{v:>13.6g}" for v in r)

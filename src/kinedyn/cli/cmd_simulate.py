@@ -1,0 +1,212 @@
+"""``kinedyn simulate``: integrate the arm's motion under a controller."""
+
+from __future__ import annotations
+
+import math
+
+from ._common import UsageError, add_robot_option, dumps, write_atomic
+
+CONTROLLERS = ("zero", "gravity", "pd", "computed-torque")
+
+
+def add_parser(subparsers) -> None:
+    from .cmd_fk import allow_negative_numbers
+
+    p = subparsers.add_parser(
+        "simulate", help="simulate the arm in time under a controller (zero, gravity, PD, computed torque)",
+        description="Integrate M(q) q'' + C q' + g + friction = tau with scipy's solve_ivp. "
+        "Controllers: zero torque (the arm falls), gravity compensation, PD to --target, computed "
+        "torque tracking --track FILE (a CSV with columns t, q1..qn and optionally qd1..qn, as "
+        "written by `kinedyn traj --csv` or `kinedyn torques --csv`).")
+    add_robot_option(p)
+    p.add_argument("--q0", nargs="+", type=float, required=True, metavar="Q", help="initial q (rad, m)")
+    p.add_argument("--qd0", nargs="+", type=float, metavar="QD", help="initial q' (default 0)")
+    p.add_argument("--duration", type=float, required=True, help="simulated time, s")
+    p.add_argument("--controller", choices=CONTROLLERS, default="zero", help="default zero torque")
+    p.add_argument("--target", nargs="+", type=float, metavar="Q", help="PD target joint positions")
+    p.add_argument("--track", metavar="FILE", help="CSV trajectory for computed-torque (or PD) tracking")
+    p.add_argument("--kp", nargs="+", type=float, metavar="KP",
+                   help="proportional gain(s): N m/rad for PD (default 50), 1/s^2 for computed "
+                   "torque (default 100)")
+    p.add_argument("--kd", nargs="+", type=float, metavar="KD",
+                   help="derivative gain(s) (default 10 for PD, 20 for computed torque)")
+    p.add_argument("--dt", type=float, default=0.01, help="output sample step, s (default 0.01)")
+    p.add_argument("--rtol", type=float, default=1e-8, help="integrator relative tolerance (1e-8)")
+    p.add_argument("--atol", type=float, default=1e-10, help="integrator absolute tolerance (1e-10)")
+    p.add_argument("--csv", metavar="FILE", help="write t, q, q', q'', tau as CSV ('-': stdout)")
+    p.add_argument("--json", metavar="FILE", nargs="?", const="-", help="write JSON (no FILE: stdout)")
+    p.add_argument("--force", action="store_true", help="overwrite existing output files")
+    p.add_argument("--quiet", action="store_true", help="no progress on stderr")
+    allow_negative_numbers(p)
+    p.set_defaults(run=run)
+
+
+class TableTrajectory:
+    """A trajectory through CSV samples: cubic Hermite through (q, qd) when the velocities are
+    given, a cubic spline through q otherwise; held at rest at the last sample after the end."""
+
+    def __init__(self, t, q, qd=None):
+        import numpy as np
+        from scipy.interpolate import CubicHermiteSpline, CubicSpline
+
+        self.t0, self.duration = float(t[0]), float(t[-1] - t[0])
+        self.spline = CubicHermiteSpline(t, q, qd) if qd is not None else CubicSpline(t, q)
+        self.q_end = np.asarray(q[-1], dtype=float)
+        self.t_end = float(t[-1])
+
+    def sample(self, t):
+        import numpy as np
+
+        t = np.atleast_1d(np.asarray(t, dtype=float)) + self.t0
+        tc = np.clip(t, self.t0, self.t_end)
+        q, qd, qdd = self.spline(tc), self.spline(tc, 1), self.spline(tc, 2)
+        after = (t > self.t_end)[:, None]
+        before = (t < self.t0)[:, None]
+        qd = np.where(after | before, 0.0, qd)
+        qdd = np.where(after | before, 0.0, qdd)
+        return q, qd, qdd
+
+
+def read_track(path, n):
+    import numpy as np
+
+    try:
+        with open(path) as fh:
+            header = fh.readline().strip().split(",")
+            data = np.loadtxt(fh, delimiter=",", ndmin=2)
+    except OSError:
+        raise
+    except ValueError as exc:
+        raise UsageError(f"{path}: not a numeric CSV table ({' '.join(str(exc).split())})") from None
+    names = [h.strip() for h in header]
+    need = ["t"] + [f"q{i + 1}" for i in range(n)]
+    missing = [c for c in need if c not in names]
+    if missing:
+        raise UsageError(f"{path}: needs columns {', '.join(need)} (missing {', '.join(missing)})")
+    if data.shape[0] < 2 or data.shape[1] != len(names):
+        raise UsageError(f"{path}: needs at least 2 rows of {len(names)} numbers")
+    t = data[:, names.index("t")]
+    if not np.all(np.isfinite(data)) or np.any(np.diff(t) <= 0):
+        raise UsageError(f"{path}: values must be finite and t strictly increasing")
+    q = data[:, [names.index(f"q{i + 1}") for i in range(n)]]
+    qd = None
+    if all(f"qd{i + 1}" in names for i in range(n)):
+        qd = data[:, [names.index(f"qd{i + 1}") for i in range(n)]]
+    return TableTrajectory(t, q, qd)
+
+
+def _gains(values, n, default, name):
+    import numpy as np
+
+    if values is None:
+        return np.full(n, default)
+    if len(values) not in (1, n) or not all(math.isfinite(v) and v >= 0 for v in values):
+        raise UsageError(f"{name} takes one value or {n} values >= 0, got {values}")
+    return np.full(n, values[0]) if len(values) == 1 else np.array(values)
+
+
+def run(args) -> int:
+    import sys
+    import time
+
+    import numpy as np
+
+    from ..dynamics.forward import PD, ComputedTorque, SimulationError, simulate
+    from .cmd_dynamics import joint_vector
+    from .cmd_fk import load_robot_warn
+
+    robot = load_robot_warn(args)
+    n = robot.dof
+    q0 = joint_vector(robot, args.q0, "--q0")
+    qd0 = joint_vector(robot, args.qd0, "--qd0")
+    for name, val in (("--duration", args.duration), ("--dt", args.dt), ("--rtol", args.rtol),
+                      ("--atol", args.atol)):
+        if not (math.isfinite(val) and val > 0):
+            raise UsageError(f"{name} must be > 0, got {val}")
+    if args.json == "-" and args.csv == "-":
+        raise UsageError("only one of --json and --csv can go to stdout")
+    from pathlib import Path
+
+    for name in ("csv", "json"):
+        path = getattr(args, name)
+        if path and path != "-" and Path(path).exists() and not args.force:
+            raise UsageError(f"{path} exists; use --force to overwrite it")
+    kind = args.controller
+    if kind in ("zero", "gravity") and (args.target or args.track or args.kp or args.kd):
+        raise UsageError(f"--target/--track/--kp/--kd do not apply to --controller {kind}")
+    if kind == "pd":
+        if (args.target is None) == (args.track is None):
+            raise UsageError("--controller pd needs --target Q... or --track FILE")
+        target = joint_vector(robot, args.target, "--target") if args.target else read_track(args.track, n)
+        controller = PD(_gains(args.kp, n, 50.0, "--kp"), _gains(args.kd, n, 10.0, "--kd"), target)
+    elif kind == "computed-torque":
+        if args.track is None:
+            raise UsageError("--controller computed-torque needs --track FILE (CSV with t, q1..qn)")
+        if args.target:
+            raise UsageError("--target is for --controller pd")
+        controller = ComputedTorque(read_track(args.track, n), _gains(args.kp, n, 100.0, "--kp"),
+                                    _gains(args.kd, n, 20.0, "--kd"))
+    else:
+        controller = kind
+    started = time.monotonic()
+    shown = [0.0]
+
+    live = not args.quiet and sys.stderr.isatty()
+
+    def progress(t, total):
+        now = time.monotonic()
+        if not live or shown[0] < 0 or now - started < 1.0 or (now - shown[0] < 0.5 and t < total):
+            return
+        shown[0] = now if t < total else -1.0  # -1: the final line is out
+        end = "\n" if t >= total else ""
+        print(f"\rsimulating: t = {t:.3g} of {total:g} s ({100 * t / total:.0f}%)", end=end,
+              file=sys.stderr, flush=True)
+
+    try:
+        res = simulate(robot, q0, qd0, args.duration, controller=controller, dt=args.dt,
+                       rtol=args.rtol, atol=args.atol, progress=progress)
+    except SimulationError as exc:
+        if shown[0] > 0:
+            print(file=sys.stderr)
+        print(f"kinedyn: error: {' '.join(str(exc).split())}", file=sys.stderr)
+        return 1
+    from ..dynamics import kinetic_energy, potential_energy
+
+    energy = kinetic_energy(robot, res.q, res.qd) + potential_energy(robot, res.q)
+    if args.csv:
+        import io
+
+        names = (["t"] + [f"q{i + 1}" for i in range(n)] + [f"qd{i + 1}" for i in range(n)]
+                 + [f"qdd{i + 1}" for i in range(n)] + [f"tau{i + 1}" for i in range(n)] + ["energy"])
+        buf = io.StringIO()
+        np.savetxt(buf, np.column_stack([res.t, res.q, res.qd, res.qdd, res.tau, energy]),
+                   delimiter=",", header=",".join(names), comments="", fmt="%.10g")
+        _emit(args.csv, buf.getvalue(), args.force)
+    if args.json:
+        _emit(args.json, dumps({"robot": robot.name, "controller": kind, "t": res.t, "q": res.q,
+                                "qd": res.qd, "qdd": res.qdd, "tau": res.tau, "energy": energy,
+                                "message": res.message}) + "\n", args.force)
+    if args.json == "-" or args.csv == "-":
+        return 0
+    v = lambda x: "(" + ", ".join(f"{float(e):.5g}" for e in x) + ")"  # noqa: E731
+    lines = [f"Simulated {robot.name} for {args.duration:g} s, controller {kind}, "
+             f"{res.t.size} samples (dt = {args.dt:g} s, rtol {args.rtol:g}, atol {args.atol:g})",
+             f"  q(0)  = {v(res.q[0])}", f"  q(T)  = {v(res.q[-1])}", f"  q'(T) = {v(res.qd[-1])}",
+             f"  peak |tau| = {v(np.abs(res.tau).max(axis=0))}",
+             f"  energy: {energy[0]:.6g} J at t = 0, {energy[-1]:.6g} J at the end"]
+    workers = (["the controller"] if kind != "zero" else []) + (
+        ["friction"] if any(lk.viscous or lk.coulomb for lk in robot.links) else [])
+    if workers:
+        lines[-1] += f" ({' and '.join(workers)} {'do' if len(workers) > 1 else 'does'} work)"
+    print("\n".join(lines))
+    for name in ("csv", "json"):
+        if getattr(args, name):
+            print(f"wrote {getattr(args, name)} ({res.t.size} samples)")
+    return 0
+
+
+def _emit(path, text, force):
+    if path == "-":
+        print(text, end="")
+    else:
+        write_atomic(path, text, force)

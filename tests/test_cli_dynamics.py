@@ -1,0 +1,122 @@
+"""The dynamics commands as a user runs them: output, files, exit codes."""
+
+import json
+
+import numpy as np
+import pytest
+
+import kinedyn
+from kinedyn.cli import main
+from kinedyn.dynamics import rnea, torque_components
+
+
+def _run(capsys, *argv):
+    code = main(list(argv))
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def test_dynamics_text_and_json(capsys):
+    args = ["dynamics", "--q", "0.3", "-0.7", "1.1", "--qd", "0.5", "-0.4", "0.3",
+            "--qdd", "1", "0.5", "-0.2"]
+    code, out, err = _run(capsys, *args)
+    assert code == 0 and err == ""
+    assert "inertia model: isotropic" in out and "Christoffel" in out
+    tau = rnea(kinedyn.rrr(), [0.3, -0.7, 1.1], [0.5, -0.4, 0.3], [1, 0.5, -0.2])
+    assert f"{tau[1]:.6g}" in out
+    code, out, _ = _run(capsys, *args, "--json")
+    data = json.loads(out)
+    np.testing.assert_allclose(data["tau"], tau, rtol=1e-12)
+    M, C = np.array(data["M"]), np.array(data["C"])
+    np.testing.assert_allclose(M @ data["qdd"] + C @ data["qd"] + data["g"], tau, atol=1e-12)
+
+
+def test_torques_report_motion_csv_and_json(capsys, tmp_path):
+    path = tmp_path / "tau.csv"
+    code, out, _ = _run(capsys, "torques", "--from", "1.3", "1.3", "1.3", "--to", "2", "2.5", "2.5",
+                        "--duration", "1", "--csv", str(path))
+    assert code == 0 and "IK branch" in out and f"wrote {path} (101 samples)" in out
+    header = path.read_text().splitlines()[0].split(",")
+    data = np.loadtxt(path, delimiter=",", skiprows=1)
+    col = {name: data[:, k] for k, name in enumerate(header)}
+    assert data.shape[0] == 101
+    q = np.column_stack([col[f"q{i}"] for i in (1, 2, 3)])
+    np.testing.assert_allclose(q[0], [0.7854, -2.6642, 2.5102], atol=1e-4)  # DESIGN.md erratum 5
+    np.testing.assert_allclose(q[-1], [0.8961, -2.0733, 1.8813], atol=1e-4)
+    qd = np.column_stack([col[f"qd{i}"] for i in (1, 2, 3)])
+    qdd = np.column_stack([col[f"qdd{i}"] for i in (1, 2, 3)])
+    parts = torque_components(kinedyn.rrr(), q, qd, qdd)
+    for key, name in (("total", "tau"), ("inertial", "inertial"), ("coriolis", "coriolis"),
+                      ("gravity", "gravity")):
+        got = np.column_stack([col[f"{name}{i}"] for i in (1, 2, 3)])
+        np.testing.assert_allclose(got, parts[key], rtol=1e-8, atol=1e-9)
+    # the same file again needs --force; the JSON goes to stdout
+    code, _, err = _run(capsys, "torques", "--csv", str(path))
+    assert code == 2 and "exists; use --force" in err
+    code, out, _ = _run(capsys, "torques", "--from-q", "0", "0", "0", "--to-q", "0.5", "-0.5", "1",
+                        "--duration", "2", "--dt", "0.5", "--json")
+    data = json.loads(out)
+    assert code == 0 and len(data["t"]) == 5 and len(data["tau_total"]) == 5
+
+
+def test_torques_unreachable_exits_1(capsys):
+    code, _, err = _run(capsys, "torques", "--from", "1.3", "1.3", "1.3", "--to", "20", "0", "0")
+    assert code == 1 and "cannot be reached" in err
+
+
+def test_simulate_and_track(capsys, tmp_path):
+    track = tmp_path / "motion.csv"
+    assert _run(capsys, "torques", "--from-q", "0", "-1", "1", "--to-q", "0.4", "-0.6", "0.7",
+                "--csv", str(track))[0] == 0
+    out_csv = tmp_path / "sim.csv"
+    code, out, err = _run(capsys, "simulate", "--q0", "0", "-1", "1", "--duration", "1.5",
+                          "--controller", "computed-torque", "--track", str(track), "--csv", str(out_csv))
+    assert code == 0, err
+    data = np.loadtxt(out_csv, delimiter=",", skiprows=1)
+    np.testing.assert_allclose(data[-1, 1:4], [0.4, -0.6, 0.7], atol=1e-6)
+    code, out, _ = _run(capsys, "simulate", "--q0", "0", "-1", "1", "--duration", "1", "--json")
+    sim = json.loads(out)
+    E = np.array(sim["energy"])
+    assert code == 0 and np.abs(E - E[0]).max() < 1e-6 * np.abs(E).max()
+    code, out, _ = _run(capsys, "simulate", "--q0", "0", "-1", "1", "--duration", "2",
+                        "--controller", "pd", "--target", "0", "-0.5", "0.5", "--kp", "30")
+    assert code == 0 and "q(T)" in out
+
+
+@pytest.mark.parametrize("argv,message", [
+    (["dynamics", "--q", "1", "2"], "--q needs 3 values"),
+    (["dynamics", "--q", "1", "2", "nan"], "must be finite"),
+    (["simulate", "--q0", "0", "0", "0", "--duration", "0"], "--duration must be > 0"),
+    (["simulate", "--q0", "0", "0", "0", "--duration", "1", "--controller", "computed-torque"],
+     "needs --track"),
+    (["simulate", "--q0", "0", "0", "0", "--duration", "1", "--controller", "pd"], "needs --target"),
+    (["torques", "--from", "1", "1", "1"], "--from and --to go together"),
+    (["torques", "--duration", "-1"], "--duration must be > 0"),
+])
+def test_bad_input_exits_2(capsys, argv, message):
+    code, out, err = _run(capsys, *argv)
+    assert code == 2 and message in err and err.count("\n") == 1 and "Traceback" not in err
+
+
+def test_missing_masses_and_singular_simulation(capsys, tmp_path):
+    massless, rod = tmp_path / "massless.toml", tmp_path / "rod.toml"
+    kinedyn.save_robot(kinedyn.rrr(masses=None), massless)
+    kinedyn.save_robot(kinedyn.rrr(inertia="rod"), rod)
+    code, _, err = _run(capsys, "dynamics", "--q", "0", "0", "0", "--robot", str(massless))
+    assert code == 2 and "link 1" in err and "no inertial" in err
+    out_csv = tmp_path / "never.csv"
+    code, _, err = _run(capsys, "simulate", "--q0", "0", "0", "0", "--duration", "1", "--robot", str(rod),
+                        "--csv", str(out_csv))
+    assert code == 1 and "mass matrix is singular" in err and not out_csv.exists()
+
+
+def test_urdf_command(capsys, tmp_path):
+    code, out, _ = _run(capsys, "urdf")
+    assert code == 0 and out.startswith("<?xml") and "<robot name=\"report RRR arm\">" in out
+    path = tmp_path / "arm.urdf"
+    assert _run(capsys, "urdf", "-o", str(path))[0] == 0
+    assert path.read_text() == out
+    code, _, err = _run(capsys, "urdf", "-o", str(path))
+    assert code == 2 and "--force" in err
+    code, _, err = _run(capsys, "urdf", str(tmp_path / "missing.toml"))
+    assert code == 2 and "missing.toml" in err
