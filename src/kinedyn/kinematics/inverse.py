@@ -67,13 +67,17 @@ class IKSolutions:
         q1 is free, set to 0", or why the numeric solver failed.
     boundary : ndarray of bool, shape (...,)
         The target is on the workspace boundary (stretched or folded arm, or the cylinder that a
-        shoulder offset leaves around the waist axis): two branches coincide. Closed form only.
+        shoulder offset leaves around the waist axis): two branches coincide. Reachable targets
+        only (an unreachable one is reported as such). Closed form only.
     waist_axis : ndarray of bool, shape (...,)
-        The target is on the waist axis: q1 is free and was set to ``q0``'s q1, or 0.
+        The target (if unreachable: its nearest reachable point) is on the waist axis: q1 is free
+        and was set to ``q0``'s q1, or 0. Closed form only.
     error : ndarray, shape (..., k)
         Distance (m) from the tool point at each ``q`` (by :func:`fk`) to the target position.
     orientation_error : ndarray, shape (..., k), or None
         For pose targets, the angle (rad) between the tool frame at each ``q`` and the target.
+    distance : ndarray, shape (...,), or None
+        Closed form: distance (m) from the target to the reachable workspace (0 if reachable).
     method : str
         "analytic" or "numeric".
     target : ndarray, shape (..., 3) or (..., 4, 4)
@@ -118,6 +122,14 @@ class IKSolutions:
             p = tool_position(self._robot, self.q)
             self._cache["error"] = _readonly(np.linalg.norm(p - tp[..., None, :], axis=-1))
         return self._cache["error"]
+
+    @property
+    def distance(self):
+        """Closed form: distance (m) from each target to the reachable workspace, shape (...,), 0
+        when reachable (the number the ``reason`` quotes). Numeric: None (not known exactly)."""
+        if self._info["kind"] != "analytic":
+            return None
+        return _readonly(self._info["diag"]["distance"].reshape(self.batch_shape))
 
     @property
     def orientation_error(self):

@@ -32,9 +32,8 @@ import numpy as np
 from .forward import _chain
 
 BRANCHES = ("front-up", "front-down", "back-up", "back-down")
-# For each branch: front (+1) / back (-1), and sigma, the sign of sin(q3 + psi) about w2.
-_FRONT = np.array([1.0, 1.0, -1.0, -1.0])
-_SIGMA = np.array([-1.0, 1.0, 1.0, -1.0])
+# Branch k uses front (q1 = phi - eps, q2 = ... - gamma) or back (+), and sigma = sign of
+# sin(q3 + psi) about w2: front-up -1, front-down +1, back-up +1, back-down -1.
 
 _ANGLE_TOL = 1e-9   # axes perpendicular / parallel to within this (rad)
 _LENGTH_TOL = 1e-9  # axes meeting to within this fraction of the arm's size
@@ -354,7 +353,7 @@ def _special(g, idx, a, b, zeta, rho2, R2, diag):
     diag["stretched"][idx] = stretched
     diag["folded"][idx] = folded
     diag["cylinder"][idx] = cylinder
-    diag["boundary"][idx] = stretched | folded | cylinder
+    diag["boundary"][idx] = (stretched | folded | cylinder) & reach
     diag["waist_axis"][idx] = nr <= tol
     diag["shoulder_free"][idx] = nr * nr + nz * nz - h2 <= tol * tol
     diag["beyond"][idx] = np.where(reach, 0, beyond)
