@@ -16,7 +16,7 @@ import sys
 from ._common import UsageError
 
 # Order is the order shown in --help.
-COMMANDS = ["analyze", "robot", "fk", "ik", "traj", "init"]
+COMMANDS = ["analyze", "robot", "fk", "ik", "traj", "dynamics", "torques", "simulate", "urdf", "init"]
 
 
 class _Parser(argparse.ArgumentParser):
