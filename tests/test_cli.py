@@ -208,6 +208,23 @@ def test_ik_one_branch(capsys):
                           "front-up, front-down, back-up, back-down")
 
 
+def test_ik_respects_joint_limits(capsys, tmp_path):
+    limits = np.array([(-3.0, 3.0), (-2.0, 0.0), (-3.0, 3.0)])
+    p = save_robot(kd.rrr(limits=limits.tolist()), tmp_path / "limited.toml")
+    data = cli_json(capsys, "ik", *START, "--robot", p)
+    for s in data["solutions"]:
+        q = np.array(s["q"])
+        inside = bool(np.all((q >= limits[:, 0]) & (q <= limits[:, 1])))
+        assert s["within_limits"] == inside and s["valid"] == inside
+        assert np.linalg.norm(hand_closed_form(q) - START) < 1e-9  # still solutions of the geometry
+    assert [s["branch"] for s in data["solutions"] if s["valid"]] == ["front-up"]  # q2 = -0.154
+    code, out, err = cli(capsys, "ik", *START, "--robot", p)
+    assert code == 0 and out.count("no (limits)") == 3
+    # the only branch asked for is outside the limits: computed, but impossible
+    code, out, err = cli(capsys, "ik", *START, "--robot", p, "--branch", "back-up")
+    assert code == 1 and "0 valid solutions" in out and err == ""
+
+
 def test_ik_unreachable_exits_1_with_the_reason(capsys):
     code, out, err = cli(capsys, "ik", "10", "0", "0")
     assert code == 1 and err == ""
@@ -229,8 +246,8 @@ def test_ik_special_cases(capsys):
 
 
 @pytest.mark.parametrize("argv, fragments", [
-    (["ik", "1", "2"], ["expected 3 coordinates X Y Z, got 2"]),
-    (["ik", "1", "2", "3", "4"], ["expected 3 coordinates X Y Z, got 4"]),
+    (["ik", "1", "2"], ["the following arguments are required: Z"]),
+    (["ik", "1", "2", "3", "4"], ["unrecognized arguments: 4"]),
     (["ik"], ["required"]),
     (["ik", "1", "2", "nan"], ["finite"]),
     (["ik", "1", "two", "3"], ["invalid float value: 'two'"]),

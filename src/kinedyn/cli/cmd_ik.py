@@ -10,12 +10,13 @@ from .cmd_fk import allow_negative_numbers, load_robot_warn
 
 def add_parser(subparsers) -> None:
     p = subparsers.add_parser(
-        "ik", help="inverse kinematics: every joint solution reaching the point X Y Z",
+        "ik", help="inverse kinematics: every joint solution reaching a point",
         description="Inverse kinematics for a tool position: every solution, labelled by branch, "
                     "each checked by forward kinematics (the residual is the distance from the "
                     "target, m). Exit code 1 when the point cannot be reached.")
-    p.add_argument("xyz", metavar="X Y Z", nargs="+", type=float,
-                   help="target position of the tool point, m (world frame)")
+    for axis in "xyz":
+        p.add_argument(axis, metavar=axis.upper(), type=float,
+                       help=f"{axis} of the target position of the tool point, m (world frame)")
     add_robot_option(p)
     p.add_argument("--branch", metavar="LABEL", help="print only this branch, e.g. front-up")
     p.add_argument("--deg", action="store_true", help="print revolute joint angles in degrees")
@@ -37,11 +38,9 @@ def run(args) -> int:
     from ..report.study import ik_table
 
     robot = load_robot_warn(args)
-    if len(args.xyz) != 3:
-        raise UsageError(f"expected 3 coordinates X Y Z, got {len(args.xyz)}")
-    target = np.array(args.xyz, dtype=float)
+    target = np.array([args.x, args.y, args.z], dtype=float)
     if not np.all(np.isfinite(target)):
-        raise UsageError(f"X Y Z must be finite numbers, got {' '.join(map(str, args.xyz))}")
+        raise UsageError(f"X Y Z must be finite numbers, got {args.x} {args.y} {args.z}")
     table = ik_table(robot, target)
     rows = table["solutions"]
     if args.branch is not None:
@@ -80,7 +79,8 @@ def run(args) -> int:
             q = np.where(robot.revolute, np.degrees(q), q)
         cells = [_fmt(v) if math.isfinite(v) else "-" for v in q]
         res = "-" if r["residual"] is None else f"{r['residual']:.2e}"
-        body.append([r["branch"], *cells, "yes" if r["valid"] else "no", res])
+        valid = "yes" if r["valid"] else ("no" if r["within_limits"] else "no (limits)")
+        body.append([r["branch"], *cells, valid, res])
     widths = [max(len(c[k]) for c in (head_cells, *body)) for k in range(len(head_cells))]
     for cells in (head_cells, *body):
         lines.append("  " + "  ".join(c.ljust(w) if k in (0, len(cells) - 1) else c.rjust(w)

@@ -74,21 +74,31 @@ def report_cramer_theta2(target, lengths=REPORT_LENGTHS) -> dict:
 def ik_table(robot, target) -> dict:
     """Every IK solution for one target, with an independent FK check of each.
 
+    When the robot has joint limits, a solution outside them is not valid (its angles are first
+    moved by +-2 pi where that brings them inside, see :meth:`IKSolutions.within_limits`).
+
     Returns a dict with ``target``, ``reachable``, ``reason``, ``method``, ``boundary``,
-    ``waist_axis`` and ``solutions``: a list of dicts ``branch``, ``q`` (n,), ``valid`` and
-    ``residual`` (m, the distance from FK of ``q`` to the target; None when ``q`` is not finite).
+    ``waist_axis`` and ``solutions``: a list of dicts ``branch``, ``q`` (n,), ``valid``,
+    ``within_limits`` and ``residual`` (m, the distance from FK of ``q`` to the target; None when
+    ``q`` is not finite).
     """
     from ..kinematics import fk, ik
 
     target = np.asarray(target, dtype=float)
     sol = ik(robot, target)
+    geometric = np.asarray(sol.valid, dtype=bool)
+    if np.all(np.isinf(robot.joint_limits)):
+        inside = np.ones(len(geometric), dtype=bool)
+    else:
+        sol = sol.within_limits()
+        inside = np.asarray(sol.valid, dtype=bool) | ~geometric
     q = np.asarray(sol.q, dtype=float)
     valid = np.asarray(sol.valid, dtype=bool)
     finite = np.all(np.isfinite(q), axis=-1)
     residual = np.full(len(q), np.nan)
     if finite.any():
         residual[finite] = np.linalg.norm(fk(robot, q[finite])[..., :3, 3] - target, axis=-1)
-    rows = [{"branch": str(label), "q": q[k], "valid": bool(valid[k]),
+    rows = [{"branch": str(label), "q": q[k], "valid": bool(valid[k]), "within_limits": bool(inside[k]),
              "residual": float(residual[k]) if finite[k] else None}
             for k, label in enumerate(sol.branches)]
     return {"target": target, "reachable": bool(np.all(sol.reachable)), "reason": str(sol.reason),
