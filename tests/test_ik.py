@@ -91,7 +91,7 @@ def test_round_trip_100k_random_joint_vectors_on_random_family_arms():
         robot = family_arm(rng, convention)
         q = rng.uniform(-PI, PI, (12_500, 3))
         p = kd.fk(robot, q)[:, :3, 3]
-        sol = kd.ik(robot, p)
+        sol = kd.ik(robot, p, q0=q)
         assert sol.method == "analytic"
         assert sol.q.shape == (12_500, 4, 3) and sol.branches == BRANCHES
         assert np.all(sol.reachable), "targets made by FK must be reachable"
@@ -495,7 +495,7 @@ def test_property_round_trip(q, arm, single):
     rng = np.random.default_rng(1000 + arm[1])
     robot = family_arm(rng, arm[0])
     target = kd.fk(robot, q)[:3, 3]
-    sol = kd.ik(robot, target if single else target[None])
+    sol = kd.ik(robot, target if single else target[None], q0=q)
     qs, err = (sol.q, sol.error) if single else (sol.q[0], sol.error[0])
     assert np.all(sol.reachable) and np.all(sol.valid)
     assert np.max(err) <= 1e-9 * reach_scale(robot)
@@ -508,7 +508,7 @@ def test_property_round_trip(q, arm, single):
 def test_property_report_arm_lengths(L1, L2, L3, q):
     robot = kd.rrr(L1, L2, L3)
     target = kd.fk(robot, q)[:3, 3]
-    sol = kd.ik(robot, target)
+    sol = kd.ik(robot, target, q0=q)        # q0 fills q1 (and q2) where they are free
     assert sol.reachable and sol.valid.all()
     assert np.max(sol.error) <= 1e-9 * (L1 + L2 + L3)
     assert np.max(wrapped(sol.q - np.asarray(q)), -1).min() < 1e-4
