@@ -271,6 +271,7 @@ def test_init_writes_the_template_and_refuses_to_overwrite(capsys, tmp_path):
     assert sorted(x.name for x in tmp_path.iterdir()) == ["my_arm.toml"]  # no temporary left
     assert_one_line_error(*cli(capsys, "init", tmp_path / "nowhere" / "a.toml"), "does not exist")
     assert not (tmp_path / "nowhere").exists()
+    assert_one_line_error(*cli(capsys, "init", tmp_path, "--force"), f"{tmp_path} is a folder")
 
 
 # -- kinedyn analyze ---------------------------------------------------------------------------------
