@@ -224,13 +224,17 @@ class PiecewiseTrajectory(Trajectory):
         c0 = self.pieces
         c1 = _deriv(c0)
         c2 = _deriv(c1)
+        # evaluated joint-major, (n, N), where numpy's loops run over long contiguous rows;
+        # returned as (N, n) views
         if m == 1:
-            tcol = tau[:, None]
-            q, qd, qdd = _horner(c0[0], tcol), _horner(c1[0], tcol), _horner(c2[0], tcol)
+            q, qd, qdd = (_horner(c[0][:, None, :], tau).T for c in (c0, c1, c2))
         else:
             idx = np.searchsorted(self.breakpoints[1:-1], tau, side="right")
-            tcol = (tau - self.breakpoints[idx])[:, None]
-            q, qd, qdd = (_gathered_horner(c, idx, tcol) for c in (c0, c1, c2))
+            loc = tau - self.breakpoints.take(idx)
+            # gather each coefficient once; the derivatives reuse them (k c_k, k (k-1) c_k)
+            ct = np.ascontiguousarray(np.moveaxis(c0, 0, -1))  # (n, d+1, m)
+            G = [np.take(ct[:, k, :], idx, axis=1) for k in range(ct.shape[1])]
+            q, qd, qdd = (_horner_scaled(G, loc, order).T for order in (0, 1, 2))
         outside = (t < 0.0) | (t > T)
         if outside.any():
             qd[outside] = 0.0
@@ -293,12 +297,16 @@ class PiecewiseTrajectory(Trajectory):
         return self.peaks(2)[0]
 
 
-def _gathered_horner(c: np.ndarray, idx: np.ndarray, tcol: np.ndarray) -> np.ndarray:
-    d = c.shape[-1] - 1
-    out = c[idx, :, d].copy()
-    for k in range(d - 1, -1, -1):
-        out *= tcol
-        out += c[idx, :, k]
+def _horner_scaled(G, loc, order):
+    """sum_k k!/(k-order)! G[k] loc^(k-order), by Horner, for gathered coefficient rows G."""
+    d = len(G) - 1
+    if order > d:
+        return np.zeros_like(G[0])
+    f = [math.perm(k, order) for k in range(d + 1)]
+    out = G[d] * f[d] if f[d] != 1 else G[d].copy()
+    for k in range(d - 1, order - 1, -1):
+        out *= loc
+        out += G[k] if f[k] == 1 else G[k] * f[k]
     return out
 
 

@@ -267,16 +267,49 @@ class CartesianTrajectory(Trajectory):
         return self.peaks(2)[0]
 
 
-def joint_rates(robot, q, pd, pdd, tol: float = 1e-9):
-    """Joint velocities and accelerations (N, n) that give the hand velocity and acceleration
-    pd, pdd (N, 3), from the translational Jacobian rows and their time derivative (n = 3)."""
-    from ..kinematics import jacobian
+def _cross(a, b):
+    """Cross product of (3, N) arrays (much faster than np.cross for this layout)."""
+    return np.stack([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
 
-    Jv = jacobian(robot, q)[:, :3, :]
-    qd = np.linalg.solve(Jv, pd[..., None])[..., 0]
-    acc = pdd - np.einsum("nij,nj->ni", jacobian_dot(robot, q, qd)[:, :3, :], qd)
-    qdd = np.linalg.solve(Jv, acc[..., None])[..., 0]
-    return qd, qdd
+
+def _solve3(c, b):
+    """Solve [c0 c1 c2] x = b for (3, N) columns c[k] and right-hand sides b (3, N)."""
+    r0, r1, r2 = _cross(c[1], c[2]), _cross(c[2], c[0]), _cross(c[0], c[1])
+    det = np.einsum("in,in->n", c[0], r0)
+    return np.stack([np.einsum("in,in->n", r, b) for r in (r0, r1, r2)]) / det
+
+
+def joint_rates(robot, q, pd, pdd):
+    """Joint velocities and accelerations (N, 3) that give the hand velocity and acceleration
+    pd, pdd (N, 3): ``J_v qd = pd`` and ``J_v qdd = pdd - Jdot_v qd`` (3-joint arm), with
+    ``Jdot_v qd`` analytic (see :func:`jacobian_dot`)."""
+    from ..kinematics import fk_frames
+
+    n = robot.dof
+    F = fk_frames(robot, q)
+    k = np.arange(n) + (1 if robot.convention == "mdh" else 0)
+    Fk = F[:, k]
+    z = np.moveaxis(Fk[..., :3, 2], 0, -1)  # (n, 3, N)
+    o = np.moveaxis(Fk[..., :3, 3], 0, -1)
+    p = F[:, -1, :3, 3].T
+    rev = robot.revolute
+    cols = [(_cross(z[i], p - o[i]) if rev[i] else z[i]) for i in range(n)]
+    qd = _solve3(cols, pd.T)  # (3, N)
+    pdot = sum(cols[i] * qd[i] for i in range(n))
+    acc = pdd.T.copy()
+    w = np.zeros_like(p)
+    for i in range(n):
+        zd = _cross(w, z[i])
+        if rev[i]:
+            od = np.zeros_like(p)
+            for j in range(i):
+                od += (_cross(z[j], o[i] - o[j]) if rev[j] else z[j]) * qd[j]
+            acc -= (_cross(zd, p - o[i]) + _cross(z[i], pdot - od)) * qd[i]
+            w = w + z[i] * qd[i]
+        else:
+            acc -= zd * qd[i]
+    qdd = _solve3(cols, acc)
+    return qd.T, qdd.T
 
 
 def _fmt(p) -> str:
