@@ -322,7 +322,8 @@ def rnea(robot, q, qd, qdd, gravity=None, f_tip=None):
             out[s:e, i] = tau[i]
     if np.any(model.rotor):
         out += model.rotor * qdd2
-    out += joint_friction(model, qd2)
+    if np.any(model.viscous) or np.any(model.coulomb):
+        out += joint_friction(model, qd2)
     return out.reshape(batch + (n,))
 
 
