@@ -1,6 +1,18 @@
-"""Dynamics: inverse dynamics (RNEA), M(q), C(q, qd), g(q), energies, forward dynamics."""
+"""Dynamics: inverse dynamics (RNEA), M(q), C(q, qd), g(q), energies, forward dynamics and
+simulation. scipy is imported only when :func:`simulate` runs."""
 
-from .forward import SingularMassMatrixError, forward_dynamics
+from .forward import (
+    PD,
+    ComputedTorque,
+    Controller,
+    GravityCompensation,
+    SimulationError,
+    SimulationResult,
+    SingularMassMatrixError,
+    ZeroTorque,
+    forward_dynamics,
+    simulate,
+)
 from .rnea import inverse_dynamics, rnea
 from .terms import (
     coriolis_matrix,
@@ -11,6 +23,7 @@ from .terms import (
     torque_components,
 )
 
-__all__ = ["SingularMassMatrixError", "coriolis_matrix", "forward_dynamics", "gravity_torque",
-           "inverse_dynamics", "kinetic_energy", "mass_matrix", "potential_energy", "rnea",
-           "torque_components"]
+__all__ = ["PD", "ComputedTorque", "Controller", "GravityCompensation", "SimulationError",
+           "SimulationResult", "SingularMassMatrixError", "ZeroTorque", "coriolis_matrix",
+           "forward_dynamics", "gravity_torque", "inverse_dynamics", "kinetic_energy", "mass_matrix",
+           "potential_energy", "rnea", "simulate", "torque_components"]
