@@ -452,10 +452,11 @@ def _ik_numeric(robot, arr, pose, batch, q0, tol, max_iter, n_starts, seed):
         tp, tR = T[:, :3, 3], T[:, :3, :3]
     else:
         tp, tR = arr.reshape(B, 3), None
-    starts = np.broadcast_to(_nu.starts_for(robot, n_starts, int(seed), L), (B, n_starts, n)).copy()
+    first, restarts = _nu.starts_for(robot, n_starts, int(seed), L)
+    starts = np.broadcast_to(first, (B, n_starts, n)).copy()
     if q0 is not None:
         starts[:, 0] = np.broadcast_to(q0, batch + (n,)).reshape(B, n)
-    qs, conv, perr, oerr, _ = _nu.solve(robot, tp, tR, starts, tol, max_iter)
+    qs, conv, perr, oerr, _ = _nu.solve(robot, tp, tR, starts, tol, max_iter, restarts)
     cost = perr / L + (0.0 if oerr is None else oerr)
     order, kept, count = _nu.distinct(qs, conv, cost, robot.revolute, L)
     k = max(1, int(count.max()) if count.size else 1)
@@ -555,9 +556,10 @@ def _numeric_reasons(info, N) -> np.ndarray:
     if info["best_oerr"] is not None:
         res = np.char.add(np.char.add(np.char.add(res, ", orientation "), _fmt(info["best_oerr"][idx])),
                           " rad")
-    msg = np.char.add(f"no solution found from {info['n_starts']} starts in {info['max_iter']} "
-                      "iterations each: ", res)
-    msg = np.char.add(msg, "; the target may be out of reach")
+    msg = np.char.add(f"no solution found within tol = {info['tol']:.3g} m from {info['n_starts']} starts "
+                      f"x {info['max_iter']} iterations: ", res)
+    msg = np.char.add(msg, "; the target is out of reach, or near a singular configuration (try a larger "
+                      "max_iter or n_starts, or a looser tol)")
     if "beyond_reach" in info:
         beyond = info["beyond_reach"][idx]
         far = np.char.add(np.char.add(np.char.add(np.char.add(

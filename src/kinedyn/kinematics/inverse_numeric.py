@@ -14,8 +14,13 @@ DEDUPE = 1e-6  # solutions closer than this (rad, or fraction of the arm's size)
 
 
 def arm_size(robot) -> float:
-    """A length (m) that sets the arm's scale: its reach bound, or 1 m for an arm with none."""
+    """A length (m) that sets the arm's scale: the reach of its fixed lengths plus each prismatic
+    joint's travel (its limit span, or 1 m when it has no limits); 1 m if that is zero."""
     r = robot.reach
+    lim = robot.joint_limits
+    for i in np.flatnonzero(~robot.revolute):
+        span = lim[i, 1] - lim[i, 0]
+        r += span if np.isfinite(span) else 1.0
     return r if r > 0 else 1.0
 
 
@@ -78,23 +83,33 @@ def _residual(target_p, target_R, pos, rot, L):
     return np.concatenate([ep / L, eo], -1), perr, oerr
 
 
-def starts_for(robot, n_starts: int, seed: int, L: float) -> np.ndarray:
-    """Deterministic start configurations (n_starts, n): uniform within the joint limits, or over
-    (-pi, pi] (revolute) / [-L, L] (prismatic) where a joint has none."""
+def starts_for(robot, n_starts: int, seed: int, L: float, n_restarts: int = 8):
+    """Deterministic start configurations (n_starts, n) and restarts (n_starts, n_restarts, n):
+    uniform within the joint limits, or over (-pi, pi] (revolute) / [-L, L] (prismatic) where a
+    joint has none."""
     rng = np.random.default_rng(seed)
     lim = robot.joint_limits
     lo = np.where(np.isfinite(lim[:, 0]), lim[:, 0], np.where(robot.revolute, -math.pi, -L))
     hi = np.where(np.isfinite(lim[:, 1]), lim[:, 1], np.where(robot.revolute, math.pi, L))
-    return lo + (hi - lo) * rng.uniform(size=(n_starts, robot.dof))
+    u = rng.uniform(size=(n_starts, 1 + n_restarts, robot.dof))
+    q = lo + (hi - lo) * u
+    return q[:, 0], q[:, 1:]
 
 
-def solve(robot, target_p, target_R, starts, tol: float, max_iter: int):
+def solve(robot, target_p, target_R, starts, tol: float, max_iter: int, restarts=None):
     """Run LM from every start for every target.
+
+    A start that stalls (8 iterations in a row that are rejected or gain less than 1 %, typically
+    in the valley of a near-singular fold) is restarted from the next configuration of its slot's
+    ``restarts`` row, within the same iteration budget; the best point seen is kept.
 
     Parameters
     ----------
     target_p : (B, 3) ; target_R : (B, 3, 3) or None
     starts : (B, S, n)
+    restarts : (S, R, n) or None
+        Restart configurations per start slot (the same for every target, so a batch gives the
+        same answers as one target at a time).
 
     Returns
     -------
@@ -112,19 +127,13 @@ def solve(robot, target_p, target_R, starts, tol: float, max_iter: int):
     tR = None if target_R is None else np.repeat(target_R, S, axis=0)
     rowscale = np.concatenate([np.full(3, 1.0 / L), np.ones(3)]) if pose else np.full(3, 1.0 / L)
     ang_tol = tol / L
+    slot = np.arange(M) % S
 
     def evaluate(qs, idx):
         pos, rot, J = _evaluate(robot, qs, pose)
         e, perr, oerr = _residual(tp[idx], None if tR is None else tR[idx], pos, rot, L)
         Jw = J * rowscale[:, None] * colscale
-        return e, perr, oerr, Jw
-
-    idx = np.arange(M)
-    e, perr, oerr, Jw = evaluate(q, idx)
-    cost = np.einsum("ij,ij->i", e, e)
-    lam = np.full(M, 1e-2)
-    perr_all = perr.copy()
-    oerr_all = None if oerr is None else oerr.copy()
+        return e, np.einsum("ij,ij->i", e, e), perr, oerr, Jw
 
     def done(perr, oerr):
         ok = perr <= tol
@@ -132,45 +141,63 @@ def solve(robot, target_p, target_R, starts, tol: float, max_iter: int):
             ok &= oerr <= ang_tol
         return ok
 
+    idx = np.arange(M)
+    e, cost, perr, oerr, Jw = evaluate(q, idx)
+    best_q, best_cost, best_perr = q.copy(), cost.copy(), perr.copy()
+    best_oerr = None if oerr is None else oerr.copy()
     conv = done(perr, oerr)
-    active = ~conv
     # Active-set arrays: only problems still iterating are carried along.
-    a_idx = idx[active]
-    ae, aJ, acost, alam = e[active], Jw[active], cost[active], lam[active]
+    act = ~conv
+    a_idx, ae, aJ, acost = idx[act], e[act], Jw[act], cost[act]
+    aq = q[act]
+    alam = np.full(a_idx.size, 1e-2)
+    astall = np.zeros(a_idx.size, np.int64)
+    arest = np.zeros(a_idx.size, np.int64)
     eye = np.eye(n)
     it = 0
     for it in range(1, max_iter + 1):  # noqa: B007 (the count is returned)
         if a_idx.size == 0:
             break
-        JT = np.swapaxes(aJ, -1, -2)
-        A = JT @ aJ
+        A = np.swapaxes(aJ, -1, -2) @ aJ
         g = np.einsum("mji,mj->mi", aJ, ae)
         A += alam[:, None, None] * eye
         step = np.linalg.solve(A, g[..., None])[..., 0]
         big = np.max(np.abs(step), axis=-1)
         step *= np.minimum(1.0, 1.0 / np.maximum(big, 1e-300))[:, None]   # at most 1 rad per step
-        qc = q[a_idx] + step * colscale
-        ce, cperr, coerr, cJ = evaluate(qc, a_idx)
-        ccost = np.einsum("ij,ij->i", ce, ce)
+        qc = aq + step * colscale
+        ce, ccost, cperr, coerr, cJ = evaluate(qc, a_idx)
         acc = ccost < acost
         # Accept: move, relax the damping; reject: stay, stiffen it.
-        acc_idx = a_idx[acc]
-        q[acc_idx] = qc[acc]
-        perr_all[acc_idx] = cperr[acc]
-        if oerr_all is not None:
-            oerr_all[acc_idx] = coerr[acc]
+        astall = np.where(acc & (ccost < 0.99 * acost), 0, astall + 1)
+        aq = np.where(acc[:, None], qc, aq)
         ae = np.where(acc[:, None], ce, ae)
         aJ = np.where(acc[:, None, None], cJ, aJ)
         acost = np.where(acc, ccost, acost)
-        alam = np.where(acc, np.maximum(alam * 0.3, 1e-12), alam * 5.0)
-        now = done(perr_all[a_idx], None if oerr_all is None else oerr_all[a_idx])
-        conv[a_idx] = now
-        keep = ~now & (alam < 1e12)
-        a_idx, ae, aJ, acost, alam = a_idx[keep], ae[keep], aJ[keep], acost[keep], alam[keep]
-    qr = q.reshape(B, S, n)
+        alam = np.where(acc, np.maximum(alam * 0.1, 1e-15), alam * 10.0)
+        better = acc & (ccost < best_cost[a_idx])
+        bi = a_idx[better]
+        best_q[bi], best_cost[bi], best_perr[bi] = qc[better], ccost[better], cperr[better]
+        if best_oerr is not None:
+            best_oerr[bi] = coerr[better]
+        now = acc & done(cperr, coerr)
+        conv[a_idx[now]] = True
+        stuck = ~now & ((astall >= 8) | (alam >= 1e12))
+        if restarts is not None and np.any(stuck):
+            R = restarts.shape[1]
+            si = np.flatnonzero(stuck)
+            fresh = restarts[slot[a_idx[si]], arest[si] % R]
+            arest[si] += 1
+            fe, fcost, _, _, fJ = evaluate(fresh, a_idx[si])
+            aq[si], ae[si], aJ[si], acost[si] = fresh, fe, fJ, fcost
+            alam[si], astall[si] = 1e-2, 0
+            stuck[:] = False
+        keep = ~now & ~stuck
+        a_idx, aq, ae, aJ, acost = a_idx[keep], aq[keep], ae[keep], aJ[keep], acost[keep]
+        alam, astall, arest = alam[keep], astall[keep], arest[keep]
+    qr = best_q.reshape(B, S, n)
     wrap_revolute(qr, rev)
-    return (qr, conv.reshape(B, S), perr_all.reshape(B, S),
-            None if oerr_all is None else oerr_all.reshape(B, S), it)
+    return (qr, conv.reshape(B, S), best_perr.reshape(B, S),
+            None if best_oerr is None else best_oerr.reshape(B, S), it)
 
 
 def wrap_revolute(q: np.ndarray, revolute: np.ndarray) -> np.ndarray:

@@ -1,0 +1,223 @@
+"""Numeric IK (multi-start Levenberg-Marquardt): 6-D poses on random 6R arms and the PUMA 560,
+position targets on redundant and prismatic arms, honest failures, agreement with the closed form."""
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from robots import random_robot
+
+import kinedyn as kd
+from kinedyn import Frame, Link, Robot
+from kinedyn.kinematics import singular_values
+from kinedyn.kinematics.inverse_numeric import rotation_vector
+
+PI = math.pi
+
+
+def wrapped(d):
+    return np.abs((np.asarray(d) + PI) % (2 * PI) - PI)
+
+
+def rotation_angle(Ra, Rb):
+    """Angle (rad) between rotations from the chord |Ra - Rb|_F = 2 sqrt(2) sin(angle / 2)
+    (independent of the solver's log map, accurate for small angles)."""
+    chord = np.linalg.norm(Ra - Rb, axis=(-2, -1))
+    return 2 * np.arcsin(np.clip(chord / (2 * math.sqrt(2)), 0, 1))
+
+
+def check_pose_solutions(robot, sol, T):
+    """Every valid slot reaches the pose to 1e-9 (of the arm's size; rad), checked with fk."""
+    size = robot.reach
+    Ts = kd.fk(robot, sol.q)
+    perr = np.linalg.norm(Ts[..., :3, 3] - T[..., None, :3, 3], axis=-1)
+    oerr = rotation_angle(Ts[..., :3, :3], T[..., None, :3, :3])
+    assert np.all(perr[sol.valid] <= 1e-9 * size)
+    assert np.all(oerr[sol.valid] <= 1e-9)
+    np.testing.assert_allclose(sol.error, perr, atol=1e-14)
+    np.testing.assert_allclose(sol.orientation_error, oerr, atol=1e-7)
+    # valid slots are distinct solutions
+    for idx in np.ndindex(sol.valid.shape[:-1]):
+        qs = sol.q[idx][sol.valid[idx]]
+        for i in range(len(qs)):
+            for j in range(i):
+                assert np.max(wrapped(qs[i] - qs[j])) > 1e-6
+
+
+def test_pose_targets_on_random_6r_arms():
+    rng = np.random.default_rng(42)
+    for convention in ("mdh", "dh"):
+        for _ in range(2):
+            robot = random_robot(rng, 6, convention, prismatic=False, inertia=False, base=True)
+            q = rng.uniform(-PI, PI, (12, 6))
+            T = kd.fk(robot, q)
+            sol = kd.ik(robot, T)
+            assert sol.method == "numeric" and sol.q.shape[:2] == (12, len(sol.branches))
+            assert np.all(sol.reachable) and np.all(sol.reason == "")
+            check_pose_solutions(robot, sol, T)
+
+
+def test_pose_targets_on_the_puma560():
+    robot = kd.puma560()
+    rng = np.random.default_rng(4)
+    q = rng.uniform(-PI, PI, (15, 6))
+    T = kd.fk(robot, q)
+    sol = kd.ik(robot, T)
+    assert np.all(sol.reachable)
+    check_pose_solutions(robot, sol, T)
+    # the PUMA has at most 8 pose solutions (2 shoulder x 2 elbow x 2 wrist)
+    assert sol.valid.sum(-1).max() <= 8
+    assert np.mean(sol.valid.sum(-1)) >= 5
+    # the wrist flip: (q4 + pi, -q5, q6 + pi) of a solution is one too; found ones pair up
+    one = kd.ik(robot, T[0], n_starts=48)
+    qs = [q for _, q in one.solutions]
+    assert len(qs) == 8
+    for qa in qs:
+        flip = qa + [0, 0, 0, PI, 0, PI]
+        flip[4] = -qa[4]
+        assert min(np.max(wrapped(flip - qb)) for qb in qs) < 1e-6
+
+
+def test_puma560_single_call_with_q0_finds_the_nearby_solution_first():
+    robot = kd.puma560()
+    q = np.array([0.3, 0.5, -0.4, 0.2, 0.6, -0.1])
+    sol = kd.ik(robot, kd.fk(robot, q), q0=q + 0.05)
+    assert sol.valid[0]
+    np.testing.assert_allclose(wrapped(sol.q[0] - q), 0, atol=1e-8)
+    near, ok = sol.nearest(q)
+    assert ok and np.allclose(wrapped(near - q), 0, atol=1e-8)
+    assert "solution 1" in str(sol) and "(pose)" in str(sol)
+
+
+def test_position_targets_on_a_4_joint_arm():
+    rng = np.random.default_rng(9)
+    robot = random_robot(rng, 4, "mdh", prismatic=False, inertia=False)
+    q = rng.uniform(-PI, PI, (20, 4))
+    p = kd.fk(robot, q)[:, :3, 3]
+    sol = kd.ik(robot, p)
+    assert sol.method == "numeric" and np.all(sol.reachable)
+    err = np.linalg.norm(kd.fk(robot, sol.q)[..., :3, 3] - p[:, None], axis=-1)
+    assert np.all(err[sol.valid] <= 1e-9 * robot.reach)
+    assert sol.orientation_error is None and sol.distance is None
+
+
+def test_position_targets_on_a_prismatic_arm():
+    rng = np.random.default_rng(10)
+    for convention in ("mdh", "dh"):
+        robot = random_robot(rng, 4, convention, prismatic=True, inertia=False)
+        assert not robot.revolute.all()
+        q = rng.uniform(-1, 1, (15, 4))
+        p = kd.fk(robot, q)[:, :3, 3]
+        sol = kd.ik(robot, p)
+        assert np.all(sol.reachable)
+        err = np.linalg.norm(kd.fk(robot, sol.q)[..., :3, 3] - p[:, None], axis=-1)
+        assert np.all(err[sol.valid] <= 1e-9 * robot.reach)
+        # prismatic joints are not wrapped
+        assert np.all(np.isfinite(sol.q))
+
+
+def test_cartesian_gantry_has_one_solution():
+    """Three orthogonal prismatic joints: the solution is unique and equals the target offsets."""
+    links = [Link(joint="prismatic"), Link(alpha=-PI / 2, theta=PI / 2, joint="prismatic"),
+             Link(alpha=-PI / 2, joint="prismatic")]
+    robot = Robot(links, tool=Frame.from_xyz_rpy([0.1, 0.0, 0.0]))
+    q = np.array([0.4, -1.3, 2.2])
+    J = kd.jacobian(robot, q)[:3]
+    np.testing.assert_allclose(np.abs(J.T @ J), np.eye(3), atol=1e-12)   # orthogonal axes
+    sol = kd.ik(robot, kd.fk(robot, q)[:3, 3])
+    assert sol.branches == ("solution 1",) and sol.valid.all()
+    np.testing.assert_allclose(sol.q[0], q, atol=1e-9)
+
+
+def test_unreachable_targets_are_reported_never_a_false_success():
+    robot = kd.puma560()
+    T = kd.fk(robot, np.zeros(6))
+    T[:3, 3] = [3.0, 0.0, 0.5]                          # beyond the arm's reach
+    sol = kd.ik(robot, T)
+    assert not sol.reachable and not sol.valid.any()
+    assert "no solution found" in sol.reason and "best position residual" in sol.reason
+    assert np.all(np.isfinite(sol.q)) and np.all(sol.error > 1.0)
+    # a position target beyond the sum of the link lengths: provably out of reach
+    arm = random_robot(np.random.default_rng(1), 4, prismatic=False, inertia=False)
+    far = arm.T_world_base[:3, 3] + [0.0, 0.0, arm.reach + 0.5]
+    sol = kd.ik(arm, far)
+    assert not sol.reachable and not sol.valid.any()
+    assert sol.reason.startswith("out of reach by at least 0.5 m")
+    # the folded hole of a family arm, solved numerically: not found, says so
+    sol = kd.ik(kd.rrr(1.0, 3.0, 2.0), [0.2, 0.1, 1.3], method="numeric")
+    assert not sol.reachable and not sol.valid.any() and "no solution found" in sol.reason
+    assert np.min(sol.error) > 0.5                      # 1 m - 0.37 m from the shoulder
+
+
+def test_numeric_matches_the_closed_form_on_a_family_arm():
+    robot = kd.rrr()
+    rng = np.random.default_rng(12)
+    q = rng.uniform(-PI, PI, (10, 3))
+    p = kd.fk(robot, q)[:, :3, 3]
+    closed = kd.ik(robot, p)
+    numeric = kd.ik(robot, p, method="numeric", n_starts=24)
+    assert closed.method == "analytic" and numeric.method == "numeric"
+    assert numeric.q.shape[-2] == 4 and np.all(numeric.valid.sum(-1) == 4)
+    for i in range(10):
+        for qn in numeric.q[i][numeric.valid[i]]:
+            assert np.min(np.max(wrapped(closed.q[i] - qn), -1)) < 1e-7
+
+
+def test_deterministic_and_batch_equals_loop():
+    rng = np.random.default_rng(13)
+    robot = random_robot(rng, 6, prismatic=False, inertia=False)
+    T = kd.fk(robot, rng.uniform(-PI, PI, (3, 6)))
+    a = kd.ik(robot, T, seed=5)
+    b = kd.ik(robot, T, seed=5)
+    np.testing.assert_array_equal(a.q, b.q)
+    for i in range(3):
+        one = kd.ik(robot, T[i], seed=5)
+        k = len(one.branches)
+        np.testing.assert_array_equal(one.q, a.q[i, :k])
+        np.testing.assert_array_equal(one.valid, a.valid[i, :k])
+        assert not a.valid[i, k:].any()
+
+
+def test_numeric_options_are_validated():
+    robot = kd.puma560()
+    T = kd.fk(robot, np.zeros(6))
+    for kw, match in (({"tol": -1.0}, "tol must be positive"), ({"max_iter": 0}, "max_iter must be"),
+                      ({"n_starts": 2.5}, "n_starts must be a positive integer"),
+                      ({"seed": "x"}, "seed must be an integer"),
+                      ({"branch": "front-up"}, "branch labels exist only")):
+        with pytest.raises(ValueError, match=match):
+            kd.ik(robot, T, **kw)
+    with pytest.raises(ValueError, match="rigid transform"):
+        kd.ik(robot, T * 2)
+
+
+def test_rotation_vector_against_the_trace_angle():
+    rng = np.random.default_rng(0)
+    axes = rng.normal(size=(500, 3))
+    axes /= np.linalg.norm(axes, axis=-1, keepdims=True)
+    angles = np.concatenate([rng.uniform(0, PI, 497), [0.0, PI - 1e-9, PI]])
+    K = np.zeros((500, 3, 3))
+    K[:, 0, 1], K[:, 0, 2], K[:, 1, 2] = -axes[:, 2], axes[:, 1], -axes[:, 0]
+    K -= np.swapaxes(K, -1, -2)
+    R = np.eye(3) + np.sin(angles)[:, None, None] * K + (1 - np.cos(angles))[:, None, None] * K @ K
+    v = rotation_vector(R)
+    np.testing.assert_allclose(np.linalg.norm(v, axis=-1), angles, atol=1e-8)
+    ok = angles < PI - 1e-6                                # at pi the axis sign is a free choice
+    np.testing.assert_allclose(v[ok], axes[ok] * angles[ok, None], atol=1e-8)
+
+
+@settings(max_examples=25, deadline=None)
+@given(st.integers(0, 10_000))
+def test_property_pose_round_trip_on_the_puma(seed):
+    rng = np.random.default_rng(seed)
+    robot = kd.puma560()
+    q = rng.uniform(-PI, PI, 6)
+    T = kd.fk(robot, q)
+    sol = kd.ik(robot, T, n_starts=8, q0=q + rng.normal(scale=0.1, size=6))
+    if not sol.reachable:
+        # only allowed next to a singularity, and then the best attempt must be close
+        assert singular_values(robot, q)[-1] < 1e-4
+        assert np.min(sol.error) < 1e-6 and "near a singular configuration" in sol.reason
+    check_pose_solutions(robot, sol, T)
