@@ -259,7 +259,7 @@ class IKSolutions:
         lines = [head, "  " + "  ".join(cols)]
         err = self.error
         for i, lab in enumerate(self.branches):
-            row = [f"{lab:<{width}}"] + [f"{x:>9.4f}" for x in self.q[i]] + \
+            row = [f"{lab:<{width}}"] + [f"{round(float(x), 4) + 0.0:>9.4f}" for x in self.q[i]] + \
                   [f"{err[i]:>10.2e}", "yes" if self.valid[i] else "no"]
             lines.append("  " + "  ".join(row))
         lines.append("  joint units: rad" + ("" if np.all(self._robot.revolute) else " (m for prismatic)"))
