@@ -1,0 +1,188 @@
+"""What the figures draw, as plain arrays (numpy only): the arm's polyline, joints, tool, limits.
+
+Shared by the matplotlib and plotly code so both draw the same arm the same way.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..kinematics._input import joint_array, point_array
+from ..kinematics.forward import fk_frames
+
+
+@dataclass(frozen=True)
+class ArmGeometry:
+    """The arm at K configurations.
+
+    Attributes
+    ----------
+    frames : ndarray, shape (K, n + 2, 4, 4)
+        World poses of base, joint frames and tool (``fk_frames``).
+    points : ndarray, shape (K, P, 3)
+        The arm's polyline: base origin, then for each link the corner where its DH offsets
+        meet, then the next frame origin, ending at the tool point (m).
+    groups : tuple of (link, start, stop)
+        Runs of the polyline drawn in one colour: points ``start .. stop`` (inclusive) belong to
+        link ``link`` (1-based, the link that moves with that joint; 0 = the fixed base).
+    joints : ndarray, shape (K, n, 3)
+        A point on each joint's axis (MDH: frame i's origin; standard DH: frame i-1's origin).
+    axes : ndarray, shape (K, n, 3)
+        Unit direction of each joint's axis.
+    tool : ndarray, shape (K, 3)
+    base : ndarray, shape (3,)
+    """
+
+    frames: np.ndarray
+    points: np.ndarray
+    groups: tuple
+    joints: np.ndarray
+    axes: np.ndarray
+    tool: np.ndarray
+    base: np.ndarray
+
+    @property
+    def count(self) -> int:
+        return self.frames.shape[0]
+
+
+def arm_geometry(robot, q, name: str = "q") -> ArmGeometry:
+    """The arm's drawing geometry for q of shape (n,) or (K, n) (rad / m)."""
+    q = joint_array(robot, q, name)
+    if q.ndim > 2:
+        raise ValueError(f"{name} must have shape (n,) or (K, n), got shape {q.shape}")
+    q = q.reshape(-1, robot.dof)
+    F = fk_frames(robot, q)
+    o = F[..., :3, 3]
+    x = F[..., :3, 0]
+    n = robot.dof
+    pts = [o[:, 0]]
+    seg = []  # link index of each segment between consecutive points
+    if robot.convention == "mdh":
+        # Row k+1: Rx(alpha_k) Tx(a_k) Rz(theta) Tz(d): a_k along frame k's x (rigid with link k),
+        # then d along the new joint axis (belongs to link k+1).
+        for k in range(n):
+            pts.append(o[:, k] + robot.links[k].a * x[:, k])
+            seg.append(k)
+            pts.append(o[:, k + 1])
+            seg.append(k + 1)
+        joints, axes = o[:, 1:n + 1], F[:, 1:n + 1, :3, 2]
+    else:
+        # Row i: Rz(theta) Tz(d) Tx(a) Rx(alpha): d along joint i's axis, a along frame i's x;
+        # both belong to link i.
+        for i in range(1, n + 1):
+            pts.append(o[:, i] - robot.links[i - 1].a * x[:, i])
+            seg.append(i)
+            pts.append(o[:, i])
+            seg.append(i)
+        joints, axes = o[:, 0:n], F[:, 0:n, :3, 2]
+    pts.append(o[:, n + 1])
+    seg.append(n)
+    groups = []
+    start = 0
+    for j in range(1, len(seg) + 1):
+        if j == len(seg) or seg[j] != seg[start]:
+            groups.append((seg[start], start, j))
+            start = j
+    return ArmGeometry(frames=F, points=np.stack(pts, axis=1), groups=tuple(groups),
+                       joints=joints, axes=axes, tool=o[:, n + 1], base=o[0, 0].copy())
+
+
+def cube_limits(*point_sets, pad: float = 0.06):
+    """Equal-range x, y, z limits (three (lo, hi) pairs) around every point given.
+
+    Each set is an array of shape (..., 3); None entries are ignored.
+    """
+    pts = np.concatenate([np.asarray(p, dtype=float).reshape(-1, 3) for p in point_sets
+                          if p is not None])
+    lo, hi = pts.min(axis=0), pts.max(axis=0)
+    centre = (lo + hi) / 2
+    half = float((hi - lo).max()) / 2
+    half = (half if half > 0 else 1.0) * (1 + pad)
+    return tuple((float(c - half), float(c + half)) for c in centre)
+
+
+def time_array(t, name: str = "t", n_samples: int | None = None) -> np.ndarray:
+    """``t`` as a 1-D finite, strictly increasing float array (s)."""
+    try:
+        arr = np.asarray(t, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be a 1-D array of times in s, got {t!r}") from None
+    if arr.ndim != 1:
+        raise ValueError(f"{name} must be a 1-D array of times in s, got shape {arr.shape}")
+    if n_samples is not None and arr.shape[0] != n_samples:
+        raise ValueError(f"{name} must have one time per sample ({n_samples}), got {arr.shape[0]}")
+    if arr.shape[0] < 1:
+        raise ValueError(f"{name} must hold at least one time, got an empty array")
+    if not np.all(np.isfinite(arr)):
+        raise ValueError(f"{name} must be finite, got NaN or inf")
+    if arr.shape[0] > 1 and not np.all(np.diff(arr) > 0):
+        k = int(np.argmax(~(np.diff(arr) > 0)))
+        raise ValueError(f"{name} must be strictly increasing, got t[{k}] = {arr[k]:g} and "
+                         f"t[{k + 1}] = {arr[k + 1]:g}")
+    return arr
+
+
+def series_array(x, name: str, N: int, n: int | None = None) -> np.ndarray:
+    """``x`` as a finite (N, n) array; (N,) is read as one joint. ValueError naming ``name``."""
+    try:
+        arr = np.asarray(x, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be an array of numbers of shape (N, n), got {x!r}") from None
+    if arr.ndim == 1:
+        arr = arr[:, None]
+    want = f"(N, {n})" if n is not None else "(N, n)"
+    if arr.ndim != 2 or arr.shape[0] != N or (n is not None and arr.shape[1] != n):
+        raise ValueError(f"{name} must have shape {want} with N = len(t) = {N}, got shape "
+                         f"{np.shape(x)}")
+    if arr.shape[1] < 1:
+        raise ValueError(f"{name} must have at least one column, got shape {arr.shape}")
+    if not np.all(np.isfinite(arr)):
+        bad = tuple(np.argwhere(~np.isfinite(arr))[0].tolist())
+        raise ValueError(f"{name} must be finite, got {arr[bad]} at index {bad}")
+    return arr
+
+
+def trajectory_array(robot, q_traj, name: str = "q_traj") -> np.ndarray:
+    """A joint trajectory as (N, n), N >= 1."""
+    q = joint_array(robot, q_traj, name)
+    if q.ndim == 1:
+        q = q[None]
+    if q.ndim != 2:
+        raise ValueError(f"{name} must have shape (N, {robot.dof}), got shape {q.shape}")
+    return q
+
+
+def path_array(p, name: str = "path") -> np.ndarray | None:
+    """An optional path of points, (m, 3)."""
+    if p is None:
+        return None
+    arr = point_array(p, name)
+    if arr.ndim == 1:
+        arr = arr[None]
+    if arr.ndim != 2:
+        raise ValueError(f"{name} must have shape (m, 3), got shape {arr.shape}")
+    return arr
+
+
+def frame_indices(N: int, frames, name: str = "frames") -> np.ndarray:
+    """Sample indices for an animation: every sample, or ``frames`` of them evenly spaced."""
+    if frames is None:
+        return np.arange(N)
+    if isinstance(frames, bool) or not isinstance(frames, (int, np.integer)) or frames < 1:
+        raise ValueError(f"{name} must be a positive integer number of frames, got {frames!r}")
+    k = min(int(frames), N)
+    return np.unique(np.round(np.linspace(0, N - 1, k)).astype(int))
+
+
+def fps_value(fps, name: str = "fps") -> float:
+    try:
+        f = float(fps)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be a positive number of frames per second, got {fps!r}") from None
+    if not math.isfinite(f) or f <= 0:
+        raise ValueError(f"{name} must be a positive number of frames per second, got {fps!r}")
+    return f

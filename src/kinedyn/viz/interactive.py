@@ -1,0 +1,237 @@
+"""Interactive plotly figures for the HTML report: the arm in 3-D with play/pause and a time slider.
+
+The report embeds plotly.js once, inline (:func:`plotlyjs_script`), and each figure as a
+``<div>`` fragment without the library (:func:`html_fragment`), so the page works offline and
+makes no network request. plotly is imported inside the functions.
+"""
+
+from __future__ import annotations
+
+from . import style
+from ._geometry import (
+    arm_geometry,
+    cube_limits,
+    frame_indices,
+    path_array,
+    series_array,
+    time_array,
+    trajectory_array,
+)
+
+LINK_WIDTH = 9  # px
+JOINT_SIZE = 7  # px (plotly 3-D marker sizes are diameters in px)
+
+
+def _arm_traces(geom, k, legend=True):
+    """The moving traces of the arm at sample k: links (one per colour run), joints, tool."""
+    import plotly.graph_objects as go
+
+    P = geom.points[k]
+    traces = []
+    for link, s, e in geom.groups:
+        seg = P[s:e + 1]
+        traces.append(go.Scatter3d(
+            x=seg[:, 0], y=seg[:, 1], z=seg[:, 2], mode="lines",
+            line=dict(color=style.link_color(link), width=LINK_WIDTH),
+            name="base" if link == 0 else f"link {link}", showlegend=False, hoverinfo="skip"))
+    J = geom.joints[k]
+    for i in range(J.shape[0]):
+        traces.append(go.Scatter3d(
+            x=[J[i, 0]], y=[J[i, 1]], z=[J[i, 2]], mode="markers", name=f"joint {i + 1}",
+            marker=dict(size=JOINT_SIZE, color=style.joint_color(i), line=dict(color="white", width=1)),
+            showlegend=legend, hovertemplate=f"joint {i + 1}<br>x %{{x:.3f}} m<br>y %{{y:.3f}} m"
+                                             f"<br>z %{{z:.3f}} m<extra></extra>"))
+    T = geom.tool[k]
+    traces.append(go.Scatter3d(
+        x=[T[0]], y=[T[1]], z=[T[2]], mode="markers", name="tool",
+        marker=dict(size=JOINT_SIZE - 1, color=style.TOOL_COLOR, symbol="diamond"), showlegend=legend,
+        hovertemplate="tool<br>x %{x:.3f} m<br>y %{y:.3f} m<br>z %{z:.3f} m<extra></extra>"))
+    return traces
+
+
+def _xyz(P):
+    return dict(type="scatter3d", x=P[:, 0].tolist(), y=P[:, 1].tolist(), z=P[:, 2].tolist())
+
+
+def _trail(geom, k):
+    import plotly.graph_objects as go
+
+    H = geom.tool[:k + 1]
+    return go.Scatter3d(x=H[:, 0], y=H[:, 1], z=H[:, 2], mode="lines", name="hand path",
+                        line=dict(color=style.TRAIL_COLOR, width=4), hoverinfo="skip")
+
+
+def arm_figure_3d(robot, q_traj, t=None, hand_path=None, title=None, frames=60, trail=True,
+                  height=620):
+    """An interactive 3-D view of the arm moving along a trajectory.
+
+    Parameters
+    ----------
+    robot : Robot
+    q_traj : array_like, shape (N, n) or (n,)
+        Joint positions (rad / m) along the motion; one configuration gives a still view.
+    t : array_like, shape (N,), optional
+        Sample times, s: the slider shows them ("t = 0.50 s"); sample numbers otherwise.
+    hand_path : array_like, shape (m, 3), optional
+        A fixed path (m) drawn dashed, e.g. the target circle of an IK motion.
+    title : str, optional
+    frames : int or None
+        Number of animation frames (samples evenly spread, first and last included), which
+        bounds the page's size; None for one frame per sample.
+    trail : bool
+        Trace the hand's path up to the current frame.
+    height : int
+        Figure height, px.
+
+    Returns
+    -------
+    plotly.graph_objects.Figure
+        With ``frames`` (one per shown sample), play/pause buttons and a time slider. The axes
+        have equal ranges and a cubic scene, so lengths are true in every direction.
+    """
+    import plotly.graph_objects as go
+
+    q = trajectory_array(robot, q_traj, "q_traj")
+    N = q.shape[0]
+    if t is not None:
+        t = time_array(t, "t", N)
+    hand_path = path_array(hand_path, "hand_path")
+    geom = arm_geometry(robot, q, "q_traj")
+    idx = frame_indices(N, frames)
+    (x0, x1), (y0, y1), (z0, z1) = cube_limits(geom.points, hand_path)
+
+    static = [go.Scatter3d(x=[geom.base[0]], y=[geom.base[1]], z=[geom.base[2]], mode="markers",
+                           name="base", marker=dict(size=JOINT_SIZE + 1, color=style.BASE_COLOR,
+                                                    symbol="square"), hoverinfo="skip")]
+    if hand_path is not None:
+        static.append(go.Scatter3d(x=hand_path[:, 0], y=hand_path[:, 1], z=hand_path[:, 2],
+                                   mode="lines", name="target path", hoverinfo="skip",
+                                   line=dict(color=style.REFERENCE_COLOR, width=3, dash="dash")))
+
+    def moving(k):
+        return ([_trail(geom, k)] if trail else []) + _arm_traces(geom, k)
+
+    def coords(k):
+        """Only the coordinates of the moving traces at sample k (what a frame changes)."""
+        out = []
+        if trail:
+            out.append(_xyz(geom.tool[:k + 1]))
+        P = geom.points[k]
+        out += [_xyz(P[s:e + 1]) for _, s, e in geom.groups]
+        out += [_xyz(geom.joints[k, i:i + 1]) for i in range(geom.joints.shape[1])]
+        out.append(_xyz(geom.tool[k:k + 1]))
+        return out
+
+    first = moving(idx[0])
+    ids = list(range(len(static), len(static) + len(first)))
+    labels = [f"{t[k]:.2f}" if t is not None else str(k + 1) for k in idx]
+    fig_frames = [go.Frame(data=coords(k), traces=ids, name=labels[j]) for j, k in enumerate(idx)]
+    axis = dict(showbackground=True, backgroundcolor="#F3F5F8", gridcolor="#D5D9E0",
+                zerolinecolor="#B0B6C0")
+    layout = dict(
+        template=style.PLOTLY_TEMPLATE,
+        font=style.PLOTLY_FONT,
+        title=dict(text=title, x=0.5) if title else None,
+        height=height,
+        margin=dict(l=0, r=0, t=50 if title else 20, b=0),
+        legend=dict(x=0.01, y=0.98, bgcolor="rgba(255,255,255,0.8)"),
+        scene=dict(
+            xaxis=dict(title=dict(text="x (m)"), range=[x0, x1], **axis),
+            yaxis=dict(title=dict(text="y (m)"), range=[y0, y1], **axis),
+            zaxis=dict(title=dict(text="z (m)"), range=[z0, z1], **axis),
+            aspectmode="manual", aspectratio=dict(x=1, y=1, z=1),
+            camera=dict(eye=dict(x=1.3, y=-1.85, z=0.85)),
+            domain=dict(x=[0, 1], y=[0.1, 1]) if len(idx) > 1 else dict(x=[0, 1], y=[0, 1]),
+        ),
+        uirevision="kinedyn-arm",  # keep the user's camera while frames play
+    )
+    if len(idx) > 1:
+        duration = 1000.0 / 30 if t is None else max(
+            1000.0 * float(t[idx[-1]] - t[idx[0]]) / (len(idx) - 1), 20.0)
+        play = dict(frame=dict(duration=duration, redraw=True), fromcurrent=True,
+                    transition=dict(duration=0), mode="immediate")
+        pause = dict(frame=dict(duration=0, redraw=False), transition=dict(duration=0),
+                     mode="immediate")
+        layout["updatemenus"] = [dict(
+            type="buttons", direction="left", showactive=False, x=0.02, y=0.02,
+            xanchor="left", yanchor="bottom", pad=dict(r=8, t=8),
+            buttons=[dict(label="\u25B6 Play", method="animate", args=[None, play]),
+                     dict(label="\u275A\u275A Pause", method="animate", args=[[None], pause])])]
+        layout["sliders"] = [dict(
+            active=0, x=0.22, y=0.02, len=0.76, xanchor="left", yanchor="bottom",
+            pad=dict(t=0, b=0),
+            currentvalue=dict(prefix="t = " if t is not None else "sample ",
+                              suffix=" s" if t is not None else "", visible=True,
+                              xanchor="left"),
+            steps=[dict(label=lab, method="animate",
+                        args=[[lab], dict(mode="immediate", frame=dict(duration=0, redraw=True),
+                                          transition=dict(duration=0))])
+                   for lab in labels])]
+    return go.Figure(data=static + first, frames=fig_frames if len(idx) > 1 else None,
+                     layout=layout)
+
+
+def line_figure(t, series, title=None, yaxis_title=None, colors=None, height=380):
+    """Curves against time, e.g. one per joint.
+
+    Parameters
+    ----------
+    t : array_like, shape (N,)
+        Times, s.
+    series : dict of str -> array_like, shape (N,)
+        Curve name to values; the names are the legend.
+    title : str, optional
+    yaxis_title : str, optional
+        The y axis label with its unit, e.g. "q' (rad/s)".
+    colors : sequence of str, optional
+        One colour per series; default the joint colours in order (series i in
+        ``style.joint_color(i)``, so joint curves match the other figures).
+    height : int
+
+    Returns
+    -------
+    plotly.graph_objects.Figure
+    """
+    import plotly.graph_objects as go
+
+    t = time_array(t)
+    if not hasattr(series, "items") or not series:
+        raise ValueError(f"series must be a non-empty dict of name -> array of shape (N,), "
+                         f"got {type(series).__name__}")
+    if colors is not None and len(colors) != len(series):
+        raise ValueError(f"colors must have one colour per series ({len(series)}), got {len(colors)}")
+    traces = []
+    for j, (name, values) in enumerate(series.items()):
+        y = series_array(values, f"series[{name!r}]", t.shape[0], 1)[:, 0]
+        colour = style.joint_color(j) if colors is None else colors[j]
+        traces.append(go.Scatter(x=t, y=y, mode="lines", name=str(name),
+                                 line=dict(color=colour, width=2.2)))
+    fig = go.Figure(data=traces)
+    fig.update_layout(
+        template=style.PLOTLY_TEMPLATE, font=style.PLOTLY_FONT, height=height,
+        title=dict(text=title, x=0.5, y=0.97, yanchor="top") if title else None,
+        margin=dict(l=60, r=20, t=80 if title else 40, b=50),
+        xaxis=dict(title=dict(text="t (s)"), range=[float(t[0]), float(t[-1])] if len(t) > 1 else None),
+        yaxis=dict(title=dict(text=yaxis_title) if yaxis_title else None),
+        legend=dict(orientation="h", x=0.5, xanchor="center", y=1.02, yanchor="bottom"),
+        hovermode="x unified",
+    )
+    return fig
+
+
+def html_fragment(fig, div_id=None):
+    """The figure as an HTML ``<div>`` (with its inline script) that does not include plotly.js.
+
+    Put :func:`plotlyjs_script` once in the page before the first fragment. The fragment loads
+    nothing from the network and does not start playing on its own.
+    """
+    return fig.to_html(full_html=False, include_plotlyjs=False, include_mathjax=False,
+                       auto_play=False, div_id=div_id,
+                       config={"displaylogo": False, "responsive": True})
+
+
+def plotlyjs_script():
+    """``<script>`` holding the whole plotly.js library inline (about 4.7 MB), for offline pages."""
+    from plotly.offline import get_plotlyjs
+
+    return f'<script type="text/javascript">{get_plotlyjs()}</script>'

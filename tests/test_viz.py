@@ -1,0 +1,482 @@
+"""Figures and animations: geometry against closed forms, every figure rendered headless (Agg)
+to an image of the expected size that is not blank, animations read back with Pillow, plotly
+figures checked for frames, slider, buttons and an offline HTML fragment, bad inputs."""
+
+from __future__ import annotations
+
+import io
+import math
+import os
+import re
+import subprocess
+import sys
+
+import matplotlib
+import numpy as np
+import pytest
+from PIL import Image, ImageSequence
+from robots import random_robot
+
+import kinedyn
+from kinedyn import Link, Robot
+from kinedyn.viz import (
+    animate,
+    animate_side_by_side,
+    arm_figure_3d,
+    html_fragment,
+    line_figure,
+    plot_arm,
+    plot_joints,
+    plot_torques,
+    plot_workspace,
+    plotlyjs_script,
+    save_animation,
+    save_figure,
+    style,
+)
+from kinedyn.viz._geometry import arm_geometry
+from kinedyn.viz.static import wse_shells
+
+matplotlib.use("Agg")
+
+L1, L2, L3 = 1.0, 3.0, 3.0
+DPI = 40  # small images keep the tests fast; sizes below are figsize * DPI
+
+
+def hand_closed_form(q):
+    """The report's hand position (DESIGN.md section 5), independent of the DH machinery."""
+    q1, q2, q3 = np.moveaxis(np.asarray(q, float), -1, 0)
+    r = L2 * np.sin(q2) + L3 * np.sin(q2 + q3)
+    return np.stack([-np.cos(q1) * r, -np.sin(q1) * r, L1 + L2 * np.cos(q2) + L3 * np.cos(q2 + q3)], -1)
+
+
+def ik_closed_form(p, elbow):
+    """Elbow-up / elbow-down joint angles of the report's arm for hand positions p (m, 3)."""
+    x, y, z = p.T
+    q1 = np.arctan2(y, x)
+    u = -(x * np.cos(q1) + y * np.sin(q1))
+    w = z - L1
+    c3 = (u ** 2 + w ** 2 - L2 ** 2 - L3 ** 2) / (2 * L2 * L3)
+    q3 = elbow * np.arccos(c3)
+    q2 = np.arctan2(u, w) - np.arctan2(L3 * np.sin(q3), L2 + L3 * np.cos(q3))
+    return np.stack([q1, q2, q3], -1)
+
+
+def sweep(N=21):
+    t = np.linspace(0.0, 1.0, N)
+    return t, np.pi / 3 * t[:, None] * np.ones(3)
+
+
+def png(fig, dpi=DPI):
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=dpi)
+    buf.seek(0)
+    return Image.open(buf).convert("RGB")
+
+
+def assert_picture(img, size):
+    assert img.size == size
+    a = np.asarray(img, dtype=float)
+    assert a.std() > 8.0, "the image is (nearly) blank"
+    assert (a.reshape(-1, 3).std(axis=1) > 30).mean() > 0.003, "no coloured pixels drawn"
+
+
+def px(figsize, dpi=DPI):
+    return (round(figsize[0] * dpi), round(figsize[1] * dpi))
+
+
+# -- geometry ------------------------------------------------------------------------------------
+def test_arm_polyline_of_report_arm_matches_closed_form(rng):
+    R = kinedyn.rrr()
+    q = rng.uniform(-np.pi, np.pi, (50, 3))
+    g = arm_geometry(R, q)
+    np.testing.assert_allclose(g.tool, hand_closed_form(q), atol=1e-12)
+    np.testing.assert_allclose(g.points[:, -1], hand_closed_form(q), atol=1e-12)
+    # Shoulder at (0, 0, L1); the elbow is L2 from it and L3 from the hand.
+    np.testing.assert_allclose(g.joints[:, 1], np.broadcast_to([0, 0, L1], (50, 3)), atol=1e-12)
+    np.testing.assert_allclose(np.linalg.norm(g.joints[:, 2] - g.joints[:, 1], axis=1), L2)
+    np.testing.assert_allclose(np.linalg.norm(g.tool - g.joints[:, 2], axis=1), L3)
+    # Colour runs: pedestal (link 1), upper arm (link 2), forearm (link 3).
+    assert [k for k, _, _ in g.groups] == [0, 1, 2, 3]
+
+
+@pytest.mark.parametrize("convention", ["mdh", "dh"])
+def test_arm_polyline_segments_have_dh_lengths(rng, convention):
+    """Each corner of the polyline splits a link's offsets: one piece is |a|, the other |d|
+    (with the joint variable for a prismatic joint) and lies along the joint axis."""
+    for _ in range(5):
+        R = random_robot(rng, 4, convention=convention, prismatic=None, inertia=False, base=True)
+        q = rng.uniform(-1.5, 1.5, (7, 4))
+        g = arm_geometry(R, q)
+        P = g.points
+        n = R.dof
+        for i, lk in enumerate(R.links):
+            d = lk.d + (q[:, i] + lk.offset if not lk.is_revolute else 0.0)
+            if convention == "mdh":  # o_i -> corner: a_i (row i+1); corner -> o_{i+1}: d_{i+1}
+                a_piece, d_piece = P[:, 2 * i + 1] - P[:, 2 * i], P[:, 2 * i + 2] - P[:, 2 * i + 1]
+            else:  # o_{i-1} -> corner: d_i along z_{i-1}; corner -> o_i: a_i
+                d_piece, a_piece = P[:, 2 * i + 1] - P[:, 2 * i], P[:, 2 * i + 2] - P[:, 2 * i + 1]
+            np.testing.assert_allclose(np.linalg.norm(a_piece, axis=1), abs(lk.a), atol=1e-12)
+            np.testing.assert_allclose(np.linalg.norm(d_piece, axis=1), np.abs(d), atol=1e-12)
+            np.testing.assert_allclose(np.cross(d_piece, g.axes[:, i]), 0.0, atol=1e-12)
+        np.testing.assert_allclose(np.linalg.norm(P[:, -1] - P[:, 2 * n], axis=1),
+                                   np.linalg.norm(R.T_tool[:3, 3]), atol=1e-12)
+        np.testing.assert_allclose(P[:, -1], kinedyn.fk(R, q)[:, :3, 3], atol=1e-12)
+
+
+# -- static figures --------------------------------------------------------------------------------
+def test_plot_arm_renders_with_equal_axes():
+    R = kinedyn.rrr()
+    t, q = sweep()
+    fig = plot_arm(R, q[::5], path=kinedyn.fk(R, q)[:, :3, 3], title="sweep")
+    assert_picture(png(fig), px(style.FIGSIZE_3D))
+    ax = fig.axes[0]
+    spans = [np.ptp(lim) for lim in (ax.get_xlim(), ax.get_ylim(), ax.get_zlim())]
+    np.testing.assert_allclose(spans, spans[0])
+    np.testing.assert_allclose(ax.get_box_aspect() / ax.get_box_aspect()[0], 1.0)
+    assert [ax.get_xlabel(), ax.get_ylabel(), ax.get_zlabel()] == ["x (m)", "y (m)", "z (m)"]
+    labels = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert labels[:4] == ["base", "joint 1", "joint 2", "joint 3"] and "hand path" in labels
+    # The solid arm is the last configuration: its tool marker sits at the closed-form hand.
+    tool = [ln for ln in ax.lines if ln.get_label() == "tool"][0]
+    np.testing.assert_allclose(np.ravel(tool.get_data_3d()), hand_closed_form(q[20]), atol=1e-12)
+
+
+def test_plot_arm_into_given_axes_and_other_robots():
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(4, 4))
+    ax = fig.add_subplot(projection="3d")
+    assert plot_arm(kinedyn.puma560(), np.zeros(6), ax=ax, frames=True) is fig
+    assert_picture(png(fig), (160, 160))
+    with pytest.raises(ValueError, match="ax must be a 3-D Axes"):
+        plot_arm(kinedyn.rrr(), np.zeros(3), ax=Figure().add_subplot())
+    with pytest.raises(ValueError, match=r"q must have shape \(\.\.\., 3\)"):
+        plot_arm(kinedyn.rrr(), np.zeros(4))
+
+
+def test_plot_joints_draws_the_velocity_not_the_angle():
+    t = np.linspace(0, 1, 41)
+    traj_q = np.stack([np.sin(t), t ** 2, -t], 1)
+    qd = np.stack([np.cos(t), 2 * t, -np.ones_like(t)], 1)
+    qdd = np.stack([-np.sin(t), 2 * np.ones_like(t), 0 * t], 1)
+    fig = plot_joints(t, traj_q, qd, qdd, title="motion")
+    assert_picture(png(fig), px((style.FIGSIZE_TIME[0], 0.9 + 2.1 * 3)))
+    axes = fig.axes
+    assert len(axes) == 3
+    for ax, data in zip(axes, (traj_q, qd, qdd), strict=True):
+        for i, line in enumerate(ax.get_lines()[:3]):
+            np.testing.assert_allclose(line.get_ydata(), data[:, i])
+            assert matplotlib.colors.to_hex(line.get_color()) == style.joint_color(i).lower()
+    assert axes[0].get_ylabel() == "$q$ (rad)"
+    assert axes[1].get_ylabel() == r"$\dot{q}$ (rad/s)"
+    assert axes[2].get_ylabel() == r"$\ddot{q}$ (rad/s$^2$)"
+    assert axes[2].get_xlabel() == "t (s)"
+    assert [t.get_text() for t in fig.legends[0].get_texts()] == ["joint 1", "joint 2", "joint 3"]
+    deg = plot_joints(t, traj_q, unit="deg")
+    np.testing.assert_allclose(deg.axes[0].get_lines()[1].get_ydata(), np.degrees(traj_q[:, 1]))
+    assert deg.axes[0].get_ylabel() == "$q$ (deg)"
+
+
+def test_plot_joints_bad_inputs_name_the_argument():
+    t = np.linspace(0, 1, 11)
+    q = np.zeros((11, 3))
+    with pytest.raises(ValueError, match=r"^q must have shape \(N, n\) with N = len\(t\) = 11, "
+                                         r"got shape \(10, 3\)"):
+        plot_joints(t, q[:10])
+    with pytest.raises(ValueError, match=r"^qd must have shape \(N, 3\)"):
+        plot_joints(t, q, np.zeros((11, 2)))
+    with pytest.raises(ValueError, match=r"^qdd must have shape"):
+        plot_joints(t, q, q, np.zeros((12, 3)))
+    with pytest.raises(ValueError, match=r"^t must be strictly increasing"):
+        plot_joints(t[::-1], q)
+    with pytest.raises(ValueError, match=r"^t must be a 1-D array"):
+        plot_joints(np.zeros((11, 1)), q)
+    with pytest.raises(ValueError, match=r"^q must be finite"):
+        plot_joints(t, np.full((11, 3), np.nan))
+    with pytest.raises(ValueError, match=r"^unit must be one of"):
+        plot_joints(t, q, unit="grad")
+    with pytest.raises(ValueError, match=r"^labels must have one name per joint \(3\), got 2"):
+        plot_joints(t, q, labels=["a", "b"])
+
+
+def _components(t, n=3, friction=True):
+    rng = np.random.default_rng(1)
+    parts = {k: np.sin(np.outer(t, rng.uniform(1, 5, n)) + rng.uniform(0, 3, n))
+             for k in ("inertial", "coriolis", "gravity")}
+    parts["friction"] = 0.1 * np.cos(np.outer(t, np.ones(n))) if friction else np.zeros((len(t), n))
+    parts["total"] = sum(parts.values())
+    return parts
+
+
+def test_plot_torques_one_panel_per_joint_with_the_split():
+    t = np.linspace(0, 1, 51)
+    c = _components(t)
+    fig = plot_torques(t, c, title="torques")
+    assert_picture(png(fig), px((style.FIGSIZE_TIME[0], 1.0 + 2.0 * 3)))
+    assert len(fig.axes) == 3
+    for i, ax in enumerate(fig.axes):
+        assert ax.get_title(loc="left") == f"joint {i + 1}"
+        assert ax.get_ylabel() == rf"$\tau_{{{i + 1}}}$ (N m)"
+        lines = {ln.get_label(): ln for ln in ax.get_lines() if not ln.get_label().startswith("_")}
+        assert len(lines) == 5
+        np.testing.assert_allclose(lines["total"].get_ydata(), c["total"][:, i])
+        np.testing.assert_allclose(lines[r"gravity $g(q)$"].get_ydata(), c["gravity"][:, i])
+    legend = [t.get_text() for t in fig.legends[0].get_texts()]
+    assert legend[0] == "total" and "friction" in legend
+    # Zero friction is left out; six joints go in two columns.
+    t6 = np.linspace(0, 2, 21)
+    fig6 = plot_torques(t6, _components(t6, 6, friction=False))
+    assert len([a for a in fig6.axes if a.get_visible()]) == 6
+    assert "friction" not in [t.get_text() for t in fig6.legends[0].get_texts()]
+    assert_picture(png(fig6), px((style.FIGSIZE_TIME[0] * 1.6, 1.0 + 2.0 * 3)))
+
+
+def test_plot_torques_from_the_dynamics_module():
+    """The dict kinedyn.dynamics.torque_components returns plots as it is."""
+    from kinedyn.dynamics import torque_components
+
+    R = kinedyn.rrr()
+    t, q = sweep(11)
+    qd = np.full_like(q, np.pi / 3)
+    c = torque_components(R, q, qd, np.zeros_like(q))
+    fig = plot_torques(t, c)
+    total = [ln for ln in fig.axes[1].get_lines() if ln.get_label() == "total"][0]
+    np.testing.assert_allclose(total.get_ydata(), c["total"][:, 1])
+
+
+def test_plot_torques_bad_inputs():
+    t = np.linspace(0, 1, 11)
+    c = _components(t)
+    with pytest.raises(ValueError, match="missing 'gravity'"):
+        plot_torques(t, {k: v for k, v in c.items() if k != "gravity"})
+    with pytest.raises(ValueError, match="unknown key 'gravty'"):
+        plot_torques(t, {**c, "gravty": c["gravity"]})
+    with pytest.raises(ValueError, match=r"^components\['coriolis'\] must have shape \(N, 3\)"):
+        plot_torques(t, {**c, "coriolis": c["coriolis"][:, :2]})
+    with pytest.raises(ValueError, match=r"^components\['total'\] must have shape .* N = len\(t\) = 10"):
+        plot_torques(t[:10], c)
+
+
+def test_workspace_shells_agree_with_sampled_reach():
+    """The analytic stretched/folded radii and waist-axis cylinder are the extremes that
+    random configurations reach (an independent, sampled route)."""
+    from kinedyn.kinematics.forward import tool_position
+
+    cases = [
+        (kinedyn.rrr(), dict(shoulder=1.0, outer=6.0, inner=0.0, axis=0.0)),
+        (kinedyn.rrr(0.5, 3.0, 2.0), dict(shoulder=0.5, outer=5.0, inner=1.0, axis=0.0)),
+    ]
+    # A shoulder offset d2, an elbow offset d3 and a tool point off the forearm's axis.
+    offset = Robot([Link(alpha=0, a=0, d=0.8), Link(alpha=-math.pi / 2, a=0, d=0.3),
+                    Link(alpha=0, a=1.2, d=-0.1)], tool=np.array(
+        [[1, 0, 0, 0.9], [0, 1, 0, 0.25], [0, 0, 1, 0.05], [0, 0, 0, 1.0]]))
+    cases.append((offset, None))
+    rng = np.random.default_rng(3)
+    for R, expected in cases:
+        s = wse_shells(R)
+        if expected is not None:
+            for key, value in expected.items():
+                assert s[key] == pytest.approx(value, abs=1e-12), key
+        q = rng.uniform(-np.pi, np.pi, (200_000, 3))
+        p = tool_position(R, q)
+        dist = np.linalg.norm(p - [0, 0, s["shoulder"]], axis=1)
+        r = np.hypot(p[:, 0], p[:, 1])
+        assert dist.max() <= s["outer"] + 1e-9 and dist.max() > s["outer"] - 0.01
+        assert dist.min() >= s["inner"] - 1e-9 and dist.min() < s["inner"] + 0.02
+        assert r.min() >= s["axis"] - 1e-9 and r.min() < s["axis"] + 0.02
+    assert wse_shells(offset)["axis"] == pytest.approx(0.05 - 0.1 + 0.3)
+    # Joint 3 kept away from 0 and pi: the arm can neither stretch nor fold.
+    limited = kinedyn.rrr(limits=[(-np.pi, np.pi), (-np.pi, np.pi), (0.5, 2.5)])
+    assert wse_shells(limited)["outer"] is None and wse_shells(limited)["inner"] is None
+    assert wse_shells(kinedyn.puma560()) is None and wse_shells(kinedyn.planar_2r()) is None
+
+
+def test_plot_workspace_renders_for_family_and_general_arms():
+    fig = plot_workspace(kinedyn.rrr(), samples=20_000, bins=60)
+    side, top = fig.axes[:2]
+    assert side.get_xlabel() == "r, distance from joint-1 axis (m)" and side.get_ylabel() == "z (m)"
+    assert top.get_xlabel() == "x (m)" and top.get_ylabel() == "y (m)"
+    legend = [t.get_text() for t in fig.legends[0].get_texts()]
+    assert any("stretched shell, 6 m" in s for s in legend)
+    assert any("waist axis" in s for s in legend)
+    w, h = fig.get_size_inches()
+    assert_picture(png(fig), px((w, h)))
+    fig2 = plot_workspace(kinedyn.puma560(), samples=5_000, bins=40)
+    assert "near-singular samples" in [t.get_text() for t in fig2.legends[0].get_texts()]
+    assert_picture(png(fig2), px(tuple(fig2.get_size_inches())))
+    prismatic = Robot([Link(joint="prismatic"), Link(a=0.5)])
+    with pytest.raises(ValueError, match="joint 1 is prismatic without limits"):
+        plot_workspace(prismatic)
+    with pytest.raises(ValueError, match="samples must be an integer >= 100"):
+        plot_workspace(kinedyn.rrr(), samples=10)
+
+
+def test_save_figure_writes_png_and_svg_atomically(tmp_path):
+    fig = plot_arm(kinedyn.rrr(), np.zeros(3))
+    out = save_figure(fig, tmp_path / "arm.png", dpi=DPI)
+    assert Image.open(out).size == px(style.FIGSIZE_3D)
+    save_figure(fig, tmp_path / "arm.svg")
+    assert (tmp_path / "arm.svg").read_text().lstrip().startswith("<?xml")
+    assert sorted(os.listdir(tmp_path)) == ["arm.png", "arm.svg"]
+    with pytest.raises(ValueError, match="path must end in an image extension"):
+        save_figure(fig, tmp_path / "arm")
+
+
+# -- animations ----------------------------------------------------------------------------------
+def _gif_frames(path):
+    with Image.open(path) as im:
+        return [f.convert("RGB") for f in ImageSequence.Iterator(im)], im.info.get("duration")
+
+
+def test_animate_writes_gif_with_every_frame(tmp_path):
+    R = kinedyn.rrr()
+    t, q = sweep(41)
+    calls = []
+    out = tmp_path / "sweep.gif"
+    anim = animate(R, q, t, path=out, fps=20, frames=9, dpi=DPI,
+                   progress=lambda i, n: calls.append((i, n)))
+    frames, duration = _gif_frames(out)
+    assert len(frames) == 9 and anim.kinedyn_frames == 9
+    assert frames[0].size == px(style.FIGSIZE_3D)
+    assert duration == 50
+    assert calls == [(i, 9) for i in range(1, 10)]
+    for f in (frames[0], frames[-1]):
+        assert_picture(f, px(style.FIGSIZE_3D))
+    assert os.listdir(tmp_path) == ["sweep.gif"]
+    # The blitted GIF frame looks like a full redraw of the same moment.
+    anim._kinedyn_update(8)
+    full = png(anim._fig)
+    diff = np.abs(np.asarray(full, float) - np.asarray(frames[-1], float))
+    assert diff.mean() < 3.0 and (diff.max(axis=2) > 60).mean() < 0.01
+    # The last frame shows the hand where the closed form puts it, with the trail behind it.
+    ax = anim._fig.axes[0]
+    tool = [ln for ln in ax.lines if ln.get_label() == "tool"][0]
+    np.testing.assert_allclose(np.ravel(tool.get_data_3d()), hand_closed_form(q[-1]), atol=1e-12)
+    trail = [ln for ln in ax.lines if ln.get_label() == "hand path"][0]
+    assert np.asarray(trail.get_data_3d()).shape == (3, 41)
+
+
+def test_animate_side_by_side_elbow_up_and_down(tmp_path):
+    R = kinedyn.rrr()
+    s = np.linspace(0, 2 * np.pi, 25)
+    circle = np.array([2.0, 2.0, 2.5]) + 0.8 * np.stack(
+        [np.cos(s) / math.sqrt(2), -np.cos(s) / math.sqrt(2), np.sin(s)], 1)
+    qa, qb = ik_closed_form(circle, +1), ik_closed_form(circle, -1)
+    np.testing.assert_allclose(kinedyn.fk(R, qa)[:, :3, 3], circle, atol=1e-12)
+    np.testing.assert_allclose(kinedyn.fk(R, qb)[:, :3, 3], circle, atol=1e-12)
+    out = tmp_path / "circle.gif"
+    anim = animate_side_by_side(R, [qa, qb], titles=["q3 > 0", "q3 < 0"], reference=circle,
+                                t=np.linspace(0, 2, 25), path=out, frames=6, dpi=DPI)
+    frames, _ = _gif_frames(out)
+    w, h = style.FIGSIZE_SIDE_BY_SIDE
+    assert len(frames) == 6 and frames[0].size == px((w, h))
+    assert_picture(frames[3], px((w, h)))
+    a, b = anim._fig.axes
+    assert a.get_title() == "q3 > 0" and b.get_title() == "q3 < 0"
+    assert a.get_xlim() == b.get_xlim() and a.get_zlim() == b.get_zlim()
+    assert anim._fig._suptitle.get_text() == "t = 0.00 s"  # saving leaves the first frame
+    anim._kinedyn_update(5)
+    assert anim._fig._suptitle.get_text() == "t = 2.00 s"
+    with pytest.raises(ValueError, match=r"q_trajs\[1\] must have the same number of samples"):
+        animate_side_by_side(R, [qa, qb[:-1]])
+    with pytest.raises(ValueError, match="titles must have one entry per trajectory"):
+        animate_side_by_side(R, [qa, qb], titles=["one"])
+
+
+def test_animation_errors_leave_no_files(tmp_path, monkeypatch):
+    R = kinedyn.rrr()
+    t, q = sweep(5)
+    with pytest.raises(ValueError, match=r"^t must have one time per sample \(5\), got 4"):
+        animate(R, q, t[:4])
+    with pytest.raises(ValueError, match=r"^q_traj must have shape \(\.\.\., 3\)"):
+        animate(R, q[:, :2])
+    with pytest.raises(ValueError, match="^fps must be a positive number"):
+        animate(R, q, fps=0)
+    with pytest.raises(ValueError, match="^frames must be a positive integer"):
+        animate(R, q, frames=0)
+    with pytest.raises(ValueError, match="^progress must be a callable"):
+        animate(R, q, progress=3)
+    anim = animate(R, q, t, frames=2)
+    with pytest.raises(ValueError, match=r"path must end in \.gif or \.mp4"):
+        save_animation(anim, tmp_path / "a.avi")
+    import kinedyn.viz.animation as module
+
+    monkeypatch.setattr(module.shutil, "which", lambda name: None)
+    with pytest.raises(FileNotFoundError, match="MP4 needs ffmpeg"):
+        save_animation(anim, tmp_path / "a.mp4")
+    assert os.listdir(tmp_path) == []
+    save_animation(anim, tmp_path / "a.gif", dpi=DPI)  # the same animation still saves as GIF
+    assert len(_gif_frames(tmp_path / "a.gif")[0]) == 2
+
+
+# -- plotly ----------------------------------------------------------------------------------------
+def test_arm_figure_3d_has_frames_slider_and_buttons():
+    R = kinedyn.rrr()
+    t, q = sweep(31)
+    circle = hand_closed_form(q)
+    fig = arm_figure_3d(R, q, t, hand_path=circle, title="sweep", frames=11)
+    assert len(fig.frames) == 11
+    names = [f.name for f in fig.frames]
+    assert names[0] == "0.00" and names[-1] == "1.00"
+    (slider,) = fig.layout.sliders
+    assert [s.label for s in slider.steps] == names
+    assert all(s.method == "animate" and list(s.args[0]) == [s.label] for s in slider.steps)
+    assert slider.currentvalue.prefix == "t = " and slider.currentvalue.suffix == " s"
+    (menu,) = fig.layout.updatemenus
+    play, pause = menu.buttons
+    assert "Play" in play.label and play.method == "animate" and play.args[0] is None
+    assert "Pause" in pause.label and list(pause.args[0]) == [None]
+    # Equal axis ranges, cubic scene, units on the axes.
+    scene = fig.layout.scene
+    spans = [np.ptp(a.range) for a in (scene.xaxis, scene.yaxis, scene.zaxis)]
+    np.testing.assert_allclose(spans, spans[0])
+    assert (scene.aspectratio.x, scene.aspectratio.y, scene.aspectratio.z) == (1, 1, 1)
+    assert scene.xaxis.title.text == "x (m)" and scene.zaxis.title.text == "z (m)"
+    # The last frame puts the tool at the closed-form hand and the trail holds every sample.
+    last = fig.frames[-1]
+    by_trace = dict(zip(last.traces, last.data, strict=True))
+    tool_index = [i for i, d in enumerate(fig.data) if d.name == "tool"][0]
+    trail_index = [i for i, d in enumerate(fig.data) if d.name == "hand path"][0]
+    tool = by_trace[tool_index]
+    np.testing.assert_allclose([tool.x[0], tool.y[0], tool.z[0]], circle[-1], atol=1e-12)
+    assert len(by_trace[trail_index].x) == 31
+    assert [d.name for d in fig.data][:2] == ["base", "target path"]
+    still = arm_figure_3d(R, np.zeros(3))
+    assert not still.frames and not still.layout.sliders
+
+
+def test_html_fragment_is_offline_and_small():
+    t, q = sweep(11)
+    fig = arm_figure_3d(kinedyn.rrr(), q, t, frames=5)
+    frag = html_fragment(fig, div_id="arm-sweep")
+    assert 'id="arm-sweep"' in frag and "Plotly.newPlot" in frag
+    assert re.findall(r"<script[^>]*>", frag) == ["<script>"]  # one inline script, no src=
+    assert "src=" not in frag and "cdn.plot.ly" not in frag and "http" not in frag
+    assert "<html" not in frag and len(frag) < 200_000  # plotly.js itself is not inside
+    assert "Plotly.addFrames" in frag and "Plotly.animate" not in frag  # frames, no autoplay
+    lib = plotlyjs_script()
+    assert lib.startswith("<script") and "src=" not in lib[:200] and len(lib) > 1_000_000
+
+
+def test_line_figure():
+    t = np.linspace(0, 1, 21)
+    fig = line_figure(t, {"joint 1": np.sin(t), "joint 2": t}, title="q'", yaxis_title="q' (rad/s)")
+    assert [d.name for d in fig.data] == ["joint 1", "joint 2"]
+    assert [d.line.color for d in fig.data] == [style.joint_color(0), style.joint_color(1)]
+    np.testing.assert_allclose(fig.data[0].y, np.sin(t))
+    assert fig.layout.xaxis.title.text == "t (s)" and fig.layout.yaxis.title.text == "q' (rad/s)"
+    with pytest.raises(ValueError, match=r"^series\['joint 2'\] must have shape \(N, 1\) with "
+                                         r"N = len\(t\) = 21"):
+        line_figure(t, {"joint 1": t, "joint 2": t[:20]})
+    with pytest.raises(ValueError, match="^series must be a non-empty dict"):
+        line_figure(t, [t])
+
+
+# -- import weight ------------------------------------------------------------------------------
+def test_import_kinedyn_does_not_load_plotting_libraries():
+    code = ("import sys, kinedyn; heavy = [m for m in ('matplotlib', 'plotly', 'PIL') "
+            "if m in sys.modules]; import kinedyn.viz; heavy += [m + ' (viz)' for m in "
+            "('matplotlib', 'plotly') if m in sys.modules]; print(heavy)")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "[]", out.stdout + out.stderr
