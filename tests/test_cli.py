@@ -275,23 +275,38 @@ def test_init_writes_the_template_and_refuses_to_overwrite(capsys, tmp_path):
 
 
 # -- kinedyn analyze ---------------------------------------------------------------------------------
-def test_analyze_text(capsys):
-    code, out, err = cli(capsys, "analyze")
+def test_analyze_summary(capsys, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    code, out, err = cli(capsys, "analyze", "--no-animation")
     assert code == 0 and err == ""
-    assert "Hand at q = 0: (0, 0, 7) m" in out
+    assert (tmp_path / "kinedyn-report" / "report.html").is_file()
+    assert "Report written to kinedyn-report/report.html" in out
     assert out.count("<- the report's branch") == 2
     lines = out.splitlines()
     start = next(line for line in lines if line.split()[:1] == ["start"] and "3.1416" in line)
     end = next(line for line in lines if line.split()[:1] == ["end"] and "-1.5708" in line)
     assert start.split()[1:3] == ["3.1416", "-2.6642"] and end.split()[1:3] == ["-1.5708", "-2.0733"]
+    # a second run refuses to replace the report without --force
+    code, out, err = cli(capsys, "analyze", "--no-animation")
+    assert code == 2 and "exists; use --force" in err and out == ""
+
+
+def test_kinematic_study_text_shows_the_cramer_rule():
+    from kinedyn.cli.cmd_analyze import render
+    from kinedyn.report.study import kinematic_study
+
+    out = render(kinematic_study())
+    assert "Hand at q = 0: (0, 0, 7) m" in out
     assert "= pi" in out and "= -pi/2" in out  # the report's Cramer's rule, re-run
     assert out.count("q2 + pi/2") == 1  # the DH table
-    code2, out2, _ = cli(capsys)  # no command: the study
-    assert code2 == 0 and out2 == out
 
 
-def test_analyze_json(capsys):
-    data = cli_json(capsys, "analyze")
+def test_kinematic_study_json():
+    from kinedyn.cli._common import dumps
+    from kinedyn.report.study import kinematic_study
+
+    study = kinematic_study()
+    data = json.loads(dumps({k: v for k, v in study.items() if k != "robot"} | {"robot": study["robot"].name}))
     robot = kd.rrr()
     assert data["robot"] == robot.name
     assert data["hand_at_q0"] == pytest.approx([0, 0, 7], abs=1e-12)

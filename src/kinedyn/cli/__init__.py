@@ -16,7 +16,7 @@ import sys
 from ._common import UsageError
 
 # Order is the order shown in --help.
-COMMANDS = ["analyze", "robot", "fk", "ik", "traj", "dynamics", "torques", "simulate", "urdf", "init"]
+COMMANDS = ["analyze", "init-study", "robot", "fk", "ik", "traj", "dynamics", "torques", "simulate", "urdf", "init"]
 
 
 class _Parser(argparse.ArgumentParser):
@@ -32,7 +32,7 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"kinedyn {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     for name in COMMANDS:
-        importlib.import_module(f".cmd_{name}", __name__).add_parser(sub)
+        importlib.import_module(f".cmd_{name.replace('-', '_')}", __name__).add_parser(sub)
     return parser
 
 

@@ -7,11 +7,22 @@ from ._common import dumps
 
 def add_parser(subparsers) -> None:
     p = subparsers.add_parser(
-        "analyze", help="the built-in study of the report's arm (the default command)",
-        description="The report's study of its RRR arm, done correctly: DH table, the hand at q = 0, "
-                    "every inverse kinematics solution at the start (1.3, 1.3, 1.3) and end "
-                    "(2, 2.5, 2.5) points, and where the original report differs.")
-    p.add_argument("--json", action="store_true", help="print the study as JSON (SI: m, rad)")
+        "analyze", help="run a study and write its report (default: the report's RRR arm)",
+        description="Run a whole study from one file (default: the original report's study of its RRR "
+                    "arm, done correctly) and write a report folder: report.html (opens offline), "
+                    "report.md, figures (PNG, SVG, GIF) and every number as CSV and JSON.")
+    p.add_argument("study", nargs="?", metavar="STUDY",
+                   help="study file (TOML; `kinedyn init-study FILE` writes one to edit); default: the "
+                        "built-in study")
+    p.add_argument("-o", "--output", metavar="DIR", default="kinedyn-report",
+                   help="report folder (default: ./kinedyn-report)")
+    p.add_argument("--force", action="store_true", help="replace an existing report folder")
+    p.add_argument("--no-animation", action="store_true",
+                   help="skip the GIF/MP4 animations (fast; stills are drawn instead)")
+    p.add_argument("--quiet", action="store_true", help="print nothing but errors")
+    p.add_argument("--json", action="store_true",
+                   help="print the study's numbers as JSON (the report's data/results.json) instead of "
+                        "the summary")
     p.set_defaults(run=run)
 
 
@@ -98,14 +109,107 @@ def render(study: dict) -> str:
     return "\n".join(out)
 
 
-def run(args) -> int:
+def render_summary(study, data, out) -> str:
+    """The terminal summary: IK at the study's points, where the report differs, torques, files."""
+    import numpy as np
+
     from ..report.study import kinematic_study
 
-    study = kinematic_study()
+    robot = study.robot
+    lines = [f"kinedyn analyze: {study.title}", f"  from {study.source}; robot {robot.name}, {robot.dof} joints"]
+    if study.is_report_study:
+        ks = kinematic_study(robot)
+        text = render(ks).splitlines()
+        # keep the IK tables and the theta2 comparison; the DH table and derivations are in the report
+        keep, on = [], False
+        for line in text:
+            if line.startswith("Inverse kinematics") or line.startswith("Where the original"):
+                on = True
+            if line.startswith("  The report's Cramer"):
+                on = False
+            if on:
+                keep.append(line)
+        lines += [""] + keep
+    for j, m in enumerate(data["motions"], 1):
+        lines += ["", f"Motion {j}: {m['name']} ({m['duration']:g} s)"]
+        head = ["joint", "peak |q'|", "peak |q''|"] + (["peak |tau|", "RMS tau"] if "torque" in m else [])
+        rows = []
+        for i in range(robot.dof):
+            row = [str(i + 1), f"{m['peak_qd'][i]:.4f}", f"{m['peak_qdd'][i]:.4f}"]
+            if "torque" in m:
+                row += [f"{m['peak_tau'][i]:.4f}", f"{m['rms_tau'][i]:.4f}"]
+            rows.append(row)
+        lines += _table(head, rows)
+    if data["requirements"] is not None:
+        lines.append("  (rad/s, rad/s^2, N m for revolute joints)")
+    files = sorted(p.relative_to(out).as_posix() for p in out.rglob("*") if p.is_file())
+    figs = sum(1 for f in files if f.startswith("figures/"))
+    lines += ["", f"Report written to {out}/report.html" if (out / "report.html").exists()
+              else f"Report written to {out}/",
+              f"  ({len(files)} files: " + ", ".join(f for f in files if not f.startswith("figures/"))
+              + f", and {figs} figures in figures/)"]
+    del np
+    return "\n".join(lines)
+
+
+def run(args) -> int:
+    import sys
+    from pathlib import Path
+
+    from ..io.study import default_study, load_study
+    from ..report.build import build_report
+    from ..report.compute import StudyError, compute_study
+    from ._common import UsageError
+
+    study = default_study() if args.study is None else load_study(args.study)
+    out = Path(args.output)
+    if out.exists() and not args.force:
+        raise UsageError(f"{out} exists; use --force to replace it")
+    try:
+        data = compute_study(study)
+    except StudyError as exc:
+        print(f"kinedyn: error: {' '.join(str(exc).split())}", file=sys.stderr)
+        return 1
+    progress = None if args.quiet else _progress_bar()
+    try:
+        build_report(study, out, animation=False if args.no_animation else None, force=args.force,
+                     progress=progress, data=data)
+    finally:
+        if progress is not None:
+            progress.close()
     if args.json:
-        data = {k: v for k, v in study.items() if k != "robot"}
-        data["robot"] = study["robot"].name
-        print(dumps(data))
-    else:
-        print(render(study))
+        print((out / "data" / "results.json").read_text() if (out / "data" / "results.json").exists()
+              else dumps({}))
+    elif not args.quiet:
+        print(render_summary(study, data, out))
     return 0
+
+
+class _progress_bar:
+    """A rich progress bar on stderr while animations render (only on a terminal)."""
+
+    def __init__(self):
+        import sys
+
+        self.bar = None
+        self.tasks = {}
+        if sys.stderr.isatty():
+            try:
+                from rich.progress import Progress
+            except ImportError:  # pragma: no cover - rich is a dependency
+                return
+            from rich.console import Console
+
+            self.bar = Progress(console=Console(stderr=True), transient=True)
+            self.bar.start()
+
+    def __call__(self, label, i, n):
+        if self.bar is None:
+            return
+        if label not in self.tasks:
+            self.tasks[label] = self.bar.add_task(f"rendering {label}", total=n)
+        self.bar.update(self.tasks[label], completed=i + 1)
+
+    def close(self):
+        if self.bar is not None:
+            self.bar.stop()

@@ -1,0 +1,454 @@
+"""Study files (TOML): a robot, its motions and what the report should contain.
+
+The report's own study is :func:`default_study`; :func:`study_template` writes it as a commented file
+that :func:`load_study` reads back to the same study. Schema::
+
+    title = "..."
+    dt = 0.01                     # s, sampling step of every motion
+    robot = "arm.toml"            # a robot file (relative to the study file), or a [robot] table
+                                  # in the robot schema; default: the report's arm
+    [fk]                          # section 2: the animated sweep q(t) = to * t / duration from q = 0
+    sweep_to = [1.0472, 1.0472, 1.0472]
+    duration = 1.0
+    [ik]                          # section 3
+    points = [[1.3, 1.3, 1.3], [2.0, 2.5, 2.5]]
+    [ik.circle]                   # the hand on a circle, one animation per branch
+    center = [1.5, 1.5, 2.0]
+    radius = 0.3
+    normal = [0.0, 0.0, 1.0]
+    duration = 4.0
+    branches = ["front-up", "front-down"]
+    [[motion]]                    # sections 4-6, one table per motion
+    name = "report motion"
+    kind = "joint"                # "joint" | "via" | "line" | "circle"
+    from = [1.3, 1.3, 1.3]        # hand positions (IK on `branch`) or from_q / to_q joint values
+    to = [2.0, 2.5, 2.5]
+    profile = "cubic"             # joint: cubic | quintic | trapezoidal; line/circle: their time scaling
+    duration = 1.0
+    branch = "front-down"
+    [sections]
+    include = ["arm", "fk", "ik", "trajectory", "dynamics", "requirements", "errata"]
+    [output]
+    formats = ["html", "md", "png", "svg", "gif", "csv", "json"]
+    dpi = 150
+    fps = 20
+    animation = true
+
+Unknown keys and bad values are one-line :class:`~kinedyn.io.config.ConfigError` messages naming the
+file, the table and the key.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import tomllib
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from ..model import Robot, rrr
+from .config import (
+    ConfigError,
+    _check_keys,
+    _choice,
+    _Context,
+    _is_number,
+    _number,
+    _show,
+    _toml_str,
+    _vector,
+    robot_from_dict,
+)
+
+SECTIONS = ("arm", "fk", "ik", "trajectory", "dynamics", "requirements", "errata")
+FORMATS = ("html", "md", "png", "svg", "gif", "mp4", "csv", "json")
+MOTION_KINDS = ("joint", "via", "line", "circle")
+JOINT_PROFILES = ("cubic", "quintic", "trapezoidal")
+PATH_PROFILES = ("cubic", "quintic", "trapezoidal")
+
+_TOP = ("title", "dt", "robot", "fk", "ik", "motion", "sections", "output")
+_MOTION_KEYS = ("name", "kind", "from", "to", "from_q", "to_q", "profile", "duration", "branch", "vmax",
+                "amax", "points", "points_q", "durations", "method", "center", "radius", "normal",
+                "start_angle", "sweep")
+
+
+@dataclass(frozen=True)
+class Motion:
+    """One motion of a study. Which fields apply depends on ``kind``; see the module docstring."""
+
+    name: str
+    kind: str = "joint"
+    start: tuple | None = None      # hand position (m)
+    end: tuple | None = None
+    start_q: tuple | None = None    # joint values
+    end_q: tuple | None = None
+    profile: str = "cubic"
+    duration: float | None = 1.0
+    branch: str | None = None
+    vmax: tuple | None = None
+    amax: tuple | None = None
+    points: tuple | None = None     # via points, hand positions
+    points_q: tuple | None = None   # via points, joint values
+    durations: tuple | None = None
+    method: str = "spline"          # via: "spline" or "quintic-blend"
+    center: tuple | None = None
+    radius: float | None = None
+    normal: tuple | None = None
+    start_angle: float = 0.0
+    sweep: float = 2 * math.pi
+
+
+@dataclass(frozen=True)
+class Circle:
+    center: tuple = (1.5, 1.5, 2.0)
+    radius: float = 0.3
+    normal: tuple = (0.0, 0.0, 1.0)
+    duration: float = 4.0
+    branches: tuple = ("front-up", "front-down")
+
+
+@dataclass(frozen=True)
+class Study:
+    """Everything ``kinedyn analyze`` needs. Frozen; build one with :func:`load_study` or
+    :func:`default_study`."""
+
+    robot: Robot
+    title: str = "RRR arm: kinematics, trajectory and dynamics"
+    dt: float = 0.01
+    sweep_to: tuple = (math.pi / 3, math.pi / 3, math.pi / 3)
+    sweep_duration: float = 1.0
+    ik_points: tuple = ((1.3, 1.3, 1.3), (2.0, 2.5, 2.5))
+    circle: Circle | None = field(default_factory=Circle)
+    motions: tuple = ()
+    sections: tuple = SECTIONS
+    formats: tuple = ("html", "md", "png", "svg", "gif", "csv", "json")
+    dpi: int = 150
+    fps: int = 20
+    animation: bool = True
+    source: str = "built-in study (the report's)"
+
+    @property
+    def is_report_study(self) -> bool:
+        """True for the original report's arm (the errata section applies to it)."""
+        return self.robot == rrr()
+
+
+REPORT_MOTION = Motion(name="report motion", kind="joint", start=(1.3, 1.3, 1.3), end=(2.0, 2.5, 2.5),
+                       profile="cubic", duration=1.0, branch="front-down")
+
+
+def default_study() -> Study:
+    """The report's study: its arm, its sweep, its IK points, a circle, and its cubic motion."""
+    return Study(robot=rrr(), motions=(REPORT_MOTION,))
+
+
+# ------------------------------------------------------------------------------------------------
+def load_study(path) -> Study:
+    """Read a study file. Relative robot paths resolve from the study file's folder."""
+    path = Path(os.fspath(path))
+    text = path.read_text(encoding="utf-8")
+    return study_from_toml(text, source=str(path), folder=path.parent)
+
+
+def study_from_toml(text: str, source: str = "<string>", folder=".") -> Study:
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise ConfigError(f"{source}: TOML syntax error: {' '.join(str(exc).split())}") from None
+    return study_from_dict(data, source=source, folder=Path(folder))
+
+
+def study_from_dict(data: dict, source: str = "<dict>", folder=Path(".")) -> Study:
+    ctx = _Context(source)
+    _check_keys(ctx, data, _TOP, None)
+    kw: dict = {"source": source}
+    if "title" in data:
+        if not isinstance(data["title"], str):
+            ctx.fail(None, f"title must be a string, got {_show(data['title'])}")
+        kw["title"] = data["title"]
+    if "dt" in data:
+        kw["dt"] = _positive(ctx, data, "dt", None)
+    robot = _robot(ctx, data.get("robot"), folder)
+    kw["robot"] = robot
+    n = robot.dof
+    if "fk" in data:
+        t = _table(ctx, data, "fk", None)
+        _check_keys(ctx, t, ("sweep_to", "duration"), "fk")
+        if "sweep_to" in t:
+            kw["sweep_to"] = tuple(_vector(ctx, t, "sweep_to", "fk", n))
+        if "duration" in t:
+            kw["sweep_duration"] = _positive(ctx, t, "duration", "fk")
+    elif n != 3:
+        kw["sweep_to"] = tuple([math.pi / 3] * n)
+    if "ik" in data:
+        t = _table(ctx, data, "ik", None)
+        _check_keys(ctx, t, ("points", "circle"), "ik")
+        if "points" in t:
+            kw["ik_points"] = _points(ctx, t, "points", "ik", 3)
+        if "circle" in t:
+            c = _table(ctx, t, "circle", "ik")
+            where = "ik.circle"
+            _check_keys(ctx, c, ("center", "radius", "normal", "duration", "branches"), where)
+            base = Circle()
+            kw["circle"] = Circle(
+                center=tuple(_vector(ctx, c, "center", where, 3)) if "center" in c else base.center,
+                radius=_positive(ctx, c, "radius", where) if "radius" in c else base.radius,
+                normal=tuple(_vector(ctx, c, "normal", where, 3)) if "normal" in c else base.normal,
+                duration=_positive(ctx, c, "duration", where) if "duration" in c else base.duration,
+                branches=_strings(ctx, c, "branches", where) if "branches" in c else base.branches)
+    motions = data.get("motion", [])
+    if not isinstance(motions, list):
+        ctx.fail(None, "motion must be an array of tables: write [[motion]]")
+    kw["motions"] = tuple(_motion(ctx, i, m, n) for i, m in enumerate(motions, 1))
+    if "sections" in data:
+        t = _table(ctx, data, "sections", None)
+        _check_keys(ctx, t, ("include",), "sections")
+        if "include" in t:
+            inc = _strings(ctx, t, "include", "sections")
+            for s in inc:
+                if s not in SECTIONS:
+                    ctx.fail("sections", f"unknown section {_toml_str(s)} in include (known: "
+                                         f"{', '.join(SECTIONS)})")
+            kw["sections"] = tuple(s for s in SECTIONS if s in inc)
+    if "output" in data:
+        t = _table(ctx, data, "output", None)
+        _check_keys(ctx, t, ("formats", "dpi", "fps", "animation"), "output")
+        if "formats" in t:
+            fm = _strings(ctx, t, "formats", "output")
+            for f in fm:
+                if f not in FORMATS:
+                    ctx.fail("output", f"unknown format {_toml_str(f)} in formats (known: {', '.join(FORMATS)})")
+            kw["formats"] = fm
+        for key, lo, hi in (("dpi", 30, 600), ("fps", 1, 60)):
+            if key in t:
+                v = t[key]
+                if not isinstance(v, int) or isinstance(v, bool) or not lo <= v <= hi:
+                    ctx.fail("output", f"{key} must be a whole number from {lo} to {hi}, got {_show(v)}")
+                kw[key] = v
+        if "animation" in t:
+            if not isinstance(t["animation"], bool):
+                ctx.fail("output", f"animation must be true or false, got {_show(t['animation'])}")
+            kw["animation"] = t["animation"]
+    return Study(**kw)
+
+
+def _table(ctx, data, key, where) -> dict:
+    v = data[key]
+    if not isinstance(v, dict):
+        ctx.fail(where, f"{key} must be a table, got {_show(v)}")
+    return v
+
+
+def _positive(ctx, t, key, where) -> float:
+    x = _number(ctx, t, key, where)
+    if x <= 0:
+        ctx.fail(where, f"{key} must be > 0, got {_show(t[key])}")
+    return x
+
+
+def _strings(ctx, t, key, where) -> tuple:
+    v = t[key]
+    if not isinstance(v, list) or not all(isinstance(s, str) for s in v):
+        ctx.fail(where, f"{key} must be a list of strings, got {_show(v)}")
+    return tuple(v)
+
+
+def _points(ctx, t, key, where, n) -> tuple:
+    v = t[key]
+    ok = isinstance(v, list) and len(v) >= 1 and all(
+        isinstance(p, list) and len(p) == n and all(_is_number(x) and math.isfinite(x) for x in p) for p in v)
+    if not ok:
+        ctx.fail(where, f"{key} must be a list of points of {n} finite numbers each, got {_show(v)}")
+    return tuple(tuple(float(x) for x in p) for p in v)
+
+
+def _robot(ctx, value, folder) -> Robot:
+    if value is None:
+        return rrr()
+    if isinstance(value, str):
+        from .config import load_robot
+
+        p = Path(value)
+        p = p if p.is_absolute() else folder / p
+        if not p.is_file():
+            ctx.fail(None, f"robot: file {value!r} not found (looked for {p})")
+        return load_robot(p)
+    if isinstance(value, dict):
+        return robot_from_dict(value, source=f"{ctx.source}: robot", default_name="robot")
+    ctx.fail(None, f"robot must be a file name or a [robot] table, got {_show(value)}")
+
+
+def _motion(ctx, i, m, n) -> Motion:
+    where = f"motion {i}"
+    if not isinstance(m, dict):
+        ctx.fail(where, "must be a table")
+    _check_keys(ctx, m, _MOTION_KEYS, where)
+    name = m.get("name", f"motion {i}")
+    if not isinstance(name, str):
+        ctx.fail(where, f"name must be a string, got {_show(name)}")
+    kind = _choice(ctx, m, "kind", where, MOTION_KINDS, "joint")
+    kw: dict = {"name": name, "kind": kind}
+    allowed = {
+        "joint": {"name", "kind", "from", "to", "from_q", "to_q", "profile", "duration", "branch", "vmax",
+                  "amax"},
+        "via": {"name", "kind", "points", "points_q", "durations", "method", "branch"},
+        "line": {"name", "kind", "from", "to", "profile", "duration", "branch"},
+        "circle": {"name", "kind", "center", "radius", "normal", "duration", "start_angle", "sweep",
+                   "profile", "branch"},
+    }[kind]
+    for key in m:
+        if key not in allowed:
+            ctx.fail(where, f"key '{key}' does not apply to kind = {_toml_str(kind)} "
+                            f"(it takes: {', '.join(sorted(allowed - {'name', 'kind'}))})")
+    if "branch" in m:
+        if not isinstance(m["branch"], str):
+            ctx.fail(where, f"branch must be a string such as \"front-down\", got {_show(m['branch'])}")
+        kw["branch"] = m["branch"]
+    if "profile" in m:
+        kw["profile"] = _choice(ctx, m, "profile", where, JOINT_PROFILES, "cubic")
+    if kind in ("joint", "line", "circle"):
+        if "duration" in m:
+            kw["duration"] = _positive(ctx, m, "duration", where)
+        elif not (kind == "joint" and "vmax" in m):
+            ctx.fail(where, "missing required key 'duration'")
+        else:
+            kw["duration"] = None
+    if kind in ("joint", "line"):
+        for a, b, label in (("from", "from_q", "start"), ("to", "to_q", "end")):
+            if a in m and b in m:
+                ctx.fail(where, f"give either {a} (hand position) or {b} (joint values), not both")
+            if a in m:
+                kw[label] = tuple(_vector(ctx, m, a, where, 3))
+            elif b in m:
+                kw[label + "_q"] = tuple(_vector(ctx, m, b, where, n))
+            else:
+                ctx.fail(where, f"missing required key '{a}'" + (f" (or '{b}')" if kind == "joint" else ""))
+        for key in ("vmax", "amax"):
+            if key in m:
+                v = tuple(_vector(ctx, m, key, where, n))
+                if min(v) <= 0:
+                    ctx.fail(where, f"{key} must be > 0 for every joint, got {_show(m[key])}")
+                kw[key] = v
+    elif kind == "via":
+        if ("points" in m) == ("points_q" in m):
+            ctx.fail(where, "give exactly one of points (hand positions) or points_q (joint values)")
+        if "points" in m:
+            kw["points"] = _points(ctx, m, "points", where, 3)
+        else:
+            kw["points_q"] = _points(ctx, m, "points_q", where, n)
+        count = len(kw.get("points") or kw.get("points_q"))
+        if count < 2:
+            ctx.fail(where, f"a via-point motion needs at least 2 points, got {count}")
+        if "durations" not in m:
+            ctx.fail(where, "missing required key 'durations' (one per segment)")
+        d = m["durations"]
+        if (not isinstance(d, list) or len(d) != count - 1
+                or not all(_is_number(x) and math.isfinite(x) and x > 0 for x in d)):
+            ctx.fail(where, f"durations must be {count - 1} numbers > 0 (one per segment), got {_show(d)}")
+        kw["durations"] = tuple(float(x) for x in d)
+        kw["method"] = _choice(ctx, m, "method", where, ("spline", "quintic-blend"), "spline")
+    else:  # circle
+        for key in ("center", "normal"):
+            if key not in m:
+                ctx.fail(where, f"missing required key '{key}'")
+            kw[key] = tuple(_vector(ctx, m, key, where, 3))
+        if "radius" not in m:
+            ctx.fail(where, "missing required key 'radius'")
+        kw["radius"] = _positive(ctx, m, "radius", where)
+        for key in ("start_angle", "sweep"):
+            if key in m:
+                kw[key] = _number(ctx, m, key, where)
+        if kw.get("sweep", 1.0) == 0:
+            ctx.fail(where, "sweep must be non-zero")
+    return Motion(**kw)
+
+
+# ------------------------------------------------------------------------------------------------
+def study_template() -> str:
+    """The report's study as a commented TOML file; :func:`load_study` reads it back to
+    :func:`default_study`."""
+    return _TEMPLATE
+
+
+_TEMPLATE = '''\
+# kinedyn study file: the original report's study of the RRR arm.
+# Run it with:  kinedyn analyze THIS_FILE -o out/
+# Units are SI (m, rad, s, kg). Unknown keys are errors, so a typo is caught, not ignored.
+
+title = "RRR arm: kinematics, trajectory and dynamics"
+dt = 0.01                 # s, sampling step of every motion
+
+# The robot: a robot file (see `kinedyn init`), relative to this file ...
+#   robot = "my_arm.toml"
+# ... or the robot inline, in the same schema. This is the report's arm, L = (1, 3, 3) m.
+[robot]
+name = "report RRR arm"
+convention = "mdh"        # modified (Craig) DH: Rx(alpha) Tx(a) Rz(theta) Tz(d) per row
+
+[[robot.link]]            # waist
+alpha = 0.0
+a = 0.0
+d = 1.0
+mass = 0.05
+com = [0.0, 0.0, -0.5]
+inertia = "isotropic"     # the report's m L^2/12 about every axis
+
+[[robot.link]]            # shoulder
+alpha = 1.5707963267948966
+a = 0.0
+d = 0.0
+offset = 1.5707963267948966
+mass = 0.05
+com = [1.5, 0.0, 0.0]
+inertia = "isotropic"
+
+[[robot.link]]            # elbow
+alpha = 0.0
+a = 3.0
+d = 0.0
+mass = 0.05
+com = [1.5, 0.0, 0.0]
+inertia = "isotropic"
+
+[robot.tool]              # the hand, L3 = 3 m along the forearm
+alpha = 0.0
+a = 3.0
+d = 0.0
+
+# Section 2: forward kinematics, the animated sweep q(t) = sweep_to * t / duration from q = 0.
+[fk]
+sweep_to = [1.0471975511965976, 1.0471975511965976, 1.0471975511965976]   # pi/3 each
+duration = 1.0
+
+# Section 3: inverse kinematics of these hand positions (every branch), and the hand on a circle.
+[ik]
+points = [[1.3, 1.3, 1.3], [2.0, 2.5, 2.5]]
+
+[ik.circle]
+center = [1.5, 1.5, 2.0]
+radius = 0.3
+normal = [0.0, 0.0, 1.0]
+duration = 4.0
+branches = ["front-up", "front-down"]    # one animation per elbow branch
+
+# Sections 4-6: motions. kind = "joint" (from/to hand positions through IK, or from_q/to_q joint
+# values; profile cubic | quintic | trapezoidal), "via" (points or points_q with durations; method
+# spline | quintic-blend), "line" (from, to) or "circle" (center, radius, normal, start_angle, sweep).
+[[motion]]
+name = "report motion"
+kind = "joint"
+from = [1.3, 1.3, 1.3]
+to = [2.0, 2.5, 2.5]
+profile = "cubic"
+duration = 1.0
+branch = "front-down"     # the report's branch: q3 > 0 and theta1 = atan2(y, x)
+
+[sections]
+include = ["arm", "fk", "ik", "trajectory", "dynamics", "requirements", "errata"]
+
+[output]
+formats = ["html", "md", "png", "svg", "gif", "csv", "json"]   # also "mp4" (needs ffmpeg)
+dpi = 150
+fps = 20
+animation = true
+'''
