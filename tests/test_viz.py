@@ -8,6 +8,7 @@ import io
 import math
 import os
 import re
+import shutil
 import subprocess
 import sys
 
@@ -321,6 +322,11 @@ def test_save_figure_writes_png_and_svg_atomically(tmp_path):
     assert sorted(os.listdir(tmp_path)) == ["arm.png", "arm.svg"]
     with pytest.raises(ValueError, match="path must end in an image extension"):
         save_figure(fig, tmp_path / "arm")
+    # Several files from one layout pass: the same picture as saving them one by one.
+    pair = save_figure(fig, [tmp_path / "b.png", tmp_path / "b.svg"], dpi=DPI)
+    assert pair == [str(tmp_path / "b.png"), str(tmp_path / "b.svg")]
+    np.testing.assert_array_equal(np.asarray(Image.open(pair[0])), np.asarray(Image.open(out)))
+    assert fig.get_layout_engine() is not None  # the figure keeps its layout engine
 
 
 # -- animations ----------------------------------------------------------------------------------
@@ -408,6 +414,15 @@ def test_animation_errors_leave_no_files(tmp_path, monkeypatch):
     assert os.listdir(tmp_path) == []
     save_animation(anim, tmp_path / "a.gif", dpi=DPI)  # the same animation still saves as GIF
     assert len(_gif_frames(tmp_path / "a.gif")[0]) == 2
+
+
+@pytest.mark.skipif(shutil.which("ffmpeg") is None, reason="ffmpeg not installed: MP4 output not exercised")
+def test_animate_writes_mp4_with_ffmpeg(tmp_path):
+    t, q = sweep(6)
+    animate(kinedyn.rrr(), q, t, path=tmp_path / "sweep.mp4", frames=6, dpi=DPI)
+    data = (tmp_path / "sweep.mp4").read_bytes()
+    assert len(data) > 1000 and data[4:8] == b"ftyp"
+    assert os.listdir(tmp_path) == ["sweep.mp4"]
 
 
 # -- plotly ----------------------------------------------------------------------------------------

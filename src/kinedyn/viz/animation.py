@@ -238,7 +238,7 @@ def save_animation(anim, path, fps=None, dpi=None, progress=None):
         if shutil.which("ffmpeg") is None:
             raise FileNotFoundError(f"cannot write {path}: MP4 needs ffmpeg, which is not on PATH "
                                     f"(install ffmpeg, or save a .gif)")
-        writer = FFMpegWriter(fps=fps, codec="h264", extra_args=["-pix_fmt", "yuv420p"])
+        writer = FFMpegWriter(fps=fps, codec="h264")  # matplotlib adds -pix_fmt yuv420p
     else:
         writer = PillowWriter(fps=fps)
     head, tail = os.path.split(path)
@@ -272,6 +272,7 @@ def _save_gif_blitted(anim, path, fps, dpi, progress):
 
     fig = anim._fig
     update = anim._kinedyn_update
+    anim._draw_was_started = True  # rendered here, not by Animation.save: no "deleted" warning
     total = anim.kinedyn_frames
     old_canvas, old_dpi = fig.canvas, fig.dpi
     moving = update(0)
