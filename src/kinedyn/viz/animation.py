@@ -31,7 +31,7 @@ FORMATS = (".gif", ".mp4")
 class _Scene:
     """One 3-D panel of an animation: the arm, its hand trail, an optional reference path."""
 
-    def __init__(self, ax, geom, trail, reference, title, limits, legend):
+    def __init__(self, ax, geom, trail, reference, title, limits, legend, zoom=0.96):
         self.geom = geom
         self.trail = trail
         draw_base(ax, self.geom, labels=legend)
@@ -43,11 +43,11 @@ class _Scene:
         if trail:
             (self.trail_line,) = ax.plot([], [], [], color=style.TRAIL_COLOR, lw=1.8, zorder=1,
                                          label="hand path" if legend else None)
-        style_axes_3d(ax, limits)
+        style_axes_3d(ax, limits, zoom=zoom)
         if title:
             ax.set_title(title)
         if legend:
-            ax.legend(loc="upper left", bbox_to_anchor=(-0.02, 1.0), fontsize=style.LEGEND_SIZE - 1,
+            ax.legend(loc="upper left", bbox_to_anchor=(0.0, 1.0), fontsize=style.LEGEND_SIZE - 1,
                       borderaxespad=0.2, handlelength=1.0)
 
     def show(self, k):
@@ -80,7 +80,7 @@ def _build(robot, q_list, t, fps, trail, reference, titles, frames, figsize, tit
         for j, geom in enumerate(geoms):
             ax = new_axes_3d(fig, 1, len(q_list), j + 1)
             scenes.append(_Scene(ax, geom, trail, reference, titles[j] if titles else None,
-                                 limits, legend=(j == 0)))
+                                 limits, legend=(j == 0), zoom=0.96 if len(geoms) == 1 else 0.86))
         label = fig.suptitle(_time_label(t, 0, N) if title is None else f"{title}\n"
                              f"{_time_label(t, 0, N)}", fontsize=style.TITLE_SIZE)
 

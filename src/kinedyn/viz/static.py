@@ -70,13 +70,13 @@ def new_axes_3d(fig, *args):
     return ax
 
 
-def style_axes_3d(ax, limits):
+def style_axes_3d(ax, limits, zoom=0.96):
     """Equal data ranges and a cubic box (so 1 m looks the same along x, y and z), unit labels."""
     (x0, x1), (y0, y1), (z0, z1) = limits
     ax.set_xlim(x0, x1)
     ax.set_ylim(y0, y1)
     ax.set_zlim(z0, z1)
-    ax.set_box_aspect((1, 1, 1), zoom=0.92)
+    ax.set_box_aspect((1, 1, 1), zoom=zoom)
     ax.set_xlabel("x (m)", labelpad=6)
     ax.set_ylabel("y (m)", labelpad=6)
     ax.set_zlabel("z (m)", labelpad=6)
@@ -240,7 +240,7 @@ def plot_arm(robot, q, ax=None, frames=True, path=None, title=None, legend=True)
         if title:
             ax.set_title(title)
         if legend:
-            ax.legend(loc="upper left", bbox_to_anchor=(-0.02, 1.0), fontsize=style.LEGEND_SIZE - 0.5,
+            ax.legend(loc="upper left", bbox_to_anchor=(0.0, 1.0), fontsize=style.LEGEND_SIZE - 0.5,
                       borderaxespad=0.2, handlelength=1.0)
     return fig
 
