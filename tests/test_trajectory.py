@@ -79,7 +79,7 @@ def test_trapezoid_boundary_conditions(q0, qf, T):
     np.testing.assert_allclose(q, [q0, qf], atol=1e-12 * (1 + np.abs([q0, qf]).max()))
     np.testing.assert_allclose(qd, 0.0, atol=1e-12 * (1 + np.abs(qf - q0).max()) / T)
     # the default blend is T/3 for every moving joint (cruise at 1.5 x the average speed)
-    moving = q0 != qf
+    moving = np.abs(qf - q0) >= np.finfo(float).tiny  # a subnormal distance is no motion
     np.testing.assert_allclose(tr.blend_time[moving], T / 3)
 
 

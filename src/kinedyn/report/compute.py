@@ -126,8 +126,12 @@ def motion_data(robot, m: Motion, dt: float) -> dict:
     q, qd, qdd = traj.sample(t)
     out = dict(info, traj=traj, t=t, q=q, qd=qd, qdd=qdd, duration=float(traj.duration),
                hand=fk(robot, q)[:, :3, 3])
-    coef = getattr(traj, "coefficients", None)
-    out["coefficients"] = None if coef is None else np.asarray(coef, dtype=float)
+    coef = None
+    if m.kind == "joint" and getattr(traj, "coefficients", None) is not None:
+        coef = np.asarray(traj.coefficients, dtype=float)
+        if coef.shape[:1] != (robot.dof,) or coef.ndim != 2:  # piecewise profiles: no single table
+            coef = None
+    out["coefficients"] = coef
     out["peak_qd"], out["peak_qd_t"] = _peaks(t, qd)
     out["peak_qdd"], out["peak_qdd_t"] = _peaks(t, qdd)
     if robot.has_inertia:

@@ -86,7 +86,8 @@ def trapezoidal(q0, qf, duration=None, vmax=None, amax=None) -> TrapezoidalTraje
     vmax = None if vmax is None else as_limits(vmax, "vmax", n)
     amax = None if amax is None else as_limits(amax, "amax", n)
     D = np.abs(qf - q0)
-    moving = D > 0
+    # A subnormal distance (< 2.2e-308) is no motion: its speed and blend would underflow to 0/0.
+    moving = D >= np.finfo(float).tiny
     if duration is None:
         if vmax is None or amax is None:
             raise ValueError("trapezoidal needs a duration, or both vmax and amax")

@@ -1,0 +1,250 @@
+"""`kinedyn analyze`: the report folder, its numbers, its HTML in a real browser, and study-file errors."""
+
+from __future__ import annotations
+
+import json
+import shutil
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import kinedyn as kd
+from kinedyn.cli import main
+from kinedyn.dynamics import rnea
+from kinedyn.io.study import default_study, load_study, study_template
+
+
+@pytest.fixture(scope="module")
+def report(tmp_path_factory):
+    """The default study, full (with animations), run once from an empty folder like a new user."""
+    folder = tmp_path_factory.mktemp("user")
+    import os
+
+    cwd = os.getcwd()
+    os.chdir(folder)
+    try:
+        code = main(["analyze", "--quiet"])
+    finally:
+        os.chdir(cwd)
+    assert code == 0
+    return folder / "kinedyn-report"
+
+
+EXPECTED = [
+    "report.html", "report.md", "data/results.json", "data/motion1.csv",
+    "figures/arm_q0.png", "figures/arm_q0.svg", "figures/workspace.png", "figures/workspace.svg",
+    "figures/fk_sweep.gif", "figures/ik_point1.png", "figures/ik_point2.png", "figures/ik_circle.gif",
+    "figures/motion1_joints.png", "figures/motion1_joints.svg", "figures/motion1_path.png",
+    "figures/motion1_torques.png", "figures/motion1_torques.svg",
+]
+
+
+def test_every_file_is_written(report):
+    for name in EXPECTED:
+        path = report / name
+        assert path.is_file() and path.stat().st_size > 0, name
+    assert not list(report.parent.glob(".kinedyn-report*")), "a temporary folder was left behind"
+    from PIL import Image
+
+    with Image.open(report / "figures" / "ik_circle.gif") as im:
+        assert im.n_frames > 10
+    md = (report / "report.md").read_text()
+    for ref in __import__("re").findall(r"\]\((figures/[^)]+)\)", md):
+        assert (report / ref).is_file(), ref
+
+
+def cubic(q0, qf, t, T=1.0):
+    """The report's rest-to-rest cubic, written out: q0 + 3 d (t/T)^2 - 2 d (t/T)^3."""
+    d = qf - q0
+    s = t / T
+    return q0 + d * (3 * s**2 - 2 * s**3), d * (6 * s - 6 * s**2) / T, d * (6 - 12 * s) / T**2
+
+
+def test_results_json_matches_the_library(report):
+    data = json.loads((report / "data" / "results.json").read_text())
+    mot = data["motions"][0]
+    robot = kd.rrr()
+    q0, qf = np.array(mot["q0"]), np.array(mot["qf"])
+    # The corrected joint angles (DESIGN.md errata 5), checked by FK against the study's points.
+    np.testing.assert_allclose(q0, [0.7854, -2.6642, 2.5102], atol=5e-5)
+    np.testing.assert_allclose(qf, [0.8961, -2.0733, 1.8813], atol=5e-5)
+    np.testing.assert_allclose(kd.fk(robot, q0)[:3, 3], [1.3, 1.3, 1.3], atol=1e-12)
+    np.testing.assert_allclose(kd.fk(robot, qf)[:3, 3], [2.0, 2.5, 2.5], atol=1e-12)
+    # The joint-2 cubic of the errata: -2.6642 + 1.7726 t^2 - 1.1817 t^3.
+    np.testing.assert_allclose(np.array(mot["coefficients"])[1], [-2.6642, 0, 1.7726, -1.1817], atol=5e-5)
+    # Torques at t = 0.5 s: rnea on the cubic written out here.
+    t = np.array(mot["t"])
+    k = int(np.argmin(abs(t - 0.5)))
+    assert t[k] == pytest.approx(0.5)
+    q, qd, qdd = cubic(q0, qf, 0.5)
+    np.testing.assert_allclose(mot["torque"]["total"][k], rnea(robot, q, qd, qdd), rtol=1e-12, atol=1e-14)
+    parts = mot["torque"]
+    np.testing.assert_allclose(np.sum([parts[p][k] for p in ("inertial", "coriolis", "gravity", "friction")],
+                                      axis=0), parts["total"][k], atol=1e-14)
+    # Requirements are the peaks of the motion's own samples.
+    tau = np.array(parts["total"])
+    np.testing.assert_allclose(data["requirements"]["peak_torque"], np.abs(tau).max(axis=0))
+    # The errata, computed: theta2 of the report beside ours, its mass matrix asymmetric.
+    e = data["errata"]
+    th = {p["point"]: p for p in e["theta2"]["points"]}
+    assert th["start"]["report_theta2"] == 3.1416 and th["start"]["theta2"] == pytest.approx(-2.6642, abs=5e-5)
+    assert e["mass_matrix"]["report_M23"] != pytest.approx(e["mass_matrix"]["report_M32"])
+    assert e["mass_matrix"]["asymmetry"] == 0.0
+    np.testing.assert_allclose(e["matlab_d_on_joint2"]["matlab_hand"], [0, -1, 3], atol=1e-12)
+    np.testing.assert_allclose(e["matlab_d_on_joint2"]["hand"], [0, 0, 4], atol=1e-12)
+    # CSV has the same numbers as the JSON.
+    csv = np.genfromtxt(report / "data" / "motion1.csv", delimiter=",", names=True)
+    np.testing.assert_allclose(csv["tau2"], tau[:, 1], rtol=0, atol=0)
+
+
+def test_html_report_in_headless_chromium(report, tmp_path):
+    exe = shutil.which("chromium") or shutil.which("chromium-browser")
+    assert exe, "Debian's chromium is needed for this test (apt-get install chromium; .ci/run installs it)"
+    from playwright.sync_api import sync_playwright
+
+    url = (report / "report.html").resolve().as_uri()
+    with sync_playwright() as p:
+        browser = p.chromium.launch(executable_path=exe, args=[
+            "--no-sandbox", "--disable-gpu", "--disable-background-networking", "--disable-component-update",
+            "--no-first-run", "--disable-sync"])
+        try:
+            page = browser.new_page(viewport={"width": 1280, "height": 900})
+            errors, requests = [], []
+            page.on("console", lambda m: errors.append(m.text) if m.type == "error" else None)
+            page.on("pageerror", lambda exc: errors.append(str(exc)))
+            page.on("request", lambda r: requests.append(r.url))
+            page.goto(url)
+            page.wait_for_selector(".js-plotly-plot .main-svg", timeout=30_000)
+            assert errors == []
+            assert [u for u in requests if not u.startswith(("file:", "data:", "blob:"))] == []
+            assert page.locator(".js-plotly-plot").count() >= 1
+            assert page.locator(".slider-container").count() >= 1  # the time slider
+            assert page.get_by_text("Play").count() >= 1 and page.get_by_text("Pause").count() >= 1
+            assert page.locator("section").count() == 7
+            assert "Where the original report differs" in page.inner_text("nav")
+            page.locator(".js-plotly-plot").first.scroll_into_view_if_needed()
+            shot = tmp_path / "report.png"
+            page.screenshot(path=str(shot))
+        finally:
+            browser.close()
+    from PIL import Image
+
+    pixels = np.asarray(Image.open(shot).convert("L"), dtype=float)
+    assert pixels.shape == (900, 1280) and pixels.std() > 20, "the screenshot is blank"
+
+
+def run(capsys, *argv):
+    code = main(list(argv))
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def test_no_animation_and_force(capsys, tmp_path):
+    out = tmp_path / "r"
+    code, _, err = run(capsys, "analyze", "--no-animation", "-o", str(out), "--quiet")
+    assert code == 0 and err == ""
+    assert not list(out.glob("figures/*.gif"))
+    assert (out / "figures" / "fk_sweep.png").is_file()
+    code, _, err = run(capsys, "analyze", "--no-animation", "-o", str(out))
+    assert code == 2 and err.count("\n") == 1 and "use --force" in err
+    (out / "marker").write_text("old")
+    code, text, _ = run(capsys, "analyze", "--no-animation", "-o", str(out), "--force")
+    assert code == 0 and not (out / "marker").exists() and "Report written to" in text
+
+
+def test_a_crash_leaves_no_half_report(capsys, tmp_path, monkeypatch):
+    from kinedyn.report import build
+
+    def boom(ctx, sec):
+        raise RuntimeError("disk on fire")
+
+    monkeypatch.setitem(build.SECTION_BUILDERS, "dynamics", ("Dynamics", boom))
+    with pytest.raises(RuntimeError):
+        main(["analyze", "--no-animation", "-o", str(tmp_path / "r"), "--quiet"])
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_init_study_round_trip(capsys, tmp_path):
+    path = tmp_path / "study.toml"
+    code, out, _ = run(capsys, "init-study", str(path))
+    assert code == 0 and path.read_text() == study_template()
+    study = load_study(path)
+    assert study.robot == default_study().robot
+    assert study.motions == default_study().motions and study.circle == default_study().circle
+    code, _, err = run(capsys, "init-study", str(path))
+    assert code == 2 and "--force" in err
+
+
+def test_study_with_its_own_arm_and_motions(capsys, tmp_path):
+    (tmp_path / "arm.toml").write_text(kd.io.config.robot_to_toml(kd.rrr(1.0, 2.0, 1.5, inertia="rod")))
+    (tmp_path / "s.toml").write_text('''
+title = "my arm"
+robot = "arm.toml"
+dt = 0.02
+[ik]
+points = [[1.0, 1.0, 1.5]]
+[[motion]]
+name = "line"
+kind = "line"
+from = [1.0, 1.0, 1.5]
+to = [1.5, 0.5, 2.0]
+duration = 1.0
+[[motion]]
+name = "via"
+kind = "via"
+points_q = [[0.0, -0.5, 1.0], [0.5, -0.8, 1.2], [1.0, -0.5, 0.8]]
+durations = [0.5, 0.5]
+[sections]
+include = ["arm", "trajectory", "dynamics", "requirements"]
+[output]
+formats = ["html", "json"]
+''')
+    out = tmp_path / "out"
+    code, text, err = run(capsys, "analyze", str(tmp_path / "s.toml"), "-o", str(out), "--no-animation")
+    assert code == 0, err
+    data = json.loads((out / "data" / "results.json").read_text())
+    assert [m["name"] for m in data["motions"]] == ["line", "via"]
+    line = data["motions"][0]
+    hand = np.array(line["hand"])
+    # FK of every sample of the line lies on the segment.
+    a, b = np.array([1.0, 1.0, 1.5]), np.array([1.5, 0.5, 2.0])
+    s = (hand - a) @ (b - a) / ((b - a) @ (b - a))
+    np.testing.assert_allclose(hand, a + np.outer(s, b - a), atol=1e-9)
+    assert data["errata"] is None and not (out / "report.md").exists()
+    assert "Where the original" not in (out / "report.html").read_text()
+
+
+BAD = [
+    ("titel = 'x'\n", "unknown top-level key 'titel'"),
+    ("dt = -1\n", "dt must be > 0"),
+    ("robot = 'missing.toml'\n", "robot: file 'missing.toml' not found"),
+    ("[sections]\ninclude = ['arm', 'dinamics']\n", "unknown section"),
+    ("[[motion]]\nkind = 'spiral'\nduration = 1\n", "motion 1: kind must be one of"),
+    ("[[motion]]\nfrom = [1, 1, 1]\nto = [2, 2, 2]\n", "motion 1: missing required key 'duration'"),
+    ("[[motion]]\nfrom = [1, 1]\nto = [2, 2, 2]\nduration = 1\n", "motion 1: from must be a list of 3 numbers"),
+    ("[output]\ndpi = 'high'\n", "output: dpi must be a whole number"),
+    ("[[motion]]\nkind = 'line'\nfrom = [1, 1, 1]\nto = [2, 2, 2]\nduration = 1\nradius = 2\n",
+     "key 'radius' does not apply"),
+    ("title = \n", "TOML syntax error"),
+]
+
+
+@pytest.mark.parametrize(("text", "message"), BAD)
+def test_study_file_mistakes_are_one_line_errors(capsys, tmp_path, text, message):
+    path = tmp_path / "s.toml"
+    path.write_text(text)
+    code, out, err = run(capsys, "analyze", str(path), "-o", str(tmp_path / "out"))
+    assert code == 2 and out == ""
+    assert err.startswith("kinedyn: error: ") and err.count("\n") == 1 and "Traceback" not in err
+    assert message in err and str(path) in err
+    assert not (tmp_path / "out").exists()
+
+
+def test_unreachable_motion_exits_1_without_output(capsys, tmp_path):
+    path = tmp_path / "s.toml"
+    path.write_text("[[motion]]\nfrom = [1.3, 1.3, 1.3]\nto = [9, 9, 9]\nduration = 1\n")
+    code, out, err = run(capsys, "analyze", str(path), "-o", str(tmp_path / "out"))
+    assert code == 1 and out == "" and err.count("\n") == 1
+    assert "out of reach" in err and "end" in err
+    assert not (tmp_path / "out").exists()
