@@ -6,8 +6,8 @@ import numpy as np
 from robots import random_robot
 
 import kinedyn
-from kinedyn.io.urdf import matrix_to_rpy_robust, to_urdf
-from kinedyn.transforms import dh_matrix, rotx, roty, rotz, rpy_to_matrix
+from kinedyn.io.urdf import to_urdf
+from kinedyn.transforms import dh_matrix, matrix_to_rpy, rotx, roty, rotz, rpy_to_matrix
 
 
 def _pose(el):
@@ -25,7 +25,9 @@ def test_rpy_round_trip_including_gimbal_lock(rng):
     mats += [rotx(a) @ roty(b) @ rotz(c) for a in (0, np.pi / 2, -np.pi / 2, np.pi)
              for b in (np.pi / 2, -np.pi / 2, 0.3) for c in (0, np.pi / 2, 1.0)]
     for R in mats:
-        np.testing.assert_allclose(rpy_to_matrix(matrix_to_rpy_robust(R)), R, atol=1e-12)
+        np.testing.assert_allclose(rpy_to_matrix(matrix_to_rpy(R)), R, atol=1e-12)
+    batch = np.array(mats)
+    np.testing.assert_allclose(rpy_to_matrix(matrix_to_rpy(batch)), batch, atol=1e-12)
 
 
 def test_report_arm_urdf_structure():

@@ -36,11 +36,17 @@ def rpy_to_matrix(rpy) -> np.ndarray:
 
 
 def matrix_to_rpy(R) -> np.ndarray:
-    """Inverse of :func:`rpy_to_matrix`, (..., 3); pitch in [-pi/2, pi/2]."""
+    """Inverse of :func:`rpy_to_matrix`, (..., 3); pitch in [-pi/2, pi/2].
+
+    At pitch = +-pi/2 (gimbal lock) only roll -+ yaw is defined; yaw is then set to 0 and roll
+    carries the whole rotation, so ``rpy_to_matrix(matrix_to_rpy(R)) == R`` everywhere.
+    """
     R = np.asarray(R, dtype=float)
-    pitch = np.arctan2(-R[..., 2, 0], np.hypot(R[..., 0, 0], R[..., 1, 0]))
-    roll = np.arctan2(R[..., 2, 1], R[..., 2, 2])
-    yaw = np.arctan2(R[..., 1, 0], R[..., 0, 0])
+    cp = np.hypot(R[..., 0, 0], R[..., 1, 0])
+    pitch = np.arctan2(-R[..., 2, 0], cp)
+    locked = cp <= 1e-9
+    roll = np.where(locked, np.arctan2(-R[..., 1, 2], R[..., 1, 1]), np.arctan2(R[..., 2, 1], R[..., 2, 2]))
+    yaw = np.where(locked, 0.0, np.arctan2(R[..., 1, 0], R[..., 0, 0]))
     return np.stack([roll, pitch, yaw], -1)
 
 

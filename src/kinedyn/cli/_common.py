@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import os
+import re
 import tempfile
 from pathlib import Path
 
@@ -31,6 +32,29 @@ def load_robot_arg(args):
     return load_robot(path)
 
 
+# argparse reads "-0.7" as a number only in the forms -1 and -.5; accept -1e-3 and -1.5E+2 too.
+_NEGATIVE_NUMBER = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$")
+
+
+def allow_negative_numbers(parser) -> None:
+    """Let positional values such as ``-0.7`` or ``-1e-3`` through as numbers, not options."""
+    if hasattr(parser, "_negative_number_matcher"):
+        parser._negative_number_matcher = _NEGATIVE_NUMBER
+
+
+def load_robot_warn(args):
+    """The ``--robot`` robot; model warnings (e.g. the triangle inequality) become one stderr line each."""
+    import sys
+    import warnings
+
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        robot = load_robot_arg(args)
+    for w in caught:
+        print(f"kinedyn: warning: {' '.join(str(w.message).split())}", file=sys.stderr)
+    return robot
+
+
 def to_jsonable(obj):
     """numpy arrays and scalars to lists and floats, recursively."""
     if isinstance(obj, np.ndarray):
@@ -44,8 +68,13 @@ def to_jsonable(obj):
     return obj
 
 
+_FLAT_LIST = re.compile(r"\[\s*((?:-?[\d.eE+-]+|true|false|null)(?:,\s*(?:-?[\d.eE+-]+|true|false|null))*)\s*\]")
+
+
 def dumps(obj) -> str:
-    return json.dumps(to_jsonable(obj), indent=2, allow_nan=False)
+    """JSON, indented, with lists of numbers kept on one line (a 4x4 pose reads as 4 rows)."""
+    text = json.dumps(to_jsonable(obj), indent=2, allow_nan=False)
+    return _FLAT_LIST.sub(lambda m: "[" + ", ".join(x.strip() for x in m.group(1).split(",")) + "]", text)
 
 
 def fmt(x, width: int = 9, digits: int = 4) -> str:
@@ -58,6 +87,8 @@ def write_atomic(path, data: str | bytes, force: bool = False) -> Path:
     Refuses to overwrite an existing file unless ``force`` (UsageError, exit 2).
     """
     path = Path(path)
+    if path.is_dir():
+        raise UsageError(f"{path} is a folder; give a file name")
     if path.exists() and not force:
         raise UsageError(f"{path} exists; use --force to overwrite it")
     parent = path.parent if str(path.parent) else Path(".")

@@ -2,31 +2,7 @@
 
 from __future__ import annotations
 
-import re
-
-from ._common import UsageError, add_robot_option, dumps, load_robot_arg
-
-# argparse reads "-0.7" as a number only in the forms -1 and -.5; accept -1e-3 and -1.5E+2 too.
-_NEGATIVE_NUMBER = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$")
-
-
-def allow_negative_numbers(parser) -> None:
-    """Let positional values such as ``-0.7`` or ``-1e-3`` through as numbers, not options."""
-    if hasattr(parser, "_negative_number_matcher"):
-        parser._negative_number_matcher = _NEGATIVE_NUMBER
-
-
-def load_robot_warn(args):
-    """The ``--robot`` robot; model warnings (e.g. the triangle inequality) become one stderr line each."""
-    import sys
-    import warnings
-
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always")
-        robot = load_robot_arg(args)
-    for w in caught:
-        print(f"kinedyn: warning: {' '.join(str(w.message).split())}", file=sys.stderr)
-    return robot
+from ._common import UsageError, add_robot_option, allow_negative_numbers, dumps, load_robot_warn
 
 
 def add_parser(subparsers) -> None:

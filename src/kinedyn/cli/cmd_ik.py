@@ -4,8 +4,7 @@ from __future__ import annotations
 
 import difflib
 
-from ._common import UsageError, add_robot_option, dumps
-from .cmd_fk import allow_negative_numbers, load_robot_warn
+from ._common import UsageError, add_robot_option, allow_negative_numbers, dumps, load_robot_warn
 
 
 def add_parser(subparsers) -> None:

@@ -2,8 +2,7 @@
 
 from __future__ import annotations
 
-from ._common import add_robot_option, dumps
-from .cmd_fk import load_robot_warn
+from ._common import add_robot_option, dumps, load_robot_warn
 
 
 def add_parser(subparsers) -> None:

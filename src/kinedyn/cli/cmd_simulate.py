@@ -10,7 +10,7 @@ CONTROLLERS = ("zero", "gravity", "pd", "computed-torque")
 
 
 def add_parser(subparsers) -> None:
-    from .cmd_fk import allow_negative_numbers
+    from ._common import allow_negative_numbers
 
     p = subparsers.add_parser(
         "simulate", help="simulate the arm in time under a controller (zero, gravity, PD, computed torque)",
@@ -112,8 +112,8 @@ def run(args) -> int:
     import numpy as np
 
     from ..dynamics.forward import PD, ComputedTorque, SimulationError, simulate
+    from ._common import load_robot_warn
     from .cmd_dynamics import joint_vector
-    from .cmd_fk import load_robot_warn
 
     robot = load_robot_warn(args)
     n = robot.dof

@@ -31,7 +31,7 @@ def add_parser(subparsers) -> None:
     p.add_argument("--json", metavar="FILE", nargs="?", const="-",
                    help="write JSON (no FILE: to stdout instead of the text)")
     p.add_argument("--force", action="store_true", help="overwrite existing output files")
-    from .cmd_fk import allow_negative_numbers
+    from ._common import allow_negative_numbers
 
     allow_negative_numbers(p)
     p.set_defaults(run=run)
@@ -42,8 +42,8 @@ def run(args) -> int:
 
     from ..dynamics import torque_components
     from ..trajectory import cubic
+    from ._common import load_robot_warn
     from .cmd_dynamics import inertia_note, joint_vector
-    from .cmd_fk import load_robot_warn
 
     robot = load_robot_warn(args)
     from ..dynamics.rnea import require_inertia

@@ -26,8 +26,7 @@ def argparse_suppress():
 
 def run(args) -> int:
     from ..io.urdf import to_urdf
-    from ._common import UsageError
-    from .cmd_fk import load_robot_warn
+    from ._common import UsageError, load_robot_warn
 
     if args.file and args.robot:
         raise UsageError("give the robot file once (ROBOT or --robot)")

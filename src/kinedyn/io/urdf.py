@@ -13,13 +13,12 @@ Not representable in URDF, and said so in comments: gravity, rotor inertia (expo
 
 from __future__ import annotations
 
-import math
 import re
 from xml.sax.saxutils import escape, quoteattr
 
 import numpy as np
 
-from ..transforms import dh_matrix
+from ..transforms import dh_matrix, matrix_to_rpy
 
 
 def _num(x) -> str:
@@ -33,28 +32,14 @@ def _vec(v) -> str:
     return " ".join(_num(x) for x in v)
 
 
-def matrix_to_rpy_robust(R) -> np.ndarray:
-    """URDF roll-pitch-yaw (``R = Rz(yaw) Ry(pitch) Rx(roll)``) of one rotation, also at pitch = +-pi/2."""
-    R = np.asarray(R, dtype=float)
-    cp = math.hypot(R[0, 0], R[1, 0])
-    pitch = math.atan2(-R[2, 0], cp)
-    if cp > 1e-9:
-        roll = math.atan2(R[2, 1], R[2, 2])
-        yaw = math.atan2(R[1, 0], R[0, 0])
-    else:  # gimbal lock: only roll -/+ yaw is defined; take yaw = 0
-        yaw = 0.0
-        roll = math.atan2(-R[1, 2], R[1, 1])
-    return np.array([roll, pitch, yaw])
-
-
 def _origin(T) -> str:
     T = np.asarray(T, dtype=float)
-    return f'<origin xyz="{_vec(T[:3, 3])}" rpy="{_vec(matrix_to_rpy_robust(T[:3, :3]))}"/>'
+    return f'<origin xyz="{_vec(T[:3, 3])}" rpy="{_vec(matrix_to_rpy(T[:3, :3]))}"/>'
 
 
 def _inertial(mass, com, inertia, R=None, indent="    ") -> list[str]:
     """An <inertial> block; ``R`` rotates the inertia's axes into the link (rpy of the origin)."""
-    rpy = np.zeros(3) if R is None else matrix_to_rpy_robust(R)
+    rpy = np.zeros(3) if R is None else matrix_to_rpy(R)
     I = np.asarray(inertia, dtype=float)
     return [
         f"{indent}<inertial>",
