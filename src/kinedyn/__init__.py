@@ -1,9 +1,25 @@
 """kinedyn: kinematics, dynamics and trajectory analysis of robot arms.
 
-``import kinedyn`` is light: numpy only. Plotting (``kinedyn.viz``), symbolic work and the report
-are imported where they are used.
+``import kinedyn`` is light: numpy only. Plotting (``kinedyn.viz``), symbolic work (``kinedyn.symbolic``),
+file formats (``kinedyn.io``) and the report (``kinedyn.report``) are imported where they are used.
+
+The names below are the everyday API; the sub-packages hold the rest:
+``kinedyn.kinematics``, ``kinedyn.dynamics``, ``kinedyn.trajectory``, ``kinedyn.io``, ``kinedyn.viz``.
 """
 
+from . import dynamics, kinematics, trajectory
+from .dynamics import (
+    coriolis_matrix,
+    forward_dynamics,
+    gravity_torque,
+    inverse_dynamics,
+    kinetic_energy,
+    mass_matrix,
+    potential_energy,
+    rnea,
+    simulate,
+    torque_components,
+)
 from .kinematics import (
     IKSolutions,
     fk,
@@ -15,12 +31,13 @@ from .kinematics import (
     singularity_measure,
 )
 from .model import Frame, Inertial, Link, ModelError, Robot, planar_2r, puma560, rrr, wrap_angle
+from .trajectory import cubic, quintic, spline, trapezoidal
 
 __version__ = "0.1.0"
 
 
 def load_robot(path):
-    """Read a robot description from a TOML file (see docs/conventions.md for the schema)."""
+    """Read a robot description from a TOML file (schema in docs/conventions.md and ``kinedyn init``)."""
     from .io.config import load_robot as _load
 
     return _load(path)
@@ -41,17 +58,34 @@ __all__ = [
     "ModelError",
     "Robot",
     "__version__",
+    "coriolis_matrix",
+    "cubic",
+    "dynamics",
     "fk",
     "fk_frames",
+    "forward_dynamics",
     "forward_kinematics",
+    "gravity_torque",
     "ik",
+    "inverse_dynamics",
     "jacobian",
+    "kinematics",
+    "kinetic_energy",
     "load_robot",
     "manipulability",
+    "mass_matrix",
     "planar_2r",
+    "potential_energy",
     "puma560",
+    "quintic",
+    "rnea",
     "rrr",
     "save_robot",
+    "simulate",
     "singularity_measure",
+    "spline",
+    "torque_components",
+    "trajectory",
+    "trapezoidal",
     "wrap_angle",
 ]
