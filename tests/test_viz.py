@@ -8,7 +8,6 @@ import io
 import math
 import os
 import re
-import shutil
 import subprocess
 import sys
 
@@ -408,7 +407,7 @@ def test_animation_errors_leave_no_files(tmp_path, monkeypatch):
         save_animation(anim, tmp_path / "a.avi")
     import kinedyn.viz.animation as module
 
-    monkeypatch.setattr(module.shutil, "which", lambda name: None)
+    monkeypatch.setattr(module, "find_ffmpeg", lambda: None)
     with pytest.raises(FileNotFoundError, match="MP4 needs ffmpeg"):
         save_animation(anim, tmp_path / "a.mp4")
     assert os.listdir(tmp_path) == []
@@ -416,8 +415,10 @@ def test_animation_errors_leave_no_files(tmp_path, monkeypatch):
     assert len(_gif_frames(tmp_path / "a.gif")[0]) == 2
 
 
-@pytest.mark.skipif(shutil.which("ffmpeg") is None, reason="ffmpeg not installed: MP4 output not exercised")
 def test_animate_writes_mp4_with_ffmpeg(tmp_path):
+    from kinedyn.viz.animation import find_ffmpeg
+
+    assert find_ffmpeg(), "no ffmpeg: the test extra installs imageio-ffmpeg, which ships one"
     t, q = sweep(6)
     animate(kinedyn.rrr(), q, t, path=tmp_path / "sweep.mp4", frames=6, dpi=DPI)
     data = (tmp_path / "sweep.mp4").read_bytes()

@@ -48,7 +48,7 @@ def symbolic_fk(robot, names: dict | None = None, simplify: bool = True):
         of "alpha", "a", "d", "theta"; values the symbol names. Other parameters enter as exact numbers.
         ``REPORT_NAMES`` gives the report's L1, L2, L3.
     simplify : bool
-        Apply ``trigsimp`` to every entry (a few seconds for 6 joints, instant for 3).
+        Apply ``trigsimp`` to every entry (a few seconds for 6 joints, a quarter second for 3).
 
     Returns
     -------
@@ -83,8 +83,7 @@ def symbolic_fk(robot, names: dict | None = None, simplify: bool = True):
     elif not tool.is_identity:
         T = T * sp.Matrix(robot.T_tool.tolist()).applyfunc(lambda v: _number(float(v)))
     if simplify:
-        T = T.applyfunc(lambda e: sp.trigsimp(sp.expand_trig(sp.simplify(e))))
-        T = T.applyfunc(sp.simplify)
+        T = T.applyfunc(sp.trigsimp)
     return T, q
 
 

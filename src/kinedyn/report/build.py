@@ -63,15 +63,10 @@ def _save(ctx: _Ctx, fig, name: str, caption: str, interactive: str = "") -> Fig
     from ..viz import save_figure
 
     formats = ctx.study.formats
-    files = {}
-    for ext in ("png", "svg"):
-        if ext in formats or (ext == "png" and ("md" in formats or "html" in formats)):
-            rel = f"figures/{name}.{ext}"
-            save_figure(fig, ctx.folder / rel, dpi=ctx.study.dpi if ext == "png" else None)
-            files[ext] = rel
-    import matplotlib.pyplot as plt
-
-    plt.close(fig)
+    files = {ext: f"figures/{name}.{ext}" for ext in ("png", "svg")
+             if ext in formats or (ext == "png" and ("md" in formats or "html" in formats))}
+    if files:
+        save_figure(fig, [ctx.folder / rel for rel in files.values()], dpi=ctx.study.dpi)
     return Figure(name=name, caption=caption, files=files, interactive=interactive)
 
 
@@ -80,7 +75,9 @@ def _animation(ctx: _Ctx, anim, name: str, caption: str) -> Figure | None:
 
     files = {}
     exts = ["gif"] if "gif" in ctx.study.formats or "html" in ctx.study.formats else []
-    if "mp4" in ctx.study.formats and shutil.which("ffmpeg"):
+    from ..viz.animation import find_ffmpeg
+
+    if "mp4" in ctx.study.formats and find_ffmpeg():
         exts.append("mp4")
     for ext in exts:
         rel = f"figures/{name}.{ext}"
@@ -90,9 +87,6 @@ def _animation(ctx: _Ctx, anim, name: str, caption: str) -> Figure | None:
 
         save_animation(anim, ctx.folder / rel, fps=ctx.study.fps, progress=step)
         files[ext] = rel
-    import matplotlib.pyplot as plt
-
-    plt.close(anim._fig)
     return Figure(name=name, caption=caption, files=files) if files else None
 
 

@@ -1,6 +1,7 @@
 """3-D animations of the arm along a joint trajectory (matplotlib), saved as GIF or MP4.
 
-GIF is written with Pillow; MP4 with ffmpeg, only when ``shutil.which("ffmpeg")`` finds it.
+GIF is written with Pillow; MP4 with ffmpeg, when :func:`find_ffmpeg` finds one (on PATH, or the binary
+that the ``imageio-ffmpeg`` package ships: ``pip install imageio-ffmpeg``).
 Figures use the object API and an Agg canvas: this works without a display. In Jupyter, show an
 animation with ``IPython.display.HTML(anim.to_jshtml())``.
 """
@@ -198,6 +199,21 @@ def _check_progress(progress):
         raise ValueError(f"progress must be a callable progress(i, total) or None, got {progress!r}")
 
 
+def find_ffmpeg() -> str | None:
+    """The ffmpeg executable: ``ffmpeg`` on PATH, else imageio-ffmpeg's bundled binary, else None."""
+    exe = shutil.which("ffmpeg")
+    if exe is not None:
+        return exe
+    try:
+        import imageio_ffmpeg
+    except ImportError:
+        return None
+    try:
+        return imageio_ffmpeg.get_ffmpeg_exe()
+    except RuntimeError:  # the package is there but its binary is not
+        return None
+
+
 def save_animation(anim, path, fps=None, dpi=None, progress=None):
     """Write an animation to ``path``: ``.gif`` (Pillow) or ``.mp4`` (ffmpeg), atomically.
 
@@ -234,10 +250,12 @@ def save_animation(anim, path, fps=None, dpi=None, progress=None):
         raise ValueError(f"path must end in .gif or .mp4, got {path!r}")
     fps = 1000.0 / anim._interval if fps is None else fps_value(fps)
     _check_progress(progress)
+    ffmpeg = None
     if ext == ".mp4":
-        if shutil.which("ffmpeg") is None:
+        ffmpeg = find_ffmpeg()
+        if ffmpeg is None:
             raise FileNotFoundError(f"cannot write {path}: MP4 needs ffmpeg, which is not on PATH "
-                                    f"(install ffmpeg, or save a .gif)")
+                                    f"(install ffmpeg or `pip install imageio-ffmpeg`, or save a .gif)")
         writer = FFMpegWriter(fps=fps, codec="h264")  # matplotlib adds -pix_fmt yuv420p
     else:
         writer = PillowWriter(fps=fps)
@@ -248,7 +266,9 @@ def save_animation(anim, path, fps=None, dpi=None, progress=None):
         dpi = anim._fig.dpi
     callback = None if progress is None else (lambda i, n: progress(i + 1, n))
     try:
-        with style.mpl_style():
+        import matplotlib
+
+        with style.mpl_style(), matplotlib.rc_context({"animation.ffmpeg_path": ffmpeg or "ffmpeg"}):
             if ext == ".gif" and hasattr(anim, "_kinedyn_update"):
                 _save_gif_blitted(anim, tmp, fps, dpi, progress)
             else:
