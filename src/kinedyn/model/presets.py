@@ -70,7 +70,7 @@ def puma560() -> Robot:
     import warnings
 
     pi, deg, inch = math.pi, math.pi / 180, 0.0254
-    #        d              a       alpha   mass   com                        I (diag)                 Jm      G          limits (deg)
+    # columns: d, a, alpha, mass, com, I (diagonal), Jm, G, limits (deg)
     table = [
         (26.45 * inch, 0.0, pi / 2, 0.0, (0, 0, 0), (0, 0.35, 0), 200e-6, -62.6111, (-160, 160)),
         (0.0, 0.4318, 0.0, 17.4, (-0.3638, 0.006, 0.2275), (0.13, 0.524, 0.539), 200e-6, 107.815,
