@@ -49,6 +49,7 @@ def test_every_file_is_written(report):
     with Image.open(report / "figures" / "ik_circle.gif") as im:
         assert im.n_frames > 10
     md = (report / "report.md").read_text()
+    assert md.count("only 2 different arm shapes") == 2  # both IK points of the report's arm
     for ref in __import__("re").findall(r"\]\((figures/[^)]+)\)", md):
         assert (report / ref).is_file(), ref
 
@@ -247,3 +248,16 @@ def test_unreachable_motion_exits_1_without_output(capsys, tmp_path):
     assert code == 1 and out == "" and err.count("\n") == 1
     assert "out of reach" in err and "end" in err
     assert not (tmp_path / "out").exists()
+
+
+def test_same_shape_groups_follow_the_geometry():
+    from kinedyn.report.build import _same_shapes
+    from kinedyn.report.study import ik_table
+
+    robot = kd.rrr()
+    sols = [r for r in ik_table(robot, (1.3, 1.3, 1.3))["solutions"] if r["valid"]]
+    assert sorted(map(sorted, _same_shapes(robot, sols))) == [["back-down", "front-down"], ["back-up", "front-up"]]
+    # With a shoulder offset (d2 != 0) the waist-turned solutions are really different shapes.
+    offset = robot.replace(links=(robot.links[0], robot.links[1].replace(d=0.4), robot.links[2]))
+    sols = [r for r in ik_table(offset, (1.3, 1.3, 1.3))["solutions"] if r["valid"]]
+    assert len(sols) == 4 and len(_same_shapes(offset, sols)) == 4

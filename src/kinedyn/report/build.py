@@ -207,11 +207,19 @@ def section_ik(ctx: _Ctx, sec: Section):
         head = ["branch", *(f"q{i} (rad)" for i in range(1, robot.dof + 1)), "valid", "FK residual (m)"]
         cap = f"Target {_vec(p, 3)} m" + ("" if table["reachable"] else f": {table['reason']}")
         sec.add(Table(head, rows, caption=cap))
-        valid = [r["q"] for r in table["solutions"] if r["valid"]]
+        valid = [r for r in table["solutions"] if r["valid"]]
         if valid:
-            fig = plot_arm(robot, np.array(valid), frames=False, title=f"Every IK solution for {_vec(p, 2)} m")
-            sec.add(_save(ctx, fig, f"ik_point{j}", f"The {len(valid)} arm poses that put the hand at "
-                          f"{_vec(p, 3)} m (the last one solid)."))
+            groups = _same_shapes(robot, valid)
+            note = ""
+            if len(groups) < len(valid):
+                pairs = "; ".join(" = ".join(g) for g in groups if len(g) > 1)
+                note = (f" These {len(valid)} joint solutions are only {len(groups)} different arm shapes "
+                        f"({pairs}): turning the waist by pi and mirroring shoulder and elbow puts every "
+                        "link in the same place, as it does for any arm without a shoulder offset.")
+            fig = plot_arm(robot, np.array([r["q"] for r in valid]), frames=False,
+                           title=f"Every IK solution for {_vec(p, 2)} m")
+            sec.add(_save(ctx, fig, f"ik_point{j}", f"The {len(valid)} IK solutions for {_vec(p, 3)} m "
+                          f"(the last one solid).{note}"))
     runs = ctx.data["circle"]
     if runs:
         c = ctx.study.circle
@@ -245,6 +253,23 @@ def section_ik(ctx: _Ctx, sec: Section):
                     k = np.linspace(0, len(r["t"]) - 1, 5).round().astype(int)
                     fig = plot_arm(robot, r["q"][k], path=ring, frames=False, title=f"Circle, {r['branch']}")
                     sec.add(_save(ctx, fig, f"ik_circle_{r['branch']}", f"The circle on branch {r['branch']}."))
+
+
+def _same_shapes(robot, solutions, tol=1e-9) -> list[list[str]]:
+    """Group IK solutions whose joint frames' origins coincide (the same physical arm shape)."""
+    from ..kinematics import fk_frames
+
+    origins = fk_frames(robot, np.array([r["q"] for r in solutions]))[:, :, :3, 3]
+    scale = tol * max(1.0, robot.reach)
+    groups: list[list[int]] = []
+    for k in range(len(solutions)):
+        for g in groups:
+            if np.max(np.abs(origins[k] - origins[g[0]])) < scale:
+                g.append(k)
+                break
+        else:
+            groups.append([k])
+    return [[solutions[k]["branch"] for k in g] for g in groups]
 
 
 def section_trajectory(ctx: _Ctx, sec: Section):

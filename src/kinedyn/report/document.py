@@ -107,7 +107,7 @@ def render_markdown(doc: Document) -> str:
             elif isinstance(b, Figure):
                 img = b.files.get("png") or b.files.get("gif") or b.files.get("svg")
                 if img:
-                    out.append(f"![{b.caption}]({img})")
+                    out.append(f"![{b.caption.split('. ')[0].rstrip('.')}]({img})")
                     out.append("")
                 out.append(f"*Figure: {b.caption}*" + _other_files(b, img))
             out.append("")
