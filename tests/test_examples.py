@@ -1,0 +1,29 @@
+"""Every script in examples/ runs as a user would run it, and prints what it promises."""
+
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
+EXPECT = {
+    "quickstart.py": ["front-down", "out of reach by 10.76 m", "(1000000, 3)"],
+    "report_motion.py": ["-2.6642", "1.7726", "-1.1817", "symmetric: True"],
+    "custom_arm.py": ["my arm", "analytic", "g(q)"],
+    "simulate_tracking.py": ["tracking error"],
+    "figures.py": ["arm.png, joints.png, torques.png"],
+}
+
+
+def test_every_example_is_listed():
+    assert sorted(p.name for p in EXAMPLES.glob("*.py")) == sorted(EXPECT)
+
+
+@pytest.mark.parametrize("name", sorted(EXPECT))
+def test_example_runs(name, tmp_path):
+    proc = subprocess.run([sys.executable, str(EXAMPLES / name), str(tmp_path)], capture_output=True, text=True,
+                          timeout=300, cwd=tmp_path)
+    assert proc.returncode == 0, proc.stderr
+    for text in EXPECT[name]:
+        assert text in proc.stdout, (text, proc.stdout)
