@@ -7,31 +7,61 @@ The names below are the everyday API; the sub-packages hold the rest:
 ``kinedyn.kinematics``, ``kinedyn.dynamics``, ``kinedyn.trajectory``, ``kinedyn.io``, ``kinedyn.viz``.
 """
 
-from . import dynamics, kinematics, trajectory
-from .dynamics import (
-    coriolis_matrix,
-    forward_dynamics,
-    gravity_torque,
-    inverse_dynamics,
-    kinetic_energy,
-    mass_matrix,
-    potential_energy,
-    rnea,
-    simulate,
-    torque_components,
-)
-from .kinematics import (
-    IKSolutions,
-    fk,
-    fk_frames,
-    forward_kinematics,
-    ik,
-    jacobian,
-    manipulability,
-    singularity_measure,
-)
-from .model import Frame, Inertial, Link, ModelError, Robot, planar_2r, puma560, rrr, wrap_angle
-from .trajectory import cubic, quintic, spline, trapezoidal
+import importlib
+from typing import TYPE_CHECKING
+
+# The public names load on first use (PEP 562), so that `import kinedyn` and `kinedyn --help` stay fast.
+_LAZY = {
+    "dynamics": None, "kinematics": None, "trajectory": None,
+    **dict.fromkeys(("coriolis_matrix", "forward_dynamics", "gravity_torque", "inverse_dynamics", "kinetic_energy",
+                     "mass_matrix", "potential_energy", "rnea", "simulate", "torque_components"), "dynamics"),
+    **dict.fromkeys(("IKSolutions", "fk", "fk_frames", "forward_kinematics", "ik", "jacobian", "manipulability",
+                     "singularity_measure"), "kinematics"),
+    **dict.fromkeys(("Frame", "Inertial", "Link", "ModelError", "Robot", "planar_2r", "puma560", "rrr",
+                     "wrap_angle"), "model"),
+    **dict.fromkeys(("cubic", "quintic", "spline", "trapezoidal"), "trajectory"),
+}
+
+
+def __getattr__(name):
+    if name not in _LAZY:
+        raise AttributeError(f"module 'kinedyn' has no attribute {name!r}")
+    module = importlib.import_module(f".{_LAZY[name] or name}", __name__)
+    value = module if _LAZY[name] is None else getattr(module, name)
+    globals()[name] = value
+    return value
+
+
+def __dir__():
+    return sorted(set(globals()) | set(_LAZY))
+
+
+if TYPE_CHECKING:  # for type checkers and editors: the same names, imported eagerly
+    from . import dynamics, kinematics, trajectory  # noqa: F401
+    from .dynamics import (  # noqa: F401
+        coriolis_matrix,
+        forward_dynamics,
+        gravity_torque,
+        inverse_dynamics,
+        kinetic_energy,
+        mass_matrix,
+        potential_energy,
+        rnea,
+        simulate,
+        torque_components,
+    )
+    from .kinematics import (  # noqa: F401
+        IKSolutions,
+        fk,
+        fk_frames,
+        forward_kinematics,
+        ik,
+        jacobian,
+        manipulability,
+        singularity_measure,
+    )
+    from .model import Frame, Inertial, Link, ModelError, Robot, planar_2r, puma560, rrr, wrap_angle  # noqa: F401
+    from .trajectory import cubic, quintic, spline, trapezoidal  # noqa: F401
 
 __version__ = "0.1.0"
 

@@ -8,8 +8,6 @@ import re
 import tempfile
 from pathlib import Path
 
-import numpy as np
-
 
 class UsageError(ValueError):
     """Bad command-line input; printed as one line, exit code 2."""
@@ -57,6 +55,8 @@ def load_robot_warn(args):
 
 def to_jsonable(obj):
     """numpy arrays and scalars to lists and floats, recursively."""
+    import numpy as np
+
     if isinstance(obj, np.ndarray):
         return obj.tolist()
     if isinstance(obj, np.generic):
@@ -104,3 +104,24 @@ def write_atomic(path, data: str | bytes, force: bool = False) -> Path:
         Path(tmp).unlink(missing_ok=True)
         raise
     return path
+
+
+def check_outputs(args, names=("csv", "json")) -> None:
+    """Before any work: refuse outputs that exist (without ``--force``) and two outputs on stdout ("-")."""
+    present = [n for n in names if getattr(args, n, None)]
+    to_stdout = [n for n in present if getattr(args, n) == "-"]
+    if len(to_stdout) > 1:
+        raise UsageError(f"only one of {' and '.join('--' + n for n in to_stdout)} can go to stdout")
+    for name in present:
+        path = getattr(args, name)
+        if path != "-" and Path(path).exists() and not args.force:
+            raise UsageError(f"{path} exists; use --force to overwrite it")
+
+
+def emit(path, text: str, force: bool) -> None:
+    """Print ``text`` when ``path`` is "-", else write it to ``path`` atomically."""
+    if path == "-":
+        print(text, end="")
+    else:
+        write_atomic(path, text, force)
+

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 
-from ._common import UsageError, add_robot_option, dumps, write_atomic
+from ._common import UsageError, add_robot_option, check_outputs, dumps, emit
 
 CONTROLLERS = ("zero", "gravity", "pd", "computed-torque")
 
@@ -123,14 +123,7 @@ def run(args) -> int:
                       ("--atol", args.atol)):
         if not (math.isfinite(val) and val > 0):
             raise UsageError(f"{name} must be > 0, got {val}")
-    if args.json == "-" and args.csv == "-":
-        raise UsageError("only one of --json and --csv can go to stdout")
-    from pathlib import Path
-
-    for name in ("csv", "json"):
-        path = getattr(args, name)
-        if path and path != "-" and Path(path).exists() and not args.force:
-            raise UsageError(f"{path} exists; use --force to overwrite it")
+    check_outputs(args)
     kind = args.controller
     if kind in ("zero", "gravity") and (args.target or args.track or args.kp or args.kd):
         raise UsageError(f"--target/--track/--kp/--kd do not apply to --controller {kind}")
@@ -181,9 +174,9 @@ def run(args) -> int:
         buf = io.StringIO()
         np.savetxt(buf, np.column_stack([res.t, res.q, res.qd, res.qdd, res.tau, energy]),
                    delimiter=",", header=",".join(names), comments="", fmt="%.10g")
-        _emit(args.csv, buf.getvalue(), args.force)
+        emit(args.csv, buf.getvalue(), args.force)
     if args.json:
-        _emit(args.json, dumps({"robot": robot.name, "controller": kind, "t": res.t, "q": res.q,
+        emit(args.json, dumps({"robot": robot.name, "controller": kind, "t": res.t, "q": res.q,
                                 "qd": res.qd, "qdd": res.qdd, "tau": res.tau, "energy": energy,
                                 "message": res.message}) + "\n", args.force)
     if args.json == "-" or args.csv == "-":
@@ -205,8 +198,3 @@ def run(args) -> int:
     return 0
 
 
-def _emit(path, text, force):
-    if path == "-":
-        print(text, end="")
-    else:
-        write_atomic(path, text, force)

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 
-from ._common import UsageError, add_robot_option, dumps, write_atomic
+from ._common import UsageError, add_robot_option, check_outputs, dumps, emit
 
 
 def add_parser(subparsers) -> None:
@@ -80,7 +80,7 @@ def run(args) -> int:
     parts = torque_components(robot, q, qd, qdd)
     n = robot.dof
     if args.csv:
-        _emit(args.csv, _csv(t, q, qd, qdd, parts, n), args.force)
+        emit(args.csv, _csv(t, q, qd, qdd, parts, n), args.force)
     if args.json:
         data = {"robot": robot.name, "inertia": inertia_note(robot), "duration": args.duration,
                 "dt": args.dt, "q0": q0, "qf": qf, "coefficients": traj.coefficients, "t": t,
@@ -89,7 +89,7 @@ def run(args) -> int:
         if ends:
             data["branch"] = ends["start"]["branch"]
             data["from"], data["to"] = ends["start"]["position"], ends["end"]["position"]
-        _emit(args.json, dumps(data) + "\n", args.force)
+        emit(args.json, dumps(data) + "\n", args.force)
     if args.json == "-" or args.csv == "-":
         return 0
     print(_text(robot, traj, t, q0, qf, parts, ends, args))
@@ -100,25 +100,14 @@ def run(args) -> int:
 
 
 def _check(args):
-    from pathlib import Path
 
     if not (math.isfinite(args.duration) and args.duration > 0):
         raise UsageError(f"--duration must be > 0 s, got {args.duration}")
     if not (math.isfinite(args.dt) and args.dt > 0):
         raise UsageError(f"--dt must be a step > 0 s, got {args.dt}")
-    if args.json == "-" and args.csv == "-":
-        raise UsageError("only one of --json and --csv can go to stdout")
-    for name in ("csv", "json"):
-        path = getattr(args, name)
-        if path and path != "-" and Path(path).exists() and not args.force:
-            raise UsageError(f"{path} exists; use --force to overwrite it")
+    check_outputs(args)
 
 
-def _emit(path, text, force):
-    if path == "-":
-        print(text, end="")
-    else:
-        write_atomic(path, text, force)
 
 
 def _csv(t, q, qd, qdd, parts, n) -> str:

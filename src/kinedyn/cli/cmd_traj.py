@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 
-from ._common import UsageError, add_robot_option, dumps, load_robot_arg, write_atomic
+from ._common import UsageError, add_robot_option, check_outputs, dumps, emit, load_robot_arg, write_atomic
 
 REPORT_FROM = (1.3, 1.3, 1.3)
 REPORT_TO = (2.0, 2.5, 2.5)
@@ -83,9 +83,9 @@ def run(args) -> int:
     plan.update(t=t, q=q, qd=qd, qdd=qdd, hand=hand)
     to_stdout = args.json == "-" or args.csv == "-"
     if args.csv:
-        _write(args.csv, _csv(plan, robot.dof), args.force)
+        emit(args.csv, _csv(plan, robot.dof), args.force)
     if args.json:
-        _write(args.json, dumps(_json(plan, args)) + "\n", args.force)
+        emit(args.json, dumps(_json(plan, args)) + "\n", args.force)
     if args.npz:
         import io
 
@@ -101,27 +101,15 @@ def run(args) -> int:
 
 
 def _check_outputs(args):
-    from pathlib import Path
-
-    if args.json == "-" and args.csv == "-":
-        raise UsageError("only one of --json and --csv can go to stdout")
     if args.npz == "-":
         raise UsageError("--npz needs a file name")
-    for name in ("csv", "json", "npz"):
-        path = getattr(args, name)
-        if path and path != "-" and Path(path).exists() and not args.force:
-            raise UsageError(f"{path} exists; use --force to overwrite it")
+    check_outputs(args, ("csv", "json", "npz"))
     if not (math.isfinite(args.dt) and args.dt > 0):
         raise UsageError(f"--dt must be a step > 0 s, got {args.dt}")
     if args.duration is not None and not (math.isfinite(args.duration) and args.duration > 0):
         raise UsageError(f"--duration must be > 0 s, got {args.duration}")
 
 
-def _write(path, text, force):
-    if path == "-":
-        print(text, end="")
-    else:
-        write_atomic(path, text, force)
 
 
 # -------------------------------------------------------------------------------- planning
