@@ -36,12 +36,12 @@ def _chain(robot, q2, frames_out=None, axes_out=None):
     mdh = robot.convention == "mdh"
     for i, link in enumerate(robot.links):
         qi = q2[:, i]
-        ca, sa = np.cos(link.alpha), np.sin(link.alpha)
+        ca, sa = _cos_sin(link.alpha)
         if mdh:
             if link.a:
                 p = p + link.a * c0
             if link.alpha:
-                c1, c2 = ca * c1 + sa * c2, ca * c2 - sa * c1
+                c1, c2 = _twist(c1, c2, ca, sa)
             if axes_out is not None:
                 axes_out[0][i] = c2
                 axes_out[1][i] = p
@@ -63,7 +63,7 @@ def _chain(robot, q2, frames_out=None, axes_out=None):
             if link.a:
                 p = p + link.a * c0
             if link.alpha:
-                c1, c2 = ca * c1 + sa * c2, ca * c2 - sa * c1
+                c1, c2 = _twist(c1, c2, ca, sa)
         if frames_out is not None:
             _store_cols(frames_out[:, i + 1], np.broadcast_arrays(c0, c1, c2, p))
     T = robot.T_tool
@@ -75,6 +75,24 @@ def _chain(robot, q2, frames_out=None, axes_out=None):
     if frames_out is not None:
         _store_cols(frames_out[:, -1], cols)
     return cols
+
+
+def _cos_sin(angle: float) -> tuple[float, float]:
+    """cos and sin of a fixed DH angle, with the rounding noise of right angles removed
+    (cos(pi/2) is 6e-17 in floating point; here it is 0, so the twist below is a swap)."""
+    c, s = math.cos(angle), math.sin(angle)
+    return (0.0 if abs(c) < 1e-15 else c), (0.0 if abs(s) < 1e-15 else s)
+
+
+def _twist(u, v, c: float, s: float):
+    """(u, v) -> (c u + s v, c v - s u): a rotation of two frame columns by a fixed angle.
+
+    Right angles (the common case: alpha = +-pi/2, pi) are swaps and sign flips, not products."""
+    if c == 0.0:
+        return (v, -u) if s > 0 else (-v, u)
+    if s == 0.0:
+        return (u, v) if c > 0 else (-u, -v)
+    return c * u + s * v, c * v - s * u
 
 
 def _store_cols(out, cols):

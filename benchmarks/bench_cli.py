@@ -1,0 +1,49 @@
+"""Wall time of what a user starts: `import kinedyn`, `kinedyn --help`, `kinedyn analyze` (fast and full).
+
+Each is a fresh process (as a user runs it), best of a few runs, next to the bare interpreter's start-up
+on the same machine in the same run, so the table shows what kinedyn itself adds.
+"""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+
+def _wall(argv, repeat=3, cwd=None) -> float:
+    best = float("inf")
+    for _ in range(repeat):
+        t = time.perf_counter()
+        subprocess.run(argv, check=True, capture_output=True, cwd=cwd)
+        best = min(best, time.perf_counter() - t)
+    return best
+
+
+def main() -> str:
+    py = sys.executable
+    kd = [py, "-m", "kinedyn"]
+    rows = [("python3 -c pass (interpreter start-up)", _wall([py, "-c", "pass"], 5), None),
+            ("python3 -c 'import numpy'", _wall([py, "-c", "import numpy"], 5), None),
+            ("python3 -c 'import kinedyn'", _wall([py, "-c", "import kinedyn"], 5), 0.2),
+            ("kinedyn --help", _wall(kd + ["--help"], 5), 0.3)]
+    with tempfile.TemporaryDirectory() as tmp:
+        rows.append(("kinedyn analyze --no-animation", _wall(kd + ["analyze", "--no-animation", "--quiet", "--force"],
+                                                            3, cwd=tmp), 3.0))
+        rows.append(("kinedyn analyze (with animations)", _wall(kd + ["analyze", "--quiet", "--force"], 2, cwd=tmp),
+                     20.0))
+        size = sum(p.stat().st_size for p in Path(tmp, "kinedyn-report").rglob("*") if p.is_file())
+    out = ["### Commands (wall time of a fresh process, best of several)", "",
+           "| command | seconds | target |", "|---|---:|---:|"]
+    for name, sec, target in rows:
+        tgt = "-" if target is None else f"< {target:g} s ({'met' if sec < target else 'NOT met'})"
+        out.append(f"| {name} | {sec:.2f} | {tgt} |")
+    out.append(f"\nThe default report folder holds {size / 1e6:.1f} MB (report.html alone inlines plotly.js, "
+               "about 4.7 MB, so that it opens offline).")
+    return "\n".join(out)
+
+
+if __name__ == "__main__":
+    print(main())
