@@ -124,7 +124,7 @@ def _pose_single(robot, q: list) -> np.ndarray:
             if a:
                 px, py, pz = px + a * x0, py + a * y0, pz + a * z0
             if alpha:
-                c, s = cos(alpha), sin(alpha)
+                c, s = _cos_sin(alpha)
                 x1, y1, z1, x2, y2, z2 = (c * x1 + s * x2, c * y1 + s * y2, c * z1 + s * z2,
                                           c * x2 - s * x1, c * y2 - s * y1, c * z2 - s * z1)
         if link.is_revolute:
@@ -141,7 +141,7 @@ def _pose_single(robot, q: list) -> np.ndarray:
             if a:
                 px, py, pz = px + a * x0, py + a * y0, pz + a * z0
             if alpha:
-                c, s = cos(alpha), sin(alpha)
+                c, s = _cos_sin(alpha)
                 x1, y1, z1, x2, y2, z2 = (c * x1 + s * x2, c * y1 + s * y2, c * z1 + s * z2,
                                           c * x2 - s * x1, c * y2 - s * y1, c * z2 - s * z1)
     T = np.array(((x0, x1, x2, px), (y0, y1, y2, py), (z0, z1, z2, pz), (0.0, 0.0, 0.0, 1.0)))
