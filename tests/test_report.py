@@ -35,7 +35,7 @@ EXPECTED = [
     "figures/arm_q0.png", "figures/arm_q0.svg", "figures/workspace.png", "figures/workspace.svg",
     "figures/fk_sweep.gif", "figures/ik_point1.png", "figures/ik_point2.png", "figures/ik_circle.gif",
     "figures/motion1_joints.png", "figures/motion1_joints.svg", "figures/motion1_path.png",
-    "figures/motion1_torques.png", "figures/motion1_torques.svg",
+    "figures/motion1_torques.png", "figures/motion1_torques.svg", "figures/motion1_power.png",
 ]
 
 

@@ -496,3 +496,22 @@ def test_import_kinedyn_does_not_load_plotting_libraries():
             "('matplotlib', 'plotly') if m in sys.modules]; print(heavy)")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "[]", out.stdout + out.stderr
+
+
+def test_plot_power_draws_tau_times_qd():
+    from kinedyn.dynamics import torque_components
+    from kinedyn.viz import plot_power
+
+    R = kinedyn.rrr()
+    t, q = sweep(41)
+    qd = np.full_like(q, np.pi / 3)
+    tau = torque_components(R, q, qd, np.zeros_like(q))["total"]
+    fig = plot_power(t, tau * qd, title="power")
+    assert_picture(png(fig), px((style.FIGSIZE_TIME[0], 3.2)))
+    (ax,) = fig.axes
+    for i, line in enumerate(ax.get_lines()[:3]):
+        np.testing.assert_allclose(line.get_ydata(), tau[:, i] * np.pi / 3)
+        assert matplotlib.colors.to_hex(line.get_color()) == style.joint_color(i).lower()
+    assert "(W)" in ax.get_ylabel() and ax.get_xlabel() == "t (s)"
+    with pytest.raises(ValueError, match="power"):
+        plot_power(t, tau[:-1])

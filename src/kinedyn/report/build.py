@@ -318,7 +318,7 @@ def _describe(m) -> str:
 
 
 def section_dynamics(ctx: _Ctx, sec: Section):
-    from ..viz import plot_torques
+    from ..viz import plot_power, plot_torques
 
     robot = ctx.study.robot
     if not robot.has_inertia:
@@ -340,6 +340,9 @@ def section_dynamics(ctx: _Ctx, sec: Section):
         fig = plot_torques(m["t"], m["torque"], title=f"Motion {j}: joint torques and their parts")
         sec.add(_save(ctx, fig, f"motion{j}_torques", "Joint torques against time, each split into its "
                       "inertial, Coriolis/centrifugal and gravity parts."))
+        fig = plot_power(m["t"], m["power"], title=f"Motion {j}: power per joint")
+        sec.add(_save(ctx, fig, f"motion{j}_power", "Mechanical power per joint, tau q' (negative: the joint "
+                      "brakes, the motor absorbs power)."))
 
 
 def section_requirements(ctx: _Ctx, sec: Section):

@@ -8,7 +8,7 @@ Jupyter (a returned Figure displays itself; for an animation use
 ``IPython.display.HTML(anim.to_jshtml())``).
 
 Static (matplotlib)
-    plot_arm, plot_joints, plot_torques, plot_workspace, save_figure
+    plot_arm, plot_joints, plot_torques, plot_power, plot_workspace, save_figure
 Animations (matplotlib, GIF via Pillow, MP4 via ffmpeg when installed)
     animate, animate_side_by_side, save_animation
 Interactive (plotly)
@@ -20,7 +20,7 @@ Colours, fonts and sizes shared by all of them live in :mod:`kinedyn.viz.style`.
 from . import style
 from .animation import animate, animate_side_by_side, save_animation
 from .interactive import arm_figure_3d, html_fragment, line_figure, plotlyjs_script
-from .static import plot_arm, plot_joints, plot_torques, plot_workspace, save_figure
+from .static import plot_arm, plot_joints, plot_power, plot_torques, plot_workspace, save_figure
 
 __all__ = [
     "animate",
@@ -30,6 +30,7 @@ __all__ = [
     "line_figure",
     "plot_arm",
     "plot_joints",
+    "plot_power",
     "plot_torques",
     "plot_workspace",
     "plotlyjs_script",

@@ -325,6 +325,43 @@ def plot_joints(t, q, qd=None, qdd=None, fig=None, labels=None, unit="rad", titl
     return fig
 
 
+def plot_power(t, power, fig=None, labels=None, title=None):
+    """Mechanical power each joint's motor delivers, tau * q', against time (one panel).
+
+    Parameters
+    ----------
+    t : array_like, shape (N,)
+        Sample times, s.
+    power : array_like, shape (N, n)
+        W; positive when the motor drives the joint, negative when the joint drives the motor
+        (braking).
+    fig, labels, title : as in :func:`plot_joints`.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    t = time_array(t)
+    N = t.shape[0]
+    power = series_array(power, "power", N)
+    n = power.shape[1]
+    names = _labels(labels, n, "joint")
+    with style.mpl_style():
+        fig = new_figure((style.FIGSIZE_TIME[0], 3.2), fig)
+        ax = fig.subplots()
+        for i in range(n):
+            ax.plot(t, power[:, i], color=style.joint_color(i), label=names[i])
+        ax.axhline(0.0, color="#000000", lw=0.6, alpha=0.4, zorder=0)
+        ax.set_ylabel(r"power $\tau \dot{q}$ (W)")
+        ax.set_xlabel("t (s)")
+        if N > 1:
+            ax.set_xlim(t[0], t[-1])
+        style.style_axes(ax)
+        handles, _ = ax.get_legend_handles_labels()
+        _top_legend(fig, handles, title, ncols=min(n, 6))
+    return fig
+
+
 def _top_legend(fig, handles, title, ncols, **kw):
     """The legend above the panels, with the figure's title as its heading (a separate suptitle
     and an outside legend overlap under constrained layout)."""
