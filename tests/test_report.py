@@ -261,3 +261,35 @@ def test_same_shape_groups_follow_the_geometry():
     offset = robot.replace(links=(robot.links[0], robot.links[1].replace(d=0.4), robot.links[2]))
     sols = [r for r in ik_table(offset, (1.3, 1.3, 1.3))["solutions"] if r["valid"]]
     assert len(sols) == 4 and len(_same_shapes(offset, sols)) == 4
+
+
+def test_parallel_rendering_writes_the_same_figures(tmp_path):
+    from kinedyn.report.build import build_report
+
+    study = default_study()
+    one = build_report(study, tmp_path / "one", animation=False, parallel=False)
+    two = build_report(study, tmp_path / "two", animation=False, parallel=True)
+    names = sorted(p.name for p in (one / "figures").iterdir())
+    assert names == sorted(p.name for p in (two / "figures").iterdir()) and len(names) >= 20
+    for name in names:
+        if name.endswith(".png"):
+            assert (one / "figures" / name).read_bytes() == (two / "figures" / name).read_bytes(), name
+
+
+def test_a_failing_render_copy_is_made_up_for(tmp_path, monkeypatch):
+    import os
+
+    import kinedyn.viz as viz
+    from kinedyn.report.build import build_report
+
+    parent, real = os.getpid(), viz.save_figure
+
+    def flaky(fig, paths, **kw):
+        if os.getpid() != parent:
+            raise OSError("the second process cannot write")
+        return real(fig, paths, **kw)
+
+    monkeypatch.setattr(viz, "save_figure", flaky)
+    out = build_report(default_study(), tmp_path / "r", animation=False, parallel=True)
+    pngs = sorted(p.name for p in (out / "figures").glob("*.png"))
+    assert len(pngs) >= 10 and all((out / "figures" / n).stat().st_size > 0 for n in pngs)

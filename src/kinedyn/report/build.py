@@ -37,6 +37,7 @@ class _Ctx:
     progress: object = None
     files: list = field(default_factory=list)
     plotly_used: bool = False
+    pending: list = field(default_factory=list)  # figures drawn, to be rendered to files
 
     def note_progress(self, label, i, n):
         if self.progress is not None:
@@ -60,14 +61,50 @@ def _vec(v, d=4) -> str:
 
 
 def _save(ctx: _Ctx, fig, name: str, caption: str, interactive: str = "") -> Figure:
-    from ..viz import save_figure
-
+    """Queue a drawn figure for writing (see :func:`_write_figures`) and describe it in the document."""
     formats = ctx.study.formats
     files = {ext: f"figures/{name}.{ext}" for ext in ("png", "svg")
              if ext in formats or (ext == "png" and ("md" in formats or "html" in formats))}
     if files:
-        save_figure(fig, [ctx.folder / rel for rel in files.values()], dpi=ctx.study.dpi)
+        ctx.pending.append((fig, [ctx.folder / rel for rel in files.values()], ctx.study.dpi))
     return Figure(name=name, caption=caption, files=files, interactive=interactive)
+
+
+def _write_figures(jobs, parallel: bool = True) -> None:
+    """Render the queued figures to their files, on two processes where the system can fork.
+
+    Rendering (Agg, SVG) is most of a report's time and uses one core; a forked copy of this process
+    renders every other figure (the figures are inherited, nothing is pickled). If the copy fails, its
+    share is rendered here, so the result never depends on the second process.
+    """
+    from ..viz import save_figure
+
+    def render(part):
+        for fig, paths, dpi in part:
+            save_figure(fig, paths, dpi=dpi)
+
+    if not parallel or len(jobs) < 4 or not hasattr(os, "fork") or (os.cpu_count() or 1) < 2:
+        render(jobs)
+        return
+    mine, theirs = jobs[0::2], jobs[1::2]
+    import sys
+
+    sys.stdout.flush()
+    sys.stderr.flush()
+    pid = os.fork()
+    if pid == 0:  # the copy: render its share, leave without running any exit handler
+        code = 1
+        try:
+            render(theirs)
+            code = 0
+        finally:
+            os._exit(code)
+    try:
+        render(mine)
+    finally:
+        _, status = os.waitpid(pid, 0)
+    if os.waitstatus_to_exitcode(status) != 0:
+        render(theirs)
 
 
 def _animation(ctx: _Ctx, anim, name: str, caption: str) -> Figure | None:
@@ -475,7 +512,7 @@ def _motion_csv(robot, m) -> str:
 
 
 def build_report(study, out, *, animation: bool | None = None, force: bool = False, progress=None,
-                 data: dict | None = None) -> Path:
+                 data: dict | None = None, parallel: bool = True) -> Path:
     """Compute the study and write its report folder ``out``. Returns the folder.
 
     Parameters
@@ -487,6 +524,9 @@ def build_report(study, out, *, animation: bool | None = None, force: bool = Fal
         Render the GIF/MP4 animations (slow part); default from the study's output options.
     progress : callable(label, i, n), optional
         Called while animations render.
+    parallel : bool
+        Render the still figures on two processes where the system can fork (the files are the same
+        either way).
     """
     out = Path(os.fspath(out))
     if out.exists() and not force:
@@ -514,6 +554,7 @@ def build_report(study, out, *, animation: bool | None = None, force: bool = Fal
                     continue
                 title, fn = SECTION_BUILDERS[key]
                 fn(ctx, ctx.doc.section(key, title))
+            _write_figures(ctx.pending, parallel=parallel)
         if "json" in study.formats:
             (tmp / "data" / "results.json").write_text(json.dumps(results_dict(ctx), indent=1,
                                                                   allow_nan=False))
