@@ -293,3 +293,19 @@ def test_a_failing_render_copy_is_made_up_for(tmp_path, monkeypatch):
     out = build_report(default_study(), tmp_path / "r", animation=False, parallel=True)
     pngs = sorted(p.name for p in (out / "figures").glob("*.png"))
     assert len(pngs) >= 10 and all((out / "figures" / n).stat().st_size > 0 for n in pngs)
+
+
+def test_markdown_tables_render_as_tables(report):
+    from markdown_it import MarkdownIt
+
+    md = (report / "report.md").read_text()
+    tables = md.count("\n| ---")
+    html = MarkdownIt("commonmark").enable("table").render(md)
+    assert tables >= 10 and html.count("<table>") == tables
+    assert "peak |tau|" in html  # escaped pipes show as text inside the cells
+    import re
+
+    for table in re.findall(r"<table>.*?</table>", html, flags=re.S):
+        head = len(re.findall(r"<th[ >]", table.split("</thead>")[0]))
+        for row in re.findall(r"<tr>(.*?)</tr>", table.split("<tbody>")[-1], flags=re.S):
+            assert len(re.findall(r"<td[ >]", row)) == head

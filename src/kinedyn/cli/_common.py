@@ -5,7 +5,6 @@ from __future__ import annotations
 import json
 import os
 import re
-import tempfile
 from pathlib import Path
 
 
@@ -94,28 +93,39 @@ def write_atomic(path, data: str | bytes, force: bool = False) -> Path:
     parent = path.parent if str(path.parent) else Path(".")
     if not parent.is_dir():
         raise UsageError(f"{path}: folder {parent} does not exist")
-    mode = "wb" if isinstance(data, bytes) else "w"
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=parent)
-    try:
-        with os.fdopen(fd, mode) as fh:
-            fh.write(data)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+    from ..io._atomic import replace_atomically
+
+    replace_atomically(path, data)
     return path
 
 
 def check_outputs(args, names=("csv", "json")) -> None:
-    """Before any work: refuse outputs that exist (without ``--force``) and two outputs on stdout ("-")."""
+    """Before any work or any write: every output can be written, so none is left half done.
+
+    Refuses two outputs on stdout ("-"), the same file twice, a file that exists (without
+    ``--force``), a folder given as a file, and a file in a folder that does not exist.
+    """
     present = [n for n in names if getattr(args, n, None)]
     to_stdout = [n for n in present if getattr(args, n) == "-"]
     if len(to_stdout) > 1:
         raise UsageError(f"only one of {' and '.join('--' + n for n in to_stdout)} can go to stdout")
+    seen: dict = {}
     for name in present:
         path = getattr(args, name)
-        if path != "-" and Path(path).exists() and not args.force:
+        if path == "-":
+            continue
+        p = Path(path)
+        key = os.path.abspath(p)
+        if key in seen:
+            raise UsageError(f"--{seen[key]} and --{name} both name {path}; give each output its own file")
+        seen[key] = name
+        if p.is_dir():
+            raise UsageError(f"--{name} {path} is a folder; give a file name")
+        if p.exists() and not getattr(args, "force", False):
             raise UsageError(f"{path} exists; use --force to overwrite it")
+        parent = p.parent if str(p.parent) else Path(".")
+        if not parent.is_dir():
+            raise UsageError(f"--{name} {path}: folder {parent} does not exist")
 
 
 def emit(path, text: str, force: bool) -> None:

@@ -37,7 +37,6 @@ import difflib
 import math
 import os
 import re
-import tempfile
 import tomllib
 import warnings
 from pathlib import Path
@@ -471,17 +470,10 @@ def save_robot(robot: Robot, path) -> Path:
     The file is written atomically (a temporary file in the same folder, then a rename); an
     existing file is replaced. Returns the path.
     """
-    text = robot_to_toml(robot)
+    from ._atomic import replace_atomically
+
     path = Path(os.fspath(path))
-    folder = path.parent if str(path.parent) else Path(".")
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=folder)
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as fh:
-            fh.write(text)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+    replace_atomically(path, robot_to_toml(robot))
     return path
 
 

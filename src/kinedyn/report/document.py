@@ -74,11 +74,16 @@ class Document:
 # --- Markdown ------------------------------------------------------------------------------------
 
 
+def _md_cell(text) -> str:
+    """A table cell's text with its own pipes escaped (``peak |tau|`` would split the cell)."""
+    return str(text).replace("|", "\\|").replace("\n", " ")
+
+
 def _md_table(t: Table) -> str:
     align = t.align or ("l" + "r" * (len(t.header) - 1))
     sep = ["---" if a == "l" else "---:" for a in align]
-    lines = ["| " + " | ".join(t.header) + " |", "| " + " | ".join(sep) + " |"]
-    lines += ["| " + " | ".join(str(c) for c in row) + " |" for row in t.rows]
+    lines = ["| " + " | ".join(map(_md_cell, t.header)) + " |", "| " + " | ".join(sep) + " |"]
+    lines += ["| " + " | ".join(map(_md_cell, row)) + " |" for row in t.rows]
     if t.caption:
         lines = [f"*{t.caption}*", ""] + lines
     return "\n".join(lines)
