@@ -222,13 +222,14 @@ def test_ik_respects_joint_limits(capsys, tmp_path):
     assert code == 0 and out.count("no (limits)") == 3
     # the only branch asked for is outside the limits: computed, but impossible
     code, out, err = cli(capsys, "ik", *START, "--robot", p, "--branch", "back-up")
-    assert code == 1 and "0 valid solutions" in out and err == ""
+    assert code == 1 and "0 valid solutions" in out
+    assert err == "kinedyn: error: report RRR arm: tool point at (1.3, 1.3, 1.3) m: no solution within the joint limits\n"
 
 
 def test_ik_unreachable_exits_1_with_the_reason(capsys):
     code, out, err = cli(capsys, "ik", "10", "0", "0")
-    assert code == 1 and err == ""
-    assert "unreachable" in out and "out of reach" in out
+    assert code == 1 and out == "" and err.count("\n") == 1  # one line on stderr, as for every failure
+    assert err.startswith("kinedyn: error: ") and "unreachable" in err and "out of reach by 4.05 m" in err
     data = cli_json(capsys, "ik", "10", "0", "0", expect=1)
     assert data["reachable"] is False and not any(s["valid"] for s in data["solutions"])
     # 10.05 m from the shoulder at (0, 0, 1), the stretched arm reaches 6 m: out by 4.05 m

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import difflib
+import sys
 
 from ._common import UsageError, add_robot_option, allow_negative_numbers, dumps, load_robot_warn
 
@@ -52,14 +53,22 @@ def run(args) -> int:
         rows = [r for r in rows if r["branch"] == args.branch]
         table = dict(table, solutions=rows)
     ok = table["reachable"] and any(r["valid"] for r in rows)
+    where = "(" + ", ".join(f"{v:g}" for v in target) + ") m"
+    failure = None  # computed but impossible: one line on stderr, exit 1
+    if not table["reachable"]:
+        failure = f"{robot.name}: tool point at {where} is unreachable: {table['reason']}"
+    elif not ok:
+        failure = f"{robot.name}: tool point at {where}: no solution" + (
+            " within the joint limits" if any(not r["within_limits"] for r in rows) else "")
 
     if args.json:
         print(dumps({"robot": robot.name, **table}))
+        if failure:
+            print(f"kinedyn: error: {failure}", file=sys.stderr)
         return 0 if ok else 1
 
-    where = "(" + ", ".join(f"{v:g}" for v in target) + ") m"
     if not table["reachable"]:
-        print(f"{robot.name}: tool point at {where}: unreachable: {table['reason']}")
+        print(f"kinedyn: error: {failure}", file=sys.stderr)
         return 1
     n_valid = sum(r["valid"] for r in rows)
     head = f"{robot.name}: tool point at {where}: {n_valid} valid solution{'s' * (n_valid != 1)}"
@@ -90,4 +99,6 @@ def run(args) -> int:
         if table["waist_axis"]:
             lines.append("  on the waist axis: q1 is free (a chosen value is shown)")
     print("\n".join(lines))
+    if failure:
+        print(f"kinedyn: error: {failure}", file=sys.stderr)
     return 0 if ok else 1
