@@ -82,6 +82,9 @@ def test_results_json_matches_the_library(report):
     parts = mot["torque"]
     np.testing.assert_allclose(np.sum([parts[p][k] for p in ("inertial", "coriolis", "gravity", "friction")],
                                       axis=0), parts["total"][k], atol=1e-14)
+    # Peak speed of a rest-to-rest cubic is 1.5 |qf - q0| / T at t = T/2, and peak |q''| is 6 |qf - q0| / T^2.
+    np.testing.assert_allclose(mot["peak_qd"], 1.5 * np.abs(qf - q0), rtol=1e-12)
+    np.testing.assert_allclose(mot["peak_qdd"], 6 * np.abs(qf - q0), rtol=1e-12)
     # Requirements are the peaks of the motion's own samples.
     tau = np.array(parts["total"])
     np.testing.assert_allclose(data["requirements"]["peak_torque"], np.abs(tau).max(axis=0))
@@ -227,6 +230,12 @@ BAD = [
     ("[[motion]]\nkind = 'line'\nfrom = [1, 1, 1]\nto = [2, 2, 2]\nduration = 1\nradius = 2\n",
      "key 'radius' does not apply"),
     ("title = \n", "TOML syntax error"),
+    ("[ik.circle]\nbranches = ['elbow-up']\n", "ik.circle: branches: unknown branch \"elbow-up\""),
+    ("[[motion]]\nfrom = [1.3, 1.3, 1.3]\nto = [2, 2.5, 2.5]\nduration = 1\nbranch = 'front-dwn'\n",
+     "motion 1: branch: unknown branch \"front-dwn\" (did you mean \"front-down\"?)"),
+    ("dt = 5.0\n", "dt = 5 s is too coarse for the fk sweep"),
+    ("[[motion]]\nkind = 'via'\npoints_q = [[0, 0, 0], [1, 1, 1]]\ndurations = [1, 2]\n",
+     "durations must be 1 number > 0"),
 ]
 
 

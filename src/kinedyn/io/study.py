@@ -229,7 +229,54 @@ def study_from_dict(data: dict, source: str = "<dict>", folder=Path(".")) -> Stu
             if not isinstance(t["animation"], bool):
                 ctx.fail("output", f"animation must be true or false, got {_show(t['animation'])}")
             kw["animation"] = t["animation"]
+    _check_branches(ctx, robot, kw)
+    _check_steps(ctx, kw)
     return Study(**kw)
+
+
+def _branch_labels(robot):
+    """The IK branch labels of this arm (closed form), or None when its IK is numeric."""
+    from ..kinematics.inverse_analytic import BRANCHES, family_geometry
+
+    try:
+        family_geometry(robot)
+    except ValueError:
+        return None
+    return BRANCHES
+
+
+def _check_branches(ctx, robot, kw) -> None:
+    import difflib
+
+    labels = _branch_labels(robot)
+    wanted = [(f"motion {i}", "branch", m.branch) for i, m in enumerate(kw["motions"], 1) if m.branch is not None]
+    circle = kw.get("circle", Circle())
+    if "circle" in kw:
+        wanted += [("ik.circle", "branches", b) for b in circle.branches]
+    for where, key, label in wanted:
+        if labels is None:
+            ctx.fail(where, f"{key} {_toml_str(label)}: this arm has no closed-form IK, so its solutions have no "
+                            "branch labels; leave the key out")
+        if label not in labels:
+            close = difflib.get_close_matches(label, labels, n=1)
+            hint = f" (did you mean {_toml_str(close[0])}?)" if close else ""
+            ctx.fail(where, f"{key}: unknown branch {_toml_str(label)}{hint}; the branches are "
+                            + ", ".join(_toml_str(b) for b in labels))
+
+
+def _check_steps(ctx, kw) -> None:
+    """dt must resolve every motion: at least 10 steps, or its peaks and torques would be guesses."""
+    dt = kw.get("dt", Study.dt)
+    spans = [(m.duration if m.duration is not None else sum(m.durations or ()), f"motion {i} ({m.name})")
+             for i, m in enumerate(kw["motions"], 1)]
+    spans.append((kw.get("sweep_duration", Study.sweep_duration), "the fk sweep"))
+    circle = kw.get("circle", Circle())
+    if circle is not None:
+        spans.append((circle.duration, "the ik circle"))
+    for duration, what in spans:
+        if duration and dt > duration / 10:
+            ctx.fail(None, f"dt = {dt:g} s is too coarse for {what}, which lasts {duration:g} s: give dt <= "
+                           f"{duration / 10:g} s (at least 10 steps)")
 
 
 def _table(ctx, data, key, where) -> dict:
@@ -344,7 +391,8 @@ def _motion(ctx, i, m, n) -> Motion:
         d = m["durations"]
         if (not isinstance(d, list) or len(d) != count - 1
                 or not all(_is_number(x) and math.isfinite(x) and x > 0 for x in d)):
-            ctx.fail(where, f"durations must be {count - 1} numbers > 0 (one per segment), got {_show(d)}")
+            ctx.fail(where, f"durations must be {count - 1} number{'s' * (count != 2)} > 0 (one per segment), "
+                            f"got {_show(d)}")
         kw["durations"] = tuple(float(x) for x in d)
         kw["method"] = _choice(ctx, m, "method", where, ("spline", "quintic-blend"), "spline")
     else:  # circle

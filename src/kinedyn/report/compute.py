@@ -132,8 +132,12 @@ def motion_data(robot, m: Motion, dt: float) -> dict:
         if coef.shape[:1] != (robot.dof,) or coef.ndim != 2:  # piecewise profiles: no single table
             coef = None
     out["coefficients"] = coef
-    out["peak_qd"], out["peak_qd_t"] = _peaks(t, qd)
-    out["peak_qdd"], out["peak_qdd_t"] = _peaks(t, qdd)
+    if callable(getattr(traj, "peaks", None)):  # exact, from the polynomial pieces, not the samples
+        out["peak_qd"], out["peak_qd_t"] = (np.asarray(v, dtype=float) for v in traj.peaks(1))
+        out["peak_qdd"], out["peak_qdd_t"] = (np.asarray(v, dtype=float) for v in traj.peaks(2))
+    else:
+        out["peak_qd"], out["peak_qd_t"] = _peaks(t, qd)
+        out["peak_qdd"], out["peak_qdd_t"] = _peaks(t, qdd)
     if robot.has_inertia:
         parts = torque_components(robot, q, qd, qdd)
         out["torque"] = parts
