@@ -347,3 +347,77 @@ def test_singular_mass_matrix_names_the_state():
     # the same arm is fine away from the axis, and the report's isotropic model everywhere
     assert np.all(np.isfinite(forward_dynamics(robot, q[[0, 2]], np.zeros(3), np.zeros(3))))
     assert np.all(np.isfinite(forward_dynamics(kinedyn.rrr(), q, np.zeros(3), np.zeros(3))))
+
+
+# --------------------------------------------------------------------------------------------
+# Finite but huge inputs: a ValueError naming the function and the state, never NaN/inf, no warning
+
+BIG = 1e200
+_Z = np.zeros(3)
+_HUGE_QD = np.array([BIG, 0.0, 0.0])
+OVERFLOW_CASES = [
+    (rnea, (_Z, _HUGE_QD, _Z), "q, qd, qdd", "qd"),
+    (inverse_dynamics, (_Z, _Z, np.array([0.0, 1e308, -1e308])), "q, qd, qdd", "qdd"),
+    (torque_components, (_Z, _HUGE_QD, _Z), "q, qd, qdd", "qd"),
+    (coriolis_matrix, (_Z, _HUGE_QD), "q, qd", "qd"),
+    (kinetic_energy, (_Z, _HUGE_QD), "q, qd", "qd"),
+    (forward_dynamics, (_Z, _HUGE_QD, _Z), "q, qd, tau", "qd"),
+    (forward_dynamics, (_Z, _Z, np.array([1e308, -1e308, 1e308])), "q, qd, tau", "tau"),
+]
+
+
+@pytest.mark.parametrize("fn,args,names,who", OVERFLOW_CASES)
+def test_huge_finite_inputs_raise_instead_of_returning_nan(fn, args, names, who):
+    import warnings
+
+    robot = kinedyn.rrr()
+    # the values really overflow: |x|^2 alone is past the largest float
+    assert float(np.max(np.abs(np.concatenate(args)))) > np.sqrt(np.finfo(float).max)
+    pattern = (rf"^{fn.__name__}: the result overflowed at state index \(\): {names} are too large "
+               rf"\(\|{who}\| up to 1e\+(200|308)\)$")
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # no RuntimeWarning leaks out either
+        with pytest.raises(ValueError, match=pattern):
+            fn(robot, *args)
+
+
+def test_overflow_names_the_batch_index_and_spares_the_other_states():
+    import warnings
+
+    robot = kinedyn.rrr()
+    qd = np.full((2, 4, 3), 0.5)
+    qd[1, 2, 1] = -BIG
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        with pytest.raises(ValueError, match=r"state index \(1, 2\).*\|qd\| up to 1e\+200"):
+            rnea(robot, np.zeros(3), qd, np.zeros(3))
+        with pytest.raises(ValueError, match=r"^coriolis_matrix: .*state index \(1, 2\)"):
+            coriolis_matrix(robot, np.zeros(3), qd)
+        qd[1, 2, 1] = 0.5  # the same batch, all modest: finite, as before
+        assert np.isfinite(rnea(robot, np.zeros(3), qd, np.zeros(3))).all()
+
+
+def test_overflow_from_a_huge_prismatic_q_gravity_or_robot():
+    import warnings
+
+    rng = np.random.default_rng(4)
+    arm = random_robot(rng, n=3, convention="mdh", prismatic=True)
+    assert not all(arm.revolute)
+    q = np.where(arm.revolute, 0.3, BIG)  # prismatic offsets of 1e200 m: M ~ m d^2 overflows
+    report = kinedyn.rrr()
+    heavy = report.replace(links=[lk.replace(inertial=lk.inertial.__class__.from_spec(
+        1e307, lk.inertial.com, "isotropic")) for lk in report.links])
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        with pytest.raises(ValueError, match=r"^mass_matrix: .* q is too large \(\|q\| up to 1e\+200\)"):
+            mass_matrix(arm, q)
+        # an overflowed M is reported as such, not as a singular one
+        with pytest.raises(ValueError, match=r"^forward_dynamics: the result overflowed") as err:
+            forward_dynamics(arm, q, np.zeros(3), np.zeros(3))
+        assert not isinstance(err.value, SingularMassMatrixError)
+        with pytest.raises(ValueError, match=r"^potential_energy: .*q, gravity are too large"):
+            potential_energy(report, [0.3, -0.7, 1.1], gravity=[0, 0, -1e308])
+        with pytest.raises(ValueError, match=r"^gravity_torque: .*q, gravity are too large"):
+            gravity_torque(heavy, [0.3, -0.7, 1.1], gravity=[0, -1e308, -1e308])
+        with pytest.raises(ValueError, match=r"^rnea: .*the robot's masses, lengths or inertias"):
+            rnea(heavy, [0.3, -0.7, 1.1], [1e2, 1, 1], [0, 0, 0])

@@ -11,8 +11,10 @@ from .rnea import (
     _kin,
     _Model,
     _rows,
+    check_finite,
     gravity_vector,
     joint_friction,
+    overflow_error,
 )
 from .terms import _bias_chunk, _mass_chunk
 
@@ -71,9 +73,12 @@ def _fmt_q(q) -> str:
     return "[" + ", ".join(f"{float(x):.6g}" for x in np.ravel(q)) + "]"
 
 
-def _singular_error(batch, q2, offset):
+def _singular_error(batch, q2, offset, inputs=(), extra=()):
     def build(k, idx, pivot, scale):
         flat = offset + idx
+        if not (np.isfinite(pivot) and np.isfinite(scale)):
+            # an overflowed M (huge prismatic q or robot constants), not a singular one
+            return overflow_error("forward_dynamics", batch, flat, inputs, extra)
         index = tuple(int(v) for v in np.unravel_index(flat, batch)) if batch else ()
         qs = _fmt_q(q2[flat])
         return SingularMassMatrixError(
@@ -108,25 +113,31 @@ def forward_dynamics(robot, q, qd, tau, gravity=None):
     ------
     SingularMassMatrixError (a ValueError)
         When M(q) is singular at some state; the message gives the state.
+    ValueError
+        When finite inputs are so large that M or qdd overflows (never NaN or inf).
     """
     model = _Model(robot)
     batch, (q2, qd2, tau2) = _broadcast(robot, (("q", q), ("qd", qd), ("tau", tau)))
     n = robot.dof
-    a0 = model.a0(gravity_vector(robot, gravity))
-    rhs_all = tau2 - joint_friction(model, qd2) if (np.any(model.viscous) or np.any(model.coulomb)) \
-        else tau2
+    g = gravity_vector(robot, gravity)
+    a0 = model.a0(g)
+    inputs, extra = [("q", q2), ("qd", qd2), ("tau", tau2)], [("gravity", g)]
     N = q2.shape[0]
     out = np.empty((N, n))
-    for s in range(0, N, CHUNK):
-        e = min(s + CHUNK, N)
-        kin = _kin(model, _rows(q2[s:e]))
-        bias = _bias_chunk(model, kin, _rows(qd2[s:e]), a0)
-        rhs = _rows(rhs_all[s:e])
-        b = [rhs[i] - bias[i] for i in range(n)]
-        M = _mass_chunk(model, kin, e - s)
-        x = _ldl_solve(M, b, n, _singular_error(batch, q2, s))
-        for i in range(n):
-            out[s:e, i] = x[i]
+    with np.errstate(over="ignore", invalid="ignore"):
+        rhs_all = tau2 - joint_friction(model, qd2) if (np.any(model.viscous)
+                                                        or np.any(model.coulomb)) else tau2
+        for s in range(0, N, CHUNK):
+            e = min(s + CHUNK, N)
+            kin = _kin(model, _rows(q2[s:e]))
+            bias = _bias_chunk(model, kin, _rows(qd2[s:e]), a0)
+            rhs = _rows(rhs_all[s:e])
+            b = [rhs[i] - bias[i] for i in range(n)]
+            M = _mass_chunk(model, kin, e - s)
+            x = _ldl_solve(M, b, n, _singular_error(batch, q2, s, inputs, extra))
+            for i in range(n):
+                out[s:e, i] = x[i]
+    check_finite("forward_dynamics", out, batch, inputs, extra)
     return out.reshape(batch + (n,))
 
 

@@ -257,6 +257,39 @@ def _tip_array(f_tip):
     return arr
 
 
+def _state_index(batch, flat):
+    """The batch index (a tuple) of flat state number ``flat``; () for one unbatched state."""
+    return tuple(int(v) for v in np.unravel_index(flat, batch)) if batch else ()
+
+
+def overflow_error(func, batch, flat, inputs, extra=()):
+    """The ValueError for a non-finite result at flat state ``flat``.
+
+    ``inputs``: (name, (N, k) array) pairs, one row per state; ``extra``: (name, array) pairs
+    shared by every state (gravity). The message names the largest input at that state.
+    """
+    sizes = [(float(np.max(np.abs(a[flat]))) if a.size else 0.0, name) for name, a in inputs]
+    sizes += [(float(np.max(np.abs(a))) if np.size(a) else 0.0, name) for name, a in extra]
+    big, who = max(sizes)
+    culprits = [name for name, _ in inputs] + [name for name, _ in extra if name == who]
+    names = ", ".join(culprits)
+    verb = "is" if len(culprits) == 1 else "are"
+    where = f"{func}: the result overflowed at state index {_state_index(batch, flat)}"
+    if big >= 1e100:
+        return ValueError(f"{where}: {names} {verb} too large (|{who}| up to {big:.3g})")
+    return ValueError(f"{where}: the robot's masses, lengths or inertias are too large "
+                      f"(the inputs are modest: |{who}| up to {big:.3g})")
+
+
+def check_finite(func, out, batch, inputs, extra=()):
+    """Raise :func:`overflow_error` unless every entry of ``out`` (N, ...) is finite."""
+    if np.isfinite(out).all():
+        return
+    N = out.shape[0]
+    bad = ~np.isfinite(out.reshape(N, -1)).all(axis=1)
+    raise overflow_error(func, batch, int(np.argmax(bad)), inputs, extra)
+
+
 def gravity_vector(robot, gravity):
     if gravity is None:
         return np.asarray(robot.gravity, dtype=float)
@@ -302,6 +335,12 @@ def rnea(robot, q, qd, qdd, gravity=None, f_tip=None):
     -------
     tau : ndarray, shape (..., n)
         Joint torques (N m) and forces (N).
+
+    Raises
+    ------
+    ValueError
+        For bad input, and when finite inputs are so large that the result overflows (the
+        message names the state index); never returns NaN or inf.
     """
     model = _Model(robot)
     extra = () if f_tip is None else (_tip_array(f_tip),)
@@ -310,20 +349,24 @@ def rnea(robot, q, qd, qdd, gravity=None, f_tip=None):
     tip2 = None
     if f_tip is not None:
         tip2 = np.broadcast_to(extra[0], batch + (6,)).reshape(-1, 6)
-    a0 = model.a0(gravity_vector(robot, gravity))
+    g = gravity_vector(robot, gravity)
+    a0 = model.a0(g)
     N = q2.shape[0]
     out = np.empty((N, n))
-    for s in range(0, N, CHUNK):
-        e = min(s + CHUNK, N)
-        kin = _kin(model, _rows(q2[s:e]))
-        tip = None if tip2 is None else _tip_in_last_frame(model, q2[s:e], tip2[s:e])
-        tau = _core(model, kin, _rows(qd2[s:e]), _rows(qdd2[s:e]), a0, tip=tip)
-        for i in range(n):
-            out[s:e, i] = tau[i]
-    if np.any(model.rotor):
-        out += model.rotor * qdd2
-    if np.any(model.viscous) or np.any(model.coulomb):
-        out += joint_friction(model, qd2)
+    with np.errstate(over="ignore", invalid="ignore"):
+        for s in range(0, N, CHUNK):
+            e = min(s + CHUNK, N)
+            kin = _kin(model, _rows(q2[s:e]))
+            tip = None if tip2 is None else _tip_in_last_frame(model, q2[s:e], tip2[s:e])
+            tau = _core(model, kin, _rows(qd2[s:e]), _rows(qdd2[s:e]), a0, tip=tip)
+            for i in range(n):
+                out[s:e, i] = tau[i]
+        if np.any(model.rotor):
+            out += model.rotor * qdd2
+        if np.any(model.viscous) or np.any(model.coulomb):
+            out += joint_friction(model, qd2)
+    inputs = [("q", q2), ("qd", qd2), ("qdd", qdd2)] + ([] if tip2 is None else [("f_tip", tip2)])
+    check_finite("rnea", out, batch, inputs, [("gravity", g)])
     return out.reshape(batch + (n,))
 
 

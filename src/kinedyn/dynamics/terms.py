@@ -1,5 +1,8 @@
 """The terms of the equation of motion, tau = M(q) qdd + C(q, qd) qd + g(q) (+ friction), and
-the energies. Batched over leading axes; every function takes the robot first."""
+the energies. Batched over leading axes; every function takes the robot first.
+
+Finite inputs so large that a result overflows raise ValueError naming the function and the
+state index (see :func:`kinedyn.dynamics.rnea.check_finite`); no function returns NaN or inf."""
 
 from __future__ import annotations
 
@@ -16,6 +19,7 @@ from .rnea import (
     _Model,
     _rows,
     _velocities,
+    check_finite,
     gravity_vector,
     joint_friction,
 )
@@ -63,12 +67,14 @@ def mass_matrix(robot, q):
     q2 = q.reshape(-1, n)
     N = q2.shape[0]
     out = np.empty((N, n, n))
-    for s in range(0, N, CHUNK):
-        e = min(s + CHUNK, N)
-        M = _mass_chunk(model, _kin(model, _rows(q2[s:e])), e - s)
-        for i in range(n):
-            for j in range(n):
-                out[s:e, i, j] = M[i][j]
+    with np.errstate(over="ignore", invalid="ignore"):
+        for s in range(0, N, CHUNK):
+            e = min(s + CHUNK, N)
+            M = _mass_chunk(model, _kin(model, _rows(q2[s:e])), e - s)
+            for i in range(n):
+                for j in range(n):
+                    out[s:e, i, j] = M[i][j]
+    check_finite("mass_matrix", out, batch, [("q", q2)])
     return out.reshape(batch + (n, n))
 
 
@@ -96,13 +102,16 @@ def gravity_torque(robot, q, gravity=None):
     n = robot.dof
     batch = q.shape[:-1]
     q2 = q.reshape(-1, n)
-    a0 = model.a0(gravity_vector(robot, gravity))
+    g = gravity_vector(robot, gravity)
+    a0 = model.a0(g)
     out = np.zeros((q2.shape[0], n))
-    for s in range(0, q2.shape[0], CHUNK):
-        e = min(s + CHUNK, q2.shape[0])
-        tau = _core(model, _kin(model, _rows(q2[s:e])), [0.0] * n, [0.0] * n, a0)
-        for i in range(n):
-            out[s:e, i] = tau[i]
+    with np.errstate(over="ignore", invalid="ignore"):
+        for s in range(0, q2.shape[0], CHUNK):
+            e = min(s + CHUNK, q2.shape[0])
+            tau = _core(model, _kin(model, _rows(q2[s:e])), [0.0] * n, [0.0] * n, a0)
+            for i in range(n):
+                out[s:e, i] = tau[i]
+    check_finite("gravity_torque", out, batch, [("q", q2)], [("gravity", g)])
     return out.reshape(batch + (n,))
 
 
@@ -130,22 +139,24 @@ def coriolis_matrix(robot, q, qd):
     N = q2.shape[0]
     out = np.empty((N, n, n))
     zero = (0.0, 0.0, 0.0)
-    for s in range(0, N, CHUNK):
-        e = min(s + CHUNK, N)
-        kin = _kin(model, _rows(q2[s:e]))
-        v = qd2[s:e]
-        scale = np.max(np.abs(v), axis=1)
-        scale = np.where(scale > 0, scale, 1.0)
-        rows_v = _rows(v)
-        for j in range(n):
-            plus = list(rows_v)
-            minus = list(rows_v)
-            plus[j] = rows_v[j] + scale
-            minus[j] = rows_v[j] - scale
-            hp = _bias_chunk(model, kin, plus, zero)
-            hm = _bias_chunk(model, kin, minus, zero)
-            for i in range(n):
-                out[s:e, i, j] = (hp[i] - hm[i]) / (4.0 * scale)
+    with np.errstate(over="ignore", invalid="ignore"):
+        for s in range(0, N, CHUNK):
+            e = min(s + CHUNK, N)
+            kin = _kin(model, _rows(q2[s:e]))
+            v = qd2[s:e]
+            scale = np.max(np.abs(v), axis=1)
+            scale = np.where(scale > 0, scale, 1.0)
+            rows_v = _rows(v)
+            for j in range(n):
+                plus = list(rows_v)
+                minus = list(rows_v)
+                plus[j] = rows_v[j] + scale
+                minus[j] = rows_v[j] - scale
+                hp = _bias_chunk(model, kin, plus, zero)
+                hm = _bias_chunk(model, kin, minus, zero)
+                for i in range(n):
+                    out[s:e, i, j] = (hp[i] - hm[i]) / (4.0 * scale)
+    check_finite("coriolis_matrix", out, batch, [("q", q2), ("qd", qd2)])
     return out.reshape(batch + (n, n))
 
 
@@ -159,20 +170,22 @@ def kinetic_energy(robot, q, qd):
     batch, (q2, qd2) = _broadcast(robot, (("q", q), ("qd", qd)))
     N = q2.shape[0]
     out = np.empty(N)
-    for s in range(0, N, CHUNK):
-        e = min(s + CHUNK, N)
-        kin = _kin(model, _rows(q2[s:e]))
-        vel = _velocities(model, kin, _rows(qd2[s:e]))
-        total = 0.0
-        for L, (w, v) in zip(model.links, vel, strict=True):
-            if not L.has_mass:
-                continue
-            # m v.v + 2 v.(w x h) + w.I w, about the frame origin
-            e2 = o.add(o.add(o.mul(L.m, o.dot(v, v)), o.mul(2.0, o.dot(v, o.cross(w, L.h)))),
-                       o.dot(w, o.matvec(L.I, w)))
-            total = o.add(total, e2)
-        out[s:e] = 0.5 * _full(total, e - s)
-    out += 0.5 * np.sum(model.rotor * qd2**2, axis=1)
+    with np.errstate(over="ignore", invalid="ignore"):
+        for s in range(0, N, CHUNK):
+            e = min(s + CHUNK, N)
+            kin = _kin(model, _rows(q2[s:e]))
+            vel = _velocities(model, kin, _rows(qd2[s:e]))
+            total = 0.0
+            for L, (w, v) in zip(model.links, vel, strict=True):
+                if not L.has_mass:
+                    continue
+                # m v.v + 2 v.(w x h) + w.I w, about the frame origin
+                e2 = o.add(o.add(o.mul(L.m, o.dot(v, v)), o.mul(2.0, o.dot(v, o.cross(w, L.h)))),
+                           o.dot(w, o.matvec(L.I, w)))
+                total = o.add(total, e2)
+            out[s:e] = 0.5 * _full(total, e - s)
+        out += 0.5 * np.sum(model.rotor * qd2**2, axis=1)
+    check_finite("kinetic_energy", out, batch, [("q", q2), ("qd", qd2)])
     return out.reshape(batch)
 
 
@@ -186,17 +199,21 @@ def potential_energy(robot, q, gravity=None):
 
     _Model(robot)  # validates the inertias
     g = gravity_vector(robot, gravity)
-    frames = fk_frames(robot, q)
-    V = np.zeros(frames.shape[:-3])
-    bodies = [(i + 1, lk.inertial) for i, lk in enumerate(robot.links)]
-    if robot.payload is not None:
-        bodies.append((robot.dof + 1, robot.payload))
-    for k, inertial in bodies:
-        if inertial.mass == 0:
-            continue
-        T = frames[..., k, :, :]
-        p = T[..., :3, :3] @ inertial.com + T[..., :3, 3]
-        V -= inertial.mass * (p @ g)
+    q = joint_array(robot, q, "q")
+    with np.errstate(over="ignore", invalid="ignore"):
+        frames = fk_frames(robot, q)
+        V = np.zeros(frames.shape[:-3])
+        bodies = [(i + 1, lk.inertial) for i, lk in enumerate(robot.links)]
+        if robot.payload is not None:
+            bodies.append((robot.dof + 1, robot.payload))
+        for k, inertial in bodies:
+            if inertial.mass == 0:
+                continue
+            T = frames[..., k, :, :]
+            p = T[..., :3, :3] @ inertial.com + T[..., :3, 3]
+            V -= inertial.mass * (p @ g)
+    check_finite("potential_energy", V.reshape(-1), V.shape, [("q", q.reshape(-1, robot.dof))],
+                 [("gravity", g)])
     return V
 
 
@@ -214,21 +231,27 @@ def torque_components(robot, q, qd, qdd, gravity=None):
     batch, (q2, qd2, qdd2) = _broadcast(robot, (("q", q), ("qd", qd), ("qdd", qdd)))
     n = robot.dof
     N = q2.shape[0]
-    a0 = model.a0(gravity_vector(robot, gravity))
+    g = gravity_vector(robot, gravity)
+    a0 = model.a0(g)
     parts = {k: np.empty((N, n)) for k in ("inertial", "coriolis", "gravity")}
     zero3 = (0.0, 0.0, 0.0)
-    for s in range(0, N, CHUNK):
-        e = min(s + CHUNK, N)
-        kin = _kin(model, _rows(q2[s:e]))
-        zeros = [0.0] * n
-        inert = _core(model, kin, zeros, _rows(qdd2[s:e]), zero3)
-        cor = _core(model, kin, _rows(qd2[s:e]), zeros, zero3)
-        grav = _core(model, kin, zeros, zeros, a0)
-        for i in range(n):
-            parts["inertial"][s:e, i] = inert[i]
-            parts["coriolis"][s:e, i] = cor[i]
-            parts["gravity"][s:e, i] = grav[i]
-    parts["inertial"] += model.rotor * qdd2
-    parts["friction"] = joint_friction(model, qd2)
-    parts["total"] = parts["inertial"] + parts["coriolis"] + parts["gravity"] + parts["friction"]
+    with np.errstate(over="ignore", invalid="ignore"):
+        for s in range(0, N, CHUNK):
+            e = min(s + CHUNK, N)
+            kin = _kin(model, _rows(q2[s:e]))
+            zeros = [0.0] * n
+            inert = _core(model, kin, zeros, _rows(qdd2[s:e]), zero3)
+            cor = _core(model, kin, _rows(qd2[s:e]), zeros, zero3)
+            grav = _core(model, kin, zeros, zeros, a0)
+            for i in range(n):
+                parts["inertial"][s:e, i] = inert[i]
+                parts["coriolis"][s:e, i] = cor[i]
+                parts["gravity"][s:e, i] = grav[i]
+        parts["inertial"] += model.rotor * qdd2
+        parts["friction"] = joint_friction(model, qd2)
+        parts["total"] = (parts["inertial"] + parts["coriolis"] + parts["gravity"]
+                          + parts["friction"])
+    # a part that is inf or NaN makes the total inf or NaN: one check covers all five
+    check_finite("torque_components", parts["total"], batch,
+                 [("q", q2), ("qd", qd2), ("qdd", qdd2)], [("gravity", g)])
     return {k: v.reshape(batch + (n,)) for k, v in parts.items()}
