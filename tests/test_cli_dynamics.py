@@ -120,3 +120,93 @@ def test_urdf_command(capsys, tmp_path):
     assert code == 2 and "--force" in err
     code, _, err = _run(capsys, "urdf", str(tmp_path / "missing.toml"))
     assert code == 2 and "missing.toml" in err
+
+
+def test_dynamics_huge_velocity_exits_2_with_one_line(capsys):
+    code, out, err = _run(capsys, "dynamics", "--q", "0", "0", "0", "--qd", "1e200", "0", "0")
+    assert code == 2 and out == "" and err.count("\n") == 1
+    assert err.startswith("kinedyn: error: ") and "overflowed" in err and "|qd| up to 1e+200" in err
+    assert "nan" not in err and "Warning" not in err
+
+
+def test_dynamics_labels_the_mass_matrix_by_its_smallest_eigenvalue(capsys, tmp_path):
+    q = ["0.3", "-0.7", "1.1"]
+    code, out, err = _run(capsys, "dynamics", "--q", *q, "--json")
+    data = json.loads(out)
+    M, lam = np.array(data["M"]), data["min_eigenvalue"]
+    # independently: M - lam I is singular, M - 0.999 lam I is still positive definite
+    assert code == 0 and err == "" and lam > 0.01
+    assert abs(np.linalg.det(M - lam * np.eye(3))) < 1e-12 * np.linalg.det(M)
+    np.linalg.cholesky(M - 0.999 * lam * np.eye(3))
+    code, out, err = _run(capsys, "dynamics", "--q", *q)
+    assert code == 0 and err == ""
+    assert f"M(q) (symmetric positive definite, smallest eigenvalue {lam:.6g}):" in out
+    # a robot without any mass: M = 0 is singular, and the user is told why every torque is zero
+    zero = tmp_path / "zero.toml"
+    kinedyn.save_robot(kinedyn.rrr(masses=[0, 0, 0]), zero)
+    code, out, err = _run(capsys, "dynamics", "--q", *q, "--qd", "1", "2", "3", "--qdd", "1", "1", "1",
+                          "--robot", str(zero))
+    assert code == 0 and "positive definite" not in out
+    assert "M(q) (symmetric, singular: smallest eigenvalue 0):" in out
+    assert err == "kinedyn: warning: every link has zero mass: all torques are zero\n"
+    code, out, err = _run(capsys, "dynamics", "--q", *q, "--robot", str(zero), "--json")
+    assert code == 0 and json.loads(out)["min_eigenvalue"] == 0.0 and json.loads(out)["tau"] == [0, 0, 0]
+    # slender rods standing on the waist axis: singular, but the arm has mass (no warning)
+    rod = tmp_path / "rod.toml"
+    kinedyn.save_robot(kinedyn.rrr(inertia="rod"), rod)
+    code, out, err = _run(capsys, "dynamics", "--q", "0.2", "0", "0", "--robot", str(rod))
+    assert code == 0 and err == "" and "M(q) (symmetric, singular: smallest eigenvalue" in out
+
+
+def _energy_line(out):
+    (line,) = [ln for ln in out.splitlines() if ln.strip().startswith("energy:")]
+    return line
+
+
+def _sim(capsys, *argv):
+    """The text summary's energy line and the JSON energies of the same simulation."""
+    code, out, err = _run(capsys, "simulate", *argv)
+    assert code == 0, err
+    code, js, err = _run(capsys, "simulate", *argv, "--json")
+    assert code == 0, err
+    return _energy_line(out), json.loads(js)
+
+
+def test_simulate_energy_remark_follows_the_numbers(capsys, tmp_path):
+    import re
+
+    from scipy.integrate import simpson
+
+    def number(pattern, line):
+        return float(re.search(pattern, line).group(1))
+
+    # at rest under gravity compensation nothing moves: energy kept, no work
+    line, _ = _sim(capsys, "--q0", "0", "-1", "1", "--duration", "1", "--controller", "gravity")
+    assert line.endswith("(energy kept: the controller did no net work)") and "does work" not in line
+    line, _ = _sim(capsys, "--q0", "0", "-1", "1", "--duration", "1")
+    assert line.endswith("(energy kept)")
+    # PD to a new target: the controller's work is the energy change
+    line, sim = _sim(capsys, "--q0", "0", "-1", "1", "--duration", "2", "--controller", "pd",
+                     "--target", "0", "-0.5", "0.5", "--kp", "30")
+    E = np.array(sim["energy"])
+    assert E[-1] - E[0] > 0.5
+    assert number(r"the controller did (\S+) J of work", line) == pytest.approx(E[-1] - E[0], rel=1e-5)
+    assert number(r"change (\S+) J", line) == pytest.approx(E[-1] - E[0], rel=1e-5)
+    # friction alone takes energy; with a controller too, both are integrated from fine samples
+    visc = tmp_path / "visc.toml"
+    arm = kinedyn.rrr()
+    kinedyn.save_robot(arm.replace(links=[lk.replace(viscous=0.01) for lk in arm.links]), visc)
+    common = ["--robot", str(visc), "--q0", "0", "-1", "1", "--qd0", "1", "0", "0", "--duration", "2"]
+    line, sim = _sim(capsys, *common)
+    E = np.array(sim["energy"])
+    assert E[0] - E[-1] > 0.1
+    assert number(r"friction took (\S+) J", line) == pytest.approx(E[0] - E[-1], rel=1e-5)
+    line, sim = _sim(capsys, *common, "--controller", "pd", "--target", "0", "-0.5", "0.5", "--dt", "0.001")
+    t, tau, qd = (np.array(sim[k]) for k in ("t", "tau", "qd"))
+    assert number(r"the controller did (\S+) J of work", line) == pytest.approx(
+        simpson(np.sum(tau * qd, axis=1), x=t), rel=1e-5)
+    assert number(r"friction took (\S+) J", line) == pytest.approx(
+        simpson(np.sum(0.01 * qd * qd, axis=1), x=t), rel=1e-5)
+    # too coarse samples to split the two: no numbers are claimed
+    line, _ = _sim(capsys, *common, "--controller", "pd", "--target", "0", "-0.5", "0.5")
+    assert "samples are too coarse" in line and "did" not in line

@@ -53,7 +53,29 @@ def inertia_note(robot) -> str:
     return "inertia model: " + ", ".join(models) + ("; " + ", ".join(extras) if extras else "")
 
 
+def mass_matrix_label(M) -> tuple[float, str]:
+    """M's smallest eigenvalue and a truthful description: positive definite when it exceeds
+    ``SINGULAR_RTOL`` times the largest (the test forward dynamics uses), singular otherwise."""
+    import numpy as np
+
+    from ..dynamics.forward import SINGULAR_RTOL
+
+    eig = np.linalg.eigvalsh(M)
+    lo, hi = float(eig[0]), float(eig[-1])
+    if hi > 0 and lo > SINGULAR_RTOL * hi:
+        return lo, f"symmetric positive definite, smallest eigenvalue {lo:.6g}"
+    return lo, f"symmetric, singular: smallest eigenvalue {lo:.3g}"
+
+
+def massless(robot) -> bool:
+    """Every link (and the payload, if any) has zero mass."""
+    return all(lk.inertial is not None and lk.inertial.mass == 0 for lk in robot.links) and (
+        robot.payload is None or robot.payload.mass == 0)
+
+
 def run(args) -> int:
+    import sys
+
     import numpy as np
 
     from ..dynamics import coriolis_matrix, gravity_torque, mass_matrix, torque_components
@@ -67,8 +89,14 @@ def run(args) -> int:
     M = mass_matrix(robot, q)
     C = coriolis_matrix(robot, q, qd)
     g = gravity_torque(robot, q)
+    min_eig, m_label = mass_matrix_label(M)
+    if massless(robot):
+        zero = not np.any(parts["total"]) and not np.any(M)
+        print("kinedyn: warning: every link has zero mass" + (": all torques are zero" if zero else ""),
+              file=sys.stderr)
     if args.json:
-        print(dumps({"robot": robot.name, "q": q, "qd": qd, "qdd": qdd, "M": M, "C": C,
+        print(dumps({"robot": robot.name, "q": q, "qd": qd, "qdd": qdd, "M": M,
+                     "min_eigenvalue": min_eig, "C": C,
                      "C_qd": parts["coriolis"], "g": g, "M_qdd": parts["inertial"],
                      "friction": parts["friction"], "tau": parts["total"],
                      "units": "SI: N m (revolute) / N (prismatic); M in kg m^2 / kg"}))
@@ -85,7 +113,7 @@ def run(args) -> int:
         if np.any(parts["friction"]):
             row += f"{parts['friction'][i]:>13.6g}"
         out.append(row + f"{parts['total'][i]:>13.6g}  {unit[i]}")
-    out += ["", "M(q) (symmetric positive definite):"] + [_row(r) for r in M]
+    out += ["", f"M(q) ({m_label}):"] + [_row(r) for r in M]
     out += ["", "C(q, q') (Christoffel form: dM/dt - 2C is skew-symmetric):"] + [_row(r) for r in C]
     out += ["", f"g(q) = {_v(g)}  (the torque that holds the arm still)"]
     print("\n".join(out))

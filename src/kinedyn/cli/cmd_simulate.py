@@ -105,6 +105,50 @@ def _gains(values, n, default, name):
     return np.full(n, values[0]) if len(values) == 1 else np.array(values)
 
 
+#: An energy change below this fraction of the energies involved counts as none.
+ENERGY_RTOL = 1e-9
+#: Sampled work estimates are shown only when they balance the energy change this closely.
+WORK_RTOL = 1e-3
+
+
+def energy_remark(robot, kind, res, energy) -> str:
+    """What the energy numbers say, truthfully.
+
+    With one agent doing work (the controller, or friction), the work-energy theorem gives its
+    work exactly as the energy change. With both, each is integrated (Simpson) from the samples'
+    power tau . q'; those estimates are shown only if they add up to the change (coarse samples of
+    a fast motion do not resolve the power, and then no numbers are claimed).
+    """
+    import numpy as np
+
+    from ..dynamics import kinetic_energy
+
+    change = float(energy[-1] - energy[0])
+    scale = max(float(np.max(np.abs(energy))),
+                float(np.ptp(kinetic_energy(robot, res.q, res.qd))), 1e-300)
+    kept = abs(change) <= ENERGY_RTOL * scale
+    said = "energy kept" if kept else f"change {change:+.6g} J"
+    controller = kind != "zero"
+    viscous = np.array([lk.viscous for lk in robot.links])
+    coulomb = np.array([lk.coulomb for lk in robot.links])
+    friction = bool(np.any(viscous) or np.any(coulomb))
+    if not controller and not friction:
+        return said if kept else f"{said}: integration error, nothing does work"
+    if controller and not friction:
+        return f"{said}: the controller did {'no net' if kept else f'{change:.6g} J of'} work"
+    if friction and not controller:
+        return f"{said}: friction took {-change:.6g} J"
+    from scipy.integrate import simpson
+
+    work = float(simpson(np.sum(res.tau * res.qd, axis=1), x=res.t))
+    loss = float(simpson(np.sum((viscous * res.qd + coulomb * np.sign(res.qd)) * res.qd, axis=1),
+                         x=res.t))
+    if abs(work - loss - change) <= WORK_RTOL * max(scale, abs(work), abs(loss)):
+        return f"{said}: the controller did {work:.6g} J of work, friction took {loss:.6g} J"
+    return f"{said}: the controller's work less friction's losses; the samples are too coarse " \
+           "to split the two (a smaller --dt would)"
+
+
 def run(args) -> int:
     import sys
     import time
@@ -187,10 +231,7 @@ def run(args) -> int:
              f"  q(0)  = {v(res.q[0])}", f"  q(T)  = {v(res.q[-1])}", f"  q'(T) = {v(res.qd[-1])}",
              f"  peak |tau| = {v(np.abs(res.tau).max(axis=0))}",
              f"  energy: {energy[0]:.6g} J at t = 0, {energy[-1]:.6g} J at the end"]
-    workers = (["the controller"] if kind != "zero" else []) + (
-        ["friction"] if any(lk.viscous or lk.coulomb for lk in robot.links) else [])
-    if workers:
-        lines[-1] += f" ({' and '.join(workers)} {'do' if len(workers) > 1 else 'does'} work)"
+    lines[-1] += f" ({energy_remark(robot, kind, res, energy)})"
     print("\n".join(lines))
     for name in ("csv", "json"):
         if getattr(args, name):
