@@ -330,6 +330,7 @@ BAD = [
     (OK_LINK + "tool = 3\n", "link 1: unknown key 'tool'"),  # TOML puts it in the last [[link]]
     (OK_LINK + "[payload]\ncom = [0, 0, 0]\n", "payload: missing required key 'mass'"),
     (OK_LINK + "[payload]\nmass = -2.0\n", "payload: mass must be >= 0, got -2"),
+    (OK_LINK + "[tool]\nalpha = 0.0\nd = 0.0\n", "tool: missing required key 'a'"),  # not a silent 0 m tool
 ]
 
 

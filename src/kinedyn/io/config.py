@@ -325,7 +325,10 @@ def _frame(ctx, t, where) -> Frame:
         ctx.fail(where, f"give one form only, got {' and '.join(forms)} (keys {', '.join(t)})")
     if forms[0] == "a DH row":
         conv = _choice(ctx, t, "convention", where, CONVENTIONS, "mdh")
-        vals = [_number(ctx, t, k, where, default=0.0, angle=k in ("alpha", "theta")) for k in _DH_KEYS]
+        # alpha, a and d are required, as in a [[link]] row (a forgotten `a` would silently make a 0 m
+        # tool); theta is optional.
+        vals = [_number(ctx, t, k, where, default=0.0 if k == "theta" else None, angle=k in ("alpha", "theta"))
+                for k in _DH_KEYS]
         return Frame.from_dh(*vals, convention=conv, where=where)
     if forms[0] == "xyz/rpy":
         xyz = _vector(ctx, t, "xyz", where, 3) if "xyz" in t else [0.0, 0.0, 0.0]

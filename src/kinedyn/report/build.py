@@ -396,12 +396,21 @@ def section_requirements(ctx: _Ctx, sec: Section):
                   caption="Requirements per joint"))
 
 
+def _poly(c) -> str:
+    """a0 + a2 t^2 + a3 t^3 with signs written once: '-2.6642 + 1.7726 t^2 - 1.1817 t^3'."""
+    text = f"{c[0]:.4f}"
+    for k in range(1, len(c)):
+        if round(c[k], 4) != 0:
+            text += f" {'-' if c[k] < 0 else '+'} {abs(c[k]):.4f} t" + (f"^{k}" if k > 1 else "")
+    return text
+
+
 def section_errata(ctx: _Ctx, sec: Section):
     e = ctx.data["errata"]
     if e is None:
         return
-    sec.add(Text("The original report's numbers beside ours, each recomputed here from the report's own "
-                 "formulas or code."))
+    sec.add(Text("The original report's numbers beside ours, recomputed here from the report's own formulas "
+                 "or code (the row marked what-if shows the effect of one of its mistakes, with correct dynamics)."))
     rows = []
     m1 = e["matlab_d_on_joint2"]
     rows.append(["FK at q = 0, L = (1, 1.5, 1.5) (its MATLAB code puts d = L1 on joint 2)",
@@ -417,8 +426,7 @@ def section_errata(ctx: _Ctx, sec: Section):
                      f"{p['theta2']:.4f} (branch {p['branch']})"])
     if "coefficients" in e:
         r, o = e["coefficients"]["report"][1], e["coefficients"]["ours"][1]
-        rows.append(["Joint 2 cubic", f"{r[0]:.4f} + {r[2]:.4f} t^2 + {r[3]:.4f} t^3",
-                     f"{o[0]:.4f} + {o[2]:.4f} t^2 + {o[3]:.4f} t^3"])
+        rows.append(["Joint 2 cubic", _poly(r), _poly(o)])
     mm = e["mass_matrix"]
     rows.append([f"Mass matrix at q = {_vec(mm['q'], 1)}: M23 vs M32",
                  f"{mm['report_M23']:.4f} vs {mm['report_M32']:.4f} (not symmetric)",
@@ -426,8 +434,10 @@ def section_errata(ctx: _Ctx, sec: Section):
                  f"{mm['min_eig']:.2e} > 0)"])
     if "torque_lengths" in e:
         tl = e["torque_lengths"]
-        rows.append(["Peak |tau| along the motion (its torque script uses L = (1, 1, 1))",
-                     _vec(tl["peak_wrong"], 3) + " N m", _vec(tl["peak_right"], 3) + " N m with L = (1, 3, 3)"])
+        rows.append(["What-if: peak |tau| along the corrected motion with the lengths its torque script uses, "
+                     "L = (1, 1, 1), instead of the L = (1, 3, 3) the motion was planned for",
+                     _vec(tl["peak_wrong"], 3) + " N m (kinedyn's dynamics, L = (1, 1, 1))",
+                     _vec(tl["peak_right"], 3) + " N m with L = (1, 3, 3)"])
     sec.add(Table(["what", "original report", "kinedyn"], rows, align="lll"))
     for w in e["theta2"]["why"]:
         sec.add(Text(w))
