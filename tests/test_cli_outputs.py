@@ -43,3 +43,15 @@ def test_written_files_get_ordinary_permissions(capsys, tmp_path):
         os.umask(umask)
     for name in ("arm.toml", "m.csv", "arm.urdf", "s.toml"):
         assert (tmp_path / name).stat().st_mode & 0o777 == 0o644, name
+
+
+def test_a_reader_that_goes_away_is_no_error():
+    import subprocess
+    import sys
+
+    proc = subprocess.Popen([sys.executable, "-m", "kinedyn", "torques", "--dt", "0.0001", "--csv", "-"],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    proc.stdout.readline()  # like `| head -1`
+    proc.stdout.close()
+    err = proc.stderr.read().decode()
+    assert proc.wait(timeout=120) == 0 and err == ""

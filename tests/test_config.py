@@ -377,3 +377,14 @@ def test_config_error_is_a_value_error():
     assert issubclass(ConfigError, ValueError)
     with pytest.raises(ValueError):
         robot_from_toml("x = 1")
+
+
+def test_radians_left_in_a_degree_file_are_flagged(tmp_path):
+    text = init_template().replace('angle_unit = "rad"', 'angle_unit = "deg"')
+    path = tmp_path / "arm.toml"
+    path.write_text(text)
+    with pytest.warns(UserWarning) as caught:
+        load_robot(path)
+    messages = sorted(str(w.message).split(": ", 1)[1] for w in caught)
+    assert messages == [f'link 2: {key} = 1.5708 deg with angle_unit = "deg" looks like pi/2 written in radians '
+                        "(did you mean 90?)" for key in ("alpha", "offset")]

@@ -45,12 +45,6 @@ def main(argv: list[str] | None = None) -> int:
         if args.command is None:
             args = parser.parse_args(["analyze", *argv])
         return int(args.run(args) or 0)
-    except UsageError as exc:
-        print(f"kinedyn: error: {exc}", file=sys.stderr)
-        return 2
-    except (ValueError, OSError) as exc:
-        print(f"kinedyn: error: {_one_line(exc)}", file=sys.stderr)
-        return 2
     except BrokenPipeError:
         # The reader went away (e.g. `kinedyn analyze | head`): stop quietly, as Unix tools do.
         import os
@@ -58,6 +52,12 @@ def main(argv: list[str] | None = None) -> int:
         devnull = os.open(os.devnull, os.O_WRONLY)
         os.dup2(devnull, sys.stdout.fileno())
         return 0
+    except UsageError as exc:
+        print(f"kinedyn: error: {exc}", file=sys.stderr)
+        return 2
+    except (ValueError, OSError) as exc:
+        print(f"kinedyn: error: {_one_line(exc)}", file=sys.stderr)
+        return 2
     except KeyboardInterrupt:
         print("kinedyn: interrupted", file=sys.stderr)
         return 130

@@ -176,7 +176,19 @@ def _number(ctx, table, key, where, default=None, angle=False, label=None) -> fl
     x = float(v)
     if not math.isfinite(x):
         ctx.fail(where, f"{label} must be finite, got {_show(v)}")
-    return math.radians(x) if angle and ctx.scale == "deg" else x
+    if angle and ctx.scale == "deg":
+        _warn_radians(where, label, x)
+        return math.radians(x)
+    return x
+
+
+def _warn_radians(where, label, x: float) -> None:
+    """With angle_unit = "deg", a value such as 1.5707963 is almost surely pi/2 left in radians."""
+    for k, name in ((1, "pi/4"), (2, "pi/2"), (4, "pi")):
+        if x != 0 and abs(abs(x) - k * math.pi / 4) < 1e-6:
+            sign = "-" if x < 0 else ""
+            warnings.warn(f"{where}: {label} = {x:g} deg with angle_unit = \"deg\" looks like {sign}{name} "
+                          f"written in radians (did you mean {sign}{45 * k}?)", UserWarning, stacklevel=2)
 
 
 def _vector(ctx, table, key, where, n, angle=False) -> list[float]:
@@ -496,7 +508,8 @@ _TEMPLATE = '''\
 name = "report RRR arm"
 convention = "mdh"           # "mdh": modified (Craig) DH, row i = Rx(alpha) Tx(a) Rz(theta) Tz(d)
                              # "dh":  standard DH,        row i = Rz(theta) Tz(d) Tx(a) Rx(alpha)
-angle_unit = "rad"           # or "deg"
+angle_unit = "rad"           # or "deg"; switching it also means rewriting every angle below in degrees
+                             # (alpha = 90, offset = 90), or the arm silently changes shape
 gravity = [0.0, 0.0, -9.81]  # m/s^2, in the world frame
 
 # One [[link]] table per joint, base to tip. Required keys: alpha, a, d (in MDH alpha and a
