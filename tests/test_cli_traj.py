@@ -28,6 +28,9 @@ def test_report_case_by_default(capsys):
     assert rows[("1", "kinedyn")] == rows[("1", "report")] == [0.7854, 0.0, 0.3320, -0.2213]
     assert rows[("3", "kinedyn")] == rows[("3", "report")] == [2.5102, 0.0, -1.8867, 1.2578]
     assert "101 samples" in out
+    # the report's error explained in the output itself, not by pointing at internal files
+    assert "the report's Cramer's rule for theta2 is singular" in out
+    assert "DESIGN" not in out and "errata" not in out.lower()
     # peak |q'| of a rest-to-rest cubic: 1.5 |D| / T at mid-time; |q''| = 6 |D| / T^2 at the ends
     D = np.array([0.8961 - 0.7854, -2.0733 + 2.6642, 1.8813 - 2.5102])
     peaks = [line.split() for line in out.splitlines()[-3:]]
@@ -119,3 +122,49 @@ def test_bad_input_exits_2(capsys, argv, match):
     code, out, err = run(capsys, *argv)
     assert code == 2 and match in err and err.startswith("kinedyn: error:")
     assert "Traceback" not in err and err.count("\n") == 1
+
+
+def test_help_names_no_internal_documents(capsys):
+    with pytest.raises(SystemExit) as info:
+        main(["traj", "--help"])
+    out = capsys.readouterr().out
+    assert info.value.code == 0 and "--line" in out
+    for word in ("DESIGN", "errata", "issue", ".md"):
+        assert word.lower() not in out.lower()
+
+
+SIDE = np.array([1.0, -1.0, 0.0]) / np.sqrt(2)
+
+
+def line_near_axis(d):
+    a, b = np.array([1.0, 1.0, 3.0]) + d * SIDE, np.array([-1.0, -1.0, 3.0]) + d * SIDE
+    return [f"{x:.17g}" for x in (*a, *b)]
+
+
+def test_line_near_the_waist_axis_warns_on_stderr(capsys, tmp_path):
+    argv = ["--line", *line_near_axis(0.01), "--duration", "2", "--profile", "quintic"]
+    code, out, err = run(capsys, *argv)
+    assert code == 0 and "Cartesian line" in out
+    lines = err.splitlines()
+    assert len(lines) == 1 and lines[0].startswith("kinedyn: warning: the line passes 0.01 m from "
+                                                   "the waist axis")
+    assert "q1 is undetermined" in err and "t = 1 s" in err and "265.2 rad/s" in err
+    # JSON keeps them too
+    j = tmp_path / "w.json"
+    code, _, err = run(capsys, *argv, "--json", str(j))
+    assert code == 0 and err.count("kinedyn: warning:") == 1
+    (w,) = json.loads(j.read_text())["warnings"]
+    assert "waist axis" in w
+    # a 2 m line 1 cm off, in 1 s, cubic: q1' peaks at 1.5 * 2 / 0.01 = 300 rad/s
+    code, _, err = run(capsys, "--line", "1", "0.01", "2", "-1", "0.01", "2")
+    assert code == 0 and err.count("kinedyn: warning:") == 1 and "300 rad/s" in err
+    # far from the axis: no warning
+    code, _, err = run(capsys, "--line", *line_near_axis(0.2), "--duration", "2")
+    assert code == 0 and err == ""
+
+
+def test_line_through_the_waist_axis_exits_1_naming_it(capsys):
+    code, out, err = run(capsys, "--line", *line_near_axis(1e-6), "--duration", "2")
+    assert code == 1 and out == "" and err.count("\n") == 1
+    assert err.startswith("kinedyn: error: the line passes 1e-06 m from the waist axis")
+    assert "q1 is undetermined" in err and "jumps" not in err and "t = 1 s" in err

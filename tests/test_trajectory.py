@@ -88,7 +88,7 @@ def test_spline_passes_points_and_ends(rng, bc):
     P = rng.uniform(-2, 2, (6, 3))
     t = np.concatenate([[0], np.cumsum(rng.uniform(0.2, 2, 5))])
     v0, vf = rng.normal(size=3), rng.normal(size=3)
-    s = spline(P, times=t, bc=bc, qd0=v0, qdf=vf)
+    s = spline(P, times=t, bc=bc, qd0=v0, qdf=vf) if bc == "clamped" else spline(P, times=t, bc=bc)
     q, qd, qdd = s.sample(t)
     np.testing.assert_allclose(q, P, atol=1e-12)
     if bc == "natural":
@@ -131,6 +131,46 @@ def test_quintic_blend_passes_points_with_chosen_rates(rng):
     np.testing.assert_allclose(b.sample(b.times)[1][:, 0], [0, 0.75, 0.75, 0], atol=1e-14)
 
 
+def test_spline_defaults_to_rest_at_both_ends(rng):
+    from scipy.interpolate import CubicSpline
+
+    P = rng.uniform(-2, 2, (6, 3))
+    d = rng.uniform(0.3, 2, 5)
+    t = np.concatenate([[0], np.cumsum(d)])
+    s = spline(P, durations=d)
+    _, qd, _ = s.sample(t[[0, -1]])
+    np.testing.assert_allclose(qd, 0.0, atol=1e-12)
+    # the default is scipy's clamped spline (zero end slopes), an independent route
+    ref = CubicSpline(t, P, bc_type="clamped")
+    x = np.linspace(0, t[-1], 97)
+    np.testing.assert_allclose(s(x), ref(x), atol=1e-12)
+    np.testing.assert_allclose(s.sample(x)[1], ref(x, 1), atol=1e-11)
+    # natural stays available: zero end accelerations, and then the ends are not at rest
+    n = spline(P, durations=d, bc="natural")
+    _, qd, qdd = n.sample(t[[0, -1]])
+    np.testing.assert_allclose(qdd, 0.0, atol=1e-12)
+    assert np.all(np.abs(qd) > 1e-6)
+    np.testing.assert_allclose(n(x), CubicSpline(t, P, bc_type="natural")(x), atol=1e-12)
+    # and timed from limits, the default motion still starts and ends at rest
+    s = spline(P, vmax=1.0, amax=2.0)
+    np.testing.assert_allclose(s.sample([0.0, s.duration])[1], 0.0, atol=1e-12)
+    # end velocities are for the clamped spline only
+    with pytest.raises(ValueError, match="qd0 and qdf set the end velocities of bc='clamped'"):
+        spline(P, durations=d, bc="natural", qd0=1.0)
+
+
+def test_quintic_blend_defaults_to_rest_at_both_ends(rng):
+    P = rng.uniform(-2, 2, (6, 3))
+    d = rng.uniform(0.3, 2, 5)
+    for b in (quintic_blend(P, durations=d), quintic_blend(P, vmax=[1, 2, 0.5], amax=2.0)):
+        _, qd, qdd = b.sample([0.0, b.duration])
+        np.testing.assert_allclose(qd, 0.0, atol=1e-12)
+        np.testing.assert_allclose(qdd, 0.0, atol=1e-12)
+        # held at rest outside, so the start and the end are smooth (no step in q' or q'')
+        _, qd, qdd = b.sample([-1e-3, b.duration + 1e-3])
+        assert np.all(qd == 0) and np.all(qdd == 0)
+
+
 # ------------------------------------------------------------------ derivatives, continuity
 def all_profiles(rng):
     q0, qf = rng.uniform(-2, 2, 3), rng.uniform(-2, 2, 3)
@@ -141,7 +181,7 @@ def all_profiles(rng):
         "quintic": quintic(q0, qf, 0.8, *rng.normal(size=(4, 3))),
         "trapezoidal": trapezoidal(q0, qf, 2.3),
         "trapezoidal-limits": trapezoidal(q0, qf, vmax=[1, 2, 0.5], amax=[3, 1, 2]),
-        "spline-natural": spline(P, durations=d),
+        "spline-natural": spline(P, durations=d, bc="natural"),
         "spline-clamped": spline(P, durations=d, bc="clamped", qd0=[1, 0, -1]),
         "quintic-blend": quintic_blend(P, durations=d),
     }
@@ -358,7 +398,13 @@ def test_spline_timed_from_limits(rng):
     (lambda: trapezoidal([0], [1], vmax=1, amax=-1), "amax must be > 0"),
     (lambda: spline([[0, 0], [1, 1]], times=[0, 0]), "increase strictly"),
     (lambda: spline([[0, 0], [1, 1]], times=[1, 2]), "start at 0"),
-    (lambda: spline([[0, 0], [1, 1]], durations=[1, 2]), "durations must have 1"),
+    (lambda: spline([[0, 0], [1, 1]], durations=[1, 2]),
+     r"^durations must have 1 value \(one per segment\), got 2$"),
+    (lambda: spline([[0, 0], [1, 1], [2, 2]], durations=[1]),
+     r"^durations must have 2 values \(one per segment\), got 1$"),
+    (lambda: quintic_blend([[0, 0], [1, 1], [2, 2]], times=[0, 1]),
+     r"^times must have 3 values \(one per via point\), got 2$"),
+    (lambda: cubic([0], [1, 1], 1), r"^qf must have 1 value \(one per joint\), got 2$"),
     (lambda: spline([[0, 0], [1, 1]]), "exactly one of"),
     (lambda: spline([[0, 0], [1, 1]], durations=[1], bc="periodic"), "bc must be"),
     (lambda: spline([[0, 0]], durations=[]), "at least 2 rows"),

@@ -1,18 +1,26 @@
-"""Cartesian lines and arcs through the IK: on the path, on one branch, exact rates, failures."""
+"""Cartesian lines and arcs through the IK: on the path, on one branch, exact rates, failures,
+warnings near singularities."""
+
+import subprocess
+import sys
 
 import numpy as np
 import pytest
 
 from kinedyn import fk, rrr
-from kinedyn.kinematics import ik
-from kinedyn.trajectory import cubic, quintic, scale_to_limits
-from kinedyn.trajectory.cartesian import (
+from kinedyn.kinematics import ik, singular_values
+from kinedyn.trajectory import (
+    CartesianTrajectory,
     PathError,
+    PathWarning,
     cartesian_arc,
     cartesian_arc_through,
     cartesian_line,
-    circle_through,
+    cubic,
+    quintic,
+    scale_to_limits,
 )
+from kinedyn.trajectory.cartesian import circle_through
 
 ROBOT = rrr()
 LABELS = ("front-up", "front-down", "back-up", "back-down")
@@ -148,6 +156,109 @@ def test_crossing_the_waist_axis_is_a_singularity_at_its_time():
         cartesian_line(ROBOT, [1, 1, 3], [-1, -1, 3], 2.0, branch="front-down")
     assert info.value.time == pytest.approx(1.0, abs=1e-6)
     np.testing.assert_allclose(info.value.position[:2], 0, atol=1e-6)
+    assert "passes through the waist axis" in str(info.value)
+    assert "q1 is undetermined" in str(info.value)
+    assert info.value.reason == "passes through the waist axis"
+
+
+# the line from (1, 1, 3) to (-1, -1, 3), moved sideways by d: it passes the waist axis at the
+# distance d, at s = 1/2 (t = T/2 for the symmetric quintic), at the point d * SIDE
+SIDE = np.array([1.0, -1.0, 0.0]) / np.sqrt(2)
+A, B = np.array([1.0, 1.0, 3.0]), np.array([-1.0, -1.0, 3.0])
+
+
+def near_axis(d, T=2.0, **kw):
+    return cartesian_line(ROBOT, A + d * SIDE, B + d * SIDE, T, **kw)
+
+
+@pytest.mark.parametrize("branch", ["front-down", None])
+def test_a_line_a_micrometre_from_the_waist_axis_names_the_axis(branch):
+    with pytest.raises(PathError) as info:
+        near_axis(1e-6, branch=branch)
+    e = info.value
+    msg = str(e)
+    assert "jumps between IK solutions" not in msg
+    assert "passes 1e-06 m from the waist axis" in msg and "q1 is undetermined" in msg
+    assert e.reason == "passes near the waist axis"
+    assert e.time == pytest.approx(1.0, abs=1e-9)  # the closest approach
+    np.testing.assert_allclose(e.position, [*(1e-6 * SIDE[:2]), 3.0], atol=1e-12)
+    assert "t = 1 s" in msg and "p = (7.07107e-07, -7.07107e-07, 3)" in msg
+
+
+def test_a_line_a_centimetre_from_the_waist_axis_is_followed_with_a_warning():
+    T, d = 2.0, 0.01
+    tr = near_axis(d, T, branch="front-down")
+    assert isinstance(tr, CartesianTrajectory)
+    (w,) = tr.warnings
+    assert isinstance(w, PathWarning) and w.waist and w.joint == 1
+    assert w.time == pytest.approx(T / 2, abs=1e-6)
+    assert w.axis_distance == pytest.approx(d, rel=1e-6)
+    # q1 = atan2(y, x) for this arm, so at the closest approach |q1'| = v / d exactly, with the
+    # quintic's peak hand speed v = 1.875 L / T
+    v = 1.875 * np.linalg.norm(B - A) / T
+    assert w.speed == pytest.approx(v / d, rel=1e-9)
+    assert tr.peak_velocity()[0] == pytest.approx(v / d, rel=1e-9)
+    # the mean joint speed is the joint-space path length over T (> pi / T from q1 alone)
+    t = np.linspace(0, T, 200001)
+    qd = tr.sample(t)[1]
+    mean = np.mean(np.linalg.norm(qd, axis=1))
+    assert w.ratio == pytest.approx(v / d / mean, rel=1e-3) and w.ratio > 100
+    msg = str(w)
+    assert "passes 0.01 m from the waist axis" in msg and "q1 is undetermined" in msg
+    assert "t = 1 s" in msg and "265.2 rad/s" in msg
+    # played twice as slow: the same passage at twice the time and half the speed
+    (w2,) = tr.scaled(2.0).warnings
+    assert w2.time == pytest.approx(2 * w.time) and w2.speed == pytest.approx(w.speed / 2)
+    assert w2.interval == pytest.approx((2 * w.interval[0], 2 * w.interval[1]))
+    assert w2.ratio == w.ratio
+    # 20 cm away the peak is 13 rad/s, 6 x the mean: no warning
+    far = near_axis(0.2, T, branch="front-down")
+    assert far.warnings == () and far.peak_velocity()[0] == pytest.approx(v / 0.2, rel=1e-9)
+
+
+def test_small_singular_value_alone_warns():
+    # a short line 5 mm from the axis: q1' is only ~10 x the mean joint speed, but the smallest
+    # singular value of J_v (the distance from the axis, here) is 5 mm < 1e-3 of the 7 m reach
+    a, b = np.array([0.03, 0.03, 3.0]), np.array([-0.03, -0.03, 3.0])
+    tr = cartesian_line(ROBOT, a + 0.005 * SIDE, b + 0.005 * SIDE, 2.0)
+    (w,) = tr.warnings
+    assert w.waist and w.ratio < 20
+    assert w.sigma == pytest.approx(0.005, rel=1e-6) and w.reach == ROBOT.reach == 7.0
+    assert w.sigma == pytest.approx(singular_values(ROBOT, tr(w.time))[..., -1], rel=1e-9)
+
+
+def test_arm_nearly_stretched_warns_of_a_singularity_not_the_waist():
+    # the hand on a horizontal arc 10 um inside the 6 m sphere the shoulder reaches: elbow
+    # nearly straight, q3 = 2 acos(r / 6) all along. The shoulder-elbow block of J_v (columns
+    # of norms r and L3 = 3, determinant L2 L3 sin q3) has sigma^4 - (r^2 + 9) sigma^2 + det^2 = 0
+    r = 6 - 1e-5
+    tr = cartesian_arc(ROBOT, [0, 0, 1], r, [0, 0, 1], 4.0, start_angle=0.3, sweep=1.0)
+    (w,) = tr.warnings
+    q3 = 2 * np.arccos(r / 6)
+    F, det = r**2 + 9, 9 * np.sin(q3)
+    sigma = np.sqrt(2 * det**2 / (F + np.sqrt(F**2 - 4 * det**2)))
+    assert not w.waist and w.axis_distance == pytest.approx(r)
+    assert w.sigma == pytest.approx(sigma, rel=1e-6) and w.sigma < 1e-3 * ROBOT.reach
+    assert w.interval == (0.0, 4.0)
+    assert "passes near a singularity" in str(w) and "waist" not in str(w)
+
+
+def test_ordinary_paths_have_no_warnings():
+    assert cartesian_line(ROBOT, [1.3, 1.3, 1.3], [2, 2.5, 2.5], 1.0).warnings == ()
+    assert cartesian_arc(ROBOT, [1.5, 1.5, 2], 0.3, [0, 0, 1], 4.0).warnings == ()
+
+
+def test_cartesian_api_is_exported_from_kinedyn_trajectory():
+    import kinedyn.trajectory as tr
+    from kinedyn.trajectory import cartesian as c
+
+    for name in ("cartesian_line", "cartesian_arc", "cartesian_arc_through", "PathError",
+                 "PathWarning", "CartesianTrajectory"):
+        assert getattr(tr, name) is getattr(c, name) and name in tr.__all__
+    code = ("import sys, kinedyn.trajectory; "
+            "print([m for m in ('matplotlib', 'sympy', 'scipy.integrate') if m in sys.modules])")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "[]"
 
 
 def test_branch_by_joint_values_and_default():

@@ -59,22 +59,24 @@ def add_parser(subparsers) -> None:
 
 # --------------------------------------------------------------------------------------- run
 def run(args) -> int:
+    import sys
+
     import numpy as np
 
-    from ..trajectory.cartesian import PathError
+    from ..trajectory import PathError
 
     robot = load_robot_arg(args)
     _check_outputs(args)
     try:
         plan = _plan(args, robot)
     except PathError as exc:
-        import sys
-
         print(f"kinedyn: error: {' '.join(str(exc).split())}", file=sys.stderr)
         return 1
     if plan is None:
         return 1
     traj = plan["traj"]
+    for w in getattr(traj, "warnings", ()):
+        print(f"kinedyn: warning: {' '.join(str(w).split())}", file=sys.stderr)
     t = traj.time_grid(args.dt)
     q, qd, qdd = traj.sample(t)
     from ..kinematics import tool_position
@@ -213,8 +215,7 @@ def _ik_ends(robot, start, end, branch):
 
 
 def _plan_cartesian(args, robot):
-    from ..trajectory import scale_to_limits
-    from ..trajectory.cartesian import cartesian_arc, cartesian_line
+    from ..trajectory import cartesian_arc, cartesian_line, scale_to_limits
 
     T = 1.0 if args.duration is None else args.duration
     branch = args.branch
@@ -320,8 +321,8 @@ def _text(plan, args, robot) -> str:
             lines.append(f"  {i + 1:>5}" + "".join(f"{c:>11.4f}" for c in coeffs[i]))
         if _is_report_case(plan, args, robot):
             lines.append("")
-            lines.append("The report's coefficients beside ours (report: theta2 from a singular "
-                         "Cramer's rule, DESIGN errata 5):")
+            lines.append("The original report's coefficients beside ours (the report's Cramer's "
+                         "rule for theta2 is singular, so its joint 2 is wrong):")
             lines.append("  joint   source" + "".join(f"{'a_i' + str(k):>11}" for k in range(4)))
             for i in range(n):
                 for src, row in (("report", REPORT_COEFFS[i]), ("kinedyn", coeffs[i])):
@@ -381,6 +382,7 @@ def _json(plan, args) -> dict:
                                       for i, lab in enumerate(sol.branches)}}
     if plan["kind"] != "joint":
         out["branch"] = traj.branch
+        out["warnings"] = [str(w) for w in traj.warnings]
     if plan["kind"] == "joint" and getattr(traj, "kind", "") in ("cubic", "quintic"):
         out["coefficients"] = traj.coefficients
     out["peak_velocity"] = traj.peaks(1)[0]

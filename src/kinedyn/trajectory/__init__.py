@@ -4,9 +4,21 @@ Every result is a frozen object with ``.duration`` (s), ``.n`` (joints), ``.samp
 qdd)`` of shape (len(t), n), ``traj(t) -> q``, and ``.scaled(k)``. Sample times outside
 [0, duration] hold the end state: the arm stands still at the first or last position with zero
 velocity and acceleration.
+
+Cartesian hand paths (:func:`cartesian_line`, :func:`cartesian_arc`,
+:func:`cartesian_arc_through`) return a :class:`CartesianTrajectory`, raise :class:`PathError`
+where the path cannot be followed, and list near-singular passages in ``.warnings``.
 """
 
 from ._base import PiecewiseTrajectory, PolynomialTrajectory, Trajectory, time_grid
+from .cartesian import (
+    CartesianTrajectory,
+    PathError,
+    PathWarning,
+    cartesian_arc,
+    cartesian_arc_through,
+    cartesian_line,
+)
 from .polynomial import cubic, quintic
 from .scaling import (
     limit_factor,
@@ -19,11 +31,17 @@ from .spline import ViaPointTrajectory, quintic_blend, spline, via_velocities
 from .trapezoidal import TrapezoidalTrajectory, minimum_time, trapezoidal
 
 __all__ = [
+    "CartesianTrajectory",
+    "PathError",
+    "PathWarning",
     "PiecewiseTrajectory",
     "PolynomialTrajectory",
     "TrapezoidalTrajectory",
     "Trajectory",
     "ViaPointTrajectory",
+    "cartesian_arc",
+    "cartesian_arc_through",
+    "cartesian_line",
     "cubic",
     "limit_factor",
     "minimum_time",

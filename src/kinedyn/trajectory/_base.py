@@ -17,8 +17,10 @@ import numpy as np
 
 
 # --------------------------------------------------------------------------------------- inputs
-def as_vector(x, name: str, n: int | None = None) -> np.ndarray:
-    """``x`` as a finite 1-D float array (of length ``n`` if given; a scalar broadcasts to n)."""
+def as_vector(x, name: str, n: int | None = None, per: str = "joint") -> np.ndarray:
+    """``x`` as a finite 1-D float array (of length ``n`` if given; a scalar broadcasts to n).
+
+    ``per`` names what each value belongs to in the length error ("one per joint")."""
     try:
         arr = np.array(x, dtype=float)
     except (TypeError, ValueError):
@@ -26,9 +28,10 @@ def as_vector(x, name: str, n: int | None = None) -> np.ndarray:
     if arr.ndim == 0 and n is not None:
         arr = np.full(n, float(arr))
     if arr.ndim != 1:
-        raise ValueError(f"{name} must be a 1-D array of joint values, got shape {arr.shape}")
+        raise ValueError(f"{name} must be a 1-D array of values (one per {per}), got shape {arr.shape}")
     if n is not None and arr.shape[0] != n:
-        raise ValueError(f"{name} must have {n} values (one per joint), got {arr.shape[0]}")
+        count = f"{n} value" if n == 1 else f"{n} values"
+        raise ValueError(f"{name} must have {count} (one per {per}), got {arr.shape[0]}")
     if arr.shape[0] == 0:
         raise ValueError(f"{name} must not be empty")
     if not np.all(np.isfinite(arr)):

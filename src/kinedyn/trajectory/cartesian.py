@@ -10,7 +10,24 @@ with ``Jdot`` the analytic time derivative of the Jacobian (:func:`jacobian_dot`
 
 Before a path is returned it is checked on a fine grid: if it leaves the workspace, loses its
 IK branch, or crosses a singularity, :class:`PathError` says when (bisected to ~1e-12 s) and
-where.
+where. A path through, or so close to, the waist axis (joint 1's axis, where q1 is undetermined)
+that q1 turns by more than half a radian between grid samples is refused the same way, naming
+the axis and the closest approach.
+
+A path that can be followed but passes near a singularity comes back with
+``CartesianTrajectory.warnings``, one :class:`PathWarning` per passage, when on the check grid
+
+* the smallest singular value of the translational Jacobian J_v drops below
+  ``WARN_SIGMA = 1e-3`` times the arm's reach (``robot.reach``), or
+* a joint speed exceeds ``WARN_SPEED_RATIO = 20`` times the path's mean joint speed (the mean
+  over time of the norm of q', i.e. the length of the joint-space path over the duration).
+
+Either means the joint rates are large compared with the hand's. Away from singularities a
+joint's peak speed is a small multiple of the mean (1.5 for the cubic and trapezoidal profiles,
+1.875 for the quintic); 20 times means the motion piles up in a short stretch. Near the waist
+axis ``|q1'| = v / d`` for a hand speed v passing at a distance d, so a line of length L warns
+from about d < L / 40; a 2 m line 1 cm from the axis in 1 s (cubic) has a peak q1' of 300 rad/s,
+about 70 times the mean. The thresholds only flag; joint limits are for :func:`scale_to_limits`.
 """
 
 from __future__ import annotations
@@ -26,11 +43,17 @@ from ._base import Trajectory, as_duration, as_times
 
 PROFILES = ("cubic", "quintic", "trapezoidal")
 _CHECK_SAMPLES = 2001
+WARN_SIGMA = 1e-3  # warn below this smallest singular value of J_v, as a fraction of the reach
+WARN_SPEED_RATIO = 20.0  # warn when a joint speed exceeds this multiple of the mean joint speed
 
 
 class PathError(ValueError):
     """A Cartesian path that cannot be followed: it leaves the workspace, the chosen IK branch
     or crosses a singularity. ``time`` (s), ``position`` (3,) and ``reason`` say where and why.
+
+    ``reason`` is a short phrase: "leaves the workspace", "loses IK branch <label>", "crosses a
+    singularity", "passes through the waist axis", "passes near the waist axis" (q1 would turn
+    by more than 0.5 rad between check samples) or "branch jump".
     """
 
     def __init__(self, message, time=None, position=None, reason=None):
@@ -38,6 +61,78 @@ class PathError(ValueError):
         self.time = time
         self.position = None if position is None else np.asarray(position, dtype=float)
         self.reason = reason
+
+
+@dataclass(frozen=True, eq=False)
+class PathWarning:
+    """A near-singular passage of a followable Cartesian path (see the module docstring).
+
+    ``str(w)`` is the one-line message.
+
+    Attributes
+    ----------
+    kind : str
+        "line" or "arc".
+    time : float
+        s, where the smallest singular value of J_v is least within the passage.
+    interval : tuple of float
+        (first, last) check-grid instants of the passage, s: where either threshold is crossed.
+    position : ndarray, shape (3,)
+        Hand position then, m (world frame).
+    sigma : float
+        Smallest singular value of the translational Jacobian there, m (per rad).
+    reach : float
+        The arm's reach, m (``sigma / reach`` is compared with ``WARN_SIGMA``).
+    joint : int
+        The fastest joint in the passage, 1-based.
+    speed : float
+        Its peak |q'| in the passage, rad/s (m/s for a prismatic joint).
+    ratio : float
+        ``speed`` over the path's mean joint speed (0 if the arm does not move).
+    axis_distance : float or None
+        Distance of the hand from the waist axis (joint 1's axis) then, m; None if joint 1
+        is prismatic.
+    waist : bool
+        The waist axis is the cause: the hand's distance from it is within twice ``sigma``
+        (it can never be less than ``sigma``).
+    revolute : bool
+        Whether ``joint`` is revolute (for the unit).
+    """
+
+    kind: str
+    time: float
+    interval: tuple
+    position: np.ndarray
+    sigma: float
+    reach: float
+    joint: int
+    speed: float
+    ratio: float
+    axis_distance: float | None
+    waist: bool
+    revolute: bool = True
+
+    @property
+    def message(self) -> str:
+        unit = "rad/s" if self.revolute else "m/s"
+        rate = (f"|q{self.joint}'| reaches {self.speed:.4g} {unit}, {self.ratio:.3g} x the path's "
+                f"mean joint speed" if self.speed > 0 else "the arm is at rest there")
+        span = f"near-singular for t in [{self.interval[0]:.6g}, {self.interval[1]:.6g}] s"
+        if self.waist:
+            return (f"the {self.kind} passes {self.axis_distance:.3g} m from the waist axis (joint "
+                    f"1's axis, where q1 is undetermined) at t = {self.time:.6g} s, p = "
+                    f"{_fmt(self.position)} ({span}): {rate}")
+        return (f"the {self.kind} passes near a singularity at t = {self.time:.6g} s, p = "
+                f"{_fmt(self.position)} ({span}): smallest singular value of the translational "
+                f"Jacobian {self.sigma:.3g} m ({self.sigma / self.reach:.3g} of the reach); {rate}")
+
+    def __str__(self) -> str:
+        return self.message
+
+    def scaled(self, k: float) -> PathWarning:
+        """The same passage on the path played ``k`` times slower."""
+        return dataclasses.replace(self, time=self.time * k, speed=self.speed / k,
+                                   interval=(self.interval[0] * k, self.interval[1] * k))
 
 
 # ------------------------------------------------------------------------------ Jacobian rate
@@ -184,6 +279,10 @@ class CartesianTrajectory(Trajectory):
         IK branch label kept along the whole path.
     kind : str
         "line" or "arc".
+    warnings : tuple of PathWarning
+        Near-singular passages (smallest singular value of J_v below ``WARN_SIGMA`` of the
+        reach, or a joint speed above ``WARN_SPEED_RATIO`` times the mean joint speed), in time
+        order; empty when there are none. ``str(w)`` is a one-line message.
     """
 
     robot: object = None
@@ -193,6 +292,7 @@ class CartesianTrajectory(Trajectory):
     kind: str = "line"
     reference_t: np.ndarray = None
     reference_q: np.ndarray = None
+    warnings: tuple = ()
 
     @property
     def n(self) -> int:
@@ -240,7 +340,8 @@ class CartesianTrajectory(Trajectory):
     def scaled(self, factor: float) -> CartesianTrajectory:
         k = as_duration(factor, "factor")
         return dataclasses.replace(self, duration=self.duration * k, profile=self.profile.scaled(k),
-                                   reference_t=self.reference_t * k)
+                                   reference_t=self.reference_t * k,
+                                   warnings=tuple(w.scaled(k) for w in self.warnings))
 
     def peaks(self, order: int = 1, samples: int = 4001) -> tuple[np.ndarray, np.ndarray]:
         """Peak |d^order q / dt^order| per joint (n,) and when (n,), s: the largest of
@@ -405,8 +506,10 @@ def _check(robot, path, prof, label, kind, t, p):
 
     T = prof.duration
     q, ok = _ik_branch(robot, p, label)
+    reach = max(robot.reach, 1e-12) if hasattr(robot, "reach") else 1.0
+    axis = _waist_axis(robot)
 
-    def fail_at(pred_bad, j, what):
+    def fail_at(pred_bad, j, what, waist=False):
         # bisect the first bad time between t[j-1] (good) and t[j] (bad)
         if j == 0:
             tb = 0.0
@@ -422,6 +525,10 @@ def _check(robot, path, prof, label, kind, t, p):
                     lo = mid
             tb = hi
         pb = _path_of(path, prof, np.array([tb]))[0][0]
+        if waist and axis is not None:
+            d = float(_axis_distance(pb[None], axis)[0])
+            if d <= 1e-6 * reach:  # the singular point is on the waist axis
+                raise _waist_error(kind, d, tb, T, pb, reach)
         raise PathError(f"the {kind} {what} at t = {tb:.10g} s of {T:.6g} s, at p = {_fmt(pb)}",
                         tb, pb, what)
 
@@ -442,7 +549,7 @@ def _check(robot, path, prof, label, kind, t, p):
     # singularities: det J_v changes sign, or sigma_min tiny
     Jv = jacobian(robot, qu)[:, :3, :]
     det = np.linalg.det(Jv)
-    scale = max(robot.reach, 1e-12) if hasattr(robot, "reach") else 1.0
+    scale = reach
     sigma = np.linalg.svd(Jv, compute_uv=False)[:, -1]
     tiny = sigma < 1e-7 * scale
     flips = np.flatnonzero(np.sign(det[1:]) * np.sign(det[:-1]) < 0) + 1
@@ -474,7 +581,7 @@ def _check(robot, path, prof, label, kind, t, p):
 
         if k is not None:
             t = np.concatenate([t[:j], t[k:]])  # fail_at bisects over [t[j-1], t[k]]
-        fail_at(crossed, j, "crosses a singularity")
+        fail_at(crossed, j, "crosses a singularity", waist=True)
     # a jump between neighbouring samples is a branch switch the labels did not show
     steps = np.abs(np.diff(qu, axis=0))
     if steps.size:
@@ -482,11 +589,104 @@ def _check(robot, path, prof, label, kind, t, p):
         jump = np.flatnonzero(np.any(steps > np.maximum(0.5, 50 * typical), axis=1))
         if jump.size:
             j = int(jump[0]) + 1
+            if axis is not None and steps[j - 1, 0] > 0.5:
+                # q1 turning fast: the hand passing close by the waist axis?
+                tb, pb, d = _closest_to_axis(path, prof, axis, t[j - 1], t[j])
+                if d <= max(1e-2 * reach, float(np.linalg.norm(p[j] - p[j - 1]))):
+                    raise _waist_error(kind, d, tb, T, pb, reach, float(steps[j - 1, 0]))
             pb = p[j]
             raise PathError(f"the {kind} jumps between IK solutions near t = {t[j]:.6g} s, at "
                             f"p = {_fmt(pb)}", float(t[j]), pb, "branch jump")
+    warns = _passages(robot, path, prof, kind, label, t, qu, Jv, sigma, axis, reach)
     return CartesianTrajectory(duration=T, robot=robot, path=path, profile=prof, branch=label,
-                               kind=kind, reference_t=t, reference_q=qu)
+                               kind=kind, reference_t=t, reference_q=qu, warnings=warns)
+
+
+def _waist_axis(robot):
+    """Joint 1's axis as (point, unit direction), each (3,), in the world frame; None if
+    joint 1 is prismatic. It does not move with q."""
+    if not robot.revolute[0]:
+        return None
+    from ..kinematics import fk_frames
+
+    F = fk_frames(robot, np.zeros(robot.dof))
+    Fk = F[1 if robot.convention == "mdh" else 0]
+    return Fk[:3, 3].copy(), Fk[:3, 2].copy()
+
+
+def _axis_distance(p, axis):
+    """Distances (N,) of the points p (N, 3) from the line ``axis = (point, unit direction)``."""
+    o, z = axis
+    r = p - o
+    return np.linalg.norm(r - np.outer(r @ z, z), axis=1)
+
+
+def _closest_to_axis(path, prof, axis, lo, hi):
+    """Time, hand position and distance of the hand's closest approach to the axis in [lo, hi]."""
+    from scipy.optimize import minimize_scalar
+
+    def dist(x):
+        return float(_axis_distance(_path_of(path, prof, np.array([x]))[0], axis)[0])
+
+    res = minimize_scalar(dist, bounds=(lo, hi), method="bounded", options={"xatol": 1e-13})
+    cands = [(dist(x), x) for x in (lo, hi)] + [(float(res.fun), float(res.x))]
+    d, tb = min(cands)
+    return tb, _path_of(path, prof, np.array([tb]))[0][0], d
+
+
+def _waist_error(kind, d, tb, T, pb, reach, turn=None):
+    through = d <= 1e-9 * reach
+    where = "passes through the waist axis" if through else f"passes {d:.3g} m from the waist axis"
+    how = "" if turn is None else f", so q1 turns by {turn:.3g} rad between check samples"
+    return PathError(f"the {kind} {where} (joint 1's axis), a singularity where q1 is undetermined"
+                     f"{how}: closest at t = {tb:.10g} s of {T:.6g} s, at p = {_fmt(pb)}; plan "
+                     f"the path further from the axis", tb, pb,
+                     "passes through the waist axis" if through else "passes near the waist axis")
+
+
+def _passages(robot, path, prof, kind, label, t, q, Jv, sigma, axis, reach):
+    """The near-singular passages of a followable path on the check grid, as PathWarnings."""
+    _, pd, pdd = _path_of(path, prof, t)
+    qd, _ = joint_rates(robot, q, pd, pdd)
+    speed = np.abs(qd)
+    mean = float(np.mean(np.linalg.norm(qd, axis=1)))
+    low = sigma < WARN_SIGMA * reach
+    fast = speed.max(axis=1) > WARN_SPEED_RATIO * mean if mean > 0 else np.zeros(len(t), bool)
+    flag = low | fast
+    if not flag.any():
+        return ()
+    from scipy.optimize import minimize_scalar
+
+    from ..kinematics import jacobian
+
+    edges = np.diff(np.concatenate([[0], flag.astype(np.int8), [0]]))
+    starts, stops = np.flatnonzero(edges == 1), np.flatnonzero(edges == -1)  # runs [a, b)
+    out = []
+    for a, b in zip(starts, stops, strict=True):
+        i0 = a + int(np.argmin(sigma[a:b]))
+        lo, hi = t[max(i0 - 1, 0)], t[min(i0 + 1, len(t) - 1)]
+
+        def sig(x):
+            qq, okk = _ik_branch(robot, _path_of(path, prof, np.array([x]))[0], label)
+            if not okk[0]:
+                return np.inf
+            return float(np.linalg.svd(jacobian(robot, qq)[:, :3, :], compute_uv=False)[0, -1])
+
+        res = minimize_scalar(sig, bounds=(lo, hi), method="bounded", options={"xatol": 1e-12})
+        tb, sb = (float(res.x), float(res.fun)) if res.fun < sigma[i0] else (float(t[i0]), float(sigma[i0]))
+        pp, pdx, pddx = _path_of(path, prof, np.array([tb]))
+        qq, _ = _ik_branch(robot, pp, label)
+        qdb = np.abs(joint_rates(robot, qq, pdx, pddx)[0][0])
+        peak = np.maximum(speed[a:b].max(axis=0), qdb)
+        jj = int(np.argmax(peak))
+        dax = None if axis is None else float(_axis_distance(pp, axis)[0])
+        out.append(PathWarning(kind=kind, time=tb, interval=(float(t[a]), float(t[b - 1])),
+                               position=pp[0], sigma=sb, reach=reach,
+                               joint=jj + 1, speed=float(peak[jj]),
+                               ratio=float(peak[jj] / mean) if mean > 0 else 0.0,
+                               axis_distance=dax, waist=dax is not None and dax <= 2 * sb,
+                               revolute=bool(robot.revolute[jj])))
+    return tuple(out)
 
 
 def _reachable(robot, p):

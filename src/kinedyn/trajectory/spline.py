@@ -10,7 +10,7 @@ from ._base import PiecewiseTrajectory, as_limits, as_vector, check_points
 from .polynomial import quintic_coefficients
 from .trapezoidal import minimum_time
 
-BOUNDARY_CONDITIONS = ("natural", "clamped")
+BOUNDARY_CONDITIONS = ("clamped", "natural")
 
 
 @dataclass(frozen=True, eq=False)
@@ -47,14 +47,14 @@ def segment_times(points, times=None, durations=None, vmax=None, amax=None) -> n
     if sum(given) + limits != 1:
         raise ValueError("give exactly one of times, durations, or vmax and amax")
     if times is not None:
-        t = as_vector(times, "times", m + 1)
+        t = as_vector(times, "times", m + 1, per="via point")
         if t[0] != 0:
             raise ValueError(f"times must start at 0, got {t[0]}")
         if np.any(np.diff(t) <= 0):
             raise ValueError(f"times must increase strictly, got {t.tolist()}")
         return t
     if durations is not None:
-        h = as_vector(durations, "durations", m)
+        h = as_vector(durations, "durations", m, per="segment")
         if np.any(h <= 0):
             raise ValueError(f"durations must be > 0 s, got {h.tolist()}")
         return np.concatenate([[0.0], np.cumsum(h)])
@@ -78,9 +78,14 @@ def _fit_limits(traj, vmax, amax):
     return scale_to_limits(traj, vmax=vmax, amax=amax)
 
 
-def spline(points, times=None, durations=None, bc="natural", qd0=0.0, qdf=0.0, vmax=None,
+def spline(points, times=None, durations=None, bc="clamped", qd0=None, qdf=None, vmax=None,
            amax=None) -> ViaPointTrajectory:
     """C2 cubic spline through via points (position, velocity and acceleration continuous).
+
+    By default the motion starts and ends at rest: ``bc="clamped"`` with ``qd0 = qdf = 0``.
+    (The accelerations at the ends are then generally non-zero; use :func:`quintic_blend` for
+    rest in velocity and acceleration.) ``bc="natural"`` gives zero end accelerations instead,
+    with whatever end velocities the fit produces, usually not zero.
 
     Parameters
     ----------
@@ -88,11 +93,13 @@ def spline(points, times=None, durations=None, bc="natural", qd0=0.0, qdf=0.0, v
         Joint positions to pass, m >= 1 segments.
     times, durations : array_like, shape (m + 1,) / (m,), optional
         When to pass them (``times[0] = 0``), or how long each segment lasts (s).
-    bc : {"natural", "clamped"}
-        "natural": zero acceleration at both ends (the end velocities follow from the fit);
-        "clamped": end velocities ``qd0`` and ``qdf`` (default 0, rest to rest).
+    bc : {"clamped", "natural"}
+        "clamped" (default): end velocities ``qd0`` and ``qdf`` (default 0, rest to rest);
+        "natural": zero acceleration at both ends (the end velocities follow from the fit,
+        so the arm does not start or stop at rest).
     qd0, qdf : float or array_like, shape (n,)
-        End velocities for ``bc="clamped"``.
+        End velocities (rad/s, m/s for prismatic joints) for ``bc="clamped"``, default 0
+        (at rest); a ValueError with ``bc="natural"``, which leaves them to the fit.
     vmax, amax : float or array_like, shape (n,), optional
         Instead of times: time the segments from these limits, then scale the whole motion
         uniformly to the shortest duration that respects them.
@@ -119,10 +126,13 @@ def spline(points, times=None, durations=None, bc="natural", qd0=0.0, qdf=0.0, v
     ab[2, :-2] = h[:-1]
     rhs[1:-1] = 6 * (slope[1:] - slope[:-1])
     if bc == "natural":
+        if qd0 is not None or qdf is not None:
+            raise ValueError("qd0 and qdf set the end velocities of bc='clamped'; bc='natural' "
+                             "sets zero end accelerations and leaves the velocities to the fit")
         ab[1, 0] = ab[1, -1] = 1.0
     else:
-        v0 = as_vector(qd0, "qd0", n)
-        vf = as_vector(qdf, "qdf", n)
+        v0 = as_vector(0.0 if qd0 is None else qd0, "qd0", n)
+        vf = as_vector(0.0 if qdf is None else qdf, "qdf", n)
         ab[1, 0], ab[0, 1] = 2 * h[0], h[0]
         rhs[0] = 6 * (slope[0] - v0)
         ab[1, -1], ab[2, -2] = 2 * h[-1], h[-1]
@@ -169,6 +179,8 @@ def quintic_blend(points, times=None, durations=None, velocities=None, accelerat
     accelerations : array_like, shape (m + 1, n), optional
         Accelerations at the via points; default 0 at the ends and, inside, the central
         difference of the via velocities ``(v[k+1] - v[k-1]) / (t[k+1] - t[k-1])``.
+
+    With the defaults the motion starts and ends at rest, in velocity and acceleration.
     vmax, amax : float or array_like, shape (n,), optional
         Instead of times: time from the limits, then scale uniformly to the shortest
         duration that respects them (only with the default velocities and accelerations,
