@@ -223,7 +223,8 @@ def test_ik_respects_joint_limits(capsys, tmp_path):
     # the only branch asked for is outside the limits: computed, but impossible
     code, out, err = cli(capsys, "ik", *START, "--robot", p, "--branch", "back-up")
     assert code == 1 and "0 valid solutions" in out
-    assert err == "kinedyn: error: report RRR arm: tool point at (1.3, 1.3, 1.3) m: no solution within the joint limits\n"
+    assert err == ("kinedyn: error: report RRR arm: tool point at (1.3, 1.3, 1.3) m: no solution within the "
+                   "joint limits\n")
 
 
 def test_ik_unreachable_exits_1_with_the_reason(capsys):

@@ -318,3 +318,26 @@ def test_markdown_tables_render_as_tables(report):
         head = len(re.findall(r"<th[ >]", table.split("</thead>")[0]))
         for row in re.findall(r"<tr>(.*?)</tr>", table.split("<tbody>")[-1], flags=re.S):
             assert len(re.findall(r"<td[ >]", row)) == head
+
+
+def test_terminated_analyze_leaves_nothing(tmp_path):
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    proc = subprocess.Popen([sys.executable, "-m", "kinedyn", "analyze", "-o", str(tmp_path / "r"), "--quiet"],
+                            stderr=subprocess.PIPE)
+    deadline = time.time() + 60
+    while time.time() < deadline and not any(tmp_path.glob(".r.*")):  # wait until it writes
+        time.sleep(0.05)
+    assert any(tmp_path.glob(".r.*")), "analyze never started writing"
+    proc.send_signal(signal.SIGTERM)
+    assert proc.wait(timeout=60) == 128 + signal.SIGTERM
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_output_that_is_a_file_is_a_usage_error(capsys, tmp_path):
+    (tmp_path / "f").write_text("x")
+    code, out, err = run(capsys, "analyze", "-o", str(tmp_path / "f"), "--force")
+    assert code == 2 and "is not a folder" in err and (tmp_path / "f").read_text() == "x"

@@ -57,9 +57,11 @@ def to_jsonable(obj):
     import numpy as np
 
     if isinstance(obj, np.ndarray):
-        return obj.tolist()
+        return (obj + 0.0).tolist() if obj.dtype.kind == "f" else obj.tolist()  # + 0.0 turns -0.0 into 0.0
     if isinstance(obj, np.generic):
-        return obj.item()
+        return to_jsonable(obj.item())
+    if isinstance(obj, float):
+        return obj + 0.0  # no "-0.0" in the output
     if isinstance(obj, dict):
         return {str(k): to_jsonable(v) for k, v in obj.items()}
     if isinstance(obj, list | tuple):

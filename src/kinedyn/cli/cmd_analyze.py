@@ -163,6 +163,8 @@ def run(args) -> int:
 
     study = default_study() if args.study is None else load_study(args.study)
     out = Path(args.output)
+    if out.exists() and not out.is_dir():
+        raise UsageError(f"{out} exists and is not a folder; give another -o DIR")
     if out.exists() and not args.force:
         raise UsageError(f"{out} exists; use --force to replace it")
     try:
@@ -171,10 +173,15 @@ def run(args) -> int:
         print(f"kinedyn: error: {' '.join(str(exc).split())}", file=sys.stderr)
         return 1
     progress = None if args.quiet else _progress_bar()
+    import signal
+
+    # A termination request (kill, a CI timeout) unwinds like Ctrl-C, so the half-built report is removed.
+    previous = signal.signal(signal.SIGTERM, _terminate)
     try:
         build_report(study, out, animation=False if args.no_animation else None, force=args.force,
                      progress=progress, data=data)
     finally:
+        signal.signal(signal.SIGTERM, previous)
         if progress is not None:
             progress.close()
     if args.json:
@@ -183,6 +190,10 @@ def run(args) -> int:
     elif not args.quiet:
         print(render_summary(study, data, out))
     return 0
+
+
+def _terminate(signum, frame):
+    raise SystemExit(128 + signum)
 
 
 class _progress_bar:

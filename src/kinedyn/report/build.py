@@ -164,7 +164,7 @@ def section_arm(ctx: _Ctx, sec: Section):
     h = ctx.data["hand_at_q0"]
     fig = plot_arm(robot, np.zeros(robot.dof), title="The arm at q = 0")
     sec.add(_save(ctx, fig, "arm_q0", f"The arm at q = 0 with every joint frame; the hand is at {_vec(h, 3)} m."))
-    fig = plot_workspace(robot, samples=60_000)
+    fig = plot_workspace(robot)
     sec.add(_save(ctx, fig, "workspace", "Reachable region of the hand: side section (r, z) and top view, "
                   "with the boundary singularities (arm stretched or folded) marked."))
 
@@ -242,13 +242,15 @@ def section_ik(ctx: _Ctx, sec: Section):
         rows = [[r["branch"], *(_f(x) for x in r["q"]), "yes" if r["valid"] else "no",
                  "-" if r["residual"] is None else f"{r['residual']:.1e}"] for r in table["solutions"]]
         head = ["branch", *(f"q{i} (rad)" for i in range(1, robot.dof + 1)), "valid", "FK residual (m)"]
-        cap = f"Target {_vec(p, 3)} m" + ("" if table["reachable"] else f": {table['reason']}")
+        cap = f"Target {_vec(p, 3)} m" + (f": {table['reason']}" if table["reason"] else "")
         sec.add(Table(head, rows, caption=cap))
         valid = [r for r in table["solutions"] if r["valid"]]
         if valid:
             groups = _same_shapes(robot, valid)
             note = ""
-            if len(groups) < len(valid):
+            if table["boundary"] or table["waist_axis"]:
+                note = f" {table['reason'][:1].upper()}{table['reason'][1:]}." if table["reason"] else ""
+            elif len(groups) < len(valid):
                 pairs = "; ".join(" = ".join(g) for g in groups if len(g) > 1)
                 note = (f" These {len(valid)} joint solutions are only {len(groups)} different arm shapes "
                         f"({pairs}): turning the waist by pi and mirroring shoulder and elbow puts every "
@@ -266,10 +268,11 @@ def section_ik(ctx: _Ctx, sec: Section):
                 sec.add(Text(f"Circle on branch {r['branch']}: {r['error']}", kind="note"))
         if ok:
             rows = [[r["branch"], f"{r['path_error']:.1e}", _f(r["min_manipulability"])] for r in ok]
+            unit = "m^3/rad^3" if robot.dof == 3 and all(robot.revolute) else "translational"
             sec.add(Text(f"The hand on a circle: centre {_vec(c.center, 3)} m, radius {c.radius:g} m, normal "
                          f"{_vec(c.normal, 3)}, {c.duration:g} s, solved by IK at every sample and kept on "
                          f"one branch."),
-                    Table(["branch", "max distance from the circle (m)", "min manipulability"], rows))
+                    Table(["branch", "max distance from the circle (m)", f"min manipulability ({unit})"], rows))
             phi = np.linspace(0, 2 * math.pi, 120)
             from ..trajectory.cartesian import plane_basis
 
@@ -324,10 +327,10 @@ def section_trajectory(ctx: _Ctx, sec: Section):
             head = ["joint", *(f"a_i{k}" for k in range(c.shape[1]))]
             sec.add(Table(head, [[str(i + 1), *(_f(x) for x in row)] for i, row in enumerate(c)],
                           caption="q_i(t) = a_i0 + a_i1 t + a_i2 t^2 + ... (t in s, rad)"))
-        unit = ["rad/s" if r else "m/s" for r in robot.revolute]
+        unit = ["rad/s, rad/s^2" if r else "m/s, m/s^2" for r in robot.revolute]
         rows = [[str(i + 1), _f(m["peak_qd"][i]), f"{m['peak_qd_t'][i]:.2f}", _f(m["peak_qdd"][i]),
                  f"{m['peak_qdd_t'][i]:.2f}", unit[i]] for i in range(robot.dof)]
-        sec.add(Table(["joint", "peak |q'|", "at t (s)", "peak |q''|", "at t (s)", "unit of q'"], rows,
+        sec.add(Table(["joint", "peak |q'|", "at t (s)", "peak |q''|", "at t (s)", "units"], rows,
                       caption="Peak joint velocity and acceleration (over the samples)"))
         fig = plot_joints(m["t"], m["q"], m["qd"], m["qdd"], title=f"Motion {j}: joint angles, velocities and "
                           "accelerations")
@@ -472,8 +475,8 @@ def _jsonable(x):
         return _jsonable(x.tolist())
     if isinstance(x, np.generic):
         return x.item()
-    if isinstance(x, float) and not math.isfinite(x):
-        return None
+    if isinstance(x, float):
+        return x + 0.0 if math.isfinite(x) else None  # + 0.0: no "-0.0" in the file
     return x
 
 
