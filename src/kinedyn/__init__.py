@@ -19,7 +19,7 @@ _LAZY = {
                      "singularity_measure"), "kinematics"),
     **dict.fromkeys(("Frame", "Inertial", "Link", "ModelError", "Robot", "planar_2r", "puma560", "rrr",
                      "wrap_angle"), "model"),
-    **dict.fromkeys(("cubic", "quintic", "spline", "trapezoidal"), "trajectory"),
+    **dict.fromkeys(("cartesian_arc", "cartesian_line", "cubic", "quintic", "spline", "trapezoidal"), "trajectory"),
 }
 
 
@@ -61,7 +61,7 @@ if TYPE_CHECKING:  # for type checkers and editors: the same names, imported eag
         singularity_measure,
     )
     from .model import Frame, Inertial, Link, ModelError, Robot, planar_2r, puma560, rrr, wrap_angle  # noqa: F401
-    from .trajectory import cubic, quintic, spline, trapezoidal  # noqa: F401
+    from .trajectory import cartesian_arc, cartesian_line, cubic, quintic, spline, trapezoidal  # noqa: F401
 
 __version__ = "0.1.0"
 
@@ -88,6 +88,8 @@ __all__ = [
     "ModelError",
     "Robot",
     "__version__",
+    "cartesian_arc",
+    "cartesian_line",
     "coriolis_matrix",
     "cubic",
     "dynamics",
