@@ -257,6 +257,7 @@ def section_ik(ctx: _Ctx, sec: Section):
                         "link in the same place, as it does for any arm without a shoulder offset.")
             fig = plot_arm(robot, np.array([r["q"] for r in valid]), frames=False,
                            title=f"Every IK solution for {_vec(p, 2)} m")
+            _label_shapes(fig.axes[0], robot, valid, groups, p)
             sec.add(_save(ctx, fig, f"ik_point{j}", f"The {len(valid)} IK solutions for {_vec(p, 3)} m "
                           f"(the last one solid).{note}"))
     runs = ctx.data["circle"]
@@ -293,6 +294,20 @@ def section_ik(ctx: _Ctx, sec: Section):
                     k = np.linspace(0, len(r["t"]) - 1, 5).round().astype(int)
                     fig = plot_arm(robot, r["q"][k], path=ring, frames=False, title=f"Circle, {r['branch']}")
                     sec.add(_save(ctx, fig, f"ik_circle_{r['branch']}", f"The circle on branch {r['branch']}."))
+
+
+def _label_shapes(ax, robot, solutions, groups, target) -> None:
+    """Name each drawn arm shape by its branch labels (at its elbow) and mark the target."""
+    from ..kinematics import fk_frames
+
+    by_label = {r["branch"]: r["q"] for r in solutions}
+    for names in groups:
+        frames = fk_frames(robot, by_label[names[0]])
+        elbow = frames[min(3, robot.dof), :3, 3]
+        ax.text(*elbow, " " + " = ".join(names), fontsize=9, color="#333333", zorder=10,
+                bbox={"facecolor": "white", "alpha": 0.75, "edgecolor": "none", "pad": 1.5})
+    ax.scatter(*np.asarray(target, dtype=float), marker="*", s=160, color="#C62828", zorder=11, label="target")
+    ax.legend(loc="upper left", fontsize=9)
 
 
 def _same_shapes(robot, solutions, tol=1e-9) -> list[list[str]]:
