@@ -137,3 +137,32 @@ def emit(path, text: str, force: bool) -> None:
     else:
         write_atomic(path, text, force)
 
+
+def joint_values(robot, values, name: str = "joint values", deg: bool = False, default_zero: bool = False):
+    """Joint values from the command line as a (n,) array in SI units.
+
+    ``values`` None gives zeros when ``default_zero``, else a UsageError; a wrong count or a
+    non-finite value is a UsageError naming ``name``. With ``deg``, revolute joints are in degrees.
+    """
+    import numpy as np
+
+    if values is None:
+        if default_zero:
+            return np.zeros(robot.dof)
+        raise UsageError(f"{name} is required")
+    if len(values) != robot.dof:
+        what = f"{name} needs {robot.dof} values" if name.startswith("-") else f"expected {robot.dof} {name}"
+        raise UsageError(f"{what} for {robot.name!r} ({robot.dof} joints), got {len(values)}")
+    q = np.array(values, dtype=float)
+    if not np.all(np.isfinite(q)):
+        raise UsageError(f"{name} must be finite numbers, got {' '.join(map(str, values))}")
+    return np.where(robot.revolute, np.radians(q), q) if deg else q
+
+
+def write_template(file, text: str, example: str, force: bool) -> Path:
+    """Write a commented starter file (``init``, ``init-study``); a folder given as FILE is a usage error."""
+    path = Path(file)
+    if path.is_dir():
+        raise UsageError(f"{path} is a folder; give a file name such as {path / example}")
+    return write_atomic(path, text, force=force)
+

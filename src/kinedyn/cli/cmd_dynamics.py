@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from ._common import UsageError, add_robot_option, dumps
+from ._common import add_robot_option, dumps, joint_values
 
 
 def add_parser(subparsers) -> None:
@@ -24,20 +24,8 @@ def add_parser(subparsers) -> None:
 
 
 def joint_vector(robot, values, name, default_zero=True):
-    import numpy as np
-
-    if values is None:
-        if default_zero:
-            return np.zeros(robot.dof)
-        raise UsageError(f"{name} is required")
-    if len(values) != robot.dof:
-        raise UsageError(f"{name} needs {robot.dof} values for {robot.name!r} ({robot.dof} joints), "
-                         f"got {len(values)}")
-    q = np.array(values, dtype=float)
-    if not np.all(np.isfinite(q)):
-        raise UsageError(f"{name} values must be finite numbers, got {' '.join(map(str, values))}")
-    return q
-
+    """Joint values of a --q/--qd/--qdd option (zeros when absent); see :func:`._common.joint_values`."""
+    return joint_values(robot, values, name, default_zero=default_zero)
 
 def inertia_note(robot) -> str:
     models = sorted({lk.inertial.model if lk.inertial.model != "cylinder"

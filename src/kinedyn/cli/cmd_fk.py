@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from ._common import UsageError, add_robot_option, allow_negative_numbers, dumps, load_robot_warn
+from ._common import add_robot_option, allow_negative_numbers, dumps, joint_values, load_robot_warn
 
 
 def add_parser(subparsers) -> None:
@@ -21,21 +21,6 @@ def add_parser(subparsers) -> None:
     p.set_defaults(run=run)
 
 
-def joint_values(robot, values, deg: bool):
-    """Command-line joint values as a (n,) array in SI units; UsageError on a wrong count."""
-    import numpy as np
-
-    if len(values) != robot.dof:
-        raise UsageError(f"expected {robot.dof} joint values for {robot.name!r} ({robot.dof} joints), "
-                         f"got {len(values)}")
-    q = np.array(values, dtype=float)
-    if not np.all(np.isfinite(q)):
-        raise UsageError(f"joint values must be finite numbers, got {' '.join(map(str, values))}")
-    if deg:
-        q = np.where(robot.revolute, np.radians(q), q)
-    return q
-
-
 def pose_facts(T) -> dict:
     """Position and URDF roll-pitch-yaw of a (4, 4) pose."""
     from ..transforms import matrix_to_rpy
@@ -49,7 +34,7 @@ def run(args) -> int:
     from ..kinematics import fk_frames
 
     robot = load_robot_warn(args)
-    q = joint_values(robot, args.q, args.deg)
+    q = joint_values(robot, args.q, "joint values", deg=args.deg)
     frames = fk_frames(robot, q)
     tool = pose_facts(frames[-1])
     names = ["base"] + [f"joint {i}" for i in range(1, robot.dof + 1)] + ["tool"]

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from ._common import UsageError, write_atomic
+from ._common import write_template
 
 
 def add_parser(subparsers) -> None:
@@ -16,14 +16,9 @@ def add_parser(subparsers) -> None:
 
 
 def run(args) -> int:
-    from pathlib import Path
-
     from ..io.config import init_template
 
-    if Path(args.file).is_dir():
-        example = Path(args.file) / "my_arm.toml"
-        raise UsageError(f"{args.file} is a folder; give a file name such as {example}")
-    path = write_atomic(args.file, init_template(), force=args.force)
+    path = write_template(args.file, init_template(), "my_arm.toml", args.force)
     print(f"wrote {path}: the report's RRR arm, commented; edit it, then e.g. "
           f"`kinedyn robot --robot {path}`")
     return 0

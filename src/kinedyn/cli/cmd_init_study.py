@@ -14,14 +14,9 @@ def add_parser(subparsers) -> None:
 
 
 def run(args) -> int:
-    from pathlib import Path
-
     from ..io.study import study_template
-    from ._common import UsageError, write_atomic
+    from ._common import write_template
 
-    path = Path(args.file)
-    if path.is_dir():
-        raise UsageError(f"{path} is a folder; give a file name such as {path / 'study.toml'}")
-    write_atomic(path, study_template(), force=args.force)
+    path = write_template(args.file, study_template(), "study.toml", args.force)
     print(f"wrote {path}: the report's study; edit it, then run: kinedyn analyze {path}")
     return 0
