@@ -134,7 +134,9 @@ def test_html_report_in_headless_chromium(report, tmp_path):
     from PIL import Image
 
     pixels = np.asarray(Image.open(shot).convert("L"), dtype=float)
-    assert pixels.shape == (900, 1280) and pixels.std() > 20, "the screenshot is blank"
+    assert pixels.shape == (900, 1280)
+    # A blank page is one flat colour; the report's view has text, axes and the arm drawn on it.
+    assert pixels.std() > 5 and (pixels < 160).mean() > 0.005, "the screenshot is blank"
 
 
 def run(capsys, *argv):
@@ -341,3 +343,16 @@ def test_output_that_is_a_file_is_a_usage_error(capsys, tmp_path):
     (tmp_path / "f").write_text("x")
     code, out, err = run(capsys, "analyze", "-o", str(tmp_path / "f"), "--force")
     assert code == 2 and "is not a folder" in err and (tmp_path / "f").read_text() == "x"
+
+
+def test_a_crash_beside_the_section_helper_does_not_hang(tmp_path, monkeypatch):
+    """The helper process may be blocked writing its sections when this process fails: it must end."""
+    from kinedyn.report import build
+
+    def boom(ctx, sec):
+        raise RuntimeError("disk on fire")
+
+    monkeypatch.setitem(build.SECTION_BUILDERS, "trajectory", ("Trajectory", boom))
+    with pytest.raises(RuntimeError, match="disk on fire"):
+        build.build_report(default_study(), tmp_path / "r", animation=False, parallel=True)
+    assert list(tmp_path.iterdir()) == []

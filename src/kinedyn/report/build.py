@@ -70,6 +70,14 @@ def _save(ctx: _Ctx, fig, name: str, caption: str, interactive: str = "") -> Fig
     return Figure(name=name, caption=caption, files=files, interactive=interactive)
 
 
+def _can_fork() -> bool:
+    """A second process helps only with a second core, and forking is safe only without other threads
+    (in a notebook kernel or a threaded server everything stays in this process)."""
+    import threading
+
+    return hasattr(os, "fork") and (os.cpu_count() or 1) > 1 and threading.active_count() == 1
+
+
 def _write_figures(jobs, parallel: bool = True) -> None:
     """Render the queued figures to their files, on two processes where the system can fork.
 
@@ -83,7 +91,7 @@ def _write_figures(jobs, parallel: bool = True) -> None:
         for fig, paths, dpi in part:
             save_figure(fig, paths, dpi=dpi)
 
-    if not parallel or len(jobs) < 4 or not hasattr(os, "fork") or (os.cpu_count() or 1) < 2:
+    if not parallel or len(jobs) < 4 or not _can_fork():
         render(jobs)
         return
     mine, theirs = jobs[0::2], jobs[1::2]
@@ -133,7 +141,7 @@ def _interactive_arm(ctx: _Ctx, q, t, title, hand_path=None) -> str:
     from ..viz import arm_figure_3d, html_fragment
 
     ctx.plotly_used = True
-    fig = arm_figure_3d(ctx.study.robot, q, t=t, hand_path=hand_path, title=title, frames=40)
+    fig = arm_figure_3d(ctx.study.robot, q, t=t, hand_path=hand_path, title=title, frames=31)
     return html_fragment(fig)
 
 
@@ -576,13 +584,9 @@ def build_report(study, out, *, animation: bool | None = None, force: bool = Fal
                    animation=study.animation if animation is None else animation, progress=progress)
         from ..viz import style
 
+        keys = [k for k in study.sections if not (k == "errata" and data["errata"] is None)]
         with style.mpl_style():
-            for key in study.sections:
-                if key == "errata" and data["errata"] is None:
-                    continue
-                title, fn = SECTION_BUILDERS[key]
-                fn(ctx, ctx.doc.section(key, title))
-            _write_figures(ctx.pending, parallel=parallel)
+            ctx.doc.sections = _build_sections(ctx, keys, parallel)
         if "json" in study.formats:
             (tmp / "data" / "results.json").write_text(json.dumps(results_dict(ctx), indent=1,
                                                                   allow_nan=False))
@@ -612,6 +616,76 @@ def build_report(study, out, *, animation: bool | None = None, force: bool = Fal
         shutil.rmtree(tmp, ignore_errors=True)
         raise
     return out
+
+
+#: Sections a forked helper builds (and renders) while this process does the others, when there are no
+#: animations: they hold about half of the work (the symbolic algebra, the IK figures) and need nothing
+#: from the others.
+HELPER_SECTIONS = ("fk", "ik")
+
+
+def _build_sections(ctx: _Ctx, keys: list, parallel: bool) -> list[Section]:
+    """Build every section, render its figures, and return the sections in ``keys`` order.
+
+    Without animations (the fast path) and where the system can fork, a copy of this process builds
+    :data:`HELPER_SECTIONS` and renders their figures, then sends the finished sections (plain text,
+    tables and file names) back through a pipe. If the copy fails, those sections are built here, so
+    the report never depends on it. With animations, the sections are built here in turn and their
+    still figures are rendered on two processes by :func:`_write_figures`.
+    """
+    import pickle
+
+    def build(which, sub):
+        built = {}
+        for key in which:
+            title, fn = SECTION_BUILDERS[key]
+            built[key] = Section(key, title)
+            fn(sub, built[key])
+        return built
+
+    helper = [k for k in keys if k in HELPER_SECTIONS]
+    if not (parallel and not ctx.animation and helper and _can_fork()):
+        built = build(keys, ctx)
+        _write_figures(ctx.pending, parallel=parallel)
+        return [built[k] for k in keys]
+    import sys
+
+    sys.stdout.flush()
+    sys.stderr.flush()
+    read_end, write_end = os.pipe()
+    pid = os.fork()
+    if pid == 0:  # the helper: build and render its sections, send them, leave without exit handlers
+        code = 1
+        try:
+            os.close(read_end)
+            sub = _Ctx(study=ctx.study, data=ctx.data, folder=ctx.folder, doc=ctx.doc, animation=False)
+            done = build(helper, sub)
+            _write_figures(sub.pending, parallel=False)
+            with os.fdopen(write_end, "wb") as fh:
+                pickle.dump((done, sub.plotly_used), fh)
+            code = 0
+        finally:
+            os._exit(code)
+    os.close(write_end)
+    reader = os.fdopen(read_end, "rb")
+    try:
+        built = build([k for k in keys if k not in helper], ctx)
+        _write_figures(ctx.pending, parallel=False)
+        payload = reader.read()  # read before waiting: the helper blocks on a full pipe
+    finally:
+        reader.close()  # on an error here, this also ends a helper still writing (broken pipe)
+        _, status = os.waitpid(pid, 0)
+    try:
+        if os.waitstatus_to_exitcode(status) != 0:
+            raise RuntimeError("the helper failed")
+        done, used = pickle.loads(payload)
+        built.update(done)
+        ctx.plotly_used |= used
+    except Exception:  # build the helper's share here instead
+        ctx.pending.clear()
+        built.update(build(helper, ctx))
+        _write_figures(ctx.pending, parallel=False)
+    return [built[k] for k in keys]
 
 
 def _subtitle(study) -> str:

@@ -119,7 +119,10 @@ def save_figure(fig, path, dpi=None, **kwargs):
         for p, ext in zip(paths, exts, strict=True):
             tmp = _temp_beside(p)
             try:
-                fig.savefig(tmp, format=ext, dpi=style.SAVE_DPI if dpi is None else dpi, **kwargs)
+                extra = dict(kwargs)
+                if ext == "png":  # fast zlib: a quarter less time for 8 % more bytes
+                    extra.setdefault("pil_kwargs", {"compress_level": 1})
+                fig.savefig(tmp, format=ext, dpi=style.SAVE_DPI if dpi is None else dpi, **extra)
                 os.replace(tmp, p)
             finally:
                 if os.path.exists(tmp):
