@@ -285,6 +285,8 @@ def test_parallel_rendering_writes_the_same_figures(tmp_path):
     for name in names:
         if name.endswith(".png"):
             assert (one / "figures" / name).read_bytes() == (two / "figures" / name).read_bytes(), name
+    for name in ("report.md", "report.html", "data/results.json"):
+        assert (one / name).read_bytes() == (two / name).read_bytes(), name
 
 
 def test_a_failing_render_copy_is_made_up_for(tmp_path, monkeypatch):

@@ -135,14 +135,14 @@ def _animation(ctx: _Ctx, anim, name: str, caption: str) -> Figure | None:
     return Figure(name=name, caption=caption, files=files) if files else None
 
 
-def _interactive_arm(ctx: _Ctx, q, t, title, hand_path=None) -> str:
+def _interactive_arm(ctx: _Ctx, name: str, q, t, title, hand_path=None) -> str:
     if "html" not in ctx.study.formats:
         return ""
     from ..viz import arm_figure_3d, html_fragment
 
     ctx.plotly_used = True
     fig = arm_figure_3d(ctx.study.robot, q, t=t, hand_path=hand_path, title=title, frames=31)
-    return html_fragment(fig)
+    return html_fragment(fig, div_id=f"plot-{name}")  # a fixed id: the same study gives the same page
 
 
 # --- sections ------------------------------------------------------------------------------------
@@ -214,7 +214,7 @@ def section_fk(ctx: _Ctx, sec: Section):
                        title="Forward kinematics sweep")
         fig = _animation(ctx, anim, "fk_sweep", "The arm under the sweep, hand path traced.")
         if fig is not None:
-            fig.interactive = _interactive_arm(ctx, sw["q"], sw["t"], "Forward kinematics sweep")
+            fig.interactive = _interactive_arm(ctx, "fk_sweep", sw["q"], sw["t"], "Forward kinematics sweep")
             sec.add(fig)
     else:
         from ..viz import plot_arm
@@ -222,7 +222,7 @@ def section_fk(ctx: _Ctx, sec: Section):
         k = np.linspace(0, len(sw["t"]) - 1, 6).round().astype(int)
         fig = plot_arm(robot, sw["q"][k], path=sw["hand"], frames=False, title="Forward kinematics sweep")
         sec.add(_save(ctx, fig, "fk_sweep", "The arm at six instants of the sweep, hand path traced.",
-                      interactive=_interactive_arm(ctx, sw["q"], sw["t"], "Forward kinematics sweep")))
+                      interactive=_interactive_arm(ctx, "fk_sweep", sw["q"], sw["t"], "Forward kinematics sweep")))
 
 
 def _mathml(T, sp) -> str:
@@ -362,7 +362,7 @@ def section_trajectory(ctx: _Ctx, sec: Section):
         k = np.linspace(0, len(m["t"]) - 1, 6).round().astype(int)
         fig = plot_arm(robot, m["q"][k], path=m["hand"], frames=False, title=f"Motion {j}: the hand path")
         sec.add(_save(ctx, fig, f"motion{j}_path", "The arm at six instants and the path of the hand.",
-                      interactive=_interactive_arm(ctx, m["q"], m["t"], f"Motion {j}: {m['name']}")))
+                      interactive=_interactive_arm(ctx, f"motion{j}_path", m["q"], m["t"], f"Motion {j}: {m['name']}")))
 
 
 def _describe(m) -> str:
