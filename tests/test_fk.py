@@ -80,9 +80,14 @@ def test_batch_equals_loop_and_shapes(rng):
         np.testing.assert_allclose(F[idx], kd.fk_frames(robot, q[idx]), atol=1e-14)
     np.testing.assert_allclose(F[..., -1, :, :], T, atol=1e-14)
     np.testing.assert_allclose(F[..., 0, :, :], np.broadcast_to(robot.T_world_base, (5, 7, 4, 4)))
-    # More than one internal chunk.
-    big = rng.uniform(-3, 3, (10_000, 4))
-    np.testing.assert_allclose(kd.fk(robot, big)[9_999], kd.fk(robot, big[9_999]), atol=1e-14)
+    # More than one internal chunk, and both sides of a chunk boundary.
+    from kinedyn.kinematics.forward import _CHUNK
+
+    big = rng.uniform(-3, 3, (2 * _CHUNK + 7, 4))
+    T_big, J_big = kd.fk(robot, big), kd.jacobian(robot, big)
+    for k in (0, _CHUNK - 1, _CHUNK, 2 * _CHUNK + 6):
+        np.testing.assert_allclose(T_big[k], kd.fk(robot, big[k]), atol=1e-14)
+        np.testing.assert_allclose(J_big[k], kd.jacobian(robot, big[k]), atol=1e-14)
     np.testing.assert_allclose(kd.kinematics.tool_position(robot, big), kd.fk(robot, big)[:, :3, 3],
                                atol=1e-14)
 

@@ -13,7 +13,7 @@ import numpy as np
 
 from ._input import joint_array
 
-_CHUNK = 4096
+_CHUNK = 16384  # configurations per pass: big enough to amortise numpy calls, small enough for cache
 
 
 def _chain(robot, q2, frames_out=None, axes_out=None):
