@@ -22,7 +22,7 @@ import numpy as np
 from ..kinematics._input import joint_array
 from . import _ops as o
 
-CHUNK = 4096
+CHUNK = 16384  # states per pass: amortises the per-operation numpy overhead, still cache-sized
 _ZERO3 = (0.0, 0.0, 0.0)
 
 
