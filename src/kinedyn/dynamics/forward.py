@@ -380,14 +380,9 @@ class SimulationResult:
 
 
 def _positive(value, name):
-    try:
-        x = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a positive number, got {value!r}") from None
-    if not np.isfinite(x) or x <= 0:
-        raise ValueError(f"{name} must be a positive finite number, got {value!r}")
-    return x
+    from .._checks import positive_number
 
+    return positive_number(value, name, "a positive finite number")
 
 def simulate(robot, q0, qd0=None, duration=1.0, torque=None, controller=None, *, dt=0.01,
              rtol=1e-8, atol=1e-10, method="DOP853", gravity=None, max_speed=1e4, progress=None):

@@ -41,14 +41,9 @@ def as_vector(x, name: str, n: int | None = None, per: str = "joint") -> np.ndar
 
 def as_duration(T, name: str = "duration") -> float:
     """A finite, strictly positive duration in seconds."""
-    try:
-        T = float(T)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a number of seconds, got {T!r}") from None
-    if not math.isfinite(T) or T <= 0:
-        raise ValueError(f"{name} must be a finite duration > 0 s, got {T}")
-    return T
+    from .._checks import positive_number
 
+    return positive_number(T, name, "a finite duration > 0 s")
 
 def as_limits(x, name: str, n: int) -> np.ndarray:
     """Per-joint limits: a scalar or n values, finite and > 0."""

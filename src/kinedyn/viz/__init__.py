@@ -3,7 +3,7 @@ plotly for the interactive HTML report.
 
 ``import kinedyn`` never imports this package; importing it is light too (matplotlib and plotly
 load when a function first needs them). Every static function takes ``ax=None`` or ``fig=None``,
-returns the matplotlib Figure and never calls ``plt.show()``: it works headless (Agg) and in
+returns the matplotlib Figure and never calls pyplot's ``show``: it works headless (Agg) and in
 Jupyter (a returned Figure displays itself; for an animation use
 ``IPython.display.HTML(anim.to_jshtml())``).
 

@@ -5,7 +5,6 @@ Shared by the matplotlib and plotly code so both draw the same arm the same way.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -179,10 +178,7 @@ def frame_indices(N: int, frames, name: str = "frames") -> np.ndarray:
 
 
 def fps_value(fps, name: str = "fps") -> float:
-    try:
-        f = float(fps)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a positive number of frames per second, got {fps!r}") from None
-    if not math.isfinite(f) or f <= 0:
-        raise ValueError(f"{name} must be a positive number of frames per second, got {fps!r}")
-    return f
+    from .._checks import positive_number
+
+    return positive_number(fps, name, "a positive number of frames per second")
+

@@ -2,7 +2,7 @@
 
 Every function draws with the object API (:class:`matplotlib.figure.Figure`, no pyplot state), so
 it works headless (Agg) and in Jupyter, takes an optional ``ax`` or ``fig`` to draw into and
-returns the :class:`~matplotlib.figure.Figure`. Nothing calls ``plt.show()``.
+returns the :class:`~matplotlib.figure.Figure`. Nothing calls pyplot's ``show``.
 matplotlib is imported inside the functions: ``import kinedyn.viz`` stays light.
 """
 
