@@ -14,7 +14,7 @@ that :func:`load_study` reads back to the same study. Schema::
     points = [[1.3, 1.3, 1.3], [2.0, 2.5, 2.5]]
     [ik.circle]                   # the hand on a circle, one animation per branch
     center = [1.5, 1.5, 2.0]
-    radius = 0.3
+    radius = 1.0
     normal = [0.0, 0.0, 1.0]
     duration = 4.0
     branches = ["front-up", "front-down"]
@@ -101,7 +101,7 @@ class Motion:
 @dataclass(frozen=True)
 class Circle:
     center: tuple = (1.5, 1.5, 2.0)
-    radius: float = 0.3
+    radius: float = 1.0
     normal: tuple = (0.0, 0.0, 1.0)
     duration: float = 4.0
     branches: tuple = ("front-up", "front-down")
@@ -474,7 +474,7 @@ points = [[1.3, 1.3, 1.3], [2.0, 2.5, 2.5]]
 
 [ik.circle]
 center = [1.5, 1.5, 2.0]
-radius = 0.3
+radius = 1.0
 normal = [0.0, 0.0, 1.0]
 duration = 4.0
 branches = ["front-up", "front-down"]    # one animation per elbow branch
