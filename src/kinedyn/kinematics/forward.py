@@ -109,6 +109,13 @@ def _store_cols(out, cols):
     out[...] = block.transpose(2, 0, 1)
 
 
+def _twist_cols(alpha, x1, y1, z1, x2, y2, z2):
+    """Columns 1 and 2 of a rotation (as floats) turned about column 0 by the fixed angle alpha."""
+    c, s = _cos_sin(alpha)
+    return (c * x1 + s * x2, c * y1 + s * y2, c * z1 + s * z2,
+            c * x2 - s * x1, c * y2 - s * y1, c * z2 - s * z1)
+
+
 def _pose_single(robot, q: list) -> np.ndarray:
     """The same walk as :func:`_chain` for one configuration, in Python floats (no numpy overhead)."""
     B = robot.T_world_base.tolist()
@@ -124,9 +131,7 @@ def _pose_single(robot, q: list) -> np.ndarray:
             if a:
                 px, py, pz = px + a * x0, py + a * y0, pz + a * z0
             if alpha:
-                c, s = _cos_sin(alpha)
-                x1, y1, z1, x2, y2, z2 = (c * x1 + s * x2, c * y1 + s * y2, c * z1 + s * z2,
-                                          c * x2 - s * x1, c * y2 - s * y1, c * z2 - s * z1)
+                x1, y1, z1, x2, y2, z2 = _twist_cols(alpha, x1, y1, z1, x2, y2, z2)
         if link.is_revolute:
             theta, d = qi + link.offset + link.theta, link.d
         else:
@@ -141,9 +146,7 @@ def _pose_single(robot, q: list) -> np.ndarray:
             if a:
                 px, py, pz = px + a * x0, py + a * y0, pz + a * z0
             if alpha:
-                c, s = _cos_sin(alpha)
-                x1, y1, z1, x2, y2, z2 = (c * x1 + s * x2, c * y1 + s * y2, c * z1 + s * z2,
-                                          c * x2 - s * x1, c * y2 - s * y1, c * z2 - s * z1)
+                x1, y1, z1, x2, y2, z2 = _twist_cols(alpha, x1, y1, z1, x2, y2, z2)
     T = np.array(((x0, x1, x2, px), (y0, y1, y2, py), (z0, z1, z2, pz), (0.0, 0.0, 0.0, 1.0)))
     return T if robot.tool.kind == "identity" else T @ robot.T_tool
 

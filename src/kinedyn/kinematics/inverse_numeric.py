@@ -7,8 +7,8 @@ import math
 
 import numpy as np
 
-from .forward import _CHUNK, _chain
 from .inverse_analytic import wrap_inplace
+from .jacobian import _tool_and_jacobian
 
 DEDUPE = 1e-6  # solutions closer than this (rad, or fraction of the arm's size) are the same one
 
@@ -26,25 +26,7 @@ def arm_size(robot) -> float:
 
 def _evaluate(robot, q, pose: bool):
     """Tool position (M, 3), rotation (M, 3, 3) and Jacobian (M, 6 or 3, n) for q (M, n)."""
-    M, n = q.shape
-    pos = np.empty((M, 3))
-    rot = np.empty((M, 3, 3)) if pose else None
-    rows = 6 if pose else 3
-    J = np.empty((M, rows, n))
-    rev = robot.revolute
-    for s in range(0, M, _CHUNK):
-        qc = q[s:s + _CHUNK]
-        B = qc.shape[0]
-        z = np.empty((n, 3, B))
-        o = np.empty((n, 3, B))
-        c0, c1, c2, p = _chain(robot, qc, axes_out=(z, o))
-        pos[s:s + B] = p.T
-        lin = np.where(rev[:, None, None], np.cross(z, p[None] - o, axis=1), z)
-        J[s:s + B, :3, :] = np.moveaxis(lin, (0, 1, 2), (2, 1, 0))
-        if pose:
-            rot[s:s + B] = np.stack([c0, c1, c2], -1).transpose(1, 0, 2)
-            J[s:s + B, 3:, :] = np.moveaxis(np.where(rev[:, None, None], z, 0.0), (0, 1, 2), (2, 1, 0))
-    return pos, rot, J
+    return _tool_and_jacobian(robot, q, rotation=pose, angular=pose)
 
 
 def rotation_vector(R: np.ndarray) -> np.ndarray:

@@ -23,24 +23,33 @@ def jacobian(robot, q) -> np.ndarray:
         identity).
     """
     q = joint_array(robot, q)
-    n = robot.dof
     batch = q.shape[:-1]
-    q2 = q.reshape(-1, n)
-    N = q2.shape[0]
-    out = np.empty((N, 6, n))
-    rev = robot.revolute
+    _, _, J = _tool_and_jacobian(robot, q.reshape(-1, robot.dof), rotation=False, angular=True)
+    return J.reshape(batch + (6, robot.dof))
+
+
+def _tool_and_jacobian(robot, q2, rotation: bool, angular: bool):
+    """One walk of the chain for q2 (N, n): tool position (N, 3), tool rotation (N, 3, 3) or None, and
+    the Jacobian (N, 6, n) with ``angular`` rows, else (N, 3, n) (used by the numeric IK too)."""
+    N, n = q2.shape
+    pos = np.empty((N, 3))
+    rot = np.empty((N, 3, 3)) if rotation else None
+    J = np.empty((N, 6 if angular else 3, n))
+    rev = robot.revolute[:, None, None]
     for s in range(0, N, _CHUNK):
         qc = q2[s:s + _CHUNK]
         B = qc.shape[0]
         z = np.empty((n, 3, B))
         o = np.empty((n, 3, B))
-        p = _chain(robot, qc, axes_out=(z, o))[3]
-        r = p[None] - o  # (n, 3, B)
-        lin = np.where(rev[:, None, None], np.cross(z, r, axis=1), z)
-        ang = np.where(rev[:, None, None], z, 0.0)
-        out[s:s + B, :3, :] = np.moveaxis(lin, (0, 1, 2), (2, 1, 0))
-        out[s:s + B, 3:, :] = np.moveaxis(ang, (0, 1, 2), (2, 1, 0))
-    return out.reshape(batch + (6, n))
+        c0, c1, c2, p = _chain(robot, qc, axes_out=(z, o))
+        pos[s:s + B] = p.T
+        lin = np.where(rev, np.cross(z, p[None] - o, axis=1), z)  # (n, 3, B)
+        J[s:s + B, :3, :] = np.moveaxis(lin, (0, 1, 2), (2, 1, 0))
+        if angular:
+            J[s:s + B, 3:, :] = np.moveaxis(np.where(rev, z, 0.0), (0, 1, 2), (2, 1, 0))
+        if rotation:
+            rot[s:s + B] = np.stack([c0, c1, c2], -1).transpose(1, 0, 2)
+    return pos, rot, J
 
 
 def _rows(J, which: str, n: int):
