@@ -39,3 +39,35 @@ def test_random_arm_symbolic_matches_numeric(rng, convention):
     f = sp.lambdify(q, T, "numpy")
     for qq in rng.uniform(-np.pi, np.pi, (5, 3)):
         np.testing.assert_allclose(np.array(f(*qq), dtype=float), kd.fk(robot, qq), atol=1e-9)
+
+
+@pytest.mark.parametrize("make", [kd.rrr, kd.planar_2r, kd.puma560])
+def test_simplified_entries_equal_the_plain_product_and_fk(rng, make):
+    robot = make()
+    T, q = symbolic_fk(robot)
+    raw, _ = symbolic_fk(robot, simplify=False)
+    f, g = sp.lambdify(q, T, "numpy"), sp.lambdify(q, raw, "numpy")
+    for qq in rng.uniform(-np.pi, np.pi, (10, robot.dof)):
+        np.testing.assert_allclose(np.array(f(*qq), dtype=float), kd.fk(robot, qq), atol=1e-12)
+        np.testing.assert_allclose(np.array(f(*qq), dtype=float), np.array(g(*qq), dtype=float), atol=1e-12)
+    # simplified: no longer than the plain product, angle sums folded
+    assert sp.count_ops(T) < sp.count_ops(raw)
+    if robot.dof >= 3:
+        assert T.has(sp.sin(q[1] + q[2])) and not T.has(sp.sin(q[1]) * sp.cos(q[2]))
+
+
+def test_simplified_matches_trigsimp_on_the_report_arm():
+    T, _ = symbolic_fk(kd.rrr(), REPORT_NAMES)
+    slow, _ = symbolic_fk(kd.rrr(), REPORT_NAMES, simplify="trigsimp")
+    assert T == slow  # the same expressions, entry by entry, not just equal in value
+
+
+def test_a_common_fraction_stays_inside_the_sum():
+    T, q = symbolic_fk(kd.puma560())
+    coeff, rest = T[0, 3].as_coeff_Mul()
+    assert T[0, 3].is_Add and coeff == 1  # 0.4318 c1 c2 + ..., not (8636 c1 c2 + ...) / 20000
+
+
+def test_simplify_option_is_checked():
+    with pytest.raises(ValueError, match="simplify must be"):
+        symbolic_fk(kd.rrr(), simplify="fast")

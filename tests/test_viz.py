@@ -23,6 +23,7 @@ from kinedyn.viz import (
     animate,
     animate_side_by_side,
     arm_figure_3d,
+    arm_figure_dict,
     html_fragment,
     line_figure,
     plot_arm,
@@ -322,10 +323,34 @@ def test_save_figure_writes_png_and_svg_atomically(tmp_path):
     with pytest.raises(ValueError, match="path must end in an image extension"):
         save_figure(fig, tmp_path / "arm")
     # Several files from one layout pass: the same picture as saving them one by one.
+    t, q = sweep()
+    fig = plot_joints(t, q, np.gradient(q, t, axis=0))  # a figure with constrained layout
+    one = save_figure(fig, tmp_path / "j.png", dpi=DPI)
     pair = save_figure(fig, [tmp_path / "b.png", tmp_path / "b.svg"], dpi=DPI)
     assert pair == [str(tmp_path / "b.png"), str(tmp_path / "b.svg")]
-    np.testing.assert_array_equal(np.asarray(Image.open(pair[0])), np.asarray(Image.open(out)))
+    np.testing.assert_array_equal(np.asarray(Image.open(pair[0])), np.asarray(Image.open(one)))
     assert fig.get_layout_engine() is not None  # the figure keeps its layout engine
+    # The same figure gives the same SVG bytes (no date, fixed ids), so reports can be diffed.
+    fig = plot_joints(t, q, np.gradient(q, t, axis=0))
+    save_figure(fig, tmp_path / "d.png", dpi=DPI)  # as above: one file, then the pair
+    again = save_figure(fig, [tmp_path / "c.png", tmp_path / "c.svg"], dpi=DPI)
+    assert (tmp_path / "b.svg").read_bytes() == open(again[1], "rb").read()
+    assert "<dc:date>" not in (tmp_path / "b.svg").read_text()
+
+
+@pytest.mark.parametrize("title", [None, "The arm at q = 0", "two\nlines"])
+def test_plot_arm_places_its_axes_where_constrained_layout_would(title):
+    fig = plot_arm(kinedyn.rrr(), np.zeros(3), title=title)
+    assert fig.get_layout_engine() is None  # placed once, by plot_arm
+    fixed = np.array(fig.axes[0].get_position(original=True).bounds)
+    fig.set_layout_engine("constrained")
+    fig.get_layout_engine().execute(fig)
+    laid = np.array(fig.axes[0].get_position(original=True).bounds)
+    h_px = fig.get_figheight() * fig.dpi
+    np.testing.assert_allclose(fixed * h_px, laid * h_px, atol=2.5)  # within 2.5 px of constrained layout
+    if title:  # the title is inside the figure and clear of the axes box
+        r = fig.canvas.get_renderer()
+        assert fig.axes[0].title.get_window_extent(r).y1 <= h_px + 0.5
 
 
 # -- animations ----------------------------------------------------------------------------------
@@ -460,6 +485,24 @@ def test_arm_figure_3d_has_frames_slider_and_buttons():
     assert [d.name for d in fig.data][:2] == ["base", "target path"]
     still = arm_figure_3d(R, np.zeros(3))
     assert not still.frames and not still.layout.sliders
+
+
+def test_arm_figure_dict_is_a_valid_plotly_figure_and_the_same_page():
+    import plotly.graph_objects as go
+
+    t, q = sweep(21)
+    R = kinedyn.rrr()
+    d = arm_figure_dict(R, q, t, hand_path=hand_closed_form(q), title="sweep", frames=7)
+    checked = go.Figure(d)  # plotly's validators accept every property (they raise on a wrong one)
+    assert checked.to_dict() == d  # nothing dropped or renamed, template inlined as plotly would
+    assert checked.layout.template.layout.paper_bgcolor == "white"  # plotly_white, not a name
+    fig = arm_figure_3d(R, q, t, hand_path=hand_closed_form(q), title="sweep", frames=7)
+    assert fig.to_dict() == d
+    frag = html_fragment(d, div_id="a")
+    assert 'id="a"' in frag and "Plotly.addFrames" in frag and "src=" not in frag and "http" not in frag
+    assert '"paper_bgcolor":"white"' in frag.replace(" ", "")  # the template travels with the page
+    with pytest.raises(ValueError, match="q_traj"):
+        arm_figure_dict(R, np.zeros((4, 2)))
 
 
 def test_html_fragment_is_offline_and_small():

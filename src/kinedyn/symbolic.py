@@ -37,7 +37,25 @@ def _dh(alpha, a, theta, d, convention):
                       [0, 0, 0, 1]])
 
 
-def symbolic_fk(robot, names: dict | None = None, simplify: bool = True):
+def _angle_sums(expr):
+    """Write products of sines and cosines as sines and cosines of angle sums, then factor.
+
+    ``expand`` turns the chain's products into a sum of trig monomials, fu's TR10i folds
+    ``s2 c3 + c2 s3`` into ``sin(q2 + q3)`` (and ``c2 c3 - s2 s3`` into ``cos(q2 + q3)``), and
+    ``factor_terms`` pulls out the common factors (``-(L2 s2 + L3 s23) c1``). A numeric fraction
+    common to every term is left inside the sum, where it reads as a link length.
+    """
+    import sympy as sp
+    from sympy.simplify.fu import TR10i
+
+    out = sp.factor_terms(TR10i(sp.expand(expr)))
+    c, rest = out.as_coeff_Mul()
+    if c.is_Rational and not c.is_Integer and rest.is_Add:
+        out = sp.Add(*(c * term for term in rest.args))
+    return out
+
+
+def symbolic_fk(robot, names: dict | None = None, simplify: bool | str = True):
     """The tool pose as a sympy Matrix (4, 4) in joint symbols q1..qn.
 
     Parameters
@@ -47,8 +65,11 @@ def symbolic_fk(robot, names: dict | None = None, simplify: bool = True):
         Parameters to keep as symbols: keys ``(row, field)`` with row 1..n or ``"tool"`` and field one
         of "alpha", "a", "d", "theta"; values the symbol names. Other parameters enter as exact numbers.
         ``REPORT_NAMES`` gives the report's L1, L2, L3.
-    simplify : bool
-        Apply ``trigsimp`` to every entry (a few seconds for 6 joints, a quarter second for 3).
+    simplify : bool or "trigsimp"
+        True: fold products of sines and cosines into angle sums (``s2 c3 + c2 s3 -> s23``) and
+        factor, entry by entry (20 ms for 3 joints, 0.1 s for 6). ``"trigsimp"``: sympy's general
+        ``trigsimp`` instead (about 20 times slower; it can nest the terms more compactly).
+        False: the plain product of the DH matrices.
 
     Returns
     -------
@@ -82,8 +103,12 @@ def symbolic_fk(robot, names: dict | None = None, simplify: bool = True):
                     par("tool", "d", d), conv)
     elif not tool.is_identity:
         T = T * sp.Matrix(robot.T_tool.tolist()).applyfunc(lambda v: _number(float(v)))
-    if simplify:
+    if simplify == "trigsimp":
         T = T.applyfunc(sp.trigsimp)
+    elif simplify is True:
+        T = T.applyfunc(_angle_sums)
+    elif simplify is not False:
+        raise ValueError(f"simplify must be True, False or 'trigsimp', got {simplify!r}")
     return T, q
 
 

@@ -138,10 +138,10 @@ def _animation(ctx: _Ctx, anim, name: str, caption: str) -> Figure | None:
 def _interactive_arm(ctx: _Ctx, name: str, q, t, title, hand_path=None) -> str:
     if "html" not in ctx.study.formats:
         return ""
-    from ..viz import arm_figure_3d, html_fragment
+    from ..viz import arm_figure_dict, html_fragment
 
     ctx.plotly_used = True
-    fig = arm_figure_3d(ctx.study.robot, q, t=t, hand_path=hand_path, title=title, frames=31)
+    fig = arm_figure_dict(ctx.study.robot, q, t=t, hand_path=hand_path, title=title, frames=31)
     return html_fragment(fig, div_id=f"plot-{name}")  # a fixed id: the same study gives the same page
 
 

@@ -12,20 +12,21 @@ Static (matplotlib)
 Animations (matplotlib, GIF via Pillow, MP4 via ffmpeg when installed)
     animate, animate_side_by_side, save_animation
 Interactive (plotly)
-    arm_figure_3d, line_figure, html_fragment, plotlyjs_script
+    arm_figure_3d (arm_figure_dict: the same as a plain dict), line_figure, html_fragment, plotlyjs_script
 
 Colours, fonts and sizes shared by all of them live in :mod:`kinedyn.viz.style`.
 """
 
 from . import style
 from .animation import animate, animate_side_by_side, save_animation
-from .interactive import arm_figure_3d, html_fragment, line_figure, plotlyjs_script
+from .interactive import arm_figure_3d, arm_figure_dict, html_fragment, line_figure, plotlyjs_script
 from .static import plot_arm, plot_joints, plot_power, plot_torques, plot_workspace, save_figure
 
 __all__ = [
     "animate",
     "animate_side_by_side",
     "arm_figure_3d",
+    "arm_figure_dict",
     "html_fragment",
     "line_figure",
     "plot_arm",

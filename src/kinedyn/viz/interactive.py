@@ -22,43 +22,49 @@ LINK_WIDTH = 9  # px
 JOINT_SIZE = 7  # px (plotly 3-D marker sizes are diameters in px)
 
 
+def _xyz(P):
+    return dict(type="scatter3d", x=P[:, 0].tolist(), y=P[:, 1].tolist(), z=P[:, 2].tolist())
+
+
 def _arm_traces(geom, k, legend=True):
     """The moving traces of the arm at sample k: links (one per colour run), joints, tool."""
-    import plotly.graph_objects as go
-
     P = geom.points[k]
     traces = []
     for link, s, e in geom.groups:
-        seg = P[s:e + 1]
-        traces.append(go.Scatter3d(
-            x=seg[:, 0], y=seg[:, 1], z=seg[:, 2], mode="lines",
-            line=dict(color=style.link_color(link), width=LINK_WIDTH),
+        traces.append(_xyz(P[s:e + 1]) | dict(
+            mode="lines", line=dict(color=style.link_color(link), width=LINK_WIDTH),
             name="base" if link == 0 else f"link {link}", showlegend=False, hoverinfo="skip"))
     J = geom.joints[k]
     for i in range(J.shape[0]):
-        traces.append(go.Scatter3d(
-            x=[J[i, 0]], y=[J[i, 1]], z=[J[i, 2]], mode="markers", name=f"joint {i + 1}",
+        traces.append(_xyz(J[i:i + 1]) | dict(
+            mode="markers", name=f"joint {i + 1}",
             marker=dict(size=JOINT_SIZE, color=style.joint_color(i), line=dict(color="white", width=1)),
             showlegend=legend, hovertemplate=f"joint {i + 1}<br>x %{{x:.3f}} m<br>y %{{y:.3f}} m"
                                              f"<br>z %{{z:.3f}} m<extra></extra>"))
-    T = geom.tool[k]
-    traces.append(go.Scatter3d(
-        x=[T[0]], y=[T[1]], z=[T[2]], mode="markers", name="tool",
+    traces.append(_xyz(geom.tool[k:k + 1]) | dict(
+        mode="markers", name="tool",
         marker=dict(size=JOINT_SIZE - 1, color=style.TOOL_COLOR, symbol="diamond"), showlegend=legend,
         hovertemplate="tool<br>x %{x:.3f} m<br>y %{y:.3f} m<br>z %{z:.3f} m<extra></extra>"))
     return traces
 
 
-def _xyz(P):
-    return dict(type="scatter3d", x=P[:, 0].tolist(), y=P[:, 1].tolist(), z=P[:, 2].tolist())
-
-
 def _trail(geom, k):
-    import plotly.graph_objects as go
+    return _xyz(geom.tool[:k + 1]) | dict(mode="lines", name="hand path",
+                                          line=dict(color=style.TRAIL_COLOR, width=4), hoverinfo="skip")
 
-    H = geom.tool[:k + 1]
-    return go.Scatter3d(x=H[:, 0], y=H[:, 1], z=H[:, 2], mode="lines", name="hand path",
-                        line=dict(color=style.TRAIL_COLOR, width=4), hoverinfo="skip")
+
+def _template(name):
+    """A named plotly template as plain JSON (what ``go.Figure`` would inline for ``template=name``),
+    read from plotly's package data without building and validating the template objects."""
+    import json
+    from importlib import resources
+
+    try:
+        return json.loads((resources.files("plotly") / "package_data" / "templates" / f"{name}.json").read_text())
+    except (OSError, ValueError):  # a plotly that keeps its templates elsewhere
+        import plotly.io as pio
+
+        return pio.templates[name].to_plotly_json()
 
 
 def arm_figure_3d(robot, q_traj, t=None, hand_path=None, title=None, frames=60, trail=True,
@@ -91,6 +97,18 @@ def arm_figure_3d(robot, q_traj, t=None, hand_path=None, title=None, frames=60, 
     """
     import plotly.graph_objects as go
 
+    return go.Figure(arm_figure_dict(robot, q_traj, t=t, hand_path=hand_path, title=title, frames=frames,
+                                     trail=trail, height=height))
+
+
+def arm_figure_dict(robot, q_traj, t=None, hand_path=None, title=None, frames=60, trail=True,
+                    height=620) -> dict:
+    """:func:`arm_figure_3d` as a plain plotly figure dict (``data``, ``layout``, ``frames``).
+
+    The same figure without plotly's property objects, which take most of the time to build; give
+    it to :func:`html_fragment` directly, or to ``plotly.graph_objects.Figure`` to edit it. The
+    template is inlined, so the dict is complete as it is.
+    """
     q = trajectory_array(robot, q_traj, "q_traj")
     N = q.shape[0]
     if t is not None:
@@ -100,13 +118,12 @@ def arm_figure_3d(robot, q_traj, t=None, hand_path=None, title=None, frames=60, 
     idx = frame_indices(N, frames)
     (x0, x1), (y0, y1), (z0, z1) = cube_limits(geom.points, hand_path)
 
-    static = [go.Scatter3d(x=[geom.base[0]], y=[geom.base[1]], z=[geom.base[2]], mode="markers",
-                           name="base", marker=dict(size=JOINT_SIZE + 1, color=style.BASE_COLOR,
-                                                    symbol="square"), hoverinfo="skip")]
+    static = [_xyz(geom.base[None]) | dict(
+        mode="markers", name="base", marker=dict(size=JOINT_SIZE + 1, color=style.BASE_COLOR, symbol="square"),
+        hoverinfo="skip")]
     if hand_path is not None:
-        static.append(go.Scatter3d(x=hand_path[:, 0], y=hand_path[:, 1], z=hand_path[:, 2],
-                                   mode="lines", name="target path", hoverinfo="skip",
-                                   line=dict(color=style.REFERENCE_COLOR, width=3, dash="dash")))
+        static.append(_xyz(hand_path) | dict(mode="lines", name="target path", hoverinfo="skip",
+                                             line=dict(color=style.REFERENCE_COLOR, width=3, dash="dash")))
 
     def moving(k):
         return ([_trail(geom, k)] if trail else []) + _arm_traces(geom, k)
@@ -125,13 +142,11 @@ def arm_figure_3d(robot, q_traj, t=None, hand_path=None, title=None, frames=60, 
     first = moving(idx[0])
     ids = list(range(len(static), len(static) + len(first)))
     labels = [f"{t[k]:.2f}" if t is not None else str(k + 1) for k in idx]
-    fig_frames = [go.Frame(data=coords(k), traces=ids, name=labels[j]) for j, k in enumerate(idx)]
     axis = dict(showbackground=True, backgroundcolor="#F3F5F8", gridcolor="#D5D9E0",
                 zerolinecolor="#B0B6C0")
     layout = dict(
-        template=style.PLOTLY_TEMPLATE,
+        template=_template(style.PLOTLY_TEMPLATE),
         font=style.PLOTLY_FONT,
-        title=dict(text=title, x=0.5) if title else None,
         height=height,
         margin=dict(l=0, r=0, t=50 if title else 20, b=0),
         legend=dict(x=0.01, y=0.98, bgcolor="rgba(255,255,255,0.8)"),
@@ -145,7 +160,11 @@ def arm_figure_3d(robot, q_traj, t=None, hand_path=None, title=None, frames=60, 
         ),
         uirevision="kinedyn-arm",  # keep the user's camera while frames play
     )
+    if title:
+        layout["title"] = dict(text=title, x=0.5)
+    figure = dict(data=static + first, layout=layout)
     if len(idx) > 1:
+        figure["frames"] = [dict(data=coords(k), traces=ids, name=labels[j]) for j, k in enumerate(idx)]
         duration = 1000.0 / 30 if t is None else max(
             1000.0 * float(t[idx[-1]] - t[idx[0]]) / (len(idx) - 1), 20.0)
         play = dict(frame=dict(duration=duration, redraw=True), fromcurrent=True,
@@ -167,8 +186,7 @@ def arm_figure_3d(robot, q_traj, t=None, hand_path=None, title=None, frames=60, 
                         args=[[lab], dict(mode="immediate", frame=dict(duration=0, redraw=True),
                                           transition=dict(duration=0))])
                    for lab in labels])]
-    return go.Figure(data=static + first, frames=fig_frames if len(idx) > 1 else None,
-                     layout=layout)
+    return figure
 
 
 def line_figure(t, series, title=None, yaxis_title=None, colors=None, height=380):
@@ -222,11 +240,15 @@ def line_figure(t, series, title=None, yaxis_title=None, colors=None, height=380
 def html_fragment(fig, div_id=None):
     """The figure as an HTML ``<div>`` (with its inline script) that does not include plotly.js.
 
-    Put :func:`plotlyjs_script` once in the page before the first fragment. The fragment loads
+    ``fig`` is a ``plotly.graph_objects.Figure`` or a complete figure dict (such as
+    :func:`arm_figure_dict` returns; written as it is, without plotly's validation). Put
+    :func:`plotlyjs_script` once in the page before the first fragment. The fragment loads
     nothing from the network and does not start playing on its own.
     """
-    return fig.to_html(full_html=False, include_plotlyjs=False, include_mathjax=False,
-                       auto_play=False, div_id=div_id,
+    import plotly.io as pio
+
+    return pio.to_html(fig, validate=not isinstance(fig, dict), full_html=False, include_plotlyjs=False,
+                       include_mathjax=False, auto_play=False, div_id=div_id,
                        config={"displaylogo": False, "responsive": True})
 
 

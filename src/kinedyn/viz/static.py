@@ -28,17 +28,18 @@ _TORQUE_UNITS = {"N m": ("N m", 1.0), "N": ("N", 1.0), "mN m": ("mN m", 1000.0),
 
 
 # -- figure plumbing -------------------------------------------------------------------------------
-def new_figure(figsize, fig=None, agg=True):
+def new_figure(figsize, fig=None, agg=True, layout="constrained"):
     """A constrained-layout :class:`Figure` (with an Agg canvas), or ``fig`` prepared for drawing.
 
     ``agg=False`` keeps matplotlib's base canvas, whose ``draw_idle`` does nothing (an animation
-    is then drawn once per frame, by the writer, not twice).
+    is then drawn once per frame, by the writer, not twice). ``layout=None`` makes a new figure
+    without a layout engine (its Axes are placed by the caller).
     """
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
     if fig is None:
-        fig = Figure(figsize=figsize, dpi=style.DPI, layout="constrained")
+        fig = Figure(figsize=figsize, dpi=style.DPI, layout=layout)
         if agg:
             FigureCanvasAgg(fig)
     else:
@@ -46,6 +47,27 @@ def new_figure(figsize, fig=None, agg=True):
         if fig.get_layout_engine() is None:
             fig.set_layout_engine("constrained")
     return fig
+
+
+def place_single_3d(ax):
+    """Put a figure's only Axes, a 3-D one, where constrained layout would: the whole figure less
+    matplotlib's 3 pt pads and the title's height.
+
+    A 3-D Axes draws its ticks and labels inside its own box, so only the title needs room; this
+    places it in about a millisecond, where constrained layout measures every tick label of the
+    three axes (some 50 ms a figure). The figure gets no layout engine: positions stay fixed.
+    """
+    import matplotlib
+
+    fig = ax.figure
+    w, h = fig.get_size_inches()
+    pad = 3.0 / 72.0  # constrained layout's default w_pad and h_pad, inches
+    top = 1.0 - pad / h
+    if ax.get_title():
+        renderer = fig.canvas.get_renderer()
+        title_px = ax.title.get_window_extent(renderer).height
+        top = 1.0 - (title_px + matplotlib.rcParams["axes.titlepad"] * fig.dpi / 72.0) / (h * fig.dpi)
+    ax.set_position([pad / w, pad / h, 1.0 - 2.0 * pad / w, top - pad / h])
 
 
 def _check_figure(fig, name="fig"):
@@ -102,6 +124,8 @@ def save_figure(fig, path, dpi=None, **kwargs):
     Each image is rendered to a temporary file beside its path and renamed, so a crash never
     leaves a half-written image. Returns the path (or the list of paths).
     """
+    import matplotlib
+
     many = not isinstance(path, (str, bytes, os.PathLike))
     paths = [os.fspath(p) for p in (path if many else [path])]
     exts = []
@@ -111,24 +135,27 @@ def save_figure(fig, path, dpi=None, **kwargs):
             raise ValueError(f"path must end in an image extension such as .png or .svg, got {p!r}")
         exts.append(ext)
     engine = fig.get_layout_engine()
-    frozen = len(paths) > 1 and engine is not None
-    if frozen:  # lay out once, then save every file with the positions fixed
-        fig.draw_without_rendering()
-        fig.set_layout_engine(None)
     try:
-        for p, ext in zip(paths, exts, strict=True):
+        for i, (p, ext) in enumerate(zip(paths, exts, strict=True)):
+            if i == 1 and engine is not None:  # the first file ran the layout: keep its positions
+                fig.set_layout_engine(None)
             tmp = _temp_beside(p)
             try:
                 extra = dict(kwargs)
                 if ext == "png":  # fast zlib: a quarter less time for 8 % more bytes
                     extra.setdefault("pil_kwargs", {"compress_level": 1})
-                fig.savefig(tmp, format=ext, dpi=style.SAVE_DPI if dpi is None else dpi, **extra)
+                rc = {}
+                if ext == "svg":  # the same figure gives the same file: no date, fixed clip-path ids
+                    extra.setdefault("metadata", {"Date": None})
+                    rc["svg.hashsalt"] = "kinedyn"
+                with matplotlib.rc_context(rc):
+                    fig.savefig(tmp, format=ext, dpi=style.SAVE_DPI if dpi is None else dpi, **extra)
                 os.replace(tmp, p)
             finally:
                 if os.path.exists(tmp):
                     os.remove(tmp)
     finally:
-        if frozen:
+        if engine is not None:
             fig.set_layout_engine(engine)
     return paths if many else paths[0]
 
@@ -222,8 +249,9 @@ def plot_arm(robot, q, ax=None, frames=True, path=None, title=None, legend=True)
     geom = arm_geometry(robot, q)
     path = path_array(path, "path")
     with style.mpl_style():
-        if ax is None:
-            fig = new_figure(style.FIGSIZE_3D)
+        own = ax is None
+        if own:
+            fig = new_figure(style.FIGSIZE_3D, layout=None)
             ax = new_axes_3d(fig)
         else:
             _check_3d(ax)
@@ -245,6 +273,8 @@ def plot_arm(robot, q, ax=None, frames=True, path=None, title=None, legend=True)
         if legend:
             ax.legend(loc="upper left", bbox_to_anchor=(0.0, 1.0), fontsize=style.LEGEND_SIZE - 0.5,
                       borderaxespad=0.2, handlelength=1.0)
+        if own:
+            place_single_3d(ax)
     return fig
 
 
