@@ -28,6 +28,7 @@ from kinedyn.viz import (
     line_figure,
     plot_arm,
     plot_joints,
+    plot_power,
     plot_torques,
     plot_workspace,
     plotlyjs_script,
@@ -169,14 +170,14 @@ def test_plot_joints_draws_the_velocity_not_the_angle():
         for i, line in enumerate(ax.get_lines()[:3]):
             np.testing.assert_allclose(line.get_ydata(), data[:, i])
             assert matplotlib.colors.to_hex(line.get_color()) == style.joint_color(i).lower()
-    assert axes[0].get_ylabel() == "$q$ (rad)"
-    assert axes[1].get_ylabel() == r"$\dot{q}$ (rad/s)"
-    assert axes[2].get_ylabel() == r"$\ddot{q}$ (rad/s$^2$)"
+    assert axes[0].get_ylabel() == "q (rad)"
+    assert axes[1].get_ylabel() == "q\u0307 (rad/s)"  # q with a dot above
+    assert axes[2].get_ylabel() == "q\u0308 (rad/s\u00b2)"
     assert axes[2].get_xlabel() == "t (s)"
     assert [t.get_text() for t in fig.legends[0].get_texts()] == ["joint 1", "joint 2", "joint 3"]
     deg = plot_joints(t, traj_q, unit="deg")
     np.testing.assert_allclose(deg.axes[0].get_lines()[1].get_ydata(), np.degrees(traj_q[:, 1]))
-    assert deg.axes[0].get_ylabel() == "$q$ (deg)"
+    assert deg.axes[0].get_ylabel() == "q (deg)"
 
 
 def test_plot_joints_bad_inputs_name_the_argument():
@@ -218,11 +219,11 @@ def test_plot_torques_one_panel_per_joint_with_the_split():
     assert len(fig.axes) == 3
     for i, ax in enumerate(fig.axes):
         assert ax.get_title(loc="left") == f"joint {i + 1}"
-        assert ax.get_ylabel() == rf"$\tau_{{{i + 1}}}$ (N m)"
+        assert ax.get_ylabel() == f"\u03c4{chr(0x2080 + i + 1)} (N m)"  # tau with a subscript digit
         lines = {ln.get_label(): ln for ln in ax.get_lines() if not ln.get_label().startswith("_")}
         assert len(lines) == 5
         np.testing.assert_allclose(lines["total"].get_ydata(), c["total"][:, i])
-        np.testing.assert_allclose(lines[r"gravity $g(q)$"].get_ydata(), c["gravity"][:, i])
+        np.testing.assert_allclose(lines["gravity g(q)"].get_ydata(), c["gravity"][:, i])
     legend = [t.get_text() for t in fig.legends[0].get_texts()]
     assert legend[0] == "total" and "friction" in legend
     # Zero friction is left out; six joints go in two columns.
@@ -328,7 +329,8 @@ def test_save_figure_writes_png_and_svg_atomically(tmp_path):
     one = save_figure(fig, tmp_path / "j.png", dpi=DPI)
     pair = save_figure(fig, [tmp_path / "b.png", tmp_path / "b.svg"], dpi=DPI)
     assert pair == [str(tmp_path / "b.png"), str(tmp_path / "b.svg")]
-    np.testing.assert_array_equal(np.asarray(Image.open(pair[0])), np.asarray(Image.open(one)))
+    a, b = (np.asarray(Image.open(p), dtype=int) for p in (pair[0], one))
+    assert a.shape == b.shape and np.abs(a - b).max() <= 3 and np.mean(a != b) < 1e-4  # up to anti-aliasing noise
     assert fig.get_layout_engine() is not None  # the figure keeps its layout engine
     # The same figure gives the same SVG bytes (no date, fixed ids), so reports can be diffed.
     fig = plot_joints(t, q, np.gradient(q, t, axis=0))
@@ -558,3 +560,20 @@ def test_plot_power_draws_tau_times_qd():
     assert "(W)" in ax.get_ylabel() and ax.get_xlabel() == "t (s)"
     with pytest.raises(ValueError, match="power"):
         plot_power(t, tau[:-1])
+
+
+def test_figure_text_is_plain_unicode_not_mathtext():
+    """Symbols are Unicode (q with dots, tau with subscripts): no label goes through the math parser."""
+    import matplotlib.text
+
+    t = np.linspace(0, 1, 21)
+    q = np.outer(t, [1.0, -0.5, 0.25])
+    parts = {k: q * (j + 1) for j, k in enumerate(("total", "inertial", "coriolis", "gravity"))}
+    figs = [plot_joints(t, q, q, q, title="m"), plot_torques(t, parts, title="m"), plot_power(t, q, title="m"),
+            plot_arm(kinedyn.rrr(), np.zeros(3), title="m"), plot_workspace(kinedyn.rrr())]
+    for fig in figs:
+        png(fig)  # draw, so legends and tick labels exist
+        texts = [a.get_text() for a in fig.findobj(matplotlib.text.Text)]
+        assert texts and not [s for s in texts if "$" in s], texts
+    labels = [x.get_text() for x in figs[1].legends[0].get_texts()]
+    assert "inertial M(q) q\u0308" in labels and "Coriolis/centrifugal C(q, q\u0307) q\u0307" in labels

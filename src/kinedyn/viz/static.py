@@ -328,11 +328,11 @@ def plot_joints(t, q, qd=None, qdd=None, fig=None, labels=None, unit="rad", titl
     N = t.shape[0]
     q = series_array(q, "q", N)
     n = q.shape[1]
-    rows = [("q", q, "", "")]
+    rows = [("q", q, "q", "")]
     if qd is not None:
-        rows.append(("qd", series_array(qd, "qd", N, n), r"\dot", "/s"))
+        rows.append(("qd", series_array(qd, "qd", N, n), style.QD, "/s"))
     if qdd is not None:
-        rows.append(("qdd", series_array(qdd, "qdd", N, n), r"\ddot", "/s$^2$"))
+        rows.append(("qdd", series_array(qdd, "qdd", N, n), style.QDD, "/s" + style.SQUARED))
     units = _unit_list(unit, n, _UNITS, "unit")
     names = _labels(labels, n, "joint")
     same = len({u for u, _ in units}) == 1
@@ -340,8 +340,7 @@ def plot_joints(t, q, qd=None, qdd=None, fig=None, labels=None, unit="rad", titl
         h = 0.9 + 2.1 * len(rows)
         fig = new_figure((style.FIGSIZE_TIME[0], h), fig)
         axes = fig.subplots(len(rows), 1, sharex=True, squeeze=False)[:, 0]
-        for ax, (_, data, accent, per) in zip(axes, rows, strict=True):
-            sym = f"${accent}{{q}}$" if accent else "$q$"
+        for ax, (_, data, sym, per) in zip(axes, rows, strict=True):
             for i in range(n):
                 u, f = units[i]
                 lab = names[i] if same else f"{names[i]} ({u})"
@@ -385,7 +384,7 @@ def plot_power(t, power, fig=None, labels=None, title=None):
         for i in range(n):
             ax.plot(t, power[:, i], color=style.joint_color(i), label=names[i])
         ax.axhline(0.0, color="#000000", lw=0.6, alpha=0.4, zorder=0)
-        ax.set_ylabel(r"power $\tau \dot{q}$ (W)")
+        ax.set_ylabel(f"power {style.TAU} {style.QD} (W)")
         ax.set_xlabel("t (s)")
         if N > 1:
             ax.set_xlim(t[0], t[-1])
@@ -473,7 +472,7 @@ def plot_torques(t, components, fig=None, labels=None, unit="N m", title=None):
                         color=style.joint_color(i) if colour is None else colour, label=lab)
             ax.set_title(names[i], color=style.joint_color(i), loc="left", fontweight="bold",
                          fontsize=style.FONT_SIZE)
-            ax.set_ylabel(rf"$\tau_{{{i + 1}}}$ ({u})")
+            ax.set_ylabel(f"{style.TAU}{style.subscript(i + 1)} ({u})")
             ax.axhline(0.0, color="#000000", lw=0.6, alpha=0.4, zorder=0)
             style.style_axes(ax)
         for j in range(n, nrows * ncols):

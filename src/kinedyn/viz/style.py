@@ -31,12 +31,27 @@ AXIS_COLORS = ("#D62728", "#2CA02C", "#1F77B4")  # frame triads: x red, y green,
 SINGULAR_COLOR = "#C62828"  # boundary singularities in the workspace plot
 REGION_CMAP = "Blues"  # reached region in the workspace plot
 
+#: Symbols in figure text, as plain Unicode (combining dots, subscript digits) rather than
+#: mathtext: the same look in PNG and SVG, searchable text in the SVG, and no math parser run
+#: for every label at every resolution.
+QD = "q\u0307"  # q with a dot above: the joint velocity
+QDD = "q\u0308"  # q with two dots: the joint acceleration
+TAU = "\u03c4"
+SQUARED = "\u00b2"
+_SUBSCRIPTS = str.maketrans("0123456789", "\u2080\u2081\u2082\u2083\u2084\u2085\u2086\u2087\u2088\u2089")
+
+
+def subscript(i) -> str:
+    """``subscript(12) -> "\u2081\u2082"``, the digits of ``i`` as Unicode subscripts."""
+    return str(i).translate(_SUBSCRIPTS)
+
+
 #: Torque components: label, line style, colour (None = the joint's colour), width, z-order.
 COMPONENTS = {
     "total": ("total", "-", None, 2.4, 5),
-    "inertial": (r"inertial $M(q)\ddot q$", "--", "#222222", 1.5, 4),
-    "coriolis": (r"Coriolis/centrifugal $C(q,\dot q)\dot q$", ":", "#222222", 1.9, 4),
-    "gravity": (r"gravity $g(q)$", "-", "#A0A0A0", 1.6, 3),
+    "inertial": (f"inertial M(q) {QDD}", "--", "#222222", 1.5, 4),
+    "coriolis": (f"Coriolis/centrifugal C(q, {QD}) {QD}", ":", "#222222", 1.9, 4),
+    "gravity": ("gravity g(q)", "-", "#A0A0A0", 1.6, 3),
     "friction": ("friction", "-.", "#222222", 1.4, 4),
 }
 
