@@ -13,13 +13,27 @@ import time
 from pathlib import Path
 
 
-def _wall(argv, repeat=3, cwd=None) -> float:
-    best = float("inf")
+def _walls(argv, repeat=3, cwd=None) -> list[float]:
+    times = []
     for _ in range(repeat):
         t = time.perf_counter()
         subprocess.run(argv, check=True, capture_output=True, cwd=cwd)
-        best = min(best, time.perf_counter() - t)
-    return best
+        times.append(time.perf_counter() - t)
+    return sorted(times)
+
+
+def _wall(argv, repeat=3, cwd=None) -> float:
+    return _walls(argv, repeat, cwd)[0]
+
+
+def _compile_package() -> None:
+    """Byte-compile kinedyn as ``pip install`` does, so that a source checkout run with
+    PYTHONDONTWRITEBYTECODE does not time the compiler."""
+    import compileall
+
+    import kinedyn
+
+    compileall.compile_dir(str(Path(kinedyn.__file__).parent), quiet=1)
 
 
 def main() -> str:
@@ -29,9 +43,11 @@ def main() -> str:
             ("python3 -c 'import numpy'", _wall([py, "-c", "import numpy"], 5), None),
             ("python3 -c 'import kinedyn'", _wall([py, "-c", "import kinedyn"], 5), 0.2),
             ("kinedyn --help", _wall(kd + ["--help"], 5), 0.3)]
+    _compile_package()
     with tempfile.TemporaryDirectory() as tmp:
-        rows.append(("kinedyn analyze --no-animation", _wall(kd + ["analyze", "--no-animation", "--quiet", "--force"],
-                                                            3, cwd=tmp), 3.0))
+        fast = _walls(kd + ["analyze", "--no-animation", "--quiet", "--force"], 5, cwd=tmp)
+        rows.append(("kinedyn analyze --no-animation", fast[0], 3.0))
+        rows.append(("kinedyn analyze --no-animation (median of 5)", fast[len(fast) // 2], 3.0))
         rows.append(("kinedyn analyze (with animations)", _wall(kd + ["analyze", "--quiet", "--force"], 2, cwd=tmp),
                      20.0))
         size = sum(p.stat().st_size for p in Path(tmp, "kinedyn-report").rglob("*") if p.is_file())
