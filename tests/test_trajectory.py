@@ -435,3 +435,27 @@ def test_jacobian_dot_equals_directional_finite_difference(rng, convention):
         h = 1e-6
         fd = (jacobian(robot, q + h * qd) - jacobian(robot, q - h * qd)) / (2 * h)
         np.testing.assert_allclose(jacobian_dot(robot, q, qd), fd, atol=1e-8)
+
+
+@pytest.mark.parametrize("make", ["spline", "trapezoidal", "quintic_blend"])
+def test_sorted_and_shuffled_times_sample_the_same(rng, make):
+    """A sorted time grid is sampled piece by piece, other times by a gather: the same numbers,
+    including at the breakpoints (where a trapezoid's acceleration jumps) and outside [0, T]."""
+    import kinedyn.trajectory as tj
+
+    pts = rng.uniform(-2, 2, (7, 3))
+    traj = {"spline": lambda: tj.spline(pts, durations=rng.uniform(0.2, 1.0, 6)),
+            "trapezoidal": lambda: tj.trapezoidal(pts[0], pts[1], 1.7),
+            "quintic_blend": lambda: tj.quintic_blend(pts, durations=rng.uniform(0.2, 1.0, 6))}[make]()
+    T = traj.duration
+    t = np.sort(np.concatenate([np.linspace(-0.1, T + 0.1, 5000), traj.breakpoints, traj.breakpoints]))
+    assert traj.pieces.shape[0] * 256 <= t.size  # the sorted path is the one taken
+    perm = rng.permutation(t.size)
+    for a, b in zip(traj.sample(t), traj.sample(t[perm]), strict=True):
+        np.testing.assert_allclose(a[perm], b, rtol=1e-13, atol=1e-13)
+    # and one instant at a time agrees too, at every breakpoint
+    for tk in traj.breakpoints:
+        one = traj.sample(float(tk))
+        k = int(np.searchsorted(t, tk))
+        for a, b in zip(one, traj.sample(t), strict=True):
+            np.testing.assert_allclose(a, b[k], rtol=1e-13, atol=1e-13)

@@ -292,3 +292,19 @@ def test_scaling_a_cartesian_path():
 def test_bad_input(call, match):
     with pytest.raises(ValueError, match=match):
         call()
+
+
+def test_joint_rates_in_chunks_equal_one_pass(rng):
+    """Long paths are solved a cache-sized chunk at a time: the same numbers as one pass."""
+    import kinedyn as kd
+    from kinedyn.trajectory import cartesian as C
+
+    robot = rrr()
+    N = 2 * C._RATE_CHUNK + 123
+    q = rng.uniform([-np.pi, -2.5, 0.5], [np.pi, -0.5, 2.5], (N, 3))  # away from the singular poses
+    pd, pdd = rng.normal(size=(N, 3)), rng.normal(size=(N, 3))
+    for a, b in zip(C.joint_rates(robot, q, pd, pdd), C._joint_rates(robot, q, pd, pdd), strict=True):
+        np.testing.assert_allclose(a, b, rtol=1e-12, atol=1e-9)
+    J = kd.jacobian(robot, q[-5:])[:, :3]  # and they solve J qd = pd
+    np.testing.assert_allclose(np.einsum("nij,nj->ni", J, C.joint_rates(robot, q, pd, pdd)[0][-5:]), pd[-5:],
+                               atol=1e-8)

@@ -226,6 +226,20 @@ class PiecewiseTrajectory(Trajectory):
         # returned as (N, n) views
         if m == 1:
             q, qd, qdd = (_horner(c[0][:, None, :], tau).T for c in (c0, c1, c2))
+        elif m * 256 <= tau.size and np.all(tau[1:] >= tau[:-1]):
+            # sorted times (a time grid): each piece is one slice, evaluated with its own
+            # coefficients, so nothing is gathered per instant
+            N = tau.size
+            cuts = np.searchsorted(tau, self.breakpoints[1:-1], side="left")
+            bounds = np.concatenate(([0], cuts, [N]))
+            q, qd, qdd = (np.empty((self.n, N)) for _ in range(3))
+            for k in range(m):
+                s, e = bounds[k], bounds[k + 1]
+                if s < e:
+                    loc = tau[s:e] - self.breakpoints[k]
+                    for out, c in ((q, c0), (qd, c1), (qdd, c2)):
+                        out[:, s:e] = _horner(c[k][:, None, :], loc)
+            q, qd, qdd = q.T, qd.T, qdd.T
         else:
             idx = np.searchsorted(self.breakpoints[1:-1], tau, side="right")
             loc = tau - self.breakpoints.take(idx)
