@@ -117,6 +117,15 @@ def test_unreachable_end_point_exits_1(capsys):
     (["--branch", "sideways"], "--branch must be one of"),
     (["--profile", "septic"], "invalid choice"),
     (["--vmax", "0"], "--vmax"),
+    (["--via", "1.6", "1.9", "2.2", "--profile", "trapezoidal"], "single segment"),
+    (["--via", "1.6", "1.9", "2.2", "--durations", "0.5"], "--durations needs 2 values"),
+    (["--via", "1.6", "1.9", "2.2", "--durations", "0.5", "-1"], "--durations must all be > 0"),
+    (["--via", "1.6", "1.9", "2.2", "--duration", "1", "--durations", "1", "1"], "not both"),
+    (["--durations", "1", "1"], "give --via or --via-q"),
+    (["--via", "1", "1", "1", "--line", "0", "0", "0", "1", "1", "1"], "do not go with --line"),
+    (["--from-q", "0", "0", "0", "--to-q", "1", "1", "1", "--via", "1", "1", "1"], "use --via-q"),
+    (["--via-q", "0", "0", "0"], "goes with --from-q and --to-q"),
+    (["--from-q", "0", "0", "0", "--to-q", "1", "1", "1", "--via-q", "0.5", "0.5"], "via point 1 needs 3"),
 ])
 def test_bad_input_exits_2(capsys, argv, match):
     code, out, err = run(capsys, *argv)
@@ -168,3 +177,33 @@ def test_line_through_the_waist_axis_exits_1_naming_it(capsys):
     assert code == 1 and out == "" and err.count("\n") == 1
     assert err.startswith("kinedyn: error: the line passes 1e-06 m from the waist axis")
     assert "q1 is undetermined" in err and "jumps" not in err and "t = 1 s" in err
+
+
+def test_via_hand_points_spline_passes_them_on_one_branch(capsys):
+    via = [[1.6, 1.9, 2.2], [1.9, 2.1, 2.6]]
+    code, out, err = run(capsys, "--via", *map(str, via[0]), "--via", *map(str, via[1]),
+                         "--durations", "0.4", "0.3", "0.5", "--json")
+    assert code == 0 and err == ""
+    doc = json.loads(out)
+    assert doc["motion"] == "via" and doc["profile"] == "spline" and doc["branch"] == "front-down"
+    np.testing.assert_allclose(doc["via"]["t"], [0, 0.4, 0.7, 1.2], atol=1e-12)
+    t, q, qd, hand = (np.array(doc[k]) for k in ("t", "q", "qd", "hand"))
+    assert t[-1] == pytest.approx(1.2)
+    pts = np.array(doc["via"]["q"])
+    np.testing.assert_allclose(fk(rrr(), pts[1:3])[:, :3, 3], via, atol=1e-9)  # the IK answers reach the points
+    assert np.all(pts[:, 2] > 0)  # front-down all along: the elbow angle keeps its sign
+    for tk, p in zip([0.4, 0.7], via, strict=True):  # the hand passes each via point at its time
+        k = int(np.argmin(np.abs(t - tk)))
+        assert abs(t[k] - tk) < 1e-9
+        np.testing.assert_allclose(hand[k], p, atol=1e-9)
+    np.testing.assert_allclose(qd[[0, -1]], 0.0, atol=1e-12)  # at rest at both ends (clamped spline)
+    np.testing.assert_allclose(qd[1:-1], np.gradient(q, t, axis=0)[1:-1], atol=2e-2)  # rates are q's derivative
+
+
+def test_via_joint_points_quintic_blend_text(capsys):
+    code, out, err = run(capsys, "--from-q", "0", "0", "0", "--via-q", "0.5", "-0.2", "1", "--to-q", "1", "0.4", "0",
+                         "--profile", "quintic", "--duration", "2")
+    assert code == 0 and err == ""
+    assert "Via-point motion, quintic blend" in out and "duration 2 s" in out
+    assert "via 1   t =   1.0000 s   q = (0.5000, -0.2000, 1.0000)" in out  # the duration split evenly
+    assert "exact" in out

@@ -29,6 +29,11 @@ def add_parser(subparsers) -> None:
                    help="start joint positions (rad, m for prismatic joints)")
     m.add_argument("--to-q", dest="to_q", nargs="+", type=float, metavar="Q",
                    help="end joint positions")
+    m.add_argument("--via", action="append", nargs=3, type=float, metavar=("X", "Y", "Z"),
+                   help="a hand position to pass between --from and --to (repeat for more; IK on the "
+                   "same branch); the motion is a spline through them")
+    m.add_argument("--via-q", dest="via_q", action="append", nargs="+", type=float, metavar="Q",
+                   help="joint positions to pass between --from-q and --to-q (repeat for more)")
     m.add_argument("--line", nargs="*", type=float, metavar="X",
                    help="Cartesian straight line of the hand: X0 Y0 Z0 X1 Y1 Z1 (or use --from/--to)")
     m.add_argument("--circle", action="store_true", help="Cartesian circle (--center, --radius, --normal)")
@@ -40,8 +45,12 @@ def add_parser(subparsers) -> None:
     m.add_argument("--sweep", type=float, default=2 * math.pi, help="circle sweep, rad (default 2 pi)")
     t = p.add_argument_group("timing")
     t.add_argument("--profile", choices=("cubic", "quintic", "trapezoidal"), default="cubic",
-                   help="time profile (default cubic, the report's)")
-    t.add_argument("--duration", type=float, help="s (default 1; with --vmax/--amax: from the limits)")
+                   help="time profile (default cubic, the report's); through via points, cubic is a C2 "
+                   "cubic spline (at rest at both ends) and quintic a quintic blend")
+    t.add_argument("--duration", type=float, help="s (default 1; with --vmax/--amax: from the limits; "
+                   "with via points: split evenly over the segments)")
+    t.add_argument("--durations", nargs="+", type=float, metavar="D",
+                   help="with via points: the time of each segment, s (one per segment)")
     t.add_argument("--vmax", nargs="+", type=float, metavar="V",
                    help="joint velocity limits (one or one per joint): scale the motion to them")
     t.add_argument("--amax", nargs="+", type=float, metavar="A", help="joint acceleration limits")
@@ -110,6 +119,13 @@ def _check_outputs(args):
         raise UsageError(f"--dt must be a step > 0 s, got {args.dt}")
     if args.duration is not None and not (math.isfinite(args.duration) and args.duration > 0):
         raise UsageError(f"--duration must be > 0 s, got {args.duration}")
+    if args.durations is not None:
+        if not (args.via or args.via_q):
+            raise UsageError("--durations times the segments between via points; give --via or --via-q")
+        if args.duration is not None:
+            raise UsageError("give --duration (split evenly) or --durations (one per segment), not both")
+        if any(not (math.isfinite(d) and d > 0) for d in args.durations):
+            raise UsageError(f"--durations must all be > 0 s, got {args.durations}")
 
 
 
@@ -122,6 +138,14 @@ def _plan(args, robot):
         raise UsageError("--from-q/--to-q plan in joint space; they do not go with --line or --circle")
     if args.line is not None and args.circle:
         raise UsageError("give one of --line and --circle")
+    if args.via and args.via_q:
+        raise UsageError("give --via (hand positions) or --via-q (joint positions), not both")
+    if (args.via or args.via_q) and cart:
+        raise UsageError("via points make a joint-space spline; they do not go with --line or --circle")
+    if args.via_q and not joint_q:
+        raise UsageError("--via-q goes with --from-q and --to-q (for hand positions use --via)")
+    if args.via and joint_q:
+        raise UsageError("--via takes hand positions, between --from and --to; with --from-q/--to-q use --via-q")
     if args.circle or args.line is not None:
         return _plan_cartesian(args, robot)
     if joint_q:
@@ -129,13 +153,64 @@ def _plan(args, robot):
             raise UsageError("--from-q and --to-q go together")
         if args.start or args.end:
             raise UsageError("give --from/--to (hand positions) or --from-q/--to-q, not both")
+        if args.via_q:
+            return _plan_via(args, robot, [args.from_q, *args.via_q, args.to_q], None)
         return _plan_joint(args, robot, args.from_q, args.to_q, None)
     start = tuple(args.start) if args.start else (REPORT_FROM if args.end is None else None)
     end = tuple(args.end) if args.end else (REPORT_TO if args.start is None else None)
     if start is None or end is None:
         raise UsageError("--from and --to go together")
     ends = _ik_ends(robot, start, end, args.branch)
+    if args.via:
+        return _plan_via(args, robot, None, ends)
     return _plan_joint(args, robot, ends["start"]["q"], ends["end"]["q"], ends)
+
+
+def _plan_via(args, robot, points_q, ends):
+    """A spline (cubic profile) or quintic blend (quintic) through the via points; hand via
+    points are solved by IK on the branch of the ends, each next to the previous solution."""
+    import numpy as np
+
+    from ..trajectory import PathError, quintic_blend, scale_to_limits, spline
+
+    if args.profile == "trapezoidal":
+        raise UsageError("--profile trapezoidal is a single segment; through via points use cubic (a spline) "
+                         "or quintic (a quintic blend)")
+    n = robot.dof
+    if points_q is None:
+        from ..kinematics import ik
+
+        label = ends["start"]["branch"]
+        rows = [np.asarray(ends["start"]["q"], float)]
+        for i, p in enumerate(args.via, 1):
+            sol = ik(robot, p, q0=rows[-1])
+            where = f"via point {i} ({', '.join(f'{x:g}' for x in p)})"
+            if not bool(sol.reachable):
+                raise PathError(f"{where} cannot be reached: {sol.reason}", position=p, reason="unreachable")
+            q, ok = sol.branch(label)
+            if not bool(ok):
+                raise PathError(f"{where} has no solution on branch {label}", position=p, reason="branch")
+            rows.append(np.asarray(q, float))
+        rows.append(np.asarray(ends["end"]["q"], float))
+        pts = np.unwrap(np.array(rows), axis=0)
+    else:
+        for k, q in enumerate(points_q):
+            name = "--from-q" if k == 0 else "--to-q" if k == len(points_q) - 1 else f"--via-q of via point {k}"
+            if len(q) != n:
+                raise UsageError(f"{name} needs {n} values for this {n}-joint robot, got {len(q)}")
+        pts = np.array(points_q, dtype=float)
+    segments = pts.shape[0] - 1
+    if args.durations is not None:
+        if len(args.durations) != segments:
+            raise UsageError(f"--durations needs {segments} values (one per segment), got {len(args.durations)}")
+        durations = np.asarray(args.durations, float)
+    else:
+        durations = np.full(segments, (1.0 if args.duration is None else args.duration) / segments)
+    traj = (spline(pts, durations=durations) if args.profile == "cubic" else quintic_blend(pts, durations=durations))
+    vmax, amax = _limits(args)
+    if vmax is not None or amax is not None:
+        traj = scale_to_limits(traj, vmax=vmax, amax=amax)
+    return {"traj": traj, "kind": "via", "ends": ends, "points_q": pts, "q0": pts[0], "qf": pts[-1]}
 
 
 def _limits(args):
@@ -280,8 +355,10 @@ def _text(plan, args, robot) -> str:
     t = plan["t"]
     lines = []
     kind = plan["kind"]
-    title = {"joint": "Joint-space", "line": "Cartesian line", "arc": "Cartesian arc"}[kind]
-    lines.append(f"{title} motion, {args.profile} profile, {robot.name}: duration "
+    title = {"joint": "Joint-space", "via": "Via-point", "line": "Cartesian line", "arc": "Cartesian arc"}[kind]
+    profile = {"cubic": "C2 cubic spline", "quintic": "quintic blend"}[args.profile] if kind == "via" else \
+        f"{args.profile} profile"
+    lines.append(f"{title} motion, {profile}, {robot.name}: duration "
                  f"{traj.duration:.6g} s, rest to rest, {t.size} samples (dt = {args.dt:g} s)")
     ends = plan.get("ends")
     if ends:
@@ -298,7 +375,13 @@ def _text(plan, args, robot) -> str:
                 lines.append(f"  {mark} {lab:<11} q = {_fmtv(sol.q[i])} rad{state}")
     elif kind == "joint":
         lines.append(f"q0 = {_fmtv(plan['q0'])}, qf = {_fmtv(plan['qf'])}")
-    else:
+    if kind == "via":
+        lines.append("")
+        lines.append("Via points (joint positions, rad) and when they are passed")
+        for k, (q, tk) in enumerate(zip(plan["points_q"], traj.times, strict=True)):
+            name = "start" if k == 0 else "end" if k == len(traj.times) - 1 else f"via {k}"
+            lines.append(f"  {name:<7} t = {tk:8.4f} s   q = {_fmtv(q)}")
+    elif kind != "joint":
         p0, _, _ = traj.sample_path(0.0)
         p1, _, _ = traj.sample_path(traj.duration)
         lines.append(f"hand from {_fmtv(p0)} to {_fmtv(p1)} m, path length {traj.path.length:.6g} m, "
@@ -340,7 +423,7 @@ def _text(plan, args, robot) -> str:
     pa, ta = traj.peaks(2)
     lines.append("")
     unit = "rad" if np.all(robot.revolute) else "rad or m"
-    how = "exact" if kind == "joint" else "sampled, then refined"
+    how = "exact" if kind in ("joint", "via") else "sampled, then refined"
     lines.append(f"Peaks over the motion ({unit}/s, {unit}/s^2; {how}; with the time they occur)")
     lines.append("  joint     max |q'|     at t     max |q''|     at t")
     for i in range(n):
@@ -380,11 +463,14 @@ def _json(plan, args) -> dict:
             out[key] = {"position": ends[key]["position"], "q": ends[key]["q"],
                         "solutions": {lab: {"q": sol.q[i], "valid": bool(sol.valid[i])}
                                       for i, lab in enumerate(sol.branches)}}
-    if plan["kind"] != "joint":
+    if plan["kind"] in ("line", "arc"):
         out["branch"] = traj.branch
         out["warnings"] = [str(w) for w in traj.warnings]
     if plan["kind"] == "joint" and getattr(traj, "kind", "") in ("cubic", "quintic"):
         out["coefficients"] = traj.coefficients
+    if plan["kind"] == "via":
+        out["profile"] = traj.kind
+        out["via"] = {"q": plan["points_q"], "t": traj.times}
     out["peak_velocity"] = traj.peaks(1)[0]
     out["peak_acceleration"] = traj.peaks(2)[0]
     out.update(t=plan["t"], q=plan["q"], qd=plan["qd"], qdd=plan["qdd"], hand=plan["hand"])
