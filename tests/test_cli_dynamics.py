@@ -210,3 +210,22 @@ def test_simulate_energy_remark_follows_the_numbers(capsys, tmp_path):
     # too coarse samples to split the two: no numbers are claimed
     line, _ = _sim(capsys, *common, "--controller", "pd", "--target", "0", "-0.5", "0.5")
     assert "samples are too coarse" in line and "did" not in line
+
+
+def test_dynamics_with_a_tool_wrench(capsys):
+    kd = kinedyn
+    q, w = [0.3, -0.7, 1.1], [0, 0, -10, 0, 0, 0]
+    code = main(["dynamics", "--q", *map(str, q), "--f-tip", *map(str, w), "--json"])
+    out, err = capsys.readouterr()
+    assert code == 0 and err == ""
+    doc = json.loads(out)
+    J = kd.jacobian(kd.rrr(), q)
+    np.testing.assert_allclose(doc["external"], J.T @ w, atol=1e-12)
+    np.testing.assert_allclose(doc["tau"], np.array(doc["g"]) + J.T @ w, atol=1e-12)
+    code = main(["dynamics", "--q", *map(str, q), "--f-tip", *map(str, w)])
+    out, _ = capsys.readouterr()
+    assert code == 0 and "+ J(q)^T f_tip" in out and "external" in out
+    code = main(["dynamics", "--q", *map(str, q), "--f-tip", "1", "2", "3"])
+    assert code == 2 and "--f-tip: expected 6 arguments" in capsys.readouterr().err
+    code = main(["dynamics", "--q", *map(str, q), "--f-tip", "1", "2", "3", "nan", "0", "0"])
+    assert code == 2 and "--f-tip must be 6 finite numbers" in capsys.readouterr().err

@@ -165,6 +165,28 @@ def test_tool_wrench_is_jacobian_transpose(rng):
         np.testing.assert_allclose(extra, np.einsum("kji,kj->ki", J, w), rtol=0, atol=1e-11)
 
 
+def test_torque_components_with_a_tool_wrench(rng):
+    """The "external" part is J^T f_tip (from the Jacobian, not the recursion), the total is rnea's
+    with the wrench, and the other parts do not change; the wrench broadcasts over the batch."""
+    robot = _arm(rng, "mdh", None, n=4)
+    q, qd, qdd = _states(rng, robot, 5)
+    w = rng.normal(size=(5, 6))
+    parts = torque_components(robot, q, qd, qdd, f_tip=w)
+    plain = torque_components(robot, q, qd, qdd)
+    J = jacobian(robot, q)
+    np.testing.assert_allclose(parts["external"], np.einsum("kji,kj->ki", J, w), rtol=0, atol=1e-11)
+    np.testing.assert_allclose(parts["total"], rnea(robot, q, qd, qdd, f_tip=w), rtol=0, atol=1e-10)
+    for k in ("inertial", "coriolis", "gravity", "friction"):
+        np.testing.assert_array_equal(parts[k], plain[k])
+    assert "external" not in plain
+    one = torque_components(robot, q, qd, qdd, f_tip=w[0])  # one wrench for every state
+    np.testing.assert_allclose(one["external"], np.einsum("kji,j->ki", J, w[0]), rtol=0, atol=1e-11)
+    with pytest.raises(ValueError, match=r"f_tip must have shape \(\.\.\., 6\)"):
+        torque_components(robot, q, qd, qdd, f_tip=[1, 2, 3])
+    with pytest.raises(ValueError, match="batch shapes do not broadcast"):
+        torque_components(robot, q, qd, qdd, f_tip=np.zeros((4, 6)))
+
+
 def test_payload_weight_is_held_through_the_jacobian(rng):
     """A point payload at the tool point costs J_v^T (-m gravity) at rest."""
     robot = _arm(rng, "mdh", None, n=4, extras=False)

@@ -245,6 +245,13 @@ def test_plot_torques_from_the_dynamics_module():
     fig = plot_torques(t, c)
     total = [ln for ln in fig.axes[1].get_lines() if ln.get_label() == "total"][0]
     np.testing.assert_allclose(total.get_ydata(), c["total"][:, 1])
+    # with a tool wrench, its part J^T f is drawn and named in the legend
+    c = torque_components(R, q, qd, np.zeros_like(q), f_tip=[0, 0, -10, 0, 0, 0])
+    fig = plot_torques(t, c)
+    ext = [ln for ln in fig.axes[1].get_lines() if ln.get_label().startswith("external")][0]
+    np.testing.assert_allclose(ext.get_ydata(), c["external"][:, 1])
+    assert any(x.get_text().startswith("external") for x in fig.legends[0].get_texts())
+    assert_picture(png(fig), px(tuple(fig.get_size_inches())))
 
 
 def test_plot_torques_bad_inputs():

@@ -17,6 +17,9 @@ def add_parser(subparsers) -> None:
                    help="joint positions (rad, m for prismatic joints)")
     p.add_argument("--qd", nargs="+", type=float, metavar="QD", help="joint velocities (rad/s, m/s)")
     p.add_argument("--qdd", nargs="+", type=float, metavar="QDD", help="joint accelerations (rad/s^2)")
+    p.add_argument("--f-tip", dest="f_tip", nargs=6, type=float, metavar=("FX", "FY", "FZ", "MX", "MY", "MZ"),
+                   help="wrench the tool exerts on its environment, world frame: force (N) and moment about "
+                   "the tool point (N m); adds J(q)^T f_tip to tau")
     add_robot_option(p)
     p.add_argument("--json", action="store_true", help="print JSON: M, C, C q', g, friction, tau")
     allow_negative_numbers(p)
@@ -73,7 +76,13 @@ def run(args) -> int:
     q = joint_vector(robot, args.q, "--q")
     qd = joint_vector(robot, args.qd, "--qd")
     qdd = joint_vector(robot, args.qdd, "--qdd")
-    parts = torque_components(robot, q, qd, qdd)
+    import math
+
+    if args.f_tip is not None and not all(math.isfinite(v) for v in args.f_tip):
+        from ._common import UsageError
+
+        raise UsageError(f"--f-tip must be 6 finite numbers, got {args.f_tip}")
+    parts = torque_components(robot, q, qd, qdd, f_tip=args.f_tip)
     M = mass_matrix(robot, q)
     C = coriolis_matrix(robot, q, qd)
     g = gravity_torque(robot, q)
@@ -86,20 +95,24 @@ def run(args) -> int:
         print(dumps({"robot": robot.name, "q": q, "qd": qd, "qdd": qdd, "M": M,
                      "min_eigenvalue": min_eig, "C": C,
                      "C_qd": parts["coriolis"], "g": g, "M_qdd": parts["inertial"],
-                     "friction": parts["friction"], "tau": parts["total"],
+                     "friction": parts["friction"],
+                     **({"f_tip": args.f_tip, "external": parts["external"]} if args.f_tip else {}),
+                     "tau": parts["total"],
                      "units": "SI: N m (revolute) / N (prismatic); M in kg m^2 / kg"}))
         return 0
     n = robot.dof
     unit = ["N m" if r else "N" for r in robot.revolute]
+    cols = ["inertial", "coriolis", "gravity"] + (["friction"] if np.any(parts["friction"]) else []) + (
+        ["external"] if "external" in parts else [])
     out = [f"Inverse dynamics of {robot.name} ({inertia_note(robot)})",
-           f"  q   = {_v(q)}", f"  q'  = {_v(qd)}", f"  q'' = {_v(qdd)}", "",
-           "tau = M(q) q'' + C(q, q') q' + g(q)" + (" + friction" if np.any(parts["friction"]) else ""),
-           f"{'joint':>6}{'inertial':>13}{'Coriolis':>13}{'gravity':>13}"
-           + (f"{'friction':>13}" if np.any(parts["friction"]) else "") + f"{'tau':>13}"]
+           f"  q   = {_v(q)}", f"  q'  = {_v(qd)}", f"  q'' = {_v(qdd)}"]
+    if "external" in parts:
+        out.append(f"  f_tip = {_v(args.f_tip)}  (N, N m: the wrench the tool exerts, world frame)")
+    out += ["", "tau = M(q) q'' + C(q, q') q' + g(q)" + (" + friction" if "friction" in cols else "")
+            + (" + J(q)^T f_tip" if "external" in cols else ""),
+            f"{'joint':>6}" + "".join(f"{'Coriolis' if k == 'coriolis' else k:>13}" for k in cols) + f"{'tau':>13}"]
     for i in range(n):
-        row = f"{i + 1:>6}" + "".join(f"{parts[k][i]:>13.6g}" for k in ("inertial", "coriolis", "gravity"))
-        if np.any(parts["friction"]):
-            row += f"{parts['friction'][i]:>13.6g}"
+        row = f"{i + 1:>6}" + "".join(f"{parts[k][i]:>13.6g}" for k in cols)
         out.append(row + f"{parts['total'][i]:>13.6g}  {unit[i]}")
     out += ["", f"M(q) ({m_label}):"] + [_row(r) for r in M]
     out += ["", "C(q, q') (Christoffel form: dM/dt - 2C is skew-symmetric):"] + [_row(r) for r in C]

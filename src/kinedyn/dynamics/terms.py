@@ -18,10 +18,12 @@ from .rnea import (
     _kin,
     _Model,
     _rows,
+    _tip_array,
     _velocities,
     check_finite,
     gravity_vector,
     joint_friction,
+    rnea,
 )
 
 
@@ -217,18 +219,28 @@ def potential_energy(robot, q, gravity=None):
     return V
 
 
-def torque_components(robot, q, qd, qdd, gravity=None):
+def torque_components(robot, q, qd, qdd, gravity=None, f_tip=None):
     """The joint torque split into the parts the equation of motion adds up.
+
+    Parameters
+    ----------
+    robot, q, qd, qdd, gravity, f_tip : as in :func:`rnea` (``f_tip``, shape (..., 6): the wrench
+        the tool exerts on its environment, in world coordinates, moment about the tool point).
 
     Returns
     -------
     parts : dict of ndarray, each shape (..., n)
         ``"inertial"`` M(q) qdd (rotor inertia included), ``"coriolis"`` C(q, qd) qd,
-        ``"gravity"`` g(q), ``"friction"`` viscous qd + coulomb sign(qd), and ``"total"``, their
-        sum (equal to :func:`rnea`). N m (revolute), N (prismatic).
+        ``"gravity"`` g(q), ``"friction"`` viscous qd + coulomb sign(qd), with ``f_tip`` also
+        ``"external"`` J(q)^T f_tip, and ``"total"``, their sum (equal to :func:`rnea`).
+        N m (revolute), N (prismatic).
     """
     model = _Model(robot)
-    batch, (q2, qd2, qdd2) = _broadcast(robot, (("q", q), ("qd", qd), ("qdd", qdd)))
+    if f_tip is not None:
+        tip = _tip_array(f_tip)
+        batch, (q2, qd2, qdd2) = _broadcast(robot, (("q", q), ("qd", qd), ("qdd", qdd)), (tip,))
+    else:
+        batch, (q2, qd2, qdd2) = _broadcast(robot, (("q", q), ("qd", qd), ("qdd", qdd)))
     n = robot.dof
     N = q2.shape[0]
     g = gravity_vector(robot, gravity)
@@ -251,7 +263,12 @@ def torque_components(robot, q, qd, qdd, gravity=None):
         parts["friction"] = joint_friction(model, qd2)
         parts["total"] = (parts["inertial"] + parts["coriolis"] + parts["gravity"]
                           + parts["friction"])
-    # a part that is inf or NaN makes the total inf or NaN: one check covers all five
+    if f_tip is not None:  # the wrench alone: no motion, no gravity (friction is 0 at rest)
+        zero = np.zeros((N, n))
+        tip2 = np.broadcast_to(tip, batch + (6,)).reshape(-1, 6)
+        parts["external"] = rnea(robot, q2, zero, zero, gravity=(0.0, 0.0, 0.0), f_tip=tip2)
+        parts["total"] = parts["total"] + parts["external"]
+    # a part that is inf or NaN makes the total inf or NaN: one check covers them all
     check_finite("torque_components", parts["total"], batch,
                  [("q", q2), ("qd", qd2), ("qdd", qdd2)], [("gravity", g)])
     return {k: v.reshape(batch + (n,)) for k, v in parts.items()}
