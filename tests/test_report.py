@@ -358,3 +358,33 @@ def test_a_crash_beside_the_section_helper_does_not_hang(tmp_path, monkeypatch):
     with pytest.raises(RuntimeError, match="disk on fire"):
         build.build_report(default_study(), tmp_path / "r", animation=False, parallel=True)
     assert list(tmp_path.iterdir()) == []
+
+
+def test_a_joint_motion_between_ik_answers_takes_the_short_way():
+    """With L2 = 2 the front-down answers are q2 = 3.10 at the start and -2.14 at the end: the motion
+    must turn q2 by +1.04 rad (the same end pose, a whole turn on), not -5.24 rad over the arm's head."""
+    from kinedyn.io.study import study_from_toml
+    from kinedyn.report.compute import compute_study
+
+    text = study_template().replace("a = 3.0                   # L2", "a = 2.0                   # L2", 1)
+    assert text != study_template()
+    study = study_from_toml(text, "short.toml")
+    robot = study.robot
+    m = compute_study(study)["motions"][0]
+    q = np.asarray(m["q"])
+    ends = [kd.ik(robot, p).branch("front-down")[0] for p in ([1.3, 1.3, 1.3], [2.0, 2.5, 2.5])]
+    assert ends[0][1] > 3.0 and ends[1][1] < -2.0  # the IK angles are a turn apart, as described
+    np.testing.assert_allclose(q[0], ends[0], atol=1e-12)
+    np.testing.assert_allclose(q[-1], ends[1] + [0, 2 * np.pi, 0], atol=1e-12)  # a whole turn on
+    np.testing.assert_allclose(kd.fk(robot, q[-1])[:3, 3], [2.0, 2.5, 2.5], atol=1e-9)  # same pose
+    assert np.max(np.abs(q[-1] - q[0])) < 1.1 and m["peak_qd"][1] < 1.6
+
+
+def test_nearest_turn_respects_limits_and_prismatic_joints():
+    robot = kd.Robot([kd.Link(), kd.Link(alpha=np.pi / 2, limits=(-np.pi, np.pi)), kd.Link(joint="prismatic")])
+    q = np.array([[3.0, 3.0, 3.0], [-3.0, 0.1, 7.0]])
+    ref = np.array([-3.0, -3.0, 0.0])
+    out = kd.kinematics.nearest_turn(robot, q, ref)
+    np.testing.assert_allclose(out[0], [3.0 - 2 * np.pi, 3.0, 3.0])  # joint 2 would leave its limits
+    np.testing.assert_allclose(out[1], [-3.0, 0.1, 7.0])  # already nearest; prismatic untouched
+    np.testing.assert_allclose(kd.fk(robot, out), kd.fk(robot, q), atol=1e-12)  # the same poses

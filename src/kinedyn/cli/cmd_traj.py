@@ -286,6 +286,10 @@ def _ik_ends(robot, start, end, branch):
                             f"({', '.join(f'{x:g}' for x in p)}): {sol.reason}", position=p,
                             reason="branch")
         out[key] = {"position": list(p), "q": q.tolist(), "solutions": sol, "branch": label}
+    from ..kinematics import nearest_turn
+
+    # the motion goes the short way: the end angles whole turns from their IK values if need be
+    out["end"]["q"] = nearest_turn(robot, out["end"]["q"], out["start"]["q"]).tolist()
     return out
 
 
@@ -373,6 +377,10 @@ def _text(plan, args, robot) -> str:
                 mark = "->" if lab == e["branch"] else "  "
                 state = "" if sol.valid[i] else "   (not valid)"
                 lines.append(f"  {mark} {lab:<11} q = {_fmtv(sol.q[i])} rad{state}")
+            chosen = np.asarray(sol.branch(e["branch"])[0], dtype=float)
+            if not np.allclose(chosen, e["q"], rtol=0, atol=1e-12):
+                lines.append(f"     the motion ends at q = {_fmtv(e['q'])} rad: the same pose, whole turns "
+                             "from the IK angles, so that no joint swings the long way round")
     elif kind == "joint":
         lines.append(f"q0 = {_fmtv(plan['q0'])}, qf = {_fmtv(plan['qf'])}")
     if kind == "via":

@@ -557,18 +557,18 @@ d = 0.0
 offset = 1.5707963267948966  # pi/2: at q = 0 the arm stands straight up
 joint = "revolute"
 mass = 0.05
-com = [1.5, 0.0, 0.0]
-inertia = "isotropic"
+com = [1.5, 0.0, 0.0]        # L2 / 2, mid upper arm (spanned by the next row's a = L2)
+inertia = "isotropic"        # the shorthand's bar length is 2 |com|: change com with the length
 
 # Link 3: the elbow and the forearm, L3 = 3 m.
 [[link]]
 alpha = 0.0
-a = 3.0                      # L2
+a = 3.0                      # L2 (move link 2's com with it)
 d = 0.0
 offset = 0.0
 joint = "revolute"
 mass = 0.05
-com = [1.5, 0.0, 0.0]
+com = [1.5, 0.0, 0.0]        # L3 / 2, mid forearm (spanned by the tool's a = L3)
 inertia = "isotropic"
 
 # The tool point, fixed in the last link's frame. One of:

@@ -447,18 +447,18 @@ a = 0.0
 d = 0.0
 offset = 1.5707963267948966
 mass = 0.05
-com = [1.5, 0.0, 0.0]
-inertia = "isotropic"
+com = [1.5, 0.0, 0.0]     # L2 / 2: the middle of the upper arm, which the next row's a = L2 spans
+inertia = "isotropic"     # (the shorthand's bar length is 2 |com|: change com with the length)
 
 [[robot.link]]            # elbow
 alpha = 0.0
-a = 3.0
+a = 3.0                   # L2 (move link 2's com with it)
 d = 0.0
 mass = 0.05
-com = [1.5, 0.0, 0.0]
+com = [1.5, 0.0, 0.0]     # L3 / 2: the middle of the forearm, which the tool's a = L3 spans
 inertia = "isotropic"
 
-[robot.tool]              # the hand, L3 = 3 m along the forearm
+[robot.tool]              # the hand, L3 = 3 m along the forearm (move link 3's com with it)
 alpha = 0.0
 a = 3.0
 d = 0.0

@@ -276,6 +276,33 @@ class IKSolutions:
 
 
 # ---------------------------------------------------------------------------------------------
+def nearest_turn(robot, q, q_ref):
+    """``q`` with each revolute angle moved by whole turns (2 pi) to lie nearest ``q_ref``.
+
+    The same arm pose, reached the short way: IK answers are in (-pi, pi], so a motion planned
+    between two of them as they are can swing a joint the long way round (e.g. 3.10 to -2.14 rad
+    is -5.24 rad of travel where +1.04 rad does). A shift that would leave the joint's limits is
+    not made; prismatic joints are left as they are.
+
+    Parameters
+    ----------
+    robot : Robot
+    q, q_ref : array_like, shape (..., n)
+        Broadcast against each other.
+
+    Returns
+    -------
+    ndarray, shape (..., n)
+    """
+    q = joint_array(robot, q, "q")
+    q_ref = joint_array(robot, q_ref, "q_ref")
+    rev = np.asarray(robot.revolute)
+    lim = np.asarray(robot.joint_limits, dtype=float)
+    shifted = q + 2 * math.pi * np.round((q_ref - q) / (2 * math.pi))
+    inside = (shifted >= lim[:, 0] - 1e-12) & (shifted <= lim[:, 1] + 1e-12)
+    return np.where(rev & inside, shifted, np.broadcast_to(q, shifted.shape))
+
+
 def _parse_target(target):
     try:
         arr = np.asarray(target, dtype=float)

@@ -64,6 +64,13 @@ def build_motion(robot, m: Motion):
             else:
                 qf, bf = _ik_pick(robot, m.end, m.branch or b0, None if (m.branch or b0) else q0,
                                   f"{m.name}: end")
+            if m.start_q is None or m.end_q is None:  # an end from IK: reach it the short way
+                from ..kinematics import nearest_turn
+
+                if m.end_q is None:
+                    qf = nearest_turn(robot, qf, q0)
+                else:
+                    q0 = nearest_turn(robot, q0, qf)
             info.update(q0=q0, qf=qf, branch_start=b0, branch_end=bf, start=m.start, end=m.end)
             if m.profile == "cubic":
                 traj = tr.cubic(q0, qf, m.duration)
