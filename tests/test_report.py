@@ -218,6 +218,14 @@ formats = ["html", "json"]
     np.testing.assert_allclose(hand, a + np.outer(s, b - a), atol=1e-9)
     assert data["errata"] is None and not (out / "report.md").exists()
     assert "Where the original" not in (out / "report.html").read_text()
+    # The requirements' RMS torque is over both motions done one after the other (2 s in all), which
+    # lies between the two motions' own RMS values; the peak is the larger of the two peaks.
+    req, (m1, m2) = data["requirements"], data["motions"]
+    sq = sum(np.trapezoid(np.array(m["torque"]["total"]) ** 2, m["t"], axis=0) for m in (m1, m2))
+    np.testing.assert_allclose(req["rms_torque"], np.sqrt(sq / 2.0), rtol=1e-12)
+    lo, hi = np.minimum(m1["rms_tau"], m2["rms_tau"]), np.maximum(m1["rms_tau"], m2["rms_tau"])
+    assert np.all(lo <= np.array(req["rms_torque"]) + 1e-12) and np.all(np.array(req["rms_torque"]) <= hi + 1e-12)
+    np.testing.assert_allclose(req["peak_torque"], np.maximum(m1["peak_tau"], m2["peak_tau"]))
 
 
 BAD = [

@@ -417,7 +417,8 @@ def section_requirements(ctx: _Ctx, sec: Section):
              _f(req["peak_power"][i]), f"{req['unit_torque'][i]}, {req['unit_speed'][i]}"]
             for i in range(ctx.study.robot.dof)]
     sec.add(Text("What each joint's motor (through its gearbox) must deliver over all the study's motions. "
-                 "RMS torque sets the motor's continuous rating; peak torque and speed its peak ratings."),
+                 "Peaks are the largest over the motions; the RMS torque is over all of them done one after "
+                 "another, and sets the motor's continuous rating; peak torque and speed set its peak ratings."),
             Table(["joint", "peak |tau|", "RMS tau", "peak |q'|", "peak |power| (W)", "units"], rows,
                   caption="Requirements per joint"))
 

@@ -159,12 +159,19 @@ def motion_data(robot, m: Motion, dt: float) -> dict:
 
 
 def requirements(robot, motions: list[dict]) -> dict | None:
-    """What each joint's motor must deliver over all motions: peak and RMS torque, peak speed, peak
-    power (the largest over the motions; RMS of the hardest motion)."""
+    """What each joint's motor must deliver over all motions: peak torque, speed and power (the
+    largest over the motions) and the RMS torque of the motions done one after another (the time
+    average of tau^2 over the whole sequence, which sets a motor's continuous rating)."""
     if not motions or "torque" not in motions[0]:
         return None
     stack = lambda key: np.max(np.stack([m[key] for m in motions]), axis=0)  # noqa: E731
-    return {"peak_torque": stack("peak_tau"), "rms_torque": stack("rms_tau"), "peak_speed": stack("peak_qd"),
+    total_time = sum(float(m["t"][-1] - m["t"][0]) for m in motions)
+    if total_time > 0:
+        squares = sum(np.trapezoid(m["torque"]["total"] ** 2, m["t"], axis=0) for m in motions)
+        rms = np.sqrt(squares / total_time)
+    else:
+        rms = stack("rms_tau")
+    return {"peak_torque": stack("peak_tau"), "rms_torque": rms, "peak_speed": stack("peak_qd"),
             "peak_power": stack("peak_power"),
             "unit_torque": ["N m" if r else "N" for r in robot.revolute],
             "unit_speed": ["rad/s" if r else "m/s" for r in robot.revolute]}
