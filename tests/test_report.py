@@ -246,6 +246,7 @@ BAD = [
     ("dt = 5.0\n", "dt = 5 s is too coarse for the fk sweep"),
     ("[[motion]]\nkind = 'via'\npoints_q = [[0, 0, 0], [1, 1, 1]]\ndurations = [1, 2]\n",
      "durations must be 1 number > 0"),
+    ("[robot]\nname = 'mine'\n", "robot: no [[robot.link]] tables"),  # spelled as in a study file
 ]
 
 
@@ -266,6 +267,7 @@ def test_unreachable_motion_exits_1_without_output(capsys, tmp_path):
     code, out, err = run(capsys, "analyze", str(path), "-o", str(tmp_path / "out"))
     assert code == 1 and out == "" and err.count("\n") == 1
     assert "out of reach" in err and "end" in err
+    assert err.startswith(f"kinedyn: error: {path}: motion 1: ")  # where, as the other study errors say
     assert not (tmp_path / "out").exists()
 
 
@@ -396,3 +398,27 @@ def test_nearest_turn_respects_limits_and_prismatic_joints():
     np.testing.assert_allclose(out[0], [3.0 - 2 * np.pi, 3.0, 3.0])  # joint 2 would leave its limits
     np.testing.assert_allclose(out[1], [-3.0, 0.1, 7.0])  # already nearest; prismatic untouched
     np.testing.assert_allclose(kd.fk(robot, out), kd.fk(robot, q), atol=1e-12)  # the same poses
+
+
+def test_a_changed_study_says_what_it_leaves_out_and_describes_its_motions(capsys, tmp_path):
+    """Another arm: the IK still shows in the terminal, the errata section says why it is empty, and
+    each motion is described by its profile (cubic, spline...), as the study file names it."""
+    text = study_template().replace("a = 3.0                   # L2", "a = 2.0                   # L2", 1)
+    text += """
+[[motion]]
+name = "through"
+kind = "via"
+points_q = [[0.0, -0.5, 1.0], [0.5, -0.8, 1.2], [1.0, -0.5, 0.8]]
+durations = [0.5, 0.5]
+"""
+    path = tmp_path / "s.toml"
+    path.write_text(text)
+    code, out, err = run(capsys, "analyze", str(path), "-o", str(tmp_path / "out"), "--no-animation")
+    assert code == 0, err
+    assert "Inverse kinematics of the study's points" in out and "front-down" in out
+    md = (tmp_path / "out" / "report.md").read_text()
+    assert "there is nothing to compare" in md
+    assert "cubic in joint space" in md and "C2 cubic spline through 3 points in joint space" in md
+    assert "exact, from the polynomial pieces" in md
+    code, out, _ = run(capsys, "analyze", str(path), "-o", str(tmp_path / "out"), "--no-animation", "--force", "-q")
+    assert code == 0 and out == ""  # -q is --quiet

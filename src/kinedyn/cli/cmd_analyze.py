@@ -19,7 +19,7 @@ def add_parser(subparsers) -> None:
     p.add_argument("--force", action="store_true", help="replace an existing report folder")
     p.add_argument("--no-animation", action="store_true",
                    help="skip the GIF/MP4 animations (fast; stills are drawn instead)")
-    p.add_argument("--quiet", action="store_true", help="print nothing but errors")
+    p.add_argument("-q", "--quiet", action="store_true", help="print nothing but errors")
     p.add_argument("--json", action="store_true",
                    help="print the study's numbers as JSON (the report's data/results.json) instead of "
                         "the summary")
@@ -130,6 +130,14 @@ def render_summary(study, data, out) -> str:
             if on:
                 keep.append(line)
         lines += [""] + keep
+    elif data["ik"]:
+        lines += ["", "Inverse kinematics of the study's points (rad)"]
+        for table in data["ik"]:
+            p = ", ".join(f"{float(x):g}" for x in table["target"])
+            lines.append(f"  ({p}) m" + (f": {table['reason']}" if table["reason"] else ""))
+            rows = [[r["branch"], *(f"{x:.4f}" for x in r["q"]), "valid" if r["valid"] else "not valid"]
+                    for r in table["solutions"]]
+            lines += ["  " + line for line in _table(None, rows, left=(0, robot.dof + 1))]
     for j, m in enumerate(data["motions"], 1):
         lines += ["", f"Motion {j}: {m['name']} ({m['duration']:g} s)"]
         head = ["joint", "peak |q'|", "peak |q''|"] + (["peak |tau|", "RMS tau"] if "torque" in m else [])
@@ -169,8 +177,8 @@ def run(args) -> int:
         raise UsageError(f"{out} exists; use --force to replace it")
     try:
         data = compute_study(study)
-    except StudyError as exc:
-        print(f"kinedyn: error: {' '.join(str(exc).split())}", file=sys.stderr)
+    except StudyError as exc:  # computed, but cannot be done (e.g. a point out of reach): exit 1
+        print(f"kinedyn: error: {study.source}: {' '.join(str(exc).split())}", file=sys.stderr)
         return 1
     progress = None if args.quiet else _progress_bar()
     import signal

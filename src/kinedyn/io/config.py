@@ -110,7 +110,7 @@ def robot_from_toml(text: str, source: str = "<string>", default_name: str = "ro
     return robot_from_dict(data, source=source, default_name=default_name)
 
 
-def robot_from_dict(data: dict, source: str = "<dict>", default_name: str = "robot") -> Robot:
+def robot_from_dict(data: dict, source: str = "<dict>", default_name: str = "robot", link_table: str = "link") -> Robot:
     """Build a Robot from a parsed description (the dict ``tomllib`` returns for the schema).
 
     ``source`` prefixes every error message (the file name when called by :func:`load_robot`).
@@ -118,6 +118,7 @@ def robot_from_dict(data: dict, source: str = "<dict>", default_name: str = "rob
     the same prefix.
     """
     ctx = _Context(source)
+    ctx.link_table = link_table  # how the link tables are spelled in the file: [[link]] or [[robot.link]]
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         try:
@@ -133,6 +134,7 @@ class _Context:
     def __init__(self, source: str):
         self.source = source
         self.scale = None  # radians per angle unit, set once angle_unit is read
+        self.link_table = "link"
 
     def fail(self, where: str | None, message: str):
         raise ConfigError(f"{self.source}: {where}: {message}" if where else f"{self.source}: {message}")
@@ -233,11 +235,11 @@ def _robot(ctx, data, default_name) -> Robot:
     gravity = _vector(ctx, data, "gravity", None, 3) if "gravity" in data else list(_DEFAULT_GRAVITY)
     tables = data.get("link")
     if tables is None:
-        ctx.fail(None, "no [[link]] tables: describe at least one joint")
+        ctx.fail(None, f"no [[{ctx.link_table}]] tables: describe at least one joint")
     if isinstance(tables, dict):
-        ctx.fail(None, "link must be an array of tables: write [[link]] (double brackets), one per joint")
+        ctx.fail(None, f"link must be an array of tables: write [[{ctx.link_table}]] (double brackets), one per joint")
     if not isinstance(tables, list) or not tables:
-        ctx.fail(None, f"link must be [[link]] tables, one per joint, got {_show(tables)}")
+        ctx.fail(None, f"link must be [[{ctx.link_table}]] tables, one per joint, got {_show(tables)}")
     links = [_link(ctx, i, t) for i, t in enumerate(tables, 1)]
     tool = _frame(ctx, data["tool"], "tool") if "tool" in data else None
     base = _frame(ctx, data["base"], "base") if "base" in data else None

@@ -321,7 +321,7 @@ def _robot(ctx, value, folder) -> Robot:
             ctx.fail(None, f"robot: file {value!r} not found (looked for {p})")
         return load_robot(p)
     if isinstance(value, dict):
-        return robot_from_dict(value, source=f"{ctx.source}: robot", default_name="robot")
+        return robot_from_dict(value, source=f"{ctx.source}: robot", default_name="robot", link_table="robot.link")
     ctx.fail(None, f"robot must be a file name or a [robot] table, got {_show(value)}")
 
 

@@ -353,8 +353,10 @@ def section_trajectory(ctx: _Ctx, sec: Section):
         unit = ["rad/s, rad/s^2" if r else "m/s, m/s^2" for r in robot.revolute]
         rows = [[str(i + 1), _f(m["peak_qd"][i]), f"{m['peak_qd_t'][i]:.2f}", _f(m["peak_qdd"][i]),
                  f"{m['peak_qdd_t'][i]:.2f}", unit[i]] for i in range(robot.dof)]
+        exact = m["kind"] in ("joint", "via")
         sec.add(Table(["joint", "peak |q'|", "at t (s)", "peak |q''|", "at t (s)", "units"], rows,
-                      caption="Peak joint velocity and acceleration (over the samples)"))
+                      caption="Peak joint velocity and acceleration (" + (
+                          "exact, from the polynomial pieces)" if exact else "sampled, then refined)")))
         fig = plot_joints(m["t"], m["q"], m["qd"], m["qdd"], title=f"Motion {j}: joint angles, velocities and "
                           "accelerations")
         sec.add(_save(ctx, fig, f"motion{j}_joints", "q, q' and q'' against time (q' is the velocity, "
@@ -365,19 +367,30 @@ def section_trajectory(ctx: _Ctx, sec: Section):
                       interactive=_interactive_arm(ctx, f"motion{j}_path", m["q"], m["t"], f"Motion {j}: {m['name']}")))
 
 
+_PROFILE_NAMES = {"cubic": "cubic", "quintic": "quintic", "trapezoidal": "trapezoidal (LSPB)",
+                  "spline": "C2 cubic spline", "quintic-blend": "quintic blend"}
+
+
 def _describe(m) -> str:
+    profile = _PROFILE_NAMES.get(m.get("profile"), m.get("profile"))
     if m["kind"] == "joint":
         parts = []
         for end, b in (("start", "branch_start"), ("end", "branch_end")):
             if m.get(end) is not None:
                 parts.append(f"{end} hand {_vec(m[end], 3)} m (IK branch {m.get(b)})")
-        parts.append(f"{type(m['traj']).__name__.replace('Trajectory', '').lower() or 'joint'} profile")
+        parts.append(f"{profile} in joint space")
         return "; ".join(parts) + f", q0 = {_vec(m['q0'])}, qf = {_vec(m['qf'])} rad"
     if m["kind"] == "via":
-        return f"through {len(m['points_q'])} via points"
+        pts = m["points_q"]
+        how = f", hand points solved on IK branch {m['branch']}" if m.get("branch") else ""
+        return (f"{profile} through {len(pts)} points in joint space{how}: "
+                + ", ".join(_vec(p, 3) for p in pts) + " rad")
+    law = f"the distance along it a {profile} in time"
     if m["kind"] == "line":
-        return f"hand on a straight line from {_vec(m['start'], 3)} to {_vec(m['end'], 3)} m, branch {m['branch']}"
-    return f"hand on a circle, centre {_vec(m['center'], 3)} m, radius {m['radius']:g} m, branch {m['branch']}"
+        return (f"hand on a straight line from {_vec(m['start'], 3)} to {_vec(m['end'], 3)} m, {law}, "
+                f"IK branch {m['branch']}")
+    return (f"hand on a circle, centre {_vec(m['center'], 3)} m, radius {m['radius']:g} m, {law}, "
+            f"IK branch {m['branch']}")
 
 
 def section_dynamics(ctx: _Ctx, sec: Section):
@@ -435,6 +448,9 @@ def _poly(c) -> str:
 def section_errata(ctx: _Ctx, sec: Section):
     e = ctx.data["errata"]
     if e is None:
+        sec.add(Text("This section compares kinedyn with the original report's own study: its arm, L = (1, 3, "
+                     "3) m, its points and its motion. This study differs from it, so there is nothing to "
+                     "compare; run `kinedyn analyze` with no study file to see the comparison.", kind="note"))
         return
     sec.add(Text("The original report's numbers beside ours, recomputed here from the report's own formulas "
                  "or code (the row marked what-if shows the effect of one of its mistakes, with correct dynamics)."))
@@ -585,7 +601,7 @@ def build_report(study, out, *, animation: bool | None = None, force: bool = Fal
                    animation=study.animation if animation is None else animation, progress=progress)
         from ..viz import style
 
-        keys = [k for k in study.sections if not (k == "errata" and data["errata"] is None)]
+        keys = list(study.sections)
         with style.mpl_style():
             ctx.doc.sections = _build_sections(ctx, keys, parallel)
         if "json" in study.formats:

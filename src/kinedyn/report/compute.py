@@ -52,7 +52,7 @@ def build_motion(robot, m: Motion):
     from .. import trajectory as tr
     from ..trajectory.cartesian import PathError, cartesian_arc, cartesian_line
 
-    info: dict = {"name": m.name, "kind": m.kind}
+    info: dict = {"name": m.name, "kind": m.kind, "profile": m.method if m.kind == "via" else m.profile}
     try:
         if m.kind == "joint":
             if m.start_q is not None:
@@ -213,7 +213,12 @@ def compute_study(study: Study) -> dict:
                                                            - c.radius))),
                          "min_manipulability": float(np.min(manipulability(robot, qq)))})
         data["circle"] = runs
-    data["motions"] = [motion_data(robot, m, study.dt) for m in study.motions]
+    data["motions"] = []
+    for j, m in enumerate(study.motions, 1):
+        try:
+            data["motions"].append(motion_data(robot, m, study.dt))
+        except StudyError as exc:  # named as the study file counts its [[motion]] tables
+            raise StudyError(f"motion {j}: {exc}") from None
     data["requirements"] = requirements(robot, data["motions"])
     data["errata"] = errata(study, data) if study.is_report_study else None
     return data
