@@ -101,6 +101,12 @@ def test_results_json_matches_the_library(report):
     np.testing.assert_allclose(csv["tau2"], tau[:, 1], rtol=0, atol=0)
 
 
+def test_html_equation_uses_the_shorthand_and_a_math_font(report):
+    html = (report / "report.html").read_text()
+    assert "<msub><mi>s</mi><mi>23</mi></msub>" in html and "<mi>sin</mi>" not in html
+    assert '"DejaVu Math TeX Gyre"' in html  # a font with a MATH table: the brackets stretch
+
+
 def test_html_report_in_headless_chromium(report, tmp_path):
     exe = shutil.which("chromium") or shutil.which("chromium-browser")
     assert exe, "Debian's chromium is needed for this test (apt-get install chromium; .ci/run installs it)"

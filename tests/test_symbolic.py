@@ -71,3 +71,21 @@ def test_a_common_fraction_stays_inside_the_sum():
 def test_simplify_option_is_checked():
     with pytest.raises(ValueError, match="simplify must be"):
         symbolic_fk(kd.rrr(), simplify="fast")
+
+
+def test_short_form_names_sines_and_cosines_of_joint_sums():
+    from kinedyn.symbolic import short_form
+
+    T, (q1, q2, q3) = symbolic_fk(kd.rrr(), REPORT_NAMES)
+    S = short_form(T)
+    s1, c1, s2, c2, s23, c23 = (sp.Symbol(n, real=True) for n in ("s_1", "c_1", "s_2", "c_2", "s_23", "c_23"))
+    L1, L2, L3 = sp.symbols("L1 L2 L3", positive=True)
+    assert sp.expand(S[2, 3] - (L1 + L2 * c2 + L3 * c23)) == 0
+    assert sp.expand(S[0, 3] + c1 * (L2 * s2 + L3 * s23)) == 0
+    assert not S.has(sp.sin) and not S.has(sp.cos)
+    back = S.subs({s1: sp.sin(q1), c1: sp.cos(q1), s2: sp.sin(q2), c2: sp.cos(q2), s23: sp.sin(q2 + q3),
+                   c23: sp.cos(q2 + q3)})
+    assert sp.simplify(back - T) == sp.zeros(4, 4)
+    # other arguments are kept: sin(2 q1) and cos(q1 + pi/6) are not joint sums
+    e = sp.sin(2 * q1) + sp.cos(q1 + sp.pi / 6)
+    assert short_form(e) == e

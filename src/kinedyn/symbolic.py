@@ -127,3 +127,26 @@ def short_latex(expr) -> str:
         return f"{fn[0]}_{{{''.join(idx)}}}"
 
     return re.sub(r"\\(sin|cos)\{\\left\(([^()]*?)\s*\\right\)\}", repl, text)
+
+
+def short_form(expr):
+    """``expr`` with the sines and cosines of joint angles (and of their sums) as symbols s1, c23, ...
+
+    The textbook shorthand of :func:`short_latex`, as a sympy expression (for printers other than
+    LaTeX, such as MathML): ``sin(q1) -> s_1``, ``cos(q2 + q3) -> c_23``. Other functions are kept.
+    """
+    import sympy as sp
+
+    def short(fn, arg):
+        terms = sp.Add.make_args(arg)
+        names = [t.name for t in terms if isinstance(t, sp.Symbol)]
+        if len(names) != len(terms) or not all(re.fullmatch(r"q\d+", n) for n in names):
+            return None
+        return sp.Symbol(f"{fn}_{''.join(n[1:] for n in names)}", real=True)
+
+    subs = {}
+    for f in expr.atoms(sp.sin, sp.cos):
+        sym = short("s" if isinstance(f, sp.sin) else "c", f.args[0])
+        if sym is not None:
+            subs[f] = sym
+    return expr.xreplace(subs)

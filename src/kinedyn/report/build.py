@@ -229,7 +229,9 @@ def _mathml(T, sp) -> str:
     try:
         from sympy.printing.mathml import mathml
 
-        body = mathml(T, printer="presentation")
+        from ..symbolic import short_form
+
+        body = mathml(short_form(T), printer="presentation")  # c1, s23 as in the text and the LaTeX
         return f'<math display="block">{body}</math>'
     except Exception:  # pragma: no cover - printer variations across sympy versions
         return ""

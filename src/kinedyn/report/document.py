@@ -158,6 +158,8 @@ figcaption a { color: var(--accent); }
 .note { background: var(--note); border-left: 4px solid #e0a800; padding: 8px 14px; border-radius: 4px; }
 pre { background: #f0f2f5; padding: 10px 14px; border-radius: 4px; overflow-x: auto; font-size: 14px; }
 .eq { overflow-x: auto; padding: 6px 0; font-size: 17px; }
+/* a font with an OpenType MATH table, so that matrix brackets stretch over their rows */
+math { font-family: "STIX Two Math", "Cambria Math", "Latin Modern Math", "DejaVu Math TeX Gyre", math; }
 code { background: #f0f2f5; padding: 1px 4px; border-radius: 3px; }
 """
 
