@@ -225,7 +225,7 @@ def test_plot_torques_one_panel_per_joint_with_the_split():
         np.testing.assert_allclose(lines["total"].get_ydata(), c["total"][:, i])
         np.testing.assert_allclose(lines["gravity g(q)"].get_ydata(), c["gravity"][:, i])
     legend = [t.get_text() for t in fig.legends[0].get_texts()]
-    assert legend[0] == "total" and "friction" in legend
+    assert legend[0] == "total (joint colour)" and "friction" in legend
     # Zero friction is left out; six joints go in two columns.
     t6 = np.linspace(0, 2, 21)
     fig6 = plot_torques(t6, _components(t6, 6, friction=False))

@@ -268,8 +268,9 @@ def section_ik(ctx: _Ctx, sec: Section):
             fig = plot_arm(robot, np.array([r["q"] for r in valid]), frames=False,
                            title=f"Every IK solution for {_vec(p, 2)} m")
             _label_shapes(fig.axes[0], robot, valid, groups, p)
+            solid = next(" = ".join(g) for g in groups if valid[-1]["branch"] in g)
             sec.add(_save(ctx, fig, f"ik_point{j}", f"The {len(valid)} IK solutions for {_vec(p, 3)} m "
-                          f"(the last one solid).{note}"))
+                          f"(the last, {solid}, drawn solid; the target ringed in red).{note}"))
     runs = ctx.data["circle"]
     if runs:
         c = ctx.study.circle
@@ -316,7 +317,9 @@ def _label_shapes(ax, robot, solutions, groups, target) -> None:
         elbow = frames[min(3, robot.dof), :3, 3]
         ax.text(*elbow, " " + " = ".join(names), fontsize=9, color="#333333", zorder=10,
                 bbox={"facecolor": "white", "alpha": 0.75, "edgecolor": "none", "pad": 1.5})
-    ax.scatter(*np.asarray(target, dtype=float), marker="*", s=160, color="#C62828", zorder=11, label="target")
+    # a ring around the tool point, which every solution puts on the target: both stay visible
+    ax.scatter(*np.asarray(target, dtype=float), marker="o", s=420, facecolors="none", edgecolors="#C62828",
+               linewidths=2.2, zorder=11, label="target")
     ax.legend(loc="upper left", fontsize=9)
 
 

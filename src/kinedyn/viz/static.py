@@ -492,6 +492,8 @@ def plot_torques(t, components, fig=None, labels=None, unit="N m", title=None):
         for key in ("total", "inertial", "coriolis", "gravity", "friction", "external"):
             if key in parts:
                 lab, ls, colour, lw, _ = style.COMPONENTS[key]
+                if key == "total":  # drawn in each joint's colour, so the legend says so
+                    lab = "total (joint colour)"
                 handles.append(Line2D([], [], ls=ls, lw=lw, color=colour or "#444444", label=lab))
         # one row while it fits the figure's width, else two
         cols = len(handles) if len(handles) <= 4 or ncols > 1 else math.ceil(len(handles) / 2)
