@@ -139,7 +139,7 @@ def _text(robot, traj, t, q0, qf, parts, ends, args) -> str:
         lines.append(f"  hand from {_v(ends['start']['position'])} to {_v(ends['end']['position'])} m, "
                      f"IK branch {ends['start']['branch']}"
                      + (" (the report's: q3 > 0, theta1 = atan2(y, x))" if args.branch is None else ""))
-    lines.append(f"  q0 = {_v(q0)}, qf = {_v(qf)}")
+    lines.append(f"  q0 = {_v(q0, 'f')}, qf = {_v(qf, 'f')} rad")
     lines.append("")
     fric = bool(np.any(parts["friction"]))
     keys = ["inertial", "coriolis", "gravity"] + (["friction"] if fric else []) + ["total"]
@@ -167,5 +167,6 @@ def _text(robot, traj, t, q0, qf, parts, ends, args) -> str:
     return "\n".join(lines)
 
 
-def _v(x) -> str:
-    return "(" + ", ".join(f"{float(v):.4g}" for v in x) + ")"
+def _v(x, style="g") -> str:
+    """``(1.3, 2.5)`` for positions (4 significant digits), or 4 decimals for angles (``style="f"``)."""
+    return "(" + ", ".join(f"{float(v):.4{style}}" for v in x) + ")"
