@@ -98,7 +98,42 @@ def main() -> str:
                              len(tg) / t, None))
             except ImportError:
                 pass
-    return table("Kinematics, report's RRR arm", rows, reference="Pinocchio (loop)")
+    return table("Kinematics, report's RRR arm", rows, reference="Pinocchio (loop)") + "\n\n" + puma_poses()
+
+
+def puma_poses() -> str:
+    """Tool-pose IK of the PUMA 560 (spherical wrist): kinedyn's closed form (all eight solutions) next
+    to the Robotics Toolbox's closed form ``ikine_a`` (one configuration per call, in a loop)."""
+    robot = kd.puma560()
+    q = np.random.default_rng(2).uniform(-np.pi, np.pi, (100_000, 6))
+    poses = kd.fk(robot, q)
+    kd.ik(robot, poses[:10])
+    case_b, case_1 = "pose ik, PUMA 560, batch of 100k", "pose ik, PUMA 560, one pose"
+    rows = []
+    t = best_time(lambda: kd.ik(robot, poses), repeat=3)
+    rows.append((case_b, "kinedyn closed form (8 solutions)", len(poses) / t, None))
+    single = min(timeit.repeat(lambda: kd.ik(robot, poses[0]), number=200, repeat=5)) / 200
+    rows.append((case_1, "kinedyn closed form (8 solutions)", 1 / single, None))
+    t = best_time(lambda: kd.ik(robot, poses[:200], method="numeric"), repeat=1)
+    rows.append((case_b, "kinedyn numeric (multi-start)", 200 / t, None))
+    try:
+        import roboticstoolbox as rtb
+        from spatialmath import SE3
+
+        puma = rtb.models.DH.Puma560()
+        tg = [SE3(T, check=False) for T in poses[:2000]]
+        sol = puma.ikine_a(tg[0])
+        assert np.allclose(puma.fkine(sol.q).A, poses[0], atol=1e-9)
+        t = best_time(lambda: [puma.ikine_a(T) for T in tg], repeat=1)
+        rows.append((case_b, "Robotics Toolbox ikine_a (loop)", len(tg) / t, None))
+        single = min(timeit.repeat(lambda: puma.ikine_a(tg[0]), number=200, repeat=5)) / 200
+        rows.append((case_1, "Robotics Toolbox ikine_a (loop)", 1 / single, None))
+        ref = "Robotics Toolbox ikine_a (loop)"
+    except ImportError:
+        print("roboticstoolbox not installed: its rows are left out", file=sys.stderr)
+        ref = "kinedyn closed form (8 solutions)"
+    return table("Tool poses, PUMA 560 (poses per second; RTB ikine_a returns one of the eight)", rows,
+                 reference=ref)
 
 
 if __name__ == "__main__":

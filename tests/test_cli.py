@@ -378,3 +378,26 @@ def test_console_script_is_installed():
     assert proc.returncode == 0 and proc.stderr == ""
     for command in ("analyze", "robot", "fk", "ik", "init"):
         assert command in proc.stdout
+
+
+def test_ik_of_a_whole_pose_for_the_puma(capsys, tmp_path):
+    robot = kd.puma560()
+    p = save_robot(robot, tmp_path / "puma.toml")
+    q = np.array([0.3, 0.5, 0.2, 0.5, 0.7, -0.4])  # inside the PUMA's limits
+    T = kd.fk(robot, q)
+    from kinedyn.transforms import matrix_to_rpy
+
+    args = ["ik", *(repr(float(v)) for v in T[:3, 3]), "--rpy", *(repr(float(v)) for v in matrix_to_rpy(T[:3, :3]))]
+    data = cli_json(capsys, *args, "--robot", p)
+    assert data["method"] == "analytic" and len(data["solutions"]) == 8
+    qs = np.array([s["q"] for s in data["solutions"]])
+    F = kd.fk(robot, qs)  # every row checked here too, position and orientation
+    np.testing.assert_allclose(F[:, :3, 3], np.broadcast_to(T[:3, 3], (8, 3)), atol=1e-9)
+    np.testing.assert_allclose(F[:, :3, :3], np.broadcast_to(T[:3, :3], (8, 3, 3)), atol=1e-9)
+    assert all(s["orientation_residual"] < 1e-9 for s in data["solutions"])
+    assert min(np.abs(qs - q).max(axis=1)) < 1e-9  # the pose's own joint vector is one of them
+    assert any(s["valid"] for s in data["solutions"]) and not all(s["valid"] for s in data["solutions"])  # limits
+    code, out, err = cli(capsys, *args, "--robot", p)
+    assert code == 0 and "tool pose at" in out and "front-up-noflip" in out and "orientation (rad)" in out
+    code, out, err = cli(capsys, "ik", "1.3", "1.3", "1.3", "--rpy", "0", "0", "0")
+    assert_one_line_error(code, out, err, "--rpy asks for a whole tool pose", "3-joint arm")

@@ -83,7 +83,7 @@ def test_pose_targets_on_the_puma560():
 def test_puma560_single_call_with_q0_finds_the_nearby_solution_first():
     robot = kd.puma560()
     q = np.array([0.3, 0.5, -0.4, 0.2, 0.6, -0.1])
-    sol = kd.ik(robot, kd.fk(robot, q), q0=q + 0.05)
+    sol = kd.ik(robot, kd.fk(robot, q), q0=q + 0.05, method="numeric")  # (auto: the closed form)
     assert sol.valid[0]
     np.testing.assert_allclose(wrapped(sol.q[0] - q), 0, atol=1e-8)
     near, ok = sol.nearest(q)
@@ -135,7 +135,7 @@ def test_unreachable_targets_are_reported_never_a_false_success():
     robot = kd.puma560()
     T = kd.fk(robot, np.zeros(6))
     T[:3, 3] = [3.0, 0.0, 0.5]                          # beyond the arm's reach
-    sol = kd.ik(robot, T)
+    sol = kd.ik(robot, T, method="numeric")
     assert not sol.reachable and not sol.valid.any()
     assert "no solution found" in sol.reason and "best position residual" in sol.reason
     assert np.all(np.isfinite(sol.q)) and np.all(sol.error > 1.0)
@@ -188,7 +188,7 @@ def test_numeric_options_are_validated():
                       ({"seed": "x"}, "seed must be an integer"),
                       ({"branch": "front-up"}, "branch labels exist only")):
         with pytest.raises(ValueError, match=match):
-            kd.ik(robot, T, **kw)
+            kd.ik(robot, T, **{"method": "numeric"} | kw)
     with pytest.raises(ValueError, match="rigid transform"):
         kd.ik(robot, T * 2)
 

@@ -10,14 +10,19 @@ from ._common import UsageError, add_robot_option, allow_negative_numbers, dumps
 
 def add_parser(subparsers) -> None:
     p = subparsers.add_parser(
-        "ik", help="inverse kinematics: every joint solution reaching a point",
-        description="Inverse kinematics for a tool position: every solution, labelled by branch, "
-                    "each checked by forward kinematics (the residual is the distance from the "
-                    "target, m). Exit code 1 when the point cannot be reached.")
+        "ik", help="inverse kinematics: every joint solution reaching a point (or a pose, with --rpy)",
+        description="Inverse kinematics for a tool position (or, with --rpy, a full tool pose for a "
+                    "6-joint arm): every solution, labelled by branch, each checked by forward "
+                    "kinematics (the residual is the distance from the target, m, and for a pose the "
+                    "angle to its orientation, rad). Exit code 1 when the target cannot be reached.")
     for axis in "xyz":
         p.add_argument(axis, metavar=axis.upper(), type=float,
                        help=f"{axis} of the target position of the tool point, m (world frame)")
     add_robot_option(p)
+    p.add_argument("--rpy", nargs=3, type=float, metavar=("ROLL", "PITCH", "YAW"),
+                   help="also the tool orientation, rad (URDF order: R = Rz(yaw) Ry(pitch) Rx(roll)): "
+                   "solve for the whole pose (closed form for an arm with a spherical wrist, e.g. the "
+                   "PUMA 560: eight solutions)")
     p.add_argument("--branch", metavar="LABEL", help="print only this branch, e.g. front-up")
     p.add_argument("--deg", action="store_true", help="print revolute joint angles in degrees")
     p.add_argument("--json", action="store_true", help="print JSON (always SI: m, rad)")
@@ -41,6 +46,18 @@ def run(args) -> int:
     target = np.array([args.x, args.y, args.z], dtype=float)
     if not np.all(np.isfinite(target)):
         raise UsageError(f"X Y Z must be finite numbers, got {args.x} {args.y} {args.z}")
+    position = target
+    if args.rpy is not None:
+        if not all(math.isfinite(v) for v in args.rpy):
+            raise UsageError(f"--rpy must be 3 finite angles (rad), got {args.rpy}")
+        if robot.dof < 6:
+            raise UsageError(f"--rpy asks for a whole tool pose; this {robot.dof}-joint arm can place its tool "
+                             "point but not also choose its orientation (drop --rpy)")
+        from ..transforms import rpy_to_matrix
+
+        target = np.eye(4)
+        target[:3, :3] = rpy_to_matrix(args.rpy)
+        target[:3, 3] = position
     table = ik_table(robot, target)
     rows = table["solutions"]
     if args.branch is not None:
@@ -53,12 +70,16 @@ def run(args) -> int:
         rows = [r for r in rows if r["branch"] == args.branch]
         table = dict(table, solutions=rows)
     ok = table["reachable"] and any(r["valid"] for r in rows)
-    where = "(" + ", ".join(f"{v:g}" for v in target) + ") m"
+    where = "(" + ", ".join(f"{v:g}" for v in position) + ") m"
+    what = "tool point"
+    if args.rpy is not None:
+        what = "tool pose"
+        where += ", rpy (" + ", ".join(f"{v:g}" for v in args.rpy) + ") rad"
     failure = None  # computed but impossible: one line on stderr, exit 1
     if not table["reachable"]:
-        failure = f"{robot.name}: tool point at {where} is unreachable: {table['reason']}"
+        failure = f"{robot.name}: {what} at {where} is unreachable: {table['reason']}"
     elif not ok:
-        failure = f"{robot.name}: tool point at {where}: no solution" + (
+        failure = f"{robot.name}: {what} at {where}: no solution" + (
             " within the joint limits" if any(not r["within_limits"] for r in rows) else "")
 
     if args.json:
@@ -71,7 +92,7 @@ def run(args) -> int:
         print(f"kinedyn: error: {failure}", file=sys.stderr)
         return 1
     n_valid = sum(r["valid"] for r in rows)
-    head = f"{robot.name}: tool point at {where}: {n_valid} valid solution{'s' * (n_valid != 1)}"
+    head = f"{robot.name}: {what} at {where}: {n_valid} valid solution{'s' * (n_valid != 1)}"
     if table["method"]:
         head += f" ({table['method']})"
     lines = [head]
@@ -79,7 +100,8 @@ def run(args) -> int:
         lines.append(f"  {table['reason']}")
     unit = "deg" if args.deg else "rad"
     head_cells = ["branch"] + [f"q{i} ({unit if lk.is_revolute else 'm'})"
-                               for i, lk in enumerate(robot.links, 1)] + ["valid", "FK residual (m)"]
+                               for i, lk in enumerate(robot.links, 1)] + ["valid", "FK residual (m)"] + (
+        ["orientation (rad)"] if args.rpy is not None else [])
     body = []
     for r in rows:
         q = np.asarray(r["q"], dtype=float)
@@ -89,9 +111,11 @@ def run(args) -> int:
         res = "-" if r["residual"] is None else f"{r['residual']:.2e}"
         valid = "yes" if r["valid"] else ("no" if r["within_limits"] else "no (limits)")
         body.append([r["branch"], *cells, valid, res])
+        if args.rpy is not None:
+            body[-1].append("-" if r["orientation_residual"] is None else f"{r['orientation_residual']:.2e}")
     widths = [max(len(c[k]) for c in (head_cells, *body)) for k in range(len(head_cells))]
     for cells in (head_cells, *body):
-        lines.append("  " + "  ".join(c.ljust(w) if k in (0, len(cells) - 1) else c.rjust(w)
+        lines.append("  " + "  ".join(c.ljust(w) if k in (0, robot.dof + 1) else c.rjust(w)
                                       for k, (c, w) in enumerate(zip(cells, widths, strict=True))).rstrip())
     if not table["reason"]:  # the solver's reason already describes these cases
         if table["boundary"]:

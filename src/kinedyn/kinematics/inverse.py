@@ -58,6 +58,13 @@ class IKSolutions:
           (elbow axis to tool point).
 
         Where two branches coincide (a flagged case) the labels follow the construction.
+
+        Closed form for a tool pose (an arm of the family with a spherical wrist, such as the PUMA
+        560): eight slots, each arm branch followed by ``-noflip`` and ``-flip``, e.g.
+        ``"front-up-noflip"``. The arm branch is that of the wrist centre; the two wrist solutions
+        differ in q5, ``noflip`` being the one with ``q5 - phi`` in [0, pi], where phi is the q5
+        midway between them (0 for the PUMA, so its noflip has q5 >= 0); flip turns q4 and q6 the
+        other way. At a wrist singularity (axes 4 and 6 in line) the pair coincide.
     reachable : ndarray of bool, shape (...,)
         Closed form: the target lies in the workspace (to within 1e-10 of the arm's size).
         Numeric: at least one solution was found (False means "not found", see ``reason``).
@@ -341,16 +348,19 @@ def ik(robot, target, *, method: str = "auto", q0=None, branch=None, tol: float 
     robot : Robot
     target : array_like, shape (..., 3) or (..., 4, 4)
         Tool point position in the world frame (through the robot's base transform), m, or a full
-        tool pose ``T_world_tool`` (numeric solver; meant for 6-joint arms).
+        tool pose ``T_world_tool``: in closed form for a waist-shoulder-elbow arm with a spherical
+        wrist (axes 4, 5, 6 meeting in a point, e.g. the PUMA 560; eight solutions), numerically
+        for other arms (meant for 6-joint arms).
     method : {"auto", "analytic", "numeric"}
         "auto" uses the closed form when the arm is of the waist-shoulder-elbow family (3 revolute
         joints, axis 1 perpendicular to and meeting axis 2, axis 2 parallel to axis 3; any
         lengths, shoulder offset, tool point off axis 3, joint offsets, base; either DH
-        convention) and the target is a position; otherwise the numeric solver. "analytic" on
+        convention) and the target is a position, or the arm is such an arm followed by a
+        spherical wrist and the target is a pose; otherwise the numeric solver. "analytic" on
         another arm raises a ValueError that says which condition fails.
     q0 : array_like, shape (..., n), optional
         Closed form: the value given to a free joint (q1 on the waist axis, q2 at the shoulder
-        point; 0 without q0). Numeric: the first start.
+        point, q4 at a wrist singularity; 0 without q0). Numeric: the first start.
     branch : str or sequence of str, optional
         Closed form only: keep just these branches (in this order).
     tol : float, optional
@@ -367,13 +377,15 @@ def ik(robot, target, *, method: str = "auto", q0=None, branch=None, tol: float 
     Returns
     -------
     IKSolutions
-        ``q`` of shape (..., k, n); k = 4 for the closed form (or ``len(branch)``); for the numeric
-        solver k is the largest number of distinct solutions found for any target (at least 1).
+        ``q`` of shape (..., k, n); k = 4 for the closed form of a position, 8 for a pose (or
+        ``len(branch)``); for the numeric solver k is the largest number of distinct solutions
+        found for any target (at least 1).
 
     Raises
     ------
     ValueError
-        Bad target, q0 or option; ``method="analytic"`` on an arm outside the family or for a pose.
+        Bad target, q0 or option; ``method="analytic"`` on an arm outside the family (for a pose:
+        without a spherical wrist).
     """
     if method not in METHODS:
         raise ValueError(f"method must be one of {METHODS}, got {method!r}")
@@ -388,10 +400,18 @@ def ik(robot, target, *, method: str = "auto", q0=None, branch=None, tol: float 
             raise ValueError(f"q0 must have shape (..., {n}) broadcasting against the targets' batch "
                              f"shape {batch}, got shape {q0.shape}") from None
     geom = None
+    if pose and method in ("auto", "analytic"):
+        from .inverse_wrist import wrist_geometry
+
+        try:
+            wgeom = wrist_geometry(robot)
+        except NotInFamilyError:
+            if method == "analytic":
+                raise
+            wgeom = None
+        if wgeom is not None:
+            return _ik_wrist(robot, wgeom, arr, batch, q0, branch)
     if method == "analytic":
-        if pose:
-            raise ValueError("the closed form solves position targets (..., 3); got a pose of shape "
-                             f"{arr.shape}: use method='numeric'")
         geom = family_geometry(robot)
     elif method == "auto" and not pose:
         try:
@@ -453,6 +473,44 @@ def _ik_analytic(robot, geom: FamilyGeometry, p, batch, q0, branch):
         branches=labels, reachable=reach.reshape(batch), boundary=d["boundary"].reshape(batch),
         waist_axis=d["waist_axis"].reshape(batch), method="analytic", target=p, robot=robot,
         info=info)
+
+
+_VALID8 = _const(True, shape=(8,))
+
+
+def _ik_wrist(robot, wgeom, T, batch, q0, branch):
+    from . import inverse_wrist as _wr
+
+    if batch == () and branch is None and q0 is None:
+        one = _wr.solve_one(wgeom, T)
+        if one is not None:
+            info = dict(kind="analytic", geom=wgeom.arm_geom, diag=_ONE_PLAIN, q1_free=0.0, q2_free=0.0)
+            return IKSolutions(q=np.array(one), valid=_VALID8, branches=_wr.WRIST_BRANCHES, reachable=_TRUE,
+                               boundary=_FALSE, waist_axis=_FALSE, method="analytic", target=T,
+                               robot=robot, info=info)
+    N = int(math.prod(batch))
+    q0b = None if q0 is None else np.broadcast_to(q0, batch + (6,)).reshape(N, 6)
+    q, arm, wrist_ok, singular = _wr.solve(wgeom, T.reshape(N, 4, 4), q0b)
+    labels = _wr.WRIST_BRANCHES
+    reach_arm = np.asarray(arm.reachable).reshape(N)
+    valid = reach_arm[:, None] & wrist_ok
+    if branch is not None:
+        want = (branch,) if isinstance(branch, str) else tuple(branch)
+        bad = [b for b in want if b not in labels]
+        if bad or not want:
+            raise ValueError(f"branch must be one of {labels} (or a sequence of them), got {branch!r}")
+        sel = [labels.index(b) for b in want]
+        q, valid, wrist_ok, singular = q[:, sel], valid[:, sel], wrist_ok[:, sel], singular[:, sel]
+        labels = want
+    k = len(labels)
+    info = dict(arm._info)
+    info["wrist"] = {"ok": wrist_ok, "singular": singular,
+                     "q4_free": 0.0 if q0b is None else q0b[:, 3]}
+    return IKSolutions(
+        q=q.reshape(batch + (k, 6)), valid=valid.reshape(batch + (k,)), branches=labels,
+        reachable=(reach_arm & np.any(wrist_ok, axis=-1)).reshape(batch),
+        boundary=np.asarray(arm.boundary).reshape(batch), waist_axis=np.asarray(arm.waist_axis).reshape(batch),
+        method="analytic", target=T, robot=robot, info=info)
 
 
 def _positive(value, name, kind=float):
@@ -527,6 +585,8 @@ def _reasons(sol: IKSolutions) -> np.ndarray:
     batch = sol.batch_shape
     if info["kind"] == "analytic":
         out = _analytic_reasons(info, int(math.prod(batch)))
+        if "wrist" in info:
+            out = _join([out, _wrist_reasons(info["wrist"], int(math.prod(batch)))], out.shape)
     else:
         out = _numeric_reasons(info, int(math.prod(batch)))
     if "limits_dropped" in info:
@@ -571,6 +631,20 @@ def _analytic_reasons(info, N) -> np.ndarray:
     parts.append(np.where(ok & f["shoulder_free"], np.char.add(
         "at the shoulder point: q2 is free, set to ", _fmt(q2)), ""))
     out[flagged] = _join(parts, (M,))
+    return out
+
+
+def _wrist_reasons(w, N) -> np.ndarray:
+    out = np.full(N, "", dtype=object)
+    sing = np.any(w["singular"], axis=-1)
+    cannot = ~np.any(w["ok"], axis=-1)
+    if sing.any():
+        q4 = np.broadcast_to(w["q4_free"], (N,))
+        out = np.where(sing, np.char.add(np.char.add(
+            "wrist singular: axes 4 and 6 in line, only q4 + q6 is fixed; q4 set to ", _fmt(q4)),
+            " (flip and noflip coincide)"), out)
+    if cannot.any():
+        out = np.where(cannot, "the wrist cannot turn to this orientation", out)
     return out
 
 

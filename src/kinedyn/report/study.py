@@ -80,7 +80,8 @@ def ik_table(robot, target) -> dict:
     Returns a dict with ``target``, ``reachable``, ``reason``, ``method``, ``boundary``,
     ``waist_axis`` and ``solutions``: a list of dicts ``branch``, ``q`` (n,), ``valid``,
     ``within_limits`` and ``residual`` (m, the distance from FK of ``q`` to the target; None when
-    ``q`` is not finite).
+    ``q`` is not finite). For a pose target (4, 4) each row also has ``orientation_residual``
+    (rad, the angle between the tool frame at ``q`` and the target's).
     """
     from ..kinematics import fk, ik
 
@@ -95,11 +96,19 @@ def ik_table(robot, target) -> dict:
     q = np.asarray(sol.q, dtype=float)
     valid = np.asarray(sol.valid, dtype=bool)
     finite = np.all(np.isfinite(q), axis=-1)
+    pose = target.shape == (4, 4)
     residual = np.full(len(q), np.nan)
+    turn = np.full(len(q), np.nan)
     if finite.any():
-        residual[finite] = np.linalg.norm(fk(robot, q[finite])[..., :3, 3] - target, axis=-1)
+        F = fk(robot, q[finite])
+        residual[finite] = np.linalg.norm(F[..., :3, 3] - (target[:3, 3] if pose else target), axis=-1)
+        if pose:  # the angle of R_target^T R: acos((trace - 1) / 2), by atan2 for accuracy near 0
+            E = np.swapaxes(F[..., :3, :3], -1, -2) @ target[:3, :3]
+            skew = np.stack([E[..., 2, 1] - E[..., 1, 2], E[..., 0, 2] - E[..., 2, 0], E[..., 1, 0] - E[..., 0, 1]], -1)
+            turn[finite] = np.arctan2(0.5 * np.linalg.norm(skew, axis=-1), 0.5 * (np.trace(E, axis1=-2, axis2=-1) - 1))
     rows = [{"branch": str(label), "q": q[k], "valid": bool(valid[k]), "within_limits": bool(inside[k]),
              "residual": float(residual[k]) if finite[k] else None}
+            | ({"orientation_residual": float(turn[k]) if finite[k] else None} if pose else {})
             for k, label in enumerate(sol.branches)]
     return {"target": target, "reachable": bool(np.all(sol.reachable)), "reason": str(sol.reason),
             "method": str(getattr(sol, "method", "")),
