@@ -146,3 +146,22 @@ def test_tool_wrench_matches_pinocchio_external_force(rng):
     fext[-1] = f_joint
     expected = pin.rnea(model, data, q, qd, qdd, fext)
     np.testing.assert_allclose(tau, expected, rtol=0, atol=1e-10 * (1 + np.abs(expected).max()))
+
+
+def test_puma_pose_ik_solutions_by_pinocchio_forward_kinematics(rng):
+    """Each of the eight closed-form solutions, put through Pinocchio's forward kinematics (a model built
+    from the DH table here, not through kinedyn's FK), lands on the target pose."""
+    robot = kinedyn.puma560()
+    model = pin_from_dh(robot)
+    data = model.createData()
+    T_last_tool = np.array(robot.T_tool) if robot.convention == "mdh" else \
+        dh_matrix(robot.links[-1].alpha, robot.links[-1].a, 0.0, 0.0, "dh") @ np.array(robot.T_tool)
+    for q in rng.uniform(-2.5, 2.5, (5, 6)):
+        pin.forwardKinematics(model, data, pin_q(model, q))
+        target = data.oMi[model.njoints - 1].homogeneous @ T_last_tool
+        sol = kinedyn.ik(robot, target)
+        assert sol.method == "analytic" and sol.valid.sum() == 8
+        for qs in sol.q:
+            pin.forwardKinematics(model, data, pin_q(model, qs))
+            got = data.oMi[model.njoints - 1].homogeneous @ T_last_tool
+            np.testing.assert_allclose(got, target, atol=1e-9)
