@@ -428,3 +428,14 @@ durations = [0.5, 0.5]
     assert "exact, from the polynomial pieces" in md
     code, out, _ = run(capsys, "analyze", str(path), "-o", str(tmp_path / "out"), "--no-animation", "--force", "-q")
     assert code == 0 and out == ""  # -q is --quiet
+
+
+def test_interactive_views_step_their_slider_in_round_times(report):
+    from kinedyn.report.build import _slider_frames
+
+    for T, dt, step in ((1.0, 0.01, 0.05), (4.0, 0.01, 0.1), (2.0, 0.01, 0.05), (3.0, 0.01, 0.1)):
+        t = np.linspace(0.0, T, round(T / dt) + 1)
+        assert T / (_slider_frames(t) - 1) == pytest.approx(step)
+    assert _slider_frames(np.linspace(0, 1, 98)) == 31  # 97 steps: no whole division, as before
+    html = (report / "report.html").read_text()
+    assert '"label":"0.05"' in html.replace(" ", "") and '"label":"0.03"' not in html.replace(" ", "")

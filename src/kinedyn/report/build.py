@@ -141,8 +141,23 @@ def _interactive_arm(ctx: _Ctx, name: str, q, t, title, hand_path=None) -> str:
     from ..viz import arm_figure_dict, html_fragment
 
     ctx.plotly_used = True
-    fig = arm_figure_dict(ctx.study.robot, q, t=t, hand_path=hand_path, title=title, frames=31)
+    fig = arm_figure_dict(ctx.study.robot, q, t=t, hand_path=hand_path, title=title, frames=_slider_frames(t))
     return html_fragment(fig, div_id=f"plot-{name}")  # a fixed id: the same study gives the same page
+
+
+def _slider_frames(t) -> int:
+    """How many animation frames the interactive view gets: 21 to 41, on samples a round step apart
+    where the time grid allows (t = 0, 0.05, 0.10, ... s on the slider, not 0.07, 0.13, ...)."""
+    steps = len(t) - 1
+    fits = [d for d in range(20, 41) if steps % d == 0]
+    if not fits:
+        return 31
+    for d in sorted(fits, reverse=True):
+        step = float(t[-1] - t[0]) / d
+        mantissa = step / 10 ** math.floor(math.log10(step)) if step > 0 else 0.0
+        if any(abs(mantissa - m) < 1e-9 for m in (1.0, 2.0, 2.5, 5.0)):
+            return d + 1
+    return fits[-1] + 1
 
 
 # --- sections ------------------------------------------------------------------------------------
