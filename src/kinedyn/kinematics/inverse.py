@@ -439,6 +439,14 @@ _ONE_PLAIN.update(reachable=_const(True, shape=(1,)), distance=_const(0.0, float
 _TRUE, _FALSE, _VALID4 = _const(True), _const(False), _const(True, shape=(4,))
 
 
+def _select(labels, branch):
+    """The labels asked for by ``branch`` (one label or a sequence) and their slot indices."""
+    want = (branch,) if isinstance(branch, str) else tuple(branch)
+    if not want or any(b not in labels for b in want):
+        raise ValueError(f"branch must be one of {labels} (or a sequence of them), got {branch!r}")
+    return want, [labels.index(b) for b in want]
+
+
 def _ik_analytic(robot, geom: FamilyGeometry, p, batch, q0, branch):
     if batch == () and branch is None and q0 is None:
         one = _an.solve_one(geom, float(p[0]), float(p[1]), float(p[2]))
@@ -457,13 +465,8 @@ def _ik_analytic(robot, geom: FamilyGeometry, p, batch, q0, branch):
     q, d = _an.solve(geom, p2, q1f, q2f)
     labels = BRANCHES
     if branch is not None:
-        want = (branch,) if isinstance(branch, str) else tuple(branch)
-        bad = [b for b in want if b not in BRANCHES]
-        if bad or not want:
-            raise ValueError(f"branch must be one of {BRANCHES} (or a sequence of them), got {branch!r}")
-        sel = [BRANCHES.index(b) for b in want]
+        labels, sel = _select(BRANCHES, branch)
         q = q[:, sel]
-        labels = want
     k = len(labels)
     reach = d["reachable"]
     info = dict(kind="analytic", geom=geom, diag=d, q1_free=q1f, q2_free=q2f)
@@ -495,13 +498,8 @@ def _ik_wrist(robot, wgeom, T, batch, q0, branch):
     reach_arm = np.asarray(arm.reachable).reshape(N)
     valid = reach_arm[:, None] & wrist_ok
     if branch is not None:
-        want = (branch,) if isinstance(branch, str) else tuple(branch)
-        bad = [b for b in want if b not in labels]
-        if bad or not want:
-            raise ValueError(f"branch must be one of {labels} (or a sequence of them), got {branch!r}")
-        sel = [labels.index(b) for b in want]
+        labels, sel = _select(labels, branch)
         q, valid, wrist_ok, singular = q[:, sel], valid[:, sel], wrist_ok[:, sel], singular[:, sel]
-        labels = want
     k = len(labels)
     info = dict(arm._info)
     info["wrist"] = {"ok": wrist_ok, "singular": singular,

@@ -109,17 +109,23 @@ def family_geometry(robot) -> FamilyGeometry:
     NotInFamilyError (a ValueError)
         When the arm is not of the family; the message names the failing condition.
     """
+    return memo_per_robot(_MEMO, robot, _compute_geometry)
+
+
+def memo_per_robot(memo: dict, robot, compute):
+    """``compute(robot)``, remembered in ``memo`` for as long as the robot lives (a Robot never
+    changes); a NotInFamilyError is remembered too and raised again."""
     key = id(robot)
-    hit = _MEMO.get(key)
+    hit = memo.get(key)
     if hit is not None and hit[0]() is robot:
         if isinstance(hit[1], Exception):
             raise NotInFamilyError(str(hit[1]))
         return hit[1]
     try:
-        result = _compute_geometry(robot)
+        result = compute(robot)
     except NotInFamilyError as exc:
         result = exc
-    _MEMO[key] = (weakref.ref(robot, lambda _ref, key=key: _MEMO.pop(key, None)), result)
+    memo[key] = (weakref.ref(robot, lambda _ref, key=key: memo.pop(key, None)), result)
     if isinstance(result, Exception):
         raise NotInFamilyError(str(result))
     return result

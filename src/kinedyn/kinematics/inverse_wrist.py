@@ -20,12 +20,18 @@ q4 is set to the free value and flip and noflip coincide.
 from __future__ import annotations
 
 import math
-import weakref
 from dataclasses import dataclass
 
 import numpy as np
 
-from .inverse_analytic import BRANCHES, FamilyGeometry, NotInFamilyError, family_geometry, wrap_inplace
+from .inverse_analytic import (
+    BRANCHES,
+    FamilyGeometry,
+    NotInFamilyError,
+    family_geometry,
+    memo_per_robot,
+    wrap_inplace,
+)
 
 WRIST_LABELS = ("noflip", "flip")
 #: Slot labels of the spherical-wrist closed form: each arm branch, then each wrist solution.
@@ -60,20 +66,7 @@ def wrist_geometry(robot) -> WristGeometry:
     NotInFamilyError (a ValueError)
         When the arm is not a waist-shoulder-elbow arm with a spherical wrist; the message says why.
     """
-    key = id(robot)
-    hit = _MEMO.get(key)
-    if hit is not None and hit[0]() is robot:
-        if isinstance(hit[1], Exception):
-            raise NotInFamilyError(str(hit[1]))
-        return hit[1]
-    try:
-        result = _compute(robot)
-    except NotInFamilyError as exc:
-        result = exc
-    _MEMO[key] = (weakref.ref(robot, lambda _ref, key=key: _MEMO.pop(key, None)), result)
-    if isinstance(result, Exception):
-        raise NotInFamilyError(str(result))
-    return result
+    return memo_per_robot(_MEMO, robot, _compute)
 
 
 def _rx(a):
