@@ -399,5 +399,8 @@ def test_ik_of_a_whole_pose_for_the_puma(capsys, tmp_path):
     assert any(s["valid"] for s in data["solutions"]) and not all(s["valid"] for s in data["solutions"])  # limits
     code, out, err = cli(capsys, *args, "--robot", p)
     assert code == 0 and "tool pose at" in out and "front-up-noflip" in out and "orientation (rad)" in out
+    deg = ["ik", *args[1:4], "--rpy", *(repr(float(np.degrees(v))) for v in matrix_to_rpy(T[:3, :3])), "--deg"]
+    code, out, err = cli(capsys, *deg, "--robot", p)  # --deg: the orientation in degrees too
+    assert code == 0 and "deg" in out.splitlines()[0] and f"{np.degrees(q[3]):.6f}" in out
     code, out, err = cli(capsys, "ik", "1.3", "1.3", "1.3", "--rpy", "0", "0", "0")
     assert_one_line_error(code, out, err, "--rpy asks for a whole tool pose", "3-joint arm")

@@ -117,6 +117,7 @@ def test_unreachable_end_point_exits_1(capsys):
     (["--branch", "sideways"], "--branch must be one of"),
     (["--profile", "septic"], "invalid choice"),
     (["--vmax", "0"], "--vmax"),
+    (["--from-q", "0", "0", "0", "--to-q", "1", "1", "1", "--duration", "5", "--vmax", "1"], "give one or the other"),
     (["--via", "1.6", "1.9", "2.2", "--profile", "trapezoidal"], "single segment"),
     (["--via", "1.6", "1.9", "2.2", "--durations", "0.5"], "--durations needs 2 values"),
     (["--via", "1.6", "1.9", "2.2", "--durations", "0.5", "-1"], "--durations must all be > 0"),
@@ -207,3 +208,45 @@ def test_via_joint_points_quintic_blend_text(capsys):
     assert "Via-point motion, quintic blend" in out and "duration 2 s" in out
     assert "via 1   t =   1.0000 s   q = (0.5000, -0.2000, 1.0000)" in out  # the duration split evenly
     assert "exact" in out
+
+
+def test_ends_inside_the_joint_limits_and_the_short_way(capsys, tmp_path):
+    """L2 = 2 and joint 2 limited to [-4, 0.5]: front-down's q2 at the start is -3.1866 (3.0965 less a
+    turn, inside the limits), so the motion runs -3.1866 -> -2.1445, not 3.0965 -> -2.1445 the long way."""
+    from kinedyn.io.config import robot_to_toml
+
+    path = tmp_path / "arm.toml"
+    path.write_text(robot_to_toml(rrr(1.0, 2.0, 3.0, limits=[(-10.0, 10.0), (-4.0, 0.5), (-10.0, 10.0)])))
+    code, out, err = run(capsys, "--robot", str(path), "--json")
+    assert code == 0, err
+    doc = json.loads(out)
+    q = np.array(doc["q"])
+    np.testing.assert_allclose(q[0, 1], 3.096537734046164 - 2 * np.pi, atol=1e-9)
+    np.testing.assert_allclose(q[-1, 1], -2.1445, atol=1e-4)
+    assert np.all((q[:, 1] >= -4.0) & (q[:, 1] <= 0.5))  # inside the limits all along
+    assert doc["peak_velocity"][1] < 1.6
+    np.testing.assert_allclose(fk(rrr(1.0, 2.0, 3.0), q[[0, -1]])[:, :3, 3], [[1.3, 1.3, 1.3], [2, 2.5, 2.5]],
+                               atol=1e-9)
+
+
+def test_numerically_solved_arm_ends_nearest_the_start(capsys, tmp_path):
+    import kinedyn as kd
+    from kinedyn.io.config import robot_to_toml
+
+    path = tmp_path / "puma.toml"
+    path.write_text(robot_to_toml(kd.puma560()))
+    argv = ["--robot", str(path), "--from", "0.5", "0", "0.5", "--to", "0.4", "0.3", "0.6"]
+    code, out, err = run(capsys, *argv, "--branch", "solution 4")
+    last = err.splitlines()[-1]  # (after the PUMA file's inertia warnings)
+    assert code == 2 and last.startswith("kinedyn: error: --branch picks a closed-form IK branch")
+    code, out, err = run(capsys, *argv, "--json")
+    assert code == 0, err
+    doc = json.loads(out)
+    q = np.array(doc["q"])
+    lim = kd.puma560().joint_limits
+    assert np.all((q >= lim[:, 0] - 1e-9) & (q <= lim[:, 1] + 1e-9))
+    assert np.max(np.abs(q[-1] - q[0])) < 1.5  # the end solution nearest the start: no joint swings round
+    np.testing.assert_allclose(kd.fk(kd.puma560(), q[[0, -1]])[:, :3, 3], [[0.5, 0, 0.5], [0.4, 0.3, 0.6]],
+                               atol=1e-8)
+    code, out, err = run(capsys, *argv)
+    assert code == 0 and "the solution nearest the start" in out

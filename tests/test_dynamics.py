@@ -183,7 +183,7 @@ def test_torque_components_with_a_tool_wrench(rng):
     np.testing.assert_allclose(one["external"], np.einsum("kji,j->ki", J, w[0]), rtol=0, atol=1e-11)
     with pytest.raises(ValueError, match=r"f_tip must have shape \(\.\.\., 6\)"):
         torque_components(robot, q, qd, qdd, f_tip=[1, 2, 3])
-    with pytest.raises(ValueError, match="batch shapes do not broadcast"):
+    with pytest.raises(ValueError, match=r"batch shapes do not broadcast: .*f_tip \(4, 6\)"):
         torque_components(robot, q, qd, qdd, f_tip=np.zeros((4, 6)))
 
 

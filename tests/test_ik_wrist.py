@@ -151,3 +151,22 @@ def test_unreachable_wrist_centre_is_reported():
     sol = kd.ik(robot, T)
     assert not sol.valid.any() and not sol.reachable
     assert "out of reach" in sol.reason and np.all(np.isfinite(sol.q))
+
+
+def test_puma_labels_are_the_robotics_toolbox_configurations():
+    """Literal answers of the Robotics Toolbox's Puma560().ikine_a for one pose (front = r, back = l,
+    noflip = n, flip = f), against kinedyn's labelled slots."""
+    q = np.array([0.3, 0.5, 0.2, 0.5, 0.7, -0.4])
+    rtb = {  # config: ikine_a(SE3(fk(q)), config=...).q, Robotics Toolbox 1.5.0
+        "run": [0.3, 2.225105576978, 3.035548486286, -2.709987834066, -2.311038767546, -2.844620713493],
+        "ruf": [0.3, 2.225105576978, 3.035548486286, 0.431604819524, 2.311038767546, 0.296971940097],
+        "rdn": [0.3, 0.5, 0.2, -2.64159265359, -0.7, 2.74159265359],
+        "lun": [1.618657602967, 0.916487076612, 0.2, 1.612488020226, -0.960608597617, -2.050028793432],
+        "ldf": [1.618657602967, 2.64159265359, 3.035548486286, -0.969895277048, 1.691468736562, -0.58040686269],
+    }
+    names = {"r": "front", "l": "back", "u": "up", "d": "down", "n": "noflip", "f": "flip"}
+    sol = kd.ik(kd.puma560(), kd.fk(kd.puma560(), q))
+    for cfg, ref in rtb.items():
+        label = "-".join(names[c] for c in cfg)
+        got, ok = sol.branch(label)
+        assert ok and wrapped(got - np.array(ref)).max() < 1e-9, (label, got, ref)

@@ -439,3 +439,16 @@ def test_interactive_views_step_their_slider_in_round_times(report):
     assert _slider_frames(np.linspace(0, 1, 98)) == 31  # 97 steps: no whole division, as before
     html = (report / "report.html").read_text()
     assert '"label":"0.05"' in html.replace(" ", "") and '"label":"0.03"' not in html.replace(" ", "")
+
+
+def test_study_motion_ends_are_taken_inside_the_joint_limits():
+    from kinedyn.io.study import study_from_toml
+    from kinedyn.report.compute import compute_study
+
+    text = study_template().replace("a = 3.0                   # L2", "a = 2.0                   # L2", 1)
+    text = text.replace("offset = 1.5707963267948966\n", "offset = 1.5707963267948966\nlimits = [-4.0, 0.5]\n", 1)
+    study = study_from_toml(text, "limited.toml")
+    assert study.robot.links[1].limits == (-4.0, 0.5)
+    q = np.asarray(compute_study(study)["motions"][0]["q"])
+    np.testing.assert_allclose(q[0, 1], 3.096537734046164 - 2 * np.pi, atol=1e-9)  # moved into the limits
+    assert np.all((q[:, 1] >= -4.0) & (q[:, 1] <= 0.5)) and np.max(np.abs(q[-1] - q[0])) < 1.1

@@ -101,6 +101,10 @@ def run(args) -> int:
                      "units": "SI: N m (revolute) / N (prismatic); M in kg m^2 / kg"}))
         return 0
     n = robot.dof
+    from ._common import tidy_zeros
+
+    parts = {k: tidy_zeros(v) for k, v in parts.items()}  # for printing: 0, not 1e-16
+    M, C, g = tidy_zeros(M), tidy_zeros(C), tidy_zeros(g)
     unit = ["N m" if r else "N" for r in robot.revolute]
     cols = ["inertial", "coriolis", "gravity"] + (["friction"] if np.any(parts["friction"]) else []) + (
         ["external"] if "external" in parts else [])

@@ -20,11 +20,11 @@ def add_parser(subparsers) -> None:
                        help=f"{axis} of the target position of the tool point, m (world frame)")
     add_robot_option(p)
     p.add_argument("--rpy", nargs=3, type=float, metavar=("ROLL", "PITCH", "YAW"),
-                   help="also the tool orientation, rad (URDF order: R = Rz(yaw) Ry(pitch) Rx(roll)): "
+                   help="also the tool orientation, rad (deg with --deg; URDF order: R = Rz(yaw) Ry(pitch) Rx(roll)): "
                    "solve for the whole pose (closed form for an arm with a spherical wrist, e.g. the "
                    "PUMA 560: eight solutions)")
     p.add_argument("--branch", metavar="LABEL", help="print only this branch, e.g. front-up")
-    p.add_argument("--deg", action="store_true", help="print revolute joint angles in degrees")
+    p.add_argument("--deg", action="store_true", help="angles in degrees: the printed joint angles and --rpy")
     p.add_argument("--json", action="store_true", help="print JSON (always SI: m, rad)")
     allow_negative_numbers(p)
     p.set_defaults(run=run)
@@ -49,14 +49,14 @@ def run(args) -> int:
     position = target
     if args.rpy is not None:
         if not all(math.isfinite(v) for v in args.rpy):
-            raise UsageError(f"--rpy must be 3 finite angles (rad), got {args.rpy}")
+            raise UsageError(f"--rpy must be 3 finite angles, got {args.rpy}")
         if robot.dof < 6:
             raise UsageError(f"--rpy asks for a whole tool pose; this {robot.dof}-joint arm can place its tool "
                              "point but not also choose its orientation (drop --rpy)")
         from ..transforms import rpy_to_matrix
 
         target = np.eye(4)
-        target[:3, :3] = rpy_to_matrix(args.rpy)
+        target[:3, :3] = rpy_to_matrix(np.radians(args.rpy) if args.deg else args.rpy)
         target[:3, 3] = position
     table = ik_table(robot, target)
     rows = table["solutions"]
@@ -74,7 +74,7 @@ def run(args) -> int:
     what = "tool point"
     if args.rpy is not None:
         what = "tool pose"
-        where += ", rpy (" + ", ".join(f"{v:g}" for v in args.rpy) + ") rad"
+        where += ", rpy (" + ", ".join(f"{v:g}" for v in args.rpy) + (") deg" if args.deg else ") rad")
     failure = None  # computed but impossible: one line on stderr, exit 1
     if not table["reachable"]:
         failure = f"{robot.name}: {what} at {where} is unreachable: {table['reason']}"

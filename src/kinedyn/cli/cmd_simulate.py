@@ -225,10 +225,10 @@ def run(args) -> int:
                                 "message": res.message}) + "\n", args.force)
     if args.json == "-" or args.csv == "-":
         return 0
-    def v(x):  # rounding noise of an exact zero (1e-16 of the largest value) is shown as 0
-        x = np.asarray(x, dtype=float)
-        x = np.where(np.abs(x) <= 1e-12 * max(1.0, float(np.max(np.abs(x)))), 0.0, x)
-        return "(" + ", ".join(f"{float(e):.5g}" for e in x) + ")"
+    def v(x):
+        from ._common import tidy_zeros
+
+        return "(" + ", ".join(f"{float(e):.5g}" for e in tidy_zeros(x)) + ")"
 
     lines = [f"Simulated {robot.name} for {args.duration:g} s, controller {kind}, "
              f"{res.t.size} samples (dt = {args.dt:g} s, rtol {args.rtol:g}, atol {args.atol:g})",

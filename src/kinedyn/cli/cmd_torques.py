@@ -138,7 +138,7 @@ def _text(robot, traj, t, q0, qf, parts, ends, args) -> str:
     if ends:
         lines.append(f"  hand from {_v(ends['start']['position'])} to {_v(ends['end']['position'])} m, "
                      f"IK branch {ends['start']['branch']}"
-                     + (" (the report's: q3 > 0, theta1 = atan2(y, x))" if args.branch is None else ""))
+                     + (f" ({ends['start']['how']})" if ends["start"]["how"] else ""))
     lines.append(f"  q0 = {_v(q0, 'f')}, qf = {_v(qf, 'f')} rad")
     lines.append("")
     fric = bool(np.any(parts["friction"]))

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 
-from ._common import UsageError, add_robot_option, check_outputs, dumps, emit, load_robot_arg, write_atomic
+from ._common import UsageError, add_robot_option, check_outputs, dumps, emit, load_robot_warn, write_atomic
 
 REPORT_FROM = (1.3, 1.3, 1.3)
 REPORT_TO = (2.0, 2.5, 2.5)
@@ -74,7 +74,7 @@ def run(args) -> int:
 
     from ..trajectory import PathError
 
-    robot = load_robot_arg(args)
+    robot = load_robot_warn(args)
     _check_outputs(args)
     try:
         plan = _plan(args, robot)
@@ -178,21 +178,26 @@ def _plan_via(args, robot, points_q, ends):
                          "or quintic (a quintic blend)")
     n = robot.dof
     if points_q is None:
-        from ..kinematics import ik
+
+        from ..kinematics import nearest_turn
 
         label = ends["start"]["branch"]
         rows = [np.asarray(ends["start"]["q"], float)]
         for i, p in enumerate(args.via, 1):
-            sol = ik(robot, p, q0=rows[-1])
+            sol = solve_point(robot, p, rows[-1])
             where = f"via point {i} ({', '.join(f'{x:g}' for x in p)})"
-            if not bool(sol.reachable):
-                raise PathError(f"{where} cannot be reached: {sol.reason}", position=p, reason="unreachable")
-            q, ok = sol.branch(label)
+            if not bool(sol.reachable) or not sol.valid.any():
+                why = sol.reason if sol.reason else "no solution within the joint limits"
+                raise PathError(f"{where} cannot be reached: {why}", position=p, reason="unreachable")
+            if sol.method == "numeric":
+                q, ok = sol.nearest(rows[-1])
+            else:
+                q, ok = sol.branch(label)
             if not bool(ok):
                 raise PathError(f"{where} has no solution on branch {label}", position=p, reason="branch")
-            rows.append(np.asarray(q, float))
-        rows.append(np.asarray(ends["end"]["q"], float))
-        pts = np.unwrap(np.array(rows), axis=0)
+            rows.append(nearest_turn(robot, q, rows[-1]))  # each point the short way from the last
+        rows.append(nearest_turn(robot, ends["end"]["q"], rows[-1]))
+        pts = np.array(rows)
     else:
         for k, q in enumerate(points_q):
             name = "--from-q" if k == 0 else "--to-q" if k == len(points_q) - 1 else f"--via-q of via point {k}"
@@ -214,6 +219,11 @@ def _plan_via(args, robot, points_q, ends):
 
 
 def _limits(args):
+    timed = args.duration is not None or args.durations is not None
+    trapezoid = args.profile == "trapezoidal" and not (args.via or args.via_q or args.line is not None or args.circle)
+    if timed and (args.vmax is not None or args.amax is not None) and not trapezoid:
+        raise UsageError("--duration/--durations fix the time and --vmax/--amax choose it from the limits: give one "
+                         "or the other (a trapezoidal profile takes both: its blends then respect the limits)")
     return (None if args.vmax is None else _lim(args.vmax, "--vmax"),
             None if args.amax is None else _lim(args.amax, "--amax"))
 
@@ -250,44 +260,77 @@ def _plan_joint(args, robot, q0, qf, ends):
 
 
 def _report_branch(robot, sol, p):
-    """The label of the solution the report chose: q3 > 0 and theta1 = atan2(y, x)."""
+    """The label of the solution the report chose (q3 > 0 and theta1 = atan2(y, x)), and whether one
+    matched; else the first valid solution's label."""
     import numpy as np
 
     for i, lab in enumerate(sol.branches):
         q = sol.q[i]
         front = abs(math.remainder(q[0] - math.atan2(p[1], p[0]), 2 * math.pi)) < 1e-9
         if sol.valid[i] and q[2] > 0 and front:
-            return lab
+            return lab, True
     valid = np.flatnonzero(sol.valid)
-    return sol.branches[int(valid[0])] if valid.size else sol.branches[0]
+    return (sol.branches[int(valid[0])] if valid.size else sol.branches[0]), False
+
+
+def solve_point(robot, p, near=None):
+    """Every IK solution for the hand position ``p``, those outside the joint limits made invalid
+    (their angles first moved by whole turns into the limits where that is possible)."""
+    import numpy as np
+
+    from ..kinematics import ik
+
+    sol = ik(robot, p, q0=near)
+    if not np.all(np.isinf(robot.joint_limits)):
+        sol = sol.within_limits()
+    return sol
 
 
 def _ik_ends(robot, start, end, branch):
-    from ..kinematics import ik
+    """IK at both ends on one branch (closed form) or, for a numerically solved arm, the end
+    solution nearest the start; the end angles whole turns from their IK values where that is the
+    short way (within the limits)."""
+    import numpy as np
+
+    from ..kinematics import nearest_turn
+    from ..trajectory.cartesian import PathError
 
     out = {}
     label = branch
     for key, p in (("start", start), ("end", end)):
-        sol = ik(robot, p)
+        near = None if key == "start" or label is not None else np.asarray(out["start"]["q"])
+        sol = solve_point(robot, p, near)
+        where = f"the {key} point ({', '.join(f'{x:g}' for x in p)})"
         if not bool(sol.reachable) or not sol.valid.any():
-            from ..trajectory.cartesian import PathError
-
-            raise PathError(f"the {key} point ({', '.join(f'{x:g}' for x in p)}) cannot be reached: "
-                            f"{sol.reason}", position=p, reason="unreachable")
-        if label is None:
-            label = _report_branch(robot, sol, p)
-        if label not in sol.branches:
-            raise UsageError(f"--branch must be one of {', '.join(sol.branches)}, got {label!r}")
-        q, ok = sol.branch(label)
-        if not ok:
-            from ..trajectory.cartesian import PathError
-
-            raise PathError(f"branch {label} has no solution at the {key} point "
-                            f"({', '.join(f'{x:g}' for x in p)}): {sol.reason}", position=p,
-                            reason="branch")
-        out[key] = {"position": list(p), "q": q.tolist(), "solutions": sol, "branch": label}
-    from ..kinematics import nearest_turn
-
+            why = sol.reason if sol.reason else "no solution within the joint limits"
+            raise PathError(f"{where} cannot be reached: {why}", position=p, reason="unreachable")
+        if sol.method == "numeric":
+            if branch is not None:
+                raise UsageError(f"--branch picks a closed-form IK branch; {robot.name}'s IK for a hand position is "
+                                 "numeric (labels 'solution k' differ from point to point): leave --branch out, "
+                                 "the end is solved nearest the start")
+            if key == "start":
+                k = int(np.flatnonzero(sol.valid)[0])
+                q, how = sol.q[k], "the first solution found"
+            else:
+                q, _ = sol.nearest(out["start"]["q"])
+                how = "the solution nearest the start"
+            lab = sol.branches[int(np.argmin(np.abs(np.asarray(sol.q) - q).max(-1)))]
+        else:
+            how = ""
+            if label is None:
+                label, matched = _report_branch(robot, sol, p)
+                how = "the report's: q3 > 0, theta1 = atan2(y, x)" if matched else "the first valid branch"
+            if label not in sol.branches:
+                raise UsageError(f"--branch must be one of {', '.join(sol.branches)}, got {label!r}")
+            q, ok = sol.branch(label)
+            if not ok:
+                raise PathError(f"branch {label} has no solution at {where}"
+                                + (f": {sol.reason}" if sol.reason else " within the joint limits"), position=p,
+                                reason="branch")
+            lab = label
+        out[key] = {"position": list(p), "q": np.asarray(q, dtype=float).tolist(), "solutions": sol, "branch": lab,
+                    "how": how}
     # the motion goes the short way: the end angles whole turns from their IK values if need be
     out["end"]["q"] = nearest_turn(robot, out["end"]["q"], out["start"]["q"]).tolist()
     return out
@@ -343,7 +386,7 @@ def _default_branch(robot, p):
     sol = ik(robot, p)
     if not sol.valid.any():
         return None  # let the path check report it
-    return _report_branch(robot, sol, p)
+    return _report_branch(robot, sol, p)[0]
 
 
 # ---------------------------------------------------------------------------------- output
@@ -371,8 +414,7 @@ def _text(plan, args, robot) -> str:
             sol = e["solutions"]
             lines.append("")
             lines.append(f"IK at the {key} {_fmtv(e['position'], 4)} m: chosen branch {e['branch']}"
-                         + (" (the report's: q3 > 0, theta1 = atan2(y, x))"
-                            if args.branch is None else ""))
+                         + (f" ({e['how']})" if e["how"] else ""))
             for i, lab in enumerate(sol.branches):
                 mark = "->" if lab == e["branch"] else "  "
                 state = "" if sol.valid[i] else "   (not valid)"

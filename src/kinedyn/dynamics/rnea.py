@@ -235,13 +235,16 @@ def _rows(arr):
 
 
 def _broadcast(robot, named, extra=()):
-    """Validate joint arrays, broadcast their batch shapes; return (batch, [(N, n) arrays])."""
+    """Validate joint arrays, broadcast their batch shapes; return (batch, [(N, n) arrays]).
+
+    ``extra``: more arrays whose leading shapes take part (the tool wrench ``f_tip`` (..., 6))."""
     arrays = [joint_array(robot, v, name) for name, v in named]
     shapes = [a.shape[:-1] for a in arrays] + [e.shape[:-1] for e in extra]
     try:
         batch = np.broadcast_shapes(*shapes)
     except ValueError:
-        desc = ", ".join(f"{name} {a.shape}" for (name, _), a in zip(named, arrays, strict=True))
+        desc = ", ".join([f"{name} {a.shape}" for (name, _), a in zip(named, arrays, strict=True)]
+                         + [f"f_tip {e.shape}" for e in extra])
         raise ValueError(f"batch shapes do not broadcast: {desc}") from None
     n = robot.dof
     flat = [np.broadcast_to(a, batch + (n,)).reshape(-1, n) for a in arrays]

@@ -62,9 +62,11 @@ class IKSolutions:
         Closed form for a tool pose (an arm of the family with a spherical wrist, such as the PUMA
         560): eight slots, each arm branch followed by ``-noflip`` and ``-flip``, e.g.
         ``"front-up-noflip"``. The arm branch is that of the wrist centre; the two wrist solutions
-        differ in q5, ``noflip`` being the one with ``q5 - phi`` in [0, pi], where phi is the q5
-        midway between them (0 for the PUMA, so its noflip has q5 >= 0); flip turns q4 and q6 the
-        other way. At a wrist singularity (axes 4 and 6 in line) the pair coincide.
+        differ in q5, ``noflip`` being the one with ``q5 - phi`` in [-pi, 0], where phi is the q5
+        midway between them (0 for the PUMA, so its noflip has q5 <= 0); flip turns q4 and q6 the
+        other way. For the PUMA 560 these are the Robotics Toolbox's ``ikine_a`` configurations
+        with front = "r", back = "l", up = "u", down = "d", noflip = "n", flip = "f". At a wrist
+        singularity (axes 4 and 6 in line) the pair coincide.
     reachable : ndarray of bool, shape (...,)
         Closed form: the target lies in the workspace (to within 1e-10 of the arm's size).
         Numeric: at least one solution was found (False means "not found", see ``reason``).
@@ -639,7 +641,7 @@ def _wrist_reasons(w, N) -> np.ndarray:
     if sing.any():
         q4 = np.broadcast_to(w["q4_free"], (N,))
         out = np.where(sing, np.char.add(np.char.add(
-            "wrist singular: axes 4 and 6 in line, only q4 + q6 is fixed; q4 set to ", _fmt(q4)),
+            "wrist singular: axes 4 and 6 in line, only q4 + q6 (or q4 - q6) is fixed; q4 set to ", _fmt(q4)),
             " (flip and noflip coincide)"), out)
     if cannot.any():
         out = np.where(cannot, "the wrist cannot turn to this orientation", out)

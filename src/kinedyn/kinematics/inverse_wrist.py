@@ -189,7 +189,7 @@ def solve(geom: WristGeometry, T, q0=None):
     free4 = 0.0 if q0b is None else q0b[:, 3][:, None]
     out = np.empty((N, 4, 2, 6))
     singular = np.zeros((N, 4, 2), dtype=bool)
-    for j, sign in enumerate((1.0, -1.0)):  # noflip: q5 = phi + delta, flip: phi - delta
+    for j, sign in enumerate((-1.0, 1.0)):  # noflip: q5 = phi - delta, flip: phi + delta
         q5 = phi + sign * delta
         c5, s5 = np.cos(q5), np.sin(q5)
         Rz5v = np.stack([v[0] * c5 - v[1] * s5, v[0] * s5 + v[1] * c5, np.full_like(c5, v[2])], axis=-1)
@@ -273,7 +273,7 @@ def solve_one(geom: WristGeometry, T):
         if abs(cos_d) > 1 - 1e-12:  # singular wrist, or out of its reach: the batch path says so
             return None
         delta = math.acos(cos_d)
-        for sign in (1.0, -1.0):
+        for sign in (-1.0, 1.0):  # noflip, flip
             q5 = phi + sign * delta
             c5, s5 = math.cos(q5), math.sin(q5)
             y = _mv(B, _rzv(c5, s5, v))

@@ -24,8 +24,15 @@ def _ik_pick(robot, p, branch, near, what):
     from ..kinematics import ik
 
     sol = ik(robot, np.asarray(p, dtype=float), q0=near)
+    if not np.all(np.isinf(robot.joint_limits)):  # angles moved into the limits, or the solution dropped
+        sol = sol.within_limits()
     if not bool(np.all(sol.reachable)):
         raise StudyError(f"{what} ({_fmt(p)}) m: {sol.reason}")
+    if sol.method == "numeric" and branch is not None:  # "solution k" labels mean nothing across points
+        if near is None:
+            raise StudyError(f"{what}: branch {branch!r}: this arm's IK for a hand position is numeric, without "
+                             "branches; leave branch out (each point is then solved nearest the one before)")
+        branch = None
     if branch is not None:
         if branch not in sol.branches:
             raise StudyError(f"{what}: unknown branch {branch!r}; this arm's IK has {', '.join(sol.branches)}")
@@ -62,7 +69,7 @@ def build_motion(robot, m: Motion):
             if m.end_q is not None:
                 qf, bf = np.array(m.end_q, dtype=float), None
             else:
-                qf, bf = _ik_pick(robot, m.end, m.branch or b0, None if (m.branch or b0) else q0,
+                qf, bf = _ik_pick(robot, m.end, m.branch or b0, q0 if m.branch is None else None,
                                   f"{m.name}: end")
             if m.start_q is None or m.end_q is None:  # an end from IK: reach it the short way
                 from ..kinematics import nearest_turn
@@ -82,13 +89,16 @@ def build_motion(robot, m: Motion):
             if m.points_q is not None:
                 pts = np.array(m.points_q, dtype=float)
             else:
+                from ..kinematics import nearest_turn
+
                 rows, near, branch = [], None, m.branch
                 for i, p in enumerate(m.points, 1):
                     q, b = _ik_pick(robot, p, branch, near, f"{m.name}: via point {i}")
                     branch = branch or b
+                    q = q if near is None else nearest_turn(robot, q, near)  # the short way from the last
                     rows.append(q)
                     near = q
-                pts = np.unwrap(np.array(rows), axis=0)
+                pts = np.array(rows)
                 info["branch"] = branch
             info["points_q"] = pts
             if m.method == "spline":
