@@ -452,3 +452,16 @@ def test_study_motion_ends_are_taken_inside_the_joint_limits():
     q = np.asarray(compute_study(study)["motions"][0]["q"])
     np.testing.assert_allclose(q[0, 1], 3.096537734046164 - 2 * np.pi, atol=1e-9)  # moved into the limits
     assert np.all((q[:, 1] >= -4.0) & (q[:, 1] <= 0.5)) and np.max(np.abs(q[-1] - q[0])) < 1.1
+
+
+def test_a_cartesian_motion_on_a_six_joint_arm_is_refused_when_the_study_is_read(capsys, tmp_path):
+    (tmp_path / "puma.toml").write_text(kd.io.config.robot_to_toml(kd.puma560()))
+    path = tmp_path / "s.toml"
+    path.write_text('robot = "puma.toml"\n[[motion]]\nkind = "line"\nfrom = [0.5, 0.1, 0.4]\nto = [0.3, 0.4, 0.6]\n'
+                    'duration = 1.0\n')
+    code, out, err = run(capsys, "analyze", str(path), "-o", str(tmp_path / "out"))
+    lines = err.splitlines()
+    assert code == 2 and out == "" and not (tmp_path / "out").exists()
+    assert lines[-1].startswith(f"kinedyn: error: {path}: motion 1: a line of the hand needs a 3-joint arm")
+    # the PUMA file's inertia warnings come first, one line each, in kinedyn's own form
+    assert all(line.startswith("kinedyn: warning: ") for line in lines[:-1]) and "UserWarning" not in err

@@ -39,6 +39,10 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: list[str] | None = None) -> int:
     """Entry point; returns the exit code (0 ok, 1 computed but failed, 2 bad input)."""
     argv = sys.argv[1:] if argv is None else list(argv)
+    import warnings
+
+    shown = warnings.showwarning
+    warnings.showwarning = _warning_line  # one "kinedyn: warning:" line each, not Python's two-line form
     try:
         parser = build_parser()
         args = parser.parse_args(argv or ["analyze"])
@@ -61,6 +65,12 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("kinedyn: interrupted", file=sys.stderr)
         return 130
+    finally:
+        warnings.showwarning = shown
+
+
+def _warning_line(message, category, filename, lineno, file=None, line=None):
+    print(f"kinedyn: warning: {' '.join(str(message).split())}", file=sys.stderr if file is None else file)
 
 
 def _one_line(exc: BaseException) -> str:

@@ -334,6 +334,9 @@ def _motion(ctx, i, m, n) -> Motion:
     if not isinstance(name, str):
         ctx.fail(where, f"name must be a string, got {_show(name)}")
     kind = _choice(ctx, m, "kind", where, MOTION_KINDS, "joint")
+    if kind in ("line", "circle") and n != 3:
+        ctx.fail(where, f"a {kind} of the hand needs a 3-joint arm (its IK places the tool point); this robot has "
+                        f"{n} joints: use kind = \"joint\" or \"via\" between hand positions instead")
     kw: dict = {"name": name, "kind": kind}
     allowed = {
         "joint": {"name", "kind", "from", "to", "from_q", "to_q", "profile", "duration", "branch", "vmax",
