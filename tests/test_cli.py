@@ -404,3 +404,25 @@ def test_ik_of_a_whole_pose_for_the_puma(capsys, tmp_path):
     assert code == 0 and "deg" in out.splitlines()[0] and f"{np.degrees(q[3]):.6f}" in out
     code, out, err = cli(capsys, "ik", "1.3", "1.3", "1.3", "--rpy", "0", "0", "0")
     assert_one_line_error(code, out, err, "--rpy asks for a whole tool pose", "3-joint arm")
+
+
+def test_built_in_arms_by_name_and_as_files(capsys, tmp_path):
+    code, out, err = cli(capsys, "robot", "--robot", "puma560")
+    assert code == 0 and out.startswith("PUMA 560: 6 joints, standard DH")
+    code, out, err = cli(capsys, "init", str(tmp_path / "p.toml"), "--preset", "puma560")
+    assert code == 0 and "PUMA 560" in out
+    import warnings
+
+    from kinedyn.io.config import load_robot
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # the Robotics Toolbox's PUMA inertias break the triangle inequality
+        again = load_robot(tmp_path / "p.toml")
+    q = np.array([0.1, 0.2, -0.3, 0.4, 0.5, 0.6])
+    np.testing.assert_allclose(kd.fk(again, q), kd.fk(kd.puma560(), q), atol=1e-12)
+    (tmp_path / "s.toml").write_text('robot = "planar_2r"\n[ik]\npoints = [[1.2, 0.5, 0.0]]\n')
+    from kinedyn.io.study import load_study
+
+    assert load_study(tmp_path / "s.toml").robot.name == kd.planar_2r().name
+    code, out, err = cli(capsys, "robot", "--robot", "pumaa560")
+    assert code == 2 and "pumaa560" in err

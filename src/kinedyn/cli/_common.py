@@ -14,16 +14,20 @@ class UsageError(ValueError):
 
 def add_robot_option(parser) -> None:
     parser.add_argument("--robot", metavar="FILE",
-                        help="robot description (TOML); default: the report's RRR arm")
+                        help="robot description (TOML file), or a built-in arm: rrr (the default, the report's "
+                        "RRR arm), puma560, planar_2r")
 
 
 def load_robot_arg(args):
-    """The robot named by ``--robot``, or the report's arm."""
+    """The robot named by ``--robot`` (a file, else a built-in arm's name), or the report's arm."""
     from .. import rrr
+    from ..model.presets import builtin_robot
 
     path = getattr(args, "robot", None)
     if path is None:
         return rrr()
+    if not os.path.exists(path) and builtin_robot(path) is not None:
+        return builtin_robot(path)
     from ..io.config import load_robot
 
     return load_robot(path)

@@ -11,14 +11,22 @@ def add_parser(subparsers) -> None:
         description="Write the report's RRR arm as a commented TOML robot description. Edit it and "
                     "pass it to other commands with --robot FILE.")
     p.add_argument("file", metavar="FILE", help="the file to write, e.g. my_arm.toml")
+    p.add_argument("--preset", choices=("rrr", "puma560", "planar_2r"), default="rrr",
+                   help="which arm to write: rrr (the report's, with comments; the default), puma560, planar_2r")
     p.add_argument("--force", action="store_true", help="overwrite FILE if it exists")
     p.set_defaults(run=run)
 
 
 def run(args) -> int:
-    from ..io.config import init_template
+    from ..io.config import init_template, robot_to_toml
+    from ..model.presets import builtin_robot
 
-    path = write_template(args.file, init_template(), "my_arm.toml", args.force)
-    print(f"wrote {path}: the report's RRR arm, commented; edit it, then e.g. "
-          f"`kinedyn robot --robot {path}`")
+    if args.preset == "rrr":
+        text, what = init_template(), "the report's RRR arm, commented"
+    else:
+        robot = builtin_robot(args.preset)
+        text = robot_to_toml(robot)  # (the schema is explained in the file plain `kinedyn init` writes)
+        what = robot.name
+    path = write_template(args.file, text, "my_arm.toml", args.force)
+    print(f"wrote {path}: {what}; edit it, then e.g. `kinedyn robot --robot {path}`")
     return 0

@@ -313,12 +313,16 @@ def _robot(ctx, value, folder) -> Robot:
     if value is None:
         return rrr()
     if isinstance(value, str):
+        from ..model.presets import BUILTIN, builtin_robot
         from .config import load_robot
 
         p = Path(value)
         p = p if p.is_absolute() else folder / p
         if not p.is_file():
-            ctx.fail(None, f"robot: file {value!r} not found (looked for {p})")
+            if value in BUILTIN:
+                return builtin_robot(value)
+            ctx.fail(None, f"robot: file {value!r} not found (looked for {p}); the built-in arms are "
+                           + ", ".join(BUILTIN))
         return load_robot(p)
     if isinstance(value, dict):
         return robot_from_dict(value, source=f"{ctx.source}: robot", default_name="robot", link_table="robot.link")

@@ -91,3 +91,13 @@ def puma560() -> Robot:
             links.append(Link(alpha=alpha, a=a, d=d, inertial=inertial, motor_inertia=jm,
                               gear_ratio=g, limits=(lim[0] * deg, lim[1] * deg)))
     return Robot(links, convention="dh", name="PUMA 560")
+
+
+#: The built-in arms by name, as ``--robot NAME`` and a study's ``robot = "NAME"`` know them.
+BUILTIN = {"rrr": rrr, "puma560": puma560, "planar_2r": planar_2r}
+
+
+def builtin_robot(name: str) -> Robot | None:
+    """The built-in arm called ``name`` ("rrr", "puma560", "planar_2r"), or None."""
+    make = BUILTIN.get(name)
+    return None if make is None else make()
