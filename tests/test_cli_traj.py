@@ -250,3 +250,21 @@ def test_numerically_solved_arm_ends_nearest_the_start(capsys, tmp_path):
                                atol=1e-8)
     code, out, err = run(capsys, *argv)
     assert code == 0 and "the solution nearest the start" in out
+
+
+def test_line_timed_by_a_hand_speed_limit(capsys):
+    code, out, err = run(capsys, "--line", "1.3", "1.3", "1.3", "2", "2.5", "2.5", "--hand-speed", "0.5", "--json")
+    assert code == 0, err
+    doc = json.loads(out)
+    L = float(np.linalg.norm(np.array([2, 2.5, 2.5]) - 1.3))
+    assert doc["duration"] == pytest.approx(1.5 * L / 0.5, rel=1e-9)  # a cubic's peak speed is 1.5 L / T
+    assert doc["peak_hand_speed"] == pytest.approx(0.5, rel=1e-9)
+    hand, t = np.array(doc["hand"]), np.array(doc["t"])
+    assert np.linalg.norm(np.gradient(hand, t, axis=0), axis=1).max() <= 0.5 * (1 + 1e-6)
+    # with a joint limit too, the slower of the two decides
+    code, out, _ = run(capsys, "--line", "1.3", "1.3", "1.3", "2", "2.5", "2.5", "--hand-speed", "0.5",
+                       "--vmax", "0.05", "--json")
+    doc2 = json.loads(out)
+    assert doc2["duration"] > doc["duration"] and max(doc2["peak_velocity"]) == pytest.approx(0.05, rel=1e-6)
+    code, out, err = run(capsys, "--line", "1.3", "1.3", "1.3", "2", "2.5", "2.5", "--hand-speed", "-1")
+    assert code == 2 and "--hand-speed must be > 0" in err

@@ -465,3 +465,20 @@ def test_a_cartesian_motion_on_a_six_joint_arm_is_refused_when_the_study_is_read
     assert lines[-1].startswith(f"kinedyn: error: {path}: motion 1: a line of the hand needs a 3-joint arm")
     # the PUMA file's inertia warnings come first, one line each, in kinedyn's own form
     assert all(line.startswith("kinedyn: warning: ") for line in lines[:-1]) and "UserWarning" not in err
+
+
+def test_a_line_timed_by_its_hand_speed_in_a_study(capsys, tmp_path):
+    from kinedyn.io.study import study_from_toml
+    from kinedyn.report.compute import compute_study
+
+    text = ('[[motion]]\nname = "slow line"\nkind = "line"\nfrom = [1.3, 1.3, 1.3]\nto = [2.0, 2.5, 2.5]\n'
+            'hand_speed = 0.5\n')
+    m = compute_study(study_from_toml(text, "s.toml"))["motions"][0]
+    L = float(np.linalg.norm(np.array([2.0, 2.5, 2.5]) - 1.3))
+    assert m["duration"] == pytest.approx(1.5 * L / 0.5, rel=1e-9)  # cubic: peak speed 1.5 L / T
+    hand, t = np.asarray(m["hand"]), np.asarray(m["t"])
+    assert np.linalg.norm(np.gradient(hand, t, axis=0), axis=1).max() <= 0.5 * (1 + 1e-5)
+    path = tmp_path / "s.toml"
+    path.write_text(text + "duration = 2.0\n")
+    code, out, err = run(capsys, "analyze", str(path), "-o", str(tmp_path / "out"))
+    assert code == 2 and "give duration or hand_speed" in err and "motion 1" in err

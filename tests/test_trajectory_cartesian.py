@@ -308,3 +308,33 @@ def test_joint_rates_in_chunks_equal_one_pass(rng):
     J = kd.jacobian(robot, q[-5:])[:, :3]  # and they solve J qd = pd
     np.testing.assert_allclose(np.einsum("nij,nj->ni", J, C.joint_rates(robot, q, pd, pdd)[0][-5:]), pd[-5:],
                                atol=1e-8)
+
+
+@pytest.mark.parametrize("kind", ["line", "arc"])
+def test_hand_peaks_and_hand_limits_against_finite_differences_of_fk(kind):
+    from kinedyn.trajectory import hand_limit_factor, scale_to_hand_limits
+
+    robot = rrr()
+    if kind == "line":
+        traj = cartesian_line(robot, [1.3, 1.3, 1.3], [2.0, 2.5, 2.5], 1.0, branch="front-down")
+    else:
+        traj = cartesian_arc(robot, [1.5, 1.5, 2.0], 1.0, [0, 0, 1], 4.0, profile="quintic", branch="front-up")
+    v, a = traj.hand_peaks()
+    # independent route: the hand from forward kinematics of the joint samples, differentiated
+    t = np.linspace(0.0, traj.duration, 200_001)
+    q, _, _ = traj.sample(t)
+    p = fk(robot, q)[:, :3, 3]
+    pd = np.gradient(p, t, axis=0)
+    pdd = np.gradient(pd, t, axis=0)
+    np.testing.assert_allclose(v, np.linalg.norm(pd, axis=1).max(), rtol=1e-6)
+    np.testing.assert_allclose(a, np.linalg.norm(pdd, axis=1)[3:-3].max(), rtol=1e-4)
+    slow = scale_to_hand_limits(traj, speed=0.5, acceleration=1.0)
+    v2, a2 = slow.hand_peaks()
+    assert max(v2 / 0.5, a2 / 1.0) == pytest.approx(1.0, rel=1e-9)  # the binding limit met exactly
+    assert v2 <= 0.5 * (1 + 1e-9) and a2 <= 1.0 * (1 + 1e-9)
+    assert hand_limit_factor(slow, 0.5, 1.0) == pytest.approx(1.0)
+    assert scale_to_hand_limits(slow, speed=10.0, stretch_only=True) is slow
+    with pytest.raises(ValueError, match="speed must be a hand speed > 0"):
+        scale_to_hand_limits(traj, speed=0.0)
+    with pytest.raises(ValueError, match="hand limits apply to Cartesian paths"):
+        scale_to_hand_limits(cubic([0, 0, 0], [1, 1, 1], 1.0), speed=1.0)

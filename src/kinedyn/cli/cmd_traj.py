@@ -54,6 +54,11 @@ def add_parser(subparsers) -> None:
     t.add_argument("--vmax", nargs="+", type=float, metavar="V",
                    help="joint velocity limits (one or one per joint): scale the motion to them")
     t.add_argument("--amax", nargs="+", type=float, metavar="A", help="joint acceleration limits")
+    t.add_argument("--hand-speed", dest="hand_speed", type=float, metavar="V",
+                   help="with --line/--circle: the hand's speed limit, m/s: the motion is timed so that its "
+                   "peak hand speed is V (or less, when another limit binds)")
+    t.add_argument("--hand-acc", dest="hand_acc", type=float, metavar="A",
+                   help="with --line/--circle: the hand's acceleration limit, m/s^2 (tangential and normal)")
     t.add_argument("--dt", type=float, default=0.01, help="sample step, s (default 0.01)")
     p.add_argument("--branch", help="IK branch (front-up, front-down, back-up, back-down); default: "
                    "the report's (q3 > 0, theta1 = atan2(y, x))")
@@ -219,6 +224,17 @@ def _plan_via(args, robot, points_q, ends):
 
 
 def _limits(args):
+    cartesian = args.line is not None or args.circle
+    for name, v in (("--hand-speed", args.hand_speed), ("--hand-acc", args.hand_acc)):
+        if v is not None:
+            if not cartesian:
+                raise UsageError(f"{name} limits the hand along --line or --circle; for joint motions use "
+                                 "--vmax/--amax")
+            if not (math.isfinite(v) and v > 0):
+                raise UsageError(f"{name} must be > 0, got {v}")
+            if args.duration is not None:
+                raise UsageError(f"--duration fixes the time and {name} chooses it from the limit: give one or "
+                                 "the other")
     timed = args.duration is not None or args.durations is not None
     trapezoid = args.profile == "trapezoidal" and not (args.via or args.via_q or args.line is not None or args.circle)
     if timed and (args.vmax is not None or args.amax is not None) and not trapezoid:
@@ -337,7 +353,7 @@ def _ik_ends(robot, start, end, branch):
 
 
 def _plan_cartesian(args, robot):
-    from ..trajectory import cartesian_arc, cartesian_line, scale_to_limits
+    from ..trajectory import cartesian_arc, cartesian_line, hand_limit_factor, limit_factor
 
     T = 1.0 if args.duration is None else args.duration
     branch = args.branch
@@ -365,8 +381,13 @@ def _plan_cartesian(args, robot):
             branch = _default_branch(robot, a)
         traj = cartesian_line(robot, a, b, T, profile=args.profile, branch=branch)
     vmax, amax = _limits(args)
+    k = 0.0
     if vmax is not None or amax is not None:
-        traj = scale_to_limits(traj, vmax=vmax, amax=amax)
+        k = limit_factor(traj, vmax=vmax, amax=amax)
+    if args.hand_speed is not None or args.hand_acc is not None:
+        k = max(k, hand_limit_factor(traj, args.hand_speed, args.hand_acc))
+    if k > 0:  # the slowest of the limits decides; the binding one is met exactly
+        traj = traj.scaled(k)
     return {"traj": traj, "kind": "arc" if args.circle else "line", "ends": None}
 
 
@@ -441,6 +462,8 @@ def _text(plan, args, robot) -> str:
             lines.append(f"circle: centre {_fmtv(pa.center)} m, radius {pa.radius:g} m, normal "
                          f"{_fmtv(pa.normal)}, start angle {pa.start_angle:g} rad, sweep {pa.sweep:.6g} rad")
         lines.append(f"q(0) = {_fmtv(plan['q'][0])}, q(T) = {_fmtv(plan['q'][-1])} rad")
+        v, a = traj.hand_peaks()
+        lines.append(f"hand: peak speed {v:.6g} m/s, peak acceleration {a:.6g} m/s^2")
         lines.append("joint rates from the Jacobian: J_v q' = p', J_v q'' = p'' - J_v' q' (exact)")
     coeffs = getattr(traj, "coefficients", None)
     if kind == "joint" and getattr(traj, "kind", "") in ("cubic", "quintic"):
@@ -515,6 +538,7 @@ def _json(plan, args) -> dict:
                                       for i, lab in enumerate(sol.branches)}}
     if plan["kind"] in ("line", "arc"):
         out["branch"] = traj.branch
+        out["peak_hand_speed"], out["peak_hand_acceleration"] = traj.hand_peaks()
         out["warnings"] = [str(w) for w in traj.warnings]
     if plan["kind"] == "joint" and getattr(traj, "kind", "") in ("cubic", "quintic"):
         out["coefficients"] = traj.coefficients

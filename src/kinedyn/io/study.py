@@ -69,7 +69,7 @@ PATH_PROFILES = ("cubic", "quintic", "trapezoidal")
 _TOP = ("title", "dt", "robot", "fk", "ik", "motion", "sections", "output")
 _MOTION_KEYS = ("name", "kind", "from", "to", "from_q", "to_q", "profile", "duration", "branch", "vmax",
                 "amax", "points", "points_q", "durations", "method", "center", "radius", "normal",
-                "start_angle", "sweep")
+                "start_angle", "sweep", "hand_speed", "hand_acc")
 
 
 @dataclass(frozen=True)
@@ -96,6 +96,8 @@ class Motion:
     normal: tuple | None = None
     start_angle: float = 0.0
     sweep: float = 2 * math.pi
+    hand_speed: float | None = None  # line, circle: hand limits (m/s, m/s^2) that time the motion
+    hand_acc: float | None = None
 
 
 @dataclass(frozen=True)
@@ -346,9 +348,9 @@ def _motion(ctx, i, m, n) -> Motion:
         "joint": {"name", "kind", "from", "to", "from_q", "to_q", "profile", "duration", "branch", "vmax",
                   "amax"},
         "via": {"name", "kind", "points", "points_q", "durations", "method", "branch"},
-        "line": {"name", "kind", "from", "to", "profile", "duration", "branch"},
+        "line": {"name", "kind", "from", "to", "profile", "duration", "branch", "hand_speed", "hand_acc"},
         "circle": {"name", "kind", "center", "radius", "normal", "duration", "start_angle", "sweep",
-                   "profile", "branch"},
+                   "profile", "branch", "hand_speed", "hand_acc"},
     }[kind]
     for key in m:
         if key not in allowed:
@@ -360,10 +362,15 @@ def _motion(ctx, i, m, n) -> Motion:
         kw["branch"] = m["branch"]
     if "profile" in m:
         kw["profile"] = _choice(ctx, m, "profile", where, JOINT_PROFILES, "cubic")
+    hand = [key for key in ("hand_speed", "hand_acc") if key in m]
+    for key in hand:
+        kw[key] = _positive(ctx, m, key, where)
     if kind in ("joint", "line", "circle"):
         if "duration" in m:
+            if hand:
+                ctx.fail(where, f"give duration or {hand[0]} (which times the motion from the limit), not both")
             kw["duration"] = _positive(ctx, m, "duration", where)
-        elif not (kind == "joint" and "vmax" in m):
+        elif not ((kind == "joint" and "vmax" in m) or hand):
             ctx.fail(where, "missing required key 'duration'")
         else:
             kw["duration"] = None
@@ -488,7 +495,8 @@ branches = ["front-up", "front-down"]    # one animation per elbow branch
 
 # Sections 4-6: motions. kind = "joint" (from/to hand positions through IK, or from_q/to_q joint
 # values; profile cubic | quintic | trapezoidal), "via" (points or points_q with durations; method
-# spline | quintic-blend), "line" (from, to) or "circle" (center, radius, normal, start_angle, sweep).
+# spline | quintic-blend), "line" (from, to) or "circle" (center, radius, normal, start_angle, sweep);
+# a line or circle takes hand_speed (m/s) and/or hand_acc (m/s^2) instead of duration, to be timed so.
 [[motion]]
 name = "report motion"
 kind = "joint"

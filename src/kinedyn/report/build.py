@@ -406,6 +406,13 @@ def _describe(m) -> str:
         return (f"{profile} through {len(pts)} points in joint space{how}: "
                 + ", ".join(_vec(p, 3) for p in pts) + " rad")
     law = f"the distance along it a {profile} in time"
+    limits = []
+    if m.get("hand_speed"):
+        limits.append(f"speed {m['hand_speed']:g} m/s")
+    if m.get("hand_acc"):
+        limits.append(f"acceleration {m['hand_acc']:g} m/s^2")
+    if limits:
+        law += ", timed so that the hand's peak " + " and ".join(limits) + " are not exceeded"
     if m["kind"] == "line":
         return (f"hand on a straight line from {_vec(m['start'], 3)} to {_vec(m['end'], 3)} m, {law}, "
                 f"IK branch {m['branch']}")

@@ -108,12 +108,17 @@ def build_motion(robot, m: Motion):
         elif m.kind == "line":
             if m.start is None or m.end is None:
                 raise StudyError(f"{m.name}: a line needs hand positions from and to")
-            traj = cartesian_line(robot, m.start, m.end, m.duration, profile=m.profile, branch=m.branch)
+            T = 1.0 if m.duration is None else m.duration  # with hand limits: rescaled below
+            traj = cartesian_line(robot, m.start, m.end, T, profile=m.profile, branch=m.branch)
             info.update(branch=traj.branch, start=m.start, end=m.end)
         else:
-            traj = cartesian_arc(robot, m.center, m.radius, m.normal, m.duration, start_angle=m.start_angle,
+            T = 1.0 if m.duration is None else m.duration
+            traj = cartesian_arc(robot, m.center, m.radius, m.normal, T, start_angle=m.start_angle,
                                  sweep=m.sweep, profile=m.profile, branch=m.branch)
             info.update(branch=traj.branch, center=m.center, radius=m.radius, normal=m.normal)
+        if m.kind in ("line", "circle") and (m.hand_speed is not None or m.hand_acc is not None):
+            traj = tr.scale_to_hand_limits(traj, speed=m.hand_speed, acceleration=m.hand_acc)
+            info.update(hand_speed=m.hand_speed, hand_acc=m.hand_acc)
     except PathError as exc:
         raise StudyError(f"{m.name}: {exc}") from None
     return traj, info

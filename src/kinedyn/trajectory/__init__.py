@@ -21,7 +21,9 @@ from .cartesian import (
 )
 from .polynomial import cubic, quintic
 from .scaling import (
+    hand_limit_factor,
     limit_factor,
+    scale_to_hand_limits,
     scale_to_limits,
     scale_to_torque_limits,
     time_scale,
@@ -43,10 +45,12 @@ __all__ = [
     "cartesian_arc_through",
     "cartesian_line",
     "cubic",
+    "hand_limit_factor",
     "limit_factor",
     "minimum_time",
     "quintic",
     "quintic_blend",
+    "scale_to_hand_limits",
     "scale_to_limits",
     "scale_to_torque_limits",
     "spline",

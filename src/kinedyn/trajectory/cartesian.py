@@ -367,6 +367,32 @@ class CartesianTrajectory(Trajectory):
     def peak_acceleration(self) -> np.ndarray:
         return self.peaks(2)[0]
 
+    def hand_peaks(self) -> tuple[float, float]:
+        """Peak hand speed (m/s) and peak hand acceleration magnitude (m/s^2) along the path.
+
+        The speed is ``length * s'``, its peak exact from the time scaling's polynomial pieces.
+        So is the acceleration of a line (``length * |s''|``); on an arc it also has the normal
+        part ``(length s')^2 / radius``, and its peak is found on 4001 samples, refined by a
+        bounded scalar search.
+        """
+        from scipy.optimize import minimize_scalar
+
+        L = self.path.length
+        speed = L * float(self.profile.peaks(1)[0][0])
+        if self.kind == "line":
+            return speed, L * float(self.profile.peaks(2)[0][0])
+
+        def acc(t):
+            return np.linalg.norm(self._path(np.atleast_1d(np.asarray(t, dtype=float)))[2], axis=-1)
+
+        t = np.linspace(0.0, self.duration, 4001)
+        a = acc(t)
+        k = int(np.argmax(a))
+        dt = t[1] - t[0]
+        res = minimize_scalar(lambda x: -float(acc(x)[0]), bounds=(max(0.0, t[k] - dt), min(self.duration, t[k] + dt)),
+                              method="bounded", options={"xatol": 1e-12})
+        return speed, max(float(a[k]), -float(res.fun))
+
 
 def _cross(a, b):
     """Cross product of (3, N) arrays (much faster than np.cross for this layout)."""

@@ -159,3 +159,41 @@ def scale_to_torque_limits(robot, traj, tau_max, samples: int = 2001, stretch_on
     if stretch_only and k <= 1.0:
         return traj
     return traj.scaled(k)
+
+
+def hand_limit_factor(traj, speed=None, acceleration=None) -> float:
+    """The smallest uniform stretch factor k for which the hand of a Cartesian path stays within
+    ``speed`` (m/s) and ``acceleration`` (m/s^2); k < 1 means it could run faster."""
+    from .._checks import positive_number
+    from .cartesian import CartesianTrajectory
+
+    if not isinstance(traj, CartesianTrajectory):
+        raise ValueError(f"hand limits apply to Cartesian paths (cartesian_line, cartesian_arc), got "
+                         f"{type(traj).__name__}; for joint limits use scale_to_limits")
+    if speed is None and acceleration is None:
+        raise ValueError("give speed and/or acceleration")
+    v, a = traj.hand_peaks()
+    k = 0.0
+    if speed is not None:
+        k = max(k, v / positive_number(speed, "speed", "a hand speed > 0 m/s"))
+    if acceleration is not None:
+        k = max(k, float(np.sqrt(a / positive_number(acceleration, "acceleration", "a hand acceleration > 0 m/s^2"))))
+    return k
+
+
+def scale_to_hand_limits(traj, speed=None, acceleration=None, stretch_only=False):
+    """A Cartesian path (line or arc) uniformly time-scaled to the shortest duration whose hand speed
+    stays within ``speed`` (m/s) and whose hand acceleration magnitude within ``acceleration``
+    (m/s^2).
+
+    Played k times slower the hand has p'/k and p''/k^2 (tangential and normal parts alike), so
+    ``k = max(peak speed / speed, sqrt(peak acceleration / acceleration))``; the binding limit is
+    reached exactly (see :meth:`CartesianTrajectory.hand_peaks`). ``stretch_only=True`` returns a
+    path already inside the limits unchanged instead of speeding it up.
+    """
+    k = hand_limit_factor(traj, speed, acceleration)
+    if k == 0.0:
+        raise ValueError("the hand does not move: no time scaling can reach the limits")
+    if stretch_only and k <= 1.0:
+        return traj
+    return traj.scaled(k)
