@@ -65,9 +65,13 @@ def scale_to_limits(traj, vmax=None, amax=None, stretch_only=False):
     Trajectory
         ``traj.scaled(k)``, duration ``k * traj.duration``.
     """
-    k = limit_factor(traj, vmax, amax)
+    return _apply(traj, limit_factor(traj, vmax, amax), stretch_only, "the trajectory does not move")
+
+
+def _apply(traj, k, stretch_only, still):
+    """``traj`` scaled by the limit factor ``k`` (unchanged when stretch_only and k <= 1)."""
     if k == 0.0:
-        raise ValueError("the trajectory does not move: no time scaling can reach the limits")
+        raise ValueError(f"{still}: no time scaling can reach the limits")
     if stretch_only and k <= 1.0:
         return traj
     return traj.scaled(k)
@@ -191,9 +195,4 @@ def scale_to_hand_limits(traj, speed=None, acceleration=None, stretch_only=False
     reached exactly (see :meth:`CartesianTrajectory.hand_peaks`). ``stretch_only=True`` returns a
     path already inside the limits unchanged instead of speeding it up.
     """
-    k = hand_limit_factor(traj, speed, acceleration)
-    if k == 0.0:
-        raise ValueError("the hand does not move: no time scaling can reach the limits")
-    if stretch_only and k <= 1.0:
-        return traj
-    return traj.scaled(k)
+    return _apply(traj, hand_limit_factor(traj, speed, acceleration), stretch_only, "the hand does not move")
