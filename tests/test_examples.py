@@ -40,3 +40,23 @@ def test_the_readme_python_tour_runs(tmp_path):
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300, cwd=tmp_path)
     assert proc.returncode == 0, proc.stderr
     assert "(1000, 8, 6) front-up-noflip True" in proc.stdout and "front-down" in proc.stdout
+
+
+def test_the_readme_command_line_tour_runs(tmp_path):
+    """Every command of the README's command-line tour, in order, in a fresh folder, exits 0. (The two
+    `kinedyn analyze` lines are left to tests/test_report.py, which runs them as they are written.)"""
+    import shlex
+
+    text = (EXAMPLES.parent / "README.md").read_text()
+    block = text.split("### Command line", 1)[1].split("```", 2)[1]
+    commands = [line.split("#")[0].strip() for line in block.strip().splitlines()]
+    commands = [c for c in commands if c]
+    assert len(commands) > 15 and all(c.startswith("kinedyn") for c in commands)
+    for cmd in commands:
+        if cmd.startswith("kinedyn analyze"):
+            continue
+        argv = shlex.split(cmd)
+        proc = subprocess.run([sys.executable, "-m", "kinedyn", *argv[1:]], capture_output=True, text=True,
+                              timeout=120, cwd=tmp_path)
+        assert proc.returncode == 0, (cmd, proc.stderr)
+    assert (tmp_path / "line.csv").exists() and (tmp_path / "my_arm.urdf").exists()
