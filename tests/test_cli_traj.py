@@ -268,3 +268,10 @@ def test_line_timed_by_a_hand_speed_limit(capsys):
     assert doc2["duration"] > doc["duration"] and max(doc2["peak_velocity"]) == pytest.approx(0.05, rel=1e-6)
     code, out, err = run(capsys, "--line", "1.3", "1.3", "1.3", "2", "2.5", "2.5", "--hand-speed", "-1")
     assert code == 2 and "--hand-speed must be > 0" in err
+
+
+def test_hand_limited_failures_report_the_motions_own_times(capsys):
+    code, out, err = run(capsys, "--line", "1", "1", "2", "10", "1", "2", "--hand-speed", "0.5")
+    assert code == 1 and "of 27 s" in err  # 1.5 L / v for a cubic: the timed motion, not a 1 s draft
+    code, out, err = run(capsys, "--line", "2", "1", "3", "2", "1", "3", "--hand-speed", "1")
+    assert code == 2 and "the hand does not move" in err

@@ -150,7 +150,7 @@ def test_unreachable_wrist_centre_is_reported():
     T[:3, 3] = [3.0, 0.0, 0.5]
     sol = kd.ik(robot, T)
     assert not sol.valid.any() and not sol.reachable
-    assert "out of reach" in sol.reason and np.all(np.isfinite(sol.q))
+    assert "the wrist centre is out of reach" in sol.reason and np.all(np.isfinite(sol.q))
 
 
 def test_puma_labels_are_the_robotics_toolbox_configurations():
@@ -170,3 +170,32 @@ def test_puma_labels_are_the_robotics_toolbox_configurations():
         label = "-".join(names[c] for c in cfg)
         got, ok = sol.branch(label)
         assert ok and wrapped(got - np.array(ref)).max() < 1e-9, (label, got, ref)
+
+
+@pytest.mark.parametrize("eps", [1e-12, 1e-10, 1e-8, 5e-8, 1e-7, 3e-7, 1e-6])
+def test_next_to_the_wrist_singularity_the_answers_stay_exact(eps):
+    """q5 a hair from 0 (axes 4 and 6 nearly in line): still every slot exact to rounding, one pose
+    at a time and batched (q5 from atan2, not from an arccos that would lose half the digits)."""
+    robot = kd.puma560()
+    q = np.array([0.3, -0.5, 0.4, 0.7, eps, -0.2])
+    T = kd.fk(robot, q)
+    for sol in (kd.ik(robot, T), kd.ik(robot, T[None])):
+        assert sol.valid.all()
+        assert sol.orientation_error.max() < 1e-12 and sol.error.max() < 1e-12
+    own = kd.ik(robot, T).q
+    # the pose's own q is among them, up to how q4 and q6 share their common turn (ill-conditioned
+    # as 1/q5 next to the singularity: only q4 + q6 is well defined there)
+    sums = np.column_stack([own[:, [0, 1, 2, 4]], own[:, 3] + own[:, 5]])
+    ref = np.array([*q[[0, 1, 2, 4]], q[3] + q[5]])
+    assert wrapped(sums - ref).max(-1).min() < 1e-9
+
+
+def test_a_solution_exactly_on_a_joint_limit_is_kept():
+    robot = kd.puma560()
+    lim = robot.joint_limits
+    for j, side in ((4, 1), (1, 1), (2, 0)):  # q5 at its upper limit, q2 at its upper, q3 at its lower
+        q = np.array([0.2, 0.8, -1.0, 0.3, 1.2, -0.4])
+        q[j] = lim[j, side]
+        sol = kd.ik(robot, kd.fk(robot, q)).within_limits()
+        own = int(np.argmin(wrapped(sol.q - q).max(-1)))
+        assert wrapped(sol.q[own] - q).max() < 1e-9 and sol.valid[own], (j, sol.q[own] - q)

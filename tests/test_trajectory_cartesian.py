@@ -338,3 +338,23 @@ def test_hand_peaks_and_hand_limits_against_finite_differences_of_fk(kind):
         scale_to_hand_limits(traj, speed=0.0)
     with pytest.raises(ValueError, match="hand limits apply to Cartesian paths"):
         scale_to_hand_limits(cubic([0, 0, 0], [1, 1, 1], 1.0), speed=1.0)
+
+
+@pytest.mark.parametrize("profile", ["cubic", "quintic", "trapezoidal"])
+def test_hand_limited_duration_is_the_scaled_paths(profile):
+    """Two routes to the same time: from the path's length and time law alone, before any IK, and by
+    scaling a built path with its hand peaks."""
+    from kinedyn.trajectory import hand_limited_duration, scale_to_hand_limits
+
+    robot = rrr()
+    a, b = np.array([1.3, 1.3, 1.3]), np.array([2.0, 2.5, 2.5])
+    line = cartesian_line(robot, a, b, 1.0, profile=profile, branch="front-down")
+    T = hand_limited_duration(np.linalg.norm(b - a), profile, speed=0.4, acceleration=0.3)
+    assert T == pytest.approx(scale_to_hand_limits(line, speed=0.4, acceleration=0.3).duration, rel=1e-12)
+    arc = cartesian_arc(robot, [1.5, 1.5, 2.0], 1.0, [0, 0, 1], 1.0, profile=profile, branch="front-up")
+    T = hand_limited_duration(2 * np.pi, profile, acceleration=0.8, radius=1.0)
+    assert T == pytest.approx(scale_to_hand_limits(arc, acceleration=0.8).duration, rel=1e-9)
+    with pytest.raises(ValueError, match="the hand does not move"):
+        hand_limited_duration(0.0, speed=1.0)
+    with pytest.raises(ValueError, match="speed must be a hand speed > 0"):
+        hand_limited_duration(1.0, speed=True)

@@ -7,6 +7,8 @@ import math
 
 def positive_number(value, name: str, what: str = "a positive number") -> float:
     """``value`` as a finite float > 0, or ValueError ``"{name} must be {what}, got {value!r}"``."""
+    if isinstance(value, bool):  # True is not a number of seconds or metres
+        raise ValueError(f"{name} must be {what}, got {value!r}")
     try:
         x = float(value)
     except (TypeError, ValueError):

@@ -353,19 +353,19 @@ def _ik_ends(robot, start, end, branch):
 
 
 def _plan_cartesian(args, robot):
-    from ..trajectory import cartesian_arc, cartesian_line, hand_limit_factor, limit_factor
+    import numpy as np
 
-    T = 1.0 if args.duration is None else args.duration
+    from ..trajectory import cartesian_arc, cartesian_line, hand_limited_duration, limit_factor
+
+    vmax, amax = _limits(args)
+    hand = args.hand_speed is not None or args.hand_acc is not None
     branch = args.branch
     if args.circle:
         if args.center is None or args.radius is None:
             raise UsageError("--circle needs --center X Y Z and --radius R")
         if args.start or args.end:
             raise UsageError("--from/--to do not go with --circle")
-        if branch is None:
-            branch = _default_branch(robot, _arc_start(args))
-        traj = cartesian_arc(robot, args.center, args.radius, args.normal, T, args.start_angle,
-                             args.sweep, profile=args.profile, branch=branch)
+        length, radius = abs(args.radius * args.sweep), args.radius
     else:
         if len(args.line) == 6:
             a, b = args.line[:3], args.line[3:]
@@ -377,17 +377,25 @@ def _plan_cartesian(args, robot):
             a, b = args.start, args.end
         else:
             raise UsageError(f"--line takes six numbers X0 Y0 Z0 X1 Y1 Z1, got {len(args.line)}")
+        length, radius = float(np.linalg.norm(np.subtract(b, a))), None
+    T = 1.0 if args.duration is None else args.duration
+    if hand:  # timed from the hand's limits before any IK, so that every reported time is the motion's own
+        if length == 0:
+            raise UsageError("the hand does not move along this path: --hand-speed/--hand-acc cannot time it")
+        T = hand_limited_duration(length, args.profile, args.hand_speed, args.hand_acc, radius)
+    if args.circle:
+        if branch is None:
+            branch = _default_branch(robot, _arc_start(args))
+        traj = cartesian_arc(robot, args.center, args.radius, args.normal, T, args.start_angle,
+                             args.sweep, profile=args.profile, branch=branch)
+    else:
         if branch is None:
             branch = _default_branch(robot, a)
         traj = cartesian_line(robot, a, b, T, profile=args.profile, branch=branch)
-    vmax, amax = _limits(args)
-    k = 0.0
     if vmax is not None or amax is not None:
         k = limit_factor(traj, vmax=vmax, amax=amax)
-    if args.hand_speed is not None or args.hand_acc is not None:
-        k = max(k, hand_limit_factor(traj, args.hand_speed, args.hand_acc))
-    if k > 0:  # the slowest of the limits decides; the binding one is met exactly
-        traj = traj.scaled(k)
+        if k > 1.0 or not hand:  # with hand limits too, the slower of the two decides
+            traj = traj.scaled(k)
     return {"traj": traj, "kind": "arc" if args.circle else "line", "ends": None}
 
 

@@ -371,7 +371,8 @@ def _motion(ctx, i, m, n) -> Motion:
                 ctx.fail(where, f"give duration or {hand[0]} (which times the motion from the limit), not both")
             kw["duration"] = _positive(ctx, m, "duration", where)
         elif not ((kind == "joint" and "vmax" in m) or hand):
-            ctx.fail(where, "missing required key 'duration'")
+            ctx.fail(where, "missing required key 'duration'" + (
+                " (or hand_speed / hand_acc, to time it from the hand's limits)" if kind != "joint" else ""))
         else:
             kw["duration"] = None
     if kind in ("joint", "line"):

@@ -211,7 +211,9 @@ class IKSolutions:
         """A copy in which solutions outside the joint limits are invalid.
 
         A revolute angle outside its limits is first replaced by its +-2 pi (then +-4 pi)
-        equivalent when that lies inside (so ``q`` may leave (-pi, pi] where the limits do).
+        equivalent when that lies inside (so ``q`` may leave (-pi, pi] where the limits do). A
+        solution on a limit counts as inside to 1e-12 (of the limit, or of 1), the rounding of
+        the IK's arithmetic.
         ``reachable`` keeps its meaning (the geometry); ``reason`` notes when no solution is left.
         """
         robot = self._robot if robot is None else robot
@@ -219,7 +221,8 @@ class IKSolutions:
             raise ValueError(f"robot must have {self.q.shape[-1]} joints like the solved one, "
                              f"got {robot.dof}")
         lim = robot.joint_limits
-        lo, hi = lim[:, 0], lim[:, 1]
+        slack = 1e-12 * np.maximum(1.0, np.where(np.isfinite(lim), np.abs(lim), 0.0))  # rounding at a limit
+        lo, hi = lim[:, 0] - slack[:, 0], lim[:, 1] + slack[:, 1]
         q = np.array(self.q)
         ok = (q >= lo) & (q <= hi)
         for k in (1, -1, 2, -2):
@@ -397,10 +400,12 @@ def ik(robot, target, *, method: str = "auto", q0=None, branch=None, tol: float 
     if q0 is not None:
         q0 = joint_array(robot, q0, "q0")
         try:
-            np.broadcast_shapes(q0.shape[:-1], batch)
+            fits = np.broadcast_shapes(q0.shape[:-1], batch) == batch  # q0 may not enlarge the batch
         except ValueError:
+            fits = False
+        if not fits:
             raise ValueError(f"q0 must have shape (..., {n}) broadcasting against the targets' batch "
-                             f"shape {batch}, got shape {q0.shape}") from None
+                             f"shape {batch}, got shape {q0.shape}")
     geom = None
     if pose and method in ("auto", "analytic"):
         from .inverse_wrist import wrist_geometry
@@ -585,8 +590,9 @@ def _reasons(sol: IKSolutions) -> np.ndarray:
     batch = sol.batch_shape
     if info["kind"] == "analytic":
         out = _analytic_reasons(info, int(math.prod(batch)))
-        if "wrist" in info:
-            out = _join([out, _wrist_reasons(info["wrist"], int(math.prod(batch)))], out.shape)
+        if "wrist" in info:  # the arm's closed form placed the wrist centre, not the tool point
+            arm = np.char.replace(out.astype(str), "out of reach by", "the wrist centre is out of reach by")
+            out = _join([arm.astype(object), _wrist_reasons(info["wrist"], int(math.prod(batch)))], out.shape)
     else:
         out = _numeric_reasons(info, int(math.prod(batch)))
     if "limits_dropped" in info:

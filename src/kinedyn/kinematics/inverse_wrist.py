@@ -38,6 +38,7 @@ WRIST_LABELS = ("noflip", "flip")
 WRIST_BRANCHES = tuple(f"{arm}-{w}" for arm in BRANCHES for w in WRIST_LABELS)
 
 _SINGULAR = 1e-7  # |sin| of the angle between axes 4 and 6 below which the wrist counts as singular
+_EXACT = 1e-13  # the same for a right-angle wrist, whose q5 is exact (q4 then stays accurate much closer)
 
 
 @dataclass(frozen=True, eq=False)
@@ -53,6 +54,7 @@ class WristGeometry:
     D: np.ndarray
     arm_rot: tuple = ()    # (R_base, [pre_i], [post_i]) as lists, for frame 3's rotation in floats
     one: dict = None       # the constants of the one-pose path, as floats (see solve_one)
+    orthogonal: bool = False  # right-angle twists: cos q5' = u_z exactly, so q5 by atan2 (full precision)
 
 
 _MEMO: dict[int, tuple] = {}
@@ -145,6 +147,9 @@ def _compute(robot) -> WristGeometry:
                          arm_rot=(np.asarray(robot.T_world_base, dtype=float)[:3, :3].tolist(),
                                   [m.tolist() for m in pre], [m.tolist() for m in post]))
     _check_decomposition(robot, geom, F, q)
+    v, w = C[:, 2], B[2, :]
+    rho = math.hypot(w[0] * v[0] + w[1] * v[1], w[1] * v[0] - w[0] * v[1])
+    object.__setattr__(geom, "orthogonal", abs(w[2] * v[2]) < 1e-12 and abs(rho - 1.0) < 1e-12)
     object.__setattr__(geom, "one", _one_pose_constants(geom))
     return geom
 
@@ -184,8 +189,13 @@ def solve(geom: WristGeometry, T, q0=None):
     rho = math.hypot(P, Q)
     phi = math.atan2(Q, P)
     cos_d = (u[..., 2] - w[2] * v[2]) / rho
-    wrist_ok = np.abs(cos_d) <= 1 + 1e-10
-    delta = np.arccos(np.clip(cos_d, -1.0, 1.0))
+    if geom.orthogonal:  # cos(delta) = u_z and sin(delta) = |u_xy|: exact also next to the singularity
+        wrist_ok = np.ones(cos_d.shape, dtype=bool)
+        delta = np.arctan2(np.hypot(u[..., 0], u[..., 1]), u[..., 2])
+    else:
+        wrist_ok = np.abs(cos_d) <= 1 + 1e-10
+        delta = np.arccos(np.clip(cos_d, -1.0, 1.0))
+    tiny = _EXACT if geom.orthogonal else _SINGULAR
     free4 = 0.0 if q0b is None else q0b[:, 3][:, None]
     out = np.empty((N, 4, 2, 6))
     singular = np.zeros((N, 4, 2), dtype=bool)
@@ -194,7 +204,7 @@ def solve(geom: WristGeometry, T, q0=None):
         c5, s5 = np.cos(q5), np.sin(q5)
         Rz5v = np.stack([v[0] * c5 - v[1] * s5, v[0] * s5 + v[1] * c5, np.full_like(c5, v[2])], axis=-1)
         y = Rz5v @ geom.B.T  # axis 6 in the frame after Rz(q4)
-        sing = np.hypot(y[..., 0], y[..., 1]) < _SINGULAR  # axis 6 along axis 4
+        sing = np.hypot(y[..., 0], y[..., 1]) < tiny  # axis 6 along axis 4
         q4 = np.where(sing, free4, np.arctan2(u[..., 1], u[..., 0]) - np.arctan2(y[..., 1], y[..., 0]))
         # q6 from what is left: Rz(q6) = (Rz(q4) B Rz(q5) C)^T M
         c4, s4 = np.cos(q4), np.sin(q4)
@@ -240,7 +250,8 @@ def _one_pose_constants(geom: WristGeometry) -> dict:
     P, Q = w[0] * v[0] + w[1] * v[1], w[1] * v[0] - w[0] * v[1]
     return {"L": [m.tolist() for m in (L0, L1, L2, L3)], "Dt": geom.D.T.tolist(), "B": geom.B.tolist(),
             "C0": geom.C[:, 0].tolist(), "C1": geom.C[:, 1].tolist(), "v": v.tolist(), "wz_vz": float(w[2] * v[2]),
-            "rho": math.hypot(P, Q), "phi": math.atan2(Q, P), "c": geom.center_in_tool.tolist()}
+            "rho": math.hypot(P, Q), "phi": math.atan2(Q, P), "c": geom.center_in_tool.tolist(),
+            "orthogonal": abs(w[2] * v[2]) < 1e-12 and abs(math.hypot(P, Q) - 1.0) < 1e-12}
 
 
 def solve_one(geom: WristGeometry, T):
@@ -269,10 +280,15 @@ def solve_one(geom: WristGeometry, T):
         m0, u = _mv(L1, _rzv(c1, -s1, m0)), _mv(L1, _rzv(c1, -s1, u))
         m0, u = _mv(L2, _rzv(c2, -s2, m0)), _mv(L2, _rzv(c2, -s2, u))
         m0, u = _mv(L3, _rzv(c3, -s3, m0)), _mv(L3, _rzv(c3, -s3, u))  # columns 0 and 2 of M
-        cos_d = (u[2] - wz_vz) / rho
-        if abs(cos_d) > 1 - 1e-12:  # singular wrist, or out of its reach: the batch path says so
-            return None
-        delta = math.acos(cos_d)
+        if k["orthogonal"]:
+            delta = math.atan2(math.hypot(u[0], u[1]), u[2])
+            if delta < 1e-6 or delta > math.pi - 1e-6:  # next to the singularity: the batch path says so
+                return None
+        else:
+            cos_d = (u[2] - wz_vz) / rho
+            if abs(cos_d) > 1 - 1e-12:  # singular wrist, or out of its reach: the batch path says so
+                return None
+            delta = math.acos(cos_d)
         for sign in (-1.0, 1.0):  # noflip, flip
             q5 = phi + sign * delta
             c5, s5 = math.cos(q5), math.sin(q5)

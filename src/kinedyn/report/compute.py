@@ -108,20 +108,31 @@ def build_motion(robot, m: Motion):
         elif m.kind == "line":
             if m.start is None or m.end is None:
                 raise StudyError(f"{m.name}: a line needs hand positions from and to")
-            T = 1.0 if m.duration is None else m.duration  # with hand limits: rescaled below
+            T = _hand_time(m, float(np.linalg.norm(np.subtract(m.end, m.start))), None)
             traj = cartesian_line(robot, m.start, m.end, T, profile=m.profile, branch=m.branch)
             info.update(branch=traj.branch, start=m.start, end=m.end)
         else:
-            T = 1.0 if m.duration is None else m.duration
+            T = _hand_time(m, abs(m.radius * m.sweep), m.radius)
             traj = cartesian_arc(robot, m.center, m.radius, m.normal, T, start_angle=m.start_angle,
                                  sweep=m.sweep, profile=m.profile, branch=m.branch)
             info.update(branch=traj.branch, center=m.center, radius=m.radius, normal=m.normal)
-        if m.kind in ("line", "circle") and (m.hand_speed is not None or m.hand_acc is not None):
-            traj = tr.scale_to_hand_limits(traj, speed=m.hand_speed, acceleration=m.hand_acc)
-            info.update(hand_speed=m.hand_speed, hand_acc=m.hand_acc)
+        info.update(hand_speed=m.hand_speed, hand_acc=m.hand_acc)
     except PathError as exc:
         raise StudyError(f"{m.name}: {exc}") from None
     return traj, info
+
+
+def _hand_time(m: Motion, length: float, radius) -> float:
+    """A line's or circle's duration: as given, or the shortest within its hand limits (known before
+    any IK, so the times in every message are the motion's own)."""
+    if m.hand_speed is None and m.hand_acc is None:
+        return m.duration
+    from ..trajectory import hand_limited_duration
+
+    try:
+        return hand_limited_duration(length, m.profile, m.hand_speed, m.hand_acc, radius)
+    except ValueError as exc:
+        raise StudyError(f"{m.name}: {exc}") from None
 
 
 def _rms(t, x):
@@ -233,7 +244,8 @@ def compute_study(study: Study) -> dict:
         try:
             data["motions"].append(motion_data(robot, m, study.dt))
         except StudyError as exc:  # named as the study file counts its [[motion]] tables
-            raise StudyError(f"motion {j}: {exc}") from None
+            text = str(exc)
+            raise StudyError(text if text.startswith(f"motion {j}:") else f"motion {j}: {text}") from None
     data["requirements"] = requirements(robot, data["motions"])
     data["errata"] = errata(study, data) if study.is_report_study else None
     return data

@@ -18,6 +18,7 @@ from .cartesian import (
     cartesian_arc,
     cartesian_arc_through,
     cartesian_line,
+    hand_limited_duration,
 )
 from .polynomial import cubic, quintic
 from .scaling import (
@@ -46,6 +47,7 @@ __all__ = [
     "cartesian_line",
     "cubic",
     "hand_limit_factor",
+    "hand_limited_duration",
     "limit_factor",
     "minimum_time",
     "quintic",
