@@ -358,3 +358,26 @@ def test_hand_limited_duration_is_the_scaled_paths(profile):
         hand_limited_duration(0.0, speed=1.0)
     with pytest.raises(ValueError, match="speed must be a hand speed > 0"):
         hand_limited_duration(1.0, speed=True)
+
+
+def test_cartesian_paths_keep_to_the_joint_limits():
+    a, b = [2.0, 1.0, 3.0], [1.0, -2.0, 4.0]
+    tight = rrr(limits=[(-1.0, 1.0)] * 3)
+    with pytest.raises(PathError, match=r"leaves joint 1's limits \[-1, 1\]") as info:
+        cartesian_line(tight, a, b, 1.0, branch="front-down")
+    assert info.value.reason == "leaves the joint limits"
+    q_bad = ik(tight, info.value.position).branch("front-down")[0]
+    assert abs(q_bad[0]) == pytest.approx(1.0, abs=1e-3)  # where it fails, q1 is at its limit
+    # a limit range that holds the path only a whole turn up: the joint path is moved into it
+    turned = rrr(limits=[(0.0, 2 * np.pi), (-10.0, 10.0), (-10.0, 10.0)])
+    line = cartesian_line(turned, [1.3, -1.3, 1.3], [2.0, -2.5, 2.5], 1.0, branch="front-down")
+    q = line.sample(np.linspace(0, 1, 101))[0]
+    assert np.all((q[:, 0] >= 0) & (q[:, 0] <= 2 * np.pi))
+    np.testing.assert_allclose(fk(turned, q[[0, -1]])[:, :3, 3], [[1.3, -1.3, 1.3], [2.0, -2.5, 2.5]], atol=1e-9)
+    # with no branch given, the first branch that keeps to the limits is taken: q3 in [0, 3] rules out
+    # front-up (q3 = -2.51 at the start) and leaves front-down
+    elbow = rrr(limits=[(-10.0, 10.0), (-10.0, 10.0), (0.0, 3.0)])
+    some = cartesian_line(elbow, [1.3, 1.3, 1.3], [2.0, 2.5, 2.5], 1.0)
+    assert some.branch == "front-down"
+    qs = some.sample(np.linspace(0, 1, 51))[0]
+    assert np.all((qs[:, 2] >= 0) & (qs[:, 2] <= 3))

@@ -53,7 +53,8 @@ class PathError(ValueError):
 
     ``reason`` is a short phrase: "leaves the workspace", "loses IK branch <label>", "crosses a
     singularity", "passes through the waist axis", "passes near the waist axis" (q1 would turn
-    by more than 0.5 rad between check samples) or "branch jump".
+    by more than 0.5 rad between check samples), "branch jump" or "leaves the joint limits" (no
+    whole-turn shift of a joint's path fits inside its limits).
     """
 
     def __init__(self, message, time=None, position=None, reason=None):
@@ -672,9 +673,40 @@ def _check(robot, path, prof, label, kind, t, p):
             pb = p[j]
             raise PathError(f"the {kind} jumps between IK solutions near t = {t[j]:.6g} s, at "
                             f"p = {_fmt(pb)}", float(t[j]), pb, "branch jump")
+    qu = _within_limits(robot, kind, label, t, p, qu)
     warns = _passages(robot, path, prof, kind, label, t, qu, Jv, sigma, axis, reach)
     return CartesianTrajectory(duration=T, robot=robot, path=path, profile=prof, branch=label,
                                kind=kind, reference_t=t, reference_q=qu, warnings=warns)
+
+
+def _within_limits(robot, kind, label, t, p, qu):
+    """The unwrapped joint path moved by whole turns (per joint) into the joint limits, or a
+    PathError at the first sample that no such turn can bring inside."""
+    lim = np.asarray(robot.joint_limits, dtype=float)
+    if np.all(np.isinf(lim)):
+        return qu
+    slack = 1e-12 * np.maximum(1.0, np.where(np.isfinite(lim), np.abs(lim), 0.0))
+    lo, hi = lim[:, 0] - slack[:, 0], lim[:, 1] + slack[:, 1]
+    out = qu.copy()
+    for j in range(robot.dof):
+        if np.isinf(lim[j]).all():
+            continue
+        shifts = [0.0]
+        if robot.revolute[j]:  # the whole turns that could bring the path's range inside
+            k0 = math.floor((lo[j] - qu[:, j].max()) / (2 * math.pi))
+            k1 = math.ceil((hi[j] - qu[:, j].min()) / (2 * math.pi))
+            shifts = sorted((2 * math.pi * k for k in range(k0, k1 + 1)), key=abs)
+        for sh in shifts:
+            if np.all((qu[:, j] + sh >= lo[j]) & (qu[:, j] + sh <= hi[j])):
+                out[:, j] = qu[:, j] + sh
+                break
+        else:
+            x = qu[:, j] + (shifts[0] if shifts else 0.0)
+            bad = int(np.flatnonzero((x < lo[j]) | (x > hi[j]))[0])
+            raise PathError(f"the {kind} leaves joint {j + 1}'s limits [{lim[j, 0]:.6g}, {lim[j, 1]:.6g}] on "
+                            f"branch {label} at t = {t[bad]:.6g} s, at p = {_fmt(p[bad])} (q{j + 1} = "
+                            f"{x[bad]:.6g})", float(t[bad]), p[bad], "leaves the joint limits")
+    return out
 
 
 def _waist_axis(robot):
