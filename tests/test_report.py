@@ -482,3 +482,31 @@ def test_a_line_timed_by_its_hand_speed_in_a_study(capsys, tmp_path):
     path.write_text(text + "duration = 2.0\n")
     code, out, err = run(capsys, "analyze", str(path), "-o", str(tmp_path / "out"))
     assert code == 2 and "give duration or hand_speed" in err and "motion 1" in err
+
+
+@pytest.mark.filterwarnings("ignore::pytest.PytestUnraisableExceptionWarning")  # the ignored exit, on purpose
+def test_a_termination_swallowed_by_a_finalizer_still_leaves_nothing(tmp_path, monkeypatch, capsys):
+    """Python ignores an exception raised in a __del__: a SIGTERM landing in one must still end the run
+    with 143 and no report."""
+    import gc
+
+    from kinedyn.cli import cmd_analyze
+    from kinedyn.report import build
+
+    real = build.build_report
+
+    class Finalized:
+        def __del__(self):
+            cmd_analyze._terminate(15, None)  # as if the signal arrived here; Python prints and ignores it
+
+    def build_then_swallow(*args, **kwargs):
+        result = real(*args, **kwargs)
+        Finalized()
+        gc.collect()
+        return result
+
+    monkeypatch.setattr(build, "build_report", build_then_swallow)
+    code = main(["analyze", "--no-animation", "-o", str(tmp_path / "r"), "--quiet"])
+    assert code == 143 and not (tmp_path / "r").exists()
+    monkeypatch.setattr(build, "build_report", real)  # and the next run is not taken for terminated
+    assert main(["analyze", "--no-animation", "-o", str(tmp_path / "r2"), "--quiet"]) == 0

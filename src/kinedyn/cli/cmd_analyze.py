@@ -184,6 +184,7 @@ def run(args) -> int:
     import signal
 
     # A termination request (kill, a CI timeout) unwinds like Ctrl-C, so the half-built report is removed.
+    _TERMINATED.clear()
     previous = signal.signal(signal.SIGTERM, _terminate)
     try:
         build_report(study, out, animation=False if args.no_animation else None, force=args.force,
@@ -192,6 +193,11 @@ def run(args) -> int:
         signal.signal(signal.SIGTERM, previous)
         if progress is not None:
             progress.close()
+    if _TERMINATED:  # the SystemExit was swallowed (raised inside a finalizer, which Python ignores)
+        import shutil
+
+        shutil.rmtree(out, ignore_errors=True)
+        return 128 + _TERMINATED[0]
     if args.json:
         print((out / "data" / "results.json").read_text() if (out / "data" / "results.json").exists()
               else dumps({}))
@@ -200,7 +206,13 @@ def run(args) -> int:
     return 0
 
 
+_TERMINATED: list = []  # the signal that asked analyze to stop, if one did
+
+
 def _terminate(signum, frame):
+    """SIGTERM unwinds like Ctrl-C, so the half-built report is removed; it is also remembered, in
+    case the exit is raised where Python ignores exceptions (a garbage-collection finalizer)."""
+    _TERMINATED.append(signum)
     raise SystemExit(128 + signum)
 
 
