@@ -476,6 +476,7 @@ def test_a_line_timed_by_its_hand_speed_in_a_study(capsys, tmp_path):
     m = compute_study(study_from_toml(text, "s.toml"))["motions"][0]
     L = float(np.linalg.norm(np.array([2.0, 2.5, 2.5]) - 1.3))
     assert m["duration"] == pytest.approx(1.5 * L / 0.5, rel=1e-9)  # cubic: peak speed 1.5 L / T
+    assert m["branch"] == "front-down"  # no branch named: the report's, as `kinedyn traj --line` takes
     hand, t = np.asarray(m["hand"]), np.asarray(m["t"])
     assert np.linalg.norm(np.gradient(hand, t, axis=0), axis=1).max() <= 0.5 * (1 + 1e-5)
     path = tmp_path / "s.toml"

@@ -275,20 +275,6 @@ def _plan_joint(args, robot, q0, qf, ends):
             "qf": np.asarray(qf, float)}
 
 
-def _report_branch(robot, sol, p):
-    """The label of the solution the report chose (q3 > 0 and theta1 = atan2(y, x)), and whether one
-    matched; else the first valid solution's label."""
-    import numpy as np
-
-    for i, lab in enumerate(sol.branches):
-        q = sol.q[i]
-        front = abs(math.remainder(q[0] - math.atan2(p[1], p[0]), 2 * math.pi)) < 1e-9
-        if sol.valid[i] and q[2] > 0 and front:
-            return lab, True
-    valid = np.flatnonzero(sol.valid)
-    return (sol.branches[int(valid[0])] if valid.size else sol.branches[0]), False
-
-
 def solve_point(robot, p, near=None):
     """Every IK solution for the hand position ``p``, those outside the joint limits made invalid
     (their angles first moved by whole turns into the limits where that is possible)."""
@@ -335,7 +321,9 @@ def _ik_ends(robot, start, end, branch):
         else:
             how = ""
             if label is None:
-                label, matched = _report_branch(robot, sol, p)
+                from ..report.compute import report_branch
+
+                label, matched = report_branch(robot, sol, p)
                 how = "the report's: q3 > 0, theta1 = atan2(y, x)" if matched else "the first valid branch"
             if label not in sol.branches:
                 raise UsageError(f"--branch must be one of {', '.join(sol.branches)}, got {label!r}")
@@ -355,6 +343,7 @@ def _ik_ends(robot, start, end, branch):
 def _plan_cartesian(args, robot):
     import numpy as np
 
+    from ..report.compute import default_branch
     from ..trajectory import cartesian_arc, cartesian_line, hand_limited_duration, limit_factor
 
     vmax, amax = _limits(args)
@@ -385,12 +374,12 @@ def _plan_cartesian(args, robot):
         T = hand_limited_duration(length, args.profile, args.hand_speed, args.hand_acc, radius)
     if args.circle:
         if branch is None:
-            branch = _default_branch(robot, _arc_start(args))
+            branch = default_branch(robot, _arc_start(args))
         traj = cartesian_arc(robot, args.center, args.radius, args.normal, T, args.start_angle,
                              args.sweep, profile=args.profile, branch=branch)
     else:
         if branch is None:
-            branch = _default_branch(robot, a)
+            branch = default_branch(robot, a)
         traj = cartesian_line(robot, a, b, T, profile=args.profile, branch=branch)
     if vmax is not None or amax is not None:
         k = limit_factor(traj, vmax=vmax, amax=amax)
@@ -407,15 +396,6 @@ def _arc_start(args):
     _, e1, e2 = plane_basis(args.normal)
     a = args.start_angle
     return np.asarray(args.center) + args.radius * (math.cos(a) * e1 + math.sin(a) * e2)
-
-
-def _default_branch(robot, p):
-    from ..kinematics import ik
-
-    sol = ik(robot, p)
-    if not sol.valid.any():
-        return None  # let the path check report it
-    return _report_branch(robot, sol, p)[0]
 
 
 # ---------------------------------------------------------------------------------- output

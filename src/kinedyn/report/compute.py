@@ -20,6 +20,30 @@ class StudyError(ValueError):
     """
 
 
+def report_branch(robot, sol, p):
+    """The label of the solution the original report chose (q3 > 0 and theta1 = atan2(y, x)) among
+    ``sol`` (IK of the position ``p``), and whether one matched; else the first valid label."""
+    for i, lab in enumerate(sol.branches):
+        q = sol.q[i]
+        front = abs(math.remainder(q[0] - math.atan2(p[1], p[0]), 2 * math.pi)) < 1e-9
+        if sol.valid[i] and q[2] > 0 and front:
+            return lab, True
+    valid = np.flatnonzero(sol.valid)
+    return (sol.branches[int(valid[0])] if valid.size else sol.branches[0]), False
+
+
+def default_branch(robot, p):
+    """The IK branch a Cartesian path from ``p`` takes when none is named: the report's (see
+    :func:`report_branch`), the same on the command line and in a study; None when ``p`` has no
+    solution (the path check then says why)."""
+    from ..kinematics import ik
+
+    sol = ik(robot, np.asarray(p, dtype=float))
+    if not np.asarray(sol.valid).any():
+        return None
+    return report_branch(robot, sol, p)[0]
+
+
 def _ik_pick(robot, p, branch, near, what):
     from ..kinematics import ik
 
@@ -109,12 +133,18 @@ def build_motion(robot, m: Motion):
             if m.start is None or m.end is None:
                 raise StudyError(f"{m.name}: a line needs hand positions from and to")
             T = _hand_time(m, float(np.linalg.norm(np.subtract(m.end, m.start))), None)
-            traj = cartesian_line(robot, m.start, m.end, T, profile=m.profile, branch=m.branch)
+            branch = m.branch if m.branch is not None else default_branch(robot, m.start)
+            traj = cartesian_line(robot, m.start, m.end, T, profile=m.profile, branch=branch)
             info.update(branch=traj.branch, start=m.start, end=m.end)
         else:
             T = _hand_time(m, abs(m.radius * m.sweep), m.radius)
+            from ..trajectory.cartesian import plane_basis
+
+            _, e1, e2 = plane_basis(m.normal)
+            start = np.asarray(m.center) + m.radius * (math.cos(m.start_angle) * e1 + math.sin(m.start_angle) * e2)
+            branch = m.branch if m.branch is not None else default_branch(robot, start)
             traj = cartesian_arc(robot, m.center, m.radius, m.normal, T, start_angle=m.start_angle,
-                                 sweep=m.sweep, profile=m.profile, branch=m.branch)
+                                 sweep=m.sweep, profile=m.profile, branch=branch)
             info.update(branch=traj.branch, center=m.center, radius=m.radius, normal=m.normal)
         info.update(hand_speed=m.hand_speed, hand_acc=m.hand_acc)
     except PathError as exc:
