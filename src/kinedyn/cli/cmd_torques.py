@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 
-from ._common import UsageError, add_robot_option, check_outputs, dumps, emit
+from ._common import BRANCH_HELP, UsageError, add_endpoint_options, add_robot_option, check_outputs, dumps, emit
 
 
 def add_parser(subparsers) -> None:
@@ -15,17 +15,10 @@ def add_parser(subparsers) -> None:
         "inertial (M q''), Coriolis/centrifugal (C q') and gravity (g) parts. With no motion "
         "given: the report's, from (1.3, 1.3, 1.3) to (2, 2.5, 2.5) in 1 s.")
     add_robot_option(p)
-    p.add_argument("--from", dest="start", nargs=3, type=float, metavar=("X", "Y", "Z"),
-                   help="start hand position, m")
-    p.add_argument("--to", dest="end", nargs=3, type=float, metavar=("X", "Y", "Z"),
-                   help="end hand position, m")
-    p.add_argument("--from-q", dest="from_q", nargs="+", type=float, metavar="Q",
-                   help="start joint positions instead (rad, m)")
-    p.add_argument("--to-q", dest="to_q", nargs="+", type=float, metavar="Q", help="end joint positions")
+    add_endpoint_options(p)
     p.add_argument("--duration", type=float, default=1.0, help="s (default 1)")
     p.add_argument("--dt", type=float, default=0.01, help="sample step, s (default 0.01)")
-    p.add_argument("--branch", help="IK branch (front-up, front-down, back-up, back-down); default: "
-                   "the report's (q3 > 0, theta1 = atan2(y, x))")
+    p.add_argument("--branch", help=BRANCH_HELP)
     p.add_argument("--csv", metavar="FILE", help="write t, q, q', q'', tau and its parts as CSV "
                    "('-': stdout)")
     p.add_argument("--json", metavar="FILE", nargs="?", const="-",

@@ -4,7 +4,17 @@ from __future__ import annotations
 
 import math
 
-from ._common import UsageError, add_robot_option, check_outputs, dumps, emit, load_robot_warn, write_atomic
+from ._common import (
+    BRANCH_HELP,
+    UsageError,
+    add_endpoint_options,
+    add_robot_option,
+    check_outputs,
+    dumps,
+    emit,
+    load_robot_warn,
+    write_atomic,
+)
 
 REPORT_FROM = (1.3, 1.3, 1.3)
 REPORT_TO = (2.0, 2.5, 2.5)
@@ -21,14 +31,7 @@ def add_parser(subparsers) -> None:
         "motion given: the report's cubic from (1.3, 1.3, 1.3) to (2, 2.5, 2.5) in 1 s.")
     add_robot_option(p)
     m = p.add_argument_group("motion (one of)")
-    m.add_argument("--from", dest="start", nargs=3, type=float, metavar=("X", "Y", "Z"),
-                   help="start hand position, m (default the report's 1.3 1.3 1.3)")
-    m.add_argument("--to", dest="end", nargs=3, type=float, metavar=("X", "Y", "Z"),
-                   help="end hand position, m (default the report's 2 2.5 2.5)")
-    m.add_argument("--from-q", dest="from_q", nargs="+", type=float, metavar="Q",
-                   help="start joint positions (rad, m for prismatic joints)")
-    m.add_argument("--to-q", dest="to_q", nargs="+", type=float, metavar="Q",
-                   help="end joint positions")
+    add_endpoint_options(m)
     m.add_argument("--via", action="append", nargs=3, type=float, metavar=("X", "Y", "Z"),
                    help="a hand position to pass between --from and --to (repeat for more; IK on the "
                    "same branch); the motion is a spline through them")
@@ -60,8 +63,7 @@ def add_parser(subparsers) -> None:
     t.add_argument("--hand-acc", dest="hand_acc", type=float, metavar="A",
                    help="with --line/--circle: the hand's acceleration limit, m/s^2 (tangential and normal)")
     t.add_argument("--dt", type=float, default=0.01, help="sample step, s (default 0.01)")
-    p.add_argument("--branch", help="IK branch (front-up, front-down, back-up, back-down); default: "
-                   "the report's (q3 > 0, theta1 = atan2(y, x))")
+    p.add_argument("--branch", help=BRANCH_HELP)
     o = p.add_argument_group("output")
     o.add_argument("--csv", metavar="FILE", help="write t, q, q', q'', hand x y z as CSV ('-': stdout)")
     o.add_argument("--json", metavar="FILE", nargs="?", const="-",
