@@ -159,9 +159,11 @@ def test_no_animation_and_force(capsys, tmp_path):
     assert (out / "figures" / "fk_sweep.png").is_file()
     code, _, err = run(capsys, "analyze", "--no-animation", "-o", str(out))
     assert code == 2 and err.count("\n") == 1 and "use --force" in err
-    (out / "marker").write_text("old")
+    (out / "figures" / "fk_sweep.png").write_bytes(b"old")
     code, text, _ = run(capsys, "analyze", "--no-animation", "-o", str(out), "--force")
-    assert code == 0 and not (out / "marker").exists() and "Report written to" in text
+    assert code == 0 and "Report written to" in text
+    assert (out / "figures" / "fk_sweep.png").read_bytes()[:4] == b"\x89PNG"  # replaced
+    assert ".kinedyn-report" not in text  # the marker is not one of the files the summary lists
 
 
 def test_a_crash_leaves_no_half_report(capsys, tmp_path, monkeypatch):
@@ -487,27 +489,28 @@ def test_a_line_timed_by_its_hand_speed_in_a_study(capsys, tmp_path):
 
 @pytest.mark.filterwarnings("ignore::pytest.PytestUnraisableExceptionWarning")  # the ignored exit, on purpose
 def test_a_termination_swallowed_by_a_finalizer_still_leaves_nothing(tmp_path, monkeypatch, capsys):
-    """Python ignores an exception raised in a __del__: a SIGTERM landing in one must still end the run
-    with 143 and no report."""
+    """Python ignores an exception raised in a __del__: a SIGTERM landing in one while the report is built
+    must still end the run with 143 and no report."""
     import gc
+    import signal
 
-    from kinedyn.cli import cmd_analyze
     from kinedyn.report import build
 
-    real = build.build_report
+    real = build.SECTION_BUILDERS["errata"]
 
     class Finalized:
-        def __del__(self):
-            cmd_analyze._terminate(15, None)  # as if the signal arrived here; Python prints and ignores it
+        def __del__(self):  # as if the signal arrived here; Python prints and ignores the exit
+            signal.getsignal(signal.SIGTERM)(signal.SIGTERM, None)
 
-    def build_then_swallow(*args, **kwargs):
-        result = real(*args, **kwargs)
+    def errata_then_swallow(ctx, sec):
+        real[1](ctx, sec)
         Finalized()
         gc.collect()
-        return result
 
-    monkeypatch.setattr(build, "build_report", build_then_swallow)
-    code = main(["analyze", "--no-animation", "-o", str(tmp_path / "r"), "--quiet"])
-    assert code == 143 and not (tmp_path / "r").exists()
-    monkeypatch.setattr(build, "build_report", real)  # and the next run is not taken for terminated
+    monkeypatch.setitem(build.SECTION_BUILDERS, "errata", (real[0], errata_then_swallow))
+    with pytest.raises(SystemExit) as stop:
+        main(["analyze", "--no-animation", "-o", str(tmp_path / "r"), "--quiet"])
+    assert stop.value.code == 143 and list(tmp_path.iterdir()) == []
+    assert signal.getsignal(signal.SIGTERM) is signal.SIG_DFL  # and the next run is not taken for terminated
+    monkeypatch.setitem(build.SECTION_BUILDERS, "errata", real)
     assert main(["analyze", "--no-animation", "-o", str(tmp_path / "r2"), "--quiet"]) == 0

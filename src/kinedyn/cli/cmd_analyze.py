@@ -16,7 +16,8 @@ def add_parser(subparsers) -> None:
                         "built-in study")
     p.add_argument("-o", "--output", metavar="DIR", default="kinedyn-report",
                    help="report folder (default: ./kinedyn-report)")
-    p.add_argument("--force", action="store_true", help="replace an existing report folder")
+    p.add_argument("--force", action="store_true",
+                   help="replace an existing report folder (only one that kinedyn wrote, or an empty one)")
     p.add_argument("--no-animation", action="store_true",
                    help="skip the GIF/MP4 animations (fast; stills are drawn instead)")
     p.add_argument("-q", "--quiet", action="store_true", help="print nothing but errors")
@@ -150,7 +151,9 @@ def render_summary(study, data, out) -> str:
         lines += _table(head, rows)
     if data["requirements"] is not None:
         lines.append("  (rad/s, rad/s^2, N m for revolute joints)")
-    files = sorted(p.relative_to(out).as_posix() for p in out.rglob("*") if p.is_file())
+    from ..report.build import MARKER
+
+    files = sorted(p.relative_to(out).as_posix() for p in out.rglob("*") if p.is_file() and p.name != MARKER)
     figs = sum(1 for f in files if f.startswith("figures/"))
     lines += ["", f"Report written to {out}/report.html" if (out / "report.html").exists()
               else f"Report written to {out}/",
@@ -164,56 +167,32 @@ def run(args) -> int:
     import sys
     from pathlib import Path
 
+    from ..io._atomic import check_folder_output
     from ..io.study import default_study, load_study
-    from ..report.build import build_report
+    from ..report.build import MARKER, build_report
     from ..report.compute import StudyError, compute_study
-    from ._common import UsageError
 
     study = default_study() if args.study is None else load_study(args.study)
     out = Path(args.output)
-    if out.exists() and not out.is_dir():
-        raise UsageError(f"{out} exists and is not a folder; give another -o DIR")
-    if out.exists() and not args.force:
-        raise UsageError(f"{out} exists; use --force to replace it")
+    check_folder_output(out, force=args.force, marker=MARKER, what="report")  # before any work
     try:
         data = compute_study(study)
     except StudyError as exc:  # computed, but cannot be done (e.g. a point out of reach): exit 1
         print(f"kinedyn: error: {study.source}: {' '.join(str(exc).split())}", file=sys.stderr)
         return 1
     progress = None if args.quiet else _progress_bar()
-    import signal
-
-    # A termination request (kill, a CI timeout) unwinds like Ctrl-C, so the half-built report is removed.
-    _TERMINATED.clear()
-    previous = signal.signal(signal.SIGTERM, _terminate)
-    try:
+    try:  # SIGTERM and Ctrl-C unwind through the report's atomic folder: nothing half-written is left
         build_report(study, out, animation=False if args.no_animation else None, force=args.force,
                      progress=progress, data=data)
     finally:
-        signal.signal(signal.SIGTERM, previous)
         if progress is not None:
             progress.close()
-    if _TERMINATED:  # the SystemExit was swallowed (raised inside a finalizer, which Python ignores)
-        import shutil
-
-        shutil.rmtree(out, ignore_errors=True)
-        return 128 + _TERMINATED[0]
     if args.json:
         print((out / "data" / "results.json").read_text() if (out / "data" / "results.json").exists()
               else dumps({}))
     elif not args.quiet:
         print(render_summary(study, data, out))
     return 0
-
-
-_TERMINATED: list = []  # the signal that asked analyze to stop, if one did
-
-
-def _terminate(signum, frame):
-    """SIGTERM unwinds like Ctrl-C, so the half-built report is removed; it is also remembered, in
-    case the exit is raised where Python ignores exceptions (a garbage-collection finalizer)."""
-    _TERMINATED.append(signum)
-    raise SystemExit(128 + signum)
 
 
 class _progress_bar:

@@ -16,8 +16,6 @@ import io
 import json
 import math
 import os
-import shutil
-import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -591,6 +589,12 @@ def _motion_csv(robot, m) -> str:
 # --- the whole report ----------------------------------------------------------------------------
 
 
+#: The file that marks a folder as a kinedyn report: ``kinedyn analyze --force`` replaces only a folder
+#: that holds it and the files it lists (see :func:`kinedyn.io._atomic.atomic_folder`).
+MARKER = ".kinedyn-report"
+MARKER_HEADER = "kinedyn report: written by kinedyn analyze, which may replace this folder (--force)"
+
+
 def build_report(study, out, *, animation: bool | None = None, force: bool = False, progress=None,
                  data: dict | None = None, parallel: bool = True) -> Path:
     """Compute the study and write its report folder ``out``. Returns the folder.
@@ -599,7 +603,9 @@ def build_report(study, out, *, animation: bool | None = None, force: bool = Fal
     ----------
     study : kinedyn.io.study.Study
     out : path
-        The report folder; must not exist unless ``force`` (then it is replaced, atomically).
+        The report folder; must not exist unless ``force``, which replaces only a report folder (or an
+        empty one), atomically: never a folder with other files in it, ``.``, a folder above the current
+        one or the home folder (:class:`kinedyn.io._atomic.OutputError`).
     animation : bool, optional
         Render the GIF/MP4 animations (slow part); default from the study's output options.
     progress : callable(label, i, n), optional
@@ -608,20 +614,12 @@ def build_report(study, out, *, animation: bool | None = None, force: bool = Fal
         Render the still figures on two processes where the system can fork (the files are the same
         either way).
     """
+    from ..io._atomic import atomic_folder, check_folder_output
+
     out = Path(os.fspath(out))
-    if out.exists() and not force:
-        raise FileExistsError(f"{out} exists; use --force to replace it")
-    if out.exists() and not out.is_dir():
-        raise NotADirectoryError(f"{out} exists and is not a folder")
-    parent = out.resolve().parent
-    if not parent.is_dir():
-        raise FileNotFoundError(f"folder {parent} does not exist")
+    check_folder_output(out, force=force, marker=MARKER, what="report")  # before the work
     data = compute_study(study) if data is None else data  # StudyError before any file is made
-    tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.", dir=parent))
-    umask = os.umask(0)
-    os.umask(umask)
-    os.chmod(tmp, 0o777 & ~umask)  # mkdtemp makes it private; the report is an ordinary folder
-    try:
+    with atomic_folder(out, force=force, marker=MARKER, header=MARKER_HEADER, what="report") as tmp:
         (tmp / "figures").mkdir()
         (tmp / "data").mkdir()
         ctx = _Ctx(study=study, data=data, folder=tmp, doc=Document(study.title, _subtitle(study)),
@@ -633,12 +631,12 @@ def build_report(study, out, *, animation: bool | None = None, force: bool = Fal
             ctx.doc.sections = _build_sections(ctx, keys, parallel)
         if "json" in study.formats:
             (tmp / "data" / "results.json").write_text(json.dumps(results_dict(ctx), indent=1,
-                                                                  allow_nan=False))
+                                                                  allow_nan=False), encoding="utf-8")
         if "csv" in study.formats:
             for j, m in enumerate(data["motions"], 1):
-                (tmp / "data" / f"motion{j}.csv").write_text(_motion_csv(study.robot, m))
+                (tmp / "data" / f"motion{j}.csv").write_text(_motion_csv(study.robot, m), encoding="utf-8")
         if "md" in study.formats:
-            (tmp / "report.md").write_text(render_markdown(ctx.doc))
+            (tmp / "report.md").write_text(render_markdown(ctx.doc), encoding="utf-8")
         if "html" in study.formats:
             js = None
             if ctx.plotly_used:
@@ -649,16 +647,6 @@ def build_report(study, out, *, animation: bool | None = None, force: bool = Fal
         for sub in ("figures", "data"):
             if not any((tmp / sub).iterdir()):
                 (tmp / sub).rmdir()
-        if out.exists():
-            old = Path(tempfile.mkdtemp(prefix=f".{out.name}.old.", dir=parent))
-            os.replace(out, old / out.name)
-            os.replace(tmp, out)
-            shutil.rmtree(old, ignore_errors=True)
-        else:
-            os.replace(tmp, out)
-    except BaseException:
-        shutil.rmtree(tmp, ignore_errors=True)
-        raise
     return out
 
 

@@ -259,24 +259,20 @@ def save_animation(anim, path, fps=None, dpi=None, progress=None):
         writer = FFMpegWriter(fps=fps, codec="h264")  # matplotlib adds -pix_fmt yuv420p
     else:
         writer = PillowWriter(fps=fps)
-    head, tail = os.path.split(path)
-    stem = os.path.splitext(tail)[0]
-    tmp = os.path.join(head, f".{stem}.partial-{os.getpid()}{ext}")
     if dpi is None:
         dpi = anim._fig.dpi
     callback = None if progress is None else (lambda i, n: progress(i + 1, n))
-    try:
-        import matplotlib
+    import matplotlib
 
-        with style.mpl_style(), matplotlib.rc_context({"animation.ffmpeg_path": ffmpeg or "ffmpeg"}):
-            if ext == ".gif" and hasattr(anim, "_kinedyn_update"):
-                _save_gif_blitted(anim, tmp, fps, dpi, progress)
-            else:
-                anim.save(tmp, writer=writer, dpi=dpi, progress_callback=callback)
-        os.replace(tmp, path)
-    finally:
-        if os.path.exists(tmp):
-            os.remove(tmp)
+    from ..io._atomic import atomic_path
+
+    with atomic_path(path) as tmp, style.mpl_style(), \
+            matplotlib.rc_context({"animation.ffmpeg_path": ffmpeg or "ffmpeg"}):
+        tmp = os.fspath(tmp)
+        if ext == ".gif" and hasattr(anim, "_kinedyn_update"):
+            _save_gif_blitted(anim, tmp, fps, dpi, progress)
+        else:
+            anim.save(tmp, writer=writer, dpi=dpi, progress_callback=callback)
     return path
 
 

@@ -126,6 +126,8 @@ def save_figure(fig, path, dpi=None, **kwargs):
     """
     import matplotlib
 
+    from ..io._atomic import atomic_path
+
     many = not isinstance(path, (str, bytes, os.PathLike))
     paths = [os.fspath(p) for p in (path if many else [path])]
     exts = []
@@ -139,8 +141,7 @@ def save_figure(fig, path, dpi=None, **kwargs):
         for i, (p, ext) in enumerate(zip(paths, exts, strict=True)):
             if i == 1 and engine is not None:  # the first file ran the layout: keep its positions
                 fig.set_layout_engine(None)
-            tmp = _temp_beside(p)
-            try:
+            with atomic_path(p) as tmp:
                 extra = dict(kwargs)
                 if ext == "png":  # fast zlib: a quarter less time for 8 % more bytes
                     extra.setdefault("pil_kwargs", {"compress_level": 1})
@@ -150,20 +151,10 @@ def save_figure(fig, path, dpi=None, **kwargs):
                     rc["svg.hashsalt"] = "kinedyn"
                 with matplotlib.rc_context(rc):
                     fig.savefig(tmp, format=ext, dpi=style.SAVE_DPI if dpi is None else dpi, **extra)
-                os.replace(tmp, p)
-            finally:
-                if os.path.exists(tmp):
-                    os.remove(tmp)
     finally:
         if engine is not None:
             fig.set_layout_engine(engine)
     return paths if many else paths[0]
-
-
-def _temp_beside(path):
-    head, tail = os.path.split(path)
-    stem, ext = os.path.splitext(tail)
-    return os.path.join(head, f".{stem}.partial-{os.getpid()}{ext}")
 
 
 # -- the arm ---------------------------------------------------------------------------------------
