@@ -74,6 +74,8 @@ def test_random_arm_joint_chain_matches_fk_and_keeps_every_field(rng):
                 assert dyn is None
             motion = dh_matrix(0, 0, q[i], 0) if lk.is_revolute else dh_matrix(0, 0, 0, q[i])
             T = T @ _pose(j) @ motion
+        if conv == "dh":  # the tool hangs from the last link's own frame
+            T = T @ _pose(joints[f"frame_{robot.dof}_joint"])
         T = T @ _pose(joints["tool_joint"])
         np.testing.assert_allclose(T, kinedyn.fk(robot, q), atol=1e-12)
         assert float(root.find("link[@name='tool']/inertial/mass").get("value")) == 0.4

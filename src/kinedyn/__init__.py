@@ -66,11 +66,12 @@ if TYPE_CHECKING:  # for type checkers and editors: the same names, imported eag
 __version__ = "0.1.0"
 
 
-def load_robot(path):
-    """Read a robot description from a TOML file (schema in docs/conventions.md and ``kinedyn init``)."""
+def load_robot(path, tip=None):
+    """Read a robot description from a TOML file (schema in docs/conventions.md and ``kinedyn init``),
+    or the serial chain of a ``.urdf`` file, ending at the link ``tip`` (default: the only leaf)."""
     from .io.config import load_robot as _load
 
-    return _load(path)
+    return _load(path, tip=tip)
 
 
 def save_robot(robot, path):

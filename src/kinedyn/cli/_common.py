@@ -14,8 +14,10 @@ class UsageError(ValueError):
 
 def add_robot_option(parser) -> None:
     parser.add_argument("--robot", metavar="FILE",
-                        help="robot description (TOML file), or a built-in arm: rrr (the default, the report's "
-                        "RRR arm), puma560, planar_2r")
+                        help="robot description (TOML or URDF file), or a built-in arm: rrr (the default, the "
+                        "report's RRR arm), puma560, planar_2r")
+    parser.add_argument("--tip", metavar="LINK",
+                        help="URDF only: the chain's last link, whose frame is the tool (default: the only leaf)")
 
 
 def load_robot_arg(args):
@@ -24,13 +26,16 @@ def load_robot_arg(args):
     from ..model.presets import builtin_robot
 
     path = getattr(args, "robot", None)
+    tip = getattr(args, "tip", None)
+    if tip is not None and (path is None or not path.lower().endswith(".urdf")):
+        raise UsageError("--tip is for URDF robots (--robot FILE.urdf)")
     if path is None:
         return rrr()
     if not os.path.exists(path) and builtin_robot(path) is not None:
         return builtin_robot(path)
     from ..io.config import load_robot
 
-    return load_robot(path)
+    return load_robot(path, tip=tip)
 
 
 def add_endpoint_options(parser) -> None:

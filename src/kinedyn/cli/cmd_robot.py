@@ -11,6 +11,8 @@ def add_parser(subparsers) -> None:
         description="Print a robot description: its DH table (like the report's Table 1), the "
                     "distances between consecutive frames, the hand at q = 0, and each link's mass, "
                     "centre of mass and inertia model.")
+    p.add_argument("file", nargs="?", metavar="ROBOT", help="robot file (TOML or URDF) or built-in arm; "
+                   "default: the report's RRR arm (also --robot)")
     add_robot_option(p)
     p.add_argument("--json", action="store_true", help="print JSON instead of text")
     p.set_defaults(run=run)
@@ -99,8 +101,33 @@ def render(robot, info: dict) -> str:
     return "\n".join(out)
 
 
+def urdf_lines(arm) -> list[str]:
+    """Where a URDF arm came from: root, tip, joints, and what the import left out."""
+    out = [f"read from {arm.source}: root link {arm.root} is the world frame, tip link {arm.tip} the tool",
+           "  joints: " + ", ".join(f"q{i} {name}" for i, name in enumerate(arm.joints, 1))]
+    out += [f"  note: {note}" for note in arm.notes]
+    return out
+
+
 def run(args) -> int:
+    from ._common import UsageError
+
+    if args.file and args.robot:
+        raise UsageError("give the robot once (ROBOT or --robot)")
+    args.robot = args.file or args.robot
     robot = load_robot_warn(args)
     info = describe(robot)
-    print(dumps(info) if args.json else render(robot, info))
+    arm = None
+    if args.robot and args.robot.lower().endswith(".urdf"):
+        from ..io.urdf_read import read_urdf
+
+        arm = read_urdf(args.robot, tip=args.tip)
+        info["urdf"] = {"source": arm.source, "root": arm.root, "tip": arm.tip, "joints": list(arm.joints),
+                        "notes": list(arm.notes)}
+    if args.json:
+        print(dumps(info))
+    else:
+        print(render(robot, info))
+        if arm is not None:
+            print("\n" + "\n".join(urdf_lines(arm)))
     return 0

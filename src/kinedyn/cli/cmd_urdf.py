@@ -10,9 +10,11 @@ def add_parser(subparsers) -> None:
         "urdf", help="export the robot as URDF (for Pinocchio, MuJoCo, ROS)",
         description="Write the robot as URDF: links, joints with limits and friction, inertials. "
         "Gravity and rotor inertia have no URDF field and go into comments.")
-    p.add_argument("file", nargs="?", metavar="ROBOT", help="robot description (TOML); "
+    p.add_argument("file", nargs="?", metavar="ROBOT",
+                   help="robot description (TOML, or a URDF to rewrite as kinedyn reads it); "
                    "default: the report's RRR arm (also --robot)")
     p.add_argument("--robot", metavar="FILE", help=argparse_suppress())
+    p.add_argument("--tip", metavar="LINK", help="for a URDF robot: the chain's last link (default: the only leaf)")
     p.add_argument("-o", "--output", metavar="FILE", help="write to FILE instead of stdout")
     p.add_argument("--force", action="store_true", help="overwrite an existing output file")
     p.set_defaults(run=run)

@@ -65,13 +65,17 @@ _DEFAULT_GRAVITY = (0.0, 0.0, -9.81)
 # ------------------------------------------------------------------------------------------------
 # reading
 # ------------------------------------------------------------------------------------------------
-def load_robot(path) -> Robot:
-    """Read a robot description from a TOML file.
+def load_robot(path, tip: str | None = None) -> Robot:
+    """Read a robot description from a TOML file, or the serial chain of a URDF file.
 
     Parameters
     ----------
     path : str or os.PathLike
-        The file. Without a ``name`` key the robot is named after the file (its stem).
+        The file. Without a ``name`` key the robot is named after the file (its stem). A file
+        ending in ``.urdf`` is read by :func:`kinedyn.io.urdf_read.read_urdf` (modified DH with
+        a base and a tool transform; q is the URDF's own joint positions).
+    tip : str, optional
+        URDF only: the chain's last link (default: the only leaf reached through a moving joint).
 
     Returns
     -------
@@ -85,6 +89,12 @@ def load_robot(path) -> Robot:
         The file cannot be read.
     """
     path = Path(os.fspath(path))
+    if path.suffix.lower() == ".urdf":
+        from .urdf_read import read_urdf
+
+        return read_urdf(path, tip=tip).robot
+    if tip is not None:
+        raise ConfigError(f"{path}: tip is for URDF files (a TOML robot file is one chain already)")
     raw = path.read_bytes()
     try:
         text = raw.decode("utf-8")

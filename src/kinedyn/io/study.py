@@ -5,8 +5,9 @@ that :func:`load_study` reads back to the same study. Schema::
 
     title = "..."
     dt = 0.01                     # s, sampling step of every motion
-    robot = "arm.toml"            # a robot file (relative to the study file), or a [robot] table
-                                  # in the robot schema; default: the report's arm
+    robot = "arm.toml"            # a robot file, TOML or URDF (relative to the study file), or a
+                                  # [robot] table in the robot schema; default: the report's arm
+                                  # (a URDF tree with branches: [robot] urdf = "arm.urdf", tip = "tool0")
     [fk]                          # section 2: the animated sweep q(t) = to * t / duration from q = 0
     sweep_to = [1.0472, 1.0472, 1.0472]
     duration = 1.0
@@ -326,6 +327,18 @@ def _robot(ctx, value, folder) -> Robot:
             ctx.fail(None, f"robot: file {value!r} not found (looked for {p}); the built-in arms are "
                            + ", ".join(BUILTIN))
         return load_robot(p)
+    if isinstance(value, dict) and "urdf" in value:  # [robot] urdf = "arm.urdf", tip = "tool0"
+        from .config import load_robot
+
+        _check_keys(ctx, value, ("urdf", "tip"), "robot")
+        for key in ("urdf", "tip"):
+            if key in value and not isinstance(value[key], str):
+                ctx.fail("robot", f"{key} must be a string, got {_show(value[key])}")
+        p = Path(value["urdf"])
+        p = p if p.is_absolute() else folder / p
+        if not p.is_file():
+            ctx.fail("robot", f"urdf file {value['urdf']!r} not found (looked for {p})")
+        return load_robot(p, tip=value.get("tip"))
     if isinstance(value, dict):
         return robot_from_dict(value, source=f"{ctx.source}: robot", default_name="robot", link_table="robot.link")
     ctx.fail(None, f"robot must be a file name or a [robot] table, got {_show(value)}")

@@ -66,7 +66,8 @@ def to_urdf(robot) -> str:
     """The robot as a URDF document (a string).
 
     Links: ``world`` -> (fixed, the robot's base pose) ``base_link`` -> ``link_1`` ... ``link_n``
-    -> (fixed) ``tool``, plus ``frame_i`` for standard DH link frames. Joints ``joint_1`` ...
+    -> (fixed) ``tool``, plus ``frame_i`` for standard DH link frames (the tool then hangs from
+    ``frame_n``, the frame kinedyn's tool is given in). Joints ``joint_1`` ...
     ``joint_n`` are "revolute" (with limits), "continuous" (revolute without limits) or
     "prismatic" (without limits written as +-1e3 m). Viscous and Coulomb friction go to
     ``<dynamics damping friction>``; a payload is the ``tool`` link's inertial.
@@ -146,10 +147,10 @@ def to_urdf(robot) -> str:
                     "field for it (Pinocchio: model.armature, MuJoCo: joint armature) -->",
                     "  </transmission>"]
         parent = name
-    # tool: from the last joint frame
+    # tool: from the last link's frame (link_n, or frame_n for standard DH)
     T_tool = np.asarray(robot.T_tool, dtype=float)
     if not mdh:
-        T_tool = dh_matrix(links[-1].alpha, links[-1].a, 0.0, 0.0, "dh") @ T_tool
+        parent = f"frame_{len(links)}"
     out += ['  <joint name="tool_joint" type="fixed">',
             f'    <parent link="{parent}"/>',
             '    <child link="tool"/>',

@@ -1,0 +1,493 @@
+"""URDF import: a serial chain of a URDF file as a kinedyn arm (modified DH, base and tool).
+
+:func:`read_urdf` reads the file with the standard library's expat parser, refusing document type
+declarations and entities (so no entity expansion and no external files), and builds:
+
+- the chain from the root link to ``tip`` (by default the only leaf, or the leaf whose chain of
+  moving joints holds every other leaf's, e.g. the tool past a camera fixed on the wrist);
+  revolute, continuous and prismatic joints move, fixed joints are merged into the link before;
+- a modified-DH table for the chain's joint axes (:func:`kinedyn.kinematics.mdh_fit.mdh_from_axes`),
+  each z axis along the URDF joint axis *with its sign*, so q is the file's own joint position
+  (same zero, same direction, same limits);
+- the base transform (the URDF root link is the world) and the tool transform (the tip link);
+- each link's inertial (mass, centre of mass, inertia tensor) merged over the URDF links it carries
+  and re-expressed in its DH link frame; links off the chain behind a moving joint are carried
+  with that joint held at 0 (and said so in the notes);
+- link names: DH link i is named after the child link of the chain's joint i.
+
+Refused with one line naming the file, the line, the joint or link and the problem: floating and
+planar joints, mimic joints on the chain, closed loops, several roots, xacro macros. Visuals,
+collisions (meshes), materials, Gazebo tags are ignored with a note; velocity and effort limits are
+not part of a kinedyn robot and are noted too. URDF has no gravity: the arm gets (0, 0, -9.81)
+m/s^2 in the root link's frame.
+"""
+
+from __future__ import annotations
+
+import difflib
+import math
+import os
+import warnings
+from dataclasses import dataclass
+from pathlib import Path
+from xml.etree import ElementTree as ET
+from xml.parsers import expat
+
+import numpy as np
+
+from ..kinematics.mdh_fit import mdh_from_axes
+from ..model import Frame, Inertial, Link, ModelError, Robot
+from ..transforms import invert, matrix_to_rpy, rpy_to_matrix
+from .config import ConfigError
+
+__all__ = ["URDFArm", "read_urdf", "robot_from_urdf"]
+
+_MOVING = ("revolute", "continuous", "prismatic")
+_JOINT_TYPES = _MOVING + ("fixed", "floating", "planar")
+
+
+@dataclass(frozen=True, eq=False)
+class URDFArm:
+    """A URDF chain read as a kinedyn arm.
+
+    Attributes
+    ----------
+    robot : Robot
+        The arm: modified DH, base (DH frame 0 in the root link's frame), tool (the tip link in DH
+        frame n), limits, friction and inertials.
+    joints : tuple of str
+        The URDF names of the chain's moving joints, base to tip (joint i is q[i - 1]).
+    root, tip : str
+        The URDF root link (the world frame) and the chain's last link (the tool frame).
+    link_frames : dict
+        For every URDF link: ``(k, T)`` with k the index into :func:`kinedyn.fk_frames`'s frames
+        (0 the base, i the DH frame of link i) and T (4, 4) the link's fixed pose in that frame.
+    notes : tuple of str
+        What was ignored or changed on the way (meshes, held joints, velocity limits, ...).
+    source : str
+        The file name (or "<string>").
+    """
+
+    robot: Robot
+    joints: tuple
+    root: str
+    tip: str
+    link_frames: dict
+    notes: tuple
+    source: str
+
+    def link_poses(self, q) -> dict:
+        """Pose (..., 4, 4) of every URDF link in the root link's frame at joint positions q (..., n)."""
+        from ..kinematics import fk_frames
+
+        frames = fk_frames(self.robot, q)
+        return {name: frames[..., k, :, :] @ T for name, (k, T) in self.link_frames.items()}
+
+
+# ------------------------------------------------------------------------------------------------
+# XML
+# ------------------------------------------------------------------------------------------------
+class _Refused(Exception):
+    pass
+
+
+def _parse_xml(data: bytes, source: str):
+    """An ElementTree of ``data`` with the line of each element; DOCTYPE and entities refused."""
+    builder = ET.TreeBuilder()
+    parser = expat.ParserCreate()
+    lines = {}
+
+    def start(tag, attrs):
+        el = builder.start(tag, attrs)
+        lines[id(el)] = parser.CurrentLineNumber
+
+    def refuse(what):
+        def handler(*_args):
+            raise _Refused(what)
+        return handler
+
+    parser.StartElementHandler = start
+    parser.EndElementHandler = builder.end
+    parser.CharacterDataHandler = builder.data
+    parser.StartDoctypeDeclHandler = refuse("a DOCTYPE declaration")
+    parser.EntityDeclHandler = refuse("an entity declaration")
+    parser.UnparsedEntityDeclHandler = refuse("an entity declaration")
+    parser.ExternalEntityRefHandler = refuse("an external entity")
+    try:
+        parser.Parse(data, True)
+    except _Refused as exc:
+        raise ConfigError(f"{source}: line {parser.CurrentLineNumber}: {exc} is not accepted in a URDF "
+                          "file (kinedyn reads plain XML only)") from None
+    except expat.ExpatError as exc:
+        raise ConfigError(f"{source}: line {exc.lineno}, column {exc.offset + 1}: not well-formed XML: "
+                          f"{expat.ErrorString(exc.code)}") from None
+    return builder.close(), lines
+
+
+class _Reader:
+    def __init__(self, source, lines):
+        self.source, self.lines = source, lines
+        self.notes = []
+
+    def fail(self, el, what, message):
+        line = self.lines.get(id(el)) if el is not None else None
+        where = f"line {line}: " if line else ""
+        raise ConfigError(f"{self.source}: {where}{what}: {message}")
+
+    def floats(self, el, attr, n, what, default=None):
+        text = el.get(attr) if el is not None else None
+        if text is None:
+            if default is None:
+                self.fail(el, what, f"<{el.tag}> needs {attr}=\"...\"")
+            return np.array(default, dtype=float)
+        parts = text.split()
+        try:
+            vals = [float(v) for v in parts]
+        except ValueError:
+            vals = None
+        if vals is None or len(vals) != n:
+            self.fail(el, what, f"<{el.tag} {attr}> must be {n} number{'s' if n > 1 else ''}, got {text!r}")
+        if not all(math.isfinite(v) for v in vals):
+            self.fail(el, what, f"<{el.tag} {attr}> must be finite, got {text!r}")
+        return np.array(vals)
+
+    def number(self, el, attr, what, default=None):
+        return float(self.floats(el, attr, 1, what, None if default is None else [default])[0])
+
+    def origin(self, parent, what):
+        o = parent.find("origin")
+        if o is None:
+            return np.eye(4)
+        T = np.eye(4)
+        T[:3, :3] = rpy_to_matrix(self.floats(o, "rpy", 3, what, [0.0, 0.0, 0.0]))
+        T[:3, 3] = self.floats(o, "xyz", 3, what, [0.0, 0.0, 0.0])
+        return T
+
+
+@dataclass
+class _Joint:
+    name: str
+    kind: str
+    parent: str
+    child: str
+    origin: np.ndarray
+    axis: np.ndarray
+    el: object
+
+
+# ------------------------------------------------------------------------------------------------
+# reading
+# ------------------------------------------------------------------------------------------------
+def read_urdf(path, tip: str | None = None) -> URDFArm:
+    """Read the serial chain of a URDF file as a kinedyn arm.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The URDF file (plain XML; run xacro first on a .xacro file).
+    tip : str, optional
+        The chain's last link (its frame is the tool). Default: the only leaf link, or the one
+        whose moving joints include every other leaf's; otherwise the error lists the leaves.
+
+    Returns
+    -------
+    URDFArm
+        ``.robot`` is the arm; ``.link_frames`` places every URDF link on it.
+
+    Raises
+    ------
+    ConfigError
+        One line naming the file, the line, the joint or link, and the problem.
+    """
+    path = Path(os.fspath(path))
+    return robot_from_urdf(path.read_bytes(), source=str(path), tip=tip)
+
+
+def robot_from_urdf(text, source: str = "<string>", tip: str | None = None) -> URDFArm:
+    """As :func:`read_urdf`, from the document's text (str or bytes); ``source`` names it in errors."""
+    data = text.encode("utf-8") if isinstance(text, str) else bytes(text)
+    root_el, lines = _parse_xml(data, source)
+    rd = _Reader(source, lines)
+    if root_el.tag != "robot":
+        rd.fail(root_el, f"<{root_el.tag}>", "a URDF document's top element must be <robot>")
+    for el in root_el.iter():
+        if ":" in el.tag:
+            rd.fail(el, f"<{el.tag}>", "xacro macros are not URDF: expand the file first "
+                    "(xacro arm.urdf.xacro > arm.urdf)")
+    links, joints = _elements(rd, root_el)
+    root, path = _chain(rd, links, joints, tip)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        try:
+            arm = _build(rd, root_el, links, joints, root, path)
+        except ModelError as exc:
+            raise ConfigError(f"{source}: {exc}") from None
+    for w in caught:
+        warnings.warn(f"{source}: {w.message}", w.category, stacklevel=3)
+    return arm
+
+
+def _elements(rd, root_el):
+    links = {}
+    for el in root_el.findall("link"):
+        name = el.get("name")
+        if not name:
+            rd.fail(el, "<link>", "a link needs a name")
+        if name in links:
+            rd.fail(el, f"link '{name}'", "defined twice")
+        links[name] = el
+    if not links:
+        rd.fail(root_el, "<robot>", "no <link> elements")
+    joints = {}
+    for el in root_el.findall("joint"):
+        name = el.get("name")
+        if not name:
+            rd.fail(el, "<joint>", "a joint needs a name")
+        what = f"joint '{name}'"
+        if name in joints:
+            rd.fail(el, what, "defined twice")
+        kind = el.get("type")
+        if kind not in _JOINT_TYPES:
+            close = difflib.get_close_matches(str(kind), _JOINT_TYPES, n=1)
+            hint = f" (did you mean '{close[0]}'?)" if close else ""
+            rd.fail(el, what, f"type must be one of {', '.join(_JOINT_TYPES)}, got {kind!r}{hint}")
+        if kind in ("floating", "planar"):
+            rd.fail(el, what, f"{kind} joints are not supported: kinedyn reads fixed-base serial arms "
+                    "(revolute, continuous, prismatic and fixed joints)")
+        ends = []
+        for tag in ("parent", "child"):
+            e = el.find(tag)
+            lk = e.get("link") if e is not None else None
+            if lk is None:
+                rd.fail(el, what, f"needs <{tag} link=\"...\"/>")
+            if lk not in links:
+                close = difflib.get_close_matches(lk, links, n=1)
+                hint = f" (did you mean '{close[0]}'?)" if close else ""
+                rd.fail(e, what, f"{tag} link '{lk}' is not defined{hint}")
+            ends.append(lk)
+        axis = np.array([1.0, 0.0, 0.0])
+        if kind in _MOVING:
+            ax = el.find("axis")
+            if ax is not None:
+                axis = rd.floats(ax, "xyz", 3, what, [1.0, 0.0, 0.0])
+            norm = float(np.linalg.norm(axis))
+            if norm < 1e-9:
+                rd.fail(ax, what, "the joint axis must not be zero")
+            if abs(norm - 1.0) > 1e-9:
+                rd.notes.append(f"joint '{name}': axis {axis.tolist()} normalised")
+            axis = axis / norm
+        joints[name] = _Joint(name, kind, ends[0], ends[1], rd.origin(el, what), axis, el)
+    return links, joints
+
+
+def _chain(rd, links, joints, tip):
+    """The root link and the joints from it to the tip."""
+    by_child = {}
+    for j in joints.values():
+        if j.child in by_child:
+            rd.fail(j.el, f"joint '{j.name}'", f"link '{j.child}' is already the child of joint "
+                    f"'{by_child[j.child].name}' (a closed loop; URDF describes trees)")
+        by_child[j.child] = j
+    roots = [name for name in links if name not in by_child]
+    if len(roots) != 1:
+        what = ("no root link (every link is a child: a loop)" if not roots
+                else f"several root links: {', '.join(roots)} (one tree expected)")
+        rd.fail(None, "links", what)
+    root = roots[0]
+    children = {name: [] for name in links}
+    for j in joints.values():
+        children[j.parent].append(j)
+
+    def path_to(link):
+        out, seen = [], set()
+        while link != root:
+            if link in seen:
+                rd.fail(None, f"link '{link}'", "lies on a loop of joints")
+            seen.add(link)
+            j = by_child[link]
+            out.append(j)
+            link = j.parent
+        return out[::-1]
+
+    if tip is None:
+        # the only leaf; or the leaf whose moving joints include every other leaf's (side
+        # branches fixed to the chain, such as a camera mount or a DH export's frame_i, step aside)
+        moves = {name: {j.name for j in path_to(name) if j.kind in _MOVING}
+                 for name in links if not children[name]}
+        leaves = [name for name, m in moves.items() if m]
+        if not leaves:
+            rd.fail(None, "links", "no moving joint (revolute, continuous or prismatic) in the file")
+        top = [name for name in leaves if all(moves[other] <= moves[name] for other in leaves)]
+        if len(top) != 1:
+            rd.fail(None, "tip", f"the tree has several leaves ({', '.join(leaves)}): choose the "
+                    "chain's last link as its tip (--tip LINK on the command line)")
+        tip = top[0]
+    elif tip not in links:
+        close = difflib.get_close_matches(tip, links, n=3)
+        hint = f" (did you mean {', '.join(repr(c) for c in close)}?)" if close else ""
+        rd.fail(None, "tip", f"no link named {tip!r}{hint}")
+    path = path_to(tip)
+    moving = [j for j in path if j.kind in _MOVING]
+    if not moving:
+        rd.fail(None, "tip", f"no moving joint between the root '{root}' and the tip '{tip}'")
+    for j in moving:
+        if j.el.find("mimic") is not None:
+            rd.fail(j.el.find("mimic"), f"joint '{j.name}'", "mimic joints on the chain are not "
+                    "supported (each joint of a kinedyn arm moves on its own)")
+    return root, path
+
+
+def _build(rd, root_el, links, joints, root, path) -> URDFArm:
+    moving = [j for j in path if j.kind in _MOVING]
+    index = {j.name: k for k, j in enumerate(moving, 1)}
+    # every link's pose at q = 0 and the chain body it rides on (0: the base)
+    pose, body = {root: np.eye(4)}, {root: 0}
+    children = {}
+    for j in joints.values():
+        children.setdefault(j.parent, []).append(j)
+    held = []
+    stack = [root]
+    while stack:
+        parent = stack.pop()
+        for j in children.get(parent, ()):
+            pose[j.child] = pose[parent] @ j.origin
+            body[j.child] = index.get(j.name, body[parent])
+            if j.kind in _MOVING and j.name not in index:
+                held.append(j.name)
+            stack.append(j.child)
+    tip = path[-1].child
+    P = np.array([pose[j.child][:3, 3] for j in moving])
+    Z = np.array([pose[j.child][:3, :3] @ j.axis for j in moving])
+    fit = mdh_from_axes(P, Z, pose[tip])
+    if fit.residual > 1e-9:
+        warnings.warn(f"the DH table reproduces the joint axes only to {fit.residual:.1e} (two axes "
+                      "within a hair of parallel, their common normal far away)", UserWarning, stacklevel=2)
+    frames = fit.frames
+    link_frames = {}
+    for name in links:
+        k = body[name]
+        link_frames[name] = (k, invert(frames[k]) @ pose[name])
+    link_frames = dict(sorted(link_frames.items(), key=lambda kv: (kv[1][0], list(links).index(kv[0]))))
+
+    inertials = _inertials(rd, links, pose, body, frames, [j.child for j in moving])
+    limits_noted = []
+    out = []
+    for k, j in enumerate(moving, 1):
+        alpha, a, theta, d = fit.rows[k - 1]
+        what = f"joint '{j.name}'"
+        lim = j.el.find("limit")
+        limits = None
+        if j.kind != "continuous" and lim is not None:
+            lo_t, hi_t = lim.get("lower"), lim.get("upper")
+            if (lo_t is None) != (hi_t is None):
+                rd.fail(lim, what, "<limit> gives only one of lower and upper")
+            if lo_t is not None:
+                lo, hi = rd.number(lim, "lower", what), rd.number(lim, "upper", what)
+                if lo > hi:
+                    rd.fail(lim, what, f"<limit> lower {lo:g} is above upper {hi:g}")
+                limits = (lo, hi)
+        if lim is not None and any(float(lim.get(key, "0") or 0) for key in ("velocity", "effort")):
+            limits_noted.append(j.name)
+        if j.kind != "continuous" and limits is None:
+            rd.notes.append(f"{what}: {j.kind} without lower/upper limits: read as unlimited")
+        dyn = j.el.find("dynamics")
+        viscous = coulomb = 0.0
+        if dyn is not None:
+            viscous = rd.number(dyn, "damping", what, 0.0)
+            coulomb = rd.number(dyn, "friction", what, 0.0)
+            for key, v in (("damping", viscous), ("friction", coulomb)):
+                if v < 0:
+                    rd.fail(dyn, what, f"<dynamics {key}> must be >= 0, got {v:g}")
+        rev = j.kind != "prismatic"
+        out.append(Link(alpha=alpha, a=a, d=d, offset=theta if rev else 0.0, theta=0.0 if rev else theta,
+                        joint="revolute" if rev else "prismatic", limits=limits, inertial=inertials[k - 1],
+                        viscous=viscous, coulomb=coulomb, gear_ratio=_reduction(rd, root_el, j.name),
+                        name=j.child))
+    if held:
+        rd.notes.append(f"joints off the chain held at 0 (their links ride on the chain): {', '.join(held)}")
+    if limits_noted:
+        rd.notes.append("velocity and effort limits are not part of a kinedyn robot: not read "
+                        f"(joints {', '.join(limits_noted)})")
+    shapes = sum(len(el.findall("visual")) + len(el.findall("collision")) for el in links.values())
+    if shapes:
+        rd.notes.append(f"visual and collision shapes (meshes) ignored: {shapes} element"
+                        f"{'s' if shapes != 1 else ''}")
+    name = root_el.get("name") or Path(rd.source).stem
+    robot = Robot(out, convention="mdh", tool=_xyz_rpy(fit.tool), base=_xyz_rpy(fit.base), name=name)
+    return URDFArm(robot=robot, joints=tuple(j.name for j in moving), root=root, tip=tip,
+                   link_frames=link_frames, notes=tuple(rd.notes), source=rd.source)
+
+
+def _xyz_rpy(T):
+    """A Frame written as xyz and rpy (identity when T is), so the table prints as a person writes it."""
+    if np.array_equal(T, np.eye(4)):
+        return Frame.identity()
+    frame = Frame.from_xyz_rpy(T[:3, 3] + 0.0, matrix_to_rpy(T[:3, :3]) + 0.0)  # + 0.0: no -0
+    return frame if np.allclose(frame.matrix, T, rtol=0, atol=1e-15) else Frame.from_matrix(T)
+
+
+def _reduction(rd, root_el, joint) -> float:
+    """A SimpleTransmission's mechanicalReduction for this joint (1 when there is none)."""
+    for tr in root_el.findall("transmission"):
+        if [e.get("name") for e in tr.findall("joint")] != [joint]:
+            continue
+        red = tr.findall(".//mechanicalReduction")
+        if len(red) == 1:
+            try:
+                value = float((red[0].text or "").strip())
+            except ValueError:
+                value = math.nan
+            if not math.isfinite(value) or value == 0:
+                rd.fail(red[0], f"transmission of joint '{joint}'", f"mechanicalReduction must be a "
+                        f"non-zero number, got {red[0].text!r}")
+            return value
+    return 1.0
+
+
+def _inertials(rd, links, pose, body, frames, names):
+    """Mass, com and inertia of each chain body in its DH frame (None everywhere if the file has none)."""
+    n = len(names)
+    parts = [[] for _ in range(n + 1)]
+    for name, el in links.items():
+        ine = el.find("inertial")
+        if ine is None:
+            continue
+        what = f"link '{name}'"
+        m_el = ine.find("mass")
+        if m_el is None:
+            rd.fail(ine, what, "<inertial> needs <mass value=\"...\"/>")
+        mass = rd.number(m_el, "value", what)
+        if mass < 0:
+            rd.fail(m_el, what, f"mass must be >= 0, got {mass:g}")
+        i_el = ine.find("inertia")
+        I = np.zeros((3, 3))
+        if i_el is not None:
+            v = {k: rd.number(i_el, k, what, 0.0) for k in ("ixx", "ixy", "ixz", "iyy", "iyz", "izz")}
+            I = np.array([[v["ixx"], v["ixy"], v["ixz"]], [v["ixy"], v["iyy"], v["iyz"]],
+                          [v["ixz"], v["iyz"], v["izz"]]])
+            eig = np.linalg.eigvalsh(I)
+            if eig[0] < -1e-12 * max(1e-300, float(np.max(np.abs(eig)))):
+                rd.fail(i_el, what, f"inertia must be positive semi-definite, smallest eigenvalue {eig[0]:.6g}")
+        k = body[name]
+        T = invert(frames[k]) @ pose[name] @ rd.origin(ine, what)
+        parts[k].append((mass, T[:3, 3], T[:3, :3] @ I @ T[:3, :3].T))
+    if not any(parts[1:]):
+        rd.notes.append("no inertials on the moving links: kinematics only")
+        return [None] * n
+    out = []
+    for k in range(1, n + 1):
+        mass = sum(m for m, _, _ in parts[k])
+        if mass == 0:
+            out.append(Inertial(0.0, np.zeros(3), sum((I for _, _, I in parts[k]), np.zeros((3, 3))),
+                                where=f"link '{names[k - 1]}'"))
+            continue
+        com = sum(m * c for m, c, _ in parts[k]) / mass
+        I = np.zeros((3, 3))
+        for m, c, Ic in parts[k]:
+            r = c - com
+            I += Ic + m * (np.dot(r, r) * np.eye(3) - np.outer(r, r))
+        # rounding dust of the frame changes (1e-17 m, 1e-20 kg m^2) set to zero
+        com = np.where(np.abs(com) < 1e-14, 0.0, com)
+        I = np.where(np.abs(I) < 1e-14 * max(float(np.max(np.abs(I))), 1e-300), 0.0, 0.5 * (I + I.T))
+        out.append(Inertial(mass, com, I, where=f"link '{names[k - 1]}'"))
+    return out
