@@ -10,6 +10,8 @@ The names below are the everyday API; the sub-packages hold the rest:
 import importlib
 from typing import TYPE_CHECKING
 
+from .errors import InfeasibleError, InputError, KinedynError, WorkLimitError
+
 # The public names load on first use (PEP 562), so that `import kinedyn` and `kinedyn --help` stay fast.
 _LAZY = {
     "dynamics": None, "kinematics": None, "trajectory": None,
@@ -84,10 +86,14 @@ def save_robot(robot, path):
 __all__ = [
     "Frame",
     "IKSolutions",
+    "InfeasibleError",
     "Inertial",
+    "InputError",
+    "KinedynError",
     "Link",
     "ModelError",
     "Robot",
+    "WorkLimitError",
     "__version__",
     "cartesian_arc",
     "cartesian_line",

@@ -7,6 +7,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from .errors import InputError
+
 
 def rotx(angle) -> np.ndarray:
     """Rotation about x, shape (..., 3, 3)."""
@@ -85,7 +87,7 @@ def dh_matrix(alpha, a, theta, d, convention: str = "mdh") -> np.ndarray:
         T[..., 1, :] = np.stack([st, ct * ca, -ct * sa, a * st], -1)
         T[..., 2, :] = np.stack([np.zeros_like(ct), sa, ca, d], -1)
     else:
-        raise ValueError(f"convention must be 'mdh' or 'dh', got {convention!r}")
+        raise InputError(f"convention must be 'mdh' or 'dh', got {convention!r}")
     T[..., 3, 3] = 1.0
     return T
 

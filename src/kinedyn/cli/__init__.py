@@ -2,9 +2,12 @@
 
 Each sub-command lives in its own module ``kinedyn.cli.cmd_<name>`` with two functions:
 ``add_parser(subparsers)`` (registers its arguments, imports nothing heavy) and ``run(args) -> int``.
-Errors in the user's input raise :class:`UsageError` or ``ValueError`` and end as one line on
-stderr with exit code 2; a result that was computed but failed (e.g. an unreachable target)
-returns 1.
+Commands raise, they do not choose exit codes: :func:`main` maps every error once. A
+:class:`~kinedyn.errors.KinedynError` ends as one line ``kinedyn: error: ...`` on stderr with its
+``exit_code``: 2 for bad input (:class:`~kinedyn.errors.InputError`, e.g. :class:`UsageError`), 1 for a
+result that was computed but cannot be had (:class:`~kinedyn.errors.InfeasibleError`, e.g. an
+unreachable target). Any other ``ValueError`` and an ``OSError`` (a file that cannot be read or
+written) are bad input too, exit 2.
 """
 
 from __future__ import annotations
@@ -13,13 +16,24 @@ import argparse
 import importlib
 import sys
 
-from ._common import UsageError
+from ..errors import KinedynError
+from ._common import UsageError, allow_negative_numbers, one_line, parse_number, parse_whole_number
 
 # Order is the order shown in --help.
 COMMANDS = ["analyze", "init-study", "robot", "fk", "ik", "traj", "dynamics", "torques", "simulate", "urdf", "init"]
 
 
 class _Parser(argparse.ArgumentParser):
+    """argparse with kinedyn's rules: errors are one line (exit 2); ``type=float`` and ``type=int``
+    accept what a person types (ASCII digits, sign, point, exponent: no ``1_0``, no Arabic-Indic or
+    mathematical digits, no ``inf``/``nan``); values such as ``-1e-3`` are numbers, not options."""
+
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        self.register("type", float, parse_number)
+        self.register("type", int, parse_whole_number)
+        allow_negative_numbers(self)
+
     def error(self, message):  # argparse's own errors: one line, exit 2
         raise UsageError(message)
 
@@ -56,11 +70,11 @@ def main(argv: list[str] | None = None) -> int:
         devnull = os.open(os.devnull, os.O_WRONLY)
         os.dup2(devnull, sys.stdout.fileno())
         return 0
-    except UsageError as exc:
-        print(f"kinedyn: error: {exc}", file=sys.stderr)
-        return 2
+    except KinedynError as exc:  # the one place an error becomes an exit code
+        print(f"kinedyn: error: {one_line(exc)}", file=sys.stderr)
+        return exc.exit_code
     except (ValueError, OSError) as exc:
-        print(f"kinedyn: error: {_one_line(exc)}", file=sys.stderr)
+        print(f"kinedyn: error: {one_line(exc)}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         print("kinedyn: interrupted", file=sys.stderr)
@@ -70,14 +84,7 @@ def main(argv: list[str] | None = None) -> int:
 
 
 def _warning_line(message, category, filename, lineno, file=None, line=None):
-    print(f"kinedyn: warning: {' '.join(str(message).split())}", file=sys.stderr if file is None else file)
-
-
-def _one_line(exc: BaseException) -> str:
-    text = str(exc) or type(exc).__name__
-    if isinstance(exc, OSError) and exc.filename and exc.strerror:
-        text = f"{exc.filename}: {exc.strerror}"
-    return " ".join(text.split())
+    print(f"kinedyn: warning: {one_line(message)}", file=sys.stderr if file is None else file)
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -7,9 +7,43 @@ import os
 import re
 from pathlib import Path
 
+from ..errors import InputError
 
-class UsageError(ValueError):
+
+class UsageError(InputError):
     """Bad command-line input; printed as one line, exit code 2."""
+
+
+#: An error line longer than this is cut in the middle (a 200,000-number list is not worth a 1 MB line).
+MAX_LINE = 500
+
+
+def one_line(message) -> str:
+    """An exception (or any message) as one line a terminal shows safely.
+
+    Whitespace runs become one space; control and format characters (terminal escape codes, bidi
+    overrides) are written as escapes such as ``\\x1b``; an ``OSError`` reads ``FILE: reason``; a line
+    longer than :data:`MAX_LINE` keeps its start and end around a note of how much was cut.
+    """
+    text = str(message) or type(message).__name__
+    if isinstance(message, OSError) and message.filename and message.strerror:
+        text = f"{message.filename}: {message.strerror}"
+    text = printable(" ".join(text.split()))
+    if len(text) > MAX_LINE:
+        cut = len(text) - MAX_LINE + 100
+        text = f"{text[:MAX_LINE - 200]} ...[{cut} characters cut]... {text[-100:]}"
+    return text
+
+
+def printable(text: str) -> str:
+    """``text`` with control and format characters (ESC, bidi overrides, ...) written as escapes, so
+    that a name from a file cannot move the cursor or recolour the terminal. Newlines and tabs stay."""
+    import unicodedata
+
+    if text.isprintable():
+        return text
+    return "".join(ch if ch.isprintable() or ch in "\n\t" or unicodedata.category(ch) == "Zs"
+                   else ch.encode("unicode_escape").decode("ascii") for ch in text)
 
 
 def add_robot_option(parser) -> None:
@@ -55,7 +89,40 @@ BRANCH_HELP = ("IK branch (front-up, front-down, back-up, back-down); default: t
 
 
 # argparse reads "-0.7" as a number only in the forms -1 and -.5; accept -1e-3 and -1.5E+2 too.
-_NEGATIVE_NUMBER = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$")
+_NEGATIVE_NUMBER = re.compile(r"^-([0-9]+\.?[0-9]*|\.[0-9]+)([eE][-+]?[0-9]+)?$")
+# A number as a person types it: ASCII digits, an optional sign, point and exponent.
+_NUMBER = re.compile(r"[-+]?([0-9]+\.?[0-9]*|\.[0-9]+)([eE][-+]?[0-9]+)?")
+_WHOLE = re.compile(r"[-+]?[0-9]+")
+
+
+def parse_number(text: str) -> float:
+    """A command-line number (argparse ``type=float`` in kinedyn's parsers): ``1``, ``-0.5``, ``.5``,
+    ``2e-3``. Refused: ``1_0``, digits other than 0-9 (``١٢``, ``𝟙``) and values beyond the float
+    range (``1e400``). ``inf`` and ``nan`` pass, for the option's own check to name them."""
+    import argparse
+    import math
+
+    text = text.strip()
+    if text.lower().lstrip("+-") in ("inf", "infinity", "nan"):
+        return float(text)
+    if not _NUMBER.fullmatch(text):
+        raise argparse.ArgumentTypeError(f"invalid float value: {printable(repr(text))} (a number is written "
+                                         "with the digits 0-9, a sign, a point and an exponent, e.g. -1.5e-3)")
+    x = float(text)
+    if not math.isfinite(x):
+        raise argparse.ArgumentTypeError(f"{text} is beyond the range of a float (about 1.8e308)")
+    return x
+
+
+def parse_whole_number(text: str) -> int:
+    """A command-line whole number (argparse ``type=int``): ASCII digits with an optional sign."""
+    import argparse
+
+    text = text.strip()
+    if not _WHOLE.fullmatch(text) or len(text) > 30:
+        raise argparse.ArgumentTypeError(f"invalid int value: {printable(repr(text))} (a whole number is written "
+                                         "with the digits 0-9 and a sign, e.g. 20)")
+    return int(text)
 
 
 def allow_negative_numbers(parser) -> None:

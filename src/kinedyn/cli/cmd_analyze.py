@@ -164,7 +164,6 @@ def render_summary(study, data, out) -> str:
 
 
 def run(args) -> int:
-    import sys
     from pathlib import Path
 
     from ..io._atomic import check_folder_output
@@ -178,8 +177,7 @@ def run(args) -> int:
     try:
         data = compute_study(study)
     except StudyError as exc:  # computed, but cannot be done (e.g. a point out of reach): exit 1
-        print(f"kinedyn: error: {study.source}: {' '.join(str(exc).split())}", file=sys.stderr)
-        return 1
+        raise StudyError(f"{study.source}: {exc}") from None
     progress = None if args.quiet else _progress_bar()
     try:  # SIGTERM and Ctrl-C unwind through the report's atomic folder: nothing half-written is left
         build_report(study, out, animation=False if args.no_animation else None, force=args.force,

@@ -3,8 +3,8 @@
 from __future__ import annotations
 
 import difflib
-import sys
 
+from ..errors import InfeasibleError
 from ._common import UsageError, add_robot_option, allow_negative_numbers, dumps, load_robot_warn
 
 
@@ -85,12 +85,11 @@ def run(args) -> int:
     if args.json:
         print(dumps({"robot": robot.name, **table}))
         if failure:
-            print(f"kinedyn: error: {failure}", file=sys.stderr)
-        return 0 if ok else 1
+            raise InfeasibleError(failure)
+        return 0
 
     if not table["reachable"]:
-        print(f"kinedyn: error: {failure}", file=sys.stderr)
-        return 1
+        raise InfeasibleError(failure)
     n_valid = sum(r["valid"] for r in rows)
     head = f"{robot.name}: {what} at {where}: {n_valid} valid solution{'s' * (n_valid != 1)}"
     if table["method"]:
@@ -124,5 +123,5 @@ def run(args) -> int:
             lines.append("  on the waist axis: q1 is free (a chosen value is shown)")
     print("\n".join(lines))
     if failure:
-        print(f"kinedyn: error: {failure}", file=sys.stderr)
-    return 0 if ok else 1
+        raise InfeasibleError(failure)
+    return 0

@@ -202,11 +202,10 @@ def run(args) -> int:
     try:
         res = simulate(robot, q0, qd0, args.duration, controller=controller, dt=args.dt,
                        rtol=args.rtol, atol=args.atol, progress=progress)
-    except SimulationError as exc:
+    except SimulationError:  # exit 1, after ending the progress line
         if shown[0] > 0:
             print(file=sys.stderr)
-        print(f"kinedyn: error: {' '.join(str(exc).split())}", file=sys.stderr)
-        return 1
+        raise
     from ..dynamics import kinetic_energy, potential_energy
 
     energy = kinetic_energy(robot, res.q, res.qd) + potential_energy(robot, res.q)

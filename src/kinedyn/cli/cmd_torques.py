@@ -52,20 +52,13 @@ def run(args) -> int:
         q0 = joint_vector(robot, args.from_q, "--from-q")
         qf = joint_vector(robot, args.to_q, "--to-q")
     else:
-        from ..trajectory.cartesian import PathError
         from .cmd_traj import REPORT_FROM, REPORT_TO, _ik_ends
 
         if (args.start is None) != (args.end is None):
             raise UsageError("--from and --to go together")
         start = tuple(args.start) if args.start else REPORT_FROM
         end = tuple(args.end) if args.end else REPORT_TO
-        try:
-            ends = _ik_ends(robot, start, end, args.branch)
-        except PathError as exc:
-            import sys
-
-            print(f"kinedyn: error: {' '.join(str(exc).split())}", file=sys.stderr)
-            return 1
+        ends = _ik_ends(robot, start, end, args.branch)  # a PathError (out of reach) ends with exit 1
         q0, qf = np.array(ends["start"]["q"]), np.array(ends["end"]["q"])
     traj = cubic(q0, qf, args.duration)
     t = traj.time_grid(args.dt)

@@ -79,17 +79,9 @@ def run(args) -> int:
 
     import numpy as np
 
-    from ..trajectory import PathError
-
     robot = load_robot_warn(args)
     _check_outputs(args)
-    try:
-        plan = _plan(args, robot)
-    except PathError as exc:
-        print(f"kinedyn: error: {' '.join(str(exc).split())}", file=sys.stderr)
-        return 1
-    if plan is None:
-        return 1
+    plan = _plan(args, robot)  # a PathError (point or path out of reach) ends with exit 1
     traj = plan["traj"]
     for w in getattr(traj, "warnings", ()):
         print(f"kinedyn: warning: {' '.join(str(w).split())}", file=sys.stderr)

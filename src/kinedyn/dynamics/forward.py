@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..errors import InfeasibleError, InputError
 from .rnea import (
     CHUNK,
     _broadcast,
@@ -23,7 +24,7 @@ from .terms import _bias_chunk, _mass_chunk
 SINGULAR_RTOL = 1e-12
 
 
-class SingularMassMatrixError(ValueError):
+class SingularMassMatrixError(InputError):
     """M(q) is singular (some joint motion needs no torque): forward dynamics is undefined."""
 
 
@@ -337,7 +338,7 @@ _NAMED = {"zero": ZeroTorque, "none": ZeroTorque, "gravity": GravityCompensation
 
 # ---------------------------------------------------------------------------------------------
 
-class SimulationError(RuntimeError):
+class SimulationError(InfeasibleError, RuntimeError):
     """The simulation could not continue (diverged, singular M, integrator failure).
 
     ``.result`` holds the samples computed before it stopped (or None).

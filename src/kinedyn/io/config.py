@@ -41,13 +41,14 @@ import tomllib
 import warnings
 from pathlib import Path
 
+from ..errors import InputError
 from ..model import CONVENTIONS, Frame, Inertial, Link, ModelError, Robot
 
 __all__ = ["ConfigError", "init_template", "load_robot", "robot_from_dict", "robot_from_toml",
            "robot_to_dict", "robot_to_toml", "save_robot"]
 
 
-class ConfigError(ValueError):
+class ConfigError(InputError):
     """A robot description is invalid. The one-line message names the file, the table and the key."""
 
 
@@ -466,7 +467,7 @@ def _toml_value(v) -> str:
     if isinstance(v, int | float):
         x = float(v)
         if not math.isfinite(x):
-            raise ValueError(f"cannot write a non-finite number {x} to a robot description")
+            raise InputError(f"cannot write a non-finite number {x} to a robot description")
         return repr(x)
     if isinstance(v, str):
         return _toml_str(v)

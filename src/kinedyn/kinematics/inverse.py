@@ -12,6 +12,7 @@ import math
 
 import numpy as np
 
+from .._checks import positive_number, readonly
 from . import inverse_analytic as _an
 from . import inverse_numeric as _nu
 from ._input import joint_array
@@ -22,10 +23,7 @@ METHODS = ("auto", "analytic", "numeric")
 
 
 def _readonly(a):
-    a = np.asarray(a)
-    if a.flags.writeable:
-        a.setflags(write=False)
-    return a
+    return readonly(a, dtype=None, copy=False)
 
 
 class IKSolutions:
@@ -519,13 +517,8 @@ def _ik_wrist(robot, wgeom, T, batch, q0, branch):
 
 
 def _positive(value, name, kind=float):
-    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
-        raise ValueError(f"{name} must be a positive {kind.__name__}, got {value!r}")
-    if kind is int and int(value) != value:
-        raise ValueError(f"{name} must be a positive integer, got {value!r}")
-    if not math.isfinite(value) or value <= 0:
-        raise ValueError(f"{name} must be positive, got {value!r}")
-    return kind(value)
+    what = "a positive integer" if kind is int else "positive"
+    return positive_number(value, name, what, integer=kind is int)
 
 
 def _ik_numeric(robot, arr, pose, batch, q0, tol, max_iter, n_starts, seed):

@@ -29,6 +29,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..errors import InputError
 from .forward import _chain
 
 BRANCHES = ("front-up", "front-down", "back-up", "back-down")
@@ -42,7 +43,7 @@ REL_TOL = 1e-10     # targets within this fraction of the arm's size of a bounda
 TWO_PI = 2.0 * math.pi
 
 
-class NotInFamilyError(ValueError):
+class NotInFamilyError(InputError):
     """The arm is not of the waist-shoulder-elbow family; the message says which condition fails."""
 
 

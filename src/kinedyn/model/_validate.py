@@ -1,44 +1,21 @@
-"""Small validators shared by the model classes (messages name the field and what arrived)."""
+"""The model's error class; its checks are the package's (``kinedyn._checks``) with ModelError."""
 
 from __future__ import annotations
 
-import math
+from .. import _checks
+from .._checks import readonly  # noqa: F401  (re-exported for the model classes)
+from ..errors import InputError
 
-import numpy as np
 
-
-class ModelError(ValueError):
+class ModelError(InputError):
     """A robot description is invalid; the message names the field and the problem."""
 
 
 def finite_float(value, field: str) -> float:
     """Return ``value`` as a finite float, or raise ModelError naming ``field``."""
-    if isinstance(value, bool):
-        raise ModelError(f"{field} must be a number, got {value!r}")
-    try:
-        x = float(value)
-    except (TypeError, ValueError):
-        raise ModelError(f"{field} must be a number, got {value!r}") from None
-    if not math.isfinite(x):
-        raise ModelError(f"{field} must be finite, got {x}")
-    return x
+    return _checks.finite_float(value, field, ModelError)
 
 
-def finite_array(value, shape: tuple[int, ...], field: str) -> np.ndarray:
+def finite_array(value, shape: tuple[int, ...], field: str):
     """Return a read-only float array of exactly ``shape``, finite, or raise ModelError."""
-    try:
-        arr = np.array(value, dtype=float)
-    except (TypeError, ValueError):
-        raise ModelError(f"{field} must be an array of numbers of shape {shape}, got {value!r}") from None
-    if arr.shape != shape:
-        raise ModelError(f"{field} must have shape {shape}, got {arr.shape}")
-    if not np.all(np.isfinite(arr)):
-        raise ModelError(f"{field} must be finite, got {arr.tolist()}")
-    arr.setflags(write=False)
-    return arr
-
-
-def readonly(arr: np.ndarray) -> np.ndarray:
-    arr = np.array(arr, dtype=float)
-    arr.setflags(write=False)
-    return arr
+    return _checks.finite_array(value, shape, field, ModelError)

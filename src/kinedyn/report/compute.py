@@ -10,10 +10,11 @@ import math
 
 import numpy as np
 
+from ..errors import InfeasibleError
 from ..io.study import Motion, Study
 
 
-class StudyError(ValueError):
+class StudyError(InfeasibleError, ValueError):
     """A study that cannot be carried out as written (e.g. a motion's end point is out of reach).
 
     Raised before any file is written; the CLI prints it and exits 1.

@@ -15,33 +15,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .._checks import as_vector, positive_number, readonly  # noqa: F401  (as_vector, readonly: shared here)
+from ..errors import InputError
+
 
 # --------------------------------------------------------------------------------------- inputs
-def as_vector(x, name: str, n: int | None = None, per: str = "joint") -> np.ndarray:
-    """``x`` as a finite 1-D float array (of length ``n`` if given; a scalar broadcasts to n).
-
-    ``per`` names what each value belongs to in the length error ("one per joint")."""
-    try:
-        arr = np.array(x, dtype=float)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be numbers, got {x!r}") from None
-    if arr.ndim == 0 and n is not None:
-        arr = np.full(n, float(arr))
-    if arr.ndim != 1:
-        raise ValueError(f"{name} must be a 1-D array of values (one per {per}), got shape {arr.shape}")
-    if n is not None and arr.shape[0] != n:
-        count = f"{n} value" if n == 1 else f"{n} values"
-        raise ValueError(f"{name} must have {count} (one per {per}), got {arr.shape[0]}")
-    if arr.shape[0] == 0:
-        raise ValueError(f"{name} must not be empty")
-    if not np.all(np.isfinite(arr)):
-        raise ValueError(f"{name} must be finite, got {arr.tolist()}")
-    return arr
-
-
 def as_duration(T, name: str = "duration") -> float:
     """A finite, strictly positive duration in seconds."""
-    from .._checks import positive_number
 
     return positive_number(T, name, "a finite duration > 0 s")
 
@@ -49,7 +29,7 @@ def as_limits(x, name: str, n: int) -> np.ndarray:
     """Per-joint limits: a scalar or n values, finite and > 0."""
     arr = as_vector(x, name, n)
     if np.any(arr <= 0):
-        raise ValueError(f"{name} must be > 0 for every joint, got {arr.tolist()}")
+        raise InputError(f"{name} must be > 0 for every joint, got {arr.tolist()}")
     return arr
 
 
@@ -58,13 +38,13 @@ def as_times(t) -> tuple[np.ndarray, bool]:
     try:
         arr = np.asarray(t, dtype=float)
     except (TypeError, ValueError):
-        raise ValueError(f"t must be a time or a 1-D array of times in s, got {t!r}") from None
+        raise InputError(f"t must be a time or a 1-D array of times in s, got {t!r}") from None
     scalar = arr.ndim == 0
     if arr.ndim > 1:
-        raise ValueError(f"t must be a time or a 1-D array of times, got shape {arr.shape}")
+        raise InputError(f"t must be a time or a 1-D array of times, got shape {arr.shape}")
     arr = arr.reshape(-1)
     if not np.all(np.isfinite(arr)):
-        raise ValueError("t must be finite, got NaN or inf")
+        raise InputError("t must be finite, got NaN or inf")
     return arr, scalar
 
 
@@ -77,12 +57,6 @@ def time_grid(duration: float, dt: float) -> np.ndarray:
         return np.linspace(0.0, duration, k + 1)
     t = np.arange(0.0, duration, dt)
     return np.append(t, duration)
-
-
-def readonly(a) -> np.ndarray:
-    a = np.array(a, dtype=float)
-    a.setflags(write=False)
-    return a
 
 
 # ------------------------------------------------------------------------------ polynomial help
@@ -192,7 +166,7 @@ class PiecewiseTrajectory(Trajectory):
         b = np.asarray(self.breakpoints, dtype=float)
         p = np.asarray(self.pieces, dtype=float)
         if p.ndim != 3 or b.shape != (p.shape[0] + 1,):
-            raise ValueError(f"pieces (m, n, d+1) and breakpoints (m+1,) do not match: "
+            raise InputError(f"pieces (m, n, d+1) and breakpoints (m+1,) do not match: "
                              f"{p.shape}, {b.shape}")
         object.__setattr__(self, "breakpoints", readonly(b))
         object.__setattr__(self, "pieces", readonly(p))
@@ -342,11 +316,11 @@ def check_points(points, name: str = "points") -> np.ndarray:
     try:
         P = np.array(points, dtype=float)
     except (TypeError, ValueError):
-        raise ValueError(f"{name} must be an array of numbers of shape (m + 1, n), got {points!r}") from None
+        raise InputError(f"{name} must be an array of numbers of shape (m + 1, n), got {points!r}") from None
     if P.ndim == 1:
         P = P[:, None]
     if P.ndim != 2 or P.shape[0] < 2:
-        raise ValueError(f"{name} must have shape (m + 1, n) with at least 2 rows, got shape {P.shape}")
+        raise InputError(f"{name} must have shape (m + 1, n) with at least 2 rows, got shape {P.shape}")
     if not np.all(np.isfinite(P)):
-        raise ValueError(f"{name} must be finite, got NaN or inf")
+        raise InputError(f"{name} must be finite, got NaN or inf")
     return P

@@ -38,6 +38,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..errors import InfeasibleError
 from ..kinematics._input import joint_array, point_array
 from ._base import Trajectory, as_duration, as_times
 
@@ -47,7 +48,7 @@ WARN_SIGMA = 1e-3  # warn below this smallest singular value of J_v, as a fracti
 WARN_SPEED_RATIO = 20.0  # warn when a joint speed exceeds this multiple of the mean joint speed
 
 
-class PathError(ValueError):
+class PathError(InfeasibleError, ValueError):
     """A Cartesian path that cannot be followed: it leaves the workspace, the chosen IK branch
     or crosses a singularity. ``time`` (s), ``position`` (3,) and ``reason`` say where and why.
 

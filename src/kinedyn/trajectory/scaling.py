@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..errors import InputError
 from ._base import as_duration, as_limits
 
 
@@ -34,7 +35,7 @@ def limit_factor(traj, vmax=None, amax=None) -> float:
         Per-joint limits, > 0 (at least one of them).
     """
     if vmax is None and amax is None:
-        raise ValueError("give vmax and/or amax")
+        raise InputError("give vmax and/or amax")
     n = traj.n
     k = 0.0
     if vmax is not None:
@@ -71,7 +72,7 @@ def scale_to_limits(traj, vmax=None, amax=None, stretch_only=False):
 def _apply(traj, k, stretch_only, still):
     """``traj`` scaled by the limit factor ``k`` (unchanged when stretch_only and k <= 1)."""
     if k == 0.0:
-        raise ValueError(f"{still}: no time scaling can reach the limits")
+        raise InputError(f"{still}: no time scaling can reach the limits")
     if stretch_only and k <= 1.0:
         return traj
     return traj.scaled(k)
@@ -107,7 +108,7 @@ def torque_limit_factor(robot, traj, tau_max, samples: int = 2001) -> float:
     from ..dynamics import rnea
 
     if traj.n != robot.dof:
-        raise ValueError(f"traj has {traj.n} joints but the robot has {robot.dof}")
+        raise InputError(f"traj has {traj.n} joints but the robot has {robot.dof}")
     tau_max = as_limits(tau_max, "tau_max", robot.dof)
     t = np.linspace(0.0, traj.duration, int(samples))
     q, qd, qdd = traj.sample(t)
@@ -119,7 +120,7 @@ def torque_limit_factor(robot, traj, tau_max, samples: int = 2001) -> float:
     over = np.abs(c0) > tau_max
     if np.any(over):
         s, i = np.argwhere(over)[0]
-        raise ValueError(f"gravity (and Coulomb friction) alone need {abs(c0[s, i]):.6g} at joint "
+        raise InputError(f"gravity (and Coulomb friction) alone need {abs(c0[s, i]):.6g} at joint "
                          f"{i + 1} at t = {t[s]:.6g} s, above tau_max = {tau_max[i]:.6g}: "
                          f"no time scaling helps")
     y = np.full(c0.shape, np.inf)
@@ -127,7 +128,7 @@ def torque_limit_factor(robot, traj, tau_max, samples: int = 2001) -> float:
         y = np.minimum(y, _first_positive_root(c2, c1, c0 - bound))
     ymin = float(np.min(y))
     if not np.isfinite(ymin) or ymin <= 0:
-        raise ValueError("the trajectory does not move: no time scaling can reach the torque limits")
+        raise InputError("the trajectory does not move: no time scaling can reach the torque limits")
     return 1.0 / ymin
 
 
@@ -172,10 +173,10 @@ def hand_limit_factor(traj, speed=None, acceleration=None) -> float:
     from .cartesian import CartesianTrajectory
 
     if not isinstance(traj, CartesianTrajectory):
-        raise ValueError(f"hand limits apply to Cartesian paths (cartesian_line, cartesian_arc), got "
+        raise InputError(f"hand limits apply to Cartesian paths (cartesian_line, cartesian_arc), got "
                          f"{type(traj).__name__}; for joint limits use scale_to_limits")
     if speed is None and acceleration is None:
-        raise ValueError("give speed and/or acceleration")
+        raise InputError("give speed and/or acceleration")
     v, a = traj.hand_peaks()
     k = 0.0
     if speed is not None:

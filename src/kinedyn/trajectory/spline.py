@@ -6,6 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..errors import InputError
 from ._base import PiecewiseTrajectory, as_limits, as_vector, check_points
 from .polynomial import quintic_coefficients
 from .trapezoidal import minimum_time
@@ -45,27 +46,27 @@ def segment_times(points, times=None, durations=None, vmax=None, amax=None) -> n
     given = [x is not None for x in (times, durations)]
     limits = vmax is not None or amax is not None
     if sum(given) + limits != 1:
-        raise ValueError("give exactly one of times, durations, or vmax and amax")
+        raise InputError("give exactly one of times, durations, or vmax and amax")
     if times is not None:
         t = as_vector(times, "times", m + 1, per="via point")
         if t[0] != 0:
-            raise ValueError(f"times must start at 0, got {t[0]}")
+            raise InputError(f"times must start at 0, got {t[0]}")
         if np.any(np.diff(t) <= 0):
-            raise ValueError(f"times must increase strictly, got {t.tolist()}")
+            raise InputError(f"times must increase strictly, got {t.tolist()}")
         return t
     if durations is not None:
         h = as_vector(durations, "durations", m, per="segment")
         if np.any(h <= 0):
-            raise ValueError(f"durations must be > 0 s, got {h.tolist()}")
+            raise InputError(f"durations must be > 0 s, got {h.tolist()}")
         return np.concatenate([[0.0], np.cumsum(h)])
     if vmax is None or amax is None:
-        raise ValueError("timing a motion from limits needs both vmax and amax")
+        raise InputError("timing a motion from limits needs both vmax and amax")
     vmax = as_limits(vmax, "vmax", n)
     amax = as_limits(amax, "amax", n)
     h = np.max(minimum_time(np.diff(P, axis=0), vmax, amax), axis=1)
     if np.any(h <= 0):
         k = int(np.flatnonzero(h <= 0)[0])
-        raise ValueError(f"via points {k} and {k + 1} are equal: no time can be derived from limits "
+        raise InputError(f"via points {k} and {k + 1} are equal: no time can be derived from limits "
                          f"for a segment with no motion; give durations")
     return np.concatenate([[0.0], np.cumsum(h)])
 
@@ -114,7 +115,7 @@ def spline(points, times=None, durations=None, bc="clamped", qd0=None, qdf=None,
     P = check_points(points)
     m, n = P.shape[0] - 1, P.shape[1]
     if bc not in BOUNDARY_CONDITIONS:
-        raise ValueError(f"bc must be one of {BOUNDARY_CONDITIONS}, got {bc!r}")
+        raise InputError(f"bc must be one of {BOUNDARY_CONDITIONS}, got {bc!r}")
     t = segment_times(P, times, durations, vmax, amax)
     h = np.diff(t)
     slope = np.diff(P, axis=0) / h[:, None]  # (m, n)
@@ -127,7 +128,7 @@ def spline(points, times=None, durations=None, bc="clamped", qd0=None, qdf=None,
     rhs[1:-1] = 6 * (slope[1:] - slope[:-1])
     if bc == "natural":
         if qd0 is not None or qdf is not None:
-            raise ValueError("qd0 and qdf set the end velocities of bc='clamped'; bc='natural' "
+            raise InputError("qd0 and qdf set the end velocities of bc='clamped'; bc='natural' "
                              "sets zero end accelerations and leaves the velocities to the fit")
         ab[1, 0] = ab[1, -1] = 1.0
     else:
@@ -195,7 +196,7 @@ def quintic_blend(points, times=None, durations=None, velocities=None, accelerat
     m, n = P.shape[0] - 1, P.shape[1]
     t = segment_times(P, times, durations, vmax, amax)
     if vmax is not None and (velocities is not None or accelerations is not None):
-        raise ValueError("timing from vmax/amax works with the default via velocities and "
+        raise InputError("timing from vmax/amax works with the default via velocities and "
                          "accelerations only; give times or durations instead")
     V = via_velocities(P, t) if velocities is None else _via_array(velocities, "velocities", m, n)
     if accelerations is None:
@@ -214,14 +215,14 @@ def _via_array(x, name, m, n):
     try:
         arr = np.array(x, dtype=float)
     except (TypeError, ValueError):
-        raise ValueError(f"{name} must be numbers of shape ({m + 1}, {n}), got {x!r}") from None
+        raise InputError(f"{name} must be numbers of shape ({m + 1}, {n}), got {x!r}") from None
     if arr.ndim == 1 and n == 1:
         arr = arr[:, None]
     if arr.shape != (m + 1, n):
-        raise ValueError(f"{name} must have shape ({m + 1}, {n}) (one row per via point), "
+        raise InputError(f"{name} must have shape ({m + 1}, {n}) (one row per via point), "
                          f"got {arr.shape}")
     if not np.all(np.isfinite(arr)):
-        raise ValueError(f"{name} must be finite")
+        raise InputError(f"{name} must be finite")
     return arr
 
 

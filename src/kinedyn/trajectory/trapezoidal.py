@@ -7,6 +7,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..errors import InputError
 from ._base import PiecewiseTrajectory, as_duration, as_limits, as_vector, readonly, shift_poly
 
 
@@ -90,10 +91,10 @@ def trapezoidal(q0, qf, duration=None, vmax=None, amax=None) -> TrapezoidalTraje
     moving = D >= np.finfo(float).tiny
     if duration is None:
         if vmax is None or amax is None:
-            raise ValueError("trapezoidal needs a duration, or both vmax and amax")
+            raise InputError("trapezoidal needs a duration, or both vmax and amax")
         T = float(np.max(minimum_time(D, vmax, amax)))
         if T <= 0:
-            raise ValueError("q0 and qf are equal: with no duration given there is no motion to time")
+            raise InputError("q0 and qf are equal: with no duration given there is no motion to time")
     else:
         T = as_duration(duration)
     V = np.zeros(n)
@@ -116,20 +117,20 @@ def _cruise(i, D, T, vmax, amax) -> float:
     lo, hi = D / T, 2 * D / T
     if vmax is not None:
         if vmax <= lo * (1 + 1e-12):
-            raise ValueError(f"joint {i + 1} cannot move {D:.6g} in {T:.6g} s with vmax = {vmax:.6g}: "
+            raise InputError(f"joint {i + 1} cannot move {D:.6g} in {T:.6g} s with vmax = {vmax:.6g}: "
                              f"needs vmax > {lo:.6g}")
         hi = min(hi, vmax)
     if amax is not None:
         disc = (amax * T) ** 2 - 4 * amax * D
         if disc < -1e-12 * (amax * T) ** 2:
-            raise ValueError(f"joint {i + 1} cannot move {D:.6g} in {T:.6g} s with amax = {amax:.6g}: "
+            raise InputError(f"joint {i + 1} cannot move {D:.6g} in {T:.6g} s with amax = {amax:.6g}: "
                              f"needs at least {2 * math.sqrt(D / amax):.6g} s")
         root = math.sqrt(max(disc, 0.0))
         v_lo = 2 * amax * D / (amax * T + root)  # the smaller root, computed without cancellation
         v_hi = (amax * T + root) / 2
         if v_lo > hi * (1 + 1e-12):
             need = D / vmax + vmax / amax
-            raise ValueError(f"joint {i + 1} cannot move {D:.6g} in {T:.6g} s with vmax = {vmax:.6g} "
+            raise InputError(f"joint {i + 1} cannot move {D:.6g} in {T:.6g} s with vmax = {vmax:.6g} "
                              f"and amax = {amax:.6g}: needs at least {need:.6g} s")
         lo = max(lo, v_lo)
         hi = min(hi, v_hi)

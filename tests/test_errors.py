@@ -1,0 +1,161 @@
+"""One error family: every kinedyn exception is a KinedynError, and the command line maps the two
+branches once (bad input: exit 2, computed but impossible: exit 1), one line each, for every command."""
+
+from __future__ import annotations
+
+import importlib
+import inspect
+import pkgutil
+
+import pytest
+
+import kinedyn
+from kinedyn.cli import COMMANDS, main
+from kinedyn.errors import InfeasibleError, InputError, KinedynError
+
+
+def _kinedyn_exceptions():
+    found = {}
+    skip = ("kinedyn.viz", "kinedyn.symbolic", "kinedyn.report.build")  # heavy imports; grepped below
+    for info in pkgutil.walk_packages(kinedyn.__path__, "kinedyn."):
+        if info.name.startswith(skip) or info.name == "kinedyn.__main__":
+            continue
+        module = importlib.import_module(info.name)
+        for _, obj in inspect.getmembers(module, inspect.isclass):
+            if issubclass(obj, BaseException) and obj.__module__.startswith("kinedyn"):
+                found[f"{obj.__module__}.{obj.__qualname__}"] = obj
+    return found
+
+
+def test_every_exception_class_is_a_kinedyn_error():
+    classes = _kinedyn_exceptions()
+    assert len(classes) >= 12, sorted(classes)
+    for name, cls in classes.items():
+        assert issubclass(cls, KinedynError), name
+        assert issubclass(cls, InputError) != issubclass(cls, InfeasibleError) or cls is KinedynError, name
+
+
+def test_no_exception_class_hides_in_modules_not_imported_above():
+    import pathlib
+    import re
+
+    src = pathlib.Path(kinedyn.__file__).parent
+    for path in [*src.glob("viz/*.py"), *src.glob("symbolic*.py"), *src.glob("symbolic/*.py"),
+                 src / "report" / "build.py"]:
+        if path.exists():
+            for base in re.findall(r"^class \w+\((\w+(?:, \w+)*)\):", path.read_text(), re.M):
+                assert "Error" not in base or "KinedynError" in base or "InputError" in base \
+                    or "InfeasibleError" in base, (path, base)
+
+
+@pytest.mark.parametrize("name, home, branch, also", [
+    ("ModelError", "kinedyn.model", InputError, ValueError),
+    ("ConfigError", "kinedyn.io", InputError, ValueError),
+    ("NotInFamilyError", "kinedyn.kinematics.inverse_analytic", InputError, ValueError),
+    ("SingularMassMatrixError", "kinedyn.dynamics", InputError, ValueError),
+    ("UsageError", "kinedyn.cli._common", InputError, ValueError),
+    ("PathError", "kinedyn.trajectory", InfeasibleError, ValueError),
+    ("StudyError", "kinedyn.report.compute", InfeasibleError, ValueError),
+    ("SimulationError", "kinedyn.dynamics", InfeasibleError, RuntimeError),
+])
+def test_each_class_keeps_its_name_home_and_old_base(name, home, branch, also):
+    cls = getattr(importlib.import_module(home), name)
+    assert issubclass(cls, branch) and issubclass(cls, also)  # `except ValueError` keeps working
+    assert cls.exit_code == (2 if branch is InputError else 1)
+
+
+def test_the_family_is_in_the_everyday_api():
+    assert kinedyn.KinedynError is KinedynError and kinedyn.InputError is InputError
+    assert kinedyn.InfeasibleError is InfeasibleError and issubclass(kinedyn.WorkLimitError, InputError)
+
+
+# ------------------------------------------------------------------------------- the command line
+def _study(tmp_path, point):
+    p = tmp_path / "far.toml"
+    p.write_text(f'[[motion]]\nname = "far"\nfrom = {list(point)}\nto = [2.0, 2.5, 2.5]\nduration = 1.0\n')
+    return p
+
+
+def _bad_robot(tmp_path):
+    p = tmp_path / "arm.toml"
+    p.write_text('[[link]]\nalpha = 0.0\na = 0.0\nd = -1e400\n')
+    return p
+
+
+# (argv, words in the one line); each command appears at least once.
+BAD_INPUT = [
+    (["analyze", "{tmp}/missing.toml", "-o", "{tmp}/out"], ["missing.toml"]),
+    (["init-study", "{tmp}"], ["is a folder"]),
+    (["robot", "--robot", "{bad}"], ["arm.toml", "link 1", "d"]),
+    (["fk", "0", "0"], ["3"]),
+    (["ik", "1", "1", "nan"], ["finite"]),
+    (["traj", "--dt", "0"], ["dt"]),
+    (["traj", "--duration", "1_0"], ["--duration", "1_0"]),
+    (["dynamics", "--q", "0", "0", "0", "--qd", "x"], ["--qd"]),
+    (["torques", "--duration", "-1"], ["duration"]),
+    (["simulate", "--q0", "0", "0", "0", "--duration", "0"], ["duration"]),
+    (["urdf", "--robot", "{bad}"], ["arm.toml"]),
+    (["init", "{tmp}"], ["is a folder"]),
+    (["no-such-command"], ["no-such-command"]),
+]
+
+IMPOSSIBLE = [
+    (["ik", "10", "0", "0"], ["unreachable", "out of reach by 4.05 m"]),
+    (["ik", "10", "0", "0", "--json"], ["unreachable"]),
+    (["traj", "--from", "10", "0", "0", "--to", "2", "2.5", "2.5"], ["cannot be reached"]),
+    (["traj", "--line", "--from", "1.3", "1.3", "1.3", "--to", "-1.3", "-1.3", "1.3"], ["waist axis"]),
+    (["traj", "--line", "--from", "1.3", "1.3", "1.3", "--to", "5", "5", "1.3"], ["leaves the workspace"]),
+    (["torques", "--from", "10", "0", "0", "--to", "2", "2.5", "2.5"], ["cannot be reached"]),
+    (["simulate", "--q0", "0", "0", "0", "--duration", "1", "--robot", "{rod}"], ["mass matrix is singular"]),
+    (["analyze", "{far}", "-o", "{tmp}/out"], ["far.toml", "out of reach"]),
+]
+
+
+def _fill(argv, tmp_path):
+    rod = tmp_path / "rod.toml"
+    if not rod.exists():
+        kinedyn.save_robot(kinedyn.rrr(inertia="rod"), rod)
+    names = {"tmp": tmp_path, "bad": _bad_robot(tmp_path), "rod": rod, "far": _study(tmp_path, (20.0, 0.0, 0.0))}
+    return [a.format(**names) for a in argv]
+
+
+def _one_line(code, err, expected, words):
+    assert code == expected, err
+    assert err.startswith("kinedyn: error: ") and err.count("\n") == 1 and "Traceback" not in err, err
+    for w in words:
+        assert w in err, (w, err)
+
+
+def test_the_tables_cover_every_command():
+    assert {argv[0] for argv, _ in BAD_INPUT} >= set(COMMANDS)
+
+
+@pytest.mark.parametrize("argv, words", BAD_INPUT, ids=[" ".join(a) for a, _ in BAD_INPUT])
+def test_bad_input_exits_2_with_one_line(capsys, tmp_path, argv, words):
+    code = main(_fill(argv, tmp_path))
+    out, err = capsys.readouterr()
+    _one_line(code, err, 2, words)
+    assert out == ""
+    assert not (tmp_path / "out").exists()
+
+
+@pytest.mark.parametrize("argv, words", IMPOSSIBLE, ids=[" ".join(a) for a, _ in IMPOSSIBLE])
+def test_impossible_result_exits_1_with_one_line(capsys, tmp_path, argv, words):
+    code = main(_fill(argv, tmp_path))
+    out, err = capsys.readouterr()
+    _one_line(code, err, 1, words)
+    assert not (tmp_path / "out").exists()
+    if "--json" not in argv:
+        assert out == ""
+
+
+def test_a_kinedyn_error_from_any_command_is_mapped_by_its_branch(capsys, monkeypatch):
+    from kinedyn.cli import cmd_fk
+
+    for cls, code in ((InputError, 2), (InfeasibleError, 1), (KinedynError, 2)):
+        def boom(args, cls=cls):
+            raise cls("the reason\nin two lines")
+
+        monkeypatch.setattr(cmd_fk, "run", boom)
+        assert main(["fk", "0", "0", "0"]) == code
+        assert capsys.readouterr().err == "kinedyn: error: the reason in two lines\n"
