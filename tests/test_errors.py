@@ -54,6 +54,7 @@ def test_no_exception_class_hides_in_modules_not_imported_above():
     ("NotInFamilyError", "kinedyn.kinematics.inverse_analytic", InputError, ValueError),
     ("SingularMassMatrixError", "kinedyn.dynamics", InputError, ValueError),
     ("UsageError", "kinedyn.cli._common", InputError, ValueError),
+    ("OutputError", "kinedyn.io._atomic", InputError, ValueError),
     ("PathError", "kinedyn.trajectory", InfeasibleError, ValueError),
     ("StudyError", "kinedyn.report.compute", InfeasibleError, ValueError),
     ("SimulationError", "kinedyn.dynamics", InfeasibleError, RuntimeError),

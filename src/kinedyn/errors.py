@@ -18,6 +18,7 @@ The classes users catch keep their names and their homes; each sits under one br
     |   +-- NotInFamilyError               kinedyn.kinematics   no closed-form IK for this arm
     |   +-- SingularMassMatrixError        kinedyn.dynamics     M(q) cannot be inverted
     |   +-- WorkLimitError                 kinedyn.errors       more samples than the limit
+    |   +-- OutputError                    kinedyn.io._atomic   an output path that may not be written
     |   +-- UsageError                     kinedyn.cli          a command-line argument
     +-- InfeasibleError                    exit 1
         +-- PathError (ValueError)         kinedyn.trajectory   a point or path out of reach

@@ -25,8 +25,10 @@ import shutil
 from contextlib import contextmanager
 from pathlib import Path
 
+from ..errors import InputError
 
-class OutputError(ValueError):
+
+class OutputError(InputError):
     """An output path that cannot or may not be written (exit code 2): the message names the path and
     what is in the way."""
 
