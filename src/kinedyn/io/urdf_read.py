@@ -35,6 +35,7 @@ from xml.parsers import expat
 
 import numpy as np
 
+from ..errors import InputError
 from ..kinematics.mdh_fit import mdh_from_axes
 from ..model import Frame, Inertial, Link, ModelError, Robot
 from ..transforms import invert, matrix_to_rpy, rpy_to_matrix
@@ -87,7 +88,7 @@ class URDFArm:
 # ------------------------------------------------------------------------------------------------
 # XML
 # ------------------------------------------------------------------------------------------------
-class _Refused(Exception):
+class _Refused(InputError):  # internal: turned into a ConfigError below
     pass
 
 
