@@ -295,7 +295,7 @@ def test_analyze_summary(capsys, tmp_path, monkeypatch):
 
 def test_kinematic_study_text_shows_the_cramer_rule():
     from kinedyn.cli.cmd_analyze import render
-    from kinedyn.report.study import kinematic_study
+    from kinedyn.report.kinematics import kinematic_study
 
     out = render(kinematic_study())
     assert "Hand at q = 0: (0, 0, 7) m" in out
@@ -305,7 +305,7 @@ def test_kinematic_study_text_shows_the_cramer_rule():
 
 def test_kinematic_study_json():
     from kinedyn.cli._common import dumps
-    from kinedyn.report.study import kinematic_study
+    from kinedyn.report.kinematics import kinematic_study
 
     study = kinematic_study()
     data = json.loads(dumps({k: v for k, v in study.items() if k != "robot"} | {"robot": study["robot"].name}))
@@ -333,7 +333,7 @@ def test_kinematic_study_json():
 
 
 def test_cramer_rule_is_singular_as_the_errata_say():
-    from kinedyn.report.study import kinematic_study, report_cramer_theta2
+    from kinedyn.report.kinematics import kinematic_study, report_cramer_theta2
 
     start, end = report_cramer_theta2(START), report_cramer_theta2(END)
     # start: x = y, so both rows of the (typo'd) matrix are equal: a determinant of rounding noise

@@ -281,7 +281,7 @@ def test_unreachable_motion_exits_1_without_output(capsys, tmp_path):
 
 def test_same_shape_groups_follow_the_geometry():
     from kinedyn.report.build import _same_shapes
-    from kinedyn.report.study import ik_table
+    from kinedyn.report.kinematics import ik_table
 
     robot = kd.rrr()
     sols = [r for r in ik_table(robot, (1.3, 1.3, 1.3))["solutions"] if r["valid"]]

@@ -14,7 +14,7 @@ from .errors import InfeasibleError, InputError, KinedynError, WorkLimitError
 
 # The public names load on first use (PEP 562), so that `import kinedyn` and `kinedyn --help` stay fast.
 _LAZY = {
-    "dynamics": None, "kinematics": None, "trajectory": None,
+    "dynamics": None, "kinematics": None, "planning": None, "trajectory": None,
     **dict.fromkeys(("coriolis_matrix", "forward_dynamics", "gravity_torque", "inverse_dynamics", "kinetic_energy",
                      "mass_matrix", "potential_energy", "rnea", "simulate", "torque_components"), "dynamics"),
     **dict.fromkeys(("IKSolutions", "fk", "fk_frames", "forward_kinematics", "ik", "jacobian", "manipulability",
@@ -22,6 +22,7 @@ _LAZY = {
     **dict.fromkeys(("Frame", "Inertial", "Link", "ModelError", "Robot", "planar_2r", "puma560", "rrr",
                      "wrap_angle"), "model"),
     **dict.fromkeys(("cartesian_arc", "cartesian_line", "cubic", "quintic", "spline", "trapezoidal"), "trajectory"),
+    **dict.fromkeys(("Plan", "plan", "plan_circle", "plan_line", "plan_study"), "planning"),
 }
 
 
@@ -39,7 +40,7 @@ def __dir__():
 
 
 if TYPE_CHECKING:  # for type checkers and editors: the same names, imported eagerly
-    from . import dynamics, kinematics, trajectory  # noqa: F401
+    from . import dynamics, kinematics, planning, trajectory  # noqa: F401
     from .dynamics import (  # noqa: F401
         coriolis_matrix,
         forward_dynamics,
@@ -63,6 +64,7 @@ if TYPE_CHECKING:  # for type checkers and editors: the same names, imported eag
         singularity_measure,
     )
     from .model import Frame, Inertial, Link, ModelError, Robot, planar_2r, puma560, rrr, wrap_angle  # noqa: F401
+    from .planning import Plan, plan, plan_circle, plan_line, plan_study  # noqa: F401
     from .trajectory import cartesian_arc, cartesian_line, cubic, quintic, spline, trapezoidal  # noqa: F401
 
 __version__ = "0.1.0"
@@ -92,6 +94,7 @@ __all__ = [
     "KinedynError",
     "Link",
     "ModelError",
+    "Plan",
     "Robot",
     "WorkLimitError",
     "__version__",
@@ -113,7 +116,12 @@ __all__ = [
     "load_robot",
     "manipulability",
     "mass_matrix",
+    "plan",
+    "plan_circle",
+    "plan_line",
+    "plan_study",
     "planar_2r",
+    "planning",
     "potential_energy",
     "puma560",
     "quintic",

@@ -20,9 +20,10 @@ The classes users catch keep their names and their homes; each sits under one br
     |   +-- WorkLimitError                 kinedyn.errors       more samples than the limit
     |   +-- OutputError                    kinedyn.io._atomic   an output path that may not be written
     |   +-- UsageError                     kinedyn.cli          a command-line argument
+    |   +-- PlanError                      kinedyn.planning     arguments the motion planner cannot use
     +-- InfeasibleError                    exit 1
         +-- PathError (ValueError)         kinedyn.trajectory   a point or path out of reach
-        +-- StudyError (ValueError)        kinedyn.report       a study that cannot be computed
+        +-- StudyError (ValueError)        kinedyn.planning     a study that cannot be computed (also kinedyn.report)
         +-- SimulationError (RuntimeError) kinedyn.dynamics     the integration failed
 
 ``PathError`` and ``StudyError`` were ``ValueError`` subclasses and ``SimulationError`` a

@@ -72,22 +72,6 @@ def load_robot_arg(args):
     return load_robot(path, tip=tip)
 
 
-def add_endpoint_options(parser) -> None:
-    """--from/--to (hand positions, solved by IK) and --from-q/--to-q (joint positions) of a motion;
-    both default to the report's motion, (1.3, 1.3, 1.3) -> (2, 2.5, 2.5)."""
-    parser.add_argument("--from", dest="start", nargs=3, type=float, metavar=("X", "Y", "Z"),
-                        help="start hand position, m (default the report's 1.3 1.3 1.3)")
-    parser.add_argument("--to", dest="end", nargs=3, type=float, metavar=("X", "Y", "Z"),
-                        help="end hand position, m (default the report's 2 2.5 2.5)")
-    parser.add_argument("--from-q", dest="from_q", nargs="+", type=float, metavar="Q",
-                        help="start joint positions instead (rad, m for prismatic joints)")
-    parser.add_argument("--to-q", dest="to_q", nargs="+", type=float, metavar="Q", help="end joint positions")
-
-
-BRANCH_HELP = ("IK branch (front-up, front-down, back-up, back-down); default: the report's "
-               "(q3 > 0, theta1 = atan2(y, x))")
-
-
 # argparse reads "-0.7" as a number only in the forms -1 and -.5; accept -1e-3 and -1.5E+2 too.
 _NEGATIVE_NUMBER = re.compile(r"^-([0-9]+\.?[0-9]*|\.[0-9]+)([eE][-+]?[0-9]+)?$")
 # A number as a person types it: ASCII digits, an optional sign, point and exponent.

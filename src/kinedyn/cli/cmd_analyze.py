@@ -114,7 +114,7 @@ def render_summary(study, data, out) -> str:
     """The terminal summary: IK at the study's points, where the report differs, torques, files."""
     import numpy as np
 
-    from ..report.study import kinematic_study
+    from ..report.kinematics import kinematic_study
 
     robot = study.robot
     lines = [f"kinedyn analyze: {study.title}", f"  from {study.source}; robot {robot.name}, {robot.dof} joints"]

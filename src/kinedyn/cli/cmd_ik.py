@@ -40,7 +40,7 @@ def run(args) -> int:
 
     import numpy as np
 
-    from ..report.study import ik_table
+    from ..report.kinematics import ik_table
 
     robot = load_robot_warn(args)
     target = np.array([args.x, args.y, args.z], dtype=float)

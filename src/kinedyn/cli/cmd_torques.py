@@ -1,99 +1,70 @@
-"""``kinedyn torques``: joint torques along a cubic rest-to-rest motion, split into parts."""
+"""``kinedyn torques``: joint torques along a motion, split into parts."""
 
 from __future__ import annotations
 
-import math
-
-from ._common import BRANCH_HELP, UsageError, add_endpoint_options, add_robot_option, check_outputs, dumps, emit
+from ._common import add_robot_option, check_outputs, dumps, emit
+from ._motion import _SILENT, add_motion_options, check_timing, plan_from_args
 
 
 def add_parser(subparsers) -> None:
     p = subparsers.add_parser(
         "torques", help="joint torques along a motion (inertial, Coriolis, gravity parts)",
-        description="Plan a cubic rest-to-rest joint motion between two hand positions (IK at "
-        "both ends) or two joint vectors, and compute the joint torques along it, split into "
-        "inertial (M q''), Coriolis/centrifugal (C q') and gravity (g) parts. With no motion "
-        "given: the report's, from (1.3, 1.3, 1.3) to (2, 2.5, 2.5) in 1 s.")
+        description="Plan a motion as `kinedyn traj` does (the same motion options: hand or joint end "
+        "points, via points, a line or a circle, profile, durations, joint and hand limits) and compute "
+        "the joint torques along it, split into inertial (M q''), Coriolis/centrifugal (C q') and gravity "
+        "(g) parts. With no motion given: the report's cubic, from (1.3, 1.3, 1.3) to (2, 2.5, 2.5) in 1 s.")
     add_robot_option(p)
-    add_endpoint_options(p)
-    p.add_argument("--duration", type=float, default=1.0, help="s (default 1)")
-    p.add_argument("--dt", type=float, default=0.01, help="sample step, s (default 0.01)")
-    p.add_argument("--branch", help=BRANCH_HELP)
-    p.add_argument("--csv", metavar="FILE", help="write t, q, q', q'', tau and its parts as CSV "
+    add_motion_options(p)
+    o = p.add_argument_group("output")
+    o.add_argument("--csv", metavar="FILE", help="write t, q, q', q'', tau and its parts as CSV "
                    "('-': stdout)")
-    p.add_argument("--json", metavar="FILE", nargs="?", const="-",
+    o.add_argument("--json", metavar="FILE", nargs="?", const="-",
                    help="write JSON (no FILE: to stdout instead of the text)")
-    p.add_argument("--force", action="store_true", help="overwrite existing output files")
-    from ._common import allow_negative_numbers
-
-    allow_negative_numbers(p)
+    o.add_argument("--force", action="store_true", help="overwrite existing output files")
     p.set_defaults(run=run)
 
 
 def run(args) -> int:
+    import sys
+
     import numpy as np
 
     from ..dynamics import torque_components
-    from ..trajectory import cubic
+    from ..dynamics.rnea import require_inertia
     from ._common import load_robot_warn
-    from .cmd_dynamics import inertia_note, joint_vector
+    from .cmd_dynamics import inertia_note
 
     robot = load_robot_warn(args)
-    from ..dynamics.rnea import require_inertia
-
     require_inertia(robot)
-    _check(args)
-    ends = None
-    if args.from_q is not None or args.to_q is not None:
-        if args.from_q is None or args.to_q is None:
-            raise UsageError("--from-q and --to-q go together")
-        if args.start or args.end:
-            raise UsageError("give --from/--to (hand positions) or --from-q/--to-q, not both")
-        q0 = joint_vector(robot, args.from_q, "--from-q")
-        qf = joint_vector(robot, args.to_q, "--to-q")
-    else:
-        from .cmd_traj import REPORT_FROM, REPORT_TO, _ik_ends
-
-        if (args.start is None) != (args.end is None):
-            raise UsageError("--from and --to go together")
-        start = tuple(args.start) if args.start else REPORT_FROM
-        end = tuple(args.end) if args.end else REPORT_TO
-        ends = _ik_ends(robot, start, end, args.branch)  # a PathError (out of reach) ends with exit 1
-        q0, qf = np.array(ends["start"]["q"]), np.array(ends["end"]["q"])
-    traj = cubic(q0, qf, args.duration)
-    t = traj.time_grid(args.dt)
-    q, qd, qdd = traj.sample(t)
+    check_timing(args)
+    check_outputs(args)
+    plan = plan_from_args(args, robot)  # a PathError (point or path out of reach) ends with exit 1
+    for w in plan.warnings:
+        print(f"kinedyn: warning: {w}", file=sys.stderr)
+    traj = plan.trajectory
+    t, q, qd, qdd = plan.sample(args.dt)
     parts = torque_components(robot, q, qd, qdd)
     n = robot.dof
     if args.csv:
         emit(args.csv, _csv(t, q, qd, qdd, parts, n), args.force)
     if args.json:
-        data = {"robot": robot.name, "inertia": inertia_note(robot), "duration": args.duration,
-                "dt": args.dt, "q0": q0, "qf": qf, "coefficients": traj.coefficients, "t": t,
-                "q": q, "qd": qd, "qdd": qdd, **{f"tau_{k}": v for k, v in parts.items()},
-                "peak_abs_tau": np.abs(parts["total"]).max(axis=0)}
-        if ends:
-            data["branch"] = ends["start"]["branch"]
-            data["from"], data["to"] = ends["start"]["position"], ends["end"]["position"]
+        data = {"robot": robot.name, "inertia": inertia_note(robot), "motion": plan.kind, "profile": plan.profile,
+                "duration": traj.duration, "dt": args.dt, "q0": plan.q0, "qf": plan.qf}
+        if plan.kind == "joint" and getattr(traj, "kind", "") in ("cubic", "quintic"):
+            data["coefficients"] = traj.coefficients
+        data.update({"t": t, "q": q, "qd": qd, "qdd": qdd, **{f"tau_{k}": v for k, v in parts.items()},
+                     "peak_abs_tau": np.abs(parts["total"]).max(axis=0)})
+        if plan.start.position is not None and plan.end.position is not None:
+            data["branch"] = plan.branch
+            data["from"], data["to"] = list(plan.start.position), list(plan.end.position)
         emit(args.json, dumps(data) + "\n", args.force)
     if args.json == "-" or args.csv == "-":
         return 0
-    print(_text(robot, traj, t, q0, qf, parts, ends, args))
+    print(_text(robot, plan, t, parts, args))
     for name in ("csv", "json"):
         if getattr(args, name):
             print(f"wrote {getattr(args, name)} ({t.size} samples)")
     return 0
-
-
-def _check(args):
-
-    if not (math.isfinite(args.duration) and args.duration > 0):
-        raise UsageError(f"--duration must be > 0 s, got {args.duration}")
-    if not (math.isfinite(args.dt) and args.dt > 0):
-        raise UsageError(f"--dt must be a step > 0 s, got {args.dt}")
-    check_outputs(args)
-
-
 
 
 def _csv(t, q, qd, qdd, parts, n) -> str:
@@ -113,19 +84,26 @@ def _csv(t, q, qd, qdd, parts, n) -> str:
     return buf.getvalue()
 
 
-def _text(robot, traj, t, q0, qf, parts, ends, args) -> str:
+_MOTIONS = {"joint": "{profile} rest-to-rest motion", "via": "{profile} motion through via points",
+            "line": "straight line of the hand ({profile} time scaling)",
+            "circle": "circle of the hand ({profile} time scaling)"}
+
+
+def _text(robot, plan, t, parts, args) -> str:
     import numpy as np
 
     from .cmd_dynamics import inertia_note
 
     n = robot.dof
-    lines = [f"Joint torques of {robot.name} along a cubic rest-to-rest motion, {traj.duration:g} s, "
-             f"{t.size} samples (dt = {args.dt:g} s)", f"  {inertia_note(robot)}"]
-    if ends:
-        lines.append(f"  hand from {_v(ends['start']['position'])} to {_v(ends['end']['position'])} m, "
-                     f"IK branch {ends['start']['branch']}"
-                     + (f" ({ends['start']['how']})" if ends["start"]["how"] else ""))
-    lines.append(f"  q0 = {_v(q0, 'f')}, qf = {_v(qf, 'f')} rad")
+    profile = {"cubic": "C2 cubic spline", "quintic": "quintic blend"}[plan.profile] if plan.kind == "via" else \
+        plan.profile
+    lines = [f"Joint torques of {robot.name} along a {_MOTIONS[plan.kind].format(profile=profile)}, "
+             f"{plan.duration:g} s, {t.size} samples (dt = {args.dt:g} s)", f"  {inertia_note(robot)}"]
+    if plan.start.position is not None and plan.end.position is not None:
+        how = plan.start.how
+        lines.append(f"  hand from {_v(plan.start.position)} to {_v(plan.end.position)} m, IK branch {plan.branch}"
+                     + (f" ({how})" if how not in _SILENT else ""))
+    lines.append(f"  q0 = {_v(plan.q0, 'f')}, qf = {_v(plan.qf, 'f')} rad")
     lines.append("")
     fric = bool(np.any(parts["friction"]))
     keys = ["inertial", "coriolis", "gravity"] + (["friction"] if fric else []) + ["total"]

@@ -44,10 +44,22 @@ from __future__ import annotations
 import math
 import os
 import tomllib
-from dataclasses import dataclass, field
 from pathlib import Path
 
 from ..model import Robot, rrr
+from ..planning.study import (  # the study model; this module reads files into it
+    FORMATS,
+    JOINT_PROFILES,
+    MOTION_KINDS,
+    PATH_PROFILES,
+    REPORT_MOTION,
+    SECTIONS,
+    Circle,
+    Motion,
+    Study,
+    check_study_branches,
+    default_study,
+)
 from .config import (
     ConfigError,
     _check_keys,
@@ -61,88 +73,14 @@ from .config import (
     robot_from_dict,
 )
 
-SECTIONS = ("arm", "fk", "ik", "trajectory", "dynamics", "requirements", "errata")
-FORMATS = ("html", "md", "png", "svg", "gif", "mp4", "csv", "json")
-MOTION_KINDS = ("joint", "via", "line", "circle")
-JOINT_PROFILES = ("cubic", "quintic", "trapezoidal")
-PATH_PROFILES = ("cubic", "quintic", "trapezoidal")
+__all__ = ["FORMATS", "JOINT_PROFILES", "MOTION_KINDS", "PATH_PROFILES", "REPORT_MOTION", "SECTIONS", "Circle",
+           "ConfigError", "Motion", "Study", "default_study", "load_study", "study_from_dict", "study_from_toml",
+           "study_template"]
 
 _TOP = ("title", "dt", "robot", "fk", "ik", "motion", "sections", "output")
 _MOTION_KEYS = ("name", "kind", "from", "to", "from_q", "to_q", "profile", "duration", "branch", "vmax",
                 "amax", "points", "points_q", "durations", "method", "center", "radius", "normal",
                 "start_angle", "sweep", "hand_speed", "hand_acc")
-
-
-@dataclass(frozen=True)
-class Motion:
-    """One motion of a study. Which fields apply depends on ``kind``; see the module docstring."""
-
-    name: str
-    kind: str = "joint"
-    start: tuple | None = None      # hand position (m)
-    end: tuple | None = None
-    start_q: tuple | None = None    # joint values
-    end_q: tuple | None = None
-    profile: str = "cubic"
-    duration: float | None = 1.0
-    branch: str | None = None
-    vmax: tuple | None = None
-    amax: tuple | None = None
-    points: tuple | None = None     # via points, hand positions
-    points_q: tuple | None = None   # via points, joint values
-    durations: tuple | None = None
-    method: str = "spline"          # via: "spline" or "quintic-blend"
-    center: tuple | None = None
-    radius: float | None = None
-    normal: tuple | None = None
-    start_angle: float = 0.0
-    sweep: float = 2 * math.pi
-    hand_speed: float | None = None  # line, circle: hand limits (m/s, m/s^2) that time the motion
-    hand_acc: float | None = None
-
-
-@dataclass(frozen=True)
-class Circle:
-    center: tuple = (1.5, 1.5, 2.0)
-    radius: float = 1.0
-    normal: tuple = (0.0, 0.0, 1.0)
-    duration: float = 4.0
-    branches: tuple = ("front-up", "front-down")
-
-
-@dataclass(frozen=True)
-class Study:
-    """Everything ``kinedyn analyze`` needs. Frozen; build one with :func:`load_study` or
-    :func:`default_study`."""
-
-    robot: Robot
-    title: str = "RRR arm: kinematics, trajectory and dynamics"
-    dt: float = 0.01
-    sweep_to: tuple = (math.pi / 3, math.pi / 3, math.pi / 3)
-    sweep_duration: float = 1.0
-    ik_points: tuple = ((1.3, 1.3, 1.3), (2.0, 2.5, 2.5))
-    circle: Circle | None = field(default_factory=Circle)
-    motions: tuple = ()
-    sections: tuple = SECTIONS
-    formats: tuple = ("html", "md", "png", "svg", "gif", "csv", "json")
-    dpi: int = 150
-    fps: int = 20
-    animation: bool = True
-    source: str = "built-in study (the report's)"
-
-    @property
-    def is_report_study(self) -> bool:
-        """True for the original report's arm (the errata section applies to it)."""
-        return self.robot == rrr()
-
-
-REPORT_MOTION = Motion(name="report motion", kind="joint", start=(1.3, 1.3, 1.3), end=(2.0, 2.5, 2.5),
-                       profile="cubic", duration=1.0, branch="front-down")
-
-
-def default_study() -> Study:
-    """The report's study: its arm, its sweep, its IK points, a circle, and its cubic motion."""
-    return Study(robot=rrr(), motions=(REPORT_MOTION,))
 
 
 # ------------------------------------------------------------------------------------------------
@@ -237,34 +175,12 @@ def study_from_dict(data: dict, source: str = "<dict>", folder=Path(".")) -> Stu
     return Study(**kw)
 
 
-def _branch_labels(robot):
-    """The IK branch labels of this arm (closed form), or None when its IK is numeric."""
-    from ..kinematics.inverse_analytic import BRANCHES, family_geometry
-
-    try:
-        family_geometry(robot)
-    except ValueError:
-        return None
-    return BRANCHES
-
-
 def _check_branches(ctx, robot, kw) -> None:
-    import difflib
-
-    labels = _branch_labels(robot)
-    wanted = [(f"motion {i}", "branch", m.branch) for i, m in enumerate(kw["motions"], 1) if m.branch is not None]
-    circle = kw.get("circle", Circle())
-    if "circle" in kw:
-        wanted += [("ik.circle", "branches", b) for b in circle.branches]
-    for where, key, label in wanted:
-        if labels is None:
-            ctx.fail(where, f"{key} {_toml_str(label)}: this arm has no closed-form IK, so its solutions have no "
-                            "branch labels; leave the key out")
-        if label not in labels:
-            close = difflib.get_close_matches(label, labels, n=1)
-            hint = f" (did you mean {_toml_str(close[0])}?)" if close else ""
-            ctx.fail(where, f"{key}: unknown branch {_toml_str(label)}{hint}; the branches are "
-                            + ", ".join(_toml_str(b) for b in labels))
+    """Every branch label one of the arm's (the planner's check), else a one-line error naming where."""
+    branches = kw["circle"].branches if "circle" in kw else ()
+    problem = check_study_branches(robot, kw["motions"], branches)
+    if problem is not None:
+        ctx.fail(*problem)
 
 
 def _check_steps(ctx, kw) -> None:

@@ -1,4 +1,4 @@
-"""The report's study as data: the kinematic part (DH table, hand at q = 0, IK at start and end).
+"""The kinematic part of the report, as data (DH table, hand at q = 0, IK at start and end).
 
 The functions here compute; ``kinedyn analyze`` only formats what they return. Later issues add the
 trajectory, dynamics and sizing parts.
@@ -10,15 +10,9 @@ import math
 
 import numpy as np
 
-#: The study's start and end points of the hand (m), and the arm's lengths L = (L1, L2, L3) (m).
-START = (1.3, 1.3, 1.3)
-END = (2.0, 2.5, 2.5)
-REPORT_LENGTHS = (1.0, 3.0, 3.0)
-
-#: The joint angles (rad) the report printed for start and end: its cubic coefficients
-#: a10 = 0.7854, a20 = 3.1416, a30 = 2.5102 and, for t_f = 1 rest to rest, a_i2 = 3 (q_f - q_0):
-#: a12 = 0.3320, a22 = -14.1372, a32 = -1.8867. Joints 1 and 3 are right, joint 2 is not.
-REPORT_Q = {"start": (0.7854, 3.1416, 2.5102), "end": (0.8961, -1.5708, 1.8813)}
+from ..planning.study import REPORT_END as END
+from ..planning.study import REPORT_LENGTHS, REPORT_Q
+from ..planning.study import REPORT_START as START
 
 _WHY = ("The report solves for (c2, s2) with Cramer's rule on the x and y equations, but those are "
         "c1 and s1 times one and the same equation, so the 2x2 system is singular (its determinant is 0 "

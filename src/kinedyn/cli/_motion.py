@@ -1,0 +1,218 @@
+"""The motion options every command that plans a motion takes (``traj``, ``torques``), defined once,
+and their translation into one call of the library's planner (:mod:`kinedyn.planning`).
+
+The checks here are about the options as typed (which go together, the counts, the names in the
+messages); the planning itself (IK, branch, whole turns, limits, profiles) is the library's.
+"""
+
+from __future__ import annotations
+
+import math
+
+from ._common import UsageError, allow_negative_numbers
+
+BRANCH_HELP = ("IK branch (front-up, front-down, back-up, back-down); default front-down, the report's "
+               "(q3 > 0, theta1 = atan2(y, x)), or the first valid one where it has no solution; later "
+               "points keep the start's branch")
+
+# how a waypoint's solution was chosen, not worth a word in the text: the branch was named, or is the start's
+_SILENT = ("", "as given", "the branch of the start")
+
+
+def add_endpoint_options(parser) -> None:
+    """--from/--to (hand positions, solved by IK) and --from-q/--to-q (joint positions) of a motion;
+    both default to the report's motion, (1.3, 1.3, 1.3) -> (2, 2.5, 2.5)."""
+    parser.add_argument("--from", dest="start", nargs=3, type=float, metavar=("X", "Y", "Z"),
+                        help="start hand position, m (default the report's 1.3 1.3 1.3)")
+    parser.add_argument("--to", dest="end", nargs=3, type=float, metavar=("X", "Y", "Z"),
+                        help="end hand position, m (default the report's 2 2.5 2.5)")
+    parser.add_argument("--from-q", dest="from_q", nargs="+", type=float, metavar="Q",
+                        help="start joint positions instead (rad, m for prismatic joints)")
+    parser.add_argument("--to-q", dest="to_q", nargs="+", type=float, metavar="Q", help="end joint positions")
+
+
+def add_motion_options(parser) -> None:
+    """Every option that describes a motion: its end points, via points, line or circle, its timing
+    (profile, durations, joint and hand limits, sample step) and the IK branch."""
+    m = parser.add_argument_group("motion (one of)")
+    add_endpoint_options(m)
+    m.add_argument("--via", action="append", nargs=3, type=float, metavar=("X", "Y", "Z"),
+                   help="a hand position to pass between --from and --to (repeat for more; IK on the "
+                   "same branch); the motion is a spline through them")
+    m.add_argument("--via-q", dest="via_q", action="append", nargs="+", type=float, metavar="Q",
+                   help="joint positions to pass between --from-q and --to-q (repeat for more)")
+    m.add_argument("--line", nargs="*", type=float, metavar="X",
+                   help="Cartesian straight line of the hand: X0 Y0 Z0 X1 Y1 Z1 (or use --from/--to)")
+    m.add_argument("--circle", action="store_true", help="Cartesian circle (--center, --radius, --normal)")
+    m.add_argument("--center", nargs=3, type=float, metavar=("X", "Y", "Z"), help="circle centre, m")
+    m.add_argument("--radius", type=float, help="circle radius, m")
+    m.add_argument("--normal", nargs=3, type=float, metavar=("X", "Y", "Z"), default=(0.0, 0.0, 1.0),
+                   help="circle plane normal (default 0 0 1); positive sweep turns about it")
+    m.add_argument("--start-angle", type=float, default=0.0, help="circle start angle, rad (default 0)")
+    m.add_argument("--sweep", type=float, default=2 * math.pi, help="circle sweep, rad (default 2 pi)")
+    t = parser.add_argument_group("timing")
+    t.add_argument("--profile", choices=("cubic", "quintic", "trapezoidal"), default="cubic",
+                   help="time profile (default cubic, the report's); through via points, cubic is a C2 "
+                   "cubic spline (at rest at both ends) and quintic a quintic blend")
+    t.add_argument("--duration", type=float, help="s (default 1; with --vmax/--amax: from the limits; "
+                   "with via points: split evenly over the segments)")
+    t.add_argument("--durations", nargs="+", type=float, metavar="D",
+                   help="with via points: the time of each segment, s (one per segment)")
+    t.add_argument("--vmax", nargs="+", type=float, metavar="V",
+                   help="joint velocity limits (one or one per joint): scale the motion to them")
+    t.add_argument("--amax", nargs="+", type=float, metavar="A", help="joint acceleration limits")
+    t.add_argument("--hand-speed", dest="hand_speed", type=float, metavar="V",
+                   help="with --line/--circle: the hand's speed limit, m/s: the motion is timed so that its "
+                   "peak hand speed is V (or less, when another limit binds)")
+    t.add_argument("--hand-acc", dest="hand_acc", type=float, metavar="A",
+                   help="with --line/--circle: the hand's acceleration limit, m/s^2 (tangential and normal)")
+    t.add_argument("--dt", type=float, default=0.01, help="sample step, s (default 0.01)")
+    parser.add_argument("--branch", help=BRANCH_HELP)
+    allow_negative_numbers(parser)
+
+
+def check_timing(args) -> None:
+    """The timing options, before any work: one line naming the option."""
+    if not (math.isfinite(args.dt) and args.dt > 0):
+        raise UsageError(f"--dt must be a step > 0 s, got {args.dt}")
+    if args.duration is not None and not (math.isfinite(args.duration) and args.duration > 0):
+        raise UsageError(f"--duration must be > 0 s, got {args.duration}")
+    if args.durations is not None:
+        if not (args.via or args.via_q):
+            raise UsageError("--durations times the segments between via points; give --via or --via-q")
+        if args.duration is not None:
+            raise UsageError("give --duration (split evenly) or --durations (one per segment), not both")
+        if any(not (math.isfinite(d) and d > 0) for d in args.durations):
+            raise UsageError(f"--durations must all be > 0 s, got {args.durations}")
+
+
+def plan_from_args(args, robot):
+    """The :class:`~kinedyn.planning.Plan` the motion options describe (with none: the report's
+    cubic). Bad options are a UsageError (exit 2); a motion that cannot be done is a PathError."""
+    from .. import planning
+
+    cart = args.line is not None or args.circle
+    joint_q = args.from_q is not None or args.to_q is not None
+    if cart and joint_q:
+        raise UsageError("--from-q/--to-q plan in joint space; they do not go with --line or --circle")
+    if args.line is not None and args.circle:
+        raise UsageError("give one of --line and --circle")
+    if args.via and args.via_q:
+        raise UsageError("give --via (hand positions) or --via-q (joint positions), not both")
+    if (args.via or args.via_q) and cart:
+        raise UsageError("via points make a joint-space spline; they do not go with --line or --circle")
+    if args.via_q and not joint_q:
+        raise UsageError("--via-q goes with --from-q and --to-q (for hand positions use --via)")
+    if args.via and joint_q:
+        raise UsageError("--via takes hand positions, between --from and --to; with --from-q/--to-q use --via-q")
+    _check_branch(args.branch, robot)
+    vmax, amax = _limits(args)
+    if (args.via or args.via_q) and args.profile == "trapezoidal":
+        raise UsageError("--profile trapezoidal is a single segment; through via points use cubic (a spline) "
+                         "or quintic (a quintic blend)")
+    timing = {"profile": args.profile, "duration": args.duration, "vmax": vmax, "amax": amax,
+              "branch": args.branch}
+    if cart:
+        return _cartesian(args, robot, timing)
+    if joint_q:
+        if args.from_q is None or args.to_q is None:
+            raise UsageError("--from-q and --to-q go together")
+        if args.start or args.end:
+            raise UsageError("give --from/--to (hand positions) or --from-q/--to-q, not both")
+        rows = [args.from_q, *(args.via_q or ()), args.to_q]
+        for k, q in enumerate(rows):
+            name = "--from-q" if k == 0 else "--to-q" if k == len(rows) - 1 else f"--via-q of via point {k}"
+            if len(q) != robot.dof:
+                raise UsageError(f"{name} needs {robot.dof} values for this {robot.dof}-joint robot, got {len(q)}")
+        _check_durations(args, len(rows) - 1)
+        return planning.plan(robot, start_q=args.from_q, end_q=args.to_q, via_q=args.via_q or (),
+                             durations=args.durations, **timing)
+    if (args.start is None) != (args.end is None):
+        raise UsageError("--from and --to go together")
+    start = tuple(args.start) if args.start else planning.REPORT_START
+    end = tuple(args.end) if args.end else planning.REPORT_END
+    _check_durations(args, len(args.via or ()) + 1)
+    return planning.plan(robot, start, end, via=args.via or (), durations=args.durations, **timing)
+
+
+def is_report_motion(args, plan) -> bool:
+    """The report's own case: its arm, its cubic, its end points, 1 s."""
+    from ..planning import REPORT_END, REPORT_START
+
+    return (args.robot is None and plan.kind == "joint" and plan.profile == "cubic"
+            and plan.start.position == REPORT_START and plan.end.position == REPORT_END
+            and abs(plan.duration - 1.0) < 1e-12)
+
+
+def _check_branch(branch, robot) -> None:
+    if branch is None:
+        return
+    from ..planning import branch_labels
+
+    labels = branch_labels(robot)
+    if labels is None:
+        raise UsageError(f"--branch picks a closed-form IK branch; {robot.name}'s IK for a hand position is "
+                         "numeric (labels 'solution k' differ from point to point): leave --branch out, "
+                         "the end is solved nearest the start")
+    if branch not in labels:
+        raise UsageError(f"--branch must be one of {', '.join(labels)}, got {branch!r}")
+
+
+def _check_durations(args, segments) -> None:
+    if args.durations is not None and len(args.durations) != segments:
+        raise UsageError(f"--durations needs {segments} values (one per segment), got {len(args.durations)}")
+
+
+def _limits(args):
+    cartesian = args.line is not None or args.circle
+    for name, v in (("--hand-speed", args.hand_speed), ("--hand-acc", args.hand_acc)):
+        if v is not None:
+            if not cartesian:
+                raise UsageError(f"{name} limits the hand along --line or --circle; for joint motions use "
+                                 "--vmax/--amax")
+            if not (math.isfinite(v) and v > 0):
+                raise UsageError(f"{name} must be > 0, got {v}")
+            if args.duration is not None:
+                raise UsageError(f"--duration fixes the time and {name} chooses it from the limit: give one or "
+                                 "the other")
+    timed = args.duration is not None or args.durations is not None
+    trapezoid = args.profile == "trapezoidal" and not (args.via or args.via_q or cartesian)
+    if timed and (args.vmax is not None or args.amax is not None) and not trapezoid:
+        raise UsageError("--duration/--durations fix the time and --vmax/--amax choose it from the limits: give one "
+                         "or the other (a trapezoidal profile takes both: its blends then respect the limits)")
+    return (None if args.vmax is None else _lim(args.vmax, "--vmax"),
+            None if args.amax is None else _lim(args.amax, "--amax"))
+
+
+def _lim(vals, name):
+    if any(not (math.isfinite(v) and v > 0) for v in vals):
+        raise UsageError(f"{name} values must be > 0, got {vals}")
+    return vals[0] if len(vals) == 1 else vals
+
+
+def _cartesian(args, robot, timing):
+    from .. import planning
+
+    hand = {"hand_speed": args.hand_speed, "hand_acc": args.hand_acc}
+    if args.circle:
+        if args.center is None or args.radius is None:
+            raise UsageError("--circle needs --center X Y Z and --radius R")
+        if args.start or args.end:
+            raise UsageError("--from/--to do not go with --circle")
+        if not (math.isfinite(args.radius) and args.radius > 0):
+            raise UsageError(f"--radius must be > 0 m, got {args.radius}")
+        return planning.plan_circle(robot, args.center, args.radius, args.normal, start_angle=args.start_angle,
+                                    sweep=args.sweep, **timing, **hand)
+    if len(args.line) == 6:
+        a, b = args.line[:3], args.line[3:]
+        if args.start or args.end:
+            raise UsageError("give the line as --line X0 Y0 Z0 X1 Y1 Z1 or with --from/--to, not both")
+    elif len(args.line) == 0:
+        if not (args.start and args.end):
+            raise UsageError("--line needs six numbers or --from and --to")
+        a, b = args.start, args.end
+    else:
+        raise UsageError(f"--line takes six numbers X0 Y0 Z0 X1 Y1 Z1, got {len(args.line)}")
+    if (args.hand_speed is not None or args.hand_acc is not None) and list(a) == list(b):
+        raise UsageError("the hand does not move along this path: --hand-speed/--hand-acc cannot time it")
+    return planning.plan_line(robot, a, b, **timing, **hand)

@@ -1,0 +1,470 @@
+"""Planning one motion: IK at the hand points on one branch, whole-turn unwrapping, joint limits,
+then a time profile; the answer is a frozen :class:`Plan`.
+
+Three entry points, one per kind of motion:
+
+- :func:`plan`: a joint-space motion between hand positions (IK at both ends) or joint values,
+  optionally through via points (a C2 cubic spline or a quintic blend);
+- :func:`plan_line`: the hand on a straight line;
+- :func:`plan_circle`: the hand on a circle or an arc.
+
+Which IK branch a hand point takes when none is named is decided in :mod:`kinedyn.planning.branch`
+(one policy for all three and for every study motion).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import InputError
+from ..trajectory.cartesian import PathError
+from .branch import GIVEN_REASON, INHERITED_REASON, branch_labels, choose_branch
+
+PROFILES = ("cubic", "quintic", "trapezoidal")
+KINDS = ("joint", "via", "line", "circle")
+
+
+class PlanError(InputError):
+    """Arguments the planner cannot use (a profile it does not know, a branch the arm does not have,
+    a duration together with the limits that choose it, ...): bad input, exit 2 on the command line.
+
+    A motion that is well posed but cannot be carried out (a point out of reach, a path that leaves
+    the workspace) is a :class:`~kinedyn.trajectory.PathError` instead (exit 1).
+    """
+
+
+@dataclass(frozen=True, eq=False)
+class Waypoint:
+    """One point a motion passes, as the planner found it.
+
+    Attributes
+    ----------
+    q : ndarray, shape (n,)
+        The joint values the motion passes (rad, m): the IK solution moved by whole turns where that
+        is the short way from the point before (within the joint limits).
+    position : tuple of 3 floats or None
+        The hand position (m) it was solved for; None for joint values given as such.
+    branch : str or None
+        The IK label of the chosen solution (``front-down``, ``solution 3``, ...); None for given
+        joint values.
+    how : str
+        Why that solution: ``"as given"``, the default rule, ``"the solution nearest the start"``, ...
+    solutions : IKSolutions or None
+        Every IK solution at ``position`` (those outside the joint limits not valid).
+    """
+
+    q: np.ndarray
+    position: tuple | None = None
+    branch: str | None = None
+    how: str = ""
+    solutions: object = None
+
+    def __repr__(self) -> str:
+        where = f"hand {self.position}, " if self.position is not None else ""
+        label = f", branch {self.branch} ({self.how})" if self.branch else ""
+        return f"Waypoint({where}q = {np.round(self.q, 6).tolist()}{label})"
+
+
+@dataclass(frozen=True, eq=False)
+class Plan:
+    """A planned motion: what was chosen, and the trajectory that carries it out.
+
+    Attributes
+    ----------
+    kind : str
+        ``"joint"`` (one segment), ``"via"`` (through via points), ``"line"`` or ``"circle"``.
+    profile : str
+        ``"cubic"``, ``"quintic"`` or ``"trapezoidal"``; through via points ``"cubic"`` is a C2
+        cubic spline and ``"quintic"`` a quintic blend. For a line or circle: its time scaling.
+    trajectory : Trajectory
+        ``.sample(t) -> (q, qd, qdd)``, ``.duration`` (s), ``.peaks(order)``.
+    branch : str or None
+        The IK branch of the motion's hand points (None when every point was given in joints).
+    branch_reason : str
+        Why that branch (``"as given"``, the default rule and its reason, or how a numerically solved
+        arm's solutions were picked).
+    waypoints : tuple of Waypoint
+        Start, via points in order, end.
+    warnings : tuple of str
+        Near-singular passages of a Cartesian path, one line each.
+    name : str
+        The motion's name (a study's ``name``), else "".
+    """
+
+    kind: str
+    profile: str
+    trajectory: object
+    branch: str | None
+    branch_reason: str
+    waypoints: tuple
+    warnings: tuple = ()
+    name: str = ""
+
+    def __repr__(self) -> str:
+        name = f"{self.name!r}: " if self.name else ""
+        branch = f", branch {self.branch} ({self.branch_reason})" if self.branch else ""
+        return (f"Plan({name}{self.kind}, {self.profile}, {self.duration:.6g} s{branch}, "
+                f"{len(self.waypoints)} waypoints, {len(self.warnings)} warnings)")
+
+    @property
+    def duration(self) -> float:
+        """The motion's duration, s."""
+        return float(self.trajectory.duration)
+
+    @property
+    def start(self) -> Waypoint:
+        return self.waypoints[0]
+
+    @property
+    def end(self) -> Waypoint:
+        return self.waypoints[-1]
+
+    @property
+    def q0(self) -> np.ndarray:
+        """Joint values at the start, shape (n,)."""
+        return self.waypoints[0].q
+
+    @property
+    def qf(self) -> np.ndarray:
+        """Joint values at the end, shape (n,)."""
+        return self.waypoints[-1].q
+
+    @property
+    def points_q(self) -> np.ndarray:
+        """Joint values of every waypoint, shape (len(waypoints), n)."""
+        return np.array([w.q for w in self.waypoints])
+
+    def sample(self, dt: float):
+        """``(t, q, qd, qdd)`` on the grid of step ``dt`` (s) that ends exactly at the duration."""
+        t = self.trajectory.time_grid(dt)
+        return (t, *self.trajectory.sample(t))
+
+
+# ------------------------------------------------------------------------------------- IK
+def solve_position(robot, p, near=None):
+    """Every IK solution for the hand position ``p`` (3,), m; those outside the joint limits are not
+    valid (their angles first moved by whole turns into the limits where that is possible).
+    ``near`` (n,) seeds a numeric solver."""
+    from ..kinematics import ik
+
+    sol = ik(robot, np.asarray(p, dtype=float), q0=near)
+    if not np.all(np.isinf(robot.joint_limits)):
+        sol = sol.within_limits()
+    return sol
+
+
+def _fmt(p) -> str:
+    return "(" + ", ".join(f"{float(x):g}" for x in p) + ")"
+
+
+def _solve(robot, p, where, branch, near, how_near, how_branch=GIVEN_REASON):
+    """One hand point: ``(q, label, how, solutions)``. ``branch`` None takes the default (closed
+    form), or the solution nearest ``near`` when given (numeric arms, or next to given joints)."""
+    p = tuple(float(x) for x in p)
+    sol = solve_position(robot, p, near)
+    if not bool(np.all(sol.reachable)) or not np.asarray(sol.valid).any():
+        why = sol.reason if sol.reason else "no solution within the joint limits"
+        raise PathError(f"{where} {_fmt(p)} cannot be reached: {why}", position=p, reason="unreachable")
+    numeric = sol.method == "numeric"
+    if branch is not None and not numeric:
+        how = how_branch
+    elif near is not None:
+        q, ok = sol.nearest(near)
+        k = int(np.argmin(np.abs(np.asarray(sol.q) - np.asarray(q)).max(-1)))
+        return np.asarray(q, dtype=float), str(sol.branches[k]), how_near, sol
+    elif numeric:
+        k = int(np.flatnonzero(sol.valid)[0])
+        return np.asarray(sol.q[k], dtype=float), str(sol.branches[k]), "the first solution found", sol
+    else:
+        branch, how = choose_branch(sol)
+    if branch not in sol.branches:
+        raise PlanError(f"branch must be one of {', '.join(sol.branches)}, got {branch!r}")
+    q, ok = sol.branch(branch)
+    if not bool(ok):
+        raise PathError(f"{where} {_fmt(p)} has no solution on branch {branch}"
+                        + (f": {sol.reason}" if sol.reason else " within the joint limits"), position=p,
+                        reason="branch")
+    return np.asarray(q, dtype=float), branch, how, sol
+
+
+def _check_branch(robot, branch):
+    if branch is None:
+        return
+    labels = branch_labels(robot)
+    if labels is None:
+        raise PlanError(f"branch picks a closed-form IK branch; {robot.name}'s IK for a hand position is numeric "
+                        "(labels 'solution k' differ from point to point): leave branch out, each point is then "
+                        "solved nearest the one before")
+    if branch not in labels:
+        raise PlanError(f"branch must be one of {', '.join(labels)}, got {branch!r}")
+
+
+def _joints(robot, q, name):
+    q = np.asarray(q, dtype=float)
+    if q.shape != (robot.dof,) or not np.all(np.isfinite(q)):
+        raise PlanError(f"{name} needs {robot.dof} finite joint values for {robot.name!r}, got {q.tolist()}")
+    return q
+
+
+def _limits(vmax, amax):
+    out = []
+    for name, v in (("vmax", vmax), ("amax", amax)):
+        if v is not None:
+            a = np.asarray(v, dtype=float)
+            if a.size == 0 or not np.all(np.isfinite(a) & (a > 0)):
+                raise PlanError(f"{name} must be > 0, got {a.tolist()}")
+            v = float(a) if a.ndim == 0 else (float(a[0]) if a.size == 1 else a)
+        out.append(v)
+    return out
+
+
+def _duration(duration, name="duration"):
+    if duration is None:
+        return None
+    if isinstance(duration, bool) or not (math.isfinite(duration) and duration > 0):
+        raise PlanError(f"{name} must be > 0 s, got {duration}")
+    return float(duration)
+
+
+# -------------------------------------------------------------------------- joint space
+def plan(robot, start=None, end=None, *, via=(), start_q=None, end_q=None, via_q=(), profile="cubic",
+         duration=None, durations=None, vmax=None, amax=None, branch=None, name="") -> Plan:
+    """A joint-space motion from rest to rest, with IK at the hand points.
+
+    Parameters
+    ----------
+    robot : Robot
+    start, end : array_like, shape (3,), optional
+        Hand positions, m (IK on one branch); or give ``start_q`` / ``end_q`` (n,) joint values
+        instead (rad, m), each end either way.
+    via, via_q : sequence of (3,) or of (n,), optional
+        Points to pass between the ends: hand positions (with hand ends) or joint values (with
+        joint ends). The motion is then a C2 cubic spline (``profile="cubic"``) or a quintic blend
+        (``"quintic"``) through them, at rest at both ends.
+    profile : {"cubic", "quintic", "trapezoidal"}
+    duration : float, optional
+        s; default 1 s, or, with ``vmax``/``amax``, the shortest time within them (a trapezoid takes
+        both: its blends then respect the limits). Through via points: split evenly over the segments.
+    durations : sequence of float, optional
+        Through via points: the time of each segment, s.
+    vmax, amax : float or array_like (n,), optional
+        Joint velocity and acceleration limits (rad/s, rad/s^2): the motion is slowed to them.
+    branch : str, optional
+        IK branch of every hand point; default: :mod:`kinedyn.planning.branch`'s policy
+        (front-down on the waist-shoulder-elbow family).
+
+    Returns
+    -------
+    Plan
+
+    Raises
+    ------
+    PlanError
+        Bad arguments (exit 2 on the command line).
+    PathError
+        A hand point out of reach or without a solution on the branch (exit 1).
+    """
+    from ..kinematics import nearest_turn
+
+    if profile not in PROFILES:
+        raise PlanError(f"profile must be one of {', '.join(PROFILES)}, got {profile!r}")
+    for a, b, key in ((start, start_q, "start"), (end, end_q, "end")):
+        if (a is None) == (b is None):
+            raise PlanError(f"give {key} (a hand position) or {key}_q (joint values), one of them")
+    via, via_q = tuple(via or ()), tuple(via_q or ())
+    if via and via_q:
+        raise PlanError("give via (hand positions) or via_q (joint values), not both")
+    if via and (start is None or end is None):
+        raise PlanError("via takes hand positions, between hand positions start and end; with joint ends use via_q")
+    if via_q and (start_q is None or end_q is None):
+        raise PlanError("via_q takes joint values, between start_q and end_q; with hand ends use via")
+    _check_branch(robot, branch)
+    duration = _duration(duration)
+    vmax, amax = _limits(vmax, amax)
+    # the points, in order: None where a hand position is still to be solved
+    hand = [start, *via, end] if start is not None else None
+    if start_q is not None and end_q is not None:
+        rows = [_joints(robot, start_q, "start_q"),
+                *(_joints(robot, q, f"via point {i}") for i, q in enumerate(via_q, 1)),
+                _joints(robot, end_q, "end_q")]
+        points = [Waypoint(q=r, how=GIVEN_REASON) for r in rows]
+        label, reason = None, ""
+    elif hand is not None:  # every point a hand position: one branch, each next the short way from the last
+        points, label, reason = [], branch, ""
+        numeric = None
+        for i, p in enumerate(hand):
+            where = "the start point" if i == 0 else "the end point" if i == len(hand) - 1 else f"via point {i}"
+            near = None if not points or (numeric is False) else points[-1].q
+            q, lab, how, sol = _solve(robot, p, where, label, near,
+                                      "the solution nearest the start" if i == 1 and not via else
+                                      "the solution nearest the point before",
+                                      GIVEN_REASON if branch is not None else INHERITED_REASON)
+            numeric = sol.method == "numeric"
+            if not points:
+                label, reason = (None, how) if numeric else (lab, how)
+            else:
+                q = nearest_turn(robot, q, points[-1].q)
+            points.append(Waypoint(q=np.asarray(q, dtype=float), position=tuple(float(x) for x in p), branch=lab,
+                                   how=how, solutions=sol))
+        label = label if label is not None else points[0].branch
+    else:  # one end in joints, the other a hand position: nearest the given joints unless a branch is named
+        given_start = start_q is not None
+        q_given = _joints(robot, start_q if given_start else end_q, "start_q" if given_start else "end_q")
+        p = end if given_start else start
+        where = "the end point" if given_start else "the start point"
+        q, lab, how, sol = _solve(robot, p, where, branch, None if branch is not None else q_given,
+                                  "the solution nearest " + ("start_q" if given_start else "end_q"))
+        q = nearest_turn(robot, q, q_given)
+        solved = Waypoint(q=np.asarray(q, dtype=float), position=tuple(float(x) for x in p), branch=lab, how=how,
+                          solutions=sol)
+        given = Waypoint(q=q_given, how=GIVEN_REASON)
+        points = [given, solved] if given_start else [solved, given]
+        label, reason = lab, how
+    pts = np.array([w.q for w in points])
+    if len(points) > 2:
+        traj = _through(pts, profile, duration, durations, vmax, amax)
+        kind = "via"
+    else:
+        if durations is not None:
+            raise PlanError("durations times the segments between via points; give via or via_q (or duration)")
+        traj = _segment(pts[0], pts[1], profile, duration, vmax, amax)
+        kind = "joint"
+    return Plan(kind=kind, profile=profile, trajectory=traj, branch=label, branch_reason=reason,
+                waypoints=tuple(points), name=name)
+
+
+def _segment(q0, qf, profile, duration, vmax, amax):
+    from ..trajectory import cubic, quintic, scale_to_limits, trapezoidal
+
+    limited = vmax is not None or amax is not None
+    if profile == "trapezoidal":
+        if duration is None and vmax is not None and amax is not None:
+            return trapezoidal(q0, qf, vmax=vmax, amax=amax)
+        return trapezoidal(q0, qf, 1.0 if duration is None else duration, vmax=vmax, amax=amax)
+    if duration is not None and limited:
+        raise PlanError("duration fixes the time and vmax/amax choose it from the limits: give one or the other "
+                        "(a trapezoidal profile takes both: its blends then respect the limits)")
+    traj = (cubic if profile == "cubic" else quintic)(q0, qf, 1.0 if duration is None else duration)
+    if limited and np.any(qf != q0):
+        traj = scale_to_limits(traj, vmax=vmax, amax=amax)
+    return traj
+
+
+def _through(pts, profile, duration, durations, vmax, amax):
+    from ..trajectory import quintic_blend, scale_to_limits, spline
+
+    if profile == "trapezoidal":
+        raise PlanError("a trapezoidal profile is a single segment; through via points use cubic (a spline) "
+                        "or quintic (a quintic blend)")
+    segments = pts.shape[0] - 1
+    if durations is not None:
+        if duration is not None:
+            raise PlanError("give duration (split evenly) or durations (one per segment), not both")
+        d = np.asarray(durations, dtype=float).reshape(-1)
+        if d.size != segments:
+            raise PlanError(f"durations needs {segments} values (one per segment), got {d.size}")
+        if not np.all(np.isfinite(d) & (d > 0)):
+            raise PlanError(f"durations must all be > 0 s, got {d.tolist()}")
+    else:
+        d = np.full(segments, (1.0 if duration is None else duration) / segments)
+    if (vmax is not None or amax is not None) and (duration is not None or durations is not None):
+        raise PlanError("duration/durations fix the time and vmax/amax choose it from the limits: give one or "
+                        "the other")
+    traj = spline(pts, durations=d, bc="clamped") if profile == "cubic" else quintic_blend(pts, durations=d)
+    if vmax is not None or amax is not None:
+        traj = scale_to_limits(traj, vmax=vmax, amax=amax)
+    return traj
+
+
+# ----------------------------------------------------------------------- Cartesian paths
+def plan_line(robot, start, end, *, duration=None, profile="cubic", branch=None, vmax=None, amax=None,
+              hand_speed=None, hand_acc=None, name="") -> Plan:
+    """The hand on a straight line from ``start`` to ``end`` (m), on one IK branch all along.
+
+    ``duration`` (s, default 1), or ``hand_speed`` (m/s) / ``hand_acc`` (m/s^2), which time the
+    motion so that its peak hand speed / acceleration is that limit. ``vmax`` / ``amax`` (joint
+    limits) slow it further where they bind (the slower of joint and hand limits decides); with a
+    fixed ``duration`` they are an error. ``branch`` default: :mod:`kinedyn.planning.branch`.
+
+    Raises PlanError for bad arguments, PathError where the line cannot be followed.
+    """
+    a, b = _point(start, "start"), _point(end, "end")
+    length = float(np.linalg.norm(np.subtract(b, a)))
+    return _cartesian(robot, "line", a, (a, b), length, None, duration, profile, branch, vmax, amax,
+                      hand_speed, hand_acc, name)
+
+
+def plan_circle(robot, center, radius, normal=(0.0, 0.0, 1.0), *, start_angle=0.0, sweep=2 * math.pi,
+                duration=None, profile="cubic", branch=None, vmax=None, amax=None, hand_speed=None,
+                hand_acc=None, name="") -> Plan:
+    """The hand on a circle (or an arc of ``sweep`` rad from ``start_angle``) about ``center`` (m) in
+    the plane of ``normal`` (a positive sweep turns about it); timing and branch as
+    :func:`plan_line`."""
+    from ..trajectory.cartesian import plane_basis
+
+    c = _point(center, "center")
+    if isinstance(radius, bool) or not (math.isfinite(radius) and radius > 0):
+        raise PlanError(f"radius must be > 0 m, got {radius}")
+    _, e1, e2 = plane_basis(normal)
+    p0 = np.asarray(c) + radius * (math.cos(start_angle) * e1 + math.sin(start_angle) * e2)
+    args = (c, float(radius), tuple(float(x) for x in normal), float(start_angle), float(sweep))
+    return _cartesian(robot, "circle", tuple(p0), args, abs(radius * sweep), float(radius), duration, profile,
+                      branch, vmax, amax, hand_speed, hand_acc, name)
+
+
+def _point(p, name):
+    a = np.asarray(p, dtype=float)
+    if a.shape != (3,) or not np.all(np.isfinite(a)):
+        raise PlanError(f"{name} must be 3 finite numbers (a position, m), got {np.asarray(p).tolist()}")
+    return tuple(float(x) for x in a)
+
+
+def _cartesian(robot, kind, p0, geometry, length, radius, duration, profile, branch, vmax, amax, hand_speed,
+               hand_acc, name):
+    from ..trajectory import cartesian_arc, cartesian_line, hand_limited_duration, limit_factor
+
+    if profile not in PROFILES:
+        raise PlanError(f"profile must be one of {', '.join(PROFILES)}, got {profile!r}")
+    _check_branch(robot, branch)
+    duration = _duration(duration)
+    vmax, amax = _limits(vmax, amax)
+    for key, v in (("hand_speed", hand_speed), ("hand_acc", hand_acc)):
+        if v is not None:
+            if isinstance(v, bool) or not (math.isfinite(v) and v > 0):
+                raise PlanError(f"{key} must be > 0, got {v}")
+            if duration is not None:
+                raise PlanError(f"give duration or {key} (which times the motion from the limit), not both")
+    hand = hand_speed is not None or hand_acc is not None
+    if (vmax is not None or amax is not None) and duration is not None:
+        raise PlanError("duration fixes the time and vmax/amax choose it from the limits: give one or the other")
+    T = 1.0 if duration is None else duration
+    if hand:  # timed from the hand's limits before any IK, so that every reported time is the motion's own
+        if length == 0:
+            raise PlanError("the hand does not move along this path: hand_speed/hand_acc cannot time it")
+        T = hand_limited_duration(length, profile, hand_speed, hand_acc, radius)
+    how = GIVEN_REASON
+    if branch is None:
+        sol = solve_position(robot, p0)
+        if np.asarray(sol.valid).any():  # else the path check says why the start cannot be reached
+            branch, how = choose_branch(sol)
+    if kind == "line":
+        traj = cartesian_line(robot, *geometry, T, profile=profile, branch=branch)
+    else:
+        c, r, nrm, a0, sweep = geometry
+        traj = cartesian_arc(robot, c, r, nrm, T, start_angle=a0, sweep=sweep, profile=profile, branch=branch)
+    if vmax is not None or amax is not None:
+        k = limit_factor(traj, vmax=vmax, amax=amax)
+        if k > 1.0 or not hand:  # with hand limits too, the slower of the two decides
+            traj = traj.scaled(k)
+    if branch is None:
+        how = "the first branch that follows the whole path"
+    ends = []
+    for t in (0.0, traj.duration):
+        p, _, _ = traj.sample_path(t)
+        ends.append(Waypoint(q=np.asarray(traj(t), dtype=float), position=tuple(float(x) for x in p),
+                             branch=traj.branch, how=how))
+    return Plan(kind=kind, profile=profile, trajectory=traj, branch=traj.branch, branch_reason=how,
+                waypoints=tuple(ends), warnings=tuple(" ".join(str(w).split()) for w in traj.warnings), name=name)

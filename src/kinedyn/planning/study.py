@@ -1,0 +1,198 @@
+"""The study model: a robot, its motions and what the report should contain, as frozen values.
+
+:mod:`kinedyn.io.study` reads study files (TOML) into these; :func:`check_study_branches` is the
+planner's check of a study's branch labels, run when a file is read; :func:`plan_motion` and
+:func:`plan_study` plan its motions with the one planner (:mod:`kinedyn.planning.motion`).
+
+The original report's case is defined here once: its hand points :data:`REPORT_START` and
+:data:`REPORT_END`, its arm's lengths, the joint angles and cubic coefficients it printed, and its
+study :func:`default_study`.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+from ..errors import InfeasibleError
+from ..model import Robot, rrr
+
+#: The report's motion: the hand from REPORT_START to REPORT_END (m), on the arm L = (1, 3, 3) m.
+REPORT_START = (1.3, 1.3, 1.3)
+REPORT_END = (2.0, 2.5, 2.5)
+REPORT_LENGTHS = (1.0, 3.0, 3.0)
+
+#: The joint angles (rad) the report printed for start and end: its cubic coefficients
+#: a10 = 0.7854, a20 = 3.1416, a30 = 2.5102 and, for t_f = 1 rest to rest, a_i2 = 3 (q_f - q_0):
+#: a12 = 0.3320, a22 = -14.1372, a32 = -1.8867. Joints 1 and 3 are right, joint 2 is not.
+REPORT_Q = {"start": (0.7854, 3.1416, 2.5102), "end": (0.8961, -1.5708, 1.8813)}
+
+#: The report's printed cubic (section "Joint-Space Trajectory Planning"), rows a_i0..a_i3.
+REPORT_COEFFS = ((0.7854, 0.0, 0.3320, -0.2213), (3.1416, 0.0, -14.1372, 9.4248),
+                 (2.5102, 0.0, -1.8867, 1.2578))
+
+SECTIONS = ("arm", "fk", "ik", "trajectory", "dynamics", "requirements", "errata")
+FORMATS = ("html", "md", "png", "svg", "gif", "mp4", "csv", "json")
+MOTION_KINDS = ("joint", "via", "line", "circle")
+JOINT_PROFILES = ("cubic", "quintic", "trapezoidal")
+PATH_PROFILES = ("cubic", "quintic", "trapezoidal")
+
+
+class StudyError(InfeasibleError, ValueError):
+    """A study that cannot be carried out as written (e.g. a motion's end point is out of reach).
+
+    Raised before any file is written; the CLI prints it and exits 1.
+    """
+
+
+@dataclass(frozen=True)
+class Motion:
+    """One motion of a study. Which fields apply depends on ``kind``; see :mod:`kinedyn.io.study`."""
+
+    name: str
+    kind: str = "joint"
+    start: tuple | None = None      # hand position (m)
+    end: tuple | None = None
+    start_q: tuple | None = None    # joint values
+    end_q: tuple | None = None
+    profile: str = "cubic"
+    duration: float | None = 1.0
+    branch: str | None = None       # None: the default policy, kinedyn.planning.branch
+    vmax: tuple | None = None
+    amax: tuple | None = None
+    points: tuple | None = None     # via points, hand positions
+    points_q: tuple | None = None   # via points, joint values
+    durations: tuple | None = None
+    method: str = "spline"          # via: "spline" or "quintic-blend"
+    center: tuple | None = None
+    radius: float | None = None
+    normal: tuple | None = None
+    start_angle: float = 0.0
+    sweep: float = 2 * math.pi
+    hand_speed: float | None = None  # line, circle: hand limits (m/s, m/s^2) that time the motion
+    hand_acc: float | None = None
+
+
+@dataclass(frozen=True)
+class Circle:
+    """The hand on a circle in the IK section, one run per branch."""
+
+    center: tuple = (1.5, 1.5, 2.0)
+    radius: float = 1.0
+    normal: tuple = (0.0, 0.0, 1.0)
+    duration: float = 4.0
+    branches: tuple = ("front-up", "front-down")
+
+
+@dataclass(frozen=True)
+class Study:
+    """Everything ``kinedyn analyze`` needs. Frozen; build one with :func:`kinedyn.io.load_study` or
+    :func:`default_study`."""
+
+    robot: Robot
+    title: str = "RRR arm: kinematics, trajectory and dynamics"
+    dt: float = 0.01
+    sweep_to: tuple = (math.pi / 3, math.pi / 3, math.pi / 3)
+    sweep_duration: float = 1.0
+    ik_points: tuple = (REPORT_START, REPORT_END)
+    circle: Circle | None = field(default_factory=Circle)
+    motions: tuple = ()
+    sections: tuple = SECTIONS
+    formats: tuple = ("html", "md", "png", "svg", "gif", "csv", "json")
+    dpi: int = 150
+    fps: int = 20
+    animation: bool = True
+    source: str = "built-in study (the report's)"
+
+    @property
+    def is_report_study(self) -> bool:
+        """True for the original report's arm (the errata section applies to it)."""
+        return self.robot == rrr()
+
+
+REPORT_MOTION = Motion(name="report motion", kind="joint", start=REPORT_START, end=REPORT_END,
+                       profile="cubic", duration=1.0, branch="front-down")
+
+
+def default_study() -> Study:
+    """The report's study: its arm, its sweep, its IK points, a circle, and its cubic motion."""
+    return Study(robot=rrr(), motions=(REPORT_MOTION,))
+
+
+# ------------------------------------------------------------------------------- checks
+def check_study_branches(robot, motions, circle_branches=()) -> tuple[str, str] | None:
+    """The first branch label of a study that ``robot`` does not have, as ``(where, message)``
+    (``where`` is ``"motion 3"`` or ``"ik.circle"``), or None when every label is one of its
+    branches. Run when a study is read, so that a typo is reported before any work."""
+    import difflib
+
+    from .branch import branch_labels
+
+    labels = branch_labels(robot)
+    wanted = [(f"motion {i}", "branch", m.branch) for i, m in enumerate(motions, 1) if m.branch is not None]
+    wanted += [("ik.circle", "branches", b) for b in circle_branches]
+    for where, key, label in wanted:
+        if labels is None:
+            return where, (f'{key} "{label}": this arm has no closed-form IK, so its solutions have no branch '
+                           "labels; leave the key out")
+        if label not in labels:
+            close = difflib.get_close_matches(label, labels, n=1)
+            hint = f' (did you mean "{close[0]}"?)' if close else ""
+            return where, (f'{key}: unknown branch "{label}"{hint}; the branches are '
+                           + ", ".join(f'"{b}"' for b in labels))
+    return None
+
+
+# ------------------------------------------------------------------------------ planning
+def plan_motion(robot, m: Motion):
+    """The :class:`~kinedyn.planning.Plan` of one study motion; a motion that cannot be carried out
+    (or whose fields do not go together) is a :class:`StudyError` naming it."""
+    from ..trajectory import PathError
+    from .motion import PlanError, plan, plan_circle, plan_line
+
+    try:
+        if m.kind == "joint":
+            return plan(robot, m.start, m.end, start_q=m.start_q, end_q=m.end_q, profile=m.profile,
+                        duration=m.duration, vmax=m.vmax, amax=m.amax, branch=m.branch, name=m.name)
+        if m.kind == "via":
+            profile = "cubic" if m.method == "spline" else "quintic"
+            if m.points_q is not None:
+                q = m.points_q
+                return plan(robot, start_q=q[0], end_q=q[-1], via_q=q[1:-1], profile=profile,
+                            durations=m.durations, branch=m.branch, name=m.name)
+            p = m.points
+            return plan(robot, p[0], p[-1], via=p[1:-1], profile=profile, durations=m.durations, branch=m.branch,
+                        name=m.name)
+        timing = {"duration": m.duration, "profile": m.profile, "branch": m.branch, "hand_speed": m.hand_speed,
+                  "hand_acc": m.hand_acc, "name": m.name}
+        if m.kind == "line":
+            if m.start is None or m.end is None:
+                raise StudyError(f"{m.name}: a line needs hand positions from and to")
+            return plan_line(robot, m.start, m.end, **timing)
+        if m.kind == "circle":
+            return plan_circle(robot, m.center, m.radius, m.normal, start_angle=m.start_angle, sweep=m.sweep,
+                               **timing)
+        raise StudyError(f"{m.name}: unknown kind {m.kind!r} (known: {', '.join(MOTION_KINDS)})")
+    except (PathError, PlanError) as exc:
+        raise StudyError(f"{m.name}: {' '.join(str(exc).split())}") from None
+    except ValueError as exc:
+        if m.hand_speed is not None or m.hand_acc is not None:  # no time within the hand's limits
+            raise StudyError(f"{m.name}: {' '.join(str(exc).split())}") from None
+        raise
+
+
+def plan_study(study: Study) -> tuple:
+    """Every motion of ``study`` planned, in the study's order: a tuple of
+    :class:`~kinedyn.planning.Plan` (one per ``[[motion]]``, ``plan.name`` its name).
+
+    Raises :class:`StudyError` naming the motion as the file counts them (``motion 2: ...``) for one
+    that cannot be carried out.
+    """
+    plans = []
+    for j, m in enumerate(study.motions, 1):
+        try:
+            plans.append(plan_motion(study.robot, m))
+        except StudyError as exc:
+            text = str(exc)
+            raise StudyError(text if text.startswith(f"motion {j}:") else f"motion {j}: {text}") from None
+    return tuple(plans)
