@@ -24,7 +24,6 @@ point (the distance is reported) so that the joint angles stay meaningful.
 from __future__ import annotations
 
 import math
-import weakref
 from dataclasses import dataclass
 
 import numpy as np
@@ -97,39 +96,16 @@ class FamilyGeometry:
         return REL_TOL * self.scale
 
 
-# Memo of the geometry per Robot object (robots are immutable, so this never goes stale); entries
-# go away with their robot. It keeps a single ik call cheap.
-_MEMO: dict[int, tuple] = {}
-
-
 def family_geometry(robot) -> FamilyGeometry:
-    """The waist-shoulder-elbow geometry of ``robot``.
+    """The waist-shoulder-elbow geometry of ``robot``, worked out afresh (``robot.ik_geometry``
+    keeps it with the robot, see :func:`kinedyn.kinematics.ik_geometry`).
 
     Raises
     ------
     NotInFamilyError (a ValueError)
         When the arm is not of the family; the message names the failing condition.
     """
-    return memo_per_robot(_MEMO, robot, _compute_geometry)
-
-
-def memo_per_robot(memo: dict, robot, compute):
-    """``compute(robot)``, remembered in ``memo`` for as long as the robot lives (a Robot never
-    changes); a NotInFamilyError is remembered too and raised again."""
-    key = id(robot)
-    hit = memo.get(key)
-    if hit is not None and hit[0]() is robot:
-        if isinstance(hit[1], Exception):
-            raise NotInFamilyError(str(hit[1]))
-        return hit[1]
-    try:
-        result = compute(robot)
-    except NotInFamilyError as exc:
-        result = exc
-    memo[key] = (weakref.ref(robot, lambda _ref, key=key: memo.pop(key, None)), result)
-    if isinstance(result, Exception):
-        raise NotInFamilyError(str(result))
-    return result
+    return _compute_geometry(robot)
 
 
 def _compute_geometry(robot) -> FamilyGeometry:
@@ -223,6 +199,33 @@ _CHUNK = 8192  # targets per pass: the working set stays in cache
 _DIAG_BOOL = ("reachable", "boundary", "stretched", "folded", "cylinder", "waist_axis", "shoulder_free")
 
 
+@dataclass(frozen=True, eq=False)
+class PositionDiagnostics:
+    """What the position closed form found besides the angles, arrays over the N targets solved.
+
+    ``distance`` (to the reachable set, m), ``reachable``, ``boundary``, ``stretched``, ``folded``,
+    ``cylinder``, ``waist_axis``, ``shoulder_free``; filled only where a target needed special
+    treatment: ``beyond`` (which constraint an unreachable target breaks: 1 too far, 2 too close,
+    3 inside the offset cylinder), ``R`` (its distance from S) and ``rho`` (from the waist axis).
+    ``q1_free``, ``q2_free``: the values given to a free waist / shoulder angle; ``geom`` the arm.
+    """
+
+    geom: FamilyGeometry
+    reachable: np.ndarray
+    boundary: np.ndarray
+    stretched: np.ndarray
+    folded: np.ndarray
+    cylinder: np.ndarray
+    waist_axis: np.ndarray
+    shoulder_free: np.ndarray
+    distance: np.ndarray
+    beyond: np.ndarray
+    R: np.ndarray
+    rho: np.ndarray
+    q1_free: object = 0.0
+    q2_free: object = 0.0
+
+
 def solve(g: FamilyGeometry, p, q1_free, q2_free):
     """All four branches for world targets ``p`` of shape (N, 3).
 
@@ -231,11 +234,7 @@ def solve(g: FamilyGeometry, p, q1_free, q2_free):
     Returns
     -------
     q : (N, 4, 3) ndarray, wrapped to (-pi, pi], in :data:`BRANCHES` order.
-    diag : dict of (N,) arrays: ``distance`` (to the reachable set, m), ``reachable``, ``boundary``,
-        ``stretched``, ``folded``, ``cylinder``, ``waist_axis``, ``shoulder_free``, and, filled only
-        where a target needed special treatment, ``beyond`` (which constraint an unreachable target
-        breaks: 1 too far, 2 too close, 3 inside the offset cylinder), ``R`` (its distance from S)
-        and ``rho`` (from the waist axis).
+    diag : PositionDiagnostics
     """
     N = p.shape[0]
     q = np.empty((N, 4, 3))
@@ -251,7 +250,7 @@ def solve(g: FamilyGeometry, p, q1_free, q2_free):
         e = min(N, s + _CHUNK)
         _solve_chunk(g, p[s:e], q1_free[s:e], q2_free[s:e], q[s:e],
                      {k: v[s:e] for k, v in diag.items()})
-    return q, diag
+    return q, PositionDiagnostics(geom=g, q1_free=q1_free, q2_free=q2_free, **diag)
 
 
 def _solve_chunk(g, p, q1_free, q2_free, q, diag):

@@ -4,6 +4,7 @@ starts (the Python loop runs over iterations only)."""
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -11,6 +12,40 @@ from .inverse_analytic import wrap_inplace
 from .jacobian import _tool_and_jacobian
 
 DEDUPE = 1e-6  # solutions closer than this (rad, or fraction of the arm's size) are the same one
+
+
+@dataclass(frozen=True, eq=False)
+class NumericDiagnostics:
+    """What the numeric solver did, arrays over the B targets solved.
+
+    ``found`` (B,): at least one solution; ``best_perr``, ``best_oerr`` (B,) the residuals (m, rad)
+    of the best end point (``best_oerr`` None for positions); ``tol`` (m), ``max_iter``; ``n_starts``
+    the starts of one round and ``rounds`` (B,) how many rounds each target took: a new round of
+    ``n_starts`` starts follows as long as the last one found a solution not seen before, up to
+    ``max_rounds``; ``exhausted`` (B,) the last round found nothing new (the search says it has
+    them all). ``redundant``: the arm has more joints than the target fixes (one solution, the
+    nearest to ``q0`` within the joint limits, is returned). ``beyond_reach``, ``base_distance``
+    (B,) for position targets on an all-revolute arm (m), else None; ``reach`` the arm's bound (m).
+    """
+
+    found: np.ndarray
+    best_perr: np.ndarray
+    best_oerr: np.ndarray | None
+    tol: float
+    max_iter: int
+    n_starts: int
+    rounds: np.ndarray
+    max_rounds: int
+    exhausted: np.ndarray
+    redundant: bool
+    reach: float
+    pose: bool
+    beyond_reach: np.ndarray | None = None
+    base_distance: np.ndarray | None = None
+
+    @property
+    def distance(self):
+        return None
 
 
 def arm_size(robot) -> float:
@@ -65,7 +100,7 @@ def _residual(target_p, target_R, pos, rot, L):
     return np.concatenate([ep / L, eo], -1), perr, oerr
 
 
-def starts_for(robot, n_starts: int, seed: int, L: float, n_restarts: int = 8):
+def starts_for(robot, n_starts: int, seed, L: float, n_restarts: int = 8):
     """Deterministic start configurations (n_starts, n) and restarts (n_starts, n_restarts, n):
     uniform within the joint limits, or over (-pi, pi] (revolute) / [-L, L] (prismatic) where a
     joint has none."""
@@ -214,3 +249,118 @@ def distinct(q, conv, cost, revolute, L):
     order = np.lexsort((key2, ~keep), axis=-1)
     kept = np.take_along_axis(keep, order, -1)
     return order, kept, keep.sum(-1)
+
+
+@dataclass(frozen=True, eq=False)
+class SearchResult:
+    """Distinct solutions per target, first in start order (``q`` (B, K, n), ``kept`` (B, K),
+    ``count`` (B,)), the best residuals, and how the search went (``rounds``, ``exhausted``)."""
+
+    q: np.ndarray
+    kept: np.ndarray
+    count: np.ndarray
+    best_perr: np.ndarray
+    best_oerr: np.ndarray | None
+    rounds: np.ndarray
+    exhausted: np.ndarray
+
+
+def search(robot, tp, tR, q0, n_starts: int, seed: int, tol: float, max_iter: int, L: float,
+           max_rounds: int) -> SearchResult:
+    """Rounds of ``n_starts`` starts per target until a round finds no solution not seen before
+    (or ``max_rounds``). Round 0's starts come from ``seed`` (its first is ``q0`` where given), round
+    r's from (seed, r); every target gets the same starts, so a batch equals one target at a time."""
+    B, n = tp.shape[0], robot.dof
+    rev = robot.revolute
+    Q = np.zeros((B, 0, n))
+    conv = np.zeros((B, 0), bool)
+    cost = np.zeros((B, 0))
+    perr = np.zeros((B, 0))
+    oerr = None if tR is None else np.zeros((B, 0))
+    rounds = np.zeros(B, int)
+    exhausted = np.zeros(B, bool)
+    count = np.zeros(B, int)
+    active = np.arange(B)
+    for r in range(max_rounds):
+        first, restarts = starts_for(robot, n_starts, seed if r == 0 else (seed, r), L)
+        starts = np.broadcast_to(first, (active.size, n_starts, n)).copy()
+        if r == 0 and q0 is not None:
+            starts[:, 0] = q0
+        qs, cv, pe, oe, _ = solve(robot, tp[active], None if tR is None else tR[active], starts, tol, max_iter,
+                                  restarts)
+        def pad(full, part, fill, rows=active):
+            return np.concatenate([full, _scatter(part, rows, B, fill)], axis=1)
+
+        Q, conv = pad(Q, qs, 0.0), pad(conv, cv, False)
+        c = pe / L + (0.0 if oe is None else oe)
+        cost, perr = pad(cost, c, np.inf), pad(perr, pe, np.inf)
+        if oerr is not None:
+            oerr = pad(oerr, oe, np.inf)
+        rounds[active] += 1
+        _, _, cnt = distinct(Q[active], conv[active], cost[active], rev, L)
+        grew = cnt > count[active]
+        count[active] = cnt
+        if r > 0:
+            exhausted[active[~grew]] = True
+            active = active[grew]
+        if active.size == 0:
+            break
+    order, kept, count = distinct(Q, conv, cost, rev, L)
+    ib = np.argmin(cost, axis=1)
+    return SearchResult(q=np.take_along_axis(Q, order[..., None], axis=1), kept=kept, count=count,
+                        best_perr=np.take_along_axis(perr, ib[:, None], 1)[:, 0],
+                        best_oerr=None if oerr is None else np.take_along_axis(oerr, ib[:, None], 1)[:, 0],
+                        rounds=rounds, exhausted=exhausted)
+
+
+def _scatter(part, rows, B, fill):
+    out = np.full((B,) + part.shape[1:], fill, dtype=part.dtype)
+    out[rows] = part
+    return out
+
+
+def nearest_solution(robot, tp, tR, ref, tol: float, max_iter: int, n_starts: int, seed: int, L: float):
+    """For a redundant arm: the solution nearest ``ref`` (B, n) within the joint limits.
+
+    Levenberg-Marquardt from ``ref`` and from a few random starts, then each converged end point is
+    drawn towards ``ref`` along the self-motion (null-space steps ``(I - J+ J)(ref - q)`` with the
+    task kept by ``J+ e``, clipped to the limits) and polished; the nearest one within the limits
+    wins. Returns q (B, n), ok (B,), position and orientation residuals (B,).
+    """
+    B, n = ref.shape
+    rev = robot.revolute
+    lim = robot.joint_limits
+    S = 1 + min(n_starts, 8)
+    first, restarts = starts_for(robot, S, seed, L)
+    starts = np.broadcast_to(first, (B, S, n)).copy()
+    starts[:, 0] = ref
+    qs, conv, perr, oerr, _ = solve(robot, tp, tR, starts, tol, max_iter, restarts)
+    M = B * S
+    q = qs.reshape(M, n)
+    refm = np.repeat(ref, S, axis=0)
+    q = np.where(rev, refm + wrap_inplace(q - refm), q)   # the turn of each angle nearest ref
+    pose = tR is not None
+    tpm = np.repeat(tp, S, axis=0)
+    tRm = None if tR is None else np.repeat(tR, S, axis=0)
+    rowscale = np.concatenate([np.full(3, 1.0 / L), np.ones(3)]) if pose else np.full(3, 1.0 / L)
+    lo, hi = lim[:, 0], lim[:, 1]
+    for _ in range(60):
+        pos, rot, J = _evaluate(robot, q, pose)
+        e, _, _ = _residual(tpm, tRm, pos, rot, L)
+        Jw = J * rowscale[:, None]
+        Jp = np.linalg.pinv(Jw)
+        null = (ref_step := refm - q) - np.einsum("mij,mjk,mk->mi", Jp, Jw, ref_step)
+        q = np.clip(q + np.einsum("mij,mj->mi", Jp, e) + 0.5 * null, lo, hi)
+    # polish onto the target from there (a few plain LM iterations, no restarts)
+    qs2, conv2, perr2, oerr2, _ = solve(robot, tp, tR, q.reshape(B, S, n), tol, max_iter)
+    q = qs2.reshape(M, n)
+    q = np.where(rev, refm + wrap_inplace(q - refm), q)
+    inside = np.all((q >= lo - 1e-12) & (q <= hi + 1e-12), axis=-1).reshape(B, S)
+    ok = conv2 & inside
+    dist = np.where(ok, np.linalg.norm((q - refm).reshape(B, S, n), axis=-1), np.inf)
+    best = np.argmin(dist, axis=1)
+    cost = perr2 / L + (0.0 if oerr2 is None else oerr2)
+    best = np.where(ok.any(1), best, np.argmin(cost, axis=1))
+    pick = lambda a: np.take_along_axis(a, best[:, None], 1)[:, 0]  # noqa: E731
+    qb = np.take_along_axis(q.reshape(B, S, n), best[:, None, None], 1)[:, 0]
+    return qb, ok.any(1), pick(perr2), None if oerr2 is None else pick(oerr2)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import functools
 import html
 import math
 from dataclasses import dataclass
@@ -168,6 +169,14 @@ class Robot:
                         for lk in self.links], dtype=float)
         out.setflags(write=False)
         return out
+
+    @functools.cached_property
+    def ik_geometry(self):
+        """The arm's closed-form IK geometry (which closed forms it has, and why not the others),
+        worked out on first use and kept with this robot; see :func:`kinedyn.kinematics.ik_geometry`."""
+        from ..kinematics.inverse_geometry import ik_geometry
+
+        return ik_geometry(self)
 
     @property
     def has_inertia(self) -> bool:

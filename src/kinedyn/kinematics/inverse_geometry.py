@@ -1,0 +1,60 @@
+"""Which closed-form IK an arm has: its geometry, worked out once and kept with the robot.
+
+``ik_geometry(robot)`` reads the arm's joint axes and returns an :class:`IKGeometry`: the
+waist-shoulder-elbow geometry for position targets (3-joint arms, :mod:`.inverse_analytic`) and the
+6R pose geometry (spherical wrist or three parallel axes, :mod:`.inverse_pose_geometry`), each None
+with the reason when the arm does not have it. ``robot.ik_geometry`` is the same value, computed on
+first use and kept on the (frozen) Robot; ``ik(robot, target, geometry=...)`` takes one computed by
+the caller.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from .inverse_analytic import FamilyGeometry, NotInFamilyError, family_geometry
+from .inverse_pose_geometry import PoseGeometry, pose_geometry
+
+
+@dataclass(frozen=True, eq=False)
+class IKGeometry:
+    """The closed forms an arm has.
+
+    Attributes
+    ----------
+    position : FamilyGeometry or None
+        Closed form for tool-point positions (a waist-shoulder-elbow arm), or None.
+    pose : PoseGeometry or None
+        Closed form for tool poses of a 6R arm (``pose.family`` says which), or None.
+    why_not_position, why_not_pose : str
+        Why a closed form is missing ("" where it exists).
+    dof : int
+        The number of joints of the arm it was worked out for.
+    """
+
+    position: FamilyGeometry | None
+    pose: PoseGeometry | None
+    why_not_position: str
+    why_not_pose: str
+    dof: int
+
+    def __str__(self) -> str:
+        pos = "closed form" if self.position is not None else f"numeric ({self.why_not_position})"
+        pose = (f"closed form ({self.pose.family})" if self.pose is not None
+                else f"numeric ({self.why_not_pose})")
+        return f"IK geometry: positions {pos}; poses {pose}"
+
+
+def ik_geometry(robot) -> IKGeometry:
+    """The closed-form IK geometry of ``robot``, worked out afresh (``robot.ik_geometry`` keeps
+    one with the robot)."""
+    try:
+        position, why_pos = family_geometry(robot), ""
+    except NotInFamilyError as exc:
+        position, why_pos = None, str(exc)
+    try:
+        pose, why_pose = pose_geometry(robot), ""
+    except NotInFamilyError as exc:
+        pose, why_pose = None, str(exc)
+    return IKGeometry(position=position, pose=pose, why_not_position=why_pos, why_not_pose=why_pose,
+                      dof=robot.dof)

@@ -1,0 +1,496 @@
+"""Closed-form tool-pose IK of 6R arms by subproblems: up to eight labelled solutions.
+
+The arm's geometry comes from :mod:`.inverse_pose_geometry` (product of exponentials at q = 0,
+axes h_i through points o_i, tool pose (R0, p0)). Both families are solved by the same three
+steps, each a classical subproblem (Paden-Kahan; Elias and Wen's IK-Geo names them likewise):
+
+1. **q1 (shoulder front / back).** The wrist point c (wrist centre, or where axes 5 and 6 meet) is
+   fixed in the tool frame, so the target gives it in the world. Joints 2, 3 (and 4) turn about
+   parallel axes and so cannot change its offset along axis 2: ``(Rot(h1, q1) h2) . (c - o1) = d1``.
+   That is ``A cos q1 + B sin q1 + C = d1``: two roots phi -+ delta, **front** the one that puts the
+   wrist point on the side of the plane through axes 1 and 2 that ``n = h1 x h2(q1)`` points to,
+   **back** the other. No root: the wrist point is inside the cylinder that the shoulder offset
+   leaves around axis 1 (out of reach). Wrist point on axis 1: q1 is free (shoulder singularity).
+2. **The wrist (noflip / flip).**
+   *Spherical wrist*: with joints 1-3 known, the wrist must turn frame 3 into the target:
+   ``R4 R5 R6 = W``; axis 4 against axis 6 fixes q5 (``(Rot(h5, q5) h6) . h4 = h4 . W h6``, two
+   roots, **noflip** the lower one), then q4 and q6 each by a turn about their axis. Axes 4 and 6 in
+   line (wrist singularity): only q4 + q6 (or q4 - q6) is fixed, q4 takes the free value.
+   *Three parallel axes*: turns about axes 2-4 all keep axis 2 where it is, so axis 2 against axis 6
+   fixes q5 right after q1 (``(Rot(h5, q5) h6) . h2 = h2(q1) . h6(target)``), then q6, then the sum
+   theta = q2 + q3 + q4 (signed by axis direction). Axis 6 parallel to axis 2: q6 is free.
+3. **Joints 2 and 3 (elbow up / down)**, a planar two-link arm in the plane across axis 2: q3 from
+   the distance to the point it must reach (the wrist centre, or axis 4 for three parallel axes),
+   two roots, **up** (for a front solution) the one whose (upper arm x forearm) . h2 is negative,
+   i.e. the elbow above the line from shoulder to wrist; then q2 by a turn; q4 = theta - q2 - q3.
+   Stretched or folded elbow: up and down coincide; beyond it, out of reach by how much.
+
+Slots are in :data:`POSE_BRANCHES` order. Every slot holds finite numbers: where a step has no root
+the nearest configuration is kept (the cosine clipped) and the slot is invalid.
+
+:func:`solve` is the batched version (numpy, in chunks, so a huge batch needs no huge scratch
+arrays); :func:`solve_one` does one pose in plain Python floats, the same formulas step by step, for
+a single ``ik`` call and as the readable reference the batched version is tested against.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .inverse_analytic import BRANCHES, wrap_inplace
+from .inverse_pose_geometry import PoseGeometry
+
+WRIST_LABELS = ("noflip", "flip")
+#: Slot labels of the pose closed forms: each arm branch, then each wrist solution.
+POSE_BRANCHES = tuple(f"{arm}-{w}" for arm in BRANCHES for w in WRIST_LABELS)
+
+# (shoulder root, elbow root) of front-up, front-down, back-up, back-down; roots are (minus, plus)
+_ARM_SLOTS = ((0, 0), (0, 1), (1, 1), (1, 0))
+_SHOULDER = np.array([s for s, _ in _ARM_SLOTS])
+_ELBOW = np.array([e for _, e in _ARM_SLOTS])
+
+_SINGULAR = 1e-7  # |sin| of the angle between the two aligned axes below which a joint is free
+_EXACT = 1e-13    # the same where q5 comes from an atan2 (right-angle wrist)
+_CHUNK = 4096     # poses per pass
+
+
+@dataclass(frozen=True, eq=False)
+class PoseDiagnostics:
+    """What the pose closed form found besides the angles; arrays over the N poses solved.
+
+    ``valid`` (N, 8): the slot solves the pose. ``cylinder_gap`` (N,): how far (m) the wrist point
+    is inside the cylinder around axis 1 that the shoulder offset leaves (> 0: out of reach).
+    ``elbow_gap`` (N, 2): per shoulder root (front, back), how far (m) the planar arm falls short
+    (> 0: out of reach), ``elbow_far`` (N, 2) whether too far (else too near), ``plane_distance``
+    (N, 2) the distance (m) from axis 2 to the point the planar arm must reach. ``shoulder_free``,
+    ``cylinder`` (N,): wrist point on axis 1 (q1 free) / on the cylinder (front and back coincide).
+    ``stretched``, ``folded``, ``q2_free`` (N, 2). ``wrist_ok`` (N, 8): the wrist can turn to the
+    orientation; ``wrist_singular`` (N, 8): the free wrist joint (q4, or q6 for three parallel
+    axes) took ``free``'s value. ``distance`` (N,): how far (m) the target is out of reach (0 if a
+    slot is valid or only the orientation is out of the wrist's reach).
+    """
+
+    family: str
+    valid: np.ndarray
+    cylinder_gap: np.ndarray
+    elbow_gap: np.ndarray
+    elbow_far: np.ndarray
+    plane_distance: np.ndarray
+    shoulder_free: np.ndarray
+    cylinder: np.ndarray
+    stretched: np.ndarray
+    folded: np.ndarray
+    q2_free: np.ndarray
+    wrist_ok: np.ndarray
+    wrist_singular: np.ndarray
+    free: np.ndarray
+    distance: np.ndarray
+    r_max: float
+    r_min: float
+    d1: float
+
+
+# -- batched -------------------------------------------------------------------------------------
+def solve(g: PoseGeometry, T: np.ndarray, free=None):
+    """Every solution for tool poses ``T`` (N, 4, 4).
+
+    ``free`` (N, 6) or None gives the value of a free joint (q1 on axis 1, q2 at axis 2, the wrist's
+    free joint); 0 without it. Returns ``q`` (N, 8, 6) in :data:`POSE_BRANCHES` order, wrapped to
+    (-pi, pi], and a :class:`PoseDiagnostics`.
+    """
+    N = T.shape[0]
+    free = np.zeros((N, 6)) if free is None else np.broadcast_to(free, (N, 6))
+    q = np.empty((N, 8, 6))
+    out = {name: np.zeros(shape, dtype) for name, shape, dtype in _DIAG_FIELDS(N)}
+    for s in range(0, N, _CHUNK):
+        e = min(N, s + _CHUNK)
+        _solve_chunk(g, T[s:e], free[s:e], q[s:e], {k: v[s:e] for k, v in out.items()})
+    lu, lf = g.l_upper, g.l_fore
+    return q, PoseDiagnostics(family=g.family, free=np.asarray(free), r_max=lu + lf, r_min=abs(lu - lf),
+                              d1=g.d1, **out)
+
+
+def _DIAG_FIELDS(N):
+    b, f = bool, float
+    return (("valid", (N, 8), b), ("cylinder_gap", (N,), f), ("elbow_gap", (N, 2), f), ("elbow_far", (N, 2), b),
+            ("plane_distance", (N, 2), f), ("shoulder_free", (N,), b), ("cylinder", (N,), b),
+            ("stretched", (N, 2), b), ("folded", (N, 2), b), ("q2_free", (N, 2), b), ("wrist_ok", (N, 8), b),
+            ("wrist_singular", (N, 8), b), ("distance", (N,), f))
+
+
+def _turn(S, k, c, s, x):
+    """x (..., 3) turned about the constant unit axis k (cross matrix S) by the angle (cos c, sin s)."""
+    return x * c[..., None] + (x @ S.T) * s[..., None] + ((x @ k) * (1.0 - c))[..., None] * k
+
+
+def _two_roots(e, rho, phi, exact_sin=None):
+    """Roots (..., 2) of rho cos(t - phi) = e, and whether they exist; clipped where they do not."""
+    if exact_sin is not None:   # right angles: sin(delta) known directly, exact near delta = 0 or pi
+        delta = np.arctan2(exact_sin, e)
+        ok = np.ones(e.shape, bool)
+    else:
+        cosd = e / rho
+        ok = np.abs(cosd) <= 1.0 + 1e-10
+        delta = np.arccos(np.clip(cosd, -1.0, 1.0))
+    return np.stack([phi - delta, phi + delta], axis=-1), ok
+
+
+def _solve_chunk(g: PoseGeometry, T, free, q, d):
+    k = g.k
+    o = g.o
+    tol = g.tol
+    R, p = T[:, :3, :3], T[:, :3, 3]
+    c = p + R @ g.c_tool
+    v = c - o[0]
+    # -- 1. q1 ----------------------------------------------------------------------------------
+    A, B, C = (v @ k["K1"]).T
+    rho = np.hypot(A, B)
+    e = g.d1 - C
+    s12 = k["s12"]
+    gap = (np.abs(e) - rho) / s12            # > 0: inside the cylinder around axis 1
+    on_axis = (rho / s12 <= tol) & (np.abs(e) / s12 <= tol)
+    d["cylinder_gap"][:] = np.where(on_axis, 0.0, gap)
+    d["shoulder_free"][:] = on_axis
+    d["cylinder"][:] = ~on_axis & (np.abs(gap) <= tol)
+    cos1 = np.where(np.abs(gap) <= tol, np.sign(e), e / np.where(rho > 0, rho, 1.0))
+    delta1 = np.arccos(np.clip(cos1, -1.0, 1.0))
+    phi1 = np.arctan2(B, A)
+    q1 = np.stack([phi1 - delta1, phi1 + delta1], -1)   # (N, 2): front, back
+    q1[on_axis] = free[on_axis, 0, None]
+    c1, s1 = np.cos(q1), np.sin(q1)
+    # the wrist point with q1 undone, in the arm's plane (relative to axis 2)
+    vp = v @ k["P"]                                      # (N, 5)
+    vk = vp[:, 4:5] * (1.0 - c1)
+    tx = c1 * vp[:, 0:1] + s1 * vp[:, 2:3] + vk * k["h1e"][0] + k["t0"][0]
+    ty = c1 * vp[:, 1:2] + s1 * vp[:, 3:4] + vk * k["h1e"][1] + k["t0"][1]
+    if g.family == "spherical wrist":
+        _arm_then_wrist(g, R, q1, c1, s1, tx, ty, free, q, d)
+    else:
+        _wrist_then_arm(g, R, q1, c1, s1, tx, ty, free, q, d)
+    valid = d["valid"]
+    valid &= (d["cylinder_gap"] <= tol)[:, None]
+    reach = (d["cylinder_gap"] > tol)
+    short = np.where(np.all(d["elbow_gap"] > tol, -1), np.min(d["elbow_gap"], -1), 0.0)
+    d["distance"][:] = np.where(valid.any(-1), 0.0, np.where(reach, d["cylinder_gap"], short))
+    wrap_inplace(q)
+
+
+def _elbow(g, tx, ty, free2, d):
+    """The planar arm: (theta3, q2) (..., 2) for the in-plane targets (tx, ty) (...); fills the
+    elbow diagnostics (shape of tx) into d."""
+    k = g.k
+    lu, lf = g.l_upper, g.l_fore
+    tol = g.tol
+    dist = np.hypot(tx, ty)
+    far, near = dist - (lu + lf), abs(lu - lf) - dist
+    stretched, folded = np.abs(far) <= tol, ~(np.abs(far) <= tol) & (np.abs(near) <= tol)
+    e3 = 0.5 * (dist * dist - lu * lu - lf * lf) / (lu * lf)
+    e3 = np.where(stretched, 1.0, np.where(folded, -1.0, e3))
+    th3, _ = _two_roots(e3, 1.0, k["phi3"])   # rho3 = lu lf folded into e3
+    u, f = g.upper, g.fore
+    ct, st = np.cos(th3), np.sin(th3)
+    ax = u[0] + f[0] * ct - f[1] * st
+    ay = u[1] + f[0] * st + f[1] * ct
+    txe, tye = tx[..., None], ty[..., None]
+    q2 = np.arctan2(ax * tye - ay * txe, ax * txe + ay * tye)
+    at_axis = dist <= tol
+    q2 = np.where(at_axis[..., None], free2[..., None], q2)
+    return th3, q2, dict(gap=np.maximum(far, near), far=far > near, dist=dist, stretched=stretched,
+                         folded=folded, q2_free=at_axis)
+
+
+def _arm_then_wrist(g, R, q1, c1, s1, tx, ty, free, q, d):
+    k = g.k
+    h = g.h
+    S = k["S"]
+    N = R.shape[0]
+    th3, q2, el = _elbow(g, tx, ty, free[:, 1, None], d)        # (N, 2 shoulder, 2 elbow)
+    d["elbow_gap"][:], d["elbow_far"][:], d["plane_distance"][:] = el["gap"], el["far"], el["dist"]
+    d["stretched"][:], d["folded"][:], d["q2_free"][:] = el["stretched"], el["folded"], el["q2_free"]
+    psi = q2 + th3
+    # W h6 and W x6 with W = (R1 R2 R3)^T R R0^T: the target's axis 6 (and x6) turned back by q1, psi
+    G = np.stack([R @ k["h6_tool"], R @ k["x6_tool"]], 1)         # (N, 2, 3)
+    G = np.broadcast_to(G[:, None], (N, 2, 2, 3))
+    G = _turn(S[0], h[0], c1[:, :, None], -s1[:, :, None], G)      # (N, 2, 2 vec, 3)
+    cp, sp = np.cos(psi), np.sin(psi)
+    G = _turn(S[1], h[1], cp[..., None], -sp[..., None], G[:, :, None])  # (N, 2, 2, 2 vec, 3)
+    w6, wx = G[..., 0, :], G[..., 1, :]
+    h4 = h[3]
+    e5 = w6 @ h4
+    exact = np.linalg.norm(np.cross(h4, w6), axis=-1) if g.wrist_right_angles else None
+    q5, wrist_ok = _two_roots(e5 - k["C5"], k["rho5"], k["phi5"], exact)   # (N, 2, 2, 2 wrist)
+    c5, s5 = np.cos(q5), np.sin(q5)
+    # a = Rot(h5, q5) h6 = c5 P5 + s5 Q5 + Z5; q4 turns a onto W h6 about h4
+    P5, Q5, Z5 = k["P5"], k["Q5"], k["Z5"]
+    a = c5[..., None] * P5 + s5[..., None] * Q5 + Z5                       # (N, 2, 2, 2, 3)
+    ha = a @ h4
+    cross = np.cross(h4, a)
+    w6b = w6[..., None, :]
+    num = np.einsum("...i,...i->...", cross, w6b)
+    den = np.einsum("...i,...i->...", a - ha[..., None] * h4, w6b)   # a across h4, dotted: no cancellation
+    tiny = _EXACT if g.wrist_right_angles else _SINGULAR
+    sing = np.linalg.norm(cross, axis=-1) < tiny
+    q4 = np.where(sing, free[:, 3, None, None, None], np.arctan2(num, den))
+    # q6 from what is left: Rot(h6, q6) x6 = R5^T R4^T W x6
+    c4, s4 = np.cos(q4), np.sin(q4)
+    y = _turn(S[3], h4, c4, -s4, np.broadcast_to(wx[..., None, :], a.shape))
+    y = _turn(S[4], h[4], c5, -s5, y)
+    q6 = np.arctan2(y @ k["y6"], y @ k["x6"])
+    out = q.reshape(N, 4, 2, 6)  # (arm branch, wrist)
+    for j, (si, ei) in enumerate(_ARM_SLOTS):
+        out[:, j, :, 0] = q1[:, si, None]
+        out[:, j, :, 1] = q2[:, si, ei, None]
+        out[:, j, :, 2] = g.s3 * th3[:, si, ei, None]
+        out[:, j, :, 3] = q4[:, si, ei]
+        out[:, j, :, 4] = q5[:, si, ei]
+        out[:, j, :, 5] = q6[:, si, ei]
+    arm_ok = el["gap"] <= g.tol                                          # (N, 2 shoulder)
+    wok = wrist_ok[..., None] & np.ones(2, bool)
+    _fill_slots(d, arm_ok[:, :, None, None] & np.ones((1, 1, 2, 2), bool), wok, sing)
+
+
+def _fill_slots(d, arm_ok, wrist_ok, sing):
+    """Write the per-slot flags: inputs are (N, 2 shoulder, 2 elbow, 2 wrist)."""
+    pick = lambda x: x[:, _SHOULDER, _ELBOW].reshape(x.shape[0], 8)  # noqa: E731
+    d["wrist_ok"][:] = pick(wrist_ok)
+    d["wrist_singular"][:] = pick(sing)
+    d["valid"][:] = pick(arm_ok & wrist_ok)
+
+
+def _wrist_then_arm(g, R, q1, c1, s1, tx, ty, free, q, d):
+    k = g.k
+    h = g.h
+    S = k["S"]
+    N = R.shape[0]
+    h1, h2 = h[0], h[1]
+    # axis 2 at q1 (N, 2, 3), and the target's axis 6
+    g2 = _turn(S[0], h1, c1, s1, np.broadcast_to(h2, (N, 2, 3)))
+    g6 = R @ k["h6_tool"]
+    e5 = np.einsum("nsi,ni->ns", g2, g6)
+    exact = np.linalg.norm(np.cross(g2, g6[:, None]), axis=-1) if g.wrist_right_angles else None
+    q5, wrist_ok = _two_roots(e5 - k["C5"], k["rho5"], k["phi5"], exact)   # (N, 2 shoulder, 2 wrist)
+    c5, s5 = np.cos(q5), np.sin(q5)
+    # q6 turns a = R0 R^T h2(q1) onto b = Rot(h5, -q5) h2 about h6
+    a = (g2 @ R) @ g.R0.T                                                 # (N, 2, 3)
+    a = np.broadcast_to(a[:, :, None], (N, 2, 2, 3))
+    b = _turn(S[4], h[4], c5, -s5, np.broadcast_to(h2, (N, 2, 2, 3)))
+    h6 = h[5]
+    cross = np.cross(a, b)
+    num = cross @ h6
+    den = np.einsum("...i,...i->...", a - (a @ h6)[..., None] * h6, b)
+    tiny = _EXACT if g.wrist_right_angles else _SINGULAR
+    sing = np.linalg.norm(np.cross(h6, b), axis=-1) < tiny
+    q6 = np.where(sing, free[:, 5, None, None], np.arctan2(num, den))
+    c6, s6 = np.cos(q6), np.sin(q6)
+    # theta = q2 + s3 q3 + s4 q4: Rot(h2, theta) ex = R1^T R R0^T R6^T R5^T ex
+    y = _turn(S[4], h[4], c5, -s5, np.broadcast_to(g.ex, (N, 2, 2, 3)))
+    y = _turn(S[5], h6, c6, -s6, y)
+    y = (y @ g.R0) @ np.swapaxes(R, -1, -2)[:, None]                       # R R0^T y
+    y = _turn(S[0], h1, c1[:, :, None], -s1[:, :, None], y)
+    theta = np.arctan2(y @ g.ey, y @ g.ex)                                # (N, 2, 2 wrist)
+    # the planar arm reaches axis 4: the wrist point less the hand, turned by theta
+    hx, hy = g.hand
+    ct, st = np.cos(theta), np.sin(theta)
+    px = tx[:, :, None] - (hx * ct - hy * st)
+    py = ty[:, :, None] - (hx * st + hy * ct)
+    th3, q2, el = _elbow(g, px, py, free[:, 1, None, None], d)           # (N, 2 sh, 2 wrist, 2 elbow)
+    # per shoulder root, the elbow diagnostics of the wrist root that comes nearer (both are in the slots)
+    best = np.argmin(el["gap"], axis=-1)[..., None]
+    take = lambda x: np.take_along_axis(x, best, -1)[..., 0]  # noqa: E731
+    d["elbow_gap"][:], d["elbow_far"][:], d["plane_distance"][:] = take(el["gap"]), take(el["far"]), take(el["dist"])
+    d["stretched"][:], d["folded"][:] = el["stretched"].any(-1), el["folded"].any(-1)
+    d["q2_free"][:] = el["q2_free"].any(-1)
+    q4 = g.s4 * (theta[..., None] - q2 - th3)
+    out = q.reshape(N, 4, 2, 6)
+    for j, (si, ei) in enumerate(_ARM_SLOTS):
+        out[:, j, :, 0] = q1[:, si, None]
+        out[:, j, :, 1] = q2[:, si, :, ei]
+        out[:, j, :, 2] = g.s3 * th3[:, si, :, ei]
+        out[:, j, :, 3] = q4[:, si, :, ei]
+        out[:, j, :, 4] = q5[:, si]
+        out[:, j, :, 5] = q6[:, si]
+    arm_ok = np.broadcast_to((el["gap"] <= g.tol)[:, :, None, :], (N, 2, 2, 2))   # (N, sh, elbow, wrist)
+    wok = np.broadcast_to(wrist_ok[:, :, None, None], arm_ok.shape)
+    _fill_slots(d, arm_ok, wok, np.broadcast_to(sing[:, :, None, :], arm_ok.shape))
+
+
+# -- one pose, plain Python --------------------------------------------------------------------
+def solve_one(g: PoseGeometry, T):
+    """The eight solutions for one pose ``T`` (4, 4) as a list of 8 lists of 6 floats, or None when
+    the pose needs the batched path (a root missing, a boundary, a singularity: flagged cases)."""
+    return _one(g, [[float(x) for x in row] for row in np.asarray(T)[:3]])
+
+
+def _one(g, T):
+    k = g.k1 if hasattr(g, "k1") else _floats(g)
+    R = [row[:3] for row in T]
+    ct = k["c_tool"]
+    c = [R[i][0] * ct[0] + R[i][1] * ct[1] + R[i][2] * ct[2] + T[i][3] for i in range(3)]
+    o1 = k["o1"]
+    v = [c[0] - o1[0], c[1] - o1[1], c[2] - o1[2]]
+    K1 = k["K1"]
+    A, B, C = (v[0] * K1[0][j] + v[1] * K1[1][j] + v[2] * K1[2][j] for j in range(3))
+    rho = math.hypot(A, B)
+    e = k["d1"] - C
+    tol = k["tol"]
+    if rho <= tol or (rho - abs(e)) / k["s12"] <= tol:
+        return None
+    delta1 = math.acos(e / rho)
+    phi1 = math.atan2(B, A)
+    P = k["P"]
+    vp = [v[0] * P[0][j] + v[1] * P[1][j] + v[2] * P[2][j] for j in range(5)]
+    out = [None] * 8
+    for si, q1 in enumerate((phi1 - delta1, phi1 + delta1)):
+        c1, s1 = math.cos(q1), math.sin(q1)
+        vk = vp[4] * (1.0 - c1)
+        tx = c1 * vp[0] + s1 * vp[2] + vk * k["h1e"][0] + k["t0"][0]
+        ty = c1 * vp[1] + s1 * vp[3] + vk * k["h1e"][1] + k["t0"][1]
+        if k["spherical"]:
+            arms = _elbow_one(k, tx, ty)
+            if arms is None:
+                return None
+            for ei, (th3, q2) in enumerate(arms):
+                wrist = _spherical_wrist_one(k, R, c1, s1, q2 + th3)
+                if wrist is None:
+                    return None
+                for wi, (q4, q5, q6) in enumerate(wrist):
+                    out[_slot(si, ei, wi)] = [q1, q2, k["s3"] * th3, q4, q5, q6]
+        else:
+            wrist = _parallel_wrist_one(k, R, c1, s1)
+            if wrist is None:
+                return None
+            hx, hy = k["hand"]
+            for wi, (q5, q6, theta) in enumerate(wrist):
+                cth, sth = math.cos(theta), math.sin(theta)
+                arms = _elbow_one(k, tx - (hx * cth - hy * sth), ty - (hx * sth + hy * cth))
+                if arms is None:
+                    return None
+                for ei, (th3, q2) in enumerate(arms):
+                    out[_slot(si, ei, wi)] = [q1, q2, k["s3"] * th3, k["s4"] * (theta - q2 - th3), q5, q6]
+    return [[_wrap1(x) for x in row] for row in out]
+
+
+def _slot(si, ei, wi):
+    return 2 * _ARM_SLOTS.index((si, ei)) + wi
+
+
+def _wrap1(x: float) -> float:
+    x = math.remainder(x, 2.0 * math.pi)
+    return math.pi if x <= -math.pi else x
+
+
+def _elbow_one(k, tx, ty):
+    lu, lf, tol = k["lu"], k["lf"], k["tol"]
+    dist = math.hypot(tx, ty)
+    if not (abs(lu - lf) + tol < dist < lu + lf - tol):
+        return None
+    delta3 = math.acos(0.5 * (dist * dist - lu * lu - lf * lf) / (lu * lf))
+    (ux, uy), (fx, fy) = k["upper"], k["fore"]
+    res = []
+    for th3 in (k["phi3"] - delta3, k["phi3"] + delta3):
+        ct, st = math.cos(th3), math.sin(th3)
+        ax, ay = ux + fx * ct - fy * st, uy + fx * st + fy * ct
+        res.append((th3, math.atan2(ax * ty - ay * tx, ax * tx + ay * ty)))
+    return res
+
+
+def _mv(M, x):
+    return [M[0][0] * x[0] + M[0][1] * x[1] + M[0][2] * x[2], M[1][0] * x[0] + M[1][1] * x[1] + M[1][2] * x[2],
+            M[2][0] * x[0] + M[2][1] * x[1] + M[2][2] * x[2]]
+
+
+def _turn1(kv, c, s, x):
+    """x turned about the unit axis kv by the angle (cos c, sin s), plain floats."""
+    kx = [kv[1] * x[2] - kv[2] * x[1], kv[2] * x[0] - kv[0] * x[2], kv[0] * x[1] - kv[1] * x[0]]
+    m = (kv[0] * x[0] + kv[1] * x[1] + kv[2] * x[2]) * (1.0 - c)
+    return [x[0] * c + kx[0] * s + m * kv[0], x[1] * c + kx[1] * s + m * kv[1], x[2] * c + kx[2] * s + m * kv[2]]
+
+
+def _dot(a, b):
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+
+
+def _roots5(k, e5, sin_exact):
+    if k["right"]:
+        delta = math.atan2(sin_exact, e5)
+        if delta < 1e-6 or delta > math.pi - 1e-6:
+            return None
+    else:
+        cosd = (e5 - k["C5"]) / k["rho5"]
+        if abs(cosd) > 1.0 - 1e-12:
+            return None
+        delta = math.acos(cosd)
+    return (k["phi5"] - delta, k["phi5"] + delta)
+
+
+def _norm_cross(a, b):
+    return math.sqrt((a[1] * b[2] - a[2] * b[1]) ** 2 + (a[2] * b[0] - a[0] * b[2]) ** 2
+                     + (a[0] * b[1] - a[1] * b[0]) ** 2)
+
+
+def _spherical_wrist_one(k, R, c1, s1, psi):
+    h1, h2, h4, h5 = k["h"][0], k["h"][1], k["h"][3], k["h"][4]
+    cp, sp = math.cos(psi), math.sin(psi)
+    w6 = _turn1(h2, cp, -sp, _turn1(h1, c1, -s1, _mv(R, k["h6_tool"])))
+    wx = _turn1(h2, cp, -sp, _turn1(h1, c1, -s1, _mv(R, k["x6_tool"])))
+    e5 = _dot(h4, w6)
+    roots = _roots5(k, e5, _norm_cross(h4, w6))
+    if roots is None:
+        return None
+    res = []
+    for q5 in roots:
+        c5, s5 = math.cos(q5), math.sin(q5)
+        a = [c5 * p + s5 * qq + z for p, qq, z in zip(k["P5"], k["Q5"], k["Z5"], strict=True)]
+        cr = [h4[1] * a[2] - h4[2] * a[1], h4[2] * a[0] - h4[0] * a[2], h4[0] * a[1] - h4[1] * a[0]]
+        if math.sqrt(_dot(cr, cr)) < _SINGULAR:
+            return None
+        ha = _dot(h4, a)
+        q4 = math.atan2(_dot(cr, w6), _dot([a[0] - ha * h4[0], a[1] - ha * h4[1], a[2] - ha * h4[2]], w6))
+        y = _turn1(h5, c5, -s5, _turn1(h4, math.cos(q4), -math.sin(q4), wx))
+        res.append((q4, q5, math.atan2(_dot(y, k["y6"]), _dot(y, k["x6"]))))
+    return res
+
+
+def _parallel_wrist_one(k, R, c1, s1):
+    h1, h2, h5, h6 = k["h"][0], k["h"][1], k["h"][4], k["h"][5]
+    g2 = _turn1(h1, c1, s1, h2)
+    g6 = _mv(R, k["h6_tool"])
+    e5 = _dot(g2, g6)
+    roots = _roots5(k, e5, _norm_cross(g2, g6))
+    if roots is None:
+        return None
+    Rt = [[R[j][i] for j in range(3)] for i in range(3)]
+    a = _mv(k["R0"], _mv(Rt, g2))
+    res = []
+    for q5 in roots:
+        c5, s5 = math.cos(q5), math.sin(q5)
+        b = _turn1(h5, c5, -s5, h2)
+        if _norm_cross(h6, b) < _SINGULAR:
+            return None
+        cr = [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+        ah = _dot(a, h6)
+        q6 = math.atan2(_dot(cr, h6), _dot([a[0] - ah * h6[0], a[1] - ah * h6[1], a[2] - ah * h6[2]], b))
+        y = _turn1(h6, math.cos(q6), -math.sin(q6), _turn1(h5, c5, -s5, k["ex"]))
+        y = _turn1(h1, c1, -s1, _mv(R, _mv(k["R0t"], y)))
+        res.append((q5, q6, math.atan2(_dot(y, k["ey"]), _dot(y, k["ex"]))))
+    return res
+
+
+def _floats(g: PoseGeometry) -> dict:
+    """The constants of :func:`solve_one` as Python floats (kept on the geometry)."""
+    k = g.k
+    f = {
+        "c_tool": g.c_tool.tolist(), "o1": g.o[0].tolist(), "K1": k["K1"].tolist(), "d1": g.d1,
+        "tol": g.tol, "s12": k["s12"], "P": k["P"].tolist(), "h1e": k["h1e"].tolist(), "t0": k["t0"].tolist(),
+        "spherical": g.family == "spherical wrist", "lu": g.l_upper, "lf": g.l_fore, "upper": g.upper.tolist(),
+        "fore": g.fore.tolist(), "hand": g.hand.tolist(), "phi3": k["phi3"], "s3": g.s3, "s4": g.s4,
+        "h": g.h.tolist(), "h6_tool": k["h6_tool"].tolist(), "x6_tool": k["x6_tool"].tolist(),
+        "x6": k["x6"].tolist(), "y6": k["y6"].tolist(), "P5": k["P5"].tolist(), "Q5": k["Q5"].tolist(),
+        "Z5": k["Z5"].tolist(), "C5": k["C5"], "rho5": k["rho5"], "phi5": k["phi5"], "right": g.wrist_right_angles,
+        "R0": g.R0.tolist(), "R0t": g.R0.T.tolist(), "ex": g.ex.tolist(), "ey": g.ey.tolist(),
+    }
+    object.__setattr__(g, "k1", f)
+    return f

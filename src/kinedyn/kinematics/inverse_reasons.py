@@ -1,0 +1,153 @@
+"""The ``reason`` text of an IK result: one line per target, assembled from a solver's diagnostics."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .inverse_analytic import PositionDiagnostics
+from .inverse_numeric import NumericDiagnostics
+from .inverse_pose import PoseDiagnostics
+
+
+def reasons(diag, batch: tuple, dropped=None) -> np.ndarray:
+    """The reasons (object array of str, shape ``batch``) for a solver's diagnostics; ``dropped``
+    (N,) marks targets whose solutions the joint limits all removed."""
+    N = int(math.prod(batch))
+    if isinstance(diag, PositionDiagnostics):
+        out = _position_reasons(diag, N)
+    elif isinstance(diag, PoseDiagnostics):
+        out = _pose_reasons(diag, N)
+    else:
+        out = _numeric_reasons(diag, N)
+    if dropped is not None:
+        out = _join([out, np.where(np.asarray(dropped).reshape(-1), "no solution within the joint limits", "")],
+                    out.shape)
+    return out.reshape(batch)
+
+
+def _fmt(x) -> np.ndarray:
+    return np.char.mod("%.4g", np.asarray(x, dtype=float))
+
+
+def _join(parts: list[np.ndarray], shape) -> np.ndarray:
+    """Join string arrays with '; ', skipping empty ones."""
+    out = np.full(shape, "", dtype=object)
+    for part in parts:
+        part = part.astype(object)
+        sep = np.where((out != "") & (part != ""), "; ", "")
+        out = out + sep + part
+    return out
+
+
+def _position_reasons(d: PositionDiagnostics, N) -> np.ndarray:
+    g = d.geom
+    flagged = np.flatnonzero(~d.reachable | d.boundary | d.waist_axis | d.shoulder_free)
+    out = np.full(N, "", dtype=object)
+    if flagged.size == 0:
+        return out
+    f = {k: np.asarray(getattr(d, k))[flagged] for k in ("reachable", "boundary", "stretched", "folded",
+                                                          "cylinder", "waist_axis", "shoulder_free", "distance",
+                                                          "beyond", "R", "rho")}
+    M = flagged.size
+    far = np.char.add(np.char.add("out of reach by ", _fmt(f["distance"])), " m: ")
+    R, rho = _fmt(f["R"]), _fmt(f["rho"])
+    why = np.where(
+        f["beyond"] == 1,
+        np.char.add(np.char.add(R, " m from the shoulder, the stretched arm reaches "),
+                    f"{g.r_max:.6g} m"),
+        np.where(
+            f["beyond"] == 2,
+            np.char.add(np.char.add(R, " m from the shoulder, the folded arm comes no closer than "),
+                        f"{g.r_min:.6g} m"),
+            np.char.add(np.char.add(rho, " m from the waist axis, inside the cylinder of radius "),
+                        f"{abs(g.h):.6g} m that the shoulder offset leaves")))
+    parts = [np.where(~f["reachable"], np.char.add(far, why), "")]
+    ok = f["reachable"]
+    parts.append(np.where(ok & f["stretched"], "on the workspace boundary: arm stretched, elbow branches "
+                          "coincide", ""))
+    parts.append(np.where(ok & f["folded"], "on the workspace boundary: arm folded, elbow branches "
+                          "coincide", ""))
+    parts.append(np.where(ok & f["cylinder"], "on the workspace boundary: on the shoulder-offset "
+                          "cylinder, front and back branches coincide", ""))
+    q1 = np.broadcast_to(d.q1_free, (N,))[flagged]
+    q2 = np.broadcast_to(d.q2_free, (N,))[flagged]
+    parts.append(np.where(ok & f["waist_axis"], np.char.add(np.char.add(
+        "on the waist axis: q1 is free, set to ", _fmt(q1)), " (front and back branches coincide)"), ""))
+    parts.append(np.where(ok & f["shoulder_free"], np.char.add(
+        "at the shoulder point: q2 is free, set to ", _fmt(q2)), ""))
+    out[flagged] = _join(parts, (M,))
+    return out
+
+
+def _numeric_reasons(d: NumericDiagnostics, N) -> np.ndarray:
+    out = np.full(N, "", dtype=object)
+    idx = np.flatnonzero(~d.found)
+    if idx.size == 0:
+        return out
+    res = np.char.add(np.char.add("best position residual ", _fmt(d.best_perr[idx])), " m")
+    if d.best_oerr is not None:
+        res = np.char.add(np.char.add(np.char.add(res, ", orientation "), _fmt(d.best_oerr[idx])),
+                          " rad")
+    msg = np.char.add(f"no solution found within tol = {d.tol:.3g} m from {d.n_starts} starts "
+                      f"x {d.max_iter} iterations: ", res)
+    msg = np.char.add(msg, "; the target is out of reach, or near a singular configuration (try a larger "
+                      "max_iter or n_starts, or a looser tol)")
+    if d.beyond_reach is not None:
+        beyond = d.beyond_reach[idx]
+        far = np.char.add(np.char.add(np.char.add(np.char.add(
+            "out of reach by at least ", _fmt(beyond)), " m: the target is "),
+            _fmt(d.base_distance[idx])),
+            f" m from the base, the arm reaches at most {d.reach:.4g} m")
+        msg = np.where(beyond > d.tol, far, msg)
+    out[idx] = msg
+    return out
+
+
+def _pose_reasons(d: PoseDiagnostics, N) -> np.ndarray:
+    """One pose at a time for the flagged ones (they are few)."""
+    spherical = d.family == "spherical wrist"
+    point = "the wrist centre" if spherical else "the wrist point (where axes 5 and 6 meet)"
+    flagged = np.flatnonzero(~d.valid.all(-1) | d.shoulder_free | d.cylinder | d.stretched.any(-1)
+                             | d.folded.any(-1) | d.q2_free.any(-1) | d.wrist_singular.any(-1))
+    out = np.full(N, "", dtype=object)
+    free = np.broadcast_to(d.free, (N, 6))
+    for i in flagged:
+        parts = []
+        reach = d.valid[i].any()
+        if d.cylinder_gap[i] > 0 and not reach:
+            away = abs(d.d1) - d.cylinder_gap[i]
+            parts.append(f"{point} is out of reach by {d.distance[i]:.4g} m: it is {away:.4g} m from axis 1, "
+                         f"inside the cylinder of radius {abs(d.d1):.4g} m that the shoulder offset leaves")
+        elif not reach and d.distance[i] > 0:
+            side = int(np.argmin(d.elbow_gap[i]))
+            dist = d.plane_distance[i, side]
+            how = (f"the stretched arm reaches {d.r_max:.4g} m" if d.elbow_far[i, side] else
+                   f"the folded arm comes no closer than {d.r_min:.4g} m")
+            parts.append(f"{point} is out of reach by {d.distance[i]:.4g} m: it is {dist:.4g} m from the "
+                         f"shoulder axis (axis 2) in the arm's plane, {how}")
+        elif not reach and not d.wrist_ok[i].any():
+            parts.append("the wrist cannot turn to this orientation")
+        if reach:
+            if d.shoulder_free[i]:
+                parts.append(f"on the waist axis: {point} is on axis 1 (shoulder singularity), q1 is free, set "
+                             f"to {free[i, 0]:.4g} (front and back branches coincide)")
+            if d.cylinder[i]:
+                parts.append("on the workspace boundary: on the shoulder-offset cylinder, front and back "
+                             "branches coincide")
+            if d.stretched[i].any():
+                parts.append("on the workspace boundary: arm stretched, elbow branches coincide")
+            if d.folded[i].any():
+                parts.append("on the workspace boundary: arm folded, elbow branches coincide")
+            if d.q2_free[i].any():
+                parts.append(f"at the shoulder axis: q2 is free, set to {free[i, 1]:.4g}")
+            if d.wrist_singular[i].any():
+                if spherical:
+                    parts.append("wrist singular: axes 4 and 6 in line, only q4 + q6 (or q4 - q6) is fixed; q4 "
+                                 f"set to {free[i, 3]:.4g} (flip and noflip coincide)")
+                else:
+                    parts.append("wrist singular: axis 6 parallel to axes 2-4, only q2 + q3 + q4 + q6 (signed) "
+                                 f"is fixed; q6 set to {free[i, 5]:.4g} (flip and noflip coincide)")
+        out[i] = "; ".join(parts)
+    return out

@@ -1,0 +1,275 @@
+"""The result of an IK call: :class:`IKSolutions`, every candidate with its validity and why."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .._checks import readonly
+from ._input import joint_array
+from .forward import fk, tool_position
+from .inverse_analytic import TWO_PI, wrap_inplace
+from .inverse_numeric import NumericDiagnostics, arm_size, rotation_vector
+from .inverse_reasons import reasons
+
+
+def _readonly(a):
+    return readonly(a, dtype=None, copy=False)
+
+
+class IKSolutions:
+    """The joint solutions of an inverse kinematics problem, for one target or a batch.
+
+    Attributes
+    ----------
+    q : ndarray, shape (..., k, n)
+        Candidate joint vectors, one per branch (rad for revolute joints, wrapped to (-pi, pi];
+        m for prismatic ones). Never NaN: an invalid slot holds the closest configuration the
+        method found. For the closed form that is the exact solution for the *nearest reachable
+        point* (an out-of-reach target gets the arm stretched, or folded, towards it); for the
+        numeric solver it is the start's end point with the lowest residual.
+    valid : ndarray of bool, shape (..., k)
+        Which slots are solutions.
+    branches : tuple of k str
+        Slot labels. Closed form: ``("front-up", "front-down", "back-up", "back-down")``;
+        numeric: ``("solution 1", ...)`` (distinct solutions first, in start order).
+
+        With S the shoulder point (where the waist axis w1 meets the shoulder axis w2, both in
+        their current pose) and n = w1 x w2 the normal of the plane through both axes:
+
+        * **front**: the tool point lies on the side of that plane that n points to,
+          (p - S) . n >= 0; **back**: the other side (the waist swung half a turn, the arm leaning
+          over). For the report's arm the front branch is its theta1 = atan2(y, x).
+        * **up**: in the arm's plane (perpendicular to w2) the elbow axis lies above the line
+          from the shoulder to the tool point, "above" meaning towards +w1 (world up for a
+          floor-mounted arm); **down**: below it. Equivalently (u x f) . w2 and (p - S) . n
+          have opposite signs, u being the upper arm (shoulder to elbow axis) and f the forearm
+          (elbow axis to tool point).
+
+        Where two branches coincide (a flagged case) the labels follow the construction.
+
+        Closed form for a tool pose (an arm of the family with a spherical wrist, such as the PUMA
+        560): eight slots, each arm branch followed by ``-noflip`` and ``-flip``, e.g.
+        ``"front-up-noflip"``. The arm branch is that of the wrist centre; the two wrist solutions
+        differ in q5, ``noflip`` being the one with ``q5 - phi`` in [-pi, 0], where phi is the q5
+        midway between them (0 for the PUMA, so its noflip has q5 <= 0); flip turns q4 and q6 the
+        other way. For the PUMA 560 these are the Robotics Toolbox's ``ikine_a`` configurations
+        with front = "r", back = "l", up = "u", down = "d", noflip = "n", flip = "f". At a wrist
+        singularity (axes 4 and 6 in line) the pair coincide.
+    reachable : ndarray of bool, shape (...,)
+        Closed form: the target lies in the workspace (to within 1e-10 of the arm's size).
+        Numeric: at least one solution was found (False means "not found", see ``reason``).
+    reason : str (single target) or ndarray of str, shape (...,)
+        "" when there is nothing to report; otherwise e.g. "out of reach by 0.123 m: ...",
+        "on the workspace boundary: arm stretched, elbow branches coincide", "on the waist axis:
+        q1 is free, set to 0", or why the numeric solver failed.
+    boundary : ndarray of bool, shape (...,)
+        The target is on the workspace boundary (stretched or folded arm, or the cylinder that a
+        shoulder offset leaves around the waist axis): two branches coincide. Reachable targets
+        only (an unreachable one is reported as such). Closed form only.
+    waist_axis : ndarray of bool, shape (...,)
+        The target (if unreachable: its nearest reachable point) is on the waist axis: q1 is free
+        and was set to ``q0``'s q1, or 0. Closed form only.
+    error : ndarray, shape (..., k)
+        Distance (m) from the tool point at each ``q`` (by :func:`fk`) to the target position.
+    orientation_error : ndarray, shape (..., k), or None
+        For pose targets, the angle (rad) between the tool frame at each ``q`` and the target.
+    distance : ndarray, shape (...,), or None
+        Closed form: distance (m) from the target to the reachable workspace (0 if reachable).
+    method : str
+        "analytic" or "numeric".
+    target : ndarray, shape (..., 3) or (..., 4, 4)
+        The target as given (world frame).
+    """
+
+    __slots__ = ("q", "valid", "branches", "reachable", "boundary", "waist_axis", "method", "target",
+                 "_robot", "_diag", "_dropped", "_cache")
+
+    def __init__(self, *, q, valid, branches, reachable, boundary, waist_axis, method, target, robot,
+                 diag, dropped=None):
+        s = object.__setattr__
+        s(self, "q", _readonly(q))
+        s(self, "valid", _readonly(valid))
+        s(self, "branches", tuple(branches))
+        s(self, "reachable", _readonly(reachable))
+        s(self, "boundary", _readonly(boundary))
+        s(self, "waist_axis", _readonly(waist_axis))
+        s(self, "method", method)
+        s(self, "target", _readonly(target))
+        s(self, "_robot", robot)
+        s(self, "_diag", diag)  # the solver's diagnostics (a frozen dataclass, one per method)
+        s(self, "_dropped", dropped)  # (N,) where within_limits left no solution, or None
+        s(self, "_cache", {})
+
+    def __setattr__(self, name, value):
+        raise AttributeError("IKSolutions is immutable")
+
+    # -- derived, computed on first use --------------------------------------------------------
+    @property
+    def batch_shape(self) -> tuple:
+        """Shape of the batch of targets, ``()`` for a single target."""
+        return self.q.shape[:-2]
+
+    @property
+    def _pose(self) -> bool:
+        return self.target.shape[len(self.batch_shape):] == (4, 4)
+
+    @property
+    def error(self) -> np.ndarray:
+        if "error" not in self._cache:
+            tp = self.target[..., :3, 3] if self._pose else self.target
+            p = tool_position(self._robot, self.q)
+            self._cache["error"] = _readonly(np.linalg.norm(p - tp[..., None, :], axis=-1))
+        return self._cache["error"]
+
+    @property
+    def distance(self):
+        """Closed form: distance (m) from each target to the reachable workspace, shape (...,), 0
+        when reachable (the number the ``reason`` quotes). Numeric: None (not known exactly)."""
+        if isinstance(self._diag, NumericDiagnostics):
+            return None
+        return _readonly(np.asarray(self._diag.distance).reshape(self.batch_shape))
+
+    @property
+    def orientation_error(self):
+        if not self._pose:
+            return None
+        if "oerror" not in self._cache:
+            R = fk(self._robot, self.q)[..., :3, :3]
+            Rt = self.target[..., None, :3, :3]
+            rv = rotation_vector(Rt @ np.swapaxes(R, -1, -2))
+            self._cache["oerror"] = _readonly(np.linalg.norm(rv, axis=-1))
+        return self._cache["oerror"]
+
+    @property
+    def reason(self):
+        if "reason" not in self._cache:
+            r = reasons(self._diag, self.batch_shape, self._dropped)
+            self._cache["reason"] = str(r[()]) if r.ndim == 0 else _readonly(r)
+        return self._cache["reason"]
+
+    # -- picking solutions ---------------------------------------------------------------------
+    def branch(self, label: str):
+        """One branch's slot: ``(q (..., n), valid (...,))``."""
+        if label not in self.branches:
+            raise ValueError(f"label must be one of {self.branches}, got {label!r}")
+        i = self.branches.index(label)
+        return self.q[..., i, :], self.valid[..., i]
+
+    def nearest(self, q_ref, unwrap: bool = False):
+        """The valid solution nearest ``q_ref`` by wrapped joint distance.
+
+        Parameters
+        ----------
+        q_ref : array_like, shape (..., n)
+            Reference joint vector(s), broadcast against the batch of targets.
+        unwrap : bool
+            If True, revolute angles are returned as ``q_ref + wrap(q - q_ref)`` (continuous with
+            ``q_ref``, possibly outside (-pi, pi]), which keeps a path free of 2 pi jumps.
+
+        Returns
+        -------
+        q : ndarray, shape (..., n)
+        valid : ndarray of bool, shape (...,)
+            False where no slot is valid (q is then slot 0, the best attempt).
+        """
+        rev = self._robot.revolute
+        L = arm_size(self._robot)
+        q_ref = joint_array(self._robot, q_ref, "q_ref")
+        try:
+            shape = np.broadcast_shapes(q_ref.shape[:-1], self.batch_shape)
+        except ValueError:
+            raise ValueError(f"q_ref must broadcast against the batch of targets {self.batch_shape}, "
+                             f"got shape {q_ref.shape}") from None
+        diff = self.q - q_ref[..., None, :]
+        diff = np.where(rev, wrap_inplace(np.array(diff)), diff / L)
+        dist = np.einsum("...i,...i->...", diff, diff)
+        dist = np.where(self.valid, dist, np.inf)
+        idx = np.argmin(dist, axis=-1)
+        idx = np.where(np.any(self.valid, axis=-1), idx, 0)
+        idx = np.broadcast_to(idx, shape)
+        qb = np.broadcast_to(self.q, shape + self.q.shape[-2:])
+        q = np.take_along_axis(qb, idx[..., None, None], axis=-2)[..., 0, :]
+        valid = np.take_along_axis(np.broadcast_to(self.valid, shape + self.valid.shape[-1:]),
+                                   idx[..., None], axis=-1)[..., 0]
+        if unwrap:
+            qr = np.broadcast_to(q_ref, q.shape)
+            q = np.where(rev, qr + wrap_inplace(q - qr), q)
+        return q, valid
+
+    def within_limits(self, robot=None) -> IKSolutions:
+        """A copy in which solutions outside the joint limits are invalid.
+
+        A revolute angle outside its limits is first replaced by its +-2 pi (then +-4 pi)
+        equivalent when that lies inside (so ``q`` may leave (-pi, pi] where the limits do). A
+        solution on a limit counts as inside to 1e-12 (of the limit, or of 1), the rounding of
+        the IK's arithmetic.
+        ``reachable`` keeps its meaning (the geometry); ``reason`` notes when no solution is left.
+        """
+        robot = self._robot if robot is None else robot
+        if robot.dof != self.q.shape[-1]:
+            raise ValueError(f"robot must have {self.q.shape[-1]} joints like the solved one, "
+                             f"got {robot.dof}")
+        lim = robot.joint_limits
+        slack = 1e-12 * np.maximum(1.0, np.where(np.isfinite(lim), np.abs(lim), 0.0))  # rounding at a limit
+        lo, hi = lim[:, 0] - slack[:, 0], lim[:, 1] + slack[:, 1]
+        q = np.array(self.q)
+        ok = (q >= lo) & (q <= hi)
+        for k in (1, -1, 2, -2):
+            cand = q + robot.revolute * (k * TWO_PI)
+            take = ~ok & robot.revolute & (cand >= lo) & (cand <= hi)
+            q = np.where(take, cand, q)
+            ok |= take
+        inside = np.all(ok, axis=-1)
+        dropped = np.any(self.valid, -1) & ~np.any(self.valid & inside, -1)
+        return IKSolutions(q=q, valid=self.valid & inside, branches=self.branches,
+                           reachable=self.reachable, boundary=self.boundary,
+                           waist_axis=self.waist_axis, method=self.method, target=self.target,
+                           robot=self._robot, diag=self._diag, dropped=dropped)
+
+    @property
+    def solutions(self) -> list:
+        """``[(label, q (n,)), ...]`` of the valid solutions (single target only)."""
+        if self.batch_shape != ():
+            raise ValueError(f"solutions is defined for a single target; this holds a batch of shape "
+                             f"{self.batch_shape} (index q and valid instead)")
+        return [(lab, self.q[i]) for i, lab in enumerate(self.branches) if self.valid[i]]
+
+    def __len__(self):
+        return len(self.branches)
+
+    # -- display -------------------------------------------------------------------------------
+    def __str__(self) -> str:
+        if self.batch_shape != ():
+            total = int(np.prod(self.batch_shape))
+            parts = [f"{int(np.count_nonzero(self.reachable))} reachable"]
+            if np.any(self.boundary):
+                parts.append(f"{int(np.count_nonzero(self.boundary))} on the boundary")
+            if np.any(self.waist_axis):
+                parts.append(f"{int(np.count_nonzero(self.waist_axis))} on the waist axis")
+            return (f"IK ({self.method}) for {total} targets, batch shape {self.batch_shape}, "
+                    f"{len(self.branches)} slots each: " + ", ".join(parts))
+        n = self.q.shape[-1]
+        tgt = self.target[:3, 3] if self._pose else self.target
+        nv = int(np.count_nonzero(self.valid))
+        head = (f"IK ({self.method}) for target ({', '.join(f'{x:.6g}' for x in tgt)})"
+                f"{' (pose)' if self._pose else ''}: {nv} solution{'s' if nv != 1 else ''}")
+        width = max(len(b) for b in self.branches)
+        cols = [f"{'branch':<{width}}"] + [f"{'q' + str(j + 1):>9}" for j in range(n)] + \
+               [f"{'error [m]':>10}", "valid"]
+        lines = [head, "  " + "  ".join(cols)]
+        err = self.error
+        for i, lab in enumerate(self.branches):
+            row = [f"{lab:<{width}}"] + [f"{round(float(x), 4) + 0.0:>9.4f}" for x in self.q[i]] + \
+                  [f"{err[i]:>10.2e}", "yes" if self.valid[i] else "no"]
+            lines.append("  " + "  ".join(row))
+        lines.append("  joint units: rad" + ("" if np.all(self._robot.revolute) else " (m for prismatic)"))
+        if self.reason:
+            lines.append(f"  reason: {self.reason}")
+        return "\n".join(lines)
+
+    def __repr__(self) -> str:
+        if self.batch_shape == ():
+            return self.__str__()
+        return (f"IKSolutions(method={self.method!r}, batch_shape={self.batch_shape}, "
+                f"branches={self.branches}, reachable={int(np.count_nonzero(self.reachable))}/"
+                f"{int(np.prod(self.batch_shape))})")
