@@ -190,7 +190,7 @@ def test_ik_text_and_degrees(capsys):
     code, out, err = cli(capsys, "ik", *START)
     assert code == 0 and err == ""
     lines = out.splitlines()
-    assert lines[0] == "report RRR arm: tool point at (1.3, 1.3, 1.3) m: 4 valid solutions (analytic)"
+    assert lines[0] == "report RRR arm: tool point at (1.3, 1.3, 1.3) m: 4 valid solutions (closed form)"
     assert sum(line.split()[0] in BRANCHES for line in lines[1:]) == 4
     assert "-2.664157" in out and "2.510227" in out  # the report's branch, corrected
     code, out, err = cli(capsys, "ik", *START, "--deg")

@@ -17,10 +17,10 @@ _LAZY = {
     "dynamics": None, "kinematics": None, "planning": None, "trajectory": None,
     **dict.fromkeys(("coriolis_matrix", "forward_dynamics", "gravity_torque", "inverse_dynamics", "kinetic_energy",
                      "mass_matrix", "potential_energy", "rnea", "simulate", "torque_components"), "dynamics"),
-    **dict.fromkeys(("IKSolutions", "fk", "fk_frames", "forward_kinematics", "ik", "jacobian", "manipulability",
-                     "singularity_measure"), "kinematics"),
-    **dict.fromkeys(("Frame", "Inertial", "Link", "ModelError", "Robot", "planar_2r", "puma560", "rrr",
-                     "wrap_angle"), "model"),
+    **dict.fromkeys(("IKGeometry", "IKSolutions", "fk", "fk_frames", "forward_kinematics", "ik", "ik_geometry",
+                     "jacobian", "manipulability", "singularity_measure"), "kinematics"),
+    **dict.fromkeys(("Frame", "Inertial", "Link", "ModelError", "Robot", "kr6_r900", "panda", "planar_2r",
+                     "puma560", "rrr", "ur10e", "ur5e", "wrap_angle"), "model"),
     **dict.fromkeys(("cartesian_arc", "cartesian_line", "cubic", "quintic", "spline", "trapezoidal"), "trajectory"),
     **dict.fromkeys(("Plan", "plan", "plan_circle", "plan_line", "plan_study"), "planning"),
 }
@@ -54,16 +54,32 @@ if TYPE_CHECKING:  # for type checkers and editors: the same names, imported eag
         torque_components,
     )
     from .kinematics import (  # noqa: F401
+        IKGeometry,
         IKSolutions,
         fk,
         fk_frames,
         forward_kinematics,
         ik,
+        ik_geometry,
         jacobian,
         manipulability,
         singularity_measure,
     )
-    from .model import Frame, Inertial, Link, ModelError, Robot, planar_2r, puma560, rrr, wrap_angle  # noqa: F401
+    from .model import (  # noqa: F401
+        Frame,
+        Inertial,
+        Link,
+        ModelError,
+        Robot,
+        kr6_r900,
+        panda,
+        planar_2r,
+        puma560,
+        rrr,
+        ur5e,
+        ur10e,
+        wrap_angle,
+    )
     from .planning import Plan, plan, plan_circle, plan_line, plan_study  # noqa: F401
     from .trajectory import cartesian_arc, cartesian_line, cubic, quintic, spline, trapezoidal  # noqa: F401
 
@@ -87,6 +103,7 @@ def save_robot(robot, path):
 
 __all__ = [
     "Frame",
+    "IKGeometry",
     "IKSolutions",
     "InfeasibleError",
     "Inertial",
@@ -109,6 +126,7 @@ __all__ = [
     "forward_kinematics",
     "gravity_torque",
     "ik",
+    "ik_geometry",
     "inverse_dynamics",
     "jacobian",
     "kinematics",
@@ -124,6 +142,10 @@ __all__ = [
     "planning",
     "potential_energy",
     "puma560",
+    "kr6_r900",
+    "panda",
+    "ur5e",
+    "ur10e",
     "quintic",
     "rnea",
     "rrr",

@@ -35,6 +35,16 @@ def _fmt(x: float) -> str:
     return "0.000000" if s == "-0.000000" else s
 
 
+def _method(robot, method: str, pose: bool) -> str:
+    """'closed form (three parallel axes)', 'numeric', ... for the heading."""
+    if method != "analytic":
+        return method
+    g = robot.ik_geometry
+    if pose and g.pose is not None:
+        return f"closed form, {g.pose.family}"
+    return "closed form"
+
+
 def run(args) -> int:
     import math
 
@@ -93,10 +103,12 @@ def run(args) -> int:
     n_valid = sum(r["valid"] for r in rows)
     head = f"{robot.name}: {what} at {where}: {n_valid} valid solution{'s' * (n_valid != 1)}"
     if table["method"]:
-        head += f" ({table['method']})"
+        head += f" ({_method(robot, table['method'], args.rpy is not None)})"
     lines = [head]
     if table["reason"]:
         lines.append(f"  {table['reason']}")
+    if table.get("note"):
+        lines.append(f"  {table['note']}")
     unit = "deg" if args.deg else "rad"
     head_cells = ["branch"] + [f"q{i} ({unit if lk.is_revolute else 'm'})"
                                for i, lk in enumerate(robot.links, 1)] + ["valid", "FK residual (m)"] + (

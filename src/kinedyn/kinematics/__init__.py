@@ -2,7 +2,8 @@
 
 from .forward import fk, fk_frames, forward_kinematics, tool_position
 from .inverse import IKSolutions, ik, nearest_turn
+from .inverse_geometry import IKGeometry, ik_geometry
 from .jacobian import jacobian, manipulability, singular_values, singularity_measure
 
-__all__ = ["IKSolutions", "fk", "fk_frames", "forward_kinematics", "ik", "jacobian",
+__all__ = ["IKGeometry", "IKSolutions", "fk", "fk_frames", "forward_kinematics", "ik", "ik_geometry", "jacobian",
            "manipulability", "nearest_turn", "singular_values", "singularity_measure", "tool_position"]

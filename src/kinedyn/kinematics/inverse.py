@@ -15,6 +15,7 @@ starting until a round of starts finds nothing new. All return an :class:`IKSolu
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -174,7 +175,7 @@ def ik(robot, target, *, method: str = "auto", q0=None, branch=None, tol: float 
 
 
 def _const(value, dtype=bool, shape=()):
-    a = np.full(shape, value, dtype=dtype)
+    a = np.array(np.broadcast_to(np.asarray(value, dtype=dtype), shape))
     a.setflags(write=False)
     return a
 
@@ -245,11 +246,17 @@ def _ik_pose(robot, geom, T, batch, q0, branch):
     if batch == () and branch is None and q0 is None:
         one = _po.solve_one(geom, T)
         if one is not None:
-            if not hasattr(geom, "plain_diag"):
-                object.__setattr__(geom, "plain_diag", _plain_pose(geom))
-            return IKSolutions(q=np.array(one), valid=_VALID8, branches=labels, reachable=_TRUE,
+            q, valid = one
+            if all(valid):
+                if not hasattr(geom, "plain_diag"):
+                    object.__setattr__(geom, "plain_diag", _plain_pose(geom))
+                diag, valid = geom.plain_diag, _VALID8
+            else:
+                valid = _const(valid, shape=(8,))
+                diag = dataclasses.replace(_plain_pose(geom), valid=valid[None])
+            return IKSolutions(q=np.array(q), valid=valid, branches=labels, reachable=_TRUE,
                                boundary=_FALSE, waist_axis=_FALSE, method="analytic", target=T,
-                               robot=robot, diag=geom.plain_diag)
+                               robot=robot, diag=diag)
     N = int(math.prod(batch))
     free = None if q0 is None else np.broadcast_to(q0, batch + (6,)).reshape(N, 6)
     q, d = _po.solve(geom, T.reshape(N, 4, 4), free)
@@ -288,7 +295,7 @@ def _ik_numeric(robot, arr, pose, batch, q0, tol, max_iter, n_starts, seed):
     else:
         tp, tR = arr.reshape(B, 3), None
     q0b = None if q0 is None else np.broadcast_to(q0, batch + (n,)).reshape(B, n)
-    redundant = n > (6 if pose else 3)
+    redundant = pose and n > 6   # (a position on a 4- to 6-joint arm keeps the search of distinct solutions)
     if redundant:
         return _ik_redundant(robot, arr, pose, batch, tp, tR, q0b, tol, max_iter, n_starts, seed, L)
     res = _nu.search(robot, tp, tR, q0b, n_starts, int(seed), tol, max_iter, L, MAX_ROUNDS)

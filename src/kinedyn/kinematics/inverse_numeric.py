@@ -11,6 +11,7 @@ import numpy as np
 from .inverse_analytic import wrap_inplace
 from .jacobian import _tool_and_jacobian
 
+QUIET_ROUNDS = 1  # the search stops after this many rounds in a row that found nothing new
 DEDUPE = 1e-6  # solutions closer than this (rad, or fraction of the arm's size) are the same one
 
 
@@ -280,6 +281,7 @@ def search(robot, tp, tR, q0, n_starts: int, seed: int, tol: float, max_iter: in
     rounds = np.zeros(B, int)
     exhausted = np.zeros(B, bool)
     count = np.zeros(B, int)
+    quiet = np.zeros(B, int)
     active = np.arange(B)
     for r in range(max_rounds):
         first, restarts = starts_for(robot, n_starts, seed if r == 0 else (seed, r), L)
@@ -300,9 +302,11 @@ def search(robot, tp, tR, q0, n_starts: int, seed: int, tol: float, max_iter: in
         _, _, cnt = distinct(Q[active], conv[active], cost[active], rev, L)
         grew = cnt > count[active]
         count[active] = cnt
+        quiet[active] = np.where(grew, 0, quiet[active] + 1)
         if r > 0:
-            exhausted[active[~grew]] = True
-            active = active[grew]
+            done = quiet[active] >= QUIET_ROUNDS
+            exhausted[active[done]] = True
+            active = active[~done]
         if active.size == 0:
             break
     order, kept, count = distinct(Q, conv, cost, rev, L)

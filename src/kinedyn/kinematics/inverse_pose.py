@@ -155,7 +155,9 @@ def _solve_chunk(g: PoseGeometry, T, free, q, d):
     d["cylinder_gap"][:] = np.where(on_axis, 0.0, gap)
     d["shoulder_free"][:] = on_axis
     d["cylinder"][:] = ~on_axis & (np.abs(gap) <= tol)
-    cos1 = np.where(np.abs(gap) <= tol, np.sign(e), e / np.where(rho > 0, rho, 1.0))
+    # (a target a hair inside the cylinder, by rounding, is put on it; one a hair outside keeps its
+    # two distinct roots, though it is flagged as on the boundary)
+    cos1 = e / np.where(rho > 0, rho, 1.0)
     delta1 = np.arccos(np.clip(cos1, -1.0, 1.0))
     phi1 = np.arctan2(B, A)
     q1 = np.stack([phi1 - delta1, phi1 + delta1], -1)   # (N, 2): front, back
@@ -187,9 +189,8 @@ def _elbow(g, tx, ty, free2, d):
     dist = np.hypot(tx, ty)
     far, near = dist - (lu + lf), abs(lu - lf) - dist
     stretched, folded = np.abs(far) <= tol, ~(np.abs(far) <= tol) & (np.abs(near) <= tol)
-    e3 = 0.5 * (dist * dist - lu * lu - lf * lf) / (lu * lf)
-    e3 = np.where(stretched, 1.0, np.where(folded, -1.0, e3))
-    th3, _ = _two_roots(e3, 1.0, k["phi3"])   # rho3 = lu lf folded into e3
+    e3 = 0.5 * (dist * dist - lu * lu - lf * lf) / (lu * lf)   # rho3 = lu lf folded in
+    th3, _ = _two_roots(e3, 1.0, k["phi3"])   # clipped beyond the boundary: the arm points at the target
     u, f = g.upper, g.fore
     ct, st = np.cos(th3), np.sin(th3)
     ax = u[0] + f[0] * ct - f[1] * st
@@ -319,111 +320,137 @@ def _wrist_then_arm(g, R, q1, c1, s1, tx, ty, free, q, d):
 
 # -- one pose, plain Python --------------------------------------------------------------------
 def solve_one(g: PoseGeometry, T):
-    """The eight solutions for one pose ``T`` (4, 4) as a list of 8 lists of 6 floats, or None when
-    the pose needs the batched path (a root missing, a boundary, a singularity: flagged cases)."""
-    return _one(g, [[float(x) for x in row] for row in np.asarray(T)[:3]])
-
-
-def _one(g, T):
+    """The eight solutions for one pose ``T`` (4, 4) in plain Python floats: ``(q, valid)``, a list
+    of 8 lists of 6 floats and a list of 8 bools, or None when the pose needs the batched path for
+    its diagnostics (no slot valid, a boundary, a singularity, a wrist that cannot turn there)."""
     k = g.k1 if hasattr(g, "k1") else _floats(g)
-    R = [row[:3] for row in T]
-    ct = k["c_tool"]
-    c = [R[i][0] * ct[0] + R[i][1] * ct[1] + R[i][2] * ct[2] + T[i][3] for i in range(3)]
-    o1 = k["o1"]
-    v = [c[0] - o1[0], c[1] - o1[1], c[2] - o1[2]]
-    K1 = k["K1"]
+    R = [[float(x) for x in row[:3]] for row in np.asarray(T)[:3]]
+    p = [float(T[0][3]), float(T[1][3]), float(T[2][3])]
+    return _one(k, R, p)
+
+
+def _one(k, R, p):
+    ct, o1, K1, tol = k["c_tool"], k["o1"], k["K1"], k["tol"]
+    v = [R[i][0] * ct[0] + R[i][1] * ct[1] + R[i][2] * ct[2] + p[i] - o1[i] for i in range(3)]
     A, B, C = (v[0] * K1[0][j] + v[1] * K1[1][j] + v[2] * K1[2][j] for j in range(3))
     rho = math.hypot(A, B)
     e = k["d1"] - C
-    tol = k["tol"]
-    if rho <= tol or (rho - abs(e)) / k["s12"] <= tol:
+    if rho <= tol or (rho - abs(e)) / k["s12"] <= tol:   # on or inside the cylinder, or on axis 1
         return None
     delta1 = math.acos(e / rho)
     phi1 = math.atan2(B, A)
     P = k["P"]
     vp = [v[0] * P[0][j] + v[1] * P[1][j] + v[2] * P[2][j] for j in range(5)]
-    out = [None] * 8
+    h6t = k["h6_tool"]
+    g6 = [R[i][0] * h6t[0] + R[i][1] * h6t[1] + R[i][2] * h6t[2] for i in range(3)]
+    if k["spherical"]:
+        x6t = k["x6_tool"]
+        gx = [R[i][0] * x6t[0] + R[i][1] * x6t[1] + R[i][2] * x6t[2] for i in range(3)]
+    q = [None] * 8
+    valid = [True] * 8
+    spherical = k["spherical"]
+    if not spherical:
+        R0 = k["R0"]   # R R0^T
+        RR0 = [[R[i][0] * R0[j][0] + R[i][1] * R0[j][1] + R[i][2] * R0[j][2] for j in range(3)] for i in range(3)]
     for si, q1 in enumerate((phi1 - delta1, phi1 + delta1)):
         c1, s1 = math.cos(q1), math.sin(q1)
         vk = vp[4] * (1.0 - c1)
         tx = c1 * vp[0] + s1 * vp[2] + vk * k["h1e"][0] + k["t0"][0]
         ty = c1 * vp[1] + s1 * vp[3] + vk * k["h1e"][1] + k["t0"][1]
-        if k["spherical"]:
+        if spherical:
             arms = _elbow_one(k, tx, ty)
             if arms is None:
                 return None
-            for ei, (th3, q2) in enumerate(arms):
-                wrist = _spherical_wrist_one(k, R, c1, s1, q2 + th3)
+            u6 = _turn1(k["h1"], c1, -s1, g6)
+            ux = _turn1(k["h1"], c1, -s1, gx)
+            for ei, (th3, q2, ok) in enumerate(arms):
+                wrist = _spherical_wrist_one(k, c1, s1, q2 + th3, u6, ux)
                 if wrist is None:
                     return None
-                for wi, (q4, q5, q6) in enumerate(wrist):
-                    out[_slot(si, ei, wi)] = [q1, q2, k["s3"] * th3, q4, q5, q6]
+                for wi, (q4, q5, q6, turns) in enumerate(wrist):
+                    j = _SLOT[si][ei][wi]
+                    q[j] = [q1, q2, k["s3"] * th3, q4, q5, q6]
+                    valid[j] = ok and turns
         else:
-            wrist = _parallel_wrist_one(k, R, c1, s1)
+            wrist = _parallel_wrist_one(k, RR0, g6, c1, s1)
             if wrist is None:
                 return None
             hx, hy = k["hand"]
-            for wi, (q5, q6, theta) in enumerate(wrist):
+            for wi, (q5, q6, theta, turns) in enumerate(wrist):
                 cth, sth = math.cos(theta), math.sin(theta)
                 arms = _elbow_one(k, tx - (hx * cth - hy * sth), ty - (hx * sth + hy * cth))
                 if arms is None:
                     return None
-                for ei, (th3, q2) in enumerate(arms):
-                    out[_slot(si, ei, wi)] = [q1, q2, k["s3"] * th3, k["s4"] * (theta - q2 - th3), q5, q6]
-    return [[_wrap1(x) for x in row] for row in out]
+                for ei, (th3, q2, ok) in enumerate(arms):
+                    j = _SLOT[si][ei][wi]
+                    q[j] = [q1, q2, k["s3"] * th3, k["s4"] * (theta - q2 - th3), q5, q6]
+                    valid[j] = ok and turns
+    if not any(valid):
+        return None
+    rem, two_pi, pi = math.remainder, 2.0 * math.pi, math.pi
+    return [[pi if (y := rem(x, two_pi)) <= -pi else y for x in row] for row in q], valid
 
 
-def _slot(si, ei, wi):
-    return 2 * _ARM_SLOTS.index((si, ei)) + wi
-
-
-def _wrap1(x: float) -> float:
-    x = math.remainder(x, 2.0 * math.pi)
-    return math.pi if x <= -math.pi else x
+_SLOT = [[[2 * _ARM_SLOTS.index((si, ei)) + wi for wi in (0, 1)] for ei in (0, 1)] for si in (0, 1)]
 
 
 def _elbow_one(k, tx, ty):
+    """The planar arm's two (theta3, q2, reached) for the in-plane target, or None on a boundary.
+    Beyond reach the cosine is clipped (the arm points at the target) and reached is False."""
     lu, lf, tol = k["lu"], k["lf"], k["tol"]
     dist = math.hypot(tx, ty)
-    if not (abs(lu - lf) + tol < dist < lu + lf - tol):
+    far, near = dist - (lu + lf), abs(lu - lf) - dist
+    if abs(far) <= tol or abs(near) <= tol or dist <= tol:
         return None
-    delta3 = math.acos(0.5 * (dist * dist - lu * lu - lf * lf) / (lu * lf))
+    ok = far < 0.0 and near < 0.0
+    cosd = 0.5 * (dist * dist - lu * lu - lf * lf) / (lu * lf)
+    delta3 = math.acos(1.0 if cosd > 1.0 else -1.0 if cosd < -1.0 else cosd)
     (ux, uy), (fx, fy) = k["upper"], k["fore"]
     res = []
     for th3 in (k["phi3"] - delta3, k["phi3"] + delta3):
         ct, st = math.cos(th3), math.sin(th3)
         ax, ay = ux + fx * ct - fy * st, uy + fx * st + fy * ct
-        res.append((th3, math.atan2(ax * ty - ay * tx, ax * tx + ay * ty)))
+        res.append((th3, math.atan2(ax * ty - ay * tx, ax * tx + ay * ty), ok))
     return res
-
-
-def _mv(M, x):
-    return [M[0][0] * x[0] + M[0][1] * x[1] + M[0][2] * x[2], M[1][0] * x[0] + M[1][1] * x[1] + M[1][2] * x[2],
-            M[2][0] * x[0] + M[2][1] * x[1] + M[2][2] * x[2]]
 
 
 def _turn1(kv, c, s, x):
     """x turned about the unit axis kv by the angle (cos c, sin s), plain floats."""
-    kx = [kv[1] * x[2] - kv[2] * x[1], kv[2] * x[0] - kv[0] * x[2], kv[0] * x[1] - kv[1] * x[0]]
     m = (kv[0] * x[0] + kv[1] * x[1] + kv[2] * x[2]) * (1.0 - c)
-    return [x[0] * c + kx[0] * s + m * kv[0], x[1] * c + kx[1] * s + m * kv[1], x[2] * c + kx[2] * s + m * kv[2]]
+    return [x[0] * c + (kv[1] * x[2] - kv[2] * x[1]) * s + m * kv[0],
+            x[1] * c + (kv[2] * x[0] - kv[0] * x[2]) * s + m * kv[1],
+            x[2] * c + (kv[0] * x[1] - kv[1] * x[0]) * s + m * kv[2]]
 
 
-def _dot(a, b):
-    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+def _combo(c, s, V):
+    """c V[0] + s V[1] + V[2] for the constant vectors V: a constant vector turned (see _floats)."""
+    a, b, z = V
+    return [c * a[0] + s * b[0] + z[0], c * a[1] + s * b[1] + z[1], c * a[2] + s * b[2] + z[2]]
 
 
 def _roots5(k, e5, sin_exact):
+    """(noflip, flip, the wrist turns there) for q5, or None next to a singularity or the edge of
+    what the wrist can reach (as the batched path, the cosine is clipped beyond it)."""
+    ok = True
     if k["right"]:
         delta = math.atan2(sin_exact, e5)
         if delta < 1e-6 or delta > math.pi - 1e-6:
             return None
     else:
         cosd = (e5 - k["C5"]) / k["rho5"]
-        if abs(cosd) > 1.0 - 1e-12:
+        if 1.0 - 1e-12 < abs(cosd) <= 1.0 + 1e-10:
             return None
-        delta = math.acos(cosd)
-    return (k["phi5"] - delta, k["phi5"] + delta)
+        ok = abs(cosd) <= 1.0
+        delta = math.acos(max(-1.0, min(1.0, cosd)))
+    return (k["phi5"] - delta, k["phi5"] + delta), ok
+
+
+def _sp1(axis, a, b):
+    """The turn about ``axis`` that takes a to b (both across it in part), plain floats."""
+    cr = (a[1] * b[2] - a[2] * b[1]) * axis[0] + (a[2] * b[0] - a[0] * b[2]) * axis[1] \
+        + (a[0] * b[1] - a[1] * b[0]) * axis[2]
+    ah = a[0] * axis[0] + a[1] * axis[1] + a[2] * axis[2]
+    return math.atan2(cr, (a[0] - ah * axis[0]) * b[0] + (a[1] - ah * axis[1]) * b[1] + (a[2] - ah * axis[2]) * b[2])
 
 
 def _norm_cross(a, b):
@@ -431,66 +458,79 @@ def _norm_cross(a, b):
                      + (a[0] * b[1] - a[1] * b[0]) ** 2)
 
 
-def _spherical_wrist_one(k, R, c1, s1, psi):
-    h1, h2, h4, h5 = k["h"][0], k["h"][1], k["h"][3], k["h"][4]
+def _spherical_wrist_one(k, c1, s1, psi, u6, ux):
+    """(q4, q5, q6, turns) noflip and flip for frame 3 turned by q1 (c1, s1) and psi = q2 + theta3;
+    u6, ux are the target's axis 6 and x6 with q1 undone. None at or next to a singularity."""
+    h4, h5, h2 = k["h4"], k["h5"], k["h2"]
     cp, sp = math.cos(psi), math.sin(psi)
-    w6 = _turn1(h2, cp, -sp, _turn1(h1, c1, -s1, _mv(R, k["h6_tool"])))
-    wx = _turn1(h2, cp, -sp, _turn1(h1, c1, -s1, _mv(R, k["x6_tool"])))
-    e5 = _dot(h4, w6)
+    w6 = _turn1(h2, cp, -sp, u6)                            # W h6
+    e5 = h4[0] * w6[0] + h4[1] * w6[1] + h4[2] * w6[2]
     roots = _roots5(k, e5, _norm_cross(h4, w6))
     if roots is None:
         return None
+    roots, turns = roots
+    wx = _turn1(h2, cp, -sp, ux)                            # W x6
+    x6, y6 = k["x6"], k["y6"]
     res = []
     for q5 in roots:
         c5, s5 = math.cos(q5), math.sin(q5)
-        a = [c5 * p + s5 * qq + z for p, qq, z in zip(k["P5"], k["Q5"], k["Z5"], strict=True)]
-        cr = [h4[1] * a[2] - h4[2] * a[1], h4[2] * a[0] - h4[0] * a[2], h4[0] * a[1] - h4[1] * a[0]]
-        if math.sqrt(_dot(cr, cr)) < _SINGULAR:
+        a = _combo(c5, s5, k["T56"])            # R5 h6
+        if _norm_cross(h4, a) < _SINGULAR:
             return None
-        ha = _dot(h4, a)
-        q4 = math.atan2(_dot(cr, w6), _dot([a[0] - ha * h4[0], a[1] - ha * h4[1], a[2] - ha * h4[2]], w6))
+        q4 = _sp1(h4, a, w6)
+        # q6 from what is left: Rot(h6, q6) x6 = R5^T R4^T W x6
         y = _turn1(h5, c5, -s5, _turn1(h4, math.cos(q4), -math.sin(q4), wx))
-        res.append((q4, q5, math.atan2(_dot(y, k["y6"]), _dot(y, k["x6"]))))
+        res.append((q4, q5, math.atan2(y[0] * y6[0] + y[1] * y6[1] + y[2] * y6[2],
+                                       y[0] * x6[0] + y[1] * x6[1] + y[2] * x6[2]), turns))
     return res
 
 
-def _parallel_wrist_one(k, R, c1, s1):
-    h1, h2, h5, h6 = k["h"][0], k["h"][1], k["h"][4], k["h"][5]
-    g2 = _turn1(h1, c1, s1, h2)
-    g6 = _mv(R, k["h6_tool"])
-    e5 = _dot(g2, g6)
+def _parallel_wrist_one(k, RR0, g6, c1, s1):
+    """(q5, q6, theta) noflip and flip for the shoulder root q1 (c1, s1); None next to a singularity."""
+    g2 = _combo(c1, s1, k["T12"])                            # R1 h2
+    e5 = g2[0] * g6[0] + g2[1] * g6[1] + g2[2] * g6[2]
     roots = _roots5(k, e5, _norm_cross(g2, g6))
     if roots is None:
         return None
-    Rt = [[R[j][i] for j in range(3)] for i in range(3)]
-    a = _mv(k["R0"], _mv(Rt, g2))
+    roots, turns = roots
+    a = [RR0[0][i] * g2[0] + RR0[1][i] * g2[1] + RR0[2][i] * g2[2] for i in range(3)]   # R0 R^T R1 h2
+    h1, h6 = k["h1"], k["h6"]
+    ex, ey = k["ex"], k["ey"]
     res = []
     for q5 in roots:
         c5, s5 = math.cos(q5), math.sin(q5)
-        b = _turn1(h5, c5, -s5, h2)
+        b = _combo(c5, -s5, k["T52"])                        # R5^T h2
         if _norm_cross(h6, b) < _SINGULAR:
             return None
-        cr = [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
-        ah = _dot(a, h6)
-        q6 = math.atan2(_dot(cr, h6), _dot([a[0] - ah * h6[0], a[1] - ah * h6[1], a[2] - ah * h6[2]], b))
-        y = _turn1(h6, math.cos(q6), -math.sin(q6), _turn1(h5, c5, -s5, k["ex"]))
-        y = _turn1(h1, c1, -s1, _mv(R, _mv(k["R0t"], y)))
-        res.append((q5, q6, math.atan2(_dot(y, k["ey"]), _dot(y, k["ex"]))))
+        q6 = _sp1(h6, a, b)
+        z = _turn1(h6, math.cos(q6), -math.sin(q6), _combo(c5, -s5, k["T5x"]))   # R6^T R5^T ex
+        y = _turn1(h1, c1, -s1, [RR0[i][0] * z[0] + RR0[i][1] * z[1] + RR0[i][2] * z[2] for i in range(3)])
+        res.append((q5, q6, math.atan2(y[0] * ey[0] + y[1] * ey[1] + y[2] * ey[2],
+                                       y[0] * ex[0] + y[1] * ex[1] + y[2] * ex[2]), turns))
     return res
+
+
+def _turn_parts(axis, x):
+    """Rot(axis, t) x = cos t * P + sin t * Q + Z: the constant vectors (P, Q, Z) as lists."""
+    z = float(axis @ x) * axis
+    return [(x - z).tolist(), np.cross(axis, x).tolist(), z.tolist()]
 
 
 def _floats(g: PoseGeometry) -> dict:
     """The constants of :func:`solve_one` as Python floats (kept on the geometry)."""
     k = g.k
+    h = g.h
     f = {
         "c_tool": g.c_tool.tolist(), "o1": g.o[0].tolist(), "K1": k["K1"].tolist(), "d1": g.d1,
         "tol": g.tol, "s12": k["s12"], "P": k["P"].tolist(), "h1e": k["h1e"].tolist(), "t0": k["t0"].tolist(),
         "spherical": g.family == "spherical wrist", "lu": g.l_upper, "lf": g.l_fore, "upper": g.upper.tolist(),
         "fore": g.fore.tolist(), "hand": g.hand.tolist(), "phi3": k["phi3"], "s3": g.s3, "s4": g.s4,
-        "h": g.h.tolist(), "h6_tool": k["h6_tool"].tolist(), "x6_tool": k["x6_tool"].tolist(),
-        "x6": k["x6"].tolist(), "y6": k["y6"].tolist(), "P5": k["P5"].tolist(), "Q5": k["Q5"].tolist(),
-        "Z5": k["Z5"].tolist(), "C5": k["C5"], "rho5": k["rho5"], "phi5": k["phi5"], "right": g.wrist_right_angles,
-        "R0": g.R0.tolist(), "R0t": g.R0.T.tolist(), "ex": g.ex.tolist(), "ey": g.ey.tolist(),
+        "h1": h[0].tolist(), "h2": h[1].tolist(), "h4": h[3].tolist(), "h5": h[4].tolist(), "h6": h[5].tolist(),
+        "x6": k["x6"].tolist(), "y6": k["y6"].tolist(), "x6_tool": k["x6_tool"].tolist(),
+        "h6_tool": k["h6_tool"].tolist(), "C5": k["C5"], "rho5": k["rho5"], "phi5": k["phi5"],
+        "right": g.wrist_right_angles, "R0": g.R0.tolist(), "ex": g.ex.tolist(), "ey": g.ey.tolist(),
+        "T12": _turn_parts(h[0], h[1]), "T56": _turn_parts(h[4], h[5]), "T52": _turn_parts(h[4], h[1]),
+        "T5x": _turn_parts(h[4], g.ex),
     }
     object.__setattr__(g, "k1", f)
     return f

@@ -11,6 +11,28 @@ from .inverse_numeric import NumericDiagnostics
 from .inverse_pose import PoseDiagnostics
 
 
+def notes(diag, batch: tuple) -> np.ndarray:
+    """The notes (object array of str, shape ``batch``): how the numeric search ended, or that the
+    arm is redundant; "" for the closed forms."""
+    N = int(math.prod(batch))
+    out = np.full(N, "", dtype=object)
+    if not isinstance(diag, NumericDiagnostics):
+        return out.reshape(batch)
+    if diag.redundant:
+        out[:] = ("redundant arm: more than 6 joints for a 6-D pose, so its solutions form a continuum; this is "
+                  "the one nearest q0 (0 where not given, moved into the joint limits) within the joint limits")
+        return out.reshape(batch)
+    rounds = np.asarray(diag.rounds).reshape(-1)
+    done = np.asarray(diag.exhausted).reshape(-1)
+    for r in np.unique(rounds):
+        sel = rounds == r
+        r = int(r)
+        head = f"numeric search: {r * diag.n_starts} starts in {r} round{'s' if r != 1 else ''} of {diag.n_starts}; "
+        out[sel & done] = head + "the last round found no new solution"
+        out[sel & ~done] = head + "stopped at the round limit while still finding new solutions (there may be more)"
+    return out.reshape(batch)
+
+
 def reasons(diag, batch: tuple, dropped=None) -> np.ndarray:
     """The reasons (object array of str, shape ``batch``) for a solver's diagnostics; ``dropped``
     (N,) marks targets whose solutions the joint limits all removed."""

@@ -9,7 +9,7 @@ from ._input import joint_array
 from .forward import fk, tool_position
 from .inverse_analytic import TWO_PI, wrap_inplace
 from .inverse_numeric import NumericDiagnostics, arm_size, rotation_vector
-from .inverse_reasons import reasons
+from .inverse_reasons import notes, reasons
 
 
 def _readonly(a):
@@ -147,6 +147,17 @@ class IKSolutions:
             self._cache["reason"] = str(r[()]) if r.ndim == 0 else _readonly(r)
         return self._cache["reason"]
 
+    @property
+    def note(self):
+        """What the solver says that is not a problem, "" if nothing: the numeric solver's search
+        (how many starts, and whether the last round found nothing new, so the list is complete as
+        far as a search can tell), or that the arm is redundant and this is one solution of a
+        continuum. str for a single target, else an array of str, shape (...,)."""
+        if "note" not in self._cache:
+            r = notes(self._diag, self.batch_shape)
+            self._cache["note"] = str(r[()]) if r.ndim == 0 else _readonly(r)
+        return self._cache["note"]
+
     # -- picking solutions ---------------------------------------------------------------------
     def branch(self, label: str):
         """One branch's slot: ``(q (..., n), valid (...,))``."""
@@ -265,6 +276,8 @@ class IKSolutions:
         lines.append("  joint units: rad" + ("" if np.all(self._robot.revolute) else " (m for prismatic)"))
         if self.reason:
             lines.append(f"  reason: {self.reason}")
+        if self.note:
+            lines.append(f"  note: {self.note}")
         return "\n".join(lines)
 
     def __repr__(self) -> str:

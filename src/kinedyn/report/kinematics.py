@@ -71,7 +71,7 @@ def ik_table(robot, target) -> dict:
     When the robot has joint limits, a solution outside them is not valid (its angles are first
     moved by +-2 pi where that brings them inside, see :meth:`IKSolutions.within_limits`).
 
-    Returns a dict with ``target``, ``reachable``, ``reason``, ``method``, ``boundary``,
+    Returns a dict with ``target``, ``reachable``, ``reason``, ``method``, ``note``, ``boundary``,
     ``waist_axis`` and ``solutions``: a list of dicts ``branch``, ``q`` (n,), ``valid``,
     ``within_limits`` and ``residual`` (m, the distance from FK of ``q`` to the target; None when
     ``q`` is not finite). For a pose target (4, 4) each row also has ``orientation_residual``
@@ -105,7 +105,7 @@ def ik_table(robot, target) -> dict:
             | ({"orientation_residual": float(turn[k]) if finite[k] else None} if pose else {})
             for k, label in enumerate(sol.branches)]
     return {"target": target, "reachable": bool(np.all(sol.reachable)), "reason": str(sol.reason),
-            "method": str(getattr(sol, "method", "")),
+            "method": str(getattr(sol, "method", "")), "note": str(sol.note),
             "boundary": bool(np.any(getattr(sol, "boundary", False))),
             "waist_axis": bool(np.any(getattr(sol, "waist_axis", False))), "solutions": rows}
 

@@ -1,0 +1,388 @@
+"""Closed-form tool-pose IK of 6R arms: the spherical-wrist ("OPW") family with shoulder offsets and the
+three-parallel-axes (UR) family, on random arms of each family in both DH conventions.
+
+Every returned solution is checked by forward kinematics, the pose's own joint vector must be among
+them, and the solution counts (and the solutions themselves) must be EAIK's, an independent analytic
+solver by subproblem decomposition. Degenerate cases are checked against the geometry.
+"""
+
+import math
+
+import numpy as np
+import pytest
+
+import kinedyn as kd
+from kinedyn import Frame, Link, Robot
+from kinedyn.kinematics import inverse_pose as _po
+
+PI = math.pi
+LABELS = tuple(f"{a}-{w}" for a in ("front-up", "front-down", "back-up", "back-down") for w in ("noflip", "flip"))
+
+
+def wrapped(d):
+    return np.abs((np.asarray(d) + PI) % (2 * PI) - PI)
+
+
+def _sign(rng):
+    return float(rng.choice([-1.0, 1.0]))
+
+
+def _twist(rng):
+    """A twist that is not a multiple of pi (two axes not parallel)."""
+    return _sign(rng) * (PI / 2 if rng.uniform() < 0.6 else rng.uniform(0.4, 2.7))
+
+
+def opw_arm(rng, convention, square=True):
+    """A random arm of the spherical-wrist family: shoulder offset a1 (axes 1 and 2 need not meet),
+    random link lengths, elbow and lateral offsets, joint offsets, base and tool; axis 1 at a right
+    angle to axis 2 (``square``, the OPW case) or at any angle."""
+    u = rng.uniform
+    al1 = _sign(rng) * PI / 2 if square else _twist(rng)
+    off = lambda: u(-PI, PI)  # noqa: E731
+    if convention == "mdh":
+        links = [Link(alpha=u(-PI, PI), a=u(-0.5, 0.5), d=u(-1, 1), offset=off()),
+                 Link(alpha=al1, a=u(-0.4, 0.4), d=u(-0.3, 0.3), offset=off()),
+                 Link(alpha=float(rng.choice([0.0, PI])), a=_sign(rng) * u(0.3, 1.5), d=u(-0.3, 0.3), offset=off()),
+                 Link(alpha=_twist(rng), a=u(-0.3, 0.3), d=_sign(rng) * u(0.3, 1.5), offset=off()),
+                 Link(alpha=_twist(rng), offset=off()), Link(alpha=_twist(rng), offset=off())]
+    else:
+        links = [Link(alpha=al1, a=u(-0.4, 0.4), d=u(-1, 1), offset=off()),
+                 Link(alpha=float(rng.choice([0.0, PI])), a=_sign(rng) * u(0.3, 1.5), d=u(-0.3, 0.3), offset=off()),
+                 Link(alpha=_twist(rng), a=u(-0.3, 0.3), d=u(-0.3, 0.3), offset=off()),
+                 Link(alpha=_twist(rng), d=_sign(rng) * u(0.3, 1.5), offset=off()),
+                 Link(alpha=_twist(rng), offset=off()),
+                 Link(alpha=u(-PI, PI), a=u(-0.2, 0.2), d=u(0.0, 0.3), offset=off())]
+    return Robot(links, convention=convention, tool=Frame.from_xyz_rpy(u(-0.2, 0.2, 3), u(-PI, PI, 3)),
+                 base=Frame.from_xyz_rpy(u(-1, 1, 3), u(-PI, PI, 3)), name=f"opw {convention}")
+
+
+def parallel_arm(rng, convention):
+    """A random arm of the three-parallel-axes family (the UR layout and more): axes 2, 3, 4 parallel
+    (or anti-parallel), axes 5 and 6 meeting, every other length, offset and twist random."""
+    u = rng.uniform
+    off = lambda: u(-PI, PI)  # noqa: E731
+    flip = lambda: float(rng.choice([0.0, PI]))  # noqa: E731
+    if convention == "dh":  # joint i's axis is z_{i-1}; a5 = 0 makes axes 5 and 6 meet
+        links = [Link(alpha=_twist(rng), a=u(-0.3, 0.3), d=u(-0.5, 0.5), offset=off()),
+                 Link(alpha=flip(), a=_sign(rng) * u(0.3, 1.0), d=u(-0.3, 0.3), offset=off()),
+                 Link(alpha=flip(), a=_sign(rng) * u(0.3, 1.0), d=u(-0.3, 0.3), offset=off()),
+                 Link(alpha=_twist(rng), a=u(-0.2, 0.2), d=u(-0.3, 0.3), offset=off()),
+                 Link(alpha=_twist(rng), a=0.0, d=u(-0.3, 0.3), offset=off()),
+                 Link(alpha=u(-PI, PI), a=u(-0.2, 0.2), d=u(-0.3, 0.3), offset=off())]
+    else:  # row i holds (alpha_{i-1}, a_{i-1}, d_i); a_5 = 0 in row 6 makes axes 5 and 6 meet
+        links = [Link(alpha=u(-PI, PI), a=u(-0.3, 0.3), d=u(-0.5, 0.5), offset=off()),
+                 Link(alpha=_twist(rng), a=u(-0.3, 0.3), d=u(-0.3, 0.3), offset=off()),
+                 Link(alpha=flip(), a=_sign(rng) * u(0.3, 1.0), d=u(-0.3, 0.3), offset=off()),
+                 Link(alpha=flip(), a=_sign(rng) * u(0.3, 1.0), d=u(-0.3, 0.3), offset=off()),
+                 Link(alpha=_twist(rng), a=u(-0.2, 0.2), d=u(-0.3, 0.3), offset=off()),
+                 Link(alpha=_twist(rng), a=0.0, d=u(-0.3, 0.3), offset=off())]
+    return Robot(links, convention=convention, tool=Frame.from_xyz_rpy(u(-0.2, 0.2, 3), u(-PI, PI, 3)),
+                 base=Frame.from_xyz_rpy(u(-1, 1, 3), u(-PI, PI, 3)), name=f"parallel {convention}")
+
+
+FAMILIES = {"spherical wrist": opw_arm, "three parallel axes": parallel_arm}
+
+
+def check_solutions(robot, q, sol):
+    """Every valid slot reproduces its pose (1e-9); returns how far the nearest slot is from q."""
+    T = kd.fk(robot, q)
+    F = kd.fk(robot, sol.q)
+    ok = sol.valid
+    Tb = np.broadcast_to(T[:, None], F.shape)
+    scale = robot.reach + np.linalg.norm(robot.T_world_base[:3, 3])
+    assert np.abs(F[..., :3, 3] - Tb[..., :3, 3])[ok].max() <= 1e-9 * scale
+    assert np.abs(F[..., :3, :3] - Tb[..., :3, :3])[ok].max() <= 1e-9
+    d = np.where(ok, wrapped(sol.q - q[:, None]).max(-1), np.inf)
+    return d.min(-1)
+
+
+def smallest_singular_value(robot, q):
+    J = kd.jacobian(robot, q)
+    return np.linalg.svd(J, compute_uv=False)[..., -1]
+
+
+# -- round trips on random arms of each family ------------------------------------------------------
+@pytest.mark.parametrize("family", list(FAMILIES))
+def test_round_trip_on_random_arms_of_the_family(family):
+    """100,000 random joint vectors per family over 10 random arms (both conventions): each of them
+    is among the solutions (to 1e-7 rad, except next to a singularity, where the Jacobian's smallest
+    singular value says the joint angles are ill-conditioned), every solution reproduces the pose."""
+    rng = np.random.default_rng(12)
+    total = 0
+    for k in range(10):
+        robot = FAMILIES[family](rng, ("mdh", "dh")[k % 2])
+        assert robot.ik_geometry.pose is not None and robot.ik_geometry.pose.family == family
+        q = rng.uniform(-PI, PI, (10_000, 6))
+        sol = kd.ik(robot, kd.fk(robot, q))
+        assert sol.method == "analytic" and sol.branches == LABELS and sol.q.shape == (10_000, 8, 6)
+        assert np.all(np.isfinite(sol.q)) and np.all((sol.q > -PI) & (sol.q <= PI))
+        assert sol.reachable.all()
+        dist = check_solutions(robot, q, sol)
+        miss = dist > 1e-7
+        if miss.any():
+            assert np.all(smallest_singular_value(robot, q[miss]) < 1e-5), (k, dist[miss])
+        total += len(q)
+    assert total >= 100_000
+
+
+@pytest.mark.parametrize("family", list(FAMILIES))
+def test_solution_counts_and_solutions_equal_eaik(family):
+    """On the same poses, as many distinct solutions as EAIK (an independent analytic solver), and
+    each of EAIK's is one of ours."""
+    eaik = pytest.importorskip("eaik.IK_HP", reason="EAIK (the independent analytic IK) is not installed")
+    from kinedyn.kinematics.inverse_pose_geometry import zero_pose_axes
+
+    rng = np.random.default_rng(5)
+    for k in range(4):
+        robot = FAMILIES[family](rng, ("mdh", "dh")[k % 2])
+        h, o, T0 = zero_pose_axes(robot)
+        # EAIK 1.2.2 returns wrong angles where parallel axes point opposite ways: hand it the same
+        # arm with those axes turned round (their angles change sign)
+        flip = np.where(np.abs(np.cross(h, h[1])).sum(-1) < 1e-9, np.sign(h @ h[1]), 1.0)
+        P = np.vstack([o[0], np.diff(o, axis=0), T0[:3, 3] - o[-1]])
+        bot = eaik.HPRobot(h * flip[:, None], P)
+        q = rng.uniform(-PI, PI, (500, 6))
+        T = kd.fk(robot, q)
+        sol = kd.ik(robot, T)
+        for i in range(len(q)):
+            Te = T[i].copy()
+            Te[:3, :3] = T[i, :3, :3] @ T0[:3, :3].T   # EAIK's tool frame is the world's at q = 0
+            res = bot.IK(Te)
+            theirs = [x * flip for x, ls in zip(res.Q, res.is_LS, strict=True) if not ls] if res.num_solutions() else []
+            ours = sol.q[i][sol.valid[i]]
+            distinct = [x for j, x in enumerate(ours) if all(wrapped(x - y).max() > 1e-6 for y in ours[:j])]
+            uniq = [x for j, x in enumerate(theirs) if all(wrapped(x - y).max() > 1e-6 for y in theirs[:j])]
+            assert len(distinct) == len(uniq), (family, k, i, len(distinct), len(uniq))
+            for x in uniq:
+                assert wrapped(ours - x).max(-1).min() < 1e-6
+
+
+def test_families_are_detected_from_geometry_and_not_otherwise():
+    rng = np.random.default_rng(3)
+    assert opw_arm(rng, "mdh", square=False).ik_geometry.pose.family == "spherical wrist"
+    assert kd.ur5e().ik_geometry.pose.family == "three parallel axes"
+    assert kd.kr6_r900().ik_geometry.pose.family == "spherical wrist"
+    assert kd.puma560().ik_geometry.pose.family == "spherical wrist"
+    # break the UR's axes 5-6 intersection: neither family, numeric, and "analytic" says why
+    ur = kd.ur5e()
+    links = list(ur.links)
+    links[4] = Link(alpha=links[4].alpha, a=0.03, d=links[4].d)
+    bent = Robot(links, convention="dh")
+    assert bent.ik_geometry.pose is None
+    with pytest.raises(ValueError, match="axes 5 and 6 do not meet"):
+        kd.ik(bent, kd.fk(bent, np.zeros(6)), method="analytic")
+
+
+def test_one_pose_path_equals_the_batched_path():
+    rng = np.random.default_rng(4)
+    for make in FAMILIES.values():
+        for convention in ("mdh", "dh"):
+            robot = make(rng, convention)
+            q = rng.uniform(-PI, PI, (200, 6))
+            T = kd.fk(robot, q)
+            batch = kd.ik(robot, T)
+            g = robot.ik_geometry.pose
+            done = 0
+            for i in range(len(q)):
+                one = _po.solve_one(g, T[i])
+                if one is not None:   # None: a flagged case that only the batched path handles
+                    ok = batch.valid[i]   # (an invalid slot holds each path's own nearest attempt)
+                    np.testing.assert_array_equal(one[1], ok)
+                    np.testing.assert_allclose(wrapped(np.array(one[0])[ok] - batch.q[i][ok]), 0.0, atol=1e-9)
+                    done += 1
+                single = kd.ik(robot, T[i])
+                np.testing.assert_array_equal(single.valid, batch.valid[i])
+                ok = batch.valid[i]
+                np.testing.assert_allclose(wrapped(single.q[ok] - batch.q[i][ok]), 0.0, atol=1e-9)
+            assert done > 190
+
+
+def test_large_batches_are_solved_in_chunks_with_the_same_answers():
+    robot = kd.ur5e()
+    q = np.random.default_rng(1).uniform(-PI, PI, (3 * _po._CHUNK + 7, 6))
+    T = kd.fk(robot, q)
+    whole = kd.ik(robot, T)
+    part = kd.ik(robot, T[-7:])
+    np.testing.assert_array_equal(whole.q[-7:], part.q)
+    assert kd.ik(robot, T[:14].reshape(2, 7, 4, 4)).q.shape == (2, 7, 8, 6)
+
+
+# -- degenerate cases, flagged and never NaN ----------------------------------------------------------
+def test_wrist_singularity_of_an_offset_arm_frees_q4_only():
+    robot = kd.kr6_r900()
+    q = np.array([0.4, 0.3, -0.5, 0.7, 0.0, -0.2])  # q5 = 0: axes 4 and 6 in line
+    T = kd.fk(robot, q)
+    sol = kd.ik(robot, T, q0=[0, 0, 0, 0.3, 0, 0])
+    assert "wrist singular" in sol.reason and "q4 set to 0.3" in sol.reason
+    own = int(np.argmin(wrapped(sol.q[:, :3] - q[:3]).max(-1)))
+    assert sol.valid[own] and abs(sol.q[own, 3] - 0.3) < 1e-12
+    assert wrapped(sol.q[own, 3] + sol.q[own, 5] - q[3] - q[5]) < 1e-9   # only q4 + q6 is fixed
+    np.testing.assert_allclose(kd.fk(robot, sol.q[sol.valid]), np.broadcast_to(T, (sol.valid.sum(), 4, 4)),
+                               atol=1e-9)
+
+
+def test_ur_q6_free_when_axis_6_lines_up_with_axes_2_to_4():
+    robot = kd.ur5e()
+    q = np.array([0.3, -1.0, 1.2, 0.4, 0.0, 0.5])  # q5 = 0: axis 6 parallel to axes 2, 3, 4
+    T = kd.fk(robot, q)
+    sol = kd.ik(robot, T, q0=[0, 0, 0, 0, 0, -0.7])
+    assert "axis 6 parallel to axes 2-4" in sol.reason and "q6 set to -0.7" in sol.reason
+    ok = sol.valid
+    assert ok.any() and np.all(np.isfinite(sol.q))
+    np.testing.assert_allclose(kd.fk(robot, sol.q[ok]), np.broadcast_to(T, (ok.sum(), 4, 4)), atol=1e-9)
+
+
+def _pose(R_rpy, centre, c4):
+    """A tool pose whose wrist centre is ``centre``, the flange c4 along the tool's z beyond it."""
+    from kinedyn.transforms import rpy_to_matrix
+
+    T = np.eye(4)
+    T[:3, :3] = rpy_to_matrix(np.asarray(R_rpy, dtype=float))
+    T[:3, 3] = np.asarray(centre, dtype=float) + c4 * T[:3, 2]
+    return T
+
+
+def test_shoulder_singularity_wrist_centre_on_axis_1():
+    """An arm without shoulder offsets whose wrist centre is put on axis 1: q1 is free."""
+    pi = PI
+    rows = ((0.0, 0.0, 0.4, 0.0), (-pi / 2, 0.0, 0.0, -pi / 2), (0.0, 0.5, 0.0, pi / 2),
+            (pi / 2, 0.0, 0.45, 0.0), (-pi / 2, 0.0, 0.0, 0.0), (pi / 2, 0.0, 0.0, 0.0))
+    robot = Robot([Link(alpha=a, a=b, d=d, offset=o) for a, b, d, o in rows], tool=Frame.from_dh(0, 0, 0, 0.1))
+    T = _pose([0.3, -0.4, 0.2], [0.0, 0.0, 1.0], 0.1)
+    sol = kd.ik(robot, T, q0=[0.25, 0, 0, 0, 0, 0])
+    assert sol.waist_axis and "q1 is free, set to 0.25" in sol.reason
+    assert np.allclose(sol.q[:, 0], 0.25)
+    ok = sol.valid
+    assert ok.sum() >= 4
+    np.testing.assert_allclose(kd.fk(robot, sol.q[ok]), np.broadcast_to(T, (ok.sum(), 4, 4)), atol=1e-9)
+
+
+def test_elbow_stretched_is_a_boundary_and_beyond_it_out_of_reach_by_the_gap():
+    """KR 6 R900: the wrist centre at the stretched arm's reach r_max = c2 + hypot(a2, c3) from the
+    shoulder axis is on the boundary; 0.3 m further out it is out of reach by 0.3 m (the distance
+    in the arm's plane, worked out here from the OPW parameters)."""
+    a1, a2, c1, c2, c3, c4 = 0.025, -0.035, 0.400, 0.455, 0.420, 0.080
+    r_max = c2 + math.hypot(a2, c3)
+    robot = kd.kr6_r900()
+    beta = 0.6
+    on = _pose([0.2, 0.5, -0.3], [a1 + r_max * math.sin(beta), 0.0, c1 + r_max * math.cos(beta)], c4)
+    sol = kd.ik(robot, on)
+    assert sol.boundary and "arm stretched, elbow branches coincide" in sol.reason
+    ok = sol.valid
+    assert ok.any()
+    np.testing.assert_allclose(kd.fk(robot, sol.q[ok]), np.broadcast_to(on, (ok.sum(), 4, 4)), atol=1e-9)
+    r = r_max + 0.3
+    far = _pose([0.2, 0.5, -0.3], [a1 + r * math.sin(beta), 0.0, c1 + r * math.cos(beta)], c4)
+    sol = kd.ik(robot, far)
+    assert not sol.reachable and not sol.valid.any() and np.all(np.isfinite(sol.q))
+    assert abs(float(sol.distance) - 0.3) < 1e-12
+    assert "the wrist centre is out of reach by 0.3 m" in sol.reason
+    assert f"the stretched arm reaches {r_max:.4g} m" in sol.reason
+
+
+def test_unreachable_inside_the_shoulder_offset_cylinder_by_how_much():
+    """A spherical-wrist arm with a lateral offset b = 0.2 m along axis 2: wrist centres closer than
+    0.2 m to axis 1 cannot be reached, by 0.2 m less their distance from it."""
+    pi = PI
+    rows = ((0.0, 0.0, 0.4, 0.0), (-pi / 2, 0.05, 0.2, -pi / 2), (0.0, 0.5, 0.0, pi / 2),
+            (pi / 2, 0.0, 0.45, 0.0), (-pi / 2, 0.0, 0.0, 0.0), (pi / 2, 0.0, 0.0, 0.0))
+    robot = Robot([Link(alpha=a, a=b, d=d, offset=o) for a, b, d, o in rows])
+    assert abs(abs(robot.ik_geometry.pose.d1) - 0.2) < 1e-12
+    T = np.eye(4)
+    T[:3, 3] = [0.05, 0.0, 0.9]   # the wrist centre 0.05 m from axis 1
+    sol = kd.ik(robot, T)
+    assert not sol.reachable and np.all(np.isfinite(sol.q))
+    assert abs(float(sol.distance) - 0.15) < 1e-12
+    assert "out of reach by 0.15 m" in sol.reason and "cylinder of radius 0.2 m" in sol.reason
+
+
+# -- built-in arms --------------------------------------------------------------------------------
+@pytest.mark.parametrize(("name", "flange", "z_axis"), [
+    ("ur5e", (-0.8172, -0.2329, 0.0628), (0, -1, 0)),      # (a2 + a3, -(d4 + d6), d1 - d5), UR's DH table
+    ("ur10e", (-1.18425, -0.2907, 0.06085), (0, -1, 0)),
+    ("panda", (0.088, 0.0, 0.926), (0, 0, -1)),             # Franka's MDH table: a7, d1 + d3 + d5 - d_flange
+    ("kr6_r900", (-0.010, 0.0, 1.355), (0, 0, 1)),          # OPW zero pose: (a1 + a2, b, c1 + c2 + c3 + c4)
+    ("puma560", (0.4521, -0.15005, 1.10363), (0, 0, 1)),    # Corke's Puma560 (with pedestal) at qz
+])
+def test_builtin_arms_at_their_zero_pose_match_their_sources(name, flange, z_axis):
+    robot = getattr(kd, name)()
+    T = kd.fk(robot, np.zeros(robot.dof))
+    np.testing.assert_allclose(T[:3, 3], flange, atol=1e-5)
+    np.testing.assert_allclose(T[:3, 2], z_axis, atol=1e-12)
+    from kinedyn.model.presets import builtin_source
+
+    assert builtin_source(name) and len(builtin_source(name)) > 40
+
+
+def test_kr6_r900_wrist_centre_follows_the_opw_forward_equations():
+    """Brandstoetter et al.'s forward equations of the wrist centre with KUKA's parameters, against
+    kinedyn's DH model at random joint angles (joints 1-3 measured as in the paper)."""
+    a1, a2, b, c1, c2, c3, c4 = 0.025, -0.035, 0.0, 0.400, 0.455, 0.420, 0.080
+    robot = kd.kr6_r900()
+    q = np.random.default_rng(0).uniform(-PI, PI, (50, 6))
+    T = kd.fk(robot, q)
+    centre = T[:, :3, 3] - c4 * T[:, :3, 2]
+    psi3, k = math.atan2(a2, c3), math.hypot(a2, c3)
+    t1, t2, t3 = q[:, 0], q[:, 1], q[:, 2]
+    cx1 = c2 * np.sin(t2) + k * np.sin(t2 + t3 + psi3) + a1
+    cz1 = c2 * np.cos(t2) + k * np.cos(t2 + t3 + psi3)
+    ref = np.column_stack([cx1 * np.cos(t1) - b * np.sin(t1), cx1 * np.sin(t1) + b * np.cos(t1), cz1 + c1])
+    np.testing.assert_allclose(centre, ref, atol=1e-12)
+
+
+@pytest.mark.parametrize("name", ["ur5e", "ur10e", "kr6_r900", "puma560"])
+def test_kinedyn_ik_on_builtin_6_axis_arms_reports_closed_form(name, capsys):
+    from kinedyn.cli import main
+
+    robot = getattr(kd, name)()
+    q = np.array([0.3, -0.8, 0.9, 0.4, 0.7, -0.2])
+    T = kd.fk(robot, q)
+    from kinedyn.transforms import matrix_to_rpy
+
+    rpy = matrix_to_rpy(T[:3, :3])
+    code = main(["ik", *map(repr, T[:3, 3].tolist()), "--rpy", *map(repr, rpy.tolist()), "--robot", name])
+    out = capsys.readouterr().out
+    assert "(closed form, " in out.splitlines()[0] and "numeric" not in out
+    assert code in (0, 1)
+
+
+def test_panda_is_redundant_and_gets_the_solution_nearest_q0():
+    robot = kd.panda()
+    rng = np.random.default_rng(2)
+    lim = robot.joint_limits
+    q = rng.uniform(lim[:, 0] * 0.8 + lim[:, 1] * 0.2, lim[:, 0] * 0.2 + lim[:, 1] * 0.8, (5, 7))
+    T = kd.fk(robot, q)
+    near = q + rng.normal(0.0, 0.05, q.shape)
+    sol = kd.ik(robot, T, q0=near)
+    assert sol.branches == ("nearest",) and sol.valid.all()
+    assert np.all("redundant arm" in n for n in sol.note)
+    F = kd.fk(robot, sol.q[:, 0])
+    np.testing.assert_allclose(F, T, atol=1e-9)
+    assert np.all((sol.q[:, 0] >= lim[:, 0] - 1e-12) & (sol.q[:, 0] <= lim[:, 1] + 1e-12))
+    # nearer to q0 than the joint vector that made the pose (which is itself a solution)
+    d_sol = np.linalg.norm(sol.q[:, 0] - near, axis=-1)
+    assert np.all(d_sol <= np.linalg.norm(q - near, axis=-1) + 1e-9)
+    # and locally nearest: moving along the self-motion does not bring it closer
+    J = kd.jacobian(robot, sol.q[:, 0])
+    for i in range(len(q)):
+        null = np.linalg.svd(J[i])[2][-1]   # the self-motion direction
+        assert abs(null @ (sol.q[i, 0] - near[i])) < 1e-6
+
+
+def test_numeric_search_keeps_starting_until_nothing_new_and_finds_all_eight():
+    """With the closed form as the oracle: the numeric solver on the PUMA finds every one of the
+    eight solutions on most poses (94 of these 100; the issue's goal of 99% is not reached), every
+    solution it returns is one of the eight, and it says its last round found nothing new."""
+    robot = kd.puma560()
+    q = np.random.default_rng(8).uniform(-PI, PI, (100, 6))
+    T = kd.fk(robot, q)
+    closed = kd.ik(robot, T)
+    num = kd.ik(robot, T, method="numeric")
+    found = 0
+    for i in range(len(q)):
+        got = num.q[i][num.valid[i]]
+        want = closed.q[i][closed.valid[i]]
+        found += all(wrapped(got - w).max(-1).min() < 1e-6 for w in want)
+        assert all(wrapped(want - g).max(-1).min() < 1e-6 for g in got)
+    assert found >= 90
+    assert np.all(np.char.find(num.note.astype(str), "the last round found no new solution") >= 0)
