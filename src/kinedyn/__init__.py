@@ -23,6 +23,7 @@ _LAZY = {
                      "puma560", "rrr", "ur10e", "ur5e", "wrap_angle"), "model"),
     **dict.fromkeys(("cartesian_arc", "cartesian_line", "cubic", "quintic", "spline", "trapezoidal"), "trajectory"),
     **dict.fromkeys(("Plan", "plan", "plan_circle", "plan_line", "plan_study"), "planning"),
+    "lagrange": "symbolic",  # sympy loads on first use
 }
 
 
@@ -81,6 +82,7 @@ if TYPE_CHECKING:  # for type checkers and editors: the same names, imported eag
         wrap_angle,
     )
     from .planning import Plan, plan, plan_circle, plan_line, plan_study  # noqa: F401
+    from .symbolic import lagrange  # noqa: F401
     from .trajectory import cartesian_arc, cartesian_line, cubic, quintic, spline, trapezoidal  # noqa: F401
 
 __version__ = "0.1.0"
@@ -131,6 +133,7 @@ __all__ = [
     "jacobian",
     "kinematics",
     "kinetic_energy",
+    "lagrange",
     "load_robot",
     "manipulability",
     "mass_matrix",

@@ -1,4 +1,4 @@
-"""Symbolic forward kinematics with sympy (imported here only, never by ``import kinedyn``).
+"""Symbolic forward kinematics.
 
 ``symbolic_fk(kinedyn.rrr(), names=REPORT_NAMES)`` gives the report's 0T4 in q1, q2, q3 and L1, L2, L3,
 simplified; :func:`short_latex` writes it with the c1, s23 shorthand used in textbooks.

@@ -1,0 +1,224 @@
+"""The derivation as text (the syntax ``check-derivation`` reads) and as LaTeX, with the report's
+shorthand: ``s2 = sin(q2)``, ``c23 = cos(q2 + q3)``, ``qd1 = dq1/dt``."""
+
+from __future__ import annotations
+
+import re
+
+import sympy as sp
+
+PARTS = ("energies", "M", "V", "G", "tau")
+
+
+def _short_name(fn, arg):
+    """"s23" for sin(q2 + q3), None when the argument is not a plain sum of joint angles."""
+    terms = sp.Add.make_args(arg)
+    names = [t.name for t in terms if isinstance(t, sp.Symbol)]
+    if len(names) != len(terms) or not all(re.fullmatch(r"q\d+", n) for n in names):
+        return None
+    idx = sorted(int(n[1:]) for n in names)
+    if any(i > 9 for i in idx):
+        return f"{fn}_{'_'.join(map(str, idx))}"
+    return fn + "".join(map(str, idx))
+
+
+def shorthand(expr):
+    """``expr`` with sin/cos of plain joint-angle sums as symbols s2, c23 (and a table of them)."""
+    subs, table = {}, {}
+    for f in expr.atoms(sp.sin, sp.cos):
+        fn = "s" if isinstance(f, sp.sin) else "c"
+        name = _short_name(fn, f.args[0])
+        if name is not None:
+            sym = sp.Symbol(name, real=True)
+            subs[f] = sym
+            table[name] = f
+    return expr.xreplace(subs), table
+
+
+def _rank(sym_name, params):
+    """Order of factors in a printed term: masses, lengths, g, other parameters, s/c, q, qd, qdd."""
+    if sym_name in params:
+        kind = params[sym_name]
+        return (0 if kind == "mass" else 1 if kind == "length" else 2 if kind == "g" else 3, sym_name)
+    m = re.fullmatch(r"(s|c)(\d+)", sym_name)
+    if m:
+        return (4, m.group(2), m.group(1))
+    for k, pre in enumerate(("q", "qd", "qdd")):
+        if re.fullmatch(pre + r"\d+", sym_name):
+            return (5 + k, int(sym_name[len(pre):]))
+    return (3, sym_name)
+
+
+def _number_str(c) -> str:
+    if c.is_Rational:
+        if c.q == 1:
+            return str(c.p)
+        if c.q <= 1000:
+            return f"{c.p}/{c.q}"
+    return f"{float(c):.6g}"
+
+
+def term_str(term, params) -> str:
+    """One term as ``m3*L2*L3*c3/2``: coefficient last as a divisor when it is 1/k."""
+    coeff, factors = term.as_coeff_mul()
+    sign = "-" if coeff < 0 else ""
+    coeff = abs(coeff)
+    syms, others = [], []
+    for f in factors:
+        base, exp = f.as_base_exp()
+        if isinstance(base, sp.Symbol):
+            syms.append((_rank(base.name, params), base.name, exp))
+        else:
+            others.append(sp.sstr(f))
+    syms.sort()
+    parts = [name if exp == 1 else f"{name}**{exp}" for _, name, exp in syms] + others
+    body = "*".join(parts)
+    if coeff.is_Rational and coeff.p == 1 and coeff.q != 1 and coeff.q <= 1000 and body:
+        return f"{sign}{body}/{coeff.q}"
+    if coeff.is_Rational and coeff.q <= 1000 and coeff.q != 1 and body:
+        return f"{sign}{coeff.p}*{body}/{coeff.q}"
+    if coeff == 1 and body:
+        return sign + body
+    num = _number_str(coeff)
+    return f"{sign}{num}*{body}" if body else sign + num
+
+
+def expr_str(expr, params=None) -> str:
+    """The expression as plain text with the shorthand, terms in the report's order."""
+    params = params or {}
+    e, _ = shorthand(sp.expand(expr))
+    if e == 0:
+        return "0"
+    terms = list(sp.Add.make_args(e))
+
+    def key(t):
+        names = sorted(_rank(s.name, params) for s in t.free_symbols)
+        return names
+    terms.sort(key=lambda t: [x for x in key(t)])
+    out = ""
+    for k, t in enumerate(terms):
+        s = term_str(t, params)
+        if k == 0:
+            out = s
+        elif s.startswith("-"):
+            out += " - " + s[1:]
+        else:
+            out += " + " + s
+    return out
+
+
+def _kinds(sd):
+    kinds = {}
+    for name, desc in sd.parameters.where.items():
+        kinds[name] = ("mass" if desc.startswith(("mass", "payload mass")) else "length"
+                       if desc.startswith("length") else "g" if desc.startswith("magnitude") else "other")
+    return kinds
+
+
+def _vec(v, kinds):
+    return "(" + ", ".join(expr_str(x, kinds) for x in v) + ")"
+
+
+def text(sd, parts=PARTS) -> str:
+    """The readable derivation (see :meth:`SymbolicDynamics.text`)."""
+    n, robot, params = sd.n, sd.robot, sd.parameters
+    kinds = _kinds(sd)
+    out = [f"Equations of motion of {robot.name} ({n} joints, Lagrange): "
+           "tau = M(q) qdd + V(q, qd) + G(q)" + (" + F(qd)" if any(sd.F) else "")]
+    if params.symbols:
+        out.append("symbols: " + ", ".join(f"{k} = {params.values[s]:g} ({params.where[k]})"
+                                          for k, s in params.symbols.items()))
+    else:
+        out.append("every parameter has the robot's value (SI units)")
+    all_exprs = list(sd.M) + list(sd.V) + list(sd.G)
+    for b in sd.bodies:
+        all_exprs += [b.kinetic, b.potential]
+    table = {}
+    for e in all_exprs:
+        table.update(shorthand(e)[1])
+    if table:
+        names = sorted(table, key=lambda k: (k[1:], k[0]))
+        out.append("shorthand: " + ", ".join(f"{k} = {sp.sstr(table[k])}" for k in names)
+                   + "; qd_i = dq_i/dt, qdd_i = d2q_i/dt2")
+    if "energies" in parts:
+        for b in sd.bodies:
+            k = b.name.split()[-1] if b.name.startswith("link") else "p"
+            out += ["", f"{b.name.capitalize()}:",
+                    f"  p_c{k} = {_vec(b.p_c, kinds)}  (centre of mass, world frame)",
+                    f"  v_c{k} = {_vec(b.v_c, kinds)}",
+                    f"  w{k}   = {_vec(b.w, kinds)}  (angular velocity, {b.name}'s frame)",
+                    f"  K{k} = {expr_str(b.kinetic, kinds)}",
+                    f"  U{k} = {expr_str(b.potential, kinds)}"]
+        if sd.rotor_kinetic != 0:
+            out.append(f"  rotors: K = {expr_str(sd.rotor_kinetic, kinds)}")
+    if "M" in parts:
+        out += ["", "M(q), symmetric:"]
+        out += [f"  M[{i + 1},{j + 1}] = {expr_str(sd.M[i, j], kinds)}" for i in range(n) for j in range(i, n)]
+    if "V" in parts:
+        out += ["", "V(q, qd) = C(q, qd) qd (C by the Christoffel symbols):"]
+        out += [f"  V[{i + 1}] = {expr_str(sd.V[i], kinds)}" for i in range(n)]
+    if "G" in parts:
+        out += ["", "G(q) = dU/dq:"]
+        out += [f"  G[{i + 1}] = {expr_str(sd.G[i], kinds)}" for i in range(n)]
+    if "tau" in parts:
+        out += ["", "tau = M qdd + V + G" + (" + F:" if any(sd.F) else ":")]
+        for i in range(n):
+            pieces = [f"M[{i + 1},{j + 1}]*qdd{j + 1}" for j in range(n) if sd.M[i, j] != 0]
+            pieces += [f"V[{i + 1}]"] if sd.V[i] != 0 else []
+            pieces += [f"G[{i + 1}]"] if sd.G[i] != 0 else []
+            pieces += [expr_str(sd.F[i], kinds)] if sd.F[i] != 0 else []
+            out.append(f"  tau[{i + 1}] = {' + '.join(pieces) or '0'}")
+    return "\n".join(out) + "\n"
+
+
+# -- LaTeX ---------------------------------------------------------------------------------------------
+def _latex_symbols(expr):
+    e, _ = shorthand(expr)
+    reps = {}
+    for s in e.free_symbols:
+        m = re.fullmatch(r"(qdd|qd|q)(\d+)", s.name)
+        if m:
+            base = {"q": "q", "qd": r"\dot{q}", "qdd": r"\ddot{q}"}[m.group(1)]
+            reps[s] = sp.Symbol(f"{base}_{{{m.group(2)}}}", real=True)
+            continue
+        m = re.fullmatch(r"(s|c)(\d+)", s.name)
+        if m:
+            reps[s] = sp.Symbol(f"{m.group(1)}_{{{m.group(2)}}}", real=True)
+    return e.xreplace(reps)
+
+
+def to_latex(expr) -> str:
+    return sp.latex(_latex_symbols(sp.expand(expr)))
+
+
+def latex(sd, parts=PARTS) -> str:
+    """amsmath LaTeX of the derivation: per link K_i, U_i, then M, V, G, tau."""
+    n = sd.n
+    out = [f"% Equations of motion of {sd.robot.name} (kinedyn, Lagrange)",
+           r"% s_{i} = \sin q_i, c_{ij} = \cos(q_i + q_j)"]
+    if "energies" in parts:
+        out.append(r"\begin{align*}")
+        rows = []
+        for b in sd.bodies:
+            k = b.name.split()[-1] if b.name.startswith("link") else "p"
+            rows.append(rf"\omega_{{{k}}} &= \begin{{pmatrix}} {' & '.join(to_latex(x) for x in b.w)} "
+                        r"\end{pmatrix}^T")
+            rows.append(rf"K_{{{k}}} &= {to_latex(b.kinetic)}")
+            rows.append(rf"U_{{{k}}} &= {to_latex(b.potential)}")
+        out.append(" \\\\\n".join(rows))
+        out.append(r"\end{align*}")
+    if "M" in parts:
+        out.append(r"\begin{align*}")
+        out.append(" \\\\\n".join(rf"M_{{{i + 1}{j + 1}}} &= {to_latex(sd.M[i, j])}"
+                                  for i in range(n) for j in range(i, n)))
+        out.append(r"\end{align*}")
+    for key, name in (("V", "V"), ("G", "G")):
+        if key in parts:
+            vec = getattr(sd, key)
+            out.append(r"\begin{align*}")
+            out.append(" \\\\\n".join(rf"{name}_{{{i + 1}}} &= {to_latex(vec[i])}" for i in range(n)))
+            out.append(r"\end{align*}")
+    if "tau" in parts:
+        out.append(r"\[ \tau = M(q)\,\ddot{q} + V(q, \dot{q}) + G(q)"
+                   + (r" + F(\dot{q})" if any(sd.F) else "") + r" \]")
+    return "\n".join(out) + "\n"
