@@ -49,8 +49,8 @@ def _rank(sym_name, params):
     return (3, sym_name)
 
 
-def _number_str(c) -> str:
-    if c.is_Rational:
+def _number_str(c, exact=True) -> str:
+    if c.is_Rational and exact:
         if c.q == 1:
             return str(c.p)
         if c.q <= 1000:
@@ -58,8 +58,9 @@ def _number_str(c) -> str:
     return f"{float(c):.6g}"
 
 
-def term_str(term, params) -> str:
-    """One term as ``m3*L2*L3*c3/2``: coefficient last as a divisor when it is 1/k."""
+def term_str(term, params, exact=True) -> str:
+    """One term as ``m3*L2*L3*c3/2``: coefficient last as a divisor when it is 1/k (``exact``), else
+    a decimal in front (``0.225*s2*s23``)."""
     coeff, factors = term.as_coeff_mul()
     sign = "-" if coeff < 0 else ""
     coeff = abs(coeff)
@@ -73,6 +74,9 @@ def term_str(term, params) -> str:
     syms.sort()
     parts = [name if exp == 1 else f"{name}**{exp}" for _, name, exp in syms] + others
     body = "*".join(parts)
+    if not exact and not coeff.is_Integer:
+        num = _number_str(coeff, False)
+        return f"{sign}{num}*{body}" if body else sign + num
     if coeff.is_Rational and coeff.p == 1 and coeff.q != 1 and coeff.q <= 1000 and body:
         return f"{sign}{body}/{coeff.q}"
     if coeff.is_Rational and coeff.q <= 1000 and coeff.q != 1 and body:
@@ -83,9 +87,13 @@ def term_str(term, params) -> str:
     return f"{sign}{num}*{body}" if body else sign + num
 
 
-def expr_str(expr, params=None) -> str:
-    """The expression as plain text with the shorthand, terms in the report's order."""
+def expr_str(expr, params=None, exact=None) -> str:
+    """The expression as plain text with the shorthand, terms in the report's order.
+
+    ``params``: {name: kind} of the parameter symbols; ``exact``: fractions such as ``/3`` (default
+    when there are parameter symbols) or decimals."""
     params = params or {}
+    exact = bool(params) if exact is None else exact
     e, _ = shorthand(sp.expand(expr))
     if e == 0:
         return "0"
@@ -97,7 +105,7 @@ def expr_str(expr, params=None) -> str:
     terms.sort(key=lambda t: [x for x in key(t)])
     out = ""
     for k, t in enumerate(terms):
-        s = term_str(t, params)
+        s = term_str(t, params, exact)
         if k == 0:
             out = s
         elif s.startswith("-"):
@@ -105,6 +113,15 @@ def expr_str(expr, params=None) -> str:
         else:
             out += " + " + s
     return out
+
+
+def unit_str(unit, lead="") -> str:
+    """(kg, m, s) exponents as "kg m^2 s^-2" ("" for a pure number)."""
+    parts = []
+    for name, k in zip(("kg", "m", "s"), unit, strict=True):
+        if k:
+            parts.append(name if k == 1 else f"{name}^{k}")
+    return lead + " ".join(parts) if parts else ""
 
 
 def _kinds(sd):
@@ -126,8 +143,8 @@ def text(sd, parts=PARTS) -> str:
     out = [f"Equations of motion of {robot.name} ({n} joints, Lagrange): "
            "tau = M(q) qdd + V(q, qd) + G(q)" + (" + F(qd)" if any(sd.F) else "")]
     if params.symbols:
-        out.append("symbols: " + ", ".join(f"{k} = {params.values[s]:g} ({params.where[k]})"
-                                          for k, s in params.symbols.items()))
+        out.append("symbols: " + ", ".join(f"{k} = {params.values[s]:g}{unit_str(params.units[s], ' ')} "
+                                          f"({params.where[k]})" for k, s in params.symbols.items()))
     else:
         out.append("every parameter has the robot's value (SI units)")
     all_exprs = list(sd.M) + list(sd.V) + list(sd.G)

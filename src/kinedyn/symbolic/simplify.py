@@ -167,21 +167,32 @@ def _in_sums(e, q, group):
 def readable(expr, q=(), groups=()):
     """The shortest of the readable forms of ``expr``: with each joint's own angle, or with the
     cumulative angles of each group of parallel joints (``groups``: tuples of 0-based joint
-    indices), each folded by :func:`tidy`. Equal to ``expr`` whichever is chosen."""
-    base = sp.expand(cos_squares(sp.expand(expr)))
-    if not base.has(*_TRIG) or len(sp.Add.make_args(base)) > READABLE_TERMS:
-        return base
-    best = fold_sums(base)
-    score = (len(sp.Add.make_args(best)), sp.count_ops(best))
+    indices), each folded by :func:`fold_sums`. Equal to ``expr`` whichever is chosen."""
+    return readable_together([expr], q, groups)[0]
+
+
+def readable_together(exprs, q=(), groups=()):
+    """:func:`readable` of several expressions in one common choice of angles (the one shortest in
+    total), so that their terms can be compared (yours, the right one, their difference)."""
     import itertools
 
+    bases = [sp.expand(cos_squares(sp.expand(e))) for e in exprs]
+    if not any(b.has(*_TRIG) for b in bases) or max(len(sp.Add.make_args(b)) for b in bases) > READABLE_TERMS:
+        return bases
+
+    def score(es):
+        return (sum(len(sp.Add.make_args(e)) for e in es), sum(sp.count_ops(e) for e in es))
+
+    best = [fold_sums(b) for b in bases]
+    best_score = score(best)
     for r in range(1, len(groups) + 1):
         for chosen in itertools.combinations(groups, r):
-            e = base
-            for grp in chosen:
-                e = _in_sums(e, q, grp)
-            e = fold_sums(sp.expand(cos_squares(sp.expand(e))))
-            s = (len(sp.Add.make_args(e)), sp.count_ops(e))
-            if s < score:
-                best, score = e, s
+            out = []
+            for e in bases:
+                for grp in chosen:
+                    e = _in_sums(e, q, grp)
+                out.append(fold_sums(sp.expand(cos_squares(sp.expand(e)))))
+            s = score(out)
+            if s < best_score:
+                best, best_score = out, s
     return best

@@ -1,0 +1,47 @@
+"""``kinedyn check-derivation FILE``: a hand derivation of M, V (or C), G, tau checked entry by entry."""
+
+from __future__ import annotations
+
+
+def add_parser(subparsers) -> None:
+    p = subparsers.add_parser(
+        "check-derivation", help="check a hand derivation of M, V, G, tau: which entries are wrong, where, why",
+        description="Reads a derivation file (TOML: robot, symbols, angles, then [M], [C], [V], [G], [tau] "
+        "entries as plain math text such as \"m3*L3**2/3 + m3*L2*L3*c3/2\"; format in docs/equations.md) and "
+        "compares each entry with the closed form derived by `kinedyn equations`: correct, or wrong with the "
+        "exact difference, a state where it differs and by how much, and the units of every term when "
+        "masses and lengths are symbols. Then the structure: M symmetric and positive definite, "
+        "dM/dt - 2C skew, G a gradient. Exit 0 when everything is right, 1 when something is wrong, "
+        "2 for a malformed file.")
+    p.add_argument("file", nargs="?", metavar="FILE", help="the derivation file (.toml)")
+    p.add_argument("--report", action="store_true",
+                   help="check the original report's own M, V and G (shipped with kinedyn) instead of FILE")
+    p.add_argument("--robot", metavar="FILE", help="override the file's robot (a robot TOML file or a built-in arm)")
+    p.set_defaults(run=run)
+
+
+def report_derivation_path():
+    """The shipped transcription of the original report's M, V and G."""
+    from importlib.resources import files
+
+    return files("kinedyn") / "data" / "report_derivation.toml"
+
+
+def run(args) -> int:
+    from ..symbolic.check import check_derivation, format_result
+    from ._common import UsageError
+
+    if args.report == bool(args.file):
+        raise UsageError("give a derivation FILE or --report (one of them)")
+    path = report_derivation_path() if args.report else args.file
+    robot = None
+    if args.robot:
+        from .cmd_fk import load_robot_warn
+
+        robot = load_robot_warn(args)
+    res = check_derivation(path, robot=robot)
+    text = format_result(res)
+    if args.report:
+        text = text.replace(str(path), "the original report's derivation", 1)
+    print(text, end="")
+    return 0 if res.ok else 1

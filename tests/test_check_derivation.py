@@ -1,0 +1,133 @@
+"""kinedyn check-derivation: right equations pass; each injected error is caught and located; the
+original report's entries are flagged exactly where they are wrong; malformed files are one line."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from kinedyn.cli import main
+from kinedyn.symbolic.check import DerivationFileError, check_derivation
+
+EXAMPLE = Path(__file__).resolve().parent.parent / "examples" / "derivation.toml"
+HEAD = 'symbols = ["L1", "L2", "L3", "m1", "m2", "m3", "g"]\n'
+
+
+def write(tmp_path, body, head=HEAD, name="d.toml"):
+    path = tmp_path / name
+    path.write_text(head + body)
+    return path
+
+
+def cli(capsys, *argv):
+    code = main([str(a) for a in argv])
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def test_the_shipped_right_derivation_passes(capsys):
+    code, out, err = cli(capsys, "check-derivation", EXAMPLE)
+    assert code == 0, out + err
+    assert out.count("   correct\n") == 13 and "wrong" not in out and "13 of 13 entries correct" in out
+    assert "M positive definite: ok" in out and "G the gradient of a potential: ok" in out
+
+
+def test_the_original_reports_entries_are_flagged_exactly(capsys):
+    code, out, err = cli(capsys, "check-derivation", "--report")
+    assert code == 1, err
+    status = {line.split()[0]: line.split()[1] for line in out.splitlines() if line.startswith("  ") and
+              line.split()[0].startswith(("M[", "V[", "G["))}
+    wrong = {k for k, v in status.items() if v == "wrong:"}
+    assert wrong == {"M[1,1]", "M[2,2]", "M[2,3]", "M[3,2]", "V[1]", "V[2]", "V[3]", "G[2]"}
+    assert {k for k, v in status.items() if v == "correct"} == {
+        "M[1,2]", "M[1,3]", "M[2,1]", "M[3,1]", "M[3,3]", "G[1]", "G[3]"}
+    assert "M[3,2]   wrong: missing m3*L2*L3*c3/2" in out
+    assert "units: term m3*L2*s2**2 has units kg m, expected kg m^2" in out  # M11
+    assert "units: term -m3*L2*L3*s3*qd3 has units kg m^2 s^-1, expected kg m^2 s^-2" in out  # V2
+    assert "G[2]     wrong: m2*L2*g*s2/2 should be -m2*L2*g*s2/2" in out
+    assert "M symmetric: FAILS: M[2,3] - M[3,2] = " in out
+    assert "M positive definite: FAILS" in out
+
+
+@pytest.mark.parametrize("entry, text, expect", [
+    ("[G]\n", '"3" = "m3*g*L3*s23/2"', "-m3*L3*g*s23/2"),  # wrong sign
+    ("[M]\n", '"2,3" = "m3*L3^2/3"', "missing m3*L2*L3*c3/2"),  # missing term
+    ("[M]\n", '"3,3" = "m3*L3^2/4"', "m3*L3**2/4 should be m3*L3**2/3"),  # wrong factor
+    ("[G]\n", '"2" = "-m3*g*L3*s23/2"', "wrong"),  # swapped index (G3 given as G2)
+    ("[V]\n", '"3" = "m3*L2*L3*s3*qd2^2/2 - m3*L3^2*s23*c23*qd1^2/4 - m3*L2*L3*s2*c23*qd1^2/2"', "correct"),
+])
+def test_injected_errors_are_caught_and_located(tmp_path, entry, text, expect):
+    res = check_derivation(write(tmp_path, entry + text + "\n"))
+    (e,) = res.entries
+    if expect == "correct":
+        assert e.correct and res.ok
+        return
+    assert not e.correct and not res.ok
+    assert expect == "wrong" or any(expect in note for note in e.notes), e.notes
+    s = e.state
+    assert abs(s["yours"] - s["right"] - s["difference"]) < 1e-9 and abs(s["difference"]) > 1e-6
+
+
+def test_wrong_units_are_found_even_when_the_value_is_right_at_no_state(tmp_path):
+    res = check_derivation(write(tmp_path, '[M]\n"3,3" = "m3*L3^2/3 + m3*L3*c3"\n'))
+    (e,) = res.entries
+    assert not e.correct and e.units == ["term m3*L3*c3 has units kg m, expected kg m^2"]
+
+
+def test_dh_angles_take_the_offset(tmp_path):
+    # joint 2 has offset pi/2: in DH angles, s2 means cos(q2) and the gravity torque reads with c2
+    body = '[G]\n"2" = "m2*g*L2*c2/2 + m3*g*(L2*c2 + L3*c23/2)"\n'
+    assert check_derivation(write(tmp_path, body, HEAD + 'angles = "dh"\n')).ok
+    assert not check_derivation(write(tmp_path, body)).ok
+
+
+def test_numbers_only_skip_units_with_a_note(tmp_path):
+    res = check_derivation(write(tmp_path, '[M]\n"3,3" = "0.15"\n', head='symbols = []\n'))
+    assert res.ok and not res.units_checked and "units not checked" in res.units_note
+
+
+def test_symbols_default_to_the_names_used(tmp_path):
+    res = check_derivation(write(tmp_path, '[M]\n"3,3" = "m3*L3^2/3"\n', head=""))
+    assert res.ok and res.symbols == ["m3", "L3"]
+
+
+def test_the_skew_check_with_a_full_c(tmp_path):
+    from kinedyn import rrr
+    from kinedyn.symbolic import lagrange
+    from kinedyn.symbolic.printing import expr_str
+
+    sd = lagrange(rrr(), "default")
+    lines = [f'"{i + 1},{j + 1}" = "{expr_str(sd.M[i, j], {"m": 1})}"' for i in range(3) for j in range(3)]
+    lines += ["[C]"] + [f'"{i + 1},{j + 1}" = "{expr_str(sd.C[i, j], {"m": 1})}"' for i in range(3) for j in range(3)]
+    res = check_derivation(write(tmp_path, "[M]\n" + "\n".join(lines) + "\n"))
+    assert res.ok, [(e.label, e.notes) for e in res.entries if not e.correct]
+    assert any(s.name == "dM/dt - 2C skew-symmetric" and s.ok for s in res.structure)
+
+
+@pytest.mark.parametrize("body, fragment", [
+    ('[M]\n"2,3" = "m3*L4^2"\n', "[M] '2,3': unknown symbol 'L4'"),
+    ('[M]\n"2,3" = "m3*(L3"\n', "[M] '2,3': cannot read"),
+    ('[M]\n"4,1" = "0"\n', "[M] '4,1': index out of range 1..3"),
+    ('[G]\n"1,1" = "0"\n', "[G] '1,1': the key must be a joint number"),
+    ('[Q]\n"1" = "0"\n', "unknown key 'Q'"),
+    ('[M]\n"1,1" = "__import__(0)"\n', "[M] '1,1': character"),
+    ('[M]\n"1,1" = "s4"\n', "s4: joint 4 out of range"),
+    ('M = 3\n', "M must be a table"),
+    ('[M\n', "not valid TOML"),
+    ('angles = "deg"\n[M]\n"1,1" = "0"\n', "angles must be"),
+    ('robot = "nope.toml"\n[M]\n"1,1" = "0"\n', "robot 'nope.toml'"),
+])
+def test_malformed_files_give_one_line_and_exit_2(capsys, tmp_path, body, fragment):
+    path = write(tmp_path, body)
+    code, out, err = cli(capsys, "check-derivation", path)
+    assert code == 2 and out == ""
+    assert len(err.strip().splitlines()) == 1 and err.startswith(f"kinedyn: error: {path}"), err
+    assert fragment in err, err
+    with pytest.raises(DerivationFileError):
+        check_derivation(path)
+
+
+def test_file_or_report_is_required(capsys):
+    code, out, err = cli(capsys, "check-derivation")
+    assert code == 2 and "give a derivation FILE or --report" in err
