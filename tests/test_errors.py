@@ -95,6 +95,8 @@ BAD_INPUT = [
     (["dynamics", "--q", "0", "0", "0", "--qd", "x"], ["--qd"]),
     (["torques", "--duration", "-1"], ["duration"]),
     (["simulate", "--q0", "0", "0", "0", "--duration", "0"], ["duration"]),
+    (["equations", "--symbols", "L9"], ["unknown parameter 'L9'"]),
+    (["check-derivation", "{tmp}/missing.toml"], ["missing.toml"]),
     (["urdf", "--robot", "{bad}"], ["arm.toml"]),
     (["init", "{tmp}"], ["is a folder"]),
     (["no-such-command"], ["no-such-command"]),

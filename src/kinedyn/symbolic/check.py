@@ -30,13 +30,14 @@ from pathlib import Path
 import numpy as np
 import sympy as sp
 
+from ..errors import InputError
 from .simplify import canonical, readable, readable_together
 
 SECTIONS = ("M", "C", "V", "G", "tau")
 TOP_KEYS = ("robot", "symbols", "angles") + SECTIONS
 
 
-class DerivationFileError(ValueError):
+class DerivationFileError(InputError):
     """A malformed derivation file: one line naming the file, the section and the entry."""
 
 

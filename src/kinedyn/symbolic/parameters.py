@@ -43,6 +43,8 @@ from fractions import Fraction
 import numpy as np
 import sympy as sp
 
+from ..errors import InputError
+
 DH_FIELDS = ("alpha", "a", "d", "theta", "offset")
 LINK_FIELDS = DH_FIELDS + ("mass", "length", "rotor", "viscous", "coulomb")
 
@@ -107,7 +109,7 @@ class Parameters:
             return []
         if isinstance(symbols, str):
             if symbols != "default":
-                raise ValueError(f"symbols must be None, 'default', a list of names or a dict, got {symbols!r}")
+                raise InputError(f"symbols must be None, 'default', a list of names or a dict, got {symbols!r}")
             return [(name, self._default_place(name)) for name in self.default_names()]
         if isinstance(symbols, dict):
             out = []
@@ -136,44 +138,44 @@ class Parameters:
         if m and m.group(1) == "L" and 1 <= int(m.group(2)) <= self.n:
             hint = (f" (link {m.group(2)} has no bar-shaped inertia to take a length from; name a DH "
                     f"entry instead, e.g. {{'a{m.group(2)}': ({m.group(2)}, 'a')}})")
-        raise ValueError(f"symbols: unknown parameter {name!r} for {self.robot.name!r}{hint}; "
+        raise InputError(f"symbols: unknown parameter {name!r} for {self.robot.name!r}{hint}; "
                          f"this robot's are {', '.join(known)}")
 
     def _explicit(self, name, where):
         if not (isinstance(where, tuple | list) and len(where) == 2):
-            raise ValueError(f"symbols: {name!r} must map to a default name or (row, field), got {where!r}")
+            raise InputError(f"symbols: {name!r} must map to a default name or (row, field), got {where!r}")
         row, field = where
         if row == "payload":
             if field != "mass" or self.robot.payload is None:
-                raise ValueError(f"symbols: {name!r}: only ('payload', 'mass') of a robot with a payload")
+                raise InputError(f"symbols: {name!r}: only ('payload', 'mass') of a robot with a payload")
             return ("payload", "mass")
         if row == "tool":
             if self.robot.tool.kind != "dh" or field not in ("alpha", "a", "d", "theta"):
-                raise ValueError(f"symbols: {name!r}: ('tool', field) needs a DH tool and one of alpha, a, d, "
+                raise InputError(f"symbols: {name!r}: ('tool', field) needs a DH tool and one of alpha, a, d, "
                                  "theta")
             return ("tool", field)
         if not isinstance(row, int) or isinstance(row, bool) or not 1 <= row <= self.n:
-            raise ValueError(f"symbols: {name!r}: row must be 1..{self.n}, 'tool' or 'payload', got {row!r}")
+            raise InputError(f"symbols: {name!r}: row must be 1..{self.n}, 'tool' or 'payload', got {row!r}")
         if field not in LINK_FIELDS:
-            raise ValueError(f"symbols: {name!r}: field must be one of {', '.join(LINK_FIELDS)}, got {field!r}")
+            raise InputError(f"symbols: {name!r}: field must be one of {', '.join(LINK_FIELDS)}, got {field!r}")
         if field == "length" and self._lengths[row] is None:
-            raise ValueError(f"symbols: {name!r}: link {row} has no bar-shaped inertia to take a length from")
+            raise InputError(f"symbols: {name!r}: link {row} has no bar-shaped inertia to take a length from")
         if field == "mass" and self.robot.links[row - 1].inertial is None:
-            raise ValueError(f"symbols: {name!r}: link {row} has no mass")
+            raise InputError(f"symbols: {name!r}: link {row} has no mass")
         return (row, field)
 
     def _add(self, name, place):
         if name in self.symbols:
-            raise ValueError(f"symbols: {name!r} is given twice")
+            raise InputError(f"symbols: {name!r} is given twice")
         if place in self._place:
             other = next(k for k, v in self.symbols.items() if v is self._place[place])
-            raise ValueError(f"symbols: {name!r} and {other!r} name the same parameter")
+            raise InputError(f"symbols: {name!r} and {other!r} name the same parameter")
         row, field = place
         robot = self.robot
         if place == ("gravity", "g"):
             value, unit, desc = float(np.linalg.norm(robot.gravity)), _unit(m=1, s=-2), "magnitude of gravity"
             if value == 0:
-                raise ValueError("symbols: 'g' needs a non-zero gravity")
+                raise InputError("symbols: 'g' needs a non-zero gravity")
         elif row == "payload":
             value, unit, desc = robot.payload.mass, _unit(kg=1), "payload mass"
         elif row == "tool":
@@ -374,6 +376,6 @@ _RESERVED = re.compile(r"(q|qd|qdd|theta|thetad|thetadd|s|c)\d+$")
 
 def _check_name(name):
     if not isinstance(name, str) or not re.fullmatch(r"[A-Za-z_][A-Za-z_0-9]*", name):
-        raise ValueError(f"symbols: a name must be a plain identifier, got {name!r}")
+        raise InputError(f"symbols: a name must be a plain identifier, got {name!r}")
     if _RESERVED.fullmatch(name) or name in ("pi", "E", "I", "sign", "numpy", "out", "par", "q", "qd", "qdd"):
-        raise ValueError(f"symbols: {name!r} is reserved for joint variables, s_i/c_i or constants")
+        raise InputError(f"symbols: {name!r} is reserved for joint variables, s_i/c_i or constants")
