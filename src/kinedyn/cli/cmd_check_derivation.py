@@ -36,7 +36,7 @@ def run(args) -> int:
     path = report_derivation_path() if args.report else args.file
     robot = None
     if args.robot:
-        from .cmd_fk import load_robot_warn
+        from ._common import load_robot_warn
 
         robot = load_robot_warn(args)
     res = check_derivation(path, robot=robot)

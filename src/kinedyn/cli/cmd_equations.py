@@ -49,7 +49,7 @@ def run(args) -> int:
 
     from ..symbolic import lagrange
     from ._common import check_outputs, emit
-    from .cmd_fk import load_robot_warn
+    from ._common import load_robot_warn
 
     robot = load_robot_warn(args)
     if args.output:
