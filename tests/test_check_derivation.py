@@ -131,3 +131,13 @@ def test_malformed_files_give_one_line_and_exit_2(capsys, tmp_path, body, fragme
 def test_file_or_report_is_required(capsys):
     code, out, err = cli(capsys, "check-derivation")
     assert code == 2 and "give a derivation FILE or --report" in err
+
+
+def test_decimals_as_printed_by_equations_are_correct_to_rounding(tmp_path):
+    # `kinedyn equations` prints the report's arm with 6 significant digits: M11 = 0.0791667 + ...
+    body = '[M]\n"1,1" = "0.0791667 + 0.5625*s2^2 + 0.45*s2*s23 + 0.1125*s23^2"\n"3,3" = "0.15"\n'
+    body += '"2,2" = "0.7501 + 0.45*c3"\n'
+    res = check_derivation(write(tmp_path, body, head=""))
+    ok = {e.label: e.correct for e in res.entries}
+    assert ok == {"M[1,1]": True, "M[2,2]": False, "M[3,3]": True}
+    assert res.entries[0].rounding > 0 and res.entries[2].rounding == 0

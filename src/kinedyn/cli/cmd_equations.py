@@ -48,8 +48,7 @@ def run(args) -> int:
     import time
 
     from ..symbolic import lagrange
-    from ._common import check_outputs, emit
-    from ._common import load_robot_warn
+    from ._common import check_outputs, emit, load_robot_warn
 
     robot = load_robot_warn(args)
     if args.output:

@@ -34,6 +34,8 @@ from ..errors import InputError
 from .simplify import canonical, readable, readable_together
 
 SECTIONS = ("M", "C", "V", "G", "tau")
+#: An entry with decimals is correct when it is within this fraction of its size at every sampled state.
+ROUNDING = 1e-6
 TOP_KEYS = ("robot", "symbols", "angles") + SECTIONS
 
 
@@ -55,6 +57,7 @@ class EntryResult:
     notes: list = field(default_factory=list)  # "missing m3*L2*L3*c3/2", ...
     state: dict | None = None  # where it differs the most among the sampled states
     units: list = field(default_factory=list)  # terms with the wrong units
+    rounding: float = 0.0  # when correct to rounding: the largest difference at the sampled states
 
     @property
     def label(self) -> str:
@@ -369,7 +372,14 @@ def _compare(path, robot, sd, given, reader, angles, samples, seed):
         right = _truth(sd, sec, idx)
         diff = canonical(yours - right)
         res = EntryResult(sec, idx, str(text), diff == 0, right, yours)
-        if diff != 0:
+        if diff != 0 and diff.has(sp.Float):
+            # decimals (yours, or the robot's): equal to the 6 significant digits `kinedyn equations` prints
+            scale = max(float(np.max(np.abs(evaluate(right)))), float(np.max(np.abs(evaluate(yours)))), 1e-300)
+            off = float(np.max(np.abs(evaluate(diff))))
+            if off <= ROUNDING * scale:
+                res.correct = True
+                res.rounding = off
+        if not res.correct:
             q = sd.q
             groups = _groups(sd)
             y_r, r_r, res.difference = readable_together([yours, right, diff], q, groups)
@@ -519,7 +529,8 @@ def format_result(res: CheckResult) -> str:
     out = [f"{res.path}: {res.robot_name}; symbols: {syms}; angles: {res.angles}"]
     for e in res.entries:
         if e.correct and not e.units:
-            out.append(f"  {e.label:<8} correct")
+            extra = f" (to rounding: within {e.rounding:.2g})" if e.rounding else ""
+            out.append(f"  {e.label:<8} correct{extra}")
             continue
         if e.correct:
             out.append(f"  {e.label:<8} equal in value, but its units are wrong")
