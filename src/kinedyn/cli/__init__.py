@@ -20,8 +20,8 @@ from ..errors import KinedynError
 from ._common import UsageError, allow_negative_numbers, one_line, parse_number, parse_whole_number
 
 # Order is the order shown in --help.
-COMMANDS = ["analyze", "init-study", "robot", "fk", "ik", "traj", "dynamics", "torques", "simulate", "equations",
-            "check-derivation", "urdf", "init"]
+COMMANDS = ["analyze", "init-study", "robot", "fk", "ik", "traj", "dynamics", "torques", "size", "simulate",
+            "equations", "check-derivation", "urdf", "init"]
 
 
 class _Parser(argparse.ArgumentParser):

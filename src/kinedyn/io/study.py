@@ -34,6 +34,10 @@ that :func:`load_study` reads back to the same study. Schema::
     dpi = 150
     fps = 20
     animation = true
+    [sizing]                      # motor and gearbox selection (kinedyn size), see docs/sizing.md
+    catalog = "motors.csv"
+    safety = 1.5
+    dwell = [0.5]
 
 Unknown keys and bad values are one-line :class:`~kinedyn.io.config.ConfigError` messages naming the
 file, the table and the key.
@@ -77,7 +81,7 @@ __all__ = ["FORMATS", "JOINT_PROFILES", "MOTION_KINDS", "PATH_PROFILES", "REPORT
            "ConfigError", "Motion", "Study", "default_study", "load_study", "study_from_dict", "study_from_toml",
            "study_template"]
 
-_TOP = ("title", "dt", "robot", "fk", "ik", "motion", "sections", "output")
+_TOP = ("title", "dt", "robot", "fk", "ik", "motion", "sections", "output", "sizing")
 _MOTION_KEYS = ("name", "kind", "from", "to", "from_q", "to_q", "profile", "duration", "branch", "vmax",
                 "amax", "points", "points_q", "durations", "method", "center", "radius", "normal",
                 "start_angle", "sweep", "hand_speed", "hand_acc")
@@ -170,6 +174,10 @@ def study_from_dict(data: dict, source: str = "<dict>", folder=Path(".")) -> Stu
             if not isinstance(t["animation"], bool):
                 ctx.fail("output", f"animation must be true or false, got {_show(t['animation'])}")
             kw["animation"] = t["animation"]
+    if "sizing" in data:
+        from .catalog import sizing_spec
+
+        kw["sizing"] = sizing_spec(ctx, data["sizing"], folder, len(kw["motions"]))
     _check_branches(ctx, robot, kw)
     _check_steps(ctx, kw)
     return Study(**kw)

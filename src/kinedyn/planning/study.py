@@ -103,6 +103,7 @@ class Study:
     fps: int = 20
     animation: bool = True
     source: str = "built-in study (the report's)"
+    sizing: object = None  # a kinedyn.io.catalog.SizingSpec from the [sizing] table, or None
 
     @property
     def is_report_study(self) -> bool:

@@ -1,0 +1,357 @@
+"""``kinedyn size``: what each joint's drive must do over a study's duty cycle, and which catalogue
+motor (+ gear ratio or gearbox) does it."""
+
+from __future__ import annotations
+
+import math
+
+from ._common import UsageError, check_outputs, dumps, emit
+
+
+def add_parser(subparsers) -> None:
+    p = subparsers.add_parser(
+        "size", help="motor and gearbox selection from a study's motions (duty cycle, ratios, margins)",
+        description="Size each joint's drive over the study's motions done one after another (a duty "
+                    "cycle, with optional holds). Without a catalogue: what each joint needs (torque, speed, "
+                    "power, holding) and the feasible gear-ratio interval of each motor of the illustrative "
+                    "example catalogue. With --catalog: the best motor and ratio per joint, its margins and "
+                    "the runners-up. Exit 0 when every joint has a drive, 1 when some joint has none (the "
+                    "output says which quantity rules each candidate out), 2 for bad input. Options override "
+                    "the study's [sizing] table.")
+    p.add_argument("study", nargs="?", metavar="STUDY", help="study file (default: the report's study)")
+    p.add_argument("--catalog", metavar="CSV", help="motor catalogue (docs/sizing.md; 'example': the shipped "
+                   "illustrative one)")
+    p.add_argument("--gearboxes", metavar="CSV", help="gearbox catalogue ('example': the shipped one)")
+    p.add_argument("--ratios", nargs="+", type=float, metavar="N",
+                   help="standard gear ratios to choose from (default: continuous, any ratio in the exact "
+                        "feasible interval up to --max-ratio)")
+    p.add_argument("--efficiency", type=float, help="gearbox efficiency with --ratios or continuous (default 0.9)")
+    p.add_argument("--gear-inertia", type=float, help="gearbox inertia at its input, kg m^2 (default 0)")
+    p.add_argument("--safety", type=float, help="factor on every torque need (default 1)")
+    p.add_argument("--objective", choices=("mass", "price", "margin"), help="ranking (default mass)")
+    p.add_argument("--dwell", nargs="+", type=float, metavar="S",
+                   help="hold after each motion, s (one value: after every motion)")
+    p.add_argument("--max-ratio", type=float, help="upper end of continuous ratios (default 200)")
+    p.add_argument("--fastest", action="store_true", help="also find the shortest duration the chosen drives can do")
+    p.add_argument("--payload", metavar="START:STOP:STEP",
+                   help="also find the largest payload (kg, point mass at the tool) each chosen drive carries")
+    p.add_argument("--json", metavar="FILE", nargs="?", const="-",
+                   help="write JSON (no FILE: to stdout instead of the text)")
+    p.add_argument("--force", action="store_true", help="overwrite an existing JSON file")
+    p.set_defaults(run=run)
+
+
+def _payload_arg(text):
+    try:
+        a, b, c = (float(x) for x in text.split(":"))
+    except ValueError:
+        raise UsageError(f"--payload must be START:STOP:STEP in kg, e.g. 0:2:0.25, got {text!r}") from None
+    if not all(math.isfinite(x) for x in (a, b, c)) or a < 0 or b <= a or c <= 0:
+        raise UsageError(f"--payload needs 0 <= START < STOP and STEP > 0 (kg), got {text!r}")
+    return (a, b, c)
+
+
+def _spec(args, study):
+    from dataclasses import replace
+    from pathlib import Path
+
+    from ..io.catalog import EXAMPLE_GEARBOXES, EXAMPLE_MOTORS, SizingSpec, example_path
+    from ..sizing.study import with_options
+
+    spec = study.sizing or SizingSpec()
+    for name, lo, hi in (("efficiency", 0, 1), ("safety", 0, math.inf), ("max_ratio", 0, math.inf)):
+        v = getattr(args, name)
+        if v is not None and not (math.isfinite(v) and lo < v <= hi):
+            bound = f" and <= {hi:g}" if hi < math.inf else ""
+            raise UsageError(f"--{name.replace('_', '-')} must be > {lo:g}{bound}"
+                             + f", got {v:g}")
+    if args.gear_inertia is not None and not (math.isfinite(args.gear_inertia) and args.gear_inertia >= 0):
+        raise UsageError(f"--gear-inertia must be >= 0 kg m^2, got {args.gear_inertia:g}")
+    if args.ratios is not None and not all(math.isfinite(r) and r > 0 for r in args.ratios):
+        raise UsageError("--ratios must be numbers > 0")
+    if args.ratios is not None and args.gearboxes is not None:
+        raise UsageError("give --ratios or --gearboxes, not both")
+    dwell = None
+    if args.dwell is not None:
+        if not all(math.isfinite(d) and d >= 0 for d in args.dwell):
+            raise UsageError("--dwell times must be >= 0 s")
+        n = len(study.motions)
+        if len(args.dwell) not in (1, n):
+            raise UsageError(f"--dwell takes one value or one per motion ({n}), got {len(args.dwell)}")
+        dwell = args.dwell[0] if len(args.dwell) == 1 else tuple(args.dwell)
+
+    def path(v, example):
+        if v is None:
+            return None
+        return example_path(example) if v == "example" else Path(v)
+
+    changes = dict(catalog=path(args.catalog, EXAMPLE_MOTORS), gearboxes=path(args.gearboxes, EXAMPLE_GEARBOXES),
+                   ratios=tuple(args.ratios) if args.ratios else None, efficiency=args.efficiency,
+                   gear_inertia=args.gear_inertia, safety=args.safety, objective=args.objective, dwell=dwell,
+                   max_ratio=args.max_ratio, payload=_payload_arg(args.payload) if args.payload else None,
+                   fastest=True if args.fastest else None)
+    spec = with_options(spec, **changes)
+    if args.ratios is not None:  # the command line's choice wins over the study's
+        spec = replace(spec, gearboxes=None)
+    if args.gearboxes is not None:
+        spec = replace(spec, ratios=None)
+    return spec
+
+
+def run(args) -> int:
+    from ..io.study import default_study, load_study
+    from ..report.compute import StudyError
+    from ..sizing.study import size_study
+
+    check_outputs(args, ("json",))
+    study = load_study(args.study) if args.study else default_study()
+    spec = _spec(args, study)
+    try:
+        result = size_study(study, spec)
+    except StudyError as exc:
+        import sys
+
+        print(f"kinedyn: error: {' '.join(str(exc).split())}", file=sys.stderr)
+        return 1
+    code = 0 if result.feasible else 1
+    if args.json:
+        emit(args.json, dumps(as_json(study, result)) + "\n", args.force)
+        if args.json == "-":
+            return code
+    print(render(study, result))
+    if args.json:
+        print(f"wrote {args.json}")
+    return code
+
+
+# --- text --------------------------------------------------------------------------------------------
+
+def _g(x, d=4):
+    if x is None:
+        return "-"
+    if isinstance(x, float) and math.isinf(x):
+        return "inf"
+    return f"{x:.{d}g}"
+
+
+def _table(head, rows, left=(0,)):
+    rows = [head] + rows
+    widths = [max(len(r[k]) for r in rows) for k in range(len(head))]
+    return ["  " + "  ".join(c.ljust(w) if k in left else c.rjust(w) for k, (c, w) in
+                             enumerate(zip(r, widths, strict=True))).rstrip() for r in rows]
+
+
+def _units(result, i):
+    rev = result.cycle.revolute[i]
+    return ("N m", "rad/s", "rpm") if rev else ("N", "m/s", None)
+
+
+def render(study, result) -> str:
+    from pathlib import Path
+
+    spec, cyc, req = result.spec, result.cycle, result.requirements
+    n = cyc.n
+    out = [f"Drive sizing: {study.title} ({study.robot.name}, {n} joints)"]
+    parts = ", ".join(f"{name} {float(cyc.t[b - 1] - cyc.t[a]):.3g} s" for name, kind, a, b in cyc.parts)
+    out.append(f"  duty cycle {cyc.duration:.4g} s: {parts}")
+    out.append("  load torques from inverse dynamics without the robot file's rotor inertias (each candidate motor "
+               "adds its own)")
+    if spec.safety != 1:
+        out.append(f"  safety factor {spec.safety:g} on every torque need")
+    out.append("")
+    out.append("What each joint needs (joint side; continuous = max(RMS over the cycle, holding a rest pose)):")
+    rows = []
+    for i in range(n):
+        tu, su, ru = _units(result, i)
+        rpm = f"{req.peak_speed[i] * 30 / math.pi:.3g}" if ru else "-"
+        rows.append([str(i + 1), _g(req.peak_torque[i]), _g(req.rms_torque[i]), _g(req.holding_torque[i]),
+                     _g(req.continuous_torque[i]), _g(req.peak_speed[i]), rpm, _g(req.peak_acceleration[i]),
+                     tu])
+    out += _table(["joint", "peak |tau|", "RMS tau", "holding", "continuous", "peak speed", "rpm", "peak acc",
+                   "unit"], rows)
+    out.append("")
+    rows = []
+    for i in range(n):
+        gw = "-" if req.gravity_workspace is None else _g(req.gravity_workspace[i])
+        rows.append([str(i + 1), _g(req.peak_power[i]), _g(req.mean_power[i]), _g(req.energy[i]),
+                     _g(req.regenerated[i]), _g(None if req.gravity_motion is None else req.gravity_motion[i]), gw])
+    out += _table(["joint", "peak power W", "mean power W", "energy J", "regenerated J", "gravity on path",
+                   "gravity anywhere"], rows)
+    out.append("  (power tau q'; mean power and energy count what the joint delivers, regenerated what the load "
+               "gives back; gravity: max |g(q)|, anywhere = within the joint limits)")
+    out.append("")
+    if result.selection is None:
+        out += _render_intervals(result)
+        return "\n".join(out)
+    sel = result.selection
+    if sel.mode == "gearboxes":
+        how = f"gearboxes from {spec.gearboxes.name} ({len(result.gearboxes)})"
+    elif sel.mode == "ratios":
+        how = f"ratios {', '.join(_g(r) for r in sel.ratios)} at efficiency {spec.efficiency:g}"
+    else:
+        how = f"any ratio from 1 to {spec.max_ratio:g} at efficiency {spec.efficiency:g}"
+    out.append(f"Selection from {Path(result.catalog_label).name} ({len(result.motors)} motors), {how}; ranked by "
+               f"{sel.objective}:")
+    for js in sel.joints:
+        out += _render_joint(result, js)
+    if result.fastest is not None:
+        out.append("")
+        out += _render_fastest(result)
+    if result.payload is not None:
+        out.append("")
+        out += _render_payload(result)
+    out.append("")
+    bad = [str(js.joint + 1) for js in sel.joints if js.best is None]
+    out.append("Every joint has a drive." if not bad else f"No drive for joint {', '.join(bad)}.")
+    return "\n".join(out)
+
+
+def _drive_name(c):
+    return f"{c.motor.name} + " + (f"gearbox {c.gearbox.name} (ratio {c.ratio:g})" if c.gearbox
+                                     else f"ratio {c.ratio:.4g}")
+
+
+def _render_joint(result, js):
+    out = [""]
+    i = js.joint
+    tu, su, _ = _units(result, i)
+    c = js.best
+    if c is None:
+        out.append(f"Joint {i + 1}: no feasible drive among {js.candidate_count} motors; the closest and what rules "
+                   "each out:")
+        for name, why in js.rejected:
+            out.append(f"  {name}: {why}")
+        return out
+    price = f", price {c.price:g}" if c.price is not None else ""
+    out.append(f"Joint {i + 1}: {_drive_name(c)}, {c.mass:.3g} kg{price}  ({js.feasible_count} of "
+               f"{js.candidate_count} motors fit)")
+    m = c.margins
+    mot = c.motor
+    rows = [["RMS torque", f"{c.rms_torque:.4g} N m", f"rated {mot.rated_torque:.4g}", f"{m['rms']:.3g}"],
+            ["holding", f"{c.holding_torque:.4g} N m", f"rated {mot.rated_torque:.4g}", f"{m['holding']:.3g}"],
+            ["peak torque", f"{c.peak_torque:.4g} N m", f"peak {mot.peak_torque:.4g}", f"{m['peak']:.3g}"],
+            ["speed", f"{c.peak_speed:.4g} rad/s ({c.peak_speed * 30 / math.pi:.0f} rpm)",
+             f"limit {mot.speed_limit:.4g}", f"{m['speed']:.3g}"],
+            ["envelope", "every operating point", "intermittent zone", f"{m['envelope']:.3g}"],
+            ["thermal", "copper losses ~ RMS^2", "", f"{m['thermal']:.3g}"]]
+    if c.gearbox is not None:
+        peak = float(abs(result.cycle.tau[:, i]).max())
+        rows.append(["gearbox torque", f"{peak:.4g} {tu}", f"max {c.gearbox.max_torque:.4g}", f"{m['gearbox']:.3g}"])
+    out += _table(["  motor side", "needs", "has", "margin"], [["  " + r[0]] + r[1:] for r in rows])
+    extra = []
+    if c.inertia_ratio is not None:
+        flag = "  (above the limit)" if c.inertia_ratio > result.spec.inertia_ratio_limit else ""
+        extra.append(f"inertia ratio {c.inertia_ratio:.3g} (limit {result.spec.inertia_ratio_limit:g}){flag}")
+    if c.current_rms is not None:
+        extra.append(f"current {c.current_rms:.3g} A RMS, {c.current_peak:.3g} A peak")
+    if c.copper_loss is not None:
+        extra.append(f"copper loss {c.copper_loss:.3g} W")
+    if mot.extra:
+        extra.append(", ".join(f"{k} {v}" for k, v in mot.extra))
+    if extra:
+        out.append("    " + "; ".join(extra))
+    if js.interval is not None:
+        out.append(f"    feasible ratios for {mot.name}: {js.interval}"
+                   + (f" (efficiency {c.efficiency:g})" if c.gearbox is not None else ""))
+    if js.runners_up:
+        out.append("    runners-up: " + "; ".join(f"{_drive_name(r)} ({r.mass:.3g} kg, margin {r.margin:.3g})"
+                                                  for r in js.runners_up))
+    return out
+
+
+def _render_intervals(result):
+    from ..io.catalog import EXAMPLE_MOTORS
+
+    spec = result.spec
+    out = [f"Feasible gear ratios for the example catalogue ({EXAMPLE_MOTORS}, illustrative values; "
+           f"efficiency {spec.efficiency:g}, exact sets from ratio 1 up):"]
+    rows = []
+    for k, m in enumerate(result.example_motors):
+        rows.append([m.name, f"{m.rated_torque:g}/{m.peak_torque:g}"]
+                    + [str(result.example_intervals[i][k][1]) for i in range(result.cycle.n)])
+    out += _table(["motor", "rated/peak N m"] + [f"joint {i + 1}" for i in range(result.cycle.n)], rows)
+    out.append("Take the table above (N m, rpm, W) to a vendor, or give --catalog FILE (or --catalog example).")
+    return out
+
+
+def _render_fastest(result):
+    f = result.fastest
+    if f.factor is None:
+        return [f"Fastest: {f.reason}"]
+    durs = ", ".join(f"{name} {d:.4g} s" for name, d in zip(result.motions, f.durations, strict=True))
+    out = [f"Fastest with these drives: durations x {f.factor:.4g}: {durs} (cycle {f.cycle_duration:.4g} s)"]
+    why = [f"joint {i + 1}: {c.failures[0]}" for i, c in enumerate(f.shorter_checks) if c is not None and c.failures]
+    if why:
+        out.append("  1 % shorter fails: " + "; ".join(why))
+    if f.reason:
+        out.append(f"  ({f.reason})")
+    return out
+
+
+def _render_payload(result):
+    p = result.payload
+    a, b, step = result.spec.payload
+    per = []
+    for i, v in enumerate(p.per_joint):
+        per.append(f"joint {i + 1} " + ("none" if v is None else f"> {b:g}" if math.isinf(v) else f"{v:.4g}"))
+    head = ("no payload (a joint fails at the lightest mass checked)" if p.mass is None
+            else f"more than {b:g} kg" if math.isinf(p.mass) else f"{p.mass:.4g} kg")
+    return [f"Largest payload (point mass at the tool, checked {a:g} to {b:g} kg in steps of {step:g}): {head}",
+            "  per joint: " + ", ".join(per) + " kg"]
+
+
+# --- JSON --------------------------------------------------------------------------------------------
+
+def _check_json(c):
+    if c is None:
+        return None
+    return {"motor": c.motor.name, "gearbox": c.gearbox.name if c.gearbox else None, "ratio": c.ratio,
+            "efficiency": c.efficiency, "feasible": c.feasible, "margin": c.margin, "margins": c.margins,
+            "rms_torque": c.rms_torque, "peak_torque": c.peak_torque, "holding_torque": c.holding_torque,
+            "peak_speed": c.peak_speed, "inertia_ratio": c.inertia_ratio, "current_rms": c.current_rms,
+            "current_peak": c.current_peak, "copper_loss": c.copper_loss, "mass": c.mass, "price": c.price,
+            "failures": list(c.failures), "extra": dict(c.motor.extra)}
+
+
+def _clean(x):
+    if isinstance(x, float) and math.isinf(x):
+        return None
+    if isinstance(x, dict):
+        return {k: _clean(v) for k, v in x.items()}
+    if isinstance(x, list | tuple):
+        return [_clean(v) for v in x]
+    return x
+
+
+def as_json(study, result) -> dict:
+    spec = result.spec
+    cyc = result.cycle
+    data = {"study": study.title, "robot": study.robot.name, "feasible": result.feasible,
+            "cycle": {"duration": cyc.duration, "parts": [{"name": nm, "kind": kind,
+                                                           "duration": float(cyc.t[b - 1] - cyc.t[a])}
+                                                          for nm, kind, a, b in cyc.parts]},
+            "options": {"safety": spec.safety, "efficiency": spec.efficiency, "gear_inertia": spec.gear_inertia,
+                        "objective": spec.objective, "ratios": spec.ratios, "max_ratio": spec.max_ratio,
+                        "catalog": result.catalog_label,
+                        "gearboxes": None if spec.gearboxes is None else str(spec.gearboxes)},
+            "requirements": result.requirements.as_dict()}
+    if result.selection is None:
+        data["example_intervals"] = [{m.name: [list(iv) for iv in S.intervals] for m, S in joint}
+                                     for joint in result.example_intervals]
+    else:
+        data["joints"] = [{"joint": js.joint + 1, "best": _check_json(js.best),
+                           "feasible_ratios": None if js.interval is None
+                           else [list(iv) for iv in js.interval.intervals],
+                           "runners_up": [_check_json(r) for r in js.runners_up],
+                           "feasible_count": js.feasible_count, "candidate_count": js.candidate_count,
+                           "rejected": [{"motor": nm, "why": why} for nm, why in js.rejected]}
+                          for js in result.selection.joints]
+    if result.fastest is not None:
+        f = result.fastest
+        data["fastest"] = {"factor": f.factor, "durations": list(f.durations), "cycle_duration": f.cycle_duration,
+                           "reason": f.reason}
+    if result.payload is not None:
+        p = result.payload
+        data["payload"] = {"mass": p.mass, "per_joint": list(p.per_joint), "grid": p.grid,
+                           "feasible": p.feasible}
+    return _clean(data)

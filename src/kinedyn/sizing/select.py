@@ -1,0 +1,265 @@
+"""Choose a drive (motor + gear ratio or gearbox) per joint from a catalogue, ranked by an objective.
+
+Three ways to pick the ratio:
+
+- ``gearboxes``: every motor with every gearbox of a catalogue (its ratio, efficiency, inertia and
+  max torque);
+- ``ratios``: a list of standard ratios, all with one ``efficiency`` and ``gear_inertia``;
+- neither (continuous): any ratio in the motor's exact feasible set (:func:`feasible_ratios`)
+  from 1 up to ``max_ratio`` (the catalogue's column, else the argument).
+
+Per motor the best ratio is the one with the most room (largest normalized margin); the motors are
+then ranked by the objective: "mass" (motor + gearbox), "price" (missing prices last) or "margin".
+Ties on the objective go to the next criterion: mass -> margin, price, name; price -> mass,
+margin, name; margin -> mass, price, name.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .cycle import DutyCycle, JointLoad
+from .drive import CONSTRAINTS, TOL, DriveCheck, Motor, _Params, check_drive, margins, normalized
+from .ratios import RatioSet, best_ratio, feasible_ratios
+
+__all__ = ["JointSelection", "OBJECTIVES", "Selection", "select_drives", "explain"]
+
+OBJECTIVES = ("mass", "price", "margin")
+DEFAULT_MAX_RATIO = 200.0
+DEFAULT_EFFICIENCY = 0.9
+
+
+@dataclass(frozen=True)
+class JointSelection:
+    """The outcome for one joint: ``best`` (None when no candidate fits), the next ``runners_up``,
+    ``interval`` (the best motor's exact feasible ratio set), ``feasible_count`` of
+    ``candidate_count`` motors, and for a joint without a drive ``rejected``: the closest motors,
+    each (motor name, why) where why names the quantity that rules it out."""
+
+    joint: int
+    best: DriveCheck | None
+    runners_up: tuple
+    interval: RatioSet | None
+    feasible_count: int
+    candidate_count: int
+    rejected: tuple = ()
+
+
+@dataclass(frozen=True)
+class Selection:
+    """The drive per joint; ``feasible`` is True when every joint has one."""
+
+    joints: tuple
+    objective: str
+    safety: float
+    mode: str  # "gearboxes", "ratios" or "continuous"
+    ratios: tuple | None = None
+    efficiency: float = DEFAULT_EFFICIENCY
+
+    @property
+    def feasible(self) -> bool:
+        return all(j.best is not None for j in self.joints)
+
+    @property
+    def drives(self) -> tuple:
+        return tuple(j.best for j in self.joints)
+
+
+def _key(objective):
+    def price(c):
+        return c.price if c.price is not None else math.inf
+
+    if objective == "mass":
+        return lambda c: (c.mass, -c.margin, price(c), c.motor.name)
+    if objective == "price":
+        return lambda c: (price(c), c.mass, -c.margin, c.motor.name)
+    return lambda c: (-c.margin, c.mass, price(c), c.motor.name)
+
+
+def _per_motor_best(objective, checks):
+    """The best feasible check per motor (by objective, then margin), in catalogue order."""
+    key = _key(objective)
+    best = {}
+    for c in checks:
+        if c.feasible and (c.motor.name not in best or key(c) < key(best[c.motor.name])):
+            best[c.motor.name] = c
+    return list(best.values())
+
+
+def select_drives(cycle: DutyCycle, motors, *, ratios=None, gearboxes=None, efficiency=DEFAULT_EFFICIENCY,
+                  gear_inertia=0.0, safety=1.0, objective="mass", max_ratio=DEFAULT_MAX_RATIO,
+                  runners_up=3, joints=None) -> Selection:
+    """The best drive of ``motors`` for each joint of ``cycle``.
+
+    Parameters
+    ----------
+    cycle : DutyCycle
+    motors : sequence of Motor
+    ratios : sequence of float, optional
+        Standard ratios to choose from (with ``efficiency`` and ``gear_inertia``).
+    gearboxes : sequence of Gearbox, optional
+        A gearbox catalogue instead (each with its own ratio, efficiency, inertia, max torque).
+    efficiency, gear_inertia : float
+        Of the gearbox when ``ratios`` or continuous ratios are used.
+    safety : float
+        Factor (>= 1 usually) on every torque need.
+    objective : {"mass", "price", "margin"}
+    max_ratio : float
+        Upper end of continuous ratios for motors without a max_ratio column.
+    runners_up : int
+        How many next-best motors to keep per joint.
+    joints : sequence of int, optional
+        0-based joints to size (default all).
+    """
+    motors = tuple(motors)
+    if not motors:
+        raise ValueError("the motor catalogue is empty")
+    if objective not in OBJECTIVES:
+        raise ValueError(f"objective must be one of {', '.join(OBJECTIVES)}, got {objective!r}")
+    if not (math.isfinite(safety) and safety > 0):
+        raise ValueError(f"safety must be > 0, got {safety!r}")
+    if not (0 < efficiency <= 1):
+        raise ValueError(f"efficiency must be in (0, 1], got {efficiency!r}")
+    if ratios is not None and gearboxes is not None:
+        raise ValueError("give ratios or gearboxes, not both")
+    if ratios is not None:
+        ratios = tuple(float(r) for r in ratios)
+        if not ratios or any(not (math.isfinite(r) and r > 0) for r in ratios):
+            raise ValueError(f"ratios must be numbers > 0, got {ratios!r}")
+    mode = "gearboxes" if gearboxes is not None else "ratios" if ratios is not None else "continuous"
+    params = _Params.of(motors)
+    out = []
+    for i in range(cycle.n) if joints is None else joints:
+        load = cycle.joint(i)
+        unit = "N m" if cycle.revolute[i] else "N"
+        if mode == "continuous":
+            checks = _continuous(load, motors, efficiency, gear_inertia, safety, max_ratio, unit)
+        else:
+            checks = _discrete(load, motors, params, ratios, gearboxes, efficiency, gear_inertia, safety,
+                               objective, unit)
+        ranked = sorted(_per_motor_best(objective, checks), key=_key(objective))
+        best = ranked[0] if ranked else None
+        interval = None
+        if best is not None:
+            interval = feasible_ratios(load, best.motor, best.efficiency, best.gear_inertia, safety)
+        rejected = () if best is not None else tuple(
+            (m.name, explain(load, m, ratios=ratios, gearboxes=gearboxes, efficiency=efficiency,
+                             gear_inertia=gear_inertia, safety=safety, max_ratio=max_ratio, unit=unit))
+            for m in _closest(load, motors, params, ratios, gearboxes, efficiency, gear_inertia, safety, max_ratio))
+        out.append(JointSelection(joint=i, best=best, runners_up=tuple(ranked[1:1 + runners_up]),
+                                  interval=interval, feasible_count=len(ranked), candidate_count=len(motors),
+                                  rejected=rejected))
+    return Selection(joints=tuple(out), objective=objective, safety=float(safety), mode=mode, ratios=ratios,
+                     efficiency=float(efficiency))
+
+
+def _discrete(load, motors, params, ratios, gearboxes, efficiency, gear_inertia, safety, objective, unit):
+    """Every motor at every listed ratio (or gearbox), checked at once; the feasible ones as checks."""
+    if gearboxes is not None:
+        gb = tuple(gearboxes)
+        N = np.array([g.ratio for g in gb])[None, :]
+        eta = np.array([g.efficiency for g in gb])[None, :]
+        Jg = np.array([g.inertia for g in gb])[None, :]
+        gmax = np.array([g.max_torque for g in gb])[None, :]
+    else:
+        gb = None
+        N, eta, Jg, gmax = np.array(ratios)[None, :], efficiency, gear_inertia, math.inf
+    m = margins(load, params, N, eta, Jg, gmax)
+    score = normalized(m, safety)
+    ok = score >= 1 - TOL
+    # per motor: among its feasible ratios, the one with most room (mass/price ties within a motor)
+    checks = []
+    for i in np.flatnonzero(ok.any(axis=1)):
+        cols = np.flatnonzero(ok[i])
+        if gb is None:
+            j = int(cols[np.argmax(score[i, cols])])
+            checks.append(check_drive(load, motors[i], float(N[0, j]), efficiency, gear_inertia, safety, unit=unit))
+        else:
+            for j in cols:
+                checks.append(check_drive(load, motors[i], 0.0, safety=safety, gearbox=gb[j], unit=unit))
+    return checks
+
+
+def _continuous(load, motors, efficiency, gear_inertia, safety, max_ratio, unit):
+    checks = []
+    for mot in motors:
+        hi = mot.max_ratio if mot.max_ratio is not None else max_ratio
+        S = feasible_ratios(load, mot, efficiency, gear_inertia, safety).clip(1.0, hi)
+        N = best_ratio(load, mot, S, efficiency, gear_inertia, safety)
+        if N is not None:
+            c = check_drive(load, mot, N, efficiency, gear_inertia, safety, unit=unit)
+            if c.feasible:
+                checks.append(c)
+    return checks
+
+
+def _closest(load, motors, params, ratios, gearboxes, efficiency, gear_inertia, safety, max_ratio, count=5):
+    """The motors that come closest (largest normalized margin at some candidate ratio)."""
+    if gearboxes is not None:
+        N = np.array([g.ratio for g in gearboxes])[None, :]
+        m = margins(load, params, N, np.array([g.efficiency for g in gearboxes])[None, :],
+                    np.array([g.inertia for g in gearboxes])[None, :],
+                    np.array([g.max_torque for g in gearboxes])[None, :])
+    else:
+        N = np.array(ratios)[None, :] if ratios is not None else np.geomspace(1.0, max_ratio, 64)[None, :]
+        m = margins(load, params, N, efficiency, gear_inertia)
+    score = normalized(m, safety).max(axis=1)
+    order = np.argsort(-score, kind="stable")[:count]
+    return [motors[i] for i in order]
+
+
+def _range_text(lo, hi):
+    return f"[{lo:.4g}, {hi:.4g}]"
+
+
+def explain(load: JointLoad, motor: Motor, *, ratios=None, gearboxes=None, efficiency=DEFAULT_EFFICIENCY,
+            gear_inertia=0.0, safety=1.0, max_ratio=DEFAULT_MAX_RATIO, unit="N m") -> str:
+    """Why ``motor`` fits at no candidate ratio: the quantity that rules it out, in one line.
+
+    E.g. "peak torque 3.1 N m > 2.8 N m at every ratio in [5, 40]", or, when no single check is to
+    blame, the ratio ranges the checks allow ("RMS torque needs N >= 12, speed allows N <= 8.1").
+    """
+    if gearboxes is not None or ratios is not None:
+        if gearboxes is not None:
+            cands = [(g.ratio, g) for g in gearboxes]
+        else:
+            cands = [(r, None) for r in ratios]
+        checks = [check_drive(load, motor, r, efficiency, gear_inertia, safety, gearbox=g, unit=unit)
+                  for r, g in cands]
+        lo, hi = min(r for r, _ in cands), max(r for r, _ in cands)
+        common = set.intersection(*(set(c.failed) for c in checks))
+        what = "gearbox" if gearboxes is not None else "listed ratio"
+        for k in CONSTRAINTS:
+            if k in common:  # one check fails everywhere: quote it where it comes closest
+                best = max(checks, key=lambda c: c.margins.get(k, 0.0) if k != "max_ratio" else c.ratio)
+                text = best.failures[best.failed.index(k)]
+                return f"{text} at every {what} in {_range_text(lo, hi)} (least at N = {best.ratio:g})"
+        parts = [f"N = {c.ratio:g}: {c.failures[0]}" for c in checks]
+        return f"no {what} passes every check: " + "; ".join(parts)
+    hi = motor.max_ratio if motor.max_ratio is not None else max_ratio
+    lo = 1.0
+    names = {"rms": "RMS torque", "holding": "holding torque", "peak": "peak torque",
+             "envelope": "torque-speed envelope", "speed": "speed"}
+    allowed = {}
+    for k in names:
+        S = feasible_ratios(load, motor, efficiency, gear_inertia, safety, only=k, low=lo, high=hi)
+        allowed[k] = S
+        if S.empty:
+            grid = np.geomspace(lo, hi, 200)
+            m = margins(load, [motor], grid[None, :], efficiency, gear_inertia)
+            j = int(np.argmax(m[k][0]))
+            c = check_drive(load, motor, float(grid[j]), efficiency, gear_inertia, safety, unit=unit)
+            need = {"rms": (c.rms_torque * safety, motor.rated_torque, "N m"),
+                    "holding": (c.holding_torque * safety, motor.rated_torque, "N m"),
+                    "peak": (c.peak_torque * safety, motor.peak_torque, "N m"),
+                    "speed": (c.peak_speed, motor.speed_limit, "rad/s")}.get(k)
+            if need is None:
+                return f"{names[k]}: operating points outside the envelope at every ratio in {_range_text(lo, hi)}"
+            has = "rated " if k in ("rms", "holding") else ""
+            return (f"{names[k]} {need[0]:.4g} {need[2]} > {has}{need[1]:.4g} {need[2]} at every ratio in "
+                    f"{_range_text(lo, hi)} (least at N = {grid[j]:.4g})")
+    return "no ratio satisfies all checks at once: " + "; ".join(
+        f"{names[k]} allows N in {S}" for k, S in allowed.items())

@@ -1,0 +1,114 @@
+"""Size the drives of a whole study: the one function the command line and the report both call."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from .cycle import DutyCycle, duty_cycle
+from .ratios import feasible_ratios
+from .requirements import Requirements, requirements
+from .search import FastestResult, PayloadResult, fastest_scaling, max_payload
+from .select import Selection, select_drives
+
+__all__ = ["StudySizing", "size_study", "study_motions"]
+
+
+def study_motions(study):
+    """The study's motions, sampled: a list of (name, (t, q, qd, qdd)).
+
+    The one adapter between sizing and motion planning (sizing consumes plans, it does not plan).
+    """
+    from ..report.compute import StudyError, motion_data
+
+    out = []
+    for j, m in enumerate(study.motions, 1):
+        try:
+            d = motion_data(study.robot, m, study.dt)
+        except StudyError as exc:
+            text = str(exc)
+            raise StudyError(text if text.startswith(f"motion {j}:") else f"motion {j}: {text}") from None
+        out.append((d["name"], (d["t"], d["q"], d["qd"], d["qdd"])))
+    return out
+
+
+@dataclass(frozen=True)
+class StudySizing:
+    """Everything ``kinedyn size`` shows.
+
+    ``selection`` is None without a catalogue; then ``example_intervals`` holds, per joint, the exact
+    feasible ratio set of each motor of the example catalogue ((motor, RatioSet) pairs).
+    """
+
+    spec: object
+    cycle: DutyCycle
+    requirements: Requirements
+    motions: tuple
+    motors: tuple | None
+    catalog_label: str | None
+    gearboxes: tuple | None
+    selection: Selection | None
+    example_motors: tuple | None = None
+    example_intervals: tuple | None = None
+    fastest: FastestResult | None = None
+    payload: PayloadResult | None = None
+
+    @property
+    def feasible(self) -> bool:
+        return self.selection is None or self.selection.feasible
+
+
+def size_study(study, spec=None, motors=None, gearboxes=None, catalog_label=None, workspace=True) -> StudySizing:
+    """Requirements, and with ``motors`` the selection (plus fastest and payload when ``spec`` asks).
+
+    Parameters
+    ----------
+    study : kinedyn.io.study.Study
+    spec : kinedyn.io.catalog.SizingSpec, optional
+        Default: ``study.sizing``, else the defaults.
+    motors, gearboxes : sequence of Motor / Gearbox, optional
+        Already read catalogues (default: the files ``spec`` names, if any).
+    """
+    from ..io.catalog import EXAMPLE_MOTORS, SizingSpec, example_path, read_gearboxes, read_motors
+
+    spec = spec if spec is not None else (study.sizing or SizingSpec())
+    if motors is None and spec.catalog is not None:
+        motors, catalog_label = read_motors(spec.catalog), str(spec.catalog)
+    if gearboxes is None and spec.gearboxes is not None:
+        gearboxes = read_gearboxes(spec.gearboxes)
+    if not study.motions:
+        raise ValueError(f"{study.source}: the study has no [[motion]]: nothing to size")
+    robot = study.robot
+    if not robot.has_inertia:
+        raise ValueError(f"{study.source}: the robot has links without mass properties: sizing needs them")
+    motions = study_motions(study)
+    names = [n for n, _ in motions]
+    hist = [h for _, h in motions]
+    cycle = duty_cycle(robot, hist, spec.dwell, names)
+    req = requirements(cycle, robot, workspace=workspace)
+    common = dict(ratios=spec.ratios, gearboxes=gearboxes, efficiency=spec.efficiency,
+                  gear_inertia=spec.gear_inertia, safety=spec.safety)
+    if motors is None:
+        ex = read_motors(example_path(EXAMPLE_MOTORS))
+        intervals = tuple(tuple((m, feasible_ratios(cycle.joint(i), m, spec.efficiency, spec.gear_inertia,
+                                                    spec.safety, low=1.0))
+                                for m in ex) for i in range(cycle.n))
+        return StudySizing(spec, cycle, req, tuple(names), None, None, None, None, ex, intervals)
+    sel = select_drives(cycle, motors, objective=spec.objective, max_ratio=spec.max_ratio, **common)
+    fast = pay = None
+    drives = [j.best for j in sel.joints]
+    if spec.fastest and sel.feasible:
+        fast = fastest_scaling(robot, hist, drives, spec.dwell, names, spec.safety)
+    if spec.payload is not None and sel.feasible:
+        a, b, step = spec.payload
+        grid = np.arange(a, b + step * 1e-9, step)
+        pay = max_payload(robot, hist, drives, grid, spec.dwell, names, spec.safety)
+    return StudySizing(spec, cycle, req, tuple(names), tuple(motors), catalog_label, gearboxes, sel,
+                       fastest=fast, payload=pay)
+
+
+def with_options(spec, **changes):
+    """``spec`` with the given fields changed (None values are ignored)."""
+    return replace(spec, **{k: v for k, v in changes.items() if v is not None})
+

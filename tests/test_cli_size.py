@@ -1,0 +1,154 @@
+"""kinedyn size: the report's study, catalogues good and bad, the [sizing] table, exit codes."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from kinedyn.cli import main
+from kinedyn.io.catalog import CatalogError, example_path, read_gearboxes, read_motors
+
+HEADER = "name,rated_torque,peak_torque,rated_speed,no_load_speed,rotor_inertia,mass"
+
+
+def cli(capsys, *argv):
+    code = main([str(a) for a in argv])
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def test_requirements_of_the_report_study(capsys):
+    code, out, err = cli(capsys, "size")
+    assert code == 0, err
+    # joint 2 holds 2.07 N m at the end pose, more than its 1.76 N m RMS over the move (issue 11)
+    row = next(line for line in out.splitlines() if line.strip().startswith("2 ") and "N m" in line)
+    assert row.split()[1:5] == ["2.617", "1.757", "2.075", "2.075"]
+    assert "Feasible gear ratios for the example catalogue" in out
+    assert "EX-42M" in out and "illustrative" in out
+
+
+def test_json_carries_the_same_numbers(capsys):
+    code, out, err = cli(capsys, "size", "--json")
+    assert code == 0, err
+    data = json.loads(out)
+    req = data["requirements"]
+    assert req["holding_torque"][1] == pytest.approx(2.0747710, rel=1e-6)
+    assert req["rms_torque"][1] == pytest.approx(1.7565265, rel=1e-6)
+    assert set(data["example_intervals"][1]) == {m.name for m in read_motors(example_path("motors_example.csv"))}
+
+
+def test_example_catalogue_finds_a_drive_for_every_joint(capsys):
+    code, out, err = cli(capsys, "size", "--catalog", "example", "--gearboxes", "example", "--safety", "1.5",
+                         "--dwell", "0.5", "--json")
+    assert code == 0, err
+    data = json.loads(out)
+    assert data["feasible"]
+    for j in data["joints"]:
+        best = j["best"]
+        assert best["feasible"] and best["margin"] >= 1
+        assert best["gearbox"] is not None
+        # (null in JSON: an unlimited margin, e.g. holding a joint that gravity does not load)
+        assert min(best["margins"][k] or float("inf") for k in ("rms", "peak", "holding")) >= 1.5
+        lo_hi = j["feasible_ratios"]
+        assert any(a <= best["ratio"] * (1 + 1e-9) and best["ratio"] <= b * (1 + 1e-9) for a, b in lo_hi)
+
+
+def test_text_with_a_catalogue(capsys):
+    code, out, err = cli(capsys, "size", "--catalog", "example", "--ratios", "10", "20", "50", "--fastest",
+                         "--payload", "0:1:0.25")
+    assert code == 0, err
+    assert "Joint 2: " in out and "feasible ratios for" in out and "runners-up:" in out
+    assert "Fastest with these drives: durations x" in out
+    assert "Largest payload" in out
+    assert out.rstrip().endswith("Every joint has a drive.")
+
+
+def test_no_drive_exits_1_and_names_the_limit(tmp_path, capsys):
+    cat = tmp_path / "small.csv"
+    cat.write_text(HEADER + "\nwee,0.001,0.003,300,400,1e-6,0.05\n")
+    code, out, err = cli(capsys, "size", "--catalog", cat, "--ratios", "5", "40")
+    assert code == 1, err
+    assert "Joint 2: no feasible drive among 1 motors" in out
+    line = next(x for x in out.splitlines() if x.strip().startswith("wee:") and "N m" in x)
+    assert "at every listed ratio in [5, 40]" in line
+    assert out.rstrip().endswith("No drive for joint 1, 2, 3.")
+
+
+@pytest.mark.parametrize(("text", "fragments"), [
+    ("", ["empty file"]),
+    ("name,rated_torque,peak_torque,rated_speed,no_load_speed,mass\n", ["missing column 'rotor_inertia'"]),
+    (HEADER + "\na,0.1,-0.3,300,400,1e-5,0.3\n", ["row 1 (line 2)", "column peak_torque", "must be > 0"]),
+    (HEADER + "\na,0.1,0.3,300,400,1e-5,0.3\nb,0.1,lots,300,400,1e-5,0.3\n",
+     ["row 2 (line 3)", "column peak_torque", "not a number: 'lots'"]),
+    (HEADER + "\na,0.1,0.3,300,400,1e-5,0.3\na,0.2,0.5,300,400,1e-5,0.3\n",
+     ["row 2 (line 3)", "column name", "duplicate name 'a' (first in row 1 (line 2))"]),
+    (HEADER + "\na,0.4,0.3,300,400,1e-5,0.3\n", ["row 1 (line 2)", "column peak_torque", "below rated_torque"]),
+    (HEADER + "\na,0.1,0.3,300\n", ["row 1 (line 2)", "4 cells"]),
+    (HEADER + "\n", ["no rows"]),
+])
+def test_bad_catalogue_is_one_line_exit_2_and_no_output(tmp_path, capsys, text, fragments):
+    cat = tmp_path / "bad.csv"
+    cat.write_text(text)
+    out_json = tmp_path / "out.json"
+    code, out, err = cli(capsys, "size", "--catalog", cat, "--json", out_json)
+    assert code == 2 and out == ""
+    assert err.count("\n") == 1 and err.startswith("kinedyn: error: ") and str(cat) in err
+    for f in fragments:
+        assert f in err, err
+    assert not out_json.exists()
+    with pytest.raises(CatalogError):
+        read_motors(cat)
+
+
+def test_bad_gearbox_catalogue(tmp_path, capsys):
+    gb = tmp_path / "g.csv"
+    gb.write_text("name,ratio,efficiency,max_torque,inertia,mass\ng,10,1.2,5,0,0.1\n")
+    code, out, err = cli(capsys, "size", "--catalog", "example", "--gearboxes", gb)
+    assert code == 2 and "row 1 (line 2), column efficiency: must be in (0, 1]" in err
+
+
+def test_unknown_columns_are_kept_and_shown(tmp_path, capsys):
+    cat = tmp_path / "c.csv"
+    cat.write_text("# a comment line\n" + HEADER + ",price,colour\nbig,5,15,300,400,1e-3,4,99,red\n")
+    (m,) = read_motors(cat)
+    assert m.extra == (("colour", "red"),) and m.price == 99
+    code, out, err = cli(capsys, "size", "--catalog", cat, "--ratios", "10")
+    assert code == 0, err
+    assert "colour red" in out
+
+
+def test_examples_ship_and_read():
+    assert len(read_motors(example_path("motors_example.csv"))) >= 5
+    assert len(read_gearboxes(example_path("gearboxes_example.csv"))) >= 5
+    assert "ILLUSTRATIVE" in example_path("motors_example.csv").read_text()
+
+
+def test_bad_options(capsys):
+    for argv, frag in ((["--safety", "0"], "--safety must be > 0"), (["--efficiency", "1.5"], "--efficiency"),
+                       (["--payload", "2:1:0.5"], "--payload"), (["--dwell", "1", "2"], "--dwell takes one value"),
+                       (["--ratios", "5", "--gearboxes", "example"], "not both")):
+        code, out, err = cli(capsys, "size", *argv)
+        assert code == 2 and frag in err, (argv, err)
+
+
+def test_sizing_table_in_a_study(tmp_path, capsys):
+    from kinedyn.io.study import study_template
+
+    cat = tmp_path / "m.csv"
+    cat.write_text(example_path("motors_example.csv").read_text())
+    study = tmp_path / "s.toml"
+    study.write_text(study_template() + '\n[sizing]\ncatalog = "m.csv"\nratios = [10, 30]\nsafety = 1.2\n'
+                     'dwell = 0.5\nobjective = "price"\n')
+    code, out, err = cli(capsys, "size", study, "--json")
+    assert code == 0, err
+    data = json.loads(out)
+    assert data["options"]["safety"] == 1.2 and data["options"]["objective"] == "price"
+    assert data["cycle"]["duration"] == pytest.approx(1.5)
+    assert all(j["best"]["ratio"] in (10, 30) for j in data["joints"])
+    study.write_text(study_template() + '\n[sizing]\ncatalogue = "m.csv"\n')
+    code, out, err = cli(capsys, "size", study)
+    assert code == 2 and "sizing: unknown key 'catalogue' (did you mean 'catalog'?)" in err
+    study.write_text(study_template() + '\n[sizing]\ndwell = [1, 2]\n')
+    code, out, err = cli(capsys, "size", study)
+    assert code == 2 and "dwell must be a number >= 0 s or a list of 1" in err
