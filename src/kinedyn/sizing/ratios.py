@@ -172,13 +172,41 @@ def feasible_ratios(load: JointLoad, motor: Motor, efficiency: float = 1.0, gear
         if motor.max_ratio is not None:
             high = min(high, motor.max_ratio)
         high = max(high, low)
-    br = _breakpoints(load, motor, efficiency, gear_inertia, safety, which)
+    if only is None:  # the few roots of the cheap checks first; the per-sample ones only where those pass
+        cheap = ("rms", "holding", "speed", "max_ratio")
+        first = _sweep(load, motor, efficiency, gear_inertia, safety, cheap, low, high,
+                       _breakpoints(load, motor, efficiency, gear_inertia, safety, cheap))
+        br = _breakpoints(load, motor, efficiency, gear_inertia, safety, ("peak", "envelope"))
+        keep = np.zeros(br.shape, dtype=bool)
+        for a, b in first:
+            keep |= (br >= a) & (br <= b)
+        br = np.concatenate([br[keep], np.ravel(first)])
+        spans = first
+    else:
+        br = _breakpoints(load, motor, efficiency, gear_inertia, safety, which)
+        spans = [(low, high)]
+    out = []
+    for a, b in spans:
+        out += _sweep(load, motor, efficiency, gear_inertia, safety, which, a, b, br)
+    # pieces that touch (a root of one check where another's piece starts) are one interval
+    merged = []
+    for a, b in out:
+        if merged and a <= merged[-1][1] * (1 + 1e-12):
+            merged[-1] = (merged[-1][0], max(b, merged[-1][1]))
+        else:
+            merged.append((a, b))
+    return RatioSet(tuple(merged), float(low), float(high))
+
+
+def _sweep(load, motor, eta, Jg, s, which, low, high, br) -> list:
+    """The closed intervals of [low, high] where every check in ``which`` passes, given all places
+    ``br`` where one of them may change its verdict: the midpoint of every gap is tested."""
     pts = np.unique(np.concatenate([[low, high], br[(br > low) & (br < high)]]))
     if pts.size == 1:
-        ok = _test(load, motor, efficiency, gear_inertia, safety, which, pts)
-        return RatioSet(((low, high),) if ok[0] else (), low, high)
+        ok = _test(load, motor, eta, Jg, s, which, pts)
+        return [(float(low), float(high))] if ok[0] else []
     mids = 0.5 * (pts[:-1] + pts[1:])
-    ok = _test(load, motor, efficiency, gear_inertia, safety, which, mids)
+    ok = _test(load, motor, eta, Jg, s, which, mids)
     out = []
     start = None
     for i, good in enumerate(ok):
@@ -189,7 +217,7 @@ def feasible_ratios(load: JointLoad, motor: Motor, efficiency: float = 1.0, gear
             start = None
     if start is not None:
         out.append((float(start), float(pts[-1])))
-    return RatioSet(tuple(out), float(low), float(high))
+    return out
 
 
 def best_ratio(load, motor, ratios: RatioSet, efficiency=1.0, gear_inertia=0.0, safety=1.0, grid: int = 48):

@@ -137,10 +137,12 @@ def select_drives(cycle: DutyCycle, motors, *, ratios=None, gearboxes=None, effi
         unit = "N m" if cycle.revolute[i] else "N"
         if mode == "continuous":
             checks = _continuous(load, motors, efficiency, gear_inertia, safety, max_ratio, unit)
+            ranked = sorted(_per_motor_best(objective, checks), key=_key(objective))
+            count = len(ranked)
         else:
-            checks = _discrete(load, motors, params, ratios, gearboxes, efficiency, gear_inertia, safety,
-                               objective, unit)
-        ranked = sorted(_per_motor_best(objective, checks), key=_key(objective))
+            ranked, count = _discrete(load, motors, params, ratios, gearboxes, efficiency, gear_inertia, safety,
+                                      objective, unit, 1 + runners_up)
+            ranked = sorted(ranked, key=_key(objective))  # the same order, now from the full checks
         best = ranked[0] if ranked else None
         interval = None
         if best is not None:
@@ -150,37 +152,53 @@ def select_drives(cycle: DutyCycle, motors, *, ratios=None, gearboxes=None, effi
                              gear_inertia=gear_inertia, safety=safety, max_ratio=max_ratio, unit=unit))
             for m in _closest(load, motors, params, ratios, gearboxes, efficiency, gear_inertia, safety, max_ratio))
         out.append(JointSelection(joint=i, best=best, runners_up=tuple(ranked[1:1 + runners_up]),
-                                  interval=interval, feasible_count=len(ranked), candidate_count=len(motors),
+                                  interval=interval, feasible_count=count, candidate_count=len(motors),
                                   rejected=rejected))
     return Selection(joints=tuple(out), objective=objective, safety=float(safety), mode=mode, ratios=ratios,
                      efficiency=float(efficiency))
 
 
-def _discrete(load, motors, params, ratios, gearboxes, efficiency, gear_inertia, safety, objective, unit):
-    """Every motor at every listed ratio (or gearbox), checked at once; the feasible ones as checks."""
+def _discrete(load, motors, params, ratios, gearboxes, efficiency, gear_inertia, safety, objective, unit,
+              keep):
+    """Every motor at every listed ratio (or gearbox), checked at once in arrays; per motor its best
+    feasible column by the objective (ties: most room); the ``keep`` best motors as full checks."""
     if gearboxes is not None:
         gb = tuple(gearboxes)
         N = np.array([g.ratio for g in gb])[None, :]
         eta = np.array([g.efficiency for g in gb])[None, :]
         Jg = np.array([g.inertia for g in gb])[None, :]
         gmax = np.array([g.max_torque for g in gb])[None, :]
+        gmass = np.array([g.mass for g in gb])[None, :]
+        gprice = np.array([math.inf if g.price is None else g.price for g in gb])[None, :]
     else:
         gb = None
         N, eta, Jg, gmax = np.array(ratios)[None, :], efficiency, gear_inertia, math.inf
-    m = margins(load, params, N, eta, Jg, gmax)
-    score = normalized(m, safety)
+        gmass = gprice = np.zeros((1, 1))
+    score = normalized(margins(load, params, N, eta, Jg, gmax), safety)
     ok = score >= 1 - TOL
-    # per motor: among its feasible ratios, the one with most room (mass/price ties within a motor)
-    checks = []
+    mass = np.array([m.mass for m in motors])[:, None] + gmass
+    price = np.array([math.inf if m.price is None else m.price for m in motors])[:, None] + gprice
+    names = [m.name for m in motors]
+    if objective == "mass":
+        keys = (mass, -score, price)
+    elif objective == "price":
+        keys = (price, mass, -score)
+    else:
+        keys = (-score, mass, price)
+    keys = tuple(np.broadcast_to(k, score.shape) for k in keys)
+    best = []
     for i in np.flatnonzero(ok.any(axis=1)):
         cols = np.flatnonzero(ok[i])
+        j = min(cols, key=lambda c, i=i: (keys[0][i, c], keys[1][i, c], keys[2][i, c]))
+        best.append(((keys[0][i, j], keys[1][i, j], keys[2][i, j], names[i]), i, j))
+    best.sort(key=lambda x: x[0])
+    out = []
+    for _, i, j in best[:keep]:
         if gb is None:
-            j = int(cols[np.argmax(score[i, cols])])
-            checks.append(check_drive(load, motors[i], float(N[0, j]), efficiency, gear_inertia, safety, unit=unit))
+            out.append(check_drive(load, motors[i], float(N[0, j]), efficiency, gear_inertia, safety, unit=unit))
         else:
-            for j in cols:
-                checks.append(check_drive(load, motors[i], 0.0, safety=safety, gearbox=gb[j], unit=unit))
-    return checks
+            out.append(check_drive(load, motors[i], 0.0, safety=safety, gearbox=gb[j], unit=unit))
+    return out, len(best)
 
 
 def _continuous(load, motors, efficiency, gear_inertia, safety, max_ratio, unit):
