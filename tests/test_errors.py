@@ -94,6 +94,7 @@ BAD_INPUT = [
     (["traj", "--duration", "1_0"], ["--duration", "1_0"]),
     (["dynamics", "--q", "0", "0", "0", "--qd", "x"], ["--qd"]),
     (["torques", "--duration", "-1"], ["duration"]),
+    (["size", "--catalog", "{tmp}/missing.csv"], ["missing.csv", "file not found"]),
     (["simulate", "--q0", "0", "0", "0", "--duration", "0"], ["duration"]),
     (["equations", "--symbols", "L9"], ["unknown parameter 'L9'"]),
     (["check-derivation", "{tmp}/missing.toml"], ["missing.toml"]),

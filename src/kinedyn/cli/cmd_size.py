@@ -100,19 +100,12 @@ def _spec(args, study):
 
 def run(args) -> int:
     from ..io.study import default_study, load_study
-    from ..report.compute import StudyError
     from ..sizing.study import size_study
 
     check_outputs(args, ("json",))
     study = load_study(args.study) if args.study else default_study()
     spec = _spec(args, study)
-    try:
-        result = size_study(study, spec)
-    except StudyError as exc:
-        import sys
-
-        print(f"kinedyn: error: {' '.join(str(exc).split())}", file=sys.stderr)
-        return 1
+    result = size_study(study, spec)  # a study that cannot be done raises StudyError: exit 1
     code = 0 if result.feasible else 1
     if args.json:
         emit(args.json, dumps(as_json(study, result)) + "\n", args.force)
@@ -121,7 +114,21 @@ def run(args) -> int:
     print(render(study, result))
     if args.json:
         print(f"wrote {args.json}")
+    if code:
+        import sys
+
+        print(f"kinedyn: error: {no_drive_line(result)}", file=sys.stderr)
     return code
+
+
+def no_drive_line(result) -> str:
+    """One line for stderr: the joints without a drive and, for each, the closest motor's reason."""
+    parts = []
+    for js in result.selection.joints:
+        if js.best is None:
+            why = f" (closest, {js.rejected[0][0]}: {js.rejected[0][1]})" if js.rejected else ""
+            parts.append(f"joint {js.joint + 1}{why}")
+    return "no feasible drive for " + "; ".join(parts)
 
 
 # --- text --------------------------------------------------------------------------------------------

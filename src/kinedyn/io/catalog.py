@@ -26,6 +26,8 @@ import math
 from dataclasses import dataclass
 from pathlib import Path
 
+from ..errors import InputError
+
 __all__ = ["CatalogError", "EXAMPLE_GEARBOXES", "EXAMPLE_MOTORS", "SizingSpec", "example_path", "read_gearboxes",
            "read_motors", "sizing_spec"]
 
@@ -40,7 +42,7 @@ EXAMPLE_MOTORS = "motors_example.csv"
 EXAMPLE_GEARBOXES = "gearboxes_example.csv"
 
 
-class CatalogError(ValueError):
+class CatalogError(InputError):
     """A catalogue file that cannot be read; the message names the file, row and column."""
 
 
@@ -155,7 +157,7 @@ def read_motors(path) -> tuple:
         kw["extra"] = tuple((c, r[c]) for c in extra_cols)
         try:
             motors.append(Motor(name=r["name"], **kw))
-        except ValueError as exc:
+        except InputError as exc:
             msg = str(exc).split(": ", 1)[-1]
             col = next((c for c in MOTOR_COLUMNS + MOTOR_OPTIONAL if msg.startswith(c)), "?")
             raise CatalogError(f"{where}, column {col}: {msg}") from None

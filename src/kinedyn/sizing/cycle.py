@@ -17,6 +17,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..errors import InputError
+
 __all__ = ["DutyCycle", "JointLoad", "cycle_from_histories", "duty_cycle", "without_rotors"]
 
 
@@ -126,19 +128,19 @@ def _as_history(m, i: int):
     elif all(hasattr(m, k) for k in ("t", "q", "qd", "qdd")):
         t, q, qd, qdd = m.t, m.q, m.qd, m.qdd
     else:
-        raise ValueError(f"motion {i}: expected (t, q, qd, qdd) arrays or an object with those attributes, "
+        raise InputError(f"motion {i}: expected (t, q, qd, qdd) arrays or an object with those attributes, "
                          f"got {type(m).__name__}")
     t = np.asarray(t, dtype=float)
     arrs = [np.asarray(x, dtype=float) for x in (q, qd, qdd)]
     if t.ndim != 1 or t.size < 2:
-        raise ValueError(f"motion {i}: t must have shape (K,) with K >= 2, got {t.shape}")
+        raise InputError(f"motion {i}: t must have shape (K,) with K >= 2, got {t.shape}")
     for name, a in zip(("q", "qd", "qdd"), arrs, strict=True):
         if a.ndim != 2 or a.shape[0] != t.size:
-            raise ValueError(f"motion {i}: {name} must have shape ({t.size}, n), got {a.shape}")
+            raise InputError(f"motion {i}: {name} must have shape ({t.size}, n), got {a.shape}")
         if not np.all(np.isfinite(a)):
-            raise ValueError(f"motion {i}: {name} has NaN or inf")
+            raise InputError(f"motion {i}: {name} has NaN or inf")
     if not np.all(np.isfinite(t)) or np.any(np.diff(t) <= 0):
-        raise ValueError(f"motion {i}: t must increase strictly and be finite")
+        raise InputError(f"motion {i}: t must increase strictly and be finite")
     return (t - t[0], *arrs)
 
 
@@ -150,10 +152,10 @@ def _dwell_list(dwell, count: int) -> list[float]:
     else:
         d = [float(x) for x in dwell]
         if len(d) != count:
-            raise ValueError(f"dwell must be one number or one per motion ({count}), got {len(d)}")
+            raise InputError(f"dwell must be one number or one per motion ({count}), got {len(d)}")
     for x in d:
         if not math.isfinite(x) or x < 0:
-            raise ValueError(f"dwell times must be >= 0 s, got {x!r}")
+            raise InputError(f"dwell times must be >= 0 s, got {x!r}")
     return d
 
 
@@ -231,7 +233,7 @@ def duty_cycle(robot, motions, dwell=None, names=None) -> DutyCycle:
 
     motions = list(motions)
     if not motions:
-        raise ValueError("a duty cycle needs at least one motion")
+        raise InputError("a duty cycle needs at least one motion")
     names = [f"motion {i}" for i in range(1, len(motions) + 1)] if names is None else list(names)
     dwell = _dwell_list(dwell, len(motions))
     load = without_rotors(robot)
@@ -239,7 +241,7 @@ def duty_cycle(robot, motions, dwell=None, names=None) -> DutyCycle:
     n = robot.dof
     for i, (_, q, _, _) in enumerate(hist, 1):
         if q.shape[1] != n:
-            raise ValueError(f"motion {i}: q has {q.shape[1]} joints, the robot {n}")
+            raise InputError(f"motion {i}: q has {q.shape[1]} joints, the robot {n}")
     full = [(t, q, qd, qdd, rnea(load, q, qd, qdd)) for t, q, qd, qdd in hist]
     holds = [gravity_torque(load, q[-1]) for _, q, _, _ in hist]
     q_all = np.concatenate([q for _, q, *_ in full])[_hold_samples(full, dwell)] if any(dwell) else \
@@ -265,24 +267,24 @@ def cycle_from_histories(histories, dwell=None, names=None, revolute=None) -> Du
     """
     histories = list(histories)
     if not histories:
-        raise ValueError("a duty cycle needs at least one motion")
+        raise InputError("a duty cycle needs at least one motion")
     names = [f"motion {i}" for i in range(1, len(histories) + 1)] if names is None else list(names)
     dwell = _dwell_list(dwell, len(histories))
     full, holds, n = [], [], None
     for i, (h, name, d) in enumerate(zip(histories, names, dwell, strict=True), 1):
         if len(h) != 5:
-            raise ValueError(f"motion {i}: expected (t, q, qd, qdd, tau)")
+            raise InputError(f"motion {i}: expected (t, q, qd, qdd, tau)")
         t, q, qd, qdd = _as_history(h[:4], i)
         tau = np.asarray(h[4], dtype=float)
         if tau.shape != q.shape or not np.all(np.isfinite(tau)):
-            raise ValueError(f"motion {i}: tau must be finite with shape {q.shape}, got {tau.shape}")
+            raise InputError(f"motion {i}: tau must be finite with shape {q.shape}, got {tau.shape}")
         if n is None:
             n = q.shape[1]
         elif q.shape[1] != n:
-            raise ValueError(f"motion {i}: {q.shape[1]} joints, motion 1 has {n}")
+            raise InputError(f"motion {i}: {q.shape[1]} joints, motion 1 has {n}")
         at_rest = np.allclose(qd[-1], 0.0, atol=1e-12) and np.allclose(qdd[-1], 0.0, atol=1e-12)
         if d > 0 and not at_rest:
-            raise ValueError(f"motion {i} ({name}) does not end at rest, so its holding torque is unknown "
+            raise InputError(f"motion {i} ({name}) does not end at rest, so its holding torque is unknown "
                              "without the robot: use duty_cycle(robot, ...)")
         full.append((t, q, qd, qdd, tau))
         holds.append(tau[-1] if at_rest else None)

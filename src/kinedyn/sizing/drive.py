@@ -32,6 +32,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..errors import InputError
 from .cycle import JointLoad
 
 __all__ = ["CONSTRAINTS", "DriveCheck", "Gearbox", "Motor", "check_drive", "motor_torque"]
@@ -47,9 +48,9 @@ def _pos(name, where, x, allow_zero=False):
     try:
         v = float(x)
     except (TypeError, ValueError):
-        raise ValueError(f"{where}: {name} must be a number, got {x!r}") from None
+        raise InputError(f"{where}: {name} must be a number, got {x!r}") from None
     if not math.isfinite(v) or v < 0 or (v == 0 and not allow_zero):
-        raise ValueError(f"{where}: {name} must be {'>= 0' if allow_zero else '> 0'}, got {x!r}")
+        raise InputError(f"{where}: {name} must be {'>= 0' if allow_zero else '> 0'}, got {x!r}")
     return v
 
 
@@ -89,15 +90,15 @@ class Motor:
             if getattr(self, k) is not None:
                 object.__setattr__(self, k, _pos(k, w, getattr(self, k), allow_zero=k in ("price", "resistance")))
         if self.peak_torque < self.rated_torque:
-            raise ValueError(f"{w}: peak_torque {self.peak_torque:g} is below rated_torque {self.rated_torque:g}")
+            raise InputError(f"{w}: peak_torque {self.peak_torque:g} is below rated_torque {self.rated_torque:g}")
         if self.no_load_speed <= self.rated_speed:
-            raise ValueError(f"{w}: no_load_speed {self.no_load_speed:g} must exceed rated_speed "
+            raise InputError(f"{w}: no_load_speed {self.no_load_speed:g} must exceed rated_speed "
                              f"{self.rated_speed:g}")
         if self.curve is not None:
             c = np.asarray(self.curve, dtype=float)
             if c.ndim != 2 or c.shape[1] != 2 or c.shape[0] < 2 or c[0, 0] != 0 or np.any(np.diff(c[:, 0]) <= 0) \
                     or np.any(c[:, 1] < 0) or not np.all(np.isfinite(c)):
-                raise ValueError(f"{w}: curve must be (speed, torque) points from speed 0 with increasing speeds "
+                raise InputError(f"{w}: curve must be (speed, torque) points from speed 0 with increasing speeds "
                                  "and torques >= 0")
             object.__setattr__(self, "curve", tuple(map(tuple, c.tolist())))
 
@@ -134,7 +135,7 @@ class Gearbox:
         object.__setattr__(self, "ratio", _pos("ratio", w, self.ratio))
         eta = _pos("efficiency", w, self.efficiency)
         if eta > 1:
-            raise ValueError(f"{w}: efficiency must be in (0, 1], got {self.efficiency!r}")
+            raise InputError(f"{w}: efficiency must be in (0, 1], got {self.efficiency!r}")
         object.__setattr__(self, "efficiency", eta)
         object.__setattr__(self, "max_torque", _pos("max_torque", w, self.max_torque))
         for k in ("inertia", "mass"):

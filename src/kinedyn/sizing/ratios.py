@@ -23,6 +23,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..errors import InputError
 from .cycle import JointLoad
 from .drive import CONSTRAINTS, TOL, Motor, coefficients, margins
 
@@ -165,7 +166,7 @@ def feasible_ratios(load: JointLoad, motor: Motor, efficiency: float = 1.0, gear
     """
     which = tuple(k for k in CONSTRAINTS if k != "gearbox") if only is None else (only,)
     if only is not None and only not in CONSTRAINTS:
-        raise ValueError(f"only must be one of {', '.join(CONSTRAINTS)}, got {only!r}")
+        raise InputError(f"only must be one of {', '.join(CONSTRAINTS)}, got {only!r}")
     qmax = float(np.max(np.abs(load.qd)))
     if high is None:
         high = min(N_CAP, motor.speed_limit / qmax if qmax > 0 else N_CAP)

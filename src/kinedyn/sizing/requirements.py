@@ -11,6 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..errors import InputError
 from .cycle import DutyCycle, without_rotors
 
 __all__ = ["Requirements", "requirements", "workspace_gravity"]
@@ -101,7 +102,7 @@ def requirements(cycle: DutyCycle, robot=None, workspace: bool = False) -> Requi
     gw = gq = None
     if workspace:
         if robot is None:
-            raise ValueError("workspace gravity needs the robot")
+            raise InputError("workspace gravity needs the robot")
         gw, gq = workspace_gravity(robot, cycle.q)
     return Requirements(
         peak_torque=np.abs(tau[k, cols]), peak_torque_t=cycle.t[k], rms_torque=rms, rms_motion=rms_motion,
@@ -142,7 +143,7 @@ def workspace_gravity(robot, q_cycle=None, budget: int = 20000):
                 lim[i] = (lo, lim[i, 1] if np.isfinite(lim[i, 1]) else lo + 2 * math.pi)
             else:
                 if q_cycle is None:
-                    raise ValueError(f"joint {i + 1} is prismatic without limits: give its range (q_cycle)")
+                    raise InputError(f"joint {i + 1} is prismatic without limits: give its range (q_cycle)")
                 qc = np.asarray(q_cycle)[:, i]
                 lim[i] = (max(lim[i, 0], qc.min()), min(lim[i, 1], qc.max()))
     per = max(2, int(budget ** (1.0 / n)))

@@ -13,6 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..errors import InputError
 from .cycle import duty_cycle
 from .drive import check_drive
 
@@ -179,7 +180,7 @@ def max_payload(robot, motions, drives, masses, dwell=None, names=None, safety=1
     """
     masses = np.asarray(masses, dtype=float)
     if masses.ndim != 1 or masses.size < 1 or np.any(np.diff(masses) <= 0) or masses[0] < 0:
-        raise ValueError("payload masses must increase from >= 0 kg")
+        raise InputError("payload masses must increase from >= 0 kg")
     motions = _hist(motions)
     n = robot.dof
 

@@ -21,6 +21,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..errors import InputError
 from .cycle import DutyCycle, JointLoad
 from .drive import CONSTRAINTS, TOL, DriveCheck, Motor, _Params, check_drive, margins, normalized
 from .ratios import RatioSet, best_ratio, feasible_ratios
@@ -116,19 +117,19 @@ def select_drives(cycle: DutyCycle, motors, *, ratios=None, gearboxes=None, effi
     """
     motors = tuple(motors)
     if not motors:
-        raise ValueError("the motor catalogue is empty")
+        raise InputError("the motor catalogue is empty")
     if objective not in OBJECTIVES:
-        raise ValueError(f"objective must be one of {', '.join(OBJECTIVES)}, got {objective!r}")
+        raise InputError(f"objective must be one of {', '.join(OBJECTIVES)}, got {objective!r}")
     if not (math.isfinite(safety) and safety > 0):
-        raise ValueError(f"safety must be > 0, got {safety!r}")
+        raise InputError(f"safety must be > 0, got {safety!r}")
     if not (0 < efficiency <= 1):
-        raise ValueError(f"efficiency must be in (0, 1], got {efficiency!r}")
+        raise InputError(f"efficiency must be in (0, 1], got {efficiency!r}")
     if ratios is not None and gearboxes is not None:
-        raise ValueError("give ratios or gearboxes, not both")
+        raise InputError("give ratios or gearboxes, not both")
     if ratios is not None:
         ratios = tuple(float(r) for r in ratios)
         if not ratios or any(not (math.isfinite(r) and r > 0) for r in ratios):
-            raise ValueError(f"ratios must be numbers > 0, got {ratios!r}")
+            raise InputError(f"ratios must be numbers > 0, got {ratios!r}")
     mode = "gearboxes" if gearboxes is not None else "ratios" if ratios is not None else "continuous"
     params = _Params.of(motors)
     out = []

@@ -6,6 +6,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from ..errors import InputError
 from .cycle import DutyCycle, duty_cycle
 from .ratios import feasible_ratios
 from .requirements import Requirements, requirements
@@ -78,10 +79,10 @@ def size_study(study, spec=None, motors=None, gearboxes=None, catalog_label=None
     if gearboxes is None and spec.gearboxes is not None:
         gearboxes = read_gearboxes(spec.gearboxes)
     if not study.motions:
-        raise ValueError(f"{study.source}: the study has no [[motion]]: nothing to size")
+        raise InputError(f"{study.source}: the study has no [[motion]]: nothing to size")
     robot = study.robot
     if not robot.has_inertia:
-        raise ValueError(f"{study.source}: the robot has links without mass properties: sizing needs them")
+        raise InputError(f"{study.source}: the robot has links without mass properties: sizing needs them")
     motions = study_motions(study)
     names = [n for n, _ in motions]
     hist = [h for _, h in motions]
