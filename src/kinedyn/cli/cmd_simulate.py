@@ -130,7 +130,7 @@ def energy_remark(robot, kind, res, energy) -> str:
     said = "energy kept" if kept else f"change {change:+.6g} J"
     controller = kind != "zero"
     viscous = np.array([lk.viscous for lk in robot.links])
-    coulomb = np.array([lk.coulomb for lk in robot.links])
+    coulomb = np.array([lk.coulomb_pair for lk in robot.links])  # (n, 2): negative, positive direction
     friction = bool(np.any(viscous) or np.any(coulomb))
     if not controller and not friction:
         return said if kept else f"{said}: integration error, nothing does work"
@@ -141,7 +141,8 @@ def energy_remark(robot, kind, res, energy) -> str:
     from scipy.integrate import simpson
 
     work = float(simpson(np.sum(res.tau * res.qd, axis=1), x=res.t))
-    loss = float(simpson(np.sum((viscous * res.qd + coulomb * np.sign(res.qd)) * res.qd, axis=1),
+    dry = np.where(res.qd > 0, coulomb[:, 1], 0.0) - np.where(res.qd < 0, coulomb[:, 0], 0.0)
+    loss = float(simpson(np.sum((viscous * res.qd + dry) * res.qd, axis=1),
                          x=res.t))
     if abs(work - loss - change) <= WORK_RTOL * max(scale, abs(work), abs(loss)):
         return f"{said}: the controller did {work:.6g} J of work, friction took {loss:.6g} J"

@@ -127,7 +127,7 @@ def forward_dynamics(robot, q, qd, tau, gravity=None):
     out = np.empty((N, n))
     with np.errstate(over="ignore", invalid="ignore"):
         rhs_all = tau2 - joint_friction(model, qd2) if (np.any(model.viscous)
-                                                        or np.any(model.coulomb)) else tau2
+                                                        or model.has_coulomb) else tau2
         for s in range(0, N, CHUNK):
             e = min(s + CHUNK, N)
             kin = _kin(model, _rows(q2[s:e]))
@@ -154,15 +154,15 @@ class _Scalar:
         self.model = _Model(robot)
         self.n = robot.dof
         self.a0 = self.model.a0(gravity_vector(robot, gravity))
-        self.friction = bool(np.any(self.model.viscous) or np.any(self.model.coulomb))
+        self.friction = bool(np.any(self.model.viscous) or self.model.has_coulomb)
 
     def _kin(self, q):
         return _kin(self.model, [float(x) for x in q])
 
     def _friction(self, qd):
         m = self.model
-        return [m.viscous[i] * qd[i] + (m.coulomb[i] * np.sign(qd[i]) if m.coulomb[i] else 0.0)
-                for i in range(self.n)]
+        return [m.viscous[i] * qd[i] + (m.coulomb[i] if qd[i] > 0 else -m.coulomb_neg[i] if qd[i] < 0
+                                        else 0.0) for i in range(self.n)]
 
     def rnea(self, q, qd, qdd):
         from .rnea import _core

@@ -28,7 +28,7 @@ _ZERO3 = (0.0, 0.0, 0.0)
 
 class _Link:
     __slots__ = ("revolute", "ca", "sa", "a", "d0", "theta0", "ct", "st", "P", "m", "h", "I",
-                 "rotor", "viscous", "coulomb", "has_mass")
+                 "rotor", "viscous", "coulomb", "coulomb_neg", "has_mass")
 
 
 class _Model:
@@ -62,6 +62,7 @@ class _Model:
                 L.P = None
             L.rotor = float(lk.motor_inertia * lk.gear_ratio**2)
             L.viscous, L.coulomb = float(lk.viscous), float(lk.coulomb)
+            L.coulomb_neg = float(lk.coulomb_pair[0])
             m, c, Ic = 0.0, np.zeros(3), np.zeros((3, 3))
             if lk.inertial is not None:
                 m, c, Ic = lk.inertial.mass, np.array(lk.inertial.com), np.array(lk.inertial.inertia)
@@ -95,6 +96,8 @@ class _Model:
         self.rotor = np.array([L.rotor for L in self.links])
         self.viscous = np.array([L.viscous for L in self.links])
         self.coulomb = np.array([L.coulomb for L in self.links])
+        self.coulomb_neg = np.array([L.coulomb_neg for L in self.links])
+        self.has_coulomb = bool(np.any(self.coulomb) or np.any(self.coulomb_neg))
 
     def a0(self, gravity):
         """Base-frame acceleration that stands in for gravity (the base accelerates upwards)."""
@@ -303,12 +306,13 @@ def gravity_vector(robot, gravity):
 
 
 def joint_friction(model, qd):
-    """Friction torque viscous * qd + coulomb * sign(qd), broadcast over qd (..., n)."""
+    """Friction torque viscous * qd + Coulomb (``coulomb`` for qd > 0, ``-coulomb_negative`` for
+    qd < 0, 0 at rest), broadcast over qd (..., n)."""
     out = np.zeros_like(qd)
     if np.any(model.viscous):
         out += model.viscous * qd
-    if np.any(model.coulomb):
-        out += model.coulomb * np.sign(qd)
+    if model.has_coulomb:
+        out += np.where(qd > 0, model.coulomb, 0.0) - np.where(qd < 0, model.coulomb_neg, 0.0)
     return out
 
 
@@ -366,7 +370,7 @@ def rnea(robot, q, qd, qdd, gravity=None, f_tip=None):
                 out[s:e, i] = tau[i]
         if np.any(model.rotor):
             out += model.rotor * qdd2
-        if np.any(model.viscous) or np.any(model.coulomb):
+        if np.any(model.viscous) or model.has_coulomb:
             out += joint_friction(model, qd2)
     inputs = [("q", q2), ("qd", qd2), ("qdd", qdd2)] + ([] if tip2 is None else [("f_tip", tip2)])
     check_finite("rnea", out, batch, inputs, [("gravity", g)])

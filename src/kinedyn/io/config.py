@@ -22,10 +22,11 @@ The schema (a public contract, see the README and docs/conventions.md)::
     d = 0.0
 
 Optional keys beyond that: per link ``theta`` (fixed angle, used by prismatic joints), ``viscous``,
-``coulomb``, ``motor_inertia``, ``gear_ratio`` and ``name``; a ``[base]`` table (same forms as
-``[tool]``) and a ``[payload]`` table (``mass``, ``com`` and ``inertia``, by default a point mass at
-the tool point). Unknown keys are errors. Every error is a :class:`ConfigError` with one line that
-names the file, the table and the key, e.g. ``my_arm.toml: link 2: mass must be >= 0, got -1``.
+``coulomb`` (a number, or ``[negative, positive]`` when the directions differ), ``motor_inertia``,
+``gear_ratio`` and ``name``; a ``[base]`` table (same forms as ``[tool]``) and a ``[payload]``
+table (``mass``, ``com`` and ``inertia``, by default a point mass at the tool point). Unknown keys
+are errors. Every error is a :class:`ConfigError` with one line that names the file, the table and
+the key, e.g. ``my_arm.toml: link 2: mass must be >= 0, got -1``.
 
 :func:`save_robot` writes every float with ``repr`` and angles in radians, so
 ``load_robot(p) == robot`` after ``save_robot(robot, p)``, bit for bit.
@@ -283,7 +284,7 @@ def _link(ctx, i, t) -> Link:
         theta=_number(ctx, t, "theta", where, default=0.0, angle=True),
         joint=joint,
         viscous=_number(ctx, t, "viscous", where, default=0.0),
-        coulomb=_number(ctx, t, "coulomb", where, default=0.0),
+        **_coulomb(ctx, t, where),
         motor_inertia=_number(ctx, t, "motor_inertia", where, default=0.0),
         gear_ratio=_number(ctx, t, "gear_ratio", where, default=1.0),
     )
@@ -299,6 +300,17 @@ def _link(ctx, i, t) -> Link:
         ctx.fail(where, f"name must be a string, got {_show(name)}")
     link = Link(**kw, name=where)  # ModelError messages then start with "link i:"
     return link if name == where else link.replace(name=name)
+
+
+def _coulomb(ctx, t, where) -> dict:
+    """``coulomb = 0.3`` (both directions) or ``coulomb = [negative, positive]`` (N m, N)."""
+    v = t.get("coulomb", 0.0)
+    if isinstance(v, list):
+        neg, pos = _vector(ctx, t, "coulomb", where, 2)
+        return {"coulomb": pos, "coulomb_negative": neg}
+    if not _is_number(v):
+        ctx.fail(where, f"coulomb must be a number or [negative, positive], got {_show(v)}")
+    return {"coulomb": _number(ctx, t, "coulomb", where, default=0.0)}
 
 
 def _inertial(ctx, t, where, missing) -> Inertial | None:
@@ -401,6 +413,8 @@ def robot_to_dict(robot: Robot) -> dict:
                              ("gear_ratio", 1.0)):
             if getattr(lk, key) != default:
                 row[key] = getattr(lk, key)
+        if lk.coulomb_negative is not None:
+            row["coulomb"] = list(lk.coulomb_pair)
         if lk.name != f"link {i}":
             row["name"] = lk.name
         links.append(row)
@@ -547,7 +561,8 @@ gravity = [0.0, 0.0, -9.81]  # m/s^2, in the world frame
 #                             The shorthands describe a uniform bar from the frame origin
 #                             through the com, of length L = 2 |com|.
 #   viscous = 0.0             joint viscous friction, N m s/rad (N s/m)
-#   coulomb = 0.0             joint Coulomb friction, N m (N)
+#   coulomb = 0.0             joint Coulomb friction, N m (N); [negative, positive] when the
+#                             two directions differ, e.g. [0.25, 0.3]
 #   motor_inertia = 0.0       rotor inertia on the motor side, kg m^2
 #   gear_ratio = 1.0          the reflected inertia motor_inertia * gear_ratio^2 adds to M(q)
 

@@ -115,8 +115,11 @@ def to_urdf(robot) -> str:
             note = "" if lk.limits is not None else " <!-- no limits in kinedyn -->"
             out.append(f'    <limit lower="{_num(lo)}" upper="{_num(hi)}" effort="0" velocity="0"/>'
                        + note + " <!-- effort and velocity limits unknown -->")
-        if lk.viscous or lk.coulomb:
-            out.append(f'    <dynamics damping="{_num(lk.viscous)}" friction="{_num(lk.coulomb)}"/>')
+        if lk.viscous or any(lk.coulomb_pair):
+            neg, pos = lk.coulomb_pair
+            note = "" if neg == pos else f" <!-- Coulomb friction {_num(neg)} (negative) / {_num(pos)} (positive): " \
+                "URDF has one value, the larger is written -->"
+            out.append(f'    <dynamics damping="{_num(lk.viscous)}" friction="{_num(max(neg, pos))}"/>' + note)
         out.append("  </joint>")
         out.append(f'  <link name="{name}">')
         if lk.inertial is not None:

@@ -182,7 +182,12 @@ class Link:
     inertial : Inertial or None
         Mass properties in this link's frame; needed only for dynamics.
     viscous, coulomb : float
-        Joint friction, N m s/rad (N s/m) and N m (N); >= 0. Off by default.
+        Joint friction, N m s/rad (N s/m) and N m (N); >= 0. Off by default. Both are joint side
+        (a motor-side viscous coefficient B appears here as B * gear_ratio**2).
+    coulomb_negative : float or None
+        Coulomb friction while the joint moves in the negative direction, when it differs from
+        ``coulomb`` (real drive data often does); None: the same. Friction is then ``coulomb`` for
+        qd > 0, ``-coulomb_negative`` for qd < 0 and 0 at rest.
     motor_inertia, gear_ratio : float
         Rotor inertia (kg m^2, motor side) and gear ratio; the reflected inertia
         ``motor_inertia * gear_ratio**2`` adds to the joint's diagonal of M(q).
@@ -201,6 +206,7 @@ class Link:
     motor_inertia: float = 0.0
     gear_ratio: float = 1.0
     name: str = field(default="")
+    coulomb_negative: float | None = None
 
     def __post_init__(self):
         where = self.name or "link"
@@ -210,6 +216,11 @@ class Link:
         for key in ("viscous", "coulomb", "motor_inertia"):
             if getattr(self, key) < 0:
                 raise ModelError(f"{where}: {key} must be >= 0, got {getattr(self, key):g}")
+        if self.coulomb_negative is not None:
+            c = finite_float(self.coulomb_negative, f"{where}: coulomb (negative direction)")
+            if c < 0:
+                raise ModelError(f"{where}: coulomb for the negative direction must be >= 0, got {c:g}")
+            object.__setattr__(self, "coulomb_negative", None if c == self.coulomb else c)
         if self.gear_ratio == 0:
             raise ModelError(f"{where}: gear_ratio must be non-zero")
         joint = _JOINT_ALIASES.get(str(self.joint).lower()) if isinstance(self.joint, str) else None
@@ -229,6 +240,12 @@ class Link:
             raise ModelError(f"{where}: inertial must be an Inertial, got {type(self.inertial).__name__}")
 
     @property
+    def coulomb_pair(self) -> tuple[float, float]:
+        """Coulomb friction (negative direction, positive direction), N m (N)."""
+        neg = self.coulomb if self.coulomb_negative is None else self.coulomb_negative
+        return (neg, self.coulomb)
+
+    @property
     def is_revolute(self) -> bool:
         return self.joint == "revolute"
 
@@ -244,7 +261,8 @@ class Link:
 
     def _key(self):
         return (self.alpha, self.a, self.d, self.offset, self.joint, self.limits, self.inertial,
-                self.theta, self.viscous, self.coulomb, self.motor_inertia, self.gear_ratio, self.name)
+                self.theta, self.viscous, self.coulomb, self.motor_inertia, self.gear_ratio, self.name,
+                self.coulomb_negative)
 
     def __eq__(self, other):
         if not isinstance(other, Link):
