@@ -17,21 +17,12 @@ __all__ = ["StudySizing", "size_study", "study_motions"]
 
 
 def study_motions(study):
-    """The study's motions, sampled: a list of (name, (t, q, qd, qdd)).
+    """The study's motions as planned by :func:`kinedyn.planning.plan_study`, sampled every
+    ``study.dt``: a list of (name, (t, q, qd, qdd)). Sizing consumes plans; it does not plan.
+    A motion that cannot be carried out raises the planner's StudyError (exit 1)."""
+    from ..planning import plan_study
 
-    The one adapter between sizing and motion planning (sizing consumes plans, it does not plan).
-    """
-    from ..report.compute import StudyError, motion_data
-
-    out = []
-    for j, m in enumerate(study.motions, 1):
-        try:
-            d = motion_data(study.robot, m, study.dt)
-        except StudyError as exc:
-            text = str(exc)
-            raise StudyError(text if text.startswith(f"motion {j}:") else f"motion {j}: {text}") from None
-        out.append((d["name"], (d["t"], d["q"], d["qd"], d["qdd"])))
-    return out
+    return [(p.name, p.sample(study.dt)) for p in plan_study(study)]
 
 
 @dataclass(frozen=True)
