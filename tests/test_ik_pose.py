@@ -386,3 +386,36 @@ def test_numeric_search_keeps_starting_until_nothing_new_and_finds_all_eight():
         assert all(wrapped(want - g).max(-1).min() < 1e-6 for g in got)
     assert found >= 90
     assert np.all(np.char.find(num.note.astype(str), "the last round found no new solution") >= 0)
+
+
+def test_kinedyn_robot_names_the_source_and_the_closed_form(capsys):
+    from kinedyn.cli import main
+
+    assert main(["robot", "ur5e"]) == 0
+    out = " ".join(capsys.readouterr().out.split())   # (the source is wrapped over lines)
+    assert "inverse kinematics: positions numeric; poses closed form (three parallel axes)" in out
+    assert "source: Kinematics and masses" in out and "Universal Robots" in out
+    assert main(["robot", "panda"]) == 0
+    out = " ".join(capsys.readouterr().out.split())
+    assert "Gaz, Cognetti" in out and "poses numeric (redundant arm" in out
+
+
+def test_kinedyn_ik_q0_picks_the_redundant_arms_answer(capsys):
+    from kinedyn.cli import main
+
+    robot = kd.panda()
+    q = np.array([0.2, -0.3, 0.1, -2.0, 0.1, 1.8, 0.5])
+    T = kd.fk(robot, q)
+    from kinedyn.transforms import matrix_to_rpy
+
+    args = ["ik", *map(repr, T[:3, 3].tolist()), "--rpy", *map(repr, matrix_to_rpy(T[:3, :3]).tolist()),
+            "--robot", "panda", "--json", "--q0", *map(repr, (q + 0.01).tolist())]
+    assert main(args) == 0
+    import json
+
+    doc = json.loads(capsys.readouterr().out)
+    (row,) = doc["solutions"]
+    assert row["branch"] == "nearest" and row["valid"] and "redundant arm" in doc["note"]
+    assert np.abs(np.array(row["q"]) - q).max() < 0.05     # the nearby solution, not some other one
+    assert main(["ik", "0.4", "0.2", "0.5", "--robot", "panda", "--q0", "0", "1"]) == 2
+    assert "--q0 needs 7 finite joint values" in capsys.readouterr().err

@@ -24,6 +24,10 @@ def add_parser(subparsers) -> None:
                    "solve for the whole pose (closed form for an arm with a spherical wrist, e.g. the "
                    "PUMA 560: eight solutions)")
     p.add_argument("--branch", metavar="LABEL", help="print only this branch, e.g. front-up")
+    p.add_argument("--q0", nargs="+", type=float, metavar="Q",
+                   help="joint values (one per joint; deg for revolute joints with --deg): the value of a free "
+                   "joint at a singularity, and for a redundant arm (7 joints, e.g. the Panda) the configuration "
+                   "whose nearest solution is wanted")
     p.add_argument("--deg", action="store_true", help="angles in degrees: the printed joint angles and --rpy")
     p.add_argument("--json", action="store_true", help="print JSON (always SI: m, rad)")
     allow_negative_numbers(p)
@@ -68,7 +72,12 @@ def run(args) -> int:
         target = np.eye(4)
         target[:3, :3] = rpy_to_matrix(np.radians(args.rpy) if args.deg else args.rpy)
         target[:3, 3] = position
-    table = ik_table(robot, target)
+    q0 = None
+    if args.q0 is not None:
+        if len(args.q0) != robot.dof or not all(math.isfinite(v) for v in args.q0):
+            raise UsageError(f"--q0 needs {robot.dof} finite joint values for this arm, got {len(args.q0)}")
+        q0 = np.where(robot.revolute, np.radians(args.q0), args.q0) if args.deg else np.array(args.q0)
+    table = ik_table(robot, target, q0=q0)
     rows = table["solutions"]
     if args.branch is not None:
         labels = [r["branch"] for r in rows]

@@ -49,9 +49,18 @@ def describe(robot) -> dict:
         "name": robot.name, "dof": robot.dof, "convention": robot.convention, "links": links,
         "T_tool": robot.T_tool, "T_world_base": robot.T_world_base, "gravity": robot.gravity,
         "segments_at_q0": segments, "hand_at_q0": origins[-1], "has_inertia": robot.has_inertia,
+        "inverse_kinematics": _ik_kind(robot),
         "payload": None if robot.payload is None else {
             "mass": robot.payload.mass, "com": robot.payload.com, "inertia": robot.payload.inertia},
     }
+
+
+def _ik_kind(robot) -> dict:
+    """Which IK ``kinedyn ik`` uses for positions and for poses: a closed form (and which) or numeric."""
+    g = robot.ik_geometry
+    pose = f"closed form ({g.pose.family})" if g.pose is not None else (
+        "numeric (redundant arm: the solution nearest q0)" if robot.dof > 6 else "numeric")
+    return {"position": "closed form" if g.position is not None else "numeric", "pose": pose}
 
 
 def _g(x) -> str:
@@ -69,6 +78,12 @@ def render(robot, info: dict) -> str:
     out.append(f"distances between frame origins at q = 0 (m): {seg}")
     hand = [0.0 if abs(v) < 1e-12 * max(1.0, robot.reach) else v for v in info["hand_at_q0"]]
     out.append(f"hand at q = 0: {_vec(hand)} m")
+    ik = info["inverse_kinematics"]
+    out.append(f"inverse kinematics: positions {ik['position']}; poses {ik['pose']}")
+    if info.get("source"):
+        import textwrap
+
+        out.append(textwrap.fill(f"source: {info['source']}", width=110, subsequent_indent="  "))
     if any(row["mass"] is not None for row in info["links"]):
         out += ["", "mass properties (link frame; inertia about the com, kg m^2):"]
         head = ("link", "mass kg", "com m", "inertia model", "Ixx", "Iyy", "Izz")
@@ -117,6 +132,12 @@ def run(args) -> int:
     args.robot = args.file or args.robot
     robot = load_robot_warn(args)
     info = describe(robot)
+    import os
+
+    from ..model.presets import builtin_source
+
+    if args.robot and not os.path.exists(args.robot) and builtin_source(args.robot):
+        info["source"] = builtin_source(args.robot)
     arm = None
     if args.robot and args.robot.lower().endswith(".urdf"):
         from ..io.urdf_read import read_urdf

@@ -144,6 +144,11 @@ def ik(robot, target, *, method: str = "auto", q0=None, branch=None, tol: float 
     """
     if method not in METHODS:
         raise ValueError(f"method must be one of {METHODS}, got {method!r}")
+    if (method == "auto" and q0 is None and branch is None and geometry is None and type(target) is np.ndarray
+            and target.shape == (4, 4) and target.dtype == np.float64):
+        fast = _one_pose(robot, target)   # a single pose, checked and solved in plain floats
+        if fast is not None:
+            return fast
     arr, pose = _parse_target(target)
     batch = arr.shape[:-2] if pose else arr.shape[:-1]
     n = robot.dof
@@ -241,22 +246,50 @@ def _ik_position(robot, geom, p, batch, q0, branch):
         waist_axis=d.waist_axis.reshape(batch), method="analytic", target=p, robot=robot, diag=d)
 
 
+def _one_pose(robot, T):
+    """``ik`` of one plain pose by the plain-float path, or None (then the general path decides,
+    with its checks and messages)."""
+    geom = robot.ik_geometry.pose
+    if geom is None:
+        return None
+    rows = T.tolist()
+    R, bottom = [r[:3] for r in rows[:3]], rows[3]
+    if not all(math.isfinite(x) for r in rows for x in r) or bottom != [0.0, 0.0, 0.0, 1.0]:
+        return None
+    for i in range(3):   # orthonormal to 1e-6 and det > 0, as _parse_target asks
+        for j in range(i, 3):
+            dot = R[0][i] * R[0][j] + R[1][i] * R[1][j] + R[2][i] * R[2][j]
+            if abs(dot - (i == j)) > 1e-6:
+                return None
+    c = [R[1][0] * R[2][1] - R[2][0] * R[1][1], R[2][0] * R[0][1] - R[0][0] * R[2][1],
+         R[0][0] * R[1][1] - R[1][0] * R[0][1]]
+    if c[0] * R[0][2] + c[1] * R[1][2] + c[2] * R[2][2] <= 0:
+        return None
+    k = geom.k1 if hasattr(geom, "k1") else _po._floats(geom)
+    one = _po._one(k, R, [rows[0][3], rows[1][3], rows[2][3]])
+    if one is None:
+        return None
+    return _pose_result(robot, geom, T, *one)
+
+
+def _pose_result(robot, geom, T, q, valid):
+    if all(valid):
+        if not hasattr(geom, "plain_diag"):
+            object.__setattr__(geom, "plain_diag", _plain_pose(geom))
+        diag, valid = geom.plain_diag, _VALID8
+    else:
+        valid = _const(valid, shape=(8,))
+        diag = dataclasses.replace(_plain_pose(geom), valid=valid[None])
+    return IKSolutions(q=np.array(q), valid=valid, branches=_po.POSE_BRANCHES, reachable=_TRUE, boundary=_FALSE,
+                       waist_axis=_FALSE, method="analytic", target=T, robot=robot, diag=diag)
+
+
 def _ik_pose(robot, geom, T, batch, q0, branch):
     labels = _po.POSE_BRANCHES
     if batch == () and branch is None and q0 is None:
         one = _po.solve_one(geom, T)
         if one is not None:
-            q, valid = one
-            if all(valid):
-                if not hasattr(geom, "plain_diag"):
-                    object.__setattr__(geom, "plain_diag", _plain_pose(geom))
-                diag, valid = geom.plain_diag, _VALID8
-            else:
-                valid = _const(valid, shape=(8,))
-                diag = dataclasses.replace(_plain_pose(geom), valid=valid[None])
-            return IKSolutions(q=np.array(q), valid=valid, branches=labels, reachable=_TRUE,
-                               boundary=_FALSE, waist_axis=_FALSE, method="analytic", target=T,
-                               robot=robot, diag=diag)
+            return _pose_result(robot, geom, T, *one)
     N = int(math.prod(batch))
     free = None if q0 is None else np.broadcast_to(q0, batch + (6,)).reshape(N, 6)
     q, d = _po.solve(geom, T.reshape(N, 4, 4), free)

@@ -121,11 +121,6 @@ def _DIAG_FIELDS(N):
             ("wrist_singular", (N, 8), b), ("distance", (N,), f))
 
 
-def _turn(S, k, c, s, x):
-    """x (..., 3) turned about the constant unit axis k (cross matrix S) by the angle (cos c, sin s)."""
-    return x * c[..., None] + (x @ S.T) * s[..., None] + ((x @ k) * (1.0 - c))[..., None] * k
-
-
 def _two_roots(e, rho, phi, exact_sin=None):
     """Roots (..., 2) of rho cos(t - phi) = e, and whether they exist; clipped where they do not."""
     if exact_sin is not None:   # right angles: sin(delta) known directly, exact near delta = 0 or pi
@@ -203,43 +198,84 @@ def _elbow(g, tx, ty, free2, d):
                          folded=folded, q2_free=at_axis)
 
 
+# Vectors in the wrist steps are kept as 3 arrays of components (x, y, z), each of the batch's
+# shape: elementwise numpy on contiguous arrays, no small (..., 3) matrix products.
+def _cdot(x, k):
+    """x . k for component arrays x and a constant vector k."""
+    return x[0] * k[0] + x[1] * k[1] + x[2] * k[2]
+
+
+def _cdotv(x, y):
+    return x[0] * y[0] + x[1] * y[1] + x[2] * y[2]
+
+
+def _ccross(k, x):
+    """k x x for a constant vector k and component arrays x."""
+    return (k[1] * x[2] - k[2] * x[1], k[2] * x[0] - k[0] * x[2], k[0] * x[1] - k[1] * x[0])
+
+
+def _cturn(k, c, s, x):
+    """x turned about the constant unit axis k by the angle (cos c, sin s), components."""
+    m = _cdot(x, k) * (1.0 - c)
+    kx = _ccross(k, x)
+    return tuple(x[i] * c + kx[i] * s + m * k[i] for i in range(3))
+
+
+def _ccombo(c, s, P, Q, Z):
+    """c P + s Q + Z for constant vectors: a constant vector turned by the angle (c, s)."""
+    return tuple(c * P[i] + s * Q[i] + Z[i] for i in range(3))
+
+
+def _cnorm(x):
+    return np.sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2])
+
+
+def _rotate(Rc, v, expand=0):
+    """R v for the batch of rotations Rc (3 x 3 nested component arrays, (N,)) and a constant v."""
+    out = tuple(Rc[i][0] * v[0] + Rc[i][1] * v[1] + Rc[i][2] * v[2] for i in range(3))
+    return tuple(x.reshape(x.shape + (1,) * expand) for x in out)
+
+
+def _components(R):
+    Rt = np.ascontiguousarray(np.moveaxis(R, 0, -1))   # (3, 3, N)
+    return [[Rt[i, j] for j in range(3)] for i in range(3)]
+
+
 def _arm_then_wrist(g, R, q1, c1, s1, tx, ty, free, q, d):
     k = g.k
     h = g.h
-    S = k["S"]
     N = R.shape[0]
     th3, q2, el = _elbow(g, tx, ty, free[:, 1, None], d)        # (N, 2 shoulder, 2 elbow)
     d["elbow_gap"][:], d["elbow_far"][:], d["plane_distance"][:] = el["gap"], el["far"], el["dist"]
     d["stretched"][:], d["folded"][:], d["q2_free"][:] = el["stretched"], el["folded"], el["q2_free"]
     psi = q2 + th3
     # W h6 and W x6 with W = (R1 R2 R3)^T R R0^T: the target's axis 6 (and x6) turned back by q1, psi
-    G = np.stack([R @ k["h6_tool"], R @ k["x6_tool"]], 1)         # (N, 2, 3)
-    G = np.broadcast_to(G[:, None], (N, 2, 2, 3))
-    G = _turn(S[0], h[0], c1[:, :, None], -s1[:, :, None], G)      # (N, 2, 2 vec, 3)
+    Rc = _components(R)
+    g6, gx = _rotate(Rc, k["h6_tool"], 1), _rotate(Rc, k["x6_tool"], 1)       # (N, 1)
+    u6, ux = _cturn(h[0], c1, -s1, g6), _cturn(h[0], c1, -s1, gx)              # (N, 2)
     cp, sp = np.cos(psi), np.sin(psi)
-    G = _turn(S[1], h[1], cp[..., None], -sp[..., None], G[:, :, None])  # (N, 2, 2, 2 vec, 3)
-    w6, wx = G[..., 0, :], G[..., 1, :]
+    w6 = _cturn(h[1], cp, -sp, tuple(x[..., None] for x in u6))                # (N, 2, 2)
+    wx = _cturn(h[1], cp, -sp, tuple(x[..., None] for x in ux))
     h4 = h[3]
-    e5 = w6 @ h4
-    exact = np.linalg.norm(np.cross(h4, w6), axis=-1) if g.wrist_right_angles else None
+    e5 = _cdot(w6, h4)
+    exact = _cnorm(_ccross(h4, w6)) if g.wrist_right_angles else None
     q5, wrist_ok = _two_roots(e5 - k["C5"], k["rho5"], k["phi5"], exact)   # (N, 2, 2, 2 wrist)
     c5, s5 = np.cos(q5), np.sin(q5)
-    # a = Rot(h5, q5) h6 = c5 P5 + s5 Q5 + Z5; q4 turns a onto W h6 about h4
-    P5, Q5, Z5 = k["P5"], k["Q5"], k["Z5"]
-    a = c5[..., None] * P5 + s5[..., None] * Q5 + Z5                       # (N, 2, 2, 2, 3)
-    ha = a @ h4
-    cross = np.cross(h4, a)
-    w6b = w6[..., None, :]
-    num = np.einsum("...i,...i->...", cross, w6b)
-    den = np.einsum("...i,...i->...", a - ha[..., None] * h4, w6b)   # a across h4, dotted: no cancellation
+    # a = Rot(h5, q5) h6; q4 turns a onto W h6 about h4
+    a = _ccombo(c5, s5, k["P5"], k["Q5"], k["Z5"])                            # (N, 2, 2, 2)
+    ha = _cdot(a, h4)
+    cross = _ccross(h4, a)
+    w6b = tuple(x[..., None] for x in w6)
+    num = _cdotv(cross, w6b)
+    den = _cdotv(tuple(a[i] - ha * h4[i] for i in range(3)), w6b)   # a across h4, dotted: no cancellation
     tiny = _EXACT if g.wrist_right_angles else _SINGULAR
-    sing = np.linalg.norm(cross, axis=-1) < tiny
+    sing = _cnorm(cross) < tiny
     q4 = np.where(sing, free[:, 3, None, None, None], np.arctan2(num, den))
     # q6 from what is left: Rot(h6, q6) x6 = R5^T R4^T W x6
     c4, s4 = np.cos(q4), np.sin(q4)
-    y = _turn(S[3], h4, c4, -s4, np.broadcast_to(wx[..., None, :], a.shape))
-    y = _turn(S[4], h[4], c5, -s5, y)
-    q6 = np.arctan2(y @ k["y6"], y @ k["x6"])
+    y = _cturn(h4, c4, -s4, tuple(x[..., None] for x in wx))
+    y = _cturn(h[4], c5, -s5, y)
+    q6 = np.arctan2(_cdot(y, k["y6"]), _cdot(y, k["x6"]))
     out = q.reshape(N, 4, 2, 6)  # (arm branch, wrist)
     for j, (si, ei) in enumerate(_ARM_SLOTS):
         out[:, j, :, 0] = q1[:, si, None]
@@ -264,34 +300,37 @@ def _fill_slots(d, arm_ok, wrist_ok, sing):
 def _wrist_then_arm(g, R, q1, c1, s1, tx, ty, free, q, d):
     k = g.k
     h = g.h
-    S = k["S"]
     N = R.shape[0]
-    h1, h2 = h[0], h[1]
-    # axis 2 at q1 (N, 2, 3), and the target's axis 6
-    g2 = _turn(S[0], h1, c1, s1, np.broadcast_to(h2, (N, 2, 3)))
-    g6 = R @ k["h6_tool"]
-    e5 = np.einsum("nsi,ni->ns", g2, g6)
-    exact = np.linalg.norm(np.cross(g2, g6[:, None]), axis=-1) if g.wrist_right_angles else None
+    h1, h6 = h[0], h[5]
+    Rc = _components(R)
+    # axis 2 at q1 (N, 2), and the target's axis 6
+    g2 = _ccombo(c1, s1, *k["T12"])
+    g6 = _rotate(Rc, k["h6_tool"], 1)
+    e5 = _cdotv(g2, g6)
+    exact = _cnorm((g2[1] * g6[2] - g2[2] * g6[1], g2[2] * g6[0] - g2[0] * g6[2], g2[0] * g6[1] - g2[1] * g6[0])) \
+        if g.wrist_right_angles else None
     q5, wrist_ok = _two_roots(e5 - k["C5"], k["rho5"], k["phi5"], exact)   # (N, 2 shoulder, 2 wrist)
     c5, s5 = np.cos(q5), np.sin(q5)
     # q6 turns a = R0 R^T h2(q1) onto b = Rot(h5, -q5) h2 about h6
-    a = (g2 @ R) @ g.R0.T                                                 # (N, 2, 3)
-    a = np.broadcast_to(a[:, :, None], (N, 2, 2, 3))
-    b = _turn(S[4], h[4], c5, -s5, np.broadcast_to(h2, (N, 2, 2, 3)))
-    h6 = h[5]
-    cross = np.cross(a, b)
-    num = cross @ h6
-    den = np.einsum("...i,...i->...", a - (a @ h6)[..., None] * h6, b)
+    RR0 = _components(np.swapaxes(R @ g.R0.T, -1, -2))     # (R R0^T)^T
+    a = tuple(RR0[i][0][:, None] * g2[0] + RR0[i][1][:, None] * g2[1] + RR0[i][2][:, None] * g2[2]
+              for i in range(3))                                            # (N, 2)
+    a = tuple(x[..., None] for x in a)
+    b = _ccombo(c5, -s5, *k["T52"])                                         # (N, 2, 2)
+    cross = (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
+    num = _cdot(cross, h6)
+    ah = _cdot(a, h6)
+    den = _cdotv(tuple(a[i] - ah * h6[i] for i in range(3)), b)
     tiny = _EXACT if g.wrist_right_angles else _SINGULAR
-    sing = np.linalg.norm(np.cross(h6, b), axis=-1) < tiny
+    sing = _cnorm(_ccross(h6, b)) < tiny
     q6 = np.where(sing, free[:, 5, None, None], np.arctan2(num, den))
     c6, s6 = np.cos(q6), np.sin(q6)
     # theta = q2 + s3 q3 + s4 q4: Rot(h2, theta) ex = R1^T R R0^T R6^T R5^T ex
-    y = _turn(S[4], h[4], c5, -s5, np.broadcast_to(g.ex, (N, 2, 2, 3)))
-    y = _turn(S[5], h6, c6, -s6, y)
-    y = (y @ g.R0) @ np.swapaxes(R, -1, -2)[:, None]                       # R R0^T y
-    y = _turn(S[0], h1, c1[:, :, None], -s1[:, :, None], y)
-    theta = np.arctan2(y @ g.ey, y @ g.ex)                                # (N, 2, 2 wrist)
+    y = _cturn(h6, c6, -s6, _ccombo(c5, -s5, *k["T5x"]))
+    y = tuple(RR0[0][i][:, None, None] * y[0] + RR0[1][i][:, None, None] * y[1] + RR0[2][i][:, None, None] * y[2]
+              for i in range(3))                                            # R R0^T y
+    y = _cturn(h1, c1[..., None], -s1[..., None], y)
+    theta = np.arctan2(_cdot(y, g.ey), _cdot(y, g.ex))                      # (N, 2, 2 wrist)
     # the planar arm reaches axis 4: the wrist point less the hand, turned by theta
     hx, hy = g.hand
     ct, st = np.cos(theta), np.sin(theta)

@@ -228,10 +228,6 @@ def _build(robot, family, h, o, T0, size) -> PoseGeometry:
         s4=1.0 if h[3] @ h2 > 0 else -1.0, wrist_right_angles=bool(right), scale=size)
 
 
-def _cross_matrix(k):
-    return np.array([[0.0, -k[2], k[1]], [k[2], 0.0, -k[0]], [-k[1], k[0], 0.0]])
-
-
 def _constants(g: PoseGeometry) -> dict:
     """Derived constants of the solution (see :mod:`.inverse_pose`), as arrays and as floats."""
     h, o = g.h, g.o
@@ -260,5 +256,8 @@ def _constants(g: PoseGeometry) -> dict:
     x6 = np.cross(h6, [1.0, 0.0, 0.0] if abs(h6[0]) < 0.9 else [0.0, 1.0, 0.0])
     x6 /= np.linalg.norm(x6)
     k.update(x6=x6, y6=np.cross(h6, x6), h6_tool=g.R0.T @ h6, x6_tool=g.R0.T @ x6)
-    k["S"] = [_cross_matrix(v) for v in h]  # k x v = v @ S[i].T
+    # constant vectors turned: Rot(a, t) x = cos t P + sin t Q + Z, (P, Q, Z) of (axis 1, h2), (5, h2), (5, ex)
+    for name, axis, x in (("T12", h1, h2), ("T52", h5, h2), ("T5x", h5, g.ex)):
+        z = float(axis @ x) * axis
+        k[name] = (x - z, np.cross(axis, x), z)
     return k

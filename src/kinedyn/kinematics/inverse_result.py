@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from .._checks import readonly
 from ._input import joint_array
 from .forward import fk, tool_position
 from .inverse_analytic import TWO_PI, wrap_inplace
@@ -13,7 +12,10 @@ from .inverse_reasons import notes, reasons
 
 
 def _readonly(a):
-    return readonly(a, dtype=None, copy=False)
+    """A read-only view of ``a`` (the caller's own array stays writeable)."""
+    v = np.asarray(a).view()
+    v.setflags(write=False)
+    return v
 
 
 class IKSolutions:
@@ -47,14 +49,17 @@ class IKSolutions:
 
         Where two branches coincide (a flagged case) the labels follow the construction.
 
-        Closed form for a tool pose (an arm of the family with a spherical wrist, such as the PUMA
-        560): eight slots, each arm branch followed by ``-noflip`` and ``-flip``, e.g.
-        ``"front-up-noflip"``. The arm branch is that of the wrist centre; the two wrist solutions
-        differ in q5, ``noflip`` being the one with ``q5 - phi`` in [-pi, 0], where phi is the q5
-        midway between them (0 for the PUMA, so its noflip has q5 <= 0); flip turns q4 and q6 the
-        other way. For the PUMA 560 these are the Robotics Toolbox's ``ikine_a`` configurations
-        with front = "r", back = "l", up = "u", down = "d", noflip = "n", flip = "f". At a wrist
-        singularity (axes 4 and 6 in line) the pair coincide.
+        Closed form for a tool pose of a 6R arm (spherical wrist after parallel axes 2 and 3, e.g.
+        the PUMA 560 or a KUKA KR; or three parallel axes 2-4, e.g. a UR arm): eight slots, each arm
+        branch followed by ``-noflip`` and ``-flip``, e.g. ``"front-up-noflip"``. The arm branch is
+        that of the wrist point (wrist centre, or where axes 5 and 6 meet), with S a point of axis 1;
+        the two wrist solutions differ in q5, ``noflip`` being the one with ``q5 - phi`` in
+        [-pi, 0], where phi is the q5 midway between them (0 for the PUMA, so its noflip has
+        q5 <= 0). For the PUMA 560 these are the Robotics Toolbox's ``ikine_a`` configurations with
+        front = "r", back = "l", up = "u", down = "d", noflip = "n", flip = "f". At a wrist
+        singularity the pair coincide. With a shoulder offset some slots can be invalid while
+        others are valid (the back branches reach less far).
+        Redundant arm (more than 6 joints, a pose): one slot, ``("nearest",)``.
     reachable : ndarray of bool, shape (...,)
         Closed form: the target lies in the workspace (to within 1e-10 of the arm's size).
         Numeric: at least one solution was found (False means "not found", see ``reason``).
@@ -62,6 +67,8 @@ class IKSolutions:
         "" when there is nothing to report; otherwise e.g. "out of reach by 0.123 m: ...",
         "on the workspace boundary: arm stretched, elbow branches coincide", "on the waist axis:
         q1 is free, set to 0", or why the numeric solver failed.
+    note : str or ndarray of str
+        Not a problem but worth saying: how the numeric search ended, or that the arm is redundant.
     boundary : ndarray of bool, shape (...,)
         The target is on the workspace boundary (stretched or folded arm, or the cylinder that a
         shoulder offset leaves around the waist axis): two branches coincide. Reachable targets

@@ -65,10 +65,11 @@ def report_cramer_theta2(target, lengths=REPORT_LENGTHS) -> dict:
     return out
 
 
-def ik_table(robot, target) -> dict:
+def ik_table(robot, target, q0=None) -> dict:
     """Every IK solution for one target, with an independent FK check of each.
 
-    When the robot has joint limits, a solution outside them is not valid (its angles are first
+    ``q0`` (n,) is handed to :func:`kinedyn.ik` (free joints, the first numeric start, the answer
+    of a redundant arm). When the robot has joint limits, a solution outside them is not valid (its angles are first
     moved by +-2 pi where that brings them inside, see :meth:`IKSolutions.within_limits`).
 
     Returns a dict with ``target``, ``reachable``, ``reason``, ``method``, ``note``, ``boundary``,
@@ -80,7 +81,7 @@ def ik_table(robot, target) -> dict:
     from ..kinematics import fk, ik
 
     target = np.asarray(target, dtype=float)
-    sol = ik(robot, target)
+    sol = ik(robot, target, q0=q0)
     geometric = np.asarray(sol.valid, dtype=bool)
     if np.all(np.isinf(robot.joint_limits)):
         inside = np.ones(len(geometric), dtype=bool)
