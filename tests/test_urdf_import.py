@@ -46,7 +46,7 @@ def random_states(rng, robot, count):
     return q, rng.normal(size=q.shape), rng.normal(size=q.shape)
 
 
-def assert_matches_pinocchio(arm, text, rng, count=20):
+def assert_matches_pinocchio(arm, text, rng, count=20, tol=TOL):
     """FK of every URDF link and of the tool, and rnea, against Pinocchio at random states."""
     model = pin_model(text, arm)
     data = model.createData()
@@ -61,10 +61,10 @@ def assert_matches_pinocchio(arm, text, rng, count=20):
         pin.framesForwardKinematics(model, data, qp)
         for name, T in poses.items():
             expected = data.oMf[model.getFrameId(name, pin.FrameType.BODY)].homogeneous
-            np.testing.assert_allclose(T[s], expected, rtol=0, atol=TOL, err_msg=name)
+            np.testing.assert_allclose(T[s], expected, rtol=0, atol=tol, err_msg=name)
         np.testing.assert_allclose(tool[s], data.oMf[model.getFrameId(arm.tip, pin.FrameType.BODY)].homogeneous,
-                                   rtol=0, atol=TOL)
-        np.testing.assert_allclose(tau[s], pin.rnea(model, data, qp, qd[s], qdd[s]), rtol=0, atol=TOL)
+                                   rtol=0, atol=tol)
+        np.testing.assert_allclose(tau[s], pin.rnea(model, data, qp, qd[s], qdd[s]), rtol=0, atol=tol)
 
 
 def robot_friction(robot, qd):
@@ -180,7 +180,7 @@ def test_fit_puts_each_z_on_its_axis_for_special_geometries(rng):
         "coincident": ([[0, 0, 0], [0, 0, 1], [0, 0, 2]], [[0, 0, 1], [0, 0, -1], [0, 0, 1]]),
         "intersecting": ([[0, 0, 0.3], [0, 0, 0.3], [0.1, 0.2, 0.3]], [[0, 0, 1], [0, 1, 0], [1, 0, 0]]),
         "off the root": ([[0.3, -0.2, 0.1], [1, 1, 1], [0, 2, 1]], [[1, 1, 0], [0, 0, -1], [1, -2, 3]]),
-        "nearly parallel": ([[0, 0, 0], [0.4, 0, 0], [0.4, 0.3, 0]], [[0, 0, 1], [1e-7, 0, 1], [0, 1, 0]]),
+        "nearly parallel": ([[0, 0, 0], [0.4, 0, 0], [0.4, 0.3, 0]], [[0, 0, 1], [1e-3, 0, 1], [0, 1, 0]]),
     }
     for name, (points, dirs) in cases.items():
         tool = np.eye(4)
@@ -198,6 +198,12 @@ def test_fit_puts_each_z_on_its_axis_for_special_geometries(rng):
     fit = mdh_from_axes(*cases["coincident"], np.eye(4))
     np.testing.assert_allclose(fit.rows[1:, [1, 2]], 0, atol=1e-15)
     np.testing.assert_allclose(np.abs(fit.rows[1:, 0]), [np.pi, np.pi])
+    # 1e-3 rad from parallel: the true normal, 400 m away; 1e-7 rad: taken as parallel, and said so
+    points, dirs = cases["nearly parallel"]
+    assert [(i, round(d)) for i, _, d in mdh_from_axes(points, dirs, np.eye(4)).far] == [(1, 400)]
+    fit = mdh_from_axes(points, [[0, 0, 1], [1e-7, 0, 1], [0, 1, 0]], np.eye(4))
+    assert fit.far == () and [i for i, _ in fit.rounded] == [1] and 0.9e-7 < fit.residual < 1.1e-7
+    assert fit.rows[1, 3] == 0 and fit.rows[1, 1] == 0.4
 
 
 # -- bad files ------------------------------------------------------------------------------------
@@ -312,3 +318,101 @@ def test_study_reads_a_urdf_beside_it_and_a_urdf_table_with_a_tip(tmp_path):
     (tmp_path / "bad.toml").write_text('[robot]\nurdf = "panda.urdf"\ntipp = "x"\n')
     with pytest.raises(ConfigError, match="robot: unknown key 'tipp'"):
         load_study(tmp_path / "bad.toml")
+
+
+def _ur5e_with_a_tilted_elbow(pitch: str) -> str:
+    """The UR5e file with the elbow's frame turned by pitch then by -pi/2: with pitch written as pi/2
+    rounded, the elbow axis leans off the shoulder's by the rounding."""
+    old = ('<parent link="upper_arm_link"/>\n    <child link="forearm_link"/>\n'
+           '    <origin xyz="-0.425 0 0" rpy="0 0 0"/>')
+    text = (DATA / "ur5e.urdf").read_text()
+    assert old in text
+    return text.replace(old, '<parent link="mid"/>\n    <child link="forearm_link"/>\n'
+                        '    <origin xyz="0 0 0" rpy="0 -1.5707963267948966 0"/>').replace(
+        '<link name="base"/>', '<link name="base"/>\n  <link name="mid"/>\n  <joint name="mid_joint" '
+        f'type="fixed"><parent link="upper_arm_link"/><child link="mid"/><origin xyz="-0.425 0 0" '
+        f'rpy="0 {pitch} 0"/></joint>')
+
+
+def test_axes_within_1e8_rad_of_parallel_are_taken_as_parallel(rng):
+    """pi/2 written to 9 digits tilts the elbow axis by 2e-10 rad: the table is UR's, and the arm is
+    the file's to the tilt times the arm's size."""
+    text = _ur5e_with_a_tilted_elbow("1.570796327")
+    arm = robot_from_urdf(text)
+    np.testing.assert_allclose(arm.robot.d, [0.1625, 0, 0, 0.1333, 0.0997, 0.0996], atol=1e-9)
+    # 2e-10 rad on a 1 m arm: 1e-10 m in the frames, 1e-9 N m on torques of 10-50 N m
+    assert_matches_pinocchio(arm, text, rng, count=5, tol=1e-8)
+
+
+def test_axes_written_with_rounded_angles_are_taken_as_parallel_and_said_so(rng):
+    """1.5708 for pi/2 leans the elbow axis by 3.7e-6 rad: taken as parallel (UR's table), with a
+    warning, rather than a common normal 1e5 m away."""
+    text = _ur5e_with_a_tilted_elbow("1.5708")
+    with pytest.warns(UserWarning, match=r"arm.urdf: joints 'shoulder_lift_joint' and 'elbow_joint': their "
+                                         r"axes are 3\.7e-06 rad from parallel and are taken as parallel"):
+        arm = robot_from_urdf(text, source="arm.urdf")
+    np.testing.assert_allclose(arm.robot.d, [0.1625, 0, 0, 0.1333, 0.0997, 0.0996], atol=1e-5)
+    assert_matches_pinocchio(arm, text, rng, count=5, tol=1e-4)
+
+
+def test_axes_further_from_parallel_stay_exact_and_say_where_their_normal_is(rng):
+    text = _ur5e_with_a_tilted_elbow("1.5697963267948966")  # 1e-3 rad: meant, and a normal far away
+    with pytest.warns(UserWarning, match=r"joints 'shoulder_lift_joint' and 'elbow_joint': their axes are "
+                                         r"1\.0e-03 rad from parallel, so their common normal is \d+ m away"):
+        arm = robot_from_urdf(text, source="arm.urdf")
+    assert abs(arm.robot.d[1]) > 100
+    # frames exact; torques lose digits to inertias taken about origins 400 m away (as the warning says)
+    assert_matches_pinocchio(arm, text, rng, count=5, tol=1e-8)
+
+
+def _screw(point, axis, revolute, x):
+    """Pose (4, 4) of a turn by x about the line (point, axis), or a slide by x along axis."""
+    T = np.eye(4)
+    if not revolute:
+        T[:3, 3] = x * axis
+        return T
+    K = np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]])
+    R = np.eye(3) + np.sin(x) * K + (1 - np.cos(x)) * K @ K
+    T[:3, :3], T[:3, 3] = R, point - R @ point
+    return T
+
+
+def test_fit_equals_the_product_of_exponentials_of_its_axes_on_random_arms(rng):
+    """An independent route: FK from the DH rows equals the screw product of the given axes, for random
+    arms whose consecutive axes are skew, parallel, anti-parallel, intersecting or coincident."""
+    for _ in range(60):
+        n = int(rng.integers(1, 8))
+        points, dirs = [rng.uniform(-1, 1, 3)], [rng.normal(size=3)]
+        for _ in range(n - 1):
+            kind = rng.choice(["skew", "parallel", "antiparallel", "intersecting", "coincident"])
+            z = dirs[-1] / np.linalg.norm(dirs[-1])
+            if kind == "skew":
+                points.append(rng.uniform(-1, 1, 3)), dirs.append(rng.normal(size=3))
+            elif kind in ("parallel", "antiparallel"):
+                points.append(rng.uniform(-1, 1, 3)), dirs.append(z if kind == "parallel" else -z)
+            elif kind == "intersecting":
+                points.append(points[-1] + rng.normal() * z), dirs.append(rng.normal(size=3))
+            else:
+                points.append(points[-1] + rng.normal() * z), dirs.append(z * rng.choice([-1, 1]))
+        dirs = [d / np.linalg.norm(d) for d in dirs]
+        revolute = rng.uniform(size=n) > 0.25
+        tool = np.eye(4)
+        tool[:3, :3] = np.linalg.qr(rng.normal(size=(3, 3)))[0] * [1, 1, 1]
+        if np.linalg.det(tool[:3, :3]) < 0:
+            tool[:3, 0] *= -1
+        tool[:3, 3] = rng.uniform(-1, 1, 3)
+        fit = mdh_from_axes(points, dirs, tool)
+        assert fit.residual < 1e-12 and fit.far == () and fit.rounded == ()
+        for _ in range(3):
+            q = rng.uniform(-3, 3, n)
+            expected = np.eye(4)
+            for p, z, rev, x in zip(points, dirs, revolute, q, strict=True):
+                expected = expected @ _screw(p, z, rev, x)
+            got = _fk_axes(fit, revolute, q)[-1] @ fit.tool
+            np.testing.assert_allclose(got, expected @ tool, rtol=0, atol=1e-12)
+
+
+def test_an_imported_arm_saves_to_toml_and_reads_back_equal(tmp_path):
+    robot = kinedyn.load_robot(DATA / "gantry_xyz.urdf")
+    kinedyn.save_robot(robot, tmp_path / "gantry.toml")
+    assert kinedyn.load_robot(tmp_path / "gantry.toml") == robot

@@ -360,9 +360,19 @@ def _build(rd, root_el, links, joints, root, path) -> URDFArm:
     P = np.array([pose[j.child][:3, 3] for j in moving])
     Z = np.array([pose[j.child][:3, :3] @ j.axis for j in moving])
     fit = mdh_from_axes(P, Z, pose[tip])
-    if fit.residual > 1e-9:
-        warnings.warn(f"the DH table reproduces the joint axes only to {fit.residual:.1e} (two axes "
-                      "within a hair of parallel, their common normal far away)", UserWarning, stacklevel=2)
+    for i, angle in fit.rounded:
+        warnings.warn(f"joints '{moving[i - 1].name}' and '{moving[i].name}': their axes are {angle:.1e} rad "
+                      "from parallel and are taken as parallel, so the arm differs from the file by about "
+                      "that angle (angles written short, such as 1.5708 for 1.5707963267948966, do this)",
+                      UserWarning, stacklevel=2)
+    for i, angle, distance in fit.far:
+        warnings.warn(f"joints '{moving[i - 1].name}' and '{moving[i].name}': their axes are {angle:.1e} rad "
+                      f"from parallel, so their common normal is {distance:.3g} m away, and so are DH lengths "
+                      "(exact kinematics; the dynamics lose digits to lengths that large)",
+                      UserWarning, stacklevel=2)
+    if fit.residual > 1e-9 and not fit.rounded:
+        warnings.warn(f"the DH table reproduces the joint axes only to {fit.residual:.1e} m (nearly "
+                      "parallel axes)", UserWarning, stacklevel=2)
     frames = fit.frames
     link_frames = {}
     for name in links:

@@ -21,8 +21,10 @@ is. :func:`mdh_from_axes` finds modified (Craig) DH frames for those axes:
   transform holds the rest.
 
 The frames are then rebuilt from the table, so the table, base and tool are exactly consistent;
-``residual`` says how far the rebuilt axes lie from the given ones (about 1e-16 m, more only for
-axes within a hair of parallel, whose common normal lies far away).
+``residual`` says how far the rebuilt axes lie from the given ones: about 1e-16 m, except where
+axes within 1e-5 rad of parallel are taken as parallel (listed in ``rounded`` from 1e-8 rad up).
+Axes a little further from parallel have a common normal far away, and DH lengths to match; ``far``
+lists them.
 """
 
 from __future__ import annotations
@@ -34,7 +36,15 @@ import numpy as np
 
 from ..transforms import dh_matrix, invert, matrix_to_rpy, xyz_rpy_to_matrix
 
-PARALLEL = 1e-12  # |z_i x z_{i+1}| below this: parallel axes
+# Axes at a small angle eps have their common normal about offset / eps away: the DH lengths that
+# cancel to reach it lose about 1e-16 / eps (m) to rounding, and the link inertias about those far
+# origins lose more. Below PARALLEL such axes are taken as parallel silently (moving the next axis by
+# eps, rad, m per m); below ROUNDED too, but reported in ``rounded`` (a file whose angles are written
+# to 4 or 5 digits, 1.5708 for pi/2, leans axes by 4e-6 rad); beyond, the normal is used and reported in
+# ``far`` when it lies more than FAR arm sizes away.
+PARALLEL = 1e-8
+ROUNDED = 1e-5
+FAR = 100.0
 MEET = 1e-12      # distances below this (relative to the arm's size): lines meet
 _SNAP = 1e-12     # lengths (relative) and angles this close to 0 (or to a multiple of pi/2) are snapped
 
@@ -56,6 +66,13 @@ class MDHFit:
         DH frames 0..n in the world at q = 0 (rebuilt from ``base`` and ``rows``).
     residual : float
         Largest distance (m, or rad for directions) between a rebuilt axis and the given one.
+    rounded : tuple of (int, float)
+        ``(i, angle)`` for axes i and i + 1 (1-based) between PARALLEL and ROUNDED rad from parallel,
+        taken as parallel (the rebuilt axis i + 1 then leans from the given one by that angle).
+    far : tuple of (int, float, float)
+        ``(i, angle, distance)`` for axes i and i + 1 nearly parallel but beyond ROUNDED, whose common
+        normal lies ``distance`` m from axis i's given point (the table is exact and has DH lengths
+        of that size).
     """
 
     rows: np.ndarray
@@ -63,6 +80,8 @@ class MDHFit:
     tool: np.ndarray
     frames: np.ndarray
     residual: float
+    rounded: tuple = ()
+    far: tuple = ()
 
 
 def _unit(v):
@@ -155,6 +174,7 @@ def mdh_from_axes(points, directions, tool_pose) -> MDHFit:
         F0 = _snap_pose(_frame(foot, x0, z1), scale)
         entry = foot
     frames = [F0]
+    far, rounded = [], []
     x_prev = F0[:3, 0]
     for i in range(n):
         z, p = Z[i], P[i]
@@ -168,9 +188,15 @@ def mdh_from_axes(points, directions, tool_pose) -> MDHFit:
         z2, p2 = Z[i + 1], P[i + 1]
         c = np.cross(z, z2)
         s = float(np.linalg.norm(c))
+        if PARALLEL <= s < ROUNDED:
+            rounded.append((i + 1, math.asin(s)))
+            s = 0.0
         if s > PARALLEL:
             u = c / s
             origin = _closest(p, z, p2, z2)
+            distance = float(np.linalg.norm(origin - p))
+            if distance > FAR * scale:
+                far.append((i + 1, math.asin(min(s, 1.0)), distance))
             a = float(np.dot(p2 - p, u))
             along = float(np.dot(x_prev, u))
             if abs(along) > 1e-9:
@@ -205,4 +231,5 @@ def mdh_from_axes(points, directions, tool_pose) -> MDHFit:
         off = np.cross(Fo - P[i], Z[i])  # distance of the rebuilt origin from the given axis
         residual = max(residual, float(np.linalg.norm(Fz - Z[i])), float(np.linalg.norm(off)))
     tool = _snap_pose(invert(rebuilt[-1]) @ tool_pose, scale)
-    return MDHFit(rows=rows, base=F0, tool=tool, frames=rebuilt, residual=residual)
+    return MDHFit(rows=rows, base=F0, tool=tool, frames=rebuilt, residual=residual,
+                  rounded=tuple(rounded), far=tuple(far))
