@@ -88,8 +88,8 @@ class URDFArm:
 # ------------------------------------------------------------------------------------------------
 # XML
 # ------------------------------------------------------------------------------------------------
-class _Refused(InputError):  # internal: turned into a ConfigError below
-    pass
+class _Refused(InputError):
+    """Raised inside the expat handlers to stop at a DOCTYPE or entity (turned into a ConfigError)."""
 
 
 def _parse_xml(data: bytes, source: str):
