@@ -9,6 +9,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 import kinedyn as kd
 from kinedyn.cli import main
@@ -306,3 +308,44 @@ def test_torques_takes_the_motion_options_from_the_one_definition():
     src = Path(cmd_torques.__file__).read_text() + Path(cmd_traj.__file__).read_text()
     assert "cmd_traj" not in Path(cmd_torques.__file__).read_text()
     assert "report" not in re.findall(r"from \.\.(\w+)", src)  # the CLI plans through the library's planner
+
+
+def test_plan_is_the_function_and_planning_the_package():
+    import kinedyn.planning
+
+    assert kd.plan is kinedyn.planning.plan and callable(kd.plan)
+    assert kd.plan_study is plan_study and kd.Plan is kinedyn.planning.Plan
+
+
+def test_study_motions_on_a_numerically_solved_arm_and_from_joint_values():
+    study = study_from_toml('robot = "puma560"\n'
+                            "[[motion]]\nfrom = [0.5, 0.0, 0.5]\nto = [0.4, 0.3, 0.6]\nduration = 1\n"
+                            "[[motion]]\nfrom_q = [0, -0.5, 0.5, 0, 0.3, 0]\nto = [0.4, 0.3, 0.6]\nduration = 1\n")
+    a, b = plan_study(study)
+    robot = study.robot
+    np.testing.assert_allclose(_hand(robot, [a.q0, a.qf]), [(0.5, 0, 0.5), (0.4, 0.3, 0.6)], atol=1e-8)
+    assert a.start.how == "the first solution found" and a.end.how == "the solution nearest the start"
+    np.testing.assert_allclose(_hand(robot, b.qf), (0.4, 0.3, 0.6), atol=1e-8)
+    sol = b.end.solutions
+    best = min(np.abs(q - b.q0).max() for q, ok in zip(sol.q, sol.valid, strict=True) if ok)
+    assert np.abs(b.qf - b.q0).max() <= best + 1e-9
+
+
+@settings(max_examples=25, deadline=None)
+@given(st.floats(0.1, 1.0), st.floats(-math.pi, math.pi), st.floats(-0.9, 0.9), st.booleans())
+def test_default_branch_ends_land_on_their_targets(frac, azimuth, elevation, offset):
+    """Random reachable targets: FK of the planned ends is the target, both on one branch, the
+    default one wherever it has a solution (no joint limits here: always)."""
+    robot = shoulder_offset_arm() if offset else kd.rrr()
+    r = 0.6 + 4.6 * frac  # inside the report arm's reach, |L2 - L3| = 0 to L2 + L3 = 6 m, from the shoulder
+    shoulder = np.array([0.0, 0.0, 1.0])
+    d = np.array([math.cos(azimuth) * math.cos(elevation), math.sin(azimuth) * math.cos(elevation),
+                  math.sin(elevation)])
+    a, b = shoulder + r * d, shoulder + 0.8 * r * d[[1, 0, 2]]
+    try:
+        p = kd.plan(robot, a, b)
+    except PathError:  # the offset arm cannot reach every point the report's can
+        assert offset
+        return
+    np.testing.assert_allclose(_hand(robot, [p.q0, p.qf]), [a, b], atol=1e-9)
+    assert p.branch == p.start.branch == p.end.branch == DEFAULT_BRANCH

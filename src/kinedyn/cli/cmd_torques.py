@@ -48,7 +48,8 @@ def run(args) -> int:
     if args.csv:
         emit(args.csv, _csv(t, q, qd, qdd, parts, n), args.force)
     if args.json:
-        data = {"robot": robot.name, "inertia": inertia_note(robot), "motion": plan.kind, "profile": plan.profile,
+        data = {"robot": robot.name, "inertia": inertia_note(robot),
+                "motion": "arc" if plan.kind == "circle" else plan.kind, "profile": plan.profile,  # as traj says
                 "duration": traj.duration, "dt": args.dt, "q0": plan.q0, "qf": plan.qf}
         if plan.kind == "joint" and getattr(traj, "kind", "") in ("cubic", "quintic"):
             data["coefficients"] = traj.coefficients

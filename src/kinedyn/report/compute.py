@@ -10,7 +10,7 @@ import math
 
 import numpy as np
 
-from ..planning.study import Motion, Study, StudyError, plan_motion, plan_study
+from ..planning.study import REPORT_LENGTHS, Motion, Study, StudyError, plan_motion, plan_study
 
 __all__ = ["StudyError", "compute_study", "motion_data", "requirements"]
 
@@ -150,7 +150,7 @@ def compute_study(study: Study) -> dict:
 # --- where the original report differs --------------------------------------------------------------
 
 
-def _report_mass_matrix(q, m=(0.05, 0.05, 0.05), L=(1.0, 3.0, 3.0)):
+def _report_mass_matrix(q, m=(0.05, 0.05, 0.05), L=REPORT_LENGTHS):
     """Rows 2 and 3 of the report's M(q), as printed in its torque script (Appendix B)."""
     M1, M2, M3 = m
     L1, L2, L3 = L
