@@ -105,11 +105,8 @@ def plan_from_args(args, robot):
         raise UsageError("--via-q goes with --from-q and --to-q (for hand positions use --via)")
     if args.via and joint_q:
         raise UsageError("--via takes hand positions, between --from and --to; with --from-q/--to-q use --via-q")
-    _check_branch(args.branch, robot)
+    planning.check_branch(robot, args.branch, "--branch")  # a PlanError, bad input: exit 2
     vmax, amax = _limits(args)
-    if (args.via or args.via_q) and args.profile == "trapezoidal":
-        raise UsageError("--profile trapezoidal is a single segment; through via points use cubic (a spline) "
-                         "or quintic (a quintic blend)")
     timing = {"profile": args.profile, "duration": args.duration, "vmax": vmax, "amax": amax,
               "branch": args.branch}
     if cart:
@@ -142,20 +139,6 @@ def is_report_motion(args, plan) -> bool:
     return (args.robot is None and plan.kind == "joint" and plan.profile == "cubic"
             and plan.start.position == REPORT_START and plan.end.position == REPORT_END
             and abs(plan.duration - 1.0) < 1e-12)
-
-
-def _check_branch(branch, robot) -> None:
-    if branch is None:
-        return
-    from ..planning import branch_labels
-
-    labels = branch_labels(robot)
-    if labels is None:
-        raise UsageError(f"--branch picks a closed-form IK branch; {robot.name}'s IK for a hand position is "
-                         "numeric (labels 'solution k' differ from point to point): leave --branch out, "
-                         "the end is solved nearest the start")
-    if branch not in labels:
-        raise UsageError(f"--branch must be one of {', '.join(labels)}, got {branch!r}")
 
 
 def _check_durations(args, segments) -> None:

@@ -39,6 +39,10 @@ that :func:`load_study` reads back to the same study. Schema::
     safety = 1.5
     dwell = [0.5]
 
+The study model itself (:class:`Study`, :class:`Motion`, :class:`Circle`) lives in
+:mod:`kinedyn.planning.study`; this module reads files into it, and the planner checks its branch
+labels (:func:`kinedyn.planning.check_study_branches`).
+
 Unknown keys and bad values are one-line :class:`~kinedyn.io.config.ConfigError` messages naming the
 file, the table and the key.
 """

@@ -13,7 +13,17 @@ study's motions in order. The default branch, when none is named, is decided in 
 """
 
 from .branch import DEFAULT_BRANCH, branch_labels, choose_branch
-from .motion import PROFILES, Plan, PlanError, Waypoint, plan, plan_circle, plan_line, solve_position
+from .motion import (
+    PROFILES,
+    Plan,
+    PlanError,
+    Waypoint,
+    check_branch,
+    plan,
+    plan_circle,
+    plan_line,
+    solve_position,
+)
 from .study import (
     REPORT_COEFFS,
     REPORT_END,
@@ -48,6 +58,7 @@ __all__ = [
     "StudyError",
     "Waypoint",
     "branch_labels",
+    "check_branch",
     "check_study_branches",
     "choose_branch",
     "default_study",

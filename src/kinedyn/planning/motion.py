@@ -190,16 +190,18 @@ def _solve(robot, p, where, branch, near, how_near, how_branch=GIVEN_REASON):
     return np.asarray(q, dtype=float), branch, how, sol
 
 
-def _check_branch(robot, branch):
+def check_branch(robot, branch, name="branch") -> None:
+    """Refuse (PlanError, naming ``name``) a branch label ``robot`` does not have, or any label for an
+    arm whose IK for a hand position is numeric. None passes (the default is taken)."""
     if branch is None:
         return
     labels = branch_labels(robot)
     if labels is None:
-        raise PlanError(f"branch picks a closed-form IK branch; {robot.name}'s IK for a hand position is numeric "
-                        "(labels 'solution k' differ from point to point): leave branch out, each point is then "
+        raise PlanError(f"{name} picks a closed-form IK branch; {robot.name}'s IK for a hand position is numeric "
+                        f"(labels 'solution k' differ from point to point): leave {name} out, each point is then "
                         "solved nearest the one before")
     if branch not in labels:
-        raise PlanError(f"branch must be one of {', '.join(labels)}, got {branch!r}")
+        raise PlanError(f"{name} must be one of {', '.join(labels)}, got {branch!r}")
 
 
 def _joints(robot, q, name):
@@ -281,7 +283,7 @@ def plan(robot, start=None, end=None, *, via=(), start_q=None, end_q=None, via_q
         raise PlanError("via takes hand positions, between hand positions start and end; with joint ends use via_q")
     if via_q and (start_q is None or end_q is None):
         raise PlanError("via_q takes joint values, between start_q and end_q; with hand ends use via")
-    _check_branch(robot, branch)
+    check_branch(robot, branch)
     duration = _duration(duration)
     vmax, amax = _limits(vmax, amax)
     # the points, in order: None where a hand position is still to be solved
@@ -428,7 +430,7 @@ def _cartesian(robot, kind, p0, geometry, length, radius, duration, profile, bra
 
     if profile not in PROFILES:
         raise PlanError(f"profile must be one of {', '.join(PROFILES)}, got {profile!r}")
-    _check_branch(robot, branch)
+    check_branch(robot, branch)
     duration = _duration(duration)
     vmax, amax = _limits(vmax, amax)
     for key, v in (("hand_speed", hand_speed), ("hand_acc", hand_acc)):
