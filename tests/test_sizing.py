@@ -381,3 +381,45 @@ def test_bad_arguments():
     moving = (t, t[:, None], np.ones((11, 1)), np.zeros((11, 1)), np.ones((11, 1)))
     with pytest.raises(ValueError, match="does not end at rest"):
         sz.cycle_from_histories([moving], dwell=1.0)
+
+
+def test_fastest_search_does_not_assume_monotonicity():
+    """A pendulum turning a full circle from hanging to hanging, then resting 4 s hanging (no holding torque).
+    Slow, the RMS tends to m g L / sqrt(2) over the long move; fast, the inertia torques grow: the RMS need
+    dips in between, so the given 4 s move is infeasible while faster ones are, and much faster ones are not."""
+    m, L = 2.0, 0.5
+    robot = pendulum(m, L)
+    hist = [sampled(cubic([-math.pi / 2], [1.5 * math.pi], 4.0), 400)]
+    motor = sz.Motor("direct", 4.62, 100.0, 900.0, 1000.0, 0.0, 1.0)  # the RMS need is least, 4.57 N m, near 0.6 x
+    cyc = sz.duty_cycle(robot, hist, dwell=[4.0])
+    given = sz.check_drive(cyc.joint(0), motor, 1.0)
+    assert not given.feasible and given.failed == ("rms",)
+    res = sz.fastest_scaling(robot, hist, [given], dwell=[4.0])
+    k = res.factor
+    from kinedyn.sizing.search import _scaled
+
+    def ok(f):
+        c = sz.duty_cycle(robot, _scaled(hist, f), dwell=[4.0])
+        return sz.check_drive(c.joint(0), motor, 1.0).feasible
+
+    assert 0.2 < k < 1.0 and ok(k) and not ok(0.99 * k)
+    assert ok(math.sqrt(k)) and not ok(1.0)  # feasible between, and the given duration is not
+
+
+def test_torque_speed_figure_shows_every_operating_point(tmp_path):
+    from kinedyn.viz.sizing import plot_torque_speed
+    from kinedyn.viz.static import save_figure
+
+    m, L = 2.0, 0.5
+    cyc = sz.duty_cycle(pendulum(m, L), [sampled(cubic([0.8], [-0.5], 1.0), 100)], dwell=[0.5])
+    motor = sz.Motor("m", 0.5, 1.5, 300.0, 400.0, 1e-4, 1.0)
+    check = sz.check_drive(cyc.joint(0), motor, 30.0, 0.8)
+    fig = plot_torque_speed(cyc.joint(0), check)
+    ax = fig.axes[0]
+    drive, brake = (ln for ln in ax.lines if ln.get_label() in ("motor drives", "load drives back"))
+    assert len(drive.get_xdata()) + len(brake.get_xdata()) == cyc.t.size
+    speed, torque, driving = sz.motor_torque(cyc.joint(0), motor, 30.0, 0.8)
+    assert np.allclose(np.sort(drive.get_ydata()), np.sort(torque[driving]))
+    assert len(brake.get_xdata()) > 0  # the pendulum lowering itself brakes
+    path = save_figure(fig, tmp_path / "ts.png")
+    assert path.stat().st_size > 10_000

@@ -1,0 +1,96 @@
+"""Torque-speed figures of drive sizing: a motor's envelope and the operating points of a duty cycle.
+
+Built with the object API (no pyplot state); matplotlib is imported inside the functions.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from . import style
+from .static import new_figure
+
+DRIVE_COLOR = "#0072B2"   # operating points where the motor drives the load
+BRAKE_COLOR = "#D55E00"   # where the load drives back (the motor brakes)
+CONT_COLOR = "#009E73"    # the continuous zone
+INTER_COLOR = "#9E9E9E"   # the intermittent zone
+
+
+def _envelope(motor, speeds):
+    """The intermittent torque limit over |speed| (N m): the peak torque capped by the straight line
+    (or the catalogue curve)."""
+    return np.minimum(motor.peak_torque, np.maximum(motor.envelope(speeds), 0.0))
+
+
+def plot_torque_speed(load, check, ax=None, title=None, rpm=True):
+    """One joint's motor-side operating points over the cycle on the motor's torque-speed envelope.
+
+    Parameters
+    ----------
+    load : kinedyn.sizing.JointLoad
+        The joint's history (``cycle.joint(i)``).
+    check : kinedyn.sizing.DriveCheck
+        The drive (motor, ratio, efficiency, gearbox inertia).
+    ax : matplotlib Axes, optional
+    title : str, optional
+    rpm : bool
+        Speed axis in rpm (else rad/s).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+
+    The four quadrants are drawn: speed and torque keep their signs. The intermittent zone is
+    shaded grey (peak torque, and the line through the rated point to the no-load speed, or the
+    catalogue's curve), the continuous zone green (the rated torque, under the same line); the RMS
+    torque need is the dashed line. Points where the motor drives the load are blue dots, where the
+    load drives back orange crosses; the star is the torque that holds the heaviest rest pose.
+    """
+    from ..sizing import motor_torque
+
+    motor = check.motor
+    speed, torque, driving = motor_torque(load, motor, check.ratio, check.efficiency, check.gear_inertia)
+    k = 30 / math.pi if rpm else 1.0
+    unit = "rpm" if rpm else "rad/s"
+    with style.mpl_style():
+        if ax is None:
+            fig = new_figure((5.6, 4.2))
+            ax = fig.subplots()
+        else:
+            fig = ax.figure
+        w_end = motor.speed_limit
+        if motor.curve is not None:
+            w_end = min(w_end, motor.curve[-1][0])
+        ws = np.linspace(0.0, w_end, 200)
+        top = _envelope(motor, ws)
+        cont = np.minimum(motor.rated_torque, np.maximum(motor.envelope(ws), 0.0))
+        for sw in (1, -1):
+            for st in (1, -1):
+                ax.fill_between(sw * ws * k, 0, st * top, color=INTER_COLOR, alpha=0.22, lw=0,
+                                label="intermittent zone" if sw == st == 1 else None)
+                ax.fill_between(sw * ws * k, 0, st * cont, color=CONT_COLOR, alpha=0.28, lw=0,
+                                label="continuous zone" if sw == st == 1 else None)
+        ax.plot(np.r_[-ws[::-1], ws] * k, np.r_[top[::-1], top], color="#555555", lw=1.0)
+        ax.plot(np.r_[-ws[::-1], ws] * k, -np.r_[top[::-1], top], color="#555555", lw=1.0)
+        ax.plot(speed[driving] * k, torque[driving], ".", ms=3.5, color=DRIVE_COLOR, label="motor drives")
+        ax.plot(speed[~driving] * k, torque[~driving], "x", ms=3.5, mew=0.9, color=BRAKE_COLOR,
+                label="load drives back")
+        for s in (1, -1):
+            ax.axhline(s * check.rms_torque, color=DRIVE_COLOR, lw=0.9, ls="--",
+                       label="RMS torque need" if s == 1 else None)
+        ax.axhline(0.0, color="#000000", lw=0.5, alpha=0.5)
+        ax.axvline(0.0, color="#000000", lw=0.5, alpha=0.5)
+        ax.set_xlabel(f"motor speed ({unit})")
+        ax.set_ylabel("motor torque (N m)")
+        drive = f"{motor.name}, " + (f"gearbox {check.gearbox.name} (N = {check.ratio:g})" if check.gearbox
+                                     else f"N = {check.ratio:.4g}")
+        ax.set_title(title or drive, fontsize=style.TITLE_SIZE)
+        style.style_axes(ax)
+        if load.hold.size:
+            h = float(load.hold.max()) / (check.ratio * check.efficiency)
+            ax.plot([0.0], [h], marker="*", ms=8, color=CONT_COLOR, mec="#000000", mew=0.5, ls="none",
+                    label="holding a rest pose")
+        ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.16), ncols=3, fontsize="small", frameon=False)
+    return fig
