@@ -4,6 +4,7 @@ by hand, catalogue selection, the fastest-duration and payload searches."""
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -422,4 +423,4 @@ def test_torque_speed_figure_shows_every_operating_point(tmp_path):
     assert np.allclose(np.sort(drive.get_ydata()), np.sort(torque[driving]))
     assert len(brake.get_xdata()) > 0  # the pendulum lowering itself brakes
     path = save_figure(fig, tmp_path / "ts.png")
-    assert path.stat().st_size > 10_000
+    assert Path(path).stat().st_size > 10_000
