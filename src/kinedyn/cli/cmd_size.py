@@ -154,11 +154,17 @@ def _units(result, i):
 
 
 def render(study, result) -> str:
+    from dataclasses import replace
     from pathlib import Path
 
+    from ._common import tidy_zeros
+
     spec, cyc, req = result.spec, result.cycle, result.requirements
+    req = replace(req, **{k: tidy_zeros(getattr(req, k)) for k in (
+        "peak_torque", "rms_torque", "holding_torque", "continuous_torque", "peak_power", "mean_power", "energy",
+        "regenerated") + tuple(k for k in ("gravity_motion", "gravity_workspace") if getattr(req, k) is not None)})
     n = cyc.n
-    out = [f"Drive sizing: {study.title} ({study.robot.name}, {n} joints)"]
+    out = [f"Drive sizing: {study.title} ({study.robot.name}, {n} joints; {study.source})"]
     parts = ", ".join(f"{name} {float(cyc.t[b - 1] - cyc.t[a]):.3g} s" for name, kind, a, b in cyc.parts)
     out.append(f"  duty cycle {cyc.duration:.4g} s: {parts}")
     out.append("  load torques from inverse dynamics without the robot file's rotor inertias (each candidate motor "
@@ -234,16 +240,17 @@ def _render_joint(result, js):
                f"{js.candidate_count} motors fit)")
     m = c.margins
     mot = c.motor
-    rows = [["RMS torque", f"{c.rms_torque:.4g} N m", f"rated {mot.rated_torque:.4g}", f"{m['rms']:.3g}"],
-            ["holding", f"{c.holding_torque:.4g} N m", f"rated {mot.rated_torque:.4g}", f"{m['holding']:.3g}"],
-            ["peak torque", f"{c.peak_torque:.4g} N m", f"peak {mot.peak_torque:.4g}", f"{m['peak']:.3g}"],
+    rows = [["RMS torque", f"{c.rms_torque:.4g} N m", f"rated {mot.rated_torque:.4g} N m", f"{m['rms']:.3g}"],
+            ["holding", f"{c.holding_torque:.4g} N m", f"rated {mot.rated_torque:.4g} N m", f"{m['holding']:.3g}"],
+            ["peak torque", f"{c.peak_torque:.4g} N m", f"peak {mot.peak_torque:.4g} N m", f"{m['peak']:.3g}"],
             ["speed", f"{c.peak_speed:.4g} rad/s ({c.peak_speed * 30 / math.pi:.0f} rpm)",
-             f"limit {mot.speed_limit:.4g}", f"{m['speed']:.3g}"],
+             f"limit {mot.speed_limit:.4g} rad/s", f"{m['speed']:.3g}"],
             ["envelope", "every operating point", "intermittent zone", f"{m['envelope']:.3g}"],
             ["thermal", "copper losses ~ RMS^2", "", f"{m['thermal']:.3g}"]]
     if c.gearbox is not None:
         peak = float(abs(result.cycle.tau[:, i]).max())
-        rows.append(["gearbox torque", f"{peak:.4g} {tu}", f"max {c.gearbox.max_torque:.4g}", f"{m['gearbox']:.3g}"])
+        rows.append(["gearbox torque", f"{peak:.4g} {tu}", f"max {c.gearbox.max_torque:.4g} {tu}",
+                     f"{m['gearbox']:.3g}"])
     out += _table(["  motor side", "needs", "has", "margin"], [["  " + r[0]] + r[1:] for r in rows])
     extra = []
     if c.inertia_ratio is not None:

@@ -147,7 +147,7 @@ def select_drives(cycle: DutyCycle, motors, *, ratios=None, gearboxes=None, effi
         best = ranked[0] if ranked else None
         interval = None
         if best is not None:
-            interval = feasible_ratios(load, best.motor, best.efficiency, best.gear_inertia, safety)
+            interval = feasible_ratios(load, best.motor, best.efficiency, best.gear_inertia, safety, low=1.0)
         rejected = () if best is not None else tuple(
             (m.name, explain(load, m, ratios=ratios, gearboxes=gearboxes, efficiency=efficiency,
                              gear_inertia=gear_inertia, safety=safety, max_ratio=max_ratio, unit=unit))
