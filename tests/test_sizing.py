@@ -424,3 +424,33 @@ def test_torque_speed_figure_shows_every_operating_point(tmp_path):
     assert len(brake.get_xdata()) > 0  # the pendulum lowering itself brakes
     path = save_figure(fig, tmp_path / "ts.png")
     assert Path(path).stat().st_size > 10_000
+
+
+def test_exact_sets_match_a_dense_scan_on_random_cycles(rng):
+    """Random histories (torque, speed, acceleration) and random motors with friction: the exact set and a
+    brute-force scan of 4,000 ratios agree everywhere but within 1e-6 of an end point."""
+    for _ in range(20):
+        K = 60
+        t = np.linspace(0.0, rng.uniform(0.5, 2.0), K)
+        qd = rng.normal(0, 2, (K, 1)) * np.sin(np.pi * t / t[-1])[:, None]
+        qdd = rng.normal(0, 10, (K, 1))
+        tau = rng.normal(0, 1, (K, 1)) + rng.uniform(-1, 1)
+        cyc = sz.cycle_from_histories([(t, np.zeros((K, 1)), qd, qdd, tau)])
+        load = cyc.joint(0)
+        rated = 10 ** rng.uniform(-2.5, -0.5)
+        ws = rng.uniform(100, 500)
+        motor = sz.Motor("r", rated, rated * rng.uniform(1.5, 4), ws, ws * rng.uniform(1.1, 1.6),
+                         10 ** rng.uniform(-6, -4), 1.0, friction_torque=rated * rng.uniform(0, 0.1),
+                         viscous_friction=rng.uniform(0, 1e-5))
+        eta, s = rng.uniform(0.6, 1.0), rng.uniform(1.0, 1.5)
+        S = sz.feasible_ratios(load, motor, eta, 1e-6, safety=s)
+        grid = np.geomspace(1e-2, 1e4, 4000)
+        ok = feasible(margins(load, [motor], grid[None, :], eta, 1e-6), s)[0]
+        ends = np.array([e for iv in S.intervals for e in iv])
+        far = np.ones(grid.size, dtype=bool) if ends.size == 0 else \
+            np.min(np.abs(grid[:, None] / ends[None, :] - 1), axis=1) > 1e-6
+        inside = np.array([N in S for N in grid])
+        assert np.array_equal(ok[far], inside[far]), (S, motor)
+        for a, b in S.intervals:  # the end points themselves pass
+            assert sz.check_drive(load, motor, a, eta, 1e-6, s).feasible
+            assert sz.check_drive(load, motor, b, eta, 1e-6, s).feasible
