@@ -416,3 +416,16 @@ def test_an_imported_arm_saves_to_toml_and_reads_back_equal(tmp_path):
     robot = kinedyn.load_robot(DATA / "gantry_xyz.urdf")
     kinedyn.save_robot(robot, tmp_path / "gantry.toml")
     assert kinedyn.load_robot(tmp_path / "gantry.toml") == robot
+
+
+def test_imported_ur5e_and_panda_are_the_built_in_arms(rng):
+    """Two routes to the same arms: the URDF files here (ur_description's layout, franka_description's)
+    and the built-in arms from the makers' DH tables. UR's base frame is base_link turned by pi."""
+    from kinedyn.model.presets import builtin_robot
+
+    turn = np.eye(4)
+    turn[:3, :3] = rotz(np.pi)
+    for name, tip, base in (("ur5e", None, turn), ("panda", "panda_link8", np.eye(4))):
+        imported, built_in = read_urdf(DATA / f"{name}.urdf", tip=tip).robot, builtin_robot(name)
+        q = rng.uniform(-2, 2, (20, built_in.dof))
+        np.testing.assert_allclose(kinedyn.fk(imported, q), base @ kinedyn.fk(built_in, q), rtol=0, atol=1e-10)
