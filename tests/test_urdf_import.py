@@ -429,3 +429,10 @@ def test_imported_ur5e_and_panda_are_the_built_in_arms(rng):
         imported, built_in = read_urdf(DATA / f"{name}.urdf", tip=tip).robot, builtin_robot(name)
         q = rng.uniform(-2, 2, (20, built_in.dof))
         np.testing.assert_allclose(kinedyn.fk(imported, q), base @ kinedyn.fk(built_in, q), rtol=0, atol=1e-10)
+
+
+@pytest.mark.parametrize("name", ["ur5e", "kuka_kr6_like"])
+def test_imported_six_axis_arms_get_the_closed_form_pose_ik(capsys, name):
+    code, out, err = _cli(capsys, "ik", 0.4, 0.2, 0.5, "--rpy", 180, 0, 90, "--deg", "--robot", DATA / f"{name}.urdf")
+    assert code == 0, err
+    assert "closed form" in out.splitlines()[0] and "numeric" not in out.splitlines()[0]
