@@ -138,10 +138,7 @@ def test_batches_broadcast_and_chunks_agree_with_single_states(rng, monkeypatch)
     q = rng.normal(size=(7, 3, 4))
     qd = rng.normal(size=(3, 4))          # broadcasts against q
     qdd = rng.normal(size=(4,))
-    module = sys.modules["kinedyn.dynamics.rnea"]
-    monkeypatch.setattr(module, "CHUNK", 5)  # chunk boundaries inside the batch
-    for mod in ("kinedyn.dynamics.terms", "kinedyn.dynamics.forward"):
-        monkeypatch.setattr(sys.modules[mod], "CHUNK", 5)
+    monkeypatch.setattr(sys.modules["kinedyn._batch"], "CHUNK", 5)  # chunk boundaries inside the batch
     tau = rnea(robot, q, qd, qdd)
     M = mass_matrix(robot, q)
     fd = forward_dynamics(robot, q, qd, tau)

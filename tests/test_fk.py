@@ -81,7 +81,7 @@ def test_batch_equals_loop_and_shapes(rng):
     np.testing.assert_allclose(F[..., -1, :, :], T, atol=1e-14)
     np.testing.assert_allclose(F[..., 0, :, :], np.broadcast_to(robot.T_world_base, (5, 7, 4, 4)))
     # More than one internal chunk, and both sides of a chunk boundary.
-    from kinedyn.kinematics.forward import _CHUNK
+    from kinedyn._batch import CHUNK as _CHUNK
 
     big = rng.uniform(-3, 3, (2 * _CHUNK + 7, 4))
     T_big, J_big = kd.fk(robot, big), kd.jacobian(robot, big)
@@ -226,3 +226,19 @@ def test_tool_and_base_frames_apply(rng):
     moved = robot.replace(base=kd.Frame.from_xyz_rpy([1, 2, 3], [0.1, 0.2, 0.3]))
     q = rng.uniform(-3, 3, (10, 3))
     np.testing.assert_allclose(kd.fk(moved, q), base @ kd.fk(robot, q), atol=1e-12)
+
+
+@pytest.mark.parametrize("convention", ["mdh", "dh"])
+def test_one_configuration_fast_path_equals_the_batched_walk(rng, convention):
+    """fk of a single q takes a float fast path (_pose_single); it is the same chain as the batched
+    walk (_chain) to rounding, on random arms with prismatic joints, base and tool."""
+    from kinedyn.kinematics.forward import _pose_single
+
+    for n in (1, 3, 6):
+        for prism in (False, True, None):
+            robot = random_robot(rng, n, convention, prismatic=prism, base=True)
+            q = rng.uniform(-3, 3, (4, n))
+            batched = kd.fk(robot, q)  # a 2-d q goes through the array walk
+            for k in range(4):
+                np.testing.assert_allclose(_pose_single(robot, q[k].tolist()), batched[k], rtol=0,
+                                           atol=1e-14)

@@ -5,24 +5,14 @@ link lengths, masses, ``cos(alpha)``, a zero velocity) or an ndarray of shape (B
 state in the chunk). These helpers skip multiplications by 0 and 1 and additions of 0, so the
 recursion written once for a general arm costs, for a given arm, only the operations its DH table
 and inertias actually need (the report's arm, with alpha = pi/2 and diagonal inertias, needs far
-fewer than a random one). Vectors are 3-tuples of such quantities.
+fewer than a random one). Vectors are :class:`Vec` of such quantities.
 """
 
 from __future__ import annotations
 
-import math
+from ..model.chain import snap  # noqa: F401  (re-exported: constants are snapped the same way)
 
 _F = float
-
-
-def snap(x: float) -> float:
-    """A float with rounding noise around 0, 1 and -1 removed (cos(pi/2) -> 0.0)."""
-    x = float(x)
-    if abs(x) < 1e-15:
-        return 0.0
-    if abs(abs(x) - 1.0) < 1e-15:
-        return math.copysign(1.0, x)
-    return x
 
 
 def add(a, b):
@@ -73,52 +63,80 @@ def neg(a):
     return -a
 
 
-def is_zero(v) -> bool:
-    return all(type(x) is _F and x == 0.0 for x in v)
+class Vec:
+    """A 3-vector whose components are such quantities, with the usual operators:
+    ``u + v``, ``u - v``, ``-u``, ``s * u`` (s a quantity), ``u.cross(v)``, ``u.dot(v)``.
+
+    Each operator folds constants like the scalar helpers above, so the recursions read as the
+    equations (``F = m * acc + wd.cross(h) + w.cross(w.cross(h))``) and still skip every term
+    that is zero for the arm at hand.
+    """
+
+    __slots__ = ("x", "y", "z")
+    __array_ufunc__ = None  # ndarray * Vec defers to Vec.__rmul__
+
+    def __init__(self, x, y, z):
+        self.x, self.y, self.z = x, y, z
+
+    def __add__(self, v):
+        return Vec(add(self.x, v.x), add(self.y, v.y), add(self.z, v.z))
+
+    def __sub__(self, v):
+        return Vec(sub(self.x, v.x), sub(self.y, v.y), sub(self.z, v.z))
+
+    def __neg__(self):
+        return Vec(neg(self.x), neg(self.y), neg(self.z))
+
+    def __rmul__(self, s):
+        return Vec(mul(s, self.x), mul(s, self.y), mul(s, self.z))
+
+    __mul__ = __rmul__
+
+    def cross(self, v):
+        return Vec(sub(mul(self.y, v.z), mul(self.z, v.y)),
+                   sub(mul(self.z, v.x), mul(self.x, v.z)),
+                   sub(mul(self.x, v.y), mul(self.y, v.x)))
+
+    def dot(self, v):
+        return add(add(mul(self.x, v.x), mul(self.y, v.y)), mul(self.z, v.z))
+
+    def __iter__(self):
+        return iter((self.x, self.y, self.z))
 
 
-def vadd(u, v):
-    return (add(u[0], v[0]), add(u[1], v[1]), add(u[2], v[2]))
+ZERO = Vec(0.0, 0.0, 0.0)
 
 
-def vsub(u, v):
-    return (sub(u[0], v[0]), sub(u[1], v[1]), sub(u[2], v[2]))
+def e_z(s) -> Vec:
+    """``s`` times the unit z vector (a joint's axis in its own frame)."""
+    return Vec(0.0, 0.0, s)
 
 
-def vscale(s, v):
-    return (mul(s, v[0]), mul(s, v[1]), mul(s, v[2]))
+class Mat3:
+    """A constant 3x3 matrix of floats (an inertia tensor); ``M @ v`` folds like :class:`Vec`."""
+
+    __slots__ = ("rows",)
+
+    def __init__(self, rows):
+        self.rows = tuple(tuple(float(x) for x in row) for row in rows)
+
+    def __matmul__(self, v):
+        (a, b, c), (d, e, f), (g, h, k) = self.rows
+        return Vec(add(add(mul(a, v.x), mul(b, v.y)), mul(c, v.z)),
+                   add(add(mul(d, v.x), mul(e, v.y)), mul(f, v.z)),
+                   add(add(mul(g, v.x), mul(h, v.y)), mul(k, v.z)))
 
 
-def dot(u, v):
-    return add(add(mul(u[0], v[0]), mul(u[1], v[1])), mul(u[2], v[2]))
+def rot_to_child(ca, sa, ct, st, v) -> Vec:
+    """``Rz(theta)^T Rx(alpha)^T v``: a vector in joint frame i - 1 expressed in joint frame i
+    (``ca, sa`` = cos, sin alpha; ``ct, st`` = cos, sin theta)."""
+    y = add(mul(ca, v.y), mul(sa, v.z))  # Rx(alpha)^T
+    z = sub(mul(ca, v.z), mul(sa, v.y))
+    return Vec(add(mul(ct, v.x), mul(st, y)), sub(mul(ct, y), mul(st, v.x)), z)  # Rz(theta)^T
 
 
-def cross(u, v):
-    return (sub(mul(u[1], v[2]), mul(u[2], v[1])),
-            sub(mul(u[2], v[0]), mul(u[0], v[2])),
-            sub(mul(u[0], v[1]), mul(u[1], v[0])))
-
-
-def matvec(M, v):
-    """M (3x3 nested floats) times v."""
-    return tuple(add(add(mul(M[r][0], v[0]), mul(M[r][1], v[1])), mul(M[r][2], v[2])) for r in range(3))
-
-
-def rotx(c, s, v):
-    """Rx(alpha) v with c = cos(alpha), s = sin(alpha)."""
-    return (v[0], sub(mul(c, v[1]), mul(s, v[2])), add(mul(s, v[1]), mul(c, v[2])))
-
-
-def rotx_t(c, s, v):
-    """Rx(alpha)^T v."""
-    return (v[0], add(mul(c, v[1]), mul(s, v[2])), sub(mul(c, v[2]), mul(s, v[1])))
-
-
-def rotz(c, s, v):
-    """Rz(theta) v."""
-    return (sub(mul(c, v[0]), mul(s, v[1])), add(mul(s, v[0]), mul(c, v[1])), v[2])
-
-
-def rotz_t(c, s, v):
-    """Rz(theta)^T v."""
-    return (add(mul(c, v[0]), mul(s, v[1])), sub(mul(c, v[1]), mul(s, v[0])), v[2])
+def rot_to_parent(ca, sa, ct, st, v) -> Vec:
+    """``Rx(alpha) Rz(theta) v``: the inverse of :func:`rot_to_child`."""
+    x = sub(mul(ct, v.x), mul(st, v.y))  # Rz(theta)
+    y = add(mul(st, v.x), mul(ct, v.y))
+    return Vec(x, sub(mul(ca, y), mul(sa, v.z)), add(mul(sa, y), mul(ca, v.z)))  # Rx(alpha)

@@ -5,9 +5,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from .._batch import chunks
 from ..errors import InfeasibleError, InputError
 from .rnea import (
-    CHUNK,
     _broadcast,
     _kin,
     _Model,
@@ -29,14 +29,16 @@ class SingularMassMatrixError(InputError):
 
 
 def _ldl_solve(M, b, n, where):
-    """Solve M x = b per state with an unrolled LDL^T on component arrays (B,).
+    """Solve M x = b by an unrolled LDL^T factorisation ``M = L D L^T``.
 
-    ``where(k, index, pivot, scale)`` builds the error raised when pivot k of state ``index``
-    is not positive.
+    ``M[i][j]`` and ``b[i]`` are arrays of shape (B,), one system per state, or Python floats for
+    a single state (the simulator's right-hand side): the same code serves both. A pivot
+    ``D[k]`` not above ``SINGULAR_RTOL`` times the largest diagonal entry means M is singular:
+    ``where(k, index, pivot, scale)`` builds the error to raise, ``index`` the state's position
+    in the chunk (0 for floats).
     """
-    scale = M[0][0]
-    for j in range(1, n):
-        scale = np.maximum(scale, M[j][j])
+    diag = [M[j][j] for j in range(n)]
+    scale = max(diag) if type(diag[0]) is float else np.max(diag, axis=0)
     tol = SINGULAR_RTOL * scale
     D = [None] * n
     L = [[None] * n for _ in range(n)]
@@ -44,10 +46,9 @@ def _ldl_solve(M, b, n, where):
         dj = M[j][j]
         for k in range(j):
             dj = dj - L[j][k] * L[j][k] * D[k]
-        bad = ~(dj > tol)
-        if np.any(bad):
-            idx = int(np.argmax(bad))
-            raise where(j, idx, float(dj[idx]), float(scale[idx]))
+        idx = _first_not_above(dj, tol)
+        if idx is not None:
+            raise where(j, idx, float(np.ravel(dj)[idx]), float(np.ravel(scale)[idx]))
         D[j] = dj
         inv = 1.0 / dj
         for i in range(j + 1, n):
@@ -55,19 +56,27 @@ def _ldl_solve(M, b, n, where):
             for k in range(j):
                 x = x - L[i][k] * L[j][k] * D[k]
             L[i][j] = x * inv
-    y = [None] * n
+    y = [None] * n  # L y = b
     for i in range(n):
         x = b[i]
         for k in range(i):
             x = x - L[i][k] * y[k]
         y[i] = x
-    xs = [None] * n
+    xs = [None] * n  # D L^T x = y
     for i in range(n - 1, -1, -1):
         x = y[i] / D[i]
         for k in range(i + 1, n):
             x = x - L[k][i] * xs[k]
         xs[i] = x
     return xs
+
+
+def _first_not_above(x, tol):
+    """Index of the first state where ``x > tol`` fails (NaN fails too), or None."""
+    if type(x) is float:
+        return None if x > tol else 0
+    bad = ~(x > tol)
+    return int(np.argmax(bad)) if bad.any() else None
 
 
 def _fmt_q(q) -> str:
@@ -128,16 +137,15 @@ def forward_dynamics(robot, q, qd, tau, gravity=None):
     with np.errstate(over="ignore", invalid="ignore"):
         rhs_all = tau2 - joint_friction(model, qd2) if (np.any(model.viscous)
                                                         or model.has_coulomb) else tau2
-        for s in range(0, N, CHUNK):
-            e = min(s + CHUNK, N)
-            kin = _kin(model, _rows(q2[s:e]))
-            bias = _bias_chunk(model, kin, _rows(qd2[s:e]), a0)
-            rhs = _rows(rhs_all[s:e])
+        for s in chunks(N):
+            kin = _kin(model, _rows(q2[s]))
+            bias = _bias_chunk(model, kin, _rows(qd2[s]), a0)
+            rhs = _rows(rhs_all[s])
             b = [rhs[i] - bias[i] for i in range(n)]
-            M = _mass_chunk(model, kin, e - s)
-            x = _ldl_solve(M, b, n, _singular_error(batch, q2, s, inputs, extra))
+            M = _mass_chunk(model, kin, s.stop - s.start)
+            x = _ldl_solve(M, b, n, _singular_error(batch, q2, s.start, inputs, extra))
             for i in range(n):
-                out[s:e, i] = x[i]
+                out[s, i] = x[i]
     check_finite("forward_dynamics", out, batch, inputs, extra)
     return out.reshape(batch + (n,))
 
@@ -190,32 +198,16 @@ class _Scalar:
             f = self._friction(qd)
             b = [b[i] - f[i] for i in range(self.n)]
         M = _mass_chunk(self.model, kin, None)
-        return np.array(_ldl_scalar(M, b, self.n, q))
+        return np.array([float(x) for x in _ldl_solve(M, b, self.n, _singular_scalar(q))])
 
 
-def _ldl_scalar(M, b, n, q):
-    scale = max(M[j][j] for j in range(n))
-    tol = SINGULAR_RTOL * scale
-    D = [0.0] * n
-    L = [[0.0] * n for _ in range(n)]
-    for j in range(n):
-        dj = M[j][j] - sum(L[j][k] * L[j][k] * D[k] for k in range(j))
-        if not dj > tol:
-            qs = _fmt_q(q)
-            raise SingularMassMatrixError(
-                f"mass matrix is singular at q = {qs}: pivot {j + 1} of its LDL^T factorisation "
-                f"is {dj:.3g} against a largest diagonal entry {scale:.3g}; the arm has no inertia "
-                f"against some motion there, so qdd is undefined")
-        D[j] = dj
-        for i in range(j + 1, n):
-            L[i][j] = (M[i][j] - sum(L[i][k] * L[j][k] * D[k] for k in range(j))) / dj
-    y = [0.0] * n
-    for i in range(n):
-        y[i] = b[i] - sum(L[i][k] * y[k] for k in range(i))
-    x = [0.0] * n
-    for i in range(n - 1, -1, -1):
-        x[i] = y[i] / D[i] - sum(L[k][i] * x[k] for k in range(i + 1, n))
-    return x
+def _singular_scalar(q):
+    def build(k, idx, pivot, scale):
+        return SingularMassMatrixError(
+            f"mass matrix is singular at q = {_fmt_q(q)}: pivot {k + 1} of its LDL^T factorisation "
+            f"is {pivot:.3g} against a largest diagonal entry {scale:.3g}; the arm has no inertia "
+            f"against some motion there, so qdd is undefined")
+    return build
 
 
 # ---------------------------------------------------------------------------------------------

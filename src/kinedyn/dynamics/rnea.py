@@ -1,16 +1,15 @@
-"""Recursive Newton-Euler inverse dynamics, batched over leading axes.
+"""Recursive Newton-Euler inverse dynamics, batched over leading axes: the fast path.
 
-Internally every arm, modified or standard DH, is one chain of *joint frames*: joint frame i
-is reached from joint frame i-1 (the base frame for i = 1) by a fixed ``Rx(alpha) Tx(a)`` and then
-the joint's own motion ``Rz(theta) Tz(d)`` (theta = q + offset for a revolute joint, d = q +
-offset for a prismatic one), so its z axis is joint i's axis. For modified DH, joint frame i is
-link i's frame and ``(alpha, a)`` are row i's. For standard DH, ``(alpha, a)`` are row i-1's
-(none for i = 1), and link i's frame (at the far end) is joint frame i moved by
-``Tx(a_i) Rx(alpha_i)``; link inertias given in that frame are moved into joint frame i once.
+The recursion runs in the joint frames of ``robot.joint_frames`` (:mod:`kinedyn.model.chain`: joint
+frame i is reached from joint frame i - 1 by ``Rx(alpha) Tx(a)`` then ``Rz(theta) Tz(d)``, for
+modified and standard DH alike; standard-DH link inertias are moved into the joint frames once).
+It is the same recursion as the plain one in :mod:`kinedyn.dynamics.reference` (Craig's, one
+configuration, 3x3 matrices), which the tests hold it to, written for speed:
 
-The recursion runs in joint-frame coordinates, component by component on arrays of shape (B,)
-for chunks of B states, with the robot's constants folded in (see ``_ops``): it is the general
-algorithm for any n, unrolled by Python over links and vector components.
+- chunks of B states at a time (:mod:`kinedyn._batch`), every quantity an array of shape (B,);
+- vectors as :class:`~kinedyn.dynamics._ops.Vec` of such arrays, or of Python floats where a
+  quantity is a constant of the robot (a link length, a mass, a zero velocity), with the
+  arithmetic folding those constants: a term that is zero for the arm at hand costs nothing.
 """
 
 from __future__ import annotations
@@ -19,14 +18,15 @@ import math
 
 import numpy as np
 
+from .._batch import chunks
 from ..kinematics._input import joint_array
 from . import _ops as o
-
-CHUNK = 16384  # states per pass: amortises the per-operation numpy overhead, still cache-sized
-_ZERO3 = (0.0, 0.0, 0.0)
+from ._ops import ZERO, Mat3, Vec, e_z, rot_to_child, rot_to_parent
 
 
 class _Link:
+    """One joint and the body it moves, in joint-frame form."""
+
     __slots__ = ("revolute", "ca", "sa", "a", "d0", "theta0", "ct", "st", "P", "m", "h", "I",
                  "rotor", "viscous", "coulomb", "coulomb_neg", "has_mass")
 
@@ -39,25 +39,17 @@ class _Model:
             require_inertia(robot)
         self.robot = robot
         self.n = robot.dof
-        mdh = robot.convention == "mdh"
-        links = robot.links
+        chain = robot.joint_frames
         self.links = []
-        for i, lk in enumerate(links):
+        for lk, step, offset in zip(robot.links, chain.steps, chain.link_offsets, strict=True):
             L = _Link()
-            L.revolute = lk.is_revolute
-            if mdh:
-                alpha, a = lk.alpha, lk.a
-            else:
-                alpha, a = (links[i - 1].alpha, links[i - 1].a) if i > 0 else (0.0, 0.0)
-            L.ca, L.sa, L.a = o.snap(math.cos(alpha)), o.snap(math.sin(alpha)), float(a)
-            if L.revolute:
-                L.theta0 = float(lk.theta + lk.offset)
-                L.d0 = float(lk.d)
+            L.revolute = step.revolute
+            L.ca, L.sa, L.a = step.ca, step.sa, step.a
+            L.theta0, L.d0 = step.theta0, step.d0
+            if L.revolute:  # theta moves; the origin of joint frame i in frame i - 1 is fixed
                 L.ct = L.st = None
-                L.P = (L.a, o.mul(-L.sa, L.d0), o.mul(L.ca, L.d0))
-            else:
-                L.theta0 = float(lk.theta)
-                L.d0 = float(lk.d + lk.offset)
+                L.P = Vec(L.a, o.mul(-L.sa, L.d0), o.mul(L.ca, L.d0))
+            else:  # d moves
                 L.ct, L.st = o.snap(math.cos(L.theta0)), o.snap(math.sin(L.theta0))
                 L.P = None
             L.rotor = float(lk.motor_inertia * lk.gear_ratio**2)
@@ -66,32 +58,24 @@ class _Model:
             m, c, Ic = 0.0, np.zeros(3), np.zeros((3, 3))
             if lk.inertial is not None:
                 m, c, Ic = lk.inertial.mass, np.array(lk.inertial.com), np.array(lk.inertial.inertia)
-                if not mdh:  # link frame -> joint frame: Tx(a_i) Rx(alpha_i)
-                    R = _rx(lk.alpha)
-                    c = R @ c + np.array([lk.a, 0.0, 0.0])
+                if offset is not None:  # standard DH: link frame -> joint frame, Tx(a_i) Rx(alpha_i)
+                    R = _rx(offset[0], offset[1])
+                    c = R @ c + np.array([offset[2], 0.0, 0.0])
                     Ic = R @ Ic @ R.T
             L.m, L.h, L.I = _about_origin(m, c, Ic)
             self.links.append(L)
-        # tool pose in the last joint frame
-        T = np.asarray(robot.T_tool, dtype=float)
-        if not mdh:
-            last = links[-1]
-            F = np.eye(4)
-            F[:3, :3] = _rx(last.alpha)
-            F[0, 3] = last.a
-            T = F @ T
-        self.T_joint_tool = T
-        if robot.payload is not None:
+        self.T_joint_tool = chain.T_joint_tool  # the tool in the last joint frame
+        if robot.payload is not None:  # a rigid part of the last body
             pl = robot.payload
+            T = self.T_joint_tool
             R, p = T[:3, :3], T[:3, 3]
             mp, hp, Ip = _about_origin(pl.mass, R @ pl.com + p, R @ pl.inertia @ R.T)
             L = self.links[-1]
-            L.m = L.m + mp
-            L.h = tuple(x + y for x, y in zip(L.h, hp, strict=True))
-            L.I = tuple(tuple(L.I[r][k] + Ip[r][k] for k in range(3)) for r in range(3))
+            L.m, L.h = L.m + mp, L.h + hp
+            L.I = Mat3([[L.I.rows[r][k] + Ip.rows[r][k] for k in range(3)] for r in range(3)])
         for L in self.links:
             L.has_mass = L.m != 0.0 or any(x != 0.0 for x in L.h) or any(
-                x != 0.0 for row in L.I for x in row)
+                x != 0.0 for row in L.I.rows for x in row)
         self.R_base = np.asarray(robot.T_world_base, dtype=float)[:3, :3]
         self.rotor = np.array([L.rotor for L in self.links])
         self.viscous = np.array([L.viscous for L in self.links])
@@ -103,23 +87,21 @@ class _Model:
         """Base-frame acceleration that stands in for gravity (the base accelerates upwards)."""
         g = self.R_base.T @ np.asarray(gravity, dtype=float)
         tiny = 1e-15 * float(np.max(np.abs(g)))
-        return tuple(0.0 if abs(x) <= tiny else -float(x) for x in g)
+        return Vec(*(0.0 if abs(x) <= tiny else -float(x) for x in g))
 
 
-def _rx(alpha):
-    c, s = o.snap(math.cos(alpha)), o.snap(math.sin(alpha))
-    return np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
+def _rx(ca, sa):
+    return np.array([[1.0, 0.0, 0.0], [0.0, ca, -sa], [0.0, sa, ca]])
 
 
 def _about_origin(m, c, Ic):
-    """Mass, first moment m c and inertia about the frame origin, as Python floats."""
+    """Mass, first moment ``h = m c`` (Vec) and inertia about the frame origin (Mat3), in floats."""
     c = np.asarray(c, dtype=float)
     Io = np.asarray(Ic, dtype=float) + m * (np.dot(c, c) * np.eye(3) - np.outer(c, c))
     Io = 0.5 * (Io + Io.T)
     scale = float(np.max(np.abs(Io))) if Io.size else 0.0
     Io = np.where(np.abs(Io) <= 1e-15 * scale, 0.0, Io)
-    return (float(m), tuple(float(x) for x in m * c),
-            tuple(tuple(float(x) for x in row) for row in Io))
+    return float(m), Vec(*(float(x) for x in m * c)), Mat3(Io)
 
 
 def require_inertia(robot):
@@ -131,7 +113,8 @@ def require_inertia(robot):
 
 
 def _kin(model, qc):
-    """Per-link (ct, st, P) for a chunk; qc is a list of n (B,) arrays, or of n floats."""
+    """Per joint (cos theta, sin theta, P) for a chunk, P the origin of joint frame i in frame
+    i - 1; qc is a list of n (B,) arrays, or of n floats (one state)."""
     out = []
     for i, L in enumerate(model.links):
         if L.revolute:
@@ -142,42 +125,36 @@ def _kin(model, qc):
                 out.append((np.cos(th), np.sin(th), L.P))
         else:
             d = qc[i] + L.d0 if L.d0 != 0.0 else qc[i]
-            out.append((L.ct, L.st, (L.a, o.mul(-L.sa, d), o.mul(L.ca, d))))
+            out.append((L.ct, L.st, Vec(L.a, o.mul(-L.sa, d), o.mul(L.ca, d))))
     return out
 
 
 def _core(model, kin, qd, qdd, a0, start=0, stop=0, tip=None):
-    """Newton-Euler recursion on one chunk.
+    """Newton-Euler recursion on one chunk: joint torques (forces for prismatic joints).
 
-    qd, qdd: lists of n quantities (arrays (B,) or floats); a0: base acceleration (3 floats).
+    qd, qdd: lists of n quantities (arrays (B,) or floats); a0: base acceleration (Vec).
     Links before ``start`` are taken to be at rest with zero acceleration (only valid with a0 = 0);
     torques are returned for joints ``stop``..n-1 (entries before ``stop`` are None).
-    ``tip``: (force, moment) applied by the last joint frame's body on the environment, in
+    ``tip``: (force, moment) Vecs applied by the last joint frame's body on the environment, in
     last-joint-frame coordinates, moment about that frame's origin.
     """
     n = model.n
     links = model.links
-    W, WD, A = [_ZERO3] * n, [_ZERO3] * n, [_ZERO3] * n
-    w, wd, acc = _ZERO3, _ZERO3, a0
+    W, WD, A = [ZERO] * n, [ZERO] * n, [ZERO] * n
+    w, wd, acc = ZERO, ZERO, a0  # angular velocity, its rate, origin acceleration (frame i - 1)
+    # outward: velocities and accelerations of every joint frame, in its own coordinates
     for i in range(start, n):
         L = links[i]
         ct, st, P = kin[i]
-        b = o.vadd(acc, o.cross(wd, P))
-        b = o.vadd(b, o.cross(w, o.cross(w, P)))
-        wr = o.rotz_t(ct, st, o.rotx_t(L.ca, L.sa, w))
-        wdr = o.rotz_t(ct, st, o.rotx_t(L.ca, L.sa, wd))
-        br = o.rotz_t(ct, st, o.rotx_t(L.ca, L.sa, b))
-        qdi, qddi = qd[i], qdd[i]
+        acc = acc + wd.cross(P) + w.cross(w.cross(P))  # of frame i's origin, in frame i - 1
+        w, wd, acc = (rot_to_child(L.ca, L.sa, ct, st, v) for v in (w, wd, acc))
         if L.revolute:
-            w = (wr[0], wr[1], o.add(wr[2], qdi))
-            wd = (o.add(wdr[0], o.mul(qdi, wr[1])), o.sub(wdr[1], o.mul(qdi, wr[0])),
-                  o.add(wdr[2], qddi))
-            acc = br
+            wd = wd + w.cross(e_z(qd[i])) + e_z(qdd[i])
+            w = w + e_z(qd[i])
         else:
-            w, wd = wr, wdr
-            q2 = o.mul(2.0, qdi)
-            acc = (o.add(br[0], o.mul(q2, wr[1])), o.sub(br[1], o.mul(q2, wr[0])), o.add(br[2], qddi))
+            acc = acc + w.cross(e_z(o.mul(2.0, qd[i]))) + e_z(qdd[i])
         W[i], WD[i], A[i] = w, wd, acc
+    # inward: the force f and moment nm that body i - 1 exerts on body i, about frame i's origin
     tau = [None] * n
     f = nm = None
     if tip is not None:
@@ -185,41 +162,35 @@ def _core(model, kin, qd, qdd, a0, start=0, stop=0, tip=None):
     for i in range(n - 1, stop - 1, -1):
         L = links[i]
         w, wd, acc = W[i], WD[i], A[i]
-        if L.has_mass:
-            h, I = L.h, L.I
-            F = o.vadd(o.vadd(o.vscale(L.m, acc), o.cross(wd, h)), o.cross(w, o.cross(w, h)))
-            N = o.vadd(o.vadd(o.matvec(I, wd), o.cross(w, o.matvec(I, w))), o.cross(h, acc))
+        if L.has_mass:  # Newton and Euler for body i about its frame origin (h = m c)
+            F = L.m * acc + wd.cross(L.h) + w.cross(w.cross(L.h))
+            N = L.I @ wd + w.cross(L.I @ w) + L.h.cross(acc)
         else:
-            F = N = _ZERO3
-        if f is not None:
+            F = N = ZERO
+        if f is not None:  # plus what body i passes on to body i + 1 (or the tool to the world)
             if i + 1 < n:
-                Ln = links[i + 1]
+                child = links[i + 1]
                 ct, st, P = kin[i + 1]
-                fr = o.rotx(Ln.ca, Ln.sa, o.rotz(ct, st, f))
-                nr = o.rotx(Ln.ca, Ln.sa, o.rotz(ct, st, nm))
-                F = o.vadd(F, fr)
-                N = o.vadd(o.vadd(N, nr), o.cross(P, fr))
-            else:
-                F = o.vadd(F, f)
-                N = o.vadd(N, nm)
+                f = rot_to_parent(child.ca, child.sa, ct, st, f)
+                nm = rot_to_parent(child.ca, child.sa, ct, st, nm) + P.cross(f)
+            F, N = F + f, N + nm
         f, nm = F, N
-        tau[i] = N[2] if L.revolute else F[2]
+        tau[i] = N.z if L.revolute else F.z
     return tau
 
 
 def _velocities(model, kin, qd):
-    """Angular velocity and origin velocity of every joint frame (frame coordinates)."""
-    w = v = _ZERO3
+    """Angular velocity and origin velocity (Vecs) of every joint frame, in its own coordinates."""
+    w = v = ZERO
     out = []
     for i, L in enumerate(model.links):
         ct, st, P = kin[i]
-        b = o.vadd(v, o.cross(w, P))
-        wr = o.rotz_t(ct, st, o.rotx_t(L.ca, L.sa, w))
-        br = o.rotz_t(ct, st, o.rotx_t(L.ca, L.sa, b))
+        v = v + w.cross(P)
+        w, v = (rot_to_child(L.ca, L.sa, ct, st, x) for x in (w, v))
         if L.revolute:
-            w, v = (wr[0], wr[1], o.add(wr[2], qd[i])), br
+            w = w + e_z(qd[i])
         else:
-            w, v = wr, (br[0], br[1], o.add(br[2], qd[i]))
+            v = v + e_z(qd[i])
         out.append((w, v))
     return out
 
@@ -361,13 +332,12 @@ def rnea(robot, q, qd, qdd, gravity=None, f_tip=None):
     N = q2.shape[0]
     out = np.empty((N, n))
     with np.errstate(over="ignore", invalid="ignore"):
-        for s in range(0, N, CHUNK):
-            e = min(s + CHUNK, N)
-            kin = _kin(model, _rows(q2[s:e]))
-            tip = None if tip2 is None else _tip_in_last_frame(model, q2[s:e], tip2[s:e])
-            tau = _core(model, kin, _rows(qd2[s:e]), _rows(qdd2[s:e]), a0, tip=tip)
+        for s in chunks(N):
+            kin = _kin(model, _rows(q2[s]))
+            tip = None if tip2 is None else _tip_in_last_frame(model, q2[s], tip2[s])
+            tau = _core(model, kin, _rows(qd2[s]), _rows(qdd2[s]), a0, tip=tip)
             for i in range(n):
-                out[s:e, i] = tau[i]
+                out[s, i] = tau[i]
         if np.any(model.rotor):
             out += model.rotor * qdd2
         if np.any(model.viscous) or model.has_coulomb:
@@ -382,12 +352,12 @@ inverse_dynamics = rnea
 
 def _tip_in_last_frame(model, qc, wrench):
     """World-frame tool wrench (B, 6) -> (force, moment) in the last joint frame."""
-    from ..kinematics.forward import forward_kinematics
+    from ..kinematics.forward import fk
 
-    R = forward_kinematics(model.robot, qc)[:, :3, :3]  # world <- tool
+    R = fk(model.robot, qc)[:, :3, :3]  # world <- tool
     f_t = np.einsum("bji,bj->bi", R, wrench[:, :3])
     m_t = np.einsum("bji,bj->bi", R, wrench[:, 3:])
     Rt, pt = model.T_joint_tool[:3, :3], model.T_joint_tool[:3, 3]
     f = f_t @ Rt.T
     m = m_t @ Rt.T + np.cross(pt, f)
-    return tuple(np.ascontiguousarray(f.T)), tuple(np.ascontiguousarray(m.T))
+    return Vec(*np.ascontiguousarray(f.T)), Vec(*np.ascontiguousarray(m.T))

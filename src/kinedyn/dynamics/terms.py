@@ -8,10 +8,11 @@ from __future__ import annotations
 
 import numpy as np
 
+from .._batch import chunks
 from ..kinematics._input import joint_array
 from . import _ops as o
+from ._ops import ZERO
 from .rnea import (
-    CHUNK,
     _broadcast,
     _core,
     _full,
@@ -35,7 +36,7 @@ def _mass_chunk(model, kin, B):
     for j in range(n):
         qdd = [0.0] * n
         qdd[j] = 1.0
-        col = _core(model, kin, zeros, qdd, (0.0, 0.0, 0.0), start=j, stop=j)
+        col = _core(model, kin, zeros, qdd, ZERO, start=j, stop=j)
         for i in range(j, n):
             M[i][j] = col[i]
         if model.links[j].rotor:
@@ -70,12 +71,11 @@ def mass_matrix(robot, q):
     N = q2.shape[0]
     out = np.empty((N, n, n))
     with np.errstate(over="ignore", invalid="ignore"):
-        for s in range(0, N, CHUNK):
-            e = min(s + CHUNK, N)
-            M = _mass_chunk(model, _kin(model, _rows(q2[s:e])), e - s)
+        for s in chunks(N):
+            M = _mass_chunk(model, _kin(model, _rows(q2[s])), s.stop - s.start)
             for i in range(n):
                 for j in range(n):
-                    out[s:e, i, j] = M[i][j]
+                    out[s, i, j] = M[i][j]
     check_finite("mass_matrix", out, batch, [("q", q2)])
     return out.reshape(batch + (n, n))
 
@@ -108,11 +108,10 @@ def gravity_torque(robot, q, gravity=None):
     a0 = model.a0(g)
     out = np.zeros((q2.shape[0], n))
     with np.errstate(over="ignore", invalid="ignore"):
-        for s in range(0, q2.shape[0], CHUNK):
-            e = min(s + CHUNK, q2.shape[0])
-            tau = _core(model, _kin(model, _rows(q2[s:e])), [0.0] * n, [0.0] * n, a0)
+        for s in chunks(q2.shape[0]):
+            tau = _core(model, _kin(model, _rows(q2[s])), [0.0] * n, [0.0] * n, a0)
             for i in range(n):
-                out[s:e, i] = tau[i]
+                out[s, i] = tau[i]
     check_finite("gravity_torque", out, batch, [("q", q2)], [("gravity", g)])
     return out.reshape(batch + (n,))
 
@@ -140,12 +139,10 @@ def coriolis_matrix(robot, q, qd):
     n = robot.dof
     N = q2.shape[0]
     out = np.empty((N, n, n))
-    zero = (0.0, 0.0, 0.0)
     with np.errstate(over="ignore", invalid="ignore"):
-        for s in range(0, N, CHUNK):
-            e = min(s + CHUNK, N)
-            kin = _kin(model, _rows(q2[s:e]))
-            v = qd2[s:e]
+        for s in chunks(N):
+            kin = _kin(model, _rows(q2[s]))
+            v = qd2[s]
             scale = np.max(np.abs(v), axis=1)
             scale = np.where(scale > 0, scale, 1.0)
             rows_v = _rows(v)
@@ -154,10 +151,10 @@ def coriolis_matrix(robot, q, qd):
                 minus = list(rows_v)
                 plus[j] = rows_v[j] + scale
                 minus[j] = rows_v[j] - scale
-                hp = _bias_chunk(model, kin, plus, zero)
-                hm = _bias_chunk(model, kin, minus, zero)
+                hp = _bias_chunk(model, kin, plus, ZERO)
+                hm = _bias_chunk(model, kin, minus, ZERO)
                 for i in range(n):
-                    out[s:e, i, j] = (hp[i] - hm[i]) / (4.0 * scale)
+                    out[s, i, j] = (hp[i] - hm[i]) / (4.0 * scale)
     check_finite("coriolis_matrix", out, batch, [("q", q2), ("qd", qd2)])
     return out.reshape(batch + (n, n))
 
@@ -173,19 +170,18 @@ def kinetic_energy(robot, q, qd):
     N = q2.shape[0]
     out = np.empty(N)
     with np.errstate(over="ignore", invalid="ignore"):
-        for s in range(0, N, CHUNK):
-            e = min(s + CHUNK, N)
-            kin = _kin(model, _rows(q2[s:e]))
-            vel = _velocities(model, kin, _rows(qd2[s:e]))
+        for s in chunks(N):
+            kin = _kin(model, _rows(q2[s]))
+            vel = _velocities(model, kin, _rows(qd2[s]))
             total = 0.0
             for L, (w, v) in zip(model.links, vel, strict=True):
                 if not L.has_mass:
                     continue
                 # m v.v + 2 v.(w x h) + w.I w, about the frame origin
-                e2 = o.add(o.add(o.mul(L.m, o.dot(v, v)), o.mul(2.0, o.dot(v, o.cross(w, L.h)))),
-                           o.dot(w, o.matvec(L.I, w)))
+                e2 = o.add(o.add(o.mul(L.m, v.dot(v)), o.mul(2.0, v.dot(w.cross(L.h)))),
+                           w.dot(L.I @ w))
                 total = o.add(total, e2)
-            out[s:e] = 0.5 * _full(total, e - s)
+            out[s] = 0.5 * _full(total, s.stop - s.start)
         out += 0.5 * np.sum(model.rotor * qd2**2, axis=1)
     check_finite("kinetic_energy", out, batch, [("q", q2), ("qd", qd2)])
     return out.reshape(batch)
@@ -246,19 +242,17 @@ def torque_components(robot, q, qd, qdd, gravity=None, f_tip=None):
     g = gravity_vector(robot, gravity)
     a0 = model.a0(g)
     parts = {k: np.empty((N, n)) for k in ("inertial", "coriolis", "gravity")}
-    zero3 = (0.0, 0.0, 0.0)
     with np.errstate(over="ignore", invalid="ignore"):
-        for s in range(0, N, CHUNK):
-            e = min(s + CHUNK, N)
-            kin = _kin(model, _rows(q2[s:e]))
+        for s in chunks(N):
+            kin = _kin(model, _rows(q2[s]))
             zeros = [0.0] * n
-            inert = _core(model, kin, zeros, _rows(qdd2[s:e]), zero3)
-            cor = _core(model, kin, _rows(qd2[s:e]), zeros, zero3)
+            inert = _core(model, kin, zeros, _rows(qdd2[s]), ZERO)
+            cor = _core(model, kin, _rows(qd2[s]), zeros, ZERO)
             grav = _core(model, kin, zeros, zeros, a0)
             for i in range(n):
-                parts["inertial"][s:e, i] = inert[i]
-                parts["coriolis"][s:e, i] = cor[i]
-                parts["gravity"][s:e, i] = grav[i]
+                parts["inertial"][s, i] = inert[i]
+                parts["coriolis"][s, i] = cor[i]
+                parts["gravity"][s, i] = grav[i]
         parts["inertial"] += model.rotor * qdd2
         parts["friction"] = joint_friction(model, qd2)
         parts["total"] = (parts["inertial"] + parts["coriolis"] + parts["gravity"]

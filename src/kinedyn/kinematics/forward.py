@@ -1,8 +1,15 @@
-"""Forward kinematics: the tool pose and every joint frame, batched over leading axes.
+"""Forward kinematics: the tool pose and every frame along the arm, batched over leading axes.
 
-The chain is evaluated column by column on arrays of shape (3, B) (rotation columns and origin),
-in chunks of a few thousand configurations that stay in cache: no 4x4 products, no Python loop
-over the batch.
+One walk of the chain (:func:`_chain`) serves every function here and the Jacobian: it follows the
+joint frames of ``robot.joint_frames`` (:mod:`kinedyn.model.chain`) column by column on arrays of shape (3, B) (the
+rotation's columns and the origin), chunk by chunk (:mod:`kinedyn._batch`): no 4x4 products, no
+Python loop over the batch. A constant prefix of the chain (the base, a fixed first twist) stays
+as (3, 1) columns and costs nothing per configuration.
+
+One configuration takes a documented fast path, :func:`_pose_single`: the same steps in Python
+floats. The array walk costs ~190 us for a single configuration (numpy's per-call overhead on
+tiny arrays), the float walk ~16 us; tests/test_fk.py checks the two against each other on
+random arms of both conventions with prismatic joints.
 """
 
 from __future__ import annotations
@@ -11,61 +18,58 @@ import math
 
 import numpy as np
 
+from .._batch import chunks
 from ._input import joint_array
-
-_CHUNK = 16384  # configurations per pass: big enough to amortise numpy calls, small enough for cache
 
 
 def _chain(robot, q2, frames_out=None, axes_out=None):
     """Walk the chain for q2 of shape (N, n).
 
     Returns the tool pose in the world as four (3, N) arrays: the rotation's columns and the
-    origin. If ``frames_out`` (N, n+2, 4, 4) is given, it is filled with base, joint frames, tool.
+    origin. If ``frames_out`` (N, n+2, 4, 4) is given, it is filled with base, link frames, tool.
     If ``axes_out`` = (z, o) arrays of shape (n, 3, N) are given, they receive each joint's axis
     direction and a point on it (world frame).
-
-    The rotation is kept as three column arrays that start as constant (3, 1) columns and become
-    (3, N) through broadcasting, so a constant prefix of the chain costs nothing per configuration.
     """
     N = q2.shape[0]
+    chain = robot.joint_frames
     B = robot.T_world_base
     c0, c1, c2 = (B[:3, j, None].copy() for j in range(3))
     p = B[:3, 3, None].copy()
     if frames_out is not None:
         frames_out[:, 0] = B
     mdh = robot.convention == "mdh"
-    for i, link in enumerate(robot.links):
-        qi = q2[:, i]
-        ca, sa = _cos_sin(link.alpha)
-        if mdh:
-            if link.a:
-                p = p + link.a * c0
-            if link.alpha:
-                c1, c2 = _twist(c1, c2, ca, sa)
-            if axes_out is not None:
-                axes_out[0][i] = c2
-                axes_out[1][i] = p
-        elif axes_out is not None:
+    for i, step in enumerate(chain.steps):
+        # the fixed part Rx(alpha) Tx(a)
+        if step.a:
+            p = p + step.a * c0
+        c1, c2 = _twist(c1, c2, step.ca, step.sa)
+        if not mdh and i > 0 and frames_out is not None:  # standard DH: link frame i - 1
+            _store_cols(frames_out[:, i], np.broadcast_arrays(c0, c1, c2, p))
+        if axes_out is not None:
             axes_out[0][i] = c2
             axes_out[1][i] = p
-        if link.is_revolute:
-            theta = qi + (link.offset + link.theta)
+        # the joint's motion Rz(theta) Tz(d)
+        qi = q2[:, i]
+        if step.revolute:
+            theta = qi + step.theta0
             ct, st = np.cos(theta), np.sin(theta)
             c0, c1 = c0 * ct + c1 * st, c1 * ct - c0 * st
-            if link.d:
-                p = p + link.d * c2
+            if step.d0:
+                p = p + step.d0 * c2
         else:
-            if link.theta:
-                ct, st = np.cos(link.theta), np.sin(link.theta)
+            if step.theta0:
+                ct, st = math.cos(step.theta0), math.sin(step.theta0)
                 c0, c1 = c0 * ct + c1 * st, c1 * ct - c0 * st
-            p = p + c2 * (qi + (link.offset + link.d))
-        if not mdh:
-            if link.a:
-                p = p + link.a * c0
-            if link.alpha:
-                c1, c2 = _twist(c1, c2, ca, sa)
-        if frames_out is not None:
+            p = p + c2 * (qi + step.d0)
+        if mdh and frames_out is not None:  # modified DH: link frame i + 1 is joint frame i + 1
             _store_cols(frames_out[:, i + 1], np.broadcast_arrays(c0, c1, c2, p))
+    if not mdh:  # the last link frame: Tx(a_n) Rx(alpha_n) from the last joint frame
+        ca, sa, a = chain.link_offsets[-1]
+        if a:
+            p = p + a * c0
+        c1, c2 = _twist(c1, c2, ca, sa)
+        if frames_out is not None:
+            _store_cols(frames_out[:, -2], np.broadcast_arrays(c0, c1, c2, p))
     T = robot.T_tool
     if T[0, 3] or T[1, 3] or T[2, 3]:
         p = p + c0 * T[0, 3] + c1 * T[1, 3] + c2 * T[2, 3]
@@ -77,17 +81,10 @@ def _chain(robot, q2, frames_out=None, axes_out=None):
     return cols
 
 
-def _cos_sin(angle: float) -> tuple[float, float]:
-    """cos and sin of a fixed DH angle, with the rounding noise of right angles removed
-    (cos(pi/2) is 6e-17 in floating point; here it is 0, so the twist below is a swap)."""
-    c, s = math.cos(angle), math.sin(angle)
-    return (0.0 if abs(c) < 1e-15 else c), (0.0 if abs(s) < 1e-15 else s)
-
-
 def _twist(u, v, c: float, s: float):
-    """(u, v) -> (c u + s v, c v - s u): a rotation of two frame columns by a fixed angle.
+    """(u, v) -> (c u + s v, c v - s u): two frame columns turned by a fixed angle.
 
-    Right angles (the common case: alpha = +-pi/2, pi) are swaps and sign flips, not products."""
+    Right angles (the common case: alpha = 0, +-pi/2, pi) are swaps and sign flips, not products."""
     if c == 0.0:
         return (v, -u) if s > 0 else (-v, u)
     if s == 0.0:
@@ -109,50 +106,43 @@ def _store_cols(out, cols):
     out[...] = block.transpose(2, 0, 1)
 
 
-def _twist_cols(alpha, x1, y1, z1, x2, y2, z2):
-    """Columns 1 and 2 of a rotation (as floats) turned about column 0 by the fixed angle alpha."""
-    c, s = _cos_sin(alpha)
-    return (c * x1 + s * x2, c * y1 + s * y2, c * z1 + s * z2,
-            c * x2 - s * x1, c * y2 - s * y1, c * z2 - s * z1)
-
-
 def _pose_single(robot, q: list) -> np.ndarray:
-    """The same walk as :func:`_chain` for one configuration, in Python floats (no numpy overhead)."""
+    """The fast path of :func:`fk` for one configuration: :func:`_chain`'s steps in Python floats.
+
+    The rotation's columns are (x0, y0, z0), (x1, y1, z1), (x2, y2, z2), the origin (px, py, pz).
+    """
+    chain = robot.joint_frames
     B = robot.T_world_base.tolist()
-    x0, y0, z0 = B[0][0], B[1][0], B[2][0]  # column 0
-    x1, y1, z1 = B[0][1], B[1][1], B[2][1]  # column 1
-    x2, y2, z2 = B[0][2], B[1][2], B[2][2]  # column 2
+    x0, y0, z0 = B[0][0], B[1][0], B[2][0]
+    x1, y1, z1 = B[0][1], B[1][1], B[2][1]
+    x2, y2, z2 = B[0][2], B[1][2], B[2][2]
     px, py, pz = B[0][3], B[1][3], B[2][3]
-    mdh = robot.convention == "mdh"
     cos, sin = math.cos, math.sin
-    for link, qi in zip(robot.links, q, strict=True):
-        alpha, a = link.alpha, link.a
-        if mdh:
-            if a:
-                px, py, pz = px + a * x0, py + a * y0, pz + a * z0
-            if alpha:
-                x1, y1, z1, x2, y2, z2 = _twist_cols(alpha, x1, y1, z1, x2, y2, z2)
-        if link.is_revolute:
-            theta, d = qi + link.offset + link.theta, link.d
-        else:
-            theta, d = link.theta, qi + link.offset + link.d
+    fixed = [(st.ca, st.sa, st.a) for st in chain.steps]
+    if robot.convention != "mdh":
+        fixed.append(chain.link_offsets[-1])
+    for i, (c, s, a) in enumerate(fixed):
+        if a:  # Rx(alpha) Tx(a)
+            px, py, pz = px + a * x0, py + a * y0, pz + a * z0
+        if s or c != 1.0:
+            x1, y1, z1, x2, y2, z2 = (c * x1 + s * x2, c * y1 + s * y2, c * z1 + s * z2,
+                                      c * x2 - s * x1, c * y2 - s * y1, c * z2 - s * z1)
+        if i == len(q):
+            break
+        step = chain.steps[i]  # Rz(theta) Tz(d)
+        theta, d = (q[i] + step.theta0, step.d0) if step.revolute else (step.theta0, q[i] + step.d0)
         if theta:
             c, s = cos(theta), sin(theta)
             x0, y0, z0, x1, y1, z1 = (c * x0 + s * x1, c * y0 + s * y1, c * z0 + s * z1,
                                       c * x1 - s * x0, c * y1 - s * y0, c * z1 - s * z0)
         if d:
             px, py, pz = px + d * x2, py + d * y2, pz + d * z2
-        if not mdh:
-            if a:
-                px, py, pz = px + a * x0, py + a * y0, pz + a * z0
-            if alpha:
-                x1, y1, z1, x2, y2, z2 = _twist_cols(alpha, x1, y1, z1, x2, y2, z2)
     T = np.array(((x0, x1, x2, px), (y0, y1, y2, py), (z0, z1, z2, pz), (0.0, 0.0, 0.0, 1.0)))
     return T if robot.tool.kind == "identity" else T @ robot.T_tool
 
 
-def forward_kinematics(robot, q) -> np.ndarray:
-    """Pose of the tool in the world frame.
+def fk(robot, q) -> np.ndarray:
+    """Forward kinematics: the pose of the tool in the world frame.
 
     Parameters
     ----------
@@ -170,14 +160,10 @@ def forward_kinematics(robot, q) -> np.ndarray:
         return _pose_single(robot, q.tolist())
     batch = q.shape[:-1]
     q2 = q.reshape(-1, robot.dof)
-    N = q2.shape[0]
-    out = np.empty((N, 4, 4))
-    for s in range(0, N, _CHUNK):
-        _store_cols(out[s:s + _CHUNK], _chain(robot, q2[s:s + _CHUNK]))
+    out = np.empty((q2.shape[0], 4, 4))
+    for s in chunks(q2.shape[0]):
+        _store_cols(out[s], _chain(robot, q2[s]))
     return out.reshape(batch + (4, 4))
-
-
-fk = forward_kinematics
 
 
 def fk_frames(robot, q) -> np.ndarray:
@@ -196,10 +182,9 @@ def fk_frames(robot, q) -> np.ndarray:
     q = joint_array(robot, q)
     batch = q.shape[:-1]
     q2 = q.reshape(-1, robot.dof)
-    N = q2.shape[0]
-    out = np.empty((N, robot.dof + 2, 4, 4))
-    for s in range(0, N, _CHUNK):
-        _chain(robot, q2[s:s + _CHUNK], frames_out=out[s:s + _CHUNK])
+    out = np.empty((q2.shape[0], robot.dof + 2, 4, 4))
+    for s in chunks(q2.shape[0]):
+        _chain(robot, q2[s], frames_out=out[s])
     return out.reshape(batch + (robot.dof + 2, 4, 4))
 
 
@@ -209,6 +194,8 @@ def tool_position(robot, q) -> np.ndarray:
     batch = q.shape[:-1]
     q2 = q.reshape(-1, robot.dof)
     out = np.empty((q2.shape[0], 3))
-    for s in range(0, q2.shape[0], _CHUNK):
-        out[s:s + _CHUNK] = _chain(robot, q2[s:s + _CHUNK])[3].T
+    for s in chunks(q2.shape[0]):
+        out[s] = _chain(robot, q2[s])[3].T
     return out.reshape(batch + (3,))
+
+forward_kinematics = fk  # TEMP

@@ -28,6 +28,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .._batch import chunks
 from ..errors import InputError
 from .forward import _chain
 
@@ -246,10 +247,8 @@ def solve(g: FamilyGeometry, p, q1_free, q2_free):
     diag["rho"] = np.zeros(N)
     q1_free = np.broadcast_to(np.asarray(q1_free, dtype=float), (N,))
     q2_free = np.broadcast_to(np.asarray(q2_free, dtype=float), (N,))
-    for s in range(0, N, _CHUNK):
-        e = min(N, s + _CHUNK)
-        _solve_chunk(g, p[s:e], q1_free[s:e], q2_free[s:e], q[s:e],
-                     {k: v[s:e] for k, v in diag.items()})
+    for s in chunks(N, _CHUNK):
+        _solve_chunk(g, p[s], q1_free[s], q2_free[s], q[s], {k: v[s] for k, v in diag.items()})
     return q, PositionDiagnostics(geom=g, q1_free=q1_free, q2_free=q2_free, **diag)
 
 

@@ -4,8 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from .._batch import chunks
 from ._input import joint_array
-from .forward import _CHUNK, _chain
+from .forward import _chain
 
 
 def jacobian(robot, q) -> np.ndarray:
@@ -36,19 +37,18 @@ def _tool_and_jacobian(robot, q2, rotation: bool, angular: bool):
     rot = np.empty((N, 3, 3)) if rotation else None
     J = np.empty((N, 6 if angular else 3, n))
     rev = robot.revolute[:, None, None]
-    for s in range(0, N, _CHUNK):
-        qc = q2[s:s + _CHUNK]
-        B = qc.shape[0]
+    for s in chunks(N):
+        B = s.stop - s.start
         z = np.empty((n, 3, B))
         o = np.empty((n, 3, B))
-        c0, c1, c2, p = _chain(robot, qc, axes_out=(z, o))
-        pos[s:s + B] = p.T
+        c0, c1, c2, p = _chain(robot, q2[s], axes_out=(z, o))
+        pos[s] = p.T
         lin = np.where(rev, np.cross(z, p[None] - o, axis=1), z)  # (n, 3, B)
-        J[s:s + B, :3, :] = np.moveaxis(lin, (0, 1, 2), (2, 1, 0))
+        J[s, :3, :] = np.moveaxis(lin, (0, 1, 2), (2, 1, 0))
         if angular:
-            J[s:s + B, 3:, :] = np.moveaxis(np.where(rev, z, 0.0), (0, 1, 2), (2, 1, 0))
+            J[s, 3:, :] = np.moveaxis(np.where(rev, z, 0.0), (0, 1, 2), (2, 1, 0))
         if rotation:
-            rot[s:s + B] = np.stack([c0, c1, c2], -1).transpose(1, 0, 2)
+            rot[s] = np.stack([c0, c1, c2], -1).transpose(1, 0, 2)
     return pos, rot, J
 
 

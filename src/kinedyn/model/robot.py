@@ -12,6 +12,7 @@ import numpy as np
 
 from ..transforms import dh_matrix, matrix_to_rpy, xyz_rpy_to_matrix
 from ._validate import ModelError, finite_array, finite_float, readonly
+from .chain import joint_frames
 from .link import Inertial, Link
 
 CONVENTIONS = ("mdh", "dh")
@@ -108,7 +109,8 @@ class Robot:
         A rigid payload fixed to the tool frame (expressed in the tool frame).
 
     Attributes ``alpha, a, d, theta, offset`` are (n,) arrays of the DH columns, and ``revolute``
-    an (n,) bool mask, all read-only. A Robot never changes; methods such as
+    an (n,) bool mask, all read-only; ``joint_frames`` is the chain in the joint-frame form the
+    kinematics and dynamics walk (:class:`kinedyn.model.chain.JointFrames`). A Robot never changes; methods such as
     :meth:`with_payload` return a new one.
     """
 
@@ -143,6 +145,7 @@ class Robot:
         mask = np.array([lk.is_revolute for lk in named])
         mask.setflags(write=False)
         object.__setattr__(self, "revolute", mask)
+        object.__setattr__(self, "joint_frames", joint_frames(named, self.convention, self.tool.matrix))
 
     # -- shape -----------------------------------------------------------------------------------
     @property
