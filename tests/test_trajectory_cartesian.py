@@ -297,7 +297,7 @@ def test_bad_input(call, match):
 def test_joint_rates_in_chunks_equal_one_pass(rng):
     """Long paths are solved a cache-sized chunk at a time: the same numbers as one pass."""
     import kinedyn as kd
-    from kinedyn.trajectory import cartesian as C
+    from kinedyn.kinematics import differential as C
 
     robot = rrr()
     N = 2 * C._RATE_CHUNK + 123

@@ -1,0 +1,50 @@
+"""Cartesian paths of the hand (straight lines, circular arcs) through the analytic IK.
+
+The hand point follows ``p(s)``, ``s = s(t)`` a rest-to-rest time scaling from 0 to 1 (cubic,
+quintic or trapezoidal). At every instant the joint positions come from the analytic IK on one
+branch, unwrapped along the path (no 2 pi jumps); the velocities and accelerations are exact:
+
+    J_v(q) qd = p'(s) s',    J_v(q) qdd = p''(s) s'^2 + p'(s) s'' - Jdot_v(q, qd) qd
+
+with ``Jdot`` the analytic time derivative of the Jacobian (:func:`jacobian_dot`).
+
+Before a path is returned it is checked on a fine grid: if it leaves the workspace, loses its
+IK branch, or crosses a singularity, :class:`PathError` says when (bisected to ~1e-12 s) and
+where. A path through, or so close to, the waist axis (joint 1's axis, where q1 is undetermined)
+that q1 turns by more than half a radian between grid samples is refused the same way, naming
+the axis and the closest approach.
+
+A path that can be followed but passes near a singularity comes back with
+``CartesianTrajectory.warnings``, one :class:`PathWarning` per passage, when on the check grid
+
+* the smallest singular value of the translational Jacobian J_v drops below
+  ``WARN_SIGMA = 1e-3`` times the arm's reach (``robot.reach``), or
+* a joint speed exceeds ``WARN_SPEED_RATIO = 20`` times the path's mean joint speed (the mean
+  over time of the norm of q', i.e. the length of the joint-space path over the duration).
+
+Either means the joint rates are large compared with the hand's. Away from singularities a
+joint's peak speed is a small multiple of the mean (1.5 for the cubic and trapezoidal profiles,
+1.875 for the quintic); 20 times means the motion piles up in a short stretch. Near the waist
+axis ``|q1'| = v / d`` for a hand speed v passing at a distance d, so a line of length L warns
+from about d < L / 40; a 2 m line 1 cm from the axis in 1 s (cubic) has a peak q1' of 300 rad/s,
+about 70 times the mean. The thresholds only flag; joint limits are for :func:`scale_to_limits`.
+
+One job per module: ``errors`` (PathError, PathWarning), ``paths`` (line and arc geometry),
+``timing`` (the time law s(t), hand peaks, hand-limited durations), ``trajectory`` (the
+CartesianTrajectory that samples the path through the IK), ``checks`` (the grid checks with
+bisection and the warnings), ``limits`` (joint limits by whole turns), ``build`` (the public
+constructors and the branch choice). The joint rates and the Jacobian's derivative are
+differential kinematics: :mod:`kinedyn.kinematics.differential` (re-exported here).
+"""
+
+from ...kinematics.differential import jacobian_dot, joint_rates
+from .build import cartesian_arc, cartesian_arc_through, cartesian_line
+from .checks import WARN_SIGMA, WARN_SPEED_RATIO
+from .errors import PathError, PathWarning
+from .paths import ArcPath, LinePath, circle_through, plane_basis
+from .timing import PROFILES, hand_limited_duration
+from .trajectory import CartesianTrajectory
+
+__all__ = ["PROFILES", "WARN_SIGMA", "WARN_SPEED_RATIO", "ArcPath", "CartesianTrajectory", "LinePath",
+           "PathError", "PathWarning", "cartesian_arc", "cartesian_arc_through", "cartesian_line",
+           "circle_through", "hand_limited_duration", "jacobian_dot", "joint_rates", "plane_basis"]

@@ -1,0 +1,104 @@
+"""What a Cartesian path reports: :class:`PathError` when it cannot be followed, :class:`PathWarning`
+for a near-singular passage of one that can."""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+
+import numpy as np
+
+from ...errors import InfeasibleError
+
+
+class PathError(InfeasibleError, ValueError):
+    """A Cartesian path that cannot be followed: it leaves the workspace, the chosen IK branch
+    or crosses a singularity. ``time`` (s), ``position`` (3,) and ``reason`` say where and why.
+
+    ``reason`` is a short phrase: "leaves the workspace", "loses IK branch <label>", "crosses a
+    singularity", "passes through the waist axis", "passes near the waist axis" (q1 would turn
+    by more than 0.5 rad between check samples), "branch jump" or "leaves the joint limits" (no
+    whole-turn shift of a joint's path fits inside its limits).
+    """
+
+    def __init__(self, message, time=None, position=None, reason=None):
+        super().__init__(message)
+        self.time = time
+        self.position = None if position is None else np.asarray(position, dtype=float)
+        self.reason = reason
+
+
+@dataclass(frozen=True, eq=False)
+class PathWarning:
+    """A near-singular passage of a followable Cartesian path (see the module docstring).
+
+    ``str(w)`` is the one-line message.
+
+    Attributes
+    ----------
+    kind : str
+        "line" or "arc".
+    time : float
+        s, where the smallest singular value of J_v is least within the passage.
+    interval : tuple of float
+        (first, last) check-grid instants of the passage, s: where either threshold is crossed.
+    position : ndarray, shape (3,)
+        Hand position then, m (world frame).
+    sigma : float
+        Smallest singular value of the translational Jacobian there, m (per rad).
+    reach : float
+        The arm's reach, m (``sigma / reach`` is compared with ``WARN_SIGMA``).
+    joint : int
+        The fastest joint in the passage, 1-based.
+    speed : float
+        Its peak |q'| in the passage, rad/s (m/s for a prismatic joint).
+    ratio : float
+        ``speed`` over the path's mean joint speed (0 if the arm does not move).
+    axis_distance : float or None
+        Distance of the hand from the waist axis (joint 1's axis) then, m; None if joint 1
+        is prismatic.
+    waist : bool
+        The waist axis is the cause: the hand's distance from it is within twice ``sigma``
+        (it can never be less than ``sigma``).
+    revolute : bool
+        Whether ``joint`` is revolute (for the unit).
+    """
+
+    kind: str
+    time: float
+    interval: tuple
+    position: np.ndarray
+    sigma: float
+    reach: float
+    joint: int
+    speed: float
+    ratio: float
+    axis_distance: float | None
+    waist: bool
+    revolute: bool = True
+
+    @property
+    def message(self) -> str:
+        unit = "rad/s" if self.revolute else "m/s"
+        rate = (f"|q{self.joint}'| reaches {self.speed:.4g} {unit}, {self.ratio:.3g} x the path's "
+                f"mean joint speed" if self.speed > 0 else "the arm is at rest there")
+        span = f"near-singular for t in [{self.interval[0]:.6g}, {self.interval[1]:.6g}] s"
+        if self.waist:
+            return (f"the {self.kind} passes {self.axis_distance:.3g} m from the waist axis (joint "
+                    f"1's axis, where q1 is undetermined) at t = {self.time:.6g} s, p = "
+                    f"{_fmt(self.position)} ({span}): {rate}")
+        return (f"the {self.kind} passes near a singularity at t = {self.time:.6g} s, p = "
+                f"{_fmt(self.position)} ({span}): smallest singular value of the translational "
+                f"Jacobian {self.sigma:.3g} m ({self.sigma / self.reach:.3g} of the reach); {rate}")
+
+    def __str__(self) -> str:
+        return self.message
+
+    def scaled(self, k: float) -> PathWarning:
+        """The same passage on the path played ``k`` times slower."""
+        return dataclasses.replace(self, time=self.time * k, speed=self.speed / k,
+                                   interval=(self.interval[0] * k, self.interval[1] * k))
+
+
+def _fmt(p) -> str:
+    return "(" + ", ".join(f"{x:.6g}" for x in p) + ")"
