@@ -13,7 +13,6 @@ from kinedyn.dynamics import (
     coriolis_matrix,
     forward_dynamics,
     gravity_torque,
-    inverse_dynamics,
     kinetic_energy,
     mass_matrix,
     potential_energy,
@@ -59,7 +58,6 @@ def test_rnea_equals_m_qdd_plus_c_qd_plus_g(rng, conv, prism):
         np.testing.assert_allclose(parts["coriolis"], (C @ qd[..., None])[..., 0], atol=1e-10 * scale.max())
         np.testing.assert_allclose(parts["gravity"], g, atol=1e-12 * scale.max())
         np.testing.assert_array_equal(parts["friction"], fric)
-        assert inverse_dynamics is rnea
 
 
 @pytest.mark.parametrize("conv,prism", CASES)
@@ -376,7 +374,7 @@ _Z = np.zeros(3)
 _HUGE_QD = np.array([BIG, 0.0, 0.0])
 OVERFLOW_CASES = [
     (rnea, (_Z, _HUGE_QD, _Z), "q, qd, qdd", "qd"),
-    (inverse_dynamics, (_Z, _Z, np.array([0.0, 1e308, -1e308])), "q, qd, qdd", "qdd"),
+    (rnea, (_Z, _Z, np.array([0.0, 1e308, -1e308])), "q, qd, qdd", "qdd"),
     (torque_components, (_Z, _HUGE_QD, _Z), "q, qd, qdd", "qd"),
     (coriolis_matrix, (_Z, _HUGE_QD), "q, qd", "qd"),
     (kinetic_energy, (_Z, _HUGE_QD), "q, qd", "qd"),

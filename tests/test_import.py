@@ -16,3 +16,13 @@ def test_public_api_is_explicit():
 
     for name in kinedyn.__all__:
         assert hasattr(kinedyn, name), name
+
+
+def test_one_public_name_per_function():
+    """fk, rnea and Robot.dof are the names; the old duplicates are gone (docs/conventions.md)."""
+    import kinedyn as kd
+
+    for old in ("forward_kinematics", "inverse_dynamics"):
+        assert not hasattr(kd, old) and old not in kd.__all__
+        assert not hasattr(kd.kinematics, old) and not hasattr(kd.dynamics, old)
+    assert not hasattr(kd.rrr(), "n") and kd.rrr().dof == 3

@@ -13,7 +13,7 @@ from .forward import (
     forward_dynamics,
     simulate,
 )
-from .rnea import inverse_dynamics, rnea
+from .rnea import rnea
 from .terms import (
     coriolis_matrix,
     gravity_torque,
@@ -25,5 +25,5 @@ from .terms import (
 
 __all__ = ["PD", "ComputedTorque", "Controller", "GravityCompensation", "SimulationError",
            "SimulationResult", "SingularMassMatrixError", "ZeroTorque", "coriolis_matrix",
-           "forward_dynamics", "gravity_torque", "inverse_dynamics", "kinetic_energy", "mass_matrix",
+           "forward_dynamics", "gravity_torque", "kinetic_energy", "mass_matrix",
            "potential_energy", "rnea", "simulate", "torque_components"]

@@ -347,8 +347,6 @@ def rnea(robot, q, qd, qdd, gravity=None, f_tip=None):
     return out.reshape(batch + (n,))
 
 
-inverse_dynamics = rnea
-
 
 def _tip_in_last_frame(model, qc, wrench):
     """World-frame tool wrench (B, 6) -> (force, moment) in the last joint frame."""

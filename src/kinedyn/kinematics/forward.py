@@ -197,5 +197,3 @@ def tool_position(robot, q) -> np.ndarray:
     for s in chunks(q2.shape[0]):
         out[s] = _chain(robot, q2[s])[3].T
     return out.reshape(batch + (3,))
-
-forward_kinematics = fk  # TEMP

@@ -153,8 +153,6 @@ class Robot:
         """Number of joints n."""
         return len(self.links)
 
-    n = dof
-
     @property
     def T_tool(self) -> np.ndarray:
         """Pose (4, 4) of the tool in the last link's frame."""
