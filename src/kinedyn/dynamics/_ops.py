@@ -97,6 +97,14 @@ class Vec:
                    sub(mul(self.z, v.x), mul(self.x, v.z)),
                    sub(mul(self.x, v.y), mul(self.y, v.x)))
 
+    def plus_z(self, s):
+        """``u + e_z(s)``: s added to the z component."""
+        return Vec(self.x, self.y, add(self.z, s))
+
+    def cross_z(self, s):
+        """``u.cross(e_z(s))`` (u x s z, z the joint axis), with two products instead of six."""
+        return Vec(mul(s, self.y), neg(mul(s, self.x)), 0.0)
+
     def dot(self, v):
         return add(add(mul(self.x, v.x), mul(self.y, v.y)), mul(self.z, v.z))
 

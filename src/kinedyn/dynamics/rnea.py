@@ -21,7 +21,7 @@ import numpy as np
 from .._batch import chunks
 from ..kinematics._input import joint_array
 from . import _ops as o
-from ._ops import ZERO, Mat3, Vec, e_z, rot_to_child, rot_to_parent
+from ._ops import ZERO, Mat3, Vec, rot_to_child, rot_to_parent
 
 
 class _Link:
@@ -147,12 +147,13 @@ def _core(model, kin, qd, qdd, a0, start=0, stop=0, tip=None):
         L = links[i]
         ct, st, P = kin[i]
         acc = acc + wd.cross(P) + w.cross(w.cross(P))  # of frame i's origin, in frame i - 1
-        w, wd, acc = (rot_to_child(L.ca, L.sa, ct, st, v) for v in (w, wd, acc))
-        if L.revolute:
-            wd = wd + w.cross(e_z(qd[i])) + e_z(qdd[i])
-            w = w + e_z(qd[i])
-        else:
-            acc = acc + w.cross(e_z(o.mul(2.0, qd[i]))) + e_z(qdd[i])
+        w, wd, acc = (rot_to_child(L.ca, L.sa, ct, st, w), rot_to_child(L.ca, L.sa, ct, st, wd),
+                      rot_to_child(L.ca, L.sa, ct, st, acc))
+        if L.revolute:  # wd += w x (qd z) + qdd z;  w += qd z  (z: the joint axis)
+            wd = (wd + w.cross_z(qd[i])).plus_z(qdd[i])
+            w = w.plus_z(qd[i])
+        else:  # acc += 2 w x (qd z) + qdd z
+            acc = (acc + w.cross_z(o.mul(2.0, qd[i]))).plus_z(qdd[i])
         W[i], WD[i], A[i] = w, wd, acc
     # inward: the force f and moment nm that body i - 1 exerts on body i, about frame i's origin
     tau = [None] * n
@@ -188,9 +189,9 @@ def _velocities(model, kin, qd):
         v = v + w.cross(P)
         w, v = (rot_to_child(L.ca, L.sa, ct, st, x) for x in (w, v))
         if L.revolute:
-            w = w + e_z(qd[i])
+            w = w.plus_z(qd[i])
         else:
-            v = v + e_z(qd[i])
+            v = v.plus_z(qd[i])
         out.append((w, v))
     return out
 
