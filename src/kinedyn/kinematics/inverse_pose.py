@@ -40,6 +40,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .._batch import chunks
 from .inverse_analytic import BRANCHES, wrap_inplace
 from .inverse_pose_geometry import PoseGeometry
 
@@ -105,9 +106,8 @@ def solve(g: PoseGeometry, T: np.ndarray, free=None):
     free = np.zeros((N, 6)) if free is None else np.broadcast_to(free, (N, 6))
     q = np.empty((N, 8, 6))
     out = {name: np.zeros(shape, dtype) for name, shape, dtype in _DIAG_FIELDS(N)}
-    for s in range(0, N, _CHUNK):
-        e = min(N, s + _CHUNK)
-        _solve_chunk(g, T[s:e], free[s:e], q[s:e], {k: v[s:e] for k, v in out.items()})
+    for s in chunks(N, _CHUNK):
+        _solve_chunk(g, T[s], free[s], q[s], {k: v[s] for k, v in out.items()})
     lu, lf = g.l_upper, g.l_fore
     return q, PoseDiagnostics(family=g.family, free=np.asarray(free), r_max=lu + lf, r_min=abs(lu - lf),
                               d1=g.d1, **out)
