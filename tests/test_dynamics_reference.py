@@ -22,11 +22,12 @@ CASES = [(conv, prism) for conv in ("mdh", "dh") for prism in (False, True, None
 
 
 def _arm(rng, conv, prism, n):
-    """A random arm with a base and tool transform, friction and rotors on every other joint,
-    and a payload."""
+    """A random arm with a base and tool transform, friction (Coulomb differing by direction) and
+    rotors on every other joint, and a payload."""
     robot = random_robot(rng, n=n, convention=conv, prismatic=prism, base=True)
     links = [lk.replace(viscous=rng.uniform(0, 0.5), coulomb=rng.uniform(0, 0.3),
-                        motor_inertia=rng.uniform(0, 1e-3), gear_ratio=rng.uniform(-80, 80))
+                        coulomb_negative=rng.uniform(0, 0.3), motor_inertia=rng.uniform(0, 1e-3),
+                        gear_ratio=rng.uniform(-80, 80))
              if i % 2 else lk for i, lk in enumerate(robot.links)]
     robot = robot.replace(links=links).with_payload(0.7, rng.uniform(-0.1, 0.1, 3),
                                                     np.diag([0.003, 0.002, 0.004]))

@@ -110,9 +110,10 @@ def body_inertias(robot) -> list[np.ndarray]:
 def rnea(robot, q, qd, qdd, gravity=None, f_tip=None, friction=True) -> np.ndarray:
     """Joint torques (n,) for one state: ``M(q) qdd + C(q, qd) qd + g(q) + friction(qd) +
     J(q)^T f_tip``, as :func:`kinedyn.dynamics.rnea` defines them (rotor inertia
-    ``motor_inertia * gear_ratio**2`` on the diagonal of M, friction ``viscous qd + coulomb
-    sign(qd)``; ``f_tip`` (6,) the wrench [force; moment about the tool point] the tool exerts on
-    its environment, world coordinates). ``friction=False`` leaves the friction out.
+    ``motor_inertia * gear_ratio**2`` on the diagonal of M, friction ``viscous qd`` plus
+    ``coulomb`` for qd > 0, ``-coulomb_negative`` for qd < 0; ``f_tip`` (6,) the wrench [force;
+    moment about the tool point] the tool exerts on its environment, world coordinates).
+    ``friction=False`` leaves the friction out.
     """
     q, qd, qdd = (np.asarray(x, dtype=float).reshape(robot.dof) for x in (q, qd, qdd))
     g = np.asarray(robot.gravity if gravity is None else gravity, dtype=float)
@@ -140,8 +141,9 @@ def rnea(robot, q, qd, qdd, gravity=None, f_tip=None, friction=True) -> np.ndarr
             f[i - 1] = f[i - 1] + X[i].T @ f[i]
     for i, lk in enumerate(robot.links):
         tau[i] += lk.motor_inertia * lk.gear_ratio**2 * qdd[i]
-        if friction:
-            tau[i] += lk.viscous * qd[i] + lk.coulomb * np.sign(qd[i])
+        if friction:  # Coulomb friction may differ by direction: (negative, positive)
+            neg, pos = lk.coulomb_pair
+            tau[i] += lk.viscous * qd[i] + (pos if qd[i] > 0 else -neg if qd[i] < 0 else 0.0)
     return tau
 
 

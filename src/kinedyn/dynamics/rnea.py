@@ -293,7 +293,8 @@ def rnea(robot, q, qd, qdd, gravity=None, f_tip=None):
 
     ``tau = M(q) qdd + C(q, qd) qd + g(q) + friction(qd) + J(q)^T f_tip``, where M includes
     each joint's reflected rotor inertia ``motor_inertia * gear_ratio**2`` on its diagonal and
-    friction is ``viscous * qd + coulomb * sign(qd)`` per joint. A payload (``robot.payload``)
+    friction is ``viscous * qd`` plus Coulomb friction (``coulomb`` for qd > 0,
+    ``-coulomb_negative`` for qd < 0) per joint. A payload (``robot.payload``)
     is part of the last link.
 
     Parameters
