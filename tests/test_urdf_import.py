@@ -436,3 +436,13 @@ def test_imported_six_axis_arms_get_the_closed_form_pose_ik(capsys, name):
     code, out, err = _cli(capsys, "ik", 0.4, 0.2, 0.5, "--rpy", 180, 0, 90, "--deg", "--robot", DATA / f"{name}.urdf")
     assert code == 0, err
     assert "closed form" in out.splitlines()[0] and "numeric" not in out.splitlines()[0]
+
+
+def test_a_moving_link_without_inertial_gets_zero_mass_and_a_note(rng):
+    text = (DATA / "scara_cobra_like.urdf").read_text()
+    start = text.index('<link name="outer_link">')
+    text = text[:start] + '<link name="outer_link">\n  ' + text[text.index("</link>", start):]
+    arm = robot_from_urdf(text)
+    assert [lk.mass for lk in arm.robot.links] == [5.0, 0.0, 1.0, 0.3]
+    assert "no <inertial> on outer_link (nor on links fixed to it): zero mass" in arm.notes
+    assert_matches_pinocchio(arm, text, rng, count=5)

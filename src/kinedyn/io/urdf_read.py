@@ -486,6 +486,9 @@ def _inertials(rd, links, pose, body, frames, names):
         rd.notes.append("no inertials on the moving links: kinematics only")
         return [None] * n
     out = []
+    massless = [names[k - 1] for k in range(1, n + 1) if not parts[k]]
+    if massless:
+        rd.notes.append(f"no <inertial> on {', '.join(massless)} (nor on links fixed to it): zero mass")
     for k in range(1, n + 1):
         mass = sum(m for m, _, _ in parts[k])
         if mass == 0:
