@@ -167,12 +167,12 @@ def test_no_animation_and_force(capsys, tmp_path):
 
 
 def test_a_crash_leaves_no_half_report(capsys, tmp_path, monkeypatch):
-    from kinedyn.report import build
+    from kinedyn.report.sections import dynamics
 
-    def boom(ctx, sec):
+    def boom(page):
         raise RuntimeError("disk on fire")
 
-    monkeypatch.setitem(build.SECTION_BUILDERS, "dynamics", ("Dynamics", boom))
+    monkeypatch.setattr(dynamics, "build", boom)
     with pytest.raises(RuntimeError):
         main(["analyze", "--no-animation", "-o", str(tmp_path / "r"), "--quiet"])
     assert list(tmp_path.iterdir()) == []
@@ -280,8 +280,8 @@ def test_unreachable_motion_exits_1_without_output(capsys, tmp_path):
 
 
 def test_same_shape_groups_follow_the_geometry():
-    from kinedyn.report.build import _same_shapes
     from kinedyn.report.kinematics import ik_table
+    from kinedyn.report.sections.ik import _same_shapes
 
     robot = kd.rrr()
     sols = [r for r in ik_table(robot, (1.3, 1.3, 1.3))["solutions"] if r["valid"]]
@@ -307,23 +307,27 @@ def test_parallel_rendering_writes_the_same_figures(tmp_path):
         assert (one / name).read_bytes() == (two / name).read_bytes(), name
 
 
-def test_a_failing_render_copy_is_made_up_for(tmp_path, monkeypatch):
+def test_a_worker_that_dies_is_made_up_for(tmp_path, monkeypatch):
+    """A section whose worker process dies (the pool breaks) is built here instead: the report is whole
+    and the same as one built without workers."""
     import os
 
-    import kinedyn.viz as viz
     from kinedyn.report.build import build_report
+    from kinedyn.report.sections import fk
 
-    parent, real = os.getpid(), viz.save_figure
+    parent, real = os.getpid(), fk.build
 
-    def flaky(fig, paths, **kw):
+    def dies_in_a_worker(page):
         if os.getpid() != parent:
-            raise OSError("the second process cannot write")
-        return real(fig, paths, **kw)
+            os._exit(1)
+        real(page)
 
-    monkeypatch.setattr(viz, "save_figure", flaky)
+    monkeypatch.setattr(fk, "build", dies_in_a_worker)
     out = build_report(default_study(), tmp_path / "r", animation=False, parallel=True)
-    pngs = sorted(p.name for p in (out / "figures").glob("*.png"))
-    assert len(pngs) >= 10 and all((out / "figures" / n).stat().st_size > 0 for n in pngs)
+    monkeypatch.setattr(fk, "build", real)
+    serial = build_report(default_study(), tmp_path / "s", animation=False, parallel=False)
+    for name in ("report.md", "report.html", "figures/fk_sweep.png", "figures/ik_point1.png"):
+        assert (out / name).read_bytes() == (serial / name).read_bytes(), name
 
 
 def test_markdown_tables_render_as_tables(report):
@@ -365,16 +369,16 @@ def test_output_that_is_a_file_is_a_usage_error(capsys, tmp_path):
     assert code == 2 and "is not a folder" in err and (tmp_path / "f").read_text() == "x"
 
 
-def test_a_crash_beside_the_section_helper_does_not_hang(tmp_path, monkeypatch):
-    """The helper process may be blocked writing its sections when this process fails: it must end."""
-    from kinedyn.report import build
+def test_a_section_failing_in_a_worker_is_raised_and_leaves_nothing(tmp_path, monkeypatch):
+    from kinedyn.report.build import build_report
+    from kinedyn.report.sections import trajectory
 
-    def boom(ctx, sec):
+    def boom(page):
         raise RuntimeError("disk on fire")
 
-    monkeypatch.setitem(build.SECTION_BUILDERS, "trajectory", ("Trajectory", boom))
+    monkeypatch.setattr(trajectory, "build", boom)
     with pytest.raises(RuntimeError, match="disk on fire"):
-        build.build_report(default_study(), tmp_path / "r", animation=False, parallel=True)
+        build_report(default_study(), tmp_path / "r", animation=False, parallel=True)
     assert list(tmp_path.iterdir()) == []
 
 
@@ -433,7 +437,7 @@ durations = [0.5, 0.5]
 
 
 def test_interactive_views_step_their_slider_in_round_times(report):
-    from kinedyn.report.build import _slider_frames
+    from kinedyn.report.sections._page import slider_frames as _slider_frames
 
     for T, dt, step in ((1.0, 0.01, 0.05), (4.0, 0.01, 0.1), (2.0, 0.01, 0.05), (3.0, 0.01, 0.1)):
         t = np.linspace(0.0, T, round(T / dt) + 1)
@@ -496,21 +500,21 @@ def test_a_termination_swallowed_by_a_finalizer_still_leaves_nothing(tmp_path, m
 
     from kinedyn.report import build
 
-    real = build.SECTION_BUILDERS["errata"]
+    real = build.write_files
 
     class Finalized:
         def __del__(self):  # as if the signal arrived here; Python prints and ignores the exit
             signal.getsignal(signal.SIGTERM)(signal.SIGTERM, None)
 
-    def errata_then_swallow(ctx, sec):
-        real[1](ctx, sec)
+    def write_then_swallow(*args):
+        real(*args)
         Finalized()
         gc.collect()
 
-    monkeypatch.setitem(build.SECTION_BUILDERS, "errata", (real[0], errata_then_swallow))
+    monkeypatch.setattr(build, "write_files", write_then_swallow)
     with pytest.raises(SystemExit) as stop:
         main(["analyze", "--no-animation", "-o", str(tmp_path / "r"), "--quiet"])
     assert stop.value.code == 143 and list(tmp_path.iterdir()) == []
     assert signal.getsignal(signal.SIGTERM) is signal.SIG_DFL  # and the next run is not taken for terminated
-    monkeypatch.setitem(build.SECTION_BUILDERS, "errata", real)
+    monkeypatch.setattr(build, "write_files", real)
     assert main(["analyze", "--no-animation", "-o", str(tmp_path / "r2"), "--quiet"]) == 0

@@ -151,7 +151,7 @@ def render_summary(study, data, out) -> str:
         lines += _table(head, rows)
     if data["requirements"] is not None:
         lines.append("  (rad/s, rad/s^2, N m for revolute joints)")
-    from ..report.build import MARKER
+    from ..report.writer import MARKER
 
     files = sorted(p.relative_to(out).as_posix() for p in out.rglob("*") if p.is_file() and p.name != MARKER)
     figs = sum(1 for f in files if f.startswith("figures/"))
@@ -166,14 +166,14 @@ def render_summary(study, data, out) -> str:
 def run(args) -> int:
     from pathlib import Path
 
-    from ..io._atomic import check_folder_output
     from ..io.study import default_study, load_study
-    from ..report.build import MARKER, build_report
+    from ..report.build import build_report
     from ..report.compute import StudyError, compute_study
+    from ..report.writer import check_report_folder
 
     study = default_study() if args.study is None else load_study(args.study)
     out = Path(args.output)
-    check_folder_output(out, force=args.force, marker=MARKER, what="report")  # before any work
+    check_report_folder(out, args.force)  # before any work
     try:
         data = compute_study(study)
     except StudyError as exc:  # computed, but cannot be done (e.g. a point out of reach): exit 1
@@ -194,7 +194,9 @@ def run(args) -> int:
 
 
 class _progress_bar:
-    """A rich progress bar on stderr while animations render (only on a terminal)."""
+    """A rich progress bar on stderr while the sections are built (only on a terminal). It refreshes
+    as each section is done, from this thread: a refresh thread would keep the report from forking
+    its workers (see :func:`kinedyn.report.build.figure_workers`)."""
 
     def __init__(self):
         import sys
@@ -208,15 +210,15 @@ class _progress_bar:
                 return
             from rich.console import Console
 
-            self.bar = Progress(console=Console(stderr=True), transient=True)
+            self.bar = Progress(console=Console(stderr=True), transient=True, auto_refresh=False)
             self.bar.start()
 
     def __call__(self, label, i, n):
         if self.bar is None:
             return
         if label not in self.tasks:
-            self.tasks[label] = self.bar.add_task(f"rendering {label}", total=n)
-        self.bar.update(self.tasks[label], completed=i + 1)
+            self.tasks[label] = self.bar.add_task(f"building the report's {label}", total=n)
+        self.bar.update(self.tasks[label], completed=i + 1, refresh=True)
 
     def close(self):
         if self.bar is not None:

@@ -1,0 +1,121 @@
+"""What a section module gets: :class:`Page`, the study's inputs and a place for its blocks, figures
+and animations; and the number formats every section uses (:func:`num`, :func:`vec`).
+
+A section draws a figure and hands it to :meth:`Page.figure`, which writes its files at once (into the
+report's temporary folder) and returns the :class:`~kinedyn.report.document.Figure` block that names
+them. So a section is a self-contained job: it can run in this process or in a worker, and gives the
+same files either way.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+from ..document import Figure
+
+
+@dataclass(frozen=True)
+class Inputs:
+    """What every section is built from (the same for all of them; sent to a worker as it is)."""
+
+    study: object  #: the study (:class:`kinedyn.io.study.Study`)
+    data: object  #: its numbers (what :func:`kinedyn.report.compute.compute_study` returns)
+    folder: Path  #: the report folder being written (figures go to ``folder / "figures"``)
+    animations: bool  #: render GIF/MP4 animations (else a still stands in for each)
+
+
+class Page:
+    """One section being built: its inputs, and the blocks it adds (:meth:`add`) in order."""
+
+    def __init__(self, inputs: Inputs):
+        self.inputs = inputs
+        self.study = inputs.study
+        self.robot = inputs.study.robot
+        self.data = inputs.data
+        self.animations = inputs.animations
+        self.blocks: list = []
+
+    def add(self, *blocks) -> None:
+        self.blocks.extend(b for b in blocks if b is not None)
+
+    def figure(self, fig, name: str, caption: str, interactive: str = "") -> Figure:
+        """Write a drawn matplotlib figure as ``figures/NAME.png`` / ``.svg`` (as the study's formats
+        ask) and describe it."""
+        from ...viz import save_figure
+
+        formats = self.study.formats
+        files = {ext: f"figures/{name}.{ext}" for ext in ("png", "svg")
+                 if ext in formats or (ext == "png" and ("md" in formats or "html" in formats))}
+        if files:
+            save_figure(fig, [self.inputs.folder / rel for rel in files.values()], dpi=self.study.dpi)
+        return Figure(name=name, caption=caption, files=files, interactive=interactive)
+
+    def animation(self, anim, name: str, caption: str) -> Figure | None:
+        """Write an animation as ``figures/NAME.gif`` (and ``.mp4`` where asked and ffmpeg exists)."""
+        from ...viz import save_animation
+        from ...viz.animation import find_ffmpeg
+
+        exts = ["gif"] if "gif" in self.study.formats or "html" in self.study.formats else []
+        if "mp4" in self.study.formats and find_ffmpeg():
+            exts.append("mp4")
+        files = {}
+        for ext in exts:
+            rel = f"figures/{name}.{ext}"
+            save_animation(anim, self.inputs.folder / rel, fps=self.study.fps)
+            files[ext] = rel
+        return Figure(name=name, caption=caption, files=files) if files else None
+
+    def interactive_arm(self, name: str, q, t, title, hand_path=None) -> str:
+        """The plotly view of the arm moving (a ``<div>``, for the HTML page only; "" without HTML)."""
+        if "html" not in self.study.formats:
+            return ""
+        from ...viz import arm_figure_dict, html_fragment
+
+        fig = arm_figure_dict(self.robot, q, t=t, hand_path=hand_path, title=title, frames=slider_frames(t))
+        return html_fragment(fig, div_id=f"plot-{name}")  # a fixed id: the same study gives the same page
+
+    def nframes(self, t) -> int:
+        """Frames of an animation over the times ``t`` at the study's fps."""
+        return int(min(len(t), max(2, round((t[-1] - t[0]) * self.study.fps) + 1)))
+
+
+def slider_frames(t) -> int:
+    """How many animation frames the interactive view gets: 21 to 41, on samples a round step apart
+    where the time grid allows (t = 0, 0.05, 0.10, ... s on the slider, not 0.07, 0.13, ...)."""
+    steps = len(t) - 1
+    fits = [d for d in range(20, 41) if steps % d == 0]
+    if not fits:
+        return 31
+    for d in sorted(fits, reverse=True):
+        step = float(t[-1] - t[0]) / d
+        mantissa = step / 10 ** math.floor(math.log10(step)) if step > 0 else 0.0
+        if any(abs(mantissa - m) < 1e-9 for m in (1.0, 2.0, 2.5, 5.0)):
+            return d + 1
+    return fits[-1] + 1
+
+
+def num(x, d=4) -> str:
+    """A number in a table: ``d`` decimals, scientific when tiny or huge, an exact-zero's noise as 0."""
+    x = float(x)
+    if abs(x) < 1e-12:  # rounding noise of an exact zero (e.g. cos(pi/2) in a pose)
+        return "0"
+    if abs(x) >= 1e5 or abs(x) < 10 ** (-d):
+        return f"{x:.{d - 1}e}"
+    return f"{x:.{d}f}"
+
+
+def vec(v, d=4) -> str:
+    """A vector as ``(x, y, z)`` with :func:`num`."""
+    return "(" + ", ".join(num(x, d) for x in v) + ")"
+
+
+def inertia_note(robot) -> str:
+    """Which inertia model the links use (said in every report), and what "isotropic" means."""
+    models = sorted({lk.inertial.model for lk in robot.links})
+    text = f"Inertia model used: {', '.join(models)}."
+    if "isotropic" in models:
+        text += (" \"isotropic\" is the original report's choice, m L^2/12 about every axis of each link; a "
+                 "thin rod really has none about its own axis (the \"rod\" model).")
+    return text

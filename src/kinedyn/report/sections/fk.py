@@ -1,0 +1,61 @@
+"""Section "Forward kinematics"."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..document import Equation, Text
+from ._page import Page, vec
+
+TITLE = "Forward kinematics"
+
+
+def build(page: Page) -> None:
+    robot = page.robot
+    if robot.dof <= 4:
+        from ...symbolic import REPORT_NAMES, short_latex, symbolic_fk
+
+        names = REPORT_NAMES if page.study.is_report_study else None
+        T, _ = symbolic_fk(robot, names)
+        import sympy as sp
+
+        lhs = "{}^{0}T_{\\mathrm{tool}}"
+        page.add(Text("The tool pose in the world frame, from the DH table, simplified (c1 = cos q1, s23 = "
+                     "sin(q2 + q3)):"),
+                Equation(latex=f"{lhs} = {short_latex(T)}",
+                         mathml=_mathml(T, sp)))
+        if page.study.is_report_study:
+            page.add(Text("So the hand is at x = -c1 (L2 s2 + L3 s23), y = -s1 (L2 s2 + L3 s23), "
+                         "z = L1 + L2 c2 + L3 c23."))
+    sw = page.data["sweep"]
+    to = page.study.sweep_to
+    page.add(Text(f"Sweep: q(t) = {vec(to, 4)} t / {page.study.sweep_duration:g} s, from q = 0; the hand "
+                 f"moves from {vec(sw['hand'][0], 3)} to {vec(sw['hand'][-1], 3)} m."))
+    if page.animations:
+        from ...viz import animate
+
+        anim = animate(robot, sw["q"], t=sw["t"], fps=page.study.fps, frames=page.nframes(sw["t"]),
+                       title="Forward kinematics sweep")
+        fig = page.animation(anim, "fk_sweep", "The arm under the sweep, hand path traced.")
+        if fig is not None:
+            fig.interactive = page.interactive_arm("fk_sweep", sw["q"], sw["t"], "Forward kinematics sweep")
+            page.add(fig)
+    else:
+        from ...viz import plot_arm
+
+        k = np.linspace(0, len(sw["t"]) - 1, 6).round().astype(int)
+        fig = plot_arm(robot, sw["q"][k], path=sw["hand"], frames=False, title="Forward kinematics sweep")
+        page.add(page.figure(fig, "fk_sweep", "The arm at six instants of the sweep, hand path traced.",
+                      interactive=page.interactive_arm("fk_sweep", sw["q"], sw["t"], "Forward kinematics sweep")))
+
+
+def _mathml(T, sp) -> str:
+    try:
+        from sympy.printing.mathml import mathml
+
+        from ...symbolic import short_form
+
+        body = mathml(short_form(T), printer="presentation")  # c1, s23 as in the text and the LaTeX
+        return f'<math display="block">{body}</math>'
+    except Exception:  # pragma: no cover - printer variations across sympy versions
+        return ""

@@ -1,0 +1,111 @@
+"""Section "Inverse kinematics"."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..document import Table, Text
+from ._page import Page, num, vec
+
+TITLE = "Inverse kinematics"
+
+
+def build(page: Page) -> None:
+    from ...viz import plot_arm
+
+    robot = page.robot
+    page.add(Text("Every solution of the closed-form inverse kinematics, each checked by putting it back "
+                 "through forward kinematics (residual = distance from the hand to the target)."))
+    for j, table in enumerate(page.data["ik"], 1):
+        p = table["target"]
+        rows = [[r["branch"], *(num(x) for x in r["q"]), "yes" if r["valid"] else "no",
+                 "-" if r["residual"] is None else f"{r['residual']:.1e}"] for r in table["solutions"]]
+        head = ["branch", *(f"q{i} (rad)" for i in range(1, robot.dof + 1)), "valid", "FK residual (m)"]
+        cap = f"Target {vec(p, 3)} m" + (f": {table['reason']}" if table["reason"] else "")
+        page.add(Table(head, rows, caption=cap))
+        valid = [r for r in table["solutions"] if r["valid"]]
+        if valid:
+            groups = _same_shapes(robot, valid)
+            note = ""
+            if table["boundary"] or table["waist_axis"]:
+                note = f" {table['reason'][:1].upper()}{table['reason'][1:]}." if table["reason"] else ""
+            elif len(groups) < len(valid):
+                pairs = "; ".join(" = ".join(g) for g in groups if len(g) > 1)
+                note = (f" These {len(valid)} joint solutions are only {len(groups)} different arm shapes "
+                        f"({pairs}): turning the waist by pi and mirroring shoulder and elbow puts every "
+                        "link in the same place, as it does for any arm without a shoulder offset.")
+            fig = plot_arm(robot, np.array([r["q"] for r in valid]), frames=False,
+                           title=f"Every IK solution for {vec(p, 2)} m")
+            _label_shapes(fig.axes[0], robot, valid, groups, p)
+            solid = next(" = ".join(g) for g in groups if valid[-1]["branch"] in g)
+            page.add(page.figure(fig, f"ik_point{j}", f"The {len(valid)} IK solutions for {vec(p, 3)} m "
+                          f"(the last, {solid}, drawn solid; the target ringed in red).{note}"))
+    runs = page.data["circle"]
+    if runs:
+        c = page.study.circle
+        ok = [r for r in runs if "error" not in r]
+        for r in runs:
+            if "error" in r:
+                page.add(Text(f"Circle on branch {r['branch']}: {r['error']}", kind="note"))
+        if ok:
+            rows = [[r["branch"], f"{r['path_error']:.1e}", num(r["min_manipulability"])] for r in ok]
+            unit = "m^3/rad^3" if robot.dof == 3 and all(robot.revolute) else "translational"
+            page.add(Text(f"The hand on a circle: centre {vec(c.center, 3)} m, radius {c.radius:g} m, normal "
+                         f"{vec(c.normal, 3)}, {c.duration:g} s, solved by IK at every sample and kept on "
+                         f"one branch."),
+                    Table(["branch", "max distance from the circle (m)", f"min manipulability ({unit})"], rows))
+            phi = np.linspace(0, 2 * math.pi, 120)
+            from ...trajectory.cartesian import plane_basis
+
+            _, e1, e2 = plane_basis(c.normal)
+            ring = np.array(c.center) + c.radius * (np.outer(np.cos(phi), e1) + np.outer(np.sin(phi), e2))
+            if page.animations:
+                from ...viz import animate_side_by_side
+
+                anim = animate_side_by_side(robot, [r["q"] for r in ok], titles=[r["branch"] for r in ok],
+                                            t=ok[0]["t"], fps=page.study.fps, frames=page.nframes(ok[0]["t"]),
+                                            reference=ring)
+                fig = page.animation(anim, "ik_circle", "The hand following the circle on each branch, "
+                                 "side by side (the original report's figures 3 and 4).")
+                if fig is not None:
+                    page.add(fig)
+            else:
+                for r in ok:
+                    k = np.linspace(0, len(r["t"]) - 1, 5).round().astype(int)
+                    fig = plot_arm(robot, r["q"][k], path=ring, frames=False, title=f"Circle, {r['branch']}")
+                    page.add(page.figure(fig, f"ik_circle_{r['branch']}", f"The circle on branch {r['branch']}."))
+
+
+def _label_shapes(ax, robot, solutions, groups, target) -> None:
+    """Name each drawn arm shape by its branch labels (at its elbow) and mark the target."""
+    from ...kinematics import fk_frames
+
+    by_label = {r["branch"]: r["q"] for r in solutions}
+    for names in groups:
+        frames = fk_frames(robot, by_label[names[0]])
+        elbow = frames[min(3, robot.dof), :3, 3]
+        ax.text(*elbow, " " + " = ".join(names), fontsize=9, color="#333333", zorder=10,
+                bbox={"facecolor": "white", "alpha": 0.75, "edgecolor": "none", "pad": 1.5})
+    # a ring around the tool point, which every solution puts on the target: both stay visible
+    ax.scatter(*np.asarray(target, dtype=float), marker="o", s=420, facecolors="none", edgecolors="#C62828",
+               linewidths=2.2, zorder=11, label="target")
+    ax.legend(loc="upper left", fontsize=9)
+
+
+def _same_shapes(robot, solutions, tol=1e-9) -> list[list[str]]:
+    """Group IK solutions whose joint frames' origins coincide (the same physical arm shape)."""
+    from ...kinematics import fk_frames
+
+    origins = fk_frames(robot, np.array([r["q"] for r in solutions]))[:, :, :3, 3]
+    scale = tol * max(1.0, robot.reach)
+    groups: list[list[int]] = []
+    for k in range(len(solutions)):
+        for g in groups:
+            if np.max(np.abs(origins[k] - origins[g[0]])) < scale:
+                g.append(k)
+                break
+        else:
+            groups.append([k])
+    return [[solutions[k]["branch"] for k in g] for g in groups]

@@ -1,0 +1,123 @@
+"""Writing a report folder: the folder itself (atomic, marked as kinedyn's), its data files and its
+documents.
+
+:func:`report_folder` gives the temporary folder the sections draw their figures into and publishes it
+at the end (see :func:`kinedyn.io._atomic.atomic_folder`: a crash, Ctrl-C or SIGTERM leaves no half report,
+and ``force`` replaces only a folder kinedyn wrote). :func:`write_files` writes ``data/results.json``, the
+motions' CSVs, ``report.md`` and ``report.html`` from the built document.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+
+from .document import Document, Figure, render_html, render_markdown
+
+#: The file that marks a folder as a kinedyn report: ``kinedyn analyze --force`` replaces only a folder
+#: that holds it and the files it lists (see :func:`kinedyn.io._atomic.atomic_folder`).
+MARKER = ".kinedyn-report"
+MARKER_HEADER = "kinedyn report: written by kinedyn analyze, which may replace this folder (--force)"
+
+
+def check_report_folder(out, force: bool) -> None:
+    """Refuse, before any work, a report folder that may not be written (one line, exit code 2)."""
+    from ..io._atomic import check_folder_output
+
+    check_folder_output(out, force=force, marker=MARKER, what="report")
+
+
+def report_folder(out, force: bool):
+    """A context manager: the new, empty temporary folder that becomes the report ``out``."""
+    from ..io._atomic import atomic_folder
+
+    return atomic_folder(out, force=force, marker=MARKER, header=MARKER_HEADER, what="report")
+
+
+def write_files(folder: Path, doc: Document, study, data) -> None:
+    """Write the data files and documents of ``doc`` into ``folder`` (the figures are there already),
+    as the study's output formats ask; drop ``figures/`` and ``data/`` when nothing went into them."""
+    (folder / "data").mkdir(exist_ok=True)
+    if "json" in study.formats:
+        (folder / "data" / "results.json").write_text(json.dumps(results_dict(study, data), indent=1,
+                                                                 allow_nan=False), encoding="utf-8")
+    if "csv" in study.formats:
+        for j, m in enumerate(data["motions"], 1):
+            (folder / "data" / f"motion{j}.csv").write_text(motion_csv(study.robot, m), encoding="utf-8")
+    if "md" in study.formats:
+        (folder / "report.md").write_text(render_markdown(doc), encoding="utf-8")
+    if "html" in study.formats:
+        interactive = any(isinstance(b, Figure) and b.interactive for s in doc.sections for b in s.blocks)
+        js = None
+        if interactive:
+            from ..viz import plotlyjs_script
+
+            js = plotlyjs_script()
+        (folder / "report.html").write_text(render_html(doc, folder, head_script=js), encoding="utf-8")
+    for sub in ("figures", "data"):
+        if (folder / sub).is_dir() and not any((folder / sub).iterdir()):
+            (folder / sub).rmdir()
+
+
+# --- data files ----------------------------------------------------------------------------------
+
+
+def _jsonable(x):
+    if isinstance(x, dict):
+        return {str(k): _jsonable(v) for k, v in x.items() if k not in ("traj", "study", "robot")}
+    if isinstance(x, list | tuple):
+        return [_jsonable(v) for v in x]
+    if isinstance(x, np.ndarray):
+        return _jsonable(x.tolist())
+    if isinstance(x, np.generic):
+        return x.item()
+    if isinstance(x, float):
+        return x + 0.0 if math.isfinite(x) else None  # + 0.0: no "-0.0" in the file
+    return x
+
+
+def results_dict(study, d) -> dict:
+    """Every number of the report (what ``data/results.json`` holds), as plain JSON values."""
+    from .. import __version__
+    from ..io.config import robot_to_dict
+
+    return _jsonable({
+        "kinedyn_version": __version__, "title": study.title, "source": study.source,
+        "units": "SI: m, rad, s, kg, N m", "robot": robot_to_dict(study.robot),
+        "hand_at_q0": d["hand_at_q0"], "ik": d["ik"], "circle": d["circle"], "motions": d["motions"],
+        "requirements": d["requirements"], "errata": _errata_json(d["errata"]),
+    })
+
+
+def _errata_json(e):
+    if e is None:
+        return None
+    e = dict(e)
+    e["theta2"] = {"points": [{k: v for k, v in p.items() if k != "cramer"} | {"cramer": p["cramer"]}
+                              for p in e["theta2"]["points"]], "why": e["theta2"]["why"]}
+    return e
+
+
+def motion_csv(robot, m) -> str:
+    """One motion's samples as CSV: t, q, qd, qdd, the hand, and with masses the torques and power."""
+    n = robot.dof
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    head = ["t"] + [f"q{i}" for i in range(1, n + 1)] + [f"qd{i}" for i in range(1, n + 1)] + \
+        [f"qdd{i}" for i in range(1, n + 1)] + ["x", "y", "z"]
+    cols = [m["t"][:, None], m["q"], m["qd"], m["qdd"], m["hand"]]
+    if "torque" in m:
+        for part in ("total", "inertial", "coriolis", "gravity", "friction"):
+            head += [f"tau{i}" if part == "total" else f"tau{i}_{part}" for i in range(1, n + 1)]
+            cols.append(m["torque"][part])
+        head += [f"power{i}" for i in range(1, n + 1)]
+        cols.append(m["power"])
+    w.writerow(head)
+    for row in np.hstack(cols):
+        w.writerow([repr(float(v)) for v in row])
+    return buf.getvalue()
