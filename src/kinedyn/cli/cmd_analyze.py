@@ -53,18 +53,25 @@ def _table(head, body, left=(0,)) -> list[str]:
 
 
 def render(study: dict) -> str:
-    import textwrap
-
-    import numpy as np
-
+    """The kinematic study as text: the DH table, the hand at q = 0, the IK tables and where the
+    original report differs (with its Cramer's rule re-run)."""
     robot = study["robot"]
     conv = "modified DH (Craig)" if robot.convention == "mdh" else "standard DH"
     out = [f"kinedyn analyze: the report's study, kinematic part ({robot.name})", "",
            f"DH table, {conv}:"]
     out += ["  " + line for line in str(robot).splitlines()[1:]]
     hand = [0.0 if abs(v) < 1e-12 * max(1.0, robot.reach) else float(v) for v in study["hand_at_q0"]]
-    out += ["", f"Hand at q = 0: {_vec(hand)} m", "",
-            "Inverse kinematics (every solution, each checked by forward kinematics):"]
+    out += ["", f"Hand at q = 0: {_vec(hand)} m", ""]
+    out += _ik_lines(study) + _differs_lines(study, cramer=True)
+    return "\n".join(out)
+
+
+def _ik_lines(study: dict) -> list[str]:
+    """Every IK solution at the study's points, each with its FK residual; the report's branch marked."""
+    import numpy as np
+
+    robot = study["robot"]
+    out = ["Inverse kinematics (every solution, each checked by forward kinematics):"]
     for label, table in study["points"].items():
         rows = table["solutions"]
         where = f"{label} {_vec(table['target'])} m"
@@ -83,31 +90,41 @@ def render(study: dict) -> str:
             qs = "".join(f"{_num(v):>11}" if np.isfinite(v) else f"{'-':>11}" for v in r["q"])
             valid = "" if r["valid"] else "  (not valid)"
             out.append("    " + r["branch"].ljust(wb) + qs + f"  {res:>15}" + valid + mark)
+    return out
+
+
+def _differs_lines(study: dict, cramer: bool) -> list[str]:
+    """Where the original report's theta2 differs, and (``cramer``) its Cramer's rule re-run."""
+    import textwrap
+
     diff = study.get("report_differs")
-    if diff:
-        out += ["", "Where the original report differs (theta2 in rad; its theta1 and theta3 are right):"]
-        head = ("point", "report", "kinedyn", "the report's angles put the hand at")
-        body = [(row["point"], _num(row["report_theta2"]),
-                 "-" if row["theta2"] is None else _num(row["theta2"]),
-                 f"{_vec(row['report_hand'], 3)}, {row['report_miss']:.2f} m from the target")
-                for row in diff["points"]]
-        out += _table(head, body, left=(0, 3))
-        out.append("  The report's Cramer's rule for theta2, re-run as printed (MATLAB code, Appendix B):")
-        body = []
-        for row in diff["points"]:
-            c = row["cramer"]
-            if c["theta2"] is None:
-                body.append((row["point"], "det = 0", f"s2 = {c['det_s2']:.2g}/0",
-                             f"c2 = {c['det_c2']:.2g}/0", "-> undefined"))
-                continue
-            body.append((row["point"], f"det = {c['det']:.2g}",
-                         f"s2 = {c['det_s2']:.2g}/det = {c['s2'] + 0.0:.3g}",
-                         f"c2 = {c['det_c2']:.2g}/det = {c['c2'] + 0.0:.3g}",
-                         f"-> atan2(s2, c2) = {_angle(c['theta2'])}"))
-        out += ["  " + line for line in _table(None, body, left=range(5))]
-        for paragraph in diff["why"]:
-            out += textwrap.wrap(paragraph, width=100, initial_indent="  ", subsequent_indent="  ")
-    return "\n".join(out)
+    if not diff:
+        return []
+    out = ["", "Where the original report differs (theta2 in rad; its theta1 and theta3 are right):"]
+    head = ("point", "report", "kinedyn", "the report's angles put the hand at")
+    body = [(row["point"], _num(row["report_theta2"]),
+             "-" if row["theta2"] is None else _num(row["theta2"]),
+             f"{_vec(row['report_hand'], 3)}, {row['report_miss']:.2f} m from the target")
+            for row in diff["points"]]
+    out += _table(head, body, left=(0, 3))
+    if not cramer:
+        return out
+    out.append("  The report's Cramer's rule for theta2, re-run as printed (MATLAB code, Appendix B):")
+    body = []
+    for row in diff["points"]:
+        c = row["cramer"]
+        if c["theta2"] is None:
+            body.append((row["point"], "det = 0", f"s2 = {c['det_s2']:.2g}/0",
+                         f"c2 = {c['det_c2']:.2g}/0", "-> undefined"))
+            continue
+        body.append((row["point"], f"det = {c['det']:.2g}",
+                     f"s2 = {c['det_s2']:.2g}/det = {c['s2'] + 0.0:.3g}",
+                     f"c2 = {c['det_c2']:.2g}/det = {c['c2'] + 0.0:.3g}",
+                     f"-> atan2(s2, c2) = {_angle(c['theta2'])}"))
+    out += ["  " + line for line in _table(None, body, left=range(5))]
+    for paragraph in diff["why"]:
+        out += textwrap.wrap(paragraph, width=100, initial_indent="  ", subsequent_indent="  ")
+    return out
 
 
 def render_summary(study, data, out) -> str:
@@ -119,18 +136,8 @@ def render_summary(study, data, out) -> str:
     robot = study.robot
     lines = [f"kinedyn analyze: {study.title}", f"  from {study.source}; robot {robot.name}, {robot.dof} joints"]
     if study.is_report_study:
-        ks = kinematic_study(robot)
-        text = render(ks).splitlines()
-        # keep the IK tables and the theta2 comparison; the DH table and derivations are in the report
-        keep, on = [], False
-        for line in text:
-            if line.startswith("Inverse kinematics") or line.startswith("Where the original"):
-                on = True
-            if line.startswith("  The report's Cramer"):
-                on = False
-            if on:
-                keep.append(line)
-        lines += [""] + keep
+        ks = kinematic_study(robot)  # the IK tables and the theta2 comparison; the rest is in the report
+        lines += [""] + _ik_lines(ks) + _differs_lines(ks, cramer=False)
     elif data["ik"]:
         lines += ["", "Inverse kinematics of the study's points (rad)"]
         for table in data["ik"]:

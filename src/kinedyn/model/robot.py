@@ -212,7 +212,10 @@ class Robot:
                              joint=lk.joint))
         return rows
 
-    def _table_lines(self) -> list[str]:
+    def dh_table(self) -> tuple[tuple[str, ...], list[tuple[str, ...]]]:
+        """The DH table as printed, as text cells: ``(header, rows)``, one row per joint and one for a
+        DH tool (angles as pi fractions where exact; the joint variable written into theta or d)."""
+
         def num(x):
             for frac, label in ((1, "pi"), (0.5, "pi/2"), (1 / 3, "pi/3"), (0.25, "pi/4"),
                                 (1 / 6, "pi/6")):
@@ -250,6 +253,10 @@ class Robot:
             tool_row = (("tool", num(al), num(a), num(d), num(th)) if mdh
                         else ("tool", num(th), num(d), num(a), num(al)))
             body.append(tool_row + ("fixed", "-", "-", "-"))
+        return head, body
+
+    def _table_lines(self) -> list[str]:
+        head, body = self.dh_table()
         widths = [max(len(r[k]) for r in [head] + body) for k in range(len(head))]
         fmt = "  ".join(f"{{:>{w}}}" for w in widths)
         lines = [fmt.format(*head), fmt.format(*("-" * w for w in widths))]
@@ -276,9 +283,7 @@ class Robot:
         return f"Robot(name={self.name!r}, dof={self.dof}, convention={self.convention!r})"
 
     def _repr_html_(self) -> str:
-        lines = self._table_lines()
-        head = [c.strip() for c in lines[0].split("  ") if c.strip()]
-        rows = [[c for c in ln.split("  ") if c.strip()] for ln in lines[2:]]
+        head, rows = self.dh_table()
         th = "".join(f"<th>{html.escape(h)}</th>" for h in head)
         trs = "".join("<tr>" + "".join(f"<td>{html.escape(c.strip())}</td>" for c in r) + "</tr>"
                       for r in rows)

@@ -21,11 +21,11 @@ def build(page: Page) -> None:
     e = page.data["errata"]
     if e is None:
         page.add(Text("This section compares kinedyn with the original report's own study: its arm, L = (1, 3, "
-                     "3) m, its points and its motion. This study differs from it, so there is nothing to "
-                     "compare; run `kinedyn analyze` with no study file to see the comparison.", kind="note"))
+                      "3) m, its points and its motion. This study differs from it, so there is nothing to "
+                      "compare; run `kinedyn analyze` with no study file to see the comparison.", kind="note"))
         return
     page.add(Text("The original report's numbers beside ours, recomputed here from the report's own formulas "
-                 "or code (the row marked what-if shows the effect of one of its mistakes, with correct dynamics)."))
+                  "or code (the row marked what-if shows the effect of one of its mistakes, with correct dynamics)."))
     rows = []
     m1 = e["matlab_d_on_joint2"]
     rows.append(["FK at q = 0, L = (1, 1.5, 1.5) (its MATLAB code puts d = L1 on joint 2)",
@@ -57,8 +57,8 @@ def build(page: Page) -> None:
     for w in e["theta2"]["why"]:
         page.add(Text(w))
     page.add(Text("Also: its printed 0T1 has 0 where the (3,3) entry must be 1; its printed 0T4 has c1 where s1 "
-                 "belongs in entry (2,1) and wrong signs in (2,4) and (3,4) (section 2 gives the correct "
-                 "matrix); the angular velocity of link 2 is written with q2' + q3' where it is q2'; the "
-                 "torque script uses g without defining it; its velocity plot draws q2 instead of q2'; "
-                 "\"singularity occurs when c3 > 0\" should read: |c3| > 1 is out of reach, |c3| = 1 is "
-                 "the stretched or folded boundary, and r = 0 (hand on the waist axis) leaves theta1 free."))
+                  "belongs in entry (2,1) and wrong signs in (2,4) and (3,4) (section 2 gives the correct "
+                  "matrix); the angular velocity of link 2 is written with q2' + q3' where it is q2'; the "
+                  "torque script uses g without defining it; its velocity plot draws q2 instead of q2'; "
+                  "\"singularity occurs when c3 > 0\" should read: |c3| > 1 is out of reach, |c3| = 1 is "
+                  "the stretched or folded boundary, and r = 0 (hand on the waist axis) leaves theta1 free."))

@@ -21,16 +21,16 @@ def build(page: Page) -> None:
 
         lhs = "{}^{0}T_{\\mathrm{tool}}"
         page.add(Text("The tool pose in the world frame, from the DH table, simplified (c1 = cos q1, s23 = "
-                     "sin(q2 + q3)):"),
-                Equation(latex=f"{lhs} = {short_latex(T)}",
-                         mathml=_mathml(T, sp)))
+                      "sin(q2 + q3)):"),
+                 Equation(latex=f"{lhs} = {short_latex(T)}",
+                          mathml=_mathml(T, sp)))
         if page.study.is_report_study:
             page.add(Text("So the hand is at x = -c1 (L2 s2 + L3 s23), y = -s1 (L2 s2 + L3 s23), "
-                         "z = L1 + L2 c2 + L3 c23."))
+                          "z = L1 + L2 c2 + L3 c23."))
     sw = page.data["sweep"]
     to = page.study.sweep_to
     page.add(Text(f"Sweep: q(t) = {vec(to, 4)} t / {page.study.sweep_duration:g} s, from q = 0; the hand "
-                 f"moves from {vec(sw['hand'][0], 3)} to {vec(sw['hand'][-1], 3)} m."))
+                  f"moves from {vec(sw['hand'][0], 3)} to {vec(sw['hand'][-1], 3)} m."))
     if page.animations:
         from ...viz import animate
 
@@ -45,8 +45,9 @@ def build(page: Page) -> None:
 
         k = np.linspace(0, len(sw["t"]) - 1, 6).round().astype(int)
         fig = plot_arm(robot, sw["q"][k], path=sw["hand"], frames=False, title="Forward kinematics sweep")
+        view = page.interactive_arm("fk_sweep", sw["q"], sw["t"], "Forward kinematics sweep")
         page.add(page.figure(fig, "fk_sweep", "The arm at six instants of the sweep, hand path traced.",
-                      interactive=page.interactive_arm("fk_sweep", sw["q"], sw["t"], "Forward kinematics sweep")))
+                             interactive=view))
 
 
 def _mathml(T, sp) -> str:

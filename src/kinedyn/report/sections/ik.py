@@ -17,7 +17,7 @@ def build(page: Page) -> None:
 
     robot = page.robot
     page.add(Text("Every solution of the closed-form inverse kinematics, each checked by putting it back "
-                 "through forward kinematics (residual = distance from the hand to the target)."))
+                  "through forward kinematics (residual = distance from the hand to the target)."))
     for j, table in enumerate(page.data["ik"], 1):
         p = table["target"]
         rows = [[r["branch"], *(num(x) for x in r["q"]), "yes" if r["valid"] else "no",
@@ -41,7 +41,7 @@ def build(page: Page) -> None:
             _label_shapes(fig.axes[0], robot, valid, groups, p)
             solid = next(" = ".join(g) for g in groups if valid[-1]["branch"] in g)
             page.add(page.figure(fig, f"ik_point{j}", f"The {len(valid)} IK solutions for {vec(p, 3)} m "
-                          f"(the last, {solid}, drawn solid; the target ringed in red).{note}"))
+                                 f"(the last, {solid}, drawn solid; the target ringed in red).{note}"))
     runs = page.data["circle"]
     if runs:
         c = page.study.circle
@@ -53,9 +53,9 @@ def build(page: Page) -> None:
             rows = [[r["branch"], f"{r['path_error']:.1e}", num(r["min_manipulability"])] for r in ok]
             unit = "m^3/rad^3" if robot.dof == 3 and all(robot.revolute) else "translational"
             page.add(Text(f"The hand on a circle: centre {vec(c.center, 3)} m, radius {c.radius:g} m, normal "
-                         f"{vec(c.normal, 3)}, {c.duration:g} s, solved by IK at every sample and kept on "
-                         f"one branch."),
-                    Table(["branch", "max distance from the circle (m)", f"min manipulability ({unit})"], rows))
+                          f"{vec(c.normal, 3)}, {c.duration:g} s, solved by IK at every sample and kept on "
+                          f"one branch."),
+                     Table(["branch", "max distance from the circle (m)", f"min manipulability ({unit})"], rows))
             phi = np.linspace(0, 2 * math.pi, 120)
             from ...trajectory.cartesian import plane_basis
 

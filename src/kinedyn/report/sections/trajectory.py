@@ -19,27 +19,28 @@ def build(page: Page) -> None:
         return
     for j, m in enumerate(page.data["motions"], 1):
         page.add(Text(f"**Motion {j}: {m['name']}** ({_describe(m)}), {m['duration']:g} s, sampled every "
-                     f"{page.study.dt:g} s."))
+                      f"{page.study.dt:g} s."))
         if m["coefficients"] is not None:
             c = m["coefficients"]
             head = ["joint", *(f"a_i{k}" for k in range(c.shape[1]))]
             page.add(Table(head, [[str(i + 1), *(num(x) for x in row)] for i, row in enumerate(c)],
-                          caption="q_i(t) = a_i0 + a_i1 t + a_i2 t^2 + ... (t in s, rad)"))
+                           caption="q_i(t) = a_i0 + a_i1 t + a_i2 t^2 + ... (t in s, rad)"))
         unit = ["rad/s, rad/s^2" if r else "m/s, m/s^2" for r in robot.revolute]
         rows = [[str(i + 1), num(m["peak_qd"][i]), f"{m['peak_qd_t'][i]:.2f}", num(m["peak_qdd"][i]),
                  f"{m['peak_qdd_t'][i]:.2f}", unit[i]] for i in range(robot.dof)]
         exact = m["kind"] in ("joint", "via")
         page.add(Table(["joint", "peak |q'|", "at t (s)", "peak |q''|", "at t (s)", "units"], rows,
-                      caption="Peak joint velocity and acceleration (" + (
-                          "exact, from the polynomial pieces)" if exact else "sampled, then refined)")))
+                       caption="Peak joint velocity and acceleration (" + (
+                           "exact, from the polynomial pieces)" if exact else "sampled, then refined)")))
         fig = plot_joints(m["t"], m["q"], m["qd"], m["qdd"], title=f"Motion {j}: joint angles, velocities and "
                           "accelerations")
         page.add(page.figure(fig, f"motion{j}_joints", "q, q' and q'' against time (q' is the velocity, "
-                      "not q2 drawn again as in the original report)."))
+                             "not q2 drawn again as in the original report)."))
         k = np.linspace(0, len(m["t"]) - 1, 6).round().astype(int)
         fig = plot_arm(robot, m["q"][k], path=m["hand"], frames=False, title=f"Motion {j}: the hand path")
+        view = page.interactive_arm(f"motion{j}_path", m["q"], m["t"], f"Motion {j}: {m['name']}")
         page.add(page.figure(fig, f"motion{j}_path", "The arm at six instants and the path of the hand.",
-                      interactive=page.interactive_arm(f"motion{j}_path", m["q"], m["t"], f"Motion {j}: {m['name']}")))
+                             interactive=view))
 
 
 _PROFILE_NAMES = {"cubic": "cubic", "quintic": "quintic", "trapezoidal": "trapezoidal (LSPB)",
