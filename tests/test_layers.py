@@ -25,6 +25,11 @@ ALLOWED = {
     "cli": NUMERICS | {"symbolic", "planning", "io", "viz", "report", "sizing", "kinedyn"},
 }
 
+#: file -> packages it may import against the order above, and why (each named in docs/architecture.md)
+EXCEPTIONS = {
+    "model/robot.py": {"kinematics"},  # Robot.ik_geometry: the IK geometry, worked out on first use, kept
+}
+
 
 def _imports(path: Path, package: str) -> set[str]:
     """The kinedyn packages a module imports ("kinedyn" for names taken from the top-level API)."""
@@ -57,5 +62,7 @@ def test_each_layer_imports_only_the_layers_below_it():
             continue  # the lazy top-level API and `python -m kinedyn`
         package = parts[0]
         assert package in ALLOWED, f"{package}: place the new package in docs/architecture.md and ALLOWED here"
-        wrong += [f"{path.relative_to(SRC)} imports {p}" for p in sorted(_imports(path, package) - ALLOWED[package])]
+        rel = path.relative_to(SRC).as_posix()
+        extra = _imports(path, package) - ALLOWED[package] - EXCEPTIONS.get(rel, set())
+        wrong += [f"{rel} imports {p}" for p in sorted(extra)]
     assert not wrong, wrong
