@@ -28,6 +28,8 @@ ALLOWED = {
 #: file -> packages it may import against the order above, and why (each named in docs/architecture.md)
 EXCEPTIONS = {
     "model/robot.py": {"kinematics"},  # Robot.ik_geometry: the IK geometry, worked out on first use, kept
+    "io/catalog.py": {"sizing"},  # catalogues are read into sizing's Motor and Gearbox values
+    "symbolic/check.py": {"io"},  # the derivation checker loads the robot file a derivation names
 }
 
 
