@@ -20,7 +20,7 @@ ALLOWED = {
     "planning": NUMERICS,
     "io": NUMERICS | {"planning"},
     "sizing": NUMERICS | {"planning", "io"},
-    "viz": NUMERICS | {"io"},
+    "viz": NUMERICS | {"io", "sizing"},
     "report": NUMERICS | {"symbolic", "planning", "io", "viz", "sizing", "kinedyn"},
     "cli": NUMERICS | {"symbolic", "planning", "io", "viz", "report", "sizing", "kinedyn"},
 }
