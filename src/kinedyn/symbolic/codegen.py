@@ -28,17 +28,35 @@ def _exprs(sd, name):
         return list(sd.M)
     if name == "C":
         return list(sd.C)
-    if name == "tau":
-        return list(sd.tau)
+    if name == "tau":  # M's upper triangle, V, G, F: put together after their common subexpressions
+        n = sd.n
+        return [sd.M[i, j] for i in range(n) for j in range(i, n)] + list(sd.V) + list(sd.G) + list(sd.F)
     return list(getattr(sd, name))
+
+
+def _tau_entries(sd, reduced):
+    """tau_i = sum_j M_ij qdd_j + V_i + G_i + F_i from the reduced pieces of ``_exprs(sd, "tau")``."""
+    n = sd.n
+    upper = {}
+    k = 0
+    for i in range(n):
+        for j in range(i, n):
+            upper[(i, j)] = upper[(j, i)] = reduced[k]
+            k += 1
+    V, G, F = reduced[k:k + n], reduced[k + n:k + 2 * n], reduced[k + 2 * n:k + 3 * n]
+    return [sp.Add(*(upper[(i, j)] * sd.qdd[j] for j in range(n)), V[i], G[i], F[i]) for i in range(n)]
 
 
 def _inputs(sd, kind):
     return {"q": sd.q, "qd": sd.qd, "qdd": sd.qdd}[kind]
 
 
-def _cse(exprs):
-    return sp.cse(exprs, symbols=sp.numbered_symbols("_x"), optimizations="basic")
+def _cse(sd, name, exprs):
+    """Common subexpressions of one function's entries (kept on ``sd``: the numpy and C code share them)."""
+    cache = sd.__dict__.setdefault("_cse", {})
+    if name not in cache:
+        cache[name] = sp.cse(exprs, symbols=sp.numbered_symbols("_x"), optimizations="basic")
+    return cache[name]
 
 
 def _param_list(sd):
@@ -66,7 +84,9 @@ def python_source(sd, module_name="eom") -> str:
         if fname == "M":  # symmetric: the upper triangle only
             idx = [(i, j) for i in range(n) for j in range(i, n)]
             exprs = [sd.M[i, j] for i, j in idx]
-        reps, reduced = _cse(exprs)
+        reps, reduced = _cse(sd, fname + "_upper" if fname == "M" else fname, exprs)
+        if fname == "tau":
+            reduced = _tau_entries(sd, reduced)
         used = set().union(*(e.free_symbols for e in reduced + [r for _, r in reps])) if exprs else set()
         lines.append(f"def {fname}({', '.join(inputs)}{pkw}):")
         lines.append(f'    """{doc}."""')
@@ -142,7 +162,9 @@ def c_source(sd, prefix="eom") -> str:
     lines.append("")
     for fname, inputs, doc, kind in FUNCTIONS:
         exprs = _exprs(sd, fname)
-        reps, reduced = _cse(exprs)
+        reps, reduced = _cse(sd, fname, exprs)
+        if fname == "tau":
+            reduced = _tau_entries(sd, reduced)
         used = set().union(*(e.free_symbols for e in reduced + [r for _, r in reps])) if exprs else set()
         args = [f"const double {inp}[{n}]" for inp in inputs]
         if params:

@@ -62,7 +62,7 @@ def number(x: float):
         if abs(k - round(k)) < 1e-12 and round(k) != 0:
             return sp.Rational(round(k), den) * sp.pi
     fr = Fraction(x).limit_denominator(100000)
-    if abs(float(fr) - x) <= 1e-13 * max(1.0, abs(x)):
+    if fr != 0 and abs(float(fr) - x) <= 1e-13 * abs(x):
         return sp.Rational(fr.numerator, fr.denominator)
     return sp.Float(x, 17)
 
