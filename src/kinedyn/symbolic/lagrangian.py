@@ -166,6 +166,8 @@ def lagrange(robot, symbols=None, simplify: bool = True, progress=None) -> Symbo
     try:
         return _derive(robot, params, simplify, progress, exact=True)
     except NotExact:
+        if progress:
+            progress("some parameters are not simple fractions: again in floating point")
         return _derive(robot, params, simplify, progress, exact=False)
 
 
@@ -249,7 +251,7 @@ def _derive(robot, params, simplify, progress, exact):
     Gp = [ring.diff_q(U, i) for i in range(n)]
     timings["G"] = time.perf_counter() - clock - sum(timings.values())
 
-    say("readable forms" if simplify else "expressions")
+    say("readable forms of M" if simplify else "expressions")
     groups = parallel_groups(robot)
     nice = (lambda p: readable(ring.to_expr(p), q, groups)) if simplify else ring.to_expr
     small = (lambda p: sp.factor_terms(readable(ring.to_expr(p), q, groups))) if simplify else ring.to_expr
@@ -257,7 +259,11 @@ def _derive(robot, params, simplify, progress, exact):
     for i in range(n):
         for j in range(i, n):
             M[i, j] = M[j, i] = nice(Mp[i][j])
+    if simplify:
+        say("readable forms of C")
     C = sp.Matrix(n, n, lambda i, j: nice(Cp[i][j]))
+    if simplify:
+        say("readable forms of V, G and the energies")
     V = sp.Matrix([nice(v) for v in Vp])
     G = sp.Matrix([nice(v) for v in Gp])
     F = sp.Matrix([params.joint_term(i, "viscous") * qd[i - 1]
