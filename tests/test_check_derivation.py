@@ -141,3 +141,36 @@ def test_decimals_as_printed_by_equations_are_correct_to_rounding(tmp_path):
     ok = {e.label: e.correct for e in res.entries}
     assert ok == {"M[1,1]": True, "M[2,2]": False, "M[3,3]": True}
     assert res.entries[0].rounding > 0 and res.entries[2].rounding == 0
+
+
+RP_ARM = """name = "RP arm"
+[[link]]
+alpha = 0.0
+a = 0.0
+d = 0.5
+mass = 2.0
+com = [0.0, 0.0, -0.25]
+inertia = "rod"
+[[link]]
+alpha = 1.5707963267948966
+a = 0.0
+d = 0.0
+joint = "prismatic"
+mass = 1.0
+com = [0.0, 0.0, 0.2]
+inertia = "isotropic"
+viscous = 0.5
+"""
+
+
+def test_tau_of_a_prismatic_arm_with_friction(tmp_path):
+    (tmp_path / "arm.toml").write_text(RP_ARM)
+    body = ('[tau]\n"1" = "m2*(L2^2/3 + L2*q2 + q2^2)*qdd1 + m2*(L2 + 2*q2)*qd1*qd2"\n'
+            '"2" = "m2*qdd2 + 0.5*qd2 - m2*(q2 + L2/2)*qd1^2"\n')
+    res = check_derivation(write(tmp_path, body, head='robot = "arm.toml"\n'))
+    assert res.ok and res.symbols == ["m2", "L2"], [(e.label, e.notes, e.units) for e in res.entries]
+    body = body.replace("L2^2/3", "L2^2/4").replace("m2*qdd2", "m2*L2*qdd2")
+    res = check_derivation(write(tmp_path, body, head='robot = "arm.toml"\n'))
+    t1, t2 = res.entries
+    assert "m2*L2**2*qdd1/4 should be m2*L2**2*qdd1/3" in t1.notes
+    assert not t2.correct and sorted(t2.notes) == ["extra m2*L2*qdd2", "missing m2*qdd2"]

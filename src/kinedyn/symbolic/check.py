@@ -389,8 +389,9 @@ def _compare(path, robot, sd, given, reader, angles, samples, seed):
             yv, rv = evaluate(yours)[k], evaluate(right)[k]
             res.state = {"q": states["q"][k], "qd": states["qd"][k], "qdd": states["qdd"][k],
                          "yours": float(yv), "right": float(rv), "difference": float(dv[k])}
-        if units_ok:
-            want = entry_unit(sec, idx, robot.revolute)
+        want = entry_unit(sec, idx, robot.revolute)
+        # an entry whose true form mixes units (a friction or rotor term given as a number) is not checked
+        if units_ok and all(_term_unit(t, units) == want for t in sp.Add.make_args(sp.expand(right)) if t != 0):
             for t in sp.Add.make_args(sp.expand(yours)):
                 if t == 0:
                     continue

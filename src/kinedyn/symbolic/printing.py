@@ -61,7 +61,8 @@ def _number_str(c, exact=True) -> str:
 def term_str(term, params, exact=True) -> str:
     """One term as ``m3*L2*L3*c3/2``: coefficient last as a divisor when it is 1/k (``exact``), else
     a decimal in front (``0.225*s2*s23``)."""
-    coeff, factors = term.as_coeff_mul()
+    coeff, rest = term.as_coeff_Mul()
+    factors = sp.Mul.make_args(rest) if rest != 1 else ()
     sign = "-" if coeff < 0 else ""
     coeff = abs(coeff)
     syms, others = [], []
