@@ -65,9 +65,14 @@ def test_random_arms_equal_the_numeric_dynamics(rng, convention, n):
 
 def test_payload_rotor_inertia_and_friction(rng):
     robot = random_robot(rng, 2, "mdh", prismatic=False, base=True)
-    links = tuple(lk.replace(viscous=0.4, coulomb=0.3, motor_inertia=2e-4, gear_ratio=30) for lk in robot.links)
+    links = tuple(lk.replace(viscous=0.4, coulomb=0.3, coulomb_negative=0.2 * i, motor_inertia=2e-4, gear_ratio=30)
+                  for i, lk in enumerate(robot.links))
     robot = robot.replace(links=links).with_payload(0.8, (0.05, -0.02, 0.1), np.diag([0.01, 0.02, 0.015]))
     _agree(robot, lagrange(robot), rng)
+    sd = lagrange(robot, ["fc1", "fcn2", "fv2"], simplify=False)
+    assert sd.F[1].has(sd.symbols["fcn2"], sd.symbols["fv2"]) and sd.F[0].has(sd.symbols["fc1"])
+    f = sd.to_numpy()["F"]  # viscous 0.4; Coulomb 0.3 forwards, 0 (joint 1) and 0.5 (joint 2) backwards
+    np.testing.assert_allclose(f([[1.0, -2.0], [-1.0, 0.0]], fcn2=0.5), [[0.7, -1.3], [-0.4, 0.0]], atol=1e-15)
 
 
 def test_report_arm_closed_forms_are_the_hand_checked_identities(report):

@@ -266,8 +266,7 @@ def _derive(robot, params, simplify, progress, exact):
         say("readable forms of V, G and the energies")
     V = sp.Matrix([nice(v) for v in Vp])
     G = sp.Matrix([nice(v) for v in Gp])
-    F = sp.Matrix([params.joint_term(i, "viscous") * qd[i - 1]
-                   + params.joint_term(i, "coulomb") * sp.sign(qd[i - 1]) for i in range(1, n + 1)])
+    F = sp.Matrix([_friction(params, i, qd[i - 1]) for i in range(1, n + 1)])
     out_bodies = []
     for b in bodies:
         out_bodies.append(Body(
@@ -323,3 +322,14 @@ def parallel_groups(robot):
     if len(run) > 1:
         groups.append(tuple(run))
     return tuple(groups)
+
+
+def _friction(params, i, qd):
+    """Joint i's friction: ``fv qd + fc sign(qd)``; with Coulomb friction that differs by direction
+    (``fc`` for qd > 0, ``fcn`` for qd < 0), ``(fc + fcn)/2 sign(qd) + (fc - fcn)/2 sign(qd)^2``."""
+    fv = params.joint_term(i, "viscous")
+    fc, fcn = params.joint_term(i, "coulomb"), params.joint_term(i, "coulomb_negative")
+    s = sp.sign(qd)
+    if fc == fcn:
+        return fv * qd + fc * s
+    return fv * qd + (fc + fcn) / 2 * s + (fc - fcn) / 2 * s**2

@@ -18,7 +18,8 @@ The default names:
 ``mp``     the payload's mass, kg
 ``Ir_i``   joint i's reflected rotor inertia ``motor_inertia * gear_ratio**2`` (kg m^2, or kg)
 ``fv_i``   joint i's viscous friction (N m s/rad, or N s/m)
-``fc_i``   joint i's Coulomb friction (N m, or N)
+``fc_i``   joint i's Coulomb friction (N m, or N); for qd > 0 when it differs by direction
+``fcn_i``  joint i's Coulomb friction for qd < 0, when it differs
 =========  =====================================================================================
 
 **How a length maps to the DH table.** A link whose inertia is a bar shorthand ("isotropic",
@@ -46,7 +47,7 @@ import sympy as sp
 from ..errors import InputError
 
 DH_FIELDS = ("alpha", "a", "d", "theta", "offset")
-LINK_FIELDS = DH_FIELDS + ("mass", "length", "rotor", "viscous", "coulomb")
+LINK_FIELDS = DH_FIELDS + ("mass", "length", "rotor", "viscous", "coulomb", "coulomb_negative")
 
 # SI base dimensions of each kind of parameter: (kg, m, s) exponents
 KG, M_, S_ = (1, 0, 0), (0, 1, 0), (0, 0, 1)
@@ -102,6 +103,7 @@ class Parameters:
         out += [f"Ir{i}" for i, lk in enumerate(links, 1) if lk.motor_inertia * lk.gear_ratio**2]
         out += [f"fv{i}" for i, lk in enumerate(links, 1) if lk.viscous]
         out += [f"fc{i}" for i, lk in enumerate(links, 1) if lk.coulomb]
+        out += [f"fcn{i}" for i, lk in enumerate(links, 1) if lk.coulomb_negative is not None]
         return out
 
     def _requests(self, symbols):
@@ -130,9 +132,10 @@ class Parameters:
             return ("gravity", "g")
         if name == "mp" and "mp" in known:
             return ("payload", "mass")
-        m = re.fullmatch(r"(m|L|Ir|fv|fc)(\d+)", str(name))
+        m = re.fullmatch(r"(m|L|Ir|fv|fcn|fc)(\d+)", str(name))
         if m and name in known:
-            field = {"m": "mass", "L": "length", "Ir": "rotor", "fv": "viscous", "fc": "coulomb"}[m.group(1)]
+            field = {"m": "mass", "L": "length", "Ir": "rotor", "fv": "viscous", "fc": "coulomb",
+                     "fcn": "coulomb_negative"}[m.group(1)]
             return (int(m.group(2)), field)
         hint = ""
         if m and m.group(1) == "L" and 1 <= int(m.group(2)) <= self.n:
@@ -201,10 +204,13 @@ class Parameters:
             elif field == "viscous":
                 value, desc = lk.viscous, f"viscous friction of joint {row}"
                 unit = _unit(kg=1, m=2, s=-1) if rev else _unit(kg=1, s=-1)
-            else:
+            elif field == "coulomb":
                 value, desc = lk.coulomb, f"Coulomb friction of joint {row}"
                 unit = _unit(kg=1, m=2, s=-2) if rev else _unit(kg=1, m=1, s=-2)
-        positive = field in ("mass", "length", "g", "rotor", "viscous", "coulomb") and value > 0
+            else:
+                value, desc = lk.coulomb_pair[0], f"Coulomb friction of joint {row}, negative direction"
+                unit = _unit(kg=1, m=2, s=-2) if rev else _unit(kg=1, m=1, s=-2)
+        positive = field in ("mass", "length", "g", "rotor", "viscous", "coulomb", "coulomb_negative") and value > 0
         sym = sp.Symbol(str(name), positive=True) if positive else sp.Symbol(str(name), real=True)
         self.symbols[name] = sym
         self.values[sym] = float(value)
@@ -325,9 +331,12 @@ class Parameters:
         return com, sp.Matrix(3, 3, [number(x) for x in np.asarray(inert.inertia).ravel()])
 
     def joint_term(self, i, field):
-        """Rotor inertia, viscous or Coulomb friction of joint i as an expression."""
+        """Rotor inertia, viscous or Coulomb friction (either direction) of joint i as an expression."""
         lk = self.robot.links[i - 1]
-        value = {"rotor": lk.motor_inertia * lk.gear_ratio**2, "viscous": lk.viscous, "coulomb": lk.coulomb}[field]
+        if field == "coulomb_negative" and (i, field) not in self._place and lk.coulomb_negative is None:
+            return self.joint_term(i, "coulomb")  # the same both ways
+        value = {"rotor": lk.motor_inertia * lk.gear_ratio**2, "viscous": lk.viscous, "coulomb": lk.coulomb,
+                 "coulomb_negative": lk.coulomb_pair[0]}[field]
         return self._place.get((i, field), number(value))
 
     def gravity(self):
