@@ -2,7 +2,7 @@
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 from robots import random_robot
 
@@ -322,6 +322,9 @@ def test_report_case_cubic_coefficients():
 @settings(max_examples=40, deadline=None)
 @given(st.lists(st.floats(-4, 4), min_size=3, max_size=3), st.lists(st.floats(0.1, 5), min_size=3,
        max_size=3), st.lists(st.floats(0.1, 5), min_size=3, max_size=3))
+# at the trapezoid/triangle boundary (D amax = vmax^2 to 2e-4) the general cruise formula's square root
+# lost digits and the slowest joint was refused its own minimum time
+@example([0.0, 3.213611590617413, 0.0], [1.0, 3.5363169641377, 1.0], [1.0, 3.89198714973329, 1.0])
 def test_trapezoid_from_limits_reaches_but_never_exceeds(dq, vmax, amax):
     dq, vmax, amax = np.array(dq), np.array(vmax), np.array(amax)
     if np.all(np.abs(dq) < 1e-3):

@@ -98,13 +98,15 @@ def trapezoidal(q0, qf, duration=None, vmax=None, amax=None) -> TrapezoidalTraje
     else:
         T = as_duration(duration)
     V = np.zeros(n)
-    for i in np.flatnonzero(moving):
-        V[i] = _cruise(i, D[i], T, None if vmax is None else vmax[i], None if amax is None else amax[i])
+    tight = np.zeros(n, dtype=bool)
     if vmax is not None and amax is not None:
         # a joint whose own shortest time is T moves at its limits: set them exactly (the
-        # general formula loses half the digits in a square root near the triangular case)
+        # general formula loses half the digits in a square root near the triangular case, so
+        # it is neither used nor checked for these joints)
         tight = moving & (minimum_time(D, vmax, amax) >= T * (1 - 1e-12))
         V[tight] = np.minimum(vmax[tight], np.sqrt(D[tight] * amax[tight]))
+    for i in np.flatnonzero(moving & ~tight):
+        V[i] = _cruise(i, D[i], T, None if vmax is None else vmax[i], None if amax is None else amax[i])
     tb = np.where(moving, T - np.divide(D, V, out=np.zeros(n), where=moving), 0.0)
     tb = np.minimum(tb, T / 2)
     acc = np.divide(V, tb, out=np.zeros(n), where=moving)
