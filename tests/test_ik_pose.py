@@ -419,3 +419,17 @@ def test_kinedyn_ik_q0_picks_the_redundant_arms_answer(capsys):
     assert np.abs(np.array(row["q"]) - q).max() < 0.05     # the nearby solution, not some other one
     assert main(["ik", "0.4", "0.2", "0.5", "--robot", "panda", "--q0", "0", "1"]) == 2
     assert "--q0 needs 7 finite joint values" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("name", ["ur5e", "ur10e", "panda", "kr6_r900"])
+def test_builtin_arms_written_by_init_read_back_the_same(name, tmp_path, capsys):
+    from kinedyn.cli import main
+
+    path = tmp_path / f"{name}.toml"
+    assert main(["init", "--preset", name, str(path)]) == 0
+    a, b = kd.load_robot(path), getattr(kd, name)()
+    q = np.random.default_rng(0).uniform(-1, 1, (5, b.dof))
+    np.testing.assert_array_equal(kd.fk(a, q), kd.fk(b, q))
+    if b.has_inertia:
+        np.testing.assert_allclose(kd.rnea(a, q, q, q), kd.rnea(b, q, q, q), rtol=1e-13, atol=1e-13)
+    assert (a.ik_geometry.pose is None) == (b.ik_geometry.pose is None)

@@ -11,8 +11,11 @@ def add_parser(subparsers) -> None:
         description="Write the report's RRR arm as a commented TOML robot description. Edit it and "
                     "pass it to other commands with --robot FILE.")
     p.add_argument("file", metavar="FILE", help="the file to write, e.g. my_arm.toml")
-    p.add_argument("--preset", choices=("rrr", "puma560", "planar_2r"), default="rrr",
-                   help="which arm to write: rrr (the report's, with comments; the default), puma560, planar_2r")
+    from ..model.presets import BUILTIN
+
+    p.add_argument("--preset", choices=tuple(BUILTIN), default="rrr",
+                   help="which arm to write: rrr (the report's, with comments; the default), or a built-in arm: "
+                   + ", ".join(name for name in BUILTIN if name != "rrr"))
     p.add_argument("--force", action="store_true", help="overwrite FILE if it exists")
     p.set_defaults(run=run)
 
