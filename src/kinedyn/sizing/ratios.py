@@ -25,7 +25,7 @@ import numpy as np
 
 from ..errors import InputError
 from .cycle import JointLoad
-from .drive import CONSTRAINTS, TOL, Motor, coefficients, margins
+from .drive import CONSTRAINTS, TOL, Motor, _Params, coefficients, margins
 
 __all__ = ["RatioSet", "feasible_ratios"]
 
@@ -75,21 +75,37 @@ def _quad_roots(A, B, C) -> np.ndarray:
 
 
 def _poly_roots(coef) -> np.ndarray:
-    """Real positive roots of a polynomial (highest power first), polished by Newton steps."""
-    coef = np.asarray(coef, dtype=float)
-    big = np.max(np.abs(coef))
+    """Real positive roots of a polynomial (highest power first): eigenvalues of its companion matrix,
+    each real one polished by Newton steps in plain floats."""
+    c = [float(x) for x in coef]
+    big = max(abs(x) for x in c)
     if big == 0:
         return np.zeros(0)
-    coef = np.where(np.abs(coef) < 1e-15 * big, 0.0, coef)
-    r = np.roots(coef)
-    r = r[np.abs(r.imag) <= 1e-7 * np.maximum(1.0, np.abs(r))].real
-    r = r[r > 0]
-    d = np.polyder(coef)
-    for _ in range(3):
-        dv = np.polyval(d, r)
-        step = np.where(dv != 0, np.polyval(coef, r) / np.where(dv != 0, dv, 1.0), 0.0)
-        r = np.where(np.abs(step) < 0.1 * r, r - step, r)
-    return r
+    c = [0.0 if abs(x) < 1e-15 * big else x for x in c]
+    while c and c[0] == 0.0:
+        c.pop(0)
+    if len(c) < 2:
+        return np.zeros(0)
+    n = len(c) - 1
+    C = np.zeros((n, n))
+    C[0, :] = [-x / c[0] for x in c[1:]]
+    if n > 1:
+        C[np.arange(1, n), np.arange(n - 1)] = 1.0
+    out = []
+    for r in np.linalg.eigvals(C):
+        x = float(r.real)
+        if abs(r.imag) > 1e-7 * max(1.0, abs(r)) or x <= 0:
+            continue
+        for _ in range(3):
+            p, d = 0.0, 0.0
+            for a in c:  # Horner: the value and the derivative together
+                d = d * x + p
+                p = p * x + a
+            if d == 0 or abs(p / d) >= 0.1 * x:
+                break
+            x -= p / d
+        out.append(x)
+    return np.array(out)
 
 
 def _breakpoints(load: JointLoad, motor: Motor, eta: float, Jg: float, s: float, which) -> np.ndarray:
@@ -132,7 +148,7 @@ def _breakpoints(load: JointLoad, motor: Motor, eta: float, Jg: float, s: float,
 
 
 def _test(load, motor, eta, Jg, s, which, N) -> np.ndarray:
-    m = margins(load, [motor], np.asarray(N, dtype=float)[None, :], eta, Jg)
+    m = margins(load, motor if isinstance(motor, _Params) else [motor], np.asarray(N, dtype=float)[None, :], eta, Jg)
     ok = np.ones(len(N), dtype=bool)
     for k in which:
         need = 1.0 if k in ("speed", "max_ratio") else s
@@ -173,9 +189,10 @@ def feasible_ratios(load: JointLoad, motor: Motor, efficiency: float = 1.0, gear
         if motor.max_ratio is not None:
             high = min(high, motor.max_ratio)
         high = max(high, low)
+    params = _Params.of([motor])
     if only is None:  # the few roots of the cheap checks first; the per-sample ones only where those pass
         cheap = ("rms", "holding", "speed", "max_ratio")
-        first = _sweep(load, motor, efficiency, gear_inertia, safety, cheap, low, high,
+        first = _sweep(load, params, efficiency, gear_inertia, safety, cheap, low, high,
                        _breakpoints(load, motor, efficiency, gear_inertia, safety, cheap))
         br = _breakpoints(load, motor, efficiency, gear_inertia, safety, ("peak", "envelope"))
         keep = np.zeros(br.shape, dtype=bool)
@@ -188,7 +205,7 @@ def feasible_ratios(load: JointLoad, motor: Motor, efficiency: float = 1.0, gear
         spans = [(low, high)]
     out = []
     for a, b in spans:
-        out += _sweep(load, motor, efficiency, gear_inertia, safety, which, a, b, br)
+        out += _sweep(load, params, efficiency, gear_inertia, safety, which, a, b, br)
     # pieces that touch (a root of one check where another's piece starts) are one interval
     merged = []
     for a, b in out:
