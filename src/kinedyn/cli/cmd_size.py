@@ -32,6 +32,8 @@ def add_parser(subparsers) -> None:
     p.add_argument("--dwell", nargs="+", type=float, metavar="S",
                    help="hold after each motion, s (one value: after every motion)")
     p.add_argument("--max-ratio", type=float, help="upper end of continuous ratios (default 200)")
+    p.add_argument("--inertia-limit", type=float, metavar="RATIO",
+                   help="load-to-rotor inertia ratio above which a drive is flagged (default 10)")
     p.add_argument("--fastest", action="store_true", help="also find the shortest duration the chosen drives can do")
     p.add_argument("--payload", metavar="START:STOP:STEP",
                    help="also find the largest payload (kg, point mass at the tool) each chosen drive carries")
@@ -59,7 +61,8 @@ def _spec(args, study):
     from ..sizing.study import with_options
 
     spec = study.sizing or SizingSpec()
-    for name, lo, hi in (("efficiency", 0, 1), ("safety", 0, math.inf), ("max_ratio", 0, math.inf)):
+    for name, lo, hi in (("efficiency", 0, 1), ("safety", 0, math.inf), ("max_ratio", 0, math.inf),
+                         ("inertia_limit", 0, math.inf)):
         v = getattr(args, name)
         if v is not None and not (math.isfinite(v) and lo < v <= hi):
             bound = f" and <= {hi:g}" if hi < math.inf else ""
@@ -88,8 +91,8 @@ def _spec(args, study):
     changes = dict(catalog=path(args.catalog, EXAMPLE_MOTORS), gearboxes=path(args.gearboxes, EXAMPLE_GEARBOXES),
                    ratios=tuple(args.ratios) if args.ratios else None, efficiency=args.efficiency,
                    gear_inertia=args.gear_inertia, safety=args.safety, objective=args.objective, dwell=dwell,
-                   max_ratio=args.max_ratio, payload=_payload_arg(args.payload) if args.payload else None,
-                   fastest=True if args.fastest else None)
+                   max_ratio=args.max_ratio, inertia_ratio_limit=args.inertia_limit,
+                   payload=_payload_arg(args.payload) if args.payload else None, fastest=True if args.fastest else None)
     spec = with_options(spec, **changes)
     if args.ratios is not None:  # the command line's choice wins over the study's
         spec = replace(spec, gearboxes=None)
