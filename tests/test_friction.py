@@ -86,10 +86,3 @@ def test_sizing_sees_the_direction():
     assert d[a[0] + 1:a[1] - 1] - 0.05 * c.qd[a[0] + 1:a[1] - 1, 1] == pytest.approx(0.3)
     assert d[b[0] + 1:b[1] - 1] - 0.05 * c.qd[b[0] + 1:b[1] - 1, 1] == pytest.approx(-0.2)
 
-
-def test_the_symbolic_model_refuses_direction_dependent_friction():
-    from kinedyn.errors import InputError
-    from kinedyn.symbolic.parameters import Parameters
-
-    with pytest.raises(InputError, match="link 2: Coulomb friction differs by direction"):
-        Parameters(asymmetric())

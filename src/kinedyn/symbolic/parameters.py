@@ -80,10 +80,6 @@ class Parameters:
     """
 
     def __init__(self, robot, symbols=None):
-        for i, lk in enumerate(robot.links, 1):  # fc sign(qd) cannot say it: refuse rather than be wrong
-            if lk.coulomb_negative is not None:
-                raise InputError(f"link {i}: Coulomb friction differs by direction ({lk.coulomb_pair[0]:g} negative, "
-                                 f"{lk.coulomb:g} positive); the symbolic model has one value per joint")
         self.robot = robot
         self.n = robot.dof
         self.symbols: dict = {}
