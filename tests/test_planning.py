@@ -245,9 +245,13 @@ def test_plan_study_names_the_motion_that_cannot_be_done():
     with pytest.raises(StudyError, match=r"^motion 2: far: the end point \(9, 9, 9\) cannot be reached"):
         plan_study(study)
     # a cubic with a duration and a velocity limit is no longer silently timed by the duration alone
-    study = study_from_toml("[[motion]]\nfrom_q = [0, 0, 0]\nto_q = [1, 1, 1]\nduration = 0.5\nvmax = [1, 1, 1]\n")
-    with pytest.raises(StudyError, match="give one or the other"):
-        plan_study(study)
+    from kinedyn.io import ConfigError
+
+    text = "[[motion]]\nfrom_q = [0, 0, 0]\nto_q = [1, 1, 1]\nduration = 2\nvmax = [1, 1, 1]\n"
+    with pytest.raises(ConfigError, match="motion 1: give duration or vmax .* not both"):
+        study_from_toml(text)
+    (p,) = plan_study(study_from_toml(text.replace("\nvmax", "\nprofile = 'trapezoidal'\nvmax")))
+    assert p.duration == 2 and np.max(p.trajectory.peaks(1)[0]) <= 1 + 1e-12
     study = study_from_toml("[[motion]]\nfrom_q = [0, 0, 0]\nto_q = [1, 1, 1]\nvmax = [1, 1, 1]\n")
     (p,) = plan_study(study)
     assert math.isclose(np.max(p.trajectory.peaks(1)[0]), 1.0, rel_tol=1e-9)

@@ -332,6 +332,10 @@ def _motion(ctx, i, m, n) -> Motion:
                 if min(v) <= 0:
                     ctx.fail(where, f"{key} must be > 0 for every joint, got {_show(m[key])}")
                 kw[key] = v
+        limits = [key for key in ("vmax", "amax") if key in m]
+        if limits and "duration" in m and kw.get("profile", "cubic") != "trapezoidal":
+            ctx.fail(where, f"give duration or {limits[0]} (which times the motion from the limits), not both; "
+                            "a trapezoidal profile takes both (its blends then respect the limits)")
     elif kind == "via":
         if ("points" in m) == ("points_q" in m):
             ctx.fail(where, "give exactly one of points (hand positions) or points_q (joint values)")
