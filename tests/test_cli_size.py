@@ -153,3 +153,40 @@ def test_sizing_table_in_a_study(tmp_path, capsys):
     study.write_text(study_template() + '\n[sizing]\ndwell = [1, 2]\n')
     code, out, err = cli(capsys, "size", study)
     assert code == 2 and "dwell must be a number >= 0 s or a list of 1" in err
+
+
+def test_report_section_with_a_catalogue(tmp_path):
+    from kinedyn.io.study import load_study, study_template
+    from kinedyn.report.build import build_report
+
+    study = tmp_path / "s.toml"
+    text = study_template().replace(
+        'include = ["arm", "fk", "ik", "trajectory", "dynamics", "requirements", "sizing", "errata"]',
+        'include = ["sizing"]').replace('formats = ["html", "md", "png", "svg", "gif", "csv", "json"]',
+                                        'formats = ["md", "png"]')
+    catalog = example_path("motors_example.csv").as_posix()
+    study.write_text(text + f'\n[sizing]\ncatalog = "{catalog}"\nratios = [20, 50]\ndwell = 0.5\nsafety = 1.2\n')
+    out = build_report(load_study(study), tmp_path / "r", animation=False, parallel=False)
+    md = (out / "report.md").read_text()
+    section = md[md.index("## Motor selection"):]
+    assert "hold after report motion (0.5 s)" in section and "safety factor 1.2" in section
+    assert "Here joint 2 holds a rest pose with 2.0748 N m, more than the 1.7565 N m RMS" in section
+    assert "*Chosen drives and their margins*" in section and "illustrative example catalogues" not in section
+    rows = [line for line in section.splitlines() if line.startswith("| ") and " + N = " in line]
+    assert len(rows) == 3 and all(" + N = 20 " in r or " + N = 50 " in r for r in rows)
+    for j in (1, 2, 3):
+        assert (out / "figures" / f"sizing_joint{j}.png").stat().st_size > 10_000
+
+
+def test_report_section_without_a_catalogue_shows_the_example_intervals(tmp_path):
+    from dataclasses import replace
+
+    from kinedyn.io.study import default_study
+    from kinedyn.report.build import build_report
+
+    study = replace(default_study(), sections=("sizing",), formats=("md", "png"))
+    out = build_report(study, tmp_path / "r", animation=False, parallel=False)
+    md = (out / "report.md").read_text()
+    assert "*Feasible gear ratios per motor and joint*" in md and "| EX-42M |" in md
+    assert "[15.37, 526.3]" in md  # EX-42M on joint 2 (docs/sizing.md quotes the same set)
+    assert "illustrative example catalogues" in md

@@ -28,7 +28,7 @@ that :func:`load_study` reads back to the same study. Schema::
     duration = 1.0
     branch = "front-down"
     [sections]
-    include = ["arm", "fk", "ik", "trajectory", "dynamics", "requirements", "errata"]
+    include = ["arm", "fk", "ik", "trajectory", "dynamics", "requirements", "sizing", "errata"]
     [output]
     formats = ["html", "md", "png", "svg", "gif", "csv", "json"]
     dpi = 150
@@ -453,7 +453,7 @@ duration = 1.0
 branch = "front-down"     # the report's branch: q3 > 0 and theta1 = atan2(y, x)
 
 [sections]
-include = ["arm", "fk", "ik", "trajectory", "dynamics", "requirements", "errata"]
+include = ["arm", "fk", "ik", "trajectory", "dynamics", "requirements", "sizing", "errata"]
 
 [output]
 formats = ["html", "md", "png", "svg", "gif", "csv", "json"]   # also "mp4" (needs ffmpeg)

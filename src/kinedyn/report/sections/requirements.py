@@ -18,6 +18,7 @@ def build(page: Page) -> None:
             for i in range(page.robot.dof)]
     page.add(Text("What each joint's motor (through its gearbox) must deliver over all the study's motions. "
                   "Peaks are the largest over the motions; the RMS torque is over all of them done one after "
-                  "another, and sets the motor's continuous rating; peak torque and speed set its peak ratings."),
+                  "another; the continuous rating must also hold the arm still at its rest poses, which can need "
+                  "more (see Motor selection). Peak torque and speed set the peak ratings."),
              Table(["joint", "peak |tau|", "RMS tau", "peak |q'|", "peak |power| (W)", "units"], rows,
                    caption="Requirements per joint"))
