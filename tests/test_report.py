@@ -130,7 +130,9 @@ def test_html_report_in_headless_chromium(report, tmp_path):
             assert page.locator(".js-plotly-plot").count() >= 1
             assert page.locator(".slider-container").count() >= 1  # the time slider
             assert page.get_by_text("Play").count() >= 1 and page.get_by_text("Pause").count() >= 1
-            assert page.locator("section").count() == 7
+            from kinedyn.planning.study import SECTIONS
+
+            assert page.locator("section").count() == len(SECTIONS)
             assert "Where the original report differs" in page.inner_text("nav")
             page.locator(".js-plotly-plot").first.scroll_into_view_if_needed()
             shot = tmp_path / "report.png"
