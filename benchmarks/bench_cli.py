@@ -61,5 +61,34 @@ def main() -> str:
     return "\n".join(out)
 
 
+def side_by_side(before: str, repeat: int = 5) -> str:
+    """`kinedyn analyze --no-animation` with the source folder ``before`` (e.g. an older checkout's src/)
+    and with this tree's, run alternately in one session so both see the same machine load."""
+    import os
+
+    py = sys.executable
+    here = str(Path(__file__).resolve().parents[1] / "src")
+    argv = [py, "-m", "kinedyn", "analyze", "--no-animation", "--quiet", "--force"]
+    import compileall
+
+    for src in (before, here):  # as pip install does: no run times the compiler
+        compileall.compile_dir(os.path.join(src, "kinedyn"), quiet=1)
+    times: dict = {"before": [], "after": []}
+    with tempfile.TemporaryDirectory() as tmp:
+        for _ in range(repeat):
+            for label, src in (("before", before), ("after", here)):
+                env = dict(os.environ, PYTHONPATH=src)
+                t = time.perf_counter()
+                subprocess.run(argv + ["-o", label], check=True, capture_output=True, cwd=tmp, env=env)
+                times[label].append(time.perf_counter() - t)
+    b, a, m = sorted(times["before"]), sorted(times["after"]), repeat // 2
+    return ("| kinedyn analyze --no-animation | before (s) | after (s) | after / before |\n|---|---:|---:|---:|\n"
+            f"| best of {repeat} | {b[0]:.2f} | {a[0]:.2f} | {a[0] / b[0]:.2f} |\n"
+            f"| median of {repeat} | {b[m]:.2f} | {a[m]:.2f} | {a[m] / b[m]:.2f} |")
+
+
 if __name__ == "__main__":
-    print(main())
+    if len(sys.argv) == 3 and sys.argv[1] == "--before":
+        print(side_by_side(sys.argv[2]))
+    else:
+        print(main())

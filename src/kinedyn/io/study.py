@@ -375,7 +375,7 @@ def _motion(ctx, i, m, n) -> Motion:
 def study_template() -> str:
     """The report's study as a commented TOML file; :func:`load_study` reads it back to
     :func:`default_study`."""
-    return _TEMPLATE
+    return _TEMPLATE.replace("@SECTIONS@", "[" + ", ".join(f'"{k}"' for k in SECTIONS) + "]")
 
 
 _TEMPLATE = '''\
@@ -453,7 +453,7 @@ duration = 1.0
 branch = "front-down"     # the report's branch: q3 > 0 and theta1 = atan2(y, x)
 
 [sections]
-include = ["arm", "fk", "ik", "trajectory", "dynamics", "requirements", "sizing", "errata"]
+include = @SECTIONS@
 
 [output]
 formats = ["html", "md", "png", "svg", "gif", "csv", "json"]   # also "mp4" (needs ffmpeg)
