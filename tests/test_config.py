@@ -125,7 +125,11 @@ def test_optional_link_fields_payload_and_gravity_round_trip(tmp_path):
     assert back.payload == robot.payload and back.links[0].name == "slide"
 
 
-_finite = st.floats(allow_nan=False, allow_infinity=False, width=64)
+# Any double a robot may hold: within the model's bound of 1e12 (SI units), subnormals and -0.0 included.
+_finite = st.one_of(st.floats(-1e12, 1e12, width=64), st.sampled_from([1e12, -1e12, 5e-324, -0.0]))
+# Names: any text a terminal prints as it is (control characters other than tab and newline are refused).
+_names = st.text(st.characters(blacklist_categories=("Cc", "Cf", "Cs", "Co", "Cn", "Zl", "Zp"))
+                 | st.sampled_from("\t\n"), max_size=12)
 _small = st.floats(-1e3, 1e3, allow_nan=False)
 
 
@@ -147,10 +151,10 @@ def _links(draw):
 
 
 @settings(max_examples=60, deadline=None)
-@given(links=st.lists(_links(), min_size=1, max_size=4), name=st.text(max_size=12),
+@given(links=st.lists(_links(), min_size=1, max_size=4), name=_names,
        gravity=st.lists(_finite, min_size=3, max_size=3), conv=st.sampled_from(["mdh", "dh"]))
 def test_round_trip_is_exact_for_any_finite_float(links, name, gravity, conv):
-    # Any finite double (subnormals, -0.0, 1e308) survives: floats are written with repr.
+    # Any double within the model's bound (subnormals, -0.0, 1e12) survives: floats are written with repr.
     robot = Robot(links, convention=conv, gravity=gravity, name=name)
     text = robot_to_toml(robot)
     back = robot_from_toml(text, "h.toml")

@@ -422,8 +422,11 @@ def test_overflow_from_a_huge_prismatic_q_gravity_or_robot():
     assert not all(arm.revolute)
     q = np.where(arm.revolute, 0.3, BIG)  # prismatic offsets of 1e200 m: M ~ m d^2 overflows
     report = kinedyn.rrr()
+    # a robot whose own numbers would overflow is refused when it is built (|value| <= 1e12, SI units)
+    with pytest.raises(kinedyn.ModelError, match=r"mass must be within \+-1e\+12"):
+        report.links[0].inertial.__class__.from_spec(1e307, report.links[0].inertial.com, "isotropic")
     heavy = report.replace(links=[lk.replace(inertial=lk.inertial.__class__.from_spec(
-        1e307, lk.inertial.com, "isotropic")) for lk in report.links])
+        1e12, lk.inertial.com, "isotropic")) for lk in report.links])
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         with pytest.raises(ValueError, match=r"^mass_matrix: .* q is too large \(\|q\| up to 1e\+200\)"):
@@ -436,5 +439,5 @@ def test_overflow_from_a_huge_prismatic_q_gravity_or_robot():
             potential_energy(report, [0.3, -0.7, 1.1], gravity=[0, 0, -1e308])
         with pytest.raises(ValueError, match=r"^gravity_torque: .*q, gravity are too large"):
             gravity_torque(heavy, [0.3, -0.7, 1.1], gravity=[0, -1e308, -1e308])
-        with pytest.raises(ValueError, match=r"^rnea: .*the robot's masses, lengths or inertias"):
-            rnea(heavy, [0.3, -0.7, 1.1], [1e2, 1, 1], [0, 0, 0])
+        with pytest.raises(ValueError, match=r"^rnea: .*are too large \(\|qd\| up to 1e\+150\)"):
+            rnea(heavy, [0.3, -0.7, 1.1], [1e150, 1, 1], [0, 0, 0])

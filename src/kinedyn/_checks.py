@@ -18,8 +18,8 @@ import numpy as np
 
 from .errors import InputError, WorkLimitError
 
-__all__ = ["MAX_JOINTS", "as_vector", "check_work", "finite_array", "finite_float", "joint_array",
-           "max_values", "point_array", "positive_number", "readonly", "shown", "text"]
+__all__ = ["MAX_JOINTS", "MODEL_BOUND", "as_vector", "check_work", "finite_array", "finite_float", "joint_array",
+           "max_values", "point_array", "positive_number", "printable", "readonly", "shown", "text"]
 
 
 def shown(value, limit: int = 80) -> str:
@@ -43,8 +43,8 @@ def _as_float(value, refuse):
         refuse("")
 
 
-def finite_float(value, name: str, error: type[Exception] = InputError) -> float:
-    """``value`` as a finite float, or ``error`` naming ``name``.
+def finite_float(value, name: str, error: type[Exception] = InputError, bound: float | None = None) -> float:
+    """``value`` as a finite float (with ``|value| <= bound`` if given), or ``error`` naming ``name``.
 
     Strings and booleans are refused; an integer beyond the float range is refused as such, not
     as an OverflowError.
@@ -55,7 +55,16 @@ def finite_float(value, name: str, error: type[Exception] = InputError) -> float
     x = _as_float(value, refuse)
     if not math.isfinite(x):
         raise error(f"{name} must be finite, got {x}")
+    if bound is not None and abs(x) > bound:
+        raise error(f"{name} must be within +-{bound:g}{_BOUND_WHY.get(bound, '')}, got {x:g}")
     return x
+
+
+#: The largest magnitude of a number in a robot description (SI units). Squares and products of a few
+#: such numbers (reach, inertia, torques) stay far inside the float range; an arm 1e12 m long or
+#: 1e12 kg heavy is a unit mistake.
+MODEL_BOUND = 1e12
+_BOUND_WHY = {MODEL_BOUND: " (SI units: m, kg, kg m^2; larger values overflow the kinematics and dynamics)"}
 
 
 def positive_number(value, name: str, what: str = "a positive number", error: type[Exception] = InputError,
@@ -86,13 +95,17 @@ def _first_bad(arr: np.ndarray) -> str:
     return f"{arr[bad]} at index {bad}" if arr.ndim else f"{float(arr)}"
 
 
-def finite_array(value, shape: tuple[int, ...], name: str, error: type[Exception] = InputError) -> np.ndarray:
-    """A read-only float array of exactly ``shape``, finite, or ``error`` naming ``name``."""
+def finite_array(value, shape: tuple[int, ...], name: str, error: type[Exception] = InputError,
+                 bound: float | None = None) -> np.ndarray:
+    """A read-only float array of exactly ``shape``, finite (and within ``+-bound`` if given), or
+    ``error`` naming ``name``."""
     arr = _float_array(value, name, f"an array of numbers of shape {shape}", error)
     if arr.shape != shape:
         raise error(f"{name} must have shape {shape}, got {arr.shape}")
     if not np.all(np.isfinite(arr)):
         raise error(f"{name} must be finite, got {shown(arr)}")
+    if bound is not None and np.any(np.abs(arr) > bound):
+        raise error(f"{name} must be within +-{bound:g}{_BOUND_WHY.get(bound, '')}, got {shown(arr)}")
     arr.setflags(write=False)
     return arr
 
@@ -147,18 +160,30 @@ def readonly(a, dtype=float, copy: bool = True) -> np.ndarray:
 
 
 def text(value, name: str, error: type[Exception] = InputError) -> str:
-    """A name or title: a string without control or format characters (no terminal escape codes,
-    no line breaks, no bidi overrides), as it will be printed in terminals and reports."""
+    """A name or title: a string without control or format characters other than tab and newline (no
+    terminal escape codes, no carriage return, no bidi overrides), as it will be printed in terminals
+    and reports."""
     import unicodedata
 
     if not isinstance(value, str):
         raise error(f"{name} must be a string, got {shown(value)}")
     if not value.isprintable():
         for ch in value:
-            if unicodedata.category(ch)[0] == "C" or unicodedata.category(ch) in ("Zl", "Zp"):
+            if ch not in "\t\n" and (unicodedata.category(ch)[0] == "C" or unicodedata.category(ch) in ("Zl", "Zp")):
                 raise error(f"{name} must be printable text (no control characters such as "
                             f"{ch.encode('unicode_escape').decode('ascii')}), got {shown(value)}")
     return value
+
+
+def printable(text: str) -> str:
+    """``text`` with control and format characters (ESC, bidi overrides, ...) written as escapes, so
+    that a name from a file cannot move the cursor or recolour the terminal. Newlines and tabs stay."""
+    import unicodedata
+
+    if text.isprintable():
+        return text
+    return "".join(ch if ch.isprintable() or ch in "\n\t" or unicodedata.category(ch) == "Zs"
+                   else ch.encode("unicode_escape").decode("ascii") for ch in text)
 
 
 # ------------------------------------------------------------------------------------------- limits
@@ -199,7 +224,7 @@ def check_work(samples: float, per_sample: int, what: str) -> int:
         count = (f"{samples:.3g}" if samples < 1e18 else
                  "more than 1e18" if math.isfinite(samples) else "infinitely many")
         gb = total * 8 / 1e9
-        size = f" (about {gb:.3g} GB per array)" if math.isfinite(gb) and gb >= 0.1 else ""
+        size = f" (about {gb:.3g} GB)" if math.isfinite(gb) and gb >= 0.1 else ""
         raise WorkLimitError(f"{what} asks for {count} samples x {per_sample} values{size}, more than the "
                              f"limit of {limit:.3g} values; use a larger step or a shorter time, or raise the "
                              f"limit with the environment variable {LIMIT_ENV} (docs/conventions.md, Limits)")

@@ -63,7 +63,12 @@ def main(argv: list[str] | None = None) -> int:
         args = parser.parse_args(argv or ["analyze"])
         if args.command is None:
             args = parser.parse_args(["analyze", *argv])
-        return int(args.run(args) or 0)
+        import numpy as np
+
+        # Overflow and 0/0 inside the maths never reach the terminal as numpy warnings: the checks on
+        # the results (finite values, reach, residuals) turn them into one error line naming the input.
+        with np.errstate(all="ignore"):
+            return int(args.run(args) or 0)
     except BrokenPipeError:
         # The reader went away (e.g. `kinedyn analyze | head`): stop quietly, as Unix tools do.
         import os
@@ -76,6 +81,10 @@ def main(argv: list[str] | None = None) -> int:
         return exc.exit_code
     except (ValueError, OSError) as exc:
         print(f"kinedyn: error: {one_line(exc)}", file=sys.stderr)
+        return 2
+    except (OverflowError, RecursionError, MemoryError) as exc:  # a last net: a check was missed somewhere
+        what = {MemoryError: "out of memory", RecursionError: "nested too deep"}.get(type(exc), "a number overflowed")
+        print(f"kinedyn: error: {what} ({one_line(exc)}); the input holds a value too large for it", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         print("kinedyn: interrupted", file=sys.stderr)

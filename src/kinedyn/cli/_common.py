@@ -7,6 +7,7 @@ import os
 import re
 from pathlib import Path
 
+from .._checks import printable
 from ..errors import InputError
 
 
@@ -33,17 +34,6 @@ def one_line(message) -> str:
         cut = len(text) - MAX_LINE + 100
         text = f"{text[:MAX_LINE - 200]} ...[{cut} characters cut]... {text[-100:]}"
     return text
-
-
-def printable(text: str) -> str:
-    """``text`` with control and format characters (ESC, bidi overrides, ...) written as escapes, so
-    that a name from a file cannot move the cursor or recolour the terminal. Newlines and tabs stay."""
-    import unicodedata
-
-    if text.isprintable():
-        return text
-    return "".join(ch if ch.isprintable() or ch in "\n\t" or unicodedata.category(ch) == "Zs"
-                   else ch.encode("unicode_escape").decode("ascii") for ch in text)
 
 
 def add_robot_option(parser) -> None:

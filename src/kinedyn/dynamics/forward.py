@@ -425,6 +425,10 @@ def simulate(robot, q0, qd0=None, duration=1.0, torque=None, controller=None, *,
     duration = _positive(duration, "duration")
     dt = _positive(dt, "dt")
     max_speed = _positive(max_speed, "max_speed")
+    from .._checks import check_work
+
+    # t, q, q', q'', tau per output sample: refused before the integration starts
+    check_work(duration / dt + 1, 4 * n + 1, f"a {duration:g} s simulation sampled every {dt:g} s")
     if torque is not None and controller is not None:
         raise ValueError("give either torque or controller, not both")
     if isinstance(controller, str):

@@ -42,6 +42,7 @@ import tomllib
 import warnings
 from pathlib import Path
 
+from .._checks import MAX_JOINTS, printable
 from ..errors import InputError
 from ..model import CONVENTIONS, Frame, Inertial, Link, ModelError, Robot
 
@@ -97,12 +98,24 @@ def load_robot(path, tip: str | None = None) -> Robot:
         return read_urdf(path, tip=tip).robot
     if tip is not None:
         raise ConfigError(f"{path}: tip is for URDF files (a TOML robot file is one chain already)")
-    raw = path.read_bytes()
+    return robot_from_toml(read_text_file(path), source=str(path), default_name=printable(path.stem))
+
+
+#: The largest robot or study file read (a 200-joint robot takes some 50 kB).
+MAX_FILE_BYTES = 16_000_000
+
+
+def read_text_file(path) -> str:
+    """The UTF-8 text of a robot or study file, refused (ConfigError naming it) beyond
+    :data:`MAX_FILE_BYTES` or when not UTF-8; ``OSError`` when it cannot be read."""
+    with open(path, "rb") as fh:
+        raw = fh.read(MAX_FILE_BYTES + 1)  # never more, whatever the file (or device) holds
+    if len(raw) > MAX_FILE_BYTES:
+        raise ConfigError(f"{path}: larger than {MAX_FILE_BYTES / 1e6:g} MB; a robot or study file is a few kB")
     try:
-        text = raw.decode("utf-8")
+        return raw.decode("utf-8")
     except UnicodeDecodeError as exc:
         raise ConfigError(f"{path}: not UTF-8 text (bad byte at offset {exc.start})") from None
-    return robot_from_toml(text, source=str(path), default_name=path.stem)
 
 
 _TOML_WHERE = re.compile(r"\s*\((?:at line (\d+), column (\d+)|at end of document)\)\s*$")
@@ -110,8 +123,14 @@ _TOML_WHERE = re.compile(r"\s*\((?:at line (\d+), column (\d+)|at end of documen
 
 def robot_from_toml(text: str, source: str = "<string>", default_name: str = "robot") -> Robot:
     """Parse TOML text into a Robot; ``source`` names it in error messages."""
+    return robot_from_dict(parse_toml(text, source), source=source, default_name=default_name)
+
+
+def parse_toml(text: str, source: str) -> dict:
+    """``tomllib.loads(text)`` with every failure one ConfigError naming ``source``: syntax errors with
+    their line and column, integers of thousands of digits, nesting too deep for the parser."""
     try:
-        data = tomllib.loads(text)
+        return tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         msg = " ".join(str(exc).split())
         m = _TOML_WHERE.search(msg)
@@ -119,7 +138,10 @@ def robot_from_toml(text: str, source: str = "<string>", default_name: str = "ro
             raise ConfigError(f"{source}: TOML syntax error: {msg}") from None
         where = f"line {m[1]}, column {m[2]}" if m[1] else "end of file"
         raise ConfigError(f"{source}: {where}: TOML syntax error: {msg[:m.start()]}") from None
-    return robot_from_dict(data, source=source, default_name=default_name)
+    except ValueError as exc:  # an integer of more than 4300 digits
+        raise ConfigError(f"{source}: unreadable value: {' '.join(str(exc).split()[:12])}") from None
+    except RecursionError:  # arrays or inline tables nested hundreds deep
+        raise ConfigError(f"{source}: arrays or inline tables nested too deep to read") from None
 
 
 def robot_from_dict(data: dict, source: str = "<dict>", default_name: str = "robot", link_table: str = "link") -> Robot:
@@ -152,17 +174,41 @@ class _Context:
         raise ConfigError(f"{self.source}: {where}: {message}" if where else f"{self.source}: {message}")
 
 
-def _show(v) -> str:
-    """A value as it is spelled in TOML (for error messages)."""
+def _show(v, budget: int = 120) -> str:
+    """A value as it is spelled in TOML (for error messages), cut to about ``budget`` characters:
+    a long list shows its first items and its length, a long string or integer its ends."""
     if isinstance(v, bool):
         return "true" if v else "false"
     if isinstance(v, str):
-        return _toml_str(v)
-    if isinstance(v, list):
-        return "[" + ", ".join(_show(x) for x in v) + "]"
-    if isinstance(v, dict):
-        return "{" + ", ".join(f"{k} = {_show(x)}" for k, x in v.items()) + "}"
-    return str(v)
+        text = _toml_str(v)
+    elif isinstance(v, int) and abs(v) > 10 ** 40:
+        digits = len(str(abs(v))) if abs(v) < 10 ** 4000 else "thousands of"
+        return f"{'-' if v < 0 else ''}{str(abs(v))[:6] if digits != 'thousands of' else ''}... ({digits} digits)"
+    elif isinstance(v, list):
+        items = []
+        for x in v:
+            items.append(_show(x, budget // 2))
+            if sum(map(len, items)) > budget and len(items) < len(v):
+                return "[" + ", ".join(items) + f", ... ({len(v)} items)]"
+        return "[" + ", ".join(items) + "]"
+    elif isinstance(v, dict):
+        items = []
+        for k, x in v.items():
+            items.append(f"{k} = {_show(x, budget // 2)}")
+            if sum(map(len, items)) > budget and len(items) < len(v):
+                return "{" + ", ".join(items) + f", ... ({len(v)} keys)}}"
+        return "{" + ", ".join(items) + "}"
+    else:
+        text = str(v)
+    return text if len(text) <= budget else f"{text[:budget - 30]}...{text[-10:]} ({len(text)} characters)"
+
+
+def _finite(x) -> bool:
+    """math.isfinite without the OverflowError of an integer beyond the float range (which is not finite)."""
+    try:
+        return math.isfinite(x)
+    except OverflowError:
+        return False
 
 
 def _check_keys(ctx, table: dict, allowed, where: str | None) -> None:
@@ -187,9 +233,10 @@ def _number(ctx, table, key, where, default=None, angle=False, label=None) -> fl
     v = table[key]
     if not _is_number(v):
         ctx.fail(where, f"{label} must be a number, got {_show(v)}")
+    if not _finite(v):
+        ctx.fail(where, f"{label} must be finite, got {_show(v)}"
+                 + (" (beyond the range of a float, about 1.8e308)" if isinstance(v, int) else ""))
     x = float(v)
-    if not math.isfinite(x):
-        ctx.fail(where, f"{label} must be finite, got {_show(v)}")
     if angle and ctx.scale == "deg":
         _warn_radians(where, label, x)
         return math.radians(x)
@@ -209,8 +256,8 @@ def _vector(ctx, table, key, where, n, angle=False) -> list[float]:
     v = table[key]
     if not isinstance(v, list) or len(v) != n or not all(_is_number(x) for x in v):
         ctx.fail(where, f"{key} must be a list of {n} numbers, got {_show(v)}")
-    if not all(math.isfinite(x) for x in v):
-        ctx.fail(where, f"{key} must be finite, got {_show(v)}")
+    if not all(_finite(x) for x in v):
+        ctx.fail(where, f"{key} must be finite numbers within the float range, got {_show(v)}")
     out = [float(x) for x in v]
     return [math.radians(x) for x in out] if angle and ctx.scale == "deg" else out
 
@@ -220,8 +267,8 @@ def _matrix(ctx, v, key, where, n) -> list[list[float]]:
           and all(isinstance(r, list) and len(r) == n and all(_is_number(x) for x in r) for r in v))
     if not ok:
         ctx.fail(where, f"{key} must be a {n}x{n} list of lists of numbers, got {_show(v)}")
-    if not all(math.isfinite(x) for r in v for x in r):
-        ctx.fail(where, f"{key} must be finite, got {_show(v)}")
+    if not all(_finite(x) for r in v for x in r):
+        ctx.fail(where, f"{key} must be finite numbers within the float range, got {_show(v)}")
     return [[float(x) for x in r] for r in v]
 
 
@@ -252,6 +299,8 @@ def _robot(ctx, data, default_name) -> Robot:
         ctx.fail(None, f"link must be an array of tables: write [[{ctx.link_table}]] (double brackets), one per joint")
     if not isinstance(tables, list) or not tables:
         ctx.fail(None, f"link must be [[{ctx.link_table}]] tables, one per joint, got {_show(tables)}")
+    if len(tables) > MAX_JOINTS:
+        ctx.fail(None, f"{len(tables)} [[{ctx.link_table}]] tables: a robot may have at most {MAX_JOINTS} joints")
     links = [_link(ctx, i, t) for i, t in enumerate(tables, 1)]
     tool = _frame(ctx, data["tool"], "tool") if "tool" in data else None
     base = _frame(ctx, data["base"], "base") if "base" in data else None

@@ -51,9 +51,10 @@ from __future__ import annotations
 
 import math
 import os
-import tomllib
 from pathlib import Path
 
+from .._checks import check_work, text
+from ..errors import WorkLimitError
 from ..model import Robot, rrr
 from ..planning.study import (  # the study model; this module reads files into it
     FORMATS,
@@ -73,11 +74,14 @@ from .config import (
     _check_keys,
     _choice,
     _Context,
+    _finite,
     _is_number,
     _number,
     _show,
     _toml_str,
     _vector,
+    parse_toml,
+    read_text_file,
     robot_from_dict,
 )
 
@@ -95,16 +99,11 @@ _MOTION_KEYS = ("name", "kind", "from", "to", "from_q", "to_q", "profile", "dura
 def load_study(path) -> Study:
     """Read a study file. Relative robot paths resolve from the study file's folder."""
     path = Path(os.fspath(path))
-    text = path.read_text(encoding="utf-8")
-    return study_from_toml(text, source=str(path), folder=path.parent)
+    return study_from_toml(read_text_file(path), source=str(path), folder=path.parent)
 
 
 def study_from_toml(text: str, source: str = "<string>", folder=".") -> Study:
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise ConfigError(f"{source}: TOML syntax error: {' '.join(str(exc).split())}") from None
-    return study_from_dict(data, source=source, folder=Path(folder))
+    return study_from_dict(parse_toml(text, source), source=source, folder=Path(folder))
 
 
 def study_from_dict(data: dict, source: str = "<dict>", folder=Path(".")) -> Study:
@@ -112,8 +111,7 @@ def study_from_dict(data: dict, source: str = "<dict>", folder=Path(".")) -> Stu
     _check_keys(ctx, data, _TOP, None)
     kw: dict = {"source": source}
     if "title" in data:
-        if not isinstance(data["title"], str):
-            ctx.fail(None, f"title must be a string, got {_show(data['title'])}")
+        _name(ctx, data["title"], "title", None)
         kw["title"] = data["title"]
     if "dt" in data:
         kw["dt"] = _positive(ctx, data, "dt", None)
@@ -204,10 +202,26 @@ def _check_steps(ctx, kw) -> None:
     circle = kw.get("circle", Circle())
     if circle is not None:
         spans.append((circle.duration, "the ik circle"))
+    n = kw["robot"].dof
     for duration, what in spans:
         if duration and dt > duration / 10:
             ctx.fail(None, f"dt = {dt:g} s is too coarse for {what}, which lasts {duration:g} s: give dt <= "
                            f"{duration / 10:g} s (at least 10 steps)")
+        if duration:
+            try:  # before anything is allocated: q, q', q'' per sample
+                check_work(duration / dt + 1, 3 * n, f"dt = {dt:g} s over {what}, {duration:g} s,")
+            except WorkLimitError as exc:
+                raise WorkLimitError(f"{ctx.source}: {exc}") from None
+
+
+def _name(ctx, value, key, where) -> str:
+    """A title or motion name: a string a terminal prints as it is (no control characters)."""
+    if not isinstance(value, str):
+        ctx.fail(where, f"{key} must be a string, got {_show(value)}")
+    try:
+        return text(value, key, ConfigError)
+    except ConfigError as exc:
+        ctx.fail(where, str(exc))
 
 
 def _table(ctx, data, key, where) -> dict:
@@ -234,7 +248,7 @@ def _strings(ctx, t, key, where) -> tuple:
 def _points(ctx, t, key, where, n) -> tuple:
     v = t[key]
     ok = isinstance(v, list) and len(v) >= 1 and all(
-        isinstance(p, list) and len(p) == n and all(_is_number(x) and math.isfinite(x) for x in p) for p in v)
+        isinstance(p, list) and len(p) == n and all(_is_number(x) and _finite(x) for x in p) for p in v)
     if not ok:
         ctx.fail(where, f"{key} must be a list of points of {n} finite numbers each, got {_show(v)}")
     return tuple(tuple(float(x) for x in p) for p in v)
@@ -277,7 +291,7 @@ def _motion(ctx, i, m, n) -> Motion:
     if not isinstance(m, dict):
         ctx.fail(where, "must be a table")
     _check_keys(ctx, m, _MOTION_KEYS, where)
-    name = m.get("name", f"motion {i}")
+    name = _name(ctx, m.get("name", f"motion {i}"), "name", where)
     if not isinstance(name, str):
         ctx.fail(where, f"name must be a string, got {_show(name)}")
     kind = _choice(ctx, m, "kind", where, MOTION_KINDS, "joint")
@@ -350,7 +364,7 @@ def _motion(ctx, i, m, n) -> Motion:
             ctx.fail(where, "missing required key 'durations' (one per segment)")
         d = m["durations"]
         if (not isinstance(d, list) or len(d) != count - 1
-                or not all(_is_number(x) and math.isfinite(x) and x > 0 for x in d)):
+                or not all(_is_number(x) and _finite(x) and x > 0 for x in d)):
             ctx.fail(where, f"durations must be {count - 1} number{'s' * (count != 2)} > 0 (one per segment), "
                             f"got {_show(d)}")
         kw["durations"] = tuple(float(x) for x in d)

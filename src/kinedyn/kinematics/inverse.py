@@ -20,7 +20,8 @@ import math
 
 import numpy as np
 
-from .._checks import positive_number
+from .._checks import MODEL_BOUND, positive_number
+from ..errors import InputError
 from . import inverse_analytic as _an
 from . import inverse_numeric as _nu
 from . import inverse_pose as _po
@@ -30,6 +31,9 @@ from .inverse_geometry import IKGeometry
 from .inverse_result import IKSolutions
 
 METHODS = ("auto", "analytic", "numeric")
+#: The largest target coordinate, m: far beyond any arm (MODEL_BOUND per length) and far below the 1.3e154
+#: whose square overflows.
+TARGET_BOUND = 1e50
 
 # ---------------------------------------------------------------------------------------------
 def nearest_turn(robot, q, q_ref):
@@ -75,6 +79,9 @@ def _parse_target(target):
     if not np.all(np.isfinite(arr)):
         bad = tuple(np.argwhere(~np.isfinite(arr))[0].tolist())
         raise ValueError(f"target must be finite, got {arr[bad]} at index {bad}")
+    if np.any(np.abs(arr) > TARGET_BOUND):  # squares of such numbers overflow; no arm reaches them
+        raise InputError(f"target must be within +-{TARGET_BOUND:g} m (a robot's lengths are at most "
+                         f"{MODEL_BOUND:g} m), got {np.abs(arr).max():g}")
     if pose:
         R = arr[..., :3, :3]
         orth = np.abs(R @ np.swapaxes(R, -1, -2) - np.eye(3)).max(axis=(-2, -1))

@@ -8,7 +8,7 @@ from dataclasses import InitVar, dataclass, field
 
 import numpy as np
 
-from ._validate import ModelError, finite_array, finite_float, readonly
+from ._validate import ModelError, finite_array, finite_float, name_text, readonly
 
 JOINT_TYPES = ("revolute", "prismatic")
 INERTIA_MODELS = ("isotropic", "rod", "cylinder", "tensor")
@@ -209,6 +209,7 @@ class Link:
     coulomb_negative: float | None = None
 
     def __post_init__(self):
+        name_text(self.name, "link name")
         where = self.name or "link"
         for key in ("alpha", "a", "d", "offset", "theta", "viscous", "coulomb", "motor_inertia",
                     "gear_ratio"):

@@ -10,8 +10,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .._checks import MAX_JOINTS
 from ..transforms import dh_matrix, matrix_to_rpy, xyz_rpy_to_matrix
-from ._validate import ModelError, finite_array, finite_float, readonly
+from ._validate import ModelError, finite_array, finite_float, name_text, readonly
 from .chain import joint_frames
 from .link import Inertial, Link
 
@@ -128,6 +129,8 @@ class Robot:
         links = tuple(self.links)
         if not links:
             raise ModelError("a robot needs at least one link")
+        if len(links) > MAX_JOINTS:
+            raise ModelError(f"a robot may have at most {MAX_JOINTS} joints, got {len(links)}")
         named = []
         for i, link in enumerate(links, 1):
             if not isinstance(link, Link):
@@ -137,7 +140,7 @@ class Robot:
         object.__setattr__(self, "tool", _as_frame(self.tool, "tool"))
         object.__setattr__(self, "base", _as_frame(self.base, "base"))
         object.__setattr__(self, "gravity", finite_array(self.gravity, (3,), "gravity"))
-        object.__setattr__(self, "name", str(self.name))
+        object.__setattr__(self, "name", name_text(str(self.name), "name"))
         if self.payload is not None and not isinstance(self.payload, Inertial):
             raise ModelError("payload must be an Inertial")
         for key in ("alpha", "a", "d", "theta", "offset"):

@@ -15,15 +15,23 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .._checks import as_vector, positive_number, readonly  # noqa: F401  (as_vector, readonly: shared here)
+from .._checks import as_vector, check_work, positive_number, readonly  # noqa: F401  (as_vector, readonly: shared here)
 from ..errors import InputError
 
-
 # --------------------------------------------------------------------------------------- inputs
-def as_duration(T, name: str = "duration") -> float:
-    """A finite, strictly positive duration in seconds."""
+#: The shortest and the longest motion, s: beyond them the polynomials' coefficients (up to T^-5) leave
+#: the float range, and no arm moves in less than a microsecond or for more than 30 years.
+MIN_DURATION, MAX_DURATION = 1e-6, 1e9
 
-    return positive_number(T, name, "a finite duration > 0 s")
+
+def as_duration(T, name: str = "duration") -> float:
+    """A motion's duration in s: finite, from :data:`MIN_DURATION` to :data:`MAX_DURATION`."""
+    T = positive_number(T, name, "a finite duration > 0 s")
+    if not MIN_DURATION <= T <= MAX_DURATION:
+        raise InputError(f"{name} must be from {MIN_DURATION:g} s to {MAX_DURATION:g} s (about 30 years), "
+                         f"got {T:g} s")
+    return T
+
 
 def as_limits(x, name: str, n: int) -> np.ndarray:
     """Per-joint limits: a scalar or n values, finite and > 0."""
@@ -48,10 +56,15 @@ def as_times(t) -> tuple[np.ndarray, bool]:
     return arr, scalar
 
 
-def time_grid(duration: float, dt: float) -> np.ndarray:
-    """Instants 0, dt, 2 dt, ... up to and including ``duration`` (appended if not a multiple)."""
-    dt = as_duration(dt, "dt")
+def time_grid(duration: float, dt: float, per_sample: int = 1) -> np.ndarray:
+    """Instants 0, dt, 2 dt, ... up to and including ``duration`` (appended if not a multiple).
+
+    Refused before anything is allocated (:class:`~kinedyn.errors.WorkLimitError`) when the samples
+    times ``per_sample`` values each would pass the work limit (``KINEDYN_MAX_VALUES``)."""
+    dt = positive_number(dt, "dt", "a finite step > 0 s")
+    duration = as_duration(duration)
     steps = duration / dt
+    check_work(steps + 1, per_sample, f"a {duration:g} s motion sampled every {dt:g} s")
     k = round(steps)
     if abs(steps - k) <= 1e-9 * max(1.0, steps):
         return np.linspace(0.0, duration, k + 1)
@@ -125,8 +138,9 @@ class Trajectory:
         return self.sample(t)[0]
 
     def time_grid(self, dt: float) -> np.ndarray:
-        """Instants 0, dt, ... up to and including ``duration``, shape (N,)."""
-        return time_grid(self.duration, dt)
+        """Instants 0, dt, ... up to and including ``duration``, shape (N,); refused (WorkLimitError)
+        when the N samples of q, q', q'' would pass the work limit (docs/conventions.md, Limits)."""
+        return time_grid(self.duration, dt, 3 * self.n)
 
     def scaled(self, factor: float) -> Trajectory:
         """The same path in ``factor`` times the duration (velocities / factor, accelerations
@@ -168,6 +182,9 @@ class PiecewiseTrajectory(Trajectory):
         if p.ndim != 3 or b.shape != (p.shape[0] + 1,):
             raise InputError(f"pieces (m, n, d+1) and breakpoints (m+1,) do not match: "
                              f"{p.shape}, {b.shape}")
+        if not (np.all(np.isfinite(p)) and np.all(np.isfinite(b))):
+            raise InputError(f"the {self.kind} motion's polynomials are not finite (duration {self.duration:g} s): "
+                             "its values are too large, or its duration too short, for them")
         object.__setattr__(self, "breakpoints", readonly(b))
         object.__setattr__(self, "pieces", readonly(p))
         for f in dataclasses.fields(self):
@@ -230,7 +247,7 @@ class PiecewiseTrajectory(Trajectory):
         return q, qd, qdd
 
     def scaled(self, factor: float) -> PiecewiseTrajectory:
-        k = as_duration(factor, "factor")
+        k = positive_number(factor, "factor")
         powers = k ** -np.arange(self.pieces.shape[2], dtype=float)
         return dataclasses.replace(self, duration=self.duration * k,
                                    breakpoints=self.breakpoints * k,

@@ -14,13 +14,14 @@ from __future__ import annotations
 
 import numpy as np
 
+from .._checks import positive_number
 from ..errors import InputError
-from ._base import as_duration, as_limits
+from ._base import as_limits
 
 
 def time_scale(traj, factor):
     """The same path in ``factor`` times the duration (``traj.scaled(factor)``)."""
-    return traj.scaled(as_duration(factor, "factor"))
+    return traj.scaled(positive_number(factor, "factor"))
 
 
 def limit_factor(traj, vmax=None, amax=None) -> float:

@@ -128,8 +128,8 @@ def cartesian_arc(robot, center, radius, normal, duration, start_angle=0.0, swee
     if not math.isfinite(r) or r <= 0:
         raise ValueError(f"radius must be a finite length > 0 m, got {radius}")
     for name, v in (("start_angle", start_angle), ("sweep", sweep)):
-        if not math.isfinite(float(v)):
-            raise ValueError(f"{name} must be finite, got {v}")
+        if not math.isfinite(float(v)) or abs(float(v)) > 1e6:
+            raise ValueError(f"{name} must be finite and within +-1e6 rad, got {v}")
     if float(sweep) == 0:
         raise ValueError("sweep must be non-zero, got 0")
     _, e1, e2 = plane_basis(normal)

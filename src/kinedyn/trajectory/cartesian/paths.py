@@ -64,10 +64,11 @@ def plane_basis(normal) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Unit normal and an in-plane basis (e1, e2): e1 is the world x axis projected onto the
     plane (the world y axis when the normal is along x), e2 = normal x e1."""
     nrm = point_array(normal, "normal").reshape(3)
-    size = np.linalg.norm(nrm)
-    if size == 0:
+    big = np.max(np.abs(nrm))
+    if big == 0:
         raise ValueError("normal must be a non-zero vector, got (0, 0, 0)")
-    nrm = nrm / size
+    nrm = nrm / big  # first to the largest component: |(1e308, 0, 1)| overflows, |(1, 0, 1e-308)| does not
+    nrm = nrm / np.linalg.norm(nrm)
     ref = np.array([1.0, 0.0, 0.0]) if abs(nrm[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
     e1 = ref - ref.dot(nrm) * nrm
     e1 /= np.linalg.norm(e1)

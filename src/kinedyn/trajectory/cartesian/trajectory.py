@@ -8,8 +8,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..._checks import positive_number
 from ...kinematics.differential import joint_rates
-from .._base import Trajectory, as_duration, as_times
+from .._base import Trajectory, as_times
 from .errors import PathError, _fmt
 from .timing import _hand_peaks
 
@@ -90,7 +91,7 @@ class CartesianTrajectory(Trajectory):
         return q
 
     def scaled(self, factor: float) -> CartesianTrajectory:
-        k = as_duration(factor, "factor")
+        k = positive_number(factor, "factor")
         return dataclasses.replace(self, duration=self.duration * k, profile=self.profile.scaled(k),
                                    reference_t=self.reference_t * k,
                                    warnings=tuple(w.scaled(k) for w in self.warnings))
