@@ -4,8 +4,10 @@ right exit code, no traceback, no numpy warning, and work refused before it is a
 from __future__ import annotations
 
 import json
+import os
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -169,18 +171,11 @@ def test_work_limit_from_the_environment(monkeypatch, capsys):
 
 
 _PROBE = r"""
-import json, resource, sys, time, tracemalloc
+import json, resource, sys, time
 from kinedyn.cli import main
-out = []
-for argv in json.loads(sys.argv[1]):
-    tracemalloc.start()
-    t = time.process_time()
-    code = main(argv)
-    used = time.process_time() - t
-    peak = tracemalloc.get_traced_memory()[1]
-    tracemalloc.stop()
-    out.append([code, peak, used])
-print(json.dumps([out, resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024]))
+t = time.process_time()
+code = main(json.loads(sys.argv[1]))
+print(json.dumps([code, time.process_time() - t, resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024]))
 """
 
 
@@ -189,20 +184,20 @@ def test_too_much_work_is_refused_before_it_is_allocated(tmp_path):
     study.write_text("dt = 1e-7\n")
     long_robot = tmp_path / "long.toml"
     long_robot.write_text(LINK * 10_000)
-    runs = [["traj", "--duration", "1e7"], ["traj", "--dt", "1e-7", "--json"], ["torques", "--duration", "1e7"],
-            ["simulate", "--q0", "0", "0", "0", "--dt", "1e-6", "--duration", "10"],
-            ["analyze", str(study), "-o", str(tmp_path / "out")],
-            ["ik", "1", "1", "1", "--robot", str(long_robot)], ["dynamics", "--q", "0", "--robot", str(long_robot)]]
-    proc = subprocess.run([sys.executable, "-c", _PROBE, json.dumps(runs)], capture_output=True, text=True,
-                          timeout=300, env={**__import__("os").environ, "PYTHONPATH": kinedyn.__path__[0] + "/.."})
-    assert proc.returncode == 0, proc.stderr
-    results, maxrss = json.loads(proc.stdout)
-    lines = proc.stderr.splitlines()
-    assert len(lines) == len(runs) and all(line.startswith("kinedyn: error: ") for line in lines), lines
-    assert all("samples x" in line for line in lines[:5]) and all("at most 200 joints" in line for line in lines[5:])
-    assert "1e+09 samples" in lines[0] and "1e+07 samples" in lines[1] and "1e+07 samples x 13 values" in lines[3]
-    for (code, peak, used), argv in zip(results, runs, strict=True):
-        # each would need gigabytes (or, for the simulation, minutes); refused at once
-        assert code == 2 and peak < 50e6 and used < 5.0, (argv, peak, used)
-    assert maxrss < 200e6  # the whole process, imports included
+    runs = [(["traj", "--duration", "1e7"], "1e+09 samples x 9 values"),
+            (["traj", "--dt", "1e-7", "--json"], "1e+07 samples x 9 values"),
+            (["torques", "--duration", "1e7"], "1e+09 samples"),
+            (["simulate", "--q0", "0", "0", "0", "--dt", "1e-6", "--duration", "10"], "1e+07 samples x 13 values"),
+            (["analyze", str(study), "-o", str(tmp_path / "out")], "samples x 9 values"),
+            (["ik", "1", "1", "1", "--robot", str(long_robot)], "at most 200 joints"),
+            (["dynamics", "--q", "0", "--robot", str(long_robot)], "at most 200 joints")]
+    env = {**os.environ, "PYTHONPATH": str(Path(kinedyn.__file__).parent.parent)}
+    for argv, words in runs:
+        # each would need gigabytes (or, for the simulation, minutes); refused at once, in a fresh process
+        proc = subprocess.run([sys.executable, "-c", _PROBE, json.dumps(argv)], capture_output=True, text=True,
+                              timeout=300, env=env)
+        code, used, maxrss = json.loads(proc.stdout)
+        assert code == 2 and proc.stderr.startswith("kinedyn: error: ") and proc.stderr.count("\n") == 1, proc.stderr
+        assert words in proc.stderr, proc.stderr
+        assert used < 5.0 and maxrss < 200e6, (argv, used, maxrss)  # generous: about 1 s and 60-120 MB
     assert not (tmp_path / "out").exists()

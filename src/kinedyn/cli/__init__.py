@@ -56,6 +56,7 @@ def main(argv: list[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else list(argv)
     import warnings
 
+    _safe_streams()
     shown = warnings.showwarning
     warnings.showwarning = _warning_line  # one "kinedyn: warning:" line each, not Python's two-line form
     try:
@@ -91,6 +92,24 @@ def main(argv: list[str] | None = None) -> int:
         return 130
     finally:
         warnings.showwarning = shown
+
+
+def _safe_streams() -> None:
+    """A terminal whose encoding cannot show a name (LC_ALL=C and a robot called "ü") gets ``\\xfc``
+    instead of an encoding error. Files are always written in UTF-8, whatever the locale."""
+    import codecs
+
+    for stream in (sys.stdout, sys.stderr):
+        enc = getattr(stream, "encoding", None) or "utf-8"
+        try:
+            utf = codecs.lookup(enc).name == "utf-8"
+        except LookupError:
+            utf = False
+        if not utf and hasattr(stream, "reconfigure"):
+            try:
+                stream.reconfigure(errors="backslashreplace")
+            except (ValueError, OSError):  # a stream that cannot be reconfigured: leave it
+                pass
 
 
 def _warning_line(message, category, filename, lineno, file=None, line=None):

@@ -193,7 +193,7 @@ def run(args) -> int:
         if progress is not None:
             progress.close()
     if args.json:
-        print((out / "data" / "results.json").read_text() if (out / "data" / "results.json").exists()
+        print((out / "data" / "results.json").read_text(encoding="utf-8") if (out / "data" / "results.json").exists()
               else dumps({}))
     elif not args.quiet:
         print(render_summary(study, data, out))

@@ -71,7 +71,7 @@ def read_track(path, n):
     import numpy as np
 
     try:
-        with open(path) as fh:
+        with open(path, encoding="utf-8") as fh:
             header = fh.readline().strip().split(",")
             data = np.loadtxt(fh, delimiter=",", ndmin=2)
     except OSError:

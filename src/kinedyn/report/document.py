@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import base64
 import html
+import re
 from dataclasses import dataclass, field
 
 
@@ -74,9 +75,27 @@ class Document:
 # --- Markdown ------------------------------------------------------------------------------------
 
 
+# What a Markdown viewer would take as the start of raw HTML: < before a letter, /, ! or ? (CommonMark).
+_TAG_START = re.compile(r"<(?=[A-Za-z/!?])")
+_CODE_SPAN = re.compile(r"(`+)(.+?)\1", re.S)
+
+
+def md_text(text) -> str:
+    """``text`` safe in Markdown: a ``<`` that would open raw HTML (``<script>``, ``<img onerror=...>``,
+    from a robot, motion or study name) becomes ``&lt;``; code spans, where HTML is not read, and
+    comparisons such as ``x < 1`` or ``<=`` stay as they are."""
+    text = str(text)
+    out, last = [], 0
+    for m in _CODE_SPAN.finditer(text):
+        out += [_TAG_START.sub("&lt;", text[last:m.start()]), m.group(0)]
+        last = m.end()
+    out.append(_TAG_START.sub("&lt;", text[last:]))
+    return "".join(out)
+
+
 def _md_cell(text) -> str:
     """A table cell's text with its own pipes escaped (``peak |tau|`` would split the cell)."""
-    return str(text).replace("|", "\\|").replace("\n", " ")
+    return md_text(text).replace("|", "\\|").replace("\n", " ")
 
 
 def _md_table(t: Table) -> str:
@@ -85,26 +104,26 @@ def _md_table(t: Table) -> str:
     lines = ["| " + " | ".join(map(_md_cell, t.header)) + " |", "| " + " | ".join(sep) + " |"]
     lines += ["| " + " | ".join(map(_md_cell, row)) + " |" for row in t.rows]
     if t.caption:
-        lines = [f"*{t.caption}*", ""] + lines
+        lines = [f"*{md_text(t.caption)}*", ""] + lines
     return "\n".join(lines)
 
 
 def render_markdown(doc: Document) -> str:
-    out = [f"# {doc.title}", ""]
+    out = [f"# {md_text(doc.title)}", ""]
     if doc.subtitle:
-        out += [doc.subtitle, ""]
+        out += [md_text(doc.subtitle), ""]
     out += ["## Contents", ""]
-    out += [f"{i}. [{s.title}](#{_anchor(s.title)})" for i, s in enumerate(doc.sections, 1)] + [""]
+    out += [f"{i}. [{md_text(s.title)}](#{_anchor(s.title)})" for i, s in enumerate(doc.sections, 1)] + [""]
     for sec in doc.sections:
-        out += [f"## {sec.title}", ""]
+        out += [f"## {md_text(sec.title)}", ""]
         for b in sec.blocks:
             if isinstance(b, Text):
                 if b.kind == "pre":
                     out += ["```", b.text, "```"]
                 elif b.kind == "note":
-                    out += ["> " + line for line in b.text.splitlines()]
+                    out += ["> " + md_text(line) for line in b.text.splitlines()]
                 else:
-                    out.append(b.text)
+                    out.append(md_text(b.text))
             elif isinstance(b, Table):
                 out.append(_md_table(b))
             elif isinstance(b, Equation):
@@ -112,9 +131,9 @@ def render_markdown(doc: Document) -> str:
             elif isinstance(b, Figure):
                 img = b.files.get("png") or b.files.get("gif") or b.files.get("svg")
                 if img:
-                    out.append(f"![{b.caption.split('. ')[0].rstrip('.')}]({img})")
+                    out.append(f"![{md_text(b.caption.split('. ')[0].rstrip('.'))}]({img})")
                     out.append("")
-                out.append(f"*Figure: {b.caption}*" + _other_files(b, img))
+                out.append(f"*Figure: {md_text(b.caption)}*" + _other_files(b, img))
             out.append("")
     return "\n".join(out).rstrip() + "\n"
 
