@@ -175,7 +175,11 @@ import json, resource, sys, time
 from kinedyn.cli import main
 t = time.process_time()
 code = main(json.loads(sys.argv[1]))
-print(json.dumps([code, time.process_time() - t, resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024]))
+try:  # this process's own peak (ru_maxrss may keep the forking parent's after exec)
+    peak = next(int(line.split()[1]) * 1024 for line in open("/proc/self/status") if line.startswith("VmHWM"))
+except OSError:
+    peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
+print(json.dumps([code, time.process_time() - t, peak]))
 """
 
 
