@@ -177,10 +177,9 @@ def kinetic_energy(robot, q, qd):
             for L, (w, v) in zip(model.links, vel, strict=True):
                 if not L.has_mass:
                     continue
-                # m v.v + 2 v.(w x h) + w.I w, about the frame origin
-                e2 = o.add(o.add(o.mul(L.m, v.dot(v)), o.mul(2.0, v.dot(w.cross(L.h)))),
-                           w.dot(L.I @ w))
-                total = o.add(total, e2)
+                # twice the body's kinetic energy, about its frame origin: m v.v + 2 v.(w x h) + w.I w
+                for term in (o.mul(L.m, v.dot(v)), o.mul(2.0, v.dot(w.cross(L.h))), w.dot(L.I @ w)):
+                    total = o.add(total, term)
             out[s] = 0.5 * _full(total, s.stop - s.start)
         out += 0.5 * np.sum(model.rotor * qd2**2, axis=1)
     check_finite("kinetic_energy", out, batch, [("q", q2), ("qd", qd2)])
