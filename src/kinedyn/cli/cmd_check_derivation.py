@@ -20,15 +20,8 @@ def add_parser(subparsers) -> None:
     p.set_defaults(run=run)
 
 
-def report_derivation_path():
-    """The shipped transcription of the original report's M, V and G."""
-    from importlib.resources import files
-
-    return files("kinedyn") / "data" / "report_derivation.toml"
-
-
 def run(args) -> int:
-    from ..symbolic.check import check_derivation, format_result
+    from ..symbolic.check import check_derivation, format_result, report_derivation_path
     from ._common import UsageError
 
     if args.report == bool(args.file):

@@ -39,6 +39,27 @@ ROUNDING = 1e-6
 TOP_KEYS = ("robot", "symbols", "angles") + SECTIONS
 
 
+def report_derivation_path():
+    """The shipped transcription of the original report's own M, V and G (kinedyn/data)."""
+    from importlib.resources import files
+
+    return files("kinedyn") / "data" / "report_derivation.toml"
+
+
+def report_entries(res: CheckResult) -> list[list[str]]:
+    """Rows (entry, the report's, the right one, verdict) of a check of the report's derivation."""
+    from .printing import expr_str
+
+    rows = []
+    for e in res.entries:
+        if e.correct and not e.units:
+            verdict = "correct"
+        else:
+            verdict = "; ".join(e.notes + [u.split(", expected")[0] for u in e.units]) or "wrong"
+        rows.append([e.label, expr_str(e.yours, res.kinds), expr_str(e.right, res.kinds), verdict])
+    return rows
+
+
 class DerivationFileError(InputError):
     """A malformed derivation file: one line naming the file, the section and the entry."""
 

@@ -240,3 +240,21 @@ def latex(sd, parts=PARTS) -> str:
         out.append(r"\[ \tau = M(q)\,\ddot{q} + V(q, \dot{q}) + G(q)"
                    + (r" + F(\dot{q})" if any(sd.F) else "") + r" \]")
     return "\n".join(out) + "\n"
+
+
+def to_mathml(name: str, expr) -> str:
+    """``name = expr`` as presentation MathML (a ``<math display="block">`` element), with the shorthand
+    s_2, c_23 and dotted q. ``name`` is a symbol name such as "K_3" or "M_23"."""
+    from sympy.printing.mathml import mathml
+
+    e, _ = shorthand(sp.expand(expr))
+    reps = {}
+    for s in e.free_symbols:
+        m = re.fullmatch(r"(qdd|qd|q|s|c)(\d+)", s.name)
+        if m:
+            base = {"q": "q", "qd": "qdot", "qdd": "qddot", "s": "s", "c": "c"}[m.group(1)]
+            reps[s] = sp.Symbol(f"{base}_{m.group(2)}", real=True)
+    body = mathml(sp.Eq(sp.Symbol(name), e.xreplace(reps), evaluate=False), printer="presentation")
+    body = body.replace("<mi>qddot</mi>", "<mover><mi>q</mi><mo>&#x00A8;</mo></mover>")
+    body = body.replace("<mi>qdot</mi>", "<mover><mi>q</mi><mo>&#x02D9;</mo></mover>")
+    return f'<math display="block">{body}</math>'

@@ -54,6 +54,7 @@ def build(page: Page) -> None:
                      vec(tl["peak_wrong"], 3) + " N m (kinedyn's dynamics, L = (1, 1, 1))",
                      vec(tl["peak_right"], 3) + " N m with L = (1, 3, 3)"])
     page.add(Table(["what", "original report", "kinedyn"], rows, align="lll"))
+    _equations(page)
     for w in e["theta2"]["why"]:
         page.add(Text(w))
     page.add(Text("Also: its printed 0T1 has 0 where the (3,3) entry must be 1; its printed 0T4 has c1 where s1 "
@@ -62,3 +63,16 @@ def build(page: Page) -> None:
                   "torque script uses g without defining it; its velocity plot draws q2 instead of q2'; "
                   "\"singularity occurs when c3 > 0\" should read: |c3| > 1 is out of reach, |c3| = 1 is "
                   "the stretched or folded boundary, and r = 0 (hand on the waist axis) leaves theta1 free."))
+
+
+def _equations(page: Page) -> None:
+    """The report's own M, V and G (its printed state-space model) beside the right ones, entry by entry."""
+    from ...symbolic.check import check_derivation, report_derivation_path, report_entries
+
+    res = check_derivation(report_derivation_path())
+    wrong = sum(not (e.correct and not e.units) for e in res.entries)
+    page.add(Text(f"Its equations of motion, entry by entry ({wrong} of {len(res.entries)} wrong; checked as "
+                  "`kinedyn check-derivation --report` does, with the same isotropic m L^2/12 inertia it uses). "
+                  "The mass matrix it prints is not symmetric (M23 is not M32) and not positive definite."),
+             Table(["entry", "original report", "kinedyn (Lagrange, checked against the RNEA)", "verdict"],
+                   report_entries(res), align="llll"))

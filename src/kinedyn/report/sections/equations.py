@@ -1,0 +1,65 @@
+"""Section "Equations of motion": the closed forms by the Lagrangian route, checked against the RNEA."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..document import Equation, Table, Text
+from ._page import Page
+
+TITLE = "Equations of motion"
+
+#: Arms with more joints are skipped: the report's 3 joints take about 2 s, 6 joints about a minute.
+MAX_JOINTS = 3
+
+
+def build(page: Page) -> None:
+    robot = page.robot
+    if not robot.has_inertia:
+        page.add(Text("The robot has no mass properties, so there are no equations of motion to derive. Add "
+                      "mass, com and inertia to every link to get this section.", kind="note"))
+        return
+    if robot.dof > MAX_JOINTS:
+        page.add(Text(f"Skipped: deriving the closed forms of a {robot.dof}-joint arm takes about a minute, more "
+                      "than this report's budget. Run `kinedyn equations --robot FILE` (text, --latex, --python "
+                      "or --c) to get them.", kind="note"))
+        return
+    from ...symbolic import lagrange
+    from ...symbolic.printing import to_latex, to_mathml
+
+    sd = lagrange(robot, "default")
+    names = ", ".join(f"{k} = {v:g}" for k, v in zip(sd.parameters.symbols, sd.parameters.values.values(),
+                                                        strict=True))
+    page.add(Text("The Lagrangian route, as the original report takes it by hand: for each link the centre-of-mass "
+                  "velocity and the angular velocity, the kinetic energy K_i and the potential energy U_i; then "
+                  "M(q) (the Hessian of K in q'), the Christoffel C(q, q'), V = C q' and G = dU/dq, so that "
+                  "tau = M(q) q'' + V(q, q') + G(q). Masses, lengths and g are kept as symbols (" + names + "); "
+                  "s2 = sin q2, c23 = cos(q2 + q3)."))
+    for b in sd.bodies:
+        k = b.name.split()[-1] if b.name.startswith("link") else "p"
+        for sym, e in (("K", b.kinetic), ("U", b.potential)):
+            page.add(Equation(latex=f"{sym}_{{{k}}} = {to_latex(e)}", mathml=to_mathml(f"{sym}_{k}", e)))
+    n = robot.dof
+    for i in range(n):
+        for j in range(i, n):
+            page.add(Equation(latex=f"M_{{{i + 1}{j + 1}}} = {to_latex(sd.M[i, j])}",
+                              mathml=to_mathml(f"M_{i + 1}{j + 1}", sd.M[i, j])))
+    for name, vec in (("V", sd.V), ("G", sd.G)):
+        for i in range(n):
+            page.add(Equation(latex=f"{name}_{{{i + 1}}} = {to_latex(vec[i])}",
+                              mathml=to_mathml(f"{name}_{i + 1}", vec[i])))
+    from ...dynamics import rnea
+
+    rows = []
+    f = sd.to_numpy()["tau"]
+    for m in page.data["motions"]:
+        closed = f(m["q"], m["qd"], m["qdd"])
+        ref = rnea(robot, m["q"], m["qd"], m["qdd"])
+        err = float(np.max(np.abs(closed - ref)))
+        rows.append([m["name"], str(len(m["q"])), f"{err:.1e}", f"{float(np.max(np.abs(ref))):.4g}"])
+    if rows:
+        page.add(Text("The check: tau from these closed forms (generated as numpy code, `kinedyn equations "
+                      "--python`) against the recursive Newton-Euler torques of the section before."))
+        page.add(Table(["motion", "samples", "max |tau closed form - tau RNEA| (N m)", "peak |tau| (N m)"], rows,
+                       caption="The closed forms evaluated along each motion, against the recursive Newton-Euler "
+                       "torques"))

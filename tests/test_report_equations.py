@@ -1,0 +1,55 @@
+"""The report's "Equations of motion" section and the original report's entries in its errata."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import pytest
+
+import kinedyn as kd
+from kinedyn.io.study import default_study
+from kinedyn.report.document import Equation, Table, Text
+from kinedyn.report.sections import Inputs, build_section
+
+
+@pytest.fixture(scope="module")
+def inputs(tmp_path_factory):
+    from kinedyn.report.compute import compute_study
+
+    study = default_study()
+    return Inputs(study, compute_study(study), tmp_path_factory.mktemp("rep"), False)
+
+
+def test_the_section_shows_energies_and_closed_forms_and_checks_them_against_rnea(inputs):
+    sec = build_section("equations", inputs)
+    eqs = [b for b in sec.blocks if isinstance(b, Equation)]
+    latex = [e.latex for e in eqs]
+    assert latex[0] == r"K_{1} = \frac{L_{1}^{2} \dot{q}_{1}^{2} m_{1}}{24}"
+    assert r"M_{33} = \frac{L_{3}^{2} m_{3}}{3}" in latex
+    assert any(x.startswith("G_{3} = ") and "s_{23}" in x for x in latex)
+    assert len(eqs) == 6 + 6 + 3 + 3  # K_i and U_i, M's upper triangle, V, G
+    assert all(e.mathml.startswith('<math display="block">') and "<mo>=</mo>" in e.mathml and "{" not in e.mathml
+               for e in eqs)
+    (table,) = [b for b in sec.blocks if isinstance(b, Table)]
+    name, samples, err, peak = table.rows[0]
+    assert name == "report motion" and float(err) < 1e-12 and float(peak) > 1
+
+
+def test_an_arm_too_big_for_the_budget_is_skipped_with_a_reason(inputs):
+    study = dataclasses.replace(inputs.study, robot=kd.puma560())
+    sec = build_section("equations", dataclasses.replace(inputs, study=study))
+    (note,) = sec.blocks
+    assert isinstance(note, Text) and note.kind == "note"
+    assert "6-joint" in note.text and "kinedyn equations" in note.text
+
+
+def test_errata_put_the_reports_entries_beside_the_right_ones(inputs):
+    sec = build_section("errata", inputs)
+    tables = [b for b in sec.blocks if isinstance(b, Table) and b.header[0] == "entry"]
+    (table,) = tables
+    rows = {r[0]: r for r in table.rows}
+    assert rows["M[3,3]"][3] == "correct" and rows["G[3]"][3] == "correct"
+    assert rows["M[3,2]"][1:] == ["m3*L3**2/3", "m3*L2*L3*c3/2 + m3*L3**2/3", "missing m3*L2*L3*c3/2"]
+    assert "has units kg m" in rows["M[1,1]"][3] and rows["M[2,2]"][3] != "correct"
+    assert {k for k, r in rows.items() if r[3] != "correct"} == {
+        "M[1,1]", "M[2,2]", "M[2,3]", "M[3,2]", "V[1]", "V[2]", "V[3]", "G[2]"}
