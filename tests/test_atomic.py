@@ -258,7 +258,11 @@ def test_two_analyses_at_once_give_one_report_and_one_refusal(tmp_path):
     for p in procs:
         p.stderr.close()
     assert [code for code, _ in results] == [0, 2], results
-    assert results[0][1] == "" and "same exists" in results[1][1] and results[1][1].count("\n") == 1
+    # the loser is refused either at the start (the path is reserved) or at publishing, when the winner
+    # took the empty reservation first: both are one line and exit 2
+    refusal = results[1][1]
+    assert results[0][1] == "" and refusal.count("\n") == 1, results
+    assert "same exists" in refusal or "same was filled by another run meanwhile" in refusal, refusal
     assert sorted(p.name for p in tmp_path.iterdir()) == ["same"]
     listed = (tmp_path / "same" / MARK).read_text().splitlines()[1:]
     files = sorted(p.relative_to(tmp_path / "same").as_posix() for p in (tmp_path / "same").rglob("*")
