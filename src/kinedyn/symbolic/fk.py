@@ -27,14 +27,10 @@ def _number(x: float):
 
 
 def _dh(alpha, a, theta, d, convention):
-    import sympy as sp
+    """One DH row as a sympy (4, 4); the one definition lives with the symbolic parameters."""
+    from .parameters import dh_matrix
 
-    ca, sa, ct, st = sp.cos(alpha), sp.sin(alpha), sp.cos(theta), sp.sin(theta)
-    if convention == "mdh":
-        return sp.Matrix([[ct, -st, 0, a], [st * ca, ct * ca, -sa, -sa * d], [st * sa, ct * sa, ca, ca * d],
-                          [0, 0, 0, 1]])
-    return sp.Matrix([[ct, -st * ca, st * sa, a * ct], [st, ct * ca, -ct * sa, a * st], [0, sa, ca, d],
-                      [0, 0, 0, 1]])
+    return dh_matrix(alpha, a, theta, d, convention)
 
 
 def _angle_sums(expr):
