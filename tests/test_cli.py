@@ -368,7 +368,7 @@ def test_bad_robot_file_is_one_line_exit_2(capsys, bad_file, tmp_path, argv):
     assert_one_line_error(*cli(capsys, *argv, "--robot", typo),
                           f"{typo}: link 1: unknown key 'mas' (did you mean 'mass'?)")
     assert_one_line_error(*cli(capsys, *argv, "--robot", tmp_path / "missing.toml"),
-                          "missing.toml", "No such file")
+                          "missing.toml", "no such file, and not a built-in arm", "ur5e")
 
 
 def test_console_script_is_installed():

@@ -39,7 +39,7 @@ def one_line(message) -> str:
 def add_robot_option(parser) -> None:
     parser.add_argument("--robot", metavar="FILE",
                         help="robot description (TOML or URDF file), or a built-in arm: rrr (the default, the "
-                        "report's RRR arm), puma560, planar_2r")
+                        "report's RRR arm), planar_2r, puma560, ur5e, ur10e, panda, kr6_r900")
     parser.add_argument("--tip", metavar="LINK",
                         help="URDF only: the chain's last link, whose frame is the tool (default: the only leaf)")
 
@@ -55,8 +55,13 @@ def load_robot_arg(args):
         raise UsageError("--tip is for URDF robots (--robot FILE.urdf)")
     if path is None:
         return rrr()
-    if not os.path.exists(path) and builtin_robot(path) is not None:
-        return builtin_robot(path)
+    if not os.path.exists(path):
+        from ..model.presets import BUILTIN
+
+        if builtin_robot(path) is not None:
+            return builtin_robot(path)
+        raise UsageError(f"{path}: no such file, and not a built-in arm (the built-in arms are "
+                         f"{', '.join(BUILTIN)})")
     from ..io.config import load_robot
 
     return load_robot(path, tip=tip)
