@@ -163,3 +163,48 @@ def test_a_kinedyn_error_from_any_command_is_mapped_by_its_branch(capsys, monkey
         monkeypatch.setattr(cmd_fk, "run", boom)
         assert main(["fk", "0", "0", "0"]) == code
         assert capsys.readouterr().err == "kinedyn: error: the reason in two lines\n"
+
+
+# Built-in exceptions kinedyn may still raise on purpose, each with its reason: (file, message start).
+BUILTIN_RAISES_ALLOWED = {
+    # A programming error (an object of the wrong Python type passed to a writer), not bad user input:
+    # TypeError is the Python convention and tests/test_config.py expects it.
+    ("io/config.py", "robot must be a kinedyn Robot"),
+    # Internal: _toml_value is only ever given the plain data robot_to_dict builds.
+    ("io/config.py", "cannot write "),
+}
+
+
+def test_no_plain_builtin_error_is_raised_in_src():
+    """Every ``raise`` of ValueError/RuntimeError/TypeError/Exception in src/ is a family member instead
+    (InputError for bad input, a more specific subclass where one fits, InfeasibleError for a computed
+    but impossible result), except the explicit allow-list above."""
+    import ast
+    import pathlib
+
+    src = pathlib.Path(kinedyn.__file__).parent
+    found, used = [], set()
+    for path in sorted(src.rglob("*.py")):
+        rel = path.relative_to(src).as_posix()
+        for node in ast.walk(ast.parse(path.read_text(), str(path))):
+            if not (isinstance(node, ast.Raise) and node.exc is not None):
+                continue
+            call = node.exc if isinstance(node.exc, ast.Call) else None
+            func = call.func if call else node.exc
+            if not (isinstance(func, ast.Name) and func.id in ("ValueError", "RuntimeError", "TypeError",
+                                                               "Exception")):
+                continue
+            text = ""
+            if call and call.args:
+                first = call.args[0]
+                if isinstance(first, ast.JoinedStr):
+                    first = first.values[0] if first.values else first
+                if isinstance(first, ast.Constant) and isinstance(first.value, str):
+                    text = first.value
+            allowed = [key for key in BUILTIN_RAISES_ALLOWED if key[0] == rel and text.startswith(key[1])]
+            if allowed:
+                used.update(allowed)
+            else:
+                found.append(f"{rel}:{node.lineno}: raise {func.id}({text[:40]!r}...)")
+    assert found == [], "plain built-in raises left (use kinedyn.errors):\n" + "\n".join(found)
+    assert used == BUILTIN_RAISES_ALLOWED, f"stale allow-list entries: {BUILTIN_RAISES_ALLOWED - used}"

@@ -13,7 +13,7 @@ BASE = {"errors", "_checks", "_batch", "transforms"}
 NUMERICS = BASE | {"model", "kinematics", "dynamics", "trajectory"}
 #: package -> the kinedyn packages it may import (docs/architecture.md, "The layers")
 ALLOWED = {
-    "errors": set(), "_checks": {"errors"}, "_batch": set(), "transforms": {"errors"},
+    "errors": set(), "_checks": {"errors"}, "_batch": {"errors"}, "transforms": {"errors"},
     "model": BASE, "kinematics": BASE | {"model"}, "dynamics": BASE | {"model", "kinematics"},
     "trajectory": BASE | {"model", "kinematics", "dynamics"},
     "symbolic": NUMERICS,

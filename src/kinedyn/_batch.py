@@ -11,6 +11,8 @@ from __future__ import annotations
 
 from collections.abc import Iterator
 
+from .errors import InputError
+
 #: States per chunk for the kinematic and dynamic recursions.
 CHUNK = 16384
 
@@ -23,6 +25,6 @@ def chunks(count: int, size: int | None = None) -> Iterator[slice]:
     """
     step = CHUNK if size is None else int(size)
     if step < 1:
-        raise ValueError(f"chunk size must be >= 1, got {size!r}")
+        raise InputError(f"chunk size must be >= 1, got {size!r}")
     for start in range(0, count, step):
         yield slice(start, min(start + step, count))

@@ -218,9 +218,9 @@ def _vector(value, n, name):
     if arr.ndim == 0:
         arr = np.full(n, float(arr))
     if arr.shape != (n,):
-        raise ValueError(f"{name} must be a number or a vector of {n} values, got shape {arr.shape}")
+        raise InputError(f"{name} must be a number or a vector of {n} values, got shape {arr.shape}")
     if not np.all(np.isfinite(arr)):
-        raise ValueError(f"{name} must be finite, got {arr.tolist()}")
+        raise InputError(f"{name} must be finite, got {arr.tolist()}")
     return arr
 
 
@@ -311,7 +311,7 @@ class ComputedTorque(Controller):
 
     def __init__(self, trajectory, kp=100.0, kd=20.0):
         if not hasattr(trajectory, "sample"):
-            raise ValueError("trajectory must have a .sample(t) -> (q, qd, qdd) method, got "
+            raise InputError("trajectory must have a .sample(t) -> (q, qd, qdd) method, got "
                              f"{type(trajectory).__name__}")
         self.trajectory, self.kp, self.kd = trajectory, kp, kd
 
@@ -430,11 +430,11 @@ def simulate(robot, q0, qd0=None, duration=1.0, torque=None, controller=None, *,
     # t, q, q', q'', tau per output sample: refused before the integration starts
     check_work(duration / dt + 1, 4 * n + 1, f"a {duration:g} s simulation sampled every {dt:g} s")
     if torque is not None and controller is not None:
-        raise ValueError("give either torque or controller, not both")
+        raise InputError("give either torque or controller, not both")
     if isinstance(controller, str):
         key = controller.lower()
         if key not in _NAMED:
-            raise ValueError(f"controller must be one of {sorted(_NAMED)} or a Controller, "
+            raise InputError(f"controller must be one of {sorted(_NAMED)} or a Controller, "
                              f"got {controller!r}")
         controller = _NAMED[key]()
     if torque is None and controller is None:
@@ -447,7 +447,7 @@ def simulate(robot, q0, qd0=None, duration=1.0, torque=None, controller=None, *,
             def applied(t, q, qd):
                 return controller(robot, t, q, qd)
         else:
-            raise ValueError(f"controller must be callable, got {type(controller).__name__}")
+            raise InputError(f"controller must be callable, got {type(controller).__name__}")
     elif callable(torque):
         applied = torque
     else:
@@ -459,7 +459,7 @@ def simulate(robot, q0, qd0=None, duration=1.0, torque=None, controller=None, *,
     def tau_at(t, q, qd):
         tau = np.asarray(applied(t, q, qd), dtype=float)
         if tau.shape != (n,):
-            raise ValueError(f"the torque function must return shape ({n},), got {tau.shape}")
+            raise InputError(f"the torque function must return shape ({n},), got {tau.shape}")
         if not np.all(np.isfinite(tau)):
             raise SimulationError(f"simulation diverged at t = {t:.6g} s: the torque is not "
                                   f"finite ({tau.tolist()})")

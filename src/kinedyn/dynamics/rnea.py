@@ -19,7 +19,9 @@ import math
 import numpy as np
 
 from .._batch import chunks
+from ..errors import InputError
 from ..kinematics._input import joint_array
+from ..model._validate import ModelError
 from . import _ops as o
 from ._ops import ZERO, Mat3, Vec, rot_to_child, rot_to_parent
 
@@ -105,10 +107,10 @@ def _about_origin(m, c, Ic):
 
 
 def require_inertia(robot):
-    """Raise ValueError naming the first link that has no mass properties."""
+    """Raise ModelError naming the first link that has no mass properties."""
     for i, lk in enumerate(robot.links, 1):
         if lk.inertial is None:
-            raise ValueError(f"dynamics needs mass properties for every link: link {i} "
+            raise ModelError(f"dynamics needs mass properties for every link: link {i} "
                              f"({lk.name!r}) has no inertial (mass, com, inertia)")
 
 
@@ -220,7 +222,7 @@ def _broadcast(robot, named, extra=()):
     except ValueError:
         desc = ", ".join([f"{name} {a.shape}" for (name, _), a in zip(named, arrays, strict=True)]
                          + [f"f_tip {e.shape}" for e in extra])
-        raise ValueError(f"batch shapes do not broadcast: {desc}") from None
+        raise InputError(f"batch shapes do not broadcast: {desc}") from None
     n = robot.dof
     flat = [np.broadcast_to(a, batch + (n,)).reshape(-1, n) for a in arrays]
     return batch, flat
@@ -229,9 +231,9 @@ def _broadcast(robot, named, extra=()):
 def _tip_array(f_tip):
     arr = np.asarray(f_tip, dtype=float)
     if arr.ndim == 0 or arr.shape[-1] != 6:
-        raise ValueError(f"f_tip must have shape (..., 6) [force; moment], got shape {arr.shape}")
+        raise InputError(f"f_tip must have shape (..., 6) [force; moment], got shape {arr.shape}")
     if not np.all(np.isfinite(arr)):
-        raise ValueError("f_tip must be finite")
+        raise InputError("f_tip must be finite")
     return arr
 
 
@@ -273,7 +275,7 @@ def gravity_vector(robot, gravity):
         return np.asarray(robot.gravity, dtype=float)
     g = np.asarray(gravity, dtype=float)
     if g.shape != (3,) or not np.all(np.isfinite(g)):
-        raise ValueError(f"gravity must be a finite vector of shape (3,) in m/s^2, got {gravity!r}")
+        raise InputError(f"gravity must be a finite vector of shape (3,) in m/s^2, got {gravity!r}")
     return g
 
 

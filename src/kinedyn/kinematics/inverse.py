@@ -67,18 +67,18 @@ def _parse_target(target):
     try:
         arr = np.asarray(target, dtype=float)
     except (TypeError, ValueError):
-        raise ValueError("target must be a position of shape (..., 3) or a pose of shape (..., 4, 4), "
+        raise InputError("target must be a position of shape (..., 3) or a pose of shape (..., 4, 4), "
                          f"got {target!r}") from None
     if arr.ndim >= 2 and arr.shape[-2:] == (4, 4):
         pose = True
     elif arr.ndim >= 1 and arr.shape[-1] == 3:
         pose = False
     else:
-        raise ValueError("target must be a position of shape (..., 3) or a pose of shape (..., 4, 4), "
+        raise InputError("target must be a position of shape (..., 3) or a pose of shape (..., 4, 4), "
                          f"got shape {arr.shape}")
     if not np.all(np.isfinite(arr)):
         bad = tuple(np.argwhere(~np.isfinite(arr))[0].tolist())
-        raise ValueError(f"target must be finite, got {arr[bad]} at index {bad}")
+        raise InputError(f"target must be finite, got {arr[bad]} at index {bad}")
     if np.any(np.abs(arr) > TARGET_BOUND):  # squares of such numbers overflow; no arm reaches them
         raise InputError(f"target must be within +-{TARGET_BOUND:g} m (a robot's lengths are at most "
                          f"{MODEL_BOUND:g} m), got {np.abs(arr).max():g}")
@@ -90,7 +90,7 @@ def _parse_target(target):
         bad = (orth > 1e-6) | (det <= 0) | (bottom > 0)
         if np.any(bad):
             where = tuple(np.argwhere(bad)[0].tolist()) if bad.ndim else ()
-            raise ValueError("target pose must be a rigid transform (orthonormal rotation, det +1, last "
+            raise InputError("target pose must be a rigid transform (orthonormal rotation, det +1, last "
                              f"row 0 0 0 1); the one at batch index {where} is not")
     return arr, pose
 
@@ -150,7 +150,7 @@ def ik(robot, target, *, method: str = "auto", q0=None, branch=None, tol: float 
         Bad target, q0 or option; ``method="analytic"`` on an arm without a closed form.
     """
     if method not in METHODS:
-        raise ValueError(f"method must be one of {METHODS}, got {method!r}")
+        raise InputError(f"method must be one of {METHODS}, got {method!r}")
     if (method == "auto" and q0 is None and branch is None and geometry is None and type(target) is np.ndarray
             and target.shape == (4, 4) and target.dtype == np.float64):
         fast = _one_pose(robot, target)   # a single pose, checked and solved in plain floats
@@ -166,12 +166,12 @@ def ik(robot, target, *, method: str = "auto", q0=None, branch=None, tol: float 
         except ValueError:
             fits = False
         if not fits:
-            raise ValueError(f"q0 must have shape (..., {n}) broadcasting against the targets' batch "
+            raise InputError(f"q0 must have shape (..., {n}) broadcasting against the targets' batch "
                              f"shape {batch}, got shape {q0.shape}")
     if geometry is None:
         geometry = robot.ik_geometry
     elif not isinstance(geometry, IKGeometry) or geometry.dof != n:
-        raise ValueError(f"geometry must be the IKGeometry of this {n}-joint robot (kinedyn.ik_geometry(robot)), "
+        raise InputError(f"geometry must be the IKGeometry of this {n}-joint robot (kinedyn.ik_geometry(robot)), "
                          f"got {geometry!r}")
     if method in ("auto", "analytic"):
         closed = geometry.pose if pose else geometry.position
@@ -181,7 +181,7 @@ def ik(robot, target, *, method: str = "auto", q0=None, branch=None, tol: float 
         if method == "analytic":
             raise NotInFamilyError(geometry.why_not_pose if pose else geometry.why_not_position)
     if branch is not None:
-        raise ValueError("branch labels exist only for the closed-form solution; this target is solved "
+        raise InputError("branch labels exist only for the closed-form solution; this target is solved "
                          "numerically (use .nearest(q) or q0 to pick a solution)")
     return _ik_numeric(robot, arr, pose, batch, q0, tol, max_iter, n_starts, seed)
 
@@ -220,7 +220,7 @@ def _select(labels, branch):
     """The labels asked for by ``branch`` (one label or a sequence) and their slot indices."""
     want = (branch,) if isinstance(branch, str) else tuple(branch)
     if not want or any(b not in labels for b in want):
-        raise ValueError(f"branch must be one of {labels} (or a sequence of them), got {branch!r}")
+        raise InputError(f"branch must be one of {labels} (or a sequence of them), got {branch!r}")
     return want, [labels.index(b) for b in want]
 
 
@@ -327,7 +327,7 @@ def _ik_numeric(robot, arr, pose, batch, q0, tol, max_iter, n_starts, seed):
     max_iter = _positive(max_iter, "max_iter", int)
     n_starts = (24 if pose else 12) if n_starts is None else _positive(n_starts, "n_starts", int)
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)):
-        raise ValueError(f"seed must be an integer, got {seed!r}")
+        raise InputError(f"seed must be an integer, got {seed!r}")
     B = int(math.prod(batch))
     if pose:
         T = arr.reshape(B, 4, 4)

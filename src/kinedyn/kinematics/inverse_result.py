@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..errors import InputError
 from ._input import joint_array
 from .forward import fk, tool_position
 from .inverse_analytic import TWO_PI, wrap_inplace
@@ -169,7 +170,7 @@ class IKSolutions:
     def branch(self, label: str):
         """One branch's slot: ``(q (..., n), valid (...,))``."""
         if label not in self.branches:
-            raise ValueError(f"label must be one of {self.branches}, got {label!r}")
+            raise InputError(f"label must be one of {self.branches}, got {label!r}")
         i = self.branches.index(label)
         return self.q[..., i, :], self.valid[..., i]
 
@@ -196,7 +197,7 @@ class IKSolutions:
         try:
             shape = np.broadcast_shapes(q_ref.shape[:-1], self.batch_shape)
         except ValueError:
-            raise ValueError(f"q_ref must broadcast against the batch of targets {self.batch_shape}, "
+            raise InputError(f"q_ref must broadcast against the batch of targets {self.batch_shape}, "
                              f"got shape {q_ref.shape}") from None
         diff = self.q - q_ref[..., None, :]
         diff = np.where(rev, wrap_inplace(np.array(diff)), diff / L)
@@ -225,7 +226,7 @@ class IKSolutions:
         """
         robot = self._robot if robot is None else robot
         if robot.dof != self.q.shape[-1]:
-            raise ValueError(f"robot must have {self.q.shape[-1]} joints like the solved one, "
+            raise InputError(f"robot must have {self.q.shape[-1]} joints like the solved one, "
                              f"got {robot.dof}")
         lim = robot.joint_limits
         slack = 1e-12 * np.maximum(1.0, np.where(np.isfinite(lim), np.abs(lim), 0.0))  # rounding at a limit
@@ -248,7 +249,7 @@ class IKSolutions:
     def solutions(self) -> list:
         """``[(label, q (n,)), ...]`` of the valid solutions (single target only)."""
         if self.batch_shape != ():
-            raise ValueError(f"solutions is defined for a single target; this holds a batch of shape "
+            raise InputError(f"solutions is defined for a single target; this holds a batch of shape "
                              f"{self.batch_shape} (index q and valid instead)")
         return [(lab, self.q[i]) for i, lab in enumerate(self.branches) if self.valid[i]]
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from .._batch import chunks
+from ..errors import InputError
 from ._input import joint_array
 from .forward import _chain
 
@@ -61,7 +62,7 @@ def _rows(J, which: str, n: int):
         return J[..., :3, :]
     if which == "rotational":
         return J[..., 3:, :]
-    raise ValueError(f"which must be 'auto', 'full', 'translational' or 'rotational', got {which!r}")
+    raise InputError(f"which must be 'auto', 'full', 'translational' or 'rotational', got {which!r}")
 
 
 def singular_values(robot, q, which: str = "auto") -> np.ndarray:
@@ -96,4 +97,4 @@ def singularity_measure(robot, q, which: str = "auto", measure: str = "sigma_min
         with np.errstate(divide="ignore"):
             return np.where(sv[..., -1] > 0, sv[..., 0] / np.where(sv[..., -1] > 0, sv[..., -1], 1.0),
                             np.inf)
-    raise ValueError(f"measure must be 'sigma_min' or 'condition', got {measure!r}")
+    raise InputError(f"measure must be 'sigma_min' or 'condition', got {measure!r}")

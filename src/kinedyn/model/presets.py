@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 
+from ..errors import InputError
 from .link import Inertial, Link
 from .robot import Frame, Robot
 
@@ -29,12 +30,12 @@ def rrr(L1=1.0, L2=3.0, L3=3.0, masses=(0.05, 0.05, 0.05), inertia="isotropic",
     lengths = (float(L1), float(L2), float(L3))
     for k, L in enumerate(lengths, 1):
         if not math.isfinite(L) or L <= 0:
-            raise ValueError(f"L{k} must be a positive length, got {L}")
+            raise InputError(f"L{k} must be a positive length, got {L}")
     coms = ((0.0, 0.0, -lengths[0] / 2), (lengths[1] / 2, 0.0, 0.0), (lengths[2] / 2, 0.0, 0.0))
     rows = ((0.0, 0.0, lengths[0], 0.0), (math.pi / 2, 0.0, 0.0, math.pi / 2),
             (0.0, lengths[1], 0.0, 0.0))
     if masses is not None and len(masses) != 3:
-        raise ValueError(f"masses must have 3 values, got {len(masses)}")
+        raise InputError(f"masses must have 3 values, got {len(masses)}")
     links = []
     for i, (alpha, a, d, offset) in enumerate(rows):
         inertial = None

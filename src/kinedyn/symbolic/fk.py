@@ -9,6 +9,8 @@ from __future__ import annotations
 import math
 import re
 
+from ..errors import InputError
+
 #: Symbol names for the report's arm: d of row 1 is L1, a of row 3 is L2, the tool's a is L3.
 REPORT_NAMES = {(1, "d"): "L1", (3, "a"): "L2", ("tool", "a"): "L3"}
 
@@ -104,7 +106,7 @@ def symbolic_fk(robot, names: dict | None = None, simplify: bool | str = True):
     elif simplify is True:
         T = T.applyfunc(_angle_sums)
     elif simplify is not False:
-        raise ValueError(f"simplify must be True, False or 'trigsimp', got {simplify!r}")
+        raise InputError(f"simplify must be True, False or 'trigsimp', got {simplify!r}")
     return T, q
 
 

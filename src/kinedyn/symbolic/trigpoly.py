@@ -13,6 +13,8 @@ from __future__ import annotations
 import sympy as sp
 from sympy.polys.orderings import lex
 
+from ..errors import InputError
+
 
 class NotExact(Exception):
     """A constant that is not a rational number (the ring must use floats)."""
@@ -89,7 +91,7 @@ class TrigRing:
             return out
         if e.is_Pow and e.exp.is_Integer and e.exp >= 0:
             return self._conv(e.base) ** int(e.exp)
-        raise ValueError(f"not a polynomial in the arm's symbols: {e}")
+        raise InputError(f"not a polynomial in the arm's symbols: {e}")
 
     # -- normal form and calculus --------------------------------------------------------------------
     def reduce(self, p):

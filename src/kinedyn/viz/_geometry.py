@@ -9,6 +9,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..errors import InputError
 from ..kinematics._input import joint_array, point_array
 from ..kinematics.forward import fk_frames
 
@@ -52,7 +53,7 @@ def arm_geometry(robot, q, name: str = "q") -> ArmGeometry:
     """The arm's drawing geometry for q of shape (n,) or (K, n) (rad / m)."""
     q = joint_array(robot, q, name)
     if q.ndim > 2:
-        raise ValueError(f"{name} must have shape (n,) or (K, n), got shape {q.shape}")
+        raise InputError(f"{name} must have shape (n,) or (K, n), got shape {q.shape}")
     q = q.reshape(-1, robot.dof)
     F = fk_frames(robot, q)
     o = F[..., :3, 3]
@@ -109,18 +110,18 @@ def time_array(t, name: str = "t", n_samples: int | None = None) -> np.ndarray:
     try:
         arr = np.asarray(t, dtype=float)
     except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a 1-D array of times in s, got {t!r}") from None
+        raise InputError(f"{name} must be a 1-D array of times in s, got {t!r}") from None
     if arr.ndim != 1:
-        raise ValueError(f"{name} must be a 1-D array of times in s, got shape {arr.shape}")
+        raise InputError(f"{name} must be a 1-D array of times in s, got shape {arr.shape}")
     if n_samples is not None and arr.shape[0] != n_samples:
-        raise ValueError(f"{name} must have one time per sample ({n_samples}), got {arr.shape[0]}")
+        raise InputError(f"{name} must have one time per sample ({n_samples}), got {arr.shape[0]}")
     if arr.shape[0] < 1:
-        raise ValueError(f"{name} must hold at least one time, got an empty array")
+        raise InputError(f"{name} must hold at least one time, got an empty array")
     if not np.all(np.isfinite(arr)):
-        raise ValueError(f"{name} must be finite, got NaN or inf")
+        raise InputError(f"{name} must be finite, got NaN or inf")
     if arr.shape[0] > 1 and not np.all(np.diff(arr) > 0):
         k = int(np.argmax(~(np.diff(arr) > 0)))
-        raise ValueError(f"{name} must be strictly increasing, got t[{k}] = {arr[k]:g} and "
+        raise InputError(f"{name} must be strictly increasing, got t[{k}] = {arr[k]:g} and "
                          f"t[{k + 1}] = {arr[k + 1]:g}")
     return arr
 
@@ -130,18 +131,18 @@ def series_array(x, name: str, N: int, n: int | None = None) -> np.ndarray:
     try:
         arr = np.asarray(x, dtype=float)
     except (TypeError, ValueError):
-        raise ValueError(f"{name} must be an array of numbers of shape (N, n), got {x!r}") from None
+        raise InputError(f"{name} must be an array of numbers of shape (N, n), got {x!r}") from None
     if arr.ndim == 1:
         arr = arr[:, None]
     want = f"(N, {n})" if n is not None else "(N, n)"
     if arr.ndim != 2 or arr.shape[0] != N or (n is not None and arr.shape[1] != n):
-        raise ValueError(f"{name} must have shape {want} with N = len(t) = {N}, got shape "
+        raise InputError(f"{name} must have shape {want} with N = len(t) = {N}, got shape "
                          f"{np.shape(x)}")
     if arr.shape[1] < 1:
-        raise ValueError(f"{name} must have at least one column, got shape {arr.shape}")
+        raise InputError(f"{name} must have at least one column, got shape {arr.shape}")
     if not np.all(np.isfinite(arr)):
         bad = tuple(np.argwhere(~np.isfinite(arr))[0].tolist())
-        raise ValueError(f"{name} must be finite, got {arr[bad]} at index {bad}")
+        raise InputError(f"{name} must be finite, got {arr[bad]} at index {bad}")
     return arr
 
 
@@ -151,7 +152,7 @@ def trajectory_array(robot, q_traj, name: str = "q_traj") -> np.ndarray:
     if q.ndim == 1:
         q = q[None]
     if q.ndim != 2:
-        raise ValueError(f"{name} must have shape (N, {robot.dof}), got shape {q.shape}")
+        raise InputError(f"{name} must have shape (N, {robot.dof}), got shape {q.shape}")
     return q
 
 
@@ -163,7 +164,7 @@ def path_array(p, name: str = "path") -> np.ndarray | None:
     if arr.ndim == 1:
         arr = arr[None]
     if arr.ndim != 2:
-        raise ValueError(f"{name} must have shape (m, 3), got shape {arr.shape}")
+        raise InputError(f"{name} must have shape (m, 3), got shape {arr.shape}")
     return arr
 
 
@@ -172,7 +173,7 @@ def frame_indices(N: int, frames, name: str = "frames") -> np.ndarray:
     if frames is None:
         return np.arange(N)
     if isinstance(frames, bool) or not isinstance(frames, (int, np.integer)) or frames < 1:
-        raise ValueError(f"{name} must be a positive integer number of frames, got {frames!r}")
+        raise InputError(f"{name} must be a positive integer number of frames, got {frames!r}")
     k = min(int(frames), N)
     return np.unique(np.round(np.linspace(0, N - 1, k)).astype(int))
 

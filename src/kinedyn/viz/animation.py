@@ -13,6 +13,7 @@ import shutil
 
 import numpy as np
 
+from ..errors import InputError
 from . import style
 from ._geometry import (
     arm_geometry,
@@ -168,22 +169,22 @@ def animate_side_by_side(robot, q_trajs, titles=None, t=None, path=None, fps=30,
     matplotlib.animation.FuncAnimation
     """
     if isinstance(q_trajs, np.ndarray) and q_trajs.ndim == 2:
-        raise ValueError("q_trajs must be a sequence of (N, n) trajectories, got one (N, n) array; "
+        raise InputError("q_trajs must be a sequence of (N, n) trajectories, got one (N, n) array; "
                          "use animate() for a single motion")
     try:
         q_list = [trajectory_array(robot, q, f"q_trajs[{j}]") for j, q in enumerate(q_trajs)]
     except TypeError:
-        raise ValueError(f"q_trajs must be a sequence of (N, n) trajectories, got {q_trajs!r}") from None
+        raise InputError(f"q_trajs must be a sequence of (N, n) trajectories, got {q_trajs!r}") from None
     if not q_list:
-        raise ValueError("q_trajs must hold at least one trajectory, got none")
+        raise InputError("q_trajs must hold at least one trajectory, got none")
     for j, q in enumerate(q_list[1:], 1):
         if q.shape[0] != q_list[0].shape[0]:
-            raise ValueError(f"q_trajs[{j}] must have the same number of samples as q_trajs[0] "
+            raise InputError(f"q_trajs[{j}] must have the same number of samples as q_trajs[0] "
                              f"({q_list[0].shape[0]}), got {q.shape[0]}")
     if titles is not None:
         titles = [str(s) for s in titles]
         if len(titles) != len(q_list):
-            raise ValueError(f"titles must have one entry per trajectory ({len(q_list)}), "
+            raise InputError(f"titles must have one entry per trajectory ({len(q_list)}), "
                              f"got {len(titles)}")
     _check_progress(progress)
     w, h = style.FIGSIZE_SIDE_BY_SIDE
@@ -196,7 +197,7 @@ def animate_side_by_side(robot, q_trajs, titles=None, t=None, path=None, fps=30,
 
 def _check_progress(progress):
     if progress is not None and not callable(progress):
-        raise ValueError(f"progress must be a callable progress(i, total) or None, got {progress!r}")
+        raise InputError(f"progress must be a callable progress(i, total) or None, got {progress!r}")
 
 
 def find_ffmpeg() -> str | None:
@@ -247,7 +248,7 @@ def save_animation(anim, path, fps=None, dpi=None, progress=None):
     path = os.fspath(path)
     ext = os.path.splitext(path)[1].lower()
     if ext not in FORMATS:
-        raise ValueError(f"path must end in .gif or .mp4, got {path!r}")
+        raise InputError(f"path must end in .gif or .mp4, got {path!r}")
     fps = 1000.0 / anim._interval if fps is None else fps_value(fps)
     _check_progress(progress)
     ffmpeg = None

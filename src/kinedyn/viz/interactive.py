@@ -7,6 +7,7 @@ makes no network request. plotly is imported inside the functions.
 
 from __future__ import annotations
 
+from ..errors import InputError
 from . import style
 from ._geometry import (
     arm_geometry,
@@ -214,10 +215,10 @@ def line_figure(t, series, title=None, yaxis_title=None, colors=None, height=380
 
     t = time_array(t)
     if not hasattr(series, "items") or not series:
-        raise ValueError(f"series must be a non-empty dict of name -> array of shape (N,), "
+        raise InputError(f"series must be a non-empty dict of name -> array of shape (N,), "
                          f"got {type(series).__name__}")
     if colors is not None and len(colors) != len(series):
-        raise ValueError(f"colors must have one colour per series ({len(series)}), got {len(colors)}")
+        raise InputError(f"colors must have one colour per series ({len(series)}), got {len(colors)}")
     traces = []
     for j, (name, values) in enumerate(series.items()):
         y = series_array(values, f"series[{name!r}]", t.shape[0], 1)[:, 0]

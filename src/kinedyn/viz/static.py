@@ -13,6 +13,7 @@ import os
 
 import numpy as np
 
+from ..errors import InputError
 from . import style
 from ._geometry import arm_geometry, cube_limits, path_array, series_array, time_array
 
@@ -74,14 +75,14 @@ def _check_figure(fig, name="fig"):
     from matplotlib.figure import FigureBase
 
     if not isinstance(fig, FigureBase):
-        raise ValueError(f"{name} must be a matplotlib Figure, got {type(fig).__name__}")
+        raise InputError(f"{name} must be a matplotlib Figure, got {type(fig).__name__}")
 
 
 def _check_3d(ax, name="ax"):
     from mpl_toolkits.mplot3d import Axes3D
 
     if not isinstance(ax, Axes3D):
-        raise ValueError(f"{name} must be a 3-D Axes (add_subplot(projection='3d')), got "
+        raise InputError(f"{name} must be a 3-D Axes (add_subplot(projection='3d')), got "
                          f"{type(ax).__name__}")
 
 
@@ -134,7 +135,7 @@ def save_figure(fig, path, dpi=None, **kwargs):
     for p in paths:
         ext = os.path.splitext(p)[1].lower().lstrip(".")
         if not ext:
-            raise ValueError(f"path must end in an image extension such as .png or .svg, got {p!r}")
+            raise InputError(f"path must end in an image extension such as .png or .svg, got {p!r}")
         exts.append(ext)
     engine = fig.get_layout_engine()
     try:
@@ -273,10 +274,10 @@ def plot_arm(robot, q, ax=None, frames=True, path=None, title=None, legend=True)
 def _unit_list(unit, n, table, name):
     units = [unit] * n if isinstance(unit, str) else list(unit)
     if len(units) != n:
-        raise ValueError(f"{name} must be one unit or one per joint ({n}), got {len(units)}")
+        raise InputError(f"{name} must be one unit or one per joint ({n}), got {len(units)}")
     for u in units:
         if u not in table:
-            raise ValueError(f"{name} must be one of {', '.join(repr(k) for k in table)}, got {u!r}")
+            raise InputError(f"{name} must be one of {', '.join(repr(k) for k in table)}, got {u!r}")
     return [table[u] for u in units]
 
 
@@ -285,7 +286,7 @@ def _labels(labels, n, default):
         return [f"{default} {i + 1}" for i in range(n)]
     labels = [str(s) for s in labels]
     if len(labels) != n:
-        raise ValueError(f"labels must have one name per joint ({n}), got {len(labels)}")
+        raise InputError(f"labels must have one name per joint ({n}), got {len(labels)}")
     return labels
 
 
@@ -431,7 +432,7 @@ def plot_torques(t, components, fig=None, labels=None, unit="N m", title=None):
     if hasattr(components, "keys"):
         unknown = [k for k in components.keys() if k not in style.COMPONENTS]
         if unknown:
-            raise ValueError(f"components has unknown key {unknown[0]!r}; expected "
+            raise InputError(f"components has unknown key {unknown[0]!r}; expected "
                              f"{', '.join(repr(k) for k in style.COMPONENTS)}")
     parts = {}
     n = None
@@ -439,7 +440,7 @@ def plot_torques(t, components, fig=None, labels=None, unit="N m", title=None):
         value = _component(components, key)
         if value is None:
             if key in required:
-                raise ValueError(f"components must have the keys 'total', 'inertial', 'coriolis' "
+                raise InputError(f"components must have the keys 'total', 'inertial', 'coriolis' "
                                  f"and 'gravity' (optionally 'friction' and 'external'), missing {key!r}")
             continue
         arr = series_array(value, f"components[{key!r}]", N, n)
@@ -495,14 +496,14 @@ def plot_torques(t, components, fig=None, labels=None, unit="N m", title=None):
 # -- workspace -------------------------------------------------------------------------------------
 def _sample_joints(robot, samples, seed):
     if isinstance(samples, bool) or not isinstance(samples, (int, np.integer)) or samples < 100:
-        raise ValueError(f"samples must be an integer >= 100, got {samples!r}")
+        raise InputError(f"samples must be an integer >= 100, got {samples!r}")
     lim = np.array(robot.joint_limits, dtype=float)
     for i in range(robot.dof):
         if not np.all(np.isfinite(lim[i])):
             if robot.revolute[i]:
                 lim[i] = (-math.pi, math.pi)
             else:
-                raise ValueError(f"robot: joint {i + 1} is prismatic without limits; the workspace "
+                raise InputError(f"robot: joint {i + 1} is prismatic without limits; the workspace "
                                  f"needs its travel (set limits)")
     rng = np.random.default_rng(seed)
     return lim[:, 0] + (lim[:, 1] - lim[:, 0]) * rng.random((int(samples), robot.dof)), lim
@@ -638,7 +639,7 @@ def plot_workspace(robot, fig=None, ax=None, samples=200_000, seed=0, bins=120, 
             try:
                 side, top = ax
             except (TypeError, ValueError):
-                raise ValueError("ax must be a pair of Axes (side section, top view)") from None
+                raise InputError("ax must be a pair of Axes (side section, top view)") from None
             fig = side.figure
         _density(side, r, h, bins, *side_lim)
         _density(top, pa[:, 0], pa[:, 1], bins, *top_lim)

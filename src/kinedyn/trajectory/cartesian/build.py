@@ -7,6 +7,7 @@ import math
 
 import numpy as np
 
+from ...errors import InputError
 from ...kinematics._input import joint_array, point_array
 from .checks import _CHECK_SAMPLES, _check, _wrapdiff
 from .errors import PathError
@@ -24,7 +25,7 @@ def _labels(robot, p0):
 def _follow(robot, path, duration, profile, branch, kind, samples=_CHECK_SAMPLES):
     """Build and check a Cartesian trajectory (see module docstring)."""
     if robot.dof != 3:
-        raise ValueError(f"Cartesian hand paths need a 3-joint position arm, got {robot.dof} joints")
+        raise InputError(f"Cartesian hand paths need a 3-joint position arm, got {robot.dof} joints")
     prof = _profile(profile, duration)
     T = prof.duration
     t = np.linspace(0.0, T, int(samples))
@@ -34,7 +35,7 @@ def _follow(robot, path, duration, profile, branch, kind, samples=_CHECK_SAMPLES
         candidates = labels
     elif isinstance(branch, str):
         if branch not in labels:
-            raise ValueError(f"branch must be one of {labels}, got {branch!r}")
+            raise InputError(f"branch must be one of {labels}, got {branch!r}")
         candidates = [branch]
     else:
         from ...kinematics import ik
@@ -97,7 +98,7 @@ def cartesian_line(robot, start, end, duration, profile="quintic", branch=None) 
     a = point_array(start, "start").reshape(-1)
     b = point_array(end, "end").reshape(-1)
     if a.shape != (3,) or b.shape != (3,):
-        raise ValueError(f"start and end must be single points (3,), got {a.shape} and {b.shape}")
+        raise InputError(f"start and end must be single points (3,), got {a.shape} and {b.shape}")
     return _follow(robot, LinePath(a, b), duration, profile, branch, "line")
 
 
@@ -126,12 +127,12 @@ def cartesian_arc(robot, center, radius, normal, duration, start_angle=0.0, swee
     c = point_array(center, "center").reshape(-1)
     r = float(radius)
     if not math.isfinite(r) or r <= 0:
-        raise ValueError(f"radius must be a finite length > 0 m, got {radius}")
+        raise InputError(f"radius must be a finite length > 0 m, got {radius}")
     for name, v in (("start_angle", start_angle), ("sweep", sweep)):
         if not math.isfinite(float(v)) or abs(float(v)) > 1e6:
-            raise ValueError(f"{name} must be finite and within +-1e6 rad, got {v}")
+            raise InputError(f"{name} must be finite and within +-1e6 rad, got {v}")
     if float(sweep) == 0:
-        raise ValueError("sweep must be non-zero, got 0")
+        raise InputError("sweep must be non-zero, got 0")
     _, e1, e2 = plane_basis(normal)
     path = ArcPath(c, r, e1, e2, float(start_angle), float(sweep))
     return _follow(robot, path, duration, profile, branch, "arc")

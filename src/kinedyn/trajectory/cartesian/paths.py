@@ -7,6 +7,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ...errors import InputError
 from ...kinematics._input import point_array
 
 
@@ -66,7 +67,7 @@ def plane_basis(normal) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     nrm = point_array(normal, "normal").reshape(3)
     big = np.max(np.abs(nrm))
     if big == 0:
-        raise ValueError("normal must be a non-zero vector, got (0, 0, 0)")
+        raise InputError("normal must be a non-zero vector, got (0, 0, 0)")
     nrm = nrm / big  # first to the largest component: |(1e308, 0, 1)| overflows, |(1, 0, 1e-308)| does not
     nrm = nrm / np.linalg.norm(nrm)
     ref = np.array([1.0, 0.0, 0.0]) if abs(nrm[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
@@ -82,7 +83,7 @@ def circle_through(p0, p1, p2) -> ArcPath:
     w = np.cross(u, v)
     ww = w.dot(w)
     if ww <= 1e-24 * max(u.dot(u) * v.dot(v), 1e-300):
-        raise ValueError("the three points are collinear (or coincide): no circle passes through them")
+        raise InputError("the three points are collinear (or coincide): no circle passes through them")
     center = a + (np.cross(w, u) * v.dot(v) + np.cross(v, w) * u.dot(u)) / (2 * ww)
     nrm = w / np.sqrt(ww)
     e1 = a - center

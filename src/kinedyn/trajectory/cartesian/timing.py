@@ -7,6 +7,7 @@ import math
 
 import numpy as np
 
+from ...errors import InputError
 from .._base import as_duration
 
 PROFILES = ("cubic", "quintic", "trapezoidal")
@@ -17,7 +18,7 @@ def _profile(kind: str, duration: float):
     from ..trapezoidal import trapezoidal
 
     if kind not in PROFILES:
-        raise ValueError(f"profile must be one of {PROFILES}, got {kind!r}")
+        raise InputError(f"profile must be one of {PROFILES}, got {kind!r}")
     T = as_duration(duration)
     return {"cubic": cubic, "quintic": quintic, "trapezoidal": trapezoidal}[kind]([0.0], [1.0], T)
 
@@ -58,12 +59,12 @@ def hand_limited_duration(length, profile="cubic", speed=None, acceleration=None
     from ..._checks import positive_number
 
     if speed is None and acceleration is None:
-        raise ValueError("give speed and/or acceleration")
+        raise InputError("give speed and/or acceleration")
     length = float(length)
     if not (math.isfinite(length) and length >= 0):
-        raise ValueError(f"length must be a finite distance >= 0 m, got {length!r}")
+        raise InputError(f"length must be a finite distance >= 0 m, got {length!r}")
     if length == 0:
-        raise ValueError("the hand does not move (a path of length 0): no duration can meet a hand limit")
+        raise InputError("the hand does not move (a path of length 0): no duration can meet a hand limit")
     v1, a1 = _hand_peaks(_profile(profile, 1.0), length, radius)
     k = 0.0
     if speed is not None:
