@@ -174,8 +174,7 @@ def test_report_section_with_a_catalogue(tmp_path):
     assert "*Chosen drives and their margins*" in section and "illustrative example catalogues" not in section
     rows = [line for line in section.splitlines() if line.startswith("| ") and " + N = " in line]
     assert len(rows) == 3 and all(" + N = 20 " in r or " + N = 50 " in r for r in rows)
-    for j in (1, 2, 3):
-        assert (out / "figures" / f"sizing_joint{j}.png").stat().st_size > 10_000
+    assert (out / "figures" / "sizing_drives.png").stat().st_size > 30_000  # one panel per joint
 
 
 def test_report_section_without_a_catalogue_shows_the_example_intervals(tmp_path):

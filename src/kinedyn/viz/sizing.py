@@ -24,7 +24,7 @@ def _envelope(motor, speeds):
     return np.minimum(motor.peak_torque, np.maximum(motor.envelope(speeds), 0.0))
 
 
-def plot_torque_speed(load, check, ax=None, title=None, rpm=True):
+def plot_torque_speed(load, check, ax=None, title=None, rpm=True, legend=True):
     """One joint's motor-side operating points over the cycle on the motor's torque-speed envelope.
 
     Parameters
@@ -37,6 +37,8 @@ def plot_torque_speed(load, check, ax=None, title=None, rpm=True):
     title : str, optional
     rpm : bool
         Speed axis in rpm (else rad/s).
+    legend : bool
+        Draw the legend under the axes (off for the panels of :func:`plot_drives`, which draws one).
 
     Returns
     -------
@@ -92,5 +94,35 @@ def plot_torque_speed(load, check, ax=None, title=None, rpm=True):
             h = float(load.hold.max()) / (check.ratio * check.efficiency)
             ax.plot([0.0], [h], marker="*", ms=8, color=CONT_COLOR, mec="#000000", mew=0.5, ls="none",
                     label="holding a rest pose")
-        ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.16), ncols=3, fontsize="small", frameon=False)
+        if legend:
+            ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.16), ncols=3, fontsize="small",
+                      frameon=False)
+    return fig
+
+
+def plot_drives(drives, rpm=True):
+    """Several joints' torque-speed panels side by side in one figure, with one legend.
+
+    Parameters
+    ----------
+    drives : sequence of (title, load, check)
+        One panel each, as :func:`plot_torque_speed` takes them.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    with style.mpl_style():
+        fig = new_figure((4.2 * len(drives) + 0.6, 4.4))
+        axes = np.atleast_1d(fig.subplots(1, len(drives)))
+        for ax, (title, load, check) in zip(axes, drives, strict=True):
+            plot_torque_speed(load, check, ax=ax, title=title, rpm=rpm, legend=False)
+        handles, labels = {}, []
+        for ax in axes:  # every kind of mark once, in the order the panels first show it
+            for h, label in zip(*ax.get_legend_handles_labels(), strict=True):
+                if label not in handles:
+                    handles[label] = h
+                    labels.append(label)
+        fig.legend([handles[k] for k in labels], labels, loc="outside lower center", ncols=min(6, len(labels)),
+                   fontsize="small", frameon=False)
     return fig

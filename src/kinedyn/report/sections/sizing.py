@@ -85,7 +85,7 @@ def _intervals(page, result):
 
 
 def _selection(page, result):
-    from ...viz.sizing import plot_torque_speed
+    from ...viz.sizing import plot_drives
 
     sel = result.selection
     rows = []
@@ -107,13 +107,10 @@ def _selection(page, result):
                   "(thermal: the RMS margin squared); the feasible ratios are the chosen motor's exact set."),
              Table(["joint", "drive", "mass (kg)", "RMS", "holding", "peak", "speed", "thermal", "feasible ratios"],
                    rows, caption="Chosen drives and their margins"))
-    for js in sel.joints:
-        if js.best is None:
-            continue
-        fig = plot_torque_speed(result.cycle.joint(js.joint), js.best,
-                                title=f"Joint {js.joint + 1}: {js.best.motor.name}")
-        page.add(page.figure(fig, f"sizing_joint{js.joint + 1}", f"Joint {js.joint + 1}: the motor's torque-speed "
-
+    drives = [(f"Joint {js.joint + 1}: {js.best.motor.name}", result.cycle.joint(js.joint), js.best)
+              for js in sel.joints if js.best is not None]
+    if drives:
+        page.add(page.figure(plot_drives(drives), "sizing_drives", "Each joint's chosen motor: its torque-speed "
                              "envelope (grey: intermittent, green: continuous) and the cycle's operating points, "
                              "blue where the motor drives, orange where the load drives back; the star holds the "
                              "heaviest rest pose."))
