@@ -514,3 +514,25 @@ def test_property_report_arm_lengths(L1, L2, L3, q):
     assert sol.reachable and sol.valid.all()
     assert np.max(sol.error) <= 1e-9 * (L1 + L2 + L3)
     assert np.max(wrapped(sol.q - np.asarray(q)), -1).min() < 1e-4
+
+
+def test_a_slot_with_non_finite_angles_or_residual_is_never_valid():
+    from kinedyn.kinematics.forward import tool_position
+    from kinedyn.kinematics.inverse_result import IKSolutions, finite_valid
+
+    robot = kd.rrr()
+    good = kd.ik(robot, tool_position(robot, [0.3, 1.0, 0.5]))
+    assert good.valid.all() and good.branches == BRANCHES
+    q = good.q.copy()
+    q[0, 1], q[2, 0] = np.nan, np.inf  # what an overflow inside the maths would leave
+    bad = IKSolutions(q=q, valid=good.valid, branches=good.branches, reachable=good.reachable,
+                      boundary=good.boundary, waist_axis=good.waist_axis, method=good.method,
+                      target=good.target, robot=robot, diag=good._diag)
+    assert bad.valid.tolist() == [False, True, False, True]
+    assert not np.isfinite(bad.error[[0, 2]]).any() and np.all(bad.error[[1, 3]] < 1e-9)
+    assert [lab for lab, _ in bad.solutions] == ["front-down", "back-down"]
+    assert bad.within_limits().valid.tolist() == [False, True, False, True]
+    assert finite_valid([True] * 4, np.zeros((4, 3)), [0.0, np.inf, np.nan, -np.inf]).tolist() == \
+        [True, False, False, False]
+    assert finite_valid(np.ones((2, 1), bool), np.array([[[0.0, np.nan]], [[1.0, 2.0]]])).tolist() == \
+        [[False], [True]]

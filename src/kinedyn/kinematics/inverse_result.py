@@ -19,6 +19,19 @@ def _readonly(a):
     return v
 
 
+def finite_valid(valid, q, residual=None):
+    """``valid`` (..., k) where the slot's joint vector ``q`` (..., k, n) and, if given, its residual
+    (..., k) are finite; False elsewhere. An infinite or NaN residual is never a solution.
+
+    With finite ``q`` the residual is finite too (a robot's lengths are at most ``MODEL_BOUND``), so
+    :class:`IKSolutions` checks ``q`` alone and computes no forward kinematics for it.
+    """
+    ok = np.asarray(valid, dtype=bool) & np.all(np.isfinite(q), axis=-1)
+    if residual is not None:
+        ok &= np.isfinite(residual)
+    return ok
+
+
 class IKSolutions:
     """The joint solutions of an inverse kinematics problem, for one target or a batch.
 
@@ -31,7 +44,7 @@ class IKSolutions:
         point* (an out-of-reach target gets the arm stretched, or folded, towards it); for the
         numeric solver it is the start's end point with the lowest residual.
     valid : ndarray of bool, shape (..., k)
-        Which slots are solutions.
+        Which slots are solutions; never True for a slot whose angles or residual are not finite.
     branches : tuple of k str
         Slot labels. Closed form: ``("front-up", "front-down", "back-up", "back-down")``;
         numeric: ``("solution 1", ...)`` (distinct solutions first, in start order).
@@ -95,6 +108,11 @@ class IKSolutions:
     def __init__(self, *, q, valid, branches, reachable, boundary, waist_axis, method, target, robot,
                  diag, dropped=None):
         s = object.__setattr__
+        q = np.asarray(q, dtype=float)
+        if not np.isfinite(q.sum()):  # a NaN or inf somewhere (one fast pass): check slot by slot
+            # A slot whose angles (so its residual) are not finite is never a solution, whatever
+            # the solver said.
+            valid = finite_valid(valid, q)
         s(self, "q", _readonly(q))
         s(self, "valid", _readonly(valid))
         s(self, "branches", tuple(branches))
@@ -121,12 +139,20 @@ class IKSolutions:
     def _pose(self) -> bool:
         return self.target.shape[len(self.batch_shape):] == (4, 4)
 
+    def _finite_q(self):
+        """``(finite (..., k), q)``: which slots have finite angles, and q with the others zeroed (their
+        residuals are reported as inf)."""
+        finite = np.all(np.isfinite(self.q), axis=-1)
+        return finite, (self.q if finite.all() else np.where(finite[..., None], self.q, 0.0))
+
     @property
     def error(self) -> np.ndarray:
         if "error" not in self._cache:
             tp = self.target[..., :3, 3] if self._pose else self.target
-            p = tool_position(self._robot, self.q)
-            self._cache["error"] = _readonly(np.linalg.norm(p - tp[..., None, :], axis=-1))
+            finite, q = self._finite_q()
+            p = tool_position(self._robot, q)
+            err = np.where(finite, np.linalg.norm(p - tp[..., None, :], axis=-1), np.inf)
+            self._cache["error"] = _readonly(err)
         return self._cache["error"]
 
     @property
@@ -142,10 +168,11 @@ class IKSolutions:
         if not self._pose:
             return None
         if "oerror" not in self._cache:
-            R = fk(self._robot, self.q)[..., :3, :3]
+            finite, q = self._finite_q()
+            R = fk(self._robot, q)[..., :3, :3]
             Rt = self.target[..., None, :3, :3]
             rv = rotation_vector(Rt @ np.swapaxes(R, -1, -2))
-            self._cache["oerror"] = _readonly(np.linalg.norm(rv, axis=-1))
+            self._cache["oerror"] = _readonly(np.where(finite, np.linalg.norm(rv, axis=-1), np.inf))
         return self._cache["oerror"]
 
     @property
