@@ -441,3 +441,56 @@ def test_overflow_from_a_huge_prismatic_q_gravity_or_robot():
             gravity_torque(heavy, [0.3, -0.7, 1.1], gravity=[0, -1e308, -1e308])
         with pytest.raises(ValueError, match=r"^rnea: .*are too large \(\|qd\| up to 1e\+150\)"):
             rnea(heavy, [0.3, -0.7, 1.1], [1e150, 1, 1], [0, 0, 0])
+
+
+def test_chunks_shrink_with_the_joint_count(monkeypatch):
+    import sys
+
+    from kinedyn._batch import chunks
+
+    b = sys.modules["kinedyn._batch"]
+    monkeypatch.setattr(b, "CHUNK", 8)
+    monkeypatch.setattr(b, "BUDGET", 30)
+    assert [(s.start, s.stop) for s in chunks(20)] == [(0, 8), (8, 16), (16, 20)]          # capped by CHUNK
+    assert [s.stop - s.start for s in chunks(20, width=7)] == [4] * 5                       # 30 // 7 states
+    assert [s.stop - s.start for s in chunks(3, width=100)] == [1, 1, 1]                    # at least one
+    assert [s.stop - s.start for s in chunks(20, 6, width=7)] == [6, 6, 6, 2]               # explicit size wins
+    with pytest.raises(kinedyn.InputError, match="chunk width must be >= 1"):
+        list(chunks(5, width=0))
+
+
+def test_a_small_value_budget_gives_the_same_numbers_as_one_chunk(rng, monkeypatch):
+    import sys
+
+    robot = _arm(rng, "mdh", None, n=6)
+    q, qd, qdd = (rng.uniform(-2, 2, (37, 6)) for _ in range(3))
+    tau = rng.uniform(-5, 5, (37, 6))
+    funcs = {"rnea": lambda: rnea(robot, q, qd, qdd), "M": lambda: mass_matrix(robot, q),
+             "g": lambda: gravity_torque(robot, q), "C": lambda: coriolis_matrix(robot, q, qd),
+             "K": lambda: kinetic_energy(robot, q, qd), "fd": lambda: forward_dynamics(robot, q, qd, tau),
+             "J": lambda: jacobian(robot, q),
+             "parts": lambda: np.stack(list(torque_components(robot, q, qd, qdd).values()))}
+    one = {k: f() for k, f in funcs.items()}                    # 37 states: one chunk
+    monkeypatch.setattr(sys.modules["kinedyn._batch"], "BUDGET", 6 * 5)  # 5 states per chunk
+    for k, f in funcs.items():
+        np.testing.assert_allclose(f(), one[k], rtol=1e-13, atol=1e-13, err_msg=k)
+
+
+def test_memory_of_a_long_chain_is_bounded_by_the_budget(monkeypatch):
+    import sys
+    import tracemalloc
+
+    n, N, per_chunk = 200, 1000, 100
+    robot = random_robot(np.random.default_rng(3), n=n)
+    q, qd, qdd = (np.random.default_rng(k).uniform(-1, 1, (N, n)) for k in range(3))
+    monkeypatch.setattr(sys.modules["kinedyn._batch"], "BUDGET", n * per_chunk)
+    tracemalloc.start()
+    try:
+        rnea(robot, q, qd, qdd)
+        peak = tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
+    arrays = 4 * N * n * 8                    # the checked copies of q, qd, qdd and the result
+    # Per chunk the recursion holds ~120 bytes per state and joint; 400 is generous. One chunk of
+    # all 1000 states (the old fixed chunk) peaks near 30 MB, over this bound of 14 MB.
+    assert peak < arrays + 400 * n * per_chunk, peak

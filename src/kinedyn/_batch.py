@@ -13,17 +13,31 @@ from collections.abc import Iterator
 
 from .errors import InputError
 
-#: States per chunk for the kinematic and dynamic recursions.
+#: States per chunk for the kinematic and dynamic recursions (at most).
 CHUNK = 16384
 
+#: Joint values per chunk (states x joints) for the dynamic recursions and Jacobians, whose temporaries
+#: grow with both: up to 32 joints a chunk holds CHUNK states; a 200-joint chain gets 2621 states per
+#: chunk (rnea on 40,000 states: peak 0.32 GB instead of 0.65 GB, most of it the input copies and
+#: the result; smaller chunks cost time at that size).
+BUDGET = 32 * CHUNK
 
-def chunks(count: int, size: int | None = None) -> Iterator[slice]:
+
+def chunks(count: int, size: int | None = None, *, width: int = 1) -> Iterator[slice]:
     """Slices ``[s, s + size)`` that cover ``range(count)`` in order, the last one shorter.
 
-    ``size`` defaults to :data:`CHUNK` (read at call time, so a test may shrink it to put chunk
-    boundaries inside a small batch). ``count = 0`` gives no slice.
+    ``size`` defaults to ``min(CHUNK, BUDGET // width)`` states, at least 1: ``width`` is the number of
+    values per state whose temporaries a chunk holds (the joint count for the recursions). Both are
+    read at call time, so a test may shrink them to put chunk boundaries inside a small batch.
+    ``count = 0`` gives no slice.
     """
-    step = CHUNK if size is None else int(size)
+    if size is None:
+        width = int(width)
+        if width < 1:
+            raise InputError(f"chunk width must be >= 1, got {width!r}")
+        step = max(1, min(CHUNK, BUDGET // width))
+    else:
+        step = int(size)
     if step < 1:
         raise InputError(f"chunk size must be >= 1, got {size!r}")
     for start in range(0, count, step):

@@ -137,7 +137,7 @@ def forward_dynamics(robot, q, qd, tau, gravity=None):
     with np.errstate(over="ignore", invalid="ignore"):
         rhs_all = tau2 - joint_friction(model, qd2) if (np.any(model.viscous)
                                                         or model.has_coulomb) else tau2
-        for s in chunks(N):
+        for s in chunks(N, width=n):
             kin = _kin(model, _rows(q2[s]))
             bias = _bias_chunk(model, kin, _rows(qd2[s]), a0)
             rhs = _rows(rhs_all[s])

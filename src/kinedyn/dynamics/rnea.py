@@ -336,7 +336,7 @@ def rnea(robot, q, qd, qdd, gravity=None, f_tip=None):
     N = q2.shape[0]
     out = np.empty((N, n))
     with np.errstate(over="ignore", invalid="ignore"):
-        for s in chunks(N):
+        for s in chunks(N, width=n):
             kin = _kin(model, _rows(q2[s]))
             tip = None if tip2 is None else _tip_in_last_frame(model, q2[s], tip2[s])
             tau = _core(model, kin, _rows(qd2[s]), _rows(qdd2[s]), a0, tip=tip)

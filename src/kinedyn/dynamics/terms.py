@@ -71,7 +71,7 @@ def mass_matrix(robot, q):
     N = q2.shape[0]
     out = np.empty((N, n, n))
     with np.errstate(over="ignore", invalid="ignore"):
-        for s in chunks(N):
+        for s in chunks(N, width=n):
             M = _mass_chunk(model, _kin(model, _rows(q2[s])), s.stop - s.start)
             for i in range(n):
                 for j in range(n):
@@ -108,7 +108,7 @@ def gravity_torque(robot, q, gravity=None):
     a0 = model.a0(g)
     out = np.zeros((q2.shape[0], n))
     with np.errstate(over="ignore", invalid="ignore"):
-        for s in chunks(q2.shape[0]):
+        for s in chunks(q2.shape[0], width=n):
             tau = _core(model, _kin(model, _rows(q2[s])), [0.0] * n, [0.0] * n, a0)
             for i in range(n):
                 out[s, i] = tau[i]
@@ -140,7 +140,7 @@ def coriolis_matrix(robot, q, qd):
     N = q2.shape[0]
     out = np.empty((N, n, n))
     with np.errstate(over="ignore", invalid="ignore"):
-        for s in chunks(N):
+        for s in chunks(N, width=n):
             kin = _kin(model, _rows(q2[s]))
             v = qd2[s]
             scale = np.max(np.abs(v), axis=1)
@@ -170,7 +170,7 @@ def kinetic_energy(robot, q, qd):
     N = q2.shape[0]
     out = np.empty(N)
     with np.errstate(over="ignore", invalid="ignore"):
-        for s in chunks(N):
+        for s in chunks(N, width=robot.dof):
             kin = _kin(model, _rows(q2[s]))
             vel = _velocities(model, kin, _rows(qd2[s]))
             total = 0.0
@@ -242,7 +242,7 @@ def torque_components(robot, q, qd, qdd, gravity=None, f_tip=None):
     a0 = model.a0(g)
     parts = {k: np.empty((N, n)) for k in ("inertial", "coriolis", "gravity")}
     with np.errstate(over="ignore", invalid="ignore"):
-        for s in chunks(N):
+        for s in chunks(N, width=n):
             kin = _kin(model, _rows(q2[s]))
             zeros = [0.0] * n
             inert = _core(model, kin, zeros, _rows(qdd2[s]), ZERO)

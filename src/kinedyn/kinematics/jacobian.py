@@ -38,7 +38,7 @@ def _tool_and_jacobian(robot, q2, rotation: bool, angular: bool):
     rot = np.empty((N, 3, 3)) if rotation else None
     J = np.empty((N, 6 if angular else 3, n))
     rev = robot.revolute[:, None, None]
-    for s in chunks(N):
+    for s in chunks(N, width=n):
         B = s.stop - s.start
         z = np.empty((n, 3, B))
         o = np.empty((n, 3, B))
