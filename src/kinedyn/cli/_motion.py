@@ -11,7 +11,8 @@ import math
 
 from ._common import UsageError, allow_negative_numbers
 
-BRANCH_HELP = ("IK branch (front-up, front-down, back-up, back-down); default front-down, the report's "
+BRANCH_HELP = ("IK branch (front-up, front-down, back-up, back-down; or the textbook names elbow-up = front-up, "
+               "elbow-down = front-down, back-elbow-up, back-elbow-down); default front-down, the report's "
                "(q3 > 0, theta1 = atan2(y, x)), or the first valid one where it has no solution; later "
                "points keep the start's branch")
 
@@ -105,7 +106,7 @@ def plan_from_args(args, robot):
         raise UsageError("--via-q goes with --from-q and --to-q (for hand positions use --via)")
     if args.via and joint_q:
         raise UsageError("--via takes hand positions, between --from and --to; with --from-q/--to-q use --via-q")
-    planning.check_branch(robot, args.branch, "--branch")  # a PlanError, bad input: exit 2
+    args.branch = planning.check_branch(robot, args.branch, "--branch")  # a PlanError, bad input: exit 2
     vmax, amax = _limits(args)
     timing = {"profile": args.profile, "duration": args.duration, "vmax": vmax, "amax": amax,
               "branch": args.branch}

@@ -80,6 +80,9 @@ def run(args) -> int:
     table = ik_table(robot, target, q0=q0)
     rows = table["solutions"]
     if args.branch is not None:
+        from ..kinematics.inverse_analytic import canonical_branch
+
+        args.branch = canonical_branch(args.branch)  # a textbook alias (elbow-up) becomes its label
         labels = [r["branch"] for r in rows]
         if args.branch not in labels:
             close = difflib.get_close_matches(args.branch, labels, n=1)

@@ -55,6 +55,7 @@ from pathlib import Path
 
 from .._checks import check_work, text
 from ..errors import WorkLimitError
+from ..kinematics.inverse_analytic import canonical_branch
 from ..model import Robot, rrr
 from ..planning.study import (  # the study model; this module reads files into it
     FORMATS,
@@ -142,7 +143,8 @@ def study_from_dict(data: dict, source: str = "<dict>", folder=Path(".")) -> Stu
                 radius=_positive(ctx, c, "radius", where) if "radius" in c else base.radius,
                 normal=tuple(_vector(ctx, c, "normal", where, 3)) if "normal" in c else base.normal,
                 duration=_positive(ctx, c, "duration", where) if "duration" in c else base.duration,
-                branches=_strings(ctx, c, "branches", where) if "branches" in c else base.branches)
+                branches=(tuple(canonical_branch(b) for b in _strings(ctx, c, "branches", where))
+                          if "branches" in c else base.branches))
     motions = data.get("motion", [])
     if not isinstance(motions, list):
         ctx.fail(None, "motion must be an array of tables: write [[motion]]")
@@ -314,7 +316,7 @@ def _motion(ctx, i, m, n) -> Motion:
     if "branch" in m:
         if not isinstance(m["branch"], str):
             ctx.fail(where, f"branch must be a string such as \"front-down\", got {_show(m['branch'])}")
-        kw["branch"] = m["branch"]
+        kw["branch"] = canonical_branch(m["branch"])  # a textbook alias (elbow-up) becomes its label
     if "profile" in m:
         kw["profile"] = _choice(ctx, m, "profile", where, JOINT_PROFILES, "cubic")
     hand = [key for key in ("hand_speed", "hand_acc") if key in m]

@@ -26,7 +26,7 @@ from . import inverse_analytic as _an
 from . import inverse_numeric as _nu
 from . import inverse_pose as _po
 from ._input import joint_array
-from .inverse_analytic import BRANCHES, NotInFamilyError
+from .inverse_analytic import BRANCHES, NotInFamilyError, canonical_branch
 from .inverse_geometry import IKGeometry
 from .inverse_result import IKSolutions
 
@@ -218,7 +218,7 @@ def _plain_pose(geom):
 
 def _select(labels, branch):
     """The labels asked for by ``branch`` (one label or a sequence) and their slot indices."""
-    want = (branch,) if isinstance(branch, str) else tuple(branch)
+    want = tuple(canonical_branch(b) for b in ((branch,) if isinstance(branch, str) else tuple(branch)))
     if not want or any(b not in labels for b in want):
         raise InputError(f"branch must be one of {labels} (or a sequence of them), got {branch!r}")
     return want, [labels.index(b) for b in want]

@@ -33,6 +33,31 @@ from ..errors import InputError
 from .forward import _chain
 
 BRANCHES = ("front-up", "front-down", "back-up", "back-down")
+
+#: The textbook names (elbow up / elbow down; the waist facing the target or turned to reach over the
+#: back) accepted wherever a branch is given, each for one label of :data:`BRANCHES`. ``up`` is the
+#: elbow above the line from the shoulder to the hand, ``front`` the waist at q1 = atan2(y, x) (checked
+#: with FK in tests/test_branch_aliases.py); docs/conventions.md has the table.
+BRANCH_ALIASES = {
+    "elbow-up": "front-up", "elbow-down": "front-down",
+    "front-elbow-up": "front-up", "front-elbow-down": "front-down",
+    "back-elbow-up": "back-up", "back-elbow-down": "back-down",
+}
+
+
+def canonical_branch(label):
+    """The canonical label of a branch name: an alias of :data:`BRANCH_ALIASES` (also with a wrist
+    suffix, ``elbow-up-flip``) becomes its label; anything else comes back unchanged (the caller
+    checks it against the arm's labels)."""
+    if not isinstance(label, str):
+        return label
+    if label in BRANCH_ALIASES:
+        return BRANCH_ALIASES[label]
+    for suffix in ("-noflip", "-flip"):
+        head = label[: -len(suffix)]
+        if label.endswith(suffix) and head in BRANCH_ALIASES:
+            return BRANCH_ALIASES[head] + suffix
+    return label
 # Branch k uses front (q1 = phi - eps, q2 = ... - gamma) or back (+), and sigma = sign of
 # sin(q3 + psi) about w2: front-up -1, front-down +1, back-up +1, back-down -1.
 

@@ -195,7 +195,11 @@ class IKSolutions:
 
     # -- picking solutions ---------------------------------------------------------------------
     def branch(self, label: str):
-        """One branch's slot: ``(q (..., n), valid (...,))``."""
+        """One branch's slot: ``(q (..., n), valid (...,))``. ``label`` may be a textbook alias
+        (``elbow-up``, see :data:`~kinedyn.kinematics.inverse_analytic.BRANCH_ALIASES`)."""
+        from .inverse_analytic import canonical_branch
+
+        label = canonical_branch(label)
         if label not in self.branches:
             raise InputError(f"label must be one of {self.branches}, got {label!r}")
         i = self.branches.index(label)

@@ -190,18 +190,30 @@ def _solve(robot, p, where, branch, near, how_near, how_branch=GIVEN_REASON):
     return np.asarray(q, dtype=float), branch, how, sol
 
 
-def check_branch(robot, branch, name="branch") -> None:
-    """Refuse (PlanError, naming ``name``) a branch label ``robot`` does not have, or any label for an
+def check_branch(robot, branch, name="branch") -> str | None:
+    """The canonical label of ``branch`` (a textbook alias such as ``elbow-up`` becomes its label);
+    refuse (PlanError, naming ``name``) a branch label ``robot`` does not have, or any label for an
     arm whose IK for a hand position is numeric. None passes (the default is taken)."""
+    from ..kinematics.inverse_analytic import canonical_branch
+
     if branch is None:
-        return
+        return None
     labels = branch_labels(robot)
     if labels is None:
         raise PlanError(f"{name} picks a closed-form IK branch; {robot.name}'s IK for a hand position is numeric "
                         f"(labels 'solution k' differ from point to point): leave {name} out, each point is then "
                         "solved nearest the one before")
-    if branch not in labels:
-        raise PlanError(f"{name} must be one of {', '.join(labels)}, got {branch!r}")
+    canonical = canonical_branch(branch)
+    if canonical not in labels:
+        raise PlanError(f"{name} must be one of {', '.join(labels)} (or a textbook alias: "
+                        f"{_alias_list()}), got {branch!r}")
+    return canonical
+
+
+def _alias_list() -> str:
+    from ..kinematics.inverse_analytic import BRANCH_ALIASES
+
+    return ", ".join(f"{a} = {b}" for a, b in BRANCH_ALIASES.items())
 
 
 def _joints(robot, q, name):
@@ -283,7 +295,7 @@ def plan(robot, start=None, end=None, *, via=(), start_q=None, end_q=None, via_q
         raise PlanError("via takes hand positions, between hand positions start and end; with joint ends use via_q")
     if via_q and (start_q is None or end_q is None):
         raise PlanError("via_q takes joint values, between start_q and end_q; with hand ends use via")
-    check_branch(robot, branch)
+    branch = check_branch(robot, branch)
     duration = _duration(duration)
     vmax, amax = _limits(vmax, amax)
     # the points, in order: None where a hand position is still to be solved
@@ -430,7 +442,7 @@ def _cartesian(robot, kind, p0, geometry, length, radius, duration, profile, bra
 
     if profile not in PROFILES:
         raise PlanError(f"profile must be one of {', '.join(PROFILES)}, got {profile!r}")
-    check_branch(robot, branch)
+    branch = check_branch(robot, branch)
     duration = _duration(duration)
     vmax, amax = _limits(vmax, amax)
     for key, v in (("hand_speed", hand_speed), ("hand_acc", hand_acc)):

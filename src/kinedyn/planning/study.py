@@ -127,6 +127,7 @@ def check_study_branches(robot, motions, circle_branches=()) -> tuple[str, str] 
     branches. Run when a study is read, so that a typo is reported before any work."""
     import difflib
 
+    from ..kinematics.inverse_analytic import canonical_branch
     from .branch import branch_labels
 
     labels = branch_labels(robot)
@@ -136,7 +137,7 @@ def check_study_branches(robot, motions, circle_branches=()) -> tuple[str, str] 
         if labels is None:
             return where, (f'{key} "{label}": this arm has no closed-form IK, so its solutions have no branch '
                            "labels; leave the key out")
-        if label not in labels:
+        if canonical_branch(label) not in labels:
             close = difflib.get_close_matches(label, labels, n=1)
             hint = f' (did you mean "{close[0]}"?)' if close else ""
             return where, (f'{key}: unknown branch "{label}"{hint}; the branches are '
