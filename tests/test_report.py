@@ -250,7 +250,7 @@ BAD = [
     ("[[motion]]\nkind = 'line'\nfrom = [1, 1, 1]\nto = [2, 2, 2]\nduration = 1\nradius = 2\n",
      "key 'radius' does not apply"),
     ("title = \n", "TOML syntax error"),
-    ("[ik.circle]\nbranches = ['elbow-up']\n", "ik.circle: branches: unknown branch \"elbow-up\""),
+    ("[ik.circle]\nbranches = ['elbow-upp']\n", "ik.circle: branches: unknown branch \"elbow-upp\""),
     ("[[motion]]\nfrom = [1.3, 1.3, 1.3]\nto = [2, 2.5, 2.5]\nduration = 1\nbranch = 'front-dwn'\n",
      "motion 1: branch: unknown branch \"front-dwn\" (did you mean \"front-down\"?)"),
     ("dt = 5.0\n", "dt = 5 s is too coarse for the fk sweep"),

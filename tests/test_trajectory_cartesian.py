@@ -267,7 +267,10 @@ def test_branch_by_joint_values_and_default():
     assert tr.branch == "front-down"
     assert cartesian_line(ROBOT, a, b, 1.0).branch in LABELS
     with pytest.raises(ValueError, match="branch must be one of"):
-        cartesian_line(ROBOT, a, b, 1.0, branch="elbow-up")
+        cartesian_line(ROBOT, a, b, 1.0, branch="elbow-upp")
+    up = cartesian_line(ROBOT, a, b, 1.0, branch="elbow-up")  # the textbook alias of front-up
+    assert up.branch == "front-up"
+    np.testing.assert_array_equal(up.sample(0.3)[0], cartesian_line(ROBOT, a, b, 1.0, branch="front-up").sample(0.3)[0])
 
 
 def test_scaling_a_cartesian_path():

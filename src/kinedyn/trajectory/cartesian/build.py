@@ -34,6 +34,9 @@ def _follow(robot, path, duration, profile, branch, kind, samples=_CHECK_SAMPLES
     if branch is None:
         candidates = labels
     elif isinstance(branch, str):
+        from ...kinematics.inverse_analytic import canonical_branch
+
+        branch = canonical_branch(branch)  # a textbook alias (elbow-up) becomes its label
         if branch not in labels:
             raise InputError(f"branch must be one of {labels}, got {branch!r}")
         candidates = [branch]
