@@ -63,7 +63,7 @@ def bad_file(tmp_path):
 def test_robot_prints_the_dh_table_lengths_and_masses(capsys):
     code, out, err = cli(capsys, "robot")
     assert code == 0 and err == ""
-    assert out.startswith("report RRR arm: 3 joints, modified DH (Craig)")
+    assert out.startswith("RRR arm of the report (waist, shoulder, elbow): 3 joints, modified DH (Craig)")
     rows = [line.split() for line in out.splitlines()]
     assert ["2", "pi/2", "0", "0", "q2", "+", "pi/2"] in [r[:7] for r in rows]
     assert ["tool", "0", "3", "0", "0", "fixed"] in [r[:6] for r in rows]
@@ -190,7 +190,8 @@ def test_ik_text_and_degrees(capsys):
     code, out, err = cli(capsys, "ik", *START)
     assert code == 0 and err == ""
     lines = out.splitlines()
-    assert lines[0] == "report RRR arm: tool point at (1.3, 1.3, 1.3) m: 4 valid solutions (closed form)"
+    assert lines[0] == ("RRR arm of the report (waist, shoulder, elbow): tool point at (1.3, 1.3, 1.3) m: 4 valid "
+                        "solutions (closed form)")
     assert sum(line.split()[0] in BRANCHES for line in lines[1:]) == 4
     assert "-2.664157" in out and "2.510227" in out  # the report's branch, corrected
     code, out, err = cli(capsys, "ik", *START, "--deg")
@@ -223,8 +224,8 @@ def test_ik_respects_joint_limits(capsys, tmp_path):
     # the only branch asked for is outside the limits: computed, but impossible
     code, out, err = cli(capsys, "ik", *START, "--robot", p, "--branch", "back-up")
     assert code == 1 and "0 valid solutions" in out
-    assert err == ("kinedyn: error: report RRR arm: tool point at (1.3, 1.3, 1.3) m: no solution within the "
-                   "joint limits\n")
+    assert err == ("kinedyn: error: RRR arm of the report (waist, shoulder, elbow): tool point at (1.3, 1.3, 1.3) m: "
+                   "no solution within the joint limits\n")
 
 
 def test_ik_unreachable_exits_1_with_the_reason(capsys):

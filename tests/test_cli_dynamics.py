@@ -112,7 +112,8 @@ def test_missing_masses_and_singular_simulation(capsys, tmp_path):
 
 def test_urdf_command(capsys, tmp_path):
     code, out, _ = _run(capsys, "urdf")
-    assert code == 0 and out.startswith("<?xml") and "<robot name=\"report RRR arm\">" in out
+    assert code == 0 and out.startswith("<?xml")
+    assert "<robot name=\"RRR arm of the report (waist, shoulder, elbow)\">" in out
     path = tmp_path / "arm.urdf"
     assert _run(capsys, "urdf", "-o", str(path))[0] == 0
     assert path.read_text() == out

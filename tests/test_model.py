@@ -181,7 +181,7 @@ def test_changes_make_new_robots():
     heavy = robot.with_payload(1.0, [0, 0, 0.1])
     assert robot.payload is None and heavy.payload.mass == 1.0 and heavy is not robot
     renamed = robot.replace(name="x")
-    assert robot.name == "report RRR arm" and renamed.name == "x"
+    assert robot.name == "RRR arm of the report (waist, shoulder, elbow)" and renamed.name == "x"
     longer = robot.links[2].replace(a=4.0)
     assert robot.links[2].a == 3.0 and longer.a == 4.0
     # the input arrays are copied: changing them afterwards does not change the robot
@@ -195,7 +195,7 @@ def test_changes_make_new_robots():
 def test_str_is_the_reports_table():
     text = str(kd.rrr())
     lines = text.splitlines()
-    assert lines[0] == "report RRR arm: 3 joints, modified DH (Craig)"
+    assert lines[0] == "RRR arm of the report (waist, shoulder, elbow): 3 joints, modified DH (Craig)"
     cells = [line.split() for line in lines[1:]]
     assert cells[0][:5] == ["i", "alpha_{i-1}", "a_{i-1}", "d_i", "theta_i"]
     # Table 1: (0, 0, L1, q1), (pi/2, 0, 0, q2 + pi/2), (0, L2, 0, q3), tool (0, L3, 0, 0)
@@ -280,7 +280,7 @@ def test_equality_and_hash():
     ]
     for other in different:
         assert a != other
-    assert a != "report RRR arm" and Link() != 0
+    assert a != "RRR arm of the report (waist, shoulder, elbow)" and Link() != 0
     assert Link(a=1.0) == Link(a=1.0) and Link(a=1.0) != Link(a=1.0, joint="prismatic")
     assert Inertial.from_spec(1, [1, 0, 0], "rod") == Inertial.from_spec(1, [1, 0, 0], "rod")
     assert Inertial.from_spec(1, [1, 0, 0], "rod") != Inertial.from_spec(1, [1, 0, 0], "isotropic")

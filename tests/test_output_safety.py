@@ -48,7 +48,7 @@ def _study(tmp_path, names):
 
     text = study_template()
     text = text.replace('title = "RRR arm: kinematics, trajectory and dynamics"', f"title = {json.dumps(title)}")
-    text = text.replace('name = "report RRR arm"', f"name = {json.dumps(robot)}")
+    text = text.replace('name = "RRR arm of the report (waist, shoulder, elbow)"', f"name = {json.dumps(robot)}")
     text = text.replace('name = "report motion"', f"name = {json.dumps(motion)}")
     text = text.replace('formats = ["html", "md", "png", "svg", "gif", "csv", "json"]',
                         'formats = ["md", "csv", "json"]')

@@ -32,7 +32,7 @@ def test_rpy_round_trip_including_gimbal_lock(rng):
 
 def test_report_arm_urdf_structure():
     root = ET.fromstring(to_urdf(kinedyn.rrr()))
-    assert root.tag == "robot" and root.get("name") == "report RRR arm"
+    assert root.tag == "robot" and root.get("name") == "RRR arm of the report (waist, shoulder, elbow)"
     joints = {j.get("name"): j for j in root.findall("joint")}
     assert [j.get("type") for j in joints.values()] == ["fixed", "continuous", "continuous",
                                                          "continuous", "fixed"]

@@ -581,7 +581,7 @@ _TEMPLATE = '''\
 # (which then applies to alpha, theta, rpy, and to offset and limits of revolute joints).
 # Unknown keys are errors, so a typo never goes unnoticed.
 
-name = "report RRR arm"
+name = "RRR arm of the report (waist, shoulder, elbow)"
 convention = "mdh"           # "mdh": modified (Craig) DH, row i = Rx(alpha) Tx(a) Rz(theta) Tz(d)
                              # "dh":  standard DH,        row i = Rz(theta) Tz(d) Tx(a) Rx(alpha)
 angle_unit = "rad"           # or "deg"; switching it also means rewriting every angle below in degrees

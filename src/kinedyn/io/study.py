@@ -406,7 +406,7 @@ dt = 0.01                 # s, sampling step of every motion
 #   robot = "my_arm.toml"
 # ... or the robot inline, in the same schema. This is the report's arm, L = (1, 3, 3) m.
 [robot]
-name = "report RRR arm"
+name = "RRR arm of the report (waist, shoulder, elbow)"
 convention = "mdh"        # modified (Craig) DH: Rx(alpha) Tx(a) Rz(theta) Tz(d) per row
 
 [[robot.link]]            # waist

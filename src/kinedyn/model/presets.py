@@ -8,6 +8,9 @@ from ..errors import InputError
 from .link import Inertial, Link
 from .robot import Frame, Robot
 
+#: The display name of the original report's arm, :func:`rrr` with its default lengths.
+REPORT_ARM_NAME = "RRR arm of the report (waist, shoulder, elbow)"
+
 
 def rrr(L1=1.0, L2=3.0, L3=3.0, masses=(0.05, 0.05, 0.05), inertia="isotropic",
         limits=None, name=None) -> Robot:
@@ -44,7 +47,7 @@ def rrr(L1=1.0, L2=3.0, L3=3.0, masses=(0.05, 0.05, 0.05), inertia="isotropic",
         links.append(Link(alpha=alpha, a=a, d=d, offset=offset, inertial=inertial,
                           limits=None if limits is None else tuple(limits[i])))
     if name is None:
-        name = "report RRR arm" if lengths == (1.0, 3.0, 3.0) else "RRR arm"
+        name = REPORT_ARM_NAME if lengths == (1.0, 3.0, 3.0) else "RRR arm"
     return Robot(links, convention="mdh", tool=Frame.from_dh(0.0, lengths[2], 0.0, 0.0), name=name)
 
 

@@ -125,6 +125,8 @@ def figure_workers(wanted: bool = True, workers: int = 2):
 
 def _subtitle(study) -> str:
     from .. import __version__
+    from .sections.references import ORIGINAL_REPORT
 
     src = study.source
-    return f"Made by kinedyn {__version__} from {src}. Units: m, rad, s, kg, N m."
+    return (f"Made by kinedyn {__version__} from {src}. Units: m, rad, s, kg, N m. kinedyn grew from the original "
+            f"report, {ORIGINAL_REPORT} [1]; the methods and their textbooks are under References.")
