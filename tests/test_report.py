@@ -520,3 +520,56 @@ def test_a_termination_swallowed_by_a_finalizer_still_leaves_nothing(tmp_path, m
     assert signal.getsignal(signal.SIGTERM) is signal.SIG_DFL  # and the next run is not taken for terminated
     monkeypatch.setattr(build, "write_files", real)
     assert main(["analyze", "--no-animation", "-o", str(tmp_path / "r2"), "--quiet"]) == 0
+
+
+def test_the_original_report_is_named_first_and_the_methods_have_references(report):
+    from kinedyn.report.sections.references import ORIGINAL_REPORT
+
+    md = (report / "report.md").read_text()
+    title = "Forward and Inverse kinematics, Dynamics, Trajectory Analysis for an RRR 3 DOF Manipulator"
+    assert title in ORIGINAL_REPORT and "course project report" in ORIGINAL_REPORT
+    first = md.index("original report")
+    assert md.index(title) - first < 40  # named where it is first mentioned, in the header
+    refs = md[md.index("## References"):]
+    for ref in ("[1] " + ORIGINAL_REPORT, "J. J. Craig, Introduction to Robotics", "Featherstone, Rigid Body "
+                "Dynamics Algorithms", "Siciliano", "Modified (Craig) DH", "cubic", "recursive Newton-Euler"):
+        assert ref in refs, ref
+    html = (report / "report.html").read_text()
+    assert '<section id="references">' in html and "RRR arm of the report (waist, shoulder, elbow)" in html
+
+
+def test_html_report_fits_narrow_windows_and_prints_without_nav(report, tmp_path):
+    """At 800 px and 390 px the page does not scroll sideways (the nav wraps, wide tables and equations
+    scroll in their own box, figures scale); print media hides the nav and the sliders."""
+    exe = shutil.which("chromium") or shutil.which("chromium-browser")
+    assert exe, "Debian's chromium is needed for this test (apt-get install chromium; .ci/run installs it)"
+    from playwright.sync_api import sync_playwright
+
+    url = (report / "report.html").resolve().as_uri()
+    with sync_playwright() as p:
+        browser = p.chromium.launch(executable_path=exe, args=[
+            "--no-sandbox", "--disable-gpu", "--disable-background-networking", "--disable-component-update",
+            "--no-first-run", "--disable-sync"])
+        try:
+            for width in (800, 390):
+                page = browser.new_page(viewport={"width": width, "height": 900})
+                errors = []
+                page.on("console", lambda m, e=errors: e.append(m.text) if m.type == "error" else None)
+                page.on("pageerror", lambda exc, e=errors: e.append(str(exc)))
+                page.goto(url)
+                page.wait_for_selector(".js-plotly-plot .main-svg", timeout=30_000)
+                assert errors == []
+                assert page.evaluate("document.documentElement.scrollWidth") <= width
+                nav = page.locator("nav").bounding_box()
+                assert nav["width"] <= width and nav["height"] > 40  # wrapped onto several lines
+                plot = page.locator(".js-plotly-plot").first.bounding_box()
+                assert 0 < plot["width"] <= width
+                assert page.evaluate("getComputedStyle(document.querySelector('nav')).display") != "none"
+                page.emulate_media(media="print")
+                assert page.evaluate("getComputedStyle(document.querySelector('nav')).display") == "none"
+                assert page.evaluate("[...document.querySelectorAll('.slider-container')].every("
+                                     "e => getComputedStyle(e).display == 'none')")
+                assert page.evaluate("getComputedStyle(document.querySelector('figure')).breakInside") == "avoid"
+                page.close()
+        finally:
+            browser.close()

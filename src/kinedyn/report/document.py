@@ -159,8 +159,8 @@ header { background: #16324f; color: white; padding: 28px 40px 22px; }
 header h1 { margin: 0 0 6px; font-size: 28px; }
 header p { margin: 0; color: #c9d6e6; }
 nav { padding: 10px 40px; background: white; border-bottom: 1px solid var(--rule); position: sticky; top: 0;
-      z-index: 10; font-size: 14px; }
-nav a { color: var(--accent); text-decoration: none; margin-right: 16px; white-space: nowrap; }
+      z-index: 10; font-size: 14px; display: flex; flex-wrap: wrap; gap: 2px 16px; }
+nav a { color: var(--accent); text-decoration: none; }
 main { max-width: 1180px; margin: 0 auto; padding: 10px 40px 60px; }
 section { background: white; border: 1px solid var(--rule); border-radius: 8px; padding: 8px 28px 22px;
           margin: 22px 0; }
@@ -180,6 +180,25 @@ pre { background: #f0f2f5; padding: 10px 14px; border-radius: 4px; overflow-x: a
 /* a font with an OpenType MATH table, so that matrix brackets stretch over their rows */
 math { font-family: "STIX Two Math", "Cambria Math", "Latin Modern Math", "DejaVu Math TeX Gyre", math; }
 code { background: #f0f2f5; padding: 1px 4px; border-radius: 3px; }
+/* nothing wider than the window: a wide table or equation scrolls inside its own box, figures scale */
+.table { max-width: 100%; overflow-x: auto; }
+figure, .js-plotly-plot, .plotly-graph-div { max-width: 100%; }
+figure svg, figure img, figure video { max-width: 100%; height: auto; }
+p, figcaption, caption { overflow-wrap: anywhere; }
+@media (max-width: 640px) {
+  header { padding: 18px 14px 14px; } header h1 { font-size: 22px; }
+  nav { padding: 8px 14px; position: static; } main { padding: 4px 8px 40px; }
+  section { padding: 4px 12px 14px; } th, td { padding: 3px 6px; } table { font-size: 14px; }
+}
+/* printing (to PDF from the browser): no navigation or sliders, no figure or table cut across pages */
+@media print {
+  nav, .slider-container, .updatemenu-container, .modebar-container { display: none !important; }
+  body { background: white; font-size: 11pt; } header { background: none; color: black; padding: 0 0 8px; }
+  header p { color: #333; } main { max-width: none; padding: 0; }
+  section { border: none; padding: 0; margin: 0 0 12px; }
+  h2 { break-after: avoid; } figure, table, .eq, pre { break-inside: avoid; }
+  .table, .eq, pre { overflow: visible; }
+}
 """
 
 _MIME = {"png": "image/png", "gif": "image/gif", "svg": "image/svg+xml", "jpg": "image/jpeg"}
@@ -202,7 +221,7 @@ def _html_table(t: Table) -> str:
     body = "".join("<tr>" + "".join(f"<td{c}>{_inline(str(v))}</td>" for v, c in zip(row, cls, strict=False))
                    + "</tr>" for row in t.rows)
     cap = f"<caption>{_inline(t.caption)}</caption>" if t.caption else ""
-    return f"<table>{cap}<thead><tr>{head}</tr></thead><tbody>{body}</tbody></table>"
+    return f'<div class="table"><table>{cap}<thead><tr>{head}</tr></thead><tbody>{body}</tbody></table></div>'
 
 
 def render_html(doc: Document, folder, head_script: str | None = None) -> str:
