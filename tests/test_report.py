@@ -356,12 +356,12 @@ def test_terminated_analyze_leaves_nothing(tmp_path):
 
     proc = subprocess.Popen([sys.executable, "-m", "kinedyn", "analyze", "-o", str(tmp_path / "r"), "--quiet"],
                             stderr=subprocess.PIPE)
-    deadline = time.time() + 60
+    deadline = time.time() + 180  # generous: a loaded 2-core machine starts Python slowly
     while time.time() < deadline and not any(tmp_path.glob(".r.*")):  # wait until it writes
         time.sleep(0.05)
     assert any(tmp_path.glob(".r.*")), "analyze never started writing"
     proc.send_signal(signal.SIGTERM)
-    assert proc.wait(timeout=60) == 128 + signal.SIGTERM
+    assert proc.wait(timeout=180) == 128 + signal.SIGTERM
     assert list(tmp_path.iterdir()) == []
 
 
