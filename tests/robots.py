@@ -45,3 +45,12 @@ def random_robot(rng, n: int = 3, convention: str = "mdh", prismatic: bool | Non
                   if base else None)
     return Robot(links, convention=convention, tool=tool_frame, base=base_frame,
                  gravity=(0.0, 0.0, -9.81), name=f"random {convention} {n}")
+
+
+def pin_q(model, q):
+    """Our joint vector -> a Pinocchio model's configuration (a continuous joint is (cos, sin))."""
+    out = []
+    for j in model.joints[1:]:
+        x = q[j.idx_v]
+        out += [np.cos(x), np.sin(x)] if j.nq == 2 else [x]
+    return np.array(out)

@@ -4,7 +4,7 @@ models built (a) by parsing our URDF export and (b) directly from the DH tables 
 import numpy as np
 import pinocchio as pin  # a test dependency: a missing oracle fails, it does not skip
 import pytest
-from robots import random_robot
+from robots import pin_q, random_robot
 
 import kinedyn
 from kinedyn.dynamics import (
@@ -64,15 +64,6 @@ def pin_from_urdf(robot):
         jid = model.getJointId(f"joint_{i + 1}")
         model.armature[model.joints[jid].idx_v] = lk.motor_inertia * lk.gear_ratio**2
     return model
-
-
-def pin_q(model, q):
-    """Our joint vector -> Pinocchio configuration (continuous joints are (cos, sin))."""
-    out = []
-    for j in model.joints[1:]:
-        x = q[j.idx_v]
-        out += [np.cos(x), np.sin(x)] if j.nq == 2 else [x]
-    return np.array(out)
 
 
 def _full(M):

@@ -107,16 +107,21 @@ def test_html_equation_uses_the_shorthand_and_a_math_font(report):
     assert '"DejaVu Math TeX Gyre"' in html  # a font with a MATH table: the brackets stretch
 
 
-def test_html_report_in_headless_chromium(report, tmp_path):
+def _chromium(playwright):
+    """Debian's headless Chromium, started as this closed, root-run machine needs it."""
     exe = shutil.which("chromium") or shutil.which("chromium-browser")
     assert exe, "Debian's chromium is needed for this test (apt-get install chromium; .ci/run installs it)"
+    return playwright.chromium.launch(executable_path=exe, args=[
+        "--no-sandbox", "--disable-gpu", "--disable-background-networking", "--disable-component-update",
+        "--no-first-run", "--disable-sync"])
+
+
+def test_html_report_in_headless_chromium(report, tmp_path):
     from playwright.sync_api import sync_playwright
 
     url = (report / "report.html").resolve().as_uri()
     with sync_playwright() as p:
-        browser = p.chromium.launch(executable_path=exe, args=[
-            "--no-sandbox", "--disable-gpu", "--disable-background-networking", "--disable-component-update",
-            "--no-first-run", "--disable-sync"])
+        browser = _chromium(p)
         try:
             page = browser.new_page(viewport={"width": 1280, "height": 900})
             errors, requests = [], []
@@ -541,15 +546,11 @@ def test_the_original_report_is_named_first_and_the_methods_have_references(repo
 def test_html_report_fits_narrow_windows_and_prints_without_nav(report, tmp_path):
     """At 800 px and 390 px the page does not scroll sideways (the nav wraps, wide tables and equations
     scroll in their own box, figures scale); print media hides the nav and the sliders."""
-    exe = shutil.which("chromium") or shutil.which("chromium-browser")
-    assert exe, "Debian's chromium is needed for this test (apt-get install chromium; .ci/run installs it)"
     from playwright.sync_api import sync_playwright
 
     url = (report / "report.html").resolve().as_uri()
     with sync_playwright() as p:
-        browser = p.chromium.launch(executable_path=exe, args=[
-            "--no-sandbox", "--disable-gpu", "--disable-background-networking", "--disable-component-update",
-            "--no-first-run", "--disable-sync"])
+        browser = _chromium(p)
         try:
             for width in (800, 390):
                 page = browser.new_page(viewport={"width": width, "height": 900})

@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin  # a test dependency: a missing oracle fails, it does not skip
 import pytest
-from robots import random_robot
+from robots import pin_q, random_robot
 
 import kinedyn
 from kinedyn.dynamics import rnea
@@ -29,15 +29,6 @@ def pin_model(text, arm):
         model = pin.buildReducedModel(model, held, pin.neutral(model))
     assert list(model.names[1:]) == list(arm.joints)
     return model
-
-
-def pin_q(model, q):
-    """Our joint vector -> Pinocchio's configuration (a continuous joint is (cos, sin))."""
-    out = []
-    for j in model.joints[1:]:
-        x = q[j.idx_v]
-        out += [np.cos(x), np.sin(x)] if j.nq == 2 else [x]
-    return np.array(out)
 
 
 def random_states(rng, robot, count):
