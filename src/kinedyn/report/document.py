@@ -1,8 +1,19 @@
-"""A report as data (sections of text, tables, equations and figures) and its renderers.
+r"""A report as data (sections of text, tables, equations and figures) and its renderers.
 
 The study code builds a :class:`Document`; :func:`render_html` turns it into one self-contained HTML file
 (images inlined, plotly.js inlined once, MathML equations: it opens offline, from disk, with no server)
 and :func:`render_markdown` into a Markdown file that links the PNG figures beside it.
+
+Maths is written once, in a small LaTeX subset (:mod:`.texmath`), and typeset in both: MathML in the HTML,
+``$...$`` LaTeX in the Markdown. Any text a block shows (a paragraph, a table's header, cells and caption,
+a figure's caption, a section's title) is *rich text*: a ``str``, a :class:`Math`, or a list/tuple of
+them, and :func:`tex` writes one from a string with ``$...$`` spans::
+
+    Table([tex(r"$\alpha_{i-1}$"), tex(r"peak $\lvert\tau\rvert$ (N m)")], rows)
+    Text(tex(r"The hand's speed $v$ is at most ") + (f"{v:g} m/s", ))
+
+Use :func:`tex` on the report's own words only; put names that come from a file (robot, motion) in as
+separate ``str`` parts, so that a ``$`` in them stays a dollar sign.
 """
 
 from __future__ import annotations
@@ -12,26 +23,81 @@ import html
 import re
 from dataclasses import dataclass, field
 
+from .texmath import MathMarkupError, to_mathml, to_text
+
+
+@dataclass(frozen=True)
+class Math:
+    """Inline maths: ``tex`` in the LaTeX subset of :mod:`.texmath` (``\\alpha_{i-1}``,
+    ``\\ddot{q}``, ``\\mathrm{m/s^2}``), MathML in HTML and ``$tex$`` in Markdown."""
+
+    tex: str
+
+    def mathml(self) -> str:
+        return to_mathml(self.tex.strip())
+
+    def markdown(self) -> str:
+        # "|" would end a Markdown table cell: \vert is the same bar in LaTeX
+        return "$" + self.tex.replace("|", r"\vert ").strip() + "$"
+
+
+_DOLLAR = re.compile(r"(?<!\\)\$(.+?)(?<!\\)\$", re.S)
+
+
+def tex(text: str) -> tuple:
+    """Rich text from ``text`` with ``$...$`` maths spans: ``tex(r"peak $\\lvert\\tau\\rvert$")`` is
+    ``("peak ", Math(r"\\lvert\\tau\\rvert"))``; ``\\$`` is a dollar sign. The maths is checked here
+    (:class:`~.texmath.MathMarkupError` for markup outside the subset)."""
+    parts: list = []
+    last = 0
+    for m in _DOLLAR.finditer(text):
+        if m.start() > last:
+            parts.append(text[last:m.start()].replace(r"\$", "$"))
+        to_mathml(m.group(1).strip())  # fail where the section is built, not when the page is written
+        parts.append(Math(m.group(1)))
+        last = m.end()
+    if last < len(text):
+        parts.append(text[last:].replace(r"\$", "$"))
+    return tuple(parts)
+
+
+def _parts(rich) -> list:
+    """The parts (``str`` and :class:`Math`) of rich text."""
+    if isinstance(rich, str | Math):
+        return [rich]
+    out = []
+    for p in rich:
+        out.extend(_parts(p))
+    return out
+
+
+def plain_text(rich) -> str:
+    """Rich text as plain characters (maths as a reader would copy it): for alt text and anchors."""
+    return "".join(p if isinstance(p, str) else to_text(p.tex.strip()) for p in _parts(rich))
+
 
 @dataclass
 class Text:
-    """A paragraph. ``**bold**`` and ``code`` spans are kept as they are in Markdown."""
+    """A paragraph (rich text). ``**bold**`` and ``code`` spans are kept as they are in Markdown."""
 
-    text: str
+    text: object
     kind: str = "p"  # "p", or "note" (a highlighted aside), or "pre" (monospace block)
 
 
 @dataclass
 class Table:
-    header: list[str]
-    rows: list[list[str]]
-    caption: str = ""
+    """A table; its header, cells and caption are rich text (``str``, :class:`Math`, :func:`tex`)."""
+
+    header: list
+    rows: list[list]
+    caption: object = ""
     align: str = ""  # one letter per column, "l" or "r"; default: first column left, the rest right
 
 
 @dataclass
 class Equation:
-    """A displayed equation: ``latex`` for Markdown, ``mathml`` (presentation MathML) for HTML."""
+    """A displayed equation: ``latex`` for Markdown, ``mathml`` (presentation MathML) for HTML; without
+    ``mathml`` the HTML typesets ``latex`` itself (it must then keep to the subset of :mod:`.texmath`)."""
 
     latex: str
     mathml: str = ""
@@ -44,7 +110,7 @@ class Figure:
     an optional interactive fragment (a plotly ``<div>`` without the library)."""
 
     name: str
-    caption: str
+    caption: object  # rich text
     files: dict[str, str] = field(default_factory=dict)
     interactive: str = ""
 
@@ -52,7 +118,7 @@ class Figure:
 @dataclass
 class Section:
     key: str
-    title: str
+    title: object  # rich text
     blocks: list = field(default_factory=list)
 
     def add(self, *blocks) -> Section:
@@ -80,22 +146,33 @@ _TAG_START = re.compile(r"<(?=[A-Za-z/!?])")
 _CODE_SPAN = re.compile(r"(`+)(.+?)\1", re.S)
 
 
+def md_rich(rich) -> str:
+    """Rich text in Markdown: :func:`md_text` for the words, ``$...$`` for the maths."""
+    return "".join(md_text(p) if isinstance(p, str) else p.markdown() for p in _parts(rich))
+
+
 def md_text(text) -> str:
     """``text`` safe in Markdown: a ``<`` that would open raw HTML (``<script>``, ``<img onerror=...>``,
     from a robot, motion or study name) becomes ``&lt;``; code spans, where HTML is not read, and
-    comparisons such as ``x < 1`` or ``<=`` stay as they are."""
+    comparisons such as ``x < 1`` or ``<=`` stay as they are. A ``$`` is escaped, so that a viewer
+    that reads ``$...$`` as maths shows it as written."""
     text = str(text)
     out, last = [], 0
     for m in _CODE_SPAN.finditer(text):
-        out += [_TAG_START.sub("&lt;", text[last:m.start()]), m.group(0)]
+        out += [_md_words(text[last:m.start()]), m.group(0)]
         last = m.end()
-    out.append(_TAG_START.sub("&lt;", text[last:]))
+    out.append(_md_words(text[last:]))
     return "".join(out)
 
 
-def _md_cell(text) -> str:
-    """A table cell's text with its own pipes escaped (``peak |tau|`` would split the cell)."""
-    return md_text(text).replace("|", "\\|").replace("\n", " ")
+def _md_words(text: str) -> str:
+    return _TAG_START.sub("&lt;", text).replace("$", "\\$")
+
+
+def _md_cell(rich) -> str:
+    """A table cell with its own pipes escaped (``a | b`` would split the cell; maths uses \\vert)."""
+    return "".join(md_text(p).replace("|", "\\|") if isinstance(p, str) else p.markdown()
+                   for p in _parts(rich)).replace("\n", " ")
 
 
 def _md_table(t: Table) -> str:
@@ -104,7 +181,7 @@ def _md_table(t: Table) -> str:
     lines = ["| " + " | ".join(map(_md_cell, t.header)) + " |", "| " + " | ".join(sep) + " |"]
     lines += ["| " + " | ".join(map(_md_cell, row)) + " |" for row in t.rows]
     if t.caption:
-        lines = [f"*{md_text(t.caption)}*", ""] + lines
+        lines = [f"*{md_rich(t.caption)}*", ""] + lines
     return "\n".join(lines)
 
 
@@ -113,17 +190,18 @@ def render_markdown(doc: Document) -> str:
     if doc.subtitle:
         out += [md_text(doc.subtitle), ""]
     out += ["## Contents", ""]
-    out += [f"{i}. [{md_text(s.title)}](#{_anchor(s.title)})" for i, s in enumerate(doc.sections, 1)] + [""]
+    out += [f"{i}. [{md_rich(s.title)}](#{_anchor(plain_text(s.title))})" for i, s in enumerate(doc.sections, 1)]
+    out.append("")
     for sec in doc.sections:
-        out += [f"## {md_text(sec.title)}", ""]
+        out += [f"## {md_rich(sec.title)}", ""]
         for b in sec.blocks:
             if isinstance(b, Text):
                 if b.kind == "pre":
-                    out += ["```", b.text, "```"]
+                    out += ["```", plain_text(b.text), "```"]
                 elif b.kind == "note":
-                    out += ["> " + md_text(line) for line in b.text.splitlines()]
+                    out += ["> " + line for line in md_rich(b.text).splitlines()]
                 else:
-                    out.append(md_text(b.text))
+                    out.append(md_rich(b.text))
             elif isinstance(b, Table):
                 out.append(_md_table(b))
             elif isinstance(b, Equation):
@@ -131,9 +209,9 @@ def render_markdown(doc: Document) -> str:
             elif isinstance(b, Figure):
                 img = b.files.get("png") or b.files.get("gif") or b.files.get("svg")
                 if img:
-                    out.append(f"![{md_text(b.caption.split('. ')[0].rstrip('.'))}]({img})")
+                    out.append(f"![{md_text(plain_text(b.caption).split('. ')[0].rstrip('.'))}]({img})")
                     out.append("")
-                out.append(f"*Figure: {md_text(b.caption)}*" + _other_files(b, img))
+                out.append(f"*Figure: {md_rich(b.caption)}*" + _other_files(b, img))
             out.append("")
     return "\n".join(out).rstrip() + "\n"
 
@@ -204,21 +282,41 @@ p, figcaption, caption { overflow-wrap: anywhere; }
 _MIME = {"png": "image/png", "gif": "image/gif", "svg": "image/svg+xml", "jpg": "image/jpeg"}
 
 
-def _inline(text: str) -> str:
-    """Escape, then turn ``code`` and **bold** spans into HTML."""
-    import re
+_MATH_SLOT = re.compile("\x00([0-9]+)\x00")
 
-    s = html.escape(text)
+
+def _inline(rich) -> str:
+    """Rich text in HTML: the words escaped, ``code`` and **bold** spans (which may hold maths) turned
+    into HTML, the maths into MathML."""
+    maths = []
+    words = []
+    for p in _parts(rich):
+        if isinstance(p, str):
+            words.append(html.escape(p.replace("\x00", "")))
+        else:
+            words.append(f"\x00{len(maths)}\x00")
+            maths.append(p.mathml())
+    s = "".join(words)
     s = re.sub(r"`([^`]+)`", r"<code>\1</code>", s)
     s = re.sub(r"\*\*([^*]+)\*\*", r"<b>\1</b>", s)
-    return s
+    return _MATH_SLOT.sub(lambda m: maths[int(m.group(1))], s)
+
+
+def _equation_mathml(eq: Equation) -> str:
+    if eq.mathml:
+        return eq.mathml
+    try:
+        return to_mathml(eq.latex, display=True)
+    except MathMarkupError:  # LaTeX beyond the subset (e.g. a printer's): shown as written
+        return "<pre>" + html.escape(eq.latex) + "</pre>"
 
 
 def _html_table(t: Table) -> str:
     align = t.align or ("l" + "r" * (len(t.header) - 1))
     cls = ["" if a == "l" else ' class="r"' for a in align]
     head = "".join(f"<th{c}>{_inline(h)}</th>" for h, c in zip(t.header, cls, strict=False))
-    body = "".join("<tr>" + "".join(f"<td{c}>{_inline(str(v))}</td>" for v, c in zip(row, cls, strict=False))
+    body = "".join("<tr>" + "".join(f"<td{c}>{_inline(v if isinstance(v, str | Math | tuple | list) else str(v))}"
+                                    "</td>" for v, c in zip(row, cls, strict=False))
                    + "</tr>" for row in t.rows)
     cap = f"<caption>{_inline(t.caption)}</caption>" if t.caption else ""
     return f'<div class="table"><table>{cap}<thead><tr>{head}</tr></thead><tbody>{body}</tbody></table></div>'
@@ -236,7 +334,7 @@ def render_html(doc: Document, folder, head_script: str | None = None) -> str:
         for b in sec.blocks:
             if isinstance(b, Text):
                 if b.kind == "pre":
-                    body.append(f"<pre>{html.escape(b.text)}</pre>")
+                    body.append(f"<pre>{html.escape(plain_text(b.text))}</pre>")
                 elif b.kind == "note":
                     body.append(f'<p class="note">{_inline(b.text)}</p>')
                 else:
@@ -244,11 +342,11 @@ def render_html(doc: Document, folder, head_script: str | None = None) -> str:
             elif isinstance(b, Table):
                 body.append(_html_table(b))
             elif isinstance(b, Equation):
-                body.append(f'<div class="eq">{b.mathml or "<pre>" + html.escape(b.latex) + "</pre>"}</div>')
+                body.append(f'<div class="eq">{_equation_mathml(b)}</div>')
             elif isinstance(b, Figure):
                 body.append(_html_figure(b, folder))
-        parts.append(f'<section id="{sec.key}"><h2>{i}. {html.escape(sec.title)}</h2>{"".join(body)}</section>')
-    nav = "".join(f'<a href="#{s.key}">{i}. {html.escape(s.title)}</a>' for i, s in enumerate(doc.sections, 1))
+        parts.append(f'<section id="{sec.key}"><h2>{i}. {_inline(sec.title)}</h2>{"".join(body)}</section>')
+    nav = "".join(f'<a href="#{s.key}">{i}. {_inline(s.title)}</a>' for i, s in enumerate(doc.sections, 1))
     script = head_script or ""
     sub = f"<p>{_inline(doc.subtitle)}</p>" if doc.subtitle else ""
     return ("<!DOCTYPE html><html lang=\"en\"><head><meta charset=\"utf-8\">"
@@ -265,6 +363,6 @@ def _html_figure(fig: Figure, folder) -> str:
     for ext in ("gif", "png", "svg"):
         if ext in fig.files:
             data = base64.b64encode((folder / fig.files[ext]).read_bytes()).decode("ascii")
-            img = f'<img alt="{html.escape(fig.caption)}" src="data:{_MIME[ext]};base64,{data}">'
+            img = f'<img alt="{html.escape(plain_text(fig.caption))}" src="data:{_MIME[ext]};base64,{data}">'
             return f"<figure>{img}{cap}</figure>"
     return f"<figure>{cap}</figure>"
