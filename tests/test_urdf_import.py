@@ -258,7 +258,9 @@ def test_load_robot_reads_urdf_and_notes_what_it_ignored():
     notes = read_urdf(DATA / "panda.urdf", tip="panda_hand_tcp").notes
     assert any("meshes" in n and "8 elements" in n for n in notes)
     assert any("held at 0" in n and "panda_finger_joint1, panda_finger_joint2" in n for n in notes)
-    assert any("velocity and effort limits" in n for n in notes)
+    assert not any("velocity and effort limits" in n for n in notes)  # read now, not left out
+    first = robot.links[0]
+    assert (first.velocity_limit, first.effort_limit) == (2.175, 87.0)
 
 
 # -- the command line and study files ---------------------------------------------------------------

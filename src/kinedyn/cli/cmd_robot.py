@@ -33,8 +33,9 @@ def describe(robot) -> dict:
     links = []
     for i, lk in enumerate(robot.links, 1):
         row = {"i": i, "name": lk.name, "joint": lk.joint, "alpha": lk.alpha, "a": lk.a, "d": lk.d,
-               "theta": lk.theta, "offset": lk.offset,
-               "limits": None if lk.limits is None else list(lk.limits)}
+               "theta": lk.theta, "offset": lk.offset, "direction": lk.direction,
+               "limits": None if lk.limits is None else list(lk.limits),
+               "velocity_limit": lk.velocity_limit, "effort_limit": lk.effort_limit}
         if lk.inertial is None:
             row.update(mass=None, com=None, inertia=None, inertia_model=None)
         else:
@@ -78,6 +79,25 @@ def render(robot, info: dict) -> str:
     out.append(f"distances between frame origins at q = 0 (m): {seg}")
     hand = [0.0 if abs(v) < 1e-12 * max(1.0, robot.reach) else v for v in info["hand_at_q0"]]
     out.append(f"hand at q = 0: {_vec(hand)} m")
+    turned = [str(row["i"]) for row in info["links"] if row["direction"] < 0]
+    if turned:
+        out.append(f"joint{'s' if len(turned) > 1 else ''} {', '.join(turned)} turn{'' if len(turned) > 1 else 's'} "
+                   "the other way (direction = -1): positive q turns about -z of the DH frame")
+    rated = [row for row in info["links"] if row["velocity_limit"] is not None or row["effort_limit"] is not None]
+    if rated:
+        def unit(row, rev, lin):
+            return rev if row["joint"] == "revolute" else lin
+
+        parts = []
+        for row in rated:
+            v, e = row["velocity_limit"], row["effort_limit"]
+            vs = "-" if v is None else f"{_g(v)} {unit(row, 'rad/s', 'm/s')}"
+            es = "-" if e is None else f"{_g(e)} {unit(row, 'N m', 'N')}"
+            parts.append(f"{row['i']}: {vs}, {es}")
+        import textwrap
+
+        out.append(textwrap.fill("velocity and effort limits (joint: speed, torque): " + "; ".join(parts),
+                                 width=110, subsequent_indent="  "))
     ik = info["inverse_kinematics"]
     out.append(f"inverse kinematics: positions {ik['position']}; poses {ik['pose']}")
     if info.get("source"):

@@ -74,24 +74,28 @@ def spatial_inertia(mass, com, inertia) -> np.ndarray:
 
 
 def link_transform(robot, i, qi) -> np.ndarray:
-    """Pose (4, 4) of link frame i in link frame i - 1 (0-based i) at joint value qi."""
+    """Pose (4, 4) of link frame i in link frame i - 1 (0-based i) at joint value qi (the DH
+    joint variable is ``offset + direction * qi``)."""
     lk = robot.links[i]
+    x = lk.offset + lk.direction * qi
     if lk.is_revolute:
-        theta, d = qi + lk.offset + lk.theta, lk.d
+        theta, d = x + lk.theta, lk.d
     else:
-        theta, d = lk.theta, qi + lk.offset + lk.d
+        theta, d = lk.theta, x + lk.d
     return dh_matrix(lk.alpha, lk.a, theta, d, convention=robot.convention)
 
 
 def motion_subspace(robot, i) -> np.ndarray:
-    """S_i (6,): joint i's axis in link frame i. Modified DH: the frame's own z axis through its
-    origin. Standard DH: the z axis of frame i - 1, fixed in frame i as well (found from the
-    transform at any q: the joint's own motion moves along that line)."""
+    """S_i (6,): joint i's axis in link frame i, signed by the link's ``direction`` (the joint's
+    own positive motion). Modified DH: the frame's own z axis through its origin. Standard DH:
+    the z axis of frame i - 1, fixed in frame i as well (found from the transform at any q: the
+    joint's own motion moves along that line)."""
     if robot.convention == "mdh":
         u, o = np.array([0.0, 0.0, 1.0]), np.zeros(3)
     else:
         T_back = invert(link_transform(robot, i, 0.0))  # frame i - 1 in frame i
         u, o = T_back[:3, 2], T_back[:3, 3]
+    u = robot.links[i].direction * u
     if robot.links[i].is_revolute:
         return np.concatenate([u, np.cross(o, u)])
     return np.concatenate([np.zeros(3), u])

@@ -29,7 +29,7 @@ from ._ops import ZERO, Mat3, Vec, rot_to_child, rot_to_parent
 class _Link:
     """One joint and the body it moves, in joint-frame form."""
 
-    __slots__ = ("revolute", "ca", "sa", "a", "d0", "theta0", "ct", "st", "P", "m", "h", "I",
+    __slots__ = ("revolute", "flip", "ca", "sa", "a", "d0", "theta0", "ct", "st", "P", "m", "h", "I",
                  "rotor", "viscous", "coulomb", "coulomb_neg", "has_mass")
 
 
@@ -46,6 +46,7 @@ class _Model:
         for lk, step, offset in zip(robot.links, chain.steps, chain.link_offsets, strict=True):
             L = _Link()
             L.revolute = step.revolute
+            L.flip = step.direction < 0  # the joint turns the other way: q, qd, qdd, tau change sign
             L.ca, L.sa, L.a = step.ca, step.sa, step.a
             L.theta0, L.d0 = step.theta0, step.d0
             if L.revolute:  # theta moves; the origin of joint frame i in frame i - 1 is fixed
@@ -119,14 +120,15 @@ def _kin(model, qc):
     i - 1; qc is a list of n (B,) arrays, or of n floats (one state)."""
     out = []
     for i, L in enumerate(model.links):
+        qi = -qc[i] if L.flip else qc[i]
         if L.revolute:
-            th = qc[i] + L.theta0 if L.theta0 != 0.0 else qc[i]
+            th = qi + L.theta0 if L.theta0 != 0.0 else qi
             if type(th) is float:
                 out.append((math.cos(th), math.sin(th), L.P))
             else:
                 out.append((np.cos(th), np.sin(th), L.P))
         else:
-            d = qc[i] + L.d0 if L.d0 != 0.0 else qc[i]
+            d = qi + L.d0 if L.d0 != 0.0 else qi
             out.append((L.ct, L.st, Vec(L.a, o.mul(-L.sa, d), o.mul(L.ca, d))))
     return out
 
@@ -139,9 +141,13 @@ def _core(model, kin, qd, qdd, a0, start=0, stop=0, tip=None):
     torques are returned for joints ``stop``..n-1 (entries before ``stop`` are None).
     ``tip``: (force, moment) Vecs applied by the last joint frame's body on the environment, in
     last-joint-frame coordinates, moment about that frame's origin.
+
+    qd, qdd and the torques are the joints' own: a joint that turns the other way (``flip``) moves
+    by -qd about its frame's z axis, and its torque is minus the moment about z.
     """
     n = model.n
     links = model.links
+    qd, qdd = _dh_rates(links, qd), _dh_rates(links, qdd)
     W, WD, A = [ZERO] * n, [ZERO] * n, [ZERO] * n
     w, wd, acc = ZERO, ZERO, a0  # angular velocity, its rate, origin acceleration (frame i - 1)
     # outward: velocities and accelerations of every joint frame, in its own coordinates
@@ -178,14 +184,24 @@ def _core(model, kin, qd, qdd, a0, start=0, stop=0, tip=None):
                 nm = rot_to_parent(child.ca, child.sa, ct, st, nm) + P.cross(f)
             F, N = F + f, N + nm
         f, nm = F, N
-        tau[i] = N.z if L.revolute else F.z
+        t = N.z if L.revolute else F.z
+        tau[i] = o.neg(t) if L.flip else t
     return tau
+
+
+def _dh_rates(links, x):
+    """Joint rates (list of n) as rates of the DH joint variables: minus where the joint turns the
+    other way."""
+    if not any(L.flip for L in links):
+        return x
+    return [o.neg(v) if L.flip else v for L, v in zip(links, x, strict=True)]
 
 
 def _velocities(model, kin, qd):
     """Angular velocity and origin velocity (Vecs) of every joint frame, in its own coordinates."""
     w = v = ZERO
     out = []
+    qd = _dh_rates(model.links, qd)
     for i, L in enumerate(model.links):
         ct, st, P = kin[i]
         v = v + w.cross(P)

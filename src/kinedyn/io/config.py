@@ -12,6 +12,7 @@ The schema (a public contract, see the README and docs/conventions.md)::
     d = 1.0
     offset = 0.0                 # optional (default 0)
     joint = "revolute"           # or "prismatic" (default "revolute")
+    direction = 1                # or -1: the joint turns the other way (theta = offset - q)
     limits = [-3.14159, 3.14159] # optional
     mass = 0.05                  # optional; once given, com and inertia are required too
     com = [0.0, 0.0, -0.5]       # in this link's frame
@@ -23,7 +24,8 @@ The schema (a public contract, see the README and docs/conventions.md)::
 
 Optional keys beyond that: per link ``theta`` (fixed angle, used by prismatic joints), ``viscous``,
 ``coulomb`` (a number, or ``[negative, positive]`` when the directions differ), ``motor_inertia``,
-``gear_ratio`` and ``name``; a ``[base]`` table (same forms as ``[tool]``) and a ``[payload]``
+``gear_ratio``, ``velocity_limit`` and ``effort_limit`` (the joint's rated speed and torque) and
+``name``; a ``[base]`` table (same forms as ``[tool]``) and a ``[payload]``
 table (``mass``, ``com`` and ``inertia``, by default a point mass at the tool point). Unknown keys
 are errors. Every error is a :class:`ConfigError` with one line that names the file, the table and
 the key, e.g. ``my_arm.toml: link 2: mass must be >= 0, got -1``.
@@ -38,6 +40,7 @@ import difflib
 import math
 import os
 import re
+import stat
 import tomllib
 import warnings
 from pathlib import Path
@@ -55,8 +58,8 @@ class ConfigError(InputError):
 
 
 _TOP_KEYS = ("name", "convention", "angle_unit", "gravity", "link", "tool", "base", "payload")
-_LINK_KEYS = ("alpha", "a", "d", "offset", "joint", "limits", "mass", "com", "inertia", "theta",
-              "viscous", "coulomb", "motor_inertia", "gear_ratio", "name")
+_LINK_KEYS = ("alpha", "a", "d", "offset", "joint", "direction", "limits", "mass", "com", "inertia", "theta",
+              "viscous", "coulomb", "motor_inertia", "gear_ratio", "velocity_limit", "effort_limit", "name")
 _DH_KEYS = ("alpha", "a", "theta", "d")
 _FRAME_KEYS = _DH_KEYS + ("convention", "xyz", "rpy", "matrix")
 _PAYLOAD_KEYS = ("mass", "com", "inertia")
@@ -105,13 +108,28 @@ def load_robot(path, tip: str | None = None) -> Robot:
 MAX_FILE_BYTES = 16_000_000
 
 
+def read_file_bytes(path, what: str = "a robot or study file is a few kB") -> bytes:
+    """The bytes of an input file (robot, study, URDF), refused with one ConfigError line naming it
+    beyond :data:`MAX_FILE_BYTES`: a regular file by its size before anything is read, anything else
+    (a device, a pipe) after at most that many bytes; ``OSError`` when it cannot be read.
+    ``what`` ends the message (what such a file usually weighs)."""
+    def refuse():
+        return ConfigError(f"{path}: larger than {MAX_FILE_BYTES / 1e6:g} MB; {what}")
+
+    with open(path, "rb") as fh:
+        st = os.fstat(fh.fileno())
+        if stat.S_ISREG(st.st_mode) and st.st_size > MAX_FILE_BYTES:
+            raise refuse()
+        raw = fh.read(MAX_FILE_BYTES + 1)  # never more, whatever the file (or device) holds
+    if len(raw) > MAX_FILE_BYTES:
+        raise refuse()
+    return raw
+
+
 def read_text_file(path) -> str:
     """The UTF-8 text of a robot or study file, refused (ConfigError naming it) beyond
     :data:`MAX_FILE_BYTES` or when not UTF-8; ``OSError`` when it cannot be read."""
-    with open(path, "rb") as fh:
-        raw = fh.read(MAX_FILE_BYTES + 1)  # never more, whatever the file (or device) holds
-    if len(raw) > MAX_FILE_BYTES:
-        raise ConfigError(f"{path}: larger than {MAX_FILE_BYTES / 1e6:g} MB; a robot or study file is a few kB")
+    raw = read_file_bytes(path)
     try:
         return raw.decode("utf-8")
     except UnicodeDecodeError as exc:
@@ -337,6 +355,17 @@ def _link(ctx, i, t) -> Link:
         motor_inertia=_number(ctx, t, "motor_inertia", where, default=0.0),
         gear_ratio=_number(ctx, t, "gear_ratio", where, default=1.0),
     )
+    if "direction" in t:
+        v = t["direction"]
+        if not (_is_number(v) and v in (1, -1)):
+            ctx.fail(where, f"direction must be 1 or -1 (-1: the joint turns the other way, about -z), "
+                     f"got {_show(v)}")
+        kw["direction"] = int(v)
+    for key in ("velocity_limit", "effort_limit"):
+        if key in t:
+            kw[key] = _number(ctx, t, key, where, angle=revolute and key == "velocity_limit")
+            if not kw[key] > 0:
+                ctx.fail(where, f"{key} must be > 0, got {_show(t[key])}")
     if "limits" in t:
         raw = t["limits"]
         lo, hi = _vector(ctx, t, "limits", where, 2)
@@ -452,6 +481,8 @@ def robot_to_dict(robot: Robot) -> dict:
     links = []
     for i, lk in enumerate(robot.links, 1):
         row = {"alpha": lk.alpha, "a": lk.a, "d": lk.d, "offset": lk.offset, "joint": lk.joint}
+        if lk.direction != 1:
+            row["direction"] = lk.direction
         if lk.theta != 0.0:
             row["theta"] = lk.theta
         if lk.limits is not None:
@@ -464,6 +495,9 @@ def robot_to_dict(robot: Robot) -> dict:
                 row[key] = getattr(lk, key)
         if lk.coulomb_negative is not None:
             row["coulomb"] = list(lk.coulomb_pair)
+        for key in ("velocity_limit", "effort_limit"):
+            if getattr(lk, key) is not None:
+                row[key] = getattr(lk, key)
         if lk.name != f"link {i}":
             row["name"] = lk.name
         links.append(row)
@@ -590,10 +624,13 @@ gravity = [0.0, 0.0, -9.81]  # m/s^2, in the world frame
 
 # One [[link]] table per joint, base to tip. Required keys: alpha, a, d (in MDH alpha and a
 # belong to the previous axis: the row is alpha_{i-1}, a_{i-1}, d_i, theta_i).
-# The joint variable q_i is added to theta (revolute) or to d (prismatic), together with offset.
+# The joint variable q_i is added to theta (revolute) or to d (prismatic), together with offset:
+# theta_i = offset + direction * q_i.
 # Optional keys:
 #   joint = "revolute"        or "prismatic"
 #   offset = 0.0              added to the joint variable (rad, or m for a prismatic joint)
+#   direction = 1             -1: the joint turns the other way (positive q turns about -z;
+#                             a URDF <axis xyz="0 0 -1"/>); q, limits and torques stay the joint's own
 #   theta = 0.0               a fixed angle (what a prismatic joint uses for theta)
 #   limits = [lower, upper]   joint limits (rad, or m for a prismatic joint)
 #   name = "shoulder"
@@ -614,6 +651,7 @@ gravity = [0.0, 0.0, -9.81]  # m/s^2, in the world frame
 #                             two directions differ, e.g. [0.25, 0.3]
 #   motor_inertia = 0.0       rotor inertia on the motor side, kg m^2
 #   gear_ratio = 1.0          the reflected inertia motor_inertia * gear_ratio^2 adds to M(q)
+#   velocity_limit, effort_limit   the joint's rated speed (rad/s, m/s) and torque (N m, N)
 
 # Link 1: the waist, on top of a pedestal of height L1 = 1 m.
 [[link]]

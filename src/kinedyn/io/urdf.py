@@ -7,6 +7,9 @@ URDF needs every joint axis to pass through its child link's origin, so each URD
 i's frame is at its far end, exported as a massless child ``frame_i`` on a fixed joint, and
 link i's inertia is moved into ``link_i`` through the inertial ``<origin>``.
 
+A joint that turns the other way (``direction = -1``) has ``<axis xyz="0 0 -1"/>``; a link's
+``velocity_limit`` and ``effort_limit`` go to ``<limit velocity= effort=>``.
+
 Not representable in URDF, and said so in comments: gravity, rotor inertia (exported as a
 ``<transmission>`` with the gear ratio), and missing effort/velocity limits (written as 0).
 """
@@ -109,12 +112,21 @@ def to_urdf(robot) -> str:
                 f'    <parent link="{parent}"/>',
                 f'    <child link="{name}"/>',
                 f"    {_origin(T)}",
-                '    <axis xyz="0 0 1"/>']
+                '    <axis xyz="0 0 1"/>' if lk.direction > 0 else
+                '    <axis xyz="0 0 -1"/> <!-- direction = -1: the joint turns the other way -->']
+        effort = 0.0 if lk.effort_limit is None else lk.effort_limit
+        velocity = 0.0 if lk.velocity_limit is None else lk.velocity_limit
+        unknown = [what for what, v in (("effort", lk.effort_limit), ("velocity", lk.velocity_limit))
+                   if v is None]
+        unknown_note = f" <!-- {' and '.join(unknown)} limit{'s' if len(unknown) > 1 else ''} unknown -->" \
+            if unknown else ""
         if kind != "continuous":
             lo, hi = lk.limits if lk.limits is not None else (-1e3, 1e3)
             note = "" if lk.limits is not None else " <!-- no limits in kinedyn -->"
-            out.append(f'    <limit lower="{_num(lo)}" upper="{_num(hi)}" effort="0" velocity="0"/>'
-                       + note + " <!-- effort and velocity limits unknown -->")
+            out.append(f'    <limit lower="{_num(lo)}" upper="{_num(hi)}" effort="{_num(effort)}" '
+                       f'velocity="{_num(velocity)}"/>' + note + unknown_note)
+        elif not (lk.effort_limit is None and lk.velocity_limit is None):
+            out.append(f'    <limit effort="{_num(effort)}" velocity="{_num(velocity)}"/>' + unknown_note)
         if lk.viscous or any(lk.coulomb_pair):
             neg, pos = lk.coulomb_pair
             note = "" if neg == pos else f" <!-- Coulomb friction {_num(neg)} (negative) / {_num(pos)} (positive): " \

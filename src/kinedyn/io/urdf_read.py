@@ -7,8 +7,12 @@ declarations and entities (so no entity expansion and no external files), and bu
   moving joints holds every other leaf's, e.g. the tool past a camera fixed on the wrist);
   revolute, continuous and prismatic joints move, fixed joints are merged into the link before;
 - a modified-DH table for the chain's joint axes (:func:`kinedyn.kinematics.mdh_fit.mdh_from_axes`),
-  each z axis along the URDF joint axis *with its sign*, so q is the file's own joint position
-  (same zero, same direction, same limits);
+  each z axis along the URDF joint axis, so q is the file's own joint position (same zero, same
+  direction, same limits): where the axis mostly points the negative way in its joint's frame
+  (its largest component is negative, ``<axis xyz="0 0 -1"/>``), the DH z axis is its opposite and
+  the link has ``direction = -1`` (the joint turns the other way), so frames are not flipped;
+- velocity and effort limits (``<limit velocity= effort=>``; 0, URDF's "unknown", is none) as the
+  links' ``velocity_limit`` and ``effort_limit``;
 - the base transform (the URDF root link is the world) and the tool transform (the tip link);
 - each link's inertial (mass, centre of mass, inertia tensor) merged over the URDF links it carries
   and re-expressed in its DH link frame; links off the chain behind a moving joint are carried
@@ -17,8 +21,8 @@ declarations and entities (so no entity expansion and no external files), and bu
 
 Refused with one line naming the file, the line, the joint or link and the problem: floating and
 planar joints, mimic joints on the chain, closed loops, several roots, xacro macros. Visuals,
-collisions (meshes), materials, Gazebo tags are ignored with a note; velocity and effort limits are
-not part of a kinedyn robot and are noted too. URDF has no gravity: the arm gets (0, 0, -9.81)
+collisions (meshes), materials, Gazebo tags are ignored with a note. A file larger than 16 MB is
+refused before it is read (:func:`kinedyn.io.config.read_file_bytes`). URDF has no gravity: the arm gets (0, 0, -9.81)
 m/s^2 in the root link's frame.
 """
 
@@ -39,7 +43,7 @@ from ..errors import InputError
 from ..kinematics.mdh_fit import mdh_from_axes
 from ..model import Frame, Inertial, Link, ModelError, Robot
 from ..transforms import invert, matrix_to_rpy, rpy_to_matrix
-from .config import ConfigError
+from .config import ConfigError, read_file_bytes
 
 __all__ = ["URDFArm", "read_urdf", "robot_from_urdf"]
 
@@ -201,7 +205,8 @@ def read_urdf(path, tip: str | None = None) -> URDFArm:
         One line naming the file, the line, the joint or link, and the problem.
     """
     path = Path(os.fspath(path))
-    return robot_from_urdf(path.read_bytes(), source=str(path), tip=tip)
+    data = read_file_bytes(path, "a URDF file of a serial arm is some 10-100 kB (meshes are separate files)")
+    return robot_from_urdf(data, source=str(path), tip=tip)
 
 
 def robot_from_urdf(text, source: str = "<string>", tip: str | None = None) -> URDFArm:
@@ -358,7 +363,10 @@ def _build(rd, root_el, links, joints, root, path) -> URDFArm:
             stack.append(j.child)
     tip = path[-1].child
     P = np.array([pose[j.child][:3, 3] for j in moving])
-    Z = np.array([pose[j.child][:3, :3] @ j.axis for j in moving])
+    # each DH z axis along the joint axis, turned to the side the file's axis mostly points to in the
+    # joint's own frame; a joint whose axis points the other way (0 0 -1) gets direction -1
+    directions = [_direction(j.axis) for j in moving]
+    Z = np.array([s * (pose[j.child][:3, :3] @ j.axis) for s, j in zip(directions, moving, strict=True)])
     fit = mdh_from_axes(P, Z, pose[tip])
     for i, angle in fit.rounded:
         warnings.warn(f"joints '{moving[i - 1].name}' and '{moving[i].name}': their axes are {angle:.1e} rad "
@@ -381,7 +389,6 @@ def _build(rd, root_el, links, joints, root, path) -> URDFArm:
     link_frames = dict(sorted(link_frames.items(), key=lambda kv: (kv[1][0], list(links).index(kv[0]))))
 
     inertials = _inertials(rd, links, pose, body, frames, [j.child for j in moving])
-    limits_noted = []
     out = []
     for k, j in enumerate(moving, 1):
         alpha, a, theta, d = fit.rows[k - 1]
@@ -397,8 +404,12 @@ def _build(rd, root_el, links, joints, root, path) -> URDFArm:
                 if lo > hi:
                     rd.fail(lim, what, f"<limit> lower {lo:g} is above upper {hi:g}")
                 limits = (lo, hi)
-        if lim is not None and any(float(lim.get(key, "0") or 0) for key in ("velocity", "effort")):
-            limits_noted.append(j.name)
+        rated = {}
+        for key in ("velocity", "effort"):
+            v = rd.number(lim, key, what, 0.0) if lim is not None else 0.0
+            if v < 0:
+                rd.fail(lim, what, f"<limit {key}> must be >= 0, got {v:g}")
+            rated[key] = v if v > 0 else None  # 0: unknown (URDF requires the attribute)
         if j.kind != "continuous" and limits is None:
             rd.notes.append(f"{what}: {j.kind} without lower/upper limits: read as unlimited")
         dyn = j.el.find("dynamics")
@@ -411,14 +422,12 @@ def _build(rd, root_el, links, joints, root, path) -> URDFArm:
                     rd.fail(dyn, what, f"<dynamics {key}> must be >= 0, got {v:g}")
         rev = j.kind != "prismatic"
         out.append(Link(alpha=alpha, a=a, d=d, offset=theta if rev else 0.0, theta=0.0 if rev else theta,
-                        joint="revolute" if rev else "prismatic", limits=limits, inertial=inertials[k - 1],
-                        viscous=viscous, coulomb=coulomb, gear_ratio=_reduction(rd, root_el, j.name),
-                        name=j.child))
+                        joint="revolute" if rev else "prismatic", direction=directions[k - 1], limits=limits,
+                        inertial=inertials[k - 1], viscous=viscous, coulomb=coulomb,
+                        gear_ratio=_reduction(rd, root_el, j.name), name=j.child,
+                        velocity_limit=rated["velocity"], effort_limit=rated["effort"]))
     if held:
         rd.notes.append(f"joints off the chain held at 0 (their links ride on the chain): {', '.join(held)}")
-    if limits_noted:
-        rd.notes.append("velocity and effort limits are not part of a kinedyn robot: not read "
-                        f"(joints {', '.join(limits_noted)})")
     shapes = sum(len(el.findall("visual")) + len(el.findall("collision")) for el in links.values())
     if shapes:
         rd.notes.append(f"visual and collision shapes (meshes) ignored: {shapes} element"
@@ -427,6 +436,14 @@ def _build(rd, root_el, links, joints, root, path) -> URDFArm:
     robot = Robot(out, convention="mdh", tool=_xyz_rpy(fit.tool), base=_xyz_rpy(fit.base), name=name)
     return URDFArm(robot=robot, joints=tuple(j.name for j in moving), root=root, tip=tip,
                    link_frames=link_frames, notes=tuple(rd.notes), source=rd.source)
+
+
+def _direction(axis) -> int:
+    """+1, or -1 when the joint axis (unit, in the joint's frame) points the other way: its largest
+    component (the first of equal ones) is negative, as in ``<axis xyz="0 0 -1"/>``."""
+    big = float(np.max(np.abs(axis)))
+    first = next(x for x in axis if abs(x) >= big - 1e-12)
+    return 1 if first > 0 else -1
 
 
 def _xyz_rpy(T):

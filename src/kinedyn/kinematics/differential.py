@@ -40,7 +40,7 @@ def jacobian_dot(robot, q, qd) -> np.ndarray:
     # joint i moves about the z axis of frame i + 1 (modified DH) or frame i (standard DH)
     k = np.arange(n) + (1 if robot.convention == "mdh" else 0)
     Fk = F[:, k]  # (N, n, 4, 4)
-    z = np.moveaxis(Fk[..., :3, 2], 0, -1)  # (n, 3, N)
+    z = np.moveaxis(Fk[..., :3, 2], 0, -1) * robot.direction[:, None, None]  # (n, 3, N) joint axes
     o = np.moveaxis(Fk[..., :3, 3], 0, -1)
     p = F[:, -1, :3, 3].T
     rev = robot.revolute
@@ -101,7 +101,7 @@ def _joint_rates(robot, q, pd, pdd):
     F = fk_frames(robot, q)
     k = np.arange(n) + (1 if robot.convention == "mdh" else 0)
     Fk = F[:, k]
-    z = np.moveaxis(Fk[..., :3, 2], 0, -1)  # (n, 3, N)
+    z = np.moveaxis(Fk[..., :3, 2], 0, -1) * robot.direction[:, None, None]  # (n, 3, N) joint axes
     o = np.moveaxis(Fk[..., :3, 3], 0, -1)
     p = F[:, -1, :3, 3].T
     rev = robot.revolute

@@ -28,7 +28,8 @@ def _chain(robot, q2, frames_out=None, axes_out=None):
     Returns the tool pose in the world as four (3, N) arrays: the rotation's columns and the
     origin. If ``frames_out`` (N, n+2, 4, 4) is given, it is filled with base, link frames, tool.
     If ``axes_out`` = (z, o) arrays of shape (n, 3, N) are given, they receive each joint's axis
-    direction and a point on it (world frame).
+    direction and a point on it (world frame): the direction of the joint's own positive motion,
+    ``direction * z`` of its joint frame.
     """
     N = q2.shape[0]
     chain = robot.joint_frames
@@ -46,10 +47,10 @@ def _chain(robot, q2, frames_out=None, axes_out=None):
         if not mdh and i > 0 and frames_out is not None:  # standard DH: link frame i - 1
             _store_cols(frames_out[:, i], np.broadcast_arrays(c0, c1, c2, p))
         if axes_out is not None:
-            axes_out[0][i] = c2
+            axes_out[0][i] = c2 if step.direction > 0 else -c2
             axes_out[1][i] = p
         # the joint's motion Rz(theta) Tz(d)
-        qi = q2[:, i]
+        qi = q2[:, i] if step.direction > 0 else -q2[:, i]
         if step.revolute:
             theta = qi + step.theta0
             ct, st = np.cos(theta), np.sin(theta)
@@ -130,7 +131,8 @@ def _pose_single(robot, q: list) -> np.ndarray:
         if i == len(q):
             break
         step = chain.steps[i]  # Rz(theta) Tz(d)
-        theta, d = (q[i] + step.theta0, step.d0) if step.revolute else (step.theta0, q[i] + step.d0)
+        qi = q[i] if step.direction > 0 else -q[i]
+        theta, d = (qi + step.theta0, step.d0) if step.revolute else (step.theta0, qi + step.d0)
         if theta:
             c, s = cos(theta), sin(theta)
             x0, y0, z0, x1, y1, z1 = (c * x0 + s * x1, c * y0 + s * y1, c * z0 + s * z1,

@@ -4,7 +4,9 @@ A serial arm is fixed by its joint axes at q = 0 (a line and a signed direction 
 turns right-handed about, or slides along, the direction), the pose of its tool and where its base
 is. :func:`mdh_from_axes` finds modified (Craig) DH frames for those axes:
 
-- frame i has z along axis i (with its sign, so that q_i is the joint's own positive motion);
+- frame i has z along axis i, with the sign given (the URDF reader gives each joint's axis turned
+  to its mostly positive side, and a joint whose file axis is the opposite of that z turns the other
+  way: ``direction = -1``, so q_i stays the joint's own positive motion);
 - for i < n, x_i lies on the common normal of axes i and i + 1 and the origin of frame i where that
   normal meets axis i; for parallel axes the normal is the one through the point where x_{i-1}
   meets axis i (so d_i = 0); coincident axes keep x_i = x_{i-1};
@@ -144,7 +146,8 @@ def mdh_from_axes(points, directions, tool_pose) -> MDHFit:
     points : array_like (n, 3)
         A point on each joint axis, m (for a prismatic joint: where its line is to run).
     directions : array_like (n, 3)
-        Each axis direction (normalised here); positive q moves about / along it.
+        Each DH z axis (normalised here): the joint axis, or its opposite for a joint that turns
+        the other way (its link then has ``direction = -1``).
     tool_pose : array_like (4, 4)
         The tool's pose at q = 0.
 

@@ -2,8 +2,12 @@
 built with the robot), walked by forward kinematics, the Jacobians and the Newton-Euler recursions.
 
 *Joint frame* i is reached from joint frame i - 1 (the base frame for i = 1) by a fixed
-``Rx(alpha) Tx(a)`` and then the joint's own motion ``Rz(theta) Tz(d)`` (theta = q + theta0 for a
-revolute joint, d = q + d0 for a prismatic one), so its z axis is joint i's axis.
+``Rx(alpha) Tx(a)`` and then the joint's own motion ``Rz(theta) Tz(d)`` (theta = theta0 + s q for
+a revolute joint, d = d0 + s q for a prismatic one, s = the link's ``direction``, +1 or -1), so its
+z axis is joint i's axis. This is the one place the joint value q enters the chain: every walk of it
+(forward kinematics, the Jacobians, Newton-Euler) reads theta0, d0 and s from here, and turns a
+DH-frame velocity about z into the joint's own by the same s (a joint axis ``s z``, a joint
+torque ``s tau_z``).
 
 - Modified DH (Craig): joint frame i is link i's frame and ``(alpha, a)`` are row i's, since
   ``T_{i-1,i} = Rx(alpha_{i-1}) Tx(a_{i-1}) Rz(theta_i) Tz(d_i)`` (row i stores alpha_{i-1}, a_{i-1}).
@@ -39,7 +43,8 @@ class JointStep:
     """From joint frame i - 1 to joint frame i: ``Rx(alpha) Tx(a)`` then ``Rz(theta) Tz(d)``.
 
     ``ca, sa`` are cos and sin of alpha (snapped, see :func:`snap`), ``a`` in m. A revolute joint
-    has theta = q + theta0 (rad) and d = d0 (m); a prismatic one theta = theta0 and d = q + d0.
+    has theta = theta0 + s q (rad) and d = d0 (m); a prismatic one theta = theta0 and
+    d = d0 + s q, with ``s = direction`` (+1.0 or -1.0: the joint turns the other way).
     """
 
     ca: float
@@ -48,6 +53,7 @@ class JointStep:
     revolute: bool
     theta0: float
     d0: float
+    direction: float = 1.0
 
 
 @dataclass(frozen=True)
@@ -92,7 +98,7 @@ def joint_frames(links, convention, T_tool) -> JointFrames:
         else:
             theta0, d0 = lk.theta, lk.d + lk.offset
         steps.append(JointStep(snap(math.cos(alpha)), snap(math.sin(alpha)), float(a),
-                               bool(lk.is_revolute), float(theta0), float(d0)))
+                               bool(lk.is_revolute), float(theta0), float(d0), float(lk.direction)))
         offsets.append(None if mdh else (snap(math.cos(lk.alpha)), snap(math.sin(lk.alpha)), float(lk.a)))
     T = np.array(T_tool, dtype=float)
     if not mdh:

@@ -168,8 +168,8 @@ class Link:
 
     With modified (Craig) DH, row i is ``Rx(alpha) Tx(a) Rz(theta) Tz(d)`` (alpha, a belong to the
     previous axis); with standard DH it is ``Rz(theta) Tz(d) Tx(a) Rx(alpha)``. The joint variable
-    ``q`` is added, with ``offset``, to ``theta`` for a revolute joint and to ``d`` for a prismatic
-    one: a revolute joint has theta = theta + q + offset, a prismatic one d = d + q + offset.
+    ``q`` enters, with ``offset`` and ``direction``, as the DH joint variable: a revolute joint has
+    theta = theta + offset + direction * q, a prismatic one d = d + offset + direction * q.
 
     Parameters
     ----------
@@ -177,6 +177,10 @@ class Link:
         DH parameters (rad, m). DH lengths may be negative (the PUMA 560's table has some).
     joint : {"revolute", "prismatic"}
         Joint type ("R" and "P" are accepted).
+    direction : {1, -1}
+        +1 (default): positive q turns right-handed about (slides along) the DH z axis. -1: the
+        joint turns the other way (Kinova arms; a URDF ``<axis xyz="0 0 -1"/>``). q, its limits,
+        velocities and torques are then the joint's own (tau = direction * tau about z).
     limits : (float, float) or None
         Joint limits (rad or m), lower <= upper.
     inertial : Inertial or None
@@ -191,6 +195,9 @@ class Link:
     motor_inertia, gear_ratio : float
         Rotor inertia (kg m^2, motor side) and gear ratio; the reflected inertia
         ``motor_inertia * gear_ratio**2`` adds to the joint's diagonal of M(q).
+    velocity_limit, effort_limit : float or None
+        The joint's rated speed (rad/s, m/s) and torque (N m, N), > 0, or None (unknown): carried
+        from and to URDF ``<limit velocity= effort=>`` and shown by ``kinedyn robot``.
     """
 
     alpha: float = 0.0
@@ -207,6 +214,9 @@ class Link:
     gear_ratio: float = 1.0
     name: str = field(default="")
     coulomb_negative: float | None = None
+    direction: int = 1
+    velocity_limit: float | None = None
+    effort_limit: float | None = None
 
     def __post_init__(self):
         name_text(self.name, "link name")
@@ -228,6 +238,19 @@ class Link:
         if joint is None:
             raise ModelError(f"{where}: joint must be 'revolute' or 'prismatic', got {self.joint!r}")
         object.__setattr__(self, "joint", joint)
+        direction = self.direction
+        if isinstance(direction, bool) or not isinstance(direction, (int, float, np.integer, np.floating)) \
+                or direction not in (1, -1):
+            raise ModelError(f"{where}: direction must be 1 or -1 (the joint turns the other way), "
+                             f"got {direction!r}")
+        object.__setattr__(self, "direction", int(direction))
+        for key, label in (("velocity_limit", "velocity limit"), ("effort_limit", "effort limit")):
+            v = getattr(self, key)
+            if v is not None:
+                v = finite_float(v, f"{where}: {key}")
+                if v <= 0:
+                    raise ModelError(f"{where}: {key} (the {label}) must be > 0, got {v:g}")
+                object.__setattr__(self, key, v)
         if self.limits is not None:
             lim = self.limits
             if not hasattr(lim, "__len__") or len(lim) != 2:
@@ -263,7 +286,7 @@ class Link:
     def _key(self):
         return (self.alpha, self.a, self.d, self.offset, self.joint, self.limits, self.inertial,
                 self.theta, self.viscous, self.coulomb, self.motor_inertia, self.gear_ratio, self.name,
-                self.coulomb_negative)
+                self.coulomb_negative, self.direction, self.velocity_limit, self.effort_limit)
 
     def __eq__(self, other):
         if not isinstance(other, Link):

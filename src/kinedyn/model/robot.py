@@ -109,9 +109,11 @@ class Robot:
     payload : Inertial or None
         A rigid payload fixed to the tool frame (expressed in the tool frame).
 
-    Attributes ``alpha, a, d, theta, offset`` are (n,) arrays of the DH columns, and ``revolute``
-    an (n,) bool mask, all read-only; ``joint_frames`` is the chain in the joint-frame form the
-    kinematics and dynamics walk (:class:`kinedyn.model.chain.JointFrames`). A Robot never changes; methods such as
+    Attributes ``alpha, a, d, theta, offset`` are (n,) arrays of the DH columns, ``direction`` an
+    (n,) float array of +1 and -1 (the DH joint variable is ``offset + direction * q``, see
+    :meth:`dh_joint_values`) and ``revolute`` an (n,) bool mask, all read-only; ``joint_frames`` is
+    the chain in the joint-frame form the kinematics and dynamics walk
+    (:class:`kinedyn.model.chain.JointFrames`). A Robot never changes; methods such as
     :meth:`with_payload` return a new one.
     """
 
@@ -143,8 +145,8 @@ class Robot:
         object.__setattr__(self, "name", name_text(str(self.name), "name"))
         if self.payload is not None and not isinstance(self.payload, Inertial):
             raise ModelError("payload must be an Inertial")
-        for key in ("alpha", "a", "d", "theta", "offset"):
-            object.__setattr__(self, key, readonly([getattr(lk, key) for lk in named]))
+        for key in ("alpha", "a", "d", "theta", "offset", "direction"):
+            object.__setattr__(self, key, readonly([float(getattr(lk, key)) for lk in named]))
         mask = np.array([lk.is_revolute for lk in named])
         mask.setflags(write=False)
         object.__setattr__(self, "revolute", mask)
@@ -165,6 +167,21 @@ class Robot:
     def T_world_base(self) -> np.ndarray:
         """Pose (4, 4) of the arm's base frame in the world."""
         return self.base.matrix
+
+    @property
+    def has_reversed_joints(self) -> bool:
+        """True when some joint turns the other way (``direction = -1``)."""
+        return bool(np.any(self.direction < 0))
+
+    def dh_joint_values(self, q) -> np.ndarray:
+        """The DH joint variables (..., n) at joint positions q (..., n): theta_i (revolute) or
+        d_i (prismatic) less the fixed part, ``offset + direction * q``."""
+        return self.offset + self.direction * np.asarray(q, dtype=float)
+
+    def joint_values_from_dh(self, x) -> np.ndarray:
+        """Joint positions q (..., n) at DH joint variables x (..., n), ``direction * (x - offset)``:
+        the inverse of :meth:`dh_joint_values` (used where a closed form solves for theta)."""
+        return self.direction * (np.asarray(x, dtype=float) - self.offset)
 
     @property
     def joint_limits(self) -> np.ndarray:
@@ -212,12 +229,13 @@ class Robot:
         rows = []
         for i, lk in enumerate(self.links, 1):
             rows.append(dict(i=i, alpha=lk.alpha, a=lk.a, d=lk.d, theta=lk.theta, offset=lk.offset,
-                             joint=lk.joint))
+                             joint=lk.joint, direction=lk.direction))
         return rows
 
     def dh_table(self) -> tuple[tuple[str, ...], list[tuple[str, ...]]]:
         """The DH table as printed, as text cells: ``(header, rows)``, one row per joint and one for a
-        DH tool (angles as pi fractions where exact; the joint variable written into theta or d)."""
+        DH tool (angles as pi fractions where exact; the joint variable written into theta or d, as
+        ``-q2`` for a joint that turns the other way)."""
 
         def num(x):
             for frac, label in ((1, "pi"), (0.5, "pi/2"), (1 / 3, "pi/3"), (0.25, "pi/4"),
@@ -235,12 +253,13 @@ class Robot:
                                         "mass", "inertia")
         body = []
         for i, lk in enumerate(self.links, 1):
+            var = f"q{i}" if lk.direction > 0 else f"-q{i}"  # the joint turns the other way
             if lk.is_revolute:
-                th = f"q{i}" + plus(lk.offset + lk.theta)
+                th = var + plus(lk.offset + lk.theta)
                 d = num(lk.d)
             else:
                 th = num(lk.theta)
-                d = f"q{i}" + plus(lk.offset + lk.d)
+                d = var + plus(lk.offset + lk.d)
             lim = "-" if lk.limits is None else f"[{num(lk.limits[0])}, {num(lk.limits[1])}]"
             mass = "-" if lk.inertial is None else f"{lk.inertial.mass:g}"
             inert = "-" if lk.inertial is None else (

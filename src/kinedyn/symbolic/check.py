@@ -274,6 +274,11 @@ def check_derivation(path, robot=None, samples: int = 64, seed: int = 0) -> Chec
     angles = data.get("angles", "joint")
     if angles not in ("joint", "dh"):
         raise DerivationFileError(f"{path}: angles must be \"joint\" or \"dh\", got {angles!r}")
+    if angles == "dh" and robot.has_reversed_joints:
+        turned = ", ".join(lk.name for lk in robot.links if lk.direction < 0)
+        raise DerivationFileError(f"{path}: angles = \"dh\" is for arms whose joints all turn about +z; "
+                                  f"here {turned} turn the other way (direction = -1): write the entries "
+                                  "in the joint angles (angles = \"joint\")")
     from ..dynamics.rnea import require_inertia
     from .lagrangian import lagrange
     from .parameters import Parameters

@@ -89,10 +89,11 @@ def symbolic_fk(robot, names: dict | None = None, simplify: bool | str = True):
     for i, link in enumerate(robot.links, 1):
         alpha, a = par(i, "alpha", link.alpha), par(i, "a", link.a)
         theta, d = par(i, "theta", link.theta), par(i, "d", link.d)
+        x = link.direction * q[i - 1] + _number(link.offset)  # the DH joint variable
         if link.is_revolute:
-            theta = theta + q[i - 1] + _number(link.offset)
+            theta = theta + x
         else:
-            d = d + q[i - 1] + _number(link.offset)
+            d = d + x
         T = T * _dh(alpha, a, theta, d, robot.convention)
     tool = robot.tool
     if tool.kind == "dh":

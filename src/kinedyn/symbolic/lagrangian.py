@@ -191,12 +191,12 @@ def _derive(robot, params, simplify, progress, exact):
         ca, sa = ring.const(sp.cos(alpha)), ring.const(sp.sin(alpha))
         a, d = P(params.dh(i, "a")), P(params.dh(i, "d"))
         shift = params.dh(i, "theta") + params.dh(i, "offset")
-        if lk.is_revolute:
-            ct, st = ring.cos_sin(i - 1, shift)
+        if lk.is_revolute:  # the DH joint variable is offset + direction * q
+            ct, st = ring.cos_sin(i - 1, shift, lk.direction)
         else:
             th = params.dh(i, "theta")
             ct, st = ring.const(sp.cos(th)), ring.const(sp.sin(th))
-            d = d + ring.sym(q[i - 1]) + P(params.dh(i, "offset"))
+            d = d + lk.direction * ring.sym(q[i - 1]) + P(params.dh(i, "offset"))
         if robot.convention == "mdh":
             return [[ct, -st, zero, a], [st * ca, ct * ca, -sa, -sa * d], [st * sa, ct * sa, ca, ca * d],
                     [zero, zero, zero, one]]
@@ -217,7 +217,7 @@ def _derive(robot, params, simplify, progress, exact):
         w = [red(sum((A[k][r] * w[k] for k in range(3)), zero)) for r in range(3)]  # R^T w
         if lk.is_revolute:
             axis = [zero, zero, one] if robot.convention == "mdh" else [A[2][0], A[2][1], A[2][2]]
-            w = [w[r] + axis[r] * ring.sym(qd[i - 1]) for r in range(3)]
+            w = [w[r] + lk.direction * axis[r] * ring.sym(qd[i - 1]) for r in range(3)]
         bodies.append(_body(ring, f"link {i}", params.mass(i), *params.com_and_inertia(i), T, w, g))
     if robot.payload is not None:
         Tt = const_matrix(params.tool())

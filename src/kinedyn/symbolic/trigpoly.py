@@ -64,9 +64,12 @@ class TrigRing:
     def sym(self, s):
         return self.gens[s]
 
-    def cos_sin(self, i, shift):
-        """(cos, sin) of ``q_i + shift`` (shift a number)."""
+    def cos_sin(self, i, shift, sign=1):
+        """(cos, sin) of ``shift + sign * q_i`` (shift a number, sign +1 or -1: the joint's
+        direction)."""
         c, s = self.gens[self._c[i]], self.gens[self._s[i]]
+        if sign < 0:
+            s = -s
         cs, ss = self.const(sp.cos(shift)), self.const(sp.sin(shift))
         return c * cs - s * ss, s * cs + c * ss
 
