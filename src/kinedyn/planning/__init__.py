@@ -13,6 +13,19 @@ study's motions in order. The default branch, when none is named, is decided in 
 """
 
 from .branch import DEFAULT_BRANCH, branch_labels, choose_branch
+from .compare import (
+    BranchComparison,
+    BranchRun,
+    Holding,
+    MotionComparison,
+    ProfileComparison,
+    ProfileRun,
+    compare_branches,
+    compare_holding,
+    compare_motion,
+    compare_profiles,
+    holding_torque,
+)
 from .motion import (
     PROFILES,
     Plan,
@@ -42,6 +55,17 @@ from .study import (
 )
 
 __all__ = [
+    "BranchComparison",
+    "BranchRun",
+    "Holding",
+    "MotionComparison",
+    "ProfileComparison",
+    "ProfileRun",
+    "compare_branches",
+    "compare_holding",
+    "compare_motion",
+    "compare_profiles",
+    "holding_torque",
     "DEFAULT_BRANCH",
     "PROFILES",
     "REPORT_COEFFS",

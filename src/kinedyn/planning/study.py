@@ -31,8 +31,8 @@ REPORT_Q = {"start": (0.7854, 3.1416, 2.5102), "end": (0.8961, -1.5708, 1.8813)}
 REPORT_COEFFS = ((0.7854, 0.0, 0.3320, -0.2213), (3.1416, 0.0, -14.1372, 9.4248),
                  (2.5102, 0.0, -1.8867, 1.2578))
 
-SECTIONS = ("arm", "fk", "ik", "trajectory", "dynamics", "equations", "requirements", "sizing", "errata",
-            "references")
+SECTIONS = ("arm", "fk", "ik", "trajectory", "dynamics", "equations", "requirements", "readout", "sizing",
+            "errata", "references")
 FORMATS = ("html", "md", "png", "svg", "gif", "mp4", "csv", "json")
 MOTION_KINDS = ("joint", "via", "line", "circle")
 JOINT_PROFILES = ("cubic", "quintic", "trapezoidal")

@@ -143,6 +143,11 @@ def compute_study(study: Study) -> dict:
     plans = plan_study(study)  # a motion that cannot be done: a StudyError naming it as the file counts them
     data["motions"] = [motion_data(robot, m, study.dt, p) for m, p in zip(study.motions, plans, strict=True)]
     data["requirements"] = requirements(robot, data["motions"])
+    data["readout"] = None  # the engineering read-out: each motion beside its branches, profiles, holding torque
+    if robot.has_inertia and "readout" in study.sections:
+        from ..planning.compare import compare_motion
+
+        data["readout"] = [compare_motion(robot, m, study.dt, p) for m, p in zip(study.motions, plans, strict=True)]
     data["errata"] = errata(study, data) if study.is_report_study else None
     return data
 

@@ -10,6 +10,7 @@ motions' CSVs, ``report.md`` and ``report.html`` from the built document.
 from __future__ import annotations
 
 import csv
+import dataclasses
 import io
 import json
 import math
@@ -70,6 +71,8 @@ def write_files(folder: Path, doc: Document, study, data) -> None:
 def _jsonable(x):
     if isinstance(x, dict):
         return {str(k): _jsonable(v) for k, v in x.items() if k not in ("traj", "study", "robot")}
+    if dataclasses.is_dataclass(x) and not isinstance(x, type):  # a frozen result: its fields
+        return {f.name: _jsonable(getattr(x, f.name)) for f in dataclasses.fields(x)}
     if isinstance(x, list | tuple):
         return [_jsonable(v) for v in x]
     if isinstance(x, np.ndarray):
@@ -90,7 +93,7 @@ def results_dict(study, d) -> dict:
         "kinedyn_version": __version__, "title": study.title, "source": study.source,
         "units": "SI: m, rad, s, kg, N m", "robot": robot_to_dict(study.robot),
         "hand_at_q0": d["hand_at_q0"], "ik": d["ik"], "circle": d["circle"], "motions": d["motions"],
-        "requirements": d["requirements"], "errata": _errata_json(d["errata"]),
+        "requirements": d["requirements"], "readout": d.get("readout"), "errata": _errata_json(d["errata"]),
     })
 
 

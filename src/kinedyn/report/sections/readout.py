@@ -1,0 +1,246 @@
+"""Section "Engineering read-out: branches, profiles, holding".
+
+Each motion beside its alternatives, from :mod:`kinedyn.planning.compare` (computed in
+``compute_study``, ``data["readout"]``): the same motion on every IK branch, with every time profile, and
+the torque that holds its end poses. Every sentence here is made from the computed numbers
+(:func:`branch_sentence`, :func:`profile_sentence`, :func:`holding_sentence`), so another arm or
+motion gets other statements; none of them picks an option for the reader.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..document import Table, Text
+from ._page import Page, num
+
+TITLE = "Engineering read-out: branches, profiles, holding"
+
+_PROFILE_NAMES = {"cubic": "cubic", "quintic": "quintic", "trapezoidal": "trapezoid"}
+
+
+def build(page: Page) -> None:
+    robot = page.robot
+    if not robot.has_inertia:
+        page.add(Text("The robot has no mass properties, so there are no torques to compare. Add mass, com and "
+                      "inertia to every link to get this section.", kind="note"))
+        return
+    readout = page.data.get("readout")
+    if not readout:
+        page.add(Text("The study has no motions to compare.", kind="note"))
+        return
+    page.add(Text("Each motion beside what it could have been: the same hand points on the other IK branches, "
+                  "the same joint values with the other time profiles of the same duration, and the gravity "
+                  "torque g(q) that holds the arm still at each end, next to the motion's RMS torque. Every "
+                  "alternative is planned and run through inverse dynamics as the motion itself is, sampled every "
+                  f"{page.study.dt:g} s. The statements below are computed from these tables."))
+    for j, c in enumerate(readout, 1):
+        page.add(Text(f"**Motion {j}: {c.motion}**"))
+        for note in c.notes:
+            page.add(Text(f"Motion {j}: {note}.", kind="note"))
+        if c.branches is not None:
+            page.add(*_branch_blocks(robot, c.branches))
+        if c.profiles is not None:
+            page.add(*_profile_blocks(robot, c.profiles))
+        page.add(*_holding_blocks(robot, c.holding))
+
+
+# ------------------------------------------------------------------------------------ words
+def short(x) -> str:
+    """A number in a sentence: 2 decimals (3 significant digits below 0.1)."""
+    x = float(x)
+    if x == 0 or not math.isfinite(x):
+        return "0" if x == 0 else str(x)
+    return f"{x:.2f}" if abs(x) >= 0.095 else f"{x:.2g}"
+
+
+def _and(items) -> str:
+    items = list(items)
+    return items[0] if len(items) == 1 else ", ".join(items[:-1]) + " and " + items[-1]
+
+
+def _unit(robot, i) -> str:
+    return "N m" if robot.revolute[i] else "N"
+
+
+def _per_s(robot, i, power) -> str:
+    return ("rad" if robot.revolute[i] else "m") + "/s" + {2: "²", 3: "³"}[power]
+
+
+def _textbook(label: str) -> str:
+    """The textbook name of a branch label (elbow up / elbow down), from the aliases the IK accepts."""
+    from ...kinematics.inverse_analytic import BRANCH_ALIASES
+
+    names = [a for a, b in BRANCH_ALIASES.items() if b == label]
+    return min(names, key=len).replace("-", " ") if names else ""
+
+
+def _elbow_where(z, base_z) -> str:
+    lo, hi = float(z[0]), float(z[1])
+    if hi < base_z:
+        return "stays below the base"
+    if lo > base_z:
+        return "stays above the base"
+    return "passes the base's height"
+
+
+def _same(a, b) -> bool:
+    return all(np.allclose(getattr(a, k), getattr(b, k), rtol=1e-9, atol=1e-12)
+               for k in ("peak_torque", "rms_torque", "elbow_z"))
+
+
+def branch_sentence(robot, cmp) -> str:
+    """One sentence on where the elbow goes and what the most loaded joint needs on each branch that
+    reaches the motion's points (branches with the same numbers, mirror images, said together)."""
+    runs = list(cmp.runs)
+    own = cmp.run(cmp.branch) or runs[0]
+    J = int(np.argmax(own.peak_torque))
+    groups: list[list] = []
+    for r in runs:
+        g = next((g for g in groups if _same(g[0], r)), None)
+        if g is None:
+            groups.append([r])
+        else:
+            g.append(r)
+    groups.sort(key=lambda g: (own not in g, float(g[0].peak_torque[J])))
+    def finding(r):
+        return (f"the elbow {_elbow_where(r.elbow_z, cmp.base_z)} (z from {short(r.elbow_z[0])} to "
+                f"{short(r.elbow_z[1])} m) and joint {J + 1} needs {short(r.peak_torque[J])} {_unit(robot, J)} "
+                "at its peak")
+
+    if len(runs) == 1:
+        return f"Only {own.branch} reaches every point of the motion; on it {finding(own)}."
+    parts = []
+    for g in groups:
+        names = _and(f"{b.branch} (the motion's branch)" if b.branch == cmp.branch else b.branch for b in g)
+        parts.append(f"on {names} {finding(g[0])}")
+    text = "; ".join(parts)
+    return text[0].upper() + text[1:] + "."
+
+
+def profile_sentence(robot, cmp) -> str:
+    """Where the cubic's acceleration jumps and where its peak torques sit (said only where true), and
+    the other profiles of the same duration beside the motion's own, at its most loaded joint."""
+    T = cmp.duration
+    own = cmp.run(cmp.profile)
+    J = int(np.argmax(own.peak_torque))
+    u = _unit(robot, J)
+    out = []
+    cub = cmp.run("cubic")
+    if cub is not None:
+        starts, stops = bool(np.any(cub.jump_start > 0)), bool(np.any(cub.jump_end > 0))
+        if starts or stops:
+            what = "starts and stops" if starts and stops else "starts" if starts else "stops"
+            jump = np.maximum(cub.jump_start, cub.jump_end)
+            k = J if jump[J] > 0 else int(np.argmax(jump))  # the most loaded joint, where it jumps
+            s = (f"The cubic {what} with a jump in acceleration (joint {k + 1}'s jumps by "
+                 f"{short(max(cub.jump_start[k], cub.jump_end[k]))} {_per_s(robot, k, 2)}), so its jerk is unbounded")
+            eps = 1e-9 * max(T, 1.0)
+            at0 = [i + 1 for i in range(robot.dof) if cub.peak_time[i] <= eps and cub.jump_start[i] > 0]
+            atT = [i + 1 for i in range(robot.dof) if cub.peak_time[i] >= T - eps and cub.jump_end[i] > 0]
+            inside = [i for i in range(robot.dof) if i + 1 not in at0 + atT]
+            where = []
+            if at0:
+                where.append(f"at t = 0 ({_joints(at0)})")
+            if atT:
+                where.append(f"at t = t_f = {T:g} s ({_joints(atT)})")
+            if where:
+                s += ", and its peak torques sit where it jumps, " + " and ".join(where)
+            if inside:
+                s += ("; " if where else ", yet ") + _and(
+                    f"joint {i + 1}'s peak is inside the motion, at t = {cub.peak_time[i]:.2f} s" for i in inside)
+            out.append(s + ".")
+    others = [r for r in cmp.runs if r.profile != cmp.profile]
+    if others:
+        parts = []
+        for r in others:
+            if math.isfinite(r.peak_jerk[J]):
+                jerk = f"whose jerk stays finite (peak {short(r.peak_jerk[J])} {_per_s(robot, J, 3)})"
+            elif np.any(r.jump_inside > 0):
+                jerk = "whose acceleration also jumps between its pieces"
+            else:
+                jerk = "whose acceleration jumps too"
+            more = "more than" if r.peak_torque[J] > own.peak_torque[J] else "less than" \
+                if r.peak_torque[J] < own.peak_torque[J] else "as much as"
+            parts.append(f"the {_PROFILE_NAMES[r.profile]}, {jerk}, needs {short(r.peak_torque[J])} {u} at joint "
+                         f"{J + 1}, {more} the {_PROFILE_NAMES[own.profile]}'s {short(own.peak_torque[J])} {u}, "
+                         f"with RMS {short(r.rms_torque[J])} {u} against {short(own.rms_torque[J])} {u}")
+        out.append(f"With the same duration ({T:g} s) and end points, " + "; ".join(parts) + ".")
+    return " ".join(out)
+
+
+def _joints(ks) -> str:
+    return ("joint " if len(ks) == 1 else "joints ") + _and(str(k) for k in ks)
+
+
+def holding_sentence(robot, h) -> str:
+    """Which joints need more torque to hold an end pose than the motion's RMS, or that none does."""
+    hold = np.maximum(np.abs(h.start), np.abs(h.end))
+    which = ["end" if abs(e) >= abs(s) else "start" for s, e in zip(h.start, h.end, strict=True)]
+    over = [i for i in range(robot.dof) if hold[i] > h.rms_torque[i] * (1 + 1e-9) and hold[i] > 1e-12]
+    if over:
+        parts = [f"holding the {which[i]} pose needs {short(hold[i])} {_unit(robot, i)} at joint {i + 1}, more than "
+                 f"the motion's {short(h.rms_torque[i])} {_unit(robot, i)} RMS" for i in over]
+        text = "; ".join(parts)
+        return text[0].upper() + text[1:] + "."
+    ratio = np.divide(hold, h.rms_torque, out=np.zeros(robot.dof), where=h.rms_torque > 0)
+    i = int(np.argmax(ratio))
+    if hold[i] <= 1e-12:
+        return "Gravity needs no torque to hold either end pose."
+    return (f"Holding either end pose needs less than the motion's RMS at every joint (nearest: joint {i + 1}, "
+            f"{short(hold[i])} {_unit(robot, i)} to hold the {which[i]} pose against {short(h.rms_torque[i])} "
+            f"{_unit(robot, i)} RMS).")
+
+
+# ------------------------------------------------------------------------------------ tables
+def _branch_blocks(robot, cmp):
+    """The sentence, and a table with a column per branch (the options side by side), a row per number."""
+    runs, n = cmp.runs, robot.dof
+    own = {cmp.branch: ", the motion's"}
+    head = [""] + [f"{r.branch}{own.get(r.branch, '')} ({_textbook(r.branch)})" for r in runs]
+    rows = [[f"peak |tau|, joint {i + 1} ({_unit(robot, i)})", *(num(r.peak_torque[i]) for r in runs)]
+            for i in range(n)]
+    rows += [[f"RMS tau, joint {i + 1} ({_unit(robot, i)})", *(num(r.rms_torque[i]) for r in runs)] for i in range(n)]
+    rows += [[f"elbow z, {w} (m)", *(num(r.elbow_z[k]) for r in runs)] for k, w in enumerate(("lowest", "highest"))]
+    blocks = [Text("IK branches. " + branch_sentence(robot, cmp)),
+              Table(head, rows, caption=f"The motion on every IK branch that reaches its points (textbook names in "
+                    f"brackets; elbow z: the height of joint {cmp.elbow_joint}'s origin, the base at "
+                    f"z = {num(cmp.base_z)} m)")]
+    if cmp.unreached:
+        blocks.append(Text("Not reached: " + "; ".join(f"{b}: {why}" for b, why in cmp.unreached) + ".",
+                           kind="note"))
+    return blocks
+
+
+def _profile_blocks(robot, cmp):
+    """The sentences, and a table with a column per profile, a row per number."""
+    runs, n = cmp.runs, robot.dof
+
+    def jump(r, i):
+        where = [w for w, a in (("t = 0", r.jump_start), ("t_f", r.jump_end), ("between pieces", r.jump_inside))
+                 if a[i] > 0]
+        size = max(r.jump_start[i], r.jump_end[i], r.jump_inside[i])
+        return f"{num(size)} at {_and(where)}" if where else "none"
+
+    head = [""] + [_PROFILE_NAMES[r.profile] + (", the motion's" if r.profile == cmp.profile else "") for r in runs]
+    rows = [[f"peak |tau|, joint {i + 1} ({_unit(robot, i)})",
+             *(f"{num(r.peak_torque[i])} at t = {r.peak_time[i]:.2f} s" for r in runs)] for i in range(n)]
+    rows += [[f"RMS tau, joint {i + 1} ({_unit(robot, i)})", *(num(r.rms_torque[i]) for r in runs)] for i in range(n)]
+    rows += [[f"peak jerk, joint {i + 1} ({_per_s(robot, i, 3)})",
+              *("∞" if not math.isfinite(r.peak_jerk[i]) else num(r.peak_jerk[i]) for r in runs)] for i in range(n)]
+    rows += [[f"jump in acceleration, joint {i + 1} ({_per_s(robot, i, 2)})", *(jump(r, i) for r in runs)]
+             for i in range(n)]
+    return [Text("Time profiles. " + profile_sentence(robot, cmp)),
+            Table(head, rows, caption=f"The same end joint values in the same {cmp.duration:g} s with each profile "
+                  "(∞: the acceleration jumps, so the jerk is an impulse there)")]
+
+
+def _holding_blocks(robot, h):
+    rows = [[str(i + 1), num(abs(h.start[i])), num(abs(h.end[i])), num(h.rms_torque[i]), num(h.peak_torque[i]),
+             _unit(robot, i)] for i in range(robot.dof)]
+    return [Text("Holding. " + holding_sentence(robot, h)),
+            Table(["joint", "|g| to hold the start pose", "|g| to hold the end pose", "motion's RMS tau",
+                   "motion's peak |tau|", "unit"], rows,
+                  caption="The gravity torque that holds each end pose still, beside the motion's torque")]
