@@ -11,8 +11,10 @@ checked to follow the numbers on two different studies.
 from __future__ import annotations
 
 import dataclasses
+import html as html_module
 import json
 import math
+import re
 
 import numpy as np
 import pinocchio as pin  # a test dependency: a missing oracle fails, it does not skip
@@ -37,6 +39,7 @@ from kinedyn.planning import (
 from kinedyn.planning.compare import acceleration_jumps, elbow_height, peak_jerk
 from kinedyn.report.build import build_report
 from kinedyn.report.compute import compute_study
+from kinedyn.report.document import plain_text, tex
 from kinedyn.report.sections import readout as section
 
 G = 9.81
@@ -241,13 +244,14 @@ def sentences(study):
 def test_the_report_study_sentences_state_its_numbers(report_readout):
     study, c = report_readout
     branch, profile, holding = sentences(study)[1]
-    assert branch == ("On front-down (the motion's branch) and back-down the elbow stays below the base (z from -1.66 "
-                      "to -0.44 m) and joint 2 needs 2.62 N m at its peak; on front-up and back-up the elbow stays "
-                      "above the base (z from 3.94 to 3.96 m) and joint 2 needs 1.10 N m at its peak.")
+    assert branch == ("On front-down (the motion's branch) and back-down the elbow stays below the base ($z$ from "
+                      "-1.66 to -0.44 m) and joint 2 needs 2.62 N m at its peak; on front-up and back-up the elbow "
+                      "stays above the base ($z$ from 3.94 to 3.96 m) and joint 2 needs 1.10 N m at its peak.")
     assert profile.startswith("The cubic starts and stops with a jump in acceleration (joint 2's jumps by 3.55 "
-                              "rad/s²), so its jerk is unbounded, and its peak torques sit where it jumps, at t = 0 "
-                              "(joints 2 and 3) and at t = t_f = 1 s (joint 1).")
-    assert "the quintic, whose jerk stays finite (peak 35.45 rad/s³), needs 2.73 N m at joint 2, more than" in profile
+                              r"$\mathrm{rad/s^2}$), so its jerk is unbounded, and its peak torques sit where it "
+                              "jumps, at $t = 0$ (joints 2 and 3) and at $t = t_f$ = 1 s (joint 1).")
+    assert ("the quintic, whose jerk stays finite (peak 35.45 $\\mathrm{rad/s^3}$), needs 2.73 N m at joint 2, "
+            "more than") in profile
     assert holding == "Holding the end pose needs 2.07 N m at joint 2, more than the motion's 1.76 N m RMS."
 
 
@@ -261,7 +265,7 @@ def test_the_sentences_follow_the_numbers_of_another_arm(report_readout):
     # on this arm the motion's branch needs less at joint 2, and its elbow crosses the base's height
     assert own.peak_torque[1] < other.peak_torque[1]
     assert own.elbow_z[0] < c.branches.base_z < own.elbow_z[1]
-    assert (f"the elbow passes the base's height (z from {section.short(own.elbow_z[0])} to "
+    assert (f"the elbow passes the base's height ($z$ from {section.short(own.elbow_z[0])} to "
             f"{section.short(own.elbow_z[1])} m) and joint 2 needs {section.short(own.peak_torque[1])} N m") in branch
     assert branch.index(section.short(own.peak_torque[1])) < branch.index(section.short(other.peak_torque[1]))
     # the quintic needs less than the cubic here; joint 3's cubic peak is inside the motion, and said so
@@ -269,7 +273,7 @@ def test_the_sentences_follow_the_numbers_of_another_arm(report_readout):
     assert qui.peak_torque[1] < cub.peak_torque[1] and f"less than the cubic's {section.short(cub.peak_torque[1])}" \
         in profile
     assert 0 < cub.peak_time[2] < c.profiles.duration
-    assert f"joint 3's peak is inside the motion, at t = {cub.peak_time[2]:.2f} s" in profile
+    assert f"joint 3's peak is inside the motion, at $t$ = {cub.peak_time[2]:.2f} s" in profile
     # holding needs less than the motion's RMS at every joint
     hold = np.maximum(np.abs(c.holding.start), np.abs(c.holding.end))
     assert np.all(hold < c.holding.rms_torque)
@@ -295,8 +299,10 @@ def test_the_section_in_markdown_html_and_results_json(tmp_path):
     html = (out / "report.html").read_text()
     c, (branch, profile, holding) = sentences(study)
     assert "## Engineering read-out: branches, profiles, holding" in md
-    for text in (branch, holding):
-        assert text in md and text.replace("'", "&#x27;") in html
+    words = html_module.unescape(re.sub(r"<[^>]+>", "", html))  # the page's text, MathML as its characters
+    for text in (branch, profile, holding):
+        assert text in md and plain_text(tex(text)) in words
+    assert "<math><mi>z</mi></math> from -0.66" in html
     assert "| front-down, the motion's (elbow down) |" in md
     res = json.loads((out / "data" / "results.json").read_text())["readout"][0]
     np.testing.assert_allclose(res["branches"]["runs"][1]["peak_torque"], c.branches.run("front-down").peak_torque)

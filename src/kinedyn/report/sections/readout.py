@@ -13,7 +13,7 @@ import math
 
 import numpy as np
 
-from ..document import Table, Text
+from ..document import Table, Text, tex
 from ._page import Page, num
 
 TITLE = "Engineering read-out: branches, profiles, holding"
@@ -31,15 +31,15 @@ def build(page: Page) -> None:
     if not readout:
         page.add(Text("The study has no motions to compare.", kind="note"))
         return
-    page.add(Text("Each motion beside what it could have been: the same hand points on the other IK branches, "
-                  "the same joint values with the other time profiles of the same duration, and the gravity "
-                  "torque g(q) that holds the arm still at each end, next to the motion's RMS torque. Every "
-                  "alternative is planned and run through inverse dynamics as the motion itself is, sampled every "
-                  f"{page.study.dt:g} s. The statements below are computed from these tables."))
+    page.add(Text(tex("Each motion beside what it could have been: the same hand points on the other IK branches, "
+                      "the same joint values with the other time profiles of the same duration, and the gravity "
+                      "torque $g(q)$ that holds the arm still at each end, next to the motion's RMS torque. Every "
+                      "alternative is planned and run through inverse dynamics as the motion itself is, sampled "
+                      f"every {page.study.dt:g} s. The statements below are computed from these tables.")))
     for j, c in enumerate(readout, 1):
-        page.add(Text(f"**Motion {j}: {c.motion}**"))
+        page.add(Text((f"**Motion {j}: ", c.motion, "**")))  # the name as given, never read as maths
         for note in c.notes:
-            page.add(Text(f"Motion {j}: {note}.", kind="note"))
+            page.add(Text((f"Motion {j}: ", note, "."), kind="note"))
         if c.branches is not None:
             page.add(*_branch_blocks(robot, c.branches))
         if c.profiles is not None:
@@ -66,7 +66,8 @@ def _unit(robot, i) -> str:
 
 
 def _per_s(robot, i, power) -> str:
-    return ("rad" if robot.revolute[i] else "m") + "/s" + {2: "²", 3: "³"}[power]
+    """The unit of a joint's acceleration (power 2) or jerk (3), as maths: ``$\\mathrm{rad/s^2}$``."""
+    return r"$\mathrm{" + ("rad" if robot.revolute[i] else "m") + f"/s^{power}" + "}$"
 
 
 def _textbook(label: str) -> str:
@@ -106,7 +107,7 @@ def branch_sentence(robot, cmp) -> str:
             g.append(r)
     groups.sort(key=lambda g: (own not in g, float(g[0].peak_torque[J])))
     def finding(r):
-        return (f"the elbow {_elbow_where(r.elbow_z, cmp.base_z)} (z from {short(r.elbow_z[0])} to "
+        return (f"the elbow {_elbow_where(r.elbow_z, cmp.base_z)} ($z$ from {short(r.elbow_z[0])} to "
                 f"{short(r.elbow_z[1])} m) and joint {J + 1} needs {short(r.peak_torque[J])} {_unit(robot, J)} "
                 "at its peak")
 
@@ -143,14 +144,14 @@ def profile_sentence(robot, cmp) -> str:
             inside = [i for i in range(robot.dof) if i + 1 not in at0 + atT]
             where = []
             if at0:
-                where.append(f"at t = 0 ({_joints(at0)})")
+                where.append(f"at $t = 0$ ({_joints(at0)})")
             if atT:
-                where.append(f"at t = t_f = {T:g} s ({_joints(atT)})")
+                where.append(f"at $t = t_f$ = {T:g} s ({_joints(atT)})")
             if where:
                 s += ", and its peak torques sit where it jumps, " + " and ".join(where)
             if inside:
                 s += ("; " if where else ", yet ") + _and(
-                    f"joint {i + 1}'s peak is inside the motion, at t = {cub.peak_time[i]:.2f} s" for i in inside)
+                    f"joint {i + 1}'s peak is inside the motion, at $t$ = {cub.peak_time[i]:.2f} s" for i in inside)
             out.append(s + ".")
     others = [r for r in cmp.runs if r.profile != cmp.profile]
     if others:
@@ -195,21 +196,29 @@ def holding_sentence(robot, h) -> str:
 
 
 # ------------------------------------------------------------------------------------ tables
+def _peak_label(robot, i):
+    return tex(rf"peak $\lvert\tau\rvert$, joint {i + 1} ({_unit(robot, i)})")
+
+
+def _rms_label(robot, i):
+    return tex(rf"RMS $\tau$, joint {i + 1} ({_unit(robot, i)})")
+
+
 def _branch_blocks(robot, cmp):
     """The sentence, and a table with a column per branch (the options side by side), a row per number."""
     runs, n = cmp.runs, robot.dof
     own = {cmp.branch: ", the motion's"}
     head = [""] + [f"{r.branch}{own.get(r.branch, '')} ({_textbook(r.branch)})" for r in runs]
-    rows = [[f"peak |tau|, joint {i + 1} ({_unit(robot, i)})", *(num(r.peak_torque[i]) for r in runs)]
-            for i in range(n)]
-    rows += [[f"RMS tau, joint {i + 1} ({_unit(robot, i)})", *(num(r.rms_torque[i]) for r in runs)] for i in range(n)]
-    rows += [[f"elbow z, {w} (m)", *(num(r.elbow_z[k]) for r in runs)] for k, w in enumerate(("lowest", "highest"))]
-    blocks = [Text("IK branches. " + branch_sentence(robot, cmp)),
-              Table(head, rows, caption=f"The motion on every IK branch that reaches its points (textbook names in "
-                    f"brackets; elbow z: the height of joint {cmp.elbow_joint}'s origin, the base at "
-                    f"z = {num(cmp.base_z)} m)")]
+    rows = [[_peak_label(robot, i), *(num(r.peak_torque[i]) for r in runs)] for i in range(n)]
+    rows += [[_rms_label(robot, i), *(num(r.rms_torque[i]) for r in runs)] for i in range(n)]
+    rows += [[tex(f"elbow $z$, {w} (m)"), *(num(r.elbow_z[k]) for r in runs)]
+             for k, w in enumerate(("lowest", "highest"))]
+    blocks = [Text(tex("IK branches. " + branch_sentence(robot, cmp))),
+              Table(head, rows, caption=tex(f"The motion on every IK branch that reaches its points (textbook names "
+                    f"in brackets; elbow $z$: the height of joint {cmp.elbow_joint}'s origin, the base at "
+                    f"$z$ = {num(cmp.base_z)} m)"))]
     if cmp.unreached:
-        blocks.append(Text("Not reached: " + "; ".join(f"{b}: {why}" for b, why in cmp.unreached) + ".",
+        blocks.append(Text(("Not reached: " + "; ".join(f"{b}: {why}" for b, why in cmp.unreached) + ".",),
                            kind="note"))
     return blocks
 
@@ -219,20 +228,21 @@ def _profile_blocks(robot, cmp):
     runs, n = cmp.runs, robot.dof
 
     def jump(r, i):
-        where = [w for w, a in (("t = 0", r.jump_start), ("t_f", r.jump_end), ("between pieces", r.jump_inside))
+        where = [w for w, a in (("$t = 0$", r.jump_start), ("$t_f$", r.jump_end), ("between pieces", r.jump_inside))
                  if a[i] > 0]
         size = max(r.jump_start[i], r.jump_end[i], r.jump_inside[i])
-        return f"{num(size)} at {_and(where)}" if where else "none"
+        return tex(f"{num(size)} at {_and(where)}") if where else "none"
 
     head = [""] + [_PROFILE_NAMES[r.profile] + (", the motion's" if r.profile == cmp.profile else "") for r in runs]
-    rows = [[f"peak |tau|, joint {i + 1} ({_unit(robot, i)})",
-             *(f"{num(r.peak_torque[i])} at t = {r.peak_time[i]:.2f} s" for r in runs)] for i in range(n)]
-    rows += [[f"RMS tau, joint {i + 1} ({_unit(robot, i)})", *(num(r.rms_torque[i]) for r in runs)] for i in range(n)]
-    rows += [[f"peak jerk, joint {i + 1} ({_per_s(robot, i, 3)})",
-              *("∞" if not math.isfinite(r.peak_jerk[i]) else num(r.peak_jerk[i]) for r in runs)] for i in range(n)]
-    rows += [[f"jump in acceleration, joint {i + 1} ({_per_s(robot, i, 2)})", *(jump(r, i) for r in runs)]
+    rows = [[_peak_label(robot, i), *(tex(f"{num(r.peak_torque[i])} at $t$ = {r.peak_time[i]:.2f} s") for r in runs)]
+            for i in range(n)]
+    rows += [[_rms_label(robot, i), *(num(r.rms_torque[i]) for r in runs)] for i in range(n)]
+    rows += [[tex(f"peak jerk, joint {i + 1} ({_per_s(robot, i, 3)})"),
+              *(tex(r"$\infty$") if not math.isfinite(r.peak_jerk[i]) else num(r.peak_jerk[i]) for r in runs)]
              for i in range(n)]
-    return [Text("Time profiles. " + profile_sentence(robot, cmp)),
+    rows += [[tex(f"jump in acceleration, joint {i + 1} ({_per_s(robot, i, 2)})"), *(jump(r, i) for r in runs)]
+             for i in range(n)]
+    return [Text(tex("Time profiles. " + profile_sentence(robot, cmp))),
             Table(head, rows, caption=f"The same end joint values in the same {cmp.duration:g} s with each profile "
                   "(∞: the acceleration jumps, so the jerk is an impulse there)")]
 
@@ -240,7 +250,8 @@ def _profile_blocks(robot, cmp):
 def _holding_blocks(robot, h):
     rows = [[str(i + 1), num(abs(h.start[i])), num(abs(h.end[i])), num(h.rms_torque[i]), num(h.peak_torque[i]),
              _unit(robot, i)] for i in range(robot.dof)]
-    return [Text("Holding. " + holding_sentence(robot, h)),
-            Table(["joint", "|g| to hold the start pose", "|g| to hold the end pose", "motion's RMS tau",
-                   "motion's peak |tau|", "unit"], rows,
+    return [Text(tex("Holding. " + holding_sentence(robot, h))),
+            Table(["joint", tex(r"$\lvert g(q_0)\rvert$, to hold the start pose"),
+                   tex(r"$\lvert g(q_f)\rvert$, to hold the end pose"), tex(r"motion's RMS $\tau$"),
+                   tex(r"motion's peak $\lvert\tau\rvert$"), "unit"], rows,
                   caption="The gravity torque that holds each end pose still, beside the motion's torque")]
