@@ -492,3 +492,37 @@ def test_cli_refuses_a_huge_urdf_in_one_line(tmp_path):
                          timeout=60)
     assert res.returncode == 2 and res.stdout == ""
     assert res.stderr.count("\n") == 1 and "larger than 16 MB" in res.stderr and "Traceback" not in res.stderr
+
+
+def test_check_derivation_in_dh_angles_is_refused_for_reversed_joints(tmp_path):
+    from kinedyn.symbolic.check import DerivationFileError, check_derivation
+
+    (tmp_path / "arm.toml").write_text(
+        '[[link]]\nalpha = 0\na = 0\nd = 0\ndirection = -1\nmass = 1\ncom = [0.5, 0, 0]\ninertia = "rod"\n')
+    path = tmp_path / "d.toml"
+    path.write_text('robot = "arm.toml"\nangles = "dh"\n[G]\n"1" = "0"\n')
+    with pytest.raises(DerivationFileError, match=r'angles = "dh" .* link 1 turn the other way'):
+        check_derivation(path)
+    path.write_text('robot = "arm.toml"\nangles = "joint"\n[M]\n"1,1" = "1/3"\n')
+    res = check_derivation(path)
+    assert res.ok and len(res.entries) == 1
+
+
+def test_kinedyn_robot_shows_directions_and_rated_limits(tmp_path, capsys):
+    import json
+
+    from kinedyn.cli import main
+
+    (tmp_path / "arm.toml").write_text(
+        '[[link]]\nalpha = 0\na = 0\nd = 1\nvelocity_limit = 2.5\neffort_limit = 50\n'
+        '[[link]]\nalpha = 1.5707963267948966\na = 0\nd = 0\ndirection = -1\noffset = 0.3\n'
+        '[[link]]\nalpha = 0\na = 1\nd = 0\njoint = "prismatic"\ndirection = -1\n')
+    assert main(["robot", str(tmp_path / "arm.toml")]) == 0
+    out = capsys.readouterr().out
+    assert "-q2 + 0.3" in out and "-q3" in out
+    assert "joints 2, 3 turn the other way (direction = -1)" in out
+    assert "1: 2.5 rad/s, 50 N m" in out
+    assert main(["robot", str(tmp_path / "arm.toml"), "--json"]) == 0
+    info = json.loads(capsys.readouterr().out)
+    assert [row["direction"] for row in info["links"]] == [1, -1, -1]
+    assert info["links"][0]["velocity_limit"] == 2.5 and info["links"][1]["effort_limit"] is None
