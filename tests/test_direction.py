@@ -281,15 +281,19 @@ def test_closed_form_pose_ik(rng, family, convention):
 
 
 def test_pose_ik_of_a_reversed_arm_is_the_plus_one_arms(rng):
-    """Same geometry, same q: the arm with reversed joints and its +1 twin give the same solutions."""
+    """Same geometry, same q: the arm with reversed joints and its +1 twin (whose frames are turned,
+    so its branch labels may name other slots) give the same set of solutions."""
     from test_ik_pose import opw_arm
 
     robot = with_directions(opw_arm(rng, "mdh"), [1, -1, -1, 1, -1, 1])
     twin = plus_one_equivalent(robot)
     T = kinedyn.fk(robot, rng.uniform(-3, 3, (50, 6)))
     a, b = kinedyn.ik(robot, T), kinedyn.ik(twin, T)
-    np.testing.assert_array_equal(a.valid, b.valid)
-    np.testing.assert_allclose(a.q[a.valid], b.q[b.valid], atol=1e-9)
+    for k in range(len(T)):
+        qa, qb = a.q[k][a.valid[k]], b.q[k][b.valid[k]]
+        assert len(qa) == len(qb) > 0
+        gap = np.abs((qa[:, None] - qb[None] + np.pi) % (2 * np.pi) - np.pi).max(-1)
+        assert gap.min(1).max() < 1e-9 and gap.min(0).max() < 1e-9
 
 
 def test_numeric_ik(rng):
@@ -526,3 +530,32 @@ def test_kinedyn_robot_shows_directions_and_rated_limits(tmp_path, capsys):
     info = json.loads(capsys.readouterr().out)
     assert [row["direction"] for row in info["links"]] == [1, -1, -1]
     assert info["links"][0]["velocity_limit"] == 2.5 and info["links"][1]["effort_limit"] is None
+
+
+@pytest.mark.parametrize("kind", ["position", "spherical wrist", "three parallel axes"])
+def test_closed_forms_solve_the_plus_one_arm_and_map_back_so_labels_name_the_same_shapes(rng, kind):
+    """Reversing joints changes how q is counted, not the arm: slot by slot (same branch label, same
+    arm shape) the answers are q = direction * q_plus of the same DH table with every direction +1,
+    for the batched and the one-target paths, q0 (the free joints' values) mapped likewise."""
+    from test_ik import family_arm
+    from test_ik_pose import FAMILIES
+
+    n = 3 if kind == "position" else 6
+    plus = family_arm(rng, "mdh") if kind == "position" else FAMILIES[kind](rng, "dh")
+    dirs = rng.choice([-1, 1], n)
+    dirs[0] = -1
+    robot = with_directions(plus, dirs)
+    q = rng.uniform(-3, 3, (40, n))
+    T = kinedyn.fk(robot, q)
+    target = T[:, :3, 3] if kind == "position" else T
+    a, b = kinedyn.ik(robot, target), kinedyn.ik(plus, target)
+    assert a.branches == b.branches and a.method == b.method == "analytic"
+    np.testing.assert_array_equal(a.valid, b.valid)
+    want = dirs * b.q
+    want = np.where(want == -np.pi, np.pi, want)
+    np.testing.assert_allclose(a.q[a.valid], want[b.valid], atol=1e-12)
+    one_a, one_b = kinedyn.ik(robot, target[0]), kinedyn.ik(plus, target[0])
+    np.testing.assert_allclose(one_a.q[one_a.valid], (dirs * one_b.q)[one_b.valid], atol=1e-12)
+    q0 = rng.uniform(-1, 1, (40, n))
+    a0, b0 = kinedyn.ik(robot, target, q0=q0), kinedyn.ik(plus, target, q0=dirs * q0)
+    np.testing.assert_allclose(a0.q[a0.valid], (dirs * b0.q)[b0.valid], atol=1e-12)

@@ -177,6 +177,8 @@ def ik(robot, target, *, method: str = "auto", q0=None, branch=None, tol: float 
         closed = geometry.pose if pose else geometry.position
         if closed is not None:
             solve = _ik_pose if pose else _ik_position
+            if q0 is not None and robot.has_reversed_joints:  # the free joints' values, as the closed form counts them
+                q0 = q0 * robot.direction
             return solve(robot, closed, arr, batch, q0, branch)
         if method == "analytic":
             raise NotInFamilyError(geometry.why_not_pose if pose else geometry.why_not_position)
@@ -216,6 +218,26 @@ def _plain_pose(geom):
         r_min=abs(lu - lf), d1=geom.d1)
 
 
+def _own_joints(robot, q):
+    """Joint values q (..., n) of the closed forms, which solve the arm with every direction +1
+    (the geometry of ``robot.ik_geometry``), as the robot's own: ``direction * q``, revolute angles
+    kept in (-pi, pi]. The identity for an arm without reversed joints."""
+    if not robot.has_reversed_joints:
+        return q
+    out = np.asarray(q, dtype=float) * robot.direction
+    return np.where(robot.revolute & (out == -math.pi), math.pi, out)
+
+
+def _own_diag(robot, d):
+    """A closed form's diagnostics with the free joints' values (the q0 given) in the robot's own q."""
+    if not robot.has_reversed_joints:
+        return d
+    s = robot.direction
+    if isinstance(d, _an.PositionDiagnostics):
+        return dataclasses.replace(d, q1_free=d.q1_free * s[0], q2_free=d.q2_free * s[1])
+    return dataclasses.replace(d, free=d.free * s)
+
+
 def _select(labels, branch):
     """The labels asked for by ``branch`` (one label or a sequence) and their slot indices."""
     want = tuple(canonical_branch(b) for b in ((branch,) if isinstance(branch, str) else tuple(branch)))
@@ -230,7 +252,8 @@ def _ik_position(robot, geom, p, batch, q0, branch):
         if one is not None:
             if not hasattr(geom, "plain_diag"):
                 object.__setattr__(geom, "plain_diag", _plain_position(geom))
-            return IKSolutions(q=np.array(one), valid=_VALID4, branches=BRANCHES, reachable=_TRUE,
+            return IKSolutions(q=_own_joints(robot, np.array(one)), valid=_VALID4, branches=BRANCHES,
+                               reachable=_TRUE,
                                boundary=_FALSE, waist_axis=_FALSE, method="analytic", target=p,
                                robot=robot, diag=geom.plain_diag)
     N = int(math.prod(batch))
@@ -241,6 +264,7 @@ def _ik_position(robot, geom, p, batch, q0, branch):
         q0b = np.broadcast_to(q0, batch + (3,)).reshape(N, 3)
         q1f, q2f = q0b[:, 0], q0b[:, 1]
     q, d = _an.solve(geom, p2, q1f, q2f)
+    q, d = _own_joints(robot, q), _own_diag(robot, d)
     labels = BRANCHES
     if branch is not None:
         labels, sel = _select(BRANCHES, branch)
@@ -287,8 +311,9 @@ def _pose_result(robot, geom, T, q, valid):
     else:
         valid = _const(valid, shape=(8,))
         diag = dataclasses.replace(_plain_pose(geom), valid=valid[None])
-    return IKSolutions(q=np.array(q), valid=valid, branches=_po.POSE_BRANCHES, reachable=_TRUE, boundary=_FALSE,
-                       waist_axis=_FALSE, method="analytic", target=T, robot=robot, diag=diag)
+    return IKSolutions(q=_own_joints(robot, np.array(q)), valid=valid, branches=_po.POSE_BRANCHES,
+                       reachable=_TRUE, boundary=_FALSE, waist_axis=_FALSE, method="analytic", target=T,
+                       robot=robot, diag=diag)
 
 
 def _ik_pose(robot, geom, T, batch, q0, branch):
@@ -300,6 +325,7 @@ def _ik_pose(robot, geom, T, batch, q0, branch):
     N = int(math.prod(batch))
     free = None if q0 is None else np.broadcast_to(q0, batch + (6,)).reshape(N, 6)
     q, d = _po.solve(geom, T.reshape(N, 4, 4), free)
+    q, d = _own_joints(robot, q), _own_diag(robot, d)
     valid = d.valid
     if branch is not None:
         labels, sel = _select(labels, branch)

@@ -47,7 +47,13 @@ class IKGeometry:
 
 def ik_geometry(robot) -> IKGeometry:
     """The closed-form IK geometry of ``robot``, worked out afresh (``robot.ik_geometry`` keeps
-    one with the robot)."""
+    one with the robot).
+
+    It is the geometry of the arm with every joint's ``direction`` +1 (the same DH table, so the
+    same arm shapes and branch labels): :func:`kinedyn.kinematics.inverse.ik` solves for those
+    joint values and maps them to the robot's own, ``q = direction * q_plus``."""
+    if robot.has_reversed_joints:
+        robot = robot.replace(links=[lk.replace(direction=1) for lk in robot.links])
     try:
         position, why_pos = family_geometry(robot), ""
     except NotInFamilyError as exc:

@@ -109,13 +109,12 @@ class PoseGeometry:
 
 
 def zero_pose_axes(robot):
-    """World joint axes at q = 0: directions (n, 3), points (n, 3) and the tool pose (4, 4). A
-    direction is the joint's own positive turn: ``direction * z`` of its frame."""
+    """World joint axes at q = 0: directions (n, 3), points (n, 3) and the tool pose (4, 4)."""
     from .forward import fk_frames
 
     F = fk_frames(robot, np.zeros(robot.dof))
     idx = np.arange(1, robot.dof + 1) if robot.convention == "mdh" else np.arange(robot.dof)
-    h = F[idx, :3, 2] * robot.direction[:, None]
+    h = F[idx, :3, 2]
     h = h / np.linalg.norm(h, axis=1, keepdims=True)
     return h, F[idx, :3, 3], F[-1]
 
