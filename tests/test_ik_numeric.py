@@ -221,3 +221,80 @@ def test_property_pose_round_trip_on_the_puma(seed):
         assert singular_values(robot, q)[-1] < 1e-3
         assert np.min(sol.error) < 1e-4 and "near a singular configuration" in sol.reason
     check_pose_solutions(robot, sol, T)
+
+
+def _found(want, got, atol=1e-6):
+    """Every row of want (k, n) is within atol (wrapped, max-norm) of a row of got (m, n)."""
+    return all(len(got) and wrapped(got - w).max(-1).min() < atol for w in want)
+
+
+@pytest.mark.parametrize("name", ["ur5e", "kr6_r900"])
+def test_numeric_search_finds_every_closed_form_solution_on_99_percent_of_poses(name):
+    """A closed-form arm solved numerically: on 200 seeded poses every closed-form solution is
+    found (to 1e-6 rad) for at least 99 % of them, every numeric answer is one of the closed-form
+    ones and reproduces the pose to 1e-9 by fk, and the search says it stopped after a round of
+    starts found nothing new."""
+    robot = getattr(kd, name)()
+    q = np.random.default_rng(3).uniform(-PI, PI, (200, 6))
+    T = kd.fk(robot, q)
+    closed = kd.ik(robot, T)
+    assert closed.method == "analytic"
+    num = kd.ik(robot, T, method="numeric")
+    assert num.method == "numeric"
+    check_pose_solutions(robot, num, T)
+    complete = 0
+    for i in range(len(q)):
+        got, want = num.q[i][num.valid[i]], closed.q[i][closed.valid[i]]
+        assert _found(q[i][None], want)               # the oracle has the joint vector that made the pose
+        assert _found(got, want)                      # nothing that is not a solution
+        complete += _found(want, got)
+    assert complete >= 198
+    s = num.search
+    assert s.complete.all() and not s.redundant
+    np.testing.assert_array_equal(s.solutions, num.valid.sum(-1))
+    assert np.all(s.starts >= 2 * 24) and np.all(s.last_round >= 24) and np.all(s.rounds >= 2)
+    assert "the last round found no new solution" in num.note[0]
+    assert f"after its {s.last_round[0]} starts found nothing new" in num.note[0]
+
+
+def test_wrist_flip_seed_is_an_exact_solution_for_a_right_angle_spherical_wrist():
+    """The family moves: the wrist flip of a PUMA solution reaches the same pose (so its seed needs
+    no iteration); the elbow and shoulder moves change the pose (they are guesses)."""
+    from kinedyn.kinematics.inverse_numeric import family_seeds
+
+    robot = kd.puma560()
+    q = np.random.default_rng(5).uniform(-PI, PI, (20, 6))
+    seeds = family_seeds(q, robot)
+    assert seeds.shape == (20, 3, 6)
+    T, Ts = kd.fk(robot, q), kd.fk(robot, seeds)
+    np.testing.assert_allclose(Ts[:, 0], T, atol=1e-12)
+    assert np.all(np.abs(Ts[:, 1:] - T[:, None]).max(axis=(-2, -1)) > 1e-3)
+    # no moves for an arm with fewer than 6 revolute joints
+    assert family_seeds(np.zeros((2, 3)), kd.rrr()).shape == (2, 0, 3)
+
+
+def test_redundant_arm_nearest_solution_respects_limits_and_is_nearest_to_q0():
+    """Panda (7 joints): the answer reaches the pose, lies within the joint limits, is nearer to q0
+    than the solutions found from other references, and the result says the arm is redundant."""
+    robot = kd.panda()
+    lim = robot.joint_limits
+    rng = np.random.default_rng(21)
+    q = rng.uniform(lim[:, 0] * 0.7 + lim[:, 1] * 0.3, lim[:, 0] * 0.3 + lim[:, 1] * 0.7, (4, 7))
+    T = kd.fk(robot, q)
+    q0 = q + rng.normal(0.0, 0.1, q.shape)
+    sol = kd.ik(robot, T, q0=q0)
+    assert sol.branches == ("nearest",) and sol.valid.all()
+    assert sol.search.redundant and np.all(["redundant arm" in n for n in sol.note])
+    qs = sol.q[:, 0]
+    np.testing.assert_allclose(kd.fk(robot, qs), T, atol=1e-9)
+    assert np.all((qs >= lim[:, 0] - 1e-12) & (qs <= lim[:, 1] + 1e-12))
+    d = np.linalg.norm(qs - q0, axis=-1)
+    for _ in range(4):   # other solutions of the same poses, found from references elsewhere in the limits
+        other = kd.ik(robot, T, q0=rng.uniform(lim[:, 0], lim[:, 1], (4, 7)))
+        ok = other.valid[:, 0]
+        assert ok.any()
+        np.testing.assert_allclose(kd.fk(robot, other.q[ok, 0]), T[ok], atol=1e-9)
+        assert np.all(d[ok] <= np.linalg.norm(other.q[ok, 0] - q0[ok], axis=-1) + 1e-9)
+    # a q0 outside the limits is moved into them first; the answer still respects them
+    far = kd.ik(robot, T[0], q0=lim[:, 1] + 0.5)
+    assert far.valid[0] and np.all((far.q[0] >= lim[:, 0] - 1e-12) & (far.q[0] <= lim[:, 1] + 1e-12))

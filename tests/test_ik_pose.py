@@ -371,8 +371,8 @@ def test_panda_is_redundant_and_gets_the_solution_nearest_q0():
 
 def test_numeric_search_keeps_starting_until_nothing_new_and_finds_all_eight():
     """With the closed form as the oracle: the numeric solver on the PUMA finds every one of the
-    eight solutions on most poses (94 of these 100; the issue's goal of 99% is not reached), every
-    solution it returns is one of the eight, and it says its last round found nothing new."""
+    eight solutions on at least 99 of these 100 poses, every solution it returns is one of the
+    eight, and it says its last round found nothing new."""
     robot = kd.puma560()
     q = np.random.default_rng(8).uniform(-PI, PI, (100, 6))
     T = kd.fk(robot, q)
@@ -384,7 +384,7 @@ def test_numeric_search_keeps_starting_until_nothing_new_and_finds_all_eight():
         want = closed.q[i][closed.valid[i]]
         found += all(wrapped(got - w).max(-1).min() < 1e-6 for w in want)
         assert all(wrapped(want - g).max(-1).min() < 1e-6 for g in got)
-    assert found >= 90
+    assert found >= 99
     assert np.all(np.char.find(num.note.astype(str), "the last round found no new solution") >= 0)
 
 

@@ -128,9 +128,13 @@ def ik(robot, target, *, method: str = "auto", q0=None, branch=None, tol: float 
     max_iter : int
         Numeric: Levenberg-Marquardt iterations per start (default 100).
     n_starts : int, optional
-        Numeric: starts per round (default 12 for positions, 24 for poses), drawn uniformly
-        within the joint limits (or over a turn / the arm's size) from ``seed``. Another round
-        follows while the last one found a solution not seen before (at most 8 rounds).
+        Numeric: random starts per round (default 12 for positions, 24 for poses), revolute joints
+        over a whole turn (prismatic ones within their limits, or over the arm's size), from
+        ``seed``. Each later round starts from the solution-family moves (wrist flip, elbow,
+        shoulder) of the solutions the last round found, topped up with random starts to
+        ``n_starts``; the search stops after a round that finds nothing new (at most 8 rounds), and
+        ``.search`` / ``.note`` say how it went. A redundant arm: ``q0`` and up to 8 random starts
+        within the limits.
     seed : int
         Numeric: seed of the starts; the result is deterministic.
     geometry : IKGeometry, optional
@@ -380,8 +384,9 @@ def _numeric_diag(robot, res, tp, pose, tol, max_iter, n_starts, redundant):
         beyond = dist - robot.reach
     return _nu.NumericDiagnostics(
         found=res.count > 0, best_perr=res.best_perr, best_oerr=res.best_oerr, tol=tol, max_iter=max_iter,
-        n_starts=n_starts, rounds=res.rounds, max_rounds=MAX_ROUNDS, exhausted=res.exhausted,
-        redundant=redundant, reach=robot.reach, pose=pose, beyond_reach=beyond, base_distance=dist)
+        n_starts=n_starts, rounds=res.rounds, max_rounds=MAX_ROUNDS, exhausted=res.exhausted, starts=res.starts,
+        last_round=res.last_round, solutions=res.count, redundant=redundant, reach=robot.reach, pose=pose,
+        beyond_reach=beyond, base_distance=dist)
 
 
 def _ik_redundant(robot, arr, pose, batch, tp, tR, q0b, tol, max_iter, n_starts, seed, L):
@@ -391,10 +396,12 @@ def _ik_redundant(robot, arr, pose, batch, tp, tR, q0b, tol, max_iter, n_starts,
     ref = np.zeros((B, n)) if q0b is None else np.array(q0b)
     lim = robot.joint_limits
     ref = np.clip(ref, lim[:, 0], lim[:, 1])
-    q, ok, perr, oerr = _nu.nearest_solution(robot, tp, tR, ref, tol, max_iter, n_starts, int(seed), L)
-    res = _nu.SearchResult(q=q[:, None], kept=ok[:, None], count=ok.astype(int), best_perr=perr, best_oerr=oerr,
-                           rounds=np.ones(B, int), exhausted=np.ones(B, bool))
+    q, ok, conv, perr, oerr = _nu.nearest_solution(robot, tp, tR, ref, tol, max_iter, n_starts, int(seed), L)
+    S = 1 + min(n_starts, 8)
+    res = _nu.SearchResult(q=q[:, None], kept=ok[:, None], count=conv.astype(int), best_perr=perr, best_oerr=oerr,
+                           rounds=np.ones(B, int), exhausted=np.ones(B, bool), starts=np.full(B, S),
+                           last_round=np.full(B, S))
     d = _numeric_diag(robot, res, tp, pose, tol, max_iter, n_starts, redundant=True)
     return IKSolutions(q=q.reshape(batch + (1, n)), valid=ok.reshape(batch + (1,)), branches=("nearest",),
-                       reachable=ok.reshape(batch), boundary=np.zeros(batch, bool), waist_axis=np.zeros(batch, bool),
-                       method="numeric", target=arr, robot=robot, diag=d)
+                       reachable=conv.reshape(batch), boundary=np.zeros(batch, bool), waist_axis=np.zeros(batch, bool),
+                       method="numeric", target=arr, robot=robot, diag=d, dropped=conv & ~ok)

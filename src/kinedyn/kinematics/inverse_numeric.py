@@ -1,5 +1,12 @@
-"""Numeric IK: multi-start damped least squares (Levenberg-Marquardt), vectorised over targets and
-starts (the Python loop runs over iterations only)."""
+"""Numeric IK: multi-start damped least squares (Levenberg-Marquardt) that looks for every solution.
+
+:func:`search` runs rounds of starts for every target: random starts, then the solution-family moves
+(:func:`family_seeds`) of each new solution, topped up with random starts, until a round finds no
+new distinct solution. All starts of all targets of a round are one batch of independent problems
+for :func:`solve` (flat (M, n) arrays; the Python loop runs over iterations only). A redundant arm
+(more joints than a pose fixes) gets :func:`nearest_solution` instead: the solution nearest a
+reference within the joint limits.
+"""
 
 from __future__ import annotations
 
@@ -11,8 +18,9 @@ import numpy as np
 from .inverse_analytic import wrap_inplace
 from .jacobian import _tool_and_jacobian
 
-QUIET_ROUNDS = 1  # the search stops after this many rounds in a row that found nothing new
 DEDUPE = 1e-6  # solutions closer than this (rad, or fraction of the arm's size) are the same one
+SEED_NEAR = 1e-3  # a family seed this near a known solution would only find it again: not run
+STALL = 8  # a start that gains less than 1 % in this many iterations in a row is given up
 
 
 @dataclass(frozen=True, eq=False)
@@ -21,12 +29,14 @@ class NumericDiagnostics:
 
     ``found`` (B,): at least one solution; ``best_perr``, ``best_oerr`` (B,) the residuals (m, rad)
     of the best end point (``best_oerr`` None for positions); ``tol`` (m), ``max_iter``; ``n_starts``
-    the starts of one round and ``rounds`` (B,) how many rounds each target took: a new round of
-    ``n_starts`` starts follows as long as the last one found a solution not seen before, up to
-    ``max_rounds``; ``exhausted`` (B,) the last round found nothing new (the search says it has
-    them all). ``redundant``: the arm has more joints than the target fixes (one solution, the
-    nearest to ``q0`` within the joint limits, is returned). ``beyond_reach``, ``base_distance``
-    (B,) for position targets on an all-revolute arm (m), else None; ``reach`` the arm's bound (m).
+    the random starts of a round and ``rounds`` (B,) how many rounds each target took: a new round
+    follows as long as the last one found a solution not seen before, up to ``max_rounds``;
+    ``exhausted`` (B,) the last round found nothing new (the search says it has them all);
+    ``starts`` (B,) the starts run in all, ``last_round`` (B,) those of the last round,
+    ``solutions`` (B,) the distinct solutions found. ``redundant``: the arm has more joints than
+    the target fixes (one solution, the nearest to ``q0`` within the joint limits, is returned).
+    ``beyond_reach``, ``base_distance`` (B,) for position targets on an all-revolute arm (m), else
+    None; ``reach`` the arm's bound (m).
     """
 
     found: np.ndarray
@@ -38,6 +48,9 @@ class NumericDiagnostics:
     rounds: np.ndarray
     max_rounds: int
     exhausted: np.ndarray
+    starts: np.ndarray
+    last_round: np.ndarray
+    solutions: np.ndarray
     redundant: bool
     reach: float
     pose: bool
@@ -47,6 +60,25 @@ class NumericDiagnostics:
     @property
     def distance(self):
         return None
+
+
+@dataclass(frozen=True, eq=False)
+class NumericSearch:
+    """How a numeric IK search went, arrays of the targets' batch shape (``IKSolutions.search``).
+
+    ``starts``: starts run in all; ``rounds``: rounds of starts; ``last_round``: starts in the last
+    round; ``solutions``: distinct solutions found; ``complete``: the last round found nothing new,
+    so the search stopped with every solution it could find (False: it stopped at the round limit
+    while still finding new ones). ``redundant``: a redundant arm, whose solutions form a continuum;
+    one, the nearest to ``q0`` within the joint limits, is returned.
+    """
+
+    starts: np.ndarray
+    rounds: np.ndarray
+    last_round: np.ndarray
+    solutions: np.ndarray
+    complete: np.ndarray
+    redundant: bool
 
 
 def arm_size(robot) -> float:
@@ -101,79 +133,69 @@ def _residual(target_p, target_R, pos, rot, L):
     return np.concatenate([ep / L, eo], -1), perr, oerr
 
 
-def starts_for(robot, n_starts: int, seed, L: float, n_restarts: int = 8):
-    """Deterministic start configurations (n_starts, n) and restarts (n_starts, n_restarts, n):
-    uniform within the joint limits, or over (-pi, pi] (revolute) / [-L, L] (prismatic) where a
-    joint has none."""
+def random_starts(robot, n_starts: int, seed, L: float, limits: bool = False) -> np.ndarray:
+    """Deterministic start configurations (n_starts, n): revolute joints uniform over (-pi, pi]
+    (a whole turn: every solution is looked for, inside the joint limits or not, as the closed
+    forms do), prismatic ones uniform within their limits, or over [-L, L] where they have none.
+    ``limits``: revolute joints within their limits too (where they have them)."""
     rng = np.random.default_rng(seed)
     lim = robot.joint_limits
-    lo = np.where(np.isfinite(lim[:, 0]), lim[:, 0], np.where(robot.revolute, -math.pi, -L))
-    hi = np.where(np.isfinite(lim[:, 1]), lim[:, 1], np.where(robot.revolute, math.pi, L))
-    u = rng.uniform(size=(n_starts, 1 + n_restarts, robot.dof))
-    q = lo + (hi - lo) * u
-    return q[:, 0], q[:, 1:]
+    rev = robot.revolute
+    lo = np.where(np.isfinite(lim[:, 0]), lim[:, 0], np.where(rev, -math.pi, -L))
+    hi = np.where(np.isfinite(lim[:, 1]), lim[:, 1], np.where(rev, math.pi, L))
+    if not limits:
+        lo, hi = np.where(rev, -math.pi, lo), np.where(rev, math.pi, hi)
+    return lo + (hi - lo) * rng.uniform(size=(n_starts, robot.dof))
 
 
-def solve(robot, target_p, target_R, starts, tol: float, max_iter: int, restarts=None):
-    """Run LM from every start for every target.
+def solve(robot, target_p, target_R, q, tol: float, max_iter: int):
+    """Levenberg-Marquardt from every start, each on its own target: M independent problems.
 
-    A start that stalls (8 iterations in a row that are rejected or gain less than 1 %, typically
-    in the valley of a near-singular fold) is restarted from the next configuration of its slot's
-    ``restarts`` row, within the same iteration budget; the best point seen is kept.
+    Each iteration solves ``(J^T J + lambda I) dq = J^T e`` (J the analytic Jacobian, position rows
+    divided by the arm's size L, e the residual: position / L and the rotation vector of the
+    orientation error) and takes the step if it lowers ``|e|^2`` (lambda * 0.3), else stays
+    (lambda * 3); a step is at most half a turn. A start stops when it converges (position error
+    <= ``tol``, orientation error <= ``tol / L``), when it stalls (:data:`STALL` iterations in a
+    row rejected or gaining less than 1 %: a local minimum, or the slow valley of a near-singular
+    fold, where a fresh start does better than more iterations), or after ``max_iter``.
 
     Parameters
     ----------
-    target_p : (B, 3) ; target_R : (B, 3, 3) or None
-    starts : (B, S, n)
-    restarts : (S, R, n) or None
-        Restart configurations per start slot (the same for every target, so a batch gives the
-        same answers as one target at a time).
+    target_p : (M, 3) ; target_R : (M, 3, 3) or None (a position target)
+    q : (M, n) start configurations
 
     Returns
     -------
-    q (B, S, n), converged (B, S), position error (B, S), orientation error (B, S) or None,
-    iterations used (int).
+    q (M, n) end points (revolute angles wrapped to (-pi, pi]), converged (M,), position error (M,),
+    orientation error (M,) or None.
     """
-    B, S, n = starts.shape
-    M = B * S
+    M, n = q.shape
     L = arm_size(robot)
     pose = target_R is not None
-    q = starts.reshape(M, n).copy()
     rev = robot.revolute
     colscale = np.where(rev, 1.0, L)       # prismatic variables measured in arm lengths
-    tp = np.repeat(target_p, S, axis=0)
-    tR = None if target_R is None else np.repeat(target_R, S, axis=0)
-    rowscale = np.concatenate([np.full(3, 1.0 / L), np.ones(3)]) if pose else np.full(3, 1.0 / L)
     ang_tol = tol / L
-    slot = np.arange(M) % S
+    rowscale = np.concatenate([np.full(3, 1.0 / L), np.ones(3)]) if pose else np.full(3, 1.0 / L)
+    scale = rowscale[:, None] * colscale   # (rows, n)
 
     def evaluate(qs, idx):
         pos, rot, J = _evaluate(robot, qs, pose)
-        e, perr, oerr = _residual(tp[idx], None if tR is None else tR[idx], pos, rot, L)
-        Jw = J * rowscale[:, None] * colscale
-        return e, np.einsum("ij,ij->i", e, e), perr, oerr, Jw
-
-    def done(perr, oerr):
+        e, perr, oerr = _residual(target_p[idx], None if target_R is None else target_R[idx], pos, rot, L)
         ok = perr <= tol
         if oerr is not None:
             ok &= oerr <= ang_tol
-        return ok
+        return e, np.einsum("ij,ij->i", e, e), perr, oerr, J * scale, ok
 
-    idx = np.arange(M)
-    e, cost, perr, oerr, Jw = evaluate(q, idx)
-    best_q, best_cost, best_perr = q.copy(), cost.copy(), perr.copy()
-    best_oerr = None if oerr is None else oerr.copy()
-    conv = done(perr, oerr)
-    # Active-set arrays: only problems still iterating are carried along.
-    act = ~conv
-    a_idx, ae, aJ, acost = idx[act], e[act], Jw[act], cost[act]
-    aq = q[act]
+    q = np.array(q, dtype=float)
+    e, cost, perr, oerr, Jw, conv = evaluate(q, np.arange(M))
+    # Active-set arrays: only problems still iterating are carried along; accepted steps only
+    # ever lower the cost, so the end point of a problem is its best point.
+    a_idx = np.flatnonzero(~conv)
+    aq, ae, aJ, acost = q[a_idx], e[a_idx], Jw[a_idx], cost[a_idx]
     alam = np.full(a_idx.size, 1e-2)
     astall = np.zeros(a_idx.size, np.int64)
-    arest = np.zeros(a_idx.size, np.int64)
     eye = np.eye(n)
-    it = 0
-    for it in range(1, max_iter + 1):  # noqa: B007 (the count is returned)
+    for _ in range(max_iter):
         if a_idx.size == 0:
             break
         A = np.swapaxes(aJ, -1, -2) @ aJ
@@ -181,9 +203,9 @@ def solve(robot, target_p, target_R, starts, tol: float, max_iter: int, restarts
         A += alam[:, None, None] * eye
         step = np.linalg.solve(A, g[..., None])[..., 0]
         big = np.max(np.abs(step), axis=-1)
-        step *= np.minimum(1.0, 1.0 / np.maximum(big, 1e-300))[:, None]   # at most 1 rad per step
+        step *= np.minimum(1.0, math.pi / np.maximum(big, 1e-300))[:, None]   # at most half a turn
         qc = aq + step * colscale
-        ce, ccost, cperr, coerr, cJ = evaluate(qc, a_idx)
+        ce, ccost, cperr, coerr, cJ, cok = evaluate(qc, a_idx)
         acc = ccost < acost
         # Accept: move, relax the damping; reject: stay, stiffen it.
         astall = np.where(acc & (ccost < 0.99 * acost), 0, astall + 1)
@@ -191,31 +213,18 @@ def solve(robot, target_p, target_R, starts, tol: float, max_iter: int, restarts
         ae = np.where(acc[:, None], ce, ae)
         aJ = np.where(acc[:, None, None], cJ, aJ)
         acost = np.where(acc, ccost, acost)
-        alam = np.where(acc, np.maximum(alam * 0.1, 1e-15), alam * 10.0)
-        better = acc & (ccost < best_cost[a_idx])
-        bi = a_idx[better]
-        best_q[bi], best_cost[bi], best_perr[bi] = qc[better], ccost[better], cperr[better]
-        if best_oerr is not None:
-            best_oerr[bi] = coerr[better]
-        now = acc & done(cperr, coerr)
+        alam = np.where(acc, np.maximum(alam * 0.3, 1e-15), alam * 3.0)
+        bi = a_idx[acc]
+        q[bi], perr[bi] = qc[acc], cperr[acc]
+        if oerr is not None:
+            oerr[bi] = coerr[acc]
+        now = acc & cok
         conv[a_idx[now]] = True
-        stuck = ~now & ((astall >= 8) | (alam >= 1e12))
-        if restarts is not None and np.any(stuck):
-            R = restarts.shape[1]
-            si = np.flatnonzero(stuck)
-            fresh = restarts[slot[a_idx[si]], arest[si] % R]
-            arest[si] += 1
-            fe, fcost, _, _, fJ = evaluate(fresh, a_idx[si])
-            aq[si], ae[si], aJ[si], acost[si] = fresh, fe, fJ, fcost
-            alam[si], astall[si] = 1e-2, 0
-            stuck[:] = False
-        keep = ~now & ~stuck
+        keep = ~now & (astall < STALL) & (alam < 1e12)
         a_idx, aq, ae, aJ, acost = a_idx[keep], aq[keep], ae[keep], aJ[keep], acost[keep]
-        alam, astall, arest = alam[keep], astall[keep], arest[keep]
-    qr = best_q.reshape(B, S, n)
-    wrap_revolute(qr, rev)
-    return (qr, conv.reshape(B, S), best_perr.reshape(B, S),
-            None if best_oerr is None else best_oerr.reshape(B, S), it)
+        alam, astall = alam[keep], astall[keep]
+    wrap_revolute(q, rev)
+    return q, conv, perr, oerr
 
 
 def wrap_revolute(q: np.ndarray, revolute: np.ndarray) -> np.ndarray:
@@ -231,31 +240,46 @@ def wrap_revolute(q: np.ndarray, revolute: np.ndarray) -> np.ndarray:
 
 def joint_distance(a: np.ndarray, b: np.ndarray, revolute: np.ndarray, L: float) -> np.ndarray:
     """Max-norm distance between joint vectors: wrapped angle (rad) or length / L (prismatic)."""
-    d = a - b
-    d = np.where(revolute, np.abs(wrap_inplace(np.array(d, dtype=float))), np.abs(d) / L)
+    d = np.array(a - b, dtype=float)
+    d = np.where(revolute, np.abs(wrap_inplace(d)), np.abs(d) / L)
     return np.max(d, axis=-1)
 
 
-def distinct(q, conv, cost, revolute, L):
-    """Order slots per target: distinct converged solutions first (in start order), then the rest
-    by cost. Returns (order (B, S), distinct mask after ordering (B, S), count (B,))."""
-    B, S, n = q.shape
-    d = joint_distance(q[:, :, None, :], q[:, None, :, :], revolute, L)   # (B, S, S)
-    close = (d < DEDUPE) & conv[:, None, :] & conv[:, :, None]
-    earlier = np.tril(np.ones((S, S), bool), -1)                         # j < i
-    dup = np.any(close & earlier, axis=-1)
-    keep = conv & ~dup
-    idx = np.broadcast_to(np.arange(S, dtype=float), (B, S))
-    key2 = np.where(keep, idx, cost)
-    order = np.lexsort((key2, ~keep), axis=-1)
-    kept = np.take_along_axis(keep, order, -1)
-    return order, kept, keep.sum(-1)
+def family_seeds(q: np.ndarray, robot) -> np.ndarray:
+    """Starts (..., 3, n) near the other members of the solution family of each solution q (..., n)
+    of a 6R arm: with theta = q + offset (the DH joint angles),
+
+    * the **wrist flip** (theta4 + pi, -theta5, theta6 + pi): exact for a spherical wrist with
+      right-angle twists, the usual industrial wrist;
+    * the **elbow** mirrored (-theta3, theta2 + theta3: the forearm folded to the other side of the
+      line from the shoulder, the upper arm turned to keep the wrist near);
+    * the **shoulder** (theta1 + pi, -theta2: the arm leaning over the other way).
+
+    On a general arm these are only good guesses; Levenberg-Marquardt takes them the rest of the
+    way, and a found solution's own moves follow in the next round. Arms with fewer than 6 joints
+    or with a prismatic one among the first 6 get none (shape (..., 0, n)).
+    """
+    n = q.shape[-1]
+    if n < 6 or not np.all(robot.revolute[:6]):
+        return np.zeros(q.shape[:-1] + (0, n))
+    offset = np.array([link.offset for link in robot.links])
+    th = q + offset
+    wrist, elbow, shoulder = th.copy(), th.copy(), th.copy()
+    wrist[..., 3] += math.pi
+    wrist[..., 4] *= -1.0
+    wrist[..., 5] += math.pi
+    elbow[..., 2] *= -1.0
+    elbow[..., 1] += th[..., 2]
+    shoulder[..., 0] += math.pi
+    shoulder[..., 1] *= -1.0
+    return np.stack([wrist, elbow, shoulder], axis=-2) - offset[..., None, :]
 
 
 @dataclass(frozen=True, eq=False)
 class SearchResult:
-    """Distinct solutions per target, first in start order (``q`` (B, K, n), ``kept`` (B, K),
-    ``count`` (B,)), the best residuals, and how the search went (``rounds``, ``exhausted``)."""
+    """Distinct solutions per target in the order found (``q`` (B, K, n), ``kept`` (B, K), ``count``
+    (B,)), the best residuals, and how the search went: ``rounds``, ``starts`` (B,) run in all,
+    ``last_round`` (B,) starts of the last round (which found nothing new where ``exhausted``)."""
 
     q: np.ndarray
     kept: np.ndarray
@@ -264,63 +288,103 @@ class SearchResult:
     best_oerr: np.ndarray | None
     rounds: np.ndarray
     exhausted: np.ndarray
+    starts: np.ndarray
+    last_round: np.ndarray
 
 
 def search(robot, tp, tR, q0, n_starts: int, seed: int, tol: float, max_iter: int, L: float,
            max_rounds: int) -> SearchResult:
-    """Rounds of ``n_starts`` starts per target until a round finds no solution not seen before
-    (or ``max_rounds``). Round 0's starts come from ``seed`` (its first is ``q0`` where given), round
-    r's from (seed, r); every target gets the same starts, so a batch equals one target at a time."""
+    """Every distinct solution for each target, in rounds, until a round finds nothing new.
+
+    Round 0 runs ``q0`` (where given) and ``n_starts`` random starts; each later round runs the
+    family seeds (:func:`family_seeds`) of the solutions the last round found first, that are not
+    already near a known solution, topped up with random starts to ``n_starts``. A target whose
+    round found nothing new is done (``exhausted``); after ``max_rounds`` the search stops anyway.
+    Random starts come from ``(seed, round)`` and are the same for every target, and the seeds of a
+    target depend on its own solutions only, so a batch gives what one target at a time does.
+
+    All starts of all targets of a round go through one :func:`solve` call (flat arrays).
+    """
     B, n = tp.shape[0], robot.dof
     rev = robot.revolute
-    Q = np.zeros((B, 0, n))
-    conv = np.zeros((B, 0), bool)
-    cost = np.zeros((B, 0))
-    perr = np.zeros((B, 0))
-    oerr = None if tR is None else np.zeros((B, 0))
-    rounds = np.zeros(B, int)
-    exhausted = np.zeros(B, bool)
+    sols = np.zeros((B, 0, n))          # distinct solutions found, per target (padded)
     count = np.zeros(B, int)
-    quiet = np.zeros(B, int)
+    best_cost = np.full(B, np.inf)
+    best_perr = np.full(B, np.inf)
+    best_oerr = None if tR is None else np.full(B, np.inf)
+    rounds = np.zeros(B, int)
+    starts_run = np.zeros(B, int)
+    last_round = np.zeros(B, int)
+    exhausted = np.zeros(B, bool)
     active = np.arange(B)
+    seeds = [np.zeros((0, n))] * B       # family seeds for the next round, per target
     for r in range(max_rounds):
-        first, restarts = starts_for(robot, n_starts, seed if r == 0 else (seed, r), L)
-        starts = np.broadcast_to(first, (active.size, n_starts, n)).copy()
-        if r == 0 and q0 is not None:
-            starts[:, 0] = q0
-        qs, cv, pe, oe, _ = solve(robot, tp[active], None if tR is None else tR[active], starts, tol, max_iter,
-                                  restarts)
-        def pad(full, part, fill, rows=active):
-            return np.concatenate([full, _scatter(part, rows, B, fill)], axis=1)
-
-        Q, conv = pad(Q, qs, 0.0), pad(conv, cv, False)
-        c = pe / L + (0.0 if oe is None else oe)
-        cost, perr = pad(cost, c, np.inf), pad(perr, pe, np.inf)
-        if oerr is not None:
-            oerr = pad(oerr, oe, np.inf)
+        rand = random_starts(robot, n_starts, (seed, r), L)
+        per = []
+        for b in active:
+            s = seeds[b]
+            if r == 0 and q0 is not None:
+                s = q0[b][None]
+            per.append(np.concatenate([s, rand[: max(0, n_starts - len(s)) if r else n_starts]]))
+        sizes = np.array([len(x) for x in per])
+        owner = np.repeat(active, sizes)
+        q, conv, perr, oerr = solve(robot, tp[owner], None if tR is None else tR[owner],
+                                    np.concatenate(per), tol, max_iter)
+        # best residual per target (for the reason of a target with no solution)
+        cost = perr / L + (0.0 if oerr is None else oerr)
+        order = np.lexsort((cost, owner))
+        first = order[np.r_[True, owner[order][1:] != owner[order][:-1]]]
+        ob = owner[first]
+        better = cost[first] < best_cost[ob]
+        best_cost[ob[better]] = cost[first][better]
+        best_perr[ob[better]] = perr[first][better]
+        if best_oerr is not None:
+            best_oerr[ob[better]] = oerr[first][better]
+        # distinct new solutions, added in start order
+        before = count.copy()
+        sols = _add_distinct(sols, count, q[conv], owner[conv], rev, L)
         rounds[active] += 1
-        _, _, cnt = distinct(Q[active], conv[active], cost[active], rev, L)
-        grew = cnt > count[active]
-        count[active] = cnt
-        quiet[active] = np.where(grew, 0, quiet[active] + 1)
-        if r > 0:
-            done = quiet[active] >= QUIET_ROUNDS
-            exhausted[active[done]] = True
-            active = active[~done]
+        starts_run[active] += sizes
+        last_round[active] = sizes
+        grew = count[active] > before[active]
+        done = ~grew if r > 0 else np.zeros(active.size, bool)
+        exhausted[active[done]] = True
+        active = active[~done]
         if active.size == 0:
             break
-    order, kept, count = distinct(Q, conv, cost, rev, L)
-    ib = np.argmin(cost, axis=1)
-    return SearchResult(q=np.take_along_axis(Q, order[..., None], axis=1), kept=kept, count=count,
-                        best_perr=np.take_along_axis(perr, ib[:, None], 1)[:, 0],
-                        best_oerr=None if oerr is None else np.take_along_axis(oerr, ib[:, None], 1)[:, 0],
-                        rounds=rounds, exhausted=exhausted)
+        for b in active:
+            new = sols[b, before[b]:count[b]]
+            fam = family_seeds(new, robot).reshape(-1, n)
+            if fam.size and count[b]:
+                near = joint_distance(fam[:, None], sols[b, None, :count[b]], rev, L).min(-1) < SEED_NEAR
+                fam = fam[~near]
+            seeds[b] = fam
+    K = max(1, int(count.max()) if B else 1)
+    if sols.shape[1] < K:
+        sols = np.concatenate([sols, np.zeros((B, K - sols.shape[1], n))], axis=1)
+    kept = np.arange(K) < count[:, None]
+    return SearchResult(q=sols[:, :K], kept=kept, count=count, best_perr=best_perr, best_oerr=best_oerr,
+                        rounds=rounds, exhausted=exhausted, starts=starts_run, last_round=last_round)
 
 
-def _scatter(part, rows, B, fill):
-    out = np.full((B,) + part.shape[1:], fill, dtype=part.dtype)
-    out[rows] = part
-    return out
+def _add_distinct(sols, count, q, owner, rev, L):
+    """Append each converged end point q (P, n) of target owner (P,) to ``sols`` (B, K, n) unless it
+    is within DEDUPE of one already there; ``count`` (B,) is updated in place. Returns ``sols``."""
+    B, K, n = sols.shape
+    # rank of each end point among its target's (they arrive grouped by target, in start order)
+    rank = np.arange(owner.size) - np.searchsorted(owner, owner)
+    for k in range(int(rank.max()) + 1 if rank.size else 0):
+        pick = rank == k
+        qb, ob = q[pick], owner[pick]
+        if sols.shape[1] < int(count.max()) + 1:
+            sols = np.concatenate([sols, np.zeros((B, max(8, sols.shape[1]), n))], axis=1)
+        have = sols[ob, : max(1, int(count[ob].max()))]
+        d = joint_distance(qb[:, None], have, rev, L)
+        seen = np.any((d < DEDUPE) & (np.arange(have.shape[1]) < count[ob, None]), axis=-1)
+        add, ob = qb[~seen], ob[~seen]
+        sols[ob, count[ob]] = add
+        count[ob] += 1
+    return sols
 
 
 def nearest_solution(robot, tp, tR, ref, tol: float, max_iter: int, n_starts: int, seed: int, L: float):
@@ -329,25 +393,24 @@ def nearest_solution(robot, tp, tR, ref, tol: float, max_iter: int, n_starts: in
     Levenberg-Marquardt from ``ref`` and from a few random starts, then each converged end point is
     drawn towards ``ref`` along the self-motion (null-space steps ``(I - J+ J)(ref - q)`` with the
     task kept by ``J+ e``, clipped to the limits) and polished; the nearest one within the limits
-    wins. Returns q (B, n), ok (B,), position and orientation residuals (B,).
+    wins. Returns q (B, n), ok (B,), converged (B,) (a solution was found, maybe only outside the
+    limits), position and orientation residuals (B,).
     """
     B, n = ref.shape
     rev = robot.revolute
     lim = robot.joint_limits
     S = 1 + min(n_starts, 8)
-    first, restarts = starts_for(robot, S, seed, L)
-    starts = np.broadcast_to(first, (B, S, n)).copy()
-    starts[:, 0] = ref
-    qs, conv, perr, oerr, _ = solve(robot, tp, tR, starts, tol, max_iter, restarts)
+    starts = np.concatenate([ref[:, None], np.broadcast_to(random_starts(robot, S - 1, seed, L, limits=True),
+                                                           (B, S - 1, n))], axis=1)
     M = B * S
-    q = qs.reshape(M, n)
-    refm = np.repeat(ref, S, axis=0)
-    q = np.where(rev, refm + wrap_inplace(q - refm), q)   # the turn of each angle nearest ref
-    pose = tR is not None
     tpm = np.repeat(tp, S, axis=0)
     tRm = None if tR is None else np.repeat(tR, S, axis=0)
-    rowscale = np.concatenate([np.full(3, 1.0 / L), np.ones(3)]) if pose else np.full(3, 1.0 / L)
+    q, conv, perr, oerr = solve(robot, tpm, tRm, starts.reshape(M, n), tol, max_iter)
+    refm = np.repeat(ref, S, axis=0)
     lo, hi = lim[:, 0], lim[:, 1]
+    q = turn_into_limits(q, refm, rev, lo, hi)
+    pose = tR is not None
+    rowscale = np.concatenate([np.full(3, 1.0 / L), np.ones(3)]) if pose else np.full(3, 1.0 / L)
     for _ in range(60):
         pos, rot, J = _evaluate(robot, q, pose)
         e, _, _ = _residual(tpm, tRm, pos, rot, L)
@@ -356,9 +419,10 @@ def nearest_solution(robot, tp, tR, ref, tol: float, max_iter: int, n_starts: in
         null = (ref_step := refm - q) - np.einsum("mij,mjk,mk->mi", Jp, Jw, ref_step)
         q = np.clip(q + np.einsum("mij,mj->mi", Jp, e) + 0.5 * null, lo, hi)
     # polish onto the target from there (a few plain LM iterations, no restarts)
-    qs2, conv2, perr2, oerr2, _ = solve(robot, tp, tR, q.reshape(B, S, n), tol, max_iter)
-    q = qs2.reshape(M, n)
-    q = np.where(rev, refm + wrap_inplace(q - refm), q)
+    q, conv2, perr2, oerr2 = solve(robot, tpm, tRm, q, tol, max_iter)
+    conv2, perr2 = conv2.reshape(B, S), perr2.reshape(B, S)
+    oerr2 = None if oerr2 is None else oerr2.reshape(B, S)
+    q = turn_into_limits(q, refm, rev, lo, hi)
     inside = np.all((q >= lo - 1e-12) & (q <= hi + 1e-12), axis=-1).reshape(B, S)
     ok = conv2 & inside
     dist = np.where(ok, np.linalg.norm((q - refm).reshape(B, S, n), axis=-1), np.inf)
@@ -367,4 +431,18 @@ def nearest_solution(robot, tp, tR, ref, tol: float, max_iter: int, n_starts: in
     best = np.where(ok.any(1), best, np.argmin(cost, axis=1))
     pick = lambda a: np.take_along_axis(a, best[:, None], 1)[:, 0]  # noqa: E731
     qb = np.take_along_axis(q.reshape(B, S, n), best[:, None, None], 1)[:, 0]
-    return qb, ok.any(1), pick(perr2), None if oerr2 is None else pick(oerr2)
+    return qb, ok.any(1), conv2.any(1), pick(perr2), None if oerr2 is None else pick(oerr2)
+
+
+def turn_into_limits(q, ref, revolute, lo, hi):
+    """Each revolute angle of q (M, n) moved by whole turns to the value inside [lo, hi] nearest
+    ``ref`` (M, n); where no turn of it lies inside, the one nearest ``ref``."""
+    base = np.where(revolute, ref + wrap_inplace(np.array(q - ref, dtype=float)), q)
+    best, best_d = base.copy(), np.where(revolute, np.inf, 0.0)
+    for k in (0.0, -1.0, 1.0, -2.0, 2.0):
+        cand = base + revolute * (2 * math.pi * k)
+        inside = (cand >= lo - 1e-12) & (cand <= hi + 1e-12)
+        d = np.abs(cand - ref)
+        take = revolute & inside & (d < best_d)
+        best, best_d = np.where(take, cand, best), np.where(take, d, best_d)
+    return np.where(np.isfinite(best_d), best, base)

@@ -23,13 +23,17 @@ def notes(diag, batch: tuple) -> np.ndarray:
                   "the one nearest q0 (0 where not given, moved into the joint limits) within the joint limits")
         return out.reshape(batch)
     rounds = np.asarray(diag.rounds).reshape(-1)
+    starts = np.asarray(diag.starts).reshape(-1)
+    last = np.asarray(diag.last_round).reshape(-1)
+    count = np.asarray(diag.solutions).reshape(-1)
     done = np.asarray(diag.exhausted).reshape(-1)
-    for r in np.unique(rounds):
-        sel = rounds == r
-        r = int(r)
-        head = f"numeric search: {r * diag.n_starts} starts in {r} round{'s' if r != 1 else ''} of {diag.n_starts}; "
-        out[sel & done] = head + "the last round found no new solution"
-        out[sel & ~done] = head + "stopped at the round limit while still finding new solutions (there may be more)"
+    for i in range(N):
+        r, k = int(rounds[i]), int(count[i])
+        head = (f"numeric search: {k} distinct solution{'s' if k != 1 else ''} from {int(starts[i])} starts in {r} "
+                f"round{'s' if r != 1 else ''}; ")
+        out[i] = head + (f"the last round found no new solution (stopped after its {int(last[i])} starts found nothing "
+                         "new)" if done[i] else "stopped at the round limit while still finding new solutions (there "
+                         "may be more)")
     return out.reshape(batch)
 
 

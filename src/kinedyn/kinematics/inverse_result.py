@@ -8,7 +8,7 @@ from ..errors import InputError
 from ._input import joint_array
 from .forward import fk, tool_position
 from .inverse_analytic import TWO_PI, wrap_inplace
-from .inverse_numeric import NumericDiagnostics, arm_size, rotation_vector
+from .inverse_numeric import NumericDiagnostics, NumericSearch, arm_size, rotation_vector
 from .inverse_reasons import notes, reasons
 
 
@@ -83,6 +83,9 @@ class IKSolutions:
         q1 is free, set to 0", or why the numeric solver failed.
     note : str or ndarray of str
         Not a problem but worth saying: how the numeric search ended, or that the arm is redundant.
+    search : NumericSearch or None
+        Numeric: the search's numbers (starts, rounds, distinct solutions, whether the last round
+        found nothing new, redundant arm); None for a closed form.
     boundary : ndarray of bool, shape (...,)
         The target is on the workspace boundary (stretched or folded arm, or the cylinder that a
         shoulder offset leaves around the waist axis): two branches coincide. Reachable targets
@@ -192,6 +195,20 @@ class IKSolutions:
             r = notes(self._diag, self.batch_shape)
             self._cache["note"] = str(r[()]) if r.ndim == 0 else _readonly(r)
         return self._cache["note"]
+
+    @property
+    def search(self):
+        """How the numeric search went (:class:`~kinedyn.kinematics.inverse_numeric.NumericSearch`:
+        starts run, rounds, starts in the last round, distinct solutions found, whether the last
+        round found nothing new, whether the arm is redundant; arrays of the batch shape), or None
+        for a closed form."""
+        d = self._diag
+        if not isinstance(d, NumericDiagnostics):
+            return None
+        shape = self.batch_shape
+        arr = lambda a: _readonly(np.reshape(a, shape))  # noqa: E731
+        return NumericSearch(starts=arr(d.starts), rounds=arr(d.rounds), last_round=arr(d.last_round),
+                             solutions=arr(d.solutions), complete=arr(d.exhausted), redundant=d.redundant)
 
     # -- picking solutions ---------------------------------------------------------------------
     def branch(self, label: str):
