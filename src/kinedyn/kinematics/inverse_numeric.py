@@ -317,19 +317,21 @@ def search(robot, tp, tR, q0, n_starts: int, seed: int, tol: float, max_iter: in
     last_round = np.zeros(B, int)
     exhausted = np.zeros(B, bool)
     active = np.arange(B)
-    seeds = [np.zeros((0, n))] * B       # family seeds for the next round, per target
+    seeds, seed_owner = np.zeros((0, n)), np.zeros(0, int)   # family seeds for the round, flat
+    if q0 is not None:
+        seeds, seed_owner = np.array(q0, dtype=float), np.arange(B)
     for r in range(max_rounds):
+        # this round's starts, grouped by target: its seeds, then random starts up to n_starts
+        n_seeds = np.bincount(seed_owner, minlength=B)[active]
+        fill = np.full(active.size, n_starts) if r == 0 else np.maximum(0, n_starts - n_seeds)
+        take = np.arange(n_starts) < fill[:, None]                   # (A, n_starts)
         rand = random_starts(robot, n_starts, (seed, r), L)
-        per = []
-        for b in active:
-            s = seeds[b]
-            if r == 0 and q0 is not None:
-                s = q0[b][None]
-            per.append(np.concatenate([s, rand[: max(0, n_starts - len(s)) if r else n_starts]]))
-        sizes = np.array([len(x) for x in per])
-        owner = np.repeat(active, sizes)
-        q, conv, perr, oerr = solve(robot, tp[owner], None if tR is None else tR[owner],
-                                    np.concatenate(per), tol, max_iter)
+        starts = np.concatenate([seeds, np.broadcast_to(rand, (active.size, n_starts, n))[take]])
+        owner = np.concatenate([seed_owner, np.broadcast_to(active[:, None], take.shape)[take]])
+        order = np.argsort(owner, kind="stable")
+        starts, owner = starts[order], owner[order]
+        sizes = n_seeds + fill
+        q, conv, perr, oerr = solve(robot, tp[owner], None if tR is None else tR[owner], starts, tol, max_iter)
         # best residual per target (for the reason of a target with no solution)
         cost = perr / L + (0.0 if oerr is None else oerr)
         order = np.lexsort((cost, owner))
@@ -352,19 +354,36 @@ def search(robot, tp, tR, q0, n_starts: int, seed: int, tol: float, max_iter: in
         active = active[~done]
         if active.size == 0:
             break
-        for b in active:
-            new = sols[b, before[b]:count[b]]
-            fam = family_seeds(new, robot).reshape(-1, n)
-            if fam.size and count[b]:
-                near = joint_distance(fam[:, None], sols[b, None, :count[b]], rev, L).min(-1) < SEED_NEAR
-                fam = fam[~near]
-            seeds[b] = fam
+        seeds, seed_owner = _next_seeds(sols, before, count, active, robot, L)
     K = max(1, int(count.max()) if B else 1)
     if sols.shape[1] < K:
         sols = np.concatenate([sols, np.zeros((B, K - sols.shape[1], n))], axis=1)
     kept = np.arange(K) < count[:, None]
     return SearchResult(q=sols[:, :K], kept=kept, count=count, best_perr=best_perr, best_oerr=best_oerr,
                         rounds=rounds, exhausted=exhausted, starts=starts_run, last_round=last_round)
+
+
+def _next_seeds(sols, before, count, active, robot, L):
+    """The family seeds (P, n) of the solutions each active target found in the last round
+    (``sols[b, before[b]:count[b]]``), less those within SEED_NEAR of one of its known solutions, and
+    the target of each (P,), in target order."""
+    n = sols.shape[-1]
+    new = count[active] - before[active]
+    width = int(new.max()) if active.size else 0
+    if width == 0:
+        return np.zeros((0, n)), np.zeros(0, int)
+    cols = before[active, None] + np.arange(width)                     # (A, width)
+    fresh = np.arange(width) < new[:, None]
+    q = sols[active[:, None], np.minimum(cols, sols.shape[1] - 1)]   # (A, width, n)
+    fam = family_seeds(q, robot)                                       # (A, width, F, n)
+    F = fam.shape[2]
+    fam = fam.reshape(active.size, width * F, n)
+    ok = np.repeat(fresh, F, axis=1)                                   # (A, width * F)
+    known = sols[active, : int(count[active].max())]                   # (A, K, n)
+    d = joint_distance(fam[:, :, None], known[:, None], robot.revolute, L)
+    near = np.any((d < SEED_NEAR) & (np.arange(known.shape[1]) < count[active, None])[:, None], axis=-1)
+    ok &= ~near
+    return fam[ok], np.broadcast_to(active[:, None], ok.shape)[ok]
 
 
 def _add_distinct(sols, count, q, owner, rev, L):

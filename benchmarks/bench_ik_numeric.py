@@ -1,0 +1,208 @@
+"""Numeric pose IK that looks for every solution: completeness and speed, side by side with the
+Robotics Toolbox's Levenberg-Marquardt ``ik_LM`` on the same arms, in one process.
+Run: ``python benchmarks/bench_ik_numeric.py [poses per arm]`` (needs the ``bench`` extra).
+
+Completeness is the share of poses for which a solver returned every solution that exists (each
+to 1e-6 rad, max-norm over the joints, wrapped). The solutions that exist:
+
+* arms with a closed form (the built-in ur5e, kr6_r900, puma560 and a random arm of each family),
+  solved numerically here: the solutions of kinedyn's closed-form pose IK and of EAIK (an
+  independent analytic solver, where installed), pooled, each checked by forward kinematics;
+* general 6R arms (random DH tables, no closed form): the union of what a very long run
+  (400 random starts a round, another seed) and the measured solvers found, every member checked by
+  forward kinematics.
+
+kinedyn is timed as one batched ``ik`` call over all poses of an arm. The Robotics Toolbox has no
+batched or all-solutions call: it is called once per start (a random ``q0``, one search of up to 100
+iterations, residual tolerance 1e-18), as many starts per pose as kinedyn used on average, and its
+converged answers are pooled per pose. Its answers count when forward kinematics puts them on the
+pose to 1e-9.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+HERE = Path(__file__).parent
+sys.path.insert(0, str(HERE))
+sys.path.insert(0, str(HERE.parent / "tests"))
+
+import kinedyn as kd  # noqa: E402
+
+PI = math.pi
+MATCH = 1e-6    # rad: two joint vectors are the same solution
+FK_TOL = 1e-9   # m and rad: an answer reproduces the pose
+N_POSES = 100
+
+
+def wrapped(d):
+    return np.abs((np.asarray(d) + PI) % (2 * PI) - PI)
+
+
+def has_all(want, got):
+    """Every row of want (k, n) is within MATCH of a row of got (m, n)."""
+    return all(len(got) and wrapped(got - w).max(-1).min() < MATCH for w in want)
+
+
+def union(*sets):
+    out = []
+    for s in sets:
+        for q in s:
+            if not out or wrapped(np.array(out) - q).max(-1).min() >= MATCH:
+                out.append(q)
+    return np.array(out).reshape(-1, 6)
+
+
+def on_pose(robot, q, T):
+    """Which rows of q (k, 6) reach the pose T (4, 4) to FK_TOL."""
+    if len(q) == 0:
+        return np.zeros(0, bool)
+    F = kd.fk(robot, q)
+    perr = np.linalg.norm(F[:, :3, 3] - T[:3, 3], axis=-1)
+    chord = np.linalg.norm(F[:, :3, :3] - T[:3, :3], axis=(-2, -1))
+    return (perr <= FK_TOL) & (2 * np.arcsin(np.clip(chord / (2 * math.sqrt(2)), 0, 1)) <= FK_TOL)
+
+
+def arms():
+    """(label, robot, has a closed form)."""
+    from robots import random_robot
+    from test_ik_pose import opw_arm, parallel_arm
+
+    yield "ur5e (UR family)", kd.ur5e(), True
+    yield "kr6_r900 (OPW family)", kd.kr6_r900(), True
+    yield "puma560", kd.puma560(), True
+    rng = np.random.default_rng(7)
+    yield "random OPW arm (MDH)", opw_arm(rng, "mdh"), True
+    yield "random UR-family arm (DH)", parallel_arm(rng, "dh"), True
+    for k in range(2):
+        arm = random_robot(np.random.default_rng(100 + k), 6, "dh", prismatic=False, inertia=False)
+        yield f"random 6R DH arm #{k + 1}", arm, False
+
+
+def rtb_robot(robot):
+    """The same arm as a Robotics Toolbox ETS robot (joint offsets as fixed turns: ``ik_LM``'s
+    compiled code takes no joint offset), checked against kinedyn's fk."""
+    import roboticstoolbox as rtb
+    from roboticstoolbox import ET
+
+    ets = ET.SE3(robot.T_world_base)
+    for i, link in enumerate(robot.links):
+        joint = ET.Rz(link.offset) * ET.Rz(jindex=i) if link.offset else ET.Rz(jindex=i)
+        if robot.convention == "dh":
+            ets = ets * joint * ET.tz(link.d) * ET.tx(link.a) * ET.Rx(link.alpha)
+        else:
+            ets = ets * ET.Rx(link.alpha) * ET.tx(link.a) * joint * ET.tz(link.d)
+    ets = ets * ET.SE3(robot.T_tool)
+    bot = rtb.Robot(ets)
+    q = np.random.default_rng(0).uniform(-PI, PI, (5, 6))
+    for qi in q:
+        assert np.allclose(bot.fkine(qi).A, kd.fk(robot, qi), atol=1e-9), "RTB model differs from kinedyn's"
+    return bot
+
+
+def rtb_all(bot, robot, T, n_starts, seed=0):
+    """Pooled distinct converged answers of ``n_starts`` ik_LM calls per pose; wall and CPU seconds."""
+    from spatialmath import SE3
+
+    rng = np.random.default_rng(seed)
+    starts = rng.uniform(-PI, PI, (n_starts, 6))
+    targets = [SE3(Ti, check=False) for Ti in T]
+    found = []
+    t0, c0 = time.perf_counter(), time.process_time()
+    for Ti in targets:
+        found.append([s.q for s in (bot.ik_LM(Ti, q0=q0, ilimit=100, slimit=1, tol=1e-18, joint_limits=False)
+                                    for q0 in starts) if s.success])
+    dt, cpu = time.perf_counter() - t0, time.process_time() - c0
+    out = []
+    for Ti, qs in zip(T, found, strict=True):
+        qs = np.array(qs).reshape(-1, 6)
+        out.append(union(qs[on_pose(robot, qs, Ti)]))
+    return out, dt, cpu
+
+
+def eaik_solutions(robot, T):
+    """EAIK's solutions of the poses, each checked by kinedyn's fk (None where EAIK is absent)."""
+    try:
+        import eaik  # noqa: F401
+    except ImportError:
+        return None
+    from kinedyn.kinematics.inverse_pose_geometry import zero_pose_axes
+
+    h, o, T0 = zero_pose_axes(robot)
+    # (as in tests/test_ik_pose.py: parallel axes pointing opposite ways are handed over turned round)
+    flip = np.where(np.abs(np.cross(h, h[1])).sum(-1) < 1e-9, np.sign(h @ h[1]), 1.0)
+    P = np.vstack([o[0], np.diff(o, axis=0), T0[:3, 3] - o[-1]])
+    bot = __import__("eaik.IK_HP", fromlist=["HPRobot"]).HPRobot(h * flip[:, None], P)
+    out = []
+    for Ti in T:
+        Te = Ti.copy()
+        Te[:3, :3] = Ti[:3, :3] @ T0[:3, :3].T   # EAIK's tool frame is the world's at q = 0
+        res = bot.IK(Te)
+        q = np.array([x * flip for x, ls in zip(res.Q, res.is_LS, strict=True) if not ls]).reshape(-1, 6)
+        out.append(union(q[on_pose(robot, q, Ti)]))
+    return out
+
+
+def main(n_poses: int = N_POSES) -> str:
+    rows = []
+    try:
+        import roboticstoolbox  # noqa: F401
+        have_rtb = True
+    except ImportError:
+        print("roboticstoolbox not installed: its rows are left out", file=sys.stderr)
+        have_rtb = False
+    for label, robot, closed in arms():
+        print(f"  {label} ...", file=sys.stderr)
+        q = np.random.default_rng(1).uniform(-PI, PI, (n_poses, 6))
+        T = kd.fk(robot, q)
+        kd.ik(robot, T[:2], method="numeric")                      # warm up
+        t0, c0 = time.perf_counter(), time.process_time()
+        num = kd.ik(robot, T, method="numeric")
+        t_kd, c_kd = time.perf_counter() - t0, time.process_time() - c0
+        got = [num.q[i][num.valid[i]] for i in range(n_poses)]
+        assert all(on_pose(robot, g, Ti).all() for g, Ti in zip(got, T, strict=True))
+        starts = float(num.search.starts.mean())
+        rtb_got = None
+        if have_rtb:
+            rtb_got, t_rtb, c_rtb = rtb_all(rtb_robot(robot), robot, T, max(1, round(starts)))
+        if closed:
+            ref = kd.ik(robot, T)
+            assert ref.method == "analytic"
+            want = [ref.q[i][ref.valid[i]] for i in range(n_poses)]
+            truth = "closed form"
+            theirs = eaik_solutions(robot, T)
+            if theirs is not None:
+                agree = np.mean([len(union(w)) == len(e) and has_all(e, w) for w, e in zip(want, theirs, strict=True)])
+                want = [union(w, e) for w, e in zip(want, theirs, strict=True)]
+                truth = f"closed form and EAIK (the same on {100 * agree:.0f}%)"
+        else:
+            long = kd.ik(robot, T, method="numeric", n_starts=400, seed=12345)
+            want = [union(long.q[i][long.valid[i]], got[i], [] if rtb_got is None else rtb_got[i])
+                    for i in range(n_poses)]
+            truth = "union of a 400-start run and both solvers"
+        n_sol = np.mean([len(w) for w in want])
+        complete = 100 * np.mean([has_all(w, g) for w, g in zip(want, got, strict=True)])
+        rows.append((label, f"{n_sol:.2f}", truth, "kinedyn (all solutions, batched)", complete,
+                     1e3 * t_kd / n_poses, 1e3 * c_kd / n_poses, starts))
+        if rtb_got is not None:
+            complete = 100 * np.mean([has_all(w, g) for w, g in zip(want, rtb_got, strict=True)])
+            rows.append((label, f"{n_sol:.2f}", truth, "Robotics Toolbox ik_LM (same starts, loop)", complete,
+                         1e3 * t_rtb / n_poses, 1e3 * c_rtb / n_poses, round(starts)))
+    out = [f"### Numeric pose IK, all solutions ({n_poses} random poses per arm)", "",
+           "| arm | solutions per pose | ground truth | solver | poses with all solutions | ms per pose (wall) "
+           "| ms per pose (CPU) | starts per pose | CPU time vs RTB |", "|---|---:|---|---|---:|---:|---:|---:|---:|"]
+    rtb_cpu = {r[0]: r[6] for r in rows if r[3].startswith("Robotics")}
+    for label, n_sol, truth, solver, complete, ms, cpu, starts in rows:
+        ratio = f"{cpu / rtb_cpu[label]:.2f}x" if label in rtb_cpu else "-"
+        out.append(f"| {label} | {n_sol} | {truth} | {solver} | {complete:.1f}% | {ms:.2f} | {cpu:.2f} | {starts:.1f} "
+                   f"| {ratio} |")
+    return "\n".join(out)
+
+
+if __name__ == "__main__":
+    print(main(int(sys.argv[1]) if len(sys.argv) > 1 else N_POSES))
