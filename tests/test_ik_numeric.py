@@ -269,6 +269,14 @@ def test_wrist_flip_seed_is_an_exact_solution_for_a_right_angle_spherical_wrist(
     T, Ts = kd.fk(robot, q), kd.fk(robot, seeds)
     np.testing.assert_allclose(Ts[:, 0], T, atol=1e-12)
     assert np.all(np.abs(Ts[:, 1:] - T[:, None]).max(axis=(-2, -1)) > 1e-3)
+    # the moves are made on the DH angles: a joint that turns the other way (direction -1) and a
+    # fixed theta give the same arm poses
+    flipped = robot.replace(links=[lk.replace(direction=-1 if i in (1, 4) else 1, theta=0.3 if i == 3 else 0.0,
+                                              offset=lk.offset - (0.3 if i == 3 else 0.0))
+                                   for i, lk in enumerate(robot.links)])
+    qf = q * np.where(np.isin(np.arange(6), (1, 4)), -1.0, 1.0)
+    np.testing.assert_allclose(kd.fk(flipped, qf), T, atol=1e-12)
+    np.testing.assert_allclose(kd.fk(flipped, family_seeds(qf, flipped)), Ts, atol=1e-12)
     # no moves for an arm with fewer than 6 revolute joints
     assert family_seeds(np.zeros((2, 3)), kd.rrr()).shape == (2, 0, 3)
 

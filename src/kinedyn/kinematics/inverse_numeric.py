@@ -247,7 +247,8 @@ def joint_distance(a: np.ndarray, b: np.ndarray, revolute: np.ndarray, L: float)
 
 def family_seeds(q: np.ndarray, robot) -> np.ndarray:
     """Starts (..., 3, n) near the other members of the solution family of each solution q (..., n)
-    of a 6R arm: with theta = q + offset (the DH joint angles),
+    of a 6R arm: with theta the DH joint angles (theta = theta0 + direction * q, theta0 the link's
+    fixed theta plus its offset),
 
     * the **wrist flip** (theta4 + pi, -theta5, theta6 + pi): exact for a spherical wrist with
       right-angle twists, the usual industrial wrist;
@@ -262,8 +263,9 @@ def family_seeds(q: np.ndarray, robot) -> np.ndarray:
     n = q.shape[-1]
     if n < 6 or not np.all(robot.revolute[:6]):
         return np.zeros(q.shape[:-1] + (0, n))
-    offset = np.array([link.offset for link in robot.links])
-    th = q + offset
+    theta0 = np.array([step.theta0 for step in robot.joint_frames.steps])
+    s = np.array([step.direction for step in robot.joint_frames.steps])
+    th = theta0 + s * q
     wrist, elbow, shoulder = th.copy(), th.copy(), th.copy()
     wrist[..., 3] += math.pi
     wrist[..., 4] *= -1.0
@@ -272,7 +274,7 @@ def family_seeds(q: np.ndarray, robot) -> np.ndarray:
     elbow[..., 1] += th[..., 2]
     shoulder[..., 0] += math.pi
     shoulder[..., 1] *= -1.0
-    return np.stack([wrist, elbow, shoulder], axis=-2) - offset[..., None, :]
+    return s * (np.stack([wrist, elbow, shoulder], axis=-2) - theta0)
 
 
 @dataclass(frozen=True, eq=False)
