@@ -1,4 +1,5 @@
-"""Wall time of what a user starts: `import kinedyn`, `kinedyn --help`, `kinedyn analyze` (fast and full).
+"""Wall time of what a user starts: `import kinedyn`, `kinedyn --help`, `kinedyn analyze` (fast and full);
+and the size of the default report (report.html and the folder) against its limits.
 
 Each is a fresh process (as a user runs it), best of a few runs, next to the bare interpreter's start-up
 on the same machine in the same run, so the table shows what kinedyn itself adds.
@@ -50,15 +51,29 @@ def main() -> str:
         rows.append(("kinedyn analyze --no-animation (median of 5)", fast[len(fast) // 2], 3.0))
         rows.append(("kinedyn analyze (with animations)", _wall(kd + ["analyze", "--quiet", "--force"], 2, cwd=tmp),
                      20.0))
-        size = sum(p.stat().st_size for p in Path(tmp, "kinedyn-report").rglob("*") if p.is_file())
+        sizes = report_sizes(Path(tmp, "kinedyn-report"))
     out = ["### Commands (wall time of a fresh process, best of several)", "",
            "| command | seconds | target |", "|---|---:|---:|"]
     for name, sec, target in rows:
         tgt = "-" if target is None else f"< {target:g} s ({'met' if sec < target else 'NOT met'})"
         out.append(f"| {name} | {sec:.2f} | {tgt} |")
-    out.append(f"\nThe default report folder holds {size / 1e6:.1f} MB (report.html alone inlines plotly.js, "
-               "about 4.7 MB, so that it opens offline).")
+    out += ["", "### The default report's size (`kinedyn analyze`, with animations)", "",
+            "| what | MB | limit |", "|---|---:|---:|"]
+    for name, size, limit in sizes:
+        out.append(f"| {name} | {size / 1e6:.2f} | < {limit / 1e6:g} MB ({'met' if size < limit else 'NOT met'}) |")
+    out.append("\nreport.html inlines plotly.js once (about 4.8 MB), so that it opens offline.")
     return "\n".join(out)
+
+
+#: Size limits of the default report (bytes): the single-file HTML page and the whole folder.
+HTML_LIMIT, FOLDER_LIMIT = 6_000_000, 8_000_000
+
+
+def report_sizes(folder: Path) -> list[tuple[str, int, int]]:
+    """(what, bytes, limit) of a report folder: report.html and the folder as a whole."""
+    folder_bytes = sum(p.stat().st_size for p in folder.rglob("*") if p.is_file())
+    return [("report.html", (folder / "report.html").stat().st_size, HTML_LIMIT),
+            ("report folder (all files)", folder_bytes, FOLDER_LIMIT)]
 
 
 def side_by_side(before: str, repeat: int = 5) -> str:
@@ -90,5 +105,8 @@ def side_by_side(before: str, repeat: int = 5) -> str:
 if __name__ == "__main__":
     if len(sys.argv) == 3 and sys.argv[1] == "--before":
         print(side_by_side(sys.argv[2]))
+    elif len(sys.argv) == 3 and sys.argv[1] == "--sizes":  # an existing report folder's sizes only
+        for what, size, limit in report_sizes(Path(sys.argv[2])):
+            print(f"{what}: {size / 1e6:.2f} MB (limit {limit / 1e6:g} MB: {'met' if size < limit else 'NOT met'})")
     else:
         print(main())

@@ -574,3 +574,86 @@ def test_html_report_fits_narrow_windows_and_prints_without_nav(report, tmp_path
                 page.close()
         finally:
             browser.close()
+
+
+def _md_tables(md):
+    """Every Markdown table of ``md`` as (header cells, rows of cells)."""
+    import re
+
+    tables, lines = [], md.splitlines()
+    for i, line in enumerate(lines):
+        if line.startswith("| ") and i + 1 < len(lines) and re.match(r"^\| -", lines[i + 1]):
+            cells = lambda s: [c.strip() for c in re.split(r"(?<!\\)\|", s)[1:-1]]  # noqa: E731
+            rows = []
+            for row in lines[i + 2:]:
+                if not row.startswith("| "):
+                    break
+                rows.append(cells(row))
+            tables.append((cells(line), rows))
+    return tables
+
+
+def test_errata_columns_hold_the_original_reports_numbers_and_the_what_if_its_own_table(report):
+    """The errata table's "original report" column holds only what the report printed or its code gives;
+    the what-if (kinedyn's dynamics with the report's wrong lengths) is its own table, each number under
+    the lengths it was computed with."""
+    md = (report / "report.md").read_text()
+    tables = _md_tables(md)
+    errata = next(rows for head, rows in tables if head == ["what", "original report", "kinedyn"])
+    assert errata and not any("what-if" in r[0].lower() or "kinedyn" in r[1] for r in errata)
+    head, rows = next((h, r) for h, r in tables if h[0] == "what-if (kinedyn's dynamics)")
+    assert head[1].startswith("L = (1, 1, 1)") and head[2].startswith("L = (1, 3, 3)") and len(rows) == 1
+    # the numbers, recomputed here: RNEA along the report's corrected motion with each set of lengths
+    mot = json.loads((report / "data" / "results.json").read_text())["motions"][0]
+    q, qd, qdd = (np.array(mot[k]) for k in ("q", "qd", "qdd"))
+    for col, lengths in ((1, (1.0, 1.0, 1.0)), (2, (1.0, 3.0, 3.0))):
+        peak = np.abs(rnea(kd.rrr(*lengths), q, qd, qdd)).max(axis=0)
+        shown = np.array([float(x) for x in rows[0][col].removesuffix(" N m").strip("()").split(",")])
+        np.testing.assert_allclose(shown, peak, atol=5e-4)
+    assert not np.allclose(np.abs(rnea(kd.rrr(1.0, 1.0, 1.0), q, qd, qdd)).max(axis=0),
+                           np.abs(rnea(kd.rrr(), q, qd, qdd)).max(axis=0), rtol=0.1)
+
+
+#: The default report's size limits: report.html (plotly.js inlined once, about 4.8 MB, and every image)
+#: and the whole folder (the HTML, figures as PNG, SVG and GIF, the data).
+HTML_LIMIT, FOLDER_LIMIT = 6_000_000, 8_000_000
+
+
+def test_the_default_report_stays_small(report):
+    html = (report / "report.html").read_text()
+    folder = sum(p.stat().st_size for p in report.rglob("*") if p.is_file())
+    assert (report / "report.html").stat().st_size < HTML_LIMIT and folder < FOLDER_LIMIT
+    assert html.count("plotly.js v") == 1  # the library once, offline
+    assert "<script src" not in html and '<img src="http' not in html
+    from PIL import Image
+
+    # the figures are palette PNGs; the animations store only what changes from frame to frame
+    for png in (report / "figures").glob("*.png"):
+        with Image.open(png) as im:
+            assert im.mode == "P", png.name
+    with Image.open(report / "figures" / "ik_circle.gif") as im:  # every frame of 0.05 s, in 0.6 MB (was 2.6)
+        assert im.n_frames == 81 and (report / "figures" / "ik_circle.gif").stat().st_size < 600_000
+    # no image inlined twice; the views that play in the page are not also inlined as GIFs
+    import base64
+
+    inlined = [p.name for p in sorted((report / "figures").iterdir())
+               if html.count(base64.b64encode(p.read_bytes()).decode()) > 0]
+    assert all(html.count(base64.b64encode((report / "figures" / n).read_bytes()).decode()) == 1 for n in inlined)
+    assert "ik_point1.png" in inlined and not [n for n in inlined if n.endswith(".gif")]
+
+
+def test_captions_say_what_the_html_shows(report):
+    """A still of several instants is described as such in Markdown; the HTML page shows a plotly view with
+    a slider in its place, and its caption says so."""
+    md = (report / "report.md").read_text()
+    html = (report / "report.html").read_text()
+    import re
+
+    figures = re.findall(r"<figure>(.*?)</figure>", html, re.S)
+    for body in figures:
+        cap = re.search(r"<figcaption>(.*?)</figcaption>", body, re.S).group(1)
+        live = "js-plotly-plot" in body or "Plotly.newPlot" in body
+        assert ("slider" in cap) == live, cap
+        assert "instants" not in cap or not live, cap
+    assert sum("Plotly.newPlot" in b for b in figures) == 3  # the sweep, the circle, the motion
+    assert "six instants of the motion" in md and "side by side" in md

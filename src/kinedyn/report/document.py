@@ -107,12 +107,14 @@ class Equation:
 @dataclass
 class Figure:
     """A figure: files written beside the report (``files`` maps extension -> file name) and, for HTML,
-    an optional interactive fragment (a plotly ``<div>`` without the library)."""
+    an optional interactive fragment (a plotly ``<div>`` without the library), shown there instead of
+    the image under ``interactive_caption`` when one is given (the caption must say what is seen)."""
 
     name: str
     caption: object  # rich text
     files: dict[str, str] = field(default_factory=dict)
     interactive: str = ""
+    interactive_caption: str = ""
 
 
 @dataclass
@@ -357,7 +359,8 @@ def render_html(doc: Document, folder, head_script: str | None = None) -> str:
 
 def _html_figure(fig: Figure, folder) -> str:
     links = " ".join(f'<a href="{html.escape(name)}">{ext.upper()}</a>' for ext, name in fig.files.items())
-    cap = f"<figcaption>{_inline(fig.caption)}{' · ' + links if links else ''}</figcaption>"
+    text = fig.interactive_caption if fig.interactive and fig.interactive_caption else fig.caption
+    cap = f"<figcaption>{_inline(text)}{' · ' + links if links else ''}</figcaption>"
     if fig.interactive:
         return f"<figure>{fig.interactive}{cap}</figure>"
     for ext in ("gif", "png", "svg"):

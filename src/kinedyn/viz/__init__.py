@@ -8,19 +8,35 @@ Jupyter (a returned Figure displays itself; for an animation use
 ``IPython.display.HTML(anim.to_jshtml())``).
 
 Static (matplotlib)
-    plot_arm, plot_joints, plot_torques, plot_power, plot_workspace, save_figure
+    plot_arm, plot_arms_side_by_side, plot_joints, plot_torques, plot_power, plot_workspace, save_figure
 Animations (matplotlib, GIF via Pillow, MP4 via ffmpeg when installed)
     animate, animate_side_by_side, save_animation
 Interactive (plotly)
-    arm_figure_3d (arm_figure_dict: the same as a plain dict), line_figure, html_fragment, plotlyjs_script
+    arm_figure_3d (arm_figure_dict: the same as a plain dict), side_by_side_figure_dict, line_figure,
+    html_fragment, plotlyjs_script
 
 Colours, fonts and sizes shared by all of them live in :mod:`kinedyn.viz.style`.
 """
 
 from . import style
 from .animation import animate, animate_side_by_side, save_animation
-from .interactive import arm_figure_3d, arm_figure_dict, html_fragment, line_figure, plotlyjs_script
-from .static import plot_arm, plot_joints, plot_power, plot_torques, plot_workspace, save_figure
+from .interactive import (
+    arm_figure_3d,
+    arm_figure_dict,
+    html_fragment,
+    line_figure,
+    plotlyjs_script,
+    side_by_side_figure_dict,
+)
+from .static import (
+    plot_arm,
+    plot_arms_side_by_side,
+    plot_joints,
+    plot_power,
+    plot_torques,
+    plot_workspace,
+    save_figure,
+)
 
 __all__ = [
     "animate",
@@ -30,6 +46,7 @@ __all__ = [
     "html_fragment",
     "line_figure",
     "plot_arm",
+    "plot_arms_side_by_side",
     "plot_joints",
     "plot_power",
     "plot_torques",
@@ -37,5 +54,6 @@ __all__ = [
     "plotlyjs_script",
     "save_animation",
     "save_figure",
+    "side_by_side_figure_dict",
     "style",
 ]

@@ -28,6 +28,7 @@ from .static import ArmArtists, draw_base, new_axes_3d, new_figure, style_axes_3
 
 #: Extensions :func:`save_animation` writes.
 FORMATS = (".gif", ".mp4")
+_CLEAR = 255  # the GIF palette index that shows the frame before (unchanged pixels)
 
 
 class _Scene:
@@ -286,6 +287,9 @@ def _save_gif_blitted(anim, path, fps, dpi, progress):
     (the moving artists are drawn back to front: trail, links, joints, tool).
     """
     from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from PIL import Image
+
+    from ._palette import Palette
 
     fig = anim._fig
     update = anim._kinedyn_update
@@ -308,51 +312,28 @@ def _save_gif_blitted(anim, path, fps, dpi, progress):
                 fig.draw_artist(a)
             return np.asarray(canvas.buffer_rgba())[..., :3].copy()
 
-        palette = _Palette(np.concatenate([render(0), render(total - 1)]))
-        images = []
+        # One palette for every frame, from the first and last: 255 exact colours (see _palette) and
+        # index 255 "see-through". A frame stores only what changed: the pixels equal to the frame
+        # before are see-through, which the viewer shows as the frame before (disposal 1, "keep").
+        # The long runs that leaves compress to a sixth of full frames, with the same pictures.
+        palette = Palette(np.concatenate([render(0), render(total - 1)]), size=255)
+        flat = palette.flat()
+        images, before = [], None
         for f in range(total):
-            images.append(palette.image(render(f)))
+            idx = palette.indices(render(f))
+            frame = idx if before is None else np.where(idx == before, np.uint8(_CLEAR), idx)
+            before = idx
+            im = Image.fromarray(frame, "P")
+            im.putpalette(flat)
+            images.append(im)
             if progress is not None:
                 progress(f + 1, total)
         images[0].save(path, format="GIF", save_all=True, append_images=images[1:],
-                       duration=round(1000.0 / fps), loop=0, optimize=False)
+                       duration=round(1000.0 / fps), loop=0, optimize=False, transparency=_CLEAR,
+                       disposal=1)
     finally:
         for a in moving:
             a.set_animated(False)
         fig.set_dpi(old_dpi)
         fig.set_canvas(old_canvas)
         update(0)
-
-
-class _Palette:
-    """A GIF palette of the 256 most frequent exact colours of sample frames, and an exact
-    mapping to it: the background and flat colours keep their exact values (Pillow's own
-    palette lookup is approximate and turns white into 252-grey); other colours (antialiased
-    edges) go to the nearest palette entry."""
-
-    def __init__(self, rgb):
-        keys, counts = np.unique(self._keys(rgb), return_counts=True)
-        self.keys = np.sort(keys[np.argsort(counts)[::-1][:256]])
-        self.colours = np.stack([(self.keys >> 16) & 255, (self.keys >> 8) & 255, self.keys & 255],
-                                axis=1).astype(np.int64)
-        self.flat = self.colours.astype(np.uint8).ravel().tolist()
-
-    @staticmethod
-    def _keys(rgb):
-        c = rgb.reshape(-1, 3).astype(np.int64)
-        return (c[:, 0] << 16) | (c[:, 1] << 8) | c[:, 2]
-
-    def image(self, rgb):
-        from PIL import Image
-
-        keys = self._keys(rgb)
-        idx = np.clip(np.searchsorted(self.keys, keys), 0, len(self.keys) - 1)
-        miss = self.keys[idx] != keys
-        if miss.any():
-            other, inverse = np.unique(keys[miss], return_inverse=True)
-            c = np.stack([(other >> 16) & 255, (other >> 8) & 255, other & 255], axis=1)
-            nearest = np.argmin(((c[:, None, :] - self.colours[None]) ** 2).sum(-1), axis=1)
-            idx[miss] = nearest[inverse.ravel()]
-        im = Image.fromarray(idx.astype(np.uint8).reshape(rgb.shape[:2]), "P")
-        im.putpalette(self.flat)
-        return im

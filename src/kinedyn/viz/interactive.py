@@ -7,6 +7,10 @@ makes no network request. plotly is imported inside the functions.
 
 from __future__ import annotations
 
+import math
+
+import numpy as np
+
 from ..errors import InputError
 from . import style
 from ._geometry import (
@@ -21,37 +25,58 @@ from ._geometry import (
 
 LINK_WIDTH = 9  # px
 JOINT_SIZE = 7  # px (plotly 3-D marker sizes are diameters in px)
+BASE_SIZE = 6  # px, a hollow square
 
 
-def _xyz(P):
-    return dict(type="scatter3d", x=P[:, 0].tolist(), y=P[:, 1].tolist(), z=P[:, 2].tolist())
+def _xyz(P, decimals=None, scene=None):
+    """A scatter3d trace's coordinates; rounded to ``decimals`` (a page's size is mostly its numbers:
+    17 digits where 6 place the arm to a thousandth of a pixel); on ``scene`` (default the first)."""
+    P = np.asarray(P, dtype=float)
+    if decimals is not None:
+        P = np.round(P, decimals) + 0.0  # + 0.0: no "-0.0"
+    out = dict(type="scatter3d", x=P[:, 0].tolist(), y=P[:, 1].tolist(), z=P[:, 2].tolist())
+    if scene is not None:
+        out["scene"] = scene
+    return out
 
 
-def _arm_traces(geom, k, legend=True):
+def _arm_traces(geom, k, legend=True, decimals=None, scene=None):
     """The moving traces of the arm at sample k: links (one per colour run), joints, tool."""
     P = geom.points[k]
     traces = []
     for link, s, e in geom.groups:
-        traces.append(_xyz(P[s:e + 1]) | dict(
+        traces.append(_xyz(P[s:e + 1], decimals, scene) | dict(
             mode="lines", line=dict(color=style.link_color(link), width=LINK_WIDTH),
             name="base" if link == 0 else f"link {link}", showlegend=False, hoverinfo="skip"))
     J = geom.joints[k]
     for i in range(J.shape[0]):
-        traces.append(_xyz(J[i:i + 1]) | dict(
-            mode="markers", name=f"joint {i + 1}",
+        traces.append(_xyz(J[i:i + 1], decimals, scene) | dict(
+            mode="markers", name=f"joint {i + 1}", legendgroup=f"joint {i + 1}",
             marker=dict(size=JOINT_SIZE, color=style.joint_color(i), line=dict(color="white", width=1)),
             showlegend=legend, hovertemplate=f"joint {i + 1}<br>x %{{x:.3f}} m<br>y %{{y:.3f}} m"
                                              f"<br>z %{{z:.3f}} m<extra></extra>"))
-    traces.append(_xyz(geom.tool[k:k + 1]) | dict(
-        mode="markers", name="tool",
+    traces.append(_xyz(geom.tool[k:k + 1], decimals, scene) | dict(
+        mode="markers", name="tool", legendgroup="tool",
         marker=dict(size=JOINT_SIZE - 1, color=style.TOOL_COLOR, symbol="diamond"), showlegend=legend,
         hovertemplate="tool<br>x %{x:.3f} m<br>y %{y:.3f} m<br>z %{z:.3f} m<extra></extra>"))
     return traces
 
 
-def _trail(geom, k):
-    return _xyz(geom.tool[:k + 1]) | dict(mode="lines", name="hand path",
-                                          line=dict(color=style.TRAIL_COLOR, width=4), hoverinfo="skip")
+#: The hand's trail goes through at most this many samples (one in every few, and the current one):
+#: every frame holds the trail so far, so a page's size grows with frames x trail.
+TRAIL_POINTS = 100
+
+
+def _trail_points(geom, k):
+    """The hand's positions the trail up to sample ``k`` goes through, shape (m, 3)."""
+    stride = max(1, math.ceil(geom.count / TRAIL_POINTS))
+    return geom.tool[np.r_[0:k:stride, k]]
+
+
+def _trail(geom, k, legend=True, decimals=None, scene=None):
+    return _xyz(_trail_points(geom, k), decimals, scene) | dict(
+        mode="lines", name="hand path", legendgroup="hand path", showlegend=legend,
+        line=dict(color=style.TRAIL_COLOR, width=4), hoverinfo="skip")
 
 
 def _template(name):
@@ -108,59 +133,132 @@ def arm_figure_dict(robot, q_traj, t=None, hand_path=None, title=None, frames=60
 
     The same figure without plotly's property objects, which take most of the time to build; give
     it to :func:`html_fragment` directly, or to ``plotly.graph_objects.Figure`` to edit it. The
-    template is inlined, so the dict is complete as it is.
+    template is inlined, so the dict is complete as it is. Coordinates are rounded to a ten-thousandth
+    of the view's size (a tenth of a pixel), and the hand's trail goes through at most
+    :data:`TRAIL_POINTS` samples, which keeps a page small.
     """
     q = trajectory_array(robot, q_traj, "q_traj")
-    N = q.shape[0]
+    return _figure_dict(robot, [q], None, t, hand_path, title, frames, trail, height)
+
+
+def side_by_side_figure_dict(robot, q_trajs, titles=None, t=None, hand_path=None, title=None, frames=60,
+                             trail=True, height=520) -> dict:
+    """Several motions of the same arm in 3-D side by side, played in lockstep by one slider, on equal
+    axes (the interactive counterpart of :func:`kinedyn.viz.animate_side_by_side`), as a plotly
+    figure dict.
+
+    Parameters
+    ----------
+    robot : Robot
+    q_trajs : sequence of array_like, each shape (N, n)
+        The motions (same N), e.g. the hand on a circle on two IK branches.
+    titles : sequence of str, optional
+        One title per panel.
+    t, hand_path, title, frames, trail, height
+        As in :func:`arm_figure_3d`; ``hand_path`` is drawn in every panel.
+
+    Returns
+    -------
+    dict
+        ``data``, ``layout`` (one 3-D scene per motion: ``scene``, ``scene2``, ...) and ``frames``.
+    """
+    if isinstance(q_trajs, np.ndarray) and q_trajs.ndim == 2:
+        raise InputError("q_trajs must be a sequence of (N, n) trajectories, got one (N, n) array; "
+                         "use arm_figure_dict() for a single motion")
+    try:
+        q_list = [trajectory_array(robot, q, f"q_trajs[{j}]") for j, q in enumerate(q_trajs)]
+    except TypeError:
+        raise InputError(f"q_trajs must be a sequence of (N, n) trajectories, got {q_trajs!r}") from None
+    if not q_list:
+        raise InputError("q_trajs must hold at least one trajectory, got none")
+    for j, q in enumerate(q_list[1:], 1):
+        if q.shape[0] != q_list[0].shape[0]:
+            raise InputError(f"q_trajs[{j}] must have the same number of samples as q_trajs[0] "
+                             f"({q_list[0].shape[0]}), got {q.shape[0]}")
+    if titles is not None:
+        titles = [str(x) for x in titles]
+        if len(titles) != len(q_list):
+            raise InputError(f"titles must have one entry per trajectory ({len(q_list)}), got {len(titles)}")
+    return _figure_dict(robot, q_list, titles, t, hand_path, title, frames, trail, height)
+
+
+def _axis(title, lo, hi, span):
+    """One scene axis: its range, and ticks at a round step that leaves about five labels (plotly's
+    own choice crowds up to ten onto a short axis, into the corner where the x and z labels meet)."""
+    raw = span / 5
+    mag = 10 ** math.floor(math.log10(raw))
+    step = next(m * mag for m in (1, 2, 2.5, 5, 10) if m * mag >= raw * 0.999)
+    return dict(title=dict(text=title), range=[lo, hi], dtick=step, tick0=0, showbackground=True,
+                backgroundcolor="#F3F5F8", gridcolor="#D5D9E0", zerolinecolor="#B0B6C0")
+
+
+def _figure_dict(robot, q_list, titles, t, hand_path, title, frames, trail, height) -> dict:
+    N = q_list[0].shape[0]
     if t is not None:
         t = time_array(t, "t", N)
     hand_path = path_array(hand_path, "hand_path")
-    geom = arm_geometry(robot, q, "q_traj")
+    geoms = [arm_geometry(robot, q, "q_traj") for q in q_list]
     idx = frame_indices(N, frames)
-    (x0, x1), (y0, y1), (z0, z1) = cube_limits(geom.points, hand_path)
+    (x0, x1), (y0, y1), (z0, z1) = cube_limits(*(g.points for g in geoms), hand_path)
+    span = x1 - x0
+    dec = max(0, math.ceil(-math.log10(span * 1e-4))) if span > 0 else 6  # 1e-4 of the view: < 0.1 px
+    panels = len(geoms)
+    scenes = ["scene"] + [f"scene{j + 1}" for j in range(1, panels)]
 
-    static = [_xyz(geom.base[None]) | dict(
-        mode="markers", name="base", marker=dict(size=JOINT_SIZE + 1, color=style.BASE_COLOR, symbol="square"),
-        hoverinfo="skip")]
-    if hand_path is not None:
-        static.append(_xyz(hand_path) | dict(mode="lines", name="target path", hoverinfo="skip",
-                                             line=dict(color=style.REFERENCE_COLOR, width=3, dash="dash")))
-
-    def moving(k):
-        return ([_trail(geom, k)] if trail else []) + _arm_traces(geom, k)
+    static, first = [], []
+    for j, (geom, sc) in enumerate(zip(geoms, scenes, strict=True)):
+        on = None if panels == 1 else sc
+        # The base: a hollow square, small, so link 1 (which starts there) shows through it.
+        static.append(_xyz(geom.base[None], dec, on) | dict(
+            mode="markers", name="base", legendgroup="base", showlegend=j == 0, hoverinfo="skip",
+            marker=dict(size=BASE_SIZE, color=style.BASE_COLOR, symbol="square-open")))
+        if hand_path is not None:
+            static.append(_xyz(hand_path, dec, on) | dict(
+                mode="lines", name="target path", legendgroup="target path", showlegend=j == 0,
+                hoverinfo="skip", line=dict(color=style.REFERENCE_COLOR, width=3, dash="dash")))
+    for j, (geom, sc) in enumerate(zip(geoms, scenes, strict=True)):
+        on = None if panels == 1 else sc
+        first += ([_trail(geom, idx[0], j == 0, dec, on)] if trail else []) + \
+            _arm_traces(geom, idx[0], legend=j == 0, decimals=dec, scene=on)
+    ids = list(range(len(static), len(static) + len(first)))
 
     def coords(k):
         """Only the coordinates of the moving traces at sample k (what a frame changes)."""
         out = []
-        if trail:
-            out.append(_xyz(geom.tool[:k + 1]))
-        P = geom.points[k]
-        out += [_xyz(P[s:e + 1]) for _, s, e in geom.groups]
-        out += [_xyz(geom.joints[k, i:i + 1]) for i in range(geom.joints.shape[1])]
-        out.append(_xyz(geom.tool[k:k + 1]))
+        for geom in geoms:
+            if trail:
+                out.append(_xyz(_trail_points(geom, k), dec))
+            P = geom.points[k]
+            out += [_xyz(P[s:e + 1], dec) for _, s, e in geom.groups]
+            out += [_xyz(geom.joints[k, i:i + 1], dec) for i in range(geom.joints.shape[1])]
+            out.append(_xyz(geom.tool[k:k + 1], dec))
         return out
 
-    first = moving(idx[0])
-    ids = list(range(len(static), len(static) + len(first)))
     labels = [f"{t[k]:.2f}" if t is not None else str(k + 1) for k in idx]
-    axis = dict(showbackground=True, backgroundcolor="#F3F5F8", gridcolor="#D5D9E0",
-                zerolinecolor="#B0B6C0")
+    bottom = 0.1 if len(idx) > 1 else 0.0
+    top = 0.93 if titles else 1.0
+    # One panel: the legend in its top left corner. Side by side: one row above the panels.
+    legend = dict(x=0.01, y=0.98, bgcolor="rgba(255,255,255,0.8)") if panels == 1 else dict(
+        orientation="h", x=0.5, xanchor="center", y=1.0, yanchor="bottom")
     layout = dict(
         template=_template(style.PLOTLY_TEMPLATE),
         font=style.PLOTLY_FONT,
         height=height,
-        margin=dict(l=0, r=0, t=50 if title else 20, b=0),
-        legend=dict(x=0.01, y=0.98, bgcolor="rgba(255,255,255,0.8)"),
-        scene=dict(
-            xaxis=dict(title=dict(text="x (m)"), range=[x0, x1], **axis),
-            yaxis=dict(title=dict(text="y (m)"), range=[y0, y1], **axis),
-            zaxis=dict(title=dict(text="z (m)"), range=[z0, z1], **axis),
-            aspectmode="manual", aspectratio=dict(x=1, y=1, z=1),
-            camera=dict(eye=dict(x=1.3, y=-1.85, z=0.85)),
-            domain=dict(x=[0, 1], y=[0.1, 1]) if len(idx) > 1 else dict(x=[0, 1], y=[0, 1]),
-        ),
+        margin=dict(l=0, r=0, t=(50 if title else 20) + (30 if panels > 1 else 0), b=0),
+        legend=legend,
         uirevision="kinedyn-arm",  # keep the user's camera while frames play
     )
+    for j, sc in enumerate(scenes):
+        layout[sc] = dict(
+            xaxis=_axis("x (m)", x0, x1, span), yaxis=_axis("y (m)", y0, y1, span),
+            zaxis=_axis("z (m)", z0, z1, span),
+            aspectmode="manual", aspectratio=dict(x=1, y=1, z=1),
+            camera=dict(eye=dict(x=1.3, y=-1.85, z=0.85)),
+            domain=dict(x=[j / panels, (j + 1) / panels], y=[bottom, top]))
+    if titles:
+        layout["annotations"] = [dict(text=name, x=(j + 0.5) / panels, y=1.0, xref="paper", yref="paper",
+                                      xanchor="center", yanchor="top", showarrow=False, font=dict(size=15))
+                                 for j, name in enumerate(titles)]
     if title:
         layout["title"] = dict(text=title, x=0.5)
     figure = dict(data=static + first, layout=layout)

@@ -24,6 +24,18 @@ def _envelope(motor, speeds):
     return np.minimum(motor.peak_torque, np.maximum(motor.envelope(speeds), 0.0))
 
 
+def _bends(x, y):
+    """Which samples of the polyline (x, y) to keep so that it is drawn the same: the ends and every
+    point where it bends (a straight run's inner points add nothing but bytes to an SVG)."""
+    keep = np.ones(len(x), dtype=bool)
+    if len(x) > 2:
+        d1 = (y[1:-1] - y[:-2]) * (x[2:] - x[1:-1])
+        d2 = (y[2:] - y[1:-1]) * (x[1:-1] - x[:-2])
+        scale = max(float(np.ptp(y)) * float(np.ptp(x)), 1e-300)
+        keep[1:-1] = np.abs(d1 - d2) > 1e-9 * scale
+    return keep
+
+
 def plot_torque_speed(load, check, ax=None, title=None, rpm=True, legend=True):
     """One joint's motor-side operating points over the cycle on the motor's torque-speed envelope.
 
@@ -68,6 +80,8 @@ def plot_torque_speed(load, check, ax=None, title=None, rpm=True, legend=True):
         ws = np.linspace(0.0, w_end, 200)
         top = _envelope(motor, ws)
         cont = np.minimum(motor.rated_torque, np.maximum(motor.envelope(ws), 0.0))
+        keep = _bends(ws, top) | _bends(ws, cont)  # the same lines through a tenth of the points
+        ws, top, cont = ws[keep], top[keep], cont[keep]
         for sw in (1, -1):
             for st in (1, -1):
                 ax.fill_between(sw * ws * k, 0, st * top, color=INTER_COLOR, alpha=0.22, lw=0,

@@ -109,7 +109,7 @@ def style_axes_3d(ax, limits, zoom=0.96):
     ax.tick_params(labelsize=style.TICK_SIZE - 1, pad=1)
 
 
-def save_figure(fig, path, dpi=None, **kwargs):
+def save_figure(fig, path, dpi=None, palette=True, **kwargs):
     """Write ``fig`` to ``path`` (format from the extension: .png, .svg, .pdf), atomically.
 
     Parameters
@@ -121,6 +121,10 @@ def save_figure(fig, path, dpi=None, **kwargs):
     dpi : float, optional
         Default :data:`style.SAVE_DPI` (150); vector formats ignore it for everything but
         rasterized parts.
+    palette : bool
+        Store a PNG with an exact 256-colour palette (its flat colours keep their exact values,
+        antialiased edges take the nearest entry; see :mod:`kinedyn.viz._palette`): a third of the
+        bytes of full colour, with no difference the eye sees on a figure. False: full colour.
 
     Each image is rendered to a temporary file beside its path and renamed, so a crash never
     leaves a half-written image. Returns the path (or the list of paths).
@@ -144,18 +148,39 @@ def save_figure(fig, path, dpi=None, **kwargs):
                 fig.set_layout_engine(None)
             with atomic_path(p) as tmp:
                 extra = dict(kwargs)
-                if ext == "png":  # fast zlib: a quarter less time for 8 % more bytes
-                    extra.setdefault("pil_kwargs", {"compress_level": 1})
-                rc = {}
-                if ext == "svg":  # the same figure gives the same file: no date, fixed clip-path ids
-                    extra.setdefault("metadata", {"Date": None})
-                    rc["svg.hashsalt"] = "kinedyn"
-                with matplotlib.rc_context(rc):
-                    fig.savefig(tmp, format=ext, dpi=style.SAVE_DPI if dpi is None else dpi, **extra)
+                res = style.SAVE_DPI if dpi is None else dpi
+                if ext == "png" and palette and "pil_kwargs" not in extra:
+                    _save_palette_png(fig, tmp, res, extra)
+                else:
+                    if ext == "png":  # fast zlib: a quarter less time for 8 % more bytes
+                        extra.setdefault("pil_kwargs", {"compress_level": 1})
+                    rc = {}
+                    if ext == "svg":  # the same figure gives the same file: no date, fixed clip-path ids
+                        extra.setdefault("metadata", {"Date": None})
+                        rc["svg.hashsalt"] = "kinedyn"
+                    with matplotlib.rc_context(rc):
+                        fig.savefig(tmp, format=ext, dpi=res, **extra)
     finally:
         if engine is not None:
             fig.set_layout_engine(engine)
     return paths if many else paths[0]
+
+
+def _save_palette_png(fig, path, dpi, kwargs):
+    """``fig`` as a palette PNG at ``path`` (full colour if it has see-through pixels)."""
+    import io
+
+    from ._palette import palette_png
+
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=dpi, pil_kwargs={"compress_level": 0}, **kwargs)  # no zlib: re-stored
+    data = palette_png(buf.getvalue(), dpi)
+    if data is None:
+        buf = io.BytesIO()
+        fig.savefig(buf, format="png", dpi=dpi, pil_kwargs={"compress_level": 1}, **kwargs)
+        data = buf.getvalue()
+    with open(path, "wb") as f:
+        f.write(data)
 
 
 # -- the arm ---------------------------------------------------------------------------------------
@@ -267,6 +292,48 @@ def plot_arm(robot, q, ax=None, frames=True, path=None, title=None, legend=True)
                       borderaxespad=0.2, handlelength=1.0)
         if own:
             place_single_3d(ax)
+    return fig
+
+
+def plot_arms_side_by_side(robot, qs, titles=None, path=None, title=None):
+    """Several drawings of the same arm side by side on equal axes, e.g. one IK branch a panel.
+
+    Parameters
+    ----------
+    robot : Robot
+    qs : sequence of array_like, each shape (n,) or (k, n)
+        One panel each, drawn as :func:`plot_arm` draws ``q`` (the last configuration solid).
+    titles : sequence of str, optional
+        One title per panel.
+    path : array_like, shape (m, 3), optional
+        A path (m) drawn in every panel, e.g. the target circle.
+    title : str, optional
+        The figure's title.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    qs = list(qs)
+    if not qs:
+        raise InputError("qs must hold at least one set of joint positions, got none")
+    if titles is not None and len(titles) != len(qs):
+        raise InputError(f"titles must have one entry per panel ({len(qs)}), got {len(titles)}")
+    path = path_array(path, "path")
+    geoms = [arm_geometry(robot, q, f"qs[{j}]") for j, q in enumerate(qs)]
+    limits = cube_limits(*(g.points for g in geoms), path)
+    with style.mpl_style():
+        w, h = style.FIGSIZE_SIDE_BY_SIDE
+        fig = new_figure((w * len(qs) / 2, h), layout=None)
+        top = 1.0 - (0.7 if title else 0.4) / h  # inches of room for the panel titles (and the figure's)
+        for j, q in enumerate(qs):
+            ax = new_axes_3d(fig, 1, len(qs), j + 1)
+            plot_arm(robot, q, ax=ax, frames=False, path=path, legend=j == 0,
+                     title=None if titles is None else str(titles[j]))
+            style_axes_3d(ax, limits, zoom=0.9)
+            ax.set_position([j / len(qs), 0.0, 1.0 / len(qs), top])
+        if title:
+            fig.suptitle(title, fontsize=style.TITLE_SIZE)
     return fig
 
 

@@ -40,9 +40,10 @@ class Page:
     def add(self, *blocks) -> None:
         self.blocks.extend(b for b in blocks if b is not None)
 
-    def figure(self, fig, name: str, caption: str, interactive: str = "") -> Figure:
+    def figure(self, fig, name: str, caption: str, interactive: str = "", interactive_caption: str = "") -> Figure:
         """Write a drawn matplotlib figure as ``figures/NAME.png`` / ``.svg`` (as the study's formats
-        ask) and describe it."""
+        ask) and describe it. ``interactive``: a plotly view the HTML page shows instead of the image,
+        under ``interactive_caption`` (what that view shows; default ``caption``)."""
         from ...viz import save_figure
 
         formats = self.study.formats
@@ -50,7 +51,8 @@ class Page:
                  if ext in formats or (ext == "png" and ("md" in formats or "html" in formats))}
         if files:
             save_figure(fig, [self.inputs.folder / rel for rel in files.values()], dpi=self.study.dpi)
-        return Figure(name=name, caption=caption, files=files, interactive=interactive)
+        return Figure(name=name, caption=caption, files=files, interactive=interactive,
+                      interactive_caption=interactive_caption)
 
     def animation(self, anim, name: str, caption: str) -> Figure | None:
         """Write an animation as ``figures/NAME.gif`` (and ``.mp4`` where asked and ffmpeg exists)."""
@@ -75,6 +77,16 @@ class Page:
 
         fig = arm_figure_dict(self.robot, q, t=t, hand_path=hand_path, title=title, frames=slider_frames(t))
         return html_fragment(fig, div_id=f"plot-{name}")  # a fixed id: the same study gives the same page
+
+    def interactive_arms(self, name: str, qs, t, titles, hand_path=None) -> str:
+        """The plotly view of several motions side by side, one slider for all (``<div>``, HTML only)."""
+        if "html" not in self.study.formats:
+            return ""
+        from ...viz import html_fragment, side_by_side_figure_dict
+
+        fig = side_by_side_figure_dict(self.robot, qs, titles=titles, t=t, hand_path=hand_path,
+                                       frames=slider_frames(t))
+        return html_fragment(fig, div_id=f"plot-{name}")
 
     def nframes(self, t) -> int:
         """Frames of an animation over the times ``t`` at the study's fps."""

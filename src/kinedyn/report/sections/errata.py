@@ -25,7 +25,7 @@ def build(page: Page) -> None:
                       "compare; run `kinedyn analyze` with no study file to see the comparison.", kind="note"))
         return
     page.add(Text("The original report's numbers beside ours, recomputed here from the report's own formulas "
-                  "or code (the row marked what-if shows the effect of one of its mistakes, with correct dynamics)."))
+                  "or code."))
     rows = []
     m1 = e["matlab_d_on_joint2"]
     rows.append(["FK at q = 0, L = (1, 1.5, 1.5) (its MATLAB code puts d = L1 on joint 2)",
@@ -47,13 +47,16 @@ def build(page: Page) -> None:
                  f"{mm['report_M23']:.4f} vs {mm['report_M32']:.4f} (not symmetric)",
                  f"{mm['ours'][1, 2]:.4f} vs {mm['ours'][2, 1]:.4f} (symmetric, smallest eigenvalue "
                  f"{mm['min_eig']:.2e} > 0)"])
+    page.add(Table(["what", "original report", "kinedyn"], rows, align="lll"))
     if "torque_lengths" in e:
         tl = e["torque_lengths"]
-        rows.append(["What-if: peak |tau| along the corrected motion with the lengths its torque script uses, "
-                     "L = (1, 1, 1), instead of the L = (1, 3, 3) the motion was planned for",
-                     vec(tl["peak_wrong"], 3) + " N m (kinedyn's dynamics, L = (1, 1, 1))",
-                     vec(tl["peak_right"], 3) + " N m with L = (1, 3, 3)"])
-    page.add(Table(["what", "original report", "kinedyn"], rows, align="lll"))
+        page.add(Text("What-if: the effect of one of its mistakes, both columns computed by kinedyn along the "
+                      "corrected motion. Its torque script uses the lengths L = (1, 1, 1) on a motion planned "
+                      "for L = (1, 3, 3)."),
+                 Table(["what-if (kinedyn's dynamics)", "L = (1, 1, 1), as its torque script",
+                        "L = (1, 3, 3), as the motion was planned"],
+                       [["peak |tau| per joint", vec(tl["peak_wrong"], 3) + " N m", vec(tl["peak_right"], 3) + " N m"]],
+                       align="lll"))
     _equations(page)
     for w in e["theta2"]["why"]:
         page.add(Text(w))

@@ -39,6 +39,7 @@ def build(page: Page) -> None:
         fig = page.animation(anim, "fk_sweep", "The arm under the sweep, hand path traced.")
         if fig is not None:
             fig.interactive = page.interactive_arm("fk_sweep", sw["q"], sw["t"], "Forward kinematics sweep")
+            fig.interactive_caption = _LIVE
             page.add(fig)
     else:
         from ...viz import plot_arm
@@ -46,8 +47,11 @@ def build(page: Page) -> None:
         k = np.linspace(0, len(sw["t"]) - 1, 6).round().astype(int)
         fig = plot_arm(robot, sw["q"][k], path=sw["hand"], frames=False, title="Forward kinematics sweep")
         view = page.interactive_arm("fk_sweep", sw["q"], sw["t"], "Forward kinematics sweep")
-        page.add(page.figure(fig, "fk_sweep", "The arm at six instants of the sweep, hand path traced.",
-                             interactive=view))
+        page.add(page.figure(fig, "fk_sweep", "The arm at six instants of the sweep (the last drawn solid), "
+                             "hand path traced.", interactive=view, interactive_caption=_LIVE))
+
+
+_LIVE = "The arm under the sweep, hand path traced; press Play or move the slider."
 
 
 def _mathml(T, sp) -> str:

@@ -61,21 +61,30 @@ def build(page: Page) -> None:
 
             _, e1, e2 = plane_basis(c.normal)
             ring = np.array(c.center) + c.radius * (np.outer(np.cos(phi), e1) + np.outer(np.sin(phi), e2))
+            qs, titles = [r["q"] for r in ok], [r["branch"] for r in ok]
+            view = page.interactive_arms("ik_circle", qs, ok[0]["t"], titles, hand_path=ring)
+            live = ("The hand following the circle on each branch, side by side (the original report's figures "
+                    "3 and 4); press Play or move the slider.")
             if page.animations:
                 from ...viz import animate_side_by_side
 
-                anim = animate_side_by_side(robot, [r["q"] for r in ok], titles=[r["branch"] for r in ok],
-                                            t=ok[0]["t"], fps=page.study.fps, frames=page.nframes(ok[0]["t"]),
-                                            reference=ring)
+                anim = animate_side_by_side(robot, qs, titles=titles, t=ok[0]["t"], fps=page.study.fps,
+                                            frames=page.nframes(ok[0]["t"]), reference=ring)
                 fig = page.animation(anim, "ik_circle", "The hand following the circle on each branch, "
-                                 "side by side (the original report's figures 3 and 4).")
+                                     "side by side (the original report's figures 3 and 4).")
                 if fig is not None:
+                    fig.interactive, fig.interactive_caption = view, live
                     page.add(fig)
             else:
-                for r in ok:
-                    k = np.linspace(0, len(r["t"]) - 1, 5).round().astype(int)
-                    fig = plot_arm(robot, r["q"][k], path=ring, frames=False, title=f"Circle, {r['branch']}")
-                    page.add(page.figure(fig, f"ik_circle_{r['branch']}", f"The circle on branch {r['branch']}."))
+                from ...viz import plot_arms_side_by_side
+
+                t = ok[0]["t"]
+                k = (np.arange(4) * (len(t) - 1) / 4).round().astype(int)  # the end is the start again
+                when = ", ".join(f"{t[i]:g}" for i in k)
+                fig = plot_arms_side_by_side(robot, [q[k] for q in qs], titles=titles, path=ring)
+                page.add(page.figure(fig, "ik_circle", f"The arm on the circle at t = {when} s (the last drawn "
+                                     "solid) on each branch, side by side (the original report's figures 3 "
+                                     "and 4).", interactive=view, interactive_caption=live))
 
 
 def _label_shapes(ax, robot, solutions, groups, target) -> None:

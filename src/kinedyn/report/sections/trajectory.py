@@ -39,8 +39,10 @@ def build(page: Page) -> None:
         k = np.linspace(0, len(m["t"]) - 1, 6).round().astype(int)
         fig = plot_arm(robot, m["q"][k], path=m["hand"], frames=False, title=f"Motion {j}: the hand path")
         view = page.interactive_arm(f"motion{j}_path", m["q"], m["t"], f"Motion {j}: {m['name']}")
-        page.add(page.figure(fig, f"motion{j}_path", "The arm at six instants and the path of the hand.",
-                             interactive=view))
+        page.add(page.figure(fig, f"motion{j}_path", "The arm at six instants of the motion (the last drawn "
+                             "solid) and the path of the hand.", interactive=view,
+                             interactive_caption="The arm along the motion and the path of the hand; press "
+                             "Play or move the slider."))
 
 
 _PROFILE_NAMES = {"cubic": "cubic", "quintic": "quintic", "trapezoidal": "trapezoidal (LSPB)",
