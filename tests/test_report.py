@@ -33,7 +33,8 @@ def report(tmp_path_factory):
 EXPECTED = [
     "report.html", "report.md", "data/results.json", "data/motion1.csv",
     "figures/arm_q0.png", "figures/arm_q0.svg", "figures/workspace.png", "figures/workspace.svg",
-    "figures/fk_sweep.gif", "figures/ik_point1.png", "figures/ik_point2.png", "figures/ik_circle.gif",
+    "figures/fk_sweep.gif", "figures/ik_branches.png", "figures/ik_point1.png", "figures/ik_point2.png",
+    "figures/ik_circle.gif",
     "figures/motion1_joints.png", "figures/motion1_joints.svg", "figures/motion1_path.png",
     "figures/motion1_torques.png", "figures/motion1_torques.svg", "figures/motion1_power.png",
 ]
@@ -657,3 +658,19 @@ def test_captions_say_what_the_html_shows(report):
         assert "instants" not in cap or not live, cap
     assert sum("Plotly.newPlot" in b for b in figures) == 3  # the sweep, the circle, the motion
     assert "six instants of the motion" in md and "side by side" in md
+
+
+def test_branch_labels_are_defined_where_they_first_appear(report):
+    from kinedyn.kinematics.inverse_analytic import BRANCHES, canonical_branch
+    from kinedyn.report.sections.ik import textbook_name
+
+    md = (report / "report.md").read_text()
+    first = min(md.index(label) for label in BRANCHES)
+    assert md.index("Branch labels:") < first < md.index("figures/ik_branches.png") < md.index("| front-up |")
+    # the figure names each shape by its labels and the textbook's name, which is an alias of the label
+    assert "front-up = back-up (elbow up); front-down = back-down (elbow down)" in md
+    for label in BRANCHES:
+        name = textbook_name(label)
+        alias = ("" if label.startswith("front") else "back-") + "elbow-" + label.split("-")[1]
+        assert canonical_branch(alias) == label and name.startswith("elbow " + label.split("-")[1])
+    assert textbook_name("back-down") == "elbow down, shoulder back"

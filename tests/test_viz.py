@@ -336,7 +336,7 @@ def test_save_figure_writes_png_and_svg_atomically(tmp_path):
     one = save_figure(fig, tmp_path / "j.png", dpi=DPI)
     pair = save_figure(fig, [tmp_path / "b.png", tmp_path / "b.svg"], dpi=DPI)
     assert pair == [str(tmp_path / "b.png"), str(tmp_path / "b.svg")]
-    a, b = (np.asarray(Image.open(p), dtype=int) for p in (pair[0], one))
+    a, b = (np.asarray(Image.open(p).convert("RGB"), dtype=int) for p in (pair[0], one))
     assert a.shape == b.shape and np.abs(a - b).max() <= 3 and np.mean(a != b) < 1e-4  # up to anti-aliasing noise
     assert fig.get_layout_engine() is not None  # the figure keeps its layout engine
     # The same figure gives the same SVG bytes (no date, fixed ids), so reports can be diffed.
@@ -345,6 +345,30 @@ def test_save_figure_writes_png_and_svg_atomically(tmp_path):
     again = save_figure(fig, [tmp_path / "c.png", tmp_path / "c.svg"], dpi=DPI)
     assert (tmp_path / "b.svg").read_bytes() == open(again[1], "rb").read()
     assert "<dc:date>" not in (tmp_path / "b.svg").read_text()
+
+
+def test_png_figures_are_stored_on_an_exact_palette(tmp_path, rng):
+    from kinedyn.viz._palette import Palette
+
+    fig = plot_arm(kinedyn.rrr(), np.zeros(3))
+    save_figure(fig, tmp_path / "p.png", dpi=100)
+    save_figure(fig, tmp_path / "full.png", dpi=100, palette=False)
+    small, full = (Image.open(tmp_path / n) for n in ("p.png", "full.png"))
+    assert small.mode == "P" and full.mode == "RGBA" and small.size == full.size
+    assert (tmp_path / "p.png").stat().st_size < 0.6 * (tmp_path / "full.png").stat().st_size
+    a, b = (np.asarray(im.convert("RGB"), dtype=int) for im in (small, full))
+    err = np.abs(a - b).max(axis=2)
+    # the flat colours (background, panes, links) are exact; only antialiased edge pixels move, a little
+    assert np.mean(err == 0) > 0.98 and np.mean(err > 24) < 0.002
+    assert np.array_equal(a[0, 0], [255, 255, 255])
+    # the palette itself: the most frequent colours kept exactly, any other mapped to its nearest entry
+    pix = rng.integers(0, 256, (300, 3)).astype(np.uint8)
+    img = np.concatenate([np.repeat(pix[:5], 100, axis=0), pix[5:]])[None]
+    pal = Palette(img, size=8)
+    idx = pal.indices(img)[0]
+    np.testing.assert_array_equal(pal.colours[idx[:500]], img[0, :500])  # the five frequent ones: exact
+    d = ((img[0, :, None, :].astype(int) - pal.colours[None]) ** 2).sum(-1)
+    np.testing.assert_array_equal(d[np.arange(d.shape[0]), idx], d.min(axis=1))  # the rest: nearest
 
 
 @pytest.mark.parametrize("title", [None, "The arm at q = 0", "two\nlines"])
@@ -489,11 +513,55 @@ def test_arm_figure_3d_has_frames_slider_and_buttons():
     tool_index = [i for i, d in enumerate(fig.data) if d.name == "tool"][0]
     trail_index = [i for i, d in enumerate(fig.data) if d.name == "hand path"][0]
     tool = by_trace[tool_index]
-    np.testing.assert_allclose([tool.x[0], tool.y[0], tool.z[0]], circle[-1], atol=1e-12)
+    # (coordinates rounded to a ten-thousandth of the view: a tenth of a pixel)
+    np.testing.assert_allclose([tool.x[0], tool.y[0], tool.z[0]], circle[-1], atol=1e-4 * spans[0])
     assert len(by_trace[trail_index].x) == 31
     assert [d.name for d in fig.data][:2] == ["base", "target path"]
+    # About five labelled ticks per axis at a round step (not ten crowded into the corner), and a small
+    # hollow base marker that link 1, which starts there, shows through.
+    for a in (scene.xaxis, scene.yaxis, scene.zaxis):
+        ticks = np.arange(np.ceil(a.range[0] / a.dtick), np.floor(a.range[1] / a.dtick) + 1)
+        assert 3 <= len(ticks) <= 7 and a.dtick in (1, 2, 2.5, 5)
+    base = fig.data[0]
+    assert base.marker.symbol == "square-open" and base.marker.size < fig.data[-2].marker.size
     still = arm_figure_3d(R, np.zeros(3))
     assert not still.frames and not still.layout.sliders
+
+
+def test_side_by_side_figure_plays_both_motions_on_one_slider():
+    import plotly.graph_objects as go
+
+    from kinedyn.viz import side_by_side_figure_dict
+    from kinedyn.viz.interactive import TRAIL_POINTS
+
+    R = kinedyn.rrr()
+    s = np.linspace(0, 2 * np.pi, 401)
+    circle = np.array([2.0, 2.0, 2.5]) + 0.8 * np.stack(
+        [np.cos(s) / math.sqrt(2), -np.cos(s) / math.sqrt(2), np.sin(s)], 1)
+    qa, qb = ik_closed_form(circle, +1), ik_closed_form(circle, -1)
+    d = side_by_side_figure_dict(R, [qa, qb], titles=["up", "down"], t=np.linspace(0, 4, 401),
+                                 hand_path=circle, frames=41)
+    fig = go.Figure(d)  # plotly accepts it as it is
+    assert [a.text for a in fig.layout.annotations] == ["up", "down"]
+    assert {tr.scene for tr in fig.data} == {"scene", "scene2"}
+    assert fig.layout.scene.xaxis.range == fig.layout.scene2.xaxis.range  # equal axes
+    assert len(fig.frames) == 41 and len(fig.layout.sliders[0].steps) == 41
+    last = fig.frames[-1]
+    tools = [i for i, tr in enumerate(fig.data) if tr.name == "tool"]
+    trails = [i for i, tr in enumerate(fig.data) if tr.name == "hand path"]
+    by_trace = dict(zip(last.traces, last.data, strict=True))
+    for i, q in zip(tools, (qa, qb), strict=True):  # each panel's tool where FK puts that branch's hand
+        tool = by_trace[i]
+        np.testing.assert_allclose([tool.x[0], tool.y[0], tool.z[0]], kinedyn.fk(R, q[-1])[:3, 3], atol=1e-3)
+    for i, j in zip(trails, tools, strict=True):  # the trail is thinned to about TRAIL_POINTS samples ...
+        trail, tool = by_trace[i], by_trace[j]
+        assert 50 <= len(trail.x) <= TRAIL_POINTS + 2
+        assert (trail.x[-1], trail.y[-1], trail.z[-1]) == (tool.x[0], tool.y[0], tool.z[0])  # ... to the hand
+    assert sum(tr.showlegend is not False for tr in fig.data if tr.scene == "scene2") == 0  # one legend
+    with pytest.raises(ValueError, match=r"q_trajs\[1\] must have the same number of samples"):
+        side_by_side_figure_dict(R, [qa, qb[:-1]])
+    with pytest.raises(ValueError, match="titles must have one entry per trajectory"):
+        side_by_side_figure_dict(R, [qa, qb], titles=["one"])
 
 
 def test_arm_figure_dict_is_a_valid_plotly_figure_and_the_same_page():
@@ -584,3 +652,27 @@ def test_figure_text_is_plain_unicode_not_mathtext():
         assert texts and not [s for s in texts if "$" in s], texts
     labels = [x.get_text() for x in figs[1].legends[0].get_texts()]
     assert "inertial M(q) q\u0308" in labels and "Coriolis/centrifugal C(q, q\u0307) q\u0307" in labels
+
+
+def test_branch_figure_draws_each_shape_in_the_plane_of_the_target():
+    from kinedyn.viz import plot_branches
+
+    R = kinedyn.rrr()
+    target = np.array([1.3, 1.3, 1.3])
+    sols = kinedyn.ik(R, target)
+    qs = np.array([sols.branch("front-up")[0], sols.branch("front-down")[0]])
+    fig = plot_branches(R, qs, ["front-up\n(elbow up)", "front-down\n(elbow down)"], target)
+    ax = fig.axes[0]
+    names = [t.get_text() for t in ax.texts]
+    assert names == ["front-up\n(elbow up)", "front-down\n(elbow down)"]
+    # each name sits at its elbow, in the side view (distance from the waist axis, height): the closed form
+    for text, q in zip(ax.texts, qs, strict=True):
+        elbow = kinedyn.fk_frames(R, q)[3, :3, 3]
+        np.testing.assert_allclose(text.xy, [np.hypot(elbow[0], elbow[1]), elbow[2]], atol=1e-12)
+    up, down = (t.xy[1] for t in ax.texts)
+    assert up > 1.3 > down  # above and below the line from the shoulder (0, 1) to the target
+    assert_picture(png(fig), px((5.4, 4.6)))
+    with pytest.raises(ValueError, match="names must have one name per solution"):
+        plot_branches(R, qs, ["one"], target)
+    with pytest.raises(ValueError, match="waist-shoulder-elbow arm"):
+        plot_branches(kinedyn.puma560(), np.zeros((1, 6)), ["x"], [0.5, 0.1, 0.4])

@@ -8,7 +8,7 @@ Jupyter (a returned Figure displays itself; for an animation use
 ``IPython.display.HTML(anim.to_jshtml())``).
 
 Static (matplotlib)
-    plot_arm, plot_arms_side_by_side, plot_joints, plot_torques, plot_power, plot_workspace, save_figure
+    plot_arm, plot_arms_side_by_side, plot_branches, plot_joints, plot_torques, plot_power, plot_workspace, save_figure
 Animations (matplotlib, GIF via Pillow, MP4 via ffmpeg when installed)
     animate, animate_side_by_side, save_animation
 Interactive (plotly)
@@ -31,6 +31,7 @@ from .interactive import (
 from .static import (
     plot_arm,
     plot_arms_side_by_side,
+    plot_branches,
     plot_joints,
     plot_power,
     plot_torques,
@@ -47,6 +48,7 @@ __all__ = [
     "line_figure",
     "plot_arm",
     "plot_arms_side_by_side",
+    "plot_branches",
     "plot_joints",
     "plot_power",
     "plot_torques",

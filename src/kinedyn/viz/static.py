@@ -337,6 +337,99 @@ def plot_arms_side_by_side(robot, qs, titles=None, path=None, title=None):
     return fig
 
 
+def plot_branches(robot, qs, names, target, title=None):
+    """The IK solutions of one target side by side in one side view, each named: what the branch
+    labels mean.
+
+    The view is the plane through the waist axis (joint 1's) and the target: across, the distance
+    from the waist axis towards the target (behind it negative); up, the height along the waist axis.
+    The dashed line runs from the shoulder (where the waist and shoulder axes meet) to the target:
+    "up" and "down" say on which side of it the elbow lies.
+
+    Parameters
+    ----------
+    robot : Robot
+        A waist-shoulder-elbow arm (``robot.ik_geometry.position`` is not None).
+    qs : array_like, shape (k, n)
+        The solutions to draw (rad), one arm shape each.
+    names : sequence of k str
+        The name written at each shape's elbow, e.g. "front-down (elbow down)".
+    target : array_like, shape (3,)
+        The target the solutions reach (m).
+    title : str, optional
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    from ..kinematics._input import point_array
+
+    fam = robot.ik_geometry.position
+    if fam is None:
+        raise InputError(f"robot: the branch figure needs a waist-shoulder-elbow arm; "
+                         f"{robot.ik_geometry.why_not_position}")
+    geom = arm_geometry(robot, qs, "qs")
+    names = [str(x) for x in names]
+    if len(names) != geom.count:
+        raise InputError(f"names must have one name per solution ({geom.count}), got {len(names)}")
+    p = np.asarray(point_array(target, "target"), dtype=float).reshape(3)
+    w1, S = np.asarray(fam.w1, dtype=float), np.asarray(fam.S, dtype=float)
+    across = (p - S) - ((p - S) @ w1) * w1
+    u = across / np.linalg.norm(across) if np.linalg.norm(across) > 1e-12 * max(robot.reach, 1.0) else \
+        np.cross(w1, [1.0, 0.0, 0.0] if abs(w1[0]) < 0.9 else [0.0, 1.0, 0.0])
+    u = u / np.linalg.norm(u)
+
+    def side(P):  # (..., 3) -> (..., 2): across, up
+        return np.stack([(P - S) @ u, P @ w1], axis=-1)
+
+    with style.mpl_style():
+        fig = new_figure((5.4, 4.6))
+        ax = fig.subplots()
+        pts = side(geom.points)
+        allp = np.concatenate([pts.reshape(-1, 2), side(np.stack([S, p]))])
+        ax.axvline(0.0, color="#888888", lw=0.9, ls=":", zorder=0, label="waist axis")
+        ax.plot(*side(np.stack([S, p])).T, color="#777777", lw=1.2, ls="--", zorder=1,
+                label="shoulder to target")
+        for k in range(geom.count):
+            for link, a, b in geom.groups:
+                ax.plot(*pts[k, a:b + 1].T, color=style.link_color(link), lw=LINK_WIDTH * 0.8,
+                        solid_capstyle="round", zorder=2)
+            J = side(geom.joints[k])
+            for i in range(J.shape[0]):
+                ax.plot(*J[i], ls="none", marker="o", ms=JOINT_SIZE * 0.8, color=style.joint_color(i),
+                        mec="white", mew=1.0, zorder=3)
+            elbow = J[min(2, J.shape[0] - 1)]
+            line = side(np.stack([S, p]))
+            d = line[1] - line[0]
+            above = d[0] * (elbow[1] - line[0, 1]) - d[1] * (elbow[0] - line[0, 0]) >= 0
+            # the name beside the elbow, on the side away from the line (and so from link 3)
+            ax.annotate(names[k], elbow, xytext=(6, 5 if above else -5), textcoords="offset points",
+                        fontsize=9.5, va="bottom" if above else "top",
+                        color="#222222", zorder=6,
+                        bbox={"facecolor": "white", "alpha": 0.85, "edgecolor": "none", "pad": 1.5})
+        ax.scatter(*side(p), marker="o", s=260, facecolors="none", edgecolors=style.SINGULAR_COLOR,
+                   linewidths=2.0, zorder=5, label="target")
+        lo, hi = allp.min(axis=0), allp.max(axis=0)
+        pad = 0.08 * float(np.max(hi - lo))
+        span = float(np.max(hi - lo))
+        ylim = (lo[1] - pad - 0.12 * span, hi[1] + pad + 0.12 * span)  # two lines of name above / below
+        # room for the names right of the elbows: a character of 9.5 pt is about 0.08 in wide, and the
+        # axes about 3.3 in tall show the height range
+        chars = max(len(line) for x in names for line in x.splitlines())
+        width = chars * 0.08 * (ylim[1] - ylim[0]) / 3.3
+        elbows = side(geom.joints[:, min(2, geom.joints.shape[1] - 1)])[:, 0]
+        ax.set_xlim(min(lo[0], 0.0) - pad, max(hi[0] + pad, float(elbows.max()) + width))
+        ax.set_ylim(*ylim)
+        ax.set_aspect("equal", adjustable="box")
+        ax.set_xlabel("distance from the waist axis towards the target (m)")
+        ax.set_ylabel("height along the waist axis (m)")
+        fig.legend(loc="outside lower center", ncols=3, fontsize=style.LEGEND_SIZE - 0.5, frameon=False)
+        if title:
+            ax.set_title(title)
+        style.style_axes(ax)
+    return fig
+
+
 # -- against time ------------------------------------------------------------------------------------
 def _unit_list(unit, n, table, name):
     units = [unit] * n if isinstance(unit, str) else list(unit)

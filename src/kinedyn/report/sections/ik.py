@@ -16,6 +16,7 @@ def build(page: Page) -> None:
     from ...viz import plot_arm
 
     robot = page.robot
+    branch_labels(page)
     page.add(Text("Every solution of the closed-form inverse kinematics, each checked by putting it back "
                   "through forward kinematics (residual = distance from the hand to the target)."))
     for j, table in enumerate(page.data["ik"], 1):
@@ -85,6 +86,43 @@ def build(page: Page) -> None:
                 page.add(page.figure(fig, "ik_circle", f"The arm on the circle at t = {when} s (the last drawn "
                                      "solid) on each branch, side by side (the original report's figures 3 "
                                      "and 4).", interactive=view, interactive_caption=live))
+
+
+def textbook_name(label: str) -> str:
+    """The textbook's name of a waist-shoulder-elbow branch: ``front-down`` -> "elbow down",
+    ``back-up`` -> "elbow up, shoulder back" (the aliases of
+    :data:`kinedyn.kinematics.inverse_analytic.BRANCH_ALIASES`, in words)."""
+    side, _, elbow = label.partition("-")
+    return f"elbow {elbow}" + ("" if side == "front" else ", shoulder back")
+
+
+def branch_labels(page: Page) -> None:
+    """Define the branch labels where the report first uses them: one sentence, and a side view of the
+    solutions for the study's first IK point, each named by its label and its textbook name."""
+    robot = page.robot
+    if robot.ik_geometry.position is None:  # not a waist-shoulder-elbow arm: no such labels
+        return
+    page.add(Text("Branch labels: such an arm reaches a point in up to four ways, named by two choices, "
+                  "**front** or **back** (the waist facing the target, or turned half a turn away with the "
+                  "arm leaning back over the shoulder) and **up** or **down** (the elbow above or below the "
+                  "line from the shoulder to the target); textbooks call front-up and front-down "
+                  "*elbow up* and *elbow down*, and either name is accepted wherever a branch is given."))
+    table = next((t for t in page.data["ik"] if any(r["valid"] for r in t["solutions"])), None)
+    if table is None:
+        return
+    from ...viz import plot_branches
+
+    valid = [r for r in table["solutions"] if r["valid"]]
+    groups = _same_shapes(robot, valid)
+    by_label = {r["branch"]: r["q"] for r in valid}
+    names = [" = ".join(g) + f" ({textbook_name(g[0])})" for g in groups]
+    fig = plot_branches(robot, np.array([by_label[g[0]] for g in groups]),
+                        [x.replace(" (", "\n(") for x in names], table["target"])
+    same = (" For this arm a back solution has the same shape as a front one (the waist turned by pi, "
+            "shoulder and elbow mirrored), so each shape carries two labels." if len(groups) < len(valid) else "")
+    page.add(page.figure(fig, "ik_branches", f"The IK solutions for {vec(table['target'], 3)} m, seen in the "
+                         f"plane through the waist axis and the target: {'; '.join(names)}. The elbow of an "
+                         f"up branch lies above the dashed line from the shoulder to the target.{same}"))
 
 
 def _label_shapes(ax, robot, solutions, groups, target) -> None:
