@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from ..document import Table, Text
+from ..document import Table, Text, tex
 from ._page import Page, vec
 
 TITLE = "Where the original report differs"
@@ -55,7 +55,8 @@ def build(page: Page) -> None:
                       "for L = (1, 3, 3)."),
                  Table(["what-if (kinedyn's dynamics)", "L = (1, 1, 1), as its torque script",
                         "L = (1, 3, 3), as the motion was planned"],
-                       [["peak |tau| per joint", vec(tl["peak_wrong"], 3) + " N m", vec(tl["peak_right"], 3) + " N m"]],
+                       [[tex(r"peak $\lvert\tau\rvert$ per joint"), vec(tl["peak_wrong"], 3) + " N m",
+                         vec(tl["peak_right"], 3) + " N m"]],
                        align="lll"))
     _equations(page)
     for w in e["theta2"]["why"]:
