@@ -268,7 +268,8 @@ def compare_branches(robot, motion: Motion, dt: float, planned=None) -> BranchCo
         raise PlanError(f"{robot.name}'s IK for a hand position is numeric: its solutions have no branch labels "
                         "to compare")
     if not _hand_solved(motion):
-        raise PlanError(f"{motion.name}: its points are joint values, not hand positions: no branch to compare")
+        raise PlanError(f"{motion.name}: it is given (at least in part) in joint values, not hand positions: no IK "
+                        "branch to compare")
     own = plan_motion(robot, motion) if planned is None else planned
     runs, unreached = [], []
     for b in labels:
@@ -402,7 +403,7 @@ def compare_motion(robot, motion: Motion, dt: float, planned=None) -> MotionComp
     notes = []
     branches = profiles = None
     if not _hand_solved(motion):
-        notes.append("its points are joint values, so it has no IK branch to compare")
+        notes.append("it is given (at least in part) in joint values, so there is no IK branch to compare")
     elif branch_labels(robot) is None:
         notes.append("the arm's IK for a hand position is numeric, so its solutions have no branch labels to "
                      "compare")
