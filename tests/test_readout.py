@@ -143,6 +143,42 @@ def test_comparisons_refuse_what_they_cannot_compare():
     assert c.profiles is None and c.branches is not None and c.branches.branch == p.branch
 
 
+def test_a_shoulder_offset_arm_has_four_different_branches_and_says_each():
+    """With a shoulder offset the back branches are no longer mirror images of the front ones: four
+    different sets of numbers, four statements, the motion's own first, the others from the least
+    loaded up; a via motion and a circle are compared on their branches too."""
+    base = kd.rrr()
+    links = list(base.links)
+    links[1] = dataclasses.replace(links[1], d=0.6)
+    robot = kd.Robot(links, convention="mdh", tool=base.tool, name="offset arm")
+    c = compare_motion(robot, kd.planning.REPORT_MOTION, 0.01)
+    runs = c.branches.runs
+    assert len(runs) == 4
+    peaks = [r.peak_torque[1] for r in runs]
+    assert len({round(p, 6) for p in peaks}) == 4
+    for r in runs:
+        np.testing.assert_allclose(kd.fk(robot, r.q0)[:3, 3], REPORT_START, atol=1e-12)
+        np.testing.assert_allclose(kd.fk(robot, r.qf)[:3, 3], REPORT_END, atol=1e-12)
+    text = section.branch_sentence(robot, c.branches)
+    assert text.count("; on ") == 3 and text.startswith("On front-down (the motion's branch) the elbow")
+    others = sorted((r for r in runs if r.branch != "front-down"), key=lambda r: r.peak_torque[1])
+    positions = [text.index(f"on {r.branch} the elbow") for r in others]
+    assert positions == sorted(positions)
+    for r in runs:
+        assert f"joint 2 needs {section.short(r.peak_torque[1])} N m" in text
+    via = kd.planning.Motion(name="via", kind="via", points=((1.3, 1.3, 1.3), (2.0, 1.5, 2.0), (2.0, 2.5, 2.5)),
+                             durations=(0.5, 0.5))
+    circle = kd.planning.Motion(name="circle", kind="circle", center=(1.5, 1.5, 2.0), radius=1.0,
+                                normal=(0.0, 0.0, 1.0), duration=4.0)
+    for m in (via, circle):
+        cm = compare_motion(robot, m, 0.01)
+        assert len(cm.branches.runs) == 4 and cm.profiles is None and "profiles are compared" in cm.notes[0]
+        own = plan_motion(robot, m)
+        t, q, qd, qdd = own.sample(0.01)
+        np.testing.assert_allclose(cm.branches.run(own.branch).peak_torque,
+                                   np.abs(pin_torques(robot, q, qd, qdd)).max(axis=0), rtol=1e-9)
+
+
 # ------------------------------------------------------------------------------ profiles
 def test_profiles_of_the_report_motion(report_readout):
     study, c = report_readout
@@ -319,38 +355,3 @@ def test_a_study_without_masses_skips_the_section_in_one_line(tmp_path):
     assert "> The robot has no mass properties, so there are no torques to compare." in md
     assert compute_study(study)["readout"] is None
 
-
-def test_a_shoulder_offset_arm_has_four_different_branches_and_says_each():
-    """With a shoulder offset the back branches are no longer mirror images of the front ones: four
-    different sets of numbers, four statements, the motion's own first, the others from the least
-    loaded up; a via motion and a circle are compared on their branches too."""
-    base = kd.rrr()
-    links = list(base.links)
-    links[1] = dataclasses.replace(links[1], d=0.6)
-    robot = kd.Robot(links, convention="mdh", tool=base.tool, name="offset arm")
-    c = compare_motion(robot, kd.planning.REPORT_MOTION, 0.01)
-    runs = c.branches.runs
-    assert len(runs) == 4
-    peaks = [r.peak_torque[1] for r in runs]
-    assert len({round(p, 6) for p in peaks}) == 4
-    for r in runs:
-        np.testing.assert_allclose(kd.fk(robot, r.q0)[:3, 3], REPORT_START, atol=1e-12)
-        np.testing.assert_allclose(kd.fk(robot, r.qf)[:3, 3], REPORT_END, atol=1e-12)
-    text = section.branch_sentence(robot, c.branches)
-    assert text.count("; on ") == 3 and text.startswith("On front-down (the motion's branch) the elbow")
-    others = sorted((r for r in runs if r.branch != "front-down"), key=lambda r: r.peak_torque[1])
-    positions = [text.index(f"on {r.branch} the elbow") for r in others]
-    assert positions == sorted(positions)
-    for r in runs:
-        assert f"joint 2 needs {section.short(r.peak_torque[1])} N m" in text
-    via = kd.planning.Motion(name="via", kind="via", points=((1.3, 1.3, 1.3), (2.0, 1.5, 2.0), (2.0, 2.5, 2.5)),
-                             durations=(0.5, 0.5))
-    circle = kd.planning.Motion(name="circle", kind="circle", center=(1.5, 1.5, 2.0), radius=1.0,
-                                normal=(0.0, 0.0, 1.0), duration=4.0)
-    for m in (via, circle):
-        cm = compare_motion(robot, m, 0.01)
-        assert len(cm.branches.runs) == 4 and cm.profiles is None and "profiles are compared" in cm.notes[0]
-        own = plan_motion(robot, m)
-        t, q, qd, qdd = own.sample(0.01)
-        np.testing.assert_allclose(cm.branches.run(own.branch).peak_torque,
-                                   np.abs(pin_torques(robot, q, qd, qdd)).max(axis=0), rtol=1e-9)
