@@ -559,3 +559,20 @@ def test_closed_forms_solve_the_plus_one_arm_and_map_back_so_labels_name_the_sam
     q0 = rng.uniform(-1, 1, (40, n))
     a0, b0 = kinedyn.ik(robot, target, q0=q0), kinedyn.ik(plus, target, q0=dirs * q0)
     np.testing.assert_allclose(a0.q[a0.valid], (dirs * b0.q)[b0.valid], atol=1e-12)
+
+
+def test_workspace_shells_read_joint_3_limits_in_the_joints_own_q():
+    """The stretched/folded shells exist when joint 3's limits allow them: with joint 3 reversed,
+    limits [lo, hi] allow the DH angles of the +1 arm's [-hi, -lo]."""
+    from kinedyn.viz.static import wse_shells
+
+    for lo, hi in ((0.2, 2.5), (-2.5, -0.2), (-0.5, 0.5)):
+        base = kinedyn.rrr()
+        rev = base.replace(links=[*base.links[:2], base.links[2].replace(direction=-1, limits=(lo, hi))])
+        plus = base.replace(links=[*base.links[:2], base.links[2].replace(limits=(-hi, -lo))])
+        assert wse_shells(rev) == wse_shells(plus)
+    # a tool point off the arm's line: stretched at the DH angle theta3 = atan2(-1, 3) = -0.32, i.e. q3 = +0.32
+    arm = base.replace(tool=kinedyn.Frame.from_xyz_rpy((3.0, 1.0, 0.0)))
+    rev = arm.replace(links=[*arm.links[:2], arm.links[2].replace(direction=-1, limits=(0.1, 0.6))])
+    assert wse_shells(rev)["outer"] == pytest.approx(np.sqrt(9 + 10 + 2 * 3 * np.sqrt(10)))
+    assert wse_shells(rev.replace(links=[*rev.links[:2], rev.links[2].replace(direction=1)]))["outer"] is None

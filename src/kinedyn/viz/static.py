@@ -712,7 +712,7 @@ def wse_shells(robot):
     th_stretch = math.atan2(-ty, tx) if rho > 0 else 0.0
 
     def reachable(theta):
-        qv = theta - L[2].offset - L[2].theta
+        qv = L[2].direction * (theta - L[2].offset - L[2].theta)  # the joint's own q at DH angle theta
         if not (math.isfinite(lo) and math.isfinite(hi)) or hi - lo >= 2 * math.pi:
             return True
         k = math.ceil((lo - qv) / (2 * math.pi))
