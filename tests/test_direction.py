@@ -576,3 +576,27 @@ def test_workspace_shells_read_joint_3_limits_in_the_joints_own_q():
     rev = arm.replace(links=[*arm.links[:2], arm.links[2].replace(direction=-1, limits=(0.1, 0.6))])
     assert wse_shells(rev)["outer"] == pytest.approx(np.sqrt(9 + 10 + 2 * 3 * np.sqrt(10)))
     assert wse_shells(rev.replace(links=[*rev.links[:2], rev.links[2].replace(direction=1)]))["outer"] is None
+
+
+def test_kinedyn_size_holds_the_cycle_against_the_robot_files_rated_limits(tmp_path, capsys):
+    import json
+
+    from kinedyn.cli import main
+    from kinedyn.io.study import study_template
+
+    text = study_template().replace("offset = 1.5707963267948966\n",
+                                         "offset = 1.5707963267948966\neffort_limit = 2.0\nvelocity_limit = 3.0\n", 1)
+    path = tmp_path / "study.toml"
+    path.write_text(text)
+    assert main(["size", str(path)]) == 0
+    out = capsys.readouterr().out
+    assert "rated joint limits (velocity_limit, effort_limit)" in out
+    assert "joint 2 exceeds the robot's rated limits on this cycle" in out
+    assert main(["size", str(path), "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    req, rated = data["requirements"], data["rated_limits"]
+    assert rated[0] == {"joint": 1, "effort_limit": None, "torque_use": None, "velocity_limit": None,
+                        "speed_use": None}
+    assert rated[1]["torque_use"] == pytest.approx(req["peak_torque"][1] / 2.0, rel=1e-12)
+    assert rated[1]["speed_use"] == pytest.approx(req["peak_speed"][1] / 3.0, rel=1e-12)
+    assert rated[1]["torque_use"] > 1 > rated[1]["speed_use"]

@@ -196,6 +196,9 @@ def render(study, result) -> str:
     out.append("  (power tau q'; mean power and energy count what the joint delivers, regenerated what the load "
                "gives back; gravity: max |g(q)|, anywhere = within the joint limits)")
     out.append("")
+    rated = _render_rated(study.robot, result, req)
+    if rated:
+        out += rated + [""]
     if result.selection is None:
         out += _render_intervals(result)
         return "\n".join(out)
@@ -220,6 +223,39 @@ def render(study, result) -> str:
     bad = [str(js.joint + 1) for js in sel.joints if js.best is None]
     out.append("Every joint has a drive." if not bad else f"No drive for joint {', '.join(bad)}.")
     return "\n".join(out)
+
+
+def _rated_use(robot, req):
+    """Per joint (peak |tau| / effort_limit, peak speed / velocity_limit), None where the robot file
+    gives no such limit; None when it gives none at all."""
+    links = robot.links
+    if all(lk.effort_limit is None and lk.velocity_limit is None for lk in links):
+        return None
+    return [(None if lk.effort_limit is None else float(req.peak_torque[i]) / lk.effort_limit,
+             None if lk.velocity_limit is None else float(req.peak_speed[i]) / lk.velocity_limit)
+            for i, lk in enumerate(links)]
+
+
+def _render_rated(robot, result, req):
+    """The cycle's peaks against the robot file's rated joint limits (velocity_limit, effort_limit)."""
+    use = _rated_use(robot, req)
+    if use is None:
+        return []
+
+    def pct(x):
+        return "-" if x is None else f"{100 * x:.3g} %" + (" over" if x > 1 else "")
+
+    rows = []
+    for i, (lk, (ut, uv)) in enumerate(zip(robot.links, use, strict=True)):
+        tu, su, _ = _units(result, i)
+        rows.append([str(i + 1), f"{_g(req.peak_torque[i])} {tu}", _g(lk.effort_limit), pct(ut),
+                     f"{_g(req.peak_speed[i])} {su}", _g(lk.velocity_limit), pct(uv)])
+    over = [str(i + 1) for i, (ut, uv) in enumerate(use) if (ut or 0) > 1 or (uv or 0) > 1]
+    tail = (f"  joint{'s' if len(over) > 1 else ''} {', '.join(over)} exceed{'' if len(over) > 1 else 's'} "
+            "the robot's rated limits on this cycle" if over else "  within the robot's rated limits")
+    return (["The robot file's rated joint limits (velocity_limit, effort_limit) against the cycle's peaks:"]
+            + _table(["joint", "peak |tau|", "effort limit", "use", "peak speed", "velocity limit", "use"], rows)
+            + [tail])
 
 
 def _drive_name(c):
@@ -352,6 +388,11 @@ def as_json(study, result) -> dict:
                         "catalog": result.catalog_label,
                         "gearboxes": None if spec.gearboxes is None else str(spec.gearboxes)},
             "requirements": result.requirements.as_dict()}
+    use = _rated_use(study.robot, result.requirements)
+    if use is not None:
+        data["rated_limits"] = [{"joint": i + 1, "effort_limit": lk.effort_limit, "torque_use": ut,
+                                 "velocity_limit": lk.velocity_limit, "speed_use": uv}
+                                for i, (lk, (ut, uv)) in enumerate(zip(study.robot.links, use, strict=True))]
     if result.selection is None:
         data["example_intervals"] = [{m.name: [list(iv) for iv in S.intervals] for m, S in joint}
                                      for joint in result.example_intervals]
