@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 import shutil
 
 import numpy as np
@@ -562,6 +563,13 @@ def test_html_report_fits_narrow_windows_and_prints_without_nav(report, tmp_path
                 page.wait_for_selector(".js-plotly-plot .main-svg", timeout=30_000)
                 assert errors == []
                 assert page.evaluate("document.documentElement.scrollWidth") <= width
+                if width == 800:  # the maths is laid out as maths: a fraction's numerator above its denominator
+                    assert page.evaluate("[...document.querySelectorAll('math')].every(e => e instanceof "
+                                         "MathMLElement)")
+                    frac = page.evaluate("""(() => { const f = document.querySelector('section#trajectory mfrac');
+                        f.scrollIntoView(); const [n, d] = [...f.children].map(c => c.getBoundingClientRect());
+                        return [n.bottom, d.top, n.height, f.getBoundingClientRect().height]; })()""")
+                    assert frac[0] <= frac[1] + 1 and frac[3] > 1.8 * frac[2] > 0, frac
                 nav = page.locator("nav").bounding_box()
                 assert nav["width"] <= width and nav["height"] > 40  # wrapped onto several lines
                 plot = page.locator(".js-plotly-plot").first.bounding_box()
@@ -674,3 +682,173 @@ def test_branch_labels_are_defined_where_they_first_appear(report):
         alias = ("" if label.startswith("front") else "back-") + "elbow-" + label.split("-")[1]
         assert canonical_branch(alias) == label and name.startswith("elbow " + label.split("-")[1])
     assert textbook_name("back-down") == "elbow down, shoulder back"
+
+
+# --- maths: typeset in both documents, and the equations' numbers are the computed ones ---------------
+
+RAW_MATHS = ("_{", "^2", "''", "pi/", "|tau|", "alpha", "theta_", "q'")
+
+
+def _visible_words(html_text: str) -> str:
+    """The page's text as a reader sees it, without scripts, styles and the typeset maths."""
+    import re
+
+    body = html_text[html_text.index("<body"):]
+    body = re.sub(r"<(script|style|math)\b.*?</\1>", " ", body, flags=re.S)
+    return __import__("html").unescape(re.sub(r"<[^>]+>", " ", body))
+
+
+def test_html_has_no_raw_ascii_maths_and_typesets_it(report):
+    import re
+
+    page = (report / "report.html").read_text()
+    assert page.count("<math") > 100
+    words = _visible_words(page)
+    for pattern in RAW_MATHS:
+        hits = [words[max(0, m.start() - 60):m.end() + 20] for m in re.finditer(re.escape(pattern), words)]
+        assert not hits, (pattern, hits[:3])
+    # the DH table's header and the offset of joint 2, typeset
+    assert "<math><msub><mi>α</mi><mrow><mi>i</mi><mo>−</mo><mn>1</mn></mrow></msub></math>" in page
+    assert ('<math><mrow><msub><mi>q</mi><mn>2</mn></msub><mo>+</mo><mi>π</mi><mo lspace="0" rspace="0">/</mo>'
+            "<mn>2</mn></mrow></math>") in page
+    assert len(re.findall(r'<th class="r">peak <math><mrow><mo', page)) > 10  # peak |tau|, |q'| ... in headers
+
+
+def test_markdown_keeps_the_maths_as_latex(report):
+    import re
+
+    md = (report / "report.md").read_text()
+    for latex in (r"| $i$ | $\alpha_{i-1}$ | $a_{i-1}$ | $d_i$ | $\theta_i$ |", r"| $q_{2} + \pi/2$ |",
+                  r"peak $\lvert\tau\rvert$", r"peak $\lvert\dot{q}\rvert$", r"$\mathrm{rad/s^2}$",
+                  "$$\n\\tau = M(q)\\,\\ddot{q} + C(q, \\dot{q})\\,\\dot{q} + g(q)\n$$",
+                  "$$\nc_3 = \\frac{x^2 + y^2 + (z - L_1)^2 - L_2^2 - L_3^2}{2 L_2 L_3},"):
+        assert latex in md, latex
+    # outside the $...$ maths and code, no ASCII maths in tables and headings
+    prose = re.sub(r"\$\$.*?\$\$|\$[^$\n]+\$|```.*?```|`[^`]*`", " ", md, flags=re.S)
+    lines = [line for line in prose.splitlines() if line.startswith(("|", "#", "*", "**"))]
+    for pattern in RAW_MATHS:
+        assert not [line for line in lines if pattern in line], pattern
+
+
+def _md_polynomials(md: str) -> dict:
+    """{joint: {power: coefficient}} of the trajectory section's per-joint polynomials, as printed."""
+    import re
+
+    polys = {}
+    for j, body in re.findall(r"\$q_\{(\d+)\}\(t\) = ([^$]+)\$", md):
+        coef = {}
+        for term in body.replace(" - ", " + -").split(" + "):
+            c, has_t, power = re.fullmatch(r"(-?[0-9.]+)( t(?:\^\{(\d+)\})?)?", term).groups()
+            coef[int(power or 1) if has_t else 0] = float(c)
+        polys.setdefault(int(j), coef)
+    return polys
+
+
+def _poly_values(coef: dict, t):
+    return sum(c * t**k for k, c in coef.items())
+
+
+def test_the_trajectory_polynomials_give_the_sampled_motion(report):
+    import re
+
+    md = (report / "report.md").read_text()
+    traj = md[md.index("## Trajectory"):md.index("## Dynamics")]
+    assert "rest-to-rest cubic" in traj and r"a_{i2} = \frac{3(q_{i,f} - q_{i,0})}{t_f^2}" in traj
+    data = json.loads((report / "data" / "results.json").read_text())["motions"][0]
+    t, q = np.array(data["t"]), np.array(data["q"])
+    q0, qf, T = np.array(data["q0"]), np.array(data["qf"]), data["duration"]
+    # the coefficients are the formula's: a0 = q0, a1 = 0, a2 = 3 (qf - q0) / tf^2, a3 = -2 (qf - q0) / tf^3
+    np.testing.assert_allclose(data["coefficients"], np.stack([q0, 0 * q0, 3 * (qf - q0) / T**2,
+                                                               -2 * (qf - q0) / T**3], axis=1), atol=1e-12)
+    polys = _md_polynomials(traj)
+    assert sorted(polys) == [1, 2, 3]
+    for j, coef in polys.items():  # printed to 4 decimals: each term is off by at most 5e-5 t^k
+        bound = 5e-5 * sum(t**k for k in range(4)) + 1e-12
+        assert np.all(np.abs(_poly_values(coef, t) - q[:, j - 1]) <= bound), j
+    assert re.search(r"\$q_\{2\}\(t\) = -2\.6642 \+ 1\.7726 t\^\{2\} - 1\.1817 t\^\{3\}\$", traj)
+
+
+def test_the_closed_form_ik_equations_give_the_table(report):
+    from kinedyn.report.sections.ik import rrr_closed_form, rrr_lengths
+
+    robot = kd.rrr()
+    assert rrr_lengths(robot) == pytest.approx((1.0, 3.0, 3.0))
+    assert rrr_lengths(kd.rrr(1.0, 2.0, 1.5, inertia="rod")) == pytest.approx((1.0, 2.0, 1.5))
+    assert rrr_lengths(kd.puma560()) is None and rrr_lengths(kd.planar_2r()) is None
+    data = json.loads((report / "data" / "results.json").read_text())
+    md = (report / "report.md").read_text()
+    for table in data["ik"]:
+        target = np.array(table["target"])
+        cf = rrr_closed_form(target, (1.0, 3.0, 3.0))
+        sols = list(cf["solutions"].values())
+        assert len(sols) == 4
+        # every formula answer reaches the target (FK), and is one of the IK table's rows, and back
+        np.testing.assert_allclose(kd.fk(robot, np.array(sols))[:, :3, 3], np.tile(target, (4, 1)), atol=1e-12)
+        rows = [np.array(r["q"]) for r in table["solutions"] if r["valid"]]
+        for q in rows:
+            assert min(np.max(np.abs(np.angle(np.exp(1j * (q - s))))) for s in sols) < 1e-9
+        assert abs(abs(rows[0][2]) - cf["q3"]) < 1e-12
+        shown = (f"$r = \\sqrt{{x^2 + y^2}} = {cf['r']:.4f}$ m, $c_3 = {cf['c3']:.4f}$, so $q_3 = \\pm "
+                 f"{cf['q3']:.4f}$ rad; $q_1 = {cf['q1_front']:.4f}$ rad (front) or ${cf['q1_back']:.4f}$ rad (back)")
+        assert shown in md, shown
+
+
+def test_the_dynamics_table_shows_the_parts_of_the_equation(report):
+    md = (report / "report.md").read_text()
+    dyn = md[md.index("## Dynamics"):md.index("## Equations of motion")]
+    m = json.loads((report / "data" / "results.json").read_text())["motions"][0]
+    tau = {k: np.array(v) for k, v in m["torque"].items()}
+    np.testing.assert_allclose(tau["inertial"] + tau["coriolis"] + tau["gravity"] + tau["friction"], tau["total"],
+                               atol=1e-12)
+    assert "dashed $M(q)\\,\\ddot{q}$, dotted $C(q, \\dot{q})\\,\\dot{q}$ and grey $g(q)$" in dyn
+    header = "| joint | peak $\\lvert M\\ddot{q}\\rvert$ | peak $\\lvert C\\dot{q}\\rvert$ | peak $\\lvert g\\rvert$ |"
+    assert header in dyn
+    for i in range(3):
+        row = f"| {i + 1} | " + " | ".join(f"{np.max(np.abs(tau[k][:, i])):.4f}".replace("0.0000", "0")
+                                           for k in ("inertial", "coriolis", "gravity")) + " | "
+        assert row in dyn.replace("| 0 |", "| 0 |"), row
+
+
+def test_another_arm_and_a_quintic_say_which_equations_they_use(capsys, tmp_path):
+    """A family arm not laid out as the report's (a shoulder offset) and a quintic: the report names
+    the family's closed form instead of the report's equations, and writes the quintic's formula and
+    polynomials, which give the sampled motion."""
+    from kinedyn import Link, Robot
+
+    arm = Robot([Link(d=0.5), Link(alpha=math.pi / 2, d=0.2, offset=math.pi / 2), Link(a=1.0)],
+                tool=kd.Frame.from_dh(0.0, 0.8, 0.0, 0.0), name="offset arm")
+    (tmp_path / "arm.toml").write_text(kd.io.config.robot_to_toml(arm))
+    (tmp_path / "s.toml").write_text('''
+title = "offset arm"
+robot = "arm.toml"
+dt = 0.05
+[ik]
+points = [[0.6, 0.7, 1.2]]
+[[motion]]
+name = "swing"
+from_q = [0.0, -0.5, 1.0]
+to_q = [0.8, -0.2, 0.6]
+profile = "quintic"
+duration = 2.0
+[sections]
+include = ["arm", "ik", "trajectory"]
+[output]
+formats = ["md", "json", "csv"]
+''')
+    out = tmp_path / "out"
+    code, _, err = run(capsys, "analyze", str(tmp_path / "s.toml"), "-o", str(out), "--no-animation")
+    assert code == 0, err
+    md = (out / "report.md").read_text()
+    assert "not laid out as the report's arm" in md and "q_1 = \\operatorname{atan2}(y, x)" not in md
+    assert "rest-to-rest quintic" in md and r"a_{i5} = \frac{6(q_{i,f} - q_{i,0})}{t_f^5}" in md
+    data = json.loads((out / "data" / "results.json").read_text())["motions"][0]
+    t, q = np.array(data["t"]), np.array(data["q"])
+    q0, qf, T = np.array(data["q0"]), np.array(data["qf"]), 2.0
+    d = qf - q0
+    np.testing.assert_allclose(data["coefficients"], np.stack([q0, 0 * d, 0 * d, 10 * d / T**3, -15 * d / T**4,
+                                                               6 * d / T**5], axis=1), atol=1e-12)
+    polys = _md_polynomials(md)
+    assert sorted(polys) == [1, 2, 3]
+    for j, coef in polys.items():
+        bound = 5e-5 * sum(t**k for k in range(6)) + 1e-12
+        assert np.all(np.abs(_poly_values(coef, t) - q[:, j - 1]) <= bound), j

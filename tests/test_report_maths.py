@@ -7,8 +7,18 @@ from xml.etree import ElementTree
 
 import pytest
 
-from kinedyn.report.document import (Document, Equation, Figure, Math, Table, Text, plain_text, render_html,
-                                     render_markdown, tex)
+from kinedyn.report.document import (
+    Document,
+    Equation,
+    Figure,
+    Math,
+    Table,
+    Text,
+    plain_text,
+    render_html,
+    render_markdown,
+    tex,
+)
 from kinedyn.report.texmath import MathMarkupError, to_mathml, to_text
 
 MML = "{http://www.w3.org/1998/Math/MathML}"
@@ -31,7 +41,8 @@ def shape(el) -> str:
 
 @pytest.mark.parametrize("src, expected", [
     (r"\alpha_{i-1}", "math(msub(mi:α mrow(mi:i mo:− mn:1)))"),
-    (r"q_2 + \pi/2", "math(mrow(msub(mi:q mn:2) mo:+ mi:π mo:/ mn:2))"),
+    (r"q_2 + \pi/2", "math(mrow(msub(mi:q mn:2) mo:+ mi:π mo:/ mn:2))"),  # the solidus without space:
+    (r"a/b", "math(mrow(mi:a mo:/ mi:b))"),
     (r"\lvert\tau\rvert", "math(mrow(mo:| mi:τ mo:|))"),
     (r"\ddot{q}", "math(mover(mi:q mo:¨))"),
     (r"\dot q_2", "math(msub(mover(mi:q mo:˙) mn:2))"),
@@ -39,8 +50,10 @@ def shape(el) -> str:
     (r"\mathrm{rad/s^2}", "math(mrow(mi:rad mo:/ msup(mi:s mn:2)))"),
     (r"\frac{3(q_f - q_0)}{t_f^2}", "math(mfrac(mrow(mn:3 mo:( msub(mi:q mi:f) mo:− msub(mi:q mn:0) mo:)) "
                                     "msubsup(mi:t mi:f mn:2)))"),
-    (r"\theta_1 = \operatorname{atan2}(y, x)", "math(mrow(msub(mi:θ mn:1) mo:= mi:atan2 mo:( mi:y mo:, mi:x "
-                                                "mo:)))"),
+    # a function's name gets a thin space before it, and after it unless its argument is in parentheses
+    (r"\theta_1 = \operatorname{atan2}(y, x)", "math(mrow(msub(mi:θ mn:1) mo:= mrow(mspace: mi:atan2) mo:( mi:y "
+                                                "mo:, mi:x mo:)))"),
+    (r"L\sin q", "math(mrow(mi:L mrow(mspace: mi:sin mspace:) mi:q))"),
     (r"\pm\sqrt{1 - c_3^2}", "math(mrow(mo:± msqrt(mrow(mn:1 mo:− msubsup(mi:c mn:3 mn:2)))))"),
     (r"\text{peak } x", "math(mrow(mtext:peak  mi:x))"),
     (r"\Delta", "math(mi:Δ)"),
@@ -54,6 +67,7 @@ def test_upright_letters_and_display():
     assert el.get("display") == "block" and el[0].get("mathvariant") == "normal"
     assert to_text(r"\alpha_{i-1}") == "αi−1"
     assert "&lt;" in to_mathml(r"a < b")  # escaped inside <mo>
+    assert '<mo lspace="0" rspace="0">/</mo>' in to_mathml("m/s")
 
 
 @pytest.mark.parametrize("bad", [r"\foo", r"a_{b", r"a}", r"x^", r"a_1_2", "a # b", r"\text{a{b}}", r"\left"])
@@ -88,7 +102,7 @@ def test_html_has_mathml_and_no_raw_maths(tmp_path):
     page = render_html(_doc(), tmp_path)
     assert "<h2>1. Joint <math><msub><mi>q</mi><mi>i</mi></msub></math></h2>" in page
     assert "<b>Motion <math><mn>1</mn></math>:</b>" in page  # bold around maths
-    assert '<math display="block"><mrow><mi>q</mi><mo>(</mo>' in page
+    assert '<math display="block"><mrow><mi>q</mi><mo stretchy="false" lspace="0" rspace="0">(</mo>' in page
     assert r"<pre>\begin{pmatrix} x \end{pmatrix}</pre>" in page
     assert "$5 &lt;script&gt;" in page and "<script>" not in page
     words = re.sub(r"<math.*?</math>", "", page, flags=re.S)
@@ -104,3 +118,15 @@ def test_markdown_keeps_latex(tmp_path):
     assert r"*in $\mathrm{m/s^2}$*" in md
     assert "$$\nq(t) = a_0 + a_1 t\n$$" in md
     assert "*Figure: The angle $\\theta$. More*" in md
+
+
+def test_the_typeset_theta2_sentences_say_what_the_plain_ones_say():
+    """The errata section's typeset sentences and the terminal summary's plain ones have the same words."""
+    from kinedyn.report.kinematics import _WHY
+    from kinedyn.report.sections.errata import WHY_THETA2
+
+    def words(text):
+        return [w for w in re.findall(r"[A-Za-z]{4,}", text) if w not in ("theta", "atan", "operatorname")]
+
+    for plain, typeset in zip(_WHY, WHY_THETA2, strict=True):
+        assert words(plain) == words(typeset)

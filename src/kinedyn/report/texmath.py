@@ -109,7 +109,11 @@ class _Parser:
                 break
             if kind == "char" and val == "}":
                 self.error("a } without its {")
-            nodes.append(self.scripted(upright))
+            node = self.scripted(upright)
+            if node in _SIGNS and (not nodes or (nodes[-1].startswith(("<mo>", "<mo "))
+                                                 and nodes[-1] not in _CLOSING)):
+                node = node.replace("<mo>", '<mo lspace="0" rspace="0">')  # a sign, not a binary operator
+            nodes.append(node)
         nodes = _merge_words(nodes) if upright else nodes
         return nodes[0] if len(nodes) == 1 else "<mrow>" + "".join(nodes) + "</mrow>"
 
@@ -163,7 +167,7 @@ class _Parser:
         if kind == "text":
             return f"<mtext>{html.escape(val)}</mtext>"
         if kind == "operatorname":
-            return _word(html.escape(val.strip()))
+            return self.function(_word(html.escape(val.strip())))
         if kind == "char":
             if val == "{":
                 return self.row(upright, until="}")
@@ -175,6 +179,13 @@ class _Parser:
             self.error(f"{val!r} is not in the subset")
         return self.command(val, upright)
 
+    def function(self, name: str) -> str:
+        """A function's name (sin, atan2) with TeX's thin spaces: before it, and after it unless its
+        argument is in parentheses."""
+        kind, val = self.peek()
+        after = "" if (kind, val) in (("char", "("), ("cmd", "left")) else _THIN
+        return f"<mrow>{_THIN}{name}{after}</mrow>"
+
     def command(self, name: str, upright: bool) -> str:
         if name in GREEK:
             ch = GREEK[name]
@@ -184,7 +195,7 @@ class _Parser:
         if name in SPACES:
             return f'<mspace width="{SPACES[name]}"></mspace>'
         if name in FUNCTIONS:
-            return f"<mi>{name}</mi>"
+            return self.function(f"<mi>{name}</mi>")
         if name == "frac":
             num = self.group(upright)
             den = self.group(upright)
@@ -202,14 +213,22 @@ class _Parser:
             if kind == "char" and val == ".":
                 return ""
             if kind == "char" and val in "()[]|":
-                return _mo(val)
+                return f"<mo>{val}</mo>"  # stretches over its contents
             if kind == "cmd" and val in SYMBOLS:
                 return _mo(SYMBOLS[val])
             self.error(f"\\{name} needs a delimiter")
         self.error(f"\\{name} is not in the subset")
 
 
+_THIN = '<mspace width="0.1667em"></mspace>'
+_SIGNS = {"<mo>−</mo>", "<mo>+</mo>", "<mo>±</mo>", "<mo>∓</mo>"}
+
+
 def _mo(ch: str) -> str:
+    if ch == "/":  # a solidus, as in TeX: no space around it (m/s, pi/2), where MathML would put some
+        return '<mo lspace="0" rspace="0">/</mo>'
+    if ch in "()[]|‖":  # as in TeX: a parenthesis or bar is as tall as the text, with no space beside it
+        return f'<mo stretchy="false" lspace="0" rspace="0">{ch}</mo>'
     return f"<mo>{html.escape(ch)}</mo>"
 
 
@@ -236,6 +255,10 @@ def _merge_words(nodes: list[str]) -> list[str]:
 
 def _word(w: str) -> str:
     return f'<mi mathvariant="normal">{w}</mi>' if len(w) == 1 else f"<mi>{w}</mi>"
+
+
+#: What may end an operand: after it a + or - is a binary operator, after any other operator a sign.
+_CLOSING = {_mo(c) for c in ")]|‖⟩}"} | {f"<mo>{c}</mo>" for c in ")]|‖⟩}"}
 
 
 @lru_cache(maxsize=4096)

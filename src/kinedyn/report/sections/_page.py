@@ -13,7 +13,7 @@ import math
 from dataclasses import dataclass
 from pathlib import Path
 
-from ..document import Figure
+from ..document import Figure, tex
 
 
 @dataclass(frozen=True)
@@ -118,16 +118,43 @@ def num(x, d=4) -> str:
     return f"{x:.{d}f}"
 
 
+def num_tex(x, d=4) -> str:
+    """:func:`num` as LaTeX: ``6.1e-17`` becomes ``6.1 \\times 10^{-17}`` (``x`` a number, or a number
+    already written as text)."""
+    text = x if isinstance(x, str) else num(x, d)
+    mant, e, exp = text.partition("e")
+    return f"{mant} \\times 10^{{{int(exp)}}}" if e else text
+
+
 def vec(v, d=4) -> str:
     """A vector as ``(x, y, z)`` with :func:`num`."""
     return "(" + ", ".join(num(x, d) for x in v) + ")"
 
 
-def inertia_note(robot) -> str:
-    """Which inertia model the links use (said in every report), and what "isotropic" means."""
+def poly_tex(c, d=4, var="t") -> str:
+    """The polynomial with ascending coefficients ``c`` as LaTeX, signs written once and terms that
+    round to 0 left out: ``-2.6642 + 1.7726 t^{2} - 1.1817 t^{3}``."""
+    terms = []
+    for k, x in enumerate(c):
+        x = float(x)
+        if round(x, d) == 0:
+            continue
+        power = "" if k == 0 else (f" {var}" if k == 1 else f" {var}^{{{k}}}")
+        mag = f"{abs(x):.{d}f}"
+        terms.append(("-" if x < 0 else "+", mag + power))
+    if not terms:
+        return "0"
+    sign, first = terms[0]
+    out = ("-" if sign == "-" else "") + first
+    return out + "".join(f" {s} {t}" for s, t in terms[1:])
+
+
+def inertia_note(robot) -> tuple:
+    """Which inertia model the links use (said in every report), and what "isotropic" means (rich
+    text)."""
     models = sorted({lk.inertial.model for lk in robot.links})
     text = f"Inertia model used: {', '.join(models)}."
     if "isotropic" in models:
-        text += (" \"isotropic\" is the original report's choice, m L^2/12 about every axis of each link; a "
+        text += (" \"isotropic\" is the original report's choice, $m L^2/12$ about every axis of each link; a "
                  "thin rod really has none about its own axis (the \"rod\" model).")
-    return text
+    return tex(text)

@@ -2,12 +2,27 @@
 
 from __future__ import annotations
 
+import re
+
 import numpy as np
 
-from ..document import Table, Text
+from ..document import Math, Table, Text, tex
 from ._page import Page, inertia_note, num, vec
 
 TITLE = "The arm"
+
+#: The DH table's column names (as :meth:`Robot.dh_table` writes them) typeset.
+DH_HEADER = {"i": "$i$", "alpha_{i-1}": r"$\alpha_{i-1}$", "a_{i-1}": "$a_{i-1}$", "d_i": "$d_i$",
+             "theta_i": r"$\theta_i$", "a_i": "$a_i$", "alpha_i": r"$\alpha_i$", "mass": "mass (kg)"}
+
+
+def dh_cell(text: str):
+    """A DH table cell as written by :meth:`Robot.dh_table` (``q2 + pi/2``, ``-pi/2``, ``[-pi, pi]``,
+    ``0.5``) as maths where it is maths: the joint variable and pi typeset (q_2 + pi/2)."""
+    if not re.search(r"\bpi\b|\bq\d+\b", text):
+        return text
+    latex = re.sub(r"\bq(\d+)\b", r"q_{\1}", text)
+    return Math(re.sub(r"\bpi\b", r"\\pi", latex))
 
 
 def build(page: Page) -> None:
@@ -16,9 +31,10 @@ def build(page: Page) -> None:
     robot = page.robot
     head, rows = robot.dh_table()
     conv = "modified (Craig) DH" if robot.convention == "mdh" else "standard DH"
-    page.add(Text(f"**{robot.name}**: {robot.dof} joints, {conv}. Units: m, rad, kg. "
-                  f"Gravity {vec(robot.gravity, 3)} m/s^2 in the world frame."),
-             Table(list(head), [list(r) for r in rows], caption="DH table (the joint variables are q1..qn)"))
+    page.add(Text((f"**{robot.name}**: {robot.dof} joints, {conv}. Units: m, rad, kg. "
+                   f"Gravity {vec(robot.gravity, 3)} ", *tex(r"$\mathrm{m/s^2}$ in the world frame."))),
+             Table([tex(DH_HEADER.get(h, h)) for h in head], [[dh_cell(c) for c in r] for r in rows],
+                   caption=tex(r"DH table (the joint variables are $q_1, \ldots, q_n$)")))
     if robot.has_inertia:
         inert = []
         for i, lk in enumerate(robot.links, 1):
@@ -26,8 +42,9 @@ def build(page: Page) -> None:
             model = lk.inertial.model + (f" r = {lk.inertial.radius:g} m" if lk.inertial.model == "cylinder" else "")
             inert.append([str(i), f"{lk.inertial.mass:g}", vec(lk.inertial.com, 3), model,
                           num(I[0, 0], 5), num(I[1, 1], 5), num(I[2, 2], 5)])
-        page.add(Table(["link", "mass (kg)", "com in link frame (m)", "inertia model", "Ixx", "Iyy", "Izz"],
-                       inert, caption="Mass properties (inertia about the centre of mass, kg m^2)"),
+        page.add(Table(["link", "mass (kg)", "centre of mass in link frame (m)", "inertia model",
+                        *(tex(f"$I_{{{ax}}}$") for ax in ("xx", "yy", "zz"))], inert,
+                       caption=tex(r"Mass properties (inertia about the centre of mass, $\mathrm{kg\,m^2}$)")),
                  Text(inertia_note(robot), kind="note"))
     h = page.data["hand_at_q0"]
     fig = plot_arm(robot, np.zeros(robot.dof), title="The arm at q = 0")

@@ -2,15 +2,22 @@
 
 from __future__ import annotations
 
+import re
+
 import numpy as np
 
-from ..document import Equation, Table, Text
+from ..document import Equation, Table, Text, tex
 from ._page import Page
 
 TITLE = "Equations of motion"
 
 #: Arms with more joints are skipped: the report's 3 joints take about 2 s, 6 joints about a minute.
 MAX_JOINTS = 3
+
+
+def _indexed(name: str) -> str:
+    """A symbol's name as LaTeX, its trailing digits a subscript: ``m1`` -> ``m_{1}``."""
+    return re.sub(r"^([A-Za-z]+)(\d+)$", r"\1_{\2}", name)
 
 
 def build(page: Page) -> None:
@@ -28,13 +35,14 @@ def build(page: Page) -> None:
     from ...symbolic.printing import to_latex, to_mathml
 
     sd = lagrange(robot, "default")
-    names = ", ".join(f"{k} = {v:g}" for k, v in zip(sd.parameters.symbols, sd.parameters.values.values(),
-                                                        strict=True))
-    page.add(Text("The Lagrangian route, as the original report takes it by hand: for each link the centre-of-mass "
-                  "velocity and the angular velocity, the kinetic energy K_i and the potential energy U_i; then "
-                  "M(q) (the Hessian of K in q'), the Christoffel C(q, q'), V = C q' and G = dU/dq, so that "
-                  "tau = M(q) q'' + V(q, q') + G(q). Masses, lengths and g are kept as symbols (" + names + "); "
-                  "s2 = sin q2, c23 = cos(q2 + q3)."))
+    names = ", ".join(f"${_indexed(str(k))} = {v:g}$"
+                      for k, v in zip(sd.parameters.symbols, sd.parameters.values.values(), strict=True))
+    page.add(Text(tex(r"The Lagrangian route, as the original report takes it by hand: for each link the "
+                      r"centre-of-mass velocity and the angular velocity, the kinetic energy $K_i$ and the potential "
+                      r"energy $U_i$; then $M(q)$ (the Hessian of $K$ in $\dot{q}$), the Christoffel "
+                      r"$C(q, \dot{q})$, $V = C\dot{q}$ and $G = \partial U/\partial q$, so that "
+                      r"$\tau = M(q)\,\ddot{q} + V(q, \dot{q}) + G(q)$. Masses, lengths and $g$ are kept as symbols "
+                      f"({names}); $s_2 = \\sin q_2$, $c_{{23}} = \\cos(q_2 + q_3)$.")))
     for b in sd.bodies:
         k = b.name.split()[-1] if b.name.startswith("link") else "p"
         for sym, e in (("K", b.kinetic), ("U", b.potential)):
@@ -58,8 +66,9 @@ def build(page: Page) -> None:
         err = float(np.max(np.abs(closed - ref)))
         rows.append([m["name"], str(len(m["q"])), f"{err:.1e}", f"{float(np.max(np.abs(ref))):.4g}"])
     if rows:
-        page.add(Text("The check: tau from these closed forms (generated as numpy code, `kinedyn equations "
-                      "--python`) against the recursive Newton-Euler torques of the section before."))
-        page.add(Table(["motion", "samples", "max |tau closed form - tau RNEA| (N m)", "peak |tau| (N m)"], rows,
+        page.add(Text(tex(r"The check: $\tau$ from these closed forms (generated as numpy code, `kinedyn equations "
+                          "--python`) against the recursive Newton-Euler torques of the section before.")))
+        page.add(Table(["motion", "samples", tex(r"max $\lvert\tau_{\text{closed form}} - \tau_{\text{RNEA}}\rvert$ "
+                                                 "(N m)"), tex(r"peak $\lvert\tau\rvert$ (N m)")], rows,
                        caption="The closed forms evaluated along each motion, against the recursive Newton-Euler "
                        "torques"))

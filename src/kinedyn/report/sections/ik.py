@@ -6,10 +6,110 @@ import math
 
 import numpy as np
 
-from ..document import Table, Text
-from ._page import Page, num, vec
+from ..document import Equation, Table, Text, tex
+from ._page import Page, num, num_tex, vec
 
 TITLE = "Inverse kinematics"
+
+#: The closed form of the report's arm layout (Craig [2], chapter 4), in its joint variables q_i and
+#: lengths L1 (pedestal), L2 (upper arm), L3 (forearm): waist, then elbow (two signs), then shoulder.
+RRR_EQUATIONS = (
+    r"q_1 = \operatorname{atan2}(y, x)\ \text{(front)}\quad\text{or}\quad "
+    r"q_1 = \operatorname{atan2}(y, x) + \pi\ \text{(back)}",
+    r"c_3 = \frac{x^2 + y^2 + (z - L_1)^2 - L_2^2 - L_3^2}{2 L_2 L_3},\qquad q_3 = \pm\arccos c_3",
+    r"q_2 = \operatorname{atan2}(u, w) - \operatorname{atan2}(L_3 \sin q_3, L_2 + L_3 \cos q_3)",
+    r"u = -(x \cos q_1 + y \sin q_1),\qquad w = z - L_1",
+)
+
+
+def rrr_lengths(robot, tol=1e-9):
+    """(L1, L2, L3) when ``robot`` places its hand as ``kinedyn.rrr(L1, L2, L3)`` does for every q (the
+    report's layout, whatever its file's DH table or base looks like), else None."""
+    from ...kinematics import fk
+    from ...kinematics.inverse_analytic import NotInFamilyError, family_geometry
+    from ...model import rrr
+
+    try:
+        g = family_geometry(robot)
+    except NotInFamilyError:
+        return None
+    L = (float(g.S[2]), g.l2, g.rt)
+    if min(L) <= 0:
+        return None
+    q = np.random.default_rng(0).uniform(-math.pi, math.pi, (16, 3))
+    ref = rrr(*L, masses=None)
+    same = np.max(np.abs(fk(robot, q)[:, :3, 3] - fk(ref, q)[:, :3, 3]))
+    return L if same <= tol * max(1.0, sum(L)) else None
+
+
+def rrr_closed_form(target, lengths) -> dict:
+    """:data:`RRR_EQUATIONS` evaluated for one target: ``r``, ``c3``, ``q3`` (= arccos c3, None out
+    of reach), the two waist angles ``q1_front``, ``q1_back`` and ``solutions``, the four (front/back,
+    +-) joint vectors (each (3,), rad; none when out of reach)."""
+    x, y, z = (float(v) for v in target)
+    L1, L2, L3 = lengths
+    r = math.hypot(x, y)
+    c3 = (x * x + y * y + (z - L1) ** 2 - L2 * L2 - L3 * L3) / (2 * L2 * L3)
+    q1f = math.atan2(y, x)
+    q1b = math.atan2(-y, -x)  # atan2(y, x) + pi, wrapped to (-pi, pi]
+    out = {"r": r, "c3": c3, "q1_front": q1f, "q1_back": q1b, "q3": None, "solutions": {}}
+    if abs(c3) > 1:
+        return out
+    out["q3"] = math.acos(c3)
+    for side, q1 in (("front", q1f), ("back", q1b)):
+        for sign in (1, -1):
+            q3 = sign * out["q3"]
+            u, w = -(x * math.cos(q1) + y * math.sin(q1)), z - L1
+            q2 = math.atan2(u, w) - math.atan2(L3 * math.sin(q3), L2 + L3 * math.cos(q3))
+            q2 = math.atan2(math.sin(q2), math.cos(q2))
+            out["solutions"][(side, sign)] = np.array([q1, q2, q3])
+    return out
+
+
+def _equations(page: Page) -> tuple | None:
+    """The closed form, written for the study's arm: the report's layout gets its equations with its
+    lengths; another arm is told which closed form or numeric method solved it. Returns the lengths
+    of the report's layout (None for another arm)."""
+    robot = page.robot
+    L = rrr_lengths(robot)
+    if L is not None:
+        page.add(Text(tex(f"The closed form for this arm (the waist-shoulder-elbow arm of Craig [2], chapter 4), "
+                          f"with $L_1 = {L[0]:g}$ m, $L_2 = {L[1]:g}$ m, $L_3 = {L[2]:g}$ m and the target "
+                          "$(x, y, z)$: the waist turns the arm's plane onto the target, facing it (front) or "
+                          "turned half a turn to reach over the back; the law of cosines in the triangle "
+                          "shoulder-elbow-hand gives the elbow, with its two signs (elbow up and down); the "
+                          "shoulder follows from the hand's position in the arm's plane, $u$ across and $w$ up "
+                          "from the shoulder:")),
+                 *(Equation(latex=e) for e in RRR_EQUATIONS))
+        return L
+    methods = {t["method"] for t in page.data["ik"]}
+    if methods <= {"analytic"} and robot.dof == 3:
+        text = ("This arm is of the waist-shoulder-elbow family but not laid out as the report's arm, so its "
+                "closed form is the family's general one (`kinedyn.kinematics.inverse_analytic`): the law of "
+                "cosines on the distance from the shoulder point to the target gives the elbow angle with its "
+                "two signs, then the shoulder and the waist angles follow by atan2.")
+    elif "numeric" in methods:
+        text = ("This arm has no closed-form position IK in kinedyn, so every solution was found numerically "
+                "(Levenberg-Marquardt from several starts spread over the joint ranges, more rounds while new "
+                "solutions appear); each is checked by forward kinematics below.")
+    else:
+        text = "The solutions come from the closed form kinedyn finds for this arm's geometry."
+    page.add(Text(text))
+    return None
+
+
+def _substituted(table, L) -> Text:
+    """The closed form's numbers for one target, beside its table."""
+    cf = rrr_closed_form(table["target"], L)
+    words = (f"Here $r = \\sqrt{{x^2 + y^2}} = {num_tex(cf['r'])}$ m, $c_3 = {num_tex(cf['c3'])}$")
+    if cf["q3"] is None:
+        words += r", so $\lvert c_3\rvert > 1$: out of reach (the table's angles are for the nearest reachable point)."
+    else:
+        words += (f", so $q_3 = \\pm {num_tex(cf['q3'])}$ rad; $q_1 = {num_tex(cf['q1_front'])}$ rad (front) or "
+                  f"${num_tex(cf['q1_back'])}$ rad (back)")
+        words += (": on the waist axis ($r = 0$) $q_1$ is free and the table uses the value given."
+                  if cf["r"] <= 1e-9 * max(1.0, sum(L)) else ".")
+    return Text(tex(words))
 
 
 def build(page: Page) -> None:
@@ -17,15 +117,19 @@ def build(page: Page) -> None:
 
     robot = page.robot
     branch_labels(page)
-    page.add(Text("Every solution of the closed-form inverse kinematics, each checked by putting it back "
-                  "through forward kinematics (residual = distance from the hand to the target)."))
+    page.add(Text("Every solution of the inverse kinematics, each checked by putting it back through forward "
+                  "kinematics (residual = distance from the hand to the target)."))
+    L = _equations(page)
     for j, table in enumerate(page.data["ik"], 1):
         p = table["target"]
         rows = [[r["branch"], *(num(x) for x in r["q"]), "yes" if r["valid"] else "no",
                  "-" if r["residual"] is None else f"{r['residual']:.1e}"] for r in table["solutions"]]
-        head = ["branch", *(f"q{i} (rad)" for i in range(1, robot.dof + 1)), "valid", "FK residual (m)"]
+        head = ["branch", *(tex(f"$q_{{{i}}}$ (rad)") for i in range(1, robot.dof + 1)), "valid",
+                "FK residual (m)"]
         cap = f"Target {vec(p, 3)} m" + (f": {table['reason']}" if table["reason"] else "")
         page.add(Table(head, rows, caption=cap))
+        if L is not None and np.shape(p) == (3,):
+            page.add(_substituted(table, L))
         valid = [r for r in table["solutions"] if r["valid"]]
         if valid:
             groups = _same_shapes(robot, valid)
@@ -35,7 +139,7 @@ def build(page: Page) -> None:
             elif len(groups) < len(valid):
                 pairs = "; ".join(" = ".join(g) for g in groups if len(g) > 1)
                 note = (f" These {len(valid)} joint solutions are only {len(groups)} different arm shapes "
-                        f"({pairs}): turning the waist by pi and mirroring shoulder and elbow puts every "
+                        f"({pairs}): turning the waist by π and mirroring shoulder and elbow puts every "
                         "link in the same place, as it does for any arm without a shoulder offset.")
             fig = plot_arm(robot, np.array([r["q"] for r in valid]), frames=False,
                            title=f"Every IK solution for {vec(p, 2)} m")
@@ -52,11 +156,12 @@ def build(page: Page) -> None:
                 page.add(Text(f"Circle on branch {r['branch']}: {r['error']}", kind="note"))
         if ok:
             rows = [[r["branch"], f"{r['path_error']:.1e}", num(r["min_manipulability"])] for r in ok]
-            unit = "m^3/rad^3" if robot.dof == 3 and all(robot.revolute) else "translational"
+            unit = tex(r"$\mathrm{m^3/rad^3}$") if robot.dof == 3 and all(robot.revolute) else ("translational",)
             page.add(Text(f"The hand on a circle: centre {vec(c.center, 3)} m, radius {c.radius:g} m, normal "
                           f"{vec(c.normal, 3)}, {c.duration:g} s, solved by IK at every sample and kept on "
                           f"one branch."),
-                     Table(["branch", "max distance from the circle (m)", f"min manipulability ({unit})"], rows))
+                     Table(["branch", "max distance from the circle (m)", ("min manipulability (", *unit, ")")],
+                           rows))
             phi = np.linspace(0, 2 * math.pi, 120)
             from ...trajectory.cartesian import plane_basis
 
@@ -118,7 +223,7 @@ def branch_labels(page: Page) -> None:
     names = [" = ".join(g) + f" ({textbook_name(g[0])})" for g in groups]
     fig = plot_branches(robot, np.array([by_label[g[0]] for g in groups]),
                         [x.replace(" (", "\n(") for x in names], table["target"])
-    same = (" For this arm a back solution has the same shape as a front one (the waist turned by pi, "
+    same = (" For this arm a back solution has the same shape as a front one (the waist turned by π, "
             "shoulder and elbow mirrored), so each shape carries two labels." if len(groups) < len(valid) else "")
     page.add(page.figure(fig, "ik_branches", f"The IK solutions for {vec(table['target'], 3)} m, seen in the "
                          f"plane through the waist axis and the target: {'; '.join(names)}. The elbow of an "

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from ..document import Table, Text
+from ..document import Table, Text, tex
 from ._page import Page, num
 
 TITLE = "Requirements per joint"
@@ -20,5 +20,6 @@ def build(page: Page) -> None:
                   "Peaks are the largest over the motions; the RMS torque is over all of them done one after "
                   "another; the continuous rating must also hold the arm still at its rest poses, which can need "
                   "more (see Motor selection). Peak torque and speed set the peak ratings."),
-             Table(["joint", "peak |tau|", "RMS tau", "peak |q'|", "peak |power| (W)", "units"], rows,
+             Table(["joint", *map(tex, (r"peak $\lvert\tau\rvert$", r"RMS $\tau$", r"peak $\lvert\dot{q}\rvert$",
+                                        r"peak $\lvert\tau\dot{q}\rvert$ (W)")), "units"], rows,
                    caption="Requirements per joint"))

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import math
 
-from ..document import Table, Text
+from ..document import Table, Text, tex
 from ._page import Page, num
 
 TITLE = "Motor selection"
@@ -67,8 +67,9 @@ def _requirements(page, result):
         text += (f" Here joint {i + 1} holds a rest pose with {num(req.holding_torque[i])} N m, more than the "
                  f"{num(req.rms_motion[i])} N m RMS over the motions.")
     page.add(Text(text),
-             Table(["joint", "peak |tau|", "RMS tau", "holding", "continuous", "peak |q'|", "rpm", "peak power (W)",
-                    "mean power (W)", "energy (J)", "regenerated (J)", "gravity anywhere", "units"], rows,
+             Table(["joint", *map(tex, (r"peak $\lvert\tau\rvert$", r"RMS $\tau$")), "holding", "continuous",
+                    tex(r"peak $\lvert\dot{q}\rvert$"), "rpm", "peak power (W)", "mean power (W)", "energy (J)",
+                    "regenerated (J)", "gravity anywhere", "units"], rows,
                    caption="Requirements per joint over the duty cycle"))
 
 
@@ -76,10 +77,10 @@ def _intervals(page, result):
     rows = [[m.name, num(m.rated_torque), num(m.peak_torque)] + [str(result.example_intervals[i][k][1])
                                                                 for i in range(result.cycle.n)]
             for k, m in enumerate(result.example_motors)]
-    page.add(Text(f"No motor catalogue is named in the study. For each motor of the example catalogue "
-                  f"(illustrative values), the exact set of gear ratios at which it can do each joint's job "
-                  f"(efficiency {result.spec.efficiency:g}; van de Straete et al. 1998: the RMS condition is "
-                  f"quadratic in N^2, the peak, envelope, speed and holding checks bound N further):"),
+    page.add(Text(tex(f"No motor catalogue is named in the study. For each motor of the example catalogue "
+                      f"(illustrative values), the exact set of gear ratios at which it can do each joint's job "
+                      f"(efficiency {result.spec.efficiency:g}; van de Straete et al. 1998: the RMS condition is "
+                      f"quadratic in $N^2$, the peak, envelope, speed and holding checks bound $N$ further):")),
              Table(["motor", "rated (N m)", "peak (N m)"] + [f"joint {i + 1}" for i in range(result.cycle.n)],
                    rows, caption="Feasible gear ratios per motor and joint"))
 

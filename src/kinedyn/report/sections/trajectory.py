@@ -4,10 +4,22 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..document import Table, Text
-from ._page import Page, num, vec
+from ..document import Equation, Math, Table, Text, tex
+from ._page import Page, num, poly_tex, vec
 
 TITLE = "Trajectory"
+
+#: The rest-to-rest polynomials of a joint-space motion (Craig [2], section 7.3; zero end velocities and,
+#: for the quintic, zero end accelerations): the polynomial, then its coefficients.
+POLYNOMIALS = {
+    "cubic": (r"q_i(t) = a_{i0} + a_{i1} t + a_{i2} t^2 + a_{i3} t^3",
+              r"a_{i0} = q_{i,0},\qquad a_{i1} = 0,",
+              r"a_{i2} = \frac{3(q_{i,f} - q_{i,0})}{t_f^2},\qquad a_{i3} = -\frac{2(q_{i,f} - q_{i,0})}{t_f^3}"),
+    "quintic": (r"q_i(t) = a_{i0} + a_{i1} t + a_{i2} t^2 + a_{i3} t^3 + a_{i4} t^4 + a_{i5} t^5",
+                r"a_{i0} = q_{i,0},\qquad a_{i1} = a_{i2} = 0,",
+                r"a_{i3} = \frac{10(q_{i,f} - q_{i,0})}{t_f^3},\qquad a_{i4} = -\frac{15(q_{i,f} - q_{i,0})}{t_f^4},"
+                r"\qquad a_{i5} = \frac{6(q_{i,f} - q_{i,0})}{t_f^5}"),
+}
 
 
 def build(page: Page) -> None:
@@ -18,24 +30,23 @@ def build(page: Page) -> None:
         page.add(Text("The study has no motions."))
         return
     for j, m in enumerate(page.data["motions"], 1):
-        page.add(Text(f"**Motion {j}: {m['name']}** ({_describe(m)}), {m['duration']:g} s, sampled every "
-                      f"{page.study.dt:g} s."))
+        page.add(Text((f"**Motion {j}: ", m["name"], "** (", *_describe(m),
+                       f"), {m['duration']:g} s, sampled every {page.study.dt:g} s.")))
         if m["coefficients"] is not None:
-            c = m["coefficients"]
-            head = ["joint", *(f"a_i{k}" for k in range(c.shape[1]))]
-            page.add(Table(head, [[str(i + 1), *(num(x) for x in row)] for i, row in enumerate(c)],
-                           caption="q_i(t) = a_i0 + a_i1 t + a_i2 t^2 + ... (t in s, rad)"))
-        unit = ["rad/s, rad/s^2" if r else "m/s, m/s^2" for r in robot.revolute]
+            _polynomials(page, m)
+        unit = [tex(r"$\mathrm{rad/s}$, $\mathrm{rad/s^2}$") if r else tex(r"$\mathrm{m/s}$, $\mathrm{m/s^2}$")
+                for r in robot.revolute]
         rows = [[str(i + 1), num(m["peak_qd"][i]), f"{m['peak_qd_t'][i]:.2f}", num(m["peak_qdd"][i]),
                  f"{m['peak_qdd_t'][i]:.2f}", unit[i]] for i in range(robot.dof)]
         exact = m["kind"] in ("joint", "via")
-        page.add(Table(["joint", "peak |q'|", "at t (s)", "peak |q''|", "at t (s)", "units"], rows,
+        page.add(Table(["joint", *map(tex, (r"peak $\lvert\dot{q}\rvert$", "at $t$ (s)",
+                                            r"peak $\lvert\ddot{q}\rvert$", "at $t$ (s)")), "units"], rows,
                        caption="Peak joint velocity and acceleration (" + (
                            "exact, from the polynomial pieces)" if exact else "sampled, then refined)")))
         fig = plot_joints(m["t"], m["q"], m["qd"], m["qdd"], title=f"Motion {j}: joint angles, velocities and "
                           "accelerations")
-        page.add(page.figure(fig, f"motion{j}_joints", "q, q' and q'' against time (q' is the velocity, "
-                             "not q2 drawn again as in the original report)."))
+        page.add(page.figure(fig, f"motion{j}_joints", tex(r"$q$, $\dot{q}$ and $\ddot{q}$ against time "
+                             r"($\dot{q}$ is the velocity, not $q_2$ drawn again as in the original report).")))
         k = np.linspace(0, len(m["t"]) - 1, 6).round().astype(int)
         fig = plot_arm(robot, m["q"][k], path=m["hand"], frames=False, title=f"Motion {j}: the hand path")
         view = page.interactive_arm(f"motion{j}_path", m["q"], m["t"], f"Motion {j}: {m['name']}")
@@ -45,11 +56,47 @@ def build(page: Page) -> None:
                              "Play or move the slider."))
 
 
+def rest_to_rest(m) -> bool:
+    """Whether a motion's single polynomial starts and ends at rest (the closed forms of
+    :data:`POLYNOMIALS` hold): a1 = 0, and a2 = 0 for the quintic."""
+    c = m["coefficients"]
+    zero = [1] if m["profile"] == "cubic" else [1, 2]
+    scale = 1.0 + float(np.max(np.abs(c)))
+    return bool(np.all(np.abs(c[:, zero]) <= 1e-12 * scale))
+
+
+def _polynomials(page: Page, m) -> None:
+    """The motion's polynomial: the formula and, per joint, the polynomial with its numbers."""
+    c = m["coefficients"]
+    robot = page.robot
+    if m["profile"] in POLYNOMIALS and rest_to_rest(m):
+        equations = POLYNOMIALS[m["profile"]]
+        page.add(Text(tex(f"Each joint follows the rest-to-rest {m['profile']} (Craig [2]) from $q_{{i,0}}$ to "
+                          f"$q_{{i,f}}$ in $t_f = {m['duration']:g}$ s"
+                          + (", zero velocity and acceleration at both ends:" if m["profile"] == "quintic"
+                             else ", zero velocity at both ends:"))),
+                 *(Equation(latex=e) for e in equations))
+    else:
+        page.add(Text(tex(f"Each joint follows one {m['profile']} polynomial "
+                          r"$q_i(t) = \sum_k a_{ik} t^k$ over the motion:")))
+    units = ["rad" if r else "m" for r in robot.revolute]
+    rows = [[str(i + 1), num(m["q0"][i]), num(m["qf"][i]), Math(f"q_{{{i + 1}}}(t) = {poly_tex(row)}"), units[i]]
+            for i, row in enumerate(c)]
+    page.add(Table(["joint", *map(tex, ("$q_{i,0}$", "$q_{i,f}$", "$q_i(t)$, $t$ in s")), "unit"], rows,
+                   caption=tex(f"The polynomial of each joint with its coefficients ($t_f = {m['duration']:g}$ s)"),
+                   align="lrrll"))
+
+
 _PROFILE_NAMES = {"cubic": "cubic", "quintic": "quintic", "trapezoidal": "trapezoidal (LSPB)",
                   "spline": "C2 cubic spline", "quintic-blend": "quintic blend"}
 
 
-def _describe(m) -> str:
+def _describe(m) -> tuple:
+    """How the motion was planned, as rich text."""
+    return tex(_describe_tex(m))
+
+
+def _describe_tex(m) -> str:
     profile = _PROFILE_NAMES.get(m.get("profile"), m.get("profile"))
     if m["kind"] == "joint":
         parts = []
@@ -57,7 +104,7 @@ def _describe(m) -> str:
             if m.get(end) is not None:
                 parts.append(f"{end} hand {vec(m[end], 3)} m (IK branch {m.get(b)})")
         parts.append(f"{profile} in joint space")
-        return "; ".join(parts) + f", q0 = {vec(m['q0'])}, qf = {vec(m['qf'])} rad"
+        return "; ".join(parts) + f", $q_0$ = {vec(m['q0'])}, $q_f$ = {vec(m['qf'])} rad"
     if m["kind"] == "via":
         pts = m["points_q"]
         how = f", hand points solved on IK branch {m['branch']}" if m.get("branch") else ""
@@ -68,7 +115,7 @@ def _describe(m) -> str:
     if m.get("hand_speed"):
         limits.append(f"speed {m['hand_speed']:g} m/s")
     if m.get("hand_acc"):
-        limits.append(f"acceleration {m['hand_acc']:g} m/s^2")
+        limits.append(f"acceleration {m['hand_acc']:g} $\\mathrm{{m/s^2}}$")
     if limits:
         law += ", timed so that the hand's peak " + " and ".join(limits) + " are not exceeded"
     if m["kind"] == "line":
