@@ -105,7 +105,10 @@ def test_results_json_matches_the_library(report):
 
 def test_html_equation_uses_the_shorthand_and_a_math_font(report):
     html = (report / "report.html").read_text()
-    assert "<msub><mi>s</mi><mi>23</mi></msub>" in html and "<mi>sin</mi>" not in html
+    fk = html[html.index('<section id="fk">'):html.index('<section id="ik">')]
+    matrix = fk[fk.index('<div class="eq">'):]
+    matrix = matrix[:matrix.index("</div>")]  # the pose (the words beside it say s23 = sin(q2 + q3))
+    assert "<msub><mi>s</mi><mi>23</mi></msub>" in matrix and "<mi>sin</mi>" not in matrix
     assert '"DejaVu Math TeX Gyre"' in html  # a font with a MATH table: the brackets stretch
 
 

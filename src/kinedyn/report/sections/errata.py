@@ -32,7 +32,7 @@ def build(page: Page) -> None:
                   "or code."))
     rows = []
     m1 = e["matlab_d_on_joint2"]
-    rows.append(["FK at q = 0, L = (1, 1.5, 1.5) (its MATLAB code puts d = L1 on joint 2)",
+    rows.append([tex("FK at $q = 0$, $L = (1, 1.5, 1.5)$ (its MATLAB code puts $d = L_1$ on joint 2)"),
                  f"hand at {vec(m1['matlab_hand'], 3)} m", f"hand at {vec(m1['hand'], 3)} m"])
     rows.append(["Number of IK solutions per point", "2", ", ".join(str(c) for c in e["solution_count"])])
     x = e["x_over_c1"]

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..document import Equation, Text
+from ..document import Equation, Text, tex
 from ._page import Page, vec
 
 TITLE = "Forward kinematics"
@@ -20,17 +20,17 @@ def build(page: Page) -> None:
         import sympy as sp
 
         lhs = "{}^{0}T_{\\mathrm{tool}}"
-        page.add(Text("The tool pose in the world frame, from the DH table, simplified (c1 = cos q1, s23 = "
-                      "sin(q2 + q3)):"),
+        page.add(Text(tex(r"The tool pose in the world frame, from the DH table, simplified ($c_1 = \cos q_1$, "
+                          r"$s_{23} = \sin(q_2 + q_3)$):")),
                  Equation(latex=f"{lhs} = {short_latex(T)}",
                           mathml=_mathml(T, sp)))
         if page.study.is_report_study:
-            page.add(Text("So the hand is at x = -c1 (L2 s2 + L3 s23), y = -s1 (L2 s2 + L3 s23), "
-                          "z = L1 + L2 c2 + L3 c23."))
+            page.add(Text(tex(r"So the hand is at $x = -c_1 (L_2 s_2 + L_3 s_{23})$, "
+                              r"$y = -s_1 (L_2 s_2 + L_3 s_{23})$, $z = L_1 + L_2 c_2 + L_3 c_{23}$.")))
     sw = page.data["sweep"]
     to = page.study.sweep_to
-    page.add(Text(f"Sweep: q(t) = {vec(to, 4)} t / {page.study.sweep_duration:g} s, from q = 0; the hand "
-                  f"moves from {vec(sw['hand'][0], 3)} to {vec(sw['hand'][-1], 3)} m."))
+    page.add(Text(tex(f"Sweep: $q(t) = {vec(to, 4)}\\, t / {page.study.sweep_duration:g}$ s, from $q = 0$; the "
+                      f"hand moves from {vec(sw['hand'][0], 3)} to {vec(sw['hand'][-1], 3)} m.")))
     if page.animations:
         from ...viz import animate
 

@@ -109,6 +109,13 @@ def _substituted(table, L) -> Text:
                   f"${num_tex(cf['q1_back'])}$ rad (back)")
         words += (": on the waist axis ($r = 0$) $q_1$ is free and the table uses the value given."
                   if cf["r"] <= 1e-9 * max(1.0, sum(L)) else ".")
+        signs = {"+": [], "-": []}
+        for row in table["solutions"]:
+            if row["valid"] and abs(row["q"][2]) > 1e-12:
+                signs["+" if row["q"][2] > 0 else "-"].append(row["branch"])
+        if signs["+"] and signs["-"]:
+            words += (f" In the table {' and '.join(signs['-'])} take $q_3 = -\\arccos c_3$, "
+                      f"{' and '.join(signs['+'])} $q_3 = +\\arccos c_3$.")
     return Text(tex(words))
 
 
