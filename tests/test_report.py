@@ -349,7 +349,7 @@ def test_markdown_tables_render_as_tables(report):
     tables = md.count("\n| ---")
     html = MarkdownIt("commonmark").enable("table").render(md)
     assert tables >= 10 and html.count("<table>") == tables
-    assert "peak |tau|" in html  # escaped pipes show as text inside the cells
+    assert r"peak $\lvert\tau\rvert$" in html  # the maths stays LaTeX for a viewer that renders it
     import re
 
     for table in re.findall(r"<table>.*?</table>", html, flags=re.S):

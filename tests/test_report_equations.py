@@ -8,7 +8,7 @@ import pytest
 
 import kinedyn as kd
 from kinedyn.io.study import default_study
-from kinedyn.report.document import Equation, Table, Text
+from kinedyn.report.document import Equation, Table, Text, md_rich
 from kinedyn.report.sections import Inputs, build_section
 
 
@@ -47,9 +47,12 @@ def test_errata_put_the_reports_entries_beside_the_right_ones(inputs):
     sec = build_section("errata", inputs)
     tables = [b for b in sec.blocks if isinstance(b, Table) and b.header[0] == "entry"]
     (table,) = tables
-    rows = {r[0]: r for r in table.rows}
-    assert rows["M[3,3]"][3] == "correct" and rows["G[3]"][3] == "correct"
-    assert rows["M[3,2]"][1:] == ["m3*L3**2/3", "m3*L2*L3*c3/2 + m3*L3**2/3", "missing m3*L2*L3*c3/2"]
-    assert "has units kg m" in rows["M[1,1]"][3] and rows["M[2,2]"][3] != "correct"
+    # the cells as Markdown writes them: the entries, terms and units typeset, the words as words
+    rows = {r[0]: r for r in ([md_rich(c) for c in row] for row in table.rows)}
+    assert rows["$M_{33}$"][3] == "correct" and rows["$G_{3}$"][3] == "correct"
+    assert rows["$M_{32}$"][1:] == ["$m_{3} L_{3}^{2}/3$", "$m_{3} L_{2} L_{3} c_{3}/2$ + $m_{3} L_{3}^{2}/3$",
+                                    "missing $m_{3} L_{2} L_{3} c_{3}/2$"]
+    assert r"has units $\mathrm{kg\,m" in rows["$M_{11}$"][3] and rows["$M_{22}$"][3] != "correct"
     assert {k for k, r in rows.items() if r[3] != "correct"} == {
-        "M[1,1]", "M[2,2]", "M[2,3]", "M[3,2]", "V[1]", "V[2]", "V[3]", "G[2]"}
+        "$M_{11}$", "$M_{22}$", "$M_{23}$", "$M_{32}$", "$V_{1}$", "$V_{2}$", "$V_{3}$", "$G_{2}$"}
+    assert rows["$V_{2}$"][1].count(" \u2212 ") >= 3  # a long entry: one maths part per term, signs between
