@@ -197,14 +197,54 @@ def test_one_pose_path_equals_the_batched_path():
             assert done > 190
 
 
-def test_large_batches_are_solved_in_chunks_with_the_same_answers():
-    robot = kd.ur5e()
-    q = np.random.default_rng(1).uniform(-PI, PI, (3 * _po._CHUNK + 7, 6))
+@pytest.mark.parametrize("name", ["ur5e", "kr6_r900"])
+def test_large_batches_are_solved_in_chunks_with_the_same_answers(name, monkeypatch):
+    """A chunk budget shrunk to 7 poses puts chunk boundaries inside a small batch (as 2048-pose chunks
+    do in a large one): the same angles, flags and reasons as one chunk, and the chunks were used."""
+    from kinedyn import _batch
+
+    robot = getattr(kd, name)()
+    q = np.random.default_rng(1).uniform(-PI, PI, (60, 6))
     T = kd.fk(robot, q)
+    T[5, :3, 3] += 5.0        # out of reach, inside a chunk
     whole = kd.ik(robot, T)
-    part = kd.ik(robot, T[-7:])
-    np.testing.assert_array_equal(whole.q[-7:], part.q)
+    assert whole.reachable.sum() == 59
+    seen = []
+    real = _batch.chunks
+
+    def spy(count, size=None, *, width=1):
+        out = list(real(count, size, width=width))
+        seen.append(len(out))
+        return iter(out)
+
+    monkeypatch.setattr(_po, "chunks", spy)
+    monkeypatch.setattr(_batch, "BUDGET", 7 * _po._WIDTH)
+    part = kd.ik(robot, T)
+    assert seen == [9]        # 60 poses in chunks of 7
+    np.testing.assert_array_equal(part.q, whole.q)
+    np.testing.assert_array_equal(part.valid, whole.valid)
+    np.testing.assert_array_equal(part.reason, whole.reason)
+    np.testing.assert_array_equal(part.distance, whole.distance)
     assert kd.ik(robot, T[:14].reshape(2, 7, 4, 4)).q.shape == (2, 7, 8, 6)
+
+
+def test_pose_ik_scratch_memory_is_bounded_by_the_chunk():
+    """Memory beyond the result stays a few MB: 100,000 poses (the result 47 MB) need under 12 MB more
+    at the peak, the chunk's scratch; unchunked, the working arrays of all poses at once (2.4 KB a
+    pose, 240 MB here) would be alive beside it."""
+    import tracemalloc
+
+    robot = kd.kr6_r900()
+    T = kd.fk(robot, np.random.default_rng(2).uniform(-PI, PI, (100_000, 6)))
+    kd.ik(robot, T[:10])
+    tracemalloc.start()
+    try:
+        sol = kd.ik(robot, T)
+        held, peak = tracemalloc.get_traced_memory()
+    finally:
+        tracemalloc.stop()
+    assert sol.q.nbytes <= held
+    assert peak - held < 12e6, (held, peak)
 
 
 # -- degenerate cases, flagged and never NaN ----------------------------------------------------------

@@ -20,6 +20,7 @@ import math
 
 import numpy as np
 
+from .._batch import chunks
 from .._checks import MODEL_BOUND, positive_number
 from ..errors import InputError
 from . import inverse_analytic as _an
@@ -76,23 +77,41 @@ def _parse_target(target):
     else:
         raise InputError("target must be a position of shape (..., 3) or a pose of shape (..., 4, 4), "
                          f"got shape {arr.shape}")
-    if not np.all(np.isfinite(arr)):
-        bad = tuple(np.argwhere(~np.isfinite(arr))[0].tolist())
-        raise InputError(f"target must be finite, got {arr[bad]} at index {bad}")
-    if np.any(np.abs(arr) > TARGET_BOUND):  # squares of such numbers overflow; no arm reaches them
-        raise InputError(f"target must be within +-{TARGET_BOUND:g} m (a robot's lengths are at most "
-                         f"{MODEL_BOUND:g} m), got {np.abs(arr).max():g}")
+    if arr.size:
+        # min and max find a NaN, an infinity and the largest magnitude without a temporary the size of arr
+        lo, hi = float(arr.min()), float(arr.max())
+        if not (math.isfinite(lo) and math.isfinite(hi)):
+            bad = tuple(np.argwhere(~np.isfinite(arr))[0].tolist())
+            raise InputError(f"target must be finite, got {arr[bad]} at index {bad}")
+        if max(-lo, hi) > TARGET_BOUND:  # squares of such numbers overflow; no arm reaches them
+            raise InputError(f"target must be within +-{TARGET_BOUND:g} m (a robot's lengths are at most "
+                             f"{MODEL_BOUND:g} m), got {max(-lo, hi):g}")
     if pose:
-        R = arr[..., :3, :3]
-        orth = np.abs(R @ np.swapaxes(R, -1, -2) - np.eye(3)).max(axis=(-2, -1))
-        det = np.linalg.det(R)
-        bottom = np.abs(arr[..., 3, :] - [0.0, 0.0, 0.0, 1.0]).max(axis=-1)
-        bad = (orth > 1e-6) | (det <= 0) | (bottom > 0)
-        if np.any(bad):
-            where = tuple(np.argwhere(bad)[0].tolist()) if bad.ndim else ()
-            raise InputError("target pose must be a rigid transform (orthonormal rotation, det +1, last "
-                             f"row 0 0 0 1); the one at batch index {where} is not")
+        batch = arr.shape[:-2]
+        T = arr.reshape(-1, 4, 4)
+        for s in chunks(T.shape[0]):
+            bad = _not_rigid(T[s])
+            if bad.any():
+                where = np.unravel_index(s.start + int(np.argmax(bad)), batch) if batch else ()
+                raise InputError("target pose must be a rigid transform (orthonormal rotation, det +1, last "
+                                 f"row 0 0 0 1); the one at batch index {tuple(int(i) for i in where)} is not")
     return arr, pose
+
+
+def _not_rigid(T):
+    """(N,) True where the pose T (N, 4, 4) is not a rigid transform: rotation rows orthonormal to
+    1e-6, det > 0, last row exactly 0 0 0 1 (elementwise over the batch: no 3 x 3 matrix products)."""
+    Tt = np.ascontiguousarray(np.moveaxis(T, 0, -1))   # (4, 4, N)
+    r = [Tt[i, :3] for i in range(3)]                   # rows of R, (3, N) each
+    bad = np.zeros(T.shape[0], bool)
+    for i in range(3):
+        for j in range(i, 3):
+            bad |= np.abs(np.einsum("kn,kn->n", r[i], r[j]) - (i == j)) > 1e-6
+    r0, r1, r2 = r
+    det = (r0[1] * r1[2] - r0[2] * r1[1]) * r2[0] + (r0[2] * r1[0] - r0[0] * r1[2]) * r2[1] \
+        + (r0[0] * r1[1] - r0[1] * r1[0]) * r2[2]
+    bad |= (det <= 0) | (Tt[3, 0] != 0) | (Tt[3, 1] != 0) | (Tt[3, 2] != 0) | (Tt[3, 3] != 1)
+    return bad
 
 
 def ik(robot, target, *, method: str = "auto", q0=None, branch=None, tol: float | None = None,
@@ -287,24 +306,29 @@ def _one_pose(robot, T):
     geom = robot.ik_geometry.pose
     if geom is None:
         return None
-    rows = T.tolist()
-    R, bottom = [r[:3] for r in rows[:3]], rows[3]
-    if not all(math.isfinite(x) for r in rows for x in r) or bottom != [0.0, 0.0, 0.0, 1.0]:
+    r0, r1, r2, bottom = T.tolist()
+    x, y, z = r0.pop(), r1.pop(), r2.pop()   # the translation; r0, r1, r2 are the rotation's rows
+    # finite (a NaN or an infinity makes the sum one), within TARGET_BOUND, rigid: as _parse_target asks
+    if (bottom != [0.0, 0.0, 0.0, 1.0] or not math.isfinite(sum(r0) + sum(r1) + sum(r2) + x + y + z)
+            or max(abs(x), abs(y), abs(z)) > TARGET_BOUND or not _rigid_rows(r0, r1, r2)):
         return None
-    for i in range(3):   # orthonormal to 1e-6 and det > 0, as _parse_target asks
-        for j in range(i, 3):
-            dot = R[0][i] * R[0][j] + R[1][i] * R[1][j] + R[2][i] * R[2][j]
-            if abs(dot - (i == j)) > 1e-6:
-                return None
-    c = [R[1][0] * R[2][1] - R[2][0] * R[1][1], R[2][0] * R[0][1] - R[0][0] * R[2][1],
-         R[0][0] * R[1][1] - R[1][0] * R[0][1]]
-    if c[0] * R[0][2] + c[1] * R[1][2] + c[2] * R[2][2] <= 0:
-        return None
-    k = geom.k1 if hasattr(geom, "k1") else _po._floats(geom)
-    one = _po._one(k, R, [rows[0][3], rows[1][3], rows[2][3]])
+    one = _po._one(geom.k1 if hasattr(geom, "k1") else _po._floats(geom), [r0, r1, r2], [x, y, z])
     if one is None:
         return None
     return _pose_result(robot, geom, T, *one)
+
+
+def _rigid_rows(a, b, c):
+    """The rows a, b, c (3 floats each) of a rotation: orthonormal to 1e-6 and det > 0 (see _not_rigid)."""
+    tol = 1e-6
+    return (abs(a[0] * a[0] + a[1] * a[1] + a[2] * a[2] - 1.0) <= tol
+            and abs(b[0] * b[0] + b[1] * b[1] + b[2] * b[2] - 1.0) <= tol
+            and abs(c[0] * c[0] + c[1] * c[1] + c[2] * c[2] - 1.0) <= tol
+            and abs(a[0] * b[0] + a[1] * b[1] + a[2] * b[2]) <= tol
+            and abs(a[0] * c[0] + a[1] * c[1] + a[2] * c[2]) <= tol
+            and abs(b[0] * c[0] + b[1] * c[1] + b[2] * c[2]) <= tol
+            and (a[1] * b[2] - a[2] * b[1]) * c[0] + (a[2] * b[0] - a[0] * b[2]) * c[1]
+            + (a[0] * b[1] - a[1] * b[0]) * c[2] > 0.0)
 
 
 def _pose_result(robot, geom, T, q, valid):

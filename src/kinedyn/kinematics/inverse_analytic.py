@@ -429,7 +429,8 @@ def _wrap1(x: float) -> float:
 def wrap_inplace(x: np.ndarray) -> np.ndarray:
     """Wrap angles to (-pi, pi] in place (finite input)."""
     k = np.multiply(x, 1.0 / TWO_PI)
-    np.rint(k, out=k)
+    k -= 0.5
+    np.ceil(k, out=k)   # the turns to take off: x - 2 pi k in (-pi, pi] (np.rint is 4x slower)
     k *= TWO_PI
     x -= k
     # Rounding can leave -pi (or a hair outside); both ends map into (-pi, pi].

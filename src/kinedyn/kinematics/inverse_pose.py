@@ -50,12 +50,13 @@ POSE_BRANCHES = tuple(f"{arm}-{w}" for arm in BRANCHES for w in WRIST_LABELS)
 
 # (shoulder root, elbow root) of front-up, front-down, back-up, back-down; roots are (minus, plus)
 _ARM_SLOTS = ((0, 0), (0, 1), (1, 1), (1, 0))
-_SHOULDER = np.array([s for s, _ in _ARM_SLOTS])
-_ELBOW = np.array([e for _, e in _ARM_SLOTS])
 
 _SINGULAR = 1e-7  # |sin| of the angle between the two aligned axes below which a joint is free
 _EXACT = 1e-13    # the same where q5 comes from an atan2 (right-angle wrist)
-_CHUNK = 4096     # poses per pass
+#: Values a pose counted against the chunk budget: BUDGET / 256 = 2048 poses a chunk, so that an (8, Nc)
+#: slot array is 128 KB, below malloc's threshold for handing memory back to the system (larger ones
+#: are mapped and page-faulted anew for every temporary: 4096 poses a chunk is 1.3x slower).
+_WIDTH = 256
 
 
 @dataclass(frozen=True, eq=False)
@@ -95,22 +96,37 @@ class PoseDiagnostics:
 
 
 # -- batched -------------------------------------------------------------------------------------
+# Layout: in a chunk every quantity is an array whose LAST axis runs over the chunk's poses, led by
+# the root axes it has so far: (2 shoulder, Nc) after q1, (2, 2, Nc) after the second step and
+# (2, 2, 2, Nc) for the eight slots; each new pair of roots is a new axis just before the poses.
+# Broadcasting over leading axes keeps numpy's inner loops long and contiguous (trailing axes of
+# length 2 would make them 2 long, 4x slower). Vectors are tuples of their 3 components, each such
+# an array: elementwise numpy, no small matrix products.
+#
+# Trigonometric functions are most of the cost (about 30 ns a value, against 1-2 ns for a product),
+# so each angle's cosine and sine come from the numbers it was found from, not from np.cos/np.sin:
+# a root phi -+ delta of rho cos(t - phi) = e from cos and sin of phi and delta (angle sums), an
+# angle atan2(y, x) as (x, y) / hypot(x, y). An angle turning a vector that has fewer roots than it
+# splits the vector once (Rot(k, t) x = cos t P + sin t Q + Z) and combines the parts per root.
 def solve(g: PoseGeometry, T: np.ndarray, free=None):
     """Every solution for tool poses ``T`` (N, 4, 4).
 
     ``free`` (N, 6) or None gives the value of a free joint (q1 on axis 1, q2 at axis 2, the wrist's
     free joint); 0 without it. Returns ``q`` (N, 8, 6) in :data:`POSE_BRANCHES` order, wrapped to
-    (-pi, pi], and a :class:`PoseDiagnostics`.
+    (-pi, pi], and a :class:`PoseDiagnostics`. Solved in chunks (:func:`kinedyn._batch.chunks`,
+    :data:`_WIDTH` values a pose): the scratch arrays stay a few MB for any N, beside the result
+    (384 bytes a pose for q, 90 for the diagnostics).
     """
     N = T.shape[0]
-    free = np.zeros((N, 6)) if free is None else np.broadcast_to(free, (N, 6))
+    free = None if free is None else np.broadcast_to(free, (N, 6))
     q = np.empty((N, 8, 6))
-    out = {name: np.zeros(shape, dtype) for name, shape, dtype in _DIAG_FIELDS(N)}
-    for s in chunks(N, _CHUNK):
-        _solve_chunk(g, T[s], free[s], q[s], {k: v[s] for k, v in out.items()})
+    out = {name: np.empty(shape, dtype) for name, shape, dtype in _DIAG_FIELDS(N)}
+    for s in chunks(N, width=_WIDTH):
+        f = (0.0,) * 6 if free is None else tuple(free[s].T)
+        _solve_chunk(g, T[s], f, q[s], {k: v[s] for k, v in out.items()})
     lu, lf = g.l_upper, g.l_fore
-    return q, PoseDiagnostics(family=g.family, free=np.asarray(free), r_max=lu + lf, r_min=abs(lu - lf),
-                              d1=g.d1, **out)
+    return q, PoseDiagnostics(family=g.family, free=np.zeros((1, 6)) if free is None else free, r_max=lu + lf,
+                              r_min=abs(lu - lf), d1=g.d1, **out)
 
 
 def _DIAG_FIELDS(N):
@@ -121,27 +137,72 @@ def _DIAG_FIELDS(N):
             ("wrist_singular", (N, 8), b), ("distance", (N,), f))
 
 
+class _Angle:
+    """An angle array with its cosine and sine (``t``, ``c``, ``s``, all one shape)."""
+
+    __slots__ = ("t", "c", "s")
+
+    def __init__(self, t, c, s):
+        self.t, self.c, self.s = t, c, s
+
+    @classmethod
+    def atan2(cls, y, x):
+        """The angle atan2(y, x); cos and sin are (x, y) / hypot(x, y), (1, 0) where both are 0."""
+        r = np.hypot(x, y)
+        zero = r == 0.0
+        if zero.any():
+            x, r = np.where(zero, 1.0, x), np.where(zero, 1.0, r)
+        return cls(np.arctan2(y, x), x / r, y / r)
+
+    def put(self, where, value):
+        """The angle with ``value`` (broadcasting) where ``where`` is True: a free joint's value."""
+        if not where.any():
+            return self
+        t = np.where(where, value, self.t)
+        return _Angle(t, np.where(where, np.cos(t), self.c), np.where(where, np.sin(t), self.s))
+
+    def plus(self, other):
+        """self + other, the cosine and sine by the angle sum."""
+        return _Angle(self.t + other.t, self.c * other.c - self.s * other.s, self.s * other.c + self.c * other.s)
+
+
+def _root_pair(phi, cd, sd, delta):
+    """The two roots phi - delta, phi + delta (..., 2, Nc) as an :class:`_Angle`, from phi (an
+    _Angle, or floats (t, c, s)) and delta with its cosine cd and sine sd (..., Nc)."""
+    t, cp, sp = (phi.t, phi.c, phi.s) if isinstance(phi, _Angle) else phi
+    a, b, c, d = cp * cd, sp * sd, sp * cd, cp * sd
+    st = lambda x, y: np.stack([x, y], axis=-2)  # noqa: E731
+    return _Angle(st(t - delta, t + delta), st(a + b, a - b), st(c - d, c + d))
+
+
 def _two_roots(e, rho, phi, exact_sin=None):
-    """Roots (..., 2) of rho cos(t - phi) = e, and whether they exist; clipped where they do not."""
+    """Roots phi -+ delta (..., 2, Nc) of rho cos(t - phi) = e (..., Nc), as an _Angle, and whether
+    they exist; clipped where they do not (delta = 0 or pi)."""
     if exact_sin is not None:   # right angles: sin(delta) known directly, exact near delta = 0 or pi
-        delta = np.arctan2(exact_sin, e)
-        ok = np.ones(e.shape, bool)
-    else:
-        cosd = e / rho
-        ok = np.abs(cosd) <= 1.0 + 1e-10
-        delta = np.arccos(np.clip(cosd, -1.0, 1.0))
-    return np.stack([phi - delta, phi + delta], axis=-1), ok
+        d = _Angle.atan2(exact_sin, e)
+        return _root_pair(phi, d.c, d.s, d.t), np.ones(e.shape, bool)
+    cd = e / rho
+    ok = np.abs(cd) <= 1.0 + 1e-10
+    cd = np.clip(cd, -1.0, 1.0)
+    return _root_pair(phi, cd, np.sqrt((1.0 - cd) * (1.0 + cd)), np.arccos(cd)), ok
+
+
+def _pair(x):
+    """Component arrays x (..., Nc) with an axis of length 1 before the poses, to meet a root pair."""
+    return tuple(c[..., None, :] for c in x)
 
 
 def _solve_chunk(g: PoseGeometry, T, free, q, d):
     k = g.k
-    o = g.o
     tol = g.tol
-    R, p = T[:, :3, :3], T[:, :3, 3]
-    c = p + R @ g.c_tool
-    v = c - o[0]
+    Tt = np.ascontiguousarray(np.moveaxis(T[:, :3], 0, -1))   # (3, 4, Nc): rows of R, then p
+    R = [[Tt[i, j] for j in range(3)] for i in range(3)]
+    o1 = g.o[0]
+    v = tuple(_cdot(R[i], g.c_tool) + (Tt[i, 3] - o1[i]) for i in range(3))   # the wrist point less o1
     # -- 1. q1 ----------------------------------------------------------------------------------
-    A, B, C = (v @ k["K1"]).T
+    K1 = k["K1"]
+    A, B, C = (_cdot(v, K1[:, j]) for j in range(3))
+    phi = _Angle.atan2(B, A)
     rho = np.hypot(A, B)
     e = g.d1 - C
     s12 = k["s12"]
@@ -152,209 +213,171 @@ def _solve_chunk(g: PoseGeometry, T, free, q, d):
     d["cylinder"][:] = ~on_axis & (np.abs(gap) <= tol)
     # (a target a hair inside the cylinder, by rounding, is put on it; one a hair outside keeps its
     # two distinct roots, though it is flagged as on the boundary)
-    cos1 = e / np.where(rho > 0, rho, 1.0)
-    delta1 = np.arccos(np.clip(cos1, -1.0, 1.0))
-    phi1 = np.arctan2(B, A)
-    q1 = np.stack([phi1 - delta1, phi1 + delta1], -1)   # (N, 2): front, back
-    q1[on_axis] = free[on_axis, 0, None]
-    c1, s1 = np.cos(q1), np.sin(q1)
+    q1, _ = _two_roots(e, np.where(rho > 0, rho, 1.0), phi)     # (2, Nc): front, back
+    q1 = q1.put(on_axis, free[0])
+    c1, s1 = q1.c, q1.s
     # the wrist point with q1 undone, in the arm's plane (relative to axis 2)
-    vp = v @ k["P"]                                      # (N, 5)
-    vk = vp[:, 4:5] * (1.0 - c1)
-    tx = c1 * vp[:, 0:1] + s1 * vp[:, 2:3] + vk * k["h1e"][0] + k["t0"][0]
-    ty = c1 * vp[:, 1:2] + s1 * vp[:, 3:4] + vk * k["h1e"][1] + k["t0"][1]
+    P = k["P"]
+    vp = [_cdot(v, P[:, j]) for j in range(5)]
+    vk = vp[4] * (1.0 - c1)
+    tx = c1 * vp[0] + s1 * vp[2] + vk * k["h1e"][0] + k["t0"][0]
+    ty = c1 * vp[1] + s1 * vp[3] + vk * k["h1e"][1] + k["t0"][1]
+    Q = np.empty((6, 2, 2, 2, T.shape[0]))   # joint, shoulder, elbow, wrist root, pose: slot order
+    Q[0] = q1.t[:, None, None]
     if g.family == "spherical wrist":
-        _arm_then_wrist(g, R, q1, c1, s1, tx, ty, free, q, d)
+        arm_ok, wrist_ok, sing = _arm_then_wrist(g, R, q1, tx, ty, free, Q, d)
     else:
-        _wrist_then_arm(g, R, q1, c1, s1, tx, ty, free, q, d)
-    valid = d["valid"]
-    valid &= (d["cylinder_gap"] <= tol)[:, None]
-    reach = (d["cylinder_gap"] > tol)
+        arm_ok, wrist_ok, sing = _wrist_then_arm(g, R, q1, tx, ty, free, Q, d)
+    slots = lambda x: np.broadcast_to(x, Q.shape[1:]).reshape(8, -1).T  # noqa: E731  (2, 2, 2, Nc) -> (Nc, 8)
+    d["wrist_ok"][:] = slots(wrist_ok)
+    d["wrist_singular"][:] = slots(sing)
+    d["valid"][:] = slots(arm_ok & wrist_ok & (d["cylinder_gap"] <= tol))
+    q[:] = wrap_inplace(Q.reshape(6, 8, -1)).transpose(2, 1, 0)
+    reach = d["cylinder_gap"] > tol
     short = np.where(np.all(d["elbow_gap"] > tol, -1), np.min(d["elbow_gap"], -1), 0.0)
-    d["distance"][:] = np.where(valid.any(-1), 0.0, np.where(reach, d["cylinder_gap"], short))
-    wrap_inplace(q)
+    d["distance"][:] = np.where(d["valid"].any(-1), 0.0, np.where(reach, d["cylinder_gap"], short))
 
 
-def _elbow(g, tx, ty, free2, d):
-    """The planar arm: (theta3, q2) (..., 2) for the in-plane targets (tx, ty) (...); fills the
-    elbow diagnostics (shape of tx) into d."""
+_BACK = np.array([1.0, -1.0])   # the elbow roots of the back shoulder root in the other order
+
+
+def _elbow(g, tx, ty, free2):
+    """The planar arm: (theta3, q2) (2 shoulder, ..., 2 elbow, Nc) as _Angles for the in-plane
+    targets (tx, ty) (2 shoulder, ..., Nc), elbow roots ordered (up, down) for either shoulder
+    root, and the elbow diagnostics (shape of tx)."""
     k = g.k
     lu, lf = g.l_upper, g.l_fore
     tol = g.tol
     dist = np.hypot(tx, ty)
     far, near = dist - (lu + lf), abs(lu - lf) - dist
     stretched, folded = np.abs(far) <= tol, ~(np.abs(far) <= tol) & (np.abs(near) <= tol)
-    e3 = 0.5 * (dist * dist - lu * lu - lf * lf) / (lu * lf)   # rho3 = lu lf folded in
-    th3, _ = _two_roots(e3, 1.0, k["phi3"])   # clipped beyond the boundary: the arm points at the target
+    # clipped beyond the boundary (the arm points at the target); up is phi3 - delta for front
+    cd = np.clip(0.5 * (dist * dist - lu * lu - lf * lf) / (lu * lf), -1.0, 1.0)   # rho3 = lu lf folded in
+    back = _BACK.reshape((2,) + (1,) * (cd.ndim - 1))
+    th3 = _root_pair(k["phi3_cs"], cd, back * np.sqrt((1.0 - cd) * (1.0 + cd)), back * np.arccos(cd))
     u, f = g.upper, g.fore
-    ct, st = np.cos(th3), np.sin(th3)
-    ax = u[0] + f[0] * ct - f[1] * st
-    ay = u[1] + f[0] * st + f[1] * ct
-    txe, tye = tx[..., None], ty[..., None]
-    q2 = np.arctan2(ax * tye - ay * txe, ax * txe + ay * tye)
+    ax = u[0] + f[0] * th3.c - f[1] * th3.s
+    ay = u[1] + f[0] * th3.s + f[1] * th3.c
+    txe, tye = tx[..., None, :], ty[..., None, :]
     at_axis = dist <= tol
-    q2 = np.where(at_axis[..., None], free2[..., None], q2)
+    q2 = _Angle.atan2(ax * tye - ay * txe, ax * txe + ay * tye).put(at_axis[..., None, :], free2)
     return th3, q2, dict(gap=np.maximum(far, near), far=far > near, dist=dist, stretched=stretched,
                          folded=folded, q2_free=at_axis)
 
 
-# Vectors in the wrist steps are kept as 3 arrays of components (x, y, z), each of the batch's
-# shape: elementwise numpy on contiguous arrays, no small (..., 3) matrix products.
 def _cdot(x, k):
-    """x . k for component arrays x and a constant vector k."""
+    """x . k for component arrays x and a constant vector k (or y . x for component arrays)."""
     return x[0] * k[0] + x[1] * k[1] + x[2] * k[2]
 
 
-def _cdotv(x, y):
-    return x[0] * y[0] + x[1] * y[1] + x[2] * y[2]
-
-
 def _ccross(k, x):
-    """k x x for a constant vector k and component arrays x."""
+    """k x x for component arrays or constant vectors."""
     return (k[1] * x[2] - k[2] * x[1], k[2] * x[0] - k[0] * x[2], k[0] * x[1] - k[1] * x[0])
 
 
-def _cturn(k, c, s, x):
-    """x turned about the constant unit axis k by the angle (cos c, sin s), components."""
-    m = _cdot(x, k) * (1.0 - c)
-    kx = _ccross(k, x)
-    return tuple(x[i] * c + kx[i] * s + m * k[i] for i in range(3))
+def _parts(k, x):
+    """x split for turns about the constant unit axis k: Rot(k, t) x = cos t P + sin t Q + Z."""
+    m = _cdot(x, k)
+    Z = (m * k[0], m * k[1], m * k[2])
+    return (x[0] - Z[0], x[1] - Z[1], x[2] - Z[2]), _ccross(k, x), Z
 
 
 def _ccombo(c, s, P, Q, Z):
-    """c P + s Q + Z for constant vectors: a constant vector turned by the angle (c, s)."""
+    """c P + s Q + Z: a vector, split by :func:`_parts`, turned by the angle (c, s)."""
     return tuple(c * P[i] + s * Q[i] + Z[i] for i in range(3))
+
+
+def _cturn(k, c, s, x):
+    """x turned about the constant unit axis k by the angle (cos c, sin s); x split at its own
+    (smaller) shape, the parts combined at the angle's."""
+    return _ccombo(c, s, *_parts(k, x))
 
 
 def _cnorm(x):
     return np.sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2])
 
 
-def _rotate(Rc, v, expand=0):
-    """R v for the batch of rotations Rc (3 x 3 nested component arrays, (N,)) and a constant v."""
-    out = tuple(Rc[i][0] * v[0] + Rc[i][1] * v[1] + Rc[i][2] * v[2] for i in range(3))
-    return tuple(x.reshape(x.shape + (1,) * expand) for x in out)
+def _rotate(R, v):
+    """R v for the chunk's rotations R (3 x 3 nested component arrays, (Nc,)) and a constant v."""
+    return tuple(_cdot(R[i], v) for i in range(3))
 
 
-def _components(R):
-    Rt = np.ascontiguousarray(np.moveaxis(R, 0, -1))   # (3, 3, N)
-    return [[Rt[i, j] for j in range(3)] for i in range(3)]
-
-
-def _arm_then_wrist(g, R, q1, c1, s1, tx, ty, free, q, d):
+def _arm_then_wrist(g, R, q1, tx, ty, free, Q, d):
+    """Spherical wrist: joints 2, 3, then q5, q4, q6 into Q; returns the slots' (arm reached, wrist
+    turns, wrist singular), each broadcasting to (2, 2, 2, Nc)."""
     k = g.k
     h = g.h
-    N = R.shape[0]
-    th3, q2, el = _elbow(g, tx, ty, free[:, 1, None], d)        # (N, 2 shoulder, 2 elbow)
-    d["elbow_gap"][:], d["elbow_far"][:], d["plane_distance"][:] = el["gap"], el["far"], el["dist"]
-    d["stretched"][:], d["folded"][:], d["q2_free"][:] = el["stretched"], el["folded"], el["q2_free"]
-    psi = q2 + th3
+    th3, q2, el = _elbow(g, tx, ty, free[1])        # (2 shoulder, 2 elbow, Nc)
+    d["elbow_gap"][:], d["elbow_far"][:], d["plane_distance"][:] = el["gap"].T, el["far"].T, el["dist"].T
+    d["stretched"][:], d["folded"][:], d["q2_free"][:] = el["stretched"].T, el["folded"].T, el["q2_free"].T
+    psi = q2.plus(th3)
     # W h6 and W x6 with W = (R1 R2 R3)^T R R0^T: the target's axis 6 (and x6) turned back by q1, psi
-    Rc = _components(R)
-    g6, gx = _rotate(Rc, k["h6_tool"], 1), _rotate(Rc, k["x6_tool"], 1)       # (N, 1)
-    u6, ux = _cturn(h[0], c1, -s1, g6), _cturn(h[0], c1, -s1, gx)              # (N, 2)
-    cp, sp = np.cos(psi), np.sin(psi)
-    w6 = _cturn(h[1], cp, -sp, tuple(x[..., None] for x in u6))                # (N, 2, 2)
-    wx = _cturn(h[1], cp, -sp, tuple(x[..., None] for x in ux))
+    g6, gx = _rotate(R, k["h6_tool"]), _rotate(R, k["x6_tool"])                 # (Nc,)
+    u6, ux = _cturn(h[0], q1.c, -q1.s, g6), _cturn(h[0], q1.c, -q1.s, gx)      # (2, Nc)
+    w6 = _cturn(h[1], psi.c, -psi.s, _pair(u6))                                # (2, 2, Nc)
+    wx = _cturn(h[1], psi.c, -psi.s, _pair(ux))
     h4 = h[3]
     e5 = _cdot(w6, h4)
     exact = _cnorm(_ccross(h4, w6)) if g.wrist_right_angles else None
-    q5, wrist_ok = _two_roots(e5 - k["C5"], k["rho5"], k["phi5"], exact)   # (N, 2, 2, 2 wrist)
-    c5, s5 = np.cos(q5), np.sin(q5)
+    q5, wrist_ok = _two_roots(e5 - k["C5"], k["rho5"], k["phi5_cs"], exact)   # (2, 2, 2 wrist, Nc)
     # a = Rot(h5, q5) h6; q4 turns a onto W h6 about h4
-    a = _ccombo(c5, s5, k["P5"], k["Q5"], k["Z5"])                            # (N, 2, 2, 2)
+    a = _ccombo(q5.c, q5.s, k["P5"], k["Q5"], k["Z5"])
     ha = _cdot(a, h4)
     cross = _ccross(h4, a)
-    w6b = tuple(x[..., None] for x in w6)
-    num = _cdotv(cross, w6b)
-    den = _cdotv(tuple(a[i] - ha * h4[i] for i in range(3)), w6b)   # a across h4, dotted: no cancellation
-    tiny = _EXACT if g.wrist_right_angles else _SINGULAR
-    sing = _cnorm(cross) < tiny
-    q4 = np.where(sing, free[:, 3, None, None, None], np.arctan2(num, den))
+    w6b = _pair(w6)
+    sing = _cnorm(cross) < (_EXACT if g.wrist_right_angles else _SINGULAR)
+    # (a across h4, dotted: no cancellation)
+    q4 = _Angle.atan2(_cdot(cross, w6b), _cdot(tuple(a[i] - ha * h4[i] for i in range(3)), w6b)).put(sing, free[3])
     # q6 from what is left: Rot(h6, q6) x6 = R5^T R4^T W x6
-    c4, s4 = np.cos(q4), np.sin(q4)
-    y = _cturn(h4, c4, -s4, tuple(x[..., None] for x in wx))
-    y = _cturn(h[4], c5, -s5, y)
-    q6 = np.arctan2(_cdot(y, k["y6"]), _cdot(y, k["x6"]))
-    out = q.reshape(N, 4, 2, 6)  # (arm branch, wrist)
-    for j, (si, ei) in enumerate(_ARM_SLOTS):
-        out[:, j, :, 0] = q1[:, si, None]
-        out[:, j, :, 1] = q2[:, si, ei, None]
-        out[:, j, :, 2] = g.s3 * th3[:, si, ei, None]
-        out[:, j, :, 3] = q4[:, si, ei]
-        out[:, j, :, 4] = q5[:, si, ei]
-        out[:, j, :, 5] = q6[:, si, ei]
-    arm_ok = el["gap"] <= g.tol                                          # (N, 2 shoulder)
-    wok = wrist_ok[..., None] & np.ones(2, bool)
-    _fill_slots(d, arm_ok[:, :, None, None] & np.ones((1, 1, 2, 2), bool), wok, sing)
+    y = _cturn(h[4], q5.c, -q5.s, _cturn(h4, q4.c, -q4.s, _pair(wx)))
+    Q[1] = q2.t[..., None, :]
+    Q[2] = g.s3 * th3.t[..., None, :]
+    Q[3], Q[4], Q[5] = q4.t, q5.t, np.arctan2(_cdot(y, k["y6"]), _cdot(y, k["x6"]))
+    return (el["gap"] <= g.tol)[:, None, None], wrist_ok[..., None, :], sing
 
 
-def _fill_slots(d, arm_ok, wrist_ok, sing):
-    """Write the per-slot flags: inputs are (N, 2 shoulder, 2 elbow, 2 wrist)."""
-    pick = lambda x: x[:, _SHOULDER, _ELBOW].reshape(x.shape[0], 8)  # noqa: E731
-    d["wrist_ok"][:] = pick(wrist_ok)
-    d["wrist_singular"][:] = pick(sing)
-    d["valid"][:] = pick(arm_ok & wrist_ok)
-
-
-def _wrist_then_arm(g, R, q1, c1, s1, tx, ty, free, q, d):
+def _wrist_then_arm(g, R, q1, tx, ty, free, Q, d):
+    """Three parallel axes: q5, q6, theta = q2 + q3 + q4, then joints 2 and 3, into Q; returns the
+    slots' (arm reached, wrist turns, q6 free), each broadcasting to (2, 2, 2, Nc)."""
     k = g.k
     h = g.h
-    N = R.shape[0]
     h1, h6 = h[0], h[5]
-    Rc = _components(R)
-    # axis 2 at q1 (N, 2), and the target's axis 6
-    g2 = _ccombo(c1, s1, *k["T12"])
-    g6 = _rotate(Rc, k["h6_tool"], 1)
-    e5 = _cdotv(g2, g6)
-    exact = _cnorm((g2[1] * g6[2] - g2[2] * g6[1], g2[2] * g6[0] - g2[0] * g6[2], g2[0] * g6[1] - g2[1] * g6[0])) \
-        if g.wrist_right_angles else None
-    q5, wrist_ok = _two_roots(e5 - k["C5"], k["rho5"], k["phi5"], exact)   # (N, 2 shoulder, 2 wrist)
-    c5, s5 = np.cos(q5), np.sin(q5)
-    # q6 turns a = R0 R^T h2(q1) onto b = Rot(h5, -q5) h2 about h6
-    RR0 = _components(np.swapaxes(R @ g.R0.T, -1, -2))     # (R R0^T)^T
-    a = tuple(RR0[i][0][:, None] * g2[0] + RR0[i][1][:, None] * g2[1] + RR0[i][2][:, None] * g2[2]
-              for i in range(3))                                            # (N, 2)
-    a = tuple(x[..., None] for x in a)
-    b = _ccombo(c5, -s5, *k["T52"])                                         # (N, 2, 2)
-    cross = (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
-    num = _cdot(cross, h6)
+    # axis 2 at q1 (2, Nc), and the target's axis 6
+    g2 = _ccombo(q1.c, q1.s, *k["T12"])
+    g6 = _rotate(R, k["h6_tool"])
+    e5 = _cdot(g2, g6)
+    exact = _cnorm(_ccross(g2, g6)) if g.wrist_right_angles else None
+    q5, wrist_ok = _two_roots(e5 - k["C5"], k["rho5"], k["phi5_cs"], exact)   # (2 shoulder, 2 wrist, Nc)
+    # q6 turns a = R0 R^T h2(q1) onto b = Rot(h5, -q5) h2 about h6; M = R R0^T
+    R0 = g.R0
+    M = [[_cdot(R[i], R0[j]) for j in range(3)] for i in range(3)]
+    a = _pair(tuple(M[0][i] * g2[0] + M[1][i] * g2[1] + M[2][i] * g2[2] for i in range(3)))   # (2, 1, Nc)
+    b = _ccombo(q5.c, -q5.s, *k["T52"])                                      # (2, 2, Nc)
     ah = _cdot(a, h6)
-    den = _cdotv(tuple(a[i] - ah * h6[i] for i in range(3)), b)
-    tiny = _EXACT if g.wrist_right_angles else _SINGULAR
-    sing = _cnorm(_ccross(h6, b)) < tiny
-    q6 = np.where(sing, free[:, 5, None, None], np.arctan2(num, den))
-    c6, s6 = np.cos(q6), np.sin(q6)
+    sing = _cnorm(_ccross(h6, b)) < (_EXACT if g.wrist_right_angles else _SINGULAR)
+    q6 = _Angle.atan2(_cdot(_ccross(a, b), h6), _cdot(tuple(a[i] - ah * h6[i] for i in range(3)), b))
+    q6 = q6.put(sing, free[5])
     # theta = q2 + s3 q3 + s4 q4: Rot(h2, theta) ex = R1^T R R0^T R6^T R5^T ex
-    y = _cturn(h6, c6, -s6, _ccombo(c5, -s5, *k["T5x"]))
-    y = tuple(RR0[0][i][:, None, None] * y[0] + RR0[1][i][:, None, None] * y[1] + RR0[2][i][:, None, None] * y[2]
-              for i in range(3))                                            # R R0^T y
-    y = _cturn(h1, c1[..., None], -s1[..., None], y)
-    theta = np.arctan2(_cdot(y, g.ey), _cdot(y, g.ex))                      # (N, 2, 2 wrist)
+    y = _cturn(h6, q6.c, -q6.s, _ccombo(q5.c, -q5.s, *k["T5x"]))
+    y = tuple(_cdot(M[i], y) for i in range(3))                              # R R0^T y
+    y = _cturn(h1, q1.c[:, None], -q1.s[:, None], y)
+    theta = _Angle.atan2(_cdot(y, g.ey), _cdot(y, g.ex))                     # (2 shoulder, 2 wrist, Nc)
     # the planar arm reaches axis 4: the wrist point less the hand, turned by theta
     hx, hy = g.hand
-    ct, st = np.cos(theta), np.sin(theta)
-    px = tx[:, :, None] - (hx * ct - hy * st)
-    py = ty[:, :, None] - (hx * st + hy * ct)
-    th3, q2, el = _elbow(g, px, py, free[:, 1, None, None], d)           # (N, 2 sh, 2 wrist, 2 elbow)
+    px = tx[:, None] - (hx * theta.c - hy * theta.s)
+    py = ty[:, None] - (hx * theta.s + hy * theta.c)
+    th3, q2, el = _elbow(g, px, py, free[1])           # (2 shoulder, 2 wrist, 2 elbow, Nc)
     # per shoulder root, the elbow diagnostics of the wrist root that comes nearer (both are in the slots)
-    best = np.argmin(el["gap"], axis=-1)[..., None]
-    take = lambda x: np.take_along_axis(x, best, -1)[..., 0]  # noqa: E731
+    first = el["gap"][:, 0] <= el["gap"][:, 1]
+    take = lambda x: np.where(first, x[:, 0], x[:, 1]).T  # noqa: E731
     d["elbow_gap"][:], d["elbow_far"][:], d["plane_distance"][:] = take(el["gap"]), take(el["far"]), take(el["dist"])
-    d["stretched"][:], d["folded"][:] = el["stretched"].any(-1), el["folded"].any(-1)
-    d["q2_free"][:] = el["q2_free"].any(-1)
-    q4 = g.s4 * (theta[..., None] - q2 - th3)
-    out = q.reshape(N, 4, 2, 6)
-    for j, (si, ei) in enumerate(_ARM_SLOTS):
-        out[:, j, :, 0] = q1[:, si, None]
-        out[:, j, :, 1] = q2[:, si, :, ei]
-        out[:, j, :, 2] = g.s3 * th3[:, si, :, ei]
-        out[:, j, :, 3] = q4[:, si, :, ei]
-        out[:, j, :, 4] = q5[:, si]
-        out[:, j, :, 5] = q6[:, si]
-    arm_ok = np.broadcast_to((el["gap"] <= g.tol)[:, :, None, :], (N, 2, 2, 2))   # (N, sh, elbow, wrist)
-    wok = np.broadcast_to(wrist_ok[:, :, None, None], arm_ok.shape)
-    _fill_slots(d, arm_ok, wok, np.broadcast_to(sing[:, :, None, :], arm_ok.shape))
+    d["stretched"][:], d["folded"][:] = el["stretched"].any(1).T, el["folded"].any(1).T
+    d["q2_free"][:] = el["q2_free"].any(1).T
+    Q[1] = q2.t.swapaxes(1, 2)          # (2 shoulder, 2 elbow, 2 wrist, Nc)
+    Q[2] = g.s3 * th3.t.swapaxes(1, 2)
+    Q[3] = g.s4 * (theta.t[..., None, :] - q2.t - th3.t).swapaxes(1, 2)
+    Q[4], Q[5] = q5.t[:, None], q6.t[:, None]
+    return (el["gap"] <= g.tol)[:, None], wrist_ok[:, None, None], sing[:, None]
 
 
 # -- one pose, plain Python --------------------------------------------------------------------
@@ -403,7 +426,7 @@ def _one(k, R, p):
             u6 = _turn1(k["h1"], c1, -s1, g6)
             ux = _turn1(k["h1"], c1, -s1, gx)
             for ei, (th3, q2, ok) in enumerate(arms):
-                wrist = _spherical_wrist_one(k, c1, s1, q2 + th3, u6, ux)
+                wrist = _spherical_wrist_one(k, q2 + th3, u6, ux)
                 if wrist is None:
                     return None
                 for wi, (q4, q5, q6, turns) in enumerate(wrist):
@@ -426,8 +449,8 @@ def _one(k, R, p):
                     valid[j] = ok and turns
     if not any(valid):
         return None
-    rem, two_pi, pi = math.remainder, 2.0 * math.pi, math.pi
-    return [[pi if (y := rem(x, two_pi)) <= -pi else y for x in row] for row in q], valid
+    rem, two_pi, pi = math.remainder, 2.0 * math.pi, math.pi   # wrapped to (-pi, pi] (most already are)
+    return [[x if -pi < x <= pi else (pi if (y := rem(x, two_pi)) <= -pi else y) for x in row] for row in q], valid
 
 
 _SLOT = [[[2 * _ARM_SLOTS.index((si, ei)) + wi for wi in (0, 1)] for ei in (0, 1)] for si in (0, 1)]
@@ -497,9 +520,9 @@ def _norm_cross(a, b):
                      + (a[0] * b[1] - a[1] * b[0]) ** 2)
 
 
-def _spherical_wrist_one(k, c1, s1, psi, u6, ux):
-    """(q4, q5, q6, turns) noflip and flip for frame 3 turned by q1 (c1, s1) and psi = q2 + theta3;
-    u6, ux are the target's axis 6 and x6 with q1 undone. None at or next to a singularity."""
+def _spherical_wrist_one(k, psi, u6, ux):
+    """(q4, q5, q6, turns) noflip and flip for frame 3 turned by q1 and psi = q2 + theta3; u6, ux are
+    the target's axis 6 and x6 with q1 undone. None at or next to a singularity."""
     h4, h5, h2 = k["h4"], k["h5"], k["h2"]
     cp, sp = math.cos(psi), math.sin(psi)
     w6 = _turn1(h2, cp, -sp, u6)                            # W h6

@@ -245,6 +245,7 @@ def _constants(g: PoseGeometry) -> dict:
     u, f = g.upper, g.fore
     k["A3"], k["B3"] = float(u @ f), float(u[1] * f[0] - u[0] * f[1])
     k["phi3"] = math.atan2(k["B3"], k["A3"])
+    k["phi3_cs"] = (k["phi3"], math.cos(k["phi3"]), math.sin(k["phi3"]))   # (angle, cos, sin)
     # wrist: q5 from (Rot(h5, q5) h6) . m = e5, m = h4 (spherical wrist) or h2 (three parallel axes)
     m = h[3] if g.family == "spherical wrist" else h2
     h5, h6 = h[4], h[5]
@@ -252,6 +253,7 @@ def _constants(g: PoseGeometry) -> dict:
     P5, Q5, Z5 = h6 - kap * h5, np.cross(h5, h6), kap * h5
     A5, B5, C5 = float(P5 @ m), float(Q5 @ m), float(Z5 @ m)
     k.update(P5=P5, Q5=Q5, Z5=Z5, C5=C5, rho5=math.hypot(A5, B5), phi5=math.atan2(B5, A5))
+    k["phi5_cs"] = (k["phi5"], math.cos(k["phi5"]), math.sin(k["phi5"]))
     # a unit vector across axis 6, and the tool-frame versions of axis 6 and of it
     x6 = np.cross(h6, [1.0, 0.0, 0.0] if abs(h6[0]) < 0.9 else [0.0, 1.0, 0.0])
     x6 /= np.linalg.norm(x6)

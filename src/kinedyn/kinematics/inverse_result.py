@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from ..errors import InputError
@@ -112,7 +114,7 @@ class IKSolutions:
                  diag, dropped=None):
         s = object.__setattr__
         q = np.asarray(q, dtype=float)
-        if not np.isfinite(q.sum()):  # a NaN or inf somewhere (one fast pass): check slot by slot
+        if not math.isfinite(q.sum()):  # a NaN or inf somewhere (one fast pass): check slot by slot
             # A slot whose angles (so its residual) are not finite is never a solution, whatever
             # the solver said.
             valid = finite_valid(valid, q)
