@@ -297,20 +297,36 @@ def test_bad_input(call, match):
         call()
 
 
-def test_joint_rates_in_chunks_equal_one_pass(rng):
-    """Long paths are solved a cache-sized chunk at a time: the same numbers as one pass."""
+def test_joint_rates_in_chunks_equal_one_pass(rng, monkeypatch):
+    """Long paths are solved a chunk at a time, the chunk sized by the joint count (a budget shrunk to
+    50 joint values: 16 samples of 3 joints a chunk): the same numbers as one pass, for the joint rates
+    and the Jacobian's derivative."""
     import kinedyn as kd
+    from kinedyn import _batch
     from kinedyn.kinematics import differential as C
 
     robot = rrr()
-    N = 2 * C._RATE_CHUNK + 123
+    N = 123
     q = rng.uniform([-np.pi, -2.5, 0.5], [np.pi, -0.5, 2.5], (N, 3))  # away from the singular poses
-    pd, pdd = rng.normal(size=(N, 3)), rng.normal(size=(N, 3))
-    for a, b in zip(C.joint_rates(robot, q, pd, pdd), C._joint_rates(robot, q, pd, pdd), strict=True):
+    qd, pd, pdd = rng.normal(size=(N, 3)), rng.normal(size=(N, 3)), rng.normal(size=(N, 3))
+    one_rates, one_jdot = C._joint_rates(robot, q, pd, pdd), C._jacobian_dot(robot, q, qd)
+    sizes = []
+    real = _batch.chunks
+
+    def spy(count, size=None, *, width=1):
+        out = list(real(count, size, width=width))
+        sizes.append([s.stop - s.start for s in out])
+        return iter(out)
+
+    monkeypatch.setattr(C, "chunks", spy)
+    monkeypatch.setattr(_batch, "BUDGET", 50)
+    rates, jdot = C.joint_rates(robot, q, pd, pdd), C.jacobian_dot(robot, q, qd)
+    assert sizes == [[16] * 7 + [11]] * 2
+    for a, b in zip(rates, one_rates, strict=True):
         np.testing.assert_allclose(a, b, rtol=1e-12, atol=1e-9)
+    np.testing.assert_allclose(jdot, one_jdot, rtol=1e-12, atol=1e-12)
     J = kd.jacobian(robot, q[-5:])[:, :3]  # and they solve J qd = pd
-    np.testing.assert_allclose(np.einsum("nij,nj->ni", J, C.joint_rates(robot, q, pd, pdd)[0][-5:]), pd[-5:],
-                               atol=1e-8)
+    np.testing.assert_allclose(np.einsum("nij,nj->ni", J, rates[0][-5:]), pd[-5:], atol=1e-8)
 
 
 @pytest.mark.parametrize("kind", ["line", "arc"])

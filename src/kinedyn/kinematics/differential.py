@@ -35,6 +35,15 @@ def jacobian_dot(robot, q, qd) -> np.ndarray:
     batch = q.shape[:-1]
     q2 = q.reshape(-1, n)
     qd2 = qd.reshape(-1, n)
+    out = np.empty((q2.shape[0], 6, n))
+    for s in chunks(q2.shape[0], width=n):   # the chain's frames (chunk, n + 2, 4, 4) are the scratch
+        out[s] = _jacobian_dot(robot, q2[s], qd2[s])
+    return out.reshape(batch + (6, n))
+
+
+def _jacobian_dot(robot, q2, qd2):
+    """Jdot (N, 6, n) for one chunk of states q2, qd2 (N, n)."""
+    n = robot.dof
     N = q2.shape[0]
     F = fk_frames(robot, q2)  # (N, n + 2, 4, 4): base, joint frames, tool
     # joint i moves about the z axis of frame i + 1 (modified DH) or frame i (standard DH)
@@ -65,7 +74,7 @@ def jacobian_dot(robot, q, qd) -> np.ndarray:
             w = w + z[i] * qd2[:, i]
         else:
             out[:, :3, i] = zd.T
-    return out.reshape(batch + (6, n))
+    return out
 
 
 def _cross(a, b):
@@ -80,18 +89,14 @@ def _solve3(c, b):
     return np.stack([np.einsum("in,in->n", r, b) for r in (r0, r1, r2)]) / det
 
 
-_RATE_CHUNK = 8192  # samples per pass: the (3, chunk) temporaries stay in cache (twice as fast as one pass)
-
-
 def joint_rates(robot, q, pd, pdd):
     """Joint velocities and accelerations (N, 3) that give the hand velocity and acceleration
     pd, pdd (N, 3): ``J_v qd = pd`` and ``J_v qdd = pdd - Jdot_v qd`` (3-joint arm), with
-    ``Jdot_v qd`` analytic (see :func:`jacobian_dot`)."""
+    ``Jdot_v qd`` analytic (see :func:`jacobian_dot`). Worked in chunks sized by the joint count
+    (:func:`kinedyn._batch.chunks`), so a long path needs no path-sized scratch arrays."""
     N = q.shape[0]
-    if N <= _RATE_CHUNK:
-        return _joint_rates(robot, q, pd, pdd)
     qd, qdd = np.empty((N, robot.dof)), np.empty((N, robot.dof))
-    for s in chunks(N, _RATE_CHUNK):
+    for s in chunks(N, width=robot.dof):
         qd[s], qdd[s] = _joint_rates(robot, q[s], pd[s], pdd[s])
     return qd, qdd
 
