@@ -370,6 +370,40 @@ def test_kr6_r900_wrist_centre_follows_the_opw_forward_equations():
     np.testing.assert_allclose(centre, ref, atol=1e-12)
 
 
+def _turn(axis, t):
+    """Rotation matrices (N, 3, 3) about a unit axis by the angles t (N,)."""
+    k = np.asarray(axis, float)
+    K = np.array([[0, -k[2], k[1]], [k[2], 0, -k[0]], [-k[1], k[0], 0]])
+    t = np.asarray(t)[:, None, None]
+    return np.eye(3) + np.sin(t) * K + (1 - np.cos(t)) * (K @ K)
+
+
+def test_kr6_r900_limits_are_kukas_axis_ranges_in_kinedyns_angles():
+    """The chain as KUKA's controller counts its axes A1..A6 (zero: arm stretched forward; A1 about -z,
+    A2, A3, A5 about +y, A4, A6 about -x; joint origins from the data sheet's dimensions), written out
+    here: at q = (-A1, A2 + 90 deg, A3, -A4, A5, -A6) kinedyn's model has the same flange point and the
+    flange frame up to one constant turn, and its limits are the data sheet's ranges mapped that way."""
+    deg = PI / 180
+    origins = ([0, 0, 0.400], [0.025, 0, 0], [0.455, 0, 0], [0, 0, 0.035], [0.420, 0, 0], [0.080, 0, 0])
+    axes = ([0, 0, -1], [0, 1, 0], [0, 1, 0], [-1, 0, 0], [0, 1, 0], [-1, 0, 0])
+    ranges = ((-170, 170), (-190, 45), (-120, 156), (-185, 185), (-120, 120), (-350, 350))
+    A = np.random.default_rng(6).uniform(*np.array(ranges).T * deg, (200, 6))
+    R, p = np.broadcast_to(np.eye(3), (200, 3, 3)), np.zeros((200, 3))
+    for o, ax, a in zip(origins, axes, A.T, strict=True):
+        p = p + R @ np.array(o, float)
+        R = R @ _turn(ax, a)
+    sign, zero = np.array([-1, 1, 1, -1, 1, -1.0]), np.array([0, -90, 0, 0, 0, 0]) * deg
+    q = sign * (A - zero)
+    robot = kd.kr6_r900()
+    T = kd.fk(robot, q)
+    np.testing.assert_allclose(T[:, :3, 3], p, atol=1e-12)
+    C = np.swapaxes(R, -1, -2) @ T[:, :3, :3]           # kinedyn's flange frame in KUKA's
+    np.testing.assert_allclose(C, np.broadcast_to(C[0], C.shape), atol=1e-12)
+    lim = np.sort(sign[:, None] * (np.array(ranges) * deg - zero[:, None]), axis=1)
+    np.testing.assert_allclose(robot.joint_limits, lim, atol=1e-15)
+    np.testing.assert_allclose(robot.joint_limits[1:3] / deg, [[-100, 135], [-120, 156]], atol=1e-12)
+
+
 @pytest.mark.parametrize("name", ["ur5e", "ur10e", "kr6_r900", "puma560"])
 def test_kinedyn_ik_on_builtin_6_axis_arms_reports_closed_form(name, capsys):
     from kinedyn.cli import main

@@ -200,16 +200,21 @@ def kr6_r900() -> Robot:
     c3 = 0.420, c4 = 0.080 m (shoulder offset a1, elbow offset a2). Joint angles are measured about
     the DH z axes from the OPW zero pose, the arm upright: there the flange is at
     (a1 + a2, b, c1 + c2 + c3 + c4) = (-0.010, 0, 1.355) m, pointing up. KUKA's controller counts
-    some axes the other way and A2, A3 from another zero, so only the symmetric limits of A1, A4,
-    A5 and A6 (+-170, +-185, +-120, +-350 deg) are given. No published link inertias: kinematics
-    only. Closed-form pose IK: spherical wrist with a shoulder offset (the OPW family).
+    A1, A4 and A6 the other way (about -z, -x, -x at its zero, where the arm is stretched forward)
+    and A2 from that zero, so q1 = -A1, q2 = A2 + 90 deg, q3 = A3, q4 = -A4, q5 = A5, q6 = -A6; the
+    data sheet's axis ranges (A1 +-170, A2 -190/+45, A3 -120/+156, A4 +-185, A5 +-120, A6 +-350 deg)
+    are therefore q1 +-170, q2 -100/+135, q3 -120/+156, q4 +-185, q5 +-120, q6 +-350 deg. KUKA
+    publishes no link masses or inertias: kinematics only, so dynamics, torques and motor sizing
+    need inertials added in a robot file. Closed-form pose IK: spherical wrist with a shoulder offset
+    (the OPW family).
     """
     pi, deg = math.pi, math.pi / 180
     rows = ((0.0, 0.0, 0.400, 0.0), (-pi / 2, 0.025, 0.0, -pi / 2), (0.0, 0.455, 0.0, pi / 2),
             (pi / 2, -0.035, 0.420, 0.0), (-pi / 2, 0.0, 0.0, 0.0), (pi / 2, 0.0, 0.0, 0.0))
-    limits = (170, None, None, 185, 120, 350)
-    links = [Link(alpha=al, a=a, d=d, offset=off, limits=None if lim is None else (-lim * deg, lim * deg))
-             for (al, a, d, off), lim in zip(rows, limits, strict=True)]
+    # (lower, upper) in kinedyn's angles, from KUKA's A1..A6 ranges by the mapping above
+    limits = ((-170, 170), (-190 + 90, 45 + 90), (-120, 156), (-185, 185), (-120, 120), (-350, 350))
+    links = [Link(alpha=al, a=a, d=d, offset=off, limits=(lo * deg, hi * deg))
+             for (al, a, d, off), (lo, hi) in zip(rows, limits, strict=True)]
     return Robot(links, convention="mdh", tool=Frame.from_dh(0.0, 0.0, 0.0, 0.080), name="KUKA KR 6 R900 sixx")
 
 
