@@ -98,8 +98,8 @@ def main() -> str:
                              len(tg) / t, None))
             except ImportError:
                 pass
-    return (table("Kinematics, report's RRR arm", rows, reference="Pinocchio (loop)") + "\n\n" + puma_poses()
-            + "\n\n" + pose_families())
+    # (the pose closed forms of the UR, KUKA and PUMA families beside EAIK: bench_ik_pose.py)
+    return table("Kinematics, report's RRR arm", rows, reference="Pinocchio (loop)") + "\n\n" + puma_poses()
 
 
 def puma_poses() -> str:
@@ -135,53 +135,6 @@ def puma_poses() -> str:
         ref = "kinedyn closed form (8 solutions)"
     return table("Tool poses, PUMA 560 (poses per second; RTB ikine_a returns one of the eight)", rows,
                  reference=ref)
-
-
-def _eaik_robot(robot):
-    """The same arm for EAIK (axes and offsets at q = 0); EAIK's tool frame is the world's at q = 0."""
-    from eaik.IK_HP import HPRobot
-
-    from kinedyn.kinematics.inverse_pose_geometry import zero_pose_axes
-
-    h, o, T0 = zero_pose_axes(robot)
-    flip = np.where(np.abs(np.cross(h, h[1])).sum(-1) < 1e-9, np.sign(h @ h[1]), 1.0)  # (see tests/test_ik_pose.py)
-    P = np.vstack([o[0], np.diff(o, axis=0), T0[:3, 3] - o[-1]])
-    return HPRobot(h * flip[:, None], P), T0[:3, :3]
-
-
-def pose_families() -> str:
-    """Closed-form pose IK per family (all eight branches, batched and one pose at a time) beside
-    EAIK (subproblem decomposition, C++; per pose in a loop and its threaded batch) in the same run."""
-    rows = []
-    arms = (("UR5e (three parallel axes)", kd.ur5e()), ("KUKA KR 6 R900 (spherical wrist, shoulder offset)",
-                                                       kd.kr6_r900()), ("PUMA 560 (spherical wrist)", kd.puma560()))
-    try:
-        import eaik  # noqa: F401
-    except ImportError:
-        eaik = None
-        print("eaik not installed: its rows are left out", file=sys.stderr)
-    for label, robot in arms:
-        q = np.random.default_rng(3).uniform(-np.pi, np.pi, (200_000, 6))
-        poses = kd.fk(robot, q)
-        kd.ik(robot, poses[:10])
-        batch, one = f"{label}: batch of 200k, all branches", f"{label}: one pose"
-        t = best_time(lambda poses=poses, robot=robot: kd.ik(robot, poses), repeat=3)
-        rows.append((batch, "kinedyn closed form", len(poses) / t, 200_000))
-        single = min(timeit.repeat(lambda poses=poses, robot=robot: kd.ik(robot, poses[0]), number=500,
-                                   repeat=5)) / 500
-        rows.append((one, "kinedyn closed form", 1 / single, 1 / 50e-6))
-        if eaik is not None:
-            bot, R0 = _eaik_robot(robot)
-            pe = poses[:50_000].copy()
-            pe[:, :3, :3] = pe[:, :3, :3] @ R0.T
-            t = best_time(lambda pe=pe, bot=bot: [bot.IK(T) for T in pe], repeat=2)
-            rows.append((batch, "EAIK (loop)", len(pe) / t, None))
-            t = best_time(lambda pe=pe, bot=bot: bot.IK_batched(pe, 2), repeat=2)
-            rows.append((batch, "EAIK IK_batched (2 threads)", len(pe) / t, None))
-            single = min(timeit.repeat(lambda pe=pe, bot=bot: bot.IK(pe[0]), number=500, repeat=5)) / 500
-            rows.append((one, "EAIK (loop)", 1 / single, None))
-    return table("Tool-pose closed forms by family (poses per second, all solutions)", rows,
-                 reference="EAIK (loop)" if eaik is not None else "kinedyn closed form")
 
 
 if __name__ == "__main__":

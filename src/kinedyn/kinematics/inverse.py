@@ -218,7 +218,7 @@ def _const(value, dtype=bool, shape=()):
 
 
 _TRUE, _FALSE = _const(True), _const(False)
-_VALID4, _VALID8 = _const(True, shape=(4,)), _const(True, shape=(8,))
+_VALID4 = _const(True, shape=(4,))
 
 
 def _plain_position(geom):
@@ -332,13 +332,13 @@ def _rigid_rows(a, b, c):
 
 
 def _pose_result(robot, geom, T, q, valid):
-    if all(valid):
-        if not hasattr(geom, "plain_diag"):
-            object.__setattr__(geom, "plain_diag", _plain_pose(geom))
-        diag, valid = geom.plain_diag, _VALID8
-    else:
-        valid = _const(valid, shape=(8,))
-        diag = dataclasses.replace(_plain_pose(geom), valid=valid[None])
+    # the plain diagnostics (no flag raised) for each pattern of valid slots, made once per arm
+    diags = geom.__dict__.setdefault("plain_diags", {})
+    key = tuple(valid)
+    if key not in diags:
+        v = _const(valid, shape=(8,))
+        diags[key] = v, dataclasses.replace(_plain_pose(geom), valid=v[None])
+    valid, diag = diags[key]
     return IKSolutions(q=_own_joints(robot, np.array(q)), valid=valid, branches=_po.POSE_BRANCHES,
                        reachable=_TRUE, boundary=_FALSE, waist_axis=_FALSE, method="analytic", target=T,
                        robot=robot, diag=diag)

@@ -532,14 +532,18 @@ def _spherical_wrist_one(k, psi, u6, ux):
         return None
     roots, turns = roots
     wx = _turn1(h2, cp, -sp, ux)                            # W x6
-    x6, y6 = k["x6"], k["y6"]
+    x6, y6, T56 = k["x6"], k["y6"], k["T56"]
     res = []
     for q5 in roots:
         c5, s5 = math.cos(q5), math.sin(q5)
-        a = _combo(c5, s5, k["T56"])            # R5 h6
-        if _norm_cross(h4, a) < _SINGULAR:
+        a = _combo(c5, s5, T56)                 # R5 h6
+        # q4 turns a onto W h6 about h4 (as _sp1, with the singularity test on the same cross product)
+        cr = (h4[1] * a[2] - h4[2] * a[1], h4[2] * a[0] - h4[0] * a[2], h4[0] * a[1] - h4[1] * a[0])
+        if cr[0] * cr[0] + cr[1] * cr[1] + cr[2] * cr[2] < _SINGULAR * _SINGULAR:
             return None
-        q4 = _sp1(h4, a, w6)
+        ah = a[0] * h4[0] + a[1] * h4[1] + a[2] * h4[2]
+        q4 = math.atan2(cr[0] * w6[0] + cr[1] * w6[1] + cr[2] * w6[2],
+                        (a[0] - ah * h4[0]) * w6[0] + (a[1] - ah * h4[1]) * w6[1] + (a[2] - ah * h4[2]) * w6[2])
         # q6 from what is left: Rot(h6, q6) x6 = R5^T R4^T W x6
         y = _turn1(h5, c5, -s5, _turn1(h4, math.cos(q4), -math.sin(q4), wx))
         res.append((q4, q5, math.atan2(y[0] * y6[0] + y[1] * y6[1] + y[2] * y6[2],
