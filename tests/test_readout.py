@@ -339,7 +339,7 @@ def test_the_section_in_markdown_html_and_results_json(tmp_path):
     for text in (branch, profile, holding):
         assert text in md and plain_text(tex(text)) in words
     assert "<math><mi>z</mi></math> from -0.66" in html
-    assert "| front-down, the motion's (elbow down) |" in md
+    assert "| front-down, the motion's (elbow down) |" in md and "| back-up (elbow up, shoulder back) |" in md
     res = json.loads((out / "data" / "results.json").read_text())["readout"][0]
     np.testing.assert_allclose(res["branches"]["runs"][1]["peak_torque"], c.branches.run("front-down").peak_torque)
     np.testing.assert_allclose(res["holding"]["end"], c.holding.end)

@@ -71,11 +71,10 @@ def _per_s(robot, i, power) -> str:
 
 
 def _textbook(label: str) -> str:
-    """The textbook name of a branch label (elbow up / elbow down), from the aliases the IK accepts."""
-    from ...kinematics.inverse_analytic import BRANCH_ALIASES
+    """The textbook name of a branch label, as the IK section defines it (elbow up / elbow down)."""
+    from .ik import textbook_name
 
-    names = [a for a, b in BRANCH_ALIASES.items() if b == label]
-    return min(names, key=len).replace("-", " ") if names else ""
+    return textbook_name(label)
 
 
 def _elbow_where(z, base_z) -> str:
