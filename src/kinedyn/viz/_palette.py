@@ -15,36 +15,45 @@ from __future__ import annotations
 import numpy as np
 
 
-def _keys(rgb):
-    """Colours (..., 3) uint8 as one int32 each, 0xRRGGBB."""
-    c = np.asarray(rgb)
-    return (c[..., 0].astype(np.int32) << 16) | (c[..., 1].astype(np.int32) << 8) | c[..., 2]
+def _keys(pixels):
+    """Colours (..., 3) RGB or (..., 4) RGBA, uint8, as one int32 key each, 0xBBGGRR (alpha dropped).
+
+    A C-contiguous RGBA array (what a matplotlib canvas holds) is read as one 32-bit word a pixel, which
+    is several times faster than combining the channels."""
+    c = np.asarray(pixels)
+    if c.shape[-1] == 4 and c.dtype == np.uint8 and c.flags.c_contiguous:
+        return (c.view("<u4")[..., 0] & 0xFFFFFF).astype(np.int32)
+    return c[..., 0].astype(np.int32) | (c[..., 1].astype(np.int32) << 8) | (c[..., 2].astype(np.int32) << 16)
 
 
 def _colours(keys):
+    """Keys back to colours, shape (..., 3) int64 RGB."""
     k = np.asarray(keys, dtype=np.int64)
-    return np.stack([(k >> 16) & 255, (k >> 8) & 255, k & 255], axis=-1)
+    return np.stack([k & 255, (k >> 8) & 255, (k >> 16) & 255], axis=-1)
 
 
 class Palette:
-    """The ``size`` most frequent exact colours of ``rgb`` (shape (..., 3), uint8), and the mapping of
-    any picture onto them (:meth:`indices`, :meth:`image`): exact for a colour in the palette, the
-    nearest entry (least squares in RGB) for any other."""
+    """The ``size`` most frequent exact colours of ``pixels`` (shape (..., 3) RGB or (..., 4) RGBA,
+    uint8), and the mapping of any picture onto them (:meth:`indices`, :meth:`image`): exact for a
+    colour in the palette, the nearest entry (least squares in RGB) for any other."""
 
-    def __init__(self, rgb, size: int = 256):
-        keys = _keys(rgb).ravel()
-        # The background (a figure's corner pixel, most of its area) is counted apart: sorting only
-        # the rest is several times faster.
+    def __init__(self, pixels, size: int = 256):
+        keys = _keys(pixels).ravel()
+        # The colours are counted on one pixel in five (a flat colour covers thousands of pixels, so it
+        # is counted all the same; a colour seen less often is an edge's and maps to its nearest), and
+        # the background (a figure's corner pixel, most of its area) apart: sorting only the rest of
+        # the sample is what makes this fast.
+        sample = keys[::5]
         bg = keys[:1]
-        rest = keys[keys != bg[0]] if keys.size else keys
+        rest = sample[sample != bg[0]] if keys.size else sample
         uniq, counts = np.unique(rest, return_counts=True)
         uniq = np.concatenate([bg, uniq])
-        counts = np.concatenate([[keys.size - rest.size], counts])[:uniq.size]
+        counts = np.concatenate([[sample.size - rest.size], counts])[:uniq.size]
         top = uniq[np.argsort(-counts, kind="stable")[:size]]
         self.keys = np.sort(top)
         self.colours = _colours(self.keys)  # (m, 3) int64, m <= size
-        self._lut = np.zeros(1 << 24, dtype=np.uint8)  # colour -> palette index (zero pages until used)
-        self._known = np.zeros(1 << 24, dtype=bool)
+        # colour key -> 1 + its palette index; 0 = not seen yet (the table's pages stay unwritten until used)
+        self._lut = np.zeros(1 << 24, dtype=np.uint16)
         self._learn(uniq)
 
     def __len__(self) -> int:
@@ -58,17 +67,19 @@ class Palette:
             c = _colours(keys[s:s + 4096]).astype(float)
             # |c - p|^2 = |c|^2 - 2 c.p + |p|^2, exact in float64 for 8-bit colours
             d = (c * c).sum(1)[:, None] - 2.0 * c @ p.T + (p * p).sum(1)[None]
-            self._lut[keys[s:s + 4096]] = np.argmin(d, axis=1)
-        self._lut[self.keys] = np.arange(len(self.keys))  # exact colours: exactly themselves
-        self._known[keys] = True
+            self._lut[keys[s:s + 4096]] = np.argmin(d, axis=1) + 1
+        self._lut[self.keys] = np.arange(1, len(self.keys) + 1)  # exact colours: exactly themselves
 
-    def indices(self, rgb) -> np.ndarray:
-        """Palette index of every pixel of ``rgb`` (shape (..., 3) uint8): shape (...), uint8."""
-        keys = _keys(rgb)
-        new = keys[~self._known[keys]]
-        if new.size:
-            self._learn(np.unique(new))
-        return self._lut[keys]
+    def indices(self, pixels) -> np.ndarray:
+        """Palette index of every pixel of ``pixels`` (shape (..., 3) or (..., 4), uint8): shape (...),
+        uint8."""
+        keys = _keys(pixels)
+        found = self._lut[keys]
+        unseen = found == 0
+        if unseen.any():
+            self._learn(np.unique(keys[unseen]))
+            found = self._lut[keys]
+        return (found - 1).astype(np.uint8)
 
     def flat(self, fill: int = 256) -> list[int]:
         """The palette as Pillow's flat list [r0, g0, b0, r1, ...], padded with black to ``fill``
@@ -76,37 +87,32 @@ class Palette:
         out = self.colours.astype(np.uint8).ravel().tolist()
         return out + [0, 0, 0] * (fill - len(self.keys))
 
-    def image(self, rgb):
-        """``rgb`` (shape (h, w, 3) uint8) as a Pillow "P" image on this palette."""
+    def image(self, pixels):
+        """``pixels`` (shape (h, w, 3) or (h, w, 4), uint8) as a Pillow "P" image on this palette."""
         from PIL import Image
 
-        im = Image.fromarray(self.indices(rgb), "P")
+        im = Image.fromarray(self.indices(pixels), "P")
         im.putpalette(self.flat())
         return im
 
 
-def palette_png(data: bytes, dpi: float | None = None) -> bytes | None:
-    """A PNG file (its bytes) re-stored with an exact 256-colour palette (:class:`Palette`), or None
-    when the picture has see-through pixels (those are kept as they are)."""
+def palette_png(rgba, dpi: float | None = None, text: dict | None = None) -> bytes | None:
+    """A picture (shape (h, w, 4) uint8 RGBA, as a matplotlib canvas holds it) as the bytes of a PNG
+    file with an exact 256-colour palette (:class:`Palette`), or None when it has see-through pixels
+    (to be stored as they are). ``text``: the file's text chunks (e.g. ``{"Software": ...}``)."""
     import io
 
     from PIL import Image
-
-    with Image.open(io.BytesIO(data)) as im:
-        im.load()
-        if im.mode == "RGBA":
-            alpha = np.asarray(im.getchannel("A"))
-            if alpha.min() < 255:
-                return None
-        rgb = np.asarray(im.convert("RGB"))
-        info = {k: v for k, v in im.info.items() if isinstance(v, str)}
-    pal = Palette(rgb)
-    out = Image.fromarray(pal.indices(rgb), "P")
-    out.putpalette(pal.flat(len(pal)))
     from PIL.PngImagePlugin import PngInfo
 
+    rgba = np.ascontiguousarray(rgba)
+    if rgba[..., 3].min() < 255:
+        return None
+    pal = Palette(rgba)
+    out = Image.fromarray(pal.indices(rgba), "P")
+    out.putpalette(pal.flat(len(pal)))
     meta = PngInfo()
-    for k, v in info.items():
+    for k, v in (text or {}).items():
         meta.add_text(k, v)
     buf = io.BytesIO()
     kw = {"dpi": (dpi, dpi)} if dpi else {}

@@ -310,7 +310,7 @@ def _save_gif_blitted(anim, path, fps, dpi, progress):
             canvas.restore_region(background)
             for a in artists:
                 fig.draw_artist(a)
-            return np.asarray(canvas.buffer_rgba())[..., :3].copy()
+            return np.asarray(canvas.buffer_rgba()).copy()  # RGBA, opaque: the palette reads it fast
 
         # One palette for every frame, from the first and last: 255 exact colours (see _palette) and
         # index 255 "see-through". A frame stores only what changed: the pixels equal to the frame

@@ -170,11 +170,19 @@ def _save_palette_png(fig, path, dpi, kwargs):
     """``fig`` as a palette PNG at ``path`` (full colour if it has see-through pixels)."""
     import io
 
+    import matplotlib
+
     from ._palette import palette_png
 
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=dpi, pil_kwargs={"compress_level": 0}, **kwargs)  # no zlib: re-stored
-    data = palette_png(buf.getvalue(), dpi)
+    data = None
+    if "bbox_inches" not in kwargs:  # the canvas's pixels as they are: no PNG written and read back
+        buf = io.BytesIO()
+        fig.savefig(buf, format="rgba", dpi=dpi, **kwargs)
+        w, h = int(fig.get_figwidth() * dpi), int(fig.get_figheight() * dpi)  # as the Agg renderer sizes it
+        raw = np.frombuffer(buf.getbuffer(), dtype=np.uint8)
+        if raw.size == w * h * 4:
+            data = palette_png(raw.reshape(h, w, 4), dpi, {"Software": f"Matplotlib version{matplotlib.__version__}, "
+                                                                      "https://matplotlib.org/"})
     if data is None:
         buf = io.BytesIO()
         fig.savefig(buf, format="png", dpi=dpi, pil_kwargs={"compress_level": 1}, **kwargs)
