@@ -180,6 +180,21 @@ def test_deterministic_and_batch_equals_loop():
         assert not a.valid[i, k:].any()
 
 
+def test_a_batch_in_chunks_gives_the_same_answers(monkeypatch):
+    """Targets are searched in chunks of CHUNK // n_starts; chunk boundaries change nothing."""
+    import kinedyn._batch as batch
+
+    robot = kd.puma560()
+    T = kd.fk(robot, np.random.default_rng(14).uniform(-PI, PI, (7, 6)))
+    whole = kd.ik(robot, T, method="numeric", n_starts=8)
+    monkeypatch.setattr(batch, "CHUNK", 24)          # 3 targets a chunk
+    parts = kd.ik(robot, T, method="numeric", n_starts=8)
+    np.testing.assert_array_equal(parts.q, whole.q)
+    np.testing.assert_array_equal(parts.valid, whole.valid)
+    np.testing.assert_array_equal(parts.search.starts, whole.search.starts)
+    assert list(parts.note) == list(whole.note)
+
+
 def test_numeric_options_are_validated():
     robot = kd.puma560()
     T = kd.fk(robot, np.zeros(6))

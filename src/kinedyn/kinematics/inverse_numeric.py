@@ -15,6 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .. import _batch
 from .inverse_analytic import wrap_inplace
 from .jacobian import _tool_and_jacobian
 
@@ -296,6 +297,27 @@ class SearchResult:
 
 def search(robot, tp, tR, q0, n_starts: int, seed: int, tol: float, max_iter: int, L: float,
            max_rounds: int) -> SearchResult:
+    """Every distinct solution for each target (:func:`search_chunk`), the targets taken in chunks
+    of ``CHUNK // n_starts`` (:mod:`kinedyn._batch`), so a round's arrays stay about CHUNK problems
+    (a large batch needs no huge scratch arrays; each target's search is its own, so the answers are
+    the same)."""
+    B = tp.shape[0]
+    size = max(1, _batch.CHUNK // max(1, n_starts))
+    if B <= size:
+        return search_chunk(robot, tp, tR, q0, n_starts, seed, tol, max_iter, L, max_rounds)
+    parts = [search_chunk(robot, tp[c], None if tR is None else tR[c], None if q0 is None else q0[c], n_starts,
+                          seed, tol, max_iter, L, max_rounds) for c in _batch.chunks(B, size)]
+    K = max(p.q.shape[1] for p in parts)
+    q = np.concatenate([np.pad(p.q, ((0, 0), (0, K - p.q.shape[1]), (0, 0))) for p in parts])
+    kept = np.concatenate([np.pad(p.kept, ((0, 0), (0, K - p.kept.shape[1]))) for p in parts])
+    cat = lambda name: np.concatenate([getattr(p, name) for p in parts])  # noqa: E731
+    return SearchResult(q=q, kept=kept, count=cat("count"), best_perr=cat("best_perr"),
+                        best_oerr=None if tR is None else cat("best_oerr"), rounds=cat("rounds"),
+                        exhausted=cat("exhausted"), starts=cat("starts"), last_round=cat("last_round"))
+
+
+def search_chunk(robot, tp, tR, q0, n_starts: int, seed: int, tol: float, max_iter: int, L: float,
+                 max_rounds: int) -> SearchResult:
     """Every distinct solution for each target, in rounds, until a round finds nothing new.
 
     Round 0 runs ``q0`` (where given) and ``n_starts`` random starts; each later round runs the
