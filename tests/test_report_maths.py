@@ -130,3 +130,24 @@ def test_the_typeset_theta2_sentences_say_what_the_plain_ones_say():
 
     for plain, typeset in zip(_WHY, WHY_THETA2, strict=True):
         assert words(plain) == words(typeset)
+
+
+def test_an_arm_without_a_closed_form_is_told_its_ik_was_numeric(tmp_path):
+    """The IK section writes the report's closed form only for an arm laid out as the report's; an arm
+    with no closed form says the solutions were found numerically (and shows no such equations)."""
+    import dataclasses
+
+    import kinedyn as kd
+    from kinedyn.io.study import default_study
+    from kinedyn.report.compute import compute_study
+    from kinedyn.report.document import Equation, render_markdown
+    from kinedyn.report.sections import Inputs, build_section
+
+    study = dataclasses.replace(default_study(), robot=kd.planar_2r(), ik_points=((1.2, 0.8, 0.0),), motions=(),
+                                sweep_to=(1.0, 1.0),
+                                circle=None, sections=("ik",))
+    (tmp_path / "figures").mkdir()
+    sec = build_section("ik", Inputs(study, compute_study(study), tmp_path, False))
+    assert not [b for b in sec.blocks if isinstance(b, Equation)]
+    md = render_markdown(Document("t", sections=[sec]))
+    assert "found numerically" in md and "atan2" not in md and "| $q_{1}$ (rad) | $q_{2}$ (rad) |" in md
