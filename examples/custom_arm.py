@@ -22,6 +22,7 @@ robot = kd.Robot(links, tool=kd.Frame.from_dh(a=0.6), name="my arm")
 print(robot)
 
 folder = Path(sys.argv[1]) if len(sys.argv) > 1 else Path(tempfile.mkdtemp())
+folder.mkdir(parents=True, exist_ok=True)
 path = folder / "my_arm.toml"
 kd.save_robot(robot, path)
 assert kd.load_robot(path) == robot  # the round trip is exact

@@ -13,6 +13,7 @@ import kinedyn as kd
 from kinedyn import viz
 
 folder = Path(sys.argv[1]) if len(sys.argv) > 1 else Path(tempfile.mkdtemp())
+folder.mkdir(parents=True, exist_ok=True)
 robot = kd.rrr()
 q0, _ = kd.ik(robot, (1.3, 1.3, 1.3)).branch("front-down")
 qf, _ = kd.ik(robot, (2.0, 2.5, 2.5)).branch("front-down")

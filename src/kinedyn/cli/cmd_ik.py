@@ -21,8 +21,8 @@ def add_parser(subparsers) -> None:
     add_robot_option(p)
     p.add_argument("--rpy", nargs=3, type=float, metavar=("ROLL", "PITCH", "YAW"),
                    help="also the tool orientation, rad (deg with --deg; URDF order: R = Rz(yaw) Ry(pitch) Rx(roll)): "
-                   "solve for the whole pose (closed form for an arm with a spherical wrist, e.g. the "
-                   "PUMA 560: eight solutions)")
+                   "solve for the whole pose (closed form, eight labelled slots, for an arm with a spherical wrist, "
+                   "e.g. the PUMA 560 or kr6_r900, or with three parallel axes, e.g. the ur5e; numeric otherwise)")
     p.add_argument("--branch", metavar="LABEL", help="print only this branch, e.g. front-up")
     p.add_argument("--q0", nargs="+", type=float, metavar="Q",
                    help="joint values (one per joint; deg for revolute joints with --deg): the value of a free "

@@ -403,7 +403,7 @@ title = "RRR arm: kinematics, trajectory and dynamics"
 dt = 0.01                 # s, sampling step of every motion
 
 # The robot: a robot file (see `kinedyn init`), relative to this file ...
-#   robot = "my_arm.toml"
+#   robot = "my_arm.toml"      (or a URDF file, or a built-in arm: "ur5e", "ur10e", "panda", "kr6_r900", "puma560")
 # ... or the robot inline, in the same schema. This is the report's arm, L = (1, 3, 3) m.
 [robot]
 name = "RRR arm of the report (waist, shoulder, elbow)"
