@@ -112,14 +112,34 @@ IMPOSSIBLE = [
     (["torques", "--from", "10", "0", "0", "--to", "2", "2.5", "2.5"], ["cannot be reached"]),
     (["simulate", "--q0", "0", "0", "0", "--duration", "1", "--robot", "{rod}"], ["mass matrix is singular"]),
     (["analyze", "{far}", "-o", "{tmp}/out"], ["far.toml", "out of reach"]),
+    (["size", "--catalog", "{small}", "--ratios", "5", "40"], ["no feasible drive for joint 1"]),
+    (["check-derivation", "--report"], ["the original report's derivation has errors", "of 15 entries wrong"]),
+    (["traj", "--vmax", "1", "--from", "1.3", "1.3", "1.3", "--to", "1e40", "0", "0"],
+     ["the end point", "out of reach"]),
 ]
+# Commands that print their findings on stdout before the one line on stderr.
+REPORTS_ON_STDOUT = {"size", "check-derivation"}
+# Commands that cannot give an impossible result: every valid input has an answer.
+NEVER_IMPOSSIBLE = {
+    "fk": "forward kinematics is defined for any finite joint values",
+    "robot": "describes the robot it read",
+    "dynamics": "M, C, g and tau exist at any state (a singular M is reported, not refused)",
+    "equations": "a symbolic derivation of any chain",
+    "urdf": "writes any robot it read",
+    "init": "writes a template",
+    "init-study": "writes a template",
+}
 
 
 def _fill(argv, tmp_path):
     rod = tmp_path / "rod.toml"
     if not rod.exists():
         kinedyn.save_robot(kinedyn.rrr(inertia="rod"), rod)
-    names = {"tmp": tmp_path, "bad": _bad_robot(tmp_path), "rod": rod, "far": _study(tmp_path, (20.0, 0.0, 0.0))}
+    small = tmp_path / "small.csv"  # one motor too weak for every joint
+    small.write_text("name,rated_torque,peak_torque,rated_speed,no_load_speed,rotor_inertia,mass\n"
+                     "wee,0.001,0.003,300,400,1e-6,0.05\n")
+    names = {"tmp": tmp_path, "bad": _bad_robot(tmp_path), "rod": rod, "far": _study(tmp_path, (20.0, 0.0, 0.0)),
+             "small": small}
     return [a.format(**names) for a in argv]
 
 
@@ -143,14 +163,22 @@ def test_bad_input_exits_2_with_one_line(capsys, tmp_path, argv, words):
     assert not (tmp_path / "out").exists()
 
 
+def test_the_impossible_table_covers_every_command_that_can_fail():
+    covered = {argv[0] for argv, _ in IMPOSSIBLE}
+    assert covered.isdisjoint(NEVER_IMPOSSIBLE) and covered | set(NEVER_IMPOSSIBLE) == set(COMMANDS)
+
+
 @pytest.mark.parametrize("argv, words", IMPOSSIBLE, ids=[" ".join(a) for a, _ in IMPOSSIBLE])
 def test_impossible_result_exits_1_with_one_line(capsys, tmp_path, argv, words):
+    before = sorted(p.name for p in tmp_path.iterdir())
     code = main(_fill(argv, tmp_path))
     out, err = capsys.readouterr()
     _one_line(code, err, 1, words)
     assert not (tmp_path / "out").exists()
-    if "--json" not in argv:
+    if "--json" not in argv and argv[0] not in REPORTS_ON_STDOUT:
         assert out == ""
+    made = {"rod.toml", "arm.toml", "far.toml", "small.csv"}
+    assert set(p.name for p in tmp_path.iterdir()) - made == set(before) - made  # no output file left
 
 
 def test_a_kinedyn_error_from_any_command_is_mapped_by_its_branch(capsys, monkeypatch):

@@ -36,9 +36,19 @@ def _files(tmp):
         "study_dt.toml": "dt = 5e-324\n",
         "study_int.toml": "dt = 1" + "0" * 400 + "\n",
         "study_title.toml": 'title = "a\\u001b]0;owned\\u0007"\n',
+        "nested_array.toml": "gravity = " + "[" * 1000 + "1" + "]" * 1000 + "\n" + LINK,
+        "nested_array400.toml": "gravity = " + "[" * 400 + "1" + "]" * 400 + "\n" + LINK,
+        "study_vmax.toml": '[[motion]]\nname = "m"\nfrom = [1.3, 1.3, 1.3]\nto = [2, 2.5, 2.5]\n'
+                           'vmax = [1e308, 1e308, 1e308]\n',
+        "study_hand.toml": '[[motion]]\nname = "m"\nkind = "line"\nfrom = [1.3, 1.3, 1.3]\nto = [2, 2.5, 2.5]\n'
+                           'hand_speed = 1e-300\n',
     }
     for name, text in texts.items():
         (tmp / name).write_text(text, encoding="utf-8")
+    with open(tmp / "big.toml", "wb") as fh:  # 17 MB, sparse: the reader stops after 16 MB
+        fh.write(LINK.encode())
+        fh.truncate(17_000_000)
+    texts["big.toml"] = ""
     return {name.split(".")[0]: str(tmp / name) for name in texts}
 
 
@@ -60,8 +70,8 @@ CASES = [
     (["traj", "--duration", "1e308"], 2, ["duration must be from 1e-06 s to 1e+09 s", "1e+308"]),
     (["traj", "--duration", "1e-320"], 2, ["duration must be from"]),
     (["traj", "--duration", "1e400"], 2, ["--duration", "1e400 is beyond the range of a float"]),
-    (["traj", "--from-q", "1e308", "0", "0", "--to-q", "0", "0", "0"], 2, ["not finite"]),
-    (["traj", "--vmax", "1e308"], 2, ["not finite"]),
+    (["traj", "--from-q", "1e308", "0", "0", "--to-q", "0", "0", "0"], 2, ["--from-q", "within +-1e+12", "1e+308"]),
+    (["traj", "--vmax", "1e308"], 2, ["--vmax 1e+308 would time the motion at 9.43363e-309 s", "smaller limits"]),
     (["traj", "--circle", "--center", "1.5", "1.5", "2", "--radius", "1", "--sweep", "1e308"], 2,
      ["sweep must be finite and within"]),
     (["torques", "--duration", "1e308"], 2, ["duration must be from"]),
@@ -75,6 +85,55 @@ CASES = [
     (["fk", "1_0", "0", "0"], 2, ["invalid float value: '1_0'"]),
     (["traj", "--dt", "0x10"], 2, ["--dt", "invalid float value"]),
     (["analyze", "-o", "{tmp}/out", "--dpi", "٣٠٠"], 2, []),  # refused (an unknown option or a bad number)
+    # the rest of the rows: files at the edges, then each option whose value is used for a derived
+    # quantity (a duration from limits, a point from an angle): the line names the option as typed
+    (["robot", "--robot", "{nested_array}"], 2, ["nested_array.toml", "nested too deep"]),
+    (["robot", "--robot", "{nested_array400}"], 2, ["nested_array400.toml", "gravity must be a list of 3 numbers"]),
+    (["robot", "--robot", "{big}"], 2, ["big.toml", "larger than 16 MB"]),
+    (["robot", "--json", "--robot", "{dh}"], 2, ["dh.toml", "a must be within +-1e+12"]),
+    (["ik", "1", "1", "1", "--robot", "{dh}"], 2, ["dh.toml", "a must be within +-1e+12"]),
+    (["analyze", "{study_vmax}", "-o", "{tmp}/out"], 2,
+     ["study_vmax.toml", "motion 1: m: vmax = [1e+308, 1e+308, 1e+308] would time"]),
+    (["analyze", "{study_hand}", "-o", "{tmp}/out"], 2, ["study_hand.toml", "hand_speed = 1e-300", "longer than"]),
+    (["traj", "--vmax", "1e-320"], 2, ["--vmax 9.99989e-321 would time the motion at inf s", "larger limits"]),
+    (["traj", "--amax", "1e13"], 2, ["--amax 1e+13 would time the motion at 6.14284e-07 s"]),
+    (["traj", "--profile", "trapezoidal", "--vmax", "1e-300", "--amax", "1e-300"], 2,
+     ["--vmax 1e-300 and --amax 1e-300 would time the motion at 6.28909e+299 s"]),
+    (["traj", "--line", "1.3", "1.3", "1.3", "2", "2.5", "2.5", "--hand-speed", "1e13"], 2,
+     ["--hand-speed 1e+13 would time the motion"]),
+    (["traj", "--line", "1.3", "1.3", "1.3", "2", "2.5", "2.5", "--hand-acc", "1e-320"], 2, ["--hand-acc", "inf s"]),
+    (["traj", "--line", "1.3", "1.3", "1.3", "2", "2.5", "2.5", "--vmax", "1e300"], 2, ["--vmax 1e+300 would time"]),
+    (["torques", "--vmax", "1e308"], 2, ["--vmax 1e+308 would time the motion"]),
+    (["torques", "--duration", "1e308"], 2, ["--duration must be from 1e-06 s to 1e+09 s", "1e+308"]),
+    (["traj", "--circle", "--center", "1.5", "1.5", "2", "--radius", "0.3", "--start-angle", "inf"], 2,
+     ["--start-angle must be finite and within +-1e+06 rad, got inf"]),
+    (["traj", "--circle", "--center", "1.5", "1.5", "2", "--radius", "0.3", "--start-angle", "nan"], 2,
+     ["--start-angle must be finite"]),
+    (["traj", "--circle", "--center", "1.5", "1.5", "2", "--radius", "1e308"], 2, ["--radius", "at most 1e+50 m"]),
+    (["traj", "--circle", "--center", "1e308", "0", "0", "--radius", "1"], 2, ["--center must be finite and within"]),
+    (["traj", "--circle", "--center", "1.5", "1.5", "2", "--radius", "0.3", "--normal", "0", "0", "0"], 2,
+     ["--normal must be a non-zero vector"]),
+    (["traj", "--circle", "--center", "1.5", "1.5", "2", "--radius", "0.3", "--normal", "inf", "0", "0"], 2,
+     ["--normal must be finite, got inf"]),
+    (["traj", "--via", "1e308", "0", "0"], 2, ["--via must be finite and within +-1e+50 m"]),
+    (["traj", "--line", "inf", "0", "0", "1", "1", "1"], 2, ["--line must be finite"]),
+    (["traj", "--from-q", "0", "0", "0", "--to-q", "1", "1", "1", "--via-q", "0.5", "0.5", "0.5", "--durations",
+      "1e-320", "1e-320"], 2, ["--durations must each be at least 1e-06 s"]),
+    (["traj", "--from-q", "0", "0", "0", "--to-q", "1", "1", "1", "--via-q", "0.5", "0.5", "0.5", "--durations",
+      "1e308", "1e308"], 2, ["--durations", "together at most 1e+09 s"]),
+    (["simulate", "--q0", "0", "0", "0", "--duration", "1", "--atol", "1e-320"], 2, ["--atol must be from 1e-30"]),
+    (["simulate", "--q0", "0", "0", "0", "--duration", "1", "--rtol", "1e-20"], 2, ["--rtol must be from 1e-13"]),
+    (["simulate", "--q0", "0", "0", "0", "--duration", "1", "--qd0", "1e13", "0", "0"], 2,  # ran for ever
+     ["--qd0 must be within +-10000"]),
+    (["simulate", "--q0", "1e300", "0", "0", "--duration", "1"], 2, ["--q0 must be within +-1e+12"]),
+    (["simulate", "--q0", "0", "0", "0", "--duration", "1", "--controller", "pd", "--target", "1e308", "0", "0"], 2,
+     ["--target must be within +-1e+12"]),
+    (["size", "--efficiency", "1e-320"], 2, ["--efficiency must be from 0.01 to 1"]),
+    (["size", "--gear-inertia", "1e308"], 2, ["--gear-inertia must be from 0 to 1e+12"]),
+    (["size", "--ratios", "1e300", "5"], 2, ["--ratios must be numbers from 0.001 to 1e+06"]),
+    (["size", "--dwell", "1e300"], 2, ["--dwell times must be from 0 to 1e+09 s"]),
+    (["ik", "1", "1", "1", "--q0", "inf", "0", "0"], 2, ["--q0 must be finite joint values", "inf"]),
+    (["dynamics", "--q", "0", "0", "0", "--f-tip", "1e308", "0", "0", "0", "0", "0"], 2, ["f_tip", "too large"]),
 ]
 
 

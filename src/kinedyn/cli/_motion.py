@@ -76,8 +76,14 @@ def check_timing(args) -> None:
     """The timing options, before any work: one line naming the option."""
     if not (math.isfinite(args.dt) and args.dt > 0):
         raise UsageError(f"--dt must be a step > 0 s, got {args.dt}")
-    if args.duration is not None and not (math.isfinite(args.duration) and args.duration > 0):
-        raise UsageError(f"--duration must be > 0 s, got {args.duration}")
+    from ..trajectory._base import MAX_DURATION, MIN_DURATION
+
+    span = f"from {MIN_DURATION:g} s to {MAX_DURATION:g} s (about 30 years)"
+    if args.duration is not None:
+        if not (math.isfinite(args.duration) and args.duration > 0):
+            raise UsageError(f"--duration must be > 0 s, got {args.duration}")
+        if not MIN_DURATION <= args.duration <= MAX_DURATION:
+            raise UsageError(f"--duration must be {span}, got {args.duration:g} s")
     if args.durations is not None:
         if not (args.via or args.via_q):
             raise UsageError("--durations times the segments between via points; give --via or --via-q")
@@ -85,11 +91,57 @@ def check_timing(args) -> None:
             raise UsageError("give --duration (split evenly) or --durations (one per segment), not both")
         if any(not (math.isfinite(d) and d > 0) for d in args.durations):
             raise UsageError(f"--durations must all be > 0 s, got {args.durations}")
+        if not (all(d >= MIN_DURATION for d in args.durations) and sum(args.durations) <= MAX_DURATION):
+            raise UsageError(f"--durations must each be at least {MIN_DURATION:g} s and together at most "
+                             f"{MAX_DURATION:g} s, got {', '.join(f'{d:g}' for d in args.durations[:8])}")
+
+
+#: The library's names of the limits that time a motion, and the options that give them.
+LIMIT_OPTIONS = {"vmax": "--vmax", "amax": "--amax", "hand_speed": "--hand-speed", "hand_acc": "--hand-acc"}
 
 
 def plan_from_args(args, robot):
     """The :class:`~kinedyn.planning.Plan` the motion options describe (with none: the report's
     cubic). Bad options are a UsageError (exit 2); a motion that cannot be done is a PathError."""
+    from ..trajectory import TimingError
+
+    check_numbers(args)
+    try:
+        return _plan(args, robot)
+    except TimingError as exc:  # limits that time the motion absurdly: named as the options given
+        raise exc.renamed(LIMIT_OPTIONS) from None
+
+
+def check_numbers(args) -> None:
+    """Every position, joint value and angle of the motion options finite and within the bounds the
+    library works in, before any work: one line naming the option as typed."""
+    from ..kinematics.inverse import TARGET_BOUND
+    from ..planning.motion import JOINT_BOUND
+
+    def bounded(vals, name, bound, unit):
+        if vals is not None and not all(math.isfinite(v) and abs(v) <= bound for v in vals):
+            shown = ", ".join(f"{v:g}" for v in vals[:8]) + (", ..." if len(vals) > 8 else "")
+            within = f" and within +-{bound:g} {unit}" if math.isfinite(bound) else ""
+            raise UsageError(f"{name} must be finite{within}, got {shown}")
+
+    for name, vals in (("--from", args.start), ("--to", args.end), ("--line", args.line),
+                       ("--center", getattr(args, "center", None)), *(("--via", v) for v in args.via or ())):
+        bounded(vals, name, TARGET_BOUND, "m")
+    for name, vals in (("--from-q", args.from_q), ("--to-q", args.to_q), *(("--via-q", v) for v in args.via_q or ())):
+        bounded(vals, name, JOINT_BOUND, "(rad, m)")
+    if getattr(args, "circle", False):
+        bounded(args.normal, "--normal", math.inf, "")
+        for name, v in (("--start-angle", args.start_angle), ("--sweep", args.sweep)):
+            bounded([v], name, 1e6, "rad")
+        if not any(args.normal):
+            raise UsageError("--normal must be a non-zero vector, got 0 0 0")
+        if args.sweep == 0:
+            raise UsageError("--sweep must be non-zero (rad), got 0")
+        if args.radius is not None and not (math.isfinite(args.radius) and 0 < args.radius <= TARGET_BOUND):
+            raise UsageError(f"--radius must be > 0 m and at most {TARGET_BOUND:g} m, got {args.radius:g}")
+
+
+def _plan(args, robot):
     from .. import planning
 
     cart = args.line is not None or args.circle
@@ -183,8 +235,6 @@ def _cartesian(args, robot, timing):
             raise UsageError("--circle needs --center X Y Z and --radius R")
         if args.start or args.end:
             raise UsageError("--from/--to do not go with --circle")
-        if not (math.isfinite(args.radius) and args.radius > 0):
-            raise UsageError(f"--radius must be > 0 m, got {args.radius}")
         return planning.plan_circle(robot, args.center, args.radius, args.normal, start_angle=args.start_angle,
                                     sweep=args.sweep, **timing, **hand)
     if len(args.line) == 6:

@@ -174,6 +174,7 @@ def run(args) -> int:
     from pathlib import Path
 
     from ..io.study import default_study, load_study
+    from ..planning.study import StudyInputError
     from ..report.build import build_report
     from ..report.compute import StudyError, compute_study
     from ..report.writer import check_report_folder
@@ -183,8 +184,8 @@ def run(args) -> int:
     check_report_folder(out, args.force)  # before any work
     try:
         data = compute_study(study)
-    except StudyError as exc:  # computed, but cannot be done (e.g. a point out of reach): exit 1
-        raise StudyError(f"{study.source}: {exc}") from None
+    except (StudyError, StudyInputError) as exc:  # cannot be done (exit 1), or values no motion can have (2)
+        raise type(exc)(f"{study.source}: {exc}") from None
     progress = None if args.quiet else _progress_bar()
     try:  # SIGTERM and Ctrl-C unwind through the report's atomic folder: nothing half-written is left
         build_report(study, out, animation=False if args.no_animation else None, force=args.force,

@@ -37,4 +37,14 @@ def run(args) -> int:
     if args.report:
         text = text.replace(str(path), "the original report's derivation", 1)
     print(text, end="")
+    if not res.ok:  # the one line every exit 1 ends with, on stderr (the details are above, on stdout)
+        import sys
+
+        from ._common import printable
+
+        wrong = sum(not (e.correct and not e.units) for e in res.entries)
+        failed = sum(c.ok is False for c in res.structure)
+        where = "the original report's derivation" if args.report else printable(str(path))
+        print(f"kinedyn: error: {where} has errors: {wrong} of {len(res.entries)} entries wrong"
+              + (f", {failed} structure check{'s' if failed != 1 else ''} failed" if failed else ""), file=sys.stderr)
     return 0 if res.ok else 1

@@ -156,7 +156,8 @@ def run(args) -> int:
 
     import numpy as np
 
-    from ..dynamics.forward import PD, ComputedTorque, SimulationError, simulate
+    from ..dynamics.forward import ATOL_RANGE, MAX_SPEED, PD, RTOL_RANGE, ComputedTorque, SimulationError, simulate
+    from ..planning.motion import JOINT_BOUND
     from ._common import load_robot_warn
     from .cmd_dynamics import joint_vector
 
@@ -168,6 +169,14 @@ def run(args) -> int:
                       ("--atol", args.atol)):
         if not (math.isfinite(val) and val > 0):
             raise UsageError(f"{name} must be > 0, got {val}")
+    for name, val, (lo, hi) in (("--rtol", args.rtol, RTOL_RANGE), ("--atol", args.atol, ATOL_RANGE)):
+        if not lo <= val <= hi:
+            raise UsageError(f"{name} must be from {lo:g} to {hi:g}, got {val:g}")
+    for name, vals, bound in (("--q0", q0, JOINT_BOUND), ("--qd0", qd0, MAX_SPEED),
+                              ("--target", args.target or (), JOINT_BOUND)):
+        if np.any(np.abs(vals) > bound):
+            why = " (a joint speed beyond it counts as diverged)" if name == "--qd0" else " (rad, m)"
+            raise UsageError(f"{name} must be within +-{bound:g}{why}, got {float(np.max(np.abs(vals))):g}")
     check_outputs(args)
     kind = args.controller
     if kind in ("zero", "gravity") and (args.target or args.track or args.kp or args.kd):

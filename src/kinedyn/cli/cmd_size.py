@@ -57,27 +57,25 @@ def _spec(args, study):
     from dataclasses import replace
     from pathlib import Path
 
-    from ..io.catalog import EXAMPLE_GEARBOXES, EXAMPLE_MOTORS, SizingSpec, example_path
+    from ..io.catalog import EXAMPLE_GEARBOXES, EXAMPLE_MOTORS, SizingSpec, example_path, in_range, range_text
     from ..sizing.study import with_options
 
     spec = study.sizing or SizingSpec()
-    for name, lo, hi in (("efficiency", 0, 1), ("safety", 0, math.inf), ("max_ratio", 0, math.inf),
-                         ("inertia_limit", 0, math.inf)):
+    for name, key in (("efficiency", "efficiency"), ("gear_inertia", "gear_inertia"), ("safety", "safety"),
+                      ("max_ratio", "max_ratio"), ("inertia_limit", "inertia_ratio_limit")):
         v = getattr(args, name)
-        if v is not None and not (math.isfinite(v) and lo < v <= hi):
-            bound = f" and <= {hi:g}" if hi < math.inf else ""
-            raise UsageError(f"--{name.replace('_', '-')} must be > {lo:g}{bound}"
-                             + f", got {v:g}")
-    if args.gear_inertia is not None and not (math.isfinite(args.gear_inertia) and args.gear_inertia >= 0):
-        raise UsageError(f"--gear-inertia must be >= 0 kg m^2, got {args.gear_inertia:g}")
-    if args.ratios is not None and not all(math.isfinite(r) and r > 0 for r in args.ratios):
-        raise UsageError("--ratios must be numbers > 0")
+        if v is not None and not in_range(key, v):
+            raise UsageError(f"--{name.replace('_', '-')} must be {range_text(key)}, got {v:g}")
+    if args.ratios is not None and not all(in_range("ratios", r) for r in args.ratios):
+        raise UsageError(f"--ratios must be numbers {range_text('ratios')}, got "
+                         + ", ".join(f"{r:g}" for r in args.ratios[:8]))
     if args.ratios is not None and args.gearboxes is not None:
         raise UsageError("give --ratios or --gearboxes, not both")
     dwell = None
     if args.dwell is not None:
-        if not all(math.isfinite(d) and d >= 0 for d in args.dwell):
-            raise UsageError("--dwell times must be >= 0 s")
+        if not all(in_range("dwell", d) for d in args.dwell):
+            raise UsageError(f"--dwell times must be {range_text('dwell')} s, got "
+                             + ", ".join(f"{d:g}" for d in args.dwell[:8]))
         n = len(study.motions)
         if len(args.dwell) not in (1, n):
             raise UsageError(f"--dwell takes one value or one per motion ({n}), got {len(args.dwell)}")
@@ -103,12 +101,17 @@ def _spec(args, study):
 
 def run(args) -> int:
     from ..io.study import default_study, load_study
+    from ..planning.study import StudyError, StudyInputError
     from ..sizing.study import size_study
 
     check_outputs(args, ("json",))
     study = load_study(args.study) if args.study else default_study()
     spec = _spec(args, study)
-    result = size_study(study, spec)  # a study that cannot be done raises StudyError: exit 1
+    try:
+        result = size_study(study, spec)  # a study that cannot be done raises StudyError: exit 1
+    except (StudyError, StudyInputError) as exc:
+        text = str(exc)
+        raise type(exc)(text if text.startswith(str(study.source)) else f"{study.source}: {text}") from None
     code = 0 if result.feasible else 1
     if args.json:
         emit(args.json, dumps(as_json(study, result)) + "\n", args.force)

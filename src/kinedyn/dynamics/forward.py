@@ -377,8 +377,15 @@ def _positive(value, name):
 
     return positive_number(value, name, "a positive finite number")
 
+#: The integrator tolerances :func:`simulate` accepts: below them its error norm overflows or scipy
+#: raises them itself with a warning.
+RTOL_RANGE, ATOL_RANGE = (1e-13, 1.0), (1e-30, 1e3)
+#: The default joint speed (rad/s, m/s) at which a simulation counts as diverged.
+MAX_SPEED = 1e4
+
+
 def simulate(robot, q0, qd0=None, duration=1.0, torque=None, controller=None, *, dt=0.01,
-             rtol=1e-8, atol=1e-10, method="DOP853", gravity=None, max_speed=1e4, progress=None):
+             rtol=1e-8, atol=1e-10, method="DOP853", gravity=None, max_speed=MAX_SPEED, progress=None):
     """Integrate the arm's equation of motion in time with ``scipy.integrate.solve_ivp``.
 
     Parameters
@@ -425,6 +432,12 @@ def simulate(robot, q0, qd0=None, duration=1.0, torque=None, controller=None, *,
     duration = _positive(duration, "duration")
     dt = _positive(dt, "dt")
     max_speed = _positive(max_speed, "max_speed")
+    for name, tol, (lo, hi) in (("rtol", rtol, RTOL_RANGE), ("atol", atol, ATOL_RANGE)):
+        if not lo <= _positive(tol, name) <= hi:  # outside, the integrator's error norm under- or overflows
+            raise InputError(f"{name} must be from {lo:g} to {hi:g}, got {tol:g}")
+    if np.max(np.abs(qd0)) > max_speed:  # a start beyond it would never cross it: integrated for ever
+        raise InputError(f"qd0 must be within +-max_speed = {max_speed:g} (rad/s, m/s; beyond it a simulation "
+                         f"counts as diverged), got {float(np.max(np.abs(qd0))):g}")
     from .._checks import check_work
 
     # t, q, q', q'', tau per output sample: refused before the integration starts

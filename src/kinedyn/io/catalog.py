@@ -228,6 +228,26 @@ class SizingSpec:
     fastest: bool = False
 
 
+#: The values a sizing option may take, (lowest, highest), both included: beyond them the sizing's
+#: sums overflow or its numbers mean a unit mistake (an efficiency of 1e-300, a gear ratio of 1e300).
+SIZING_RANGES = {"efficiency": (0.01, 1.0), "gear_inertia": (0.0, 1e12), "safety": (1e-3, 1e3),
+                 "max_ratio": (1e-3, 1e6), "inertia_ratio_limit": (1e-6, 1e12), "ratios": (1e-3, 1e6),
+                 "dwell": (0.0, 1e9)}
+
+
+def in_range(key, v) -> bool:
+    """Whether ``v`` is a number within ``SIZING_RANGES[key]``."""
+    from .config import _is_number
+
+    lo, hi = SIZING_RANGES[key]
+    return _is_number(v) and math.isfinite(v) and lo <= v <= hi
+
+
+def range_text(key) -> str:
+    lo, hi = SIZING_RANGES[key]
+    return f"from {lo:g} to {hi:g}"
+
+
 def sizing_spec(ctx, table: dict, folder, motions: int) -> SizingSpec:
     """Parse a study's ``[sizing]`` table (``ctx`` is the study reader's error context)."""
     from .config import _check_keys, _choice, _is_number, _show
@@ -248,33 +268,26 @@ def sizing_spec(ctx, table: dict, folder, motions: int) -> SizingSpec:
         if "gearboxes" in table:
             ctx.fail(where, "give ratios or gearboxes, not both")
         v = table["ratios"]
-        if not isinstance(v, list) or not v or not all(_is_number(x) and math.isfinite(x) and x > 0 for x in v):
-            ctx.fail(where, f"ratios must be a list of numbers > 0, got {_show(v)}")
+        if not isinstance(v, list) or not v or not all(in_range("ratios", x) for x in v):
+            ctx.fail(where, f"ratios must be a list of numbers {range_text('ratios')}, got {_show(v)}")
         kw["ratios"] = tuple(float(x) for x in v)
 
-    def number(key, lo, hi, lo_open=True):
-        v = table[key]
-        if not _is_number(v) or not math.isfinite(v) or (v <= lo if lo_open else v < lo) or v > hi:
-            rng = f"{'>' if lo_open else '>='} {lo:g}" + (f" and <= {hi:g}" if math.isfinite(hi) else "")
-            ctx.fail(where, f"{key} must be a number {rng}, got {_show(v)}")
-        return float(v)
-
-    for key, lo, hi, lo_open in (("efficiency", 0, 1, True), ("gear_inertia", 0, math.inf, False),
-                                 ("safety", 0, math.inf, True), ("max_ratio", 0, math.inf, True),
-                                 ("inertia_ratio_limit", 0, math.inf, True)):
+    for key in ("efficiency", "gear_inertia", "safety", "max_ratio", "inertia_ratio_limit"):
         if key in table:
-            kw[key] = number(key, lo, hi, lo_open)
+            if not in_range(key, table[key]):
+                ctx.fail(where, f"{key} must be a number {range_text(key)}, got {_show(table[key])}")
+            kw[key] = float(table[key])
     if "objective" in table:
         kw["objective"] = _choice(ctx, table, "objective", where, ("mass", "price", "margin"), "mass")
     if "dwell" in table:
         v = table["dwell"]
-        if _is_number(v) and math.isfinite(v) and v >= 0:
+        if in_range("dwell", v):
             kw["dwell"] = float(v)
-        elif isinstance(v, list) and len(v) == motions and all(_is_number(x) and math.isfinite(x) and x >= 0
-                                                                for x in v):
+        elif isinstance(v, list) and len(v) == motions and all(in_range("dwell", x) for x in v):
             kw["dwell"] = tuple(float(x) for x in v)
         else:
-            ctx.fail(where, f"dwell must be a number >= 0 s or a list of {motions} (one per motion), got {_show(v)}")
+            ctx.fail(where, f"dwell must be a number >= 0 s or a list of {motions} (one per motion), each at "
+                            f"most 1e+09 s, got {_show(v)}")
     if "payload" in table:
         v = table["payload"]
         ok = isinstance(v, list) and len(v) == 3 and all(_is_number(x) and math.isfinite(x) for x in v)

@@ -19,11 +19,16 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .._checks import MODEL_BOUND, shown
 from ..errors import InputError
+from ..trajectory._base import MAX_DURATION, MIN_DURATION
 from ..trajectory.cartesian import PathError
 from .branch import GIVEN_REASON, INHERITED_REASON, branch_labels, choose_branch
 
 PROFILES = ("cubic", "quintic", "trapezoidal")
+#: The largest joint value a motion starts, passes or ends at (rad, m), the model's bound on lengths:
+#: a motion's polynomials (up to (q1 - q0) / T^5 at the shortest duration) stay inside the float range.
+JOINT_BOUND = MODEL_BOUND
 KINDS = ("joint", "via", "line", "circle")
 
 
@@ -219,7 +224,9 @@ def _alias_list() -> str:
 def _joints(robot, q, name):
     q = np.asarray(q, dtype=float)
     if q.shape != (robot.dof,) or not np.all(np.isfinite(q)):
-        raise PlanError(f"{name} needs {robot.dof} finite joint values for {robot.name!r}, got {q.tolist()}")
+        raise PlanError(f"{name} needs {robot.dof} finite joint values for {robot.name!r}, got {shown(q)}")
+    if np.any(np.abs(q) > JOINT_BOUND):
+        raise PlanError(f"{name} must be within +-{JOINT_BOUND:g} (rad, m), got {shown(q)}")
     return q
 
 
@@ -382,6 +389,9 @@ def _through(pts, profile, duration, durations, vmax, amax):
             raise PlanError(f"durations needs {segments} values (one per segment), got {d.size}")
         if not np.all(np.isfinite(d) & (d > 0)):
             raise PlanError(f"durations must all be > 0 s, got {d.tolist()}")
+        if not (np.all(d >= MIN_DURATION) and d.sum() <= MAX_DURATION):  # else the spline's solve overflows
+            raise PlanError(f"durations must each be at least {MIN_DURATION:g} s and together at most "
+                            f"{MAX_DURATION:g} s, got {shown(d)}")
     else:
         d = np.full(segments, (1.0 if duration is None else duration) / segments)
     if (vmax is not None or amax is not None) and (duration is not None or durations is not None):
@@ -422,6 +432,9 @@ def plan_circle(robot, center, radius, normal=(0.0, 0.0, 1.0), *, start_angle=0.
     c = _point(center, "center")
     if isinstance(radius, bool) or not (math.isfinite(radius) and radius > 0):
         raise PlanError(f"radius must be > 0 m, got {radius}")
+    for key, v in (("start_angle", start_angle), ("sweep", sweep)):  # before cos(start_angle) below
+        if isinstance(v, bool) or not (math.isfinite(v) and abs(v) <= 1e6):
+            raise PlanError(f"{key} must be finite and within +-1e6 rad, got {v}")
     _, e1, e2 = plane_basis(normal)
     p0 = np.asarray(c) + radius * (math.cos(start_angle) * e1 + math.sin(start_angle) * e2)
     args = (c, float(radius), tuple(float(x) for x in normal), float(start_angle), float(sweep))
@@ -439,6 +452,7 @@ def _point(p, name):
 def _cartesian(robot, kind, p0, geometry, length, radius, duration, profile, branch, vmax, amax, hand_speed,
                hand_acc, name):
     from ..trajectory import cartesian_arc, cartesian_line, hand_limited_duration, limit_factor
+    from ..trajectory._base import limited_duration
 
     if profile not in PROFILES:
         raise PlanError(f"profile must be one of {', '.join(PROFILES)}, got {profile!r}")
@@ -458,7 +472,9 @@ def _cartesian(robot, kind, p0, geometry, length, radius, duration, profile, bra
     if hand:  # timed from the hand's limits before any IK, so that every reported time is the motion's own
         if length == 0:
             raise PlanError("the hand does not move along this path: hand_speed/hand_acc cannot time it")
-        T = hand_limited_duration(length, profile, hand_speed, hand_acc, radius)
+        with np.errstate(all="ignore"):
+            T = hand_limited_duration(length, profile, hand_speed, hand_acc, radius)
+        T = limited_duration(T, (("hand_speed", hand_speed), ("hand_acc", hand_acc)))
     how = GIVEN_REASON
     if branch is None:
         sol = solve_position(robot, p0)
@@ -472,6 +488,8 @@ def _cartesian(robot, kind, p0, geometry, length, radius, duration, profile, bra
     if vmax is not None or amax is not None:
         k = limit_factor(traj, vmax=vmax, amax=amax)
         if k > 1.0 or not hand:  # with hand limits too, the slower of the two decides
+            with np.errstate(all="ignore"):
+                limited_duration(k * traj.duration, (("vmax", vmax), ("amax", amax)))
             traj = traj.scaled(k)
     if branch is None:
         how = "the first branch that follows the whole path"

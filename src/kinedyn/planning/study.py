@@ -14,7 +14,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
-from ..errors import InfeasibleError
+from ..errors import InfeasibleError, InputError
 from ..model import Robot, rrr
 
 #: The report's motion: the hand from REPORT_START to REPORT_END (m), on the arm L = (1, 3, 3) m.
@@ -44,6 +44,11 @@ class StudyError(InfeasibleError, ValueError):
 
     Raised before any file is written; the CLI prints it and exits 1.
     """
+
+
+class StudyInputError(InputError):
+    """A study motion whose values cannot make a motion at all (limits that would time it outside
+    the durations a motion can take): bad input, exit 2, named as :class:`StudyError` names it."""
 
 
 @dataclass(frozen=True)
@@ -150,7 +155,7 @@ def check_study_branches(robot, motions, circle_branches=()) -> tuple[str, str] 
 def plan_motion(robot, m: Motion):
     """The :class:`~kinedyn.planning.Plan` of one study motion; a motion that cannot be carried out
     (or whose fields do not go together) is a :class:`StudyError` naming it."""
-    from ..trajectory import PathError
+    from ..trajectory import PathError, TimingError
     from .motion import PlanError, plan, plan_circle, plan_line
 
     try:
@@ -176,6 +181,8 @@ def plan_motion(robot, m: Motion):
             return plan_circle(robot, m.center, m.radius, m.normal, start_angle=m.start_angle, sweep=m.sweep,
                                **timing)
         raise StudyError(f"{m.name}: unknown kind {m.kind!r} (known: {', '.join(MOTION_KINDS)})")
+    except TimingError as exc:  # the file's own keys (vmax, hand_speed, ...) are named in the message
+        raise StudyInputError(f"{m.name}: {exc}") from None
     except (PathError, PlanError) as exc:
         raise StudyError(f"{m.name}: {' '.join(str(exc).split())}") from None
     except ValueError as exc:
@@ -195,7 +202,7 @@ def plan_study(study: Study) -> tuple:
     for j, m in enumerate(study.motions, 1):
         try:
             plans.append(plan_motion(study.robot, m))
-        except StudyError as exc:
+        except (StudyError, StudyInputError) as exc:
             text = str(exc)
-            raise StudyError(text if text.startswith(f"motion {j}:") else f"motion {j}: {text}") from None
+            raise type(exc)(text if text.startswith(f"motion {j}:") else f"motion {j}: {text}") from None
     return tuple(plans)

@@ -10,7 +10,7 @@ Cartesian hand paths (:func:`cartesian_line`, :func:`cartesian_arc`,
 where the path cannot be followed, and list near-singular passages in ``.warnings``.
 """
 
-from ._base import PiecewiseTrajectory, PolynomialTrajectory, Trajectory, time_grid
+from ._base import PiecewiseTrajectory, PolynomialTrajectory, TimingError, Trajectory, time_grid
 from .cartesian import (
     CartesianTrajectory,
     PathError,
@@ -39,6 +39,7 @@ __all__ = [
     "PathWarning",
     "PiecewiseTrajectory",
     "PolynomialTrajectory",
+    "TimingError",
     "TrapezoidalTrajectory",
     "Trajectory",
     "ViaPointTrajectory",

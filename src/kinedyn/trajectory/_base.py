@@ -33,6 +33,46 @@ def as_duration(T, name: str = "duration") -> float:
     return T
 
 
+class TimingError(InputError):
+    """Limits (joint ``vmax``/``amax``, a hand speed, torque limits) that would time a motion outside
+    :data:`MIN_DURATION` .. :data:`MAX_DURATION` (an absurd limit, or one in the wrong unit).
+
+    ``limits`` holds the ``(name, value)`` pairs that chose the time as the caller gave them and
+    ``duration`` the time they gave; :meth:`renamed` says the same with the caller's own names for
+    them (the command line's ``--vmax`` for ``vmax``), so the message names what the user typed.
+    """
+
+    def __init__(self, limits, duration, names=None):
+        self.limits, self.duration, self.names = tuple(limits), float(duration), dict(names or {})
+        named = ((self.names.get(k, k), v) for k, v in self.limits)  # an option reads "--vmax 2", a key "vmax = 2"
+        given = " and ".join(f"{k}{' ' if k.startswith('-') else ' = '}{_shown_limit(v)}" for k, v in named)
+        short = self.duration < MIN_DURATION
+        super().__init__(f"{given} would time the motion at {self.duration:g} s, "
+                         f"{'shorter' if short else 'longer'} than a motion can take ({MIN_DURATION:g} s to "
+                         f"{MAX_DURATION:g} s): give {'smaller' if short else 'larger'} limits")
+
+    def renamed(self, names: dict) -> TimingError:
+        """The same error naming each limit ``names.get(name, name)``."""
+        return TimingError(self.limits, self.duration, names)
+
+    def __reduce__(self):  # picklable (report workers hand errors back)
+        return TimingError, (self.limits, self.duration, self.names)
+
+
+def _shown_limit(v) -> str:
+    a = np.asarray(v, dtype=float)
+    return f"{float(a):g}" if a.size == 1 else "[" + ", ".join(f"{x:g}" for x in a.reshape(-1)[:12]) + "]"
+
+
+def limited_duration(T, limits) -> float:
+    """``T`` (s), the duration that ``limits`` (``(name, value)`` pairs) chose, if a motion can take
+    it; :class:`TimingError` naming those limits otherwise."""
+    T = float(T)
+    if not MIN_DURATION <= T <= MAX_DURATION:  # NaN too
+        raise TimingError([(k, v) for k, v in limits if v is not None], T)
+    return T
+
+
 def as_limits(x, name: str, n: int) -> np.ndarray:
     """Per-joint limits: a scalar or n values, finite and > 0."""
     arr = as_vector(x, name, n)

@@ -16,7 +16,7 @@ import numpy as np
 
 from .._checks import positive_number
 from ..errors import InputError
-from ._base import as_limits
+from ._base import as_limits, limited_duration
 
 
 def time_scale(traj, factor):
@@ -67,15 +67,20 @@ def scale_to_limits(traj, vmax=None, amax=None, stretch_only=False):
     Trajectory
         ``traj.scaled(k)``, duration ``k * traj.duration``.
     """
-    return _apply(traj, limit_factor(traj, vmax, amax), stretch_only, "the trajectory does not move")
+    return _apply(traj, limit_factor(traj, vmax, amax), stretch_only, "the trajectory does not move",
+                  (("vmax", vmax), ("amax", amax)))
 
 
-def _apply(traj, k, stretch_only, still):
-    """``traj`` scaled by the limit factor ``k`` (unchanged when stretch_only and k <= 1)."""
+def _apply(traj, k, stretch_only, still, limits):
+    """``traj`` scaled by the limit factor ``k`` (unchanged when stretch_only and k <= 1); a
+    TimingError naming ``limits`` when they would time it outside the durations a motion can take."""
     if k == 0.0:
         raise InputError(f"{still}: no time scaling can reach the limits")
     if stretch_only and k <= 1.0:
         return traj
+    with np.errstate(all="ignore"):
+        T = k * traj.duration
+    limited_duration(T, limits)
     return traj.scaled(k)
 
 
@@ -162,9 +167,7 @@ def scale_to_torque_limits(robot, traj, tau_max, samples: int = 2001, stretch_on
     limit exactly at its binding sample.
     """
     k = torque_limit_factor(robot, traj, tau_max, samples)
-    if stretch_only and k <= 1.0:
-        return traj
-    return traj.scaled(k)
+    return _apply(traj, k, stretch_only, "the trajectory does not move", (("tau_max", tau_max),))
 
 
 def hand_limit_factor(traj, speed=None, acceleration=None) -> float:
@@ -197,4 +200,5 @@ def scale_to_hand_limits(traj, speed=None, acceleration=None, stretch_only=False
     reached exactly (see :meth:`CartesianTrajectory.hand_peaks`). ``stretch_only=True`` returns a
     path already inside the limits unchanged instead of speeding it up.
     """
-    return _apply(traj, hand_limit_factor(traj, speed, acceleration), stretch_only, "the hand does not move")
+    return _apply(traj, hand_limit_factor(traj, speed, acceleration), stretch_only, "the hand does not move",
+                  (("speed", speed), ("acceleration", acceleration)))

@@ -8,7 +8,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import InputError
-from ._base import PiecewiseTrajectory, as_duration, as_limits, as_vector, readonly, shift_poly
+from ._base import PiecewiseTrajectory, as_duration, as_limits, as_vector, limited_duration, readonly, shift_poly
 
 
 @dataclass(frozen=True, eq=False)
@@ -84,6 +84,7 @@ def trapezoidal(q0, qf, duration=None, vmax=None, amax=None) -> TrapezoidalTraje
     q0 = as_vector(q0, "q0")
     n = q0.shape[0]
     qf = as_vector(qf, "qf", n)
+    given = vmax, amax
     vmax = None if vmax is None else as_limits(vmax, "vmax", n)
     amax = None if amax is None else as_limits(amax, "amax", n)
     D = np.abs(qf - q0)
@@ -92,9 +93,11 @@ def trapezoidal(q0, qf, duration=None, vmax=None, amax=None) -> TrapezoidalTraje
     if duration is None:
         if vmax is None or amax is None:
             raise InputError("trapezoidal needs a duration, or both vmax and amax")
-        T = float(np.max(minimum_time(D, vmax, amax)))
+        with np.errstate(all="ignore"):
+            T = float(np.max(minimum_time(D, vmax, amax)))
         if T <= 0:
             raise InputError("q0 and qf are equal: with no duration given there is no motion to time")
+        T = limited_duration(T, (("vmax", given[0]), ("amax", given[1])))
     else:
         T = as_duration(duration)
     V = np.zeros(n)
