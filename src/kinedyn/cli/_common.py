@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 import os
 import re
 from pathlib import Path
@@ -140,13 +141,130 @@ def to_jsonable(obj):
     return obj
 
 
-_FLAT_LIST = re.compile(r"\[\s*((?:-?[\d.eE+-]+|true|false|null)(?:,\s*(?:-?[\d.eE+-]+|true|false|null))*)\s*\]")
+def dumps(obj, progress=None) -> str:
+    """JSON, indented by 2, with lists of numbers kept on one line (a 4x4 pose reads as 4 rows, a
+    (T, n) array as T rows). Numbers as ``json.dumps`` writes them (no ``-0.0``); NaN and infinity
+    are refused (ValueError), as JSON has no such numbers.
+
+    numpy arrays are written row by row without first becoming nested Python lists (a trajectory's
+    million samples take seconds, not minutes); ``progress(done, total)`` is called between blocks
+    of rows of the largest arrays (:class:`kinedyn.cli._progress.Progress`).
+    """
+    import numpy as np
+
+    big = [v for v in _arrays(obj) if v.ndim >= 2]
+    total = sum(v.shape[0] for v in big)
+    done = [0]
+
+    def scalar(x) -> str:
+        if isinstance(x, np.generic):
+            x = x.item()
+        if x is None or isinstance(x, bool):
+            return json.dumps(x)
+        if isinstance(x, float):
+            if x != x or x in (math.inf, -math.inf):
+                raise InputError("Out of range float values are not JSON compliant")
+            return repr(x + 0.0)  # no "-0.0"
+        return json.dumps(x) if isinstance(x, str | int) else json.dumps(to_jsonable(x))
+
+    def is_scalar(x) -> bool:
+        return x is None or isinstance(x, bool | int | float | np.generic) and not isinstance(x, np.ndarray)
+
+    def row(values) -> str:
+        return "[" + ", ".join(map(scalar, values)) + "]"
+
+    def array(a, pad: str) -> str:
+        tracked = a in big_ids  # before a + 0.0 makes a new array
+        if a.dtype.kind not in "fiub":
+            return enc(to_jsonable(a), pad)
+        if a.dtype.kind == "f":
+            if not np.all(np.isfinite(a)):
+                raise InputError("Out of range float values are not JSON compliant")
+            a = a + 0.0
+        if a.ndim == 0:
+            return scalar(a.item())
+        if a.shape[0] == 0:
+            return "[]"
+        # finite floats and ints are written by repr, as json.dumps writes them; booleans by scalar
+        flat = row if a.dtype.kind == "b" else (lambda values: "[" + ", ".join(map(repr, values)) + "]")
+        if a.ndim == 1:
+            return flat(a.tolist())
+        inner = pad + "  "
+        lines = []
+        for lo, hi in in_blocks(a.shape[0]):
+            lines += [inner + (flat(r) if a.ndim == 2 else array(np.asarray(r), inner))
+                      for r in (a[lo:hi].tolist() if a.ndim == 2 else a[lo:hi])]
+            if tracked:
+                done[0] += hi - lo
+                if progress is not None:
+                    progress(done[0], total)
+        return "[\n" + ",\n".join(lines) + "\n" + pad + "]"
+
+    def enc(x, pad: str) -> str:
+        if isinstance(x, np.ndarray):
+            return array(x, pad)
+        if is_scalar(x) or isinstance(x, str):
+            return scalar(x)
+        inner = pad + "  "
+        if isinstance(x, dict):
+            if not x:
+                return "{}"
+            return ("{\n" + ",\n".join(f"{inner}{json.dumps(str(k))}: {enc(v, inner)}" for k, v in x.items())
+                    + "\n" + pad + "}")
+        if isinstance(x, list | tuple):
+            if not x:
+                return "[]"
+            if all(is_scalar(v) for v in x):
+                return row(x)
+            return "[\n" + ",\n".join(inner + enc(v, inner) for v in x) + "\n" + pad + "]"
+        return enc(to_jsonable(x), pad)
+
+    from ._progress import in_blocks
+
+    big_ids = _IdSet(big)
+    return enc(obj, "")
 
 
-def dumps(obj) -> str:
-    """JSON, indented, with lists of numbers kept on one line (a 4x4 pose reads as 4 rows)."""
-    text = json.dumps(to_jsonable(obj), indent=2, allow_nan=False)
-    return _FLAT_LIST.sub(lambda m: "[" + ", ".join(x.strip() for x in m.group(1).split(",")) + "]", text)
+class _IdSet:
+    """Membership by identity (``a in s``) for arrays, whose ``==`` is elementwise."""
+
+    def __init__(self, items):
+        self.ids = {id(v) for v in items}
+
+    def __contains__(self, item) -> bool:
+        return id(item) in self.ids
+
+
+def _arrays(obj):
+    """Every numpy array in ``obj`` (dicts, lists, tuples), outermost first."""
+    import numpy as np
+
+    if isinstance(obj, np.ndarray):
+        yield obj
+    elif isinstance(obj, dict):
+        for v in obj.values():
+            yield from _arrays(v)
+    elif isinstance(obj, list | tuple):
+        for v in obj:
+            yield from _arrays(v)
+
+
+def csv_text(columns, header, progress=None) -> str:
+    """CSV text of the (T, k) array ``columns`` under ``header`` (k names), numbers as ``%.10g``,
+    written in blocks of rows with ``progress(done, T)`` between them."""
+    import io
+
+    import numpy as np
+
+    from ._progress import in_blocks
+
+    buf = io.StringIO()
+    buf.write(",".join(header) + "\n")
+    for lo, hi in in_blocks(columns.shape[0]):
+        np.savetxt(buf, columns[lo:hi], delimiter=",", fmt="%.10g")
+        if progress is not None:
+            progress(hi, columns.shape[0])
+    return buf.getvalue()
 
 
 def fmt(x, width: int = 9, digits: int = 4) -> str:

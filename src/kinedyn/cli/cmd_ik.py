@@ -75,7 +75,7 @@ def run(args) -> int:
     q0 = None
     if args.q0 is not None:
         if len(args.q0) != robot.dof:
-            raise UsageError(f"--q0 needs {robot.dof} joint values for this arm, got {len(args.q0)}")
+            raise UsageError(f"--q0 needs {robot.dof} finite joint values for this arm, got {len(args.q0)}")
         if not all(math.isfinite(v) and abs(v) <= 1e12 for v in args.q0):
             raise UsageError("--q0 must be finite joint values within +-1e+12, got "
                              + " ".join(f"{v:g}" for v in args.q0[:8]))

@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import math
 
-from ._common import UsageError, add_robot_option, check_outputs, dumps, emit
+from ._common import UsageError, add_robot_option, check_outputs, csv_text, dumps, emit, printable
+from ._progress import Progress
 
 CONTROLLERS = ("zero", "gravity", "pd", "computed-torque")
 
@@ -151,12 +152,9 @@ def energy_remark(robot, kind, res, energy) -> str:
 
 
 def run(args) -> int:
-    import sys
-    import time
-
     import numpy as np
 
-    from ..dynamics.forward import ATOL_RANGE, MAX_SPEED, PD, RTOL_RANGE, ComputedTorque, SimulationError, simulate
+    from ..dynamics.forward import ATOL_RANGE, MAX_SPEED, PD, RTOL_RANGE, ComputedTorque, simulate
     from ..planning.motion import JOINT_BOUND
     from ._common import load_robot_warn
     from .cmd_dynamics import joint_vector
@@ -195,43 +193,24 @@ def run(args) -> int:
                                     _gains(args.kd, n, 20.0, "--kd"))
     else:
         controller = kind
-    started = time.monotonic()
-    shown = [0.0]
-
-    live = not args.quiet and sys.stderr.isatty()
-
-    def progress(t, total):
-        now = time.monotonic()
-        if not live or shown[0] < 0 or now - started < 1.0 or (now - shown[0] < 0.5 and t < total):
-            return
-        shown[0] = now if t < total else -1.0  # -1: the final line is out
-        end = "\n" if t >= total else ""
-        print(f"\rsimulating: t = {t:.3g} of {total:g} s ({100 * t / total:.0f}%)", end=end,
-              file=sys.stderr, flush=True)
-
-    try:
-        res = simulate(robot, q0, qd0, args.duration, controller=controller, dt=args.dt,
-                       rtol=args.rtol, atol=args.atol, progress=progress)
-    except SimulationError:  # exit 1, after ending the progress line
-        if shown[0] > 0:
-            print(file=sys.stderr)
-        raise
+    # a progress line on a terminal once it takes a while (--quiet: none)
+    with Progress("simulating", enabled=False if args.quiet else None) as show:
+        res = simulate(robot, q0, qd0, args.duration, controller=controller, dt=args.dt, rtol=args.rtol,
+                       atol=args.atol, progress=lambda t, total: show(t, total, f"(t = {t:.3g} of {total:g} s)"))
     from ..dynamics import kinetic_energy, potential_energy
 
     energy = kinetic_energy(robot, res.q, res.qd) + potential_energy(robot, res.q)
     if args.csv:
-        import io
-
         names = (["t"] + [f"q{i + 1}" for i in range(n)] + [f"qd{i + 1}" for i in range(n)]
                  + [f"qdd{i + 1}" for i in range(n)] + [f"tau{i + 1}" for i in range(n)] + ["energy"])
-        buf = io.StringIO()
-        np.savetxt(buf, np.column_stack([res.t, res.q, res.qd, res.qdd, res.tau, energy]),
-                   delimiter=",", header=",".join(names), comments="", fmt="%.10g")
-        emit(args.csv, buf.getvalue(), args.force)
+        with Progress(f"writing {printable(args.csv)}", enabled=False if args.quiet else None) as show:
+            emit(args.csv, csv_text(np.column_stack([res.t, res.q, res.qd, res.qdd, res.tau, energy]), names,
+                                    show), args.force)
     if args.json:
-        emit(args.json, dumps({"robot": robot.name, "controller": kind, "t": res.t, "q": res.q,
-                                "qd": res.qd, "qdd": res.qdd, "tau": res.tau, "energy": energy,
-                                "message": res.message}) + "\n", args.force)
+        with Progress(f"writing {printable(args.json)}", enabled=False if args.quiet else None) as show:
+            emit(args.json, dumps({"robot": robot.name, "controller": kind, "t": res.t, "q": res.q,
+                                   "qd": res.qd, "qdd": res.qdd, "tau": res.tau, "energy": energy,
+                                   "message": res.message}, progress=show) + "\n", args.force)
     if args.json == "-" or args.csv == "-":
         return 0
     def v(x):

@@ -2,8 +2,9 @@
 
 from __future__ import annotations
 
-from ._common import add_robot_option, check_outputs, dumps, emit
+from ._common import add_robot_option, check_outputs, csv_text, dumps, emit, printable
 from ._motion import _SILENT, add_motion_options, check_timing, plan_from_args
+from ._progress import Progress, in_blocks
 
 
 def add_parser(subparsers) -> None:
@@ -43,10 +44,16 @@ def run(args) -> int:
         print(f"kinedyn: warning: {w}", file=sys.stderr)
     traj = plan.trajectory
     t, q, qd, qdd = plan.sample(args.dt)
-    parts = torque_components(robot, q, qd, qdd)
+    with Progress("computing the torques") as show:  # a line on a terminal when it takes a while
+        blocks = []
+        for lo, hi in in_blocks(t.size, 50_000):
+            blocks.append(torque_components(robot, q[lo:hi], qd[lo:hi], qdd[lo:hi]))
+            show(hi, t.size)
+    parts = {k: np.concatenate([b[k] for b in blocks]) for k in blocks[0]}
     n = robot.dof
     if args.csv:
-        emit(args.csv, _csv(t, q, qd, qdd, parts, n), args.force)
+        with Progress(f"writing {printable(args.csv)}") as show:
+            emit(args.csv, _csv(t, q, qd, qdd, parts, n, show), args.force)
     if args.json:
         data = {"robot": robot.name, "inertia": inertia_note(robot),
                 "motion": "arc" if plan.kind == "circle" else plan.kind, "profile": plan.profile,  # as traj says
@@ -58,7 +65,8 @@ def run(args) -> int:
         if plan.start.position is not None and plan.end.position is not None:
             data["branch"] = plan.branch
             data["from"], data["to"] = list(plan.start.position), list(plan.end.position)
-        emit(args.json, dumps(data) + "\n", args.force)
+        with Progress(f"writing {printable(args.json)}") as show:
+            emit(args.json, dumps(data, progress=show) + "\n", args.force)
     if args.json == "-" or args.csv == "-":
         return 0
     print(_text(robot, plan, t, parts, args))
@@ -68,9 +76,7 @@ def run(args) -> int:
     return 0
 
 
-def _csv(t, q, qd, qdd, parts, n) -> str:
-    import io
-
+def _csv(t, q, qd, qdd, parts, n, progress=None) -> str:
     import numpy as np
 
     names = ["t"]
@@ -80,9 +86,7 @@ def _csv(t, q, qd, qdd, parts, n) -> str:
                        ("gravity", parts["gravity"]), ("friction", parts["friction"])):
         names += [f"{label}{i + 1}" for i in range(n)]
         cols.append(arr)
-    buf = io.StringIO()
-    np.savetxt(buf, np.hstack(cols), delimiter=",", header=",".join(names), comments="", fmt="%.10g")
-    return buf.getvalue()
+    return csv_text(np.hstack(cols), names, progress)
 
 
 _MOTIONS = {"joint": "{profile} rest-to-rest motion", "via": "{profile} motion through via points",

@@ -2,8 +2,19 @@
 
 from __future__ import annotations
 
-from ._common import UsageError, add_robot_option, check_outputs, dumps, emit, load_robot_warn, write_atomic
+from ._common import (
+    UsageError,
+    add_robot_option,
+    check_outputs,
+    csv_text,
+    dumps,
+    emit,
+    load_robot_warn,
+    printable,
+    write_atomic,
+)
 from ._motion import _SILENT, add_motion_options, check_timing, is_report_motion, plan_from_args
+from ._progress import Progress
 
 
 def add_parser(subparsers) -> None:
@@ -44,10 +55,12 @@ def run(args) -> int:
     hand = tool_position(robot, q)
     samples = {"t": t, "q": q, "qd": qd, "qdd": qdd, "hand": hand}
     to_stdout = args.json == "-" or args.csv == "-"
-    if args.csv:
-        emit(args.csv, _csv(samples, robot.dof), args.force)
+    if args.csv:  # a progress line on a terminal when a long motion takes a while to write
+        with Progress(f"writing {printable(args.csv)}") as show:
+            emit(args.csv, _csv(samples, robot.dof, show), args.force)
     if args.json:
-        emit(args.json, dumps(_json(plan, samples, args)) + "\n", args.force)
+        with Progress(f"writing {printable(args.json)}") as show:
+            emit(args.json, dumps(_json(plan, samples, args), progress=show) + "\n", args.force)
     if args.npz:
         import io
 
@@ -167,17 +180,13 @@ def _text(plan, samples, args, robot) -> str:
     return "\n".join(lines)
 
 
-def _csv(samples, n) -> str:
-    import io
-
+def _csv(samples, n, progress=None) -> str:
     import numpy as np
 
     cols = (["t"] + [f"q{i + 1}" for i in range(n)] + [f"qd{i + 1}" for i in range(n)]
             + [f"qdd{i + 1}" for i in range(n)] + ["x", "y", "z"])
     data = np.column_stack([samples["t"], samples["q"], samples["qd"], samples["qdd"], samples["hand"]])
-    buf = io.StringIO()
-    np.savetxt(buf, data, delimiter=",", header=",".join(cols), comments="", fmt="%.10g")
-    return buf.getvalue()
+    return csv_text(data, cols, progress)
 
 
 def _json(plan, samples, args) -> dict:
