@@ -329,3 +329,53 @@ def test_a_long_report_name_is_not_refused_for_its_temporary(tmp_path):
         assert len(tmp.name) < 60
         _write(tmp)
     assert sorted(p.name for p in tmp_path.iterdir()) == [out.name]
+
+
+@pytest.mark.parametrize("where", ["create", "write", "rename"])
+@pytest.mark.parametrize("code, words", [(errno.EACCES, "Permission denied"), (errno.EROFS, "Read-only file system"),
+                                         (errno.ENOSPC, "No space left on device"),
+                                         (errno.EDQUOT, "Disk quota exceeded")])
+def test_file_errors_on_the_command_line_name_the_path_given(capsys, tmp_path, monkeypatch, where, code, words):
+    """A file that cannot be written (permission, read-only disk, full disk, quota), whether opening the
+    temporary, writing it or renaming it fails: one line naming the path the user gave, nothing left."""
+    out = tmp_path / "t.csv"
+    real_open, real_rename = open, os.rename
+
+    def fail(*a):
+        raise OSError(code, os.strerror(code), *a[:1])
+
+    if where == "create":
+        monkeypatch.setattr("builtins.open", lambda f, *a, **k: fail(f) if str(f).endswith(".csv") else
+                            real_open(f, *a, **k))
+    elif where == "write":
+        class Full:
+            def __init__(self, fh):
+                self.fh = fh
+
+            def __enter__(self):
+                return self
+
+            def __exit__(self, *exc):
+                self.fh.close()
+
+            def write(self, data):
+                fail()
+
+        monkeypatch.setattr("builtins.open", lambda f, *a, **k: Full(real_open(f, *a, **k)) if str(f).endswith(".csv")
+                            else real_open(f, *a, **k))
+    else:
+        monkeypatch.setattr(os, "rename", lambda src, dst: fail(src) if str(dst).endswith(".csv") else
+                            real_rename(src, dst))
+        monkeypatch.setattr(os, "replace", lambda src, dst: fail(src) if str(dst).endswith(".csv") else
+                            real_rename(src, dst))
+    assert main(["traj", "--csv", str(out)]) == 2
+    _, err = capsys.readouterr()
+    assert err.startswith("kinedyn: error: ") and err.count("\n") == 1 and "Traceback" not in err, err
+    assert str(out) in err and words in err and ".tmp" not in err and "/.t." not in err, err
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_a_250_character_output_name_is_written_from_the_command_line(capsys, tmp_path):
+    name = tmp_path / ("a" * 246 + ".csv")  # 250 characters, the longest most file systems take is 255
+    assert main(["traj", "--csv", str(name)]) == 0, capsys.readouterr().err
+    assert name.read_text().startswith("t,q1,") and [p.name for p in tmp_path.iterdir()] == [name.name]

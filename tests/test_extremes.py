@@ -262,5 +262,6 @@ def test_too_much_work_is_refused_before_it_is_allocated(tmp_path):
         code, used, maxrss = json.loads(proc.stdout)
         assert code == 2 and proc.stderr.startswith("kinedyn: error: ") and proc.stderr.count("\n") == 1, proc.stderr
         assert words in proc.stderr, proc.stderr
-        assert used < 5.0 and maxrss < 200e6, (argv, used, maxrss)  # generous: about 1 s and 60-120 MB
+        # the bound: under 1 s of CPU (0.13-0.54 s measured) and 200 MB (36-87 MB), whatever the load
+        assert used < 1.0 and maxrss < 200e6, (argv, used, maxrss)
     assert not (tmp_path / "out").exists()

@@ -182,12 +182,16 @@ def run(args) -> int:
     study = default_study() if args.study is None else load_study(args.study)
     out = Path(args.output)
     check_report_folder(out, args.force)  # before any work
-    try:
-        data = compute_study(study)
-    except (StudyError, StudyInputError) as exc:  # cannot be done (exit 1), or values no motion can have (2)
-        raise type(exc)(f"{study.source}: {exc}") from None
     progress = None if args.quiet else _progress_bar()
     try:  # SIGTERM and Ctrl-C unwind through the report's atomic folder: nothing half-written is left
+        if progress is not None:
+            progress("numbers", -1, 1)  # shown while they are computed (a study of many samples takes a while)
+        try:
+            data = compute_study(study)
+        except (StudyError, StudyInputError) as exc:  # cannot be done (exit 1), or values no motion can have (2)
+            raise type(exc)(f"{study.source}: {exc}") from None
+        if progress is not None:
+            progress("numbers", 0, 1)
         build_report(study, out, animation=False if args.no_animation else None, force=args.force,
                      progress=progress, data=data)
     finally:
