@@ -379,3 +379,17 @@ def test_a_250_character_output_name_is_written_from_the_command_line(capsys, tm
     name = tmp_path / ("a" * 246 + ".csv")  # 250 characters, the longest most file systems take is 255
     assert main(["traj", "--csv", str(name)]) == 0, capsys.readouterr().err
     assert name.read_text().startswith("t,q1,") and [p.name for p in tmp_path.iterdir()] == [name.name]
+
+
+def test_force_on_a_read_only_report_is_refused_and_leaves_no_old_folder(capsys, tmp_path, monkeypatch):
+    """The issue's read-only report folder (it left `.rorep.old.*`): refused before any work, nothing
+    moved. os.access stands in for the permission bits, which do not bind the root user tests may run as."""
+    rep = a_report(tmp_path / "rorep")
+    real = os.access
+    monkeypatch.setattr(os, "access", lambda p, mode, **k: False if Path(p).resolve() == rep else real(p, mode, **k))
+    monkeypatch.chdir(tmp_path)
+    before = tree(tmp_path)
+    assert main(["analyze", "-o", "rorep", "--force", "-q", "--no-animation"]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("kinedyn: error: rorep is read-only; --force does not override") and err.count("\n") == 1, err
+    assert tree(tmp_path) == before

@@ -90,6 +90,8 @@ CASES = [
     (["robot", "--robot", "{nested_array}"], 2, ["nested_array.toml", "nested too deep"]),
     (["robot", "--robot", "{nested_array400}"], 2, ["nested_array400.toml", "gravity must be a list of 3 numbers"]),
     (["robot", "--robot", "{big}"], 2, ["big.toml", "larger than 16 MB"]),
+    (["analyze", "{big}", "-o", "{tmp}/out"], 2, ["big.toml", "larger than 16 MB"]),
+    (["robot", "--robot", "/dev/zero"], 2, ["/dev/zero"]),  # a device that never ends: refused, not read for ever
     (["robot", "--json", "--robot", "{dh}"], 2, ["dh.toml", "a must be within +-1e+12"]),
     (["ik", "1", "1", "1", "--robot", "{dh}"], 2, ["dh.toml", "a must be within +-1e+12"]),
     (["analyze", "{study_vmax}", "-o", "{tmp}/out"], 2,

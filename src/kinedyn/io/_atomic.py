@@ -261,8 +261,9 @@ def check_folder_output(out, *, force: bool, marker: str, what: str = "folder") 
     locked = [Path(root).relative_to(out).as_posix() + "/" for root, _, _ in os.walk(out)
               if not os.access(root, os.W_OK | os.X_OK)]
     if locked:
-        raise OutputError(f"{given} is read-only ({_shown(locked)}); --force does not override that: make it "
-                          "writable or give another name")
+        inside = [p for p in locked if p != "./"]  # the folder itself needs no "(./)"
+        raise OutputError(f"{given} is read-only" + (f" ({_shown(inside)})" if inside else "")
+                          + "; --force does not override that: make it writable or give another name")
 
 
 @contextmanager
