@@ -41,8 +41,10 @@ def _cycle(page, result):
     cyc = result.cycle
     parts = ", ".join(f"{name} ({float(cyc.t[b - 1] - cyc.t[a]):.3g} s)" for name, kind, a, b in cyc.parts)
     s = result.spec
-    page.add(Text(f"The duty cycle is the study's motions done one after another, with the holds of its "
-                  f"`[sizing]` table: {parts}; {cyc.duration:.4g} s in all. Load torques come from the inverse "
+    holds = ("with the holds of its `[sizing]` table" if any(kind == "hold" for _, kind, _, _ in cyc.parts)
+             else "with no hold between them (`dwell` in the study's `[sizing]` table adds one)")
+    page.add(Text(f"The duty cycle is the study's motions done one after another, {holds}: {parts}; "
+                  f"{cyc.duration:.4g} s in all. Load torques come from the inverse "
                   f"dynamics without the robot file's rotor inertias (each candidate motor adds its own)."
                   + (f" Every torque need is multiplied by the safety factor {s.safety:g}." if s.safety != 1 else "")))
 
