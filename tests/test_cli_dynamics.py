@@ -126,7 +126,7 @@ def test_urdf_command(capsys, tmp_path):
 def test_dynamics_huge_velocity_exits_2_with_one_line(capsys):
     code, out, err = _run(capsys, "dynamics", "--q", "0", "0", "0", "--qd", "1e200", "0", "0")
     assert code == 2 and out == "" and err.count("\n") == 1
-    assert err.startswith("kinedyn: error: ") and "overflowed" in err and "|qd| up to 1e+200" in err
+    assert err.startswith("kinedyn: error: --qd must be within +-1e+12") and "1e+200" in err  # the option named
     assert "nan" not in err and "Warning" not in err
 
 

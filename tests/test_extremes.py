@@ -77,7 +77,7 @@ CASES = [
     (["torques", "--duration", "1e308"], 2, ["duration must be from"]),
     (["simulate", "--q0", "0", "0", "0", "--duration", "1e308"], 2, ["samples", "limit"]),
     (["simulate", "--q0", "0", "0", "0", "--dt", "1e-320", "--duration", "1"], 2, ["samples", "limit"]),
-    (["dynamics", "--q", "0", "0", "0", "--qd", "1e308", "0", "0"], 2, ["too large"]),
+    (["dynamics", "--q", "0", "0", "0", "--qd", "1e308", "0", "0"], 2, ["--qd must be within +-1e+12", "1e+308"]),
     (["ik", "1e155", "0", "0"], 2, ["target must be within +-1e+50 m"]),
     (["ik", "1e40", "0", "0"], 1, ["unreachable", "out of reach by 1e+40 m"]),
     (["fk", "١", "0", "0"], 2, ["invalid float value", "0-9"]),
@@ -135,7 +135,9 @@ CASES = [
     (["size", "--ratios", "1e300", "5"], 2, ["--ratios must be numbers from 0.001 to 1e+06"]),
     (["size", "--dwell", "1e300"], 2, ["--dwell times must be from 0 to 1e+09 s"]),
     (["ik", "1", "1", "1", "--q0", "inf", "0", "0"], 2, ["--q0 must be finite joint values", "inf"]),
-    (["dynamics", "--q", "0", "0", "0", "--f-tip", "1e308", "0", "0", "0", "0", "0"], 2, ["f_tip", "too large"]),
+    (["dynamics", "--q", "0", "0", "0", "--f-tip", "1e308", "0", "0", "0", "0", "0"], 2, ["--f-tip must be within"]),
+    (["dynamics", "--q", "1e13", "0", "0"], 2, ["--q must be within +-1e+12"]),
+    (["dynamics", "--q", "0", "0", "0", "--qdd", "0", "0", "-1e300"], 2, ["--qdd must be within +-1e+12", "1e+300"]),
 ]
 
 

@@ -78,10 +78,15 @@ def run(args) -> int:
     qdd = joint_vector(robot, args.qdd, "--qdd")
     import math
 
-    if args.f_tip is not None and not all(math.isfinite(v) for v in args.f_tip):
-        from ._common import UsageError
+    from ._common import UsageError
 
+    if args.f_tip is not None and not all(math.isfinite(v) for v in args.f_tip):
         raise UsageError(f"--f-tip must be 6 finite numbers, got {args.f_tip}")
+    # within these the recursions stay inside the float range for any robot the model accepts (lengths and
+    # masses up to 1e12): the line names the option, not a product that overflowed inside
+    for name, vals in (("--q", q), ("--qd", qd), ("--qdd", qdd), ("--f-tip", args.f_tip or ())):
+        if np.any(np.abs(vals) > 1e12):
+            raise UsageError(f"{name} must be within +-1e+12 (SI units), got {float(np.max(np.abs(vals))):g}")
     parts = torque_components(robot, q, qd, qdd, f_tip=args.f_tip)
     M = mass_matrix(robot, q)
     C = coriolis_matrix(robot, q, qd)
