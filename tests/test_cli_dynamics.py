@@ -230,3 +230,11 @@ def test_dynamics_with_a_tool_wrench(capsys):
     assert code == 2 and "--f-tip: expected 6 arguments" in capsys.readouterr().err
     code = main(["dynamics", "--q", *map(str, q), "--f-tip", "1", "2", "3", "nan", "0", "0"])
     assert code == 2 and "--f-tip must be 6 finite numbers" in capsys.readouterr().err
+
+
+def test_torques_table_prints_no_negative_zero(capsys):
+    """A quintic starts at rest, so tau1 and its inertial part are a signed zero at t = 0: shown as 0."""
+    code, out, _ = _run(capsys, "torques", "--line", "1.3", "1.3", "1.3", "2", "2.5", "2.5", "--profile", "quintic")
+    assert code == 0
+    row = next(line for line in out.splitlines() if line.startswith("  0.00"))
+    assert "-0 " not in row + " " and row.split()[-5:] == ["0", "/", "0", "/", "0"], row

@@ -127,8 +127,8 @@ def _text(robot, plan, t, parts, args) -> str:
     lines.append(f"{'t':>6}" + "".join(f"{'tau' + str(i + 1):>11}" for i in range(n))
                  + "   parts of tau1: " + " / ".join(head[k] for k in keys[:-1]))
     for k in range(0, t.size, step):
-        row = f"{t[k]:>6.2f}" + "".join(f"{parts['total'][k, i]:>11.5g}" for i in range(n))
-        row += "   " + " / ".join(f"{parts[key][k, 0]:.4g}" for key in keys[:-1])
+        row = f"{t[k]:>6.2f}" + "".join(f"{parts['total'][k, i] + 0.0:>11.5g}" for i in range(n))
+        row += "   " + " / ".join(f"{parts[key][k, 0] + 0.0:.4g}" for key in keys[:-1])  # + 0.0: no "-0"
         lines.append(row)
     if (t.size - 1) % step:
         k = t.size - 1
