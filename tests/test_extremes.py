@@ -269,3 +269,19 @@ def test_too_much_work_is_refused_before_it_is_allocated(tmp_path):
         # the issue's bound: under 1 s of CPU (0.13-0.54 s measured) and 200 MB (36-87 MB), whatever the load
         assert used < 1.0 and maxrss < 200e6, (argv, used, maxrss)
     assert not (tmp_path / "out").exists()
+
+
+def test_a_huge_normal_is_scaled_not_overflowed():
+    """The issue's `--normal 1e308 0 1`: |n| overflowed to inf and the plane to (0, 0, 0); scaled first, it
+    is the plane of (1, 0, 1e-308), i.e. of x, and the circle the same as with normal (1, 0, 0)."""
+    from kinedyn.planning import plan_circle
+    from kinedyn.trajectory.cartesian import plane_basis
+
+    n, e1, e2 = plane_basis((1e308, 0.0, 1.0))
+    assert np.allclose(n, [1, 0, 0]) and np.allclose(np.cross(n, e1), e2) and abs(e1 @ n) < 1e-15
+    robot = kinedyn.rrr()
+    huge, unit = (plan_circle(robot, (1.5, 1.5, 2.0), 0.3, nrm) for nrm in ((1e308, 0.0, 1.0), (1.0, 0.0, 0.0)))
+    t = np.linspace(0.0, 1.0, 11)
+    assert np.allclose(huge.trajectory.sample_path(t)[0], unit.trajectory.sample_path(t)[0], atol=1e-12)
+    p = huge.trajectory.sample_path(t)[0]
+    assert np.allclose(p[:, 0], 1.5) and np.allclose(np.linalg.norm(p[:, 1:] - [1.5, 2.0], axis=1), 0.3)
