@@ -60,3 +60,20 @@ def test_the_readme_command_line_tour_runs(tmp_path):
                               timeout=120, cwd=tmp_path)
         assert proc.returncode == 0, (cmd, proc.stderr)
     assert (tmp_path / "line.csv").exists() and (tmp_path / "my_arm.urdf").exists()
+
+
+def test_the_sizing_doc_python_blocks_run(tmp_path):
+    """docs/sizing.md's Python blocks, run as written (with the example catalogue as motors.csv)."""
+    import re
+    import shutil
+
+    import kinedyn
+
+    text = (EXAMPLES.parent / "docs" / "sizing.md").read_text()
+    blocks = re.findall(r"```python\n(.*?)```", text, re.S)
+    assert len(blocks) == 2
+    shutil.copy(Path(kinedyn.__file__).parent / "data" / "motors_example.csv", tmp_path / "motors.csv")
+    code = "\n".join(blocks) + "\nprint(sz.feasible_ratios(cycle.joint(1), motor, efficiency=0.9), sel.feasible)\n"
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300, cwd=tmp_path)
+    assert proc.returncode == 0, proc.stderr
+    assert "[15.37, 526.3]" in proc.stdout
