@@ -168,9 +168,10 @@ class Robot:
         """Pose (4, 4) of the arm's base frame in the world."""
         return self.base.matrix
 
-    @property
+    @functools.cached_property
     def has_reversed_joints(self) -> bool:
-        """True when some joint turns the other way (``direction = -1``)."""
+        """True when some joint turns the other way (``direction = -1``); kept with this robot (the
+        single-pose IK asks on every call)."""
         return bool(np.any(self.direction < 0))
 
     def dh_joint_values(self, q) -> np.ndarray:
