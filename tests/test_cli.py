@@ -309,9 +309,8 @@ def test_kinematic_study_json():
     from kinedyn.report.kinematics import kinematic_study
 
     study = kinematic_study()
-    data = json.loads(dumps({k: v for k, v in study.items() if k != "robot"} | {"robot": study["robot"].name}))
-    robot = kd.rrr()
-    assert data["robot"] == robot.name
+    data = json.loads(dumps(study))  # the record as JSON: every field but the robot object
+    assert "robot" not in data and study.robot == kd.rrr()
     assert data["hand_at_q0"] == pytest.approx([0, 0, 7], abs=1e-12)
     diff = {row["point"]: row for row in data["report_differs"]["points"]}
     for label, target in (("start", START), ("end", END)):
@@ -328,7 +327,7 @@ def test_kinematic_study_json():
         # ... while its theta1 and theta3 are right
         assert row["cramer"]["theta1"] == pytest.approx(row["q"][0], abs=1e-12)
         assert row["cramer"]["theta3"] == pytest.approx(row["q"][2], abs=1e-12)
-        branch = data["points"][label]["report_branch"]
+        branch = data["report_branch"][label]
         assert branch == row["branch"] and branch in BRANCHES
     assert diff["start"]["report_theta2"] == 3.1416 and diff["end"]["report_theta2"] == -1.5708
 
@@ -338,20 +337,20 @@ def test_cramer_rule_is_singular_as_the_errata_say():
 
     start, end = report_cramer_theta2(START), report_cramer_theta2(END)
     # start: x = y, so both rows of the (typo'd) matrix are equal: a determinant of rounding noise
-    assert abs(start["det"]) < 1e-14 and start["det_s2"] == 0.0
-    assert start["theta2"] == pytest.approx(math.pi)
+    assert abs(start.det) < 1e-14 and start.det_s2 == 0.0
+    assert start.theta2 == pytest.approx(math.pi)
     # end: x s1 - y c1 = 0 makes the c2 numerator vanish, so theta2 = atan2(s2, 0) = -pi/2
-    assert abs(end["det_c2"]) < 1e-14 and end["theta2"] == pytest.approx(-math.pi / 2)
+    assert abs(end.det_c2) < 1e-14 and end.theta2 == pytest.approx(-math.pi / 2)
     # the fixed formula of DESIGN.md erratum 5 gives the right theta2
     for target, c, label in ((START, start, "start"), (END, end, "end")):
         x, y, z = target
-        c1, s1 = math.cos(c["theta1"]), math.sin(c["theta1"])
+        c1, s1 = math.cos(c.theta1), math.sin(c.theta1)
         u, w = -(x * c1 + y * s1), z - L1
-        t2 = math.atan2(u, w) - math.atan2(L3 * c["s3"], L2 + L3 * c["c3"])
+        t2 = math.atan2(u, w) - math.atan2(L3 * c.s3, L2 + L3 * c.c3)
         assert t2 == pytest.approx(CORRECT[label][1], abs=5e-5)
     # another arm gets the kinematic study without the report's errata
     other = kinematic_study(kd.rrr(L1=1.0, L2=3.0, L3=3.5))
-    assert other["report_differs"] is None and other["points"]["start"]["reachable"]
+    assert other.report_differs is None and other.points["start"].reachable
 
 
 # -- bad robot files, through every command -----------------------------------------------------------

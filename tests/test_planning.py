@@ -233,8 +233,8 @@ def test_deleting_the_branch_line_of_the_study_template_changes_nothing():
     for t in (text, text.replace(line.group(0), "")):
         study = study_from_toml(t)
         data = compute_study(dataclasses.replace(study, circle=None))
-        peaks.append(data["motions"][0]["peak_tau"])
-        assert data["motions"][0]["branch_start"] == "front-down"
+        peaks.append(data.motions[0].peak_tau)
+        assert data.motions[0].branch_start == "front-down"
     np.testing.assert_array_equal(peaks[0], peaks[1])
     assert round(float(peaks[0][1]), 2) == 2.62  # the joint-2 peak torque, N m
 

@@ -109,8 +109,8 @@ def test_branches_of_the_report_motion(report_readout):
     np.testing.assert_allclose(elbow_height(robot, q), L1 + L2 * np.cos(q[:, 1]), atol=1e-12)
     # the motion's own branch is the motion the dynamics section reports
     data = compute_study(dataclasses.replace(study, sections=("dynamics",), circle=None))
-    np.testing.assert_allclose(down.peak_torque, data["motions"][0]["peak_tau"], rtol=1e-12)
-    np.testing.assert_allclose(down.rms_torque, data["motions"][0]["rms_tau"], rtol=1e-12)
+    np.testing.assert_allclose(down.peak_torque, data.motions[0].peak_tau, rtol=1e-12)
+    np.testing.assert_allclose(down.rms_torque, data.motions[0].rms_tau, rtol=1e-12)
 
 
 def test_a_branch_outside_the_joint_limits_is_listed_as_not_reached():
@@ -353,5 +353,5 @@ def test_a_study_without_masses_skips_the_section_in_one_line(tmp_path):
     out = build_report(study, tmp_path / "r", parallel=False)
     md = (out / "report.md").read_text()
     assert "> The robot has no mass properties, so there are no torques to compare." in md
-    assert compute_study(study)["readout"] is None
+    assert compute_study(study).readout is None
 

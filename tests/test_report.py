@@ -296,11 +296,11 @@ def test_same_shape_groups_follow_the_geometry():
     from kinedyn.report.sections.ik import _same_shapes
 
     robot = kd.rrr()
-    sols = [r for r in ik_table(robot, (1.3, 1.3, 1.3))["solutions"] if r["valid"]]
+    sols = [r for r in ik_table(robot, (1.3, 1.3, 1.3)).solutions if r.valid]
     assert sorted(map(sorted, _same_shapes(robot, sols))) == [["back-down", "front-down"], ["back-up", "front-up"]]
     # With a shoulder offset (d2 != 0) the waist-turned solutions are really different shapes.
     offset = robot.replace(links=(robot.links[0], robot.links[1].replace(d=0.4), robot.links[2]))
-    sols = [r for r in ik_table(offset, (1.3, 1.3, 1.3))["solutions"] if r["valid"]]
+    sols = [r for r in ik_table(offset, (1.3, 1.3, 1.3)).solutions if r.valid]
     assert len(sols) == 4 and len(_same_shapes(offset, sols)) == 4
 
 
@@ -404,14 +404,14 @@ def test_a_joint_motion_between_ik_answers_takes_the_short_way():
     assert text != study_template()
     study = study_from_toml(text, "short.toml")
     robot = study.robot
-    m = compute_study(study)["motions"][0]
-    q = np.asarray(m["q"])
+    m = compute_study(study).motions[0]
+    q = np.asarray(m.q)
     ends = [kd.ik(robot, p).branch("front-down")[0] for p in ([1.3, 1.3, 1.3], [2.0, 2.5, 2.5])]
     assert ends[0][1] > 3.0 and ends[1][1] < -2.0  # the IK angles are a turn apart, as described
     np.testing.assert_allclose(q[0], ends[0], atol=1e-12)
     np.testing.assert_allclose(q[-1], ends[1] + [0, 2 * np.pi, 0], atol=1e-12)  # a whole turn on
     np.testing.assert_allclose(kd.fk(robot, q[-1])[:3, 3], [2.0, 2.5, 2.5], atol=1e-9)  # same pose
-    assert np.max(np.abs(q[-1] - q[0])) < 1.1 and m["peak_qd"][1] < 1.6
+    assert np.max(np.abs(q[-1] - q[0])) < 1.1 and m.peak_qd[1] < 1.6
 
 
 def test_nearest_turn_respects_limits_and_prismatic_joints():
@@ -467,7 +467,7 @@ def test_study_motion_ends_are_taken_inside_the_joint_limits():
     text = text.replace("offset = 1.5707963267948966\n", "offset = 1.5707963267948966\nlimits = [-4.0, 0.5]\n", 1)
     study = study_from_toml(text, "limited.toml")
     assert study.robot.links[1].limits == (-4.0, 0.5)
-    q = np.asarray(compute_study(study)["motions"][0]["q"])
+    q = np.asarray(compute_study(study).motions[0].q)
     np.testing.assert_allclose(q[0, 1], 3.096537734046164 - 2 * np.pi, atol=1e-9)  # moved into the limits
     assert np.all((q[:, 1] >= -4.0) & (q[:, 1] <= 0.5)) and np.max(np.abs(q[-1] - q[0])) < 1.1
 
@@ -491,11 +491,11 @@ def test_a_line_timed_by_its_hand_speed_in_a_study(capsys, tmp_path):
 
     text = ('[[motion]]\nname = "slow line"\nkind = "line"\nfrom = [1.3, 1.3, 1.3]\nto = [2.0, 2.5, 2.5]\n'
             'hand_speed = 0.5\n')
-    m = compute_study(study_from_toml(text, "s.toml"))["motions"][0]
+    m = compute_study(study_from_toml(text, "s.toml")).motions[0]
     L = float(np.linalg.norm(np.array([2.0, 2.5, 2.5]) - 1.3))
-    assert m["duration"] == pytest.approx(1.5 * L / 0.5, rel=1e-9)  # cubic: peak speed 1.5 L / T
-    assert m["branch"] == "front-down"  # no branch named: the report's, as `kinedyn traj --line` takes
-    hand, t = np.asarray(m["hand"]), np.asarray(m["t"])
+    assert m.duration == pytest.approx(1.5 * L / 0.5, rel=1e-9)  # cubic: peak speed 1.5 L / T
+    assert m.branch == "front-down"  # no branch named: the report's, as `kinedyn traj --line` takes
+    hand, t = np.asarray(m.hand), np.asarray(m.t)
     assert np.linalg.norm(np.gradient(hand, t, axis=0), axis=1).max() <= 0.5 * (1 + 1e-5)
     path = tmp_path / "s.toml"
     path.write_text(text + "duration = 2.0\n")

@@ -125,8 +125,16 @@ def load_robot_warn(args):
 
 
 def to_jsonable(obj):
-    """numpy arrays and scalars to lists and floats, recursively."""
+    """numpy arrays and scalars to lists and floats, and the report's records
+    (:mod:`kinedyn.report.data`) to dicts, recursively."""
+    import dataclasses
+
     import numpy as np
+
+    if dataclasses.is_dataclass(obj) and not isinstance(obj, type):
+        from ..report.data import to_json
+
+        return to_jsonable(to_json(obj))
 
     if isinstance(obj, np.ndarray):
         return (obj + 0.0).tolist() if obj.dtype.kind == "f" else obj.tolist()  # + 0.0 turns -0.0 into 0.0

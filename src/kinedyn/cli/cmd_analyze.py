@@ -52,77 +52,77 @@ def _table(head, body, left=(0,)) -> list[str]:
             for r in rows]
 
 
-def render(study: dict) -> str:
-    """The kinematic study as text: the DH table, the hand at q = 0, the IK tables and where the
-    original report differs (with its Cramer's rule re-run)."""
-    robot = study["robot"]
+def render(study) -> str:
+    """The kinematic study (:class:`~kinedyn.report.data.KinematicStudy`) as text: the DH table, the hand
+    at q = 0, the IK tables and where the original report differs (with its Cramer's rule re-run)."""
+    robot = study.robot
     conv = "modified DH (Craig)" if robot.convention == "mdh" else "standard DH"
     out = [f"kinedyn analyze: the report's study, kinematic part ({robot.name})", "",
            f"DH table, {conv}:"]
     out += ["  " + line for line in str(robot).splitlines()[1:]]
-    hand = [0.0 if abs(v) < 1e-12 * max(1.0, robot.reach) else float(v) for v in study["hand_at_q0"]]
+    hand = [0.0 if abs(v) < 1e-12 * max(1.0, robot.reach) else float(v) for v in study.hand_at_q0]
     out += ["", f"Hand at q = 0: {_vec(hand)} m", ""]
     out += _ik_lines(study) + _differs_lines(study, cramer=True)
     return "\n".join(out)
 
 
-def _ik_lines(study: dict) -> list[str]:
+def _ik_lines(study) -> list[str]:
     """Every IK solution at the study's points, each with its FK residual; the report's branch marked."""
     import numpy as np
 
-    robot = study["robot"]
+    robot = study.robot
     out = ["Inverse kinematics (every solution, each checked by forward kinematics):"]
-    for label, table in study["points"].items():
-        rows = table["solutions"]
-        where = f"{label} {_vec(table['target'])} m"
-        if not table["reachable"]:
-            out.append(f"  {where}: unreachable: {table['reason']}")
+    for label, table in study.points.items():
+        rows = table.solutions
+        where = f"{label} {_vec(table.target)} m"
+        if not table.reachable:
+            out.append(f"  {where}: unreachable: {table.reason}")
             continue
-        n_valid = sum(r["valid"] for r in rows)
-        out.append(f"  {where}: {n_valid} solutions" + (f" ({table['reason']})" if table["reason"] else ""))
-        wb = max(len("branch"), *(len(r["branch"]) for r in rows))
+        n_valid = sum(r.valid for r in rows)
+        out.append(f"  {where}: {n_valid} solutions" + (f" ({table.reason})" if table.reason else ""))
+        wb = max(len("branch"), *(len(r.branch) for r in rows))
         out.append("    " + "branch".ljust(wb) + "".join(f"q{i} (rad)".rjust(11)
                                                         for i in range(1, robot.dof + 1))
                    + "  FK residual (m)")
         for r in rows:
-            mark = "   <- the report's branch" if r["branch"] == table.get("report_branch") else ""
-            res = "-" if r["residual"] is None else f"{r['residual']:.1e}"
-            qs = "".join(f"{_num(v):>11}" if np.isfinite(v) else f"{'-':>11}" for v in r["q"])
-            valid = "" if r["valid"] else "  (not valid)"
-            out.append("    " + r["branch"].ljust(wb) + qs + f"  {res:>15}" + valid + mark)
+            mark = "   <- the report's branch" if r.branch == study.report_branch.get(label) else ""
+            res = "-" if r.residual is None else f"{r.residual:.1e}"
+            qs = "".join(f"{_num(v):>11}" if np.isfinite(v) else f"{'-':>11}" for v in r.q)
+            valid = "" if r.valid else "  (not valid)"
+            out.append("    " + r.branch.ljust(wb) + qs + f"  {res:>15}" + valid + mark)
     return out
 
 
-def _differs_lines(study: dict, cramer: bool) -> list[str]:
+def _differs_lines(study, cramer: bool) -> list[str]:
     """Where the original report's theta2 differs, and (``cramer``) its Cramer's rule re-run."""
     import textwrap
 
-    diff = study.get("report_differs")
+    diff = study.report_differs
     if not diff:
         return []
     out = ["", "Where the original report differs (theta2 in rad; its theta1 and theta3 are right):"]
     head = ("point", "report", "kinedyn", "the report's angles put the hand at")
-    body = [(row["point"], _num(row["report_theta2"]),
-             "-" if row["theta2"] is None else _num(row["theta2"]),
-             f"{_vec(row['report_hand'], 3)}, {row['report_miss']:.2f} m from the target")
-            for row in diff["points"]]
+    body = [(row.point, _num(row.report_theta2),
+             "-" if row.theta2 is None else _num(row.theta2),
+             f"{_vec(row.report_hand, 3)}, {row.report_miss:.2f} m from the target")
+            for row in diff.points]
     out += _table(head, body, left=(0, 3))
     if not cramer:
         return out
     out.append("  The report's Cramer's rule for theta2, re-run as printed (MATLAB code, Appendix B):")
     body = []
-    for row in diff["points"]:
-        c = row["cramer"]
-        if c["theta2"] is None:
-            body.append((row["point"], "det = 0", f"s2 = {c['det_s2']:.2g}/0",
-                         f"c2 = {c['det_c2']:.2g}/0", "-> undefined"))
+    for row in diff.points:
+        c = row.cramer
+        if c.theta2 is None:
+            body.append((row.point, "det = 0", f"s2 = {c.det_s2:.2g}/0",
+                         f"c2 = {c.det_c2:.2g}/0", "-> undefined"))
             continue
-        body.append((row["point"], f"det = {c['det']:.2g}",
-                     f"s2 = {c['det_s2']:.2g}/det = {c['s2'] + 0.0:.3g}",
-                     f"c2 = {c['det_c2']:.2g}/det = {c['c2'] + 0.0:.3g}",
-                     f"-> atan2(s2, c2) = {_angle(c['theta2'])}"))
+        body.append((row.point, f"det = {c.det:.2g}",
+                     f"s2 = {c.det_s2:.2g}/det = {c.s2 + 0.0:.3g}",
+                     f"c2 = {c.det_c2:.2g}/det = {c.c2 + 0.0:.3g}",
+                     f"-> atan2(s2, c2) = {_angle(c.theta2)}"))
     out += ["  " + line for line in _table(None, body, left=range(5))]
-    for paragraph in diff["why"]:
+    for paragraph in diff.why:
         out += textwrap.wrap(paragraph, width=100, initial_indent="  ", subsequent_indent="  ")
     return out
 
@@ -138,25 +138,25 @@ def render_summary(study, data, out) -> str:
     if study.is_report_study:
         ks = kinematic_study(robot)  # the IK tables and the theta2 comparison; the rest is in the report
         lines += [""] + _ik_lines(ks) + _differs_lines(ks, cramer=False)
-    elif data["ik"]:
+    elif data.ik:
         lines += ["", "Inverse kinematics of the study's points (rad)"]
-        for table in data["ik"]:
-            p = ", ".join(f"{float(x):g}" for x in table["target"])
-            lines.append(f"  ({p}) m" + (f": {table['reason']}" if table["reason"] else ""))
-            rows = [[r["branch"], *(f"{x:.4f}" for x in r["q"]), "valid" if r["valid"] else "not valid"]
-                    for r in table["solutions"]]
+        for table in data.ik:
+            p = ", ".join(f"{float(x):g}" for x in table.target)
+            lines.append(f"  ({p}) m" + (f": {table.reason}" if table.reason else ""))
+            rows = [[r.branch, *(f"{x:.4f}" for x in r.q), "valid" if r.valid else "not valid"]
+                    for r in table.solutions]
             lines += ["  " + line for line in _table(None, rows, left=(0, robot.dof + 1))]
-    for j, m in enumerate(data["motions"], 1):
-        lines += ["", f"Motion {j}: {m['name']} ({m['duration']:g} s)"]
-        head = ["joint", "peak |q'|", "peak |q''|"] + (["peak |tau|", "RMS tau"] if "torque" in m else [])
+    for j, m in enumerate(data.motions, 1):
+        lines += ["", f"Motion {j}: {m.name} ({m.duration:g} s)"]
+        head = ["joint", "peak |q'|", "peak |q''|"] + (["peak |tau|", "RMS tau"] if m.torque is not None else [])
         rows = []
         for i in range(robot.dof):
-            row = [str(i + 1), f"{m['peak_qd'][i]:.4f}", f"{m['peak_qdd'][i]:.4f}"]
-            if "torque" in m:
-                row += [f"{m['peak_tau'][i]:.4f}", f"{m['rms_tau'][i]:.4f}"]
+            row = [str(i + 1), f"{m.peak_qd[i]:.4f}", f"{m.peak_qdd[i]:.4f}"]
+            if m.torque is not None:
+                row += [f"{m.peak_tau[i]:.4f}", f"{m.rms_tau[i]:.4f}"]
             rows.append(row)
         lines += _table(head, rows)
-    if data["requirements"] is not None:
+    if data.requirements is not None:
         lines.append("  (rad/s, rad/s^2, N m for revolute joints)")
     from ..report.writer import MARKER
 

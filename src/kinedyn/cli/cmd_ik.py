@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import difflib
 
 from ..errors import InfeasibleError
@@ -54,6 +55,7 @@ def run(args) -> int:
 
     import numpy as np
 
+    from ..report.data import to_json
     from ..report.kinematics import ik_table
 
     robot = load_robot_warn(args)
@@ -81,72 +83,72 @@ def run(args) -> int:
                              + " ".join(f"{v:g}" for v in args.q0[:8]))
         q0 = np.where(robot.revolute, np.radians(args.q0), args.q0) if args.deg else np.array(args.q0)
     table = ik_table(robot, target, q0=q0)
-    rows = table["solutions"]
+    rows = table.solutions
     if args.branch is not None:
         from ..kinematics.inverse_analytic import canonical_branch
 
         args.branch = canonical_branch(args.branch)  # a textbook alias (elbow-up) becomes its label
-        labels = [r["branch"] for r in rows]
+        labels = [r.branch for r in rows]
         if args.branch not in labels:
             close = difflib.get_close_matches(args.branch, labels, n=1)
             hint = f" (did you mean {close[0]!r}?)" if close else ""
             raise UsageError(f"--branch: unknown branch {args.branch!r}{hint}; this robot's branches are "
                              + ", ".join(labels))
-        rows = [r for r in rows if r["branch"] == args.branch]
-        table = dict(table, solutions=rows)
-    ok = table["reachable"] and any(r["valid"] for r in rows)
+        rows = tuple(r for r in rows if r.branch == args.branch)
+        table = dataclasses.replace(table, solutions=rows)
+    ok = table.reachable and any(r.valid for r in rows)
     where = "(" + ", ".join(f"{v:g}" for v in position) + ") m"
     what = "tool point"
     if args.rpy is not None:
         what = "tool pose"
         where += ", rpy (" + ", ".join(f"{v:g}" for v in args.rpy) + (") deg" if args.deg else ") rad")
     failure = None  # computed but impossible: one line on stderr, exit 1
-    if not table["reachable"]:
-        failure = f"{robot.name}: {what} at {where} is unreachable: {table['reason']}"
+    if not table.reachable:
+        failure = f"{robot.name}: {what} at {where} is unreachable: {table.reason}"
     elif not ok:
         failure = f"{robot.name}: {what} at {where}: no solution" + (
-            " within the joint limits" if any(not r["within_limits"] for r in rows) else "")
+            " within the joint limits" if any(not r.within_limits for r in rows) else "")
 
     if args.json:
-        print(dumps({"robot": robot.name, **table}))
+        print(dumps({"robot": robot.name, **to_json(table)}))
         if failure:
             raise InfeasibleError(failure)
         return 0
 
-    if not table["reachable"]:
+    if not table.reachable:
         raise InfeasibleError(failure)
-    n_valid = sum(r["valid"] for r in rows)
+    n_valid = sum(r.valid for r in rows)
     head = f"{robot.name}: {what} at {where}: {n_valid} valid solution{'s' * (n_valid != 1)}"
-    if table["method"]:
-        head += f" ({_method(robot, table['method'], args.rpy is not None)})"
+    if table.method:
+        head += f" ({_method(robot, table.method, args.rpy is not None)})"
     lines = [head]
-    if table["reason"]:
-        lines.append(f"  {table['reason']}")
-    if table.get("note"):
-        lines.append(f"  {table['note']}")
+    if table.reason:
+        lines.append(f"  {table.reason}")
+    if table.note:
+        lines.append(f"  {table.note}")
     unit = "deg" if args.deg else "rad"
     head_cells = ["branch"] + [f"q{i} ({unit if lk.is_revolute else 'm'})"
                                for i, lk in enumerate(robot.links, 1)] + ["valid", "FK residual (m)"] + (
         ["orientation (rad)"] if args.rpy is not None else [])
     body = []
     for r in rows:
-        q = np.asarray(r["q"], dtype=float)
+        q = np.asarray(r.q, dtype=float)
         if args.deg:
             q = np.where(robot.revolute, np.degrees(q), q)
         cells = [_fmt(v) if math.isfinite(v) else "-" for v in q]
-        res = "-" if r["residual"] is None else f"{r['residual']:.2e}"
-        valid = "yes" if r["valid"] else ("no" if r["within_limits"] else "no (limits)")
-        body.append([r["branch"], *cells, valid, res])
+        res = "-" if r.residual is None else f"{r.residual:.2e}"
+        valid = "yes" if r.valid else ("no" if r.within_limits else "no (limits)")
+        body.append([r.branch, *cells, valid, res])
         if args.rpy is not None:
-            body[-1].append("-" if r["orientation_residual"] is None else f"{r['orientation_residual']:.2e}")
+            body[-1].append("-" if r.orientation_residual is None else f"{r.orientation_residual:.2e}")
     widths = [max(len(c[k]) for c in (head_cells, *body)) for k in range(len(head_cells))]
     for cells in (head_cells, *body):
         lines.append("  " + "  ".join(c.ljust(w) if k in (0, robot.dof + 1) else c.rjust(w)
                                       for k, (c, w) in enumerate(zip(cells, widths, strict=True))).rstrip())
-    if not table["reason"]:  # the solver's reason already describes these cases
-        if table["boundary"]:
+    if not table.reason:  # the solver's reason already describes these cases
+        if table.boundary:
             lines.append("  on the workspace boundary (arm stretched or folded): two branches coincide")
-        if table["waist_axis"]:
+        if table.waist_axis:
             lines.append("  on the waist axis: q1 is free (a chosen value is shown)")
     print("\n".join(lines))
     if failure:

@@ -1,7 +1,8 @@
 """The numbers of a study, computed before anything is drawn or written.
 
-:func:`compute_study` returns plain data (dicts of numpy arrays and floats); the report builder turns
-it into figures, tables and files, and ``results.json`` is this data as JSON.
+:func:`compute_study` returns a :class:`~kinedyn.report.data.StudyResults` (small frozen records of
+numpy arrays and floats, :mod:`kinedyn.report.data`); the report's sections turn it into figures and
+tables, and ``results.json`` is these records as JSON.
 """
 
 from __future__ import annotations
@@ -11,6 +12,19 @@ import math
 import numpy as np
 
 from ..planning.study import REPORT_LENGTHS, Motion, Study, StudyError, plan_motion, plan_study
+from .data import (
+    CircleRun,
+    Errata,
+    MassMatrixErratum,
+    MatlabShoulder,
+    MotionData,
+    ReportCoefficients,
+    Requirements,
+    StudyResults,
+    SweepData,
+    TorqueLengths,
+    XOverC1,
+)
 
 __all__ = ["StudyError", "compute_study", "motion_data", "requirements"]
 
@@ -23,7 +37,7 @@ def _motion_info(m: Motion, plan) -> dict:
         info.update(q0=plan.q0, qf=plan.qf, branch_start=start.branch, branch_end=end.branch, start=m.start,
                     end=m.end)
     elif m.kind == "via":
-        info["points_q"] = plan.points_q
+        info.update(points_q=plan.points_q, points=m.points)
         if m.points is not None:
             info["branch"] = plan.branch
     elif m.kind == "line":
@@ -47,7 +61,7 @@ def _peaks(t, x):
     return np.abs(x[k, np.arange(x.shape[1])]), t[k]
 
 
-def motion_data(robot, m: Motion, dt: float, plan=None) -> dict:
+def motion_data(robot, m: Motion, dt: float, plan=None) -> MotionData:
     """Sample one motion (planned by :func:`~kinedyn.planning.plan_motion` unless its ``plan`` is
     given): t, q, qd, qdd, the hand path, peaks, and (with masses) the torque split."""
     from ..dynamics import torque_components
@@ -82,44 +96,44 @@ def motion_data(robot, m: Motion, dt: float, plan=None) -> dict:
         out["rms_tau"] = _rms(t, tau)
         out["peak_power"], out["peak_power_t"] = _peaks(t, power)
         out["part_peaks"] = {k: np.max(np.abs(v), axis=0) for k, v in parts.items()}
-    return out
+    return MotionData(**out)
 
 
-def requirements(robot, motions: list[dict]) -> dict | None:
+def requirements(robot, motions) -> Requirements | None:
     """What each joint's motor must deliver over all motions: peak torque, speed and power (the
     largest over the motions) and the RMS torque of the motions done one after another (the time
     average of tau^2 over the whole sequence, which sets a motor's continuous rating)."""
-    if not motions or "torque" not in motions[0]:
+    if not motions or motions[0].torque is None:
         return None
-    stack = lambda key: np.max(np.stack([m[key] for m in motions]), axis=0)  # noqa: E731
-    total_time = sum(float(m["t"][-1] - m["t"][0]) for m in motions)
+    stack = lambda key: np.max(np.stack([getattr(m, key) for m in motions]), axis=0)  # noqa: E731
+    total_time = sum(float(m.t[-1] - m.t[0]) for m in motions)
     if total_time > 0:
-        squares = sum(np.trapezoid(m["torque"]["total"] ** 2, m["t"], axis=0) for m in motions)
+        squares = sum(np.trapezoid(m.torque["total"] ** 2, m.t, axis=0) for m in motions)
         rms = np.sqrt(squares / total_time)
     else:
         rms = stack("rms_tau")
-    return {"peak_torque": stack("peak_tau"), "rms_torque": rms, "peak_speed": stack("peak_qd"),
-            "peak_power": stack("peak_power"),
-            "unit_torque": ["N m" if r else "N" for r in robot.revolute],
-            "unit_speed": ["rad/s" if r else "m/s" for r in robot.revolute]}
+    return Requirements(peak_torque=stack("peak_tau"), rms_torque=rms, peak_speed=stack("peak_qd"),
+                        peak_power=stack("peak_power"),
+                        unit_torque=tuple("N m" if r else "N" for r in robot.revolute),
+                        unit_speed=tuple("rad/s" if r else "m/s" for r in robot.revolute))
 
 
-def compute_study(study: Study) -> dict:
+def compute_study(study: Study) -> StudyResults:
     """Every number of the report, as data. Raises StudyError for a study that cannot be done."""
     from ..kinematics import fk, manipulability
     from .kinematics import ik_table
 
     robot = study.robot
     n = robot.dof
-    data: dict = {"study": study, "robot": robot, "hand_at_q0": fk(robot, np.zeros(n))[:3, 3]}
+    hand_at_q0 = fk(robot, np.zeros(n))[:3, 3]
     # FK sweep
     t = np.linspace(0.0, study.sweep_duration, max(2, round(study.sweep_duration / study.dt) + 1))
     q = np.outer(t / study.sweep_duration, np.asarray(study.sweep_to))
-    data["sweep"] = {"t": t, "q": q, "hand": fk(robot, q)[:, :3, 3]}
+    sweep = SweepData(t=t, q=q, hand=fk(robot, q)[:, :3, 3])
     # IK of the study's points
-    data["ik"] = [ik_table(robot, p) for p in study.ik_points]
+    ik = tuple(ik_table(robot, p) for p in study.ik_points)
     # The hand on a circle, one run per branch
-    data["circle"] = None
+    circle = None
     if study.circle is not None and n == 3:
         from ..trajectory.cartesian import PathError, cartesian_arc
 
@@ -130,26 +144,26 @@ def compute_study(study: Study) -> dict:
                 traj = cartesian_arc(robot, c.center, c.radius, c.normal, c.duration, profile="quintic",
                                      branch=b)
             except (PathError, ValueError) as exc:
-                runs.append({"branch": b, "error": str(exc)})
+                runs.append(CircleRun(branch=b, error=str(exc)))
                 continue
             tt = np.linspace(0, c.duration, max(2, round(c.duration / study.dt) + 1))
             qq, _, _ = traj.sample(tt)
             hand = fk(robot, qq)[:, :3, 3]
-            runs.append({"branch": b, "t": tt, "q": qq, "hand": hand,
-                         "path_error": float(np.max(np.abs(np.linalg.norm(hand - np.array(c.center), axis=1)
-                                                           - c.radius))),
-                         "min_manipulability": float(np.min(manipulability(robot, qq)))})
-        data["circle"] = runs
+            runs.append(CircleRun(branch=b, t=tt, q=qq, hand=hand,
+                                  path_error=float(np.max(np.abs(np.linalg.norm(hand - np.array(c.center), axis=1)
+                                                                 - c.radius))),
+                                  min_manipulability=float(np.min(manipulability(robot, qq)))))
+        circle = tuple(runs)
     plans = plan_study(study)  # a motion that cannot be done: a StudyError naming it as the file counts them
-    data["motions"] = [motion_data(robot, m, study.dt, p) for m, p in zip(study.motions, plans, strict=True)]
-    data["requirements"] = requirements(robot, data["motions"])
-    data["readout"] = None  # the engineering read-out: each motion beside its branches, profiles, holding torque
+    motions = tuple(motion_data(robot, m, study.dt, p) for m, p in zip(study.motions, plans, strict=True))
+    readout = None  # the engineering read-out: each motion beside its branches, profiles, holding torque
     if robot.has_inertia and "readout" in study.sections:
         from ..planning.compare import compare_motion
 
-        data["readout"] = [compare_motion(robot, m, study.dt, p) for m, p in zip(study.motions, plans, strict=True)]
-    data["errata"] = errata(study, data) if study.is_report_study else None
-    return data
+        readout = tuple(compare_motion(robot, m, study.dt, p) for m, p in zip(study.motions, plans, strict=True))
+    return StudyResults(study=study, robot=robot, hand_at_q0=hand_at_q0, sweep=sweep, ik=ik, circle=circle,
+                        motions=motions, requirements=requirements(robot, motions), readout=readout,
+                        errata=errata(study, motions, ik) if study.is_report_study else None)
 
 
 # --- where the original report differs --------------------------------------------------------------
@@ -165,51 +179,50 @@ def _report_mass_matrix(q, m=(0.05, 0.05, 0.05), L=REPORT_LENGTHS):
         [0.0, M3 * L3**2 / 3, M3 * L3**2 / 3]])
 
 
-def errata(study: Study, data: dict) -> dict:
-    """The original report's mistakes (DESIGN.md errata), each computed beside the right value."""
+def errata(study: Study, motions, ik) -> Errata:
+    """The original report's mistakes (DESIGN.md errata), each computed beside the right value, from the
+    study's motions (:class:`~kinedyn.report.data.MotionData`) and IK tables."""
     from .. import Frame, Link, Robot, rrr
     from ..dynamics import mass_matrix, torque_components
     from ..kinematics import fk
     from .kinematics import kinematic_study
 
-    out: dict = {}
     # 1. The MATLAB code puts d = L1 on joint 2 (alpha = pi/2): the shoulder shifts sideways.
     L = (1.0, 1.5, 1.5)
     matlab = Robot([Link(), Link(alpha=math.pi / 2, d=L[0], offset=math.pi / 2), Link(a=L[1])],
                    tool=Frame.from_dh(0.0, L[2], 0.0, 0.0), name="report MATLAB code")
-    out["matlab_d_on_joint2"] = {"lengths": L, "matlab_hand": fk(matlab, np.zeros(3))[:3, 3],
-                                 "hand": fk(rrr(*L), np.zeros(3))[:3, 3]}
+    matlab_d = MatlabShoulder(lengths=L, matlab_hand=fk(matlab, np.zeros(3))[:3, 3],
+                              hand=fk(rrr(*L), np.zeros(3))[:3, 3])
     # 5. theta2 from a singular Cramer's rule.
     ks = kinematic_study(study.robot)
-    out["theta2"] = ks["report_differs"]
     # The joint-2 cubic.
-    mot = next((m for m in data["motions"] if m["name"] == "report motion"), None)
-    if mot is not None and mot["coefficients"] is not None:
+    mot = next((m for m in motions if m.name == "report motion"), None)
+    coefficients = None
+    if mot is not None and mot.coefficients is not None:
         from ..planning.study import REPORT_COEFFS
 
-        report_coef = np.array(REPORT_COEFFS)
-        out["coefficients"] = {"report": report_coef, "ours": mot["coefficients"]}
-    # 3. Four solutions, not two.
-    out["solution_count"] = [sum(r["valid"] for r in t["solutions"]) for t in data["ik"]]
+        coefficients = ReportCoefficients(report=np.array(REPORT_COEFFS), ours=mot.coefficients)
     # 6. The report's mass matrix is not symmetric.
     qm = np.array([0.3, -0.7, 1.1])
     rep = _report_mass_matrix(qm)
     ours = mass_matrix(study.robot, qm)
-    out["mass_matrix"] = {"q": qm, "report_rows_23": rep, "report_M23": rep[0, 2], "report_M32": rep[1, 1],
-                          "ours": ours, "asymmetry": float(np.max(np.abs(ours - ours.T))),
-                          "min_eig": float(np.min(np.linalg.eigvalsh(ours)))}
+    mm = MassMatrixErratum(q=qm, report_rows_23=rep, report_M23=rep[0, 2], report_M32=rep[1, 1], ours=ours,
+                           asymmetry=float(np.max(np.abs(ours - ours.T))),
+                           min_eig=float(np.min(np.linalg.eigvalsh(ours))))
     # 7. The torque script uses L = (1, 1, 1) on a motion planned for L = (1, 3, 3).
+    lengths = None
     if mot is not None:
         wrong = rrr(1.0, 1.0, 1.0)
-        parts = torque_components(wrong, mot["q"], mot["qd"], mot["qdd"])
-        out["torque_lengths"] = {"peak_wrong": np.max(np.abs(parts["total"]), axis=0),
-                                 "peak_right": mot["peak_tau"]}
+        parts = torque_components(wrong, mot.q, mot.qd, mot.qdd)
+        lengths = TorqueLengths(peak_wrong=np.max(np.abs(parts["total"]), axis=0), peak_right=mot.peak_tau)
     # 4. x / c1 fails when x = 0.
-    p = (0.0, 2.0, 3.0)
-    q1 = math.atan2(p[1], p[0])
-    out["x_over_c1"] = {"target": p, "c1": math.cos(q1), "x_over_c1": p[0] / math.cos(q1),
-                        "r": math.hypot(p[0], p[1]), "ik": None}
     from .kinematics import ik_table
 
-    out["x_over_c1"]["ik"] = ik_table(study.robot, p)
-    return out
+    p = (0.0, 2.0, 3.0)
+    q1 = math.atan2(p[1], p[0])
+    x_c1 = XOverC1(target=p, c1=math.cos(q1), x_over_c1=p[0] / math.cos(q1), r=math.hypot(p[0], p[1]),
+                   ik=ik_table(study.robot, p))
+    return Errata(matlab_d_on_joint2=matlab_d, theta2=ks.report_differs, coefficients=coefficients,
+                  # 3. Four solutions, not two.
+                  solution_count=tuple(sum(r.valid for r in t.solutions) for t in ik),
+                  mass_matrix=mm, torque_lengths=lengths, x_over_c1=x_c1)

@@ -13,6 +13,7 @@ import numpy as np
 from ..planning.study import REPORT_END as END
 from ..planning.study import REPORT_LENGTHS, REPORT_Q
 from ..planning.study import REPORT_START as START
+from .data import CramerRun, IKRow, IKTable, KinematicStudy, ReportDiffers, Theta2Point
 
 _WHY = ("The report solves for (c2, s2) with Cramer's rule on the x and y equations, but those are "
         "c1 and s1 times one and the same equation, so the 2x2 system is singular (its determinant is 0 "
@@ -23,7 +24,7 @@ _WHY = ("The report solves for (c2, s2) with Cramer's rule on the x and y equati
         "u = -(x c1 + y s1), w = z - L1.")
 
 
-def report_cramer_theta2(target, lengths=REPORT_LENGTHS) -> dict:
+def report_cramer_theta2(target, lengths=REPORT_LENGTHS) -> CramerRun:
     """Re-run the report's MATLAB code for theta2 (Appendix B), as printed, on one target.
 
     Parameters
@@ -35,7 +36,7 @@ def report_cramer_theta2(target, lengths=REPORT_LENGTHS) -> dict:
 
     Returns
     -------
-    dict
+    CramerRun
         ``theta1``, ``c3``, ``s3``, ``theta3`` (the report's, which are right), the determinants
         ``det`` (denominator, DMS = DMC), ``det_s2`` (NMS) and ``det_c2`` (NMC), the resulting
         ``s2``, ``c2`` and ``theta2`` (wrapped to (-pi, pi]); ``theta2`` is None when ``det`` is
@@ -57,23 +58,24 @@ def report_cramer_theta2(target, lengths=REPORT_LENGTHS) -> dict:
     DMS = np.array([[-L3 * c1 * s3, -L3 * c1 * c3 - L2 * c1], [-L3 * c1 * s3, -L3 * s1 * c3 - L2 * s1]])
     NMC = np.array([[x, -L3 * c1 * c3 - L2 * c1], [y, -L3 * s1 * c3 - L2 * s1]])
     det_s2, det, det_c2 = (float(np.linalg.det(M)) for M in (NMS, DMS, NMC))
-    out = {"theta1": q1, "c3": c3, "s3": s3, "theta3": q3, "det": det, "det_s2": det_s2,
-           "det_c2": det_c2, "s2": None, "c2": None, "theta2": None}
+    s2 = c2 = theta2 = None
     if det != 0.0:
         s2, c2 = det_s2 / det, det_c2 / det
-        out.update(s2=s2, c2=c2, theta2=float(wrap_angle(math.atan2(s2, c2))))
-    return out
+        theta2 = float(wrap_angle(math.atan2(s2, c2)))
+    return CramerRun(theta1=q1, c3=c3, s3=s3, theta3=q3, det=det, det_s2=det_s2, det_c2=det_c2, s2=s2, c2=c2,
+                     theta2=theta2)
 
 
-def ik_table(robot, target, q0=None) -> dict:
+def ik_table(robot, target, q0=None) -> IKTable:
     """Every IK solution for one target, with an independent FK check of each.
 
     ``q0`` (n,) is handed to :func:`kinedyn.ik` (free joints, the first numeric start, the answer
     of a redundant arm). When the robot has joint limits, a solution outside them is not valid (its angles are first
     moved by +-2 pi where that brings them inside, see :meth:`IKSolutions.within_limits`).
 
-    Returns a dict with ``target``, ``reachable``, ``reason``, ``method``, ``note``, ``boundary``,
-    ``waist_axis`` and ``solutions``: a list of dicts ``branch``, ``q`` (n,), ``valid``,
+    Returns an :class:`~kinedyn.report.data.IKTable` with ``target``, ``reachable``, ``reason``,
+    ``method``, ``note``, ``boundary``, ``waist_axis`` and ``solutions``: one
+    :class:`~kinedyn.report.data.IKRow` per branch, ``branch``, ``q`` (n,), ``valid``,
     ``within_limits`` and ``residual`` (m, the distance from FK of ``q`` to the target; None when
     ``q`` is not finite). For a pose target (4, 4) each row also has ``orientation_residual``
     (rad, the angle between the tool frame at ``q`` and the target's).
@@ -101,32 +103,32 @@ def ik_table(robot, target, q0=None) -> dict:
             E = np.swapaxes(F[..., :3, :3], -1, -2) @ target[:3, :3]
             skew = np.stack([E[..., 2, 1] - E[..., 1, 2], E[..., 0, 2] - E[..., 2, 0], E[..., 1, 0] - E[..., 0, 1]], -1)
             turn[finite] = np.arctan2(0.5 * np.linalg.norm(skew, axis=-1), 0.5 * (np.trace(E, axis1=-2, axis2=-1) - 1))
-    rows = [{"branch": str(label), "q": q[k], "valid": bool(valid[k]), "within_limits": bool(inside[k]),
-             "residual": float(residual[k]) if finite[k] else None}
-            | ({"orientation_residual": float(turn[k]) if finite[k] else None} if pose else {})
-            for k, label in enumerate(sol.branches)]
-    return {"target": target, "reachable": bool(np.all(sol.reachable)), "reason": str(sol.reason),
-            "method": str(getattr(sol, "method", "")), "note": str(sol.note),
-            "boundary": bool(np.any(getattr(sol, "boundary", False))),
-            "waist_axis": bool(np.any(getattr(sol, "waist_axis", False))), "solutions": rows}
+    rows = tuple(IKRow(branch=str(label), q=q[k], valid=bool(valid[k]), within_limits=bool(inside[k]),
+                       residual=float(residual[k]) if finite[k] else None,
+                       orientation_residual=float(turn[k]) if pose and finite[k] else None)
+                 for k, label in enumerate(sol.branches))
+    return IKTable(target=target, reachable=bool(np.all(sol.reachable)), reason=str(sol.reason),
+                   method=str(getattr(sol, "method", "")), note=str(sol.note),
+                   boundary=bool(np.any(getattr(sol, "boundary", False))),
+                   waist_axis=bool(np.any(getattr(sol, "waist_axis", False))), solutions=rows)
 
 
-def _report_branch(table: dict, report_q) -> str | None:
+def _report_branch(table: IKTable, report_q) -> str | None:
     """The valid solution the report chose: nearest to its (right) theta1 and theta3."""
     from ..model import wrap_angle
 
     best, best_d = None, math.inf
-    for row in table["solutions"]:
-        if not row["valid"]:
+    for row in table.solutions:
+        if not row.valid:
             continue
-        q = row["q"]
+        q = row.q
         d = abs(float(wrap_angle(q[0] - report_q[0]))) + abs(float(wrap_angle(q[2] - report_q[2])))
         if d < best_d:
-            best, best_d = row["branch"], d
+            best, best_d = row.branch, d
     return best
 
 
-def kinematic_study(robot=None) -> dict:
+def kinematic_study(robot=None) -> KinematicStudy:
     """The kinematic part of the report's study, as data.
 
     Parameters
@@ -137,10 +139,10 @@ def kinematic_study(robot=None) -> dict:
 
     Returns
     -------
-    dict
+    KinematicStudy
         ``robot`` (the Robot), ``dh_rows``, ``hand_at_q0`` (3,) m, ``points``: for "start" and
-        "end" the :func:`ik_table` plus ``report_branch`` (the branch the report's angles lie on),
-        and ``report_differs`` (None for other arms): per point the report's theta2, ours, the
+        "end" the :func:`ik_table`, ``report_branch``: per point the branch the report's angles lie
+        on, and ``report_differs`` (None for other arms): per point the report's theta2, ours, the
         report's joint angles and where they put the hand, and :func:`report_cramer_theta2`.
     """
     from ..kinematics import fk
@@ -150,29 +152,26 @@ def kinematic_study(robot=None) -> dict:
     robot = report_arm if robot is None else robot
     is_report_arm = robot == report_arm
     hand0 = fk(robot, np.zeros(robot.dof))[:3, 3]
-    points = {}
+    points, chosen = {}, {}
     for label, target in (("start", START), ("end", END)):
-        table = ik_table(robot, target)
-        table["report_branch"] = _report_branch(table, REPORT_Q[label]) if is_report_arm else None
-        points[label] = table
+        points[label] = ik_table(robot, target)
+        chosen[label] = _report_branch(points[label], REPORT_Q[label]) if is_report_arm else None
     differs = None
     if is_report_arm:
         rows = []
         for label, target in (("start", START), ("end", END)):
-            table = points[label]
-            ours = next((r["q"] for r in table["solutions"] if r["branch"] == table["report_branch"]),
-                        None)
+            ours = next((r.q for r in points[label].solutions if r.branch == chosen[label]), None)
             report_q = np.array(REPORT_Q[label])
             report_hand = fk(robot, report_q)[:3, 3]
-            rows.append({
-                "point": label, "target": np.array(target),
-                "report_theta2": REPORT_Q[label][1],
-                "theta2": None if ours is None else float(ours[1]),
-                "report_q": report_q, "q": ours, "branch": table["report_branch"],
-                "report_hand": report_hand,
-                "report_miss": float(np.linalg.norm(report_hand - np.array(target))),
-                "cramer": report_cramer_theta2(target),
-            })
-        differs = {"points": rows, "why": _WHY}
-    return {"robot": robot, "dh_rows": robot.dh_rows(), "hand_at_q0": hand0, "points": points,
-            "report_differs": differs}
+            rows.append(Theta2Point(
+                point=label, target=np.array(target),
+                report_theta2=REPORT_Q[label][1],
+                theta2=None if ours is None else float(ours[1]),
+                report_q=report_q, q=ours, branch=chosen[label],
+                report_hand=report_hand,
+                report_miss=float(np.linalg.norm(report_hand - np.array(target))),
+                cramer=report_cramer_theta2(target),
+            ))
+        differs = ReportDiffers(points=tuple(rows), why=_WHY)
+    return KinematicStudy(robot=robot, dh_rows=robot.dh_rows(), hand_at_q0=hand0, points=points,
+                          report_branch=chosen, report_differs=differs)

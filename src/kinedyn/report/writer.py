@@ -18,6 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .data import to_json
 from .document import Document, Figure, render_html, render_markdown
 
 #: The file that marks a folder as a kinedyn report: ``kinedyn analyze --force`` replaces only a folder
@@ -48,7 +49,7 @@ def write_files(folder: Path, doc: Document, study, data) -> None:
         (folder / "data" / "results.json").write_text(json.dumps(results_dict(study, data), indent=1,
                                                                  allow_nan=False), encoding="utf-8")
     if "csv" in study.formats:
-        for j, m in enumerate(data["motions"], 1):
+        for j, m in enumerate(data.motions, 1):
             (folder / "data" / f"motion{j}.csv").write_text(motion_csv(study.robot, m), encoding="utf-8")
     if "md" in study.formats:
         (folder / "report.md").write_text(render_markdown(doc), encoding="utf-8")
@@ -69,10 +70,10 @@ def write_files(folder: Path, doc: Document, study, data) -> None:
 
 
 def _jsonable(x):
+    if dataclasses.is_dataclass(x) and not isinstance(x, type):  # a frozen record: its fields (report.data.to_json)
+        return _jsonable(to_json(x))
     if isinstance(x, dict):
         return {str(k): _jsonable(v) for k, v in x.items() if k not in ("traj", "study", "robot")}
-    if dataclasses.is_dataclass(x) and not isinstance(x, type):  # a frozen result: its fields
-        return {f.name: _jsonable(getattr(x, f.name)) for f in dataclasses.fields(x)}
     if isinstance(x, list | tuple):
         return [_jsonable(v) for v in x]
     if isinstance(x, np.ndarray):
@@ -85,41 +86,34 @@ def _jsonable(x):
 
 
 def results_dict(study, d) -> dict:
-    """Every number of the report (what ``data/results.json`` holds), as plain JSON values."""
+    """Every number of the report (what ``data/results.json`` holds), as plain JSON values, from the
+    study's :class:`~kinedyn.report.data.StudyResults` ``d``."""
     from .. import __version__
     from ..io.config import robot_to_dict
 
     return _jsonable({
         "kinedyn_version": __version__, "title": study.title, "source": study.source,
         "units": "SI: m, rad, s, kg, N m", "robot": robot_to_dict(study.robot),
-        "hand_at_q0": d["hand_at_q0"], "ik": d["ik"], "circle": d["circle"], "motions": d["motions"],
-        "requirements": d["requirements"], "readout": d.get("readout"), "errata": _errata_json(d["errata"]),
+        "hand_at_q0": d.hand_at_q0, "ik": d.ik, "circle": d.circle, "motions": d.motions,
+        "requirements": d.requirements, "readout": d.readout, "errata": d.errata,
     })
 
 
-def _errata_json(e):
-    if e is None:
-        return None
-    e = dict(e)
-    e["theta2"] = {"points": [{k: v for k, v in p.items() if k != "cramer"} | {"cramer": p["cramer"]}
-                              for p in e["theta2"]["points"]], "why": e["theta2"]["why"]}
-    return e
-
-
 def motion_csv(robot, m) -> str:
-    """One motion's samples as CSV: t, q, qd, qdd, the hand, and with masses the torques and power."""
+    """One motion's samples (a :class:`~kinedyn.report.data.MotionData`) as CSV: t, q, qd, qdd, the hand,
+    and with masses the torques and power."""
     n = robot.dof
     buf = io.StringIO()
     w = csv.writer(buf, lineterminator="\n")
     head = ["t"] + [f"q{i}" for i in range(1, n + 1)] + [f"qd{i}" for i in range(1, n + 1)] + \
         [f"qdd{i}" for i in range(1, n + 1)] + ["x", "y", "z"]
-    cols = [m["t"][:, None], m["q"], m["qd"], m["qdd"], m["hand"]]
-    if "torque" in m:
+    cols = [m.t[:, None], m.q, m.qd, m.qdd, m.hand]
+    if m.torque is not None:
         for part in ("total", "inertial", "coriolis", "gravity", "friction"):
             head += [f"tau{i}" if part == "total" else f"tau{i}_{part}" for i in range(1, n + 1)]
-            cols.append(m["torque"][part])
+            cols.append(m.torque[part])
         head += [f"power{i}" for i in range(1, n + 1)]
-        cols.append(m["power"])
+        cols.append(m.power)
     w.writerow(head)
     for row in np.hstack(cols):
         w.writerow([repr(float(v)) for v in row])

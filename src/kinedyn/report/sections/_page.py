@@ -21,7 +21,7 @@ class Inputs:
     """What every section is built from (the same for all of them; sent to a worker as it is)."""
 
     study: object  #: the study (:class:`kinedyn.io.study.Study`)
-    data: object  #: its numbers (what :func:`kinedyn.report.compute.compute_study` returns)
+    data: object  #: its numbers (the :class:`kinedyn.report.data.StudyResults` of ``compute_study``)
     folder: Path  #: the report folder being written (figures go to ``folder / "figures"``)
     animations: bool  #: render GIF/MP4 animations (else a still stands in for each)
 

@@ -60,11 +60,11 @@ def build(page: Page) -> None:
 
     rows = []
     f = sd.to_numpy()["tau"]
-    for m in page.data["motions"]:
-        closed = f(m["q"], m["qd"], m["qdd"])
-        ref = rnea(robot, m["q"], m["qd"], m["qdd"])
+    for m in page.data.motions:
+        closed = f(m.q, m.qd, m.qdd)
+        ref = rnea(robot, m.q, m.qd, m.qdd)
         err = float(np.max(np.abs(closed - ref)))
-        rows.append([m["name"], str(len(m["q"])), f"{err:.1e}", f"{float(np.max(np.abs(ref))):.4g}"])
+        rows.append([m.name, str(len(m.q)), f"{err:.1e}", f"{float(np.max(np.abs(ref))):.4g}"])
     if rows:
         page.add(Text(tex(r"The check: $\tau$ from these closed forms (generated as numpy code, `kinedyn equations "
                           "--python`) against the recursive Newton-Euler torques of the section before.")))

@@ -22,7 +22,7 @@ WHY_THETA2 = (
 
 
 def build(page: Page) -> None:
-    e = page.data["errata"]
+    e = page.data.errata
     if e is None:
         page.add(Text("This section compares kinedyn with the original report's own study: its arm, L = (1, 3, "
                       "3) m, its points and its motion. This study differs from it, so there is nothing to "
@@ -31,38 +31,38 @@ def build(page: Page) -> None:
     page.add(Text("The original report's numbers beside ours, recomputed here from the report's own formulas "
                   "or code."))
     rows = []
-    m1 = e["matlab_d_on_joint2"]
+    m1 = e.matlab_d_on_joint2
     rows.append([tex("FK at $q = 0$, $L = (1, 1.5, 1.5)$ (its MATLAB code puts $d = L_1$ on joint 2)"),
-                 f"hand at {vec(m1['matlab_hand'], 3)} m", f"hand at {vec(m1['hand'], 3)} m"])
-    rows.append(["Number of IK solutions per point", "2", ", ".join(str(c) for c in e["solution_count"])])
-    x = e["x_over_c1"]
-    c1 = num_tex(f"{x['c1']:.1e}")
-    rows.append([tex(f"IK at {vec(x['target'], 1)} m: dividing by $c_1 = {c1}$"),
-                 tex(f"$x / c_1 = {x['x_over_c1']:.3g}$ (should be $r = {x['r']:g}$)"),
-                 tex(f"{sum(s['valid'] for s in x['ik']['solutions'])} solutions, "
+                 f"hand at {vec(m1.matlab_hand, 3)} m", f"hand at {vec(m1.hand, 3)} m"])
+    rows.append(["Number of IK solutions per point", "2", ", ".join(str(c) for c in e.solution_count)])
+    x = e.x_over_c1
+    c1 = num_tex(f"{x.c1:.1e}")
+    rows.append([tex(f"IK at {vec(x.target, 1)} m: dividing by $c_1 = {c1}$"),
+                 tex(f"$x / c_1 = {x.x_over_c1:.3g}$ (should be $r = {x.r:g}$)"),
+                 tex(f"{sum(s.valid for s in x.ik.solutions)} solutions, "
                      r"$r = \pm\sqrt{x^2 + y^2}$")])
-    for p in e["theta2"]["points"]:
-        rows.append([tex(f"$\\theta_2$ at the {p['point']} point {vec(p['target'], 2)} m"),
-                     f"{p['report_theta2']:.4f} (puts the hand {p['report_miss']:.2f} m from the target)",
-                     f"{p['theta2']:.4f} (branch {p['branch']})"])
-    if "coefficients" in e:
-        r, o = e["coefficients"]["report"][1], e["coefficients"]["ours"][1]
+    for p in e.theta2.points:
+        rows.append([tex(f"$\\theta_2$ at the {p.point} point {vec(p.target, 2)} m"),
+                     f"{p.report_theta2:.4f} (puts the hand {p.report_miss:.2f} m from the target)",
+                     f"{p.theta2:.4f} (branch {p.branch})"])
+    if e.coefficients is not None:
+        r, o = e.coefficients.report[1], e.coefficients.ours[1]
         rows.append(["Joint 2 cubic", Math(f"q_2(t) = {poly_tex(r)}"), Math(f"q_2(t) = {poly_tex(o)}")])
-    mm = e["mass_matrix"]
-    rows.append([tex(f"Mass matrix at $q$ = {vec(mm['q'], 1)}: $M_{{23}}$ vs $M_{{32}}$"),
-                 f"{mm['report_M23']:.4f} vs {mm['report_M32']:.4f} (not symmetric)",
-                 f"{mm['ours'][1, 2]:.4f} vs {mm['ours'][2, 1]:.4f} (symmetric, smallest eigenvalue "
-                 f"{mm['min_eig']:.2e} > 0)"])
+    mm = e.mass_matrix
+    rows.append([tex(f"Mass matrix at $q$ = {vec(mm.q, 1)}: $M_{{23}}$ vs $M_{{32}}$"),
+                 f"{mm.report_M23:.4f} vs {mm.report_M32:.4f} (not symmetric)",
+                 f"{mm.ours[1, 2]:.4f} vs {mm.ours[2, 1]:.4f} (symmetric, smallest eigenvalue "
+                 f"{mm.min_eig:.2e} > 0)"])
     page.add(Table(["what", "original report", "kinedyn"], rows, align="lll"))
-    if "torque_lengths" in e:
-        tl = e["torque_lengths"]
+    if e.torque_lengths is not None:
+        tl = e.torque_lengths
         page.add(Text("What-if: the effect of one of its mistakes, both columns computed by kinedyn along the "
                       "corrected motion. Its torque script uses the lengths L = (1, 1, 1) on a motion planned "
                       "for L = (1, 3, 3)."),
                  Table(["what-if (kinedyn's dynamics)", "L = (1, 1, 1), as its torque script",
                         "L = (1, 3, 3), as the motion was planned"],
-                       [[tex(r"peak $\lvert\tau\rvert$ per joint"), vec(tl["peak_wrong"], 3) + " N m",
-                         vec(tl["peak_right"], 3) + " N m"]],
+                       [[tex(r"peak $\lvert\tau\rvert$ per joint"), vec(tl.peak_wrong, 3) + " N m",
+                         vec(tl.peak_right, 3) + " N m"]],
                        align="lll"))
     _equations(page)
     page.add(*(Text(tex(w)) for w in WHY_THETA2))

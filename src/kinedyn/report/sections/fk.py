@@ -27,26 +27,26 @@ def build(page: Page) -> None:
         if page.study.is_report_study:
             page.add(Text(tex(r"So the hand is at $x = -c_1 (L_2 s_2 + L_3 s_{23})$, "
                               r"$y = -s_1 (L_2 s_2 + L_3 s_{23})$, $z = L_1 + L_2 c_2 + L_3 c_{23}$.")))
-    sw = page.data["sweep"]
+    sw = page.data.sweep
     to = page.study.sweep_to
     page.add(Text(tex(f"Sweep: $q(t) = {vec(to, 4)}\\, t / {page.study.sweep_duration:g}$ s, from $q = 0$; the "
-                      f"hand moves from {vec(sw['hand'][0], 3)} to {vec(sw['hand'][-1], 3)} m.")))
+                      f"hand moves from {vec(sw.hand[0], 3)} to {vec(sw.hand[-1], 3)} m.")))
     if page.animations:
         from ...viz import animate
 
-        anim = animate(robot, sw["q"], t=sw["t"], fps=page.study.fps, frames=page.nframes(sw["t"]),
+        anim = animate(robot, sw.q, t=sw.t, fps=page.study.fps, frames=page.nframes(sw.t),
                        title="Forward kinematics sweep")
         fig = page.animation(anim, "fk_sweep", "The arm under the sweep, hand path traced.")
         if fig is not None:
-            fig.interactive = page.interactive_arm("fk_sweep", sw["q"], sw["t"], "Forward kinematics sweep")
+            fig.interactive = page.interactive_arm("fk_sweep", sw.q, sw.t, "Forward kinematics sweep")
             fig.interactive_caption = _LIVE
             page.add(fig)
     else:
         from ...viz import plot_arm
 
-        k = np.linspace(0, len(sw["t"]) - 1, 6).round().astype(int)
-        fig = plot_arm(robot, sw["q"][k], path=sw["hand"], frames=False, title="Forward kinematics sweep")
-        view = page.interactive_arm("fk_sweep", sw["q"], sw["t"], "Forward kinematics sweep")
+        k = np.linspace(0, len(sw.t) - 1, 6).round().astype(int)
+        fig = plot_arm(robot, sw.q[k], path=sw.hand, frames=False, title="Forward kinematics sweep")
+        view = page.interactive_arm("fk_sweep", sw.q, sw.t, "Forward kinematics sweep")
         page.add(page.figure(fig, "fk_sweep", "The arm at six instants of the sweep (the last drawn solid), "
                              "hand path traced.", interactive=view, interactive_caption=_LIVE))
 

@@ -82,7 +82,7 @@ def _equations(page: Page) -> tuple | None:
                           "from the shoulder:")),
                  *(Equation(latex=e) for e in RRR_EQUATIONS))
         return L
-    methods = {t["method"] for t in page.data["ik"]}
+    methods = {t.method for t in page.data.ik}
     if methods <= {"analytic"} and robot.dof == 3:
         text = ("This arm is of the waist-shoulder-elbow family but not laid out as the report's arm, so its "
                 "closed form is the family's general one (`kinedyn.kinematics.inverse_analytic`): the law of "
@@ -100,19 +100,19 @@ def _equations(page: Page) -> tuple | None:
 
 def _substituted(table, L) -> Text:
     """The closed form's numbers for one target, beside its table."""
-    cf = rrr_closed_form(table["target"], L)
+    cf = rrr_closed_form(table.target, L)
     words = (f"Here $r = \\sqrt{{x^2 + y^2}} = {num_tex(cf['r'])}$ m, $c_3 = {num_tex(cf['c3'])}$")
-    if cf["q3"] is None:
+    if cf['q3'] is None:
         words += r", so $\lvert c_3\rvert > 1$: out of reach (the table's angles are for the nearest reachable point)."
     else:
         words += (f", so $q_3 = \\pm {num_tex(cf['q3'])}$ rad; $q_1 = {num_tex(cf['q1_front'])}$ rad (front) or "
                   f"${num_tex(cf['q1_back'])}$ rad (back)")
         words += (": on the waist axis ($r = 0$) $q_1$ is free and the table uses the value given."
-                  if cf["r"] <= 1e-9 * max(1.0, sum(L)) else ".")
+                  if cf['r'] <= 1e-9 * max(1.0, sum(L)) else ".")
         signs = {"+": [], "-": []}
-        for row in table["solutions"]:
-            if row["valid"] and abs(row["q"][2]) > 1e-12:
-                signs["+" if row["q"][2] > 0 else "-"].append(row["branch"])
+        for row in table.solutions:
+            if row.valid and abs(row.q[2]) > 1e-12:
+                signs["+" if row.q[2] > 0 else "-"].append(row.branch)
         if signs["+"] and signs["-"]:
             words += (f" In the table {' and '.join(signs['-'])} take $q_3 = -\\arccos c_3$, "
                       f"{' and '.join(signs['+'])} $q_3 = +\\arccos c_3$.")
@@ -127,42 +127,42 @@ def build(page: Page) -> None:
     page.add(Text("Every solution of the inverse kinematics, each checked by putting it back through forward "
                   "kinematics (residual = distance from the hand to the target)."))
     L = _equations(page)
-    for j, table in enumerate(page.data["ik"], 1):
-        p = table["target"]
-        rows = [[r["branch"], *(num(x) for x in r["q"]), "yes" if r["valid"] else "no",
-                 "-" if r["residual"] is None else f"{r['residual']:.1e}"] for r in table["solutions"]]
+    for j, table in enumerate(page.data.ik, 1):
+        p = table.target
+        rows = [[r.branch, *(num(x) for x in r.q), "yes" if r.valid else "no",
+                 "-" if r.residual is None else f"{r.residual:.1e}"] for r in table.solutions]
         head = ["branch", *(tex(f"$q_{{{i}}}$ (rad)") for i in range(1, robot.dof + 1)), "valid",
                 "FK residual (m)"]
-        cap = f"Target {vec(p, 3)} m" + (f": {table['reason']}" if table["reason"] else "")
+        cap = f"Target {vec(p, 3)} m" + (f": {table.reason}" if table.reason else "")
         page.add(Table(head, rows, caption=cap))
         if L is not None and np.shape(p) == (3,):
             page.add(_substituted(table, L))
-        valid = [r for r in table["solutions"] if r["valid"]]
+        valid = [r for r in table.solutions if r.valid]
         if valid:
             groups = _same_shapes(robot, valid)
             note = ""
-            if table["boundary"] or table["waist_axis"]:
-                note = f" {table['reason'][:1].upper()}{table['reason'][1:]}." if table["reason"] else ""
+            if table.boundary or table.waist_axis:
+                note = f" {table.reason[:1].upper()}{table.reason[1:]}." if table.reason else ""
             elif len(groups) < len(valid):
                 pairs = "; ".join(" = ".join(g) for g in groups if len(g) > 1)
                 note = (f" These {len(valid)} joint solutions are only {len(groups)} different arm shapes "
                         f"({pairs}): turning the waist by π and mirroring shoulder and elbow puts every "
                         "link in the same place, as it does for any arm without a shoulder offset.")
-            fig = plot_arm(robot, np.array([r["q"] for r in valid]), frames=False,
+            fig = plot_arm(robot, np.array([r.q for r in valid]), frames=False,
                            title=f"Every IK solution for {vec(p, 2)} m")
             _label_shapes(fig.axes[0], robot, valid, groups, p)
-            solid = next(" = ".join(g) for g in groups if valid[-1]["branch"] in g)
+            solid = next(" = ".join(g) for g in groups if valid[-1].branch in g)
             page.add(page.figure(fig, f"ik_point{j}", f"The {len(valid)} IK solutions for {vec(p, 3)} m "
                                  f"(the last, {solid}, drawn solid; the target ringed in red).{note}"))
-    runs = page.data["circle"]
+    runs = page.data.circle
     if runs:
         c = page.study.circle
-        ok = [r for r in runs if "error" not in r]
+        ok = [r for r in runs if r.error is None]
         for r in runs:
-            if "error" in r:
-                page.add(Text(f"Circle on branch {r['branch']}: {r['error']}", kind="note"))
+            if r.error is not None:
+                page.add(Text(f"Circle on branch {r.branch}: {r.error}", kind="note"))
         if ok:
-            rows = [[r["branch"], f"{r['path_error']:.1e}", num(r["min_manipulability"])] for r in ok]
+            rows = [[r.branch, f"{r.path_error:.1e}", num(r.min_manipulability)] for r in ok]
             unit = tex(r"$\mathrm{m^3/rad^3}$") if robot.dof == 3 and all(robot.revolute) else ("translational",)
             page.add(Text(f"The hand on a circle: centre {vec(c.center, 3)} m, radius {c.radius:g} m, normal "
                           f"{vec(c.normal, 3)}, {c.duration:g} s, solved by IK at every sample and kept on "
@@ -174,15 +174,15 @@ def build(page: Page) -> None:
 
             _, e1, e2 = plane_basis(c.normal)
             ring = np.array(c.center) + c.radius * (np.outer(np.cos(phi), e1) + np.outer(np.sin(phi), e2))
-            qs, titles = [r["q"] for r in ok], [r["branch"] for r in ok]
-            view = page.interactive_arms("ik_circle", qs, ok[0]["t"], titles, hand_path=ring)
+            qs, titles = [r.q for r in ok], [r.branch for r in ok]
+            view = page.interactive_arms("ik_circle", qs, ok[0].t, titles, hand_path=ring)
             live = ("The hand following the circle on each branch, side by side (the original report's figures "
                     "3 and 4); press Play or move the slider.")
             if page.animations:
                 from ...viz import animate_side_by_side
 
-                anim = animate_side_by_side(robot, qs, titles=titles, t=ok[0]["t"], fps=page.study.fps,
-                                            frames=page.nframes(ok[0]["t"]), reference=ring)
+                anim = animate_side_by_side(robot, qs, titles=titles, t=ok[0].t, fps=page.study.fps,
+                                            frames=page.nframes(ok[0].t), reference=ring)
                 fig = page.animation(anim, "ik_circle", "The hand following the circle on each branch, "
                                      "side by side (the original report's figures 3 and 4).")
                 if fig is not None:
@@ -191,7 +191,7 @@ def build(page: Page) -> None:
             else:
                 from ...viz import plot_arms_side_by_side
 
-                t = ok[0]["t"]
+                t = ok[0].t
                 k = (np.arange(4) * (len(t) - 1) / 4).round().astype(int)  # the end is the start again
                 when = ", ".join(f"{t[i]:g}" for i in k)
                 fig = plot_arms_side_by_side(robot, [q[k] for q in qs], titles=titles, path=ring)
@@ -219,20 +219,20 @@ def branch_labels(page: Page) -> None:
                   "arm leaning back over the shoulder) and **up** or **down** (the elbow above or below the "
                   "line from the shoulder to the target); textbooks call front-up and front-down "
                   "*elbow up* and *elbow down*, and either name is accepted wherever a branch is given."))
-    table = next((t for t in page.data["ik"] if any(r["valid"] for r in t["solutions"])), None)
+    table = next((t for t in page.data.ik if any(r.valid for r in t.solutions)), None)
     if table is None:
         return
     from ...viz import plot_branches
 
-    valid = [r for r in table["solutions"] if r["valid"]]
+    valid = [r for r in table.solutions if r.valid]
     groups = _same_shapes(robot, valid)
-    by_label = {r["branch"]: r["q"] for r in valid}
+    by_label = {r.branch: r.q for r in valid}
     names = [" = ".join(g) + f" ({textbook_name(g[0])})" for g in groups]
     fig = plot_branches(robot, np.array([by_label[g[0]] for g in groups]),
-                        [x.replace(" (", "\n(") for x in names], table["target"])
+                        [x.replace(" (", "\n(") for x in names], table.target)
     same = (" For this arm a back solution has the same shape as a front one (the waist turned by π, "
             "shoulder and elbow mirrored), so each shape carries two labels." if len(groups) < len(valid) else "")
-    page.add(page.figure(fig, "ik_branches", f"The IK solutions for {vec(table['target'], 3)} m, seen in the "
+    page.add(page.figure(fig, "ik_branches", f"The IK solutions for {vec(table.target, 3)} m, seen in the "
                          f"plane through the waist axis and the target: {'; '.join(names)}. The elbow of an "
                          f"up branch lies above the dashed line from the shoulder to the target.{same}"))
 
@@ -241,7 +241,7 @@ def _label_shapes(ax, robot, solutions, groups, target) -> None:
     """Name each drawn arm shape by its branch labels (at its elbow) and mark the target."""
     from ...kinematics import fk_frames
 
-    by_label = {r["branch"]: r["q"] for r in solutions}
+    by_label = {r.branch: r.q for r in solutions}
     for names in groups:
         frames = fk_frames(robot, by_label[names[0]])
         elbow = frames[min(3, robot.dof), :3, 3]
@@ -257,7 +257,7 @@ def _same_shapes(robot, solutions, tol=1e-9) -> list[list[str]]:
     """Group IK solutions whose joint frames' origins coincide (the same physical arm shape)."""
     from ...kinematics import fk_frames
 
-    origins = fk_frames(robot, np.array([r["q"] for r in solutions]))[:, :, :3, 3]
+    origins = fk_frames(robot, np.array([r.q for r in solutions]))[:, :, :3, 3]
     scale = tol * max(1.0, robot.reach)
     groups: list[list[int]] = []
     for k in range(len(solutions)):
@@ -267,4 +267,4 @@ def _same_shapes(robot, solutions, tol=1e-9) -> list[list[str]]:
                 break
         else:
             groups.append([k])
-    return [[solutions[k]["branch"] for k in g] for g in groups]
+    return [[solutions[k].branch for k in g] for g in groups]

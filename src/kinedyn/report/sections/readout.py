@@ -1,7 +1,7 @@
 """Section "Engineering read-out: branches, profiles, holding".
 
 Each motion beside its alternatives, from :mod:`kinedyn.planning.compare` (computed in
-``compute_study``, ``data["readout"]``): the same motion on every IK branch, with every time profile, and
+``compute_study``, ``data.readout``): the same motion on every IK branch, with every time profile, and
 the torque that holds its end poses. Every sentence here is made from the computed numbers
 (:func:`branch_sentence`, :func:`profile_sentence`, :func:`holding_sentence`), so another arm or
 motion gets other statements; none of them picks an option for the reader.
@@ -27,7 +27,7 @@ def build(page: Page) -> None:
         page.add(Text("The robot has no mass properties, so there are no torques to compare. Add mass, com and "
                       "inertia to every link to get this section.", kind="note"))
         return
-    readout = page.data.get("readout")
+    readout = page.data.readout
     if not readout:
         page.add(Text("The study has no motions to compare.", kind="note"))
         return

@@ -9,12 +9,12 @@ TITLE = "Requirements per joint"
 
 
 def build(page: Page) -> None:
-    req = page.data["requirements"]
+    req = page.data.requirements
     if req is None:
         page.add(Text("No torques were computed (no motions, or no mass properties).", kind="note"))
         return
-    rows = [[str(i + 1), num(req["peak_torque"][i]), num(req["rms_torque"][i]), num(req["peak_speed"][i]),
-             num(req["peak_power"][i]), f"{req['unit_torque'][i]}, {req['unit_speed'][i]}"]
+    rows = [[str(i + 1), num(req.peak_torque[i]), num(req.rms_torque[i]), num(req.peak_speed[i]),
+             num(req.peak_power[i]), f"{req.unit_torque[i]}, {req.unit_speed[i]}"]
             for i in range(page.robot.dof)]
     page.add(Text("What each joint's motor (through its gearbox) must deliver over all the study's motions. "
                   "Peaks are the largest over the motions; the RMS torque is over all of them done one after "

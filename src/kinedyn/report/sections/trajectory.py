@@ -26,30 +26,30 @@ def build(page: Page) -> None:
     from ...viz import plot_arm, plot_joints
 
     robot = page.robot
-    if not page.data["motions"]:
+    if not page.data.motions:
         page.add(Text("The study has no motions."))
         return
-    for j, m in enumerate(page.data["motions"], 1):
-        page.add(Text((f"**Motion {j}: ", m["name"], "** (", *_describe(m),
-                       f"), {m['duration']:g} s, sampled every {page.study.dt:g} s.")))
-        if m["coefficients"] is not None:
+    for j, m in enumerate(page.data.motions, 1):
+        page.add(Text((f"**Motion {j}: ", m.name, "** (", *_describe(m),
+                       f"), {m.duration:g} s, sampled every {page.study.dt:g} s.")))
+        if m.coefficients is not None:
             _polynomials(page, m)
         unit = [tex(r"$\mathrm{rad/s}$, $\mathrm{rad/s^2}$") if r else tex(r"$\mathrm{m/s}$, $\mathrm{m/s^2}$")
                 for r in robot.revolute]
-        rows = [[str(i + 1), num(m["peak_qd"][i]), f"{m['peak_qd_t'][i]:.2f}", num(m["peak_qdd"][i]),
-                 f"{m['peak_qdd_t'][i]:.2f}", unit[i]] for i in range(robot.dof)]
-        exact = m["kind"] in ("joint", "via")
+        rows = [[str(i + 1), num(m.peak_qd[i]), f"{m.peak_qd_t[i]:.2f}", num(m.peak_qdd[i]),
+                 f"{m.peak_qdd_t[i]:.2f}", unit[i]] for i in range(robot.dof)]
+        exact = m.kind in ("joint", "via")
         page.add(Table(["joint", *map(tex, (r"peak $\lvert\dot{q}\rvert$", "at $t$ (s)",
                                             r"peak $\lvert\ddot{q}\rvert$", "at $t$ (s)")), "units"], rows,
                        caption="Peak joint velocity and acceleration (" + (
                            "exact, from the polynomial pieces)" if exact else "sampled, then refined)")))
-        fig = plot_joints(m["t"], m["q"], m["qd"], m["qdd"], title=f"Motion {j}: joint angles, velocities and "
+        fig = plot_joints(m.t, m.q, m.qd, m.qdd, title=f"Motion {j}: joint angles, velocities and "
                           "accelerations")
         page.add(page.figure(fig, f"motion{j}_joints", tex(r"$q$, $\dot{q}$ and $\ddot{q}$ against time "
                              r"($\dot{q}$ is the velocity, not $q_2$ drawn again as in the original report).")))
-        k = np.linspace(0, len(m["t"]) - 1, 6).round().astype(int)
-        fig = plot_arm(robot, m["q"][k], path=m["hand"], frames=False, title=f"Motion {j}: the hand path")
-        view = page.interactive_arm(f"motion{j}_path", m["q"], m["t"], f"Motion {j}: {m['name']}")
+        k = np.linspace(0, len(m.t) - 1, 6).round().astype(int)
+        fig = plot_arm(robot, m.q[k], path=m.hand, frames=False, title=f"Motion {j}: the hand path")
+        view = page.interactive_arm(f"motion{j}_path", m.q, m.t, f"Motion {j}: {m.name}")
         page.add(page.figure(fig, f"motion{j}_path", "The arm at six instants of the motion (the last drawn "
                              "solid) and the path of the hand.", interactive=view,
                              interactive_caption="The arm along the motion and the path of the hand; press "
@@ -59,31 +59,31 @@ def build(page: Page) -> None:
 def rest_to_rest(m) -> bool:
     """Whether a motion's single polynomial starts and ends at rest (the closed forms of
     :data:`POLYNOMIALS` hold): a1 = 0, and a2 = 0 for the quintic."""
-    c = m["coefficients"]
-    zero = [1] if m["profile"] == "cubic" else [1, 2]
+    c = m.coefficients
+    zero = [1] if m.profile == "cubic" else [1, 2]
     scale = 1.0 + float(np.max(np.abs(c)))
     return bool(np.all(np.abs(c[:, zero]) <= 1e-12 * scale))
 
 
 def _polynomials(page: Page, m) -> None:
     """The motion's polynomial: the formula and, per joint, the polynomial with its numbers."""
-    c = m["coefficients"]
+    c = m.coefficients
     robot = page.robot
-    if m["profile"] in POLYNOMIALS and rest_to_rest(m):
-        equations = POLYNOMIALS[m["profile"]]
-        page.add(Text(tex(f"Each joint follows the rest-to-rest {m['profile']} (Craig [2]) from $q_{{i,0}}$ to "
-                          f"$q_{{i,f}}$ in $t_f = {m['duration']:g}$ s"
-                          + (", zero velocity and acceleration at both ends:" if m["profile"] == "quintic"
+    if m.profile in POLYNOMIALS and rest_to_rest(m):
+        equations = POLYNOMIALS[m.profile]
+        page.add(Text(tex(f"Each joint follows the rest-to-rest {m.profile} (Craig [2]) from $q_{{i,0}}$ to "
+                          f"$q_{{i,f}}$ in $t_f = {m.duration:g}$ s"
+                          + (", zero velocity and acceleration at both ends:" if m.profile == "quintic"
                              else ", zero velocity at both ends:"))),
                  *(Equation(latex=e) for e in equations))
     else:
-        page.add(Text(tex(f"Each joint follows one {m['profile']} polynomial "
+        page.add(Text(tex(f"Each joint follows one {m.profile} polynomial "
                           r"$q_i(t) = \sum_k a_{ik} t^k$ over the motion:")))
     units = ["rad" if r else "m" for r in robot.revolute]
-    rows = [[str(i + 1), num(m["q0"][i]), num(m["qf"][i]), Math(f"q_{{{i + 1}}}(t) = {poly_tex(row)}"), units[i]]
+    rows = [[str(i + 1), num(m.q0[i]), num(m.qf[i]), Math(f"q_{{{i + 1}}}(t) = {poly_tex(row)}"), units[i]]
             for i, row in enumerate(c)]
     page.add(Table(["joint", *map(tex, ("$q_{i,0}$", "$q_{i,f}$", "$q_i(t)$, $t$ in s")), "unit"], rows,
-                   caption=tex(f"The polynomial of each joint with its coefficients ($t_f = {m['duration']:g}$ s)"),
+                   caption=tex(f"The polynomial of each joint with its coefficients ($t_f = {m.duration:g}$ s)"),
                    align="lrrll"))
 
 
@@ -97,29 +97,29 @@ def _describe(m) -> tuple:
 
 
 def _describe_tex(m) -> str:
-    profile = _PROFILE_NAMES.get(m.get("profile"), m.get("profile"))
-    if m["kind"] == "joint":
+    profile = _PROFILE_NAMES.get(m.profile, m.profile)
+    if m.kind == "joint":
         parts = []
         for end, b in (("start", "branch_start"), ("end", "branch_end")):
-            if m.get(end) is not None:
-                parts.append(f"{end} hand {vec(m[end], 3)} m (IK branch {m.get(b)})")
+            if getattr(m, end) is not None:
+                parts.append(f"{end} hand {vec(getattr(m, end), 3)} m (IK branch {getattr(m, b)})")
         parts.append(f"{profile} in joint space")
-        return "; ".join(parts) + f", $q_0$ = {vec(m['q0'])}, $q_f$ = {vec(m['qf'])} rad"
-    if m["kind"] == "via":
-        pts = m["points_q"]
-        how = f", hand points solved on IK branch {m['branch']}" if m.get("branch") else ""
+        return "; ".join(parts) + f", $q_0$ = {vec(m.q0)}, $q_f$ = {vec(m.qf)} rad"
+    if m.kind == "via":
+        pts = m.points_q
+        how = f", hand points solved on IK branch {m.branch}" if m.branch else ""
         return (f"{profile} through {len(pts)} points in joint space{how}: "
                 + ", ".join(vec(p, 3) for p in pts) + " rad")
     law = f"the distance along it a {profile} in time"
     limits = []
-    if m.get("hand_speed"):
-        limits.append(f"speed {m['hand_speed']:g} m/s")
-    if m.get("hand_acc"):
-        limits.append(f"acceleration {m['hand_acc']:g} $\\mathrm{{m/s^2}}$")
+    if m.hand_speed:
+        limits.append(f"speed {m.hand_speed:g} m/s")
+    if m.hand_acc:
+        limits.append(f"acceleration {m.hand_acc:g} $\\mathrm{{m/s^2}}$")
     if limits:
         law += ", timed so that the hand's peak " + " and ".join(limits) + " are not exceeded"
-    if m["kind"] == "line":
-        return (f"hand on a straight line from {vec(m['start'], 3)} to {vec(m['end'], 3)} m, {law}, "
-                f"IK branch {m['branch']}")
-    return (f"hand on a circle, centre {vec(m['center'], 3)} m, radius {m['radius']:g} m, {law}, "
-            f"IK branch {m['branch']}")
+    if m.kind == "line":
+        return (f"hand on a straight line from {vec(m.start, 3)} to {vec(m.end, 3)} m, {law}, "
+                f"IK branch {m.branch}")
+    return (f"hand on a circle, centre {vec(m.center, 3)} m, radius {m.radius:g} m, {law}, "
+            f"IK branch {m.branch}")
