@@ -155,8 +155,8 @@ def test_fk_prismatic_joints_stay_in_metres_with_deg(capsys, tmp_path):
 
 
 @pytest.mark.parametrize("argv, fragments", [
-    (["fk", "0.3", "-0.7"], ["expected 3 joint values", "got 2"]),
-    (["fk", "0.3", "-0.7", "1", "2"], ["expected 3 joint values", "got 4"]),
+    (["fk", "0.3", "-0.7"], ["Q needs 3 values (one per joint of", "got 2"]),
+    (["fk", "0.3", "-0.7", "1", "2"], ["Q needs 3 values (one per joint of", "got 4"]),
     (["fk", "0.3", "-0.7", "nan"], ["finite"]),
     (["fk", "0.3", "-0.7", "inf"], ["finite"]),
     (["fk", "0.3", "x", "1"], ["invalid float value: 'x'"]),

@@ -227,7 +227,7 @@ def test_dynamics_with_a_tool_wrench(capsys):
     out, _ = capsys.readouterr()
     assert code == 0 and "+ J(q)^T f_tip" in out and "external" in out
     code = main(["dynamics", "--q", *map(str, q), "--f-tip", "1", "2", "3"])
-    assert code == 2 and "--f-tip: expected 6 arguments" in capsys.readouterr().err
+    assert code == 2 and "--f-tip needs 6 values (FX FY FZ MX MY MZ), got 3" in capsys.readouterr().err
     code = main(["dynamics", "--q", *map(str, q), "--f-tip", "1", "2", "3", "nan", "0", "0"])
     assert code == 2 and "--f-tip must be 6 finite numbers" in capsys.readouterr().err
 

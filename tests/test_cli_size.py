@@ -127,7 +127,8 @@ def test_examples_ship_and_read():
 def test_bad_options(capsys):
     for argv, frag in ((["--safety", "0"], "--safety must be from 0.001 to 1000, got 0"),
                        (["--efficiency", "1.5"], "--efficiency"),
-                       (["--payload", "2:1:0.5"], "--payload"), (["--dwell", "1", "2"], "--dwell takes one value"),
+                       (["--payload", "2:1:0.5"], "--payload"),
+                       (["--dwell", "1", "2"], "--dwell needs 1 value (one for every motion"),
                        (["--ratios", "5", "--gearboxes", "example"], "not both"),
                        (["--inertia-limit", "0"], "--inertia-limit must be from 1e-06")):
         code, out, err = cli(capsys, "size", *argv)

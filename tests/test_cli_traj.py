@@ -112,7 +112,7 @@ def test_unreachable_end_point_exits_1(capsys):
     (["--dt", "-1"], "--dt"),
     (["--from-q", "0", "0", "--to-q", "1", "1"], "needs 3 values"),
     (["--from-q", "0", "0", "0"], "go together"),
-    (["--line", "1", "2", "3"], "six numbers"),
+    (["--line", "1", "2", "3"], "--line needs 6 values"),
     (["--circle", "--radius", "1"], "--center"),
     (["--branch", "sideways"], "--branch must be one of"),
     (["--profile", "septic"], "invalid choice"),

@@ -492,7 +492,7 @@ def test_kinedyn_ik_q0_picks_the_redundant_arms_answer(capsys):
     assert row["branch"] == "nearest" and row["valid"] and "redundant arm" in doc["note"]
     assert np.abs(np.array(row["q"]) - q).max() < 0.05     # the nearby solution, not some other one
     assert main(["ik", "0.4", "0.2", "0.5", "--robot", "panda", "--q0", "0", "1"]) == 2
-    assert "--q0 needs 7 finite joint values" in capsys.readouterr().err
+    assert "--q0 needs 7 values (one per joint of" in capsys.readouterr().err
 
 
 @pytest.mark.parametrize("name", ["ur5e", "ur10e", "panda", "kr6_r900"])

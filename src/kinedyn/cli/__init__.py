@@ -17,7 +17,7 @@ import importlib
 import sys
 
 from ..errors import KinedynError
-from ._common import UsageError, allow_negative_numbers, one_line, parse_number, parse_whole_number
+from ._common import UsageError, allow_negative_numbers, count_error, one_line, parse_number, parse_whole_number
 
 # Order is the order shown in --help.
 COMMANDS = ["analyze", "init-study", "robot", "fk", "ik", "traj", "dynamics", "torques", "size", "simulate",
@@ -37,6 +37,19 @@ class _Parser(argparse.ArgumentParser):
 
     def error(self, message):  # argparse's own errors: one line, exit 2
         raise UsageError(message)
+
+    def _match_argument(self, action, arg_strings_pattern):
+        """An option of a fixed count (``--from X Y Z``) given too few values: the message every count
+        check gives (:func:`~._common.count_error`), not argparse's "expected 3 arguments"."""
+        try:
+            return super()._match_argument(action, arg_strings_pattern)
+        except argparse.ArgumentError:
+            if not isinstance(action.nargs, int) or not action.option_strings:
+                raise
+            got = len(arg_strings_pattern) - len(arg_strings_pattern.lstrip("A"))  # the values before the next option
+            names = action.metavar if isinstance(action.metavar, tuple) else ()
+            what = f"values ({' '.join(names)})" if names else "values"
+            raise count_error(max(action.option_strings, key=len), action.nargs, got, what) from None
 
 
 def build_parser() -> argparse.ArgumentParser:

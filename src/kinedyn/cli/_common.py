@@ -335,11 +335,34 @@ def emit(path, text: str, force: bool) -> None:
         write_atomic(path, text, force)
 
 
-def joint_values(robot, values, name: str = "joint values", deg: bool = False, default_zero: bool = False):
+def count_error(name: str, expected, got: int, what: str = "values") -> UsageError:
+    """The one message for a wrong number of values, whichever option or command it is:
+    ``--from needs 3 values (X Y Z), got 2``. ``expected``: the count, or a tuple of the counts allowed."""
+    counts = (expected,) if isinstance(expected, int) else tuple(dict.fromkeys(expected))
+    if counts == (1,) and what.startswith("values"):
+        what = "value" + what[len("values"):]
+    return UsageError(f"{name} needs {' or '.join(str(c) for c in counts)} {what}, got {got}")
+
+
+def check_count(values, expected, name: str, what: str = "values") -> None:
+    """Refuse ``values`` (a list from the command line) unless it has ``expected`` entries (a count, or
+    a tuple of the counts allowed), with :func:`count_error`'s message naming the option ``name``."""
+    counts = (expected,) if isinstance(expected, int) else tuple(expected)
+    if len(values) not in counts:
+        raise count_error(name, expected, len(values), what)
+
+
+def per_joint(robot) -> str:
+    """The ``what`` of :func:`check_count` for one value per joint of ``robot``."""
+    return f"values (one per joint of {robot.name!r})"
+
+
+def joint_values(robot, values, name: str = "Q", deg: bool = False, default_zero: bool = False):
     """Joint values from the command line as a (n,) array in SI units.
 
-    ``values`` None gives zeros when ``default_zero``, else a UsageError; a wrong count or a
-    non-finite value is a UsageError naming ``name``. With ``deg``, revolute joints are in degrees.
+    ``values`` None gives zeros when ``default_zero``, else a UsageError; a wrong count (see
+    :func:`check_count`) or a non-finite value is a UsageError naming ``name``, the option (``--q``) or
+    the positional argument (``Q``). With ``deg``, revolute joints are in degrees.
     """
     import numpy as np
 
@@ -347,9 +370,7 @@ def joint_values(robot, values, name: str = "joint values", deg: bool = False, d
         if default_zero:
             return np.zeros(robot.dof)
         raise UsageError(f"{name} is required")
-    if len(values) != robot.dof:
-        what = f"{name} needs {robot.dof} values" if name.startswith("-") else f"expected {robot.dof} {name}"
-        raise UsageError(f"{what} for {robot.name!r} ({robot.dof} joints), got {len(values)}")
+    check_count(values, robot.dof, name, per_joint(robot))
     q = np.array(values, dtype=float)
     if not np.all(np.isfinite(q)):
         raise UsageError(f"{name} must be finite numbers, got {' '.join(map(str, values))}")

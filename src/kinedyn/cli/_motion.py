@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import math
 
-from ._common import UsageError, allow_negative_numbers
+from ._common import UsageError, allow_negative_numbers, check_count, count_error, per_joint
 
 BRANCH_HELP = ("IK branch (front-up, front-down, back-up, back-down; or the textbook names elbow-up = front-up, "
                "elbow-down = front-down, back-elbow-up, back-elbow-down); default front-down, the report's "
@@ -159,7 +159,7 @@ def _plan(args, robot):
     if args.via and joint_q:
         raise UsageError("--via takes hand positions, between --from and --to; with --from-q/--to-q use --via-q")
     args.branch = planning.check_branch(robot, args.branch, "--branch")  # a PlanError, bad input: exit 2
-    vmax, amax = _limits(args)
+    vmax, amax = _limits(args, robot)
     timing = {"profile": args.profile, "duration": args.duration, "vmax": vmax, "amax": amax,
               "branch": args.branch}
     if cart:
@@ -172,8 +172,7 @@ def _plan(args, robot):
         rows = [args.from_q, *(args.via_q or ()), args.to_q]
         for k, q in enumerate(rows):
             name = "--from-q" if k == 0 else "--to-q" if k == len(rows) - 1 else f"--via-q of via point {k}"
-            if len(q) != robot.dof:
-                raise UsageError(f"{name} needs {robot.dof} values for this {robot.dof}-joint robot, got {len(q)}")
+            check_count(q, robot.dof, name, per_joint(robot))
         _check_durations(args, len(rows) - 1)
         return planning.plan(robot, start_q=args.from_q, end_q=args.to_q, via_q=args.via_q or (),
                              durations=args.durations, **timing)
@@ -195,11 +194,11 @@ def is_report_motion(args, plan) -> bool:
 
 
 def _check_durations(args, segments) -> None:
-    if args.durations is not None and len(args.durations) != segments:
-        raise UsageError(f"--durations needs {segments} values (one per segment), got {len(args.durations)}")
+    if args.durations is not None:
+        check_count(args.durations, segments, "--durations", "values (one per segment)")
 
 
-def _limits(args):
+def _limits(args, robot):
     cartesian = args.line is not None or args.circle
     for name, v in (("--hand-speed", args.hand_speed), ("--hand-acc", args.hand_acc)):
         if v is not None:
@@ -216,11 +215,12 @@ def _limits(args):
     if timed and (args.vmax is not None or args.amax is not None) and not trapezoid:
         raise UsageError("--duration/--durations fix the time and --vmax/--amax choose it from the limits: give one "
                          "or the other (a trapezoidal profile takes both: its blends then respect the limits)")
-    return (None if args.vmax is None else _lim(args.vmax, "--vmax"),
-            None if args.amax is None else _lim(args.amax, "--amax"))
+    return (None if args.vmax is None else _lim(args.vmax, "--vmax", robot),
+            None if args.amax is None else _lim(args.amax, "--amax", robot))
 
 
-def _lim(vals, name):
+def _lim(vals, name, robot):
+    check_count(vals, (1, robot.dof), name, "values (one for every joint, or one per joint)")
     if any(not (math.isfinite(v) and v > 0) for v in vals):
         raise UsageError(f"{name} values must be > 0, got {vals}")
     return vals[0] if len(vals) == 1 else vals
@@ -237,16 +237,16 @@ def _cartesian(args, robot, timing):
             raise UsageError("--from/--to do not go with --circle")
         return planning.plan_circle(robot, args.center, args.radius, args.normal, start_angle=args.start_angle,
                                     sweep=args.sweep, **timing, **hand)
+    if len(args.line) not in (0, 6):
+        raise count_error("--line", 6, len(args.line), "values (X0 Y0 Z0 X1 Y1 Z1; or none, with --from and --to)")
     if len(args.line) == 6:
         a, b = args.line[:3], args.line[3:]
         if args.start or args.end:
             raise UsageError("give the line as --line X0 Y0 Z0 X1 Y1 Z1 or with --from/--to, not both")
-    elif len(args.line) == 0:
+    else:
         if not (args.start and args.end):
             raise UsageError("--line needs six numbers or --from and --to")
         a, b = args.start, args.end
-    else:
-        raise UsageError(f"--line takes six numbers X0 Y0 Z0 X1 Y1 Z1, got {len(args.line)}")
     if (args.hand_speed is not None or args.hand_acc is not None) and list(a) == list(b):
         raise UsageError("the hand does not move along this path: --hand-speed/--hand-acc cannot time it")
     return planning.plan_line(robot, a, b, **timing, **hand)

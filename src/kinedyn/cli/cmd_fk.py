@@ -34,7 +34,7 @@ def run(args) -> int:
     from ..kinematics import fk_frames
 
     robot = load_robot_warn(args)
-    q = joint_values(robot, args.q, "joint values", deg=args.deg)
+    q = joint_values(robot, args.q, "Q", deg=args.deg)
     frames = fk_frames(robot, q)
     tool = pose_facts(frames[-1])
     names = ["base"] + [f"joint {i}" for i in range(1, robot.dof + 1)] + ["tool"]

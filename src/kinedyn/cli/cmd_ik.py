@@ -6,7 +6,15 @@ import dataclasses
 import difflib
 
 from ..errors import InfeasibleError
-from ._common import UsageError, add_robot_option, allow_negative_numbers, dumps, load_robot_warn
+from ._common import (
+    UsageError,
+    add_robot_option,
+    allow_negative_numbers,
+    check_count,
+    dumps,
+    load_robot_warn,
+    per_joint,
+)
 
 
 def add_parser(subparsers) -> None:
@@ -76,8 +84,7 @@ def run(args) -> int:
         target[:3, 3] = position
     q0 = None
     if args.q0 is not None:
-        if len(args.q0) != robot.dof:
-            raise UsageError(f"--q0 needs {robot.dof} finite joint values for this arm, got {len(args.q0)}")
+        check_count(args.q0, robot.dof, "--q0", per_joint(robot))
         if not all(math.isfinite(v) and abs(v) <= 1e12 for v in args.q0):
             raise UsageError("--q0 must be finite joint values within +-1e+12, got "
                              + " ".join(f"{v:g}" for v in args.q0[:8]))

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 
-from ._common import UsageError, add_robot_option, check_outputs, csv_text, dumps, emit, printable
+from ._common import UsageError, add_robot_option, check_count, check_outputs, csv_text, dumps, emit, printable
 from ._progress import Progress
 
 CONTROLLERS = ("zero", "gravity", "pd", "computed-torque")
@@ -101,8 +101,9 @@ def _gains(values, n, default, name):
 
     if values is None:
         return np.full(n, default)
-    if len(values) not in (1, n) or not all(math.isfinite(v) and v >= 0 for v in values):
-        raise UsageError(f"{name} takes one value or {n} values >= 0, got {values}")
+    check_count(values, (1, n), name, "values (one for every joint, or one per joint)")
+    if not all(math.isfinite(v) and v >= 0 for v in values):
+        raise UsageError(f"{name} must be >= 0, got {values}")
     return np.full(n, values[0]) if len(values) == 1 else np.array(values)
 
 

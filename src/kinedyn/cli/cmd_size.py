@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import math
 
-from ._common import UsageError, check_outputs, dumps, emit
+from ._common import UsageError, check_count, check_outputs, dumps, emit
 
 
 def add_parser(subparsers) -> None:
@@ -77,8 +77,7 @@ def _spec(args, study):
             raise UsageError(f"--dwell times must be {range_text('dwell')} s, got "
                              + ", ".join(f"{d:g}" for d in args.dwell[:8]))
         n = len(study.motions)
-        if len(args.dwell) not in (1, n):
-            raise UsageError(f"--dwell takes one value or one per motion ({n}), got {len(args.dwell)}")
+        check_count(args.dwell, (1, n), "--dwell", "values (one for every motion, or one per motion)")
         dwell = args.dwell[0] if len(args.dwell) == 1 else tuple(args.dwell)
 
     def path(v, example):
