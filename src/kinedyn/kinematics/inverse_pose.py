@@ -8,8 +8,9 @@ steps, each a classical subproblem (Paden-Kahan; Elias and Wen's IK-Geo names th
    fixed in the tool frame, so the target gives it in the world. Joints 2, 3 (and 4) turn about
    parallel axes and so cannot change its offset along axis 2: ``(Rot(h1, q1) h2) . (c - o1) = d1``.
    That is ``A cos q1 + B sin q1 + C = d1``: two roots phi -+ delta, **front** the one that puts the
-   wrist point on the side of the plane through axes 1 and 2 that ``n = h1 x h2(q1)`` points to,
-   **back** the other. No root: the wrist point is inside the cylinder that the shoulder offset
+   wrist point on the side of axis 1 where the shoulder is (the arm facing it: the side of the plane
+   through axes 1 and 2 that ``n = h1 x h2(q1)`` points to, or the other side where the shoulder
+   offset a1 points against n, ``PoseGeometry.front``), **back** the other. No root: the wrist point is inside the cylinder that the shoulder offset
    leaves around axis 1 (out of reach). Wrist point on axis 1: q1 is free (shoulder singularity).
 2. **The wrist (noflip / flip).**
    *Spherical wrist*: with joints 1-3 known, the wrist must turn frame 3 into the target:
@@ -175,16 +176,16 @@ def _root_pair(phi, cd, sd, delta):
     return _Angle(st(t - delta, t + delta), st(a + b, a - b), st(c - d, c + d))
 
 
-def _two_roots(e, rho, phi, exact_sin=None):
+def _two_roots(e, rho, phi, exact_sin=None, order=1.0):
     """Roots phi -+ delta (..., 2, Nc) of rho cos(t - phi) = e (..., Nc), as an _Angle, and whether
-    they exist; clipped where they do not (delta = 0 or pi)."""
+    they exist; clipped where they do not (delta = 0 or pi). ``order = -1``: phi + delta first."""
     if exact_sin is not None:   # right angles: sin(delta) known directly, exact near delta = 0 or pi
         d = _Angle.atan2(exact_sin, e)
         return _root_pair(phi, d.c, d.s, d.t), np.ones(e.shape, bool)
     cd = e / rho
     ok = np.abs(cd) <= 1.0 + 1e-10
     cd = np.clip(cd, -1.0, 1.0)
-    return _root_pair(phi, cd, np.sqrt((1.0 - cd) * (1.0 + cd)), np.arccos(cd)), ok
+    return _root_pair(phi, cd, order * np.sqrt((1.0 - cd) * (1.0 + cd)), order * np.arccos(cd)), ok
 
 
 def _pair(x):
@@ -213,7 +214,7 @@ def _solve_chunk(g: PoseGeometry, T, free, q, d):
     d["cylinder"][:] = ~on_axis & (np.abs(gap) <= tol)
     # (a target a hair inside the cylinder, by rounding, is put on it; one a hair outside keeps its
     # two distinct roots, though it is flagged as on the boundary)
-    q1, _ = _two_roots(e, np.where(rho > 0, rho, 1.0), phi)     # (2, Nc): front, back
+    q1, _ = _two_roots(e, np.where(rho > 0, rho, 1.0), phi, order=g.front)     # (2, Nc): front, back
     q1 = q1.put(on_axis, free[0])
     c1, s1 = q1.c, q1.s
     # the wrist point with q1 undone, in the arm's plane (relative to axis 2)
@@ -253,7 +254,7 @@ def _elbow(g, tx, ty, free2):
     stretched, folded = np.abs(far) <= tol, ~(np.abs(far) <= tol) & (np.abs(near) <= tol)
     # clipped beyond the boundary (the arm points at the target); up is phi3 - delta for front
     cd = np.clip(0.5 * (dist * dist - lu * lu - lf * lf) / (lu * lf), -1.0, 1.0)   # rho3 = lu lf folded in
-    back = _BACK.reshape((2,) + (1,) * (cd.ndim - 1))
+    back = (g.front * _BACK).reshape((2,) + (1,) * (cd.ndim - 1))
     th3 = _root_pair(k["phi3_cs"], cd, back * np.sqrt((1.0 - cd) * (1.0 + cd)), back * np.arccos(cd))
     u, f = g.upper, g.fore
     ax = u[0] + f[0] * th3.c - f[1] * th3.s
@@ -414,7 +415,8 @@ def _one(k, R, p):
     if not spherical:
         R0 = k["R0"]   # R R0^T
         RR0 = [[R[i][0] * R0[j][0] + R[i][1] * R0[j][1] + R[i][2] * R0[j][2] for j in range(3)] for i in range(3)]
-    for si, q1 in enumerate((phi1 - delta1, phi1 + delta1)):
+    slots = _SLOT if k["front"] > 0 else _SLOT_BACK_FIRST
+    for si, q1 in enumerate((phi1 - k["front"] * delta1, phi1 + k["front"] * delta1)):
         c1, s1 = math.cos(q1), math.sin(q1)
         vk = vp[4] * (1.0 - c1)
         tx = c1 * vp[0] + s1 * vp[2] + vk * k["h1e"][0] + k["t0"][0]
@@ -430,7 +432,7 @@ def _one(k, R, p):
                 if wrist is None:
                     return None
                 for wi, (q4, q5, q6, turns) in enumerate(wrist):
-                    j = _SLOT[si][ei][wi]
+                    j = slots[si][ei][wi]
                     q[j] = [q1, q2, k["s3"] * th3, q4, q5, q6]
                     valid[j] = ok and turns
         else:
@@ -444,7 +446,7 @@ def _one(k, R, p):
                 if arms is None:
                     return None
                 for ei, (th3, q2, ok) in enumerate(arms):
-                    j = _SLOT[si][ei][wi]
+                    j = slots[si][ei][wi]
                     q[j] = [q1, q2, k["s3"] * th3, k["s4"] * (theta - q2 - th3), q5, q6]
                     valid[j] = ok and turns
     if not any(valid):
@@ -454,6 +456,8 @@ def _one(k, R, p):
 
 
 _SLOT = [[[2 * _ARM_SLOTS.index((si, ei)) + wi for wi in (0, 1)] for ei in (0, 1)] for si in (0, 1)]
+# front = -1: the shoulder roots come in the other order (phi + delta first), and so do their elbow roots
+_SLOT_BACK_FIRST = [[[2 * _ARM_SLOTS.index((si, 1 - ei)) + wi for wi in (0, 1)] for ei in (0, 1)] for si in (0, 1)]
 
 
 def _elbow_one(k, tx, ty):
@@ -590,7 +594,7 @@ def _floats(g: PoseGeometry) -> dict:
         "c_tool": g.c_tool.tolist(), "o1": g.o[0].tolist(), "K1": k["K1"].tolist(), "d1": g.d1,
         "tol": g.tol, "s12": k["s12"], "P": k["P"].tolist(), "h1e": k["h1e"].tolist(), "t0": k["t0"].tolist(),
         "spherical": g.family == "spherical wrist", "lu": g.l_upper, "lf": g.l_fore, "upper": g.upper.tolist(),
-        "fore": g.fore.tolist(), "hand": g.hand.tolist(), "phi3": k["phi3"], "s3": g.s3, "s4": g.s4,
+        "fore": g.fore.tolist(), "hand": g.hand.tolist(), "phi3": k["phi3"], "s3": g.s3, "s4": g.s4, "front": g.front,
         "h1": h[0].tolist(), "h2": h[1].tolist(), "h4": h[3].tolist(), "h5": h[4].tolist(), "h6": h[5].tolist(),
         "x6": k["x6"].tolist(), "y6": k["y6"].tolist(), "x6_tool": k["x6_tool"].tolist(),
         "h6_tool": k["h6_tool"].tolist(), "C5": k["C5"], "rho5": k["rho5"], "phi5": k["phi5"],

@@ -65,6 +65,12 @@ class PoseGeometry:
         and from that end to the wrist point (zero for a spherical wrist).
     s3, s4 : float
         +1 where axis 3 (4) points the way of axis 2, -1 where opposite.
+    front : float
+        Which root of q1 is the front one: +1 the root that puts the wrist point on the side of axes
+        1 and 2 that ``h_1 x h_2`` points to, -1 the other. It is -1 only where the shoulder offset
+        (axis 2 beside axis 1, ``a_1``) points the other way, so that "front" always means the
+        shoulder between axis 1 and the wrist point (the arm facing it), whichever way the DH z axis
+        of joint 2 was chosen. Without a shoulder offset (PUMA, UR) it is +1.
     wrist_right_angles : bool
         Axis 5 at right angles to the axis that q5 is measured against (4, or 2 for three parallel
         axes) and to axis 6: then q5 comes from an atan2, exact up to the singularity.
@@ -86,6 +92,7 @@ class PoseGeometry:
     hand: np.ndarray
     s3: float
     s4: float
+    front: float
     wrist_right_angles: bool
     scale: float
 
@@ -218,6 +225,8 @@ def _build(robot, family, h, o, T0, size) -> PoseGeometry:
     ey = np.cross(h2, ex)
     fore = end - o[2]
     plane = lambda v: np.array([v @ ex, v @ ey])  # noqa: E731
+    normal = np.cross(h[0], h2)
+    a1 = float((o[1] - o[0]) @ normal) / float(np.linalg.norm(normal))   # signed shoulder offset along h1 x h2
     if family == "spherical wrist":
         right = abs(h[4] @ h[3]) < 1e-12 and abs(h[4] @ h[5]) < 1e-12
     else:
@@ -225,7 +234,7 @@ def _build(robot, family, h, o, T0, size) -> PoseGeometry:
     return PoseGeometry(
         family=family, h=h, o=o, R0=R0, c_tool=R0.T @ (c0 - p0), c0=c0, d1=float(h2 @ (c0 - o[0])),
         ex=ex, ey=ey, upper=plane(up), fore=plane(fore), hand=plane(c0 - end), s3=1.0 if h[2] @ h2 > 0 else -1.0,
-        s4=1.0 if h[3] @ h2 > 0 else -1.0, wrist_right_angles=bool(right), scale=size)
+        s4=1.0 if h[3] @ h2 > 0 else -1.0, front=-1.0 if a1 < -1e-9 * size else 1.0, wrist_right_angles=bool(right), scale=size)
 
 
 def _constants(g: PoseGeometry) -> dict:
