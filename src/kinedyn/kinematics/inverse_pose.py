@@ -10,8 +10,9 @@ steps, each a classical subproblem (Paden-Kahan; Elias and Wen's IK-Geo names th
    That is ``A cos q1 + B sin q1 + C = d1``: two roots phi -+ delta, **front** the one that puts the
    wrist point on the side of axis 1 where the shoulder is (the arm facing it: the side of the plane
    through axes 1 and 2 that ``n = h1 x h2(q1)`` points to, or the other side where the shoulder
-   offset a1 points against n, ``PoseGeometry.front``), **back** the other. No root: the wrist point is inside the cylinder that the shoulder offset
-   leaves around axis 1 (out of reach). Wrist point on axis 1: q1 is free (shoulder singularity).
+   offset a1 points against n, ``PoseGeometry.front``), **back** the other. No root: the wrist
+   point is inside the cylinder that the shoulder offset leaves around axis 1 (out of reach). Wrist
+   point on axis 1: q1 is free (shoulder singularity).
 2. **The wrist (noflip / flip).**
    *Spherical wrist*: with joints 1-3 known, the wrist must turn frame 3 into the target:
    ``R4 R5 R6 = W``; axis 4 against axis 6 fixes q5 (``(Rot(h5, q5) h6) . h4 = h4 . W h6``, two

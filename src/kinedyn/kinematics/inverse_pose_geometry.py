@@ -234,7 +234,8 @@ def _build(robot, family, h, o, T0, size) -> PoseGeometry:
     return PoseGeometry(
         family=family, h=h, o=o, R0=R0, c_tool=R0.T @ (c0 - p0), c0=c0, d1=float(h2 @ (c0 - o[0])),
         ex=ex, ey=ey, upper=plane(up), fore=plane(fore), hand=plane(c0 - end), s3=1.0 if h[2] @ h2 > 0 else -1.0,
-        s4=1.0 if h[3] @ h2 > 0 else -1.0, front=-1.0 if a1 < -1e-9 * size else 1.0, wrist_right_angles=bool(right), scale=size)
+        s4=1.0 if h[3] @ h2 > 0 else -1.0, front=-1.0 if a1 < -1e-9 * size else 1.0,
+        wrist_right_angles=bool(right), scale=size)
 
 
 def _constants(g: PoseGeometry) -> dict:
