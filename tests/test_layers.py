@@ -9,11 +9,11 @@ from pathlib import Path
 import kinedyn
 
 SRC = Path(kinedyn.__file__).parent
-BASE = {"errors", "_checks", "_batch", "transforms"}
+BASE = {"errors", "_checks", "_batch", "_text", "transforms"}
 NUMERICS = BASE | {"model", "kinematics", "dynamics", "trajectory"}
 #: package -> the kinedyn packages it may import (docs/architecture.md, "The layers")
 ALLOWED = {
-    "errors": set(), "_checks": {"errors"}, "_batch": {"errors"}, "transforms": {"errors"},
+    "errors": set(), "_checks": {"errors"}, "_batch": {"errors"}, "_text": set(), "transforms": {"errors"},
     "model": BASE, "kinematics": BASE | {"model"}, "dynamics": BASE | {"model", "kinematics"},
     "trajectory": BASE | {"model", "kinematics", "dynamics"},
     "symbolic": NUMERICS,

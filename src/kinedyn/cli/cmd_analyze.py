@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+from functools import partial
+
+from .._text import text_table
 from ._common import dumps
 
 
@@ -44,12 +47,7 @@ def _angle(x: float) -> str:
     return f"{x:.4f}"
 
 
-def _table(head, body, left=(0,)) -> list[str]:
-    rows = ([head] if head else []) + list(body)
-    widths = [max(len(r[k]) for r in rows) for k in range(len(rows[0]))]
-    return ["  " + "  ".join(c.ljust(w) if k in left else c.rjust(w)
-                             for k, (c, w) in enumerate(zip(r, widths, strict=True))).rstrip()
-            for r in rows]
+_table = partial(text_table, indent="  ")  # the CLI's tables: two spaces in
 
 
 def render(study) -> str:
@@ -59,7 +57,7 @@ def render(study) -> str:
     conv = "modified DH (Craig)" if robot.convention == "mdh" else "standard DH"
     out = [f"kinedyn analyze: the report's study, kinematic part ({robot.name})", "",
            f"DH table, {conv}:"]
-    out += ["  " + line for line in str(robot).splitlines()[1:]]
+    out += ["    " + line for line in robot.summary_lines()]
     hand = [0.0 if abs(v) < 1e-12 * max(1.0, robot.reach) else float(v) for v in study.hand_at_q0]
     out += ["", f"Hand at q = 0: {_vec(hand)} m", ""]
     out += _ik_lines(study) + _differs_lines(study, cramer=True)

@@ -148,10 +148,9 @@ def run(args) -> int:
         body.append([r.branch, *cells, valid, res])
         if args.rpy is not None:
             body[-1].append("-" if r.orientation_residual is None else f"{r.orientation_residual:.2e}")
-    widths = [max(len(c[k]) for c in (head_cells, *body)) for k in range(len(head_cells))]
-    for cells in (head_cells, *body):
-        lines.append("  " + "  ".join(c.ljust(w) if k in (0, robot.dof + 1) else c.rjust(w)
-                                      for k, (c, w) in enumerate(zip(cells, widths, strict=True))).rstrip())
+    from .._text import text_table
+
+    lines += ["  " + line for line in text_table(head_cells, body, left=(0, robot.dof + 1))]
     if not table.reason:  # the solver's reason already describes these cases
         if table.boundary:
             lines.append("  on the workspace boundary (arm stretched or folded): two branches coincide")

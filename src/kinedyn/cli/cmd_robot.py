@@ -124,11 +124,9 @@ def render(robot, info: dict) -> str:
             inertia = row["inertia"]
             rows.append((str(row["i"]), _g(row["mass"]), _vec(row["com"]), model,
                          *(_g(inertia[k][k]) for k in range(3))))
-        widths = [max(len(r[k]) for r in (head, *rows)) for k in range(len(head))]
-        for r in (head, *rows):
-            cells = [c.rjust(w) if k != 3 else c.ljust(w) for k, (c, w) in enumerate(zip(r, widths,
-                                                                                          strict=True))]
-            out.append("  " + "  ".join(cells).rstrip())
+        from .._text import text_table
+
+        out += ["  " + line for line in text_table(head, rows, left=(3,))]
         if not info["has_inertia"]:
             out.append("  (dynamics need a mass on every link)")
     else:

@@ -4,7 +4,9 @@ motor (+ gear ratio or gearbox) does it."""
 from __future__ import annotations
 
 import math
+from functools import partial
 
+from .._text import text_table
 from ._common import UsageError, check_count, check_outputs, dumps, emit
 
 
@@ -146,11 +148,7 @@ def _g(x, d=4):
     return f"{x:.{d}g}"
 
 
-def _table(head, rows, left=(0,)):
-    rows = [head] + rows
-    widths = [max(len(r[k]) for r in rows) for k in range(len(head))]
-    return ["  " + "  ".join(c.ljust(w) if k in left else c.rjust(w) for k, (c, w) in
-                             enumerate(zip(r, widths, strict=True))).rstrip() for r in rows]
+_table = partial(text_table, indent="  ")  # the CLI's tables: two spaces in
 
 
 def _units(result, i):

@@ -278,29 +278,28 @@ class Robot:
             body.append(tool_row + ("fixed", "-", "-", "-"))
         return head, body
 
-    def _table_lines(self) -> list[str]:
-        head, body = self.dh_table()
-        widths = [max(len(r[k]) for r in [head] + body) for k in range(len(head))]
-        fmt = "  ".join(f"{{:>{w}}}" for w in widths)
-        lines = [fmt.format(*head), fmt.format(*("-" * w for w in widths))]
-        lines += [fmt.format(*r) for r in body]
-        return lines
+    def summary_lines(self) -> list[str]:
+        """What ``str(robot)`` shows under its heading, line by line: the DH table (:meth:`dh_table`,
+        set by :func:`kinedyn._text.text_table`), then the tool and base frames when not in the table or
+        not the identity, gravity, and the payload when there is one."""
+        from .._text import text_table
 
-    def __str__(self) -> str:
-        conv = "modified DH (Craig)" if self.convention == "mdh" else "standard DH"
-        out = [f"{self.name}: {self.dof} joints, {conv}"]
-        out += ["  " + line for line in self._table_lines()]
+        out = text_table(*self.dh_table(), left=(), rule=True)
         tool_in_table = self.tool.kind == "dh" and self.tool.values[4] == self.convention
         if not tool_in_table and not self.tool.is_identity:
             xyz, rpy = self.tool.as_xyz_rpy()
-            out.append(f"  tool: xyz = {_fmt_vec(xyz)}, rpy = {_fmt_vec(rpy)}")
+            out.append(f"tool: xyz = {_fmt_vec(xyz)}, rpy = {_fmt_vec(rpy)}")
         if not self.base.is_identity:
             xyz, rpy = self.base.as_xyz_rpy()
-            out.append(f"  base: xyz = {_fmt_vec(xyz)}, rpy = {_fmt_vec(rpy)}")
-        out.append(f"  gravity: {_fmt_vec(self.gravity)} m/s^2")
+            out.append(f"base: xyz = {_fmt_vec(xyz)}, rpy = {_fmt_vec(rpy)}")
+        out.append(f"gravity: {_fmt_vec(self.gravity)} m/s^2")
         if self.payload is not None:
-            out.append(f"  payload: {self.payload.mass:g} kg at {_fmt_vec(self.payload.com)} (tool frame)")
-        return "\n".join(out)
+            out.append(f"payload: {self.payload.mass:g} kg at {_fmt_vec(self.payload.com)} (tool frame)")
+        return out
+
+    def __str__(self) -> str:
+        conv = "modified DH (Craig)" if self.convention == "mdh" else "standard DH"
+        return "\n".join([f"{self.name}: {self.dof} joints, {conv}"] + ["  " + line for line in self.summary_lines()])
 
     def __repr__(self) -> str:
         return f"Robot(name={self.name!r}, dof={self.dof}, convention={self.convention!r})"
