@@ -12,6 +12,7 @@ import json
 import numpy as np
 import pytest
 
+import kinedyn as kd
 from kinedyn.io.study import study_from_toml, study_template
 
 MOTIONS = '''
@@ -45,7 +46,7 @@ duration = 2.0
 profile = "quintic"
 '''
 
-TOP = ["kinedyn_version", "title", "source", "units", "hand_at_q0", "ik", "circle", "motions", "requirements",
+TOP = ["kinedyn_version", "title", "source", "units", "robot", "hand_at_q0", "ik", "circle", "motions", "requirements",
        "readout", "errata"]
 SAMPLES = ["hand_speed", "hand_acc", "t", "q", "qd", "qdd", "duration", "hand", "coefficients", "peak_qd",
            "peak_qd_t", "peak_qdd", "peak_qdd_t", "torque", "power", "peak_tau", "peak_tau_t", "rms_tau",
@@ -143,3 +144,15 @@ def test_a_pose_ik_table_has_orientation_residuals_and_a_position_table_not():
     rows = to_json(table)["solutions"]
     assert all(list(r) == [*ROW_KEYS, "orientation_residual"] for r in rows)
     assert min(r.orientation_residual for r in table.solutions if r.valid) < 1e-9
+
+
+def test_results_json_names_the_robot_it_was_computed_for(computed):
+    """The file says which arm its numbers are for: the robot file's contents, which load back into
+    the same arm."""
+    from kinedyn.io.config import robot_from_dict
+
+    data, doc = computed
+    back = robot_from_dict(doc["robot"])
+    q = np.array([0.3, -0.4, 0.9])[: back.dof]
+    assert back.dof == data.robot.dof
+    np.testing.assert_allclose(kd.fk(back, q), kd.fk(data.robot, q), atol=1e-12)

@@ -91,12 +91,12 @@ def results_dict(study, d) -> dict:
     from .. import __version__
     from ..io.config import robot_to_dict
 
-    return _jsonable({
-        "kinedyn_version": __version__, "title": study.title, "source": study.source,
-        "units": "SI: m, rad, s, kg, N m", "robot": robot_to_dict(study.robot),
-        "hand_at_q0": d.hand_at_q0, "ik": d.ik, "circle": d.circle, "motions": d.motions,
-        "requirements": d.requirements, "readout": d.readout, "errata": d.errata,
-    })
+    head = {"kinedyn_version": __version__, "title": study.title, "source": study.source,
+            "units": "SI: m, rad, s, kg, N m"}
+    body = {"hand_at_q0": d.hand_at_q0, "ik": d.ik, "circle": d.circle, "motions": d.motions,
+            "requirements": d.requirements, "readout": d.readout, "errata": d.errata}
+    # the robot file's contents, as `kinedyn robot --json` gives them (records below drop their robot)
+    return _jsonable(head) | {"robot": _jsonable(robot_to_dict(study.robot))} | _jsonable(body)
 
 
 def motion_csv(robot, m) -> str:
