@@ -20,6 +20,26 @@ def _indexed(name: str) -> str:
     return re.sub(r"^([A-Za-z]+)(\d+)$", r"\1_{\2}", name)
 
 
+def _unit_tex(exponents) -> str:
+    """A unit from its (kg, m, s) exponents as LaTeX, with its leading thin space: ``(0, 1, -2)`` ->
+    ``\\,\\mathrm{m/s^2}``; nothing for a pure number."""
+    named = {(1, 1, -2): "N", (1, 2, -2): "N\\,m", (1, 2, -1): "N\\,m\\,s"}   # forces, torques, viscous
+    if tuple(exponents) in named:
+        return f"\\,\\mathrm{{{named[tuple(exponents)]}}}"
+
+    def part(name, e):
+        return name if abs(e) == 1 else f"{name}^{abs(e)}"
+
+    ups = [part(n, e) for n, e in zip(("kg", "m", "s"), exponents, strict=True) if e > 0]
+    downs = [part(n, e) for n, e in zip(("kg", "m", "s"), exponents, strict=True) if e < 0]
+    if not ups and not downs:
+        return ""
+    text = "\\,".join(ups) if ups else "1"
+    if downs:
+        text += "/" + ("\\,".join(downs) if len(downs) == 1 else "(" + "\\,".join(downs) + ")")
+    return f"\\,\\mathrm{{{text}}}"
+
+
 def build(page: Page) -> None:
     robot = page.robot
     if not robot.has_inertia:
@@ -35,8 +55,9 @@ def build(page: Page) -> None:
     from ...symbolic.printing import to_latex, to_mathml
 
     sd = lagrange(robot, "default")
-    names = ", ".join(f"${_indexed(str(k))} = {v:g}$"
-                      for k, v in zip(sd.parameters.symbols, sd.parameters.values.values(), strict=True))
+    par = sd.parameters
+    names = ", ".join(f"${_indexed(name)} = {par.values[sym]:g}{_unit_tex(par.units[sym])}$"
+                      for name, sym in par.symbols.items())
     page.add(Text(tex(r"The Lagrangian route, as the original report takes it by hand: for each link the "
                       r"centre-of-mass velocity and the angular velocity, the kinetic energy $K_i$ and the potential "
                       r"energy $U_i$; then $M(q)$ (the Hessian of $K$ in $\dot{q}$), the Christoffel "

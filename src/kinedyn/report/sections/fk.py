@@ -29,7 +29,9 @@ def build(page: Page) -> None:
                               r"$y = -s_1 (L_2 s_2 + L_3 s_{23})$, $z = L_1 + L_2 c_2 + L_3 c_{23}$.")))
     sw = page.data.sweep
     to = page.study.sweep_to
-    page.add(Text(tex(f"Sweep: $q(t) = {vec(to, 4)}\\, t / {page.study.sweep_duration:g}$ s, from $q = 0$; the "
+    unit = "\\,\\mathrm{rad}" if bool(np.all(page.robot.revolute)) else ""   # mixed joints: rad and m
+    page.add(Text(tex(f"Sweep: $q(t) = {vec(to, 4)}{unit} \\cdot t / {page.study.sweep_duration:g}$ s, from "
+                      f"$q = 0$; the "
                       f"hand moves from {vec(sw.hand[0], 3)} to {vec(sw.hand[-1], 3)} m.")))
     if page.animations:
         from ...viz import animate
