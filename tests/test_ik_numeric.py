@@ -321,3 +321,22 @@ def test_redundant_arm_nearest_solution_respects_limits_and_is_nearest_to_q0():
     # a q0 outside the limits is moved into them first; the answer still respects them
     far = kd.ik(robot, T[0], q0=lim[:, 1] + 0.5)
     assert far.valid[0] and np.all((far.q[0] >= lim[:, 0] - 1e-12) & (far.q[0] <= lim[:, 1] + 1e-12))
+
+
+def test_a_position_on_a_six_joint_arm_is_a_continuum_answered_by_the_nearest_solution():
+    """Three numbers fix a point, not six joints: the result is one solution, the one nearest q0 within
+    the limits, and says the solutions form a continuum (not a list of 'distinct' samples of it)."""
+    robot = kd.kr6_r900()
+    rng = np.random.default_rng(3)
+    lim = robot.joint_limits
+    q_true = rng.uniform(lim[:, 0] * 0.5, lim[:, 1] * 0.5, (20, 6))
+    p = kd.fk(robot, q_true)[:, :3, 3]
+    near = q_true + rng.normal(0.0, 0.05, q_true.shape)
+    sol = kd.ik(robot, p, q0=near)
+    assert sol.q.shape == (20, 1, 6) and sol.branches == ("nearest",)
+    assert np.all(sol.valid)
+    np.testing.assert_allclose(kd.fk(robot, sol.q[:, 0])[:, :3, 3], p, atol=1e-9)
+    assert np.all((sol.q[:, 0] >= lim[:, 0] - 1e-12) & (sol.q[:, 0] <= lim[:, 1] + 1e-12))
+    # nearest: no farther from q0 than the configuration the point came from
+    assert np.all(np.linalg.norm(sol.q[:, 0] - near, axis=1) <= np.linalg.norm(q_true - near, axis=1) + 1e-9)
+    assert all("more than 3 joints for a 3-D position" in n for n in np.ravel(sol.note))

@@ -389,7 +389,7 @@ def _ik_numeric(robot, arr, pose, batch, q0, tol, max_iter, n_starts, seed):
     else:
         tp, tR = arr.reshape(B, 3), None
     q0b = None if q0 is None else np.broadcast_to(q0, batch + (n,)).reshape(B, n)
-    redundant = pose and n > 6   # (a position on a 4- to 6-joint arm keeps the search of distinct solutions)
+    redundant = n > (6 if pose else 3)   # more joints than the target fixes: a continuum of solutions
     if redundant:
         return _ik_redundant(robot, arr, pose, batch, tp, tR, q0b, tol, max_iter, n_starts, seed, L)
     res = _nu.search(robot, tp, tR, q0b, n_starts, int(seed), tol, max_iter, L, MAX_ROUNDS)

@@ -19,7 +19,8 @@ def notes(diag, batch: tuple) -> np.ndarray:
     if not isinstance(diag, NumericDiagnostics):
         return out.reshape(batch)
     if diag.redundant:
-        out[:] = ("redundant arm: more than 6 joints for a 6-D pose, so its solutions form a continuum; this is "
+        what = "more than 6 joints for a 6-D pose" if diag.pose else "more than 3 joints for a 3-D position"
+        out[:] = (f"redundant arm: {what}, so its solutions form a continuum; this is "
                   "the one nearest q0 (0 where not given, moved into the joint limits) within the joint limits")
         return out.reshape(batch)
     rounds = np.asarray(diag.rounds).reshape(-1)
