@@ -564,7 +564,7 @@ def test_closed_forms_solve_the_plus_one_arm_and_map_back_so_labels_name_the_sam
 def test_workspace_shells_read_joint_3_limits_in_the_joints_own_q():
     """The stretched/folded shells exist when joint 3's limits allow them: with joint 3 reversed,
     limits [lo, hi] allow the DH angles of the +1 arm's [-hi, -lo]."""
-    from kinedyn.viz.static import wse_shells
+    from kinedyn.viz.workspace import wse_shells
 
     for lo, hi in ((0.2, 2.5), (-2.5, -0.2), (-0.5, 0.5)):
         base = kinedyn.rrr()

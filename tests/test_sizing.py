@@ -408,8 +408,8 @@ def test_fastest_search_does_not_assume_monotonicity():
 
 
 def test_torque_speed_figure_shows_every_operating_point(tmp_path):
+    from kinedyn.viz.figure import save_figure
     from kinedyn.viz.sizing import plot_torque_speed
-    from kinedyn.viz.static import save_figure
 
     m, L = 2.0, 0.5
     cyc = sz.duty_cycle(pendulum(m, L), [sampled(cubic([0.8], [-0.5], 1.0), 100)], dwell=[0.5])

@@ -37,7 +37,7 @@ from kinedyn.viz import (
     style,
 )
 from kinedyn.viz._geometry import arm_geometry
-from kinedyn.viz.static import wse_shells
+from kinedyn.viz.workspace import wse_shells
 
 matplotlib.use("Agg")
 

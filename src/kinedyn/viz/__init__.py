@@ -20,6 +20,8 @@ Colours, fonts and sizes shared by all of them live in :mod:`kinedyn.viz.style`.
 
 from . import style
 from .animation import animate, animate_side_by_side, save_animation
+from .arm import plot_arm, plot_arms_side_by_side, plot_branches
+from .figure import save_figure
 from .interactive import (
     arm_figure_3d,
     arm_figure_dict,
@@ -28,16 +30,8 @@ from .interactive import (
     plotlyjs_script,
     side_by_side_figure_dict,
 )
-from .static import (
-    plot_arm,
-    plot_arms_side_by_side,
-    plot_branches,
-    plot_joints,
-    plot_power,
-    plot_torques,
-    plot_workspace,
-    save_figure,
-)
+from .static import plot_joints, plot_power, plot_torques
+from .workspace import plot_workspace
 
 __all__ = [
     "animate",

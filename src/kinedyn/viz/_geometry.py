@@ -156,6 +156,29 @@ def trajectory_array(robot, q_traj, name: str = "q_traj") -> np.ndarray:
     return q
 
 
+def trajectory_list(robot, q_trajs, titles, single: str) -> tuple[list[np.ndarray], list[str] | None]:
+    """Several joint trajectories of one length, each (N, n), and an optional title per trajectory.
+    ``single`` names the function to use for one (N, n) array, for the message when one is given."""
+    if isinstance(q_trajs, np.ndarray) and q_trajs.ndim == 2:
+        raise InputError("q_trajs must be a sequence of (N, n) trajectories, got one (N, n) array; "
+                         f"use {single} for a single motion")
+    try:
+        q_list = [trajectory_array(robot, q, f"q_trajs[{j}]") for j, q in enumerate(q_trajs)]
+    except TypeError:
+        raise InputError(f"q_trajs must be a sequence of (N, n) trajectories, got {q_trajs!r}") from None
+    if not q_list:
+        raise InputError("q_trajs must hold at least one trajectory, got none")
+    for j, q in enumerate(q_list[1:], 1):
+        if q.shape[0] != q_list[0].shape[0]:
+            raise InputError(f"q_trajs[{j}] must have the same number of samples as q_trajs[0] "
+                             f"({q_list[0].shape[0]}), got {q.shape[0]}")
+    if titles is not None:
+        titles = [str(x) for x in titles]
+        if len(titles) != len(q_list):
+            raise InputError(f"titles must have one entry per trajectory ({len(q_list)}), got {len(titles)}")
+    return q_list, titles
+
+
 def path_array(p, name: str = "path") -> np.ndarray | None:
     """An optional path of points, (m, 3)."""
     if p is None:

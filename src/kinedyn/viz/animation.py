@@ -23,8 +23,10 @@ from ._geometry import (
     path_array,
     time_array,
     trajectory_array,
+    trajectory_list,
 )
-from .static import ArmArtists, draw_base, new_axes_3d, new_figure, style_axes_3d
+from .arm import ArmArtists, draw_base
+from .figure import new_axes_3d, new_figure, style_axes_3d
 
 #: Extensions :func:`save_animation` writes.
 FORMATS = (".gif", ".mp4")
@@ -169,24 +171,7 @@ def animate_side_by_side(robot, q_trajs, titles=None, t=None, path=None, fps=30,
     -------
     matplotlib.animation.FuncAnimation
     """
-    if isinstance(q_trajs, np.ndarray) and q_trajs.ndim == 2:
-        raise InputError("q_trajs must be a sequence of (N, n) trajectories, got one (N, n) array; "
-                         "use animate() for a single motion")
-    try:
-        q_list = [trajectory_array(robot, q, f"q_trajs[{j}]") for j, q in enumerate(q_trajs)]
-    except TypeError:
-        raise InputError(f"q_trajs must be a sequence of (N, n) trajectories, got {q_trajs!r}") from None
-    if not q_list:
-        raise InputError("q_trajs must hold at least one trajectory, got none")
-    for j, q in enumerate(q_list[1:], 1):
-        if q.shape[0] != q_list[0].shape[0]:
-            raise InputError(f"q_trajs[{j}] must have the same number of samples as q_trajs[0] "
-                             f"({q_list[0].shape[0]}), got {q.shape[0]}")
-    if titles is not None:
-        titles = [str(s) for s in titles]
-        if len(titles) != len(q_list):
-            raise InputError(f"titles must have one entry per trajectory ({len(q_list)}), "
-                             f"got {len(titles)}")
+    q_list, titles = trajectory_list(robot, q_trajs, titles, "animate()")
     _check_progress(progress)
     w, h = style.FIGSIZE_SIDE_BY_SIDE
     figsize = (w * len(q_list) / 2, h)

@@ -21,6 +21,7 @@ from ._geometry import (
     series_array,
     time_array,
     trajectory_array,
+    trajectory_list,
 )
 
 LINK_WIDTH = 9  # px
@@ -162,23 +163,7 @@ def side_by_side_figure_dict(robot, q_trajs, titles=None, t=None, hand_path=None
     dict
         ``data``, ``layout`` (one 3-D scene per motion: ``scene``, ``scene2``, ...) and ``frames``.
     """
-    if isinstance(q_trajs, np.ndarray) and q_trajs.ndim == 2:
-        raise InputError("q_trajs must be a sequence of (N, n) trajectories, got one (N, n) array; "
-                         "use arm_figure_dict() for a single motion")
-    try:
-        q_list = [trajectory_array(robot, q, f"q_trajs[{j}]") for j, q in enumerate(q_trajs)]
-    except TypeError:
-        raise InputError(f"q_trajs must be a sequence of (N, n) trajectories, got {q_trajs!r}") from None
-    if not q_list:
-        raise InputError("q_trajs must hold at least one trajectory, got none")
-    for j, q in enumerate(q_list[1:], 1):
-        if q.shape[0] != q_list[0].shape[0]:
-            raise InputError(f"q_trajs[{j}] must have the same number of samples as q_trajs[0] "
-                             f"({q_list[0].shape[0]}), got {q.shape[0]}")
-    if titles is not None:
-        titles = [str(x) for x in titles]
-        if len(titles) != len(q_list):
-            raise InputError(f"titles must have one entry per trajectory ({len(q_list)}), got {len(titles)}")
+    q_list, titles = trajectory_list(robot, q_trajs, titles, "arm_figure_dict()")
     return _figure_dict(robot, q_list, titles, t, hand_path, title, frames, trail, height)
 
 

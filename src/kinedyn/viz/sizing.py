@@ -10,7 +10,7 @@ import math
 import numpy as np
 
 from . import style
-from .static import new_figure
+from .figure import new_figure
 
 DRIVE_COLOR = "#0072B2"   # operating points where the motor drives the load
 BRAKE_COLOR = "#D55E00"   # where the load drives back (the motor brakes)
