@@ -213,7 +213,7 @@ def test_via_joint_points_quintic_blend_text(capsys):
 def test_ends_inside_the_joint_limits_and_the_short_way(capsys, tmp_path):
     """L2 = 2 and joint 2 limited to [-4, 0.5]: front-down's q2 at the start is -3.1866 (3.0965 less a
     turn, inside the limits), so the motion runs -3.1866 -> -2.1445, not 3.0965 -> -2.1445 the long way."""
-    from kinedyn.io.config import robot_to_toml
+    from kinedyn.io.robot_write import robot_to_toml
 
     path = tmp_path / "arm.toml"
     path.write_text(robot_to_toml(rrr(1.0, 2.0, 3.0, limits=[(-10.0, 10.0), (-4.0, 0.5), (-10.0, 10.0)])))
@@ -231,7 +231,7 @@ def test_ends_inside_the_joint_limits_and_the_short_way(capsys, tmp_path):
 
 def test_numerically_solved_arm_ends_nearest_the_start(capsys, tmp_path):
     import kinedyn as kd
-    from kinedyn.io.config import robot_to_toml
+    from kinedyn.io.robot_write import robot_to_toml
 
     path = tmp_path / "puma.toml"
     path.write_text(robot_to_toml(kd.puma560()))

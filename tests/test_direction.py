@@ -367,7 +367,8 @@ def test_symbolic_fk_readable_equations_and_c_code(rng, tmp_path):
 
 # -- the robot file, the URDF export and import ---------------------------------------------------------
 def test_toml_round_trip_keeps_direction_and_rated_limits(rng, tmp_path):
-    from kinedyn.io.config import load_robot, robot_to_toml, save_robot
+    from kinedyn.io.config import load_robot
+    from kinedyn.io.robot_write import robot_to_toml, save_robot
 
     robot = mixed(rng, 4, "dh", prismatic=True)
     robot = robot.replace(links=[lk.replace(velocity_limit=1.5 + i, effort_limit=None if i == 2 else 40.0 * (i + 1))

@@ -12,7 +12,8 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from kinedyn.errors import KinedynError
-from kinedyn.io.config import init_template, robot_from_dict, robot_from_toml
+from kinedyn.io.config import robot_from_dict, robot_from_toml
+from kinedyn.io.robot_write import init_template
 from kinedyn.io.study import study_from_dict, study_from_toml, study_template
 
 _ROBOT_KEYS = ["name", "convention", "angle_unit", "gravity", "link", "tool", "base", "payload", "alpha", "a",

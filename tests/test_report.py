@@ -202,7 +202,7 @@ def test_init_study_round_trip(capsys, tmp_path):
 
 
 def test_study_with_its_own_arm_and_motions(capsys, tmp_path):
-    (tmp_path / "arm.toml").write_text(kd.io.config.robot_to_toml(kd.rrr(1.0, 2.0, 1.5, inertia="rod")))
+    (tmp_path / "arm.toml").write_text(kd.io.robot_to_toml(kd.rrr(1.0, 2.0, 1.5, inertia="rod")))
     (tmp_path / "s.toml").write_text('''
 title = "my arm"
 robot = "arm.toml"
@@ -473,7 +473,7 @@ def test_study_motion_ends_are_taken_inside_the_joint_limits():
 
 
 def test_a_cartesian_motion_on_a_six_joint_arm_is_refused_when_the_study_is_read(capsys, tmp_path):
-    (tmp_path / "puma.toml").write_text(kd.io.config.robot_to_toml(kd.puma560()))
+    (tmp_path / "puma.toml").write_text(kd.io.robot_to_toml(kd.puma560()))
     path = tmp_path / "s.toml"
     path.write_text('robot = "puma.toml"\n[[motion]]\nkind = "line"\nfrom = [0.5, 0.1, 0.4]\nto = [0.3, 0.4, 0.6]\n'
                     'duration = 1.0\n')
@@ -820,7 +820,7 @@ def test_another_arm_and_a_quintic_say_which_equations_they_use(capsys, tmp_path
 
     arm = Robot([Link(d=0.5), Link(alpha=math.pi / 2, d=0.2, offset=math.pi / 2), Link(a=1.0)],
                 tool=kd.Frame.from_dh(0.0, 0.8, 0.0, 0.0), name="offset arm")
-    (tmp_path / "arm.toml").write_text(kd.io.config.robot_to_toml(arm))
+    (tmp_path / "arm.toml").write_text(kd.io.robot_to_toml(arm))
     (tmp_path / "s.toml").write_text('''
 title = "offset arm"
 robot = "arm.toml"

@@ -96,7 +96,7 @@ def load_robot(path, tip=None):
 
 def save_robot(robot, path):
     """Write a robot description to a TOML file that :func:`load_robot` reads back exactly."""
-    from .io.config import save_robot as _save
+    from .io.robot_write import save_robot as _save
 
     return _save(robot, path)
 

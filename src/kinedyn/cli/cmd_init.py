@@ -21,7 +21,7 @@ def add_parser(subparsers) -> None:
 
 
 def run(args) -> int:
-    from ..io.config import init_template, robot_to_toml
+    from ..io.robot_write import init_template, robot_to_toml
     from ..model.presets import builtin_robot
 
     if args.preset == "rrr":

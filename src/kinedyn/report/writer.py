@@ -89,7 +89,7 @@ def results_dict(study, d) -> dict:
     """Every number of the report (what ``data/results.json`` holds), as plain JSON values, from the
     study's :class:`~kinedyn.report.data.StudyResults` ``d``."""
     from .. import __version__
-    from ..io.config import robot_to_dict
+    from ..io.robot_write import robot_to_dict
 
     head = {"kinedyn_version": __version__, "title": study.title, "source": study.source,
             "units": "SI: m, rad, s, kg, N m"}
