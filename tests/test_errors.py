@@ -197,9 +197,9 @@ def test_a_kinedyn_error_from_any_command_is_mapped_by_its_branch(capsys, monkey
 BUILTIN_RAISES_ALLOWED = {
     # A programming error (an object of the wrong Python type passed to a writer), not bad user input:
     # TypeError is the Python convention and tests/test_config.py expects it.
-    ("io/config.py", "robot must be a kinedyn Robot"),
+    ("io/robot_write.py", "robot must be a kinedyn Robot"),
     # Internal: _toml_value is only ever given the plain data robot_to_dict builds.
-    ("io/config.py", "cannot write "),
+    ("io/robot_write.py", "cannot write "),
 }
 
 
