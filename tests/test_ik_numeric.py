@@ -340,3 +340,141 @@ def test_a_position_on_a_six_joint_arm_is_a_continuum_answered_by_the_nearest_so
     # nearest: no farther from q0 than the configuration the point came from
     assert np.all(np.linalg.norm(sol.q[:, 0] - near, axis=1) <= np.linalg.norm(q_true - near, axis=1) + 1e-9)
     assert all("more than 3 joints for a 3-D position" in n for n in np.ravel(sol.note))
+
+
+def _rot_z(angle):
+    c, s = np.cos(angle), np.sin(angle)
+    R = np.zeros(np.shape(angle) + (3, 3))
+    R[..., 0, 0], R[..., 0, 1], R[..., 1, 0], R[..., 1, 1], R[..., 2, 2] = c, -s, s, c, 1.0
+    return R
+
+
+@pytest.mark.parametrize("convention", ["mdh", "dh"])
+def test_weights_ignoring_yaw_let_a_5_joint_arm_reach_position_and_partial_orientation(convention):
+    """weights (1, 1, 1, 1, 1, 0): a 5R arm reaches poses whose orientation is off by a random turn
+    about the world z axis. Every answer puts the tool point on the target and the world z axis where
+    the target's tool frame has it (checked by fk), so only yaw differs; the joint vector the pose came
+    from is among the answers; error and orientation_error are the weighted norms."""
+    rng = np.random.default_rng(31 if convention == "mdh" else 32)
+    robot = random_robot(rng, 5, convention, prismatic=False, inertia=False, base=True)
+    q = rng.uniform(-PI, PI, (20, 5))
+    T = kd.fk(robot, q)
+    yaw = rng.uniform(-PI, PI, 20)
+    T[:, :3, :3] = _rot_z(yaw) @ T[:, :3, :3]                 # the arm cannot turn its tool so
+    plain = kd.ik(robot, T)
+    assert not plain.reachable.any()                           # a full pose: out of a 5R arm's reach
+    sol = kd.ik(robot, T, weights=(1, 1, 1, 1, 1, 0))
+    assert sol.method == "numeric" and sol.reachable.all() and not sol.search.redundant
+    F = kd.fk(robot, sol.q)
+    perr = np.linalg.norm(F[..., :3, 3] - T[:, None, :3, 3], axis=-1)
+    z_tool = F[..., 2, :3]                                      # world z in the tool frame: R^T e_z
+    z_target = T[:, None, 2, :3]
+    assert np.all(perr[sol.valid] <= 1e-9 * robot.reach)
+    assert np.all(np.linalg.norm(z_tool - z_target, axis=-1)[sol.valid] <= 1e-9)
+    np.testing.assert_allclose(sol.error, perr, atol=1e-14)
+    assert np.all(sol.orientation_error[sol.valid] <= 1e-9)
+    # yaw is what is left: the full orientation error of the answer the pose came from is |yaw|
+    angle = rotation_angle(F[..., :3, :3], T[:, None, :3, :3])
+    for i in range(20):
+        d = wrapped(sol.q[i] - q[i]).max(-1)
+        d[~sol.valid[i]] = np.inf
+        assert d.min() < 1e-6
+        assert abs(angle[i, np.argmin(d)] - abs(yaw[i])) < 1e-6
+    for idx in np.ndindex(sol.valid.shape[:-1]):
+        qs = sol.q[idx][sol.valid[idx]]
+        assert all(np.max(wrapped(qs[i] - qs[j])) > 1e-6 for i in range(len(qs)) for j in range(i))
+
+
+def test_weights_scale_the_residual_and_the_reported_errors():
+    """Weights other than 0 and 1 change no solution of a reachable pose (all are exact) but the
+    reported errors are the weighted norms: with x weighted 4 and rz weighted 9 the errors of an
+    unreachable pose's slots are sqrt(4 dx^2 + dy^2 + dz^2) and sqrt(rx^2 + ry^2 + 9 rz^2) by fk."""
+    robot = kd.puma560()
+    T = kd.fk(robot, np.array([0.3, 0.5, -0.4, 0.2, 0.6, -0.1]))
+    w = np.array([4.0, 1.0, 1.0, 1.0, 1.0, 9.0])
+    sol = kd.ik(robot, T, weights=w)
+    assert sol.method == "numeric" and sol.valid.sum() == 8   # every closed-form solution
+    closed = kd.ik(robot, T)
+    assert _found(closed.q, sol.q[sol.valid]) and _found(sol.q[sol.valid], closed.q)
+    far = T.copy()
+    far[:3, 3] = [2.0, 1.0, 0.5]                                # out of reach: the slot holds the best end point
+    miss = kd.ik(robot, far, weights=w)
+    assert not miss.valid.any()
+    F = kd.fk(robot, miss.q)
+    dp = F[:, :3, 3] - far[:3, 3]
+    np.testing.assert_allclose(miss.error, np.sqrt(dp**2 @ w[:3]), rtol=1e-12)
+    assert np.all(miss.error > np.linalg.norm(dp, axis=-1))
+    rv = rotation_vector(far[:3, :3] @ np.swapaxes(F[:, :3, :3], -1, -2))
+    np.testing.assert_allclose(miss.orientation_error, np.sqrt(rv**2 @ w[3:]), rtol=1e-12)
+    # all 1 is the plain problem (so the closed form where there is one)
+    assert kd.ik(robot, T, weights=np.ones(6)).method == "analytic"
+
+
+def test_weights_that_leave_a_6_joint_arm_redundant_give_the_nearest_solution():
+    """A KR 6 with yaw free (5 weighted components, 6 joints): a continuum; the answer is the one
+    nearest q0 within the limits, the note says why."""
+    robot = kd.kr6_r900()
+    lim = robot.joint_limits
+    rng = np.random.default_rng(8)
+    q = rng.uniform(lim[:, 0] * 0.5, lim[:, 1] * 0.5, (6, 6))
+    T = kd.fk(robot, q)
+    T[:, :3, :3] = _rot_z(rng.uniform(-1, 1, 6)) @ T[:, :3, :3]
+    sol = kd.ik(robot, T, weights=[1, 1, 1, 1, 1, 0], q0=q)
+    assert sol.branches == ("nearest",) and sol.valid.all() and sol.search.redundant
+    assert all("5 pose components its weights count" in n for n in sol.note)
+    F = kd.fk(robot, sol.q[:, 0])
+    np.testing.assert_allclose(F[:, :3, 3], T[:, :3, 3], atol=1e-9)
+    np.testing.assert_allclose(F[:, 2, :3], T[:, 2, :3], atol=1e-9)      # world z seen from the tool
+    qs = sol.q[:, 0]
+    assert np.all((qs >= lim[:, 0] - 1e-12) & (qs <= lim[:, 1] + 1e-12))
+
+
+@pytest.mark.parametrize("weights, match", [
+    ((1, 1, 1), r"weights must have shape \(6,\)"),
+    ((1, 1, 1, 1, 1, float("nan")), "weights must be finite"),
+    ((1, 1, 1, -1, 1, 1), "weights must be 6 non-negative numbers"),
+    ((0, 0, 0, 0, 0, 0), "not all 0"),
+    ("abc", "weights must be"),
+])
+def test_weights_are_validated(weights, match):
+    robot = kd.puma560()
+    with pytest.raises(kd.errors.InputError, match=match) as info:
+        kd.ik(robot, kd.fk(robot, np.zeros(6)), weights=weights)
+    assert "\n" not in str(info.value)
+
+
+def test_weights_refused_where_they_mean_nothing():
+    robot = kd.puma560()
+    T = kd.fk(robot, np.zeros(6))
+    with pytest.raises(kd.errors.InputError, match="weights apply to the numeric solver only"):
+        kd.ik(robot, T, method="analytic", weights=(1, 1, 1, 1, 1, 0))
+    with pytest.raises(kd.errors.InputError, match="a position target has no orientation"):
+        kd.ik(robot, T[:3, 3], weights=(1, 1, 1, 1, 0, 0))
+    # a position target with z free on a 2-joint planar problem: x, y fixed, 2 joints
+    sol = kd.ik(kd.rrr(), kd.fk(kd.rrr(), [0.3, 0.4, -0.5])[:3, 3], weights=(1, 1, 0, 0, 0, 0))
+    assert sol.method == "numeric" and sol.search.redundant     # 3 joints, 2 weighted components
+
+
+def test_log_jacobian_inverse_against_finite_differences():
+    """The rate of the rotation vector of R_target R^T when the tool turns at omega (world frame) is
+    -Jr^-1(phi) omega: central differences at random rotations, small and near a half turn."""
+    from kinedyn.kinematics.inverse_numeric import log_jacobian_inverse
+
+    rng = np.random.default_rng(2)
+
+    def rot(v):
+        K = np.zeros((3, 3))
+        K[0, 1], K[0, 2], K[1, 2] = -v[2], v[1], -v[0]
+        K -= K.T
+        t = np.linalg.norm(v)
+        return np.eye(3) + (np.sin(t) / t) * K + ((1 - np.cos(t)) / t**2) * K @ K if t else np.eye(3)
+
+    for angle in (1e-6, 0.3, 2.0, 3.0):
+        for _ in range(5):
+            a, b = rng.normal(size=3), rng.normal(size=3)
+            Rt = rot(a / np.linalg.norm(a) * angle)
+            R = rot(b * 1e-3)
+            w, h = rng.normal(size=3), 1e-6
+            d = (rotation_vector(Rt @ (rot(w * h) @ R).T) - rotation_vector(Rt @ (rot(-w * h) @ R).T)) / (2 * h)
+            phi = rotation_vector(Rt @ R.T)
+            np.testing.assert_allclose(d, -log_jacobian_inverse(phi) @ w, atol=1e-7)

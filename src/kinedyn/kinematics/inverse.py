@@ -115,7 +115,7 @@ def _not_rigid(T):
 
 
 def ik(robot, target, *, method: str = "auto", q0=None, branch=None, tol: float | None = None,
-       max_iter: int = 100, n_starts: int | None = None, seed: int = 0,
+       max_iter: int = 100, n_starts: int | None = None, seed: int = 0, weights=None,
        geometry: IKGeometry | None = None) -> IKSolutions:
     """Every joint solution that puts the tool on ``target``.
 
@@ -156,6 +156,18 @@ def ik(robot, target, *, method: str = "auto", q0=None, branch=None, tol: float 
         within the limits.
     seed : int
         Numeric: seed of the starts; the result is deterministic.
+    weights : sequence of 6 floats, optional
+        Numeric: how much each pose component (x, y, z, rx, ry, rz) counts, like the Robotics
+        Toolbox's ``ikine`` ``mask``, in the world frame: the residual is the position difference
+        and the rotation vector of ``R_target R_tool^T``, both in world axes; the solver minimises
+        ``sum w_i e_i^2``, a solution has the weighted position error <= ``tol`` and weighted
+        orientation error <= ``tol / size``, and ``error`` / ``orientation_error`` are these weighted
+        norms. A weight of 0 frees its component: ``(1, 1, 1, 1, 1, 0)`` accepts any tool
+        orientation that differs from the target's by a turn about the world z axis (yaw), which
+        a 5-joint arm can then reach. The arm is redundant (one solution, the nearest to ``q0``)
+        when it has more joints than non-zero weights. Weights other than all 1 select the
+        numeric solver (``method="analytic"`` refuses them); a position target takes weights
+        with rx, ry, rz = 0.
     geometry : IKGeometry, optional
         The arm's closed-form geometry, if the caller worked it out (``kinedyn.ik_geometry``);
         default ``robot.ik_geometry`` (worked out once per robot).
@@ -174,8 +186,13 @@ def ik(robot, target, *, method: str = "auto", q0=None, branch=None, tol: float 
     """
     if method not in METHODS:
         raise InputError(f"method must be one of {METHODS}, got {method!r}")
-    if (method == "auto" and q0 is None and branch is None and geometry is None and type(target) is np.ndarray
-            and target.shape == (4, 4) and target.dtype == np.float64):
+    if weights is not None:
+        weights = _nu.pose_weights(weights, _parse_target(target)[1])
+        if weights is not None and method == "analytic":
+            raise InputError("weights apply to the numeric solver only; the closed form solves the whole target "
+                             "(use method='numeric' or 'auto')")
+    if (method == "auto" and weights is None and q0 is None and branch is None and geometry is None
+            and type(target) is np.ndarray and target.shape == (4, 4) and target.dtype == np.float64):
         fast = _one_pose(robot, target)   # a single pose, checked and solved in plain floats
         if fast is not None:
             return fast
@@ -196,7 +213,7 @@ def ik(robot, target, *, method: str = "auto", q0=None, branch=None, tol: float 
     elif not isinstance(geometry, IKGeometry) or geometry.dof != n:
         raise InputError(f"geometry must be the IKGeometry of this {n}-joint robot (kinedyn.ik_geometry(robot)), "
                          f"got {geometry!r}")
-    if method in ("auto", "analytic"):
+    if method in ("auto", "analytic") and weights is None:
         closed = geometry.pose if pose else geometry.position
         if closed is not None:
             solve = _ik_pose if pose else _ik_position
@@ -208,7 +225,7 @@ def ik(robot, target, *, method: str = "auto", q0=None, branch=None, tol: float 
     if branch is not None:
         raise InputError("branch labels exist only for the closed-form solution; this target is solved "
                          "numerically (use .nearest(q) or q0 to pick a solution)")
-    return _ik_numeric(robot, arr, pose, batch, q0, tol, max_iter, n_starts, seed)
+    return _ik_numeric(robot, arr, pose, batch, q0, tol, max_iter, n_starts, seed, weights)
 
 
 def _const(value, dtype=bool, shape=()):
@@ -374,7 +391,7 @@ def _positive(value, name, kind=float):
 MAX_ROUNDS = 8
 
 
-def _ik_numeric(robot, arr, pose, batch, q0, tol, max_iter, n_starts, seed):
+def _ik_numeric(robot, arr, pose, batch, q0, tol, max_iter, n_starts, seed, weights=None):
     n = robot.dof
     L = _nu.arm_size(robot)
     tol = 1e-12 * L if tol is None else _positive(tol, "tol")
@@ -389,43 +406,45 @@ def _ik_numeric(robot, arr, pose, batch, q0, tol, max_iter, n_starts, seed):
     else:
         tp, tR = arr.reshape(B, 3), None
     q0b = None if q0 is None else np.broadcast_to(q0, batch + (n,)).reshape(B, n)
-    redundant = n > (6 if pose else 3)   # more joints than the target fixes: a continuum of solutions
+    # more joints than the target's (weighted) components fix: a continuum of solutions
+    redundant = n > ((6 if pose else 3) if weights is None else int(np.count_nonzero(weights)))
     if redundant:
-        return _ik_redundant(robot, arr, pose, batch, tp, tR, q0b, tol, max_iter, n_starts, seed, L)
-    res = _nu.search(robot, tp, tR, q0b, n_starts, int(seed), tol, max_iter, L, MAX_ROUNDS)
+        return _ik_redundant(robot, arr, pose, batch, tp, tR, q0b, tol, max_iter, n_starts, seed, L, weights)
+    res = _nu.search(robot, tp, tR, q0b, n_starts, int(seed), tol, max_iter, L, MAX_ROUNDS, weights)
     k = max(1, int(res.count.max()) if res.count.size else 1)
-    d = _numeric_diag(robot, res, tp, pose, tol, max_iter, n_starts, redundant=False)
+    d = _numeric_diag(robot, res, tp, pose, tol, max_iter, n_starts, redundant=False, weights=weights)
     return IKSolutions(q=res.q[:, :k].reshape(batch + (k, n)), valid=res.kept[:, :k].reshape(batch + (k,)),
                        branches=tuple(f"solution {i + 1}" for i in range(k)),
                        reachable=(res.count > 0).reshape(batch), boundary=np.zeros(batch, bool),
                        waist_axis=np.zeros(batch, bool), method="numeric", target=arr, robot=robot, diag=d)
 
 
-def _numeric_diag(robot, res, tp, pose, tol, max_iter, n_starts, redundant):
+def _numeric_diag(robot, res, tp, pose, tol, max_iter, n_starts, redundant, weights=None):
     beyond = dist = None
-    if not pose and np.all(robot.revolute):
+    if not pose and np.all(robot.revolute) and (weights is None or np.all(weights > 0)):
         dist = np.linalg.norm(tp - robot.T_world_base[:3, 3], axis=-1)
         beyond = dist - robot.reach
     return _nu.NumericDiagnostics(
         found=res.count > 0, best_perr=res.best_perr, best_oerr=res.best_oerr, tol=tol, max_iter=max_iter,
         n_starts=n_starts, rounds=res.rounds, max_rounds=MAX_ROUNDS, exhausted=res.exhausted, starts=res.starts,
         last_round=res.last_round, solutions=res.count, redundant=redundant, reach=robot.reach, pose=pose,
-        beyond_reach=beyond, base_distance=dist)
+        beyond_reach=beyond, base_distance=dist, weights=weights)
 
 
-def _ik_redundant(robot, arr, pose, batch, tp, tR, q0b, tol, max_iter, n_starts, seed, L):
+def _ik_redundant(robot, arr, pose, batch, tp, tR, q0b, tol, max_iter, n_starts, seed, L, weights=None):
     """More joints than the target fixes: the solution nearest q0 (0 without it) within the limits."""
     n = robot.dof
     B = tp.shape[0]
     ref = np.zeros((B, n)) if q0b is None else np.array(q0b)
     lim = robot.joint_limits
     ref = np.clip(ref, lim[:, 0], lim[:, 1])
-    q, ok, conv, perr, oerr = _nu.nearest_solution(robot, tp, tR, ref, tol, max_iter, n_starts, int(seed), L)
+    q, ok, conv, perr, oerr = _nu.nearest_solution(robot, tp, tR, ref, tol, max_iter, n_starts, int(seed), L,
+                                                   weights)
     S = 1 + min(n_starts, 8)
     res = _nu.SearchResult(q=q[:, None], kept=ok[:, None], count=conv.astype(int), best_perr=perr, best_oerr=oerr,
                            rounds=np.ones(B, int), exhausted=np.ones(B, bool), starts=np.full(B, S),
                            last_round=np.full(B, S))
-    d = _numeric_diag(robot, res, tp, pose, tol, max_iter, n_starts, redundant=True)
+    d = _numeric_diag(robot, res, tp, pose, tol, max_iter, n_starts, redundant=True, weights=weights)
     return IKSolutions(q=q.reshape(batch + (1, n)), valid=ok.reshape(batch + (1,)), branches=("nearest",),
                        reachable=conv.reshape(batch), boundary=np.zeros(batch, bool), waist_axis=np.zeros(batch, bool),
                        method="numeric", target=arr, robot=robot, diag=d, dropped=conv & ~ok)

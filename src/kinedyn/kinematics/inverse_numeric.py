@@ -3,7 +3,8 @@
 :func:`search` runs rounds of starts for every target: random starts, then the solution-family moves
 (:func:`family_seeds`) of each new solution, topped up with random starts, until a round finds no
 new distinct solution. All starts of all targets of a round are one batch of independent problems
-for :func:`solve` (flat (M, n) arrays; the Python loop runs over iterations only). A redundant arm
+for :func:`solve` (flat (M, n) arrays; the Python loop runs over iterations only). The pose
+components can be weighted (:func:`pose_weights`, the Robotics Toolbox's ``mask``). A redundant arm
 (more joints than a pose fixes) gets :func:`nearest_solution` instead: the solution nearest a
 reference within the joint limits.
 """
@@ -16,12 +17,41 @@ from dataclasses import dataclass
 import numpy as np
 
 from .. import _batch
+from .._checks import finite_array
+from ..errors import InputError
 from .inverse_analytic import wrap_inplace
 from .jacobian import _tool_and_jacobian
 
 DEDUPE = 1e-6  # solutions closer than this (rad, or fraction of the arm's size) are the same one
 SEED_NEAR = 1e-3  # a family seed this near a known solution would only find it again: not run
 STALL = 8  # a start that gains less than 1 % in this many iterations in a row is given up
+COMPONENTS = ("x", "y", "z", "rx", "ry", "rz")
+
+
+def pose_weights(weights, pose: bool) -> np.ndarray | None:
+    """The checked weights of the pose components (x, y, z, rx, ry, rz), shape (6,) for a pose or
+    (3,) for a position target, or None for "all 1" (the plain problem).
+
+    The residual is that of the Robotics Toolbox's ``ikine`` and its ``mask``: the position
+    difference (target - tool, world frame) and the rotation vector of ``R_target R_tool^T`` (world
+    frame); the solver minimises ``sum w_i e_i^2`` and a component with weight 0 is free. Ignoring
+    ``rz`` therefore accepts any tool orientation that differs from the target's by a turn about the
+    world z axis. Six non-negative finite numbers, not all 0; a position target has no orientation,
+    so its rx, ry, rz must be 0.
+    """
+    if weights is None:
+        return None
+    w = finite_array(weights, (6,), "weights")
+    if np.any(w < 0) or not np.any(w > 0):
+        raise InputError(f"weights must be 6 non-negative numbers (x, y, z, rx, ry, rz), not all 0, got {w.tolist()}")
+    if not pose:
+        if np.any(w[3:] != 0):
+            raise InputError("weights: a position target has no orientation, so rx, ry, rz must be 0 "
+                             f"(or give a 4 x 4 pose), got {w.tolist()}")
+        w = w[:3]
+    if np.all(w == 1.0):
+        return None
+    return w
 
 
 @dataclass(frozen=True, eq=False)
@@ -37,7 +67,8 @@ class NumericDiagnostics:
     ``solutions`` (B,) the distinct solutions found. ``redundant``: the arm has more joints than
     the target fixes (one solution, the nearest to ``q0`` within the joint limits, is returned).
     ``beyond_reach``, ``base_distance`` (B,) for position targets on an all-revolute arm (m), else
-    None; ``reach`` the arm's bound (m).
+    None; ``reach`` the arm's bound (m). ``weights``: the pose components' weights
+    (:func:`pose_weights`; None: all 1), by which the residuals are measured.
     """
 
     found: np.ndarray
@@ -57,6 +88,7 @@ class NumericDiagnostics:
     pose: bool
     beyond_reach: np.ndarray | None = None
     base_distance: np.ndarray | None = None
+    weights: np.ndarray | None = None
 
     @property
     def distance(self):
@@ -93,11 +125,6 @@ def arm_size(robot) -> float:
     return r if r > 0 else 1.0
 
 
-def _evaluate(robot, q, pose: bool):
-    """Tool position (M, 3), rotation (M, 3, 3) and Jacobian (M, 6 or 3, n) for q (M, n)."""
-    return _tool_and_jacobian(robot, q, rotation=pose, angular=pose)
-
-
 def rotation_vector(R: np.ndarray) -> np.ndarray:
     """Axis times angle (..., 3) of rotations R (..., 3, 3), angle in [0, pi]."""
     v = 0.5 * np.stack([R[..., 2, 1] - R[..., 1, 2], R[..., 0, 2] - R[..., 2, 0],
@@ -123,15 +150,50 @@ def rotation_vector(R: np.ndarray) -> np.ndarray:
     return out
 
 
-def _residual(target_p, target_R, pos, rot, L):
-    """Weighted residual (M, 3 or 6): position / L and orientation (rad); plus the raw errors."""
-    ep = target_p - pos
+def root_weights(weights, pose: bool) -> np.ndarray:
+    """``sqrt`` of the checked weights (:func:`pose_weights`; None: all 1), shape (6,) or (3,)."""
+    return np.ones(6 if pose else 3) if weights is None else np.sqrt(weights)
+
+
+def log_jacobian_inverse(phi: np.ndarray) -> np.ndarray:
+    """``Jr^-1(phi)`` (..., 3, 3) for rotation vectors phi (..., 3): the rate of the rotation vector
+    of ``R_target R^T`` is ``-Jr^-1(phi) omega`` when the tool turns at omega (world frame), with
+    ``Jr^-1 = I + [phi]/2 + (1 - (t/2) cot(t/2)) / t^2 [phi]^2``, t = |phi|."""
+    t2 = np.einsum("...i,...i->...", phi, phi)
+    t = np.sqrt(t2)
+    small = t < 1e-4
+    ts = np.where(small, 1.0, t)
+    c = np.where(small, 1.0 / 12.0 + t2 / 720.0, (1.0 - 0.5 * ts / np.tan(0.5 * ts)) / ts**2)
+    K = np.zeros(phi.shape + (3,))
+    K[..., 0, 1], K[..., 0, 2], K[..., 1, 2] = -phi[..., 2], phi[..., 1], -phi[..., 0]
+    K -= np.swapaxes(K, -1, -2)
+    out = 0.5 * K + c[..., None, None] * (phi[..., :, None] * phi[..., None, :] - t2[..., None, None] * np.eye(3))
+    out[..., [0, 1, 2], [0, 1, 2]] += 1.0
+    return out
+
+
+def _task(robot, q, target_p, target_R, L, sw):
+    """The least-squares problem at q (M, n): scaled residual e (M, 3 or 6), weighted position and
+    orientation errors (M,) (orientation None for a position target), and the Jacobian of -e (M,
+    rows, n) in joint units (columns of prismatic joints per metre).
+
+    The rows are ``sw`` (root weights) times: position error / L, and the rotation vector phi of
+    ``R_target R_tool^T`` (rad), whose Jacobian is ``Jr^-1(phi)`` times the angular rows
+    (:func:`log_jacobian_inverse`: exact, so Gauss-Newton steps stay right for large errors,
+    such as a free component's that a weight of 0 leaves standing). The errors are the norms of
+    ``sw`` times each part (the plain norms for weights 1).
+    """
+    pose = target_R is not None
+    pos, rot, J = _tool_and_jacobian(robot, q, rotation=pose, angular=pose)
+    ep = (target_p - pos) * sw[:3]
     perr = np.linalg.norm(ep, axis=-1)
-    if target_R is None:
-        return ep / L, perr, None
-    eo = rotation_vector(target_R @ np.swapaxes(rot, -1, -2))
-    oerr = np.linalg.norm(eo, axis=-1)
-    return np.concatenate([ep / L, eo], -1), perr, oerr
+    J[:, :3] *= (sw[:3] / L)[:, None]
+    if not pose:
+        return ep / L, perr, None, J
+    phi = rotation_vector(target_R @ np.swapaxes(rot, -1, -2))
+    J[:, 3:] = sw[3:, None] * (log_jacobian_inverse(phi) @ J[:, 3:])
+    eo = phi * sw[3:]
+    return np.concatenate([ep / L, eo], -1), perr, np.linalg.norm(eo, axis=-1), J
 
 
 def random_starts(robot, n_starts: int, seed, L: float, limits: bool = False) -> np.ndarray:
@@ -149,14 +211,15 @@ def random_starts(robot, n_starts: int, seed, L: float, limits: bool = False) ->
     return lo + (hi - lo) * rng.uniform(size=(n_starts, robot.dof))
 
 
-def solve(robot, target_p, target_R, q, tol: float, max_iter: int):
+def solve(robot, target_p, target_R, q, tol: float, max_iter: int, weights=None):
     """Levenberg-Marquardt from every start, each on its own target: M independent problems.
 
     Each iteration solves ``(J^T J + lambda I) dq = J^T e`` (J the analytic Jacobian, position rows
     divided by the arm's size L, e the residual: position / L and the rotation vector of the
-    orientation error) and takes the step if it lowers ``|e|^2`` (lambda * 0.3), else stays
+    orientation error, see :func:`_task`; with ``weights`` (:func:`pose_weights`) each row times
+    ``sqrt(weight)``) and takes the step if it lowers ``|e|^2`` (lambda * 0.3), else stays
     (lambda * 3); a step is at most half a turn. A start stops when it converges (position error
-    <= ``tol``, orientation error <= ``tol / L``), when it stalls (:data:`STALL` iterations in a
+    <= ``tol``, orientation error <= ``tol / L``, both weighted), when it stalls (:data:`STALL` iterations in a
     row rejected or gaining less than 1 %: a local minimum, or the slow valley of a near-singular
     fold, where a fresh start does better than more iterations), or after ``max_iter``.
 
@@ -167,8 +230,8 @@ def solve(robot, target_p, target_R, q, tol: float, max_iter: int):
 
     Returns
     -------
-    q (M, n) end points (revolute angles wrapped to (-pi, pi]), converged (M,), position error (M,),
-    orientation error (M,) or None.
+    q (M, n) end points (revolute angles wrapped to (-pi, pi]), converged (M,), weighted position
+    error (M,), weighted orientation error (M,) or None.
     """
     M, n = q.shape
     L = arm_size(robot)
@@ -176,16 +239,14 @@ def solve(robot, target_p, target_R, q, tol: float, max_iter: int):
     rev = robot.revolute
     colscale = np.where(rev, 1.0, L)       # prismatic variables measured in arm lengths
     ang_tol = tol / L
-    rowscale = np.concatenate([np.full(3, 1.0 / L), np.ones(3)]) if pose else np.full(3, 1.0 / L)
-    scale = rowscale[:, None] * colscale   # (rows, n)
+    sw = root_weights(weights, pose)
 
     def evaluate(qs, idx):
-        pos, rot, J = _evaluate(robot, qs, pose)
-        e, perr, oerr = _residual(target_p[idx], None if target_R is None else target_R[idx], pos, rot, L)
+        e, perr, oerr, J = _task(robot, qs, target_p[idx], None if target_R is None else target_R[idx], L, sw)
         ok = perr <= tol
         if oerr is not None:
             ok &= oerr <= ang_tol
-        return e, np.einsum("ij,ij->i", e, e), perr, oerr, J * scale, ok
+        return e, np.einsum("ij,ij->i", e, e), perr, oerr, J * colscale, ok
 
     q = np.array(q, dtype=float)
     e, cost, perr, oerr, Jw, conv = evaluate(q, np.arange(M))
@@ -296,7 +357,7 @@ class SearchResult:
 
 
 def search(robot, tp, tR, q0, n_starts: int, seed: int, tol: float, max_iter: int, L: float,
-           max_rounds: int) -> SearchResult:
+           max_rounds: int, weights=None) -> SearchResult:
     """Every distinct solution for each target (:func:`search_chunk`), the targets taken in chunks
     of ``CHUNK // n_starts`` (:mod:`kinedyn._batch`), so a round's arrays stay about CHUNK problems
     (a large batch needs no huge scratch arrays; each target's search is its own, so the answers are
@@ -304,9 +365,9 @@ def search(robot, tp, tR, q0, n_starts: int, seed: int, tol: float, max_iter: in
     B = tp.shape[0]
     size = max(1, _batch.CHUNK // max(1, n_starts))
     if B <= size:
-        return search_chunk(robot, tp, tR, q0, n_starts, seed, tol, max_iter, L, max_rounds)
+        return search_chunk(robot, tp, tR, q0, n_starts, seed, tol, max_iter, L, max_rounds, weights)
     parts = [search_chunk(robot, tp[c], None if tR is None else tR[c], None if q0 is None else q0[c], n_starts,
-                          seed, tol, max_iter, L, max_rounds) for c in _batch.chunks(B, size)]
+                          seed, tol, max_iter, L, max_rounds, weights) for c in _batch.chunks(B, size)]
     K = max(p.q.shape[1] for p in parts)
     q = np.concatenate([np.pad(p.q, ((0, 0), (0, K - p.q.shape[1]), (0, 0))) for p in parts])
     kept = np.concatenate([np.pad(p.kept, ((0, 0), (0, K - p.kept.shape[1]))) for p in parts])
@@ -317,7 +378,7 @@ def search(robot, tp, tR, q0, n_starts: int, seed: int, tol: float, max_iter: in
 
 
 def search_chunk(robot, tp, tR, q0, n_starts: int, seed: int, tol: float, max_iter: int, L: float,
-                 max_rounds: int) -> SearchResult:
+                 max_rounds: int, weights=None) -> SearchResult:
     """Every distinct solution for each target, in rounds, until a round finds nothing new.
 
     Round 0 runs ``q0`` (where given) and ``n_starts`` random starts; each later round runs the
@@ -355,7 +416,8 @@ def search_chunk(robot, tp, tR, q0, n_starts: int, seed: int, tol: float, max_it
         order = np.argsort(owner, kind="stable")
         starts, owner = starts[order], owner[order]
         sizes = n_seeds + fill
-        q, conv, perr, oerr = solve(robot, tp[owner], None if tR is None else tR[owner], starts, tol, max_iter)
+        q, conv, perr, oerr = solve(robot, tp[owner], None if tR is None else tR[owner], starts, tol, max_iter,
+                                    weights)
         # best residual per target (for the reason of a target with no solution)
         cost = perr / L + (0.0 if oerr is None else oerr)
         order = np.lexsort((cost, owner))
@@ -430,7 +492,8 @@ def _add_distinct(sols, count, q, owner, rev, L):
     return sols
 
 
-def nearest_solution(robot, tp, tR, ref, tol: float, max_iter: int, n_starts: int, seed: int, L: float):
+def nearest_solution(robot, tp, tR, ref, tol: float, max_iter: int, n_starts: int, seed: int, L: float,
+                     weights=None):
     """For a redundant arm: the solution nearest ``ref`` (B, n) within the joint limits.
 
     Levenberg-Marquardt from ``ref`` and from a few random starts, then each converged end point is
@@ -448,21 +511,19 @@ def nearest_solution(robot, tp, tR, ref, tol: float, max_iter: int, n_starts: in
     M = B * S
     tpm = np.repeat(tp, S, axis=0)
     tRm = None if tR is None else np.repeat(tR, S, axis=0)
-    q, conv, perr, oerr = solve(robot, tpm, tRm, starts.reshape(M, n), tol, max_iter)
+    q, conv, perr, oerr = solve(robot, tpm, tRm, starts.reshape(M, n), tol, max_iter, weights)
     refm = np.repeat(ref, S, axis=0)
     lo, hi = lim[:, 0], lim[:, 1]
     q = turn_into_limits(q, refm, rev, lo, hi)
     pose = tR is not None
-    rowscale = np.concatenate([np.full(3, 1.0 / L), np.ones(3)]) if pose else np.full(3, 1.0 / L)
+    sw = root_weights(weights, pose)
     for _ in range(60):
-        pos, rot, J = _evaluate(robot, q, pose)
-        e, _, _ = _residual(tpm, tRm, pos, rot, L)
-        Jw = J * rowscale[:, None]
+        e, _, _, Jw = _task(robot, q, tpm, tRm, L, sw)
         Jp = np.linalg.pinv(Jw)
         null = (ref_step := refm - q) - np.einsum("mij,mjk,mk->mi", Jp, Jw, ref_step)
         q = np.clip(q + np.einsum("mij,mj->mi", Jp, e) + 0.5 * null, lo, hi)
     # polish onto the target from there (a few plain LM iterations, no restarts)
-    q, conv2, perr2, oerr2 = solve(robot, tpm, tRm, q, tol, max_iter)
+    q, conv2, perr2, oerr2 = solve(robot, tpm, tRm, q, tol, max_iter, weights)
     conv2, perr2 = conv2.reshape(B, S), perr2.reshape(B, S)
     oerr2 = None if oerr2 is None else oerr2.reshape(B, S)
     q = turn_into_limits(q, refm, rev, lo, hi)

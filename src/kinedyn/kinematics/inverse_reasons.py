@@ -20,6 +20,8 @@ def notes(diag, batch: tuple) -> np.ndarray:
         return out.reshape(batch)
     if diag.redundant:
         what = "more than 6 joints for a 6-D pose" if diag.pose else "more than 3 joints for a 3-D position"
+        if diag.weights is not None:
+            what = f"more joints than the {int(np.count_nonzero(diag.weights))} pose components its weights count"
         out[:] = (f"redundant arm: {what}, so its solutions form a continuum; this is "
                   "the one nearest q0 (0 where not given, moved into the joint limits) within the joint limits")
         return out.reshape(batch)

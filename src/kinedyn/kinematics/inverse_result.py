@@ -96,9 +96,11 @@ class IKSolutions:
         The target (if unreachable: its nearest reachable point) is on the waist axis: q1 is free
         and was set to ``q0``'s q1, or 0. Closed form only.
     error : ndarray, shape (..., k)
-        Distance (m) from the tool point at each ``q`` (by :func:`fk`) to the target position.
+        Distance (m) from the tool point at each ``q`` (by :func:`fk`) to the target position;
+        with the numeric solver's ``weights``, the weighted norm ``sqrt(sum w_i d_i^2)`` over x, y, z.
     orientation_error : ndarray, shape (..., k), or None
-        For pose targets, the angle (rad) between the tool frame at each ``q`` and the target.
+        For pose targets, the angle (rad) between the tool frame at each ``q`` and the target; with
+        ``weights``, the weighted norm of the rotation vector of ``R_target R^T`` over rx, ry, rz.
     distance : ndarray, shape (...,), or None
         Closed form: distance (m) from the target to the reachable workspace (0 if reachable).
     method : str
@@ -144,6 +146,12 @@ class IKSolutions:
     def _pose(self) -> bool:
         return self.target.shape[len(self.batch_shape):] == (4, 4)
 
+    @property
+    def _root_weights(self) -> np.ndarray:
+        """``sqrt`` of the numeric solver's pose weights (x, y, z, rx, ry, rz), all 1 without them."""
+        w = getattr(self._diag, "weights", None)
+        return np.ones(6) if w is None else np.sqrt(np.pad(w, (0, 6 - len(w))))
+
     def _finite_q(self):
         """``(finite (..., k), q)``: which slots have finite angles, and q with the others zeroed (their
         residuals are reported as inf)."""
@@ -156,7 +164,7 @@ class IKSolutions:
             tp = self.target[..., :3, 3] if self._pose else self.target
             finite, q = self._finite_q()
             p = tool_position(self._robot, q)
-            err = np.where(finite, np.linalg.norm(p - tp[..., None, :], axis=-1), np.inf)
+            err = np.where(finite, np.linalg.norm((p - tp[..., None, :]) * self._root_weights[:3], axis=-1), np.inf)
             self._cache["error"] = _readonly(err)
         return self._cache["error"]
 
@@ -176,7 +184,7 @@ class IKSolutions:
             finite, q = self._finite_q()
             R = fk(self._robot, q)[..., :3, :3]
             Rt = self.target[..., None, :3, :3]
-            rv = rotation_vector(Rt @ np.swapaxes(R, -1, -2))
+            rv = rotation_vector(Rt @ np.swapaxes(R, -1, -2)) * self._root_weights[3:]
             self._cache["oerror"] = _readonly(np.where(finite, np.linalg.norm(rv, axis=-1), np.inf))
         return self._cache["oerror"]
 
