@@ -392,3 +392,23 @@ def test_radians_left_in_a_degree_file_are_flagged(tmp_path):
     messages = sorted(str(w.message).split(": ", 1)[1] for w in caught)
     assert messages == [f'link 2: {key} = 1.5708 deg with angle_unit = "deg" looks like pi/2 written in radians '
                         "(did you mean 90?)" for key in ("alpha", "offset")]
+
+
+def test_load_robot_takes_a_builtin_name_as_the_cli_does(tmp_path, monkeypatch):
+    """``kd.load_robot("kr6_r900")`` is the built-in arm (``--robot kr6_r900``), unless a file of that
+    name exists; a name that is neither is still a missing file."""
+    import numpy as np
+
+    import kinedyn as kd
+
+    monkeypatch.chdir(tmp_path)
+    arm = kd.load_robot("kr6_r900")
+    ref = kd.kr6_r900()
+    q = np.linspace(-0.5, 0.5, arm.dof)
+    assert arm.name == ref.name and np.allclose(kd.fk(arm, q), kd.fk(ref, q), atol=1e-15)
+    with pytest.raises(ConfigError, match="tip is for URDF"):
+        kd.load_robot("ur5e", tip="tool0")
+    with pytest.raises(FileNotFoundError):
+        kd.load_robot("kr6_r9000")
+    kd.save_robot(kd.rrr(), tmp_path / "ur5e")  # a file of that name wins over the built-in
+    assert kd.load_robot("ur5e").dof == 3

@@ -78,7 +78,9 @@ def load_robot(path, tip: str | None = None) -> Robot:
     path : str or os.PathLike
         The file. Without a ``name`` key the robot is named after the file (its stem). A file
         ending in ``.urdf`` is read by :func:`kinedyn.io.urdf_read.read_urdf` (modified DH with
-        a base and a tool transform; q is the URDF's own joint positions).
+        a base and a tool transform; q is the URDF's own joint positions). A name that is not a
+        file but a built-in arm's (``"ur5e"``, ``"kr6_r900"``: :data:`kinedyn.model.presets.BUILTIN`)
+        gives that arm, as ``--robot NAME`` does on the command line.
     tip : str, optional
         URDF only: the chain's last link (default: the only leaf reached through a moving joint).
 
@@ -93,7 +95,16 @@ def load_robot(path, tip: str | None = None) -> Robot:
     OSError
         The file cannot be read.
     """
-    path = Path(os.fspath(path))
+    name = os.fspath(path)
+    path = Path(name)
+    if isinstance(name, str) and not path.exists():
+        from ..model.presets import builtin_robot
+
+        builtin = builtin_robot(name)
+        if builtin is not None:
+            if tip is not None:
+                raise ConfigError(f"{name}: tip is for URDF files (a built-in arm is one chain already)")
+            return builtin
     if path.suffix.lower() == ".urdf":
         from .urdf_read import read_urdf
 
