@@ -353,3 +353,31 @@ def test_default_branch_ends_land_on_their_targets(frac, azimuth, elevation, off
         return
     np.testing.assert_allclose(_hand(robot, [p.q0, p.qf]), [a, b], atol=1e-9)
     assert p.branch == p.start.branch == p.end.branch == DEFAULT_BRANCH
+
+
+def test_a_study_of_another_arm_fits_the_default_points_to_it():
+    """A study that names only its robot gets a title naming the arm and the report's points scaled
+    to the arm's reach and carried by its base, so every point is reachable (the report's own 2.25 m
+    and 4.06 m points are out of reach of a 1.3 m UR5e); the report's arm keeps its points."""
+    import numpy as np
+
+    import kinedyn as kd
+    from kinedyn.planning.study import REPORT_END, REPORT_START, Study, default_study
+
+    ref = default_study()
+    assert ref.ik_points == (REPORT_START, REPORT_END) and ref.points_scale is None
+    assert ref.title == "RRR arm: kinematics, trajectory and dynamics"
+    for arm in (kd.ur5e(), kd.kr6_r900(), kd.panda(), kd.puma560()):
+        st = Study(robot=arm)
+        assert st.title == f"{arm.name}: kinematics, trajectory and dynamics"
+        k = arm.reach / 7.0
+        assert st.points_scale == pytest.approx(k)
+        T = arm.T_world_base
+        for p, p_report in zip(st.ik_points, (REPORT_START, REPORT_END), strict=True):
+            local = T[:3, :3].T @ (np.array(p) - T[:3, 3])
+            assert np.allclose(local, k * np.array(p_report), atol=5e-4 * np.sqrt(3))  # mm rounding
+        sol = kd.ik(arm, np.array(st.ik_points))
+        assert sol.valid.any(axis=-1).all(), arm.name
+        assert st.circle.radius == pytest.approx(k * 1.0)
+    given = Study(robot=kd.ur5e(), ik_points=((0.3, 0.1, 0.4),), title="mine")
+    assert given.ik_points == ((0.3, 0.1, 0.4),) and given.points_scale is None and given.title == "mine"

@@ -11,6 +11,7 @@ study :func:`default_study`.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 
@@ -96,12 +97,12 @@ class Study:
     :func:`default_study`."""
 
     robot: Robot
-    title: str = "RRR arm: kinematics, trajectory and dynamics"
+    title: str | None = None  # None: "<robot name>: kinematics, trajectory and dynamics"
     dt: float = 0.01
     sweep_to: tuple = (math.pi / 3, math.pi / 3, math.pi / 3)
     sweep_duration: float = 1.0
-    ik_points: tuple = (REPORT_START, REPORT_END)
-    circle: Circle | None = field(default_factory=Circle)
+    ik_points: tuple | None = None  # None: the report's points, scaled to the arm (see points_scale)
+    circle: Circle | None = field(default_factory=lambda: DEFAULT_CIRCLE)
     motions: tuple = ()
     sections: tuple = SECTIONS
     formats: tuple = ("html", "md", "png", "svg", "gif", "csv", "json")
@@ -110,11 +111,51 @@ class Study:
     animation: bool = True
     source: str = "built-in study (the report's)"
     sizing: object = None  # a kinedyn.io.catalog.SizingSpec from the [sizing] table, or None
+    #: How the report's points and circle were fitted to this arm when the study gave none: the
+    #: factor ``robot.reach / 7 m`` (the report's arm reaches 7 m), or None (given, or the report's arm).
+    points_scale: float | None = field(default=None, init=False)
+
+    def __post_init__(self):
+        """Fill the defaults that depend on the arm: the title names it, and the IK points (and the
+        circle, when it is the default one) are the report's, scaled to this arm's reach and carried
+        by its base, so that an arm of any size gets points it can reach."""
+        if self.title is None:
+            name = "RRR arm" if self.is_report_study else self.robot.name
+            object.__setattr__(self, "title", f"{name}: kinematics, trajectory and dynamics")
+        fit = None if self.is_report_study else arm_scale(self.robot)
+        if self.ik_points is None:
+            object.__setattr__(self, "ik_points", _fitted((REPORT_START, REPORT_END), self.robot, fit))
+            object.__setattr__(self, "points_scale", fit)
+        if self.circle is DEFAULT_CIRCLE and fit is not None:
+            c = self.circle
+            object.__setattr__(self, "circle", dataclasses.replace(
+                c, center=_fitted((c.center,), self.robot, fit)[0], radius=c.radius * fit))
 
     @property
     def is_report_study(self) -> bool:
         """True for the original report's arm (the errata section applies to it)."""
         return self.robot == rrr()
+
+
+#: The report's circle, the study's default (scaled like the IK points on another arm).
+DEFAULT_CIRCLE = Circle()
+
+
+def arm_scale(robot: Robot) -> float:
+    """The factor that fits the report's points to ``robot``: its reach over the report arm's 7 m."""
+    return robot.reach / sum(REPORT_LENGTHS)
+
+
+def _fitted(points, robot, scale):
+    """``points`` (m, in the report arm's base frame) scaled by ``scale`` and carried by the robot's
+    base transform into the world, rounded to the millimetre; unchanged when ``scale`` is None."""
+    if scale is None:
+        return tuple(tuple(float(x) for x in p) for p in points)
+    import numpy as np
+
+    T = np.asarray(robot.T_world_base, dtype=float)
+    return tuple(tuple(round(float(x), 3) + 0.0 for x in T[:3, :3] @ (scale * np.asarray(p)) + T[:3, 3])
+                 for p in points)
 
 
 REPORT_MOTION = Motion(name="report motion", kind="joint", start=REPORT_START, end=REPORT_END,
