@@ -613,6 +613,13 @@ def test_errata_columns_hold_the_original_reports_numbers_and_the_what_if_its_ow
     tables = _md_tables(md)
     errata = next(rows for head, rows in tables if head == ["what", "original report", "kinedyn"])
     assert errata and not any("what-if" in r[0].lower() or "kinedyn" in r[1] for r in errata)
+    # the solution count row says what is counted on each side: the closed form's valid solutions here
+    count = next(r for r in errata if r[0].startswith("IK solutions for each of the"))
+    points = json.loads((report / "data" / "results.json").read_text())["ik"]
+    n_valid = {sum(s["valid"] for s in t["solutions"]) for t in points}
+    assert count[0] == f"IK solutions for each of the {len(points)} points" and n_valid == {4}
+    assert count[1] == "2 (one waist angle, elbow up and down)"
+    assert count[2] == "4 at each (waist front and back, each with the elbow up and down)"
     head, rows = next((h, r) for h, r in tables if h[0] == "what-if (kinedyn's dynamics)")
     assert head[1].startswith("L = (1, 1, 1)") and head[2].startswith("L = (1, 3, 3)") and len(rows) == 1
     # the numbers, recomputed here: RNEA along the report's corrected motion with each set of lengths

@@ -34,7 +34,11 @@ def build(page: Page) -> None:
     m1 = e.matlab_d_on_joint2
     rows.append([tex("FK at $q = 0$, $L = (1, 1.5, 1.5)$ (its MATLAB code puts $d = L_1$ on joint 2)"),
                  f"hand at {vec(m1.matlab_hand, 3)} m", f"hand at {vec(m1.hand, 3)} m"])
-    rows.append(["Number of IK solutions per point", "2", ", ".join(str(c) for c in e.solution_count)])
+    counts = e.solution_count
+    ours = f"{counts[0]} at each" if len(set(counts)) == 1 else ", ".join(str(c) for c in counts)
+    if set(counts) == {4}:
+        ours += " (waist front and back, each with the elbow up and down)"
+    rows.append([f"IK solutions for each of the {len(counts)} points", "2 (one waist angle, elbow up and down)", ours])
     x = e.x_over_c1
     c1 = num_tex(f"{x.c1:.1e}")
     rows.append([tex(f"IK at {vec(x.target, 1)} m: dividing by $c_1 = {c1}$"),
