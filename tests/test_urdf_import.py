@@ -439,3 +439,15 @@ def test_a_moving_link_without_inertial_gets_zero_mass_and_a_note(rng):
     assert [lk.mass for lk in arm.robot.links] == [5.0, 0.0, 1.0, 0.3]
     assert "no <inertial> on outer_link (nor on links fixed to it): zero mass" in arm.notes
     assert_matches_pinocchio(arm, text, rng, count=5)
+
+
+def test_ur5e_urdf_is_the_builtin_turned_half_a_turn_as_documented(rng):
+    """The UR5e docstring's recipe: the built-in with its base turned by pi about z is the URDF's arm,
+    pose for pose, tool frames included."""
+    from kinedyn import Frame
+
+    urdf = read_urdf(DATA / "ur5e.urdf").robot
+    turned = kinedyn.ur5e().replace(base=Frame.from_xyz_rpy(rpy=(0, 0, np.pi), where="base"))
+    q = rng.uniform(-np.pi, np.pi, (50, 6))
+    np.testing.assert_allclose(kinedyn.fk(urdf, q), kinedyn.fk(turned, q), atol=1e-12)
+    assert not np.allclose(kinedyn.fk(urdf, q), kinedyn.fk(kinedyn.ur5e(), q), atol=1e-3)

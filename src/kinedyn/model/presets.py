@@ -122,6 +122,11 @@ def ur5e() -> Robot:
     config/ur5e/physical_parameters.yaml). Joint limits +-2 pi (the e-Series' +-360 deg).
     At q = 0 the arm lies stretched along -x: the flange is at (a2 + a3, -(d4 + d6), d1 - d5) =
     (-0.8172, -0.2329, 0.0628) m. Closed-form pose IK: three parallel axes (2, 3, 4).
+
+    The base frame is UR's DH frame 0 (the one the robot's controller reports poses in). ROS's
+    ur_description URDF roots the arm at a ``base_link`` turned half a turn about z from it, so a
+    UR5e read from that URDF gives ``Rz(pi) @ fk(ur5e(), q)`` for the same q (the tool frames
+    agree); ``ur5e().replace(base=Frame.from_xyz_rpy(rpy=(0, 0, pi), where="base"))`` is that arm.
     """
     return _ur("UR5e", d=(0.1625, 0.0, 0.0, 0.1333, 0.0997, 0.0996), a=(0.0, -0.425, -0.3922, 0.0, 0.0, 0.0),
                masses=(3.761, 8.058, 2.846, 1.37, 1.3, 0.365),
