@@ -101,6 +101,12 @@ BAD_INPUT = [
     (["urdf", "--robot", "{bad}"], ["arm.toml"]),
     (["init", "{tmp}"], ["is a folder"]),
     (["no-such-command"], ["no-such-command"]),
+    (["traj", "--robot", "ur5e", "--line", "-0.57", "-0.32", "0.38", "-0.32", "-0.66", "0.42"],
+     ["--line on this 6-joint arm", "--rpy"]),
+    (["traj", "--robot", "ur5e", "--line", "-0.57", "-0.32", "0.38", "-0.32", "-0.66", "0.42", "--rpy", "3", "0",
+      "1", "--branch", "front-up"], ["--branch", "front-up-noflip"]),
+    (["traj", "--line", "1.3", "1.3", "1.3", "2", "2.5", "2.5", "--rpy", "0", "0", "0"], ["drop --rpy"]),
+    (["traj", "--robot", "panda", "--line", "0.3", "0.3", "0.3", "0.4", "0.4", "0.4"], ["closed-form IK branch"]),
 ]
 
 IMPOSSIBLE = [
@@ -109,6 +115,10 @@ IMPOSSIBLE = [
     (["traj", "--from", "10", "0", "0", "--to", "2", "2.5", "2.5"], ["cannot be reached"]),
     (["traj", "--line", "--from", "1.3", "1.3", "1.3", "--to", "-1.3", "-1.3", "1.3"], ["waist axis"]),
     (["traj", "--line", "--from", "1.3", "1.3", "1.3", "--to", "5", "5", "1.3"], ["leaves the workspace"]),
+    (["traj", "--robot", "puma560", "--line", "0.4", "0.1", "0.3", "0.5", "-0.2", "0.3", "--rpy", "0", "3.14159", "0",
+      "--branch", "front-up-flip"], ["crosses a singularity at t = 0.39", "q4, q6"]),
+    (["traj", "--robot", "ur5e", "--line", "-0.57", "-0.32", "0.38", "-2", "-2", "0.42", "--rpy", "3.14159", "0",
+      "1.67"], ["no IK branch can follow", "leaves the workspace at t = 0.19"]),
     (["torques", "--from", "10", "0", "0", "--to", "2", "2.5", "2.5"], ["cannot be reached"]),
     (["simulate", "--q0", "0", "0", "0", "--duration", "1", "--robot", "{rod}"], ["mass matrix is singular"]),
     (["analyze", "{far}", "-o", "{tmp}/out"], ["far.toml", "out of reach"]),

@@ -49,6 +49,12 @@ def add_motion_options(parser) -> None:
     m.add_argument("--radius", type=float, help="circle radius, m")
     m.add_argument("--normal", nargs=3, type=float, metavar=("X", "Y", "Z"), default=(0.0, 0.0, 1.0),
                    help="circle plane normal (default 0 0 1); positive sweep turns about it")
+    m.add_argument("--rpy", nargs=3, type=float, metavar=("ROLL", "PITCH", "YAW"),
+                   help="with --line/--circle on a 6-joint arm (required there): the tool's orientation at the "
+                   "start, URDF roll-pitch-yaw (fixed axes x, y, z), rad (deg with --deg); held along the path")
+    m.add_argument("--to-rpy", dest="to_rpy", nargs=3, type=float, metavar=("ROLL", "PITCH", "YAW"),
+                   help="with --rpy: the tool's orientation at the end; the path turns it from --rpy's at a "
+                   "constant rate about one axis (slerp), on the same time law as the hand")
     m.add_argument("--start-angle", type=float, default=0.0, help="circle start angle, rad (default 0)")
     m.add_argument("--sweep", type=float, default=2 * math.pi, help="circle sweep, rad (default 2 pi)")
     t = parser.add_argument_group("timing")
@@ -158,7 +164,12 @@ def _plan(args, robot):
         raise UsageError("--via-q goes with --from-q and --to-q (for hand positions use --via)")
     if args.via and joint_q:
         raise UsageError("--via takes hand positions, between --from and --to; with --from-q/--to-q use --via-q")
-    args.branch = planning.check_branch(robot, args.branch, "--branch")  # a PlanError, bad input: exit 2
+    if not cart and (getattr(args, "rpy", None) is not None or getattr(args, "to_rpy", None) is not None):
+        raise UsageError("--rpy/--to-rpy set the tool's orientation along --line or --circle; give one of those")
+    if cart:  # a 6-joint arm's path keeps one of its pose labels
+        args.branch = planning.motion.cartesian_branch(robot, args.branch, "--branch")
+    else:
+        args.branch = planning.check_branch(robot, args.branch, "--branch")  # a PlanError, bad input: exit 2
     vmax, amax = _limits(args, robot)
     timing = {"profile": args.profile, "duration": args.duration, "vmax": vmax, "amax": amax,
               "branch": args.branch}
@@ -226,9 +237,39 @@ def _lim(vals, name, robot):
     return vals[0] if len(vals) == 1 else vals
 
 
+def _orientations(args, robot):
+    """The tool orientations (3, 3) at the start and end of a Cartesian path from --rpy/--to-rpy,
+    (None, None) for an arm that places its tool point only; one line naming the option else."""
+    from ..planning.motion import pose_arm
+    from ..transforms import rpy_to_matrix
+
+    rpy, to_rpy = getattr(args, "rpy", None), getattr(args, "to_rpy", None)
+    for name, v in (("--rpy", rpy), ("--to-rpy", to_rpy)):
+        if v is not None and not all(math.isfinite(x) and abs(x) <= 1e6 for x in v):
+            raise UsageError(f"{name} must be 3 finite angles (within +-1e6), got {' '.join(f'{x:g}' for x in v)}")
+    if to_rpy is not None and rpy is None:
+        raise UsageError("--to-rpy is the end's orientation; give the start's with --rpy too")
+    if not pose_arm(robot):
+        if rpy is not None:
+            raise UsageError(f"--rpy sets the tool's orientation along the path, which this {robot.dof}-joint arm "
+                             "cannot also choose (it places its tool point only): drop --rpy")
+        return None, None
+    if rpy is None:
+        kind = "--circle" if args.circle else "--line"
+        raise UsageError(f"{kind} on this 6-joint arm holds the tool's orientation too: give it with --rpy ROLL "
+                         "PITCH YAW (the start's, held; --to-rpy for the end's)")
+    deg = bool(getattr(args, "deg", False))
+
+    def rot(v):
+        return None if v is None else rpy_to_matrix([math.radians(x) for x in v] if deg else v)
+
+    return rot(rpy), rot(to_rpy)
+
+
 def _cartesian(args, robot, timing):
     from .. import planning
 
+    R0, R1 = _orientations(args, robot)
     hand = {"hand_speed": args.hand_speed, "hand_acc": args.hand_acc}
     if args.circle:
         if args.center is None or args.radius is None:
@@ -236,7 +277,7 @@ def _cartesian(args, robot, timing):
         if args.start or args.end:
             raise UsageError("--from/--to do not go with --circle")
         return planning.plan_circle(robot, args.center, args.radius, args.normal, start_angle=args.start_angle,
-                                    sweep=args.sweep, **timing, **hand)
+                                    sweep=args.sweep, orientation=R0, end_orientation=R1, **timing, **hand)
     if len(args.line) not in (0, 6):
         raise count_error("--line", 6, len(args.line), "values (X0 Y0 Z0 X1 Y1 Z1; or none, with --from and --to)")
     if len(args.line) == 6:
@@ -249,4 +290,15 @@ def _cartesian(args, robot, timing):
         a, b = args.start, args.end
     if (args.hand_speed is not None or args.hand_acc is not None) and list(a) == list(b):
         raise UsageError("the hand does not move along this path: --hand-speed/--hand-acc cannot time it")
+    if R0 is not None:
+        a = _pose(R0, a)
+        b = b if R1 is None else _pose(R1, b)
     return planning.plan_line(robot, a, b, **timing, **hand)
+
+
+def _pose(R, p):
+    import numpy as np
+
+    T = np.eye(4)
+    T[:3, :3], T[:3, 3] = R, p
+    return T

@@ -140,7 +140,10 @@ def _text(plan, samples, args, robot) -> str:
         lines.append(f"q(0) = {_fmtv(samples['q'][0])}, q(T) = {_fmtv(samples['q'][-1])} rad")
         v, a = traj.hand_peaks()
         lines.append(f"hand: peak speed {v:.6g} m/s, peak acceleration {a:.6g} m/s^2")
-        lines.append("joint rates from the Jacobian: J_v q' = p', J_v q'' = p'' - J_v' q' (exact)")
+        if getattr(traj.task, "kind", "position") == "pose":
+            lines.extend(_orientation_lines(traj))
+        else:
+            lines.append("joint rates from the Jacobian: J_v q' = p', J_v q'' = p'' - J_v' q' (exact)")
     coeffs = getattr(traj, "coefficients", None)
     if kind == "joint" and getattr(traj, "kind", "") in ("cubic", "quintic"):
         d = coeffs.shape[1]
@@ -215,3 +218,20 @@ def _json(plan, samples, args) -> dict:
     out["peak_acceleration"] = traj.peaks(2)[0]
     out.update(samples)
     return out
+
+
+def _orientation_lines(traj):
+    """A 6-joint arm's path: the tool orientation at both ends (the slerp between them) and how the
+    joint rates were found."""
+    from ..transforms import matrix_to_rpy
+
+    sl = traj.task.orientation
+    r0, r1 = matrix_to_rpy(sl.start), matrix_to_rpy(sl.end)
+    if sl.angle == 0.0:
+        how = f"tool orientation held at roll, pitch, yaw = {_fmtv(r0)} rad"
+    else:
+        k = sl.rotation_vector / sl.angle
+        how = (f"tool orientation from roll, pitch, yaw = {_fmtv(r0)} to {_fmtv(r1)} rad: turned by "
+               f"{sl.angle:.6g} rad about the fixed world axis {_fmtv(k)} (slerp, on the hand's time law)")
+    return [how, "joint rates from the Jacobian: J q' = [p'; w], J q'' = [p''; w'] - J' q' (exact)"]
+

@@ -127,3 +127,33 @@ def _joint_rates(robot, q, pd, pdd):
             acc -= zd * qd[i]
     qdd = _solve3(cols, acc)
     return qd.T, qdd.T
+
+
+def pose_rates(robot, q, twist, twist_dot):
+    """Joint velocities and accelerations (N, n) of a non-redundant 6-joint arm that give the tool
+    twist ``[v; w]`` and its time derivative ``[a; alpha]`` (N, 6) (tool point velocity and
+    acceleration, m/s and m/s^2; tool angular velocity and acceleration, rad/s and rad/s^2; world
+    frame): ``J qd = twist`` and ``J qdd = twist_dot - Jdot qd`` with the geometric Jacobian J
+    (N, 6, 6) and its analytic derivative (:func:`jacobian_dot`). Where J is singular the answer
+    is not finite (the callers check singularity first)."""
+    from .jacobian import jacobian
+
+    q = np.asarray(q, dtype=float)
+    twist, twist_dot = np.asarray(twist, dtype=float), np.asarray(twist_dot, dtype=float)
+    N = q.shape[0]
+    qd, qdd = np.empty((N, robot.dof)), np.empty((N, robot.dof))
+    for s in chunks(N, width=robot.dof):
+        J = jacobian(robot, q[s])
+        qd[s] = solve_square(J, twist[s])
+        Jd = jacobian_dot(robot, q[s], qd[s])
+        qdd[s] = solve_square(J, twist_dot[s] - np.einsum("nij,nj->ni", Jd, qd[s]))
+    return qd, qdd
+
+
+def solve_square(A, b):
+    """``x`` (N, n) with ``A x = b`` for square A (N, n, n), b (N, n); an exactly singular A gives
+    its least-squares answer (no LinAlgError)."""
+    try:
+        return np.linalg.solve(A, b[..., None])[..., 0]
+    except np.linalg.LinAlgError:
+        return np.stack([np.linalg.lstsq(a, v, rcond=None)[0] for a, v in zip(A, b, strict=True)])

@@ -408,25 +408,33 @@ def plan_line(robot, start, end, *, duration=None, profile="cubic", branch=None,
               hand_speed=None, hand_acc=None, name="") -> Plan:
     """The hand on a straight line from ``start`` to ``end`` (m), on one IK branch all along.
 
+    A 3-joint arm: ``start``, ``end`` are positions (3,). A 6-joint arm with a closed-form pose IK:
+    ``start`` is a tool pose (4, 4) and ``end`` a pose (the orientation turned from the start's to
+    the end's by the slerp, on the same time law as the position) or a position (the start's
+    orientation held); see :func:`~kinedyn.trajectory.cartesian_line`.
+
     ``duration`` (s, default 1), or ``hand_speed`` (m/s) / ``hand_acc`` (m/s^2), which time the
     motion so that its peak hand speed / acceleration is that limit. ``vmax`` / ``amax`` (joint
     limits) slow it further where they bind (the slower of joint and hand limits decides); with a
-    fixed ``duration`` they are an error. ``branch`` default: :mod:`kinedyn.planning.branch`.
+    fixed ``duration`` they are an error. ``branch`` default: :mod:`kinedyn.planning.branch` for a
+    3-joint arm; for a 6-joint arm the first of its pose labels (``front-up-noflip``, ...) that
+    follows the whole line within the joint limits.
 
     Raises PlanError for bad arguments, PathError where the line cannot be followed.
     """
-    a, b = _point(start, "start"), _point(end, "end")
-    length = float(np.linalg.norm(np.subtract(b, a)))
+    a, b = _point_or_pose(start, "start"), _point_or_pose(end, "end")
+    length = float(np.linalg.norm(np.subtract(_position(b), _position(a))))
     return _cartesian(robot, "line", a, (a, b), length, None, duration, profile, branch, vmax, amax,
                       hand_speed, hand_acc, name)
 
 
 def plan_circle(robot, center, radius, normal=(0.0, 0.0, 1.0), *, start_angle=0.0, sweep=2 * math.pi,
                 duration=None, profile="cubic", branch=None, vmax=None, amax=None, hand_speed=None,
-                hand_acc=None, name="") -> Plan:
+                hand_acc=None, orientation=None, end_orientation=None, name="") -> Plan:
     """The hand on a circle (or an arc of ``sweep`` rad from ``start_angle``) about ``center`` (m) in
     the plane of ``normal`` (a positive sweep turns about it); timing and branch as
-    :func:`plan_line`."""
+    :func:`plan_line`. A 6-joint arm takes the tool ``orientation`` (3, 3) at the start (required),
+    held along the arc, or turned to ``end_orientation`` by the slerp."""
     from ..trajectory.cartesian import plane_basis
 
     c = _point(center, "center")
@@ -437,9 +445,67 @@ def plan_circle(robot, center, radius, normal=(0.0, 0.0, 1.0), *, start_angle=0.
             raise PlanError(f"{key} must be finite and within +-1e6 rad, got {v}")
     _, e1, e2 = plane_basis(normal)
     p0 = np.asarray(c) + radius * (math.cos(start_angle) * e1 + math.sin(start_angle) * e2)
-    args = (c, float(radius), tuple(float(x) for x in normal), float(start_angle), float(sweep))
-    return _cartesian(robot, "circle", tuple(p0), args, abs(radius * sweep), float(radius), duration, profile,
+    R0 = None if orientation is None else _rotation(orientation, "orientation")
+    R1 = None if end_orientation is None else _rotation(end_orientation, "end_orientation")
+    if R1 is not None and R0 is None:
+        raise PlanError("end_orientation goes with orientation (the start's)")
+    args = (c, float(radius), tuple(float(x) for x in normal), float(start_angle), float(sweep), R0, R1)
+    start = tuple(p0) if R0 is None else _pose(R0, p0)
+    return _cartesian(robot, "circle", start, args, abs(radius * sweep), float(radius), duration, profile,
                       branch, vmax, amax, hand_speed, hand_acc, name)
+
+
+def _rotation(R, name):
+    a = np.asarray(R, dtype=float)
+    if a.shape != (3, 3) or not np.all(np.isfinite(a)):
+        raise PlanError(f"{name} must be a finite rotation matrix (3, 3), got shape {a.shape}")
+    if np.abs(a @ a.T - np.eye(3)).max() > 1e-6 or np.linalg.det(a) <= 0:
+        raise PlanError(f"{name} must be a rotation matrix (orthonormal, det +1)")
+    return a
+
+
+def _pose(R, p):
+    T = np.eye(4)
+    T[:3, :3], T[:3, 3] = R, p
+    return T
+
+
+def _point_or_pose(p, name):
+    """A position (3,) as a tuple, or a pose (4, 4) as an array (checked)."""
+    a = np.asarray(p, dtype=float)
+    if a.shape == (4, 4):
+        if not np.all(np.isfinite(a)) or np.any(a[3] != (0.0, 0.0, 0.0, 1.0)):
+            raise PlanError(f"{name} must be a pose (4, 4) with finite entries and last row 0 0 0 1")
+        _rotation(a[:3, :3], f"{name}'s rotation")
+        return a
+    return _point(p, name)
+
+
+def _position(x):
+    a = np.asarray(x, dtype=float)
+    return a[:3, 3] if a.shape == (4, 4) else a
+
+
+def pose_arm(robot) -> bool:
+    """Whether ``robot``'s Cartesian paths hold the tool pose (a 6-joint arm with a closed-form pose
+    IK) rather than the tool point only."""
+    return robot.dof == 6 and robot.ik_geometry.pose is not None
+
+
+def cartesian_branch(robot, branch, name="branch"):
+    """The checked branch label of a Cartesian path: :func:`check_branch`'s on an arm that places its
+    tool point; on a 6-joint arm that holds the tool pose, one of the pose labels (``front-up-noflip``
+    ...; a textbook alias such as ``elbow-up-flip`` becomes its label). None passes."""
+    if branch is None or not pose_arm(robot):
+        return check_branch(robot, branch, name)
+    from ..kinematics.inverse_analytic import canonical_branch
+    from ..kinematics.inverse_pose import POSE_BRANCHES
+
+    canonical = canonical_branch(branch)
+    if canonical not in POSE_BRANCHES:
+        raise PlanError(f"{name} must be one of {', '.join(POSE_BRANCHES)} (this 6-joint arm's pose labels), "
+                        f"got {branch!r}")
+    return canonical
 
 
 def _point(p, name):
@@ -456,7 +522,7 @@ def _cartesian(robot, kind, p0, geometry, length, radius, duration, profile, bra
 
     if profile not in PROFILES:
         raise PlanError(f"profile must be one of {', '.join(PROFILES)}, got {profile!r}")
-    branch = check_branch(robot, branch)
+    branch = cartesian_branch(robot, branch)
     duration = _duration(duration)
     vmax, amax = _limits(vmax, amax)
     for key, v in (("hand_speed", hand_speed), ("hand_acc", hand_acc)):
@@ -476,15 +542,16 @@ def _cartesian(robot, kind, p0, geometry, length, radius, duration, profile, bra
             T = hand_limited_duration(length, profile, hand_speed, hand_acc, radius)
         T = limited_duration(T, (("hand_speed", hand_speed), ("hand_acc", hand_acc)))
     how = GIVEN_REASON
-    if branch is None:
+    if branch is None and not pose_arm(robot) and np.shape(p0) == (3,):
         sol = solve_position(robot, p0)
         if np.asarray(sol.valid).any():  # else the path check says why the start cannot be reached
             branch, how = choose_branch(sol)
     if kind == "line":
         traj = cartesian_line(robot, *geometry, T, profile=profile, branch=branch)
     else:
-        c, r, nrm, a0, sweep = geometry
-        traj = cartesian_arc(robot, c, r, nrm, T, start_angle=a0, sweep=sweep, profile=profile, branch=branch)
+        c, r, nrm, a0, sweep, R0, R1 = geometry
+        traj = cartesian_arc(robot, c, r, nrm, T, start_angle=a0, sweep=sweep, profile=profile, branch=branch,
+                             orientation=R0, end_orientation=R1)
     if vmax is not None or amax is not None:
         k = limit_factor(traj, vmax=vmax, amax=amax)
         if k > 1.0 or not hand:  # with hand limits too, the slower of the two decides
@@ -492,7 +559,7 @@ def _cartesian(robot, kind, p0, geometry, length, radius, duration, profile, bra
                 limited_duration(k * traj.duration, (("vmax", vmax), ("amax", amax)))
             traj = traj.scaled(k)
     if branch is None:
-        how = "the first branch that follows the whole path"
+        how = "the first branch, in label order, that follows the whole path"
     ends = []
     for t in (0.0, traj.duration):
         p, _, _ = traj.sample_path(t)

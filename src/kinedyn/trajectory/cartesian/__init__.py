@@ -6,7 +6,12 @@ branch, unwrapped along the path (no 2 pi jumps); the velocities and acceleratio
 
     J_v(q) qd = p'(s) s',    J_v(q) qdd = p''(s) s'^2 + p'(s) s'' - Jdot_v(q, qd) qd
 
-with ``Jdot`` the analytic time derivative of the Jacobian (:func:`jacobian_dot`).
+with ``Jdot`` the analytic time derivative of the Jacobian (:func:`jacobian_dot`). That is a 3-joint
+arm, which holds its tool point; a 6-joint arm with a closed-form pose IK holds the tool pose, its
+orientation turned from the start's to the end's by the slerp (held when they are the same), and the
+same equations with the whole Jacobian and the twist ``[p'; w]``. :mod:`.task` says what each kind of
+arm holds; the checks below ask it, so they are the same for every arm (the singular value is the
+task Jacobian's, its angular rows times the reach).
 
 Before a path is returned it is checked on a fine grid: if it leaves the workspace, loses its
 IK branch, or crosses a singularity, :class:`PathError` says when (bisected to ~1e-12 s) and
@@ -17,8 +22,9 @@ the axis and the closest approach.
 A path that can be followed but passes near a singularity comes back with
 ``CartesianTrajectory.warnings``, one :class:`PathWarning` per passage, when on the check grid
 
-* the smallest singular value of the translational Jacobian J_v drops below
-  ``WARN_SIGMA = 1e-3`` times the arm's reach (``robot.reach``), or
+* the smallest singular value of the task Jacobian (J_v for a 3-joint arm; J with its angular
+  rows times the reach for a 6-joint one) drops below ``WARN_SIGMA = 1e-3`` times the arm's
+  reach (``robot.reach``), or
 * a joint speed exceeds ``WARN_SPEED_RATIO = 20`` times the path's mean joint speed (the mean
   over time of the norm of q', i.e. the length of the joint-space path over the duration).
 
@@ -30,10 +36,11 @@ from about d < L / 40; a 2 m line 1 cm from the axis in 1 s (cubic) has a peak q
 about 70 times the mean. The thresholds only flag; joint limits are for :func:`scale_to_limits`.
 
 One job per module: ``errors`` (PathError, PathWarning), ``paths`` (line and arc geometry),
-``timing`` (the time law s(t), hand peaks, hand-limited durations), ``trajectory`` (the
-CartesianTrajectory that samples the path through the IK), ``checks`` (the grid checks with
-bisection and the warnings), ``limits`` (joint limits by whole turns), ``build`` (the public
-constructors and the branch choice). The joint rates and the Jacobian's derivative are
+``timing`` (the time law s(t), hand peaks, hand-limited durations), ``task`` (what the IK holds:
+PositionTask, PoseTask with its Slerp), ``trajectory`` (the CartesianTrajectory that samples
+the path through the IK), ``checks`` (the grid checks with bisection and the warnings),
+``limits`` (joint limits by whole turns), ``build`` (the public constructors and the branch
+choice). The joint rates and the Jacobian's derivative are
 differential kinematics: :mod:`kinedyn.kinematics.differential` (re-exported here).
 """
 
@@ -42,9 +49,11 @@ from .build import cartesian_arc, cartesian_arc_through, cartesian_line
 from .checks import WARN_SIGMA, WARN_SPEED_RATIO
 from .errors import PathError, PathWarning
 from .paths import ArcPath, LinePath, circle_through, plane_basis
+from .task import PoseTask, PositionTask, Slerp
 from .timing import PROFILES, hand_limited_duration
 from .trajectory import CartesianTrajectory
 
 __all__ = ["PROFILES", "WARN_SIGMA", "WARN_SPEED_RATIO", "ArcPath", "CartesianTrajectory", "LinePath",
-           "PathError", "PathWarning", "cartesian_arc", "cartesian_arc_through", "cartesian_line",
-           "circle_through", "hand_limited_duration", "jacobian_dot", "joint_rates", "plane_basis"]
+           "PathError", "PathWarning", "PoseTask", "PositionTask", "Slerp", "cartesian_arc",
+           "cartesian_arc_through", "cartesian_line", "circle_through", "hand_limited_duration", "jacobian_dot",
+           "joint_rates", "plane_basis"]

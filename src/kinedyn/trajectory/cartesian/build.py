@@ -12,25 +12,45 @@ from ...kinematics._input import joint_array, point_array
 from .checks import _CHECK_SAMPLES, _check, _wrapdiff
 from .errors import PathError
 from .paths import ArcPath, LinePath, circle_through, plane_basis
-from .timing import _path_of, _profile
+from .task import PoseTask, PositionTask, Slerp, rotation_array
+from .timing import _profile, _state
 from .trajectory import CartesianTrajectory
 
 
-def _labels(robot, p0):
-    from ...kinematics import ik
+def _task(robot, start_R=None, end_R=None, what="start"):
+    """The task (:mod:`.task`) that holds ``robot``'s IK along a path: the tool point of a 3-joint
+    arm, or the tool pose of a 6-joint arm with a closed-form pose IK (orientation from ``start_R``
+    to ``end_R``, held when ``end_R`` is None). Any other arm, or an orientation where the arm
+    places only its tool point, is an InputError."""
+    if robot.dof == 3:
+        if start_R is not None or end_R is not None:
+            raise InputError("this 3-joint arm places its tool point only: give the path's points as "
+                             "positions (3,), without an orientation")
+        return PositionTask(robot)
+    if robot.dof == 6 and robot.ik_geometry.pose is not None:
+        if start_R is None:
+            raise InputError(f"a Cartesian path of this 6-joint arm holds the tool's orientation too: give the "
+                             f"{what} as a pose (4, 4) (or an orientation), not only a position")
+        return PoseTask(robot, Slerp(start_R, start_R if end_R is None else end_R))
+    why = (robot.ik_geometry.why_not_pose if robot.dof == 6 else
+           f"a Cartesian path needs a 3-joint position arm or a 6-joint arm with a closed-form pose IK; "
+           f"this arm has {robot.dof} joints")
+    raise InputError(f"Cartesian hand paths follow a closed-form IK branch, which {robot.name} does not "
+                     f"have: {why}")
 
-    return list(ik(robot, p0).branches)
 
-
-def _follow(robot, path, duration, profile, branch, kind, samples=_CHECK_SAMPLES):
+def _follow(robot, path, duration, profile, branch, kind, task=None, samples=_CHECK_SAMPLES):
     """Build and check a Cartesian trajectory (see module docstring)."""
-    if robot.dof != 3:
-        raise InputError(f"Cartesian hand paths need a 3-joint position arm, got {robot.dof} joints")
+    task = _task(robot) if task is None else task
     prof = _profile(profile, duration)
     T = prof.duration
     t = np.linspace(0.0, T, int(samples))
-    p, pd, pdd = _path_of(path, prof, t)
-    labels = _labels(robot, p[0])
+    st = _state(path, prof, t)
+    s0 = _state(path, prof, t[:1])
+    from ...kinematics import ik
+
+    sol0 = ik(robot, task.targets(s0)[0])
+    labels = list(sol0.branches)
     if branch is None:
         candidates = labels
     elif isinstance(branch, str):
@@ -41,11 +61,8 @@ def _follow(robot, path, duration, profile, branch, kind, samples=_CHECK_SAMPLES
             raise InputError(f"branch must be one of {labels}, got {branch!r}")
         candidates = [branch]
     else:
-        from ...kinematics import ik
-
         q_ref = joint_array(robot, branch, "branch")
-        sol = ik(robot, p[0])
-        qs, valid = np.asarray(sol.q), np.asarray(sol.valid)
+        qs, valid = np.asarray(sol0.q), np.asarray(sol0.valid)
         if not valid.any():
             candidates = labels[:1]
         else:
@@ -55,7 +72,7 @@ def _follow(robot, path, duration, profile, branch, kind, samples=_CHECK_SAMPLES
     errors = []
     for lab in candidates:
         try:
-            return _check(robot, path, prof, lab, kind, t, p)
+            return _check(robot, path, prof, task, lab, kind, t, st)
         except PathError as exc:
             errors.append(exc)
     if len(errors) == 1:
@@ -65,28 +82,72 @@ def _follow(robot, path, duration, profile, branch, kind, samples=_CHECK_SAMPLES
            and abs(e.time - e0.time) <= 1e-9 * max(1.0, T) for e in errors):
         raise PathError(f"{e0} (on every IK branch)", e0.time, e0.position, e0.reason)
     last = max(errors, key=lambda e: e.time if e.time is not None else -1.0)
-    raise PathError("no IK branch can follow the whole path: "
-                    + "; ".join(f"{lab}: {e}" for lab, e in zip(candidates, errors, strict=True)),
+    raise PathError("no IK branch can follow the whole path: " + _grouped(candidates, errors),
                     last.time, last.position, last.reason)
+
+
+def _grouped(labels, errors) -> str:
+    """The branches' failures, those that fail the same way at the same time (to 1e-6 of the
+    duration: the bisections end a few float steps apart) named together: ``front-up, back-up: the
+    line leaves the workspace at ...; front-down: ...``."""
+    groups: dict = {}
+    for lab, e in zip(labels, errors, strict=True):
+        why = e.reason.replace(lab, "") if e.reason else None
+        key = next((k for k in groups if k[0] == why and (k[1] is None) == (e.time is None)
+                    and (e.time is None or abs(k[1] - e.time) <= 1e-6 * max(1.0, abs(e.time)))), None)
+        if key is None:
+            text = str(e).replace(f" IK branch {lab} ", " its IK branch ").replace(f" on branch {lab} ", " ")
+            key = (why, e.time, text)
+            groups[key] = []
+        groups[key].append(lab)
+    return "; ".join(f"{', '.join(labs)}: {key[2]}" for key, labs in groups.items())
+
+
+def _point_or_pose(x, name):
+    """A path point given as a position (3,) or a pose (4, 4): ``(position (3,), rotation or None)``."""
+    a = np.asarray(x, dtype=float) if not isinstance(x, str) else None
+    if a is not None and a.shape == (4, 4):
+        if not np.all(np.isfinite(a)) or np.any(a[3] != (0, 0, 0, 1)):
+            raise InputError(f"{name} must be a pose (4, 4) with last row 0 0 0 1 and finite entries")
+        R = rotation_array(a[:3, :3], f"{name}'s rotation")
+        p = point_array(a[:3, 3], name).reshape(-1)
+        return p, R
+    p = point_array(x, name).reshape(-1)
+    if p.shape != (3,):
+        raise InputError(f"{name} must be a single point (3,) or a pose (4, 4), got shape {p.shape}")
+    return p, None
+
+
+def _orientation(R, name):
+    return None if R is None else rotation_array(R, name)
 
 
 def cartesian_line(robot, start, end, duration, profile="quintic", branch=None) -> CartesianTrajectory:
     """The hand on a straight line from ``start`` to ``end``.
 
+    A 3-joint arm holds its tool point on the line. A 6-joint arm with a closed-form pose IK holds
+    the whole tool pose: the position on the line and the orientation turned from the start's to
+    the end's at a constant rate about one fixed axis (:class:`~.task.Slerp`, the same time law
+    s(t) as the position), or held where ``end`` is a position only.
+
     Parameters
     ----------
     robot : Robot
-        A 3-joint arm the analytic IK solves (position only).
-    start, end : array_like, shape (3,)
-        Hand positions in the world frame, m.
+        A 3-joint arm (position), or a 6-joint arm with a closed-form pose IK
+        (``robot.ik_geometry.pose``: PUMA, OPW/KUKA, UR families).
+    start, end : array_like, shape (3,) or (4, 4)
+        Hand positions in the world frame, m; for a 6-joint arm ``start`` is a tool pose
+        ``T_world_tool`` and ``end`` a pose (orientation interpolated) or a position (the start's
+        orientation held).
     duration : float
         s, > 0.
     profile : {"cubic", "quintic", "trapezoidal"}
         Rest-to-rest time scaling s(t) along the line.
     branch : str or array_like (n,), optional
-        IK branch label to keep (see ``ik(...).branches``), or joint values whose nearest IK
-        solution at ``start`` picks the branch. None: the first branch, in the IK's order,
-        that can follow the whole line.
+        IK branch label to keep (see ``ik(...).branches``: the position labels of a 3-joint arm,
+        the eight pose labels ``front-up-noflip`` ... of a 6-joint arm), or joint values whose
+        nearest IK solution at ``start`` picks the branch. None: the first branch, in the IK's
+        order, that can follow the whole line.
 
     Returns
     -------
@@ -97,16 +158,17 @@ def cartesian_line(robot, start, end, duration, profile="quintic", branch=None) 
     PathError (a ValueError)
         The line leaves the workspace, loses the branch or crosses a singularity; ``.time``,
         ``.position`` say where. An unreachable end point fails at t = 0 or t = duration.
+    InputError
+        Bad points, or an arm without one of those closed forms.
     """
-    a = point_array(start, "start").reshape(-1)
-    b = point_array(end, "end").reshape(-1)
-    if a.shape != (3,) or b.shape != (3,):
-        raise InputError(f"start and end must be single points (3,), got {a.shape} and {b.shape}")
-    return _follow(robot, LinePath(a, b), duration, profile, branch, "line")
+    a, Ra = _point_or_pose(start, "start")
+    b, Rb = _point_or_pose(end, "end")
+    task = _task(robot, Ra, Rb)
+    return _follow(robot, LinePath(a, b), duration, profile, branch, "line", task)
 
 
 def cartesian_arc(robot, center, radius, normal, duration, start_angle=0.0, sweep=2 * math.pi,
-                  profile="quintic", branch=None) -> CartesianTrajectory:
+                  profile="quintic", branch=None, orientation=None, end_orientation=None) -> CartesianTrajectory:
     """The hand on a circular arc (a full circle by default).
 
     ``p = center + radius (cos phi e1 + sin phi e2)``, ``phi = start_angle + sweep s(t)``, with
@@ -126,6 +188,10 @@ def cartesian_arc(robot, center, radius, normal, duration, start_angle=0.0, swee
     start_angle, sweep : float
         rad. ``sweep`` must be non-zero.
     profile, branch : see :func:`cartesian_line`.
+    orientation, end_orientation : array_like (3, 3), optional
+        A 6-joint arm only (required there): the tool orientation at the start, held along the
+        arc, or turned to ``end_orientation`` by the slerp when that is given. The orientation does
+        not turn with the arc's tangent.
     """
     c = point_array(center, "center").reshape(-1)
     r = float(radius)
@@ -138,13 +204,20 @@ def cartesian_arc(robot, center, radius, normal, duration, start_angle=0.0, swee
         raise InputError("sweep must be non-zero, got 0")
     _, e1, e2 = plane_basis(normal)
     path = ArcPath(c, r, e1, e2, float(start_angle), float(sweep))
-    return _follow(robot, path, duration, profile, branch, "arc")
+    task = _task(robot, _orientation(orientation, "orientation"), _orientation(end_orientation, "end_orientation"),
+                 what="orientation")
+    return _follow(robot, path, duration, profile, branch, "arc", task)
 
 
 def cartesian_arc_through(robot, start, via, end, duration, profile="quintic",
                           branch=None) -> CartesianTrajectory:
-    """The hand on the circular arc from ``start`` through ``via`` to ``end`` (each (3,), m).
+    """The hand on the circular arc from ``start`` through ``via`` to ``end``: positions (3,), m;
+    for a 6-joint arm ``start`` a pose (4, 4) and ``end`` a pose (orientation interpolated) or a
+    position (held), as :func:`cartesian_line`.
 
     See :func:`cartesian_arc` for the other arguments and the errors.
     """
-    return _follow(robot, circle_through(start, via, end), duration, profile, branch, "arc")
+    a, Ra = _point_or_pose(start, "start")
+    b, Rb = _point_or_pose(end, "end")
+    task = _task(robot, Ra, Rb)
+    return _follow(robot, circle_through(a, via, b), duration, profile, branch, "arc", task)

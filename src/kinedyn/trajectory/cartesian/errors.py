@@ -45,7 +45,8 @@ class PathWarning:
     position : ndarray, shape (3,)
         Hand position then, m (world frame).
     sigma : float
-        Smallest singular value of the translational Jacobian there, m (per rad).
+        Smallest singular value of the task Jacobian there, m (per rad): the translational
+        Jacobian's for a position arm (see ``task``).
     reach : float
         The arm's reach, m (``sigma / reach`` is compared with ``WARN_SIGMA``).
     joint : int
@@ -62,6 +63,9 @@ class PathWarning:
         (it can never be less than ``sigma``).
     revolute : bool
         Whether ``joint`` is revolute (for the unit).
+    task : str
+        What the IK holds (:mod:`.task`): "position" (``sigma`` is the translational Jacobian's),
+        "pose" (the whole Jacobian's, its angular rows times the reach) or "pitch".
     """
 
     kind: str
@@ -76,6 +80,7 @@ class PathWarning:
     axis_distance: float | None
     waist: bool
     revolute: bool = True
+    task: str = "position"
 
     @property
     def message(self) -> str:
@@ -84,12 +89,13 @@ class PathWarning:
                 f"mean joint speed" if self.speed > 0 else "the arm is at rest there")
         span = f"near-singular for t in [{self.interval[0]:.6g}, {self.interval[1]:.6g}] s"
         if self.waist:
-            return (f"the {self.kind} passes {self.axis_distance:.3g} m from the waist axis (joint "
+            point = "takes the wrist point" if self.task == "pose" else "passes"
+            return (f"the {self.kind} {point} {self.axis_distance:.3g} m from the waist axis (joint "
                     f"1's axis, where q1 is undetermined) at t = {self.time:.6g} s, p = "
                     f"{_fmt(self.position)} ({span}): {rate}")
         return (f"the {self.kind} passes near a singularity at t = {self.time:.6g} s, p = "
-                f"{_fmt(self.position)} ({span}): smallest singular value of the translational "
-                f"Jacobian {self.sigma:.3g} m ({self.sigma / self.reach:.3g} of the reach); {rate}")
+                f"{_fmt(self.position)} ({span}): smallest singular value of the {_JACOBIANS[self.task]} "
+                f"{self.sigma:.3g} m ({self.sigma / self.reach:.3g} of the reach); {rate}")
 
     def __str__(self) -> str:
         return self.message
@@ -98,6 +104,11 @@ class PathWarning:
         """The same passage on the path played ``k`` times slower."""
         return dataclasses.replace(self, time=self.time * k, speed=self.speed / k,
                                    interval=(self.interval[0] * k, self.interval[1] * k))
+
+
+_JACOBIANS = {"position": "translational Jacobian",
+              "pose": "Jacobian (angular rows times the reach)",
+              "pitch": "task Jacobian (position rows, pitch row times the reach)"}
 
 
 def _fmt(p) -> str:

@@ -79,3 +79,13 @@ def _path_of(path, prof, t):
     s, sd, sdd = s[:, 0], sd[:, 0:1], sdd[:, 0:1]
     p, dp, ddp = path(s)
     return p, dp * sd, ddp * sd**2 + dp * sdd
+
+
+def _state(path, prof, t):
+    """The path's :class:`~.task.State` at the instants t (N,)."""
+    from .task import State
+
+    s, sd, sdd = prof.sample(t)
+    s, sd, sdd = s[:, 0], sd[:, 0], sdd[:, 0]
+    p, dp, ddp = path(s)
+    return State(s=s, sd=sd, sdd=sdd, p=p, pd=dp * sd[:, None], pdd=ddp * sd[:, None] ** 2 + dp * sdd[:, None])

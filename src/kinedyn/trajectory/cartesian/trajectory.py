@@ -1,5 +1,5 @@
 """The hand path followed through the IK on one branch: :class:`CartesianTrajectory` samples it
-(joint positions unwrapped along the path, exact joint rates)."""
+(joint positions unwrapped along the path, exact joint rates from its task, :mod:`.task`)."""
 
 from __future__ import annotations
 
@@ -9,10 +9,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..._checks import positive_number
-from ...kinematics.differential import joint_rates
 from .._base import Trajectory, as_times
 from .errors import PathError, _fmt
-from .timing import _hand_peaks
+from .timing import _hand_peaks, _state
 
 
 @dataclass(frozen=True, eq=False)
@@ -33,9 +32,12 @@ class CartesianTrajectory(Trajectory):
     kind : str
         "line" or "arc".
     warnings : tuple of PathWarning
-        Near-singular passages (smallest singular value of J_v below ``WARN_SIGMA`` of the
-        reach, or a joint speed above ``WARN_SPEED_RATIO`` times the mean joint speed), in time
-        order; empty when there are none. ``str(w)`` is a one-line message.
+        Near-singular passages (smallest singular value of the task Jacobian below ``WARN_SIGMA``
+        of the reach, or a joint speed above ``WARN_SPEED_RATIO`` times the mean joint speed), in
+        time order; empty when there are none. ``str(w)`` is a one-line message.
+    task : PositionTask or PoseTask
+        What the IK holds besides the hand position (:mod:`.task`): nothing (a 3-joint arm), or
+        the tool orientation (a 6-joint arm, ``task.orientation`` the :class:`Slerp`).
     """
 
     robot: object = None
@@ -46,6 +48,7 @@ class CartesianTrajectory(Trajectory):
     reference_t: np.ndarray = None
     reference_q: np.ndarray = None
     warnings: tuple = ()
+    task: object = None
 
     @property
     def n(self) -> int:
@@ -61,21 +64,35 @@ class CartesianTrajectory(Trajectory):
         return p, pd, pdd
 
     def _path(self, t):
-        s, sd, sdd = self.profile.sample(t)
-        s, sd, sdd = s[:, 0], sd[:, 0:1], sdd[:, 0:1]
-        p, dp, ddp = self.path(s)
-        return p, dp * sd, ddp * sd**2 + dp * sdd
+        st = _state(self.path, self.profile, t)
+        return st.p, st.pd, st.pdd
+
+    def sample_orientation(self, t):
+        """Tool orientation, angular velocity and angular acceleration in the world frame, (N, 3, 3),
+        (N, 3), (N, 3) (rad/s, rad/s^2) (or without N for a scalar t): the slerp from the start's
+        orientation to the end's. A 6-joint arm's path only (a ValueError otherwise)."""
+        from ...errors import InputError
+
+        if getattr(self.task, "kind", None) != "pose":
+            raise InputError("this path holds the tool point only: it has no orientation to sample")
+        t, scalar = as_times(t)
+        st = _state(self.path, self.profile, t)
+        R = self.task.rotations(st)
+        w, wd = self.task.angular(st)
+        if scalar:
+            return R[0], w[0], wd[0]
+        return R, w, wd
 
     def sample(self, t):
         t, scalar = as_times(t)
-        p, pd, pdd = self._path(t)
-        q, ok = _ik_branch(self.robot, p, self.branch)
+        st = _state(self.path, self.profile, t)
+        q, ok = self.task.ik_branch(st, self.branch)
         if not np.all(ok):
             j = int(np.flatnonzero(~ok)[0])
             raise PathError(f"branch {self.branch} has no IK solution at t = {t[j]:.6g} s, "
-                            f"p = {_fmt(p[j])}", t[j], p[j], "branch lost")
+                            f"p = {_fmt(st.p[j])}", t[j], st.p[j], "branch lost")
         q = self._unwrap(t, q)
-        qd, qdd = joint_rates(self.robot, q, pd, pdd)
+        qd, qdd = self.task.rates(q, st)
         if scalar:
             return q[0], qd[0], qdd[0]
         return q, qd, qdd
@@ -130,10 +147,3 @@ class CartesianTrajectory(Trajectory):
         """
         return _hand_peaks(self.profile, self.path.length, None if self.kind == "line" else self.path.radius)
 
-
-def _ik_branch(robot, p, branch):
-    from ...kinematics import ik
-
-    sol = ik(robot, p)
-    q, ok = sol.branch(branch)
-    return np.array(q, dtype=float), np.asarray(ok, dtype=bool) & np.all(np.isfinite(q), axis=-1)
