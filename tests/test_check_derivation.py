@@ -174,3 +174,40 @@ def test_tau_of_a_prismatic_arm_with_friction(tmp_path):
     t1, t2 = res.entries
     assert "m2*L2**2*qdd1/4 should be m2*L2**2*qdd1/3" in t1.notes
     assert not t2.correct and sorted(t2.notes) == ["extra m2*L2*qdd2", "missing m2*qdd2"]
+
+
+def _signed_terms(text: str) -> set:
+    """The terms of a printed sum ("a + b - c") with their signs: {"a", "b", "-c"}."""
+    import re
+
+    parts = re.split(r" ([+-]) ", text)
+    out = {parts[0]}
+    for sign, term in zip(parts[1::2], parts[2::2], strict=True):
+        out.add(term if sign == "+" else "-" + term)
+    return out
+
+
+def test_the_verdict_names_terms_as_the_two_columns_print_them():
+    """Where the report's entry and the right one are printed in the same form, every "missing" term of
+    the verdict is a term of the right column, every "extra" one a term of the report's, and every
+    "X should be Y" has X in the report's column and Y in the right one (V1 used to list
+    m3*L2*L3*s3*qd1*qd2, a term of the difference that neither column shows)."""
+    from kinedyn.symbolic.check import report_derivation_path, report_entries
+
+    rows = [r for r in report_entries(check_derivation(report_derivation_path())) if r[3] != "correct"]
+    assert [r[0] for r in rows] == ["M[1,1]", "M[2,2]", "M[2,3]", "M[3,2]", "V[1]", "V[2]", "V[3]", "G[2]"]
+    checked = 0
+    for entry, yours, right, verdict in rows:
+        Y, R = _signed_terms(yours), _signed_terms(right)
+        for note in verdict.split("; "):
+            if note.startswith("term "):
+                continue  # a units note
+            if note.startswith("missing "):
+                assert note.removeprefix("missing ") in R, (entry, note)
+            elif note.startswith("extra "):
+                assert note.removeprefix("extra ") in Y, (entry, note)
+            else:
+                x, y = note.split(" should be ")
+                assert x in Y and y in R, (entry, note)
+            checked += 1
+    assert checked >= 20

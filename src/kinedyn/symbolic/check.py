@@ -450,10 +450,19 @@ def _split(expr):
 
 
 def _explain(yours, right, difference, kinds):
-    """The difference in words: "missing m3*L2*L3*c3/2", "extra ...", "m3*L3**2: 1/4 instead of 1/3"."""
+    """The difference in words: "missing m3*L2*L3*c3/2", "extra ...", "m3*L3**2: 1/4 instead of 1/3".
+
+    Said in the terms of the two entries as printed (``yours`` and ``right`` in their shared readable
+    form) when that takes no more words than the terms of ``difference``, so that a reader finds every
+    "missing" term in the right column and every "extra" one in theirs; otherwise in the terms of the
+    difference (where the two forms differ, e.g. ``s3`` against ``c2*s23 - s2*c23``)."""
     from .printing import expr_str
 
     Y, R, D = _split(yours), _split(right), _split(difference)
+    direct = {m: Y.get(m, 0) - R.get(m, 0) for m in {**Y, **R}}
+    direct = {m: k for m, k in direct.items() if k != 0}
+    if len(direct) <= len(D):
+        D = direct
     notes = []
     for mono, k in D.items():
         if mono in R and mono not in Y and k == -R[mono]:
