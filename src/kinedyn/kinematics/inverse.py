@@ -356,7 +356,7 @@ def _pose_result(robot, geom, T, q, valid):
         v = _const(valid, shape=(8,))
         diags[key] = v, dataclasses.replace(_plain_pose(geom), valid=v[None])
     valid, diag = diags[key]
-    return IKSolutions(q=_own_joints(robot, np.array(q)), valid=valid, branches=_po.POSE_BRANCHES,
+    return IKSolutions(q=_own_joints(robot, q), valid=valid, branches=_po.POSE_BRANCHES,
                        reachable=_TRUE, boundary=_FALSE, waist_axis=_FALSE, method="analytic", target=T,
                        robot=robot, diag=diag)
 

@@ -383,10 +383,12 @@ def _wrist_then_arm(g, R, q1, tx, ty, free, Q, d):
 
 
 # -- one pose, plain Python --------------------------------------------------------------------
+# Plain floats cost about 30 ns an operation and a list comprehension (a function call) some 300 ns,
+# so vectors are 3-element lists combined by the small helpers below, each written out.
 def solve_one(g: PoseGeometry, T):
-    """The eight solutions for one pose ``T`` (4, 4) in plain Python floats: ``(q, valid)``, a list
-    of 8 lists of 6 floats and a list of 8 bools, or None when the pose needs the batched path for
-    its diagnostics (no slot valid, a boundary, a singularity, a wrist that cannot turn there)."""
+    """The eight solutions for one pose ``T`` (4, 4) in plain Python floats: ``(q, valid)``, an
+    (8, 6) array and a list of 8 bools, or None when the pose needs the batched path for its
+    diagnostics (no slot valid, a boundary, a singularity, a wrist that cannot turn there)."""
     k = g.k1 if hasattr(g, "k1") else _floats(g)
     R = [[float(x) for x in row[:3]] for row in np.asarray(T)[:3]]
     p = [float(T[0][3]), float(T[1][3]), float(T[2][3])]
@@ -394,50 +396,50 @@ def solve_one(g: PoseGeometry, T):
 
 
 def _one(k, R, p):
-    ct, o1, K1, tol = k["c_tool"], k["o1"], k["K1"], k["tol"]
-    v = [R[i][0] * ct[0] + R[i][1] * ct[1] + R[i][2] * ct[2] + p[i] - o1[i] for i in range(3)]
-    A, B, C = (v[0] * K1[0][j] + v[1] * K1[1][j] + v[2] * K1[2][j] for j in range(3))
+    o1, tol = k["o1"], k["tol"]
+    c = _mv(R, k["c_tool"])
+    v = [c[0] + p[0] - o1[0], c[1] + p[1] - o1[1], c[2] + p[2] - o1[2]]   # the wrist point less o1
+    A, B, C = _mtv(k["K1"], v)
     rho = math.hypot(A, B)
     e = k["d1"] - C
     if rho <= tol or (rho - abs(e)) / k["s12"] <= tol:   # on or inside the cylinder, or on axis 1
         return None
     delta1 = math.acos(e / rho)
     phi1 = math.atan2(B, A)
-    P = k["P"]
-    vp = [v[0] * P[0][j] + v[1] * P[1][j] + v[2] * P[2][j] for j in range(5)]
-    h6t = k["h6_tool"]
-    g6 = [R[i][0] * h6t[0] + R[i][1] * h6t[1] + R[i][2] * h6t[2] for i in range(3)]
-    if k["spherical"]:
-        x6t = k["x6_tool"]
-        gx = [R[i][0] * x6t[0] + R[i][1] * x6t[1] + R[i][2] * x6t[2] for i in range(3)]
-    q = [None] * 8
-    valid = [True] * 8
+    P = k["P_cols"]
+    vx, vy, vcx, vcy, vh = _dot(v, P[0]), _dot(v, P[1]), _dot(v, P[2]), _dot(v, P[3]), _dot(v, P[4])
+    h1e, t0 = k["h1e"], k["t0"]
+    g6 = _mv(R, k["h6_tool"])                         # the target's axis 6
     spherical = k["spherical"]
-    if not spherical:
-        R0 = k["R0"]   # R R0^T
-        RR0 = [[R[i][0] * R0[j][0] + R[i][1] * R0[j][1] + R[i][2] * R0[j][2] for j in range(3)] for i in range(3)]
-    slots = _SLOT if k["front"] > 0 else _SLOT_BACK_FIRST
-    for si, q1 in enumerate((phi1 - k["front"] * delta1, phi1 + k["front"] * delta1)):
+    if spherical:
+        gx = _mv(R, k["x6_tool"])                     # ... and its x6
+    else:
+        R0 = k["R0"]
+        M = [_mv(R0, R[0]), _mv(R0, R[1]), _mv(R0, R[2])]   # M = R R0^T = R1 R2 ... R6
+    q = [0.0] * 48         # slot j's joints at 6 j ... 6 j + 5
+    valid = [True] * 8
+    s3, s4, front = k["s3"], k["s4"], k["front"]
+    slots = _SLOT if front > 0 else _SLOT_BACK_FIRST
+    for si, q1 in enumerate((phi1 - front * delta1, phi1 + front * delta1)):
         c1, s1 = math.cos(q1), math.sin(q1)
-        vk = vp[4] * (1.0 - c1)
-        tx = c1 * vp[0] + s1 * vp[2] + vk * k["h1e"][0] + k["t0"][0]
-        ty = c1 * vp[1] + s1 * vp[3] + vk * k["h1e"][1] + k["t0"][1]
+        vk = vh * (1.0 - c1)
+        tx = c1 * vx + s1 * vcx + vk * h1e[0] + t0[0]   # the wrist point with q1 undone, in the arm's plane
+        ty = c1 * vy + s1 * vcy + vk * h1e[1] + t0[1]
         if spherical:
             arms = _elbow_one(k, tx, ty)
             if arms is None:
                 return None
-            u6 = _turn1(k["h1"], c1, -s1, g6)
-            ux = _turn1(k["h1"], c1, -s1, gx)
+            u6, ux = _turn1(k["h1"], c1, -s1, g6), _turn1(k["h1"], c1, -s1, gx)   # R1^T g6, R1^T gx
             for ei, (th3, q2, ok) in enumerate(arms):
                 wrist = _spherical_wrist_one(k, q2 + th3, u6, ux)
                 if wrist is None:
                     return None
                 for wi, (q4, q5, q6, turns) in enumerate(wrist):
                     j = slots[si][ei][wi]
-                    q[j] = [q1, q2, k["s3"] * th3, q4, q5, q6]
+                    q[6 * j:6 * j + 6] = q1, q2, s3 * th3, q4, q5, q6
                     valid[j] = ok and turns
         else:
-            wrist = _parallel_wrist_one(k, RR0, g6, c1, s1)
+            wrist = _parallel_wrist_one(k, M, g6, c1, s1)
             if wrist is None:
                 return None
             hx, hy = k["hand"]
@@ -448,12 +450,13 @@ def _one(k, R, p):
                     return None
                 for ei, (th3, q2, ok) in enumerate(arms):
                     j = slots[si][ei][wi]
-                    q[j] = [q1, q2, k["s3"] * th3, k["s4"] * (theta - q2 - th3), q5, q6]
+                    q[6 * j:6 * j + 6] = q1, q2, s3 * th3, s4 * (theta - q2 - th3), q5, q6
                     valid[j] = ok and turns
     if not any(valid):
         return None
     rem, two_pi, pi = math.remainder, 2.0 * math.pi, math.pi   # wrapped to (-pi, pi] (most already are)
-    return [[x if -pi < x <= pi else (pi if (y := rem(x, two_pi)) <= -pi else y) for x in row] for row in q], valid
+    q = [x if -pi < x <= pi else (pi if (y := rem(x, two_pi)) <= -pi else y) for x in q]
+    return np.array(q).reshape(8, 6), valid
 
 
 _SLOT = [[[2 * _ARM_SLOTS.index((si, ei)) + wi for wi in (0, 1)] for ei in (0, 1)] for si in (0, 1)]
@@ -481,12 +484,34 @@ def _elbow_one(k, tx, ty):
     return res
 
 
+def _dot(a, b):
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+
+
+def _mv(R, x):
+    """R x for a 3x3 R given by its rows."""
+    r0, r1, r2 = R
+    x0, x1, x2 = x
+    return [r0[0] * x0 + r0[1] * x1 + r0[2] * x2, r1[0] * x0 + r1[1] * x1 + r1[2] * x2,
+            r2[0] * x0 + r2[1] * x1 + r2[2] * x2]
+
+
+def _mtv(R, x):
+    """R^T x for a 3x3 R given by its rows."""
+    r0, r1, r2 = R
+    x0, x1, x2 = x
+    return [r0[0] * x0 + r1[0] * x1 + r2[0] * x2, r0[1] * x0 + r1[1] * x1 + r2[1] * x2,
+            r0[2] * x0 + r1[2] * x1 + r2[2] * x2]
+
+
 def _turn1(kv, c, s, x):
     """x turned about the unit axis kv by the angle (cos c, sin s), plain floats."""
-    m = (kv[0] * x[0] + kv[1] * x[1] + kv[2] * x[2]) * (1.0 - c)
-    return [x[0] * c + (kv[1] * x[2] - kv[2] * x[1]) * s + m * kv[0],
-            x[1] * c + (kv[2] * x[0] - kv[0] * x[2]) * s + m * kv[1],
-            x[2] * c + (kv[0] * x[1] - kv[1] * x[0]) * s + m * kv[2]]
+    k0, k1, k2 = kv
+    x0, x1, x2 = x
+    m = (k0 * x0 + k1 * x1 + k2 * x2) * (1.0 - c)
+    return [x0 * c + (k1 * x2 - k2 * x1) * s + m * k0,
+            x1 * c + (k2 * x0 - k0 * x2) * s + m * k1,
+            x2 * c + (k0 * x1 - k1 * x0) * s + m * k2]
 
 
 def _combo(c, s, V):
@@ -514,59 +539,61 @@ def _roots5(k, e5, sin_exact):
 
 def _sp1(axis, a, b):
     """The turn about ``axis`` that takes a to b (both across it in part), plain floats."""
-    cr = (a[1] * b[2] - a[2] * b[1]) * axis[0] + (a[2] * b[0] - a[0] * b[2]) * axis[1] \
-        + (a[0] * b[1] - a[1] * b[0]) * axis[2]
-    ah = a[0] * axis[0] + a[1] * axis[1] + a[2] * axis[2]
-    return math.atan2(cr, (a[0] - ah * axis[0]) * b[0] + (a[1] - ah * axis[1]) * b[1] + (a[2] - ah * axis[2]) * b[2])
+    h0, h1, h2 = axis
+    a0, a1, a2 = a
+    b0, b1, b2 = b
+    ah = a0 * h0 + a1 * h1 + a2 * h2
+    return math.atan2((a1 * b2 - a2 * b1) * h0 + (a2 * b0 - a0 * b2) * h1 + (a0 * b1 - a1 * b0) * h2,
+                      (a0 - ah * h0) * b0 + (a1 - ah * h1) * b1 + (a2 - ah * h2) * b2)
 
 
 def _norm_cross(a, b):
-    return math.sqrt((a[1] * b[2] - a[2] * b[1]) ** 2 + (a[2] * b[0] - a[0] * b[2]) ** 2
-                     + (a[0] * b[1] - a[1] * b[0]) ** 2)
+    """|a x b|, plain floats."""
+    a0, a1, a2 = a
+    b0, b1, b2 = b
+    x, y, z = a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0
+    return math.sqrt(x * x + y * y + z * z)
 
 
 def _spherical_wrist_one(k, psi, u6, ux):
     """(q4, q5, q6, turns) noflip and flip for frame 3 turned by q1 and psi = q2 + theta3; u6, ux are
     the target's axis 6 and x6 with q1 undone. None at or next to a singularity."""
-    h4, h5, h2 = k["h4"], k["h5"], k["h2"]
+    h4 = k["h4"]
     cp, sp = math.cos(psi), math.sin(psi)
-    w6 = _turn1(h2, cp, -sp, u6)                            # W h6
-    e5 = h4[0] * w6[0] + h4[1] * w6[1] + h4[2] * w6[2]
-    roots = _roots5(k, e5, _norm_cross(h4, w6))
+    w6 = _turn1(k["h2"], cp, -sp, u6)                        # W h6
+    roots = _roots5(k, _dot(h4, w6), _norm_cross(h4, w6))
     if roots is None:
         return None
     roots, turns = roots
-    wx = _turn1(h2, cp, -sp, ux)                            # W x6
-    x6, y6, T56 = k["x6"], k["y6"], k["T56"]
+    wx = _turn1(k["h2"], cp, -sp, ux)                        # W x6
+    h40, h41, h42 = h4
     res = []
     for q5 in roots:
         c5, s5 = math.cos(q5), math.sin(q5)
-        a = _combo(c5, s5, T56)                 # R5 h6
+        a0, a1, a2 = _combo(c5, s5, k["T56"])               # a = R5 h6
         # q4 turns a onto W h6 about h4 (as _sp1, with the singularity test on the same cross product)
-        cr = (h4[1] * a[2] - h4[2] * a[1], h4[2] * a[0] - h4[0] * a[2], h4[0] * a[1] - h4[1] * a[0])
+        cr = (h41 * a2 - h42 * a1, h42 * a0 - h40 * a2, h40 * a1 - h41 * a0)
         if cr[0] * cr[0] + cr[1] * cr[1] + cr[2] * cr[2] < _SINGULAR * _SINGULAR:
             return None
-        ah = a[0] * h4[0] + a[1] * h4[1] + a[2] * h4[2]
-        q4 = math.atan2(cr[0] * w6[0] + cr[1] * w6[1] + cr[2] * w6[2],
-                        (a[0] - ah * h4[0]) * w6[0] + (a[1] - ah * h4[1]) * w6[1] + (a[2] - ah * h4[2]) * w6[2])
-        # q6 from what is left: Rot(h6, q6) x6 = R5^T R4^T W x6
-        y = _turn1(h5, c5, -s5, _turn1(h4, math.cos(q4), -math.sin(q4), wx))
-        res.append((q4, q5, math.atan2(y[0] * y6[0] + y[1] * y6[1] + y[2] * y6[2],
-                                       y[0] * x6[0] + y[1] * x6[1] + y[2] * x6[2]), turns))
+        ah = a0 * h40 + a1 * h41 + a2 * h42
+        q4 = math.atan2(_dot(cr, w6), (a0 - ah * h40) * w6[0] + (a1 - ah * h41) * w6[1] + (a2 - ah * h42) * w6[2])
+        # q6 from what is left: Rot(h6, q6) x6 = R5^T R4^T W x6 (exact beside the singularity, where
+        # q4 and q6 alone are ill-conditioned but this q6 makes up for q4's rounding)
+        y = _turn1(k["h5"], c5, -s5, _turn1(h4, math.cos(q4), -math.sin(q4), wx))
+        res.append((q4, q5, math.atan2(_dot(y, k["y6"]), _dot(y, k["x6"])), turns))
     return res
 
 
-def _parallel_wrist_one(k, RR0, g6, c1, s1):
-    """(q5, q6, theta) noflip and flip for the shoulder root q1 (c1, s1); None next to a singularity."""
+def _parallel_wrist_one(k, M, g6, c1, s1):
+    """(q5, q6, theta) noflip and flip for the shoulder root q1 (c1, s1); None next to a singularity.
+    M = R R0^T, g6 the target's axis 6."""
     g2 = _combo(c1, s1, k["T12"])                            # R1 h2
-    e5 = g2[0] * g6[0] + g2[1] * g6[1] + g2[2] * g6[2]
-    roots = _roots5(k, e5, _norm_cross(g2, g6))
+    roots = _roots5(k, _dot(g2, g6), _norm_cross(g2, g6))
     if roots is None:
         return None
     roots, turns = roots
-    a = [RR0[0][i] * g2[0] + RR0[1][i] * g2[1] + RR0[2][i] * g2[2] for i in range(3)]   # R0 R^T R1 h2
-    h1, h6 = k["h1"], k["h6"]
-    ex, ey = k["ex"], k["ey"]
+    a = _mtv(M, g2)                                          # R0 R^T R1 h2
+    h6 = k["h6"]
     res = []
     for q5 in roots:
         c5, s5 = math.cos(q5), math.sin(q5)
@@ -574,10 +601,9 @@ def _parallel_wrist_one(k, RR0, g6, c1, s1):
         if _norm_cross(h6, b) < _SINGULAR:
             return None
         q6 = _sp1(h6, a, b)
-        z = _turn1(h6, math.cos(q6), -math.sin(q6), _combo(c5, -s5, k["T5x"]))   # R6^T R5^T ex
-        y = _turn1(h1, c1, -s1, [RR0[i][0] * z[0] + RR0[i][1] * z[1] + RR0[i][2] * z[2] for i in range(3)])
-        res.append((q5, q6, math.atan2(y[0] * ey[0] + y[1] * ey[1] + y[2] * ey[2],
-                                       y[0] * ex[0] + y[1] * ex[1] + y[2] * ex[2]), turns))
+        # theta from what is left: Rot(h2, theta) ex = R1^T M R6^T R5^T ex
+        y = _turn1(k["h1"], c1, -s1, _mv(M, _turn1(h6, math.cos(q6), -math.sin(q6), _combo(c5, -s5, k["T5x"]))))
+        res.append((q5, q6, math.atan2(_dot(y, k["ey"]), _dot(y, k["ex"])), turns))
     return res
 
 
@@ -593,13 +619,13 @@ def _floats(g: PoseGeometry) -> dict:
     h = g.h
     f = {
         "c_tool": g.c_tool.tolist(), "o1": g.o[0].tolist(), "K1": k["K1"].tolist(), "d1": g.d1,
-        "tol": g.tol, "s12": k["s12"], "P": k["P"].tolist(), "h1e": k["h1e"].tolist(), "t0": k["t0"].tolist(),
+        "tol": g.tol, "s12": k["s12"], "P_cols": k["P"].T.tolist(), "h1e": k["h1e"].tolist(), "t0": k["t0"].tolist(),
         "spherical": g.family == "spherical wrist", "lu": g.l_upper, "lf": g.l_fore, "upper": g.upper.tolist(),
         "fore": g.fore.tolist(), "hand": g.hand.tolist(), "phi3": k["phi3"], "s3": g.s3, "s4": g.s4, "front": g.front,
-        "h1": h[0].tolist(), "h2": h[1].tolist(), "h4": h[3].tolist(), "h5": h[4].tolist(), "h6": h[5].tolist(),
-        "x6": k["x6"].tolist(), "y6": k["y6"].tolist(), "x6_tool": k["x6_tool"].tolist(),
+        "h1": h[0].tolist(), "h2": h[1].tolist(), "h4": h[3].tolist(), "h6": h[5].tolist(),
         "h6_tool": k["h6_tool"].tolist(), "C5": k["C5"], "rho5": k["rho5"], "phi5": k["phi5"],
         "right": g.wrist_right_angles, "R0": g.R0.tolist(), "ex": g.ex.tolist(), "ey": g.ey.tolist(),
+        "h5": h[4].tolist(), "x6": k["x6"].tolist(), "y6": k["y6"].tolist(), "x6_tool": k["x6_tool"].tolist(),
         "T12": _turn_parts(h[0], h[1]), "T56": _turn_parts(h[4], h[5]), "T52": _turn_parts(h[4], h[1]),
         "T5x": _turn_parts(h[4], g.ex),
     }
