@@ -164,7 +164,7 @@ def test_puma560_arm_with_wrist_centre_as_tool():
     q = rng.uniform(-PI, PI, (5000, 6))
     wrist = kd.fk_frames(puma, q)[:, 4, :3, 3]
     sol = kd.ik(arm, wrist)
-    assert sol.method == "analytic" and np.all(sol.valid)
+    assert sol.method == "analytic" and np.all(sol.reaches)
     assert np.max(np.max(wrapped(sol.q - q[:, None, :3]), -1).min(-1)) < 1e-8
     np.testing.assert_allclose(kd.fk(arm, sol.q)[..., :3, 3], np.broadcast_to(wrist[:, None], (5000, 4, 3)),
                                atol=1e-12)
@@ -409,14 +409,14 @@ def test_branch_nearest_solutions_within_limits():
     puma = kd.puma560()
     arm = Robot(puma.links[:3], convention="dh", tool=Frame.from_xyz_rpy([0.0, 0.0, 0.4318]))
     qt = np.radians([20.0, 200.0, -30.0])
-    s = kd.ik(arm, kd.fk(arm, qt)[:3, 3]).within_limits(arm)
+    s = kd.ik(arm, kd.fk(arm, qt)[:3, 3])
     lim = arm.joint_limits
     inside = [qq for _, qq in s.solutions]
     assert all(np.all((qq >= lim[:, 0]) & (qq <= lim[:, 1])) for qq in inside)
     assert any(np.allclose(qq, qt, atol=1e-9) for qq in inside)    # 200 deg kept (not -160)
     assert np.max(s.error[s.valid]) < 1e-12
     tight = Robot([lk.replace(limits=(-0.1, 0.1)) for lk in robot.links], tool=robot.tool)
-    s = kd.ik(robot, [1.3, 1.3, 1.3]).within_limits(tight)
+    s = kd.ik(robot, [1.3, 1.3, 1.3]).with_limits(tight)
     assert not s.valid.any() and s.reachable and "no solution within the joint limits" in s.reason
 
 
@@ -428,7 +428,7 @@ def test_result_is_immutable_and_prints_a_table():
         sol.q[0, 0] = 1.0
     text = str(sol)
     assert all(b in text for b in BRANCHES) and "-2.6642" in text and "2.5102" in text
-    assert repr(sol) == text
+    assert repr(sol) == "<IKSolutions: " + text.splitlines()[0] + ">"   # one line, no arrays
     far = str(kd.ik(kd.rrr(), [0, 0, 9]))
     assert "reason: out of reach by 2 m" in far and " no" in far
     assert "3 targets" in str(kd.ik(kd.rrr(), np.ones((3, 3))))
@@ -531,7 +531,7 @@ def test_a_slot_with_non_finite_angles_or_residual_is_never_valid():
     assert bad.valid.tolist() == [False, True, False, True]
     assert not np.isfinite(bad.error[[0, 2]]).any() and np.all(bad.error[[1, 3]] < 1e-9)
     assert [lab for lab, _ in bad.solutions] == ["front-down", "back-down"]
-    assert bad.within_limits().valid.tolist() == [False, True, False, True]
+    assert bad.with_limits(robot).valid.tolist() == [False, True, False, True]
     assert finite_valid([True] * 4, np.zeros((4, 3)), [0.0, np.inf, np.nan, -np.inf]).tolist() == \
         [True, False, False, False]
     assert finite_valid(np.ones((2, 1), bool), np.array([[[0.0, np.nan]], [[1.0, 2.0]]])).tolist() == \

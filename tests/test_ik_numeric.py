@@ -34,13 +34,13 @@ def check_pose_solutions(robot, sol, T):
     Ts = kd.fk(robot, sol.q)
     perr = np.linalg.norm(Ts[..., :3, 3] - T[..., None, :3, 3], axis=-1)
     oerr = rotation_angle(Ts[..., :3, :3], T[..., None, :3, :3])
-    assert np.all(perr[sol.valid] <= 1e-9 * size)
-    assert np.all(oerr[sol.valid] <= 1e-9)
+    assert np.all(perr[sol.reaches] <= 1e-9 * size)
+    assert np.all(oerr[sol.reaches] <= 1e-9)
     np.testing.assert_allclose(sol.error, perr, atol=1e-14)
     np.testing.assert_allclose(sol.orientation_error, oerr, atol=1e-7)
     # valid slots are distinct solutions
-    for idx in np.ndindex(sol.valid.shape[:-1]):
-        qs = sol.q[idx][sol.valid[idx]]
+    for idx in np.ndindex(sol.reaches.shape[:-1]):
+        qs = sol.q[idx][sol.reaches[idx]]
         for i in range(len(qs)):
             for j in range(i):
                 assert np.max(wrapped(qs[i] - qs[j])) > 1e-6
@@ -68,11 +68,11 @@ def test_pose_targets_on_the_puma560():
     assert np.all(sol.reachable)
     check_pose_solutions(robot, sol, T)
     # the PUMA has at most 8 pose solutions (2 shoulder x 2 elbow x 2 wrist)
-    assert sol.valid.sum(-1).max() <= 8
-    assert np.mean(sol.valid.sum(-1)) >= 5
+    assert sol.reaches.sum(-1).max() <= 8
+    assert np.mean(sol.reaches.sum(-1)) >= 5
     # the wrist flip: (q4 + pi, -q5, q6 + pi) of a solution is one too; found ones pair up
     one = kd.ik(robot, T[0], n_starts=48)
-    qs = [q for _, q in one.solutions]
+    qs = list(one.q[one.reaches])     # every solution of the geometry (the limits leave fewer)
     assert len(qs) == 8
     for qa in qs:
         flip = qa + [0, 0, 0, PI, 0, PI]
@@ -84,7 +84,7 @@ def test_puma560_single_call_with_q0_finds_the_nearby_solution_first():
     robot = kd.puma560()
     q = np.array([0.3, 0.5, -0.4, 0.2, 0.6, -0.1])
     sol = kd.ik(robot, kd.fk(robot, q), q0=q + 0.05, method="numeric")  # (auto: the closed form)
-    assert sol.valid[0]
+    assert sol.reaches[0]
     np.testing.assert_allclose(wrapped(sol.q[0] - q), 0, atol=1e-8)
     near, ok = sol.nearest(q)
     assert ok and np.allclose(wrapped(near - q), 0, atol=1e-8)
@@ -99,7 +99,7 @@ def test_position_targets_on_a_4_joint_arm():
     sol = kd.ik(robot, p)
     assert sol.method == "numeric" and np.all(sol.reachable)
     err = np.linalg.norm(kd.fk(robot, sol.q)[..., :3, 3] - p[:, None], axis=-1)
-    assert np.all(err[sol.valid] <= 1e-9 * robot.reach)
+    assert np.all(err[sol.reaches] <= 1e-9 * robot.reach)
     assert sol.orientation_error is None and sol.distance is None
 
 
@@ -113,7 +113,7 @@ def test_position_targets_on_a_prismatic_arm():
         sol = kd.ik(robot, p)
         assert np.all(sol.reachable)
         err = np.linalg.norm(kd.fk(robot, sol.q)[..., :3, 3] - p[:, None], axis=-1)
-        assert np.all(err[sol.valid] <= 1e-9 * robot.reach)
+        assert np.all(err[sol.reaches] <= 1e-9 * robot.reach)
         # prismatic joints are not wrapped
         assert np.all(np.isfinite(sol.q))
 
@@ -127,7 +127,7 @@ def test_cartesian_gantry_has_one_solution():
     J = kd.jacobian(robot, q)[:3]
     np.testing.assert_allclose(np.abs(J.T @ J), np.eye(3), atol=1e-12)   # orthogonal axes
     sol = kd.ik(robot, kd.fk(robot, q)[:3, 3])
-    assert sol.branches == ("solution 1",) and sol.valid.all()
+    assert sol.branches == ("solution 1",) and sol.reaches.all()
     np.testing.assert_allclose(sol.q[0], q, atol=1e-9)
 
 
@@ -136,18 +136,18 @@ def test_unreachable_targets_are_reported_never_a_false_success():
     T = kd.fk(robot, np.zeros(6))
     T[:3, 3] = [3.0, 0.0, 0.5]                          # beyond the arm's reach
     sol = kd.ik(robot, T, method="numeric")
-    assert not sol.reachable and not sol.valid.any()
+    assert not sol.reachable and not sol.reaches.any()
     assert "no solution found" in sol.reason and "best position residual" in sol.reason
     assert np.all(np.isfinite(sol.q)) and np.all(sol.error > 1.0)
     # a position target beyond the sum of the link lengths: provably out of reach
     arm = random_robot(np.random.default_rng(1), 4, prismatic=False, inertia=False)
     far = arm.T_world_base[:3, 3] + [0.0, 0.0, arm.reach + 0.5]
     sol = kd.ik(arm, far)
-    assert not sol.reachable and not sol.valid.any()
+    assert not sol.reachable and not sol.reaches.any()
     assert sol.reason.startswith("out of reach by at least 0.5 m")
     # the folded hole of a family arm, solved numerically: not found, says so
     sol = kd.ik(kd.rrr(1.0, 3.0, 2.0), [0.2, 0.1, 1.3], method="numeric")
-    assert not sol.reachable and not sol.valid.any() and "no solution found" in sol.reason
+    assert not sol.reachable and not sol.reaches.any() and "no solution found" in sol.reason
     assert np.min(sol.error) > 0.5                      # 1 m - 0.37 m from the shoulder
 
 
@@ -159,9 +159,9 @@ def test_numeric_matches_the_closed_form_on_a_family_arm():
     closed = kd.ik(robot, p)
     numeric = kd.ik(robot, p, method="numeric", n_starts=24)
     assert closed.method == "analytic" and numeric.method == "numeric"
-    assert numeric.q.shape[-2] == 4 and np.all(numeric.valid.sum(-1) == 4)
+    assert numeric.q.shape[-2] == 4 and np.all(numeric.reaches.sum(-1) == 4)
     for i in range(10):
-        for qn in numeric.q[i][numeric.valid[i]]:
+        for qn in numeric.q[i][numeric.reaches[i]]:
             assert np.min(np.max(wrapped(closed.q[i] - qn), -1)) < 1e-7
 
 
@@ -176,8 +176,8 @@ def test_deterministic_and_batch_equals_loop():
         one = kd.ik(robot, T[i], seed=5)
         k = len(one.branches)
         np.testing.assert_array_equal(one.q, a.q[i, :k])
-        np.testing.assert_array_equal(one.valid, a.valid[i, :k])
-        assert not a.valid[i, k:].any()
+        np.testing.assert_array_equal(one.reaches, a.reaches[i, :k])
+        assert not a.reaches[i, k:].any()
 
 
 def test_a_batch_in_chunks_gives_the_same_answers(monkeypatch):
@@ -190,7 +190,7 @@ def test_a_batch_in_chunks_gives_the_same_answers(monkeypatch):
     monkeypatch.setattr(batch, "CHUNK", 24)          # 3 targets a chunk
     parts = kd.ik(robot, T, method="numeric", n_starts=8)
     np.testing.assert_array_equal(parts.q, whole.q)
-    np.testing.assert_array_equal(parts.valid, whole.valid)
+    np.testing.assert_array_equal(parts.reaches, whole.reaches)
     np.testing.assert_array_equal(parts.search.starts, whole.search.starts)
     assert list(parts.note) == list(whole.note)
 
@@ -259,14 +259,14 @@ def test_numeric_search_finds_every_closed_form_solution_on_99_percent_of_poses(
     check_pose_solutions(robot, num, T)
     complete = 0
     for i in range(len(q)):
-        got, want = num.q[i][num.valid[i]], closed.q[i][closed.valid[i]]
+        got, want = num.q[i][num.reaches[i]], closed.q[i][closed.reaches[i]]
         assert _found(q[i][None], want)               # the oracle has the joint vector that made the pose
         assert _found(got, want)                      # nothing that is not a solution
         complete += _found(want, got)
     assert complete >= 198
     s = num.search
     assert s.complete.all() and not s.redundant
-    np.testing.assert_array_equal(s.solutions, num.valid.sum(-1))
+    np.testing.assert_array_equal(s.solutions, num.reaches.sum(-1))
     assert np.all(s.starts >= 2 * 24) and np.all(s.last_round >= 24) and np.all(s.rounds >= 2)
     assert "the last round found no new solution" in num.note[0]
     assert f"after its {s.last_round[0]} starts found nothing new" in num.note[0]

@@ -55,7 +55,7 @@ def test_front_faces_the_wrist_centre_and_up_is_above_the_line(name):
     for q in rng.uniform(-np.pi, np.pi, (60, 6)):
         sol = kd.ik(robot, kd.fk(robot, q))
         assert sol.method == "analytic"
-        for label, qs, ok in zip(sol.branches, sol.q, sol.valid, strict=True):
+        for label, qs, ok in zip(sol.branches, sol.q, sol.reaches, strict=True):
             if not ok:
                 continue
             facing, elbow, offset, rise = _shape(robot, qs)
@@ -75,7 +75,7 @@ def test_a_target_in_front_of_a_kuka_arm_is_reached_front_up_facing_it():
     T = np.eye(4)
     T[:3, :3] = np.diag([-1.0, 1.0, -1.0])          # tool pointing down
     T[:3, 3] = (0.6, 0.1, 0.5)
-    sol = kd.ik(robot, T).within_limits()
+    sol = kd.ik(robot, T)
     i = list(sol.branches).index("front-up-noflip")
     assert sol.valid[i]
     assert abs(abs(sol.q[i][0]) - np.arctan2(0.1, 0.6)) < 1e-9

@@ -39,7 +39,7 @@ def wrist_arm(rng, convention, right_angles=True):
 def check_round_trip(robot, q, sol):
     T = kd.fk(robot, q)
     F = kd.fk(robot, sol.q)  # independent check of every slot
-    ok = sol.valid
+    ok = sol.reaches
     np.testing.assert_allclose(F[..., :3, 3][ok], np.broadcast_to(T[..., None, :3, 3], F[..., :3, 3].shape)[ok],
                                atol=1e-9 * robot.reach)
     np.testing.assert_allclose(F[..., :3, :3][ok], np.broadcast_to(T[..., None, :3, :3], F[..., :3, :3].shape)[ok],
@@ -54,9 +54,9 @@ def test_puma_eight_solutions_by_forward_kinematics(rng):
     q = q[np.abs(np.sin(q[:, 4])) > 0.05]  # away from the wrist singularity q5 = 0
     sol = kd.ik(robot, kd.fk(robot, q))
     assert sol.method == "analytic" and sol.branches == LABELS
-    assert sol.valid.all() and sol.reachable.all()
+    assert sol.reaches.all() and sol.reachable.all()
     assert np.max(check_round_trip(robot, q, sol)) < 1e-7  # the pose's own q is one of the eight
-    assert sol.error[sol.valid].max() < 1e-10 and sol.orientation_error[sol.valid].max() < 1e-10
+    assert sol.error[sol.reaches].max() < 1e-10 and sol.orientation_error[sol.reaches].max() < 1e-10
     # the eight are distinct, and noflip / flip are the wrist's two ways: q5 of opposite sign
     q5 = sol.q[..., 4]
     assert np.all(np.sign(q5[:, 0::2]) == -np.sign(q5[:, 1::2]))
@@ -71,7 +71,7 @@ def test_puma_solutions_are_the_numeric_solvers(rng):
     closed = kd.ik(robot, T)
     numeric = kd.ik(robot, T, method="numeric", n_starts=48)
     for k in range(q.shape[0]):
-        found = numeric.q[k][numeric.valid[k]]
+        found = numeric.q[k][numeric.reaches[k]]
         assert len(found) == 8
         for s in closed.q[k]:  # each closed-form solution is one the numeric solver found, and back
             assert wrapped(found - s).max(-1).min() < 1e-6
@@ -88,11 +88,11 @@ def test_random_wrist_arms_round_trip(rng, convention):
         assert sol.method == "analytic"
         near = check_round_trip(robot, q, sol)
         assert np.median(near) < 1e-9 and np.mean(near < 1e-6) > 0.97  # misses only near singular poses
-        assert sol.valid.mean() > 0.99
+        assert sol.reaches.mean() > 0.99
         for k in range(5):  # one pose at a time (a separate path in plain floats): the same answers
             one = kd.ik(robot, kd.fk(robot, q[k]))
             np.testing.assert_allclose(one.q, sol.q[k], atol=1e-9)
-            np.testing.assert_array_equal(one.valid, sol.valid[k])
+            np.testing.assert_array_equal(one.reaches, sol.reaches[k])
 
 
 def test_a_wrist_with_other_twists_says_which_orientations_it_cannot_reach(rng):
@@ -103,7 +103,7 @@ def test_a_wrist_with_other_twists_says_which_orientations_it_cannot_reach(rng):
     T = kd.fk(robot, q[0])
     R = T[:3, :3] @ np.diag([1.0, -1.0, -1.0])  # the tool turned upside down about its x axis
     other = kd.ik(robot, np.block([[R, T[:3, 3:]], [np.zeros((1, 3)), np.ones((1, 1))]]))
-    if not other.valid.any():  # this wrist cannot point there: said so, never NaN
+    if not other.reaches.any():  # this wrist cannot point there: said so, never NaN
         assert "the wrist cannot turn to this orientation" in other.reason
     assert np.all(np.isfinite(other.q))
 
@@ -114,7 +114,7 @@ def test_wrist_singularity_is_flagged_and_still_exact():
     T = kd.fk(robot, q)
     sol = kd.ik(robot, T, q0=[0, 0, 0, 0.25, 0, 0])
     assert "wrist singular" in sol.reason and "q4 set to 0.25" in sol.reason
-    F = kd.fk(robot, sol.q[sol.valid])
+    F = kd.fk(robot, sol.q[sol.reaches])
     np.testing.assert_allclose(F, np.broadcast_to(T, F.shape), atol=1e-9)
     # the arm branch of the pose has its wrist singular: there the free q4 takes q0's value and flip
     # and noflip coincide (the other branches put frame 3 elsewhere, their wrists are not singular)
@@ -149,7 +149,7 @@ def test_unreachable_wrist_centre_is_reported():
     T = np.eye(4)
     T[:3, 3] = [3.0, 0.0, 0.5]
     sol = kd.ik(robot, T)
-    assert not sol.valid.any() and not sol.reachable
+    assert not sol.reaches.any() and not sol.reachable
     assert "the wrist centre is out of reach" in sol.reason and np.all(np.isfinite(sol.q))
 
 
@@ -168,7 +168,8 @@ def test_puma_labels_are_the_robotics_toolbox_configurations():
     sol = kd.ik(kd.puma560(), kd.fk(kd.puma560(), q))
     for cfg, ref in rtb.items():
         label = "-".join(names[c] for c in cfg)
-        got, ok = sol.branch(label)
+        got, _ = sol.branch(label)      # the Toolbox ignores the joint limits: compare what reaches
+        ok = sol.reaches[sol.branches.index(label)]
         assert ok and wrapped(got - np.array(ref)).max() < 1e-9, (label, got, ref)
 
 
@@ -180,7 +181,7 @@ def test_next_to_the_wrist_singularity_the_answers_stay_exact(eps):
     q = np.array([0.3, -0.5, 0.4, 0.7, eps, -0.2])
     T = kd.fk(robot, q)
     for sol in (kd.ik(robot, T), kd.ik(robot, T[None])):
-        assert sol.valid.all()
+        assert sol.reaches.all()
         assert sol.orientation_error.max() < 1e-12 and sol.error.max() < 1e-12
     own = kd.ik(robot, T).q
     # the pose's own q is among them, up to how q4 and q6 share their common turn (ill-conditioned
@@ -196,6 +197,6 @@ def test_a_solution_exactly_on_a_joint_limit_is_kept():
     for j, side in ((4, 1), (1, 1), (2, 0)):  # q5 at its upper limit, q2 at its upper, q3 at its lower
         q = np.array([0.2, 0.8, -1.0, 0.3, 1.2, -0.4])
         q[j] = lim[j, side]
-        sol = kd.ik(robot, kd.fk(robot, q)).within_limits()
+        sol = kd.ik(robot, kd.fk(robot, q))
         own = int(np.argmin(wrapped(sol.q - q).max(-1)))
-        assert wrapped(sol.q[own] - q).max() < 1e-9 and sol.valid[own], (j, sol.q[own] - q)
+        assert wrapped(sol.q[own] - q).max() < 1e-9 and sol.reaches[own], (j, sol.q[own] - q)

@@ -59,7 +59,7 @@ MOTION_KEYS = {
     "circ": ["name", "kind", "profile", "branch", "center", "radius", "normal", *SAMPLES],
 }
 IK_KEYS = ["target", "reachable", "reason", "method", "note", "boundary", "waist_axis", "solutions"]
-ROW_KEYS = ["branch", "q", "valid", "within_limits", "residual"]
+ROW_KEYS = ["branch", "q", "valid", "reaches", "within_limits", "residual"]
 ERRATA_KEYS = {"matlab_d_on_joint2": ["lengths", "matlab_hand", "hand"], "theta2": ["points", "why"],
                "coefficients": ["report", "ours"], "solution_count": None,
                "mass_matrix": ["q", "report_rows_23", "report_M23", "report_M32", "ours", "asymmetry", "min_eig"],

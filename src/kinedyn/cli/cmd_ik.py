@@ -114,7 +114,7 @@ def run(args) -> int:
         failure = f"{robot.name}: {what} at {where} is unreachable: {table.reason}"
     elif not ok:
         failure = f"{robot.name}: {what} at {where}: no solution" + (
-            " within the joint limits" if any(not r.within_limits for r in rows) else "")
+            " within the joint limits" if any(r.reaches for r in rows) else "")
 
     if args.json:
         print(dumps({"robot": robot.name, **to_json(table)}))
@@ -144,7 +144,7 @@ def run(args) -> int:
             q = np.where(robot.revolute, np.degrees(q), q)
         cells = [_fmt(v) if math.isfinite(v) else "-" for v in q]
         res = "-" if r.residual is None else f"{r.residual:.2e}"
-        valid = "yes" if r.valid else ("no" if r.within_limits else "no (limits)")
+        valid = "yes" if r.valid else ("no (limits)" if r.reaches else "no")
         body.append([r.branch, *cells, valid, res])
         if args.rpy is not None:
             body[-1].append("-" if r.orientation_residual is None else f"{r.orientation_residual:.2e}")

@@ -445,6 +445,6 @@ def _ik_redundant(robot, arr, pose, batch, tp, tR, q0b, tol, max_iter, n_starts,
                            rounds=np.ones(B, int), exhausted=np.ones(B, bool), starts=np.full(B, S),
                            last_round=np.full(B, S))
     d = _numeric_diag(robot, res, tp, pose, tol, max_iter, n_starts, redundant=True, weights=weights)
-    return IKSolutions(q=q.reshape(batch + (1, n)), valid=ok.reshape(batch + (1,)), branches=("nearest",),
+    return IKSolutions(q=q.reshape(batch + (1, n)), valid=conv.reshape(batch + (1,)), branches=("nearest",),
                        reachable=conv.reshape(batch), boundary=np.zeros(batch, bool), waist_axis=np.zeros(batch, bool),
                        method="numeric", target=arr, robot=robot, diag=d, dropped=conv & ~ok)

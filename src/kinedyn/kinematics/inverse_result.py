@@ -9,8 +9,8 @@ import numpy as np
 from ..errors import InputError
 from ._input import joint_array
 from .forward import fk, tool_position
-from .inverse_analytic import TWO_PI, wrap_inplace
-from .inverse_numeric import NumericDiagnostics, NumericSearch, arm_size, rotation_vector
+from .inverse_analytic import wrap_inplace
+from .inverse_numeric import NumericDiagnostics, NumericSearch, arm_size, rotation_vector, turn_into_limits
 from .inverse_reasons import notes, reasons
 
 
@@ -40,13 +40,24 @@ class IKSolutions:
     Attributes
     ----------
     q : ndarray, shape (..., k, n)
-        Candidate joint vectors, one per branch (rad for revolute joints, wrapped to (-pi, pi];
-        m for prismatic ones). Never NaN: an invalid slot holds the closest configuration the
+        Candidate joint vectors, one per branch (rad for revolute joints, m for prismatic ones).
+        Angles follow the one rule of docs/conventions.md ("Angles"): the turn of the angle
+        (q + 2 pi k) inside the joint's limits nearest 0, and where no turn is inside, the one
+        in (-pi, pi] (so (-pi, pi] for a joint without limits, or whose limits contain it).
+        Never NaN: a slot that does not reach the target holds the closest configuration the
         method found. For the closed form that is the exact solution for the *nearest reachable
         point* (an out-of-reach target gets the arm stretched, or folded, towards it); for the
         numeric solver it is the start's end point with the lowest residual.
     valid : ndarray of bool, shape (..., k)
-        Which slots are solutions; never True for a slot whose angles or residual are not finite.
+        Which slots are solutions the robot can take: they reach the target **and** lie within
+        the joint limits (``reaches & within_limits``), as ``kinedyn ik`` marks them ("yes";
+        "no (limits)" for one that reaches but is outside). Never True for a slot whose angles
+        or residual are not finite.
+    reaches : ndarray of bool, shape (..., k)
+        Which slots put the tool on the target, whatever the joint limits.
+    within_limits : ndarray of bool, shape (..., k)
+        Which slots' ``q`` lie inside the joint limits (to 1e-12; all True without limits),
+        whether or not they reach the target. ``.with_limits(robot)`` judges by another robot's.
     branches : tuple of k str
         Slot labels. Closed form: ``("front-up", "front-down", "back-up", "back-down")``;
         numeric: ``("solution 1", ...)`` (distinct solutions first, in start order).
@@ -109,19 +120,21 @@ class IKSolutions:
         The target as given (world frame).
     """
 
-    __slots__ = ("q", "valid", "branches", "reachable", "boundary", "waist_axis", "method", "target",
-                 "_robot", "_diag", "_dropped", "_cache")
+    __slots__ = ("branches", "reachable", "boundary", "waist_axis", "method", "target",
+                 "_q", "_reaches", "_robot", "_limits", "_diag", "_dropped", "_cache")
 
     def __init__(self, *, q, valid, branches, reachable, boundary, waist_axis, method, target, robot,
-                 diag, dropped=None):
+                 diag, dropped=None, limits=None):
+        # ``valid`` here is the solver's verdict (the slot reaches the target); the joint limits
+        # (``limits``, default the robot's own) are applied on first use of q / valid.
         s = object.__setattr__
         q = np.asarray(q, dtype=float)
         if not math.isfinite(q.sum()):  # a NaN or inf somewhere (one fast pass): check slot by slot
             # A slot whose angles (so its residual) are not finite is never a solution, whatever
             # the solver said.
             valid = finite_valid(valid, q)
-        s(self, "q", _readonly(q))
-        s(self, "valid", _readonly(valid))
+        s(self, "_q", q)
+        s(self, "_reaches", _readonly(valid))
         s(self, "branches", tuple(branches))
         s(self, "reachable", _readonly(reachable))
         s(self, "boundary", _readonly(boundary))
@@ -129,18 +142,63 @@ class IKSolutions:
         s(self, "method", method)
         s(self, "target", _readonly(target))
         s(self, "_robot", robot)
+        s(self, "_limits", robot.joint_limits if limits is None else limits)
         s(self, "_diag", diag)  # the solver's diagnostics (a frozen dataclass, one per method)
-        s(self, "_dropped", dropped)  # (N,) where within_limits left no solution, or None
+        s(self, "_dropped", dropped)  # (N,) where the solver's own limits left no solution, or None
         s(self, "_cache", {})
 
     def __setattr__(self, name, value):
         raise AttributeError("IKSolutions is immutable")
 
+    # -- the joint limits, applied on first use ------------------------------------------------
+    def _limited(self):
+        """``(q, within_limits)`` by the one angle rule (docs/conventions.md, "Angles"): each
+        revolute angle is the turn of it (q + 2 pi k) inside the joint's limits nearest 0, and where
+        no turn is inside, the one in (-pi, pi]; a value on a limit counts as inside to 1e-12 (of
+        the limit, or of 1), the rounding of the IK's arithmetic."""
+        c = self._cache
+        if "limited" not in c:
+            q, lim = self._q, self._limits
+            if np.all(np.isinf(lim)):   # no limits: nothing to move, every slot inside
+                inside = np.ones(q.shape[:-1], dtype=bool)
+            else:
+                rev = np.asarray(self._robot.revolute, dtype=bool)
+                lo, hi = lim[:, 0], lim[:, 1]
+                finite = np.isfinite(q)
+                qf = np.where(finite, q, 0.0)
+                q = np.where(finite, turn_into_limits(qf, 0.0, rev, lo, hi), q)
+                slack = 1e-12 * np.maximum(1.0, np.where(np.isfinite(lim), np.abs(lim), 0.0))
+                inside = np.all((q >= lo - slack[:, 0]) & (q <= hi + slack[:, 1]), axis=-1)
+            c["limited"] = (_readonly(q), _readonly(inside), _readonly(self._reaches & inside))
+        return c["limited"]
+
+    @property
+    def q(self) -> np.ndarray:
+        """Joint vectors (..., k, n): rad for revolute joints, m for prismatic ones; angles by the
+        one rule (the turn inside the joint limits nearest 0, else in (-pi, pi])."""
+        return self._limited()[0]
+
+    @property
+    def reaches(self) -> np.ndarray:
+        """(..., k) bool: the slot puts the tool on the target, whatever the joint limits."""
+        return self._reaches
+
+    @property
+    def within_limits(self) -> np.ndarray:
+        """(..., k) bool: every joint of the slot's ``q`` is inside its limits (True for a robot
+        without limits), whether or not the slot reaches the target."""
+        return self._limited()[1]
+
+    @property
+    def valid(self) -> np.ndarray:
+        """(..., k) bool: the slot is a solution the robot can take, ``reaches & within_limits``."""
+        return self._limited()[2]
+
     # -- derived, computed on first use --------------------------------------------------------
     @property
     def batch_shape(self) -> tuple:
         """Shape of the batch of targets, ``()`` for a single target."""
-        return self.q.shape[:-2]
+        return self._q.shape[:-2]
 
     @property
     def _pose(self) -> bool:
@@ -191,7 +249,11 @@ class IKSolutions:
     @property
     def reason(self):
         if "reason" not in self._cache:
-            r = reasons(self._diag, self.batch_shape, self._dropped)
+            # where the joint limits leave no solution of those that reach the target
+            dropped = np.any(self._reaches, -1) & ~np.any(self.valid, -1)
+            if self._dropped is not None:
+                dropped = dropped | np.reshape(self._dropped, dropped.shape)
+            r = reasons(self._diag, self.batch_shape, dropped if dropped.any() else None)
             self._cache["reason"] = str(r[()]) if r.ndim == 0 else _readonly(r)
         return self._cache["reason"]
 
@@ -273,35 +335,18 @@ class IKSolutions:
             q = np.where(rev, qr + wrap_inplace(q - qr), q)
         return q, valid
 
-    def within_limits(self, robot=None) -> IKSolutions:
-        """A copy in which solutions outside the joint limits are invalid.
-
-        A revolute angle outside its limits is first replaced by its +-2 pi (then +-4 pi)
-        equivalent when that lies inside (so ``q`` may leave (-pi, pi] where the limits do). A
-        solution on a limit counts as inside to 1e-12 (of the limit, or of 1), the rounding of
-        the IK's arithmetic.
-        ``reachable`` keeps its meaning (the geometry); ``reason`` notes when no solution is left.
-        """
-        robot = self._robot if robot is None else robot
-        if robot.dof != self.q.shape[-1]:
-            raise InputError(f"robot must have {self.q.shape[-1]} joints like the solved one, "
-                             f"got {robot.dof}")
-        lim = robot.joint_limits
-        slack = 1e-12 * np.maximum(1.0, np.where(np.isfinite(lim), np.abs(lim), 0.0))  # rounding at a limit
-        lo, hi = lim[:, 0] - slack[:, 0], lim[:, 1] + slack[:, 1]
-        q = np.array(self.q)
-        ok = (q >= lo) & (q <= hi)
-        for k in (1, -1, 2, -2):
-            cand = q + robot.revolute * (k * TWO_PI)
-            take = ~ok & robot.revolute & (cand >= lo) & (cand <= hi)
-            q = np.where(take, cand, q)
-            ok |= take
-        inside = np.all(ok, axis=-1)
-        dropped = np.any(self.valid, -1) & ~np.any(self.valid & inside, -1)
-        return IKSolutions(q=q, valid=self.valid & inside, branches=self.branches,
-                           reachable=self.reachable, boundary=self.boundary,
-                           waist_axis=self.waist_axis, method=self.method, target=self.target,
-                           robot=self._robot, diag=self._diag, dropped=dropped)
+    def with_limits(self, robot) -> IKSolutions:
+        """The same solutions judged by ``robot``'s joint limits (a robot with the same joints, e.g.
+        the solved one with tighter limits): ``q``, ``within_limits`` and ``valid`` follow them,
+        ``reaches`` and ``reachable`` (the geometry) do not change; ``reason`` notes when no
+        solution is left."""
+        if getattr(robot, "dof", None) != self._q.shape[-1]:
+            raise InputError(f"robot must have {self._q.shape[-1]} joints like the solved one, "
+                             f"got {getattr(robot, 'dof', robot)!r}")
+        return IKSolutions(q=self._q, valid=self._reaches, branches=self.branches, reachable=self.reachable,
+                           boundary=self.boundary, waist_axis=self.waist_axis, method=self.method,
+                           target=self.target, robot=self._robot, diag=self._diag, dropped=self._dropped,
+                           limits=robot.joint_limits)
 
     @property
     def solutions(self) -> list:
@@ -315,40 +360,66 @@ class IKSolutions:
         return len(self.branches)
 
     # -- display -------------------------------------------------------------------------------
-    def __str__(self) -> str:
+    def _verdicts(self):
+        """Per slot of a single target, the word ``kinedyn ik`` prints: yes, no (limits), no."""
+        return ["yes" if v else ("no (limits)" if r else "no")
+                for v, r in zip(self.valid.tolist(), self._reaches.tolist(), strict=True)]
+
+    def _head(self) -> str:
+        """One line: method, target, joints, branches, how many valid (and outside the limits)."""
+        n = self._q.shape[-1]
         if self.batch_shape != ():
             total = int(np.prod(self.batch_shape))
-            parts = [f"{int(np.count_nonzero(self.reachable))} reachable"]
+            parts = [f"{int(np.count_nonzero(self.reachable))} reachable",
+                     f"{int(np.count_nonzero(np.any(self.valid, -1)))} with a valid solution"]
             if np.any(self.boundary):
                 parts.append(f"{int(np.count_nonzero(self.boundary))} on the boundary")
             if np.any(self.waist_axis):
                 parts.append(f"{int(np.count_nonzero(self.waist_axis))} on the waist axis")
-            return (f"IK ({self.method}) for {total} targets, batch shape {self.batch_shape}, "
+            return (f"IK ({self.method}) for {total} targets, batch shape {self.batch_shape}, {n} joints, "
                     f"{len(self.branches)} slots each: " + ", ".join(parts))
-        n = self.q.shape[-1]
         tgt = self.target[:3, 3] if self._pose else self.target
         nv = int(np.count_nonzero(self.valid))
-        head = (f"IK ({self.method}) for target ({', '.join(f'{x:.6g}' for x in tgt)})"
-                f"{' (pose)' if self._pose else ''}: {nv} solution{'s' if nv != 1 else ''}")
-        width = max(len(b) for b in self.branches)
-        cols = [f"{'branch':<{width}}"] + [f"{'q' + str(j + 1):>9}" for j in range(n)] + \
-               [f"{'error [m]':>10}", "valid"]
-        lines = [head, "  " + "  ".join(cols)]
+        out = int(np.count_nonzero(self._reaches & ~self.valid))
+        return (f"IK ({self.method}) for target ({', '.join(f'{x:.6g}' for x in tgt)}) m"
+                f"{' (pose)' if self._pose else ''}, {n} joints: {nv} valid solution{'s' if nv != 1 else ''}"
+                f" of {len(self.branches)} slot{'s' if len(self.branches) != 1 else ''}"
+                + (f", {out} outside the joint limits" if out else ""))
+
+    def _rows(self):
         err = self.error
-        for i, lab in enumerate(self.branches):
-            row = [f"{lab:<{width}}"] + [f"{round(float(x), 4) + 0.0:>9.4f}" for x in self.q[i]] + \
-                  [f"{err[i]:>10.2e}", "yes" if self.valid[i] else "no"]
-            lines.append("  " + "  ".join(row))
-        lines.append("  joint units: rad" + ("" if np.all(self._robot.revolute) else " (m for prismatic)"))
+        return [[lab, *(f"{round(float(x), 4) + 0.0:.4f}" for x in self.q[i]), f"{err[i]:.2e}", v]
+                for i, (lab, v) in enumerate(zip(self.branches, self._verdicts(), strict=True))]
+
+    def _cols(self):
+        return ["branch"] + [f"q{j + 1}" for j in range(self._q.shape[-1])] + ["error (m)", "valid"]
+
+    def _footer(self) -> list:
+        lines = ["joint units: rad" + ("" if np.all(self._robot.revolute) else " (m for prismatic)")]
         if self.reason:
-            lines.append(f"  reason: {self.reason}")
+            lines.append(f"reason: {self.reason}")
         if self.note:
-            lines.append(f"  note: {self.note}")
-        return "\n".join(lines)
+            lines.append(f"note: {self.note}")
+        return lines
+
+    def __str__(self) -> str:
+        """The heading line, and for a single target a table of every slot (as ``kinedyn ik``)."""
+        from .._text import text_table
+
+        if self.batch_shape != ():
+            return self._head()
+        n = self._q.shape[-1]
+        lines = [self._head()] + text_table(self._cols(), self._rows(), left=(0, n + 2), indent="  ")
+        return "\n".join(lines + ["  " + x for x in self._footer()])
 
     def __repr__(self) -> str:
-        if self.batch_shape == ():
-            return self.__str__()
-        return (f"IKSolutions(method={self.method!r}, batch_shape={self.batch_shape}, "
-                f"branches={self.branches}, reachable={int(np.count_nonzero(self.reachable))}/"
-                f"{int(np.prod(self.batch_shape))})")
+        """One line: no arrays (``print(sol)`` shows the table)."""
+        return f"<IKSolutions: {self._head()}>"
+
+    def _repr_html_(self) -> str:
+        from .._text import html_table
+
+        if self.batch_shape != ():
+            return html_table(None, [], caption=self._head())
+        return html_table(self._cols(), self._rows(), caption=self._head(), left=(0, self._q.shape[-1] + 2),
+                          notes=self._footer())

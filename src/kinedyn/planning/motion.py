@@ -151,14 +151,11 @@ class Plan:
 # ------------------------------------------------------------------------------------- IK
 def solve_position(robot, p, near=None):
     """Every IK solution for the hand position ``p`` (3,), m; those outside the joint limits are not
-    valid (their angles first moved by whole turns into the limits where that is possible).
-    ``near`` (n,) seeds a numeric solver."""
+    valid (``IKSolutions.valid``; their angles first moved by whole turns into the limits where that
+    is possible). ``near`` (n,) seeds a numeric solver."""
     from ..kinematics import ik
 
-    sol = ik(robot, np.asarray(p, dtype=float), q0=near)
-    if not np.all(np.isinf(robot.joint_limits)):
-        sol = sol.within_limits()
-    return sol
+    return ik(robot, np.asarray(p, dtype=float), q0=near)
 
 
 def _fmt(p) -> str:

@@ -49,8 +49,9 @@ class IKRow:
 
     branch: str  #: the branch label (e.g. "front-down"), or "solution k" for a numeric solver
     q: np.ndarray  #: (n,) joint values, rad or m (NaN where the solver found none)
-    valid: bool  #: a solution (and inside the joint limits where the robot has them)
-    within_limits: bool  #: inside the joint limits (after moving angles by +-2 pi where that helps)
+    valid: bool  #: a solution the robot can take: reaches the target and lies within the joint limits
+    reaches: bool  #: puts the tool on the target, whatever the joint limits
+    within_limits: bool  #: ``q`` inside the joint limits (angles by the rule of docs/conventions.md, "Angles")
     residual: float | None  #: m, distance from FK of ``q`` to the target; None when ``q`` is not finite
     #: rad, the angle between the tool frame at ``q`` and a pose target's (None: not finite, or a position)
     orientation_residual: float | None = None

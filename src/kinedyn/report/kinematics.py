@@ -70,12 +70,13 @@ def ik_table(robot, target, q0=None) -> IKTable:
     """Every IK solution for one target, with an independent FK check of each.
 
     ``q0`` (n,) is handed to :func:`kinedyn.ik` (free joints, the first numeric start, the answer
-    of a redundant arm). When the robot has joint limits, a solution outside them is not valid (its angles are first
-    moved by +-2 pi where that brings them inside, see :meth:`IKSolutions.within_limits`).
+    of a redundant arm). A row is ``valid`` as in :class:`~kinedyn.kinematics.IKSolutions`: it
+    reaches the target and lies within the joint limits (angles moved by whole turns into the
+    limits where that is possible, the rule of docs/conventions.md, "Angles").
 
     Returns an :class:`~kinedyn.report.data.IKTable` with ``target``, ``reachable``, ``reason``,
     ``method``, ``note``, ``boundary``, ``waist_axis`` and ``solutions``: one
-    :class:`~kinedyn.report.data.IKRow` per branch, ``branch``, ``q`` (n,), ``valid``,
+    :class:`~kinedyn.report.data.IKRow` per branch, ``branch``, ``q`` (n,), ``valid``, ``reaches``,
     ``within_limits`` and ``residual`` (m, the distance from FK of ``q`` to the target; None when
     ``q`` is not finite). For a pose target (4, 4) each row also has ``orientation_residual``
     (rad, the angle between the tool frame at ``q`` and the target's).
@@ -84,12 +85,8 @@ def ik_table(robot, target, q0=None) -> IKTable:
 
     target = np.asarray(target, dtype=float)
     sol = ik(robot, target, q0=q0)
-    geometric = np.asarray(sol.valid, dtype=bool)
-    if np.all(np.isinf(robot.joint_limits)):
-        inside = np.ones(len(geometric), dtype=bool)
-    else:
-        sol = sol.within_limits()
-        inside = np.asarray(sol.valid, dtype=bool) | ~geometric
+    reaches = np.asarray(sol.reaches, dtype=bool)
+    inside = np.asarray(sol.within_limits, dtype=bool)
     q = np.asarray(sol.q, dtype=float)
     valid = np.asarray(sol.valid, dtype=bool)
     finite = np.all(np.isfinite(q), axis=-1)
@@ -103,7 +100,8 @@ def ik_table(robot, target, q0=None) -> IKTable:
             E = np.swapaxes(F[..., :3, :3], -1, -2) @ target[:3, :3]
             skew = np.stack([E[..., 2, 1] - E[..., 1, 2], E[..., 0, 2] - E[..., 2, 0], E[..., 1, 0] - E[..., 0, 1]], -1)
             turn[finite] = np.arctan2(0.5 * np.linalg.norm(skew, axis=-1), 0.5 * (np.trace(E, axis1=-2, axis2=-1) - 1))
-    rows = tuple(IKRow(branch=str(label), q=q[k], valid=bool(valid[k]), within_limits=bool(inside[k]),
+    rows = tuple(IKRow(branch=str(label), q=q[k], valid=bool(valid[k]), reaches=bool(reaches[k]),
+                       within_limits=bool(inside[k]),
                        residual=float(residual[k]) if finite[k] else None,
                        orientation_residual=float(turn[k]) if pose and finite[k] else None)
                  for k, label in enumerate(sol.branches))

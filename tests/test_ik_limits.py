@@ -1,0 +1,142 @@
+"""``valid`` means the same in Python and on the command line: the slot reaches the target and lies
+within the joint limits; ``reaches`` ignores the limits; angles follow one rule (the turn inside the
+limits nearest 0, else (-pi, pi]; docs/conventions.md, "Angles")."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pytest
+
+import kinedyn as kd
+from kinedyn.cli import main
+from kinedyn.io import save_robot
+from kinedyn.transforms import matrix_to_rpy
+
+PI = math.pi
+
+
+def cli_json(capsys, *argv):
+    code = main([str(a) for a in argv] + ["--json"])
+    out, err = capsys.readouterr()
+    return code, json.loads(out), err
+
+
+def limited_rrr():
+    # q1 only on [0, 5] rad: a negative waist angle is given as its turn q1 + 2 pi; q2 on [-2, 0]
+    return kd.rrr(limits=[(0.0, 5.0), (-2.0, 0.0), (-3.0, 3.0)])
+
+
+def rule(q, lim, revolute):
+    """The angle rule, written out plainly: of q + 2 pi k (k = -3..3), the one inside the limits
+    nearest 0; none inside: q wrapped to (-pi, pi]."""
+    out = np.array(q, dtype=float)
+    for j in range(len(out)):
+        if not revolute[j]:
+            continue
+        w = math.remainder(out[j], 2 * PI)
+        w = PI if w == -PI else w
+        inside = [w + 2 * PI * k for k in range(-3, 4) if lim[j, 0] - 1e-12 <= w + 2 * PI * k <= lim[j, 1] + 1e-12]
+        out[j] = min(inside, key=abs) if inside else w
+    return out
+
+
+@pytest.mark.parametrize("case", ["rrr", "puma-pose"])
+def test_python_and_cli_agree_on_valid_reaches_and_angles(capsys, tmp_path, case):
+    if case == "rrr":
+        robot, p = limited_rrr(), np.array([-0.9, 1.4, 1.1])
+        target, extra = p, []
+    else:
+        robot = kd.puma560()          # joint 2 on [-45, 225] deg, 3 on [-225, 45] deg: several slots outside
+        q = np.radians([20.0, 200.0, -30.0, 40.0, 60.0, -70.0])
+        target = kd.fk(robot, q)
+        p = target[:3, 3]
+        extra = ["--rpy", *matrix_to_rpy(target[:3, :3])]
+    path = save_robot(robot, tmp_path / "arm.toml")
+    sol = kd.ik(robot, target)
+    code, data, err = cli_json(capsys, "ik", *p, "--robot", path, *extra)
+    assert code == 0, err
+    rows = data["solutions"]
+    assert [r["branch"] for r in rows] == list(sol.branches)
+    assert [r["valid"] for r in rows] == sol.valid.tolist()
+    assert [r["reaches"] for r in rows] == sol.reaches.tolist()
+    assert [r["within_limits"] for r in rows] == sol.within_limits.tolist()
+    np.testing.assert_allclose([r["q"] for r in rows], sol.q, rtol=0, atol=1e-9)
+    # the case is a real one: some slots reach the target outside the limits, some are valid
+    assert sol.valid.any() and (sol.reaches & ~sol.valid).any()
+    np.testing.assert_array_equal(sol.valid, sol.reaches & sol.within_limits)
+    # every slot that reaches does so by forward kinematics, whatever the limits
+    F = kd.fk(robot, sol.q[sol.reaches])
+    assert np.max(np.linalg.norm(F[:, :3, 3] - p, axis=-1)) < 1e-9
+    # the angles follow the rule
+    lim = robot.joint_limits
+    for qs in sol.q:
+        np.testing.assert_allclose(qs, rule(qs, lim, robot.revolute), rtol=0, atol=1e-12)
+    # the text table says the same: yes / no (limits) per slot
+    code = main(["ik", *map(str, p), "--robot", str(path), *map(str, extra)])
+    out = capsys.readouterr().out
+    words = ["yes" if v else ("no (limits)" if r else "no") for v, r in zip(sol.valid, sol.reaches, strict=True)]
+    for label, word in zip(sol.branches, words, strict=True):
+        line = next(x for x in out.splitlines() if x.strip().startswith(label + " "))
+        assert word in line and (word != "no" or "no (limits)" not in line), line
+    assert f"{int(sol.valid.sum())} valid solution" in out
+
+
+def test_the_rule_moves_an_angle_into_the_limits_only_when_it_must():
+    robot = limited_rrr()
+    sol = kd.ik(robot, [-0.9, 1.4, 1.1])
+    front = sol.branches.index("front-up")
+    # the waist bearing of (-0.9, 1.4) is 2.14 rad: inside [0, 5] as it is; the back branches'
+    # -1.0 rad is given as 5.28 ... outside [0, 5] either way, so it stays in (-pi, pi]
+    assert abs(sol.q[front, 0] - math.atan2(1.4, -0.9)) < 1e-12
+    back = sol.branches.index("back-up")
+    assert abs(sol.q[back, 0] - (math.atan2(1.4, -0.9) - PI)) < 1e-12 and not sol.within_limits[back]
+    # a bearing of -1.5 rad becomes 2 pi - 1.5 = 4.78, inside [0, 5]
+    s2 = kd.ik(robot, [math.cos(-1.5) * 1.2, math.sin(-1.5) * 1.2, 1.0])
+    k = s2.branches.index("front-up")
+    assert abs(s2.q[k, 0] - (2 * PI - 1.5)) < 1e-12 and s2.within_limits[k]
+    # without limits: (-pi, pi] as the closed form gives it
+    free = kd.ik(kd.rrr(), [math.cos(-1.5) * 1.2, math.sin(-1.5) * 1.2, 1.0])
+    assert abs(free.q[k, 0] + 1.5) < 1e-12 and free.within_limits.all()
+    np.testing.assert_array_equal(free.valid, free.reaches)
+
+
+def test_batches_and_other_limits():
+    robot = limited_rrr()
+    rng = np.random.default_rng(7)
+    q = rng.uniform(-PI, PI, (200, 3))
+    p = kd.fk(kd.rrr(), q)[:, :3, 3]
+    batch = kd.ik(robot, p)
+    for i in range(0, 200, 37):          # a batch gives what one target gives
+        one = kd.ik(robot, p[i])
+        np.testing.assert_array_equal(one.valid, batch.valid[i])
+        np.testing.assert_array_equal(one.q, batch.q[i])
+    lim = robot.joint_limits
+    inside = np.all((batch.q >= lim[:, 0] - 1e-12) & (batch.q <= lim[:, 1] + 1e-12), -1)
+    np.testing.assert_array_equal(batch.within_limits, inside)
+    # judged by another robot's limits (no limits): every reaching slot is valid again, in (-pi, pi]
+    loose = batch.with_limits(kd.rrr())
+    np.testing.assert_array_equal(loose.valid, batch.reaches)
+    assert np.all((loose.q > -PI) & (loose.q <= PI))
+    none_left = np.any(batch.reaches, -1) & ~np.any(batch.valid, -1)
+    assert none_left.any()
+    assert all("no solution within the joint limits" in r for r in batch.reason[none_left])
+    with pytest.raises(ValueError, match="robot must have 3 joints"):
+        batch.with_limits(kd.puma560())
+    near, ok = batch.nearest(q)         # nearest picks among valid slots only
+    assert np.all(ok == np.any(batch.valid, -1))
+    assert np.all(np.all((near >= lim[:, 0] - 1e-12) & (near <= lim[:, 1] + 1e-12), -1)[ok])
+
+
+def test_the_two_wraps_to_minus_pi_pi_agree():
+    """kinedyn.wrap_angle (the model's) and the IK's in-place wrap give the same (-pi, pi] value."""
+    from kinedyn.kinematics.inverse_analytic import wrap_inplace
+
+    rng = np.random.default_rng(1)
+    x = np.concatenate([rng.uniform(-50, 50, 10000), PI * np.arange(-9, 10), np.nextafter(PI * np.arange(-9, 10), 0),
+                        np.nextafter(PI * np.arange(-9, 10), np.inf), [0.0, -0.0, 1e-300, -1e-300]])
+    a, b = kd.wrap_angle(x), wrap_inplace(np.array(x))
+    assert np.all((a > -PI) & (a <= PI)) and np.all((b > -PI) & (b <= PI))
+    np.testing.assert_allclose(a, b, rtol=0, atol=4e-15)
