@@ -130,13 +130,15 @@ def test_batches_and_other_limits():
     assert np.all(np.all((near >= lim[:, 0] - 1e-12) & (near <= lim[:, 1] + 1e-12), -1)[ok])
 
 
-def test_the_two_wraps_to_minus_pi_pi_agree():
-    """kinedyn.wrap_angle (the model's) and the IK's in-place wrap give the same (-pi, pi] value."""
-    from kinedyn.kinematics.inverse_analytic import wrap_inplace
+def test_one_wrap_to_minus_pi_pi():
+    """kinedyn.wrap_angle (the batched wrap the IK uses) and the closed forms' scalar wrap (exact,
+    by math.remainder) give the same bits, also next to the odd multiples of pi where a wrap can
+    land on either end."""
+    from kinedyn.kinematics.inverse_analytic import _wrap1
 
-    rng = np.random.default_rng(1)
-    x = np.concatenate([rng.uniform(-50, 50, 10000), PI * np.arange(-9, 10), np.nextafter(PI * np.arange(-9, 10), 0),
-                        np.nextafter(PI * np.arange(-9, 10), np.inf), [0.0, -0.0, 1e-300, -1e-300]])
-    a, b = kd.wrap_angle(x), wrap_inplace(np.array(x))
-    assert np.all((a > -PI) & (a <= PI)) and np.all((b > -PI) & (b <= PI))
-    np.testing.assert_allclose(a, b, rtol=0, atol=4e-15)
+    seam = [np.nextafter(PI * k, d) for k in range(-9, 10) for d in (-np.inf, np.inf)] + [PI * k for k in range(-9, 10)]
+    x = np.concatenate([np.random.default_rng(1).uniform(-40, 40, 20000), seam, [0.0, 1e-300, -1e-300]])
+    a = kd.wrap_angle(x)
+    assert np.all((a > -PI) & (a <= PI))
+    np.testing.assert_array_equal(a, [_wrap1(float(v)) for v in x])
+    assert kd.wrap_angle(-PI) == PI and kd.wrap_angle(3 * PI) == _wrap1(3 * PI)

@@ -30,6 +30,7 @@ import numpy as np
 
 from .._batch import chunks
 from ..errors import InputError
+from ..model.link import wrap_inplace  # noqa: F401  (the one wrap to (-pi, pi], used here and by the numeric solver)
 from .forward import _chain
 
 BRANCHES = ("front-up", "front-down", "back-up", "back-down")
@@ -424,20 +425,3 @@ def solve_one(g: FamilyGeometry, x: float, y: float, z: float):
 def _wrap1(x: float) -> float:
     x = math.remainder(x, TWO_PI)   # in [-pi, pi]
     return math.pi if x <= -math.pi else x
-
-
-def wrap_inplace(x: np.ndarray) -> np.ndarray:
-    """Wrap angles to (-pi, pi] in place (finite input)."""
-    k = np.multiply(x, 1.0 / TWO_PI)
-    k -= 0.5
-    np.ceil(k, out=k)   # the turns to take off: x - 2 pi k in (-pi, pi] (np.rint is 4x slower)
-    k *= TWO_PI
-    x -= k
-    # Rounding can leave -pi (or a hair outside); both ends map into (-pi, pi].
-    low = x <= -math.pi
-    if low.any():
-        x[low] += TWO_PI
-    high = x > math.pi
-    if high.any():
-        x[high] -= TWO_PI
-    return x

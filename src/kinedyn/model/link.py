@@ -298,9 +298,31 @@ class Link:
 
 
 def wrap_angle(x):
-    """Wrap angles to (-pi, pi]."""
-    y = np.remainder(np.asarray(x, dtype=float) + math.pi, 2.0 * math.pi) - math.pi
-    return np.where(y == -math.pi, math.pi, y)
+    """Angles wrapped to (-pi, pi], as the IK gives them (:func:`wrap_inplace` on a copy).
+
+    x : array_like, any shape (finite). Returns an ndarray of the same shape (a float for a scalar)."""
+    x = np.array(x, dtype=float)
+    out = wrap_inplace(x.reshape(-1)).reshape(x.shape)
+    return out if out.ndim else out[()]
+
+
+def wrap_inplace(x: np.ndarray) -> np.ndarray:
+    """Wrap angles to (-pi, pi] in place (finite input); the one implementation of this wrap
+    (the closed forms' scalar ``math.remainder`` path gives the same bits, tests/test_ik_limits.py)."""
+    two_pi = 2.0 * math.pi
+    k = np.multiply(x, 1.0 / two_pi)
+    k -= 0.5
+    np.ceil(k, out=k)   # the turns to take off: x - 2 pi k in (-pi, pi] (np.rint is 4x slower)
+    k *= two_pi
+    x -= k
+    # Rounding can leave -pi (or a hair outside); both ends map into (-pi, pi].
+    low = x <= -math.pi
+    if low.any():
+        x[low] += two_pi
+    high = x > math.pi
+    if high.any():
+        x[high] -= two_pi
+    return x
 
 
 __all__ = ["Inertial", "Link", "bar_inertia", "wrap_angle", "readonly"]

@@ -72,6 +72,18 @@ class Waypoint:
         label = f", branch {self.branch} ({self.how})" if self.branch else ""
         return f"Waypoint({where}q = {np.round(self.q, 6).tolist()}{label})"
 
+    def _cells(self, name: str) -> list:
+        """One row of the plan's HTML table: name, hand, branch, how, q."""
+        hand = "-" if self.position is None else ", ".join(f"{float(x):.4g}" for x in self.position)
+        return [name, hand, self.branch or "-", self.how or "-",
+                ", ".join(f"{round(float(x), 12) + 0.0:.4g}" for x in self.q)]
+
+    def _repr_html_(self) -> str:
+        from .._text import html_table
+
+        return html_table(["point", "hand (m)", "branch", "how", "q (rad, m)"], [self._cells("")],
+                          caption="Waypoint")
+
 
 @dataclass(frozen=True, eq=False)
 class Plan:
@@ -111,8 +123,19 @@ class Plan:
     def __repr__(self) -> str:
         name = f"{self.name!r}: " if self.name else ""
         branch = f", branch {self.branch} ({self.branch_reason})" if self.branch else ""
-        return (f"Plan({name}{self.kind}, {self.profile}, {self.duration:.6g} s{branch}, "
+        n = len(self.waypoints[0].q) if self.waypoints else 0
+        return (f"Plan({name}{self.kind}, {self.profile}, {n} joint{'s' * (n != 1)}, {self.duration:.6g} s{branch}, "
                 f"{len(self.waypoints)} waypoints, {len(self.warnings)} warnings)")
+
+    def _repr_html_(self) -> str:
+        """The summary line, a table of the waypoints (hand, branch, why, joint values), the warnings."""
+        from .._text import html_table
+
+        k = len(self.waypoints)
+        names = ["start"] + [f"via {i}" for i in range(1, k - 1)] + ["end"] if k > 1 else ["start"] * k
+        rows = [w._cells(nm) for w, nm in zip(self.waypoints, names, strict=True)]
+        return html_table(["point", "hand (m)", "branch", "how", "q (rad, m)"], rows, caption=repr(self),
+                          notes=[f"warning: {w}" for w in self.warnings])
 
     @property
     def duration(self) -> float:

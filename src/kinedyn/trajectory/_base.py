@@ -143,7 +143,12 @@ def _horner(c: np.ndarray, tau: np.ndarray) -> np.ndarray:
 
 
 # --------------------------------------------------------------------------------- base classes
-@dataclass(frozen=True, eq=False)
+def _tuple(v) -> str:
+    """(0.1, -2, 3.14) for a short vector, 4 significant digits: for the one-line summaries."""
+    return "(" + ", ".join(f"{round(float(x), 12) + 0.0:.4g}" for x in np.asarray(v).reshape(-1)) + ")"
+
+
+@dataclass(frozen=True, eq=False, repr=False)
 class Trajectory:
     """A joint motion over ``0 <= t <= duration``.
 
@@ -187,6 +192,62 @@ class Trajectory:
         / factor^2)."""
         raise NotImplementedError
 
+    # -- display: a summary, never the arrays (every subclass is a dataclass with repr=False) ----
+    def _summary(self) -> tuple[str, list]:
+        """``(line, notes)``: the one-line summary and what the HTML view adds under its table."""
+        kind = getattr(self, "kind", "")
+        n = self.n
+        parts = [kind] if kind else []
+        branch = getattr(self, "branch", None)
+        if branch:
+            parts.append(f"branch {branch}")
+        parts += [f"{n} joint{'s' * (n != 1)}", f"{self.duration:.6g} s"]
+        pieces = getattr(self, "pieces", None)
+        if pieces is not None and len(pieces) > 1:
+            parts.append(f"{len(pieces)} pieces")
+        points = getattr(self, "points", None)
+        if points is not None:
+            parts.append(f"{len(points)} via points" if len(points) > 2 else "2 points")
+        notes = []
+        if hasattr(self, "sample_path"):
+            try:
+                a, b = self.sample_path(0.0)[0], self.sample_path(self.duration)[0]
+                parts.append(f"hand {_tuple(a)} -> {_tuple(b)} m")
+            except Exception:  # noqa: BLE001  (a repr never raises; the path says why elsewhere)
+                pass
+        warnings = getattr(self, "warnings", ())
+        if warnings:
+            parts.append(f"{len(warnings)} warning{'s' * (len(warnings) != 1)}")
+            notes += [str(w) for w in warnings]
+        return ", ".join(parts), notes
+
+    def _ends(self):
+        """(q_start, q_end), or None when sampling fails (a lost IK branch)."""
+        try:
+            return np.asarray(self.q_start, dtype=float), np.asarray(self.q_end, dtype=float)
+        except Exception:  # noqa: BLE001  (a repr never raises)
+            return None
+
+    def __repr__(self) -> str:
+        """One line: type, profile, joints, duration, pieces or via points, start and end (up to 7
+        joints); no coefficient arrays."""
+        line, _ = self._summary()
+        ends = self._ends()
+        if ends is not None and self.n <= 7:
+            line += f", q {_tuple(ends[0])} -> {_tuple(ends[1])}"
+        return f"<{type(self).__name__}: {line}>"
+
+    def _repr_html_(self) -> str:
+        """The summary and a table: per joint, start, end and change (rad, or m for prismatic)."""
+        from .._text import html_table
+
+        line, notes = self._summary()
+        ends = self._ends()
+        rows = [] if ends is None else [[f"q{j + 1}", f"{a:.6g}", f"{b:.6g}", f"{b - a:+.6g}"]
+                                        for j, (a, b) in enumerate(zip(*ends, strict=True))]
+        return html_table(["joint", "start", "end", "change"], rows, caption=f"{type(self).__name__}: {line}",
+                          notes=["rad for revolute joints, m for prismatic ones", *notes])
+
     @property
     def q_start(self) -> np.ndarray:
         return self.sample(0.0)[0]
@@ -196,7 +257,7 @@ class Trajectory:
         return self.sample(self.duration)[0]
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, repr=False)
 class PiecewiseTrajectory(Trajectory):
     """A piecewise polynomial joint motion (trapezoids, splines, quintic blends).
 
@@ -353,7 +414,7 @@ def _horner_scaled(G, loc, order):
     return out
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, repr=False)
 class PolynomialTrajectory(PiecewiseTrajectory):
     """One polynomial per joint over the whole motion (cubic or quintic).
 

@@ -14,7 +14,7 @@ from .trapezoidal import minimum_time
 BOUNDARY_CONDITIONS = ("clamped", "natural")
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, repr=False)  # the summary of Trajectory.__repr__
 class ViaPointTrajectory(PiecewiseTrajectory):
     """A piecewise polynomial through via points.
 

@@ -11,7 +11,7 @@ from ..errors import InputError
 from ._base import PiecewiseTrajectory, as_duration, as_limits, as_vector, limited_duration, readonly, shift_poly
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, repr=False)  # the summary of Trajectory.__repr__
 class TrapezoidalTrajectory(PiecewiseTrajectory):
     """An LSPB motion; the breakpoints are the union of every joint's blend ends.
 

@@ -14,7 +14,7 @@ from .errors import PathError, _fmt
 from .timing import _hand_peaks, _state
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, repr=False)  # the summary of Trajectory.__repr__
 class CartesianTrajectory(Trajectory):
     """A hand path followed through the IK on one branch.
 
