@@ -36,7 +36,7 @@ def test_the_readme_python_tour_runs(tmp_path):
     text = (EXAMPLES.parent / "README.md").read_text()
     blocks = re.findall(r"```python\n(.*?)```", text, re.S)
     assert blocks
-    code = "\n".join(blocks) + "\nprint(sols.q.shape, sols.branches[0], sols.valid.any(axis=-1).all())\n"
+    code = "\n".join(blocks) + "\nprint(sols.q.shape, sols.branches[0], sols.reaches.any(axis=-1).all())\n"
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300, cwd=tmp_path)
     assert proc.returncode == 0, proc.stderr
     assert "(1000, 8, 6) front-up-noflip True" in proc.stdout and "front-down" in proc.stdout

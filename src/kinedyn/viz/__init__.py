@@ -4,8 +4,10 @@ plotly for the interactive HTML report.
 ``import kinedyn`` never imports this package; importing it is light too (matplotlib and plotly
 load when a function first needs them). Every static function takes ``ax=None`` or ``fig=None``,
 returns the matplotlib Figure and never calls pyplot's ``show``: it works headless (Agg) and in
-Jupyter (a returned Figure displays itself; for an animation use
-``IPython.display.HTML(anim.to_jshtml())``).
+Jupyter, where a figure shows once when the cell that made it ends, whether the cell ends with it or
+with ``;`` (:mod:`kinedyn.viz._notebook`); for an animation use
+``IPython.display.HTML(anim.to_jshtml())``. The plotly views show offline in Jupyter (plotly.js inline
+in the first) and stay in ``jupyter nbconvert --to html`` (:mod:`kinedyn.viz._plotly_view`).
 
 Static (matplotlib)
     plot_arm, plot_arms_side_by_side, plot_branches, plot_joints, plot_torques, plot_power, plot_workspace, save_figure

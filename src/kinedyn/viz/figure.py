@@ -1,5 +1,6 @@
-"""Figure plumbing shared by the static figures: a new figure (object API, Agg, no pyplot state), 3-D
-axes set up alike, and saving (PNG on an exact 256-colour palette, SVG, PDF) atomically.
+"""Figure plumbing shared by the static figures: a new figure (object API, Agg, no pyplot state; shown
+in Jupyter, see :mod:`._notebook`), 3-D axes set up alike, and saving (PNG on an exact 256-colour
+palette, SVG, PDF) atomically.
 
 matplotlib is imported inside the functions: ``import kinedyn.viz`` stays light.
 """
@@ -18,17 +19,23 @@ from . import style
 def new_figure(figsize, fig=None, agg=True, layout="constrained"):
     """A constrained-layout :class:`Figure` (with an Agg canvas), or ``fig`` prepared for drawing.
 
+    The new figure is a :class:`~kinedyn.viz._notebook.NotebookFigure`: in Jupyter it shows itself
+    (as a cell's last expression, and, when a kinedyn function returns it to your code, at the end of
+    the cell, once); elsewhere it is a plain matplotlib Figure.
+
     ``agg=False`` keeps matplotlib's base canvas, whose ``draw_idle`` does nothing (an animation
     is then drawn once per frame, by the writer, not twice). ``layout=None`` makes a new figure
     without a layout engine (its Axes are placed by the caller).
     """
     from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from matplotlib.figure import Figure
+
+    from ._notebook import NotebookFigure, show_at_cell_end
 
     if fig is None:
-        fig = Figure(figsize=figsize, dpi=style.DPI, layout=layout)
+        fig = NotebookFigure(figsize=figsize, dpi=style.DPI, layout=layout)
         if agg:
             FigureCanvasAgg(fig)
+            show_at_cell_end(fig)   # in Jupyter: shown when the cell ends (not an animation's figure)
     else:
         _check_figure(fig)
         if fig.get_layout_engine() is None:

@@ -1,4 +1,6 @@
-"""Interactive plotly figures for the HTML report: the arm in 3-D with play/pause and a time slider.
+"""Interactive plotly figures for the HTML report and notebooks: the arm in 3-D with play/pause and a
+time slider, curves against time. The figures returned are :class:`~._plotly_view.PlotlyView`: in
+Jupyter they show offline and survive ``jupyter nbconvert --to html``.
 
 The report embeds plotly.js once, inline (:func:`plotlyjs_script`), and each figure as a
 ``<div>`` fragment without the library (:func:`html_fragment`), so the page works offline and
@@ -119,13 +121,15 @@ def arm_figure_3d(robot, q_traj, t=None, hand_path=None, title=None, frames=60, 
     Returns
     -------
     plotly.graph_objects.Figure
+        A :class:`~kinedyn.viz._plotly_view.PlotlyView` (a plotly Figure that shows itself offline in
+        Jupyter and survives ``jupyter nbconvert --to html``).
         With ``frames`` (one per shown sample), play/pause buttons and a time slider. The axes
         have equal ranges and a cubic scene, so lengths are true in every direction.
     """
-    import plotly.graph_objects as go
+    from ._plotly_view import PlotlyView
 
-    return go.Figure(arm_figure_dict(robot, q_traj, t=t, hand_path=hand_path, title=title, frames=frames,
-                                     trail=trail, height=height))
+    return PlotlyView(arm_figure_dict(robot, q_traj, t=t, hand_path=hand_path, title=title, frames=frames,
+                                      trail=trail, height=height))
 
 
 def arm_figure_dict(robot, q_traj, t=None, hand_path=None, title=None, frames=60, trail=True,
@@ -293,8 +297,11 @@ def line_figure(t, series, title=None, yaxis_title=None, colors=None, height=380
     Returns
     -------
     plotly.graph_objects.Figure
+        A :class:`~kinedyn.viz._plotly_view.PlotlyView`, as :func:`arm_figure_3d`.
     """
     import plotly.graph_objects as go
+
+    from ._plotly_view import PlotlyView
 
     t = time_array(t)
     if not hasattr(series, "items") or not series:
@@ -308,7 +315,7 @@ def line_figure(t, series, title=None, yaxis_title=None, colors=None, height=380
         colour = style.joint_color(j) if colors is None else colors[j]
         traces.append(go.Scatter(x=t, y=y, mode="lines", name=str(name),
                                  line=dict(color=colour, width=2.2)))
-    fig = go.Figure(data=traces)
+    fig = PlotlyView(data=traces)
     fig.update_layout(
         template=style.PLOTLY_TEMPLATE, font=style.PLOTLY_FONT, height=height,
         title=dict(text=title, x=0.5, y=0.97, yanchor="top") if title else None,
