@@ -151,7 +151,7 @@ def test_puma_pose_ik_solutions_by_pinocchio_forward_kinematics(rng):
         pin.forwardKinematics(model, data, pin_q(model, q))
         target = data.oMi[model.njoints - 1].homogeneous @ T_last_tool
         sol = kinedyn.ik(robot, target)
-        assert sol.method == "analytic" and sol.valid.sum() == 8
+        assert sol.method == "analytic" and sol.reaches.sum() == 8   # the geometry: Pinocchio knows no limits
         for qs in sol.q:
             pin.forwardKinematics(model, data, pin_q(model, qs))
             got = data.oMi[model.njoints - 1].homogeneous @ T_last_tool
