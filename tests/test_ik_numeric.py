@@ -393,13 +393,13 @@ def test_weights_scale_the_residual_and_the_reported_errors():
     T = kd.fk(robot, np.array([0.3, 0.5, -0.4, 0.2, 0.6, -0.1]))
     w = np.array([4.0, 1.0, 1.0, 1.0, 1.0, 9.0])
     sol = kd.ik(robot, T, weights=w)
-    assert sol.method == "numeric" and sol.valid.sum() == 8   # every closed-form solution
+    assert sol.method == "numeric" and sol.reaches.sum() == 8   # every closed-form solution
     closed = kd.ik(robot, T)
-    assert _found(closed.q, sol.q[sol.valid]) and _found(sol.q[sol.valid], closed.q)
+    assert _found(closed.q, sol.q[sol.reaches]) and _found(sol.q[sol.reaches], closed.q)
     far = T.copy()
     far[:3, 3] = [2.0, 1.0, 0.5]                                # out of reach: the slot holds the best end point
     miss = kd.ik(robot, far, weights=w)
-    assert not miss.valid.any()
+    assert not miss.reaches.any()
     F = kd.fk(robot, miss.q)
     dp = F[:, :3, 3] - far[:3, 3]
     np.testing.assert_allclose(miss.error, np.sqrt(dp**2 @ w[:3]), rtol=1e-12)

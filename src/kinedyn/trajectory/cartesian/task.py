@@ -170,7 +170,10 @@ class PoseTask:
 
 def _ik_branch(robot, target, branch):
     from ...kinematics import ik
+    from ...kinematics.inverse_analytic import canonical_branch
 
     sol = ik(robot, target)
-    q, ok = sol.branch(branch)
+    q, _ = sol.branch(branch)
+    # the branch's geometry (reaches, not valid): the path's own check says where a joint leaves its limits
+    ok = sol.reaches[..., sol.branches.index(canonical_branch(branch))]
     return np.array(q, dtype=float), np.asarray(ok, dtype=bool) & np.all(np.isfinite(q), axis=-1)
