@@ -110,7 +110,7 @@ def test_puma_first_three_joints_label_as_the_pose_closed_form():
     matched = 0
     for i in range(len(q)):
         for j, label in enumerate(pose.branches):
-            if not pose.valid[i, j]:
+            if not pose.reaches[i, j]:   # the geometry (the labels ignore the joint limits)
                 continue
             d = np.abs((pos.q[i] - pose.q[i, j, :3] + PI) % (2 * PI) - PI).max(-1)
             k = int(np.argmin(d))
