@@ -24,6 +24,7 @@ from .._batch import chunks
 from .._checks import MODEL_BOUND, positive_number
 from ..errors import InputError
 from . import inverse_analytic as _an
+from . import inverse_lowdof as _lo
 from . import inverse_numeric as _nu
 from . import inverse_pose as _po
 from ._input import joint_array
@@ -116,7 +117,7 @@ def _not_rigid(T):
 
 def ik(robot, target, *, method: str = "auto", q0=None, branch=None, tol: float | None = None,
        max_iter: int = 100, n_starts: int | None = None, seed: int = 0, weights=None,
-       geometry: IKGeometry | None = None) -> IKSolutions:
+       geometry: IKGeometry | None = None, pitch=None) -> IKSolutions:
     """Every joint solution that puts the tool on ``target``.
 
     Parameters
@@ -171,12 +172,20 @@ def ik(robot, target, *, method: str = "auto", q0=None, branch=None, tol: float 
     geometry : IKGeometry, optional
         The arm's closed-form geometry, if the caller worked it out (``kinedyn.ik_geometry``);
         default ``robot.ik_geometry`` (worked out once per robot).
+    pitch : float or array_like, shape (...,), optional
+        With a position target: also the tool's pitch, rad, the angle of its approach direction from
+        the horizontal (the plane across the waist axis), positive up, measured on the side facing
+        away from the waist axis (so -pi/2 is pointing straight down, 0 straight out); see
+        docs/conventions.md for the approach direction. For arms with a waist and three parallel pitch
+        axes (4 joints; 5 with a wrist roll, whose q5 is then free: ``q0``'s, or 0), solved in closed
+        form, four slots as for a position.
 
     Returns
     -------
     IKSolutions
-        ``q`` of shape (..., k, n); k = 4 for the closed form of a position, 8 for a pose (or
-        ``len(branch)``); for the numeric solver k is the largest number of distinct solutions
+        ``q`` of shape (..., k, n); k = 4 for the closed form of a position, 8 for a pose (4 for a
+        4- or 5-joint pitch arm, given a pose or a pitch) (or ``len(branch)``); for the numeric
+        solver k is the largest number of distinct solutions
         found for any target (at least 1); 1 for a redundant arm.
 
     Raises
@@ -213,6 +222,23 @@ def ik(robot, target, *, method: str = "auto", q0=None, branch=None, tol: float 
     elif not isinstance(geometry, IKGeometry) or geometry.dof != n:
         raise InputError(f"geometry must be the IKGeometry of this {n}-joint robot (kinedyn.ik_geometry(robot)), "
                          f"got {geometry!r}")
+    low = geometry.lowdof
+    if pitch is not None:
+        if weights is not None:
+            raise InputError("pitch and weights both say which parts of the pose count: give one (pitch for "
+                             "the closed form of a pitch arm, weights for the numeric solver)")
+        if pose:
+            raise InputError("pitch goes with a position target (..., 3); a pose target (4, 4) already gives "
+                             "the whole orientation")
+        pitch = _parse_pitch(pitch, batch)
+        if low is None:
+            raise (NotInFamilyError if method == "analytic" else InputError)(_why_no_pitch(robot, geometry))
+        if low.approach is None:
+            raise InputError(f"pitch is not defined for this arm: {low.why_no_pitch}")
+    if (pitch is not None or pose) and low is not None and method in ("auto", "analytic") and weights is None:
+        if q0 is not None and robot.has_reversed_joints:
+            q0 = q0 * robot.direction
+        return _ik_lowdof(robot, low, arr, batch, q0, branch, pitch)
     if method in ("auto", "analytic") and weights is None:
         closed = geometry.pose if pose else geometry.position
         if closed is not None:
@@ -226,6 +252,54 @@ def ik(robot, target, *, method: str = "auto", q0=None, branch=None, tol: float 
         raise InputError("branch labels exist only for the closed-form solution; this target is solved "
                          "numerically (use .nearest(q) or q0 to pick a solution)")
     return _ik_numeric(robot, arr, pose, batch, q0, tol, max_iter, n_starts, seed, weights)
+
+
+def _parse_pitch(pitch, batch):
+    try:
+        a = np.asarray(pitch, dtype=float)
+    except (TypeError, ValueError):
+        raise InputError(f"pitch must be an angle in rad (a number, or an array of the targets' batch shape "
+                         f"{batch}), got {pitch!r}") from None
+    if not np.all(np.isfinite(a)):
+        raise InputError(f"pitch must be finite, got {pitch!r}")
+    try:
+        fits = np.broadcast_shapes(a.shape, batch) == batch
+    except ValueError:
+        fits = False
+    if not fits:
+        raise InputError(f"pitch must broadcast against the targets' batch shape {batch}, got shape {a.shape}")
+    return np.broadcast_to(a, batch)
+
+
+def _why_no_pitch(robot, geometry):
+    n = robot.dof
+    if n <= 3:
+        return (f"pitch: this {n}-joint arm places its tool point only; it cannot also choose the tool's pitch "
+                "(drop pitch)")
+    return f"pitch needs an arm with a waist and three parallel pitch axes: {geometry.why_not_lowdof}"
+
+
+def _ik_lowdof(robot, g, arr, batch, q0, branch, pitch):
+    """A 4- or 5-joint pitch arm: a position with a pitch, or a full pose (:mod:`.inverse_lowdof`)."""
+    n = robot.dof
+    N = int(math.prod(batch))
+    free = np.zeros((1, n)) if q0 is None else np.broadcast_to(q0, batch + (n,)).reshape(N, n)
+    if pitch is None:
+        q, d = _lo.solve_pose(g, arr.reshape(N, 4, 4), free)
+    else:
+        q, d = _lo.solve_pitch(g, arr.reshape(N, 3), np.asarray(pitch).reshape(N), free)
+    q = _own_joints(robot, q)
+    if robot.has_reversed_joints:
+        d = dataclasses.replace(d, free=d.free * robot.direction)
+    labels, valid = BRANCHES, d.valid
+    if branch is not None:
+        labels, sel = _select(BRANCHES, branch)
+        q, valid = q[:, sel], valid[:, sel]
+    k = len(labels)
+    boundary = (d.stretched | d.folded).any(-1) & d.valid.any(-1)
+    return IKSolutions(q=q.reshape(batch + (k, n)), valid=valid.reshape(batch + (k,)), branches=labels,
+                       reachable=d.valid.any(-1).reshape(batch), boundary=boundary.reshape(batch),
+                       waist_axis=d.on_axis.reshape(batch), method="analytic", target=arr, robot=robot, diag=d)
 
 
 def _const(value, dtype=bool, shape=()):

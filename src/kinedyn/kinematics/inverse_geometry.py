@@ -13,6 +13,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from .inverse_analytic import FamilyGeometry, NotInFamilyError, family_geometry
+from .inverse_lowdof_geometry import LowDofGeometry, lowdof_geometry
 from .inverse_pose_geometry import PoseGeometry, pose_geometry
 
 
@@ -30,6 +31,11 @@ class IKGeometry:
         Why a closed form is missing ("" where it exists).
     dof : int
         The number of joints of the arm it was worked out for.
+    lowdof : LowDofGeometry or None
+        Closed form for a tool point with a pitch, or a full pose, of a 4- or 5-joint arm with a waist
+        and three parallel pitch axes (and a wrist roll), or None.
+    why_not_lowdof : str
+        Why that closed form is missing ("" where it exists).
     """
 
     position: FamilyGeometry | None
@@ -37,11 +43,15 @@ class IKGeometry:
     why_not_position: str
     why_not_pose: str
     dof: int
+    lowdof: LowDofGeometry | None = None
+    why_not_lowdof: str = ""
 
     def __str__(self) -> str:
         pos = "closed form" if self.position is not None else f"numeric ({self.why_not_position})"
         pose = (f"closed form ({self.pose.family})" if self.pose is not None
                 else f"numeric ({self.why_not_pose})")
+        if self.lowdof is not None:
+            pose = f"closed form ({self.lowdof.family})"
         return f"IK geometry: positions {pos}; poses {pose}"
 
 
@@ -62,5 +72,9 @@ def ik_geometry(robot) -> IKGeometry:
         pose, why_pose = pose_geometry(robot), ""
     except NotInFamilyError as exc:
         pose, why_pose = None, str(exc)
+    try:
+        lowdof, why_low = lowdof_geometry(robot), ""
+    except NotInFamilyError as exc:
+        lowdof, why_low = None, str(exc)
     return IKGeometry(position=position, pose=pose, why_not_position=why_pos, why_not_pose=why_pose,
-                      dof=robot.dof)
+                      dof=robot.dof, lowdof=lowdof, why_not_lowdof=why_low)

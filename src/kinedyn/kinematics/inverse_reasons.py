@@ -6,6 +6,7 @@ import math
 
 import numpy as np
 
+from . import inverse_lowdof as _lo
 from .inverse_analytic import PositionDiagnostics
 from .inverse_numeric import NumericDiagnostics
 from .inverse_pose import PoseDiagnostics
@@ -16,6 +17,8 @@ def notes(diag, batch: tuple) -> np.ndarray:
     arm is redundant; "" for the closed forms."""
     N = int(math.prod(batch))
     out = np.full(N, "", dtype=object)
+    if isinstance(diag, _lo.LowDofDiagnostics):
+        return _lo.notes(diag).reshape(batch)
     if not isinstance(diag, NumericDiagnostics):
         return out.reshape(batch)
     if diag.redundant:
@@ -48,6 +51,8 @@ def reasons(diag, batch: tuple, dropped=None) -> np.ndarray:
         out = _position_reasons(diag, N)
     elif isinstance(diag, PoseDiagnostics):
         out = _pose_reasons(diag, N)
+    elif isinstance(diag, _lo.LowDofDiagnostics):
+        out = _lo.reasons(diag)
     else:
         out = _numeric_reasons(diag, N)
     if dropped is not None:

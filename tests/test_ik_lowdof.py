@@ -1,0 +1,340 @@
+"""Closed-form IK of 4- and 5-joint pitch arms (a waist, three parallel pitch axes, and a wrist roll):
+a tool point with a pitch, or a full pose, on random arms of the family in both DH conventions.
+
+Every solution is checked by forward kinematics, the pitch by its definition computed here from the
+tool frame (independently of the solver's plane coordinates), and the original joint vector must be
+among the solutions. Poses the arm cannot hold are refused with the closest pose, whose distance is
+checked against a constrained minimisation (scipy) of the orientation error.
+"""
+
+import math
+
+import numpy as np
+import pytest
+from scipy.optimize import minimize
+
+import kinedyn as kd
+from kinedyn import Frame, Link, Robot
+from kinedyn.kinematics.forward import fk_frames
+from kinedyn.kinematics.inverse_lowdof import rotation_angle
+from kinedyn.transforms import rpy_to_matrix
+
+PI = math.pi
+LABELS = ("front-up", "front-down", "back-up", "back-down")
+
+
+def wrapped(d):
+    return np.abs((np.asarray(d) + PI) % (2 * PI) - PI)
+
+
+def _sign(rng):
+    return float(rng.choice([-1.0, 1.0]))
+
+
+def pitch_arm(rng, convention, dof=4, tool="approach", reverse=True, base=True):
+    """A random arm of the family: waist, three parallel pitch axes (each either way up), for 5
+    joints a roll at right angles to them; random lengths, shoulder and lateral offsets, joint
+    offsets, base, tool and joint directions.
+
+    ``tool``: "approach" a tool whose z axis lies across the pitch axes (or, for 5 joints, along the
+    roll axis), "offset" a tool point with the last frame's orientation (x is then the approach
+    direction), "any" any tool frame, None no tool."""
+    u = rng.uniform
+
+    def length(lo=0.15, hi=0.5):
+        return _sign(rng) * u(lo, hi)
+
+    par = lambda: float(rng.choice([0.0, PI]))  # noqa: E731  (parallel, or parallel and reversed)
+    off = lambda: u(-PI, PI)  # noqa: E731
+    if convention == "mdh":
+        rows = [dict(alpha=u(-PI, PI) if base else 0.0, a=u(-0.2, 0.2) if base else 0.0, d=u(0.1, 0.4)),
+                dict(alpha=_sign(rng) * PI / 2, a=u(-0.15, 0.15), d=u(-0.15, 0.15)),
+                dict(alpha=par(), a=length(), d=u(-0.1, 0.1)),
+                dict(alpha=par(), a=length(), d=u(-0.1, 0.1))]
+        if dof == 5:
+            rows.append(dict(alpha=_sign(rng) * PI / 2, a=u(-0.08, 0.08), d=u(0.0, 0.15)))
+    else:
+        rows = [dict(alpha=_sign(rng) * PI / 2, a=u(-0.15, 0.15), d=u(0.1, 0.4)),
+                dict(alpha=par(), a=length(), d=u(-0.15, 0.15)),
+                dict(alpha=par(), a=length(), d=u(-0.1, 0.1))]
+        if dof == 4:
+            rows.append(dict(alpha=par() if tool != "any" else u(-PI, PI), a=u(0.05, 0.15), d=u(-0.1, 0.1)))
+        else:
+            rows.append(dict(alpha=_sign(rng) * PI / 2, a=u(-0.08, 0.08), d=u(-0.1, 0.1)))
+            rows.append(dict(alpha=par(), a=0.0, d=u(0.05, 0.15)))
+    links = [Link(**r, offset=off(), direction=int(_sign(rng)) if reverse else 1) for r in rows]
+    if tool is None:
+        tf = None
+    elif tool == "any":
+        tf = Frame.from_xyz_rpy(u(-0.1, 0.1, 3), u(-PI, PI, 3))
+    elif tool == "offset":
+        tf = Frame.from_xyz_rpy((u(0.05, 0.15), 0.0, u(-0.05, 0.05)) if dof == 4 else (0.0, 0.0, u(0.03, 0.1)))
+    else:  # the approach direction z: across the pitch axes, or along the roll axis
+        if dof == 4:
+            tf = Frame.from_xyz_rpy((u(0.05, 0.15), 0.0, u(-0.05, 0.05)), (0.0, _sign(rng) * PI / 2, off()))
+        else:
+            tf = Frame.from_xyz_rpy((0.0, 0.0, u(0.03, 0.1)), (0.0, 0.0, off()))
+    bf = Frame.from_xyz_rpy(u(-0.3, 0.3, 3), (u(-0.3, 0.3), u(-0.3, 0.3), off())) if base else None
+    return Robot(links, convention=convention, tool=tf, base=bf, name=f"pitch arm {dof} {convention}")
+
+
+def axes(robot):
+    """World waist axis of the robot: its direction pointing to world up (h1 . z >= 0) and a point."""
+    F = fk_frames(robot, np.zeros(robot.dof))
+    i = 1 if robot.convention == "mdh" else 0
+    h1 = F[i, :3, 2]
+    return (-h1 if h1[2] < 0 else h1), F[i, :3, 3]
+
+
+def pitch_of(robot, T):
+    """The pitch (rad) of the tool poses T (..., 4, 4) by its definition: the angle of the approach
+    direction from the plane across the waist axis, towards world up, measured on the side of the
+    tool point away from the waist axis."""
+    g = robot.ik_geometry.lowdof
+    a = T[..., :3, 2] if g.approach_axis == "z" else T[..., :3, 0]
+    h1, o1 = axes(robot)
+    up = a @ h1
+    flat = a - up[..., None] * h1
+    v = T[..., :3, 3] - o1
+    out = np.sign(np.einsum("...i,...i->...", flat, v - (v @ h1)[..., None] * h1))
+    return np.arctan2(up, out * np.linalg.norm(flat, axis=-1))
+
+
+def contains(sol, q, atol=1e-7):
+    good = sol.q[sol.valid]
+    return bool(np.any(np.all(wrapped(good - q) < atol, axis=-1)))
+
+
+CASES = [(c, t) for c in ("mdh", "dh") for t in ("approach", "offset")]
+
+
+@pytest.mark.parametrize("convention,tool", CASES)
+def test_pitch_random_arms(convention, tool):
+    """Position + pitch on random 4-axis arms: the original q is among the solutions and every
+    solution reaches the tool point (1e-9 m) at the pitch (1e-9 rad)."""
+    rng = np.random.default_rng(7 + len(convention) + len(tool))
+    checked = 0
+    for _ in range(12):
+        robot = pitch_arm(rng, convention, tool=tool)
+        g = robot.ik_geometry.lowdof
+        assert g is not None, robot.ik_geometry.why_not_lowdof
+        assert g.approach_axis == ("z" if tool == "approach" else "x")
+        q = rng.uniform(-PI, PI, (20, 4))
+        T = kd.fk(robot, q)
+        p, pitch = T[:, :3, 3], pitch_of(robot, T)
+        sol = kd.ik(robot, p, pitch=pitch)
+        assert sol.q.shape == (20, 4, 4) and sol.branches == LABELS and sol.method == "analytic"
+        assert np.all(np.isfinite(sol.q))
+        for i in range(20):
+            assert sol.valid[i].any(), sol.reason[i]
+            assert contains(_one(sol, i), q[i]), (q[i], sol.q[i], sol.valid[i])
+            Ti = kd.fk(robot, sol.q[i][sol.valid[i]])
+            assert np.max(np.linalg.norm(Ti[:, :3, 3] - p[i], axis=-1)) < 1e-9
+            assert np.max(wrapped(pitch_of(robot, Ti) - pitch[i])) < 1e-9
+            checked += int(sol.valid[i].sum())
+        # the batch and one target at a time agree
+        one = kd.ik(robot, p[3], pitch=float(pitch[3]))
+        np.testing.assert_allclose(one.q, sol.q[3], atol=1e-12)
+    assert checked > 12 * 20 * 2   # most targets have all four solutions
+
+
+class _one:
+    """One target of a batched result, as ``contains`` reads it."""
+
+    def __init__(self, sol, i):
+        self.q, self.valid = sol.q[i], sol.valid[i]
+
+
+def test_pitch_labels_follow_the_geometry():
+    """front: the tool point on the side n = h1 x h2 points to; up: the elbow above the line from
+    axis 2 to axis 4 (towards +h1); every solution's labels checked from its own frames."""
+    rng = np.random.default_rng(3)
+    for convention in ("mdh", "dh"):
+        for _ in range(6):
+            robot = pitch_arm(rng, convention, reverse=False, base=False)
+            g = robot.ik_geometry.lowdof
+            q = rng.uniform(-PI, PI, (15, 4))
+            T = kd.fk(robot, q)
+            sol = kd.ik(robot, T[:, :3, 3], pitch=pitch_of(robot, T))
+            F = fk_frames(robot, sol.q)                      # (15, 4, 6 or 5, 4, 4)
+            k = 1 if convention == "mdh" else 0
+            h1 = F[..., k, :3, 2]
+            h2, S2 = F[..., k + 1, :3, 2], F[..., k + 1, :3, 3]
+            E, W = F[..., k + 2, :3, 3], F[..., k + 3, :3, 3]
+            n = np.cross(h1, h2)
+            side = np.einsum("...i,...i->...", T[:, None, :3, 3] - F[..., k, :3, 3], n) * g.front
+            up_dir = np.einsum("...i,...i->...", np.cross(W - S2, E - S2), h2)   # E left of S2 -> W about h2
+            out = np.einsum("...i,...i->...", W - S2, n)
+            front = np.array([1, 1, -1, -1]) > 0
+            up = np.array([1, -1, 1, -1]) > 0
+            ok = sol.valid & (np.abs(side) > 1e-6) & (np.abs(out) > 1e-6)
+            assert np.all((side > 0) == front, where=ok)
+            # in the plane with basis (n, h1) (normal h2): E above the line S2 -> W iff
+            # cross(W - S2, E - S2) . h2 has the sign of (W - S2) . n
+            assert np.all((up_dir * out > 0) == up, where=ok)
+
+
+def test_pose_random_arms_4_and_5():
+    """Full poses from FK on random 4- and 5-axis arms (any tool frame): the original q is among the
+    solutions, and every solution reaches the pose to 1e-9."""
+    rng = np.random.default_rng(11)
+    for dof in (4, 5):
+        for convention in ("mdh", "dh"):
+            for tool in ("any", "approach", None):
+                for _ in range(4):
+                    robot = pitch_arm(rng, convention, dof=dof, tool=tool)
+                    assert robot.ik_geometry.lowdof is not None, robot.ik_geometry.why_not_lowdof
+                    q = rng.uniform(-PI, PI, (15, dof))
+                    T = kd.fk(robot, q)
+                    sol = kd.ik(robot, T)
+                    assert sol.q.shape == (15, 4, dof)
+                    for i in range(15):
+                        assert sol.valid[i].any(), sol.reason[i]
+                        assert contains(_one(sol, i), q[i]), (dof, q[i], sol.q[i], sol.valid[i])
+                        Ti = kd.fk(robot, sol.q[i][sol.valid[i]])
+                        assert np.max(np.abs(Ti - T[i])) < 1e-9
+                    assert np.all(sol.reason == "")
+
+
+def _held(robot, T):
+    """The point a refused pose holds: the tool point (4 joints) or the point of axis 5 nearest it,
+    in the tool frame (3,)."""
+    g = robot.ik_geometry.lowdof
+    if g.dof == 4:
+        return np.zeros(3)
+    return g.R0.T @ (g.o5 - g.p0)
+
+
+def _closest_by_minimize(robot, T, starts):
+    """The least orientation error (rad) with the held point on the target's, by SLSQP from several
+    starts: an independent route to the closest pose."""
+    c = _held(robot, T)
+    target = T[:3, :3] @ c + T[:3, 3]
+
+    def angle(q):
+        return float(rotation_angle(T[:3, :3].T @ kd.fk(robot, q)[:3, :3]))
+
+    def gap(q):
+        if not np.all(np.isfinite(q)):
+            return np.full(3, 1e3)
+        F = kd.fk(robot, q)
+        return F[:3, :3] @ c + F[:3, 3] - target
+
+    def frob(q):   # |R(q) - R_target|^2 = 4 (1 - cos angle): smooth, and monotone in the angle
+        if not np.all(np.isfinite(q)):
+            return 1e3
+        return float(np.sum((kd.fk(robot, q)[:3, :3] - T[:3, :3]) ** 2))
+
+    best = math.inf
+    for q0 in starts:
+        r = minimize(frob, q0, method="SLSQP", constraints={"type": "eq", "fun": gap},
+                     options=dict(ftol=1e-15, maxiter=500))
+        if np.all(np.isfinite(r.x)) and np.max(np.abs(gap(r.x))) < 1e-8:
+            best = min(best, angle(r.x))
+    return best
+
+
+@pytest.mark.parametrize("dof", [4, 5])
+def test_inconsistent_pose_refused_with_the_closest(dof):
+    """A pose turned off what the arm can hold is refused (not valid, not reachable, reason says how
+    far the closest pose is), and that distance is the minimum of the orientation error with the
+    held point on the target, found independently by scipy."""
+    rng = np.random.default_rng(5 + dof)
+    for convention in ("mdh", "dh"):
+        for tool in ("approach", "any"):
+            robot = pitch_arm(rng, convention, dof=dof, tool=tool)
+            for _ in range(3):
+                q = rng.uniform(-1.2, 1.2, dof)
+                T = kd.fk(robot, q)
+                turn = rpy_to_matrix(rng.uniform(-0.3, 0.3, 3))
+                Tb = T.copy()
+                Tb[:3, :3] = turn @ T[:3, :3]
+                Tb[:3, 3] = T[:3, 3] + (T[:3, :3] - Tb[:3, :3]) @ _held(robot, T)   # the held point stays
+                sol = kd.ik(robot, Tb)
+                assert not sol.reachable and not sol.valid.any()
+                assert sol.reason.startswith("not reachable with this orientation: the closest pose is ")
+                d = sol._diag
+                k = int(np.argmin(np.where(d.position_ok[0], d.angle[0], np.inf)))
+                # the closest slot's own FK: its orientation error is the reported one, its held point on target
+                F = kd.fk(robot, sol.q[k])
+                c = _held(robot, T)
+                assert np.linalg.norm(F[:3, :3] @ c + F[:3, 3] - (Tb[:3, :3] @ c + Tb[:3, 3])) < 1e-9
+                assert abs(sol.orientation_error[k] - d.angle[0, k]) < 1e-9
+                assert f"{math.degrees(d.angle[0, k]):.4g} deg" in sol.reason
+                ref = _closest_by_minimize(robot, Tb, [q, sol.q[k], *rng.uniform(-PI, PI, (4, dof))])
+                assert abs(ref - d.angle[0, k]) < 2e-6, (ref, d.angle[0, k])
+                assert np.all(np.isfinite(sol.q))
+
+
+def desk_arm():
+    """The 4-axis desktop arm of the user's question: waist, shoulder, elbow, wrist pitch;
+    0.25 / 0.30 / 0.25 / 0.10 m (base height, upper arm, forearm, hand to the gripper point)."""
+    links = [Link(alpha=0.0, a=0.0, d=0.25), Link(alpha=PI / 2, a=0.0, d=0.0), Link(alpha=0.0, a=0.30, d=0.0),
+             Link(alpha=0.0, a=0.25, d=0.0)]
+    return Robot(links, convention="mdh", tool=Frame.from_xyz_rpy((0.10, 0.0, 0.0)), name="desk arm")
+
+
+def test_desk_arm_gripper_down():
+    """pitch = -90 deg: four labelled closed-form solutions, each with the gripper pointing straight
+    down (its approach direction, the tool's x axis, is -z) at the point; front-up by hand: q1 =
+    atan2(y, x), and the wrist 0.10 m above the point."""
+    robot = desk_arm()
+    p = np.array([0.35, 0.10, 0.05])
+    sol = kd.ik(robot, p, pitch=-PI / 2)
+    assert sol.method == "analytic" and sol.branches == LABELS and sol.valid.all() and sol.reason == ""
+    T = kd.fk(robot, sol.q)
+    np.testing.assert_allclose(T[:, :3, 3], np.broadcast_to(p, (4, 3)), atol=1e-12)
+    np.testing.assert_allclose(T[:, :3, 0], np.broadcast_to([0.0, 0.0, -1.0], (4, 3)), atol=1e-12)
+    q = sol.branch("front-up")[0]
+    assert abs(q[0] - math.atan2(0.10, 0.35)) < 1e-12
+    # wrist at (r, 0.15) in the arm's plane from the base; shoulder at height 0.25: a planar 2-link by hand
+    r, z = math.hypot(0.35, 0.10), 0.05 + 0.10 - 0.25
+    c3 = (r * r + z * z - 0.30 ** 2 - 0.25 ** 2) / (2 * 0.30 * 0.25)
+    q3 = -math.acos(c3)   # elbow up: bent the negative way about axis 2 (which points along -y at q1 = 0)
+    q2 = math.atan2(z, r) - math.atan2(0.25 * math.sin(q3), 0.30 + 0.25 * math.cos(q3))
+    np.testing.assert_allclose(q, [math.atan2(0.10, 0.35), q2, q3, -PI / 2 - q2 - q3], atol=1e-12)
+
+
+def test_desk_arm_position_only_is_still_the_redundant_family():
+    sol = kd.ik(desk_arm(), [0.35, 0.10, 0.05])
+    assert sol.method == "numeric" and sol.branches == ("nearest",)
+    assert "redundant" in sol.note and sol.search.redundant
+
+
+def test_pitch_bad_inputs():
+    robot = desk_arm()
+    T = kd.fk(robot, np.zeros(4))
+    with pytest.raises(kd.InputError, match="pitch goes with a position target"):
+        kd.ik(robot, T, pitch=0.3)
+    with pytest.raises(kd.InputError, match="pitch must be finite"):
+        kd.ik(robot, [0.3, 0, 0.2], pitch=float("nan"))
+    with pytest.raises(kd.InputError, match="pitch must broadcast"):
+        kd.ik(robot, [0.3, 0, 0.2], pitch=[0.1, 0.2])
+    with pytest.raises(kd.InputError, match="3-joint arm places its tool point only"):
+        kd.ik(_three_joint(), [0.3, 0, 0.2], pitch=0.3)
+
+
+def _three_joint():
+    links = [Link(alpha=0.0, a=0.0, d=0.2), Link(alpha=PI / 2, a=0.0, d=0.0), Link(alpha=0.0, a=0.3, d=0.0)]
+    return Robot(links, convention="mdh", tool=Frame.from_xyz_rpy((0.25, 0.0, 0.0)), name="3R")
+
+
+def test_pitch_not_held_is_refused_with_the_nearest_pitch():
+    """A point the hand reaches only at other pitches: not valid, and the reason names the nearest
+    pitch, which the slot holds (FK)."""
+    robot = desk_arm()
+    p = np.array([0.62, 0.0, 0.25])      # nearly stretched out at shoulder height: only about horizontal
+    sol = kd.ik(robot, p, pitch=-PI / 2)
+    assert not sol.reachable and not sol.valid.any()
+    assert sol.reason.startswith("not reachable with this pitch: the nearest pitch the hand can take at this "
+                                 "point is ")
+    d = sol._diag
+    k = int(np.argmin(d.angle[0]))
+    T = kd.fk(robot, sol.q[k])
+    np.testing.assert_allclose(T[:3, 3], p, atol=1e-12)
+    got = pitch_of(robot, T)
+    assert abs(got - d.pitch_reached[0, k]) < 1e-12 and f"{math.degrees(got):.4g} deg" in sol.reason
+    # no pitch nearer -90 deg reaches: a scan of the pitch shows where the arm stops reaching
+    scan = np.linspace(-PI / 2, got, 200)[:-1]
+    assert not kd.ik(robot, np.broadcast_to(p, (199, 3)), pitch=scan).valid.any()
+    assert kd.ik(robot, p, pitch=got + 1e-9 * np.sign(got + PI / 2)).valid.any()
