@@ -90,6 +90,11 @@ BAD_INPUT = [
     (["robot", "--robot", "{bad}"], ["arm.toml", "link 1", "d"]),
     (["fk", "0", "0"], ["3"]),
     (["ik", "1", "1", "nan"], ["finite"]),
+    (["ik", "0.3", "0", "0.2", "--pitch", "-90"], ["--pitch", "3-joint arm places its tool point only"]),
+    (["ik", "0.3", "0", "0.2", "--pitch", "nan", "--robot", "{desk}"], ["--pitch", "finite"]),
+    (["ik", "0.3", "0", "0.2", "--pitch", "-90", "--rpy", "0", "0", "0", "--robot", "{desk}"],
+     ["--pitch and --rpy", "give one"]),
+    (["ik", "0.3", "0", "0.2", "--pitch", "-90", "--robot", "ur5e"], ["--pitch needs an arm with a waist and three"]),
     (["traj", "--dt", "0"], ["dt"]),
     (["traj", "--duration", "1_0"], ["--duration", "1_0"]),
     (["dynamics", "--q", "0", "0", "0", "--qd", "x"], ["--qd"]),
@@ -112,6 +117,11 @@ BAD_INPUT = [
 IMPOSSIBLE = [
     (["ik", "10", "0", "0"], ["unreachable", "out of reach by 4.05 m"]),
     (["ik", "10", "0", "0", "--json"], ["unreachable"]),
+    (["ik", "0.62", "0", "0.25", "--pitch", "-90", "--robot", "{desk}"],
+     ["not reachable with this pitch: the nearest pitch the hand can take at this point is -42.17 deg",
+      "closest: front-up q = (0, "]),
+    (["ik", "0.35", "0", "0.05", "--rpy", "0", "90", "0", "--deg", "--robot", "{desk}"],
+     ["not reachable with this orientation: the closest pose is 90 deg / 0 mm away", "closest: "]),
     (["traj", "--from", "10", "0", "0", "--to", "2", "2.5", "2.5"], ["cannot be reached"]),
     (["traj", "--line", "--from", "1.3", "1.3", "1.3", "--to", "-1.3", "-1.3", "1.3"], ["waist axis"]),
     (["traj", "--line", "--from", "1.3", "1.3", "1.3", "--to", "5", "5", "1.3"], ["leaves the workspace"]),
@@ -148,8 +158,14 @@ def _fill(argv, tmp_path):
     small = tmp_path / "small.csv"  # one motor too weak for every joint
     small.write_text("name,rated_torque,peak_torque,rated_speed,no_load_speed,rotor_inertia,mass\n"
                      "wee,0.001,0.003,300,400,1e-6,0.05\n")
-    names = {"tmp": tmp_path, "bad": _bad_robot(tmp_path), "rod": rod, "far": _study(tmp_path, (20.0, 0.0, 0.0)),
-             "small": small}
+    desk = tmp_path / "desk.toml"  # a 4-axis desktop arm: waist, three pitch axes
+    if not desk.exists():
+        kinedyn.save_robot(kinedyn.Robot(
+            [kinedyn.Link(alpha=0.0, a=0.0, d=0.25), kinedyn.Link(alpha=1.5707963267948966, a=0.0, d=0.0),
+             kinedyn.Link(alpha=0.0, a=0.30, d=0.0), kinedyn.Link(alpha=0.0, a=0.25, d=0.0)],
+            tool=kinedyn.Frame.from_xyz_rpy((0.10, 0.0, 0.0)), name="desk"), desk)
+    names = {"tmp": tmp_path, "bad": _bad_robot(tmp_path), "rod": rod, "desk": desk,
+             "far": _study(tmp_path, (20.0, 0.0, 0.0)), "small": small}
     return [a.format(**names) for a in argv]
 
 
@@ -187,7 +203,7 @@ def test_impossible_result_exits_1_with_one_line(capsys, tmp_path, argv, words):
     assert not (tmp_path / "out").exists()
     if "--json" not in argv and argv[0] not in REPORTS_ON_STDOUT:
         assert out == ""
-    made = {"rod.toml", "arm.toml", "far.toml", "small.csv"}
+    made = {"rod.toml", "arm.toml", "far.toml", "small.csv", "desk.toml"}
     assert set(p.name for p in tmp_path.iterdir()) - made == set(before) - made  # no output file left
 
 

@@ -338,3 +338,28 @@ def test_pitch_not_held_is_refused_with_the_nearest_pitch():
     scan = np.linspace(-PI / 2, got, 200)[:-1]
     assert not kd.ik(robot, np.broadcast_to(p, (199, 3)), pitch=scan).valid.any()
     assert kd.ik(robot, p, pitch=got + 1e-9 * np.sign(got + PI / 2)).valid.any()
+
+
+def test_cli_desk_arm_pitch_down(capsys, tmp_path):
+    """`kinedyn ik X Y Z --pitch -90` on the desk arm: four labelled closed-form solutions, each with
+    the gripper pointing straight down (FK of the printed angles); position only: the redundant
+    family's one answer, as before."""
+    from kinedyn.cli import main
+
+    path = tmp_path / "desk.toml"
+    kd.save_robot(desk_arm(), path)
+    assert main(["ik", "0.35", "0.1", "0.05", "--pitch", "-90", "--robot", str(path)]) == 0
+    out = capsys.readouterr().out
+    lines = out.splitlines()
+    assert lines[0] == ("desk arm: tool point at (0.35, 0.1, 0.05) m, pitch -90 deg: 4 valid solutions "
+                        "(closed form, waist and three pitch axes)")
+    rows = [ln.split() for ln in lines[2:]]
+    assert [r[0] for r in rows] == list(LABELS)
+    q = np.array([[float(x) for x in r[1:5]] for r in rows])
+    assert all(r[5] == "yes" and r[-1] == "-90.000000" for r in rows)
+    T = kd.fk(desk_arm(), q)
+    np.testing.assert_allclose(T[:, :3, 3], np.broadcast_to([0.35, 0.1, 0.05], (4, 3)), atol=2e-6)
+    np.testing.assert_allclose(T[:, :3, 0], np.broadcast_to([0.0, 0.0, -1.0], (4, 3)), atol=2e-6)
+    assert main(["ik", "0.35", "0.1", "0.05", "--robot", str(path)]) == 0
+    out = capsys.readouterr().out
+    assert "(numeric)" in out.splitlines()[0] and "redundant arm" in out and "nearest" in out

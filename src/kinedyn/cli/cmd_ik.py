@@ -21,7 +21,8 @@ def add_parser(subparsers) -> None:
     p = subparsers.add_parser(
         "ik", help="inverse kinematics: every joint solution reaching a point (or a pose, with --rpy)",
         description="Inverse kinematics for a tool position (or, with --rpy, a full tool pose for a "
-                    "6-joint arm): every solution, labelled by branch, each checked by forward "
+                    "6-joint arm or a 4- or 5-joint pitch arm; with --pitch, a position and the tool's pitch): "
+                    "every solution, labelled by branch, each checked by forward "
                     "kinematics (the residual is the distance from the target, m, and for a pose the "
                     "angle to its orientation, rad). Exit code 1 when the target cannot be reached.")
     for axis in "xyz":
@@ -32,6 +33,11 @@ def add_parser(subparsers) -> None:
                    help="also the tool orientation, rad (deg with --deg; URDF order: R = Rz(yaw) Ry(pitch) Rx(roll)): "
                    "solve for the whole pose (closed form, eight labelled slots, for an arm with a spherical wrist, "
                    "e.g. the PUMA 560 or kr6_r900, or with three parallel axes, e.g. the ur5e; numeric otherwise)")
+    p.add_argument("--pitch", type=float, metavar="DEG",
+                   help="also the tool's pitch, deg (always degrees): the angle of its approach direction from the "
+                   "horizontal, -90 pointing straight down, 0 straight out (docs/conventions.md); for arms with a "
+                   "waist and three parallel pitch axes (4 joints; 5 with a wrist roll, whose q5 is then --q0's, "
+                   "or 0), solved in closed form, four labelled solutions")
     p.add_argument("--branch", metavar="LABEL", help="print only this branch, e.g. front-up")
     p.add_argument("--q0", nargs="+", type=float, metavar="Q",
                    help="joint values (one per joint; deg for revolute joints with --deg): the value of a free "
@@ -53,9 +59,50 @@ def _method(robot, method: str, pose: bool) -> str:
     if method != "analytic":
         return method
     g = robot.ik_geometry
+    if g.lowdof is not None:
+        return f"closed form, {g.lowdof.family}"
     if pose and g.pose is not None:
         return f"closed form, {g.pose.family}"
     return "closed form"
+
+
+def _pitch(robot, deg: float) -> float:
+    """--pitch DEG checked against the arm: the pitch in rad."""
+    import math
+
+    if not math.isfinite(deg):
+        raise UsageError(f"--pitch must be a finite angle in degrees, got {deg}")
+    g = robot.ik_geometry
+    if g.lowdof is None:
+        if robot.dof <= 3:
+            raise UsageError(f"--pitch: this {robot.dof}-joint arm places its tool point only; it cannot also "
+                             "choose the tool's pitch (drop --pitch)")
+        raise UsageError(f"--pitch needs an arm with a waist and three parallel pitch axes: {g.why_not_lowdof}")
+    if g.lowdof.approach is None:
+        raise UsageError(f"--pitch is not defined for this arm: {g.lowdof.why_no_pitch}")
+    return math.radians(deg)
+
+
+def _closest(robot, rows, pitch, deg: bool) -> str:
+    """'; closest: front-up q = (...) rad': the row whose orientation (or pitch) is nearest the target's
+    among those that reach the point."""
+    import math
+
+    import numpy as np
+
+    from ..kinematics.inverse_lowdof import tool_pitch
+
+    def off(r):
+        if pitch is not None:
+            return abs(math.remainder(float(tool_pitch(robot, np.asarray(r.q, dtype=float))) - pitch, math.tau))
+        return math.inf if r.orientation_residual is None else r.orientation_residual
+
+    least = min(off(r) for r in rows)
+    best = next(r for r in rows if off(r) <= least + 1e-12)   # ties (by rounding): the first
+    q = np.asarray(best.q, dtype=float)
+    if deg:
+        q = np.where(robot.revolute, np.degrees(q), q)
+    return f"; closest: {best.branch} q = (" + ", ".join(f"{v:.6g}" for v in q) + (") deg" if deg else ") rad")
 
 
 def run(args) -> int:
@@ -63,6 +110,7 @@ def run(args) -> int:
 
     import numpy as np
 
+    from ..kinematics.inverse_lowdof import tool_pitch
     from ..report.data import to_json
     from ..report.kinematics import ik_table
 
@@ -74,7 +122,10 @@ def run(args) -> int:
     if args.rpy is not None:
         if not all(math.isfinite(v) for v in args.rpy):
             raise UsageError(f"--rpy must be 3 finite angles, got {args.rpy}")
-        if robot.dof < 6:
+        if args.pitch is not None:
+            raise UsageError("--pitch and --rpy both give the tool's orientation: give one (--pitch for a point "
+                             "with the tool's pitch, --rpy for a whole pose)")
+        if robot.dof < 6 and robot.ik_geometry.lowdof is None:
             raise UsageError(f"--rpy asks for a whole tool pose; this {robot.dof}-joint arm can place its tool "
                              "point but not also choose its orientation (drop --rpy)")
         from ..transforms import rpy_to_matrix
@@ -82,6 +133,9 @@ def run(args) -> int:
         target = np.eye(4)
         target[:3, :3] = rpy_to_matrix(np.radians(args.rpy) if args.deg else args.rpy)
         target[:3, 3] = position
+    pitch = None
+    if args.pitch is not None:
+        pitch = _pitch(robot, args.pitch)
     q0 = None
     if args.q0 is not None:
         check_count(args.q0, robot.dof, "--q0", per_joint(robot))
@@ -89,7 +143,7 @@ def run(args) -> int:
             raise UsageError("--q0 must be finite joint values within +-1e+12, got "
                              + " ".join(f"{v:g}" for v in args.q0[:8]))
         q0 = np.where(robot.revolute, np.radians(args.q0), args.q0) if args.deg else np.array(args.q0)
-    table = ik_table(robot, target, q0=q0)
+    table = ik_table(robot, target, q0=q0, pitch=pitch)
     rows = table.solutions
     if args.branch is not None:
         from ..kinematics.inverse_analytic import canonical_branch
@@ -109,15 +163,20 @@ def run(args) -> int:
     if args.rpy is not None:
         what = "tool pose"
         where += ", rpy (" + ", ".join(f"{v:g}" for v in args.rpy) + (") deg" if args.deg else ") rad")
+    if pitch is not None:
+        where += f", pitch {args.pitch:g} deg"
     failure = None  # computed but impossible: one line on stderr, exit 1
     if not table.reachable:
         failure = f"{robot.name}: {what} at {where} is unreachable: {table.reason}"
+        if table.reason.startswith("not reachable with this"):   # the point is reached: name the closest pose's joints
+            failure += _closest(robot, rows, pitch, args.deg)
     elif not ok:
         failure = f"{robot.name}: {what} at {where}: no solution" + (
             " within the joint limits" if any(r.reaches for r in rows) else "")
 
     if args.json:
-        print(dumps({"robot": robot.name, **to_json(table)}))
+        extra = {} if pitch is None else {"pitch": pitch}
+        print(dumps({"robot": robot.name, **to_json(table), **extra}))
         if failure:
             raise InfeasibleError(failure)
         return 0
@@ -136,7 +195,7 @@ def run(args) -> int:
     unit = "deg" if args.deg else "rad"
     head_cells = ["branch"] + [f"q{i} ({unit if lk.is_revolute else 'm'})"
                                for i, lk in enumerate(robot.links, 1)] + ["valid", "FK residual (m)"] + (
-        ["orientation (rad)"] if args.rpy is not None else [])
+        ["orientation (rad)"] if args.rpy is not None else []) + (["pitch (deg)"] if pitch is not None else [])
     body = []
     for r in rows:
         q = np.asarray(r.q, dtype=float)
@@ -148,6 +207,8 @@ def run(args) -> int:
         body.append([r.branch, *cells, valid, res])
         if args.rpy is not None:
             body[-1].append("-" if r.orientation_residual is None else f"{r.orientation_residual:.2e}")
+        if pitch is not None:   # the pitch each row's tool takes, by FK
+            body[-1].append(_fmt(math.degrees(float(tool_pitch(robot, np.asarray(r.q, dtype=float))))))
     from .._text import text_table
 
     lines += ["  " + line for line in text_table(head_cells, body, left=(0, robot.dof + 1))]

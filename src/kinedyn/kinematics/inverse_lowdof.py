@@ -360,7 +360,8 @@ def closest_slot(d: LowDofDiagnostics) -> np.ndarray:
     """(N,) the slot nearest the target: valid first, then the arm reaching the point with the
     smallest orientation distance."""
     score = np.where(d.position_ok, d.angle, np.inf)
-    return np.where(d.valid.any(-1), np.argmax(d.valid, -1), np.argmin(score, -1))
+    first = np.argmax(score <= np.min(score, -1, keepdims=True) + 1e-12, -1)   # ties (by rounding): the first
+    return np.where(d.valid.any(-1), np.argmax(d.valid, -1), first)
 
 
 def reasons(d: LowDofDiagnostics) -> np.ndarray:
@@ -417,3 +418,31 @@ def notes(d: LowDofDiagnostics) -> np.ndarray:
             out[i] = (f"the wrist roll (q5) turns the tool about its approach direction, so a pitch leaves it free: "
                       f"set to {q5[i]:.4g} (q0's q5, or 0; give a full pose to choose it)")
     return out
+
+
+def tool_pitch(robot, q):
+    """The pitch (rad) of the tool at joint values ``q`` (..., n) of a 4- or 5-joint pitch arm, from
+    forward kinematics: the angle of the approach direction from the plane across the waist axis,
+    positive towards world up (towards +z of the waist axis where it lies across world z), on the side
+    of the tool point away from the waist axis (0 pointing straight out, -pi/2 straight down, up to
+    pi pointing back over axis 1). Shape (...,).
+
+    Raises InputError for an arm without the geometry or with no approach direction.
+    """
+    from ..errors import InputError
+    from ._input import joint_array
+    from .forward import fk
+
+    g = robot.ik_geometry.lowdof
+    if g is None or g.approach is None:
+        why = robot.ik_geometry.why_not_lowdof if g is None else g.why_no_pitch
+        raise InputError(f"the tool's pitch is not defined for this arm: {why}")
+    T = fk(robot, joint_array(robot, q, "q"))
+    a = T[..., :3, 2] if g.approach_axis == "z" else T[..., :3, 0]
+    up = g.up * g.h1
+    rise = a @ up
+    flat = a - rise[..., None] * up
+    v = T[..., :3, 3] - g.o1
+    v = v - (v @ up)[..., None] * up
+    out = np.where(np.einsum("...i,...i->...", flat, v) < 0, -1.0, 1.0)
+    return np.arctan2(rise, out * np.linalg.norm(flat, axis=-1))

@@ -66,13 +66,14 @@ def report_cramer_theta2(target, lengths=REPORT_LENGTHS) -> CramerRun:
                      theta2=theta2)
 
 
-def ik_table(robot, target, q0=None) -> IKTable:
+def ik_table(robot, target, q0=None, pitch=None) -> IKTable:
     """Every IK solution for one target, with an independent FK check of each.
 
     ``q0`` (n,) is handed to :func:`kinedyn.ik` (free joints, the first numeric start, the answer
-    of a redundant arm). A row is ``valid`` as in :class:`~kinedyn.kinematics.IKSolutions`: it
-    reaches the target and lies within the joint limits (angles moved by whole turns into the
-    limits where that is possible, the rule of docs/conventions.md, "Angles").
+    of a redundant arm), and ``pitch`` (rad, with a position) too. A row is ``valid`` as in
+    :class:`~kinedyn.kinematics.IKSolutions`: it reaches the target and lies within the joint limits
+    (angles moved by whole turns into the limits where that is possible, the rule of
+    docs/conventions.md, "Angles").
 
     Returns an :class:`~kinedyn.report.data.IKTable` with ``target``, ``reachable``, ``reason``,
     ``method``, ``note``, ``boundary``, ``waist_axis`` and ``solutions``: one
@@ -84,7 +85,7 @@ def ik_table(robot, target, q0=None) -> IKTable:
     from ..kinematics import fk, ik
 
     target = np.asarray(target, dtype=float)
-    sol = ik(robot, target, q0=q0)
+    sol = ik(robot, target, q0=q0, pitch=pitch)
     reaches = np.asarray(sol.reaches, dtype=bool)
     inside = np.asarray(sol.within_limits, dtype=bool)
     q = np.asarray(sol.q, dtype=float)
