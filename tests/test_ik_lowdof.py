@@ -363,3 +363,33 @@ def test_cli_desk_arm_pitch_down(capsys, tmp_path):
     assert main(["ik", "0.35", "0.1", "0.05", "--robot", str(path)]) == 0
     out = capsys.readouterr().out
     assert "(numeric)" in out.splitlines()[0] and "redundant arm" in out and "nearest" in out
+
+
+@pytest.mark.parametrize("convention", ["mdh", "dh"])
+def test_pitch_on_5_axis_arms_leaves_the_roll_free(convention):
+    """A 5-axis arm given a point and a pitch: q5 (the roll about the approach direction) is free and
+    takes q0's; with q0 = the original q, that q is among the solutions, every solution reaches the
+    point at the pitch, and the note says the roll is free."""
+    rng = np.random.default_rng(21 + len(convention))
+    for _ in range(6):
+        robot = pitch_arm(rng, convention, dof=5, tool="approach")
+        assert robot.ik_geometry.lowdof.approach is not None
+        q = rng.uniform(-PI, PI, (20, 5))
+        T = kd.fk(robot, q)
+        sol = kd.ik(robot, T[:, :3, 3], pitch=pitch_of(robot, T), q0=q)
+        for i in range(20):
+            assert contains(_one(sol, i), q[i])
+            Ti = kd.fk(robot, sol.q[i][sol.valid[i]])
+            assert np.max(np.linalg.norm(Ti[:, :3, 3] - T[i, :3, 3], axis=-1)) < 1e-9
+            assert np.max(wrapped(pitch_of(robot, Ti) - pitch_of(robot, T[i]))) < 1e-9
+            np.testing.assert_allclose(sol.q[i][:, 4], wrapped(q[i, 4]) * np.sign(q[i, 4]), atol=1e-12)
+        assert "the wrist roll (q5)" in sol.note[0]
+
+
+def test_pitch_on_a_5_axis_arm_with_its_tool_turned_off_the_roll_axis_is_refused():
+    rng = np.random.default_rng(2)
+    robot = pitch_arm(rng, "mdh", dof=5, tool="approach")
+    bent = robot.replace(tool=Frame.from_xyz_rpy((0.0, 0.0, 0.05), (PI / 2, 0.0, 0.0)))   # z across axis 5
+    assert bent.ik_geometry.lowdof is not None and bent.ik_geometry.lowdof.approach is None
+    with pytest.raises(kd.InputError, match="pitch is not defined for this arm"):
+        kd.ik(bent, [0.3, 0.0, 0.2], pitch=0.0)
