@@ -1,13 +1,15 @@
-"""Figures in Jupyter: matplotlib figures show once whether the cell ends with them, with ``;``, with
-``display`` or after pyplot was imported; plotly views are HTML with plotly.js inline once, and
-survive ``jupyter nbconvert --to html``. One real kernel (nbclient) for the lot; the parts that need
-no kernel are tested directly."""
+"""Figures in Jupyter and the example notebook: examples/four_axis_arm.ipynb runs and shows its
+figures; matplotlib figures show once whether the cell ends with them, with ``;``, with ``display``
+or after pyplot was imported; plotly views are HTML with plotly.js inline once, and survive
+``jupyter nbconvert --to html``. One real kernel (nbclient) for the lot; the parts that need no
+kernel are tested directly."""
 
 from __future__ import annotations
 
 import re
 import subprocess
 import sys
+from pathlib import Path
 
 import nbclient
 import nbformat
@@ -36,15 +38,40 @@ def outputs_by_kind(cell):
     return [(o.output_type, sorted(o.get("data", {}))) for o in cell.outputs]
 
 
+EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "four_axis_arm.ipynb"
+
+
 @pytest.fixture(scope="module")
 def executed():
-    nb = nbformat.v4.new_notebook(cells=[nbformat.v4.new_code_cell(c) for c in CELLS])
+    """The example notebook, then the cells above, in one kernel: ``(example cells, CELLS' cells, notebook)``."""
+    nb = nbformat.read(EXAMPLE, as_version=4)
+    nbformat.validate(nb)
+    assert not any(c.get("outputs") for c in nb.cells if c.cell_type == "code")   # stored without outputs
+    k = len(nb.cells)
+    nb.cells += [nbformat.v4.new_code_cell(c) for c in CELLS]
     nbclient.NotebookClient(nb, timeout=240, kernel_name="python3").execute()
-    return nb
+    return nb.cells[:k], nb.cells[k:], nb
+
+
+def test_the_example_notebook_runs_and_shows_its_figures(executed):
+    example, _, _ = executed
+    code = [c for c in example if c.cell_type == "code"]
+    kinds = [o for c in code for o in outputs_by_kind(c)]
+    assert not any(kind == "error" for kind, _ in kinds)
+    source = "\n".join(c.source for c in code)
+    assert "pitch=-np.pi / 2" in source and ("kd.plan_line(" in source or "kd.plan(" in source)
+    text = "\n".join(o.get("text", "") for c in code for o in c.outputs if o.output_type == "stream")
+    assert "approach direction (tool x): [ 0.  0. -1.]" in text and "peak |torque|" in text
+    html = [o["data"]["text/html"] for c in code for o in c.outputs if "text/html" in o.get("data", {})]
+    assert any("<IKSolutions" not in h and "front-up" in h and "no (limits)" in h for h in html)  # the IK table
+    assert any("Plan(" in h for h in html)
+    assert sum("image/png" in o.get("data", {}) for c in code for o in c.outputs) == 2    # torques, the arm
+    views = [h for h in html if "Plotly.newPlot" in h]
+    assert len(views) == 1 and "plotly.js v" in views[0]    # the 3-D view, plotly.js inline (first in the kernel)
 
 
 def test_matplotlib_figures_show_once_in_a_kernel(executed):
-    c = executed.cells
+    _, c, _ = executed
     png = ["image/png", "text/plain"]
     assert outputs_by_kind(c[1]) == [("display_data", png)]
     assert outputs_by_kind(c[2]) == [("execute_result", png)]
@@ -65,23 +92,25 @@ def test_matplotlib_figures_show_once_in_a_kernel(executed):
     assert np.asarray(one.convert("L")).std() > 10    # not blank
 
 
-def test_plotly_views_are_offline_html_and_survive_nbconvert(executed, tmp_path):
-    c = executed.cells
-    first, second = (cell.outputs[0]["data"]["text/html"] for cell in (c[6], c[7]))
+def test_plotly_views_are_offline_html_and_survive_nbconvert(executed):
+    example, c, nb = executed
+    first = next(o["data"]["text/html"] for cell in example for o in cell.get("outputs", ())
+                 if "Plotly.newPlot" in o.get("data", {}).get("text/html", ""))
+    later = [cell.outputs[0]["data"]["text/html"] for cell in (c[6], c[7])]
     assert set(c[6].outputs[0]["data"]) == {"text/html", "text/plain"}     # no plotly JSON type to drop
     assert "plotly.js v" in first and len(first) > 1_000_000               # the library, inline, once
-    assert "plotly.js v" not in second and len(second) < 100_000
+    assert all("plotly.js v" not in h and len(h) < 100_000 for h in later)
     assert first.startswith('<script type="text/javascript">/**\n* plotly.js v')
     fragment = first.split("</script>", 1)[1]
-    for html in (fragment, second):    # the figures load nothing
+    for html in (fragment, *later):    # the figures load nothing
         assert "Plotly.newPlot" in html and "src=" not in html and "require(" not in html
     assert c[6].outputs[0]["data"]["text/plain"].startswith("<PlotlyView: ")
     assert "<table>" in c[9].outputs[0]["data"]["text/html"]
     from nbconvert import HTMLExporter
 
-    page, _ = HTMLExporter().from_notebook_node(executed)
-    assert page.count('class="plotly-graph-div"') == 2 and page.count("Plotly.newPlot") == 2
-    assert len(re.findall(r'<img[^>]*src="data:image/png', page)) == 6 and "not able to be represented" not in page
+    page, _ = HTMLExporter().from_notebook_node(nb)
+    assert page.count('class="plotly-graph-div"') == 3 and page.count("Plotly.newPlot") == 3
+    assert len(re.findall(r'<img[^>]*src="data:image/png', page)) == 2 + 6 and "not able to be represented" not in page
     assert page.index("plotly.js v") < page.index("Plotly.newPlot")       # defined before it is used
 
 
