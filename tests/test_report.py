@@ -472,7 +472,7 @@ def test_study_motion_ends_are_taken_inside_the_joint_limits():
     assert np.all((q[:, 1] >= -4.0) & (q[:, 1] <= 0.5)) and np.max(np.abs(q[-1] - q[0])) < 1.1
 
 
-def test_a_cartesian_motion_on_a_six_joint_arm_is_refused_when_the_study_is_read(capsys, tmp_path):
+def test_a_cartesian_motion_on_a_six_joint_arm_without_its_orientation_is_refused_when_read(capsys, tmp_path):
     (tmp_path / "puma.toml").write_text(kd.io.robot_to_toml(kd.puma560()))
     path = tmp_path / "s.toml"
     path.write_text('robot = "puma.toml"\n[[motion]]\nkind = "line"\nfrom = [0.5, 0.1, 0.4]\nto = [0.3, 0.4, 0.6]\n'
@@ -480,7 +480,8 @@ def test_a_cartesian_motion_on_a_six_joint_arm_is_refused_when_the_study_is_read
     code, out, err = run(capsys, "analyze", str(path), "-o", str(tmp_path / "out"))
     lines = err.splitlines()
     assert code == 2 and out == "" and not (tmp_path / "out").exists()
-    assert lines[-1].startswith(f"kinedyn: error: {path}: motion 1: a line of the hand needs a 3-joint arm")
+    assert lines[-1].startswith(f"kinedyn: error: {path}: motion 1: a line on this 6-joint arm holds the tool's "
+                                "orientation too: give rpy = [roll, pitch, yaw]")
     # the PUMA file's inertia warnings come first, one line each, in kinedyn's own form
     assert all(line.startswith("kinedyn: warning: ") for line in lines[:-1]) and "UserWarning" not in err
 

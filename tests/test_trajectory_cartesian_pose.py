@@ -283,3 +283,38 @@ def test_the_general_rate_solve_equals_the_3_joint_fast_path(rng):
     qdd_ref = solve_square(Jv, pdd - np.einsum("nij,nj->ni", Jd, qd_ref))
     np.testing.assert_allclose(qd, qd_ref, rtol=1e-9, atol=1e-9)
     np.testing.assert_allclose(qdd, qdd_ref, rtol=1e-8, atol=1e-8)
+
+
+# ------------------------------------------------------------------------------ study files
+def test_study_lines_and_circles_on_a_6_joint_arm(tmp_path):
+    from kinedyn.io import ConfigError
+    from kinedyn.io.study import study_from_toml
+    from kinedyn.planning import plan_study
+    from kinedyn.transforms import rpy_to_matrix
+
+    head = 'robot = "puma560"\n'
+    text = head + ('[[motion]]\nkind = "line"\nfrom = [0.4, 0.1, 0.3]\nto = [0.45, -0.05, 0.35]\n'
+                   'rpy = [0.0, 3.0, 0.0]\nto_rpy = [0.1, 2.9, 0.0]\nduration = 1.0\nbranch = "front-up-flip"\n'
+                   '[[motion]]\nkind = "circle"\ncenter = [0.45, 0.0, 0.3]\nradius = 0.04\nnormal = [0, 0, 1]\n'
+                   'rpy = [0.0, 3.0, 0.0]\nduration = 2.0\n')
+    study = study_from_toml(text, source=str(tmp_path / "s.toml"))
+    line, circle = plan_study(study)
+    robot = kd.puma560()
+    T = fk(robot, line.trajectory(np.array([0.0, 1.0])))
+    np.testing.assert_allclose(T[0, :3, :3], rpy_to_matrix([0.0, 3.0, 0.0]), atol=1e-9)
+    np.testing.assert_allclose(T[1, :3, :3], rpy_to_matrix([0.1, 2.9, 0.0]), atol=1e-9)
+    np.testing.assert_allclose(T[1, :3, 3], [0.45, -0.05, 0.35], atol=1e-9)
+    assert line.branch == "front-up-flip"
+    T = fk(robot, circle.trajectory(np.linspace(0, 2, 101)))
+    np.testing.assert_allclose(np.linalg.norm(T[:, :3, 3] - [0.45, 0.0, 0.3], axis=1), 0.04, atol=1e-9)
+    np.testing.assert_allclose(T[:, :3, :3], np.broadcast_to(rpy_to_matrix([0.0, 3.0, 0.0]), (101, 3, 3)), atol=1e-9)
+    for bad, words in [
+        (text.replace('branch = "front-up-flip"', 'branch = "front-up"'), "unknown branch"),
+        (text.replace("rpy = [0.0, 3.0, 0.0]\nto_rpy", "to_rpy"), "give rpy = [roll, pitch, yaw]"),
+        ('[[motion]]\nkind = "line"\nfrom = [1.3, 1.3, 1.3]\nto = [2, 2.5, 2.5]\nrpy = [0, 0, 0]\nduration = 1.0\n',
+         "rpy sets the tool's orientation"),
+        ('robot = "panda"\n[[motion]]\nkind = "line"\nfrom = [0.3, 0.3, 0.3]\nto = [0.4, 0.3, 0.3]\n'
+         'duration = 1.0\n', "closed-form pose IK"),
+    ]:
+        with pytest.raises(ConfigError, match=words.replace("[", r"\[")):
+            study_from_toml(bad, source="s.toml")

@@ -27,6 +27,8 @@ that :func:`load_study` reads back to the same study. Schema::
     profile = "cubic"             # joint: cubic | quintic | trapezoidal; line/circle: their time scaling
     duration = 1.0
     branch = "front-down"
+    # rpy = [r, p, y], to_rpy:    line/circle on a 6-joint arm: the tool's orientation at the start
+                                  # (held) and at the end (slerped to it); rad
     [sections]
     include = ["arm", "fk", "ik", "trajectory", "dynamics", "requirements", "sizing", "errata"]
     [output]
@@ -93,7 +95,7 @@ __all__ = ["FORMATS", "JOINT_PROFILES", "MOTION_KINDS", "PATH_PROFILES", "REPORT
 _TOP = ("title", "dt", "robot", "fk", "ik", "motion", "sections", "output", "sizing")
 _MOTION_KEYS = ("name", "kind", "from", "to", "from_q", "to_q", "profile", "duration", "branch", "vmax",
                 "amax", "points", "points_q", "durations", "method", "center", "radius", "normal",
-                "start_angle", "sweep", "hand_speed", "hand_acc")
+                "start_angle", "sweep", "hand_speed", "hand_acc", "rpy", "to_rpy")
 
 
 # ------------------------------------------------------------------------------------------------
@@ -148,7 +150,7 @@ def study_from_dict(data: dict, source: str = "<dict>", folder=Path(".")) -> Stu
     motions = data.get("motion", [])
     if not isinstance(motions, list):
         ctx.fail(None, "motion must be an array of tables: write [[motion]]")
-    kw["motions"] = tuple(_motion(ctx, i, m, n) for i, m in enumerate(motions, 1))
+    kw["motions"] = tuple(_motion(ctx, i, m, robot) for i, m in enumerate(motions, 1))
     if "sections" in data:
         t = _table(ctx, data, "sections", None)
         _check_keys(ctx, t, ("include",), "sections")
@@ -288,7 +290,8 @@ def _robot(ctx, value, folder) -> Robot:
     ctx.fail(None, f"robot must be a file name or a [robot] table, got {_show(value)}")
 
 
-def _motion(ctx, i, m, n) -> Motion:
+def _motion(ctx, i, m, robot) -> Motion:
+    n = robot.dof
     where = f"motion {i}"
     if not isinstance(m, dict):
         ctx.fail(where, "must be a table")
@@ -297,17 +300,17 @@ def _motion(ctx, i, m, n) -> Motion:
     if not isinstance(name, str):
         ctx.fail(where, f"name must be a string, got {_show(name)}")
     kind = _choice(ctx, m, "kind", where, MOTION_KINDS, "joint")
-    if kind in ("line", "circle") and n != 3:
-        ctx.fail(where, f"a {kind} of the hand needs a 3-joint arm (its IK places the tool point); this robot has "
-                        f"{n} joints: use kind = \"joint\" or \"via\" between hand positions instead")
     kw: dict = {"name": name, "kind": kind}
+    if kind in ("line", "circle"):
+        _cartesian_keys(ctx, m, kind, robot, where, kw)
     allowed = {
         "joint": {"name", "kind", "from", "to", "from_q", "to_q", "profile", "duration", "branch", "vmax",
                   "amax"},
         "via": {"name", "kind", "points", "points_q", "durations", "method", "branch"},
-        "line": {"name", "kind", "from", "to", "profile", "duration", "branch", "hand_speed", "hand_acc"},
+        "line": {"name", "kind", "from", "to", "profile", "duration", "branch", "hand_speed", "hand_acc", "rpy",
+                 "to_rpy"},
         "circle": {"name", "kind", "center", "radius", "normal", "duration", "start_angle", "sweep",
-                   "profile", "branch", "hand_speed", "hand_acc"},
+                   "profile", "branch", "hand_speed", "hand_acc", "rpy", "to_rpy"},
     }[kind]
     for key in m:
         if key not in allowed:
@@ -387,6 +390,32 @@ def _motion(ctx, i, m, n) -> Motion:
     return Motion(**kw)
 
 
+def _cartesian_keys(ctx, m, kind, robot, where, kw) -> None:
+    """A line's or circle's arm and orientation keys: a 3-joint arm places its tool point (no
+    orientation); a 6-joint arm with a closed-form pose IK holds the tool pose, its orientation at
+    the start ``rpy`` (required) and at the end ``to_rpy`` (optional: slerped to it); other arms have
+    no Cartesian paths (the reason is named)."""
+    from ..planning.motion import pose_arm
+
+    n = robot.dof
+    if n != 3 and not pose_arm(robot):
+        ctx.fail(where, f"a {kind} of the hand needs a 3-joint arm (its IK places the tool point) or a 6-joint arm "
+                        f"with a closed-form pose IK (it holds the tool pose); this robot has {n} joints: use kind = "
+                        "\"joint\" or \"via\" between hand positions instead")
+    if n == 3:
+        for key in ("rpy", "to_rpy"):
+            if key in m:
+                ctx.fail(where, f"{key} sets the tool's orientation, which this 3-joint arm cannot choose (it places "
+                                "its tool point only): drop it")
+        return
+    if "rpy" not in m:
+        ctx.fail(where, f"a {kind} on this 6-joint arm holds the tool's orientation too: give rpy = [roll, pitch, "
+                        "yaw] (the start's, URDF fixed axes, held along the path; to_rpy for the end's)")
+    kw["rpy"] = tuple(_vector(ctx, m, "rpy", where, 3, angle=True))
+    if "to_rpy" in m:
+        kw["to_rpy"] = tuple(_vector(ctx, m, "to_rpy", where, 3, angle=True))
+
+
 # ------------------------------------------------------------------------------------------------
 def study_template() -> str:
     """The report's study as a commented TOML file; :func:`load_study` reads it back to
@@ -458,7 +487,9 @@ branches = ["front-up", "front-down"]    # one animation per elbow branch
 # Sections 4-6: motions. kind = "joint" (from/to hand positions through IK, or from_q/to_q joint
 # values; profile cubic | quintic | trapezoidal), "via" (points or points_q with durations; method
 # spline | quintic-blend), "line" (from, to) or "circle" (center, radius, normal, start_angle, sweep);
-# a line or circle takes hand_speed (m/s) and/or hand_acc (m/s^2) instead of duration, to be timed so.
+# a line or circle takes hand_speed (m/s) and/or hand_acc (m/s^2) instead of duration, to be timed so;
+# on a 6-joint arm it also holds the tool's orientation: rpy = [roll, pitch, yaw] (the start's) and,
+# to turn it along the path, to_rpy (the end's).
 [[motion]]
 name = "report motion"
 kind = "joint"

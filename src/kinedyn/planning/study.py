@@ -78,6 +78,8 @@ class Motion:
     sweep: float = 2 * math.pi
     hand_speed: float | None = None  # line, circle: hand limits (m/s, m/s^2) that time the motion
     hand_acc: float | None = None
+    rpy: tuple | None = None         # line, circle on a 6-joint arm: tool orientation at the start (rad)
+    to_rpy: tuple | None = None      # ... and at the end (None: held)
 
 
 @dataclass(frozen=True)
@@ -175,12 +177,16 @@ def check_study_branches(robot, motions, circle_branches=()) -> tuple[str, str] 
     import difflib
 
     from ..kinematics.inverse_analytic import canonical_branch
+    from ..kinematics.inverse_pose import POSE_BRANCHES
     from .branch import branch_labels
+    from .motion import pose_arm
 
-    labels = branch_labels(robot)
-    wanted = [(f"motion {i}", "branch", m.branch) for i, m in enumerate(motions, 1) if m.branch is not None]
-    wanted += [("ik.circle", "branches", b) for b in circle_branches]
-    for where, key, label in wanted:
+    position = branch_labels(robot)
+    pose = POSE_BRANCHES if pose_arm(robot) else position  # a 6-joint arm's lines and circles hold the pose
+    wanted = [(f"motion {i}", "branch", m.branch, pose if m.kind in ("line", "circle") else position)
+              for i, m in enumerate(motions, 1) if m.branch is not None]
+    wanted += [("ik.circle", "branches", b, position) for b in circle_branches]
+    for where, key, label, labels in wanted:
         if labels is None:
             return where, (f'{key} "{label}": this arm has no closed-form IK, so its solutions have no branch '
                            "labels; leave the key out")
@@ -197,6 +203,7 @@ def plan_motion(robot, m: Motion):
     """The :class:`~kinedyn.planning.Plan` of one study motion; a motion that cannot be carried out
     (or whose fields do not go together) is a :class:`StudyError` naming it."""
     from ..trajectory import PathError, TimingError
+    from ..transforms import homogeneous, rpy_to_matrix
     from .motion import PlanError, plan, plan_circle, plan_line
 
     try:
@@ -214,13 +221,18 @@ def plan_motion(robot, m: Motion):
                         name=m.name)
         timing = {"duration": m.duration, "profile": m.profile, "branch": m.branch, "hand_speed": m.hand_speed,
                   "hand_acc": m.hand_acc, "name": m.name}
+        R0, R1 = (None if r is None else rpy_to_matrix(r) for r in (m.rpy, m.to_rpy))
         if m.kind == "line":
             if m.start is None or m.end is None:
                 raise StudyError(f"{m.name}: a line needs hand positions from and to")
-            return plan_line(robot, m.start, m.end, **timing)
+            start, end = m.start, m.end
+            if R0 is not None:  # a 6-joint arm: the tool pose at the start (and the end)
+                start = homogeneous(R0, m.start)
+                end = m.end if R1 is None else homogeneous(R1, m.end)
+            return plan_line(robot, start, end, **timing)
         if m.kind == "circle":
             return plan_circle(robot, m.center, m.radius, m.normal, start_angle=m.start_angle, sweep=m.sweep,
-                               **timing)
+                               orientation=R0, end_orientation=R1, **timing)
         raise StudyError(f"{m.name}: unknown kind {m.kind!r} (known: {', '.join(MOTION_KINDS)})")
     except TimingError as exc:  # the file's own keys (vmax, hand_speed, ...) are named in the message
         raise StudyInputError(f"{m.name}: {exc}") from None
