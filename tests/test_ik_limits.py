@@ -142,3 +142,13 @@ def test_one_wrap_to_minus_pi_pi():
     assert np.all((a > -PI) & (a <= PI))
     np.testing.assert_array_equal(a, [_wrap1(float(v)) for v in x])
     assert kd.wrap_angle(-PI) == PI and kd.wrap_angle(3 * PI) == _wrap1(3 * PI)
+
+
+def test_the_puma_example_of_the_conventions():
+    """docs/conventions.md, "Angles": the PUMA 560's joint 3 (-225 to 45 deg) reads -186.1 deg where
+    (-pi, pi] gives 173.9 deg (the Robotics Toolbox's ikine_a "run" answer for this pose)."""
+    puma = kd.puma560()
+    sol = kd.ik(puma, kd.fk(puma, [0.3, 0.5, 0.2, 0.5, 0.7, -0.4]))
+    q, ok = sol.branch("front-up-noflip")
+    assert abs(q[2] - (3.035548486286 - 2 * PI)) < 1e-9 and round(math.degrees(q[2]), 1) == -186.1
+    assert sol.reaches[0] and not sol.within_limits[0] and not ok   # joint 4, -155 deg, is outside -110..170
