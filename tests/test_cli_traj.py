@@ -249,7 +249,7 @@ def test_numerically_solved_arm_ends_nearest_the_start(capsys, tmp_path):
     np.testing.assert_allclose(kd.fk(kd.puma560(), q[[0, -1]])[:, :3, 3], [[0.5, 0, 0.5], [0.4, 0.3, 0.6]],
                                atol=1e-8)
     code, out, err = run(capsys, *argv)
-    assert code == 0 and "the solution nearest the start" in out
+    assert code == 0 and "one of a family of solutions" in out and "the one nearest the start" in out
 
 
 def test_line_timed_by_a_hand_speed_limit(capsys):

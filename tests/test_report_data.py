@@ -48,7 +48,7 @@ profile = "quintic"
 
 TOP = ["kinedyn_version", "title", "source", "units", "robot", "hand_at_q0", "ik", "circle", "motions", "requirements",
        "readout", "errata"]
-SAMPLES = ["hand_speed", "hand_acc", "t", "q", "qd", "qdd", "duration", "hand", "coefficients", "peak_qd",
+SAMPLES = ["hand_speed", "hand_acc", "warnings", "t", "q", "qd", "qdd", "duration", "hand", "coefficients", "peak_qd",
            "peak_qd_t", "peak_qdd", "peak_qdd_t", "torque", "power", "peak_tau", "peak_tau_t", "rms_tau",
            "peak_power", "peak_power_t", "part_peaks"]
 MOTION_KEYS = {

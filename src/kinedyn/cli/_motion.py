@@ -195,6 +195,26 @@ def _plan(args, robot):
     return planning.plan(robot, start, end, via=args.via or (), durations=args.durations, **timing)
 
 
+def motion_title(plan) -> str:
+    """How a warning names a motion: its name, else its ends (hand positions, or joint values)."""
+    if plan.name:
+        return f"motion {plan.name!r}"
+    a, b = plan.start, plan.end
+    fmt = lambda v: "(" + ", ".join(f"{float(x):.4g}" for x in v) + ")"  # noqa: E731
+    if a.position is not None and b.position is not None:
+        return f"the motion from {fmt(a.position)} to {fmt(b.position)} m"
+    return f"the motion from q = {fmt(a.q)} to {fmt(b.q)}"
+
+
+def warning_lines(plan) -> list:
+    """The plan's warnings as stderr lines: a path's own lines as they are, the motion checks
+    (:func:`kinedyn.planning.motion_warnings`: the hand's detour, the elbow over the head) each
+    naming the motion."""
+    checks = {str(c) for c in plan.checks}
+    title = motion_title(plan)
+    return [f"kinedyn: warning: {title}: {w}" if w in checks else f"kinedyn: warning: {w}" for w in plan.warnings]
+
+
 def is_report_motion(args, plan) -> bool:
     """The report's own case: its arm, its cubic, its end points, 1 s."""
     from ..planning import REPORT_END, REPORT_START

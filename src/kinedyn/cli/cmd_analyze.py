@@ -169,6 +169,7 @@ def render_summary(study, data, out) -> str:
 
 
 def run(args) -> int:
+    import sys
     from pathlib import Path
 
     from ..io.study import default_study, load_study
@@ -195,6 +196,9 @@ def run(args) -> int:
     finally:
         if progress is not None:
             progress.close()
+    for j, m in enumerate(data.motions, 1):  # the planner's checks, as the report's notes say them
+        for w in m.warnings:
+            print(f"kinedyn: warning: motion {j} ({m.name}): {w}", file=sys.stderr)
     if args.json:
         print((out / "data" / "results.json").read_text(encoding="utf-8") if (out / "data" / "results.json").exists()
               else dumps({}))

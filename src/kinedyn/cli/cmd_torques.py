@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from ._common import add_robot_option, check_outputs, csv_text, dumps, emit, printable
-from ._motion import _SILENT, add_motion_options, check_timing, plan_from_args
+from ._motion import _SILENT, add_motion_options, check_timing, plan_from_args, warning_lines
 from ._progress import Progress, in_blocks
 
 
@@ -40,8 +40,8 @@ def run(args) -> int:
     check_timing(args)
     check_outputs(args)
     plan = plan_from_args(args, robot)  # a PathError (point or path out of reach) ends with exit 1
-    for w in plan.warnings:
-        print(f"kinedyn: warning: {w}", file=sys.stderr)
+    for line in warning_lines(plan):
+        print(line, file=sys.stderr)
     traj = plan.trajectory
     t, q, qd, qdd = plan.sample(args.dt)
     with Progress("computing the torques") as show:  # a line on a terminal when it takes a while
@@ -106,8 +106,9 @@ def _text(robot, plan, t, parts, args) -> str:
              f"{plan.duration:g} s, {t.size} samples (dt = {args.dt:g} s)", f"  {inertia_note(robot)}"]
     if plan.start.position is not None and plan.end.position is not None:
         how = plan.start.how
-        lines.append(f"  hand from {_v(plan.start.position)} to {_v(plan.end.position)} m, IK branch {plan.branch}"
-                     + (f" ({how})" if how not in _SILENT else ""))
+        lines.append(f"  hand from {_v(plan.start.position)} to {_v(plan.end.position)} m, "
+                     + (f"IK: {how}" if plan.start.family else f"IK branch {plan.branch}"
+                        + (f" ({how})" if how not in _SILENT else "")))
     lines.append(f"  q0 = {_v(plan.q0, 'f')}, qf = {_v(plan.qf, 'f')} rad")
     lines.append("")
     fric = bool(np.any(parts["friction"]))

@@ -13,7 +13,7 @@ from ._common import (
     printable,
     write_atomic,
 )
-from ._motion import _SILENT, add_motion_options, check_timing, is_report_motion, plan_from_args
+from ._motion import _SILENT, add_motion_options, check_timing, is_report_motion, plan_from_args, warning_lines
 from ._progress import Progress
 
 
@@ -47,8 +47,8 @@ def run(args) -> int:
     check_outputs(args, ("csv", "json", "npz"))
     check_timing(args)
     plan = plan_from_args(args, robot)  # a PathError (point or path out of reach) ends with exit 1
-    for w in plan.warnings:
-        print(f"kinedyn: warning: {w}", file=sys.stderr)
+    for line in warning_lines(plan):
+        print(line, file=sys.stderr)
     t, q, qd, qdd = plan.sample(args.dt)
     from ..kinematics import tool_position
 
@@ -110,6 +110,10 @@ def _text(plan, samples, args, robot) -> str:
             e = ends[key]
             sol = e.solutions
             lines.append("")
+            if e.family:  # a continuum of solutions: the one the policy took, and why
+                lines.append(f"IK at the {key} {_fmtv(e.position, 4)} m: {e.how}")
+                lines.append(f"  -> q = {_fmtv(e.q)} rad")
+                continue
             lines.append(f"IK at the {key} {_fmtv(e.position, 4)} m: chosen branch {e.branch}"
                          + (f" ({e.how})" if e.how not in _SILENT else ""))
             for i, lab in enumerate(sol.branches):
@@ -202,18 +206,18 @@ def _json(plan, samples, args) -> dict:
         for key in ("start", "end"):
             e = ends[key]
             sol = e.solutions
-            out[key] = {"position": list(e.position), "q": e.q,
+            out[key] = {"position": list(e.position), "q": e.q, "family": e.family, "how": e.how,
                         "solutions": {lab: {"q": sol.q[i], "valid": bool(sol.valid[i])}
                                       for i, lab in enumerate(sol.branches)}}
     if plan.kind in ("line", "circle"):
         out["branch"] = traj.branch
         out["peak_hand_speed"], out["peak_hand_acceleration"] = traj.hand_peaks()
-        out["warnings"] = list(plan.warnings)
     if plan.kind == "joint" and getattr(traj, "kind", "") in ("cubic", "quintic"):
         out["coefficients"] = traj.coefficients
     if plan.kind == "via":
         out["profile"] = traj.kind
         out["via"] = {"q": plan.points_q, "t": traj.times}
+    out["warnings"] = list(plan.warnings)
     out["peak_velocity"] = traj.peaks(1)[0]
     out["peak_acceleration"] = traj.peaks(2)[0]
     out.update(samples)

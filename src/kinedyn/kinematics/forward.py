@@ -199,3 +199,33 @@ def tool_position(robot, q) -> np.ndarray:
     for s in chunks(q2.shape[0]):
         out[s] = _chain(robot, q2[s])[3].T
     return out.reshape(batch + (3,))
+
+
+def joint_axes(robot, q):
+    """Every joint's axis in the world frame: its direction and a point on it.
+
+    Parameters
+    ----------
+    q : array_like, shape (..., n)
+
+    Returns
+    -------
+    direction : ndarray, shape (..., n, 3)
+        Unit vector of each joint's positive motion (``direction * z`` of its joint frame).
+    point : ndarray, shape (..., n, 3)
+        The joint frame's origin, a point of the axis (m): for a chain of revolute joints the
+        shoulder, elbow, ... points the Jacobian's columns are taken about.
+    """
+    q = joint_array(robot, q)
+    n = robot.dof
+    batch = q.shape[:-1]
+    q2 = q.reshape(-1, n)
+    z = np.empty((q2.shape[0], n, 3))
+    o = np.empty((q2.shape[0], n, 3))
+    for s in chunks(q2.shape[0], width=n):
+        zs = np.empty((n, 3, s.stop - s.start))
+        os_ = np.empty((n, 3, s.stop - s.start))
+        _chain(robot, q2[s], axes_out=(zs, os_))
+        z[s] = zs.transpose(2, 0, 1)
+        o[s] = os_.transpose(2, 0, 1)
+    return z.reshape(batch + (n, 3)), o.reshape(batch + (n, 3))

@@ -12,7 +12,8 @@ study's motions in order. The default branch, when none is named, is decided in 
     ('front-down', -2.6642)
 """
 
-from .branch import DEFAULT_BRANCH, branch_labels, choose_branch
+from .branch import DEFAULT_BRANCH, branch_labels, choose_branch, rest_pose
+from .checks import MotionWarning, motion_warnings
 from .compare import (
     BranchComparison,
     BranchRun,
@@ -76,6 +77,7 @@ __all__ = [
     "REPORT_START",
     "Circle",
     "Motion",
+    "MotionWarning",
     "Plan",
     "PlanError",
     "Study",
@@ -86,10 +88,12 @@ __all__ = [
     "check_study_branches",
     "choose_branch",
     "default_study",
+    "motion_warnings",
     "plan",
     "plan_circle",
     "plan_line",
     "plan_motion",
     "plan_study",
+    "rest_pose",
     "solve_position",
 ]

@@ -14,6 +14,7 @@ Which IK branch a hand point takes when none is named is decided in :mod:`kinedy
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 
@@ -23,7 +24,17 @@ from .._checks import MODEL_BOUND, shown
 from ..errors import InputError
 from ..trajectory._base import MAX_DURATION, MIN_DURATION
 from ..trajectory.cartesian import PathError
-from .branch import GIVEN_REASON, INHERITED_REASON, branch_labels, choose_branch
+from .branch import (
+    FAMILY,
+    GIVEN_REASON,
+    INHERITED_REASON,
+    REST_REASON,
+    branch_labels,
+    choose_branch,
+    is_family,
+    rest_pose,
+)
+from .checks import motion_warnings
 
 PROFILES = ("cubic", "quintic", "trapezoidal")
 #: The largest joint value a motion starts, passes or ends at (rad, m), the model's bound on lengths:
@@ -59,6 +70,10 @@ class Waypoint:
         Why that solution: ``"as given"``, the default rule, ``"the solution nearest the start"``, ...
     solutions : IKSolutions or None
         Every IK solution at ``position`` (those outside the joint limits not valid).
+    family : bool
+        The target's solutions form a family (a continuum: the arm has more joints than the target
+        fixes), of which ``q`` is the one nearest the reference ``how`` names
+        (:mod:`kinedyn.planning.branch`).
     """
 
     q: np.ndarray
@@ -66,10 +81,13 @@ class Waypoint:
     branch: str | None = None
     how: str = ""
     solutions: object = None
+    family: bool = False
 
     def __repr__(self) -> str:
         where = f"hand {self.position}, " if self.position is not None else ""
         label = f", branch {self.branch} ({self.how})" if self.branch else ""
+        if self.family:
+            label = f", {self.how}"
         return f"Waypoint({where}q = {np.round(self.q, 6).tolist()}{label})"
 
     def _cells(self, name: str) -> list:
@@ -106,9 +124,13 @@ class Plan:
     waypoints : tuple of Waypoint
         Start, via points in order, end.
     warnings : tuple of str
-        Near-singular passages of a Cartesian path, one line each.
+        One line each: near-singular passages of a Cartesian path; for a joint-space motion the
+        :attr:`checks` (the hand's detour, the elbow over the head).
     name : str
         The motion's name (a study's ``name``), else "".
+    checks : tuple of MotionWarning
+        A joint-space motion's warnings as data (:func:`kinedyn.planning.motion_warnings`):
+        kind, time, how far.
     """
 
     kind: str
@@ -119,6 +141,7 @@ class Plan:
     waypoints: tuple
     warnings: tuple = ()
     name: str = ""
+    checks: tuple = ()
 
     def __repr__(self) -> str:
         name = f"{self.name!r}: " if self.name else ""
@@ -186,23 +209,29 @@ def _fmt(p) -> str:
 
 
 def _solve(robot, p, where, branch, near, how_near, how_branch=GIVEN_REASON):
-    """One hand point: ``(q, label, how, solutions)``. ``branch`` None takes the default (closed
-    form), or the solution nearest ``near`` when given (numeric arms, or next to given joints)."""
+    """One hand point: ``(q, label, how, solutions)``. ``branch`` None takes the default
+    (:mod:`kinedyn.planning.branch`): on a closed-form arm its default branch, or the solution
+    nearest ``near`` when given (next to given joints); on a numerically solved arm, and for a
+    redundant target (a family of solutions), the solution nearest ``near`` (the point before), or
+    nearest the rest pose at the first point."""
     p = tuple(float(x) for x in p)
-    sol = solve_position(robot, p, near)
+    closed = robot.ik_geometry.position is not None
+    ref = near if (near is not None or closed) else rest_pose(robot)
+    sol = solve_position(robot, p, ref)
     if not bool(np.all(sol.reachable)) or not np.asarray(sol.valid).any():
         why = sol.reason if sol.reason else "no solution within the joint limits"
         raise PathError(f"{where} {_fmt(p)} cannot be reached: {why}", position=p, reason="unreachable")
     numeric = sol.method == "numeric"
     if branch is not None and not numeric:
         how = how_branch
-    elif near is not None:
-        q, ok = sol.nearest(near)
+    elif numeric or near is not None:
+        q, ok = sol.nearest(ref)
         k = int(np.argmin(np.abs(np.asarray(sol.q) - np.asarray(q)).max(-1)))
-        return np.asarray(q, dtype=float), str(sol.branches[k]), how_near, sol
-    elif numeric:
-        k = int(np.flatnonzero(sol.valid)[0])
-        return np.asarray(sol.q[k], dtype=float), str(sol.branches[k]), "the first solution found", sol
+        if is_family(sol):
+            how = f"{FAMILY} {'nearest the rest pose (q = 0 within the joint limits)' if near is None else how_near}"
+        else:
+            how = REST_REASON if near is None else "the solution " + how_near
+        return np.asarray(q, dtype=float), str(sol.branches[k]), how, sol
     else:
         branch, how = choose_branch(sol)
     if branch not in sol.branches:
@@ -295,11 +324,15 @@ def plan(robot, start=None, end=None, *, via=(), start_q=None, end_q=None, via_q
         Joint velocity and acceleration limits (rad/s, rad/s^2): the motion is slowed to them.
     branch : str, optional
         IK branch of every hand point; default: :mod:`kinedyn.planning.branch`'s policy
-        (front-down on the waist-shoulder-elbow family).
+        (front-down on the waist-shoulder-elbow family; for a redundant target, whose solutions form
+        a family, the one nearest the rest pose at the first point and nearest the point before at
+        every later one).
 
     Returns
     -------
     Plan
+        With ``checks`` / ``warnings``: a hand detour or an elbow over the head
+        (:func:`kinedyn.planning.motion_warnings`).
 
     Raises
     ------
@@ -340,8 +373,7 @@ def plan(robot, start=None, end=None, *, via=(), start_q=None, end_q=None, via_q
             where = "the start point" if i == 0 else "the end point" if i == len(hand) - 1 else f"via point {i}"
             near = None if not points or (numeric is False) else points[-1].q
             q, lab, how, sol = _solve(robot, p, where, label, near,
-                                      "the solution nearest the start" if i == 1 and not via else
-                                      "the solution nearest the point before",
+                                      "nearest the start" if i == 1 and not via else "nearest the point before",
                                       GIVEN_REASON if branch is not None else INHERITED_REASON)
             numeric = sol.method == "numeric"
             if not points:
@@ -349,7 +381,7 @@ def plan(robot, start=None, end=None, *, via=(), start_q=None, end_q=None, via_q
             else:
                 q = nearest_turn(robot, q, points[-1].q)
             points.append(Waypoint(q=np.asarray(q, dtype=float), position=tuple(float(x) for x in p), branch=lab,
-                                   how=how, solutions=sol))
+                                   how=how, solutions=sol, family=is_family(sol)))
         label = label if label is not None else points[0].branch
     else:  # one end in joints, the other a hand position: nearest the given joints unless a branch is named
         given_start = start_q is not None
@@ -357,10 +389,10 @@ def plan(robot, start=None, end=None, *, via=(), start_q=None, end_q=None, via_q
         p = end if given_start else start
         where = "the end point" if given_start else "the start point"
         q, lab, how, sol = _solve(robot, p, where, branch, None if branch is not None else q_given,
-                                  "the solution nearest " + ("start_q" if given_start else "end_q"))
+                                  "nearest " + ("start_q" if given_start else "end_q"))
         q = nearest_turn(robot, q, q_given)
         solved = Waypoint(q=np.asarray(q, dtype=float), position=tuple(float(x) for x in p), branch=lab, how=how,
-                          solutions=sol)
+                          solutions=sol, family=is_family(sol))
         given = Waypoint(q=q_given, how=GIVEN_REASON)
         points = [given, solved] if given_start else [solved, given]
         label, reason = lab, how
@@ -373,8 +405,10 @@ def plan(robot, start=None, end=None, *, via=(), start_q=None, end_q=None, via_q
             raise PlanError("durations times the segments between via points; give via or via_q (or duration)")
         traj = _segment(pts[0], pts[1], profile, duration, vmax, amax)
         kind = "joint"
-    return Plan(kind=kind, profile=profile, trajectory=traj, branch=label, branch_reason=reason,
-                waypoints=tuple(points), name=name)
+    out = Plan(kind=kind, profile=profile, trajectory=traj, branch=label, branch_reason=reason,
+               waypoints=tuple(points), name=name)
+    checks = motion_warnings(robot, out)
+    return dataclasses.replace(out, checks=checks, warnings=tuple(str(c) for c in checks)) if checks else out
 
 
 def _segment(q0, qf, profile, duration, vmax, amax):

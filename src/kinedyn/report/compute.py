@@ -44,7 +44,7 @@ def _motion_info(m: Motion, plan) -> dict:
         info.update(branch=plan.branch, start=m.start, end=m.end)
     else:
         info.update(branch=plan.branch, center=m.center, radius=m.radius, normal=m.normal)
-    info.update(hand_speed=m.hand_speed, hand_acc=m.hand_acc)
+    info.update(hand_speed=m.hand_speed, hand_acc=m.hand_acc, warnings=tuple(plan.warnings))
     return info
 
 

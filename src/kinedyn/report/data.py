@@ -217,9 +217,12 @@ class MotionData:
     peak_power: np.ndarray | None = None  #: (n,) W
     peak_power_t: np.ndarray | None = None  #: (n,) s
     part_peaks: Mapping[str, np.ndarray] | None = None  #: (n,) each, the peak of each torque part
+    #: the planner's warnings, one line each (kinedyn.planning.motion_warnings: hand detour, elbow over the head)
+    warnings: tuple = ()
 
     def json_items(self):
-        keys = ["name", "kind", "profile", *_PLAN_KEYS[self.kind], "hand_speed", "hand_acc", *_SAMPLE_KEYS]
+        keys = ["name", "kind", "profile", *_PLAN_KEYS[self.kind], "hand_speed", "hand_acc", "warnings",
+                *_SAMPLE_KEYS]
         if self.kind == "via" and self.points is None:
             keys.remove("branch")
         if self.torque is not None:

@@ -32,6 +32,8 @@ def build(page: Page) -> None:
     for j, m in enumerate(page.data.motions, 1):
         page.add(Text((f"**Motion {j}: ", m.name, "** (", *_describe(m),
                        f"), {m.duration:g} s, sampled every {page.study.dt:g} s.")))
+        for w in m.warnings:  # the planner's checks (kinedyn.planning.motion_warnings)
+            page.add(Text(f"Warning: {w}.", kind="note"))
         if m.coefficients is not None:
             _polynomials(page, m)
         unit = [tex(r"$\mathrm{rad/s}$, $\mathrm{rad/s^2}$") if r else tex(r"$\mathrm{m/s}$, $\mathrm{m/s^2}$")
