@@ -54,7 +54,10 @@ def test_rnea_equals_m_qdd_plus_c_qd_plus_g(rng, conv, prism):
         assert np.all(np.abs(tau - rebuilt) <= 1e-10 * scale)
         parts = torque_components(robot, q, qd, qdd)
         np.testing.assert_allclose(parts["total"], tau, rtol=0, atol=1e-10 * scale.max())
-        np.testing.assert_allclose(parts["inertial"], (M @ qdd[..., None])[..., 0], atol=1e-10 * scale.max())
+        rotor = np.array([l.motor_inertia * l.gear_ratio**2 for l in lk]) * qdd
+        np.testing.assert_array_equal(parts["rotor"], rotor)  # the rotors' part of M(q) qdd, split off
+        np.testing.assert_allclose(parts["inertial"] + parts["rotor"], (M @ qdd[..., None])[..., 0],
+                                   atol=1e-10 * scale.max())
         np.testing.assert_allclose(parts["coriolis"], (C @ qd[..., None])[..., 0], atol=1e-10 * scale.max())
         np.testing.assert_allclose(parts["gravity"], g, atol=1e-12 * scale.max())
         np.testing.assert_array_equal(parts["friction"], fric)
@@ -171,7 +174,7 @@ def test_torque_components_with_a_tool_wrench(rng):
     J = jacobian(robot, q)
     np.testing.assert_allclose(parts["external"], np.einsum("kji,kj->ki", J, w), rtol=0, atol=1e-11)
     np.testing.assert_allclose(parts["total"], rnea(robot, q, qd, qdd, f_tip=w), rtol=0, atol=1e-10)
-    for k in ("inertial", "coriolis", "gravity", "friction"):
+    for k in ("inertial", "coriolis", "gravity", "friction", "rotor"):
         np.testing.assert_array_equal(parts[k], plain[k])
     assert "external" not in plain
     one = torque_components(robot, q, qd, qdd, f_tip=w[0])  # one wrench for every state

@@ -425,7 +425,7 @@ def test_nearest_turn_respects_limits_and_prismatic_joints():
 
 
 def test_a_changed_study_says_what_it_leaves_out_and_describes_its_motions(capsys, tmp_path):
-    """Another arm: the IK still shows in the terminal, the errata section says why it is empty, and
+    """Another arm: the IK still shows in the terminal, the errata section is left out, and
     each motion is described by its profile (cubic, spline...), as the study file names it."""
     text = study_template().replace("a = 3.0                   # L2", "a = 2.0                   # L2", 1)
     text += """
@@ -441,7 +441,7 @@ durations = [0.5, 0.5]
     assert code == 0, err
     assert "Inverse kinematics of the study's points" in out and "front-down" in out
     md = (tmp_path / "out" / "report.md").read_text()
-    assert "there is nothing to compare" in md
+    assert "## Where the original report differs" not in md and "original report" not in md  # not its study
     assert "cubic in joint space" in md and "C2 cubic spline through 3 points in joint space" in md
     assert "exact, from the polynomial pieces" in md
     code, out, _ = run(capsys, "analyze", str(path), "-o", str(tmp_path / "out"), "--no-animation", "--force", "-q")
@@ -722,7 +722,7 @@ def test_html_has_no_raw_ascii_maths_and_typesets_it(report):
     assert "<math><msub><mi>α</mi><mrow><mi>i</mi><mo>−</mo><mn>1</mn></mrow></msub></math>" in page
     assert ('<math><mrow><msub><mi>q</mi><mn>2</mn></msub><mo>+</mo><mi>π</mi><mo lspace="0" rspace="0">/</mo>'
             "<mn>2</mn></mrow></math>") in page
-    assert len(re.findall(r'<th class="r">peak <math><mrow><mo', page)) > 10  # peak |tau|, |q'| ... in headers
+    assert len(re.findall(r'<th class="r">peak <math><mrow><mo', page)) > 8  # peak |tau|, |q'| ... in headers
 
 
 def test_markdown_keeps_the_maths_as_latex(report):
@@ -805,19 +805,27 @@ def test_the_closed_form_ik_equations_give_the_table(report):
 
 
 def test_the_dynamics_table_shows_the_parts_of_the_equation(report):
+    """Each joint's torque at its peak and its parts there, which add up to it; the report's arm has no
+    friction or rotors, so the table and the equation have no such parts."""
     md = (report / "report.md").read_text()
     dyn = md[md.index("## Dynamics"):md.index("## Equations of motion")]
     m = json.loads((report / "data" / "results.json").read_text())["motions"][0]
     tau = {k: np.array(v) for k, v in m["torque"].items()}
-    np.testing.assert_allclose(tau["inertial"] + tau["coriolis"] + tau["gravity"] + tau["friction"], tau["total"],
-                               atol=1e-12)
-    assert "dashed $M(q)\\,\\ddot{q}$, dotted $C(q, \\dot{q})\\,\\dot{q}$ and grey $g(q)$" in dyn
-    header = "| joint | peak $\\lvert M\\ddot{q}\\rvert$ | peak $\\lvert C\\dot{q}\\rvert$ | peak $\\lvert g\\rvert$ |"
+    np.testing.assert_allclose(tau["inertial"] + tau["coriolis"] + tau["gravity"] + tau["friction"] + tau["rotor"],
+                               tau["total"], atol=1e-12)
+    assert not np.any(tau["friction"]) and not np.any(tau["rotor"])
+    assert "dashed $M(q)\\,\\ddot{q}$, dotted $C(q, \\dot{q})\\,\\dot{q}$, grey $g(q)$;" in dyn
+    assert "$$\n\\tau = M(q)\\,\\ddot{q} + C(q, \\dot{q})\\,\\dot{q} + g(q)\n$$" in dyn
+    header = ("| joint | at $t$ (s) | $M\\ddot{q}$ | $C\\dot{q}$ | $g$ | $= \\tau$ | RMS $\\tau$ | peak "
+              "$\\lvert\\tau\\dot{q}\\rvert$ (W) | unit |")
     assert header in dyn
+    t = np.array(m["t"])
     for i in range(3):
-        row = f"| {i + 1} | " + " | ".join(f"{np.max(np.abs(tau[k][:, i])):.4f}".replace("0.0000", "0")
-                                           for k in ("inertial", "coriolis", "gravity")) + " | "
-        assert row in dyn.replace("| 0 |", "| 0 |"), row
+        k = int(np.argmax(np.abs(tau["total"][:, i])))
+        cells = [f"{tau[p][k, i]:.4f}" if abs(tau[p][k, i]) >= 1e-12 else "0"
+                 for p in ("inertial", "coriolis", "gravity", "total")]
+        row = f"| {i + 1} | {t[k]:.2f} | " + " | ".join(cells) + " | "
+        assert row in dyn, row
 
 
 def test_another_arm_and_a_quintic_say_which_equations_they_use(capsys, tmp_path):
@@ -850,7 +858,8 @@ formats = ["md", "json", "csv"]
     code, _, err = run(capsys, "analyze", str(tmp_path / "s.toml"), "-o", str(out), "--no-animation")
     assert code == 0, err
     md = (out / "report.md").read_text()
-    assert "not laid out as the report's arm" in md and "q_1 = \\operatorname{atan2}(y, x)" not in md
+    assert "closed form is the family's general one" in md and "q_1 = \\operatorname{atan2}(y, x)" not in md
+    assert "solved in closed form" in md and "report's arm" not in md
     assert "rest-to-rest quintic" in md and r"a_{i5} = \frac{6(q_{i,f} - q_{i,0})}{t_f^5}" in md
     data = json.loads((out / "data" / "results.json").read_text())["motions"][0]
     t, q = np.array(data["t"]), np.array(data["q"])

@@ -46,11 +46,11 @@ duration = 2.0
 profile = "quintic"
 '''
 
-TOP = ["kinedyn_version", "title", "source", "units", "robot", "hand_at_q0", "ik", "circle", "motions", "requirements",
-       "readout", "errata"]
+TOP = ["kinedyn_version", "title", "source", "units", "robot", "hand_at_q0", "assumptions", "ik", "circle", "motions",
+       "requirements", "readout", "errata"]
 SAMPLES = ["hand_speed", "hand_acc", "warnings", "t", "q", "qd", "qdd", "duration", "hand", "coefficients", "peak_qd",
            "peak_qd_t", "peak_qdd", "peak_qdd_t", "torque", "power", "peak_tau", "peak_tau_t", "rms_tau",
-           "peak_power", "peak_power_t", "part_peaks"]
+           "peak_power", "peak_power_t", "part_peaks", "parts_at_peak"]
 MOTION_KEYS = {
     "report motion": ["name", "kind", "profile", "q0", "qf", "branch_start", "branch_end", "start", "end", *SAMPLES],
     "a line": ["name", "kind", "profile", "branch", "start", "end", *SAMPLES],
@@ -58,6 +58,9 @@ MOTION_KEYS = {
     "via hand": ["name", "kind", "profile", "points_q", "branch", *SAMPLES],
     "circ": ["name", "kind", "profile", "branch", "center", "radius", "normal", *SAMPLES],
 }
+ASSUMPTION_KEYS = ["gravity", "inertia_model", "link_mass", "cylinder_radius", "tool_xyz", "tool_rpy", "payload_mass",
+                   "payload_com", "payload_inertia", "revolute", "gear_ratio", "motor_inertia", "reflected_inertia",
+                   "viscous", "coulomb", "coulomb_negative", "torque_parts"]
 IK_KEYS = ["target", "reachable", "reason", "method", "note", "boundary", "waist_axis", "solutions"]
 ROW_KEYS = ["branch", "q", "valid", "reaches", "within_limits", "residual"]
 ERRATA_KEYS = {"matlab_d_on_joint2": ["lengths", "matlab_hand", "hand"], "theta2": ["points", "why"],
@@ -86,7 +89,10 @@ def test_results_json_keeps_its_keys_in_order(computed):
     assert [m["name"] for m in doc["motions"]] == list(MOTION_KEYS)
     for m in doc["motions"]:
         assert list(m) == MOTION_KEYS[m["name"]], m["name"]
-        assert list(m["torque"]) == list(m["part_peaks"]) == ["inertial", "coriolis", "gravity", "friction", "total"]
+        assert list(m["torque"]) == list(m["part_peaks"]) == list(m["parts_at_peak"]) == [
+            "inertial", "coriolis", "gravity", "friction", "rotor", "total"]
+    assert list(doc["assumptions"]) == ASSUMPTION_KEYS
+    assert doc["assumptions"]["torque_parts"] == ["inertial", "coriolis", "gravity"]  # the report's arm: no drives
     assert [list(c) for c in doc["circle"]] == [["branch", "t", "q", "hand", "path_error", "min_manipulability"]] * 2
     for table in doc["ik"] + [doc["errata"]["x_over_c1"]["ik"]]:
         assert list(table) == IK_KEYS and all(list(r) == ROW_KEYS for r in table["solutions"])

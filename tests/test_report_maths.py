@@ -150,4 +150,5 @@ def test_an_arm_without_a_closed_form_is_told_its_ik_was_numeric(tmp_path):
     sec = build_section("ik", Inputs(study, compute_study(study), tmp_path, False))
     assert not [b for b in sec.blocks if isinstance(b, Equation)]
     md = render_markdown(Document("t", sections=[sec]))
-    assert "found numerically" in md and "atan2" not in md and "| $q_{1}$ (rad) | $q_{2}$ (rad) |" in md
+    assert "solved numerically" in md and "solved in closed form" not in md and "atan2" not in md
+    assert "| $q_{1}$ (rad) | $q_{2}$ (rad) |" in md

@@ -99,8 +99,8 @@ def run(args) -> int:
     if args.json:
         print(dumps({"robot": robot.name, "q": q, "qd": qd, "qdd": qdd, "M": M,
                      "min_eigenvalue": min_eig, "C": C,
-                     "C_qd": parts["coriolis"], "g": g, "M_qdd": parts["inertial"],
-                     "friction": parts["friction"],
+                     "C_qd": parts["coriolis"], "g": g, "M_qdd": parts["inertial"] + parts["rotor"],
+                     "friction": parts["friction"], "rotor": parts["rotor"],
                      **({"f_tip": args.f_tip, "external": parts["external"]} if args.f_tip else {}),
                      "tau": parts["total"],
                      "units": "SI: N m (revolute) / N (prismatic); M in kg m^2 / kg"}))
@@ -112,13 +112,14 @@ def run(args) -> int:
     M, C, g = tidy_zeros(M), tidy_zeros(C), tidy_zeros(g)
     unit = ["N m" if r else "N" for r in robot.revolute]
     cols = ["inertial", "coriolis", "gravity"] + (["friction"] if np.any(parts["friction"]) else []) + (
-        ["external"] if "external" in parts else [])
+        ["rotor"] if np.any(parts["rotor"]) else []) + (["external"] if "external" in parts else [])
     out = [f"Inverse dynamics of {robot.name} ({inertia_note(robot)})",
            f"  q   = {_v(q)}", f"  q'  = {_v(qd)}", f"  q'' = {_v(qdd)}"]
     if "external" in parts:
         out.append(f"  f_tip = {_v(args.f_tip)}  (N, N m: the wrench the tool exerts, world frame)")
     out += ["", "tau = M(q) q'' + C(q, q') q' + g(q)" + (" + friction" if "friction" in cols else "")
-            + (" + J(q)^T f_tip" if "external" in cols else ""),
+            + (" + J(q)^T f_tip" if "external" in cols else "")
+            + ("  (M(q) q'' = inertial of the links + rotor)" if "rotor" in cols else ""),
             f"{'joint':>6}" + "".join(f"{'Coriolis' if k == 'coriolis' else k:>13}" for k in cols) + f"{'tau':>13}"]
     for i in range(n):
         row = f"{i + 1:>6}" + "".join(f"{parts[k][i]:>13.6g}" for k in cols)

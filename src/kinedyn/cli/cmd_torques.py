@@ -83,7 +83,8 @@ def _csv(t, q, qd, qdd, parts, n, progress=None) -> str:
     cols = [t[:, None]]
     for label, arr in (("q", q), ("qd", qd), ("qdd", qdd), ("tau", parts["total"]),
                        ("inertial", parts["inertial"]), ("coriolis", parts["coriolis"]),
-                       ("gravity", parts["gravity"]), ("friction", parts["friction"])):
+                       ("gravity", parts["gravity"]), ("friction", parts["friction"]),
+                       ("rotor", parts["rotor"])):
         names += [f"{label}{i + 1}" for i in range(n)]
         cols.append(arr)
     return csv_text(np.hstack(cols), names, progress)
@@ -111,10 +112,13 @@ def _text(robot, plan, t, parts, args) -> str:
                         + (f" ({how})" if how not in _SILENT else "")))
     lines.append(f"  q0 = {_v(plan.q0, 'f')}, qf = {_v(plan.qf, 'f')} rad")
     lines.append("")
-    fric = bool(np.any(parts["friction"]))
-    keys = ["inertial", "coriolis", "gravity"] + (["friction"] if fric else []) + ["total"]
+    fric, rotor = bool(np.any(parts["friction"])), bool(np.any(parts["rotor"]))
+    keys = (["inertial", "coriolis", "gravity"] + (["friction"] if fric else []) + (["rotor"] if rotor else [])
+            + ["total"])
     head = {"inertial": "M q''", "coriolis": "C q'", "gravity": "g", "friction": "friction",
-            "total": "tau"}
+            "rotor": "rotor", "total": "tau"}
+    if rotor:  # the links' M q'' and the rotors' (reflected inertia) part of it
+        head["inertial"] = "links M q''"
     lines.append("Peak |torque| per joint (N m, N for prismatic joints) and when it happens:")
     lines.append(f"{'joint':>6}" + "".join(f"{head[k]:>12}" for k in keys) + f"{'at t (s)':>10}")
     for i in range(n):
@@ -124,6 +128,7 @@ def _text(robot, plan, t, parts, args) -> str:
     lines.append("")
     step = max(1, int(round(0.1 / args.dt))) if t.size > 12 else 1
     lines.append("tau(t) = M q'' + C q' + g" + (" + friction" if fric else "")
+                 + (" (M q'' = links + rotor)" if rotor else "")
                  + f" (every {step * args.dt:g} s; --csv for all samples):")
     lines.append(f"{'t':>6}" + "".join(f"{'tau' + str(i + 1):>11}" for i in range(n))
                  + "   parts of tau1: " + " / ".join(head[k] for k in keys[:-1]))

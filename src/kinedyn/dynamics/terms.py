@@ -225,10 +225,12 @@ def torque_components(robot, q, qd, qdd, gravity=None, f_tip=None):
     Returns
     -------
     parts : dict of ndarray, each shape (..., n)
-        ``"inertial"`` M(q) qdd (rotor inertia included), ``"coriolis"`` C(q, qd) qd,
-        ``"gravity"`` g(q), ``"friction"`` viscous qd + coulomb sign(qd), with ``f_tip`` also
-        ``"external"`` J(q)^T f_tip, and ``"total"``, their sum (equal to :func:`rnea`).
-        N m (revolute), N (prismatic).
+        ``"inertial"`` the links' (and payload's) M(q) qdd, ``"coriolis"`` C(q, qd) qd,
+        ``"gravity"`` g(q), ``"friction"`` viscous qd + coulomb sign(qd) (the drive's friction,
+        joint side), ``"rotor"`` the reflected rotor inertia ``motor_inertia * gear_ratio**2 * qdd``
+        (the rest of :func:`mass_matrix` times qdd), with ``f_tip`` also ``"external"``
+        J(q)^T f_tip, and ``"total"``, their sum (equal to :func:`rnea`). A part the robot does
+        not have (no friction, no rotors) is zeros. N m (revolute), N (prismatic).
     """
     model = _Model(robot)
     if f_tip is not None:
@@ -252,10 +254,10 @@ def torque_components(robot, q, qd, qdd, gravity=None, f_tip=None):
                 parts["inertial"][s, i] = inert[i]
                 parts["coriolis"][s, i] = cor[i]
                 parts["gravity"][s, i] = grav[i]
-        parts["inertial"] += model.rotor * qdd2
         parts["friction"] = joint_friction(model, qd2)
+        parts["rotor"] = model.rotor * qdd2
         parts["total"] = (parts["inertial"] + parts["coriolis"] + parts["gravity"]
-                          + parts["friction"])
+                          + parts["friction"] + parts["rotor"])
     if f_tip is not None:  # the wrench alone: no motion, no gravity (friction is 0 at rest)
         zero = np.zeros((N, n))
         tip2 = np.broadcast_to(tip, batch + (6,)).reshape(-1, 6)

@@ -17,12 +17,13 @@ import os
 from contextlib import contextmanager
 from pathlib import Path
 
+from .assumptions import assumptions_box
 from .compute import compute_study
 from .document import Document, Section
 from .sections import Inputs, build_section
 from .writer import MARKER, check_report_folder, report_folder, write_files
 
-__all__ = ["MARKER", "build_report", "figure_workers"]
+__all__ = ["MARKER", "build_report", "figure_workers", "report_sections"]
 
 
 def build_report(study, out, *, animation: bool | None = None, force: bool = False, progress=None,
@@ -55,13 +56,14 @@ def build_report(study, out, *, animation: bool | None = None, force: bool = Fal
         (tmp / "figures").mkdir()
         inputs = Inputs(study=study, data=data, folder=tmp,
                         animations=study.animation if animation is None else animation)
-        keys = list(study.sections)
+        keys = report_sections(study)
         if executor is not None:
             sections = _build_sections(keys, inputs, executor, progress)
         else:
             with figure_workers(parallel and len(keys) > 1) as owned:
                 sections = _build_sections(keys, inputs, owned, progress)
-        doc = Document(study.title, _subtitle(study), sections)
+        doc = Document(study.title, _subtitle(study), sections,
+                       preface=assumptions_box(data.assumptions, keys))
         write_files(tmp, doc, study, data)
     return out
 
@@ -123,10 +125,19 @@ def figure_workers(wanted: bool = True, workers: int = 2):
     pool.shutdown(wait=True)
 
 
+def report_sections(study) -> list[str]:
+    """The keys of the sections a study's report has, in order: the study's, without "errata" (where the
+    original report differs) for any study but that report's own."""
+    return [k for k in study.sections if k != "errata" or study.is_report_study]
+
+
 def _subtitle(study) -> str:
     from .. import __version__
-    from .sections.references import ORIGINAL_REPORT
+    from .sections.references import ORIGINAL_REPORT, cite
 
     src = study.source
-    return (f"Made by kinedyn {__version__} from {src}. Units: m, rad, s, kg, N m. kinedyn grew from the original "
-            f"report, {ORIGINAL_REPORT} [1]; the methods and their textbooks are under References.")
+    head = f"Made by kinedyn {__version__} from {src}. Units: m, rad, s, kg, N m. "
+    if study.is_report_study:
+        return head + (f"kinedyn grew from the original report, {ORIGINAL_REPORT} {cite(study, 'report')}; the "
+                       "methods and their textbooks are under References.")
+    return head + "The methods and their textbooks are under References."

@@ -13,6 +13,7 @@ import numpy as np
 
 from ..planning.study import REPORT_LENGTHS, Motion, Study, StudyError, plan_motion, plan_study
 from .data import (
+    Assumptions,
     CircleRun,
     Errata,
     MassMatrixErratum,
@@ -26,7 +27,46 @@ from .data import (
     XOverC1,
 )
 
-__all__ = ["StudyError", "compute_study", "motion_data", "requirements"]
+__all__ = ["StudyError", "assumptions", "compute_study", "motion_data", "requirements"]
+
+
+def _inertia_model(lk) -> str:
+    if lk.inertial is None:
+        return "none"
+    if lk.inertial.mass == 0:
+        return "massless"
+    if lk.inertial.model == "tensor" and not np.any(lk.inertial.inertia):
+        return "point mass"
+    return lk.inertial.model
+
+
+def assumptions(robot) -> Assumptions:
+    """What a study's numbers rest on, read from the robot model: gravity, each link's inertia model,
+    the tool, the payload, the drives (gear ratio, rotor inertia) and friction."""
+    links = robot.links
+    arr = lambda f: np.array([float(f(lk)) for lk in links])  # noqa: E731
+    xyz, rpy = robot.tool.as_xyz_rpy()
+    p = robot.payload
+    viscous, coulomb = arr(lambda lk: lk.viscous), arr(lambda lk: lk.coulomb)
+    coulomb_neg = arr(lambda lk: lk.coulomb if lk.coulomb_negative is None else lk.coulomb_negative)
+    motor, ratio = arr(lambda lk: lk.motor_inertia), arr(lambda lk: lk.gear_ratio)
+    reflected = motor * ratio**2
+    parts = ("inertial", "coriolis", "gravity") + (("friction",) if np.any(viscous) or np.any(coulomb)
+                                                   or np.any(coulomb_neg) else ()) + (
+        ("rotor",) if np.any(reflected) else ())
+    return Assumptions(
+        gravity=np.asarray(robot.gravity, dtype=float),
+        inertia_model=tuple(_inertia_model(lk) for lk in links),
+        link_mass=tuple(None if lk.inertial is None else float(lk.inertial.mass) for lk in links),
+        cylinder_radius=tuple(float(lk.inertial.radius) if lk.inertial is not None
+                              and lk.inertial.model == "cylinder" else None for lk in links),
+        tool_xyz=np.asarray(xyz, dtype=float), tool_rpy=np.asarray(rpy, dtype=float),
+        payload_mass=None if p is None else float(p.mass),
+        payload_com=None if p is None else np.asarray(p.com, dtype=float),
+        payload_inertia=None if p is None else ("point mass" if not np.any(p.inertia) else "tensor"),
+        revolute=tuple(bool(r) for r in robot.revolute), gear_ratio=ratio, motor_inertia=motor,
+        reflected_inertia=reflected, viscous=viscous, coulomb=coulomb, coulomb_negative=coulomb_neg,
+        torque_parts=parts)
 
 
 def _motion_info(m: Motion, plan) -> dict:
@@ -96,6 +136,9 @@ def motion_data(robot, m: Motion, dt: float, plan=None) -> MotionData:
         out["rms_tau"] = _rms(t, tau)
         out["peak_power"], out["peak_power_t"] = _peaks(t, power)
         out["part_peaks"] = {k: np.max(np.abs(v), axis=0) for k, v in parts.items()}
+        k = np.argmax(np.abs(tau), axis=0)  # the sample of each joint's peak, as _peaks takes it
+        cols = np.arange(robot.dof)
+        out["parts_at_peak"] = {key: v[k, cols] for key, v in parts.items()}
     return MotionData(**out)
 
 
@@ -161,7 +204,8 @@ def compute_study(study: Study) -> StudyResults:
         from ..planning.compare import compare_motion
 
         readout = tuple(compare_motion(robot, m, study.dt, p) for m, p in zip(study.motions, plans, strict=True))
-    return StudyResults(study=study, robot=robot, hand_at_q0=hand_at_q0, sweep=sweep, ik=ik, circle=circle,
+    return StudyResults(study=study, robot=robot, hand_at_q0=hand_at_q0, assumptions=assumptions(robot),
+                        sweep=sweep, ik=ik, circle=circle,
                         motions=motions, requirements=requirements(robot, motions), readout=readout,
                         errata=errata(study, motions, ik) if study.is_report_study else None)
 

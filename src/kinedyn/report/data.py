@@ -16,7 +16,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-__all__ = ["CircleRun", "CramerRun", "Errata", "IKRow", "IKTable", "KinematicStudy", "MassMatrixErratum",
+__all__ = ["Assumptions", "CircleRun", "CramerRun", "Errata", "IKRow", "IKTable", "KinematicStudy", "MassMatrixErratum",
            "MatlabShoulder", "MotionData", "ReportCoefficients", "ReportDiffers", "Requirements",
            "StudyResults", "SweepData", "Theta2Point", "TorqueLengths", "XOverC1", "to_json"]
 
@@ -141,6 +141,44 @@ class KinematicStudy:
 
 
 @dataclass(frozen=True, eq=False)
+class Assumptions:
+    """What the study's numbers rest on, as the robot model has it
+    (:func:`~kinedyn.report.compute.assumptions`): the report's "Assumptions" box."""
+
+    gravity: np.ndarray  #: (3,) m/s^2, world frame
+    #: per link: "rod", "isotropic", "cylinder" (uniform bars from the link origin to twice the com),
+    #: "tensor" (given), "point mass" (a tensor of zeros), "massless" (mass 0), "none" (no mass properties)
+    inertia_model: tuple[str, ...]
+    link_mass: tuple[float | None, ...]  #: per link, kg (None: no mass properties)
+    cylinder_radius: tuple[float | None, ...]  #: per link, m ("cylinder" only)
+    tool_xyz: np.ndarray  #: (3,) m, the tool point in the last link's frame
+    tool_rpy: np.ndarray  #: (3,) rad, the tool frame's roll, pitch, yaw in the last link's frame
+    payload_mass: float | None  #: kg (None: no payload)
+    payload_com: np.ndarray | None  #: (3,) m, in the tool frame
+    payload_inertia: str | None  #: "point mass" or "tensor" (about its com)
+    revolute: tuple[bool, ...]  #: per joint: revolute (else prismatic)
+    gear_ratio: np.ndarray  #: (n,) motor turns per joint turn
+    motor_inertia: np.ndarray  #: (n,) kg m^2, motor side
+    reflected_inertia: np.ndarray  #: (n,) kg m^2 (kg), motor_inertia * gear_ratio^2, joint side
+    viscous: np.ndarray  #: (n,) N m s/rad (N s/m), joint side
+    coulomb: np.ndarray  #: (n,) N m (N), while the joint moves forward
+    coulomb_negative: np.ndarray  #: (n,) N m (N), while it moves backward
+    #: the parts the joint torques are split into: "inertial", "coriolis", "gravity", then "friction"
+    #: and "rotor" where the model has them (the others are zero)
+    torque_parts: tuple[str, ...]
+
+    @property
+    def friction(self) -> bool:
+        """The model has joint friction (viscous or Coulomb on some joint)."""
+        return "friction" in self.torque_parts
+
+    @property
+    def rotor(self) -> bool:
+        """The model has rotor inertia on some joint."""
+        return "rotor" in self.torque_parts
+
+
+@dataclass(frozen=True, eq=False)
 class SweepData:
     """The forward-kinematics sweep: q from 0 to the study's ``sweep_to``, linear in time."""
 
@@ -167,7 +205,8 @@ _PLAN_KEYS = {"joint": ("q0", "qf", "branch_start", "branch_end", "start", "end"
               "line": ("branch", "start", "end"), "circle": ("branch", "center", "radius", "normal")}
 _SAMPLE_KEYS = ("t", "q", "qd", "qdd", "duration", "hand", "coefficients", "peak_qd", "peak_qd_t", "peak_qdd",
                 "peak_qdd_t")
-_TORQUE_KEYS = ("torque", "power", "peak_tau", "peak_tau_t", "rms_tau", "peak_power", "peak_power_t", "part_peaks")
+_TORQUE_KEYS = ("torque", "power", "peak_tau", "peak_tau_t", "rms_tau", "peak_power", "peak_power_t", "part_peaks",
+                "parts_at_peak")
 
 
 @dataclass(frozen=True, eq=False)
@@ -208,7 +247,8 @@ class MotionData:
     normal: tuple | None = None  #: circle: (3,)
     hand_speed: float | None = None  #: m/s, the hand's speed limit it was timed to (None: not asked)
     hand_acc: float | None = None  #: m/s^2
-    #: (N, n) N m each: "inertial", "coriolis", "gravity", "friction" and their "total"
+    #: (N, n) N m each: "inertial", "coriolis", "gravity", "friction", "rotor" and their "total"
+    #: (:func:`kinedyn.dynamics.torque_components`; a part the robot does not have is zeros)
     torque: Mapping[str, np.ndarray] | None = None
     power: np.ndarray | None = None  #: (N, n) W, tau q'
     peak_tau: np.ndarray | None = None  #: (n,) N m
@@ -217,6 +257,9 @@ class MotionData:
     peak_power: np.ndarray | None = None  #: (n,) W
     peak_power_t: np.ndarray | None = None  #: (n,) s
     part_peaks: Mapping[str, np.ndarray] | None = None  #: (n,) each, the peak of each torque part
+    #: (n,) each, N m: every part (and the total) at the sample of each joint's peak |tau| (signed: the
+    #: parts add up to the total there)
+    parts_at_peak: Mapping[str, np.ndarray] | None = None
     #: the planner's warnings, one line each (kinedyn.planning.motion_warnings: hand detour, elbow over the head)
     warnings: tuple = ()
 
@@ -316,6 +359,7 @@ class StudyResults:
     study: object = field(metadata=_NOT_JSON)  #: the Study
     robot: object = field(metadata=_NOT_JSON)  #: its Robot
     hand_at_q0: np.ndarray  #: (3,) m
+    assumptions: Assumptions
     sweep: SweepData = field(metadata=_NOT_JSON)  #: drawn, not in results.json
     ik: tuple[IKTable, ...]  #: one per study point
     circle: tuple[CircleRun, ...] | None  #: one per branch; None: no circle (or not a 3-joint arm)

@@ -41,6 +41,16 @@ class Math:
         return "$" + self.tex.replace("|", r"\vert ").strip() + "$"
 
 
+@dataclass(frozen=True)
+class Link:
+    """A link to a section of the report, in rich text: ``key`` is the section's key (its HTML id),
+    ``anchor`` its Markdown heading's anchor (:func:`heading_anchor` of its title)."""
+
+    text: str
+    key: str
+    anchor: str
+
+
 _DOLLAR = re.compile(r"(?<!\\)\$(.+?)(?<!\\)\$", re.S)
 
 
@@ -63,7 +73,7 @@ def tex(text: str) -> tuple:
 
 def _parts(rich) -> list:
     """The parts (``str`` and :class:`Math`) of rich text."""
-    if isinstance(rich, str | Math):
+    if isinstance(rich, str | Math | Link):
         return [rich]
     out = []
     for p in rich:
@@ -73,7 +83,8 @@ def _parts(rich) -> list:
 
 def plain_text(rich) -> str:
     """Rich text as plain characters (maths as a reader would copy it): for alt text and anchors."""
-    return "".join(p if isinstance(p, str) else to_text(p.tex.strip()) for p in _parts(rich))
+    return "".join(p if isinstance(p, str) else p.text if isinstance(p, Link) else to_text(p.tex.strip())
+                   for p in _parts(rich))
 
 
 @dataclass
@@ -133,6 +144,8 @@ class Document:
     title: str
     subtitle: str = ""
     sections: list[Section] = field(default_factory=list)
+    #: a box at the top (the study's assumptions), before the sections and outside their numbering
+    preface: Section | None = None
 
     def section(self, key: str, title: str) -> Section:
         sec = Section(key, title)
@@ -149,8 +162,14 @@ _CODE_SPAN = re.compile(r"(`+)(.+?)\1", re.S)
 
 
 def md_rich(rich) -> str:
-    """Rich text in Markdown: :func:`md_text` for the words, ``$...$`` for the maths."""
-    return "".join(md_text(p) if isinstance(p, str) else p.markdown() for p in _parts(rich))
+    """Rich text in Markdown: :func:`md_text` for the words, ``$...$`` for the maths, ``[text](#anchor)``
+    for a link."""
+    return "".join(md_text(p) if isinstance(p, str) else _md_link(p) if isinstance(p, Link) else p.markdown()
+                   for p in _parts(rich))
+
+
+def _md_link(link: Link) -> str:
+    return f"[{md_text(link.text).replace('[', '(').replace(']', ')')}](#{link.anchor})"
 
 
 def md_text(text) -> str:
@@ -173,7 +192,8 @@ def _md_words(text: str) -> str:
 
 def _md_cell(rich) -> str:
     """A table cell with its own pipes escaped (``a | b`` would split the cell; maths uses \\vert)."""
-    return "".join(md_text(p).replace("|", "\\|") if isinstance(p, str) else p.markdown()
+    return "".join(md_text(p).replace("|", "\\|") if isinstance(p, str)
+                   else _md_link(p) if isinstance(p, Link) else p.markdown()
                    for p in _parts(rich)).replace("\n", " ")
 
 
@@ -191,36 +211,50 @@ def render_markdown(doc: Document) -> str:
     out = [f"# {md_text(doc.title)}", ""]
     if doc.subtitle:
         out += [md_text(doc.subtitle), ""]
+    if doc.preface is not None:
+        out += [f"## {md_rich(doc.preface.title)}", ""]
+        out += _md_blocks(doc.preface.blocks)
     out += ["## Contents", ""]
     out += [f"{i}. [{md_rich(s.title)}](#{_anchor(plain_text(s.title))})" for i, s in enumerate(doc.sections, 1)]
     out.append("")
     for sec in doc.sections:
         out += [f"## {md_rich(sec.title)}", ""]
-        for b in sec.blocks:
-            if isinstance(b, Text):
-                if b.kind == "pre":
-                    out += ["```", plain_text(b.text), "```"]
-                elif b.kind == "note":
-                    out += ["> " + line for line in md_rich(b.text).splitlines()]
-                else:
-                    out.append(md_rich(b.text))
-            elif isinstance(b, Table):
-                out.append(_md_table(b))
-            elif isinstance(b, Equation):
-                out += ["$$", b.latex, "$$"]
-            elif isinstance(b, Figure):
-                img = b.files.get("png") or b.files.get("gif") or b.files.get("svg")
-                if img:
-                    out.append(f"![{md_text(plain_text(b.caption).split('. ')[0].rstrip('.'))}]({img})")
-                    out.append("")
-                out.append(f"*Figure: {md_rich(b.caption)}*" + _other_files(b, img))
-            out.append("")
+        out += _md_blocks(sec.blocks)
     return "\n".join(out).rstrip() + "\n"
+
+
+def _md_blocks(blocks) -> list[str]:
+    out: list[str] = []
+    for b in blocks:
+        if isinstance(b, Text):
+            if b.kind == "pre":
+                out += ["```", plain_text(b.text), "```"]
+            elif b.kind == "note":
+                out += ["> " + line for line in md_rich(b.text).splitlines()]
+            else:
+                out.append(md_rich(b.text))
+        elif isinstance(b, Table):
+            out.append(_md_table(b))
+        elif isinstance(b, Equation):
+            out += ["$$", b.latex, "$$"]
+        elif isinstance(b, Figure):
+            img = b.files.get("png") or b.files.get("gif") or b.files.get("svg")
+            if img:
+                out.append(f"![{md_text(plain_text(b.caption).split('. ')[0].rstrip('.'))}]({img})")
+                out.append("")
+            out.append(f"*Figure: {md_rich(b.caption)}*" + _other_files(b, img))
+        out.append("")
+    return out
 
 
 def _other_files(fig: Figure, shown: str | None) -> str:
     others = [f"[{ext}]({name})" for ext, name in fig.files.items() if name != shown]
     return (" (also " + ", ".join(others) + ")") if others else ""
+
+
+def heading_anchor(title) -> str:
+    """The anchor a Markdown viewer gives the heading ``title`` (rich text), as the contents use it."""
+    return _anchor(plain_text(title))
 
 
 def _anchor(title: str) -> str:
@@ -254,6 +288,11 @@ figure { margin: 16px 0 24px; }
 figure img { max-width: 100%; height: auto; border: 1px solid var(--rule); border-radius: 4px; }
 figcaption { color: var(--muted); font-size: 14px; margin-top: 4px; }
 figcaption a { color: var(--accent); }
+aside.box { background: #f3f7fc; border: 1px solid #b9cde6; border-left: 5px solid var(--accent);
+            border-radius: 8px; padding: 4px 24px 12px; margin: 22px 0; }
+aside.box h2 { font-size: 19px; margin: 10px 0 4px; border: none; }
+aside.box table { margin: 4px 0 6px; } aside.box td { vertical-align: top; }
+a { color: var(--accent); }
 .note { background: var(--note); border-left: 4px solid #e0a800; padding: 8px 14px; border-radius: 4px; }
 pre { background: #f0f2f5; padding: 10px 14px; border-radius: 4px; overflow-x: auto; font-size: 14px; }
 .eq { overflow-x: auto; padding: 6px 0; font-size: 17px; }
@@ -268,14 +307,14 @@ p, figcaption, caption { overflow-wrap: anywhere; }
 @media (max-width: 640px) {
   header { padding: 18px 14px 14px; } header h1 { font-size: 22px; }
   nav { padding: 8px 14px; position: static; } main { padding: 4px 8px 40px; }
-  section { padding: 4px 12px 14px; } th, td { padding: 3px 6px; } table { font-size: 14px; }
+  section, aside.box { padding: 4px 12px 14px; } th, td { padding: 3px 6px; } table { font-size: 14px; }
 }
 /* printing (to PDF from the browser): no navigation or sliders, no figure or table cut across pages */
 @media print {
   nav, .slider-container, .updatemenu-container, .modebar-container { display: none !important; }
   body { background: white; font-size: 11pt; } header { background: none; color: black; padding: 0 0 8px; }
   header p { color: #333; } main { max-width: none; padding: 0; }
-  section { border: none; padding: 0; margin: 0 0 12px; }
+  section { border: none; padding: 0; margin: 0 0 12px; } aside.box { break-inside: avoid; }
   h2 { break-after: avoid; } figure, table, .eq, pre { break-inside: avoid; }
   .table, .eq, pre { overflow: visible; }
 }
@@ -289,7 +328,7 @@ _MATH_SLOT = re.compile("\x00([0-9]+)\x00")
 
 def _inline(rich) -> str:
     """Rich text in HTML: the words escaped, ``code`` and **bold** spans (which may hold maths) turned
-    into HTML, the maths into MathML."""
+    into HTML, the maths into MathML, a :class:`Link` into ``<a href="#key">``."""
     maths = []
     words = []
     for p in _parts(rich):
@@ -297,7 +336,8 @@ def _inline(rich) -> str:
             words.append(html.escape(p.replace("\x00", "")))
         else:
             words.append(f"\x00{len(maths)}\x00")
-            maths.append(p.mathml())
+            maths.append(f'<a href="#{html.escape(p.key)}">{html.escape(p.text)}</a>' if isinstance(p, Link)
+                         else p.mathml())
     s = "".join(words)
     s = re.sub(r"`([^`]+)`", r"<code>\1</code>", s)
     s = re.sub(r"\*\*([^*]+)\*\*", r"<b>\1</b>", s)
@@ -331,23 +371,13 @@ def render_html(doc: Document, folder, head_script: str | None = None) -> str:
 
     folder = Path(folder)
     parts = []
+    if doc.preface is not None:
+        pre = doc.preface
+        parts.append(f'<aside class="box" id="{pre.key}"><h2>{_inline(pre.title)}</h2>'
+                     f'{_html_blocks(pre.blocks, folder)}</aside>')
     for i, sec in enumerate(doc.sections, 1):
-        body = []
-        for b in sec.blocks:
-            if isinstance(b, Text):
-                if b.kind == "pre":
-                    body.append(f"<pre>{html.escape(plain_text(b.text))}</pre>")
-                elif b.kind == "note":
-                    body.append(f'<p class="note">{_inline(b.text)}</p>')
-                else:
-                    body.append(f"<p>{_inline(b.text)}</p>")
-            elif isinstance(b, Table):
-                body.append(_html_table(b))
-            elif isinstance(b, Equation):
-                body.append(f'<div class="eq">{_equation_mathml(b)}</div>')
-            elif isinstance(b, Figure):
-                body.append(_html_figure(b, folder))
-        parts.append(f'<section id="{sec.key}"><h2>{i}. {_inline(sec.title)}</h2>{"".join(body)}</section>')
+        parts.append(f'<section id="{sec.key}"><h2>{i}. {_inline(sec.title)}</h2>{_html_blocks(sec.blocks, folder)}'
+                     '</section>')
     nav = "".join(f'<a href="#{s.key}">{i}. {_inline(s.title)}</a>' for i, s in enumerate(doc.sections, 1))
     script = head_script or ""
     sub = f"<p>{_inline(doc.subtitle)}</p>" if doc.subtitle else ""
@@ -355,6 +385,25 @@ def render_html(doc: Document, folder, head_script: str | None = None) -> str:
             f"<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\"><title>{html.escape(doc.title)}"
             f"</title><style>{_CSS}</style>{script}</head><body><header><h1>{html.escape(doc.title)}</h1>{sub}"
             f"</header><nav>{nav}</nav><main>{''.join(parts)}</main></body></html>\n")
+
+
+def _html_blocks(blocks, folder) -> str:
+    body = []
+    for b in blocks:
+        if isinstance(b, Text):
+            if b.kind == "pre":
+                body.append(f"<pre>{html.escape(plain_text(b.text))}</pre>")
+            elif b.kind == "note":
+                body.append(f'<p class="note">{_inline(b.text)}</p>')
+            else:
+                body.append(f"<p>{_inline(b.text)}</p>")
+        elif isinstance(b, Table):
+            body.append(_html_table(b))
+        elif isinstance(b, Equation):
+            body.append(f'<div class="eq">{_equation_mathml(b)}</div>')
+        elif isinstance(b, Figure):
+            body.append(_html_figure(b, folder))
+    return "".join(body)
 
 
 def _html_figure(fig: Figure, folder) -> str:

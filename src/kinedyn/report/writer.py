@@ -93,8 +93,8 @@ def results_dict(study, d) -> dict:
 
     head = {"kinedyn_version": __version__, "title": study.title, "source": study.source,
             "units": "SI: m, rad, s, kg, N m"}
-    body = {"hand_at_q0": d.hand_at_q0, "ik": d.ik, "circle": d.circle, "motions": d.motions,
-            "requirements": d.requirements, "readout": d.readout, "errata": d.errata}
+    body = {"hand_at_q0": d.hand_at_q0, "assumptions": d.assumptions, "ik": d.ik, "circle": d.circle,
+            "motions": d.motions, "requirements": d.requirements, "readout": d.readout, "errata": d.errata}
     # the robot file's contents, as `kinedyn robot --json` gives them (records below drop their robot)
     return _jsonable(head) | {"robot": _jsonable(robot_to_dict(study.robot))} | _jsonable(body)
 
@@ -109,7 +109,7 @@ def motion_csv(robot, m) -> str:
         [f"qdd{i}" for i in range(1, n + 1)] + ["x", "y", "z"]
     cols = [m.t[:, None], m.q, m.qd, m.qdd, m.hand]
     if m.torque is not None:
-        for part in ("total", "inertial", "coriolis", "gravity", "friction"):
+        for part in ("total", "inertial", "coriolis", "gravity", "friction", "rotor"):
             head += [f"tau{i}" if part == "total" else f"tau{i}_{part}" for i in range(1, n + 1)]
             cols.append(m.torque[part])
         head += [f"power{i}" for i in range(1, n + 1)]

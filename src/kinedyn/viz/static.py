@@ -164,9 +164,9 @@ def plot_torques(t, components, fig=None, labels=None, unit="N m", title=None):
     components : mapping
         ``"total"``, ``"inertial"`` (M(q) qdd), ``"coriolis"`` (C(q, qd) qd) and ``"gravity"``
         (g(q)), each of shape (N, n), N m (N for a prismatic joint), and optionally
-        ``"friction"`` and ``"external"`` (J(q)^T f_tip); the dict
-        :func:`kinedyn.dynamics.torque_components` returns. Friction and the external part are
-        drawn only when they are not zero throughout. The parts are drawn as given (the total is
+        ``"friction"``, ``"rotor"`` (reflected rotor inertia) and ``"external"`` (J(q)^T f_tip);
+        the dict :func:`kinedyn.dynamics.torque_components` returns. Friction, rotor and the
+        external part are drawn only when they are not zero throughout. The parts are drawn as given (the total is
         not recomputed from them).
     fig : matplotlib.figure.Figure, optional
     labels : sequence of n str, optional
@@ -196,19 +196,21 @@ def plot_torques(t, components, fig=None, labels=None, unit="N m", title=None):
         if value is None:
             if key in required:
                 raise InputError(f"components must have the keys 'total', 'inertial', 'coriolis' "
-                                 f"and 'gravity' (optionally 'friction' and 'external'), missing {key!r}")
+                                 f"and 'gravity' (optionally 'friction', 'rotor' and 'external'), "
+                                 f"missing {key!r}")
             continue
         arr = series_array(value, f"components[{key!r}]", N, n)
         n = arr.shape[1]
         parts[key] = arr
-    for key in ("friction", "external"):
+    for key in ("friction", "rotor", "external"):
         if key in parts and not np.any(parts[key]):
             del parts[key]
     units = _unit_list(unit, n, _TORQUE_UNITS, "unit")
     names = _labels(labels, n, "joint")
     ncols = 1 if n <= 4 else 2
     nrows = math.ceil(n / ncols)
-    order = [k for k in ("gravity", "inertial", "coriolis", "friction", "external", "total") if k in parts]
+    order = [k for k in ("gravity", "inertial", "rotor", "coriolis", "friction", "external", "total")
+             if k in parts]
     with style.mpl_style():
         fig = new_figure((style.FIGSIZE_TIME[0] * (1 if ncols == 1 else 1.6), 1.0 + 2.0 * nrows), fig)
         axes = fig.subplots(nrows, ncols, sharex=True, squeeze=False)
@@ -236,7 +238,7 @@ def plot_torques(t, components, fig=None, labels=None, unit="N m", title=None):
         from matplotlib.lines import Line2D
 
         handles = []
-        for key in ("total", "inertial", "coriolis", "gravity", "friction", "external"):
+        for key in ("total", "inertial", "rotor", "coriolis", "gravity", "friction", "external"):
             if key in parts:
                 lab, ls, colour, lw, _ = style.COMPONENTS[key]
                 if key == "total":  # drawn in each joint's colour, so the legend says so

@@ -53,6 +53,7 @@ COMPONENTS = {
     "coriolis": (f"Coriolis/centrifugal C(q, {QD}) {QD}", ":", "#222222", 1.9, 4),
     "gravity": ("gravity g(q)", "-", "#A0A0A0", 1.6, 3),
     "friction": ("friction", "-.", "#222222", 1.4, 4),
+    "rotor": (f"rotor inertia J\u2098G{SQUARED} {QDD}", (0, (3, 1.5)), "#6A3D9A", 1.5, 4),
     "external": ("external J(q)\u1d40 f", (0, (6, 2, 1, 2, 1, 2)), "#8C564B", 1.5, 4),
 }
 

@@ -149,12 +149,13 @@ def poly_tex(c, d=4, var="t") -> str:
     return out + "".join(f" {s} {t}" for s, t in terms[1:])
 
 
-def inertia_note(robot) -> tuple:
+def inertia_note(robot, report_study: bool = False) -> tuple:
     """Which inertia model the links use (said in every report), and what "isotropic" means (rich
-    text)."""
+    text); ``report_study``: the original report's own study, whose choice "isotropic" was."""
     models = sorted({lk.inertial.model for lk in robot.links})
     text = f"Inertia model used: {', '.join(models)}."
     if "isotropic" in models:
-        text += (" \"isotropic\" is the original report's choice, $m L^2/12$ about every axis of each link; a "
+        whose = "the original report's choice, " if report_study else ""
+        text += (f" \"isotropic\" is {whose}$m L^2/12$ about every axis of each link; a "
                  "thin rod really has none about its own axis (the \"rod\" model).")
     return tex(text)

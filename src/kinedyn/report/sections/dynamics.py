@@ -2,16 +2,17 @@
 
 from __future__ import annotations
 
-import numpy as np
-
 from ..document import Equation, Table, Text, tex
 from ._page import Page, inertia_note, num
+from .references import cite
 
-#: The equation of motion the torques come from (with a friction term where the robot has friction).
+#: The equation of motion the torques come from, and its terms where the robot has friction, rotors.
 EQUATION = r"\tau = M(q)\,\ddot{q} + C(q, \dot{q})\,\dot{q} + g(q)"
 FRICTION = r" + \tau_f(\dot{q})"
-HEADER = (r"peak $\lvert M\ddot{q}\rvert$", r"peak $\lvert C\dot{q}\rvert$", r"peak $\lvert g\rvert$",
-          r"peak $\lvert\tau\rvert$", "at $t$ (s)", r"RMS $\tau$", r"peak $\lvert\tau\dot{q}\rvert$ (W)")
+ROTOR = r" + J_r\,\ddot{q}"
+#: The columns of the parts table: the part's key in ``torque_components`` and its header.
+PARTS = (("inertial", r"$M\ddot{q}$"), ("coriolis", r"$C\dot{q}$"), ("gravity", "$g$"),
+         ("friction", r"$\tau_f$"), ("rotor", r"$J_r\ddot{q}$"))
 
 TITLE = "Dynamics: joint torques"
 
@@ -24,29 +25,41 @@ def build(page: Page) -> None:
         page.add(Text("The robot has no mass properties, so no torques are computed. Add mass, com and "
                       "inertia to every link to get this section.", kind="note"))
         return
-    friction = any(np.any(m.torque["friction"]) for m in page.data.motions)
+    a = page.data.assumptions
+    friction, rotor = a.friction, a.rotor
     page.add(Text(tex("The joint torques come from the equation of motion, computed by recursive Newton-Euler "
-                      "(Featherstone [3]) and split into its parts:")),
-             Equation(latex=EQUATION + (FRICTION if friction else "")),
-             Text(tex(r"$M(q)\,\ddot{q}$ is the inertial part (the mass matrix times the joint accelerations), "
+                      f"(Featherstone {cite(page.study, 'featherstone')}) and split into its parts:")),
+             Equation(latex=EQUATION + (FRICTION if friction else "") + (ROTOR if rotor else "")),
+             Text(tex(r"$M(q)\,\ddot{q}$ is the inertial part (the "
+                      + ("links' and payload's " if rotor else "") + "mass matrix times the joint accelerations), "
                       r"$C(q, \dot{q})\,\dot{q}$ the Coriolis and centrifugal part (it grows with the square "
                       r"of the speeds), $g(q)$ the gravity part, the torque that holds the arm still in each pose"
                       + (r", $\tau_f(\dot{q})$ the joint friction (viscous and Coulomb)" if friction else "")
+                      + (r", $J_r\,\ddot{q}$ the rotors' inertia reflected through the gears ($J_r$ diagonal, "
+                         r"$J_m G^2$ per joint)" if rotor else "")
                       + r". In each motion's torque figure the thick line is the total $\tau$, dashed "
-                      r"$M(q)\,\ddot{q}$, dotted $C(q, \dot{q})\,\dot{q}$ and grey $g(q)$"
+                      r"$M(q)\,\ddot{q}$, dotted $C(q, \dot{q})\,\dot{q}$, grey $g(q)$"
                       + (", dash-dotted the friction" if friction else "")
-                      + "; the table gives the peak of each part and of the total. ") + inertia_note(robot)))
+                      + (", purple the rotors" if rotor else "")
+                      + r"; the table gives each joint's torque at its peak $\lvert\tau\rvert$ split into these "
+                      "parts, which add up to it. ") + inertia_note(robot, page.study.is_report_study)))
+    cols = [(k, h) for k, h in PARTS if k in a.torque_parts]
+    unit = ["N m" if r else "N" for r in robot.revolute]
     for j, m in enumerate(page.data.motions, 1):
-        pk = m.part_peaks
-        unit = ["N m" if r else "N" for r in robot.revolute]
-        rows = [[str(i + 1), num(pk["inertial"][i]), num(pk["coriolis"][i]), num(pk["gravity"][i]),
-                 num(m.peak_tau[i]), f"{m.peak_tau_t[i]:.2f}", num(m.rms_tau[i]),
-                 num(m.peak_power[i]), unit[i]] for i in range(robot.dof)]
+        at = m.parts_at_peak
+        rows = [[str(i + 1), f"{m.peak_tau_t[i]:.2f}", *(num(at[k][i]) for k, _ in cols), num(at["total"][i]),
+                 num(m.rms_tau[i]), num(m.peak_power[i]), unit[i]] for i in range(robot.dof)]
+        header = ["joint", tex("at $t$ (s)"), *(tex(h) for _, h in cols),
+                  tex(r"$= \tau$"), tex(r"RMS $\tau$"), tex(r"peak $\lvert\tau\dot{q}\rvert$ (W)"), "unit"]
         page.add(Text(f"**Motion {j}: {m.name}**"),
-                 Table(["joint", *map(tex, HEADER), "unit"], rows, caption="Torque per joint and its parts"))
+                 Table(header, rows, caption=tex(r"Each joint's torque at its peak $\lvert\tau\rvert$ (at "
+                                                 r"time $t$) and its parts there, which add up to $\tau$; RMS "
+                                                 "torque and peak power over the motion")))
         fig = plot_torques(m.t, m.torque, title=f"Motion {j}: joint torques and their parts")
+        names = ["inertial", "Coriolis/centrifugal", "gravity"] + (["friction"] if friction else []) + (
+            ["rotor"] if rotor else [])
         page.add(page.figure(fig, f"motion{j}_torques", "Joint torques against time, each split into its "
-                             "inertial, Coriolis/centrifugal and gravity parts."))
+                             + ", ".join(names[:-1]) + f" and {names[-1]} parts."))
         fig = plot_power(m.t, m.power, title=f"Motion {j}: power per joint")
         page.add(page.figure(fig, f"motion{j}_power", tex(r"Mechanical power per joint, $\tau\dot{q}$ (negative: "
                              "the joint brakes, the motor absorbs power).")))

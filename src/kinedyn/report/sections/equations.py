@@ -58,7 +58,8 @@ def build(page: Page) -> None:
     par = sd.parameters
     names = ", ".join(f"${_indexed(name)} = {par.values[sym]:g}{_unit_tex(par.units[sym])}$"
                       for name, sym in par.symbols.items())
-    page.add(Text(tex(r"The Lagrangian route, as the original report takes it by hand: for each link the "
+    how = ", as the original report takes it by hand" if page.study.is_report_study else ""
+    page.add(Text(tex(f"The Lagrangian route{how}: for each link the "
                       r"centre-of-mass velocity and the angular velocity, the kinetic energy $K_i$ and the potential "
                       r"energy $U_i$; then $M(q)$ (the Hessian of $K$ in $\dot{q}$), the Christoffel "
                       r"$C(q, \dot{q})$, $V = C\dot{q}$ and $G = \partial U/\partial q$, so that "

@@ -8,6 +8,7 @@ import numpy as np
 
 from ..document import Equation, Table, Text, tex
 from ._page import Page, num, num_tex, vec
+from .references import cite
 
 TITLE = "Inverse kinematics"
 
@@ -66,14 +67,31 @@ def rrr_closed_form(target, lengths) -> dict:
     return out
 
 
+def closed_form(method: str) -> bool:
+    """Whether an IK table's ``method`` is one of kinedyn's closed forms (else a numeric search)."""
+    return method.startswith("analytic") or "closed" in method
+
+
+def solved_how(table) -> str:
+    """How one target was solved, from its table's ``method`` (and the solver's note)."""
+    how = "solved in closed form" if closed_form(table.method) else "solved numerically"
+    return how + (f" ({table.note})" if table.note and not closed_form(table.method) else "")
+
+
 def _equations(page: Page) -> tuple | None:
-    """The closed form, written for the study's arm: the report's layout gets its equations with its
-    lengths; another arm is told which closed form or numeric method solved it. Returns the lengths
-    of the report's layout (None for another arm)."""
+    """How the targets were solved, as they were (each table's ``method``): the report's layout, solved
+    in closed form, gets its equations with its lengths; another arm is told which closed form or the
+    numeric method solved it. Returns the lengths of the report's layout when its equations are shown
+    (else None)."""
     robot = page.robot
-    L = rrr_lengths(robot)
+    tables = page.data.ik
+    if not tables:
+        return None
+    closed = [closed_form(t.method) for t in tables]
+    L = rrr_lengths(robot) if all(closed) else None
     if L is not None:
-        page.add(Text(tex(f"The closed form for this arm (the waist-shoulder-elbow arm of Craig [2], chapter 4), "
+        page.add(Text(tex(f"The closed form for this arm (the waist-shoulder-elbow arm of Craig "
+                          f"{cite(page.study, 'craig')}, chapter 4), "
                           f"with $L_1 = {L[0]:g}$ m, $L_2 = {L[1]:g}$ m, $L_3 = {L[2]:g}$ m and the target "
                           "$(x, y, z)$: the waist turns the arm's plane onto the target, facing it (front) or "
                           "turned half a turn to reach over the back; the law of cosines in the triangle "
@@ -82,18 +100,21 @@ def _equations(page: Page) -> tuple | None:
                           "from the shoulder:")),
                  *(Equation(latex=e) for e in RRR_EQUATIONS))
         return L
-    methods = {t.method for t in page.data.ik}
-    if methods <= {"analytic"} and robot.dof == 3:
-        text = ("This arm is of the waist-shoulder-elbow family but not laid out as the report's arm, so its "
-                "closed form is the family's general one (`kinedyn.kinematics.inverse_analytic`): the law of "
-                "cosines on the distance from the shoulder point to the target gives the elbow angle with its "
-                "two signs, then the shoulder and the waist angles follow by atan2.")
-    elif "numeric" in methods:
-        text = ("This arm has no closed-form position IK in kinedyn, so every solution was found numerically "
-                "(Levenberg-Marquardt from several starts spread over the joint ranges, more rounds while new "
-                "solutions appear); each is checked by forward kinematics below.")
+    if all(closed) and robot.dof == 3 and robot.ik_geometry.position is not None:
+        text = ("This arm is of the waist-shoulder-elbow family but with offsets or a layout the plain arm "
+                "(`kinedyn.rrr`) does not have, so its closed form is the family's general one "
+                "(`kinedyn.kinematics.inverse_analytic`): the law of cosines on the distance from the shoulder "
+                "point to the target gives the elbow angle with its two signs, then the shoulder and the waist "
+                "angles follow by atan2.")
+    elif all(closed):
+        text = "Every target was solved in closed form, the one kinedyn finds for this arm's geometry."
+    elif not any(closed):
+        text = ("kinedyn has no closed form for these targets on this arm, so they were solved numerically "
+                "(Levenberg-Marquardt); each table says how the search went, and each solution is checked by "
+                "forward kinematics.")
     else:
-        text = "The solutions come from the closed form kinedyn finds for this arm's geometry."
+        text = ("Some targets were solved in closed form and the others numerically (Levenberg-Marquardt); each "
+                "table says which, and each solution is checked by forward kinematics.")
     page.add(Text(text))
     return None
 
@@ -137,7 +158,7 @@ def build(page: Page) -> None:
                  "-" if r.residual is None else f"{r.residual:.1e}"] for r in table.solutions]
         head = ["branch", *(tex(f"$q_{{{i}}}$ (rad)") for i in range(1, robot.dof + 1)), "valid",
                 "FK residual (m)"]
-        cap = f"Target {vec(p, 3)} m" + (f": {table.reason}" if table.reason else "")
+        cap = f"Target {vec(p, 3)} m, {solved_how(table)}" + (f": {table.reason}" if table.reason else "")
         page.add(Table(head, rows, caption=cap))
         if L is not None and np.shape(p) == (3,):
             page.add(_substituted(table, L))
@@ -156,8 +177,9 @@ def build(page: Page) -> None:
                            title=f"Every IK solution for {vec(p, 2)} m")
             _label_shapes(fig.axes[0], robot, valid, groups, p)
             solid = next(" = ".join(g) for g in groups if valid[-1].branch in g)
-            page.add(page.figure(fig, f"ik_point{j}", f"The {len(valid)} IK solutions for {vec(p, 3)} m "
-                                 f"(the last, {solid}, drawn solid; the target ringed in red).{note}"))
+            what = (f"The {len(valid)} IK solutions for {vec(p, 3)} m (the last, {solid}, drawn solid; "
+                    if len(valid) > 1 else f"The IK solution for {vec(p, 3)} m ({solid}; ")
+            page.add(page.figure(fig, f"ik_point{j}", f"{what}the target ringed in red).{note}"))
     runs = page.data.circle
     if runs:
         c = page.study.circle
@@ -180,15 +202,15 @@ def build(page: Page) -> None:
             ring = np.array(c.center) + c.radius * (np.outer(np.cos(phi), e1) + np.outer(np.sin(phi), e2))
             qs, titles = [r.q for r in ok], [r.branch for r in ok]
             view = page.interactive_arms("ik_circle", qs, ok[0].t, titles, hand_path=ring)
-            live = ("The hand following the circle on each branch, side by side (the original report's figures "
-                    "3 and 4); press Play or move the slider.")
+            theirs = " (the original report's figures 3 and 4)" if page.study.is_report_study else ""
+            live = f"The hand following the circle on each branch, side by side{theirs}; press Play or move the slider."
             if page.animations:
                 from ...viz import animate_side_by_side
 
                 anim = animate_side_by_side(robot, qs, titles=titles, t=ok[0].t, fps=page.study.fps,
                                             frames=page.nframes(ok[0].t), reference=ring)
                 fig = page.animation(anim, "ik_circle", "The hand following the circle on each branch, "
-                                     "side by side (the original report's figures 3 and 4).")
+                                     f"side by side{theirs}.")
                 if fig is not None:
                     fig.interactive, fig.interactive_caption = view, live
                     page.add(fig)
@@ -200,8 +222,8 @@ def build(page: Page) -> None:
                 when = ", ".join(f"{t[i]:g}" for i in k)
                 fig = plot_arms_side_by_side(robot, [q[k] for q in qs], titles=titles, path=ring)
                 page.add(page.figure(fig, "ik_circle", f"The arm on the circle at t = {when} s (the last drawn "
-                                     "solid) on each branch, side by side (the original report's figures 3 "
-                                     "and 4).", interactive=view, interactive_caption=live))
+                                     f"solid) on each branch, side by side{theirs}.", interactive=view,
+                                     interactive_caption=live))
 
 
 def textbook_name(label: str) -> str:

@@ -6,10 +6,11 @@ import numpy as np
 
 from ..document import Equation, Math, Table, Text, tex
 from ._page import Page, num, poly_tex, vec
+from .references import cite
 
 TITLE = "Trajectory"
 
-#: The rest-to-rest polynomials of a joint-space motion (Craig [2], section 7.3; zero end velocities and,
+#: The rest-to-rest polynomials of a joint-space motion (Craig, section 7.3; zero end velocities and,
 #: for the quintic, zero end accelerations): the polynomial, then its coefficients.
 POLYNOMIALS = {
     "cubic": (r"q_i(t) = a_{i0} + a_{i1} t + a_{i2} t^2 + a_{i3} t^3",
@@ -47,8 +48,9 @@ def build(page: Page) -> None:
                            "exact, from the polynomial pieces)" if exact else "sampled, then refined)")))
         fig = plot_joints(m.t, m.q, m.qd, m.qdd, title=f"Motion {j}: joint angles, velocities and "
                           "accelerations")
-        page.add(page.figure(fig, f"motion{j}_joints", tex(r"$q$, $\dot{q}$ and $\ddot{q}$ against time "
-                             r"($\dot{q}$ is the velocity, not $q_2$ drawn again as in the original report).")))
+        page.add(page.figure(fig, f"motion{j}_joints", tex(r"$q$, $\dot{q}$ and $\ddot{q}$ against time"
+                             + (r" ($\dot{q}$ is the velocity, not $q_2$ drawn again as in the original report)."
+                                if page.study.is_report_study else "."))))
         k = np.linspace(0, len(m.t) - 1, 6).round().astype(int)
         fig = plot_arm(robot, m.q[k], path=m.hand, frames=False, title=f"Motion {j}: the hand path")
         view = page.interactive_arm(f"motion{j}_path", m.q, m.t, f"Motion {j}: {m.name}")
@@ -73,7 +75,8 @@ def _polynomials(page: Page, m) -> None:
     robot = page.robot
     if m.profile in POLYNOMIALS and rest_to_rest(m):
         equations = POLYNOMIALS[m.profile]
-        page.add(Text(tex(f"Each joint follows the rest-to-rest {m.profile} (Craig [2]) from $q_{{i,0}}$ to "
+        craig = cite(page.study, "craig")
+        page.add(Text(tex(f"Each joint follows the rest-to-rest {m.profile} (Craig {craig}) from $q_{{i,0}}$ to "
                           f"$q_{{i,f}}$ in $t_f = {m.duration:g}$ s"
                           + (", zero velocity and acceleration at both ends:" if m.profile == "quintic"
                              else ", zero velocity at both ends:"))),
