@@ -99,7 +99,7 @@ def _payload(a) -> str:
 
 def _gears(a, n) -> tuple:
     r = a.gear_ratio
-    text = "1 on every joint (direct drive)" if np.all(r == 1.0) else _per_joint(r, "", n)
+    text = "not given (1 on every joint)" if np.all(r == 1.0) else _per_joint(r, "", n)
     if not a.rotor:
         text += "; it enters only through rotor inertia, which this model has none of"
     return tex(text + ".")
@@ -152,8 +152,7 @@ def assumptions_box(a, sections) -> Section:
 
     g = a.gravity
     rows = [
-        ["Gravity", tex(_vec(g) + r" $\mathrm{m/s^2}$ in the world frame"
-                        + f" ({_g(np.linalg.norm(g))} " + r"$\mathrm{m/s^2}$)."), where("gravity")],
+        ["Gravity", tex(_vec(g) + r" $\mathrm{m/s^2}$ in the world frame."), where("gravity")],
         ["Inertia model", _inertia(a), where("inertia")],
         ["Tool", _tool(a), where("tool")],
         ["Payload", _payload(a), where("payload")],

@@ -149,8 +149,8 @@ def build(page: Page) -> None:
                   "kinematics (residual = distance from the hand to the target)."))
     L = _equations(page)
     if page.study.points_scale is not None and page.data.ik:
-        page.add(Text(f"The study gives no points, so these are the original report's two points scaled to "
-                      f"this arm's reach ({page.robot.reach:.3g} m against the report arm's 7 m: "
+        page.add(Text(f"The study gives no points, so these are the built-in study's two points scaled to "
+                      f"this arm's reach ({page.robot.reach:.3g} m against the built-in RRR arm's 7 m: "
                       f"× {page.study.points_scale:.3g}, to the millimetre) and placed on its base.", kind="note"))
     for j, table in enumerate(page.data.ik, 1):
         p = table.target
