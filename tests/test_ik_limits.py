@@ -82,6 +82,10 @@ def test_python_and_cli_agree_on_valid_reaches_and_angles(capsys, tmp_path, case
         line = next(x for x in out.splitlines() if x.strip().startswith(label + " "))
         assert word in line and (word != "no" or "no (limits)" not in line), line
     assert f"{int(sol.valid.sum())} valid solution" in out
+    # the report's IK tables print the same words (IKRow.verdict)
+    from kinedyn.report.kinematics import ik_table
+
+    assert [r.verdict for r in ik_table(robot, target).solutions] == words
 
 
 def test_the_rule_moves_an_angle_into_the_limits_only_when_it_must():

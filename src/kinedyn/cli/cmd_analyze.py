@@ -86,7 +86,7 @@ def _ik_lines(study) -> list[str]:
             mark = "   <- the report's branch" if r.branch == study.report_branch.get(label) else ""
             res = "-" if r.residual is None else f"{r.residual:.1e}"
             qs = "".join(f"{_num(v):>11}" if np.isfinite(v) else f"{'-':>11}" for v in r.q)
-            valid = "" if r.valid else "  (not valid)"
+            valid = "" if r.valid else ("  (outside the joint limits)" if r.reaches else "  (not valid)")
             out.append("    " + r.branch.ljust(wb) + qs + f"  {res:>15}" + valid + mark)
     return out
 
@@ -141,7 +141,8 @@ def render_summary(study, data, out) -> str:
         for table in data.ik:
             p = ", ".join(f"{float(x):g}" for x in table.target)
             lines.append(f"  ({p}) m" + (f": {table.reason}" if table.reason else ""))
-            rows = [[r.branch, *(f"{x:.4f}" for x in r.q), "valid" if r.valid else "not valid"]
+            rows = [[r.branch, *(f"{x:.4f}" for x in r.q), "valid" if r.valid else
+                     ("outside the joint limits" if r.reaches else "not valid")]
                     for r in table.solutions]
             lines += ["  " + line for line in _table(None, rows, left=(0, robot.dof + 1))]
     for j, m in enumerate(data.motions, 1):

@@ -203,8 +203,7 @@ def run(args) -> int:
             q = np.where(robot.revolute, np.degrees(q), q)
         cells = [_fmt(v) if math.isfinite(v) else "-" for v in q]
         res = "-" if r.residual is None else f"{r.residual:.2e}"
-        valid = "yes" if r.valid else ("no (limits)" if r.reaches else "no")
-        body.append([r.branch, *cells, valid, res])
+        body.append([r.branch, *cells, r.verdict, res])
         if args.rpy is not None:
             body[-1].append("-" if r.orientation_residual is None else f"{r.orientation_residual:.2e}")
         if pitch is not None:   # the pitch each row's tool takes, by FK

@@ -56,6 +56,12 @@ class IKRow:
     #: rad, the angle between the tool frame at ``q`` and a pose target's (None: not finite, or a position)
     orientation_residual: float | None = None
 
+    @property
+    def verdict(self) -> str:
+        """The word every table prints for ``valid``: "yes", "no (limits)" (reaches the target outside
+        the joint limits) or "no"."""
+        return "yes" if self.valid else ("no (limits)" if self.reaches else "no")
+
 
 @dataclass(frozen=True, eq=False)
 class IKTable:

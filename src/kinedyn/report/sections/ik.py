@@ -154,7 +154,7 @@ def build(page: Page) -> None:
                       f"× {page.study.points_scale:.3g}, to the millimetre) and placed on its base.", kind="note"))
     for j, table in enumerate(page.data.ik, 1):
         p = table.target
-        rows = [[r.branch, *(num(x) for x in r.q), "yes" if r.valid else "no",
+        rows = [[r.branch, *(num(x) for x in r.q), r.verdict,
                  "-" if r.residual is None else f"{r.residual:.1e}"] for r in table.solutions]
         head = ["branch", *(tex(f"$q_{{{i}}}$ (rad)") for i in range(1, robot.dof + 1)), "valid",
                 "FK residual (m)"]
