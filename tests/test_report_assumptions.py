@@ -291,3 +291,21 @@ def test_a_ur5e_study_by_its_name_alone_says_nothing_of_the_original_report(tmp_
     assert line["Inertia model"] == f"every link: the inertia tensor given in the robot file. Masses {masses} kg."
     assert line["Tool"] == "none: the tool point is the last link frame's origin."
     assert line["Gear ratios"].startswith("not given (1 on every joint)")
+
+
+def test_the_equations_of_a_study_with_friction_and_rotors_show_them(tmp_path):
+    """The Lagrangian section writes tau with its friction term F and each F_i, says M holds the rotors,
+    and its closed forms (friction and rotors included) give the RNEA's torques."""
+    from kinedyn.report.compute import compute_study
+    from kinedyn.report.document import Document, Equation, render_markdown
+    from kinedyn.report.sections import Inputs, build_section
+
+    study = _geared_study(tmp_path, sections=("equations",))
+    (tmp_path / "figures").mkdir()
+    sec = build_section("equations", Inputs(study, compute_study(study), tmp_path, False))
+    md = render_markdown(Document("t", sections=[sec]))
+    assert "$\\tau = M(q)\\,\\ddot{q} + V(q, \\dot{q}) + G(q) + F(\\dot{q})$" in md
+    assert "reflected inertia $Ir_i = J_m G^2$ on its diagonal" in md
+    assert [b.latex.split(" = ")[0] for b in sec.blocks if isinstance(b, Equation)][-3:] == ["F_{1}", "F_{2}", "F_{3}"]
+    err = float(re.search(r"\| move \| 51 \| (\S+) \|", md).group(1))
+    assert err < 1e-12

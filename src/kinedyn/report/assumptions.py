@@ -21,8 +21,8 @@ ENTERS = {
     "tool": (("arm", "DH table"), ("fk", "the tool pose"), ("ik", "the target is the tool point")),
     "payload": (("dynamics", "part of the last link"), ("equations", "its K and U")),
     "gears": (("dynamics", "the rotor part"),),
-    "rotor": (("dynamics", "the rotor part"), ("equations", "on the diagonal of M")),
-    "friction": (("dynamics", "the friction part"), ("equations", "the friction terms")),
+    "rotor": (("dynamics", "the rotor part"), ("equations", "Ir on the diagonal of M")),
+    "friction": (("dynamics", "the friction part"), ("equations", "F")),
 }
 
 _MODELS = {

@@ -59,11 +59,17 @@ def build(page: Page) -> None:
     names = ", ".join(f"${_indexed(name)} = {par.values[sym]:g}{_unit_tex(par.units[sym])}$"
                       for name, sym in par.symbols.items())
     how = ", as the original report takes it by hand" if page.study.is_report_study else ""
+    friction, rotor = page.data.assumptions.friction, page.data.assumptions.rotor
     page.add(Text(tex(f"The Lagrangian route{how}: for each link the "
                       r"centre-of-mass velocity and the angular velocity, the kinetic energy $K_i$ and the potential "
                       r"energy $U_i$; then $M(q)$ (the Hessian of $K$ in $\dot{q}$), the Christoffel "
-                      r"$C(q, \dot{q})$, $V = C\dot{q}$ and $G = \partial U/\partial q$, so that "
-                      r"$\tau = M(q)\,\ddot{q} + V(q, \dot{q}) + G(q)$. Masses, lengths and $g$ are kept as symbols "
+                      r"$C(q, \dot{q})$, $V = C\dot{q}$ and $G = \partial U/\partial q$"
+                      + (r", the joint friction $F(\dot{q})$ (viscous and Coulomb)" if friction else "")
+                      + r", so that $\tau = M(q)\,\ddot{q} + V(q, \dot{q}) + G(q)"
+                      + (r" + F(\dot{q})" if friction else "") + "$"
+                      + (r"; $M$ holds the rotors' reflected inertia $Ir_i = J_m G^2$ on its diagonal" if rotor
+                         else "")
+                      + ". Masses, lengths and $g$ are kept as symbols "
                       f"({names}); $s_2 = \\sin q_2$, $c_{{23}} = \\cos(q_2 + q_3)$.")))
     for b in sd.bodies:
         k = b.name.split()[-1] if b.name.startswith("link") else "p"
@@ -74,7 +80,7 @@ def build(page: Page) -> None:
         for j in range(i, n):
             page.add(Equation(latex=f"M_{{{i + 1}{j + 1}}} = {to_latex(sd.M[i, j])}",
                               mathml=to_mathml(f"M_{i + 1}{j + 1}", sd.M[i, j])))
-    for name, vec in (("V", sd.V), ("G", sd.G)):
+    for name, vec in (("V", sd.V), ("G", sd.G)) + ((("F", sd.F),) if friction else ()):
         for i in range(n):
             page.add(Equation(latex=f"{name}_{{{i + 1}}} = {to_latex(vec[i])}",
                               mathml=to_mathml(f"{name}_{i + 1}", vec[i])))
