@@ -94,7 +94,7 @@ BAD_INPUT = [
     (["ik", "0.3", "0", "0.2", "--pitch", "nan", "--robot", "{desk}"], ["--pitch", "finite"]),
     (["ik", "0.3", "0", "0.2", "--pitch", "-90", "--rpy", "0", "0", "0", "--robot", "{desk}"],
      ["--pitch and --rpy", "give one"]),
-    (["ik", "0.3", "0", "0.2", "--pitch", "-90", "--robot", "ur5e"], ["--pitch needs an arm with a waist and three"]),
+    (["ik", "0", "0", "0.5", "--pitch", "-90", "--robot", "ur5e"], ["pitch is measured from the horizontal", "axis 1"]),
     (["traj", "--dt", "0"], ["dt"]),
     (["traj", "--duration", "1_0"], ["--duration", "1_0"]),
     (["dynamics", "--q", "0", "0", "0", "--qd", "x"], ["--qd"]),

@@ -393,3 +393,33 @@ def test_pitch_on_a_5_axis_arm_with_its_tool_turned_off_the_roll_axis_is_refused
     assert bent.ik_geometry.lowdof is not None and bent.ik_geometry.lowdof.approach is None
     with pytest.raises(kd.InputError, match="pitch is not defined for this arm"):
         kd.ik(bent, [0.3, 0.0, 0.2], pitch=0.0)
+
+
+@pytest.mark.parametrize("name", ["ur5e", "kr6_r900"])
+def test_pitch_on_6_axis_arms_by_the_weighted_numeric_solver(name):
+    """An arm of 6 joints without the pitch closed form: the numeric solver with the turn about the
+    approach direction (tool z) free gives the redundant family's answer nearest q0; it reaches the
+    point (1e-9 m) at the pitch (1e-9 rad), by this file's own pitch of the tool's z axis."""
+    robot = kd.load_robot(name)
+    h1, o1 = axes(robot)
+    rng = np.random.default_rng(4)
+    q = rng.uniform(-1.0, 1.0, (6, 6))
+    T = kd.fk(robot, q)
+    a = T[:, :3, 2]
+    up = a @ h1
+    v = T[:, :3, 3] - o1
+    flat = a - up[:, None] * h1
+    out = np.sign(np.einsum("ij,ij->i", flat, v - (v @ h1)[:, None] * h1))
+    pitch = np.arctan2(up, out * np.linalg.norm(flat, axis=-1))
+    sol = kd.ik(robot, T[:, :3, 3], pitch=pitch, q0=q + 0.05)
+    assert sol.method == "numeric" and sol.branches == ("nearest",) and sol.reaches.all()
+    assert all("redundant arm" in s for s in sol.note)
+    F = kd.fk(robot, sol.q[:, 0])
+    assert np.max(np.linalg.norm(F[:, :3, 3] - T[:, :3, 3], axis=-1)) < 1e-9
+    assert np.max(wrapped(kd.kinematics.inverse_lowdof.tool_pitch(robot, sol.q[:, 0]) - pitch)) < 1e-9
+    fz = F[:, :3, 2]
+    got = np.arctan2(fz @ h1, np.sign(np.einsum("ij,ij->i", fz - (fz @ h1)[:, None] * h1, v - (v @ h1)[:, None] * h1))
+                     * np.linalg.norm(fz - (fz @ h1)[:, None] * h1, axis=-1))
+    assert np.max(wrapped(got - pitch)) < 1e-9
+    with pytest.raises(kd.InputError, match="pitch and weights"):
+        kd.ik(robot, T[0, :3, 3], pitch=0.1, weights=(1, 1, 0.5, 0, 0, 0))

@@ -37,7 +37,8 @@ def add_parser(subparsers) -> None:
                    help="also the tool's pitch, deg (always degrees): the angle of its approach direction from the "
                    "horizontal, -90 pointing straight down, 0 straight out (docs/conventions.md); for arms with a "
                    "waist and three parallel pitch axes (4 joints; 5 with a wrist roll, whose q5 is then --q0's, "
-                   "or 0), solved in closed form, four labelled solutions")
+                   "or 0), solved in closed form, four labelled solutions; for arms of 6 joints or more, the "
+                   "numeric solution nearest --q0 (the turn about the approach direction is free)")
     p.add_argument("--branch", metavar="LABEL", help="print only this branch, e.g. front-up")
     p.add_argument("--q0", nargs="+", type=float, metavar="Q",
                    help="joint values (one per joint; deg for revolute joints with --deg): the value of a free "
@@ -54,12 +55,12 @@ def _fmt(x: float) -> str:
     return "0.000000" if s == "-0.000000" else s
 
 
-def _method(robot, method: str, pose: bool) -> str:
+def _method(robot, method: str, pose: bool, pitch: bool = False) -> str:
     """'closed form (three parallel axes)', 'numeric', ... for the heading."""
     if method != "analytic":
         return method
     g = robot.ik_geometry
-    if g.lowdof is not None:
+    if g.lowdof is not None and (pose or pitch):
         return f"closed form, {g.lowdof.family}"
     if pose and g.pose is not None:
         return f"closed form, {g.pose.family}"
@@ -73,12 +74,13 @@ def _pitch(robot, deg: float) -> float:
     if not math.isfinite(deg):
         raise UsageError(f"--pitch must be a finite angle in degrees, got {deg}")
     g = robot.ik_geometry
-    if g.lowdof is None:
+    if g.lowdof is None and robot.dof < 6:
         if robot.dof <= 3:
             raise UsageError(f"--pitch: this {robot.dof}-joint arm places its tool point only; it cannot also "
                              "choose the tool's pitch (drop --pitch)")
-        raise UsageError(f"--pitch needs an arm with a waist and three parallel pitch axes: {g.why_not_lowdof}")
-    if g.lowdof.approach is None:
+        raise UsageError("--pitch needs an arm with a waist and three parallel pitch axes, or 6 joints or more: "
+                         f"{g.why_not_lowdof}")
+    if g.lowdof is not None and g.lowdof.approach is None:
         raise UsageError(f"--pitch is not defined for this arm: {g.lowdof.why_no_pitch}")
     return math.radians(deg)
 
@@ -186,12 +188,15 @@ def run(args) -> int:
     n_valid = sum(r.valid for r in rows)
     head = f"{robot.name}: {what} at {where}: {n_valid} valid solution{'s' * (n_valid != 1)}"
     if table.method:
-        head += f" ({_method(robot, table.method, args.rpy is not None)})"
+        head += f" ({_method(robot, table.method, args.rpy is not None, pitch is not None)})"
     lines = [head]
     if table.reason:
         lines.append(f"  {table.reason}")
     if table.note:
         lines.append(f"  {table.note}")
+    low = robot.ik_geometry.lowdof
+    if pitch is None and args.rpy is None and low is not None and low.approach is not None:
+        lines.append("  (this arm also takes --pitch DEG, the tool's pitch: then every solution, in closed form)")
     unit = "deg" if args.deg else "rad"
     head_cells = ["branch"] + [f"q{i} ({unit if lk.is_revolute else 'm'})"
                                for i, lk in enumerate(robot.links, 1)] + ["valid", "FK residual (m)"] + (

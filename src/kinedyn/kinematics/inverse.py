@@ -232,7 +232,9 @@ def ik(robot, target, *, method: str = "auto", q0=None, branch=None, tol: float 
                              "the whole orientation")
         pitch = _parse_pitch(pitch, batch)
         if low is None:
-            raise (NotInFamilyError if method == "analytic" else InputError)(_why_no_pitch(robot, geometry))
+            if method == "analytic" or robot.dof < 6:
+                raise (NotInFamilyError if method == "analytic" else InputError)(_why_no_pitch(robot, geometry))
+            return _ik_pitch_numeric(robot, arr, batch, q0, pitch, tol, max_iter, n_starts, seed)
         if low.approach is None:
             raise InputError(f"pitch is not defined for this arm: {low.why_no_pitch}")
     if (pitch is not None or pose) and low is not None and method in ("auto", "analytic") and weights is None:
@@ -276,7 +278,73 @@ def _why_no_pitch(robot, geometry):
     if n <= 3:
         return (f"pitch: this {n}-joint arm places its tool point only; it cannot also choose the tool's pitch "
                 "(drop pitch)")
-    return f"pitch needs an arm with a waist and three parallel pitch axes: {geometry.why_not_lowdof}"
+    return (f"pitch needs an arm with a waist and three parallel pitch axes, or 6 joints or more: "
+            f"{geometry.why_not_lowdof}")
+
+
+#: The numeric solver's weights for a pitch: the position and the approach direction count, the turn about it
+#: (world z once the world is turned so that z is the approach direction) is free.
+_PITCH_WEIGHTS = np.array([1.0, 1.0, 1.0, 1.0, 1.0, 0.0])
+
+
+def pitch_frames(robot, p, pitch):
+    """For an arm without the pitch closed form: tool rotations R (N, 3, 3) whose z axis (the
+    approach direction) is at ``pitch`` (N,) rad for the tool points ``p`` (N, 3), from the
+    horizontal (across axis 1, "up" its direction with world z >= 0) on the side away from axis 1.
+
+    The numeric solver's weights count world-frame components, so the free turn about the approach
+    direction is set free by turning the world: ``R^T`` takes the approach direction to z.
+    """
+    from .inverse_pose_geometry import zero_pose_axes
+
+    h, o, _ = zero_pose_axes(robot)
+    up = h[0] if h[0][2] >= 0 else -h[0]
+    v = p - o[0]
+    flat = v - (v @ up)[:, None] * up
+    size = np.linalg.norm(flat, axis=-1)
+    if np.any(size <= 1e-9 * _nu.arm_size(robot)):
+        raise InputError("pitch is measured from the horizontal direction away from axis 1, which a target on "
+                         "axis 1 does not have (move it off axis 1, or give a whole pose)")
+    out = flat / size[:, None]
+    a = np.cos(pitch)[:, None] * out + np.sin(pitch)[:, None] * up
+    side = np.cross(up, out)                      # horizontal, across the approach direction
+    return np.stack([np.cross(side, a), side, a], axis=-1)
+
+
+def _ik_pitch_numeric(robot, arr, batch, q0, pitch, tol, max_iter, n_starts, seed):
+    """A pitch on an arm of 6 or more joints without the closed form: for each target, the numeric
+    solver on the pose whose z axis is the approach direction, with the turn about it free (the world
+    turned so that the free component is world z, :data:`_PITCH_WEIGHTS`)."""
+    from ..model import Frame
+
+    n = robot.dof
+    N = int(math.prod(batch))
+    p = arr.reshape(N, 3)
+    R = pitch_frames(robot, p, np.asarray(pitch, dtype=float).reshape(N))
+    q0b = None if q0 is None else np.broadcast_to(q0, batch + (n,)).reshape(N, n)
+    parts = []
+    for i in range(N):
+        Q = np.eye(4)
+        Q[:3, :3] = R[i].T
+        turned = robot.replace(base=Frame.from_matrix(Q @ robot.T_world_base, where="base"))
+        T = np.eye(4)
+        T[:3, 3] = R[i].T @ p[i]
+        parts.append(_ik_numeric(turned, T[None], True, (1,), None if q0b is None else q0b[i:i + 1], tol, max_iter,
+                                 n_starts, seed, _PITCH_WEIGHTS))
+    k = max(len(s.branches) for s in parts)
+    q = np.stack([np.concatenate([s.q[0], np.repeat(s.q[0, :1], k - len(s.branches), 0)]) for s in parts])
+    reaches = np.stack([np.concatenate([s.reaches[0], np.zeros(k - len(s.branches), bool)]) for s in parts])
+    d0 = parts[0]._diag
+    d = dataclasses.replace(d0, **{f.name: np.concatenate([np.reshape(getattr(s._diag, f.name), (1, -1))[:, 0]
+                                                            for s in parts])
+                                   for f in dataclasses.fields(d0)
+                                   if isinstance(getattr(d0, f.name), np.ndarray) and f.name != "weights"})
+    dropped = None if parts[0]._dropped is None else np.concatenate([np.reshape(s._dropped, -1) for s in parts])
+    labels = max((s.branches for s in parts), key=len)
+    return IKSolutions(q=q.reshape(batch + (k, n)), valid=reaches.reshape(batch + (k,)), branches=labels,
+                       reachable=np.array([bool(s.reachable.all()) for s in parts]).reshape(batch),
+                       boundary=np.zeros(batch, bool), waist_axis=np.zeros(batch, bool), method="numeric",
+                       target=arr, robot=robot, diag=d, dropped=dropped)
 
 
 def _ik_lowdof(robot, g, arr, batch, q0, branch, pitch):

@@ -421,28 +421,34 @@ def notes(d: LowDofDiagnostics) -> np.ndarray:
 
 
 def tool_pitch(robot, q):
-    """The pitch (rad) of the tool at joint values ``q`` (..., n) of a 4- or 5-joint pitch arm, from
-    forward kinematics: the angle of the approach direction from the plane across the waist axis,
-    positive towards world up (towards +z of the waist axis where it lies across world z), on the side
-    of the tool point away from the waist axis (0 pointing straight out, -pi/2 straight down, up to
-    pi pointing back over axis 1). Shape (...,).
+    """The pitch (rad) of the tool at joint values ``q`` (..., n), from forward kinematics: the angle
+    of the approach direction from the plane across the waist axis (axis 1), positive towards world up
+    (the waist axis's direction with z >= 0), on the side of the tool point away from the waist axis
+    (0 pointing straight out, -pi/2 straight down, up to pi pointing back over axis 1). Shape (...,).
 
-    Raises InputError for an arm without the geometry or with no approach direction.
+    The approach direction is that of docs/conventions.md: for a 4- or 5-joint pitch arm the tool's z
+    axis across the pitch axes (else its x axis); for an arm of 6 or more joints the tool's z axis.
+    Raises InputError for an arm with fewer joints that is not a pitch arm.
     """
     from ..errors import InputError
     from ._input import joint_array
     from .forward import fk
+    from .inverse_pose_geometry import zero_pose_axes
 
     g = robot.ik_geometry.lowdof
-    if g is None or g.approach is None:
+    if g is not None and g.approach is not None:
+        axis, h1, o1 = g.approach_axis, g.up * g.h1, g.o1
+    elif g is None and robot.dof >= 6:
+        h, o, _ = zero_pose_axes(robot)
+        axis, h1, o1 = "z", (h[0] if h[0][2] >= 0 else -h[0]), o[0]
+    else:
         why = robot.ik_geometry.why_not_lowdof if g is None else g.why_no_pitch
         raise InputError(f"the tool's pitch is not defined for this arm: {why}")
     T = fk(robot, joint_array(robot, q, "q"))
-    a = T[..., :3, 2] if g.approach_axis == "z" else T[..., :3, 0]
-    up = g.up * g.h1
-    rise = a @ up
-    flat = a - rise[..., None] * up
-    v = T[..., :3, 3] - g.o1
-    v = v - (v @ up)[..., None] * up
+    a = T[..., :3, 2] if axis == "z" else T[..., :3, 0]
+    rise = a @ h1
+    flat = a - rise[..., None] * h1
+    v = T[..., :3, 3] - o1
+    v = v - (v @ h1)[..., None] * h1
     out = np.where(np.einsum("...i,...i->...", flat, v) < 0, -1.0, 1.0)
     return np.arctan2(rise, out * np.linalg.norm(flat, axis=-1))
