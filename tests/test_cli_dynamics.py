@@ -46,9 +46,9 @@ def test_torques_report_motion_csv_and_json(capsys, tmp_path):
     qd = np.column_stack([col[f"qd{i}"] for i in (1, 2, 3)])
     qdd = np.column_stack([col[f"qdd{i}"] for i in (1, 2, 3)])
     parts = torque_components(kinedyn.rrr(), q, qd, qdd)
-    for key, name in (("total", "tau"), ("inertial", "inertial"), ("coriolis", "coriolis"),
-                      ("gravity", "gravity")):
-        got = np.column_stack([col[f"{name}{i}"] for i in (1, 2, 3)])
+    for key, name in (("total", "tau{i}"), ("inertial", "tau{i}_inertial"), ("coriolis", "tau{i}_coriolis"),
+                      ("gravity", "tau{i}_gravity")):
+        got = np.column_stack([col[name.format(i=i)] for i in (1, 2, 3)])
         np.testing.assert_allclose(got, parts[key], rtol=1e-8, atol=1e-9)
     # the same file again needs --force; the JSON goes to stdout
     code, _, err = _run(capsys, "torques", "--csv", str(path))

@@ -216,8 +216,8 @@ def test_str_of_other_robots():
     text = str(r)
     assert "q1 - 0.2" in text and "q2 - pi/2" in text and "[0, 1]" in text
     assert "cylinder r=0.03" in text
-    assert "tool: xyz = (0, 0, 0.1), rpy = (0, 0, 0)" in text
-    assert "base: xyz = (1, 0, 0), rpy = (0, 0, 1)" in text
+    assert "tool: xyz = (0, 0, 0.1) m, rpy = (0, 0, 0) rad" in text
+    assert "base: xyz = (1, 0, 0) m, rpy = (0, 0, 1) rad" in text
     # a tool row in the other convention is not silently dropped
     other = kd.rrr().replace(tool=Frame.from_dh(0.0, 3.0, 0.0, 0.0, convention="dh"))
     assert "tool: xyz = (3, 0, 0)" in str(other)

@@ -276,8 +276,8 @@ def test_robot_command_prints_the_table_base_tool_and_notes_of_a_urdf(capsys):
     code, out, err = _cli(capsys, "robot", DATA / "gantry_xyz.urdf")
     assert code == 0, err
     assert "gantry_xyz: 4 joints, modified DH (Craig)" in out
-    assert "tool: xyz = (0.01, 0, 0), rpy = (0, 0.4, 0)" in out
-    assert "base: xyz = (0, -0.2, 1.5), rpy = (1.5708, 0, 1.5708)" in out
+    assert "tool: xyz = (0.01, 0, 0) m, rpy = (0, 0.4, 0) rad" in out
+    assert "base: xyz = (0, -0.2, 1.5) m, rpy = (1.5708, 0, 1.5708) rad" in out
     assert "root link frame is the world frame, tip link tool the tool" in out
     assert "joints: q1 x, q2 y, q3 z, q4 w" in out
     code, out, err = _cli(capsys, "robot", DATA / "ur5e.urdf", "--json")

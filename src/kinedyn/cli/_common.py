@@ -269,7 +269,7 @@ def csv_text(columns, header, progress=None) -> str:
     buf = io.StringIO()
     buf.write(",".join(header) + "\n")
     for lo, hi in in_blocks(columns.shape[0]):
-        np.savetxt(buf, columns[lo:hi], delimiter=",", fmt="%.10g")
+        np.savetxt(buf, columns[lo:hi] + 0.0, delimiter=",", fmt="%.10g")  # + 0.0: no "-0"
         if progress is not None:
             progress(hi, columns.shape[0])
     return buf.getvalue()

@@ -28,7 +28,7 @@ def add_endpoint_options(parser) -> None:
     parser.add_argument("--to", dest="end", nargs=3, type=float, metavar=("X", "Y", "Z"),
                         help="end hand position, m (default the report's 2 2.5 2.5)")
     parser.add_argument("--from-q", dest="from_q", nargs="+", type=float, metavar="Q",
-                        help="start joint positions instead (rad, m for prismatic joints)")
+                        help="start joint positions instead (rad, deg with --deg; m for prismatic joints)")
     parser.add_argument("--to-q", dest="to_q", nargs="+", type=float, metavar="Q", help="end joint positions")
 
 
@@ -55,8 +55,8 @@ def add_motion_options(parser) -> None:
     m.add_argument("--to-rpy", dest="to_rpy", nargs=3, type=float, metavar=("ROLL", "PITCH", "YAW"),
                    help="with --rpy: the tool's orientation at the end; the path turns it from --rpy's at a "
                    "constant rate about one axis (slerp), on the same time law as the hand")
-    m.add_argument("--start-angle", type=float, default=0.0, help="circle start angle, rad (default 0)")
-    m.add_argument("--sweep", type=float, default=2 * math.pi, help="circle sweep, rad (default 2 pi)")
+    m.add_argument("--start-angle", type=float, default=0.0, help="circle start angle, rad (deg with --deg; default 0)")
+    m.add_argument("--sweep", type=float, default=2 * math.pi, help="circle sweep, rad (deg with --deg; default 2 pi)")
     t = parser.add_argument_group("timing")
     t.add_argument("--profile", choices=("cubic", "quintic", "trapezoidal"), default="cubic",
                    help="time profile (default cubic, the report's); through via points, cubic is a C2 "
@@ -66,8 +66,10 @@ def add_motion_options(parser) -> None:
     t.add_argument("--durations", nargs="+", type=float, metavar="D",
                    help="with via points: the time of each segment, s (one per segment)")
     t.add_argument("--vmax", nargs="+", type=float, metavar="V",
-                   help="joint velocity limits (one or one per joint): scale the motion to them")
-    t.add_argument("--amax", nargs="+", type=float, metavar="A", help="joint acceleration limits")
+                   help="joint velocity limits (one or one per joint; rad/s, deg/s with --deg; m/s): scale the "
+                   "motion to them")
+    t.add_argument("--amax", nargs="+", type=float, metavar="A",
+                   help="joint acceleration limits (rad/s^2, deg/s^2 with --deg; m/s^2)")
     t.add_argument("--hand-speed", dest="hand_speed", type=float, metavar="V",
                    help="with --line/--circle: the hand's speed limit, m/s: the motion is timed so that its "
                    "peak hand speed is V (or less, when another limit binds)")

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from ._common import add_robot_option, dumps, joint_values
+from ._units import add_deg_option, joint_unit, shown
 
 
 def add_parser(subparsers) -> None:
@@ -14,21 +15,25 @@ def add_parser(subparsers) -> None:
         "(C q') and gravity (g) parts (and friction when the robot has it), with M(q), C(q, q') "
         "and g(q). q' and q'' default to zero.")
     p.add_argument("--q", nargs="+", type=float, required=True, metavar="Q",
-                   help="joint positions (rad, m for prismatic joints)")
-    p.add_argument("--qd", nargs="+", type=float, metavar="QD", help="joint velocities (rad/s, m/s)")
-    p.add_argument("--qdd", nargs="+", type=float, metavar="QDD", help="joint accelerations (rad/s^2)")
+                   help="joint positions (rad, deg with --deg; m for prismatic joints)")
+    p.add_argument("--qd", nargs="+", type=float, metavar="QD",
+                   help="joint velocities (rad/s, deg/s with --deg; m/s)")
+    p.add_argument("--qdd", nargs="+", type=float, metavar="QDD",
+                   help="joint accelerations (rad/s^2, deg/s^2 with --deg; m/s^2)")
     p.add_argument("--f-tip", dest="f_tip", nargs=6, type=float, metavar=("FX", "FY", "FZ", "MX", "MY", "MZ"),
                    help="wrench the tool exerts on its environment, world frame: force (N) and moment about "
                    "the tool point (N m); adds J(q)^T f_tip to tau")
     add_robot_option(p)
-    p.add_argument("--json", action="store_true", help="print JSON: M, C, C q', g, friction, tau")
+    add_deg_option(p)
+    p.add_argument("--json", action="store_true", help="print JSON: M, C, C q', g, friction, tau (always SI)")
     allow_negative_numbers(p)
     p.set_defaults(run=run)
 
 
-def joint_vector(robot, values, name, default_zero=True):
-    """Joint values of a --q/--qd/--qdd option (zeros when absent); see :func:`._common.joint_values`."""
-    return joint_values(robot, values, name, default_zero=default_zero)
+def joint_vector(robot, values, name, default_zero=True, deg=False):
+    """Joint values of a --q/--qd/--qdd option (zeros when absent), in SI; with ``deg`` the revolute ones
+    were typed in degrees (deg/s, deg/s^2); see :func:`._common.joint_values`."""
+    return joint_values(robot, values, name, deg=deg, default_zero=default_zero)
 
 def inertia_note(robot) -> str:
     models = sorted({lk.inertial.model if lk.inertial.model != "cylinder"
@@ -73,9 +78,9 @@ def run(args) -> int:
     from .cmd_fk import load_robot_warn
 
     robot = load_robot_warn(args)
-    q = joint_vector(robot, args.q, "--q")
-    qd = joint_vector(robot, args.qd, "--qd")
-    qdd = joint_vector(robot, args.qdd, "--qdd")
+    q = joint_vector(robot, args.q, "--q", deg=args.deg)
+    qd = joint_vector(robot, args.qd, "--qd", deg=args.deg)
+    qdd = joint_vector(robot, args.qdd, "--qdd", deg=args.deg)
     import math
 
     from ._common import UsageError
@@ -114,7 +119,8 @@ def run(args) -> int:
     cols = ["inertial", "coriolis", "gravity"] + (["friction"] if np.any(parts["friction"]) else []) + (
         ["rotor"] if np.any(parts["rotor"]) else []) + (["external"] if "external" in parts else [])
     out = [f"Inverse dynamics of {robot.name} ({inertia_note(robot)})",
-           f"  q   = {_v(q)}", f"  q'  = {_v(qd)}", f"  q'' = {_v(qdd)}"]
+           *(f"  {name} = {_v(shown(robot, x, args.deg))} {joint_unit(robot, args.deg, k)}"
+             for k, (name, x) in enumerate((("q  ", q), ("q' ", qd), ("q''", qdd))))]
     if "external" in parts:
         out.append(f"  f_tip = {_v(args.f_tip)}  (N, N m: the wrench the tool exerts, world frame)")
     out += ["", "tau = M(q) q'' + C(q, q') q' + g(q)" + (" + friction" if "friction" in cols else "")

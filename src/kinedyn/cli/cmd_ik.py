@@ -44,7 +44,8 @@ def add_parser(subparsers) -> None:
                    help="joint values (one per joint; deg for revolute joints with --deg): the value of a free "
                    "joint at a singularity, and for a redundant arm (7 joints, e.g. the Panda) the configuration "
                    "whose nearest solution is wanted")
-    p.add_argument("--deg", action="store_true", help="angles in degrees: the printed joint angles and --rpy")
+    p.add_argument("--deg", action="store_true", help="angles in degrees: --rpy, --q0 and the printed joint "
+                   "angles and orientation residuals (prismatic joints stay in m); JSON stays SI (rad)")
     p.add_argument("--json", action="store_true", help="print JSON (always SI: m, rad)")
     allow_negative_numbers(p)
     p.set_defaults(run=run)
@@ -200,7 +201,7 @@ def run(args) -> int:
     unit = "deg" if args.deg else "rad"
     head_cells = ["branch"] + [f"q{i} ({unit if lk.is_revolute else 'm'})"
                                for i, lk in enumerate(robot.links, 1)] + ["valid", "FK residual (m)"] + (
-        ["orientation (rad)"] if args.rpy is not None else []) + (["pitch (deg)"] if pitch is not None else [])
+        [f"orientation ({unit})"] if args.rpy is not None else []) + (["pitch (deg)"] if pitch is not None else [])
     body = []
     for r in rows:
         q = np.asarray(r.q, dtype=float)
@@ -210,7 +211,8 @@ def run(args) -> int:
         res = "-" if r.residual is None else f"{r.residual:.2e}"
         body.append([r.branch, *cells, r.verdict, res])
         if args.rpy is not None:
-            body[-1].append("-" if r.orientation_residual is None else f"{r.orientation_residual:.2e}")
+            body[-1].append("-" if r.orientation_residual is None else
+                            f"{math.degrees(r.orientation_residual) if args.deg else r.orientation_residual:.2e}")
         if pitch is not None:   # the pitch each row's tool takes, by FK
             body[-1].append(_fmt(math.degrees(float(tool_pitch(robot, np.asarray(r.q, dtype=float))))))
     from .._text import text_table

@@ -14,7 +14,11 @@ def add_parser(subparsers) -> None:
     p.add_argument("file", nargs="?", metavar="ROBOT", help="robot file (TOML or URDF) or built-in arm; "
                    "default: the report's RRR arm (also --robot)")
     add_robot_option(p)
-    p.add_argument("--json", action="store_true", help="print JSON instead of text")
+    p.add_argument("--deg", action="store_true",
+                   help="print angles (DH angles, joint limits, tool and base rpy, velocity limits in deg/s) in "
+                   "degrees; without it they print in the robot file's angle_unit (radians for URDF files and "
+                   "built-in arms); JSON stays SI (rad)")
+    p.add_argument("--json", action="store_true", help="print JSON instead of text (always SI: m, rad)")
     p.set_defaults(run=run)
 
 
@@ -73,8 +77,14 @@ def _vec(v) -> str:
     return "(" + ", ".join(_g(x) for x in v) + ")"
 
 
-def render(robot, info: dict) -> str:
-    out = [str(robot), ""]
+def render(robot, info: dict, deg: bool = False) -> str:
+    """The text of ``kinedyn robot``; angles in degrees with ``deg``, else in rad (pi fractions where exact)."""
+    import math
+
+    conv = "modified DH (Craig)" if robot.convention == "mdh" else "standard DH"
+    units = "lengths in m, angles in " + ("deg" if deg else "rad")
+    out = [f"{robot.name}: {robot.dof} joints, {conv} ({units})"]
+    out += ["  " + line for line in robot.summary_lines(deg=deg)] + [""]
     seg = ", ".join(f"{s['from']}->{s['to']} {_g(s['length'])}" for s in info["segments_at_q0"])
     out.append(f"distances between frame origins at q = 0 (m): {seg}")
     hand = [0.0 if abs(v) < 1e-12 * max(1.0, robot.reach) else v for v in info["hand_at_q0"]]
@@ -91,7 +101,9 @@ def render(robot, info: dict) -> str:
         parts = []
         for row in rated:
             v, e = row["velocity_limit"], row["effort_limit"]
-            vs = "-" if v is None else f"{_g(v)} {unit(row, 'rad/s', 'm/s')}"
+            if v is not None and row["joint"] == "revolute" and deg:
+                v = math.degrees(v)
+            vs = "-" if v is None else f"{_g(v)} {unit(row, 'deg/s' if deg else 'rad/s', 'm/s')}"
             es = "-" if e is None else f"{_g(e)} {unit(row, 'N m', 'N')}"
             parts.append(f"{row['i']}: {vs}, {es}")
         import textwrap
@@ -142,6 +154,19 @@ def urdf_lines(arm) -> list[str]:
     return out
 
 
+def file_angle_unit(path) -> str:
+    """The ``angle_unit`` a TOML robot file is written in ("rad" or "deg"); "rad" for URDF files, built-in
+    arms and the default arm."""
+    import os
+
+    if not path or not os.path.isfile(path) or path.lower().endswith(".urdf"):
+        return "rad"
+    from ..io.config import parse_toml, read_text_file
+
+    data = parse_toml(read_text_file(path), path)
+    return data.get("angle_unit", "rad") if isinstance(data, dict) else "rad"
+
+
 def run(args) -> int:
     from ._common import UsageError
 
@@ -166,7 +191,8 @@ def run(args) -> int:
     if args.json:
         print(dumps(info))
     else:
-        print(render(robot, info))
+        deg = args.deg or file_angle_unit(args.robot) == "deg"
+        print(render(robot, info, deg=deg))
         if arm is not None:
             print("\n" + "\n".join(urdf_lines(arm)))
     return 0

@@ -6,6 +6,7 @@ import math
 
 from ._common import UsageError, add_robot_option, check_count, check_outputs, csv_text, dumps, emit, printable
 from ._progress import Progress
+from ._units import add_deg_option, joint_unit, shown
 
 CONTROLLERS = ("zero", "gravity", "pd", "computed-torque")
 
@@ -20,24 +21,29 @@ def add_parser(subparsers) -> None:
         "torque tracking --track FILE (a CSV with columns t, q1..qn and optionally qd1..qn, as "
         "written by `kinedyn traj --csv` or `kinedyn torques --csv`).")
     add_robot_option(p)
-    p.add_argument("--q0", nargs="+", type=float, required=True, metavar="Q", help="initial q (rad, m)")
-    p.add_argument("--qd0", nargs="+", type=float, metavar="QD", help="initial q' (default 0)")
+    p.add_argument("--q0", nargs="+", type=float, required=True, metavar="Q",
+                   help="initial q (rad, deg with --deg; m for prismatic joints)")
+    p.add_argument("--qd0", nargs="+", type=float, metavar="QD",
+                   help="initial q' (rad/s, deg/s with --deg; m/s; default 0)")
     p.add_argument("--duration", type=float, required=True, help="simulated time, s")
     p.add_argument("--controller", choices=CONTROLLERS, default="zero", help="default zero torque")
-    p.add_argument("--target", nargs="+", type=float, metavar="Q", help="PD target joint positions")
+    p.add_argument("--target", nargs="+", type=float, metavar="Q",
+                   help="PD target joint positions (rad, deg with --deg; m)")
     p.add_argument("--track", metavar="FILE", help="CSV trajectory for computed-torque (or PD) tracking")
     p.add_argument("--kp", nargs="+", type=float, metavar="KP",
-                   help="proportional gain(s): N m/rad for PD (default 50), 1/s^2 for computed "
-                   "torque (default 100)")
+                   help="proportional gain(s): N m/rad for PD (default 50; per rad also with --deg), "
+                   "1/s^2 for computed torque (default 100)")
     p.add_argument("--kd", nargs="+", type=float, metavar="KD",
                    help="derivative gain(s) (default 10 for PD, 20 for computed torque)")
     p.add_argument("--dt", type=float, default=0.01, help="output sample step, s (default 0.01)")
     p.add_argument("--rtol", type=float, default=1e-8, help="integrator relative tolerance (1e-8)")
     p.add_argument("--atol", type=float, default=1e-10, help="integrator absolute tolerance (1e-10)")
-    p.add_argument("--csv", metavar="FILE", help="write t, q, q', q'', tau as CSV ('-': stdout)")
-    p.add_argument("--json", metavar="FILE", nargs="?", const="-", help="write JSON (no FILE: stdout)")
+    p.add_argument("--csv", metavar="FILE", help="write t, q, q', q'', the hand x y z, tau, power and the energy as "
+                   "CSV ('-': stdout; SI units; columns t, q1.., qd1.., qdd1.., x, y, z, tau1.., power1.., energy)")
+    p.add_argument("--json", metavar="FILE", nargs="?", const="-", help="write JSON (no FILE: stdout; SI)")
     p.add_argument("--force", action="store_true", help="overwrite existing output files")
     p.add_argument("--quiet", action="store_true", help="no progress on stderr")
+    add_deg_option(p, ", --q0, --qd0, --target (gains and the --track CSV stay SI)")
     allow_negative_numbers(p)
     p.set_defaults(run=run)
 
@@ -162,8 +168,9 @@ def run(args) -> int:
 
     robot = load_robot_warn(args)
     n = robot.dof
-    q0 = joint_vector(robot, args.q0, "--q0")
-    qd0 = joint_vector(robot, args.qd0, "--qd0")
+    q0 = joint_vector(robot, args.q0, "--q0", deg=args.deg)
+    qd0 = joint_vector(robot, args.qd0, "--qd0", deg=args.deg)
+    target = None if args.target is None else joint_vector(robot, args.target, "--target", deg=args.deg)
     for name, val in (("--duration", args.duration), ("--dt", args.dt), ("--rtol", args.rtol),
                       ("--atol", args.atol)):
         if not (math.isfinite(val) and val > 0):
@@ -172,7 +179,7 @@ def run(args) -> int:
         if not lo <= val <= hi:
             raise UsageError(f"{name} must be from {lo:g} to {hi:g}, got {val:g}")
     for name, vals, bound in (("--q0", q0, JOINT_BOUND), ("--qd0", qd0, MAX_SPEED),
-                              ("--target", args.target or (), JOINT_BOUND)):
+                              ("--target", () if target is None else target, JOINT_BOUND)):
         if np.any(np.abs(vals) > bound):
             why = " (a joint speed beyond it counts as diverged)" if name == "--qd0" else " (rad, m)"
             raise UsageError(f"{name} must be within +-{bound:g}{why}, got {float(np.max(np.abs(vals))):g}")
@@ -183,7 +190,7 @@ def run(args) -> int:
     if kind == "pd":
         if (args.target is None) == (args.track is None):
             raise UsageError("--controller pd needs --target Q... or --track FILE")
-        target = joint_vector(robot, args.target, "--target") if args.target else read_track(args.track, n)
+        target = target if args.target else read_track(args.track, n)
         controller = PD(_gains(args.kp, n, 50.0, "--kp"), _gains(args.kd, n, 10.0, "--kd"), target)
     elif kind == "computed-torque":
         if args.track is None:
@@ -202,11 +209,13 @@ def run(args) -> int:
 
     energy = kinetic_energy(robot, res.q, res.qd) + potential_energy(robot, res.q)
     if args.csv:
-        names = (["t"] + [f"q{i + 1}" for i in range(n)] + [f"qd{i + 1}" for i in range(n)]
-                 + [f"qdd{i + 1}" for i in range(n)] + [f"tau{i + 1}" for i in range(n)] + ["energy"])
+        from ..io.columns import motion_columns
+        from ..kinematics import tool_position
+
+        names, cols = motion_columns(n, t=res.t, q=res.q, qd=res.qd, qdd=res.qdd, hand=tool_position(robot, res.q),
+                                     tau=res.tau, power=res.tau * res.qd, energy=energy)
         with Progress(f"writing {printable(args.csv)}", enabled=False if args.quiet else None) as show:
-            emit(args.csv, csv_text(np.column_stack([res.t, res.q, res.qd, res.qdd, res.tau, energy]), names,
-                                    show), args.force)
+            emit(args.csv, csv_text(np.column_stack(cols), names, show), args.force)
     if args.json:
         with Progress(f"writing {printable(args.json)}", enabled=False if args.quiet else None) as show:
             emit(args.json, dumps({"robot": robot.name, "controller": kind, "t": res.t, "q": res.q,
@@ -214,15 +223,19 @@ def run(args) -> int:
                                    "message": res.message}, progress=show) + "\n", args.force)
     if args.json == "-" or args.csv == "-":
         return 0
-    def v(x):
+    def v(x, order=None):
         from ._common import tidy_zeros
 
-        return "(" + ", ".join(f"{float(e):.5g}" for e in tidy_zeros(x)) + ")"
+        if order is not None:
+            x = shown(robot, x, args.deg)
+        unit = "" if order is None else " " + joint_unit(robot, args.deg, order)
+        return "(" + ", ".join(f"{float(e):.5g}" for e in tidy_zeros(x)) + ")" + unit
 
     lines = [f"Simulated {robot.name} for {args.duration:g} s, controller {kind}, "
              f"{res.t.size} samples (dt = {args.dt:g} s, rtol {args.rtol:g}, atol {args.atol:g})",
-             f"  q(0)  = {v(res.q[0])}", f"  q(T)  = {v(res.q[-1])}", f"  q'(T) = {v(res.qd[-1])}",
-             f"  peak |tau| = {v(np.abs(res.tau).max(axis=0))}",
+             f"  q(0)  = {v(res.q[0], 0)}", f"  q(T)  = {v(res.q[-1], 0)}", f"  q'(T) = {v(res.qd[-1], 1)}",
+             f"  peak |tau| = {v(np.abs(res.tau).max(axis=0))} "
+             + ("N m" if np.all(robot.revolute) else "N" if not np.any(robot.revolute) else "N m or N"),
              f"  energy: {energy[0]:.6g} J at t = 0, {energy[-1]:.6g} J at the end"]
     lines[-1] += f" ({energy_remark(robot, kind, res, energy)})"
     print("\n".join(lines))

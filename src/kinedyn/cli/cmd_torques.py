@@ -5,6 +5,7 @@ from __future__ import annotations
 from ._common import add_robot_option, check_outputs, csv_text, dumps, emit, printable
 from ._motion import _SILENT, add_motion_options, check_timing, plan_from_args, warning_lines
 from ._progress import Progress, in_blocks
+from ._units import add_motion_deg_option, joint_unit, motion_args_to_si, shown
 
 
 def add_parser(subparsers) -> None:
@@ -16,11 +17,14 @@ def add_parser(subparsers) -> None:
         "(g) parts. With no motion given: the report's cubic, from (1.3, 1.3, 1.3) to (2, 2.5, 2.5) in 1 s.")
     add_robot_option(p)
     add_motion_options(p)
+    add_motion_deg_option(p)
     o = p.add_argument_group("output")
-    o.add_argument("--csv", metavar="FILE", help="write t, q, q', q'', tau and its parts as CSV "
-                   "('-': stdout)")
+    o.add_argument("--csv", metavar="FILE", help="write t, q, q', q'', the hand x y z, tau and its parts and the "
+                   "power as CSV ('-': stdout; SI units; columns t, q1.., qd1.., qdd1.., x, y, z, tau1.., "
+                   "tau1_inertial.., tau1_coriolis.., tau1_gravity.., tau1_friction.., power1.., as the report's "
+                   "motion CSV)")
     o.add_argument("--json", metavar="FILE", nargs="?", const="-",
-                   help="write JSON (no FILE: to stdout instead of the text)")
+                   help="write JSON (no FILE: to stdout instead of the text; SI)")
     o.add_argument("--force", action="store_true", help="overwrite existing output files")
     p.set_defaults(run=run)
 
@@ -39,6 +43,7 @@ def run(args) -> int:
     require_inertia(robot)
     check_timing(args)
     check_outputs(args)
+    motion_args_to_si(args, robot)
     plan = plan_from_args(args, robot)  # a PathError (point or path out of reach) ends with exit 1
     for line in warning_lines(plan):
         print(line, file=sys.stderr)
@@ -50,10 +55,9 @@ def run(args) -> int:
             blocks.append(torque_components(robot, q[lo:hi], qd[lo:hi], qdd[lo:hi]))
             show(hi, t.size)
     parts = {k: np.concatenate([b[k] for b in blocks]) for k in blocks[0]}
-    n = robot.dof
     if args.csv:
         with Progress(f"writing {printable(args.csv)}") as show:
-            emit(args.csv, _csv(t, q, qd, qdd, parts, n, show), args.force)
+            emit(args.csv, _csv(robot, t, q, qd, qdd, parts, show), args.force)
     if args.json:
         data = {"robot": robot.name, "inertia": inertia_note(robot),
                 "motion": "arc" if plan.kind == "circle" else plan.kind, "profile": plan.profile,  # as traj says
@@ -76,18 +80,17 @@ def run(args) -> int:
     return 0
 
 
-def _csv(t, q, qd, qdd, parts, n, progress=None) -> str:
+def _csv(robot, t, q, qd, qdd, parts, progress=None) -> str:
+    """The motion's samples as CSV, column for column the report's motion CSV (``data/motionK.csv``):
+    ``t, q1.., qd1.., qdd1.., x, y, z, tau1.., tau1_<part>.. (each part), power1..`` (docs/conventions.md)."""
     import numpy as np
 
-    names = ["t"]
-    cols = [t[:, None]]
-    for label, arr in (("q", q), ("qd", qd), ("qdd", qdd), ("tau", parts["total"]),
-                       ("inertial", parts["inertial"]), ("coriolis", parts["coriolis"]),
-                       ("gravity", parts["gravity"]), ("friction", parts["friction"]),
-                       ("rotor", parts["rotor"])):
-        names += [f"{label}{i + 1}" for i in range(n)]
-        cols.append(arr)
-    return csv_text(np.hstack(cols), names, progress)
+    from ..io.columns import motion_columns
+    from ..kinematics import tool_position
+
+    names, cols = motion_columns(robot.dof, t=t, q=q, qd=qd, qdd=qdd, hand=tool_position(robot, q), tau=parts,
+                              power=parts["total"] * qd)
+    return csv_text(np.column_stack(cols), names, progress)
 
 
 _MOTIONS = {"joint": "{profile} rest-to-rest motion", "via": "{profile} motion through via points",
@@ -110,7 +113,8 @@ def _text(robot, plan, t, parts, args) -> str:
         lines.append(f"  hand from {_v(plan.start.position)} to {_v(plan.end.position)} m, "
                      + (f"IK: {how}" if plan.start.family else f"IK branch {plan.branch}"
                         + (f" ({how})" if how not in _SILENT else "")))
-    lines.append(f"  q0 = {_v(plan.q0, 'f')}, qf = {_v(plan.qf, 'f')} rad")
+    lines.append(f"  q0 = {_v(shown(robot, plan.q0, args.deg), 'f')}, qf = {_v(shown(robot, plan.qf, args.deg), 'f')} "
+                 f"{joint_unit(robot, args.deg)}")
     lines.append("")
     fric, rotor = bool(np.any(parts["friction"])), bool(np.any(parts["rotor"]))
     keys = (["inertial", "coriolis", "gravity"] + (["friction"] if fric else []) + (["rotor"] if rotor else [])

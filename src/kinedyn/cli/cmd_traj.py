@@ -15,6 +15,7 @@ from ._common import (
 )
 from ._motion import _SILENT, add_motion_options, check_timing, is_report_motion, plan_from_args, warning_lines
 from ._progress import Progress
+from ._units import add_motion_deg_option, joint_unit, motion_args_to_si, shown
 
 
 def add_parser(subparsers) -> None:
@@ -25,10 +26,12 @@ def add_parser(subparsers) -> None:
         "motion given: the report's cubic from (1.3, 1.3, 1.3) to (2, 2.5, 2.5) in 1 s.")
     add_robot_option(p)
     add_motion_options(p)
+    add_motion_deg_option(p)
     o = p.add_argument_group("output")
-    o.add_argument("--csv", metavar="FILE", help="write t, q, q', q'', hand x y z as CSV ('-': stdout)")
+    o.add_argument("--csv", metavar="FILE", help="write t, q, q', q'', hand x y z as CSV ('-': stdout; SI units; "
+                   "columns t, q1.., qd1.., qdd1.., x, y, z)")
     o.add_argument("--json", metavar="FILE", nargs="?", const="-",
-                   help="write everything as JSON (no FILE: to stdout instead of the text)")
+                   help="write everything as JSON (no FILE: to stdout instead of the text; SI)")
     o.add_argument("--npz", metavar="FILE", help="write the arrays as a numpy .npz file")
     o.add_argument("--force", action="store_true", help="overwrite existing output files")
     p.set_defaults(run=run)
@@ -46,6 +49,7 @@ def run(args) -> int:
         raise UsageError("--npz needs a file name")
     check_outputs(args, ("csv", "json", "npz"))
     check_timing(args)
+    motion_args_to_si(args, robot)
     plan = plan_from_args(args, robot)  # a PathError (point or path out of reach) ends with exit 1
     for line in warning_lines(plan):
         print(line, file=sys.stderr)
@@ -98,6 +102,12 @@ def _text(plan, samples, args, robot) -> str:
     traj = plan.trajectory
     n = robot.dof
     t = samples["t"]
+    deg = args.deg
+    qu = joint_unit(robot, deg)  # the printed unit of joint values
+
+    def qv(q):  # joint values (SI) as printed
+        return _fmtv(shown(robot, q, deg))
+
     lines = []
     kind = plan.kind
     profile = {"cubic": "C2 cubic spline", "quintic": "quintic blend"}[plan.profile] if kind == "via" else \
@@ -119,19 +129,19 @@ def _text(plan, samples, args, robot) -> str:
             for i, lab in enumerate(sol.branches):
                 mark = "->" if lab == e.branch else "  "
                 state = "" if sol.valid[i] else "   (not valid)"
-                lines.append(f"  {mark} {lab:<11} q = {_fmtv(sol.q[i])} rad{state}")
+                lines.append(f"  {mark} {lab:<11} q = {qv(sol.q[i])} {qu}{state}")
             chosen = np.asarray(sol.branch(e.branch)[0], dtype=float)
             if not np.allclose(chosen, e.q, rtol=0, atol=1e-12):
-                lines.append(f"     the motion ends at q = {_fmtv(e.q)} rad: the same pose, whole turns "
+                lines.append(f"     the motion ends at q = {qv(e.q)} {qu}: the same pose, whole turns "
                              "from the IK angles, so that no joint swings the long way round")
     elif kind == "joint":
-        lines.append(f"q0 = {_fmtv(plan.q0)}, qf = {_fmtv(plan.qf)}")
+        lines.append(f"q0 = {qv(plan.q0)}, qf = {qv(plan.qf)} {qu}")
     if kind == "via":
         lines.append("")
-        lines.append("Via points (joint positions, rad) and when they are passed")
+        lines.append(f"Via points (joint positions, {qu}) and when they are passed")
         for k, (q, tk) in enumerate(zip(plan.points_q, traj.times, strict=True)):
             name = "start" if k == 0 else "end" if k == len(traj.times) - 1 else f"via {k}"
-            lines.append(f"  {name:<7} t = {tk:8.4f} s   q = {_fmtv(q)}")
+            lines.append(f"  {name:<7} t = {tk:8.4f} s   q = {qv(q)}")
     elif kind != "joint":
         p0, _, _ = traj.sample_path(0.0)
         p1, _, _ = traj.sample_path(traj.duration)
@@ -139,9 +149,11 @@ def _text(plan, samples, args, robot) -> str:
                      f"IK branch {traj.branch} kept all along (unwrapped, no 2 pi jumps)")
         if kind == "circle":
             pa = traj.path
+            au = "deg" if deg else "rad"
+            start, sweep = (np.degrees([pa.start_angle, pa.sweep]) if deg else (pa.start_angle, pa.sweep))
             lines.append(f"circle: centre {_fmtv(pa.center)} m, radius {pa.radius:g} m, normal "
-                         f"{_fmtv(pa.normal)}, start angle {pa.start_angle:g} rad, sweep {pa.sweep:.6g} rad")
-        lines.append(f"q(0) = {_fmtv(samples['q'][0])}, q(T) = {_fmtv(samples['q'][-1])} rad")
+                         f"{_fmtv(pa.normal)}, start angle {start:g} {au}, sweep {sweep:.6g} {au}")
+        lines.append(f"q(0) = {qv(samples['q'][0])}, q(T) = {qv(samples['q'][-1])} {qu}")
         v, a = traj.hand_peaks()
         lines.append(f"hand: peak speed {v:.6g} m/s, peak acceleration {a:.6g} m/s^2")
         if getattr(traj.task, "kind", "position") == "pose":
@@ -150,11 +162,12 @@ def _text(plan, samples, args, robot) -> str:
             lines.append("joint rates from the Jacobian: J_v q' = p', J_v q'' = p'' - J_v' q' (exact)")
     coeffs = getattr(traj, "coefficients", None)
     if kind == "joint" and getattr(traj, "kind", "") in ("cubic", "quintic"):
+        coeffs = shown(robot, coeffs.T, deg).T  # (n, d): each joint's in its printed unit
         d = coeffs.shape[1]
         lines.append("")
         powers = " + ".join(f"a_i{k} t^{k}" if k > 1 else (f"a_i{k} t" if k else f"a_i{k}")
                             for k in range(d))
-        lines.append(f"Coefficients, q_i(t) = {powers}  (t in s)")
+        lines.append(f"Coefficients, q_i(t) = {powers}  (t in s, q in {qu})")
         lines.append("  joint" + "".join(f"{'a_i' + str(k):>11}" for k in range(d)))
         for i in range(n):
             lines.append(f"  {i + 1:>5}" + "".join(f"{c:>11.4f}" for c in coeffs[i]))
@@ -163,24 +176,28 @@ def _text(plan, samples, args, robot) -> str:
             lines.append("The original report's coefficients beside ours (the report's Cramer's "
                          "rule for theta2 is singular, so its joint 2 is wrong):")
             lines.append("  joint   source" + "".join(f"{'a_i' + str(k):>11}" for k in range(4)))
+            report = shown(robot, np.asarray(REPORT_COEFFS, dtype=float).T, deg).T
             for i in range(n):
-                for src, row in (("report", REPORT_COEFFS[i]), ("kinedyn", coeffs[i])):
+                for src, row in (("report", report[i]), ("kinedyn", coeffs[i])):
                     lines.append(f"  {i + 1:>5}   {src:<7}" + "".join(f"{c:>11.4f}" for c in row))
             lines.append("  joints 1 and 3 agree; joint 2 is -2.6642 + 1.7726 t^2 - 1.1817 t^3, "
-                         "not 3.1416 - 14.1372 t^2 + 9.4248 t^3")
+                         "not 3.1416 - 14.1372 t^2 + 9.4248 t^3" + (" (in rad)" if deg else ""))
     elif kind == "joint":
         if getattr(traj, "kind", "") == "trapezoidal":
             lines.append("")
-            lines.append("  joint  cruise q'   blend acc   blend time [s]")
+            lines.append(f"  joint  cruise q'   blend acc   blend time [s]   ({joint_unit(robot, deg, 1)}, "
+                         f"{joint_unit(robot, deg, 2)})")
+            cruise, acc = shown(robot, traj.cruise_velocity, deg), shown(robot, traj.acceleration, deg)
             for i in range(n):
-                lines.append(f"  {i + 1:>5} {traj.cruise_velocity[i]:>10.4f} {traj.acceleration[i]:>11.4f}"
+                lines.append(f"  {i + 1:>5} {cruise[i]:>10.4f} {acc[i]:>11.4f}"
                              f" {traj.blend_time[i]:>12.4f}")
     pv, tv = traj.peaks(1)
     pa, ta = traj.peaks(2)
+    pv, pa = shown(robot, pv, deg), shown(robot, pa, deg)
     lines.append("")
-    unit = "rad" if np.all(robot.revolute) else "rad or m"
     how = "exact" if kind in ("joint", "via") else "sampled, then refined"
-    lines.append(f"Peaks over the motion ({unit}/s, {unit}/s^2; {how}; with the time they occur)")
+    lines.append(f"Peaks over the motion ({joint_unit(robot, deg, 1)}, {joint_unit(robot, deg, 2)}; {how}; "
+                 "with the time they occur)")
     lines.append("  joint     max |q'|     at t     max |q''|     at t")
     for i in range(n):
         lines.append(f"  {i + 1:>5} {pv[i]:>12.4f} {tv[i]:>8.3f} {pa[i]:>13.4f} {ta[i]:>8.3f}")
@@ -188,12 +205,14 @@ def _text(plan, samples, args, robot) -> str:
 
 
 def _csv(samples, n, progress=None) -> str:
+    """t, q1.., qd1.., qdd1.., x, y, z (SI; the scheme of :mod:`kinedyn.io.columns`)."""
     import numpy as np
 
-    cols = (["t"] + [f"q{i + 1}" for i in range(n)] + [f"qd{i + 1}" for i in range(n)]
-            + [f"qdd{i + 1}" for i in range(n)] + ["x", "y", "z"])
-    data = np.column_stack([samples["t"], samples["q"], samples["qd"], samples["qdd"], samples["hand"]])
-    return csv_text(data, cols, progress)
+    from ..io.columns import motion_columns
+
+    names, cols = motion_columns(n, t=samples["t"], q=samples["q"], qd=samples["qd"], qdd=samples["qdd"],
+                                 hand=samples["hand"])
+    return csv_text(np.column_stack(cols), names, progress)
 
 
 def _json(plan, samples, args) -> dict:

@@ -233,20 +233,25 @@ class Robot:
                              joint=lk.joint, direction=lk.direction))
         return rows
 
-    def dh_table(self) -> tuple[tuple[str, ...], list[tuple[str, ...]]]:
+    def dh_table(self, deg: bool = False) -> tuple[tuple[str, ...], list[tuple[str, ...]]]:
         """The DH table as printed, as text cells: ``(header, rows)``, one row per joint and one for a
-        DH tool (angles as pi fractions where exact; the joint variable written into theta or d, as
-        ``-q2`` for a joint that turns the other way)."""
+        DH tool (angles as pi fractions where exact, or in degrees with ``deg``; the joint variable written
+        into theta or d, as ``-q2`` for a joint that turns the other way)."""
 
-        def num(x):
+        def num(x):  # a length, m
+            return f"{x:.6g}"
+
+        def ang(x):  # an angle: a pi fraction, or degrees
+            if deg:
+                return f"{math.degrees(x):.6g}"
             for frac, label in ((1, "pi"), (0.5, "pi/2"), (1 / 3, "pi/3"), (0.25, "pi/4"),
                                 (1 / 6, "pi/6")):
                 if abs(abs(x) - frac * math.pi) < 1e-12:
                     return ("-" if x < 0 else "") + label
             return f"{x:.6g}"
 
-        def plus(x):  # " + 0.5", " - pi/2", or "" for 0
-            return "" if not x else (f" - {num(-x)}" if x < 0 else f" + {num(x)}")
+        def plus(x, f):  # " + 0.5", " - pi/2", or "" for 0
+            return "" if not x else (f" - {f(-x)}" if x < 0 else f" + {f(x)}")
 
         mdh = self.convention == "mdh"
         head = ("i", "alpha_{i-1}", "a_{i-1}", "d_i", "theta_i", "type", "limits", "mass",
@@ -256,42 +261,44 @@ class Robot:
         for i, lk in enumerate(self.links, 1):
             var = f"q{i}" if lk.direction > 0 else f"-q{i}"  # the joint turns the other way
             if lk.is_revolute:
-                th = var + plus(lk.offset + lk.theta)
+                th = var + plus(lk.offset + lk.theta, ang)
                 d = num(lk.d)
             else:
-                th = num(lk.theta)
-                d = var + plus(lk.offset + lk.d)
-            lim = "-" if lk.limits is None else f"[{num(lk.limits[0])}, {num(lk.limits[1])}]"
+                th = ang(lk.theta)
+                d = var + plus(lk.offset + lk.d, num)
+            bound = ang if lk.is_revolute else num
+            lim = "-" if lk.limits is None else f"[{bound(lk.limits[0])}, {bound(lk.limits[1])}]"
             mass = "-" if lk.inertial is None else f"{lk.inertial.mass:g}"
             inert = "-" if lk.inertial is None else (
                 lk.inertial.model if lk.inertial.model != "cylinder"
                 else f"cylinder r={lk.inertial.radius:g}")
             if mdh:
-                row = (str(i), num(lk.alpha), num(lk.a), d, th)
+                row = (str(i), ang(lk.alpha), num(lk.a), d, th)
             else:
-                row = (str(i), th, d, num(lk.a), num(lk.alpha))
+                row = (str(i), th, d, num(lk.a), ang(lk.alpha))
             body.append(row + ("R" if lk.is_revolute else "P", lim, mass, inert))
         if self.tool.kind == "dh" and self.tool.values[4] == self.convention:
             al, a, th, d = self.tool.values[:4]
-            tool_row = (("tool", num(al), num(a), num(d), num(th)) if mdh
-                        else ("tool", num(th), num(d), num(a), num(al)))
+            tool_row = (("tool", ang(al), num(a), num(d), ang(th)) if mdh
+                        else ("tool", ang(th), num(d), num(a), ang(al)))
             body.append(tool_row + ("fixed", "-", "-", "-"))
         return head, body
 
-    def summary_lines(self) -> list[str]:
+    def summary_lines(self, deg: bool = False) -> list[str]:
         """What ``str(robot)`` shows under its heading, line by line: the DH table (:meth:`dh_table`,
         set by :func:`kinedyn._text.text_table`), then the tool and base frames when not in the table or
-        not the identity, gravity, and the payload when there is one."""
+        not the identity, gravity, and the payload when there is one. Angles in rad (pi fractions where
+        exact), or in degrees with ``deg``."""
         from .._text import text_table
 
-        out = text_table(*self.dh_table(), left=(), rule=True)
+        out = text_table(*self.dh_table(deg=deg), left=(), rule=True)
         tool_in_table = self.tool.kind == "dh" and self.tool.values[4] == self.convention
-        if not tool_in_table and not self.tool.is_identity:
-            xyz, rpy = self.tool.as_xyz_rpy()
-            out.append(f"tool: xyz = {_fmt_vec(xyz)}, rpy = {_fmt_vec(rpy)}")
-        if not self.base.is_identity:
-            xyz, rpy = self.base.as_xyz_rpy()
-            out.append(f"base: xyz = {_fmt_vec(xyz)}, rpy = {_fmt_vec(rpy)}")
+        unit = "deg" if deg else "rad"
+        for label, frame in (("tool", self.tool), ("base", self.base)):
+            if frame.is_identity or (label == "tool" and tool_in_table):
+                continue
+            xyz, rpy = frame.as_xyz_rpy()
+            out.append(f"{label}: xyz = {_fmt_vec(xyz)} m, rpy = {_fmt_vec(np.degrees(rpy) if deg else rpy)} {unit}")
         out.append(f"gravity: {_fmt_vec(self.gravity)} m/s^2")
         if self.payload is not None:
             out.append(f"payload: {self.payload.mass:g} kg at {_fmt_vec(self.payload.com)} (tool frame)")

@@ -102,19 +102,13 @@ def results_dict(study, d) -> dict:
 def motion_csv(robot, m) -> str:
     """One motion's samples (a :class:`~kinedyn.report.data.MotionData`) as CSV: t, q, qd, qdd, the hand,
     and with masses the torques and power."""
-    n = robot.dof
+    from ..io.columns import motion_columns  # the CSV column names of every command
+
     buf = io.StringIO()
     w = csv.writer(buf, lineterminator="\n")
-    head = ["t"] + [f"q{i}" for i in range(1, n + 1)] + [f"qd{i}" for i in range(1, n + 1)] + \
-        [f"qdd{i}" for i in range(1, n + 1)] + ["x", "y", "z"]
-    cols = [m.t[:, None], m.q, m.qd, m.qdd, m.hand]
-    if m.torque is not None:
-        for part in ("total", "inertial", "coriolis", "gravity", "friction", "rotor"):
-            head += [f"tau{i}" if part == "total" else f"tau{i}_{part}" for i in range(1, n + 1)]
-            cols.append(m.torque[part])
-        head += [f"power{i}" for i in range(1, n + 1)]
-        cols.append(m.power)
+    head, cols = motion_columns(robot.dof, t=m.t, q=m.q, qd=m.qd, qdd=m.qdd, hand=m.hand, tau=m.torque,
+                                power=None if m.torque is None else m.power)
     w.writerow(head)
-    for row in np.hstack(cols):
+    for row in np.column_stack(cols):
         w.writerow([repr(float(v)) for v in row])
     return buf.getvalue()

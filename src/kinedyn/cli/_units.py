@@ -1,0 +1,108 @@
+"""Degrees at the command line's edge: the ``--deg`` option every command that takes or prints angles has,
+and the conversions it needs. The library always works in radians; with ``--deg`` the values typed and the
+text printed are in degrees (rates in deg/s and deg/s^2), prismatic joints stay in m (m/s, m/s^2), and the
+data files (CSV, JSON, npz) stay SI (m, rad) so that any file reads the same whichever way it was asked for.
+"""
+
+from __future__ import annotations
+
+import math
+
+DEG_HELP = ("angles in degrees: the joint values typed and printed (rates in deg/s and deg/s^2; prismatic "
+            "joints stay in m){}; CSV and JSON files stay SI (rad)")
+
+
+def add_deg_option(parser, also: str = "") -> None:
+    """``--deg``; ``also`` names the command's other angle options, e.g. ``", --rpy"``."""
+    parser.add_argument("--deg", action="store_true", help=DEG_HELP.format(also))
+
+
+def scale(robot, deg: bool):
+    """(n,) factor from the typed unit to SI per joint: pi/180 for revolute joints with ``deg``, else 1."""
+    import numpy as np
+
+    return np.where(robot.revolute, math.pi / 180.0, 1.0) if deg else np.ones(robot.dof)
+
+
+def to_si(robot, values, deg: bool):
+    """Joint values (or rates) as typed, (..., n), in SI. Non-array input of the wrong length is
+    returned unchanged (the count check that follows names it)."""
+    import numpy as np
+
+    if values is None or not deg:
+        return values
+    arr = np.asarray(values, dtype=float)
+    if arr.shape[-1:] != (robot.dof,):
+        return values
+    return arr * scale(robot, deg)
+
+
+def shown(robot, values, deg: bool):
+    """SI joint values (or rates), (..., n), in the unit the text prints: degrees for revolute joints with
+    ``deg``."""
+    import numpy as np
+
+    arr = np.asarray(values, dtype=float)
+    return arr / scale(robot, deg) if deg else arr
+
+
+def joint_unit(robot, deg: bool, order: int = 0) -> str:
+    """The printed unit of joint values (order 0), rates (1) or accelerations (2): ``rad/s``, ``deg/s^2``,
+    ``rad or m`` (mixed joints), ``m/s`` (all prismatic)."""
+    import numpy as np
+
+    suffix = ("", "/s", "/s^2")[order]
+    ang = ("deg" if deg else "rad") + suffix
+    lin = "m" + suffix
+    if np.all(robot.revolute):
+        return ang
+    if not np.any(robot.revolute):
+        return lin
+    return f"{ang} or {lin}"
+
+
+def angle_unit(deg: bool) -> str:
+    return "deg" if deg else "rad"
+
+
+def angle(x, deg: bool):
+    """An SI angle (or array of angles) in the printed unit."""
+    import numpy as np
+
+    return np.degrees(x) if deg else x
+
+
+def add_motion_deg_option(parser) -> None:
+    """``--deg`` for a command with the motion options (:func:`._motion.add_motion_options`): call after
+    them. The circle's ``--sweep`` then defaults to None (a whole turn, filled in by
+    :func:`motion_args_to_si`), so that its default is a whole turn in either unit."""
+    add_deg_option(parser, ", --from-q, --to-q, --via-q, --vmax, --amax, --start-angle, --sweep, --rpy, --to-rpy")
+    parser.set_defaults(sweep=None)
+
+
+def motion_args_to_si(args, robot) -> None:
+    """The motion options (``traj``, ``torques``) typed in degrees, in place in SI: ``--from-q``,
+    ``--to-q``, ``--via-q`` (deg for revolute joints), ``--vmax`` (deg/s), ``--amax`` (deg/s^2),
+    ``--start-angle`` and ``--sweep`` (deg). One ``--vmax``/``--amax`` value for an arm with both kinds of
+    joint becomes one per joint (deg/s for the revolute ones, m/s for the prismatic ones)."""
+    if getattr(args, "sweep", 0.0) is None:  # not given: a whole turn
+        args.sweep = 360.0 if args.deg else 2 * math.pi
+    if not getattr(args, "deg", False):
+        return
+
+    def joints(vals):
+        return vals if vals is None else [float(v) for v in to_si(robot, vals, True)] if len(vals) == robot.dof \
+            else vals
+
+    args.from_q = joints(args.from_q)
+    args.to_q = joints(args.to_q)
+    if args.via_q:
+        args.via_q = [joints(v) for v in args.via_q]
+    for key in ("vmax", "amax"):
+        vals = getattr(args, key)
+        if vals is not None and len(vals) == 1:
+            vals = list(vals) * robot.dof
+        setattr(args, key, joints(vals))
+    for key in ("start_angle", "sweep"):
+        if getattr(args, key, None) is not None:
+            setattr(args, key, math.radians(getattr(args, key)))
