@@ -100,6 +100,11 @@ BAD_INPUT = [
     (["dynamics", "--q", "0", "0", "0", "--qd", "x"], ["--qd"]),
     (["torques", "--duration", "-1"], ["duration"]),
     (["size", "--catalog", "{tmp}/missing.csv"], ["missing.csv", "file not found"]),
+    (["analyze", "{unit_word}", "-o", "{tmp}/out"], ["unit_word.toml", "angle_unit must be one of", '"degrees"',
+                                                     'did you mean "deg"']),
+    (["size", "{unit_number}"], ["unit_number.toml", "angle_unit must be one of", "got 57.3"]),
+    (["analyze", "{unit_robot}", "-o", "{tmp}/out"], ["unit_robot.toml", "robot", "angle_unit must be one of",
+                                                      '"Deg"']),
     (["simulate", "--q0", "0", "0", "0", "--duration", "0"], ["duration"]),
     (["equations", "--symbols", "L9"], ["unknown parameter 'L9'"]),
     (["check-derivation", "{tmp}/missing.toml"], ["missing.toml"]),
@@ -166,6 +171,11 @@ def _fill(argv, tmp_path):
             tool=kinedyn.Frame.from_xyz_rpy((0.10, 0.0, 0.0)), name="desk"), desk)
     names = {"tmp": tmp_path, "bad": _bad_robot(tmp_path), "rod": rod, "desk": desk,
              "far": _study(tmp_path, (20.0, 0.0, 0.0)), "small": small}
+    for name, text in (("unit_word", 'angle_unit = "degrees"\n'), ("unit_number", "angle_unit = 57.3\n"),
+                       ("unit_robot", 'angle_unit = "deg"\n[robot]\nangle_unit = "Deg"\n[[robot.link]]\n'
+                                      'alpha = 0\na = 0\nd = 1\n')):
+        names[name] = tmp_path / f"{name}.toml"
+        names[name].write_text(text)
     return [a.format(**names) for a in argv]
 
 

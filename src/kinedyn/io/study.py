@@ -4,6 +4,8 @@ The report's own study is :func:`default_study`; :func:`study_template` writes i
 that :func:`load_study` reads back to the same study. Schema::
 
     title = "..."
+    angle_unit = "rad"            # or "deg": every angle of the study (joint values, vmax/amax of revolute
+                                  # joints in deg/s and deg/s^2, start_angle, sweep, an inline robot's angles)
     dt = 0.01                     # s, sampling step of every motion
     robot = "arm.toml"            # a robot file, TOML or URDF (relative to the study file), or a
                                   # [robot] table in the robot schema; default: the report's arm
@@ -92,7 +94,7 @@ __all__ = ["FORMATS", "JOINT_PROFILES", "MOTION_KINDS", "PATH_PROFILES", "REPORT
            "ConfigError", "Motion", "Study", "default_study", "load_study", "study_from_dict", "study_from_toml",
            "study_template"]
 
-_TOP = ("title", "dt", "robot", "fk", "ik", "motion", "sections", "output", "sizing")
+_TOP = ("title", "angle_unit", "dt", "robot", "fk", "ik", "motion", "sections", "output", "sizing")
 _MOTION_KEYS = ("name", "kind", "from", "to", "from_q", "to_q", "profile", "duration", "branch", "vmax",
                 "amax", "points", "points_q", "durations", "method", "center", "radius", "normal",
                 "start_angle", "sweep", "hand_speed", "hand_acc", "rpy", "to_rpy")
@@ -118,6 +120,8 @@ def study_from_dict(data: dict, source: str = "<dict>", folder=Path(".")) -> Stu
         kw["title"] = data["title"]
     if "dt" in data:
         kw["dt"] = _positive(ctx, data, "dt", None)
+    # every angle below (joint values, rates, a circle's angles, an inline robot's) in this unit
+    ctx.scale = _choice(ctx, data, "angle_unit", None, ("rad", "deg"), "rad")
     robot = _robot(ctx, data.get("robot"), folder)
     kw["robot"] = robot
     n = robot.dof
@@ -125,7 +129,7 @@ def study_from_dict(data: dict, source: str = "<dict>", folder=Path(".")) -> Stu
         t = _table(ctx, data, "fk", None)
         _check_keys(ctx, t, ("sweep_to", "duration"), "fk")
         if "sweep_to" in t:
-            kw["sweep_to"] = tuple(_vector(ctx, t, "sweep_to", "fk", n))
+            kw["sweep_to"] = tuple(_joints(ctx, t, "sweep_to", "fk", robot))
         if "duration" in t:
             kw["sweep_duration"] = _positive(ctx, t, "duration", "fk")
     elif n != 3:
@@ -218,6 +222,24 @@ def _check_steps(ctx, kw) -> None:
                 raise WorkLimitError(f"{ctx.source}: {exc}") from None
 
 
+def _joints(ctx, t, key, where, robot) -> list[float]:
+    """One value per joint (positions, or rates for vmax/amax), in SI: with the study's angle_unit = "deg"
+    the revolute joints' values are degrees (deg/s, deg/s^2); prismatic joints' are m."""
+    v = _vector(ctx, t, key, where, robot.dof)
+    if ctx.scale != "deg":
+        return v
+    return [math.radians(x) if rev else x for x, rev in zip(v, robot.revolute, strict=True)]
+
+
+def _joint_points(ctx, t, key, where, robot) -> tuple:
+    """Joint-space points (``points_q``), each converted as :func:`_joints` does."""
+    pts = _points(ctx, t, key, where, robot.dof)
+    if ctx.scale != "deg":
+        return pts
+    return tuple(tuple(math.radians(x) if rev else x for x, rev in zip(p, robot.revolute, strict=True))
+                 for p in pts)
+
+
 def _name(ctx, value, key, where) -> str:
     """A title or motion name: a string a terminal prints as it is (no control characters)."""
     if not isinstance(value, str):
@@ -286,12 +308,13 @@ def _robot(ctx, value, folder) -> Robot:
             ctx.fail("robot", f"urdf file {value['urdf']!r} not found (looked for {p})")
         return load_robot(p, tip=value.get("tip"))
     if isinstance(value, dict):
+        if "angle_unit" not in value:  # an inline robot is written in the study's unit unless it says its own
+            value = {"angle_unit": ctx.scale, **value}
         return robot_from_dict(value, source=f"{ctx.source}: robot", default_name="robot", link_table="robot.link")
     ctx.fail(None, f"robot must be a file name or a [robot] table, got {_show(value)}")
 
 
 def _motion(ctx, i, m, robot) -> Motion:
-    n = robot.dof
     where = f"motion {i}"
     if not isinstance(m, dict):
         ctx.fail(where, "must be a table")
@@ -342,12 +365,12 @@ def _motion(ctx, i, m, robot) -> Motion:
             if a in m:
                 kw[label] = tuple(_vector(ctx, m, a, where, 3))
             elif b in m:
-                kw[label + "_q"] = tuple(_vector(ctx, m, b, where, n))
+                kw[label + "_q"] = tuple(_joints(ctx, m, b, where, robot))
             else:
                 ctx.fail(where, f"missing required key '{a}'" + (f" (or '{b}')" if kind == "joint" else ""))
         for key in ("vmax", "amax"):
             if key in m:
-                v = tuple(_vector(ctx, m, key, where, n))
+                v = tuple(_joints(ctx, m, key, where, robot))
                 if min(v) <= 0:
                     ctx.fail(where, f"{key} must be > 0 for every joint, got {_show(m[key])}")
                 kw[key] = v
@@ -361,7 +384,7 @@ def _motion(ctx, i, m, robot) -> Motion:
         if "points" in m:
             kw["points"] = _points(ctx, m, "points", where, 3)
         else:
-            kw["points_q"] = _points(ctx, m, "points_q", where, n)
+            kw["points_q"] = _joint_points(ctx, m, "points_q", where, robot)
         count = len(kw.get("points") or kw.get("points_q"))
         if count < 2:
             ctx.fail(where, f"a via-point motion needs at least 2 points, got {count}")
@@ -384,7 +407,7 @@ def _motion(ctx, i, m, robot) -> Motion:
         kw["radius"] = _positive(ctx, m, "radius", where)
         for key in ("start_angle", "sweep"):
             if key in m:
-                kw[key] = _number(ctx, m, key, where)
+                kw[key] = _number(ctx, m, key, where, angle=True)
         if kw.get("sweep", 1.0) == 0:
             ctx.fail(where, "sweep must be non-zero")
     return Motion(**kw)
@@ -429,6 +452,8 @@ _TEMPLATE = '''\
 # Units are SI (m, rad, s, kg). Unknown keys are errors, so a typo is caught, not ignored.
 
 title = "RRR arm: kinematics, trajectory and dynamics"
+angle_unit = "rad"        # or "deg": then every angle below is in degrees (joint values, vmax/amax of
+                          # revolute joints in deg/s and deg/s^2, start_angle, sweep, the [robot]'s angles)
 dt = 0.01                 # s, sampling step of every motion
 
 # The robot: a robot file (see `kinedyn init`), relative to this file ...

@@ -1,0 +1,237 @@
+"""Study files with ``angle_unit = "deg"``: every angle of the study read in degrees, the same study as
+its radian twin."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pytest
+
+from kinedyn.cli import main
+from kinedyn.io.study import study_from_toml
+
+# The same study twice: every angle in radians, and in degrees with angle_unit = "deg" (the inline robot's
+# limits, offset, alpha, velocity limit and tool rpy, the fk sweep, joint end points, via points, vmax and
+# amax, a circle's start angle and sweep).
+RADIANS = '''title = "twin"
+dt = 0.02
+[robot]
+name = "arm"
+[[robot.link]]
+alpha = 0.0
+a = 0.0
+d = 1.0
+limits = [-2.9670597283903604, 2.9670597283903604]
+velocity_limit = 3.141592653589793
+mass = 0.5
+com = [0.0, 0.0, -0.5]
+inertia = "isotropic"
+[[robot.link]]
+alpha = 1.5707963267948966
+a = 0.0
+d = 0.0
+offset = 1.5707963267948966
+limits = [-3.141592653589793, 0.5235987755982988]
+mass = 0.5
+com = [0.4, 0.0, 0.0]
+inertia = "isotropic"
+[[robot.link]]
+alpha = 0.0
+a = 0.8
+d = 0.0
+mass = 0.3
+com = [0.3, 0.0, 0.0]
+inertia = "rod"
+[robot.tool]
+xyz = [0.6, 0.0, 0.0]
+rpy = [0.0, 0.17453292519943295, 0.0]
+[fk]
+sweep_to = [0.7853981633974483, -0.5235987755982988, 1.0471975511965976]
+duration = 1.0
+[ik]
+points = [[0.8, 0.3, 1.2]]
+[ik.circle]
+center = [0.7, 0.0, 1.2]
+radius = 0.2
+duration = 2.0
+[[motion]]
+name = "joint"
+from_q = [0.0, -1.0471975511965976, 1.5707963267948966]
+to_q = [0.7853981633974483, -0.7853981633974483, 1.0471975511965976]
+profile = "trapezoidal"
+vmax = [1.0471975511965976, 1.0471975511965976, 1.0471975511965976]
+amax = [3.490658503988659, 3.490658503988659, 3.490658503988659]
+[[motion]]
+name = "via"
+kind = "via"
+points_q = [[0.0, -1.0471975511965976, 1.5707963267948966],
+            [0.2617993877991494, -0.8726646259971648, 1.3962634015954636],
+            [0.5235987755982988, -0.6981317007977318, 1.2217304763960306]]
+durations = [0.6, 0.6]
+[[motion]]
+name = "arc"
+kind = "circle"
+center = [0.7, 0.0, 1.2]
+radius = 0.15
+normal = [0.0, 0.0, 1.0]
+start_angle = 0.5235987755982988
+sweep = 1.5707963267948966
+duration = 1.5
+[output]
+formats = ["json"]
+'''
+
+DEGREES = '''title = "twin"
+angle_unit = "deg"
+dt = 0.02
+[robot]
+name = "arm"
+[[robot.link]]
+alpha = 0.0
+a = 0.0
+d = 1.0
+limits = [-170, 170]
+velocity_limit = 180
+mass = 0.5
+com = [0.0, 0.0, -0.5]
+inertia = "isotropic"
+[[robot.link]]
+alpha = 90
+a = 0.0
+d = 0.0
+offset = 90
+limits = [-180, 30]
+mass = 0.5
+com = [0.4, 0.0, 0.0]
+inertia = "isotropic"
+[[robot.link]]
+alpha = 0.0
+a = 0.8
+d = 0.0
+mass = 0.3
+com = [0.3, 0.0, 0.0]
+inertia = "rod"
+[robot.tool]
+xyz = [0.6, 0.0, 0.0]
+rpy = [0.0, 10, 0.0]
+[fk]
+sweep_to = [45, -30, 60]
+duration = 1.0
+[ik]
+points = [[0.8, 0.3, 1.2]]
+[ik.circle]
+center = [0.7, 0.0, 1.2]
+radius = 0.2
+duration = 2.0
+[[motion]]
+name = "joint"
+from_q = [0.0, -60, 90]
+to_q = [45, -45, 60]
+profile = "trapezoidal"
+vmax = [60, 60, 60]
+amax = [200, 200, 200]
+[[motion]]
+name = "via"
+kind = "via"
+points_q = [[0.0, -60, 90], [15, -50, 80], [30, -40, 70]]
+durations = [0.6, 0.6]
+[[motion]]
+name = "arc"
+kind = "circle"
+center = [0.7, 0.0, 1.2]
+radius = 0.15
+normal = [0.0, 0.0, 1.0]
+start_angle = 30
+sweep = 90
+duration = 1.5
+[output]
+formats = ["json"]
+'''
+
+
+def _close(a, b, path=""):
+    if isinstance(a, dict):
+        assert a.keys() == b.keys(), path
+        for k in a:
+            if k != "source":
+                _close(a[k], b[k], f"{path}.{k}")
+    elif isinstance(a, list):
+        assert len(a) == len(b), path
+        for k, (x, y) in enumerate(zip(a, b, strict=True)):
+            _close(x, y, f"{path}[{k}]")
+    elif isinstance(a, float):
+        assert b == pytest.approx(a, rel=1e-9, abs=1e-12), path
+    else:
+        assert a == b, path
+
+
+def test_the_twins_read_to_the_same_study():
+    rad, deg = study_from_toml(RADIANS), study_from_toml(DEGREES)
+    assert rad.robot == deg.robot
+    assert deg.sweep_to == pytest.approx(rad.sweep_to, abs=1e-15)
+    for a, b in zip(rad.motions, deg.motions, strict=True):
+        for key in ("start_q", "end_q", "vmax", "amax", "points_q", "start_angle", "sweep"):
+            x, y = getattr(a, key, None), getattr(b, key, None)
+            assert (x is None) == (y is None), key
+            if x is not None:
+                np.testing.assert_allclose(np.array(y, dtype=float), np.array(x, dtype=float), rtol=0, atol=1e-15)
+    assert deg.motions[2].sweep == pytest.approx(math.pi / 2, abs=1e-15)
+
+
+def test_a_degree_study_gives_the_results_of_its_radian_twin(capsys, tmp_path):
+    results = []
+    for name, text in (("rad", RADIANS), ("deg", DEGREES)):
+        folder = tmp_path / name
+        folder.mkdir()
+        (folder / "study.toml").write_text(text)
+        assert main(["analyze", str(folder / "study.toml"), "-o", str(folder / "out")]) == 0, capsys.readouterr().err
+        results.append(json.loads((folder / "out" / "data" / "results.json").read_text()))
+    capsys.readouterr()
+    assert results[0]["motions"] and results[0]["ik"]
+    _close(*results)
+
+
+def test_prismatic_joints_stay_in_metres_and_a_robot_keeps_its_own_unit():
+    robot = '''[robot]
+[[robot.link]]
+alpha = 0.0
+a = 0.0
+d = 1.0
+[[robot.link]]
+alpha = -90
+a = 0.0
+d = 0.0
+joint = "prismatic"
+[[robot.link]]
+alpha = 90
+a = 0.2
+d = 0.0
+'''
+    motion = ('[[motion]]\nname = "m"\nfrom_q = [30, 0.2, 45]\nto_q = [60, 0.4, 90]\nvmax = [90, 0.5, 90]\n'
+              '[fk]\nsweep_to = [90, 0.1, 0]\n')
+    s = study_from_toml('angle_unit = "deg"\n' + motion + robot)
+    m = s.motions[0]
+    assert m.start_q == pytest.approx((math.radians(30), 0.2, math.radians(45)), abs=1e-15)
+    assert m.vmax == pytest.approx((math.pi / 2, 0.5, math.pi / 2), abs=1e-15)
+    assert s.sweep_to == pytest.approx((math.pi / 2, 0.1, 0.0), abs=1e-15)
+    assert s.robot.links[1].alpha == pytest.approx(-math.pi / 2, abs=1e-15)
+    # the inline robot may say its own unit: here radians inside a degree study
+    s = study_from_toml('angle_unit = "deg"\n' + motion + robot.replace("[robot]\n", '[robot]\nangle_unit = "rad"\n')
+                        .replace("-90", "-1.5707963267948966").replace("= 90", "= 1.5707963267948966"))
+    assert s.robot.links[1].alpha == pytest.approx(-math.pi / 2, abs=1e-15)
+    assert s.motions[0].start_q[0] == pytest.approx(math.radians(30), abs=1e-15)
+
+
+@pytest.mark.parametrize("value, words", [('"degrees"', ['angle_unit must be one of "rad", "deg"', '"degrees"',
+                                                         'did you mean "deg"']),
+                                          ("1", ["angle_unit must be one of", "got 1"])])
+def test_a_bad_angle_unit_is_one_line_naming_the_key(value, words):
+    from kinedyn.io.config import ConfigError
+
+    with pytest.raises(ConfigError) as info:
+        study_from_toml(f"angle_unit = {value}\n", source="s.toml")
+    for w in words:
+        assert w in str(info.value)
+    assert str(info.value).startswith("s.toml: ")
