@@ -213,7 +213,8 @@ def test_impossible_result_exits_1_with_one_line(capsys, tmp_path, argv, words):
     assert not (tmp_path / "out").exists()
     if "--json" not in argv and argv[0] not in REPORTS_ON_STDOUT:
         assert out == ""
-    made = {"rod.toml", "arm.toml", "far.toml", "small.csv", "desk.toml"}
+    made = {"rod.toml", "arm.toml", "far.toml", "small.csv", "desk.toml", "unit_word.toml", "unit_number.toml",
+            "unit_robot.toml"}
     assert set(p.name for p in tmp_path.iterdir()) - made == set(before) - made  # no output file left
 
 

@@ -151,6 +151,11 @@ def _g(x, d=4):
 _table = partial(text_table, indent="  ")  # the CLI's tables: two spaces in
 
 
+def _rpm(w) -> str:
+    """A speed in rad/s as rpm, for a person comparing with a data sheet."""
+    return f"{w * 30 / math.pi:.4g}"
+
+
 def _units(result, i):
     rev = result.cycle.revolute[i]
     return ("N m", "rad/s", "rpm") if rev else ("N", "m/s", None)
@@ -179,10 +184,10 @@ def render(study, result) -> str:
     rows = []
     for i in range(n):
         tu, su, ru = _units(result, i)
-        rpm = f"{req.peak_speed[i] * 30 / math.pi:.3g}" if ru else "-"
+        rpm = _rpm(req.peak_speed[i]) if ru else "-"
         rows.append([str(i + 1), _g(req.peak_torque[i]), _g(req.rms_torque[i]), _g(req.holding_torque[i]),
                      _g(req.continuous_torque[i]), _g(req.peak_speed[i]), rpm, _g(req.peak_acceleration[i]),
-                     tu])
+                     f"{tu}, {su}"])
     out += _table(["joint", "peak |tau|", "RMS tau", "holding", "continuous", "peak speed", "rpm", "peak acc",
                    "unit"], rows)
     out.append("")
@@ -247,9 +252,13 @@ def _render_rated(robot, result, req):
 
     rows = []
     for i, (lk, (ut, uv)) in enumerate(zip(robot.links, use, strict=True)):
-        tu, su, _ = _units(result, i)
+        tu, su, ru = _units(result, i)
+
+        def speed(v, su=su, ru=ru):  # rad/s (rpm) for a revolute joint, m/s for a prismatic one
+            return "-" if v is None else f"{_g(v)} {su}" + (f" ({_rpm(v)} rpm)" if ru else "")
+
         rows.append([str(i + 1), f"{_g(req.peak_torque[i])} {tu}", _g(lk.effort_limit), pct(ut),
-                     f"{_g(req.peak_speed[i])} {su}", _g(lk.velocity_limit), pct(uv)])
+                     speed(float(req.peak_speed[i])), speed(lk.velocity_limit), pct(uv)])
     over = [str(i + 1) for i, (ut, uv) in enumerate(use) if (ut or 0) > 1 or (uv or 0) > 1]
     tail = (f"  joint{'s' if len(over) > 1 else ''} {', '.join(over)} exceed{'' if len(over) > 1 else 's'} "
             "the robot's rated limits on this cycle" if over else "  within the robot's rated limits")
@@ -282,8 +291,8 @@ def _render_joint(result, js):
     rows = [["RMS torque", f"{c.rms_torque:.4g} N m", f"rated {mot.rated_torque:.4g} N m", f"{m['rms']:.3g}"],
             ["holding", f"{c.holding_torque:.4g} N m", f"rated {mot.rated_torque:.4g} N m", f"{m['holding']:.3g}"],
             ["peak torque", f"{c.peak_torque:.4g} N m", f"peak {mot.peak_torque:.4g} N m", f"{m['peak']:.3g}"],
-            ["speed", f"{c.peak_speed:.4g} rad/s ({c.peak_speed * 30 / math.pi:.0f} rpm)",
-             f"limit {mot.speed_limit:.4g} rad/s", f"{m['speed']:.3g}"],
+            ["speed", f"{c.peak_speed:.4g} rad/s ({_rpm(c.peak_speed)} rpm)",
+             f"limit {mot.speed_limit:.4g} rad/s ({_rpm(mot.speed_limit)} rpm)", f"{m['speed']:.3g}"],
             ["envelope", "every operating point", "intermittent zone", f"{m['envelope']:.3g}"],
             ["thermal", "copper losses ~ RMS^2", "", f"{m['thermal']:.3g}"]]
     if c.gearbox is not None:
