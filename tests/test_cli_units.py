@@ -268,3 +268,17 @@ def test_motion_columns_orders_parts_and_leaves_out_what_is_absent():
     assert names == ["t", "q1", "q2", "tau1", "tau2", "tau1_inertial", "tau2_inertial", "tau1_gravity",
                      "tau2_gravity", "tau1_newpart", "tau2_newpart"]
     assert len(arrays) == 6
+
+
+# ----------------------------------------------------------------------------------- rpm
+def test_size_gives_motor_speeds_in_rpm_beside_rad_per_s(capsys):
+    out = run(capsys, ["size", "--catalog", "example"])
+    data = json.loads(run(capsys, ["size", "--catalog", "example", "--json"]))
+    j2 = data["joints"][1]["best"]
+    speed = next(line for line in out.split("Joint 2:")[1].splitlines() if line.strip().startswith("speed"))
+    w = j2["peak_speed"]  # rad/s in the JSON, motor side
+    assert f"{w:.4g} rad/s ({w * 30 / math.pi:.4g} rpm)" in speed
+    assert re.search(r"limit 800 rad/s \(7639 rpm\)", speed)  # the example EX-20S: 800 rad/s
+    row = next(line.split() for line in out.splitlines() if line.split()[:1] == ["2"] and "rad/s" in line)
+    peak = data["requirements"]["peak_speed"][1]
+    assert row[5:7] == [f"{peak:.4g}", f"{peak * 30 / math.pi:.4g}"]
