@@ -157,7 +157,7 @@ def _text(plan, samples, args, robot) -> str:
         v, a = traj.hand_peaks()
         lines.append(f"hand: peak speed {v:.6g} m/s, peak acceleration {a:.6g} m/s^2")
         if getattr(traj.task, "kind", "position") == "pose":
-            lines.extend(_orientation_lines(traj))
+            lines.extend(_orientation_lines(traj, deg))
         else:
             lines.append("joint rates from the Jacobian: J_v q' = p', J_v q'' = p'' - J_v' q' (exact)")
     coeffs = getattr(traj, "coefficients", None)
@@ -243,18 +243,23 @@ def _json(plan, samples, args) -> dict:
     return out
 
 
-def _orientation_lines(traj):
+def _orientation_lines(traj, deg=False):
     """A 6-joint arm's path: the tool orientation at both ends (the slerp between them) and how the
-    joint rates were found."""
+    joint rates were found; angles in degrees with ``deg``."""
+    import math
+
     from ..transforms import matrix_to_rpy
 
     sl = traj.task.orientation
     r0, r1 = matrix_to_rpy(sl.start), matrix_to_rpy(sl.end)
+    au, angle = ("deg", math.degrees(sl.angle)) if deg else ("rad", sl.angle)
+    if deg:
+        r0, r1 = [math.degrees(x) for x in r0], [math.degrees(x) for x in r1]
     if sl.angle == 0.0:
-        how = f"tool orientation held at roll, pitch, yaw = {_fmtv(r0)} rad"
+        how = f"tool orientation held at roll, pitch, yaw = {_fmtv(r0)} {au}"
     else:
         k = sl.rotation_vector / sl.angle
-        how = (f"tool orientation from roll, pitch, yaw = {_fmtv(r0)} to {_fmtv(r1)} rad: turned by "
-               f"{sl.angle:.6g} rad about the fixed world axis {_fmtv(k)} (slerp, on the hand's time law)")
+        how = (f"tool orientation from roll, pitch, yaw = {_fmtv(r0)} to {_fmtv(r1)} {au}: turned by "
+               f"{angle:.6g} {au} about the fixed world axis {_fmtv(k)} (slerp, on the hand's time law)")
     return [how, "joint rates from the Jacobian: J q' = [p'; w], J q'' = [p''; w'] - J' q' (exact)"]
 
