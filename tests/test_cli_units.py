@@ -247,14 +247,15 @@ def test_every_command_writes_csv_columns_of_one_scheme(capsys, tmp_path):
     assert heads["traj.csv"] == ["t", *n3, "x", "y", "z"]
     assert heads["tau.csv"] == heads["motion1.csv"]  # the report's motion CSV, column for column
     assert heads["tau.csv"][:16] == ["t", *n3, "x", "y", "z", "tau1", "tau2", "tau3"]
-    assert {"tau2_inertial", "tau2_coriolis", "tau2_gravity", "tau2_friction", "power3"} <= set(heads["tau.csv"])
+    parts = {"tau2_inertial", "tau2_coriolis", "tau2_gravity", "tau2_friction", "tau2_rotor", "power3"}
+    assert parts <= set(heads["tau.csv"])
     assert heads["sim.csv"] == ["t", *n3, "x", "y", "z", "tau1", "tau2", "tau3", "power1", "power2", "power3",
                                 "energy"]
     # the columns hold what they say: torques' parts add up to tau, power is tau q', the hand is fk
     data = np.loadtxt(tau, delimiter=",", skiprows=1)
     col = {name: data[:, k] for k, name in enumerate(heads["tau.csv"])}
     for i in (1, 2, 3):
-        parts = sum(col[f"tau{i}_{p}"] for p in ("inertial", "coriolis", "gravity", "friction"))
+        parts = sum(col[f"tau{i}_{p}"] for p in ("inertial", "coriolis", "gravity", "friction", "rotor"))
         np.testing.assert_allclose(parts, col[f"tau{i}"], atol=1e-8)
         np.testing.assert_allclose(col[f"power{i}"], col[f"tau{i}"] * col[f"qd{i}"], atol=1e-8)
     q = np.column_stack([col[f"q{i}"] for i in (1, 2, 3)])

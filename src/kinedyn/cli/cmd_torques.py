@@ -21,8 +21,8 @@ def add_parser(subparsers) -> None:
     o = p.add_argument_group("output")
     o.add_argument("--csv", metavar="FILE", help="write t, q, q', q'', the hand x y z, tau and its parts and the "
                    "power as CSV ('-': stdout; SI units; columns t, q1.., qd1.., qdd1.., x, y, z, tau1.., "
-                   "tau1_inertial.., tau1_coriolis.., tau1_gravity.., tau1_friction.., power1.., as the report's "
-                   "motion CSV)")
+                   "tau1_inertial.., tau1_coriolis.., tau1_gravity.., tau1_friction.., tau1_rotor.., power1.., "
+                   "as the report's motion CSV)")
     o.add_argument("--json", metavar="FILE", nargs="?", const="-",
                    help="write JSON (no FILE: to stdout instead of the text; SI)")
     o.add_argument("--force", action="store_true", help="overwrite existing output files")
