@@ -30,7 +30,7 @@ def limited_rrr():
 
 
 def rule(q, lim, revolute):
-    """The angle rule, written out plainly: of q + 2 pi k (k = -3..3), the one inside the limits
+    """The angle rule, written out plainly: of q + 2 pi k (k = -4..4), the one inside the limits
     nearest 0; none inside: q wrapped to (-pi, pi]."""
     out = np.array(q, dtype=float)
     for j in range(len(out)):
@@ -38,7 +38,7 @@ def rule(q, lim, revolute):
             continue
         w = math.remainder(out[j], 2 * PI)
         w = PI if w == -PI else w
-        inside = [w + 2 * PI * k for k in range(-3, 4) if lim[j, 0] - 1e-12 <= w + 2 * PI * k <= lim[j, 1] + 1e-12]
+        inside = [w + 2 * PI * k for k in range(-4, 5) if lim[j, 0] - 1e-12 <= w + 2 * PI * k <= lim[j, 1] + 1e-12]
         out[j] = min(inside, key=abs) if inside else w
     return out
 
@@ -156,3 +156,18 @@ def test_the_puma_example_of_the_conventions():
     q, ok = sol.branch("front-up-noflip")
     assert abs(q[2] - (3.035548486286 - 2 * PI)) < 1e-9 and round(math.degrees(q[2]), 1) == -186.1
     assert sol.reaches[0] and not sol.within_limits[0] and not ok   # joint 4, -155 deg, is outside -110..170
+
+
+@pytest.mark.parametrize("limits", [[(-10.0, 10.0), (2.0, 9.0), (-1.5, -1.0)],      # wide, beyond a turn, narrow
+                                    [(-20.0, -14.0), (0.0, 0.0), (3.0, 3.2)],       # far turns, a point, past pi
+                                    [(-1e6, 1e6), (-7.0, 0.5), (-4.0, 1e3)]])
+def test_the_rule_against_its_plain_statement(limits):
+    robot = kd.rrr(limits=limits)
+    q = np.random.default_rng(5).uniform(-PI, PI, (300, 3))
+    batch = kd.ik(kd.rrr(), kd.fk(kd.rrr(), q)[:, :3, 3]).with_limits(robot)
+    lim = robot.joint_limits
+    for qs in batch.q.reshape(-1, 3)[::7]:
+        np.testing.assert_allclose(qs, rule(qs, lim, robot.revolute), rtol=0, atol=1e-12)
+    inside = np.all((batch.q >= lim[:, 0] - 1e-11) & (batch.q <= lim[:, 1] + 1e-11), -1)
+    np.testing.assert_array_equal(batch.within_limits, inside)
+    np.testing.assert_array_equal(batch.valid, batch.reaches & inside)

@@ -9,8 +9,8 @@ import numpy as np
 from ..errors import InputError
 from ._input import joint_array
 from .forward import fk, tool_position
-from .inverse_analytic import wrap_inplace
-from .inverse_numeric import NumericDiagnostics, NumericSearch, arm_size, rotation_vector, turn_into_limits
+from .inverse_analytic import TWO_PI, wrap_inplace
+from .inverse_numeric import NumericDiagnostics, NumericSearch, arm_size, rotation_vector
 from .inverse_reasons import notes, reasons
 
 
@@ -142,7 +142,7 @@ class IKSolutions:
         s(self, "method", method)
         s(self, "target", _readonly(target))
         s(self, "_robot", robot)
-        s(self, "_limits", robot.joint_limits if limits is None else limits)
+        s(self, "_limits", limits)  # (n, 2) or None: the robot's
         s(self, "_diag", diag)  # the solver's diagnostics (a frozen dataclass, one per method)
         s(self, "_dropped", dropped)  # (N,) where the solver's own limits left no solution, or None
         s(self, "_cache", {})
@@ -158,17 +158,18 @@ class IKSolutions:
         the limit, or of 1), the rounding of the IK's arithmetic."""
         c = self._cache
         if "limited" not in c:
-            q, lim = self._q, self._limits
-            if np.all(np.isinf(lim)):   # no limits: nothing to move, every slot inside
-                inside = np.ones(q.shape[:-1], dtype=bool)
-            else:
-                rev = np.asarray(self._robot.revolute, dtype=bool)
-                lo, hi = lim[:, 0], lim[:, 1]
-                finite = np.isfinite(q)
-                qf = np.where(finite, q, 0.0)
-                q = np.where(finite, turn_into_limits(qf, 0.0, rev, lo, hi), q)
-                slack = 1e-12 * np.maximum(1.0, np.where(np.isfinite(lim), np.abs(lim), 0.0))
-                inside = np.all((q >= lo - slack[:, 0]) & (q <= hi + slack[:, 1]), axis=-1)
+            q = self._q
+            lim = self._robot.joint_limits if self._limits is None else self._limits
+            slack = 1e-12 * np.maximum(1.0, np.where(np.isfinite(lim), np.abs(lim), 0.0))
+            lo, hi = lim[:, 0] - slack[:, 0], lim[:, 1] + slack[:, 1]
+            # w in (-pi, pi]; the turns k with w + 2 pi k inside are kmin..kmax; |w + 2 pi k| grows
+            # with |k|, so the one nearest 0 is k = 0 clipped to them (none inside: w)
+            finite = np.isfinite(q)
+            w = wrap_inplace(np.where(finite, q, 0.0))
+            kmin, kmax = np.ceil((lo - w) / TWO_PI), np.floor((hi - w) / TWO_PI)
+            k = np.where(kmin <= kmax, np.clip(0.0, kmin, kmax), 0.0)
+            q = np.where(self._robot.revolute & finite, w + TWO_PI * k, q)
+            inside = np.all((q >= lo) & (q <= hi), axis=-1)      # False for NaN
             c["limited"] = (_readonly(q), _readonly(inside), _readonly(self._reaches & inside))
         return c["limited"]
 
@@ -346,7 +347,7 @@ class IKSolutions:
         return IKSolutions(q=self._q, valid=self._reaches, branches=self.branches, reachable=self.reachable,
                            boundary=self.boundary, waist_axis=self.waist_axis, method=self.method,
                            target=self.target, robot=self._robot, diag=self._diag, dropped=self._dropped,
-                           limits=robot.joint_limits)
+                           limits=np.asarray(robot.joint_limits, dtype=float))
 
     @property
     def solutions(self) -> list:
