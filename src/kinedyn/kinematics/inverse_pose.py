@@ -561,22 +561,25 @@ def _spherical_wrist_one(k, psi, u6, ux):
     h4 = k["h4"]
     cp, sp = math.cos(psi), math.sin(psi)
     w6 = _turn1(k["h2"], cp, -sp, u6)                        # W h6
-    roots = _roots5(k, _dot(h4, w6), _norm_cross(h4, w6))
+    e5 = _dot(h4, w6)
+    roots = _roots5(k, e5, _norm_cross(h4, w6))
     if roots is None:
         return None
     roots, turns = roots
     wx = _turn1(k["h2"], cp, -sp, ux)                        # W x6
-    h40, h41, h42 = h4
+    # q4 turns a = R5 h6 = c5 P5 + s5 Q5 + Z5 onto W h6 about h4 (as _sp1): the atan2's arguments
+    # (h4 x a) . W h6 and (a - (a . h4) h4) . W h6 are linear in (c5, s5, 1), their coefficients
+    # the same for both roots
+    (xp, xq, xz), (P5, Q5, Z5), (A5, B5, C5) = k["h4xPQZ5"], k["PQZ5"], k["h4PQZ5"]
+    X0, X1, X2 = _dot(xp, w6), _dot(xq, w6), _dot(xz, w6)
+    Y0, Y1, Y2 = _dot(P5, w6) - A5 * e5, _dot(Q5, w6) - B5 * e5, _dot(Z5, w6) - C5 * e5
     res = []
     for q5 in roots:
         c5, s5 = math.cos(q5), math.sin(q5)
-        a0, a1, a2 = _combo(c5, s5, k["T56"])               # a = R5 h6
-        # q4 turns a onto W h6 about h4 (as _sp1, with the singularity test on the same cross product)
-        cr = (h41 * a2 - h42 * a1, h42 * a0 - h40 * a2, h40 * a1 - h41 * a0)
-        if cr[0] * cr[0] + cr[1] * cr[1] + cr[2] * cr[2] < _SINGULAR * _SINGULAR:
+        ah = A5 * c5 + B5 * s5 + C5                          # a . h4; |h4 x a|^2 = 1 - ah^2 (a is a unit vector)
+        if (1.0 - ah) * (1.0 + ah) < _SINGULAR * _SINGULAR:
             return None
-        ah = a0 * h40 + a1 * h41 + a2 * h42
-        q4 = math.atan2(_dot(cr, w6), (a0 - ah * h40) * w6[0] + (a1 - ah * h41) * w6[1] + (a2 - ah * h42) * w6[2])
+        q4 = math.atan2(c5 * X0 + s5 * X1 + X2, c5 * Y0 + s5 * Y1 + Y2)
         # q6 from what is left: Rot(h6, q6) x6 = R5^T R4^T W x6 (exact beside the singularity, where
         # q4 and q6 alone are ill-conditioned but this q6 makes up for q4's rounding)
         y = _turn1(k["h5"], c5, -s5, _turn1(h4, math.cos(q4), -math.sin(q4), wx))
@@ -627,7 +630,9 @@ def _floats(g: PoseGeometry) -> dict:
         "right": g.wrist_right_angles, "R0": g.R0.tolist(), "ex": g.ex.tolist(), "ey": g.ey.tolist(),
         "h5": h[4].tolist(), "x6": k["x6"].tolist(), "y6": k["y6"].tolist(), "x6_tool": k["x6_tool"].tolist(),
         "T12": _turn_parts(h[0], h[1]), "T56": _turn_parts(h[4], h[5]), "T52": _turn_parts(h[4], h[1]),
-        "T5x": _turn_parts(h[4], g.ex),
+        "T5x": _turn_parts(h[4], g.ex), "PQZ5": [k[n].tolist() for n in ("P5", "Q5", "Z5")],
+        "h4xPQZ5": [np.cross(h[3], k[n]).tolist() for n in ("P5", "Q5", "Z5")],
+        "h4PQZ5": [float(h[3] @ k[n]) for n in ("P5", "Q5", "Z5")],
     }
     object.__setattr__(g, "k1", f)
     return f
