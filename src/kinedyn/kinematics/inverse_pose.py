@@ -31,8 +31,9 @@ Slots are in :data:`POSE_BRANCHES` order. Every slot holds finite numbers: where
 the nearest configuration is kept (the cosine clipped) and the slot is invalid.
 
 :func:`solve` is the batched version (numpy, in chunks, so a huge batch needs no huge scratch
-arrays); :func:`solve_one` does one pose in plain Python floats, the same formulas step by step, for
-a single ``ik`` call and as the readable reference the batched version is tested against.
+arrays); :func:`solve_one` does one pose in plain Python floats, the same formulas step by step (for a
+spherical wrist q4's two atan2 arguments written out as sums in cos q5 and sin q5), for a single ``ik``
+call and as the readable reference the batched version is tested against.
 """
 
 from __future__ import annotations
