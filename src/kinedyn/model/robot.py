@@ -184,9 +184,10 @@ class Robot:
         the inverse of :meth:`dh_joint_values` (used where a closed form solves for theta)."""
         return self.direction * (np.asarray(x, dtype=float) - self.offset)
 
-    @property
+    @functools.cached_property
     def joint_limits(self) -> np.ndarray:
-        """(n, 2) lower and upper limits; -inf/inf where a joint has none."""
+        """(n, 2) lower and upper limits; -inf/inf where a joint has none (read-only, made once: every
+        IK result asks for it)."""
         out = np.array([lk.limits if lk.limits is not None else (-math.inf, math.inf)
                         for lk in self.links], dtype=float)
         out.setflags(write=False)
