@@ -59,7 +59,7 @@ def measure(make, eaik=True):
     """{(measure, clock): {implementation: value}} for one arm: batched poses/s and one-pose seconds."""
     robot = make()
     poses = kd.fk(robot, np.random.default_rng(3).uniform(-np.pi, np.pi, (N, 6)))
-    assert kd.ik(robot, poses[:10]).valid.any(-1).all()
+    assert kd.ik(robot, poses[:10]).reaches.any(-1).all()   # (valid also asks for the joint limits)
     out = {}
 
     def put(what, impl, wall, cpu):
