@@ -826,6 +826,11 @@ def test_the_dynamics_table_shows_the_parts_of_the_equation(report):
                  for p in ("inertial", "coriolis", "gravity", "total")]
         row = f"| {i + 1} | {t[k]:.2f} | " + " | ".join(cells) + " | "
         assert row in dyn, row
+    peaks = dyn[dyn.index("*The peak magnitude of each part"):]
+    for i in range(3):
+        cells = [f"{np.max(np.abs(tau[p][:, i])):.4f}".replace("0.0000", "0")
+                 for p in ("inertial", "coriolis", "gravity")]
+        assert f"| {i + 1} | " + " | ".join(cells) + " | N m |" in peaks
 
 
 def test_another_arm_and_a_quintic_say_which_equations_they_use(capsys, tmp_path):

@@ -41,8 +41,9 @@ def build(page: Page) -> None:
                       r"$M(q)\,\ddot{q}$, dotted $C(q, \dot{q})\,\dot{q}$, grey $g(q)$"
                       + (", dash-dotted the friction" if friction else "")
                       + (", purple the rotors" if rotor else "")
-                      + r"; the table gives each joint's torque at its peak $\lvert\tau\rvert$ split into these "
-                      "parts, which add up to it. ") + inertia_note(robot, page.study.is_report_study)))
+                      + r"; the first table gives each joint's torque at its peak $\lvert\tau\rvert$ split into "
+                      "these parts, which add up to it, the second the peak of each part on its own. ")
+                  + inertia_note(robot, page.study.is_report_study)))
     cols = [(k, h) for k, h in PARTS if k in a.torque_parts]
     unit = ["N m" if r else "N" for r in robot.revolute]
     for j, m in enumerate(page.data.motions, 1):
@@ -54,7 +55,11 @@ def build(page: Page) -> None:
         page.add(Text(f"**Motion {j}: {m.name}**"),
                  Table(header, rows, caption=tex(r"Each joint's torque at its peak $\lvert\tau\rvert$ (at "
                                                  r"time $t$) and its parts there, which add up to $\tau$; RMS "
-                                                 "torque and peak power over the motion")))
+                                                 "torque and peak power over the motion")),
+                 Table(["joint", *(tex(h) for _, h in cols), "unit"],
+                       [[str(i + 1), *(num(m.part_peaks[k][i]) for k, _ in cols), unit[i]] for i in range(robot.dof)],
+                       caption="The peak magnitude of each part over the motion, each at its own time (so these "
+                               "need not add up)"))
         fig = plot_torques(m.t, m.torque, title=f"Motion {j}: joint torques and their parts")
         names = ["inertial", "Coriolis/centrifugal", "gravity"] + (["friction"] if friction else []) + (
             ["rotor"] if rotor else [])
