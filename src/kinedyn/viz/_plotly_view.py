@@ -4,7 +4,8 @@
 figure's ``<div>`` and script (:func:`~kinedyn.viz.interactive.html_fragment`), with the whole
 plotly.js library inline in the first view a kernel shows (later views use it from the page). No
 network, no renderer to choose, and nbconvert's HTML keeps it (plotly's own JSON output type is
-dropped there). Its repr is one line instead of the figure's JSON.
+dropped there). Its repr is one line instead of the figure's JSON. ``fig.show()`` is plotly's, through
+its renderers (``notebook_connected`` loads plotly.js from the network: blank offline).
 """
 
 from __future__ import annotations
