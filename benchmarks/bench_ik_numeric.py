@@ -1,6 +1,9 @@
 """Numeric pose IK that looks for every solution: completeness and speed, side by side with the
 Robotics Toolbox's Levenberg-Marquardt ``ik_LM`` on the same arms, in one process.
-Run: ``python benchmarks/bench_ik_numeric.py [poses per arm]`` (needs the ``bench`` extra).
+Run: ``python benchmarks/bench_ik_numeric.py [poses per arm] [--before OLD_PKG_PARENT]`` (needs the ``bench``
+extra). ``--before`` adds a table of the same poses solved by an older kinedyn, interleaved with this one in
+the same process, best of two CPU times each (OLD_PKG_PARENT holds a copy of the old ``kinedyn`` package
+renamed ``kinedyn_old``, as for ``compare_trees.py``): on a shared machine the ratio is what to read.
 
 Completeness is the share of poses for which a solver returned every solution that exists (each
 to 1e-6 rad, max-norm over the joints, wrapped). The solutions that exist:
@@ -79,9 +82,10 @@ def arms():
     rng = np.random.default_rng(7)
     yield "random OPW arm (MDH)", opw_arm(rng, "mdh"), True
     yield "random UR-family arm (DH)", parallel_arm(rng, "dh"), True
-    for k in range(2):
-        arm = random_robot(np.random.default_rng(100 + k), 6, "dh", prismatic=False, inertia=False)
-        yield f"random 6R DH arm #{k + 1}", arm, False
+    for k in range(3):
+        convention = "dh" if k < 2 else "mdh"
+        arm = random_robot(np.random.default_rng(100 + k), 6, convention, prismatic=False, inertia=False)
+        yield f"random 6R {convention.upper()} arm #{k + 1}", arm, False
 
 
 def rtb_robot(robot):
@@ -148,6 +152,56 @@ def eaik_solutions(robot, T):
     return out
 
 
+def cpu_per_pose(kd_module, robot, T, rounds: int = 2):
+    """Best CPU seconds per pose of ``kd_module.ik(robot, T, method="numeric")`` over ``rounds`` calls,
+    and the last result."""
+    best = math.inf
+    for _ in range(rounds):
+        c0 = time.process_time()
+        sol = kd_module.ik(robot, T, method="numeric")
+        best = min(best, time.process_time() - c0)
+    return best / len(T), sol
+
+
+def before_after(old_parent: str, n_poses: int) -> str:
+    """The same poses solved by an older kinedyn (``kinedyn_old`` under old_parent) and this one,
+    interleaved, best of two CPU times; completeness against the closed form (closed-form arms) or the
+    union of both and a 400-start run (general arms)."""
+    sys.path.insert(0, old_parent)
+    import kinedyn_old as old
+    from kinedyn_old.io.config import robot_from_dict as old_from_dict
+
+    from kinedyn.io.robot_write import robot_to_dict
+
+    out = [f"### Numeric pose IK before / after ({n_poses} poses per arm, same process, interleaved, best of 2 CPU)",
+           "", "| arm | before: complete, CPU ms/pose, starts | after: complete, CPU ms/pose, starts "
+           "| after / before CPU |", "|---|---:|---:|---:|"]
+    for label, robot, closed in arms():
+        print(f"  {label} (before/after) ...", file=sys.stderr)
+        old_robot = old_from_dict(robot_to_dict(robot))           # the same arm in the old tree
+        q = np.random.default_rng(1).uniform(-PI, PI, (n_poses, 6))
+        T = kd.fk(robot, q)
+        assert np.allclose(old.fk(old_robot, q), T, atol=1e-12), "the old tree's arm differs"
+        old.ik(old_robot, T[:2], method="numeric")
+        kd.ik(robot, T[:2], method="numeric")
+        c_old, s_old = cpu_per_pose(old, old_robot, T)
+        c_new, s_new = cpu_per_pose(kd, robot, T)
+        c_old = min(c_old, cpu_per_pose(old, old_robot, T, 1)[0])
+        c_new = min(c_new, cpu_per_pose(kd, robot, T, 1)[0])
+        got_old = [s_old.q[i][s_old.valid[i]] for i in range(n_poses)]
+        got_new = [s_new.q[i][s_new.valid[i]] for i in range(n_poses)]
+        if closed:
+            ref = kd.ik(robot, T)
+            want = [ref.q[i][ref.valid[i]] for i in range(n_poses)]
+        else:
+            long = kd.ik(robot, T, method="numeric", n_starts=400, seed=12345)
+            want = [union(long.q[i][long.valid[i]], got_old[i], got_new[i]) for i in range(n_poses)]
+        comp = [100 * np.mean([has_all(w, g) for w, g in zip(want, got, strict=True)]) for got in (got_old, got_new)]
+        out.append(f"| {label} | {comp[0]:.1f}%, {1e3 * c_old:.2f}, {s_old.search.starts.mean():.1f} | {comp[1]:.1f}%, "
+                   f"{1e3 * c_new:.2f}, {s_new.search.starts.mean():.1f} | {c_new / c_old:.2f}x |")
+    return "\n".join(out)
+
+
 def main(n_poses: int = N_POSES) -> str:
     rows = []
     try:
@@ -205,4 +259,14 @@ def main(n_poses: int = N_POSES) -> str:
 
 
 if __name__ == "__main__":
-    print(main(int(sys.argv[1]) if len(sys.argv) > 1 else N_POSES))
+    args = sys.argv[1:]
+    before = None
+    if "--before" in args:
+        i = args.index("--before")
+        before = args[i + 1]
+        del args[i:i + 2]
+    n = int(args[0]) if args else N_POSES
+    if before is not None:
+        print(before_after(before, n))
+    else:
+        print(main(n))

@@ -12,7 +12,7 @@ from robots import random_robot
 import kinedyn as kd
 from kinedyn import Frame, Link, Robot
 from kinedyn.kinematics import singular_values
-from kinedyn.kinematics.inverse_numeric import rotation_vector
+from kinedyn.kinematics.inverse_numeric import later_starts, rotation_vector
 
 PI = math.pi
 
@@ -267,7 +267,9 @@ def test_numeric_search_finds_every_closed_form_solution_on_99_percent_of_poses(
     s = num.search
     assert s.complete.all() and not s.redundant
     np.testing.assert_array_equal(s.solutions, num.reaches.sum(-1))
-    assert np.all(s.starts >= 2 * 24) and np.all(s.last_round >= 24) and np.all(s.rounds >= 2)
+    # 28 random starts, then rounds of family seeds topped up with random starts to 14
+    assert later_starts(28) == 14
+    assert np.all(s.starts >= 28 + 14) and np.all(s.last_round >= 14) and np.all(s.rounds >= 2)
     assert "the last round found no new solution" in num.note[0]
     assert f"after its {s.last_round[0]} starts found nothing new" in num.note[0]
 
@@ -477,4 +479,4 @@ def test_log_jacobian_inverse_against_finite_differences():
             w, h = rng.normal(size=3), 1e-6
             d = (rotation_vector(Rt @ (rot(w * h) @ R).T) - rotation_vector(Rt @ (rot(-w * h) @ R).T)) / (2 * h)
             phi = rotation_vector(Rt @ R.T)
-            np.testing.assert_allclose(d, -log_jacobian_inverse(phi) @ w, atol=1e-7)
+            np.testing.assert_allclose(d, -log_jacobian_inverse(phi, w[:, None])[:, 0], atol=1e-7)

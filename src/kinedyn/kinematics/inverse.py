@@ -148,11 +148,11 @@ def ik(robot, target, *, method: str = "auto", q0=None, branch=None, tol: float 
     max_iter : int
         Numeric: Levenberg-Marquardt iterations per start (default 100).
     n_starts : int, optional
-        Numeric: random starts per round (default 12 for positions, 24 for poses), revolute joints
-        over a whole turn (prismatic ones within their limits, or over the arm's size), from
-        ``seed``. Each later round starts from the solution-family moves (wrist flip, elbow,
-        shoulder) of the solutions the last round found, topped up with random starts to
-        ``n_starts``; the search stops after a round that finds nothing new (at most 8 rounds), and
+        Numeric: random starts of the first round (default 12 for positions, 28 for poses),
+        revolute joints over a whole turn (prismatic ones within their limits, or over the arm's
+        size), from ``seed``. Each later round starts from the solution-family moves (wrist flip,
+        elbow, shoulder) of the solutions the last round found, topped up with random starts to
+        half of ``n_starts``; the search stops after a round that finds nothing new (at most 8 rounds), and
         ``.search`` / ``.note`` say how it went. A redundant arm: ``q0`` and up to 8 random starts
         within the limits.
     seed : int
@@ -538,7 +538,7 @@ def _ik_numeric(robot, arr, pose, batch, q0, tol, max_iter, n_starts, seed, weig
     L = _nu.arm_size(robot)
     tol = 1e-12 * L if tol is None else _positive(tol, "tol")
     max_iter = _positive(max_iter, "max_iter", int)
-    n_starts = (24 if pose else 12) if n_starts is None else _positive(n_starts, "n_starts", int)
+    n_starts = (28 if pose else 12) if n_starts is None else _positive(n_starts, "n_starts", int)
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)):
         raise InputError(f"seed must be an integer, got {seed!r}")
     B = int(math.prod(batch))

@@ -24,7 +24,14 @@ from .jacobian import _tool_and_jacobian
 
 DEDUPE = 1e-6  # solutions closer than this (rad, or fraction of the arm's size) are the same one
 SEED_NEAR = 1e-3  # a family seed this near a known solution would only find it again: not run
-STALL = 8  # a start that gains less than 1 % in this many iterations in a row is given up
+STALL = 5  # a start that gains less than 1 % in this many iterations in a row is given up
+
+
+def later_starts(n_starts: int) -> int:
+    """Starts of each round after the first (family seeds topped up with random starts): half the
+    first round's ``n_starts`` (at least 1). The first round's random starts find the large basins;
+    the later rounds' seeds find the family members, and their random starts the rest."""
+    return max(1, n_starts // 2)
 COMPONENTS = ("x", "y", "z", "rx", "ry", "rz")
 
 
@@ -60,7 +67,7 @@ class NumericDiagnostics:
 
     ``found`` (B,): at least one solution; ``best_perr``, ``best_oerr`` (B,) the residuals (m, rad)
     of the best end point (``best_oerr`` None for positions); ``tol`` (m), ``max_iter``; ``n_starts``
-    the random starts of a round and ``rounds`` (B,) how many rounds each target took: a new round
+    the random starts of the first round and ``rounds`` (B,) how many rounds each target took: a new round
     follows as long as the last one found a solution not seen before, up to ``max_rounds``;
     ``exhausted`` (B,) the last round found nothing new (the search says it has them all);
     ``starts`` (B,) the starts run in all, ``last_round`` (B,) those of the last round,
@@ -135,7 +142,7 @@ def rotation_vector(R: np.ndarray) -> np.ndarray:
     small = s < 1e-300
     factor = np.where(small, 1.0, theta / np.where(small, 1.0, s))
     out = v * factor[..., None]
-    near_pi = c < -0.5
+    near_pi = c < -0.99   # theta > 172 deg: sin(theta) < 0.14, v loses digits
     if np.any(near_pi):
         # sin(theta) is small here: take the axis from the symmetric part, the sign from v.
         Rn = R[near_pi]
@@ -155,21 +162,23 @@ def root_weights(weights, pose: bool) -> np.ndarray:
     return np.ones(6 if pose else 3) if weights is None else np.sqrt(weights)
 
 
-def log_jacobian_inverse(phi: np.ndarray) -> np.ndarray:
-    """``Jr^-1(phi)`` (..., 3, 3) for rotation vectors phi (..., 3): the rate of the rotation vector
-    of ``R_target R^T`` is ``-Jr^-1(phi) omega`` when the tool turns at omega (world frame), with
-    ``Jr^-1 = I + [phi]/2 + (1 - (t/2) cot(t/2)) / t^2 [phi]^2``, t = |phi|."""
+def log_jacobian_inverse(phi: np.ndarray, W: np.ndarray) -> np.ndarray:
+    """``Jr^-1(phi) @ W`` (..., 3, k) for rotation vectors phi (..., 3) and W (..., 3, k).
+
+    The rate of the rotation vector phi of ``R_target R^T`` is ``-Jr^-1(phi) omega`` when the tool
+    turns at omega (world frame), with ``Jr^-1 x = x + phi x x / 2 + c(t) (phi (phi . x) - t^2 x)``,
+    t = |phi|, ``c = (1 - (t/2) cot(t/2)) / t^2`` (1/12 + t^2/720 for small t)."""
     t2 = np.einsum("...i,...i->...", phi, phi)
-    t = np.sqrt(t2)
-    small = t < 1e-4
-    ts = np.where(small, 1.0, t)
-    c = np.where(small, 1.0 / 12.0 + t2 / 720.0, (1.0 - 0.5 * ts / np.tan(0.5 * ts)) / ts**2)
-    K = np.zeros(phi.shape + (3,))
-    K[..., 0, 1], K[..., 0, 2], K[..., 1, 2] = -phi[..., 2], phi[..., 1], -phi[..., 0]
-    K -= np.swapaxes(K, -1, -2)
-    out = 0.5 * K + c[..., None, None] * (phi[..., :, None] * phi[..., None, :] - t2[..., None, None] * np.eye(3))
-    out[..., [0, 1, 2], [0, 1, 2]] += 1.0
-    return out
+    small = t2 < 1e-8
+    ts = np.sqrt(np.where(small, 1.0, t2))
+    c = np.where(small, 1.0 / 12.0 + t2 / 720.0, (1.0 - 0.5 * ts / np.tan(0.5 * ts)) / (ts * ts))
+    f = phi[..., :, None]
+    cross = np.stack([f[..., 1, :] * W[..., 2, :] - f[..., 2, :] * W[..., 1, :],
+                      f[..., 2, :] * W[..., 0, :] - f[..., 0, :] * W[..., 2, :],
+                      f[..., 0, :] * W[..., 1, :] - f[..., 1, :] * W[..., 0, :]], axis=-2)
+    dot = np.einsum("...i,...ik->...k", phi, W)
+    cc = c[..., None, None]
+    return W * (1.0 - cc * t2[..., None, None]) + 0.5 * cross + cc * f * dot[..., None, :]
 
 
 def _task(robot, q, target_p, target_R, L, sw):
@@ -178,22 +187,26 @@ def _task(robot, q, target_p, target_R, L, sw):
     rows, n) in joint units (columns of prismatic joints per metre).
 
     The rows are ``sw`` (root weights) times: position error / L, and the rotation vector phi of
-    ``R_target R_tool^T`` (rad), whose Jacobian is ``Jr^-1(phi)`` times the angular rows
-    (:func:`log_jacobian_inverse`: exact, so Gauss-Newton steps stay right for large errors,
-    such as a free component's that a weight of 0 leaves standing). The errors are the norms of
-    ``sw`` times each part (the plain norms for weights 1).
+    ``R_target R_tool^T`` (rad). Its Jacobian rows are the angular rows of the arm's Jacobian, the
+    rate of phi where phi = 0 (where the orientation converges); when some but not all orientation
+    components are free (a weight of 0), the free one's error stays large and the rows are the
+    exact ``Jr^-1(phi)`` times the angular rows (:func:`log_jacobian_inverse`), without which the
+    Gauss-Newton steps bend away. The errors are the norms of ``sw`` times each part (the plain
+    norms for weights 1).
     """
     pose = target_R is not None
     pos, rot, J = _tool_and_jacobian(robot, q, rotation=pose, angular=pose)
     ep = (target_p - pos) * sw[:3]
-    perr = np.linalg.norm(ep, axis=-1)
+    perr = np.sqrt(np.einsum("ij,ij->i", ep, ep))
     J[:, :3] *= (sw[:3] / L)[:, None]
     if not pose:
         return ep / L, perr, None, J
     phi = rotation_vector(target_R @ np.swapaxes(rot, -1, -2))
-    J[:, 3:] = sw[3:, None] * (log_jacobian_inverse(phi) @ J[:, 3:])
+    if np.any(sw[3:] == 0) and np.any(sw[3:] > 0):
+        J[:, 3:] = log_jacobian_inverse(phi, J[:, 3:])
+    J[:, 3:] *= sw[3:, None]
     eo = phi * sw[3:]
-    return np.concatenate([ep / L, eo], -1), perr, np.linalg.norm(eo, axis=-1), J
+    return np.concatenate([ep / L, eo], -1), perr, np.sqrt(np.einsum("ij,ij->i", eo, eo)), J
 
 
 def random_starts(robot, n_starts: int, seed, L: float, limits: bool = False) -> np.ndarray:
@@ -283,8 +296,9 @@ def solve(robot, target_p, target_R, q, tol: float, max_iter: int, weights=None)
         now = acc & cok
         conv[a_idx[now]] = True
         keep = ~now & (astall < STALL) & (alam < 1e12)
-        a_idx, aq, ae, aJ, acost = a_idx[keep], aq[keep], ae[keep], aJ[keep], acost[keep]
-        alam, astall = alam[keep], astall[keep]
+        if not keep.all():
+            a_idx, aq, ae, aJ, acost = a_idx[keep], aq[keep], ae[keep], aJ[keep], acost[keep]
+            alam, astall = alam[keep], astall[keep]
     wrap_revolute(q, rev)
     return q, conv, perr, oerr
 
@@ -383,7 +397,8 @@ def search_chunk(robot, tp, tR, q0, n_starts: int, seed: int, tol: float, max_it
 
     Round 0 runs ``q0`` (where given) and ``n_starts`` random starts; each later round runs the
     family seeds (:func:`family_seeds`) of the solutions the last round found first, that are not
-    already near a known solution, topped up with random starts to ``n_starts``. A target whose
+    already near a known solution, topped up with random starts to :func:`later_starts` (half of
+    ``n_starts``). A target whose
     round found nothing new is done (``exhausted``); after ``max_rounds`` the search stops anyway.
     Random starts come from ``(seed, round)`` and are the same for every target, and the seeds of a
     target depend on its own solutions only, so a batch gives what one target at a time does.
@@ -408,7 +423,7 @@ def search_chunk(robot, tp, tR, q0, n_starts: int, seed: int, tol: float, max_it
     for r in range(max_rounds):
         # this round's starts, grouped by target: its seeds, then random starts up to n_starts
         n_seeds = np.bincount(seed_owner, minlength=B)[active]
-        fill = np.full(active.size, n_starts) if r == 0 else np.maximum(0, n_starts - n_seeds)
+        fill = np.full(active.size, n_starts) if r == 0 else np.maximum(0, later_starts(n_starts) - n_seeds)
         take = np.arange(n_starts) < fill[:, None]                   # (A, n_starts)
         rand = random_starts(robot, n_starts, (seed, r), L)
         starts = np.concatenate([seeds, np.broadcast_to(rand, (active.size, n_starts, n))[take]])
