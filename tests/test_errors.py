@@ -117,6 +117,11 @@ BAD_INPUT = [
       "1", "--branch", "front-up"], ["--branch", "front-up-noflip"]),
     (["traj", "--line", "1.3", "1.3", "1.3", "2", "2.5", "2.5", "--rpy", "0", "0", "0"], ["drop --rpy"]),
     (["traj", "--robot", "panda", "--line", "0.3", "0.3", "0.3", "0.4", "0.4", "0.4"], ["closed-form IK branch"]),
+    (["traj", "--robot", "{desk}", "--line", "0.35", "0.1", "0.05", "0.2", "-0.25", "0.15"],
+     ["--line on this 4-axis arm", "--pitch"]),
+    (["traj", "--robot", "{desk}", "--line", "0.35", "0.1", "0.05", "0.2", "-0.25", "0.15", "--pitch", "-90", "0", "1"],
+     ["--pitch needs 1 or 2 values"]),
+    (["traj", "--line", "1.3", "1.3", "1.3", "2", "2.5", "2.5", "--pitch", "-90"], ["drop --pitch"]),
 ]
 
 IMPOSSIBLE = [
@@ -134,6 +139,8 @@ IMPOSSIBLE = [
       "--branch", "front-up-flip"], ["crosses a singularity at t = 0.39", "q4, q6"]),
     (["traj", "--robot", "ur5e", "--line", "-0.57", "-0.32", "0.38", "-2", "-2", "0.42", "--rpy", "3.14159", "0",
       "1.67"], ["no IK branch can follow", "leaves the workspace at t = 0.19"]),
+    (["traj", "--robot", "{desk}", "--line", "0.3", "0", "0.1", "-0.3", "0", "0.1", "--pitch", "-90"],
+     ["passes through the waist axis", "t = 0.5"]),
     (["torques", "--from", "10", "0", "0", "--to", "2", "2.5", "2.5"], ["cannot be reached"]),
     (["simulate", "--q0", "0", "0", "0", "--duration", "1", "--robot", "{rod}"], ["mass matrix is singular"]),
     (["analyze", "{far}", "-o", "{tmp}/out"], ["far.toml", "out of reach"]),

@@ -77,6 +77,11 @@ def add_motion_options(parser) -> None:
                    help="with --line/--circle: the hand's acceleration limit, m/s^2 (tangential and normal)")
     t.add_argument("--dt", type=float, default=0.01, help="sample step, s (default 0.01)")
     parser.add_argument("--branch", help=BRANCH_HELP)
+    parser.add_argument("--pitch", nargs="+", type=float, metavar="DEG",
+                        help="with --line/--circle on a 4-axis arm (a waist and three parallel pitch axes; required "
+                        "there): the tool's pitch, deg (always degrees), the angle of its approach direction from "
+                        "the horizontal, -90 pointing straight down; one value, held along the path, or two, the "
+                        "start's and the end's (turned the shorter way)")
     allow_negative_numbers(parser)
 
 
@@ -166,6 +171,8 @@ def _plan(args, robot):
         raise UsageError("--via-q goes with --from-q and --to-q (for hand positions use --via)")
     if args.via and joint_q:
         raise UsageError("--via takes hand positions, between --from and --to; with --from-q/--to-q use --via-q")
+    if not cart and getattr(args, "pitch", None) is not None:
+        raise UsageError("--pitch sets the tool's pitch along --line or --circle; give one of those")
     if not cart and (getattr(args, "rpy", None) is not None or getattr(args, "to_rpy", None) is not None):
         raise UsageError("--rpy/--to-rpy set the tool's orientation along --line or --circle; give one of those")
     if cart:  # a 6-joint arm's path keeps one of its pose labels
@@ -273,8 +280,10 @@ def _orientations(args, robot):
         raise UsageError("--to-rpy is the end's orientation; give the start's with --rpy too")
     if not pose_arm(robot):
         if rpy is not None:
+            what = ("takes its tool's pitch instead (--pitch)" if _pitch_path_arm(robot) else
+                    "places its tool point only")
             raise UsageError(f"--rpy sets the tool's orientation along the path, which this {robot.dof}-joint arm "
-                             "cannot also choose (it places its tool point only): drop --rpy")
+                             f"cannot also choose (it {what}): drop --rpy")
         return None, None
     if rpy is None:
         kind = "--circle" if args.circle else "--line"
@@ -288,10 +297,40 @@ def _orientations(args, robot):
     return rot(rpy), rot(to_rpy)
 
 
+def _pitch_path_arm(robot) -> bool:
+    from ..trajectory.cartesian.build import pitch_arm
+
+    return pitch_arm(robot)
+
+
+def _line_pitch(args, robot):
+    """--pitch DEG [DEG] of a Cartesian path, checked as typed: None, or the pitch in rad (one
+    angle, held) or the start's and the end's."""
+    deg = getattr(args, "pitch", None)
+    kind = "--circle" if args.circle else "--line"
+    if not _pitch_path_arm(robot):
+        if deg is not None:
+            raise UsageError(f"--pitch: this {robot.dof}-joint arm's {kind} does not take a tool pitch (that is for "
+                             "4-axis arms with a waist and three parallel pitch axes): drop --pitch")
+        return None
+    if deg is None:
+        raise UsageError(f"{kind} on this 4-axis arm holds the tool's pitch too: give it with --pitch DEG (held; or "
+                         "two values, the start's and the end's)")
+    check_count(deg, (1, 2), "--pitch", "values (one, held along the path, or the start's and the end's)")
+    for v in deg:
+        if not (math.isfinite(v) and abs(v) <= 180):
+            raise UsageError(f"--pitch must be an angle within +-180 deg, got {v:g}")
+    rad = [math.radians(v) for v in deg]
+    return rad[0] if len(rad) == 1 else tuple(rad)
+
+
 def _cartesian(args, robot, timing):
     from .. import planning
 
     R0, R1 = _orientations(args, robot)
+    pitch = _line_pitch(args, robot)
+    if pitch is not None:
+        timing = {**timing, "pitch": pitch}
     hand = {"hand_speed": args.hand_speed, "hand_acc": args.hand_acc}
     if args.circle:
         if args.center is None or args.radius is None:

@@ -158,6 +158,8 @@ def _text(plan, samples, args, robot) -> str:
         lines.append(f"hand: peak speed {v:.6g} m/s, peak acceleration {a:.6g} m/s^2")
         if getattr(traj.task, "kind", "position") == "pose":
             lines.extend(_orientation_lines(traj, deg))
+        elif traj.task.kind == "pitch":
+            lines.extend(_pitch_lines(traj))
         else:
             lines.append("joint rates from the Jacobian: J_v q' = p', J_v q'' = p'' - J_v' q' (exact)")
     coeffs = getattr(traj, "coefficients", None)
@@ -262,4 +264,16 @@ def _orientation_lines(traj, deg=False):
         how = (f"tool orientation from roll, pitch, yaw = {_fmtv(r0)} to {_fmtv(r1)} {au}: turned by "
                f"{angle:.6g} {au} about the fixed world axis {_fmtv(k)} (slerp, on the hand's time law)")
     return [how, "joint rates from the Jacobian: J q' = [p'; w], J q'' = [p''; w'] - J' q' (exact)"]
+
+
+def _pitch_lines(traj):
+    """A 4-joint pitch arm's path: the tool's pitch along it and how the joint rates were found."""
+    import math
+
+    task = traj.task
+    a, b = math.degrees(task.start), math.degrees(task.end)
+    how = (f"tool pitch held at {a:.6g} deg" if task.delta == 0.0 else
+           f"tool pitch from {a:.6g} to {b:.6g} deg, linear in the path parameter (on the hand's time law)")
+    return [how, "joint rates from the Jacobian: [J_v; n J_w] q' = [p'; pitch'] (n the arm plane's normal), "
+                 "and q'' likewise with J' q' (exact)"]
 

@@ -195,13 +195,14 @@ class Plan:
 
 
 # ------------------------------------------------------------------------------------- IK
-def solve_position(robot, p, near=None):
+def solve_position(robot, p, near=None, pitch=None):
     """Every IK solution for the hand position ``p`` (3,), m; those outside the joint limits are not
     valid (``IKSolutions.valid``; their angles first moved by whole turns into the limits where that
-    is possible). ``near`` (n,) seeds a numeric solver."""
+    is possible). ``near`` (n,) seeds a numeric solver; ``pitch`` (rad), on a pitch arm, the tool's
+    pitch too."""
     from ..kinematics import ik
 
-    return ik(robot, np.asarray(p, dtype=float), q0=near)
+    return ik(robot, np.asarray(p, dtype=float), q0=near, pitch=pitch)
 
 
 def _fmt(p) -> str:
@@ -459,36 +460,40 @@ def _through(pts, profile, duration, durations, vmax, amax):
 
 # ----------------------------------------------------------------------- Cartesian paths
 def plan_line(robot, start, end, *, duration=None, profile="cubic", branch=None, vmax=None, amax=None,
-              hand_speed=None, hand_acc=None, name="") -> Plan:
+              hand_speed=None, hand_acc=None, pitch=None, name="") -> Plan:
     """The hand on a straight line from ``start`` to ``end`` (m), on one IK branch all along.
 
     A 3-joint arm: ``start``, ``end`` are positions (3,). A 6-joint arm with a closed-form pose IK:
     ``start`` is a tool pose (4, 4) and ``end`` a pose (the orientation turned from the start's to
     the end's by the slerp, on the same time law as the position) or a position (the start's
-    orientation held); see :func:`~kinedyn.trajectory.cartesian_line`.
+    orientation held); see :func:`~kinedyn.trajectory.cartesian_line`. A 4-joint pitch arm (a waist
+    and three parallel pitch axes): positions, and ``pitch`` (rad), one angle held along the line or
+    the start's and the end's (interpolated the shorter way, on the hand's time law).
 
     ``duration`` (s, default 1), or ``hand_speed`` (m/s) / ``hand_acc`` (m/s^2), which time the
     motion so that its peak hand speed / acceleration is that limit. ``vmax`` / ``amax`` (joint
     limits) slow it further where they bind (the slower of joint and hand limits decides); with a
     fixed ``duration`` they are an error. ``branch`` default: :mod:`kinedyn.planning.branch` for a
     3-joint arm; for a 6-joint arm the first of its pose labels (``front-up-noflip``, ...) that
-    follows the whole line within the joint limits.
+    follows the whole line within the joint limits; for a pitch arm the branch of the start's
+    solution nearest the rest pose (q = 0 within the joint limits), as the joint-space planner takes.
 
     Raises PlanError for bad arguments, PathError where the line cannot be followed.
     """
     a, b = _point_or_pose(start, "start"), _point_or_pose(end, "end")
     length = float(np.linalg.norm(np.subtract(_position(b), _position(a))))
     return _cartesian(robot, "line", a, (a, b), length, None, duration, profile, branch, vmax, amax,
-                      hand_speed, hand_acc, name)
+                      hand_speed, hand_acc, name, pitch)
 
 
 def plan_circle(robot, center, radius, normal=(0.0, 0.0, 1.0), *, start_angle=0.0, sweep=2 * math.pi,
                 duration=None, profile="cubic", branch=None, vmax=None, amax=None, hand_speed=None,
-                hand_acc=None, orientation=None, end_orientation=None, name="") -> Plan:
+                hand_acc=None, orientation=None, end_orientation=None, pitch=None, name="") -> Plan:
     """The hand on a circle (or an arc of ``sweep`` rad from ``start_angle``) about ``center`` (m) in
     the plane of ``normal`` (a positive sweep turns about it); timing and branch as
     :func:`plan_line`. A 6-joint arm takes the tool ``orientation`` (3, 3) at the start (required),
-    held along the arc, or turned to ``end_orientation`` by the slerp."""
+    held along the arc, or turned to ``end_orientation`` by the slerp; a 4-joint pitch arm the tool's
+    ``pitch`` (rad: one angle held, or the start's and the end's)."""
     from ..trajectory.cartesian import plane_basis
 
     c = _point(center, "center")
@@ -506,7 +511,7 @@ def plan_circle(robot, center, radius, normal=(0.0, 0.0, 1.0), *, start_angle=0.
     args = (c, float(radius), tuple(float(x) for x in normal), float(start_angle), float(sweep), R0, R1)
     start = tuple(p0) if R0 is None else _pose(R0, p0)
     return _cartesian(robot, "circle", start, args, abs(radius * sweep), float(radius), duration, profile,
-                      branch, vmax, amax, hand_speed, hand_acc, name)
+                      branch, vmax, amax, hand_speed, hand_acc, name, pitch)
 
 
 def _rotation(R, name):
@@ -540,20 +545,49 @@ def _position(x):
     return a[:3, 3] if a.shape == (4, 4) else a
 
 
+def _pitch_path_arm(robot) -> bool:
+    """Whether ``robot``'s Cartesian paths hold the tool point and pitch (a 4-joint arm with a waist
+    and three parallel pitch axes; :func:`kinedyn.trajectory.cartesian.build.pitch_arm`)."""
+    from ..trajectory.cartesian.build import pitch_arm
+
+    return pitch_arm(robot)
+
+
+def _rest(robot) -> np.ndarray:
+    """q = 0 moved into the joint limits, shape (n,): the rest pose."""
+    lim = np.asarray(robot.joint_limits, dtype=float)
+    return np.clip(np.zeros(robot.dof), lim[:, 0], lim[:, 1])
+
+
 def pose_arm(robot) -> bool:
     """Whether ``robot``'s Cartesian paths hold the tool pose (a 6-joint arm with a closed-form pose
     IK) rather than the tool point only."""
     return robot.dof == 6 and robot.ik_geometry.pose is not None
 
 
+def _pitch_pair(pitch):
+    """``pitch`` (rad): one angle (held) or two (the start's and the end's), checked, as a pair."""
+    a = np.asarray(pitch, dtype=float).reshape(-1) if not isinstance(pitch, str) else np.array([np.nan])
+    if a.size not in (1, 2) or not np.all(np.isfinite(a)) or np.any(np.abs(a) > 2 * math.pi):
+        raise PlanError(f"pitch must be one angle within +-2 pi rad (held along the path) or two (the start's and "
+                        f"the end's), got {np.asarray(pitch).tolist()}")
+    return float(a[0]), float(a[-1])
+
+
 def cartesian_branch(robot, branch, name="branch"):
     """The checked branch label of a Cartesian path: :func:`check_branch`'s on an arm that places its
     tool point; on a 6-joint arm that holds the tool pose, one of the pose labels (``front-up-noflip``
     ...; a textbook alias such as ``elbow-up-flip`` becomes its label). None passes."""
+    from ..kinematics.inverse_analytic import BRANCHES, canonical_branch
+    from ..kinematics.inverse_pose import POSE_BRANCHES
+
+    if branch is not None and _pitch_path_arm(robot):  # the pitch closed form's labels, as a 3-joint arm's
+        if canonical_branch(branch) not in BRANCHES:
+            raise PlanError(f"{name} must be one of {', '.join(BRANCHES)} (or a textbook alias: {_alias_list()}), "
+                            f"got {branch!r}")
+        return canonical_branch(branch)
     if branch is None or not pose_arm(robot):
         return check_branch(robot, branch, name)
-    from ..kinematics.inverse_analytic import canonical_branch
-    from ..kinematics.inverse_pose import POSE_BRANCHES
 
     canonical = canonical_branch(branch)
     if canonical not in POSE_BRANCHES:
@@ -570,7 +604,7 @@ def _point(p, name):
 
 
 def _cartesian(robot, kind, p0, geometry, length, radius, duration, profile, branch, vmax, amax, hand_speed,
-               hand_acc, name):
+               hand_acc, name, pitch=None):
     from ..trajectory import cartesian_arc, cartesian_line, hand_limited_duration, limit_factor
     from ..trajectory._base import limited_duration
 
@@ -596,16 +630,24 @@ def _cartesian(robot, kind, p0, geometry, length, radius, duration, profile, bra
             T = hand_limited_duration(length, profile, hand_speed, hand_acc, radius)
         T = limited_duration(T, (("hand_speed", hand_speed), ("hand_acc", hand_acc)))
     how = GIVEN_REASON
-    if branch is None and not pose_arm(robot) and np.shape(p0) == (3,):
+    pitches = None if pitch is None else _pitch_pair(pitch)
+    if branch is None and pitches is not None and _pitch_path_arm(robot):
+        # the start's solution nearest the rest pose, as plan() takes for a pitch arm's first point
+        sol = solve_position(robot, p0, pitch=pitches[0])
+        if np.asarray(sol.valid).any():  # else the path check says why the start cannot be reached
+            q, _ = sol.nearest(_rest(robot))
+            k = int(np.argmin(np.abs(np.asarray(sol.q) - np.asarray(q)).max(-1)))
+            branch, how = str(sol.branches[k]), "the solution nearest the rest pose (q = 0 within the joint limits)"
+    elif branch is None and robot.dof == 3 and np.shape(p0) == (3,):
         sol = solve_position(robot, p0)
         if np.asarray(sol.valid).any():  # else the path check says why the start cannot be reached
             branch, how = choose_branch(sol)
     if kind == "line":
-        traj = cartesian_line(robot, *geometry, T, profile=profile, branch=branch)
+        traj = cartesian_line(robot, *geometry, T, profile=profile, branch=branch, pitch=pitches)
     else:
         c, r, nrm, a0, sweep, R0, R1 = geometry
         traj = cartesian_arc(robot, c, r, nrm, T, start_angle=a0, sweep=sweep, profile=profile, branch=branch,
-                             orientation=R0, end_orientation=R1)
+                             orientation=R0, end_orientation=R1, pitch=pitches)
     if vmax is not None or amax is not None:
         k = limit_factor(traj, vmax=vmax, amax=amax)
         if k > 1.0 or not hand:  # with hand limits too, the slower of the two decides

@@ -9,8 +9,10 @@ branch, unwrapped along the path (no 2 pi jumps); the velocities and acceleratio
 with ``Jdot`` the analytic time derivative of the Jacobian (:func:`jacobian_dot`). That is a 3-joint
 arm, which holds its tool point; a 6-joint arm with a closed-form pose IK holds the tool pose, its
 orientation turned from the start's to the end's by the slerp (held when they are the same), and the
-same equations with the whole Jacobian and the twist ``[p'; w]``. :mod:`.task` says what each kind of
-arm holds; the checks below ask it, so they are the same for every arm (the singular value is the
+same equations with the whole Jacobian and the twist ``[p'; w]``; a 4-joint arm with a waist and
+three parallel pitch axes holds the tool point and the tool's pitch (held, or linear from the
+start's to the end's), with the rows ``[J_v; n . J_w]``. :mod:`.task` says what each kind of arm
+holds; the checks below ask it, so they are the same for every arm (the singular value is the
 task Jacobian's, its angular rows times the reach).
 
 Before a path is returned it is checked on a fine grid: if it leaves the workspace, loses its
@@ -37,7 +39,7 @@ about 70 times the mean. The thresholds only flag; joint limits are for :func:`s
 
 One job per module: ``errors`` (PathError, PathWarning), ``paths`` (line and arc geometry),
 ``timing`` (the time law s(t), hand peaks, hand-limited durations), ``task`` (what the IK holds:
-PositionTask, PoseTask with its Slerp), ``trajectory`` (the CartesianTrajectory that samples
+PositionTask, PoseTask with its Slerp, PitchTask), ``trajectory`` (the CartesianTrajectory that samples
 the path through the IK), ``checks`` (the grid checks with bisection and the warnings),
 ``limits`` (joint limits by whole turns), ``build`` (the public constructors and the branch
 choice). The joint rates and the Jacobian's derivative are
@@ -49,11 +51,11 @@ from .build import cartesian_arc, cartesian_arc_through, cartesian_line
 from .checks import WARN_SIGMA, WARN_SPEED_RATIO
 from .errors import PathError, PathWarning
 from .paths import ArcPath, LinePath, circle_through, plane_basis
-from .task import PoseTask, PositionTask, Slerp
+from .task import PitchTask, PoseTask, PositionTask, Slerp
 from .timing import PROFILES, hand_limited_duration
 from .trajectory import CartesianTrajectory
 
 __all__ = ["PROFILES", "WARN_SIGMA", "WARN_SPEED_RATIO", "ArcPath", "CartesianTrajectory", "LinePath",
-           "PathError", "PathWarning", "PoseTask", "PositionTask", "Slerp", "cartesian_arc",
+           "PathError", "PathWarning", "PitchTask", "PoseTask", "PositionTask", "Slerp", "cartesian_arc",
            "cartesian_arc_through", "cartesian_line", "circle_through", "hand_limited_duration", "jacobian_dot",
            "joint_rates", "plane_basis"]

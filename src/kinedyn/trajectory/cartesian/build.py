@@ -12,16 +12,37 @@ from ...kinematics._input import joint_array, point_array
 from .checks import _CHECK_SAMPLES, _check, _wrapdiff
 from .errors import PathError
 from .paths import ArcPath, LinePath, circle_through, plane_basis
-from .task import PoseTask, PositionTask, Slerp, rotation_array
+from .task import PitchTask, PoseTask, PositionTask, Slerp, rotation_array
 from .timing import _profile, _state
 from .trajectory import CartesianTrajectory
 
 
-def _task(robot, start_R=None, end_R=None, what="start"):
+def pitch_arm(robot) -> bool:
+    """Whether ``robot``'s Cartesian paths hold the tool point and pitch: a 4-joint arm with a waist
+    and three parallel pitch axes and an approach direction (``robot.ik_geometry.lowdof``)."""
+    g = getattr(robot.ik_geometry, "lowdof", None)
+    return robot.dof == 4 and g is not None and g.approach is not None
+
+
+def _pitch_pair(pitch):
+    """``pitch`` (rad) as (start, end): one number (held) or two."""
+    a = np.asarray(pitch, dtype=float).reshape(-1) if not isinstance(pitch, str) else np.array([np.nan])
+    if a.size not in (1, 2) or not np.all(np.isfinite(a)) or np.any(np.abs(a) > 1e6):
+        raise InputError(f"pitch must be one finite angle (rad, held) or two (the start's and the end's), "
+                         f"got {pitch!r}")
+    return float(a[0]), float(a[-1])
+
+
+def _task(robot, start_R=None, end_R=None, what="start", pitch=None):
     """The task (:mod:`.task`) that holds ``robot``'s IK along a path: the tool point of a 3-joint
-    arm, or the tool pose of a 6-joint arm with a closed-form pose IK (orientation from ``start_R``
-    to ``end_R``, held when ``end_R`` is None). Any other arm, or an orientation where the arm
-    places only its tool point, is an InputError."""
+    arm, the tool pose of a 6-joint arm with a closed-form pose IK (orientation from ``start_R``
+    to ``end_R``, held when ``end_R`` is None), or the tool point and pitch of a 4-joint pitch arm
+    (``pitch``: one angle held, or the start's and the end's). Any other arm, or an orientation
+    the arm cannot take or must be given, is an InputError naming it."""
+    if pitch is not None and not pitch_arm(robot):
+        raise InputError(f"pitch is the tool's orientation of a 4-joint arm with a waist and three parallel pitch "
+                         f"axes; this {robot.dof}-joint arm's paths "
+                         + ("hold its tool point only" if robot.dof == 3 else "take poses") + ": drop pitch")
     if robot.dof == 3:
         if start_R is not None or end_R is not None:
             raise InputError("this 3-joint arm places its tool point only: give the path's points as "
@@ -32,9 +53,25 @@ def _task(robot, start_R=None, end_R=None, what="start"):
             raise InputError(f"a Cartesian path of this 6-joint arm holds the tool's orientation too: give the "
                              f"{what} as a pose (4, 4) (or an orientation), not only a position")
         return PoseTask(robot, Slerp(start_R, start_R if end_R is None else end_R))
-    why = (robot.ik_geometry.why_not_pose if robot.dof == 6 else
-           f"a Cartesian path needs a 3-joint position arm or a 6-joint arm with a closed-form pose IK; "
-           f"this arm has {robot.dof} joints")
+    if pitch_arm(robot):
+        if start_R is not None or end_R is not None:
+            raise InputError("a Cartesian path of this 4-joint pitch arm holds the tool point and its pitch: give "
+                             "the points as positions (3,) and pitch= (one angle, or the start's and the end's)")
+        if pitch is None:
+            raise InputError("a Cartesian path of this 4-joint pitch arm holds the tool's pitch too: give pitch= "
+                             "(rad: one angle, held, or the start's and the end's)")
+        return PitchTask(robot, *_pitch_pair(pitch))
+    if robot.dof == 6:
+        why = robot.ik_geometry.why_not_pose
+    else:
+        g = getattr(robot.ik_geometry, "lowdof", None)
+        why = (f"a Cartesian path needs a 3-joint position arm, a 4-joint arm with a waist and three parallel "
+               f"pitch axes (given the tool's pitch) or a 6-joint arm with a closed-form pose IK; this arm has "
+               f"{robot.dof} joints")
+        if robot.dof == 4 and g is not None:
+            why += f" but no approach direction ({g.why_no_pitch})"
+        elif robot.dof == 5 and g is not None:
+            why += " (its wrist roll is free for a point and a pitch)"
     raise InputError(f"Cartesian hand paths follow a closed-form IK branch, which {robot.name} does not "
                      f"have: {why}")
 
@@ -46,10 +83,7 @@ def _follow(robot, path, duration, profile, branch, kind, task=None, samples=_CH
     T = prof.duration
     t = np.linspace(0.0, T, int(samples))
     st = _state(path, prof, t)
-    s0 = _state(path, prof, t[:1])
-    from ...kinematics import ik
-
-    sol0 = ik(robot, task.targets(s0)[0])
+    sol0 = task.solve(_state(path, prof, t[:1]))
     labels = list(sol0.branches)
     if branch is None:
         candidates = labels
@@ -62,7 +96,7 @@ def _follow(robot, path, duration, profile, branch, kind, task=None, samples=_CH
         candidates = [branch]
     else:
         q_ref = joint_array(robot, branch, "branch")
-        qs, valid = np.asarray(sol0.q), np.asarray(sol0.valid)
+        qs, valid = np.asarray(sol0.q)[0], np.asarray(sol0.valid)[0]
         if not valid.any():
             candidates = labels[:1]
         else:
@@ -122,19 +156,21 @@ def _orientation(R, name):
     return None if R is None else rotation_array(R, name)
 
 
-def cartesian_line(robot, start, end, duration, profile="quintic", branch=None) -> CartesianTrajectory:
+def cartesian_line(robot, start, end, duration, profile="quintic", branch=None, pitch=None) -> CartesianTrajectory:
     """The hand on a straight line from ``start`` to ``end``.
 
     A 3-joint arm holds its tool point on the line. A 6-joint arm with a closed-form pose IK holds
     the whole tool pose: the position on the line and the orientation turned from the start's to
     the end's at a constant rate about one fixed axis (:class:`~.task.Slerp`, the same time law
-    s(t) as the position), or held where ``end`` is a position only.
+    s(t) as the position), or held where ``end`` is a position only. A 4-joint arm with a waist and
+    three parallel pitch axes holds the tool point and the tool's ``pitch``.
 
     Parameters
     ----------
     robot : Robot
-        A 3-joint arm (position), or a 6-joint arm with a closed-form pose IK
-        (``robot.ik_geometry.pose``: PUMA, OPW/KUKA, UR families).
+        A 3-joint arm (position), a 4-joint pitch arm (``robot.ik_geometry.lowdof``, position and
+        pitch), or a 6-joint arm with a closed-form pose IK (``robot.ik_geometry.pose``: PUMA,
+        OPW/KUKA, UR families).
     start, end : array_like, shape (3,) or (4, 4)
         Hand positions in the world frame, m; for a 6-joint arm ``start`` is a tool pose
         ``T_world_tool`` and ``end`` a pose (orientation interpolated) or a position (the start's
@@ -148,6 +184,10 @@ def cartesian_line(robot, start, end, duration, profile="quintic", branch=None) 
         the eight pose labels ``front-up-noflip`` ... of a 6-joint arm), or joint values whose
         nearest IK solution at ``start`` picks the branch. None: the first branch, in the IK's
         order, that can follow the whole line.
+    pitch : float or (float, float), optional
+        A 4-joint pitch arm only (required there): the tool's pitch, rad
+        (:func:`~kinedyn.kinematics.inverse_lowdof.tool_pitch`), held along the line, or the
+        start's and the end's (linear in s, the shorter way round).
 
     Returns
     -------
@@ -163,12 +203,13 @@ def cartesian_line(robot, start, end, duration, profile="quintic", branch=None) 
     """
     a, Ra = _point_or_pose(start, "start")
     b, Rb = _point_or_pose(end, "end")
-    task = _task(robot, Ra, Rb)
+    task = _task(robot, Ra, Rb, pitch=pitch)
     return _follow(robot, LinePath(a, b), duration, profile, branch, "line", task)
 
 
 def cartesian_arc(robot, center, radius, normal, duration, start_angle=0.0, sweep=2 * math.pi,
-                  profile="quintic", branch=None, orientation=None, end_orientation=None) -> CartesianTrajectory:
+                  profile="quintic", branch=None, orientation=None, end_orientation=None,
+                  pitch=None) -> CartesianTrajectory:
     """The hand on a circular arc (a full circle by default).
 
     ``p = center + radius (cos phi e1 + sin phi e2)``, ``phi = start_angle + sweep s(t)``, with
@@ -192,6 +233,8 @@ def cartesian_arc(robot, center, radius, normal, duration, start_angle=0.0, swee
         A 6-joint arm only (required there): the tool orientation at the start, held along the
         arc, or turned to ``end_orientation`` by the slerp when that is given. The orientation does
         not turn with the arc's tangent.
+    pitch : float or (float, float), optional
+        A 4-joint pitch arm only (required there): see :func:`cartesian_line`.
     """
     c = point_array(center, "center").reshape(-1)
     r = float(radius)
@@ -205,12 +248,12 @@ def cartesian_arc(robot, center, radius, normal, duration, start_angle=0.0, swee
     _, e1, e2 = plane_basis(normal)
     path = ArcPath(c, r, e1, e2, float(start_angle), float(sweep))
     task = _task(robot, _orientation(orientation, "orientation"), _orientation(end_orientation, "end_orientation"),
-                 what="orientation")
+                 what="orientation", pitch=pitch)
     return _follow(robot, path, duration, profile, branch, "arc", task)
 
 
 def cartesian_arc_through(robot, start, via, end, duration, profile="quintic",
-                          branch=None) -> CartesianTrajectory:
+                          branch=None, pitch=None) -> CartesianTrajectory:
     """The hand on the circular arc from ``start`` through ``via`` to ``end``: positions (3,), m;
     for a 6-joint arm ``start`` a pose (4, 4) and ``end`` a pose (orientation interpolated) or a
     position (held), as :func:`cartesian_line`.
@@ -219,5 +262,5 @@ def cartesian_arc_through(robot, start, via, end, duration, profile="quintic",
     """
     a, Ra = _point_or_pose(start, "start")
     b, Rb = _point_or_pose(end, "end")
-    task = _task(robot, Ra, Rb)
+    task = _task(robot, Ra, Rb, pitch=pitch)
     return _follow(robot, circle_through(a, via, b), duration, profile, branch, "arc", task)

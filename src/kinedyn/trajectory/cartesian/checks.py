@@ -72,7 +72,7 @@ def _check(robot, path, prof, task, label, kind, t, st):
     if not ok.all():
         j = int(np.flatnonzero(~ok)[0])
         sj = _state(path, prof, t[j:j + 1])
-        reachable = _reachable(robot, task.targets(sj))[0]
+        reachable = bool(np.asarray(task.solve(sj).reachable).reshape(-1)[0])
         what = "leaves the workspace" if not reachable else f"loses IK branch {label}"
 
         def bad(x):
@@ -262,8 +262,3 @@ def _passages(robot, path, prof, task, kind, label, t, q, st, sigma, axis, reach
                                revolute=bool(robot.revolute[jj]), task=task.kind))
     return tuple(out)
 
-
-def _reachable(robot, target):
-    from ...kinematics import ik
-
-    return np.asarray(ik(robot, target).reachable, dtype=bool).reshape(-1)

@@ -8,6 +8,14 @@ for at each instant, and turns the path's rates into joint rates exactly:
   turned from the start's to the end's at a constant rate about one fixed axis (the slerp
   :class:`Slerp`; held when both are the same). ``J qd = [pd; w]`` with the world angular
   velocity ``w = k s'`` (k the slerp's rotation vector) and ``J qdd = [pdd; k s''] - Jdot qd``.
+* :class:`PitchTask` (a 4-joint arm with a waist and three parallel pitch axes): the tool's pitch
+  too (:func:`~kinedyn.kinematics.inverse_lowdof.tool_pitch`), ``phi(s) = phi0 + s dphi`` (held
+  when ``dphi = 0``; ``dphi`` the shorter way round). The pitch is the angle of the approach
+  direction within the arm's plane, so its rate is the tool's angular velocity about the plane's
+  normal ``n = r x u`` (r the plane's horizontal direction away from the waist axis, u up):
+  ``phi' = n . w = n . J_w qd``; n turns with the waist, ``n' = (J_w,1 qd_1) x n``, so
+  ``phi'' = n . (J_w qdd + Jdot_w qd) + n' . J_w qd``. The four rows ``[J_v; n . J_w]`` give
+  ``qd`` and ``qdd`` as for the other tasks.
 
 Each task answers the same questions for the checks (:mod:`.checks`): the IK target and the
 branch's solution at a batch of path states, the task Jacobian (square, rows in consistent units:
@@ -117,8 +125,14 @@ class PositionTask:
 
         return joint_rates(self.robot, q, st.pd, st.pdd)
 
+    def solve(self, st: State):
+        """Every IK solution (an IKSolutions) at the states' targets."""
+        from ...kinematics import ik
+
+        return ik(self.robot, self.targets(st))
+
     def ik_branch(self, st: State, label):
-        return _ik_branch(self.robot, self.targets(st), label)
+        return _branch(self.solve(st), label)
 
 
 class PoseTask:
@@ -164,16 +178,102 @@ class PoseTask:
         w, wd = self.angular(st)
         return pose_rates(self.robot, q, np.concatenate([st.pd, w], 1), np.concatenate([st.pdd, wd], 1))
 
+    def solve(self, st: State):
+        """Every IK solution (an IKSolutions) at the states' targets."""
+        from ...kinematics import ik
+
+        return ik(self.robot, self.targets(st))
+
     def ik_branch(self, st: State, label):
-        return _ik_branch(self.robot, self.targets(st), label)
+        return _branch(self.solve(st), label)
 
 
-def _ik_branch(robot, target, branch):
-    from ...kinematics import ik
+class PitchTask:
+    """The tool point and pitch of a 4-joint pitch arm: position on the path, pitch linear in s."""
+
+    kind = "pitch"
+
+    def __init__(self, robot, start: float, end: float):
+        import math
+
+        self.robot = robot
+        self.start = float(start)
+        self.delta = math.remainder(float(end) - self.start, 2 * math.pi)  # the shorter way round
+        g = robot.ik_geometry.lowdof
+        self._up = g.up * np.asarray(g.h1, dtype=float)
+        self._o1 = np.asarray(g.o1, dtype=float)
+
+    @property
+    def end(self) -> float:
+        return self.start + self.delta
+
+    def pitches(self, st: State) -> np.ndarray:
+        """phi(s) (N,), rad."""
+        return self.start + self.delta * st.s
+
+    def pitch_rates(self, st: State):
+        """phi' and phi'' (N,), rad/s and rad/s^2."""
+        return self.delta * st.sd, self.delta * st.sdd
+
+    def targets(self, st: State) -> np.ndarray:
+        return st.p
+
+    def waist_points(self, st: State) -> np.ndarray:
+        return st.p
+
+    def _normal(self, J, p):
+        """n (N, 3): the unit normal ``r x u`` of the arm's plane, from joint 2's axis (J_w column 2)."""
+        h = J[:, 3:, 1]
+        r = np.cross(h, self._up)
+        r /= np.linalg.norm(r, axis=1, keepdims=True)
+        v = p - self._o1
+        r *= np.where(np.einsum("ni,ni->n", r, v) < 0, -1.0, 1.0)[:, None]
+        return np.cross(r, self._up)
+
+    def _rows(self, q):
+        from ...kinematics import fk, jacobian
+
+        J = jacobian(self.robot, q)
+        n = self._normal(J, fk(self.robot, q)[:, :3, 3])
+        A = np.concatenate([J[:, :3, :], np.einsum("ni,nij->nj", n, J[:, 3:, :])[:, None, :]], 1)
+        return A, J, n
+
+    def jacobian(self, q) -> np.ndarray:
+        """(N, 4, 4): ``[J_v; n . J_w]`` with the pitch row times the reach, m."""
+        A = self._rows(q)[0]
+        A[:, 3, :] *= self.robot.reach
+        return A
+
+    def rates(self, q, st: State):
+        from ...kinematics.differential import jacobian_dot, solve_square
+
+        A, J, n = self._rows(q)
+        f, fd = self.pitch_rates(st)
+        qd = solve_square(A, np.concatenate([st.pd, f[:, None]], 1))
+        Jd = jacobian_dot(self.robot, q, qd)
+        w = np.einsum("nij,nj->ni", J[:, 3:, :], qd)
+        nd = np.cross(J[:, 3:, 0] * qd[:, :1], n)
+        acc_v = st.pdd - np.einsum("nij,nj->ni", Jd[:, :3, :], qd)
+        acc_f = fd - np.einsum("ni,nij,nj->n", n, Jd[:, 3:, :], qd) - np.einsum("ni,ni->n", nd, w)
+        qdd = solve_square(A, np.concatenate([acc_v, acc_f[:, None]], 1))
+        return qd, qdd
+
+    def solve(self, st: State):
+        """Every IK solution (an IKSolutions) at the states' positions and pitches."""
+        from ...kinematics import ik
+
+        return ik(self.robot, st.p, pitch=self.pitches(st))
+
+    def ik_branch(self, st: State, label):
+        return _branch(self.solve(st), label)
+
+
+def _branch(sol, label):
+    """One label's solutions (N, n) and where the branch reaches the target and is finite (N,): its
+    geometry (``reaches``, not ``valid``), so that the path's own check says where a joint leaves
+    its limits."""
     from ...kinematics.inverse_analytic import canonical_branch
 
-    sol = ik(robot, target)
-    q, _ = sol.branch(branch)
-    # the branch's geometry (reaches, not valid): the path's own check says where a joint leaves its limits
-    ok = sol.reaches[..., sol.branches.index(canonical_branch(branch))]
+    q, _ = sol.branch(label)
+    ok = sol.reaches[..., sol.branches.index(canonical_branch(label))]
     return np.array(q, dtype=float), np.asarray(ok, dtype=bool) & np.all(np.isfinite(q), axis=-1)

@@ -35,9 +35,10 @@ class CartesianTrajectory(Trajectory):
         Near-singular passages (smallest singular value of the task Jacobian below ``WARN_SIGMA``
         of the reach, or a joint speed above ``WARN_SPEED_RATIO`` times the mean joint speed), in
         time order; empty when there are none. ``str(w)`` is a one-line message.
-    task : PositionTask or PoseTask
-        What the IK holds besides the hand position (:mod:`.task`): nothing (a 3-joint arm), or
-        the tool orientation (a 6-joint arm, ``task.orientation`` the :class:`Slerp`).
+    task : PositionTask, PoseTask or PitchTask
+        What the IK holds besides the hand position (:mod:`.task`): nothing (a 3-joint arm), the
+        tool orientation (a 6-joint arm, ``task.orientation`` the :class:`Slerp`), or the tool's
+        pitch (a 4-joint pitch arm, ``task.start``, ``task.end``).
     """
 
     robot: object = None
@@ -82,6 +83,22 @@ class CartesianTrajectory(Trajectory):
         if scalar:
             return R[0], w[0], wd[0]
         return R, w, wd
+
+    def sample_pitch(self, t):
+        """The tool's pitch, its rate and acceleration, each (N,) (rad, rad/s, rad/s^2; floats for a
+        scalar t): linear in the path parameter s from the start's pitch to the end's. A 4-joint
+        pitch arm's path only (a ValueError otherwise)."""
+        from ...errors import InputError
+
+        if getattr(self.task, "kind", None) != "pitch":
+            raise InputError("this path does not hold a tool pitch (a 4-joint pitch arm's paths do)")
+        t, scalar = as_times(t)
+        st = _state(self.path, self.profile, t)
+        ph = self.task.pitches(st)
+        phd, phdd = self.task.pitch_rates(st)
+        if scalar:
+            return float(ph[0]), float(phd[0]), float(phdd[0])
+        return ph, phd, phdd
 
     def sample(self, t):
         t, scalar = as_times(t)
