@@ -553,12 +553,6 @@ def _pitch_path_arm(robot) -> bool:
     return pitch_arm(robot)
 
 
-def _rest(robot) -> np.ndarray:
-    """q = 0 moved into the joint limits, shape (n,): the rest pose."""
-    lim = np.asarray(robot.joint_limits, dtype=float)
-    return np.clip(np.zeros(robot.dof), lim[:, 0], lim[:, 1])
-
-
 def pose_arm(robot) -> bool:
     """Whether ``robot``'s Cartesian paths hold the tool pose (a 6-joint arm with a closed-form pose
     IK) rather than the tool point only."""
@@ -635,9 +629,9 @@ def _cartesian(robot, kind, p0, geometry, length, radius, duration, profile, bra
         # the start's solution nearest the rest pose, as plan() takes for a pitch arm's first point
         sol = solve_position(robot, p0, pitch=pitches[0])
         if np.asarray(sol.valid).any():  # else the path check says why the start cannot be reached
-            q, _ = sol.nearest(_rest(robot))
+            q, _ = sol.nearest(rest_pose(robot))
             k = int(np.argmin(np.abs(np.asarray(sol.q) - np.asarray(q)).max(-1)))
-            branch, how = str(sol.branches[k]), "the solution nearest the rest pose (q = 0 within the joint limits)"
+            branch, how = str(sol.branches[k]), REST_REASON
     elif branch is None and robot.dof == 3 and np.shape(p0) == (3,):
         sol = solve_position(robot, p0)
         if np.asarray(sol.valid).any():  # else the path check says why the start cannot be reached
