@@ -130,6 +130,9 @@ IMPOSSIBLE = [
     (["ik", "0.62", "0", "0.25", "--pitch", "-90", "--robot", "{desk}"],
      ["not reachable with this pitch: the nearest pitch the hand can take at this point is -42.17 deg",
       "closest: front-up q = (0, "]),
+    (["ik", "1.3", "1.3", "1.3", "--rpy", "0", "0", "0"],
+     ["not reachable with this orientation: the closest pose is 91.35 deg / 0 mm away (front-up; the tool point "
+      "fixes all three joints)", "closest: front-up q = (0.785398, "]),
     (["ik", "0.35", "0", "0.05", "--rpy", "0", "90", "0", "--deg", "--robot", "{desk}"],
      ["not reachable with this orientation: the closest pose is 90 deg / 0 mm away", "closest: "]),
     (["traj", "--from", "10", "0", "0", "--to", "2", "2.5", "2.5"], ["cannot be reached"]),

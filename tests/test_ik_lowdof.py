@@ -200,7 +200,7 @@ def _held(robot, T):
     """The point a refused pose holds: the tool point (4 joints) or the point of axis 5 nearest it,
     in the tool frame (3,)."""
     g = robot.ik_geometry.lowdof
-    if g.dof == 4:
+    if robot.dof < 5:
         return np.zeros(3)
     return g.R0.T @ (g.o5 - g.p0)
 
@@ -423,3 +423,32 @@ def test_pitch_on_6_axis_arms_by_the_weighted_numeric_solver(name):
     assert np.max(wrapped(got - pitch)) < 1e-9
     with pytest.raises(kd.InputError, match="pitch and weights"):
         kd.ik(robot, T[0, :3, 3], pitch=0.1, weights=(1, 1, 0.5, 0, 0, 0))
+
+
+def test_pose_on_a_3_joint_arm_is_held_or_refused_with_the_closest():
+    """The report's arm (and a random waist-shoulder-elbow arm) given a whole pose: its four position
+    solutions fix the orientation, so a pose from FK is held by its own q, and a turned one is refused
+    with the closest (the tool point held), checked by scipy."""
+    rng = np.random.default_rng(9)
+    for robot in (kd.rrr(), _three_joint()):
+        for _ in range(4):
+            q = rng.uniform(-2.0, 2.0, 3)
+            T = kd.fk(robot, q)
+            sol = kd.ik(robot, T)
+            assert sol.method == "analytic" and sol.branches == LABELS
+            assert contains(sol, q) and sol.reason == ""
+            F = kd.fk(robot, sol.q[sol.reaches])
+            assert np.max(np.abs(F - T)) < 1e-9
+            Tb = T.copy()
+            Tb[:3, :3] = rpy_to_matrix(rng.uniform(-0.4, 0.4, 3)) @ T[:3, :3]
+            bad = kd.ik(robot, Tb)
+            assert not bad.reachable and not bad.reaches.any()
+            assert bad.reason.startswith("not reachable with this orientation: the closest pose is ")
+            best = float(np.min(bad.orientation_error))
+            assert f"{math.degrees(best):.4g} deg / 0 mm" in bad.reason
+            ref = _closest_by_minimize(robot, Tb, [q, *bad.q, *rng.uniform(-PI, PI, (3, 3))])
+            assert abs(ref - best) < 2e-6, (ref, best)
+    far = np.eye(4)
+    far[:3, 3] = (10.0, 0.0, 0.0)
+    sol = kd.ik(kd.rrr(), far)
+    assert not sol.reachable and sol.reason.startswith("out of reach by 4.05 m")

@@ -63,6 +63,8 @@ def _method(robot, method: str, pose: bool, pitch: bool = False) -> str:
     g = robot.ik_geometry
     if g.lowdof is not None and (pose or pitch):
         return f"closed form, {g.lowdof.family}"
+    if pose and robot.dof == 3 and g.position is not None:
+        return "closed form, position (its 3 joints fix the orientation)"
     if pose and g.pose is not None:
         return f"closed form, {g.pose.family}"
     return "closed form"
@@ -128,7 +130,7 @@ def run(args) -> int:
         if args.pitch is not None:
             raise UsageError("--pitch and --rpy both give the tool's orientation: give one (--pitch for a point "
                              "with the tool's pitch, --rpy for a whole pose)")
-        if robot.dof < 6 and robot.ik_geometry.lowdof is None:
+        if robot.dof < 6 and robot.ik_geometry.lowdof is None and robot.ik_geometry.position is None:
             raise UsageError(f"--rpy asks for a whole tool pose; this {robot.dof}-joint arm can place its tool "
                              "point but not also choose its orientation (drop --rpy)")
         from ..transforms import rpy_to_matrix

@@ -241,6 +241,10 @@ def ik(robot, target, *, method: str = "auto", q0=None, branch=None, tol: float 
         if q0 is not None and robot.has_reversed_joints:
             q0 = q0 * robot.direction
         return _ik_lowdof(robot, low, arr, batch, q0, branch, pitch)
+    if pose and n == 3 and geometry.position is not None and method in ("auto", "analytic") and weights is None:
+        if q0 is not None and robot.has_reversed_joints:
+            q0 = q0 * robot.direction
+        return _ik_position_pose(robot, geometry.position, arr, batch, q0, branch)
     if method in ("auto", "analytic") and weights is None:
         closed = geometry.pose if pose else geometry.position
         if closed is not None:
@@ -368,6 +372,30 @@ def _ik_lowdof(robot, g, arr, batch, q0, branch, pitch):
     return IKSolutions(q=q.reshape(batch + (k, n)), valid=valid.reshape(batch + (k,)), branches=labels,
                        reachable=d.valid.any(-1).reshape(batch), boundary=boundary.reshape(batch),
                        waist_axis=d.on_axis.reshape(batch), method="analytic", target=arr, robot=robot, diag=d)
+
+
+def _ik_position_pose(robot, geom, T, batch, q0, branch):
+    """A tool pose on a 3-joint waist-shoulder-elbow arm: the position's closed form fixes every joint,
+    so the pose is held where a slot's orientation is the target's (:func:`.inverse_lowdof.position_arm_pose`)."""
+    N = int(math.prod(batch))
+    T2 = T.reshape(N, 4, 4)
+    if q0 is None:
+        q1f = q2f = 0.0
+    else:
+        q0b = np.broadcast_to(q0, batch + (3,)).reshape(N, 3)
+        q1f, q2f = q0b[:, 0], q0b[:, 1]
+    q, pd = _an.solve(geom, np.ascontiguousarray(T2[:, :3, 3]), q1f, q2f)
+    q, pd = _own_joints(robot, q), _own_diag(robot, pd)
+    d = _lo.position_arm_pose(robot, q, pd, T2)
+    labels, valid = BRANCHES, d.valid
+    if branch is not None:
+        labels, sel = _select(BRANCHES, branch)
+        q, valid = q[:, sel], valid[:, sel]
+    k = len(labels)
+    return IKSolutions(q=q.reshape(batch + (k, 3)), valid=valid.reshape(batch + (k,)), branches=labels,
+                       reachable=d.valid.any(-1).reshape(batch),
+                       boundary=((d.stretched | d.folded).any(-1) & d.valid.any(-1)).reshape(batch),
+                       waist_axis=d.on_axis.reshape(batch), method="analytic", target=T, robot=robot, diag=d)
 
 
 def _const(value, dtype=bool, shape=()):

@@ -65,7 +65,8 @@ class LowDofDiagnostics:
     the tool point moves with it (5 joints, tool point off axis 5). ``pitch_reached`` (N, 4): the
     pitch of each slot (rad, pitch targets). ``on_axis`` (N,): the point is on axis 1 (q1 free, set to
     ``free[:, 0]``). ``stretched``, ``folded``, ``q2_free`` (N, 4). ``roll_free`` (N,): a 5-joint
-    arm given a pitch, q5 set to ``free[:, 4]``. ``tol``: the angle tolerance.
+    arm given a pitch, q5 set to ``free[:, 4]``. ``tol``: the angle tolerance. ``position_reason``
+    (N,) or None: the position closed form's reason where the point is out of reach (3-joint arms).
     """
 
     family: str
@@ -90,6 +91,7 @@ class LowDofDiagnostics:
     tol: float
     r_max: float
     r_min: float
+    position_reason: np.ndarray | None = None
 
 
 # -- pieces ----------------------------------------------------------------------------------------
@@ -374,10 +376,15 @@ def reasons(d: LowDofDiagnostics) -> np.ndarray:
     free = np.broadcast_to(d.free, (N, d.dof))
     point = ("the point of axis 5 nearest the tool point" if d.dof == 5 and d.target == "pose"
              else "the tool point")
+    held = f"{point} held, the orientation turned the least"
+    if d.dof == 3:
+        held = "the tool point fixes all three joints"
     for i in range(N):
         parts = []
         any_valid, any_pos = bool(d.valid[i].any()), bool(d.position_ok[i].any())
-        if not any_pos:
+        if not any_pos and d.position_reason is not None:
+            parts.append(str(d.position_reason[i]))
+        elif not any_pos:
             if d.cylinder[i]:
                 parts.append(f"out of reach by {d.distance[i]:.4g} m: {point} is inside the cylinder that the "
                              "lateral offset along axis 2 leaves around axis 1")
@@ -393,7 +400,7 @@ def reasons(d: LowDofDiagnostics) -> np.ndarray:
             else:
                 parts.append(f"not reachable with this orientation: the closest pose is "
                              f"{math.degrees(float(d.angle[i, k])):.4g} deg / {1e3 * float(d.shift[i, k]):.4g} mm "
-                             f"away ({BRANCHES[k]}; {point} held, the orientation turned the least)")
+                             f"away ({BRANCHES[k]}; {held})")
         if any_valid:
             if d.on_axis[i]:
                 parts.append(f"on the waist axis: q1 is free, set to {free[i, 0]:.4g} (front and back branches "
@@ -452,3 +459,29 @@ def tool_pitch(robot, q):
     v = v - (v @ h1)[..., None] * h1
     out = np.where(np.einsum("...i,...i->...", flat, v) < 0, -1.0, 1.0)
     return np.arctan2(rise, out * np.linalg.norm(flat, axis=-1))
+
+
+def position_arm_pose(robot, q, diag, T):
+    """A tool pose on a 3-joint waist-shoulder-elbow arm: the position closed form's four solutions
+    ``q`` (N, 4, 3) (its diagnostics ``diag``) for the tool points of ``T`` (N, 4, 4) fix the arm, so
+    each slot's orientation is what it is; a slot holds the pose where it turns the tool to within
+    :data:`ANGLE_TOL` of the target's. Where none does, the slots are the closest poses with the tool
+    point held (there is no other way to hold it). Returns a :class:`LowDofDiagnostics`."""
+    from .forward import fk
+    from .inverse_reasons import reasons as position_reasons
+
+    N = q.shape[0]
+    R = fk(robot, q)[..., :3, :3]
+    ang = rotation_angle(np.swapaxes(T[:, None, :3, :3], -1, -2) @ R)
+    reach = np.broadcast_to(np.asarray(diag.reachable).reshape(N, 1), (N, 4))
+    flags = lambda x: np.broadcast_to(np.asarray(x).reshape(N, 1), (N, 4)) & reach  # noqa: E731
+    free = np.zeros((N, 3))
+    free[:, 0], free[:, 1] = np.broadcast_to(diag.q1_free, (N,)), np.broadcast_to(diag.q2_free, (N,))
+    g = diag.geom
+    return LowDofDiagnostics(
+        family="waist-shoulder-elbow", target="pose", dof=3, valid=reach & (ang <= ANGLE_TOL), position_ok=reach,
+        distance=np.asarray(diag.distance, dtype=float).reshape(N), cylinder=np.zeros(N, bool),
+        cylinder_gap=np.zeros(N), plane_gap=np.zeros(N), angle=ang, shift=np.zeros((N, 4)), pitch=None,
+        pitch_reached=None, on_axis=np.asarray(diag.waist_axis).reshape(N), stretched=flags(diag.stretched),
+        folded=flags(diag.folded), q2_free=flags(diag.shoulder_free), roll_free=False, free=free, tol=ANGLE_TOL,
+        r_max=g.r_max, r_min=g.r_min, position_reason=position_reasons(diag, (N,)))
