@@ -402,8 +402,10 @@ def test_ik_of_a_whole_pose_for_the_puma(capsys, tmp_path):
     deg = ["ik", *args[1:4], "--rpy", *(repr(float(np.degrees(v))) for v in matrix_to_rpy(T[:3, :3])), "--deg"]
     code, out, err = cli(capsys, *deg, "--robot", p)  # --deg: the orientation in degrees too
     assert code == 0 and "deg" in out.splitlines()[0] and f"{np.degrees(q[3]):.6f}" in out
+    # a 3-joint arm's tool point fixes its orientation: a pose it does not take is refused with the closest
     code, out, err = cli(capsys, "ik", "1.3", "1.3", "1.3", "--rpy", "0", "0", "0")
-    assert_one_line_error(code, out, err, "--rpy asks for a whole tool pose", "3-joint arm")
+    assert code == 1 and out == "" and err.count("\n") == 1
+    assert "not reachable with this orientation: the closest pose is 91.35 deg" in err
 
 
 def test_built_in_arms_by_name_and_as_files(capsys, tmp_path):

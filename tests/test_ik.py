@@ -461,8 +461,8 @@ def test_bad_options_and_non_family_arms():
         kd.ik(robot, np.ones((4, 3)), q0=np.zeros((3, 3)))
     with pytest.raises(ValueError, match="broadcasting against"):  # q0 may not enlarge the targets' batch
         kd.ik(robot, np.ones((1, 3)), q0=np.zeros((3, 3)))
-    with pytest.raises(ValueError, match="tool poses needs 6 revolute joints.*this arm has 3 joints"):
-        kd.ik(robot, np.eye(4), method="analytic")
+    with pytest.raises(ValueError, match="tool poses needs 6 revolute joints.*this arm has 2 joints"):
+        kd.ik(kd.planar_2r(), np.eye(4), method="analytic")
     with pytest.raises(ValueError, match="this arm has 6 joints"):
         kd.ik(kd.puma560(), [0.3, 0.2, 0.5], method="analytic")
     with pytest.raises(ValueError, match="this arm has 2 joints"):

@@ -140,8 +140,8 @@ def test_branch_selection_and_arms_outside_the_family(rng):
     assert kd.ik(bent, kd.fk(bent, np.zeros(6))).method == "numeric"
     with pytest.raises(ValueError, match="axes 4, 5 and 6 do not meet in one point"):
         kd.ik(bent, kd.fk(bent, np.zeros(6)), method="analytic")
-    with pytest.raises(ValueError, match="has 3 joints"):
-        kd.ik(kd.rrr(), np.eye(4), method="analytic")
+    with pytest.raises(ValueError, match="has 2 joints"):
+        kd.ik(kd.planar_2r(), np.eye(4), method="analytic")
 
 
 def test_unreachable_wrist_centre_is_reported():

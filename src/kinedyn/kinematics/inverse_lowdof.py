@@ -212,7 +212,7 @@ def _assemble(g, q1, theta, q2, phi3, extra=None):
 # -- position and pitch ----------------------------------------------------------------------------
 def solve_pitch(g: LowDofGeometry, p, pitch, free):
     """Every solution for tool points ``p`` (N, 3) with the approach direction at ``pitch`` (N,) rad
-    from the horizontal (the plane across the waist axis; positive towards +h1).
+    from the horizontal (the plane across the waist axis; positive towards world up, as :func:`tool_pitch`).
 
     ``free`` (N, n) gives a free joint's value (q1 on the waist axis, q2 with the wrist on axis 2, q5
     the roll of a 5-joint arm). Returns ``q`` (N, 4, n) and a :class:`LowDofDiagnostics`.
