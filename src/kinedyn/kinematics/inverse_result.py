@@ -6,6 +6,7 @@ import math
 
 import numpy as np
 
+from .._batch import chunks
 from ..errors import InputError
 from ._input import joint_array
 from .forward import fk, tool_position
@@ -32,6 +33,18 @@ def finite_valid(valid, q, residual=None):
     if residual is not None:
         ok &= np.isfinite(residual)
     return ok
+
+
+def _angle_rule(q, lo, hi, revolute):
+    """``(q, inside)`` for joint vectors q (m, n) by the one angle rule (see ``IKSolutions._limited``)."""
+    # w in (-pi, pi]; the turns k with w + 2 pi k inside are kmin..kmax; |w + 2 pi k| grows
+    # with |k|, so the one nearest 0 is k = 0 clipped to them (none inside: w)
+    finite = np.isfinite(q)
+    w = wrap_inplace(np.where(finite, q, 0.0))
+    kmin, kmax = np.ceil((lo - w) / TWO_PI), np.floor((hi - w) / TWO_PI)
+    k = np.where(kmin <= kmax, np.clip(0.0, kmin, kmax), 0.0)
+    q = np.where(revolute & finite, w + TWO_PI * k, q)
+    return q, np.all((q >= lo) & (q <= hi), axis=-1)      # False for NaN
 
 
 class IKSolutions:
@@ -162,14 +175,12 @@ class IKSolutions:
             lim = self._robot.joint_limits if self._limits is None else self._limits
             slack = 1e-12 * np.maximum(1.0, np.where(np.isfinite(lim), np.abs(lim), 0.0))
             lo, hi = lim[:, 0] - slack[:, 0], lim[:, 1] + slack[:, 1]
-            # w in (-pi, pi]; the turns k with w + 2 pi k inside are kmin..kmax; |w + 2 pi k| grows
-            # with |k|, so the one nearest 0 is k = 0 clipped to them (none inside: w)
-            finite = np.isfinite(q)
-            w = wrap_inplace(np.where(finite, q, 0.0))
-            kmin, kmax = np.ceil((lo - w) / TWO_PI), np.floor((hi - w) / TWO_PI)
-            k = np.where(kmin <= kmax, np.clip(0.0, kmin, kmax), 0.0)
-            q = np.where(self._robot.revolute & finite, w + TWO_PI * k, q)
-            inside = np.all((q >= lo) & (q <= hi), axis=-1)      # False for NaN
+            n = q.shape[-1]
+            rows = q.reshape(-1, n)
+            out, inside = np.empty(rows.shape), np.empty(rows.shape[0], bool)
+            for s in chunks(rows.shape[0], width=n):   # in chunks: the temporaries stay in cache
+                out[s], inside[s] = _angle_rule(rows[s], lo, hi, self._robot.revolute)
+            q, inside = out.reshape(q.shape), inside.reshape(q.shape[:-1])
             c["limited"] = (_readonly(q), _readonly(inside), _readonly(self._reaches & inside))
         return c["limited"]
 
