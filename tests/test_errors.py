@@ -6,6 +6,7 @@ from __future__ import annotations
 import importlib
 import inspect
 import pkgutil
+from pathlib import Path
 
 import pytest
 
@@ -83,6 +84,8 @@ def _bad_robot(tmp_path):
     return p
 
 
+PICK_PLACE = ["--from", "0.3", "0.2", "0.05", "--to", "0.1", "-0.35", "0.05"]   # on the 4-axis desktop arm
+
 # (argv, words in the one line); each command appears at least once.
 BAD_INPUT = [
     (["analyze", "{tmp}/missing.toml", "-o", "{tmp}/out"], ["missing.toml"]),
@@ -122,6 +125,14 @@ BAD_INPUT = [
     (["traj", "--robot", "{desk}", "--line", "0.35", "0.1", "0.05", "0.2", "-0.25", "0.15", "--pitch", "-90", "0", "1"],
      ["--pitch needs 1 or 2 values"]),
     (["traj", "--line", "1.3", "1.3", "1.3", "2", "2.5", "2.5", "--pitch", "-90"], ["drop --pitch"]),
+    (["traj", "--robot", "{eng}", *PICK_PLACE, "--pitch", "-90", "0", "5"], ["--pitch needs 1 or 2 values"]),
+    (["traj", "--robot", "{eng}", *PICK_PLACE, "--pitch", "nan"], ["--pitch must be an angle within +-180 deg"]),
+    (["torques", "--robot", "{eng}", *PICK_PLACE, "--pitch", "270"], ["--pitch", "got 270"]),
+    (["traj", "--pitch", "-90"], ["--pitch: this 3-joint arm places its tool point only"]),
+    (["traj", "--robot", "{eng}", "--from-q", "0", "0", "0", "0", "--to-q", "1", "0", "0", "0", "--pitch", "-90"],
+     ["--pitch goes with hand positions"]),
+    (["traj", "--robot", "{eng}", *PICK_PLACE, "--branch", "front-up"], ["--branch", "only with a tool pitch"]),
+    (["analyze", "{pitch}", "-o", "{tmp}/out"], ["pitch.toml", "motion 1", "pitch must be within +-3.14159 rad"]),
 ]
 
 IMPOSSIBLE = [
@@ -151,6 +162,8 @@ IMPOSSIBLE = [
     (["check-derivation", "--report"], ["the original report's derivation has errors", "of 15 entries wrong"]),
     (["traj", "--vmax", "1", "--from", "1.3", "1.3", "1.3", "--to", "1e40", "0", "0"],
      ["the end point", "out of reach"]),
+    (["traj", "--robot", "{eng}", "--from", "0.3", "0.2", "0.05", "--to", "0.6", "0", "0.25", "--pitch", "-90"],
+     ["the end point (0.6, 0, 0.25) cannot be reached", "not reachable with this pitch"]),
 ]
 # Commands that print their findings on stdout before the one line on stderr.
 REPORTS_ON_STDOUT = {"size", "check-derivation"}
@@ -173,6 +186,10 @@ def _fill(argv, tmp_path):
     small = tmp_path / "small.csv"  # one motor too weak for every joint
     small.write_text("name,rated_torque,peak_torque,rated_speed,no_load_speed,rotor_inertia,mass\n"
                      "wee,0.001,0.003,300,400,1e-6,0.05\n")
+    eng = Path(__file__).parent / "data" / "engineer_arm.toml"
+    pitch = tmp_path / "pitch.toml"   # a pitch written in degrees in a study in radians
+    pitch.write_text(f'robot = "{eng}"\n[[motion]]\nfrom = [0.3, 0.2, 0.05]\nto = [0.1, -0.35, 0.05]\npitch = -90\n'
+                     "duration = 1.0\n")
     desk = tmp_path / "desk.toml"  # a 4-axis desktop arm: waist, three pitch axes
     if not desk.exists():
         kinedyn.save_robot(kinedyn.Robot(
@@ -180,7 +197,7 @@ def _fill(argv, tmp_path):
              kinedyn.Link(alpha=0.0, a=0.30, d=0.0), kinedyn.Link(alpha=0.0, a=0.25, d=0.0)],
             tool=kinedyn.Frame.from_xyz_rpy((0.10, 0.0, 0.0)), name="desk"), desk)
     names = {"tmp": tmp_path, "bad": _bad_robot(tmp_path), "rod": rod, "desk": desk,
-             "far": _study(tmp_path, (20.0, 0.0, 0.0)), "small": small}
+             "far": _study(tmp_path, (20.0, 0.0, 0.0)), "small": small, "eng": eng, "pitch": pitch}
     for name, text in (("unit_word", 'angle_unit = "degrees"\n'), ("unit_number", "angle_unit = 57.3\n"),
                        ("unit_robot", 'angle_unit = "deg"\n[robot]\nangle_unit = "Deg"\n[[robot.link]]\n'
                                       'alpha = 0\na = 0\nd = 1\n')):
@@ -224,7 +241,7 @@ def test_impossible_result_exits_1_with_one_line(capsys, tmp_path, argv, words):
     if "--json" not in argv and argv[0] not in REPORTS_ON_STDOUT:
         assert out == ""
     made = {"rod.toml", "arm.toml", "far.toml", "small.csv", "desk.toml", "unit_word.toml", "unit_number.toml",
-            "unit_robot.toml"}
+            "unit_robot.toml", "pitch.toml"}
     assert set(p.name for p in tmp_path.iterdir()) - made == set(before) - made  # no output file left
 
 

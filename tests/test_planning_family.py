@@ -66,8 +66,9 @@ def test_a_redundant_target_is_a_family_and_the_plan_takes_the_nearest_solution(
     numeric IK solutions from random starts: none is nearer."""
     plan = kd.plan(arm, PICK, PLACE)
     assert plan.start.family and plan.end.family
-    assert plan.start.how.endswith("the one nearest the rest pose (q = 0 within the joint limits)")
-    assert plan.end.how.endswith("the one nearest the start")
+    assert "the one nearest the rest pose (q = 0 within the joint limits) (tool pitch -103.2 deg)" in plan.start.how
+    assert "the one nearest the start (tool pitch -102.5 deg)" in plan.end.how
+    np.testing.assert_allclose(_pitch_of(arm, plan.points_q), [plan.start.pitch, plan.end.pitch], atol=1e-12)
     assert plan.start.how.startswith("one of a family of solutions")
     np.testing.assert_array_equal(rest_pose(arm), np.zeros(4))
     np.testing.assert_allclose(tool_position(arm, plan.points_q), [PICK, PLACE], atol=1e-9)
@@ -218,3 +219,208 @@ def test_the_report_shows_the_warnings_of_its_motions(arm, tmp_path):
     md = (tmp_path / "out" / "report.md").read_text()
     assert md.count("Warning: the elbow passes over the head at t = 0.505 s") == 1
     assert md.count("Warning: the hand leaves the box of its end points") == 1
+
+
+# ----------------------------------------------------------------------------------- tool pitch
+def _pitch_of(arm, q):
+    """The tool's pitch (rad) at q (..., 4) by hand: the approach direction is the tool's x axis (its z
+    axis lies along the pitch axes); its angle from the horizontal direction pointing away from the
+    waist axis (the world z axis) through the tool point."""
+    T = kd.fk(arm, q)
+    x, p = T[..., :3, 0], T[..., :3, 3]
+    out = p[..., :2] / np.linalg.norm(p[..., :2], axis=-1, keepdims=True)
+    return np.arctan2(x[..., 2], np.einsum("...i,...i->...", x[..., :2], out))
+
+
+def test_pick_and_place_with_the_gripper_down_stays_in_its_box_and_needs_the_low_shoulder_torque(arm):
+    """Issue 15's case: pitch = -90 deg at both ends. The plan takes the front-up solution at both ends
+    (nearest the rest pose, then nearest the start), the hand stays inside the box of its ends plus the
+    margin (no warning), and the shoulder's peak torque is the low one: the over-the-head solution of the
+    same place point (waist half a turn round, back-up) needs 2.6 times more (plain Newton-Euler)."""
+    plan = kd.plan(arm, PICK, PLACE, pitch=-np.pi / 2)
+    assert [w.branch for w in plan.waypoints] == ["front-up", "front-up"]
+    assert [w.pitch for w in plan.waypoints] == [-np.pi / 2, -np.pi / 2]
+    assert not plan.start.family
+    assert plan.start.how == "the solution nearest the rest pose (q = 0 within the joint limits)"
+    np.testing.assert_allclose(tool_position(arm, plan.points_q), [PICK, PLACE], atol=1e-12)
+    np.testing.assert_allclose(_pitch_of(arm, plan.points_q), -np.pi / 2, atol=1e-12)
+    np.testing.assert_allclose(plan.points_q[:, 1:].sum(1), -np.pi / 2, atol=1e-12)   # q2 + q3 + q4, by hand
+    assert plan.checks == () and plan.warnings == ()
+    t = np.linspace(0, 1, 1001)
+    hand = tool_position(arm, plan.trajectory.sample(t)[0])
+    margin = max(0.1 * np.linalg.norm(np.subtract(PICK, PLACE)), 0.05 * arm.reach)
+    r = np.hypot(hand[:, 0], hand[:, 1])
+    rb = np.hypot([PICK[0], PLACE[0]], [PICK[1], PLACE[1]])
+    assert np.all(np.abs(hand[:, 2] - 0.05) <= margin) and np.all((r >= rb.min() - margin) & (r <= rb.max() + margin))
+    # every solution at the place point with the gripper down; the over-the-head one is back-up
+    at_place = plan.end.solutions
+    back = np.asarray(at_place.branch("back-up")[0])
+    np.testing.assert_allclose(back, _over_the_head(arm), atol=1e-3)   # the family's grid point nearest it
+    over = kd.plan(arm, start_q=plan.q0, end_q=back)
+    assert [c.kind for c in over.checks] == ["hand-detour", "elbow-over-head"]
+    peak = []
+    for p in (plan, over):
+        _, q, qd, qdd = p.sample(0.01)
+        tau = np.array([reference.rnea(arm, *x) for x in zip(q, qd, qdd, strict=True)])
+        peak.append(np.abs(tau[:, 1]).max())
+    assert peak[0] == pytest.approx(3.602, abs=1e-3) and peak[1] > 2.5 * peak[0]
+    # the low one is about the weights' holding torque at the place point (where the shoulder peaks), by hand
+    q1, q2, q3, q4 = plan.qf
+    c2, c23, c234 = np.cos(q2), np.cos(q2 + q3), np.cos(q2 + q3 + q4)
+    wrist = A2 * c2 + A3 * c23
+    lever = (0.15 * c2, A2 * c2 + 0.125 * c23, wrist + 0.05 * c234, wrist + A4 * c234)
+    hold = 9.81 * (sum(m * x for m, x in zip(MASS[1:], lever, strict=False)) + PAYLOAD * lever[-1])
+    assert reference.rnea(arm, plan.qf, np.zeros(4), np.zeros(4))[1] == pytest.approx(hold, abs=1e-12)
+    assert hold == pytest.approx(3.604, abs=1e-3) and abs(peak[0] - hold) < 0.01
+
+
+def test_without_a_pitch_the_nearest_solution_of_the_family_is_the_global_one(arm):
+    """A position alone on the pitch arm: the planner searches the whole family (every pitch, every
+    branch) for the solution nearest the given joints; brute force over the family agrees for random
+    points and random start joints, within the grid's resolution."""
+    rng = np.random.default_rng(11)
+    lim = arm.joint_limits
+    for _ in range(12):
+        p = tool_position(arm, rng.uniform(-2.5, 2.5, 4))
+        q_start = rng.uniform(lim[:, 0], lim[:, 1])
+        plan = kd.plan(arm, start_q=q_start, end=p)
+        assert plan.end.family and plan.end.how.startswith("one of a family of solutions")
+        np.testing.assert_allclose(tool_position(arm, plan.qf), p, atol=1e-9)
+        chosen = np.linalg.norm(plan.qf - q_start)
+        grid = np.linalg.norm(family(p) - q_start, axis=1).min()
+        assert grid - 1e-3 <= chosen <= grid + 1e-9
+
+
+def test_a_named_branch_needs_a_pitch_at_every_hand_point(arm):
+    plan = kd.plan(arm, PICK, PLACE, pitch=-np.pi / 2, branch="front-down")
+    assert [w.branch for w in plan.waypoints] == ["front-down", "front-down"]
+    assert plan.branch_reason == "as given"
+    with pytest.raises(kd.planning.PlanError, match="only with a tool pitch: give a pitch at every hand point"):
+        kd.plan(arm, PICK, PLACE, branch="front-down")
+    with pytest.raises(kd.planning.PlanError, match="only with a tool pitch"):
+        kd.plan(arm, PICK, PLACE, pitch=[-np.pi / 2, None], branch="front-down")
+    mixed = kd.plan(arm, PICK, PLACE, pitch=[-np.pi / 2, None])
+    assert not mixed.start.family and mixed.end.family
+
+
+@pytest.mark.parametrize("pitch, words", [
+    (-90.0, "pitch must be within +-pi rad (+-180 deg), got -90"),
+    (float("nan"), "pitch must be a finite angle (rad), got nan"),
+    ((0.1, 0.2, 0.3),
+     "pitch needs 1 value (every hand point) or 2 (one per hand point: start, via points, end), got 3"),
+    ("down", "pitch must be an angle (rad) or one per hand point, got 'down'"),
+    ([None, "x"], "pitch must be a finite angle (rad), got 'x'"),
+])
+def test_bad_pitch_values_are_refused_naming_pitch(arm, pitch, words):
+    with pytest.raises(kd.planning.PlanError) as info:
+        kd.plan(arm, PICK, PLACE, pitch=pitch)
+    assert str(info.value) == words
+
+
+def test_pitch_on_an_arm_that_cannot_take_one_is_refused():
+    with pytest.raises(kd.planning.PlanError, match="pitch: this 3-joint arm places its tool point only"):
+        kd.plan(kd.rrr(), (1.3, 1.3, 1.3), (2.0, 2.5, 2.5), pitch=0.0)
+    arm = kd.load_robot(ARM)
+    skew = arm.replace(links=(*arm.links[:2], arm.links[2].replace(alpha=np.pi / 2), arm.links[3]))
+    with pytest.raises(kd.planning.PlanError, match="a tool pitch needs an arm with a waist and three parallel"):
+        kd.plan(skew, PICK, PLACE, pitch=0.0)
+
+
+def test_a_pitch_on_a_six_joint_arm_is_a_family_solved_nearest_the_rest_pose_then_the_start():
+    from kinedyn.kinematics.inverse_lowdof import tool_pitch
+
+    ur = kd.ur5e()
+    a, b = (0.4, 0.2, 0.3), (0.3, -0.3, 0.4)
+    plan = kd.plan(ur, a, b, pitch=-np.pi / 2)
+    assert plan.start.family and plan.end.family and plan.end.how.endswith("the one nearest the start")
+    np.testing.assert_allclose(tool_position(ur, plan.points_q), [a, b], atol=1e-9)
+    np.testing.assert_allclose(tool_pitch(ur, plan.points_q), -np.pi / 2, atol=1e-9)
+
+
+STUDY = f'''robot = "{ARM}"
+[[motion]]
+name = "pick to place"
+from = {list(PICK)}
+to = {list(PLACE)}
+pitch = -1.5707963267948966
+duration = 1.0
+[[motion]]
+name = "over a via point"
+kind = "via"
+points = [{list(PICK)}, [0.3, 0.0, 0.2], {list(PLACE)}]
+pitch = [-1.5707963267948966, -0.5, -1.5707963267948966]
+durations = [0.5, 0.5]
+branch = "front-up"
+'''
+
+
+def test_study_motions_with_pitch_plan_as_the_library_does():
+    from kinedyn.io.study import study_from_toml
+    from kinedyn.planning import plan_study
+
+    study = study_from_toml(STUDY, "pitch.toml")
+    assert study.motions[0].pitch == -np.pi / 2 and study.motions[1].pitch == (-np.pi / 2, -0.5, -np.pi / 2)
+    a, b = plan_study(study)
+    arm = study.robot
+    np.testing.assert_array_equal(a.points_q, kd.plan(arm, PICK, PLACE, pitch=-np.pi / 2).points_q)
+    ref = kd.plan(arm, PICK, PLACE, via=[(0.3, 0.0, 0.2)], pitch=[-np.pi / 2, -0.5, -np.pi / 2], branch="front-up",
+                  durations=[0.5, 0.5])
+    np.testing.assert_array_equal(b.points_q, ref.points_q)
+    np.testing.assert_allclose(_pitch_of(arm, b.points_q), [-np.pi / 2, -0.5, -np.pi / 2], atol=1e-12)
+
+
+@pytest.mark.parametrize("line, words", [
+    ("pitch = -90", 'motion 1: pitch must be within +-3.14159 rad, got -90 (an angle in degrees? then write '
+                    'angle_unit = "deg" at the top)'),
+    ("pitch = [1.0, 2.0, 3.0]", "motion 1: pitch must be an angle (rad) or a list of 2 (one per hand point), got "
+                                "[1.0, 2.0, 3.0]"),
+    ('pitch = "down"', 'motion 1: pitch must be an angle (rad) or a list of 2 (one per hand point), got "down"'),
+    ("pitch = nan", "motion 1: pitch must be finite angles (rad), got nan"),
+])
+def test_bad_pitch_in_a_study_file_is_one_line(line, words):
+    from kinedyn.io.config import ConfigError
+    from kinedyn.io.study import study_from_toml
+
+    text = STUDY.replace("pitch = -1.5707963267948966", line, 1)
+    with pytest.raises(ConfigError) as info:
+        study_from_toml(text, "pitch.toml")
+    assert str(info.value) == f"pitch.toml: {words}"
+
+
+def test_study_pitch_needs_hand_positions_and_a_pitch_arm():
+    from kinedyn.io.config import ConfigError
+    from kinedyn.io.study import study_from_toml
+
+    joints = "from_q = [0, 0.4, -1.5, -0.5]\nto_q = [1, 0.4, -1.5, -0.5]"
+    text = STUDY.replace(f"from = {list(PICK)}\nto = {list(PLACE)}", joints, 1)
+    with pytest.raises(ConfigError, match="motion 1: pitch sets the tool's pitch at hand positions"):
+        study_from_toml(text, "pitch.toml")
+    text = STUDY.replace(f'robot = "{ARM}"', 'robot = "rrr"').replace(", [0.3, 0.0, 0.2]", "")
+    with pytest.raises(ConfigError, match="motion 1: pitch: this 3-joint arm places its tool point only"):
+        study_from_toml(text, "pitch.toml")
+
+
+def test_cli_pitch_in_degrees(arm, capsys):
+    argv = ["--robot", str(ARM), "--from", *map(str, PICK), "--to", *map(str, PLACE)]
+    code, out, err = _cli(capsys, "traj", *argv, "--pitch", "-90", "--json")
+    assert code == 0 and err == ""
+    q = np.array(json.loads(out)["q"])
+    np.testing.assert_allclose(q[[0, -1]], kd.plan(arm, PICK, PLACE, pitch=-np.pi / 2).points_q, atol=1e-12)
+    code, out, err = _cli(capsys, "torques", *argv, "--pitch", "-90", "-80")
+    assert code == 0 and err == "" and "IK branch front-up" in out
+    code, out, err = _cli(capsys, "traj", *argv, "--pitch", "-90")
+    assert code == 0 and "IK at the start (0.3000, 0.2000, 0.0500) m, tool pitch -90 deg: chosen branch front-up" in out
+
+
+def test_a_study_in_degrees_with_pitch_equals_its_radian_twin():
+    from kinedyn.io.study import study_from_toml
+    from kinedyn.planning import plan_study
+
+    rad = study_from_toml(STUDY, "rad.toml")
+    text = STUDY.replace("-1.5707963267948966", "-90").replace("-0.5,", "-28.64788975654116,")
+    deg = study_from_toml('angle_unit = "deg"\n' + text,
+                          "deg.toml")
+    assert deg.motions[0].pitch == rad.motions[0].pitch == -np.pi / 2
+    np.testing.assert_allclose(deg.motions[1].pitch, rad.motions[1].pitch, rtol=0, atol=1e-15)
+    for a, b in zip(plan_study(rad), plan_study(deg), strict=True):
+        np.testing.assert_allclose(a.points_q, b.points_q, rtol=0, atol=1e-12)

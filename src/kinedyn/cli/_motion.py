@@ -14,7 +14,8 @@ from ._common import UsageError, allow_negative_numbers, check_count, count_erro
 BRANCH_HELP = ("IK branch (front-up, front-down, back-up, back-down; or the textbook names elbow-up = front-up, "
                "elbow-down = front-down, back-elbow-up, back-elbow-down); default front-down, the report's "
                "(q3 > 0, theta1 = atan2(y, x)), or the first valid one where it has no solution; later "
-               "points keep the start's branch")
+               "points keep the start's branch. Other arms: the solution nearest the rest pose, then each point "
+               "nearest the one before; a 4- or 5-axis pitch arm takes a branch with --pitch")
 
 # how a waypoint's solution was chosen, not worth a word in the text: the branch was named, or is the start's
 _SILENT = ("", "as given", "the branch of the start")
@@ -78,10 +79,13 @@ def add_motion_options(parser) -> None:
     t.add_argument("--dt", type=float, default=0.01, help="sample step, s (default 0.01)")
     parser.add_argument("--branch", help=BRANCH_HELP)
     parser.add_argument("--pitch", nargs="+", type=float, metavar="DEG",
-                        help="with --line/--circle on a 4-axis arm (a waist and three parallel pitch axes; required "
-                        "there): the tool's pitch, deg (always degrees), the angle of its approach direction from "
-                        "the horizontal, -90 pointing straight down; one value, held along the path, or two, the "
-                        "start's and the end's (turned the shorter way)")
+                        help="the tool's pitch, deg (always degrees): the angle of its approach direction from the "
+                        "horizontal, -90 pointing straight down. Joint-space motions: at the hand points, one value "
+                        "for --from, --to and every --via, or one per hand point in order (arms with a waist and three "
+                        "parallel pitch axes, closed form, or of 6 joints or more); without it such an arm takes, of "
+                        "each point's family of solutions, the one nearest the rest pose, then the point before. "
+                        "With --line/--circle on a 4-axis arm (required there): one value, held along the path, or "
+                        "two, the start's and the end's (turned the shorter way)")
     allow_negative_numbers(parser)
 
 
@@ -171,14 +175,14 @@ def _plan(args, robot):
         raise UsageError("--via-q goes with --from-q and --to-q (for hand positions use --via)")
     if args.via and joint_q:
         raise UsageError("--via takes hand positions, between --from and --to; with --from-q/--to-q use --via-q")
-    if not cart and getattr(args, "pitch", None) is not None:
-        raise UsageError("--pitch sets the tool's pitch along --line or --circle; give one of those")
     if not cart and (getattr(args, "rpy", None) is not None or getattr(args, "to_rpy", None) is not None):
         raise UsageError("--rpy/--to-rpy set the tool's orientation along --line or --circle; give one of those")
     if cart:  # a 6-joint arm's path keeps one of its pose labels
         args.branch = planning.motion.cartesian_branch(robot, args.branch, "--branch")
     else:
-        args.branch = planning.check_branch(robot, args.branch, "--branch")  # a PlanError, bad input: exit 2
+        pitch = _pitch(args, robot)
+        args.branch = planning.check_branch(robot, args.branch, "--branch",  # a PlanError, bad input: exit 2
+                                            pitch=pitch is not None)
     vmax, amax = _limits(args, robot)
     timing = {"profile": args.profile, "duration": args.duration, "vmax": vmax, "amax": amax,
               "branch": args.branch}
@@ -189,6 +193,8 @@ def _plan(args, robot):
             raise UsageError("--from-q and --to-q go together")
         if args.start or args.end:
             raise UsageError("give --from/--to (hand positions) or --from-q/--to-q, not both")
+        if pitch is not None:
+            raise UsageError("--pitch goes with hand positions (--from, --to, --via); --from-q/--to-q are joint values")
         rows = [args.from_q, *(args.via_q or ()), args.to_q]
         for k, q in enumerate(rows):
             name = "--from-q" if k == 0 else "--to-q" if k == len(rows) - 1 else f"--via-q of via point {k}"
@@ -201,7 +207,29 @@ def _plan(args, robot):
     start = tuple(args.start) if args.start else planning.REPORT_START
     end = tuple(args.end) if args.end else planning.REPORT_END
     _check_durations(args, len(args.via or ()) + 1)
-    return planning.plan(robot, start, end, via=args.via or (), durations=args.durations, **timing)
+    return planning.plan(robot, start, end, via=args.via or (), durations=args.durations, pitch=pitch, **timing)
+
+
+def _pitch(args, robot):
+    """--pitch DEG [DEG ...] checked as typed: None, or the pitch in rad, one for every hand point
+    (a float) or one per hand point (a list)."""
+    from ..planning import pitch_problem
+
+    deg = getattr(args, "pitch", None)
+    if deg is None:
+        return None
+    count = 2 + len(args.via or ())
+    if len(deg) not in (1, count):
+        raise count_error("--pitch", (1, count), len(deg), f"values (one for every hand point, or {count}: --from, "
+                          "each --via, --to)")
+    for v in deg:
+        if not (math.isfinite(v) and abs(v) <= 180):
+            raise UsageError(f"--pitch must be an angle within +-180 deg, got {v:g}")
+    problem = pitch_problem(robot)
+    if problem is not None:
+        raise UsageError(f"--pitch: {problem}")
+    rad = [math.radians(v) for v in deg]
+    return rad[0] if len(rad) == 1 else rad
 
 
 def motion_title(plan) -> str:

@@ -95,6 +95,8 @@ def _hand_ends(plan):
 
 
 def _text(plan, samples, args, robot) -> str:
+    import math
+
     import numpy as np
 
     from ..planning import REPORT_COEFFS
@@ -122,9 +124,10 @@ def _text(plan, samples, args, robot) -> str:
             lines.append("")
             if e.family:  # a continuum of solutions: the one the policy took, and why
                 lines.append(f"IK at the {key} {_fmtv(e.position, 4)} m: {e.how}")
-                lines.append(f"  -> q = {_fmtv(e.q)} rad")
+                lines.append(f"  -> q = {qv(e.q)} {qu}")
                 continue
-            lines.append(f"IK at the {key} {_fmtv(e.position, 4)} m: chosen branch {e.branch}"
+            tilt = f", tool pitch {math.degrees(e.pitch):.6g} deg" if e.pitch is not None else ""
+            lines.append(f"IK at the {key} {_fmtv(e.position, 4)} m{tilt}: chosen branch {e.branch}"
                          + (f" ({e.how})" if e.how not in _SILENT else ""))
             for i, lab in enumerate(sol.branches):
                 mark = "->" if lab == e.branch else "  "
@@ -227,7 +230,7 @@ def _json(plan, samples, args) -> dict:
         for key in ("start", "end"):
             e = ends[key]
             sol = e.solutions
-            out[key] = {"position": list(e.position), "q": e.q, "family": e.family, "how": e.how,
+            out[key] = {"position": list(e.position), "q": e.q, "family": e.family, "how": e.how, "pitch": e.pitch,
                         "solutions": {lab: {"q": sol.q[i], "valid": bool(sol.valid[i])}
                                       for i, lab in enumerate(sol.branches)}}
     if plan.kind in ("line", "circle"):

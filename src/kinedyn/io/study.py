@@ -97,7 +97,7 @@ __all__ = ["FORMATS", "JOINT_PROFILES", "MOTION_KINDS", "PATH_PROFILES", "REPORT
 _TOP = ("title", "angle_unit", "dt", "robot", "fk", "ik", "motion", "sections", "output", "sizing")
 _MOTION_KEYS = ("name", "kind", "from", "to", "from_q", "to_q", "profile", "duration", "branch", "vmax",
                 "amax", "points", "points_q", "durations", "method", "center", "radius", "normal",
-                "start_angle", "sweep", "hand_speed", "hand_acc", "rpy", "to_rpy")
+                "start_angle", "sweep", "hand_speed", "hand_acc", "rpy", "to_rpy", "pitch")
 
 
 # ------------------------------------------------------------------------------------------------
@@ -314,6 +314,35 @@ def _robot(ctx, value, folder) -> Robot:
     ctx.fail(None, f"robot must be a file name or a [robot] table, got {_show(value)}")
 
 
+def _pitch(ctx, m, where, kw, robot):
+    """A motion's ``pitch``: the tool's pitch at its hand points, one number (every hand point) or a
+    list of one per hand point (from, via points, to); rad, or deg with angle_unit = "deg". The arm
+    must take a pitch (a waist and three parallel pitch axes); stored in rad."""
+    from ..planning import pitch_problem
+
+    count = (1 if "start" in kw else 0) + (1 if "end" in kw else 0) + len(kw.get("points") or ())
+    if count == 0:
+        ctx.fail(where, "pitch sets the tool's pitch at hand positions (from, to, points); this motion is given "
+                        "in joint values")
+    v = m["pitch"]
+    deg = getattr(ctx, "scale", None) == "deg"
+    unit, bound = ("deg", 180.0) if deg else ("rad", math.pi)
+    values = v if isinstance(v, list) else [v]
+    if not isinstance(v, list) and not _is_number(v) or isinstance(v, list) and len(v) != count:
+        ctx.fail(where, f"pitch must be an angle ({unit}) or a list of {count} (one per hand point), got {_show(v)}")
+    for x in values:
+        if not _is_number(x) or not _finite(x):
+            ctx.fail(where, f"pitch must be finite angles ({unit}), got {_show(v)}")
+        if abs(x) > bound:
+            hint = ' (an angle in degrees? then write angle_unit = "deg" at the top)' if not deg else ""
+            ctx.fail(where, f"pitch must be within +-{bound:g} {unit}, got {_show(x)}{hint}")
+    problem = pitch_problem(robot)
+    if problem is not None:
+        ctx.fail(where, f"pitch: {problem}")
+    out = tuple(math.radians(float(x)) if deg else float(x) for x in values)
+    return out[0] if not isinstance(v, list) else out
+
+
 def _motion(ctx, i, m, robot) -> Motion:
     where = f"motion {i}"
     if not isinstance(m, dict):
@@ -328,8 +357,8 @@ def _motion(ctx, i, m, robot) -> Motion:
         _cartesian_keys(ctx, m, kind, robot, where, kw)
     allowed = {
         "joint": {"name", "kind", "from", "to", "from_q", "to_q", "profile", "duration", "branch", "vmax",
-                  "amax"},
-        "via": {"name", "kind", "points", "points_q", "durations", "method", "branch"},
+                  "amax", "pitch"},
+        "via": {"name", "kind", "points", "points_q", "durations", "method", "branch", "pitch"},
         "line": {"name", "kind", "from", "to", "profile", "duration", "branch", "hand_speed", "hand_acc", "rpy",
                  "to_rpy"},
         "circle": {"name", "kind", "center", "radius", "normal", "duration", "start_angle", "sweep",
@@ -397,7 +426,9 @@ def _motion(ctx, i, m, robot) -> Motion:
                             f"got {_show(d)}")
         kw["durations"] = tuple(float(x) for x in d)
         kw["method"] = _choice(ctx, m, "method", where, ("spline", "quintic-blend"), "spline")
-    else:  # circle
+    if "pitch" in m:
+        kw["pitch"] = _pitch(ctx, m, where, kw, robot)
+    if kind == "circle":
         for key in ("center", "normal"):
             if key not in m:
                 ctx.fail(where, f"missing required key '{key}'")

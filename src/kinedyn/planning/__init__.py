@@ -12,7 +12,7 @@ study's motions in order. The default branch, when none is named, is decided in 
     ('front-down', -2.6642)
 """
 
-from .branch import DEFAULT_BRANCH, branch_labels, choose_branch, rest_pose
+from .branch import DEFAULT_BRANCH, branch_labels, choose_branch, pitch_arm, pitch_problem, rest_pose
 from .checks import MotionWarning, motion_warnings
 from .compare import (
     BranchComparison,
@@ -33,6 +33,7 @@ from .motion import (
     PlanError,
     Waypoint,
     check_branch,
+    check_pitch,
     plan,
     plan_circle,
     plan_line,
@@ -85,6 +86,7 @@ __all__ = [
     "Waypoint",
     "branch_labels",
     "check_branch",
+    "check_pitch",
     "check_study_branches",
     "choose_branch",
     "default_study",
@@ -94,6 +96,8 @@ __all__ = [
     "plan_line",
     "plan_motion",
     "plan_study",
+    "pitch_arm",
+    "pitch_problem",
     "rest_pose",
     "solve_position",
 ]

@@ -11,9 +11,10 @@ docs/conventions.md ("The default branch") states the same rule:
 - Every later hand point of the motion stays on the branch of the first.
 - A hand point next to joint values given as such (``start_q`` to a hand ``end``) takes the
   solution nearest those joint values: the arm keeps the shape it starts (or ends) in.
-- A numerically solved arm (no labels that mean the same from point to point): the solution
-  nearest the rest pose (:func:`rest_pose`) at the first point, then each point nearest the one
-  before.
+- Every other arm (numerically solved, whose labels mean nothing from point to point; a redundant
+  target; a 4- or 5-axis pitch arm given a tool pitch, solved in closed form): the solution nearest
+  the rest pose (:func:`rest_pose`) at the first point, then each point nearest the one before. A
+  named branch only on a pitch arm with a pitch at every hand point.
 
 Redundant targets (the arm has more joints than the target fixes: a position on an arm of 4 or more
 joints, a pose on one of 7 or more) have a family of solutions, a continuum, not a list to pick from.
@@ -25,6 +26,9 @@ The planner takes one by the same rule, never a random sample of the family:
   to an end given in joints);
 - always within the joint limits. "Nearest" is the Euclidean distance in joint space (rad; m for
   prismatic joints), each angle taken at its turn inside the limits nearest the reference.
+
+On a pitch arm a position alone is searched over the whole family (:func:`nearest_on_pitch_arm`, the
+closed form at every pitch); elsewhere the numeric solver's nearest is taken (a local search).
 
 ``Waypoint.family`` and the reason (``Waypoint.how``, ``Plan.branch_reason``) say that the
 solutions form a family and which reference the one taken is nearest to.
@@ -83,3 +87,91 @@ def is_family(sol) -> bool:
     continuum) and it holds the one nearest its ``q0``."""
     search = sol.search
     return bool(search is not None and search.redundant)
+
+
+#: The pitches a position alone on a 4- or 5-joint pitch arm is first solved at (evenly over a turn)
+#: when the planner looks for its solution nearest a reference; the best is then refined.
+PITCH_GRID = 720
+
+
+def pitch_arm(robot) -> bool:
+    """True for an arm whose IK takes a tool pitch in closed form (a waist and three parallel pitch
+    axes, 4 joints, or 5 with a wrist roll; ``kinedyn.ik(robot, p, pitch=...)``)."""
+    low = getattr(robot.ik_geometry, "lowdof", None)
+    return low is not None and low.approach is not None
+
+
+def pitch_problem(robot) -> str | None:
+    """Why ``robot`` cannot take a tool pitch (a sentence for an error message), or None if it can: a
+    pitch arm (closed form), or an arm of 6 joints or more (numeric: ``kinedyn.ik(robot, p, pitch=)``)."""
+    if pitch_arm(robot):
+        return None
+    g = robot.ik_geometry
+    low = getattr(g, "lowdof", None)
+    if robot.dof <= 3:
+        return f"this {robot.dof}-joint arm places its tool point only; it cannot also choose the tool's pitch"
+    if low is not None:
+        return f"the tool's pitch is not defined for this arm: {low.why_no_pitch}"
+    if robot.dof >= 6:
+        return None  # solved numerically, a family of solutions (the turn about the approach direction is free)
+    return ("a tool pitch needs an arm with a waist and three parallel pitch axes (4 joints, 5 with a wrist roll), "
+            "or 6 joints or more: " + getattr(g, "why_not_lowdof", "not this arm"))
+
+
+def _distance(robot, q, ref):
+    """Joint distance (...,) of q (..., n) from ref (n,), each angle at its turn within the limits
+    nearest ref; prismatic joints in m."""
+    from ..kinematics import nearest_turn
+
+    return np.linalg.norm(nearest_turn(robot, q, np.broadcast_to(ref, np.shape(q))) - ref, axis=-1)
+
+
+def nearest_slot(robot, sol, ref):
+    """``(q (n,), k)``: the valid solution of ``sol`` (one target's IKSolutions) nearest ``ref`` (n,)
+    and its slot, each angle at its turn within the limits nearest ``ref`` (the planner's distance,
+    which respects the limits, unlike a wrapped one)."""
+    from ..kinematics import nearest_turn
+
+    q = nearest_turn(robot, np.asarray(sol.q, dtype=float), np.broadcast_to(ref, np.shape(sol.q)))
+    d = np.where(np.asarray(sol.valid, dtype=bool), np.linalg.norm(q - ref, axis=-1), np.inf)
+    k = int(np.argmin(d))
+    return q[k], k
+
+
+def nearest_on_pitch_arm(robot, p, ref):
+    """The solution nearest ``ref`` (n,) of the hand position ``p`` (3,) alone on a pitch arm
+    (:func:`pitch_arm`), whose solutions form a family over the tool's pitch (and, with 5 joints, a
+    free roll, kept at ``ref``'s): ``(pitch, solutions)``, the pitch (rad) of the nearest one and
+    every closed-form solution at that pitch (an IKSolutions, valid within the joint limits; its slot nearest
+    ``ref`` is the one), or None when no pitch reaches ``p`` within the limits.
+
+    A global search, not a local one: the closed form at :data:`PITCH_GRID` pitches over a whole
+    turn, every branch, then the nearest refined on its branch to 1e-10 rad of pitch (a bounded
+    Brent search between the grid's neighbours).
+    """
+    from scipy.optimize import minimize_scalar
+
+    from ..kinematics import ik
+
+    n = robot.dof
+    ref = np.asarray(ref, dtype=float)
+    grid = np.linspace(-np.pi, np.pi, PITCH_GRID, endpoint=False)
+    P = np.broadcast_to(np.asarray(p, dtype=float), (grid.size, 3))
+    sol = ik(robot, P, pitch=grid, q0=np.broadcast_to(ref, (grid.size, n)))
+    d = np.where(sol.valid, _distance(robot, sol.q, ref), np.inf)
+    if not np.isfinite(d).any():
+        return None
+    k, j = np.unravel_index(int(np.argmin(d)), d.shape)
+    label = sol.branches[j]
+    far = 1e3 * (1.0 + float(np.max(d[np.isfinite(d)])))
+
+    def cost(phi):
+        s = ik(robot, p, pitch=phi, q0=ref, branch=label)
+        return float(_distance(robot, s.q[0], ref)) if bool(s.valid[0]) else far
+
+    step = 2 * np.pi / PITCH_GRID
+    best = minimize_scalar(cost, bounds=(grid[k] - step, grid[k] + step), method="bounded",
+                           options={"xatol": 1e-10})
+    phi = float(best.x) if best.fun < d[k, j] else float(grid[k])
+    phi = float(np.pi - np.mod(np.pi - phi, 2 * np.pi))   # in (-pi, pi]
+    return phi, ik(robot, np.asarray(p, dtype=float), pitch=phi, q0=ref)

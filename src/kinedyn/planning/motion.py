@@ -32,6 +32,10 @@ from .branch import (
     branch_labels,
     choose_branch,
     is_family,
+    nearest_on_pitch_arm,
+    nearest_slot,
+    pitch_arm,
+    pitch_problem,
     rest_pose,
 )
 from .checks import motion_warnings
@@ -74,6 +78,9 @@ class Waypoint:
         The target's solutions form a family (a continuum: the arm has more joints than the target
         fixes), of which ``q`` is the one nearest the reference ``how`` names
         (:mod:`kinedyn.planning.branch`).
+    pitch : float or None
+        The tool's pitch at the point, rad: the one asked for, or, for a position alone on a pitch
+        arm, that of the solution taken; None elsewhere.
     """
 
     q: np.ndarray
@@ -82,6 +89,7 @@ class Waypoint:
     how: str = ""
     solutions: object = None
     family: bool = False
+    pitch: float | None = None
 
     def __repr__(self) -> str:
         where = f"hand {self.position}, " if self.position is not None else ""
@@ -198,8 +206,9 @@ class Plan:
 def solve_position(robot, p, near=None, pitch=None):
     """Every IK solution for the hand position ``p`` (3,), m; those outside the joint limits are not
     valid (``IKSolutions.valid``; their angles first moved by whole turns into the limits where that
-    is possible). ``near`` (n,) seeds a numeric solver; ``pitch`` (rad), on a pitch arm, the tool's
-    pitch too."""
+    is possible). ``near`` (n,) seeds a numeric solver (for a redundant target: the reference the
+    answer is nearest); ``pitch`` (rad), on a pitch arm, the tool's pitch too (closed form, four
+    labelled solutions)."""
     from ..kinematics import ik
 
     return ik(robot, np.asarray(p, dtype=float), q0=near, pitch=pitch)
@@ -209,30 +218,41 @@ def _fmt(p) -> str:
     return "(" + ", ".join(f"{float(x):g}" for x in p) + ")"
 
 
-def _solve(robot, p, where, branch, near, how_near, how_branch=GIVEN_REASON):
-    """One hand point: ``(q, label, how, solutions)``. ``branch`` None takes the default
-    (:mod:`kinedyn.planning.branch`): on a closed-form arm its default branch, or the solution
-    nearest ``near`` when given (next to given joints); on a numerically solved arm, and for a
-    redundant target (a family of solutions), the solution nearest ``near`` (the point before), or
-    nearest the rest pose at the first point."""
+def _solve(robot, p, where, branch, near, how_near, how_branch=GIVEN_REASON, pitch=None):
+    """One hand point: ``(q, label, how, solutions, family, pitch)``. ``branch`` None takes the default
+    (:mod:`kinedyn.planning.branch`): on the waist-shoulder-elbow closed form its default branch,
+    or the solution nearest ``near`` when given (next to given joints); on every other arm (numeric,
+    a redundant target whose solutions form a family, a pitch arm given a pitch) the solution
+    nearest ``near`` (the point before), or nearest the rest pose at the first point."""
     p = tuple(float(x) for x in p)
-    closed = robot.ik_geometry.position is not None
-    ref = near if (near is not None or closed) else rest_pose(robot)
-    sol = solve_position(robot, p, ref)
+    three = robot.ik_geometry.position is not None
+    ref = near if (near is not None or three) else rest_pose(robot)
+    family, found = False, None
+    if pitch is None and not three and pitch_arm(robot):  # a position alone: the family over the tool's pitch
+        found = nearest_on_pitch_arm(robot, p, ref)
+        if found is not None:
+            found_pitch, sol = found
+            family = True
+        else:  # no pitch reaches it: the numeric solver says why (out of reach by how much, the limits)
+            sol = solve_position(robot, p, ref)
+    else:
+        sol = solve_position(robot, p, ref, pitch)
     if not bool(np.all(sol.reachable)) or not np.asarray(sol.valid).any():
         why = sol.reason if sol.reason else "no solution within the joint limits"
         raise PathError(f"{where} {_fmt(p)} cannot be reached: {why}", position=p, reason="unreachable")
-    numeric = sol.method == "numeric"
-    if branch is not None and not numeric:
-        how = how_branch
-    elif numeric or near is not None:
-        q, ok = sol.nearest(ref)
-        k = int(np.argmin(np.abs(np.asarray(sol.q) - np.asarray(q)).max(-1)))
-        if is_family(sol):
-            how = f"{FAMILY} {'nearest the rest pose (q = 0 within the joint limits)' if near is None else how_near}"
+    family = family or is_family(sol)
+    if branch is None and (not three or near is not None):
+        q, k = nearest_slot(robot, sol, np.asarray(ref, dtype=float))
+        what = "nearest the rest pose (q = 0 within the joint limits)" if near is None else how_near
+        if family:
+            how = f"{FAMILY} {what}"
+            if pitch is None and pitch_arm(robot) and found is not None:
+                how += f" (tool pitch {math.degrees(found_pitch):.4g} deg)"
         else:
-            how = REST_REASON if near is None else "the solution " + how_near
-        return np.asarray(q, dtype=float), str(sol.branches[k]), how, sol
+            how = "the solution " + what
+        return np.asarray(q, dtype=float), str(sol.branches[k]), how, sol, family, found_pitch if found else pitch
+    if branch is not None:
+        how = how_branch
     else:
         branch, how = choose_branch(sol)
     if branch not in sol.branches:
@@ -242,18 +262,59 @@ def _solve(robot, p, where, branch, near, how_near, how_branch=GIVEN_REASON):
         raise PathError(f"{where} {_fmt(p)} has no solution on branch {branch}"
                         + (f": {sol.reason}" if sol.reason else " within the joint limits"), position=p,
                         reason="branch")
-    return np.asarray(q, dtype=float), branch, how, sol
+    return np.asarray(q, dtype=float), branch, how, sol, family, pitch
 
 
-def check_branch(robot, branch, name="branch") -> str | None:
+def check_pitch(robot, pitch, count, name="pitch") -> list:
+    """``pitch`` as one value (rad) or None per hand point: None (no pitch anywhere), one number
+    (every hand point), or a sequence of ``count`` numbers or None (start, via points, end). Refuses
+    (PlanError, naming ``name``) a count that does not fit, an angle that is not finite or beyond
+    +-pi, and a pitch on an arm that cannot take one."""
+    if pitch is None:
+        return [None] * count
+    if isinstance(pitch, (int, float, np.floating, np.integer)) and not isinstance(pitch, bool):
+        values = [pitch] * count
+    else:
+        try:
+            values = None if isinstance(pitch, (str, bytes, dict)) else list(pitch)
+        except TypeError:
+            values = None
+        if values is None:
+            raise PlanError(f"{name} must be an angle (rad) or one per hand point, got {pitch!r}")
+        if len(values) != count:
+            raise PlanError(f"{name} needs 1 value (every hand point) or {count} (one per hand point: start, via "
+                            f"points, end), got {len(values)}")
+    out = []
+    for v in values:
+        if v is None:
+            out.append(None)
+            continue
+        if isinstance(v, bool) or not isinstance(v, (int, float, np.floating, np.integer)) or not math.isfinite(v):
+            raise PlanError(f"{name} must be a finite angle (rad), got {v!r}")
+        if abs(v) > math.pi:
+            raise PlanError(f"{name} must be within +-pi rad (+-180 deg), got {float(v):g}")
+        out.append(float(v))
+    if any(v is not None for v in out):
+        problem = pitch_problem(robot)
+        if problem is not None:
+            raise PlanError(f"{name}: {problem}")
+    return out
+
+
+def check_branch(robot, branch, name="branch", pitch=False) -> str | None:
     """The canonical label of ``branch`` (a textbook alias such as ``elbow-up`` becomes its label);
     refuse (PlanError, naming ``name``) a branch label ``robot`` does not have, or any label for an
-    arm whose IK for a hand position is numeric. None passes (the default is taken)."""
-    from ..kinematics.inverse_analytic import canonical_branch
+    arm whose IK for a hand position is numeric (``pitch``: every hand point has a tool pitch, which
+    a pitch arm solves in closed form, labelled). None passes (the default is taken)."""
+    from ..kinematics.inverse_analytic import BRANCHES, canonical_branch
 
     if branch is None:
         return None
-    labels = branch_labels(robot)
+    labels = BRANCHES if pitch and pitch_arm(robot) else branch_labels(robot)
+    if labels is None and pitch_arm(robot):
+        raise PlanError(f"{name} picks a closed-form IK branch; {robot.name} solves a hand position in closed form "
+                        "only with a tool pitch: give a pitch at every hand point, or leave "
+                        f"{name} out (each point is then solved nearest the one before)")
     if labels is None:
         raise PlanError(f"{name} picks a closed-form IK branch; {robot.name}'s IK for a hand position is numeric "
                         f"(labels 'solution k' differ from point to point): leave {name} out, each point is then "
@@ -302,7 +363,7 @@ def _duration(duration, name="duration"):
 
 # -------------------------------------------------------------------------- joint space
 def plan(robot, start=None, end=None, *, via=(), start_q=None, end_q=None, via_q=(), profile="cubic",
-         duration=None, durations=None, vmax=None, amax=None, branch=None, name="") -> Plan:
+         duration=None, durations=None, vmax=None, amax=None, branch=None, pitch=None, name="") -> Plan:
     """A joint-space motion from rest to rest, with IK at the hand points.
 
     Parameters
@@ -328,6 +389,12 @@ def plan(robot, start=None, end=None, *, via=(), start_q=None, end_q=None, via_q
         (front-down on the waist-shoulder-elbow family; for a redundant target, whose solutions form
         a family, the one nearest the rest pose at the first point and nearest the point before at
         every later one).
+    pitch : float or sequence, optional
+        The tool's pitch at the hand points, rad (the angle of its approach direction from the
+        horizontal, -pi/2 pointing straight down; see ``kinedyn.ik``): one value for every hand
+        point, or one per hand point (start, via points, end; None for a position alone). For an
+        arm with a waist and three parallel pitch axes (4 joints, 5 with a wrist roll), solved in
+        closed form; the solutions are labelled, and ``branch`` may name one.
 
     Returns
     -------
@@ -356,9 +423,12 @@ def plan(robot, start=None, end=None, *, via=(), start_q=None, end_q=None, via_q
         raise PlanError("via takes hand positions, between hand positions start and end; with joint ends use via_q")
     if via_q and (start_q is None or end_q is None):
         raise PlanError("via_q takes joint values, between start_q and end_q; with hand ends use via")
-    branch = check_branch(robot, branch)
+    count = (start is not None) + len(via) + (end is not None)
+    pitches = check_pitch(robot, pitch, count)
+    branch = check_branch(robot, branch, pitch=count > 0 and all(v is not None for v in pitches))
     duration = _duration(duration)
     vmax, amax = _limits(vmax, amax)
+    three = robot.ik_geometry.position is not None   # the waist-shoulder-elbow closed form: its branch rule
     # the points, in order: None where a hand position is still to be solved
     hand = [start, *via, end] if start is not None else None
     if start_q is not None and end_q is not None:
@@ -367,33 +437,33 @@ def plan(robot, start=None, end=None, *, via=(), start_q=None, end_q=None, via_q
                 _joints(robot, end_q, "end_q")]
         points = [Waypoint(q=r, how=GIVEN_REASON) for r in rows]
         label, reason = None, ""
-    elif hand is not None:  # every point a hand position: one branch, each next the short way from the last
+    elif hand is not None:  # every point a hand position, each next the short way from the last
         points, label, reason = [], branch, ""
-        numeric = None
         for i, p in enumerate(hand):
             where = "the start point" if i == 0 else "the end point" if i == len(hand) - 1 else f"via point {i}"
-            near = None if not points or (numeric is False) else points[-1].q
-            q, lab, how, sol = _solve(robot, p, where, label, near,
-                                      "nearest the start" if i == 1 and not via else "nearest the point before",
-                                      GIVEN_REASON if branch is not None else INHERITED_REASON)
-            numeric = sol.method == "numeric"
+            how_near = "nearest the start" if i == 1 and not via else "nearest the point before"
+            if three:  # one branch: the default (or the named one) at the first point, kept after it
+                q, lab, how, sol, family, tilt = _solve(robot, p, where, label, None, how_near,
+                                                  GIVEN_REASON if branch is not None else INHERITED_REASON)
+            else:      # nearest the rest pose, then each nearest the point before (or the named branch)
+                q, lab, how, sol, family, tilt = _solve(robot, p, where, branch, points[-1].q if points else None,
+                                                  how_near, pitch=pitches[i])
             if not points:
-                label, reason = (None, how) if numeric else (lab, how)
+                label, reason = lab, how
             else:
                 q = nearest_turn(robot, q, points[-1].q)
             points.append(Waypoint(q=np.asarray(q, dtype=float), position=tuple(float(x) for x in p), branch=lab,
-                                   how=how, solutions=sol, family=is_family(sol)))
-        label = label if label is not None else points[0].branch
+                                   how=how, solutions=sol, family=family, pitch=tilt))
     else:  # one end in joints, the other a hand position: nearest the given joints unless a branch is named
         given_start = start_q is not None
         q_given = _joints(robot, start_q if given_start else end_q, "start_q" if given_start else "end_q")
         p = end if given_start else start
         where = "the end point" if given_start else "the start point"
-        q, lab, how, sol = _solve(robot, p, where, branch, None if branch is not None else q_given,
-                                  "nearest " + ("start_q" if given_start else "end_q"))
+        q, lab, how, sol, family, tilt = _solve(robot, p, where, branch, None if branch is not None else q_given,
+                                          "nearest " + ("start_q" if given_start else "end_q"), pitch=pitches[0])
         q = nearest_turn(robot, q, q_given)
         solved = Waypoint(q=np.asarray(q, dtype=float), position=tuple(float(x) for x in p), branch=lab, how=how,
-                          solutions=sol, family=is_family(sol))
+                          solutions=sol, family=family, pitch=tilt)
         given = Waypoint(q=q_given, how=GIVEN_REASON)
         points = [given, solved] if given_start else [solved, given]
         label, reason = lab, how

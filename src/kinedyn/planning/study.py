@@ -80,6 +80,7 @@ class Motion:
     hand_acc: float | None = None
     rpy: tuple | None = None         # line, circle on a 6-joint arm: tool orientation at the start (rad)
     to_rpy: tuple | None = None      # ... and at the end (None: held)
+    pitch: float | tuple | None = None  # joint, via: the tool's pitch at the hand points, rad (one, or one per point)
 
 
 @dataclass(frozen=True)
@@ -176,17 +177,28 @@ def check_study_branches(robot, motions, circle_branches=()) -> tuple[str, str] 
     branches. Run when a study is read, so that a typo is reported before any work."""
     import difflib
 
-    from ..kinematics.inverse_analytic import canonical_branch
+    from ..kinematics.inverse_analytic import BRANCHES, canonical_branch
     from ..kinematics.inverse_pose import POSE_BRANCHES
-    from .branch import branch_labels
+    from .branch import branch_labels, pitch_arm
     from .motion import pose_arm
 
     position = branch_labels(robot)
     pose = POSE_BRANCHES if pose_arm(robot) else position  # a 6-joint arm's lines and circles hold the pose
-    wanted = [(f"motion {i}", "branch", m.branch, pose if m.kind in ("line", "circle") else position)
-              for i, m in enumerate(motions, 1) if m.branch is not None]
+    pitched = pitch_arm(robot)
+
+    def labels_of(m):
+        if m.kind in ("line", "circle"):
+            return pose
+        every = m.pitch is not None and (not isinstance(m.pitch, tuple) or all(v is not None for v in m.pitch))
+        return BRANCHES if pitched and every else position  # a pitch at every hand point: the closed form's
+
+    wanted = [(f"motion {i}", "branch", m.branch, labels_of(m)) for i, m in enumerate(motions, 1)
+              if m.branch is not None]
     wanted += [("ik.circle", "branches", b, position) for b in circle_branches]
     for where, key, label, labels in wanted:
+        if labels is None and pitched:
+            return where, (f'{key} "{label}": this arm solves a hand position in closed form, with labelled branches, '
+                           "only with a tool pitch: give pitch, or leave the key out")
         if labels is None:
             return where, (f'{key} "{label}": this arm has no closed-form IK, so its solutions have no branch '
                            "labels; leave the key out")
@@ -209,7 +221,7 @@ def plan_motion(robot, m: Motion):
     try:
         if m.kind == "joint":
             return plan(robot, m.start, m.end, start_q=m.start_q, end_q=m.end_q, profile=m.profile,
-                        duration=m.duration, vmax=m.vmax, amax=m.amax, branch=m.branch, name=m.name)
+                        duration=m.duration, vmax=m.vmax, amax=m.amax, branch=m.branch, pitch=m.pitch, name=m.name)
         if m.kind == "via":
             profile = "cubic" if m.method == "spline" else "quintic"
             if m.points_q is not None:
@@ -218,7 +230,7 @@ def plan_motion(robot, m: Motion):
                             durations=m.durations, branch=m.branch, name=m.name)
             p = m.points
             return plan(robot, p[0], p[-1], via=p[1:-1], profile=profile, durations=m.durations, branch=m.branch,
-                        name=m.name)
+                        pitch=m.pitch, name=m.name)
         timing = {"duration": m.duration, "profile": m.profile, "branch": m.branch, "hand_speed": m.hand_speed,
                   "hand_acc": m.hand_acc, "name": m.name}
         R0, R1 = (None if r is None else rpy_to_matrix(r) for r in (m.rpy, m.to_rpy))
