@@ -191,3 +191,37 @@ def test_cli_line_on_a_4_axis_arm(capsys, tmp_path):
     # pitch linear in the hand's progress along the line
     frac = (T[:, :3, 3] - a) @ (b - a) / ((b - a) @ (b - a))
     np.testing.assert_allclose(ph, -PI / 2 + frac * PI / 4, atol=1e-9)
+
+
+def test_study_lines_and_circles_on_a_4_axis_arm(tmp_path):
+    from kinedyn.io import ConfigError
+    from kinedyn.io.study import study_from_toml
+    from kinedyn.planning import plan_study
+
+    arm = tmp_path / "desk.toml"
+    kd.save_robot(desk_arm(), arm)
+    text = (f'robot = "{arm}"\n[[motion]]\nkind = "line"\nfrom = [0.35, 0.10, 0.05]\nto = [0.20, -0.25, 0.15]\n'
+            'pitch = [-1.5707963267948966, -0.7853981633974483]\nduration = 2.0\nbranch = "elbow-up"\n'
+            '[[motion]]\nkind = "circle"\ncenter = [0.32, 0.0, 0.08]\nradius = 0.06\nnormal = [0, 0, 1]\n'
+            'pitch = -1.5707963267948966\nhand_speed = 0.1\n')
+    line, circle = plan_study(study_from_toml(text, source=str(tmp_path / "s.toml")))
+    robot = kd.load_robot(arm)
+    q = line.trajectory(np.linspace(0, 2, 201))
+    ph = tool_pitch(robot, q)
+    assert ph[0] == pytest.approx(-PI / 2, abs=1e-9) and ph[-1] == pytest.approx(-PI / 4, abs=1e-9)
+    np.testing.assert_allclose(fk(robot, q[-1])[:3, 3], [0.20, -0.25, 0.15], atol=1e-9)
+    assert line.branch == "front-up"
+    T = fk(robot, circle.trajectory(np.linspace(0, circle.duration, 101)))
+    np.testing.assert_allclose(T[:, :3, 0], np.broadcast_to([0.0, 0.0, -1.0], (101, 3)), atol=1e-9)
+    assert circle.trajectory.hand_peaks()[0] == pytest.approx(0.1, rel=1e-9)
+    for bad, words in [
+        (text.replace("pitch = -1.5707963267948966\n", ""), "give pitch = an angle"),
+        (text.replace('branch = "elbow-up"', 'branch = "front-up-flip"'), "unknown branch"),
+        (text.replace("pitch = [-1.5707963267948966, -0.7853981633974483]", "pitch = [1, 2, 3]"),
+         "pitch must be one angle or two"),
+        (text.replace("pitch = -1.5707963267948966\n", "rpy = [0, 0, 0]\n"), "rpy sets the tool's orientation"),
+        ('[[motion]]\nkind = "line"\nfrom = [1.3, 1.3, 1.3]\nto = [2, 2.5, 2.5]\npitch = 0.0\nduration = 1.0\n',
+         "pitch is the tool's pitch of a 4-axis arm"),
+    ]:
+        with pytest.raises(ConfigError, match=words.replace("[", r"\[")):
+            study_from_toml(bad, source="s.toml")

@@ -31,6 +31,8 @@ that :func:`load_study` reads back to the same study. Schema::
     branch = "front-down"
     # rpy = [r, p, y], to_rpy:    line/circle on a 6-joint arm: the tool's orientation at the start
                                   # (held) and at the end (slerped to it); rad
+    # pitch = p or [p0, p1]:      line/circle on a 4-axis pitch arm: the tool's pitch (held, or
+                                  # from p0 to p1); rad
     [sections]
     include = ["arm", "fk", "ik", "trajectory", "dynamics", "requirements", "sizing", "errata"]
     [output]
@@ -360,9 +362,9 @@ def _motion(ctx, i, m, robot) -> Motion:
                   "amax", "pitch"},
         "via": {"name", "kind", "points", "points_q", "durations", "method", "branch", "pitch"},
         "line": {"name", "kind", "from", "to", "profile", "duration", "branch", "hand_speed", "hand_acc", "rpy",
-                 "to_rpy"},
+                 "to_rpy", "pitch"},
         "circle": {"name", "kind", "center", "radius", "normal", "duration", "start_angle", "sweep",
-                   "profile", "branch", "hand_speed", "hand_acc", "rpy", "to_rpy"},
+                   "profile", "branch", "hand_speed", "hand_acc", "rpy", "to_rpy", "pitch"},
     }[kind]
     for key in m:
         if key not in allowed:
@@ -447,20 +449,41 @@ def _motion(ctx, i, m, robot) -> Motion:
 def _cartesian_keys(ctx, m, kind, robot, where, kw) -> None:
     """A line's or circle's arm and orientation keys: a 3-joint arm places its tool point (no
     orientation); a 6-joint arm with a closed-form pose IK holds the tool pose, its orientation at
-    the start ``rpy`` (required) and at the end ``to_rpy`` (optional: slerped to it); other arms have
-    no Cartesian paths (the reason is named)."""
+    the start ``rpy`` (required) and at the end ``to_rpy`` (optional: slerped to it); a 4-axis pitch
+    arm holds the tool point and ``pitch`` (required: one angle, held, or [start, end]); other arms
+    have no Cartesian paths (the reason is named)."""
     from ..planning.motion import pose_arm
+    from ..trajectory.cartesian.build import pitch_arm
 
     n = robot.dof
-    if n != 3 and not pose_arm(robot):
-        ctx.fail(where, f"a {kind} of the hand needs a 3-joint arm (its IK places the tool point) or a 6-joint arm "
-                        f"with a closed-form pose IK (it holds the tool pose); this robot has {n} joints: use kind = "
+    pitched = pitch_arm(robot)
+    if n != 3 and not pose_arm(robot) and not pitched:
+        ctx.fail(where, f"a {kind} of the hand needs a 3-joint arm (its IK places the tool point), a 4-axis arm with a "
+                        "waist and three parallel pitch axes (it holds the tool's pitch) or a 6-joint arm with a "
+                        f"closed-form pose IK (it holds the tool pose); this robot has {n} joints: use kind = "
                         "\"joint\" or \"via\" between hand positions instead")
+    if "pitch" in m and not pitched:
+        ctx.fail(where, f"pitch is the tool's pitch of a 4-axis arm with a waist and three parallel pitch axes; this "
+                        f"{n}-joint arm's {kind} does not take it: drop it")
+    for key in ("rpy", "to_rpy"):
+        if key in m and not pose_arm(robot):
+            ctx.fail(where, f"{key} sets the tool's orientation, which this {n}-joint arm cannot choose (it "
+                            + ("takes pitch instead" if pitched else "places its tool point only") + "): drop it")
     if n == 3:
-        for key in ("rpy", "to_rpy"):
-            if key in m:
-                ctx.fail(where, f"{key} sets the tool's orientation, which this 3-joint arm cannot choose (it places "
-                                "its tool point only): drop it")
+        return
+    if pitched:
+        if "pitch" not in m:
+            ctx.fail(where, f"a {kind} on this 4-axis arm holds the tool's pitch too: give pitch = an angle (rad, held "
+                            "along the path) or [start, end]")
+        v = m["pitch"]
+        if isinstance(v, list):
+            if len(v) not in (1, 2):
+                ctx.fail(where, f"pitch must be one angle or two ([start, end]), got {_show(v)}")
+            kw["pitch"] = tuple(_vector(ctx, m, "pitch", where, len(v), angle=True))
+        else:
+            kw["pitch"] = (_number(ctx, m, "pitch", where, angle=True),)
+        if any(abs(x) > 2 * math.pi for x in kw["pitch"]):
+            ctx.fail(where, f"pitch must be within +-2 pi rad, got {_show(v)}")
         return
     if "rpy" not in m:
         ctx.fail(where, f"a {kind} on this 6-joint arm holds the tool's orientation too: give rpy = [roll, pitch, "
@@ -545,7 +568,8 @@ branches = ["front-up", "front-down"]    # one animation per elbow branch
 # spline | quintic-blend), "line" (from, to) or "circle" (center, radius, normal, start_angle, sweep);
 # a line or circle takes hand_speed (m/s) and/or hand_acc (m/s^2) instead of duration, to be timed so;
 # on a 6-joint arm it also holds the tool's orientation: rpy = [roll, pitch, yaw] (the start's) and,
-# to turn it along the path, to_rpy (the end's).
+# to turn it along the path, to_rpy (the end's); on a 4-axis pitch arm the tool's pitch (rad): one
+# angle, or [start, end].
 [[motion]]
 name = "report motion"
 kind = "joint"

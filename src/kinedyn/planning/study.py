@@ -80,7 +80,8 @@ class Motion:
     hand_acc: float | None = None
     rpy: tuple | None = None         # line, circle on a 6-joint arm: tool orientation at the start (rad)
     to_rpy: tuple | None = None      # ... and at the end (None: held)
-    pitch: float | tuple | None = None  # joint, via: the tool's pitch at the hand points, rad (one, or one per point)
+    pitch: float | tuple | None = None  # joint, via: the tool's pitch at the hand points, rad (one, or one per
+    # point); line, circle on a 4-axis pitch arm: (held,) or (start, end), rad
 
 
 @dataclass(frozen=True)
@@ -183,8 +184,10 @@ def check_study_branches(robot, motions, circle_branches=()) -> tuple[str, str] 
     from .motion import pose_arm
 
     position = branch_labels(robot)
-    pose = POSE_BRANCHES if pose_arm(robot) else position  # a 6-joint arm's lines and circles hold the pose
     pitched = pitch_arm(robot)
+    # a 6-joint arm's lines and circles hold the pose, a 4-axis pitch arm's the point and pitch (the
+    # position closed form's labels)
+    pose = POSE_BRANCHES if pose_arm(robot) else BRANCHES if pitched else position
 
     def labels_of(m):
         if m.kind in ("line", "circle"):
@@ -241,10 +244,10 @@ def plan_motion(robot, m: Motion):
             if R0 is not None:  # a 6-joint arm: the tool pose at the start (and the end)
                 start = homogeneous(R0, m.start)
                 end = m.end if R1 is None else homogeneous(R1, m.end)
-            return plan_line(robot, start, end, **timing)
+            return plan_line(robot, start, end, pitch=m.pitch, **timing)
         if m.kind == "circle":
             return plan_circle(robot, m.center, m.radius, m.normal, start_angle=m.start_angle, sweep=m.sweep,
-                               orientation=R0, end_orientation=R1, **timing)
+                               orientation=R0, end_orientation=R1, pitch=m.pitch, **timing)
         raise StudyError(f"{m.name}: unknown kind {m.kind!r} (known: {', '.join(MOTION_KINDS)})")
     except TimingError as exc:  # the file's own keys (vmax, hand_speed, ...) are named in the message
         raise StudyInputError(f"{m.name}: {exc}") from None
