@@ -428,7 +428,7 @@ def _motion(ctx, i, m, robot) -> Motion:
                             f"got {_show(d)}")
         kw["durations"] = tuple(float(x) for x in d)
         kw["method"] = _choice(ctx, m, "method", where, ("spline", "quintic-blend"), "spline")
-    if "pitch" in m:
+    if "pitch" in m and kind in ("joint", "via"):  # a line's or circle's pitch: _cartesian_keys
         kw["pitch"] = _pitch(ctx, m, where, kw, robot)
     if kind == "circle":
         for key in ("center", "normal"):
