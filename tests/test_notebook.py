@@ -59,9 +59,12 @@ def test_the_example_notebook_runs_and_shows_its_figures(executed):
     kinds = [o for c in code for o in outputs_by_kind(c)]
     assert not any(kind == "error" for kind, _ in kinds)
     source = "\n".join(c.source for c in code)
-    assert "pitch=-np.pi / 2" in source and ("kd.plan_line(" in source or "kd.plan(" in source)
+    assert "pitch=-np.pi / 2" in source and "kd.plan_line(" in source   # a straight approach, gripper down
+    assert "assert off_line < 1e-9" in source                            # the notebook checks the line itself
     text = "\n".join(o.get("text", "") for c in code for o in c.outputs if o.output_type == "stream")
     assert "approach direction (tool x): [ 0.  0. -1.]" in text and "peak |torque|" in text
+    off = re.search(r"at most ([0-9.e+-]+) mm off the vertical line", text)
+    assert off and float(off.group(1)) < 1e-6
     html = [o["data"]["text/html"] for c in code for o in c.outputs if "text/html" in o.get("data", {})]
     assert any("<IKSolutions" not in h and "front-up" in h and "no (limits)" in h for h in html)  # the IK table
     assert any("Plan(" in h for h in html)
