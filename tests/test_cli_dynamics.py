@@ -238,3 +238,36 @@ def test_torques_table_prints_no_negative_zero(capsys):
     assert code == 0
     row = next(line for line in out.splitlines() if line.startswith("  0.00"))
     assert "-0 " not in row + " " and row.split()[-5:] == ["0", "/", "0", "/", "0"], row
+
+
+def test_torques_peak_table_rows_add_up_with_friction_and_rotors(capsys, tmp_path):
+    """The peak table gives each joint's torque at its peak |tau| and its parts at that same instant, so a
+    row adds up (friction and rotor columns included); the parts' own peaks are a separate table. The
+    row is checked against RNEA plus the drive terms at the printed time."""
+    arm = kinedyn.rrr()
+    links = [lk.replace(viscous=0.02 * (i + 1), coulomb=0.05, motor_inertia=1e-5, gear_ratio=50.0)
+             for i, lk in enumerate(arm.links)]
+    path = tmp_path / "geared.toml"
+    kinedyn.save_robot(arm.replace(links=links), path)
+    code, out, _ = _run(capsys, "torques", "--robot", str(path), "--from-q", "0", "-1", "1", "--to-q", "0.5",
+                        "-0.4", "1.6", "--duration", "1", "--json", str(tmp_path / "t.json"))
+    assert code == 0
+    lines = out.splitlines()
+    k = next(i for i, s in enumerate(lines) if s.startswith("Each joint's torque at its peak"))
+    head = lines[k + 1].split()
+    assert head[:3] == ["joint", "at", "t"] and "friction" in lines[k + 1] and "rotor" in lines[k + 1]
+    assert lines[k + 5].startswith("Each part's own peak")
+    data = json.loads((tmp_path / "t.json").read_text())
+    t = np.array(data["t"])
+    q, qd, qdd = (np.array(data[key]) for key in ("q", "qd", "qdd"))
+    # independently: the links' RNEA (no drives) plus viscous, Coulomb and the rotors' J G^2 q''
+    visc, jm = np.array([0.02, 0.04, 0.06]), 1e-5 * 50.0 ** 2
+    tau = rnea(arm, q, qd, qdd) + visc * qd + 0.05 * np.sign(qd) + jm * qdd
+    for j in range(3):
+        cells = [float(x) for x in lines[k + 2 + j].split()]
+        assert cells[0] == j + 1
+        at = int(np.argmax(np.abs(tau[:, j])))
+        assert cells[1] == pytest.approx(t[at], abs=5e-3)
+        *part_values, total = cells[2:]
+        assert len(part_values) == 5 and sum(part_values) == pytest.approx(total, rel=1e-4, abs=1e-4)
+        assert total == pytest.approx(tau[at, j], rel=1e-4)

@@ -123,26 +123,31 @@ def _text(robot, plan, t, parts, args) -> str:
             "rotor": "rotor", "total": "tau"}
     if rotor:  # the links' M q'' and the rotors' (reflected inertia) part of it
         head["inertial"] = "links M q''"
-    lines.append("Peak |torque| per joint (N m, N for prismatic joints) and when it happens:")
-    lines.append(f"{'joint':>6}" + "".join(f"{head[k]:>12}" for k in keys) + f"{'at t (s)':>10}")
+    lines.append("Each joint's torque at its peak |tau|, and its parts at that instant (they add up to tau; "
+                 "N m, N for prismatic joints):")
+    lines.append(f"{'joint':>6}{'at t (s)':>10}" + "".join(f" {head[k]:>11}" for k in keys))
     for i in range(n):
-        row = f"{i + 1:>6}" + "".join(f"{np.abs(parts[k][:, i]).max():>12.5g}" for k in keys)
-        row += f"{t[int(np.argmax(np.abs(parts['total'][:, i])))]:>10.3g}"
-        lines.append(row)
+        k_peak = int(np.argmax(np.abs(parts["total"][:, i])))
+        lines.append(f"{i + 1:>6}{t[k_peak]:>10.3g}"
+                     + "".join(f" {parts[k][k_peak, i] + 0.0:>11.5g}" for k in keys))  # + 0.0: no "-0"
+    lines.append("Each part's own peak |value| (each at its own time, so these do not add up):")
+    lines.append(f"{'joint':>6}{'':>10}" + "".join(f" {head[k]:>11}" for k in keys[:-1]))
+    for i in range(n):
+        lines.append(f"{i + 1:>6}{'':>10}" + "".join(f" {np.abs(parts[k][:, i]).max():>11.5g}" for k in keys[:-1]))
     lines.append("")
     step = max(1, int(round(0.1 / args.dt))) if t.size > 12 else 1
     lines.append("tau(t) = M q'' + C q' + g" + (" + friction" if fric else "")
                  + (" (M q'' = links + rotor)" if rotor else "")
                  + f" (every {step * args.dt:g} s; --csv for all samples):")
-    lines.append(f"{'t':>6}" + "".join(f"{'tau' + str(i + 1):>11}" for i in range(n))
+    lines.append(f"{'t':>6}" + "".join(f" {'tau' + str(i + 1):>10}" for i in range(n))
                  + "   parts of tau1: " + " / ".join(head[k] for k in keys[:-1]))
     for k in range(0, t.size, step):
-        row = f"{t[k]:>6.2f}" + "".join(f"{parts['total'][k, i] + 0.0:>11.5g}" for i in range(n))
+        row = f"{t[k]:>6.2f}" + "".join(f" {parts['total'][k, i] + 0.0:>10.5g}" for i in range(n))
         row += "   " + " / ".join(f"{parts[key][k, 0] + 0.0:.4g}" for key in keys[:-1])  # + 0.0: no "-0"
         lines.append(row)
     if (t.size - 1) % step:
         k = t.size - 1
-        lines.append(f"{t[k]:>6.2f}" + "".join(f"{parts['total'][k, i]:>11.5g}" for i in range(n)))
+        lines.append(f"{t[k]:>6.2f}" + "".join(f" {parts['total'][k, i] + 0.0:>10.5g}" for i in range(n)))
     return "\n".join(lines)
 
 
