@@ -428,3 +428,17 @@ def test_built_in_arms_by_name_and_as_files(capsys, tmp_path):
     assert load_study(tmp_path / "s.toml").robot.name == kd.planar_2r().name
     code, out, err = cli(capsys, "robot", "--robot", "pumaa560")
     assert code == 2 and "pumaa560" in err
+
+
+def test_robot_names_the_pitch_closed_form_of_a_four_axis_arm(capsys):
+    """`kinedyn robot` says which IK a 4-axis pitch arm gets for poses (its closed form, as `kinedyn ik
+    --pitch` uses), not "numeric"; and the answer is what kd.ik reports as its method."""
+    from pathlib import Path
+
+    path = Path(__file__).parent / "data" / "engineer_arm.toml"
+    assert main(["robot", str(path), "--json"]) == 0
+    info = json.loads(capsys.readouterr().out)["inverse_kinematics"]
+    assert info["pose"].startswith("closed form (waist and three pitch axes")
+    assert info["position"] == "numeric"
+    sol = kd.ik(kd.load_robot(path), [0.35, 0.1, 0.05], pitch=-math.pi / 2)
+    assert sol.method != "numeric" and sol.valid.any()

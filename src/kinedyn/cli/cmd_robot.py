@@ -63,8 +63,12 @@ def describe(robot) -> dict:
 def _ik_kind(robot) -> dict:
     """Which IK ``kinedyn ik`` uses for positions and for poses: a closed form (and which) or numeric."""
     g = robot.ik_geometry
-    pose = f"closed form ({g.pose.family})" if g.pose is not None else (
-        "numeric (redundant arm: the solution nearest q0)" if robot.dof > 6 else "numeric")
+    if g.pose is not None:
+        pose = f"closed form ({g.pose.family})"
+    elif g.lowdof is not None:  # a position and the tool's pitch, or a pose the arm can hold
+        pose = f"closed form ({g.lowdof.family}: a position with --pitch, or a pose it can hold)"
+    else:
+        pose = "numeric (redundant arm: the solution nearest q0)" if robot.dof > 6 else "numeric"
     return {"position": "closed form" if g.position is not None else "numeric", "pose": pose}
 
 
