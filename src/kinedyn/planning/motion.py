@@ -585,12 +585,10 @@ def plan_circle(robot, center, radius, normal=(0.0, 0.0, 1.0), *, start_angle=0.
 
 
 def _rotation(R, name):
-    a = np.asarray(R, dtype=float)
-    if a.shape != (3, 3) or not np.all(np.isfinite(a)):
-        raise PlanError(f"{name} must be a finite rotation matrix (3, 3), got shape {a.shape}")
-    if np.abs(a @ a.T - np.eye(3)).max() > 1e-6 or np.linalg.det(a) <= 0:
-        raise PlanError(f"{name} must be a rotation matrix (orthonormal, det +1)")
-    return a
+    """The rotation matrix ``R`` checked as the Cartesian paths check it, refused as a PlanError."""
+    from ..trajectory.cartesian.task import rotation_array
+
+    return rotation_array(R, name, error=PlanError)
 
 
 def _pose(R, p):

@@ -90,13 +90,14 @@ class Slerp:
         return _exp(self.rotation_vector, np.asarray(s, dtype=float)) @ self.start
 
 
-def rotation_array(R, name) -> np.ndarray:
-    """A rotation matrix (3, 3) as given, checked: orthonormal to 1e-6 and det +1."""
+def rotation_array(R, name, error=InputError) -> np.ndarray:
+    """A rotation matrix (3, 3) as given, checked: orthonormal to 1e-6 and det +1; refused with one
+    ``error`` line (an InputError subclass) naming ``name``."""
     a = np.asarray(R, dtype=float)
     if a.shape != (3, 3) or not np.all(np.isfinite(a)):
-        raise InputError(f"{name} must be a finite rotation matrix (3, 3), got shape {a.shape}")
+        raise error(f"{name} must be a finite rotation matrix (3, 3), got shape {a.shape}")
     if np.abs(a @ a.T - np.eye(3)).max() > 1e-6 or np.linalg.det(a) <= 0:
-        raise InputError(f"{name} must be a rotation (orthonormal, det +1); it is not")
+        raise error(f"{name} must be a rotation (orthonormal, det +1); it is not")
     return a
 
 
