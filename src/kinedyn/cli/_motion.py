@@ -178,7 +178,7 @@ def _plan(args, robot):
     if not cart and (getattr(args, "rpy", None) is not None or getattr(args, "to_rpy", None) is not None):
         raise UsageError("--rpy/--to-rpy set the tool's orientation along --line or --circle; give one of those")
     if cart:  # a 6-joint arm's path keeps one of its pose labels
-        args.branch = planning.motion.cartesian_branch(robot, args.branch, "--branch")
+        args.branch = planning.cartesian.cartesian_branch(robot, args.branch, "--branch")
     else:
         pitch = _pitch(args, robot)
         args.branch = planning.check_branch(robot, args.branch, "--branch",  # a PlanError, bad input: exit 2
@@ -297,7 +297,7 @@ def _lim(vals, name, robot):
 def _orientations(args, robot):
     """The tool orientations (3, 3) at the start and end of a Cartesian path from --rpy/--to-rpy,
     (None, None) for an arm that places its tool point only; one line naming the option else."""
-    from ..planning.motion import pose_arm
+    from ..planning.cartesian import pose_arm
     from ..transforms import rpy_to_matrix
 
     rpy, to_rpy = getattr(args, "rpy", None), getattr(args, "to_rpy", None)

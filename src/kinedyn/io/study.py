@@ -452,7 +452,7 @@ def _cartesian_keys(ctx, m, kind, robot, where, kw) -> None:
     the start ``rpy`` (required) and at the end ``to_rpy`` (optional: slerped to it); a 4-axis pitch
     arm holds the tool point and ``pitch`` (required: one angle, held, or [start, end]); other arms
     have no Cartesian paths (the reason is named)."""
-    from ..planning.motion import pose_arm
+    from ..planning.cartesian import pose_arm
     from ..trajectory.cartesian.build import pitch_arm
 
     n = robot.dof

@@ -13,6 +13,7 @@ study's motions in order. The default branch, when none is named, is decided in 
 """
 
 from .branch import DEFAULT_BRANCH, branch_labels, choose_branch, pitch_arm, pitch_problem, rest_pose
+from .cartesian import plan_circle, plan_line
 from .checks import MotionWarning, motion_warnings
 from .compare import (
     BranchComparison,
@@ -27,18 +28,9 @@ from .compare import (
     compare_profiles,
     holding_torque,
 )
-from .motion import (
-    PROFILES,
-    Plan,
-    PlanError,
-    Waypoint,
-    check_branch,
-    check_pitch,
-    plan,
-    plan_circle,
-    plan_line,
-    solve_position,
-)
+from .joint_space import plan
+from .motion import PROFILES, Plan, PlanError, Waypoint
+from .points import check_branch, check_pitch, solve_position
 from .study import (
     REPORT_COEFFS,
     REPORT_END,

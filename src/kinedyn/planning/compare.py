@@ -27,7 +27,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from .branch import branch_labels
-from .motion import PROFILES, PlanError, plan
+from .joint_space import plan
+from .motion import PROFILES, PlanError
 from .study import Motion, StudyError, plan_motion
 
 __all__ = ["BranchComparison", "BranchRun", "Holding", "MotionComparison", "ProfileComparison", "ProfileRun",

@@ -2,7 +2,8 @@
 
 :mod:`kinedyn.io.study` reads study files (TOML) into these; :func:`check_study_branches` is the
 planner's check of a study's branch labels, run when a file is read; :func:`plan_motion` and
-:func:`plan_study` plan its motions with the one planner (:mod:`kinedyn.planning.motion`).
+:func:`plan_study` plan its motions with the one planner (:mod:`kinedyn.planning.joint_space`,
+:mod:`kinedyn.planning.cartesian`).
 
 The original report's case is defined here once: its hand points :data:`REPORT_START` and
 :data:`REPORT_END`, its arm's lengths, the joint angles and cubic coefficients it printed, and its
@@ -181,7 +182,7 @@ def check_study_branches(robot, motions, circle_branches=()) -> tuple[str, str] 
     from ..kinematics.inverse_analytic import BRANCHES, canonical_branch
     from ..kinematics.inverse_pose import POSE_BRANCHES
     from .branch import branch_labels, pitch_arm
-    from .motion import pose_arm
+    from .cartesian import pose_arm
 
     position = branch_labels(robot)
     pitched = pitch_arm(robot)
@@ -219,7 +220,9 @@ def plan_motion(robot, m: Motion):
     (or whose fields do not go together) is a :class:`StudyError` naming it."""
     from ..trajectory import PathError, TimingError
     from ..transforms import homogeneous, rpy_to_matrix
-    from .motion import PlanError, plan, plan_circle, plan_line
+    from .cartesian import plan_circle, plan_line
+    from .joint_space import plan
+    from .motion import PlanError
 
     try:
         if m.kind == "joint":

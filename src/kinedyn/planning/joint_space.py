@@ -1,0 +1,181 @@
+"""Joint-space motions: :func:`plan`, from rest to rest between hand positions (IK at the ends) or joint
+values, optionally through via points (a C2 cubic spline or a quintic blend)."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+
+from .._checks import shown
+from ..trajectory._base import MAX_DURATION, MIN_DURATION
+from .branch import GIVEN_REASON, INHERITED_REASON
+from .checks import motion_warnings
+from .motion import PROFILES, Plan, PlanError, Waypoint
+from .points import check_branch, check_duration, check_joints, check_limits, check_pitch, solve_point
+
+
+def plan(robot, start=None, end=None, *, via=(), start_q=None, end_q=None, via_q=(), profile="cubic",
+         duration=None, durations=None, vmax=None, amax=None, branch=None, pitch=None, name="") -> Plan:
+    """A joint-space motion from rest to rest, with IK at the hand points.
+
+    Parameters
+    ----------
+    robot : Robot
+    start, end : array_like, shape (3,), optional
+        Hand positions, m (IK on one branch); or give ``start_q`` / ``end_q`` (n,) joint values
+        instead (rad, m), each end either way.
+    via, via_q : sequence of (3,) or of (n,), optional
+        Points to pass between the ends: hand positions (with hand ends) or joint values (with
+        joint ends). The motion is then a C2 cubic spline (``profile="cubic"``) or a quintic blend
+        (``"quintic"``) through them, at rest at both ends.
+    profile : {"cubic", "quintic", "trapezoidal"}
+    duration : float, optional
+        s; default 1 s, or, with ``vmax``/``amax``, the shortest time within them (a trapezoid takes
+        both: its blends then respect the limits). Through via points: split evenly over the segments.
+    durations : sequence of float, optional
+        Through via points: the time of each segment, s.
+    vmax, amax : float or array_like (n,), optional
+        Joint velocity and acceleration limits (rad/s, rad/s^2): the motion is slowed to them.
+    branch : str, optional
+        IK branch of every hand point; default: :mod:`kinedyn.planning.branch`'s policy
+        (front-down on the waist-shoulder-elbow family; for a redundant target, whose solutions form
+        a family, the one nearest the rest pose at the first point and nearest the point before at
+        every later one).
+    pitch : float or sequence, optional
+        The tool's pitch at the hand points, rad (the angle of its approach direction from the
+        horizontal, -pi/2 pointing straight down; see ``kinedyn.ik``): one value for every hand
+        point, or one per hand point (start, via points, end; None for a position alone). For an
+        arm with a waist and three parallel pitch axes (4 joints, 5 with a wrist roll), solved in
+        closed form; the solutions are labelled, and ``branch`` may name one.
+
+    Returns
+    -------
+    Plan
+        With ``checks`` / ``warnings``: a hand detour or an elbow over the head
+        (:func:`kinedyn.planning.motion_warnings`).
+
+    Raises
+    ------
+    PlanError
+        Bad arguments (exit 2 on the command line).
+    PathError
+        A hand point out of reach or without a solution on the branch (exit 1).
+    """
+    from ..kinematics import nearest_turn
+
+    if profile not in PROFILES:
+        raise PlanError(f"profile must be one of {', '.join(PROFILES)}, got {profile!r}")
+    for a, b, key in ((start, start_q, "start"), (end, end_q, "end")):
+        if (a is None) == (b is None):
+            raise PlanError(f"give {key} (a hand position) or {key}_q (joint values), one of them")
+    via, via_q = tuple(via or ()), tuple(via_q or ())
+    if via and via_q:
+        raise PlanError("give via (hand positions) or via_q (joint values), not both")
+    if via and (start is None or end is None):
+        raise PlanError("via takes hand positions, between hand positions start and end; with joint ends use via_q")
+    if via_q and (start_q is None or end_q is None):
+        raise PlanError("via_q takes joint values, between start_q and end_q; with hand ends use via")
+    count = (start is not None) + len(via) + (end is not None)
+    pitches = check_pitch(robot, pitch, count)
+    branch = check_branch(robot, branch, pitch=count > 0 and all(v is not None for v in pitches))
+    duration = check_duration(duration)
+    vmax, amax = check_limits(vmax, amax)
+    three = robot.ik_geometry.position is not None   # the waist-shoulder-elbow closed form: its branch rule
+    # the points, in order: None where a hand position is still to be solved
+    hand = [start, *via, end] if start is not None else None
+    if start_q is not None and end_q is not None:
+        rows = [check_joints(robot, start_q, "start_q"),
+                *(check_joints(robot, q, f"via point {i}") for i, q in enumerate(via_q, 1)),
+                check_joints(robot, end_q, "end_q")]
+        points = [Waypoint(q=r, how=GIVEN_REASON) for r in rows]
+        label, reason = None, ""
+    elif hand is not None:  # every point a hand position, each next the short way from the last
+        points, label, reason = [], branch, ""
+        for i, p in enumerate(hand):
+            where = "the start point" if i == 0 else "the end point" if i == len(hand) - 1 else f"via point {i}"
+            how_near = "nearest the start" if i == 1 and not via else "nearest the point before"
+            if three:  # one branch: the default (or the named one) at the first point, kept after it
+                q, lab, how, sol, family, tilt = solve_point(robot, p, where, label, None, how_near,
+                                                  GIVEN_REASON if branch is not None else INHERITED_REASON)
+            else:      # nearest the rest pose, then each nearest the point before (or the named branch)
+                q, lab, how, sol, family, tilt = solve_point(robot, p, where, branch, points[-1].q if points else None,
+                                                  how_near, pitch=pitches[i])
+            if not points:
+                label, reason = lab, how
+            else:
+                q = nearest_turn(robot, q, points[-1].q)
+            points.append(Waypoint(q=np.asarray(q, dtype=float), position=tuple(float(x) for x in p), branch=lab,
+                                   how=how, solutions=sol, family=family, pitch=tilt))
+    else:  # one end in joints, the other a hand position: nearest the given joints unless a branch is named
+        given_start = start_q is not None
+        q_given = check_joints(robot, start_q if given_start else end_q, "start_q" if given_start else "end_q")
+        p = end if given_start else start
+        where = "the end point" if given_start else "the start point"
+        q, lab, how, sol, family, tilt = solve_point(robot, p, where, branch, None if branch is not None else q_given,
+                                          "nearest " + ("start_q" if given_start else "end_q"), pitch=pitches[0])
+        q = nearest_turn(robot, q, q_given)
+        solved = Waypoint(q=np.asarray(q, dtype=float), position=tuple(float(x) for x in p), branch=lab, how=how,
+                          solutions=sol, family=family, pitch=tilt)
+        given = Waypoint(q=q_given, how=GIVEN_REASON)
+        points = [given, solved] if given_start else [solved, given]
+        label, reason = lab, how
+    pts = np.array([w.q for w in points])
+    if len(points) > 2:
+        traj = _through(pts, profile, duration, durations, vmax, amax)
+        kind = "via"
+    else:
+        if durations is not None:
+            raise PlanError("durations times the segments between via points; give via or via_q (or duration)")
+        traj = _segment(pts[0], pts[1], profile, duration, vmax, amax)
+        kind = "joint"
+    out = Plan(kind=kind, profile=profile, trajectory=traj, branch=label, branch_reason=reason,
+               waypoints=tuple(points), name=name)
+    checks = motion_warnings(robot, out)
+    return dataclasses.replace(out, checks=checks, warnings=tuple(str(c) for c in checks)) if checks else out
+
+
+def _segment(q0, qf, profile, duration, vmax, amax):
+    from ..trajectory import cubic, quintic, scale_to_limits, trapezoidal
+
+    limited = vmax is not None or amax is not None
+    if profile == "trapezoidal":
+        if duration is None and vmax is not None and amax is not None:
+            return trapezoidal(q0, qf, vmax=vmax, amax=amax)
+        return trapezoidal(q0, qf, 1.0 if duration is None else duration, vmax=vmax, amax=amax)
+    if duration is not None and limited:
+        raise PlanError("duration fixes the time and vmax/amax choose it from the limits: give one or the other "
+                        "(a trapezoidal profile takes both: its blends then respect the limits)")
+    traj = (cubic if profile == "cubic" else quintic)(q0, qf, 1.0 if duration is None else duration)
+    if limited and np.any(qf != q0):
+        traj = scale_to_limits(traj, vmax=vmax, amax=amax)
+    return traj
+
+
+def _through(pts, profile, duration, durations, vmax, amax):
+    from ..trajectory import quintic_blend, scale_to_limits, spline
+
+    if profile == "trapezoidal":
+        raise PlanError("a trapezoidal profile is a single segment; through via points use cubic (a spline) "
+                        "or quintic (a quintic blend)")
+    segments = pts.shape[0] - 1
+    if durations is not None:
+        if duration is not None:
+            raise PlanError("give duration (split evenly) or durations (one per segment), not both")
+        d = np.asarray(durations, dtype=float).reshape(-1)
+        if d.size != segments:
+            raise PlanError(f"durations needs {segments} values (one per segment), got {d.size}")
+        if not np.all(np.isfinite(d) & (d > 0)):
+            raise PlanError(f"durations must all be > 0 s, got {d.tolist()}")
+        if not (np.all(d >= MIN_DURATION) and d.sum() <= MAX_DURATION):  # else the spline's solve overflows
+            raise PlanError(f"durations must each be at least {MIN_DURATION:g} s and together at most "
+                            f"{MAX_DURATION:g} s, got {shown(d)}")
+    else:
+        d = np.full(segments, (1.0 if duration is None else duration) / segments)
+    if (vmax is not None or amax is not None) and (duration is not None or durations is not None):
+        raise PlanError("duration/durations fix the time and vmax/amax choose it from the limits: give one or "
+                        "the other")
+    traj = spline(pts, durations=d, bc="clamped") if profile == "cubic" else quintic_blend(pts, durations=d)
+    if vmax is not None or amax is not None:
+        traj = scale_to_limits(traj, vmax=vmax, amax=amax)
+    return traj

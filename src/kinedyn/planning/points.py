@@ -1,0 +1,183 @@
+"""A motion's hand points and arguments: IK at a hand point on one branch (or the solution of a family
+nearest a reference), and the checks of the arguments every planner shares (pitch, branch, joint values,
+joint limits, duration), each refused with one :class:`~kinedyn.planning.motion.PlanError` line."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .._checks import shown
+from ..trajectory.cartesian import PathError
+from .branch import (
+    FAMILY,
+    GIVEN_REASON,
+    branch_labels,
+    choose_branch,
+    is_family,
+    nearest_on_pitch_arm,
+    nearest_slot,
+    pitch_arm,
+    pitch_problem,
+    rest_pose,
+)
+from .motion import JOINT_BOUND, PlanError
+
+
+def solve_position(robot, p, near=None, pitch=None):
+    """Every IK solution for the hand position ``p`` (3,), m; those outside the joint limits are not
+    valid (``IKSolutions.valid``; their angles first moved by whole turns into the limits where that
+    is possible). ``near`` (n,) seeds a numeric solver (for a redundant target: the reference the
+    answer is nearest); ``pitch`` (rad), on a pitch arm, the tool's pitch too (closed form, four
+    labelled solutions)."""
+    from ..kinematics import ik
+
+    return ik(robot, np.asarray(p, dtype=float), q0=near, pitch=pitch)
+
+
+def point_text(p) -> str:
+    return "(" + ", ".join(f"{float(x):g}" for x in p) + ")"
+
+
+def solve_point(robot, p, where, branch, near, how_near, how_branch=GIVEN_REASON, pitch=None):
+    """One hand point: ``(q, label, how, solutions, family, pitch)``. ``branch`` None takes the default
+    (:mod:`kinedyn.planning.branch`): on the waist-shoulder-elbow closed form its default branch,
+    or the solution nearest ``near`` when given (next to given joints); on every other arm (numeric,
+    a redundant target whose solutions form a family, a pitch arm given a pitch) the solution
+    nearest ``near`` (the point before), or nearest the rest pose at the first point."""
+    p = tuple(float(x) for x in p)
+    three = robot.ik_geometry.position is not None
+    ref = near if (near is not None or three) else rest_pose(robot)
+    family, found = False, None
+    if pitch is None and not three and pitch_arm(robot):  # a position alone: the family over the tool's pitch
+        found = nearest_on_pitch_arm(robot, p, ref)
+        if found is not None:
+            found_pitch, sol = found
+            family = True
+        else:  # no pitch reaches it: the numeric solver says why (out of reach by how much, the limits)
+            sol = solve_position(robot, p, ref)
+    else:
+        sol = solve_position(robot, p, ref, pitch)
+    if not bool(np.all(sol.reachable)) or not np.asarray(sol.valid).any():
+        why = sol.reason if sol.reason else "no solution within the joint limits"
+        raise PathError(f"{where} {point_text(p)} cannot be reached: {why}", position=p, reason="unreachable")
+    family = family or is_family(sol)
+    if branch is None and (not three or near is not None):
+        q, k = nearest_slot(robot, sol, np.asarray(ref, dtype=float))
+        what = "nearest the rest pose (q = 0 within the joint limits)" if near is None else how_near
+        if family:
+            how = f"{FAMILY} {what}"
+            if pitch is None and pitch_arm(robot) and found is not None:
+                how += f" (tool pitch {math.degrees(found_pitch):.4g} deg)"
+        else:
+            how = "the solution " + what
+        return np.asarray(q, dtype=float), str(sol.branches[k]), how, sol, family, found_pitch if found else pitch
+    if branch is not None:
+        how = how_branch
+    else:
+        branch, how = choose_branch(sol)
+    if branch not in sol.branches:
+        raise PlanError(f"branch must be one of {', '.join(sol.branches)}, got {branch!r}")
+    q, ok = sol.branch(branch)
+    if not bool(ok):
+        raise PathError(f"{where} {point_text(p)} has no solution on branch {branch}"
+                        + (f": {sol.reason}" if sol.reason else " within the joint limits"), position=p,
+                        reason="branch")
+    return np.asarray(q, dtype=float), branch, how, sol, family, pitch
+
+
+def check_pitch(robot, pitch, count, name="pitch") -> list:
+    """``pitch`` as one value (rad) or None per hand point: None (no pitch anywhere), one number
+    (every hand point), or a sequence of ``count`` numbers or None (start, via points, end). Refuses
+    (PlanError, naming ``name``) a count that does not fit, an angle that is not finite or beyond
+    +-pi, and a pitch on an arm that cannot take one."""
+    if pitch is None:
+        return [None] * count
+    if isinstance(pitch, (int, float, np.floating, np.integer)) and not isinstance(pitch, bool):
+        values = [pitch] * count
+    else:
+        try:
+            values = None if isinstance(pitch, (str, bytes, dict)) else list(pitch)
+        except TypeError:
+            values = None
+        if values is None:
+            raise PlanError(f"{name} must be an angle (rad) or one per hand point, got {pitch!r}")
+        if len(values) != count:
+            raise PlanError(f"{name} needs 1 value (every hand point) or {count} (one per hand point: start, via "
+                            f"points, end), got {len(values)}")
+    out = []
+    for v in values:
+        if v is None:
+            out.append(None)
+            continue
+        if isinstance(v, bool) or not isinstance(v, (int, float, np.floating, np.integer)) or not math.isfinite(v):
+            raise PlanError(f"{name} must be a finite angle (rad), got {v!r}")
+        if abs(v) > math.pi:
+            raise PlanError(f"{name} must be within +-pi rad (+-180 deg), got {float(v):g}")
+        out.append(float(v))
+    if any(v is not None for v in out):
+        problem = pitch_problem(robot)
+        if problem is not None:
+            raise PlanError(f"{name}: {problem}")
+    return out
+
+
+def check_branch(robot, branch, name="branch", pitch=False) -> str | None:
+    """The canonical label of ``branch`` (a textbook alias such as ``elbow-up`` becomes its label);
+    refuse (PlanError, naming ``name``) a branch label ``robot`` does not have, or any label for an
+    arm whose IK for a hand position is numeric (``pitch``: every hand point has a tool pitch, which
+    a pitch arm solves in closed form, labelled). None passes (the default is taken)."""
+    from ..kinematics.inverse_analytic import BRANCHES, canonical_branch
+
+    if branch is None:
+        return None
+    labels = BRANCHES if pitch and pitch_arm(robot) else branch_labels(robot)
+    if labels is None and pitch_arm(robot):
+        raise PlanError(f"{name} picks a closed-form IK branch; {robot.name} solves a hand position in closed form "
+                        "only with a tool pitch: give a pitch at every hand point, or leave "
+                        f"{name} out (each point is then solved nearest the one before)")
+    if labels is None:
+        raise PlanError(f"{name} picks a closed-form IK branch; {robot.name}'s IK for a hand position is numeric "
+                        f"(labels 'solution k' differ from point to point): leave {name} out, each point is then "
+                        "solved nearest the one before")
+    canonical = canonical_branch(branch)
+    if canonical not in labels:
+        raise PlanError(f"{name} must be one of {', '.join(labels)} (or a textbook alias: "
+                        f"{alias_list()}), got {branch!r}")
+    return canonical
+
+
+def alias_list() -> str:
+    from ..kinematics.inverse_analytic import BRANCH_ALIASES
+
+    return ", ".join(f"{a} = {b}" for a, b in BRANCH_ALIASES.items())
+
+
+def check_joints(robot, q, name):
+    q = np.asarray(q, dtype=float)
+    if q.shape != (robot.dof,) or not np.all(np.isfinite(q)):
+        raise PlanError(f"{name} needs {robot.dof} finite joint values for {robot.name!r}, got {shown(q)}")
+    if np.any(np.abs(q) > JOINT_BOUND):
+        raise PlanError(f"{name} must be within +-{JOINT_BOUND:g} (rad, m), got {shown(q)}")
+    return q
+
+
+def check_limits(vmax, amax):
+    out = []
+    for name, v in (("vmax", vmax), ("amax", amax)):
+        if v is not None:
+            a = np.asarray(v, dtype=float)
+            if a.size == 0 or not np.all(np.isfinite(a) & (a > 0)):
+                raise PlanError(f"{name} must be > 0, got {a.tolist()}")
+            v = float(a) if a.ndim == 0 else (float(a[0]) if a.size == 1 else a)
+        out.append(v)
+    return out
+
+
+def check_duration(duration, name="duration"):
+    if duration is None:
+        return None
+    if isinstance(duration, bool) or not (math.isfinite(duration) and duration > 0):
+        raise PlanError(f"{name} must be > 0 s, got {duration}")
+    return float(duration)
