@@ -480,3 +480,86 @@ def test_log_jacobian_inverse_against_finite_differences():
             d = (rotation_vector(Rt @ (rot(w * h) @ R).T) - rotation_vector(Rt @ (rot(-w * h) @ R).T)) / (2 * h)
             phi = rotation_vector(Rt @ R.T)
             np.testing.assert_allclose(d, -log_jacobian_inverse(phi, w[:, None])[:, 0], atol=1e-7)
+
+
+def _varied_arms():
+    """Random arms for the fast kernels: both conventions, 1-7 joints, prismatic joints, base and
+    tool frames, some joints turning the other way (direction = -1)."""
+    for seed in range(24):
+        rng = np.random.default_rng(500 + seed)
+        robot = random_robot(rng, int(rng.integers(1, 8)), "dh" if seed % 2 else "mdh",
+                             prismatic=True if seed % 3 == 0 else None, inertia=False, base=seed % 4 != 0)
+        if seed % 3 != 1:
+            dirs = rng.choice([-1, 1], robot.dof)
+            robot = robot.replace(links=[lk.replace(direction=int(s)) for lk, s in zip(robot.links, dirs,
+                                                                                          strict=True)])
+        yield rng, robot
+
+
+def test_fast_pose_and_jacobian_pass_equals_fk_and_jacobian():
+    from kinedyn.kinematics.jacobian import _pose_jacobian_columns
+
+    for rng, robot in _varied_arms():
+        q = rng.uniform(-3, 3, (9, robot.dof))
+        T, J = kd.fk(robot, q), kd.jacobian(robot, q)
+        for angular in (True, False):
+            C, p, Jc = _pose_jacobian_columns(robot, q, angular=angular)
+            np.testing.assert_allclose(C.transpose(2, 1, 0), T[:, :3, :3], rtol=0, atol=1e-12)
+            np.testing.assert_allclose(p.T, T[:, :3, 3], rtol=0, atol=1e-12)
+            np.testing.assert_allclose(Jc.transpose(2, 0, 1), J if angular else J[:, :3], rtol=0, atol=1e-12)
+
+
+def _rotations(axes, angles):
+    axes = axes / np.linalg.norm(axes, axis=-1, keepdims=True)
+    K = np.zeros(axes.shape[:-1] + (3, 3))
+    K[..., 0, 1], K[..., 0, 2], K[..., 1, 2] = -axes[..., 2], axes[..., 1], -axes[..., 0]
+    K -= np.swapaxes(K, -1, -2)
+    a = np.asarray(angles)[..., None, None]
+    return np.eye(3) + np.sin(a) * K + (1 - np.cos(a)) * K @ K
+
+
+def test_rotation_error_from_columns_equals_the_rotation_vector_of_the_product():
+    """Small errors, large ones and errors within 1e-12..1e-1 rad of a half turn (the symmetric-part
+    branch), against the reference on the (N, 3, 3) products."""
+    from kinedyn.kinematics.inverse_numeric import rotation_error_columns
+
+    rng = np.random.default_rng(4)
+    N = 2000
+    R = _rotations(rng.normal(size=(N, 3)), rng.uniform(0, PI, N))
+    err = np.concatenate([rng.uniform(0, PI, N // 2), PI - 10 ** rng.uniform(-12, -1, N // 4),
+                          10 ** rng.uniform(-12, -1, N // 4)])
+    Rt = _rotations(rng.normal(size=(N, 3)), err) @ R
+    fast = rotation_error_columns(R.transpose(2, 1, 0), Rt.transpose(2, 1, 0)).T
+    ref = rotation_vector(Rt @ np.swapaxes(R, -1, -2))
+    np.testing.assert_allclose(fast, ref, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(np.linalg.norm(fast, axis=-1), err, rtol=0, atol=1e-7)
+
+
+def test_fast_task_equals_the_plain_task():
+    """The Levenberg-Marquardt loop's residual and Jacobian (component-major, scaled) against
+    ``_task`` (built on fk / jacobian and rotation_vector): pose and position targets, weights of 1,
+    uneven weights and a free orientation component (the exact log-map Jacobian)."""
+    from kinedyn.kinematics.inverse_numeric import _task, _task_columns, arm_size
+
+    for rng, robot in _varied_arms():
+        n = robot.dof
+        q = rng.uniform(-3, 3, (11, n))
+        T = kd.fk(robot, rng.uniform(-3, 3, (11, n)))
+        L = arm_size(robot)
+        colscale = np.where(robot.revolute, 1.0, L)
+        for pose in (True, False):
+            for w in ([1.0] * 6, [1.0, 2.0, 0.5, 1.0, 0.0, 3.0], [0.3, 1.0, 1.0, 2.0, 2.0, 2.0]):
+                sw = np.sqrt(np.array(w if pose else w[:3]))
+                tR = T[:, :3, :3] if pose else None
+                e, perr, oerr, J = _task(robot, q, T[:, :3, 3], tR, L, sw)
+                rows = np.concatenate([sw[:3] / L, sw[3:]])
+                scale = (rows[:, None] * colscale)[..., None]
+                e2, perr2, oerr2, J2 = _task_columns(robot, q, T[:, :3, 3].T.copy(),
+                                                     None if tR is None else tR.transpose(2, 1, 0), L, sw, scale)
+                np.testing.assert_allclose(e2.T, e, rtol=0, atol=1e-12)
+                np.testing.assert_allclose(perr2, perr, rtol=0, atol=1e-12)
+                np.testing.assert_allclose(J2, J * colscale, rtol=0, atol=1e-12)
+                if pose:
+                    np.testing.assert_allclose(oerr2, oerr, rtol=0, atol=1e-12)
+                else:
+                    assert oerr2 is None and oerr is None

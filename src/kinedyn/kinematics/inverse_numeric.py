@@ -20,7 +20,7 @@ from .. import _batch
 from .._checks import finite_array
 from ..errors import InputError
 from .inverse_analytic import wrap_inplace
-from .jacobian import _tool_and_jacobian
+from .jacobian import _pose_jacobian_columns, _tool_and_jacobian
 
 DEDUPE = 1e-6  # solutions closer than this (rad, or fraction of the arm's size) are the same one
 SEED_NEAR = 1e-3  # a family seed this near a known solution would only find it again: not run
@@ -133,7 +133,8 @@ def arm_size(robot) -> float:
 
 
 def rotation_vector(R: np.ndarray) -> np.ndarray:
-    """Axis times angle (..., 3) of rotations R (..., 3, 3), angle in [0, pi]."""
+    """Axis times angle (..., 3) of rotations R (..., 3, 3), angle in [0, pi] (the plain reference of
+    :func:`rotation_error_columns`)."""
     v = 0.5 * np.stack([R[..., 2, 1] - R[..., 1, 2], R[..., 0, 2] - R[..., 2, 0],
                         R[..., 1, 0] - R[..., 0, 1]], -1)
     s = np.linalg.norm(v, axis=-1)
@@ -144,16 +145,39 @@ def rotation_vector(R: np.ndarray) -> np.ndarray:
     out = v * factor[..., None]
     near_pi = c < -0.99   # theta > 172 deg: sin(theta) < 0.14, v loses digits
     if np.any(near_pi):
-        # sin(theta) is small here: take the axis from the symmetric part, the sign from v.
-        Rn = R[near_pi]
-        cn = c[near_pi]
-        Bm = 0.5 * (Rn + np.swapaxes(Rn, -1, -2)) - cn[:, None, None] * np.eye(3)
-        diag = np.diagonal(Bm, axis1=-2, axis2=-1)
-        k = np.argmax(diag, axis=-1)
-        col = np.take_along_axis(Bm, k[:, None, None], axis=-1)[..., 0]
-        axis = col / np.linalg.norm(col, axis=-1, keepdims=True)
-        sign = np.where(np.sum(axis * v[near_pi], -1) < 0, -1.0, 1.0)
-        out[near_pi] = axis * (sign * theta[near_pi])[:, None]
+        out[near_pi] = _near_half_turn(R[near_pi], c[near_pi], v[near_pi], theta[near_pi])
+    return out
+
+
+def _near_half_turn(R, c, v, theta):
+    """Rotation vectors (m, 3) of rotations R (m, 3, 3) turned by nearly half a turn (cos theta = c
+    (m,) < -0.99, where ``sin(theta)`` is small and v (m, 3), the vector part, has lost digits): the
+    axis from the symmetric part, the sign from v."""
+    Bm = 0.5 * (R + np.swapaxes(R, -1, -2)) - c[:, None, None] * np.eye(3)
+    diag = np.diagonal(Bm, axis1=-2, axis2=-1)
+    k = np.argmax(diag, axis=-1)
+    col = np.take_along_axis(Bm, k[:, None, None], axis=-1)[..., 0]
+    axis = col / np.linalg.norm(col, axis=-1, keepdims=True)
+    sign = np.where(np.sum(axis * v, -1) < 0, -1.0, 1.0)
+    return axis * (sign * theta)[:, None]
+
+
+def rotation_error_columns(C: np.ndarray, Ct: np.ndarray) -> np.ndarray:
+    """The rotation vector (3, N) of ``R_target R^T``, component-major: C and Ct (3, 3, N) hold the
+    columns of R and of R_target (``C[k]`` is column k). :func:`rotation_vector`'s result from one
+    product G = ``R R_target^T`` (3, 3, N) (the transpose of the error rotation), without forming
+    (N, 3, 3) matrices: v = vee of G's skew part, cos theta from its trace."""
+    G = np.einsum("kin,kjn->ijn", C, Ct)
+    v = 0.5 * np.stack([G[1, 2] - G[2, 1], G[2, 0] - G[0, 2], G[0, 1] - G[1, 0]])
+    s = np.sqrt(np.einsum("in,in->n", v, v))
+    c = np.clip(0.5 * (G[0, 0] + G[1, 1] + G[2, 2] - 1.0), -1.0, 1.0)
+    theta = np.arctan2(s, c)
+    small = s < 1e-300
+    out = v * np.where(small, 1.0, theta / np.where(small, 1.0, s))
+    near_pi = np.flatnonzero(c < -0.99)   # as in rotation_vector
+    if near_pi.size:
+        R = G[:, :, near_pi].transpose(2, 1, 0)      # the error rotations (m, 3, 3)
+        out[:, near_pi] = _near_half_turn(R, c[near_pi], v[:, near_pi].T, theta[near_pi]).T
     return out
 
 
@@ -184,7 +208,9 @@ def log_jacobian_inverse(phi: np.ndarray, W: np.ndarray) -> np.ndarray:
 def _task(robot, q, target_p, target_R, L, sw):
     """The least-squares problem at q (M, n): scaled residual e (M, 3 or 6), weighted position and
     orientation errors (M,) (orientation None for a position target), and the Jacobian of -e (M,
-    rows, n) in joint units (columns of prismatic joints per metre).
+    rows, n) in joint units (columns of prismatic joints per metre). The plain version, on
+    (M, 3, 3) matrices (used by :func:`nearest_solution`); :func:`solve` runs the component-major
+    :func:`_task_columns`, tested against it.
 
     The rows are ``sw`` (root weights) times: position error / L, and the rotation vector phi of
     ``R_target R_tool^T`` (rad). Its Jacobian rows are the angular rows of the arm's Jacobian, the
@@ -207,6 +233,32 @@ def _task(robot, q, target_p, target_R, L, sw):
     J[:, 3:] *= sw[3:, None]
     eo = phi * sw[3:]
     return np.concatenate([ep / L, eo], -1), perr, np.sqrt(np.einsum("ij,ij->i", eo, eo)), J
+
+
+def _task_columns(robot, q, tp, Ct, L, sw, scale):
+    """:func:`_task` for the Levenberg-Marquardt loop, component-major: targets tp (3, M) and Ct
+    (3, 3, M) (columns of R_target, :func:`rotation_error_columns`; None for a position target),
+    ``scale`` (rows, n, 1) the row scaling (``sw / L``, ``sw``) times the column scaling (prismatic
+    columns times L). Returns the residual e (rows, M), the errors perr, oerr (M,) (oerr None for a
+    position target) and the scaled Jacobian of -e as an (M, rows, n) view of a (rows, n, M) array:
+    :func:`_task`'s times the column scaling (tests/test_ik_numeric.py checks the two against each
+    other), from :func:`kinedyn.kinematics.jacobian._pose_jacobian_columns`."""
+    pose = Ct is not None
+    C, p, J = _pose_jacobian_columns(robot, q, angular=pose)
+    ep = tp - p
+    ep *= sw[:3, None]
+    perr = np.sqrt(np.einsum("in,in->n", ep, ep))
+    ep /= L
+    if not pose:
+        J *= scale
+        return ep, perr, None, J.transpose(2, 0, 1)
+    phi = rotation_error_columns(C, Ct)
+    if np.any(sw[3:] == 0) and np.any(sw[3:] > 0):
+        Jv = J.transpose(2, 0, 1)
+        Jv[:, 3:] = log_jacobian_inverse(phi.T, Jv[:, 3:])
+    J *= scale
+    phi *= sw[3:, None]
+    return np.concatenate([ep, phi]), perr, np.sqrt(np.einsum("in,in->n", phi, phi)), J.transpose(2, 0, 1)
 
 
 def random_starts(robot, n_starts: int, seed, L: float, limits: bool = False) -> np.ndarray:
@@ -253,40 +305,47 @@ def solve(robot, target_p, target_R, q, tol: float, max_iter: int, weights=None)
     colscale = np.where(rev, 1.0, L)       # prismatic variables measured in arm lengths
     ang_tol = tol / L
     sw = root_weights(weights, pose)
+    rows = np.concatenate([sw[:3] / L, sw[3:]])
+    scale = (rows[:, None] * colscale)[..., None]         # (rows, n, 1): J's row and column scaling
 
-    def evaluate(qs, idx):
-        e, perr, oerr, J = _task(robot, qs, target_p[idx], None if target_R is None else target_R[idx], L, sw)
+    def evaluate(qs, tp, Ct):
+        """Cost |e|^2, errors, normal matrix J^T J (A, n, n), gradient J^T e (A, n), converged."""
+        e, perr, oerr, J = _task_columns(robot, qs, tp, Ct, L, sw, scale)
         ok = perr <= tol
         if oerr is not None:
             ok &= oerr <= ang_tol
-        return e, np.einsum("ij,ij->i", e, e), perr, oerr, J * colscale, ok
+        H = np.swapaxes(J, -1, -2) @ J
+        return np.einsum("in,in->n", e, e), perr, oerr, H, np.einsum("mji,jm->mi", J, e), ok
 
     q = np.array(q, dtype=float)
-    e, cost, perr, oerr, Jw, conv = evaluate(q, np.arange(M))
+    tp = np.ascontiguousarray(np.asarray(target_p, dtype=float).T)                     # (3, M)
+    Ct = None if not pose else np.ascontiguousarray(np.asarray(target_R, dtype=float).transpose(2, 1, 0))
+    cost, perr, oerr, H, g, conv = evaluate(q, tp, Ct)
     # Active-set arrays: only problems still iterating are carried along; accepted steps only
-    # ever lower the cost, so the end point of a problem is its best point.
-    a_idx = np.flatnonzero(~conv)
-    aq, ae, aJ, acost = q[a_idx], e[a_idx], Jw[a_idx], cost[a_idx]
+    # ever lower the cost, so the end point of a problem is its best point. The normal matrix and
+    # gradient are those of the current point: a rejected step changes only the damping.
+    keep = ~conv
+    a_idx = np.flatnonzero(keep)
+    aq, aH, ag, acost = q[a_idx], H[a_idx], g[a_idx], cost[a_idx]
+    atp, aCt = tp[:, a_idx], None if Ct is None else Ct[..., a_idx]
     alam = np.full(a_idx.size, 1e-2)
     astall = np.zeros(a_idx.size, np.int64)
-    eye = np.eye(n)
     for _ in range(max_iter):
         if a_idx.size == 0:
             break
-        A = np.swapaxes(aJ, -1, -2) @ aJ
-        g = np.einsum("mji,mj->mi", aJ, ae)
-        A += alam[:, None, None] * eye
-        step = np.linalg.solve(A, g[..., None])[..., 0]
+        Hd = aH.copy()
+        Hd.reshape(-1, n * n)[:, :: n + 1] += alam[:, None]        # J^T J + lambda I
+        step = np.linalg.solve(Hd, ag[..., None])[..., 0]
         big = np.max(np.abs(step), axis=-1)
         step *= np.minimum(1.0, math.pi / np.maximum(big, 1e-300))[:, None]   # at most half a turn
         qc = aq + step * colscale
-        ce, ccost, cperr, coerr, cJ, cok = evaluate(qc, a_idx)
+        ccost, cperr, coerr, cH, cg, cok = evaluate(qc, atp, aCt)
         acc = ccost < acost
         # Accept: move, relax the damping; reject: stay, stiffen it.
         astall = np.where(acc & (ccost < 0.99 * acost), 0, astall + 1)
-        aq = np.where(acc[:, None], qc, aq)
-        ae = np.where(acc[:, None], ce, ae)
-        aJ = np.where(acc[:, None, None], cJ, aJ)
+        np.copyto(aq, qc, where=acc[:, None])
+        np.copyto(aH, cH, where=acc[:, None, None])
+        np.copyto(ag, cg, where=acc[:, None])
         acost = np.where(acc, ccost, acost)
         alam = np.where(acc, np.maximum(alam * 0.3, 1e-15), alam * 3.0)
         bi = a_idx[acc]
@@ -297,8 +356,10 @@ def solve(robot, target_p, target_R, q, tol: float, max_iter: int, weights=None)
         conv[a_idx[now]] = True
         keep = ~now & (astall < STALL) & (alam < 1e12)
         if not keep.all():
-            a_idx, aq, ae, aJ, acost = a_idx[keep], aq[keep], ae[keep], aJ[keep], acost[keep]
-            alam, astall = alam[keep], astall[keep]
+            a_idx, aq, aH, ag, acost = a_idx[keep], aq[keep], aH[keep], ag[keep], acost[keep]
+            alam, astall, atp = alam[keep], astall[keep], atp[:, keep]
+            if aCt is not None:
+                aCt = aCt[..., keep]
     wrap_revolute(q, rev)
     return q, conv, perr, oerr
 

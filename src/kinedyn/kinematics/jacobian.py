@@ -53,6 +53,41 @@ def _tool_and_jacobian(robot, q2, rotation: bool, angular: bool):
     return pos, rot, J
 
 
+def _pose_jacobian_columns(robot, q2, angular: bool = True):
+    """The numeric IK's pose + Jacobian pass for q2 (N, n), component-major (no chunking: the
+    caller's batch is a bounded round of problems).
+
+    Returns the tool's rotation columns C (3, 3, N) (``C[k]`` is column k of the tool rotation, x y z
+    along axis 1), its position p (3, N), and the geometric Jacobian in the layout (rows, n, N),
+    rows 6 (``[v; w]`` as :func:`jacobian`) with ``angular``, else 3. One walk of the chain
+    (:func:`kinedyn.kinematics.forward._chain` with the joint axes), then each column from the
+    axis direction z and point o in whole-array products: ``z x (p - o)`` (revolute) or z
+    (prismatic) for the linear rows, z or 0 for the angular ones. ``J.transpose(2, 0, 1)`` is
+    :func:`jacobian`'s (N, rows, n) (tests/test_ik_numeric.py checks them against each other).
+    """
+    N, n = q2.shape
+    z = np.empty((n, 3, N))
+    o = np.empty((n, 3, N))
+    c0, c1, c2, p = _chain(robot, q2, axes_out=(z, o))
+    C = np.stack([c0, c1, c2])
+    J = np.empty((6 if angular else 3, n, N))
+    d = p - o                                                  # (n, 3, N) tool point from each axis
+    np.multiply(z[:, 1], d[:, 2], out=J[0])
+    J[0] -= z[:, 2] * d[:, 1]
+    np.multiply(z[:, 2], d[:, 0], out=J[1])
+    J[1] -= z[:, 0] * d[:, 2]
+    np.multiply(z[:, 0], d[:, 1], out=J[2])
+    J[2] -= z[:, 1] * d[:, 0]
+    if angular:
+        J[3:] = z.transpose(1, 0, 2)
+    prismatic = np.flatnonzero(~robot.revolute)
+    if prismatic.size:
+        J[:3, prismatic] = z[prismatic].transpose(1, 0, 2)
+        if angular:
+            J[3:, prismatic] = 0.0
+    return C, np.ascontiguousarray(p), J
+
+
 def _rows(J, which: str, n: int):
     if which == "auto":
         which = "translational" if n <= 3 else "full"
