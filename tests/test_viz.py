@@ -234,6 +234,31 @@ def test_plot_torques_one_panel_per_joint_with_the_split():
     assert_picture(png(fig6), px((style.FIGSIZE_TIME[0] * 1.6, 1.0 + 2.0 * 3)))
 
 
+def test_a_joint_that_carries_nothing_is_drawn_flat_not_as_blown_up_rounding_noise():
+    """A vertical waist under gravity: its torque is 0 up to 1e-18 N m of rounding. Drawn as it is,
+    matplotlib fills the panel with that noise (an axis in units of 1e-18); it is drawn as 0."""
+    rng = np.random.default_rng(3)
+    t = np.linspace(0, 1, 51)
+    c = _components(t)
+    noise = 1e-18 * rng.standard_normal(len(t))
+    for k in c:
+        c[k] = np.array(c[k], dtype=float)
+        c[k][:, 0] = noise if k in ("total", "inertial") else 0.0
+    fig = plot_torques(t, c)
+    for ln in fig.axes[0].get_lines():
+        assert not np.any(ln.get_ydata()), ln.get_label()
+    lo, hi = fig.axes[0].get_ylim()
+    assert hi - lo > 1e-6  # not a 1e-18 axis
+    total = [ln for ln in fig.axes[1].get_lines() if ln.get_label() == "total"][0]
+    np.testing.assert_allclose(total.get_ydata(), c["total"][:, 1])  # real torques untouched
+    qd = np.column_stack([noise, np.sin(t)])
+    fig = plot_joints(t, np.zeros((len(t), 2)), qd)
+    assert not np.any(fig.axes[1].get_lines()[0].get_ydata())
+    np.testing.assert_allclose(fig.axes[1].get_lines()[1].get_ydata(), np.sin(t))
+    fig = plot_power(t, qd)
+    assert not np.any(fig.axes[0].get_lines()[0].get_ydata())
+
+
 def test_plot_torques_from_the_dynamics_module():
     """The dict kinedyn.dynamics.torque_components returns plots as it is."""
     from kinedyn.dynamics import torque_components
@@ -244,12 +269,12 @@ def test_plot_torques_from_the_dynamics_module():
     c = torque_components(R, q, qd, np.zeros_like(q))
     fig = plot_torques(t, c)
     total = [ln for ln in fig.axes[1].get_lines() if ln.get_label() == "total"][0]
-    np.testing.assert_allclose(total.get_ydata(), c["total"][:, 1])
+    np.testing.assert_allclose(total.get_ydata(), c["total"][:, 1], atol=1e-12)  # 2.6e-16 at t = 0 drawn as 0
     # with a tool wrench, its part J^T f is drawn and named in the legend
     c = torque_components(R, q, qd, np.zeros_like(q), f_tip=[0, 0, -10, 0, 0, 0])
     fig = plot_torques(t, c)
     ext = [ln for ln in fig.axes[1].get_lines() if ln.get_label().startswith("external")][0]
-    np.testing.assert_allclose(ext.get_ydata(), c["external"][:, 1])
+    np.testing.assert_allclose(ext.get_ydata(), c["external"][:, 1], atol=1e-12)
     assert any(x.get_text().startswith("external") for x in fig.legends[0].get_texts())
     assert_picture(png(fig), px(tuple(fig.get_size_inches())))
 
@@ -630,7 +655,7 @@ def test_plot_power_draws_tau_times_qd():
     assert_picture(png(fig), px((style.FIGSIZE_TIME[0], 3.2)))
     (ax,) = fig.axes
     for i, line in enumerate(ax.get_lines()[:3]):
-        np.testing.assert_allclose(line.get_ydata(), tau[:, i] * np.pi / 3)
+        np.testing.assert_allclose(line.get_ydata(), tau[:, i] * np.pi / 3, atol=1e-12)
         assert matplotlib.colors.to_hex(line.get_color()) == style.joint_color(i).lower()
     assert "(W)" in ax.get_ylabel() and ax.get_xlabel() == "t (s)"
     with pytest.raises(ValueError, match="power"):

@@ -26,6 +26,20 @@ _TORQUE_UNITS = {"N m": ("N m", 1.0), "N": ("N", 1.0), "mN m": ("mN m", 1000.0),
 
 
 # -- against time ------------------------------------------------------------------------------------
+#: Below this fraction of a figure's largest value a sample is the rounding noise of an exact zero.
+NOISE = 1e-12
+
+
+def _calm(values, scale=None):
+    """``values`` with the samples that are rounding noise of an exact zero (``|x| <= NOISE * scale``,
+    default ``scale`` = max|values|) drawn as 0: a joint that carries nothing shows a flat line at 0, not
+    noise at 1e-18 blown up to fill its panel. ``values``: array of any shape (a panel's curves)."""
+    a = np.asarray(values, dtype=float)
+    if scale is None:
+        scale = float(np.max(np.abs(a))) if a.size else 0.0
+    return np.where(np.abs(a) <= NOISE * scale, 0.0, a)
+
+
 def _unit_list(unit, n, table, name):
     units = [unit] * n if isinstance(unit, str) else list(unit)
     if len(units) != n:
@@ -88,6 +102,7 @@ def plot_joints(t, q, qd=None, qdd=None, fig=None, labels=None, unit="rad", titl
         fig = new_figure((style.FIGSIZE_TIME[0], h), fig)
         axes = fig.subplots(len(rows), 1, sharex=True, squeeze=False)[:, 0]
         for ax, (_, data, sym, per) in zip(axes, rows, strict=True):
+            data = _calm(data)
             for i in range(n):
                 u, f = units[i]
                 lab = names[i] if same else f"{names[i]} ({u})"
@@ -122,7 +137,7 @@ def plot_power(t, power, fig=None, labels=None, title=None):
     """
     t = time_array(t)
     N = t.shape[0]
-    power = series_array(power, "power", N)
+    power = _calm(series_array(power, "power", N))
     n = power.shape[1]
     names = _labels(labels, n, "joint")
     with style.mpl_style():
@@ -205,6 +220,8 @@ def plot_torques(t, components, fig=None, labels=None, unit="N m", title=None):
     for key in ("friction", "rotor", "external"):
         if key in parts and not np.any(parts[key]):
             del parts[key]
+    scale = max(float(np.max(np.abs(v))) if v.size else 0.0 for v in parts.values())
+    parts = {k: _calm(v, scale) for k, v in parts.items()}
     units = _unit_list(unit, n, _TORQUE_UNITS, "unit")
     names = _labels(labels, n, "joint")
     ncols = 1 if n <= 4 else 2

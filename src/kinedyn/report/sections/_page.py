@@ -118,6 +118,12 @@ def num(x, d=4) -> str:
     return f"{x:.{d}f}"
 
 
+def at_peak(peak, t) -> str:
+    """The time of a peak in a table (s, 2 decimals), or "-" where the peak itself shows as 0 (:func:`num`):
+    a joint that does not move has no instant of its largest speed."""
+    return "-" if num(peak) == "0" else f"{float(t):.2f}"
+
+
 def num_tex(x, d=4) -> str:
     """:func:`num` as LaTeX: ``6.1e-17`` becomes ``6.1 \\times 10^{-17}`` (``x`` a number, or a number
     already written as text)."""
@@ -147,6 +153,18 @@ def poly_tex(c, d=4, var="t") -> str:
     sign, first = terms[0]
     out = ("-" if sign == "-" else "") + first
     return out + "".join(f" {s} {t}" for s, t in terms[1:])
+
+
+def no_torques(page) -> str:
+    """Why a study has no torques, in one sentence ("" when it has them): the robot has no mass
+    properties, or the study has no motions (each section says which, not "one or the other")."""
+    if not page.robot.has_inertia:
+        return ("The robot has no mass properties, so no torques are computed. Add mass, com and inertia to "
+                "every link to get this section.")
+    if not page.data.motions:
+        return ("The study has no motions, so no torques are computed. Add a `[[motion]]` table to the study "
+                "to get this section.")
+    return ""
 
 
 def inertia_note(robot, report_study: bool = False) -> tuple:

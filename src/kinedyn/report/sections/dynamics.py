@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from ..document import Equation, Table, Text, tex
-from ._page import Page, inertia_note, num
+from ._page import Page, inertia_note, no_torques, num
 from .references import cite
 
 #: The equation of motion the torques come from, and its terms where the robot has friction, rotors.
@@ -21,9 +21,8 @@ def build(page: Page) -> None:
     from ...viz import plot_power, plot_torques
 
     robot = page.robot
-    if not robot.has_inertia:
-        page.add(Text("The robot has no mass properties, so no torques are computed. Add mass, com and "
-                      "inertia to every link to get this section.", kind="note"))
+    if no_torques(page):
+        page.add(Text(no_torques(page), kind="note"))
         return
     a = page.data.assumptions
     friction, rotor = a.friction, a.rotor

@@ -3,15 +3,15 @@
 from __future__ import annotations
 
 from ..document import Table, Text, tex
-from ._page import Page, num
+from ._page import Page, no_torques, num
 
 TITLE = "Requirements per joint"
 
 
 def build(page: Page) -> None:
     req = page.data.requirements
-    if req is None:
-        page.add(Text("No torques were computed (no motions, or no mass properties).", kind="note"))
+    if req is None or no_torques(page):
+        page.add(Text(no_torques(page) or "No torques were computed.", kind="note"))
         return
     rows = [[str(i + 1), num(req.peak_torque[i]), num(req.rms_torque[i]), num(req.peak_speed[i]),
              num(req.peak_power[i]), f"{req.unit_torque[i]}, {req.unit_speed[i]}"]

@@ -6,15 +6,15 @@ from __future__ import annotations
 import math
 
 from ..document import Table, Text, tex
-from ._page import Page, num
+from ._page import Page, no_torques, num
 
 TITLE = "Motor selection"
 
 
 def build(page: Page) -> None:
-    robot = page.robot
-    if not robot.has_inertia or not page.study.motions:
-        page.add(Text("No motions with mass properties: nothing to size.", kind="note"))
+    if no_torques(page):
+        page.add(Text(no_torques(page).replace("no torques are computed", "there is nothing to size"),
+                      kind="note"))
         return
     from ...io.catalog import EXAMPLE_GEARBOXES, EXAMPLE_MOTORS, SizingSpec, example_path
     from ...sizing.study import size_study
@@ -91,6 +91,7 @@ def _selection(page, result):
     from ...viz.sizing import plot_drives
 
     sel = result.selection
+    req = result.requirements
     rows = []
     for js in sel.joints:
         c = js.best
@@ -102,7 +103,10 @@ def _selection(page, result):
         drive = f"{c.motor.name} + " + (f"{c.gearbox.name} (N = {c.ratio:g})" if c.gearbox
                                         else f"N = {c.ratio:.4g}")
         g = lambda x: "-" if math.isinf(x) else f"{x:.3g}"  # noqa: E731  (inf: nothing to hold)
-        rows.append([str(js.joint + 1), drive, f"{c.mass:.3g}", g(m["rms"]), g(m["holding"]), g(m["peak"]),
+        # a need the requirements table shows as 0 (rounding noise of an exact zero, e.g. a joint whose
+        # axis is vertical holds nothing) has no margin to speak of, not rating / 1e-17
+        hold = "-" if num(req.holding_torque[js.joint]) == "0" else g(m["holding"])
+        rows.append([str(js.joint + 1), drive, f"{c.mass:.3g}", g(m["rms"]), hold, g(m["peak"]),
                      g(m["speed"]), g(m["thermal"]), str(js.interval)])
     how = {"gearboxes": "each motor with each gearbox of the catalogue",
            "ratios": "each motor at the listed ratios", "continuous": "each motor at its best ratio"}[sel.mode]

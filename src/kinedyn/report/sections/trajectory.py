@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..document import Equation, Math, Table, Text, tex
-from ._page import Page, num, poly_tex, vec
+from ._page import Page, at_peak, num, poly_tex, vec
 from .references import cite
 
 TITLE = "Trajectory"
@@ -39,8 +39,8 @@ def build(page: Page) -> None:
             _polynomials(page, m)
         unit = [tex(r"$\mathrm{rad/s}$, $\mathrm{rad/s^2}$") if r else tex(r"$\mathrm{m/s}$, $\mathrm{m/s^2}$")
                 for r in robot.revolute]
-        rows = [[str(i + 1), num(m.peak_qd[i]), f"{m.peak_qd_t[i]:.2f}", num(m.peak_qdd[i]),
-                 f"{m.peak_qdd_t[i]:.2f}", unit[i]] for i in range(robot.dof)]
+        rows = [[str(i + 1), num(m.peak_qd[i]), at_peak(m.peak_qd[i], m.peak_qd_t[i]), num(m.peak_qdd[i]),
+                 at_peak(m.peak_qdd[i], m.peak_qdd_t[i]), unit[i]] for i in range(robot.dof)]
         exact = m.kind in ("joint", "via")
         page.add(Table(["joint", *map(tex, (r"peak $\lvert\dot{q}\rvert$", "at $t$ (s)",
                                             r"peak $\lvert\ddot{q}\rvert$", "at $t$ (s)")), "units"], rows,

@@ -1,0 +1,110 @@
+"""The report of studies other than the built-in one, read as their reader would: a 4-axis desktop arm
+with a wrist pitch and two motions, and a UR5e with no motions. What a section says must fit the study's
+own arm and what it has (no sentence, number or time that only the 3-joint study gives sense to)."""
+
+from __future__ import annotations
+
+import re
+import shutil
+from pathlib import Path
+
+import pytest
+
+from kinedyn.cli import main
+
+DATA = Path(__file__).parent / "data"
+
+#: A 4-axis arm (waist, shoulder, elbow, wrist pitch; 0.5 kg payload): a vertical line down onto a
+#: pick point holding the gripper pointing down, then a joint move over to a place point.
+ARM4_STUDY = """\
+robot = "engineer_arm.toml"
+angle_unit = "deg"
+[ik]
+points = [[0.35, 0.05, 0.25]]
+[[motion]]
+name = "pick down"
+kind = "line"
+from = [0.35, 0.05, 0.25]
+to = [0.35, 0.05, 0.10]
+pitch = -90
+duration = 1.5
+[[motion]]
+name = "move over"
+kind = "joint"
+from = [0.35, 0.05, 0.25]
+to = [0.2, 0.3, 0.25]
+pitch = -90
+duration = 1.0
+"""
+
+
+def _analyze(folder: Path, name: str, text: str) -> Path:
+    (folder / f"{name}.toml").write_text(text)
+    out = folder / f"out_{name}"
+    assert main(["analyze", str(folder / f"{name}.toml"), "-o", str(out), "--no-animation", "-q"]) == 0
+    return out
+
+
+@pytest.fixture(scope="module")
+def arm4(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("arm4")
+    shutil.copy(DATA / "engineer_arm.toml", folder / "engineer_arm.toml")
+    return _analyze(folder, "arm4", ARM4_STUDY)
+
+
+@pytest.fixture(scope="module")
+def ur5e(tmp_path_factory):
+    """The UR5e alone: every default, no motions."""
+    return _analyze(tmp_path_factory.mktemp("ur5e"), "ur5e", 'robot = "ur5e"\n')
+
+
+def _section(md: str, title: str) -> str:
+    start = md.index(f"## {title}\n")
+    end = md.find("\n## ", start + 1)
+    return md[start:end if end > 0 else None]
+
+
+def _rows(section: str, caption: str) -> list[list[str]]:
+    """The body rows of the Markdown table under ``*caption*`` in ``section``."""
+    lines = section[section.index(f"*{caption}"):].splitlines()[2:]
+    head = lines.index(next(ln for ln in lines if ln.startswith("| ")))
+    rows = []
+    for ln in lines[head + 2:]:
+        if not ln.startswith("|"):
+            break
+        rows.append([c.strip() for c in ln.strip("|").split("|")])
+    return rows
+
+
+def test_a_joint_that_does_not_move_has_no_time_of_its_peak(arm4):
+    """The vertical line keeps the waist still: its peak speed is 0, at no instant (not "at 0.90 s")."""
+    md = (arm4 / "report.md").read_text()
+    traj = _section(md, "Trajectory")
+    rows = _rows(traj, "Peak joint velocity and acceleration")  # motion 1's table comes first
+    assert rows[0][:5] == ["1", "0", "-", "0", "-"]
+    assert all(r[2] != "-" and r[4] != "-" for r in rows[1:])  # the moving joints keep their times
+    for r in rows[1:]:
+        assert float(r[1]) > 0 and 0 <= float(r[2]) <= 1.5
+
+
+def test_a_holding_need_of_zero_has_no_margin(arm4):
+    """The wrist holds a gripper pointing straight down (g = 0 up to rounding): its holding margin is
+    "-", as the waist's, not rated / 1e-17 = 5e14."""
+    sizing = _section((arm4 / "report.md").read_text(), "Motor selection")
+    need = {r[0]: r[3] for r in _rows(sizing, "Requirements per joint over the duty cycle")}
+    chosen = {r[0]: r for r in _rows(sizing, "Chosen drives and their margins")}
+    assert need["1"] == need["4"] == "0"
+    for joint, row in chosen.items():
+        margins = row[3:8]
+        assert all(m == "-" or 0 < float(m) < 1e6 for m in margins), row
+        assert (row[4] == "-") == (need[joint] == "0"), row
+
+
+def test_sections_without_motions_say_so_not_what_their_figures_would_show(ur5e):
+    md = (ur5e / "report.md").read_text()
+    for title in ("Dynamics: joint torques", "Requirements per joint", "Motor selection"):
+        text = _section(md, title)
+        assert "The study has no motions" in text, title
+        assert "mass properties" not in text, title  # the UR5e has them; that is not the reason
+    assert "torque figure" not in _section(md, "Dynamics: joint torques")
+    assert not re.search(r"\bor no mass\b|no motions, or", md)
