@@ -15,6 +15,7 @@ from .errors import InfeasibleError, InputError, KinedynError, WorkLimitError
 # The public names load on first use (PEP 562), so that `import kinedyn` and `kinedyn --help` stay fast.
 _LAZY = {
     "dynamics": None, "kinematics": None, "planning": None, "trajectory": None,
+    "io": None, "sizing": None, "transforms": None, "viz": None,  # `kd.viz.plot_arm` without its own import
     **dict.fromkeys(("coriolis_matrix", "forward_dynamics", "gravity_torque", "kinetic_energy",
                      "mass_matrix", "potential_energy", "rnea", "simulate", "torque_components"), "dynamics"),
     **dict.fromkeys(("IKGeometry", "IKSolutions", "fk", "fk_frames", "ik", "ik_geometry",
