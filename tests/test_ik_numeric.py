@@ -139,6 +139,10 @@ def test_unreachable_targets_are_reported_never_a_false_success():
     assert not sol.reachable and not sol.reaches.any()
     assert "no solution found" in sol.reason and "best position residual" in sol.reason
     assert np.all(np.isfinite(sol.q)) and np.all(sol.error > 1.0)
+    # the reason quotes the starts of all rounds, not the first round's
+    s = sol.search
+    assert s.rounds >= 2 and s.starts > 28
+    assert f"from {s.starts} starts in {s.rounds} rounds (at most 100 iterations each)" in sol.reason
     # a position target beyond the sum of the link lengths: provably out of reach
     arm = random_robot(np.random.default_rng(1), 4, prismatic=False, inertia=False)
     far = arm.T_world_base[:3, 3] + [0.0, 0.0, arm.reach + 0.5]
@@ -296,6 +300,43 @@ def test_wrist_flip_seed_is_an_exact_solution_for_a_right_angle_spherical_wrist(
     np.testing.assert_allclose(kd.fk(flipped, family_seeds(qf, flipped)), Ts, atol=1e-12)
     # no moves for an arm with fewer than 6 revolute joints
     assert family_seeds(np.zeros((2, 3)), kd.rrr()).shape == (2, 0, 3)
+
+
+def puma_stretched_elbow_q3():
+    """The PUMA 560's q3 with the elbow stretched: the one that puts the wrist centre farthest from the
+    shoulder (found by a scalar search on forward kinematics, not from the DH numbers)."""
+    from scipy.optimize import minimize_scalar
+
+    robot = kd.puma560()
+
+    def minus_reach(q3):
+        F = kd.fk_frames(robot, np.array([0.0, 0.0, q3, 0.0, 0.0, 0.0]))
+        return -np.linalg.norm(F[4][:3, 3] - F[1][:3, 3])
+
+    return minimize_scalar(minus_reach, bounds=(-PI, 0.5), method="bounded", options={"xatol": 1e-12}).x
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_numeric_search_finds_all_8_puma_solutions_with_the_elbow_nearly_stretched(seed):
+    """Poses made by fk from q with the elbow 0.05-5 mrad from stretched (wrist away from its own
+    singularity): all 8 solutions lie near a fold (the elbow-up and elbow-down twins 0.1-10 mrad
+    apart, every Jacobian nearly singular), where Levenberg-Marquardt from random starts rarely
+    reaches both twins. The fold seeds (a step across the fold along the near-null direction) find
+    all 8 on every pose, whatever the random starts."""
+    robot = kd.puma560()
+    rng = np.random.default_rng(31)
+    q = rng.uniform(-PI, PI, (40, 6))
+    q[:, 4] = rng.choice([-1, 1], 40) * rng.uniform(0.2, PI - 0.2, 40)
+    q[:, 2] = puma_stretched_elbow_q3() + rng.choice([-1, 1], 40) * 10 ** rng.uniform(-4.3, -2.3, 40)
+    T = kd.fk(robot, q)
+    closed = kd.ik(robot, T)
+    num = kd.ik(robot, T, method="numeric", seed=seed)
+    check_pose_solutions(robot, num, T)
+    for i in range(len(q)):
+        want, got = closed.q[i][closed.reaches[i]], num.q[i][num.reaches[i]]
+        assert len(want) == 8 and _found(q[i][None], want)
+        assert np.all(singular_values(robot, want)[:, -1] < 2e-3)     # every solution is near-singular
+        assert _found(want, got) and len(got) == 8, (i, seed)
 
 
 def test_redundant_arm_nearest_solution_respects_limits_and_is_nearest_to_q0():

@@ -1,9 +1,10 @@
 """Numeric IK: multi-start damped least squares (Levenberg-Marquardt) that looks for every solution.
 
 :func:`search` runs rounds of starts for every target: random starts, then the solution-family moves
-(:func:`family_seeds`) of each new solution, topped up with random starts, until a round finds no
-new distinct solution. All starts of all targets of a round are one batch of independent problems
-for :func:`solve` (flat (M, n) arrays; the Python loop runs over iterations only). The pose
+(:func:`family_seeds`) and, next to a singular fold, the step across it (:func:`fold_seeds`) of each
+new solution, topped up with random starts, until a round finds no new distinct solution. All starts
+of all targets of a round are one batch of independent problems for :func:`solve` (flat (M, n)
+arrays; the Python loop runs over iterations only). The pose
 components can be weighted (:func:`pose_weights`, the Robotics Toolbox's ``mask``). A redundant arm
 (more joints than a pose fixes) gets :func:`nearest_solution` instead: the solution nearest a
 reference within the joint limits.
@@ -24,7 +25,12 @@ from .jacobian import _pose_jacobian_columns, _tool_and_jacobian
 
 DEDUPE = 1e-6  # solutions closer than this (rad, or fraction of the arm's size) are the same one
 SEED_NEAR = 1e-3  # a family seed this near a known solution would only find it again: not run
+NEAR = 1e-6  # an end point this close to its target (scaled residual) that did not converge is polished
+POLISH = 3  # Gauss-Newton steps of the polish
 STALL = 5  # a start that gains less than 1 % in this many iterations in a row is given up
+FOLD_SIGMA = 0.02  # a solution whose task Jacobian's smallest singular value is below this is near a fold
+FOLD_STEP = 1e-3  # rad: the secant step along the near-null direction (fold_seeds)
+FOLD_REACH = 0.1  # rad: the farthest fold a fold seed is made for
 
 
 def later_starts(n_starts: int) -> int:
@@ -364,6 +370,37 @@ def solve(robot, target_p, target_R, q, tol: float, max_iter: int, weights=None)
     return q, conv, perr, oerr
 
 
+def polish(robot, tp, tR, q, tol: float, L: float, weights=None):
+    """Up to :data:`POLISH` Gauss-Newton steps ``dq = J^+ e`` (no damping) from end points q (P, n) that
+    stopped next to a solution without converging; each step kept only where it lowers the residual.
+    Next to a near-singular solution the damping of :func:`solve` stays far above the small singular
+    value squared and its steps stall short of ``tol``; the undamped step goes the rest of the way.
+    Returns q (P, n) (revolute angles wrapped), converged (P,), weighted position and orientation
+    errors (P,) (orientation None for positions)."""
+    pose = tR is not None
+    sw = root_weights(weights, pose)
+    colscale = np.where(robot.revolute, 1.0, L)
+    q = np.array(q, dtype=float)
+    e, perr, oerr, J = _task(robot, q, tp, tR, L, sw)
+    cost = np.einsum("ij,ij->i", e, e)
+    for _ in range(POLISH):
+        step = np.einsum("pij,pj->pi", np.linalg.pinv(J * colscale, rcond=1e-13), e) * colscale
+        qc = q + step
+        ce, cperr, coerr, cJ = _task(robot, qc, tp, tR, L, sw)
+        ccost = np.einsum("ij,ij->i", ce, ce)
+        acc = ccost < cost
+        q, e, J, cost = np.where(acc[:, None], qc, q), np.where(acc[:, None], ce, e), \
+            np.where(acc[:, None, None], cJ, J), np.where(acc, ccost, cost)
+        perr = np.where(acc, cperr, perr)
+        if pose:
+            oerr = np.where(acc, coerr, oerr)
+    conv = perr <= tol
+    if pose:
+        conv &= oerr <= tol / L
+    wrap_revolute(q, robot.revolute)
+    return q, conv, perr, oerr
+
+
 def wrap_revolute(q: np.ndarray, revolute: np.ndarray) -> np.ndarray:
     """Wrap the revolute columns of q (..., n) to (-pi, pi] in place."""
     if np.all(revolute):
@@ -414,6 +451,51 @@ def family_seeds(q: np.ndarray, robot) -> np.ndarray:
     return s * (np.stack([wrist, elbow, shoulder], axis=-2) - theta0)
 
 
+def fold_seeds(robot, q, tp, tR, L: float, weights=None):
+    """Starts (P, n) across the singular fold from solutions q (P, n) of targets (tp (P, 3), tR (P, 3, 3)
+    or None) that are near a singular configuration, and which of them are made (P,), with the
+    distance (P,) from each solution to its twin.
+
+    Near a fold (the elbow of a 6R arm near stretched) two solutions lie close together on either side
+    of it, along the near-null direction v of the task Jacobian J, and Levenberg-Marquardt, which creeps
+    along the fold, rarely reaches the second from a random start. With J v = sigma u at the solution,
+    ``s(t) = u^T J(q + t v) v`` is the signed smallest singular value along v; it vanishes at the fold
+    ``t_f = -sigma h / (s(h) - sigma)`` (secant, h = :data:`FOLD_STEP`), and the twin sits about as far
+    on the other side: the seed is ``q + 2 t_f v``. Made where sigma < :data:`FOLD_SIGMA` (J scaled as in
+    :func:`solve`) and ``|t_f|`` < :data:`FOLD_REACH` rad (nearer than that the straight line is a good
+    guess); costs two Jacobians per solution checked.
+    """
+    P, n = q.shape
+    none = (np.zeros((0, n)), np.zeros(0, bool), np.zeros(0))
+    if P == 0:
+        return none
+    pose = tR is not None
+    if n != (6 if pose else 3) or (weights is not None and np.any(weights == 0)):
+        return np.array(q), np.zeros(P, bool), np.zeros(P)
+    sw = root_weights(weights, pose)
+    colscale = np.where(robot.revolute, 1.0, L)
+    J = _task(robot, q, tp, tR, L, sw)[3] * colscale
+    U, S, Vt = np.linalg.svd(J)
+    u, v, sigma = U[..., -1], Vt[..., -1, :], S[..., -1]
+    near = sigma < FOLD_SIGMA
+    seeds = np.array(q)
+    made = np.zeros(P, bool)
+    tf = np.zeros(P)
+    if not near.any():
+        return seeds, made, tf
+    qn, un, vn, sn = q[near], u[near], v[near] / colscale, sigma[near]
+    Jh = _task(robot, qn + FOLD_STEP * vn, tp[near], None if tR is None else tR[near], L, sw)[3] * colscale
+    sh = np.einsum("pi,pij,pj->p", un, Jh, v[near])
+    slope = sh - sn
+    t = np.where(np.abs(slope) > 0, -sn * FOLD_STEP / np.where(slope == 0, 1.0, slope), np.inf)
+    ok = np.abs(t) < FOLD_REACH
+    idx = np.flatnonzero(near)
+    seeds[idx] = qn + (2 * np.where(ok, t, 0.0))[:, None] * vn
+    made[idx] = ok
+    tf[idx] = np.where(ok, np.abs(2 * t) * np.max(np.abs(vn), axis=-1), 0.0)
+    return seeds, made, tf
+
+
 @dataclass(frozen=True, eq=False)
 class SearchResult:
     """Distinct solutions per target in the order found (``q`` (B, K, n), ``kept`` (B, K), ``count``
@@ -457,14 +539,16 @@ def search_chunk(robot, tp, tR, q0, n_starts: int, seed: int, tol: float, max_it
     """Every distinct solution for each target, in rounds, until a round finds nothing new.
 
     Round 0 runs ``q0`` (where given) and ``n_starts`` random starts; each later round runs the
-    family seeds (:func:`family_seeds`) of the solutions the last round found first, that are not
-    already near a known solution, topped up with random starts to :func:`later_starts` (half of
-    ``n_starts``). A target whose
-    round found nothing new is done (``exhausted``); after ``max_rounds`` the search stops anyway.
+    family seeds (:func:`family_seeds`) and fold seeds (:func:`fold_seeds`) of the solutions the last
+    round found first, that are not already near a known solution, topped up with random starts to
+    :func:`later_starts` (half of ``n_starts``). A target whose round found nothing new is done
+    (``exhausted``); after ``max_rounds`` the search stops anyway.
     Random starts come from ``(seed, round)`` and are the same for every target, and the seeds of a
     target depend on its own solutions only, so a batch gives what one target at a time does.
 
-    All starts of all targets of a round go through one :func:`solve` call (flat arrays).
+    All starts of all targets of a round go through one :func:`solve` call (flat arrays); end points
+    that stopped within :data:`NEAR` of their target without converging are polished
+    (:func:`polish`).
     """
     B, n = tp.shape[0], robot.dof
     rev = robot.revolute
@@ -494,6 +578,13 @@ def search_chunk(robot, tp, tR, q0, n_starts: int, seed: int, tol: float, max_it
         sizes = n_seeds + fill
         q, conv, perr, oerr = solve(robot, tp[owner], None if tR is None else tR[owner], starts, tol, max_iter,
                                     weights)
+        close = np.flatnonzero(~conv & (perr / L + (0.0 if oerr is None else oerr) < NEAR))
+        if close.size:
+            o = owner[close]
+            q[close], conv[close], perr[close], pe = polish(robot, tp[o], None if tR is None else tR[o], q[close],
+                                                           tol, L, weights)
+            if oerr is not None:
+                oerr[close] = pe
         # best residual per target (for the reason of a target with no solution)
         cost = perr / L + (0.0 if oerr is None else oerr)
         order = np.lexsort((cost, owner))
@@ -516,7 +607,7 @@ def search_chunk(robot, tp, tR, q0, n_starts: int, seed: int, tol: float, max_it
         active = active[~done]
         if active.size == 0:
             break
-        seeds, seed_owner = _next_seeds(sols, before, count, active, robot, L)
+        seeds, seed_owner = _next_seeds(sols, before, count, active, robot, L, tp, tR, weights)
     K = max(1, int(count.max()) if B else 1)
     if sols.shape[1] < K:
         sols = np.concatenate([sols, np.zeros((B, K - sols.shape[1], n))], axis=1)
@@ -525,10 +616,12 @@ def search_chunk(robot, tp, tR, q0, n_starts: int, seed: int, tol: float, max_it
                         rounds=rounds, exhausted=exhausted, starts=starts_run, last_round=last_round)
 
 
-def _next_seeds(sols, before, count, active, robot, L):
-    """The family seeds (P, n) of the solutions each active target found in the last round
-    (``sols[b, before[b]:count[b]]``), less those within SEED_NEAR of one of its known solutions, and
-    the target of each (P,), in target order."""
+def _next_seeds(sols, before, count, active, robot, L, tp, tR, weights=None):
+    """The seeds (P, n) of the solutions each active target found in the last round
+    (``sols[b, before[b]:count[b]]``) and the target of each (P,), in target order: their family
+    seeds (:func:`family_seeds`) less those within SEED_NEAR of one of its known solutions, then
+    their fold seeds (:func:`fold_seeds`) less those with a known solution nearer than a quarter of
+    the distance to the twin they aim at."""
     n = sols.shape[-1]
     new = count[active] - before[active]
     width = int(new.max()) if active.size else 0
@@ -537,15 +630,29 @@ def _next_seeds(sols, before, count, active, robot, L):
     cols = before[active, None] + np.arange(width)                     # (A, width)
     fresh = np.arange(width) < new[:, None]
     q = sols[active[:, None], np.minimum(cols, sols.shape[1] - 1)]   # (A, width, n)
+    known = sols[active, : int(count[active].max())]                   # (A, K, n)
+    have = (np.arange(known.shape[1]) < count[active, None])[:, None]  # (A, 1, K)
     fam = family_seeds(q, robot)                                       # (A, width, F, n)
     F = fam.shape[2]
     fam = fam.reshape(active.size, width * F, n)
     ok = np.repeat(fresh, F, axis=1)                                   # (A, width * F)
-    known = sols[active, : int(count[active].max())]                   # (A, K, n)
     d = joint_distance(fam[:, :, None], known[:, None], robot.revolute, L)
-    near = np.any((d < SEED_NEAR) & (np.arange(known.shape[1]) < count[active, None])[:, None], axis=-1)
-    ok &= ~near
-    return fam[ok], np.broadcast_to(active[:, None], ok.shape)[ok]
+    ok &= ~np.any((d < SEED_NEAR) & have, axis=-1)
+    # fold seeds of the fresh solutions
+    owner = np.broadcast_to(active[:, None], fresh.shape)[fresh]
+    fold, made, sep = fold_seeds(robot, q[fresh], tp[owner], None if tR is None else tR[owner], L, weights)
+    fold_ok = np.zeros(fresh.shape, bool)
+    fold_all = np.zeros(q.shape)
+    if made.any():
+        fold_all[fresh] = fold
+        dist = np.full(fresh.shape, np.inf)
+        dist[fresh] = sep
+        d = joint_distance(fold_all[:, :, None], known[:, None], robot.revolute, L)
+        fold_ok[fresh] = made
+        fold_ok &= ~np.any((d < 0.25 * dist[..., None]) & have, axis=-1)
+    seeds = np.concatenate([fam, fold_all], axis=1)
+    keep = np.concatenate([ok, fold_ok], axis=1)
+    return seeds[keep], np.broadcast_to(active[:, None], keep.shape)[keep]
 
 
 def _add_distinct(sols, count, q, owner, rev, L):

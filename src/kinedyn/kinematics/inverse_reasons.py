@@ -124,8 +124,13 @@ def _numeric_reasons(d: NumericDiagnostics, N) -> np.ndarray:
     if d.best_oerr is not None:
         res = np.char.add(np.char.add(np.char.add(res, ", orientation "), _fmt(d.best_oerr[idx])),
                           " rad")
-    msg = np.char.add(f"no solution found within tol = {d.tol:.3g} m from {d.n_starts} starts "
-                      f"x {d.max_iter} iterations: ", res)
+    starts = np.asarray(d.starts).reshape(-1)[idx]
+    rounds = np.asarray(d.rounds).reshape(-1)[idx]
+    ran = np.array([f"from {s} start{'s' if s != 1 else ''} in {r} round{'s' if r != 1 else ''}"
+                    for s, r in zip(starts.tolist(), rounds.tolist(), strict=True)], dtype=object)
+    msg = np.char.add(np.char.add(f"no solution found within tol = {d.tol:.3g} m ", ran.astype(str)),
+                      f" (at most {d.max_iter} iterations each): ")
+    msg = np.char.add(msg, res)
     msg = np.char.add(msg, "; the target is out of reach, or near a singular configuration (try a larger "
                       "max_iter or n_starts, or a looser tol)")
     if d.beyond_reach is not None:
