@@ -216,7 +216,7 @@ def test_arms_without_a_closed_form_for_the_target_are_refused():
         cartesian_line(kd.ur5e(), [0.3, 0.3, 0.3], [0.4, 0.3, 0.3], 1.0)
     with pytest.raises(InputError, match="places its tool point only"):
         cartesian_line(kd.rrr(), np.eye(4), [2.0, 2.5, 2.5], 1.0)
-    with pytest.raises(InputError, match="closed-form IK branch"):
+    with pytest.raises(InputError, match="this 7-joint arm holds the tool's orientation too: give the start as a pose"):
         cartesian_line(kd.panda(), [0.3, 0.3, 0.3], [0.4, 0.3, 0.3], 1.0)
     with pytest.raises(InputError, match="orientation"):
         cartesian_arc(kd.puma560(), [0.4, 0.1, 0.3], 0.05, [0, 0, 1], 1.0)
@@ -314,7 +314,7 @@ def test_study_lines_and_circles_on_a_6_joint_arm(tmp_path):
         ('[[motion]]\nkind = "line"\nfrom = [1.3, 1.3, 1.3]\nto = [2, 2.5, 2.5]\nrpy = [0, 0, 0]\nduration = 1.0\n',
          "rpy sets the tool's orientation"),
         ('robot = "panda"\n[[motion]]\nkind = "line"\nfrom = [0.3, 0.3, 0.3]\nto = [0.4, 0.3, 0.3]\n'
-         'duration = 1.0\n', "closed-form pose IK"),
+         'duration = 1.0\n', "a line on this 7-joint arm holds the tool's orientation too: give rpy"),
     ]:
         with pytest.raises(ConfigError, match=words.replace("[", r"\[")):
             study_from_toml(bad, source="s.toml")

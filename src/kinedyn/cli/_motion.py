@@ -297,7 +297,7 @@ def _lim(vals, name, robot):
 def _orientations(args, robot):
     """The tool orientations (3, 3) at the start and end of a Cartesian path from --rpy/--to-rpy,
     (None, None) for an arm that places its tool point only; one line naming the option else."""
-    from ..planning.cartesian import pose_arm
+    from ..planning.cartesian import orientation_arm
     from ..transforms import rpy_to_matrix
 
     rpy, to_rpy = getattr(args, "rpy", None), getattr(args, "to_rpy", None)
@@ -306,7 +306,7 @@ def _orientations(args, robot):
             raise UsageError(f"{name} must be 3 finite angles (within +-1e6), got {' '.join(f'{x:g}' for x in v)}")
     if to_rpy is not None and rpy is None:
         raise UsageError("--to-rpy is the end's orientation; give the start's with --rpy too")
-    if not pose_arm(robot):
+    if not orientation_arm(robot):
         if rpy is not None:
             what = ("takes its tool's pitch instead (--pitch)" if _pitch_path_arm(robot) else
                     "places its tool point only")
@@ -315,8 +315,8 @@ def _orientations(args, robot):
         return None, None
     if rpy is None:
         kind = "--circle" if args.circle else "--line"
-        raise UsageError(f"{kind} on this 6-joint arm holds the tool's orientation too: give it with --rpy ROLL "
-                         "PITCH YAW (the start's, held; --to-rpy for the end's)")
+        raise UsageError(f"{kind} on this {robot.dof}-joint arm holds the tool's orientation too: give it with --rpy "
+                         "ROLL PITCH YAW (the start's, held; --to-rpy for the end's)")
     deg = bool(getattr(args, "deg", False))
 
     def rot(v):

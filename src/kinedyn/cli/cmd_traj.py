@@ -148,8 +148,10 @@ def _text(plan, samples, args, robot) -> str:
     elif kind != "joint":
         p0, _, _ = traj.sample_path(0.0)
         p1, _, _ = traj.sample_path(traj.duration)
-        lines.append(f"hand from {_fmtv(p0)} to {_fmtv(p1)} m, path length {traj.path.length:.6g} m, "
-                     f"IK branch {traj.branch} kept all along (unwrapped, no 2 pi jumps)")
+        kept = ("joints continued numerically from the start's solution nearest the rest pose"
+                if getattr(traj.task, "numeric", False) else
+                f"IK branch {traj.branch} kept all along (unwrapped, no 2 pi jumps)")
+        lines.append(f"hand from {_fmtv(p0)} to {_fmtv(p1)} m, path length {traj.path.length:.6g} m, {kept}")
         if kind == "circle":
             pa = traj.path
             au = "deg" if deg else "rad"
@@ -249,8 +251,9 @@ def _json(plan, samples, args) -> dict:
 
 
 def _orientation_lines(traj, deg=False):
-    """A 6-joint arm's path: the tool orientation at both ends (the slerp between them) and how the
-    joint rates were found; angles in degrees with ``deg``."""
+    """A path that holds the tool pose: the tool orientation at both ends (the slerp between them), how
+    the joints were chosen (numeric continuation) and how the joint rates were found; angles in
+    degrees with ``deg``."""
     import math
 
     from ..transforms import matrix_to_rpy
@@ -266,6 +269,11 @@ def _orientation_lines(traj, deg=False):
         k = sl.rotation_vector / sl.angle
         how = (f"tool orientation from roll, pitch, yaw = {_fmtv(r0)} to {_fmtv(r1)} {au}: turned by "
                f"{angle:.6g} {au} about the fixed world axis {_fmtv(k)} (slerp, on the hand's time law)")
+    if getattr(traj.task, "numeric", False):  # no closed form: numeric continuation (least joint velocity if redundant)
+        rates = ("joint rates from the Jacobian: q' = J+ [p'; w], q'' its derivative (exact; J+ the pseudo-inverse)"
+                 if traj.robot.dof != 6 else
+                 "joint rates from the Jacobian: J q' = [p'; w], J q'' = [p''; w'] - J' q' (exact)")
+        return [how, f"joints: {traj.task.rule}", rates]
     return [how, "joint rates from the Jacobian: J q' = [p'; w], J q'' = [p''; w'] - J' q' (exact)"]
 
 

@@ -451,22 +451,23 @@ def _cartesian_keys(ctx, m, kind, robot, where, kw) -> None:
     orientation); a 6-joint arm with a closed-form pose IK holds the tool pose, its orientation at
     the start ``rpy`` (required) and at the end ``to_rpy`` (optional: slerped to it); a 4-axis pitch
     arm holds the tool point and ``pitch`` (required: one angle, held, or [start, end]); other arms
-    have no Cartesian paths (the reason is named)."""
-    from ..planning.cartesian import pose_arm
+    have no Cartesian paths (the reason is named). An arm of 5 joints or more without a closed-form
+    pose IK holds the tool pose too, by numeric continuation."""
+    from ..planning.cartesian import orientation_arm
     from ..trajectory.cartesian.build import pitch_arm
 
     n = robot.dof
     pitched = pitch_arm(robot)
-    if n != 3 and not pose_arm(robot) and not pitched:
+    if n != 3 and not orientation_arm(robot) and not pitched:
         ctx.fail(where, f"a {kind} of the hand needs a 3-joint arm (its IK places the tool point), a 4-axis arm with a "
-                        "waist and three parallel pitch axes (it holds the tool's pitch) or a 6-joint arm with a "
-                        f"closed-form pose IK (it holds the tool pose); this robot has {n} joints: use kind = "
+                        "waist and three parallel pitch axes (it holds the tool's pitch) or an arm of 5 joints or "
+                        f"more (it holds the tool pose); this robot has {n} joints: use kind = "
                         "\"joint\" or \"via\" between hand positions instead")
     if "pitch" in m and not pitched:
         ctx.fail(where, f"pitch is the tool's pitch of a 4-axis arm with a waist and three parallel pitch axes; this "
                         f"{n}-joint arm's {kind} does not take it: drop it")
     for key in ("rpy", "to_rpy"):
-        if key in m and not pose_arm(robot):
+        if key in m and not orientation_arm(robot):
             ctx.fail(where, f"{key} sets the tool's orientation, which this {n}-joint arm cannot choose (it "
                             + ("takes pitch instead" if pitched else "places its tool point only") + "): drop it")
     if n == 3:
@@ -486,7 +487,7 @@ def _cartesian_keys(ctx, m, kind, robot, where, kw) -> None:
             ctx.fail(where, f"pitch must be within +-2 pi rad, got {_show(v)}")
         return
     if "rpy" not in m:
-        ctx.fail(where, f"a {kind} on this 6-joint arm holds the tool's orientation too: give rpy = [roll, pitch, "
+        ctx.fail(where, f"a {kind} on this {n}-joint arm holds the tool's orientation too: give rpy = [roll, pitch, "
                         "yaw] (the start's, URDF fixed axes, held along the path; to_rpy for the end's)")
     kw["rpy"] = tuple(_vector(ctx, m, "rpy", where, 3, angle=True))
     if "to_rpy" in m:

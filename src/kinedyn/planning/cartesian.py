@@ -4,13 +4,23 @@ arm's tool point and pitch), timed by a duration, the hand's limits or the joint
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
 
 from .branch import GIVEN_REASON, REST_REASON, choose_branch, rest_pose
+from .checks import motion_warnings
 from .motion import PROFILES, Plan, PlanError, Waypoint
 from .points import alias_list, check_branch, check_duration, check_limits, solve_position
+
+#: How a numerically continued path's joints are chosen (``Plan.branch_reason``): non-redundant arms ...
+NUMERIC_REASON = ("the start's solution nearest the rest pose (q = 0 within the joint limits), continued along the "
+                  "path by the numeric IK (each instant solved from the one before)")
+#: ... and redundant ones (7 joints or more), whose solutions at each instant form a family.
+NUMERIC_REASON_REDUNDANT = ("the start's solution nearest the rest pose (q = 0 within the joint limits), continued "
+                            "along the path with the least joint velocity (q' = J+ [p'; w]: of the family of "
+                            "solutions at each instant the one nearest the instant before)")
 
 
 def plan_line(robot, start, end, *, duration=None, profile="cubic", branch=None, vmax=None, amax=None,
@@ -106,9 +116,23 @@ def _pitch_path_arm(robot) -> bool:
 
 
 def pose_arm(robot) -> bool:
-    """Whether ``robot``'s Cartesian paths hold the tool pose (a 6-joint arm with a closed-form pose
-    IK) rather than the tool point only."""
+    """Whether ``robot``'s Cartesian paths hold the tool pose on a closed-form branch (a 6-joint arm
+    with a closed-form pose IK, its pose labels ``front-up-noflip`` ...)."""
     return robot.dof == 6 and robot.ik_geometry.pose is not None
+
+
+def numeric_path_arm(robot) -> bool:
+    """Whether ``robot``'s Cartesian paths hold the tool pose by numeric continuation, without branch
+    labels (5 joints or more, not a 6-joint arm with a closed-form pose IK: a 5-axis arm, a general
+    6R arm, the 7-joint Panda; :mod:`kinedyn.trajectory.cartesian.numeric`)."""
+    from ..trajectory.cartesian.numeric import numeric_arm
+
+    return numeric_arm(robot)
+
+
+def orientation_arm(robot) -> bool:
+    """Whether ``robot``'s Cartesian paths take the tool's orientation (``rpy``, ``orientation``)."""
+    return pose_arm(robot) or numeric_path_arm(robot)
 
 
 def _pitch_pair(pitch):
@@ -132,6 +156,10 @@ def cartesian_branch(robot, branch, name="branch"):
             raise PlanError(f"{name} must be one of {', '.join(BRANCHES)} (or a textbook alias: {alias_list()}), "
                             f"got {branch!r}")
         return canonical_branch(branch)
+    if branch is not None and numeric_path_arm(robot):
+        raise PlanError(f"{name} picks a closed-form IK branch; {robot.name}'s lines and circles are followed by "
+                        "numeric continuation from the start's solution nearest the rest pose, without branch "
+                        f"labels: leave {name} out")
     if branch is None or not pose_arm(robot):
         return check_branch(robot, branch, name)
 
@@ -184,6 +212,8 @@ def _cartesian(robot, kind, p0, geometry, length, radius, duration, profile, bra
             q, _ = sol.nearest(rest_pose(robot))
             k = int(np.argmin(np.abs(np.asarray(sol.q) - np.asarray(q)).max(-1)))
             branch, how = str(sol.branches[k]), REST_REASON
+    elif branch is None and numeric_path_arm(robot):  # the start's solution nearest it, continued along the path
+        branch, how = rest_pose(robot), NUMERIC_REASON_REDUNDANT if robot.dof > 6 else NUMERIC_REASON
     elif branch is None and robot.dof == 3 and np.shape(p0) == (3,):
         sol = solve_position(robot, p0)
         if np.asarray(sol.valid).any():  # else the path check says why the start cannot be reached
@@ -207,5 +237,9 @@ def _cartesian(robot, kind, p0, geometry, length, radius, duration, profile, bra
         p, _, _ = traj.sample_path(t)
         ends.append(Waypoint(q=np.asarray(traj(t), dtype=float), position=tuple(float(x) for x in p),
                              branch=traj.branch, how=how))
-    return Plan(kind=kind, profile=profile, trajectory=traj, branch=traj.branch, branch_reason=how,
-                waypoints=tuple(ends), warnings=tuple(" ".join(str(w).split()) for w in traj.warnings), name=name)
+    out = Plan(kind=kind, profile=profile, trajectory=traj, branch=traj.branch, branch_reason=how,
+               waypoints=tuple(ends), warnings=tuple(" ".join(str(w).split()) for w in traj.warnings), name=name)
+    checks = motion_warnings(robot, out, kinds=("elbow-over-head",))  # the hand's path is the one asked for
+    if checks:
+        out = dataclasses.replace(out, checks=checks, warnings=out.warnings + tuple(str(c) for c in checks))
+    return out

@@ -24,8 +24,10 @@ as docs/conventions.md ("Motion warnings") states them:
   the motion that swings the waist half a turn instead keeps the hand on its side and is not
   flagged, nor is an upper arm that only sways about the vertical.
 
-Joint-space motions (:func:`kinedyn.plan`, study kinds ``joint`` and ``via``) are checked when
-planned: ``Plan.checks`` holds the :class:`MotionWarning` records and ``Plan.warnings`` their lines.
+Joint-space motions (:func:`kinedyn.plan`, study kinds ``joint`` and ``via``) are checked for both
+when planned; lines and circles (:func:`kinedyn.plan_line`, :func:`kinedyn.plan_circle`) for the
+elbow only (their hand path is the one asked for, so it is no detour): ``Plan.checks`` holds the
+:class:`MotionWarning` records and ``Plan.warnings`` their lines.
 The check samples the motion at :data:`SAMPLES` instants, evenly in time.
 """
 
@@ -95,8 +97,8 @@ def _up(robot, axis):
     return -axis if float(axis @ g) > 0 else axis
 
 
-def motion_warnings(robot, plan, *, samples: int = SAMPLES) -> tuple:
-    """The warnings of a joint-space motion: a hand detour, an elbow over the head.
+def motion_warnings(robot, plan, *, samples: int = SAMPLES, kinds=KINDS) -> tuple:
+    """The warnings of a planned motion: a hand detour, an elbow over the head.
 
     Parameters
     ----------
@@ -105,6 +107,8 @@ def motion_warnings(robot, plan, *, samples: int = SAMPLES) -> tuple:
         A planned motion (its ``trajectory`` and ``waypoints`` are used).
     samples : int
         Instants checked, evenly over the duration.
+    kinds : tuple of str
+        The checks to make, of :data:`KINDS` (a line or circle: ``("elbow-over-head",)``).
 
     Returns
     -------
@@ -120,10 +124,10 @@ def motion_warnings(robot, plan, *, samples: int = SAMPLES) -> tuple:
     ends = tool_position(robot, np.array([w.q for w in plan.waypoints]))
     axis, point = joint_axes(robot, q)
     out = []
-    detour = hand_detour(robot, t, hand, ends, axis[0, 0], point[0, 0])
+    detour = hand_detour(robot, t, hand, ends, axis[0, 0], point[0, 0]) if "hand-detour" in kinds else None
     if detour is not None:
         out.append(detour)
-    elbow = elbow_over_head(robot, t, axis, point, hand)
+    elbow = elbow_over_head(robot, t, axis, point, hand) if "elbow-over-head" in kinds else None
     if elbow is not None:
         out.append(elbow)
     return tuple(out)

@@ -115,13 +115,14 @@ class Plan:
     waypoints : tuple of Waypoint
         Start, via points in order, end.
     warnings : tuple of str
-        One line each: near-singular passages of a Cartesian path; for a joint-space motion the
-        :attr:`checks` (the hand's detour, the elbow over the head).
+        One line each: near-singular passages of a Cartesian path, then the :attr:`checks` (the
+        hand's detour and the elbow over the head for a joint-space motion, the elbow over the head
+        for a line or circle).
     name : str
         The motion's name (a study's ``name``), else "".
     checks : tuple of MotionWarning
-        A joint-space motion's warnings as data (:func:`kinedyn.planning.motion_warnings`):
-        kind, time, how far.
+        The motion checks' warnings as data (:func:`kinedyn.planning.motion_warnings`): kind, time,
+        how far.
     """
 
     kind: str

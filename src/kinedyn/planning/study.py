@@ -182,7 +182,7 @@ def check_study_branches(robot, motions, circle_branches=()) -> tuple[str, str] 
     from ..kinematics.inverse_analytic import BRANCHES, canonical_branch
     from ..kinematics.inverse_pose import POSE_BRANCHES
     from .branch import branch_labels, pitch_arm
-    from .cartesian import pose_arm
+    from .cartesian import numeric_path_arm, pose_arm
 
     position = branch_labels(robot)
     pitched = pitch_arm(robot)
@@ -196,6 +196,12 @@ def check_study_branches(robot, motions, circle_branches=()) -> tuple[str, str] 
         every = m.pitch is not None and (not isinstance(m.pitch, tuple) or all(v is not None for v in m.pitch))
         return BRANCHES if pitched and every else position  # a pitch at every hand point: the closed form's
 
+    if numeric_path_arm(robot):
+        for i, m in enumerate(motions, 1):
+            if m.kind in ("line", "circle") and m.branch is not None:
+                return f"motion {i}", (f'branch "{m.branch}": this arm\'s lines and circles are followed by numeric '
+                                       "continuation from the start's solution nearest the rest pose, without "
+                                       "branch labels; leave the key out")
     wanted = [(f"motion {i}", "branch", m.branch, labels_of(m)) for i, m in enumerate(motions, 1)
               if m.branch is not None]
     wanted += [("ik.circle", "branches", b, position) for b in circle_branches]

@@ -11,9 +11,11 @@ arm, which holds its tool point; a 6-joint arm with a closed-form pose IK holds 
 orientation turned from the start's to the end's by the slerp (held when they are the same), and the
 same equations with the whole Jacobian and the twist ``[p'; w]``; a 4-joint arm with a waist and
 three parallel pitch axes holds the tool point and the tool's pitch (held, or linear from the
-start's to the end's), with the rows ``[J_v; n . J_w]``. :mod:`.task` says what each kind of arm
-holds; the checks below ask it, so they are the same for every arm (the singular value is the
-task Jacobian's, its angular rows times the reach).
+start's to the end's), with the rows ``[J_v; n . J_w]``. Any other arm of 5 joints or more (a
+general 6R arm, a 5-axis arm, the 7-joint Panda) holds the tool pose by numeric continuation instead
+of a closed-form branch, a redundant arm with the least joint velocity (:mod:`.numeric`, its own
+checks). :mod:`.task` says what each kind of arm holds; the checks below ask it, so they are the
+same for every arm (the singular value is the task Jacobian's, its angular rows times the reach).
 
 Before a path is returned it is checked on a fine grid: if it leaves the workspace, loses its
 IK branch, or crosses a singularity, :class:`PathError` says when (bisected to ~1e-12 s) and
@@ -41,8 +43,9 @@ One job per module: ``errors`` (PathError, PathWarning), ``paths`` (line and arc
 ``timing`` (the time law s(t), hand peaks, hand-limited durations), ``task`` (what the IK holds:
 PositionTask, PoseTask with its Slerp, PitchTask), ``trajectory`` (the CartesianTrajectory that samples
 the path through the IK), ``checks`` (the grid checks with bisection and the warnings),
-``limits`` (joint limits by whole turns), ``build`` (the public constructors and the branch
-choice). The joint rates and the Jacobian's derivative are
+``limits`` (joint limits by whole turns), ``numeric`` (the tool pose of an arm of 5 joints or
+more without a closed-form pose IK, by numeric continuation: ContinuedPoseTask and its own grid
+checks), ``build`` (the public constructors and the branch choice). The joint rates and the Jacobian's derivative are
 differential kinematics: :mod:`kinedyn.kinematics.differential` (re-exported here).
 """
 

@@ -11,6 +11,7 @@ from ...errors import InputError
 from ...kinematics._input import joint_array, point_array
 from .checks import _CHECK_SAMPLES, _check, _wrapdiff
 from .errors import PathError
+from .numeric import ContinuedPoseTask, follow, numeric_arm
 from .paths import ArcPath, LinePath, circle_through, plane_basis
 from .task import PitchTask, PoseTask, PositionTask, Slerp, rotation_array
 from .timing import _profile, _state
@@ -36,8 +37,9 @@ def _pitch_pair(pitch):
 def _task(robot, start_R=None, end_R=None, what="start", pitch=None):
     """The task (:mod:`.task`) that holds ``robot``'s IK along a path: the tool point of a 3-joint
     arm, the tool pose of a 6-joint arm with a closed-form pose IK (orientation from ``start_R``
-    to ``end_R``, held when ``end_R`` is None), or the tool point and pitch of a 4-joint pitch arm
-    (``pitch``: one angle held, or the start's and the end's). Any other arm, or an orientation
+    to ``end_R``, held when ``end_R`` is None), the tool point and pitch of a 4-joint pitch arm
+    (``pitch``: one angle held, or the start's and the end's), or the tool pose of any other arm of
+    5 joints or more, by numeric continuation (:mod:`.numeric`). Any other arm, or an orientation
     the arm cannot take or must be given, is an InputError naming it."""
     if pitch is not None and not pitch_arm(robot):
         raise InputError(f"pitch is the tool's orientation of a 4-joint arm with a waist and three parallel pitch "
@@ -61,19 +63,18 @@ def _task(robot, start_R=None, end_R=None, what="start", pitch=None):
             raise InputError("a Cartesian path of this 4-joint pitch arm holds the tool's pitch too: give pitch= "
                              "(rad: one angle, held, or the start's and the end's)")
         return PitchTask(robot, *_pitch_pair(pitch))
-    if robot.dof == 6:
-        why = robot.ik_geometry.why_not_pose
-    else:
-        g = getattr(robot.ik_geometry, "lowdof", None)
-        why = (f"a Cartesian path needs a 3-joint position arm, a 4-joint arm with a waist and three parallel "
-               f"pitch axes (given the tool's pitch) or a 6-joint arm with a closed-form pose IK; this arm has "
-               f"{robot.dof} joints")
-        if robot.dof == 4 and g is not None:
-            why += f" but no approach direction ({g.why_no_pitch})"
-        elif robot.dof == 5 and g is not None:
-            why += " (its wrist roll is free for a point and a pitch)"
-    raise InputError(f"Cartesian hand paths follow a closed-form IK branch, which {robot.name} does not "
-                     f"have: {why}")
+    if numeric_arm(robot):
+        if start_R is None:
+            raise InputError(f"a Cartesian path of this {robot.dof}-joint arm holds the tool's orientation too: give "
+                             f"the {what} as a pose (4, 4) (or an orientation), not only a position")
+        return ContinuedPoseTask(robot, Slerp(start_R, start_R if end_R is None else end_R))
+    g = getattr(robot.ik_geometry, "lowdof", None)
+    why = (f"a Cartesian path needs a 3-joint position arm, a 4-joint arm with a waist and three parallel pitch axes "
+           f"(given the tool's pitch) or an arm of 5 joints or more (it holds the tool pose); this arm has "
+           f"{robot.dof} joints")
+    if robot.dof == 4 and g is not None:
+        why += f" but no approach direction ({g.why_no_pitch})"
+    raise InputError(f"Cartesian hand paths hold what the IK of the arm fixes, which {robot.name} cannot: {why}")
 
 
 def _follow(robot, path, duration, profile, branch, kind, task=None, samples=_CHECK_SAMPLES):
@@ -83,6 +84,8 @@ def _follow(robot, path, duration, profile, branch, kind, task=None, samples=_CH
     T = prof.duration
     t = np.linspace(0.0, T, int(samples))
     st = _state(path, prof, t)
+    if getattr(task, "numeric", False):  # no closed form: numeric continuation from the start
+        return follow(robot, path, prof, task, branch, kind, t, st)
     sol0 = task.solve(_state(path, prof, t[:1]))
     labels = list(sol0.branches)
     if branch is None:

@@ -17,8 +17,10 @@ class PathError(InfeasibleError, ValueError):
 
     ``reason`` is a short phrase: "leaves the workspace", "loses IK branch <label>", "crosses a
     singularity", "passes through the waist axis", "passes near the waist axis" (q1 would turn
-    by more than 0.5 rad between check samples), "branch jump" or "leaves the joint limits" (no
-    whole-turn shift of a joint's path fits inside its limits).
+    by more than 0.5 rad between check samples), "branch jump", "leaves the joint limits" (no
+    whole-turn shift of a joint's path fits inside its limits) or, on a numerically continued path
+    (:mod:`.numeric`), "pose not held" (a 5-joint arm asked for an orientation that does not go with
+    the position).
     """
 
     def __init__(self, message, time=None, position=None, reason=None):
