@@ -4,13 +4,17 @@ limits nearest 0, else (-pi, pi]; docs/conventions.md, "Angles")."""
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 import kinedyn as kd
+from kinedyn import Robot
 from kinedyn.cli import main
 from kinedyn.io import save_robot
 from kinedyn.transforms import matrix_to_rpy
@@ -171,3 +175,91 @@ def test_the_rule_against_its_plain_statement(limits):
     inside = np.all((batch.q >= lim[:, 0] - 1e-11) & (batch.q <= lim[:, 1] + 1e-11), -1)
     np.testing.assert_array_equal(batch.within_limits, inside)
     np.testing.assert_array_equal(batch.valid, batch.reaches & inside)
+
+
+# -- the plain-float angle rule (one target) against the batched one ----------------------------
+def _limits_strategy():
+    from hypothesis import strategies as st
+
+    finite = st.floats(-12.0, 12.0, allow_nan=False)
+    return st.one_of(
+        st.just((-math.inf, math.inf)),                                      # no limits
+        st.tuples(finite, st.floats(0.0, 0.5)).map(lambda t: (t[0], t[0] + t[1])),   # tight (or a point)
+        st.tuples(finite, st.floats(0.5, 8.0)).map(lambda t: (t[0], t[0] + t[1])),   # offset, wide
+        st.sampled_from([(-PI, PI), (-2 * PI, 2 * PI), (0.0, 2 * PI), (-PI / 2, PI / 2), (-3.0, 3.0), (-1.0, PI),
+                         (-PI, 1.0), (-PI + 2e-9, PI - 2e-9)]),
+        st.tuples(finite).map(lambda t: (t[0], math.inf)), st.tuples(finite).map(lambda t: (-math.inf, t[0])))
+
+
+def _joint_values(lim):
+    """Joint values for limits ``lim`` (n, 2): anything, and values on and beside the limits and +-pi."""
+    from hypothesis import strategies as st
+
+    edges = [v for lo, hi in lim for v in (lo, hi) if math.isfinite(v)]
+    near = [x for v in edges + [PI, -PI, 3 * PI] for x in (v, np.nextafter(v, -math.inf), np.nextafter(v, math.inf),
+                                                           v + 2 * PI, v - 2 * PI, v + 1e-13, v - 1e-13)]
+    return st.one_of(st.floats(-30.0, 30.0), st.sampled_from([math.nan, math.inf, -math.inf, 0.0, -0.0, 1e-300]),
+                     st.sampled_from(near) if near else st.just(0.5))
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.data())
+def test_plain_angle_rule_equals_the_batched_one(data):
+    """The one-target rule in plain floats (angle_rule_few) gives the batched rule's numbers and
+    verdicts, for random limits (none, tight, offset, one-sided, a whole turn and more), revolute and
+    prismatic joints, NaN and infinite slots, and values on, beside and a turn away from the limits."""
+    from kinedyn.kinematics.inverse_result import LimitBounds, _angle_rule, angle_rule_few
+
+    n = data.draw(st.integers(1, 7))
+    lim = np.array([data.draw(_limits_strategy()) for _ in range(n)])
+    revolute = np.array(data.draw(st.lists(st.booleans(), min_size=n, max_size=n)))
+    b = LimitBounds(lim, revolute)
+    k = data.draw(st.integers(1, 8))
+    q = np.array([[data.draw(_joint_values(lim)) for _ in range(n)] for _ in range(k)])
+    want_q, want_in = _angle_rule(q, b.lo, b.hi, b.revolute)
+    flat = q.ravel().tolist()
+    got_q, got_in = angle_rule_few(flat, b)
+    np.testing.assert_array_equal(np.reshape(got_q, q.shape), want_q)   # (NaN where NaN; 0.0 == -0.0)
+    np.testing.assert_array_equal(got_in, want_in)
+    # the list itself comes back where nothing moves and everything is inside, as for most closed-form answers
+    if np.all((q > -PI) & (q <= PI) | ~revolute) and np.array_equal(want_q, q) and np.all(want_in):
+        assert got_q is flat
+
+
+def _with_limits(robot, lim):
+    return robot.replace(links=[dataclasses.replace(lk, limits=tuple(li) if np.all(np.isfinite(li)) else None)
+                                for lk, li in zip(robot.links, lim, strict=True)])
+
+
+@pytest.mark.parametrize("name", ["ur5e", "kr6_r900", "puma560", "random"])
+def test_one_pose_call_judges_limits_as_the_batch_does(name):
+    """One kd.ik call on a 4x4 pose (the plain-float path) and the same pose in a batch give the same
+    q (to 1e-12), within_limits, valid and reaches, with the arm's own limits and with random ones
+    (tight, offset by turns, none), also for an arm with a joint that turns the other way."""
+    from test_ik_pose import opw_arm
+
+    rng = np.random.default_rng(8)
+    base = opw_arm(rng, "mdh") if name == "random" else getattr(kd, name)()
+    q0 = rng.uniform(-PI, PI, (60, 6))
+    robots = [base]
+    for _ in range(3):
+        lo = rng.uniform(-7.0, 2.0, 6)
+        lim = np.stack([lo, lo + rng.uniform(0.3, 7.0, 6)], -1)
+        lim[rng.uniform(size=6) < 0.2] = (-math.inf, math.inf)
+        robots.append(_with_limits(base, lim))
+    links = list(base.links)
+    links[3] = dataclasses.replace(links[3], direction=-1)
+    robots.append(Robot(links, convention=base.convention, tool=base.tool, base=base.base))
+    done = 0
+    for robot in robots:
+        T = kd.fk(robot, q0)
+        batch = kd.ik(robot, T)
+        for i in range(len(T)):
+            one = kd.ik(robot, T[i].copy())
+            np.testing.assert_array_equal(one.reaches, batch.reaches[i])
+            np.testing.assert_array_equal(one.within_limits[one.reaches], batch.within_limits[i][one.reaches])
+            np.testing.assert_array_equal(one.valid, batch.valid[i])
+            ok = one.reaches
+            np.testing.assert_allclose(one.q[ok], batch.q[i][ok], rtol=0, atol=1e-12)
+            done += one._cache.get("limited") is not None
+    assert done == len(robots) * len(T)

@@ -188,7 +188,8 @@ def test_one_pose_path_equals_the_batched_path():
                 if one is not None:   # None: a flagged case that only the batched path handles
                     ok = batch.valid[i]   # (an invalid slot holds each path's own nearest attempt)
                     np.testing.assert_array_equal(one[1], ok)
-                    np.testing.assert_allclose(wrapped(np.array(one[0])[ok] - batch.q[i][ok]), 0.0, atol=1e-9)
+                    np.testing.assert_allclose(wrapped(np.reshape(one[0], (8, 6))[ok] - batch.q[i][ok]), 0.0,
+                                               atol=1e-9)
                     done += 1
                 single = kd.ik(robot, T[i])
                 np.testing.assert_array_equal(single.valid, batch.valid[i])

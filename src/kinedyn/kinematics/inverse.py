@@ -16,7 +16,9 @@ starting until a round of starts finds nothing new. All return an :class:`IKSolu
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
+import operator
 
 import numpy as np
 
@@ -30,7 +32,7 @@ from . import inverse_pose as _po
 from ._input import joint_array
 from .inverse_analytic import BRANCHES, NotInFamilyError, canonical_branch
 from .inverse_geometry import IKGeometry
-from .inverse_result import IKSolutions
+from .inverse_result import IKSolutions, angle_rule_few, limit_bounds
 
 METHODS = ("auto", "analytic", "numeric")
 #: The largest target coordinate, m: far beyond any arm (MODEL_BOUND per length) and far below the 1.3e154
@@ -519,16 +521,37 @@ def _rigid_rows(a, b, c):
 
 
 def _pose_result(robot, geom, T, q, valid):
+    """The :class:`IKSolutions` of one pose solved in plain floats (:func:`.inverse_pose.solve_one`: q a
+    list of 48 floats, valid a list of 8 bools), with the angle rule applied here in plain floats too."""
+    if robot.has_reversed_joints:   # the robot's own joint values (the rule wraps a -pi to pi)
+        q = [x * s for x, s in zip(q, robot.direction.tolist() * 8, strict=True)]
+    ruled, inside = angle_rule_few(q, limit_bounds(robot))
+    raw = np.array(q).reshape(8, 6)
+    raw.setflags(write=False)
+    ruled = raw if ruled is q else _readonly_array(ruled, (8, 6))
     # the plain diagnostics (no flag raised) for each pattern of valid slots, made once per arm
     diags = geom.__dict__.setdefault("plain_diags", {})
     key = tuple(valid)
     if key not in diags:
         v = _const(valid, shape=(8,))
         diags[key] = v, dataclasses.replace(_plain_pose(geom), valid=v[None])
-    valid, diag = diags[key]
-    return IKSolutions(q=_own_joints(robot, q), valid=valid, branches=_po.POSE_BRANCHES,
+    reaches, diag = diags[key]
+    limited = (ruled, _bools(tuple(inside)), _bools(tuple(map(operator.and_, valid, inside))))
+    return IKSolutions(q=raw, valid=reaches, branches=_po.POSE_BRANCHES,
                        reachable=_TRUE, boundary=_FALSE, waist_axis=_FALSE, method="analytic", target=T,
-                       robot=robot, diag=diag)
+                       robot=robot, diag=diag, limited=limited)
+
+
+@functools.lru_cache(maxsize=1024)
+def _bools(values: tuple) -> np.ndarray:
+    """A read-only bool array of ``values``, one per pattern (a pose has 256)."""
+    return _const(values, shape=(len(values),))
+
+
+def _readonly_array(values, shape):
+    a = np.array(values).reshape(shape)
+    a.setflags(write=False)
+    return a
 
 
 def _ik_pose(robot, geom, T, batch, q0, branch):

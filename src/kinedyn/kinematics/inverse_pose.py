@@ -387,9 +387,11 @@ def _wrist_then_arm(g, R, q1, tx, ty, free, Q, d):
 # Plain floats cost about 30 ns an operation and a list comprehension (a function call) some 300 ns,
 # so vectors are 3-element lists combined by the small helpers below, each written out.
 def solve_one(g: PoseGeometry, T):
-    """The eight solutions for one pose ``T`` (4, 4) in plain Python floats: ``(q, valid)``, an
-    (8, 6) array and a list of 8 bools, or None when the pose needs the batched path for its
-    diagnostics (no slot valid, a boundary, a singularity, a wrist that cannot turn there)."""
+    """The eight solutions for one pose ``T`` (4, 4) in plain Python floats: ``(q, valid)``, a list of
+    48 floats (slot j's joints at 6 j ... 6 j + 5; angles as the formulas give them, not wrapped:
+    :class:`IKSolutions` applies the angle rule) and a list of 8 bools, or None when the pose needs the
+    batched path for its diagnostics (no slot valid, a boundary, a singularity, a wrist that cannot
+    turn there)."""
     k = g.k1 if hasattr(g, "k1") else _floats(g)
     R = [[float(x) for x in row[:3]] for row in np.asarray(T)[:3]]
     p = [float(T[0][3]), float(T[1][3]), float(T[2][3])]
@@ -453,11 +455,7 @@ def _one(k, R, p):
                     j = slots[si][ei][wi]
                     q[6 * j:6 * j + 6] = q1, q2, s3 * th3, s4 * (theta - q2 - th3), q5, q6
                     valid[j] = ok and turns
-    if not any(valid):
-        return None
-    rem, two_pi, pi = math.remainder, 2.0 * math.pi, math.pi   # wrapped to (-pi, pi] (most already are)
-    q = [x if -pi < x <= pi else (pi if (y := rem(x, two_pi)) <= -pi else y) for x in q]
-    return np.array(q).reshape(8, 6), valid
+    return (q, valid) if any(valid) else None
 
 
 _SLOT = [[[2 * _ARM_SLOTS.index((si, ei)) + wi for wi in (0, 1)] for ei in (0, 1)] for si in (0, 1)]

@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import math
+import operator
+from itertools import compress
 
 import numpy as np
 
@@ -16,7 +18,10 @@ from .inverse_reasons import notes, reasons
 
 
 def _readonly(a):
-    """A read-only view of ``a`` (the caller's own array stays writeable)."""
+    """A read-only view of ``a`` (the caller's own array stays writeable); ``a`` itself if it is a
+    read-only array already."""
+    if type(a) is np.ndarray and not a.flags.writeable:
+        return a
     v = np.asarray(a).view()
     v.setflags(write=False)
     return v
@@ -35,8 +40,54 @@ def finite_valid(valid, q, residual=None):
     return ok
 
 
+class LimitBounds:
+    """A robot's joint limits as the angle rule reads them (:func:`limit_bounds`): each limit widened
+    by 1e-12 of it (or of 1), the rounding of the IK's arithmetic.
+
+    ``lo``, ``hi`` (n,) and ``revolute`` (n,) bool for the batched rule. For the plain one,
+    ``tiled(k)``: lists of k n Python values (k joint vectors one after the other) of
+
+    * ``lo``, ``hi``, ``revolute``;
+    * ``keep_lo``, ``keep_hi``: a value x with keep_lo <= x <= keep_hi is its own answer (inside the
+      limits and, for an angle, in (-pi, pi]: the turn k = 0); the limits, narrowed to
+      [next float above -pi, pi] for a revolute joint;
+    * ``inner``: revolute joints whose limits lie inside (-pi, pi) with room to spare, so that no turn
+      brings an angle w in (-pi, pi] inside (w + 2 pi > pi, w - 2 pi <= -pi): such a w stays.
+    """
+
+    __slots__ = ("lo", "hi", "revolute", "_plain", "_tiled")
+
+    def __init__(self, limits, revolute):
+        lim = np.asarray(limits, dtype=float)
+        slack = 1e-12 * np.maximum(1.0, np.where(np.isfinite(lim), np.abs(lim), 0.0))
+        lo, hi = lim[:, 0] - slack[:, 0], lim[:, 1] + slack[:, 1]
+        rev = np.asarray(revolute, dtype=bool)
+        self.lo, self.hi, self.revolute = _readonly(lo), _readonly(hi), _readonly(rev)
+        keep_lo = np.where(rev, np.maximum(lo, np.nextafter(-math.pi, 0.0)), lo)
+        keep_hi = np.where(rev, np.minimum(hi, math.pi), hi)
+        inner = rev & (lo > -math.pi + 1e-9) & (hi < math.pi - 1e-9)
+        self._plain = [a.tolist() for a in (lo, hi, rev, keep_lo, keep_hi, inner)]
+        self._tiled = {}
+
+    def tiled(self, k):
+        """``(lo, hi, revolute, keep_lo, keep_hi, inner)`` for k joint vectors, lists of k n values."""
+        if k not in self._tiled:
+            self._tiled[k] = tuple(a * k for a in self._plain)
+        return self._tiled[k]
+
+
+def limit_bounds(robot) -> LimitBounds:
+    """``robot``'s :class:`LimitBounds`, worked out once and kept with the robot, as its cached
+    properties are (a Robot never changes; its ``__hash__`` compares whole tables, too slow a key)."""
+    b = robot.__dict__.get("_limit_bounds")
+    if b is None:
+        b = robot.__dict__["_limit_bounds"] = LimitBounds(robot.joint_limits, robot.revolute)
+    return b
+
+
 def _angle_rule(q, lo, hi, revolute):
-    """``(q, inside)`` for joint vectors q (m, n) by the one angle rule (see ``IKSolutions._limited``)."""
+    """``(q, inside)`` for joint vectors q (m, n) by the one angle rule (see ``IKSolutions._limited``):
+    the reference, batched; :func:`angle_rule_few` gives the same numbers in plain floats."""
     # w in (-pi, pi]; the turns k with w + 2 pi k inside are kmin..kmax; |w + 2 pi k| grows
     # with |k|, so the one nearest 0 is k = 0 clipped to them (none inside: w)
     finite = np.isfinite(q)
@@ -45,6 +96,51 @@ def _angle_rule(q, lo, hi, revolute):
     k = np.where(kmin <= kmax, np.clip(0.0, kmin, kmax), 0.0)
     q = np.where(revolute & finite, w + TWO_PI * k, q)
     return q, np.all((q >= lo) & (q <= hi), axis=-1)      # False for NaN
+
+
+#: Up to this many joint values (k slots x n joints of one target) the angle rule runs in plain
+#: floats: numpy's per-call overhead (about 1 us an operation) would be most of the cost.
+FEW = 96
+
+
+def angle_rule_few(q, b: LimitBounds):
+    """:func:`_angle_rule` for a few joint vectors in plain Python floats: ``q`` a list of k n floats
+    (the k vectors one after the other). Returns ``(q, inside)``: the same list where no value moves
+    (the usual case: every angle in (-pi, pi] and inside its limits), else a new one; and a list of
+    k bools."""
+    n = len(b.lo)
+    k = len(q) // n
+    lo, hi, rev, keep_lo, keep_hi, inner = b.tiled(k)
+    le = operator.le
+    if all(map(le, keep_lo, q)) and all(map(le, q, keep_hi)):   # every value its own answer (False for NaN)
+        return q, [True] * k
+    q = list(q)
+    out = set()     # the vectors with a value outside its limits
+    for i in compress(range(len(q)), map(operator.not_, map(operator.and_, map(le, keep_lo, q), map(le, q, keep_hi)))):
+        x = q[i]
+        if rev[i] and not (inner[i] and -math.pi < x <= math.pi):   # (an inner joint's angle in (-pi, pi] stays)
+            x = q[i] = _turn_inside(x, lo[i], hi[i])
+        if not lo[i] <= x <= hi[i]:      # (True for NaN)
+            out.add(i // n)
+    return q, [j not in out for j in range(k)]
+
+
+def _turn_inside(x, lo, hi):
+    """One angle by the rule of :func:`_angle_rule`, plain floats: of x's turns w + 2 pi k (w the one in
+    (-pi, pi]) the one inside [lo, hi] nearest 0, or w when none is; x itself if not finite."""
+    if not math.isfinite(x):
+        return x
+    w = math.remainder(x, TWO_PI)           # the same bits as wrap_inplace (tests/test_ik_limits.py)
+    w = math.pi if w <= -math.pi else w
+    if lo <= w <= hi:
+        return w
+    if w < lo:       # the smallest turn up that reaches lo, if it is not past hi (kmin >= 0)
+        k = math.ceil((lo - w) / TWO_PI)
+        none = hi < math.inf and math.floor((hi - w) / TWO_PI) < k
+    else:            # the smallest turn down to hi, if it is not below lo (kmax <= 0)
+        k = math.floor((hi - w) / TWO_PI)
+        none = lo > -math.inf and math.ceil((lo - w) / TWO_PI) > k
+    return w if none else w + TWO_PI * k
 
 
 class IKSolutions:
@@ -134,12 +230,14 @@ class IKSolutions:
     """
 
     __slots__ = ("branches", "reachable", "boundary", "waist_axis", "method", "target",
-                 "_q", "_reaches", "_robot", "_limits", "_diag", "_dropped", "_cache")
+                 "_q", "_reaches", "_robot", "_bounds", "_diag", "_dropped", "_cache")
 
     def __init__(self, *, q, valid, branches, reachable, boundary, waist_axis, method, target, robot,
-                 diag, dropped=None, limits=None):
+                 diag, dropped=None, bounds=None, limited=None):
         # ``valid`` here is the solver's verdict (the slot reaches the target); the joint limits
-        # (``limits``, default the robot's own) are applied on first use of q / valid.
+        # (``bounds``, a LimitBounds, default the robot's own) are applied on first use of q / valid,
+        # unless the caller did (``limited``: read-only (q, within_limits, valid) by the robot's own
+        # limits, as ``_limited`` gives them; the one-pose closed form applies the rule in plain floats).
         s = object.__setattr__
         q = np.asarray(q, dtype=float)
         if not math.isfinite(q.sum()):  # a NaN or inf somewhere (one fast pass): check slot by slot
@@ -155,10 +253,10 @@ class IKSolutions:
         s(self, "method", method)
         s(self, "target", _readonly(target))
         s(self, "_robot", robot)
-        s(self, "_limits", limits)  # (n, 2) or None: the robot's
+        s(self, "_bounds", bounds)  # LimitBounds or None: the robot's
         s(self, "_diag", diag)  # the solver's diagnostics (a frozen dataclass, one per method)
         s(self, "_dropped", dropped)  # (N,) where the solver's own limits left no solution, or None
-        s(self, "_cache", {})
+        s(self, "_cache", {} if limited is None else {"limited": limited})
 
     def __setattr__(self, name, value):
         raise AttributeError("IKSolutions is immutable")
@@ -172,15 +270,19 @@ class IKSolutions:
         c = self._cache
         if "limited" not in c:
             q = self._q
-            lim = self._robot.joint_limits if self._limits is None else self._limits
-            slack = 1e-12 * np.maximum(1.0, np.where(np.isfinite(lim), np.abs(lim), 0.0))
-            lo, hi = lim[:, 0] - slack[:, 0], lim[:, 1] + slack[:, 1]
-            n = q.shape[-1]
-            rows = q.reshape(-1, n)
-            out, inside = np.empty(rows.shape), np.empty(rows.shape[0], bool)
-            for s in chunks(rows.shape[0], width=n):   # in chunks: the temporaries stay in cache
-                out[s], inside[s] = _angle_rule(rows[s], lo, hi, self._robot.revolute)
-            q, inside = out.reshape(q.shape), inside.reshape(q.shape[:-1])
+            b = limit_bounds(self._robot) if self._bounds is None else self._bounds
+            if q.size <= FEW:      # one target: the same rule in plain floats
+                flat = q.ravel().tolist()
+                out, inside = angle_rule_few(flat, b)
+                q = q if out is flat else np.array(out).reshape(q.shape)
+                inside = np.array(inside).reshape(q.shape[:-1])
+            else:
+                n = q.shape[-1]
+                rows = q.reshape(-1, n)
+                out, inside = np.empty(rows.shape), np.empty(rows.shape[0], bool)
+                for s in chunks(rows.shape[0], width=n):   # in chunks: the temporaries stay in cache
+                    out[s], inside[s] = _angle_rule(rows[s], b.lo, b.hi, b.revolute)
+                q, inside = out.reshape(q.shape), inside.reshape(q.shape[:-1])
             c["limited"] = (_readonly(q), _readonly(inside), _readonly(self._reaches & inside))
         return c["limited"]
 
@@ -358,7 +460,7 @@ class IKSolutions:
         return IKSolutions(q=self._q, valid=self._reaches, branches=self.branches, reachable=self.reachable,
                            boundary=self.boundary, waist_axis=self.waist_axis, method=self.method,
                            target=self.target, robot=self._robot, diag=self._diag, dropped=self._dropped,
-                           limits=np.asarray(robot.joint_limits, dtype=float))
+                           bounds=limit_bounds(robot))
 
     @property
     def solutions(self) -> list:
