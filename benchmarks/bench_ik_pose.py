@@ -73,13 +73,14 @@ def _read(module, robot, target):
 def measure(name, eaik=True, old=None):
     """{(measure, clock): {implementation: value}} for one arm: batched poses/s and one-pose seconds."""
     robot = getattr(kd, name)()
-    poses = kd.fk(robot, np.random.default_rng(3).uniform(-np.pi, np.pi, (N, 6)))
+    q = np.random.default_rng(3).uniform(-np.pi, np.pi, (N, 6))
+    poses = kd.fk(robot, q)
     assert kd.ik(robot, poses[:10]).reaches.any(-1).all()   # (valid also asks for the joint limits)
     T = poses[7].copy()
     batch, one = {"kinedyn": _read(kd, robot, poses)}, {"kinedyn": _read(kd, robot, T)}
     if old is not None:
         old_robot = getattr(old, name)()
-        assert np.allclose(old.fk(old_robot, poses[:50]), poses[:50], atol=1e-12), "the old tree's arm differs"
+        assert np.allclose(old.fk(old_robot, q[:50]), poses[:50], atol=1e-12), "the old tree's arm differs"
         assert np.array_equal(old.ik(old_robot, T).valid, kd.ik(robot, T).valid)
         batch["before"], one["before"] = _read(old, old_robot, poses), _read(old, old_robot, T)
     if eaik:
