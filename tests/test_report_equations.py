@@ -36,16 +36,15 @@ def test_the_section_shows_energies_and_closed_forms_and_checks_them_against_rne
 
 
 def test_the_parameters_values_carry_their_units(inputs):
-    """Masses in kg, lengths in m, g in m/s^2, from the parameters' unit exponents (a torque-like one
-    as N m)."""
+    """Masses in kg, lengths in m, g in m/s^2, from the parameters' unit names (a torque-like one as N m)."""
     from kinedyn.report.sections.equations import _unit_tex
 
     sec = build_section("equations", inputs)
     text = md_rich(next(b for b in sec.blocks if isinstance(b, Text)).text)
     for part in (r"m_{1} = 0.05\,\mathrm{kg}", r"L_{2} = 3\,\mathrm{m}", r"g = 9.81\,\mathrm{m/s^2}"):
         assert part in text
-    assert _unit_tex((1, 2, -2)) == r"\,\mathrm{N\,m}" and _unit_tex((1, 2, 0)) == r"\,\mathrm{kg\,m^2}"
-    assert _unit_tex((0, 0, 0)) == ""
+    assert _unit_tex("N m") == r"\,\mathrm{N\,m}" and _unit_tex("kg m^2") == r"\,\mathrm{kg\,m^2}"
+    assert _unit_tex("N m s/rad") == r"\,\mathrm{N\,m\,s/rad}" and _unit_tex("") == ""
 
 
 def test_an_arm_too_big_for_the_budget_is_skipped_with_a_reason(inputs):

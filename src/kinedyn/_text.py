@@ -1,9 +1,54 @@
 """Plain-text tables, the one formatter for every table kinedyn prints (``str(robot)``, the CLI's tables),
-and its HTML twin for the notebook views (``_repr_html_``) of results, trajectories and plans."""
+and its HTML twin for the notebook views (``_repr_html_``) of results, trajectories and plans; and the
+printed names of units.
+
+Units are written once, as names (``"N m s/rad"``), and their SI exponents are read from the name
+(:func:`unit_exponents`). The exponents alone cannot name a unit: the radian is dimensionless in SI, so
+a viscous coefficient (N m s/rad) and an angular momentum (N m s) have the same (kg, m, s) exponents.
+"""
 
 from __future__ import annotations
 
-__all__ = ["html_table", "text_table"]
+__all__ = ["JOINT_UNITS", "html_table", "text_table", "unit_exponents", "unit_of", "unit_tex"]
+
+#: The unit of each joint-side quantity: (revolute joint, prismatic joint).
+JOINT_UNITS = {
+    "position": ("rad", "m"),
+    "velocity": ("rad/s", "m/s"),
+    "acceleration": ("rad/s^2", "m/s^2"),
+    "effort": ("N m", "N"),
+    "viscous": ("N m s/rad", "N s/m"),
+    "coulomb": ("N m", "N"),
+    "reflected_inertia": ("kg m^2", "kg"),  # motor_inertia * gear_ratio**2 (the rotor itself: kg m^2)
+}
+
+# (kg, m, s) exponents of the unit symbols that appear in the names
+_BASE = {"kg": (1, 0, 0), "m": (0, 1, 0), "s": (0, 0, 1), "N": (1, 1, -2), "rad": (0, 0, 0)}
+
+
+def unit_of(kind: str, revolute: bool) -> str:
+    """The unit of a joint-side quantity (a key of :data:`JOINT_UNITS`) for a revolute or prismatic joint,
+    e.g. ``unit_of("viscous", True)`` -> ``"N m s/rad"``."""
+    return JOINT_UNITS[kind][0 if revolute else 1]
+
+
+def unit_exponents(name: str) -> tuple[int, int, int]:
+    """The (kg, m, s) exponents of a unit name: products of ``kg``, ``m``, ``s``, ``N``, ``rad`` with
+    optional ``^k``, separated by spaces, and at most one ``/`` before the denominator (``"N m s/rad"`` ->
+    ``(1, 2, -1)``, ``"m/s^2"`` -> ``(0, 1, -2)``, ``""`` -> ``(0, 0, 0)``)."""
+    out = [0, 0, 0]
+    for sign, part in zip((1, -1), name.split("/"), strict=False):
+        for tok in part.split():
+            sym, _, k = tok.partition("^")
+            for i, e in enumerate(_BASE[sym]):
+                out[i] += sign * e * (int(k) if k else 1)
+    return tuple(out)
+
+
+def unit_tex(name: str) -> str:
+    """A unit name as LaTeX upright text, ``"N m s/rad"`` -> ``\\mathrm{N\\,m\\,s/rad}`` ("" for no unit)."""
+    spaced = name.replace(" ", r"\,")
+    return f"\\mathrm{{{spaced}}}" if name else ""
 
 
 def text_table(head, rows, *, left=(0,), rule: bool = False, indent: str = "") -> list[str]:

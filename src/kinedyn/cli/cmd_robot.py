@@ -39,7 +39,9 @@ def describe(robot) -> dict:
         row = {"i": i, "name": lk.name, "joint": lk.joint, "alpha": lk.alpha, "a": lk.a, "d": lk.d,
                "theta": lk.theta, "offset": lk.offset, "direction": lk.direction,
                "limits": None if lk.limits is None else list(lk.limits),
-               "velocity_limit": lk.velocity_limit, "effort_limit": lk.effort_limit}
+               "velocity_limit": lk.velocity_limit, "effort_limit": lk.effort_limit,
+               "viscous": lk.viscous, "coulomb": lk.coulomb, "coulomb_negative": lk.coulomb_pair[0],
+               "motor_inertia": lk.motor_inertia, "gear_ratio": lk.gear_ratio}
         if lk.inertial is None:
             row.update(mass=None, com=None, inertia=None, inertia_model=None)
         else:
@@ -147,7 +149,31 @@ def render(robot, info: dict, deg: bool = False) -> str:
             out.append("  (dynamics need a mass on every link)")
     else:
         out.append("no mass properties: kinematics only")
+    out += _drive_lines(info)
     return "\n".join(out)
+
+
+def _drive_lines(info: dict) -> list[str]:
+    """The joints' friction, rotor inertia and gear ratio (joint side; rotor inertia motor side), when any
+    joint has one, each value with its unit (N m s/rad or N s/m for viscous friction)."""
+    from .._text import text_table, unit_of
+
+    rows = info["links"]
+    if not any(r["viscous"] or r["coulomb"] or r["coulomb_negative"] or r["motor_inertia"] or r["gear_ratio"] != 1
+               for r in rows):
+        return []
+
+    def cell(x, kind, rev):
+        return "0" if x == 0 else f"{_g(x)} {unit_of(kind, rev)}"
+
+    head = ("joint", "viscous", "Coulomb q' > 0", "Coulomb q' < 0", "rotor inertia", "gear ratio")
+    body = [(str(r["i"]), cell(r["viscous"], "viscous", r["joint"] == "revolute"),
+             cell(r["coulomb"], "coulomb", r["joint"] == "revolute"),
+             cell(r["coulomb_negative"], "coulomb", r["joint"] == "revolute"),
+             "0" if r["motor_inertia"] == 0 else f"{_g(r['motor_inertia'])} kg m^2", _g(r["gear_ratio"]))
+            for r in rows]
+    return ["", "drives (friction at the joint, rotor inertia at the motor):"] + \
+        ["  " + line for line in text_table(head, body)]
 
 
 def urdf_lines(arm) -> list[str]:

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .._text import unit_of, unit_tex
 from .document import Link, Section, Table, Text, heading_anchor, tex
 
 TITLE = "Assumptions"
@@ -118,8 +119,9 @@ def _friction(a, n) -> tuple:
         return ("none: no friction part in the torques.",)
     rev = all(a.revolute)
     prism = not any(a.revolute)
-    v_unit = r"$\mathrm{N\,m\,s/rad}$" if rev else r"$\mathrm{N\,s/m}$" if prism else "N m s/rad or N s/m"
-    c_unit = "N m" if rev else "N" if prism else "N m or N"
+    v_unit, c_unit = (unit_of(kind, True) if rev else unit_of(kind, False) if prism
+                      else f"{unit_of(kind, True)} or {unit_of(kind, False)}" for kind in ("viscous", "coulomb"))
+    v_unit = f"${unit_tex(v_unit)}$" if rev or prism else v_unit
     out = []
     if np.any(a.viscous):
         out.append("viscous " + _per_joint(a.viscous, v_unit, n))

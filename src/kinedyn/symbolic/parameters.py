@@ -44,13 +44,12 @@ from fractions import Fraction
 import numpy as np
 import sympy as sp
 
+from .._text import unit_exponents, unit_of
 from ..errors import InputError
 
 DH_FIELDS = ("alpha", "a", "d", "theta", "offset")
 LINK_FIELDS = DH_FIELDS + ("mass", "length", "rotor", "viscous", "coulomb", "coulomb_negative")
 
-# SI base dimensions of each kind of parameter: (kg, m, s) exponents
-KG, M_, S_ = (1, 0, 0), (0, 1, 0), (0, 0, 1)
 
 
 def number(x: float):
@@ -68,15 +67,13 @@ def number(x: float):
     return sp.Float(x, 17)
 
 
-def _unit(kg=0, m=0, s=0):
-    return (kg, m, s)
-
-
 class Parameters:
     """The robot's parameters as sympy expressions (see the module docstring for ``symbols``).
 
     Attributes: ``symbols`` (name -> Symbol, in the user's order), ``values`` (Symbol -> the
-    robot's float), ``units`` (Symbol -> (kg, m, s) exponents), ``where`` (name -> description).
+    robot's float), ``units`` (Symbol -> (kg, m, s) exponents, for the derivation check's units),
+    ``unit_names`` (Symbol -> the unit as printed, ``"N m s/rad"``: the radian, dimensionless in SI,
+    appears only in the name), ``where`` (name -> description).
     """
 
     def __init__(self, robot, symbols=None):
@@ -85,6 +82,7 @@ class Parameters:
         self.symbols: dict = {}
         self.values: dict = {}
         self.units: dict = {}
+        self.unit_names: dict = {}
         self.where: dict = {}
         self._place: dict = {}  # (row, field) -> Symbol
         self._lengths = {i: self._bar(i) for i in range(1, self.n + 1)}
@@ -176,15 +174,15 @@ class Parameters:
         row, field = place
         robot = self.robot
         if place == ("gravity", "g"):
-            value, unit, desc = float(np.linalg.norm(robot.gravity)), _unit(m=1, s=-2), "magnitude of gravity"
+            value, unit, desc = float(np.linalg.norm(robot.gravity)), "m/s^2", "magnitude of gravity"
             if value == 0:
                 raise InputError("symbols: 'g' needs a non-zero gravity")
         elif row == "payload":
-            value, unit, desc = robot.payload.mass, _unit(kg=1), "payload mass"
+            value, unit, desc = robot.payload.mass, "kg", "payload mass"
         elif row == "tool":
             al, a, th, d, _ = robot.tool.values
             value = {"alpha": al, "a": a, "theta": th, "d": d}[field]
-            unit = _unit(m=1) if field in ("a", "d") else _unit()
+            unit = "m" if field in ("a", "d") else "rad"
             desc = f"tool {field}"
         else:
             lk = robot.links[row - 1]
@@ -192,29 +190,29 @@ class Parameters:
             if field in DH_FIELDS:
                 value = getattr(lk, field)
                 lengthy = field in ("a", "d") or (field == "offset" and not rev)
-                unit, desc = (_unit(m=1) if lengthy else _unit()), f"{field} of row {row}"
+                unit, desc = ("m" if lengthy else "rad"), f"{field} of row {row}"
             elif field == "mass":
-                value, unit, desc = lk.inertial.mass, _unit(kg=1), f"mass of link {row}"
+                value, unit, desc = lk.inertial.mass, "kg", f"mass of link {row}"
             elif field == "length":
-                value, unit, desc = self._lengths[row][0], _unit(m=1), f"length of link {row}"
+                value, unit, desc = self._lengths[row][0], "m", f"length of link {row}"
             elif field == "rotor":
                 value = lk.motor_inertia * lk.gear_ratio**2
-                unit = _unit(kg=1, m=2) if rev else _unit(kg=1)
-                desc = f"reflected rotor inertia of joint {row}"
+                unit, desc = unit_of("reflected_inertia", rev), f"reflected rotor inertia of joint {row}"
             elif field == "viscous":
                 value, desc = lk.viscous, f"viscous friction of joint {row}"
-                unit = _unit(kg=1, m=2, s=-1) if rev else _unit(kg=1, s=-1)
+                unit = unit_of("viscous", rev)
             elif field == "coulomb":
                 value, desc = lk.coulomb, f"Coulomb friction of joint {row}"
-                unit = _unit(kg=1, m=2, s=-2) if rev else _unit(kg=1, m=1, s=-2)
+                unit = unit_of("coulomb", rev)
             else:
                 value, desc = lk.coulomb_pair[0], f"Coulomb friction of joint {row}, negative direction"
-                unit = _unit(kg=1, m=2, s=-2) if rev else _unit(kg=1, m=1, s=-2)
+                unit = unit_of("coulomb", rev)
         positive = field in ("mass", "length", "g", "rotor", "viscous", "coulomb", "coulomb_negative") and value > 0
         sym = sp.Symbol(str(name), positive=True) if positive else sp.Symbol(str(name), real=True)
         self.symbols[name] = sym
         self.values[sym] = float(value)
-        self.units[sym] = unit
+        self.units[sym] = unit_exponents(unit)
+        self.unit_names[sym] = unit
         self.where[name] = desc
         self._place[place] = sym
 

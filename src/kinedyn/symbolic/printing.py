@@ -117,7 +117,8 @@ def expr_str(expr, params=None, exact=None) -> str:
 
 
 def unit_str(unit, lead="") -> str:
-    """(kg, m, s) exponents as "kg m^2 s^-2" ("" for a pure number)."""
+    """(kg, m, s) exponents as "kg m^2 s^-2" ("" for a pure number): the derivation check's units of a term.
+    A parameter's unit as printed is its name, ``Parameters.unit_names`` (``"N m s/rad"``)."""
     parts = []
     for name, k in zip(("kg", "m", "s"), unit, strict=True):
         if k:
@@ -144,8 +145,8 @@ def text(sd, parts=PARTS) -> str:
     out = [f"Equations of motion of {robot.name} ({n} joints, Lagrange): "
            "tau = M(q) qdd + V(q, qd) + G(q)" + (" + F(qd)" if any(sd.F) else "")]
     if params.symbols:
-        out.append("symbols: " + ", ".join(f"{k} = {params.values[s]:g}{unit_str(params.units[s], ' ')} "
-                                          f"({params.where[k]})" for k, s in params.symbols.items()))
+        out.append("symbols: " + ", ".join(f"{k} = {params.values[s]:g} {params.unit_names[s]} ".replace("  ", " ")
+                                          + f"({params.where[k]})" for k, s in params.symbols.items()))
     else:
         out.append("every parameter has the robot's value (SI units)")
     all_exprs = list(sd.M) + list(sd.V) + list(sd.G)

@@ -6,6 +6,7 @@ import re
 
 import numpy as np
 
+from ..._text import unit_tex
 from ..document import Equation, Table, Text, tex
 from ._page import Page
 
@@ -20,24 +21,9 @@ def _indexed(name: str) -> str:
     return re.sub(r"^([A-Za-z]+)(\d+)$", r"\1_{\2}", name)
 
 
-def _unit_tex(exponents) -> str:
-    """A unit from its (kg, m, s) exponents as LaTeX, with its leading thin space: ``(0, 1, -2)`` ->
-    ``\\,\\mathrm{m/s^2}``; nothing for a pure number."""
-    named = {(1, 1, -2): "N", (1, 2, -2): "N\\,m", (1, 2, -1): "N\\,m\\,s"}   # forces, torques, viscous
-    if tuple(exponents) in named:
-        return f"\\,\\mathrm{{{named[tuple(exponents)]}}}"
-
-    def part(name, e):
-        return name if abs(e) == 1 else f"{name}^{abs(e)}"
-
-    ups = [part(n, e) for n, e in zip(("kg", "m", "s"), exponents, strict=True) if e > 0]
-    downs = [part(n, e) for n, e in zip(("kg", "m", "s"), exponents, strict=True) if e < 0]
-    if not ups and not downs:
-        return ""
-    text = "\\,".join(ups) if ups else "1"
-    if downs:
-        text += "/" + ("\\,".join(downs) if len(downs) == 1 else "(" + "\\,".join(downs) + ")")
-    return f"\\,\\mathrm{{{text}}}"
+def _unit_tex(name: str) -> str:
+    """A parameter's unit (``"N m s/rad"``) as LaTeX with its leading thin space; nothing for none."""
+    return f"\\,{unit_tex(name)}" if name else ""
 
 
 def build(page: Page) -> None:
@@ -56,7 +42,7 @@ def build(page: Page) -> None:
 
     sd = lagrange(robot, "default")
     par = sd.parameters
-    names = ", ".join(f"${_indexed(name)} = {par.values[sym]:g}{_unit_tex(par.units[sym])}$"
+    names = ", ".join(f"${_indexed(name)} = {par.values[sym]:g}{_unit_tex(par.unit_names[sym])}$"
                       for name, sym in par.symbols.items())
     how = ", as the original report takes it by hand" if page.study.is_report_study else ""
     friction, rotor = page.data.assumptions.friction, page.data.assumptions.rotor
