@@ -2,8 +2,11 @@
 
 from __future__ import annotations
 
+import pytest
+
 import kinedyn as kd
 from kinedyn._text import text_table
+from kinedyn.cli import main
 
 
 def test_columns_align_left_or_right_two_spaces_apart():
@@ -23,3 +26,80 @@ def test_str_of_a_robot_is_its_heading_and_its_summary_lines():
         assert lines[:len(rows) + 2] == text_table(head, rows, left=(), rule=True)
         assert [line.split()[0] for line in lines[2:len(rows) + 2]] == [r[0] for r in rows]
         assert lines[len(rows) + 2:][-1 if robot.payload is None else -2].startswith("gravity: ")
+
+
+# -- rounding noise (kinedyn._text.tidy) -------------------------------------------------------------------
+
+
+def test_rounding_noise_prints_as_zero_against_its_tables_scale():
+    import numpy as np
+
+    from kinedyn._text import NOISE, tidy
+
+    table = np.array([[0.2375, 1.8021e-16, -4.5052e-17], [-0.19, 1.85e-16, 0.0]])
+    np.testing.assert_array_equal(tidy(table), [[0.2375, 0, 0], [-0.19, 0, 0]])
+    assert str(tidy(-0.0)) == "0.0" and tidy(-1e-17, 1.0) == 0.0  # no "-0"
+    # genuinely small values keep their digits when everything they are shown with is as small
+    small = np.array([1.7e-12, -4.3e-13, 0.0])
+    np.testing.assert_array_equal(tidy(small), small)
+    np.testing.assert_array_equal(tidy(small, 1e-11), small)
+    # a given scale decides for a table that is all noise; the boundary is NOISE times the scale
+    np.testing.assert_array_equal(tidy([1.8e-16, 4.5e-17], 10.0), [0, 0])
+    assert tidy(NOISE * 2.0, 2.0) == 0.0 and tidy(NOISE * 2.1, 2.0) == NOISE * 2.1
+    np.testing.assert_array_equal(tidy([np.inf, 1e-20, np.nan], 1.0), [np.inf, 0, np.nan])
+
+
+def test_the_torque_scale_is_the_arms_weight_at_arms_length():
+    from kinedyn._text import torque_scale
+
+    assert torque_scale(kd.rrr()) == pytest.approx(9.81 * 0.15 * 7.0, rel=1e-12)
+    assert torque_scale(kd.rrr().with_payload(1.0)) == pytest.approx(9.81 * 1.15 * 7.0, rel=1e-12)
+    tiny = kd.rrr(1e-4, 3e-4, 3e-4, masses=(1e-9,) * 3)
+    assert torque_scale(tiny) == pytest.approx(9.81 * 3e-9 * 1.0, rel=1e-12)  # reach below 1 m counts as 1 m
+
+
+def _torque_rows(out, n=3):
+    lines = out.splitlines()
+    k = next(i for i, line in enumerate(lines) if line.startswith("Each joint's torque at its peak"))
+    return [line.split() for line in lines[k + 2:k + 2 + n]]
+
+
+def test_torques_print_an_upright_arms_zero_gravity_torque_as_0(capsys):
+    """The report's arm standing straight up while its waist turns: joints 2 and 3 carry exactly no torque,
+    which RNEA computes as about 1.8e-16 N m."""
+    import numpy as np
+
+    robot = kd.rrr()
+    q = np.array([[0.0, 0.0, 0.0]])
+    assert 0 < abs(kd.gravity_torque(robot, q)[0, 1]) < 1e-15  # the noise is there before printing
+    assert main(["torques", "--from-q", "0", "0", "0", "--to-q", "0.5", "0", "0"]) == 0
+    rows = _torque_rows(capsys.readouterr().out)
+    assert rows[0][2:] == ["0.2375", "0", "0", "0.2375"]
+    assert all(r[2:] == ["0", "0", "0", "0"] for r in rows[1:])
+    assert main(["dynamics", "--q", "0", "0", "0"]) == 0
+    out = capsys.readouterr().out
+    assert "g(q) = (0, 0, 0)" in out and "e-1" not in out
+
+
+def test_a_tiny_arms_small_torques_keep_their_digits(capsys, tmp_path):
+    """An arm of 0.1 mm links and 1 ug masses holds itself with 1.7e-12 and 4.3e-13 N m: real torques, printed."""
+    import kinedyn.io  # noqa: F401
+
+    tiny = kd.rrr(1e-4, 3e-4, 3e-4, masses=(1e-9,) * 3)
+    g = kd.gravity_torque(tiny, [0.0, 0.3, 0.0])
+    path = tmp_path / "tiny.toml"
+    path.write_text(kd.io.robot_to_toml(tiny))
+    assert main(["dynamics", "--robot", str(path), "--q", "0", "0.3", "0"]) == 0
+    out = capsys.readouterr().out
+    assert f"g(q) = (0, {g[1]:.6g}, {g[2]:.6g})" in out and abs(g[2]) < 1e-12
+    assert main(["torques", "--robot", str(path), "--from-q", "0", "0.3", "0", "--to-q", "0.5", "0.3", "0"]) == 0
+    rows = _torque_rows(capsys.readouterr().out)
+    assert float(rows[2][4]) == pytest.approx(g[2], rel=1e-4)  # joint 3's gravity part at its peak
+
+
+def test_report_tables_print_noise_as_0_and_small_values_of_a_small_scale():
+    from kinedyn.report.sections._page import num
+
+    assert num(1.8e-16, scale=0.2375) == "0" and num(1.8e-16) == "0"
+    assert num(4.3e-13, scale=1.7e-12) == "4.300e-13"
+    assert num(0.2375, scale=0.2375) == "0.2375"

@@ -1,6 +1,6 @@
 """Plain-text tables, the one formatter for every table kinedyn prints (``str(robot)``, the CLI's tables),
 and its HTML twin for the notebook views (``_repr_html_``) of results, trajectories and plans; and the
-printed names of units.
+printed names of units, and the rule for rounding noise (:func:`tidy`).
 
 Units are written once, as names (``"N m s/rad"``), and their SI exponents are read from the name
 (:func:`unit_exponents`). The exponents alone cannot name a unit: the radian is dimensionless in SI, so
@@ -9,7 +9,54 @@ a viscous coefficient (N m s/rad) and an angular momentum (N m s) have the same 
 
 from __future__ import annotations
 
-__all__ = ["JOINT_UNITS", "html_table", "text_table", "unit_exponents", "unit_of", "unit_tex"]
+__all__ = ["JOINT_UNITS", "NOISE", "html_table", "text_table", "tidy", "torque_scale", "unit_exponents", "unit_of",
+           "unit_tex"]
+
+#: A printed value whose size is at most this fraction of its quantity's scale prints as 0: it is the
+#: rounding noise of an exact zero (a double carries about 16 digits and a chain of products and sines
+#: loses a few), e.g. the 1.8e-16 N m of gravity torque on the report's arm standing straight up, where its
+#: torques are of the order of 1 N m. A value that is small because the arm is small (1e-9 N m on an arm
+#: whose torques are all that small) keeps its digits.
+NOISE = 1e-12
+
+
+def tidy(values, scale: float = 0.0):
+    """``values`` with rounding noise set to 0, for printing: those with ``|x| <= NOISE * s`` become 0 (and
+    ``-0.0`` becomes 0), where ``s`` is the larger of ``scale`` and the largest finite ``|value|``.
+
+    Parameters
+    ----------
+    values : float or array_like, shape (...)
+        The numbers of one quantity as a table shows them: pass the whole table (every joint, every part
+        in the same unit), not one cell, so that a column that is all noise is judged against the others.
+    scale : float
+        The quantity's own size where it is known apart from these values: :func:`torque_scale` for
+        torques, 1 for angles in rad and for the entries of a rotation. A table that is all noise (an arm
+        at rest, standing straight up) then prints zeros.
+
+    Returns
+    -------
+    float or ndarray, shape (...)
+        A float for a scalar input.
+    """
+    import numpy as np
+
+    arr = np.asarray(values, dtype=float)
+    finite = np.abs(arr[np.isfinite(arr)])
+    size = max(float(scale), float(finite.max()) if finite.size else 0.0)
+    out = np.where(np.abs(arr) <= NOISE * size, 0.0, arr) + 0.0
+    return float(out) if out.ndim == 0 else out
+
+
+def torque_scale(robot) -> float:
+    """The size of ``robot``'s joint torques, N m (N), for :func:`tidy`: its weight (links and payload) at
+    arm's length, ``|gravity| * mass * max(reach, 1 m)`` (0 without gravity or mass: the table decides)."""
+    import numpy as np
+
+    mass = sum(lk.inertial.mass for lk in robot.links if lk.inertial is not None)
+    mass += robot.payload.mass if robot.payload is not None else 0.0
+    return float(np.linalg.norm(robot.gravity)) * mass * max(robot.reach, 1.0)
+
 
 #: The unit of each joint-side quantity: (revolute joint, prismatic joint).
 JOINT_UNITS = {

@@ -383,13 +383,3 @@ def write_template(file, text: str, example: str, force: bool) -> Path:
     if path.is_dir():
         raise UsageError(f"{path} is a folder; give a file name such as {path / example}")
     return write_atomic(path, text, force=force)
-
-
-
-def tidy_zeros(x):
-    """``x`` (an array) with the rounding noise of exact zeros (within 1e-12 of its largest value, or of
-    1) set to 0, for printing: a torque that is zero prints 0, not 1.3e-16."""
-    import numpy as np
-
-    x = np.asarray(x, dtype=float)
-    return np.where(np.abs(x) <= 1e-12 * max(1.0, float(np.max(np.abs(x), initial=0.0))), 0.0, x)

@@ -111,10 +111,14 @@ def run(args) -> int:
                      "units": "SI: N m (revolute) / N (prismatic); M in kg m^2 / kg"}))
         return 0
     n = robot.dof
-    from ._common import tidy_zeros
+    from .._text import tidy, torque_scale
 
-    parts = {k: tidy_zeros(v) for k, v in parts.items()}  # for printing: 0, not 1e-16
-    M, C, g = tidy_zeros(M), tidy_zeros(C), tidy_zeros(g)
+    # for printing, rounding noise as 0 (not 1e-16), judged against the arm's torques and M's largest entry
+    tau_scale = torque_scale(robot)
+    parts = dict(zip(parts, tidy(np.stack(list(parts.values())), tau_scale), strict=True))
+    g = tidy(g, tau_scale)
+    m_scale = float(np.max(np.abs(M), initial=0.0))
+    M, C = tidy(M), tidy(C, m_scale * float(np.max(np.abs(qd), initial=0.0)))
     unit = ["N m" if r else "N" for r in robot.revolute]
     cols = ["inertial", "coriolis", "gravity"] + (["friction"] if np.any(parts["friction"]) else []) + (
         ["rotor"] if np.any(parts["rotor"]) else []) + (["external"] if "external" in parts else [])

@@ -224,12 +224,14 @@ def run(args) -> int:
     if args.json == "-" or args.csv == "-":
         return 0
     def v(x, order=None):
-        from ._common import tidy_zeros
+        from .._text import tidy, torque_scale
 
+        # rounding noise as 0: joint values against 1 rad (m), torques against the arm's (kinedyn._text.tidy)
+        x = tidy(x, 1.0 if order is not None else torque_scale(robot))
         if order is not None:
             x = shown(robot, x, args.deg)
         unit = "" if order is None else " " + joint_unit(robot, args.deg, order)
-        return "(" + ", ".join(f"{float(e):.5g}" for e in tidy_zeros(x)) + ")" + unit
+        return "(" + ", ".join(f"{float(e):.5g}" for e in x) + ")" + unit
 
     lines = [f"Simulated {robot.name} for {args.duration:g} s, controller {kind}, "
              f"{res.t.size} samples (dt = {args.dt:g} s, rtol {args.rtol:g}, atol {args.atol:g})",

@@ -165,10 +165,19 @@ def render(study, result) -> str:
     from dataclasses import replace
     from pathlib import Path
 
-    from ._common import tidy_zeros
+    import numpy as np
+
+    from .._text import tidy, torque_scale
 
     spec, cyc, req = result.spec, result.cycle, result.requirements
-    req = replace(req, **{k: tidy_zeros(getattr(req, k)) for k in (
+    # rounding noise as 0 (kinedyn._text.tidy): torques against the arm's, powers and energies against the
+    # largest torque at the largest speed (for the cycle's length)
+    robot = getattr(study, "robot", None)
+    tau = max(torque_scale(robot) if robot is not None else 0.0, float(np.max(req.peak_torque, initial=0.0)))
+    power = tau * float(np.max(req.peak_speed, initial=0.0))
+    scales = {"peak_power": power, "mean_power": power, "energy": power * req.duration,
+              "regenerated": power * req.duration}
+    req = replace(req, **{k: tidy(getattr(req, k), scales.get(k, tau)) for k in (
         "peak_torque", "rms_torque", "holding_torque", "continuous_torque", "peak_power", "mean_power", "energy",
         "regenerated") + tuple(k for k in ("gravity_motion", "gravity_workspace") if getattr(req, k) is not None)})
     n = cyc.n

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from .._text import tidy, torque_scale
 from ._common import add_robot_option, check_outputs, csv_text, dumps, emit, printable
 from ._motion import _SILENT, add_motion_options, check_timing, plan_from_args, warning_lines
 from ._progress import Progress, in_blocks
@@ -117,6 +118,9 @@ def _text(robot, plan, t, parts, args) -> str:
                  f"{joint_unit(robot, args.deg)}")
     lines.append("")
     fric, rotor = bool(np.any(parts["friction"])), bool(np.any(parts["rotor"]))
+    # one quantity, torque (force): rounding noise of an exact zero prints as 0 (kinedyn._text.tidy)
+    tidied = tidy(np.stack(list(parts.values())), torque_scale(robot))
+    parts = dict(zip(parts, tidied, strict=True))
     keys = (["inertial", "coriolis", "gravity"] + (["friction"] if fric else []) + (["rotor"] if rotor else [])
             + ["total"])
     head = {"inertial": "M q''", "coriolis": "C q'", "gravity": "g", "friction": "friction",

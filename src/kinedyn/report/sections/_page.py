@@ -13,6 +13,7 @@ import math
 from dataclasses import dataclass
 from pathlib import Path
 
+from ..._text import tidy
 from ..document import Figure, tex
 
 
@@ -108,10 +109,12 @@ def slider_frames(t) -> int:
     return fits[-1] + 1
 
 
-def num(x, d=4) -> str:
-    """A number in a table: ``d`` decimals, scientific when tiny or huge, an exact-zero's noise as 0."""
-    x = float(x)
-    if abs(x) < 1e-12:  # rounding noise of an exact zero (e.g. cos(pi/2) in a pose)
+def num(x, d=4, scale=1.0) -> str:
+    """A number in a table: ``d`` decimals, scientific when tiny or huge, an exact-zero's rounding noise as 0
+    (:func:`kinedyn._text.tidy`: within 1e-12 of ``scale``, the size of the quantity in this table; 1 by
+    default, for angles, rotations and positions)."""
+    x = tidy(float(x), scale)
+    if x == 0:
         return "0"
     if abs(x) >= 1e5 or abs(x) < 10 ** (-d):
         return f"{x:.{d - 1}e}"

@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import numpy as np
+
+from ..._text import torque_scale
 from ..document import Equation, Table, Text, tex
 from ._page import Page, inertia_note, no_torques, num
 from .references import cite
@@ -47,8 +50,13 @@ def build(page: Page) -> None:
     unit = ["N m" if r else "N" for r in robot.revolute]
     for j, m in enumerate(page.data.motions, 1):
         at = m.parts_at_peak
-        rows = [[str(i + 1), f"{m.peak_tau_t[i]:.2f}", *(num(at[k][i]) for k, _ in cols), num(at["total"][i]),
-                 num(m.rms_tau[i]), num(m.peak_power[i]), unit[i]] for i in range(robot.dof)]
+        # rounding noise prints as 0: torques against the arm's and the motion's (kinedyn._text.tidy)
+        tau_s = max(torque_scale(robot), float(np.max(np.abs(m.torque["total"]))),
+                    *(float(np.max(np.abs(m.part_peaks[k]))) for k, _ in cols))
+        pow_s = max(tau_s * float(np.max(m.peak_qd)), float(np.max(m.peak_power)))
+        rows = [[str(i + 1), f"{m.peak_tau_t[i]:.2f}", *(num(at[k][i], scale=tau_s) for k, _ in cols),
+                 num(at["total"][i], scale=tau_s), num(m.rms_tau[i], scale=tau_s), num(m.peak_power[i], scale=pow_s),
+                 unit[i]] for i in range(robot.dof)]
         header = ["joint", tex("at $t$ (s)"), *(tex(h) for _, h in cols),
                   tex(r"$= \tau$"), tex(r"RMS $\tau$"), tex(r"peak $\lvert\tau\dot{q}\rvert$ (W)"), "unit"]
         page.add(Text(f"**Motion {j}: {m.name}**"),
@@ -56,7 +64,8 @@ def build(page: Page) -> None:
                                                  r"time $t$) and its parts there, which add up to $\tau$; RMS "
                                                  "torque and peak power over the motion")),
                  Table(["joint", *(tex(h) for _, h in cols), "unit"],
-                       [[str(i + 1), *(num(m.part_peaks[k][i]) for k, _ in cols), unit[i]] for i in range(robot.dof)],
+                       [[str(i + 1), *(num(m.part_peaks[k][i], scale=tau_s) for k, _ in cols), unit[i]]
+                        for i in range(robot.dof)],
                        caption="The peak magnitude of each part over the motion, each at its own time (so these "
                                "need not add up)"))
         fig = plot_torques(m.t, m.torque, title=f"Motion {j}: joint torques and their parts")
