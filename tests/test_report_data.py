@@ -83,8 +83,22 @@ def computed():
     return data, json.loads(json.dumps(results_dict(study, data), allow_nan=False))
 
 
-def test_results_json_keeps_its_keys_in_order(computed):
+@pytest.fixture(scope="module")
+def report_computed():
+    """The report's own study (only it has the errata; sampled every 0.05 s, which keeps it the report's)."""
+    from kinedyn.report.compute import compute_study
+    from kinedyn.report.writer import results_dict
+
+    study = study_from_toml(study_template().replace("dt = 0.01 ", "dt = 0.05 "), "report.toml")
+    assert study.is_report_study
+    data = compute_study(study)
+    return data, json.loads(json.dumps(results_dict(study, data), allow_nan=False))
+
+
+def test_results_json_keeps_its_keys_in_order(computed, report_computed):
     data, doc = computed
+    report = report_computed[1]
+    assert doc["errata"] is None and list(report) == TOP  # the report's arm with other motions: not its study
     assert list(doc) == TOP
     assert [m["name"] for m in doc["motions"]] == list(MOTION_KEYS)
     for m in doc["motions"]:
@@ -94,11 +108,11 @@ def test_results_json_keeps_its_keys_in_order(computed):
     assert list(doc["assumptions"]) == ASSUMPTION_KEYS
     assert doc["assumptions"]["torque_parts"] == ["inertial", "coriolis", "gravity"]  # the report's arm: no drives
     assert [list(c) for c in doc["circle"]] == [["branch", "t", "q", "hand", "path_error", "min_manipulability"]] * 2
-    for table in doc["ik"] + [doc["errata"]["x_over_c1"]["ik"]]:
+    for table in doc["ik"] + [report["errata"]["x_over_c1"]["ik"]]:
         assert list(table) == IK_KEYS and all(list(r) == ROW_KEYS for r in table["solutions"])
     assert list(doc["requirements"]) == ["peak_torque", "rms_torque", "peak_speed", "peak_power", "unit_torque",
                                          "unit_speed"]
-    e = doc["errata"]
+    e = report["errata"]
     assert list(e) == list(ERRATA_KEYS)
     for key, sub in ERRATA_KEYS.items():
         if sub is not None:
@@ -107,7 +121,7 @@ def test_results_json_keeps_its_keys_in_order(computed):
     assert "robot" not in doc["motions"][0] and "traj" not in doc["motions"][0]
 
 
-def test_results_json_holds_the_records_numbers(computed):
+def test_results_json_holds_the_records_numbers(computed, report_computed):
     data, doc = computed
     for m, j in zip(data.motions, doc["motions"], strict=True):
         np.testing.assert_array_equal(np.array(j["q"]), m.q)
@@ -118,12 +132,13 @@ def test_results_json_holds_the_records_numbers(computed):
     via_hand = data.motions[3]
     assert via_hand.points is not None and doc["motions"][3]["branch"] == via_hand.branch == "front-down"
     assert data.motions[2].points is None  # given in joints: no branch in the file
-    assert doc["errata"]["solution_count"] == [4, 4]
+    assert report_computed[1]["errata"]["solution_count"] == [4, 4]
 
 
-def test_the_records_are_frozen(computed):
+def test_the_records_are_frozen(computed, report_computed):
     data, _ = computed
-    for record in (data, data.motions[0], data.ik[0], data.ik[0].solutions[0], data.requirements, data.errata,
+    for record in (data, data.motions[0], data.ik[0], data.ik[0].solutions[0], data.requirements,
+                   report_computed[0].errata,
                    data.sweep, data.circle[0]):
         field = dataclasses.fields(record)[0].name
         with pytest.raises(dataclasses.FrozenInstanceError):

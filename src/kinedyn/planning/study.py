@@ -124,10 +124,11 @@ class Study:
         """Fill the defaults that depend on the arm: the title names it, and the IK points (and the
         circle, when it is the default one) are the report's, scaled to this arm's reach and carried
         by its base, so that an arm of any size gets points it can reach."""
+        report_arm = self.robot == rrr()
         if self.title is None:
-            name = "RRR arm" if self.is_report_study else self.robot.name
+            name = "RRR arm" if report_arm else self.robot.name
             object.__setattr__(self, "title", f"{name}: kinematics, trajectory and dynamics")
-        fit = None if self.is_report_study else arm_scale(self.robot)
+        fit = None if report_arm else arm_scale(self.robot)
         if self.ik_points is None:
             object.__setattr__(self, "ik_points", _fitted((REPORT_START, REPORT_END), self.robot, fit))
             object.__setattr__(self, "points_scale", fit)
@@ -138,8 +139,18 @@ class Study:
 
     @property
     def is_report_study(self) -> bool:
-        """True for the original report's arm (the errata section applies to it)."""
-        return self.robot == rrr()
+        """True for the original report's own study, which the sentences about that report (its subtitle and
+        reference, "q2 drawn again", "its figures 3 and 4") and the errata section are about: its arm, its
+        IK points, its circle and its one motion (REPORT_MOTION, whatever its name; no branch is the arm's
+        default, front-down). The sampling step, the sweep, the title, the sections and the output do not
+        change what the report computed, so they do not count."""
+        if self.robot != rrr() or self.ik_points != (REPORT_START, REPORT_END) or self.circle != DEFAULT_CIRCLE:
+            return False
+        if len(self.motions) != 1:
+            return False
+        m = self.motions[0]
+        return dataclasses.replace(m, name=REPORT_MOTION.name, branch=m.branch or REPORT_MOTION.branch) \
+            == REPORT_MOTION
 
 
 #: The report's circle, the study's default (scaled like the IK points on another arm).
