@@ -341,7 +341,7 @@ def solve(robot, target_p, target_R, q, tol: float, max_iter: int, weights=None)
             break
         Hd = aH.copy()
         Hd.reshape(-1, n * n)[:, :: n + 1] += alam[:, None]        # J^T J + lambda I
-        step = np.linalg.solve(Hd, ag[..., None])[..., 0]
+        step = damped_step(Hd, ag)
         big = np.max(np.abs(step), axis=-1)
         step *= np.minimum(1.0, math.pi / np.maximum(big, 1e-300))[:, None]   # at most half a turn
         qc = aq + step * colscale
@@ -399,6 +399,19 @@ def polish(robot, tp, tR, q, tol: float, L: float, weights=None):
         conv &= oerr <= tol / L
     wrap_revolute(q, robot.revolute)
     return q, conv, perr, oerr
+
+
+def damped_step(A: np.ndarray, g: np.ndarray) -> np.ndarray:
+    """The Levenberg-Marquardt step ``A^-1 g``, (M, n), for A = J^T J + lambda I (M, n, n) and g (M, n).
+
+    In exact arithmetic A is positive definite, but lambda (down to 1e-15) can vanish in the rounding of a
+    large diagonal: with weights of 100 or more, two joints on one axis give two equal columns of J and an
+    exactly singular A, on which ``np.linalg.solve`` raises. Then the batch takes the least-squares step
+    of least norm (``pinv``), which is the same step wherever A is regular."""
+    try:
+        return np.linalg.solve(A, g[..., None])[..., 0]
+    except np.linalg.LinAlgError:
+        return (np.linalg.pinv(A) @ g[..., None])[..., 0]
 
 
 def wrap_revolute(q: np.ndarray, revolute: np.ndarray) -> np.ndarray:
