@@ -130,9 +130,6 @@ def run(args) -> int:
         if args.pitch is not None:
             raise UsageError("--pitch and --rpy both give the tool's orientation: give one (--pitch for a point "
                              "with the tool's pitch, --rpy for a whole pose)")
-        if robot.dof < 6 and robot.ik_geometry.lowdof is None and robot.ik_geometry.position is None:
-            raise UsageError(f"--rpy asks for a whole tool pose; this {robot.dof}-joint arm can place its tool "
-                             "point but not also choose its orientation (drop --rpy)")
         from ..transforms import rpy_to_matrix
 
         target = np.eye(4)
@@ -173,7 +170,7 @@ def run(args) -> int:
     failure = None  # computed but impossible: one line on stderr, exit 1
     if not table.reachable:
         failure = f"{robot.name}: {what} at {where} is unreachable: {table.reason}"
-        if table.reason.startswith("not reachable with this"):   # the point is reached: name the closest pose's joints
+        if table.reason.startswith("not reachable"):   # the closest pose (or pitch) it can take: name its joints
             failure += _closest(robot, rows, pitch, args.deg)
     elif not ok:
         failure = f"{robot.name}: {what} at {where}: no solution" + (

@@ -605,11 +605,40 @@ def _ik_numeric(robot, arr, pose, batch, q0, tol, max_iter, n_starts, seed, weig
         return _ik_redundant(robot, arr, pose, batch, tp, tR, q0b, tol, max_iter, n_starts, seed, L, weights)
     res = _nu.search(robot, tp, tR, q0b, n_starts, int(seed), tol, max_iter, L, MAX_ROUNDS, weights)
     k = max(1, int(res.count.max()) if res.count.size else 1)
+    q = res.q[:, :k]
+    closest = None
+    if pose and n < 6:  # a pose the arm cannot hold: the closest one it can take, in the first slot
+        q, closest = _closest_poses(robot, q, res.count, tp, tR, q0b, tol, max_iter, n_starts, seed, L, weights)
     d = _numeric_diag(robot, res, tp, pose, tol, max_iter, n_starts, redundant=False, weights=weights)
-    return IKSolutions(q=res.q[:, :k].reshape(batch + (k, n)), valid=res.kept[:, :k].reshape(batch + (k,)),
+    d = dataclasses.replace(d, closest=closest)
+    return IKSolutions(q=q.reshape(batch + (k, n)), valid=res.kept[:, :k].reshape(batch + (k,)),
                        branches=tuple(f"solution {i + 1}" for i in range(k)),
                        reachable=(res.count > 0).reshape(batch), boundary=np.zeros(batch, bool),
                        waist_axis=np.zeros(batch, bool), method="numeric", target=arr, robot=robot, diag=d)
+
+
+def _closest_poses(robot, q, count, tp, tR, q0b, tol, max_iter, n_starts, seed, L, weights):
+    """For the targets the numeric search found no solution for (``count`` 0) on an arm of fewer than 6
+    joints: the closest pose (:func:`~.inverse_closest.closest_pose`, from ``q0`` and the first round's
+    random starts) put in the first slot of ``q`` (B, k, n). Returns q and a
+    :class:`~.inverse_closest.ClosestPose` over all B targets (NaN where a solution was found)."""
+    from .inverse_closest import ClosestPose, closest_pose
+
+    B, n = tp.shape[0], robot.dof
+    miss = np.flatnonzero(count == 0)
+    out = ClosestPose(q=np.full((B, n), np.nan), angle=np.full(B, np.nan), distance=np.full(B, np.nan),
+                      cost=np.full(B, np.nan))
+    if miss.size == 0:
+        return q, out
+    starts = np.broadcast_to(_nu.random_starts(robot, n_starts, int(seed), L), (miss.size, n_starts, n))
+    if q0b is not None:
+        starts = np.concatenate([q0b[miss, None], starts], axis=1)
+    c = closest_pose(robot, tp[miss], tR[miss], np.ascontiguousarray(starts), tol, max_iter, weights, L)
+    q = np.array(q)
+    q[miss, 0] = c.q
+    for name in ("q", "angle", "distance", "cost"):
+        getattr(out, name)[miss] = getattr(c, name)
+    return q, out
 
 
 def _numeric_diag(robot, res, tp, pose, tol, max_iter, n_starts, redundant, weights=None):

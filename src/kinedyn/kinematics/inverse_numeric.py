@@ -81,7 +81,9 @@ class NumericDiagnostics:
     the target fixes (one solution, the nearest to ``q0`` within the joint limits, is returned).
     ``beyond_reach``, ``base_distance`` (B,) for position targets on an all-revolute arm (m), else
     None; ``reach`` the arm's bound (m). ``weights``: the pose components' weights
-    (:func:`pose_weights`; None: all 1), by which the residuals are measured.
+    (:func:`pose_weights`; None: all 1), by which the residuals are measured. ``closest``: for a pose
+    on an arm of fewer than 6 joints, the closest poses (:class:`~.inverse_closest.ClosestPose`, arrays
+    over the B targets, NaN where a solution was found), else None.
     """
 
     found: np.ndarray
@@ -102,6 +104,7 @@ class NumericDiagnostics:
     beyond_reach: np.ndarray | None = None
     base_distance: np.ndarray | None = None
     weights: np.ndarray | None = None
+    closest: object = None
 
     @property
     def distance(self):

@@ -140,6 +140,13 @@ def _numeric_reasons(d: NumericDiagnostics, N) -> np.ndarray:
             _fmt(d.base_distance[idx])),
             f" m from the base, the arm reaches at most {d.reach:.4g} m")
         msg = np.where(beyond > d.tol, far, msg)
+    if d.closest is not None:  # a pose an arm of fewer than 6 joints cannot hold: how close it comes
+        how = ("the weighted least-squares minimum" if d.weights is not None else "the least-squares minimum")
+        msg = np.array([f"not reachable: the closest pose is {math.degrees(a):.4g} deg / {1e3 * m:.4g} mm away "
+                        f"(numeric, {how} of the position error over the arm's size and the rotation error: "
+                        f"its joints cannot hold every pose)" for a, m in zip(d.closest.angle[idx],
+                                                                             d.closest.distance[idx], strict=True)],
+                       dtype=object)
     out[idx] = msg
     return out
 
