@@ -74,8 +74,8 @@ def test_torques_print_an_upright_arms_zero_gravity_torque_as_0(capsys):
     assert 0 < abs(kd.gravity_torque(robot, q)[0, 1]) < 1e-15  # the noise is there before printing
     assert main(["torques", "--from-q", "0", "0", "0", "--to-q", "0.5", "0", "0"]) == 0
     rows = _torque_rows(capsys.readouterr().out)
-    assert rows[0][2:] == ["0.2375", "0", "0", "0.2375"]
-    assert all(r[2:] == ["0", "0", "0", "0"] for r in rows[1:])
+    assert rows[0][1:] == ["0", "0.2375", "0", "0", "0.2375"]
+    assert all(r[1:] == ["-", "0", "0", "0", "0"] for r in rows[1:])  # no torque, so no time of its peak
     assert main(["dynamics", "--q", "0", "0", "0"]) == 0
     out = capsys.readouterr().out
     assert "g(q) = (0, 0, 0)" in out and "e-1" not in out
@@ -103,3 +103,32 @@ def test_report_tables_print_noise_as_0_and_small_values_of_a_small_scale():
     assert num(1.8e-16, scale=0.2375) == "0" and num(1.8e-16) == "0"
     assert num(4.3e-13, scale=1.7e-12) == "4.300e-13"
     assert num(0.2375, scale=0.2375) == "0.2375"
+
+
+def test_the_reports_torque_table_and_figure_show_an_upright_arms_zero_torques_as_0(tmp_path):
+    """The report's dynamics tables print joints 2 and 3 of the arm standing up as 0 with no peak time, and
+    the torque figure draws them as flat lines at 0 (the same rule, kinedyn._text.tidy)."""
+    import dataclasses
+
+    import numpy as np
+
+    from kinedyn.io.study import default_study
+    from kinedyn.planning.study import Motion
+    from kinedyn.report.compute import compute_study
+    from kinedyn.report.document import Table
+    from kinedyn.report.sections import Inputs, build_section
+    from kinedyn.viz.static import _calm
+
+    motion = Motion("waist turn", start_q=(0.0, 0.0, 0.0), end_q=(0.5, 0.0, 0.0))
+    study = dataclasses.replace(default_study(), motions=(motion,), sections=("dynamics",))
+    data = compute_study(study)
+    assert 0 < np.max(np.abs(data.motions[0].torque["total"][:, 1])) < 1e-15  # noise before printing
+    (tmp_path / "figures").mkdir()
+    sec = build_section("dynamics", Inputs(study, data, tmp_path, False))
+    peaks, parts = [b for b in sec.blocks if isinstance(b, Table)][:2]
+    assert peaks.rows[0][1] != "-" and peaks.rows[0][2] == "0.2375"
+    assert all(r[1] == "-" and set(r[2:-1]) == {"0"} for r in peaks.rows[1:])
+    assert all(set(r[1:-1]) == {"0"} for r in parts.rows[1:])
+    tau = data.motions[0].torque["total"]
+    np.testing.assert_array_equal(_calm(tau)[:, 1:], 0.0)
+    np.testing.assert_array_equal(_calm(tau)[:, 0], tau[:, 0])

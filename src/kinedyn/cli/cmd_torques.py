@@ -132,7 +132,8 @@ def _text(robot, plan, t, parts, args) -> str:
     lines.append(f"{'joint':>6}{'at t (s)':>10}" + "".join(f" {head[k]:>11}" for k in keys))
     for i in range(n):
         k_peak = int(np.argmax(np.abs(parts["total"][:, i])))
-        lines.append(f"{i + 1:>6}{t[k_peak]:>10.3g}"
+        when = f"{t[k_peak]:.3g}" if parts["total"][k_peak, i] else "-"   # a joint that carries nothing: no peak time
+        lines.append(f"{i + 1:>6}{when:>10}"
                      + "".join(f" {parts[k][k_peak, i] + 0.0:>11.5g}" for k in keys))  # + 0.0: no "-0"
     lines.append("Each part's own peak |value| (each at its own time, so these do not add up):")
     lines.append(f"{'joint':>6}{'':>10}" + "".join(f" {head[k]:>11}" for k in keys[:-1]))

@@ -13,6 +13,7 @@ import math
 
 import numpy as np
 
+from .._text import tidy
 from ..errors import InputError
 from . import style
 from ._geometry import series_array, time_array
@@ -26,18 +27,12 @@ _TORQUE_UNITS = {"N m": ("N m", 1.0), "N": ("N", 1.0), "mN m": ("mN m", 1000.0),
 
 
 # -- against time ------------------------------------------------------------------------------------
-#: Below this fraction of a figure's largest value a sample is the rounding noise of an exact zero.
-NOISE = 1e-12
-
-
 def _calm(values, scale=None):
-    """``values`` with the samples that are rounding noise of an exact zero (``|x| <= NOISE * scale``,
-    default ``scale`` = max|values|) drawn as 0: a joint that carries nothing shows a flat line at 0, not
-    noise at 1e-18 blown up to fill its panel. ``values``: array of any shape (a panel's curves)."""
-    a = np.asarray(values, dtype=float)
-    if scale is None:
-        scale = float(np.max(np.abs(a))) if a.size else 0.0
-    return np.where(np.abs(a) <= NOISE * scale, 0.0, a)
+    """``values`` with the samples that are rounding noise of an exact zero drawn as 0, by the rule the
+    printed numbers follow (:func:`kinedyn._text.tidy`: within 1e-12 of ``scale``, default max|values|): a
+    joint that carries nothing shows a flat line at 0, not noise at 1e-18 blown up to fill its panel.
+    ``values``: array of any shape (a panel's curves)."""
+    return np.asarray(tidy(values, 0.0 if scale is None else scale))
 
 
 def _unit_list(unit, n, table, name):

@@ -54,7 +54,8 @@ def build(page: Page) -> None:
         tau_s = max(torque_scale(robot), float(np.max(np.abs(m.torque["total"]))),
                     *(float(np.max(np.abs(m.part_peaks[k]))) for k, _ in cols))
         pow_s = max(tau_s * float(np.max(m.peak_qd)), float(np.max(m.peak_power)))
-        rows = [[str(i + 1), f"{m.peak_tau_t[i]:.2f}", *(num(at[k][i], scale=tau_s) for k, _ in cols),
+        rows = [[str(i + 1), "-" if num(m.peak_tau[i], scale=tau_s) == "0" else f"{m.peak_tau_t[i]:.2f}",
+                 *(num(at[k][i], scale=tau_s) for k, _ in cols),
                  num(at["total"][i], scale=tau_s), num(m.rms_tau[i], scale=tau_s), num(m.peak_power[i], scale=pow_s),
                  unit[i]] for i in range(robot.dof)]
         header = ["joint", tex("at $t$ (s)"), *(tex(h) for _, h in cols),
