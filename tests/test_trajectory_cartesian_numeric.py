@@ -177,6 +177,27 @@ def test_random_6r_arm_line_across_a_fold_fails_there():
     assert before.reaches.sum() == after.reaches.sum() + 2
 
 
+def test_a_line_through_a_wrist_singularity_of_a_6r_arm_without_a_closed_form_fails_there():
+    """The KR6 with axis 3 tilted by 0.05 rad off axis 2 (no closed form any more), its spherical wrist
+    kept: the line's midpoint is a pose with q5 = 0, where axes 4 and 6 line up."""
+    base = kd.kr6_r900()
+    links = list(base.links)
+    links[2] = links[2].replace(alpha=links[2].alpha + 0.05)
+    robot = base.replace(links=tuple(links))
+    assert robot.ik_geometry.pose is None
+    q_mid = np.array([0.3, -0.8, 0.9, 0.4, 0.0, 0.2])
+    M = fk(robot, q_mid)
+    A = M.copy()
+    A[:3, 3] -= [0.05, 0.02, 0.0]
+    near = q_mid + [0, 0, 0, 0, 0.05, 0]
+    start = kd.ik(robot, A, q0=near).nearest(near)[0]
+    with pytest.raises(PathError) as e:
+        cartesian_line(robot, A, M[:3, 3] + [0.05, 0.02, 0.0], 1.0, branch=start)
+    assert e.value.reason == "crosses a singularity" and abs(e.value.time - 0.5) < 1e-5
+    assert str(e.value).endswith("where the tool stands still for a motion of q4, q6")
+    np.testing.assert_allclose(e.value.position, M[:3, 3], atol=1e-5)
+
+
 def _pose(A, B, s):
     """The line's pose at path parameter s."""
     T = np.eye(4)
@@ -277,9 +298,10 @@ def test_panda_line_out_of_reach_and_past_a_joint_limit():
     S = np.eye(4)
     S[:3, :3], S[:3, 3] = R, [0.35, 0.0, 0.7]
     with pytest.raises(PathError) as e:
-        cartesian_line(robot, S, [-0.35, 0.0, 0.7], 3.0, profile="cubic")
+        cartesian_line(robot, S, [-0.35, 0.0, 0.7], 3.0, profile="cubic", branch=[1.404, 1.146, -2.508, -1.814, 0.751,
+                                                                                  0.911, -0.924])
     assert e.value.reason == "leaves the joint limits"
-    msg = str(e.value)
+    msg = str(e.value)  # q3 turns down to its limit as the hand passes over the waist
     assert msg.startswith("the line leaves joint ") and " s of 3 s, at p = (" in msg
     j = int(msg.split("joint ")[1].split("'")[0]) - 1
     lim = robot.joint_limits[j]

@@ -21,6 +21,7 @@ function of t whatever instants are asked for.
   instant, the joint velocity of least norm, the limit of "the solution nearest the instant before"
   as the steps shrink: no motion along the self-motion that the path does not ask for. The rule
   depends on the path's geometry only, not on its timing (retiming for limits keeps the joint path).
+  It is not cyclic: a closed path brings the hand back, not always the joints.
 * A 5-joint arm (J has 6 rows, 5 columns): the path can be followed only where the arm can hold the
   path's orientation; where it cannot, the path is refused there with the closest pose the arm can
   take (the least-squares pose, angular rows times the reach).
@@ -86,7 +87,7 @@ class ContinuedPoseTask(PoseTask):
         self._k = orientation.rotation_vector
         self.path = path
         self.size = arm_size(robot)
-        self.reach = robot.reach
+        self.reach = robot.reach  # m: the angular rows times it, as in PoseTask.jacobian
         self.s_ref = None
         self.q_ref = None
 
@@ -96,22 +97,14 @@ class ContinuedPoseTask(PoseTask):
         n = self.robot.dof
         if n > 6:
             return ("numeric continuation from the start: of the family of solutions at each instant the one "
-                    "reached by the least joint velocity (qd = J+ v, the limit of the solution nearest the "
-                    "instant before)")
+                    "reached by the least joint velocity (q' = J+ [p'; w], the limit of the solution nearest "
+                    "the instant before)")
         return "numeric continuation from the start, each instant solved from the one before"
 
     def waist_points(self, st: State) -> np.ndarray:
         return st.p
 
     # ---------------------------------------------------------------- the continuation's parts
-    def _scaled(self, q):
-        """The geometric Jacobian (N, 6, n) with its angular rows times the reach (m)."""
-        from ...kinematics import jacobian
-
-        J = jacobian(self.robot, q)
-        J[:, 3:, :] *= self.reach
-        return J
-
     def error(self, q, s):
         """Pose error at q (N, n) against the path at s (N,): position (N, 3), m, and the rotation
         vector of ``R(s) R(q)^T`` (N, 3), rad (world frame)."""
@@ -132,7 +125,7 @@ class ContinuedPoseTask(PoseTask):
         r = self.reach
         dp = self.path(s)[1]
         x = np.concatenate([dp, np.broadcast_to(r * self._k, dp.shape)], 1)
-        return self._lsq(self._scaled(q), x)
+        return self._lsq(self.jacobian(q), x)
 
     def correct(self, q, s, iterations=CORRECTIONS):
         """Gauss-Newton from q (N, n) onto the pose at s (N,): ``(q, converged, position error (m),
@@ -152,7 +145,7 @@ class ContinuedPoseTask(PoseTask):
             if done.all() or not np.all(np.isfinite(q)):
                 break
             polished = (pe <= tol_p) & (we <= tol_w)  # within the tolerance: one step more, to round-off
-            dq = self._lsq(self._scaled(q), np.concatenate([ep, r * ew], 1))
+            dq = self._lsq(self.jacobian(q), np.concatenate([ep, r * ew], 1))
             big = np.max(np.abs(dq), axis=1, keepdims=True)
             dq *= np.minimum(1.0, 0.5 / np.maximum(big, 1e-300))
             q = np.where(done[:, None], q, q + dq)
@@ -226,7 +219,7 @@ def follow(robot, path, prof, task: ContinuedPoseTask, branch, kind, t, st):
     """Continue the start's solution along the grid t (path states ``st``); the checked
     :class:`CartesianTrajectory`, or PathError at the first time the path cannot be followed."""
     from ...kinematics._input import joint_array
-    from .checks import SINGULAR_SIGMA, _passages, _sigma_min, _waist_axis
+    from .checks import SINGULAR_SIGMA, _null_motion, _passages, _sigma_min, _waist_axis
     from .trajectory import CartesianTrajectory
 
     T = prof.duration
@@ -302,9 +295,10 @@ def follow(robot, path, prof, task: ContinuedPoseTask, branch, kind, t, st):
             return (not okk[0]) or bool(_sigma_min(task.jacobian(qq))[0] < SINGULAR_SIGMA * reach)
 
         tb = 0.0 if j == 0 else bisect(singular, t[j - 1], t[j])
-        pb = at(tb).p[0]
-        raise PathError(f"the {kind} crosses a singularity at t = {tb:.10g} s of {T:.6g} s, at p = {_fmt(pb)}",
-                        tb, pb, "crosses a singularity")
+        sb = at(tb)
+        still = _null_motion(task, sb, None) if n <= 6 else ""  # a redundant arm's J always has a null direction
+        raise PathError(f"the {kind} crosses a singularity at t = {tb:.10g} s of {T:.6g} s, at p = {_fmt(sb.p[0])}"
+                        f"{still}", tb, sb.p[0], "crosses a singularity")
     # the joint limits (the continuation does not wrap angles: the path is the one the arm takes)
     slack = 1e-12 * np.maximum(1.0, np.where(np.isfinite(lim), np.abs(lim), 0.0))
     out = (q < lim[:, 0] - slack[:, 0]) | (q > lim[:, 1] + slack[:, 1])
