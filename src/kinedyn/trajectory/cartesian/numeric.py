@@ -22,9 +22,9 @@ function of t whatever instants are asked for.
   as the steps shrink: no motion along the self-motion that the path does not ask for. The rule
   depends on the path's geometry only, not on its timing (retiming for limits keeps the joint path).
   It is not cyclic: a closed path brings the hand back, not always the joints.
-* A 5-joint arm (J has 6 rows, 5 columns): the path can be followed only where the arm can hold the
-  path's orientation; where it cannot, the path is refused there with the closest pose the arm can
-  take (the least-squares pose, angular rows times the reach).
+* A 5-joint arm (J has 6 rows, 5 columns): the path can be followed only where the arm can take its
+  poses (the orientation with the position); where it cannot, the path is refused from there, quoting
+  :func:`kinedyn.ik`'s reason (the closest pose, how far) where the path is farthest from them.
 
 The start: the solution of the start pose nearest the reference joint values (``branch``: the
 planner's rest pose, q = 0 within the joint limits, unless given), as :func:`kinedyn.ik` finds it.
@@ -38,10 +38,12 @@ The rates are exact, from J and its time derivative Jdot (:func:`jacobian_dot`),
   least-norm rule (its part along the self-motion, ``Jdot^T y``, is not zero).
 
 The checks on the grid, each failure with its time (bisected between grid instants) and place: the
-corrector does not converge (the path leaves the workspace, or a 5-joint arm cannot hold the
-orientation: the closest pose), a singularity (the smallest singular value of J, angular rows times
-the reach, below :data:`~.checks.SINGULAR_SIGMA` of the reach), a jump between neighbouring samples
-(a switch of solutions), the joint limits. Near-singular passages become warnings, as for every arm.
+corrector does not converge (the path leaves the workspace; a 5-joint arm's pose it cannot take; or,
+where :func:`kinedyn.ik` still finds solutions, a fold: the solution followed meets another and
+ends), a singularity (the smallest singular value of J, angular rows times the reach, below
+:data:`~.checks.SINGULAR_SIGMA` of the reach), a jump between neighbouring samples (a switch of
+solutions), the joint limits (no whole-turn shifts: the path is the one the arm takes). Near-singular
+passages become warnings, as for every arm.
 """
 
 from __future__ import annotations
