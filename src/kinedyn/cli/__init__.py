@@ -18,6 +18,7 @@ import sys
 
 from ..errors import KinedynError
 from ._common import UsageError, allow_negative_numbers, count_error, one_line, parse_number, parse_whole_number
+from ._help import HelpFormatter, examples_epilog
 
 # Order is the order shown in --help.
 COMMANDS = ["analyze", "init-study", "robot", "fk", "ik", "traj", "dynamics", "torques", "size", "simulate",
@@ -61,6 +62,8 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     for name in COMMANDS:
         importlib.import_module(f".cmd_{name.replace('-', '_')}", __name__).add_parser(sub)
+        command = sub.choices[name]
+        command.epilog, command.formatter_class = examples_epilog(name), HelpFormatter
     return parser
 
 

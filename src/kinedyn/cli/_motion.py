@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 
+from ..errors import InfeasibleError
 from ._common import UsageError, allow_negative_numbers, check_count, count_error, per_joint
 
 BRANCH_HELP = ("IK branch (front-up, front-down, back-up, back-down; or the textbook names elbow-up = front-up, "
@@ -207,7 +208,16 @@ def _plan(args, robot):
     start = tuple(args.start) if args.start else planning.REPORT_START
     end = tuple(args.end) if args.end else planning.REPORT_END
     _check_durations(args, len(args.via or ()) + 1)
-    return planning.plan(robot, start, end, via=args.via or (), durations=args.durations, pitch=pitch, **timing)
+    try:
+        return planning.plan(robot, start, end, via=args.via or (), durations=args.durations, pitch=pitch,
+                             **timing)
+    except InfeasibleError as exc:
+        if args.start is not None:
+            raise
+        # No motion was given: say that these points are the report's, for its 7 m arm.
+        exc.args = (f"{exc} (no motion given, so the report's, from (1.3, 1.3, 1.3) to (2, 2.5, 2.5) m, made for "
+                    "its 7 m arm; give --from X Y Z --to X Y Z, or --from-q/--to-q)", *exc.args[1:])
+        raise
 
 
 def _pitch(args, robot):

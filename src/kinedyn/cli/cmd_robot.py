@@ -19,7 +19,24 @@ def add_parser(subparsers) -> None:
                    "degrees; without it they print in the robot file's angle_unit (radians for URDF files and "
                    "built-in arms); JSON stays SI (rad)")
     p.add_argument("--json", action="store_true", help="print JSON instead of text (always SI: m, rad)")
+    p.add_argument("--list", action="store_true", help="list the built-in arms, one a line, and stop")
     p.set_defaults(run=run)
+
+
+def builtin_list() -> list[str]:
+    """One line per built-in arm: the name ``--robot`` takes, its title, joints, convention and IK."""
+    from ..model.presets import BUILTIN
+
+    width = max(len(name) for name in BUILTIN)
+    out = []
+    for name, make in BUILTIN.items():
+        robot = make()
+        info = describe(robot)["inverse_kinematics"]
+        dh = "modified DH" if robot.convention == "mdh" else "standard DH"
+        mass = "masses" if robot.has_inertia else "no masses"
+        out.append(f"{name:<{width}}  {robot.name}: {robot.dof} joints, {dh}, {mass}; IK of a position "
+                   f"{info['position'].split(' (')[0]}, of a pose {info['pose'].split(' (')[0]}")
+    return out
 
 
 def describe(robot) -> dict:
@@ -200,6 +217,11 @@ def file_angle_unit(path) -> str:
 def run(args) -> int:
     from ._common import UsageError
 
+    if args.list:
+        if args.file or args.robot or args.json or args.deg:
+            raise UsageError("--list takes no robot and no other option")
+        print("\n".join(builtin_list()))
+        return 0
     if args.file and args.robot:
         raise UsageError("give the robot once (ROBOT or --robot)")
     args.robot = args.file or args.robot

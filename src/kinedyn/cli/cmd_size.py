@@ -19,7 +19,8 @@ def add_parser(subparsers) -> None:
                     "example catalogue. With --catalog: the best motor and ratio per joint, its margins and "
                     "the runners-up. Exit 0 when every joint has a drive, 1 when some joint has none (the "
                     "output says which quantity rules each candidate out), 2 for bad input. Options override "
-                    "the study's [sizing] table.")
+                    "the study's [sizing] table. Another arm: a study whose robot key names it (robot = \"ur5e\" "
+                    "or a robot file) with its motions; `kinedyn init-study FILE` writes one to edit.")
     p.add_argument("study", nargs="?", metavar="STUDY", help="study file (default: the report's study)")
     p.add_argument("--catalog", metavar="CSV", help="motor catalogue (docs/sizing.md; 'example': the shipped "
                    "illustrative one)")
@@ -311,8 +312,9 @@ def _render_joint(result, js):
     out += _table(["  motor side", "needs", "has", "margin"], [["  " + r[0]] + r[1:] for r in rows])
     extra = []
     if c.inertia_ratio is not None:
-        flag = "  (above the limit)" if c.inertia_ratio > result.spec.inertia_ratio_limit else ""
-        extra.append(f"inertia ratio {c.inertia_ratio:.3g} (limit {result.spec.inertia_ratio_limit:g}){flag}")
+        limit = result.spec.inertia_ratio_limit
+        extra.append(f"inertia ratio {c.inertia_ratio:.3g}, above the limit {limit:g} (flagged, not ruled out)"
+                     if c.inertia_ratio > limit else f"inertia ratio {c.inertia_ratio:.3g} (limit {limit:g})")
     if c.current_rms is not None:
         extra.append(f"current {c.current_rms:.3g} A RMS, {c.current_peak:.3g} A peak")
     if c.copper_loss is not None:

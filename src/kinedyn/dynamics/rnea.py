@@ -111,8 +111,10 @@ def require_inertia(robot):
     """Raise ModelError naming the first link that has no mass properties."""
     for i, lk in enumerate(robot.links, 1):
         if lk.inertial is None:
-            raise ModelError(f"dynamics needs mass properties for every link: link {i} "
-                             f"({lk.name!r}) has no inertial (mass, com, inertia)")
+            named = f" ({lk.name!r})" if lk.name and lk.name != f"link {i}" else ""
+            raise ModelError(f"dynamics needs mass properties for every link: link {i}{named} has no inertial "
+                             "(give each [[link]] of a robot file mass, com and inertia; `kinedyn init --preset "
+                             "NAME FILE` writes a built-in arm as a file to edit)")
 
 
 def _kin(model, qc):

@@ -313,6 +313,9 @@ def _choice(ctx, table, key, where, choices, default):
 def _robot(ctx, data, default_name) -> Robot:
     if not isinstance(data, dict):
         ctx.fail(None, f"a robot description must be a table, got {type(data).__name__}")
+    if ("motion" in data or "title" in data) and "link" not in data:
+        ctx.fail(None, "this is a study file (it has a title or motions), not a robot description: "
+                 "`kinedyn analyze FILE` runs it; a robot file has [[link]] tables (`kinedyn init FILE` writes one)")
     _check_keys(ctx, data, _TOP_KEYS, None)
     ctx.scale = _choice(ctx, data, "angle_unit", None, ("rad", "deg"), "rad")
     convention = _choice(ctx, data, "convention", None, CONVENTIONS, "mdh")

@@ -115,6 +115,9 @@ def study_from_toml(text: str, source: str = "<string>", folder=".") -> Study:
 
 def study_from_dict(data: dict, source: str = "<dict>", folder=Path(".")) -> Study:
     ctx = _Context(source)
+    if "link" in data and "motion" not in data:
+        ctx.fail(None, "this is a robot description ([[link]] tables), not a study: a study names it, "
+                 "robot = \"FILE\" (`kinedyn init-study FILE` writes one to edit); `kinedyn robot FILE` shows it")
     _check_keys(ctx, data, _TOP, None)
     kw: dict = {"source": source}
     if "title" in data:

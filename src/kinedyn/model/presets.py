@@ -143,7 +143,7 @@ def ur5e() -> Robot:
 def ur10e() -> Robot:
     """The Universal Robots UR10e, in standard DH, with its published mass properties.
 
-    Sources as for :func:`ur5e` (UR e-Series DH table; config/ur10e/physical_parameters.yaml):
+    Sources as for the UR5e, ``ur5e()`` (UR e-Series DH table; config/ur10e/physical_parameters.yaml):
     d1 = 0.1807, a2 = -0.6127, a3 = -0.57155, d4 = 0.17415, d5 = 0.11985, d6 = 0.11655 m. At q = 0
     the flange is at (-1.18425, -0.2907, 0.06085) m. Closed-form pose IK: three parallel axes.
     """
@@ -236,7 +236,7 @@ def builtin_source(name: str) -> str | None:
         return None
     doc = (make.__doc__ or "").strip().split("\n\n")
     body = doc[1] if len(doc) > 1 else doc[0]
-    return " ".join(line.strip() for line in body.splitlines())
+    return " ".join(line.strip() for line in body.splitlines()).replace("``", "")
 
 
 def builtin_robot(name: str) -> Robot | None:

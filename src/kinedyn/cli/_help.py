@@ -1,0 +1,101 @@
+"""The "examples:" block at the end of each command's ``--help``.
+
+One table, so that tests/test_cli_help.py can run every example as written (each runs in a folder where
+``kinedyn init my_arm.toml`` and ``kinedyn init-study study.toml`` have been run). A command without
+an entry here has no examples block; every command should have one.
+"""
+
+from __future__ import annotations
+
+import argparse
+
+# command -> [(the command line, what it shows)]
+EXAMPLES: dict[str, list[tuple[str, str]]] = {
+    "analyze": [
+        ("kinedyn analyze", "the report's study -> ./kinedyn-report/report.html"),
+        ("kinedyn analyze study.toml -o out --no-animation", "your study (kinedyn init-study), without GIFs"),
+    ],
+    "init-study": [
+        ("kinedyn init-study study.toml", "then edit it: robot = \"ur5e\" or your file, your motions"),
+    ],
+    "robot": [
+        ("kinedyn robot --list", "the built-in arms, one a line"),
+        ("kinedyn robot", "the report's RRR arm"),
+        ("kinedyn robot puma560 --deg", "a built-in arm, angles in degrees"),
+        ("kinedyn robot my_arm.toml", "your own file (kinedyn init my_arm.toml writes one)"),
+    ],
+    "fk": [
+        ("kinedyn fk 0.3 -0.7 1.1", "the report's arm, q in rad"),
+        ("kinedyn fk 0 -90 90 0 90 0 --deg --robot ur5e", "q in degrees"),
+        ("kinedyn fk 0.1 0.2 0.3 --robot my_arm.toml --frames --json", "every frame, as JSON"),
+    ],
+    "ik": [
+        ("kinedyn ik 1.3 1.3 1.3", "every solution, labelled front/back-up/down"),
+        ("kinedyn ik 1.3 1.3 1.3 --branch elbow-up --deg", "one branch (textbook names work)"),
+        ("kinedyn ik 0.4 0.2 0.5 --rpy 180 0 90 --deg --robot ur5e", "a whole tool pose: 8 solutions"),
+        ("kinedyn ik 0.5 0 0.5 --rpy 180 0 0 --deg --robot panda --q0 0 0 0 -90 0 90 45",
+         "7 joints: the solution nearest --q0"),
+    ],
+    "traj": [
+        ("kinedyn traj", "the report's cubic, (1.3, 1.3, 1.3) to (2, 2.5, 2.5) m in 1 s"),
+        ("kinedyn traj --from-q 0 -30 20 --to-q 45 -60 90 --vmax 90 --deg", "joint values, timed to a limit"),
+        ("kinedyn traj --line 1.3 1.3 1.3 2 2.5 2.5 --hand-speed 0.5 --csv line.csv", "a straight line"),
+        ("kinedyn traj --robot ur5e --from-q 0 -90 90 0 90 0 --to-q 30 -60 60 0 90 0 --deg --profile quintic",
+         "another arm"),
+    ],
+    "dynamics": [
+        ("kinedyn dynamics --q 0.3 -0.7 1.1 --qd 0.5 -0.4 0.3 --qdd 1 0.5 -0.2", "tau, its parts, M, C, g"),
+        ("kinedyn dynamics --q 0 -90 90 0 90 0 --deg --robot ur5e --f-tip 0 0 -10 0 0 0",
+         "holding, pushing down 10 N"),
+    ],
+    "torques": [
+        ("kinedyn torques", "along the report's motion"),
+        ("kinedyn torques --from 1.3 1.3 1.3 --to 2 2.5 2.5 --profile quintic --csv tau.csv", "every sample"),
+        ("kinedyn torques --robot ur5e --from-q 0 -90 90 0 90 0 --to-q 30 -60 60 0 90 0 --deg", "another arm"),
+    ],
+    "size": [
+        ("kinedyn size", "what each joint of the report's study needs"),
+        ("kinedyn size --catalog example --gearboxes example --safety 1.5", "a motor + gearbox per joint"),
+        ("kinedyn size study.toml --catalog example --ratios 10 20 50", "your study (another arm: its robot key)"),
+    ],
+    "simulate": [
+        ("kinedyn simulate --q0 0 -1 1 --duration 2", "no torque: the arm falls"),
+        ("kinedyn simulate --q0 0 -1 1 --duration 2 --controller pd --target 0 -0.5 0.5", "PD to a target"),
+        ("kinedyn simulate --q0 0.7854 -2.6642 2.5102 --duration 1 --controller computed-torque --track line.csv",
+         "tracking a `kinedyn traj --csv` file"),
+    ],
+    "equations": [
+        ("kinedyn equations --symbols L1 L2 L3 m1 m2 m3 g", "M, V, G, tau with symbols"),
+        ("kinedyn equations --latex -o eom.tex", "as LaTeX"),
+        ("kinedyn equations --robot my_arm.toml --c -o eom.h", "as a C header"),
+    ],
+    "check-derivation": [
+        ("kinedyn check-derivation --report", "the original report's own M, V, G (exit 1: it has errors)"),
+        ("kinedyn check-derivation my_derivation.toml", "yours (start from examples/derivation.toml)"),
+    ],
+    "urdf": [
+        ("kinedyn urdf my_arm.toml -o my_arm.urdf", "your arm as URDF"),
+        ("kinedyn urdf ur5e -o ur5e.urdf", "a built-in arm"),
+    ],
+    "init": [
+        ("kinedyn init my_arm.toml", "the report's arm, every key commented"),
+        ("kinedyn init --preset ur5e ur.toml", "a built-in arm as a file to edit"),
+    ],
+}
+
+
+def examples_epilog(command: str) -> str | None:
+    """The ``examples:`` block of ``command``'s help: each example's line, and what it shows beneath."""
+    rows = EXAMPLES.get(command)
+    if not rows:
+        return None
+    return "\n".join(["examples:", *(f"  {line}\n      {note}" for line, note in rows)])
+
+
+class HelpFormatter(argparse.HelpFormatter):
+    """argparse's formatter, except that an ``examples:`` block keeps its lines as written."""
+
+    def _fill_text(self, text, width, indent):
+        if text.startswith("examples:\n"):
+            return "".join(indent + line + "\n" for line in text.splitlines()).rstrip("\n")
+        return super()._fill_text(text, width, indent)

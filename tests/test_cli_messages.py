@@ -1,0 +1,74 @@
+"""The messages a newcomer meets first: a file of the other kind, the default motion on another arm,
+an arm without masses. Each is one line that says what to do."""
+
+from __future__ import annotations
+
+import pytest
+
+from kinedyn.cli import main
+
+
+def cli(capsys, *argv):
+    code = main([str(a) for a in argv])
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+@pytest.fixture
+def files(tmp_path, capsys):
+    assert main(["init", str(tmp_path / "arm.toml")]) == 0
+    assert main(["init-study", str(tmp_path / "study.toml")]) == 0
+    capsys.readouterr()
+    return tmp_path
+
+
+def test_a_robot_file_given_as_a_study(files, capsys):
+    for argv in (["analyze", files / "arm.toml"], ["size", files / "arm.toml"]):
+        code, out, err = cli(capsys, *argv)
+        assert code == 2 and out == "" and err.count("\n") == 1
+        assert "arm.toml: this is a robot description ([[link]] tables), not a study" in err
+        assert 'robot = "FILE"' in err
+
+
+def test_a_study_given_as_a_robot(files, capsys):
+    code, out, err = cli(capsys, "fk", 0, 0, 0, "--robot", files / "study.toml")
+    assert code == 2 and out == "" and err.count("\n") == 1
+    assert "study.toml: this is a study file (it has a title or motions), not a robot description" in err
+
+
+def test_the_default_motion_on_another_arm_says_it_was_the_default(capsys):
+    for command in ("traj", "torques"):
+        code, out, err = cli(capsys, command, "--robot", "puma560")
+        assert code == 1 and out == "" and err.count("\n") == 1
+        assert "the start point (1.3, 1.3, 1.3) cannot be reached: out of reach by" in err
+        assert "(no motion given, so the report's, from (1.3, 1.3, 1.3) to (2, 2.5, 2.5) m" in err
+    code, out, err = cli(capsys, "traj", "--robot", "puma560", "--from", 1.3, 1.3, 1.3, "--to", 0.4, 0.1, 0.3)
+    assert code == 1 and "cannot be reached" in err and "no motion given" not in err  # the user's own points
+
+
+def test_an_arm_without_masses_says_how_to_add_them(capsys):
+    code, out, err = cli(capsys, "torques", "--robot", "kr6_r900", "--from-q", 0, 0, 0, 0, 0, 0,
+                         "--to-q", 1, 0, 0, 0, 0, 0)
+    assert code == 2 and out == ""
+    assert err == ("kinedyn: error: dynamics needs mass properties for every link: link 1 has no inertial (give "
+                   "each [[link]] of a robot file mass, com and inertia; `kinedyn init --preset NAME FILE` writes "
+                   "a built-in arm as a file to edit)\n")
+
+
+def test_built_in_sources_read_as_plain_text(capsys):
+    code, out, _ = cli(capsys, "robot", "ur10e")
+    assert code == 0 and "source: Sources as for the UR5e, ur5e() (UR e-Series DH table" in out
+    assert ":func:" not in out and "``" not in out
+
+
+def test_robot_list_names_every_built_in_arm(capsys):
+    from kinedyn.model.presets import BUILTIN
+
+    code, out, err = cli(capsys, "robot", "--list")
+    lines = out.splitlines()
+    assert code == 0 and err == "" and [line.split()[0] for line in lines] == list(BUILTIN)
+    assert lines[1].startswith("puma560    PUMA 560: 6 joints, standard DH, masses; IK of a position numeric, "
+                               "of a pose closed form")
+    assert "kr6_r900   KUKA KR 6 R900 sixx: 6 joints, modified DH, no masses;" in out
+    code, out, err = cli(capsys, "robot", "ur5e", "--list")
+    assert code == 2 and out == "" and "--list takes no robot" in err
