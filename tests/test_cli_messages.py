@@ -72,3 +72,24 @@ def test_robot_list_names_every_built_in_arm(capsys):
     assert "kr6_r900   KUKA KR 6 R900 sixx: 6 joints, modified DH, no masses;" in out
     code, out, err = cli(capsys, "robot", "ur5e", "--list")
     assert code == 2 and out == "" and "--list takes no robot" in err
+
+
+def test_quiet_is_q_wherever_it_is_an_option():
+    from kinedyn.cli import build_parser
+
+    parser = build_parser()
+    for argv in (["analyze", "-q"], ["equations", "-q"], ["simulate", "--q0", "0", "0", "0", "--duration", "1", "-q"]):
+        assert parser.parse_args(argv).quiet is True, argv
+
+
+def test_rpy_in_degrees_without_deg_is_warned_once(capsys):
+    code, out, err = cli(capsys, "ik", 0.4, 0.2, 0.5, "--robot", "ur5e", "--rpy", 180, 0, 90)
+    assert code in (0, 1) and err.startswith(
+        "kinedyn: warning: --rpy 180 0 90 is read in rad (more than a whole turn); add --deg if these are degrees\n")
+    code, out, err = cli(capsys, "ik", 0.4, 0.2, 0.5, "--robot", "ur5e", "--rpy", 180, 0, 90, "--deg")
+    assert code == 0 and err == ""
+    code, out, err = cli(capsys, "ik", 0.4, 0.2, 0.5, "--robot", "ur5e", "--rpy", 3.14159, 0, 1.5708)
+    assert code == 0 and err == ""
+    code, out, err = cli(capsys, "traj", "--robot", "ur5e", "--line", -0.57, -0.32, 0.38, -0.32, -0.66, 0.42,
+                         "--rpy", 3.1416, 0, 1.67, "--to-rpy", 170, 7, 94)
+    assert "kinedyn: warning: --to-rpy 170 7 94 is read in rad" in err and "--rpy 3.1416" not in err

@@ -173,6 +173,22 @@ def test_every_toolbox_table_call_runs():
             raise AssertionError(f"docs/tutorial.md, Robotics Toolbox table: `{call}` fails: {exc!r}") from exc
 
 
+def test_a_toolbox_method_on_a_robot_names_the_kinedyn_call():
+    """`robot.fkine(q)` out of habit: the AttributeError says `kd.fk(robot, q)`, the table's call."""
+    import kinedyn as kd
+    from kinedyn.model.robot import _TOOLBOX_NAMES
+
+    calls = {c.replace('"', "'") for c in toolbox_table()} | {"robot.dof", "robot.joint_limits"}
+    robot = kd.puma560()
+    for name, call in _TOOLBOX_NAMES.items():
+        assert call in calls or call.split("(")[0] + "(" in " ".join(calls), (name, call)
+        with pytest.raises(AttributeError, match=re.escape(f"no attribute '{name}': kinedyn calls functions, {call}")):
+            getattr(robot, name)
+    assert not hasattr(robot, "n") and not hasattr(robot, "fkine")
+    with pytest.raises(AttributeError, match=r"^'Robot' object has no attribute 'nothing'$"):
+        robot.nothing  # noqa: B018
+
+
 def test_the_toolbox_table_agrees_with_the_toolbox():
     """Where the Robotics Toolbox is installed (`pip install '.[bench]'`), the table's pairs give the
     same numbers on its PUMA 560 (friction removed: kinedyn's PUMA has none)."""

@@ -11,6 +11,7 @@ import math
 
 from ..errors import InfeasibleError
 from ._common import UsageError, allow_negative_numbers, check_count, count_error, per_joint
+from ._units import warn_if_degrees
 
 BRANCH_HELP = ("IK branch (front-up, front-down, back-up, back-down; or the textbook names elbow-up = front-up, "
                "elbow-down = front-down, back-elbow-up, back-elbow-down); default front-down, the report's "
@@ -314,6 +315,7 @@ def _orientations(args, robot):
     for name, v in (("--rpy", rpy), ("--to-rpy", to_rpy)):
         if v is not None and not all(math.isfinite(x) and abs(x) <= 1e6 for x in v):
             raise UsageError(f"{name} must be 3 finite angles (within +-1e6), got {' '.join(f'{x:g}' for x in v)}")
+        warn_if_degrees(name, v, bool(getattr(args, "deg", False)))
     if to_rpy is not None and rpy is None:
         raise UsageError("--to-rpy is the end's orientation; give the start's with --rpy too")
     if not orientation_arm(robot):

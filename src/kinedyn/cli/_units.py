@@ -106,3 +106,14 @@ def motion_args_to_si(args, robot) -> None:
     for key in ("start_angle", "sweep"):
         if getattr(args, key, None) is not None:
             setattr(args, key, math.radians(getattr(args, key)))
+
+
+def warn_if_degrees(option: str, values, deg: bool) -> None:
+    """Roll-pitch-yaw angles typed in degrees without ``--deg``: a value beyond a whole turn (2 pi rad) is
+    read in radians all the same, with one warning line on stderr that says so."""
+    import sys
+
+    if deg or values is None or not any(abs(v) > 2 * math.pi for v in values):
+        return
+    print(f"kinedyn: warning: {option} {' '.join(f'{v:g}' for v in values)} is read in rad (more than a whole "
+          "turn); add --deg if these are degrees", file=sys.stderr)

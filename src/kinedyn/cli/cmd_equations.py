@@ -27,7 +27,7 @@ def add_parser(subparsers) -> None:
     p.add_argument("--force", action="store_true", help="overwrite FILE if it exists")
     p.add_argument("--expanded", action="store_true",
                    help="skip the readable forms (angle sums folded): faster for 6 joints, same values")
-    p.add_argument("--quiet", action="store_true", help="no progress lines on stderr")
+    p.add_argument("-q", "--quiet", action="store_true", help="no progress lines on stderr")
     p.set_defaults(run=run)
 
 

@@ -127,6 +127,9 @@ def run(args) -> int:
     if args.rpy is not None:
         if not all(math.isfinite(v) for v in args.rpy):
             raise UsageError(f"--rpy must be 3 finite angles, got {args.rpy}")
+        from ._units import warn_if_degrees
+
+        warn_if_degrees("--rpy", args.rpy, args.deg)
         if args.pitch is not None:
             raise UsageError("--pitch and --rpy both give the tool's orientation: give one (--pitch for a point "
                              "with the tool's pitch, --rpy for a whole pose)")

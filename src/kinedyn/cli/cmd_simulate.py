@@ -42,7 +42,7 @@ def add_parser(subparsers) -> None:
                    "CSV ('-': stdout; SI units; columns t, q1.., qd1.., qdd1.., x, y, z, tau1.., power1.., energy)")
     p.add_argument("--json", metavar="FILE", nargs="?", const="-", help="write JSON (no FILE: stdout; SI)")
     p.add_argument("--force", action="store_true", help="overwrite existing output files")
-    p.add_argument("--quiet", action="store_true", help="no progress on stderr")
+    p.add_argument("-q", "--quiet", action="store_true", help="no progress on stderr")
     add_deg_option(p, ", --q0, --qd0, --target (gains and the --track CSV stay SI)")
     allow_negative_numbers(p)
     p.set_defaults(run=run)

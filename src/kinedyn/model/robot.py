@@ -18,6 +18,17 @@ from .link import Inertial, Link
 
 CONVENTIONS = ("mdh", "dh")
 
+#: A Robotics Toolbox robot's method or attribute -> the kinedyn call that does its job.
+_TOOLBOX_NAMES = {
+    "fkine": "kd.fk(robot, q)", "fkine_all": "kd.fk_frames(robot, q)", "jacob0": "kd.jacobian(robot, q)",
+    "ikine_a": "kd.ik(robot, T)", "ikine_LM": "kd.ik(robot, T, method='numeric', q0=q0)",
+    "rne": "kd.rnea(robot, q, qd, qdd)", "inertia": "kd.mass_matrix(robot, q)",
+    "coriolis": "kd.coriolis_matrix(robot, q, qd)", "gravload": "kd.gravity_torque(robot, q)",
+    "accel": "kd.forward_dynamics(robot, q, qd, tau)", "fdyn": "kd.simulate(robot, q0, duration=T_end)",
+    "manipulability": "kd.manipulability(robot, q)", "plot": "kd.viz.plot_arm(robot, q)",
+    "n": "robot.dof", "qlim": "robot.joint_limits",
+}
+
 
 @dataclass(frozen=True, eq=False)
 class Frame:
@@ -320,6 +331,13 @@ class Robot:
         conv = "modified DH (Craig)" if self.convention == "mdh" else "standard DH"
         return (f"<div><b>{html.escape(self.name)}</b>: {self.dof} joints, {conv}"
                 f"<table><thead><tr>{th}</tr></thead><tbody>{trs}</tbody></table></div>")
+
+    def __getattr__(self, name):
+        """Only for a missing attribute: a Robotics Toolbox method name gets the kinedyn call that does
+        its job (docs/tutorial.md, "Coming from the Robotics Toolbox / MATLAB")."""
+        call = _TOOLBOX_NAMES.get(name)
+        where = f": kinedyn calls functions, {call} (docs/tutorial.md)" if call else ""
+        raise AttributeError(f"'Robot' object has no attribute {name!r}{where}")
 
     # -- equality --------------------------------------------------------------------------------
     def _key(self):
