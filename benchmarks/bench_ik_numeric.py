@@ -1,9 +1,11 @@
 """Numeric pose IK that looks for every solution: completeness and speed, side by side with the
 Robotics Toolbox's Levenberg-Marquardt ``ik_LM`` on the same arms, in one process.
-Run: ``python benchmarks/bench_ik_numeric.py [poses per arm] [--before OLD_PKG_PARENT]`` (needs the ``bench``
-extra). ``--before`` adds a table of the same poses solved by an older kinedyn, interleaved with this one in
-the same process, best of two CPU times each (OLD_PKG_PARENT holds a copy of the old ``kinedyn`` package
-renamed ``kinedyn_old``, as for ``compare_trees.py``): on a shared machine the ratio is what to read.
+Run: ``python benchmarks/bench_ik_numeric.py [poses per arm] [--before OLD_PKG_PARENT] [--large POSES]``
+(needs the ``bench`` extra; ``--large`` times one call on that many UR5e poses instead, beside the old tree
+where ``--before`` is given). ``--before`` adds a table of the same poses solved by an older kinedyn,
+interleaved with this one in the same process, best of two CPU times each (OLD_PKG_PARENT holds a copy
+of the old ``kinedyn`` package renamed ``kinedyn_old``, as for ``compare_trees.py``): on a shared machine
+the ratio is what to read.
 
 Completeness is the share of poses for which a solver returned every solution that exists (each
 to 1e-6 rad, max-norm over the joints, wrapped). The solutions that exist:
@@ -202,6 +204,34 @@ def before_after(old_parent: str, n_poses: int) -> str:
     return "\n".join(out)
 
 
+def large_batch(old_parent: str | None, n_poses: int) -> str:
+    """One batched call on ``n_poses`` UR5e poses (searched in chunks, :mod:`kinedyn._batch`): CPU ms per
+    pose, best of two, beside an older kinedyn (``kinedyn_old`` under old_parent) where given."""
+    q = np.random.default_rng(2).uniform(-PI, PI, (n_poses, 6))
+    robot = kd.ur5e()
+    T = kd.fk(robot, q)
+    rows = [("this kinedyn", kd, robot)]
+    if old_parent is not None:
+        sys.path.insert(0, old_parent)
+        import kinedyn_old as old
+        rows.insert(0, ("before", old, old.ur5e()))
+    out = [f"### Numeric pose IK, one call on {n_poses} UR5e poses (best of 2 CPU)", "",
+           "| tree | CPU ms per pose | starts per pose | poses whose last round found nothing new |",
+           "|---|---:|---:|---:|"]
+    for _, mod, arm in rows:
+        mod.ik(arm, T[:2], method="numeric")            # warm up
+    best = {}
+    for _ in range(2):                                  # interleaved: the trees see the same load
+        for name, mod, arm in rows:
+            c, sol = cpu_per_pose(mod, arm, T, 1)
+            best[name] = min(best.get(name, (math.inf,))[0], c), sol
+    for name, _, _ in rows:
+        c, sol = best[name]
+        out.append(f"| {name} | {1e3 * c:.2f} | {sol.search.starts.mean():.1f} "
+                   f"| {100 * sol.search.complete.mean():.1f}% |")
+    return "\n".join(out)
+
+
 def main(n_poses: int = N_POSES) -> str:
     rows = []
     try:
@@ -265,8 +295,15 @@ if __name__ == "__main__":
         i = args.index("--before")
         before = args[i + 1]
         del args[i:i + 2]
+    large = None
+    if "--large" in args:
+        i = args.index("--large")
+        large = int(args[i + 1])
+        del args[i:i + 2]
     n = int(args[0]) if args else N_POSES
-    if before is not None:
+    if large is not None:
+        print(large_batch(before, large))
+    elif before is not None:
         print(before_after(before, n))
     else:
         print(main(n))

@@ -580,7 +580,7 @@ def test_fast_task_equals_the_plain_task():
     """The Levenberg-Marquardt loop's residual and Jacobian (component-major, scaled) against
     ``_task`` (built on fk / jacobian and rotation_vector): pose and position targets, weights of 1,
     uneven weights and a free orientation component (the exact log-map Jacobian)."""
-    from kinedyn.kinematics.inverse_numeric import _task, _task_columns, arm_size
+    from kinedyn.kinematics.inverse_numeric import _scaling, _task, _task_columns, arm_size
 
     for rng, robot in _varied_arms():
         n = robot.dof
@@ -593,10 +593,9 @@ def test_fast_task_equals_the_plain_task():
                 sw = np.sqrt(np.array(w if pose else w[:3]))
                 tR = T[:, :3, :3] if pose else None
                 e, perr, oerr, J = _task(robot, q, T[:, :3, 3], tR, L, sw)
-                rows = np.concatenate([sw[:3] / L, sw[3:]])
-                scale = (rows[:, None] * colscale)[..., None]
                 e2, perr2, oerr2, J2 = _task_columns(robot, q, T[:, :3, 3].T.copy(),
-                                                     None if tR is None else tR.transpose(2, 1, 0), L, sw, scale)
+                                                     None if tR is None else tR.transpose(2, 1, 0), L, sw,
+                                                     _scaling(sw, L, colscale))
                 np.testing.assert_allclose(e2.T, e, rtol=0, atol=1e-12)
                 np.testing.assert_allclose(perr2, perr, rtol=0, atol=1e-12)
                 np.testing.assert_allclose(J2, J * colscale, rtol=0, atol=1e-12)
@@ -604,3 +603,39 @@ def test_fast_task_equals_the_plain_task():
                     np.testing.assert_allclose(oerr2, oerr, rtol=0, atol=1e-12)
                 else:
                     assert oerr2 is None and oerr is None
+
+
+@pytest.mark.parametrize("n", [1, 3, 6, 7])
+def test_damped_step_component_major_equals_numpy_solve(n):
+    """The Levenberg-Marquardt step (J^T J + lambda I)^-1 g: the component-major Cholesky used for
+    large batches against np.linalg.solve (the small batches' route), on normal matrices of random
+    Jacobians of mixed scale and rank, damping 1e-8..1e2; with a singular J^T J and damping 1e-15
+    every step is finite, with no warning, and where the Cholesky fails it is the least-squares
+    step."""
+    from kinedyn.kinematics.inverse_numeric import COLUMNS_MIN, cholesky_solve_columns, damped_step
+
+    rng = np.random.default_rng(n)
+    M = 2 * COLUMNS_MIN
+    J = rng.normal(size=(M, 6, n)) * 10 ** rng.uniform(-3, 1, (M, 1, 1))
+    H = np.swapaxes(J, -1, -2) @ J
+    lam, g = 10 ** rng.uniform(-8, 2, M), rng.normal(size=(M, n))
+    A = H + lam[:, None, None] * np.eye(n)
+    x = damped_step(A, g)
+    well = np.linalg.cond(A) < 1e8                          # forward errors agree where they can
+    assert well.mean() > 0.5
+    np.testing.assert_allclose(x[well], np.linalg.solve(A[well], g[well, :, None])[..., 0], rtol=1e-7, atol=0)
+    # backward error at rounding level on every system, however ill-conditioned
+    resid = np.abs(np.einsum("mij,mj->mi", A, x) - g).max(-1)
+    assert np.all(resid <= 1e-14 * np.abs(A).max((1, 2)) * np.abs(x).max(-1))
+    small = damped_step(A[:9], g[:9])                       # below COLUMNS_MIN: np.linalg.solve
+    np.testing.assert_allclose(small[well[:9]], x[:9][well[:9]], rtol=1e-7, atol=0)
+    if n >= 2:
+        J[:, :, 0] = J[:, :, 1]                            # rank-deficient: J^T J singular
+        A = np.swapaxes(J, -1, -2) @ J + 1e-15 * np.eye(n)
+        failed = ~np.isfinite(cholesky_solve_columns(A.transpose(1, 2, 0).copy(), g.T.copy()).T).all(-1)
+        assert failed.any()                                # some pivots are not positive
+        x = damped_step(A, g)
+        assert np.isfinite(x).all()
+        # there, the least-squares step: never a larger residual than no step at all
+        resid = np.linalg.norm(np.einsum("mij,mj->mi", A[failed], x[failed]) - g[failed], axis=-1)
+        assert np.all(resid <= np.linalg.norm(g[failed], axis=-1) * (1 + 1e-9))

@@ -42,7 +42,7 @@ def _chain(robot, q2, frames_out=None, axes_out=None):
     for i, step in enumerate(chain.steps):
         # the fixed part Rx(alpha) Tx(a)
         if step.a:
-            p = p + step.a * c0
+            p = _add_scaled(p, step.a, c0)
         c1, c2 = _twist(c1, c2, step.ca, step.sa)
         if not mdh and i > 0 and frames_out is not None:  # standard DH: link frame i - 1
             _store_cols(frames_out[:, i], np.broadcast_arrays(c0, c1, c2, p))
@@ -54,9 +54,16 @@ def _chain(robot, q2, frames_out=None, axes_out=None):
         if step.revolute:
             theta = qi + step.theta0
             ct, st = np.cos(theta), np.sin(theta)
-            c0, c1 = c0 * ct + c1 * st, c1 * ct - c0 * st
+            if c0.shape[1] == N and c1.shape[1] == N:   # in place (the columns are this walk's own)
+                t = c0 * st
+                c0 *= ct
+                c0 += c1 * st
+                c1 *= ct
+                c1 -= t
+            else:
+                c0, c1 = c0 * ct + c1 * st, c1 * ct - c0 * st
             if step.d0:
-                p = p + step.d0 * c2
+                p = _add_scaled(p, step.d0, c2)
         else:
             if step.theta0:
                 ct, st = math.cos(step.theta0), math.sin(step.theta0)
@@ -76,10 +83,21 @@ def _chain(robot, q2, frames_out=None, axes_out=None):
         p = p + c0 * T[0, 3] + c1 * T[1, 3] + c2 * T[2, 3]
     if not np.array_equal(T[:3, :3], np.eye(3)):
         c0, c1, c2 = (c0 * T[0, j] + c1 * T[1, j] + c2 * T[2, j] for j in range(3))
-    cols = np.broadcast_arrays(c0, c1, c2, np.broadcast_to(p, (3, N)))
+    cols = (c0, c1, c2, p)
+    if any(c.shape != (3, N) for c in cols):   # a part of the chain that no joint moves
+        cols = np.broadcast_arrays(c0, c1, c2, np.broadcast_to(p, (3, N)))
     if frames_out is not None:
         _store_cols(frames_out[:, -1], cols)
     return cols
+
+
+def _add_scaled(p, s: float, c):
+    """p + s c for (3, N) or (3, 1) columns: in place where p already has the shape of the sum
+    (the walk's own origin, stored elsewhere only by copy)."""
+    if p.shape == c.shape:
+        p += s * c
+        return p
+    return p + s * c
 
 
 def _twist(u, v, c: float, s: float):

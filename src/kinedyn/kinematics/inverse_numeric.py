@@ -176,18 +176,35 @@ def rotation_error_columns(C: np.ndarray, Ct: np.ndarray) -> np.ndarray:
     columns of R and of R_target (``C[k]`` is column k). :func:`rotation_vector`'s result from one
     product G = ``R R_target^T`` (3, 3, N) (the transpose of the error rotation), without forming
     (N, 3, 3) matrices: v = vee of G's skew part, cos theta from its trace."""
-    G = np.einsum("kin,kjn->ijn", C, Ct)
-    v = 0.5 * np.stack([G[1, 2] - G[2, 1], G[2, 0] - G[0, 2], G[0, 1] - G[1, 0]])
+    G = np.einsum("kin,kjn->ijn", C, Ct).reshape(9, -1)
+    v = G[[5, 6, 1]] - G[[7, 2, 3]]                    # twice vee of the skew part
+    v *= 0.5
     s = np.sqrt(np.einsum("in,in->n", v, v))
-    c = np.clip(0.5 * (G[0, 0] + G[1, 1] + G[2, 2] - 1.0), -1.0, 1.0)
+    c = G[0] + G[4]
+    c += G[8]
+    c -= 1.0
+    c *= 0.5
+    np.clip(c, -1.0, 1.0, out=c)
     theta = np.arctan2(s, c)
-    small = s < 1e-300
-    out = v * np.where(small, 1.0, theta / np.where(small, 1.0, s))
+    out = v * (theta / np.maximum(s, 1e-300))          # s = 0: v = 0, and so is the vector
     near_pi = np.flatnonzero(c < -0.99)   # as in rotation_vector
     if near_pi.size:
-        R = G[:, :, near_pi].transpose(2, 1, 0)      # the error rotations (m, 3, 3)
-        out[:, near_pi] = _near_half_turn(R, c[near_pi], v[:, near_pi].T, theta[near_pi]).T
+        out[:, near_pi] = _half_turn_columns(G[:, near_pi], c[near_pi], v[:, near_pi], theta[near_pi])
     return out
+
+
+def _half_turn_columns(G, c, v, theta):
+    """:func:`_near_half_turn` component-major: G (9, m) the entries of ``R R_target^T`` (row-major),
+    c, theta (m,), v (3, m); returns the rotation vectors (3, m)."""
+    m = c.size
+    G = G.reshape(3, 3, m)
+    B = G + G.transpose(1, 0, 2)
+    B *= 0.5                                            # the symmetric part, less c I on the diagonal:
+    diag = np.arange(3)
+    B[diag, diag] -= c
+    col = B[:, np.argmax(B[diag, diag], axis=0), np.arange(m)]
+    axis = col / np.sqrt(np.einsum("in,in->n", col, col))
+    return axis * np.where(np.einsum("in,in->n", axis, v) < 0, -theta, theta)
 
 
 def root_weights(weights, pose: bool) -> np.ndarray:
@@ -218,8 +235,8 @@ def _task(robot, q, target_p, target_R, L, sw):
     """The least-squares problem at q (M, n): scaled residual e (M, 3 or 6), weighted position and
     orientation errors (M,) (orientation None for a position target), and the Jacobian of -e (M,
     rows, n) in joint units (columns of prismatic joints per metre). The plain version, on
-    (M, 3, 3) matrices (used by :func:`nearest_solution`); :func:`solve` runs the component-major
-    :func:`_task_columns`, tested against it.
+    (M, 3, 3) matrices (used by :func:`nearest_solution`, :func:`polish`, :func:`fold_seeds`);
+    :func:`solve` runs the component-major :func:`_task_columns`, tested against it.
 
     The rows are ``sw`` (root weights) times: position error / L, and the rotation vector phi of
     ``R_target R_tool^T`` (rad). Its Jacobian rows are the angular rows of the arm's Jacobian, the
@@ -244,30 +261,58 @@ def _task(robot, q, target_p, target_R, L, sw):
     return np.concatenate([ep / L, eo], -1), perr, np.sqrt(np.einsum("ij,ij->i", eo, eo)), J
 
 
-def _task_columns(robot, q, tp, Ct, L, sw, scale):
+@dataclass(frozen=True)
+class _Scaling:
+    """How :func:`_task_columns` scales the Jacobian, worked out once per :func:`solve`: ``lin`` the
+    linear rows' factor (``sw / L`` times the column scaling: a number, or (3, n, 1) where it
+    differs by row or column), ``ang`` the angular rows' (None: all 1), ``exact_log`` whether the
+    exact log-map Jacobian is needed (some orientation weights 0, some not), ``weighted`` whether
+    some weight is not 1."""
+
+    lin: float | np.ndarray
+    ang: np.ndarray | None
+    exact_log: bool
+    weighted: bool
+
+
+def _scaling(sw, L: float, colscale) -> _Scaling:
+    """The :class:`_Scaling` for root weights sw (6,) or (3,), arm size L and column factors (n,)."""
+    lin = sw[:3, None] / L * colscale
+    ang = sw[3:, None] * colscale
+    return _Scaling(lin=float(lin[0, 0]) if np.all(lin == lin[0, 0]) else lin[..., None],
+                    ang=None if ang.size == 0 or np.all(ang == 1.0) else ang[..., None],
+                    exact_log=bool(np.any(sw[3:] == 0) and np.any(sw[3:] > 0)), weighted=bool(np.any(sw != 1.0)))
+
+
+def _task_columns(robot, q, tp, Ct, L, sw, scaling: _Scaling):
     """:func:`_task` for the Levenberg-Marquardt loop, component-major: targets tp (3, M) and Ct
     (3, 3, M) (columns of R_target, :func:`rotation_error_columns`; None for a position target),
-    ``scale`` (rows, n, 1) the row scaling (``sw / L``, ``sw``) times the column scaling (prismatic
-    columns times L). Returns the residual e (rows, M), the errors perr, oerr (M,) (oerr None for a
-    position target) and the scaled Jacobian of -e as an (M, rows, n) view of a (rows, n, M) array:
-    :func:`_task`'s times the column scaling (tests/test_ik_numeric.py checks the two against each
-    other), from :func:`kinedyn.kinematics.jacobian._pose_jacobian_columns`."""
+    ``scaling`` the Jacobian's row and column factors (:func:`_scaling`: ``sw / L`` and ``sw`` by
+    row, prismatic columns times L). Returns the residual e (rows, M), the errors perr, oerr (M,)
+    (oerr None for a position target) and the scaled Jacobian of -e as an (M, rows, n) view of a
+    (rows, n, M) array: :func:`_task`'s times the column scaling (tests/test_ik_numeric.py checks the
+    two against each other), from :func:`kinedyn.kinematics.jacobian._pose_jacobian_columns`."""
     pose = Ct is not None
     C, p, J = _pose_jacobian_columns(robot, q, angular=pose)
-    ep = tp - p
-    ep *= sw[:3, None]
+    e = np.empty((6 if pose else 3, q.shape[0]))
+    ep = np.subtract(tp, p, out=e[:3])
+    if scaling.weighted:
+        ep *= sw[:3, None]
     perr = np.sqrt(np.einsum("in,in->n", ep, ep))
     ep /= L
+    J[:3] *= scaling.lin
     if not pose:
-        J *= scale
-        return ep, perr, None, J.transpose(2, 0, 1)
-    phi = rotation_error_columns(C, Ct)
-    if np.any(sw[3:] == 0) and np.any(sw[3:] > 0):
+        return e, perr, None, J.transpose(2, 0, 1)
+    phi = e[3:]
+    phi[...] = rotation_error_columns(C, Ct)
+    if scaling.exact_log:
         Jv = J.transpose(2, 0, 1)
         Jv[:, 3:] = log_jacobian_inverse(phi.T, Jv[:, 3:])
-    J *= scale
-    phi *= sw[3:, None]
-    return np.concatenate([ep, phi]), perr, np.sqrt(np.einsum("in,in->n", phi, phi)), J.transpose(2, 0, 1)
+    if scaling.ang is not None:
+        J[3:] *= scaling.ang
+    if scaling.weighted:
+        phi *= sw[3:, None]
+    return e, perr, np.sqrt(np.einsum("in,in->n", phi, phi)), J.transpose(2, 0, 1)
 
 
 def random_starts(robot, n_starts: int, seed, L: float, limits: bool = False) -> np.ndarray:
@@ -288,9 +333,9 @@ def random_starts(robot, n_starts: int, seed, L: float, limits: bool = False) ->
 def solve(robot, target_p, target_R, q, tol: float, max_iter: int, weights=None):
     """Levenberg-Marquardt from every start, each on its own target: M independent problems.
 
-    Each iteration solves ``(J^T J + lambda I) dq = J^T e`` (J the analytic Jacobian, position rows
-    divided by the arm's size L, e the residual: position / L and the rotation vector of the
-    orientation error, see :func:`_task`; with ``weights`` (:func:`pose_weights`) each row times
+    Each iteration solves ``(J^T J + lambda I) dq = J^T e`` (:func:`damped_step`; J the analytic
+    Jacobian, position rows divided by the arm's size L, e the residual: position / L and the
+    rotation vector of the orientation error, see :func:`_task`; with ``weights`` (:func:`pose_weights`) each row times
     ``sqrt(weight)``) and takes the step if it lowers ``|e|^2`` (lambda * 0.3), else stays
     (lambda * 3); a step is at most half a turn. A start stops when it converges (position error
     <= ``tol``, orientation error <= ``tol / L``, both weighted), when it stalls (:data:`STALL` iterations in a
@@ -312,14 +357,14 @@ def solve(robot, target_p, target_R, q, tol: float, max_iter: int, weights=None)
     pose = target_R is not None
     rev = robot.revolute
     colscale = np.where(rev, 1.0, L)       # prismatic variables measured in arm lengths
+    all_revolute = bool(np.all(rev))
     ang_tol = tol / L
     sw = root_weights(weights, pose)
-    rows = np.concatenate([sw[:3] / L, sw[3:]])
-    scale = (rows[:, None] * colscale)[..., None]         # (rows, n, 1): J's row and column scaling
+    scaling = _scaling(sw, L, colscale)
 
     def evaluate(qs, tp, Ct):
         """Cost |e|^2, errors, normal matrix J^T J (A, n, n), gradient J^T e (A, n), converged."""
-        e, perr, oerr, J = _task_columns(robot, qs, tp, Ct, L, sw, scale)
+        e, perr, oerr, J = _task_columns(robot, qs, tp, Ct, L, sw, scaling)
         ok = perr <= tol
         if oerr is not None:
             ok &= oerr <= ang_tol
@@ -330,12 +375,13 @@ def solve(robot, target_p, target_R, q, tol: float, max_iter: int, weights=None)
     tp = np.ascontiguousarray(np.asarray(target_p, dtype=float).T)                     # (3, M)
     Ct = None if not pose else np.ascontiguousarray(np.asarray(target_R, dtype=float).transpose(2, 1, 0))
     cost, perr, oerr, H, g, conv = evaluate(q, tp, Ct)
+    err = np.stack([perr, perr if oerr is None else oerr])   # (2, M) the errors of each end point
     # Active-set arrays: only problems still iterating are carried along; accepted steps only
-    # ever lower the cost, so the end point of a problem is its best point. The normal matrix and
-    # gradient are those of the current point: a rejected step changes only the damping.
-    keep = ~conv
-    a_idx = np.flatnonzero(keep)
-    aq, aH, ag, acost = q[a_idx], H[a_idx], g[a_idx], cost[a_idx]
+    # ever lower the cost, so the end point of a problem is its best point (written back to q and
+    # err when the problem leaves the set). The normal matrix and gradient are those of the
+    # current point: a rejected step changes only the damping.
+    a_idx = np.flatnonzero(~conv)
+    aq, aH, ag, acost, aerr = q[a_idx], H[a_idx], g[a_idx], cost[a_idx], err[:, a_idx]
     atp, aCt = tp[:, a_idx], None if Ct is None else Ct[..., a_idx]
     alam = np.full(a_idx.size, 1e-2)
     astall = np.zeros(a_idx.size, np.int64)
@@ -345,32 +391,36 @@ def solve(robot, target_p, target_R, q, tol: float, max_iter: int, weights=None)
         Hd = aH.copy()
         Hd.reshape(-1, n * n)[:, :: n + 1] += alam[:, None]        # J^T J + lambda I
         step = damped_step(Hd, ag)
-        big = np.max(np.abs(step), axis=-1)
-        step *= np.minimum(1.0, math.pi / np.maximum(big, 1e-300))[:, None]   # at most half a turn
-        qc = aq + step * colscale
+        big = np.abs(step).max(axis=-1)
+        over = big > math.pi
+        if over.any():                                                    # at most half a turn
+            step[over] *= (math.pi / big[over])[:, None]
+        qc = aq + (step if all_revolute else step * colscale)
         ccost, cperr, coerr, cH, cg, cok = evaluate(qc, atp, aCt)
         acc = ccost < acost
         # Accept: move, relax the damping; reject: stay, stiffen it.
         astall = np.where(acc & (ccost < 0.99 * acost), 0, astall + 1)
+        alam = np.where(acc, np.maximum(alam * 0.3, 1e-15), alam * 3.0)
         np.copyto(aq, qc, where=acc[:, None])
         np.copyto(aH, cH, where=acc[:, None, None])
         np.copyto(ag, cg, where=acc[:, None])
-        acost = np.where(acc, ccost, acost)
-        alam = np.where(acc, np.maximum(alam * 0.3, 1e-15), alam * 3.0)
-        bi = a_idx[acc]
-        q[bi], perr[bi] = qc[acc], cperr[acc]
-        if oerr is not None:
-            oerr[bi] = coerr[acc]
+        np.copyto(acost, ccost, where=acc)
+        np.copyto(aerr[0], cperr, where=acc)
+        if coerr is not None:
+            np.copyto(aerr[1], coerr, where=acc)
         now = acc & cok
-        conv[a_idx[now]] = True
         keep = ~now & (astall < STALL) & (alam < 1e12)
         if not keep.all():
-            a_idx, aq, aH, ag, acost = a_idx[keep], aq[keep], aH[keep], ag[keep], acost[keep]
+            out = ~keep
+            done = a_idx[out]
+            q[done], err[:, done], conv[done] = aq[out], aerr[:, out], now[out]
+            a_idx, aq, aH, ag, acost, aerr = a_idx[keep], aq[keep], aH[keep], ag[keep], acost[keep], aerr[:, keep]
             alam, astall, atp = alam[keep], astall[keep], atp[:, keep]
             if aCt is not None:
                 aCt = aCt[..., keep]
+    q[a_idx], err[:, a_idx] = aq, aerr                 # those still iterating at max_iter
     wrap_revolute(q, rev)
-    return q, conv, perr, oerr
+    return q, conv, err[0], None if oerr is None else err[1]
 
 
 def polish(robot, tp, tR, q, tol: float, L: float, weights=None):
@@ -404,17 +454,54 @@ def polish(robot, tp, tR, q, tol: float, L: float, weights=None):
     return q, conv, perr, oerr
 
 
+#: Problems from which :func:`damped_step` solves component-major (below, LAPACK's per-matrix call is faster).
+COLUMNS_MIN = 384
+
+
 def damped_step(A: np.ndarray, g: np.ndarray) -> np.ndarray:
     """The Levenberg-Marquardt step ``A^-1 g``, (M, n), for A = J^T J + lambda I (M, n, n) and g (M, n).
 
+    ``np.linalg.solve`` (the reference: one LAPACK call per matrix) below :data:`COLUMNS_MIN`
+    problems; from there :func:`cholesky_solve_columns`, 2-3x faster on thousands of 6 x 6 systems
+    (tests/test_ik_numeric.py checks the two against each other).
+
     In exact arithmetic A is positive definite, but lambda (down to 1e-15) can vanish in the rounding of a
     large diagonal: with weights of 100 or more, two joints on one axis give two equal columns of J and an
-    exactly singular A, on which ``np.linalg.solve`` raises. Then the batch takes the least-squares step
-    of least norm (``pinv``), which is the same step wherever A is regular."""
+    exactly singular A, on which ``np.linalg.solve`` raises (and the Cholesky meets a pivot that is not
+    positive). Then the batch (the Cholesky: those problems) takes the least-squares step of least norm
+    (``pinv``), which is the same step wherever A is regular."""
+    if A.shape[0] >= COLUMNS_MIN:
+        x = cholesky_solve_columns(A.transpose(1, 2, 0).copy(), np.ascontiguousarray(g.T)).T
+        bad = ~np.all(np.isfinite(x), axis=-1)
+        if bad.any():
+            x[bad] = (np.linalg.pinv(A[bad]) @ g[bad, :, None])[..., 0]
+        return x
     try:
         return np.linalg.solve(A, g[..., None])[..., 0]
     except np.linalg.LinAlgError:
         return (np.linalg.pinv(A) @ g[..., None])[..., 0]
+
+
+def cholesky_solve_columns(A, b):
+    """x (n, M) with ``A x = b``, component-major: A (n, n, M) symmetric positive definite (its lower
+    triangle is read and overwritten by the Cholesky factor L, A = L L^T), b (n, M). The factor
+    column by column, then the two triangular solves, each step one product over all M problems.
+    Where a pivot is not positive (A not numerically positive definite) that problem's x is NaN."""
+    n = A.shape[0]
+    for j in range(n):
+        Lj = A[j, :j]
+        d = A[j, j] - np.einsum("kn,kn->n", Lj, Lj)
+        A[j, j] = np.sqrt(np.where(d > 0.0, d, np.nan))
+        if j + 1 < n:
+            A[j + 1:, j] -= np.einsum("ikn,kn->in", A[j + 1:, :j], Lj)
+            A[j + 1:, j] /= A[j, j]
+    y = np.empty_like(b)
+    for i in range(n):                          # L y = b
+        y[i] = (b[i] - np.einsum("kn,kn->n", A[i, :i], y[:i])) / A[i, i]
+    x = np.empty_like(b)
+    for i in reversed(range(n)):                # L^T x = y
+        x[i] = (y[i] - np.einsum("kn,kn->n", A[i + 1:, i], x[i + 1:])) / A[i, i]
+    return x
 
 
 def wrap_revolute(q: np.ndarray, revolute: np.ndarray) -> np.ndarray:

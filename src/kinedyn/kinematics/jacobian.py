@@ -66,26 +66,26 @@ def _pose_jacobian_columns(robot, q2, angular: bool = True):
     :func:`jacobian`'s (N, rows, n) (tests/test_ik_numeric.py checks them against each other).
     """
     N, n = q2.shape
-    z = np.empty((n, 3, N))
-    o = np.empty((n, 3, N))
-    c0, c1, c2, p = _chain(robot, q2, axes_out=(z, o))
+    z = np.empty((3, n, N))                                    # axis directions, component-major
+    o = np.empty((3, n, N))
+    c0, c1, c2, p = _chain(robot, q2, axes_out=(z.transpose(1, 0, 2), o.transpose(1, 0, 2)))
     C = np.stack([c0, c1, c2])
     J = np.empty((6 if angular else 3, n, N))
-    d = p - o                                                  # (n, 3, N) tool point from each axis
-    np.multiply(z[:, 1], d[:, 2], out=J[0])
-    J[0] -= z[:, 2] * d[:, 1]
-    np.multiply(z[:, 2], d[:, 0], out=J[1])
-    J[1] -= z[:, 0] * d[:, 2]
-    np.multiply(z[:, 0], d[:, 1], out=J[2])
-    J[2] -= z[:, 1] * d[:, 0]
+    d = np.subtract(p[:, None], o, out=o)                      # (3, n, N) tool point from each axis
+    np.multiply(z[1], d[2], out=J[0])
+    J[0] -= z[2] * d[1]
+    np.multiply(z[2], d[0], out=J[1])
+    J[1] -= z[0] * d[2]
+    np.multiply(z[0], d[1], out=J[2])
+    J[2] -= z[1] * d[0]
     if angular:
-        J[3:] = z.transpose(1, 0, 2)
-    prismatic = np.flatnonzero(~robot.revolute)
-    if prismatic.size:
-        J[:3, prismatic] = z[prismatic].transpose(1, 0, 2)
+        J[3:] = z
+    if not robot.revolute.all():
+        prismatic = np.flatnonzero(~robot.revolute)
+        J[:3, prismatic] = z[:, prismatic]
         if angular:
             J[3:, prismatic] = 0.0
-    return C, np.ascontiguousarray(p), J
+    return C, p, J
 
 
 def _rows(J, which: str, n: int):
