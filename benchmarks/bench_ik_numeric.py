@@ -17,11 +17,12 @@ to 1e-6 rad, max-norm over the joints, wrapped). The solutions that exist:
   (400 random starts a round, another seed) and the measured solvers found, every member checked by
   forward kinematics.
 
-kinedyn is timed as one batched ``ik`` call over all poses of an arm. The Robotics Toolbox has no
-batched or all-solutions call: it is called once per start (a random ``q0``, one search of up to 100
-iterations, residual tolerance 1e-18), as many starts per pose as kinedyn used on average, and its
-converged answers are pooled per pose. Its answers count when forward kinematics puts them on the
-pose to 1e-9.
+kinedyn is timed as one batched ``ik`` call over all poses of an arm; ``--before`` also counts its
+Levenberg-Marquardt evaluations per pose (configurations through the pose + Jacobian pass, one untimed
+call). The Robotics Toolbox has no batched or all-solutions call: it is called once per start (a random
+``q0``, one search of up to 100 iterations, residual tolerance 1e-18), as many starts per pose as kinedyn
+used on average, and its converged answers are pooled per pose. Its answers count when forward
+kinematics puts them on the pose to 1e-9.
 """
 
 from __future__ import annotations
@@ -165,6 +166,34 @@ def cpu_per_pose(kd_module, robot, T, rounds: int = 2):
     return best / len(T), sol
 
 
+def evaluations(module, robot, T) -> float:
+    """Levenberg-Marquardt evaluations per pose of ``module.ik(robot, T, method="numeric")``: the
+    configurations passed to the solver's pose + Jacobian pass (``_task_columns`` and ``_task`` of
+    ``module.kinematics.inverse_numeric``, where present), counted by wrapping them for one untimed call."""
+    import importlib
+
+    nu = importlib.import_module(module.__name__ + ".kinematics.inverse_numeric")
+    names = [name for name in ("_task_columns", "_task") if hasattr(nu, name)]
+    originals = {name: getattr(nu, name) for name in names}
+    count = 0
+
+    def counted(f):
+        def g(robot, q, *args, **kwargs):
+            nonlocal count
+            count += q.shape[0]
+            return f(robot, q, *args, **kwargs)
+        return g
+
+    for name in names:
+        setattr(nu, name, counted(originals[name]))
+    try:
+        module.ik(robot, T, method="numeric")
+    finally:
+        for name in names:
+            setattr(nu, name, originals[name])
+    return count / len(T)
+
+
 def before_after(old_parent: str, n_poses: int) -> str:
     """The same poses solved by an older kinedyn (``kinedyn_old`` under old_parent) and this one,
     interleaved, best of two CPU times; completeness against the closed form (closed-form arms) or the
@@ -176,8 +205,8 @@ def before_after(old_parent: str, n_poses: int) -> str:
     from kinedyn.io.robot_write import robot_to_dict
 
     out = [f"### Numeric pose IK before / after ({n_poses} poses per arm, same process, interleaved, best of 2 CPU)",
-           "", "| arm | before: complete, CPU ms/pose, starts | after: complete, CPU ms/pose, starts "
-           "| after / before CPU |", "|---|---:|---:|---:|"]
+           "", "| arm | before: complete, CPU ms/pose, starts, evaluations | after: complete, CPU ms/pose, starts, "
+           "evaluations | after / before CPU | after / before evaluations |", "|---|---:|---:|---:|---:|"]
     for label, robot, closed in arms():
         print(f"  {label} (before/after) ...", file=sys.stderr)
         old_robot = old_from_dict(robot_to_dict(robot))           # the same arm in the old tree
@@ -199,8 +228,10 @@ def before_after(old_parent: str, n_poses: int) -> str:
             long = kd.ik(robot, T, method="numeric", n_starts=400, seed=12345)
             want = [union(long.q[i][long.valid[i]], got_old[i], got_new[i]) for i in range(n_poses)]
         comp = [100 * np.mean([has_all(w, g) for w, g in zip(want, got, strict=True)]) for got in (got_old, got_new)]
-        out.append(f"| {label} | {comp[0]:.1f}%, {1e3 * c_old:.2f}, {s_old.search.starts.mean():.1f} | {comp[1]:.1f}%, "
-                   f"{1e3 * c_new:.2f}, {s_new.search.starts.mean():.1f} | {c_new / c_old:.2f}x |")
+        e_old, e_new = evaluations(old, old_robot, T), evaluations(kd, robot, T)
+        out.append(f"| {label} | {comp[0]:.1f}%, {1e3 * c_old:.2f}, {s_old.search.starts.mean():.1f}, {e_old:.0f} | "
+                   f"{comp[1]:.1f}%, {1e3 * c_new:.2f}, {s_new.search.starts.mean():.1f}, {e_new:.0f} | "
+                   f"{c_new / c_old:.2f}x | {e_new / e_old:.2f}x |")
     return "\n".join(out)
 
 

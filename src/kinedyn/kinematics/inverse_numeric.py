@@ -27,10 +27,10 @@ DEDUPE = 1e-6  # solutions closer than this (rad, or fraction of the arm's size)
 SEED_NEAR = 1e-3  # a family seed this near a known solution would only find it again: not run
 NEAR = 1e-6  # an end point this close to its target (scaled residual) that did not converge is polished
 POLISH = 3  # Gauss-Newton steps of the polish
-STALL = 5  # a start that gains less than 1 % in this many iterations in a row is given up
-FOLD_SIGMA = 0.02  # a solution whose task Jacobian's smallest singular value is below this is near a fold
+STALL = 4  # a start that gains less than 1 % in this many iterations in a row is given up
+FOLD_SIGMA = 0.05  # a solution whose task Jacobian's smallest singular value is below this is near a fold
 FOLD_STEP = 1e-3  # rad: the secant step along the near-null direction (fold_seeds)
-FOLD_REACH = 0.1  # rad: the farthest fold a fold seed is made for
+FOLD_REACH = math.pi  # rad: the farthest fold a fold seed is made for
 
 
 def later_starts(n_starts: int) -> int:
@@ -565,8 +565,11 @@ def fold_seeds(robot, q, tp, tR, L: float, weights=None):
     ``s(t) = u^T J(q + t v) v`` is the signed smallest singular value along v; it vanishes at the fold
     ``t_f = -sigma h / (s(h) - sigma)`` (secant, h = :data:`FOLD_STEP`), and the twin sits about as far
     on the other side: the seed is ``q + 2 t_f v``. Made where sigma < :data:`FOLD_SIGMA` (J scaled as in
-    :func:`solve`) and ``|t_f|`` < :data:`FOLD_REACH` rad (nearer than that the straight line is a good
-    guess); costs two Jacobians per solution checked.
+    :func:`solve`) and ``|t_f|`` < :data:`FOLD_REACH` rad; costs two Jacobians per solution checked.
+    Close to the fold (the PUMA's elbow within milliradians of stretched) the seed lands within about
+    1e-7 rad of the twin; farther away the fold bends and it is a guess that Levenberg-Marquardt takes
+    the rest of the way. Small basins lie next to such folds: on general 6R arms most of the solutions
+    that random starts miss have a twin across one that they found.
     """
     P, n = q.shape
     none = (np.zeros((0, n)), np.zeros(0, bool), np.zeros(0))
@@ -724,7 +727,7 @@ def _next_seeds(sols, before, count, active, robot, L, tp, tR, weights=None):
     (``sols[b, before[b]:count[b]]``) and the target of each (P,), in target order: their family
     seeds (:func:`family_seeds`) less those within SEED_NEAR of one of its known solutions, then
     their fold seeds (:func:`fold_seeds`) less those with a known solution nearer than a quarter of
-    the distance to the twin they aim at."""
+    the distance to the twin they aim at (at most 0.1 rad)."""
     n = sols.shape[-1]
     new = count[active] - before[active]
     width = int(new.max()) if active.size else 0
@@ -752,7 +755,7 @@ def _next_seeds(sols, before, count, active, robot, L, tp, tR, weights=None):
         dist[fresh] = sep
         d = joint_distance(fold_all[:, :, None], known[:, None], robot.revolute, L)
         fold_ok[fresh] = made
-        fold_ok &= ~np.any((d < 0.25 * dist[..., None]) & have, axis=-1)
+        fold_ok &= ~np.any((d < np.minimum(0.25 * dist, 0.1)[..., None]) & have, axis=-1)
     seeds = np.concatenate([fam, fold_all], axis=1)
     keep = np.concatenate([ok, fold_ok], axis=1)
     return seeds[keep], np.broadcast_to(active[:, None], keep.shape)[keep]
