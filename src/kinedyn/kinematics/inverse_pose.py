@@ -44,7 +44,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .._batch import chunks
-from .inverse_analytic import BRANCHES, wrap_inplace
+from .inverse_analytic import BRANCHES, _wrap1, wrap_inplace
 from .inverse_pose_geometry import PoseGeometry
 
 WRIST_LABELS = ("noflip", "flip")
@@ -388,8 +388,8 @@ def _wrist_then_arm(g, R, q1, tx, ty, free, Q, d):
 # so vectors are 3-element lists combined by the small helpers below, each written out.
 def solve_one(g: PoseGeometry, T):
     """The eight solutions for one pose ``T`` (4, 4) in plain Python floats: ``(q, valid)``, a list of
-    48 floats (slot j's joints at 6 j ... 6 j + 5; angles as the formulas give them, not wrapped:
-    :class:`IKSolutions` applies the angle rule) and a list of 8 bools, or None when the pose needs the
+    48 floats (slot j's joints at 6 j ... 6 j + 5; angles in (-pi, pi] but for an atan2's -pi, which the
+    angle rule of :class:`IKSolutions` wraps) and a list of 8 bools, or None when the pose needs the
     batched path for its diagnostics (no slot valid, a boundary, a singularity, a wrist that cannot
     turn there)."""
     k = g.k1 if hasattr(g, "k1") else _floats(g)
@@ -425,6 +425,7 @@ def _one(k, R, p):
     slots = _SLOT if front > 0 else _SLOT_BACK_FIRST
     for si, q1 in enumerate((phi1 - front * delta1, phi1 + front * delta1)):
         c1, s1 = math.cos(q1), math.sin(q1)
+        q1 = _wrap(q1)
         vk = vh * (1.0 - c1)
         tx = c1 * vx + s1 * vcx + vk * h1e[0] + t0[0]   # the wrist point with q1 undone, in the arm's plane
         ty = c1 * vy + s1 * vcy + vk * h1e[1] + t0[1]
@@ -437,9 +438,10 @@ def _one(k, R, p):
                 wrist = _spherical_wrist_one(k, q2 + th3, u6, ux)
                 if wrist is None:
                     return None
+                q3 = _wrap(s3 * th3)
                 for wi, (q4, q5, q6, turns) in enumerate(wrist):
                     j = slots[si][ei][wi]
-                    q[6 * j:6 * j + 6] = q1, q2, s3 * th3, q4, q5, q6
+                    q[6 * j:6 * j + 6] = q1, q2, q3, q4, q5, q6
                     valid[j] = ok and turns
         else:
             wrist = _parallel_wrist_one(k, M, g6, c1, s1)
@@ -453,14 +455,19 @@ def _one(k, R, p):
                     return None
                 for ei, (th3, q2, ok) in enumerate(arms):
                     j = slots[si][ei][wi]
-                    q[6 * j:6 * j + 6] = q1, q2, s3 * th3, s4 * (theta - q2 - th3), q5, q6
+                    q[6 * j:6 * j + 6] = q1, q2, _wrap(s3 * th3), _wrap(s4 * (theta - q2 - th3)), q5, q6
                     valid[j] = ok and turns
-    return (q, valid) if any(valid) else None
+    return (q, valid) if any(valid) and math.isfinite(sum(q)) else None   # (finite: the batched path's check)
 
 
 _SLOT = [[[2 * _ARM_SLOTS.index((si, ei)) + wi for wi in (0, 1)] for ei in (0, 1)] for si in (0, 1)]
 # front = -1: the shoulder roots come in the other order (phi + delta first), and so do their elbow roots
 _SLOT_BACK_FIRST = [[[2 * _ARM_SLOTS.index((si, 1 - ei)) + wi for wi in (0, 1)] for ei in (0, 1)] for si in (0, 1)]
+
+
+def _wrap(x):
+    """x wrapped to (-pi, pi], as the angle rule does (most of the closed form's angles already are)."""
+    return x if -math.pi < x <= math.pi else _wrap1(x)
 
 
 def _elbow_one(k, tx, ty):

@@ -3,8 +3,6 @@
 from __future__ import annotations
 
 import math
-import operator
-from itertools import compress
 
 import numpy as np
 
@@ -12,7 +10,7 @@ from .._batch import chunks
 from ..errors import InputError
 from ._input import joint_array
 from .forward import fk, tool_position
-from .inverse_analytic import TWO_PI, wrap_inplace
+from .inverse_analytic import TWO_PI, _wrap1, wrap_inplace
 from .inverse_numeric import NumericDiagnostics, NumericSearch, arm_size, rotation_vector
 from .inverse_reasons import notes, reasons
 
@@ -106,23 +104,25 @@ FEW = 96
 def angle_rule_few(q, b: LimitBounds):
     """:func:`_angle_rule` for a few joint vectors in plain Python floats: ``q`` a list of k n floats
     (the k vectors one after the other). Returns ``(q, inside)``: the same list where no value moves
-    (the usual case: every angle in (-pi, pi] and inside its limits), else a new one; and a list of
-    k bools."""
+    (the usual case), else a new one; and a list of k bools."""
     n = len(b.lo)
     k = len(q) // n
     lo, hi, rev, keep_lo, keep_hi, inner = b.tiled(k)
-    le = operator.le
-    if all(map(le, keep_lo, q)) and all(map(le, q, keep_hi)):   # every value its own answer (False for NaN)
+    # the values that are not their own answer (in their limits and, for an angle, in (-pi, pi]; NaN is not)
+    others = [i for i, x in enumerate(q) if not keep_lo[i] <= x <= keep_hi[i]]
+    if not others:
         return q, [True] * k
-    q = list(q)
-    out = set()     # the vectors with a value outside its limits
-    for i in compress(range(len(q)), map(operator.not_, map(operator.and_, map(le, keep_lo, q), map(le, q, keep_hi)))):
+    out, moved = set(), q      # the vectors with a value outside its limits; q with the values moved
+    for i in others:
         x = q[i]
         if rev[i] and not (inner[i] and -math.pi < x <= math.pi):   # (an inner joint's angle in (-pi, pi] stays)
-            x = q[i] = _turn_inside(x, lo[i], hi[i])
+            x = _turn_inside(x, lo[i], hi[i])
+            if x != q[i]:
+                moved = list(q) if moved is q else moved
+                moved[i] = x
         if not lo[i] <= x <= hi[i]:      # (True for NaN)
             out.add(i // n)
-    return q, [j not in out for j in range(k)]
+    return moved, [j not in out for j in range(k)]
 
 
 def _turn_inside(x, lo, hi):
@@ -130,8 +130,7 @@ def _turn_inside(x, lo, hi):
     (-pi, pi]) the one inside [lo, hi] nearest 0, or w when none is; x itself if not finite."""
     if not math.isfinite(x):
         return x
-    w = math.remainder(x, TWO_PI)           # the same bits as wrap_inplace (tests/test_ik_limits.py)
-    w = math.pi if w <= -math.pi else w
+    w = _wrap1(x)           # the same bits as wrap_inplace (tests/test_ik_limits.py)
     if lo <= w <= hi:
         return w
     if w < lo:       # the smallest turn up that reaches lo, if it is not past hi (kmin >= 0)
@@ -237,10 +236,11 @@ class IKSolutions:
         # ``valid`` here is the solver's verdict (the slot reaches the target); the joint limits
         # (``bounds``, a LimitBounds, default the robot's own) are applied on first use of q / valid,
         # unless the caller did (``limited``: read-only (q, within_limits, valid) by the robot's own
-        # limits, as ``_limited`` gives them; the one-pose closed form applies the rule in plain floats).
+        # limits, as ``_limited`` gives them, for a finite q; the one-pose closed form applies the rule in
+        # plain floats).
         s = object.__setattr__
         q = np.asarray(q, dtype=float)
-        if not math.isfinite(q.sum()):  # a NaN or inf somewhere (one fast pass): check slot by slot
+        if limited is None and not math.isfinite(q.sum()):  # a NaN or inf somewhere (one pass): slot by slot
             # A slot whose angles (so its residual) are not finite is never a solution, whatever
             # the solver said.
             valid = finite_valid(valid, q)
