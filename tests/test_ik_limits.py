@@ -263,3 +263,7 @@ def test_one_pose_call_judges_limits_as_the_batch_does(name):
             np.testing.assert_allclose(one.q[ok], batch.q[i][ok], rtol=0, atol=1e-12)
             done += one._cache.get("limited") is not None
     assert done == len(robots) * len(T)
+    # the flags a one-pose result shares with others (one array per pattern) cannot be made writeable
+    for flags in (one.valid, one.within_limits, one.reaches, one.reachable):
+        with pytest.raises(ValueError):
+            flags.setflags(write=True)

@@ -401,9 +401,11 @@ def _ik_position_pose(robot, geom, T, batch, q0, branch):
 
 
 def _const(value, dtype=bool, shape=()):
+    """A read-only array shared by results: a view of a read-only array, so that no holder can make it
+    writeable again (results hand it out as it is)."""
     a = np.array(np.broadcast_to(np.asarray(value, dtype=dtype), shape))
     a.setflags(write=False)
-    return a
+    return a.view()
 
 
 _TRUE, _FALSE = _const(True), _const(False)
