@@ -10,8 +10,6 @@ from pathlib import Path
 
 import pytest
 
-from kinedyn.cli import main
-
 DATA = Path(__file__).parent / "data"
 
 #: A 4-axis arm (waist, shoulder, elbow, wrist pitch; 0.5 kg payload): a vertical line down onto a
@@ -38,10 +36,36 @@ duration = 1.0
 """
 
 
+#: Every figure's text (title, panel titles, legend heading), by file name, of each report built here.
+TITLES: dict[str, dict[str, str]] = {}
+
+
+def _figure_text(fig) -> str:
+    texts = [fig._suptitle.get_text()] if fig._suptitle is not None else []
+    for ax in fig.axes:
+        texts += [ax.get_title(loc=loc) for loc in ("left", "center", "right")]
+    texts += [lg.get_title().get_text() for lg in fig.legends]
+    return " | ".join(t for t in texts if t)
+
+
 def _analyze(folder: Path, name: str, text: str) -> Path:
+    """Run the study in ``folder`` (no animations, in this process) and record its figures' text."""
+    from kinedyn.io.study import load_study
+    from kinedyn.report.build import build_report
+    from kinedyn.report.sections._page import Page
+
     (folder / f"{name}.toml").write_text(text)
     out = folder / f"out_{name}"
-    assert main(["analyze", str(folder / f"{name}.toml"), "-o", str(out), "--no-animation", "-q"]) == 0
+    seen = TITLES.setdefault(name, {})
+    figure = Page.figure
+
+    def recording(page, fig, file, *args, **kw):
+        seen[file] = _figure_text(fig)
+        return figure(page, fig, file, *args, **kw)
+
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setattr(Page, "figure", recording)
+        build_report(load_study(folder / f"{name}.toml"), out, animation=False, parallel=False)
     return out
 
 
@@ -108,3 +132,22 @@ def test_sections_without_motions_say_so_not_what_their_figures_would_show(ur5e)
         assert "mass properties" not in text, title  # the UR5e has them; that is not the reason
     assert "torque figure" not in _section(md, "Dynamics: joint torques")
     assert not re.search(r"\bor no mass\b|no motions, or", md)
+
+
+@pytest.mark.parametrize("name", ["arm4", "ur5e"])
+def test_every_figure_names_its_arm_and_the_ik_title_gives_the_target_as_the_text_does(name, arm4, ur5e):
+    """A figure is also read on its own (a PNG out of the folder): its title names the arm. The IK
+    figure's title gives the target to the millimetre, as its caption and table do (not (0.38, ...) for
+    (0.375, ...)), and says "the" solution when it shows one."""
+    folder = {"arm4": arm4, "ur5e": ur5e}[name]
+    arm = {"arm4": "4-axis desktop arm", "ur5e": "UR5e"}[name]
+    titles = TITLES[name]
+    files = {p.stem for p in (folder / "figures").glob("*.png")}
+    assert files == set(titles) and len(files) >= 5
+    for file, text in titles.items():
+        assert arm in text, (file, text)
+    md = (folder / "report.md").read_text()
+    for file in (f for f in titles if f.startswith("ik_point")):
+        target = re.search(r"for (\([-0-9., ]+\)) m", titles[file]).group(1)
+        assert f"Target {target} m" in md, (file, titles[file])
+        assert "every IK solution" not in titles[file]  # these arms' tables have one solution each

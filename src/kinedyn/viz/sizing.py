@@ -114,13 +114,17 @@ def plot_torque_speed(load, check, ax=None, title=None, rpm=True, legend=True):
     return fig
 
 
-def plot_drives(drives, rpm=True):
+def plot_drives(drives, rpm=True, title=None):
     """Several joints' torque-speed panels side by side in one figure, with one legend.
 
     Parameters
     ----------
     drives : sequence of (title, load, check)
         One panel each, as :func:`plot_torque_speed` takes them.
+    rpm : bool
+        Motor speed in rpm (else rad/s).
+    title : str, optional
+        The figure's title, above the panels.
 
     Returns
     -------
@@ -129,8 +133,8 @@ def plot_drives(drives, rpm=True):
     with style.mpl_style():
         fig = new_figure((4.2 * len(drives) + 0.6, 4.4))
         axes = np.atleast_1d(fig.subplots(1, len(drives)))
-        for ax, (title, load, check) in zip(axes, drives, strict=True):
-            plot_torque_speed(load, check, ax=ax, title=title, rpm=rpm, legend=False)
+        for ax, (panel, load, check) in zip(axes, drives, strict=True):
+            plot_torque_speed(load, check, ax=ax, title=panel, rpm=rpm, legend=False)
         handles, labels = {}, []
         for ax in axes:  # every kind of mark once, in the order the panels first show it
             for h, label in zip(*ax.get_legend_handles_labels(), strict=True):
@@ -139,4 +143,6 @@ def plot_drives(drives, rpm=True):
                     labels.append(label)
         fig.legend([handles[k] for k in labels], labels, loc="outside lower center", ncols=min(6, len(labels)),
                    fontsize="small", frameon=False)
+        if title:
+            fig.suptitle(title, fontsize=style.TITLE_SIZE)
     return fig

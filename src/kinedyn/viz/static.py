@@ -154,8 +154,9 @@ def plot_power(t, power, fig=None, labels=None, title=None):
 def _top_legend(fig, handles, title, ncols, **kw):
     """The legend above the panels, with the figure's title as its heading (a separate suptitle
     and an outside legend overlap under constrained layout)."""
-    fig.legend(handles=handles, loc="outside upper center", ncols=ncols, frameon=False,
-               title=title or None, title_fontproperties={"size": style.TITLE_SIZE}, **kw)
+    legend = fig.legend(handles=handles, loc="outside upper center", ncols=ncols, frameon=False,
+                        title=title or None, title_fontproperties={"size": style.TITLE_SIZE}, **kw)
+    legend.get_title().set_multialignment("center")  # a title on two lines, each centred
 
 
 def _component(components, key):

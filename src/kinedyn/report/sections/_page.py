@@ -16,6 +16,9 @@ from pathlib import Path
 from ..._text import tidy
 from ..document import Figure, tex
 
+#: The longest figure title on one line (characters): wider would be cut off by the narrowest figure.
+TITLE_WIDTH = 56
+
 
 @dataclass(frozen=True)
 class Inputs:
@@ -76,7 +79,8 @@ class Page:
             return ""
         from ...viz import arm_figure_dict, html_fragment
 
-        fig = arm_figure_dict(self.robot, q, t=t, hand_path=hand_path, title=title, frames=slider_frames(t))
+        fig = arm_figure_dict(self.robot, q, t=t, hand_path=hand_path, title=title.replace("\n", ": "),
+                              frames=slider_frames(t))
         return html_fragment(fig, div_id=f"plot-{name}")  # a fixed id: the same study gives the same page
 
     def interactive_arms(self, name: str, qs, t, titles, hand_path=None) -> str:
@@ -88,6 +92,12 @@ class Page:
         fig = side_by_side_figure_dict(self.robot, qs, titles=titles, t=t, hand_path=hand_path,
                                        frames=slider_frames(t))
         return html_fragment(fig, div_id=f"plot-{name}")
+
+    def titled(self, what: str) -> str:
+        """A figure's title: the arm's name, then what the figure shows (a figure is also read on its own,
+        as a PNG out of the report's folder); on two lines when one would not fit the narrowest figure."""
+        one = f"{self.robot.name}: {what}"
+        return one if len(one) <= TITLE_WIDTH else f"{self.robot.name}\n{what}"
 
     def nframes(self, t) -> int:
         """Frames of an animation over the times ``t`` at the study's fps."""

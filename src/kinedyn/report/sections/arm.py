@@ -47,7 +47,7 @@ def build(page: Page) -> None:
                        caption=tex(r"Mass properties (inertia about the centre of mass, $\mathrm{kg\,m^2}$)")),
                  Text(inertia_note(robot, page.study.is_report_study), kind="note"))
     h = page.data.hand_at_q0
-    fig = plot_arm(robot, np.zeros(robot.dof), title="The arm at q = 0")
+    fig = plot_arm(robot, np.zeros(robot.dof), title=page.titled("the arm at q = 0"))
     page.add(page.figure(fig, "arm_q0", f"The arm at q = 0 with every joint frame; the hand is at {vec(h, 3)} m."))
     fig = plot_workspace(robot)
     page.add(page.figure(fig, "workspace", "Reachable region of the hand: side section (r, z) and top view, "

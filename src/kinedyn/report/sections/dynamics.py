@@ -69,11 +69,11 @@ def build(page: Page) -> None:
                         for i in range(robot.dof)],
                        caption="The peak magnitude of each part over the motion, each at its own time (so these "
                                "need not add up)"))
-        fig = plot_torques(m.t, m.torque, title=f"Motion {j}: joint torques and their parts")
+        fig = plot_torques(m.t, m.torque, title=page.titled(f"motion {j} ({m.name}), joint torques and their parts"))
         names = ["inertial", "Coriolis/centrifugal", "gravity"] + (["friction"] if friction else []) + (
             ["rotor"] if rotor else [])
         page.add(page.figure(fig, f"motion{j}_torques", "Joint torques against time, each split into its "
                              + ", ".join(names[:-1]) + f" and {names[-1]} parts."))
-        fig = plot_power(m.t, m.power, title=f"Motion {j}: power per joint")
+        fig = plot_power(m.t, m.power, title=page.titled(f"motion {j} ({m.name}), power per joint"))
         page.add(page.figure(fig, f"motion{j}_power", tex(r"Mechanical power per joint, $\tau\dot{q}$ (negative: "
                              "the joint brakes, the motor absorbs power).")))

@@ -37,18 +37,18 @@ def build(page: Page) -> None:
         from ...viz import animate
 
         anim = animate(robot, sw.q, t=sw.t, fps=page.study.fps, frames=page.nframes(sw.t),
-                       title="Forward kinematics sweep")
+                       title=page.titled("forward kinematics sweep"))
         fig = page.animation(anim, "fk_sweep", "The arm under the sweep, hand path traced.")
         if fig is not None:
-            fig.interactive = page.interactive_arm("fk_sweep", sw.q, sw.t, "Forward kinematics sweep")
+            fig.interactive = page.interactive_arm("fk_sweep", sw.q, sw.t, page.titled("forward kinematics sweep"))
             fig.interactive_caption = _LIVE
             page.add(fig)
     else:
         from ...viz import plot_arm
 
         k = np.linspace(0, len(sw.t) - 1, 6).round().astype(int)
-        fig = plot_arm(robot, sw.q[k], path=sw.hand, frames=False, title="Forward kinematics sweep")
-        view = page.interactive_arm("fk_sweep", sw.q, sw.t, "Forward kinematics sweep")
+        fig = plot_arm(robot, sw.q[k], path=sw.hand, frames=False, title=page.titled("forward kinematics sweep"))
+        view = page.interactive_arm("fk_sweep", sw.q, sw.t, page.titled("forward kinematics sweep"))
         page.add(page.figure(fig, "fk_sweep", "The arm at six instants of the sweep (the last drawn solid), "
                              "hand path traced.", interactive=view, interactive_caption=_LIVE))
 

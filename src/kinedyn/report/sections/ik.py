@@ -174,7 +174,8 @@ def build(page: Page) -> None:
                         f"({pairs}): turning the waist by π and mirroring shoulder and elbow puts every "
                         "link in the same place, as it does for any arm without a shoulder offset.")
             fig = plot_arm(robot, np.array([r.q for r in valid]), frames=False,
-                           title=f"Every IK solution for {vec(p, 2)} m")
+                           title=page.titled(f"{'every IK solution' if len(valid) > 1 else 'the IK solution'} for "
+                                             f"{vec(p, 3)} m"))
             _label_shapes(fig.axes[0], robot, valid, groups, p)
             solid = next(" = ".join(g) for g in groups if valid[-1].branch in g)
             what = (f"The {len(valid)} IK solutions for {vec(p, 3)} m (the last, {solid}, drawn solid; "
@@ -208,7 +209,8 @@ def build(page: Page) -> None:
                 from ...viz import animate_side_by_side
 
                 anim = animate_side_by_side(robot, qs, titles=titles, t=ok[0].t, fps=page.study.fps,
-                                            frames=page.nframes(ok[0].t), reference=ring)
+                                            frames=page.nframes(ok[0].t), reference=ring,
+                                            title=page.titled("the hand on the circle"))
                 fig = page.animation(anim, "ik_circle", "The hand following the circle on each branch, "
                                      f"side by side{theirs}.")
                 if fig is not None:
@@ -220,7 +222,8 @@ def build(page: Page) -> None:
                 t = ok[0].t
                 k = (np.arange(4) * (len(t) - 1) / 4).round().astype(int)  # the end is the start again
                 when = ", ".join(f"{t[i]:g}" for i in k)
-                fig = plot_arms_side_by_side(robot, [q[k] for q in qs], titles=titles, path=ring)
+                fig = plot_arms_side_by_side(robot, [q[k] for q in qs], titles=titles, path=ring,
+                                             title=page.titled("the hand on the circle"))
                 page.add(page.figure(fig, "ik_circle", f"The arm on the circle at t = {when} s (the last drawn "
                                      f"solid) on each branch, side by side{theirs}.", interactive=view,
                                      interactive_caption=live))
@@ -255,7 +258,8 @@ def branch_labels(page: Page) -> None:
     by_label = {r.branch: r.q for r in valid}
     names = [" = ".join(g) + f" ({textbook_name(g[0])})" for g in groups]
     fig = plot_branches(robot, np.array([by_label[g[0]] for g in groups]),
-                        [x.replace(" (", "\n(") for x in names], table.target)
+                        [x.replace(" (", "\n(") for x in names], table.target,
+                        title=page.titled(f"the IK branches for {vec(table.target, 3)} m"))
     same = (" For this arm a back solution has the same shape as a front one (the waist turned by π, "
             "shoulder and elbow mirrored), so each shape carries two labels." if len(groups) < len(valid) else "")
     page.add(page.figure(fig, "ik_branches", f"The IK solutions for {vec(table.target, 3)} m, seen in the "

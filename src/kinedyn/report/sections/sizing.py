@@ -117,7 +117,8 @@ def _selection(page, result):
     drives = [(f"Joint {js.joint + 1}: {js.best.motor.name}", result.cycle.joint(js.joint), js.best)
               for js in sel.joints if js.best is not None]
     if drives:
-        page.add(page.figure(plot_drives(drives), "sizing_drives", "Each joint's chosen motor: its torque-speed "
+        fig = plot_drives(drives, title=page.titled("the chosen drives"))
+        page.add(page.figure(fig, "sizing_drives", "Each joint's chosen motor: its torque-speed "
                              "envelope (grey: intermittent, green: continuous) and the cycle's operating points, "
                              "blue where the motor drives, orange where the load drives back; the star holds the "
                              "heaviest rest pose."))

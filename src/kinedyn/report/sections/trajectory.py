@@ -46,14 +46,15 @@ def build(page: Page) -> None:
                                             r"peak $\lvert\ddot{q}\rvert$", "at $t$ (s)")), "units"], rows,
                        caption="Peak joint velocity and acceleration (" + (
                            "exact, from the polynomial pieces)" if exact else "sampled, then refined)")))
-        fig = plot_joints(m.t, m.q, m.qd, m.qdd, title=f"Motion {j}: joint angles, velocities and "
-                          "accelerations")
+        fig = plot_joints(m.t, m.q, m.qd, m.qdd, title=page.titled(f"motion {j} ({m.name}), joint angles, "
+                                                           "velocities and accelerations"))
         page.add(page.figure(fig, f"motion{j}_joints", tex(r"$q$, $\dot{q}$ and $\ddot{q}$ against time"
                              + (r" ($\dot{q}$ is the velocity, not $q_2$ drawn again as in the original report)."
                                 if page.study.is_report_study else "."))))
         k = np.linspace(0, len(m.t) - 1, 6).round().astype(int)
-        fig = plot_arm(robot, m.q[k], path=m.hand, frames=False, title=f"Motion {j}: the hand path")
-        view = page.interactive_arm(f"motion{j}_path", m.q, m.t, f"Motion {j}: {m.name}")
+        fig = plot_arm(robot, m.q[k], path=m.hand, frames=False,
+                       title=page.titled(f"motion {j} ({m.name}), the hand path"))
+        view = page.interactive_arm(f"motion{j}_path", m.q, m.t, page.titled(f"motion {j} ({m.name})"))
         page.add(page.figure(fig, f"motion{j}_path", "The arm at six instants of the motion (the last drawn "
                              "solid) and the path of the hand.", interactive=view,
                              interactive_caption="The arm along the motion and the path of the hand; press "
