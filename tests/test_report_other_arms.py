@@ -17,6 +17,7 @@ DATA = Path(__file__).parent / "data"
 ARM4_STUDY = """\
 robot = "engineer_arm.toml"
 angle_unit = "deg"
+dt = 0.02
 [ik]
 points = [[0.35, 0.05, 0.25]]
 [[motion]]
@@ -151,3 +152,35 @@ def test_every_figure_names_its_arm_and_the_ik_title_gives_the_target_as_the_tex
         target = re.search(r"for (\([-0-9., ]+\)) m", titles[file]).group(1)
         assert f"Target {target} m" in md, (file, titles[file])
         assert "every IK solution" not in titles[file]  # these arms' tables have one solution each
+
+
+#: Sentences that fit only the built-in 3-joint study (its arm's shells, its figures, its mistakes).
+THREE_JOINT_ONLY = ("stretched or folded", "drawn again", "original report", "only 2 different arm shapes",
+                    "Where the original report differs")
+
+
+@pytest.mark.parametrize("name", ["arm4", "ur5e"])
+def test_no_sentence_of_the_three_joint_study_in_another_arms_report(name, arm4, ur5e):
+    folder = {"arm4": arm4, "ur5e": ur5e}[name]
+    md = (folder / "report.md").read_text()
+    for words in THREE_JOINT_ONLY:
+        assert words not in md, words
+    assert "near-singular sampled poses marked in red" in md  # what these arms' workspace figure marks
+    for bad in ("nan", "inf"):
+        assert not re.search(rf"\b{bad}\b", md, re.I), bad
+
+
+def test_a_pitch_motion_says_the_pitch_it_holds_and_is_compared_on_its_branches(arm4):
+    """The pitch arm solves a point with a pitch in closed form, with branch labels: the motion says the
+    pitch, and the read-out compares the motion on its four branches instead of calling its IK numeric."""
+    md = (arm4 / "report.md").read_text()
+    traj = _section(md, "Trajectory")
+    assert "IK branch front-up; the tool's pitch held at -1.5708 rad), 1.5 s" in traj
+    assert "the tool's pitch -1.5708 rad at every hand point), 1 s" in traj
+    readout = _section(md, "Engineering read-out: branches, profiles, holding")
+    assert "numeric" not in readout and "no branch labels" not in readout
+    assert readout.count("*The motion on every IK branch that reaches its points") == 2
+    head = next(ln for ln in readout.splitlines() if ln.startswith("|  | front-up, the motion's"))
+    assert [c.strip() for c in head.strip("|").split("|")][1:] == [
+        "front-up, the motion's (elbow up)", "front-down (elbow down)", "back-up (elbow up, shoulder back)",
+        "back-down (elbow down, shoulder back)"]

@@ -26,10 +26,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .branch import branch_labels
 from .joint_space import plan
 from .motion import PROFILES, PlanError
-from .study import Motion, StudyError, plan_motion
+from .study import Motion, StudyError, motion_branch_labels, plan_motion
 
 __all__ = ["BranchComparison", "BranchRun", "Holding", "MotionComparison", "ProfileComparison", "ProfileRun",
            "acceleration_jumps", "compare_branches", "compare_holding", "compare_motion", "compare_profiles",
@@ -264,7 +263,7 @@ def compare_branches(robot, motion: Motion, dt: float, planned=None) -> BranchCo
         No mass properties, no branch labels (numeric IK), or a motion given in joint values.
     """
     _needs_inertia(robot)
-    labels = branch_labels(robot)
+    labels = motion_branch_labels(robot, motion)
     if labels is None:
         raise PlanError(f"{robot.name}'s IK for a hand position is numeric: its solutions have no branch labels "
                         "to compare")
@@ -405,7 +404,7 @@ def compare_motion(robot, motion: Motion, dt: float, planned=None) -> MotionComp
     branches = profiles = None
     if not _hand_solved(motion):
         notes.append("it is given (at least in part) in joint values, so there is no IK branch to compare")
-    elif branch_labels(robot) is None:
+    elif motion_branch_labels(robot, motion) is None:
         notes.append("the arm's IK for a hand position is numeric, so its solutions have no branch labels to "
                      "compare")
     else:

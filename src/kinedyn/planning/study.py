@@ -184,36 +184,44 @@ def default_study() -> Study:
 
 
 # ------------------------------------------------------------------------------- checks
+def motion_branch_labels(robot, m: Motion) -> tuple | None:
+    """The IK branch labels a study motion ``m`` can take on ``robot`` (None: its points are solved
+    numerically, with no labels): a 6-joint arm's lines and circles hold the pose (the pose closed
+    form's labels), a 4-axis pitch arm's the point and pitch, as does a joint or via motion on it with a
+    pitch at every hand point (the position closed form's labels); else the labels of a hand position."""
+    from ..kinematics.inverse_analytic import BRANCHES
+    from ..kinematics.inverse_pose import POSE_BRANCHES
+    from .branch import branch_labels, pitch_arm
+    from .cartesian import numeric_path_arm, pose_arm
+
+    pitched = pitch_arm(robot)
+    if m.kind in ("line", "circle"):
+        if numeric_path_arm(robot):  # followed by numeric continuation: no labels
+            return None
+        return POSE_BRANCHES if pose_arm(robot) else BRANCHES if pitched else branch_labels(robot)
+    every = m.pitch is not None and (not isinstance(m.pitch, tuple) or all(v is not None for v in m.pitch))
+    return BRANCHES if pitched and every else branch_labels(robot)
+
+
 def check_study_branches(robot, motions, circle_branches=()) -> tuple[str, str] | None:
     """The first branch label of a study that ``robot`` does not have, as ``(where, message)``
     (``where`` is ``"motion 3"`` or ``"ik.circle"``), or None when every label is one of its
     branches. Run when a study is read, so that a typo is reported before any work."""
     import difflib
 
-    from ..kinematics.inverse_analytic import BRANCHES, canonical_branch
-    from ..kinematics.inverse_pose import POSE_BRANCHES
+    from ..kinematics.inverse_analytic import canonical_branch
     from .branch import branch_labels, pitch_arm
-    from .cartesian import numeric_path_arm, pose_arm
+    from .cartesian import numeric_path_arm
 
     position = branch_labels(robot)
     pitched = pitch_arm(robot)
-    # a 6-joint arm's lines and circles hold the pose, a 4-axis pitch arm's the point and pitch (the
-    # position closed form's labels)
-    pose = POSE_BRANCHES if pose_arm(robot) else BRANCHES if pitched else position
-
-    def labels_of(m):
-        if m.kind in ("line", "circle"):
-            return pose
-        every = m.pitch is not None and (not isinstance(m.pitch, tuple) or all(v is not None for v in m.pitch))
-        return BRANCHES if pitched and every else position  # a pitch at every hand point: the closed form's
-
     if numeric_path_arm(robot):
         for i, m in enumerate(motions, 1):
             if m.kind in ("line", "circle") and m.branch is not None:
                 return f"motion {i}", (f'branch "{m.branch}": this arm\'s lines and circles are followed by numeric '
                                        "continuation from the start's solution nearest the rest pose, without "
                                        "branch labels; leave the key out")
-    wanted = [(f"motion {i}", "branch", m.branch, labels_of(m)) for i, m in enumerate(motions, 1)
+    wanted = [(f"motion {i}", "branch", m.branch, motion_branch_labels(robot, m)) for i, m in enumerate(motions, 1)
               if m.branch is not None]
     wanted += [("ik.circle", "branches", b, position) for b in circle_branches]
     for where, key, label, labels in wanted:

@@ -50,5 +50,13 @@ def build(page: Page) -> None:
     fig = plot_arm(robot, np.zeros(robot.dof), title=page.titled("the arm at q = 0"))
     page.add(page.figure(fig, "arm_q0", f"The arm at q = 0 with every joint frame; the hand is at {vec(h, 3)} m."))
     fig = plot_workspace(robot)
+    from ...viz.workspace import wse_shells
+
+    if wse_shells(robot) is not None:  # the analytic shells of a waist-shoulder-elbow arm
+        marked = "with the boundary singularities (arm stretched or folded) marked."
+    else:  # sampled: such an arm is singular inside its region too, not only on its boundary
+        marked = ("with the near-singular sampled poses marked in red (the hand's translational Jacobian within "
+                  "2 % of singular, so the hand can hardly move in some direction; sampled, they show wherever "
+                  "they lie, inside the region as well as on its boundary).")
     page.add(page.figure(fig, "workspace", "Reachable region of the hand: side section (r, z) and top view, "
-                         "with the boundary singularities (arm stretched or folded) marked."))
+                         + marked))

@@ -233,8 +233,9 @@ def textbook_name(label: str) -> str:
     """The textbook's name of a waist-shoulder-elbow branch: ``front-down`` -> "elbow down",
     ``back-up`` -> "elbow up, shoulder back" (the aliases of
     :data:`kinedyn.kinematics.inverse_analytic.BRANCH_ALIASES`, in words)."""
-    side, _, elbow = label.partition("-")
-    return f"elbow {elbow}" + ("" if side == "front" else ", shoulder back")
+    side, elbow, *wrist = label.split("-")
+    return (f"elbow {elbow}" + ("" if side == "front" else ", shoulder back")
+            + (", wrist flipped" if wrist == ["flip"] else ""))
 
 
 def branch_labels(page: Page) -> None:

@@ -31,7 +31,7 @@ def build(page: Page) -> None:
         page.add(Text("The study has no motions."))
         return
     for j, m in enumerate(page.data.motions, 1):
-        page.add(Text((f"**Motion {j}: ", m.name, "** (", *_describe(m),
+        page.add(Text((f"**Motion {j}: ", m.name, "** (", *_describe(m), *tex(held(page.study.motions[j - 1])),
                        f"), {m.duration:g} s, sampled every {page.study.dt:g} s.")))
         for w in m.warnings:  # the planner's checks (kinedyn.planning.motion_warnings)
             page.add(Text(f"Warning: {w}.", kind="note"))
@@ -95,6 +95,31 @@ def _polynomials(page: Page, m) -> None:
 
 _PROFILE_NAMES = {"cubic": "cubic", "quintic": "quintic", "trapezoidal": "trapezoidal (LSPB)",
                   "spline": "C2 cubic spline", "quintic-blend": "quintic blend"}
+
+
+def _angles(v) -> str:
+    """One angle or several, rad, as the report writes them: ``-1.5708`` or ``(3.1416, 0, 0)``."""
+    v = tuple(float(x) for x in (v if isinstance(v, (tuple, list, np.ndarray)) else (v,)))
+    return num(v[0]) if len(v) == 1 else vec(v)
+
+
+def held(sm) -> str:
+    """What the study motion ``sm`` holds of the tool besides its point, as a clause starting with "; "
+    ("" when nothing): a 6-joint arm's orientation (roll, pitch, yaw), a pitch arm's tool pitch."""
+    if sm.rpy is not None:
+        rpy = _angles(sm.rpy)
+        if sm.to_rpy is not None:
+            return f"; the tool's orientation turning from roll, pitch, yaw {rpy} to {_angles(sm.to_rpy)} rad"
+        return f"; the tool's orientation held at roll, pitch, yaw {rpy} rad"
+    if sm.pitch is not None:
+        ends = sm.pitch if isinstance(sm.pitch, tuple) else (sm.pitch,)
+        path = sm.kind in ("line", "circle")
+        if len(ends) == 1 or all(e == ends[0] for e in ends):
+            return (f"; the tool's pitch held at {_angles(ends[0])} rad" if path
+                    else f"; the tool's pitch {_angles(ends[0])} rad at every hand point")
+        where = "from start to end" if path else "at the hand points"
+        return f"; the tool's pitch {where} " + ", ".join("free" if e is None else _angles(e) for e in ends) + " rad"
+    return ""
 
 
 def _describe(m) -> tuple:
