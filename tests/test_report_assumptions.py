@@ -200,6 +200,14 @@ def test_the_assumptions_come_from_the_model():
     links[1] = links[1].replace(inertial=Inertial(0.0, (0, 0, 0), np.zeros((3, 3))))
     a = assumptions(arm.replace(links=tuple(links)))
     assert a.inertia_model == ("point mass", "massless", "rod")
+    # the PUMA 560's link 1 (Armstrong et al.): no mass, but 0.35 kg m^2 about its axis: not "massless"
+    a = assumptions(kd.puma560())
+    assert a.inertia_model[0] == "inertia only" and a.link_mass[0] == 0
+    from kinedyn.report.assumptions import _inertia
+    from kinedyn.report.document import plain_text
+
+    text = plain_text(_inertia(a))
+    assert "link 1: no mass, but the inertia tensor given in the robot file" in text and "massless" not in text
     a = assumptions(geared_rrr())
     assert a.torque_parts == ("inertial", "coriolis", "gravity", "friction", "rotor")
     np.testing.assert_array_equal(a.reflected_inertia, [2e-5 * 100**2, 2e-5 * 120**2, 1e-5 * 80**2])

@@ -35,6 +35,7 @@ _MODELS = {
     "tensor": "the inertia tensor given in the robot file",
     "point mass": "a point mass at its centre of mass",
     "massless": "massless",
+    "inertia only": "no mass, but the inertia tensor given in the robot file (it resists turning, weighs nothing)",
     "none": "no mass properties",
 }
 

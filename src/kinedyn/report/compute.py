@@ -33,8 +33,8 @@ __all__ = ["StudyError", "assumptions", "compute_study", "motion_data", "require
 def _inertia_model(lk) -> str:
     if lk.inertial is None:
         return "none"
-    if lk.inertial.mass == 0:
-        return "massless"
+    if lk.inertial.mass == 0:  # a rotor-like link: it can still have rotational inertia
+        return "inertia only" if np.any(lk.inertial.inertia) else "massless"
     if lk.inertial.model == "tensor" and not np.any(lk.inertial.inertia):
         return "point mass"
     return lk.inertial.model

@@ -153,7 +153,8 @@ class Assumptions:
 
     gravity: np.ndarray  #: (3,) m/s^2, world frame
     #: per link: "rod", "isotropic", "cylinder" (uniform bars from the link origin to twice the com),
-    #: "tensor" (given), "point mass" (a tensor of zeros), "massless" (mass 0), "none" (no mass properties)
+    #: "tensor" (given), "point mass" (a tensor of zeros), "massless" (mass 0), "inertia only" (mass 0,
+    #: a tensor given), "none" (no mass properties)
     inertia_model: tuple[str, ...]
     link_mass: tuple[float | None, ...]  #: per link, kg (None: no mass properties)
     cylinder_radius: tuple[float | None, ...]  #: per link, m ("cylinder" only)
