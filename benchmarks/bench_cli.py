@@ -61,12 +61,12 @@ def main() -> str:
             "| what | MB | limit |", "|---|---:|---:|"]
     for name, size, limit in sizes:
         out.append(f"| {name} | {size / 1e6:.2f} | < {limit / 1e6:g} MB ({'met' if size < limit else 'NOT met'}) |")
-    out.append("\nreport.html inlines plotly.js once (about 4.8 MB), so that it opens offline.")
+    out.append("\nreport.html inlines plotly.js once, gzip-compressed (about 2.0 MB), so that it opens offline.")
     return "\n".join(out)
 
 
 #: Size limits of the default report (bytes): the single-file HTML page and the whole folder.
-HTML_LIMIT, FOLDER_LIMIT = 6_000_000, 8_000_000
+HTML_LIMIT, FOLDER_LIMIT = 4_000_000, 8_000_000
 
 
 def report_sizes(folder: Path) -> list[tuple[str, int, int]]:

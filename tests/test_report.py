@@ -634,16 +634,16 @@ def test_errata_columns_hold_the_original_reports_numbers_and_the_what_if_its_ow
                            np.abs(rnea(kd.rrr(), q, qd, qdd)).max(axis=0), rtol=0.1)
 
 
-#: The default report's size limits: report.html (plotly.js inlined once, about 4.8 MB, and every image)
-#: and the whole folder (the HTML, figures as PNG, SVG and GIF, the data).
-HTML_LIMIT, FOLDER_LIMIT = 6_000_000, 8_000_000
+#: The default report's size limits: report.html (plotly.js inlined once, gzip-compressed, about 2.0 MB,
+#: and every image) and the whole folder (the HTML, figures as PNG, SVG and GIF, the data).
+HTML_LIMIT, FOLDER_LIMIT = 4_000_000, 8_000_000
 
 
 def test_the_default_report_stays_small(report):
     html = (report / "report.html").read_text()
     folder = sum(p.stat().st_size for p in report.rglob("*") if p.is_file())
     assert (report / "report.html").stat().st_size < HTML_LIMIT and folder < FOLDER_LIMIT
-    assert html.count("plotly.js v") == 1  # the library once, offline
+    assert html.count("DecompressionStream") == 1  # the library once, offline (gzip in base64: unpacked there)
     assert "<script src" not in html and '<img src="http' not in html
     from PIL import Image
 

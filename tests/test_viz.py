@@ -620,6 +620,23 @@ def test_html_fragment_is_offline_and_small():
     assert lib.startswith("<script") and "src=" not in lib[:200] and len(lib) > 1_000_000
 
 
+def test_the_gzipped_plotly_js_is_the_library_itself_and_the_same_bytes_each_time():
+    """The report's copy of plotly.js: gzip in base64 (2.0 MB instead of 4.7), the library exactly, the
+    same page for the same plotly (no time stamp in the gzip header)."""
+    import base64
+    import gzip
+
+    from plotly.offline import get_plotlyjs
+
+    from kinedyn.viz import plotlyjs_gzip_script
+
+    script = plotlyjs_gzip_script()
+    assert script == plotlyjs_gzip_script() and len(script) < 0.5 * len(get_plotlyjs())
+    packed = re.search(r'var packed = "([A-Za-z0-9+/=]+)";', script).group(1)
+    assert gzip.decompress(base64.b64decode(packed)).decode("utf-8") == get_plotlyjs()
+    assert "DecompressionStream(\"gzip\")" in script and "src=" not in script and "http" not in script
+
+
 def test_line_figure():
     t = np.linspace(0, 1, 21)
     fig = line_figure(t, {"joint 1": np.sin(t), "joint 2": t}, title="q'", yaxis_title="q' (rad/s)")

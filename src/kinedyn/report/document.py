@@ -1,7 +1,7 @@
 r"""A report as data (sections of text, tables, equations and figures) and its renderers.
 
 The study code builds a :class:`Document`; :func:`render_html` turns it into one self-contained HTML file
-(images inlined, plotly.js inlined once, MathML equations: it opens offline, from disk, with no server)
+(images inlined, plotly.js inlined once, gzip-compressed, MathML equations: it opens offline, from disk, with no server)
 and :func:`render_markdown` into a Markdown file that links the PNG figures beside it.
 
 Maths is written once, in a small LaTeX subset (:mod:`.texmath`), and typeset in both: MathML in the HTML,

@@ -15,7 +15,7 @@ Animations (matplotlib, GIF via Pillow, MP4 via ffmpeg when installed)
     animate, animate_side_by_side, save_animation
 Interactive (plotly)
     arm_figure_3d (arm_figure_dict: the same as a plain dict), side_by_side_figure_dict, line_figure,
-    html_fragment, plotlyjs_script
+    html_fragment, plotlyjs_script, plotlyjs_gzip_script
 
 Colours, fonts and sizes shared by all of them live in :mod:`kinedyn.viz.style`.
 """
@@ -29,6 +29,7 @@ from .interactive import (
     arm_figure_dict,
     html_fragment,
     line_figure,
+    plotlyjs_gzip_script,
     plotlyjs_script,
     side_by_side_figure_dict,
 )
@@ -49,6 +50,7 @@ __all__ = [
     "plot_power",
     "plot_torques",
     "plot_workspace",
+    "plotlyjs_gzip_script",
     "plotlyjs_script",
     "save_animation",
     "save_figure",

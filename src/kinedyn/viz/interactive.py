@@ -110,6 +110,7 @@ def arm_figure_3d(robot, q_traj, t=None, hand_path=None, title=None, frames=60, 
     hand_path : array_like, shape (m, 3), optional
         A fixed path (m) drawn dashed, e.g. the target circle of an IK motion.
     title : str, optional
+        Above the view; a "\\n" in it breaks the line.
     frames : int or None
         Number of animation frames (samples evenly spread, first and last included), which
         bounds the page's size; None for one frame per sample.
@@ -233,7 +234,7 @@ def _figure_dict(robot, q_list, titles, t, hand_path, title, frames, trail, heig
         template=_template(style.PLOTLY_TEMPLATE),
         font=style.PLOTLY_FONT,
         height=height,
-        margin=dict(l=0, r=0, t=(50 if title else 20) + (30 if panels > 1 else 0), b=0),
+        margin=dict(l=0, r=0, t=(50 + 22 * title.count("\n") if title else 20) + (30 if panels > 1 else 0), b=0),
         legend=legend,
         uirevision="kinedyn-arm",  # keep the user's camera while frames play
     )
@@ -249,7 +250,7 @@ def _figure_dict(robot, q_list, titles, t, hand_path, title, frames, trail, heig
                                       xanchor="center", yanchor="top", showarrow=False, font=dict(size=15))
                                  for j, name in enumerate(titles)]
     if title:
-        layout["title"] = dict(text=title, x=0.5)
+        layout["title"] = dict(text=title.replace("\n", "<br>"), x=0.5)  # a title on two lines stays two
     figure = dict(data=static + first, layout=layout)
     if len(idx) > 1:
         figure["frames"] = [dict(data=coords(k), traces=ids, name=labels[j]) for j, k in enumerate(idx)]
@@ -348,3 +349,37 @@ def plotlyjs_script():
     from plotly.offline import get_plotlyjs
 
     return f'<script type="text/javascript">{get_plotlyjs()}</script>'
+
+
+#: The loader of :func:`plotlyjs_gzip_script`: until the library is unpacked, ``Plotly.newPlot`` (the
+#: only call a :func:`html_fragment` makes as the page is read) waits for it; then the library, run as a
+#: script of the page, replaces this stand-in with the real ``window.Plotly``.
+_GZIP_LOADER = """<script type="text/javascript">(function () {
+  var packed = "%s";
+  var bytes = Uint8Array.from(atob(packed), function (c) { return c.charCodeAt(0); });
+  var ready = new Response(new Blob([bytes]).stream().pipeThrough(new DecompressionStream("gzip"))).text()
+    .then(function (code) {
+      var s = document.createElement("script");
+      s.textContent = code;
+      document.head.appendChild(s);
+      return window.Plotly;
+    });
+  window.Plotly = {newPlot: function () {
+    var args = arguments;
+    return ready.then(function (P) { return P.newPlot.apply(P, args); });
+  }};
+})();</script>"""
+
+
+def plotlyjs_gzip_script():
+    """``<script>`` holding plotly.js gzip-compressed (about 2.0 MB instead of 4.7; the same bytes for the
+    same plotly), unpacked by the browser itself (``DecompressionStream``: Chromium 80, Firefox 113,
+    Safari 16.4 and later) when the page opens; offline, no network request. Figures of
+    :func:`html_fragment` placed after it draw as soon as the library is unpacked."""
+    import base64
+    import gzip
+
+    from plotly.offline import get_plotlyjs
+
+    packed = base64.b64encode(gzip.compress(get_plotlyjs().encode("utf-8"), 9, mtime=0)).decode("ascii")
+    return _GZIP_LOADER % packed

@@ -79,8 +79,7 @@ class Page:
             return ""
         from ...viz import arm_figure_dict, html_fragment
 
-        fig = arm_figure_dict(self.robot, q, t=t, hand_path=hand_path, title=title.replace("\n", ": "),
-                              frames=slider_frames(t))
+        fig = arm_figure_dict(self.robot, q, t=t, hand_path=hand_path, title=title, frames=slider_frames(t))
         return html_fragment(fig, div_id=f"plot-{name}")  # a fixed id: the same study gives the same page
 
     def interactive_arms(self, name: str, qs, t, titles, hand_path=None) -> str:
