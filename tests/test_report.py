@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import math
+import re
 import shutil
 
 import numpy as np
@@ -545,6 +546,10 @@ def test_the_original_report_is_named_first_and_the_methods_have_references(repo
     for ref in ("[1] " + ORIGINAL_REPORT, "J. J. Craig, Introduction to Robotics", "Featherstone, Rigid Body "
                 "Dynamics Algorithms", "Siciliano", "Modified (Craig) DH", "cubic", "recursive Newton-Euler"):
         assert ref in refs, ref
+    body = md[:md.index("## References")]
+    listed = re.findall(r"^\[(\d+)\] ", refs, re.M)
+    assert listed == ["1", "2", "3", "4"] and all(f"[{n}]" in body for n in listed)  # each one cited
+    assert "Lagrangian route (Siciliano et al. [4], chapter 7)" in body
     html = (report / "report.html").read_text()
     assert '<section id="references">' in html and "RRR arm of the report (waist, shoulder, elbow)" in html
 

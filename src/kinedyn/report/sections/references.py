@@ -23,7 +23,7 @@ REFERENCES = {
               "cubic polynomial trajectory (chapter 7)."),
     "featherstone": ("R. Featherstone, Rigid Body Dynamics Algorithms, Springer, 2008.",
                      "The recursive Newton-Euler algorithm for inverse dynamics (chapter 5), the route of every "
-                     "torque in this report."),
+                     "torque kinedyn computes."),
     "siciliano": ("B. Siciliano, L. Sciavicco, L. Villani and G. Oriolo, Robotics: Modelling, Planning and "
                   "Control, Springer, 2009.",
                   "The Lagrange formulation of the dynamics (chapter 7), the route of the closed-form equations "
