@@ -191,3 +191,25 @@ def test_a_study_of_two_motions_stays_well_under_the_page_limit(arm4):
     (this one's page was 5.9 MB, and a third motion took it over 6 MB)."""
     size = (arm4 / "report.html").stat().st_size
     assert size < 4_000_000, size
+
+
+def test_a_pose_two_joints_must_hold_is_said_once():
+    """Motion 2 of the 4-axis study ends in a pose that joints 2 and 3 hold with more than their RMS:
+    one clause for the pose, not "holding the end pose needs ...; holding the end pose needs ..."."""
+    import numpy as np
+
+    import kinedyn as kd
+    from kinedyn.planning.compare import Holding
+    from kinedyn.report.sections.readout import holding_sentence
+
+    arm = kd.load_robot(DATA / "engineer_arm.toml")
+    h = Holding(motion="move over", start=np.array([0.0, 3.1424, 1.4416, 0.0]),
+                end=np.array([0.0, 3.2101, 1.4586, 0.0]),
+                rms_torque=np.array([0.2958, 3.1935, 1.4003, 0.02]), peak_torque=np.array([0.52, 3.22, 1.45, 0.03]))
+    assert holding_sentence(arm, h) == ("Holding the end pose needs more than the motion's RMS at joints 2 and 3: "
+                                        "3.21 N m against 3.19 N m and 1.46 N m against 1.40 N m.")
+    h = Holding(motion="m", start=np.array([0.0, 3.5, 0.0, 0.0]), end=np.array([0.0, 3.0, 1.5, 0.0]),
+                rms_torque=np.array([0.1, 3.2, 1.4, 0.0]), peak_torque=np.array([0.2, 3.6, 1.6, 0.0]))
+    assert holding_sentence(arm, h) == ("Holding the start pose needs 3.50 N m at joint 2, more than the motion's "
+                                        "3.20 N m RMS; holding the end pose needs 1.50 N m at joint 3, more than the "
+                                        "motion's 1.40 N m RMS.")

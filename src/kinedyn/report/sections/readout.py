@@ -181,8 +181,18 @@ def holding_sentence(robot, h) -> str:
     which = ["end" if abs(e) >= abs(s) else "start" for s, e in zip(h.start, h.end, strict=True)]
     over = [i for i in range(robot.dof) if hold[i] > h.rms_torque[i] * (1 + 1e-9) and hold[i] > 1e-12]
     if over:
-        parts = [f"holding the {which[i]} pose needs {short(hold[i])} {_unit(robot, i)} at joint {i + 1}, more than "
-                 f"the motion's {short(h.rms_torque[i])} {_unit(robot, i)} RMS" for i in over]
+        parts = []
+        for pose in dict.fromkeys(which[i] for i in over):  # each pose once, in the joints' order
+            idx = [i for i in over if which[i] == pose]
+            if len(idx) == 1:
+                i = idx[0]
+                parts.append(f"holding the {pose} pose needs {short(hold[i])} {_unit(robot, i)} at joint {i + 1}, "
+                             f"more than the motion's {short(h.rms_torque[i])} {_unit(robot, i)} RMS")
+            else:
+                parts.append(f"holding the {pose} pose needs more than the motion's RMS at joints "
+                             + _and(str(i + 1) for i in idx) + ": "
+                             + _and(f"{short(hold[i])} {_unit(robot, i)} against {short(h.rms_torque[i])} "
+                                    f"{_unit(robot, i)}" for i in idx))
         text = "; ".join(parts)
         return text[0].upper() + text[1:] + "."
     ratio = np.divide(hold, h.rms_torque, out=np.zeros(robot.dof), where=h.rms_torque > 0)

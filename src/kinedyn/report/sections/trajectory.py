@@ -148,7 +148,8 @@ def _describe_tex(m) -> str:
     if m.hand_acc:
         limits.append(f"acceleration {m.hand_acc:g} $\\mathrm{{m/s^2}}$")
     if limits:
-        law += ", timed so that the hand's peak " + " and ".join(limits) + " are not exceeded"
+        law += (", timed so that the hand's peak " + " and ".join(limits)
+                + (" are" if len(limits) > 1 else " is") + " not exceeded")
     if m.kind == "line":
         return (f"hand on a straight line from {vec(m.start, 3)} to {vec(m.end, 3)} m, {law}, "
                 f"IK branch {m.branch}")
