@@ -61,7 +61,7 @@ def main() -> str:
             "| what | MB | limit |", "|---|---:|---:|"]
     for name, size, limit in sizes:
         out.append(f"| {name} | {size / 1e6:.2f} | < {limit / 1e6:g} MB ({'met' if size < limit else 'NOT met'}) |")
-    out.append("\nreport.html inlines plotly.js once, gzip-compressed (about 2.0 MB), so that it opens offline.")
+    out.append("\nreport.html inlines plotly.js once, gzip-compressed (about 2.3 MB), so that it opens offline.")
     return "\n".join(out)
 
 

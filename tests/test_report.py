@@ -639,7 +639,7 @@ def test_errata_columns_hold_the_original_reports_numbers_and_the_what_if_its_ow
                            np.abs(rnea(kd.rrr(), q, qd, qdd)).max(axis=0), rtol=0.1)
 
 
-#: The default report's size limits: report.html (plotly.js inlined once, gzip-compressed, about 2.0 MB,
+#: The default report's size limits: report.html (plotly.js inlined once, gzip-compressed, about 2.3 MB,
 #: and every image) and the whole folder (the HTML, figures as PNG, SVG and GIF, the data).
 HTML_LIMIT, FOLDER_LIMIT = 4_000_000, 8_000_000
 

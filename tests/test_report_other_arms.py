@@ -187,7 +187,7 @@ def test_a_pitch_motion_says_the_pitch_it_holds_and_is_compared_on_its_branches(
 
 
 def test_a_study_of_two_motions_stays_well_under_the_page_limit(arm4):
-    """plotly.js goes in gzip-compressed (2.0 MB, not 4.8): a study with motions of its own has room
+    """plotly.js goes in gzip-compressed (2.3 MB, not 4.8): a study with motions of its own has room
     (this one's page was 5.9 MB, and a third motion took it over 6 MB)."""
     size = (arm4 / "report.html").stat().st_size
     assert size < 4_000_000, size

@@ -621,7 +621,7 @@ def test_html_fragment_is_offline_and_small():
 
 
 def test_the_gzipped_plotly_js_is_the_library_itself_and_the_same_bytes_each_time():
-    """The report's copy of plotly.js: gzip in base64 (2.0 MB instead of 4.7), the library exactly, the
+    """The report's copy of plotly.js: gzip in base64 (2.3 MB instead of 4.8), the library exactly, the
     same page for the same plotly (no time stamp in the gzip header)."""
     import base64
     import gzip

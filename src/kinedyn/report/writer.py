@@ -59,7 +59,7 @@ def write_files(folder: Path, doc: Document, study, data) -> None:
         if interactive:
             from ..viz import plotlyjs_gzip_script
 
-            js = plotlyjs_gzip_script()  # 2.0 MB instead of 4.7, unpacked by the browser
+            js = plotlyjs_gzip_script()  # 2.3 MB instead of 4.8, unpacked by the browser
         (folder / "report.html").write_text(render_html(doc, folder, head_script=js), encoding="utf-8")
     for sub in ("figures", "data"):
         if (folder / sub).is_dir() and not any((folder / sub).iterdir()):

@@ -372,7 +372,7 @@ _GZIP_LOADER = """<script type="text/javascript">(function () {
 
 
 def plotlyjs_gzip_script():
-    """``<script>`` holding plotly.js gzip-compressed (about 2.0 MB instead of 4.7; the same bytes for the
+    """``<script>`` holding plotly.js gzip-compressed (about 2.3 MB instead of 4.7; the same bytes for the
     same plotly), unpacked by the browser itself (``DecompressionStream``: Chromium 80, Firefox 113,
     Safari 16.4 and later) when the page opens; offline, no network request. Figures of
     :func:`html_fragment` placed after it draw as soon as the library is unpacked."""
@@ -381,5 +381,7 @@ def plotlyjs_gzip_script():
 
     from plotly.offline import get_plotlyjs
 
-    packed = base64.b64encode(gzip.compress(get_plotlyjs().encode("utf-8"), 9, mtime=0)).decode("ascii")
+    # level 1: 1.7 MB in a tenth of a second; level 9 saves 0.24 MB more for four times the time, which
+    # every `kinedyn analyze` would pay
+    packed = base64.b64encode(gzip.compress(get_plotlyjs().encode("utf-8"), 1, mtime=0)).decode("ascii")
     return _GZIP_LOADER % packed
