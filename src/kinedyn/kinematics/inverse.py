@@ -664,7 +664,7 @@ def _ik_redundant(robot, arr, pose, batch, tp, tR, q0b, tol, max_iter, n_starts,
     ref = np.clip(ref, lim[:, 0], lim[:, 1])
     q, ok, conv, perr, oerr = _nu.nearest_solution(robot, tp, tR, ref, tol, max_iter, n_starts, int(seed), L,
                                                    weights)
-    S = 1 + min(n_starts, 8)
+    S = 1 + 3 * min(n_starts, 8)     # _nu.redundant_starts
     res = _nu.SearchResult(q=q[:, None], kept=ok[:, None], count=conv.astype(int), best_perr=perr, best_oerr=oerr,
                            rounds=np.ones(B, int), exhausted=np.ones(B, bool), starts=np.full(B, S),
                            last_round=np.full(B, S))
