@@ -15,7 +15,8 @@ from kinedyn.cli import main
 
 def _slsqp_nearest(robot, T, ref, starts):
     """Best |q - ref| over SLSQP runs from ``starts`` (k, n) with fk(q) = T (position, and the
-    rotation vector of the rotation between the two) and the joint limits as bounds; inf where no run met the constraint."""
+    rotation vector of the rotation between the two) and the joint limits as bounds; inf where no
+    run met the constraint."""
     lim = robot.joint_limits
     bounds = list(zip(lim[:, 0], lim[:, 1], strict=True))
 

@@ -806,11 +806,14 @@ def nearest_solution(robot, tp, tR, ref, tol: float, max_iter: int, n_starts: in
     Levenberg-Marquardt from ``ref``, from ``2 S`` starts scattered about it (1 rad, or a fifth of
     the arm's size for a prismatic joint) and from ``S = min(n_starts, 8)`` random starts over the
     limits; then each converged end point is drawn towards ``ref`` along the self-motion (null-space
-    steps ``(I - J+ J)(ref - q)`` with the task kept by ``J+ e``, clipped to the limits less a margin
-    of ``LIMIT_MARGIN`` so that the polish does not step over them) and polished; the nearest one
-    within the limits wins. The distance to ``ref`` along a self-motion has several local minima:
-    the starts about ``ref`` find the nearest one on 29 of 31 random Panda poses where a 192-start
-    search finds it (random starts alone: 26 of 31; benchmarks/RESULTS.md). Returns q (B, n), ok (B,), converged (B,) (a solution was found, maybe only outside the
+    steps ``(I - J+ J)(ref - q)`` with the task kept by ``J+ e``; a joint the step would take over
+    its limit is held a margin ``LIMIT_MARGIN`` inside it and the task kept by the others, so that
+    the polish does not step over it) and polished; the nearest one within the limits wins. The
+    distance to ``ref`` along a self-motion has several local minima: the starts about ``ref`` find
+    the nearest one on 29 of 31 random Panda poses where a 192-start search finds it (random starts
+    alone: 26 of 31; tests/test_ik_redundant_nearest.py checks against scipy's SLSQP).
+
+    Returns q (B, n), ok (B,), converged (B,) (a solution was found, maybe only outside the
     limits), position and orientation residuals (B,).
     """
     B, n = ref.shape
