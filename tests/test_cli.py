@@ -442,3 +442,13 @@ def test_robot_names_the_pitch_closed_form_of_a_four_axis_arm(capsys):
     assert info["position"] == "numeric"
     sol = kd.ik(kd.load_robot(path), [0.35, 0.1, 0.05], pitch=-math.pi / 2)
     assert sol.method != "numeric" and sol.valid.any()
+
+
+def test_numeric_ik_failure_names_the_python_options_it_suggests(capsys):
+    """The planar 2R arm cannot put its tool 0.2 m off its plane: the one-line error gives the best
+    residual and points to kd.ik's search options (the CLI has none of them)."""
+    code = main(["ik", "1", "0.5", "0.2", "--robot", "planar_2r"])
+    out, err = capsys.readouterr()
+    assert code == 1 and out == ""
+    assert err.count("\n") == 1 and "best position residual 0.2 m" in err
+    assert "kd.ik in Python can search longer: a larger max_iter or n_starts" in err

@@ -131,8 +131,8 @@ def _numeric_reasons(d: NumericDiagnostics, N) -> np.ndarray:
     msg = np.char.add(np.char.add(f"no solution found within tol = {d.tol:.3g} m ", ran.astype(str)),
                       f" (at most {d.max_iter} iterations each): ")
     msg = np.char.add(msg, res)
-    msg = np.char.add(msg, "; the target is out of reach, or near a singular configuration (try a larger "
-                      "max_iter or n_starts, or a looser tol)")
+    msg = np.char.add(msg, "; the target is out of reach, or near a singular configuration (kd.ik in Python "
+                      "can search longer: a larger max_iter or n_starts, or a looser tol)")
     if d.beyond_reach is not None:
         beyond = d.beyond_reach[idx]
         far = np.char.add(np.char.add(np.char.add(np.char.add(
