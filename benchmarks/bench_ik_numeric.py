@@ -7,8 +7,9 @@ interleaved with this one in the same process, best of two CPU times each (OLD_P
 of the old ``kinedyn`` package renamed ``kinedyn_old``, as for ``compare_trees.py``): on a shared machine
 the ratio is what to read.
 
-Completeness is the share of poses for which a solver returned every solution that exists (each
-to 1e-6 rad, max-norm over the joints, wrapped). The solutions that exist:
+Completeness is the share of poses for which a solver returned every solution that exists, inside
+the joint limits or not (each to 1e-6 rad, max-norm over the joints, wrapped; kinedyn's slots that
+reach the pose, ``reaches``, since ``valid`` also asks for the limits). The solutions that exist:
 
 * arms with a closed form (the built-in ur5e, kr6_r900, puma560 and a random arm of each family),
   solved numerically here: the solutions of kinedyn's closed-form pose IK and of EAIK (an
@@ -48,6 +49,12 @@ N_POSES = 100
 
 def wrapped(d):
     return np.abs((np.asarray(d) + PI) % (2 * PI) - PI)
+
+
+def found(sol):
+    """(..., k) bool: the slots that reach the target, inside the joint limits or not (``reaches``;
+    ``valid`` also asks for the limits, and EAIK and a complete search know none)."""
+    return getattr(sol, "reaches", sol.valid)
 
 
 def has_all(want, got):
@@ -219,14 +226,14 @@ def before_after(old_parent: str, n_poses: int) -> str:
         c_new, s_new = cpu_per_pose(kd, robot, T)
         c_old = min(c_old, cpu_per_pose(old, old_robot, T, 1)[0])
         c_new = min(c_new, cpu_per_pose(kd, robot, T, 1)[0])
-        got_old = [s_old.q[i][s_old.valid[i]] for i in range(n_poses)]
-        got_new = [s_new.q[i][s_new.valid[i]] for i in range(n_poses)]
+        got_old = [s_old.q[i][found(s_old)[i]] for i in range(n_poses)]
+        got_new = [s_new.q[i][found(s_new)[i]] for i in range(n_poses)]
         if closed:
             ref = kd.ik(robot, T)
-            want = [ref.q[i][ref.valid[i]] for i in range(n_poses)]
+            want = [ref.q[i][found(ref)[i]] for i in range(n_poses)]
         else:
             long = kd.ik(robot, T, method="numeric", n_starts=400, seed=12345)
-            want = [union(long.q[i][long.valid[i]], got_old[i], got_new[i]) for i in range(n_poses)]
+            want = [union(long.q[i][found(long)[i]], got_old[i], got_new[i]) for i in range(n_poses)]
         comp = [100 * np.mean([has_all(w, g) for w, g in zip(want, got, strict=True)]) for got in (got_old, got_new)]
         e_old, e_new = evaluations(old, old_robot, T), evaluations(kd, robot, T)
         out.append(f"| {label} | {comp[0]:.1f}%, {1e3 * c_old:.2f}, {s_old.search.starts.mean():.1f}, {e_old:.0f} | "
@@ -279,7 +286,7 @@ def main(n_poses: int = N_POSES) -> str:
         t0, c0 = time.perf_counter(), time.process_time()
         num = kd.ik(robot, T, method="numeric")
         t_kd, c_kd = time.perf_counter() - t0, time.process_time() - c0
-        got = [num.q[i][num.valid[i]] for i in range(n_poses)]
+        got = [num.q[i][found(num)[i]] for i in range(n_poses)]
         assert all(on_pose(robot, g, Ti).all() for g, Ti in zip(got, T, strict=True))
         starts = float(num.search.starts.mean())
         rtb_got = None
@@ -288,7 +295,7 @@ def main(n_poses: int = N_POSES) -> str:
         if closed:
             ref = kd.ik(robot, T)
             assert ref.method == "analytic"
-            want = [ref.q[i][ref.valid[i]] for i in range(n_poses)]
+            want = [ref.q[i][found(ref)[i]] for i in range(n_poses)]
             truth = "closed form"
             theirs = eaik_solutions(robot, T)
             if theirs is not None:
@@ -297,7 +304,7 @@ def main(n_poses: int = N_POSES) -> str:
                 truth = f"closed form and EAIK (the same on {100 * agree:.0f}%)"
         else:
             long = kd.ik(robot, T, method="numeric", n_starts=400, seed=12345)
-            want = [union(long.q[i][long.valid[i]], got[i], [] if rtb_got is None else rtb_got[i])
+            want = [union(long.q[i][found(long)[i]], got[i], [] if rtb_got is None else rtb_got[i])
                     for i in range(n_poses)]
             truth = "union of a 400-start run and both solvers"
         n_sol = np.mean([len(w) for w in want])
