@@ -11,6 +11,7 @@ closed-form IK (every sample is one of its solutions), kinedyn.ik's numeric solv
 
 import numpy as np
 import pytest
+from rates import assert_exact_rates
 from robots import random_robot
 from scipy.spatial.transform import Rotation, Slerp
 from test_ik_lowdof import pitch_arm
@@ -38,17 +39,6 @@ def assert_on_line(traj, A, B, t):
     RB = B[:3, :3] if np.shape(B) == (4, 4) else A[:3, :3]
     slerp = Slerp([0.0, 1.0], Rotation.from_matrix(np.stack([A[:3, :3], RB])))
     np.testing.assert_allclose(T[:, :3, :3], slerp(s).as_matrix(), rtol=0, atol=1e-9)
-
-
-def assert_exact_rates(traj, t):
-    """q' and q'' against finite differences of the sampled joint path (the tolerances as in
-    test_trajectory_cartesian_pose: the joint path is exact to round-off, ~1e-15 rad)."""
-    q, qd, qdd = traj.sample(t)
-    h = 1e-5
-    np.testing.assert_allclose(qd, (traj(t + h) - traj(t - h)) / (2 * h), atol=1e-7)
-    np.testing.assert_allclose(qdd, (traj.sample(t + h)[1] - traj.sample(t - h)[1]) / (2 * h), atol=1e-6)
-    h = 1e-4
-    np.testing.assert_allclose(qdd, (traj(t + h) - 2 * q + traj(t - h)) / h**2, atol=1e-5)
 
 
 def assert_continuous(traj, samples=4001, bound=0.01):

@@ -7,6 +7,7 @@ import math
 
 import numpy as np
 import pytest
+from rates import assert_exact_rates
 
 import kinedyn as kd
 from kinedyn import Frame, Link, Robot, fk
@@ -39,17 +40,6 @@ def odd_arm():
 
 def _wrap(x):
     return np.remainder(x + np.pi, 2 * np.pi) - np.pi
-
-
-def assert_exact_rates(traj, t):
-    """q' and q'' against finite differences of the joint path (tolerances as in
-    test_trajectory_cartesian_pose.py: truncation and IK round-off, each ~1e-9 here)."""
-    q, qd, qdd = traj.sample(t)
-    h = 1e-5
-    np.testing.assert_allclose(qd, (traj(t + h) - traj(t - h)) / (2 * h), atol=1e-7)
-    np.testing.assert_allclose(qdd, (traj.sample(t + h)[1] - traj.sample(t - h)[1]) / (2 * h), atol=1e-6)
-    h = 1e-4
-    np.testing.assert_allclose(qdd, (traj(t + h) - 2 * q + traj(t - h)) / h**2, atol=1e-5)
 
 
 # (arm, start joints, end joints): ordinary poses, away from the waist axis and the stretched arm
