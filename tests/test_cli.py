@@ -405,7 +405,8 @@ def test_ik_of_a_whole_pose_for_the_puma(capsys, tmp_path):
     # a 3-joint arm's tool point fixes its orientation: a pose it does not take is refused with the closest
     code, out, err = cli(capsys, "ik", "1.3", "1.3", "1.3", "--rpy", "0", "0", "0")
     assert code == 1 and out == "" and err.count("\n") == 1
-    assert "not reachable with this orientation: the closest pose is 91.35 deg" in err
+    assert "is unreachable with this orientation: the closest pose is 91.35 deg" in err
+    assert "not reachable" not in err   # said once
 
 
 def test_built_in_arms_by_name_and_as_files(capsys, tmp_path):

@@ -143,13 +143,13 @@ IMPOSSIBLE = [
     (["ik", "10", "0", "0"], ["unreachable", "out of reach by 4.05 m"]),
     (["ik", "10", "0", "0", "--json"], ["unreachable"]),
     (["ik", "0.62", "0", "0.25", "--pitch", "-90", "--robot", "{desk}"],
-     ["not reachable with this pitch: the nearest pitch the hand can take at this point is -42.17 deg",
+     ["is unreachable with this pitch: the nearest pitch the hand can take at this point is -42.17 deg",
       "closest: front-up q = (0, "]),
     (["ik", "1.3", "1.3", "1.3", "--rpy", "0", "0", "0"],
-     ["not reachable with this orientation: the closest pose is 91.35 deg / 0 mm away (front-up; the tool point "
+     ["is unreachable with this orientation: the closest pose is 91.35 deg / 0 mm away (front-up; the tool point "
       "fixes all three joints)", "closest: front-up q = (0.785398, "]),
     (["ik", "0.35", "0", "0.05", "--rpy", "0", "90", "0", "--deg", "--robot", "{desk}"],
-     ["not reachable with this orientation: the closest pose is 90 deg / 0 mm away", "closest: "]),
+     ["is unreachable with this orientation: the closest pose is 90 deg / 0 mm away", "closest: "]),
     (["traj", "--from", "10", "0", "0", "--to", "2", "2.5", "2.5"], ["cannot be reached"]),
     (["traj", "--line", "--from", "1.3", "1.3", "1.3", "--to", "-1.3", "-1.3", "1.3"], ["waist axis"]),
     (["traj", "--line", "--from", "1.3", "1.3", "1.3", "--to", "5", "5", "1.3"], ["leaves the workspace"]),
@@ -167,7 +167,7 @@ IMPOSSIBLE = [
     (["traj", "--vmax", "1", "--from", "1.3", "1.3", "1.3", "--to", "1e40", "0", "0"],
      ["the end point", "out of reach"]),
     (["traj", "--robot", "{eng}", "--from", "0.3", "0.2", "0.05", "--to", "0.6", "0", "0.25", "--pitch", "-90"],
-     ["the end point (0.6, 0, 0.25) cannot be reached", "not reachable with this pitch"]),
+     ["the end point (0.6, 0, 0.25) cannot be reached with this pitch: the nearest pitch"]),
 ]
 # Commands that print their findings on stdout before the one line on stderr.
 REPORTS_ON_STDOUT = {"size", "check-derivation"}

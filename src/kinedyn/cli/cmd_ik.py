@@ -174,6 +174,8 @@ def run(args) -> int:
     if not table.reachable:
         failure = f"{robot.name}: {what} at {where} is unreachable: {table.reason}"
         if table.reason.startswith("not reachable"):   # the closest pose (or pitch) it can take: name its joints
+            # "not reachable[ with this orientation]: the closest ..." says it once: "is unreachable[ ...]: ..."
+            failure = f"{robot.name}: {what} at {where} is un{table.reason[len('not '):]}"
             failure += _closest(robot, rows, pitch, args.deg)
     elif not ok:
         failure = f"{robot.name}: {what} at {where}: no solution" + (

@@ -61,7 +61,8 @@ def solve_point(robot, p, where, branch, near, how_near, how_branch=GIVEN_REASON
         sol = solve_position(robot, p, ref, pitch)
     if not bool(np.all(sol.reachable)) or not np.asarray(sol.valid).any():
         why = sol.reason if sol.reason else "no solution within the joint limits"
-        raise PathError(f"{where} {point_text(p)} cannot be reached: {why}", position=p, reason="unreachable")
+        why = ": " + why if not why.startswith("not reachable") else why[len("not reachable"):]  # said once
+        raise PathError(f"{where} {point_text(p)} cannot be reached{why}", position=p, reason="unreachable")
     family = family or is_family(sol)
     if branch is None and (not three or near is not None):
         q, k = nearest_slot(robot, sol, np.asarray(ref, dtype=float))
