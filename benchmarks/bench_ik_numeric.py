@@ -175,13 +175,18 @@ def cpu_per_pose(kd_module, robot, T, rounds: int = 2):
 
 def evaluations(module, robot, T) -> float:
     """Levenberg-Marquardt evaluations per pose of ``module.ik(robot, T, method="numeric")``: the
-    configurations passed to the solver's pose + Jacobian pass (``_task_columns`` and ``_task`` of
-    ``module.kinematics.inverse_numeric``, where present), counted by wrapping them for one untimed call."""
+    configurations passed to the solver's pose + Jacobian pass (``_task_columns`` and ``_task``, in
+    each of ``module.kinematics``' numeric-IK modules that holds them: every call goes through exactly
+    one module's name), counted by wrapping them for one untimed call."""
     import importlib
 
-    nu = importlib.import_module(module.__name__ + ".kinematics.inverse_numeric")
-    names = [name for name in ("_task_columns", "_task") if hasattr(nu, name)]
-    originals = {name: getattr(nu, name) for name in names}
+    mods = []
+    for sub in ("inverse_lm", "inverse_numeric", "inverse_redundant"):
+        try:
+            mods.append(importlib.import_module(f"{module.__name__}.kinematics.{sub}"))
+        except ImportError:
+            pass
+    patched = [(m, name, getattr(m, name)) for m in mods for name in ("_task_columns", "_task") if hasattr(m, name)]
     count = 0
 
     def counted(f):
@@ -191,13 +196,13 @@ def evaluations(module, robot, T) -> float:
             return f(robot, q, *args, **kwargs)
         return g
 
-    for name in names:
-        setattr(nu, name, counted(originals[name]))
+    for m, name, f in patched:
+        setattr(m, name, counted(f))
     try:
         module.ik(robot, T, method="numeric")
     finally:
-        for name in names:
-            setattr(nu, name, originals[name])
+        for m, name, f in patched:
+            setattr(m, name, f)
     return count / len(T)
 
 

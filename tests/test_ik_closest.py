@@ -15,7 +15,7 @@ from scipy.spatial.transform import Rotation
 
 import kinedyn as kd
 from kinedyn.cli import main
-from kinedyn.kinematics import inverse_numeric as nu
+from kinedyn.kinematics import inverse_lm as nu
 from kinedyn.kinematics.inverse_closest import residual
 
 

@@ -12,7 +12,8 @@ from robots import random_robot
 import kinedyn as kd
 from kinedyn import Frame, Link, Robot
 from kinedyn.kinematics import singular_values
-from kinedyn.kinematics.inverse_numeric import later_starts, rotation_vector
+from kinedyn.kinematics.inverse_lm import rotation_vector
+from kinedyn.kinematics.inverse_numeric import later_starts
 
 PI = math.pi
 
@@ -501,7 +502,7 @@ def test_weights_refused_where_they_mean_nothing():
 def test_log_jacobian_inverse_against_finite_differences():
     """The rate of the rotation vector of R_target R^T when the tool turns at omega (world frame) is
     -Jr^-1(phi) omega: central differences at random rotations, small and near a half turn."""
-    from kinedyn.kinematics.inverse_numeric import log_jacobian_inverse
+    from kinedyn.kinematics.inverse_lm import log_jacobian_inverse
 
     rng = np.random.default_rng(2)
 
@@ -562,7 +563,7 @@ def _rotations(axes, angles):
 def test_rotation_error_from_columns_equals_the_rotation_vector_of_the_product():
     """Small errors, large ones and errors within 1e-12..1e-1 rad of a half turn (the symmetric-part
     branch), against the reference on the (N, 3, 3) products."""
-    from kinedyn.kinematics.inverse_numeric import rotation_error_columns
+    from kinedyn.kinematics.inverse_lm import rotation_error_columns
 
     rng = np.random.default_rng(4)
     N = 2000
@@ -580,7 +581,7 @@ def test_fast_task_equals_the_plain_task():
     """The Levenberg-Marquardt loop's residual and Jacobian (component-major, scaled) against
     ``_task`` (built on fk / jacobian and rotation_vector): pose and position targets, weights of 1,
     uneven weights and a free orientation component (the exact log-map Jacobian)."""
-    from kinedyn.kinematics.inverse_numeric import _scaling, _task, _task_columns, arm_size
+    from kinedyn.kinematics.inverse_lm import _scaling, _task, _task_columns, arm_size
 
     for rng, robot in _varied_arms():
         n = robot.dof
@@ -612,7 +613,7 @@ def test_damped_step_component_major_equals_numpy_solve(n):
     Jacobians of mixed scale and rank, damping 1e-8..1e2; with a singular J^T J and damping 1e-15
     every step is finite, with no warning, and where the Cholesky fails it is the least-squares
     step."""
-    from kinedyn.kinematics.inverse_numeric import COLUMNS_MIN, cholesky_solve_columns, damped_step
+    from kinedyn.kinematics.inverse_lm import COLUMNS_MIN, cholesky_solve_columns, damped_step
 
     rng = np.random.default_rng(n)
     M = 2 * COLUMNS_MIN

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import kinedyn as kd
-from kinedyn.kinematics.inverse_numeric import damped_step
+from kinedyn.kinematics.inverse_lm import damped_step
 
 
 def coaxial_arm():

@@ -26,9 +26,11 @@ from .._batch import chunks
 from .._checks import MODEL_BOUND, positive_number
 from ..errors import InputError
 from . import inverse_analytic as _an
+from . import inverse_lm as _lm
 from . import inverse_lowdof as _lo
 from . import inverse_numeric as _nu
 from . import inverse_pose as _po
+from . import inverse_redundant as _red
 from ._input import joint_array
 from .inverse_analytic import BRANCHES, NotInFamilyError, canonical_branch
 from .inverse_geometry import IKGeometry
@@ -308,7 +310,7 @@ def pitch_frames(robot, p, pitch):
     v = p - o[0]
     flat = v - (v @ up)[:, None] * up
     size = np.linalg.norm(flat, axis=-1)
-    if np.any(size <= 1e-9 * _nu.arm_size(robot)):
+    if np.any(size <= 1e-9 * _lm.arm_size(robot)):
         raise InputError("pitch is measured from the horizontal direction away from axis 1, which a target on "
                          "axis 1 does not have (move it off axis 1, or give a whole pose)")
     out = flat / size[:, None]
@@ -588,7 +590,7 @@ MAX_ROUNDS = 8
 
 def _ik_numeric(robot, arr, pose, batch, q0, tol, max_iter, n_starts, seed, weights=None):
     n = robot.dof
-    L = _nu.arm_size(robot)
+    L = _lm.arm_size(robot)
     tol = 1e-12 * L if tol is None else _positive(tol, "tol")
     max_iter = _positive(max_iter, "max_iter", int)
     n_starts = (28 if pose else 12) if n_starts is None else _positive(n_starts, "n_starts", int)
@@ -662,9 +664,9 @@ def _ik_redundant(robot, arr, pose, batch, tp, tR, q0b, tol, max_iter, n_starts,
     ref = np.zeros((B, n)) if q0b is None else np.array(q0b)
     lim = robot.joint_limits
     ref = np.clip(ref, lim[:, 0], lim[:, 1])
-    q, ok, conv, perr, oerr = _nu.nearest_solution(robot, tp, tR, ref, tol, max_iter, n_starts, int(seed), L,
+    q, ok, conv, perr, oerr = _red.nearest_solution(robot, tp, tR, ref, tol, max_iter, n_starts, int(seed), L,
                                                    weights)
-    S = 1 + 3 * min(n_starts, 8)     # _nu.redundant_starts
+    S = 1 + 3 * min(n_starts, 8)     # _red.redundant_starts
     res = _nu.SearchResult(q=q[:, None], kept=ok[:, None], count=conv.astype(int), best_perr=perr, best_oerr=oerr,
                            rounds=np.ones(B, int), exhausted=np.ones(B, bool), starts=np.full(B, S),
                            last_round=np.full(B, S))

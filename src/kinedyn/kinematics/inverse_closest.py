@@ -1,7 +1,7 @@
 """The closest pose an arm of fewer than 6 joints can take to a tool pose it cannot hold, when no closed
 form covers the arm: the minimum of the numeric solver's weighted least-squares cost.
 
-The cost is that of :func:`kinedyn.kinematics.inverse_numeric.solve`, ``|e|^2`` with
+The cost is that of :func:`kinedyn.kinematics.inverse_lm.solve`, ``|e|^2`` with
 ``e = (sqrt(w_p) (p_target - p) / L, sqrt(w_o) phi)``: the position error over the arm's size L and the
 rotation vector phi of ``R_target R^T``, each component times the root of its weight (1 without weights).
 Levenberg-Marquardt from the numeric search's starts brings each start near a local minimum (it stops
@@ -16,7 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import inverse_numeric as _nu
+from . import inverse_lm as _lm
 from .jacobian import _tool_and_jacobian
 
 #: Polishing stops when an accepted step lowers the cost by less than this fraction of it.
@@ -39,9 +39,9 @@ def residual(robot, q, tp, tR, L, sw):
     """The cost's residual e (M, 6) at q (M, n) for targets ``tp`` (M, 3), ``tR`` (M, 3, 3), root weights
     ``sw`` (6,), and its exact Jacobian de/dq (M, 6, n), in joint units (prismatic columns per metre)."""
     pos, rot, J = _tool_and_jacobian(robot, q, rotation=True, angular=True)
-    phi = _nu.rotation_vector(tR @ np.swapaxes(rot, -1, -2))
+    phi = _lm.rotation_vector(tR @ np.swapaxes(rot, -1, -2))
     e = np.concatenate([(tp - pos) * sw[:3] / L, phi * sw[3:]], -1)
-    D = np.concatenate([-J[:, :3] * (sw[:3] / L)[:, None], -_nu.log_jacobian_inverse(phi, J[:, 3:]) * sw[3:, None]],
+    D = np.concatenate([-J[:, :3] * (sw[:3] / L)[:, None], -_lm.log_jacobian_inverse(phi, J[:, 3:]) * sw[3:, None]],
                        -2)
     return e, D
 
@@ -63,7 +63,7 @@ def _polish(robot, q, tp, tR, L, sw):
         A = np.swapaxes(Dw, -1, -2) @ Dw
         scale = np.maximum(np.einsum("mii->m", A) / n, 1e-300)
         A += (lam * scale)[:, None, None] * np.eye(n)   # damping relative to J^T J's size
-        step = -_nu.damped_step(A, np.einsum("mji,mj->mi", Dw, e)) * colscale
+        step = -_lm.damped_step(A, np.einsum("mji,mj->mi", Dw, e)) * colscale
         qc = q + step
         ec, Dc = residual(robot, qc, tp, tR, L, sw)
         cc = np.einsum("ij,ij->i", ec, ec)
@@ -78,17 +78,17 @@ def _polish(robot, q, tp, tR, L, sw):
 
 def closest_pose(robot, tp, tR, starts, tol, max_iter, weights, L) -> ClosestPose:
     """The closest pose for each target ``tp`` (B, 3), ``tR`` (B, 3, 3): Levenberg-Marquardt
-    (:func:`~kinedyn.kinematics.inverse_numeric.solve`) from each of ``starts`` (B, S, n), the best end
+    (:func:`~kinedyn.kinematics.inverse_lm.solve`) from each of ``starts`` (B, S, n), the best end
     point by the cost, then polished on the exact gradient. Revolute joints wrapped to (-pi, pi]."""
     B, S, n = starts.shape
     rep = lambda a: np.repeat(a, S, axis=0)  # noqa: E731
-    q, _, _, _ = _nu.solve(robot, rep(tp), rep(tR), starts.reshape(B * S, n), tol, max_iter, weights)
-    sw = _nu.root_weights(weights, True)
+    q, _, _, _ = _lm.solve(robot, rep(tp), rep(tR), starts.reshape(B * S, n), tol, max_iter, weights)
+    sw = _lm.root_weights(weights, True)
     e, _ = residual(robot, q, rep(tp), rep(tR), L, sw)
     cost = np.einsum("ij,ij->i", e, e).reshape(B, S)
     best = q.reshape(B, S, n)[np.arange(B), np.argmin(cost, axis=-1)]
     q, cost = _polish(robot, best, tp, tR, L, sw)
-    _nu.wrap_revolute(q, robot.revolute)
+    _lm.wrap_revolute(q, robot.revolute)
     pos, rot, _ = _tool_and_jacobian(robot, q, rotation=True, angular=False)
-    angle = np.linalg.norm(_nu.rotation_vector(tR @ np.swapaxes(rot, -1, -2)), axis=-1)
+    angle = np.linalg.norm(_lm.rotation_vector(tR @ np.swapaxes(rot, -1, -2)), axis=-1)
     return ClosestPose(q=q, angle=angle, distance=np.linalg.norm(tp - pos, axis=-1), cost=cost)

@@ -11,7 +11,8 @@ from ..errors import InputError
 from ._input import joint_array
 from .forward import fk, tool_position
 from .inverse_analytic import TWO_PI, _wrap1, wrap_inplace
-from .inverse_numeric import NumericDiagnostics, NumericSearch, arm_size, rotation_vector
+from .inverse_lm import arm_size, rotation_vector
+from .inverse_numeric import NumericDiagnostics, NumericSearch
 from .inverse_reasons import notes, reasons
 
 

@@ -82,7 +82,7 @@ class ContinuedPoseTask(PoseTask):
     numeric = True
 
     def __init__(self, robot, orientation: Slerp, path=None):
-        from ...kinematics.inverse_numeric import arm_size
+        from ...kinematics.inverse_lm import arm_size
 
         self.robot = robot
         self.orientation = orientation
@@ -111,7 +111,7 @@ class ContinuedPoseTask(PoseTask):
         """Pose error at q (N, n) against the path at s (N,): position (N, 3), m, and the rotation
         vector of ``R(s) R(q)^T`` (N, 3), rad (world frame)."""
         from ...kinematics import fk
-        from ...kinematics.inverse_numeric import rotation_vector
+        from ...kinematics.inverse_lm import rotation_vector
 
         T = fk(self.robot, q)
         p = self.path(s)[0]
