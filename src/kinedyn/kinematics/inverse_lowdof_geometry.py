@@ -27,7 +27,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .inverse_analytic import NotInFamilyError
-from .inverse_pose_geometry import zero_pose_axes
+from .inverse_pose_geometry import PlanarArm, zero_pose_axes
 
 FAMILIES = ("waist and three pitch axes", "waist, three pitch axes and a wrist roll")
 
@@ -36,7 +36,7 @@ _LENGTH_TOL = 1e-9  # fraction of the arm's size within which two axes coincide
 
 
 @dataclass(frozen=True, eq=False)
-class LowDofGeometry:
+class LowDofGeometry(PlanarArm):
     """The closed-form geometry of a 4- or 5-joint pitch arm, in the world frame at q = 0 (m, rad).
 
     Plane coordinates: a point x of the arm's plane (with the waist turned back to q1 = 0) is the 2-D
@@ -120,19 +120,6 @@ class LowDofGeometry:
     d5: float
     tool_on_roll: bool
     scale: float
-
-    @property
-    def tol(self) -> float:
-        """Length (m) within which a target counts as on a boundary."""
-        return 1e-10 * self.scale
-
-    @property
-    def l_upper(self) -> float:
-        return float(math.hypot(*self.upper))
-
-    @property
-    def l_fore(self) -> float:
-        return float(math.hypot(*self.fore))
 
     def plane(self, v) -> np.ndarray:
         """Plane coordinates (2,) of a world vector v (3,) at q = 0 (no origin shift)."""

@@ -36,8 +36,29 @@ _ANGLE_TOL = 1e-9   # |sin| below which two axes count as parallel
 _LENGTH_TOL = 1e-9  # fraction of the arm's size within which two axes meet
 
 
+class PlanarArm:
+    """What a closed form's planar arm (an upper arm and a forearm turning about parallel axes) gives
+    its geometry record, from the record's ``upper`` and ``fore`` (each (2,), in the arm's plane, m)
+    and ``scale`` (the arm's size, m)."""
+
+    @property
+    def l_upper(self) -> float:
+        """Length of the upper arm (the shoulder axis to the elbow axis), m."""
+        return float(math.hypot(*self.upper))
+
+    @property
+    def l_fore(self) -> float:
+        """Length of the forearm in the arm's plane (the elbow axis to the planar arm's end), m."""
+        return float(math.hypot(*self.fore))
+
+    @property
+    def tol(self) -> float:
+        """Length (m) within which a target counts as on a boundary (snapped to it)."""
+        return 1e-10 * self.scale
+
+
 @dataclass(frozen=True, eq=False)
-class PoseGeometry:
+class PoseGeometry(PlanarArm):
     """What the closed-form pose IK of a 6R arm needs, in the world frame at q = 0 (m, rad).
 
     Attributes
@@ -99,20 +120,6 @@ class PoseGeometry:
     def __post_init__(self):
         object.__setattr__(self, "k", _constants(self))
 
-    @property
-    def l_upper(self) -> float:
-        """Length of the upper arm (axis 2 to axis 3), m."""
-        return float(math.hypot(*self.upper))
-
-    @property
-    def l_fore(self) -> float:
-        """Length of the forearm in the arm's plane (axis 3 to the planar arm's end), m."""
-        return float(math.hypot(*self.fore))
-
-    @property
-    def tol(self) -> float:
-        """Length (m) within which a target counts as on a boundary (snapped to it)."""
-        return 1e-10 * self.scale
 
 
 def zero_pose_axes(robot):
