@@ -17,6 +17,7 @@ from hypothesis import strategies as st
 import kinedyn as kd
 from kinedyn import Frame, Link, Robot
 from kinedyn.kinematics import inverse_pose as _po
+from kinedyn.kinematics import inverse_pose_one as _po1
 
 PI = math.pi
 LABELS = tuple(f"{a}-{w}" for a in ("front-up", "front-down", "back-up", "back-down") for w in ("noflip", "flip"))
@@ -187,7 +188,7 @@ def test_one_pose_path_equals_the_batched_path():
             g = robot.ik_geometry.pose
             done = 0
             for i in range(len(q)):
-                one = _po.solve_one(g, T[i])
+                one = _po1.solve_one(g, T[i])
                 if one is not None:   # None: a flagged case that only the batched path handles
                     ok = batch.valid[i]   # (an invalid slot holds each path's own nearest attempt)
                     np.testing.assert_array_equal(one[1], ok)

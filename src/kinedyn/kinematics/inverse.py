@@ -6,7 +6,7 @@ there is one:
 * positions, waist-shoulder-elbow arms (3 joints): :mod:`.inverse_analytic`, four branches;
 * poses, 6R arms with a spherical wrist after parallel axes 2 and 3 (the PUMA 560 and the "OPW"
   industrial arms with shoulder offsets) or with three parallel axes 2-4 (Universal Robots):
-  :mod:`.inverse_pose`, eight branches;
+  :mod:`.inverse_pose`, eight branches (one pose in plain floats: :mod:`.inverse_pose_one`);
 
 and otherwise a multi-start damped least-squares solver (:mod:`.inverse_numeric`) that keeps
 starting until a round of starts finds nothing new (:mod:`.inverse_numeric_solutions` turns it into a
@@ -31,6 +31,7 @@ from . import inverse_lm as _lm
 from . import inverse_lowdof as _lo
 from . import inverse_numeric as _nu
 from . import inverse_pose as _po
+from . import inverse_pose_one as _po1
 from ._input import joint_array
 from .inverse_analytic import BRANCHES, NotInFamilyError, canonical_branch
 from .inverse_geometry import IKGeometry
@@ -506,7 +507,7 @@ def _one_pose(robot, T):
     if (bottom != [0.0, 0.0, 0.0, 1.0] or not math.isfinite(sum(r0) + sum(r1) + sum(r2) + x + y + z)
             or max(abs(x), abs(y), abs(z)) > TARGET_BOUND or not _rigid_rows(r0, r1, r2)):
         return None
-    one = _po._one(geom.k1 if hasattr(geom, "k1") else _po._floats(geom), [r0, r1, r2], [x, y, z])
+    one = _po1._one(geom.k1 if hasattr(geom, "k1") else _po1._floats(geom), [r0, r1, r2], [x, y, z])
     if one is None:
         return None
     return _pose_result(robot, geom, T, *one)
@@ -526,7 +527,7 @@ def _rigid_rows(a, b, c):
 
 
 def _pose_result(robot, geom, T, q, valid):
-    """The :class:`IKSolutions` of one pose solved in plain floats (:func:`.inverse_pose.solve_one`: q a
+    """The :class:`IKSolutions` of one pose solved in plain floats (:func:`.inverse_pose_one.solve_one`: q a
     list of 48 floats, valid a list of 8 bools), with the angle rule applied here in plain floats too."""
     if robot.has_reversed_joints:   # the robot's own joint values (the rule wraps a -pi to pi)
         q = [x * s for x, s in zip(q, robot.direction.tolist() * 8, strict=True)]
@@ -565,7 +566,7 @@ def _readonly_array(values, shape):
 def _ik_pose(robot, geom, T, batch, q0, branch):
     labels = _po.POSE_BRANCHES
     if batch == () and branch is None and q0 is None:
-        one = _po.solve_one(geom, T)
+        one = _po1.solve_one(geom, T)
         if one is not None:
             return _pose_result(robot, geom, T, *one)
     N = int(math.prod(batch))

@@ -252,7 +252,8 @@ def _build(robot, family, h, o, T0, size) -> PoseGeometry:
 
 
 def _constants(g: PoseGeometry) -> dict:
-    """Derived constants of the solution (see :mod:`.inverse_pose`), as arrays and as floats."""
+    """Derived constants of the solution (see :mod:`.inverse_pose`), as arrays (the batched path) and as
+    floats (the one-pose path, :mod:`.inverse_pose_one`)."""
     h, o = g.h, g.o
     h1, h2 = h[0], h[1]
     k = {}
