@@ -288,8 +288,8 @@ def test_robot_command_prints_the_table_base_tool_and_notes_of_a_urdf(capsys):
     assert "gantry_xyz: 4 joints, modified DH (Craig)" in out
     assert "tool: xyz = (0.01, 0, 0) m, rpy = (0, 0.4, 0) rad" in out
     assert "base: xyz = (0, -0.2, 1.5) m, rpy = (1.5708, 0, 1.5708) rad" in out
-    assert "root link frame is the world frame, tip link tool the tool" in out
-    assert "joints: q1 x, q2 y, q3 z, q4 w" in out
+    assert "root link frame is the world frame; tip link tool is the tool frame (the default)" in out
+    assert "joints: q1 x (link bridge), q2 y (link carriage), q3 z (link ram), q4 w (link wrist)" in out
     code, out, err = _cli(capsys, "robot", DATA / "ur5e.urdf", "--json")
     info = __import__("json").loads(out)
     assert info["urdf"]["tip"] == "tool0" and info["links"][2]["name"] == "forearm_link"

@@ -65,7 +65,7 @@ def describe(robot) -> dict:
         row = {"i": i, "name": lk.name, "joint": lk.joint, "alpha": lk.alpha, "a": lk.a, "d": lk.d,
                "theta": lk.theta, "offset": lk.offset, "direction": lk.direction,
                "limits": None if lk.limits is None else list(lk.limits),
-               "velocity_limit": lk.velocity_limit, "effort_limit": lk.effort_limit,
+               "joint_name": lk.joint_name, "velocity_limit": lk.velocity_limit, "effort_limit": lk.effort_limit,
                "viscous": lk.viscous, "coulomb": lk.coulomb, "coulomb_negative": lk.coulomb_pair[0],
                "motor_inertia": lk.motor_inertia, "gear_ratio": lk.gear_ratio}
         if lk.inertial is None:
@@ -121,6 +121,18 @@ def render(robot, info: dict, deg: bool = False) -> str:
     out.append(f"distances between frame origins at q = 0 (m): {seg}")
     hand = [0.0 if abs(v) < 1e-12 * max(1.0, robot.reach) else v for v in info["hand_at_q0"]]
     out.append(f"hand at q = 0: {_vec(hand)} m")
+    named = [row for row in info["links"] if row["joint_name"] or row["name"] != f"link {row['i']}"]
+    if named:  # the joints' and links' own names (a URDF's), several a line, never one cut in two
+        names = [f"q{row['i']}" + (f" {row['joint_name']}" if row["joint_name"] else "")
+                 + (f" (link {row['name']})" if row["name"] != f"link {row['i']}" else "") for row in info["links"]]
+        line = "joints:"
+        for k, name in enumerate(names):
+            piece = f" {name}" + ("," if k < len(names) - 1 else "")
+            if len(line) + len(piece) > 110 and line.strip() != "joints:":
+                out.append(line)
+                line = " "
+            line += piece
+        out.append(line)
     turned = [str(row["i"]) for row in info["links"] if row["direction"] < 0]
     if turned:
         out.append(f"joint{'s' if len(turned) > 1 else ''} {', '.join(turned)} turn{'' if len(turned) > 1 else 's'} "
@@ -202,14 +214,6 @@ def _drive_lines(info: dict) -> list[str]:
         ["  " + line for line in text_table(head, body)]
 
 
-def urdf_lines(arm) -> list[str]:
-    """Where a URDF arm came from: root, tip, joints, and what the import left out."""
-    out = [f"read from {arm.source}: root link {arm.root} is the world frame, tip link {arm.tip} the tool",
-           "  joints: " + ", ".join(f"q{i} {name}" for i, name in enumerate(arm.joints, 1))]
-    out += [f"  note: {note}" for note in arm.notes]
-    return out
-
-
 def run(args) -> int:
     from ._common import UsageError
 
@@ -228,18 +232,15 @@ def run(args) -> int:
 
     if args.robot and not os.path.exists(args.robot) and builtin_source(args.robot):
         info["source"] = builtin_source(args.robot)
-    arm = None
-    if args.robot and args.robot.lower().endswith(".urdf"):
-        from ..io.urdf_read import read_urdf
-
-        arm = read_urdf(args.robot, tip=args.tip)
-        info["urdf"] = {"source": arm.source, "root": arm.root, "tip": arm.tip, "joints": list(arm.joints),
-                        "notes": list(arm.notes)}
+    src = robot.source
+    if src is not None and src.kind == "urdf":  # where the arm came from: robot.source (model/source.py)
+        info["urdf"] = {"source": src.file, "root": src.root, "tip": src.tip, "tip_given": src.tip_given,
+                        "chain": list(src.chain), "joints": list(src.joints), "notes": list(src.notes)}
     if emit_json(args, info):
         return 0
     print(render(robot, info, deg=args.deg))
-    if arm is not None:
-        print("\n" + "\n".join(urdf_lines(arm)))
+    if src is not None and src.kind == "urdf":
+        print("\n" + "\n".join(src.lines()))
     for line in wrote_lines(args):
         print(line)
     return 0

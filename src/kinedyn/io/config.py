@@ -24,11 +24,11 @@ The schema (a public contract, see the README and docs/conventions.md)::
 
 Optional keys beyond that: per link ``theta`` (fixed angle, used by prismatic joints), ``viscous``,
 ``coulomb`` (a number, or ``[negative, positive]`` when the directions differ), ``motor_inertia``,
-``gear_ratio``, ``velocity_limit`` and ``effort_limit`` (the joint's rated speed and torque) and
-``name``; a ``[base]`` table (same forms as ``[tool]``) and a ``[payload]``
-table (``mass``, ``com`` and ``inertia``, by default a point mass at the tool point). Unknown keys
-are errors. Every error is a :class:`ConfigError` with one line that names the file, the table and
-the key, e.g. ``my_arm.toml: link 2: mass must be >= 0, got -1``.
+``gear_ratio``, ``velocity_limit`` and ``effort_limit`` (the joint's rated speed and torque),
+``name`` and ``joint_name`` (the joint's own name, as a URDF file names it); a ``[base]`` table (same
+forms as ``[tool]``) and a ``[payload]`` table (``mass``, ``com`` and ``inertia``, by default a point
+mass at the tool point). Unknown keys are errors. Every error is a :class:`ConfigError` with one line
+that names the file, the table and the key, e.g. ``my_arm.toml: link 2: mass must be >= 0, got -1``.
 
 :func:`save_robot` (in :mod:`.robot_write`) writes every float with ``repr`` and angles in radians, so
 ``load_robot(p) == robot`` after ``save_robot(robot, p)``, bit for bit.
@@ -47,7 +47,7 @@ from pathlib import Path
 
 from .._checks import MAX_JOINTS, printable
 from ..errors import InputError
-from ..model import CONVENTIONS, Frame, Inertial, Link, ModelError, Robot
+from ..model import CONVENTIONS, Frame, Inertial, Link, ModelError, Robot, RobotSource
 
 __all__ = ["ConfigError", "load_robot", "robot_from_dict", "robot_from_toml"]
 
@@ -58,7 +58,8 @@ class ConfigError(InputError):
 
 _TOP_KEYS = ("name", "convention", "angle_unit", "gravity", "link", "tool", "base", "payload")
 _LINK_KEYS = ("alpha", "a", "d", "offset", "joint", "direction", "limits", "mass", "com", "inertia", "theta",
-              "viscous", "coulomb", "motor_inertia", "gear_ratio", "velocity_limit", "effort_limit", "name")
+              "viscous", "coulomb", "motor_inertia", "gear_ratio", "velocity_limit", "effort_limit", "name",
+              "joint_name")
 _DH_KEYS = ("alpha", "a", "theta", "d")
 _FRAME_KEYS = _DH_KEYS + ("convention", "xyz", "rpy", "matrix")
 _PAYLOAD_KEYS = ("mass", "com", "inertia")
@@ -87,6 +88,8 @@ def load_robot(path, tip: str | None = None) -> Robot:
     Returns
     -------
     Robot
+        With ``.source`` (:class:`kinedyn.model.RobotSource`) saying where it came from: the file, or
+        the built-in arm; for a URDF the chain, the tip, the joint names and the import's notes.
 
     Raises
     ------
@@ -111,7 +114,8 @@ def load_robot(path, tip: str | None = None) -> Robot:
         return read_urdf(path, tip=tip).robot
     if tip is not None:
         raise ConfigError(f"{path}: tip is for URDF files (a TOML robot file is one chain already)")
-    return robot_from_toml(read_text_file(path), source=str(path), default_name=printable(path.stem))
+    robot = robot_from_toml(read_text_file(path), source=str(path), default_name=printable(path.stem))
+    return robot.replace(source=RobotSource("toml", file=str(path)))
 
 
 
@@ -407,6 +411,10 @@ def _link(ctx, i, t) -> Link:
     name = t.get("name", where)
     if not isinstance(name, str):
         ctx.fail(where, f"name must be a string, got {_show(name)}")
+    if "joint_name" in t:
+        if not isinstance(t["joint_name"], str):
+            ctx.fail(where, f"joint_name must be a string, got {_show(t['joint_name'])}")
+        kw["joint_name"] = t["joint_name"]
     link = Link(**kw, name=where)  # ModelError messages then start with "link i:"
     return link if name == where else link.replace(name=name)
 

@@ -49,6 +49,8 @@ def robot_to_dict(robot: Robot) -> dict:
                 row[key] = getattr(lk, key)
         if lk.name != f"link {i}":
             row["name"] = lk.name
+        if lk.joint_name:
+            row["joint_name"] = lk.joint_name
         links.append(row)
     out["link"] = links
     for key in ("tool", "base"):
@@ -108,7 +110,9 @@ def _toml_value(v) -> str:
 def robot_to_toml(robot: Robot) -> str:
     """The TOML text :func:`save_robot` writes (floats with ``repr``, angles in radians)."""
     data = robot_to_dict(robot)
-    lines = ["# kinedyn robot description (written by kinedyn.save_robot; SI units, angles in rad)", ""]
+    lines = ["# kinedyn robot description (written by kinedyn.save_robot; SI units, angles in rad)"]
+    lines += ["# " + "".join(ch if ch.isprintable() else " " for ch in line.strip())
+              for line in _source_lines(robot.source)] + [""]
     lines += [f"{key} = {_toml_value(data[key])}" for key in ("name", "convention", "angle_unit",
                                                                  "gravity")]
     for row in data["link"]:
@@ -117,6 +121,14 @@ def robot_to_toml(robot: Robot) -> str:
         if key in data:
             lines += ["", f"[{key}]"] + [f"{k} = {_toml_value(v)}" for k, v in data[key].items()]
     return "\n".join(lines) + "\n"
+
+
+def _source_lines(source) -> list[str]:
+    """Where a robot read from URDF came from (its chain, tip and the import's notes), as the file's first
+    comments: the TOML file is then the whole story of the arm. Nothing for other robots."""
+    if source is None or source.kind != "urdf":
+        return []
+    return ["converted from " + source.lines()[0].removeprefix("read from ")] + source.lines()[1:]
 
 
 def save_robot(robot: Robot, path) -> Path:

@@ -54,15 +54,36 @@ def _inertial(mass, com, inertia, R=None, indent="    ") -> list[str]:
     ]
 
 
-def _names(robot) -> list[str]:
-    out, seen = [], set()
-    for i, lk in enumerate(robot.links, 1):
-        base = re.sub(r"[^A-Za-z0-9_]+", "_", lk.name).strip("_") or f"link_{i}"
-        if base == f"link{i}" or base in seen or base in ("world", "base_link", "tool"):
-            base = f"link_{i}"
-        seen.add(base)
-        out.append(base)
+_PLAIN = re.compile(r"[A-Za-z0-9_./-]+")
+
+
+def _unique(wanted, fallback, taken) -> list[str]:
+    """Names as wanted where they are plain URDF names (letters, digits, ``_ . / -``) and not taken,
+    else the wanted one cleaned (other characters as ``_``), else ``fallback.format(i)``; each one added
+    to ``taken``."""
+    out = []
+    for i, name in enumerate(wanted, 1):
+        clean = name if _PLAIN.fullmatch(name) else re.sub(r"[^A-Za-z0-9_]+", "_", name).strip("_")
+        if not clean or clean in taken:
+            clean, k = fallback.format(i), 1
+            while clean in taken:
+                k += 1
+                clean = f"{fallback.format(i)}_{k}"
+        taken.add(clean)
+        out.append(clean)
     return out
+
+
+def _names(robot) -> tuple[list[str], list[str]]:
+    """The URDF link and joint names of the arm's links: each link's ``name`` and ``joint_name`` as they
+    are where they can be (a URDF read by kinedyn gets its own names back), else ``link_i`` and
+    ``joint_i``; never one of the names the export gives its fixed frames."""
+    n = robot.dof
+    links = _unique([lk.name for lk in robot.links], "link_{}",
+                    {"world", "base_link", "tool"} | {f"frame_{i}" for i in range(1, n + 1)})
+    joints = _unique([lk.joint_name for lk in robot.links], "joint_{}",
+                     {"base_joint", "tool_joint"} | {f"frame_{i}_joint" for i in range(1, n + 1)})
+    return links, joints
 
 
 def to_urdf(robot) -> str:
@@ -70,14 +91,16 @@ def to_urdf(robot) -> str:
 
     Links: ``world`` -> (fixed, the robot's base pose) ``base_link`` -> ``link_1`` ... ``link_n``
     -> (fixed) ``tool``, plus ``frame_i`` for standard DH link frames (the tool then hangs from
-    ``frame_n``, the frame kinedyn's tool is given in). Joints ``joint_1`` ...
-    ``joint_n`` are "revolute" (with limits), "continuous" (revolute without limits) or
+    ``frame_n``, the frame kinedyn's tool is given in); the links are named after the robot's links
+    where their names are plain URDF names (an arm read from URDF keeps its own). Joints are named
+    after each link's ``joint_name`` in the same way, else ``joint_1`` ... ``joint_n``; they are
+    "revolute" (with limits), "continuous" (revolute without limits) or
     "prismatic" (without limits written as +-1e3 m). Viscous and Coulomb friction go to
     ``<dynamics damping friction>``; a payload is the ``tool`` link's inertial.
     Every number is written with full precision (``repr``), so a parser gets the same model.
     """
     mdh = robot.convention == "mdh"
-    names = _names(robot)
+    names, joint_names = _names(robot)
     links = robot.links
     title = escape(robot.name).replace("--", "- -")  # "--" may not appear in an XML comment
     out = ['<?xml version="1.0"?>',
@@ -108,9 +131,9 @@ def to_urdf(robot) -> str:
             kind = "revolute" if lk.limits is not None else "continuous"
         else:
             kind = "prismatic"
-        out += [f'  <joint name="joint_{i + 1}" type="{kind}">',
-                f'    <parent link="{parent}"/>',
-                f'    <child link="{name}"/>',
+        out += [f"  <joint name={quoteattr(joint_names[i])} type=\"{kind}\">",
+                f"    <parent link={quoteattr(parent)}/>",
+                f"    <child link={quoteattr(name)}/>",
                 f"    {_origin(T)}",
                 '    <axis xyz="0 0 1"/>' if lk.direction > 0 else
                 '    <axis xyz="0 0 -1"/> <!-- direction = -1: the joint turns the other way -->']
@@ -133,7 +156,7 @@ def to_urdf(robot) -> str:
                 "URDF has one value, the larger is written -->"
             out.append(f'    <dynamics damping="{_num(lk.viscous)}" friction="{_num(max(neg, pos))}"/>' + note)
         out.append("  </joint>")
-        out.append(f'  <link name="{name}">')
+        out.append(f"  <link name={quoteattr(name)}>")
         if lk.inertial is not None:
             I = lk.inertial
             if mdh:
@@ -145,15 +168,15 @@ def to_urdf(robot) -> str:
         if not mdh:
             F = dh_matrix(lk.alpha, lk.a, 0.0, 0.0, "dh")
             out += [f'  <joint name="frame_{i + 1}_joint" type="fixed">',
-                    f'    <parent link="{name}"/>',
+                    f"    <parent link={quoteattr(name)}/>",
                     f'    <child link="frame_{i + 1}"/>',
                     f"    {_origin(F)}",
                     "  </joint>",
                     f'  <link name="frame_{i + 1}"/>']
         if lk.motor_inertia or lk.gear_ratio != 1.0:
-            out += [f'  <transmission name="joint_{i + 1}_transmission">',
+            out += [f"  <transmission name={quoteattr(joint_names[i] + '_transmission')}>",
                     "    <type>transmission_interface/SimpleTransmission</type>",
-                    f'    <joint name="joint_{i + 1}"/>',
+                    f"    <joint name={quoteattr(joint_names[i])}/>",
                     f'    <actuator name="motor_{i + 1}">',
                     f"      <mechanicalReduction>{_num(lk.gear_ratio)}</mechanicalReduction>",
                     "    </actuator>",
@@ -167,7 +190,7 @@ def to_urdf(robot) -> str:
     if not mdh:
         parent = f"frame_{len(links)}"
     out += ['  <joint name="tool_joint" type="fixed">',
-            f'    <parent link="{parent}"/>',
+            f"    <parent link={quoteattr(parent)}/>",
             '    <child link="tool"/>',
             f"    {_origin(T_tool)}",
             "  </joint>",

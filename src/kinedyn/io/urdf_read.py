@@ -19,7 +19,10 @@ declarations and entities (so no entity expansion and no external files), and bu
 - each link's inertial (mass, centre of mass, inertia tensor) merged over the URDF links it carries
   and re-expressed in its DH link frame; links off the chain behind a moving joint are carried
   with that joint held at 0 (and said so in the notes);
-- link names: DH link i is named after the child link of the chain's joint i.
+- link names: DH link i is named after the child link of the chain's joint i, and its
+  ``joint_name`` is joint i's name (the URDF export writes both back);
+- ``robot.source`` (:class:`kinedyn.model.RobotSource`): the file, the chain root to tip, whether
+  the tip was given, the joint names and the notes, so the arm says where it came from.
 
 Refused with one line naming the file, the line, the joint or link and the problem: floating and
 planar joints, mimic joints on the chain, closed loops, several roots, xacro macros and ${...} expressions. Visuals,
@@ -45,7 +48,7 @@ import numpy as np
 
 from ..errors import InputError
 from ..kinematics.mdh_fit import mdh_from_axes
-from ..model import Frame, Inertial, Link, ModelError, Robot
+from ..model import Frame, Inertial, Link, ModelError, Robot, RobotSource
 from ..transforms import invert, matrix_to_rpy, rpy_to_matrix
 from .config import ConfigError, read_file_bytes
 
@@ -231,7 +234,7 @@ def robot_from_urdf(text, source: str = "<string>", tip: str | None = None) -> U
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         try:
-            arm = _build(rd, root_el, links, joints, root, path)
+            arm = _build(rd, root_el, links, joints, root, path, tip is not None)
         except ModelError as exc:
             raise ConfigError(f"{source}: {exc}") from None
     for w in caught:
@@ -387,7 +390,7 @@ def _default_tip(rd, links, joints, children, path_to):
     rd.fail(None, "tip", f"the tree has several leaves: {'; '.join(groups)}: {_TIP_HINT}")
 
 
-def _build(rd, root_el, links, joints, root, path) -> URDFArm:
+def _build(rd, root_el, links, joints, root, path, tip_given) -> URDFArm:
     moving = [j for j in path if j.kind in _MOVING]
     index = {j.name: k for k, j in enumerate(moving, 1)}
     # every link's pose at q = 0 and the chain body it rides on (0: the base)
@@ -468,7 +471,7 @@ def _build(rd, root_el, links, joints, root, path) -> URDFArm:
         out.append(Link(alpha=alpha, a=a, d=d, offset=theta if rev else 0.0, theta=0.0 if rev else theta,
                         joint="revolute" if rev else "prismatic", direction=directions[k - 1], limits=limits,
                         inertial=inertials[k - 1], viscous=viscous, coulomb=coulomb,
-                        gear_ratio=_reduction(rd, root_el, j.name), name=j.child,
+                        gear_ratio=_reduction(rd, root_el, j.name), name=j.child, joint_name=j.name,
                         velocity_limit=rated["velocity"], effort_limit=rated["effort"]))
     if held:
         mimic = [name for name in held if joints[name].el.find("mimic") is not None]
@@ -489,7 +492,11 @@ def _build(rd, root_el, links, joints, root, path) -> URDFArm:
     if soft:
         rd.notes.append(f"<safety_controller> soft limits ignored (the <limit> is read): {', '.join(soft)}")
     name = root_el.get("name") or Path(rd.source).stem
-    robot = Robot(out, convention="mdh", tool=_xyz_rpy(fit.tool), base=_xyz_rpy(fit.base), name=name)
+    chain = (root,) + tuple(j.child for j in path)
+    source = RobotSource("urdf", file=rd.source, chain=chain, tip_given=tip_given,
+                         joints=tuple(j.name for j in moving), notes=tuple(rd.notes))
+    robot = Robot(out, convention="mdh", tool=_xyz_rpy(fit.tool), base=_xyz_rpy(fit.base), name=name,
+                  source=source)
     return URDFArm(robot=robot, joints=tuple(j.name for j in moving), root=root, tip=tip,
                    link_frames=link_frames, notes=tuple(rd.notes), source=rd.source)
 

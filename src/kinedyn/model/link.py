@@ -198,6 +198,10 @@ class Link:
     velocity_limit, effort_limit : float or None
         The joint's rated speed (rad/s, m/s) and torque (N m, N), > 0, or None (unknown): carried
         from and to URDF ``<limit velocity= effort=>`` and shown by ``kinedyn robot``.
+    joint_name : str
+        The joint's own name, where it has one apart from the link's (a URDF ``<joint name=>``, kept
+        by the import and written back by the URDF export and the TOML writer); "" (default): none,
+        the export calls it ``joint_i``.
     """
 
     alpha: float = 0.0
@@ -217,9 +221,11 @@ class Link:
     direction: int = 1
     velocity_limit: float | None = None
     effort_limit: float | None = None
+    joint_name: str = ""
 
     def __post_init__(self):
         name_text(self.name, "link name")
+        name_text(self.joint_name, f"{self.name or 'link'}: joint_name")
         where = self.name or "link"
         for key in ("alpha", "a", "d", "offset", "theta", "viscous", "coulomb", "motor_inertia",
                     "gear_ratio"):
@@ -286,7 +292,7 @@ class Link:
     def _key(self):
         return (self.alpha, self.a, self.d, self.offset, self.joint, self.limits, self.inertial,
                 self.theta, self.viscous, self.coulomb, self.motor_inertia, self.gear_ratio, self.name,
-                self.coulomb_negative, self.direction, self.velocity_limit, self.effort_limit)
+                self.coulomb_negative, self.direction, self.velocity_limit, self.effort_limit, self.joint_name)
 
     def __eq__(self, other):
         if not isinstance(other, Link):

@@ -240,6 +240,11 @@ def builtin_source(name: str) -> str | None:
 
 
 def builtin_robot(name: str) -> Robot | None:
-    """The built-in arm called ``name`` (see :data:`BUILTIN`), or None."""
+    """The built-in arm called ``name`` (see :data:`BUILTIN`), or None; its ``source`` says it is
+    that built-in arm and cites where its numbers come from."""
+    from .source import RobotSource
+
     make = BUILTIN.get(name)
-    return None if make is None else make()
+    if make is None:
+        return None
+    return make().replace(source=RobotSource("builtin", name=name, citation=builtin_source(name)))

@@ -15,6 +15,7 @@ from ..transforms import dh_matrix, matrix_to_rpy, xyz_rpy_to_matrix
 from ._validate import ModelError, finite_array, finite_float, name_text, readonly
 from .chain import joint_frames
 from .link import Inertial, Link
+from .source import RobotSource
 
 CONVENTIONS = ("mdh", "dh")
 
@@ -119,6 +120,10 @@ class Robot:
     name : str
     payload : Inertial or None
         A rigid payload fixed to the tool frame (expressed in the tool frame).
+    source : RobotSource or None
+        Where the robot came from (a URDF file with its chain, tip and import notes; a TOML file; a
+        built-in arm), set by :func:`kinedyn.load_robot`; None for a robot built in code. Not part of
+        equality.
 
     Attributes ``alpha, a, d, theta, offset`` are (n,) arrays of the DH columns, ``direction`` an
     (n,) float array of +1 and -1 (the DH joint variable is ``offset + direction * q``, see
@@ -135,6 +140,7 @@ class Robot:
     gravity: np.ndarray = (0.0, 0.0, -9.81)
     name: str = "robot"
     payload: Inertial | None = None
+    source: RobotSource | None = None
 
     def __post_init__(self):
         if self.convention not in CONVENTIONS:
@@ -156,6 +162,8 @@ class Robot:
         object.__setattr__(self, "name", name_text(str(self.name), "name"))
         if self.payload is not None and not isinstance(self.payload, Inertial):
             raise ModelError("payload must be an Inertial")
+        if self.source is not None and not isinstance(self.source, RobotSource):
+            raise ModelError(f"source must be a RobotSource, got {type(self.source).__name__}")
         for key in ("alpha", "a", "d", "theta", "offset", "direction"):
             object.__setattr__(self, key, readonly([float(getattr(lk, key)) for lk in named]))
         mask = np.array([lk.is_revolute for lk in named])
@@ -340,7 +348,7 @@ class Robot:
         raise AttributeError(f"'Robot' object has no attribute {name!r}{where}")
 
     # -- equality --------------------------------------------------------------------------------
-    def _key(self):
+    def _key(self):  # source (where it came from) is not part of what the robot is
         return (self.links, self.convention, self.tool, self.base, self.gravity.tobytes(), self.name,
                 self.payload)
 

@@ -1,0 +1,81 @@
+"""Where a robot description came from: :class:`RobotSource`, kept on the robot as ``Robot.source``."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from ._validate import ModelError
+
+KINDS = ("urdf", "toml", "builtin")
+
+
+@dataclass(frozen=True)
+class RobotSource:
+    """Where a robot came from, as ``robot.source`` (None for a robot built in code).
+
+    Set by :func:`kinedyn.load_robot` (a TOML or URDF file, a built-in arm's name) and by
+    :func:`kinedyn.io.urdf_read.read_urdf`; kept by :meth:`Robot.replace` and its kin, and not part of
+    a robot's equality (the same arm read from a URDF file or from the TOML file written from it is
+    the same robot). :meth:`lines` says it as ``kinedyn robot`` prints it.
+
+    Attributes
+    ----------
+    kind : {"urdf", "toml", "builtin"}
+    file : str or None
+        The file as it was given (a URDF read from text: "<string>"); None for a built-in arm.
+    name : str or None
+        The built-in arm's name (``"ur5e"``).
+    citation : str or None
+        A built-in arm: where its numbers come from (:func:`kinedyn.model.presets.builtin_source`).
+    chain : tuple of str
+        URDF: the links from the root link (the world frame) to the tip link (the tool frame).
+    tip_given : bool
+        URDF: True when the tip was chosen with ``tip=`` (``--tip``), False when taken by default.
+    joints : tuple of str
+        URDF: the names of the chain's moving joints, base to tip (joint i is q[i - 1]).
+    notes : tuple of str
+        URDF: what the import left out, held or changed (meshes, joints off the chain, ...).
+    """
+
+    kind: str
+    file: str | None = None
+    name: str | None = None
+    citation: str | None = None
+    chain: tuple = ()
+    tip_given: bool = False
+    joints: tuple = ()
+    notes: tuple = ()
+
+    def __post_init__(self):
+        if self.kind not in KINDS:
+            raise ModelError(f"source: kind must be one of {', '.join(KINDS)}, got {self.kind!r}")
+        for key in ("chain", "joints", "notes"):
+            object.__setattr__(self, key, tuple(str(x) for x in getattr(self, key)))
+
+    @property
+    def root(self) -> str | None:
+        """URDF: the root link (the world frame), or None."""
+        return self.chain[0] if self.chain else None
+
+    @property
+    def tip(self) -> str | None:
+        """URDF: the tip link (the tool frame), or None."""
+        return self.chain[-1] if self.chain else None
+
+    def lines(self) -> list[str]:
+        """Where the arm came from, as lines of text: the file (or the built-in arm and its source); for
+        a URDF the chain, the root and tip and the import's notes (one ``note:`` line each). The joint
+        names are the links' ``joint_name``."""
+        if self.kind == "builtin":
+            out = [f"built-in arm {self.name}"]
+            return out + ([f"  source: {self.citation}"] if self.citation else [])
+        if self.kind == "toml":
+            return [f"read from {self.file} (kinedyn robot file)"]
+        links = self.chain if len(self.chain) <= 12 else self.chain[:3] + ("...",) + self.chain[-3:]
+        how = "chosen with tip=" if self.tip_given else "the default"
+        import textwrap
+
+        out = textwrap.wrap(f"read from {self.file} (URDF): chain {' -> '.join(links)}", width=110,
+                            subsequent_indent="    ", break_on_hyphens=False, break_long_words=False)
+        out.append(f"  root link {self.root} is the world frame; tip link {self.tip} is the tool frame ({how})")
+        return out + [f"  note: {note}" for note in self.notes]
