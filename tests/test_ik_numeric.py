@@ -703,3 +703,27 @@ def test_damped_step_component_major_equals_numpy_solve(n):
         # there, the least-squares step: never a larger residual than no step at all
         resid = np.linalg.norm(np.einsum("mij,mj->mi", A[failed], x[failed]) - g[failed], axis=-1)
         assert np.all(resid <= np.linalg.norm(g[failed], axis=-1) * (1 + 1e-9))
+
+
+def test_valley_curves_traced_together_give_each_seed_maker_what_it_gets_alone():
+    """A round's fold and valley curves go through one trace (trace_together): on PUMA 560 poses with the
+    elbow nearly folded (near-flat valleys) and nearly stretched (folds), the fold seeds of the closed-form
+    solutions and the valley seeds of points moved off them are the same traced together as traced alone,
+    and some of each are made (the test sees traced rows, not only the early returns)."""
+    from kinedyn.kinematics import inverse_valley as va
+    from kinedyn.kinematics.inverse_lm import arm_size
+
+    rng = np.random.default_rng(5)
+    poses = [_puma_elbow_poses(rng, 3, 0.3, puma_stretched_elbow_q3() + k * PI, (-3.5, -2.5), 0) for k in (0, 1)]
+    robot, L = poses[0][0], arm_size(kd.puma560())
+    q = np.concatenate([p[3].q[p[3].reaches] for p in poses])                                 # (P, 6)
+    T = np.concatenate([np.repeat(p[2], p[3].reaches.sum(-1), axis=0) for p in poses])
+    tp, tR = T[:, :3, 3], T[:, :3, :3]
+    off = q + 1e-4 * rng.normal(size=q.shape)
+    alone = [va.fold_seeds(robot, q, tp, tR, L), va.valley_seeds(robot, off, tp, tR, L)]
+    together = va.trace_together(robot, L, None, [va.fold_seeds_maker(robot, q, tp, tR, L),
+                                                  va.valley_seeds_maker(robot, off, tp, tR, L)])
+    assert alone[0][1].any() and alone[1][1].any()
+    for a, b in zip(alone, together, strict=True):
+        for x, y in zip(a, b, strict=True):
+            np.testing.assert_allclose(x, y, rtol=0, atol=1e-12)

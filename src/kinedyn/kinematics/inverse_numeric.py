@@ -24,7 +24,7 @@ from .. import _batch
 from .._checks import finite_array
 from ..errors import InputError
 from .inverse_lm import NEAR, _task, joint_distance, polish, root_weights, solve
-from .inverse_valley import FOLD_SIGMA, VALLEY_SIGMA, fold_seeds, valley_seeds
+from .inverse_valley import FOLD_SIGMA, VALLEY_SIGMA, fold_seeds_maker, trace_together, valley_seeds_maker
 
 DEDUPE = 1e-6  # solutions closer than this (rad, or fraction of the arm's size) are the same one
 FLAT_BAND = 1e-2  # ... and closer than this, the same one where sigma says so (_add_distinct, flat):
@@ -221,21 +221,24 @@ def search_chunk(robot, tp, tR, q0, n_starts: int, seed: int, tol: float, max_it
     """Every distinct solution for each target, in rounds, until a round finds nothing new.
 
     Round 0 runs ``q0`` (where given) and ``n_starts`` random starts; each later round runs the
-    family seeds (:func:`family_seeds`) and fold seeds (:func:`fold_seeds`) of the solutions the last
-    round found first, that are not already near a known solution, then the valley seeds
-    (:func:`valley_seeds`) of its best :data:`VALLEY_STARTS` end points that stopped short with a scaled
-    residual below :data:`VALLEY`, topped up with random starts to :func:`later_starts` (half of
-    ``n_starts``). A target whose round found nothing new is done (``exhausted``), unless an odd
-    number of its solutions are near a fold (sigma < :data:`FOLD_SIGMA`): near a fold solutions come
-    in pairs, so a twin is missing, and one more round runs the fold seeds of those not yet traced
-    the whole way (:func:`fold_seeds` with :data:`TRACE_STEPS`). After ``max_rounds`` the search
-    stops anyway.
+    family seeds (:func:`family_seeds`) and fold seeds
+    (:func:`~kinedyn.kinematics.inverse_valley.fold_seeds`) of the solutions the last round found first,
+    that are not already near a known solution, then the valley seeds
+    (:func:`~kinedyn.kinematics.inverse_valley.valley_seeds`) of its best :data:`VALLEY_STARTS` end points
+    that stopped short with a scaled residual below :data:`VALLEY`, topped up with random starts to
+    :func:`later_starts` (half of ``n_starts``). A target whose round found nothing new is done
+    (``exhausted``), unless an odd number of its solutions are near a fold (sigma < :data:`FOLD_SIGMA`):
+    near a fold solutions come in pairs, so a twin is missing, and one more round runs the fold seeds of
+    those not yet traced the whole way (``fold_seeds`` with
+    :data:`~kinedyn.kinematics.inverse_valley.TRACE_STEPS`). After ``max_rounds`` the search stops anyway.
     Random starts come from ``(seed, round)`` and are the same for every target, and the seeds of a
     target depend on its own solutions only, so a batch gives what one target at a time does.
 
     All starts of all targets of a round go through one :func:`~kinedyn.kinematics.inverse_lm.solve`
     call (flat arrays); end points that stopped within :data:`~kinedyn.kinematics.inverse_lm.NEAR` of
-    their target without converging are polished (:func:`~kinedyn.kinematics.inverse_lm.polish`).
+    their target without converging are polished (:func:`~kinedyn.kinematics.inverse_lm.polish`), and
+    the valley curves the next round's seeds need (fold, retrace and valley seeds) are traced in one call
+    (:func:`~kinedyn.kinematics.inverse_valley.trace_together`).
     """
     B, n = tp.shape[0], robot.dof
     rev = robot.revolute
@@ -323,16 +326,20 @@ def search_chunk(robot, tp, tR, q0, n_starts: int, seed: int, tol: float, max_it
         active = active[~done]
         if active.size == 0:
             break
-        seeds, seed_owner = _next_seeds(sols, before, count, active, robot, L, tp, tR, weights, sig, traced)
+        # the next round's seeds, all their valley curves traced in one call (trace_together)
+        makers = [_next_seeds(sols, before, count, active, robot, L, tp, tR, weights, sig, traced)]
         if retrace.size:
-            ts, to = _trace_seeds(sols, count, retrace, sig, traced, robot, L, tp, tR, weights)
-            seeds, seed_owner = np.concatenate([seeds, ts]), np.concatenate([seed_owner, to])
+            makers.append(_trace_seeds(sols, count, retrace, sig, traced, robot, L, tp, tR, weights))
         short = short[np.isin(owner[short], active)]
+        o = owner[short]
         if short.size:
-            o = owner[short]
-            vs, made = valley_seeds(robot, q[short], tp[o], None if tR is None else tR[o], L, weights)
-            seeds = np.concatenate([seeds, vs[made]])
-            seed_owner = np.concatenate([seed_owner, np.concatenate([o, o])[made]])
+            makers.append(valley_seeds_maker(robot, q[short], tp[o], None if tR is None else tR[o], L, weights))
+        made = trace_together(robot, L, weights, makers)
+        if short.size:
+            vs, ok = made.pop()
+            made.append((vs[ok], np.concatenate([o, o])[ok]))
+        seeds = np.concatenate([m[0] for m in made])
+        seed_owner = np.concatenate([m[1] for m in made])
     K = max(1, int(count.max()) if B else 1)
     if sols.shape[1] < K:
         sols = np.concatenate([sols, np.zeros((B, K - sols.shape[1], n))], axis=1)
@@ -343,15 +350,17 @@ def search_chunk(robot, tp, tR, q0, n_starts: int, seed: int, tol: float, max_it
 
 def _trace_seeds(sols, count, targets, sig, traced, robot, L, tp, tR, weights=None):
     """The fold seeds (P, n) of the solutions of targets (T,) near a fold whose valley curve was not yet
-    traced the whole way (:func:`fold_seeds` with :data:`TRACE_STEPS`), and the target of each (P,),
+    traced the whole way (``fold_seeds`` with ``TRACE_STEPS``), and the target of each (P,),
     less those with a known solution nearer than a quarter of the distance to the twin they aim at (at
-    most 0.1 rad); ``traced`` is set for them."""
+    most 0.1 rad); ``traced`` is set for them. A seed maker for
+    :func:`~kinedyn.kinematics.inverse_valley.trace_together`."""
     n = sols.shape[-1]
     kept = np.arange(sols.shape[1]) < count[targets, None]
     b, k = np.nonzero(kept & (sig[targets] < FOLD_SIGMA) & ~traced[targets])
     b = targets[b]
     traced[b, k] = True
-    fold, made, dist, _ = fold_seeds(robot, sols[b, k], tp[b], None if tR is None else tR[b], L, weights)
+    fold, made, dist, _ = yield from fold_seeds_maker(robot, sols[b, k], tp[b], None if tR is None else tR[b], L,
+                                                      weights)
     known = sols[b, : int(count[b].max())]                                          # (P, K, n)
     d = joint_distance(fold[:, :, None], known[:, None], robot.revolute, L)         # (P, 2, K)
     have = (np.arange(known.shape[1]) < count[b, None])[:, None]
@@ -363,10 +372,11 @@ def _next_seeds(sols, before, count, active, robot, L, tp, tR, weights, sig, tra
     """The seeds (P, n) of the solutions each active target found in the last round
     (``sols[b, before[b]:count[b]]``) and the target of each (P,), in target order: their family
     seeds (:func:`family_seeds`) less those within SEED_NEAR of one of its known solutions, then
-    their fold seeds (:func:`fold_seeds`: the straight step, or on a near-flat valley the whole curve)
+    their fold seeds (``fold_seeds``: the straight step, or on a near-flat valley the whole curve)
     less those with a known solution nearer than a quarter of the distance to the twin they aim at (at
     most 0.1 rad). Writes the solutions' smallest singular values into ``sig`` and sets ``traced``
-    where the whole curve was traced."""
+    where the whole curve was traced. A seed maker for
+    :func:`~kinedyn.kinematics.inverse_valley.trace_together`."""
     n = sols.shape[-1]
     new = count[active] - before[active]
     width = int(new.max()) if active.size else 0
@@ -385,8 +395,8 @@ def _next_seeds(sols, before, count, active, robot, L, tp, tR, weights, sig, tra
     ok &= ~np.any((d < SEED_NEAR) & have, axis=-1)
     # fold seeds of the fresh solutions
     owner = np.broadcast_to(active[:, None], fresh.shape)[fresh]
-    fold, made, sep, sigma = fold_seeds(robot, q[fresh], tp[owner], None if tR is None else tR[owner], L, weights,
-                                        steps=1)
+    fold, made, sep, sigma = yield from fold_seeds_maker(robot, q[fresh], tp[owner], None if tR is None else tR[owner],
+                                                         L, weights, steps=1)
     sig[owner, cols[fresh]] = sigma
     traced[owner, cols[fresh]] = sigma < VALLEY_SIGMA      # traced the whole way already
     fold_ok = np.zeros(fresh.shape + (2,), bool)

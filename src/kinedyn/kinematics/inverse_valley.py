@@ -7,12 +7,15 @@ rarely reaches the second from a random start; next to a pose where two singular
 the **valley curve** ``U'^T e(q) = 0`` (U' the task Jacobian's left singular vectors but the weakest), on
 which the residual left, ``s = u^T e``, vanishes at each solution: :func:`fold_seeds` (from a solution
 toward its twin), :func:`valley_seeds` (from a stalled end point, both ways), both through
-:func:`trace_valley`.
+:func:`trace_valley`. Their generator forms (:func:`fold_seeds_maker`, :func:`valley_seeds_maker`) hand
+the curves they need over to :func:`trace_together`, so that a round of the search traces all of its
+curves in one :func:`trace_valley` call.
 """
 
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -30,7 +33,72 @@ TRACE_ZERO = 1e-13  # regula falsi until |s| (the scaled residual on the curve) 
 VALLEY_SIGMA = 1e-4  # a solution with a smaller sigma is on a near-flat valley: traced both ways (fold_seeds)
 
 
+@dataclass(frozen=True, eq=False)
+class Curves:
+    """Valley curves to follow, P rows of :func:`trace_valley`'s arguments: from q (P, n) (targets tp (P, 3),
+    tR (P, 3, 3) or None), u (P, m), along ``direction`` (P, n), ``first``, ``steps``, ``zero`` (P,), and
+    ``solution``, ``flat`` (P,) bool."""
+
+    q: np.ndarray
+    tp: np.ndarray
+    tR: np.ndarray | None
+    u: np.ndarray
+    direction: np.ndarray
+    first: np.ndarray
+    steps: np.ndarray
+    zero: np.ndarray
+    solution: np.ndarray
+    flat: np.ndarray
+
+    @property
+    def size(self) -> int:
+        return self.q.shape[0]
+
+    @staticmethod
+    def join(parts: list[Curves]) -> Curves:
+        """The curves of ``parts`` (of one search: all poses or all positions) in one set, in order."""
+        cat = lambda name: np.concatenate([getattr(c, name) for c in parts])  # noqa: E731
+        return Curves(q=cat("q"), tp=cat("tp"), tR=None if parts[0].tR is None else cat("tR"), u=cat("u"),
+                      direction=cat("direction"), first=cat("first"), steps=cat("steps"), zero=cat("zero"),
+                      solution=cat("solution"), flat=cat("flat"))
+
+
+def trace_together(robot, L: float, weights, makers: list) -> list:
+    """Run seed makers with all their valley curves in one :func:`trace_valley` call, and return what each
+    returns, in order.
+
+    A maker is a generator (:func:`fold_seeds_maker`, :func:`valley_seeds_maker`, or one that delegates to
+    them with ``yield from``) that yields, at most once, the :class:`Curves` it needs traced, is sent back
+    their ends ``(out, found)`` (:func:`trace_valley`'s result for its rows) and returns its starts. A trace
+    costs about the same per step for 2 rows as for 200 (each step one evaluation of the rows still on
+    their way, numpy's per-call overhead dominating), so a round's fold, retrace and valley curves are
+    traced together rather than one call each; each row's trace is its own, so the results are the same."""
+    results, asks = [None] * len(makers), []
+    for i, maker in enumerate(makers):
+        try:
+            asks.append((i, maker, next(maker)))
+        except StopIteration as stop:
+            results[i] = stop.value
+    if asks:
+        sw = root_weights(weights, asks[0][2].tR is not None)
+        out, found = trace_valley(robot, Curves.join([c for _, _, c in asks]), L, sw)
+        at = 0
+        for i, maker, curves in asks:
+            rows = slice(at, at + curves.size)
+            at += curves.size
+            try:
+                maker.send((out[rows], found[rows]))
+            except StopIteration as stop:
+                results[i] = stop.value
+    return results
+
+
 def fold_seeds(robot, q, tp, tR, L: float, weights=None, steps: int = TRACE_STEPS):
+    """:func:`fold_seeds_maker` on its own (its curves traced in a call of their own)."""
+    return trace_together(robot, L, weights, [fold_seeds_maker(robot, q, tp, tR, L, weights, steps)])[0]
+
+
+def fold_seeds_maker(robot, q, tp, tR, L: float, weights=None, steps: int = TRACE_STEPS):
     """Starts (P, 2, n) across the singular fold from solutions q (P, n) of targets (tp (P, 3), tR
     (P, 3, 3) or None) that are near a singular configuration, and which of them are made (P, 2), with
     the distance (P, 2) from each solution to its start: [:, 0] toward the fold, [:, 1] the other way
@@ -53,7 +121,7 @@ def fold_seeds(robot, q, tp, tR, L: float, weights=None, steps: int = TRACE_STEP
     step ``2 t_f`` (at most :data:`TRACE_STEP`), then up to :data:`TRACE_STEPS` steps, so that a far,
     bent fold (a twin 1-5 rad away on general 6R arms, whose small basin random starts miss) is
     followed to the twin. Made where sigma < :data:`FOLD_SIGMA` and the start was found. Also returns
-    sigma (P,).
+    sigma (P,). A generator for :func:`trace_together` (:func:`fold_seeds` runs it on its own).
     """
     P, n = q.shape
     seeds = np.repeat(np.array(q, dtype=float)[:, None], 2, axis=1)
@@ -87,9 +155,10 @@ def fold_seeds(robot, q, tp, tR, L: float, weights=None, steps: int = TRACE_STEP
     rows = np.r_[np.flatnonzero(~straight), np.flatnonzero(back)]
     if rows.size:
         first = np.r_[np.minimum(2 * np.abs(tf[~straight]), TRACE_STEP), np.full(back.sum(), TRACE_STEP)]
-        out, ok = trace_valley(robot, qn[rows], tpn[rows], None if tRn is None else tRn[rows], L, sw, un[rows],
-                               np.concatenate([direction[~straight], -direction[back]]), first,
-                               np.full(rows.size, TRACE_STEPS), np.maximum(TRACE_ZERO, 0.01 * sn[rows] ** 2),
+        out, ok = yield Curves(q=qn[rows], tp=tpn[rows], tR=None if tRn is None else tRn[rows], u=un[rows],
+                               direction=np.concatenate([direction[~straight], -direction[back]]), first=first,
+                               steps=np.full(rows.size, TRACE_STEPS),
+                               zero=np.maximum(TRACE_ZERO, 0.01 * sn[rows] ** 2), solution=np.ones(rows.size, bool),
                                flat=sn[rows] < VALLEY_SIGMA)
         col = np.r_[np.zeros((~straight).sum(), int), np.ones(back.sum(), int)]
         seeds[idx[rows], col] = out
@@ -100,6 +169,11 @@ def fold_seeds(robot, q, tp, tR, L: float, weights=None, steps: int = TRACE_STEP
 
 
 def valley_seeds(robot, q, tp, tR, L: float, weights=None):
+    """:func:`valley_seeds_maker` on its own (its curves traced in a call of their own)."""
+    return trace_together(robot, L, weights, [valley_seeds_maker(robot, q, tp, tR, L, weights)])[0]
+
+
+def valley_seeds_maker(robot, q, tp, tR, L: float, weights=None):
     """Starts (2P, n) from end points q (P, n) that stopped without converging but with a small
     residual, and which are made (2P,): the valley curve through each (:func:`trace_valley`)
     traced both ways from it, to where ``s = u^T e`` changes sign.
@@ -109,29 +183,35 @@ def valley_seeds(robot, q, tp, tR, L: float, weights=None):
     Levenberg-Marquardt stalls anywhere on it, and the solutions are isolated points of it that no
     random start reaches (0 of 8 found). The residual's weak component s vanishes at each of them, so
     a sign change of s along the curve brackets one. Made where the end point's scaled Jacobian has
-    its smallest singular value below :data:`FOLD_SIGMA` (else it is an ordinary local minimum)."""
+    its smallest singular value below :data:`FOLD_SIGMA` (else it is an ordinary local minimum), and
+    traced only there. A generator for :func:`trace_together` (:func:`valley_seeds` runs it on its own)."""
     P, n = q.shape
     pose = tR is not None
     if P == 0 or n != (6 if pose else 3) or (weights is not None and np.any(weights == 0)):
-        return np.zeros((0, n)), np.zeros(0, bool)
+        return np.concatenate([q, q]), np.zeros(2 * P, bool)
     sw = root_weights(weights, pose)
     colscale = np.where(robot.revolute, 1.0, L)
     J = _task(robot, q, tp, tR, L, sw)[3] * colscale
     U, S, Vt = np.linalg.svd(J)
-    near = S[:, -1] < FOLD_SIGMA
-    two = lambda x: np.concatenate([x, x])  # noqa: E731
-    d = np.concatenate([Vt[:, -1], -Vt[:, -1]])
-    out, ok = trace_valley(robot, two(q), two(tp), None if tR is None else two(tR), L, sw, two(U[..., -1]), d,
-                           np.full(2 * P, TRACE_STEP), np.full(2 * P, TRACE_STEPS), np.full(2 * P, TRACE_ZERO),
-                           solution=False)
-    return out, ok & two(near)
+    near = np.flatnonzero(S[:, -1] < FOLD_SIGMA)
+    out, made = np.concatenate([q, q]), np.zeros(2 * P, bool)
+    if near.size == 0:
+        return out, made
+    two = lambda x: np.concatenate([x[near], x[near]])  # noqa: E731
+    k = 2 * near.size
+    ends, found = yield Curves(q=two(q), tp=two(tp), tR=None if tR is None else two(tR), u=two(U[..., -1]),
+                               direction=np.concatenate([Vt[near, -1], -Vt[near, -1]]), first=np.full(k, TRACE_STEP),
+                               steps=np.full(k, TRACE_STEPS), zero=np.full(k, TRACE_ZERO),
+                               solution=np.zeros(k, bool), flat=np.ones(k, bool))
+    both = np.concatenate([near, near + P])
+    out[both], made[both] = ends, found
+    return out, made
 
 
-def trace_valley(robot, q, tp, tR, L: float, sw, u, direction, first, steps, zero, solution: bool = True,
-                 flat=None):
-    """Follow the valley curve from q (P, n) (pose targets tp (P, 3), tR (P, 3, 3) or None; root weights
-    sw) along ``direction`` (P, n), a unit tangent in scaled joint units; u (P, m) is the weakest left
-    singular vector of the scaled task Jacobian J at q.
+def trace_valley(robot, curves: Curves, L: float, sw):
+    """Follow each valley curve of ``curves`` (:class:`Curves`, P rows; root weights sw) from q (P, n) (pose
+    targets tp (P, 3), tR (P, 3, 3) or None) along ``direction`` (P, n), a unit tangent in scaled joint
+    units; u (P, m) is the weakest left singular vector of the scaled task Jacobian J at q.
 
     The valley curve is where the residual e points along J's weakest direction: ``U'^T e = 0``, U' the
     other m - 1 left singular vectors of J where the curve is (J, and so U', change along it). It holds
@@ -140,32 +220,30 @@ def trace_valley(robot, q, tp, tR, L: float, sw, u, direction, first, steps, zer
     :data:`TRACE_STEP`, from the point last reached moved back onto the curve by the least-norm
     Gauss-Newton step of ``U'^T J dq = U'^T e`` computed there (one evaluation a step); on a ``flat``
     (P,) near-flat valley the step is instead corrected where it lands, :data:`TRACE_CORRECT` times
-    (u's sign kept from step to step). It stops where s changes sign: from a ``solution`` (s = 0 there)
+    (u's sign kept from step to step). It stops where s changes sign: from a ``solution`` (P,) (s = 0 there)
     against the sign s takes just past it (``-u^T J t``), else against its sign at q. That crossing
     brackets a solution on the curve, refined by Illinois regula falsi to ``|s|`` < ``zero`` (P,): on a
     ``flat`` valley, where Levenberg-Marquardt stalls and the start must be the solution itself, at
     most :data:`TRACE_REFINE` steps; elsewhere, where a point of the twin's basin does and each step
-    gains only about a factor 2, at most :data:`TRACE_REFINE_FOLD`. ``flat`` defaults to all True.
-    Returns the starts (P, n) and
-    which were found (P,) within ``steps`` (P,) steps."""
-    P = q.shape[0]
+    gains only about a factor 2, at most :data:`TRACE_REFINE_FOLD`. Each row's trace is its own (the rows
+    only share the loop). Returns the starts (P, n) and which were found (P,) within ``steps`` (P,) steps."""
+    P, tp, tR, steps, zero = curves.size, curves.tp, curves.tR, curves.steps, curves.zero
     colscale = np.where(robot.revolute, 1.0, L)
-    t = np.array(direction)
-    h = np.array(first, dtype=float)
-    qc = np.array(q, dtype=float)
-    u = np.array(u)
+    t = np.array(curves.direction)
+    h = np.array(curves.first, dtype=float)
+    qc = np.array(curves.q, dtype=float)
+    u = np.array(curves.u)
+    solution, flat = np.asarray(curves.solution, bool), np.asarray(curves.flat, bool)
     e, _, _, J = _task(robot, qc, tp, tR, L, sw)
     s_prev = np.einsum("pi,pi->p", u, e)
-    sign = -np.sign(np.einsum("pi,pij,pj->p", u, J * colscale, t)) if solution else np.sign(s_prev)
-    out = np.array(q, dtype=float)
+    sign = np.where(solution, -np.sign(np.einsum("pi,pij,pj->p", u, J * colscale, t)), np.sign(s_prev))
+    out = np.array(qc)
     live = sign != 0
     ar = np.arange(P)
 
     tpc = np.ascontiguousarray(np.asarray(tp, dtype=float).T)                             # (3, P)
     Ctc = None if tR is None else np.ascontiguousarray(np.asarray(tR, dtype=float).transpose(2, 1, 0))
     scaling = _scaling(sw, L, colscale)
-
-    flat = np.ones(P, bool) if flat is None else np.asarray(flat)
 
     def at(qp, i, uref):
         """At qp (k, n) of problems i (k,): s, the tangent v, u (its sign that of uref (k, m)) and the
@@ -204,18 +282,20 @@ def trace_valley(robot, q, tp, tR, L: float, sw, u, direction, first, steps, zer
         tn *= np.where(np.einsum("pi,pi->p", tn, t[i]) < 0, -1.0, 1.0)[:, None]
         cross = s * sign[i] < 0
         j = i[cross]
-        if solution and k == 0 and j.size:
-            # crossed within the first step (a near twin, the step 2 t_f): the bracket is from the
-            # midpoint (about the fold, where s still has the sign past the solution) to that point
-            qm, sm, _, um, _ = on_curve(qc[j] + (0.5 * h[j, None] * t[j]) / colscale, j, u[j])
-            mid = sm * sign[j] > 0
-            out[j] = qp[cross]
-            jm = j[mid]
-            qa[jm], sa[jm], ua[jm], qb[jm], sb[jm] = qm[mid], sm[mid], um[mid], qp[cross][mid], s[cross][mid]
+        early = solution[j] & (k == 0)
+        if early.any():
+            # from a solution, crossed within the first step (a near twin, the step 2 t_f): the bracket is
+            # from the midpoint (about the fold, where s still has the sign past the solution) to that point
+            jf, qf, sf = j[early], qp[cross][early], s[cross][early]
+            qm, sm, _, um, _ = on_curve(qc[jf] + (0.5 * h[jf, None] * t[jf]) / colscale, jf, u[jf])
+            mid = sm * sign[jf] > 0
+            out[jf] = qf
+            jm = jf[mid]
+            qa[jm], sa[jm], ua[jm], qb[jm], sb[jm] = qm[mid], sm[mid], um[mid], qf[mid], sf[mid]
             bracket[jm] = True
-        else:
-            qa[j], sa[j], ua[j], qb[j], sb[j] = qc[j], s_prev[j], u[j], qp[cross], s[cross]
-            bracket[j] = True
+        jo = j[~early]
+        qa[jo], sa[jo], ua[jo], qb[jo], sb[jo] = qc[jo], s_prev[jo], u[jo], qp[cross][~early], s[cross][~early]
+        bracket[jo] = True
         live[j], found[j] = False, True
         qc[i], t[i], s_prev[i], u[i] = qp, tn, s, un
         live &= k + 1 < steps
