@@ -105,8 +105,15 @@ def trapezoidal(q0, qf, duration=None, vmax=None, amax=None) -> TrapezoidalTraje
     if vmax is not None and amax is not None:
         # a joint whose own shortest time is T moves at its limits: set them exactly (the
         # general formula loses half the digits in a square root near the triangular case, so
-        # it is neither used nor checked for these joints)
-        tight = moving & (minimum_time(D, vmax, amax) >= T * (1 - 1e-12))
+        # it is neither used nor checked for these joints); one that needs longer than a given
+        # duration cannot make it at all
+        need = minimum_time(D, vmax, amax)
+        late = np.flatnonzero(moving & (need > T * (1 + 1e-12)))
+        if late.size:
+            i = int(late[0])
+            raise InputError(f"joint {i + 1} cannot move {D[i]:.6g} in {T:.6g} s with vmax = {vmax[i]:.6g} "
+                             f"and amax = {amax[i]:.6g}: needs at least {need[i]:.6g} s")
+        tight = moving & (need >= T * (1 - 1e-12))
         V[tight] = np.minimum(vmax[tight], np.sqrt(D[tight] * amax[tight]))
     for i in np.flatnonzero(moving & ~tight):
         V[i] = _cruise(i, D[i], T, None if vmax is None else vmax[i], None if amax is None else amax[i])
