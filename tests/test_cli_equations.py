@@ -31,7 +31,7 @@ def test_symbols_keep_lengths_masses_and_gravity(capsys):
     code, out, err = cli(capsys, "equations", "--symbols", "L1", "L2", "L3", "m1", "m2", "m3", "g")
     assert code == 0, err
     assert "M[3,3] = m3*L3**2/3" in out
-    assert "G[2] = -m2*L2*g*s2/2 - m3*L2*g*s2 - m3*L3*g*s23/2" in out
+    assert "G[2] = -g*(m2*L2*s2/2 + m3*(L2*s2 + L3*s23/2))" in out
     assert "L2 = 3 m (length of link 2)" in out
 
 

@@ -253,7 +253,7 @@ def test_generated_c_compiles_cleanly_and_matches_rnea(which, tmp_path, rng):
 def test_text_and_latex_use_the_reports_shorthand(report):
     text = report.text()
     assert "M[3,3] = m3*L3**2/3" in text
-    assert "M[2,3] = m3*L2*L3*c3/2 + m3*L3**2/3" in text
+    assert "M[2,3] = m3*L3*(L2*c3/2 + L3/3)" in text
     assert "G[3] = -m3*L3*g*s23/2" in text
     assert "K1 = m1*L1**2*qd1**2/24" in text
     assert "w2   = (c2*qd1, -s2*qd1, qd2)" in text

@@ -11,8 +11,10 @@ frame (``w_i = R_{i-1,i}^T w_{i-1} + qd_i z_i`` for a revolute joint), the kinet
 - ``V = C qd``, ``G = dU/dq``, friction ``F = fv qd + fc sign(qd)``,
 - ``tau = M qdd + V + G + F``.
 
-Each entry is simplified into the report's reading: products of sines and cosines folded into
-sines and cosines of angle sums (``s2 c3 + c2 s3 -> s23``), ``c^2 = 1 - s^2``, terms expanded.
+Each entry is simplified into the report's reading (:mod:`kinedyn.symbolic.readable`, on the ring's
+polynomials): products of sines and cosines folded into sines and cosines of angle sums
+(``s2 c3 + c2 s3 -> s23``), each angle's squares as ``c^2`` or ``s^2``, whichever is shorter, terms
+expanded; the printers collect them (:mod:`kinedyn.symbolic.collect`).
 """
 
 from __future__ import annotations
@@ -23,7 +25,7 @@ from dataclasses import dataclass
 import sympy as sp
 
 from .parameters import Parameters, number
-from .simplify import readable
+from .readable import Reader
 from .trigpoly import NotExact, TrigRing
 
 
@@ -150,8 +152,9 @@ def lagrange(robot, symbols=None, simplify: bool = True, progress=None) -> Symbo
         numeric; ``"default"`` every mass m_i, length L_i and g; a list such as
         ``["L1", "L2", "L3", "m1", "m2", "m3", "g"]``; or ``{name: (row, field)}``.
     simplify : bool
-        True (default): every entry in the readable form of :func:`~kinedyn.symbolic.simplify.tidy`
-        (angle sums folded). False: the expanded normal form (faster for 6 joints, same values).
+        True (default): every entry in the readable form of :mod:`~kinedyn.symbolic.readable`
+        (angle sums folded, squares as c^2 or s^2, whichever is shorter). False: the expanded normal
+        form (``c^2 = 1 - s^2``; faster for 6 joints, same values).
     progress : callable(str) or None
         Called with a line before each long step.
 
@@ -252,9 +255,8 @@ def _derive(robot, params, simplify, progress, exact):
     timings["G"] = time.perf_counter() - clock - sum(timings.values())
 
     say("readable forms of M" if simplify else "expressions")
-    groups = parallel_groups(robot)
-    nice = (lambda p: readable(ring.to_expr(p), q, groups)) if simplify else ring.to_expr
-    small = (lambda p: sp.factor_terms(readable(ring.to_expr(p), q, groups))) if simplify else ring.to_expr
+    reader = Reader(ring, parallel_groups(robot))
+    nice = reader.readable if simplify else ring.to_expr
     M = sp.zeros(n, n)
     for i in range(n):
         for j in range(i, n):
@@ -271,8 +273,8 @@ def _derive(robot, params, simplify, progress, exact):
     for b in bodies:
         out_bodies.append(Body(
             b.name, b.mass, b.com, b.inertia,
-            sp.Matrix([small(x) for x in b.p_c]), sp.Matrix([small(x) for x in b.v_c]),
-            sp.Matrix([small(x) for x in b.w]), nice(b.kinetic), nice(b.potential)))
+            sp.Matrix([nice(x) for x in b.p_c]), sp.Matrix([nice(x) for x in b.v_c]),
+            sp.Matrix([nice(x) for x in b.w]), nice(b.kinetic), nice(b.potential)))
     rotor_k = sum((r * v**2 / 2 for r, v in zip(rotor, qd, strict=True)), sp.Integer(0))
     timings["print"] = time.perf_counter() - clock - sum(timings.values())
     return SymbolicDynamics(robot, params, out_bodies, M, C, V, G, F, rotor_k, timings)

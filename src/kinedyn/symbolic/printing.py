@@ -7,6 +7,9 @@ import re
 
 import sympy as sp
 
+from .collect import collected
+from .lines import WIDTH, latex_lines, mathml_lines
+
 PARTS = ("energies", "M", "V", "G", "tau")
 
 
@@ -60,7 +63,8 @@ def _number_str(c, exact=True) -> str:
 
 def term_str(term, params, exact=True) -> str:
     """One term as ``m3*L2*L3*c3/2``: coefficient last as a divisor when it is 1/k (``exact``), else
-    a decimal in front (``0.225*s2*s23``)."""
+    a decimal in front (``0.225*s2*s23``). A factor that is a sum (a collected form) is printed in
+    parentheses, its terms in the same order: ``m3*(L2*c3/2 + L3/3)``."""
     coeff, rest = term.as_coeff_Mul()
     factors = sp.Mul.make_args(rest) if rest != 1 else ()
     sign = "-" if coeff < 0 else ""
@@ -70,6 +74,8 @@ def term_str(term, params, exact=True) -> str:
         base, exp = f.as_base_exp()
         if isinstance(base, sp.Symbol):
             syms.append((_rank(base.name, params), base.name, exp))
+        elif f.is_Add:
+            others.append(f"({_sum_str(f, params, exact)})")
         else:
             others.append(sp.sstr(f))
     syms.sort()
@@ -88,16 +94,30 @@ def term_str(term, params, exact=True) -> str:
     return f"{sign}{num}*{body}" if body else sign + num
 
 
-def expr_str(expr, params=None, exact=None) -> str:
+def expr_str(expr, params=None, exact=None, collect=False) -> str:
     """The expression as plain text with the shorthand, terms in the report's order.
 
     ``params``: {name: kind} of the parameter symbols; ``exact``: fractions such as ``/3`` (default
-    when there are parameter symbols) or decimals."""
+    when there are parameter symbols) or decimals; ``collect``: the terms collected as a textbook
+    prints them (:func:`~kinedyn.symbolic.collect.collected`), else expanded."""
     params = params or {}
     exact = bool(params) if exact is None else exact
-    e, _ = shorthand(sp.expand(expr))
+    if collect:
+        e = collected(sp.expand(expr), masses(params))
+    else:
+        e = sp.expand(expr)
+    e, _ = shorthand(e)
     if e == 0:
         return "0"
+    return _sum_str(e, params, exact)
+
+
+def masses(params):
+    """The names of the mass symbols among ``params`` ({name: kind})."""
+    return {k for k, v in params.items() if v == "mass"}
+
+
+def _sum_str(e, params, exact):
     terms = list(sp.Add.make_args(e))
 
     def key(t):
@@ -126,7 +146,8 @@ def unit_str(unit, lead="") -> str:
     return lead + " ".join(parts) if parts else ""
 
 
-def _kinds(sd):
+def parameter_kinds(sd):
+    """{name: kind} of the parameter symbols of ``sd``: "mass", "length", "g" or "other"."""
     kinds = {}
     for name, desc in sd.parameters.where.items():
         kinds[name] = ("mass" if desc.startswith(("mass", "payload mass")) else "length"
@@ -135,13 +156,13 @@ def _kinds(sd):
 
 
 def _vec(v, kinds):
-    return "(" + ", ".join(expr_str(x, kinds) for x in v) + ")"
+    return "(" + ", ".join(expr_str(x, kinds, collect=True) for x in v) + ")"
 
 
 def text(sd, parts=PARTS) -> str:
     """The readable derivation (see :meth:`SymbolicDynamics.text`)."""
     n, robot, params = sd.n, sd.robot, sd.parameters
-    kinds = _kinds(sd)
+    kinds = parameter_kinds(sd)
     out = [f"Equations of motion of {robot.name} ({n} joints, Lagrange): "
            "tau = M(q) qdd + V(q, qd) + G(q)" + (" + F(qd)" if any(sd.F) else "")]
     if params.symbols:
@@ -166,19 +187,20 @@ def text(sd, parts=PARTS) -> str:
                     f"  p_c{k} = {_vec(b.p_c, kinds)}  (centre of mass, world frame)",
                     f"  v_c{k} = {_vec(b.v_c, kinds)}",
                     f"  w{k}   = {_vec(b.w, kinds)}  (angular velocity, {b.name}'s frame)",
-                    f"  K{k} = {expr_str(b.kinetic, kinds)}",
-                    f"  U{k} = {expr_str(b.potential, kinds)}"]
+                    f"  K{k} = {expr_str(b.kinetic, kinds, collect=True)}",
+                    f"  U{k} = {expr_str(b.potential, kinds, collect=True)}"]
         if sd.rotor_kinetic != 0:
-            out.append(f"  rotors: K = {expr_str(sd.rotor_kinetic, kinds)}")
+            out.append(f"  rotors: K = {expr_str(sd.rotor_kinetic, kinds, collect=True)}")
     if "M" in parts:
         out += ["", "M(q), symmetric:"]
-        out += [f"  M[{i + 1},{j + 1}] = {expr_str(sd.M[i, j], kinds)}" for i in range(n) for j in range(i, n)]
+        out += [f"  M[{i + 1},{j + 1}] = {expr_str(sd.M[i, j], kinds, collect=True)}"
+                for i in range(n) for j in range(i, n)]
     if "V" in parts:
         out += ["", "V(q, qd) = C(q, qd) qd (C by the Christoffel symbols):"]
-        out += [f"  V[{i + 1}] = {expr_str(sd.V[i], kinds)}" for i in range(n)]
+        out += [f"  V[{i + 1}] = {expr_str(sd.V[i], kinds, collect=True)}" for i in range(n)]
     if "G" in parts:
         out += ["", "G(q) = dU/dq:"]
-        out += [f"  G[{i + 1}] = {expr_str(sd.G[i], kinds)}" for i in range(n)]
+        out += [f"  G[{i + 1}] = {expr_str(sd.G[i], kinds, collect=True)}" for i in range(n)]
     if "tau" in parts:
         out += ["", "tau = M qdd + V + G" + (" + F:" if any(sd.F) else ":")]
         for i in range(n):
@@ -203,16 +225,52 @@ def _latex_symbols(expr):
         m = re.fullmatch(r"(s|c)(\d+)", s.name)
         if m:
             reps[s] = sp.Symbol(f"{m.group(1)}_{{{m.group(2)}}}", real=True)
+        elif s.name == "mp":  # the payload mass
+            reps[s] = sp.Symbol("m_{p}", positive=True)
     return e.xreplace(reps)
 
 
-def to_latex(expr) -> str:
-    return sp.latex(_latex_symbols(sp.expand(expr)))
+def to_latex(expr, masses=None) -> str:
+    """``expr`` as LaTeX, collected (:func:`~kinedyn.symbolic.collect.collected`; ``masses`` the names of
+    the mass symbols, default m1, m2, ..., mp) with the shorthand ``s_{2}``, ``c_{23}``, ``\\dot{q}_{1}``."""
+    return sp.latex(_latex_symbols(collected(sp.expand(expr), masses)))
+
+
+def latex_rows(expr, masses=None, limit=WIDTH) -> list[str]:
+    """:func:`to_latex` broken into lines of at most ``limit`` em (:mod:`kinedyn.symbolic.lines`); one
+    row, the whole of :func:`to_latex`, when it fits."""
+    e = _latex_symbols(collected(sp.expand(expr), masses))
+    rows = latex_lines(e, sp.latex, limit)
+    return [sp.latex(e)] if len(rows) == 1 else rows
+
+
+def equation_latex(name: str, expr, masses=None, limit=WIDTH) -> str:
+    """``name = expr`` in LaTeX (``name`` already LaTeX, e.g. ``M_{11}``); a long one as an ``aligned``
+    block, its continuation lines indented under the first."""
+    rows = latex_rows(expr, masses, limit)
+    if len(rows) == 1:
+        return f"{name} = {rows[0]}"
+    body = " \\\\\n".join([f"{name} = {{}} & {rows[0]}"] + [f"& \\quad {{}} {r}" for r in rows[1:]])
+    return "\\begin{aligned}\n" + body + "\n\\end{aligned}"
+
+
+def _to_latex(e, ms):
+    return to_latex(e, ms)
 
 
 def latex(sd, parts=PARTS) -> str:
     """amsmath LaTeX of the derivation: per link K_i, U_i, then M, V, G, tau."""
     n = sd.n
+    ms = masses(parameter_kinds(sd))
+
+    def to_latex(e):
+        return _to_latex(e, ms)
+
+    def row(lhs, e):
+        """``lhs &= e``, a long ``e`` continued on indented lines (:func:`latex_rows`)."""
+        rows = latex_rows(e, ms)
+        return f"{lhs} &= {rows[0]}" + "".join(f" \\\\\n  &\\quad {{}} {r}" for r in rows[1:])
+
     out = [f"% Equations of motion of {sd.robot.name} (kinedyn, Lagrange)",
            r"% s_{i} = \sin q_i, c_{ij} = \cos(q_i + q_j)"]
     if "energies" in parts:
@@ -222,20 +280,19 @@ def latex(sd, parts=PARTS) -> str:
             k = b.name.split()[-1] if b.name.startswith("link") else "p"
             rows.append(rf"\omega_{{{k}}} &= \begin{{pmatrix}} {' & '.join(to_latex(x) for x in b.w)} "
                         r"\end{pmatrix}^T")
-            rows.append(rf"K_{{{k}}} &= {to_latex(b.kinetic)}")
-            rows.append(rf"U_{{{k}}} &= {to_latex(b.potential)}")
+            rows.append(row(f"K_{{{k}}}", b.kinetic))
+            rows.append(row(f"U_{{{k}}}", b.potential))
         out.append(" \\\\\n".join(rows))
         out.append(r"\end{align*}")
     if "M" in parts:
         out.append(r"\begin{align*}")
-        out.append(" \\\\\n".join(rf"M_{{{i + 1}{j + 1}}} &= {to_latex(sd.M[i, j])}"
-                                  for i in range(n) for j in range(i, n)))
+        out.append(" \\\\\n".join(row(f"M_{{{i + 1}{j + 1}}}", sd.M[i, j]) for i in range(n) for j in range(i, n)))
         out.append(r"\end{align*}")
     for key, name in (("V", "V"), ("G", "G")):
         if key in parts:
             vec = getattr(sd, key)
             out.append(r"\begin{align*}")
-            out.append(" \\\\\n".join(rf"{name}_{{{i + 1}}} &= {to_latex(vec[i])}" for i in range(n)))
+            out.append(" \\\\\n".join(row(f"{name}_{{{i + 1}}}", vec[i]) for i in range(n)))
             out.append(r"\end{align*}")
     if "tau" in parts:
         out.append(r"\[ \tau = M(q)\,\ddot{q} + V(q, \dot{q}) + G(q)"
@@ -243,19 +300,40 @@ def latex(sd, parts=PARTS) -> str:
     return "\n".join(out) + "\n"
 
 
-def to_mathml(name: str, expr) -> str:
-    """``name = expr`` as presentation MathML (a ``<math display="block">`` element), with the shorthand
-    s_2, c_23 and dotted q. ``name`` is a symbol name such as "K_3" or "M_23"."""
+def _dots(body: str) -> str:
+    """Dotted q, the minus sign (U+2212) for sympy's hyphen, and character references that XML knows."""
+    body = body.replace("<mi>qddot</mi>", "<mover><mi>q</mi><mo>&#x00A8;</mo></mover>")
+    body = body.replace("<mi>qdot</mi>", "<mover><mi>q</mi><mo>&#x02D9;</mo></mover>")
+    body = body.replace("&InvisibleTimes;", "&#x2062;")
+    return body.replace("<mo>-</mo>", "<mo>&#x2212;</mo>").replace('<mo form="infix">-</mo>',
+                                                                  '<mo form="infix">&#x2212;</mo>')
+
+
+def to_mathml(name: str, expr, masses=None, limit=None) -> str:
+    """``name = expr`` as presentation MathML (a ``<math display="block">`` element), collected as
+    :func:`to_latex` does, with the shorthand s_2, c_23 and dotted q. ``name`` is a symbol name such
+    as "K_3" or "M_23". With ``limit`` (em, e.g. :data:`~kinedyn.symbolic.lines.WIDTH`), a longer one
+    is broken into lines (a two-column ``mtable``: ``name =`` and the lines, left-aligned)."""
     from sympy.printing.mathml import mathml
 
-    e, _ = shorthand(sp.expand(expr))
+    e, _ = shorthand(collected(sp.expand(expr), masses))
     reps = {}
     for s in e.free_symbols:
         m = re.fullmatch(r"(qdd|qd|q|s|c)(\d+)", s.name)
         if m:
             base = {"q": "q", "qd": "qdot", "qdd": "qddot", "s": "s", "c": "c"}[m.group(1)]
             reps[s] = sp.Symbol(f"{base}_{m.group(2)}", real=True)
-    body = mathml(sp.Eq(sp.Symbol(name), e.xreplace(reps), evaluate=False), printer="presentation")
-    body = body.replace("<mi>qddot</mi>", "<mover><mi>q</mi><mo>&#x00A8;</mo></mover>")
-    body = body.replace("<mi>qdot</mi>", "<mover><mi>q</mi><mo>&#x02D9;</mo></mover>")
-    return f'<math display="block">{body}</math>'
+        elif s.name == "mp":
+            reps[s] = sp.Symbol("m_p", positive=True)
+    e = e.xreplace(reps)
+    rows = [] if limit is None else mathml_lines(e, lambda x: mathml(x, printer="presentation"), limit)
+    if len(rows) < 2:
+        body = mathml(sp.Eq(sp.Symbol(name), e, evaluate=False), printer="presentation")
+        return f'<math display="block">{_dots(body)}</math>'
+
+    left = f"{mathml(sp.Symbol(name), printer='presentation')}<mo>=</mo>"
+    cells = [(left, rows[0])] + [("", r) for r in rows[1:]]
+    table = "".join(f'<mtr><mtd style="text-align: right"><mstyle displaystyle="true">{a}</mstyle></mtd>'
+                    f'<mtd style="text-align: left"><mstyle displaystyle="true">{b}</mstyle></mtd></mtr>'
+                    for a, b in cells)
+    return f'<math display="block"><mtable>{_dots(table)}</mtable></math>'

@@ -1,8 +1,12 @@
-"""Readable and canonical forms of trigonometric polynomials in the joint angles.
+"""Readable and canonical forms of trigonometric polynomials in the joint angles, on sympy expressions.
+
+:func:`readable` here is the plain reference route, for any expression (a hand derivation being
+checked); the derivation's own entries take the fast route of :mod:`kinedyn.symbolic.readable`, on
+the ring's polynomials, which the tests hold to this one.
 
 Two forms, both plain sums of terms:
 
-- :func:`tidy`, the form printed for people: ``cos(x)^2 -> 1 - sin(x)^2``, then pairs of terms
+- :func:`readable`, the form a hand derivation is explained in: ``cos(x)^2 -> 1 - sin(x)^2``, then pairs of terms
   folded into sines and cosines of angle sums (``s2 c3 + c2 s3 -> s23``, ``c2 c23 + s2 s23 -> c3``)
   where the new angle is a plain sum or difference of joint angles (the report's ``s23``, never
   ``sin(2 q2 + q3)``). Folding is done by hashing the terms (linear in their number), not by
@@ -120,22 +124,6 @@ def fold_sums(expr):
                 if done:
                     break
     return sp.Add(*(c * rest * sp.Mul(*(g(x) for g, x in trig)) for (rest, trig), c in terms.items()))
-
-
-def tidy(expr):
-    """The readable form: expanded, ``cos(x)^2 -> 1 - sin(x)^2``, angle sums folded (equal to ``expr``)."""
-    e = sp.expand(expr)
-    if not e.has(*_TRIG):
-        return e
-    return fold_sums(sp.expand(cos_squares(e)))
-
-
-def fold(expr):
-    """Fold angle sums and pull out common factors (for poses and velocities, not energies)."""
-    e = sp.expand(expr)
-    if not e.has(*_TRIG):
-        return e
-    return sp.factor_terms(fold_sums(e))
 
 
 def canonical(expr):

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import re
 
 import numpy as np
@@ -13,39 +14,21 @@ from .references import cite
 
 TITLE = "Equations of motion"
 
-#: Arms with more joints get a note instead. Measured for the whole section on a loaded 2-core
-#: machine (load 7-10): the report's 3 joints 4-6 s, the 4-axis desktop arm (tests/data/engineer_arm.toml,
-#: with its payload) 30-40 s, most of it the readable forms of V; a 6-joint arm's entries run to pages.
+#: Arms with more joints get a note instead. The section's forms take about 0.3 s of CPU for the report's
+#: 3 joints and 1 s for the 4-axis desktop arm (tests/data/engineer_arm.toml, with its payload;
+#: benchmarks/bench_equations.py); a 6-joint arm's entries run to pages.
 MAX_JOINTS = 4
 
 
+@functools.lru_cache(maxsize=8)
 def readable_dynamics(robot):
-    """The closed forms the section shows, the Lagrange equations of ``robot`` with its masses,
-    lengths and g as symbols: M, V, G and each body's K and U in the readable form of
-    :func:`~kinedyn.symbolic.simplify.readable` (angle sums folded), C left expanded (the section
-    does not show it, and its n^2 readable forms would be most of the time). Returns a
-    :class:`~kinedyn.symbolic.lagrangian.SymbolicDynamics` whose ``tau`` is built from these forms."""
-    import dataclasses
-
-    import sympy as sp
-
+    """The closed forms the section shows: the Lagrange equations of ``robot`` with its masses, lengths
+    and g as symbols, every entry in the readable form of :mod:`kinedyn.symbolic.readable` (angle sums
+    folded, each angle's squares as c^2 or s^2, whichever is shorter). Kept per arm (the same arm's
+    section is built once). Returns a :class:`~kinedyn.symbolic.lagrangian.SymbolicDynamics`."""
     from ...symbolic import lagrange
-    from ...symbolic.lagrangian import SymbolicDynamics, parallel_groups
-    from ...symbolic.simplify import readable
 
-    sd = lagrange(robot, "default", simplify=False)
-    q, groups, n = list(sd.q), parallel_groups(robot), robot.dof
-
-    def nice(e):
-        return readable(e, q, groups)
-
-    M = sp.zeros(n, n)
-    for i in range(n):
-        for j in range(i, n):
-            M[i, j] = M[j, i] = nice(sd.M[i, j])
-    bodies = [dataclasses.replace(b, kinetic=nice(b.kinetic), potential=nice(b.potential)) for b in sd.bodies]
-    return SymbolicDynamics(robot, sd.parameters, bodies, M, sd.C, sd.V.applyfunc(nice), sd.G.applyfunc(nice),
-                            sd.F, sd.rotor_kinetic, sd.timings)
+    return lagrange(robot, "default")
 
 
 def closed_torque(sd):
@@ -93,15 +76,19 @@ def build(page: Page) -> None:
     import sympy as sp
 
     from ...symbolic import printing
+    from ...symbolic.lines import WIDTH
 
     sd = readable_dynamics(robot)
     payload = {s: sp.Symbol("m_p", real=True) for s in sd.parameters.symbols.values() if s.name == "mp"}
 
-    def to_latex(e):
-        return printing.to_latex(e.xreplace(payload))
+    masses = {("m_p" if name == "mp" else name) for name, kind in printing.parameter_kinds(sd).items()
+              if kind == "mass"}
 
-    def to_mathml(name, e):
-        return printing.to_mathml(name, e.xreplace(payload))
+    def equation(name, sub, e):
+        """``name_sub = e`` as LaTeX and MathML, broken into lines where it is long (``lines.WIDTH``)."""
+        e = e.xreplace(payload)
+        return Equation(latex=printing.equation_latex(f"{name}_{{{sub}}}", e, masses),
+                        mathml=printing.to_mathml(f"{name}_{sub}", e, masses, limit=WIDTH))
 
     par = sd.parameters
     names = ", ".join(f"${_indexed(name)} = {par.values[sym]:g}{_unit_tex(par.unit_names[sym])}$"
@@ -125,16 +112,14 @@ def build(page: Page) -> None:
     for b in sd.bodies:
         k = b.name.split()[-1] if b.name.startswith("link") else "p"
         for sym, e in (("K", b.kinetic), ("U", b.potential)):
-            page.add(Equation(latex=f"{sym}_{{{k}}} = {to_latex(e)}", mathml=to_mathml(f"{sym}_{k}", e)))
+            page.add(equation(sym, k, e))
     n = robot.dof
     for i in range(n):
         for j in range(i, n):
-            page.add(Equation(latex=f"M_{{{i + 1}{j + 1}}} = {to_latex(sd.M[i, j])}",
-                              mathml=to_mathml(f"M_{i + 1}{j + 1}", sd.M[i, j])))
+            page.add(equation("M", f"{i + 1}{j + 1}", sd.M[i, j]))
     for name, vec in (("V", sd.V), ("G", sd.G)) + ((("F", sd.F),) if friction else ()):
         for i in range(n):
-            page.add(Equation(latex=f"{name}_{{{i + 1}}} = {to_latex(vec[i])}",
-                              mathml=to_mathml(f"{name}_{i + 1}", vec[i])))
+            page.add(equation(name, i + 1, vec[i]))
     from ...dynamics import rnea
 
     rows = []
