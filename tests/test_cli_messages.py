@@ -93,3 +93,22 @@ def test_rpy_in_degrees_without_deg_is_warned_once(capsys):
     code, out, err = cli(capsys, "traj", "--robot", "ur5e", "--line", -0.57, -0.32, 0.38, -0.32, -0.66, 0.42,
                          "--rpy", 3.1416, 0, 1.67, "--to-rpy", 170, 7, 94)
     assert "kinedyn: warning: --to-rpy 170 7 94 is read in rad" in err and "--rpy 3.1416" not in err
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["traj", "--from-q", 0, 0, 0, "--to-q", 1, 1, 1, "--vmax", -90, "--deg"],
+     "--vmax must be > 0 deg/s, got -90"),
+    (["traj", "--from-q", 0, 0, 0, "--to-q", 1, 1, 1, "--vmax", 0], "--vmax must be > 0 rad/s, got 0"),
+    (["torques", "--from-q", 0, 0, 0, "--to-q", 1, 1, 1, "--amax", 1, -2, 3, "--deg"],
+     "--amax must be > 0 deg/s^2, got 1, -2, 3"),
+    (["traj", "--from-q", 0, 0, 0, "--to-q", 1, 1, 1, "--amax", "nan"], "--amax must be > 0 rad/s^2, got nan"),
+    (["traj", "--robot", "tests/data/gantry_xyz.urdf", "--from-q", 0, 0, 0, 0, "--to-q", 0.1, 0.1, 0.1, 0.1, "--vmax",
+      -1, "--deg"], "--vmax must be > 0 deg/s or m/s, got -1"),
+    (["traj", "--line", 1.3, 1.3, 1.3, 2, 2.5, 2.5, "--hand-speed", -0.5], "--hand-speed must be > 0 m/s, got -0.5"),
+    (["traj", "--line", 1.3, 1.3, 1.3, 2, 2.5, 2.5, "--hand-acc", 0], "--hand-acc must be > 0 m/s^2, got 0"),
+    (["simulate", "--q0", 0, 0, 0, "--duration", 1, "--dt", -1], "--dt must be > 0 s, got -1"),
+])
+def test_a_limit_that_must_be_positive_names_its_unit(capsys, argv, message):
+    """The value as typed (not converted to SI) and the unit it was read in."""
+    code, out, err = cli(capsys, *argv)
+    assert code == 2 and out == "" and err == f"kinedyn: error: {message}\n"

@@ -192,3 +192,101 @@ def test_report_section_without_a_catalogue_shows_the_example_intervals(tmp_path
     assert "*Feasible gear ratios per motor and joint*" in md and "| EX-42M |" in md
     assert "[15.37, 526.3]" in md  # EX-42M on joint 2 (docs/sizing.md quotes the same set)
     assert "illustrative example catalogues" in md
+
+
+# ---------------------------------------------------------------------------- the study's angle unit
+DEG_ARM = """name = "deg arm"
+angle_unit = "deg"
+[[link]]
+alpha = 0
+a = 0
+d = 0.2
+mass = 0.4
+com = [0, 0, -0.1]
+inertia = "rod"
+velocity_limit = 180        # deg/s, in this file's unit
+effort_limit = 5
+[[link]]
+alpha = 90
+a = 0
+d = 0
+mass = 0.3
+com = [0.125, 0, 0]
+inertia = "rod"
+[[link]]
+alpha = 0
+a = 0.25
+d = 0
+mass = 0.2
+com = [0.1, 0, 0]
+inertia = "rod"
+[tool]
+alpha = 0
+a = 0.2
+d = 0
+"""
+DEG_STUDY = """title = "deg study"
+angle_unit = "deg"
+robot = "arm.toml"
+[[motion]]
+name = "m"
+kind = "joint"
+from_q = [0, 30, -60]
+to_q = [60, 60, -30]
+duration = 1.2
+"""
+
+
+@pytest.fixture
+def deg_study(tmp_path):
+    (tmp_path / "arm.toml").write_text(DEG_ARM)
+    (tmp_path / "s.toml").write_text(DEG_STUDY)
+    return tmp_path / "s.toml"
+
+
+def _needs_rows(out):
+    head = out.split("What each joint needs", 1)[1].splitlines()[2:5]
+    return [line.split() for line in head]
+
+
+def test_a_degree_study_prints_deg_per_s_and_its_json_stays_si(deg_study, capsys):
+    import math
+
+    code, out, err = cli(capsys, "size", deg_study, "--catalog", "example")
+    assert code == 0, err
+    assert "rad/s" not in out and "deg/s" in out
+    code, js, err = cli(capsys, "size", deg_study, "--catalog", "example", "--json")
+    data = json.loads(js)
+    assert data["angle_unit"] == "rad"
+    req = data["requirements"]
+    for i, row in enumerate(_needs_rows(out)):
+        w, a = req["peak_speed"][i], req["peak_acceleration"][i]
+        assert row[0] == str(i + 1)
+        # peak speed deg/s, rpm, peak acc deg/s^2, then the units
+        assert row[5:8] == [f"{math.degrees(w):.4g}", f"{w * 30 / math.pi:.4g}", f"{math.degrees(a):.4g}"]
+        assert row[8:] == ["N", "m,", "deg/s,", "deg/s^2"]
+    # joint 1's rated 180 deg/s (the file's unit) and the motor side, each with its rpm
+    rated = next(line for line in out.splitlines() if line.strip().startswith("1 ") and "%" in line)
+    assert "180 deg/s (30 rpm)" in rated
+    assert f"{math.degrees(req['peak_speed'][0]):.4g} deg/s ({req['peak_speed'][0] * 30 / math.pi:.4g} rpm)" in rated
+    best = data["joints"][0]["best"]
+    speed = next(line for line in out.split("Joint 1:")[1].splitlines() if line.strip().startswith("speed"))
+    assert f"{math.degrees(best['peak_speed']):.4g} deg/s ({best['peak_speed'] * 30 / math.pi:.4g} rpm)" in speed
+    assert "limit 45837 deg/s (7639 rpm)" in speed  # the example EX-20S: 800 rad/s
+
+
+def test_rad_and_deg_override_the_study(deg_study, capsys):
+    import math
+
+    code, deg_out, err = cli(capsys, "size", deg_study)
+    code, rad_out, err = cli(capsys, "size", deg_study, "--rad")
+    assert code == 0, err
+    assert "deg/s" not in rad_out
+    for d, r in zip(_needs_rows(deg_out), _needs_rows(rad_out), strict=True):
+        assert float(d[5]) == pytest.approx(math.degrees(float(r[5])), rel=1e-3)
+        assert d[6] == r[6]  # rpm either way
+        assert r[8:] == ["N", "m,", "rad/s,", "rad/s^2"]
+    code, out, err = cli(capsys, "size", "--deg")  # the report's study is in radians
+    assert code == 0 and "deg/s" in out and "rad/s" not in out
+    code, out, err = cli(capsys, "size", "--deg", "--rad")
+    assert code == 2 and "not allowed with" in err

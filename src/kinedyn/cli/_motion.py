@@ -155,6 +155,10 @@ def check_numbers(args, robot) -> None:
         bounded(vals, name, TARGET_BOUND, "m")
     for name, vals in (("--from-q", args.from_q), ("--to-q", args.to_q), *(("--via-q", v) for v in args.via_q or ())):
         bounded(vals, name, JOINT_BOUND, joint_unit(robot, args.deg))
+    for name, vals, order in (("--vmax", args.vmax, 1), ("--amax", args.amax, 2)):
+        if vals is not None and not all(math.isfinite(v) and v > 0 for v in vals):
+            shown = ", ".join(f"{v:g}" for v in vals[:8]) + (", ..." if len(vals) > 8 else "")
+            raise UsageError(f"{name} must be > 0 {joint_unit(robot, args.deg, order)}, got {shown}")
     if getattr(args, "circle", False):
         bounded(args.normal, "--normal", math.inf, "")
         unit = angle_unit(args.deg)
@@ -287,13 +291,13 @@ def _check_durations(args, segments) -> None:
 
 def _limits(args, robot):
     cartesian = args.line is not None or args.circle
-    for name, v in (("--hand-speed", args.hand_speed), ("--hand-acc", args.hand_acc)):
+    for name, v, unit in (("--hand-speed", args.hand_speed, "m/s"), ("--hand-acc", args.hand_acc, "m/s^2")):
         if v is not None:
             if not cartesian:
                 raise UsageError(f"{name} limits the hand along --line or --circle; for joint motions use "
                                  "--vmax/--amax")
             if not (math.isfinite(v) and v > 0):
-                raise UsageError(f"{name} must be > 0, got {v}")
+                raise UsageError(f"{name} must be > 0 {unit}, got {v:g}")
             if args.duration is not None:
                 raise UsageError(f"--duration fixes the time and {name} chooses it from the limit: give one or "
                                  "the other")
@@ -308,8 +312,6 @@ def _limits(args, robot):
 
 def _lim(vals, name, robot):
     check_count(vals, (1, robot.dof), name, "values (one for every joint, or one per joint)")
-    if any(not (math.isfinite(v) and v > 0) for v in vals):
-        raise UsageError(f"{name} values must be > 0, got {vals}")
     return vals[0] if len(vals) == 1 else vals
 
 

@@ -184,10 +184,10 @@ def run(args) -> int:
     q0 = joint_vector(robot, args.q0, "--q0", deg=args.deg)
     qd0 = joint_vector(robot, args.qd0, "--qd0", deg=args.deg, order=1)
     target = None if args.target is None else joint_vector(robot, args.target, "--target", deg=args.deg)
-    for name, val in (("--duration", args.duration), ("--dt", args.dt), ("--rtol", args.rtol),
-                      ("--atol", args.atol)):
+    for name, val, unit in (("--duration", args.duration, " s"), ("--dt", args.dt, " s"), ("--rtol", args.rtol, ""),
+                            ("--atol", args.atol, "")):
         if not (math.isfinite(val) and val > 0):
-            raise UsageError(f"{name} must be > 0, got {val}")
+            raise UsageError(f"{name} must be > 0{unit}, got {val:g}")
     for name, val, (lo, hi) in (("--rtol", args.rtol, RTOL_RANGE), ("--atol", args.atol, ATOL_RANGE)):
         if not lo <= val <= hi:
             raise UsageError(f"{name} must be from {lo:g} to {hi:g}, got {val:g}")

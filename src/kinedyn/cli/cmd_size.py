@@ -8,6 +8,7 @@ from functools import partial
 
 from .._text import text_table
 from ._common import UsageError, add_output_option, check_count, check_outputs, dumps, emit, output_formats
+from ._units import JSON_ANGLE_UNIT, add_deg_option
 
 
 def add_parser(subparsers) -> None:
@@ -44,6 +45,14 @@ def add_parser(subparsers) -> None:
                    help="write JSON (no FILE: to stdout instead of the text)")
     add_output_option(p, ("json",))
     p.add_argument("--force", action="store_true", help="overwrite an existing JSON file")
+    add_deg_option(
+        p,
+        deg_help=("print revolute joints' speeds and accelerations in deg/s and deg/s^2 (rpm beside each "
+                  "speed); without --deg or --rad they print in the study's angle_unit, else its robot file's "
+                  "(radians for URDF files and built-in arms). The study file is read in its own unit either "
+                  "way; JSON stays SI (rad/s)"),
+        rad_help="print speeds and accelerations in rad/s and rad/s^2 (rpm beside each speed), whatever the "
+                 "study's angle_unit")
     p.set_defaults(run=run)
 
 
@@ -110,6 +119,8 @@ def run(args) -> int:
     output_formats(args, ("json",))  # -o FILE.json is --json FILE.json
     check_outputs(args, ("json",))
     study = load_study(args.study) if args.study else default_study()
+    if args.deg is None:  # the study's unit, else its robot file's (Study.angle_unit): the printing only
+        args.deg = study.angle_unit == "deg"
     spec = _spec(args, study)
     try:
         result = size_study(study, spec)  # a study that cannot be done raises StudyError: exit 1
@@ -121,7 +132,7 @@ def run(args) -> int:
         emit(args.json, dumps(as_json(study, result)) + "\n", args.force)
         if args.json == "-":
             return code
-    print(render(study, result))
+    print(render(study, result, args.deg))
     if args.json:
         print(f"wrote {args.json}")
     if code:
@@ -154,17 +165,39 @@ def _g(x, d=4):
 _table = partial(text_table, indent="  ")  # the CLI's tables: two spaces in
 
 
+def _num(x) -> str:
+    """A printed quantity to 4 digits, without an exponent up to 1e7 (a motor's 45840 deg/s)."""
+    return f"{x:.0f}" if 1e4 <= abs(x) < 1e7 else f"{x:.4g}"
+
+
 def _rpm(w) -> str:
     """A speed in rad/s as rpm, for a person comparing with a data sheet."""
-    return f"{w * 30 / math.pi:.4g}"
+    return _num(w * 30 / math.pi)
 
 
-def _units(result, i):
-    rev = result.cycle.revolute[i]
-    return ("N m", "rad/s", "rpm") if rev else ("N", "m/s", None)
+def _units(result, i, deg=False):
+    """(torque, speed, acceleration unit, whether an rpm is shown beside the speed) of joint ``i``: revolute
+    joints' rates in deg/s, deg/s^2 with ``deg``, else rad/s, rad/s^2; a prismatic joint's in m/s, m/s^2."""
+    if result.cycle.revolute[i]:
+        ang = "deg" if deg else "rad"
+        return ("N m", f"{ang}/s", f"{ang}/s^2", True)
+    return ("N", "m/s", "m/s^2", False)
 
 
-def render(study, result) -> str:
+def _rate(x, result, i, deg):
+    """An SI rate (rad/s, rad/s^2; m/s, m/s^2) of joint ``i`` in the printed unit."""
+    return math.degrees(x) if deg and result.cycle.revolute[i] else x
+
+
+def _speed(w, result, i, deg) -> str:
+    """An SI joint (or motor) speed as printed: ``447.4 deg/s (74.57 rpm)``, ``0.2 m/s``."""
+    _, su, _, rpm = _units(result, i, deg)
+    return f"{_num(_rate(w, result, i, deg))} {su}" + (f" ({_rpm(w)} rpm)" if rpm else "")
+
+
+def render(study, result, deg: bool = False) -> str:
+    """The text of ``kinedyn size``: speeds and accelerations of revolute joints in deg/s and deg/s^2 with
+    ``deg`` (else rad/s, rad/s^2), rpm beside each speed; torques in N m (N)."""
     from dataclasses import replace
     from pathlib import Path
 
@@ -195,11 +228,11 @@ def render(study, result) -> str:
     out.append("What each joint needs (joint side; continuous = max(RMS over the cycle, holding a rest pose)):")
     rows = []
     for i in range(n):
-        tu, su, ru = _units(result, i)
+        tu, su, au, ru = _units(result, i, deg)
         rpm = _rpm(req.peak_speed[i]) if ru else "-"
         rows.append([str(i + 1), _g(req.peak_torque[i]), _g(req.rms_torque[i]), _g(req.holding_torque[i]),
-                     _g(req.continuous_torque[i]), _g(req.peak_speed[i]), rpm, _g(req.peak_acceleration[i]),
-                     f"{tu}, {su}"])
+                     _g(req.continuous_torque[i]), _g(_rate(req.peak_speed[i], result, i, deg)), rpm,
+                     _g(_rate(req.peak_acceleration[i], result, i, deg)), f"{tu}, {su}, {au}"])
     out += _table(["joint", "peak |tau|", "RMS tau", "holding", "continuous", "peak speed", "rpm", "peak acc",
                    "unit"], rows)
     out.append("")
@@ -213,7 +246,7 @@ def render(study, result) -> str:
     out.append("  (power tau q'; mean power and energy count what the joint delivers, regenerated what the load "
                "gives back; gravity: max |g(q)|, anywhere = within the joint limits)")
     out.append("")
-    rated = _render_rated(study.robot, result, req)
+    rated = _render_rated(study.robot, result, req, deg)
     if rated:
         out += rated + [""]
     if result.selection is None:
@@ -229,7 +262,7 @@ def render(study, result) -> str:
     out.append(f"Selection from {Path(result.catalog_label).name} ({len(result.motors)} motors), {how}; ranked by "
                f"{sel.objective}:")
     for js in sel.joints:
-        out += _render_joint(result, js)
+        out += _render_joint(result, js, deg)
     if result.fastest is not None:
         out.append("")
         out += _render_fastest(result)
@@ -253,7 +286,7 @@ def _rated_use(robot, req):
             for i, lk in enumerate(links)]
 
 
-def _render_rated(robot, result, req):
+def _render_rated(robot, result, req, deg=False):
     """The cycle's peaks against the robot file's rated joint limits (velocity_limit, effort_limit)."""
     use = _rated_use(robot, req)
     if use is None:
@@ -264,10 +297,10 @@ def _render_rated(robot, result, req):
 
     rows = []
     for i, (lk, (ut, uv)) in enumerate(zip(robot.links, use, strict=True)):
-        tu, su, ru = _units(result, i)
+        tu = _units(result, i, deg)[0]
 
-        def speed(v, su=su, ru=ru):  # rad/s (rpm) for a revolute joint, m/s for a prismatic one
-            return "-" if v is None else f"{_g(v)} {su}" + (f" ({_rpm(v)} rpm)" if ru else "")
+        def speed(v, i=i):  # deg/s or rad/s (rpm) for a revolute joint, m/s for a prismatic one
+            return "-" if v is None else _speed(v, result, i, deg)
 
         rows.append([str(i + 1), f"{_g(req.peak_torque[i])} {tu}", _g(lk.effort_limit), pct(ut),
                      speed(float(req.peak_speed[i])), speed(lk.velocity_limit), pct(uv)])
@@ -284,10 +317,10 @@ def _drive_name(c):
                                      else f"ratio {c.ratio:.4g}")
 
 
-def _render_joint(result, js):
+def _render_joint(result, js, deg=False):
     out = [""]
     i = js.joint
-    tu, su, _ = _units(result, i)
+    tu = _units(result, i, deg)[0]
     c = js.best
     if c is None:
         out.append(f"Joint {i + 1}: no feasible drive among {js.candidate_count} motors; the closest and what rules "
@@ -303,8 +336,8 @@ def _render_joint(result, js):
     rows = [["RMS torque", f"{c.rms_torque:.4g} N m", f"rated {mot.rated_torque:.4g} N m", f"{m['rms']:.3g}"],
             ["holding", f"{c.holding_torque:.4g} N m", f"rated {mot.rated_torque:.4g} N m", f"{m['holding']:.3g}"],
             ["peak torque", f"{c.peak_torque:.4g} N m", f"peak {mot.peak_torque:.4g} N m", f"{m['peak']:.3g}"],
-            ["speed", f"{c.peak_speed:.4g} rad/s ({_rpm(c.peak_speed)} rpm)",
-             f"limit {mot.speed_limit:.4g} rad/s ({_rpm(mot.speed_limit)} rpm)", f"{m['speed']:.3g}"],
+            ["speed", _speed(c.peak_speed, result, i, deg), f"limit {_speed(mot.speed_limit, result, i, deg)}",
+             f"{m['speed']:.3g}"],
             ["envelope", "every operating point", "intermittent zone", f"{m['envelope']:.3g}"],
             ["thermal", "copper losses ~ RMS^2", "", f"{m['thermal']:.3g}"]]
     if c.gearbox is not None:
@@ -401,7 +434,7 @@ def _clean(x):
 def as_json(study, result) -> dict:
     spec = result.spec
     cyc = result.cycle
-    data = {"study": study.title, "robot": study.robot.name, "feasible": result.feasible,
+    data = {"study": study.title, "robot": study.robot.name, **JSON_ANGLE_UNIT, "feasible": result.feasible,
             "cycle": {"duration": cyc.duration, "parts": [{"name": nm, "kind": kind,
                                                            "duration": float(cyc.t[b - 1] - cyc.t[a])}
                                                           for nm, kind, a, b in cyc.parts]},
