@@ -220,7 +220,7 @@ def test_ik_respects_joint_limits(capsys, tmp_path):
         assert np.linalg.norm(hand_closed_form(q) - START) < 1e-9  # still solutions of the geometry
     assert [s["branch"] for s in data["solutions"] if s["valid"]] == ["front-up"]  # q2 = -0.154
     code, out, err = cli(capsys, "ik", *START, "--robot", p)
-    assert code == 0 and out.count("no (limits)") == 3
+    assert code == 0 and out.count("no (limits: q") == 3
     # the only branch asked for is outside the limits: computed, but impossible
     code, out, err = cli(capsys, "ik", *START, "--robot", p, "--branch", "back-up")
     assert code == 1 and "0 valid solutions" in out

@@ -141,14 +141,14 @@ def test_dynamics_labels_the_mass_matrix_by_its_smallest_eigenvalue(capsys, tmp_
     np.linalg.cholesky(M - 0.999 * lam * np.eye(3))
     code, out, err = _run(capsys, "dynamics", "--q", *q)
     assert code == 0 and err == ""
-    assert f"M(q) (symmetric positive definite, smallest eigenvalue {lam:.6g}):" in out
+    assert f"M(q) (kg m^2, symmetric positive definite, smallest eigenvalue {lam:.6g}):" in out
     # a robot without any mass: M = 0 is singular, and the user is told why every torque is zero
     zero = tmp_path / "zero.toml"
     kinedyn.save_robot(kinedyn.rrr(masses=[0, 0, 0]), zero)
     code, out, err = _run(capsys, "dynamics", "--q", *q, "--qd", "1", "2", "3", "--qdd", "1", "1", "1",
                           "--robot", str(zero))
     assert code == 0 and "positive definite" not in out
-    assert "M(q) (symmetric, singular: smallest eigenvalue 0):" in out
+    assert "M(q) (kg m^2, symmetric, singular: smallest eigenvalue 0):" in out
     assert err == "kinedyn: warning: every link has zero mass: all torques are zero\n"
     code, out, err = _run(capsys, "dynamics", "--q", *q, "--robot", str(zero), "--json")
     assert code == 0 and json.loads(out)["min_eigenvalue"] == 0.0 and json.loads(out)["tau"] == [0, 0, 0]
@@ -156,7 +156,7 @@ def test_dynamics_labels_the_mass_matrix_by_its_smallest_eigenvalue(capsys, tmp_
     rod = tmp_path / "rod.toml"
     kinedyn.save_robot(kinedyn.rrr(inertia="rod"), rod)
     code, out, err = _run(capsys, "dynamics", "--q", "0.2", "0", "0", "--robot", str(rod))
-    assert code == 0 and err == "" and "M(q) (symmetric, singular: smallest eigenvalue" in out
+    assert code == 0 and err == "" and "M(q) (kg m^2, symmetric, singular: smallest eigenvalue" in out
 
 
 def _energy_line(out):

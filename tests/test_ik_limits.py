@@ -84,7 +84,8 @@ def test_python_and_cli_agree_on_valid_reaches_and_angles(capsys, tmp_path, case
     words = ["yes" if v else ("no (limits)" if r else "no") for v, r in zip(sol.valid, sol.reaches, strict=True)]
     for label, word in zip(sol.branches, words, strict=True):
         line = next(x for x in out.splitlines() if x.strip().startswith(label + " "))
-        assert word in line and (word != "no" or "no (limits)" not in line), line
+        # (the CLI names the joints: "no (limits: q2, q5)")
+        assert word.rstrip(")") in line and (word != "no" or "no (limits" not in line), line
     assert f"{int(sol.valid.sum())} valid solution" in out
     # the report's IK tables print the same words (IKRow.verdict)
     from kinedyn.report.kinematics import ik_table

@@ -193,7 +193,9 @@ def _plan(args, robot):
     if args.via and joint_q:
         raise UsageError("--via takes hand positions, between --from and --to; with --from-q/--to-q use --via-q")
     if not cart and (getattr(args, "rpy", None) is not None or getattr(args, "to_rpy", None) is not None):
-        raise UsageError("--rpy/--to-rpy set the tool's orientation along --line or --circle; give one of those")
+        raise UsageError("--rpy/--to-rpy set the tool's orientation along --line or --circle; for a joint-space "
+                         "motion between two tool poses, solve each with `kinedyn ik X Y Z --rpy R P Y` and give the "
+                         "solutions as --from-q and --to-q")
     if cart:  # a 6-joint arm's path keeps one of its pose labels
         args.branch = planning.cartesian.cartesian_branch(robot, args.branch, "--branch")
     else:
@@ -340,6 +342,10 @@ def _orientations(args, robot, from_q=False):
         return None, None
     if rpy is None and not from_q:
         kind = "--circle" if args.circle else "--line"
+        if getattr(args, "pitch", None):
+            raise UsageError(f"{kind} on this {robot.dof}-joint arm holds the whole tool orientation, not a pitch "
+                             "alone (--pitch is for 4-axis arms): give --rpy ROLL PITCH YAW instead (the start's, "
+                             "held; --to-rpy for the end's; `kinedyn fk` prints a configuration's)")
         raise UsageError(f"{kind} on this {robot.dof}-joint arm holds the tool's orientation too: give it with --rpy "
                          "ROLL PITCH YAW (the start's, held; --to-rpy for the end's)")
     deg = bool(getattr(args, "deg", False))

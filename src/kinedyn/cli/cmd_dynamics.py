@@ -138,9 +138,12 @@ def run(args) -> int:
     for i in range(n):
         row = f"{i + 1:>6}" + "".join(f"{parts[k][i]:>13.6g}" for k in cols)
         out.append(row + f"{parts['total'][i]:>13.6g}  {unit[i]}")
-    out += ["", f"M(q) ({m_label}):"] + [_row(r) for r in M]
-    out += ["", "C(q, q') (Christoffel form: dM/dt - 2C is skew-symmetric):"] + [_row(r) for r in C]
-    out += ["", f"g(q) = {_v(g)}  (the torque that holds the arm still)"]
+    # units: kg m^2 and kg m^2/s between revolute joints (kg, kg/s between prismatic ones; mixed between both)
+    rev = bool(np.all(robot.revolute))
+    m_unit, c_unit, g_unit = ("kg m^2, ", "kg m^2/s; ", "N m") if rev else ("", "", "N m or N")
+    out += ["", f"M(q) ({m_unit}{m_label}):"] + [_row(r) for r in M]
+    out += ["", f"C(q, q') ({c_unit}Christoffel form: dM/dt - 2C is skew-symmetric):"] + [_row(r) for r in C]
+    out += ["", f"g(q) = {_v(g)} {g_unit}  (the torque that holds the arm still)"]
     print("\n".join(out + wrote_lines(args)))
     return 0
 

@@ -38,19 +38,38 @@ def pose_facts(T) -> dict:
     return {"T": T, "position": T[:3, 3], "rpy": matrix_to_rpy(T[:3, :3])}
 
 
+def _f6(x) -> str:
+    """Six decimals; a value that rounds to zero without its sign."""
+    return f"{round(float(x), 6) + 0.0:.6f}"
+
+
 def run(args) -> int:
+    import math
+
     import numpy as np
 
     from ..kinematics import fk_frames
+    from ..planning.branch import pitch_arm
 
     robot = load_robot_warn(args)
     check_outputs(args, ("json",))
     q = joint_values(robot, args.q, "Q", deg=args.deg)
+    from ..planning.motion import JOINT_BOUND
+    from ._units import check_bound
+
+    check_bound(robot, "Q", q, JOINT_BOUND, args.deg)
     frames = fk_frames(robot, q)
     tool = pose_facts(frames[-1])
     names = ["base"] + [f"joint {i}" for i in range(1, robot.dof + 1)] + ["tool"]
+    pitch = None
+    if pitch_arm(robot):  # a waist and three pitch axes: the pitch that ik/traj --pitch take
+        from ..kinematics.inverse_lowdof import tool_pitch
+
+        pitch = float(tool_pitch(robot, q))
     if args.json:
         out = {"robot": robot.name, **JSON_ANGLE_UNIT, "q": q, **tool}
+        if pitch is not None:
+            out["pitch"] = pitch
         if args.frames:
             out["frames"] = [{"frame": n, "origin": T[:3, 3], "T": T}
                              for n, T in zip(names, frames, strict=True)]
@@ -60,19 +79,23 @@ def run(args) -> int:
     unit = "deg" if args.deg else "rad"
     show_q = np.where(robot.revolute, np.degrees(q), q) if args.deg else q
     rpy = np.degrees(tool["rpy"]) if args.deg else tool["rpy"]
-    x, y, z = tool["position"]
-    lines = [f"{robot.name}: q = ({', '.join(f'{v:.6g}' for v in show_q)}) "
+    x, y, z = (_f6(v) for v in tool["position"])
+    lines = [f"{robot.name}: q = ({', '.join(f'{v + 0.0:.6g}' for v in show_q)}) "
              f"({unit}{', m for prismatic joints' if not robot.revolute.all() else ''})",
-             f"tool position (m):  x = {x:.6f}  y = {y:.6f}  z = {z:.6f}",
-             f"tool rpy ({unit}):     roll = {rpy[0]:.6f}  pitch = {rpy[1]:.6f}  yaw = {rpy[2]:.6f}"
-             "   (R = Rz(yaw) Ry(pitch) Rx(roll))",
-             "tool pose T_world_tool:"]
+             f"tool position (m):  x = {x}  y = {y}  z = {z}",
+             f"tool rpy ({unit}):     roll = {_f6(rpy[0])}  pitch = {_f6(rpy[1])}  yaw = {_f6(rpy[2])}"
+             "   (R = Rz(yaw) Ry(pitch) Rx(roll))"]
+    if pitch is not None:
+        down = "-90" if args.deg else "-1.570796"
+        lines.append(f"tool pitch ({unit}):   {_f6(math.degrees(pitch) if args.deg else pitch)}   (its approach "
+                     f"direction from the horizontal, {down} straight down: what ik and traj --pitch take)")
+    lines.append("tool pose T_world_tool:")
     for row in frames[-1]:
-        lines.append("  [" + "  ".join(f"{v:10.6f}" for v in row) + " ]")
+        lines.append("  [" + "  ".join(f"{_f6(v):>10}" for v in row) + " ]")
     if args.frames:
         lines.append("frame origins in the world (m):")
         w = max(len(n) for n in names)
         for n, T in zip(names, frames, strict=True):
-            lines.append(f"  {n:<{w}}  " + "  ".join(f"{v:10.6f}" for v in T[:3, 3]))
-    print("\n".join([*(line.replace("-0.000000", " 0.000000") for line in lines), *wrote_lines(args)]))
+            lines.append(f"  {n:<{w}}  " + "  ".join(f"{_f6(v):>10}" for v in T[:3, 3]))
+    print("\n".join([*lines, *wrote_lines(args)]))
     return 0

@@ -72,6 +72,24 @@ def _fmt(x: float) -> str:
     return "0.000000" if s == "-0.000000" else s
 
 
+def _verdict(robot, row) -> str:
+    """The row's ``valid`` cell: "yes", "no" (misses the target), or "no (limits: q2, q5)" naming the joints whose
+    limits a solution that reaches the target breaks (its ``q`` is already the turn inside the limits where
+    there is one; a value on a limit counts as inside to 1e-12)."""
+    import numpy as np
+
+    verdict = row.verdict
+    if verdict != "no (limits)":
+        return verdict
+    q = np.asarray(row.q, dtype=float)
+    lim = robot.joint_limits
+    tol = 1e-12 * np.maximum(1.0, np.abs(np.where(np.isfinite(lim), lim, 0.0)))
+    out = [i + 1 for i in range(robot.dof) if q[i] < lim[i, 0] - tol[i, 0] or q[i] > lim[i, 1] + tol[i, 1]]
+    if not out:
+        return verdict
+    return "no (limits: " + ", ".join(f"q{i}" for i in out) + ")"
+
+
 def _method(robot, method: str, pose: bool, pitch: bool = False) -> str:
     """'closed form (three parallel axes)', 'numeric', ... for the heading."""
     if method != "analytic":
@@ -243,7 +261,7 @@ def run(args) -> int:
             q = np.where(robot.revolute, np.degrees(q), q)
         cells = [_fmt(v) if math.isfinite(v) else "-" for v in q]
         res = "-" if r.residual is None else f"{r.residual:.2e}"
-        body.append([r.branch, *cells, r.verdict, res])
+        body.append([r.branch, *cells, _verdict(robot, r), res])
         if args.rpy is not None:
             body[-1].append("-" if r.orientation_residual is None else
                             f"{math.degrees(r.orientation_residual) if args.deg else r.orientation_residual:.2e}")

@@ -31,5 +31,5 @@ def run(args) -> int:
         text = robot_to_toml(robot)  # (the schema is explained in the file plain `kinedyn init` writes)
         what = robot.name
     path = write_template(args.file, text, "my_arm.toml", args.force)
-    print(f"wrote {path}: {what}; edit it, then e.g. `kinedyn robot --robot {path}`")
+    print(f"wrote {path}: {what}; edit it, then e.g. `kinedyn robot {path}`")
     return 0

@@ -88,10 +88,13 @@ class TableTrajectory:
 
 
 def read_track(path, n):
+    import warnings
+
     import numpy as np
 
     try:
-        with open(path, encoding="utf-8") as fh:
+        with open(path, encoding="utf-8") as fh, warnings.catch_warnings():
+            warnings.simplefilter("ignore")  # numpy's "input contained no data": the row count check says it
             header = fh.readline().strip().split(",")
             data = np.loadtxt(fh, delimiter=",", ndmin=2)
     except OSError:
@@ -243,8 +246,11 @@ def run(args) -> int:
         x = tidy(x, 1.0 if order is not None else torque_scale(robot))
         if order is not None:
             x = shown(robot, x, args.deg)
-        unit = "" if order is None else " " + joint_unit(robot, args.deg, order)
-        return "(" + ", ".join(f"{float(e):.5g}" for e in x) + ")" + unit
+        if order is None:  # torques: 5 significant digits
+            return "(" + ", ".join(f"{float(e):.5g}" for e in x) + ")"
+        # joint values and rates as traj prints them: 4 decimals, a value that rounds to 0 without its sign
+        return ("(" + ", ".join(f"{round(float(e), 4) + 0.0:.4f}" for e in x) + ") "
+                + joint_unit(robot, args.deg, order))
 
     lines = [f"Simulated {robot.name} for {args.duration:g} s, controller {kind}, "
              f"{res.t.size} samples (dt = {args.dt:g} s, rtol {args.rtol:g}, atol {args.atol:g})",

@@ -216,6 +216,8 @@ def render(study, result, deg: bool = False) -> str:
     req = replace(req, **{k: tidy(getattr(req, k), scales.get(k, tau)) for k in (
         "peak_torque", "rms_torque", "holding_torque", "continuous_torque", "peak_power", "mean_power", "energy",
         "regenerated") + tuple(k for k in ("gravity_motion", "gravity_workspace") if getattr(req, k) is not None)})
+    # and speeds and accelerations against 1 rad/s (m/s), 1 rad/s^2: a joint that does not move prints 0
+    req = replace(req, peak_speed=tidy(req.peak_speed, 1.0), peak_acceleration=tidy(req.peak_acceleration, 1.0))
     n = cyc.n
     out = [f"Drive sizing: {study.title} ({study.robot.name}, {n} joints; {study.source})"]
     parts = ", ".join(f"{name} {float(cyc.t[b - 1] - cyc.t[a]):.3g} s" for name, kind, a, b in cyc.parts)
@@ -331,13 +333,23 @@ def _render_joint(result, js, deg=False):
     price = f", price {c.price:g}" if c.price is not None else ""
     out.append(f"Joint {i + 1}: {_drive_name(c)}, {c.mass:.3g} kg{price}  ({js.feasible_count} of "
                f"{js.candidate_count} motors fit)")
+    from .._text import tidy
+
     m = c.margins
     mot = c.motor
-    rows = [["RMS torque", f"{c.rms_torque:.4g} N m", f"rated {mot.rated_torque:.4g} N m", f"{m['rms']:.3g}"],
-            ["holding", f"{c.holding_torque:.4g} N m", f"rated {mot.rated_torque:.4g} N m", f"{m['holding']:.3g}"],
-            ["peak torque", f"{c.peak_torque:.4g} N m", f"peak {mot.peak_torque:.4g} N m", f"{m['peak']:.3g}"],
-            ["speed", _speed(c.peak_speed, result, i, deg), f"limit {_speed(mot.speed_limit, result, i, deg)}",
-             f"{m['speed']:.3g}"],
+    # rounding noise as 0 (a joint that gravity does not load, one that does not move), against the motor's
+    # own torque and speed; its margin is then unlimited
+    rms, hold, peak = (float(x) for x in tidy([c.rms_torque, c.holding_torque, c.peak_torque], mot.peak_torque))
+    speed = float(tidy(c.peak_speed, mot.speed_limit))
+
+    def margin(need, key):
+        return "inf" if need == 0 else f"{m[key]:.3g}"
+
+    rows = [["RMS torque", f"{rms:.4g} N m", f"rated {mot.rated_torque:.4g} N m", margin(rms, "rms")],
+            ["holding", f"{hold:.4g} N m", f"rated {mot.rated_torque:.4g} N m", margin(hold, "holding")],
+            ["peak torque", f"{peak:.4g} N m", f"peak {mot.peak_torque:.4g} N m", margin(peak, "peak")],
+            ["speed", _speed(speed, result, i, deg), f"limit {_speed(mot.speed_limit, result, i, deg)}",
+             margin(speed, "speed")],
             ["envelope", "every operating point", "intermittent zone", f"{m['envelope']:.3g}"],
             ["thermal", "copper losses ~ RMS^2", "", f"{m['thermal']:.3g}"]]
     if c.gearbox is not None:

@@ -168,4 +168,4 @@ def _text(robot, plan, t, parts, args) -> str:
 
 def _v(x, style="g") -> str:
     """``(1.3, 2.5)`` for positions (4 significant digits), or 4 decimals for angles (``style="f"``)."""
-    return "(" + ", ".join(f"{float(v):.4{style}}" for v in x) + ")"
+    return "(" + ", ".join(f"{(round(float(v), 4) if style == 'f' else float(v)) + 0.0:.4{style}}" for v in x) + ")"

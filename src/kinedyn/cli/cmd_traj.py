@@ -84,7 +84,8 @@ def run(args) -> int:
 
 # ---------------------------------------------------------------------------------- output
 def _fmtv(v, digits=4):
-    return "(" + ", ".join(f"{x:.{digits}f}" for x in v) + ")"
+    """``(0.2500, 0.0000, 0.0800)``: fixed decimals, a value that rounds to zero without its sign."""
+    return "(" + ", ".join(f"{round(float(x), digits) + 0.0:.{digits}f}" for x in v) + ")"
 
 
 _TITLES = {"joint": "Joint-space", "via": "Via-point", "line": "Cartesian line", "circle": "Cartesian arc"}
