@@ -170,3 +170,14 @@ def test_size_prints_a_joint_that_does_not_move_as_zero(capsys, tmp_path):
     rms = next(x for x in block.splitlines() if x.strip().startswith("RMS torque"))
     assert rms.split()[2] == f"{best['rms_torque']:.4g}" and float(rms.split()[-1]) == pytest.approx(
         best["margins"]["rms"], rel=5e-3)
+
+
+# ------------------------------------------------------------------------------------------------ torques
+@pytest.mark.parametrize("robot, argv, unit", [
+    (None, [], "N m"),
+    (str(Path(__file__).parent / "data" / "gantry_xyz.urdf"), ["--from-q", 0, 0, 0, 0, "--to-q", 0.1, 0.1, 0.1, 0.1],
+     "N m, N for prismatic joints"),
+])
+def test_the_torque_table_over_time_says_its_unit(capsys, robot, argv, unit):
+    out = ok(capsys, "torques", *(["--robot", robot] if robot else []), *argv)
+    assert f"tau(t) = M q'' + C q' + g ({unit}; every 0.1 s; --csv for all samples):" in out

@@ -153,7 +153,7 @@ def _text(robot, plan, t, parts, args) -> str:
     step = max(1, int(round(0.1 / args.dt))) if t.size > 12 else 1
     lines.append("tau(t) = M q'' + C q' + g" + (" + friction" if fric else "")
                  + (" (M q'' = links + rotor)" if rotor else "")
-                 + f" (every {step * args.dt:g} s; --csv for all samples):")
+                 + f" ({_torque_unit(robot)}; every {step * args.dt:g} s; --csv for all samples):")
     lines.append(f"{'t':>6}" + "".join(f" {'tau' + str(i + 1):>10}" for i in range(n))
                  + "   parts of tau1: " + " / ".join(head[k] for k in keys[:-1]))
     for k in range(0, t.size, step):
@@ -164,6 +164,14 @@ def _text(robot, plan, t, parts, args) -> str:
         k = t.size - 1
         lines.append(f"{t[k]:>6.2f}" + "".join(f" {parts['total'][k, i] + 0.0:>10.5g}" for i in range(n)))
     return "\n".join(lines)
+
+
+def _torque_unit(robot) -> str:
+    """N m for an arm of revolute joints, N for one of prismatic joints, both for a mixed one."""
+    import numpy as np
+
+    rev = np.asarray(robot.revolute)
+    return "N m" if rev.all() else "N" if not rev.any() else "N m, N for prismatic joints"
 
 
 def _v(x, style="g") -> str:
