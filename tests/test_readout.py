@@ -353,6 +353,7 @@ def test_a_study_without_masses_skips_the_section_in_one_line(tmp_path):
                                 animation=False)
     out = build_report(study, tmp_path / "r", parallel=False)
     md = (out / "report.md").read_text()
-    assert "> The robot has no mass properties, so there are no torques to compare." in md
+    assert "> This arm has no mass properties (link masses, centres of mass and inertias), so this section is " \
+           "not computed." in md
     assert compute_study(study).readout is None
 

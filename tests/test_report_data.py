@@ -62,7 +62,7 @@ MOTION_KEYS = {
 ASSUMPTION_KEYS = ["gravity", "inertia_model", "link_mass", "cylinder_radius", "tool_xyz", "tool_rpy", "payload_mass",
                    "payload_com", "payload_inertia", "revolute", "gear_ratio", "motor_inertia", "reflected_inertia",
                    "viscous", "coulomb", "coulomb_negative", "torque_parts"]
-IK_KEYS = ["target", "reachable", "reason", "method", "note", "boundary", "waist_axis", "solutions"]
+IK_KEYS = ["target", "reachable", "reason", "method", "note", "boundary", "waist_axis", "solutions", "redundant"]
 ROW_KEYS = ["branch", "q", "valid", "reaches", "within_limits", "residual"]
 ERRATA_KEYS = {"matlab_d_on_joint2": ["lengths", "matlab_hand", "hand"], "theta2": ["points", "why"],
                "coefficients": ["report", "ours"], "solution_count": None,

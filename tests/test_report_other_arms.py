@@ -121,7 +121,7 @@ def test_a_holding_need_of_zero_has_no_margin(arm4):
     """The wrist holds a gripper pointing straight down (g = 0 up to rounding): its holding margin is
     "-", as the waist's, not rated / 1e-17 = 5e14."""
     sizing = _section((arm4 / "report.md").read_text(), "Motor selection")
-    need = {r[0]: r[3] for r in _rows(sizing, "Requirements per joint over the duty cycle")}
+    need = {r[0]: r[3] for r in _rows(sizing, "Torque per joint over the duty cycle")}  # holding
     chosen = {r[0]: r for r in _rows(sizing, "Chosen drives and their margins")}
     assert need["1"] == need["4"] == "0"
     for joint, row in chosen.items():

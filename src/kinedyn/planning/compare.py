@@ -178,8 +178,8 @@ class Holding:
 @dataclass(frozen=True, eq=False)
 class MotionComparison:
     """The read-out of one motion: ``branches`` (None when no hand point is solved by closed-form
-    IK), ``profiles`` (None unless a single joint-space segment), ``holding``; ``notes`` says, one
-    line each, why a comparison is absent."""
+    IK), ``profiles`` (None unless a single joint-space segment), ``holding``; ``notes`` says, in
+    whole sentences (one item each), why a comparison is absent."""
 
     motion: str
     branches: BranchComparison | None
@@ -359,8 +359,8 @@ def compare_profiles(robot, planned, dt: float, profiles=PROFILES) -> ProfileCom
     """
     _needs_inertia(robot)
     if planned.kind != "joint":
-        raise PlanError(f"{planned.name or 'the motion'} is a {planned.kind} motion: profiles are compared for "
-                        "a single joint-space segment")
+        raise PlanError(f"{planned.name or 'the motion'} is a {planned.kind} motion; time profiles are compared "
+                        "only on a single joint-space segment (kind = \"joint\")")
     runs = []
     for prof in profiles:
         p = planned if prof == planned.profile else plan(robot, start_q=planned.q0, end_q=planned.qf,
@@ -403,15 +403,17 @@ def compare_motion(robot, motion: Motion, dt: float, planned=None) -> MotionComp
     notes = []
     branches = profiles = None
     if not _hand_solved(motion):
-        notes.append("it is given (at least in part) in joint values, so there is no IK branch to compare")
+        notes.append("Its points are given (at least in part) as joint values, so it has no IK branches to "
+                     "compare.")
     elif motion_branch_labels(robot, motion) is None:
-        notes.append("the arm's IK for a hand position is numeric, so its solutions have no branch labels to "
-                     "compare")
+        notes.append("This arm's IK for a hand point is numeric, and numeric solutions have no branch labels, so "
+                     "there are no branches to compare.")
     else:
         branches = compare_branches(robot, motion, dt, p)
     if p.kind == "joint":
         profiles = compare_profiles(robot, p, dt)
     else:
-        notes.append(f"it is a {p.kind} motion; profiles are compared for a single joint-space segment")
+        notes.append("The time profiles are compared only for a single joint-space segment (a motion of kind "
+                     f"\"joint\"). This one is a {p.kind} motion, so it has no profile comparison.")
     return MotionComparison(motion=motion.name, branches=branches, profiles=profiles,
                             holding=compare_holding(robot, p, dt), notes=tuple(notes))

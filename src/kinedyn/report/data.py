@@ -75,6 +75,9 @@ class IKTable:
     boundary: bool  #: on the workspace boundary (arm stretched or folded): two branches coincide
     waist_axis: bool  #: on the waist axis: q1 is free
     solutions: tuple[IKRow, ...]
+    #: the arm has more joints than the target fixes, so its solutions form a continuum and the one shown
+    #: is the one nearest a reference (q = 0 moved into the joint limits)
+    redundant: bool = False
 
     @property
     def pose(self) -> bool:

@@ -279,10 +279,13 @@ main { max-width: 1180px; margin: 0 auto; padding: 10px 40px 60px; }
 section { background: white; border: 1px solid var(--rule); border-radius: 8px; padding: 8px 28px 22px;
           margin: 22px 0; }
 h2 { font-size: 22px; border-bottom: 2px solid var(--rule); padding-bottom: 6px; }
-table { border-collapse: collapse; margin: 10px 0 18px; font-variant-numeric: tabular-nums; font-size: 15px; }
-caption { caption-side: top; text-align: left; color: var(--muted); font-style: italic; padding-bottom: 4px; }
+.tbl { margin: 10px 0 18px; }
+table { border-collapse: collapse; font-variant-numeric: tabular-nums; font-size: 15px; }
+.tbl .caption { color: var(--muted); font-style: italic; padding-bottom: 4px; }
 th, td { padding: 4px 12px; border-bottom: 1px solid var(--rule); }
-th { background: #eef2f7; text-align: left; }
+th { background: #eef2f7; text-align: left; vertical-align: bottom; }
+table.dense { font-size: 14px; } table.dense th, table.dense td { padding: 4px 6px; }
+table.dense td:first-child { white-space: nowrap; }
 td.r, th.r { text-align: right; }
 figure { margin: 16px 0 24px; }
 figure img { max-width: 100%; height: auto; border: 1px solid var(--rule); border-radius: 4px; }
@@ -291,7 +294,7 @@ figcaption a { color: var(--accent); }
 aside.box { background: #f3f7fc; border: 1px solid #b9cde6; border-left: 5px solid var(--accent);
             border-radius: 8px; padding: 4px 24px 12px; margin: 22px 0; }
 aside.box h2 { font-size: 19px; margin: 10px 0 4px; border: none; }
-aside.box table { margin: 4px 0 6px; } aside.box td { vertical-align: top; }
+aside.box .tbl { margin: 4px 0 6px; } aside.box td { vertical-align: top; }
 a { color: var(--accent); }
 .note { background: var(--note); border-left: 4px solid #e0a800; padding: 8px 14px; border-radius: 4px; }
 pre { background: #f0f2f5; padding: 10px 14px; border-radius: 4px; overflow-x: auto; font-size: 14px; }
@@ -303,7 +306,11 @@ code { background: #f0f2f5; padding: 1px 4px; border-radius: 3px; }
 .table { max-width: 100%; overflow-x: auto; }
 figure, .js-plotly-plot, .plotly-graph-div { max-width: 100%; }
 figure svg, figure img, figure video { max-width: 100%; height: auto; }
-p, figcaption, caption { overflow-wrap: anywhere; }
+p, figcaption, .caption { overflow-wrap: anywhere; }
+@media (max-width: 1000px) {
+  header { padding: 22px 20px 18px; } nav { padding: 10px 20px; } main { padding: 6px 16px 50px; }
+  section, aside.box { padding: 6px 18px 18px; }
+}
 @media (max-width: 640px) {
   header { padding: 18px 14px 14px; } header h1 { font-size: 22px; }
   nav { padding: 8px 14px; position: static; } main { padding: 4px 8px 40px; }
@@ -315,10 +322,14 @@ p, figcaption, caption { overflow-wrap: anywhere; }
   body { background: white; font-size: 11pt; } header { background: none; color: black; padding: 0 0 8px; }
   header p { color: #333; } main { max-width: none; padding: 0; }
   section { border: none; padding: 0; margin: 0 0 12px; } aside.box { break-inside: avoid; }
-  h2 { break-after: avoid; } figure, table, .eq, pre { break-inside: avoid; }
+  h2 { break-after: avoid; } figure, .tbl, .eq, pre { break-inside: avoid; }
   .table, .eq, pre { overflow: visible; }
 }
 """
+
+#: A table of this many columns or more is set closer (narrower padding, smaller type), so that an IK table of
+#: a 7-joint arm with its residual columns fits a 900 px wide window.
+DENSE_COLUMNS = 9
 
 _MIME = {"png": "image/png", "gif": "image/gif", "svg": "image/svg+xml", "jpg": "image/jpeg"}
 
@@ -360,8 +371,12 @@ def _html_table(t: Table) -> str:
     body = "".join("<tr>" + "".join(f"<td{c}>{_inline(v if isinstance(v, str | Math | tuple | list) else str(v))}"
                                     "</td>" for v, c in zip(row, cls, strict=False))
                    + "</tr>" for row in t.rows)
-    cap = f"<caption>{_inline(t.caption)}</caption>" if t.caption else ""
-    return f'<div class="table"><table>{cap}<thead><tr>{head}</tr></thead><tbody>{body}</tbody></table></div>'
+    # the caption above the table's box, not inside it: a table wider than the page scrolls in its box, and
+    # its caption stays whole above it (a <caption> is as wide as its table, so it would scroll away too)
+    cap = f'<div class="caption">{_inline(t.caption)}</div>' if t.caption else ""
+    dense = ' class="dense"' if len(t.header) >= DENSE_COLUMNS else ""
+    return (f'<div class="tbl">{cap}<div class="table"><table{dense}><thead><tr>{head}</tr></thead>'
+            f'<tbody>{body}</tbody></table></div></div>')
 
 
 def render_html(doc: Document, folder, head_script: str | None = None) -> str:

@@ -109,7 +109,8 @@ def ik_table(robot, target, q0=None, pitch=None) -> IKTable:
     return IKTable(target=target, reachable=bool(np.all(sol.reachable)), reason=str(sol.reason),
                    method=str(getattr(sol, "method", "")), note=str(sol.note),
                    boundary=bool(np.any(getattr(sol, "boundary", False))),
-                   waist_axis=bool(np.any(getattr(sol, "waist_axis", False))), solutions=rows)
+                   waist_axis=bool(np.any(getattr(sol, "waist_axis", False))), solutions=rows,
+                   redundant=sol.search is not None and bool(sol.search.redundant))
 
 
 def _report_branch(table: IKTable, report_q) -> str | None:

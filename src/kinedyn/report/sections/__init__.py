@@ -28,12 +28,32 @@ def section_module(key: str):
     return importlib.import_module(f"{__name__}.{key}")
 
 
+#: The sections that need the links' mass properties. An arm without them gets, in each, one line saying so
+#: that points to "The arm", which says once what is missing and how to add it (:func:`~.arm.mass_advice`).
+NEEDS_MASS = ("dynamics", "equations", "requirements", "readout", "sizing")
+
+
 def build_section(key: str, inputs: Inputs) -> Section:
     """Build one section: its blocks, with its figures written under ``inputs.folder``."""
     from ...viz import style
 
     module = section_module(key)
     page = Page(inputs)
+    if key in NEEDS_MASS and not page.robot.has_inertia:
+        page.add(no_mass_note(page))
+        return Section(key, module.TITLE, page.blocks)
     with style.mpl_style():
         module.build(page)
     return Section(key, module.TITLE, page.blocks)
+
+
+def no_mass_note(page: Page):
+    """The one line a section of :data:`NEEDS_MASS` shows for an arm without mass properties: it points to
+    "The arm", which says what is missing and how to add it, or says so itself in a report without it."""
+    from ..document import Link, Text, heading_anchor
+    from .arm import TITLE, mass_advice
+
+    if "arm" not in page.study.sections:
+        return Text(mass_advice(page, here=True), kind="note")
+    return Text(("Not computed: this section needs the links' masses and inertias, which this arm does not have "
+                 "(see ", Link(TITLE, "arm", heading_anchor(TITLE)), ")."), kind="note")

@@ -222,11 +222,9 @@ def poly_tex(c, d=4, var="t") -> str:
 
 
 def no_torques(page) -> str:
-    """Why a study has no torques, in one sentence ("" when it has them): the robot has no mass
-    properties, or the study has no motions (each section says which, not "one or the other")."""
-    if not page.robot.has_inertia:
-        return ("The robot has no mass properties, so no torques are computed. Add mass, com and inertia to "
-                "every link to get this section.")
+    """Why a study has no torques, in one sentence ("" when it has them): the study has no motions. (An arm
+    without mass properties does not get this far: its sections that need them show one line instead,
+    :func:`kinedyn.report.sections.no_mass_note`.)"""
     if not page.data.motions:
         return ("The study has no motions, so no torques are computed. Add a `[[motion]]` table to the study "
                 "to get this section.")

@@ -49,6 +49,29 @@ def _pi_multiple(x: float) -> str:
     return f"{x:.6g}"
 
 
+def mass_advice(page: Page, here: bool = False) -> str:
+    """For an arm without mass properties, said once: which sections they leave empty (``here``: the section
+    being built, in a report without "The arm"), and how to add them (a built-in arm is written to a robot
+    file to edit first)."""
+    from . import NEEDS_MASS, section_module
+
+    robot = page.robot
+    missing = [f'"{section_module(k).TITLE}"' for k in page.study.sections if k in NEEDS_MASS]
+    src = getattr(robot, "source", None)
+    builtin = getattr(src, "name", None) if getattr(src, "kind", None) == "builtin" else None
+    text = "This arm has no mass properties (link masses, centres of mass and inertias)"
+    if here:
+        text += ", so this section is not computed"
+    elif missing:
+        text += (", so the report computes no torques: " + ", ".join(missing[:-1])
+                 + (" and " if len(missing) > 1 else "") + missing[-1] + (" say only that" if len(missing) > 1
+                                                                         else " says only that"))
+    text += ". To get them, give every link `mass`, `com` and `inertia` in a robot file"
+    if builtin:
+        text += f" (`kinedyn init --preset {builtin} arm.toml` writes this arm as one to edit)"
+    return text + " and name that file as the study's `robot`."
+
+
 def build(page: Page) -> None:
     from ...viz import plot_arm, plot_workspace
 
@@ -73,6 +96,8 @@ def build(page: Page) -> None:
                         *(tex(f"$I_{{{ax}}}$") for ax in ("xx", "yy", "zz"))], inert,
                        caption=tex(r"Mass properties (inertia about the centre of mass, $\mathrm{kg\,m^2}$)")),
                  Text(inertia_note(robot, page.study.is_report_study), kind="note"))
+    else:
+        page.add(Text(mass_advice(page), kind="note"))
     h = page.data.hand_at_q0
     fig = plot_arm(robot, np.zeros(robot.dof), title=page.titled("the arm at q = 0"))
     page.add(page.figure(fig, "arm_q0", f"The arm at q = 0 with every joint frame; the hand is at {vec(h, 3)} m."))

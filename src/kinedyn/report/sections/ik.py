@@ -73,9 +73,38 @@ def closed_form(method: str) -> bool:
 
 
 def solved_how(table) -> str:
-    """How one target was solved, from its table's ``method`` (and the solver's note)."""
-    how = "solved in closed form" if closed_form(table.method) else "solved numerically"
-    return how + (f" ({table.note})" if table.note and not closed_form(table.method) else "")
+    """How one target was solved, from its table's ``method`` (and the solver's note; a redundant arm's
+    is said once above the tables, :func:`redundant_sentence`, not in every caption)."""
+    if closed_form(table.method):
+        return "solved in closed form"
+    if table.redundant:
+        return "solved numerically (the solution nearest the reference)"
+    return "solved numerically" + (f" ({table.note})" if table.note else "")
+
+
+def redundant_sentence(robot, tables) -> str:
+    """What a redundant arm's IK tables show, said once: "" when no table is of a redundant arm."""
+    red = [t for t in tables if t.redundant]
+    if not red:
+        return ""
+    what = ("a tool pose (6 numbers)" if all(t.pose for t in red) else
+            "a hand position (3 numbers)" if not any(t.pose for t in red) else "these targets")
+    return (f"The arm has {robot.dof} joints, more than {what} fixes, so each target is reached by a continuum of "
+            "joint solutions. Each table gives the one within the joint limits nearest the reference, q = 0 "
+            "(moved into the joint limits where 0 lies outside them).")
+
+
+#: A numerically solved joint value is only as exact as the search that found it: its exact zeros come out
+#: within about 1e-11 rad of 0 (the Panda's symmetric poses). Below this (rad, or m for a prismatic joint)
+#: a numeric table prints 0, the report's rule for rounding noise (:func:`~._page.num`).
+NUMERIC_JOINT_NOISE = 1e-9
+
+
+def joint_cells(robot, row, units, numeric: bool) -> list[str]:
+    """One IK row's joint values as the table prints them, in ``units``: a numeric solver's noise about 0
+    (:data:`NUMERIC_JOINT_NOISE`) as 0."""
+    q = np.where(np.abs(row.q) <= NUMERIC_JOINT_NOISE, 0.0, row.q) if numeric else row.q
+    return [num(x, scale=units.factor) for x in units.joints(robot, q)]
 
 
 def _equations(page: Page) -> tuple | None:
@@ -110,12 +139,15 @@ def _equations(page: Page) -> tuple | None:
         text = "Every target was solved in closed form, the one kinedyn finds for this arm's geometry."
     elif not any(closed):
         text = ("kinedyn has no closed form for these targets on this arm, so they were solved numerically "
-                "(Levenberg-Marquardt); each table says how the search went, and each solution is checked by "
-                "forward kinematics.")
+                "(Levenberg-Marquardt)" + (". " + redundant_sentence(robot, tables)
+                                           if all(t.redundant for t in tables)
+                                           else "; each table says how the search went."))
     else:
         text = ("Some targets were solved in closed form and the others numerically (Levenberg-Marquardt); each "
-                "table says which, and each solution is checked by forward kinematics.")
+                "table says which.")
     page.add(Text(text))
+    if any(t.redundant for t in tables) and not all(t.redundant for t in tables):
+        page.add(Text(redundant_sentence(robot, tables)))
     return None
 
 
@@ -146,8 +178,13 @@ def build(page: Page) -> None:
 
     robot = page.robot
     branch_labels(page)
-    page.add(Text("Every solution of the inverse kinematics, each checked by putting it back through forward "
-                  "kinematics (residual = distance from the hand to the target)."))
+    tables = page.data.ik
+    which = ("The inverse kinematics of each target, its solution" if tables and all(t.redundant for t in tables)
+             else "Every solution of the inverse kinematics, each")
+    residuals = ("the FK residual is the distance from the tool point to the target, the orientation residual "
+                 "the angle between the tool frame and the target's" if any(t.pose for t in tables)
+                 else "residual = distance from the hand to the target")
+    page.add(Text(f"{which} checked by putting it back through forward kinematics ({residuals})."))
     L = _equations(page)
     if page.study.points_scale is not None and page.data.ik:
         page.add(Text(f"The study gives no points, so these are the built-in study's two points scaled to "
@@ -162,7 +199,8 @@ def build(page: Page) -> None:
         units = page.units
         turn = [] if not table.pose else \
             ["-" if r.orientation_residual is None else f"{r.orientation_residual:.1e}" for r in table.solutions]
-        rows = [[r.branch, *(num(x, scale=units.factor) for x in units.joints(robot, r.q)), r.verdict,
+        numeric = not closed_form(table.method)
+        rows = [[r.branch, *joint_cells(robot, r, units, numeric), r.verdict,
                  "-" if r.residual is None else f"{r.residual:.1e}", *turn[k:k + 1]]
                 for k, r in enumerate(table.solutions)]
         head = ["branch", *(tex(f"$q_{{{i}}}$ ({units.of(robot.revolute[i - 1])})") for i in range(1, robot.dof + 1)),
@@ -289,15 +327,57 @@ def _label_shapes(ax, robot, solutions, groups, target) -> None:
     from ...kinematics import fk_frames
 
     by_label = {r.branch: r.q for r in solutions}
+    # the elbow: the frame at joint 3 (modified DH), or at link 2's far end (standard DH)
+    k = min(3 if robot.convention == "mdh" else 2, robot.dof)
+    at: list[tuple[np.ndarray, list[str]]] = []  # the shapes whose elbows coincide share one label
     for names in groups:
-        frames = fk_frames(robot, by_label[names[0]])
-        elbow = frames[min(3, robot.dof), :3, 3]
-        ax.text(*elbow, " " + " = ".join(names), fontsize=9, color="#333333", zorder=10,
+        elbow = fk_frames(robot, by_label[names[0]])[k, :3, 3]
+        for p, labels in at:
+            if np.max(np.abs(p - elbow)) <= 1e-6 * max(1.0, robot.reach):
+                labels.append(" = ".join(names))
+                break
+        else:
+            at.append((elbow, [" = ".join(names)]))
+    for elbow, text in _apart(ax, [(p, shared_label(labels)) for p, labels in at]):
+        ax.text(*elbow, text, fontsize=9, color="#333333", zorder=10, linespacing=1.3,
                 bbox={"facecolor": "white", "alpha": 0.75, "edgecolor": "none", "pad": 1.5})
     # a ring around the tool point, which every solution puts on the target: both stay visible
     ax.scatter(*np.asarray(target, dtype=float), marker="o", s=420, facecolors="none", edgecolors="#C62828",
                linewidths=2.2, zorder=11, label="target")
     ax.legend(loc="upper left", fontsize=9)
+
+
+def _apart(ax, labels, near_px: float = 16.0, wide_px: float = 170.0):
+    """Labels ``(point (3,), text)`` whose points the 3-D view draws so close that their texts would
+    overlap (within ``near_px`` up or down and ``wide_px`` across, on the figure as drawn), as one label of
+    several lines at the first point; the others as they are. Each text starts with a space."""
+    from mpl_toolkits.mplot3d import proj3d
+
+    M = ax.get_proj()
+    screen = []
+    for p, _ in labels:
+        x, y, _z = proj3d.proj_transform(*p, M)
+        screen.append(ax.transData.transform((x, y)))
+    out: list[tuple[np.ndarray, list[str], np.ndarray]] = []
+    for (p, text), xy in zip(labels, screen, strict=True):
+        for _q, texts, qxy in out:
+            if abs(xy[1] - qxy[1]) < near_px and abs(xy[0] - qxy[0]) < wide_px:
+                texts.append(text)
+                break
+        else:
+            out.append((p, [text], xy))
+    return [(p, "\n".join(" " + t for t in texts)) for p, texts, _ in out]
+
+
+def shared_label(labels) -> str:
+    """One label for arm shapes drawn with the same elbow: ``front-up (noflip, flip)`` for branches that
+    differ only in their last part (the wrist), else the labels joined by commas."""
+    if len(labels) == 1:
+        return labels[0]
+    heads = {x.rpartition("-")[0] for x in labels}
+    if len(heads) == 1 and "" not in heads and not any("=" in x for x in labels):
+        return f"{heads.pop()} ({', '.join(x.rpartition('-')[2] for x in labels)})"
+    return ", ".join(labels)
 
 
 def _same_shapes(robot, solutions, tol=1e-9) -> list[list[str]]:

@@ -24,10 +24,6 @@ _PROFILE_NAMES = {"cubic": "cubic", "quintic": "quintic", "trapezoidal": "trapez
 
 def build(page: Page) -> None:
     robot = page.robot
-    if not robot.has_inertia:
-        page.add(Text("The robot has no mass properties, so there are no torques to compare. Add mass, com and "
-                      "inertia to every link to get this section.", kind="note"))
-        return
     readout = page.data.readout
     if not readout:
         page.add(Text("The study has no motions to compare.", kind="note"))
@@ -39,8 +35,8 @@ def build(page: Page) -> None:
                       f"every {page.study.dt:g} s. The statements below are computed from these tables.")))
     for j, c in enumerate(readout, 1):
         page.add(Text((f"**Motion {j}: ", c.motion, "**")))  # the name as given, never read as maths
-        for note in c.notes:
-            page.add(Text((f"Motion {j}: ", note, "."), kind="note"))
+        for note in c.notes:  # whole sentences, under the motion's heading
+            page.add(Text(note, kind="note"))
         if c.branches is not None:
             page.add(*_branch_blocks(robot, c.branches))
         if c.profiles is not None:
@@ -122,12 +118,39 @@ def branch_sentence(robot, cmp) -> str:
 
     if len(runs) == 1:
         return f"Only {own.branch} reaches every point of the motion; on it {finding(own)}."
+    if len(groups) > MAX_LISTED:  # a 6-axis arm's eight branches: the motion's, then the range of the others
+        return _branches_summary(robot, cmp, own, J, finding)
     parts = []
     for g in groups:
         names = _and(f"{b.branch} (the motion's branch)" if b.branch == cmp.branch else b.branch for b in g)
         parts.append(f"on {names} {finding(g[0])}")
     text = "; ".join(parts)
     return text[0].upper() + text[1:] + "."
+
+
+#: Up to this many branches (groups of equal numbers) are each said in the branch sentence; more (a 6-axis
+#: arm's eight) are summed up: the motion's branch, then the others' range (the table lists them all).
+MAX_LISTED = 4
+
+
+def _branches_summary(robot, cmp, own, J, finding) -> str:
+    """The branch sentence for many branches: the motion's own, the least and most the others need at joint
+    ``J``, and where their elbows go, each kind of elbow path said once."""
+    others = [r for r in cmp.runs if r is not own]
+    need = [_torque(robot, r.peak_torque[J], J) for r in others]
+    lo = min(range(len(others)), key=lambda k: float(others[k].peak_torque[J]))
+    hi = max(range(len(others)), key=lambda k: float(others[k].peak_torque[J]))
+    named = lambda k: _and(r.branch for r, x in zip(others, need, strict=True) if x == need[k])  # noqa: E731
+    text = (f"On {own.branch} (the motion's branch) {finding(own)}. On the other {len(others)} branches joint "
+            f"{J + 1} needs from {need[lo]} ({named(lo)}) to {need[hi]} ({named(hi)}) at its peak")
+    where: dict[str, list[str]] = {}
+    for r in others:
+        where.setdefault(_elbow_where(r.elbow_z, cmp.base_z), []).append(r.branch)
+    if len(where) == 1:
+        return text + f", and the elbow {next(iter(where))} on every one of them."
+    common = max(where, key=lambda w: len(where[w]))
+    rest = "; ".join(f"it {w} on {_and(b)}" for w, b in where.items() if w != common)
+    return text + f". The elbow {common} on {len(where[common])} of them; {rest}."
 
 
 def profile_sentence(robot, cmp, units=None) -> str:
@@ -242,14 +265,17 @@ def _branch_blocks(robot, cmp):
     """The sentence, and a table with a column per branch (the options side by side), a row per number."""
     runs, n = cmp.runs, robot.dof
     own = {cmp.branch: ", the motion's"}
-    head = [""] + [f"{r.branch}{own.get(r.branch, '')} ({_textbook(r.branch)})" for r in runs]
+    named = len(runs) <= MAX_LISTED  # a 6-axis arm's eight columns stay narrow: labels only
+    head = [""] + [f"{r.branch}{own.get(r.branch, '')}" + (f" ({_textbook(r.branch)})" if named else "")
+                   for r in runs]
     rows = [[_peak_label(robot, i), *(num(r.peak_torque[i]) for r in runs)] for i in range(n)]
     rows += [[_rms_label(robot, i), *(num(r.rms_torque[i]) for r in runs)] for i in range(n)]
     rows += [[tex(f"elbow $z$, {w} (m)"), *(num(r.elbow_z[k]) for r in runs)]
              for k, w in enumerate(("lowest", "highest"))]
     blocks = [Text(tex("IK branches. " + branch_sentence(robot, cmp))),
-              Table(head, rows, caption=tex(f"The motion on every IK branch that reaches its points (textbook names "
-                    f"in brackets; elbow $z$: the height of joint {cmp.elbow_joint}'s origin, the base at "
+              Table(head, rows, caption=tex("The motion on every IK branch that reaches its points ("
+                    + ("textbook names in brackets; " if named else "")
+                    + f"elbow $z$: the height of joint {cmp.elbow_joint}'s origin, the base at "
                     f"$z$ = {num(cmp.base_z)} m)"))]
     if cmp.unreached:
         blocks.append(Text(("Not reached: " + "; ".join(f"{b}: {why}" for b, why in cmp.unreached) + ".",),

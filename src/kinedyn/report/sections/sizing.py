@@ -51,29 +51,37 @@ def _cycle(page, result):
 
 
 def _requirements(page, result):
+    """What each joint's drive must deliver, in two tables that fit the page: the torques, then the speed,
+    power and energy. The units go in the headers where every joint is revolute (else a units column)."""
     req = result.requirements
-    rows = []
-    for i in range(req.n):
-        rev = req.revolute[i]
-        rows.append([str(i + 1), num(req.peak_torque[i]), num(req.rms_torque[i]), num(req.holding_torque[i]),
-                     num(req.continuous_torque[i]), num(page.units.joints(page.robot, req.peak_speed)[i]),
-                     f"{req.peak_speed[i] * 30 / math.pi:.1f}" if rev else "-", num(req.peak_power[i]),
-                     num(req.mean_power[i]), num(req.energy[i]), num(req.regenerated[i]),
-                     "-" if req.gravity_workspace is None else num(req.gravity_workspace[i]),
-                     f"N m, {page.units.rate(True)}" if rev else "N, m/s"])
+    units = page.units
+    speed = units.joints(page.robot, req.peak_speed)
+    mixed = not all(req.revolute)
+    tq = "" if mixed else " (N m)"
+    torques = [[str(i + 1), num(req.peak_torque[i]), num(req.rms_torque[i]), num(req.holding_torque[i]),
+                num(req.continuous_torque[i]),
+                "-" if req.gravity_workspace is None else num(req.gravity_workspace[i]),
+                *(["N m" if req.revolute[i] else "N"] if mixed else [])] for i in range(req.n)]
+    motion = [[str(i + 1), num(speed[i]), f"{req.peak_speed[i] * 30 / math.pi:.1f}" if req.revolute[i] else "-",
+               num(req.peak_power[i]), num(req.mean_power[i]), num(req.energy[i]), num(req.regenerated[i]),
+               *([units.rate(bool(req.revolute[i]))] if mixed else [])] for i in range(req.n)]
     text = ("What each joint's drive must deliver, joint side, in the units a vendor asks for. The continuous "
             "need is the larger of the RMS torque over the cycle and the holding torque: a joint that stops at a "
-            "rest pose must carry its gravity torque indefinitely, which the RMS over a move does not show.")
+            "rest pose must carry its gravity torque indefinitely, which the RMS over a move does not show. "
+            "\"Gravity, worst pose\" is the largest gravity torque anywhere in the joint limits.")
     held = [i for i in range(req.n) if req.holding_torque[i] > req.rms_motion[i]]
     if held:
         i = max(held, key=lambda k: req.holding_torque[k] / max(req.rms_motion[k], 1e-300))
         text += (f" Here joint {i + 1} holds a rest pose with {num(req.holding_torque[i])} N m, more than the "
                  f"{num(req.rms_motion[i])} N m RMS over the motions.")
+    rate = "" if mixed else f" ({units.rate(True)})"
     page.add(Text(text),
-             Table(["joint", *map(tex, (r"peak $\lvert\tau\rvert$", r"RMS $\tau$")), "holding", "continuous",
-                    tex(r"peak $\lvert\dot{q}\rvert$"), "rpm", "peak power (W)", "mean power (W)", "energy (J)",
-                    "regenerated (J)", "gravity anywhere", "units"], rows,
-                   caption="Requirements per joint over the duty cycle"))
+             Table(["joint", *(tex(h + tq) for h in (r"peak $\lvert\tau\rvert$", r"RMS $\tau$")), "holding" + tq,
+                    "continuous" + tq, "gravity, worst pose" + tq, *(["unit"] if mixed else [])], torques,
+                   caption="Torque per joint over the duty cycle"),
+             Table(["joint", tex(r"peak $\lvert\dot{q}\rvert$" + rate), "rpm", "peak power (W)", "mean power (W)",
+                    "energy (J)", "regenerated (J)", *(["speed unit"] if mixed else [])], motion,
+                   caption="Speed, power and energy per joint over the duty cycle"))
 
 
 def _intervals(page, result):
