@@ -260,7 +260,7 @@ def test_a_degree_study_is_reported_in_degrees_and_its_data_files_in_si(arm4):
     assert "Units: m, deg, s, kg, N m (the data files: SI, angles in rad)." in md.splitlines()[2]
     assert "**4-axis desktop arm**: 4 joints, modified (Craig) DH. Units: m, deg, kg." in md
     assert "| 2 | 90 | 0 | 0 | $q_{2}$ | R | [-180, 180] |" in md  # alpha = 90 deg, the limits in deg
-    assert r"Sweep: $q(t) = (60, 60, 60, 60)\,\mathrm{deg} \cdot t / 1$ s" in md
+    assert r"Sweep: $q(t) = (60, 60, 60, 60)\,\mathrm{deg} \cdot t / (1\,\mathrm{s})$, from $q = 0$" in md
     eq = _section(md, "Equations of motion")  # the closed forms take q in rad, and say so
     assert r"Here $q$ is in rad and $\dot{q}$ in rad/s, whatever unit" in eq
     rest = md.replace(eq, "").replace("angles in rad", "")

@@ -174,3 +174,19 @@ def test_the_sizing_requirements_are_two_tables_with_their_units_in_the_headers(
         assert float(cells[1]) == pytest.approx(req.peak_torque[i], abs=6e-5)
         assert float(cells[4]) == pytest.approx(req.continuous_torque[i], abs=6e-5)
     assert "| N m, rad/s |" not in md.split("## Motor selection")[1]
+
+
+def test_cylinders_of_different_radii_are_one_inertia_model_in_the_assumptions():
+    from pathlib import Path
+
+    from kinedyn.report.assumptions import _inertia
+    from kinedyn.report.compute import assumptions
+    from kinedyn.report.document import plain_text
+
+    arm = kd.load_robot(Path(__file__).parent / "data" / "engineer_arm.toml")
+    assert plain_text(_inertia(assumptions(arm))) == (
+        "every link: uniform cylinder from the link frame's origin to twice its centre of mass, radii 0.04, "
+        "0.02, 0.015, 0.01 m. Masses 0.6, 0.4, 0.3, 0.1 kg.")
+    same = dataclasses.replace(assumptions(arm), cylinder_radius=(0.02,) * 4)
+    assert plain_text(_inertia(same)).startswith(
+        "every link: uniform cylinder from the link frame's origin to twice its centre of mass of radius 0.02 m.")

@@ -66,13 +66,19 @@ def _per_joint(values, unit: str, n: int) -> str:
 
 
 def _inertia(a) -> tuple:
+    """The links' inertia model, each model said once with the links it is for (cylinders of different radii
+    are one model: their radii follow, per link)."""
     groups: dict = {}
-    for i, (model, r) in enumerate(zip(a.inertia_model, a.cylinder_radius, strict=True)):
-        groups.setdefault((model, r), []).append(i)
+    for i, model in enumerate(a.inertia_model):
+        groups.setdefault(model, []).append(i)
     n = len(a.inertia_model)
     lines = []
-    for (model, r), idx in groups.items():
-        what = _MODELS.get(model, model) + (f" of radius {r:g} m" if model == "cylinder" else "")
+    for model, idx in groups.items():
+        what = _MODELS.get(model, model)
+        if model == "cylinder":
+            radii = [a.cylinder_radius[i] for i in idx]
+            what += (f" of radius {radii[0]:g} m" if len(set(radii)) == 1
+                     else ", radii " + ", ".join(f"{r:g}" for r in radii) + " m")
         who = "every link" if len(idx) == n and n > 1 else (
             ("link " if len(idx) == 1 else "links ") + ", ".join(str(i + 1) for i in idx))
         lines.append(f"{who}: {what}")

@@ -236,6 +236,7 @@ def _figure_dict(robot, q_list, titles, t, hand_path, title, frames, trail, heig
         height=height,
         margin=dict(l=0, r=0, t=(50 + 22 * title.count("\n") if title else 20) + (30 if panels > 1 else 0), b=0),
         legend=legend,
+        modebar=dict(orientation="v"),  # the tools down the right edge, clear of the title
         uirevision="kinedyn-arm",  # keep the user's camera while frames play
     )
     for j, sc in enumerate(scenes):

@@ -72,6 +72,56 @@ def mass_advice(page: Page, here: bool = False) -> str:
     return text + " and name that file as the study's `robot`."
 
 
+def origin_blocks(robot) -> list:
+    """Where the arm came from (``robot.source``), said under its heading: the built-in arm's name and the
+    source its numbers are from; a robot file's name; a URDF file's name, its chain from the root link (the
+    world frame) to the tip link (the tool frame), how the tip was chosen, and what the import noted or
+    warned of (meshes ignored, joints held, angles written short). Nothing for an arm made in code or in
+    the study itself."""
+    from pathlib import Path
+
+    src = getattr(robot, "source", None)
+    if src is None:
+        return []
+    if src.kind == "builtin":
+        words = [f"Built-in arm `{src.name}`."]
+        if src.citation:
+            words.append(f" Source: {src.citation}")
+        return [Text(("Where it comes from: ", *words), kind="note")]
+    name = Path(src.file).name if src.file else "the robot file"
+    if src.kind == "toml":
+        return [Text(("Where it comes from: read from the robot file `", name, "`."), kind="note")]
+    how = "chosen in the study (tip)" if src.tip_given else "the file's tool link, found by default"
+    words = [f"Where it comes from: read from the URDF file `{name}`, the chain from its root link `{src.root}` "
+             f"(the world frame) to the tip link `{src.tip}` (the tool frame; {how})"]
+    if src.joints:
+        words.append("; its joints " + ", ".join(f"q{i} `{j}`" for i, j in enumerate(src.joints, 1)))
+    notes = list(src.notes) + _import_warnings(src)
+    words.append(". Import notes: " + "; ".join(notes) + "." if notes else ".")
+    return [Text(tuple(words), kind="note")]
+
+
+def _import_warnings(src) -> list[str]:
+    """What reading the URDF file warned of (axes taken as parallel because angles were written short, a
+    common normal far away), read again here; [] when the file is gone or says nothing."""
+    import warnings
+    from pathlib import Path
+
+    from ...errors import InputError
+    from ...io.urdf_read import read_urdf
+
+    if not src.file or not Path(src.file).is_file():
+        return []
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        try:
+            read_urdf(src.file, tip=src.tip if src.tip_given else None)
+        except InputError:
+            return []
+    prefix = f"{src.file}: "
+    return [str(w.message).removeprefix(prefix) for w in caught if issubclass(w.category, UserWarning)]
+
+
 def build(page: Page) -> None:
     from ...viz import plot_arm, plot_workspace
 
@@ -79,8 +129,10 @@ def build(page: Page) -> None:
     deg = page.units.angle == "deg"
     head, rows = robot.dh_table(deg=deg)
     conv = "modified (Craig) DH" if robot.convention == "mdh" else "standard DH"
+    gravity = "(" + ", ".join(f"{x:g}" for x in robot.gravity) + ")"
     page.add(Text((f"**{robot.name}**: {robot.dof} joints, {conv}. Units: m, {page.units.angle}, kg. "
-                   f"Gravity {vec(robot.gravity, 3)} ", *tex(r"$\mathrm{m/s^2}$ in the world frame."))),
+                   f"Gravity {gravity} ", *tex(r"$\mathrm{m/s^2}$ in the world frame."))),
+             *origin_blocks(robot),
              Table([tex(DH_HEADER.get(h, h)) for h in head],
                    [[dh_cell(c) for c in _limits(r, head, robot, deg)] for r in rows],
                    caption=tex(r"DH table (the joint variables are $q_1, \ldots, q_n$"

@@ -33,8 +33,8 @@ def build(page: Page) -> None:
     unit = f"\\,\\mathrm{{{units.angle}}}" if bool(np.all(robot.revolute)) else ""
     mixed = "" if unit or not any(robot.revolute) else f" ({units.joints_unit(robot)})"
     shown = "(" + ", ".join(units.given(x) if r else num(x) for x, r in zip(to, robot.revolute, strict=True)) + ")"
-    page.add(Text(tex(f"Sweep: $q(t) = {shown}{unit} \\cdot t / "
-                      f"{page.study.sweep_duration:g}$ s{mixed}, from $q = 0$; the "
+    page.add(Text(tex(f"Sweep: $q(t) = {shown}{unit} \\cdot t / ({page.study.sweep_duration:g}\\,\\mathrm{{s}})$"
+                      f"{mixed}, from $q = 0$; the "
                       f"hand moves from {vec(sw.hand[0], 3)} to {vec(sw.hand[-1], 3)} m.")))
     if page.animations:
         from ...viz import animate
