@@ -30,13 +30,19 @@ def test_a_caption_sits_above_its_tables_scroll_box_and_wide_tables_are_set_clos
     whole (a <caption> is as wide as its table and scrolled away with it)."""
     wide = Table([f"c{i}" for i in range(DENSE_COLUMNS)], [["1"] * DENSE_COLUMNS], caption="Target pose")
     page = _html(wide)
-    assert ('<div class="tbl"><div class="caption">Target pose</div><div class="table"><table class="dense">'
+    assert ('<div class="tbl"><div class="caption">Target pose</div><div class="table"><table class="dense named">'
             in page)
     assert "<caption>" not in page
-    narrow = _html(Table(["a", "b"], [["1", "2"]], caption="small"))
+    narrow = _html(Table(["what", "b"], [["a first column of words that may wrap", "2"]], caption="small"))
     assert '<div class="table"><table><thead>' in narrow  # a table of few columns keeps its spacing
     assert ".table { max-width: 100%; overflow-x: auto; }" in narrow
     assert "table.dense th, table.dense td { padding: 4px 6px; }" in narrow
+    # a table that names its rows (empty corner cell, as the read-out's) keeps each name on one line
+    named = _html(Table(["", "front-up"], [["peak torque, joint 1 (N m)", "1"]]))
+    assert '<table class="named">' in named
+    motors = _html(Table(["motor", "rated (N m)"], [["EX-36M", "0.07"], ["EX-42L", "0.25"]]))
+    assert '<table class="named">' in motors  # short labels: "EX-36M" is not broken at its hyphen
+    assert "table.dense td:first-child, table.named td:first-child { white-space: nowrap; }" in named
 
 
 def _panda_pose():
@@ -190,3 +196,24 @@ def test_cylinders_of_different_radii_are_one_inertia_model_in_the_assumptions()
     same = dataclasses.replace(assumptions(arm), cylinder_radius=(0.02,) * 4)
     assert plain_text(_inertia(same)).startswith(
         "every link: uniform cylinder from the link frame's origin to twice its centre of mass of radius 0.02 m.")
+
+
+@pytest.mark.parametrize("n, grid", [(3, (1, 3)), (4, (2, 2)), (6, (2, 3)), (7, (3, 3))])
+def test_the_drive_panels_go_three_to_a_row(n, grid):
+    """Six torque-speed panels in one row shrink to unreadable labels on a page: at most three a row (four
+    as 2 x 2), the empty places of the last row removed."""
+    from kinedyn.io.catalog import EXAMPLE_GEARBOXES, EXAMPLE_MOTORS, SizingSpec, example_path
+    from kinedyn.sizing.study import size_study
+    from kinedyn.viz.sizing import plot_drives
+
+    spec = SizingSpec(catalog=example_path(EXAMPLE_MOTORS), gearboxes=example_path(EXAMPLE_GEARBOXES))
+    result = size_study(default_study(), spec, workspace=False)
+    js = next(j for j in result.selection.joints if j.best is not None)
+    drive = (f"Joint {js.joint + 1}", result.cycle.joint(js.joint), js.best)
+    fig = plot_drives([drive] * n)
+    assert len(fig.axes) == n
+    rows = {round(ax.get_position().y0, 3) for ax in fig.axes}
+    cols = {round(ax.get_position().x0, 3) for ax in fig.axes}
+    assert (len(rows), len(cols)) == grid
+    w, h = fig.get_size_inches()
+    assert w == pytest.approx(4.2 * grid[1] + 0.6) and h == pytest.approx(4.0 * grid[0] + 0.6)

@@ -285,7 +285,7 @@ table { border-collapse: collapse; font-variant-numeric: tabular-nums; font-size
 th, td { padding: 4px 12px; border-bottom: 1px solid var(--rule); }
 th { background: #eef2f7; text-align: left; vertical-align: bottom; }
 table.dense { font-size: 14px; } table.dense th, table.dense td { padding: 4px 6px; }
-table.dense td:first-child { white-space: nowrap; }
+table.dense td:first-child, table.named td:first-child { white-space: nowrap; }
 td.r, th.r { text-align: right; }
 figure { margin: 16px 0 24px; }
 figure img { max-width: 100%; height: auto; border: 1px solid var(--rule); border-radius: 4px; }
@@ -330,6 +330,8 @@ p, figcaption, .caption { overflow-wrap: anywhere; }
 #: A table of this many columns or more is set closer (narrower padding, smaller type), so that an IK table of
 #: a 7-joint arm with its residual columns fits a 900 px wide window.
 DENSE_COLUMNS = 9
+#: A first column whose cells are all this short (characters) is never wrapped.
+SHORT_LABEL = 24
 
 _MIME = {"png": "image/png", "gif": "image/gif", "svg": "image/svg+xml", "jpg": "image/jpeg"}
 
@@ -374,7 +376,12 @@ def _html_table(t: Table) -> str:
     # the caption above the table's box, not inside it: a table wider than the page scrolls in its box, and
     # its caption stays whole above it (a <caption> is as wide as its table, so it would scroll away too)
     cap = f'<div class="caption">{_inline(t.caption)}</div>' if t.caption else ""
-    dense = ' class="dense"' if len(t.header) >= DENSE_COLUMNS else ""
+    # a first column that names its rows (an empty corner cell) or holds short labels (a joint, a branch, a
+    # motor: EX-36M) keeps each on one line; a first column of sentences wraps
+    first = [plain_text(r[0] if isinstance(r[0], str | Math | tuple | list) else str(r[0])) for r in t.rows if r]
+    named = bool(t.header) and (t.header[0] == "" or max(map(len, first), default=0) <= SHORT_LABEL)
+    kinds = (["dense"] if len(t.header) >= DENSE_COLUMNS else []) + (["named"] if named else [])
+    dense = f' class="{" ".join(kinds)}"' if kinds else ""
     return (f'<div class="tbl">{cap}<div class="table"><table{dense}><thead><tr>{head}</tr></thead>'
             f'<tbody>{body}</tbody></table></div></div>')
 

@@ -98,6 +98,9 @@ def plot_torque_speed(load, check, ax=None, title=None, rpm=True, legend=True):
                        label="RMS torque need" if s == 1 else None)
         ax.axhline(0.0, color="#000000", lw=0.5, alpha=0.5)
         ax.axvline(0.0, color="#000000", lw=0.5, alpha=0.5)
+        from matplotlib.ticker import MaxNLocator
+
+        ax.xaxis.set_major_locator(MaxNLocator(nbins=5))  # "-8000 -6000 ..." would run into each other
         ax.set_xlabel(f"motor speed ({unit})")
         ax.set_ylabel("motor torque (N m)")
         drive = f"{motor.name}, " + (f"gearbox {check.gearbox.name} (N = {check.ratio:g})" if check.gearbox
@@ -114,8 +117,14 @@ def plot_torque_speed(load, check, ax=None, title=None, rpm=True, legend=True):
     return fig
 
 
+#: The most torque-speed panels :func:`plot_drives` puts side by side; more go on further rows.
+PANELS_PER_ROW = 3
+
+
 def plot_drives(drives, rpm=True, title=None):
-    """Several joints' torque-speed panels side by side in one figure, with one legend.
+    """Several joints' torque-speed panels in one figure, with one legend: side by side, at most
+    :data:`PANELS_PER_ROW` to a row (a 6-joint arm's six in two rows, so that a page shows them at a size
+    their labels can be read at).
 
     Parameters
     ----------
@@ -131,8 +140,14 @@ def plot_drives(drives, rpm=True, title=None):
     matplotlib.figure.Figure
     """
     with style.mpl_style():
-        fig = new_figure((4.2 * len(drives) + 0.6, 4.4))
-        axes = np.atleast_1d(fig.subplots(1, len(drives)))
+        n = len(drives)
+        cols = min(n, PANELS_PER_ROW if n != 4 else 2)  # four as 2 x 2
+        rows = math.ceil(n / cols)
+        fig = new_figure((4.2 * cols + 0.6, 4.0 * rows + 0.6))
+        grid = np.atleast_1d(fig.subplots(rows, cols)).reshape(-1)
+        for ax in grid[n:]:  # the last row's empty places
+            ax.remove()
+        axes = grid[:n]
         for ax, (panel, load, check) in zip(axes, drives, strict=True):
             plot_torque_speed(load, check, ax=ax, title=panel, rpm=rpm, legend=False)
         handles, labels = {}, []
@@ -141,8 +156,8 @@ def plot_drives(drives, rpm=True, title=None):
                 if label not in handles:
                     handles[label] = h
                     labels.append(label)
-        fig.legend([handles[k] for k in labels], labels, loc="outside lower center", ncols=min(6, len(labels)),
-                   fontsize="small", frameon=False)
+        fig.legend([handles[k] for k in labels], labels, loc="outside lower center",
+                   ncols=min(2 * cols, len(labels)), fontsize="small", frameon=False)  # as wide as the panels
         if title:
             fig.suptitle(title, fontsize=style.TITLE_SIZE)
     return fig

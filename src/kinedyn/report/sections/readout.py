@@ -272,7 +272,7 @@ def _branch_blocks(robot, cmp):
     rows += [[_rms_label(robot, i), *(num(r.rms_torque[i]) for r in runs)] for i in range(n)]
     rows += [[tex(f"elbow $z$, {w} (m)"), *(num(r.elbow_z[k]) for r in runs)]
              for k, w in enumerate(("lowest", "highest"))]
-    blocks = [Text(tex("IK branches. " + branch_sentence(robot, cmp))),
+    blocks = [Text(tex("**IK branches.** " + branch_sentence(robot, cmp))),
               Table(head, rows, caption=tex("The motion on every IK branch that reaches its points ("
                     + ("textbook names in brackets; " if named else "")
                     + f"elbow $z$: the height of joint {cmp.elbow_joint}'s origin, the base at "
@@ -296,7 +296,9 @@ def _profile_blocks(robot, cmp, units=None):
         return tex(f"{num(size)} at {_and(where)}") if where else "none"
 
     head = [""] + [_PROFILE_NAMES[r.profile] + (", the motion's" if r.profile == cmp.profile else "") for r in runs]
-    rows = [[_peak_label(robot, i), *(tex(f"{num(r.peak_torque[i])} at $t$ = {r.peak_time[i]:.2f} s") for r in runs)]
+    # "at t = 1.00 s" kept on one line (no-break spaces): a narrow column breaks the cell before "at" only
+    rows = [[_peak_label(robot, i), *(tex(f"{num(r.peak_torque[i])} at $t$\u00a0=\u00a0{r.peak_time[i]:.2f}\u00a0s")
+                                      for r in runs)]
             for i in range(n)]
     rows += [[_rms_label(robot, i), *(num(r.rms_torque[i]) for r in runs)] for i in range(n)]
     rows += [[tex(f"peak jerk, joint {i + 1} ({_per_s(robot, i, 3, units)})"),
@@ -305,7 +307,7 @@ def _profile_blocks(robot, cmp, units=None):
              for i in range(n)]
     rows += [[tex(f"jump in acceleration, joint {i + 1} ({_per_s(robot, i, 2, units)})"),
               *(jump(r, i) for r in runs)] for i in range(n)]
-    return [Text(tex("Time profiles. " + profile_sentence(robot, cmp, units))),
+    return [Text(tex("**Time profiles.** " + profile_sentence(robot, cmp, units))),
             Table(head, rows, caption=f"The same end joint values in the same {cmp.duration:g} s with each profile "
                   "(∞: the acceleration jumps, so the jerk is an impulse there)")]
 
@@ -313,7 +315,7 @@ def _profile_blocks(robot, cmp, units=None):
 def _holding_blocks(robot, h):
     rows = [[str(i + 1), num(abs(h.start[i])), num(abs(h.end[i])), num(h.rms_torque[i]), num(h.peak_torque[i]),
              _unit(robot, i)] for i in range(robot.dof)]
-    return [Text(tex("Holding. " + holding_sentence(robot, h))),
+    return [Text(tex("**At rest.** " + holding_sentence(robot, h))),
             Table(["joint", tex(r"$\lvert g(q_0)\rvert$, to hold the start pose"),
                    tex(r"$\lvert g(q_f)\rvert$, to hold the end pose"), tex(r"motion's RMS $\tau$"),
                    tex(r"motion's peak $\lvert\tau\rvert$"), "unit"], rows,
