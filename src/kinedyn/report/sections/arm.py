@@ -84,20 +84,20 @@ def origin_blocks(robot) -> list:
     if src is None:
         return []
     if src.kind == "builtin":
-        words = [f"Built-in arm `{src.name}`."]
+        words = [f"Where it comes from: the built-in arm `{src.name}`."]
         if src.citation:
             words.append(f" Source: {src.citation}")
-        return [Text(("Where it comes from: ", *words), kind="note")]
+        return [Text(tuple(words), kind="note")]
     name = Path(src.file).name if src.file else "the robot file"
     if src.kind == "toml":
-        return [Text(("Where it comes from: read from the robot file `", name, "`."), kind="note")]
-    how = "chosen in the study (tip)" if src.tip_given else "the file's tool link, found by default"
-    words = [f"Where it comes from: read from the URDF file `{name}`, the chain from its root link `{src.root}` "
-             f"(the world frame) to the tip link `{src.tip}` (the tool frame; {how})"]
+        return [Text(("Where it comes from: the robot file `", name, "`."), kind="note")]
+    how = "chosen by the study's `tip`" if src.tip_given else "found by default, as no `tip` is given"
+    words = [f"Where it comes from: the URDF file `{name}`, its chain from the root link `{src.root}` (the world "
+             f"frame) to the tip link `{src.tip}` (the tool frame, {how})"]
     if src.joints:
-        words.append("; its joints " + ", ".join(f"q{i} `{j}`" for i, j in enumerate(src.joints, 1)))
+        words.append("; joints " + ", ".join(f"q{i} `{j}`" for i, j in enumerate(src.joints, 1)))
     notes = list(src.notes) + _import_warnings(src)
-    words.append(". Import notes: " + "; ".join(notes) + "." if notes else ".")
+    words.append(". What the import noted: " + "; ".join(notes) + "." if notes else ".")
     return [Text(tuple(words), kind="note")]
 
 

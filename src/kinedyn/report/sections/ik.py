@@ -177,7 +177,6 @@ def build(page: Page) -> None:
     from ...viz import plot_arm
 
     robot = page.robot
-    branch_labels(page)
     tables = page.data.ik
     which = ("The inverse kinematics of each target, its solution" if tables and all(t.redundant for t in tables)
              else "Every solution of the inverse kinematics, each")
@@ -185,6 +184,7 @@ def build(page: Page) -> None:
                  "the angle between the tool frame and the target's" if any(t.pose for t in tables)
                  else "residual = distance from the hand to the target")
     page.add(Text(f"{which} checked by putting it back through forward kinematics ({residuals})."))
+    branch_labels(page)  # what the tables' labels mean, before the first table
     L = _equations(page)
     if page.study.points_scale is not None and page.data.ik:
         page.add(Text(f"The study gives no points, so these are the built-in study's two points scaled to "
