@@ -22,11 +22,17 @@ TOL = 1e-10
 
 
 def pin_model(text, arm):
-    """Pinocchio's model of the file, with the joints the import holds at 0 held there too."""
+    """Pinocchio's model of the file, with the joints the import holds (``arm.held``: 0, a <mimic> joint
+    where q = 0 puts it) locked at those values."""
     model = pin.buildModelFromXML(text)
     held = [model.getJointId(name) for name in model.names[1:] if name not in arm.joints]
+    assert sorted(model.names[i] for i in held) == sorted(arm.held)
     if held:
-        model = pin.buildReducedModel(model, held, pin.neutral(model))
+        q_ref = pin.neutral(model)
+        for name, value in arm.held.items():
+            j = model.joints[model.getJointId(name)]
+            q_ref[j.idx_q:j.idx_q + j.nq] = [np.cos(value), np.sin(value)] if j.nq == 2 else [value]
+        model = pin.buildReducedModel(model, held, q_ref)
     assert list(model.names[1:]) == list(arm.joints)
     return model
 
@@ -267,7 +273,9 @@ def test_load_robot_reads_urdf_and_notes_what_it_ignored():
     assert robot.name == "panda" and robot.dof == 7 and robot.links[0].name == "panda_link1"
     notes = read_urdf(DATA / "panda.urdf", tip="panda_hand_tcp").notes
     assert any("meshes" in n and "8 elements" in n for n in notes)
-    assert any("held at 0" in n and "panda_finger_joint1, panda_finger_joint2" in n for n in notes)
+    assert ("held off the chain: panda_finger_joint1 = 0 m, panda_finger_joint2 = 0 m (<mimic>: 1 x "
+            "panda_finger_joint1, held); the links behind them (panda_leftfinger, panda_rightfinger) ride fixed on "
+            "link 'panda_link7'; dynamics: their 0.03 kg is included as a fixed mass there") in notes
     assert not any("velocity and effort limits" in n for n in notes)  # read now, not left out
     first = robot.links[0]
     assert (first.velocity_limit, first.effort_limit) == (2.175, 87.0)

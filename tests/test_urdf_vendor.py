@@ -65,7 +65,11 @@ def test_abb_layout_steps_past_its_mimic_cylinder_and_holds_it(rng):
                                [[0, 0.78], [0.32, 0], [1.125, 0], [0.2, 1.1425], [0, 0], [0, 0.2]], atol=1e-12)
     assert r.links[0].mass == 640.0  # link_1 and the cylinder held on it
     assert all(lk.effort_limit is None for lk in r.links)  # effort="0": unknown
-    assert any("cylinder_joint, piston_joint" in n and "<mimic> joints among them" in n for n in arm.notes)
+    assert ("held off the chain: cylinder_joint = 0 rad (<mimic>: -0.25 x joint_2), piston_joint = 0 m (<mimic>: "
+            "0.15 x joint_2), where joint_2 = 0 puts them; the links behind them (cylinder, piston) ride fixed on link "
+            "'link_1'; dynamics: their 40 kg is included as a fixed mass there (its centre of mass moves up to 0.11 m "
+            "over joint_2's range), without the torque the <mimic> coupling puts on joint_2") in arm.notes
+    assert arm.held == {"cylinder_joint": 0.0, "piston_joint": 0.0}
     assert "tip: tool0 (of the leaves piston, tool0; tip= chooses another)" in arm.notes
     with pytest.raises(ConfigError, match=r"joint 'cylinder_joint': mimic joints on the chain are not supported"):
         read_urdf(DATA / "abb_irb6700_like.urdf", tip="piston")
@@ -201,7 +205,18 @@ def test_fanuc_layout_negative_axes_and_mimic_linkage_kinematics_only(rng):
     np.testing.assert_allclose(np.column_stack([r.a, r.d]),
                                [[0, 0.94], [0.41, 0], [1.12, 0], [0.25, 1.285], [0, 0], [0, 0.3]], atol=1e-12)
     assert "no inertials on the moving links: kinematics only" in arm.notes
-    assert any("pjoint_1" in n and "<mimic> joints among them" in n for n in arm.notes)
+    held = [n for n in arm.notes if n.startswith("held off the chain: ")]
+    assert held == [  # kinematics only: nothing said of masses
+        "held off the chain: pjoint_1 = 0 rad (<mimic>: -1 x joint_3), where joint_3 = 0 puts it; the links behind "
+        "it (plink_1) ride fixed on link 'link_2'",
+        "held off the chain: pjoint_2 = 0 rad (<mimic>: 1 x joint_3), where joint_3 = 0 puts it; the links behind it "
+        "(plink_2) ride fixed on link 'link_3'",
+        "held off the chain: balancer_left_joint = 0 rad (<mimic>: 0.18 x joint_2), balancer_right_joint = 0 rad "
+        "(<mimic>: 0.18 x joint_2), where joint_2 = 0 puts them; the links behind them (balancer_left, "
+        "balancer_right) ride fixed on link 'link_2'",
+        "held off the chain: piston_left_joint = 0 rad (<mimic>: 1.18 x joint_2), piston_right_joint = 0 rad "
+        "(<mimic>: 1.18 x joint_2), where joint_2 = 0 puts them; the links behind them (piston_left, piston_right) "
+        "ride fixed on link 'link_1'"]
     assert_matches_pinocchio(arm, path.read_text(), rng, count=30, dynamics=False)
 
 

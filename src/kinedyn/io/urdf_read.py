@@ -18,7 +18,10 @@ declarations and entities (so no entity expansion and no external files), and bu
 - the base transform (the URDF root link is the world) and the tool transform (the tip link);
 - each link's inertial (mass, centre of mass, inertia tensor) merged over the URDF links it carries
   and re-expressed in its DH link frame; links off the chain behind a moving joint are carried
-  with that joint held at 0 (and said so in the notes);
+  with that joint held (``URDFArm.held``: at 0, a ``<mimic>`` joint where the chain's q = 0 puts it,
+  ``multiplier * value + offset``), a note per chain link saying which joints, at which values, and what
+  that does to the dynamics (the mass is included as fixed; a ``<mimic>`` of a chain joint does not move
+  with it, and the coupling's torque on that joint is not modelled);
 - link names: DH link i is named after the child link of the chain's joint i, and its
   ``joint_name`` is joint i's name (the URDF export writes both back);
 - ``robot.source`` (:class:`kinedyn.model.RobotSource`): the file, the chain root to tip, whether
@@ -78,6 +81,11 @@ class URDFArm:
         What was ignored or changed on the way (meshes, held joints, velocity limits, ...).
     source : str
         The file name (or "<string>").
+    held : dict
+        The moving joints off the chain and the value each is held at (rad, m): 0, or for a ``<mimic>``
+        joint ``multiplier * value + offset`` of the joint it names (0 for a chain joint: where q = 0
+        puts it; the held value for a joint off the chain). The links behind them ride fixed on the
+        chain, as Pinocchio's model with those joints locked at these values has them.
     """
 
     robot: Robot
@@ -87,6 +95,7 @@ class URDFArm:
     link_frames: dict
     notes: tuple
     source: str
+    held: dict
 
     def link_poses(self, q) -> dict:
         """Pose (..., 4, 4) of every URDF link in the root link's frame at joint positions q (..., n)."""
@@ -393,20 +402,20 @@ def _default_tip(rd, links, joints, children, path_to):
 def _build(rd, root_el, links, joints, root, path, tip_given) -> URDFArm:
     moving = [j for j in path if j.kind in _MOVING]
     index = {j.name: k for k, j in enumerate(moving, 1)}
-    # every link's pose at q = 0 and the chain body it rides on (0: the base)
-    pose, body = {root: np.eye(4)}, {root: 0}
     children = {}
     for j in joints.values():
         children.setdefault(j.parent, []).append(j)
-    held = []
+    # the joints off the chain are held: at 0, a <mimic> joint where q = 0 puts it (docs/conventions.md)
+    mimics = _mimics(rd, joints)
+    held = _held_values(rd, joints, mimics, index)
+    # every link's pose at q = 0 and the chain body it rides on (0: the base)
+    pose = _tree_poses(root, children, held)
+    body = {root: 0}
     stack = [root]
     while stack:
         parent = stack.pop()
         for j in children.get(parent, ()):
-            pose[j.child] = pose[parent] @ j.origin
             body[j.child] = index.get(j.name, body[parent])
-            if j.kind in _MOVING and j.name not in index:
-                held.append(j.name)
             stack.append(j.child)
     tip = path[-1].child
     P = np.array([pose[j.child][:3, 3] for j in moving])
@@ -473,11 +482,8 @@ def _build(rd, root_el, links, joints, root, path, tip_given) -> URDFArm:
                         inertial=inertials[k - 1], viscous=viscous, coulomb=coulomb,
                         gear_ratio=_reduction(rd, root_el, j.name), name=j.child, joint_name=j.name,
                         velocity_limit=rated["velocity"], effort_limit=rated["effort"]))
-    if held:
-        mimic = [name for name in held if joints[name].el.find("mimic") is not None]
-        follow = (f"; the <mimic> joints among them ({', '.join(mimic)}) do not follow the joints they name"
-                  if mimic else "")
-        rd.notes.append(f"joints off the chain held at 0 (their links ride on the chain): {', '.join(held)}{follow}")
+    has_mass = any(inertial is not None for inertial in inertials)
+    rd.notes += _held_notes(rd, links, joints, children, root, moving, body, mimics, held, has_mass)
     shapes = sum(len(el.findall("visual")) + len(el.findall("collision")) for el in links.values())
     if shapes:
         rd.notes.append(f"visual and collision shapes (meshes) ignored: {shapes} element"
@@ -498,7 +504,168 @@ def _build(rd, root_el, links, joints, root, path, tip_given) -> URDFArm:
     robot = Robot(out, convention="mdh", tool=_xyz_rpy(fit.tool), base=_xyz_rpy(fit.base), name=name,
                   source=source)
     return URDFArm(robot=robot, joints=tuple(j.name for j in moving), root=root, tip=tip,
-                   link_frames=link_frames, notes=tuple(rd.notes), source=rd.source)
+                   link_frames=link_frames, notes=tuple(rd.notes), source=rd.source, held=held)
+
+
+def _mimics(rd, joints) -> dict:
+    """The moving joints with a ``<mimic>``: name -> (the joint it names, multiplier, offset)."""
+    out = {}
+    for j in joints.values():
+        m = j.el.find("mimic")
+        if m is None or j.kind not in _MOVING:
+            continue
+        what = f"joint '{j.name}'"
+        driver = m.get("joint")
+        if driver is None:
+            rd.fail(m, what, "<mimic> needs joint=\"...\" (the joint it follows)")
+        if driver not in joints:
+            close = difflib.get_close_matches(driver, joints, n=1)
+            hint = f" (did you mean '{close[0]}'?)" if close else ""
+            rd.fail(m, what, f"<mimic> names joint '{driver}', which is not defined{hint}")
+        if joints[driver].kind not in _MOVING:
+            rd.fail(m, what, f"<mimic> names joint '{driver}', a {joints[driver].kind} joint (it must move)")
+        out[j.name] = (driver, rd.number(m, "multiplier", what, 1.0), rd.number(m, "offset", what, 0.0))
+    return out
+
+
+def _held_values(rd, joints, mimics, index, chain=None) -> dict:
+    """The value (rad, m) every moving joint off the chain is held at: 0, or for a <mimic> joint
+    ``multiplier * value + offset`` of the joint it names, which is ``chain.get(name, 0)`` for a joint of
+    the chain (``index``) and its own held value off it."""
+    chain = chain or {}
+    out = {}
+
+    def value(name, seen):
+        if name in index:
+            return chain.get(name, 0.0)
+        if name not in out:
+            if name in seen:
+                rd.fail(joints[name].el.find("mimic"), f"joint '{name}'",
+                        f"<mimic> joints follow each other in a loop: {' -> '.join(seen + (name,))}")
+            driver, mult, off = mimics.get(name, (None, 0.0, 0.0))
+            out[name] = off if driver is None else mult * value(driver, seen + (name,)) + off
+        return out[name]
+
+    for j in joints.values():
+        if j.kind in _MOVING and j.name not in index:
+            value(j.name, ())
+    return out
+
+
+def _joint_motion(j, value) -> np.ndarray:
+    """The (4, 4) motion of joint ``j`` at ``value``: a turn of ``value`` rad about its (unit) axis, or a
+    slide of ``value`` m along it."""
+    T = np.eye(4)
+    if j.kind == "prismatic":
+        T[:3, 3] = j.axis * value
+    else:  # Rodrigues: I + sin K + (1 - cos) K^2
+        K = np.array([[0.0, -j.axis[2], j.axis[1]], [j.axis[2], 0.0, -j.axis[0]], [-j.axis[1], j.axis[0], 0.0]])
+        T[:3, :3] = np.eye(3) + math.sin(value) * K + (1.0 - math.cos(value)) * (K @ K)
+    return T
+
+
+def _tree_poses(root, children, values) -> dict:
+    """Every link's pose in the root's frame with the chain at q = 0 and the joints off it at ``values``."""
+    pose = {root: np.eye(4)}
+    stack = [root]
+    while stack:
+        parent = stack.pop()
+        for j in children.get(parent, ()):
+            T = pose[parent] @ j.origin
+            v = values.get(j.name, 0.0)
+            pose[j.child] = T @ _joint_motion(j, v) if v else T
+            stack.append(j.child)
+    return pose
+
+
+def _held_notes(rd, links, joints, children, root, moving, body, mimics, held, has_mass) -> list[str]:
+    """One note per chain link that carries held joints (and per set of chain joints they follow): the
+    joints and the values they are held at, the links behind them, and what that does to the dynamics
+    (their mass is included, locked there; with a <mimic> of a chain joint, how far their centre of mass
+    would move over that joint's range, and that the coupling's torque on it is not modelled)."""
+    index = {j.name: k for k, j in enumerate(moving, 1)}
+    # the top held joint each link hangs behind (None: on the chain)
+    top = {root: None}
+    stack = [root]
+    while stack:
+        parent = stack.pop()
+        for j in children.get(parent, ()):
+            top[j.child] = top[parent] or (j.name if j.name in held else None)
+            stack.append(j.child)
+
+    def leader(name):  # the chain joint a run of <mimic> joints follows in the end, if it moves them
+        gain = 1.0
+        while name in mimics:  # no loops: _held_values refused them
+            name, gain = mimics[name][0], gain * mimics[name][1]
+        return name if gain != 0 and name in index else None
+
+    groups = {}  # (chain body, chain joints followed) -> the top held joints there
+    for name in held:
+        if top[joints[name].parent] is None:
+            below = [n for n in held if top[joints[n].child] == name]
+            drivers = tuple(sorted({leader(n) for n in below} - {None}, key=index.get))
+            groups.setdefault((body[joints[name].child], drivers), []).append(name)
+    # each group's links and their masses and centres of mass (link frame)
+    parts = {}
+    for name, el in links.items():
+        ine = el.find("inertial")
+        t = top.get(name)
+        if t is None or ine is None or ine.find("mass") is None:
+            continue
+        parts[name] = (rd.number(ine.find("mass"), "value", f"link '{name}'"), rd.origin(ine, f"link '{name}'"))
+    notes = []
+    for (k, drivers), tops in groups.items():
+        names = [n for n in held if top[joints[n].child] in tops]
+        carried = [lk for lk in links if top.get(lk) in tops]
+        where = f"link '{moving[k - 1].child}'" if k else f"the base (root link '{root}')"
+        descs = []
+        for name in names:
+            unit = "m" if joints[name].kind == "prismatic" else "rad"
+            desc = f"{name} = {held[name]:.6g} {unit}"
+            if name in mimics:
+                driver, mult, off = mimics[name]
+                follows = f"{mult:g} x {driver}" + (f" {'+' if off > 0 else '-'} {abs(off):g}" if off else "")
+                desc += f" (<mimic>: {follows}{'' if driver in index else ', held'})"
+            descs.append(desc)
+        note = f"held off the chain: {', '.join(descs)}"
+        if drivers:
+            one = len(names) == 1
+            note += f", where {' = '.join(drivers)} = 0 puts {'it' if one else 'them'}"
+        note += f"; the links behind {'it' if len(names) == 1 else 'them'} ({', '.join(carried)}) ride fixed on {where}"
+        mass = sum(parts[lk][0] for lk in carried if lk in parts)
+        if has_mass and mass == 0:
+            note += " (massless)"
+        elif has_mass:
+            note += f"; dynamics: their {mass:.6g} kg is included as a fixed mass there"
+            for d in drivers:
+                reach = _com_reach(rd, joints, mimics, index, root, children, carried, parts, d, mass)
+                note += (f" (its centre of mass moves {reach} over {d}'s range)" if reach else "")
+                note += f", without the torque the <mimic> coupling puts on {d}"
+        notes.append(note)
+    return notes
+
+
+def _com_reach(rd, joints, mimics, index, root, children, carried, parts, driver, mass) -> str:
+    """How far the centre of mass of the ``carried`` links moves from where q = 0 puts it while the chain
+    joint ``driver`` goes over its limits (a turn for a continuous joint), the others at 0: "up to X m", or
+    "" for a prismatic joint without limits. Sampled at 201 values (and the limits themselves)."""
+    j = joints[driver]
+    lim = j.el.find("limit")
+    lo = hi = None
+    if j.kind != "continuous" and lim is not None and lim.get("lower") is not None and lim.get("upper") is not None:
+        lo, hi = rd.number(lim, "lower", driver), rd.number(lim, "upper", driver)
+    elif j.kind != "prismatic":
+        lo, hi = -math.pi, math.pi
+    if lo is None:
+        return ""
+
+    def com(s):
+        pose = _tree_poses(root, children, _held_values(rd, joints, mimics, index, {driver: s}))
+        return sum(parts[lk][0] * (pose[lk] @ parts[lk][1])[:3, 3] for lk in carried if lk in parts) / mass
+
+    c0 = com(0.0)
+    reach = max(float(np.linalg.norm(com(s) - c0)) for s in np.linspace(lo, hi, 201))
+    return f"up to {reach:.2g} m"
 
 
 def _direction(axis) -> int:
