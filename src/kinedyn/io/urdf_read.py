@@ -149,6 +149,7 @@ class _Reader:
     def __init__(self, source, lines):
         self.source, self.lines = source, lines
         self.notes = []
+        self.degrees = {}  # where an <origin rpy> is beyond a whole turn: (line, text)
 
     def fail(self, el, what, message):
         line = self.lines.get(id(el)) if el is not None else None
@@ -180,9 +181,19 @@ class _Reader:
         if o is None:
             return np.eye(4)
         T = np.eye(4)
-        T[:3, :3] = rpy_to_matrix(self.floats(o, "rpy", 3, what, [0.0, 0.0, 0.0]))
+        rpy = self.floats(o, "rpy", 3, what, [0.0, 0.0, 0.0])
+        if np.any(np.abs(rpy) > 2 * math.pi + 1e-9) and what not in self.degrees:
+            self.degrees[what] = (self.lines.get(id(o)), o.get("rpy"))
+        T[:3, :3] = rpy_to_matrix(rpy)
         T[:3, 3] = self.floats(o, "xyz", 3, what, [0.0, 0.0, 0.0])
         return T
+
+    def warn_units(self):
+        """A warning for angles that look like degrees (URDF angles are radians)."""
+        if self.degrees:
+            shown = ", ".join(f"{what} (line {line}: rpy=\"{rpy}\")" for what, (line, rpy) in self.degrees.items())
+            warnings.warn(f"<origin rpy> beyond 2 pi (a whole turn) in {shown}: degrees? URDF angles are "
+                          "radians", UserWarning, stacklevel=3)
 
 
 @dataclass
@@ -437,6 +448,11 @@ def _build(rd, root_el, links, joints, root, path, tip_given) -> URDFArm:
     if fit.residual > 1e-9 and not fit.rounded:
         warnings.warn(f"the DH table reproduces the joint axes only to {fit.residual:.1e} m (nearly "
                       "parallel axes)", UserWarning, stacklevel=2)
+    length = sum(float(np.linalg.norm(j.origin[:3, 3])) for j in path)
+    if length > 50.0:
+        warnings.warn(f"the chain from '{root}' to '{tip}' is {length:.4g} m long (its joint origins): lengths in "
+                      "millimetres? URDF lengths are metres", UserWarning, stacklevel=2)
+    rd.warn_units()
     frames = fit.frames
     link_frames = {}
     for name in links:
@@ -460,6 +476,10 @@ def _build(rd, root_el, links, joints, root, path, tip_given) -> URDFArm:
                 if lo > hi:
                     rd.fail(lim, what, f"<limit> lower {lo:g} is above upper {hi:g}")
                 limits = (lo, hi)
+                if j.kind == "revolute" and max(abs(lo), abs(hi)) > 4 * math.pi + 1e-9:
+                    warnings.warn(f"{what}: <limit lower=\"{lim.get('lower')}\" upper=\"{lim.get('upper')}\"> is more "
+                                  "than two turns: degrees? URDF limits of a revolute joint are radians",
+                                  UserWarning, stacklevel=2)
         rated = {}
         for key in ("velocity", "effort"):
             v = rd.number(lim, key, what, 0.0) if lim is not None else 0.0
@@ -468,6 +488,8 @@ def _build(rd, root_el, links, joints, root, path, tip_given) -> URDFArm:
             rated[key] = v if v > 0 else None  # 0: unknown (URDF requires the attribute)
         if j.kind != "continuous" and limits is None:
             rd.notes.append(f"{what}: {j.kind} without lower/upper limits: read as unlimited")
+        if j.kind == "continuous" and lim is not None and (lim.get("lower") or lim.get("upper")):
+            rd.notes.append(f"{what}: continuous, so its <limit> lower/upper are ignored (as URDF says)")
         dyn = j.el.find("dynamics")
         viscous = coulomb = 0.0
         if dyn is not None:
