@@ -148,9 +148,10 @@ def test_robot_command_prints_file_chain_tip_and_notes_from_the_robot(capsys):
     assert code == 0, err
     lines = out.splitlines()
     k = next(i for i, line in enumerate(lines) if line.startswith("read from "))
-    while lines[k + 1].startswith("    "):  # the chain, wrapped at 110 characters
-        assert len(lines[k]) <= 110
-        lines[k:k + 2] = [lines[k] + " " + lines[k + 1].strip()]
+    assert all(len(line) <= 110 for line in lines[k:])
+    for i in range(len(lines) - 1, k, -1):  # the lines wrapped at 110 characters, joined
+        if lines[i].startswith("    "):
+            lines[i - 1:i + 1] = [lines[i - 1] + " " + lines[i].strip()]
     assert lines[k] == (f"read from {path} (URDF): chain base_link -> link_1 -> link_2 -> link_3 -> link_4 -> "
                         "link_5 -> link_6 -> flange -> tool0")
     assert lines[k + 1] == "  root link base_link is the world frame; tip link tool0 is the tool frame (the default)"

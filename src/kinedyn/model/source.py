@@ -64,8 +64,8 @@ class RobotSource:
 
     def lines(self) -> list[str]:
         """Where the arm came from, as lines of text: the file (or the built-in arm and its source); for
-        a URDF the chain, the root and tip and the import's notes (one ``note:`` line each). The joint
-        names are the links' ``joint_name``."""
+        a URDF the chain, the root and tip and the import's notes (a ``note:`` each), wrapped at 110
+        characters (a continued line is indented by 4). The joint names are the links' ``joint_name``."""
         if self.kind == "builtin":
             out = [f"built-in arm {self.name}"]
             return out + ([f"  source: {self.citation}"] if self.citation else [])
@@ -78,4 +78,7 @@ class RobotSource:
         out = textwrap.wrap(f"read from {self.file} (URDF): chain {' -> '.join(links)}", width=110,
                             subsequent_indent="    ", break_on_hyphens=False, break_long_words=False)
         out.append(f"  root link {self.root} is the world frame; tip link {self.tip} is the tool frame ({how})")
-        return out + [f"  note: {note}" for note in self.notes]
+        for note in self.notes:
+            out += textwrap.wrap(f"  note: {note}", width=110, subsequent_indent="    ", break_on_hyphens=False,
+                                 break_long_words=False)
+        return out
