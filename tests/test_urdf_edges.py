@@ -4,6 +4,7 @@ and <gazebo> tags, a one-joint arm; each read arm equals Pinocchio's own reader 
 rnea to 1e-10). Lengths in millimetres and angles in degrees are legal URDF but almost surely mistakes:
 one warning line each, and the command still runs."""
 
+import re
 import warnings
 
 import numpy as np
@@ -132,7 +133,8 @@ def test_millimetres_and_degrees_are_warned_about_in_one_line(capsys, tmp_path, 
     assert change[0] in text
     bad = text.replace(*change, 1)
     with pytest.warns(UserWarning, match="^arm.urdf: " + warning + "$"):
-        robot_from_urdf(bad, source="arm.urdf")
+        arm = robot_from_urdf(bad, source="arm.urdf")
+    assert len(arm.robot.source.warnings) == 1 and re.fullmatch(warning, arm.robot.source.warnings[0])
     path = tmp_path / "arm.urdf"
     path.write_text(bad)
     code, out, err = _cli(capsys, "fk", 0, 0, 0, "--robot", path)

@@ -362,6 +362,8 @@ def test_axes_written_with_rounded_angles_are_taken_as_parallel_and_said_so(rng)
     with pytest.warns(UserWarning, match=r"arm.urdf: joints 'shoulder_lift_joint' and 'elbow_joint': their "
                                          r"axes are 3\.7e-06 rad from parallel and are taken as parallel"):
         arm = robot_from_urdf(text, source="arm.urdf")
+    (said,) = arm.robot.source.warnings  # kept on the robot, for the report
+    assert said.startswith("joints 'shoulder_lift_joint' and 'elbow_joint': their axes are 3.7e-06 rad from parallel")
     np.testing.assert_allclose(arm.robot.d, [0.1625, 0, 0, 0.1333, 0.0997, 0.0996], atol=1e-5)
     assert_matches_pinocchio(arm, text, rng, count=5, tol=1e-4)
 

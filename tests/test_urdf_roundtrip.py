@@ -124,7 +124,7 @@ def test_robot_source_says_where_each_arm_came_from(tmp_path):
     assert src.chain == ("world", "base_link", "base_link_inertia", "shoulder_link", "upper_arm_link",
                          "forearm_link", "wrist_1_link", "wrist_2_link", "wrist_3_link", "flange", "tool0")
     assert (src.root, src.tip) == (arm.root, arm.tip) == ("world", "tool0")
-    assert src.joints == arm.joints and src.notes == arm.notes
+    assert src.joints == arm.joints and src.notes == arm.notes and src.warnings == ()
     assert kinedyn.load_robot(path, tip="ft_frame").source.tip_given
     assert kinedyn.load_robot(path).source == src
     assert robot_from_urdf(path.read_bytes()).robot.source.file == "<string>"

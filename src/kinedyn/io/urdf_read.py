@@ -38,6 +38,7 @@ m/s^2 in the root link's frame.
 
 from __future__ import annotations
 
+import dataclasses
 import difflib
 import math
 import os
@@ -259,6 +260,10 @@ def robot_from_urdf(text, source: str = "<string>", tip: str | None = None) -> U
             raise ConfigError(f"{source}: {exc}") from None
     for w in caught:
         warnings.warn(f"{source}: {w.message}", w.category, stacklevel=3)
+    if caught:  # kept on the robot too, so that what reads it later (the report) can say them
+        said = tuple(" ".join(str(w.message).split()) for w in caught)
+        robot = arm.robot.replace(source=dataclasses.replace(arm.robot.source, warnings=said))
+        arm = dataclasses.replace(arm, robot=robot)
     return arm
 
 

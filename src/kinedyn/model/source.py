@@ -35,6 +35,10 @@ class RobotSource:
         URDF: the names of the chain's moving joints, base to tip (joint i is q[i - 1]).
     notes : tuple of str
         URDF: what the import left out, held or changed (meshes, joints off the chain, ...).
+    warnings : tuple of str
+        URDF: what the import warned of (axes taken as parallel where angles were written short, lengths
+        that look like millimetres, ...), each once, without the file name; :meth:`lines` leaves them out
+        (the command line prints them as warnings already).
     """
 
     kind: str
@@ -45,11 +49,12 @@ class RobotSource:
     tip_given: bool = False
     joints: tuple = ()
     notes: tuple = ()
+    warnings: tuple = ()
 
     def __post_init__(self):
         if self.kind not in KINDS:
             raise ModelError(f"source: kind must be one of {', '.join(KINDS)}, got {self.kind!r}")
-        for key in ("chain", "joints", "notes"):
+        for key in ("chain", "joints", "notes", "warnings"):
             object.__setattr__(self, key, tuple(str(x) for x in getattr(self, key)))
 
     @property
