@@ -161,6 +161,7 @@ def test_robot_command_prints_file_chain_tip_and_notes_from_the_robot(capsys):
     code, out, err = _cli(capsys, "robot", DATA / "ur5e_ros2.urdf", "--tip", "ft_frame", "--json")
     info = json.loads(out)["urdf"]
     assert info["tip"] == "ft_frame" and info["tip_given"] and info["chain"][-1] == "ft_frame"
+    assert info["warnings"] == [] and info["notes"] == list(read_urdf(DATA / "ur5e_ros2.urdf", tip="ft_frame").notes)
     assert info["joints"] == [row["joint_name"] for row in json.loads(out)["links"]]
     code, out, err = _cli(capsys, "robot", DATA / "ur5e_ros2.urdf", "--tip", "ft_frame")
     assert "tip link ft_frame is the tool frame (chosen with tip=)" in out

@@ -235,7 +235,8 @@ def run(args) -> int:
     src = robot.source
     if src is not None and src.kind == "urdf":  # where the arm came from: robot.source (model/source.py)
         info["urdf"] = {"source": src.file, "root": src.root, "tip": src.tip, "tip_given": src.tip_given,
-                        "chain": list(src.chain), "joints": list(src.joints), "notes": list(src.notes)}
+                        "chain": list(src.chain), "joints": list(src.joints), "notes": list(src.notes),
+                        "warnings": list(src.warnings)}
     if emit_json(args, info):
         return 0
     print(render(robot, info, deg=args.deg))
