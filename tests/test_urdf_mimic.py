@@ -144,3 +144,70 @@ def test_robot_command_says_which_joints_are_held_and_what_it_means(capsys):
     assert code == 0, err
     assert "  note: held off the chain: joint_2_bar = 0.2 rad (<mimic>: -0.5 x joint_2 + 0.2)," in out
     assert "without the torque the <mimic> coupling puts on joint_2" in out
+
+
+def _inertial(mass, xyz):
+    return (f'<inertial><origin xyz="{xyz}" rpy="0.2 0.1 0"/><mass value="{mass}"/>'
+            '<inertia ixx="0.004" ixy="0.0002" ixz="0" iyy="0.006" iyz="0" izz="0.005"/></inertial>')
+
+
+FOLLOW = f"""<?xml version="1.0"?>
+<robot name="followers">
+  <link name="base_link"/>
+  <link name="link_1">{_inertial(4.0, "0 0.02 0.1")}</link>
+  <link name="link_2">{_inertial(3.0, "0.2 0 0.01")}</link>
+  <link name="link_3">{_inertial(2.0, "0.15 0.01 0")}</link>
+  <link name="tool"/>
+  <link name="cover">{_inertial(1.5, "0.05 0.03 0.02")}</link>
+  <link name="counter">{_inertial(2.5, "-0.12 0 0.01")}</link>
+  <link name="elbow_shell">{_inertial(0.7, "0.02 -0.03 0")}</link>
+  <link name="elbow_plate">{_inertial(0.3, "0.01 0 0.04")}</link>
+  <joint name="joint_1" type="revolute"><origin xyz="0 0 0.3"/><parent link="base_link"/><child link="link_1"/>
+    <axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+  <joint name="joint_2" type="revolute"><origin xyz="0.05 0 0.2"/><parent link="link_1"/><child link="link_2"/>
+    <axis xyz="0 1 0"/><limit lower="-2" upper="2" effort="1" velocity="1"/></joint>
+  <joint name="joint_3" type="revolute"><origin xyz="0.4 0 0"/><parent link="link_2"/><child link="link_3"/>
+    <axis xyz="0 -1 0"/><limit lower="-2" upper="2" effort="1" velocity="1"/></joint>
+  <joint name="tool_joint" type="fixed"><origin xyz="0.3 0 0"/><parent link="link_3"/><child link="tool"/></joint>
+  <joint name="joint_2_cover" type="revolute"><origin xyz="0.05 0 0.2" rpy="0 0.3 0"/><parent link="link_1"/>
+    <child link="cover"/><axis xyz="0 1 0"/><limit lower="-3" upper="3" effort="0" velocity="0"/>
+    <mimic joint="joint_2" multiplier="1" offset="0.1"/></joint>
+  <joint name="joint_2_counter" type="revolute"><origin xyz="0 0 0"/><parent link="link_2"/><child link="counter"/>
+    <axis xyz="0 -1 0"/><limit lower="-3" upper="3" effort="0" velocity="0"/>
+    <mimic joint="joint_2" multiplier="1"/></joint>
+  <joint name="joint_3_shell" type="revolute"><origin xyz="0.4 0 0"/><parent link="link_2"/>
+    <child link="elbow_shell"/><axis xyz="0 1 0"/><limit lower="-3" upper="3" effort="0" velocity="0"/>
+    <mimic joint="joint_3" multiplier="-1"/></joint>
+  <joint name="shell_plate" type="fixed"><origin xyz="0.05 0 0.02"/><parent link="elbow_shell"/>
+    <child link="elbow_plate"/></joint>
+</robot>
+"""
+
+
+def test_mimic_links_that_keep_their_pose_on_a_chain_link_move_with_it_exactly(rng):
+    """A cover on joint 2's axis turning with it (multiplier 1, an offset), a counterweight on that axis that
+    joint 2's turn leaves still (axis the other way), a shell on joint 3's axis turning with link 3 and a
+    plate fixed to it: each moves with that chain link, so kinematics and dynamics equal Pinocchio's mimic
+    model at every state, not only where the joint followed is at 0."""
+    arm = robot_from_urdf(FOLLOW, tip="tool")
+    assert arm.followers == {"joint_2_cover": "link_2", "joint_2_counter": "link_1", "joint_3_shell": "link_3"}
+    assert arm.held == {}
+    assert [lk.mass for lk in arm.robot.links] == [4.0 + 2.5, 3.0 + 1.5, 2.0 + 0.7 + 0.3]
+    assert ("<mimic> off the chain, exact: joint_2_cover = 0.1 rad (<mimic>: 1 x joint_2 + 0.1) at q = 0; the "
+            "links behind it (cover) keep one pose on link 'link_2' whatever q is, so they move with it "
+            "(kinematics and dynamics exact)") in arm.notes
+    assert not any(n.startswith("held off the chain") for n in arm.notes)
+    mim = pin.buildModelFromXML(FOLLOW, mimic=True)
+    data = mim.createData()
+    assert mim.nq == mim.nv == 3
+    for _ in range(20):
+        q, qd, qdd = rng.uniform(-1.5, 1.5, (3, 3))
+        pin.framesForwardKinematics(mim, data, q)
+        for name, T in arm.link_poses(q).items():
+            np.testing.assert_allclose(T, data.oMf[mim.getFrameId(name, pin.FrameType.BODY)].homogeneous,
+                                       rtol=0, atol=TOL, err_msg=name)
+        np.testing.assert_allclose(rnea(arm.robot, q, qd, qdd), pin.rnea(mim, data, q, qd, qdd), rtol=0, atol=TOL)
+    # moved off joint 2's axis, the cover no longer keeps its pose on link 2: held, and said so
+    moved = robot_from_urdf(FOLLOW.replace('<origin xyz="0.05 0 0.2" rpy="0 0.3 0"/>',
+                                           '<origin xyz="0.05 0.01 0.25" rpy="0 0.3 0"/>'), tip="tool")
+    assert "joint_2_cover" not in moved.followers and moved.held == {"joint_2_cover": 0.1}

@@ -87,6 +87,10 @@ class URDFArm:
         joint ``multiplier * value + offset`` of the joint it names (0 for a chain joint: where q = 0
         puts it; the held value for a joint off the chain). The links behind them ride fixed on the
         chain, as Pinocchio's model with those joints locked at these values has them.
+    followers : dict
+        The ``<mimic>`` joints off the chain whose links keep one pose on a chain link whatever q is
+        (on the axis of the chain joint they follow, turning with it or against it): joint -> the URDF
+        link they move with, exactly (not held).
     """
 
     robot: Robot
@@ -97,6 +101,7 @@ class URDFArm:
     notes: tuple
     source: str
     held: dict
+    followers: dict
 
     def link_poses(self, q) -> dict:
         """Pose (..., 4, 4) of every URDF link in the root link's frame at joint positions q (..., n)."""
@@ -423,9 +428,9 @@ def _build(rd, root_el, links, joints, root, path, tip_given) -> URDFArm:
         children.setdefault(j.parent, []).append(j)
     # the joints off the chain are held: at 0, a <mimic> joint where q = 0 puts it (docs/conventions.md)
     mimics = _mimics(rd, joints)
-    held = _held_values(rd, joints, mimics, index)
+    values = _held_values(rd, joints, mimics, index)
     # every link's pose at q = 0 and the chain body it rides on (0: the base)
-    pose = _tree_poses(root, children, held)
+    pose = _tree_poses(root, children, values)
     body = {root: 0}
     stack = [root]
     while stack:
@@ -433,6 +438,13 @@ def _build(rd, root_el, links, joints, root, path, tip_given) -> URDFArm:
         for j in children.get(parent, ()):
             body[j.child] = index.get(j.name, body[parent])
             stack.append(j.child)
+    # links behind a <mimic> joint that keep their pose on another chain link whatever q is move with it
+    tops = _tops(root, children, values)
+    followers = _rigid_followers(rd, root, children, joints, mimics, index, moving, tops)
+    for name, k in tops.items():
+        if name in links and k in followers:
+            body[name] = followers[k]
+    held = {name: v for name, v in values.items() if tops[joints[name].child] not in followers}
     tip = path[-1].child
     P = np.array([pose[j.child][:3, 3] for j in moving])
     # each DH z axis along the joint axis, turned to the side the file's axis mostly points to in the
@@ -510,6 +522,7 @@ def _build(rd, root_el, links, joints, root, path, tip_given) -> URDFArm:
                         gear_ratio=_reduction(rd, root_el, j.name), name=j.child, joint_name=j.name,
                         velocity_limit=rated["velocity"], effort_limit=rated["effort"]))
     has_mass = any(inertial is not None for inertial in inertials)
+    rd.notes += _follower_notes(links, joints, moving, mimics, values, tops, followers)
     rd.notes += _held_notes(rd, links, joints, children, root, moving, body, mimics, held, has_mass)
     shapes = sum(len(el.findall("visual")) + len(el.findall("collision")) for el in links.values())
     if shapes:
@@ -531,7 +544,8 @@ def _build(rd, root_el, links, joints, root, path, tip_given) -> URDFArm:
     robot = Robot(out, convention="mdh", tool=_xyz_rpy(fit.tool), base=_xyz_rpy(fit.base), name=name,
                   source=source)
     return URDFArm(robot=robot, joints=tuple(j.name for j in moving), root=root, tip=tip,
-                   link_frames=link_frames, notes=tuple(rd.notes), source=rd.source, held=held)
+                   link_frames=link_frames, notes=tuple(rd.notes), source=rd.source, held=held,
+                   followers={name: (moving[k - 1].child if k else root) for name, k in followers.items()})
 
 
 def _mimics(rd, joints) -> dict:
@@ -605,6 +619,84 @@ def _tree_poses(root, children, values) -> dict:
     return pose
 
 
+def _tops(root, children, values) -> dict:
+    """For every link, the first joint off the chain (in ``values``) on its way from the root, or None."""
+    top = {root: None}
+    stack = [root]
+    while stack:
+        parent = stack.pop()
+        for j in children.get(parent, ()):
+            top[j.child] = top[parent] or (j.name if j.name in values else None)
+            stack.append(j.child)
+    return top
+
+
+#: The configurations (a fixed draw in [-1.5, 1.5] per joint) at which a link off the chain is tested to
+#: keep its pose on a chain link.
+_PROBES = np.random.default_rng(20261216).uniform(-1.5, 1.5, (4, 64))
+
+
+def _rigid_followers(rd, root, children, joints, mimics, index, moving, tops) -> dict:
+    """The first joints off the chain whose links (all of them) keep one pose on a chain link whatever q is:
+    joint -> that link's index k (0: the base). Only ``<mimic>`` joints of chain joints can (a cover on
+    the axis of joint 2 turning with it, multiplier 1; a part on that axis that joint 2's turn leaves
+    still, multiplier -1); tested at the four :data:`_PROBES` configurations, every joint moved."""
+    def moved(name):  # a run of <mimic> joints that ends on a chain joint, with a gain that is not 0
+        gain = 1.0
+        while name in mimics:
+            name, gain = mimics[name][0], gain * mimics[name][1]
+        return gain != 0 and name in index
+
+    firsts = {t for t in tops.values() if t is not None
+              and any(moved(j.name) for j in joints.values() if tops.get(j.child) == t)}
+    if not firsts:
+        return {}
+    names = [j.name for j in moving]
+    pose0 = _tree_poses(root, children, _held_values(rd, joints, mimics, index))
+    probes = []
+    for q in _PROBES[:, :len(names)]:
+        chain = dict(zip(names, q.tolist(), strict=True))
+        probes.append(_tree_poses(root, children, chain | _held_values(rd, joints, mimics, index, chain)))
+    frames = [root] + [j.child for j in moving]
+    out = {}
+    for first in sorted(firsts, key=list(joints).index):
+        behind = [name for name, t in tops.items() if t == first]
+        for k, frame in enumerate(frames):
+            rel = [invert(pose0[frame]) @ pose0[name] for name in behind]
+            scale = 1.0 + max(float(np.abs(T[:3, 3]).max()) for T in rel)
+            if all(np.allclose(invert(p[frame]) @ p[name], T, rtol=0, atol=1e-12 * scale)
+                   for p in probes for name, T in zip(behind, rel, strict=True)):
+                out[first] = k
+                break
+    return out
+
+
+def _describe_held(name, joints, mimics, values, index) -> str:
+    """``name = value unit``, with ``(<mimic>: m x joint + offset)`` for a <mimic> joint."""
+    unit = "m" if joints[name].kind == "prismatic" else "rad"
+    desc = f"{name} = {values[name]:.6g} {unit}"
+    if name in mimics:
+        driver, mult, off = mimics[name]
+        follows = f"{mult:g} x {driver}" + (f" {'+' if off > 0 else '-'} {abs(off):g}" if off else "")
+        desc += f" (<mimic>: {follows}{'' if driver in index else ', held'})"
+    return desc
+
+
+def _follower_notes(links, joints, moving, mimics, values, tops, followers) -> list[str]:
+    """One note per joint off the chain whose links move with a chain link exactly."""
+    index = {j.name: k for k, j in enumerate(moving, 1)}
+    notes = []
+    for first, k in followers.items():
+        names = [n for n in values if tops[joints[n].child] == first]
+        carried = [lk for lk in links if tops.get(lk) == first]
+        where = f"link '{moving[k - 1].child}'" if k else "the base"
+        descs = ", ".join(_describe_held(n, joints, mimics, values, index) for n in names)
+        notes.append(f"<mimic> off the chain, exact: {descs} at q = 0; the links behind "
+                     f"{'it' if len(names) == 1 else 'them'} ({', '.join(carried)}) keep one pose on {where} "
+                     "whatever q is, so they move with it (kinematics and dynamics exact)")
+    return notes
+
+
 def _held_notes(rd, links, joints, children, root, moving, body, mimics, held, has_mass) -> list[str]:
     """One note per chain link that carries held joints (and per set of chain joints they follow): the
     joints and the values they are held at, the links behind them, and what that does to the dynamics
@@ -645,15 +737,7 @@ def _held_notes(rd, links, joints, children, root, moving, body, mimics, held, h
         names = [n for n in held if top[joints[n].child] in tops]
         carried = [lk for lk in links if top.get(lk) in tops]
         where = f"link '{moving[k - 1].child}'" if k else f"the base (root link '{root}')"
-        descs = []
-        for name in names:
-            unit = "m" if joints[name].kind == "prismatic" else "rad"
-            desc = f"{name} = {held[name]:.6g} {unit}"
-            if name in mimics:
-                driver, mult, off = mimics[name]
-                follows = f"{mult:g} x {driver}" + (f" {'+' if off > 0 else '-'} {abs(off):g}" if off else "")
-                desc += f" (<mimic>: {follows}{'' if driver in index else ', held'})"
-            descs.append(desc)
+        descs = [_describe_held(name, joints, mimics, held, index) for name in names]
         note = f"held off the chain: {', '.join(descs)}"
         if drivers:
             one = len(names) == 1
