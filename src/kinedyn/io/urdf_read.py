@@ -21,7 +21,8 @@ declarations and entities (so no entity expansion and no external files), and bu
   with that joint held (``URDFArm.held``: at 0, a ``<mimic>`` joint where the chain's q = 0 puts it,
   ``multiplier * value + offset``), a note per chain link saying which joints, at which values, and what
   that does to the dynamics (the mass is included as fixed; a ``<mimic>`` of a chain joint does not move
-  with it, and the coupling's torque on that joint is not modelled);
+  with it, and the coupling's torque on that joint is not modelled), but links that keep one pose on a
+  chain link whatever q is move with it exactly (``URDFArm.followers``);
 - link names: DH link i is named after the child link of the chain's joint i, and its
   ``joint_name`` is joint i's name (the URDF export writes both back);
 - ``robot.source`` (:class:`kinedyn.model.RobotSource`): the file, the chain root to tip, whether
