@@ -181,3 +181,12 @@ def test_size_prints_a_joint_that_does_not_move_as_zero(capsys, tmp_path):
 def test_the_torque_table_over_time_says_its_unit(capsys, robot, argv, unit):
     out = ok(capsys, "torques", *(["--robot", robot] if robot else []), *argv)
     assert f"tau(t) = M q'' + C q' + g ({unit}; every 0.1 s; --csv for all samples):" in out
+
+
+def test_a_joint_that_does_not_move_has_no_peak_time(capsys):
+    out = ok(capsys, "traj", "--robot", "ur5e", "--from-q", 0, -90, 90, 0, 90, 0, "--to-q", 60, -90, 90, 0, 90, 0,
+             "--deg")
+    rows = [x.split() for x in out.split("with the time they occur)")[1].splitlines()[2:8]]
+    # joint 1: a cubic over 60 deg in 1 s peaks at 1.5 * 60 deg/s at t = 0.5 s and 6 * 60 deg/s^2 at the start
+    assert rows[0] == ["1", "90.0000", "0.500", "360.0000", "0.000"]
+    assert all(r[1:] == ["0.0000", "-", "0.0000", "-"] for r in rows[1:]), rows

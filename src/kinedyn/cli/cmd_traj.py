@@ -214,8 +214,11 @@ def _text(plan, samples, args, robot) -> str:
     lines.append(f"Peaks over the motion ({joint_unit(robot, deg, 1)}, {joint_unit(robot, deg, 2)}; {how}; "
                  "with the time they occur)")
     lines.append("  joint     max |q'|     at t     max |q''|     at t")
+    def at(peak, time):  # a joint that does not move has no time of its peak
+        return f"{time:>8.3f}" if round(float(peak), 4) != 0 else f"{'-':>8}"
+
     for i in range(n):
-        lines.append(f"  {i + 1:>5} {pv[i]:>12.4f} {tv[i]:>8.3f} {pa[i]:>13.4f} {ta[i]:>8.3f}")
+        lines.append(f"  {i + 1:>5} {pv[i] + 0.0:>12.4f} {at(pv[i], tv[i])} {pa[i] + 0.0:>13.4f} {at(pa[i], ta[i])}")
     return "\n".join(lines)
 
 
