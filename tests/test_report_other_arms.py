@@ -278,7 +278,9 @@ def test_a_degree_study_is_reported_in_degrees_and_its_data_files_in_si(arm4):
     assert len(t) == len(qd)
     readout = _section(md, "Engineering read-out: branches, profiles, holding")
     assert r"jumps by 6.36 $\mathrm{deg/s^2}$" in readout and r"($\mathrm{deg/s^3}$)" in readout
-    assert "| 2 | 3.5729 | 3.2551 | 23.4152 | 1.3633 | N m, deg/s |" in _section(md, "Requirements per joint")
+    assert "| 2 | 3.5729 | 3.2551 | 23.4152 | 1.3633 |\n" in _section(md, "Requirements per joint")  # units in the head
+    assert ("| joint | peak $\\lvert\\tau\\rvert$ (N m) | RMS $\\tau$ (N m) | peak $\\lvert\\dot{q}\\rvert$ (deg/s) |"
+            in md)
     assert LABELS["arm4"]["motion1_joints"] == ["q (deg)", "q̇ (deg/s)", "q̈ (deg/s²)", "t (s)"]
     assert data["units"] == "SI: m, rad, s, kg, N m"
     csv = (arm4 / "data" / "motion1.csv").read_text().splitlines()
