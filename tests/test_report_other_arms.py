@@ -244,7 +244,11 @@ def test_a_four_joint_arm_gets_its_equations_of_motion_checked_along_its_motions
     evaluate to the RNEA torques along both motions."""
     eq = _section((arm4 / "report.md").read_text(), "Equations of motion")
     assert "Not shown" not in eq and "Skipped" not in eq
-    assert eq.count("$$\nM_{") == 10 and eq.count("$$\nV_{") == 4 and "$$\nU_{p} = " in eq and "m_{p} = 0.5" in eq
+    # an entry opens its display ($$) or its aligned block (long entries are broken into lines)
+    starts = re.findall(r"^([MVU])_\{(\w+)\} = ", eq, flags=re.M)
+    assert sorted(set(starts)) == sorted(starts), starts
+    assert sum(k == "M" for k, _ in starts) == 10 and sum(k == "V" for k, _ in starts) == 4
+    assert ("U", "p") in starts and "m_{p} = 0.5" in eq
     rows = _rows(eq, "The closed forms evaluated along each motion")
     assert [r[0] for r in rows] == ["pick down", "move over"]
     assert all(float(r[2]) < 1e-9 and float(r[3]) > 1 for r in rows), rows
