@@ -211,3 +211,23 @@ def test_mimic_links_that_keep_their_pose_on_a_chain_link_move_with_it_exactly(r
     moved = robot_from_urdf(FOLLOW.replace('<origin xyz="0.05 0 0.2" rpy="0 0.3 0"/>',
                                            '<origin xyz="0.05 0.01 0.25" rpy="0 0.3 0"/>'), tip="tool")
     assert "joint_2_cover" not in moved.followers and moved.held == {"joint_2_cover": 0.1}
+
+
+def test_a_long_chain_with_a_mimic_follower_is_read(rng):
+    """The follower check draws its test configurations at the chain's size: a 70-joint chain (more
+    joints than any fixed table would hold) with a cover turning with joint 40 reads, and the cover rides
+    on link 40."""
+    n = 70
+    inertial = ('<inertial><mass value="0.1"/><origin xyz="0 0 0.05"/>'
+                '<inertia ixx="1e-4" iyy="1e-4" izz="1e-4" ixy="0" ixz="0" iyz="0"/></inertial>')
+    links = "".join(f'<link name="link_{i}">{inertial}</link>' for i in range(n + 1))
+    joints = "".join(
+        f'<joint name="joint_{i}" type="revolute"><parent link="link_{i - 1}"/><child link="link_{i}"/>'
+        f'<origin xyz="0 0 0.1" rpy="{0.3 * (i % 3)} 0 0"/><axis xyz="0 0 1"/>'
+        '<limit lower="-3" upper="3" effort="1" velocity="1"/></joint>' for i in range(1, n + 1))
+    cover = ('<link name="cover"/><joint name="joint_40_cover" type="revolute"><parent link="link_39"/>'
+             '<child link="cover"/><origin xyz="0 0 0.1" rpy="0.3 0 0"/><axis xyz="0 0 1"/>'
+             '<limit lower="-3" upper="3" effort="1" velocity="1"/><mimic joint="joint_40" multiplier="1"/>'
+             '</joint>')
+    arm = robot_from_urdf(f'<robot name="long">{links}{joints}{cover}</robot>', tip=f"link_{n}")
+    assert len(arm.joints) == n and arm.followers == {"joint_40_cover": "link_40"} and arm.held == {}

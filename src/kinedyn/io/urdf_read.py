@@ -632,16 +632,17 @@ def _tops(root, children, values) -> dict:
     return top
 
 
-#: The configurations (a fixed draw in [-1.5, 1.5] per joint) at which a link off the chain is tested to
-#: keep its pose on a chain link.
-_PROBES = np.random.default_rng(20261216).uniform(-1.5, 1.5, (4, 64))
+def _probes(n: int) -> np.ndarray:
+    """The four configurations (a fixed draw in [-1.5, 1.5] per joint), shape (4, n), at which a link off
+    the chain is tested to keep its pose on a chain link."""
+    return np.random.default_rng(20261216).uniform(-1.5, 1.5, (4, n))
 
 
 def _rigid_followers(rd, root, children, joints, mimics, index, moving, tops) -> dict:
     """The first joints off the chain whose links (all of them) keep one pose on a chain link whatever q is:
     joint -> that link's index k (0: the base). Only ``<mimic>`` joints of chain joints can (a cover on
     the axis of joint 2 turning with it, multiplier 1; a part on that axis that joint 2's turn leaves
-    still, multiplier -1); tested at the four :data:`_PROBES` configurations, every joint moved."""
+    still, multiplier -1); tested at the four :func:`_probes` configurations, every joint moved."""
     def moved(name):  # a run of <mimic> joints that ends on a chain joint, with a gain that is not 0
         gain = 1.0
         while name in mimics:
@@ -655,7 +656,7 @@ def _rigid_followers(rd, root, children, joints, mimics, index, moving, tops) ->
     names = [j.name for j in moving]
     pose0 = _tree_poses(root, children, _held_values(rd, joints, mimics, index))
     probes = []
-    for q in _PROBES[:, :len(names)]:
+    for q in _probes(len(names)):
         chain = dict(zip(names, q.tolist(), strict=True))
         probes.append(_tree_poses(root, children, chain | _held_values(rd, joints, mimics, index, chain)))
     frames = [root] + [j.child for j in moving]
