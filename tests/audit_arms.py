@@ -154,8 +154,8 @@ def pin_model(robot, gravity=None):
 
 def pin_kinetic_energy(model, data, q, qd):
     """Kinetic energy from Pinocchio's body velocities (sum of v^T I v / 2) plus the armature's
-    qd^T diag(armature) qd / 2. (``pin.computeKineticEnergy`` is not used: on arms with unaligned
-    prismatic joints it disagrees with ``qd^T crba(q) qd / 2`` of the same model.)"""
+    qd^T diag(armature) qd / 2. (``pin.computeKineticEnergy`` is not used: pinocchio 4.1 counts the
+    armature of an unaligned prismatic joint in it but not that of an unaligned revolute one.)"""
     import pinocchio as pin
 
     pin.forwardKinematics(model, data, q, qd)

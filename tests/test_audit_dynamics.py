@@ -181,6 +181,9 @@ def test_equation_of_motion_identities_on_mixed_arms(seed):
     _close(parts["inertial"] + parts["rotor"], M @ qdd, 1e-12)
     _close(parts["coriolis"], C @ qd, 1e-12)
     assert kinetic_energy(robot, q, qd) == pytest.approx(0.5 * qd @ M @ qd, rel=1e-12)
+    w = rng.normal(size=6)  # a wrench the tool exerts, world frame, about the tool point: J^T w more torque
+    _close(rnea(robot, q, qd, qdd, f_tip=w) - tau, kd.jacobian(robot, q).T @ w, 1e-12)
+    _close(torque_components(robot, q, qd, qdd, f_tip=w)["external"], kd.jacobian(robot, q).T @ w, 1e-12)
 
 
 def test_free_simulation_of_a_mixed_arm_keeps_its_energy(rng):
@@ -204,6 +207,37 @@ def test_viscous_friction_dissipates_exactly_its_power(rng):
     lost = simpson(np.sum(b * res.qd**2, axis=1), x=res.t)
     assert lost > 0.05
     assert E[-1] - E[0] == pytest.approx(-lost, rel=1e-6)
+
+
+@pytest.mark.parametrize("duration, dt", [(1.2, 0.05), (0.3, 0.1), (0.7, 0.01), (1.0, 0.3)])
+def test_a_simulation_samples_up_to_its_duration_whatever_the_step(rng, duration, dt):
+    """24 * 0.05 is a hair past 1.2 in floats: the last sample time used to fall outside the integration
+    span, and solve_ivp refused the run ("Values in t_eval are not within t_span")."""
+    robot = mixed_arm(rng, 2, "mdh", friction=False)
+    res = simulate(robot, [0.3, -0.2], None, duration, dt=dt)
+    assert res.t[0] == 0.0 and res.t[-1] == duration and np.all(np.diff(res.t) > 0)
+    assert res.t.size == int(np.ceil(duration / dt - 1e-9)) + 1
+    np.testing.assert_allclose(np.diff(res.t)[:-1], dt, rtol=1e-12)
+
+
+def test_the_simulate_command_runs_a_duration_that_is_not_a_float_multiple_of_its_step(capsys):
+    from kinedyn.cli import main
+
+    assert main(["simulate", "--q0", "0.3", "-0.2", "0.1", "--duration", "1.2", "--dt", "0.05"]) == 0
+    assert "q'(T)" in capsys.readouterr().out
+
+
+def test_an_overflowing_result_is_an_input_error_of_the_family():
+    """Too large finite inputs are bad input (exit 2), raised as kinedyn's InputError, not a plain ValueError."""
+    from kinedyn.errors import InputError
+
+    robot = kd.rrr()
+    q, big = np.array([0.1, 0.2, 0.3]), np.full(3, 1e200)
+    for call in (lambda: rnea(robot, q, big, 0 * q), lambda: coriolis_matrix(robot, q, big),
+                 lambda: kinetic_energy(robot, q, big), lambda: forward_dynamics(robot, q, big, 0 * q),
+                 lambda: torque_components(robot, q, big, 0 * q)):
+        with pytest.raises(InputError, match=r"overflowed at state index \(\): .*too large \(\|qd\| up to 1e\+200\)"):
+            call()
 
 
 FUNCTIONS = {

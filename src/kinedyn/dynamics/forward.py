@@ -121,9 +121,9 @@ def forward_dynamics(robot, q, qd, tau, gravity=None):
 
     Raises
     ------
-    SingularMassMatrixError (a ValueError)
+    SingularMassMatrixError (an InputError, a ValueError)
         When M(q) is singular at some state; the message gives the state.
-    ValueError
+    InputError (a ValueError)
         When finite inputs are so large that M or qdd overflows (never NaN or inf).
     """
     model = _Model(robot)
@@ -499,7 +499,7 @@ def simulate(robot, q0, qd0=None, duration=1.0, torque=None, controller=None, *,
 
     too_fast.terminal = True
     count = int(np.floor(duration / dt + 1e-9))
-    t_eval = np.arange(count + 1) * dt
+    t_eval = np.minimum(np.arange(count + 1) * dt, duration)  # 24 * 0.05 is a hair past 1.2: the end itself
     if t_eval[-1] < duration - 1e-12 * duration:
         t_eval = np.append(t_eval, duration)
     sol = solve_ivp(rhs, (0.0, duration), np.concatenate([q0, qd0]), method=method, t_eval=t_eval,

@@ -261,7 +261,7 @@ def _state_index(batch, flat):
 
 
 def overflow_error(func, batch, flat, inputs, extra=()):
-    """The ValueError for a non-finite result at flat state ``flat``.
+    """The InputError (a ValueError) for a non-finite result at flat state ``flat``.
 
     ``inputs``: (name, (N, k) array) pairs, one row per state; ``extra``: (name, array) pairs
     shared by every state (gravity). The message names the largest input at that state.
@@ -274,8 +274,8 @@ def overflow_error(func, batch, flat, inputs, extra=()):
     verb = "is" if len(culprits) == 1 else "are"
     where = f"{func}: the result overflowed at state index {_state_index(batch, flat)}"
     if big >= 1e100:
-        return ValueError(f"{where}: {names} {verb} too large (|{who}| up to {big:.3g})")
-    return ValueError(f"{where}: the robot's masses, lengths or inertias are too large "
+        return InputError(f"{where}: {names} {verb} too large (|{who}| up to {big:.3g})")
+    return InputError(f"{where}: the robot's masses, lengths or inertias are too large "
                       f"(the inputs are modest: |{who}| up to {big:.3g})")
 
 
@@ -338,7 +338,7 @@ def rnea(robot, q, qd, qdd, gravity=None, f_tip=None):
 
     Raises
     ------
-    ValueError
+    InputError (a ValueError)
         For bad input, and when finite inputs are so large that the result overflows (the
         message names the state index); never returns NaN or inf.
     """

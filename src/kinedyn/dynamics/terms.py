@@ -1,7 +1,7 @@
 """The terms of the equation of motion, tau = M(q) qdd + C(q, qd) qd + g(q) (+ friction), and
 the energies. Batched over leading axes; every function takes the robot first.
 
-Finite inputs so large that a result overflows raise ValueError naming the function and the
+Finite inputs so large that a result overflows raise InputError (a ValueError) naming the function and the
 state index (see :func:`kinedyn.dynamics.rnea.check_finite`); no function returns NaN or inf."""
 
 from __future__ import annotations
