@@ -17,7 +17,7 @@ from ..errors import InputError
 from .cycle import duty_cycle
 from .drive import check_drive
 
-__all__ = ["FastestResult", "PayloadResult", "drives_feasible", "fastest_scaling", "max_payload"]
+__all__ = ["FastestResult", "PayloadResult", "drives_feasible", "fastest_scaling", "max_payload", "with_added_mass"]
 
 
 def drives_feasible(cycle, drives, safety=1.0):
@@ -160,10 +160,10 @@ def fastest_scaling(robot, motions, drives, dwell=None, names=None, safety=1.0, 
 
 @dataclass(frozen=True)
 class PayloadResult:
-    """Per joint the largest payload (kg, a point mass at the tool point) its drive carries on the
-    cycle, ``per_joint`` (inf: never the limit within the range searched; None: not even the grid's
-    lightest mass); ``mass`` the smallest of them (None if a joint carries none); ``grid`` the masses
-    checked and ``feasible`` (masses, joints) the verdicts."""
+    """Per joint the largest payload (kg, a point mass at the tool point, besides the robot's own payload)
+    its drive carries on the cycle, ``per_joint`` (inf: never the limit within the range searched; None:
+    not even the grid's lightest mass); ``mass`` the smallest of them (None if a joint carries none);
+    ``grid`` the masses checked and ``feasible`` (masses, joints) the verdicts."""
 
     mass: float
     per_joint: tuple
@@ -171,8 +171,29 @@ class PayloadResult:
     feasible: np.ndarray
 
 
+def with_added_mass(robot, mass):
+    """``robot`` carrying ``mass`` kg more: a point mass at the tool point, added to the payload the robot
+    already carries (the two as one rigid body: masses summed, the centre of mass between them, the
+    inertia about it by the parallel-axis theorem), or as the payload when it carries none."""
+    mass = float(mass)
+    if mass == 0:
+        return robot
+    P = robot.payload
+    if P is None:
+        return robot.with_payload(mass)
+    total = P.mass + mass
+    com = P.mass * np.asarray(P.com) / total  # the point mass sits at the tool frame's origin
+
+    def shifted(m, d):  # a mass m at d from the centre of mass, as inertia about it
+        return m * (np.dot(d, d) * np.eye(3) - np.outer(d, d))
+
+    inertia = np.asarray(P.inertia) + shifted(P.mass, P.com - com) + shifted(mass, -com)
+    return robot.with_payload(total, com, 0.5 * (inertia + inertia.T))
+
+
 def max_payload(robot, motions, drives, masses, dwell=None, names=None, safety=1.0) -> PayloadResult:
-    """The largest payload every drive carries on the cycle, joint by joint.
+    """The largest payload every drive carries on the cycle, joint by joint: a point mass at the tool
+    point on top of the payload the robot already carries (:func:`with_added_mass`).
 
     ``masses`` (increasing, kg) is the grid checked; for each joint the answer is the last mass before
     its first failure on the grid, refined by bisection up to the failing grid mass (to 1e-6
@@ -185,7 +206,7 @@ def max_payload(robot, motions, drives, masses, dwell=None, names=None, safety=1
     n = robot.dof
 
     def verdicts(m):
-        r = robot if m == 0 else robot.with_payload(m)
+        r = with_added_mass(robot, m)
         _, checks = drives_feasible(duty_cycle(r, motions, dwell, names), drives, safety)
         return np.array([True if c is None else c.feasible for c in checks])
 

@@ -8,10 +8,12 @@ Three ways to pick the ratio:
 - neither (continuous): any ratio in the motor's exact feasible set (:func:`feasible_ratios`)
   from 1 up to ``max_ratio`` (the catalogue's column, else the argument).
 
-Per motor the best ratio is the one with the most room (largest normalized margin); the motors are
-then ranked by the objective: "mass" (motor + gearbox), "price" (missing prices last) or "margin".
-Ties on the objective go to the next criterion: mass -> margin, price, name; price -> mass,
-margin, name; margin -> mass, price, name.
+Every feasible motor + ratio (or gearbox) is ranked by the objective: "mass" (motor + gearbox), "price"
+(missing prices last) or "margin". Ties on the objective go to the next criterion: mass -> margin, price,
+name; price -> mass, margin, name; margin -> mass, price, name. Per motor the best ratio is therefore
+the one with the most room (largest normalized margin: a ratio changes neither mass nor price), while
+from a gearbox catalogue it is the lightest (cheapest) gearbox that fits, the roomiest among equals; the
+motors are then ranked by their best.
 """
 
 from __future__ import annotations
