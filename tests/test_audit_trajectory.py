@@ -180,10 +180,45 @@ def test_cartesian_line_and_arc_follow_the_time_law_worked_out_here(profile):
     _, sd2, sdd2 = _law(profile, T, tt)
     v, acc = arc.hand_peaks()
     assert v == pytest.approx(r * sweep * np.abs(sd2).max(), rel=1e-9)
-    assert acc == pytest.approx(np.hypot(r * sweep * sdd2, r * (sweep * sd2) ** 2).max(), rel=1e-6)
+    assert acc == pytest.approx(np.hypot(r * sweep * sdd2, r * (sweep * sd2) ** 2).max(), rel=1e-12)
     # retimed for joint limits: every sample inside them, one joint at a limit
     vmax, amax = np.array([0.8, 0.5, 0.9]), np.array([2.0, 1.0, 3.0])
     fit = scale_to_limits(tr, vmax=vmax, amax=amax)
     _, qd, qdd = fit.sample(np.linspace(0.0, fit.duration, 4001))
     ratio = max(np.max(np.abs(qd).max(axis=0) / vmax), np.max(np.abs(qdd).max(axis=0) / amax))
     assert 0.999 <= ratio <= 1.0 + 1e-9
+
+
+@pytest.mark.parametrize("profile", ["cubic", "quintic", "trapezoidal"])
+def test_an_arc_timed_for_a_hand_acceleration_meets_it_exactly(profile):
+    """hand_limited_duration on an arc: the peak of |p''| = hypot(L s'', (L s')^2 / R) under the time law
+    worked out here is the limit. On a trapezoid that peak is the one-sided limit at a blend end (where s''
+    jumps), which the sampled search used to miss by 3e-8 relative, so the limit was passed."""
+    from kinedyn.trajectory import hand_limited_duration
+
+    for L, R, acc in ((2.0, 0.3, 0.8), (6.0, 0.5, 3.0), (0.4, 0.2, 5.0)):
+        T = hand_limited_duration(L, profile, acceleration=acc, radius=R)
+        t = np.concatenate([np.linspace(0.0, T, 20001), [T / 3 * (1 - 1e-14)]])
+        _, sd, sdd = _law(profile, T, t)
+        peak = np.hypot(L * sdd, (L * sd) ** 2 / R).max()
+        assert peak == pytest.approx(acc, rel=1e-12)
+        assert peak <= acc * (1 + 1e-12)
+
+
+def test_joint_peaks_of_a_trapezoid_timed_line_count_the_blend_ends():
+    """A line timed by a trapezoid: q'' jumps at the blend ends, and a joint's peak |q''| can be the
+    one-sided limit there, between two of the uniform samples (it was missed by 2e-9 relative, so a
+    retimed path could pass amax)."""
+    robot = _arm()
+    a = kd.fk(robot, np.array([0.6, -2.2, -2.0]))[:3, 3]
+    tr = cartesian_line(robot, a, a + np.array([-0.5, 0.2, 0.4]), 1.7, profile="trapezoidal")
+    T = tr.duration
+    t = np.concatenate([np.linspace(0.0, T, 40001), [T / 3 * (1 - 1e-14), 2 * T / 3 * (1 + 1e-14)]])
+    dense = np.abs(tr.sample(t)[2]).max(axis=0)
+    peak, when = tr.peaks(2)
+    assert np.all(peak >= dense * (1 - 1e-13))
+    np.testing.assert_allclose(peak, dense, rtol=1e-9)
+    np.testing.assert_allclose(np.abs(tr.sample(when)[2]).diagonal(), peak, rtol=1e-12)
+    fit = scale_to_limits(tr, amax=0.5)
+    tf = np.concatenate([np.linspace(0.0, fit.duration, 40001), [fit.duration / 3 * (1 - 1e-14)]])
+    assert np.abs(fit.sample(tf)[2]).max() <= 0.5 * (1 + 1e-12)

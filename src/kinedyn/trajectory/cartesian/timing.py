@@ -44,7 +44,17 @@ def _hand_peaks(profile, length, radius=None) -> tuple[float, float]:
     dt = t[1] - t[0]
     res = minimize_scalar(lambda x: -float(acc(x)[0]), bounds=(max(0.0, t[k] - dt), min(T, t[k] + dt)),
                           method="bounded", options={"xatol": 1e-12})
-    return speed, max(float(a[k]), -float(res.fun))
+    # both sides of every piece end: where s'' jumps (a trapezoid's blend ends) the peak is a one-sided limit
+    c = profile.pieces[:, 0, :]  # (m, d + 1): s on each piece, in its local time
+    c1 = c[:, 1:] * np.arange(1, c.shape[1])
+    c2 = c1[:, 1:] * np.arange(1, c1.shape[1])
+    edge = 0.0
+    for j, h in enumerate(np.diff(profile.breakpoints)):
+        for x in (0.0, h):
+            sd = np.polynomial.polynomial.polyval(x, c1[j])
+            sdd = np.polynomial.polynomial.polyval(x, c2[j])
+            edge = max(edge, float(np.hypot(length * sdd, (length * sd) ** 2 / radius)))
+    return speed, max(float(a[k]), -float(res.fun), edge)
 
 
 def hand_limited_duration(length, profile="cubic", speed=None, acceleration=None, radius=None) -> float:

@@ -132,14 +132,18 @@ class CartesianTrajectory(Trajectory):
 
     def peaks(self, order: int = 1, samples: int = 4001) -> tuple[np.ndarray, np.ndarray]:
         """Peak |d^order q / dt^order| per joint (n,) and when (n,), s: the largest of
-        ``samples`` uniform samples, refined by a bounded scalar search around it."""
+        ``samples`` uniform samples and of both sides of every piece end of the time law (where a
+        trapezoid's acceleration jumps, its peak can be a one-sided limit), refined by a bounded
+        scalar search around it."""
         from scipy.optimize import minimize_scalar
 
-        t = np.linspace(0.0, self.duration, samples)
+        grid = np.linspace(0.0, self.duration, samples)
+        b = self.profile.breakpoints
+        t = np.union1d(grid, np.clip(np.concatenate([b, np.nextafter(b, -np.inf)]), 0.0, self.duration))
         vals = np.abs(self.sample(t)[order])
         best = vals.max(axis=0)
         when = t[vals.argmax(axis=0)]
-        dt = t[1] - t[0]
+        dt = grid[1] - grid[0]
         for i in range(self.n):
             lo, hi = max(0.0, when[i] - dt), min(self.duration, when[i] + dt)
             res = minimize_scalar(lambda x, i=i: -abs(self.sample(x)[order][i]), bounds=(lo, hi),
@@ -160,7 +164,8 @@ class CartesianTrajectory(Trajectory):
         The speed is ``length * s'``, its peak exact from the time scaling's polynomial pieces.
         So is the acceleration of a line (``length * |s''|``); on an arc it also has the normal
         part ``(length s')^2 / radius``, and its peak is found on 4001 samples, refined by a
-        bounded scalar search.
+        bounded scalar search, and at both sides of every piece end of s(t) (a trapezoid's peak is
+        the one-sided limit where its acceleration jumps).
         """
         return _hand_peaks(self.profile, self.path.length, None if self.kind == "line" else self.path.radius)
 
