@@ -222,3 +222,18 @@ def test_joint_peaks_of_a_trapezoid_timed_line_count_the_blend_ends():
     fit = scale_to_limits(tr, amax=0.5)
     tf = np.concatenate([np.linspace(0.0, fit.duration, 40001), [fit.duration / 3 * (1 - 1e-14)]])
     assert np.abs(fit.sample(tf)[2]).max() <= 0.5 * (1 + 1e-12)
+
+
+def test_a_spline_timed_from_limits_keeps_its_end_velocities_or_is_refused():
+    """Timing from vmax/amax scales the spline uniformly, which divides its end velocities by the factor:
+    qd0 = 0.5 came out as 0.46. Rest-to-rest ends survive any scaling; other ones are refused."""
+    from kinedyn.trajectory import spline
+
+    P = np.array([[0.0, 0.0], [1.0, 2.0], [2.0, 1.0]])
+    with pytest.raises(InputError, match="^timing from vmax/amax keeps end velocities of 0 only"):
+        spline(P, vmax=1.0, amax=1.0, qd0=[0.5, 0.5], qdf=[0.2, -0.1])
+    s = spline(P, vmax=1.0, amax=1.0, qd0=0.0, qdf=[0.0, 0.0])
+    np.testing.assert_allclose(s.sample([0.0, s.duration])[1], 0.0, atol=1e-14)
+    assert max(np.max(s.peak_velocity()), np.max(s.peak_acceleration())) == pytest.approx(1.0, rel=1e-12)
+    given = spline(P, durations=[2.0, 3.0], qd0=[0.5, 0.5], qdf=[0.2, -0.1])  # with times they are kept
+    np.testing.assert_allclose(given.sample([0.0, 5.0])[1], [[0.5, 0.5], [0.2, -0.1]], atol=1e-12)

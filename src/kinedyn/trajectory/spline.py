@@ -103,7 +103,8 @@ def spline(points, times=None, durations=None, bc="clamped", qd0=None, qdf=None,
         (at rest); a ValueError with ``bc="natural"``, which leaves them to the fit.
     vmax, amax : float or array_like, shape (n,), optional
         Instead of times: time the segments from these limits, then scale the whole motion
-        uniformly to the shortest duration that respects them.
+        uniformly to the shortest duration that respects them (with end velocities of 0 only:
+        the scaling would change any other qd0, qdf).
 
     Returns
     -------
@@ -134,6 +135,10 @@ def spline(points, times=None, durations=None, bc="clamped", qd0=None, qdf=None,
     else:
         v0 = as_vector(0.0 if qd0 is None else qd0, "qd0", n)
         vf = as_vector(0.0 if qdf is None else qdf, "qdf", n)
+        if vmax is not None and (np.any(v0) or np.any(vf)):
+            raise InputError("timing from vmax/amax keeps end velocities of 0 only (the spline is then played "
+                             "slower or faster, which scales qd0 and qdf too); give times or durations with "
+                             "other qd0, qdf")
         ab[1, 0], ab[0, 1] = 2 * h[0], h[0]
         rhs[0] = 6 * (slope[0] - v0)
         ab[1, -1], ab[2, -2] = 2 * h[-1], h[-1]
