@@ -243,3 +243,24 @@ def test_gearbox_choice_is_the_objectives_best_pairing_by_brute_force(rng, objec
         assert (got.motor.name, got.gearbox.name) == (best.motor.name, best.gearbox.name)
         assert got.margin == pytest.approx(best.margin, rel=1e-12)
         assert sel.joints[i].feasible_count == len({c.motor.name for c in ok})
+
+
+def test_the_fastest_search_retimes_the_load_exactly(rng):
+    """fastest_scaling does not re-run the dynamics at each factor k: tau = c0 + c1 / k + c2 / k^2 from three
+    runs. On an arm with viscous and Coulomb friction, rotors and a payload, that load equals the duty cycle of
+    the motions played k times slower (holds kept), sample by sample."""
+    from kinedyn.sizing.search import _Retimed
+
+    robot = mixed_arm(rng, 3, "dh")
+    q0, q1, q2 = rng.uniform(-1, 1, (3, 3))
+    motions = [_sampled(quintic(q0, q1, 0.8), 100), _sampled(cubic(q1, q2, 1.1), 100)]
+    model = _Retimed(robot, motions, [0.3, 0.2], None)
+    for k in (0.3, 1.0, 1.9, 5.0):
+        slow = [(t * k, q, qd / k, qdd / k**2) for t, q, qd, qdd in motions]
+        cyc = sz.duty_cycle(robot, slow, dwell=[0.3, 0.2])
+        for i in range(3):
+            got, want = model.load(i, k), cyc.joint(i)
+            np.testing.assert_allclose(got.tau, want.tau, rtol=0, atol=1e-11 * (1 + np.abs(want.tau).max()))
+            np.testing.assert_allclose(got.weights, want.weights, rtol=1e-13)
+            np.testing.assert_allclose(got.qd, want.qd, rtol=1e-13, atol=1e-15)
+            np.testing.assert_allclose(got.qdd, want.qdd, rtol=1e-13, atol=1e-15)
