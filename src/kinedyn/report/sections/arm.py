@@ -96,30 +96,9 @@ def origin_blocks(robot) -> list:
              f"frame) to the tip link `{src.tip}` (the tool frame, {how})"]
     if src.joints:
         words.append("; joints " + ", ".join(f"q{i} `{j}`" for i, j in enumerate(src.joints, 1)))
-    notes = list(src.notes) + _import_warnings(src)
+    notes = list(src.notes) + list(src.warnings)
     words.append(". What the import noted: " + "; ".join(notes) + "." if notes else ".")
     return [Text(tuple(words), kind="note")]
-
-
-def _import_warnings(src) -> list[str]:
-    """What reading the URDF file warned of (axes taken as parallel because angles were written short, a
-    common normal far away), read again here; [] when the file is gone or says nothing."""
-    import warnings
-    from pathlib import Path
-
-    from ...errors import InputError
-    from ...io.urdf_read import read_urdf
-
-    if not src.file or not Path(src.file).is_file():
-        return []
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always")
-        try:
-            read_urdf(src.file, tip=src.tip if src.tip_given else None)
-        except InputError:
-            return []
-    prefix = f"{src.file}: "
-    return [str(w.message).removeprefix(prefix) for w in caught if issubclass(w.category, UserWarning)]
 
 
 def build(page: Page) -> None:
