@@ -167,3 +167,87 @@ def test_pitch_arm_labels_do_not_depend_on_which_way_joint_2_is_described(dof):
     for pairs in (relabelled(robot, other, T, 100),
                   relabelled(robot, other, T[:, :3, 3], 100, pitch=tool_pitch(robot, q))):
         assert all(x == y for x, y in pairs), pairs
+
+
+def _pitch_arm_5(d5, tool_xyz):
+    """A 5-axis pitch arm (waist, three pitch axes, roll) without a shoulder offset: axis 5 at ``d5``
+    along the pitch axes, the tool point at ``tool_xyz`` in the roll's frame (off the roll axis when x
+    or y is not 0)."""
+    from kinedyn import Frame, Link, Robot
+
+    links = [Link(d=0.3), Link(alpha=math.pi / 2, d=d5), Link(a=0.4), Link(a=0.3), Link(alpha=math.pi / 2, a=0.1)]
+    return Robot(links, convention="mdh", tool=Frame.from_xyz_rpy(tool_xyz, [0, 0, 0]))
+
+
+PITCH_ARMS = {
+    # no offset at all (the desktop arm's layout): front by the side of axis 1 the arm reaches to at q = 0
+    "4 axes, no offsets": lambda: kd.Robot([kd.Link(d=0.3), kd.Link(alpha=math.pi / 2), kd.Link(a=0.4),
+                                            kd.Link(a=0.3)], convention="mdh",
+                                           tool=kd.Frame.from_xyz_rpy([0.1, 0, 0], [0, 0, 0])),
+    # axis 5 in the plane through axis 1 (d5 = 0), the tool point 0.05 m beside the roll axis
+    "5 axes, d5 = 0, tool off the roll axis": lambda: _pitch_arm_5(0.0, [0.0, 0.05, 0.1]),
+    # the tool point's offset along the pitch axes (-0.06 m at q5 = 0) against d5's sign (+0.02 m)
+    "5 axes, tool offset against d5": lambda: _pitch_arm_5(0.02, [0.0, -0.08, 0.1]),
+}
+
+
+@pytest.mark.parametrize("name", list(PITCH_ARMS))
+def test_pitch_arm_labels_are_the_arm_shape_whatever_the_description(name):
+    """One pitch arm described three ways: as built, with axis 2 turned round (flip_axis2: q2 counted
+    the other way) and with direction = -1 on joints 2 and 5 (a 5-axis arm's roll counted the other
+    way): every pose's and every point-with-a-pitch's solutions carry the same labels for the same arm
+    shape. Without a shoulder offset or a lateral one, front is the side of axis 1 the arm reaches to at
+    q = 0, checked here from the solutions' own frames."""
+    from kinedyn.kinematics.inverse_lowdof import tool_pitch
+
+    robot = PITCH_ARMS[name]()
+    dof = robot.dof
+    g = robot.ik_geometry.lowdof
+    assert g is not None and g.approach is not None
+    if name.endswith("against d5"):
+        assert g.d5 > 0 > g.d and not g.tool_on_roll
+    if "off the roll" in name:
+        assert g.d5 == 0.0 and not g.tool_on_roll
+    sign = np.where(np.arange(dof) == 1, -1.0, 1.0)
+    turned = flip_axis2(robot)
+    reversed_ = robot.replace(links=[dataclasses.replace(lk, direction=-1) if i in (1, 4) else lk
+                                     for i, lk in enumerate(robot.links)])
+    q = np.random.default_rng(5).uniform(-np.pi, np.pi, (60, dof))
+    T = kd.fk(robot, q)
+    np.testing.assert_allclose(kd.fk(turned, q * sign), T, atol=1e-12)
+    np.testing.assert_allclose(kd.fk(reversed_, q * np.where(np.isin(np.arange(dof), (1, 4)), -1.0, 1.0)), T,
+                               atol=1e-12)
+    for other, s in ((turned, sign), (reversed_, np.where(np.isin(np.arange(dof), (1, 4)), -1.0, 1.0))):
+        a_pose, b_pose = kd.ik(robot, T), kd.ik(other, T)
+        q0 = q if dof == 5 else None   # the roll a point with a pitch leaves free: the original's
+        a_pitch = kd.ik(robot, T[:, :3, 3], pitch=tool_pitch(robot, q), q0=q0)
+        b_pitch = kd.ik(other, T[:, :3, 3], pitch=tool_pitch(robot, q), q0=None if q0 is None else q0 * s)
+        for a, b in ((a_pose, b_pose), (a_pitch, b_pitch)):
+            same = 0
+            for i in range(len(q)):
+                for j in np.flatnonzero(a.reaches[i]):
+                    d = _wrap(b.q[i] * s - a.q[i, j]).max(-1)
+                    k = int(np.argmin(d))
+                    assert d[k] < 1e-8 and b.reaches[i, k]
+                    assert b.branches[k] == a.branches[j], (name, i, a.branches[j], b.branches[k])
+                    same += 1
+            assert same >= 100
+    if name.startswith("4 axes"):   # front: the tool point on the side the arm reaches to at q = 0, turned by q1
+        sol = kd.ik(robot, T[:, :3, 3], pitch=tool_pitch(robot, q))
+        F0 = fk_frames(robot, np.zeros(dof))
+        o1, h1 = F0[1, :3, 3], F0[1, :3, 2]
+        zero = F0[-1, :3, 3] - o1
+        checked = 0
+        for i in range(len(q)):
+            for j in np.flatnonzero(sol.reaches[i]):
+                c, s1 = math.cos(sol.q[i, j, 0]), math.sin(sol.q[i, j, 0])
+                way = c * zero + s1 * np.cross(h1, zero) + (1 - c) * (zero @ h1) * h1   # Rot(h1, q1) zero
+                side = (T[i, :3, 3] - o1) @ way
+                if abs(side) > 1e-6:
+                    assert (side > 0) == sol.branches[j].startswith("front")
+                    checked += 1
+        assert checked > 150
+
+
+def _wrap(d):
+    return np.abs((np.asarray(d) + np.pi) % (2 * np.pi) - np.pi)

@@ -75,8 +75,10 @@ class LowDofGeometry(PlanarArm):
         across world z).
     front : float
         +1, or -1 where the shoulder offset (axis 2 beside axis 1 along ``r0``) points along -r0, or,
-        without one, where the lateral offset along ``h`` (``d``; ``d5`` for 5 joints) is negative:
-        the q1 root that is called front (the arm facing the target), as for the other closed forms.
+        without one, where the lateral offset along ``h`` (``d``; ``d5`` for 5 joints) is negative, or,
+        without either, where the arm reaches to the -r0 side of axis 1 at q = 0 (the tool point; for
+        5 joints axis 5's point nearest it): the q1 root that is called front (the arm facing the
+        target), as for the other closed forms, whichever way axis 2 is described.
     approach : ndarray (3,) or None
         The approach direction at q = 0 (unit, across ``h``), or None (``why_no_pitch`` says why).
     approach_axis : str
@@ -180,9 +182,13 @@ def lowdof_geometry(robot) -> LowDofGeometry:
         d5 = float(h @ (o5 - o1))
         on_roll = bool(np.linalg.norm(p0 - o5) <= ltol)
     # front as for the 6R closed forms: by the shoulder offset a1, else by the lateral offset along h (of
-    # the tool point, or of axis 5 for 5 joints), so that it does not follow the direction of axis 2
+    # the tool point, or of axis 5 for 5 joints), else by the side of axis 1 the arm reaches to at q = 0
+    # (the tool point, or axis 5's point nearest it): each flips with the direction of axis 2 (as r0 and
+    # the roots of q1 do), so that front does not follow which way axis 2 was described
     lateral = float(h @ (p0 - o1)) if n == 4 else d5
-    off = a1 if abs(a1) > 1e-9 * size else lateral if abs(lateral) > 1e-9 * size else 1.0
+    reach = float(((p0 if n == 4 else o5) - o1) @ r0)
+    tol = 1e-9 * size
+    off = a1 if abs(a1) > tol else lateral if abs(lateral) > tol else reach if abs(reach) > tol else 1.0
     front = 1.0 if off > 0 else -1.0
     z, x = R0[:, 2], R0[:, 0]
     approach, axis, why = None, "", ""
