@@ -440,9 +440,10 @@ def test_robot_names_the_pitch_closed_form_of_a_four_axis_arm(capsys):
     assert main(["robot", str(path), "--json"]) == 0
     info = json.loads(capsys.readouterr().out)["inverse_kinematics"]
     assert info["pose"].startswith("closed form (waist and three pitch axes")
-    assert info["position"] == "numeric"
+    assert info["position"].startswith("closed form (at the default pitch, -90 deg")
     sol = kd.ik(kd.load_robot(path), [0.35, 0.1, 0.05], pitch=-math.pi / 2)
     assert sol.method != "numeric" and sol.valid.any()
+    assert kd.ik(kd.load_robot(path), [0.35, 0.1, 0.05]).method == "analytic"
 
 
 def test_numeric_ik_failure_names_the_python_options_it_suggests(capsys):

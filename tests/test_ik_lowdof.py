@@ -295,10 +295,82 @@ def test_desk_arm_gripper_down():
     np.testing.assert_allclose(q, [math.atan2(0.10, 0.35), q2, q3, -PI / 2 - q2 - q3], atol=1e-12)
 
 
-def test_desk_arm_position_only_is_still_the_redundant_family():
-    sol = kd.ik(desk_arm(), [0.35, 0.10, 0.05])
-    assert sol.method == "numeric" and sol.branches == ("nearest",)
-    assert "redundant" in sol.note and sol.search.redundant
+def test_desk_arm_position_alone_is_solved_with_the_gripper_down():
+    """A point alone: the four labelled closed-form solutions at the default pitch, -90 deg (the same as
+    asking for it), each reaching the point with the gripper pointing straight down (FK), and the note
+    says so; with q0 the redundant family's solution nearest it, numerically, as before."""
+    robot = desk_arm()
+    p = np.array([0.35, 0.10, 0.05])
+    sol = kd.ik(robot, p)
+    assert sol.method == "analytic" and sol.branches == LABELS and sol.valid.all() and sol.reason == ""
+    np.testing.assert_array_equal(sol.q, kd.ik(robot, p, pitch=-PI / 2).q)
+    T = kd.fk(robot, sol.q)
+    np.testing.assert_allclose(T[:, :3, 3], np.broadcast_to(p, (4, 3)), atol=1e-12)
+    np.testing.assert_allclose(T[:, :3, 0], np.broadcast_to([0.0, 0.0, -1.0], (4, 3)), atol=1e-12)
+    assert sol.note == ("a position alone: solved at the default tool pitch, -90 deg (pointing straight down); the "
+                        "arm's solutions for a point form a family over the pitch, these are the closed form's at it")
+    assert kd.ik(robot, p, method="analytic").method == "analytic"
+    near = kd.ik(robot, p, q0=np.zeros(4))
+    assert near.method == "numeric" and near.branches == ("nearest",)
+    assert "redundant" in near.note and near.search.redundant
+    np.testing.assert_allclose(kd.fk(robot, near.q[0])[:3, 3], p, atol=1e-9)
+
+
+def test_desk_arm_position_alone_out_of_the_gripper_down_reach_takes_the_nearest_pitch():
+    """Stretched out at shoulder height the gripper cannot point down: every branch takes the pitch
+    nearest -90 deg that it can (the arm's edge of reach), valid; FK reaches the point at that pitch,
+    which the note states, and no pitch nearer -90 deg reaches the point."""
+    robot = desk_arm()
+    p = np.array([0.6, 0.0, 0.25])
+    sol = kd.ik(robot, p)
+    assert sol.method == "analytic" and sol.valid.all() and bool(sol.boundary)
+    T = kd.fk(robot, sol.q)
+    np.testing.assert_allclose(T[:, :3, 3], np.broadcast_to(p, (4, 3)), atol=1e-12)
+    got = pitch_of(robot, T)
+    np.testing.assert_allclose(got, got[0], atol=1e-9)
+    assert -PI / 2 < got[0] < 0.0 and f"can take here, {math.degrees(got[0]):.4g} deg;" in sol.note
+    # by hand: the wrist 0.10 m back along the approach direction is at the stretched reach 0.55 m from the
+    # shoulder (height 0.25): (0.6 - 0.1 cos t)^2 + (0.1 sin t)^2 = 0.55^2, t = -pitch
+    c = (0.6 ** 2 + 0.1 ** 2 - 0.55 ** 2) / (2 * 0.6 * 0.1)
+    assert abs(got[0] + math.acos(c)) < 1e-9
+    scan = np.linspace(-PI / 2, got[0], 200)[:-1]
+    assert not kd.ik(robot, np.broadcast_to(p, (199, 3)), pitch=scan).valid.any()
+
+
+@pytest.mark.parametrize("dof", [4, 5])
+def test_position_alone_on_random_pitch_arms(dof):
+    """Random 4- and 5-axis pitch arms, random reachable points: every valid solution of the point alone
+    reaches it (FK, 1e-9 m); a branch that reaches the point at -90 deg takes -90 deg (the same solution
+    as asking for it), any other takes the pitch nearest -90 deg at which that branch reaches the point
+    (the pitches between, the short way round, are refused on that branch, by a scan)."""
+    rng = np.random.default_rng(40 + dof)
+    checked = off = 0
+    for convention in ("mdh", "dh"):
+        for _ in range(5):
+            robot = pitch_arm(rng, convention, dof=dof, tool="approach")
+            q = rng.uniform(-PI, PI, (12, dof))
+            if dof == 5:
+                q[:, 4] = 0.0   # the roll a point alone gets: 0 (q0's without q0)
+            p = kd.fk(robot, q)[:, :3, 3]
+            sol = kd.ik(robot, p)
+            down = kd.ik(robot, p, pitch=np.full(12, -PI / 2))
+            assert sol.method == "analytic" and sol.branches == LABELS
+            for i in range(12):
+                assert sol.valid[i].any(), sol.reason[i]
+                for k in np.flatnonzero(sol.valid[i]):
+                    T = kd.fk(robot, sol.q[i, k])
+                    assert np.linalg.norm(T[:3, 3] - p[i]) < 1e-9
+                    got = float(pitch_of(robot, T))
+                    if down.valid[i, k]:
+                        assert wrapped(got + PI / 2) < 1e-9
+                        assert np.all(wrapped(sol.q[i, k] - down.q[i, k]) < 1e-9)
+                    else:
+                        off += 1
+                        nearer = -PI / 2 + np.linspace(0.0, math.remainder(got + PI / 2, 2 * PI), 60)[:-1]
+                        scan = kd.ik(robot, np.broadcast_to(p[i], (59, 3)), pitch=nearer, branch=LABELS[k])
+                        assert not scan.valid.any()
+                    checked += 1
+    assert checked > 2 * 5 * 12 * 2 and off > 0
 
 
 def test_pitch_bad_inputs():
@@ -342,8 +414,8 @@ def test_pitch_not_held_is_refused_with_the_nearest_pitch():
 
 def test_cli_desk_arm_pitch_down(capsys, tmp_path):
     """`kinedyn ik X Y Z --pitch -90` on the desk arm: four labelled closed-form solutions, each with
-    the gripper pointing straight down (FK of the printed angles); position only: the redundant
-    family's one answer, as before."""
+    the gripper pointing straight down (FK of the printed angles); a point alone: the same, at the
+    default pitch; with --near the redundant family's answer nearest it."""
     from kinedyn.cli import main
 
     path = tmp_path / "desk.toml"
@@ -365,7 +437,19 @@ def test_cli_desk_arm_pitch_down(capsys, tmp_path):
     rows_rad = [ln.split() for ln in capsys.readouterr().out.splitlines()[2:]]
     np.testing.assert_allclose([[float(x) for x in r[1:5]] for r in rows_rad], q, atol=2e-6)
     assert all(r[-1] == "-1.570796" for r in rows_rad)
-    assert main(["ik", "0.35", "0.1", "0.05", "--robot", str(path)]) == 0
+    # a point alone: the same four solutions at the default pitch, with the pitch column and the note
+    assert main(["ik", "0.35", "0.1", "0.05", "--deg", "--robot", str(path)]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert lines[0] == ("desk arm: tool point at (0.35, 0.1, 0.05) m: 4 valid solutions (closed form, waist and "
+                        "three pitch axes)")
+    assert lines[1].startswith("  a position alone: solved at the default tool pitch, -90 deg (pointing straight "
+                               "down)")
+    assert lines[2] == "  (another pitch: --pitch ANGLE (deg); the solution nearest a configuration: --near Q ...)"
+    rows_alone = [ln.split() for ln in lines[4:]]
+    assert [r[0] for r in rows_alone] == list(LABELS) and all(r[-1] == "-90.000000" for r in rows_alone)
+    np.testing.assert_allclose(np.radians([[float(x) for x in r[1:5]] for r in rows_alone]), q, atol=2e-6)
+    # with --near: the redundant family's solution nearest it (numeric)
+    assert main(["ik", "0.35", "0.1", "0.05", "--near", "0", "0", "0", "0", "--robot", str(path)]) == 0
     out = capsys.readouterr().out
     assert "(numeric)" in out.splitlines()[0] and "redundant arm" in out and "nearest" in out
 
@@ -457,3 +541,29 @@ def test_pose_on_a_3_joint_arm_is_held_or_refused_with_the_closest():
     far[:3, 3] = (10.0, 0.0, 0.0)
     sol = kd.ik(kd.rrr(), far)
     assert not sol.reachable and sol.reason.startswith("out of reach by 4.05 m")
+
+
+def test_a_study_ik_point_on_the_desk_arm_is_tabled_at_the_default_pitch():
+    """A study's `[ik] points` (positions) on the 4-axis arm: the report's table holds the four labelled
+    closed-form solutions with the gripper down, each checked by FK, and its caption says the pitch."""
+    from pathlib import Path
+
+    from kinedyn.kinematics.inverse_lowdof import tool_pitch
+    from kinedyn.report.kinematics import ik_table
+    from kinedyn.report.sections.ik import solved_how
+
+    robot = kd.load_robot(Path(__file__).parent / "data" / "engineer_arm.toml")
+    p = np.array([0.257, 0.321, 0.321])
+    table = ik_table(robot, p)
+    assert [r.branch for r in table.solutions] == list(LABELS) and all(r.valid for r in table.solutions)
+    q = np.array([r.q for r in table.solutions])
+    np.testing.assert_allclose(kd.fk(robot, q)[:, :3, 3], np.broadcast_to(p, (4, 3)), atol=1e-12)
+    np.testing.assert_allclose(tool_pitch(robot, q), -PI / 2, atol=1e-12)
+    assert all(r.residual < 1e-12 for r in table.solutions)
+    assert solved_how(table).startswith("solved in closed form (a position alone: solved at the default tool pitch, "
+                                        "-90 deg (pointing straight down)")
+    up = q[0]   # front-up: the elbow above the line from shoulder to wrist (the arm's plane, by hand)
+    F = fk_frames(robot, up)
+    S, E, W = F[2, :3, 3], F[3, :3, 3], F[4, :3, 3]
+    t = (E - S) @ (W - S) / ((W - S) @ (W - S))
+    assert E[2] > S[2] + t * (W[2] - S[2])

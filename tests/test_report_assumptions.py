@@ -220,7 +220,9 @@ REPORT_SENTENCES = ("original report", "as in the original report", "the origina
                     "Where the original report differs", "Cramer", "the report's arm", "[1] \u201cForward and Inverse")
 
 
-def test_a_four_axis_study_says_nothing_of_the_original_report_and_that_its_ik_was_numeric(tmp_path):
+def test_a_four_axis_study_says_nothing_of_the_original_report_and_how_its_ik_was_solved(tmp_path):
+    """Its IK points are positions alone: solved in closed form at the default tool pitch (the caption says
+    so), not by the 3-joint arm's closed form of the original report."""
     def rod(m, com):
         return Inertial.from_spec(m, com, "rod")
 
@@ -254,10 +256,12 @@ formats = ["md", "html", "png", "json"]
     for text in (md, html):
         for s in REPORT_SENTENCES:
             assert s not in text, s
-        assert "closed form for this arm" not in text and "solved in closed form" not in text
+        assert "closed form for this arm" not in text and "solved numerically" not in text
     data = json.loads((out / "data" / "results.json").read_text())
-    assert data["errata"] is None and [t["method"] for t in data["ik"]] == ["numeric"]
-    assert "solved numerically" in md and "they were solved numerically" in md
+    assert data["errata"] is None and [t["method"] for t in data["ik"]] == ["analytic"]
+    assert "Every target was solved in closed form, the one kinedyn finds for this arm's geometry." in md
+    assert ("solved in closed form (a position alone: solved at the default tool pitch, -90 deg (pointing straight "
+            "down)") in md
     assert "## Where the original" not in md and '<section id="errata">' not in html  # left out, not empty
     refs = cited_references(md)  # exactly the works cited, in the order of first citation
     assert refs[0].startswith("J. J. Craig") and refs[1].startswith("R. Featherstone")

@@ -145,7 +145,8 @@ def test_every_figure_names_its_arm_and_the_ik_title_gives_the_target_as_the_tex
     """A figure is also read on its own (a PNG out of the folder): its title names the arm. The IK
     figure's title gives the target to the millimetre, as its caption and table do (not (0.38, ...) for
     (0.375, ...)), and says "the" solution when it shows one, "every" when it shows several (the UR5e's
-    default points are tool poses, each with its 8 solutions)."""
+    default points are tool poses, each with its 8 solutions; the 4-axis arm's are positions alone, each
+    with its 4 at the default tool pitch)."""
     folder = {"arm4": arm4, "ur5e": ur5e}[name]
     arm = {"arm4": "4-axis desktop arm", "ur5e": "UR5e"}[name]
     titles = TITLES[name]
@@ -158,7 +159,7 @@ def test_every_figure_names_its_arm_and_the_ik_title_gives_the_target_as_the_tex
         target = re.search(r"for (\([-0-9., ]+\)) m", titles[file]).group(1)
         if name == "arm4":
             assert f"Target {target} m" in md, (file, titles[file])
-            assert "every IK solution" not in titles[file]  # a position with a pitch: one solution
+            assert "every IK solution" in titles[file]  # a position alone: the 4 at the default pitch
         else:
             assert f"Target pose: the tool at {target} m" in md, (file, titles[file])
             assert "every IK solution" in titles[file]
@@ -174,6 +175,8 @@ def test_no_sentence_of_the_three_joint_study_in_another_arms_report(name, arm4,
     folder = {"arm4": arm4, "ur5e": ur5e}[name]
     md = (folder / "report.md").read_text()
     for words in THREE_JOINT_ONLY:
+        if name == "arm4" and words == "only 2 different arm shapes":   # true of it too: no shoulder offset,
+            continue                                                    # its back solutions mirror the front ones
         assert words not in md, words
     assert "near-singular sampled poses marked in red" in md  # what these arms' workspace figure marks
     for bad in ("nan", "inf"):

@@ -195,6 +195,10 @@ def run(args) -> int:
         q0 = np.where(robot.revolute, np.radians(args.q0), args.q0) if args.deg else np.array(args.q0)
     table = ik_table(robot, target, q0=q0, pitch=pitch)
     rows = table.solutions
+    low = robot.ik_geometry.lowdof
+    pitch_arm = args.rpy is None and low is not None and low.approach is not None
+    # a point alone on a pitch arm is solved in closed form at the default pitch (the note says which)
+    pitched = pitch is not None or (pitch_arm and table.method == "analytic")
     if args.branch is not None:
         from ..kinematics.inverse_analytic import canonical_branch
 
@@ -240,20 +244,22 @@ def run(args) -> int:
     n_valid = sum(r.valid for r in rows)
     head = f"{robot.name}: {what} at {where}: {n_valid} valid solution{'s' * (n_valid != 1)}"
     if table.method:
-        head += f" ({_method(robot, table.method, args.rpy is not None, pitch is not None)})"
+        head += f" ({_method(robot, table.method, args.rpy is not None, pitched)})"
     lines = [head]
     if table.reason:
         lines.append(f"  {table.reason}")
     if table.note:
         lines.append(f"  {table.note}")
-    low = robot.ik_geometry.lowdof
-    if pitch is None and args.rpy is None and low is not None and low.approach is not None:
+    if pitch_arm and not pitched:
         lines.append(f"  (this arm also takes --pitch ANGLE ({angle_unit(args.deg)}), the tool's pitch: then every "
                      "solution, in closed form)")
+    elif pitch_arm and pitch is None:
+        lines.append(f"  (another pitch: --pitch ANGLE ({angle_unit(args.deg)}); the solution nearest a configuration: "
+                     "--near Q ...)")
     unit = "deg" if args.deg else "rad"
     head_cells = ["branch"] + [f"q{i} ({unit if lk.is_revolute else 'm'})"
                                for i, lk in enumerate(robot.links, 1)] + ["valid", "FK residual (m)"] + (
-        [f"orientation ({unit})"] if args.rpy is not None else []) + ([f"pitch ({unit})"] if pitch is not None else [])
+        [f"orientation ({unit})"] if args.rpy is not None else []) + ([f"pitch ({unit})"] if pitched else [])
     body = []
     for r in rows:
         q = np.asarray(r.q, dtype=float)
@@ -265,7 +271,7 @@ def run(args) -> int:
         if args.rpy is not None:
             body[-1].append("-" if r.orientation_residual is None else
                             f"{math.degrees(r.orientation_residual) if args.deg else r.orientation_residual:.2e}")
-        if pitch is not None:   # the pitch each row's tool takes, by FK
+        if pitched:   # the pitch each row's tool takes, by FK
             tilt = float(tool_pitch(robot, np.asarray(r.q, dtype=float)))
             body[-1].append(_fmt(math.degrees(tilt) if args.deg else tilt))
     from .._text import text_table

@@ -184,7 +184,10 @@ def ik(robot, target, *, method: str = "auto", q0=None, branch=None, tol: float 
         away from the waist axis (so -pi/2 is pointing straight down, 0 straight out); see
         docs/conventions.md for the approach direction. For arms with a waist and three parallel pitch
         axes (4 joints; 5 with a wrist roll, whose q5 is then free: ``q0``'s, or 0), solved in closed
-        form, four slots as for a position.
+        form, four slots as for a position. Without ``pitch`` and ``q0``, a position alone on such an
+        arm is solved so at the default pitch, ``inverse_lowdof.DEFAULT_PITCH`` (-pi/2, pointing down;
+        a branch that cannot take it at the point takes the nearest pitch it can, and the note says
+        which); with ``q0``, the redundant arm's solution nearest ``q0`` (numeric).
 
     Returns
     -------
@@ -247,6 +250,9 @@ def ik(robot, target, *, method: str = "auto", q0=None, branch=None, tol: float 
         if q0 is not None and robot.has_reversed_joints:
             q0 = q0 * robot.direction
         return _ik_lowdof(robot, low, arr, batch, q0, branch, pitch)
+    if (not pose and q0 is None and low is not None and low.approach is not None and method in ("auto", "analytic")
+            and weights is None):   # a position alone on a pitch arm: the closed form at the default pitch
+        return _ik_lowdof(robot, low, arr, batch, None, branch, np.full(batch, _lo.DEFAULT_PITCH), preferred=True)
     if pose and n == 3 and geometry.position is not None and method in ("auto", "analytic") and weights is None:
         if q0 is not None and robot.has_reversed_joints:
             q0 = q0 * robot.direction
@@ -357,15 +363,16 @@ def _ik_pitch_numeric(robot, arr, batch, q0, pitch, tol, max_iter, n_starts, see
                        target=arr, robot=robot, diag=d, dropped=dropped)
 
 
-def _ik_lowdof(robot, g, arr, batch, q0, branch, pitch):
-    """A 4- or 5-joint pitch arm: a position with a pitch, or a full pose (:mod:`.inverse_lowdof`)."""
+def _ik_lowdof(robot, g, arr, batch, q0, branch, pitch, preferred=False):
+    """A 4- or 5-joint pitch arm: a position with a pitch (``preferred``: a position alone, at the
+    default pitch where its arm can take it), or a full pose (:mod:`.inverse_lowdof`)."""
     n = robot.dof
     N = int(math.prod(batch))
     free = np.zeros((1, n)) if q0 is None else np.broadcast_to(q0, batch + (n,)).reshape(N, n)
     if pitch is None:
         q, d = _lo.solve_pose(g, arr.reshape(N, 4, 4), free)
     else:
-        q, d = _lo.solve_pitch(g, arr.reshape(N, 3), np.asarray(pitch).reshape(N), free)
+        q, d = _lo.solve_pitch(g, arr.reshape(N, 3), np.asarray(pitch).reshape(N), free, preferred)
     q = _own_joints(robot, q)
     if robot.has_reversed_joints:
         d = dataclasses.replace(d, free=d.free * robot.direction)

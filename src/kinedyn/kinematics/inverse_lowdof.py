@@ -47,6 +47,10 @@ from .inverse_lowdof_geometry import LowDofGeometry
 #: |angle| (rad) within which a pose's orientation counts as held.
 ANGLE_TOL = 1e-9
 
+#: The tool pitch (rad) a position alone is solved at on a pitch arm: the tool pointing straight down
+#: (where it cannot at the point, each branch takes the pitch nearest this that it can; docs/conventions.md).
+DEFAULT_PITCH = -math.pi / 2
+
 _FRONT = np.array([1.0, 1.0, -1.0, -1.0])   # +1 front slots, -1 back slots
 _ROOT = np.array([0, 0, 1, 1])               # which q1 root each slot uses
 _ELBOW = np.array([1.0, -1.0, 1.0, -1.0])    # +1 up, -1 down
@@ -68,6 +72,8 @@ class LowDofDiagnostics:
     ``free[:, 0]``). ``stretched``, ``folded``, ``q2_free`` (N, 4). ``roll_free`` (N,): a 5-joint
     arm given a pitch, q5 set to ``free[:, 4]``. ``tol``: the angle tolerance. ``position_reason``
     (N,) or None: the position closed form's reason where the point is out of reach (3-joint arms).
+    ``preferred``: the pitch was not asked for but is :data:`DEFAULT_PITCH`, a position alone's (each
+    slot takes the pitch nearest it that its arm can take at the point: ``valid`` is ``position_ok``).
     """
 
     family: str
@@ -93,6 +99,7 @@ class LowDofDiagnostics:
     r_max: float
     r_min: float
     position_reason: np.ndarray | None = None
+    preferred: bool = False
 
 
 # -- pieces ----------------------------------------------------------------------------------------
@@ -211,12 +218,14 @@ def _assemble(g, q1, theta, q2, phi3, extra=None):
 
 
 # -- position and pitch ----------------------------------------------------------------------------
-def solve_pitch(g: LowDofGeometry, p, pitch, free):
+def solve_pitch(g: LowDofGeometry, p, pitch, free, preferred: bool = False):
     """Every solution for tool points ``p`` (N, 3) with the approach direction at ``pitch`` (N,) rad
     from the horizontal (the plane across the waist axis; positive towards world up, as :func:`tool_pitch`).
 
     ``free`` (N, n) gives a free joint's value (q1 on the waist axis, q2 with the wrist on axis 2, q5
-    the roll of a 5-joint arm). Returns ``q`` (N, 4, n) and a :class:`LowDofDiagnostics`.
+    the roll of a 5-joint arm). ``preferred``: the pitch is only preferred (a position alone, at
+    :data:`DEFAULT_PITCH`): a slot whose arm reaches the point but not at that pitch takes the pitch
+    nearest it that it can, and is valid. Returns ``q`` (N, 4, n) and a :class:`LowDofDiagnostics`.
     """
     N = p.shape[0]
     free = np.broadcast_to(np.asarray(free, dtype=float), (N, g.dof))
@@ -249,7 +258,7 @@ def solve_pitch(g: LowDofGeometry, p, pitch, free):
     ang = np.abs(wrap_inplace(np.array(theta - want)))
     reached = np.arctan2(g.up * np.sin(theta + a0), out * np.cos(theta + a0))   # the pitch each slot takes
     pos_ok = (gap <= g.tol)[:, None] & reach & (el_gap <= g.tol)
-    valid = pos_ok & (ang <= ANGLE_TOL)
+    valid = pos_ok if preferred else pos_ok & (ang <= ANGLE_TOL)
     plane_gap = np.min(short, axis=-1)
     distance = np.where(valid.any(-1) | pos_ok.any(-1), 0.0, np.where(gap > g.tol, gap, plane_gap))
     return q, LowDofDiagnostics(
@@ -257,7 +266,7 @@ def solve_pitch(g: LowDofGeometry, p, pitch, free):
         cylinder=gap > g.tol, cylinder_gap=gap, plane_gap=plane_gap, angle=ang, shift=np.zeros((N, 4)),
         pitch=pitch, pitch_reached=reached, on_axis=on_axis, stretched=stretched & pos_ok,
         folded=folded & pos_ok, q2_free=at2 & pos_ok, roll_free=g.dof == 5, free=free, tol=ANGLE_TOL,
-        r_max=g.l_upper + g.l_fore, r_min=abs(g.l_upper - g.l_fore))
+        r_max=g.l_upper + g.l_fore, r_min=abs(g.l_upper - g.l_fore), preferred=preferred)
 
 
 # -- full poses ------------------------------------------------------------------------------------
@@ -417,15 +426,39 @@ def reasons(d: LowDofDiagnostics) -> np.ndarray:
 
 
 def notes(d: LowDofDiagnostics) -> np.ndarray:
-    """The ``note`` (object array of str, (N,)): a 5-joint arm given a pitch has its roll free."""
+    """The ``note`` (object array of str, (N,)): a position alone solved at the default pitch (which
+    pitch each branch took), a 5-joint arm given a pitch has its roll free."""
     N = d.valid.shape[0]
     out = np.full(N, "", dtype=object)
+    if d.preferred:
+        for i in range(N):
+            out[i] = _preferred_note(d, i)
     if d.roll_free:
         q5 = np.broadcast_to(d.free, (N, d.dof))[:, 4]
         for i in range(N):
-            out[i] = (f"the wrist roll (q5) turns the tool about its approach direction, so a pitch leaves it free: "
-                      f"set to {q5[i]:.4g} (q0's q5, or 0; give a full pose to choose it)")
+            roll = (f"the wrist roll (q5) turns the tool about its approach direction, so a pitch leaves it free: "
+                    f"set to {q5[i]:.4g} (q0's q5, or 0; give a full pose to choose it)")
+            out[i] = f"{out[i]}; {roll}" if out[i] else roll
     return out
+
+
+def _preferred_note(d: LowDofDiagnostics, i: int) -> str:
+    """The note of a position alone at :data:`DEFAULT_PITCH`: the pitch each branch took, and that it
+    is one of a family ("" where no slot reaches the point: the reason says why)."""
+    from .inverse_analytic import BRANCHES
+
+    ok = np.flatnonzero(d.valid[i])
+    if ok.size == 0:
+        return ""
+    down = f"{math.degrees(DEFAULT_PITCH):.4g} deg"
+    family = "; the arm's solutions for a point form a family over the pitch, these are the closed form's at it"
+    off = [k for k in ok if d.angle[i, k] > ANGLE_TOL]
+    if not off:
+        return f"a position alone: solved at the default tool pitch, {down} (pointing straight down){family}"
+    took = [f"{math.degrees(float(d.pitch_reached[i, k])):.4g} deg" for k in ok]
+    took = took[0] if len(set(took)) == 1 else ", ".join(f"{BRANCHES[k]} {t}" for k, t in zip(ok, took, strict=True))
+    return (f"a position alone: solved at the tool pitch nearest the default, {down} (pointing straight down), "
+            f"that the arm can take here, {took}{family}")
 
 
 def tool_pitch(robot, q):

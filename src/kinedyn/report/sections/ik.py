@@ -73,10 +73,11 @@ def closed_form(method: str) -> bool:
 
 
 def solved_how(table) -> str:
-    """How one target was solved, from its table's ``method`` (and the solver's note; a redundant arm's
-    is said once above the tables, :func:`redundant_sentence`, not in every caption)."""
+    """How one target was solved, from its table's ``method`` (and the solver's note: a numeric search's,
+    a pitch arm's pitch and roll; a redundant arm's is said once above the tables, :func:`redundant_sentence`,
+    not in every caption)."""
     if closed_form(table.method):
-        return "solved in closed form"
+        return "solved in closed form" + (f" ({table.note})" if table.note else "")
     if table.redundant:
         return "solved numerically (the solution nearest the reference)"
     return "solved numerically" + (f" ({table.note})" if table.note else "")
