@@ -241,7 +241,7 @@ def test_numerically_solved_arm_ends_nearest_the_start(capsys, tmp_path):
     assert code == 2 and last.startswith("kinedyn: error: --branch picks a closed-form IK branch")
     code, out, err = run(capsys, *argv, "--branch", "solution 4")  # a position of a 6R arm: a family
     assert code == 2 and err.splitlines()[-1].endswith("has a family of solutions (the arm has more joints than the "
-                                                       "target fixes), not numbered ones: leave branch out")
+                                                       "target fixes), not numbered ones: leave --branch out")
     code, out, err = run(capsys, *argv, "--json")
     assert code == 0, err
     doc = json.loads(out)

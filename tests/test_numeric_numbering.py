@@ -115,7 +115,7 @@ def test_traj_from_p_with_solution_k_starts_at_iks_solution_k(tmp_path, capsys):
 
 
 @pytest.mark.parametrize("argv, words", [
-    (["--branch", "solution 9"], "branch 'solution 9': the start point (0.2, 0.3, 0.6) has 4 numeric solutions "
+    (["--branch", "solution 9"], "--branch 'solution 9': the start point (0.2, 0.3, 0.6) has 4 numeric solutions "
                                  "(solution 1 to solution 4, as kinedyn ik numbers them)"),
     (["--branch", "solutions"], "--branch picks a closed-form IK branch; skew 3R's IK for a hand position is numeric"),
 ])

@@ -127,6 +127,7 @@ LIMIT_OPTIONS = {"vmax": "--vmax", "amax": "--amax", "hand_speed": "--hand-speed
 def plan_from_args(args, robot):
     """The :class:`~kinedyn.planning.Plan` the motion options describe (with none: the report's
     cubic). Bad options are a UsageError (exit 2); a motion that cannot be done is a PathError."""
+    from .. import planning
     from ..trajectory import TimingError
 
     check_numbers(args, robot)  # as typed, in the command's unit
@@ -135,6 +136,11 @@ def plan_from_args(args, robot):
         return _plan(args, robot)
     except TimingError as exc:  # limits that time the motion absurdly: named as the options given
         raise exc.renamed(LIMIT_OPTIONS) from None
+    except planning.PlanError as exc:  # the planner names its keyword (and the study's key), branch: as typed here
+        text = str(exc)
+        if not text.startswith("branch "):
+            raise
+        raise UsageError("--" + text.replace("leave branch out", "leave --branch out")) from None
 
 
 def check_numbers(args, robot) -> None:

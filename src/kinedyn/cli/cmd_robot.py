@@ -96,7 +96,7 @@ def _ik_kind(robot) -> dict:
     elif g.lowdof is not None:  # a position and the tool's pitch, or a pose the arm can hold
         pose = f"closed form ({g.lowdof.family}: a position with --pitch, or a pose it can hold)"
     else:
-        pose = "numeric (redundant arm: the solution nearest q0)" if robot.dof > 6 else "numeric"
+        pose = "numeric (redundant arm: the solution nearest --near)" if robot.dof > 6 else "numeric"
     position = "closed form" if g.position is not None else "numeric"
     if g.lowdof is not None and g.lowdof.approach is not None:   # a point alone: at the default pitch
         position = "closed form (at the default pitch, -90 deg, tool down; --near: the solution nearest it, numeric)"

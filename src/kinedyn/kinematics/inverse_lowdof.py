@@ -437,7 +437,7 @@ def notes(d: LowDofDiagnostics) -> np.ndarray:
         q5 = np.broadcast_to(d.free, (N, d.dof))[:, 4]
         for i in range(N):
             roll = (f"the wrist roll (q5) turns the tool about its approach direction, so a pitch leaves it free: "
-                    f"set to {q5[i]:.4g} (q0's q5, or 0; give a full pose to choose it)")
+                    f"set to {q5[i]:.4g} (q0's q5, --near's on the command line, or 0; give a full pose to choose it)")
             out[i] = f"{out[i]}; {roll}" if out[i] else roll
     return out
 
