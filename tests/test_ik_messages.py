@@ -95,3 +95,18 @@ def test_the_roll_note_names_q0_and_near():
     assert sol.note == ("the wrist roll (q5) turns the tool about its approach direction, so a pitch leaves it free: "
                         "set to 0.4 (q0's q5, --near's on the command line, or 0; give a full pose to choose it)")
     assert np.any(np.all(np.abs(sol.q[sol.valid] - q) < 1e-9, axis=-1))
+
+
+def test_a_point_alone_on_a_5_axis_arm_says_how_to_choose_its_roll():
+    """A point alone is solved at the default pitch with the roll at 0 (q0 would make it the redundant
+    arm's nearest solution instead): the note says how to choose the roll, not "q0's q5"."""
+    links = [kd.Link(d=0.3), kd.Link(alpha=math.pi / 2), kd.Link(a=0.4), kd.Link(a=0.3),
+             kd.Link(alpha=math.pi / 2, a=0.1)]
+    arm = kd.Robot(links, convention="mdh", tool=kd.Frame.from_xyz_rpy([0.0, 0.0, 0.1], [0, 0, 0]))
+    p = np.array([0.5, 0.1, 0.2])
+    sol = kd.ik(arm, p)
+    assert sol.valid.all() and np.all(sol.q[:, 4] == 0.0)
+    np.testing.assert_allclose(kd.fk(arm, sol.q)[:, :3, 3], np.broadcast_to(p, (4, 3)), atol=1e-12)
+    assert sol.note.endswith("the wrist roll (q5) turns the tool about its approach direction, so a pitch leaves it "
+                             "free: set to 0 (give a pitch with q0 (--pitch with --near on the command line), or a "
+                             "full pose, to choose it)")
