@@ -52,13 +52,15 @@ def add_parser(subparsers) -> None:
                    "angle of its approach direction from the "
                    "horizontal, -90 deg pointing straight down, 0 straight out (docs/conventions.md); for arms with a "
                    "waist and three parallel pitch axes (4 joints; 5 with a wrist roll, whose q5 is then --near's, "
-                   "or 0), solved in closed form, four labelled solutions; for arms of 6 joints or more, the "
-                   "numeric solution nearest --near (the turn about the approach direction is free)")
+                   "or 0), solved in closed form, four labelled solutions (without --pitch and --near, at -90 deg); "
+                   "for arms of 6 joints or more, the numeric solution nearest --near (the turn about the approach "
+                   "direction is free)")
     p.add_argument("--branch", metavar="LABEL", help="print only this branch, e.g. front-up")
     p.add_argument("--near", dest="q0", nargs="+", type=float, metavar="Q", action=_Near,
                    help="a reference configuration (one value per joint, in the command's angle unit; m for "
                    "prismatic joints): the value of a free joint at a singularity, and for a redundant arm (7 joints, "
-                   "e.g. the Panda) the configuration whose nearest solution is wanted (its old name --q0 works too)")
+                   "e.g. the Panda; a 4- or 5-axis pitch arm given a point alone) the configuration whose nearest "
+                   "solution is wanted (its old name --q0 works too)")
     # --q0, the old name, stays an alias: --q0 of simulate is the start state, this is a reference
     p.add_argument("--q0", dest="q0", nargs="+", type=float, action=_Near, help=argparse.SUPPRESS)
     add_deg_option(p, ", --rpy, --pitch, --near and the orientation residuals")
