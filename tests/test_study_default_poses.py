@@ -146,3 +146,28 @@ def test_analyze_a_ur5e_study_shows_every_solution_of_its_default_poses(tmp_path
     for table, T in zip(data["ik"], st.ik_targets, strict=True):
         np.testing.assert_allclose(table["target"], T, atol=1e-15)
         assert len(table["solutions"]) == 8 and all(r["valid"] for r in table["solutions"])
+
+
+def test_an_arm_whose_dh_base_is_upside_down_gets_its_default_poses_above_the_base():
+    """The Gen3-like URDF turns joint 1 about -z, so its DH base frame is upside down (and written with
+    pi as 3.1416). Its default points are still tool poses above the base in the world with the gripper
+    down, roll, pitch and yaw to the degree, each reached (checked by FK), not the fallback positions
+    below the floor."""
+    from pathlib import Path
+
+    arm = kd.load_robot(Path(__file__).parent / "data" / "kinova_gen3_like.urdf", tip="tool_frame")
+    assert arm.T_world_base[2, 2] < -0.99  # the premise: the DH base's z axis points down
+    up = arm.T_world_upright
+    np.testing.assert_allclose(up[:3, 2], [0, 0, 1], atol=1e-4)
+    points, rpy = default_ik_points(arm)
+    assert rpy is not None and len(points) == 2
+    for p, r in zip(points, rpy, strict=True):
+        assert 0.1 * arm.reach < p[2] - up[2, 3] < 0.5 * arm.reach  # above the base
+        assert all(math.isclose(math.degrees(x), round(math.degrees(x)), abs_tol=1e-9) for x in r)
+        T = np.eye(4)
+        T[:3, :3], T[:3, 3] = rpy_to_matrix(r), p
+        np.testing.assert_allclose(T[:3, 2], [0, 0, -1], atol=1e-12)  # gripper down in the world
+        sol = kd.ik(arm, T)
+        q = np.asarray(sol.q)[np.asarray(sol.valid)]
+        assert len(q) == 1
+        np.testing.assert_allclose(kd.fk(arm, q[0]), T, atol=1e-9)

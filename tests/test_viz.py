@@ -759,3 +759,31 @@ def test_branch_figure_draws_each_shape_in_the_plane_of_the_target():
         plot_branches(R, qs, ["one"], target)
     with pytest.raises(ValueError, match="waist-shoulder-elbow arm"):
         plot_branches(kinedyn.puma560(), np.zeros((1, 6)), ["x"], [0.5, 0.1, 0.4])
+
+
+def test_the_workspace_of_an_arm_whose_joint_1_turns_about_minus_z_is_drawn_standing():
+    """Heights in the side section count upwards (against gravity): the report's arm hung from a ceiling
+    (base turned half a turn, joint 1's axis down) hangs below its shoulder, with the stretched shell
+    drawn about the shoulder where it is (1 m below the base); a URDF arm whose first joint frame is
+    written upside down (the Gen3) stands on its base."""
+    from pathlib import Path
+
+    import matplotlib.pyplot as plt
+
+    down = np.diag([1.0, -1.0, -1.0, 1.0])
+    down[2, 3] = 7.5
+    hung = kinedyn.rrr().replace(base=down)
+    fig = plot_workspace(hung, samples=20_000, bins=60)
+    side = fig.axes[0]
+    lo, hi = side.get_ylim()
+    assert -7.6 < lo < -7.0 and 5.0 < hi < 5.6, (lo, hi)  # the hand from 7 m below the base to 5 m above
+    shell = [ln for ln in side.get_lines() if len(ln.get_xdata()) == 361 and ln.get_linestyle() == "-"]
+    assert len(shell) == 1  # the stretched shell's half circle
+    x, y = shell[0].get_data()
+    np.testing.assert_allclose(np.hypot(x, np.asarray(y) + 1.0), 6.0, atol=1e-9)  # about (0, -1)
+    plt.close(fig)
+    gen3 = kinedyn.load_robot(Path(__file__).parent / "data" / "kinova_gen3_like.urdf", tip="tool_frame")
+    fig = plot_workspace(gen3, samples=5_000, bins=40)
+    lo, hi = fig.axes[0].get_ylim()
+    assert hi > 1.0 and lo > -0.9, (lo, hi)
+    plt.close(fig)

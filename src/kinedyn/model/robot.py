@@ -231,6 +231,16 @@ class Robot:
         total = sum(abs(lk.a) + abs(lk.d) for lk in self.links)
         return float(total + np.linalg.norm(self.T_tool[:3, 3]))
 
+    @property
+    def T_world_upright(self) -> np.ndarray:
+        """The base frame ``T_world_base`` (4, 4), turned half a turn about its x axis when its z axis
+        points down (against gravity's "up", or the world's z without gravity): the frame in which the
+        default IK points are placed "above" the base and the workspace is drawn. A URDF arm whose first
+        joint frame is written upside down (``rpy="3.1416 0 0"``) gets such a DH base frame."""
+        T = np.asarray(self.T_world_base, dtype=float)
+        up = -self.gravity if np.linalg.norm(self.gravity) > 0 else np.array([0.0, 0.0, 1.0])
+        return T @ np.diag([1.0, -1.0, -1.0, 1.0]) if T[:3, 2] @ up < 0 else T
+
     # -- new robots from this one ------------------------------------------------------------------
     def replace(self, **changes) -> Robot:
         """A new robot with some fields changed."""

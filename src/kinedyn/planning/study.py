@@ -212,10 +212,12 @@ def default_ik_points(robot: Robot) -> tuple[tuple, tuple | None]:
       the side the arm reaches to at q = 0 (the base's x axis when it stands straight up there);
       "down" is the base's -z axis, the tool's x axis pointing away from the base. The poses are the
       two of :data:`POSE_CANDIDATES` (scaled by the arm's reach) with the most valid IK solutions,
-      the earlier on a tie; positions to the millimetre and the turn to the degree. When none of them
+      the earlier on a tie; positions to the millimetre, roll, pitch and yaw to the degree. When none of them
       has a valid solution, the arm gets the positions below.
     * Any other arm (or the fallback): the report's two points scaled by :func:`arm_scale` and carried by
       the base (the report's arm: its own points).
+
+    "The base" is ``robot.T_world_upright``: the base frame, turned over when its z axis points down.
     """
     if robot.dof >= 6:
         posed = _default_poses(robot)
@@ -232,7 +234,7 @@ def _default_poses(robot: Robot):
     from ..kinematics import fk, ik
     from ..transforms import homogeneous, matrix_to_rpy, rpy_to_matrix
 
-    T = np.asarray(robot.T_world_base, dtype=float)
+    T = robot.T_world_upright
     hand = T[:3, :3].T @ (fk(robot, np.zeros(robot.dof))[:3, 3] - T[:3, 3])  # base frame, at q = 0
     reach = robot.reach
     front = math.degrees(math.atan2(hand[1], hand[0])) if math.hypot(hand[0], hand[1]) > 0.1 * reach else 0.0
@@ -242,6 +244,9 @@ def _default_poses(robot: Robot):
         pose = T @ homogeneous(rpy_to_matrix((math.pi, 0.0, a)), reach * np.array(  # tool z down, x outwards
             [out * math.cos(a), out * math.sin(a), up]))
         pose[:3, 3] = np.round(pose[:3, 3], 3) + 0.0
+        # to the degree, -180 as 180: a base written with pi as 3.1416 would leave (-3.1415853, -3.7e-06, 0)
+        rpy = [math.radians((round(math.degrees(x)) + 179) % 360 - 179) for x in matrix_to_rpy(pose[:3, :3])]
+        pose[:3, :3] = rpy_to_matrix(rpy)
         poses.append(pose)
     poses = np.array(poses)
     sol = ik(robot, poses)
@@ -261,7 +266,7 @@ def _fitted(points, robot, scale):
         return tuple(tuple(float(x) for x in p) for p in points)
     import numpy as np
 
-    T = np.asarray(robot.T_world_base, dtype=float)
+    T = robot.T_world_upright
     return tuple(tuple(round(float(x), 3) + 0.0 for x in T[:3, :3] @ (scale * np.asarray(p)) + T[:3, 3])
                  for p in points)
 

@@ -30,14 +30,19 @@ def _sample_joints(robot, samples, seed):
 
 
 def _axis_frame(robot):
-    """World pose of a frame whose z is joint 1's axis (fixed: joint 1 moves along/about it)."""
+    """World pose of a frame whose z is joint 1's axis (fixed: joint 1 moves along/about it), and whether
+    it was turned half a turn about x so that z points up (as ``robot.T_world_upright`` does for the
+    base): an arm whose joint 1 turns about the world's -z is drawn standing, not hanging."""
     from ..transforms import dh_matrix
 
-    B = robot.T_world_base
+    A = np.asarray(robot.T_world_base, dtype=float)
     if robot.convention == "mdh":
         lk = robot.links[0]
-        return B @ dh_matrix(lk.alpha, lk.a, 0.0, 0.0, convention="mdh")
-    return B
+        A = A @ dh_matrix(lk.alpha, lk.a, 0.0, 0.0, convention="mdh")
+    up = -robot.gravity if np.linalg.norm(robot.gravity) > 0 else np.array([0.0, 0.0, 1.0])
+    if A[:3, 2] @ up < 0:
+        return A @ np.diag([1.0, -1.0, -1.0, 1.0]), True
+    return A, False
 
 
 def wse_shells(robot):
@@ -127,12 +132,14 @@ def plot_workspace(robot, fig=None, ax=None, samples=200_000, seed=0, bins=120, 
     from ..transforms import invert
 
     q, _ = _sample_joints(robot, samples, seed)
-    A = _axis_frame(robot)
+    A, turned = _axis_frame(robot)
     p = tool_position(robot, q)
     pa = p @ invert(A)[:3, :3].T + invert(A)[:3, 3]
     r = np.hypot(pa[:, 0], pa[:, 1])
     h = pa[:, 2]
     shells = wse_shells(robot)
+    if shells is not None and turned:  # the shoulder's height along joint 1's axis, counted upwards
+        shells = {**shells, "shoulder": -shells["shoulder"]}
     singular = None
     if shells is None:
         from ..kinematics.jacobian import singular_values
