@@ -190,3 +190,9 @@ def test_a_joint_that_does_not_move_has_no_peak_time(capsys):
     # joint 1: a cubic over 60 deg in 1 s peaks at 1.5 * 60 deg/s at t = 0.5 s and 6 * 60 deg/s^2 at the start
     assert rows[0] == ["1", "90.0000", "0.500", "360.0000", "0.000"]
     assert all(r[1:] == ["0.0000", "-", "0.0000", "-"] for r in rows[1:]), rows
+
+
+def test_a_target_without_a_controller_says_which_to_give(capsys):
+    err = fails(capsys, "simulate", "--q0", 0, 0, 0, "--duration", 1, "--target", 0, 0.5, 0.5)
+    assert err == ("--target/--track/--kp/--kd do not apply to --controller zero (the default): give --controller pd "
+                   "(to --target or along --track) or computed-torque (along --track)")

@@ -202,7 +202,9 @@ def run(args) -> int:
     check_outputs(args)
     kind = args.controller
     if kind in ("zero", "gravity") and (args.target or args.track or args.kp or args.kd):
-        raise UsageError(f"--target/--track/--kp/--kd do not apply to --controller {kind}")
+        how = "the default" if kind == "zero" else kind
+        raise UsageError(f"--target/--track/--kp/--kd do not apply to --controller {kind} ({how}): give --controller "
+                         "pd (to --target or along --track) or computed-torque (along --track)")
     if kind == "pd":
         if (args.target is None) == (args.track is None):
             raise UsageError("--controller pd needs --target Q... or --track FILE")
