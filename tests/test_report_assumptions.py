@@ -319,6 +319,8 @@ def test_the_equations_of_a_study_with_friction_and_rotors_show_them(tmp_path):
     md = render_markdown(Document("t", sections=[sec]))
     assert "$\\tau = M(q)\\,\\ddot{q} + V(q, \\dot{q}) + G(q) + F(\\dot{q})$" in md
     assert "reflected inertia $Ir_i = J_m G^2$ on its diagonal" in md
-    assert [b.latex.split(" = ")[0] for b in sec.blocks if isinstance(b, Equation)][-3:] == ["F_{1}", "F_{2}", "F_{3}"]
+    heads = [b.latex.removeprefix("\\begin{aligned}\n").split(" = ")[0]  # a long one is broken into lines
+             for b in sec.blocks if isinstance(b, Equation)]
+    assert heads[-3:] == ["F_{1}", "F_{2}", "F_{3}"]
     err = float(re.search(r"\| move \| 51 \| (\S+) \|", md).group(1))
     assert err < 1e-12
