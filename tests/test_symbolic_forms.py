@@ -204,3 +204,20 @@ def test_long_equations_are_broken_into_lines_that_fit_and_lose_nothing(arm4):
         broken += len(lines) > 1
     assert broken >= 10  # the 4-axis arm's M11, V and K entries
     assert equation_latex("K_{1}", arm4.bodies[0].kinetic, masses) == r"K_{1} = \frac{\dot{q}_{1}^{2} m_{1}}{2500}"
+
+
+def test_a_wrong_hand_entry_is_explained_in_the_printed_forms_squares(tmp_path, arm4):
+    """For the 4-axis arm (c2^2 in its M11 as printed), a hand M22 and M11 with a term left out: the
+    check names the missing term as `kinedyn equations` prints it (c2**2, c23**2), even where the hand
+    entry writes 1 - s2**2."""
+    from kinedyn.symbolic.check import check_derivation
+
+    m11 = ("0.0008*m1 + m2*(0.0002 + L2**2*(1 - s2**2)/3 - 0.0001*c2**2) + m3*(0.0001125 + L2*L3*c2*c23 "
+           "+ L2**2*c2**2 + L3**2*c23**2/3 - 5.625e-05*c23**2) + m4*(5e-05 + 2*L2*L3*c2*c23 + L2*L4*c2*c234 "
+           "+ L2**2*c2**2 + L3*L4*c23*c234 + L3**2*c23**2 + L4**2*c234**2/3 - 2.5e-05*c234**2) + mp*(2*L2*L3*c2*c23 "
+           "+ 2*L2*L4*c2*c234 + L2**2*c2**2 + 2*L3*L4*c23*c234 + L4**2*c234**2)")  # mp*L3**2*c23**2 left out
+    path = tmp_path / "d.toml"
+    path.write_text(f'robot = "{ARM4}"\nsymbols = "default"\n[M]\n"1,1" = "{m11}"\n'.replace('"default"', str(
+        list(arm4.parameters.symbols)).replace("'", '"')))
+    (entry,) = check_derivation(path).entries
+    assert not entry.correct and entry.notes == ["missing mp*L3**2*c23**2"], entry.notes

@@ -31,6 +31,7 @@ import numpy as np
 import sympy as sp
 
 from ..errors import InputError
+from .readable import squares_as
 from .simplify import canonical, readable, readable_together
 
 SECTIONS = ("M", "C", "V", "G", "tau")
@@ -408,7 +409,7 @@ def _compare(path, robot, sd, given, reader, angles, samples, seed):
         if not res.correct:
             q = sd.q
             groups = _groups(sd)
-            y_r, r_r, res.difference = readable_together([yours, right, diff], q, groups)
+            y_r, r_r, res.difference = squares_as(readable_together([yours, right, diff], q, groups), right, q)
             res.notes = _explain(y_r, r_r, res.difference, kinds)
             dv = evaluate(res.difference)
             k = int(np.argmax(np.abs(dv)))

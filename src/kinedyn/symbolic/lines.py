@@ -14,8 +14,8 @@ import re
 
 import sympy as sp
 
-#: The width (em) a displayed line is filled to: about 650 px at the report's 17 px maths.
-WIDTH = 38.0
+#: The width (em) a displayed line is filled to: about 610 px at the report's 17 px maths, within an 800 px window.
+WIDTH = 36.0
 _OP = 1.6  # " + " between terms
 _PAREN = 0.7
 

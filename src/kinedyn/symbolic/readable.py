@@ -118,8 +118,10 @@ def _score(terms):
     return (len(terms), sum(len(trig) for _, trig in terms))
 
 
-def choose_squares(terms: dict) -> dict:
-    """Each angle's squares as c^2 or s^2, whichever gives fewer terms (step 2 of the module docstring)."""
+def choose_squares(terms: dict, chosen: dict | None = None) -> dict:
+    """Each angle's squares as c^2 or s^2, whichever gives fewer terms (step 2 of the module docstring).
+
+    ``chosen``: {angle: "c" or "s"} filled in with the choice made for each angle that has squares."""
     angles = sorted({a for _, trig in terms for _, a in trig})
     for a in angles:
         if not any(sum(1 for t in trig if t[1] == a) >= 2 for _, trig in terms):
@@ -129,8 +131,66 @@ def choose_squares(terms: dict) -> dict:
         def key(t):
             return (len(t), sum(1 for c in t.values() if c < 0))
 
-        terms = as_c if key(as_c) < key(as_s) else as_s
+        pick = "c" if key(as_c) < key(as_s) else "s"
+        terms = as_c if pick == "c" else as_s
+        if chosen is not None:
+            chosen[a] = pick
     return terms
+
+
+def squares_as(exprs, like, q):
+    """``exprs`` (sympy sums) with each angle's squares written as in ``like``'s readable form (c^2 where
+    :func:`choose_squares` chooses c^2 for ``like``; s^2 otherwise): so that a hand derivation, the right
+    entry and their difference are explained in the terms ``kinedyn equations`` prints."""
+    chosen: dict = {}
+    choose_squares(expr_terms(like, q), chosen)
+    out = []
+    for e in exprs:
+        t = expr_terms(e, q)
+        for a, pick in chosen.items():
+            t = _rewrite_squares(t, a, pick)
+        out.append(terms_expr(t, q))
+    return out
+
+
+def expr_terms(e, q) -> dict:
+    """{(rest, trig): coefficient} of an expanded sympy sum whose sines and cosines take sums of the joint
+    angles ``q`` (rest: the other factors, a sympy expression)."""
+    index = {s: i for i, s in enumerate(q)}
+    out: dict = {}
+    for term in sp.Add.make_args(sp.expand(e)):
+        coeff, factors = term.as_coeff_mul()
+        trig, rest = [], []
+        for f in factors:
+            base, ex = f.as_base_exp()
+            if isinstance(base, sp.sin | sp.cos) and ex.is_Integer and ex > 0:
+                angle = [0] * len(q)
+                for sym, k in base.args[0].as_coefficients_dict().items():
+                    if sym not in index or not k.is_Integer:
+                        break
+                    angle[index[sym]] = int(k)
+                else:
+                    trig += [("s" if isinstance(base, sp.sin) else "c", tuple(angle))] * int(ex)
+                    continue
+            rest.append(f)
+        _add(out, (sp.Mul(*rest), _sorted(trig)), coeff)
+    return out
+
+
+def terms_expr(terms, q):
+    """The sympy sum of terms made by :func:`expr_terms`."""
+    def fn(f, angle):
+        arg = sp.Add(*(k * q[i] for i, k in enumerate(angle) if k))
+        return sp.cos(arg) if f == "c" else sp.sin(arg)
+    return sp.Add(*(c * rest * sp.Mul(*(fn(*t) for t in trig)) for (rest, trig), c in terms.items()))
+
+
+def _prune(terms, rel=1e-14):
+    """Floating-point terms below ``rel`` times the largest dropped (the rounding left of cancelled terms)."""
+    if not terms:
+        return terms
+    big = max(abs(float(c)) for c in terms.values())
+    return {k: c for k, c in terms.items() if abs(float(c)) > rel * big}
 
 
 class Reader:
@@ -192,8 +252,10 @@ class Reader:
     def best_terms(self, p):
         """The readable terms of ``p``: the choice of angles whose folded form is shortest."""
         best = None
+        exact = self.ring.domain == sp.QQ
         for choice in self._choices:
             t = choose_squares(fold(self.terms(p, choice)))
+            t = t if exact else _prune(t)
             if best is None or _score(t) < _score(best):
                 best = t
             if not self.groups or not p:
