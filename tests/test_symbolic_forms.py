@@ -200,7 +200,8 @@ def test_long_equations_are_broken_into_lines_that_fit_and_lose_nothing(arm4):
         assert all(r.count(r"\left") == r.count(r"\right") for r in rows), label
         mml = to_mathml("X", e, masses, limit=WIDTH)
         ElementTree.fromstring(mml.replace("<math", '<math xmlns="http://www.w3.org/1998/Math/MathML"', 1))
-        assert ("<mtable>" in mml) == (len(lines) > 1) == tex.startswith(r"\begin{aligned}"), label
+        assert tex.startswith("X = ")
+        assert ("<mtable>" in mml) == (len(lines) > 1) == (r"\begin{aligned}" in tex), label
         broken += len(lines) > 1
     assert broken >= 10  # the 4-axis arm's M11, V and K entries
     assert equation_latex("K_{1}", arm4.bodies[0].kinetic, masses) == r"K_{1} = \frac{\dot{q}_{1}^{2} m_{1}}{2500}"

@@ -245,13 +245,13 @@ def latex_rows(expr, masses=None, limit=WIDTH) -> list[str]:
 
 
 def equation_latex(name: str, expr, masses=None, limit=WIDTH) -> str:
-    """``name = expr`` in LaTeX (``name`` already LaTeX, e.g. ``M_{11}``); a long one as an ``aligned``
-    block, its continuation lines indented under the first."""
+    """``name = expr`` in LaTeX (``name`` already LaTeX, e.g. ``M_{11}``); a long one with an ``aligned``
+    block on the right, its continuation lines indented under the first."""
     rows = latex_rows(expr, masses, limit)
     if len(rows) == 1:
         return f"{name} = {rows[0]}"
-    body = " \\\\\n".join([f"{name} = {{}} & {rows[0]}"] + [f"& \\quad {{}} {r}" for r in rows[1:]])
-    return "\\begin{aligned}\n" + body + "\n\\end{aligned}"
+    body = " \\\\\n".join([f"& {rows[0]}"] + [f"& \\quad {{}} {r}" for r in rows[1:]])
+    return f"{name} = \\begin{{aligned}}\n" + body + "\n\\end{aligned}"
 
 
 def _to_latex(e, ms):
