@@ -222,11 +222,13 @@ def trace_valley(robot, curves: Curves, L: float, sw):
     (P,) near-flat valley the step is instead corrected where it lands, :data:`TRACE_CORRECT` times
     (u's sign kept from step to step). It stops where s changes sign: from a ``solution`` (P,) (s = 0 there)
     against the sign s takes just past it (``-u^T J t``), else against its sign at q. That crossing
-    brackets a solution on the curve, refined by Illinois regula falsi to ``|s|`` < ``zero`` (P,): on a
-    ``flat`` valley, where Levenberg-Marquardt stalls and the start must be the solution itself, at
-    most :data:`TRACE_REFINE` steps; elsewhere, where a point of the twin's basin does and each step
-    gains only about a factor 2, at most :data:`TRACE_REFINE_FOLD`. Each row's trace is its own (the rows
-    only share the loop). Returns the starts (P, n) and which were found (P,) within ``steps`` (P,) steps."""
+    brackets a solution on the curve, refined by Illinois regula falsi (the secant through the bracket's
+    ends, the s of an end kept twice in a row halved) to ``|s|`` < ``zero`` (P,): on a ``flat`` valley,
+    where Levenberg-Marquardt stalls and the start must be the solution itself, at most
+    :data:`TRACE_REFINE` steps; elsewhere, where a point of the twin's basin does, at most
+    :data:`TRACE_REFINE_FOLD`. The end of the bracket with the smaller true ``|s|`` is the start. Each row's
+    trace is its own (the rows only share the loop). Returns the starts (P, n) and which were found (P,) within
+    ``steps`` (P,) steps."""
     P, tp, tR, steps, zero = curves.size, curves.tp, curves.tR, curves.steps, curves.zero
     colscale = np.where(robot.revolute, 1.0, L)
     t = np.array(curves.direction)
@@ -302,21 +304,25 @@ def trace_valley(robot, curves: Curves, L: float, sw):
         h = np.minimum(2 * h, TRACE_STEP)
         if not live.any():
             break
-    # the bracketed zero of s, by regula falsi on the curve (Illinois: a kept end's s is halved)
+    # the bracketed zero of s, by regula falsi on the curve (Illinois: the s of an end kept twice in a row is
+    # halved for the next secant; ta, tb are the true values)
     refine = np.where(flat, TRACE_REFINE, TRACE_REFINE_FOLD)
+    ta, tb = np.array(sa), np.array(sb)
+    last = np.zeros(P, int)           # the end the last step replaced: 1 a, -1 b
     j = np.flatnonzero(bracket)
     for it in range(TRACE_REFINE):
-        j = j[(it < refine[j]) & (np.minimum(np.abs(sa[j]), np.abs(sb[j])) > zero[j])]
+        j = j[(it < refine[j]) & (np.minimum(np.abs(ta[j]), np.abs(tb[j])) > zero[j])]
         if j.size == 0:
             break
         f = sa[j] / (sa[j] - sb[j])
         qm, sm = on_curve(qa[j] + f[:, None] * (qb[j] - qa[j]), j, ua[j])[:2]
-        left = sm * sa[j] > 0
-        qa[j[left]], sa[j[left]] = qm[left], sm[left]
-        sb[j[left]] *= 0.5
-        qb[j[~left]], sb[j[~left]] = qm[~left], sm[~left]
-        sa[j[~left]] *= 0.5
+        left = sm * ta[j] > 0
+        ja, jb = j[left], j[~left]
+        sb[ja[last[ja] == 1]] *= 0.5
+        sa[jb[last[jb] == -1]] *= 0.5
+        qa[ja], sa[ja], ta[ja], last[ja] = qm[left], sm[left], sm[left], 1
+        qb[jb], sb[jb], tb[jb], last[jb] = qm[~left], sm[~left], sm[~left], -1
     j = np.flatnonzero(bracket)
-    out[j] = np.where((np.abs(sa[j]) < np.abs(sb[j]))[:, None], qa[j], qb[j])
+    out[j] = np.where((np.abs(ta[j]) < np.abs(tb[j]))[:, None], qa[j], qb[j])
     wrap_revolute(out, robot.revolute)
     return out, found
