@@ -238,6 +238,26 @@ d = 0.0
     assert s.motions[0].start_q[0] == pytest.approx(math.radians(30), abs=1e-15)
 
 
+def test_a_study_without_angle_unit_reads_its_angles_in_its_robot_files_unit(tmp_path):
+    """A study that names a robot file in degrees and says no unit of its own is read in degrees (its
+    from_q = [0, 30, -60, 0] are the degrees the user sees everywhere else); an explicit angle_unit wins,
+    and a study of a radian arm (a URDF, a built-in arm, a radian file) stays in radians."""
+    from pathlib import Path
+
+    arm = Path(__file__).parent / "data" / "engineer_arm.toml"  # angle_unit = "deg"
+    motion = '[[motion]]\nname = "m"\nfrom_q = [0, 30, -60, 0]\nto_q = [10, 45, -30, 5]\nduration = 1.0\n'
+    rad = [0.0, math.radians(30), math.radians(-60), 0.0]
+    s = study_from_toml(f'robot = "{arm}"\n' + motion, folder=tmp_path)
+    assert s.angle_unit == "deg" and s.motions[0].start_q == pytest.approx(rad, abs=1e-15)
+    s = study_from_toml(f'angle_unit = "deg"\nrobot = "{arm}"\n' + motion, folder=tmp_path)
+    assert s.motions[0].start_q == pytest.approx(rad, abs=1e-15)
+    s = study_from_toml(f'angle_unit = "rad"\nrobot = "{arm}"\n' + motion.replace("30", "0.5"), folder=tmp_path)
+    assert s.angle_unit == "rad" and s.motions[0].start_q[1] == 0.5
+    s = study_from_toml('robot = "puma560"\n' + motion.replace("[0, 30, -60, 0]", "[0, 0.5, -1, 0, 0, 0]")
+                        .replace("[10, 45, -30, 5]", "[0, 0.6, -1, 0, 0, 0]"), folder=tmp_path)
+    assert s.angle_unit == "rad" and s.motions[0].start_q[1] == 0.5
+
+
 @pytest.mark.parametrize("value, words", [('"degrees"', ['angle_unit must be one of "rad", "deg"', '"degrees"',
                                                          'did you mean "deg"']),
                                           ("1", ["angle_unit must be one of", "got 1"])])

@@ -5,7 +5,8 @@ it as a commented file that :func:`load_study` reads back to the same study. Sch
 
     title = "..."
     angle_unit = "rad"            # or "deg": every angle of the study (joint values, vmax/amax of revolute
-                                  # joints in deg/s and deg/s^2, start_angle, sweep, an inline robot's angles)
+                                  # joints in deg/s and deg/s^2, start_angle, sweep, an inline robot's angles);
+                                  # default: the robot file's angle_unit (rad for URDF and built-in arms)
     dt = 0.01                     # s, sampling step of every motion
     robot = "arm.toml"            # a robot file, TOML or URDF (relative to the study file), or a
                                   # [robot] table in the robot schema; default: the report's arm
@@ -129,11 +130,14 @@ def study_from_dict(data: dict, source: str = "<dict>", folder=Path(".")) -> Stu
         kw["title"] = data["title"]
     if "dt" in data:
         kw["dt"] = _positive(ctx, data, "dt", None)
-    # every angle below (joint values, rates, a circle's angles, an inline robot's) in this unit
+    # every angle below (joint values, rates, a circle's angles, an inline robot's) in this unit: the
+    # study's angle_unit, else its robot's (a robot file in degrees: the study's from_q are degrees too)
     ctx.scale = _choice(ctx, data, "angle_unit", None, ("rad", "deg"), "rad")
     robot = _robot(ctx, data.get("robot"), folder)
     kw["robot"] = robot
-    kw["angle_unit"] = data["angle_unit"] if "angle_unit" in data else _robot_angle_unit(data.get("robot"), folder)
+    if "angle_unit" not in data:
+        ctx.scale = _robot_angle_unit(data.get("robot"), folder)
+    kw["angle_unit"] = ctx.scale
     n = robot.dof
     if "fk" in data:
         t = _table(ctx, data, "fk", None)
@@ -310,7 +314,7 @@ def _ik_rpy(ctx, t, robot, kw) -> None:
 
 
 def _robot_angle_unit(value, folder) -> str:
-    """The unit a study without its own ``angle_unit`` is reported in: its robot's, an inline ``[robot]``
+    """The unit a study without its own ``angle_unit`` is read and reported in: its robot's, an inline ``[robot]``
     table's ``angle_unit`` or a TOML robot file's; "rad" for a URDF file, a built-in arm or none."""
     if isinstance(value, dict) and "urdf" not in value:
         unit = value.get("angle_unit", "rad")
