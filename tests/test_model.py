@@ -284,3 +284,18 @@ def test_equality_and_hash():
     assert Link(a=1.0) == Link(a=1.0) and Link(a=1.0) != Link(a=1.0, joint="prismatic")
     assert Inertial.from_spec(1, [1, 0, 0], "rod") == Inertial.from_spec(1, [1, 0, 0], "rod")
     assert Inertial.from_spec(1, [1, 0, 0], "rod") != Inertial.from_spec(1, [1, 0, 0], "isotropic")
+
+
+def test_a_bar_shorthand_with_the_com_at_the_frame_origin_warns_it_is_a_point_mass():
+    """inertia = "isotropic" or "rod" is a bar from the frame's origin to twice the com: with the com at
+    the origin it has length 0 and no inertia, which is said (a silent zero tensor hid a typo'd com)."""
+    for model in ("isotropic", "rod"):
+        with pytest.warns(UserWarning, match=rf"link 2: inertia = '{model}' with com = \[0, 0, 0\] .* point mass"):
+            I = Inertial.from_spec(2.0, [0, 0, 0], model, where="link 2")
+        assert np.array_equal(I.inertia, np.zeros((3, 3)))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        Inertial.from_spec(0.0, [0, 0, 0], "isotropic", where="link 2")  # no mass: nothing to say
+        Inertial.from_spec(2.0, [0, 0, 0], {"cylinder": 0.1}, where="link 2")  # a disc has inertia
+        I = Inertial.from_spec(2.0, [0.3, 0, 0], "isotropic", where="link 2")
+    np.testing.assert_allclose(np.diag(I.inertia), 2.0 * 0.6**2 / 12)

@@ -127,6 +127,10 @@ class Inertial:
                         f"tensor, got {spec!r}"
                     )
             length = 2.0 * float(np.linalg.norm(c))
+            if length == 0.0 and m > 0 and model in ("isotropic", "rod"):
+                warnings.warn(f"{where}: inertia = {model!r} with com = [0, 0, 0] is a bar of length 0 (2 |com|), "
+                              "so the link is a point mass with no inertia; give a 3x3 tensor or {cylinder = r}",
+                              UserWarning, stacklevel=2)
             local = bar_inertia(m, length, model, radius)
             if length > 0:
                 R = _align_x_to(c)
