@@ -6,8 +6,8 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
+from cli_run import cli
 
-from kinedyn.cli import main
 from kinedyn.symbolic.check import DerivationFileError, check_derivation
 
 EXAMPLE = Path(__file__).resolve().parent.parent / "examples" / "derivation.toml"
@@ -18,12 +18,6 @@ def write(tmp_path, body, head=HEAD, name="d.toml"):
     path = tmp_path / name
     path.write_text(head + body)
     return path
-
-
-def cli(capsys, *argv):
-    code = main([str(a) for a in argv])
-    out, err = capsys.readouterr()
-    return code, out, err
 
 
 def test_the_shipped_right_derivation_passes(capsys):

@@ -10,6 +10,7 @@ import subprocess
 
 import numpy as np
 import pytest
+from cli_run import cli
 
 import kinedyn as kd
 from kinedyn import Link, Robot
@@ -22,12 +23,6 @@ START, END = (1.3, 1.3, 1.3), (2.0, 2.5, 2.5)
 # DESIGN.md errata 5: the correct joint angles on the report's branch (4 decimals as published).
 CORRECT = {"start": (0.7854, -2.6642, 2.5102), "end": (0.8961, -2.0733, 1.8813)}
 BRANCHES = {"front-up", "front-down", "back-up", "back-down"}
-
-
-def cli(capsys, *argv):
-    code = main([str(a) for a in argv])
-    out, err = capsys.readouterr()
-    return code, out, err
 
 
 def cli_json(capsys, *argv, expect=0):

@@ -8,15 +8,9 @@ import subprocess
 
 import numpy as np
 import pytest
+from cli_run import cli
 
 import kinedyn as kd
-from kinedyn.cli import main
-
-
-def cli(capsys, *argv):
-    code = main([str(a) for a in argv])
-    out, err = capsys.readouterr()
-    return code, out, err
 
 
 def test_default_prints_the_report_arm_readably(capsys):

@@ -4,14 +4,9 @@ an arm without masses. Each is one line that says what to do."""
 from __future__ import annotations
 
 import pytest
+from cli_run import cli
 
 from kinedyn.cli import main
-
-
-def cli(capsys, *argv):
-    code = main([str(a) for a in argv])
-    out, err = capsys.readouterr()
-    return code, out, err
 
 
 @pytest.fixture

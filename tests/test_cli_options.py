@@ -7,20 +7,7 @@ from __future__ import annotations
 import json
 
 import pytest
-
-from kinedyn.cli import main
-
-
-def cli(capsys, *argv):
-    code = main([str(a) for a in argv])
-    out, err = capsys.readouterr()
-    return code, out, err
-
-
-def ok(capsys, *argv):
-    code, out, err = cli(capsys, *argv)
-    assert code == 0, err
-    return out
+from cli_run import cli, ok
 
 
 def refused(capsys, *argv, words=()):

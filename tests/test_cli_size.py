@@ -5,17 +5,11 @@ from __future__ import annotations
 import json
 
 import pytest
+from cli_run import cli
 
-from kinedyn.cli import main
 from kinedyn.io.catalog import CatalogError, example_path, read_gearboxes, read_motors
 
 HEADER = "name,rated_torque,peak_torque,rated_speed,no_load_speed,rotor_inertia,mass"
-
-
-def cli(capsys, *argv):
-    code = main([str(a) for a in argv])
-    out, err = capsys.readouterr()
-    return code, out, err
 
 
 def test_requirements_of_the_report_study(capsys):

@@ -13,23 +13,11 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from cli_run import cli, ok
 
 import kinedyn as kd
-from kinedyn.cli import main
 
 ARM4 = str(Path(__file__).parent / "data" / "engineer_arm.toml")
-
-
-def cli(capsys, *argv):
-    code = main([str(a) for a in argv])
-    out, err = capsys.readouterr()
-    return code, out, err
-
-
-def ok(capsys, *argv):
-    code, out, err = cli(capsys, *argv)
-    assert code == 0, err
-    return out
 
 
 def fails(capsys, *argv, code=2):
