@@ -193,7 +193,8 @@ def _fill(argv, tmp_path):
                      "wee,0.001,0.003,300,400,1e-6,0.05\n")
     eng = Path(__file__).parent / "data" / "engineer_arm.toml"
     pitch = tmp_path / "pitch.toml"   # a pitch written in degrees in a study in radians
-    pitch.write_text(f'robot = "{eng}"\n[[motion]]\nfrom = [0.3, 0.2, 0.05]\nto = [0.1, -0.35, 0.05]\npitch = -90\n'
+    pitch.write_text(f'angle_unit = "rad"\nrobot = "{eng}"\n'
+                     '[[motion]]\nfrom = [0.3, 0.2, 0.05]\nto = [0.1, -0.35, 0.05]\npitch = -90\n'
                      "duration = 1.0\n")
     desk = tmp_path / "desk.toml"  # a 4-axis desktop arm: waist, three pitch axes
     if not desk.exists():

@@ -211,7 +211,8 @@ def test_the_report_shows_the_warnings_of_its_motions(arm, tmp_path):
     near = kd.plan(arm, PICK, PLACE)
     qf = _over_the_head(arm)
     study = tmp_path / "study.toml"
-    study.write_text(f'robot = "{ARM}"\n[[motion]]\nname = "place over the head"\nfrom_q = {near.q0.tolist()}\n'
+    study.write_text(f'angle_unit = "rad"\nrobot = "{ARM}"\n'
+                     f'[[motion]]\nname = "place over the head"\nfrom_q = {near.q0.tolist()}\n'
                      f"to_q = {qf.tolist()}\nduration = 1.0\n[[motion]]\nname = \"place\"\nfrom = {list(PICK)}\n"
                      f'to = {list(PLACE)}\nduration = 1.0\n[sections]\ninclude = ["trajectory"]\n'
                      '[output]\nformats = ["md"]\nanimation = false\n')
@@ -337,7 +338,8 @@ def test_a_pitch_on_a_six_joint_arm_is_a_family_solved_nearest_the_rest_pose_the
     np.testing.assert_allclose(tool_pitch(ur, plan.points_q), -np.pi / 2, atol=1e-9)
 
 
-STUDY = f'''robot = "{ARM}"
+STUDY = f'''angle_unit = "rad"
+robot = "{ARM}"
 [[motion]]
 name = "pick to place"
 from = {list(PICK)}
@@ -418,8 +420,7 @@ def test_a_study_in_degrees_with_pitch_equals_its_radian_twin():
 
     rad = study_from_toml(STUDY, "rad.toml")
     text = STUDY.replace("-1.5707963267948966", "-90").replace("-0.5,", "-28.64788975654116,")
-    deg = study_from_toml('angle_unit = "deg"\n' + text,
-                          "deg.toml")
+    deg = study_from_toml(text.replace('angle_unit = "rad"', 'angle_unit = "deg"'), "deg.toml")
     assert deg.motions[0].pitch == rad.motions[0].pitch == -np.pi / 2
     np.testing.assert_allclose(deg.motions[1].pitch, rad.motions[1].pitch, rtol=0, atol=1e-15)
     for a, b in zip(plan_study(rad), plan_study(deg), strict=True):
