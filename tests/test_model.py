@@ -299,3 +299,21 @@ def test_a_bar_shorthand_with_the_com_at_the_frame_origin_warns_it_is_a_point_ma
         Inertial.from_spec(2.0, [0, 0, 0], {"cylinder": 0.1}, where="link 2")  # a disc has inertia
         I = Inertial.from_spec(2.0, [0.3, 0, 0], "isotropic", where="link 2")
     np.testing.assert_allclose(np.diag(I.inertia), 2.0 * 0.6**2 / 12)
+
+
+def test_the_dh_table_writes_angles_and_limits_as_multiples_of_pi_where_they_are():
+    """alpha and the limits alike: a full turn either way (the UR arms) is [-2 pi, 2 pi], the PUMA's joint 2
+    [-pi/4, 5 pi/4]; an angle that is not k pi/n (n = 1, 2, 3, 4, 6) to 1e-9, such as 1.5708 for pi/2 or
+    the PUMA's -160 deg, stays a number; degrees with deg=True."""
+    from kinedyn.model.robot import pi_multiple
+
+    head, rows = kd.ur5e().dh_table()
+    lim = head.index("limits")
+    assert [r[lim] for r in rows] == ["[-2 pi, 2 pi]"] * 6 and rows[0][head.index("alpha_i")] == "pi/2"
+    head, rows = kd.puma560().dh_table()
+    assert [r[head.index("limits")] for r in rows[:3]] == ["[-2.79253, 2.79253]", "[-pi/4, 5 pi/4]",
+                                                           "[-5 pi/4, pi/4]"]
+    assert [pi_multiple(x) for x in (math.pi, -math.pi / 2, 2 * math.pi / 3, -7 * math.pi / 6, 1.5708, 0.0)] \
+        == ["pi", "-pi/2", "2 pi/3", "-7 pi/6", "1.5708", "0"]
+    head, rows = kd.ur5e().dh_table(deg=True)
+    assert rows[0][head.index("limits")] == "[-360, 360]"

@@ -271,14 +271,8 @@ class Robot:
         def num(x):  # a length, m
             return f"{x:.6g}"
 
-        def ang(x):  # an angle: a pi fraction, or degrees
-            if deg:
-                return f"{math.degrees(x):.6g}"
-            for frac, label in ((1, "pi"), (0.5, "pi/2"), (1 / 3, "pi/3"), (0.25, "pi/4"),
-                                (1 / 6, "pi/6")):
-                if abs(abs(x) - frac * math.pi) < 1e-12:
-                    return ("-" if x < 0 else "") + label
-            return f"{x:.6g}"
+        def ang(x):  # an angle: degrees, or a multiple of pi where it is one (pi/2, -2 pi, 3 pi/4)
+            return f"{math.degrees(x):.6g}" if deg else pi_multiple(x)
 
         def plus(x, f):  # " + 0.5", " - pi/2", or "" for 0
             return "" if not x else (f" - {f(-x)}" if x < 0 else f" + {f(x)}")
@@ -369,6 +363,19 @@ class Robot:
 
     def __hash__(self):
         return hash(self._key())
+
+
+def pi_multiple(x: float) -> str:
+    """An angle ``x`` (rad) as text: ``pi/2``, ``-pi``, ``-2 pi``, ``3 pi/4`` where it is k pi/n (n = 1, 2,
+    3, 4, 6) to 1e-9 in k, else to 6 digits (a full turn either way, the UR arms' limits, is
+    ``[-2 pi, 2 pi]``, not ``[-6.28319, 6.28319]``)."""
+    for den in (1, 2, 3, 4, 6):
+        k = x * den / math.pi
+        if abs(k - round(k)) < 1e-9 and round(k) != 0:
+            k = round(k)
+            text = ("-" if k < 0 else "") + ("" if abs(k) == 1 else f"{abs(k)} ") + "pi"
+            return text if den == 1 else f"{text}/{den}"
+    return f"{x:.6g}"
 
 
 def _fmt_vec(v) -> str:

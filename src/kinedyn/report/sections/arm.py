@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import math
 import re
 
 import numpy as np
@@ -24,29 +23,6 @@ def dh_cell(text: str):
         return text
     latex = re.sub(r"\bq(\d+)\b", r"q_{\1}", text)
     return Math(re.sub(r"\bpi\b", r"\\pi", latex))
-
-
-def _limits(row, head, robot, deg: bool) -> list:
-    """A DH table row with its revolute joint's limits as multiples of pi where they are (a full turn
-    either way, as the UR arms have, is [-2 pi, 2 pi], not [-6.28319, 6.28319])."""
-    row = list(row)
-    if deg or not row[0].isdigit():
-        return row
-    lk = robot.links[int(row[0]) - 1]
-    if lk.is_revolute and lk.limits is not None:
-        row[head.index("limits")] = "[" + ", ".join(_pi_multiple(x) for x in lk.limits) + "]"
-    return row
-
-
-def _pi_multiple(x: float) -> str:
-    """``x`` (rad) as ``pi``, ``-2 pi``, ``3 pi/4``... where it is one to 1e-9, else to 6 digits."""
-    for den in (1, 2, 3, 4, 6):
-        k = x * den / math.pi
-        if abs(k - round(k)) < 1e-9 and round(k) != 0:
-            k = round(k)
-            num_ = ("-" if k < 0 else "") + ("" if abs(k) == 1 else f"{abs(k)} ") + "pi"
-            return num_ if den == 1 else f"{num_}/{den}"
-    return f"{x:.6g}"
 
 
 def mass_advice(page: Page, here: bool = False) -> str:
@@ -113,7 +89,7 @@ def build(page: Page) -> None:
                    f"Gravity {gravity} ", *tex(r"$\mathrm{m/s^2}$ in the world frame."))),
              *origin_blocks(robot),
              Table([tex(DH_HEADER.get(h, h)) for h in head],
-                   [[dh_cell(c) for c in _limits(r, head, robot, deg)] for r in rows],
+                   [[dh_cell(c) for c in r] for r in rows],
                    caption=tex(r"DH table (the joint variables are $q_1, \ldots, q_n$"
                                + ("; angles and revolute limits in deg)" if deg else ")"))))
     if robot.has_inertia:
