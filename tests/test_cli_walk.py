@@ -184,3 +184,20 @@ def test_a_target_without_a_controller_says_which_to_give(capsys):
     err = fails(capsys, "simulate", "--q0", 0, 0, 0, "--duration", 1, "--target", 0, 0.5, 0.5)
     assert err == ("--target/--track/--kp/--kd do not apply to --controller zero (the default): give --controller pd "
                    "(to --target or along --track) or computed-torque (along --track)")
+
+
+def test_a_trapezoid_too_short_for_its_limits_is_said_as_typed(capsys):
+    """--duration shorter than --vmax and --amax allow: the error names the options and gives their values
+    in the unit typed (a degree arm's 90 deg/s, not 1.5708), and the library's own error stays SI."""
+    from kinedyn.trajectory import trapezoidal
+
+    err = fails(capsys, "traj", "--robot", ARM4, "--from-q", 0, 0, 0, 0, "--to-q", 90, 0, 0, 0, "--profile",
+                "trapezoidal", "--duration", 0.5, "--vmax", 90, "--amax", 90)
+    assert err == ("joint 1 cannot move 90 deg in 0.5 s with --vmax 90 deg/s and --amax 90 deg/s^2: needs at "
+                   "least 2 s")
+    err = fails(capsys, "traj", "--from-q", 0, 0, 0, "--to-q", 1, 1, 1, "--profile", "trapezoidal", "--duration",
+                0.5, "--vmax", 1, "--amax", 1, "--rad")
+    assert err == "joint 1 cannot move 1 rad in 0.5 s with --vmax 1 rad/s and --amax 1 rad/s^2: needs at least 2 s"
+    with pytest.raises(kd.InputError, match=r"^joint 2 cannot move 1 in 0.5 s with vmax = 1 and amax = 1: needs "
+                                            r"at least 2 s$"):
+        trapezoidal([0, 0], [0, 1], duration=0.5, vmax=1, amax=1)

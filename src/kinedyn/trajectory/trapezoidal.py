@@ -111,8 +111,7 @@ def trapezoidal(q0, qf, duration=None, vmax=None, amax=None) -> TrapezoidalTraje
         late = np.flatnonzero(moving & (need > T * (1 + 1e-12)))
         if late.size:
             i = int(late[0])
-            raise InputError(f"joint {i + 1} cannot move {D[i]:.6g} in {T:.6g} s with vmax = {vmax[i]:.6g} "
-                             f"and amax = {amax[i]:.6g}: needs at least {need[i]:.6g} s")
+            raise TooShortError(i, D[i], T, vmax[i], amax[i], need[i])
         tight = moving & (need >= T * (1 - 1e-12))
         V[tight] = np.minimum(vmax[tight], np.sqrt(D[tight] * amax[tight]))
     for i in np.flatnonzero(moving & ~tight):
@@ -122,6 +121,28 @@ def trapezoidal(q0, qf, duration=None, vmax=None, amax=None) -> TrapezoidalTraje
     acc = np.divide(V, tb, out=np.zeros(n), where=moving)
     sign = np.sign(qf - q0)
     return _build(q0, qf, T, sign * V, acc, tb)
+
+
+class TooShortError(InputError):
+    """A duration shorter than joint ``joint`` (0-based) needs to move ``distance`` under both ``vmax`` and
+    ``amax`` (SI: rad or m, /s, /s^2); ``need`` is its shortest time (s). :meth:`shown` says the same with
+    the caller's names for the limits and in its unit (the command line's ``--vmax 90`` in deg/s)."""
+
+    def __init__(self, joint, distance, duration, vmax, amax, need, names=None, factor=1.0, unit=""):
+        self.args_ = (joint, distance, duration, vmax, amax, need)
+        v, a = (names or {}).get("vmax", "vmax = "), (names or {}).get("amax", "amax = ")
+        u = (" " + unit, f" {unit}/s", f" {unit}/s^2") if unit else ("", "", "")
+        super().__init__(f"joint {joint + 1} cannot move {distance * factor:.6g}{u[0]} in {duration:.6g} s with "
+                         f"{v}{vmax * factor:.6g}{u[1]} and {a}{amax * factor:.6g}{u[2]}: needs at least "
+                         f"{need:.6g} s")
+
+    def shown(self, names: dict, factor: float, unit: str) -> TooShortError:
+        """The same error naming the limits ``names`` ("vmax" -> "--vmax ") in a unit ``factor`` per SI
+        unit, called ``unit`` ("deg", "m")."""
+        return TooShortError(*self.args_, names=names, factor=factor, unit=unit)
+
+    def __reduce__(self):  # picklable (report workers hand errors back)
+        return TooShortError, self.args_
 
 
 def _cruise(i, D, T, vmax, amax) -> float:
