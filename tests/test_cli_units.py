@@ -100,11 +100,12 @@ def _step(token: str) -> float:
 
 
 def _plain(text: str) -> str:
-    """Angles written as pi fractions (``pi/2``, ``-pi``) as numbers; table rules as one dash."""
+    """Angles written as multiples of pi (``pi/2``, ``-pi``, ``5 pi/4``, ``-2 pi``) as numbers; table rules as
+    one dash."""
     def value(m):
-        return repr((-1 if m.group(1) else 1) * math.pi / int(m.group(2) or 1))
+        return repr((-1 if m.group(1) else 1) * int(m.group(2) or 1) * math.pi / int(m.group(3) or 1))
 
-    text = re.sub(r"(?<![\w.])(-?)pi(?:/(\d+))?(?![\w])", value, text)
+    text = re.sub(r"(?<![\w.])(-?)(?:(\d+) )?pi(?:/(\d+))?(?![\w])", value, text)
     return re.sub(r"(?<=\s)-{2,}(?=\s|$)", "-", text, flags=re.M)
 
 
