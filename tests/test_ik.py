@@ -116,27 +116,20 @@ def test_round_trip_100k_random_joint_vectors_on_random_family_arms():
 
 @pytest.mark.parametrize("convention", ["mdh", "dh"])
 def test_branch_labels_follow_their_geometric_definition(convention):
-    """front: (p - S).(w1 x w2) > 0, w2 turned the way the tool point's offset along it goes; up: elbow
-    above the shoulder-tool line, i.e. ((E - S) x (p - E)).w2 and (p - S).n of opposite signs (axes
-    from fk_frames)."""
+    """front: the tool point on the side of axis 1 the arm reaches to at q = 0 (or, for an arm upright
+    there, the side w1 x w2 points to with w2 turned the way the tool point's offset along it goes); up:
+    the elbow above the shoulder-tool line as the arm stands (tests/label_rule.py, from fk_frames)."""
+    from label_rule import geometric_labels
+
     rng = np.random.default_rng(11)
     for _ in range(3):
         robot = family_arm(rng, convention)
         q = rng.uniform(-PI, PI, (2000, 3))
         sol = kd.ik(robot, kd.fk(robot, q)[:, :3, 3])
-        w, o, p = axis_lines(robot, sol.q)            # (N, 4, 3, 3)...
-        S = shoulder_point(w, o)
-        E = closest_on_line(o[..., 2, :], w[..., 2, :], S)
-        w2 = w[..., 1, :] * np.where(np.sum((p - S) * w[..., 1, :], -1, keepdims=True) < 0, -1.0, 1.0)
-        n = np.cross(w[..., 0, :], w2)
-        side = np.sum((p - S) * n, -1)
-        bend = np.sum(np.cross(E - S, p - E) * w2, -1)
-        ok = (np.abs(side) > 1e-6) & (np.abs(bend) > 1e-6)
+        front, up, ok = geometric_labels(robot, sol.q, min_lift=0.0)
         assert ok.mean() > 0.99
-        front = np.array([True, True, False, False])
-        up = np.array([True, False, True, False])
-        assert np.all(((side > 0) == front)[ok])
-        assert np.all(((bend * side < 0) == up)[ok])
+        assert np.all((front == np.array([True, True, False, False]))[ok])
+        assert np.all((up == np.array([True, False, True, False]))[ok])
 
 
 @pytest.mark.parametrize("convention", ["mdh", "dh"])

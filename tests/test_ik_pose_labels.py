@@ -144,8 +144,10 @@ def test_pose_labels_do_not_depend_on_which_way_joint_2_is_described(k):
         pairs = relabelled(robot, other, T, 300)
         assert all(x == y for x, y in pairs), pairs
     other = flip_axis2(robot)
-    if k < 2:   # the built-in arms keep their labels: front is the PUMA's righty ("r")
-        assert other.ik_geometry.pose.front == -robot.ik_geometry.pose.front == -1.0
+    if k < 2:   # front is the side the arm reaches to at q = 0: the PUMA's righty ("r"); a UR's zero pose
+        # (arm stretched along -x) is front too, the root that righty would call back
+        want = 1.0 if k == 0 else -1.0
+        assert other.ik_geometry.pose.front == -robot.ik_geometry.pose.front == -want
 
 
 @pytest.mark.parametrize("dof", [4, 5])

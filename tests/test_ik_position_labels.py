@@ -1,12 +1,13 @@
 """The position closed form's branch labels on arms with a shoulder offset (the tool point off the arm's
 plane along the shoulder axis, h != 0), checked from the solutions' own frames (fk_frames), not from
-the solver's formulas, against the definitions in IKSolutions' docstring:
+the solver's formulas, against the definitions in IKSolutions' docstring (tests/label_rule.py):
 
-* front: the tool point on the side of the plane through the waist axis w1 and the shoulder axis w2
-  that n = w1 x w2 points to, w2 taken the way the tool point is offset along it (so whichever way
-  its DH z axis was chosen: ``alpha1`` +-pi/2 below);
+* front: the tool point on the side of axis 1 that the arm reaches to at q = 0 (turned with q1); for
+  an arm upright at q = 0, the side of the plane through the waist axis w1 and the shoulder axis w2
+  that n = w1 x w2 points to, w2 taken the way the tool point is offset along it; so whichever way
+  its DH z axis was chosen (``alpha1`` +-pi/2 below);
 * up: in the arm's plane (across w2) the elbow axis above the line from the shoulder to the tool
-  point, "above" meaning towards +w1.
+  point, "above" meaning towards world up as the arm stands.
 
 And across solvers: on the PUMA 560 the position closed form of its first three joints (wrist centre
 as the tool point) labels each solution as the pose closed form of the whole arm does.
@@ -42,39 +43,11 @@ def offset_arm(rng, convention, alpha1):
     return Robot(links, convention=convention, tool=tool, name=f"offset {convention}")
 
 
-def _frames(robot, q):
-    """World waist and shoulder axes (direction, point), the elbow axis point and direction, and
-    the tool point, at q (..., 3)."""
-    F = kd.fk_frames(robot, q)
-    idx = [1, 2, 3] if robot.convention == "mdh" else [0, 1, 2]
-    A = np.take(F, idx, axis=-3)
-    return A[..., :3, 2], A[..., :3, 3], F[..., -1, :3, 3]
-
-
 def _labels(robot, q):
-    """(front, up, defined) from the geometry at q (N, 3), by the docstring's definitions: the
-    shoulder point S where axes 1 and 2 meet, side = (p - S) . (w1 x w2), w2 the way of the offset
-    (p - S) . w2; the elbow E and the tool
-    point p projected into the plane across w2 through S, "above the line S-p" read towards +w1."""
-    z, o, p = _frames(robot, q)
-    w1, w2, w3 = z[..., 0, :], z[..., 1, :], z[..., 2, :]
-    # S: the point of axis 1 nearest axis 2 (least squares of the two lines; they meet)
-    d = o[..., 1, :] - o[..., 0, :]
-    b = np.sum(w1 * w2, -1)
-    t = (np.sum(d * w1, -1) - b * np.sum(d * w2, -1)) / (1.0 - b * b)
-    S = o[..., 0, :] + t[..., None] * w1
-    w2_out = w2 * np.where(np.sum((p - S) * w2, -1, keepdims=True) < 0, -1.0, 1.0)
-    side = np.sum((p - S) * np.cross(w1, w2_out), -1)
-    # the elbow axis's point in the plane across w2 through S, and the tool point in that plane
-    E = o[..., 2, :] + w3 * np.sum((S - o[..., 2, :]) * w3, -1, keepdims=True)
-    flat = lambda x: x - np.sum(x * w2, -1, keepdims=True) * w2  # noqa: E731
-    line = flat(p - S)
-    line /= np.linalg.norm(line, axis=-1, keepdims=True)
-    across = flat(w1 - np.sum(w1 * line, -1, keepdims=True) * line)   # in-plane, across the line, towards +w1
-    lift = np.linalg.norm(across, axis=-1)
-    height = np.sum(flat(E - S) * across, -1) / np.maximum(lift, 1e-300)
-    defined = (np.abs(side) > 1e-6) & (np.abs(height) > 1e-6) & (lift > 0.3)
-    return side > 0, height > 0, defined
+    """(front, up, defined) from the geometry at q (N, 3), by the docstring's definitions."""
+    from label_rule import geometric_labels
+
+    return geometric_labels(robot, q)
 
 
 @pytest.mark.parametrize("convention", ["mdh", "dh"])

@@ -73,6 +73,47 @@ class NotInFamilyError(InputError):
     """The arm is not of the waist-shoulder-elbow family; the message says which condition fails."""
 
 
+#: An arm whose line from the shoulder to the hand lies within this angle (rad) of axis 1 at q = 0
+#: stands upright there: it reaches to no side (a small lean is an elbow offset, not where it faces).
+UPRIGHT = math.radians(20.0)
+
+
+def front_sign(shoulder, reach, height, lateral, scale) -> float:
+    """Which q1 root a closed form calls **front**: +1 the root that puts the hand (the tool point, or
+    the wrist point) on the side of the plane through axes 1 and 2 that ``n = h1 x h2`` points to
+    (h2 as described), -1 the other. All lengths are signed along the described axes at q = 0, so
+    each flips with the direction of axis 2 (as ``n`` and the roots do) and the label names the same
+    arm shape however axis 2 was described. The first that exists decides:
+
+    1. ``shoulder``: the shoulder offset across axes 1 and 2 (``a1``, along n): front puts the
+       shoulder between axis 1 and the hand, the arm facing it;
+    2. ``reach``: the side of axis 1 the hand reaches to at q = 0 (its offset along n), where the arm
+       reaches out there (its shoulder-hand line, ``reach`` across and ``height`` along axis 1, at
+       least :data:`UPRIGHT` from axis 1): front is the side the arm faces at q = 0, turned by q1;
+    3. ``lateral``: the hand's offset along axis 2 (the PUMA's and a UR's): front has the arm's
+       plane to the right of axis 1, seen with +h1 up facing the hand (Craig's *righty*);
+    4. otherwise +1 (the arm is symmetric and stands upright at q = 0: the description decides).
+
+    ``scale`` (m) is the arm's size; a length below 1e-9 of it counts as none."""
+    tol = 1e-9 * scale
+    if abs(shoulder) > tol:
+        return 1.0 if shoulder > 0 else -1.0
+    if abs(reach) > tol and abs(reach) >= math.sin(UPRIGHT) * math.hypot(reach, height):
+        return 1.0 if reach > 0 else -1.0
+    if abs(lateral) > tol:
+        return 1.0 if lateral > 0 else -1.0
+    return 1.0
+
+
+def up_sign(robot, h1) -> float:
+    """+1 where axis 1's direction ``h1`` (3,) (world, at q = 0) points up as the arm stands (its
+    component along ``robot.T_world_upright``'s z, against gravity, or the world's z without gravity,
+    is not negative), -1 where it points down (a ceiling-mounted arm, or axis 1 described downwards):
+    **up** (the elbow above the line from the shoulder to the hand) is towards ``up_sign * h1``."""
+    z = np.asarray(robot.T_world_upright, dtype=float)[:3, 2]
+    return -1.0 if float(np.asarray(h1, dtype=float) @ z) < -1e-9 else 1.0
+
+
 @dataclass(frozen=True)
 class FamilyGeometry:
     """The waist-shoulder-elbow geometry of a 3R arm, in the world frame (m, rad).
@@ -98,9 +139,13 @@ class FamilyGeometry:
     scale : float
         The arm's size l2 + rt + |h|; tolerances are relative to it.
     front : float
-        +1, or -1 where the offset h along w2 is negative: then the solution's front and back pairs
-        swap places, so that front is the side that w1 x w2 points to with w2 turned the way of the
-        offset, the same arm shape whichever way the shoulder axis was described.
+        +1, or -1 where the formulas' back pair is the front one (:func:`front_sign`): the tool point
+        on the side of axis 1 the arm reaches to at q = 0 where it reaches out there, else the side
+        that w1 x w2 points to with w2 turned the way of the offset h, the same arm shape whichever
+        way the shoulder axis was described.
+    up : float
+        +1, or -1 where w1 points down as the arm stands (:func:`up_sign`): then each pair's up and
+        down swap places, so that up is the elbow above the shoulder-hand line in the world.
     """
 
     S: np.ndarray
@@ -117,10 +162,15 @@ class FamilyGeometry:
     r_max: float
     scale: float
     front: float = 1.0
+    up: float = 1.0
 
     def __post_init__(self):
         for name in ("S", "w1", "w2", "u2"):
             object.__setattr__(self, name + "_list", [float(v) for v in getattr(self, name)])
+        order = [2, 3, 0, 1] if self.front < 0 else [0, 1, 2, 3]
+        if self.up < 0:
+            order = [order[i] for i in (1, 0, 3, 2)]
+        object.__setattr__(self, "order", order)
 
     @property
     def tol(self) -> float:
@@ -188,11 +238,14 @@ def _compute_geometry(robot) -> FamilyGeometry:
     rt = math.hypot(tx, ty)
     if rt <= _LENGTH_TOL * size:
         raise NotInFamilyError(f"{why}; the tool point lies on axis 3, so joint 3 does not move it")
+    scale = l2 + rt + abs(h)
+    hand = p0 - S
+    front = front_sign(0.0, float(hand @ n12), float(hand @ w1), h, scale)
     return FamilyGeometry(
         S=S, w1=w1, w2=w2, u2=n12, l2=l2, rt=rt, h=h, psi=math.atan2(ty, tx),
         nu=math.atan2(float(w1 @ ya), float(w1 @ xa)), s3=s3,
-        r_min=math.hypot(l2 - rt, h), r_max=math.hypot(l2 + rt, h), scale=l2 + rt + abs(h),
-        front=-1.0 if h < -REL_TOL * (l2 + rt + abs(h)) else 1.0)
+        r_min=math.hypot(l2 - rt, h), r_max=math.hypot(l2 + rt, h), scale=scale,
+        front=front, up=up_sign(robot, w1))
 
 
 def _nearest_in_region(g: FamilyGeometry, rho, zeta):
@@ -350,8 +403,8 @@ def _solve_chunk(g, p, q1_free, q2_free, q, diag):
             q[waist, :, 0] = q1_free[waist, None]
         if shoulder.any():
             q[shoulder, :, 1] = q2_free[shoulder, None]
-    if g.front < 0:
-        q[:] = q[:, _BACK_FIRST]
+    if g.order != _IDENTITY:
+        q[:] = q[:, g.order]
     wrap_inplace(q)
 
 
@@ -428,12 +481,12 @@ def solve_one(g: FamilyGeometry, x: float, y: float, z: float):
     q3u, q3d = _wrap1(-s3 * (beta + psi)), _wrap1(s3 * (beta - psi))
     slots = [[q1f, _wrap1(base_f + mu0), q3u], [q1f, _wrap1(base_f - mu0), q3d],
              [q1b, _wrap1(base_b - mu0), q3d], [q1b, _wrap1(base_b + mu0), q3u]]
-    return slots if g.front > 0 else [slots[i] for i in _BACK_FIRST]
+    return slots if g.order == _IDENTITY else [slots[i] for i in g.order]
 
 
-#: The slot order where ``FamilyGeometry.front`` is -1 (the offset along w2 negative): the formulas'
-#: back pair is the front one.
-_BACK_FIRST = [2, 3, 0, 1]
+#: The formulas' slot order (``FamilyGeometry.order`` where front and up are +1): front-up, front-down,
+#: back-up, back-down with front the side w1 x w2 points to and up towards +w1.
+_IDENTITY = [0, 1, 2, 3]
 
 
 def _wrap1(x: float) -> float:

@@ -7,8 +7,8 @@ to it, and for five joints a wrist roll. Every solution is found in three steps:
    tool point p (5 joints, a full pose: the point of axis 5 nearest it) fixes the waist:
    ``(Rot(h1, q1) h) . (p - o1) = d``, i.e. ``A cos q1 + B sin q1 = d``, two roots phi -+ delta. **front**
    puts p on the side of the plane through axes 1 and 2 that ``h1 x h(q1)`` points to (the other side
-   where the shoulder offset points against it, or without one the lateral offset along h, as for
-   the 6R closed forms), **back** the other. No
+   where the shoulder offset points against it, or without one where the arm reaches to the other
+   side at q = 0, as for the 6R closed forms: ``LowDofGeometry.front``), **back** the other. No
    root: p is inside the cylinder a lateral offset leaves around axis 1; p on axis 1: q1 is free.
 2. **theta = q2 + q3 + q4** (each signed by its axis' direction): the tool's turn within the arm's
    plane. For a *pitch* it is the angle of the approach direction ``cos(pitch) r + sin(pitch) h1``
@@ -19,7 +19,8 @@ to it, and for five joints a wrist roll. Every solution is found in three steps:
    there, q5 the rest.
 3. **q2, q3 (up / down)**: a planar two-link arm from axis 2 to axis 4 (the tool point less the hand,
    turned by theta). **up** has the elbow (axis 3) above the line from axis 2 to axis 4, "above"
-   meaning towards +h1; q4 = theta - q2 - q3.
+   meaning towards world up as the arm stands (``g.up * h1``), while axis 4 is on the hand's side of
+   axis 2 (the bend is kept where it passes over the shoulder); q4 = theta - q2 - q3.
 
 A target the arm cannot hold with its orientation (a pose whose rotation is no turn about axis 2
 after the waist, a pitch the hand cannot take at that point) keeps the tool point (5 joints: that
@@ -177,7 +178,7 @@ def _turn_within_reach(g: LowDofGeometry, P, H, want):
 def _elbow(g: LowDofGeometry, W, sx, free2):
     """Step 3: the planar arm to the wrist points W (..., 4, 2), the slots' elbow choice (up for
     even slots): (q2, phi3 = s3 q3, gap, stretched, folded, at axis 2). ``sx`` (..., 4) is the sign
-    of "outward" where the line from axis 2 to the wrist is vertical."""
+    of "outward" along r0(q1): the side of axis 1 the slot's hand is on."""
     U, F = g.upper, g.fore
     lu, lf = g.l_upper, g.l_fore
     dist = np.linalg.norm(W, axis=-1)
@@ -199,9 +200,10 @@ def _elbow(g: LowDofGeometry, W, sx, free2):
     phi_a = base + delta
     q2_a = solve(phi_a)
     E = _rot2(q2_a, np.broadcast_to(U, q2_a.shape + (2,)))   # the elbow (axis 3)
-    side = np.where(np.abs(W[..., 0]) > g.tol, np.sign(W[..., 0]), sx)
-    up_a = _cross2(W, E) * side > 0
-    want_up = _ELBOW > 0
+    # the bend against the side of axis 1 the slot's hand is on (not of axis 2: a wrist passing over the
+    # shoulder keeps its label, so that a branch stays one continuous arm shape)
+    up_a = _cross2(W, E) * sx > 0        # the elbow towards +h1 from the line, the wrist outward
+    want_up = _ELBOW * g.up > 0          # up in the world: towards g.up * h1
     phi3 = np.where(up_a == want_up, phi_a, base - delta)
     q2 = solve(phi3)
     return q2, phi3, np.maximum(far, near), stretched, folded, at_axis

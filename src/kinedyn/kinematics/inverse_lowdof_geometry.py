@@ -26,7 +26,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .inverse_analytic import NotInFamilyError
+from .inverse_analytic import NotInFamilyError, front_sign, up_sign
 from .inverse_pose_geometry import PlanarArm, zero_pose_axes
 
 FAMILIES = ("waist and three pitch axes", "waist, three pitch axes and a wrist roll")
@@ -70,14 +70,16 @@ class LowDofGeometry(PlanarArm):
     d : float
         Offset of the tool point along ``h`` from axis 1, ``h . (p0 - o1)`` (5 joints: at q5 = 0).
     up : float
-        +1, or -1 where the waist axis ``h1`` points down in the world (``h1 . z < 0``): the pitch is
-        measured towards world up for a floor- or ceiling-mounted arm (towards +h1 for a waist axis
-        across world z).
+        +1, or -1 where the waist axis ``h1`` points down as the arm stands (against gravity, or the
+        world's z without gravity; :func:`~.inverse_analytic.up_sign`): the pitch is measured towards
+        world up for a floor- or ceiling-mounted arm (towards +h1 for a waist axis across it), and the
+        elbow of an **up** solution lies above the line from axis 2 to axis 4 in that sense.
     front : float
         +1, or -1 where the shoulder offset (axis 2 beside axis 1 along ``r0``) points along -r0, or,
-        without one, where the lateral offset along ``h`` (``d``; ``d5`` for 5 joints) is negative, or,
-        without either, where the arm reaches to the -r0 side of axis 1 at q = 0 (the tool point; for
-        5 joints axis 5's point nearest it): the q1 root that is called front (the arm facing the
+        without one, where the arm reaches to the -r0 side of axis 1 at q = 0 (the tool point; for 5
+        joints axis 5's point nearest it) and reaches out there, or, where it stands upright at q = 0,
+        where the lateral offset along ``h`` (``d``; ``d5`` for 5 joints) is negative
+        (:func:`~.inverse_analytic.front_sign`): the q1 root that is called front (the arm facing the
         target), as for the other closed forms, whichever way axis 2 is described.
     approach : ndarray (3,) or None
         The approach direction at q = 0 (unit, across ``h``), or None (``why_no_pitch`` says why).
@@ -181,15 +183,14 @@ def lowdof_geometry(robot) -> LowDofGeometry:
         roll_hand = plane(o5 - o[3])
         d5 = float(h @ (o5 - o1))
         on_roll = bool(np.linalg.norm(p0 - o5) <= ltol)
-    # front as for the 6R closed forms: by the shoulder offset a1, else by the lateral offset along h (of
-    # the tool point, or of axis 5 for 5 joints), else by the side of axis 1 the arm reaches to at q = 0
-    # (the tool point, or axis 5's point nearest it): each flips with the direction of axis 2 (as r0 and
-    # the roots of q1 do), so that front does not follow which way axis 2 was described
+    # front as for the 6R closed forms (front_sign): by the shoulder offset a1, else by the side of axis 1
+    # the arm reaches to at q = 0 (the tool point, or axis 5's point nearest it) where it reaches out
+    # there, else by the lateral offset along h (of the tool point, or of axis 5 for 5 joints): each flips
+    # with the direction of axis 2 (as r0 and the roots of q1 do), so that front does not follow which
+    # way axis 2 was described
     lateral = float(h @ (p0 - o1)) if n == 4 else d5
-    reach = float(((p0 if n == 4 else o5) - o1) @ r0)
-    tol = 1e-9 * size
-    off = a1 if abs(a1) > tol else lateral if abs(lateral) > tol else reach if abs(reach) > tol else 1.0
-    front = 1.0 if off > 0 else -1.0
+    hand = (p0 if n == 4 else o5) - o1
+    front = front_sign(a1, float(hand @ r0), float((hand - (o[1] - o1)) @ h1), lateral, size)
     z, x = R0[:, 2], R0[:, 0]
     approach, axis, why = None, "", ""
     if abs(float(z @ h)) <= _ANGLE_TOL:
@@ -206,5 +207,5 @@ def lowdof_geometry(robot) -> LowDofGeometry:
     return LowDofGeometry(
         family=FAMILIES[n - 4], dof=n, h1=h1, o1=o1, h=h, r0=r0, s=s, o=o, R0=R0, p0=p0,
         o2_plane=plane(o[1] - o1), upper=upper, fore=fore, hand=plane(p0 - o[3]), d=float(h @ (p0 - o1)),
-        up=-1.0 if h1[2] < -_ANGLE_TOL else 1.0, front=front, approach=approach, approach_axis=axis,
+        up=up_sign(robot, h1), front=front, approach=approach, approach_axis=axis,
         why_no_pitch=why, h5=h5, o5=o5, roll_hand=roll_hand, d5=d5, tool_on_roll=on_roll, scale=size)

@@ -10,8 +10,9 @@ steps, each a classical subproblem (Paden-Kahan; Elias and Wen's IK-Geo names th
    That is ``A cos q1 + B sin q1 + C = d1``: two roots phi -+ delta, **front** the one that puts the
    wrist point on the side of axis 1 where the shoulder is (the arm facing it: the side of the plane
    through axes 1 and 2 that ``n = h1 x h2(q1)`` points to, or the other side where the shoulder
-   offset a1 points against n, or, without a1, where d1 < 0, ``PoseGeometry.front``: the same arm
-   shape whichever way axis 2 was described), **back** the other. No root: the wrist
+   offset a1 points against n, or, without a1, where the arm reaches to the other side at q = 0,
+   ``PoseGeometry.front``: the same arm shape whichever way axis 2 was described), **back** the
+   other. No root: the wrist
    point is inside the cylinder that the shoulder offset leaves around axis 1 (out of reach). Wrist
    point on axis 1: q1 is free (shoulder singularity).
 2. **The wrist (noflip / flip).**
@@ -29,8 +30,9 @@ steps, each a classical subproblem (Paden-Kahan; Elias and Wen's IK-Geo names th
    theta = q2 + q3 + q4 (signed by axis direction). Axis 6 parallel to axis 2: q6 is free.
 3. **Joints 2 and 3 (elbow up / down)**, a planar two-link arm in the plane across axis 2: q3 from
    the distance to the point it must reach (the wrist centre, or axis 4 for three parallel axes),
-   two roots, **up** (for a front solution) the one whose (upper arm x forearm) . h2 is negative,
-   i.e. the elbow above the line from shoulder to wrist; then q2 by a turn; q4 = theta - q2 - q3.
+   two roots, **up** (for a front solution, h1 pointing up) the one whose (upper arm x forearm) . h2
+   is negative, i.e. the elbow above the line from shoulder to wrist in the world (``PoseGeometry.up``
+   turns it round where h1 points down as the arm stands); then q2 by a turn; q4 = theta - q2 - q3.
    Stretched or folded elbow: up and down coincide; beyond it, out of reach by how much.
 
 Slots are in :data:`POSE_BRANCHES` order. Every slot holds finite numbers: where a step has no root
@@ -250,7 +252,8 @@ def _solve_chunk(g: PoseGeometry, T, free, q, d):
     d["distance"][:] = np.where(d["valid"].any(-1), 0.0, np.where(reach, d["cylinder_gap"], short))
 
 
-_BACK = np.array([1.0, -1.0])   # the elbow roots of the back shoulder root in the other order
+# the elbow roots of the back shoulder root in the other order (and of both where up is -1)
+_BACK = np.array([1.0, -1.0])
 
 
 def _elbow(g, tx, ty, free2):
@@ -265,7 +268,7 @@ def _elbow(g, tx, ty, free2):
     stretched, folded = np.abs(far) <= tol, ~(np.abs(far) <= tol) & (np.abs(near) <= tol)
     # clipped beyond the boundary (the arm points at the target); up is phi3 - delta for front
     cd = np.clip(0.5 * (dist * dist - lu * lu - lf * lf) / (lu * lf), -1.0, 1.0)   # rho3 = lu lf folded in
-    back = (g.front * _BACK).reshape((2,) + (1,) * (cd.ndim - 1))
+    back = (g.front * g.up * _BACK).reshape((2,) + (1,) * (cd.ndim - 1))
     th3 = _root_pair(k["phi3_cs"], cd, back * np.sqrt((1.0 - cd) * (1.0 + cd)), back * np.arccos(cd))
     u, f = g.upper, g.fore
     ax = u[0] + f[0] * th3.c - f[1] * th3.s

@@ -28,7 +28,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .inverse_analytic import NotInFamilyError
+from .inverse_analytic import NotInFamilyError, front_sign, up_sign
 
 FAMILIES = ("spherical wrist", "three parallel axes")
 
@@ -88,17 +88,21 @@ class PoseGeometry(PlanarArm):
         +1 where axis 3 (4) points the way of axis 2, -1 where opposite.
     front : float
         Which root of q1 is the front one: +1 the root that puts the wrist point on the side of axes
-        1 and 2 that ``h_1 x h_2`` points to, -1 the other. It is -1 where the shoulder offset (axis 2
-        beside axis 1, ``a_1``) points the other way, so that "front" always means the shoulder
-        between axis 1 and the wrist point (the arm facing it), whichever way the DH z axis of joint 2
-        was chosen; without a shoulder offset (PUMA, UR), where the wrist point's offset ``d1`` along
-        axis 2 is negative (front: the arm's plane to the right of axis 1, seen with +h1 up facing
-        the wrist, again whichever way axis 2 was described).
+        1 and 2 that ``h_1 x h_2`` points to, -1 the other (:func:`~.inverse_analytic.front_sign`).
+        With a shoulder offset (axis 2 beside axis 1, ``a_1``), front puts the shoulder between axis 1
+        and the wrist point (the arm facing it); without one, it puts the wrist point on the side of
+        axis 1 the arm reaches to at q = 0 (the IRB 120's, the PUMA's and a UR's zero pose face front);
+        where the arm stands upright at q = 0 as well, front has the arm's plane to the right of axis
+        1 (seen with +h1 up facing the wrist) by the wrist point's offset ``d1`` along axis 2. Each
+        names the same arm shape whichever way the DH z axis of joint 2 was chosen.
     wrist_right_angles : bool
         Axis 5 at right angles to the axis that q5 is measured against (4, or 2 for three parallel
         axes) and to axis 6: then q5 comes from an atan2, exact up to the singularity.
     scale : float
         The arm's size (m); length tolerances are relative to it.
+    up : float
+        +1, or -1 where axis 1 points down as the arm stands (:func:`~.inverse_analytic.up_sign`): **up**
+        is the elbow above the line from the shoulder to the wrist point in the world, not towards +h1.
     """
 
     family: str
@@ -118,6 +122,7 @@ class PoseGeometry(PlanarArm):
     front: float
     wrist_right_angles: bool
     scale: float
+    up: float = 1.0
 
     def __post_init__(self):
         object.__setattr__(self, "k", _constants(self))
@@ -241,14 +246,17 @@ def _build(robot, family, h, o, T0, size) -> PoseGeometry:
     else:
         right = abs(h[4] @ h[1]) < 1e-12 and abs(h[4] @ h[5]) < 1e-12
     d1 = float(h2 @ (c0 - o[0]))
-    # front: by the offset a1 across axes 1 and 2 if there is one, else by the offset d1 along axis 2, so
-    # that it names the same arm shape whichever way joint 2's axis was described (both flip with h2)
-    off = a1 if abs(a1) > 1e-9 * size else d1 if abs(d1) > 1e-9 * size else 1.0
+    # front: by the offset a1 across axes 1 and 2 if there is one, else by the side of axis 1 the wrist
+    # point reaches to at q = 0, else by the offset d1 along axis 2, so that it names the same arm shape
+    # whichever way joint 2's axis was described (all three flip with h2)
+    _, shoulder = _meet(h, o, 0, 1)
+    reach = float((c0 - o[0]) @ normal) / float(np.linalg.norm(normal))
+    front = front_sign(a1, reach, float((c0 - shoulder) @ h[0]), d1, size)
     return PoseGeometry(
         family=family, h=h, o=o, R0=R0, c_tool=R0.T @ (c0 - p0), c0=c0, d1=d1,
         ex=ex, ey=ey, upper=plane(up), fore=plane(fore), hand=plane(c0 - end), s3=1.0 if h[2] @ h2 > 0 else -1.0,
-        s4=1.0 if h[3] @ h2 > 0 else -1.0, front=1.0 if off > 0 else -1.0,
-        wrist_right_angles=bool(right), scale=size)
+        s4=1.0 if h[3] @ h2 > 0 else -1.0, front=front,
+        wrist_right_angles=bool(right), scale=size, up=up_sign(robot, h[0]))
 
 
 def _constants(g: PoseGeometry) -> dict:

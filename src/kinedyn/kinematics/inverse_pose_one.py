@@ -58,7 +58,7 @@ def _one(k, R, p):
     q = [0.0] * 48         # slot j's joints at 6 j ... 6 j + 5
     valid = [True] * 8
     s3, s4, front = k["s3"], k["s4"], k["front"]
-    slots = _SLOT if front > 0 else _SLOT_BACK_FIRST
+    slots = _SLOT if front * k["up"] > 0 else _SLOT_ELBOWS_SWAPPED
     for si, q1 in enumerate((phi1 - front * delta1, phi1 + front * delta1)):
         c1, s1 = math.cos(q1), math.sin(q1)
         q1 = _wrap(q1)
@@ -97,8 +97,9 @@ def _one(k, R, p):
 
 
 _SLOT = [[[2 * _ARM_SLOTS.index((si, ei)) + wi for wi in (0, 1)] for ei in (0, 1)] for si in (0, 1)]
-# front = -1: the shoulder roots come in the other order (phi + delta first), and so do their elbow roots
-_SLOT_BACK_FIRST = [[[2 * _ARM_SLOTS.index((si, 1 - ei)) + wi for wi in (0, 1)] for ei in (0, 1)] for si in (0, 1)]
+# front * up = -1: the elbow roots come in the other order (front = -1: the shoulder roots come in the other
+# order, phi + delta first, and so do their elbow roots; up = -1: up is the other elbow root)
+_SLOT_ELBOWS_SWAPPED = [[[2 * _ARM_SLOTS.index((si, 1 - ei)) + wi for wi in (0, 1)] for ei in (0, 1)] for si in (0, 1)]
 
 
 def _wrap(x):
@@ -276,7 +277,7 @@ def _floats(g: PoseGeometry) -> dict:
         "tol": g.tol, "s12": k["s12"], "P_cols": k["P"].T.tolist(), "h1e": k["h1e"].tolist(), "t0": k["t0"].tolist(),
         "spherical": g.family == "spherical wrist", "lu": g.l_upper, "lf": g.l_fore, "upper": g.upper.tolist(),
         "fore": g.fore.tolist(), "hand": g.hand.tolist(), "phi3": k["phi3"], "s3": g.s3, "s4": g.s4, "front": g.front,
-        "h1": h[0].tolist(), "h2": h[1].tolist(), "h4": h[3].tolist(), "h6": h[5].tolist(),
+        "up": g.up, "h1": h[0].tolist(), "h2": h[1].tolist(), "h4": h[3].tolist(), "h6": h[5].tolist(),
         "h6_tool": k["h6_tool"].tolist(), "C5": k["C5"], "rho5": k["rho5"], "phi5": k["phi5"],
         "right": g.wrist_right_angles, "R0": g.R0.tolist(), "ex": g.ex.tolist(), "ey": g.ey.tolist(),
         "h5": h[4].tolist(), "x6": k["x6"].tolist(), "y6": k["y6"].tolist(), "x6_tool": k["x6_tool"].tolist(),

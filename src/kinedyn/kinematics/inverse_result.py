@@ -173,19 +173,21 @@ class IKSolutions:
         starts (:func:`~.inverse_numeric_solutions.numbered`: within the limits first, then by q1, q2, ...).
 
         With S the shoulder point (where the waist axis w1 meets the shoulder axis w2, both in
-        their current pose), w2 pointing the way the tool point is offset along it from S (as
-        described where there is no such offset), and n = w1 x w2 the normal of the plane through
-        both axes (docs/conventions.md: the labels do not depend on which way joint 2's axis was
-        described):
+        their current pose) and n = w1 x w2 the normal of the plane through both axes (the labels
+        do not depend on which way joint 2's axis was described; docs/conventions.md):
 
-        * **front**: the tool point lies on the side of that plane that n points to,
-          (p - S) . n >= 0; **back**: the other side (the waist swung half a turn, the arm leaning
-          over). For the report's arm the front branch is its theta1 = atan2(y, x).
+        * **front**: the tool point lies on the side of axis 1 that the arm reaches to at q = 0
+          (that side turned with q1: the arm facing the target as it faces its zero pose's hand);
+          for an arm that stands upright at q = 0 (its shoulder-hand line within 20 deg of axis 1,
+          as the report's), the side of the plane that n points to with w2 turned the way the tool
+          point is offset along it (as described where there is no such offset). **back**: the
+          other side (the waist swung half a turn, the arm leaning over). For the report's arm the
+          front branch is its theta1 = atan2(y, x).
         * **up**: in the arm's plane (perpendicular to w2) the elbow axis lies above the line
-          from the shoulder to the tool point, "above" meaning towards +w1 (world up for a
-          floor-mounted arm); **down**: below it. Equivalently (u x f) . w2 and (p - S) . n
-          have opposite signs, u being the upper arm (shoulder to elbow axis) and f the forearm
-          (elbow axis to tool point).
+          from the shoulder to the tool point, "above" meaning against gravity as the arm stands
+          (towards +w1, or -w1 where w1 points down: ``robot.T_world_upright``); **down**: below it.
+          Equivalently (u x f) . w2 and (p - S) . n have opposite signs (for +w1 up), u being the
+          upper arm (shoulder to elbow axis) and f the forearm (elbow axis to tool point).
 
         Where two branches coincide (a flagged case) the labels follow the construction.
 
@@ -193,7 +195,11 @@ class IKSolutions:
         the PUMA 560 or a KUKA KR; or three parallel axes 2-4, e.g. a UR arm): eight slots, each arm
         branch followed by ``-noflip`` and ``-flip``, e.g. ``"front-up-noflip"``. The arm branch is
         that of the wrist point (wrist centre, or where axes 5 and 6 meet), with S a point of axis 1
-        (and with a shoulder offset a1, front puts the shoulder between axis 1 and the wrist point);
+        (and with a shoulder offset a1, front puts the shoulder between axis 1 and the wrist point;
+        without one, front is the side of axis 1 the wrist point reaches to at q = 0, so that a UR's
+        zero pose and its work pose (0, -90, 90, -90, -90, 0) deg are front; up bends the elbow as it
+        is with the elbow above the line while the wrist is in front of the shoulder, kept where the
+        wrist passes over it, so that a label stays one continuous shape);
         the two wrist solutions differ in q5, ``noflip`` being the one with ``q5 - phi`` in
         [-pi, 0], where phi is the q5 midway between them (0 for the PUMA, so its noflip has
         q5 <= 0). For the PUMA 560 these are the Robotics Toolbox's ``ikine_a`` configurations with
