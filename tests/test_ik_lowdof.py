@@ -147,7 +147,9 @@ class _one:
 
 def test_pitch_labels_follow_the_geometry():
     """front: the tool point on the side n = h1 x h2 points to; up: the elbow above the line from
-    axis 2 to axis 4 (towards +h1); every solution's labels checked from its own frames."""
+    axis 2 to axis 4 (towards +h1, these arms stand on the floor) while axis 4 is on the tool point's
+    side of axis 2, the same bend where it passes over the shoulder (a label stays one continuous arm
+    shape); every solution's labels checked from its own frames."""
     rng = np.random.default_rng(3)
     for convention in ("mdh", "dh"):
         for _ in range(6):
@@ -164,14 +166,18 @@ def test_pitch_labels_follow_the_geometry():
             n = np.cross(h1, h2)
             side = np.einsum("...i,...i->...", T[:, None, :3, 3] - F[..., k, :3, 3], n) * g.front
             up_dir = np.einsum("...i,...i->...", np.cross(W - S2, E - S2), h2)   # E left of S2 -> W about h2
-            out = np.einsum("...i,...i->...", W - S2, n)
+            ahead = np.einsum("...i,...i->...", W - S2, n)     # axis 4 beside axis 2, along n
+            out = side * g.front                                  # the tool point beside axis 1, along n
             front = np.array([1, 1, -1, -1]) > 0
             up = np.array([1, -1, 1, -1]) > 0
-            ok = sol.valid & (np.abs(side) > 1e-6) & (np.abs(out) > 1e-6)
+            ok = sol.valid & (np.abs(side) > 1e-6) & (np.abs(up_dir) > 1e-9)
             assert np.all((side > 0) == front, where=ok)
-            # in the plane with basis (n, h1) (normal h2): E above the line S2 -> W iff
-            # cross(W - S2, E - S2) . h2 has the sign of (W - S2) . n
+            # in the plane with basis (n, h1) (normal h2): the elbow bent up iff cross(W - S2, E - S2) . h2
+            # has the sign of the side of axis 1 the tool point is on; where axis 4 is on that side of axis 2
+            # too, that is E above the line S2 -> W
             assert np.all((up_dir * out > 0) == up, where=ok)
+            assert np.all((up_dir * ahead > 0) == up, where=ok & (ahead * out > 0))
+            assert (ok & (ahead * out > 0)).sum() > 0.5 * ok.sum()
 
 
 def test_pose_random_arms_4_and_5():

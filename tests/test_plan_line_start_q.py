@@ -79,7 +79,7 @@ def test_a_closed_form_arm_keeps_the_branch_of_start_q():
     label = sol.branches[int(np.argmin(np.abs(kd.wrap_angle(np.asarray(sol.q) - q)).max(axis=1)))]
     b = kd.fk(ur, q)[:3, 3] + [0.05, 0.05, 0.0]
     plan = kd.plan_line(ur, None, b, start_q=q, duration=1.0)
-    assert plan.branch == label == "back-up-noflip" and "start_q" in plan.branch_reason
+    assert plan.branch == label == "front-up-noflip" and "start_q" in plan.branch_reason   # a UR work pose: front-up
     np.testing.assert_allclose(plan.start.q, q, atol=1e-12)
     F = kd.fk(ur, plan.trajectory.sample(np.linspace(0, 1, 51))[0])
     assert _on_line(F, kd.fk(ur, q)[:3, 3], b)[0].max() < 1e-9

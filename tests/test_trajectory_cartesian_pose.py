@@ -216,8 +216,9 @@ def test_plan_line_on_a_6_joint_arm():
     assert plan.kind == "line" and plan.branch in kd.ik(robot, A).branches
     assert plan.trajectory.hand_peaks()[0] == pytest.approx(0.25, rel=1e-9)
     np.testing.assert_allclose(fk(robot, plan.qf)[:3, :3], B[:3, :3], atol=1e-9)
-    named = kd.plan_line(robot, A, B, branch="back-up-noflip", vmax=0.5)
-    assert named.branch == "back-up-noflip" and named.branch_reason == "as given"
+    # the UR's work-pose shape (q1 near 0, elbow up: front-up since front is the side its zero pose reaches to)
+    named = kd.plan_line(robot, A, B, branch="front-up-noflip", vmax=0.5)
+    assert named.branch == "front-up-noflip" and named.branch_reason == "as given"
     assert named.trajectory.peaks(1)[0].max() == pytest.approx(0.5, rel=1e-6)
     with pytest.raises(InputError, match="pose labels"):
         kd.plan_line(robot, A, B, branch="front-up")
