@@ -25,7 +25,10 @@ The schema (a public contract, see the README and docs/conventions.md)::
 Optional keys beyond that: per link ``theta`` (fixed angle, used by prismatic joints), ``viscous``,
 ``coulomb`` (a number, or ``[negative, positive]`` when the directions differ), ``motor_inertia``,
 ``gear_ratio``, ``velocity_limit`` and ``effort_limit`` (the joint's rated speed and torque),
-``name`` and ``joint_name`` (the joint's own name, as a URDF file names it); a ``[base]`` table (same
+``name`` and ``joint_name`` (the joint's own name, as a URDF file names it) and ``frame`` (the link's
+own frame in its joint frame, as a URDF link has it: an inline table of the forms of ``[tool]``,
+``frame = {xyz = [0.0, 0.0, 0.1], rpy = [1.5707963267948966, 0.0, 0.0]}``); top-level ``world_name`` and
+``tool_name`` (the names of the world and tool frames, a URDF's root and tip links); a ``[base]`` table (same
 forms as ``[tool]``) and a ``[payload]`` table (``mass``, ``com`` and ``inertia``, by default a point
 mass at the tool point). Unknown keys are errors. Every error is a :class:`ConfigError` with one line
 that names the file, the table and the key, e.g. ``my_arm.toml: link 2: mass must be >= 0, got -1``.
@@ -56,10 +59,11 @@ class ConfigError(InputError):
     """A robot description is invalid. The one-line message names the file, the table and the key."""
 
 
-_TOP_KEYS = ("name", "convention", "angle_unit", "gravity", "link", "tool", "base", "payload")
+_TOP_KEYS = ("name", "convention", "angle_unit", "gravity", "world_name", "tool_name", "link", "tool", "base",
+             "payload")
 _LINK_KEYS = ("alpha", "a", "d", "offset", "joint", "direction", "limits", "mass", "com", "inertia", "theta",
               "viscous", "coulomb", "motor_inertia", "gear_ratio", "velocity_limit", "effort_limit", "name",
-              "joint_name")
+              "joint_name", "frame")
 _DH_KEYS = ("alpha", "a", "theta", "d")
 _FRAME_KEYS = _DH_KEYS + ("convention", "xyz", "rpy", "matrix")
 _PAYLOAD_KEYS = ("mass", "com", "inertia")
@@ -358,8 +362,14 @@ def _robot(ctx, data, default_name) -> Robot:
     tool = _frame(ctx, data["tool"], "tool") if "tool" in data else None
     base = _frame(ctx, data["base"], "base") if "base" in data else None
     payload = _payload(ctx, data["payload"]) if "payload" in data else None
+    names = {}
+    for key in ("world_name", "tool_name"):
+        if key in data:
+            if not isinstance(data[key], str):
+                ctx.fail(None, f"{key} must be a string, got {_show(data[key])}")
+            names[key] = data[key]
     return Robot(links, convention=convention, tool=tool, base=base, gravity=gravity, name=name,
-                 payload=payload)
+                 payload=payload, **names)
 
 
 def _link(ctx, i, t) -> Link:
@@ -415,6 +425,11 @@ def _link(ctx, i, t) -> Link:
         if not isinstance(t["joint_name"], str):
             ctx.fail(where, f"joint_name must be a string, got {_show(t['joint_name'])}")
         kw["joint_name"] = t["joint_name"]
+    if "frame" in t:  # the link's own frame (a URDF link's) in its joint frame: the forms of [tool]
+        if not isinstance(t["frame"], dict):
+            ctx.fail(where, f"frame must be a table (frame = {{xyz = [x, y, z], rpy = [r, p, y]}}), "
+                     f"got {_show(t['frame'])}")
+        kw["frame"] = _frame(ctx, t["frame"], f"{where}: frame")
     link = Link(**kw, name=where)  # ModelError messages then start with "link i:"
     return link if name == where else link.replace(name=name)
 

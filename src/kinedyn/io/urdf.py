@@ -21,7 +21,7 @@ from xml.sax.saxutils import escape, quoteattr
 
 import numpy as np
 
-from ..transforms import dh_matrix, matrix_to_rpy
+from ..transforms import dh_matrix, invert, matrix_to_rpy
 
 
 def _num(x) -> str:
@@ -35,18 +35,33 @@ def _vec(v) -> str:
     return " ".join(_num(x) for x in v)
 
 
+def _dust(v, tol=1e-15):
+    """``v`` with rounding dust of frame changes (below ``tol``: 1e-17 m, 6e-17 rad) written as 0."""
+    v = np.asarray(v, dtype=float)
+    return np.where(np.abs(v) < tol, 0.0, v)
+
+
+def _axis(v) -> str:
+    """A unit axis; its whole components (0, 1, -1) written as such ("0 0 1")."""
+    v = _dust(v)
+    return " ".join(str(int(x)) if x in (0.0, 1.0, -1.0) else _num(x) for x in v)
+
+
 def _origin(T) -> str:
     T = np.asarray(T, dtype=float)
-    return f'<origin xyz="{_vec(T[:3, 3])}" rpy="{_vec(matrix_to_rpy(T[:3, :3]))}"/>'
+    return f'<origin xyz="{_vec(_dust(T[:3, 3]))}" rpy="{_vec(_dust(matrix_to_rpy(T[:3, :3])))}"/>'
 
 
 def _inertial(mass, com, inertia, R=None, indent="    ") -> list[str]:
-    """An <inertial> block; ``R`` rotates the inertia's axes into the link (rpy of the origin)."""
-    rpy = np.zeros(3) if R is None else matrix_to_rpy(R)
+    """An <inertial> block; ``R`` (3, 3) rotates the inertia's axes into the link's, so the tensor is
+    written in the link's axes (``<origin rpy="0 0 0">``, as description packages write it)."""
     I = np.asarray(inertia, dtype=float)
+    if R is not None:
+        I = R @ I @ R.T
+        I = _dust(0.5 * (I + I.T), 1e-14 * max(float(np.max(np.abs(I))), 1e-300))
     return [
         f"{indent}<inertial>",
-        f'{indent}  <origin xyz="{_vec(com)}" rpy="{_vec(rpy)}"/>',
+        f'{indent}  <origin xyz="{_vec(_dust(com))}" rpy="0 0 0"/>',
         f'{indent}  <mass value="{_num(mass)}"/>',
         f'{indent}  <inertia ixx="{_num(I[0, 0])}" ixy="{_num(I[0, 1])}" ixz="{_num(I[0, 2])}" '
         f'iyy="{_num(I[1, 1])}" iyz="{_num(I[1, 2])}" izz="{_num(I[2, 2])}"/>',
@@ -74,16 +89,41 @@ def _unique(wanted, fallback, taken) -> list[str]:
     return out
 
 
-def _names(robot) -> tuple[list[str], list[str]]:
-    """The URDF link and joint names of the arm's links: each link's ``name`` and ``joint_name`` as they
-    are where they can be (a URDF read by kinedyn gets its own names back), else ``link_i`` and
-    ``joint_i``; never one of the names the export gives its fixed frames."""
+def _names(robot, merged_tool) -> tuple[str, str, list[str], list[str]]:
+    """The URDF names of the world (root) link, the tool link and the arm's links and joints: the robot's
+    ``world_name``, ``tool_name`` and each link's ``name`` and ``joint_name`` as they are where they can be
+    (a URDF read by kinedyn gets its own names back), else ``world``, ``tool``, ``link_i`` and ``joint_i``;
+    never one of the names the export gives its own fixed frames; a link keeps its name before the world
+    and the tool do. ``merged_tool``: the tool is the last
+    link (it keeps that link's name)."""
     n = robot.dof
-    links = _unique([lk.name for lk in robot.links], "link_{}",
-                    {"world", "base_link", "tool"} | {f"frame_{i}" for i in range(1, n + 1)})
+    frames = {f"frame_{i}" for i in range(1, n + 1)}
+    taken = set(frames) | ({"base_link"} if not robot.world_name else set())
+    # kinedyn's own names are kept from the links; the robot's own world and tool names come after them
+    world = _unique(["world"], "world", taken)[0] if not robot.world_name else None
+    tool = _unique(["tool"], "tool", taken)[0] if not (merged_tool or robot.tool_name) else None
+    links = _unique([lk.name for lk in robot.links], "link_{}", taken)
+    if world is None:
+        world = _unique([robot.world_name], "world", taken)[0]
+    if tool is None and not merged_tool:
+        tool = _unique([robot.tool_name], "tool", taken)[0]
     joints = _unique([lk.joint_name for lk in robot.links], "joint_{}",
-                     {"base_joint", "tool_joint"} | {f"frame_{i}_joint" for i in range(1, n + 1)})
-    return links, joints
+                     {"base_joint", "tool_joint"} | {f"{f}_joint" for f in frames})
+    return world, tool, links, joints
+
+
+def _own(lk) -> np.ndarray:
+    """Link ``lk``'s own frame (4, 4) in its joint frame: ``lk.frame``, or the joint frame itself."""
+    return np.eye(4) if lk.frame is None else np.asarray(lk.frame.matrix, dtype=float)
+
+
+def _merges_tool(robot) -> bool:
+    """True when the tool frame is the last link's own frame under the same name (a URDF whose tip is the
+    last moving joint's child): the export then writes no separate tool link."""
+    lk = robot.links[-1]
+    if robot.convention != "mdh" or not robot.tool_name or robot.tool_name != lk.name or robot.payload:
+        return False
+    return bool(np.allclose(invert(_own(lk)) @ robot.T_tool, np.eye(4), rtol=0, atol=1e-12))
 
 
 def to_urdf(robot) -> str:
@@ -91,16 +131,20 @@ def to_urdf(robot) -> str:
 
     Links: ``world`` -> (fixed, the robot's base pose) ``base_link`` -> ``link_1`` ... ``link_n``
     -> (fixed) ``tool``, plus ``frame_i`` for standard DH link frames (the tool then hangs from
-    ``frame_n``, the frame kinedyn's tool is given in); the links are named after the robot's links
-    where their names are plain URDF names (an arm read from URDF keeps its own). Joints are named
-    after each link's ``joint_name`` in the same way, else ``joint_1`` ... ``joint_n``; they are
-    "revolute" (with limits), "continuous" (revolute without limits) or
-    "prismatic" (without limits written as +-1e3 m). Viscous and Coulomb friction go to
+    ``frame_n``, the frame kinedyn's tool is given in). Names: the root link is the robot's
+    ``world_name`` and the tool link its ``tool_name`` where it has them; with a ``world_name`` there is no
+    ``base_link`` (the base pose is in the first joint's origin), so a URDF read by kinedyn gets its root,
+    tip, link and joint names back and nothing else. The links are named after the robot's links where
+    their names are plain URDF names, each at the link's own ``frame`` (a URDF link's own pose) where it
+    has one, else at its joint frame. Joints are named after each link's ``joint_name`` in the same way,
+    else ``joint_1`` ... ``joint_n``; they are "revolute" (with limits), "continuous" (revolute without
+    limits) or "prismatic" (without limits written as +-1e3 m). Viscous and Coulomb friction go to
     ``<dynamics damping friction>``; a payload is the ``tool`` link's inertial.
     Every number is written with full precision (``repr``), so a parser gets the same model.
     """
     mdh = robot.convention == "mdh"
-    names, joint_names = _names(robot)
+    merged_tool = _merges_tool(robot)
+    world, tool, names, joint_names = _names(robot, merged_tool)
     links = robot.links
     title = escape(robot.name).replace("--", "- -")  # "--" may not appear in an XML comment
     out = ['<?xml version="1.0"?>',
@@ -108,14 +152,17 @@ def to_urdf(robot) -> str:
            f"({'modified' if mdh else 'standard'} DH). URDF has no gravity: this arm was "
            f"modelled with gravity {_vec(robot.gravity)} m/s^2 in the world frame. -->",
            f"<robot name={quoteattr(robot.name)}>",
-           '  <link name="world"/>',
-           '  <joint name="base_joint" type="fixed">',
-           '    <parent link="world"/>',
-           '    <child link="base_link"/>',
-           f"    {_origin(robot.T_world_base)}",
-           "  </joint>",
-           '  <link name="base_link"/>']
-    parent = "base_link"
+           f"  <link name={quoteattr(world)}/>"]
+    if robot.world_name:  # the root link is the world: the base pose goes into the first joint's origin
+        parent, P = world, np.asarray(robot.T_world_base, dtype=float)
+    else:
+        out += ['  <joint name="base_joint" type="fixed">',
+                f"    <parent link={quoteattr(world)}/>",
+                '    <child link="base_link"/>',
+                f"    {_origin(robot.T_world_base)}",
+                "  </joint>",
+                '  <link name="base_link"/>']
+        parent, P = "base_link", np.eye(4)
     for i, lk in enumerate(links):
         name = names[i]
         rev = lk.is_revolute
@@ -125,8 +172,11 @@ def to_urdf(robot) -> str:
             alpha, a = (links[i - 1].alpha, links[i - 1].a) if i > 0 else (0.0, 0.0)
         th0 = lk.theta + (lk.offset if rev else 0.0)
         d0 = lk.d + (0.0 if rev else lk.offset)
-        # parent joint frame -> this joint frame at q = 0: Rx(alpha) Tx(a) Rz(theta0) Tz(d0)
-        T = dh_matrix(alpha, a, th0, d0, "mdh")
+        # the parent link -> joint frame i -1 (P), then -> joint frame i at q = 0: Rx(alpha) Tx(a)
+        # Rz(theta0) Tz(d0), then -> the link's own frame (F, on the joint axis)
+        F = _own(lk)
+        T = P @ dh_matrix(alpha, a, th0, d0, "mdh") @ F
+        axis = lk.direction * F[2, :3]  # the joint's z axis in the link's own frame
         if rev:
             kind = "revolute" if lk.limits is not None else "continuous"
         else:
@@ -135,8 +185,8 @@ def to_urdf(robot) -> str:
                 f"    <parent link={quoteattr(parent)}/>",
                 f"    <child link={quoteattr(name)}/>",
                 f"    {_origin(T)}",
-                '    <axis xyz="0 0 1"/>' if lk.direction > 0 else
-                '    <axis xyz="0 0 -1"/> <!-- direction = -1: the joint turns the other way -->']
+                f'    <axis xyz="{_axis(axis)}"/>' if lk.direction > 0 else
+                f'    <axis xyz="{_axis(axis)}"/> <!-- direction = -1: the joint turns the other way -->']
         effort = 0.0 if lk.effort_limit is None else lk.effort_limit
         velocity = 0.0 if lk.velocity_limit is None else lk.velocity_limit
         unknown = [what for what, v in (("effort", lk.effort_limit), ("velocity", lk.velocity_limit))
@@ -157,20 +207,18 @@ def to_urdf(robot) -> str:
             out.append(f'    <dynamics damping="{_num(lk.viscous)}" friction="{_num(max(neg, pos))}"/>' + note)
         out.append("  </joint>")
         out.append(f"  <link name={quoteattr(name)}>")
+        # link i's DH frame in the link's own frame (joint frame -> DH frame: none for modified DH)
+        L = invert(F) if mdh else invert(F) @ dh_matrix(lk.alpha, lk.a, 0.0, 0.0, "dh")
         if lk.inertial is not None:
             I = lk.inertial
-            if mdh:
-                out += _inertial(I.mass, I.com, I.inertia)
-            else:
-                F = dh_matrix(lk.alpha, lk.a, 0.0, 0.0, "dh")  # joint frame -> link i's DH frame
-                out += _inertial(I.mass, F[:3, :3] @ I.com + F[:3, 3], I.inertia, R=F[:3, :3])
+            R = None if np.array_equal(L[:3, :3], np.eye(3)) else L[:3, :3]
+            out += _inertial(I.mass, L[:3, :3] @ I.com + L[:3, 3], I.inertia, R=R)
         out.append("  </link>")
         if not mdh:
-            F = dh_matrix(lk.alpha, lk.a, 0.0, 0.0, "dh")
             out += [f'  <joint name="frame_{i + 1}_joint" type="fixed">',
                     f"    <parent link={quoteattr(name)}/>",
                     f'    <child link="frame_{i + 1}"/>',
-                    f"    {_origin(F)}",
+                    f"    {_origin(L)}",
                     "  </joint>",
                     f'  <link name="frame_{i + 1}"/>']
         if lk.motor_inertia or lk.gear_ratio != 1.0:
@@ -184,17 +232,22 @@ def to_urdf(robot) -> str:
                     f"{_num(lk.motor_inertia * lk.gear_ratio ** 2)} kg m^2 at the joint; URDF has no "
                     "field for it (Pinocchio: model.armature, MuJoCo: joint armature) -->",
                     "  </transmission>"]
-        parent = name
-    # tool: from the last link's frame (link_n, or frame_n for standard DH)
+        parent, P = name, invert(F)
+    # tool: from the last link's frame (its own frame, or frame_n for standard DH)
+    if merged_tool:
+        out += ["</robot>", ""]
+        return "\n".join(out)
     T_tool = np.asarray(robot.T_tool, dtype=float)
-    if not mdh:
+    if mdh:
+        T_tool = P @ T_tool
+    else:
         parent = f"frame_{len(links)}"
     out += ['  <joint name="tool_joint" type="fixed">',
             f"    <parent link={quoteattr(parent)}/>",
-            '    <child link="tool"/>',
+            f"    <child link={quoteattr(tool)}/>",
             f"    {_origin(T_tool)}",
             "  </joint>",
-            '  <link name="tool">']
+            f"  <link name={quoteattr(tool)}>"]
     if robot.payload is not None:
         P = robot.payload
         out += _inertial(P.mass, P.com, P.inertia)

@@ -23,8 +23,10 @@ declarations and entities (so no entity expansion and no external files), and bu
   that does to the dynamics (the mass is included as fixed; a ``<mimic>`` of a chain joint does not move
   with it, and the coupling's torque on that joint is not modelled), but links that keep one pose on a
   chain link whatever q is move with it exactly (``URDFArm.followers``);
-- link names: DH link i is named after the child link of the chain's joint i, and its
-  ``joint_name`` is joint i's name (the URDF export writes both back);
+- names and frames: DH link i is named after the child link of the chain's joint i, its
+  ``joint_name`` is joint i's name and its ``frame`` is that URDF link's frame in the DH frame; the
+  robot's ``world_name`` and ``tool_name`` are the root and tip links (the URDF export writes all of
+  them back, each link at its own frame);
 - ``robot.source`` (:class:`kinedyn.model.RobotSource`): the file, the chain root to tip, whether
   the tip was given, the joint names and the notes, so the arm says where it came from.
 
@@ -518,11 +520,12 @@ def _build(rd, root_el, links, joints, root, path, tip_given) -> URDFArm:
                 if v < 0:
                     rd.fail(dyn, what, f"<dynamics {key}> must be >= 0, got {v:g}")
         rev = j.kind != "prismatic"
+        own = _own_frame(link_frames[j.child][1], rev)
         out.append(Link(alpha=alpha, a=a, d=d, offset=theta if rev else 0.0, theta=0.0 if rev else theta,
                         joint="revolute" if rev else "prismatic", direction=directions[k - 1], limits=limits,
                         inertial=inertials[k - 1], viscous=viscous, coulomb=coulomb,
                         gear_ratio=_reduction(rd, root_el, j.name), name=j.child, joint_name=j.name,
-                        velocity_limit=rated["velocity"], effort_limit=rated["effort"]))
+                        velocity_limit=rated["velocity"], effort_limit=rated["effort"], frame=own))
     has_mass = any(inertial is not None for inertial in inertials)
     rd.notes += follower_notes(links, joints, moving, mimics, values, tops, followers)
     rd.notes += held_notes(rd, links, joints, children, root, moving, body, mimics, held, has_mass)
@@ -544,7 +547,7 @@ def _build(rd, root_el, links, joints, root, path, tip_given) -> URDFArm:
     source = RobotSource("urdf", file=rd.source, chain=chain, tip_given=tip_given,
                          joints=tuple(j.name for j in moving), notes=tuple(rd.notes))
     robot = Robot(out, convention="mdh", tool=_xyz_rpy(fit.tool), base=_xyz_rpy(fit.base), name=name,
-                  source=source)
+                  source=source, world_name=root, tool_name=tip)
     return URDFArm(robot=robot, joints=tuple(j.name for j in moving), root=root, tip=tip,
                    link_frames=link_frames, notes=tuple(rd.notes), source=rd.source, held=held,
                    followers={name: (moving[k - 1].child if k else root) for name, k in followers.items()})
@@ -564,6 +567,17 @@ def _xyz_rpy(T):
         return Frame.identity()
     frame = Frame.from_xyz_rpy(T[:3, 3] + 0.0, matrix_to_rpy(T[:3, :3]) + 0.0)  # + 0.0: no -0
     return frame if np.allclose(frame.matrix, T, rtol=0, atol=1e-15) else Frame.from_matrix(T)
+
+
+def _own_frame(T, revolute):
+    """The URDF link's frame in its DH joint frame as a Frame (``Link.frame``), rounding dust (1e-17)
+    set to zero; None where it is the DH frame itself. A revolute joint's child link has its origin on
+    the joint axis (x = y = 0): set so, where axes taken as parallel moved the DH axis (by the angle the
+    warning gives)."""
+    T = np.where(np.abs(T) < 1e-14, 0.0, T)
+    if revolute:
+        T[:2, 3] = 0.0
+    return None if np.array_equal(T, np.eye(4)) else _xyz_rpy(T)
 
 
 def _reduction(rd, root_el, joint) -> float:

@@ -9,6 +9,7 @@ from dataclasses import InitVar, dataclass, field
 import numpy as np
 
 from ._validate import ModelError, finite_array, finite_float, name_text, readonly
+from .frame import Frame
 
 JOINT_TYPES = ("revolute", "prismatic")
 INERTIA_MODELS = ("isotropic", "rod", "cylinder", "tensor")
@@ -206,6 +207,15 @@ class Link:
         The joint's own name, where it has one apart from the link's (a URDF ``<joint name=>``, kept
         by the import and written back by the URDF export and the TOML writer); "" (default): none,
         the export calls it ``joint_i``.
+    frame : Frame or None
+        Where the link's own frame (the one ``name`` names: a URDF link frame, which need not be the
+        DH frame) sits in its *joint frame* (z along the joint axis, origin on it; for modified DH the
+        link's DH frame; see :mod:`kinedyn.model.chain`), as a :class:`kinedyn.model.Frame`. Kept by
+        the URDF import and written back by the URDF export (the link is exported at this frame, so a
+        URDF link keeps its name and its pose) and the TOML writer; None (default): the joint frame
+        itself. A revolute joint's frame has its origin on the joint axis (x = y = 0 in the joint
+        frame, to 1e-9 m), as URDF puts a joint at its child link's origin. Kinematics and dynamics
+        do not use it.
     """
 
     alpha: float = 0.0
@@ -226,6 +236,7 @@ class Link:
     velocity_limit: float | None = None
     effort_limit: float | None = None
     joint_name: str = ""
+    frame: Frame | None = None
 
     def __post_init__(self):
         name_text(self.name, "link name")
@@ -272,6 +283,16 @@ class Link:
             object.__setattr__(self, "limits", (lo, hi))
         if self.inertial is not None and not isinstance(self.inertial, Inertial):
             raise ModelError(f"{where}: inertial must be an Inertial, got {type(self.inertial).__name__}")
+        if self.frame is not None:
+            if not isinstance(self.frame, Frame):
+                raise ModelError(f"{where}: frame must be a Frame, got {type(self.frame).__name__}")
+            if self.frame.is_identity:  # the joint frame itself
+                object.__setattr__(self, "frame", None)
+                return
+            x, y = self.frame.matrix[:2, 3]
+            if self.joint == "revolute" and max(abs(x), abs(y)) > 1e-9:
+                raise ModelError(f"{where}: frame: its origin must lie on the joint axis (x = y = 0 in the joint "
+                                 f"frame), got x = {x:.6g}, y = {y:.6g} m")
 
     @property
     def coulomb_pair(self) -> tuple[float, float]:
@@ -296,7 +317,8 @@ class Link:
     def _key(self):
         return (self.alpha, self.a, self.d, self.offset, self.joint, self.limits, self.inertial,
                 self.theta, self.viscous, self.coulomb, self.motor_inertia, self.gear_ratio, self.name,
-                self.coulomb_negative, self.direction, self.velocity_limit, self.effort_limit, self.joint_name)
+                self.coulomb_negative, self.direction, self.velocity_limit, self.effort_limit, self.joint_name,
+                self.frame)
 
     def __eq__(self, other):
         if not isinstance(other, Link):

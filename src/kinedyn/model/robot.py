@@ -11,9 +11,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from .._checks import MAX_JOINTS
-from ..transforms import dh_matrix, matrix_to_rpy, xyz_rpy_to_matrix
-from ._validate import ModelError, finite_array, finite_float, name_text, readonly
+from ._validate import ModelError, finite_array, name_text, readonly
 from .chain import joint_frames
+from .frame import Frame, _as_frame
 from .link import Inertial, Link
 from .source import RobotSource
 
@@ -29,76 +29,6 @@ _TOOLBOX_NAMES = {
     "manipulability": "kd.manipulability(robot, q)", "plot": "kd.viz.plot_arm(robot, q)",
     "n": "robot.dof", "qlim": "robot.joint_limits",
 }
-
-
-@dataclass(frozen=True, eq=False)
-class Frame:
-    """A fixed transform (the tool or the base), remembering how it was written.
-
-    Build it with :meth:`from_dh`, :meth:`from_xyz_rpy` or :meth:`from_matrix`; ``.matrix`` is
-    the (4, 4) pose.
-    """
-
-    kind: str
-    values: tuple
-    matrix: np.ndarray
-
-    @classmethod
-    def identity(cls) -> Frame:
-        """No transform (kind "identity")."""
-        return cls("identity", (), readonly(np.eye(4)))
-
-    @classmethod
-    def from_dh(cls, alpha=0.0, a=0.0, theta=0.0, d=0.0, convention="mdh", where="tool") -> Frame:
-        """One more DH row: MDH ``Rx(alpha) Tx(a) Rz(theta) Tz(d)`` (or standard DH)."""
-        vals = tuple(finite_float(v, f"{where}: {k}") for k, v in
-                     zip(("alpha", "a", "theta", "d"), (alpha, a, theta, d), strict=True))
-        return cls("dh", vals + (convention,), readonly(dh_matrix(*vals, convention=convention)))
-
-    @classmethod
-    def from_xyz_rpy(cls, xyz=(0.0, 0.0, 0.0), rpy=(0.0, 0.0, 0.0), where="tool") -> Frame:
-        """Translation and URDF roll-pitch-yaw, ``R = Rz(yaw) Ry(pitch) Rx(roll)``."""
-        p = finite_array(xyz, (3,), f"{where}: xyz")
-        r = finite_array(rpy, (3,), f"{where}: rpy")
-        return cls("xyz", (tuple(p.tolist()), tuple(r.tolist())), readonly(xyz_rpy_to_matrix(p, r)))
-
-    @classmethod
-    def from_matrix(cls, T, where="tool") -> Frame:
-        """A rigid transform given as a (4, 4) matrix (checked to be a rotation and translation)."""
-        T = finite_array(T, (4, 4), where)
-        R = T[:3, :3]
-        if not (np.allclose(R @ R.T, np.eye(3), atol=1e-9) and np.linalg.det(R) > 0
-                and np.allclose(T[3], [0, 0, 0, 1])):
-            raise ModelError(f"{where}: matrix must be a rigid transform (rotation + translation)")
-        return cls("matrix", (), T)
-
-    def as_xyz_rpy(self) -> tuple[list[float], list[float]]:
-        if self.kind == "identity":
-            return [0.0, 0.0, 0.0], [0.0, 0.0, 0.0]
-        if self.kind == "xyz":
-            return list(self.values[0]), list(self.values[1])
-        return self.matrix[:3, 3].tolist(), matrix_to_rpy(self.matrix[:3, :3]).tolist()
-
-    @property
-    def is_identity(self) -> bool:
-        return bool(np.array_equal(self.matrix, np.eye(4)))
-
-    def __eq__(self, other):
-        if not isinstance(other, Frame):
-            return NotImplemented
-        return self.kind == other.kind and self.values == other.values and np.array_equal(
-            self.matrix, other.matrix)
-
-    def __hash__(self):
-        return hash((self.kind, self.values, self.matrix.tobytes()))
-
-
-def _as_frame(value, where: str) -> Frame:
-    if value is None:
-        return Frame.identity()
-    if isinstance(value, Frame):
-        return value
-    return Frame.from_matrix(value, where=where)
 
 
 @dataclass(frozen=True, eq=False)
@@ -124,6 +54,11 @@ class Robot:
         Where the robot came from (a URDF file with its chain, tip and import notes; a TOML file; a
         built-in arm), set by :func:`kinedyn.load_robot`; None for a robot built in code. Not part of
         equality.
+    world_name, tool_name : str
+        The names of the world frame and the tool frame, where they have their own (a URDF's root
+        link and tip link, ``base_link`` and ``tool0``: kept by the import, written back by the URDF
+        export and the TOML writer); "" (default): none, the export calls them ``world`` and ``tool``.
+        Part of equality, as the links' names are.
 
     Attributes ``alpha, a, d, theta, offset`` are (n,) arrays of the DH columns, ``direction`` an
     (n,) float array of +1 and -1 (the DH joint variable is ``offset + direction * q``, see
@@ -141,6 +76,8 @@ class Robot:
     name: str = "robot"
     payload: Inertial | None = None
     source: RobotSource | None = None
+    world_name: str = ""
+    tool_name: str = ""
 
     def __post_init__(self):
         if self.convention not in CONVENTIONS:
@@ -160,6 +97,10 @@ class Robot:
         object.__setattr__(self, "base", _as_frame(self.base, "base"))
         object.__setattr__(self, "gravity", finite_array(self.gravity, (3,), "gravity"))
         object.__setattr__(self, "name", name_text(str(self.name), "name"))
+        for key in ("world_name", "tool_name"):
+            if not isinstance(getattr(self, key), str):
+                raise ModelError(f"{key} must be a string, got {getattr(self, key)!r}")
+            name_text(getattr(self, key), key)
         if self.payload is not None and not isinstance(self.payload, Inertial):
             raise ModelError("payload must be an Inertial")
         if self.source is not None and not isinstance(self.source, RobotSource):
@@ -354,7 +295,7 @@ class Robot:
     # -- equality --------------------------------------------------------------------------------
     def _key(self):  # source (where it came from) is not part of what the robot is
         return (self.links, self.convention, self.tool, self.base, self.gravity.tobytes(), self.name,
-                self.payload)
+                self.payload, self.world_name, self.tool_name)
 
     def __eq__(self, other):
         if not isinstance(other, Robot):

@@ -1,0 +1,80 @@
+"""A fixed transform (a robot's tool or base, a link's own frame), remembering how it was written."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..transforms import dh_matrix, matrix_to_rpy, xyz_rpy_to_matrix
+from ._validate import ModelError, finite_array, finite_float, readonly
+
+
+@dataclass(frozen=True, eq=False)
+class Frame:
+    """A fixed transform (the tool or the base), remembering how it was written.
+
+    Build it with :meth:`from_dh`, :meth:`from_xyz_rpy` or :meth:`from_matrix`; ``.matrix`` is
+    the (4, 4) pose.
+    """
+
+    kind: str
+    values: tuple
+    matrix: np.ndarray
+
+    @classmethod
+    def identity(cls) -> Frame:
+        """No transform (kind "identity")."""
+        return cls("identity", (), readonly(np.eye(4)))
+
+    @classmethod
+    def from_dh(cls, alpha=0.0, a=0.0, theta=0.0, d=0.0, convention="mdh", where="tool") -> Frame:
+        """One more DH row: MDH ``Rx(alpha) Tx(a) Rz(theta) Tz(d)`` (or standard DH)."""
+        vals = tuple(finite_float(v, f"{where}: {k}") for k, v in
+                     zip(("alpha", "a", "theta", "d"), (alpha, a, theta, d), strict=True))
+        return cls("dh", vals + (convention,), readonly(dh_matrix(*vals, convention=convention)))
+
+    @classmethod
+    def from_xyz_rpy(cls, xyz=(0.0, 0.0, 0.0), rpy=(0.0, 0.0, 0.0), where="tool") -> Frame:
+        """Translation and URDF roll-pitch-yaw, ``R = Rz(yaw) Ry(pitch) Rx(roll)``."""
+        p = finite_array(xyz, (3,), f"{where}: xyz")
+        r = finite_array(rpy, (3,), f"{where}: rpy")
+        return cls("xyz", (tuple(p.tolist()), tuple(r.tolist())), readonly(xyz_rpy_to_matrix(p, r)))
+
+    @classmethod
+    def from_matrix(cls, T, where="tool") -> Frame:
+        """A rigid transform given as a (4, 4) matrix (checked to be a rotation and translation)."""
+        T = finite_array(T, (4, 4), where)
+        R = T[:3, :3]
+        if not (np.allclose(R @ R.T, np.eye(3), atol=1e-9) and np.linalg.det(R) > 0
+                and np.allclose(T[3], [0, 0, 0, 1])):
+            raise ModelError(f"{where}: matrix must be a rigid transform (rotation + translation)")
+        return cls("matrix", (), T)
+
+    def as_xyz_rpy(self) -> tuple[list[float], list[float]]:
+        if self.kind == "identity":
+            return [0.0, 0.0, 0.0], [0.0, 0.0, 0.0]
+        if self.kind == "xyz":
+            return list(self.values[0]), list(self.values[1])
+        return self.matrix[:3, 3].tolist(), matrix_to_rpy(self.matrix[:3, :3]).tolist()
+
+    @property
+    def is_identity(self) -> bool:
+        return bool(np.array_equal(self.matrix, np.eye(4)))
+
+    def __eq__(self, other):
+        if not isinstance(other, Frame):
+            return NotImplemented
+        return self.kind == other.kind and self.values == other.values and np.array_equal(
+            self.matrix, other.matrix)
+
+    def __hash__(self):
+        return hash((self.kind, self.values, self.matrix.tobytes()))
+
+
+def _as_frame(value, where: str) -> Frame:
+    if value is None:
+        return Frame.identity()
+    if isinstance(value, Frame):
+        return value
+    return Frame.from_matrix(value, where=where)

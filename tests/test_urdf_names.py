@@ -1,0 +1,179 @@
+"""URDF round trip of names and frames: a URDF read by kinedyn and exported again keeps its root link
+(``robot.world_name``), its tip link (``robot.tool_name``), every moving joint's name and every one of their
+child links' names *and poses* (``Link.frame``, the URDF link's own frame in its DH frame), and nothing of
+kinedyn's own (no ``world``, ``base_link`` or ``tool`` beside them). Oracles: Pinocchio's reader on the
+original file against Pinocchio's reader on the export (every kept link frame, rnea, 1e-10), and kinedyn's
+reader on both; the TOML robot file carries the same names and frames."""
+
+import re
+from pathlib import Path
+
+import numpy as np
+import pinocchio as pin
+import pytest
+from robots import pin_q, random_robot
+from test_urdf_import import TOL, assert_matches_pinocchio, pin_model, random_states
+
+import kinedyn
+from kinedyn.dynamics import rnea
+from kinedyn.io.config import ConfigError, robot_from_toml
+from kinedyn.io.robot_write import robot_to_toml
+from kinedyn.io.urdf import to_urdf
+from kinedyn.io.urdf_read import read_urdf, robot_from_urdf
+from kinedyn.model import Frame, ModelError
+
+DATA = Path(__file__).parent / "data"
+
+
+def renamed(name, **names):
+    """The text of tests/data/NAME.urdf with links renamed (old="new"), every quoted use of the name."""
+    text = (DATA / f"{name}.urdf").read_text()
+    for old, new in names.items():
+        text = re.sub(f'"{old}"', f'"{new}"', text)
+    return text
+
+
+# (file, renames applied in order, tip, expected root, expected tip)
+CASES = [
+    ("ur5e_ros2", {}, None, "world", "tool0"),
+    ("ur5e", {}, None, "base_link", "tool0"),
+    ("ur5e_ros2", {}, "flange", "world", "flange"),
+    ("kuka_kr6_like", {"base": "base_frame", "base_link": "base", "tool0": "ee_link"}, "ee_link", "base", "ee_link"),
+    ("abb_irb6700_like", {}, "flange", "base_link", "flange"),
+    ("panda", {}, "panda_hand", "panda_link0", "panda_hand"),
+    ("panda", {}, "panda_link7", "panda_link0", "panda_link7"),  # the tip is the last moving link
+    ("fr3_ros2", {}, "fr3_hand_tcp", "world", "fr3_hand_tcp"),
+    ("kinova_gen3_like", {}, "tool_frame", "base_link", "tool_frame"),
+    ("fanuc_m900ib_like", {}, None, "base_link", "tool0"),
+    ("scara_cobra_like", {}, None, "base_link", "tool0"),
+    ("gantry_xyz", {}, None, None, None),
+]
+
+
+def body_frames(model):
+    return {f.name for f in model.frames if f.type == pin.FrameType.BODY}
+
+
+@pytest.mark.parametrize("name, names, tip, root_name, tip_name", CASES)
+def test_export_keeps_root_tip_link_and_joint_names_and_their_frames(rng, name, names, tip, root_name, tip_name):
+    text = renamed(name, **names)
+    arm = robot_from_urdf(text, tip=tip)
+    robot = arm.robot
+    if root_name is not None:
+        assert (arm.root, arm.tip) == (root_name, tip_name)
+    assert (robot.world_name, robot.tool_name) == (arm.root, arm.tip)
+    kept = [arm.root] + [lk.name for lk in robot.links] + ([arm.tip] if arm.tip != robot.links[-1].name else [])
+    out = to_urdf(robot)
+    # Pinocchio reads the export with the same joints, and exactly the kept links
+    exported = pin.buildModelFromXML(out)
+    assert list(exported.names[1:]) == list(arm.joints)
+    assert body_frames(exported) == set(kept)
+    # kinedyn reads it back with the same root, tip, links and joints
+    back = robot_from_urdf(out)
+    assert (back.root, back.tip) == (arm.root, arm.tip) and back.joints == arm.joints
+    assert [lk.name for lk in back.robot.links] == [lk.name for lk in robot.links]
+    assert (back.robot.world_name, back.robot.tool_name) == (robot.world_name, robot.tool_name)
+    # every kept link where the original file has it: Pinocchio on the file against Pinocchio on the export
+    original = pin_model(text, arm)
+    d0, d1 = original.createData(), exported.createData()
+    q, qd, qdd = random_states(rng, robot, 10)
+    dynamics = robot.has_inertia
+    for s in range(len(q)):
+        q0, q1 = pin_q(original, q[s]), pin_q(exported, q[s])
+        pin.framesForwardKinematics(original, d0, q0)
+        pin.framesForwardKinematics(exported, d1, q1)
+        for link in kept:
+            np.testing.assert_allclose(d1.oMf[exported.getFrameId(link, pin.FrameType.BODY)].homogeneous,
+                                       d0.oMf[original.getFrameId(link, pin.FrameType.BODY)].homogeneous,
+                                       rtol=0, atol=TOL, err_msg=link)
+        if dynamics:
+            np.testing.assert_allclose(pin.rnea(exported, d1, q1, qd[s], qdd[s]),
+                                       pin.rnea(original, d0, q0, qd[s], qdd[s]), rtol=0, atol=TOL)
+    # kinedyn on the export: every link frame and rnea as kinedyn on the file, and as Pinocchio on the export
+    poses, again = arm.link_poses(q), back.link_poses(q)
+    for link in kept:
+        np.testing.assert_allclose(again[link], poses[link], rtol=0, atol=TOL, err_msg=link)
+    if dynamics:
+        np.testing.assert_allclose(rnea(back.robot, q, qd, qdd), rnea(robot, q, qd, qdd), rtol=0, atol=TOL)
+    assert_matches_pinocchio(back, out, rng, count=5, dynamics=dynamics)
+    # the TOML robot file keeps the names and frames: the same export, bit for bit
+    toml = robot_to_toml(robot)
+    assert (f'world_name = "{arm.root}"' in toml) and (f'tool_name = "{arm.tip}"' in toml)
+    from_toml = robot_from_toml(toml)
+    assert from_toml == robot and to_urdf(from_toml) == out
+    # exported again from what was read back: the same names
+    assert body_frames(pin.buildModelFromXML(to_urdf(back.robot))) == set(kept)
+
+
+def test_ros_industrial_ur_frames_are_the_files_own_not_the_dh_frames(rng):
+    """UR's URDF frames are not its DH frames (base_link_inertia is turned by pi; the wrist frames by
+    rpy): the links carry their own frames, and the export writes UR's rpy back, not a DH layout."""
+    arm = read_urdf(DATA / "ur5e_ros2.urdf")
+    frames = [lk.frame for lk in arm.robot.links]
+    assert sum(f is not None for f in frames) >= 3
+    for f in frames:
+        if f is not None:
+            np.testing.assert_allclose(f.matrix[:2, 3], 0.0, atol=0)  # origin on the joint axis
+    out = to_urdf(arm.robot)
+    assert '<link name="base_link"/>' not in out and '<link name="world"/>' in out
+    assert '<link name="tool"' not in out and '<child link="tool0"/>' in out
+    assert '<joint name="base_joint"' not in out
+    # the first joint's origin is the file's base_link + base_link_inertia + shoulder_pan_joint origins
+    first = re.search(r'<joint name="shoulder_pan_joint".*?<origin xyz="([^"]*)" rpy="([^"]*)"/>', out, re.S)
+    np.testing.assert_allclose([float(v) for v in first.group(1).split()], [0, 0, 0.1625], atol=1e-15)
+    np.testing.assert_allclose(np.abs([float(v) for v in first.group(2).split()]), [0, 0, np.pi], atol=1e-15)
+
+
+def test_a_robot_without_names_is_written_as_before(rng):
+    robot = random_robot(rng, n=4)
+    assert robot.world_name == robot.tool_name == "" and all(lk.frame is None for lk in robot.links)
+    out = to_urdf(robot)
+    model = pin.buildModelFromXML(out)
+    assert body_frames(model) == {"world", "base_link", "link_1", "link_2", "link_3", "link_4", "tool"}
+    named = robot.replace(world_name="floor", tool_name="gripper")
+    model = pin.buildModelFromXML(to_urdf(named))
+    assert body_frames(model) == {"floor", "link_1", "link_2", "link_3", "link_4", "gripper"}
+    back = robot_from_urdf(to_urdf(named))
+    q = rng.uniform(-2, 2, (6, 4))
+    np.testing.assert_allclose(kinedyn.fk(back.robot, q), kinedyn.fk(robot, q), rtol=0, atol=TOL)
+
+
+def test_names_that_clash_fall_back():
+    """A world named like a link, a tool named like a link that cannot be it (a payload on the tool):
+    the links keep their names, the root and tool take ``world`` and ``tool``."""
+    robot = kinedyn.rrr()
+    robot = robot.replace(links=[lk.replace(name=n) for lk, n in zip(robot.links, ["a", "b", "c"], strict=True)],
+                          world_name="a", tool_name="c").with_payload(1.0)
+    model = pin.buildModelFromXML(to_urdf(robot))
+    assert body_frames(model) == {"world", "a", "b", "c", "tool"}
+    # the tool 3 m beyond c's frame is not c, and the world took "tool"
+    robot = robot.replace(world_name="tool", tool_name="c", payload=None)
+    assert body_frames(pin.buildModelFromXML(to_urdf(robot))) == {"tool", "a", "b", "c", "tool_2"}
+    # a tool at c's own frame under c's name is c: no tool link
+    robot = robot.replace(tool=None)
+    assert body_frames(pin.buildModelFromXML(to_urdf(robot))) == {"tool", "a", "b", "c"}
+
+
+def test_link_frame_is_checked_and_read_from_toml():
+    base = 'name = "a"\n[[link]]\nalpha = 0.0\na = 0.0\nd = 1.0\n'
+    robot = robot_from_toml(base + 'frame = {xyz = [0.0, 0.0, 0.25], rpy = [1.5707963267948966, 0.0, 0.0]}\n')
+    assert robot.links[0].frame == Frame.from_xyz_rpy([0, 0, 0.25], [np.pi / 2, 0, 0])
+    deg = robot_from_toml('angle_unit = "deg"\n' + base + 'frame = {xyz = [0.0, 0.0, 0.25], rpy = [90.0, 0.0, 0.0]}\n')
+    np.testing.assert_allclose(deg.links[0].frame.matrix, robot.links[0].frame.matrix, atol=1e-15)
+    assert robot_from_toml('world_name = "base"\ntool_name = "tool0"\n' + base).world_name == "base"
+    assert robot_from_toml(base + "frame = {xyz = [0.0, 0.0, 0.0]}\n").links[0].frame is None  # the joint frame
+    with pytest.raises(ConfigError, match=r"^<string>: link 1: frame must be a table \(frame = \{xyz = "):
+        robot_from_toml(base + "frame = 3\n")
+    with pytest.raises(ConfigError, match=r"^<string>: link 1: frame: unknown key 'xzy' \(did you mean 'xyz'\?\)"):
+        robot_from_toml(base + "frame = {xzy = [0.0, 0.0, 0.0]}\n")
+    with pytest.raises(ConfigError, match=r"^<string>: world_name must be a string, got 3$"):
+        robot_from_toml("world_name = 3\n" + base)
+    with pytest.raises(ConfigError, match=r"link 1: frame: its origin must lie on the joint axis \(x = y = 0 in "
+                                          r"the joint frame\), got x = 0\.1, y = 0 m"):
+        robot_from_toml(base + "frame = {xyz = [0.1, 0.0, 0.0]}\n")
+    # a prismatic joint's link may sit anywhere
+    assert robot_from_toml(base + 'joint = "prismatic"\nframe = {xyz = [0.1, 0.0, 0.0]}\n').links[0].frame
+    with pytest.raises(ModelError, match=r"frame must be a Frame, got ndarray"):
+        kinedyn.Link(frame=np.eye(4))
+    with pytest.raises(ModelError, match=r"tool_name must be a string"):
+        kinedyn.rrr().replace(tool_name=None)
