@@ -47,6 +47,9 @@ CASES = [
     ("fanuc_m900ib_like", {}, None, "base_link", "tool0"),
     ("scara_cobra_like", {}, None, "base_link", "tool0"),
     ("gantry_xyz", {}, None, None, None),
+    ("fanuc_lrmate200id_like", {}, "flange", "base_link", "flange"),
+    ("staubli_tx2_60_like", {"tool0": "ee_link"}, "ee_link", "base_link", "ee_link"),
+    ("motoman_gp8_cad_export", {}, None, "base", "tool0"),
 ]
 
 

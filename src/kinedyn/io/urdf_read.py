@@ -526,6 +526,14 @@ def _build(rd, root_el, links, joints, root, path, tip_given) -> URDFArm:
                         inertial=inertials[k - 1], viscous=viscous, coulomb=coulomb,
                         gear_ratio=_reduction(rd, root_el, j.name), name=j.child, joint_name=j.name,
                         velocity_limit=rated["velocity"], effort_limit=rated["effort"], frame=own))
+    turned = [lk.name for lk in out if lk.frame is not None]
+    if turned:
+        many = len(turned) > 1
+        which = "the URDF link frames are not the DH frames" if len(turned) == len(out) else (
+            f"the URDF frame{'s' if many else ''} of {', '.join(turned)} {'are' if many else 'is'} "
+            f"not {'their' if many else 'its'} DH frame{'s' if many else ''}")
+        rd.notes.append(f"{which}: the DH table, com and inertia are in the DH frames; each link "
+                        "keeps its URDF frame (Link.frame), and the URDF export writes it there")
     has_mass = any(inertial is not None for inertial in inertials)
     rd.notes += follower_notes(links, joints, moving, mimics, values, tops, followers)
     rd.notes += held_notes(rd, links, joints, children, root, moving, body, mimics, held, has_mass)
