@@ -137,10 +137,10 @@ def plan_from_args(args, robot):
         return _plan(args, robot)
     except TimingError as exc:  # limits that time the motion absurdly: named as the options given
         raise exc.renamed(LIMIT_OPTIONS) from None
-    except TooShortError as exc:  # --duration too short for --vmax and --amax: as typed, in their unit
+    except TooShortError as exc:  # --duration too short for --vmax and/or --amax: as typed, in their unit
         revolute = bool(robot.revolute[exc.args_[0]])
         deg = bool(getattr(args, "deg", False)) and revolute
-        raise exc.shown({"vmax": "--vmax ", "amax": "--amax "}, 180 / math.pi if deg else 1.0,
+        raise exc.shown({"vmax": "--vmax", "amax": "--amax"}, 180 / math.pi if deg else 1.0,
                         ("deg" if deg else "rad") if revolute else "m") from None
     except planning.PlanError as exc:  # the planner names its keyword (and the study's key), branch: as typed here
         text = str(exc)

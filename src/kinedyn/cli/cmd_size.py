@@ -270,7 +270,7 @@ def render(study, result, deg: bool = False) -> str:
         out += _render_fastest(result)
     if result.payload is not None:
         out.append("")
-        out += _render_payload(result)
+        out += _render_payload(result, study.robot)
     out.append("")
     bad = [str(js.joint + 1) for js in sel.joints if js.best is None]
     out.append("Every joint has a drive." if not bad else f"No drive for joint {', '.join(bad)}.")
@@ -408,16 +408,27 @@ def _render_fastest(result):
     return out
 
 
-def _render_payload(result):
+def _render_payload(result, robot):
+    """The largest payload the chosen drives carry: a point mass at the tool on top of the robot's own payload
+    (said, with its mass, when it has one)."""
     p = result.payload
     a, b, step = result.spec.payload
+    own = robot.payload.mass if robot.payload is not None else 0.0
     per = []
     for i, v in enumerate(p.per_joint):
         per.append(f"joint {i + 1} " + ("none" if v is None else f"> {b:g}" if math.isinf(v) else f"{v:.4g}"))
-    head = ("no payload (a joint fails at the lightest mass checked)" if p.mass is None
-            else f"more than {b:g} kg" if math.isinf(p.mass) else f"{p.mass:.4g} kg")
-    return [f"Largest payload (point mass at the tool, checked {a:g} to {b:g} kg in steps of {step:g}): {head}",
-            "  per joint: " + ", ".join(per) + " kg"]
+    if own > 0:
+        head = ("no more (a joint fails at the lightest mass checked)" if p.mass is None
+                else f"more than {b:g} kg more" if math.isinf(p.mass) else
+                f"{p.mass:.4g} kg more ({own + p.mass:.4g} kg in all)")
+        what = (f"Largest payload added (point mass at the tool, on top of the robot's own {own:g} kg payload; "
+                f"checked {a:g} to {b:g} kg more in steps of {step:g} kg)")
+    else:
+        head = ("no payload (a joint fails at the lightest mass checked)" if p.mass is None
+                else f"more than {b:g} kg" if math.isinf(p.mass) else f"{p.mass:.4g} kg")
+        what = (f"Largest payload (point mass at the tool; the robot carries none of its own; checked {a:g} to "
+                f"{b:g} kg in steps of {step:g} kg)")
+    return [f"{what}: {head}", "  per joint" + (", added" if own > 0 else "") + ": " + ", ".join(per) + " kg"]
 
 
 # --- JSON --------------------------------------------------------------------------------------------
@@ -477,6 +488,7 @@ def as_json(study, result) -> dict:
                            "reason": f.reason}
     if result.payload is not None:
         p = result.payload
+        own = study.robot.payload.mass if study.robot.payload is not None else 0.0
         data["payload"] = {"mass": p.mass, "per_joint": list(p.per_joint), "grid": p.grid,
-                           "feasible": p.feasible}
+                           "feasible": p.feasible, "added_to": own}  # mass: kg on top of the robot's own
     return _clean(data)

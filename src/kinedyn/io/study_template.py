@@ -108,10 +108,12 @@ animation = true
 '''
 
 
-def robot_study_template(robot: Robot, ref: str, tip: str | None = None, folder=".") -> str:
+def robot_study_template(robot: Robot, ref: str, tip: str | None = None, folder=".", deg: bool = False) -> str:
     """A commented study of ``robot`` to edit (``kinedyn init-study FILE --robot ARM``), which
     :func:`load_study` reads back: the robot named as ``ref`` (a built-in arm's name, or a robot file's
-    path relative to the study's ``folder``; ``tip`` the chain's end of a URDF), the forward-kinematics
+    path relative to the study's ``folder``; ``tip`` the chain's end of a URDF), written in degrees with
+    ``deg`` (``angle_unit = "deg"``: the joint values and rpy of revolute joints; a degree robot file's
+    study, so that it reads in the unit of its robot), the forward-kinematics
     sweep pi/3 on every joint, the IK points the study model chooses for the arm
     (:func:`kinedyn.planning.default_ik_points`: tool poses on an arm of 6 joints or more, so that the
     IK table shows every solution), and one motion between them that the planner can carry out: a line
@@ -123,11 +125,20 @@ def robot_study_template(robot: Robot, ref: str, tip: str | None = None, folder=
     def vec(v):
         return "[" + ", ".join(repr(float(x) + 0.0) for x in v) + "]"
 
+    def joints(q):  # joint values (SI) in the study's unit: degrees for revolute joints with deg
+        if not deg:
+            return vec(q)
+        return "[" + ", ".join(degrees_text(x) if rev else repr(float(x) + 0.0)
+                               for x, rev in zip(q, robot.revolute, strict=True)) + "]"
+
+    def angles(r):  # roll, pitch, yaw (SI) in the study's unit
+        return "[" + ", ".join(degrees_text(x) for x in r) + "]" if deg else vec(r)
+
     n = robot.dof
     points, rpy = default_ik_points(robot)
     if tip is None:
         head = f"robot = {_toml_str(ref)}" + ("            # a built-in arm" if ref == robot_key(ref) else
-                                              "     # a robot file (TOML or URDF), relative to this file")
+                                              "     # a robot file (TOML or URDF); a relative path starts at this file's folder")
         table = ""
     else:
         head = ""
@@ -135,15 +146,15 @@ def robot_study_template(robot: Robot, ref: str, tip: str | None = None, folder=
                  f"urdf = {_toml_str(ref)}\ntip = {_toml_str(tip)}")
     ik = [f"points = [{', '.join(vec(p) for p in points)}]"]
     if rpy is not None:
-        ik.append(f"rpy = [{', '.join(vec(r) for r in rpy)}]      # the tool's roll, pitch, yaw at each point")
+        ik.append(f"rpy = [{', '.join(angles(r) for r in rpy)}]      # the tool's roll, pitch, yaw at each point")
     a, b = points
     motions = []
     if rpy is not None:
-        motions.append(f'name = "pose to pose"\nkind = "line"\nfrom = {vec(a)}\nrpy = {vec(rpy[0])}\nto = {vec(b)}\n'
-                       f'to_rpy = {vec(rpy[1])}\nprofile = "quintic"\nduration = 2.0')
+        motions.append(f'name = "pose to pose"\nkind = "line"\nfrom = {vec(a)}\nrpy = {angles(rpy[0])}\nto = {vec(b)}\n'
+                       f'to_rpy = {angles(rpy[1])}\nprofile = "quintic"\nduration = 2.0')
         sols = [ik_solve(robot, homogeneous(rpy_to_matrix(r), p)) for p, r in zip(points, rpy, strict=True)]
         if all(q is not None for q in sols):
-            motions.append(f'name = "pose to pose"\nkind = "joint"\nfrom_q = {vec(sols[0])}\nto_q = {vec(sols[1])}\n'
+            motions.append(f'name = "pose to pose"\nkind = "joint"\nfrom_q = {joints(sols[0])}\nto_q = {joints(sols[1])}\n'
                            'profile = "quintic"\nduration = 2.0')
     else:
         motions.append(f'name = "point to point"\nkind = "joint"\nfrom = {vec(a)}\nto = {vec(b)}\n'
@@ -153,7 +164,8 @@ def robot_study_template(robot: Robot, ref: str, tip: str | None = None, folder=
         body = (f"[[motion]]\n{motion}\n" if motion is not None else
                 "# [[motion]]: none of this arm's simple motions between the IK points could be planned; add yours\n")
         text = _ROBOT_TEMPLATE.format(name=robot.name, title=_toml_str(title), head=head, table=table,
-                                      sweep=vec([math.pi / 3] * n), ik="\n".join(ik), motion=body,
+                                      sweep=joints([math.pi / 3] * n), ik="\n".join(ik), motion=body,
+                                      **(_DEG_WORDS if deg else _RAD_WORDS),
                                       sections="[" + ", ".join(f'"{k}"' for k in SECTIONS) + "]",
                                       ikwhat="these tool poses (every solution of each)" if rpy is not None else
                                       "these hand positions (every solution of each)")
@@ -168,6 +180,17 @@ def robot_study_template(robot: Robot, ref: str, tip: str | None = None, folder=
         except KinedynError:  # this candidate motion cannot be planned: the next
             continue
     return text
+
+
+def degrees_text(x: float) -> str:
+    """An angle ``x`` (rad) in degrees as a study file writes it: the shortest rounding that reads back to ``x``
+    itself (``60.0`` for pi/3, not 59.99999999999999), else every digit."""
+    d = math.degrees(x)
+    for digits in range(13):
+        r = round(d, digits) + 0.0
+        if math.radians(r) == x:
+            return repr(r)
+    return repr(d + 0.0)
 
 
 def robot_key(name: str) -> str | None:
@@ -191,17 +214,16 @@ def ik_solve(robot, target):
 _ROBOT_TEMPLATE = '''\
 # kinedyn study file: a study of the {name}, to edit (kinedyn init-study --robot).
 # Run it with:  kinedyn analyze THIS_FILE -o out/
-# Units are SI (m, rad, s, kg). Unknown keys are errors, so a typo is caught, not ignored.
+# Units are {units}. Unknown keys are errors, so a typo is caught, not ignored.
 
 title = {title}
-angle_unit = "rad"        # or "deg": then every angle below is in degrees (joint values, vmax/amax of
-                          # revolute joints in deg/s and deg/s^2, start_angle, sweep, rpy)
+angle_unit = {unit_line}
 dt = 0.01                 # s, sampling step of every motion
 {head}{table}
 
 # Section 2: forward kinematics, the animated sweep q(t) = sweep_to * t / duration from q = 0.
 [fk]
-sweep_to = {sweep}   # pi/3 each
+sweep_to = {sweep}   # {third} each
 duration = 1.0
 
 # Section 3: inverse kinematics of {ikwhat},
@@ -216,7 +238,7 @@ duration = 1.0
 # a line or circle takes hand_speed (m/s) and/or hand_acc (m/s^2) instead of duration, to be timed so;
 # on an arm of 5 joints or more it also holds the tool's orientation: rpy = [roll, pitch, yaw] (the
 # start's) and, to turn it along the path, to_rpy (the end's); on a 4-axis pitch arm the tool's pitch
-# (rad): one angle, or [start, end].
+# ({au}): one angle, or [start, end].
 {motion}
 [sections]
 include = {sections}
@@ -227,3 +249,11 @@ dpi = 150
 fps = 20
 animation = true
 '''
+
+# The words of the template that follow its angle_unit.
+_RAD_WORDS = {"units": "SI (m, rad, s, kg)", "third": "pi/3", "au": "rad",
+              "unit_line": '"rad"        # or "deg": then every angle below is in degrees (joint values, vmax/amax of\n'
+                           '                          # revolute joints in deg/s and deg/s^2, start_angle, sweep, rpy)'}
+_DEG_WORDS = {"units": "m, deg, s, kg", "third": "60 deg", "au": "deg",
+              "unit_line": '"deg"        # or "rad": then every angle below is in radians (joint values, vmax/amax of\n'
+                           '                          # revolute joints in rad/s and rad/s^2, start_angle, sweep, rpy)'}

@@ -124,20 +124,29 @@ def trapezoidal(q0, qf, duration=None, vmax=None, amax=None) -> TrapezoidalTraje
 
 
 class TooShortError(InputError):
-    """A duration shorter than joint ``joint`` (0-based) needs to move ``distance`` under both ``vmax`` and
-    ``amax`` (SI: rad or m, /s, /s^2); ``need`` is its shortest time (s). :meth:`shown` says the same with
-    the caller's names for the limits and in its unit (the command line's ``--vmax 90`` in deg/s)."""
+    """A duration shorter than joint ``joint`` (0-based) needs to move ``distance`` under ``vmax`` and ``amax``
+    (SI: rad or m, /s, /s^2; either may be None, the limit not given); ``need`` is its shortest time (s): with
+    ``vmax`` alone the duration must exceed it (``distance / vmax``), else reach it. :meth:`shown` says the same
+    with the caller's names for the limits and in its unit (the command line's ``--vmax 90`` in deg/s)."""
 
     def __init__(self, joint, distance, duration, vmax, amax, need, names=None, factor=1.0, unit=""):
         self.args_ = (joint, distance, duration, vmax, amax, need)
-        v, a = (names or {}).get("vmax", "vmax = "), (names or {}).get("amax", "amax = ")
+        names = names or {}
         u = (" " + unit, f" {unit}/s", f" {unit}/s^2") if unit else ("", "", "")
+
+        def given(key, value, unit):  # "vmax = 1" in the library, "--vmax 90 deg/s" as an option
+            label = names.get(key, key)
+            return f"{label}{' ' if label.startswith('-') else ' = '}{value * factor:.6g}{unit}"
+
+        limits = [given(key, value, u[k]) for key, value, k in (("vmax", vmax, 1), ("amax", amax, 2))
+                  if value is not None]
+        needs = (f"at least {need:.6g} s" if amax is not None else
+                 f"more than {need:.6g} s, or {names.get('vmax', 'vmax')} > {distance / duration * factor:.6g}{u[1]}")
         super().__init__(f"joint {joint + 1} cannot move {distance * factor:.6g}{u[0]} in {duration:.6g} s with "
-                         f"{v}{vmax * factor:.6g}{u[1]} and {a}{amax * factor:.6g}{u[2]}: needs at least "
-                         f"{need:.6g} s")
+                         f"{' and '.join(limits)}: needs {needs}")
 
     def shown(self, names: dict, factor: float, unit: str) -> TooShortError:
-        """The same error naming the limits ``names`` ("vmax" -> "--vmax ") in a unit ``factor`` per SI
+        """The same error naming the limits ``names`` ("vmax" -> "--vmax") in a unit ``factor`` per SI
         unit, called ``unit`` ("deg", "m")."""
         return TooShortError(*self.args_, names=names, factor=factor, unit=unit)
 
@@ -150,21 +159,17 @@ def _cruise(i, D, T, vmax, amax) -> float:
     lo, hi = D / T, 2 * D / T
     if vmax is not None:
         if vmax <= lo * (1 + 1e-12):
-            raise InputError(f"joint {i + 1} cannot move {D:.6g} in {T:.6g} s with vmax = {vmax:.6g}: "
-                             f"needs vmax > {lo:.6g}")
+            raise TooShortError(i, D, T, vmax, None, D / vmax)
         hi = min(hi, vmax)
     if amax is not None:
         disc = (amax * T) ** 2 - 4 * amax * D
         if disc < -1e-12 * (amax * T) ** 2:
-            raise InputError(f"joint {i + 1} cannot move {D:.6g} in {T:.6g} s with amax = {amax:.6g}: "
-                             f"needs at least {2 * math.sqrt(D / amax):.6g} s")
+            raise TooShortError(i, D, T, None, amax, 2 * math.sqrt(D / amax))
         root = math.sqrt(max(disc, 0.0))
         v_lo = 2 * amax * D / (amax * T + root)  # the smaller root, computed without cancellation
         v_hi = (amax * T + root) / 2
         if v_lo > hi * (1 + 1e-12):
-            need = D / vmax + vmax / amax
-            raise InputError(f"joint {i + 1} cannot move {D:.6g} in {T:.6g} s with vmax = {vmax:.6g} "
-                             f"and amax = {amax:.6g}: needs at least {need:.6g} s")
+            raise TooShortError(i, D, T, vmax, amax, D / vmax + vmax / amax)
         lo = max(lo, v_lo)
         hi = min(hi, v_hi)
     return float(min(max(1.5 * D / T, lo), hi))
