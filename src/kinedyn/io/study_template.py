@@ -138,7 +138,8 @@ def robot_study_template(robot: Robot, ref: str, tip: str | None = None, folder=
     points, rpy = default_ik_points(robot)
     if tip is None:
         head = f"robot = {_toml_str(ref)}" + ("            # a built-in arm" if ref == robot_key(ref) else
-                                              "     # a robot file (TOML or URDF); a relative path starts at this file's folder")
+                                              "     # a robot file (TOML or URDF); a relative path starts "
+                                              "at this file's folder")
         table = ""
     else:
         head = ""
@@ -154,8 +155,8 @@ def robot_study_template(robot: Robot, ref: str, tip: str | None = None, folder=
                        f'to_rpy = {angles(rpy[1])}\nprofile = "quintic"\nduration = 2.0')
         sols = [ik_solve(robot, homogeneous(rpy_to_matrix(r), p)) for p, r in zip(points, rpy, strict=True)]
         if all(q is not None for q in sols):
-            motions.append(f'name = "pose to pose"\nkind = "joint"\nfrom_q = {joints(sols[0])}\nto_q = {joints(sols[1])}\n'
-                           'profile = "quintic"\nduration = 2.0')
+            motions.append(f'name = "pose to pose"\nkind = "joint"\nfrom_q = {joints(sols[0])}\n'
+                           f'to_q = {joints(sols[1])}\nprofile = "quintic"\nduration = 2.0')
     else:
         motions.append(f'name = "point to point"\nkind = "joint"\nfrom = {vec(a)}\nto = {vec(b)}\n'
                        'profile = "quintic"\nduration = 1.0')
