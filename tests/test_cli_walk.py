@@ -104,11 +104,19 @@ def test_pitch_on_a_5_axis_line_says_to_give_the_orientation(capsys, tmp_path):
                           "(--pitch is for 4-axis arms): give --rpy ROLL PITCH YAW instead")
 
 
-def test_rpy_on_a_joint_motion_says_how_to_plan_between_poses(capsys):
-    err = fails(capsys, "traj", "--robot", "ur5e", "--from", 0.4, 0.2, 0.5, "--to", 0.3, -0.3, 0.4, "--rpy", 180, 0,
-                90, "--deg")
-    assert "--rpy/--to-rpy set the tool's orientation along --line or --circle" in err
-    assert "solve each with `kinedyn ik X Y Z --rpy R P Y` and give the solutions as --from-q and --to-q" in err
+def test_rpy_on_a_joint_motion_plans_between_the_two_poses(capsys):
+    """--rpy beside --from/--to (it used to say to solve each pose with ik and give --from-q/--to-q): a joint
+    motion between the two tool poses, the end keeping --rpy's orientation (no --to-rpy)."""
+    from kinedyn.transforms import homogeneous, rpy_to_matrix
+
+    argv = ("traj", "--robot", "ur5e", "--from", 0.4, 0.2, 0.5, "--to", 0.3, -0.3, 0.4, "--rpy", 180, 0, 90, "--deg")
+    out = ok(capsys, *argv)
+    assert "IK at the start (0.4000, 0.2000, 0.5000) m, rpy (180.0000, 0.0000, 90.0000) deg: chosen branch" in out
+    assert "IK at the end (0.3000, -0.3000, 0.4000) m, rpy (180.0000, 0.0000, 90.0000) deg: chosen branch" in out
+    q = np.array(json.loads(ok(capsys, *argv, "--json"))["q"])
+    R = rpy_to_matrix(np.radians([180, 0, 90]))
+    np.testing.assert_allclose(kd.fk(kd.ur5e(), q[[0, -1]]),
+                               [homogeneous(R, (0.4, 0.2, 0.5)), homogeneous(R, (0.3, -0.3, 0.4))], atol=1e-9)
 
 
 # ------------------------------------------------------------------------------------------------ simulate

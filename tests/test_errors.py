@@ -136,7 +136,11 @@ BAD_INPUT = [
     (["traj", "--pitch", "-90"], ["--pitch: this 3-joint arm places its tool point only"]),
     (["traj", "--robot", "{eng}", "--from-q", "0", "0", "0", "0", "--to-q", "1", "0", "0", "0", "--pitch", "-90"],
      ["--pitch goes with hand positions"]),
-    (["traj", "--robot", "{eng}", *PICK_PLACE, "--branch", "front-up"], ["--branch", "only with a tool pitch"]),
+    (["traj", "--robot", "{eng}", *PICK_PLACE, "--branch", "front-up", "--near"], ["give --branch", "or --near"]),
+    (["traj", "--robot", "ur5e", "--from", "0.4", "0.2", "0.5", "--rpy", "3.14", "0", "1.57", "--to", "0.3", "-0.3",
+      "0.4", "--branch", "front-up"], ["--branch must be one of front-up-noflip"]),
+    (["torques", "--from", "1.3", "1.3", "1.3", "--rpy", "0", "0", "0", "--to", "2", "2.5", "2.5"],
+     ["--rpy: this 3-joint arm places its tool point only"]),
     (["analyze", "{pitch}", "-o", "{tmp}/out"], ["pitch.toml", "motion 1", "pitch must be within +-3.14159 rad"]),
 ]
 
@@ -161,6 +165,8 @@ IMPOSSIBLE = [
     (["traj", "--robot", "{desk}", "--line", "0.3", "0", "0.1", "-0.3", "0", "0.1", "--pitch", "-90", "--deg"],
      ["passes through the waist axis", "t = 0.5"]),
     (["torques", "--from", "10", "0", "0", "--to", "2", "2.5", "2.5"], ["cannot be reached"]),
+    (["traj", "--robot", "ur5e", "--from", "0.4", "0.2", "0.5", "--rpy", "180", "0", "90", "--deg", "--to", "3", "0",
+      "0.4"], ["the end point (3, 0, 0.4) rpy (180, 0, 90) deg cannot be reached", "out of reach by"]),
     (["simulate", "--q0", "0", "0", "0", "--duration", "1", "--robot", "{rod}"], ["mass matrix is singular"]),
     (["analyze", "{far}", "-o", "{tmp}/out"], ["far.toml", "out of reach"]),
     (["size", "--catalog", "{small}", "--ratios", "5", "40"], ["no feasible drive for joint 1"]),

@@ -61,10 +61,12 @@ def test_the_family_written_here_reaches_the_point(arm):
 
 
 def test_a_redundant_target_is_a_family_and_the_plan_takes_the_nearest_solution(arm):
-    """Start: the solution nearest the rest pose (q = 0, inside these limits); end: nearest the start.
-    Checked against the whole family (the nearest on a fine grid of its parameter) and against 400
-    numeric IK solutions from random starts: none is nearer."""
-    plan = kd.plan(arm, PICK, PLACE)
+    """With near (a point alone searched over its whole family, as kinedyn ik --near; without it the point
+    is solved at the default pitch, tests/test_plan_default_pitch.py): start, the solution nearest the
+    rest pose (q = 0, inside these limits); end, nearest the start. Checked against the whole family (the
+    nearest on a fine grid of its parameter) and against 400 numeric IK solutions from random starts:
+    none is nearer."""
+    plan = kd.plan(arm, PICK, PLACE, near=True)
     assert plan.start.family and plan.end.family
     assert "the one nearest the rest pose (q = 0 within the joint limits) (tool pitch -103.2 deg)" in plan.start.how
     assert "the one nearest the start (tool pitch -102.5 deg)" in plan.end.how
@@ -86,8 +88,9 @@ def test_a_redundant_target_is_a_family_and_the_plan_takes_the_nearest_solution(
         np.testing.assert_allclose(tool_position(arm, q), np.broadcast_to(w.position, q.shape[:1] + (3,)), atol=1e-9)
         assert chosen <= np.linalg.norm(q - ref, axis=1).min() + 1e-9
     # one policy, no random pick: planned again, the same joints
-    again = kd.plan(arm, PICK, PLACE)
+    again = kd.plan(arm, PICK, PLACE, near=True)
     np.testing.assert_array_equal(again.points_q, plan.points_q)
+    np.testing.assert_array_equal(kd.plan(arm, PICK, PLACE, near=np.zeros(4)).points_q, plan.points_q)
     assert plan.warnings == () and plan.checks == ()
 
 
@@ -140,7 +143,7 @@ def test_the_nearest_motion_needs_the_smaller_shoulder_motor(arm):
     """The shoulder's peak torque on the chosen motion is the low one: the over-the-head motion
     needs 2.6 times more. Both by the batched RNEA and the plain Newton-Euler recursion; the
     holding torque at the end by hand."""
-    near = kd.plan(arm, PICK, PLACE)
+    near = kd.plan(arm, PICK, PLACE, near=True)
     over = kd.plan(arm, start_q=near.q0, end_q=_over_the_head(arm))
     peaks = []
     for p in (near, over):
@@ -186,7 +189,7 @@ def _cli(capsys, *argv):
 
 
 def test_cli_prints_each_warning_on_one_line_naming_the_motion(arm, capsys):
-    near = kd.plan(arm, PICK, PLACE)
+    near = kd.plan(arm, PICK, PLACE, near=True)
     q0 = [f"{x:.12f}" for x in near.q0]
     qf = [f"{x:.12f}" for x in _over_the_head(arm)]
     for command in ("traj", "torques"):
@@ -197,18 +200,23 @@ def test_cli_prints_each_warning_on_one_line_naming_the_motion(arm, capsys):
         assert "the elbow passes over the head at t = 0.505 s, 0.3 m above the shoulder" in lines[1]
     code, out, err = _cli(capsys, "traj", "--robot", str(ARM), "--from", *map(str, PICK), "--to", *map(str, PLACE))
     assert code == 0 and err == ""
-    assert "IK at the start (0.3000, 0.2000, 0.0500) m: one of a family of solutions" in out
+    assert "IK at the start (0.3000, 0.2000, 0.0500) m, tool pitch -90 deg: chosen branch front-up" in out
     code, out, err = _cli(capsys, "traj", "--robot", str(ARM), "--from", *map(str, PICK), "--to", *map(str, PLACE),
-                          "--json")
-    doc = json.loads(out)
-    assert doc["start"]["family"] is True and doc["warnings"] == []
+                          "--near")
+    assert code == 0 and err == ""
+    assert "IK at the start (0.3000, 0.2000, 0.0500) m: one of a family of solutions" in out
+    for near in ((), ("--near",)):
+        code, out, err = _cli(capsys, "traj", "--robot", str(ARM), "--from", *map(str, PICK), "--to",
+                              *map(str, PLACE), "--json", *near)
+        doc = json.loads(out)
+        assert doc["start"]["family"] is bool(near) and doc["warnings"] == []
 
 
 def test_the_report_shows_the_warnings_of_its_motions(arm, tmp_path):
     from kinedyn.io.study import load_study
     from kinedyn.report.build import build_report
 
-    near = kd.plan(arm, PICK, PLACE)
+    near = kd.plan(arm, PICK, PLACE, near=True)
     qf = _over_the_head(arm)
     study = tmp_path / "study.toml"
     study.write_text(f'angle_unit = "rad"\nrobot = "{ARM}"\n'
@@ -276,31 +284,46 @@ def test_pick_and_place_with_the_gripper_down_stays_in_its_box_and_needs_the_low
 
 
 def test_without_a_pitch_the_nearest_solution_of_the_family_is_the_global_one(arm):
-    """A position alone on the pitch arm: the planner searches the whole family (every pitch, every
-    branch) for the solution nearest the given joints; brute force over the family agrees for random
-    points and random start joints, within the grid's resolution."""
+    """A position alone on the pitch arm with near: the planner searches the whole family (every pitch,
+    every branch) for the solution nearest the given joints; brute force over the family agrees for random
+    points and random start joints, within the grid's resolution. Without near the end is the IK table's
+    solution (default pitch) nearest the given joints: never nearer than the family's nearest."""
     rng = np.random.default_rng(11)
     lim = arm.joint_limits
     for _ in range(12):
         p = tool_position(arm, rng.uniform(-2.5, 2.5, 4))
         q_start = rng.uniform(lim[:, 0], lim[:, 1])
-        plan = kd.plan(arm, start_q=q_start, end=p)
+        plan = kd.plan(arm, start_q=q_start, end=p, near=True)
         assert plan.end.family and plan.end.how.startswith("one of a family of solutions")
         np.testing.assert_allclose(tool_position(arm, plan.qf), p, atol=1e-9)
         chosen = np.linalg.norm(plan.qf - q_start)
         grid = np.linalg.norm(family(p) - q_start, axis=1).min()
         assert grid - 1e-3 <= chosen <= grid + 1e-9
+        table = kd.plan(arm, start_q=q_start, end=p)
+        assert not table.end.family and table.end.branch in kd.ik(arm, p).branches
+        np.testing.assert_allclose(kd.fk(arm, table.qf), kd.fk(arm, kd.ik(arm, p).branch(table.end.branch)[0]),
+                                   atol=1e-12)
+        assert np.linalg.norm(table.qf - q_start) >= chosen - 1e-9
 
 
-def test_a_named_branch_needs_a_pitch_at_every_hand_point(arm):
+def test_a_named_branch_is_the_ik_tables_with_or_without_a_pitch_but_not_with_near(arm):
+    """A named branch takes that label at every hand point, at the pitch given or, without one, at the
+    default pitch as kinedyn ik solves the point (the same as asking for -90 deg where the branch can point
+    down). Near searches a point without a pitch over its family, which has no labels: not with a branch."""
     plan = kd.plan(arm, PICK, PLACE, pitch=-np.pi / 2, branch="front-down")
     assert [w.branch for w in plan.waypoints] == ["front-down", "front-down"]
     assert plan.branch_reason == "as given"
-    with pytest.raises(kd.planning.PlanError, match="only with a tool pitch: give a pitch at every hand point"):
-        kd.plan(arm, PICK, PLACE, branch="front-down")
-    with pytest.raises(kd.planning.PlanError, match="only with a tool pitch"):
-        kd.plan(arm, PICK, PLACE, pitch=[-np.pi / 2, None], branch="front-down")
+    alone = kd.plan(arm, PICK, PLACE, branch="front-down")
+    assert [w.branch for w in alone.waypoints] == ["front-down", "front-down"]
+    np.testing.assert_allclose(alone.points_q, plan.points_q, atol=1e-12)
+    with pytest.raises(kd.planning.PlanError, match="give branch .* or near .*, not both"):
+        kd.plan(arm, PICK, PLACE, branch="front-down", near=True)
+    with pytest.raises(kd.planning.PlanError, match="give branch .* or near .*, not both"):
+        kd.plan(arm, PICK, PLACE, pitch=[-np.pi / 2, None], branch="front-down", near=True)
     mixed = kd.plan(arm, PICK, PLACE, pitch=[-np.pi / 2, None])
+    assert not mixed.start.family and not mixed.end.family
+    np.testing.assert_allclose(mixed.points_q, kd.plan(arm, PICK, PLACE, pitch=-np.pi / 2).points_q, atol=1e-12)
+    mixed = kd.plan(arm, PICK, PLACE, pitch=[-np.pi / 2, None], near=True)
     assert not mixed.start.family and mixed.end.family
 
 

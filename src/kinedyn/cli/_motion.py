@@ -17,7 +17,9 @@ BRANCH_HELP = ("IK branch (front-up, front-down, back-up, back-down; or the text
                "elbow-down = front-down, back-elbow-up, back-elbow-down); default front-down, the report's "
                "(q3 > 0, theta1 = atan2(y, x)), or the first valid one where it has no solution; later "
                "points keep the start's branch. Other arms: the solution nearest the rest pose, then each point "
-               "nearest the one before; a 4- or 5-axis pitch arm takes a branch with --pitch")
+               "nearest the one before. A 4- or 5-axis pitch arm solves a point as kinedyn ik does (at --pitch, "
+               "else the default -90 deg), four labelled solutions; between tool poses (--rpy) a 6-axis arm's "
+               "labels are its pose labels (front-up-noflip, ...)")
 
 # how a waypoint's solution was chosen, not worth a word in the text: the branch was named, or is the start's
 _SILENT = ("", "as given", "the branch of the start")
@@ -56,11 +58,14 @@ def add_motion_options(parser) -> None:
     m.add_argument("--normal", nargs=3, type=float, metavar=("X", "Y", "Z"), default=(0.0, 0.0, 1.0),
                    help="circle plane normal (default 0 0 1); positive sweep turns about it")
     m.add_argument("--rpy", nargs=3, type=float, metavar=("ROLL", "PITCH", "YAW"),
-                   help="with --line/--circle on a 6-joint arm (required there): the tool's orientation at the "
-                   "start, URDF roll-pitch-yaw (fixed axes x, y, z), in the command's angle unit; held along the path")
+                   help="the tool's orientation at the start, URDF roll-pitch-yaw (fixed axes x, y, z), in the "
+                   "command's angle unit. With --line/--circle on a 6-joint arm (required there): held along the "
+                   "path. With --from and --to: a joint-space motion between two tool poses, each solved by the "
+                   "arm's pose IK (the end's orientation is --to-rpy's, else this one)")
     m.add_argument("--to-rpy", dest="to_rpy", nargs=3, type=float, metavar=("ROLL", "PITCH", "YAW"),
-                   help="with --rpy: the tool's orientation at the end; the path turns it from --rpy's at a "
-                   "constant rate about one axis (slerp), on the same time law as the hand")
+                   help="with --rpy: the tool's orientation at the end; a path turns it from --rpy's at a "
+                   "constant rate about one axis (slerp), on the same time law as the hand; a joint-space "
+                   "motion ends at the tool pose --to, --to-rpy")
     m.add_argument("--start-angle", type=float, default=0.0,
                    help="circle start angle, in the command's angle unit (default 0)")
     m.add_argument("--sweep", type=float, default=2 * math.pi,
@@ -90,9 +95,16 @@ def add_motion_options(parser) -> None:
                         "the horizontal, -90 deg pointing straight down. Joint-space motions: at the hand points, "
                         "one value for --from, --to and every --via, or one per hand point in order (arms with a "
                         "waist and three parallel pitch axes, closed form, or of 6 joints or more); without it "
-                        "such an arm takes, of each point's family of solutions, the one nearest the rest pose, "
-                        "then the point before. With --line/--circle on a 4-axis arm (required there): one value, "
-                        "held along the path, or two, the start's and the end's (turned the shorter way)")
+                        "a pitch arm solves each point as kinedyn ik does, at the default -90 deg (a branch that "
+                        "cannot point down there takes the nearest pitch it can). With --line/--circle on a 4-axis "
+                        "arm (required there): one value, held along the path, or two, the start's and the end's "
+                        "(turned the shorter way)")
+    parser.add_argument("--near", nargs="*", type=float, metavar="Q",
+                        help="joint-space motions between hand points: choose each point's solution by nearness, the "
+                        "first nearest Q (joint values in the command's angle unit; no Q: the rest pose, q = 0 within "
+                        "the limits), each later one nearest the point before, instead of the default branch; on a "
+                        "pitch arm a point without --pitch is then the nearest of its whole family over the pitch "
+                        "(as kinedyn ik --near), not the default pitch's")
     allow_negative_numbers(parser)
 
 
@@ -204,16 +216,18 @@ def _plan(args, robot):
         raise UsageError("--via-q goes with --from-q and --to-q (for hand positions use --via)")
     if args.via and joint_q:
         raise UsageError("--via takes hand positions, between --from and --to; with --from-q/--to-q use --via-q")
-    if not cart and (getattr(args, "rpy", None) is not None or getattr(args, "to_rpy", None) is not None):
-        raise UsageError("--rpy/--to-rpy set the tool's orientation along --line or --circle; for a joint-space "
-                         "motion between two tool poses, solve each with `kinedyn ik X Y Z --rpy R P Y` and give the "
-                         "solutions as --from-q and --to-q")
+    near = _near(args, robot, cart, joint_q)
+    posed = not cart and (getattr(args, "rpy", None) is not None or getattr(args, "to_rpy", None) is not None)
     if cart:  # a 6-joint arm's path keeps one of its pose labels
         args.branch = planning.cartesian.cartesian_branch(robot, args.branch, "--branch")
+    elif posed:   # a joint-space motion between two tool poses: the pose IK's labels
+        pitch = None
+        ends = _pose_ends(args, robot, joint_q)
+        args.branch = planning.joint_space.check_pose_branch(robot, args.branch)
     else:
         pitch = _pitch(args, robot)
         args.branch = planning.check_branch(robot, args.branch, "--branch",  # a PlanError, bad input: exit 2
-                                            pitch=pitch is not None)
+                                            pitch=near is None or pitch is not None)
     vmax, amax = _limits(args, robot)
     timing = {"profile": args.profile, "duration": args.duration, "vmax": vmax, "amax": amax,
               "branch": args.branch}
@@ -237,17 +251,92 @@ def _plan(args, robot):
         raise UsageError("--from and --to go together")
     start = tuple(args.start) if args.start else planning.REPORT_START
     end = tuple(args.end) if args.end else planning.REPORT_END
+    if posed:
+        start, end = ends
     _check_durations(args, len(args.via or ()) + 1)
     try:
         return planning.plan(robot, start, end, via=args.via or (), durations=args.durations, pitch=pitch,
-                             **timing)
+                             near=near, **timing)
     except InfeasibleError as exc:
+        if posed:  # a tool pose as typed: its rpy in the command's unit
+            from ..planning.points import point_text
+
+            unit = angle_unit(args.deg)
+            for T, typed in ((start, args.rpy), (end, args.rpy if args.to_rpy is None else args.to_rpy)):
+                text = f"{point_text(T[:3, 3])} rpy ({', '.join(f'{x:g}' for x in typed)}) {unit}"
+                exc.args = (str(exc).replace(point_text(T), text), *exc.args[1:])
+            raise
         if args.start is not None:
             raise
         # No motion was given: say that these points are the report's, for its 7 m arm.
         exc.args = (f"{exc} (no motion given, so the report's, from (1.3, 1.3, 1.3) to (2, 2.5, 2.5) m, made for "
                     "its 7 m arm; give --from X Y Z --to X Y Z, or --from-q/--to-q)", *exc.args[1:])
         raise
+
+
+def _near(args, robot, cart, joint_q):
+    """--near [Q ...] checked as typed: None (not given), True (no Q: the rest pose) or the joint values in SI."""
+    from ._units import to_si
+
+    vals = getattr(args, "near", None)
+    if vals is None:
+        return None
+    if cart:
+        raise UsageError("--near chooses the solutions of a joint-space motion's hand points; a --line or --circle "
+                         "keeps one branch (--branch, or start it at --from-q)")
+    if joint_q:
+        raise UsageError("--near chooses the solutions of hand points (--from, --to, --via); --from-q/--to-q are "
+                         "joint values: drop --near")
+    if args.branch is not None:
+        raise UsageError("give --branch (a labelled solution at every hand point) or --near (each point's solution "
+                         "by nearness), not both")
+    if not vals:
+        return True
+    check_count(vals, robot.dof, "--near", per_joint(robot))
+    from ..planning.motion import JOINT_BOUND
+
+    if not all(math.isfinite(v) and abs(v) <= JOINT_BOUND for v in vals):
+        raise UsageError(f"--near must be finite and within +-{JOINT_BOUND:g} {joint_unit(robot, args.deg)}, got "
+                         + ", ".join(f"{v:g}" for v in vals[:8]))
+    return [float(v) for v in to_si(robot, vals, bool(getattr(args, "deg", False)))]
+
+
+def _pose_ends(args, robot, joint_q):
+    """The tool poses (4, 4) at the start and end of a joint-space motion given as --from X Y Z --rpy R P Y
+    --to X Y Z [--to-rpy R P Y] (the end's orientation --rpy's when --to-rpy is not given), checked as typed:
+    one line naming the option."""
+    from ..transforms import rpy_to_matrix
+
+    rpy, to_rpy = getattr(args, "rpy", None), getattr(args, "to_rpy", None)
+    if joint_q:
+        raise UsageError("--rpy/--to-rpy give the tool's orientation at the hand points --from and --to; "
+                         "--from-q/--to-q are joint values: drop --rpy/--to-rpy")
+    if args.start is None or args.end is None:
+        raise UsageError("--rpy/--to-rpy make a joint-space motion between two tool poses: give the positions too, "
+                         "--from X Y Z --rpy R P Y --to X Y Z (--to-rpy R P Y; without it the end keeps --rpy's "
+                         "orientation)")
+    if args.via:
+        raise UsageError("--via takes hand positions; a motion between two tool poses (--rpy) goes without them "
+                         "(or give joint values, --from-q --via-q --to-q)")
+    if getattr(args, "pitch", None) is not None:
+        raise UsageError("--pitch and --rpy both give the tool's orientation at the hand points: give one (--pitch for "
+                         "a point with the tool's pitch, --rpy for a whole pose)")
+    for name, v in (("--rpy", rpy), ("--to-rpy", to_rpy)):
+        if v is not None and not all(math.isfinite(x) and abs(x) <= 1e6 for x in v):
+            raise UsageError(f"{name} must be 3 finite angles (within +-1e6 {angle_unit(args.deg)}), got "
+                             f"{' '.join(f'{x:g}' for x in v)}")
+        warn_if_degrees(name, v, bool(getattr(args, "deg", False)))
+    if rpy is None:
+        raise UsageError("--to-rpy is the end's orientation; give the start's with --rpy too")
+    if robot.dof <= 3:
+        raise UsageError(f"--rpy: this {robot.dof}-joint arm places its tool point only; it cannot also choose the "
+                         "tool's orientation (drop --rpy)")
+    deg = bool(getattr(args, "deg", False))
+
+    def pose(p, v):
+        return _pose(rpy_to_matrix([math.radians(x) for x in v] if deg else v), list(p))
+
+    return pose(args.start, rpy), pose(args.end, rpy if to_rpy is None else to_rpy)
 
 
 def _pitch(args, robot):

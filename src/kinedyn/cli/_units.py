@@ -99,7 +99,7 @@ def add_motion_deg_option(parser) -> None:
     them. The circle's ``--sweep`` then defaults to None (a whole turn, filled in by
     :func:`motion_args_to_si`), so that its default is a whole turn in either unit."""
     add_deg_option(parser, ", --from-q, --to-q, --via-q, --vmax, --amax, --start-angle, --sweep, --rpy, --to-rpy, "
-                   "--pitch")
+                   "--pitch, --near")
     parser.set_defaults(sweep=None)
 
 

@@ -132,12 +132,15 @@ def _text(plan, samples, args, robot) -> str:
                 continue
             tilt = (f", tool pitch {math.degrees(e.pitch) if deg else e.pitch:.6g} {'deg' if deg else 'rad'}"
                     if e.pitch is not None else "")
+            if e.orientation is not None:   # a tool pose: its roll, pitch, yaw as the options take them
+                tilt = f", rpy {_fmtv(_rpy(e.orientation, deg), 4)} {'deg' if deg else 'rad'}"
             lines.append(f"IK at the {key} {_fmtv(e.position, 4)} m{tilt}: chosen branch {e.branch}"
                          + (f" ({e.how})" if e.how not in _SILENT else ""))
+            width = max(11, *(len(lab) for lab in sol.branches))
             for i, lab in enumerate(sol.branches):
                 mark = "->" if lab == e.branch else "  "
                 state = "" if sol.valid[i] else "   (not valid)"
-                lines.append(f"  {mark} {lab:<11} q = {qv(sol.q[i])} {qu}{state}")
+                lines.append(f"  {mark} {lab:<{width}} q = {qv(sol.q[i])} {qu}{state}")
             chosen = np.asarray(sol.branch(e.branch)[0], dtype=float)
             if not np.allclose(chosen, e.q, rtol=0, atol=1e-12):
                 lines.append(f"     the motion ends at q = {qv(e.q)} {qu}: the same pose, whole turns "
@@ -246,6 +249,8 @@ def _json(plan, samples, args) -> dict:
             out[key] = {"position": list(e.position), "q": e.q, "family": e.family, "how": e.how, "pitch": e.pitch,
                         "solutions": {lab: {"q": sol.q[i], "valid": bool(sol.valid[i])}
                                       for i, lab in enumerate(sol.branches)}}
+            if e.orientation is not None:   # a tool pose: its orientation, roll, pitch, yaw in rad (SI)
+                out[key]["rpy"] = list(_rpy(e.orientation, False))
     if plan.kind in ("line", "circle"):
         out["branch"] = traj.branch
         out["peak_hand_speed"], out["peak_hand_acceleration"] = traj.hand_peaks()
@@ -259,6 +264,15 @@ def _json(plan, samples, args) -> dict:
     out["peak_acceleration"] = traj.peaks(2)[0]
     out.update(samples)
     return out
+
+
+def _rpy(R, deg):
+    """Roll, pitch, yaw (URDF fixed axes) of the rotation ``R`` (3, 3), in degrees with ``deg``."""
+    import math
+
+    from ..transforms import matrix_to_rpy
+
+    return [math.degrees(x) if deg else float(x) for x in matrix_to_rpy(R)]
 
 
 def _orientation_lines(traj, deg=False):

@@ -39,6 +39,10 @@ it as a commented file that :func:`load_study` reads back to the same study. Sch
     # from_q = [q1, ...]:         a line's start at joint values instead of from (and rpy): it starts
                                   # there (a numerically continued arm, such as the Panda) or keeps
                                   # their branch (no branch key then)
+    # rpy = [r, p, y], to_rpy:    joint, on an arm of 4 joints or more: tool poses at from and to
+                                  # (to keeps rpy's without to_rpy), solved by the pose IK
+    # near = true or [q1, ...]:   joint, via: each hand point's solution by nearness (the first
+                                  # nearest the rest pose, or these joints), not the default branch
     [sections]
     include = ["arm", "fk", "ik", "trajectory", "dynamics", "requirements", "sizing", "errata"]
     [output]
@@ -104,7 +108,7 @@ __all__ = ["FORMATS", "JOINT_PROFILES", "MOTION_KINDS", "PATH_PROFILES", "REPORT
 _TOP = ("title", "angle_unit", "dt", "robot", "fk", "ik", "motion", "sections", "output", "sizing")
 _MOTION_KEYS = ("name", "kind", "from", "to", "from_q", "to_q", "profile", "duration", "branch", "vmax",
                 "amax", "points", "points_q", "durations", "method", "center", "radius", "normal",
-                "start_angle", "sweep", "hand_speed", "hand_acc", "rpy", "to_rpy", "pitch")
+                "start_angle", "sweep", "hand_speed", "hand_acc", "rpy", "to_rpy", "pitch", "near")
 
 
 # ------------------------------------------------------------------------------------------------
@@ -390,6 +394,50 @@ def _pitch(ctx, m, where, kw, robot):
     return out[0] if not isinstance(v, list) else out
 
 
+def _pose_ends(ctx, m, where, kw, robot) -> None:
+    """A joint motion's ``rpy`` / ``to_rpy``: the tool's orientation at the hand ends (roll, pitch, yaw, URDF
+    fixed axes; the study's angle unit), which makes them tool poses solved by the arm's pose IK. ``rpy`` is
+    the start's (``from``), ``to_rpy`` the end's (``to``; without it the end keeps ``rpy``'s orientation)."""
+    if robot.dof <= 3:
+        key = "rpy" if "rpy" in m else "to_rpy"
+        ctx.fail(where, f"{key}: this {robot.dof}-joint arm places its tool point only; it cannot also choose the "
+                        "tool's orientation (drop it)")
+    if "pitch" in m:
+        ctx.fail(where, "pitch and rpy both give the tool's orientation at the hand points: give one (pitch for a "
+                        "point with the tool's pitch, rpy for a whole pose)")
+    if "rpy" in m:
+        if "start" not in kw:
+            ctx.fail(where, "rpy is the tool's orientation at the start, a hand position: give from (not from_q) "
+                            "with it, or to_rpy for the end's alone")
+        kw["rpy"] = tuple(_vector(ctx, m, "rpy", where, 3, angle=True))
+    if "to_rpy" in m:
+        if "end" not in kw:
+            ctx.fail(where, "to_rpy is the tool's orientation at the end, a hand position: give to (not to_q) with it")
+        if "start" in kw and "rpy" not in m:
+            ctx.fail(where, "to_rpy is the end's orientation; from is a hand position: give the start's with rpy "
+                            "too (or start at joint values, from_q)")
+        kw["to_rpy"] = tuple(_vector(ctx, m, "to_rpy", where, 3, angle=True))
+    elif "end" not in kw and "start" not in kw:
+        ctx.fail(where, "rpy gives the tool's orientation at hand positions (from, to)")
+
+
+def _near(ctx, m, where, kw, robot):
+    """A motion's ``near``: true (each hand point's solution by nearness, the first nearest the rest pose) or
+    joint values (the first nearest them; the study's angle unit), false (the default rule)."""
+    v = m["near"]
+    hand = "start" in kw or "end" in kw or "points" in kw
+    if not hand:
+        ctx.fail(where, "near chooses the hand points' solutions; this motion is given in joint values: drop near")
+    if isinstance(v, bool):
+        return v or None
+    if not isinstance(v, list):
+        ctx.fail(where, f"near must be true, false or a list of {robot.dof} joint values, got {_show(v)}")
+    if "start_q" in kw or "end_q" in kw:
+        ctx.fail(where, "near: the hand point next to joint values given as such is solved nearest them; write near "
+                        "= true (or leave it out), not joint values")
+    return tuple(_joints(ctx, m, "near", where, robot))
+
+
 def _motion(ctx, i, m, robot) -> Motion:
     where = f"motion {i}"
     if not isinstance(m, dict):
@@ -404,8 +452,8 @@ def _motion(ctx, i, m, robot) -> Motion:
         _cartesian_keys(ctx, m, kind, robot, where, kw)
     allowed = {
         "joint": {"name", "kind", "from", "to", "from_q", "to_q", "profile", "duration", "branch", "vmax",
-                  "amax", "pitch"},
-        "via": {"name", "kind", "points", "points_q", "durations", "method", "branch", "pitch"},
+                  "amax", "pitch", "rpy", "to_rpy", "near"},
+        "via": {"name", "kind", "points", "points_q", "durations", "method", "branch", "pitch", "near"},
         "line": {"name", "kind", "from", "from_q", "to", "profile", "duration", "branch", "hand_speed", "hand_acc",
                  "rpy", "to_rpy", "pitch"},
         "circle": {"name", "kind", "center", "radius", "normal", "duration", "start_angle", "sweep",
@@ -480,6 +528,10 @@ def _motion(ctx, i, m, robot) -> Motion:
         kw["method"] = _choice(ctx, m, "method", where, ("spline", "quintic-blend"), "spline")
     if "pitch" in m and kind in ("joint", "via"):  # a line's or circle's pitch: _cartesian_keys
         kw["pitch"] = _pitch(ctx, m, where, kw, robot)
+    if kind == "joint" and ("rpy" in m or "to_rpy" in m):  # a line's or circle's rpy: _cartesian_keys
+        _pose_ends(ctx, m, where, kw, robot)
+    if "near" in m:
+        kw["near"] = _near(ctx, m, where, kw, robot)
     if kind == "circle":
         for key in ("center", "normal"):
             if key not in m:

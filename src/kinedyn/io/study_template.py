@@ -87,7 +87,9 @@ branches = ["front-up", "front-down"]    # one animation per elbow branch
 # a line or circle takes hand_speed (m/s) and/or hand_acc (m/s^2) instead of duration, to be timed so;
 # on a 6-joint arm it also holds the tool's orientation: rpy = [roll, pitch, yaw] (the start's) and,
 # to turn it along the path, to_rpy (the end's); on a 4-axis pitch arm the tool's pitch (rad): one
-# angle, or [start, end].
+# angle, or [start, end]. A joint motion takes rpy (and to_rpy) too, on an arm of 4 joints or more:
+# tool poses at from and to, solved by the pose IK; and near = true to pick each hand point's solution
+# by nearness (the first nearest the rest pose) instead of the default branch.
 [[motion]]
 name = "report motion"
 kind = "joint"
@@ -239,7 +241,9 @@ duration = 1.0
 # a line or circle takes hand_speed (m/s) and/or hand_acc (m/s^2) instead of duration, to be timed so;
 # on an arm of 5 joints or more it also holds the tool's orientation: rpy = [roll, pitch, yaw] (the
 # start's) and, to turn it along the path, to_rpy (the end's); on a 4-axis pitch arm the tool's pitch
-# ({au}): one angle, or [start, end].
+# ({au}): one angle, or [start, end]. A joint motion takes rpy (and to_rpy) too, on an arm of 4 joints
+# or more: tool poses at from and to, solved by the pose IK; and near = true to pick each hand point's
+# solution by nearness (the first nearest the rest pose) instead of the default branch.
 {motion}
 [sections]
 include = {sections}

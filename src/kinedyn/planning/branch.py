@@ -12,9 +12,13 @@ docs/conventions.md ("The default branch") states the same rule:
 - A hand point next to joint values given as such (``start_q`` to a hand ``end``) takes the
   solution nearest those joint values: the arm keeps the shape it starts (or ends) in.
 - Every other arm (numerically solved, whose labels mean nothing from point to point; a redundant
-  target; a 4- or 5-axis pitch arm given a tool pitch, solved in closed form): the solution nearest
-  the rest pose (:func:`rest_pose`) at the first point, then each point nearest the one before. A
-  named branch only on a pitch arm with a pitch at every hand point.
+  target; a 4- or 5-axis pitch arm, solved in closed form at the tool pitch given or, for a position
+  alone, at the default pitch as ``kinedyn.ik`` solves it; a tool pose): the solution nearest the rest
+  pose (:func:`rest_pose`) at the first point, then each point nearest the one before. A named branch
+  on a pitch arm takes that label at every point (the IK table's row of it).
+- With ``near`` (``kinedyn.plan(..., near=)``) every point goes by nearness, the first nearest the
+  reference given (or the rest pose); a position alone on a pitch arm is then its whole family's
+  nearest (:func:`nearest_on_pitch_arm`), without a label.
 
 Redundant targets (the arm has more joints than the target fixes: a position on an arm of 4 or more
 joints, a pose on one of 7 or more) have a family of solutions, a continuum, not a list to pick from.
@@ -27,8 +31,9 @@ The planner takes one by the same rule, never a random sample of the family:
 - always within the joint limits. "Nearest" is the Euclidean distance in joint space (rad; m for
   prismatic joints), each angle taken at its turn inside the limits nearest the reference.
 
-On a pitch arm a position alone is searched over the whole family (:func:`nearest_on_pitch_arm`, the
-closed form at every pitch); elsewhere the numeric solver's nearest is taken (a local search).
+On a pitch arm a position alone with ``near`` is searched over the whole family
+(:func:`nearest_on_pitch_arm`, the closed form at every pitch); elsewhere the numeric solver's nearest
+is taken (a local search).
 
 ``Waypoint.family`` and the reason (``Waypoint.how``, ``Plan.branch_reason``) say that the
 solutions form a family and which reference the one taken is nearest to.

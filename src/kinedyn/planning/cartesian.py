@@ -56,7 +56,7 @@ def plan_line(robot, start, end, *, start_q=None, duration=None, profile="cubic"
     """
     if start_q is not None:
         start, how = _start_at(robot, start, start_q, branch, pitch)
-    a, b = _point_or_pose(start, "start"), _point_or_pose(end, "end")
+    a, b = point_or_pose(start, "start"), point_or_pose(end, "end")
     length = float(np.linalg.norm(np.subtract(_position(b), _position(a))))
     plan = _cartesian(robot, "line", a, (a, b), length, None, duration, profile, branch, vmax, amax, hand_speed,
                       hand_acc, name, pitch, start_q=None if start_q is None else np.asarray(start_q, dtype=float))
@@ -95,7 +95,7 @@ def _start_at(robot, start, start_q, branch, pitch):
     how = ("redundant" if robot.dof > 6 else "numeric") if numeric_path_arm(robot) else "branch"
     if start is None:
         return (F if pose else F[:3, 3]), how
-    a = _point_or_pose(start, "start")
+    a = point_or_pose(start, "start")
     given = np.asarray(a, dtype=float)
     miss = float(np.linalg.norm(_position(given) - F[:3, 3]))
     turn = 0.0
@@ -170,7 +170,7 @@ def _pose(R, p):
     return T
 
 
-def _point_or_pose(p, name):
+def point_or_pose(p, name):
     """A position (3,) as a tuple, or a pose (4, 4) as an array (checked)."""
     a = np.asarray(p, dtype=float)
     if a.shape == (4, 4):

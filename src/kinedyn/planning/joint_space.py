@@ -10,21 +10,27 @@ import numpy as np
 from .._checks import shown
 from ..trajectory._base import MAX_DURATION, MIN_DURATION
 from .branch import GIVEN_REASON, INHERITED_REASON
+from .cartesian import point_or_pose
 from .checks import motion_warnings
 from .motion import PROFILES, Plan, PlanError, Waypoint
 from .points import check_branch, check_duration, check_joints, check_limits, check_pitch, numbered_label, solve_point
 
 
 def plan(robot, start=None, end=None, *, via=(), start_q=None, end_q=None, via_q=(), profile="cubic",
-         duration=None, durations=None, vmax=None, amax=None, branch=None, pitch=None, name="") -> Plan:
+         duration=None, durations=None, vmax=None, amax=None, branch=None, pitch=None, near=None, name="") -> Plan:
     """A joint-space motion from rest to rest, with IK at the hand points.
 
     Parameters
     ----------
     robot : Robot
-    start, end : array_like, shape (3,), optional
-        Hand positions, m (IK on one branch); or give ``start_q`` / ``end_q`` (n,) joint values
-        instead (rad, m), each end either way.
+    start, end : array_like, shape (3,) or (4, 4), optional
+        Hand positions, m (IK on one branch), or tool poses ``T_world_tool`` (4, 4) (every solution
+        of the pose: a 6-axis arm's eight labelled ones, a 4- or 5-axis pitch arm's four where it can
+        hold the orientation, the numeric solver's elsewhere); or give ``start_q`` / ``end_q`` (n,)
+        joint values instead (rad, m), each end either way. A position alone on a 4- or 5-axis pitch
+        arm is solved as ``kinedyn.ik`` solves it: at the default tool pitch (-90 deg, the tool
+        pointing straight down; a branch that cannot point down there takes the nearest pitch it
+        can), four labelled solutions, so that the motion ends on the IK table's row of its label.
     via, via_q : sequence of (3,) or of (n,), optional
         Points to pass between the ends: hand positions (with hand ends) or joint values (with
         joint ends). The motion is then a C2 cubic spline (``profile="cubic"``) or a quintic blend
@@ -39,15 +45,22 @@ def plan(robot, start=None, end=None, *, via=(), start_q=None, end_q=None, via_q
         Joint velocity and acceleration limits (rad/s, rad/s^2): the motion is slowed to them.
     branch : str, optional
         IK branch of every hand point; default: :mod:`kinedyn.planning.branch`'s policy
-        (front-down on the waist-shoulder-elbow family; for a redundant target, whose solutions form
-        a family, the one nearest the rest pose at the first point and nearest the point before at
-        every later one).
+        (front-down on the waist-shoulder-elbow family; on every other arm, and for a redundant
+        target, whose solutions form a family, the one nearest the rest pose at the first point and
+        nearest the point before at every later one).
     pitch : float or sequence, optional
         The tool's pitch at the hand points, rad (the angle of its approach direction from the
         horizontal, -pi/2 pointing straight down; see ``kinedyn.ik``): one value for every hand
         point, or one per hand point (start, via points, end; None for a position alone). For an
         arm with a waist and three parallel pitch axes (4 joints, 5 with a wrist roll), solved in
         closed form; the solutions are labelled, and ``branch`` may name one.
+    near : True or array_like (n,), optional
+        Choose every hand point's solution by nearness, the first nearest ``near`` (True: the rest
+        pose, q = 0 within the joint limits) and each later one nearest the point before, instead of
+        a closed-form arm's default branch; on a pitch arm a position alone is then the solution
+        nearest that reference of its whole family over the tool's pitch (``kinedyn ik --near``),
+        not the default pitch's. Not with ``branch``, nor with joint ends (True only, next to
+        given joints: their nearest is already the rule).
 
     Returns
     -------
@@ -76,14 +89,33 @@ def plan(robot, start=None, end=None, *, via=(), start_q=None, end_q=None, via_q
         raise PlanError("via takes hand positions, between hand positions start and end; with joint ends use via_q")
     if via_q and (start_q is None or end_q is None):
         raise PlanError("via_q takes joint values, between start_q and end_q; with hand ends use via")
+    near_q, nearest = check_near(robot, near, branch, start_q is not None, end_q is not None)
+    start, end = (None if v is None else point_or_pose(v, key) for v, key in ((start, "start"), (end, "end")))
+    posed = [k for k, v in (("start", start), ("end", end)) if v is not None and np.shape(v) == (4, 4)]
+    if posed and start is not None and end is not None and len(posed) == 1:
+        raise PlanError(f"{posed[0]} is a tool pose and {'end' if posed[0] == 'start' else 'start'} a hand position: "
+                        "give both as tool poses (or the other end as joint values)")
+    if posed and robot.dof <= 3:
+        raise PlanError(f"{posed[0]}: this {robot.dof}-joint arm places its tool point only; it cannot also choose "
+                        "the tool's orientation (give a hand position)")
+    if posed and via:
+        raise PlanError("via takes hand positions; a motion between tool poses goes without them (or give via_q "
+                        "between joint values)")
     count = (start is not None) + len(via) + (end is not None)
+    if posed and pitch is not None:
+        what = "is a tool pose" if len(posed) == 1 else "are tool poses"
+        raise PlanError(f"pitch goes with hand positions; {' and '.join(posed)} {what}, whose orientation is given "
+                        "whole")
     pitches = check_pitch(robot, pitch, count)
-    branch = check_branch(robot, branch, pitch=count > 0 and all(v is not None for v in pitches))
+    # labelled solutions at every hand point, unless one is searched over its family (near, a position alone)
+    labelled = count > 0 and (not nearest or all(v is not None for v in pitches)) and not posed
+    branch = check_pose_branch(robot, branch) if posed else check_branch(robot, branch, pitch=labelled)
     duration = check_duration(duration)
     vmax, amax = check_limits(vmax, amax)
-    three = robot.ik_geometry.position is not None   # the waist-shoulder-elbow closed form: its branch rule
+    # the waist-shoulder-elbow closed form's branch rule (a position at every point, not asked to go by nearness)
+    three = robot.ik_geometry.position is not None and not nearest and not posed
     # the points, in order: None where a hand position is still to be solved
-    hand = [start, *via, end] if start is not None else None
+    hand = [start, *via, end] if start is not None and end is not None else None
     if start_q is not None and end_q is not None:
         rows = [check_joints(robot, start_q, "start_q"),
                 *(check_joints(robot, q, f"via point {i}") for i, q in enumerate(via_q, 1)),
@@ -95,30 +127,33 @@ def plan(robot, start=None, end=None, *, via=(), start_q=None, end_q=None, via_q
         for i, p in enumerate(hand):
             where = "the start point" if i == 0 else "the end point" if i == len(hand) - 1 else f"via point {i}"
             how_near = "nearest the start" if i == 1 and not via else "nearest the point before"
+            if i == 0 and near_q is not None:
+                how_near = "nearest the reference given (near)"
             if three:  # one branch: the default (or the named one) at the first point, kept after it
                 q, lab, how, sol, family, tilt = solve_point(robot, p, where, label, None, how_near,
                                                   GIVEN_REASON if branch is not None else INHERITED_REASON)
             else:      # nearest the rest pose, then each nearest the point before (or the named branch; a
                 # numeric solution's number names the first point's only: the numbers differ from point to point)
                 named = None if points and numbered_label(branch or "") else branch
-                q, lab, how, sol, family, tilt = solve_point(robot, p, where, named, points[-1].q if points else None,
-                                                  how_near, pitch=pitches[i])
+                q, lab, how, sol, family, tilt = solve_point(robot, p, where, named, points[-1].q if points else near_q,
+                                                  how_near, pitch=pitches[i], nearest=nearest)
             if not points:
                 label, reason = lab, how
             else:
                 q = nearest_turn(robot, q, points[-1].q)
-            points.append(Waypoint(q=np.asarray(q, dtype=float), position=tuple(float(x) for x in p), branch=lab,
-                                   how=how, solutions=sol, family=family, pitch=tilt))
+            points.append(Waypoint(q=np.asarray(q, dtype=float), position=_position(p), branch=lab, how=how,
+                                   solutions=sol, family=family, pitch=tilt, orientation=_orientation(p)))
     else:  # one end in joints, the other a hand position: nearest the given joints unless a branch is named
         given_start = start_q is not None
         q_given = check_joints(robot, start_q if given_start else end_q, "start_q" if given_start else "end_q")
         p = end if given_start else start
         where = "the end point" if given_start else "the start point"
         q, lab, how, sol, family, tilt = solve_point(robot, p, where, branch, None if branch is not None else q_given,
-                                          "nearest " + ("start_q" if given_start else "end_q"), pitch=pitches[0])
+                                          "nearest " + ("start_q" if given_start else "end_q"), pitch=pitches[0],
+                                          nearest=nearest)
         q = nearest_turn(robot, q, q_given)
-        solved = Waypoint(q=np.asarray(q, dtype=float), position=tuple(float(x) for x in p), branch=lab, how=how,
-                          solutions=sol, family=family, pitch=tilt)
+        solved = Waypoint(q=np.asarray(q, dtype=float), position=_position(p), branch=lab, how=how,
+                          solutions=sol, family=family, pitch=tilt, orientation=_orientation(p))
         given = Waypoint(q=q_given, how=GIVEN_REASON)
         points = [given, solved] if given_start else [solved, given]
         label, reason = lab, how
@@ -135,6 +170,70 @@ def plan(robot, start=None, end=None, *, via=(), start_q=None, end_q=None, via_q
                waypoints=tuple(points), name=name)
     checks = motion_warnings(robot, out)
     return dataclasses.replace(out, checks=checks, warnings=tuple(str(c) for c in checks)) if checks else out
+
+
+def check_near(robot, near, branch, given_start, given_end):
+    """``near`` checked: ``(reference (n,) or None, nearest)``; a PlanError for one that does not fit."""
+    if near is None or near is False:
+        return None, False
+    if branch is not None:
+        raise PlanError("give branch (a labelled solution at every hand point) or near (each point's solution by "
+                        "nearness), not both")
+    if given_start and given_end:
+        raise PlanError("near chooses the hand points' solutions; start_q and end_q are joint values: leave near out")
+    if near is True:
+        return None, True
+    if given_start or given_end:
+        raise PlanError("near: the hand point next to joint values given as such is solved nearest them; give "
+                        "near = True (or leave it out), not joint values")
+    return check_joints(robot, near, "near"), True
+
+
+def pose_branch_labels(robot) -> tuple | None:
+    """The IK labels of a tool pose on ``robot``: a 6-axis arm's eight closed-form pose labels, a 4- or
+    5-axis pitch arm's (or a 3-joint arm's) four, or None where its pose IK is numeric (``solution k``)."""
+    from ..kinematics.inverse_analytic import BRANCHES
+    from ..kinematics.inverse_pose import POSE_BRANCHES
+
+    g = robot.ik_geometry
+    if g.pose is not None:
+        return POSE_BRANCHES
+    if g.lowdof is not None or (robot.dof == 3 and g.position is not None):
+        return BRANCHES
+    return None
+
+
+def check_pose_branch(robot, branch, name="branch"):
+    """The canonical label of ``branch`` for a motion between tool poses: one of
+    :func:`pose_branch_labels`, or the start's numeric solution's number (``solution k``) where the
+    pose IK is numeric; None passes. A PlanError names ``name``."""
+    from ..kinematics.inverse_analytic import canonical_branch
+
+    if branch is None:
+        return None
+    labels = pose_branch_labels(robot)
+    if labels is None:
+        if numbered_label(branch) is not None:
+            return numbered_label(branch)
+        raise PlanError(f"{name} picks a closed-form IK branch; {robot.name}'s IK for a tool pose is numeric: leave "
+                        f"{name} out (the start takes the solution nearest the rest pose, the end the one nearest "
+                        "the start), or name the start's numeric solution, 'solution k' (as kinedyn ik numbers them)")
+    canonical = canonical_branch(branch)
+    if canonical not in labels:
+        raise PlanError(f"{name} must be one of {', '.join(labels)} (this arm's labels of a tool pose), got {branch!r}")
+    return canonical
+
+
+def _position(p):
+    """The hand position (3 floats) of a position (3,) or a tool pose (4, 4)."""
+    a = np.asarray(p, dtype=float)
+    return tuple(float(x) for x in (a[:3, 3] if a.shape == (4, 4) else a))
+
+
+def _orientation(p):
+    """The tool's orientation (3, 3) of a tool pose (4, 4), None for a position."""
+    a = np.asarray(p, dtype=float)
+    return a[:3, :3].copy() if a.shape == (4, 4) else None
 
 
 def _segment(q0, qf, profile, duration, vmax, amax):

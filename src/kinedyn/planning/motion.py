@@ -64,6 +64,9 @@ class Waypoint:
     pitch : float or None
         The tool's pitch at the point, rad: the one asked for, or, for a position alone on a pitch
         arm, that of the solution taken; None elsewhere.
+    orientation : ndarray, shape (3, 3), or None
+        The tool's orientation (world frame) of a tool pose the point was solved for; None for a
+        hand position or joint values.
     """
 
     q: np.ndarray
@@ -73,6 +76,7 @@ class Waypoint:
     solutions: object = None
     family: bool = False
     pitch: float | None = None
+    orientation: np.ndarray | None = None
 
     def __repr__(self) -> str:
         where = f"hand {self.position}, " if self.position is not None else ""

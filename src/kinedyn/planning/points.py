@@ -9,10 +9,12 @@ import math
 import numpy as np
 
 from .._checks import shown
+from ..kinematics.inverse_lowdof import DEFAULT_PITCH
 from ..trajectory.cartesian import PathError
 from .branch import (
     FAMILY,
     GIVEN_REASON,
+    INHERITED_REASON,
     branch_labels,
     choose_branch,
     is_family,
@@ -37,61 +39,109 @@ def solve_position(robot, p, near=None, pitch=None):
 
 
 def point_text(p) -> str:
-    return "(" + ", ".join(f"{float(x):g}" for x in p) + ")"
+    """``(x, y, z)`` of a hand position (3,), or ``(x, y, z) rpy (r, p, y)`` of a tool pose (4, 4) (rad)."""
+    a = np.asarray(p, dtype=float)
+    if a.shape == (4, 4):
+        from ..transforms import matrix_to_rpy
+
+        return point_text(a[:3, 3]) + " rpy " + point_text(matrix_to_rpy(a[:3, :3])) + " rad"
+    return "(" + ", ".join(f"{float(x) + 0.0:g}" for x in a) + ")"
 
 
-def solve_point(robot, p, where, branch, near, how_near, how_branch=GIVEN_REASON, pitch=None):
-    """One hand point: ``(q, label, how, solutions, family, pitch)``. ``branch`` None takes the default
-    (:mod:`kinedyn.planning.branch`): on the waist-shoulder-elbow closed form its default branch,
-    or the solution nearest ``near`` when given (next to given joints); on every other arm (numeric,
-    a redundant target whose solutions form a family, a pitch arm given a pitch) the solution
-    nearest ``near`` (the point before), or nearest the rest pose at the first point."""
-    p = tuple(float(x) for x in p)
-    three = robot.ik_geometry.position is not None
-    ref = near if (near is not None or three) else rest_pose(robot)
-    family, found = False, None
-    if pitch is None and not three and pitch_arm(robot):  # a position alone: the family over the tool's pitch
-        found = nearest_on_pitch_arm(robot, p, ref)
+#: How a position alone on a pitch arm is solved when the motion does not ask for the nearest of its family:
+#: at the default tool pitch, as ``kinedyn.ik`` (and ``kinedyn ik``, the report's IK table) solves it.
+DEFAULT_PITCH_REASON = "at the default tool pitch, tool down, as kinedyn ik solves a point alone"
+NEAR_PITCH_REASON = ("at the tool pitch nearest the default (tool down) that this branch can take here, as kinedyn ik "
+                     "solves a point alone")
+
+
+def solve_point(robot, p, where, branch, near, how_near, how_branch=GIVEN_REASON, pitch=None, nearest=False):
+    """One hand point: ``(q, label, how, solutions, family, pitch)``.
+
+    ``p`` is a hand position (3,), m, or a tool pose (4, 4) (every solution of the pose: the closed
+    form's labelled ones, or the numeric solver's). ``branch`` None takes the default
+    (:mod:`kinedyn.planning.branch`): on the waist-shoulder-elbow closed form (a position) its default
+    branch, or the solution nearest ``near`` when given (next to given joints, or ``nearest``); on
+    every other arm the solution nearest ``near`` (the point before), or nearest the rest pose at the
+    first point.
+
+    A position alone (``pitch`` None) on a pitch arm is solved as ``kinedyn.ik`` solves it: in closed
+    form at the default tool pitch (``DEFAULT_PITCH``, -90 deg; a branch that cannot point down there
+    takes the nearest pitch it can), four labelled solutions, the same as the IK table's rows. With
+    ``nearest`` it is the old rule instead: the solution nearest the reference of the whole family
+    over the tool's pitch (a global search, :func:`~kinedyn.planning.branch.nearest_on_pitch_arm`).
+    The returned pitch (rad) is the tool pitch of the solution taken on a pitch arm, else ``pitch``.
+    """
+    target = np.asarray(p, dtype=float)
+    pose = target.shape == (4, 4)
+    three = robot.ik_geometry.position is not None and not pose
+    default_rule = three and near is None and not nearest   # the closed form's default branch (front-down)
+    ref = near if near is not None else (None if default_rule else rest_pose(robot))
+    family, found, at_default = False, None, False
+    pitched = pitch_arm(robot)
+    if pitch is None and not pose and not three and pitched and nearest:   # the family over the tool's pitch
+        found = nearest_on_pitch_arm(robot, target, ref)
         if found is not None:
             found_pitch, sol = found
             family = True
         else:  # no pitch reaches it: the numeric solver says why (out of reach by how much, the limits)
-            sol = solve_position(robot, p, ref)
+            sol = solve_position(robot, target, ref)
+    elif pitch is None and not pose and not three and pitched:   # as kinedyn ik: the closed form at the default pitch
+        sol = solve_position(robot, target)
+        at_default = True
     else:
-        sol = solve_position(robot, p, ref, pitch)
+        sol = solve_position(robot, target, ref, pitch)
     if not bool(np.all(sol.reachable)) or not np.asarray(sol.valid).any():
         why = sol.reason if sol.reason else "no solution within the joint limits"
         why = ": " + why if not why.startswith("not reachable") else why[len("not reachable"):]  # said once
-        raise PathError(f"{where} {point_text(p)} cannot be reached{why}", position=p, reason="unreachable")
+        if pose and pitched and robot.dof == 4 and "orientation" in why:
+            why += "; a 4-axis arm chooses only its tool's pitch at a point: give the pitch instead of the orientation"
+        raise PathError(f"{where} {point_text(target)} cannot be reached{why}", position=tuple(target[:3, 3])
+                        if pose else tuple(float(x) for x in target), reason="unreachable")
     family = family or is_family(sol)
-    if branch is None and (not three or near is not None):
+    if branch is None and not default_rule:
         q, k = nearest_slot(robot, sol, np.asarray(ref, dtype=float))
         what = "nearest the rest pose (q = 0 within the joint limits)" if near is None else how_near
         if family:
             how = f"{FAMILY} {what}"
-            if pitch is None and pitch_arm(robot) and found is not None:
+            if found is not None:
                 how += f" (tool pitch {math.degrees(found_pitch):.4g} deg)"
         else:
             how = "the solution " + what
-        return np.asarray(q, dtype=float), str(sol.branches[k]), how, sol, family, found_pitch if found else pitch
-    if branch is not None:
-        how = how_branch
+        lab = str(sol.branches[k])
     else:
-        branch, how = choose_branch(sol)
-    if branch not in sol.branches and numbered_label(branch) is not None:
-        if family:
-            raise PlanError(f"branch {branch!r}: {where} {point_text(p)} has a family of solutions (the arm has more "
-                            "joints than the target fixes), not numbered ones: leave branch out")
-        raise PlanError(f"branch {branch!r}: {where} {point_text(p)} has {len(sol.branches)} numeric solutions "
-                        f"(solution 1 to solution {len(sol.branches)}, as kinedyn ik numbers them)")
-    if branch not in sol.branches:
-        raise PlanError(f"branch must be one of {', '.join(sol.branches)}, got {branch!r}")
-    q, ok = sol.branch(branch)
-    if not bool(ok):
-        raise PathError(f"{where} {point_text(p)} has no solution on branch {branch}"
-                        + (f": {sol.reason}" if sol.reason else " within the joint limits"), position=p,
-                        reason="branch")
-    return np.asarray(q, dtype=float), branch, how, sol, family, pitch
+        if branch is not None:
+            how = how_branch
+        else:
+            branch, how = choose_branch(sol)
+        if branch not in sol.branches and numbered_label(branch) is not None:
+            if family:
+                raise PlanError(f"branch {branch!r}: {where} {point_text(target)} has a family of solutions (the arm "
+                                "has more joints than the target fixes), not numbered ones: leave branch out")
+            raise PlanError(f"branch {branch!r}: {where} {point_text(target)} has {len(sol.branches)} numeric "
+                            f"solutions (solution 1 to solution {len(sol.branches)}, as kinedyn ik numbers them)")
+        if branch not in sol.branches:
+            raise PlanError(f"branch must be one of {', '.join(sol.branches)}, got {branch!r}")
+        q, ok = sol.branch(branch)
+        if not bool(ok):
+            raise PathError(f"{where} {point_text(target)} has no solution on branch {branch}"
+                            + (f": {sol.reason}" if sol.reason else " within the joint limits"),
+                            position=tuple(target[:3, 3]) if pose else tuple(float(x) for x in target),
+                            reason="branch")
+        lab = branch
+    q = np.asarray(q, dtype=float)
+    if found is not None:
+        return q, lab, how, sol, family, found_pitch
+    if pitched and not pose:   # the tool pitch the solution takes (the one asked for, or the default's)
+        from ..kinematics.inverse_lowdof import tool_pitch
+
+        tilt = float(tool_pitch(robot, q))
+        if at_default:
+            down = abs(math.remainder(tilt - DEFAULT_PITCH, math.tau)) <= 1e-9
+            note = DEFAULT_PITCH_REASON if down else NEAR_PITCH_REASON
+            how = note if how in ("", GIVEN_REASON, INHERITED_REASON) else f"{how}; {note}"
+        return q, lab, how, sol, family, (tilt if pitch is None else pitch)
+    return q, lab, how, sol, family, pitch
 
 
 def check_pitch(robot, pitch, count, name="pitch") -> list:
@@ -141,9 +191,9 @@ def check_branch(robot, branch, name="branch", pitch=False) -> str | None:
         return None
     labels = BRANCHES if pitch and pitch_arm(robot) else branch_labels(robot)
     if labels is None and pitch_arm(robot):
-        raise PlanError(f"{name} picks a closed-form IK branch; {robot.name} solves a hand position in closed form "
-                        "only with a tool pitch: give a pitch at every hand point, or leave "
-                        f"{name} out (each point is then solved nearest the one before)")
+        raise PlanError(f"{name} picks a closed-form IK branch; near searches {robot.name}'s hand positions alone "
+                        "over their families of solutions, which have no labels: give a pitch at every hand point, "
+                        f"or leave {name} or near out")
     if labels is None:
         k = numbered_label(branch)
         if k is not None:  # the first hand point's k-th numeric solution, as kinedyn ik numbers them

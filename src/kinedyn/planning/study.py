@@ -79,10 +79,11 @@ class Motion:
     sweep: float = 2 * math.pi
     hand_speed: float | None = None  # line, circle: hand limits (m/s, m/s^2) that time the motion
     hand_acc: float | None = None
-    rpy: tuple | None = None         # line, circle on a 6-joint arm: tool orientation at the start (rad)
-    to_rpy: tuple | None = None      # ... and at the end (None: held)
+    rpy: tuple | None = None         # line, circle on a 6-joint arm: tool orientation at the start (rad); joint:
+    to_rpy: tuple | None = None      # ... and at the end (None: held); joint: tool poses at the hand ends
     pitch: float | tuple | None = None  # joint, via: the tool's pitch at the hand points, rad (one, or one per
     # point); line, circle on a 4-axis pitch arm: (held,) or (start, end), rad
+    near: bool | tuple | None = None  # joint, via: each hand point's solution by nearness (kinedyn.plan's near)
 
 
 @dataclass(frozen=True)
@@ -290,14 +291,19 @@ def motion_branch_labels(robot, m: Motion) -> tuple | None:
     from ..kinematics.inverse_pose import POSE_BRANCHES
     from .branch import branch_labels, pitch_arm
     from .cartesian import numeric_path_arm, pose_arm
+    from .joint_space import pose_branch_labels
 
     pitched = pitch_arm(robot)
     if m.kind in ("line", "circle"):
         if numeric_path_arm(robot):  # followed by numeric continuation: no labels
             return None
         return POSE_BRANCHES if pose_arm(robot) else BRANCHES if pitched else branch_labels(robot)
+    if m.kind == "joint" and (m.rpy is not None or m.to_rpy is not None):   # between tool poses
+        return pose_branch_labels(robot)
     every = m.pitch is not None and (not isinstance(m.pitch, tuple) or all(v is not None for v in m.pitch))
-    return BRANCHES if pitched and every else branch_labels(robot)
+    # a pitch arm solves a point as kinedyn ik does (at the default pitch without one), labelled, unless near
+    # searches it over its family
+    return BRANCHES if pitched and (every or not m.near) else branch_labels(robot)
 
 
 def check_study_branches(robot, motions, circle_branches=()) -> tuple[str, str] | None:
@@ -322,10 +328,14 @@ def check_study_branches(robot, motions, circle_branches=()) -> tuple[str, str] 
     wanted = [(f"motion {i}", "branch", m.branch, motion_branch_labels(robot, m)) for i, m in enumerate(motions, 1)
               if m.branch is not None]
     wanted += [("ik.circle", "branches", b, position) for b in circle_branches]
+    for i, m in enumerate(motions, 1):
+        if m.branch is not None and m.near:
+            return f"motion {i}", (f'branch "{m.branch}": give branch (a labelled solution at every hand point) or '
+                                   "near (each point's solution by nearness), not both")
     for where, key, label, labels in wanted:
         if labels is None and pitched:
-            return where, (f'{key} "{label}": this arm solves a hand position in closed form, with labelled branches, '
-                           "only with a tool pitch: give pitch, or leave the key out")
+            return where, (f'{key} "{label}": near searches a hand position alone over its family, which has no '
+                           "labelled branches: give pitch at every point, or leave near or the key out")
         if labels is None and key == "branch" and numbered_label(label) is not None:
             continue  # the first hand point's numeric solution k, as kinedyn ik numbers them
         if labels is None:
@@ -352,8 +362,14 @@ def plan_motion(robot, m: Motion):
 
     try:
         if m.kind == "joint":
-            return plan(robot, m.start, m.end, start_q=m.start_q, end_q=m.end_q, profile=m.profile,
-                        duration=m.duration, vmax=m.vmax, amax=m.amax, branch=m.branch, pitch=m.pitch, name=m.name)
+            start, end = m.start, m.end
+            if m.rpy is not None and start is not None:   # tool poses: the end keeps the start's orientation
+                start = homogeneous(rpy_to_matrix(m.rpy), start)
+            if (m.rpy is not None or m.to_rpy is not None) and end is not None:
+                end = homogeneous(rpy_to_matrix(m.rpy if m.to_rpy is None else m.to_rpy), end)
+            return plan(robot, start, end, start_q=m.start_q, end_q=m.end_q, profile=m.profile,
+                        duration=m.duration, vmax=m.vmax, amax=m.amax, branch=m.branch, pitch=m.pitch,
+                        near=_near(m.near), name=m.name)
         if m.kind == "via":
             profile = "cubic" if m.method == "spline" else "quintic"
             if m.points_q is not None:
@@ -362,7 +378,7 @@ def plan_motion(robot, m: Motion):
                             durations=m.durations, branch=m.branch, name=m.name)
             p = m.points
             return plan(robot, p[0], p[-1], via=p[1:-1], profile=profile, durations=m.durations, branch=m.branch,
-                        pitch=m.pitch, name=m.name)
+                        pitch=m.pitch, near=_near(m.near), name=m.name)
         timing = {"duration": m.duration, "profile": m.profile, "branch": m.branch, "hand_speed": m.hand_speed,
                   "hand_acc": m.hand_acc, "name": m.name}
         R0, R1 = (None if r is None else rpy_to_matrix(r) for r in (m.rpy, m.to_rpy))
@@ -387,6 +403,11 @@ def plan_motion(robot, m: Motion):
         if m.hand_speed is not None or m.hand_acc is not None:  # no time within the hand's limits
             raise StudyError(f"{m.name}: {' '.join(str(exc).split())}") from None
         raise
+
+
+def _near(near):
+    """A study motion's ``near`` as :func:`~kinedyn.planning.plan` takes it: None, True or joint values."""
+    return None if near is None or near is False else True if near is True else near
 
 
 def plan_study(study: Study) -> tuple:
