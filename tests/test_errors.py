@@ -125,8 +125,6 @@ BAD_INPUT = [
     (["traj", "--robot", "panda", "--line", "0.4", "-0.2", "0.5", "0.4", "0.2", "0.5", "--rpy", "3.14", "0", "0",
       "--branch", "front-up"],
      ["--branch picks a closed-form IK branch", "numeric continuation", "leave --branch out"]),
-    (["traj", "--robot", "{desk}", "--line", "0.35", "0.1", "0.05", "0.2", "-0.25", "0.15"],
-     ["--line on this 4-axis arm", "--pitch"]),
     (["traj", "--robot", "{desk}", "--line", "0.35", "0.1", "0.05", "0.2", "-0.25", "0.15", "--pitch", "-90", "0", "1"],
      ["--pitch needs 1 or 2 values"]),
     (["traj", "--line", "1.3", "1.3", "1.3", "2", "2.5", "2.5", "--pitch", "-90"], ["drop --pitch"]),

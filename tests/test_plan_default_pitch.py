@@ -315,3 +315,46 @@ def test_a_hand_start_with_a_joint_end_plans():
     np.testing.assert_array_equal(plan.qf, q_end)
     table = kd.ik(robot, np.array([1.3, 1.3, 1.3]))
     assert plan.start.branch == _nearest_row(robot, table, q_end)
+
+
+# ------------------------------------------------------------------------------- lines and circles
+def test_a_line_without_a_pitch_holds_the_ik_tables_pitch_at_its_start(arm):
+    """A 4-axis arm's line given no pitch starts on the IK table's row of the start point (its branch named,
+    else the row nearest the rest pose) and holds that row's pitch, -90 deg here (by hand from the tool
+    frame); the same as asking for -90 deg."""
+    table = kd.ik(arm, np.array(PICK))
+    for branch in (None, "front-down"):
+        line = kd.plan_line(arm, PICK, PLACE, branch=branch)
+        lab = branch or _nearest_row(arm, table, rest_pose(arm))
+        assert line.branch == lab
+        _same_pose(arm, line.q0, table.branch(lab)[0])
+        t = np.linspace(0.0, line.duration, 41)
+        q = line.trajectory.sample(t)[0]
+        np.testing.assert_allclose(_pitch_of(arm, q), -math.pi / 2, atol=1e-9)
+        asked = kd.plan_line(arm, PICK, PLACE, branch=branch, pitch=-math.pi / 2)
+        np.testing.assert_allclose(q, asked.trajectory.sample(t)[0], atol=1e-12)
+        assert "held at the start's tool pitch as kinedyn ik solves the point" in line.branch_reason
+    circle = kd.plan_circle(arm, (0.3, 0.0, 0.1), 0.05)
+    _same_pose(arm, circle.q0, kd.ik(arm, np.array([0.35, 0.0, 0.1])).branch(circle.branch)[0])
+
+
+def test_a_line_from_joints_without_a_pitch_holds_their_pitch(arm):
+    q0 = np.radians([20.0, 50.0, -100.0, -20.0])     # pitch 50 - 100 - 20 = -70 deg
+    line = kd.plan_line(arm, None, PLACE, start_q=q0)
+    np.testing.assert_allclose(line.q0, q0, atol=1e-9)
+    np.testing.assert_allclose(_pitch_of(arm, line.points_q), math.radians(-70.0), atol=1e-9)
+
+
+def test_cli_and_study_lines_without_a_pitch(arm, capsys, tmp_path):
+    doc = _json(capsys, "traj", "--robot", ARM, "--line", *PICK, *PLACE)
+    lib = kd.plan_line(arm, PICK, PLACE)
+    np.testing.assert_allclose(np.array(doc["q"])[[0, -1]], lib.points_q, atol=1e-12)
+    out = ok(capsys, "traj", "--robot", ARM, "--line", *PICK, *PLACE)
+    assert "tool pitch held at -90 deg" in out
+    from kinedyn.io.study import study_from_toml
+    from kinedyn.planning import plan_study
+
+    text = (f'angle_unit = "rad"\nrobot = "{ARM}"\n[[motion]]\nname = "line"\nkind = "line"\nfrom = {list(PICK)}\n'
+            f"to = {list(PLACE)}\nduration = 1.0\n")
+    (plan,) = plan_study(study_from_toml(text, "s.toml"))
+    np.testing.assert_array_equal(plan.points_q, lib.points_q)

@@ -156,8 +156,13 @@ def test_plan_line_and_circle_on_a_pitch_arm():
         kd.plan_line(robot, a, b, pitch=-PI / 2, branch="front-up-flip")
     with pytest.raises(PlanError, match="pitch must be"):
         kd.plan_line(robot, a, b, pitch=(0.0, 1.0, 2.0))
+    # no pitch: the planner holds the start's as kinedyn ik solves the point (here -90 deg, the same path);
+    # the trajectory layer itself still needs one
+    alone = kd.plan_line(robot, a, b, hand_speed=0.2)
+    t = np.linspace(0, plan.duration, 31)
+    np.testing.assert_allclose(alone.trajectory(t), plan.trajectory(t), atol=1e-12)
     with pytest.raises(InputError, match="give pitch="):
-        kd.plan_line(robot, a, b)
+        kd.trajectory.cartesian_line(robot, a, b, 1.0)
 
 
 def test_cli_line_on_a_4_axis_arm(capsys, tmp_path):
@@ -204,8 +209,11 @@ def test_study_lines_and_circles_on_a_4_axis_arm(tmp_path):
     T = fk(robot, circle.trajectory(np.linspace(0, circle.duration, 101)))
     np.testing.assert_allclose(T[:, :3, 0], np.broadcast_to([0.0, 0.0, -1.0], (101, 3)), atol=1e-9)
     assert circle.trajectory.hand_peaks()[0] == pytest.approx(0.1, rel=1e-9)
+    # a circle without its pitch: the start's as kinedyn ik solves the point, -90 deg here, held
+    _, alone = plan_study(study_from_toml(text.replace("pitch = -1.5707963267948966\n", ""), source="s.toml"))
+    t = np.linspace(0, circle.duration, 31)
+    np.testing.assert_allclose(alone.trajectory(t), circle.trajectory(t), atol=1e-12)
     for bad, words in [
-        (text.replace("pitch = -1.5707963267948966\n", ""), "give pitch = an angle"),
         (text.replace('branch = "elbow-up"', 'branch = "front-up-flip"'), "unknown branch"),
         (text.replace("pitch = [-1.5707963267948966, -0.7853981633974483]", "pitch = [1, 2, 3]"),
          "pitch must be one angle or two"),

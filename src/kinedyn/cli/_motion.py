@@ -97,8 +97,9 @@ def add_motion_options(parser) -> None:
                         "waist and three parallel pitch axes, closed form, or of 6 joints or more); without it "
                         "a pitch arm solves each point as kinedyn ik does, at the default -90 deg (a branch that "
                         "cannot point down there takes the nearest pitch it can). With --line/--circle on a 4-axis "
-                        "arm (required there): one value, held along the path, or two, the start's and the end's "
-                        "(turned the shorter way)")
+                        "arm: one value, held along the path, or two, the start's and the end's "
+                        "(turned the shorter way); without it, the start's pitch as kinedyn ik solves the point "
+                        "(the default -90 deg where its branch can point down there), held")
     parser.add_argument("--near", nargs="*", type=float, metavar="Q",
                         help="joint-space motions between hand points: choose each point's solution by nearness, the "
                         "first nearest Q (joint values in the command's angle unit; no Q: the rest pose, q = 0 within "
@@ -473,9 +474,8 @@ def _line_pitch(args, robot):
             raise UsageError(f"--pitch: this {robot.dof}-joint arm's {kind} does not take a tool pitch (that is for "
                              "4-axis arms with a waist and three parallel pitch axes): drop --pitch")
         return None
-    if deg is None:
-        raise UsageError(f"{kind} on this 4-axis arm holds the tool's pitch too: give it with --pitch ANGLE (held; "
-                         f"or two values, the start's and the end's; {angle_unit(args.deg)})")
+    if deg is None:  # the start's pitch as kinedyn ik solves the point (the default, -90 deg), held
+        return None
     check_count(deg, (1, 2), "--pitch", "values (one, held along the path, or the start's and the end's)")
     rad = [pitch_in_rad(v, args.deg) for v in deg]
     return rad[0] if len(rad) == 1 else tuple(rad)

@@ -35,7 +35,8 @@ it as a commented file that :func:`load_study` reads back to the same study. Sch
     # rpy = [r, p, y], to_rpy:    line/circle on a 6-joint arm: the tool's orientation at the start
                                   # (held) and at the end (slerped to it); rad
     # pitch = p or [p0, p1]:      line/circle on a 4-axis pitch arm: the tool's pitch (held, or
-                                  # from p0 to p1); rad
+                                  # from p0 to p1); rad; without it the start's as kinedyn ik solves
+                                  # the point (-90 deg where its branch can point down), held
     # from_q = [q1, ...]:         a line's start at joint values instead of from (and rpy): it starts
                                   # there (a numerically continued arm, such as the Panda) or keeps
                                   # their branch (no branch key then)
@@ -552,7 +553,8 @@ def _cartesian_keys(ctx, m, kind, robot, where, kw) -> None:
     """A line's or circle's arm and orientation keys: a 3-joint arm places its tool point (no
     orientation); a 6-joint arm with a closed-form pose IK holds the tool pose, its orientation at
     the start ``rpy`` (required) and at the end ``to_rpy`` (optional: slerped to it); a 4-axis pitch
-    arm holds the tool point and ``pitch`` (required: one angle, held, or [start, end]); other arms
+    arm holds the tool point and ``pitch`` (one angle, held, or [start, end]; without it the start's as
+    kinedyn ik solves the point, held); other arms
     have no Cartesian paths (the reason is named). An arm of 5 joints or more without a closed-form
     pose IK holds the tool pose too, by numeric continuation."""
     from ..planning.cartesian import orientation_arm
@@ -575,9 +577,8 @@ def _cartesian_keys(ctx, m, kind, robot, where, kw) -> None:
     if n == 3:
         return
     if pitched:
-        if "pitch" not in m:
-            ctx.fail(where, f"a {kind} on this 4-axis arm holds the tool's pitch too: give pitch = an angle (rad, held "
-                            "along the path) or [start, end]")
+        if "pitch" not in m:  # the start's pitch as kinedyn ik solves the point (the default, -90 deg), held
+            return
         v = m["pitch"]
         if isinstance(v, list):
             if len(v) not in (1, 2):

@@ -32,7 +32,9 @@ def plan_line(robot, start, end, *, start_q=None, duration=None, profile="cubic"
     the end's by the slerp, on the same time law as the position) or a position (the start's
     orientation held); see :func:`~kinedyn.trajectory.cartesian_line`. A 4-joint pitch arm (a waist
     and three parallel pitch axes): positions, and ``pitch`` (rad), one angle held along the line or
-    the start's and the end's (interpolated the shorter way, on the hand's time law).
+    the start's and the end's (interpolated the shorter way, on the hand's time law); without it the
+    start's pitch as ``kinedyn.ik`` solves the point (:func:`start_pitch`: the IK table's row of the
+    branch, at the default -90 deg where it can point down there), held.
 
     ``duration`` (s, default 1), or ``hand_speed`` (m/s) / ``hand_acc`` (m/s^2), which time the
     motion so that its peak hand speed / acceleration is that limit. ``vmax`` / ``amax`` (joint
@@ -223,6 +225,35 @@ def _pitch_pair(pitch):
     return float(a[0]), float(a[-1])
 
 
+def start_pitch(robot, p0, branch=None, start_q=None):
+    """A pitch arm's path given no pitch: ``((pitch, pitch), label, how)``, the tool pitch (rad) the path holds,
+    that of the start as ``kinedyn.ik`` solves a point alone (the IK table's row of ``branch``, else its row
+    nearest the rest pose: the default pitch, -90 deg, where that branch can point down there), or of
+    ``start_q`` (n,) when given; ``label`` the row's (None from ``start_q``, or where no row reaches the
+    start: the path's own check then says why, at the default pitch)."""
+    from ..kinematics.inverse_lowdof import DEFAULT_PITCH, tool_pitch
+    from .branch import nearest_slot
+
+    if start_q is not None:
+        phi = float(tool_pitch(robot, np.asarray(start_q, dtype=float)))
+        return (phi, phi), None, "the tool pitch of start_q, held"
+    sol = solve_position(robot, p0)   # no q0: the closed form at the default pitch, four labelled rows
+    valid = np.asarray(sol.valid, dtype=bool)
+    if not valid.any():
+        return (DEFAULT_PITCH, DEFAULT_PITCH), None, ""
+    if branch is not None and branch in sol.branches and valid[sol.branches.index(branch)]:
+        q, label = sol.branch(branch)[0], branch
+    else:
+        q, k = nearest_slot(robot, sol, rest_pose(robot))
+        label = None if branch is not None else str(sol.branches[k])
+    phi = float(tool_pitch(robot, np.asarray(q, dtype=float)))
+    down = abs(math.remainder(phi - DEFAULT_PITCH, math.tau)) <= 1e-9
+    how = ("held at the start's tool pitch as kinedyn ik solves the point: the default, -90 deg (tool down)" if down
+           else f"held at the start's tool pitch as kinedyn ik solves the point: {math.degrees(phi):.4g} deg, the "
+                "nearest the default -90 deg (tool down) that this branch can take there")
+    return (phi, phi), label, how
+
+
 def cartesian_branch(robot, branch, name="branch"):
     """The checked branch label of a Cartesian path: :func:`check_branch`'s on an arm that places its
     tool point; on a 6-joint arm that holds the tool pose, one of the pose labels (``front-up-noflip``
@@ -284,6 +315,13 @@ def _cartesian(robot, kind, p0, geometry, length, radius, duration, profile, bra
         T = limited_duration(T, (("hand_speed", hand_speed), ("hand_acc", hand_acc)))
     how = GIVEN_REASON
     pitches = None if pitch is None else _pitch_pair(pitch)
+    if pitches is None and _pitch_path_arm(robot) and np.shape(p0) == (3,):
+        # no pitch: the start's as kinedyn ik solves the point (the IK table's row), held along the path
+        pitches, label, how_pitch = start_pitch(robot, p0, branch, start_q)
+        if branch is None and start_q is None and label is not None:
+            branch, how = label, f"{REST_REASON}; {how_pitch}"
+        elif start_q is None:
+            how = f"{how}; {how_pitch}"
     if start_q is not None:  # the path's start solution is the one nearest it (plan_line checks it is it)
         branch = start_q
     elif branch is None and pitches is not None and _pitch_path_arm(robot):

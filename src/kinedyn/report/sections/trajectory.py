@@ -120,6 +120,11 @@ def held(sm, units) -> str:
     ("" when nothing): a 6-joint arm's orientation (roll, pitch, yaw), a pitch arm's tool pitch; angles in
     ``units`` (:class:`~._page.Units`)."""
     u = units.angle
+    if sm.kind == "joint" and (sm.rpy is not None or sm.to_rpy is not None):   # tool poses at the ends only
+        ends = [("start", sm.rpy)] if sm.rpy is not None and sm.start is not None else []
+        if sm.end is not None:
+            ends.append(("end", sm.rpy if sm.to_rpy is None else sm.to_rpy))
+        return "; tool poses, roll, pitch, yaw " + " and ".join(f"{_angles(r, units)} {u} at the {k}" for k, r in ends)
     if sm.rpy is not None:
         rpy = _angles(sm.rpy, units)
         if sm.to_rpy is not None:
