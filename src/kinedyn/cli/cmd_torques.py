@@ -121,7 +121,18 @@ def _text(robot, plan, t, parts, args) -> str:
              f"{plan.duration:g} s, {t.size} samples (dt = {args.dt:g} s)", f"  {inertia_note(robot)}"]
     if plan.start.position is not None and plan.end.position is not None:
         how = plan.start.how
-        lines.append(f"  hand from {_v(plan.start.position)} to {_v(plan.end.position)} m, "
+        posed = ""
+        if plan.start.orientation is not None and plan.end.orientation is not None:   # between tool poses
+            import math
+
+            from ..transforms import matrix_to_rpy
+
+            def rpy(R):
+                return _v([math.degrees(x) if args.deg else float(x) for x in matrix_to_rpy(R)])
+
+            posed = (f", tool rpy {rpy(plan.start.orientation)} to {rpy(plan.end.orientation)} "
+                     f"{'deg' if args.deg else 'rad'}")
+        lines.append(f"  hand from {_v(plan.start.position)} to {_v(plan.end.position)} m{posed}, "
                      + (f"IK: {how}" if plan.start.family else f"IK branch {plan.branch}"
                         + (f" ({how})" if how not in _SILENT else "")))
     lines.append(f"  q0 = {_v(shown(robot, plan.q0, args.deg), 'f')}, qf = {_v(shown(robot, plan.qf, args.deg), 'f')} "
