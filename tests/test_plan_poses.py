@@ -150,7 +150,7 @@ def test_cli_traj_ends_at_the_poses(capsys):
            "back-up-flip" in out
     assert "-> back-up-flip      q = " in out
     out = ok(capsys, "torques", *_argv())
-    assert "tool rpy (180, 0, 90) to (180, 0, 0) deg, IK branch front-up-noflip" in out
+    assert f"tool rpy (180, 0, 90) to (180, 0, 0) deg, IK branch {lib.branch}" in out
 
 
 def test_cli_end_keeps_the_start_orientation_without_to_rpy(capsys):
