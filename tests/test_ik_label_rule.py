@@ -222,3 +222,26 @@ def test_ceiling_arm_up_is_world_up():
             f, e, w = a.branches[j].split("-")
             assert b.branches[k] == f"{f}-{swap[e]}-{w}"
     _check(ceiling, b, 300)
+
+
+@pytest.mark.parametrize("kind", ["3R no offset", "3R lateral offset", "spherical wrist", "three parallel axes",
+                                  "4-axis pitch arm"])
+def test_one_target_path_labels_as_the_batch_upside_down_too(kind):
+    """A single target takes the plain-float path (3-joint and 6R arms): the same slots, in the same
+    order, as the batched closed form, on arms standing and hanging (front and up both turned round)."""
+    rng = np.random.default_rng(7)
+    make = _family(kind)
+    for k in range(4):
+        robot = make(rng, "dh")
+        robot = robot.replace(base=Frame.from_xyz_rpy([0, 0, 1.0], [PI if k % 2 else 0.0, 0.1, 0.2]))
+        g = robot.ik_geometry
+        geo = g.position or g.pose or g.lowdof
+        assert geo.up == (-1.0 if k % 2 else 1.0)
+        q = rng.uniform(-PI, PI, (20, robot.dof))
+        T = kd.fk(robot, q)
+        targets = T[:, :3, 3] if robot.dof == 3 else T
+        batch = kd.ik(robot, targets)
+        for i in range(len(q)):
+            one = kd.ik(robot, targets[i])
+            assert one.branches == batch.branches
+            np.testing.assert_allclose(one.q, batch.q[i], atol=1e-9)
