@@ -16,6 +16,7 @@ from test_urdf_import import _cli, assert_matches_pinocchio
 
 import kinedyn
 from kinedyn.io.urdf_read import read_urdf, robot_from_urdf
+from kinedyn.kinematics.mdh_fit import mdh_from_axes
 from kinedyn.transforms import xyz_rpy_to_matrix
 
 DATA = Path(__file__).parent / "data"
@@ -144,13 +145,50 @@ def test_cad_export_links_keep_their_turned_frames_and_say_so(rng):
         np.testing.assert_allclose(mine[joint], theirs[joint], rtol=0, atol=1e-14, err_msg=joint)
 
 
-def test_cad_export_written_short_is_taken_as_parallel_with_a_warning():
+def test_cad_export_written_short_is_rounded_with_warnings_and_keeps_its_closed_form(rng):
     """The same file with every number written to 6 digits (as many exporters do): the parallel L and U
-    axes are 1e-6 rad apart, taken as parallel with a warning naming them."""
+    axes are 1e-6 rad apart and the wrist axes miss one point by 1e-7 m. The L and U axes are taken as
+    parallel and those lengths as 0, each said in one warning, so the arm keeps its closed form; it then
+    differs from the file by about that much (Pinocchio's reader on the short file, to 1e-5 m)."""
     text = (DATA / "motoman_gp8_cad_export.urdf").read_text()
-    short = re.sub(r'(rpy|xyz)="([^"]*)"',
-                   lambda m: f'{m[1]}="' + " ".join(f"{float(v):.6g}" for v in m[2].split()) + '"', text)
-    with pytest.warns(UserWarning, match=r"gp8\.urdf: joints 'L_joint' and 'U_joint': their axes are [0-9.]+e-0[67] "
-                                         r"rad from parallel and are taken as parallel"):
-        arm = robot_from_urdf(short, source="gp8.urdf")
-    assert arm.robot.dof == 6
+
+    def short(m):
+        return f'{m[1]}="' + " ".join(f"{float(v):.6g}" for v in m[2].split()) + '"'
+
+    text = re.sub(r'(rpy|xyz)="([^"]*)"', short, text)
+    text = re.sub(r'<axis (xyz)="([^"]*)"', lambda m: "<axis " + short(m), text)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        arm = robot_from_urdf(text, source="gp8.urdf")
+    said = [str(w.message) for w in caught]
+    assert len(said) == 2, said
+    assert re.match(r"gp8\.urdf: joints 'L_joint' and 'U_joint': their axes are [0-9.]+e-0[67] rad from parallel and "
+                    r"are taken as parallel", said[0])
+    assert re.match(r"gp8\.urdf: DH lengths (\w_\d = -?[0-9.]+e-0[78] m, )+\w_\d = -?[0-9.]+e-0[78] m \(below a "
+                    r"micrometre\) are taken as 0, so the arm differs from the file by about that", said[1]), said[1]
+    robot = arm.robot
+    assert robot.alpha[2] == 0.0  # L and U parallel in the table
+    assert robot.ik_geometry.pose is not None and robot.ik_geometry.pose.family == "spherical wrist"
+    assert_matches_pinocchio(arm, text, rng, count=10, tol=1e-5)
+    q0 = rng.uniform(-1.0, 1.0, (50, 6))
+    T = kinedyn.fk(robot, q0)
+    sol = kinedyn.ik(robot, T)
+    assert sol.method == "analytic"
+    for s in range(len(q0)):
+        qs = sol.q[s][sol.valid[s]]
+        np.testing.assert_allclose(kinedyn.fk(robot, qs), np.broadcast_to(T[s], (len(qs), 4, 4)), atol=1e-9)
+
+
+def test_dh_lengths_below_a_micrometre_are_taken_as_zero_and_listed():
+    """Axes that meet but for 3e-8 m (a wrist written short): the length is 0 in the table and listed
+    in ``short``; the rebuilt axis moves by that much (``residual``); lengths of 1e-5 m stay."""
+    points = [(0, 0, 0), (0, 0, 0.4), (0.3, 0, 0.4), (0.3, 0, 0.4 + 3e-8)]
+    axes = [(0, 0, 1), (0, 1, 0), (1, 0, 0), (0, 1, 0)]
+    tool = np.eye(4)
+    tool[:3, 3] = (0.4, 0, 0.4)
+    fit = mdh_from_axes(points, axes, tool)
+    assert [name for name, _ in fit.short] == ["a_3"] and abs(fit.short[0][1]) == pytest.approx(3e-8, rel=1e-6)
+    assert fit.rows[3, 1] == 0.0 and 2e-8 < fit.residual < 4e-8
+    points[3] = (0.3, 0, 0.4 + 1e-5)
+    fit = mdh_from_axes(points, axes, tool)
+    assert fit.short == () and abs(fit.rows[3, 1]) == pytest.approx(1e-5, rel=1e-9) and fit.residual < 1e-15

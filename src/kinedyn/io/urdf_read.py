@@ -466,7 +466,13 @@ def _build(rd, root_el, links, joints, root, path, tip_given) -> URDFArm:
                       f"from parallel, so their common normal is {distance:.3g} m away, and so are DH lengths "
                       "(exact kinematics; the dynamics lose digits to lengths that large)",
                       UserWarning, stacklevel=2)
-    if fit.residual > 1e-9 and not fit.rounded:
+    if fit.short:
+        said = ", ".join(f"{name} = {value:.1e} m" for name, value in fit.short)
+        warnings.warn(f"DH length{'s' if len(fit.short) > 1 else ''} {said} (below a micrometre) "
+                      f"{'are' if len(fit.short) > 1 else 'is'} taken as 0, so the arm differs from the file by "
+                      "about that (numbers written short, to 6 digits, leave such lengths where axes meet)",
+                      UserWarning, stacklevel=2)
+    if fit.residual > 1e-9 and not fit.rounded and not fit.short:
         warnings.warn(f"the DH table reproduces the joint axes only to {fit.residual:.1e} m (nearly "
                       "parallel axes)", UserWarning, stacklevel=2)
     length = sum(float(np.linalg.norm(j.origin[:3, 3])) for j in path)

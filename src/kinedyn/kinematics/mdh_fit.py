@@ -24,9 +24,11 @@ is. :func:`mdh_from_axes` finds modified (Craig) DH frames for those axes:
 
 The frames are then rebuilt from the table, so the table, base and tool are exactly consistent;
 ``residual`` says how far the rebuilt axes lie from the given ones: about 1e-16 m, except where
-axes within 1e-5 rad of parallel are taken as parallel (listed in ``rounded`` from 1e-8 rad up).
-Axes a little further from parallel have a common normal far away, and DH lengths to match; ``far``
-lists them.
+axes within 1e-5 rad of parallel are taken as parallel (listed in ``rounded`` from 1e-8 rad up), and
+where DH lengths below 1e-6 of the arm's size (1 micrometre for an arm of 1 m) are taken as 0 (listed in
+``short``: a file whose numbers are written to 6 digits leaves lengths of 1e-7 m where axes meet, and no arm
+has such a length). Axes a little further from parallel have a common normal far away, and DH lengths to
+match; ``far`` lists them.
 """
 
 from __future__ import annotations
@@ -49,6 +51,7 @@ ROUNDED = 1e-5
 FAR = 100.0
 MEET = 1e-12      # distances below this (relative to the arm's size): lines meet
 _SNAP = 1e-12     # lengths (relative) and angles this close to 0 (or to a multiple of pi/2) are snapped
+SHORT = 1e-6      # DH lengths (relative) below this, and above _SNAP, are taken as 0 and reported
 
 
 @dataclass(frozen=True, eq=False)
@@ -71,6 +74,9 @@ class MDHFit:
     rounded : tuple of (int, float)
         ``(i, angle)`` for axes i and i + 1 (1-based) between PARALLEL and ROUNDED rad from parallel,
         taken as parallel (the rebuilt axis i + 1 then leans from the given one by that angle).
+    short : tuple of (str, float)
+        ``(name, length)`` for DH lengths (``"a_3"``, ``"d_5"``, MDH names) between 1e-12 and SHORT of the
+        arm's size, taken as 0 (the rebuilt axes then move from the given ones by that length).
     far : tuple of (int, float, float)
         ``(i, angle, distance)`` for axes i and i + 1 nearly parallel but beyond ROUNDED, whose common
         normal lies ``distance`` m from axis i's given point (the table is exact and has DH lengths
@@ -84,6 +90,7 @@ class MDHFit:
     residual: float
     rounded: tuple = ()
     far: tuple = ()
+    short: tuple = ()
 
 
 def _unit(v):
@@ -224,6 +231,14 @@ def mdh_from_axes(points, directions, tool_pose) -> MDHFit:
             origin + np.dot(p2 - origin, F[:3, 0]) * F[:3, 0])
 
     rows = np.array([_row(frames[i], frames[i + 1], scale) for i in range(n)])
+    for i, _angle in rounded:  # taken as parallel: alpha_i a multiple of pi (axis i + 1 leans by the angle)
+        rows[i, 0] = _snap_angle(round(rows[i, 0] / math.pi) * math.pi)
+    short = []
+    for i in range(n):  # lengths of rounding (1e-7 m) where axes meet: taken as 0
+        for k, name in ((1, f"a_{i}"), (3, f"d_{i + 1}")):
+            if 0.0 < abs(rows[i, k]) < SHORT * scale:
+                short.append((name, float(rows[i, k])))
+                rows[i, k] = 0.0
     rebuilt = [F0]
     for alpha, a, theta, d in rows:
         rebuilt.append(rebuilt[-1] @ dh_matrix(alpha, a, theta, d, "mdh"))
@@ -235,4 +250,4 @@ def mdh_from_axes(points, directions, tool_pose) -> MDHFit:
         residual = max(residual, float(np.linalg.norm(Fz - Z[i])), float(np.linalg.norm(off)))
     tool = _snap_pose(invert(rebuilt[-1]) @ tool_pose, scale)
     return MDHFit(rows=rows, base=F0, tool=tool, frames=rebuilt, residual=residual,
-                  rounded=tuple(rounded), far=tuple(far))
+                  rounded=tuple(rounded), far=tuple(far), short=tuple(short))
