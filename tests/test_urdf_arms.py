@@ -192,3 +192,16 @@ def test_dh_lengths_below_a_micrometre_are_taken_as_zero_and_listed():
     points[3] = (0.3, 0, 0.4 + 1e-5)
     fit = mdh_from_axes(points, axes, tool)
     assert fit.short == () and abs(fit.rows[3, 1]) == pytest.approx(1e-5, rel=1e-9) and fit.residual < 1e-15
+
+
+@pytest.mark.parametrize("name", ARMS)
+def test_robot_command_on_the_arm_reads_as_a_user_wants(capsys, name):
+    """`kinedyn robot FILE`: no warning for a full-precision file, the chain from the root to tool0, the
+    closed form named, the links whose URDF frames are not their DH frames said."""
+    code, out, err = _cli(capsys, "robot", DATA / f"{name}.urdf")
+    assert code == 0 and err == "", err
+    joined = " ".join(line.strip() for line in out.splitlines())
+    assert "inverse kinematics: positions numeric; poses closed form (spherical wrist)" in joined
+    assert "is the world frame; tip link tool0 is the tool frame (the default)" in joined
+    assert "not their DH frames" in joined or "the URDF link frames are not the DH frames" in joined
+    assert "mesh files are not opened" in joined

@@ -21,6 +21,7 @@ from kinedyn.io.robot_write import robot_to_toml
 from kinedyn.io.urdf import to_urdf
 from kinedyn.io.urdf_read import read_urdf, robot_from_urdf
 from kinedyn.model import Frame, ModelError
+from kinedyn.transforms import dh_matrix
 
 DATA = Path(__file__).parent / "data"
 
@@ -180,3 +181,39 @@ def test_link_frame_is_checked_and_read_from_toml():
         kinedyn.Link(frame=np.eye(4))
     with pytest.raises(ModelError, match=r"tool_name must be a string"):
         kinedyn.rrr().replace(tool_name=None)
+
+
+@pytest.mark.parametrize("convention", ["mdh", "dh"])
+def test_links_with_their_own_frames_export_where_the_frames_are(rng, convention):
+    """Random arms (either convention, prismatic joints among them) whose links carry their own frames
+    (turned, moved along the joint axis; a prismatic link anywhere) and a base: Pinocchio's reader on the
+    export puts each link at the joint frame times its frame, and its rnea and tool equal kinedyn's."""
+    for _ in range(3):
+        robot = random_robot(rng, n=5, convention=convention, base=True)
+        frames = []
+        for lk in robot.links:
+            xyz = (0.0, 0.0, rng.uniform(-0.3, 0.3)) if lk.is_revolute else tuple(rng.uniform(-0.3, 0.3, 3))
+            frames.append(Frame.from_xyz_rpy(xyz, rng.uniform(-np.pi, np.pi, 3), where="frame"))
+        robot = robot.replace(links=[lk.replace(frame=f) for lk, f in zip(robot.links, frames, strict=True)],
+                              world_name="floor", tool_name="tcp")
+        out = to_urdf(robot)
+        model = pin.buildModelFromXML(out)
+        data = model.createData()
+        q, qd, qdd = random_states(rng, robot, 5)
+        joint_frames = kinedyn.fk_frames(robot, q)  # DH frames; joint frame i is link i's for MDH
+        tool, tau = kinedyn.fk(robot, q), rnea(robot, q, qd, qdd)
+        friction = np.array([lk.viscous for lk in robot.links]) * qd + \
+            np.array([lk.coulomb for lk in robot.links]) * np.sign(qd)
+        for s in range(len(q)):
+            qp = pin_q(model, q[s])
+            pin.framesForwardKinematics(model, data, qp)
+            for i, (lk, f) in enumerate(zip(robot.links, frames, strict=True)):
+                J = joint_frames[s, i + 1]
+                if convention == "dh":  # joint frame i: link i's DH frame moved back by Rx(alpha_i) Tx(a_i)
+                    J = J @ np.linalg.inv(dh_matrix(lk.alpha, lk.a, 0.0, 0.0, "dh"))
+                got = data.oMf[model.getFrameId(lk.name.replace(" ", "_"), pin.FrameType.BODY)].homogeneous
+                np.testing.assert_allclose(got, J @ f.matrix, rtol=0, atol=TOL, err_msg=lk.name)
+            np.testing.assert_allclose(data.oMf[model.getFrameId("tcp", pin.FrameType.BODY)].homogeneous, tool[s],
+                                       rtol=0, atol=TOL)
+            np.testing.assert_allclose(pin.rnea(model, data, qp, qd[s], qdd[s]), tau[s] - friction[s], rtol=0,
+                                       atol=TOL)
