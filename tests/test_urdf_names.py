@@ -6,12 +6,14 @@ original file against Pinocchio's reader on the export (every kept link frame, r
 reader on both; the TOML robot file carries the same names and frames."""
 
 import re
+import warnings
 from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
 import pytest
 from robots import pin_q, random_robot
+from scipy.spatial.transform import Rotation
 from test_urdf_import import TOL, assert_matches_pinocchio, pin_model, random_states
 
 import kinedyn
@@ -217,3 +219,80 @@ def test_links_with_their_own_frames_export_where_the_frames_are(rng, convention
                                        rtol=0, atol=TOL)
             np.testing.assert_allclose(pin.rnea(model, data, qp, qd[s], qdd[s]), tau[s] - friction[s], rtol=0,
                                        atol=TOL)
+
+
+def _random_urdf(rng, root, tip):
+    """A random serial URDF: 3-7 moving joints (revolute, continuous, prismatic) with fixed joints between
+    them, every origin with a random xyz and rpy, every axis a random direction, inertials on most links
+    (fixed ones too), the root and tip named as given."""
+    def vec(v):
+        return " ".join(repr(float(x)) for x in v)
+
+    def inertial():
+        if rng.uniform() < 0.2:
+            return ""
+        m, (a, b, c) = rng.uniform(0.2, 3), rng.uniform(0.02, 0.3, 3)  # a box turned at random
+        R = Rotation.random(random_state=int(rng.integers(1 << 30))).as_matrix()
+        I = R @ np.diag([b * b + c * c, a * a + c * c, a * a + b * b]) * (m / 12) @ R.T
+        return (f'<inertial><origin xyz="{vec(rng.uniform(-0.1, 0.1, 3))}" rpy="{vec(rng.uniform(-3, 3, 3))}"/>'
+                f'<mass value="{float(m)!r}"/><inertia ixx="{float(I[0, 0])!r}" '
+                f'ixy="{float(I[0, 1])!r}" ixz="{float(I[0, 2])!r}" iyy="{float(I[1, 1])!r}" iyz="{float(I[1, 2])!r}" '
+                f'izz="{float(I[2, 2])!r}"/></inertial>')
+
+    links, joints, parent, k = [f'<link name="{root}"/>'], [], root, 0
+    n = int(rng.integers(3, 8))
+    for i in range(1, n + 1):
+        for _ in range(int(rng.integers(0, 3))):  # fixed links before the joint
+            k += 1
+            links.append(f'<link name="fixed_{k}">{inertial()}</link>')
+            joints.append(f'<joint name="fixed_{k}_joint" type="fixed"><parent link="{parent}"/>'
+                          f'<child link="fixed_{k}"/><origin xyz="{vec(rng.uniform(-0.2, 0.2, 3))}" '
+                          f'rpy="{vec(rng.uniform(-3, 3, 3))}"/></joint>')
+            parent = f"fixed_{k}"
+        kind = rng.choice(["revolute", "continuous", "prismatic"], p=[0.6, 0.2, 0.2])
+        limit = "" if kind == "continuous" else '<limit lower="-2" upper="2" effort="10" velocity="2"/>'
+        links.append(f'<link name="part_{i}">{inertial()}</link>')
+        joints.append(f'<joint name="axis_{i}" type="{kind}"><parent link="{parent}"/><child link="part_{i}"/>'
+                      f'<origin xyz="{vec(rng.uniform(-0.3, 0.3, 3))}" rpy="{vec(rng.uniform(-3, 3, 3))}"/>'
+                      f'<axis xyz="{vec(rng.normal(size=3))}"/>{limit}</joint>')
+        parent = f"part_{i}"
+    links.append(f'<link name="{tip}"/>')
+    joints.append(f'<joint name="tip_joint" type="fixed"><parent link="{parent}"/><child link="{tip}"/>'
+                  f'<origin xyz="{vec(rng.uniform(-0.2, 0.2, 3))}" rpy="{vec(rng.uniform(-3, 3, 3))}"/></joint>')
+    return '<robot name="random">' + "".join(links + joints) + "</robot>"
+
+
+@pytest.mark.parametrize("root, tip", [("base_link", "tool0"), ("base", "flange"), ("world", "ee_link")])
+def test_random_urdf_round_trip_keeps_names_frames_and_dynamics(rng, root, tip):
+    checked = 0
+    for _ in range(6):
+        text = _random_urdf(rng, root, tip)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")  # random axes may lie nearly parallel
+            arm = robot_from_urdf(text)
+        if arm.robot.source.warnings:  # nearly parallel axes: the arm is not the file's exactly
+            continue
+        checked += 1
+        robot = arm.robot
+        assert (arm.root, arm.tip) == (root, tip)
+        out = to_urdf(robot)
+        back = robot_from_urdf(out)
+        kept = [root] + [lk.name for lk in robot.links] + [tip]
+        assert (back.root, back.tip, back.joints) == (root, tip, arm.joints)
+        assert body_frames(pin.buildModelFromXML(out)) == set(kept)
+        original, exported = pin_model(text, arm), pin.buildModelFromXML(out)
+        d0, d1 = original.createData(), exported.createData()
+        q, qd, qdd = random_states(rng, robot, 5)
+        for s in range(len(q)):
+            q0, q1 = pin_q(original, q[s]), pin_q(exported, q[s])
+            pin.framesForwardKinematics(original, d0, q0)
+            pin.framesForwardKinematics(exported, d1, q1)
+            for link in kept:
+                np.testing.assert_allclose(d1.oMf[exported.getFrameId(link, pin.FrameType.BODY)].homogeneous,
+                                           d0.oMf[original.getFrameId(link, pin.FrameType.BODY)].homogeneous,
+                                           rtol=0, atol=TOL, err_msg=link)
+            if robot.has_inertia:
+                np.testing.assert_allclose(pin.rnea(exported, d1, q1, qd[s], qdd[s]),
+                                           pin.rnea(original, d0, q0, qd[s], qdd[s]), rtol=0, atol=TOL)
+        assert_matches_pinocchio(back, out, rng, count=3, dynamics=robot.has_inertia)
+    assert checked >= 4
