@@ -7,6 +7,7 @@ reader on both; the TOML robot file carries the same names and frames."""
 
 import re
 import warnings
+import xml.etree.ElementTree as ET
 from pathlib import Path
 
 import numpy as np
@@ -60,6 +61,31 @@ def body_frames(model):
     return {f.name for f in model.frames if f.type == pin.FrameType.BODY}
 
 
+def fixed_joint_names(model):
+    return {f.name for f in model.frames if f.type == pin.FrameType.FIXED_JOINT} - {"universe"}
+
+
+def kept_by_the_file(text, arm):
+    """The links the export must keep, read from the file's XML (not by kinedyn): every link whose path
+    from the root crosses no moving joint but the chain's; and the fixed joints into them but the tip's
+    (the tool's joint is the export's ``tool_joint``)."""
+    root_el = ET.fromstring(text)
+    parent_of = {j.find("child").get("link"): j for j in root_el.findall("joint")}
+    links, joints = [], set()
+    for el in root_el.findall("link"):
+        name, ok = el.get("name"), True
+        link = name
+        while link in parent_of:
+            j = parent_of[link]
+            ok &= j.get("type") == "fixed" or j.get("name") in arm.joints
+            link = j.find("parent").get("link")
+        if ok:
+            links.append(name)
+            if name in parent_of and parent_of[name].get("type") == "fixed" and name != arm.tip:
+                joints.add(parent_of[name].get("name"))
+    return links, joints
+
+
 @pytest.mark.parametrize("name, names, tip, root_name, tip_name", CASES)
 def test_export_keeps_root_tip_link_and_joint_names_and_their_frames(rng, name, names, tip, root_name, tip_name):
     text = renamed(name, **names)
@@ -68,14 +94,18 @@ def test_export_keeps_root_tip_link_and_joint_names_and_their_frames(rng, name, 
     if root_name is not None:
         assert (arm.root, arm.tip) == (root_name, tip_name)
     assert (robot.world_name, robot.tool_name) == (arm.root, arm.tip)
-    kept = [arm.root] + [lk.name for lk in robot.links] + ([arm.tip] if arm.tip != robot.links[-1].name else [])
+    kept, fixed = kept_by_the_file(text, arm)
+    assert {arm.root, arm.tip} | {lk.name for lk in robot.links} <= set(kept)
+    assert sorted(fl.name for fl in robot.fixed_links) == sorted(set(kept) - {arm.root, arm.tip} -
+                                                              {lk.name for lk in robot.links})
     out = to_urdf(robot)
-    # Pinocchio reads the export with the same joints, and exactly the kept links
+    # Pinocchio reads the export with the same joints, exactly the kept links, their fixed joints' names
     exported = pin.buildModelFromXML(out)
     assert list(exported.names[1:]) == list(arm.joints)
     assert body_frames(exported) == set(kept)
+    assert fixed_joint_names(exported) - {"tool_joint"} == fixed
     # kinedyn reads it back with the same root, tip, links and joints
-    back = robot_from_urdf(out)
+    back = robot_from_urdf(out, tip=tip)
     assert (back.root, back.tip) == (arm.root, arm.tip) and back.joints == arm.joints
     assert [lk.name for lk in back.robot.links] == [lk.name for lk in robot.links]
     assert (back.robot.world_name, back.robot.tool_name) == (robot.world_name, robot.tool_name)
@@ -121,9 +151,10 @@ def test_ros_industrial_ur_frames_are_the_files_own_not_the_dh_frames(rng):
         if f is not None:
             np.testing.assert_allclose(f.matrix[:2, 3], 0.0, atol=0)  # origin on the joint axis
     out = to_urdf(arm.robot)
-    assert '<link name="base_link"/>' not in out and '<link name="world"/>' in out
-    assert '<link name="tool"' not in out and '<child link="tool0"/>' in out
-    assert '<joint name="base_joint"' not in out
+    assert '<link name="world"/>' in out and '<link name="tool"' not in out and '<child link="tool0"/>' in out
+    # base_link is the file's own, fixed to the world by the file's base_joint, not kinedyn's DH frame 0
+    assert re.search(r'<joint name="base_joint" type="fixed">\s*<parent link="world"/>\s*<child link="base_link"/>\s*'
+                     r'<origin xyz="0 0 0" rpy="0 0 0"/>', out)
     # the first joint's origin is the file's base_link + base_link_inertia + shoulder_pan_joint origins
     first = re.search(r'<joint name="shoulder_pan_joint".*?<origin xyz="([^"]*)" rpy="([^"]*)"/>', out, re.S)
     np.testing.assert_allclose([float(v) for v in first.group(1).split()], [0, 0, 0.1625], atol=1e-15)
@@ -277,7 +308,7 @@ def test_random_urdf_round_trip_keeps_names_frames_and_dynamics(rng, root, tip):
         assert (arm.root, arm.tip) == (root, tip)
         out = to_urdf(robot)
         back = robot_from_urdf(out)
-        kept = [root] + [lk.name for lk in robot.links] + [tip]
+        kept, fixed = kept_by_the_file(text, arm)
         assert (back.root, back.tip, back.joints) == (root, tip, arm.joints)
         assert body_frames(pin.buildModelFromXML(out)) == set(kept)
         original, exported = pin_model(text, arm), pin.buildModelFromXML(out)
@@ -296,3 +327,28 @@ def test_random_urdf_round_trip_keeps_names_frames_and_dynamics(rng, root, tip):
                                            pin.rnea(original, d0, q0, qd[s], qdd[s]), rtol=0, atol=TOL)
         assert_matches_pinocchio(back, out, rng, count=3, dynamics=robot.has_inertia)
     assert checked >= 4
+
+
+def test_fixed_links_are_checked_and_read_from_toml():
+    base = 'name = "a"\ntool_name = "tcp"\n[[link]]\nalpha = 0.0\na = 0.0\nd = 1.0\nname = "arm"\n'
+    robot = robot_from_toml(base + '[[fixed_link]]\nname = "flange"\nparent = "arm"\njoint_name = "arm-flange"\n'
+                            'xyz = [0.0, 0.0, 0.1]\n[[fixed_link]]\nname = "cam"\nparent = "flange"\n'
+                            '[[fixed_link]]\nname = "base"\nparent = "world"\nrpy = [0.0, 0.0, 3.0]\n')
+    assert [(f.name, f.parent, f.joint_name) for f in robot.fixed_links] == [
+        ("flange", "arm", "arm-flange"), ("cam", "flange", ""), ("base", "world", "")]
+    assert robot.fixed_links[1].frame.is_identity
+    assert robot_from_toml(robot_to_toml(robot)) == robot
+    model = pin.buildModelFromXML(to_urdf(robot))
+    assert body_frames(model) == {"world", "base_link", "arm", "tcp", "flange", "cam", "base"}
+    # "base_joint" is the export's own here (world -> base_link): the fixed link's joint falls back
+    assert fixed_joint_names(model) == {"base_joint", "tool_joint", "arm-flange", "cam_joint", "fixed_3_joint"}
+    for text, message in [
+        ('[[fixed_link]]\nparent = "arm"\n', r"fixed_link 1: missing required key 'name'"),
+        ('[[fixed_link]]\nname = "f"\nparent = "hand"\n', r"fixed link 'f': parent 'hand' is not the world, a link, "
+                                                          r"the tool or a fixed link before it"),
+        ('[[fixed_link]]\nname = "arm"\nparent = "world"\n', r"fixed link 'arm': the name is taken"),
+        ('[[fixed_link]]\nname = "f"\nparent = "arm"\nxzy = [0.0, 0.0, 0.0]\n', r"fixed_link 1: unknown key 'xzy'"),
+        ("[fixed_link]\nname = 3\n", r"fixed_link must be \[\[fixed_link\]\] tables"),
+    ]:
+        with pytest.raises(ConfigError, match=message):
+            robot_from_toml(base + text)

@@ -48,7 +48,7 @@ def test_import_export_import_keeps_joint_and_link_names_and_equals_pinocchio(rn
     robot = arm.robot
     assert [lk.joint_name for lk in robot.links] == list(arm.joints) == chain_joint_names(path, arm)
     text = to_urdf(robot)
-    back = robot_from_urdf(text)
+    back = robot_from_urdf(text, tip=tip)
     assert [lk.name for lk in back.robot.links] == [lk.name for lk in robot.links]
     assert [lk.joint_name for lk in back.robot.links] == [lk.joint_name for lk in robot.links]
     assert back.joints == arm.joints

@@ -28,7 +28,9 @@ Optional keys beyond that: per link ``theta`` (fixed angle, used by prismatic jo
 ``name`` and ``joint_name`` (the joint's own name, as a URDF file names it) and ``frame`` (the link's
 own frame in its joint frame, as a URDF link has it: an inline table of the forms of ``[tool]``,
 ``frame = {xyz = [0.0, 0.0, 0.1], rpy = [1.5707963267948966, 0.0, 0.0]}``); top-level ``world_name`` and
-``tool_name`` (the names of the world and tool frames, a URDF's root and tip links); a ``[base]`` table (same
+``tool_name`` (the names of the world and tool frames, a URDF's root and tip links); ``[[fixed_link]]``
+tables (``name``, ``parent`` (the world, a link, the tool or a fixed link before), ``joint_name`` and the
+pose in the parent in the forms of ``[tool]``: a URDF's ``flange`` or ``ft_frame``); a ``[base]`` table (same
 forms as ``[tool]``) and a ``[payload]`` table (``mass``, ``com`` and ``inertia``, by default a point
 mass at the tool point). Unknown keys are errors. Every error is a :class:`ConfigError` with one line
 that names the file, the table and the key, e.g. ``my_arm.toml: link 2: mass must be >= 0, got -1``.
@@ -50,7 +52,7 @@ from pathlib import Path
 
 from .._checks import MAX_JOINTS, printable
 from ..errors import InputError
-from ..model import CONVENTIONS, Frame, Inertial, Link, ModelError, Robot, RobotSource
+from ..model import CONVENTIONS, FixedLink, Frame, Inertial, Link, ModelError, Robot, RobotSource
 
 __all__ = ["ConfigError", "load_robot", "robot_from_dict", "robot_from_toml"]
 
@@ -60,13 +62,14 @@ class ConfigError(InputError):
 
 
 _TOP_KEYS = ("name", "convention", "angle_unit", "gravity", "world_name", "tool_name", "link", "tool", "base",
-             "payload")
+             "payload", "fixed_link")
 _LINK_KEYS = ("alpha", "a", "d", "offset", "joint", "direction", "limits", "mass", "com", "inertia", "theta",
               "viscous", "coulomb", "motor_inertia", "gear_ratio", "velocity_limit", "effort_limit", "name",
               "joint_name", "frame")
 _DH_KEYS = ("alpha", "a", "theta", "d")
 _FRAME_KEYS = _DH_KEYS + ("convention", "xyz", "rpy", "matrix")
 _PAYLOAD_KEYS = ("mass", "com", "inertia")
+_FIXED_KEYS = ("name", "parent", "joint_name") + _FRAME_KEYS
 _JOINTS = {"revolute": "revolute", "r": "revolute", "prismatic": "prismatic", "p": "prismatic"}
 _INERTIA_HINT = '"isotropic", "rod", {cylinder = radius} or a 3x3 tensor'
 _DEFAULT_GRAVITY = (0.0, 0.0, -9.81)
@@ -368,8 +371,33 @@ def _robot(ctx, data, default_name) -> Robot:
             if not isinstance(data[key], str):
                 ctx.fail(None, f"{key} must be a string, got {_show(data[key])}")
             names[key] = data[key]
+    fixed = _fixed_links(ctx, data["fixed_link"]) if "fixed_link" in data else ()
     return Robot(links, convention=convention, tool=tool, base=base, gravity=gravity, name=name,
-                 payload=payload, **names)
+                 payload=payload, fixed_links=fixed, **names)
+
+
+def _fixed_links(ctx, tables) -> list:
+    """``[[fixed_link]]`` tables: name, parent, optional joint_name, and the pose in the parent (the forms
+    of ``[tool]``; none: the parent's frame itself)."""
+    if not isinstance(tables, list):
+        ctx.fail(None, f"fixed_link must be [[fixed_link]] tables, got {_show(tables)}")
+    out = []
+    for i, t in enumerate(tables, 1):
+        where = f"fixed_link {i}"
+        if not isinstance(t, dict):
+            ctx.fail(where, f"must be a table of keys, got {_show(t)}")
+        _check_keys(ctx, t, _FIXED_KEYS, where)
+        text = {}
+        for key in ("name", "parent", "joint_name"):
+            if key not in t and key != "joint_name":
+                ctx.fail(where, f"missing required key '{key}'")
+            if key in t and not isinstance(t[key], str):
+                ctx.fail(where, f"{key} must be a string, got {_show(t[key])}")
+            text[key] = t.get(key, "")
+        pose = {k: v for k, v in t.items() if k in _FRAME_KEYS}
+        frame = _frame(ctx, pose, where) if pose else Frame.identity()
+        out.append(FixedLink(text["name"], text["parent"], frame, joint_name=text["joint_name"]))
+    return out
 
 
 def _link(ctx, i, t) -> Link:

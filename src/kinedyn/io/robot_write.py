@@ -64,6 +64,10 @@ def robot_to_dict(robot: Robot) -> dict:
             out[key] = frame
     if robot.payload is not None:
         out["payload"] = _inertial_to_dict(robot.payload)
+    if robot.fixed_links:
+        out["fixed_link"] = [{"name": fl.name, "parent": fl.parent} | ({"joint_name": fl.joint_name} if fl.joint_name
+                                                                        else {}) | (_frame_to_dict(fl.frame) or {})
+                             for fl in robot.fixed_links]
     return out
 
 
@@ -126,6 +130,8 @@ def robot_to_toml(robot: Robot) -> str:
     for key in ("tool", "base", "payload"):
         if key in data:
             lines += ["", f"[{key}]"] + [f"{k} = {_toml_value(v)}" for k, v in data[key].items()]
+    for row in data.get("fixed_link", ()):
+        lines += ["", "[[fixed_link]]"] + [f"{k} = {_toml_value(v)}" for k, v in row.items()]
     return "\n".join(lines) + "\n"
 
 

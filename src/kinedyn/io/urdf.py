@@ -89,13 +89,14 @@ def _unique(wanted, fallback, taken) -> list[str]:
     return out
 
 
-def _names(robot, merged_tool) -> tuple[str, str, list[str], list[str]]:
-    """The URDF names of the world (root) link, the tool link and the arm's links and joints: the robot's
-    ``world_name``, ``tool_name`` and each link's ``name`` and ``joint_name`` as they are where they can be
-    (a URDF read by kinedyn gets its own names back), else ``world``, ``tool``, ``link_i`` and ``joint_i``;
-    never one of the names the export gives its own fixed frames; a link keeps its name before the world
-    and the tool do. ``merged_tool``: the tool is the last
-    link (it keeps that link's name)."""
+def _names(robot, merged_tool) -> dict:
+    """The URDF names: ``world`` (the root link), ``tool`` (the tool link, None where the tool is the last
+    link), ``links`` and ``joints`` (the arm's), ``fixed`` and ``fixed_joints`` (its fixed links and their
+    joints), and ``of`` (a robot's name -> its URDF name, for the fixed links' parents). The robot's
+    ``world_name``, ``tool_name``, each link's ``name`` and ``joint_name`` and each fixed link's are used as
+    they are where they can be (a URDF read by kinedyn gets its own names back), else ``world``, ``tool``,
+    ``link_i``, ``joint_i``, ``fixed_i``; never one of the names the export gives its own fixed frames; a
+    link keeps its name before the world, the tool and the fixed links do."""
     n = robot.dof
     frames = {f"frame_{i}" for i in range(1, n + 1)}
     taken = set(frames) | ({"base_link"} if not robot.world_name else set())
@@ -107,9 +108,16 @@ def _names(robot, merged_tool) -> tuple[str, str, list[str], list[str]]:
         world = _unique([robot.world_name], "world", taken)[0]
     if tool is None and not merged_tool:
         tool = _unique([robot.tool_name], "tool", taken)[0]
-    joints = _unique([lk.joint_name for lk in robot.links], "joint_{}",
-                     {"base_joint", "tool_joint"} | {f"{f}_joint" for f in frames})
-    return world, tool, links, joints
+    fixed = _unique([fl.name for fl in robot.fixed_links], "fixed_{}", taken)
+    joint_taken = {f"{f}_joint" for f in frames}
+    joint_taken |= ({"tool_joint"} if not merged_tool else set()) | ({"base_joint"} if not robot.world_name else set())
+    joints = _unique([lk.joint_name for lk in robot.links], "joint_{}", joint_taken)
+    wanted = [fl.joint_name or f"{name}_joint" for fl, name in zip(robot.fixed_links, fixed, strict=True)]
+    fixed_joints = _unique(wanted, "fixed_{}_joint", joint_taken)
+    of = {robot.world_name or "world": world, robot.tool_name or "tool": tool or links[-1]}
+    of.update({lk.name: name for lk, name in zip(robot.links, links, strict=True)})
+    of.update({fl.name: name for fl, name in zip(robot.fixed_links, fixed, strict=True)})
+    return dict(world=world, tool=tool, links=links, joints=joints, fixed=fixed, fixed_joints=fixed_joints, of=of)
 
 
 def _own(lk) -> np.ndarray:
@@ -139,12 +147,14 @@ def to_urdf(robot) -> str:
     has one, else at its joint frame. Joints are named after each link's ``joint_name`` in the same way,
     else ``joint_1`` ... ``joint_n``; they are "revolute" (with limits), "continuous" (revolute without
     limits) or "prismatic" (without limits written as +-1e3 m). Viscous and Coulomb friction go to
-    ``<dynamics damping friction>``; a payload is the ``tool`` link's inertial.
+    ``<dynamics damping friction>``; a payload is the ``tool`` link's inertial. The robot's ``fixed_links``
+    follow, each on a fixed joint (named after its ``joint_name``) from its parent as written here.
     Every number is written with full precision (``repr``), so a parser gets the same model.
     """
     mdh = robot.convention == "mdh"
     merged_tool = _merges_tool(robot)
-    world, tool, names, joint_names = _names(robot, merged_tool)
+    named = _names(robot, merged_tool)
+    world, tool, names, joint_names = named["world"], named["tool"], named["links"], named["joints"]
     links = robot.links
     title = escape(robot.name).replace("--", "- -")  # "--" may not appear in an XML comment
     out = ['<?xml version="1.0"?>',
@@ -235,7 +245,7 @@ def to_urdf(robot) -> str:
         parent, P = name, invert(F)
     # tool: from the last link's frame (its own frame, or frame_n for standard DH)
     if merged_tool:
-        out += ["</robot>", ""]
+        out += _fixed(robot, named) + ["</robot>", ""]
         return "\n".join(out)
     T_tool = np.asarray(robot.T_tool, dtype=float)
     if mdh:
@@ -251,5 +261,18 @@ def to_urdf(robot) -> str:
     if robot.payload is not None:
         P = robot.payload
         out += _inertial(P.mass, P.com, P.inertia)
-    out += ["  </link>", "</robot>", ""]
+    out += ["  </link>"] + _fixed(robot, named) + ["</robot>", ""]
     return "\n".join(out)
+
+
+def _fixed(robot, named) -> list[str]:
+    """The robot's fixed links, each on a fixed joint from its parent as the export writes that parent."""
+    out = []
+    for fl, name, joint in zip(robot.fixed_links, named["fixed"], named["fixed_joints"], strict=True):
+        out += [f"  <joint name={quoteattr(joint)} type=\"fixed\">",
+                f"    <parent link={quoteattr(named['of'][fl.parent])}/>",
+                f"    <child link={quoteattr(name)}/>",
+                f"    {_origin(fl.frame.matrix)}",
+                "  </joint>",
+                f"  <link name={quoteattr(name)}/>"]
+    return out

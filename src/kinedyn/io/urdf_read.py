@@ -25,8 +25,9 @@ declarations and entities (so no entity expansion and no external files), and bu
   chain link whatever q is move with it exactly (``URDFArm.followers``);
 - names and frames: DH link i is named after the child link of the chain's joint i, its
   ``joint_name`` is joint i's name and its ``frame`` is that URDF link's frame in the DH frame; the
-  robot's ``world_name`` and ``tool_name`` are the root and tip links (the URDF export writes all of
-  them back, each link at its own frame);
+  robot's ``world_name`` and ``tool_name`` are the root and tip links, and its ``fixed_links`` the links
+  on fixed joints that are not behind a moving joint off the chain (the URDF export writes all of them
+  back, each link at its own frame);
 - ``robot.source`` (:class:`kinedyn.model.RobotSource`): the file, the chain root to tip, whether
   the tip was given, the joint names and the notes, so the arm says where it came from.
 
@@ -55,7 +56,7 @@ import numpy as np
 
 from ..errors import InputError
 from ..kinematics.mdh_fit import mdh_from_axes
-from ..model import Frame, Inertial, Link, ModelError, Robot, RobotSource
+from ..model import FixedLink, Frame, Inertial, Link, ModelError, Robot, RobotSource
 from ..transforms import invert, matrix_to_rpy, rpy_to_matrix
 from .config import ConfigError, read_file_bytes
 from .urdf_offchain import MOVING as _MOVING
@@ -561,10 +562,33 @@ def _build(rd, root_el, links, joints, root, path, tip_given) -> URDFArm:
     source = RobotSource("urdf", file=rd.source, chain=chain, tip_given=tip_given,
                          joints=tuple(j.name for j in moving), notes=tuple(rd.notes))
     robot = Robot(out, convention="mdh", tool=_xyz_rpy(fit.tool), base=_xyz_rpy(fit.base), name=name,
-                  source=source, world_name=root, tool_name=tip)
+                  source=source, world_name=root, tool_name=tip,
+                  fixed_links=_fixed_links(root, tip, children, link_frames, out))
     return URDFArm(robot=robot, joints=tuple(j.name for j in moving), root=root, tip=tip,
                    link_frames=link_frames, notes=tuple(rd.notes), source=rd.source, held=held,
                    followers={name: (moving[k - 1].child if k else root) for name, k in followers.items()})
+
+
+def _fixed_links(root, tip, children, link_frames, links) -> list:
+    """The links on fixed joints (``flange``, ``base_link_inertia``, ``ft_frame``, camera frames) as the robot's
+    FixedLinks: each hangs from its URDF parent (the root, a chain link, the tip or a fixed link before it),
+    at its pose in the parent's frame as the export writes that parent (a chain link at its own frame, the
+    tip at the tool). Links behind a moving joint off the chain (held, or following a <mimic> joint) are
+    not kept."""
+    kept = {root, tip} | {lk.name for lk in links}
+    out, queue = [], [root]
+    while queue:
+        parent = queue.pop(0)
+        for j in children.get(parent, ()):
+            k, T = link_frames[j.child]
+            if j.child in kept:
+                queue.append(j.child)  # the chain goes on (through a moving joint, or a fixed one to the tip)
+            elif j.kind == "fixed" and link_frames[parent][0] == k:
+                rel = invert(link_frames[parent][1]) @ T
+                rel = np.where(np.abs(rel) < 1e-14, 0.0, rel)
+                out.append(FixedLink(j.child, parent, _xyz_rpy(rel), joint_name=j.name))
+                queue.append(j.child)
+    return out
 
 
 def _direction(axis) -> int:

@@ -7,7 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..transforms import dh_matrix, matrix_to_rpy, xyz_rpy_to_matrix
-from ._validate import ModelError, finite_array, finite_float, readonly
+from ._validate import ModelError, finite_array, finite_float, name_text, readonly
 
 
 @dataclass(frozen=True, eq=False)
@@ -78,3 +78,50 @@ def _as_frame(value, where: str) -> Frame:
     if isinstance(value, Frame):
         return value
     return Frame.from_matrix(value, where=where)
+
+
+@dataclass(frozen=True, eq=False)
+class FixedLink:
+    """A named frame fixed to the arm (a URDF link on a fixed joint: ``flange``, ``base_link_inertia``,
+    ``ft_frame``, a camera frame), kept by the URDF import and written back by the URDF export and the TOML
+    writer (``[[fixed_link]]``). Kinematics and dynamics do not use it (its mass, if the file gave one, is in
+    the link it is fixed to).
+
+    Parameters
+    ----------
+    name : str
+        Its name, distinct from the robot's links, world and tool names.
+    parent : str
+        What it is fixed to: the robot's ``world_name`` (or ``"world"``), a link's ``name``, the
+        ``tool_name`` (or ``"tool"``), or a fixed link listed before it.
+    frame : Frame
+        Its pose in the parent's frame (a link's own frame: see :class:`kinedyn.model.Link`).
+    joint_name : str
+        The name of the fixed joint that holds it ("" : none, the export calls it ``NAME_joint``).
+    """
+
+    name: str
+    parent: str
+    frame: Frame
+    joint_name: str = ""
+
+    def __post_init__(self):
+        for key in ("name", "parent", "joint_name"):
+            if not isinstance(getattr(self, key), str):
+                raise ModelError(f"fixed link: {key} must be a string, got {getattr(self, key)!r}")
+            name_text(getattr(self, key), f"fixed link {self.name!r}: {key}")
+        if not self.name or not self.parent:
+            raise ModelError(f"fixed link {self.name!r}: needs a name and a parent")
+        if not isinstance(self.frame, Frame):
+            raise ModelError(f"fixed link {self.name!r}: frame must be a Frame, got {type(self.frame).__name__}")
+
+    def _key(self):
+        return (self.name, self.parent, self.frame, self.joint_name)
+
+    def __eq__(self, other):
+        if not isinstance(other, FixedLink):
+            return NotImplemented
+        return self._key() == other._key()
+
+    def __hash__(self):
+        return hash(self._key())

@@ -13,7 +13,7 @@ import numpy as np
 from .._checks import MAX_JOINTS
 from ._validate import ModelError, finite_array, name_text, readonly
 from .chain import joint_frames
-from .frame import Frame, _as_frame
+from .frame import FixedLink, Frame, _as_frame
 from .link import Inertial, Link
 from .source import RobotSource
 
@@ -59,6 +59,10 @@ class Robot:
         link and tip link, ``base_link`` and ``tool0``: kept by the import, written back by the URDF
         export and the TOML writer); "" (default): none, the export calls them ``world`` and ``tool``.
         Part of equality, as the links' names are.
+    fixed_links : sequence of FixedLink
+        Named frames fixed to the arm (a URDF's ``flange``, ``base_link_inertia``, ``ft_frame``): kept by the
+        URDF import, written back by the URDF export and the TOML writer; not used by the kinematics or
+        dynamics. Default: none.
 
     Attributes ``alpha, a, d, theta, offset`` are (n,) arrays of the DH columns, ``direction`` an
     (n,) float array of +1 and -1 (the DH joint variable is ``offset + direction * q``, see
@@ -78,6 +82,7 @@ class Robot:
     source: RobotSource | None = None
     world_name: str = ""
     tool_name: str = ""
+    fixed_links: tuple = ()
 
     def __post_init__(self):
         if self.convention not in CONVENTIONS:
@@ -105,6 +110,8 @@ class Robot:
             raise ModelError("payload must be an Inertial")
         if self.source is not None and not isinstance(self.source, RobotSource):
             raise ModelError(f"source must be a RobotSource, got {type(self.source).__name__}")
+        object.__setattr__(self, "fixed_links", _fixed_links(self.fixed_links, named, self.world_name,
+                                                           self.tool_name))
         for key in ("alpha", "a", "d", "theta", "offset", "direction"):
             object.__setattr__(self, key, readonly([float(getattr(lk, key)) for lk in named]))
         mask = np.array([lk.is_revolute for lk in named])
@@ -295,7 +302,7 @@ class Robot:
     # -- equality --------------------------------------------------------------------------------
     def _key(self):  # source (where it came from) is not part of what the robot is
         return (self.links, self.convention, self.tool, self.base, self.gravity.tobytes(), self.name,
-                self.payload, self.world_name, self.tool_name)
+                self.payload, self.world_name, self.tool_name, self.fixed_links)
 
     def __eq__(self, other):
         if not isinstance(other, Robot):
@@ -304,6 +311,28 @@ class Robot:
 
     def __hash__(self):
         return hash(self._key())
+
+
+def _fixed_links(fixed, links, world_name, tool_name) -> tuple:
+    """The robot's fixed links as a tuple, checked: FixedLink each, names unique and not a link's, the world's
+    or the tool's, each parent known (the world, a link, the tool, or a fixed link before it)."""
+    if isinstance(fixed, FixedLink) or not hasattr(fixed, "__iter__"):
+        raise ModelError(f"fixed_links must be a sequence of FixedLink, got {type(fixed).__name__}")
+    fixed = tuple(fixed)
+    names = {lk.name for lk in links}
+    ends = {world_name or "world", tool_name or "tool"}
+    known = names | ends
+    for fl in fixed:
+        if not isinstance(fl, FixedLink):
+            raise ModelError(f"fixed_links: expected a FixedLink, got {type(fl).__name__}")
+        if fl.name in known:
+            raise ModelError(f"fixed link {fl.name!r}: the name is taken (by a link, the world, the tool or another "
+                             "fixed link)")
+        if fl.parent not in known:
+            raise ModelError(f"fixed link {fl.name!r}: parent {fl.parent!r} is not the world, a link, the tool or a "
+                             "fixed link before it")
+        known.add(fl.name)
+    return fixed
 
 
 def pi_multiple(x: float) -> str:
