@@ -206,6 +206,10 @@ gravity = [0.0, 0.0, -9.81]  # m/s^2, in the world frame
 #   motor_inertia = 0.0       rotor inertia on the motor side, kg m^2
 #   gear_ratio = 1.0          the reflected inertia motor_inertia * gear_ratio^2 adds to M(q)
 #   velocity_limit, effort_limit   the joint's rated speed (rad/s, m/s) and torque (N m, N)
+#   joint_name = "waist"      the joint's own name, and
+#   frame = {xyz = [0.0, 0.0, 0.1], rpy = [0.0, 0.0, 0.0]}   the link's own frame in its joint frame:
+#                             what a URDF read by kinedyn keeps, with world_name, tool_name and
+#                             [[fixed_link]] tables (docs/conventions.md, "URDF export")
 
 # Link 1: the waist, on top of a pedestal of height L1 = 1 m.
 [[link]]
