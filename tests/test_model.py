@@ -302,18 +302,25 @@ def test_a_bar_shorthand_with_the_com_at_the_frame_origin_warns_it_is_a_point_ma
 
 
 def test_the_dh_table_writes_angles_and_limits_as_multiples_of_pi_where_they_are():
-    """alpha and the limits alike: a full turn either way (the UR arms) is [-2 pi, 2 pi], the PUMA's joint 2
-    [-pi/4, 5 pi/4]; an angle that is not k pi/n (n = 1, 2, 3, 4, 6) to 1e-9, such as 1.5708 for pi/2 or
-    the PUMA's -160 deg, stays a number; degrees with deg=True."""
-    from kinedyn.model.robot import pi_multiple
+    """alpha and the limits alike: a full turn either way (the UR arms) is [-2 pi, 2 pi]; an angle that is
+    not k pi/n (n = 1, 2, 3, 4, 6) to 1e-9, such as 1.5708 for pi/2 or the PUMA's -160 deg, stays a number;
+    degrees with deg=True. The limits take one form for the whole table: the PUMA's joint 2, -pi/4 to 5 pi/4,
+    is written in decimals like its joint 1's +-160 deg (-2.79253), not [-pi/4, 5 pi/4] beside it."""
+    from kinedyn.model.robot import pi_multiple, pi_multiples
 
     head, rows = kd.ur5e().dh_table()
     lim = head.index("limits")
     assert [r[lim] for r in rows] == ["[-2 pi, 2 pi]"] * 6 and rows[0][head.index("alpha_i")] == "pi/2"
     head, rows = kd.puma560().dh_table()
-    assert [r[head.index("limits")] for r in rows[:3]] == ["[-2.79253, 2.79253]", "[-pi/4, 5 pi/4]",
-                                                           "[-5 pi/4, pi/4]"]
+    lims = [r[head.index("limits")] for r in rows]
+    assert lims[:3] == ["[-2.79253, 2.79253]", "[-0.785398, 3.92699]", "[-3.92699, 0.785398]"]
+    assert not any("pi" in x for x in lims)
+    for lk, text in zip(kd.puma560().links, lims, strict=True):  # the decimals are the limits to 6 digits
+        assert [float(x) for x in text.strip("[]").split(", ")] == pytest.approx(lk.limits, rel=5e-6)
+    assert [r[head.index("alpha_i")] for r in rows] == ["pi/2", "0", "-pi/2", "pi/2", "-pi/2", "0"]
     assert [pi_multiple(x) for x in (math.pi, -math.pi / 2, 2 * math.pi / 3, -7 * math.pi / 6, 1.5708, 0.0)] \
         == ["pi", "-pi/2", "2 pi/3", "-7 pi/6", "1.5708", "0"]
+    assert pi_multiples([-math.pi / 4, 0.0, 5 * math.pi / 4]) == ["-pi/4", "0", "5 pi/4"]  # all clean: pi
+    assert pi_multiples([-math.pi / 4, 1.0]) == ["-0.785398", "1"]  # one is not: every one in decimals
     head, rows = kd.ur5e().dh_table(deg=True)
     assert rows[0][head.index("limits")] == "[-360, 360]"

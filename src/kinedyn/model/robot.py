@@ -229,6 +229,11 @@ class Robot:
         head = ("i", "alpha_{i-1}", "a_{i-1}", "d_i", "theta_i", "type", "limits", "mass",
                 "inertia") if mdh else ("i", "theta_i", "d_i", "a_i", "alpha_i", "type", "limits",
                                         "mass", "inertia")
+        # the revolute limits in one form for the whole table: multiples of pi only where every one is
+        revolute = [lk.limits if lk.is_revolute and lk.limits is not None else (0.0, 0.0) for lk in self.links]
+        flat = [f"{math.degrees(x):.6g}" for r in revolute for x in r] if deg else \
+            pi_multiples([x for r in revolute for x in r])
+        limit_text = list(zip(flat[::2], flat[1::2], strict=True))
         body = []
         for i, lk in enumerate(self.links, 1):
             var = f"q{i}" if lk.direction > 0 else f"-q{i}"  # the joint turns the other way
@@ -238,8 +243,11 @@ class Robot:
             else:
                 th = ang(lk.theta)
                 d = var + plus(lk.offset + lk.d, num)
-            bound = ang if lk.is_revolute else num
-            lim = "-" if lk.limits is None else f"[{bound(lk.limits[0])}, {bound(lk.limits[1])}]"
+            if lk.limits is None:
+                lim = "-"
+            else:
+                lo, hi = (limit_text[i - 1] if lk.is_revolute else (num(lk.limits[0]), num(lk.limits[1])))
+                lim = f"[{lo}, {hi}]"
             mass = "-" if lk.inertial is None else f"{lk.inertial.mass:g}"
             inert = "-" if lk.inertial is None else (
                 lk.inertial.model if lk.inertial.model != "cylinder"
@@ -346,6 +354,16 @@ def pi_multiple(x: float) -> str:
             text = ("-" if k < 0 else "") + ("" if abs(k) == 1 else f"{abs(k)} ") + "pi"
             return text if den == 1 else f"{text}/{den}"
     return f"{x:.6g}"
+
+
+def pi_multiples(xs) -> list[str]:
+    """Angles ``xs`` (rad) written in one form, for a column that shows them together (the DH table's
+    limits): each as :func:`pi_multiple` where every one is a multiple of pi there (or 0), else each to 6
+    digits (the KR 6's ``[-1.74533, 2.35619]``, not ``[-1.74533, 3 pi/4]``)."""
+    forms = [pi_multiple(float(x)) for x in xs]
+    if all("pi" in f or float(x) == 0.0 for f, x in zip(forms, xs, strict=True)):
+        return forms
+    return [f"{float(x):.6g}" for x in xs]
 
 
 def _fmt_vec(v) -> str:
