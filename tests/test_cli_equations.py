@@ -33,7 +33,7 @@ def test_latex_file_is_written_once_without_force(capsys, tmp_path):
     path = tmp_path / "eom.tex"
     code, out, err = cli(capsys, "equations", "--symbols", "default", "--latex", "-o", path)
     assert code == 0, err
-    assert r"M_{33} &= \frac{L_{3}^{2} m_{3}}{3}" in path.read_text()
+    assert r"M_{33} &= \frac{m_{3} L_{3}^{2}}{3}" in path.read_text()
     code, out, err = cli(capsys, "equations", "--latex", "-o", path)
     assert code == 2 and "exists; use --force" in err and len(err.strip().splitlines()) == 1
     code, out, err = cli(capsys, "equations", "--latex", "-o", path, "--force")

@@ -24,8 +24,9 @@ def test_the_section_shows_energies_and_closed_forms_and_checks_them_against_rne
     sec = build_section("equations", inputs)
     eqs = [b for b in sec.blocks if isinstance(b, Equation)]
     latex = [e.latex for e in eqs]
-    assert latex[0] == r"K_{1} = \frac{L_{1}^{2} \dot{q}_{1}^{2} m_{1}}{24}"
-    assert r"M_{33} = \frac{L_{3}^{2} m_{3}}{3}" in latex
+    assert latex[0] == r"K_{1} = \frac{m_{1} L_{1}^{2} \dot{q}_{1}^{2}}{24}"  # the mass first, as the text
+    assert r"M_{33} = \frac{m_{3} L_{3}^{2}}{3}" in latex
+    assert r"M_{23} = m_{3} L_{3} \left(\frac{L_{2} c_{3}}{2} + \frac{L_{3}}{3}\right)" in latex
     assert any(x.startswith("G_{3} = ") and "s_{23}" in x for x in latex)
     assert len(eqs) == 6 + 6 + 3 + 3  # K_i and U_i, M's upper triangle, V, G
     assert all(e.mathml.startswith('<math display="block">') and "<mo>=</mo>" in e.mathml and "{" not in e.mathml

@@ -8,6 +8,7 @@ import re
 import shutil
 from pathlib import Path
 
+import numpy as np
 import pytest
 from report_checks import cited_references
 
@@ -275,17 +276,20 @@ def test_a_degree_study_is_reported_in_degrees_and_its_data_files_in_si(arm4):
     ik = _rows(_section(md, "Inverse kinematics"), "Target (0.350, 0.050, 0.250) m")
     data = json.loads((arm4 / "data" / "results.json").read_text())
     q_rad = data["ik"][0]["solutions"][0]["q"]
-    assert [float(x) for x in ik[0][1:5]] == pytest.approx([math.degrees(x) for x in q_rad], abs=6e-5)
+    # degrees to 2 decimals (0.01 deg = 1.7e-4 rad, the 4 decimals of a radian report), read back
+    assert all(re.fullmatch(r"-?\d+\.\d\d", x) for r in ik for x in r[1:5]), ik
+    assert [float(x) for x in ik[0][1:5]] == pytest.approx([math.degrees(x) for x in q_rad], abs=0.005 + 1e-9)
     assert "| branch | $q_{1}$ (deg) |" in md
     traj = _section(md, "Trajectory")
     peaks = _rows(traj, "Peak joint velocity and acceleration")
     assert all(r[5] == r"$\mathrm{deg/s}$, $\mathrm{deg/s^2}$" for r in peaks)
     t, qd = data["motions"][0]["t"], data["motions"][0]["qd"]
     assert float(peaks[1][1]) == pytest.approx(math.degrees(max(abs(r[1]) for r in qd)), rel=1e-3)
+    assert all(re.fullmatch(r"\d+\.\d\d", r[k]) or r[k] == "0" for r in peaks for k in (1, 3)), peaks
     assert len(t) == len(qd)
     readout = _section(md, "Engineering read-out: branches, profiles, holding")
     assert r"jumps by 6.36 $\mathrm{deg/s^2}$" in readout and r"($\mathrm{deg/s^3}$)" in readout
-    assert "| 2 | 3.5729 | 3.2551 | 23.4152 | 1.3633 |\n" in _section(md, "Requirements per joint")  # units in the head
+    assert "| 2 | 3.5729 | 3.2551 | 23.42 | 1.3633 |\n" in _section(md, "Requirements per joint")  # units in the head
     assert ("| joint | peak $\\lvert\\tau\\rvert$ (N m) | RMS $\\tau$ (N m) | peak $\\lvert\\dot{q}\\rvert$ (deg/s) |"
             in md)
     assert LABELS["arm4"]["motion1_joints"] == ["q (deg)", "q̇ (deg/s)", "q̈ (deg/s²)", "t (s)"]
@@ -294,6 +298,31 @@ def test_a_degree_study_is_reported_in_degrees_and_its_data_files_in_si(arm4):
     assert csv[0].startswith("t,q1,q2,q3,q4,qd1,")
     q4 = data["motions"][0]["q"][0][3]
     assert float(csv[1].split(",")[4]) == pytest.approx(q4, abs=1e-9) and -math.pi < q4 < 0  # q4 at t = 0, in rad
+
+
+def test_tiny_values_print_in_fixed_notation_and_small_inertias_in_kg_cm2(arm4):
+    """No e-notation but for the residual columns (errors near 1e-16, written so on purpose): a torque part of
+    -9.9e-05 N m among 4-decimal values is -0.0001, an energy of 2.2e-07 J is 0.0000 (not zero, below the last
+    decimal); the desktop arm's inertias (at most 0.0034 kg m^2) are in kg cm^2, read back to the link's."""
+    import kinedyn as kd
+
+    md = (arm4 / "report.md").read_text()
+    shown = re.sub(r"\| (\d\.\de-\d\d) \|", "| r |", md)  # the residual columns (FK, closed forms)
+    assert not re.search(r"\d[eE][-+]?\d", shown), re.search(r".{80}\d[eE][-+]?\d.{20}", shown).group(0)
+    dyn = _section(md, "Dynamics: joint torques")
+    rows = _rows(dyn, "Each joint's torque at its peak")
+    assert rows[2][3] == "-0.0001"  # joint 3's C qd at its peak, -9.9e-05 N m
+    for r in rows:
+        parts = [float(x) for x in r[2:6]]
+        assert sum(parts[:3]) == pytest.approx(parts[3], abs=2.5e-4)  # the parts still add up to tau, to print
+    energy = _rows(_section(md, "Motor selection"), "Speed, power and energy per joint")
+    assert energy[3][-1] == "0.0000"
+    mass = _rows(_section(md, "The arm"), "Mass properties")
+    assert "(inertia about the centre of mass, $\\mathrm{kg\\,cm^2}$)" in md
+    robot = kd.load_robot(DATA / "engineer_arm.toml")
+    for r, lk in zip(mass, robot.links, strict=True):
+        assert [float(x) for x in r[4:7]] == pytest.approx(np.diag(lk.inertial.inertia) * 1e4, abs=0.005 + 1e-9)
+    assert mass[3][4] == "0.05"  # 5e-6 kg m^2, the hand about its own axis
 
 
 def test_numbers_that_print_alike_are_said_once(arm4):
@@ -317,6 +346,8 @@ def test_noise_in_a_sentence_prints_as_zero():
 
     assert short(3e-17) == "0" and short(-2e-13, scale=1.0) == "0" and short(3e-9) == "3e-09"
     assert short(2.5e-13, scale=1e-13) == "2.5e-13"
+    assert [short(x) for x in (1.592e-05, -0.0031, 0.0949, 0.095, 1.5e-6)] == ["0.000016", "-0.0031", "0.095",
+                                                                             "0.10", "0.0000015"]
     arm = kd.load_robot(DATA / "engineer_arm.toml")
     h = Holding(motion="m", start=np.array([0.0, 4e-16, 0.0, 1e-17]), end=np.array([0.0, -3e-16, 0.0, 0.0]),
                 rms_torque=np.array([0.1, 1e-17, 0.2, 0.0]), peak_torque=np.array([0.2, 0.3, 0.4, 0.0]))

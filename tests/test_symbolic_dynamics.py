@@ -258,7 +258,8 @@ def test_text_and_latex_use_the_reports_shorthand(report):
     assert "K1 = m1*L1**2*qd1**2/24" in text
     assert "w2   = (c2*qd1, -s2*qd1, qd2)" in text
     tex = report.latex()
-    assert r"M_{33} &= \frac{L_{3}^{2} m_{3}}{3}" in tex and r"\dot{q}_{1}" in tex and "s_{23}" in tex
+    assert r"M_{33} &= \frac{m_{3} L_{3}^{2}}{3}" in tex and r"G_{3} &= - \frac{m_{3} L_{3} g s_{23}}{2}" in tex
+    assert r"\dot{q}_{1}" in tex and "s_{23}" in tex
 
 
 def test_import_kinedyn_lagrange_is_the_function():

@@ -2,6 +2,7 @@
 the report's arm, squares that do not combine with a constant, bounded length; and the readable,
 collected entries equal to the expanded ones, to the sympy reference route and to the numeric dynamics."""
 
+import re
 from pathlib import Path
 
 import numpy as np
@@ -204,7 +205,63 @@ def test_long_equations_are_broken_into_lines_that_fit_and_lose_nothing(arm4):
         assert ("<mtable>" in mml) == (len(lines) > 1) == (r"\begin{aligned}" in tex), label
         broken += len(lines) > 1
     assert broken >= 10  # the 4-axis arm's M11, V and K entries
-    assert equation_latex("K_{1}", arm4.bodies[0].kinetic, masses) == r"K_{1} = \frac{\dot{q}_{1}^{2} m_{1}}{2500}"
+    assert equation_latex("K_{1}", arm4.bodies[0].kinetic, masses) == r"K_{1} = \frac{m_{1} \dot{q}_{1}^{2}}{2500}"
+
+
+#: A symbol as the LaTeX and the MathML of an entry print it, and its name in the plain text.
+_TEX_SYMBOL = r"(?:\\dot\{q\}|\\ddot\{q\}|[A-Za-z]+)_\{[0-9p]+\}|g"
+_TEX_RUN = re.compile(rf"(?<![\w}}])(?:{_TEX_SYMBOL})(?:\^\{{\d+\}})?(?: (?:{_TEX_SYMBOL})(?:\^\{{\d+\}})?)+")
+_MML_SYMBOL = (r"<msub>(?:<mi>(\w+)</mi>|<mover><mi>q</mi><mo>(&#x02D9;|&#x00A8;)</mo></mover>)<mi>(\w+)</mi></msub>"
+               r"|<mi>(g)</mi>")
+_MML_BETWEEN = r"(?:</?msup>|<mn>\d+</mn>)*<mo>&#x2062;</mo>(?:<msup>)?"
+
+
+def _plain(tex_symbol: str) -> str:
+    """``m_{3}`` -> ``m3``, ``\\dot{q}_{1}`` -> ``qd1``, ``\\ddot{q}_{2}`` -> ``qdd2``, ``s_{23}`` -> ``s23``."""
+    base, _, sub = tex_symbol.partition("_{")
+    base = {r"\dot{q}": "qd", r"\ddot{q}": "qdd"}.get(base, base)
+    return base + sub.rstrip("}") if sub else base
+
+
+def _mml_runs(mml: str) -> list[list[str]]:
+    """The products of a MathML entry: runs of symbols joined by invisible times, as plain-text names."""
+    one = re.compile(_MML_SYMBOL)
+    runs = []
+    for m in re.finditer(rf"(?:{_MML_SYMBOL})(?:{_MML_BETWEEN}(?:{_MML_SYMBOL}))+", mml):
+        names = []
+        for s in one.finditer(m.group(0)):
+            base, dots, sub, g = s.groups()
+            names.append("g" if g else (base or ("qd" if dots == "&#x02D9;" else "qdd")) + sub)
+        runs.append(names)
+    return runs
+
+
+@pytest.mark.parametrize("which", ["rrr", "arm4"])
+def test_latex_and_mathml_write_each_product_in_the_plain_texts_order(which, request):
+    """Mass first, then lengths, g, sines and cosines, velocities (``m_2 L_2^2 c_2``, as the plain text's
+    ``m2*L2**2*c2``), in every product of every entry in LaTeX (--latex, the Markdown report) and MathML (the
+    HTML report), never sympy's own order by name (``L_{2}^{2} m_{2}``)."""
+    from kinedyn.symbolic.printing import _kinds, _rank, equation_latex, to_mathml
+
+    sd = request.getfixturevalue(which)
+    kinds = parameter_kinds(sd)
+    masses = {k for k, v in kinds.items() if v == "mass"}
+    assert _kinds(["m2", "L2", "g", "s2"], masses) == {"m2": "mass", "L2": "length", "g": "g"}
+    runs = seen_mass_first = 0
+    for label, e in _entries(sd):
+        tex = equation_latex("X", e, masses)
+        products = [[_plain(s) for s in re.findall(_TEX_SYMBOL, r.group(0))] for r in _TEX_RUN.finditer(tex)]
+        mml = _mml_runs(to_mathml("X", e, masses))
+        for names in products + mml:
+            ranks = [_rank(x, kinds) for x in names]
+            assert ranks == sorted(ranks), (label, names)
+            runs += 1
+            seen_mass_first += names[0] in masses and len(names) > 2
+        assert len(mml) >= len(products) > 0 or e == 0 or len(e.free_symbols) < 2, label
+        text = expr_str(e, kinds, collect=True)  # the plain text's products are in the same order
+        for names in products:
+            assert "*".join(names) in re.sub(r"\*\*\d+", "", text).replace("/", "*"), (label, names, text)
+    assert runs > 40 and seen_mass_first > 5
 
 
 def test_a_wrong_hand_entry_is_explained_in_the_printed_forms_squares(tmp_path, arm4):

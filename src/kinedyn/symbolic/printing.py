@@ -213,35 +213,78 @@ def text(sd, parts=PARTS) -> str:
 
 
 # -- LaTeX ---------------------------------------------------------------------------------------------
-def _latex_symbols(expr):
-    e, _ = shorthand(expr)
-    reps = {}
-    for s in e.free_symbols:
-        m = re.fullmatch(r"(qdd|qd|q)(\d+)", s.name)
-        if m:
-            base = {"q": "q", "qd": r"\dot{q}", "qdd": r"\ddot{q}"}[m.group(1)]
-            reps[s] = sp.Symbol(f"{base}_{{{m.group(2)}}}", real=True)
-            continue
-        m = re.fullmatch(r"(s|c)(\d+)", s.name)
-        if m:
-            reps[s] = sp.Symbol(f"{m.group(1)}_{{{m.group(2)}}}", real=True)
-        elif s.name == "mp":  # the payload mass
-            reps[s] = sp.Symbol("m_{p}", positive=True)
-    return e.xreplace(reps)
+def _kinds(names, masses=None) -> dict:
+    """{name: kind} for :func:`_rank` of the symbols a printed entry has: "mass" (``masses``, default m1, m2,
+    ..., mp), "length" (L1, L2, ...), "g"; the others are ranked by their names."""
+    kinds = {}
+    for name in names:
+        if (name in masses) if masses is not None else bool(re.fullmatch(r"m(\d+|p|_p)", name)):
+            kinds[name] = "mass"
+        elif re.fullmatch(r"L\d+", name):
+            kinds[name] = "length"
+        elif name == "g":
+            kinds[name] = "g"
+    return kinds
+
+
+def _sort_name(k: int) -> str:
+    """The prefix of the ``k``-th symbol in printing order: ``\\raaa{}``, ``\\raab{}``, ... sort as k does, and
+    :func:`~kinedyn.symbolic.lines.width` reads them as nothing (a TeX command and braces)."""
+    return "\\r" + "".join(chr(97 + (k // 26**p) % 26) for p in (2, 1, 0)) + "{}"
+
+
+def _ranked(e, shown, masses=None):
+    """``e`` (its symbols named as in the plain text: m3, L2, s23, qd1) with every symbol renamed so that
+    sympy's printers, which sort a product's factors by name, put them in the plain text's order
+    (:func:`_rank`: masses, lengths, g, other parameters, sines and cosines, then velocities), as a
+    textbook writes ``m_2 L_2^2 c_2``, not sympy's ``L_{2}^{2} c_{2} m_{2}``. ``shown(symbol)``: the
+    symbol the printer shows in its place. Returns ``(renamed e, {renamed symbol: shown symbol})``."""
+    syms = sorted(e.free_symbols, key=lambda x: x.name)
+    kinds = _kinds([x.name for x in syms], masses)
+    order = sorted(syms, key=lambda x: _rank(x.name, kinds))
+    reps, names = {}, {}
+    for k, x in enumerate(order):
+        show = shown(x)
+        new = sp.Symbol(_sort_name(k) + show.name, **x.assumptions0)
+        reps[x], names[new] = new, show
+    return e.xreplace(reps), names
+
+
+def _latex_shown(s):
+    """The symbol the LaTeX shows for ``s`` (a shorthand name): ``\\dot{q}_{1}``, ``s_{23}``, ``m_{p}``."""
+    m = re.fullmatch(r"(qdd|qd|q)(\d+)", s.name)
+    if m:
+        base = {"q": "q", "qd": r"\dot{q}", "qdd": r"\ddot{q}"}[m.group(1)]
+        return sp.Symbol(f"{base}_{{{m.group(2)}}}", real=True)
+    m = re.fullmatch(r"(s|c)(\d+)", s.name)
+    if m:
+        return sp.Symbol(f"{m.group(1)}_{{{m.group(2)}}}", real=True)
+    if s.name == "mp":  # the payload mass
+        return sp.Symbol("m_{p}", positive=True)
+    return s
+
+
+def _latex_symbols(expr, masses=None):
+    """``expr`` in the shorthand, its symbols ranked for printing (:func:`_ranked`), and its LaTeX printer."""
+    e, names = _ranked(shorthand(expr)[0], _latex_shown, masses)
+    symbol_names = {new: sp.latex(show) for new, show in names.items()}
+    return e, lambda x: sp.latex(x, symbol_names=symbol_names)
 
 
 def to_latex(expr, masses=None) -> str:
     """``expr`` as LaTeX, collected (:func:`~kinedyn.symbolic.collect.collected`; ``masses`` the names of
-    the mass symbols, default m1, m2, ..., mp) with the shorthand ``s_{2}``, ``c_{23}``, ``\\dot{q}_{1}``."""
-    return sp.latex(_latex_symbols(collected(sp.expand(expr), masses)))
+    the mass symbols, default m1, m2, ..., mp) with the shorthand ``s_{2}``, ``c_{23}``, ``\\dot{q}_{1}``,
+    each product's factors in the plain text's order (``m_{2} L_{2}^{2} c_{2}``)."""
+    e, render = _latex_symbols(collected(sp.expand(expr), masses), masses)
+    return render(e)
 
 
 def latex_rows(expr, masses=None, limit=WIDTH) -> list[str]:
     """:func:`to_latex` broken into lines of at most ``limit`` em (:mod:`kinedyn.symbolic.lines`); one
     row, the whole of :func:`to_latex`, when it fits."""
-    e = _latex_symbols(collected(sp.expand(expr), masses))
-    rows = latex_lines(e, sp.latex, limit)
-    return [sp.latex(e)] if len(rows) == 1 else rows
+    e, render = _latex_symbols(collected(sp.expand(expr), masses), masses)
+    rows = latex_lines(e, render, limit)
+    return [render(e)] if len(rows) == 1 else rows
 
 
 def equation_latex(name: str, expr, masses=None, limit=WIDTH) -> str:
@@ -309,29 +352,42 @@ def _dots(body: str) -> str:
                                                                   '<mo form="infix">&#x2212;</mo>')
 
 
+def _mathml_shown(s):
+    """The symbol the MathML shows for ``s`` (a shorthand name): ``qdot_1`` (dotted by :func:`_dots`), ``s_23``."""
+    m = re.fullmatch(r"(qdd|qd|q|s|c)(\d+)", s.name)
+    if m:
+        base = {"q": "q", "qd": "qdot", "qdd": "qddot", "s": "s", "c": "c"}[m.group(1)]
+        return sp.Symbol(f"{base}_{m.group(2)}", real=True)
+    if s.name == "mp":
+        return sp.Symbol("m_p", positive=True)
+    return s
+
+
+def _mathml_printer(names):
+    """``render(expr)``: presentation MathML of ``expr``, each ranked symbol (:func:`_ranked`) shown as its
+    symbol in ``names``."""
+    from sympy.printing.mathml import MathMLPresentationPrinter
+
+    class Shown(MathMLPresentationPrinter):
+        def _print_Symbol(self, sym, style="plain"):
+            return super()._print_Symbol(names.get(sym, sym), style)
+
+    return lambda x: Shown().doprint(x)
+
+
 def to_mathml(name: str, expr, masses=None, limit=None) -> str:
     """``name = expr`` as presentation MathML (a ``<math display="block">`` element), collected as
-    :func:`to_latex` does, with the shorthand s_2, c_23 and dotted q. ``name`` is a symbol name such
-    as "K_3" or "M_23". With ``limit`` (em, e.g. :data:`~kinedyn.symbolic.lines.WIDTH`), a longer one
-    is broken into lines (a two-column ``mtable``: ``name =`` and the lines, left-aligned)."""
-    from sympy.printing.mathml import mathml
-
-    e, _ = shorthand(collected(sp.expand(expr), masses))
-    reps = {}
-    for s in e.free_symbols:
-        m = re.fullmatch(r"(qdd|qd|q|s|c)(\d+)", s.name)
-        if m:
-            base = {"q": "q", "qd": "qdot", "qdd": "qddot", "s": "s", "c": "c"}[m.group(1)]
-            reps[s] = sp.Symbol(f"{base}_{m.group(2)}", real=True)
-        elif s.name == "mp":
-            reps[s] = sp.Symbol("m_p", positive=True)
-    e = e.xreplace(reps)
-    rows = [] if limit is None else mathml_lines(e, lambda x: mathml(x, printer="presentation"), limit)
+    :func:`to_latex` does, with the shorthand s_2, c_23, dotted q and the factors in the same order. ``name``
+    is a symbol name such as "K_3" or "M_23". With ``limit`` (em, e.g. :data:`~kinedyn.symbolic.lines.WIDTH`),
+    a longer one is broken into lines (a two-column ``mtable``: ``name =`` and the lines, left-aligned)."""
+    e, names = _ranked(shorthand(collected(sp.expand(expr), masses))[0], _mathml_shown, masses)
+    render = _mathml_printer(names)
+    rows = [] if limit is None else mathml_lines(e, render, limit)
     if len(rows) < 2:
-        body = mathml(sp.Eq(sp.Symbol(name), e, evaluate=False), printer="presentation")
+        body = render(sp.Eq(sp.Symbol(name), e, evaluate=False))
         return f'<math display="block">{_dots(body)}</math>'
 
-    left = f"{mathml(sp.Symbol(name), printer='presentation')}<mo>=</mo>"
+    left = f"{render(sp.Symbol(name))}<mo>=</mo>"
     cells = [(left, rows[0])] + [("", r) for r in rows[1:]]
     table = "".join(f'<mtr><mtd style="text-align: right"><mstyle displaystyle="true">{a}</mstyle></mtd>'
                     f'<mtd style="text-align: left"><mstyle displaystyle="true">{b}</mstyle></mtd></mtr>'

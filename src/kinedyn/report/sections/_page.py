@@ -30,6 +30,11 @@ class Inputs:
     animations: bool  #: render GIF/MP4 animations (else a still stands in for each)
 
 
+#: Decimals of a joint value or rate as the report shows it, by unit: 0.01 deg is 1.7e-4 rad, so 2 decimals
+#: in deg give the resolution that 4 give in rad (97.16 deg, 1.6958 rad); lengths in m keep 4.
+DECIMALS = {"rad": 4, "deg": 2, "m": 4}
+
+
 @dataclass(frozen=True)
 class Units:
     """The unit the report writes angles in: the study's ``angle_unit`` ("rad" or "deg"). Joint values,
@@ -58,6 +63,23 @@ class Units:
     def angle_value(self, x):
         """An angle (rad; a number or an array) in the shown unit."""
         return x * self.factor if self.angle == "deg" else x
+
+    def decimals(self, revolute: bool = True) -> int:
+        """The decimals a joint value or rate is shown to (:data:`DECIMALS`): 2 for an angle in deg, else 4."""
+        return DECIMALS[self.of(revolute)]
+
+    def text(self, x, revolute: bool = True, trim: bool = False) -> str:
+        """A joint value or rate ``x`` (SI: rad or m, per s) in the shown unit to its :meth:`decimals`, by
+        :func:`num`: ``97.16`` (deg), ``1.6958`` (rad). ``trim``: trailing zeros dropped, for a sentence
+        (``45``, ``-152.65``). The one formatter of joint values; :meth:`cells` is it for a vector."""
+        x = self.angle_value(float(x)) if revolute else float(x)
+        out = num(x, self.decimals(revolute), scale=self.factor if revolute else 1.0)
+        return _trim(out) if trim else out
+
+    def cells(self, robot, q, trim: bool = False) -> list[str]:
+        """Joint values or rates ``q`` (n,), SI, one text per joint by :meth:`text` (the revolute joints in
+        the shown unit, the prismatic ones in m)."""
+        return [self.text(x, bool(r), trim) for x, r in zip(q, robot.revolute, strict=True)]
 
     def given(self, x) -> str:
         """An angle the study gives (rad), as the report writes it: ``-1.5708`` in rad (4 decimals), ``-90`` or
@@ -173,15 +195,26 @@ def slider_frames(t) -> int:
 
 
 def num(x, d=4, scale=1.0) -> str:
-    """A number in a table: ``d`` decimals, scientific when tiny or huge, an exact-zero's rounding noise as 0
-    (:func:`kinedyn._text.tidy`: within 1e-12 of ``scale``, the size of the quantity in this table; 1 by
-    default, for angles, rotations and positions)."""
-    x = tidy(float(x), scale)
+    """A number in a table: ``d`` decimals in fixed notation, never e-notation (a reader compares a column
+    digit by digit). An exact zero, and rounding noise (:func:`kinedyn._text.tidy`: within 1e-12 of
+    ``scale``, the size of the quantity in this table; 1 by default, for angles, rotations and positions),
+    is ``0``; a value that is not zero but below the last decimal is ``0.0000`` (no sign: it rounds to
+    zero). From 1e5 up, fewer decimals: 7 significant digits (``123456.8``), what a double's rounding
+    leaves worth reading. The data files keep every digit."""
+    x = tidy(float(x), scale) if math.isfinite(float(x)) else float(x)
     if x == 0:
         return "0"
-    if abs(x) >= 1e5 or abs(x) < 10 ** (-d):
-        return f"{x:.{d - 1}e}"
-    return f"{x:.{d}f}"
+    if not math.isfinite(x):
+        return str(x)
+    if abs(x) >= 1e5:
+        d = max(0, min(d, 6 - int(math.floor(math.log10(abs(x))))))
+    text = f"{x:.{d}f}"
+    return text.lstrip("-") if float(text) == 0 else text
+
+
+def _trim(text: str) -> str:
+    """A fixed-notation number without its trailing zeros: ``45.00`` -> ``45``, ``-152.60`` -> ``-152.6``."""
+    return text.rstrip("0").rstrip(".") if "." in text else text
 
 
 def at_peak(peak, t) -> str:
@@ -191,8 +224,8 @@ def at_peak(peak, t) -> str:
 
 
 def num_tex(x, d=4) -> str:
-    """:func:`num` as LaTeX: ``6.1e-17`` becomes ``6.1 \\times 10^{-17}`` (``x`` a number, or a number
-    already written as text)."""
+    """:func:`num` as LaTeX, or a number already written as text: e-notation such as ``6.1e-17`` (a
+    residual, written so on purpose) becomes ``6.1 \\times 10^{-17}``."""
     text = x if isinstance(x, str) else num(x, d)
     mant, e, exp = text.partition("e")
     return f"{mant} \\times 10^{{{int(exp)}}}" if e else text

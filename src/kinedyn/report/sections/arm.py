@@ -25,6 +25,16 @@ def dh_cell(text: str):
     return Math(re.sub(r"\bpi\b", r"\\pi", latex))
 
 
+def inertia_unit(values) -> tuple[float, str, int]:
+    """The unit a table of link inertias (kg m^2) is written in, chosen once for the table: kg m^2 to 5
+    decimals, or kg cm^2 to 2 decimals where the largest is below 0.01 kg m^2 (a desktop arm's 5e-6 kg m^2 is
+    0.05 kg cm^2, not 0.00001). Returns (shown value per kg m^2, the unit as LaTeX, decimals)."""
+    big = max((abs(float(x)) for v in values for x in np.ravel(v)), default=0.0)
+    if 0 < big < 0.01:
+        return 1e4, r"\mathrm{kg\,cm^2}", 2
+    return 1.0, r"\mathrm{kg\,m^2}", 5
+
+
 def mass_advice(page: Page, here: bool = False) -> str:
     """For an arm without mass properties, said once: which sections they leave empty (``here``: the section
     being built, in a report without "The arm"), and how to add them (a built-in arm is written to a robot
@@ -93,15 +103,16 @@ def build(page: Page) -> None:
                    caption=tex(r"DH table (the joint variables are $q_1, \ldots, q_n$"
                                + ("; angles and revolute limits in deg)" if deg else ")"))))
     if robot.has_inertia:
+        scale, unit, digits = inertia_unit([np.diag(lk.inertial.inertia) for lk in robot.links])
         inert = []
         for i, lk in enumerate(robot.links, 1):
-            I = lk.inertial.inertia
+            I = lk.inertial.inertia * scale
             model = lk.inertial.model + (f" r = {lk.inertial.radius:g} m" if lk.inertial.model == "cylinder" else "")
             inert.append([str(i), f"{lk.inertial.mass:g}", vec(lk.inertial.com, 3), model,
-                          num(I[0, 0], 5), num(I[1, 1], 5), num(I[2, 2], 5)])
+                          num(I[0, 0], digits), num(I[1, 1], digits), num(I[2, 2], digits)])
         page.add(Table(["link", "mass (kg)", "centre of mass in link frame (m)", "inertia model",
                         *(tex(f"$I_{{{ax}}}$") for ax in ("xx", "yy", "zz"))], inert,
-                       caption=tex(r"Mass properties (inertia about the centre of mass, $\mathrm{kg\,m^2}$)")),
+                       caption=tex(f"Mass properties (inertia about the centre of mass, ${unit}$)")),
                  Text(inertia_note(robot, page.study.is_report_study), kind="note"))
     else:
         page.add(Text(mass_advice(page), kind="note"))

@@ -5,7 +5,7 @@ from __future__ import annotations
 import re
 
 from ..document import Math, Table, Text, tex
-from ._page import Page, num_tex, poly_tex, vec
+from ._page import Page, num, num_tex, poly_tex, vec
 
 TITLE = "Where the original report differs"
 
@@ -56,7 +56,7 @@ def build(page: Page) -> None:
     rows.append([tex(f"Mass matrix at $q$ = {vec(mm.q, 1)}: $M_{{23}}$ vs $M_{{32}}$"),
                  f"{mm.report_M23:.4f} vs {mm.report_M32:.4f} (not symmetric)",
                  f"{mm.ours[1, 2]:.4f} vs {mm.ours[2, 1]:.4f} (symmetric, smallest eigenvalue "
-                 f"{mm.min_eig:.2e} > 0)"])
+                 f"{num(mm.min_eig)} > 0)"])
     page.add(Table(["what", "original report", "kinedyn"], rows, align="lll"))
     if e.torque_lengths is not None:
         tl = e.torque_lengths

@@ -105,7 +105,7 @@ def joint_cells(robot, row, units, numeric: bool) -> list[str]:
     """One IK row's joint values as the table prints them, in ``units``: a numeric solver's noise about 0
     (:data:`NUMERIC_JOINT_NOISE`) as 0."""
     q = np.where(np.abs(row.q) <= NUMERIC_JOINT_NOISE, 0.0, row.q) if numeric else row.q
-    return [num(x, scale=units.factor) for x in units.joints(robot, q)]
+    return units.cells(robot, q)
 
 
 def _equations(page: Page) -> tuple | None:
@@ -155,13 +155,13 @@ def _equations(page: Page) -> tuple | None:
 def _substituted(table, L, units) -> Text:
     """The closed form's numbers for one target, beside its table (angles in ``units``)."""
     cf = rrr_closed_form(table.target, L)
-    u, a = units.angle, units.angle_value
+    u, a = units.angle, units.text
     words = (f"Here $r = \\sqrt{{x^2 + y^2}} = {num_tex(cf['r'])}$ m, $c_3 = {num_tex(cf['c3'])}$")
     if cf['q3'] is None:
         words += r", so $\lvert c_3\rvert > 1$: out of reach (the table's angles are for the nearest reachable point)."
     else:
-        words += (f", so $q_3 = \\pm {num_tex(a(cf['q3']))}$ {u}; $q_1 = {num_tex(a(cf['q1_front']))}$ {u} (front) "
-                  f"or ${num_tex(a(cf['q1_back']))}$ {u} (back)")
+        words += (f", so $q_3 = \\pm {a(cf['q3'])}$ {u}; $q_1 = {a(cf['q1_front'])}$ {u} (front) "
+                  f"or ${a(cf['q1_back'])}$ {u} (back)")
         words += (": on the waist axis ($r = 0$) $q_1$ is free and the table uses the value given."
                   if cf['r'] <= 1e-9 * max(1.0, sum(L)) else ".")
         signs = {"+": [], "-": []}

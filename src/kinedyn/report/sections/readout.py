@@ -46,13 +46,18 @@ def build(page: Page) -> None:
 
 # ------------------------------------------------------------------------------------ words
 def short(x, scale: float = 1.0) -> str:
-    """A number in a sentence: 2 decimals (3 significant digits below 0.1); rounding noise (within 1e-12 of
+    """A number in a sentence: 2 decimals (2 significant digits below 0.1, in fixed notation down to 1e-6:
+    0.000016, not 1.6e-05; 3e-09 below that); rounding noise (within 1e-12 of
     ``scale``, the size of its quantity: :func:`~kinedyn._text.torque_scale` for torques, 1 for lengths in
     m) as 0, by the rule of :func:`kinedyn._text.tidy` that the tables follow."""
     x = tidy(float(x), scale) if math.isfinite(float(x)) else float(x)
     if x == 0 or not math.isfinite(x):
         return "0" if x == 0 else str(x)
-    return f"{x:.2f}" if abs(x) >= 0.095 else f"{x:.2g}"
+    if abs(x) >= 0.095:
+        return f"{x:.2f}"
+    if abs(x) < 1e-6:  # a micro-scale quantity: more zeros than a reader counts
+        return f"{x:.2g}"
+    return f"{x:.{1 - math.floor(math.log10(abs(float(f'{x:.2g}'))))}f}"  # 2 digits, fixed: 0.000016
 
 
 def _and(items) -> str:
@@ -288,12 +293,13 @@ def _profile_blocks(robot, cmp, units=None):
     units = units or Units()
     runs, n = cmp.runs, robot.dof
     rate = units.joints(robot, np.ones(n))  # shown per SI unit, per joint
+    digits = [units.decimals(bool(r)) for r in robot.revolute]
 
     def jump(r, i):
         where = [w for w, a in (("$t = 0$", r.jump_start), ("$t_f$", r.jump_end), ("between pieces", r.jump_inside))
                  if a[i] > 0]
         size = max(r.jump_start[i], r.jump_end[i], r.jump_inside[i]) * rate[i]
-        return tex(f"{num(size)} at {_and(where)}") if where else "none"
+        return tex(f"{num(size, digits[i])} at {_and(where)}") if where else "none"
 
     head = [""] + [_PROFILE_NAMES[r.profile] + (", the motion's" if r.profile == cmp.profile else "") for r in runs]
     # "at t = 1.00 s" kept on one line (no-break spaces): a narrow column breaks the cell before "at" only
@@ -302,7 +308,7 @@ def _profile_blocks(robot, cmp, units=None):
             for i in range(n)]
     rows += [[_rms_label(robot, i), *(num(r.rms_torque[i]) for r in runs)] for i in range(n)]
     rows += [[tex(f"peak jerk, joint {i + 1} ({_per_s(robot, i, 3, units)})"),
-              *(tex(r"$\infty$") if not math.isfinite(r.peak_jerk[i]) else num(r.peak_jerk[i] * rate[i])
+              *(tex(r"$\infty$") if not math.isfinite(r.peak_jerk[i]) else num(r.peak_jerk[i] * rate[i], digits[i])
                 for r in runs)]
              for i in range(n)]
     rows += [[tex(f"jump in acceleration, joint {i + 1} ({_per_s(robot, i, 2, units)})"),

@@ -14,9 +14,9 @@ def build(page: Page) -> None:
         page.add(Text(no_torques(page) or "No torques were computed.", kind="note"))
         return
     robot, units = page.robot, page.units
-    speed = units.joints(robot, req.peak_speed)
+    speed = units.cells(robot, req.peak_speed)
     mixed = not all(robot.revolute)  # one kind of joint: the units in the headers, else a column of them
-    rows = [[str(i + 1), num(req.peak_torque[i]), num(req.rms_torque[i]), num(speed[i]),
+    rows = [[str(i + 1), num(req.peak_torque[i]), num(req.rms_torque[i]), speed[i],
              num(req.peak_power[i]), *([f"{req.unit_torque[i]}, {units.rate(bool(robot.revolute[i]))}"]
                                        if mixed else [])]
             for i in range(robot.dof)]

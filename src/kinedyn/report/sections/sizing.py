@@ -55,14 +55,14 @@ def _requirements(page, result):
     power and energy. The units go in the headers where every joint is revolute (else a units column)."""
     req = result.requirements
     units = page.units
-    speed = units.joints(page.robot, req.peak_speed)
+    speed = units.cells(page.robot, req.peak_speed)
     mixed = not all(req.revolute)
     tq = "" if mixed else " (N m)"
     torques = [[str(i + 1), num(req.peak_torque[i]), num(req.rms_torque[i]), num(req.holding_torque[i]),
                 num(req.continuous_torque[i]),
                 "-" if req.gravity_workspace is None else num(req.gravity_workspace[i]),
                 *(["N m" if req.revolute[i] else "N"] if mixed else [])] for i in range(req.n)]
-    motion = [[str(i + 1), num(speed[i]), f"{req.peak_speed[i] * 30 / math.pi:.1f}" if req.revolute[i] else "-",
+    motion = [[str(i + 1), speed[i], f"{req.peak_speed[i] * 30 / math.pi:.1f}" if req.revolute[i] else "-",
                num(req.peak_power[i]), num(req.mean_power[i]), num(req.energy[i]), num(req.regenerated[i]),
                *([units.rate(bool(req.revolute[i]))] if mixed else [])] for i in range(req.n)]
     text = ("What each joint's drive must deliver, joint side, in the units a vendor asks for. The continuous "

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..document import Equation, Math, Table, Text, tex
-from ._page import Page, at_peak, num, poly_tex, vec
+from ._page import Page, at_peak, poly_tex, vec
 from .references import cite
 
 TITLE = "Trajectory"
@@ -40,8 +40,8 @@ def build(page: Page) -> None:
         if m.coefficients is not None:
             _polynomials(page, m)
         unit = [tex(f"{units.rate_tex(r)}, {units.rate_tex(r, 2)}") for r in robot.revolute]
-        pqd, pqdd = units.joints(robot, m.peak_qd), units.joints(robot, m.peak_qdd)
-        rows = [[str(i + 1), num(pqd[i]), at_peak(m.peak_qd[i], m.peak_qd_t[i]), num(pqdd[i]),
+        pqd, pqdd = units.cells(robot, m.peak_qd), units.cells(robot, m.peak_qdd)
+        rows = [[str(i + 1), pqd[i], at_peak(m.peak_qd[i], m.peak_qd_t[i]), pqdd[i],
                  at_peak(m.peak_qdd[i], m.peak_qdd_t[i]), unit[i]] for i in range(robot.dof)]
         exact = m.kind in ("joint", "via")
         page.add(Table(["joint", *map(tex, (r"peak $\lvert\dot{q}\rvert$", "at $t$ (s)",
@@ -88,9 +88,10 @@ def _polynomials(page: Page, m) -> None:
         page.add(Text(tex(f"Each joint follows one {m.profile} polynomial "
                           r"$q_i(t) = \sum_k a_{ik} t^k$ over the motion:")))
     units = [page.units.of(r) for r in robot.revolute]
+    digits = [page.units.decimals(bool(r)) for r in robot.revolute]
     c = page.units.joints(robot, c.T).T  # (n, k): each joint's coefficients in its unit
-    q0, qf = page.units.joints(robot, m.q0), page.units.joints(robot, m.qf)
-    rows = [[str(i + 1), num(q0[i]), num(qf[i]), Math(f"q_{{{i + 1}}}(t) = {poly_tex(row)}"), units[i]]
+    q0, qf = page.units.cells(robot, m.q0), page.units.cells(robot, m.qf)
+    rows = [[str(i + 1), q0[i], qf[i], Math(f"q_{{{i + 1}}}(t) = {poly_tex(row, digits[i])}"), units[i]]
             for i, row in enumerate(c)]
     page.add(Table(["joint", *map(tex, ("$q_{i,0}$", "$q_{i,f}$", "$q_i(t)$, $t$ in s")), "unit"], rows,
                    caption=tex(f"The polynomial of each joint with its coefficients ($t_f = {m.duration:g}$ s)"),
@@ -108,11 +109,11 @@ def _angles(v, units) -> str:
 
 
 def _joint_values(q, robot, units, d=4) -> str:
-    """Joint values (SI) in a sentence: ``(0.1419, 1.0176)`` rad, or in deg as the study writes them,
-    ``(0, 45, -90)`` (to 4 decimals, trailing zeros dropped); prismatic joints in m."""
+    """Joint values (SI) in a sentence: ``(0.1419, 1.0176)`` rad, or in deg to the report's 2 decimals with
+    trailing zeros dropped, ``(0, 45, -152.65)`` (:meth:`~._page.Units.cells`); prismatic joints in m."""
     if units.angle != "deg":
         return vec(q, d)
-    return "(" + ", ".join(units.given(x) if r else num(x, d) for x, r in zip(q, robot.revolute, strict=True)) + ")"
+    return "(" + ", ".join(units.cells(robot, q, trim=True)) + ")"
 
 
 def held(sm, units) -> str:
