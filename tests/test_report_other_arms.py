@@ -141,6 +141,21 @@ def test_sections_without_motions_say_so_not_what_their_figures_would_show(ur5e)
     assert not re.search(r"\bor no mass\b|no motions, or", md)
 
 
+def test_a_six_joint_arm_is_told_what_its_equations_of_motion_take_as_measured(ur5e):
+    """The 6-joint UR5e's section is a note: the entries run to pages, `kinedyn equations` derives them in
+    about 15 s (13 s of CPU measured, docs/equations.md's table), not "minutes"; no RNEA sentence without
+    motions."""
+    from kinedyn.report.sections.equations import MAX_JOINTS
+
+    eq = _section((ur5e / "report.md").read_text(), "Equations of motion")
+    assert "> Not shown: the closed forms of a 6-joint arm run to pages per entry" in eq
+    assert f"for arms of up to {MAX_JOINTS} joints" in eq and "`kinedyn equations --robot FILE`" in eq
+    assert "in about 15 s for the UR5e, 3 minutes for the Panda" in eq and "take minutes" not in eq
+    assert "Newton-Euler" not in eq  # the study has no motions
+    doc = (Path(__file__).parents[1] / "docs" / "equations.md").read_text()
+    assert "| UR5e | 6 | 13 s | 58 kB | 13,000 characters |" in doc and "| Panda | 7 | 164 s |" in doc
+
+
 @pytest.mark.parametrize("name", ["arm4", "ur5e"])
 def test_every_figure_names_its_arm_and_the_ik_title_gives_the_target_as_the_text_does(name, arm4, ur5e):
     """A figure is also read on its own (a PNG out of the folder): its title names the arm. The IK

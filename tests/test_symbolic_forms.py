@@ -279,3 +279,34 @@ def test_a_wrong_hand_entry_is_explained_in_the_printed_forms_squares(tmp_path, 
         list(arm4.parameters.symbols)).replace("'", '"')))
     (entry,) = check_derivation(path).entries
     assert not entry.correct and entry.notes == ["missing mp*L3**2*c23**2"], entry.notes
+
+
+def test_the_readable_cap_reads_large_entries_in_their_own_angles_and_says_so(rrr, monkeypatch):
+    """An entry of more than readable.MAX_TERMS terms is not tried in the cumulative angles of parallel joints
+    (the substitution that grows with the entry), only in each joint's own: the derivation says how many and
+    the largest, in the text and the LaTeX, and every entry still equals the uncapped one. Shown on the report's
+    arm (joints 2 and 3 parallel) with the cap lowered to 3 terms."""
+    from kinedyn.symbolic import readable as rd
+
+    assert rrr.notes == () and "note:" not in rrr.text()  # the report's arm: nothing near the cap
+    tried = []
+    terms = rd.Reader.terms
+
+    def spy(self, p, choice=()):
+        tried.append((len(p), choice))
+        return terms(self, p, choice)
+
+    monkeypatch.setattr(rd, "MAX_TERMS", 3)
+    monkeypatch.setattr(rd.Reader, "terms", spy)
+    capped = lagrange(kd.rrr(), "default")
+    big = [n for n, c in tried if c == ()]
+    assert big and all(n <= 3 for n, c in tried if c != ())  # the cumulative angles only on small entries
+    over = [n for n in big if n > 3]
+    (note,) = capped.notes
+    assert note.startswith(f"{len(over)} entries of more than 3 terms (the largest {max(over)}) are read in each "
+                           "joint's own angles only")
+    assert f"note: {note}" in capped.text().splitlines()[:4] and f"% note: {note}" in capped.latex()
+    for (label, e), (_, e0) in zip(_entries(capped), _entries(rrr), strict=True):
+        assert canonical(e - e0) == 0, label
+    m = {k: v for k, v in parameter_kinds(capped).items()}
+    assert expr_str(capped.M[1, 1], m, collect=True) == expr_str(rrr.M[1, 1], m, collect=True)  # M22: own angles

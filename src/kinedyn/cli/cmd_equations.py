@@ -26,7 +26,8 @@ def add_parser(subparsers) -> None:
     p.add_argument("-o", "--output", metavar="FILE", help="write to FILE instead of the terminal")
     p.add_argument("--force", action="store_true", help="overwrite FILE if it exists")
     p.add_argument("--expanded", action="store_true",
-                   help="skip the readable forms (angle sums folded): faster for 6 joints, same values")
+                   help="the expanded normal form (c^2 = 1 - s^2) instead of the readable forms: the same "
+                   "values, longer and no faster (the PUMA 560's text is 53 kB against 28 kB)")
     p.add_argument("-q", "--quiet", action="store_true", help="no progress lines on stderr")
     p.set_defaults(run=run)
 

@@ -67,8 +67,9 @@ class SymbolicDynamics:
     Units SI: M in kg m^2 (revolute rows and columns) or kg (prismatic); torques N m or N.
     """
 
-    def __init__(self, robot, params, bodies, M, C, V, G, F, rotor_kinetic, timings):
+    def __init__(self, robot, params, bodies, M, C, V, G, F, rotor_kinetic, timings, notes=()):
         self.robot = robot
+        self.notes = tuple(notes)  #: what the derivation says of its printed forms (the readable cap)
         self.parameters = params
         n = robot.dof
         self.q = sp.symbols(f"q1:{n + 1}", real=True)
@@ -153,8 +154,9 @@ def lagrange(robot, symbols=None, simplify: bool = True, progress=None) -> Symbo
         ``["L1", "L2", "L3", "m1", "m2", "m3", "g"]``; or ``{name: (row, field)}``.
     simplify : bool
         True (default): every entry in the readable form of :mod:`~kinedyn.symbolic.readable`
-        (angle sums folded, squares as c^2 or s^2, whichever is shorter). False: the expanded normal
-        form (``c^2 = 1 - s^2``; faster for 6 joints, same values).
+        (angle sums folded, squares as c^2 or s^2, whichever is shorter; an entry of more than
+        ``readable.MAX_TERMS`` terms in each joint's own angles only, said in ``notes``). False: the
+        expanded normal form (``c^2 = 1 - s^2``; the same values, longer, and no faster to print).
     progress : callable(str) or None
         Called with a line before each long step.
 
@@ -277,7 +279,14 @@ def _derive(robot, params, simplify, progress, exact):
             sp.Matrix([nice(x) for x in b.w]), nice(b.kinetic), nice(b.potential)))
     rotor_k = sum((r * v**2 / 2 for r, v in zip(rotor, qd, strict=True)), sp.Integer(0))
     timings["print"] = time.perf_counter() - clock - sum(timings.values())
-    return SymbolicDynamics(robot, params, out_bodies, M, C, V, G, F, rotor_k, timings)
+    notes = []
+    if reader.capped:
+        k = len(reader.capped)
+        notes.append(f"{k} {'entry' if k == 1 else 'entries'} of more than {reader.max_terms} terms (the largest "
+                     f"{max(reader.capped)}) {'is' if k == 1 else 'are'} read in each joint's own angles only, "
+                     f"not in the cumulative angles of the parallel joints, to keep the derivation short")
+        say(notes[-1])
+    return SymbolicDynamics(robot, params, out_bodies, M, C, V, G, F, rotor_k, timings, notes)
 
 
 def _body(ring, name, mass, com, inertia, T, w, g):

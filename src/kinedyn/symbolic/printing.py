@@ -170,6 +170,7 @@ def text(sd, parts=PARTS) -> str:
                                           + f"({params.where[k]})" for k, s in params.symbols.items()))
     else:
         out.append("every parameter has the robot's value (SI units)")
+    out += [f"note: {x}" for x in getattr(sd, "notes", ())]
     all_exprs = list(sd.M) + list(sd.V) + list(sd.G)
     for b in sd.bodies:
         all_exprs += [b.kinetic, b.potential]
@@ -315,7 +316,7 @@ def latex(sd, parts=PARTS) -> str:
         return f"{lhs} &= {rows[0]}" + "".join(f" \\\\\n  &\\quad {{}} {r}" for r in rows[1:])
 
     out = [f"% Equations of motion of {sd.robot.name} (kinedyn, Lagrange)",
-           r"% s_{i} = \sin q_i, c_{ij} = \cos(q_i + q_j)"]
+           r"% s_{i} = \sin q_i, c_{ij} = \cos(q_i + q_j)"] + [f"% note: {x}" for x in getattr(sd, "notes", ())]
     if "energies" in parts:
         out.append(r"\begin{align*}")
         rows = []

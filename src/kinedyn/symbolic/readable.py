@@ -16,6 +16,12 @@ q2 + q3, q2 + q3 + q4 of a run of parallel joints):
 
 The choice with the fewest terms (then the fewest trigonometric factors) is kept. Every step is an
 identity, so the form equals the entry it came from.
+
+A cap keeps large entries from taking long: an entry of more than :data:`MAX_TERMS` terms is read in
+each joint's own angles only. Steps 1 and 2 take time in proportion to the terms; the cumulative angles
+do not (each is a substitution into the whole polynomial, which grows it before it shrinks: 5 of the 8 s
+that the UR5e's largest entry, of 2776 terms, took). :attr:`Reader.capped` lists the entries so read, and
+the derivation says so (:attr:`~kinedyn.symbolic.lagrangian.SymbolicDynamics.notes`).
 """
 
 from __future__ import annotations
@@ -185,6 +191,12 @@ def terms_expr(terms, q):
     return sp.Add(*(c * rest * sp.Mul(*(fn(*t) for t in trig)) for (rest, trig), c in terms.items()))
 
 
+#: The most terms (of the expanded polynomial) an entry may have for the cumulative angles of parallel joints
+#: to be tried (module docstring). The 6-joint UR5e has 3 entries over it, the PUMA 560 none; every entry of
+#: an arm of up to 4 joints is far below (the 4-axis desktop arm's largest has 64).
+MAX_TERMS = 1000
+
+
 def _prune(terms, rel=1e-14):
     """Floating-point terms below ``rel`` times the largest dropped (the rounding left of cancelled terms)."""
     if not terms:
@@ -197,10 +209,14 @@ class Reader:
     """The readable forms of one ring's polynomials (:class:`~kinedyn.symbolic.trigpoly.TrigRing`).
 
     ``groups``: runs of consecutive parallel revolute joints (0-based indices), whose cumulative
-    angles are tried as well (:func:`~kinedyn.symbolic.lagrangian.parallel_groups`)."""
+    angles are tried as well (:func:`~kinedyn.symbolic.lagrangian.parallel_groups`), on entries of at most
+    ``max_terms`` terms (default :data:`MAX_TERMS`). ``capped``: the term counts of the entries read in
+    their own angles only, because they had more."""
 
-    def __init__(self, ring, groups=()):
+    def __init__(self, ring, groups=(), max_terms=None):
         self.ring = ring
+        self.max_terms = MAX_TERMS if max_terms is None else int(max_terms)
+        self.capped: list[int] = []
         n = ring.n
         self.groups = tuple(tuple(g) for g in groups)
         gens = list(ring.gens)  # sympy symbols, in the ring's order
@@ -253,7 +269,11 @@ class Reader:
         """The readable terms of ``p``: the choice of angles whose folded form is shortest."""
         best = None
         exact = self.ring.domain == sp.QQ
-        for choice in self._choices:
+        choices = self._choices
+        if len(choices) > 1 and len(p) > self.max_terms:  # the cap: each joint's own angles only
+            self.capped.append(len(p))
+            choices = choices[:1]
+        for choice in choices:
             t = choose_squares(fold(self.terms(p, choice)))
             t = t if exact else _prune(t)
             if best is None or _score(t) < _score(best):

@@ -14,10 +14,25 @@ from .references import cite
 
 TITLE = "Equations of motion"
 
-#: Arms with more joints get a note instead. The section's forms take about 0.3 s of CPU for the report's
-#: 3 joints and 1 s for the 4-axis desktop arm (tests/data/engineer_arm.toml, with its payload;
-#: benchmarks/bench_equations.py); a 6-joint arm's entries run to pages.
+#: Arms with more joints get a note instead (:func:`too_many_joints`). The section's forms take about 0.3 s
+#: of CPU for the report's 3 joints and 1 s for the 4-axis desktop arm (tests/data/engineer_arm.toml, with
+#: its payload; benchmarks/bench_equations.py). Beyond, the entries run to pages: `kinedyn equations
+#: --symbols default` writes 57 kB for the UR5e (its longest entry 13,000 characters; 13 s of CPU) and
+#: 1.9 MB for the Panda (464,000 characters; 164 s of CPU), measured as docs/equations.md says.
 MAX_JOINTS = 4
+
+
+def too_many_joints(robot, motions: bool) -> str:
+    """The note in place of the section for an arm of more than :data:`MAX_JOINTS` joints: what the closed
+    forms would be (pages per entry, as measured for :data:`MAX_JOINTS`), where the report's torques come
+    from instead, and the command that derives them."""
+    rnea = (" The torques of this report come from the recursive Newton-Euler algorithm, which needs none."
+            if motions else "")
+    return (f"Not shown: the closed forms of a {robot.dof}-joint arm run to pages per entry (the longest entry "
+            "of the 6-joint UR5e fills some 13,000 characters, of the 7-joint Panda 460,000), too long to read in "
+            f"a report, which shows them for arms of up to {MAX_JOINTS} joints.{rnea} `kinedyn equations --robot "
+            "FILE` (text, --latex, --python or --c) derives them: in about 15 s for the UR5e, 3 minutes for the "
+            "Panda.")
 
 
 @functools.lru_cache(maxsize=8)
@@ -66,12 +81,7 @@ def build(page: Page) -> None:
                       "mass, com and inertia to every link to get this section.", kind="note"))
         return
     if robot.dof > MAX_JOINTS:
-        rnea = (" The torques of this report come from the recursive Newton-Euler algorithm, which needs none."
-                if page.data.motions else "")
-        page.add(Text(f"Not shown: the closed forms of a {robot.dof}-joint arm run to pages per entry and take "
-                      f"minutes to derive, beyond this report's budget (arms of up to {MAX_JOINTS} joints).{rnea} "
-                      "Run `kinedyn equations --robot FILE` (text, --latex, --python or --c) to get them.",
-                      kind="note"))
+        page.add(Text(too_many_joints(robot, bool(page.data.motions)), kind="note"))
         return
     import sympy as sp
 
