@@ -30,6 +30,9 @@ def test_report_arm_entries_and_the_reports_errors():
     # The report's (3,4) entry has -c2 L2; the correct one is +L2 c2.
     assert sp.simplify(T[2, 3] - (L1 + L2 * sp.cos(q2) + L3 * sp.cos(q2 + q3))) == 0
     assert short_latex(T[2, 3]) == "L_{1} + L_{2} c_{2} + L_{3} c_{23}"
+    # products in the order of the equations of motion, as the report's sentence writes x: -c1 (L2 s2 + L3 s23)
+    assert short_latex(T[0, 3]) == r"- c_{1} \left(L_{2} s_{2} + L_{3} s_{23}\right)"
+    assert short_latex(T[0, 0]) == "- c_{1} s_{23}" and short_latex(T[1, 1]) == "- s_{1} c_{23}"
 
 
 @pytest.mark.parametrize("convention", ["mdh", "dh"])

@@ -112,20 +112,12 @@ def symbolic_fk(robot, names: dict | None = None, simplify: bool | str = True):
 
 
 def short_latex(expr) -> str:
-    r"""LaTeX with the textbook shorthand: ``\sin(q_1) -> s_{1}``, ``\cos(q_2 + q_3) -> c_{23}``."""
-    import sympy as sp
+    r"""LaTeX with the textbook shorthand: ``\sin(q_1) -> s_{1}``, ``\cos(q_2 + q_3) -> c_{23}``, each
+    product's factors in the order of the equations of motion (lengths, then sines and cosines by angle:
+    ``- c_{1} s_{23}``; :func:`kinedyn.symbolic.printing.shorthand_latex`)."""
+    from .printing import shorthand_latex
 
-    text = sp.latex(expr)
-
-    def repl(m):
-        fn, arg = m.group(1), m.group(2)
-        idx = re.findall(r"q_\{(\d+)\}", arg)
-        rest = re.sub(r"q_\{\d+\}|\+|\s", "", arg)
-        if not idx or rest:
-            return m.group(0)
-        return f"{fn[0]}_{{{''.join(idx)}}}"
-
-    return re.sub(r"\\(sin|cos)\{\\left\(([^()]*?)\s*\\right\)\}", repl, text)
+    return shorthand_latex(expr)
 
 
 def short_form(expr):

@@ -272,6 +272,20 @@ def _latex_symbols(expr, masses=None):
     return e, lambda x: sp.latex(x, symbol_names=symbol_names)
 
 
+def shorthand_latex(expr) -> str:
+    """Any expression or matrix (the forward kinematics) as LaTeX with the shorthand ``s_{1}``, ``c_{23}``,
+    each product's factors in the plain text's order (:func:`_ranked`: ``- c_{1} s_{23}``, ``L_{2} c_{2}``);
+    nothing collected or rearranged otherwise."""
+    e, render = _latex_symbols(expr)
+    return render(e)
+
+
+def shorthand_mathml(expr) -> str:
+    """:func:`shorthand_latex` as presentation MathML (the body, without the ``<math>`` element)."""
+    e, names = _ranked(shorthand(expr)[0], _mathml_shown)
+    return _dots(_mathml_printer(names)(e))
+
+
 def to_latex(expr, masses=None) -> str:
     """``expr`` as LaTeX, collected (:func:`~kinedyn.symbolic.collect.collected`; ``masses`` the names of
     the mass symbols, default m1, m2, ..., mp) with the shorthand ``s_{2}``, ``c_{23}``, ``\\dot{q}_{1}``,

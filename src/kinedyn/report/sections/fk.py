@@ -61,11 +61,9 @@ _LIVE = "The arm under the sweep, hand path traced; press Play or move the slide
 
 def _mathml(T, sp) -> str:
     try:
-        from sympy.printing.mathml import mathml
+        from ...symbolic.printing import shorthand_mathml
 
-        from ...symbolic import short_form
-
-        body = mathml(short_form(T), printer="presentation")  # c1, s23 as in the text and the LaTeX
+        body = shorthand_mathml(T)  # c1, s23, and the factors in the order of the LaTeX
         return f'<math display="block">{body}</math>'
     except Exception:  # pragma: no cover - printer variations across sympy versions
         return ""
