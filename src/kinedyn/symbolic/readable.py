@@ -193,7 +193,9 @@ def terms_expr(terms, q):
 
 #: The most terms (of the expanded polynomial) an entry may have for the cumulative angles of parallel joints
 #: to be tried (module docstring). The 6-joint UR5e has 3 entries over it, the PUMA 560 none; every entry of
-#: an arm of up to 4 joints is far below (the 4-axis desktop arm's largest has 64).
+#: an arm of up to 4 joints is far below (the 4-axis desktop arm's largest has 64). The 7-joint Panda has 51
+#: (the largest 16,821 terms) but no parallel joints, so nothing to skip: its reading (folds and squares, about
+#: linear in the terms) is half of its derivation's time.
 MAX_TERMS = 1000
 
 
