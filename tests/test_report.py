@@ -344,6 +344,18 @@ def test_a_worker_that_dies_is_made_up_for(tmp_path, monkeypatch):
         assert (out / name).read_bytes() == (serial / name).read_bytes(), name
 
 
+def test_the_html_page_sets_italic_and_bold_as_the_markdown_marks_them(report):
+    """*elbow up* in a sentence is italic on the HTML page (was shown with its asterisks); a product in code or
+    between word characters (m3*L3) keeps its asterisks."""
+    from kinedyn.report.document import _inline
+
+    html = (report / "report.html").read_text()
+    assert "textbooks call front-up and front-down <i>elbow up</i> and <i>elbow down</i>" in html
+    assert "*elbow up*" not in html and "<b>front</b> or <b>back</b>" in html
+    assert _inline("`M[2,3] = m3*L3*(L2*c3/2)` and m3*L3 and 2 * 3") == \
+        "<code>M[2,3] = m3*L3*(L2*c3/2)</code> and m3*L3 and 2 * 3"
+
+
 def test_markdown_tables_render_as_tables(report):
     from markdown_it import MarkdownIt
 

@@ -89,7 +89,7 @@ def plain_text(rich) -> str:
 
 @dataclass
 class Text:
-    """A paragraph (rich text). ``**bold**`` and ``code`` spans are kept as they are in Markdown."""
+    """A paragraph (rich text). ``**bold**``, ``*italic*`` and ``code`` spans are kept as they are in Markdown."""
 
     text: object
     kind: str = "p"  # "p", or "note" (a highlighted aside), or "pre" (monospace block)
@@ -340,8 +340,9 @@ _MATH_SLOT = re.compile("\x00([0-9]+)\x00")
 
 
 def _inline(rich) -> str:
-    """Rich text in HTML: the words escaped, ``code`` and **bold** spans (which may hold maths) turned
-    into HTML, the maths into MathML, a :class:`Link` into ``<a href="#key">``."""
+    """Rich text in HTML: the words escaped, ``code``, **bold** and *italic* spans (which may hold maths)
+    turned into HTML (a ``*`` inside code, or between word characters as in ``m3*L3``, stays), the maths
+    into MathML, a :class:`Link` into ``<a href="#key">``."""
     maths = []
     words = []
     for p in _parts(rich):
@@ -352,9 +353,13 @@ def _inline(rich) -> str:
             maths.append(f'<a href="#{html.escape(p.key)}">{html.escape(p.text)}</a>' if isinstance(p, Link)
                          else p.mathml())
     s = "".join(words)
-    s = re.sub(r"`([^`]+)`", r"<code>\1</code>", s)
-    s = re.sub(r"\*\*([^*]+)\*\*", r"<b>\1</b>", s)
-    return _MATH_SLOT.sub(lambda m: maths[int(m.group(1))], s)
+    pieces = re.split(r"(`[^`]+`)", s)  # code spans as they are; bold and *italic* outside them
+    for k in range(0, len(pieces), 2):
+        text = re.sub(r"\*\*([^*]+)\*\*", r"<b>\1</b>", pieces[k])
+        pieces[k] = re.sub(r"(?<![\w*])\*(?=\S)([^*]+?)(?<=\S)\*(?![\w*])", r"<i>\1</i>", text)
+    for k in range(1, len(pieces), 2):
+        pieces[k] = f"<code>{pieces[k][1:-1]}</code>"
+    return _MATH_SLOT.sub(lambda m: maths[int(m.group(1))], "".join(pieces))
 
 
 def _equation_mathml(eq: Equation) -> str:
