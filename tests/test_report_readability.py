@@ -66,11 +66,14 @@ def test_the_numeric_solvers_noise_about_zero_prints_as_zero_in_the_panda_table(
     assert np.linalg.norm(T[:3, 3] - _panda_pose()[:3, 3]) < 5e-5  # 4 decimals of q2, q4, q6
     q_zeroed = np.where(np.abs(row.q) <= NUMERIC_JOINT_NOISE, 0.0, row.q)
     assert np.linalg.norm(kd.fk(kd.panda(), q_zeroed)[:3, 3] - _panda_pose()[:3, 3]) < 1e-8
-    # a value above the noise is printed as it is, and a closed form's values are never touched
+    # a value above the noise is printed as it is, to the table's 4 decimals in fixed notation (not 0: it is
+    # not zero), and a closed form's values are never touched
     moved = dataclasses.replace(row, q=row.q + np.array([3e-5, 0, 0, 0, 0, 0, 0]))
-    assert joint_cells(kd.panda(), moved, Units("rad"), numeric=True)[0] == "3.000e-05"
+    assert joint_cells(kd.panda(), moved, Units("rad"), numeric=True)[0] == "0.0000"
+    moved = dataclasses.replace(row, q=row.q + np.array([-3e-4, 0, 0, 0, 0, 0, 0]))
+    assert joint_cells(kd.panda(), moved, Units("rad"), numeric=True)[0] == "-0.0003"
     tiny = dataclasses.replace(row, q=np.full(7, 5e-12))
-    assert joint_cells(kd.panda(), tiny, Units("rad"), numeric=False)[0] == "5.000e-12"
+    assert joint_cells(kd.panda(), tiny, Units("rad"), numeric=False)[0] == "0.0000"
 
 
 def test_a_redundant_arms_ik_is_explained_once_and_its_captions_stay_short():
