@@ -101,7 +101,9 @@ def test_report_tables_print_noise_as_0_and_small_values_of_a_small_scale():
     from kinedyn.report.sections._page import num
 
     assert num(1.8e-16, scale=0.2375) == "0" and num(1.8e-16) == "0"
-    assert num(4.3e-13, scale=1.7e-12) == "4.300e-13"
+    # a small value of a small quantity is not noise: not 0, but below the table's last decimal (fixed notation)
+    assert num(4.3e-13, scale=1.7e-12) == "0.0000" and num(-4.3e-13, scale=1.7e-12) == "0.0000"
+    assert num(-9.885e-05) == "-0.0001" and num(123456.789) == "123456.8" and num(2031.1948, 2) == "2031.19"
     assert num(0.2375, scale=0.2375) == "0.2375"
 
 
