@@ -261,3 +261,12 @@ def test_rpy_of_the_tool_pose_is_urdfs():
 
     np.testing.assert_allclose(rpy_to_matrix(np.radians(RPY_A)), pose(A, RPY_A)[:3, :3], atol=1e-15)
     assert math.isclose(np.radians(RPY_B)[0], math.pi)
+
+
+def test_cli_echoes_the_rpy_as_typed(capsys):
+    """3.1416 rad (beyond pi) is echoed as typed, not as the wrapped -3.1416 the pose's matrix gives back."""
+    argv = ("--robot", "ur5e", "--from", *A, "--rpy", 3.1416, 0, 1.5708, "--to", *B, "--to-rpy", 3.1416, 0, 0)
+    out = ok(capsys, "traj", *argv)
+    assert "m, rpy (3.1416, 0.0000, 1.5708) rad: chosen branch" in out
+    assert "m, rpy (3.1416, 0.0000, 0.0000) rad: chosen branch" in out
+    assert "tool rpy (3.142, 0, 1.571) to (3.142, 0, 0) rad" in ok(capsys, "torques", *argv)

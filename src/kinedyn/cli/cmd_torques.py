@@ -127,10 +127,12 @@ def _text(robot, plan, t, parts, args) -> str:
 
             from ..transforms import matrix_to_rpy
 
-            def rpy(R):
-                return _v([math.degrees(x) if args.deg else float(x) for x in matrix_to_rpy(R)])
+            def rpy(R, typed):   # as typed (--rpy, --to-rpy), so that 3.1416 is not echoed as the wrapped -3.1416
+                return _v(typed if typed is not None else
+                          [math.degrees(x) if args.deg else float(x) for x in matrix_to_rpy(R)])
 
-            posed = (f", tool rpy {rpy(plan.start.orientation)} to {rpy(plan.end.orientation)} "
+            end = args.rpy if getattr(args, "to_rpy", None) is None else args.to_rpy
+            posed = (f", tool rpy {rpy(plan.start.orientation, args.rpy)} to {rpy(plan.end.orientation, end)} "
                      f"{'deg' if args.deg else 'rad'}")
         lines.append(f"  hand from {_v(plan.start.position)} to {_v(plan.end.position)} m{posed}, "
                      + (f"IK: {how}" if plan.start.family else f"IK branch {plan.branch}"

@@ -133,7 +133,7 @@ def _text(plan, samples, args, robot) -> str:
             tilt = (f", tool pitch {math.degrees(e.pitch) if deg else e.pitch:.6g} {'deg' if deg else 'rad'}"
                     if e.pitch is not None else "")
             if e.orientation is not None:   # a tool pose: its roll, pitch, yaw as the options take them
-                tilt = f", rpy {_fmtv(_rpy(e.orientation, deg), 4)} {'deg' if deg else 'rad'}"
+                tilt = f", rpy {_fmtv(_typed_rpy(args, key) or _rpy(e.orientation, deg), 4)} {'deg' if deg else 'rad'}"
             lines.append(f"IK at the {key} {_fmtv(e.position, 4)} m{tilt}: chosen branch {e.branch}"
                          + (f" ({e.how})" if e.how not in _SILENT else ""))
             width = max(11, *(len(lab) for lab in sol.branches))
@@ -264,6 +264,13 @@ def _json(plan, samples, args) -> dict:
     out["peak_acceleration"] = traj.peaks(2)[0]
     out.update(samples)
     return out
+
+
+def _typed_rpy(args, key):
+    """The roll, pitch, yaw of a tool pose at the motion's ``key`` ("start", "end") as typed (--rpy, --to-rpy; the
+    end's is --rpy's without --to-rpy), so that 3.1416 is not echoed as the wrapped -3.1416; None if not typed."""
+    rpy, to_rpy = getattr(args, "rpy", None), getattr(args, "to_rpy", None)
+    return rpy if key == "start" or to_rpy is None else to_rpy
 
 
 def _rpy(R, deg):
