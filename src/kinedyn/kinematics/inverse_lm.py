@@ -67,24 +67,29 @@ def _near_half_turn(R, c, v, theta):
     return axis * (sign * theta)[:, None]
 
 
+_SKEW_PLUS, _SKEW_MINUS = np.array([5, 6, 1]), np.array([7, 2, 3])   # G[1,2], G[2,0], G[0,1] less their mirrors
+
+
 def rotation_error_columns(C: np.ndarray, Ct: np.ndarray) -> np.ndarray:
     """The rotation vector (3, N) of ``R_target R^T``, component-major: C and Ct (3, 3, N) hold the
     columns of R and of R_target (``C[k]`` is column k). :func:`rotation_vector`'s result from one
     product G = ``R R_target^T`` (3, 3, N) (the transpose of the error rotation), without forming
     (N, 3, 3) matrices: v = vee of G's skew part, cos theta from its trace."""
     G = np.einsum("kin,kjn->ijn", C, Ct).reshape(9, -1)
-    v = G[[5, 6, 1]] - G[[7, 2, 3]]                    # twice vee of the skew part
+    v = G.take(_SKEW_PLUS, axis=0)                     # twice vee of the skew part
+    v -= G.take(_SKEW_MINUS, axis=0)
     v *= 0.5
     s = np.sqrt(np.einsum("in,in->n", v, v))
     c = G[0] + G[4]
     c += G[8]
     c -= 1.0
     c *= 0.5
-    np.clip(c, -1.0, 1.0, out=c)
+    np.minimum(np.maximum(c, -1.0, out=c), 1.0, out=c)
     theta = np.arctan2(s, c)
     out = v * (theta / np.maximum(s, 1e-300))          # s = 0: v = 0, and so is the vector
-    near_pi = np.flatnonzero(c < -0.99)   # as in rotation_vector
-    if near_pi.size:
+    near_pi = c < -0.99                                # as in rotation_vector
+    if near_pi.any():
+        near_pi = np.flatnonzero(near_pi)
         out[:, near_pi] = _half_turn_columns(G[:, near_pi], c[near_pi], v[:, near_pi], theta[near_pi])
     return out
 
@@ -281,9 +286,10 @@ def solve(robot, target_p, target_R, q, tol: float, max_iter: int, weights=None)
         Hd = aH.copy()
         Hd.reshape(-1, n * n)[:, :: n + 1] += alam[:, None]        # J^T J + lambda I
         step = damped_step(Hd, ag)
-        big = np.abs(step).max(axis=-1)
-        over = big > math.pi
-        if over.any():                                                    # at most half a turn
+        size = np.abs(step)
+        if (size > math.pi).any():                                        # at most half a turn
+            big = size.max(axis=-1)
+            over = big > math.pi
             step[over] *= (math.pi / big[over])[:, None]
         qc = aq + (step if all_revolute else step * colscale)
         ccost, cperr, coerr, cH, cg, cok = evaluate(qc, atp, aCt)
