@@ -11,8 +11,8 @@ For a solution q (joint axes h_i through o_i, world, from fk_frames at q; the sa
 * **front** (the arm facing the hand) puts the hand on the side of axis 1 that ``sign(ref) n`` points
   to, n = h1 x h2 as described, ref the first of: the shoulder offset a1 along n (the shoulder
   between axis 1 and the hand); where the arm reaches out at q = 0 (its shoulder-hand line at least
-  20 deg from axis 1) the hand's offset along n there (the side it reaches to at q = 0); the hand's
-  offset along axis 2 (righty); +1;
+  20 deg from axis 1) the hand's offset along n there (the side it reaches to at q = 0); the base
+  frame's x axis along n (the side it points to: "forward"); the hand's offset along axis 2 (righty); +1;
 * **up** bends the elbow (axis 3's point E in the arm's plane across axis 2) so that it lies above the
   line from the shoulder (axis 2's point S) to the end while the end is on the hand's side of the
   shoulder, "above" meaning towards ``s h1``, s = +1 where axis 1 points up as the arm stands (along
@@ -83,8 +83,9 @@ def front_reference(robot) -> float:
     reach = float((hand - o1) @ n)
     height = float((hand - S) @ h1)
     lateral = float((hand - o1) @ h2)
+    forward = float(n @ robot.T_world_base[:3, 0])
     for value, use in ((a1, True), (reach, abs(reach) >= math.sin(UPRIGHT) * math.hypot(reach, height)),
-                       (lateral, True)):
+                       (forward * scale * 1e3, abs(forward) > 1e-6), (lateral, True)):
         if use and abs(value) > 1e-9 * scale:
             return 1.0 if value > 0 else -1.0
     return 1.0

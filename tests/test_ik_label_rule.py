@@ -161,7 +161,11 @@ def test_irb120_facing_the_target_is_front_up():
     q0 = np.array([0.1, 0.2, -0.1, 0.3, 0.4, 0.2])
     assert _label_of(kd.ik(robot, kd.fk(robot, q0)), q0).startswith("front")
     upright = _zero_reach_arm(False)
-    assert front_reference(upright) == upright.ik_geometry.pose.front == 1.0 and kd.fk(upright, np.zeros(6))[0, 3] < 0
+    # upright at q = 0 (the hand 0.07 m behind axis 1): front is the base's x, the side ABB calls forward
+    assert front_reference(upright) == upright.ik_geometry.pose.front == -1.0 and kd.fk(upright, np.zeros(6))[0, 3] < 0
+    sol = kd.ik(upright, _down(0.35, 0.1, 0.3))
+    q = sol.q[list(sol.branches).index("front-up-noflip")]
+    assert abs(q[0] - math.atan2(0.1, 0.35)) < 1e-9
     q = np.random.default_rng(2).uniform(-PI, PI, (300, 6))
     for arm in (robot, upright):
         _check(arm, kd.ik(arm, kd.fk(arm, q)), 1000)
@@ -245,3 +249,18 @@ def test_one_target_path_labels_as_the_batch_upside_down_too(kind):
             one = kd.ik(robot, targets[i])
             assert one.branches == batch.branches
             np.testing.assert_allclose(one.q, batch.q[i], atol=1e-9)
+
+
+def test_staubli_upright_at_zero_faces_its_base_x():
+    """The Staubli TX2-60 (tests/data, ROS-Industrial layout) stands upright at q = 0 with a 0.02 m offset
+    along the shoulder axis: front is the side its base's x axis points to, so a target in front (+x) is
+    reached front-up with the waist facing it (righty alone called that back-up)."""
+    from pathlib import Path
+
+    robot = kd.load_robot(str(Path(__file__).parent / "data" / "staubli_tx2_60_like.urdf"))
+    assert abs(kd.fk(robot, np.zeros(6))[0, 3]) < 1e-9 and robot.ik_geometry.pose.d1 == pytest.approx(0.02)
+    sol = kd.ik(robot, _down(0.45, 0.0, 0.3))
+    i = list(sol.branches).index("front-up-noflip")
+    assert sol.valid[i] and abs(sol.q[i, 0]) < math.radians(5)    # facing +x (the offset turns it 2.5 deg)
+    assert front_reference(robot) == robot.ik_geometry.pose.front
+    _check(robot, kd.ik(robot, kd.fk(robot, np.random.default_rng(4).uniform(-PI, PI, (200, 6)))), 500)

@@ -78,7 +78,7 @@ class NotInFamilyError(InputError):
 UPRIGHT = math.radians(20.0)
 
 
-def front_sign(shoulder, reach, height, lateral, scale) -> float:
+def front_sign(shoulder, reach, height, lateral, scale, forward=0.0) -> float:
     """Which q1 root a closed form calls **front**: +1 the root that puts the hand (the tool point, or
     the wrist point) on the side of the plane through axes 1 and 2 that ``n = h1 x h2`` points to
     (h2 as described), -1 the other. All lengths are signed along the described axes at q = 0, so
@@ -90,9 +90,12 @@ def front_sign(shoulder, reach, height, lateral, scale) -> float:
     2. ``reach``: the side of axis 1 the hand reaches to at q = 0 (its offset along n), where the arm
        reaches out there (its shoulder-hand line, ``reach`` across and ``height`` along axis 1, at
        least :data:`UPRIGHT` from axis 1): front is the side the arm faces at q = 0, turned by q1;
-    3. ``lateral``: the hand's offset along axis 2 (the PUMA's and a UR's): front has the arm's
-       plane to the right of axis 1, seen with +h1 up facing the hand (Craig's *righty*);
-    4. otherwise +1 (the arm is symmetric and stands upright at q = 0: the description decides).
+    3. ``forward``: for an arm upright at q = 0, the component along n of the base frame's x axis
+       (``robot.T_world_base``'s, unit): front is the side the base's x points to, an industrial arm's
+       and a URDF's "forward" (the Staubli TX2's; the report's arm, whose description agrees);
+    4. ``lateral``: the hand's offset along axis 2: front has the arm's plane to the right of axis 1,
+       seen with +h1 up facing the hand (Craig's *righty*), where the base's x lies along axis 2;
+    5. otherwise +1 (the description decides).
 
     ``scale`` (m) is the arm's size; a length below 1e-9 of it counts as none."""
     tol = 1e-9 * scale
@@ -100,6 +103,8 @@ def front_sign(shoulder, reach, height, lateral, scale) -> float:
         return 1.0 if shoulder > 0 else -1.0
     if abs(reach) > tol and abs(reach) >= math.sin(UPRIGHT) * math.hypot(reach, height):
         return 1.0 if reach > 0 else -1.0
+    if abs(forward) > 1e-6:
+        return 1.0 if forward > 0 else -1.0
     if abs(lateral) > tol:
         return 1.0 if lateral > 0 else -1.0
     return 1.0
@@ -240,7 +245,8 @@ def _compute_geometry(robot) -> FamilyGeometry:
         raise NotInFamilyError(f"{why}; the tool point lies on axis 3, so joint 3 does not move it")
     scale = l2 + rt + abs(h)
     hand = p0 - S
-    front = front_sign(0.0, float(hand @ n12), float(hand @ w1), h, scale)
+    front = front_sign(0.0, float(hand @ n12), float(hand @ w1), h, scale,
+                       float(n12 @ np.asarray(robot.T_world_base, dtype=float)[:3, 0]))
     return FamilyGeometry(
         S=S, w1=w1, w2=w2, u2=n12, l2=l2, rt=rt, h=h, psi=math.atan2(ty, tx),
         nu=math.atan2(float(w1 @ ya), float(w1 @ xa)), s3=s3,

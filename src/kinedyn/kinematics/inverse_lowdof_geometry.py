@@ -78,7 +78,8 @@ class LowDofGeometry(PlanarArm):
         +1, or -1 where the shoulder offset (axis 2 beside axis 1 along ``r0``) points along -r0, or,
         without one, where the arm reaches to the -r0 side of axis 1 at q = 0 (the tool point; for 5
         joints axis 5's point nearest it) and reaches out there, or, where it stands upright at q = 0,
-        where the lateral offset along ``h`` (``d``; ``d5`` for 5 joints) is negative
+        where the base frame's x axis points along -r0, or, where that lies along ``h``, where the
+        lateral offset along ``h`` (``d``; ``d5`` for 5 joints) is negative
         (:func:`~.inverse_analytic.front_sign`): the q1 root that is called front (the arm facing the
         target), as for the other closed forms, whichever way axis 2 is described.
     approach : ndarray (3,) or None
@@ -185,12 +186,14 @@ def lowdof_geometry(robot) -> LowDofGeometry:
         on_roll = bool(np.linalg.norm(p0 - o5) <= ltol)
     # front as for the 6R closed forms (front_sign): by the shoulder offset a1, else by the side of axis 1
     # the arm reaches to at q = 0 (the tool point, or axis 5's point nearest it) where it reaches out
-    # there, else by the lateral offset along h (of the tool point, or of axis 5 for 5 joints): each flips
+    # there, else by the side the base's x points to, else by the lateral offset along h (of the tool
+    # point, or of axis 5 for 5 joints): each flips
     # with the direction of axis 2 (as r0 and the roots of q1 do), so that front does not follow which
     # way axis 2 was described
     lateral = float(h @ (p0 - o1)) if n == 4 else d5
     hand = (p0 if n == 4 else o5) - o1
-    front = front_sign(a1, float(hand @ r0), float((hand - (o[1] - o1)) @ h1), lateral, size)
+    front = front_sign(a1, float(hand @ r0), float((hand - (o[1] - o1)) @ h1), lateral, size,
+                       float(r0 @ np.asarray(robot.T_world_base, dtype=float)[:3, 0]))
     z, x = R0[:, 2], R0[:, 0]
     approach, axis, why = None, "", ""
     if abs(float(z @ h)) <= _ANGLE_TOL:

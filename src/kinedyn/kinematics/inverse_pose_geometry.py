@@ -92,8 +92,9 @@ class PoseGeometry(PlanarArm):
         With a shoulder offset (axis 2 beside axis 1, ``a_1``), front puts the shoulder between axis 1
         and the wrist point (the arm facing it); without one, it puts the wrist point on the side of
         axis 1 the arm reaches to at q = 0 (the IRB 120's, the PUMA's and a UR's zero pose face front);
-        where the arm stands upright at q = 0 as well, front has the arm's plane to the right of axis
-        1 (seen with +h1 up facing the wrist) by the wrist point's offset ``d1`` along axis 2. Each
+        where the arm stands upright at q = 0, the side the base frame's x axis points to (the
+        Staubli TX2's forward), and only where that lies along axis 2, the arm's plane to the right of
+        axis 1 (seen with +h1 up facing the wrist) by the wrist point's offset ``d1`` along axis 2. Each
         names the same arm shape whichever way the DH z axis of joint 2 was chosen.
     wrist_right_angles : bool
         Axis 5 at right angles to the axis that q5 is measured against (4, or 2 for three parallel
@@ -250,8 +251,10 @@ def _build(robot, family, h, o, T0, size) -> PoseGeometry:
     # point reaches to at q = 0, else by the offset d1 along axis 2, so that it names the same arm shape
     # whichever way joint 2's axis was described (all three flip with h2)
     _, shoulder = _meet(h, o, 0, 1)
-    reach = float((c0 - o[0]) @ normal) / float(np.linalg.norm(normal))
-    front = front_sign(a1, reach, float((c0 - shoulder) @ h[0]), d1, size)
+    unit_n = normal / float(np.linalg.norm(normal))
+    reach = float((c0 - o[0]) @ unit_n)
+    forward = float(unit_n @ np.asarray(robot.T_world_base, dtype=float)[:3, 0])
+    front = front_sign(a1, reach, float((c0 - shoulder) @ h[0]), d1, size, forward)
     return PoseGeometry(
         family=family, h=h, o=o, R0=R0, c_tool=R0.T @ (c0 - p0), c0=c0, d1=d1,
         ex=ex, ey=ey, upper=plane(up), fore=plane(fore), hand=plane(c0 - end), s3=1.0 if h[2] @ h2 > 0 else -1.0,

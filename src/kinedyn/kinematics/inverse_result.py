@@ -179,8 +179,9 @@ class IKSolutions:
         * **front**: the tool point lies on the side of axis 1 that the arm reaches to at q = 0
           (that side turned with q1: the arm facing the target as it faces its zero pose's hand);
           for an arm that stands upright at q = 0 (its shoulder-hand line within 20 deg of axis 1,
-          as the report's), the side of the plane that n points to with w2 turned the way the tool
-          point is offset along it (as described where there is no such offset). **back**: the
+          as the report's), the side its base frame's x axis points to (where that lies along w2:
+          the side of the plane that n points to with w2 turned the way the tool point is offset
+          along it, as described where there is no such offset). **back**: the
           other side (the waist swung half a turn, the arm leaning over). For the report's arm the
           front branch is its theta1 = atan2(y, x).
         * **up**: in the arm's plane (perpendicular to w2) the elbow axis lies above the line
