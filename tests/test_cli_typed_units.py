@@ -151,3 +151,196 @@ def test_a_duration_too_short_in_radians_and_the_librarys_own_words(capsys):
         trapezoidal([0, 0], [0, 1], duration=0.5, vmax=1)
     with pytest.raises(InputError, match=r"^joint 1 cannot move 4 in 1 s with amax = 4: needs at least 2 s$"):
         trapezoidal([0], [4], duration=1, amax=4)
+
+
+# ------------------------------------------------------------------------------------------ --rpy echo
+@pytest.mark.parametrize("typed, unit, held, end", [
+    (("3.1416", "0", "0"), "--rad", "(3.1416, 0, 0) rad", None),  # past pi: echoed, not wrapped to -3.1416
+    (("180", "0", "90"), "--deg", "(180, 0, 90) deg", None),
+    (("-180", "0", "90"), "--deg", "(-180, 0, 90) deg", None),  # as typed, whichever half turn
+    (("180", "0", "90"), "--deg", "(180, 0, 90) deg", ("180", "0", "60")),
+])
+def test_traj_echoes_the_rpy_typed(capsys, typed, unit, held, end):
+    """traj --line --rpy prints the orientation as typed (like ik), and the path does hold it: the tool
+    orientation at both ends equals rpy_to_matrix of the typed angles."""
+    import json
+
+    import kinedyn as kd
+    from kinedyn.transforms import rpy_to_matrix
+
+    argv = ["traj", "--robot", "ur5e", "--line", -0.49, -0.13, 0.49, -0.4, -0.2, 0.4, "--rpy", *typed, unit]
+    if end:
+        argv += ["--to-rpy", *end]
+    out = ok(capsys, *argv)
+    line = next(x for x in out.splitlines() if x.startswith("tool orientation"))
+    if end is None:
+        assert line == f"tool orientation held at roll, pitch, yaw = {held}"
+    else:
+        assert line.startswith(f"tool orientation from roll, pitch, yaw = {held.removesuffix(' deg')} to "
+                               "(180, 0, 60) deg: turned by 30 deg about the fixed world axis (0.0000, 0.0000, "
+                               "-1.0000)")
+    q = np.asarray(json.loads(ok(capsys, *argv, "--json"))["q"])
+    conv = (lambda v: np.radians([float(x) for x in v])) if unit == "--deg" else (lambda v: [float(x) for x in v])
+    for T, rpy in ((kd.fk(kd.ur5e(), q[0]), typed), (kd.fk(kd.ur5e(), q[-1]), end or typed)):
+        np.testing.assert_allclose(T[:3, :3], rpy_to_matrix(conv(rpy)), atol=1e-9)
+
+
+def test_traj_from_q_prints_the_start_orientation_as_fk_does(capsys):
+    """A line from --from-q takes its start orientation from q (no --rpy typed): printed as computed, rounded,
+    a half turn as +180 (fk's roll 180 here), without -0."""
+    out = ok(capsys, "traj", "--robot", "ur5e", "--line", "--from-q", 0, -90, 90, -90, -90, 0, "--deg", "--to",
+             -0.4, -0.2, 0.4, "--to-rpy", 180, 0, 60)
+    line = next(x for x in out.splitlines() if x.startswith("tool orientation"))
+    assert line.startswith("tool orientation from roll, pitch, yaw = (180, 0, 90) to (180, 0, 60) deg: turned by "
+                           "30 deg")
+    fk = ok(capsys, "fk", 0, -90, 90, -90, -90, 0, "--robot", "ur5e", "--deg")
+    assert "roll = 180.000000  pitch = 0.000000  yaw = 90.000000" in fk
+
+
+# ------------------------------------------------------------------------------------- line messages
+def _narrow(tmp_path):
+    """The degree 4-axis arm with every joint limited to +-100 deg."""
+    path = tmp_path / "narrow.toml"
+    path.write_text(Path(ARM4).read_text().replace("limits = [-180, 180]", "limits = [-100, 100]"))
+    return str(path)
+
+
+def test_a_line_leaving_joint_limits_is_said_in_degrees_on_a_degree_arm(tmp_path, capsys):
+    """The limits and the joint value in the unit typed (deg by the robot file, rad with --rad); each branch's
+    own joint and value (not one branch's said to be every branch's); the values are the IK's at the start."""
+    import json
+
+    arm = _narrow(tmp_path)
+    line = ("traj", "--robot", arm, "--line", 0.3, 0.1, 0.1, 0.3, -0.1, 0.5)
+    code, out, _ = cli(capsys, "ik", 0.3, 0.1, 0.1, "--pitch", -90, "--robot", arm, "--json")  # none within limits
+    sols = json.loads(out)["solutions"]
+    assert code == 1 and not any(s["valid"] for s in sols)
+    q = {s["branch"]: np.degrees(s["q"]) for s in sols}
+    assert q["front-up"][2] == pytest.approx(-109.471, abs=5e-4)
+    assert q["back-up"][0] == pytest.approx(-161.565, abs=5e-4)
+    err = fails(capsys, *line, "--pitch", -90, "--branch", "front-up", code=1)
+    assert err == ("the line leaves joint 3's limits [-100, 100] deg on branch front-up at t = 0 s, at p = (0.3, 0.1, "
+                   "0.1) (q3 = -109.471 deg)")
+    err = fails(capsys, *line, "--pitch", -math.pi / 2, "--branch", "front-up", "--rad", code=1)
+    assert err == ("the line leaves joint 3's limits [-1.74533, 1.74533] rad on branch front-up at t = 0 s, at p = "
+                   "(0.3, 0.1, 0.1) (q3 = -1.91063 rad)")
+    err = fails(capsys, *line, "--pitch", -90, code=1)
+    assert err == ("no IK branch can follow the whole path: front-up: the line leaves joint 3's limits [-100, 100] "
+                   "deg at t = 0 s, at p = (0.3, 0.1, 0.1) (q3 = -109.471 deg); front-down: the line leaves joint 3's "
+                   "limits [-100, 100] deg at t = 0 s, at p = (0.3, 0.1, 0.1) (q3 = 109.471 deg); back-up, back-down: "
+                   "the line leaves joint 1's limits [-100, 100] deg at t = 0 s, at p = (0.3, 0.1, 0.1) (q1 = -161.565 "
+                   "deg)")
+    assert fails(capsys, "torques", *line[1:], "--pitch", -90, code=1) == err
+
+
+def test_a_path_error_keeps_its_joint_values_in_si_and_pickles():
+    import pickle
+
+    import kinedyn as kd
+    from kinedyn.trajectory import PathError, cartesian_line
+
+    robot = kd.load_robot(ARM4).replace(links=tuple(
+        lk.replace(limits=(-math.radians(100), math.radians(100))) for lk in kd.load_robot(ARM4).links))
+    with pytest.raises(PathError) as info:
+        cartesian_line(robot, [0.3, 0.1, 0.1], [0.3, -0.1, 0.5], 1.0, branch="front-up", pitch=-math.pi / 2)
+    exc = info.value
+    assert str(exc) == ("the line leaves joint 3's limits [-1.74533, 1.74533] rad on branch front-up at t = 0 s, at "
+                        "p = (0.3, 0.1, 0.1) (q3 = -1.91063 rad)")
+    assert exc.values[0].value == pytest.approx((-math.radians(100), math.radians(100)), abs=1e-15)
+    assert str(exc.shown(True)).endswith("(q3 = -109.471 deg)") and str(exc.shown(True).shown(False)) == str(exc)
+    back = pickle.loads(pickle.dumps(exc))
+    assert str(back) == str(exc) and str(back.shown(True)) == str(exc.shown(True)) and back.time == exc.time == 0.0
+
+
+def test_a_near_waist_warning_gives_the_joint_speed_in_the_unit_typed(capsys):
+    """A cubic 0.6 m line in 1 s peaks at 0.9 m/s halfway, 1 mm from the waist axis: |q1'| = v / d = 900 rad/s,
+    51570 deg/s (4 digits, no exponent) on the degree arm."""
+    line = ("--robot", ARM4, "--line", 0.3, 0.001, 0.2, -0.3, 0.001, 0.2)
+    for command in ("traj", "torques"):
+        code, _, err = cli(capsys, command, *line, "--pitch", -90)
+        assert code == 0 and "|q1'| reaches 51570 deg/s, 156 x the path's mean joint speed" in err, err
+        assert "p = (0, 0.001, 0.2)" in err
+    code, _, err = cli(capsys, "traj", *line, "--pitch", -math.pi / 2, "--rad")
+    assert code == 0 and "|q1'| reaches 900 rad/s, 156 x" in err, err
+    assert math.degrees(900) == pytest.approx(51566, abs=1)
+
+
+@pytest.mark.parametrize("line, words", [
+    ((0.3, 0, 0.3, 0, 0, 0.3), "ends on the waist axis (joint 1's axis), a singularity where q1 is undetermined: "
+                               "closest at t = 1 s of 1 s, at p = (0, 0, 0.3)"),
+    ((0, 0, 0.3, 0.3, 0, 0.3), "starts on the waist axis (joint 1's axis), a singularity where q1 is undetermined: "
+                               "closest at t = 0 s of 1 s, at p = (0, 0, 0.3)"),
+])
+def test_a_line_that_ends_on_the_waist_axis_says_so(capsys, line, words):
+    """It used to end in an IndexError traceback (the singularity check read past the last sample)."""
+    err = fails(capsys, "traj", "--robot", ARM4, "--line", *line, "--pitch", -90, code=1)
+    assert err == f"the line {words}; plan the path further from the axis"
+
+
+def test_positions_in_messages_have_no_float_noise():
+    from kinedyn.trajectory.cartesian.errors import _fmt
+
+    assert _fmt([5.551115123125783e-17, -1e-13, 0.30000000000000004]) == "(0, 0, 0.3)"
+    assert _fmt([0.647723456, -7.0710678e-7, 12.5]) == "(0.647723, -7.07107e-07, 12.5)"
+
+
+# -------------------------------------------------------------------------------- the rest of the walk
+def test_fk_prints_a_half_turn_as_plus_180_not_the_noise_of_minus_180(capsys):
+    """The KR 6-like URDF at (0, -90, 90, 0, 90, 0) deg turns its tool half round about z: matrix_to_rpy gives
+    yaw -pi by rounding noise; fk prints +180 (angles in (-180, 180]), and that rpy is the pose."""
+    import json
+
+    import kinedyn as kd
+    from kinedyn.transforms import rpy_to_matrix
+
+    urdf = str(Path(__file__).parent / "data" / "kuka_kr6_like.urdf")
+    q = (0, -90, 90, 0, 90, 0)
+    out = ok(capsys, "fk", *q, "--deg", "--robot", urdf)
+    assert "tool rpy (deg):     roll = 180.000000  pitch = 0.000000  yaw = 180.000000 " in out
+    rad = ok(capsys, "fk", *np.radians(q), "--robot", urdf)
+    assert "roll = 3.141593  pitch = 0.000000  yaw = 3.141593 " in rad
+    T = kd.fk(kd.load_robot(urdf), np.radians(q))
+    np.testing.assert_allclose(T[:3, :3], rpy_to_matrix([math.pi, 0, math.pi]), atol=1e-12)
+    assert json.loads(ok(capsys, "fk", *q, "--deg", "--robot", urdf, "--json"))["rpy"][2] == pytest.approx(
+        -math.pi, abs=1e-12)  # the JSON keeps the library's value
+
+
+def test_analyze_echoes_the_studys_rpy(tmp_path, capsys):
+    """A degree study of the UR5e: analyze's IK line gives the study's rpy as written (180, 0, -164)."""
+    study = tmp_path / "u.toml"
+    ok(capsys, "init-study", study, "--robot", "ur5e", "--deg")
+    text = study.read_text()
+    assert "rpy = [[180.0, 0.0, -164.0], [180.0, 0.0, -134.0]]" in text
+    out = ok(capsys, "analyze", study, "-o", tmp_path / "out", "--no-animation")
+    assert "  tool at (-0.568, -0.163, 0.197) m, rpy (180, 0, -164) deg" in out.splitlines()
+
+
+def test_dynamics_in_degrees_says_its_matrices_take_rates_in_rad(capsys):
+    """M and C are SI whatever was typed: tau = M q'' + C q' + g holds with q' in rad/s."""
+    import json
+
+    import kinedyn as kd
+
+    out = ok(capsys, "dynamics", "--robot", ARM4, "--q", 0, 45, -90, 0, "--qd", 10, 0, 0, 0)
+    assert "M(q) (kg m^2, times q'' in rad/s^2; symmetric positive definite" in out
+    assert "C(q, q') (kg m^2/s; times q' in rad/s; Christoffel form" in out
+    assert "inertia model: cylinder r=0.04 (link 1), cylinder r=0.02 (link 2), cylinder r=0.015 (link 3), " \
+           "cylinder r=0.01 (link 4); payload 0.5 kg" in out
+    data = json.loads(ok(capsys, "dynamics", "--robot", ARM4, "--q", 0, 45, -90, 0, "--qd", 10, 0, 0, 0, "--json"))
+    robot = kd.load_robot(ARM4)
+    q, qd = np.radians([0, 45, -90, 0]), np.radians([10, 0, 0, 0])
+    C = kd.coriolis_matrix(robot, q, qd)
+    np.testing.assert_allclose(np.asarray(data["C"]) @ qd, C @ qd, atol=1e-12)
+    np.testing.assert_allclose(C @ qd + kd.gravity_torque(robot, q), kd.rnea(robot, q, qd, np.zeros(4)), atol=1e-12)
+    assert "(kg m^2, symmetric" in ok(capsys, "dynamics", "--q", 0, 0, 0)  # radians: nothing to say
+
+
+def test_torques_say_their_unit_and_keep_their_columns(capsys):
+    out = ok(capsys, "torques", "--robot", ARM4, "--from", 0.35, 0.1, 0.05, "--to", 0.3, -0.15, 0.05, "--pitch", -90,
+             "--duration", 2).splitlines()
+    assert any(x.endswith("(they add up to tau; N m):") for x in out)
+    k = next(i for i, x in enumerate(out) if x.startswith("tau(t) = "))
+    end = 6 + 12 * 4  # t, then four columns of 1 + 11 characters: each value ends at its column's right edge
+    for r in out[k + 1:k + 23]:
+        assert r[end - 1] != " " and r[end:end + 3] == "   ", r
+        assert all(r[c] != " " and r[c + 1] == " " for c in range(6 + 11, end - 1, 12)), r

@@ -295,7 +295,7 @@ def test_panda_line_out_of_reach_and_past_a_joint_limit():
     assert msg.startswith("the line leaves joint ") and " s of 3 s, at p = (" in msg
     j = int(msg.split("joint ")[1].split("'")[0]) - 1
     lim = robot.joint_limits[j]
-    tr_q = float(msg.split(f"(q{j + 1} = ")[1].rstrip(")"))
+    tr_q = float(msg.split(f"(q{j + 1} = ")[1].rstrip(")").removesuffix(" rad"))
     assert min(abs(tr_q - lim[0]), abs(tr_q - lim[1])) < 1e-6  # bisected to the limit
 
 

@@ -141,7 +141,7 @@ def plan_from_args(args, robot):
     """The :class:`~kinedyn.planning.Plan` the motion options describe (with none: the report's
     cubic). Bad options are a UsageError (exit 2); a motion that cannot be done is a PathError."""
     from .. import planning
-    from ..trajectory import TimingError
+    from ..trajectory import PathError, TimingError
     from ..trajectory.trapezoidal import TooShortError
 
     check_numbers(args, robot)  # as typed, in the command's unit
@@ -155,6 +155,10 @@ def plan_from_args(args, robot):
         deg = bool(getattr(args, "deg", False)) and revolute
         raise exc.shown({"vmax": "--vmax", "amax": "--amax"}, 180 / math.pi if deg else 1.0,
                         ("deg" if deg else "rad") if revolute else "m") from None
+    except PathError as exc:  # a path that cannot be followed: its joint values (limits, turns) in the unit typed
+        if not exc.values:
+            raise
+        raise exc.shown(bool(getattr(args, "deg", False))) from None
     except planning.PlanError as exc:  # the planner names its keyword (and the study's key), branch: as typed here
         text = str(exc)
         if not text.startswith("branch "):
@@ -370,13 +374,16 @@ def motion_title(plan) -> str:
     return f"the motion from q = {fmt(a.q)} to {fmt(b.q)}"
 
 
-def warning_lines(plan) -> list:
-    """The plan's warnings as stderr lines: a path's own lines as they are, the motion checks
-    (:func:`kinedyn.planning.motion_warnings`: the hand's detour, the elbow over the head) each
+def warning_lines(plan, deg: bool = False) -> list:
+    """The plan's warnings as stderr lines: a path's own lines (its joint speeds in deg/s with ``deg``), the
+    motion checks (:func:`kinedyn.planning.motion_warnings`: the hand's detour, the elbow over the head) each
     naming the motion."""
     checks = {str(c) for c in plan.checks}
     title = motion_title(plan)
-    return [f"kinedyn: warning: {title}: {w}" if w in checks else f"kinedyn: warning: {w}" for w in plan.warnings]
+    own = {" ".join(str(w).split()): " ".join(w.shown(deg).split())
+           for w in getattr(plan.trajectory, "warnings", ()) if hasattr(w, "shown")}
+    return [f"kinedyn: warning: {title}: {w}" if w in checks else f"kinedyn: warning: {own.get(w, w)}"
+            for w in plan.warnings]
 
 
 def is_report_motion(args, plan) -> bool:

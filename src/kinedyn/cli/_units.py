@@ -94,6 +94,15 @@ def angle(x, deg: bool):
     return np.degrees(x) if deg else x
 
 
+def rpy_shown(rpy, deg: bool, digits: int) -> list:
+    """Roll, pitch, yaw (SI, as :func:`kinedyn.transforms.matrix_to_rpy` gives them) in the printed unit, rounded to
+    ``digits`` decimals: a half turn that rounding noise put at -pi is +pi, as angles are wrapped to (-pi, pi]
+    (fk's yaw -180.000000 of a tool turned half round is 180.000000)."""
+    half = round(180.0 if deg else math.pi, digits)
+    out = [round(math.degrees(x) if deg else float(x), digits) + 0.0 for x in rpy]
+    return [half if v == -half else v for v in out]
+
+
 def add_motion_deg_option(parser) -> None:
     """``--deg`` for a command with the motion options (:func:`._motion.add_motion_options`): call after
     them. The circle's ``--sweep`` then defaults to None (a whole turn, filled in by

@@ -149,14 +149,16 @@ def render_summary(study, data, out, deg: bool = False) -> str:
         lines += [""] + _ik_lines(ks, deg) + _differs_lines(ks, cramer=False)
     elif data.ik:
         lines += ["", f"Inverse kinematics of the study's points ({joint_unit(robot, deg)})"]
-        for table in data.ik:
+        typed = study.ik_rpy if study.ik_rpy is not None and len(study.ik_rpy) == len(data.ik) else None
+        for k, table in enumerate(data.ik):
             target = np.asarray(table.target)
             where = "(" + ", ".join(f"{float(x):g}" for x in (target[:3, 3] if table.pose else target)) + ") m"
-            if table.pose:  # a tool pose: its point and roll, pitch, yaw
+            if table.pose:  # a tool pose: its point and roll, pitch, yaw (the study's, else the matrix's)
                 from ..transforms import matrix_to_rpy
-                from ._units import angle, angle_unit
+                from ._units import angle, angle_unit, rpy_shown
 
-                rpy = ", ".join(f"{x + 0.0:.4g}" for x in angle(matrix_to_rpy(target[:3, :3]), deg))
+                r = angle(typed[k], deg) if typed is not None else rpy_shown(matrix_to_rpy(target[:3, :3]), deg, 4)
+                rpy = ", ".join(f"{x + 0.0:.4g}" for x in r)
                 where = f"tool at {where}, rpy ({rpy}) {angle_unit(deg)}"
             lines.append(f"  {where}" + (f": {table.reason}" if table.reason else ""))
             rows = [[r.branch, *(f"{x:.4f}" for x in shown(robot, r.q, deg)), "valid" if r.valid else

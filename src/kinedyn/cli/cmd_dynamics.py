@@ -38,9 +38,13 @@ def joint_vector(robot, values, name, default_zero=True, deg=False, order=0):
     return joint_values(robot, values, name, deg=deg, default_zero=default_zero, order=order)
 
 def inertia_note(robot) -> str:
-    models = sorted({lk.inertial.model if lk.inertial.model != "cylinder"
-                     else f"cylinder r={lk.inertial.radius:g}" for lk in robot.links
-                     if lk.inertial is not None})
+    links: dict = {}  # each model (in link order) and the links that have it, named where they differ
+    for i, lk in enumerate(robot.links):
+        if lk.inertial is not None:
+            model = lk.inertial.model if lk.inertial.model != "cylinder" else f"cylinder r={lk.inertial.radius:g}"
+            links.setdefault(model, []).append(str(i + 1))
+    models = list(links) if len(links) == 1 else [f"{m} (link{'s' if len(k) > 1 else ''} {', '.join(k)})"
+                                                  for m, k in links.items()]
     extras = []
     if robot.payload is not None:
         extras.append(f"payload {robot.payload.mass:g} kg")
@@ -141,6 +145,8 @@ def run(args) -> int:
     # units: kg m^2 and kg m^2/s between revolute joints (kg, kg/s between prismatic ones; mixed between both)
     rev = bool(np.all(robot.revolute))
     m_unit, c_unit, g_unit = ("kg m^2, ", "kg m^2/s; ", "N m") if rev else ("", "", "N m or N")
+    if args.deg and np.any(robot.revolute):  # SI matrices: they multiply rates in rad/s, whatever was typed
+        m_unit, c_unit = f"{m_unit}times q'' in rad/s^2; ", f"{c_unit}times q' in rad/s; "
     out += ["", f"M(q) ({m_unit}{m_label}):"] + [_row(r) for r in M]
     out += ["", f"C(q, q') ({c_unit}Christoffel form: dM/dt - 2C is skew-symmetric):"] + [_row(r) for r in C]
     out += ["", f"g(q) = {_v(g)} {g_unit}  (the torque that holds the arm still)"]

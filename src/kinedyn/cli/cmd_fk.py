@@ -12,7 +12,7 @@ from ._common import (
     load_robot_warn,
     wrote_lines,
 )
-from ._units import JSON_ANGLE_UNIT, add_deg_option
+from ._units import JSON_ANGLE_UNIT, add_deg_option, rpy_shown
 
 
 def add_parser(subparsers) -> None:
@@ -78,7 +78,7 @@ def run(args) -> int:
 
     unit = "deg" if args.deg else "rad"
     show_q = np.where(robot.revolute, np.degrees(q), q) if args.deg else q
-    rpy = np.degrees(tool["rpy"]) if args.deg else tool["rpy"]
+    rpy = rpy_shown(tool["rpy"], args.deg, 6)
     x, y, z = (_f6(v) for v in tool["position"])
     lines = [f"{robot.name}: q = ({', '.join(f'{v + 0.0:.6g}' for v in show_q)}) "
              f"({unit}{', m for prismatic joints' if not robot.revolute.all() else ''})",

@@ -56,7 +56,7 @@ def run(args) -> int:
     output_formats(args, ("csv", "json"))  # -o FILE.csv is --csv FILE.csv
     check_outputs(args)
     plan = plan_from_args(args, robot)  # a PathError (point or path out of reach) ends with exit 1
-    for line in warning_lines(plan):
+    for line in warning_lines(plan, bool(args.deg)):
         print(line, file=sys.stderr)
     traj = plan.trajectory
     t, q, qd, qdd = plan.sample(args.dt)
@@ -151,7 +151,7 @@ def _text(robot, plan, t, parts, args) -> str:
     if rotor:  # the links' M q'' and the rotors' (reflected inertia) part of it
         head["inertial"] = "links M q''"
     lines.append("Each joint's torque at its peak |tau|, and its parts at that instant (they add up to tau; "
-                 "N m, N for prismatic joints):")
+                 f"{_torque_unit(robot)}):")
     lines.append(f"{'joint':>6}{'at t (s)':>10}" + "".join(f" {head[k]:>11}" for k in keys))
     for i in range(n):
         k_peak = int(np.argmax(np.abs(parts["total"][:, i])))
@@ -167,15 +167,15 @@ def _text(robot, plan, t, parts, args) -> str:
     lines.append("tau(t) = M q'' + C q' + g" + (" + friction" if fric else "")
                  + (" (M q'' = links + rotor)" if rotor else "")
                  + f" ({_torque_unit(robot)}; every {step * args.dt:g} s; --csv for all samples):")
-    lines.append(f"{'t':>6}" + "".join(f" {'tau' + str(i + 1):>10}" for i in range(n))
+    lines.append(f"{'t':>6}" + "".join(f" {'tau' + str(i + 1):>11}" for i in range(n))
                  + "   parts of tau1: " + " / ".join(head[k] for k in keys[:-1]))
     for k in range(0, t.size, step):
-        row = f"{t[k]:>6.2f}" + "".join(f" {parts['total'][k, i] + 0.0:>10.5g}" for i in range(n))
+        row = f"{t[k]:>6.2f}" + "".join(f" {parts['total'][k, i] + 0.0:>11.5g}" for i in range(n))
         row += "   " + " / ".join(f"{parts[key][k, 0] + 0.0:.4g}" for key in keys[:-1])  # + 0.0: no "-0"
         lines.append(row)
     if (t.size - 1) % step:
         k = t.size - 1
-        lines.append(f"{t[k]:>6.2f}" + "".join(f" {parts['total'][k, i] + 0.0:>10.5g}" for i in range(n)))
+        lines.append(f"{t[k]:>6.2f}" + "".join(f" {parts['total'][k, i] + 0.0:>11.5g}" for i in range(n)))
     return "\n".join(lines)
 
 

@@ -17,7 +17,7 @@ from ._common import (
 )
 from ._motion import _SILENT, add_motion_options, check_timing, is_report_motion, plan_from_args, warning_lines
 from ._progress import Progress
-from ._units import JSON_ANGLE_UNIT, add_motion_deg_option, joint_unit, shown
+from ._units import JSON_ANGLE_UNIT, add_motion_deg_option, joint_unit, rpy_shown, shown
 
 
 def add_parser(subparsers) -> None:
@@ -54,7 +54,7 @@ def run(args) -> int:
     check_outputs(args, ("csv", "json", "npz"))
     check_timing(args)
     plan = plan_from_args(args, robot)  # a PathError (point or path out of reach) ends with exit 1
-    for line in warning_lines(plan):
+    for line in warning_lines(plan, bool(args.deg)):
         print(line, file=sys.stderr)
     t, q, qd, qdd = plan.sample(args.dt)
     from ..kinematics import tool_position
@@ -173,7 +173,7 @@ def _text(plan, samples, args, robot) -> str:
         v, a = traj.hand_peaks()
         lines.append(f"hand: peak speed {v:.6g} m/s, peak acceleration {a:.6g} m/s^2")
         if getattr(traj.task, "kind", "position") == "pose":
-            lines.extend(_orientation_lines(traj, deg))
+            lines.extend(_orientation_lines(traj, deg, (getattr(args, "rpy", None), getattr(args, "to_rpy", None))))
         elif traj.task.kind == "pitch":
             lines.extend(_pitch_lines(traj, deg))
         else:
@@ -282,24 +282,33 @@ def _rpy(R, deg):
     return [math.degrees(x) if deg else float(x) for x in matrix_to_rpy(R)]
 
 
-def _orientation_lines(traj, deg=False):
-    """A path that holds the tool pose: the tool orientation at both ends (the slerp between them), how
-    the joints were chosen (numeric continuation) and how the joint rates were found; angles in
-    degrees with ``deg``."""
-    import math
-
+def _rpy_text(R, deg, typed=None):
+    """``(3.1416, 0, 0)``: the roll, pitch, yaw ``typed`` (in the command's unit) where given, else the rotation
+    ``R``'s (3, 3), a half turn as +pi; 4 decimals at most, no -0."""
     from ..transforms import matrix_to_rpy
 
+    r = typed if typed is not None else rpy_shown(matrix_to_rpy(R), deg, 4)
+    return "(" + ", ".join(f"{round(float(x), 4) + 0.0:g}" for x in r) + ")"
+
+
+def _orientation_lines(traj, deg=False, typed=(None, None)):
+    """A path that holds the tool pose: the tool orientation at both ends (the slerp between them), how
+    the joints were chosen (numeric continuation) and how the joint rates were found; angles in
+    degrees with ``deg``. The ends' roll, pitch, yaw are those ``typed`` (--rpy, --to-rpy, in the command's
+    unit: 3.1416 stays 3.1416, not the -3.1416 the matrix gives back) where given, else the matrix's."""
+    import math
+
     sl = traj.task.orientation
-    r0, r1 = matrix_to_rpy(sl.start), matrix_to_rpy(sl.end)
     au, angle = ("deg", math.degrees(sl.angle)) if deg else ("rad", sl.angle)
-    if deg:
-        r0, r1 = [math.degrees(x) for x in r0], [math.degrees(x) for x in r1]
+
+    start, end = typed
+    r0 = _rpy_text(sl.start, deg, start)
+    r1 = _rpy_text(sl.end, deg, end if end is not None else start if sl.angle == 0.0 else None)
     if sl.angle == 0.0:
-        how = f"tool orientation held at roll, pitch, yaw = {_fmtv(r0)} {au}"
+        how = f"tool orientation held at roll, pitch, yaw = {r0} {au}"
     else:
         k = sl.rotation_vector / sl.angle
-        how = (f"tool orientation from roll, pitch, yaw = {_fmtv(r0)} to {_fmtv(r1)} {au}: turned by "
+        how = (f"tool orientation from roll, pitch, yaw = {r0} to {r1} {au}: turned by "
                f"{angle:.6g} {au} about the fixed world axis {_fmtv(k)} (slerp, on the hand's time law)")
     if getattr(traj.task, "numeric", False):  # no closed form: numeric continuation (least joint velocity if redundant)
         rates = ("joint rates from the Jacobian: q' = J+ [p'; w], q'' its derivative (exact; J+ the pseudo-inverse)"

@@ -115,29 +115,32 @@ def _follow(robot, path, duration, profile, branch, kind, task=None, samples=_CH
     if len(errors) == 1:
         raise errors[0]
     e0 = errors[0]
-    if all(e.reason == e0.reason and e.time is not None and e0.time is not None
+    if all(e.reason == e0.reason and e.time is not None and e0.time is not None and e.values == e0.values
            and abs(e.time - e0.time) <= 1e-9 * max(1.0, T) for e in errors):
-        raise PathError(f"{e0} (on every IK branch)", e0.time, e0.position, e0.reason)
+        text = e0.renumbered(0).replace(f" on branch {candidates[0]} ", " ")
+        raise PathError(text + " (on every IK branch)", e0.time, e0.position, e0.reason, e0.values)
     last = max(errors, key=lambda e: e.time if e.time is not None else -1.0)
-    raise PathError("no IK branch can follow the whole path: " + _grouped(candidates, errors),
-                    last.time, last.position, last.reason)
+    text, values = _grouped(candidates, errors)
+    raise PathError("no IK branch can follow the whole path: " + text, last.time, last.position, last.reason, values)
 
 
-def _grouped(labels, errors) -> str:
+def _grouped(labels, errors) -> tuple:
     """The branches' failures, those that fail the same way at the same time (to 1e-6 of the
     duration: the bisections end a few float steps apart) named together: ``front-up, back-up: the
-    line leaves the workspace at ...; front-down: ...``."""
+    line leaves the workspace at ...; front-down: ...``, as a PathError template and its joint values."""
     groups: dict = {}
+    values: list = []
     for lab, e in zip(labels, errors, strict=True):
         why = e.reason.replace(lab, "") if e.reason else None
-        key = next((k for k in groups if k[0] == why and (k[1] is None) == (e.time is None)
+        key = next((k for k in groups if k[0] == why and (k[1] is None) == (e.time is None) and k[3] == e.values
                     and (e.time is None or abs(k[1] - e.time) <= 1e-6 * max(1.0, abs(e.time)))), None)
-        if key is None:
-            text = str(e).replace(f" IK branch {lab} ", " its IK branch ").replace(f" on branch {lab} ", " ")
-            key = (why, e.time, text)
+        if key is None:  # (failures with other joint values, e.g. other joints' limits, are told apart)
+            text = e.renumbered(len(values)).replace(f" IK branch {lab} ", " its IK branch ")
+            key = (why, e.time, text.replace(f" on branch {lab} ", " "), e.values)
+            values += e.values
             groups[key] = []
         groups[key].append(lab)
-    return "; ".join(f"{', '.join(labs)}: {key[2]}" for key, labs in groups.items())
+    return "; ".join(f"{', '.join(labs)}: {key[2]}" for key, labs in groups.items()), tuple(values)
 
 
 def _point_or_pose(x, name):

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .errors import PathError, PathWarning, _fmt
+from .errors import JointValue, PathError, PathWarning, _fmt
 from .limits import _within_limits
 from .timing import _state
 from .trajectory import CartesianTrajectory
@@ -63,7 +63,11 @@ def _check(robot, path, prof, task, label, kind, t, st):
         pb = sb.p[0]
         if waist and axis is not None:
             d = float(_axis_distance(task.waist_points(sb), axis)[0])
-            if d <= 1e-6 * reach:  # the singular point is on the waist axis
+            if d <= 1e-6 * reach:  # the singular point is on the waist axis: its closest approach (a path's end)
+                lo, hi = t[max(j - 1, 0)], t[min(j + 1, len(t) - 1)]
+                tc, pc, dc = _closest_to_axis(path, prof, task, axis, lo, hi)
+                if dc < d:
+                    tb, pb, d = tc, pc, dc
                 raise _waist_error(kind, d, tb, T, pb, reach, point=_point_name(task))
         extra = _null_motion(task, sb, label) if waist else ""
         raise PathError(f"the {kind} {what} at t = {tb:.10g} s of {T:.6g} s, at p = {_fmt(pb)}{extra}",
@@ -95,7 +99,7 @@ def _check(robot, path, prof, task, label, kind, t, st):
     if min(first_tiny, first_flip) < len(t):
         # a sign change of det is bisected to the crossing itself; a touch without one
         # to where sigma_min becomes tiny
-        flip = first_flip <= first_tiny + 1
+        flip = first_flip < len(t) and first_flip <= first_tiny + 1  # (no flip at all: a path ending singular)
         j = first_flip if flip else first_tiny
         d0 = det[j - 1] if j > 0 else det[0]
 
@@ -139,17 +143,17 @@ def _check(robot, path, prof, task, label, kind, t, st):
                 raise PathError(f"the {kind} crosses a singularity at t = {tb:.10g} s of {T:.6g} s, at "
                                 f"p = {_fmt(pb)}{_null_motion(task, sx, label)}", tb, pb, "crosses a singularity")
             i = int(np.argmax(steps[j - 1]))
-            unit = "rad" if robot.revolute[i] else "m"
-            turn = f"q{i + 1} turns by {steps[j - 1, i]:.3g} {unit} between check samples"
+            turn = f"q{i + 1} turns by {{0}} between check samples"
+            by = (JointValue(float(steps[j - 1, i]), bool(robot.revolute[i]), digits=3),)
             if sb < WARN_SIGMA * scale:  # followed, but so near a singularity that it takes no time
                 pb = sx.p[0]
                 raise PathError(f"the {kind} passes so near a singularity at t = {tb:.6g} s of {T:.6g} s, at "
                                 f"p = {_fmt(pb)}, that {turn} (smallest singular value {sb:.3g} m, {sb / scale:.3g} "
                                 f"of the reach{_null_motion(task, sx, label)}); plan the path further from it",
-                                tb, pb, "passes near a singularity")
+                                tb, pb, "passes near a singularity", by)
             pb = p[j]
             raise PathError(f"the {kind} jumps between IK solutions near t = {t[j]:.6g} s of {T:.6g} s, at "
-                            f"p = {_fmt(pb)} ({turn})", float(t[j]), pb, "branch jump")
+                            f"p = {_fmt(pb)} ({turn})", float(t[j]), pb, "branch jump", by)
     qu = _within_limits(robot, kind, label, t, p, qu)
     warns = _passages(robot, path, prof, task, kind, label, t, qu, st, sigma, axis, reach)
     return CartesianTrajectory(duration=T, robot=robot, path=path, profile=prof, branch=label,
@@ -223,11 +227,15 @@ def _waist_error(kind, d, tb, T, pb, reach, turn=None, point="hand"):
     where = "passes through the waist axis" if through else f"passes {d:.3g} m from the waist axis"
     if point != "hand":
         where = where.replace("passes", f"takes the {point}", 1)
-    how = "" if turn is None else f", so q1 turns by {turn:.3g} rad between check samples"
+    if through and tb in (0.0, T):  # the path's start or end is on the axis
+        end = "starts" if tb == 0.0 else "ends"
+        where = f"{end} on the waist axis" if point == "hand" else f"{end} with the {point} on the waist axis"
+    how = "" if turn is None else ", so q1 turns by {0} between check samples"
     return PathError(f"the {kind} {where} (joint 1's axis), a singularity where q1 is undetermined"
                      f"{how}: closest at t = {tb:.10g} s of {T:.6g} s, at p = {_fmt(pb)}; plan "
                      f"the path further from the axis", tb, pb,
-                     "passes through the waist axis" if through else "passes near the waist axis")
+                     "passes through the waist axis" if through else "passes near the waist axis",
+                     () if turn is None else (JointValue(turn, True, digits=3),))
 
 
 def _passages(robot, path, prof, task, kind, label, t, q, st, sigma, axis, reach):

@@ -4,11 +4,40 @@ for a near-singular passage of one that can."""
 from __future__ import annotations
 
 import dataclasses
+import math
 from dataclasses import dataclass
 
 import numpy as np
 
 from ...errors import InfeasibleError
+
+
+@dataclass(frozen=True)
+class JointValue:
+    """A joint value a :class:`PathError` gives (a position, a range ``(lo, hi)`` such as its limits, or a
+    rate with ``order`` 1), SI: rad for a ``revolute`` joint, else m. :meth:`text` says it in either unit."""
+
+    value: float | tuple
+    revolute: bool = True
+    order: int = 0
+    digits: int = 6
+
+    def text(self, deg: bool = False) -> str:
+        """``-3.14159 rad``, ``[-180, 180] deg``, ``1.3 rad/s``: degrees for a revolute joint with ``deg``."""
+        unit = ("deg" if deg else "rad") if self.revolute else "m"
+        unit += ("", "/s", "/s^2")[self.order]
+        k = 180.0 / np.pi if deg and self.revolute else 1.0
+
+        def num(x):  # significant digits, without an exponent for an everyday size (51570, not 5.157e+04)
+            text = f"{float(x) * k + 0.0:.{self.digits}g}"
+            y = float(text)
+            if "e" in text and 1e-4 <= abs(y) < 1e15:
+                text = f"{y:.{max(self.digits - 1 - math.floor(math.log10(abs(y))), 0)}f}"
+            return text
+
+        if isinstance(self.value, tuple):
+            return f"[{', '.join(num(x) for x in self.value)}] {unit}"
+        return f"{num(self.value)} {unit}"
 
 
 class PathError(InfeasibleError, ValueError):
@@ -24,13 +53,30 @@ class PathError(InfeasibleError, ValueError):
     whole-turn shift of a joint's path fits inside its limits) or, on a numerically continued path
     (:mod:`.numeric`), "pose not held" (a 5-joint arm asked for an orientation that does not go with
     the position).
+
+    A message that gives joint values has them as ``values`` (:class:`JointValue`, SI) and ``template`` its
+    text with ``{0}``, ``{1}``, ... where they go (and no other braces); ``str()`` says them in rad (m), and
+    :meth:`shown` returns the same error in degrees, as a caller that took degrees says it.
     """
 
-    def __init__(self, message, time=None, position=None, reason=None):
-        super().__init__(message)
+    def __init__(self, message, time=None, position=None, reason=None, values=(), deg=False):
+        self.template = message
+        self.values = tuple(values)
+        super().__init__(message.format(*(v.text(deg) for v in self.values)) if self.values else message)
         self.time = time
         self.position = None if position is None else np.asarray(position, dtype=float)
         self.reason = reason
+
+    def shown(self, deg: bool) -> PathError:
+        """The same error with its joint values in degrees (``deg``) or in rad."""
+        return PathError(self.template, self.time, self.position, self.reason, self.values, deg)
+
+    def renumbered(self, start: int) -> str:
+        """The template with its places numbered from ``start`` (to join it with another error's), or the message
+        with its braces escaped where it has no values."""
+        if not self.values:
+            return self.template.replace("{", "{{").replace("}", "}}")
+        return self.template.format(*(f"{{{start + k}}}" for k in range(len(self.values))))
 
 
 @dataclass(frozen=True, eq=False)
@@ -89,8 +135,12 @@ class PathWarning:
 
     @property
     def message(self) -> str:
-        unit = "rad/s" if self.revolute else "m/s"
-        rate = (f"|q{self.joint}'| reaches {self.speed:.4g} {unit}, {self.ratio:.3g} x the path's "
+        return self.shown(False)
+
+    def shown(self, deg: bool) -> str:
+        """The message, the joint speed in deg/s with ``deg`` (a revolute joint's)."""
+        speed = JointValue(self.speed, self.revolute, 1, 4).text(deg)
+        rate = (f"|q{self.joint}'| reaches {speed}, {self.ratio:.3g} x the path's "
                 f"mean joint speed" if self.speed > 0 else "the arm is at rest there")
         span = f"near-singular for t in [{self.interval[0]:.6g}, {self.interval[1]:.6g}] s"
         if self.waist:
@@ -117,4 +167,5 @@ _JACOBIANS = {"position": "translational Jacobian",
 
 
 def _fmt(p) -> str:
-    return "(" + ", ".join(f"{x:.6g}" for x in p) + ")"
+    """A position (3,), m: 6 digits, rounded to the picometre (no 5.55112e-17 for a 0, no -0)."""
+    return "(" + ", ".join(f"{round(float(x), 12) + 0.0:.6g}" for x in p) + ")"

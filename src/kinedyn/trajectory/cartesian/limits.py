@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 
-from .errors import PathError, _fmt
+from .errors import JointValue, PathError, _fmt
 
 
 def _within_limits(robot, kind, label, t, p, qu):
@@ -33,7 +33,9 @@ def _within_limits(robot, kind, label, t, p, qu):
         else:
             x = qu[:, j] + (shifts[0] if shifts else 0.0)
             bad = int(np.flatnonzero((x < lo[j]) | (x > hi[j]))[0])
-            raise PathError(f"the {kind} leaves joint {j + 1}'s limits [{lim[j, 0]:.6g}, {lim[j, 1]:.6g}] on "
-                            f"branch {label} at t = {t[bad]:.6g} s, at p = {_fmt(p[bad])} (q{j + 1} = "
-                            f"{x[bad]:.6g})", float(t[bad]), p[bad], "leaves the joint limits")
+            rev = bool(robot.revolute[j])
+            values = (JointValue((float(lim[j, 0]), float(lim[j, 1])), rev), JointValue(float(x[bad]), rev))
+            raise PathError(f"the {kind} leaves joint {j + 1}'s limits {{0}} on branch {label} at t = {t[bad]:.6g} s, "
+                            f"at p = {_fmt(p[bad])} (q{j + 1} = {{1}})", float(t[bad]), p[bad],
+                            "leaves the joint limits", values)
     return out

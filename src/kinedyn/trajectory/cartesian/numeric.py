@@ -50,7 +50,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .errors import PathError, _fmt
+from .errors import JointValue, PathError, _fmt
 from .task import PoseTask, Slerp, State
 from .timing import _state
 
@@ -285,8 +285,8 @@ def follow(robot, path, prof, task: ContinuedPoseTask, branch, kind, t, st):
         i = int(np.argmax(steps[j - 1]))
         turn = abs(q[j, i] - q[j - 1, i])
         raise PathError(f"the {kind} jumps between IK solutions near t = {t[j]:.6g} s of {T:.6g} s, at "
-                        f"p = {_fmt(st.p[j])} (q{i + 1} turns by {turn:.3g} {'rad' if robot.revolute[i] else 'm'} "
-                        "between check samples)", float(t[j]), st.p[j], "branch jump")
+                        f"p = {_fmt(st.p[j])} (q{i + 1} turns by {{0}} between check samples)", float(t[j]), st.p[j],
+                        "branch jump", (JointValue(float(turn), bool(robot.revolute[i]), digits=3),))
     # singularities: the task Jacobian's smallest singular value
     reach = max(robot.reach, 1e-12)
     sigma = _sigma_min(task.jacobian(q))
@@ -317,9 +317,10 @@ def follow(robot, path, prof, task: ContinuedPoseTask, branch, kind, t, st):
         tb = 0.0 if j == 0 else bisect(outside, t[j - 1], t[j])
         sb = at(tb)
         qb = float(task.ik_branch(sb)[0][0, i])
-        raise PathError(f"the {kind} leaves joint {i + 1}'s limits [{lim[i, 0]:.6g}, {lim[i, 1]:.6g}] at "
-                        f"t = {tb:.6g} s of {T:.6g} s, at p = {_fmt(sb.p[0])} (q{i + 1} = {qb:.6g})",
-                        tb, sb.p[0], "leaves the joint limits")
+        rev = bool(robot.revolute[i])
+        raise PathError(f"the {kind} leaves joint {i + 1}'s limits {{0}} at t = {tb:.6g} s of {T:.6g} s, at "
+                        f"p = {_fmt(sb.p[0])} (q{i + 1} = {{1}})", tb, sb.p[0], "leaves the joint limits",
+                        (JointValue((float(lim[i, 0]), float(lim[i, 1])), rev), JointValue(qb, rev)))
     label = "numeric"
     warns = _passages(robot, path, prof, task, kind, label, t, q, st, sigma, _waist_axis(robot), reach)
     return CartesianTrajectory(duration=T, robot=robot, path=path, profile=prof, branch=label, kind=kind,
