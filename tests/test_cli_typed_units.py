@@ -39,7 +39,9 @@ def _same_values(a, b):
 
 
 # --------------------------------------------------------------------------------------------- init-study
-@pytest.mark.parametrize("robot, extra", [(ARM4, ()), ("ur5e", ("--deg",)), ("rrr", ("--deg",))])
+@pytest.mark.parametrize("robot, extra", [(ARM4, ()), ("ur5e", ("--deg",)), ("rrr", ("--deg",)),
+                                          (str(Path(__file__).parent / "data" / "ur5e.urdf"),
+                                           ("--tip", "wrist_3_link", "--deg"))])
 def test_a_degree_study_reads_back_to_the_radian_one(tmp_path, capsys, robot, extra):
     """init-study on a degree robot file (or with --deg) writes angle_unit = "deg" and degree values, without
     float noise (60.0, not 59.99999999999999), and the study loads to the same radians as the one written in
@@ -47,7 +49,7 @@ def test_a_degree_study_reads_back_to_the_radian_one(tmp_path, capsys, robot, ex
     deg, rad = tmp_path / "deg.toml", tmp_path / "rad.toml"
     out = ok(capsys, "init-study", deg, "--robot", robot, *extra)
     assert "angles in degrees" in out
-    ok(capsys, "init-study", rad, "--robot", robot, "--rad")
+    ok(capsys, "init-study", rad, "--robot", robot, *(x for x in extra if x != "--deg"), "--rad")
     text = deg.read_text()
     assert 'angle_unit = "deg"' in text and "Units are m, deg, s, kg." in text
     st_rad = load_study(rad)
