@@ -346,3 +346,16 @@ def test_torques_say_their_unit_and_keep_their_columns(capsys):
     for r in out[k + 1:k + 23]:
         assert r[end - 1] != " " and r[end:end + 3] == "   ", r
         assert all(r[c] != " " and r[c + 1] == " " for c in range(6 + 11, end - 1, 12)), r
+
+
+def test_a_line_from_q_outside_the_limits_is_said_in_the_unit_typed(tmp_path, capsys):
+    """--line --from-q past a joint limit: exit 2, the limits and the value in deg on the degree arm (the library's
+    own words are rad), nothing written."""
+    arm = _narrow(tmp_path)
+    out = tmp_path / "x.csv"
+    err = fails(capsys, "traj", "--robot", arm, "--line", "--from-q", 150, 0, 0, 0, "--to", 0.3, 0, 0.3, "--pitch", -90,
+                "--csv", out)
+    assert err == "--from-q is outside joint 1's limits [-100, 100] deg: q1 = 150 deg" and not out.exists()
+    err = fails(capsys, "traj", "--robot", arm, "--line", "--from-q", 0, 0, 2, 0, "--to", 0.3, 0, 0.3, "--pitch",
+                -1.5, "--rad")
+    assert err == "--from-q is outside joint 3's limits [-1.74533, 1.74533] rad: q3 = 2 rad"

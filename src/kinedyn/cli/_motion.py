@@ -11,7 +11,7 @@ import math
 
 from ..errors import InfeasibleError
 from ._common import UsageError, allow_negative_numbers, check_count, count_error, per_joint
-from ._units import angle_unit, joint_unit, motion_args_to_si, pitch_in_rad, warn_if_degrees
+from ._units import angle_unit, check_limits, joint_unit, motion_args_to_si, pitch_in_rad, warn_if_degrees
 
 BRANCH_HELP = ("IK branch (front-up, front-down, back-up, back-down; or the textbook names elbow-up = front-up, "
                "elbow-down = front-down, back-elbow-up, back-elbow-down); default front-down, the report's "
@@ -494,6 +494,7 @@ def _cartesian(args, robot, timing):
     start_q = None
     if args.line is not None and args.from_q is not None:  # the line starts at this configuration
         check_count(args.from_q, robot.dof, "--from-q", per_joint(robot))
+        check_limits(robot, "--from-q", args.from_q, bool(args.deg))  # in the unit typed
         start_q = args.from_q
         if getattr(args, "rpy", None) is not None:
             raise UsageError("--rpy: a --line from --from-q starts with the tool's orientation there; drop --rpy "
