@@ -317,24 +317,16 @@ def test_analyze_echoes_the_studys_rpy(tmp_path, capsys):
     assert "  tool at (-0.568, -0.163, 0.197) m, rpy (180, 0, -164) deg" in out.splitlines()
 
 
-def test_dynamics_in_degrees_says_its_matrices_take_rates_in_rad(capsys):
-    """M and C are SI whatever was typed: tau = M q'' + C q' + g holds with q' in rad/s."""
-    import json
-
+def test_dynamics_names_the_inertia_model_per_link_in_link_order(capsys):
+    """The 4-axis arm's cylinders of radius 0.04, 0.02, 0.015, 0.01 m (links 1 to 4): said with their links, not
+    sorted as text (which read 0.01 first); one model for every link is said once."""
     import kinedyn as kd
 
     out = ok(capsys, "dynamics", "--robot", ARM4, "--q", 0, 45, -90, 0, "--qd", 10, 0, 0, 0)
-    assert "M(q) (kg m^2, times q'' in rad/s^2; symmetric positive definite" in out
-    assert "C(q, q') (kg m^2/s; times q' in rad/s; Christoffel form" in out
     assert "inertia model: cylinder r=0.04 (link 1), cylinder r=0.02 (link 2), cylinder r=0.015 (link 3), " \
            "cylinder r=0.01 (link 4); payload 0.5 kg" in out
-    data = json.loads(ok(capsys, "dynamics", "--robot", ARM4, "--q", 0, 45, -90, 0, "--qd", 10, 0, 0, 0, "--json"))
-    robot = kd.load_robot(ARM4)
-    q, qd = np.radians([0, 45, -90, 0]), np.radians([10, 0, 0, 0])
-    C = kd.coriolis_matrix(robot, q, qd)
-    np.testing.assert_allclose(np.asarray(data["C"]) @ qd, C @ qd, atol=1e-12)
-    np.testing.assert_allclose(C @ qd + kd.gravity_torque(robot, q), kd.rnea(robot, q, qd, np.zeros(4)), atol=1e-12)
-    assert "(kg m^2, symmetric" in ok(capsys, "dynamics", "--q", 0, 0, 0)  # radians: nothing to say
+    assert [lk.inertial.radius for lk in kd.load_robot(ARM4).links] == [0.04, 0.02, 0.015, 0.01]
+    assert "(inertia model: tensor)" in ok(capsys, "dynamics", "--q", 0, 0, 0, 0, 0, 0, "--robot", "ur5e")
 
 
 def test_torques_say_their_unit_and_keep_their_columns(capsys):

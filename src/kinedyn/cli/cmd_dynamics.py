@@ -145,8 +145,6 @@ def run(args) -> int:
     # units: kg m^2 and kg m^2/s between revolute joints (kg, kg/s between prismatic ones; mixed between both)
     rev = bool(np.all(robot.revolute))
     m_unit, c_unit, g_unit = ("kg m^2, ", "kg m^2/s; ", "N m") if rev else ("", "", "N m or N")
-    if args.deg and np.any(robot.revolute):  # SI matrices: they multiply rates in rad/s, whatever was typed
-        m_unit, c_unit = f"{m_unit}times q'' in rad/s^2; ", f"{c_unit}times q' in rad/s; "
     out += ["", f"M(q) ({m_unit}{m_label}):"] + [_row(r) for r in M]
     out += ["", f"C(q, q') ({c_unit}Christoffel form: dM/dt - 2C is skew-symmetric):"] + [_row(r) for r in C]
     out += ["", f"g(q) = {_v(g)} {g_unit}  (the torque that holds the arm still)"]
