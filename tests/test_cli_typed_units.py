@@ -351,3 +351,25 @@ def test_a_line_from_q_outside_the_limits_is_said_in_the_unit_typed(tmp_path, ca
     err = fails(capsys, "traj", "--robot", arm, "--line", "--from-q", 0, 0, 2, 0, "--to", 0.3, 0, 0.3, "--pitch",
                 -1.5, "--rad")
     assert err == "--from-q is outside joint 3's limits [-1.74533, 1.74533] rad: q3 = 2 rad"
+
+
+def test_a_motion_between_tool_poses_echoes_the_rpy_typed(capsys):
+    """traj and torques between two tool poses (--from --rpy --to --to-rpy): the rpy as typed, 3.1416 not the
+    -3.1416 (-3.142) the IK's matrix gives back; and the motion's ends are those poses."""
+    import json
+
+    import kinedyn as kd
+    from kinedyn.transforms import rpy_to_matrix
+
+    argv = ("--robot", "ur5e", "--from", -0.49, -0.13, 0.49, "--rpy", 3.1416, 0, 1.5708, "--to", -0.4, -0.2, 0.4,
+            "--to-rpy", 3.1416, 0, 1)
+    out = ok(capsys, "traj", *argv).splitlines()
+    assert any(x.startswith("IK at the start (-0.4900, -0.1300, 0.4900) m, rpy (3.1416, 0.0000, 1.5708) rad: ")
+               for x in out), out
+    assert any(x.startswith("IK at the end (-0.4000, -0.2000, 0.4000) m, rpy (3.1416, 0.0000, 1.0000) rad: ")
+               for x in out), out
+    line = next(x for x in ok(capsys, "torques", *argv).splitlines() if x.startswith("  hand from"))
+    assert "m, tool rpy (3.142, 0, 1.571) to (3.142, 0, 1) rad, IK branch " in line  # typed, 4 digits
+    q = np.asarray(json.loads(ok(capsys, "traj", *argv, "--json"))["q"])
+    for T, rpy in ((kd.fk(kd.ur5e(), q[0]), (3.1416, 0, 1.5708)), (kd.fk(kd.ur5e(), q[-1]), (3.1416, 0, 1))):
+        np.testing.assert_allclose(T[:3, :3], rpy_to_matrix(rpy), atol=1e-9)
