@@ -22,6 +22,7 @@ import kinedyn as kd
 
 DATA = Path(kd.__file__).parent / "data"
 RPM = 60 / (2 * math.pi)
+BUILTIN = {"ur5e": kd.ur5e, "puma560": kd.puma560, "panda": kd.panda}
 
 
 def _trapz(y, t):
@@ -299,3 +300,65 @@ def test_a_motion_ending_at_rest_carries_no_coulomb_friction_at_its_last_sample(
     q, qd, qdd = kd.quintic(q0, qf, 1.5).sample(t)
     cyc = sz.duty_cycle(robot, [(t, q, qd, qdd)], dwell=[0.4])
     np.testing.assert_allclose(cyc.tau[150], _pin_gravity(robot, qf), atol=1e-9)   # at rest: g(q_f) alone
+
+
+def _largest_gravity(robot, rng, starts=16):
+    """max over the joint limits of |g_i(q)| per joint, by multi-start L-BFGS-B on Pinocchio's gravity."""
+    import pinocchio as pin
+    from scipy.optimize import minimize
+
+    model = pin_model(robot)
+    data = model.createData()
+    lim = np.array(robot.joint_limits, dtype=float)
+    lim = np.where(np.isfinite(lim), lim, [-math.pi, math.pi])
+    best = np.zeros(robot.dof)
+    for i in range(robot.dof):
+        def f(x, i=i):
+            return -abs(float(pin.computeGeneralizedGravity(model, data, x)[i]))
+        for s in rng.uniform(lim[:, 0], lim[:, 1], (starts, robot.dof)):
+            res = minimize(f, s, method="L-BFGS-B", bounds=[tuple(b) for b in lim])
+            best[i] = max(best[i], -res.fun)
+    return best
+
+
+def _wide_arm(rng, prismatic):
+    """A random arm with limits wider than a turn on some joints and narrower on others (prismatic: a
+    slider of 0.8 m among them)."""
+    from audit_arms import mixed_arm
+
+    robot = mixed_arm(rng, 4, "dh" if not prismatic else "mdh", prismatic=0.0, friction=False, rotors=False)
+    links = [lk.replace(limits=(-w, w)) for lk, w in zip(robot.links, (1.5 * math.pi, 2 * math.pi, 1.2, 3 * math.pi),
+                                                         strict=True)]
+    if prismatic:
+        links[2] = links[2].replace(joint="prismatic", limits=(-0.3, 0.5))
+    return robot.replace(links=links)
+
+
+@pytest.mark.parametrize("name", ["ur5e", "puma560", "panda", "wide", "prismatic"])
+def test_gravity_anywhere_is_the_largest_over_the_joint_limits(name):
+    """requirements' 'gravity anywhere' (workspace_gravity) is the largest |g_i| within the joint limits:
+    the pose it names gives it (Pinocchio), no single joint moved within its limits gives more (a scan of
+    241 values), and a multi-start search finds no larger one. (The UR5e's limits of +-2 pi used to put its
+    5-point grid on multiples of pi only, where the arm stands straight up or hangs down: 60.3 and 19.0 N m
+    at joints 2 and 3 instead of 61.7 and 20.3 N m; the Panda's joint 4 was 18.95 N m instead of 19.51.)"""
+    from kinedyn.sizing.requirements import workspace_gravity
+
+    rng = np.random.default_rng(5)
+    robot = _wide_arm(rng, name == "prismatic") if name in ("wide", "prismatic") else BUILTIN[name]()
+    worst, where = workspace_gravity(robot)
+    np.testing.assert_allclose([abs(_pin_gravity(robot, where[i])[i]) for i in range(robot.dof)], worst, rtol=1e-9,
+                               atol=1e-12)
+    lim = np.asarray(robot.joint_limits)
+    assert np.all(where >= lim[:, 0] - 1e-12) and np.all(where <= lim[:, 1] + 1e-12)
+    import pinocchio as pin
+
+    model = pin_model(robot)
+    data = model.createData()
+    for i in range(robot.dof):       # one joint at a time, every other held: no larger |g_i|
+        for j in range(robot.dof):
+            Q = np.repeat(where[i][None], 241, axis=0)
+            Q[:, j] = np.linspace(max(lim[j, 0], -4 * math.pi), min(lim[j, 1], 4 * math.pi), 241)
+            scan = np.abs([pin.computeGeneralizedGravity(model, data, x)[i] for x in Q])
+            assert scan.max() <= worst[i] * (1 + 1e-9) + 1e-9, (i, j, scan.max(), worst[i])
+    best = _largest_gravity(robot, rng, starts=4)
+    np.testing.assert_array_less(best, worst * (1 + 1e-7) + 1e-9)

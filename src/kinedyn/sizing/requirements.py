@@ -114,13 +114,20 @@ def requirements(cycle: DutyCycle, robot=None, workspace: bool = False) -> Requi
         gravity_workspace=gw, gravity_workspace_q=gq)
 
 
-def workspace_gravity(robot, q_cycle=None, budget: int = 20000):
+def workspace_gravity(robot, q_cycle=None, budget: int = 20000, starts: int = 24, sweeps: int = 60):
     """The largest static gravity torque |g_i(q)| of each joint over the workspace.
 
     The workspace is the box of joint limits; a revolute joint without limits spans a full turn and a
-    prismatic one without limits the range ``q_cycle`` covers (its reach is otherwise unbounded). A
-    grid of about ``budget`` poses finds the basin, and a bounded quasi-Newton search (scipy) refines
-    the best grid pose of each joint; the refined value is never below the grid's.
+    prismatic one without limits the range ``q_cycle`` covers (its reach is otherwise unbounded).
+
+    Along any one joint q_j, with the others held, g_i is ``a cos q_j + b sin q_j + c`` (revolute q_j:
+    every position is first degree in each angle's cosine and sine, so is the potential energy, so is its
+    derivative) or ``a q_j + c`` (prismatic), so three values of g_i give the largest |g_i| along q_j
+    within its limits exactly. A coordinate ascent with these exact steps, from the best poses of a grid
+    of about ``budget`` poses (a revolute joint's range of a turn or more sampled as one turn, each angle
+    once) and from ``starts`` seeded random poses per joint, all batched, stops where no step gains (at
+    most ``sweeps`` sweeps). The result is a pose where no single joint can raise |g_i| further; the
+    largest found over the starts, never below the grid's.
 
     Returns
     -------
@@ -129,8 +136,6 @@ def workspace_gravity(robot, q_cycle=None, budget: int = 20000):
     where : ndarray (n, n)
         Row i is the pose at which joint i's gravity torque is largest.
     """
-    from scipy.optimize import minimize
-
     from ..dynamics import gravity_torque
 
     robot = without_rotors(robot)
@@ -146,19 +151,54 @@ def workspace_gravity(robot, q_cycle=None, budget: int = 20000):
                     raise InputError(f"joint {i + 1} is prismatic without limits: give its range (q_cycle)")
                 qc = np.asarray(q_cycle)[:, i]
                 lim[i] = (max(lim[i, 0], qc.min()), min(lim[i, 1], qc.max()))
+    rev = [bool(lk.is_revolute) for lk in robot.links]
     per = max(2, int(budget ** (1.0 / n)))
-    axes = [np.linspace(a, b, per) if b > a else np.array([a]) for a, b in lim]
+    axes = [a + 2 * math.pi * np.arange(per) / per if r and b - a >= 2 * math.pi   # a whole turn: once each
+            else (np.linspace(a, b, per) if b > a else np.array([a])) for r, (a, b) in zip(rev, lim, strict=True)]
     grid = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, n)
     g = np.abs(gravity_torque(robot, grid))
-    worst = np.zeros(n)
-    where = np.zeros((n, n))
-    for i in range(n):
-        k = int(np.argmax(g[:, i]))
-        best_q, best = grid[k], float(g[k, i])
-        if best > 0:
-            res = minimize(lambda x, i=i: -abs(float(gravity_torque(robot, x)[i])), best_q,
-                           method="L-BFGS-B", bounds=[tuple(b) for b in lim])
-            if -res.fun > best:
-                best_q, best = np.asarray(res.x), float(-res.fun)
-        worst[i], where[i] = best, best_q
+    # the starts of joint i's ascent: its best grid poses and seeded random ones, X (n, S, n)
+    top = np.argsort(-g, axis=0, kind="stable")[:starts]
+    rand = np.random.default_rng(0).uniform(lim[:, 0], lim[:, 1], (n, starts, n))
+    X = np.concatenate([grid[top.T], rand], axis=1)
+    S = X.shape[1]
+    i_, s_ = np.arange(n)[:, None], np.arange(S)[None, :]
+    cur = np.abs(gravity_torque(robot, X)[i_, s_, i_])             # |g_i| at joint i's starts, (n, S)
+    for _ in range(sweeps):
+        before = cur
+        for j in range(n):
+            P = np.repeat(X[:, :, None, :], 3, axis=2)               # (n, S, 3, n): q_j at three values
+            P[..., j] = (0.0, math.pi / 2, math.pi) if rev[j] else (lim[j, 0], lim[j, 1], lim[j, 1])
+            h = gravity_torque(robot, P)[i_[..., None], s_[..., None], np.arange(3), i_[..., None]]
+            X[..., j] = _largest_along(h[..., 0], h[..., 1], h[..., 2], lim[j], rev[j])
+        cur = np.abs(gravity_torque(robot, X)[i_, s_, i_])
+        if np.all(cur <= before * (1 + 1e-13)):
+            break
+    k = np.argmax(cur, axis=1)
+    worst, where = cur[np.arange(n), k], X[np.arange(n), k]
+    kg = np.argmax(g, axis=0)
+    from_grid = g[kg, np.arange(n)] > worst          # (never in practice: the grid's best poses are starts)
+    worst = np.where(from_grid, g[kg, np.arange(n)], worst)
+    where = np.where(from_grid[:, None], grid[kg], where)
     return worst, where
+
+
+def _largest_along(h0, h1, h2, bounds, revolute):
+    """Where |h| is largest on [lo, hi] = ``bounds``, for h(x) = a cos x + b sin x + c (``revolute``; h0, h1,
+    h2 its values at x = 0, pi/2, pi) or h(x) = a x + c (h0 and h1 its values at lo and hi); elementwise."""
+    lo, hi = bounds
+    if not revolute:
+        return np.where(np.abs(h1) > np.abs(h0), hi, lo)
+    c = (h0 + h2) / 2
+    a, b = (h0 - h2) / 2, h1 - c
+    phi = np.arctan2(b, a)                       # a cos x + b sin x = r cos(x - phi): peak phi, trough phi + pi
+    cands = [np.full_like(phi, lo), np.full_like(phi, hi)]
+    turns = int(math.ceil((hi - lo) / (2 * math.pi))) + 1
+    for x in (phi, phi + math.pi):               # every turn of each inside [lo, hi]
+        first = x + 2 * math.pi * np.ceil((lo - x) / (2 * math.pi))
+        for m in range(turns):
+            y = first + 2 * math.pi * m
+            cands.append(np.where(y <= hi, y, lo))
+    X = np.stack(cands)
+    val = np.abs(a * np.cos(X) + b * np.sin(X) + c)
+    return np.take_along_axis(X, np.argmax(val, axis=0)[None], axis=0)[0]
