@@ -189,3 +189,63 @@ def test_sweep_and_rest_hand_positions_are_the_fk(report):
     assert f"the hand moves from ({fmt(home)}) to ({fmt(end)}) m" in txt
     np.testing.assert_allclose(report["json"]["hand_at_q0"], home, atol=1e-12)
 
+
+
+@pytest.fixture(scope="module")
+def ur5e_report(tmp_path_factory):
+    """The study ``kinedyn init-study --robot ur5e`` writes (two tool poses, a line between them), analysed."""
+    d = tmp_path_factory.mktemp("audit2_report_ur5e")
+    from kinedyn.cli import main
+
+    assert main(["init-study", "--robot", "ur5e", str(d / "study.toml")]) in (0, None)
+    text = (d / "study.toml").read_text()
+    text = re.sub(r"(?m)^formats = .*$", 'formats = ["html", "csv", "json"]', text)
+    text = re.sub(r"(?m)^include = .*$", 'include = ["arm", "ik", "trajectory", "dynamics", "requirements"]', text)
+    (d / "study.toml").write_text(text)
+    assert main(["analyze", str(d / "study.toml"), "-o", str(d / "out"), "--no-animation", "-q"]) in (0, None)
+    with open(d / "out" / "data" / "motion1.csv", newline="") as f:
+        rows = list(csv.DictReader(f))
+    return json.loads((d / "out" / "data" / "results.json").read_text()), \
+        {k: np.array([float(r[k]) for r in rows]) for k in rows[0]}
+
+
+def test_a_six_axis_study_ik_line_and_torques_by_independent_routes(ur5e_report):
+    """UR5e: the IK tables hold EAIK's solutions (the optional oracle ``eaik``), the line's samples put the
+    hand on the segment at the quintic's law and the tool on scipy's Slerp (FK written from the DH table),
+    the torques are Pinocchio's."""
+    from scipy.spatial.transform import Rotation, Slerp
+    from test_audit2_ik import distinct, eaik_arm, wrapped
+
+    d, c = ur5e_report
+    robot = kd.ur5e()
+    _, solve = eaik_arm(robot)
+    for ik in d["ik"]:
+        T = np.array(ik["target"])
+        theirs = distinct(solve(T))
+        ours = distinct(np.array([s["q"] for s in ik["solutions"] if s["reaches"]]))
+        assert len(ours) == len(theirs) == 8
+        for x in theirs:
+            assert wrapped(np.asarray(ours) - x).max(-1).min() < 1e-6
+    m = d["motions"][0]
+    A, B = (np.array(ik["target"]) for ik in d["ik"])
+    np.testing.assert_allclose(m["start"], A[:3, 3], atol=1e-12)
+    np.testing.assert_allclose(m["end"], B[:3, 3], atol=1e-12)
+    t, q, qd = np.array(m["t"]), np.array(m["q"]), np.array(m["qd"])
+    u = t / m["duration"]
+    s = 10 * u**3 - 15 * u**4 + 6 * u**5
+    F = np.array([dh_fk(robot, x) for x in q])
+    np.testing.assert_allclose(F[:, :3, 3], A[:3, 3] + s[:, None] * (B[:3, 3] - A[:3, 3]), atol=1e-9)
+    slerp = Slerp([0.0, 1.0], Rotation.from_matrix(np.stack([A[:3, :3], B[:3, :3]])))
+    np.testing.assert_allclose(F[:, :3, :3], slerp(s).as_matrix(), atol=1e-9)
+    np.testing.assert_allclose(np.stack([c["x"], c["y"], c["z"]], 1), F[:, :3, 3], atol=1e-12)
+    import pinocchio as pin
+
+    model = pin_model(robot)
+    data = model.createData()
+    qdd = np.array(m["qdd"])
+    tau = np.array([pin.rnea(model, data, a, b, e) for a, b, e in zip(q, qd, qdd, strict=True)])
+    np.testing.assert_allclose(np.stack([c[f"tau{i}"] for i in range(1, 7)], 1), tau, atol=1e-9)
+    np.testing.assert_allclose(m["peak_tau"], np.abs(tau).max(0), rtol=1e-9, atol=1e-12)
+    rms = np.sqrt(np.sum(np.diff(t)[:, None] * (tau[1:] ** 2 + tau[:-1] ** 2) / 2, 0) / t[-1])
+    np.testing.assert_allclose(m["rms_tau"], rms, rtol=1e-9, atol=1e-12)
+    np.testing.assert_allclose(d["requirements"]["peak_torque"], np.abs(tau).max(0), rtol=1e-9, atol=1e-12)
