@@ -288,8 +288,6 @@ def test_motor_side_viscous_and_rotor_are_joint_side_times_n_squared():
         assert a.peak_speed == pytest.approx(N * np.abs(qd[:, j]).max(), rel=1e-12)
 
 
-@pytest.mark.xfail(strict=True, reason="a quintic's sampled velocity at t = T is 4e-15, not 0: sign(q') switches "
-                   "the Coulomb friction on at the rest sample where the arm stands still")
 def test_a_motion_ending_at_rest_carries_no_coulomb_friction_at_its_last_sample():
     from kinedyn import sizing as sz
 

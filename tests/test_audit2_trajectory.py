@@ -145,3 +145,26 @@ def test_a_line_keeps_the_hand_on_the_segment_and_the_tool_on_the_slerp(capsys, 
     samp = np.abs(qd).max(0)
     assert np.all(np.array(d["peak_velocity"]) >= samp - 1e-12)
     np.testing.assert_allclose(d["peak_velocity"], samp, rtol=2e-3, atol=1e-12)
+
+
+@pytest.mark.parametrize("make", ["cubic", "quintic", "trapezoidal", "spline", "scaled quintic"])
+def test_a_rest_end_is_exactly_at_rest_and_at_its_end_point(make):
+    """The sample at t = duration (and after it) gives the stated end exactly: q' = 0 at a rest end, not the
+    last polynomial's rounded 4e-15 rad/s, and q = qf."""
+    q0, qf = np.array([0.1, -0.4, 0.3, 0.2, -0.5, 0.1]), np.array([1.0, 0.3, -0.6, 1.2, 0.4, -0.8])
+    traj = {"cubic": lambda: kd.cubic(q0, qf, 1.5), "quintic": lambda: kd.quintic(q0, qf, 1.5),
+            "trapezoidal": lambda: kd.trapezoidal(q0, qf, duration=1.5),
+            "spline": lambda: kd.spline(np.array([q0, (q0 + qf) / 2 + 0.1, qf]), times=[0.0, 0.7, 1.5]),
+            "scaled quintic": lambda: kd.quintic(q0, qf, 1.3).scaled(1.5 / 1.3)}[make]()
+    q, qd, _ = traj.sample(np.linspace(0.0, traj.duration, 151))
+    assert np.array_equal(qd[-1], np.zeros(6)) and np.array_equal(q[-1], qf)
+    q, qd, _ = traj.sample(traj.duration + 0.5)
+    assert np.array_equal(qd, np.zeros(6)) and np.array_equal(q, qf)
+
+
+def test_a_moving_end_keeps_its_velocity_exactly():
+    q0, qf, vf = np.zeros(3), np.array([1.0, -0.5, 0.2]), np.array([0.3, 0.0, -0.7])
+    slow = kd.quintic(q0, qf, 2.0, qdf=vf).scaled(2.0)
+    for traj in (kd.cubic(q0, qf, 2.0, qdf=vf), kd.quintic(q0, qf, 2.0, qdf=vf), slow):
+        _, qd, _ = traj.sample(traj.duration)
+        np.testing.assert_array_equal(qd, vf / (traj.duration / 2.0))

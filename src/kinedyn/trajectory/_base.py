@@ -271,11 +271,16 @@ class PiecewiseTrajectory(Trajectory):
         Piece k, joint i: ascending coefficients in the local time ``t - breakpoints[k]``.
     kind : str
         Which profile built it.
+    end : ndarray, shape (2, n), or None
+        q and q' at ``duration`` as the profile states them (a rest end's q' is exactly 0). Samples at
+        and after ``duration`` take them, not the last polynomial's rounded value there (4e-15 rad/s
+        for a quintic, which would switch Coulomb friction on where the arm stands still).
     """
 
     breakpoints: np.ndarray = None
     pieces: np.ndarray = None
     kind: str = "piecewise"
+    end: np.ndarray = None
 
     def __post_init__(self):
         b = np.asarray(self.breakpoints, dtype=float)
@@ -286,6 +291,11 @@ class PiecewiseTrajectory(Trajectory):
         if not (np.all(np.isfinite(p)) and np.all(np.isfinite(b))):
             raise InputError(f"the {self.kind} motion's polynomials are not finite (duration {self.duration:g} s): "
                              "its values are too large, or its duration too short, for them")
+        if self.end is not None:
+            e = np.asarray(self.end, dtype=float)
+            if e.shape != (2, p.shape[1]):
+                raise InputError(f"end must have shape (2, {p.shape[1]}) (q and q' at the end), got {e.shape}")
+            object.__setattr__(self, "end", readonly(e))
         object.__setattr__(self, "breakpoints", readonly(b))
         object.__setattr__(self, "pieces", readonly(p))
         for f in dataclasses.fields(self):
@@ -339,6 +349,11 @@ class PiecewiseTrajectory(Trajectory):
             ct = np.ascontiguousarray(np.moveaxis(c0, 0, -1))  # (n, d+1, m)
             G = [np.take(ct[:, k, :], idx, axis=1) for k in range(ct.shape[1])]
             q, qd, qdd = (_horner_scaled(G, loc, order).T for order in (0, 1, 2))
+        if self.end is not None:
+            at_end = tau == T
+            if at_end.any():
+                q[at_end] = self.end[0]
+                qd[at_end] = self.end[1]
         outside = (t < 0.0) | (t > T)
         if outside.any():
             qd[outside] = 0.0
@@ -350,9 +365,10 @@ class PiecewiseTrajectory(Trajectory):
     def scaled(self, factor: float) -> PiecewiseTrajectory:
         k = positive_number(factor, "factor")
         powers = k ** -np.arange(self.pieces.shape[2], dtype=float)
+        end = None if self.end is None else self.end * np.array([[1.0], [1.0 / k]])
         return dataclasses.replace(self, duration=self.duration * k,
                                    breakpoints=self.breakpoints * k,
-                                   pieces=self.pieces * powers, **self._scaled_extra(k))
+                                   pieces=self.pieces * powers, end=end, **self._scaled_extra(k))
 
     def _scaled_extra(self, k: float) -> dict:
         return {}

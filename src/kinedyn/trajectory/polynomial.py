@@ -42,7 +42,8 @@ def cubic(q0, qf, duration, qd0=0.0, qdf=0.0) -> PolynomialTrajectory:
     a2 = 3 * dq / T**2 - (2 * b["qd0"] + b["qdf"]) / T
     a3 = -2 * dq / T**3 + (b["qd0"] + b["qdf"]) / T**2
     c = np.stack([q0, b["qd0"], a2, a3], axis=-1)
-    return PolynomialTrajectory(duration=T, breakpoints=[0.0, T], pieces=c[None], kind="cubic")
+    return PolynomialTrajectory(duration=T, breakpoints=[0.0, T], pieces=c[None], kind="cubic",
+                                end=np.stack([qf, b["qdf"]]))
 
 
 def quintic(q0, qf, duration, qd0=0.0, qdf=0.0, qdd0=0.0, qddf=0.0) -> PolynomialTrajectory:
@@ -64,7 +65,8 @@ def quintic(q0, qf, duration, qd0=0.0, qdf=0.0, qdd0=0.0, qddf=0.0) -> Polynomia
     q0, qf, b = _ends(q0, qf, qd0=qd0, qdf=qdf, qdd0=qdd0, qddf=qddf)
     T = as_duration(duration)
     c = quintic_coefficients(q0, qf, b["qd0"], b["qdf"], b["qdd0"], b["qddf"], T)
-    return PolynomialTrajectory(duration=T, breakpoints=[0.0, T], pieces=c[None], kind="quintic")
+    return PolynomialTrajectory(duration=T, breakpoints=[0.0, T], pieces=c[None], kind="quintic",
+                                end=np.stack([qf, b["qdf"]]))
 
 
 def quintic_coefficients(q0, qf, v0, vf, a0, af, T):

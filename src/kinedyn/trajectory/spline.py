@@ -147,8 +147,9 @@ def spline(points, times=None, durations=None, bc="clamped", qd0=None, qdf=None,
     hc = h[:, None]
     pieces = np.stack([P[:-1], slope - hc * (2 * M[:-1] + M[1:]) / 6, M[:-1] / 2,
                        (M[1:] - M[:-1]) / (6 * hc)], axis=-1)
+    end = None if bc == "natural" else np.stack([P[-1], vf])
     traj = ViaPointTrajectory(duration=float(t[-1]), breakpoints=t, pieces=pieces, kind="spline",
-                              points=P, times=t)
+                              points=P, times=t, end=end)
     return _fit_limits(traj, vmax, amax)
 
 
@@ -212,7 +213,7 @@ def quintic_blend(points, times=None, durations=None, velocities=None, accelerat
     h = np.diff(t)[:, None]
     pieces = quintic_coefficients(P[:-1], P[1:], V[:-1], V[1:], A[:-1], A[1:], h)
     traj = ViaPointTrajectory(duration=float(t[-1]), breakpoints=t, pieces=pieces,
-                              kind="quintic-blend", points=P, times=t)
+                              kind="quintic-blend", points=P, times=t, end=np.stack([P[-1], V[-1]]))
     return _fit_limits(traj, vmax, amax)
 
 

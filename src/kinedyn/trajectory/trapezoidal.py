@@ -195,6 +195,6 @@ def _build(q0, qf, T, V, acc, tb) -> TrapezoidalTrajectory:
         which = np.where(mid < tb, 0, np.where(mid > T - tb, 2, 1))
         for i in range(n):
             pieces[k, i] = shift_poly(seg[i, which[i]], cuts[k])
-    return TrapezoidalTrajectory(duration=T, breakpoints=cuts, pieces=pieces,
+    return TrapezoidalTrajectory(duration=T, breakpoints=cuts, pieces=pieces, end=np.stack([qf, np.zeros(n)]),
                                  cruise_velocity=readonly(V), acceleration=readonly(acc),
                                  blend_time=readonly(tb))
