@@ -206,9 +206,9 @@ def test_the_printed_friction_terms_are_the_robots(capsys, tmp_path):
     assert "sign(qd2)" not in out and "sign(qd3)" not in out
 
 
-@pytest.mark.xfail(strict=True, reason="the LaTeX writes tau = M qdd + V + G + F(qd) but never says what F is")
 def test_latex_of_an_arm_with_friction_defines_F(capsys, tmp_path):
     arg, _ = _saved(tmp_path, prismatic_arm("dh"))
     code, tex, err = cli(capsys, "equations", "-q", "--latex", "--robot", arg)
     assert code == 0 and r"F(\dot{q})" in tex
     assert re.search(r"^F_\{1\} &=", tex, re.M), "no F_1 entry"
+    assert r"F_{2} &= \frac{3 \dot{q}_{2}}{10}" in tex     # the arm's viscous 0.3 on joint 2, no Coulomb there

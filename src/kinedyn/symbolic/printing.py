@@ -352,6 +352,11 @@ def latex(sd, parts=PARTS) -> str:
             out.append(r"\begin{align*}")
             out.append(" \\\\\n".join(row(f"{name}_{{{i + 1}}}", vec[i]) for i in range(n)))
             out.append(r"\end{align*}")
+    if "tau" in parts and any(sd.F):
+        # the friction the equation adds, F_i = fv_i qd_i + fc_i sign(qd_i), as the text's tau rows give it
+        out.append(r"\begin{align*}")
+        out.append(" \\\\\n".join(row(f"F_{{{i + 1}}}", sd.F[i]) for i in range(n)))
+        out.append(r"\end{align*}")
     if "tau" in parts:
         out.append(r"\[ \tau = M(q)\,\ddot{q} + V(q, \dot{q}) + G(q)"
                    + (r" + F(\dot{q})" if any(sd.F) else "") + r" \]")
