@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 from audit_arms import dh_frames
 from scipy.optimize import least_squares, minimize_scalar
-from test_ik_pose import opw_arm, parallel_arm
+from test_ik_pose import _wrist_twists, opw_arm, parallel_arm
 
 import kinedyn as kd
 
@@ -188,8 +188,6 @@ def test_wrist_singular_pose_is_flagged_and_keeps_the_free_sum(name, near):
             assert wrapped(ours - key(x)).max(-1).min() < 1e-6
 
 
-@pytest.mark.xfail(strict=True, reason="UR at q5 = 0: the free q6 set to 0 makes the singular branch miss a "
-                   "reachable target (3.3e-4 m) instead of choosing a q6 that reaches")
 def test_ur_wrist_singular_pose_without_q0_keeps_its_singular_branch():
     robot = kd.ur5e()
     T = kd.fk(robot, WRIST_SINGULAR_Q)
@@ -356,3 +354,37 @@ def test_ur_out_of_reach_text_gives_the_wrist_points_own_distance():
     in_plane = math.sqrt(wp[0] ** 2 + wp[1] ** 2 - d4**2 + (wp[2] - d1) ** 2)   # 1.935 m
     assert "wrist point" in sol.reason
     assert _numbers(sol.reason)[1] == pytest.approx(in_plane, rel=2e-3)   # the text says 1.905 m
+
+
+def _axis_6_along_axis_2(robot, q):
+    """q with q5 at the arm's phi5 (or phi5 + pi): axis 6 parallel to axis 2, checked on the Jacobian's axes."""
+    x = q.copy()
+    x[4] = robot.ik_geometry.pose.k["phi5"] + PI * (q[4] > 0)
+    w = kd.jacobian(robot, x)[3:]
+    assert np.linalg.norm(np.cross(w[:, 1], w[:, 5])) < 1e-12
+    return x
+
+
+@pytest.mark.parametrize("convention", ["mdh", "dh"])
+def test_a_free_q6_is_turned_until_the_arm_reaches(convention):
+    """Three parallel axes with the wrist singular (axis 6 along axis 2, q6 free): a slot whose free value
+    (0) leaves the planar arm short of axis 4's point takes a q6 that reaches. Without q0, at least as many
+    slots reach as with q0 = the pose's own joints, every one holds the pose (FK), and the message gives the
+    q6 taken."""
+    rng = np.random.default_rng(11)
+    moved = 0
+    for _ in range(8):
+        robot = _wrist_twists(parallel_arm(rng, convention), right=True)   # (axis 6 can turn along axis 2)
+        q = np.array([_axis_6_along_axis_2(robot, x) for x in rng.uniform(-PI, PI, (6, 6))])
+        T = kd.fk(robot, q)
+        plain, near = kd.ik(robot, T), kd.ik(robot, T, q0=q)
+        assert all(r.startswith("wrist singular") or "; wrist singular" in r for r in plain.reason)
+        assert np.all(plain.valid.sum(-1) >= near.valid.sum(-1))
+        err = np.abs(kd.fk(robot, plain.q) - T[:, None]).max((-1, -2))
+        assert err[plain.valid].max() < 1e-9
+        for i in range(len(q)):
+            if "falls short" in plain.reason[i]:
+                moved += 1
+                taken = float(plain.reason[i].split("q6 set to ")[1].split(",")[0])
+                assert np.abs(wrapped(plain.q[i][plain.valid[i]][:, 5] - taken)).min() < 1e-3
+    assert moved > 0     # the case arises in this sample

@@ -46,6 +46,7 @@ step by step, for a single ``ik`` call; this batched version is the reference it
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -103,6 +104,7 @@ class PoseDiagnostics:
     r_max: float
     r_min: float
     d1: float
+    q6_moved: np.ndarray | None = None
 
 
 # -- batched -------------------------------------------------------------------------------------
@@ -144,7 +146,7 @@ def _DIAG_FIELDS(N):
     return (("valid", (N, 8), b), ("cylinder_gap", (N,), f), ("elbow_gap", (N, 2), f), ("elbow_far", (N, 2), b),
             ("plane_distance", (N, 2), f), ("shoulder_free", (N,), b), ("cylinder", (N,), b),
             ("stretched", (N, 2), b), ("folded", (N, 2), b), ("q2_free", (N, 2), b), ("wrist_ok", (N, 8), b),
-            ("wrist_singular", (N, 8), b), ("distance", (N,), f))
+            ("wrist_singular", (N, 8), b), ("distance", (N,), f), ("q6_moved", (N,), f))
 
 
 class _Angle:
@@ -238,6 +240,7 @@ def _solve_chunk(g: PoseGeometry, T, free, q, d):
     ty = c1 * vp[1] + s1 * vp[3] + vk * k["h1e"][1] + k["t0"][1]
     Q = np.empty((6, 2, 2, 2, T.shape[0]))   # joint, shoulder, elbow, wrist root, pose: slot order
     Q[0] = q1.t[:, None, None]
+    d["q6_moved"][:] = np.nan
     if g.family == "spherical wrist":
         arm_ok, wrist_ok, sing = _arm_then_wrist(g, R, q1, tx, ty, free, Q, d)
     else:
@@ -250,6 +253,38 @@ def _solve_chunk(g: PoseGeometry, T, free, q, d):
     reach = d["cylinder_gap"] > tol
     short = np.where(np.all(d["elbow_gap"] > tol, -1), np.min(d["elbow_gap"], -1), 0.0)
     d["distance"][:] = np.where(d["valid"].any(-1), 0.0, np.where(reach, d["cylinder_gap"], short))
+
+
+def _reaching_free_q6(g, tx, ty, theta, q6, short, theta_of):
+    """Where the wrist is singular (axes 4 and 6 in line, q6 free) and the free value leaves the planar arm
+    short of axis 4's point, the q6 nearest it that the arm reaches: (theta, q6) as _Angles (2, 2, Nc).
+
+    With axis 6 along axis 2, q6 turns theta one for one (theta(q6) = theta(free) + sigma (q6 - free),
+    sigma = +-1), and theta turns the hand (hx, hy) about the wrist point t = (tx, ty): axis 4's point
+    t - Rot(theta) (hx, hy) lies at the distance r from axis 2 with
+    r^2 = |t|^2 + |h|^2 - 2 |t| |h| cos(theta + beta_h - beta_t). The arm reaches r in [|lu - lf|, lu + lf];
+    r is taken in the middle half of what both allow, nearest the free value's, and theta the root nearest
+    the free one's (a target out of every r stays short, its gap the least there is)."""
+    hx, hy = g.hand
+    hn, tn = math.hypot(hx, hy), np.hypot(tx, ty)
+    lo, hi = abs(g.l_upper - g.l_fore), g.l_upper + g.l_fore
+    lo, hi = np.maximum(lo, np.abs(tn - hn)), np.minimum(hi, tn + hn)
+    if hn == 0.0:
+        return theta, q6
+    r_now = np.hypot(tx - (hx * theta.c - hy * theta.s), ty - (hx * theta.s + hy * theta.c))
+    margin = np.maximum(hi - lo, 0.0) / 4
+    r = np.where(lo <= hi, np.clip(r_now, lo + margin, hi - margin), np.where(r_now < lo, lo, hi))
+    cos = np.clip((tn * tn + hn * hn - r * r) / (2 * np.where(tn > 0, tn, 1.0) * hn), -1.0, 1.0)
+    base = np.arctan2(ty, tx) - math.atan2(hy, hx)
+    roots = base[None] + np.array([-1.0, 1.0]).reshape(2, *([1] * base.ndim)) * np.arccos(cos)[None]
+    turn = wrap_inplace(roots - theta.t[None])
+    turn = np.where(np.abs(turn[0]) <= np.abs(turn[1]), turn[0], turn[1])
+    step = _Angle(q6.t + np.pi / 2, -q6.s, q6.c)                          # q6 + pi/2
+    sigma = np.sign(wrap_inplace(theta_of(step).t - theta.t))              # +-1 where singular
+    t_new = np.where(short, theta.t + turn, theta.t)
+    q6_new = np.where(short, q6.t + sigma * turn, q6.t)
+    return (_Angle(t_new, np.cos(t_new), np.sin(t_new)),
+            _Angle(wrap_inplace(q6_new), np.cos(q6_new), np.sin(q6_new)))
 
 
 # the elbow roots of the back shoulder root in the other order (and of both where up is -1)
@@ -375,16 +410,30 @@ def _wrist_then_arm(g, R, q1, tx, ty, free, Q, d):
     sing = _cnorm(_ccross(h6, b)) < (_EXACT if g.wrist_right_angles else _SINGULAR)
     q6 = _turn_between(b, a, k["x6"], k["y6"])
     q6 = q6.put(sing, free[5])
-    # theta = q2 + s3 q3 + s4 q4: Rot(h2, theta) ex = R1^T R R0^T R6^T R5^T ex
-    y = _cturn(h6, q6.c, -q6.s, _ccombo(q5.c, -q5.s, *k["T5x"]))
-    y = tuple(_cdot(M[i], y) for i in range(3))                              # R R0^T y
-    y = _cturn(h1, q1.c[:, None], -q1.s[:, None], y)
-    theta = _Angle.atan2(_cdot(y, g.ey), _cdot(y, g.ex))                     # (2 shoulder, 2 wrist, Nc)
-    # the planar arm reaches axis 4: the wrist point less the hand, turned by theta
+
+    def theta_of(q6):
+        """theta = q2 + s3 q3 + s4 q4 for q6: Rot(h2, theta) ex = R1^T R R0^T R6^T R5^T ex."""
+        y = _cturn(h6, q6.c, -q6.s, _ccombo(q5.c, -q5.s, *k["T5x"]))
+        y = tuple(_cdot(M[i], y) for i in range(3))                          # R R0^T y
+        y = _cturn(h1, q1.c[:, None], -q1.s[:, None], y)
+        return _Angle.atan2(_cdot(y, g.ey), _cdot(y, g.ex))                 # (2 shoulder, 2 wrist, Nc)
+
+    def elbow(theta):
+        """The planar arm reaching axis 4: the wrist point less the hand, turned by theta."""
+        px = tx[:, None] - (hx * theta.c - hy * theta.s)
+        py = ty[:, None] - (hx * theta.s + hy * theta.c)
+        return _elbow(g, px, py, free[1])             # (2 shoulder, 2 wrist, 2 elbow, Nc)
+
     hx, hy = g.hand
-    px = tx[:, None] - (hx * theta.c - hy * theta.s)
-    py = ty[:, None] - (hx * theta.s + hy * theta.c)
-    th3, q2, el = _elbow(g, px, py, free[1])           # (2 shoulder, 2 wrist, 2 elbow, Nc)
+    theta = theta_of(q6)
+    th3, q2, el = elbow(theta)
+    short = sing & (el["gap"] > g.tol)
+    if short.any():    # a free q6 the arm cannot reach with: turn it to one it can (rare: batched as a whole)
+        theta, q6 = _reaching_free_q6(g, tx[:, None], ty[:, None], theta, q6, short, theta_of)
+        th3, q2, el = elbow(theta)
+        moved = short.reshape(4, -1)
+        d["q6_moved"][:] = np.where(moved.any(0), q6.t.reshape(4, -1)[moved.argmax(0), np.arange(moved.shape[1])],
+                                    np.nan)
     # per shoulder root, the elbow diagnostics of the wrist root that comes nearer (both are in the slots)
     first = el["gap"][:, 0] <= el["gap"][:, 1]
     take = lambda x: np.where(first, x[:, 0], x[:, 1]).T  # noqa: E731

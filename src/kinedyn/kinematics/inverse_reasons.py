@@ -194,7 +194,10 @@ def _pose_reasons(d: PoseDiagnostics, N) -> np.ndarray:
                     parts.append("wrist singular: axes 4 and 6 in line, only q4 + q6 (or q4 - q6) is fixed; q4 "
                                  f"set to {free[i, 3]:.4g} (flip and noflip coincide)")
                 else:
+                    moved = np.nan if d.q6_moved is None else d.q6_moved[i]
+                    taken = (f"{free[i, 5]:.4g}" if np.isnan(moved) else
+                             f"{moved:.4g}, as at {free[i, 5]:.4g} the arm falls short of axis 4's point")
                     parts.append("wrist singular: axis 6 parallel to axes 2-4, only q2 + q3 + q4 + q6 (signed) "
-                                 f"is fixed; q6 set to {free[i, 5]:.4g} (flip and noflip coincide)")
+                                 f"is fixed; q6 set to {taken} (flip and noflip coincide)")
         out[i] = "; ".join(parts)
     return out
