@@ -343,17 +343,26 @@ def test_ur_out_of_reach_by_is_the_axis_4_points_excess():
     assert _numbers(sol.reason)[2] == pytest.approx(abs(a2) + abs(a3), rel=1e-3)
 
 
-@pytest.mark.xfail(strict=True, reason="the UR message calls the axis-4 point's distance the wrist point's")
-def test_ur_out_of_reach_text_gives_the_wrist_points_own_distance():
+def test_ur_out_of_reach_text_names_the_point_its_distance_is_of():
+    """The UR message's in-plane distance is axis 4's point's (the planar arm reaches that point), and it
+    says so: 1.905 m on the UR5e, where the wrist point's own would be 1.935 m."""
     robot = kd.ur5e()
     T = kd.fk(robot, np.array([0.3, 0.5, -0.4, 0.7, 0.6, 0.2]))
     T[:3, 3] *= 2.5
     sol = kd.ik(robot, T)
-    wp = T[:3, 3] - robot.links[5].d * T[:3, 2]
-    d1, d4 = robot.links[0].d, robot.links[3].d
-    in_plane = math.sqrt(wp[0] ** 2 + wp[1] ** 2 - d4**2 + (wp[2] - d1) ** 2)   # 1.935 m
-    assert "wrist point" in sol.reason
-    assert _numbers(sol.reason)[1] == pytest.approx(in_plane, rel=2e-3)   # the text says 1.905 m
+    d1, d4, d5, d6 = robot.links[0].d, robot.links[3].d, robot.links[4].d, robot.links[5].d
+    wp = T[:3, 3] - d6 * T[:3, 2]
+    rho, phi = math.hypot(*wp[:2]), math.atan2(wp[1], wp[0])
+    best = None
+    for q1 in (phi + math.asin(d4 / rho), phi + PI - math.asin(d4 / rho)):
+        ax2 = np.array([math.sin(q1), -math.cos(q1), 0.0])
+        for s in (1, -1):
+            z5 = s * np.cross(ax2, T[:3, 2])
+            v = wp - d5 * z5 / np.linalg.norm(z5) - np.array([0.0, 0.0, d1])
+            dist = np.linalg.norm(v - (v @ ax2) * ax2)
+            best = dist if best is None or dist < best else best
+    assert "the point of axis 4 that the pose fixes is" in sol.reason
+    assert _numbers(sol.reason)[1] == pytest.approx(best, rel=2e-3)
 
 
 def _axis_6_along_axis_2(robot, q):

@@ -172,7 +172,8 @@ def _pose_reasons(d: PoseDiagnostics, N) -> np.ndarray:
             dist = d.plane_distance[i, side]
             how = (f"the stretched arm reaches {d.r_max:.4g} m" if d.elbow_far[i, side] else
                    f"the folded arm comes no closer than {d.r_min:.4g} m")
-            parts.append(f"{point} is out of reach by {d.distance[i]:.4g} m: it is {dist:.4g} m from the "
+            which = "it" if spherical else "the point of axis 4 that the pose fixes"
+            parts.append(f"{point} is out of reach by {d.distance[i]:.4g} m: {which} is {dist:.4g} m from the "
                          f"shoulder axis (axis 2) in the arm's plane, {how}")
         elif not reach and not d.wrist_ok[i].any():
             parts.append("the wrist cannot turn to this orientation")
