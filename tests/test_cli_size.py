@@ -284,3 +284,24 @@ def test_rad_and_deg_override_the_study(deg_study, capsys):
     assert code == 0 and "deg/s" in out and "rad/s" not in out
     code, out, err = cli(capsys, "size", "--deg", "--rad")
     assert code == 2 and "not allowed with" in err
+
+
+def test_a_prismatic_joints_motor_turns(tmp_path, capsys):
+    """A slider's drive: its ratio in rad/m, and the motor's speed in rad/s (rpm) = N times the joint's
+    peak m/s (a quintic over 0.16 m in 1 s peaks at 15/8 x 0.16 m/s), not m/s."""
+    import re
+    from pathlib import Path
+
+    scara = Path(__file__).parent / "data" / "scara_cobra_like.urdf"
+    study = tmp_path / "s.toml"
+    study.write_text(f'robot = "{scara}"\ndt = 0.01\n\n[[motion]]\nkind = "joint"\nfrom_q = [0.0, 0.5, 0.02, 0.0]\n'
+                     'to_q = [1.0, -0.5, 0.18, 1.0]\nduration = 1.0\nprofile = "quintic"\n')
+    code, out, err = cli(capsys, "size", str(study), "--catalog", "example")
+    assert code == 0, err
+    block = out[out.index("Joint 3:"):out.index("Joint 4:")]
+    ratio = float(re.search(r"ratio ([\d.]+) rad/m", block).group(1))
+    speed = re.search(r"speed +([\d.]+) rad/s \(([\d.]+) rpm\) +limit ([\d.]+) rad/s", block)
+    assert speed, block
+    assert float(speed.group(1)) == pytest.approx(ratio * 15 / 8 * 0.16, rel=1e-3)
+    assert float(speed.group(2)) == pytest.approx(float(speed.group(1)) * 30 / 3.141592653589793, rel=1e-3)
+    assert " m/s" not in block

@@ -195,6 +195,12 @@ def _speed(w, result, i, deg) -> str:
     return f"{_num(_rate(w, result, i, deg))} {su}" + (f" ({_rpm(w)} rpm)" if rpm else "")
 
 
+def _motor_speed(w, result, i, deg) -> str:
+    """A motor's speed (rad/s) as printed: as the joint's on a revolute joint; in rad/s and rpm on a prismatic
+    one, whose motor still turns (its ratio is in rad/m: motor rad/s per m/s of the joint)."""
+    return _speed(w, result, i, deg) if result.cycle.revolute[i] else f"{_num(w)} rad/s ({_rpm(w)} rpm)"
+
+
 def render(study, result, deg: bool = False) -> str:
     """The text of ``kinedyn size``: speeds and accelerations of revolute joints in deg/s and deg/s^2 with
     ``deg`` (else rad/s, rad/s^2), rpm beside each speed; torques in N m (N)."""
@@ -314,9 +320,10 @@ def _render_rated(robot, result, req, deg=False):
             + [tail])
 
 
-def _drive_name(c):
-    return f"{c.motor.name} + " + (f"gearbox {c.gearbox.name} (ratio {c.ratio:g})" if c.gearbox
-                                     else f"ratio {c.ratio:.4g}")
+def _drive_name(c, per=""):
+    """``EX-42M + ratio 200``; ``per`` the ratio's unit on a prismatic joint (" rad/m")."""
+    return f"{c.motor.name} + " + (f"gearbox {c.gearbox.name} (ratio {c.ratio:g}{per})" if c.gearbox
+                                     else f"ratio {c.ratio:.4g}{per}")
 
 
 def _render_joint(result, js, deg=False):
@@ -331,7 +338,8 @@ def _render_joint(result, js, deg=False):
             out.append(f"  {name}: {why}")
         return out
     price = f", price {c.price:g}" if c.price is not None else ""
-    out.append(f"Joint {i + 1}: {_drive_name(c)}, {c.mass:.3g} kg{price}  ({js.feasible_count} of "
+    per = "" if result.cycle.revolute[i] else " rad/m"
+    out.append(f"Joint {i + 1}: {_drive_name(c, per)}, {c.mass:.3g} kg{price}  ({js.feasible_count} of "
                f"{js.candidate_count} motors fit)")
     from .._text import tidy
 
@@ -348,7 +356,7 @@ def _render_joint(result, js, deg=False):
     rows = [["RMS torque", f"{rms:.4g} N m", f"rated {mot.rated_torque:.4g} N m", margin(rms, "rms")],
             ["holding", f"{hold:.4g} N m", f"rated {mot.rated_torque:.4g} N m", margin(hold, "holding")],
             ["peak torque", f"{peak:.4g} N m", f"peak {mot.peak_torque:.4g} N m", margin(peak, "peak")],
-            ["speed", _speed(speed, result, i, deg), f"limit {_speed(mot.speed_limit, result, i, deg)}",
+            ["speed", _motor_speed(speed, result, i, deg), f"limit {_motor_speed(mot.speed_limit, result, i, deg)}",
              margin(speed, "speed")],
             ["envelope", "every operating point", "intermittent zone", f"{m['envelope']:.3g}"],
             ["thermal", "copper losses ~ RMS^2", "", f"{m['thermal']:.3g}"]]
@@ -371,10 +379,10 @@ def _render_joint(result, js, deg=False):
     if extra:
         out.append("    " + "; ".join(extra))
     if js.interval is not None:
-        out.append(f"    feasible ratios for {mot.name}: {js.interval}"
+        out.append(f"    feasible ratios for {mot.name}: {js.interval}{per}"
                    + (f" (efficiency {c.efficiency:g})" if c.gearbox is not None else ""))
     if js.runners_up:
-        out.append("    runners-up: " + "; ".join(f"{_drive_name(r)} ({r.mass:.3g} kg, margin {r.margin:.3g})"
+        out.append("    runners-up: " + "; ".join(f"{_drive_name(r, per)} ({r.mass:.3g} kg, margin {r.margin:.3g})"
                                                   for r in js.runners_up))
     return out
 
