@@ -13,6 +13,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 from test_urdf_import import _cli, assert_matches_pinocchio
+from test_urdf_vendor import assert_closed_form_holds
 
 import kinedyn
 from kinedyn.io.urdf_read import read_urdf, robot_from_urdf
@@ -96,25 +97,7 @@ def test_lrmate_and_staubli_tables_are_the_data_sheets():
 
 @pytest.mark.parametrize("name", ARMS)
 def test_arm_gets_the_spherical_wrist_closed_form_and_every_answer_holds(rng, capsys, name):
-    path = DATA / f"{name}.urdf"
-    robot = kinedyn.load_robot(path)
-    assert robot.ik_geometry.pose is not None and robot.ik_geometry.pose.family == "spherical wrist"
-    lo, hi = robot.joint_limits[:, 0], robot.joint_limits[:, 1]
-    q0 = rng.uniform(np.maximum(lo, -2.5), np.minimum(hi, 2.5), (200, 6))
-    T = kinedyn.fk(robot, q0)
-    sol = kinedyn.ik(robot, T)
-    assert sol.method == "analytic"
-    for s in range(len(q0)):
-        qs = sol.q[s][sol.valid[s]]
-        assert len(qs) >= 1
-        np.testing.assert_allclose(kinedyn.fk(robot, qs), np.broadcast_to(T[s], (len(qs), 4, 4)), atol=1e-9)
-        wrapped = np.angle(np.exp(1j * (qs - q0[s])))
-        assert np.min(np.max(np.abs(wrapped), axis=1)) < 1e-7  # the original among them
-    x, y, z = T[0, :3, 3]
-    code, out, err = _cli(capsys, "ik", x, y, z, "--rpy", *kinedyn.transforms.matrix_to_rpy(T[0, :3, :3]),
-                          "--robot", path)
-    assert code == 0, err
-    assert "closed form" in out.splitlines()[0]
+    assert_closed_form_holds(rng, capsys, DATA / f"{name}.urdf", "spherical wrist")
 
 
 def test_cad_export_links_keep_their_turned_frames_and_say_so(rng):

@@ -81,7 +81,13 @@ def test_abb_layout_steps_past_its_mimic_cylinder_and_holds_it(rng):
     ("fanuc_m900ib_like", "spherical wrist"),
 ])
 def test_vendor_layouts_get_their_closed_form_family_and_all_answers_hold(rng, capsys, name, family):
-    robot = kinedyn.load_robot(DATA / f"{name}.urdf")
+    assert_closed_form_holds(rng, capsys, DATA / f"{name}.urdf", family)
+
+
+def assert_closed_form_holds(rng, capsys, path, family):
+    """The URDF arm at ``path`` gets the closed form of ``family``: on 200 random poses within its limits every
+    valid answer holds the pose (FK, 1e-9) and the original joints are among them; ``kinedyn ik`` says so."""
+    robot = kinedyn.load_robot(path)
     assert robot.ik_geometry.pose is not None and robot.ik_geometry.pose.family == family
     lo, hi = robot.joint_limits[:, 0], robot.joint_limits[:, 1]
     q0 = rng.uniform(np.maximum(lo, -2.5), np.minimum(hi, 2.5), (200, 6))
@@ -96,7 +102,7 @@ def test_vendor_layouts_get_their_closed_form_family_and_all_answers_hold(rng, c
         assert np.min(np.max(np.abs(wrapped), axis=1)) < 1e-7  # the original among them
     x, y, z = T[0, :3, 3]
     code, out, err = _cli(capsys, "ik", x, y, z, "--rpy", *kinedyn.transforms.matrix_to_rpy(T[0, :3, :3]),
-                          "--robot", DATA / f"{name}.urdf")
+                          "--robot", path)
     assert code == 0, err
     assert "closed form" in out.splitlines()[0]
 
