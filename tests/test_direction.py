@@ -525,7 +525,8 @@ def test_kinedyn_robot_shows_directions_and_rated_limits(tmp_path, capsys):
     assert main(["robot", str(tmp_path / "arm.toml")]) == 0
     out = capsys.readouterr().out
     assert "-q2 + 0.3" in out and "-q3" in out
-    assert "joints 2, 3 turn the other way (direction = -1)" in out
+    assert "joint 2 turns the other way (direction = -1): positive q turns about -z of the DH frame" in out
+    assert "joint 3 moves the other way (direction = -1): positive q moves along -z of the DH frame" in out
     assert "1: 2.5 rad/s, 50 N m" in out
     assert main(["robot", str(tmp_path / "arm.toml"), "--json"]) == 0
     info = json.loads(capsys.readouterr().out)

@@ -136,10 +136,12 @@ def render(robot, info: dict, deg: bool = False) -> str:
                 line = " "
             line += piece
         out.append(line)
-    turned = [str(row["i"]) for row in info["links"] if row["direction"] < 0]
-    if turned:
-        out.append(f"joint{'s' if len(turned) > 1 else ''} {', '.join(turned)} turn{'' if len(turned) > 1 else 's'} "
-                   "the other way (direction = -1): positive q turns about -z of the DH frame")
+    for kind, verb, how in (("revolute", "turn", "turns about"), ("prismatic", "move", "moves along")):
+        turned = [str(row["i"]) for row in info["links"] if row["direction"] < 0 and row["joint"] == kind]
+        if turned:
+            many = len(turned) > 1
+            out.append(f"joint{'s' if many else ''} {', '.join(turned)} {verb}{'' if many else 's'} the other way "
+                       f"(direction = -1): positive q {how} -z of the DH frame")
     rated = [row for row in info["links"] if row["velocity_limit"] is not None or row["effort_limit"] is not None]
     if rated:
         def unit(row, rev, lin):
