@@ -29,6 +29,24 @@ from kinedyn.transforms import dh_matrix
 DATA = Path(__file__).parent / "data"
 
 
+
+def assert_export_equals_file(original, exported, kept, q, qd, qdd, dynamics):
+    """Pinocchio on the export against Pinocchio on the original file: every kept link's frame (and rnea,
+    with ``dynamics``) at each of the states q, qd, qdd (k, n), to TOL."""
+    d0, d1 = original.createData(), exported.createData()
+    for s in range(len(q)):
+        q0, q1 = pin_q(original, q[s]), pin_q(exported, q[s])
+        pin.framesForwardKinematics(original, d0, q0)
+        pin.framesForwardKinematics(exported, d1, q1)
+        for link in kept:
+            np.testing.assert_allclose(d1.oMf[exported.getFrameId(link, pin.FrameType.BODY)].homogeneous,
+                                       d0.oMf[original.getFrameId(link, pin.FrameType.BODY)].homogeneous,
+                                       rtol=0, atol=TOL, err_msg=link)
+        if dynamics:
+            np.testing.assert_allclose(pin.rnea(exported, d1, q1, qd[s], qdd[s]),
+                                       pin.rnea(original, d0, q0, qd[s], qdd[s]), rtol=0, atol=TOL)
+
+
 def renamed(name, **names):
     """The text of tests/data/NAME.urdf with links renamed (old="new"), every quoted use of the name."""
     text = (DATA / f"{name}.urdf").read_text()
@@ -110,21 +128,9 @@ def test_export_keeps_root_tip_link_and_joint_names_and_their_frames(rng, name, 
     assert [lk.name for lk in back.robot.links] == [lk.name for lk in robot.links]
     assert (back.robot.world_name, back.robot.tool_name) == (robot.world_name, robot.tool_name)
     # every kept link where the original file has it: Pinocchio on the file against Pinocchio on the export
-    original = pin_model(text, arm)
-    d0, d1 = original.createData(), exported.createData()
-    q, qd, qdd = random_states(rng, robot, 10)
     dynamics = robot.has_inertia
-    for s in range(len(q)):
-        q0, q1 = pin_q(original, q[s]), pin_q(exported, q[s])
-        pin.framesForwardKinematics(original, d0, q0)
-        pin.framesForwardKinematics(exported, d1, q1)
-        for link in kept:
-            np.testing.assert_allclose(d1.oMf[exported.getFrameId(link, pin.FrameType.BODY)].homogeneous,
-                                       d0.oMf[original.getFrameId(link, pin.FrameType.BODY)].homogeneous,
-                                       rtol=0, atol=TOL, err_msg=link)
-        if dynamics:
-            np.testing.assert_allclose(pin.rnea(exported, d1, q1, qd[s], qdd[s]),
-                                       pin.rnea(original, d0, q0, qd[s], qdd[s]), rtol=0, atol=TOL)
+    q, qd, qdd = random_states(rng, robot, 10)
+    assert_export_equals_file(pin_model(text, arm), exported, kept, q, qd, qdd, dynamics)
     # kinedyn on the export: every link frame and rnea as kinedyn on the file, and as Pinocchio on the export
     poses, again = arm.link_poses(q), back.link_poses(q)
     for link in kept:
@@ -311,20 +317,9 @@ def test_random_urdf_round_trip_keeps_names_frames_and_dynamics(rng, root, tip):
         kept, fixed = kept_by_the_file(text, arm)
         assert (back.root, back.tip, back.joints) == (root, tip, arm.joints)
         assert body_frames(pin.buildModelFromXML(out)) == set(kept)
-        original, exported = pin_model(text, arm), pin.buildModelFromXML(out)
-        d0, d1 = original.createData(), exported.createData()
         q, qd, qdd = random_states(rng, robot, 5)
-        for s in range(len(q)):
-            q0, q1 = pin_q(original, q[s]), pin_q(exported, q[s])
-            pin.framesForwardKinematics(original, d0, q0)
-            pin.framesForwardKinematics(exported, d1, q1)
-            for link in kept:
-                np.testing.assert_allclose(d1.oMf[exported.getFrameId(link, pin.FrameType.BODY)].homogeneous,
-                                           d0.oMf[original.getFrameId(link, pin.FrameType.BODY)].homogeneous,
-                                           rtol=0, atol=TOL, err_msg=link)
-            if robot.has_inertia:
-                np.testing.assert_allclose(pin.rnea(exported, d1, q1, qd[s], qdd[s]),
-                                           pin.rnea(original, d0, q0, qd[s], qdd[s]), rtol=0, atol=TOL)
+        assert_export_equals_file(pin_model(text, arm), pin.buildModelFromXML(out), kept, q, qd, qdd,
+                                  robot.has_inertia)
         assert_matches_pinocchio(back, out, rng, count=3, dynamics=robot.has_inertia)
     assert checked >= 4
 
