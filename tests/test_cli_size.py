@@ -287,8 +287,10 @@ def test_rad_and_deg_override_the_study(deg_study, capsys):
 
 
 def test_a_prismatic_joints_motor_turns(tmp_path, capsys):
-    """A slider's drive: its ratio in rad/m, and the motor's speed in rad/s (rpm) = N times the joint's
-    peak m/s (a quintic over 0.16 m in 1 s peaks at 15/8 x 0.16 m/s), not m/s."""
+    """A slider's drive on its screw: the ratio is the gearbox's, and the motor's speed in rad/s (rpm) is N times
+    2 pi / lead times the joint's peak m/s (a quintic over 0.16 m in 1 s peaks at 15/8 x 0.16 m/s), not m/s;
+    without the screw the slider is refused (tests/test_sizing_transmission.py has the rest)."""
+    import math
     import re
     from pathlib import Path
 
@@ -297,11 +299,13 @@ def test_a_prismatic_joints_motor_turns(tmp_path, capsys):
     study.write_text(f'robot = "{scara}"\ndt = 0.01\n\n[[motion]]\nkind = "joint"\nfrom_q = [0.0, 0.5, 0.02, 0.0]\n'
                      'to_q = [1.0, -0.5, 0.18, 1.0]\nduration = 1.0\nprofile = "quintic"\n')
     code, out, err = cli(capsys, "size", str(study), "--catalog", "example")
+    assert code == 2 and "joint 3 is prismatic" in err
+    code, out, err = cli(capsys, "size", str(study), "--catalog", "example", "--screw", "3:0.02")
     assert code == 0, err
     block = out[out.index("Joint 3:"):out.index("Joint 4:")]
-    ratio = float(re.search(r"ratio ([\d.]+) rad/m", block).group(1))
+    ratio = float(re.search(r"ratio ([\d.]+) on a screw, lead 20 mm \(314.2 rad/m\)", block).group(1))
     speed = re.search(r"speed +([\d.]+) rad/s \(([\d.]+) rpm\) +limit ([\d.]+) rad/s", block)
     assert speed, block
-    assert float(speed.group(1)) == pytest.approx(ratio * 15 / 8 * 0.16, rel=1e-3)
-    assert float(speed.group(2)) == pytest.approx(float(speed.group(1)) * 30 / 3.141592653589793, rel=1e-3)
-    assert " m/s" not in block
+    assert float(speed.group(1)) == pytest.approx(ratio * 2 * math.pi / 0.02 * 15 / 8 * 0.16, rel=1e-3)
+    assert float(speed.group(2)) == pytest.approx(float(speed.group(1)) * 30 / math.pi, rel=1e-3)
+    assert " m/s" not in block and block.count("rad/m") == 1  # only the screw's 2 pi / lead; the ratio has none

@@ -38,6 +38,14 @@ def add_parser(subparsers) -> None:
     p.add_argument("--max-ratio", type=float, help="upper end of continuous ratios (default 200)")
     p.add_argument("--inertia-limit", type=float, metavar="RATIO",
                    help="load-to-rotor inertia ratio above which a drive is flagged (default 10)")
+    p.add_argument("--screw", action="append", metavar="JOINT:LEAD[:EFF[:INERTIA]]",
+                   help="a prismatic joint driven by a ball or lead screw: its joint number, the lead in m per "
+                        "revolution, optionally the screw's efficiency (default 0.9) and its inertia in kg m^2 "
+                        "(default 0), e.g. 3:0.02:0.9; the gear ratio is then the gearbox's between motor and "
+                        "screw (repeat for more joints; overrides the study's [[sizing.transmission]])")
+    p.add_argument("--pinion", action="append", metavar="JOINT:RADIUS[:EFF[:INERTIA]]",
+                   help="a prismatic joint driven by a belt pulley or a rack pinion of this radius in m, e.g. "
+                        "3:0.015:0.95 (as --screw)")
     p.add_argument("--fastest", action="store_true", help="also find the shortest duration the chosen drives can do")
     p.add_argument("--payload", metavar="START:STOP:STEP",
                    help="also find the largest payload (kg, point mass at the tool) each chosen drive carries")
@@ -64,6 +72,34 @@ def _payload_arg(text):
     if not all(math.isfinite(x) for x in (a, b, c)) or a < 0 or b <= a or c <= 0:
         raise UsageError(f"--payload needs 0 <= START < STOP and STEP > 0 (kg), got {text!r}")
     return (a, b, c)
+
+
+def _transmission_args(args):
+    """{joint: (the option as typed, Transmission)} from --screw and --pinion."""
+    from ..errors import InputError
+    from ..sizing.transmission import Transmission
+
+    out = {}
+    for opt, key, what in (("screw", "lead", "LEAD in m per revolution"), ("pinion", "radius", "RADIUS in m")):
+        for text in getattr(args, opt) or ():
+            form = f"--{opt} must be JOINT:{key.upper()}[:EFFICIENCY[:INERTIA]] ({what}, inertia in kg m^2)"
+            parts = text.split(":")
+            try:
+                joint = int(parts[0])
+                vals = [float(x) for x in parts[1:]]
+            except ValueError:
+                vals = []
+            if not 1 <= len(vals) <= 3:
+                raise UsageError(f"{form}, e.g. 3:0.02:0.9, got {text!r}")
+            kw = dict(zip((key, "efficiency", "inertia"), vals, strict=False))
+            try:
+                tr = Transmission(**kw)
+            except InputError as exc:
+                raise UsageError(f"--{opt} {text}: {str(exc).removeprefix('transmission ')}") from None
+            if joint in out:
+                raise UsageError(f"--screw/--pinion: joint {joint} is given twice")
+            out[joint] = (f"{opt} {text}", tr)
+    return out
 
 
 def _spec(args, study):
@@ -104,6 +140,30 @@ def _spec(args, study):
                    max_ratio=args.max_ratio, inertia_ratio_limit=args.inertia_limit,
                    payload=_payload_arg(args.payload) if args.payload else None, fastest=True if args.fastest else None)
     spec = with_options(spec, **changes)
+    given = _transmission_args(args)
+    n = study.robot.dof
+    for j, (text, _) in given.items():
+        if not 1 <= j <= n:
+            raise UsageError(f"--{text}: joint {j}: the arm has joints 1 to {n}")
+        if study.robot.revolute[j - 1]:
+            raise UsageError(f"--{text}: joint {j} is revolute: a screw or pinion drives a prismatic joint")
+    spec.transmission_list(n, str(study.source))  # the study's own: their joints exist
+    for j, _ in spec.transmissions:
+        if study.robot.revolute[j - 1] and j not in {g for g, _ in given}:
+            raise UsageError(f"{study.source}: transmission: joint {j} is revolute: a screw or pinion drives a "
+                             "prismatic joint")
+    if given:  # the command line's wins, joint by joint
+        mine = set(given)
+        spec = replace(spec, transmissions=tuple(sorted([*((j, t) for j, (_, t) in given.items()),
+                                                         *(p for p in spec.transmissions if p[0] not in mine)],
+                                                        key=lambda p: p[0])))
+    if spec.catalog is not None:  # a slider's N is no motor's N m: say what to give, before any work
+        from ..sizing.transmission import slider_note
+
+        mine = {j for j, _ in spec.transmissions}
+        bare = [i + 1 for i, r in enumerate(study.robot.revolute) if not r and i + 1 not in mine]
+        if bare:
+            raise UsageError(slider_note(bare[0]))
     if args.ratios is not None:  # the command line's choice wins over the study's
         spec = replace(spec, gearboxes=None)
     if args.gearboxes is not None:
@@ -257,6 +317,9 @@ def render(study, result, deg: bool = False) -> str:
     rated = _render_rated(study.robot, result, req, deg)
     if rated:
         out += rated + [""]
+    shafts = _render_shafts(result)
+    if shafts:
+        out += shafts + [""]
     if result.selection is None:
         out += _render_intervals(result)
         return "\n".join(out)
@@ -281,6 +344,42 @@ def render(study, result, deg: bool = False) -> str:
     bad = [str(js.joint + 1) for js in sel.joints if js.best is None]
     out.append("Every joint has a drive." if not bad else f"No drive for joint {', '.join(bad)}.")
     return "\n".join(out)
+
+
+def shaft_needs(result):
+    """Per slider with a transmission: (joint 0-based, Transmission, peak |tau|, RMS tau, holding, peak speed,
+    load inertia) on the shaft of its screw (pinion): N m, rad/s, kg m^2 (None without a robot)."""
+    import numpy as np
+
+    cyc = result.cycle
+    out = []
+    for i in range(cyc.n):
+        tr = cyc.transmission(i)
+        if tr is None:
+            continue
+        load = cyc.joint(i)
+        W = load.duration
+        rms = float(np.sqrt(np.sum(load.weights * load.tau**2) / W)) if W > 0 else float(np.max(np.abs(load.tau)))
+        out.append((i, tr, float(np.max(np.abs(load.tau))), rms, float(load.hold.max()) if load.hold.size else 0.0,
+                    float(np.max(np.abs(load.qd))), load.load_inertia))
+    return out
+
+
+def _render_shafts(result):
+    """What each slider's screw (pinion) shaft carries: the motor's job before any gearbox."""
+    from .._text import tidy
+
+    rows = []
+    for i, tr, peak, rms, hold, w, J in shaft_needs(result):
+        peak, rms, hold = (float(x) for x in tidy([peak, rms, hold], peak))
+        rows.append([str(i + 1), tr.describe(), _g(peak), _g(rms), _g(hold), f"{_num(w)} ({_rpm(w)})",
+                     _g(J)])
+    if not rows:
+        return []
+    return (["On each slider's screw or pinion shaft (its joint force through the transmission: the motor's job "
+             "with no gearbox, N m and rad/s):"]
+            + _table(["joint", "transmission", "peak |T|", "RMS T", "holding", "peak speed rad/s (rpm)",
+                      "load inertia kg m^2"], rows))
 
 
 def _rated_use(robot, req):
@@ -331,6 +430,9 @@ def _render_joint(result, js, deg=False):
     i = js.joint
     tu = _units(result, i, deg)[0]
     c = js.best
+    if js.note is not None:
+        out.append(f"Joint {i + 1}: not sized: {js.note}")
+        return out
     if c is None:
         out.append(f"Joint {i + 1}: no feasible drive among {js.candidate_count} motors; the closest and what rules "
                    "each out:")
@@ -338,8 +440,10 @@ def _render_joint(result, js, deg=False):
             out.append(f"  {name}: {why}")
         return out
     price = f", price {c.price:g}" if c.price is not None else ""
-    per = "" if result.cycle.revolute[i] else " rad/m"
-    out.append(f"Joint {i + 1}: {_drive_name(c, per)}, {c.mass:.3g} kg{price}  ({js.feasible_count} of "
+    per = ""
+    tr = result.cycle.transmission(i)
+    on = "" if tr is None else f" on a {tr.describe()}"
+    out.append(f"Joint {i + 1}: {_drive_name(c, per)}{on}, {c.mass:.3g} kg{price}  ({js.feasible_count} of "
                f"{js.candidate_count} motors fit)")
     from .._text import tidy
 
@@ -360,8 +464,9 @@ def _render_joint(result, js, deg=False):
              margin(speed, "speed")],
             ["envelope", "every operating point", "intermittent zone", f"{m['envelope']:.3g}"],
             ["thermal", "copper losses ~ RMS^2", "", f"{m['thermal']:.3g}"]]
-    if c.gearbox is not None:
-        peak = float(abs(result.cycle.tau[:, i]).max())
+    if c.gearbox is not None:  # at its output: the joint's torque, or a slider's screw (pinion) shaft torque
+        peak = float(abs(result.cycle.joint(i).tau).max())
+        tu = "N m"
         rows.append(["gearbox torque", f"{peak:.4g} {tu}", f"max {c.gearbox.max_torque:.4g} {tu}",
                      f"{m['gearbox']:.3g}"])
     out += _table(["  motor side", "needs", "has", "margin"], [["  " + r[0]] + r[1:] for r in rows])
@@ -396,10 +501,22 @@ def _render_intervals(result):
     rows = []
     for k, m in enumerate(result.example_motors):
         rows.append([m.name, f"{m.rated_torque:g}/{m.peak_torque:g}"]
-                    + [str(result.example_intervals[i][k][1]) for i in range(result.cycle.n)])
+                    + [_interval_text(result.example_intervals[i][k][1]) for i in range(result.cycle.n)])
     out += _table(["motor", "rated/peak N m"] + [f"joint {i + 1}" for i in range(result.cycle.n)], rows)
+    if any(result.cycle.transmission(i) is not None for i in range(result.cycle.n)):
+        out.append("A slider's ratio is its gearbox's, between the motor and its screw or pinion (1: the motor on "
+                   "the screw).")
+    from ..sizing.transmission import slider_note
+
+    for i in range(result.cycle.n):
+        if result.example_intervals[i][0][1] is None:
+            out.append(f"No ratios for joint {i + 1}: {slider_note(i + 1)}.")
     out.append("Take the table above (N m, rpm, W) to a vendor, or give --catalog FILE (or --catalog example).")
     return out
+
+
+def _interval_text(S) -> str:
+    return "-" if S is None else str(S)
 
 
 def _render_fastest(result):
@@ -472,23 +589,29 @@ def as_json(study, result) -> dict:
             "options": {"safety": spec.safety, "efficiency": spec.efficiency, "gear_inertia": spec.gear_inertia,
                         "objective": spec.objective, "ratios": spec.ratios, "max_ratio": spec.max_ratio,
                         "catalog": result.catalog_label,
-                        "gearboxes": None if spec.gearboxes is None else str(spec.gearboxes)},
+                        "gearboxes": None if spec.gearboxes is None else str(spec.gearboxes),
+                        "transmissions": [{"joint": j, **t.as_dict()} for j, t in spec.transmissions]},
             "requirements": result.requirements.as_dict()}
     use = _rated_use(study.robot, result.requirements)
     if use is not None:
         data["rated_limits"] = [{"joint": i + 1, "effort_limit": lk.effort_limit, "torque_use": ut,
                                  "velocity_limit": lk.velocity_limit, "speed_use": uv}
                                 for i, (lk, (ut, uv)) in enumerate(zip(study.robot.links, use, strict=True))]
+    shafts = shaft_needs(result)
+    if shafts:  # N m, rad/s, kg m^2 on each slider's screw (pinion) shaft
+        data["shafts"] = [{"joint": i + 1, "peak_torque": peak, "rms_torque": rms, "holding_torque": hold,
+                           "peak_speed": w, "load_inertia": J} for i, _, peak, rms, hold, w, J in shafts]
     if result.selection is None:
-        data["example_intervals"] = [{m.name: [list(iv) for iv in S.intervals] for m, S in joint}
-                                     for joint in result.example_intervals]
+        data["example_intervals"] = [{m.name: None if S is None else [list(iv) for iv in S.intervals]
+                                      for m, S in joint} for joint in result.example_intervals]
     else:
         data["joints"] = [{"joint": js.joint + 1, "best": _check_json(js.best),
                            "feasible_ratios": None if js.interval is None
                            else [list(iv) for iv in js.interval.intervals],
                            "runners_up": [_check_json(r) for r in js.runners_up],
                            "feasible_count": js.feasible_count, "candidate_count": js.candidate_count,
-                           "rejected": [{"motor": nm, "why": why} for nm, why in js.rejected]}
+                           "rejected": [{"motor": nm, "why": why} for nm, why in js.rejected],
+                           "not_sized": js.note}
                           for js in result.selection.joints]
     if result.fastest is not None:
         f = result.fastest

@@ -191,7 +191,8 @@ def read_gearboxes(path) -> tuple:
 # --- the [sizing] table of a study file ---------------------------------------------------------------
 
 SIZING_KEYS = ("catalog", "gearboxes", "ratios", "efficiency", "gear_inertia", "safety", "objective", "dwell",
-               "max_ratio", "inertia_ratio_limit", "payload", "fastest")
+               "max_ratio", "inertia_ratio_limit", "payload", "fastest", "transmission")
+TRANSMISSION_KEYS = ("joint", "lead", "radius", "efficiency", "inertia")
 
 
 @dataclass(frozen=True)
@@ -212,6 +213,15 @@ class SizingSpec:
         inertia_ratio_limit = 10      # load-to-rotor inertia ratio above which a drive is flagged
         payload = [0.0, 2.0, 0.25]    # kg: start, stop, step of the payload search
         fastest = true                # also find the shortest duration the chosen drives can do
+
+        [[sizing.transmission]]       # what turns a prismatic joint's motor, one table per slider
+        joint = 3                     # 1-based, a prismatic joint
+        lead = 0.02                   # m per revolution of a ball or lead screw; or radius = 0.015 (m) of a
+                                      # belt pulley or rack pinion
+        efficiency = 0.9              # of the screw (pulley, pinion), default 0.9
+        inertia = 2.0e-5              # kg m^2 of the screw shaft (pulley, pinion) about its axis, default 0
+
+    ``transmissions`` holds them as (joint, :class:`kinedyn.sizing.Transmission`) pairs, joint 1-based.
     """
 
     catalog: Path | None = None
@@ -226,6 +236,20 @@ class SizingSpec:
     inertia_ratio_limit: float = 10.0
     payload: tuple | None = None
     fastest: bool = False
+    transmissions: tuple = ()
+
+    def transmission_list(self, n: int, source="") -> tuple | None:
+        """The transmissions as one entry per joint of an ``n``-joint arm (None where none), or None when
+        there are none; a joint number past the arm is an InputError naming ``source``."""
+        if not self.transmissions:
+            return None
+        out = [None] * n
+        for j, t in self.transmissions:
+            if not 1 <= j <= n:
+                raise InputError(f"{source}{': ' if source else ''}transmission: joint {j}: the arm has joints "
+                                 f"1 to {n}")
+            out[j - 1] = t
+        return tuple(out)
 
 
 #: The values a sizing option may take, (lowest, highest), both included: beyond them the sizing's
@@ -299,4 +323,39 @@ def sizing_spec(ctx, table: dict, folder, motions: int) -> SizingSpec:
         if not isinstance(table["fastest"], bool):
             ctx.fail(where, f"fastest must be true or false, got {_show(table['fastest'])}")
         kw["fastest"] = table["fastest"]
+    if "transmission" in table:
+        kw["transmissions"] = _transmissions(ctx, table["transmission"])
     return SizingSpec(**kw)
+
+
+def _transmissions(ctx, items) -> tuple:
+    """``[[sizing.transmission]]`` tables as (joint, Transmission) pairs, joint 1-based."""
+    from ..sizing.transmission import Transmission
+    from .config import _check_keys, _is_number, _show
+
+    if isinstance(items, dict):
+        items = [items]
+    if not isinstance(items, list) or not all(isinstance(t, dict) for t in items):
+        ctx.fail("sizing", f"transmission must be tables ([[sizing.transmission]]), got {_show(items)}")
+    out, seen = [], set()
+    for k, t in enumerate(items, 1):
+        where = f"sizing.transmission {k}"
+        _check_keys(ctx, t, TRANSMISSION_KEYS, where)
+        j = t.get("joint")
+        if not (isinstance(j, int) and not isinstance(j, bool) and j >= 1):
+            ctx.fail(where, f"joint must be a joint number from 1, got {_show(j)}")
+        if j in seen:
+            ctx.fail(where, f"joint {j} has two transmissions")
+        seen.add(j)
+        if ("lead" in t) == ("radius" in t):
+            ctx.fail(where, "give lead (m per revolution of a screw) or radius (m, of a belt pulley or rack pinion), "
+                            "one of the two")
+        for key in ("lead", "radius", "efficiency", "inertia"):
+            if key in t and not _is_number(t[key]):
+                ctx.fail(where, f"{key} must be a number, got {_show(t[key])}")
+        try:
+            out.append((j, Transmission(**{key: float(t[key]) for key in ("lead", "radius", "efficiency", "inertia")
+                                            if key in t})))
+        except InputError as exc:
+            ctx.fail(where, str(exc).removeprefix("transmission "))
+    return tuple(out)

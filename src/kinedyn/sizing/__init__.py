@@ -5,6 +5,7 @@ Sizing consumes sampled motions; it does not plan them. The layers, bottom up:
 - :mod:`.cycle`: :func:`duty_cycle` (motions in order with holds) -> :class:`DutyCycle`;
 - :mod:`.requirements`: :func:`requirements`, what each joint needs (peak, RMS with holding, speed,
   power, energy, worst static gravity);
+- :mod:`.transmission`: :class:`Transmission`, a slider's screw or pinion (its history on the shaft);
 - :mod:`.drive`: :class:`Motor`, :class:`Gearbox`, :func:`check_drive` (one motor + ratio on one joint);
 - :mod:`.ratios`: :func:`feasible_ratios`, the exact interval(s) of feasible ratios per motor;
 - :mod:`.select`: :func:`select_drives`, the best drive per joint of a catalogue;
@@ -19,9 +20,10 @@ from .ratios import RatioSet, feasible_ratios
 from .requirements import Requirements, requirements, workspace_gravity
 from .search import FastestResult, PayloadResult, drives_feasible, fastest_scaling, max_payload
 from .select import OBJECTIVES, JointSelection, Selection, explain, select_drives
+from .transmission import Transmission
 
 __all__ = ["DriveCheck", "DutyCycle", "FastestResult", "PayloadResult", "drives_feasible", "fastest_scaling",
            "max_payload", "Gearbox", "JointLoad", "JointSelection", "Motor", "OBJECTIVES", "RatioSet",
-           "Requirements", "Selection", "check_drive", "cycle_from_histories", "duty_cycle", "explain",
+           "Requirements", "Selection", "Transmission", "check_drive", "cycle_from_histories", "duty_cycle", "explain",
            "feasible_ratios", "motor_torque", "requirements", "select_drives", "without_rotors",
            "workspace_gravity"]

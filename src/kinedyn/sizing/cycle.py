@@ -53,6 +53,9 @@ class DutyCycle:
     load_inertia : ndarray (n,) or None
         The largest diagonal entry M_ii(q) of the arm's mass matrix over the cycle (kg m^2, kg),
         rotors excluded: the load inertia a motor sees through its gearbox as M_ii / N^2.
+    transmissions : tuple (n,) or None
+        Per joint, what turns a slider's motor (a :class:`kinedyn.sizing.Transmission`: screw or
+        pinion) or None; :meth:`joint` gives such a joint's history on the shaft side.
     """
 
     t: np.ndarray
@@ -66,6 +69,7 @@ class DutyCycle:
     revolute: tuple
     gravity: np.ndarray | None = None
     load_inertia: np.ndarray | None = None
+    transmissions: tuple | None = None
 
     @property
     def n(self) -> int:
@@ -76,8 +80,25 @@ class DutyCycle:
         """Length of the cycle, s."""
         return float(np.sum(self.weights))
 
+    def transmission(self, i: int):
+        """Joint ``i``'s transmission (0-based), or None."""
+        return None if self.transmissions is None else self.transmissions[i]
+
+    def with_transmissions(self, transmissions) -> DutyCycle:
+        """The same cycle with ``transmissions`` (n,) (None entries: none); checked against the joint kinds."""
+        from dataclasses import replace
+
+        return replace(self, transmissions=check_transmissions(transmissions, self.revolute))
+
     def joint(self, i: int) -> JointLoad:
-        """The history of joint ``i`` (0-based) as a :class:`JointLoad`."""
+        """The history of joint ``i`` (0-based) as a :class:`JointLoad`; a slider with a transmission's on
+        its shaft (N m, rad/s, rad/s^2; :meth:`kinedyn.sizing.Transmission.shaft`)."""
+        load = self.joint_side(i)
+        tr = self.transmission(i)
+        return load if tr is None else tr.shaft(load)
+
+    def joint_side(self, i: int) -> JointLoad:
+        """The history of joint ``i`` (0-based) at the joint itself (N m or N), whatever drives it."""
         return JointLoad(tau=self.tau[:, i], qd=self.qd[:, i], qdd=self.qdd[:, i], weights=self.weights,
                          hold=np.abs(self.hold_tau[:, i]) if self.hold_tau.size else np.zeros(0),
                          revolute=bool(self.revolute[i]),
@@ -103,6 +124,19 @@ class JointLoad:
     @property
     def duration(self) -> float:
         return float(np.sum(self.weights))
+
+
+def check_transmissions(transmissions, revolute):
+    """``transmissions`` as a tuple of one entry per joint (None: none), each on a prismatic joint."""
+    if transmissions is None:
+        return None
+    tr = tuple(transmissions)
+    if len(tr) != len(revolute):
+        raise InputError(f"transmissions must have one entry per joint ({len(revolute)}), got {len(tr)}")
+    for i, (t, rev) in enumerate(zip(tr, revolute, strict=True), 1):
+        if t is not None and rev:
+            raise InputError(f"joint {i} is revolute: a screw or pinion drives a prismatic joint")
+    return tr if any(t is not None for t in tr) else None
 
 
 def without_rotors(robot):
@@ -208,7 +242,7 @@ def _hold_samples(motions, dwell):
     return np.concatenate(idx)
 
 
-def duty_cycle(robot, motions, dwell=None, names=None) -> DutyCycle:
+def duty_cycle(robot, motions, dwell=None, names=None, transmissions=None) -> DutyCycle:
     """The duty cycle of ``motions`` done one after another, each followed by a hold of ``dwell`` s.
 
     Parameters
@@ -223,6 +257,8 @@ def duty_cycle(robot, motions, dwell=None, names=None) -> DutyCycle:
         motion's end pose and carries its gravity torque g(q).
     names : sequence of str, optional
         Names of the motions (default "motion 1", ...).
+    transmissions : sequence (n,) of Transmission or None, optional
+        What turns each slider's motor (a screw or a pinion; None for revolute joints).
 
     Returns
     -------
@@ -247,9 +283,10 @@ def duty_cycle(robot, motions, dwell=None, names=None) -> DutyCycle:
     q_all = np.concatenate([q for _, q, *_ in full])[_hold_samples(full, dwell)] if any(dwell) else \
         np.concatenate([q for _, q, *_ in full])
     M = mass_matrix(load, q_all)
-    return _assemble(full, holds, dwell, names, tuple(bool(r) for r in robot.revolute),
-                     gravity=gravity_torque(load, q_all),
-                     load_inertia=np.max(np.diagonal(M, axis1=-2, axis2=-1), axis=0))
+    cycle = _assemble(full, holds, dwell, names, tuple(bool(r) for r in robot.revolute),
+                      gravity=gravity_torque(load, q_all),
+                      load_inertia=np.max(np.diagonal(M, axis1=-2, axis2=-1), axis=0))
+    return cycle if transmissions is None else cycle.with_transmissions(transmissions)
 
 
 def cycle_from_histories(histories, dwell=None, names=None, revolute=None) -> DutyCycle:

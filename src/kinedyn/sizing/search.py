@@ -68,8 +68,8 @@ class _Retimed:
     friction; M q'' + C q' q'), recovered from three inverse-dynamics runs (as in
     :func:`kinedyn.trajectory.torque_limit_factor`); holds keep their torque and length."""
 
-    def __init__(self, robot, motions, dwell, names):
-        base = duty_cycle(robot, motions, dwell, names)
+    def __init__(self, robot, motions, dwell, names, transmissions=None):
+        base = duty_cycle(robot, motions, dwell, names, transmissions)
         slow = [duty_cycle(robot, _scaled(motions, k), dwell, names) for k in (2.0, 4.0)]
         t1, th, tq = base.tau, slow[0].tau, slow[1].tau
         self.c2 = (8 * t1 - 24 * th + 16 * tq) / 3
@@ -87,10 +87,12 @@ class _Retimed:
         b = self.base
         y = 1.0 / k
         sy = np.where(self.moving, y, 0.0)
-        return JointLoad(tau=self.c0[:, i] + sy * self.c1[:, i] + sy * sy * self.c2[:, i], qd=b.qd[:, i] * y,
+        load = JointLoad(tau=self.c0[:, i] + sy * self.c1[:, i] + sy * sy * self.c2[:, i], qd=b.qd[:, i] * y,
                          qdd=b.qdd[:, i] * y * y, weights=np.where(self.moving, b.weights * k, b.weights),
                          hold=np.abs(b.hold_tau[:, i]), revolute=bool(b.revolute[i]),
                          load_inertia=None if b.load_inertia is None else float(b.load_inertia[i]))
+        tr = b.transmission(i)  # a slider's screw or pinion: its shaft's history
+        return load if tr is None else tr.shaft(load)
 
     def checks(self, drives, k, safety):
         return [None if d is None else check_drive(self.load(i, k), d.motor, d.ratio, d.efficiency, d.gear_inertia,
@@ -110,7 +112,7 @@ class _Retimed:
 
 
 def fastest_scaling(robot, motions, drives, dwell=None, names=None, safety=1.0, k_min=0.02, k_max=100.0,
-                    step=0.005) -> FastestResult:
+                    step=0.005, transmissions=None) -> FastestResult:
     """The shortest uniform time scaling of ``motions`` at which every drive stays feasible.
 
     Parameters
@@ -123,13 +125,15 @@ def fastest_scaling(robot, motions, drives, dwell=None, names=None, safety=1.0, 
         The chosen drive per joint (None: joint not checked).
     k_min, k_max : float
         The search range of the factor.
+    transmissions : sequence (n,) of Transmission or None, optional
+        The sliders' screws or pinions, as in :func:`kinedyn.sizing.duty_cycle`.
     step : float
         Relative grid step (0.005: 0.5 % in duration). The grid is walked up from ``k_min``: the
         first feasible grid factor, bisected against its infeasible neighbour below, is the answer.
     """
     motions = _hist(motions)
     base = [float(np.asarray(t)[-1] - np.asarray(t)[0]) for t, *_ in motions]
-    model = _Retimed(robot, motions, dwell, names)
+    model = _Retimed(robot, motions, dwell, names, transmissions)
     grid = np.exp(np.arange(math.log(k_min), math.log(k_max) + step / 2, step))
     lo = found = None
     for k in grid:
@@ -191,13 +195,14 @@ def with_added_mass(robot, mass):
     return robot.with_payload(total, com, 0.5 * (inertia + inertia.T))
 
 
-def max_payload(robot, motions, drives, masses, dwell=None, names=None, safety=1.0) -> PayloadResult:
+def max_payload(robot, motions, drives, masses, dwell=None, names=None, safety=1.0,
+                transmissions=None) -> PayloadResult:
     """The largest payload every drive carries on the cycle, joint by joint: a point mass at the tool
     point on top of the payload the robot already carries (:func:`with_added_mass`).
 
     ``masses`` (increasing, kg) is the grid checked; for each joint the answer is the last mass before
     its first failure on the grid, refined by bisection up to the failing grid mass (to 1e-6
-    relative).
+    relative). ``transmissions``: the sliders' screws or pinions, as in :func:`kinedyn.sizing.duty_cycle`.
     """
     masses = np.asarray(masses, dtype=float)
     if masses.ndim != 1 or masses.size < 1 or np.any(np.diff(masses) <= 0) or masses[0] < 0:
@@ -207,7 +212,7 @@ def max_payload(robot, motions, drives, masses, dwell=None, names=None, safety=1
 
     def verdicts(m):
         r = with_added_mass(robot, m)
-        _, checks = drives_feasible(duty_cycle(r, motions, dwell, names), drives, safety)
+        _, checks = drives_feasible(duty_cycle(r, motions, dwell, names, transmissions), drives, safety)
         return np.array([True if c is None else c.feasible for c in checks])
 
     table = np.stack([verdicts(m) for m in masses])

@@ -27,6 +27,7 @@ from ..errors import InputError
 from .cycle import DutyCycle, JointLoad
 from .drive import CONSTRAINTS, TOL, DriveCheck, Motor, _Params, check_drive, margins, normalized
 from .ratios import RatioSet, best_ratio, feasible_ratios
+from .transmission import slider_note
 
 __all__ = ["JointSelection", "OBJECTIVES", "Selection", "select_drives", "explain"]
 
@@ -40,7 +41,9 @@ class JointSelection:
     """The outcome for one joint: ``best`` (None when no candidate fits), the next ``runners_up``,
     ``interval`` (the best motor's exact feasible ratio set), ``feasible_count`` of
     ``candidate_count`` motors, and for a joint without a drive ``rejected``: the closest motors,
-    each (motor name, why) where why names the quantity that rules it out."""
+    each (motor name, why) where why names the quantity that rules it out. A slider without a
+    transmission (a screw or pinion, :class:`kinedyn.sizing.Transmission`) is not sized: ``best`` is None
+    and ``note`` says what to give (its force in N is no motor's torque)."""
 
     joint: int
     best: DriveCheck | None
@@ -49,6 +52,7 @@ class JointSelection:
     feasible_count: int
     candidate_count: int
     rejected: tuple = ()
+    note: str | None = None
 
 
 @dataclass(frozen=True)
@@ -69,6 +73,11 @@ class Selection:
     @property
     def drives(self) -> tuple:
         return tuple(j.best for j in self.joints)
+
+    @property
+    def unsized(self) -> tuple:
+        """The joints (0-based) not sized: sliders without a transmission."""
+        return tuple(j.joint for j in self.joints if j.note is not None)
 
 
 def _key(objective):
@@ -136,8 +145,12 @@ def select_drives(cycle: DutyCycle, motors, *, ratios=None, gearboxes=None, effi
     params = _Params.of(motors)
     out = []
     for i in range(cycle.n) if joints is None else joints:
-        load = cycle.joint(i)
-        unit = "N m" if cycle.revolute[i] else "N"
+        if not cycle.revolute[i] and cycle.transmission(i) is None:  # N is no motor's N m: say what to give
+            out.append(JointSelection(joint=i, best=None, runners_up=(), interval=None, feasible_count=0,
+                                      candidate_count=len(motors), note=slider_note(i + 1)))
+            continue
+        load = cycle.joint(i)  # a slider's on its screw's (pinion's) shaft: N m, rad/s
+        unit = "N m"
         if mode == "continuous":
             checks = _continuous(load, motors, efficiency, gear_inertia, safety, max_ratio, unit)
             ranked = sorted(_per_motor_best(objective, checks), key=_key(objective))

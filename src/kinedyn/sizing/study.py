@@ -30,7 +30,9 @@ class StudySizing:
     """Everything ``kinedyn size`` shows.
 
     ``selection`` is None without a catalogue; then ``example_intervals`` holds, per joint, the exact
-    feasible ratio set of each motor of the example catalogue ((motor, RatioSet) pairs).
+    feasible ratio set of each motor of the example catalogue ((motor, RatioSet) pairs; the set is None
+    on a slider without a transmission). A slider's ratio is its gearbox's, between the motor and the
+    screw (pinion) of ``cycle.transmissions``.
     """
 
     spec: object
@@ -74,28 +76,37 @@ def size_study(study, spec=None, motors=None, gearboxes=None, catalog_label=None
     robot = study.robot
     if not robot.has_inertia:
         raise InputError(f"{study.source}: the robot has links without mass properties: sizing needs them")
+    transmissions = spec.transmission_list(robot.dof, str(study.source))
+    for j, t in enumerate(transmissions or ()):
+        if t is not None and robot.revolute[j]:
+            raise InputError(f"{study.source}: transmission: joint {j + 1} is revolute: a screw or pinion drives a "
+                             "prismatic joint")
     motions = study_motions(study)
     names = [n for n, _ in motions]
     hist = [h for _, h in motions]
-    cycle = duty_cycle(robot, hist, spec.dwell, names)
+    cycle = duty_cycle(robot, hist, spec.dwell, names, transmissions)
     req = requirements(cycle, robot, workspace=workspace)
     common = dict(ratios=spec.ratios, gearboxes=gearboxes, efficiency=spec.efficiency,
                   gear_inertia=spec.gear_inertia, safety=spec.safety)
     if motors is None:
         ex = read_motors(example_path(EXAMPLE_MOTORS))
+
+        def sized(i):  # a slider without a transmission has no ratio interval: its force is in N
+            return cycle.revolute[i] or cycle.transmission(i) is not None
+
         intervals = tuple(tuple((m, feasible_ratios(cycle.joint(i), m, spec.efficiency, spec.gear_inertia,
-                                                    spec.safety, low=1.0))
+                                                    spec.safety, low=1.0) if sized(i) else None)
                                 for m in ex) for i in range(cycle.n))
         return StudySizing(spec, cycle, req, tuple(names), None, None, None, None, ex, intervals)
     sel = select_drives(cycle, motors, objective=spec.objective, max_ratio=spec.max_ratio, **common)
     fast = pay = None
     drives = [j.best for j in sel.joints]
     if spec.fastest and sel.feasible:
-        fast = fastest_scaling(robot, hist, drives, spec.dwell, names, spec.safety)
+        fast = fastest_scaling(robot, hist, drives, spec.dwell, names, spec.safety, transmissions=transmissions)
     if spec.payload is not None and sel.feasible:
         a, b, step = spec.payload
         grid = np.arange(a, b + step * 1e-9, step)
-        pay = max_payload(robot, hist, drives, grid, spec.dwell, names, spec.safety)
+        pay = max_payload(robot, hist, drives, grid, spec.dwell, names, spec.safety, transmissions=transmissions)
     return StudySizing(spec, cycle, req, tuple(names), tuple(motors), catalog_label, gearboxes, sel,
                        fastest=fast, payload=pay)
 

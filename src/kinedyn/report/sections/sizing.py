@@ -85,8 +85,9 @@ def _requirements(page, result):
 
 
 def _intervals(page, result):
-    rows = [[m.name, num(m.rated_torque), num(m.peak_torque)] + [str(result.example_intervals[i][k][1])
-                                                                for i in range(result.cycle.n)]
+    rows = [[m.name, num(m.rated_torque), num(m.peak_torque)] + [
+        "-" if result.example_intervals[i][k][1] is None else str(result.example_intervals[i][k][1])
+        for i in range(result.cycle.n)]
             for k, m in enumerate(result.example_motors)]
     page.add(Text(tex(f"No motor catalogue is named in the study. For each motor of the example catalogue "
                       f"(illustrative values), the exact set of gear ratios at which it can do each joint's job "
@@ -105,8 +106,8 @@ def _selection(page, result):
     rows = []
     for js in sel.joints:
         c = js.best
-        if c is None:
-            why = js.rejected[0][1] if js.rejected else ""
+        if c is None:  # no motor fits, or a slider without a screw or pinion (its note says what to give)
+            why = js.note if js.note is not None else js.rejected[0][1] if js.rejected else ""
             rows.append([str(js.joint + 1), "none", "-", "-", "-", "-", "-", "-", why])
             continue
         m = c.margins
