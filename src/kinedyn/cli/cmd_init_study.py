@@ -12,8 +12,10 @@ def add_parser(subparsers) -> None:
         "init-study", help="write the report's study (or a study of --robot's arm) as a commented study file to edit",
         description="Write the original report's study (its arm, sweep, IK points, circle and cubic "
                     "motion) as a commented TOML file; with --robot, a study of that arm instead (its IK points "
-                    "chosen for it: tool poses in front of it, gripper down, on an arm of 6 joints or more; one "
-                    "motion between them). `kinedyn analyze FILE` runs it.")
+                    "chosen for it: tool poses in front of it, gripper down, on an arm of 6 joints or more; where "
+                    "the usual points are out of its reach, as on a SCARA, a gantry or a planar arm, the hand at "
+                    "two joint vectors inside its limits; one motion between them that the planner carries out, "
+                    "the sweep inside the limits of its prismatic joints). `kinedyn analyze FILE` runs it.")
     p.add_argument("file", metavar="FILE", help="the study file to write (e.g. study.toml)")
     add_robot_option(p)
     p.add_argument("--force", action="store_true", help="overwrite FILE if it exists")

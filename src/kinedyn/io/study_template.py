@@ -115,13 +115,90 @@ def robot_study_template(robot: Robot, ref: str, tip: str | None = None, folder=
     :func:`load_study` reads back: the robot named as ``ref`` (a built-in arm's name, or a robot file's
     path relative to the study's ``folder``; ``tip`` the chain's end of a URDF), written in degrees with
     ``deg`` (``angle_unit = "deg"``: the joint values and rpy of revolute joints; a degree robot file's
-    study, so that it reads in the unit of its robot), the forward-kinematics
-    sweep pi/3 on every joint, the IK points the study model chooses for the arm
-    (:func:`kinedyn.planning.default_ik_points`: tool poses on an arm of 6 joints or more, so that the
-    IK table shows every solution), and one motion between them that the planner can carry out: a line
-    from the first pose to the second on an arm that has Cartesian paths, else a joint motion (between
-    the hand points, or between their IK solutions); none where neither can be planned."""
+    study, so that it reads in the unit of its robot), the forward-kinematics sweep of :func:`sweep_to`
+    (pi/3 on a revolute joint, half the travel of a prismatic one, within the limits), the IK points the
+    study model chooses for the arm (:func:`kinedyn.planning.default_ik_points`: tool poses on an arm of 6
+    joints or more, so that the IK table shows every solution), and one motion between them that the
+    planner can carry out: a line from the first pose to the second on an arm that has Cartesian paths,
+    else a joint motion (between the hand points, or between their IK solutions).
+
+    Where none of these can be planned (the report's points scaled to the arm lie outside a SCARA's
+    short vertical travel or a planar arm's plane, say), the IK points are the hand at two joint
+    vectors inside the joint limits (:func:`reachable_points`), and the motion goes between them; only
+    when that fails too is the study written with no motion, and a comment saying so."""
     from ..planning.study import default_ik_points
+
+    points, rpy = default_ik_points(robot)
+    text = _robot_study(robot, ref, tip, folder, deg, points, rpy, _IK_CHOSEN)
+    if text is not None:
+        return text
+    for (fa, fb), pair in reachable_points(robot):
+        text = _robot_study(robot, ref, tip, folder, deg, pair, None, _IK_REACHED.format(fa=fa, fb=fb))
+        if text is not None:
+            return text
+    return _robot_study(robot, ref, tip, folder, deg, points, rpy, _IK_CHOSEN, none_ok=True)
+
+
+#: The fractions of each joint's range (lowest, highest) at which :func:`reachable_points` puts the two
+#: joint vectors, tried in this order.
+REACH_FRACTIONS = ((0.35, 0.65), (0.4, 0.6), (0.3, 0.7), (0.45, 0.55))
+
+
+def reachable_points(robot: Robot) -> list:
+    """Pairs of hand positions (m, world frame, to the millimetre) that the arm reaches inside its joint
+    limits, as ``((fa, fb), (p_a, p_b))``: the hand at the joint vectors q_a, q_b with each joint at the
+    fractions (fa, fb) of ``REACH_FRACTIONS`` of its range (a revolute joint without limits over
+    [-pi/2, pi/2], a prismatic one over 0.2 of the reach either way), kept where the point IK solves both
+    rounded points within the limits. On a SCARA: two points in front of it, mirrored left and right, the
+    quill part way down."""
+    import numpy as np
+
+    from ..kinematics import fk, ik
+
+    lim = np.asarray(robot.joint_limits, dtype=float)
+    rev = np.asarray(robot.revolute, dtype=bool)
+    free = np.where(rev, math.pi / 2, 0.2 * robot.reach)
+    lo = np.where(np.isfinite(lim[:, 0]), lim[:, 0], -free)
+    hi = np.where(np.isfinite(lim[:, 1]), lim[:, 1], free)
+    out = []
+    for fa, fb in REACH_FRACTIONS:
+        q = np.stack([lo + fa * (hi - lo), lo + fb * (hi - lo)])
+        pts = np.round(fk(robot, q)[:, :3, 3], 3) + 0.0
+        if np.linalg.norm(pts[0] - pts[1]) < 0.05 * robot.reach:  # the hand hardly moves
+            continue
+        sol = ik(robot, pts)
+        if np.asarray(sol.valid, dtype=bool).reshape(2, -1).any(axis=1).all():
+            out.append(((fa, fb), tuple(tuple(float(x) for x in p) for p in pts)))
+    return out
+
+
+def sweep_to(robot: Robot) -> list:
+    """The end of the forward-kinematics sweep from q = 0 (rad, m): pi/3 on a revolute joint (its nearer limit
+    where pi/3 lies past it and 0 within), half the travel from 0 of a prismatic joint (towards its larger
+    side; 0.1 of the reach without limits), to the millimetre."""
+    out = []
+    for lk, (lo, hi) in zip(robot.links, robot.joint_limits, strict=True):
+        if lk.is_revolute:
+            x = math.pi / 3
+            if lo <= 0 <= hi and x > hi:
+                x = float(hi)
+        else:
+            side = hi if abs(hi) >= abs(lo) else lo
+            x = 0.1 * robot.reach if not math.isfinite(side) else 0.5 * side
+            x = round(x, 3) + 0.0
+        out.append(x)
+    return out
+
+
+_IK_CHOSEN = ("chosen for this arm: in front of it (the side it reaches to at q = 0), the tool pointing down on an\n"
+              "# arm of 6 joints or more. Put yours here.")
+_IK_REACHED = ("where the hand is at two joint vectors inside the joint limits (at {fa:g} and {fb:g} of each\n"
+               "# joint's range): the report's points scaled to this arm are out of its reach. Put yours here.")
+
+
+def _robot_study(robot, ref, tip, folder, deg, points, rpy, ikwhy, none_ok=False):
+    """The study text with these IK points and the first of their motions that the planner carries out, or
+    None when none can be planned (with ``none_ok``: the text with no motion and a comment saying so)."""
     from ..transforms import homogeneous, rpy_to_matrix
 
     def vec(v):
@@ -136,8 +213,6 @@ def robot_study_template(robot: Robot, ref: str, tip: str | None = None, folder=
     def angles(r):  # roll, pitch, yaw (SI) in the study's unit
         return "[" + ", ".join(degrees_text(x) for x in r) + "]" if deg else vec(r)
 
-    n = robot.dof
-    points, rpy = default_ik_points(robot)
     if tip is None:
         head = f"robot = {_toml_str(ref)}" + ("            # a built-in arm" if ref == robot_key(ref) else
                                               "     # a robot file (TOML or URDF); a relative path starts "
@@ -156,18 +231,28 @@ def robot_study_template(robot: Robot, ref: str, tip: str | None = None, folder=
         motions.append(f'name = "pose to pose"\nkind = "line"\nfrom = {vec(a)}\nrpy = {angles(rpy[0])}\nto = {vec(b)}\n'
                        f'to_rpy = {angles(rpy[1])}\nprofile = "quintic"\nduration = 2.0')
         sols = [ik_solve(robot, homogeneous(rpy_to_matrix(r), p)) for p, r in zip(points, rpy, strict=True)]
-        if all(q is not None for q in sols):
-            motions.append(f'name = "pose to pose"\nkind = "joint"\nfrom_q = {joints(sols[0])}\n'
-                           f'to_q = {joints(sols[1])}\nprofile = "quintic"\nduration = 2.0')
     else:
         motions.append(f'name = "point to point"\nkind = "joint"\nfrom = {vec(a)}\nto = {vec(b)}\n'
                        'profile = "quintic"\nduration = 1.0')
+        sols = [ik_solve(robot, p) for p in points]
+    if all(q is not None for q in sols):
+        motions.append(f'name = "{"pose to pose" if rpy is not None else "point to point"}"\nkind = "joint"\n'
+                       f'from_q = {joints(sols[0])}\nto_q = {joints(sols[1])}\nprofile = "quintic"\n'
+                       f'duration = {"2.0" if rpy is not None else "1.0"}')
     title = f"{robot.name}: kinematics, trajectory and dynamics"
+    sweep = sweep_to(robot)
+    third = _DEG_WORDS["third"] if deg else _RAD_WORDS["third"]
+    what = (f"{third} each" if all(robot.revolute) and all(abs(x - math.pi / 3) < 1e-12 for x in sweep) else
+            f"{third} on a revolute joint (within its limits), half a prismatic one's travel")
+    sizing = _sizing_comment(robot)
     for motion in [*motions, None]:
+        if motion is None and not none_ok:
+            return None
         body = (f"[[motion]]\n{motion}\n" if motion is not None else
                 "# [[motion]]: none of this arm's simple motions between the IK points could be planned; add yours\n")
         text = _ROBOT_TEMPLATE.format(name=robot.name, title=_toml_str(title), head=head, table=table,
-                                      sweep=joints([math.pi / 3] * n), ik="\n".join(ik), motion=body,
+                                      sweep=joints(sweep), sweepwhat=what, ik="\n".join(ik), motion=body,
+                                      ikwhy=ikwhy, sizing=sizing,
                                       **(_DEG_WORDS if deg else _RAD_WORDS),
                                       sections="[" + ", ".join(f'"{k}"' for k in SECTIONS) + "]",
                                       ikwhat="these tool poses (every solution of each)" if rpy is not None else
@@ -182,7 +267,25 @@ def robot_study_template(robot: Robot, ref: str, tip: str | None = None, folder=
             return text
         except KinedynError:  # this candidate motion cannot be planned: the next
             continue
-    return text
+    return None
+
+
+def _sizing_comment(robot) -> str:
+    """For an arm with prismatic joints: the commented ``[[sizing.transmission]]`` each needs to be sized."""
+    sliders = [i + 1 for i, r in enumerate(robot.revolute) if not r]
+    if not sliders:
+        return ""
+    tables = "\n".join(f"# [[sizing.transmission]]\n# joint = {j}\n# lead = 0.02               # m per revolution "
+                        "of a ball or lead screw; or radius = 0.015 (m) of a belt\n"
+                        "#                           # pulley or rack pinion\n# efficiency = 0.9\n"
+                        "# inertia = 0.0             # kg m^2, the screw shaft (pulley, pinion) about its axis"
+                        for j in sliders)
+    joints = ", ".join(map(str, sliders))
+    many = len(sliders) > 1
+    return (f"\n# Motor sizing (kinedyn size, the report's \"Motor selection\"): joint{'s' if many else ''} "
+            f"{joints} slide{'' if many else 's'}; a motor drives a slider\n"
+            "# through a screw or a belt pulley / rack pinion. Give yours (docs/sizing.md), else it is not sized:\n"
+            f"{tables}\n")
 
 
 def degrees_text(x: float) -> str:
@@ -226,12 +329,11 @@ dt = 0.01                 # s, sampling step of every motion
 
 # Section 2: forward kinematics, the animated sweep q(t) = sweep_to * t / duration from q = 0.
 [fk]
-sweep_to = {sweep}   # {third} each
+sweep_to = {sweep}   # {sweepwhat}
 duration = 1.0
 
 # Section 3: inverse kinematics of {ikwhat},
-# chosen for this arm: in front of it (the side it reaches to at q = 0), the tool pointing down on an
-# arm of 6 joints or more. Put yours here.
+# {ikwhy}
 [ik]
 {ik}
 
@@ -244,7 +346,7 @@ duration = 1.0
 # ({au}): one angle, or [start, end]. A joint motion takes rpy (and to_rpy) too, on an arm of 4 joints
 # or more: tool poses at from and to, solved by the pose IK; and near = true to pick each hand point's
 # solution by nearness (the first nearest the rest pose) instead of the default branch.
-{motion}
+{motion}{sizing}
 [sections]
 include = {sections}
 
