@@ -6,20 +6,23 @@ parallel, opposite or collinear to the one before, or meets it (at a right angle
 revolute, continuous or prismatic with axes along any direction (not unit, negative), every joint
 origin has a random rpy, fixed joints with their own masses sit between moving ones, the tool link
 carries a mass, every inertial is off its link's origin and turned (rpy). The imported arm's link frames,
-tool, rnea, M(q), g(q), C(q, qd) qd, forward dynamics and a simulated motion all equal Pinocchio's
-(rnea, crba, computeGeneralizedGravity, nonLinearEffects, aba, and an integration of aba done here),
-to 1e-10 (the simulation to its integrator's tolerance); and kinedyn's URDF export of the imported arm
-read by Pinocchio gives the same dynamics again.
+tool, the tool's Jacobian and its rate, the energies, rnea, M(q), g(q), C(q, qd) qd, forward dynamics,
+a simulated motion and a tool wrench all equal Pinocchio's (frame Jacobians, energies, rnea, crba,
+computeGeneralizedGravity, nonLinearEffects, aba and an integration of aba done here, rnea with the
+wrench's reaction as an external force) to 1e-10 (the simulation to its integrator's tolerance); and
+kinedyn's URDF export of the imported arm, read by Pinocchio, gives the same dynamics again.
 """
 
 from __future__ import annotations
 
+import json
 import warnings
 
 import numpy as np
 import pinocchio as pin
 import pytest
 from audit_arms import friction
+from cli_run import cli
 from robots import pin_q
 from scipy.integrate import solve_ivp
 from scipy.spatial.transform import Rotation
@@ -27,6 +30,7 @@ from scipy.spatial.transform import Rotation
 import kinedyn as kd
 from kinedyn.io.urdf import to_urdf
 from kinedyn.io.urdf_read import robot_from_urdf
+from kinedyn.kinematics.differential import jacobian_dot
 
 TOL = 1e-10
 RELATIONS = ("random", "parallel", "opposite", "collinear", "meets", "meets at right angles", "axis")
@@ -133,6 +137,10 @@ def random_urdf(rng, n, relations=None):
     return "\n".join(['<?xml version="1.0"?>', '<robot name="fuzz">', *links, *joints, "</robot>"])
 
 
+def nums(x):
+    return [repr(float(v)) for v in x]
+
+
 def states(rng, robot, count):
     span = np.where(robot.revolute, 3.0, 0.5)
     q = rng.uniform(-1, 1, (count, robot.dof)) * span
@@ -146,6 +154,9 @@ def assert_dynamics_equal_pinocchio(robot, model, rng, count=8, link_poses=None)
     M, g = kd.mass_matrix(robot, q), kd.gravity_torque(robot, q)
     Cqd = np.einsum("sij,sj->si", kd.coriolis_matrix(robot, q, qd), qd)
     tool = kd.fk(robot, q)
+    J, Jd = kd.jacobian(robot, q), jacobian_dot(robot, q, qd)
+    kinetic, potential = kd.kinetic_energy(robot, q, qd), kd.potential_energy(robot, q)
+    pin_potential = []
     applied = rng.normal(size=q.shape) * 5
     qdd_fd = kd.forward_dynamics(robot, q, qd, applied)
     poses = link_poses(q) if link_poses else {}
@@ -157,6 +168,16 @@ def assert_dynamics_equal_pinocchio(robot, model, rng, count=8, link_poses=None)
                                        rtol=0, atol=TOL, err_msg=name)
         np.testing.assert_allclose(tool[s], data.oMf[model.getFrameId("tool0", pin.FrameType.BODY)].homogeneous,
                                    rtol=0, atol=TOL)
+        # the tool point's Jacobian and its rate, world axes (Pinocchio's LOCAL_WORLD_ALIGNED)
+        tool0 = model.getFrameId("tool0", pin.FrameType.BODY)
+        pin.computeJointJacobiansTimeVariation(model, data, qp, qd[s])
+        np.testing.assert_allclose(J[s], pin.getFrameJacobian(model, data, tool0, pin.LOCAL_WORLD_ALIGNED)
+                                   .reshape(6, -1), rtol=0, atol=TOL)
+        np.testing.assert_allclose(Jd[s], pin.getFrameJacobianTimeVariation(model, data, tool0,
+                                                                            pin.LOCAL_WORLD_ALIGNED).reshape(6, -1),
+                                   rtol=0, atol=TOL)
+        assert kinetic[s] == pytest.approx(pin.computeKineticEnergy(model, data, qp, qd[s]), abs=TOL)
+        pin_potential.append(pin.computePotentialEnergy(model, data, qp))
         np.testing.assert_allclose(tau[s], pin.rnea(model, data, qp, qd[s], qdd[s]), rtol=0, atol=TOL)
         Mp = pin.crba(model, data, qp)
         Mp = np.triu(Mp) + np.triu(Mp, 1).T
@@ -167,6 +188,8 @@ def assert_dynamics_equal_pinocchio(robot, model, rng, count=8, link_poses=None)
         # aba has no friction: the torque that reaches the links is applied - friction
         expected = pin.aba(model, data, qp, qd[s], applied[s] - friction(robot, qd[s]))
         np.testing.assert_allclose(qdd_fd[s], expected, rtol=0, atol=1e-9 * max(1.0, np.max(np.abs(expected))))
+    # the potential energies differ by one constant (their zero levels)
+    assert np.ptp(potential - np.array(pin_potential)) < TOL
 
 
 @pytest.mark.parametrize("seed", range(6))
@@ -236,3 +259,46 @@ def test_a_simulated_motion_is_pinocchios_aba_integrated():
     np.testing.assert_allclose(res.qd, ref.y[robot.dof:].T, rtol=0, atol=1e-7)
     # the samples' accelerations and torques are the equation of motion at those samples
     np.testing.assert_allclose(kd.rnea(robot, res.q, res.qd, res.qdd), res.tau, rtol=0, atol=1e-9)
+
+
+def pin_tau_with_tool_wrench(model, data, qp, qd, qdd, wrench):
+    """Pinocchio's rnea with the reaction of the wrench [f; m] (world frame, moment about the tool point)
+    that the tool exerts on its environment: -f, -m on the tool link, given to its joint as a local force."""
+    pin.framesForwardKinematics(model, data, qp)
+    p = data.oMf[model.getFrameId("tool0", pin.FrameType.BODY)].translation
+    f, m = -wrench[:3], -wrench[3:]
+    on_body = pin.Force(f, m + np.cross(p, f))  # about the world origin
+    fext = [pin.Force.Zero() for _ in range(model.njoints)]
+    last = model.njoints - 1
+    fext[last] = data.oMi[last].actInv(on_body)
+    return pin.rnea(model, data, qp, qd, qdd, fext)
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_a_tool_wrench_on_a_urdf_arm_is_pinocchios_external_force(seed, tmp_path, capsys):
+    """rnea's f_tip, and ``kinedyn dynamics --f-tip`` on the file, against Pinocchio with the reaction on
+    the tool link (the tool sits on fixed links past the last joint, with turned frames)."""
+    rng = np.random.default_rng(7300 + seed)
+    text = random_urdf(rng, int(rng.integers(2, 7)))
+    robot = robot_from_urdf(text).robot
+    model = pin.buildModelFromXML(text)
+    data = model.createData()
+    q, qd, qdd = states(rng, robot, 5)
+    wrench = rng.normal(size=(5, 6)) * [10, 10, 10, 1, 1, 1]
+    tau = kd.rnea(robot, q, qd, qdd, f_tip=wrench) - friction(robot, qd)
+    for s in range(5):
+        expected = pin_tau_with_tool_wrench(model, data, pin_q(model, q[s]), qd[s], qdd[s], wrench[s])
+        np.testing.assert_allclose(tau[s], expected, rtol=0, atol=TOL)
+    path = tmp_path / "arm.urdf"
+    path.write_text(text)
+    code, out, err = cli(capsys, "dynamics", "--robot", path, "--rad", "--q", *nums(q[0]), "--qd", *nums(qd[0]),
+                         "--qdd", *nums(qdd[0]), "--f-tip", *nums(wrench[0]), "--json")
+    assert code == 0, err
+    d = json.loads(out)
+    expected = pin_tau_with_tool_wrench(model, data, pin_q(model, q[0]), qd[0], qdd[0], wrench[0])
+    np.testing.assert_allclose(np.array(d["tau"]) - friction(robot, qd[0]), expected, rtol=0, atol=TOL)
+    pin.framesForwardKinematics(model, data, pin_q(model, q[0]))
+    M = pin.crba(model, data, pin_q(model, q[0]))
+    np.testing.assert_allclose(d["M"], np.triu(M) + np.triu(M, 1).T, rtol=0, atol=TOL)
+    np.testing.assert_allclose(d["g"], pin.computeGeneralizedGravity(model, data, pin_q(model, q[0])), rtol=0,
+                               atol=TOL)
