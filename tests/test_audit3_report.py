@@ -1,0 +1,291 @@
+"""Audit 3: the numbers of the report's own study (``kinedyn analyze`` with no study file: the RRR arm,
+L = (1, 3, 3), 0.05 kg isotropic rods, a rest-to-rest cubic of 1 s from (1.3, 1.3, 1.3) to (2, 2.5, 2.5)),
+recomputed from scratch: the hand from the closed form of DESIGN.md section 5 and from DH matrices written
+here, the four IK solutions from the formulas of erratum 5, the cubic from its formula, and the
+torques from a Lagrangian derived here with sympy from the rods' energies (no kinedyn code in it). Each
+erratum the report claims (DESIGN.md section 6) is then checked to say what it says, and the report's
+results (``data/results.json``: the record ``compute_study`` makes) to hold those numbers."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+import sympy as sp
+from scipy.integrate import quad
+from scipy.optimize import minimize_scalar
+
+PI = math.pi
+MASS = 0.05
+G = 9.81
+START, END = (1.3, 1.3, 1.3), (2.0, 2.5, 2.5)
+
+
+# -- the arm, written here ---------------------------------------------------------------------------
+def hand(q, L=(1.0, 3.0, 3.0)):
+    """DESIGN.md section 5: x = -c1 (L2 s2 + L3 s23), y = -s1 (...), z = L1 + L2 c2 + L3 c23."""
+    q1, q2, q3 = q
+    r = L[1] * math.sin(q2) + L[2] * math.sin(q2 + q3)
+    return np.array([-math.cos(q1) * r, -math.sin(q1) * r, L[0] + L[1] * math.cos(q2) + L[2] * math.cos(q2 + q3)])
+
+
+def mdh(alpha, a, d, theta):
+    """Craig's T = Rx(alpha) Tx(a) Rz(theta) Tz(d), written out."""
+    ca, sa, ct, st = math.cos(alpha), math.sin(alpha), math.cos(theta), math.sin(theta)
+    return np.array([[ct, -st, 0, a], [st * ca, ct * ca, -sa, -sa * d], [st * sa, ct * sa, ca, ca * d], [0, 0, 0, 1]])
+
+
+def table_hand(rows, q):
+    T = np.eye(4)
+    for (alpha, a, d, offset), qi in zip(rows, list(q) + [0.0], strict=True):
+        T = T @ mdh(alpha, a, d, qi + offset)
+    return T[:3, 3]
+
+
+def table1(L):
+    """The report's table 1 (right), with its tool row."""
+    return [(0, 0, L[0], 0), (PI / 2, 0, 0, PI / 2), (0, L[1], 0, 0), (0, L[2], 0, 0)]
+
+
+def matlab_table(L):
+    """Its MATLAB code: d = L1 on joint 2 (alpha = pi/2) instead of joint 1 (erratum 1)."""
+    return [(0, 0, 0, 0), (PI / 2, 0, L[0], PI / 2), (0, L[1], 0, 0), (0, L[2], 0, 0)]
+
+
+def wrapped(x):
+    return (np.asarray(x) + PI) % (2 * PI) - PI
+
+
+def ik(p, L=(1.0, 3.0, 3.0)):
+    """Erratum 5's formulas, both shoulders (atan2(y, x) and atan2(-y, -x), erratum 3) and both elbows."""
+    x, y, z = p
+    c3 = (x * x + y * y + (z - L[0]) ** 2 - L[1] ** 2 - L[2] ** 2) / (2 * L[1] * L[2])
+    out = []
+    for q1 in (math.atan2(y, x), math.atan2(-y, -x)):
+        for q3 in (math.acos(c3), -math.acos(c3)):
+            u, w = -(x * math.cos(q1) + y * math.sin(q1)), z - L[0]
+            q2 = math.atan2(u, w) - math.atan2(L[2] * math.sin(q3), L[1] + L[2] * math.cos(q3))
+            out.append(wrapped([q1, q2, q3]))
+    return out
+
+
+# -- the Lagrangian, derived here -----------------------------------------------------------------------
+def lagrangian_dynamics():
+    """tau(q, qd, qdd, L) and M(q, L) of the three rods by Lagrange's equations: each rod of mass m has its
+    centre mid-way between its ends (pedestal foot to top, shoulder to elbow, elbow to hand, the ends from
+    the closed form) and the isotropic inertia m L^2/12 about every axis, so its rotational energy is
+    (m L^2/24) |w|^2 with |w1|^2 = q1'^2, |w2|^2 = q1'^2 + q2'^2 (axis 2 is horizontal, at right angles
+    to axis 1) and |w3|^2 = q1'^2 + (q2' + q3')^2. d/dt dL/dqd' by the chain rule."""
+    L = sp.symbols("L1:4", positive=True)
+    q, qd, qdd = sp.symbols("q1:4"), sp.symbols("qd1:4"), sp.symbols("qdd1:4")
+    c1, s1 = sp.cos(q[0]), sp.sin(q[0])
+    shoulder = sp.Matrix([0, 0, L[0]])
+    elbow = shoulder + L[1] * sp.Matrix([-c1 * sp.sin(q[1]), -s1 * sp.sin(q[1]), sp.cos(q[1])])
+    tip = elbow + L[2] * sp.Matrix([-c1 * sp.sin(q[1] + q[2]), -s1 * sp.sin(q[1] + q[2]), sp.cos(q[1] + q[2])])
+    coms = [shoulder / 2, (shoulder + elbow) / 2, (elbow + tip) / 2]
+    w2 = [qd[0] ** 2, qd[0] ** 2 + qd[1] ** 2, qd[0] ** 2 + (qd[1] + qd[2]) ** 2]
+    T = 0
+    for k, c in enumerate(coms):
+        v = c.jacobian(q) * sp.Matrix(qd)
+        T += MASS / 2 * v.dot(v) + MASS * L[k] ** 2 / 24 * w2[k]
+    V = sum(MASS * G * c[2] for c in coms)
+    Lag = T - V
+    tau = []
+    for i in range(3):
+        p = sp.diff(Lag, qd[i])
+        dp_dt = sum(sp.diff(p, q[j]) * qd[j] + sp.diff(p, qd[j]) * qdd[j] for j in range(3))
+        tau.append(dp_dt - sp.diff(Lag, q[i]))
+    M = sp.Matrix(3, 3, lambda i, j: sp.diff(tau[i], qdd[j]))
+    tau_f = sp.lambdify((q, qd, qdd, L), tau, "numpy")
+    M_f = sp.lambdify((q, L), M, "numpy")
+
+    def tau_of(a, b, c, lengths=(1.0, 3.0, 3.0)):
+        """tau at states (..., 3)."""
+        a, b, c = np.broadcast_arrays(*(np.asarray(x, dtype=float) for x in (a, b, c)))
+        out = tau_f(np.moveaxis(a, -1, 0), np.moveaxis(b, -1, 0), np.moveaxis(c, -1, 0), lengths)
+        return np.stack([np.broadcast_to(x, a.shape[:-1]) for x in out], axis=-1)
+
+    return tau_of, lambda a, lengths=(1.0, 3.0, 3.0): np.array(M_f(a, lengths), dtype=float)
+
+
+def cubic(q0, qf, t, T=1.0):
+    """Rest-to-rest cubic q0 + 3 d (t/T)^2 - 2 d (t/T)^3 and its rates; its coefficients (a0, a1, a2, a3)."""
+    d = qf - q0
+    a2, a3 = 3 * d / T**2, -2 * d / T**3
+    t = np.asarray(t, dtype=float)[..., None]
+    return q0 + a2 * t**2 + a3 * t**3, 2 * a2 * t + 3 * a3 * t**2, 2 * a2 + 6 * a3 * t, (q0, 0 * d, a2, a3)
+
+
+@pytest.fixture(scope="module")
+def dyn():
+    return lagrangian_dynamics()
+
+
+@pytest.fixture(scope="module")
+def study():
+    """The report's study as ``kinedyn analyze`` runs it with no study file, and the record it writes."""
+    import json
+
+    from kinedyn.planning.study import default_study
+    from kinedyn.report.compute import compute_study
+    from kinedyn.report.writer import results_dict
+
+    s = default_study()
+    assert s.is_report_study
+    data = compute_study(s)
+    return json.loads(json.dumps(results_dict(s, data), allow_nan=False))
+
+
+def front_down(p):
+    """The branch the report chose: the waist toward the point (atan2(y, x)), the elbow angle positive."""
+    return ik(p)[0]
+
+
+# -- the tests ----------------------------------------------------------------------------------------------
+def test_the_closed_form_hand_is_the_dh_table_and_every_ik_answer_reaches(rng):
+    for q in rng.uniform(-PI, PI, (20, 3)):
+        np.testing.assert_allclose(table_hand(table1((1.0, 3.0, 3.0)), q), hand(q), atol=1e-12)
+    for p in (START, END, (0.0, 2.0, 3.0)):
+        sols = ik(p)
+        assert len({tuple(np.round(s, 9)) for s in sols}) == 4  # erratum 3: four, not two
+        for s in sols:
+            np.testing.assert_allclose(hand(s), p, atol=1e-12)
+
+
+def test_erratum_1_the_matlab_table_puts_the_hand_at_0_minus_1_3(study):
+    L = (1.0, 1.5, 1.5)
+    np.testing.assert_allclose(table_hand(matlab_table(L), np.zeros(3)), [0, -1, 3], atol=1e-12)
+    np.testing.assert_allclose(table_hand(table1(L), np.zeros(3)), [0, 0, 4], atol=1e-12)
+    e = study["errata"]["matlab_d_on_joint2"]
+    assert e["lengths"] == list(L)
+    np.testing.assert_allclose(e["matlab_hand"], [0, -1, 3], atol=1e-12)
+    np.testing.assert_allclose(e["hand"], [0, 0, 4], atol=1e-12)
+
+
+def test_errata_3_and_5_joint_angles_and_four_solutions(study):
+    q0, qf = front_down(START), front_down(END)
+    # the numbers erratum 5 prints
+    np.testing.assert_allclose(q0, [0.7854, -2.6642, 2.5102], atol=5e-5)
+    np.testing.assert_allclose(qf, [0.8961, -2.0733, 1.8813], atol=5e-5)
+    e = study["errata"]
+    assert e["solution_count"] == [4, 4]
+    start, end = e["theta2"]["points"]
+    for point, target, ours, report_theta2 in ((start, START, q0, PI), (end, END, qf, -PI / 2)):
+        assert point["target"] == list(target) and point["branch"] == "front-down"
+        np.testing.assert_allclose(point["q"], ours, atol=1e-12)
+        assert point["report_theta2"] == round(report_theta2, 4)
+        # the report's angles, as it prints them (4 decimals), miss the target by this much
+        report_q = [round(ours[0], 4), round(report_theta2, 4), round(ours[2], 4)]
+        assert point["report_q"] == report_q
+        np.testing.assert_allclose(point["report_hand"], hand(report_q), atol=1e-12)
+        assert point["report_miss"] == pytest.approx(np.linalg.norm(hand(report_q) - target), abs=1e-12)
+        assert point["report_miss"] > 0.8
+    # the IK tables of the report's two points: all four answers, each reaching
+    for table, target in zip(study["ik"], (START, END), strict=True):
+        got = sorted(tuple(np.round(wrapped(r["q"]), 9)) for r in table["solutions"] if r["valid"])
+        assert got == sorted(tuple(np.round(s, 9)) for s in ik(target))
+
+
+def test_erratum_4_dividing_by_c1_at_x_0(study):
+    e = study["errata"]["x_over_c1"]
+    assert e["target"] == [0.0, 2.0, 3.0] and e["r"] == 2.0
+    assert abs(e["c1"]) < 1e-15 and e["x_over_c1"] == pytest.approx(0.0, abs=1e-15)  # not r = 2
+    sols = [r["q"] for r in e["ik"]["solutions"] if r["valid"]]
+    assert len(sols) == 4
+    for q in sols:
+        np.testing.assert_allclose(hand(q), e["target"], atol=1e-12)
+
+
+def test_erratum_5_the_joint_2_cubic(study):
+    q0, qf = front_down(START), front_down(END)
+    *_, (a0, a1, a2, a3) = cubic(q0, qf, 0.0)
+    np.testing.assert_allclose([a0[1], a2[1], a3[1]], [-2.6642, 1.7726, -1.1817], atol=5e-5)
+    ours = np.array(study["errata"]["coefficients"]["ours"])
+    np.testing.assert_allclose(ours, np.column_stack([a0, a1, a2, a3]), atol=1e-12)
+    # the report's joints 1 and 3 are right (to its 4 decimals); its joint 2 is not
+    report = np.array(study["errata"]["coefficients"]["report"])
+    np.testing.assert_allclose(report[[0, 2]], ours[[0, 2]], atol=5e-5)
+    assert np.max(np.abs(report[1] - ours[1])) > 1
+
+
+def test_erratum_6_the_mass_matrix_is_the_lagrangians_symmetric_and_positive(study, dyn):
+    _, M_of = dyn
+    e = study["errata"]["mass_matrix"]
+    M = M_of(np.array(e["q"]))
+    np.testing.assert_allclose(M, M.T, atol=1e-15)
+    np.testing.assert_allclose(e["ours"], M, rtol=0, atol=1e-12)
+    assert e["asymmetry"] <= 1e-15
+    assert e["min_eig"] == pytest.approx(np.min(np.linalg.eigvalsh(M)), abs=1e-12) and e["min_eig"] > 0
+    assert e["report_M23"] != pytest.approx(e["report_M32"], abs=1e-3)  # the report's is not symmetric
+
+
+def test_the_motion_torques_and_requirements_are_the_lagrangians_along_the_cubic(study, dyn):
+    tau_of, _ = dyn
+    m = study["motions"][0]
+    q0, qf = front_down(START), front_down(END)
+    t = np.array(m["t"])
+    np.testing.assert_allclose(t, np.linspace(0, 1, 101), atol=1e-12)
+    q, qd, qdd, _ = cubic(q0, qf, t)
+    np.testing.assert_allclose(m["q"], q, atol=1e-12)
+    np.testing.assert_allclose(m["qd"], qd, atol=1e-12)
+    np.testing.assert_allclose(m["qdd"], qdd, atol=1e-12)
+    np.testing.assert_allclose(m["hand"], [hand(x) for x in q], atol=1e-12)
+    tau = tau_of(q, qd, qdd)
+    np.testing.assert_allclose(m["torque"]["total"], tau, rtol=0, atol=1e-12)
+    req = study["requirements"]
+    np.testing.assert_allclose(req["peak_torque"], np.max(np.abs(tau), axis=0), atol=1e-12)
+    np.testing.assert_allclose(req["peak_power"], np.max(np.abs(tau * qd), axis=0), atol=1e-12)
+    np.testing.assert_allclose(req["peak_speed"], np.abs(qf - q0) * 1.5, atol=1e-12)  # 1.5 d / T at t = T/2
+    trapezoid = np.sqrt(np.sum(np.diff(t)[:, None] * (tau[1:] ** 2 + tau[:-1] ** 2) / 2, axis=0))
+    np.testing.assert_allclose(req["rms_torque"], trapezoid, rtol=1e-12)
+    # against the continuous motion: the RMS integral and the peaks between the samples
+    def tau_at(s):
+        a, b, c, _ = cubic(q0, qf, s)
+        return tau_of(a, b, c)
+
+    dense = np.linspace(0, 1, 2001)
+    tau_dense = np.abs(tau_at(dense))
+    for j in range(3):
+        exact = math.sqrt(quad(lambda s, j=j: tau_at(s)[j] ** 2, 0, 1, epsabs=1e-13)[0])
+        assert req["rms_torque"][j] == pytest.approx(exact, rel=2e-4)  # the trapezoid rule at dt = 0.01 s
+        k = int(np.argmax(tau_dense[:, j]))
+        peak = -minimize_scalar(lambda s, j=j: -abs(tau_at(s)[j]), method="bounded", options={"xatol": 1e-12},
+                                bounds=(dense[max(k - 1, 0)], dense[min(k + 1, 2000)])).fun
+        assert req["peak_torque"][j] == pytest.approx(peak, rel=1e-3)
+
+
+def test_erratum_7_torques_with_the_scripts_lengths_on_the_corrected_motion(study, dyn):
+    tau_of, _ = dyn
+    q0, qf = front_down(START), front_down(END)
+    q, qd, qdd, _ = cubic(q0, qf, np.array(study["motions"][0]["t"]))
+    e = study["errata"]["torque_lengths"]
+    for key, lengths in (("peak_wrong", (1.0, 1.0, 1.0)), ("peak_right", (1.0, 3.0, 3.0))):
+        tau = tau_of(q, qd, qdd, lengths)
+        np.testing.assert_allclose(e[key], np.max(np.abs(tau), axis=0), rtol=0, atol=1e-12, err_msg=key)
+
+
+def test_erratum_8_reach_boundary_and_waist_axis(rng):
+    """|c3| > 1 is out of reach, |c3| = 1 the stretched boundary, r = 0 leaves theta1 free: the geometry
+    worked out here against what kinedyn's IK of the report's arm says."""
+    import kinedyn as kd
+
+    robot = kd.rrr()
+    p = (0.0, 5.0, 4.5)
+    reach = math.dist(p, (0, 0, 1))  # from the shoulder
+    c3 = (reach**2 - 18) / 18
+    assert c3 > 1
+    far = kd.ik(robot, p)
+    assert not far.reachable and f"out of reach by {reach - 6:.4f} m: {reach:.3f} m from the shoulder" in far.reason
+    stretched = hand((0.3, -1.1, 0.0))  # q3 = 0: c3 = 1
+    res = kd.ik(robot, stretched)
+    assert res.reachable and res.boundary and "stretched" in res.reason
+    for q in res.q:
+        np.testing.assert_allclose(hand(q), stretched, atol=1e-9)
+        assert abs(wrapped(q[2])) < 1e-6
+    top = (0.0, 0.0, 4.0)
+    res = kd.ik(robot, top)
+    assert res.reachable and res.waist_axis and "q1 is free" in res.reason
+    for q in res.q:
+        for q1 in rng.uniform(-PI, PI, 5):  # any waist angle reaches the point
+            np.testing.assert_allclose(hand((q1, q[1], q[2])), top, atol=1e-12)
