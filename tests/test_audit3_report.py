@@ -289,3 +289,87 @@ def test_erratum_8_reach_boundary_and_waist_axis(rng):
     for q in res.q:
         for q1 in rng.uniform(-PI, PI, 5):  # any waist angle reaches the point
             np.testing.assert_allclose(hand((q1, q[1], q[2])), top, atol=1e-12)
+
+
+def quintic(q0, qf, t, T=1.0):
+    d, s = qf - q0, np.asarray(t, dtype=float)[..., None] / T
+    return (q0 + d * (10 * s**3 - 15 * s**4 + 6 * s**5), d * (30 * s**2 - 60 * s**3 + 30 * s**4) / T,
+            d * (60 * s - 180 * s**2 + 120 * s**3) / T**2)
+
+
+def trapezoid(q0, qf, t, T=1.0):
+    """Cruise at 1.5 times the mean speed: blends of T/3 at a = 4.5 d / T^2."""
+    d, t = qf - q0, np.asarray(t, dtype=float)[..., None]
+    a, tb = 4.5 * d / T**2, T / 3
+    q = np.where(t < tb, q0 + a * t**2 / 2,
+                 np.where(t <= T - tb, q0 + a * tb**2 / 2 + a * tb * (t - tb), qf - a * (T - t) ** 2 / 2))
+    qd = np.where(t < tb, a * t, np.where(t <= T - tb, a * tb, a * (T - t)))
+    qdd = np.where(t < tb, a, np.where(t <= T - tb, 0 * a, -a))
+    return q, qd, qdd
+
+
+def assert_run(run, tau, t):
+    """A read-out run's peaks (with the instant of each), and RMS by the trapezoid rule, against tau (N, 3)."""
+    np.testing.assert_allclose(run["peak_torque"], np.max(np.abs(tau), axis=0), rtol=0, atol=1e-12)
+    for j in range(3):
+        k = int(np.argmin(np.abs(t - run["peak_time"][j])))
+        assert abs(t[k] - run["peak_time"][j]) < 1e-9 and abs(tau[k, j]) == pytest.approx(run["peak_torque"][j],
+                                                                                         abs=1e-12)
+    rms = np.sqrt(np.sum(np.diff(t)[:, None] * (tau[1:] ** 2 + tau[:-1] ** 2) / 2, axis=0) / (t[-1] - t[0]))
+    np.testing.assert_allclose(run["rms_torque"], rms, rtol=1e-12)
+
+
+def test_read_out_of_the_four_branches_and_three_profiles_and_holding_torques(study, dyn):
+    tau_of, _ = dyn
+    t = np.array(study["motions"][0]["t"])
+    readout = study["readout"][0]
+    # every branch: the cubic between that branch's answers at the two points
+    runs = readout["branches"]["runs"]
+    assert sorted(r["branch"] for r in runs) == ["back-down", "back-up", "front-down", "front-up"]
+    starts, ends = ik(START), ik(END)
+    for run in runs:
+        k = int(np.argmin([np.max(np.abs(wrapped(np.array(run["q0"]) - s))) for s in starts]))
+        np.testing.assert_allclose(wrapped(run["q0"]), starts[k], atol=1e-12)
+        np.testing.assert_allclose(wrapped(run["qf"]), ends[k], atol=1e-12)  # the same branch at the end
+        q0, qf = np.array(run["q0"]), np.array(run["qf"])
+        q, qd, qdd, _ = cubic(q0, qf, t)
+        assert_run(run, tau_of(q, qd, qdd), t)
+        elbow_z = 1 + 3 * np.cos(q[:, 1])  # the elbow's height, lowest and highest over the samples
+        np.testing.assert_allclose(run["elbow_z"], [elbow_z.min(), elbow_z.max()], atol=1e-12)
+    # the motion's own branch played with each profile
+    prof = readout["profiles"]
+    q0, qf = front_down(START), front_down(END)
+    np.testing.assert_allclose(prof["q0"], q0, atol=1e-12)
+    d = qf - q0
+    for run in prof["runs"]:
+        law = {"cubic": lambda s: cubic(q0, qf, s)[:3], "quintic": lambda s: quintic(q0, qf, s),
+               "trapezoidal": lambda s: trapezoid(q0, qf, s)}[run["profile"]]
+        assert_run(run, tau_of(*law(t)), t)
+        jump = {"cubic": (6 * d, 6 * d, 0 * d), "quintic": (0 * d, 0 * d, 0 * d),
+                "trapezoidal": (4.5 * d, 4.5 * d, 4.5 * d)}[run["profile"]]  # |q''| steps at 0, T and inside
+        for key, value in zip(("jump_start", "jump_end", "jump_inside"), jump, strict=True):
+            np.testing.assert_allclose(run[key], np.abs(value), rtol=0, atol=1e-12, err_msg=(run["profile"], key))
+        if run["profile"] == "quintic":
+            np.testing.assert_allclose(run["peak_jerk"], 60 * np.abs(d), rtol=1e-12)  # at t = 0 and T
+        else:
+            assert run["peak_jerk"] == [None] * 3  # a step in q'': no finite peak jerk
+    # the torque that holds the arm at each end: the Lagrangian's with q' = q'' = 0
+    hold = readout["holding"]
+    np.testing.assert_allclose(hold["start"], tau_of(q0, 0 * q0, 0 * q0), rtol=0, atol=1e-12)
+    np.testing.assert_allclose(hold["end"], tau_of(qf, 0 * qf, 0 * qf), rtol=0, atol=1e-12)
+
+
+def test_the_circle_runs_keep_the_hand_on_the_circle_and_their_least_manipulability(study):
+    """The report's circle (centre (1.5, 1.5, 2), radius 1, normal z, 4 s): every sample's hand is on it
+    (the closed-form hand of the sampled q), and the least manipulability is the least |det Jv|, with
+    det Jv = L2 L3 s3 (L2 s2 + L3 s23) (the waist's lever times the elbow's), over the samples."""
+    for run in study["circle"]:
+        q = np.array(run["q"])
+        h = np.array([hand(x) for x in q])
+        np.testing.assert_allclose(run["hand"], h, atol=1e-12)
+        np.testing.assert_allclose(h[:, 2], 2.0, atol=1e-9)
+        err = np.abs(np.linalg.norm(h[:, :2] - (1.5, 1.5), axis=1) - 1.0)
+        assert run["path_error"] == pytest.approx(np.max(np.abs(np.linalg.norm(h - (1.5, 1.5, 2.0), axis=1) - 1)),
+                                                  abs=1e-12) and np.max(err) < 1e-9
+        det = 3 * 3 * np.sin(q[:, 2]) * (3 * np.sin(q[:, 1]) + 3 * np.sin(q[:, 1] + q[:, 2]))
+        assert run["min_manipulability"] == pytest.approx(np.min(np.abs(det)), rel=1e-12)
