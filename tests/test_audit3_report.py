@@ -8,6 +8,7 @@ results (``data/results.json``: the record ``compute_study`` makes) to hold thos
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -18,7 +19,7 @@ from scipy.optimize import minimize_scalar
 
 PI = math.pi
 MASS = 0.05
-G = 9.81
+G_ACC = 9.81
 START, END = (1.3, 1.3, 1.3), (2.0, 2.5, 2.5)
 
 
@@ -71,34 +72,44 @@ def ik(p, L=(1.0, 3.0, 3.0)):
 
 
 # -- the Lagrangian, derived here -----------------------------------------------------------------------
-def lagrangian_dynamics():
-    """tau(q, qd, qdd, L) and M(q, L) of the three rods by Lagrange's equations: each rod of mass m has its
-    centre mid-way between its ends (pedestal foot to top, shoulder to elbow, elbow to hand, the ends from
-    the closed form) and the isotropic inertia m L^2/12 about every axis, so its rotational energy is
-    (m L^2/24) |w|^2 with |w1|^2 = q1'^2, |w2|^2 = q1'^2 + q2'^2 (axis 2 is horizontal, at right angles
-    to axis 1) and |w3|^2 = q1'^2 + (q2' + q3')^2. d/dt dL/dqd' by the chain rule."""
-    L = sp.symbols("L1:4", positive=True)
-    q, qd, qdd = sp.symbols("q1:4"), sp.symbols("qd1:4"), sp.symbols("qdd1:4")
+@functools.cache
+def symbolic_lagrangian():
+    """M(q), V(q, qd) = C(q, qd) qd and G(q) of the three rods by Lagrange's equations, as sympy expressions
+    in q, qd and the symbols L1..L3, m1..m3, g. Each rod of mass m has its centre mid-way between its ends
+    (pedestal foot to top, shoulder to elbow, elbow to hand, the ends from the closed form) and the
+    isotropic inertia m L^2/12 about every axis, so its rotational energy is (m L^2/24) |w|^2 with
+    |w1|^2 = q1'^2, |w2|^2 = q1'^2 + q2'^2 (axis 2 is horizontal, at right angles to axis 1) and
+    |w3|^2 = q1'^2 + (q2' + q3')^2. The kinetic energy is qd^T M qd / 2, so M = sum m J^T J + the
+    rotational part; V follows from the Christoffel symbols of M, G = dU/dq."""
+    L, m, g = sp.symbols("L1:4", positive=True), sp.symbols("m1:4", positive=True), sp.Symbol("g", positive=True)
+    q, qd = sp.symbols("q1:4"), sp.symbols("qd1:4")
     c1, s1 = sp.cos(q[0]), sp.sin(q[0])
     shoulder = sp.Matrix([0, 0, L[0]])
     elbow = shoulder + L[1] * sp.Matrix([-c1 * sp.sin(q[1]), -s1 * sp.sin(q[1]), sp.cos(q[1])])
     tip = elbow + L[2] * sp.Matrix([-c1 * sp.sin(q[1] + q[2]), -s1 * sp.sin(q[1] + q[2]), sp.cos(q[1] + q[2])])
     coms = [shoulder / 2, (shoulder + elbow) / 2, (elbow + tip) / 2]
-    w2 = [qd[0] ** 2, qd[0] ** 2 + qd[1] ** 2, qd[0] ** 2 + (qd[1] + qd[2]) ** 2]
-    T = 0
+    W = [sp.diag(1, 0, 0), sp.diag(1, 1, 0), sp.Matrix([[1, 0, 0], [0, 1, 1], [0, 1, 1]])]  # |w_k|^2 = qd^T W qd
+    M = sp.zeros(3, 3)
     for k, c in enumerate(coms):
-        v = c.jacobian(q) * sp.Matrix(qd)
-        T += MASS / 2 * v.dot(v) + MASS * L[k] ** 2 / 24 * w2[k]
-    V = sum(MASS * G * c[2] for c in coms)
-    Lag = T - V
-    tau = []
-    for i in range(3):
-        p = sp.diff(Lag, qd[i])
-        dp_dt = sum(sp.diff(p, q[j]) * qd[j] + sp.diff(p, qd[j]) * qdd[j] for j in range(3))
-        tau.append(dp_dt - sp.diff(Lag, q[i]))
-    M = sp.Matrix(3, 3, lambda i, j: sp.diff(tau[i], qdd[j]))
+        J = c.jacobian(q)
+        M += m[k] * (J.T * J) + m[k] * L[k] ** 2 / 12 * W[k]
+    M = M.applyfunc(sp.expand)
+    U = sum(m[k] * g * c[2] for k, c in enumerate(coms))
+    G = [sp.expand(sp.diff(U, q[i])) for i in range(3)]
+    V = [sp.expand(sum((sp.diff(M[i, j], q[k]) - sp.diff(M[j, k], q[i]) / 2) * qd[j] * qd[k]
+                       for j in range(3) for k in range(3))) for i in range(3)]
+    return M, V, G, (q, qd, L, m, g)
+
+
+def lagrangian_dynamics():
+    """tau(q, qd, qdd, L) = M qdd + V + G and M(q, L) of :func:`symbolic_lagrangian` with the report's
+    masses and g, as numpy functions of states (..., 3)."""
+    M, V, G, (q, qd, L, m, g) = symbolic_lagrangian()
+    values = {**dict.fromkeys(m, MASS), g: G_ACC}
+    qdd = sp.symbols("qdd1:4")
+    tau = [(sum(M[i, j] * qdd[j] for j in range(3)) + V[i] + G[i]).subs(values) for i in range(3)]
     tau_f = sp.lambdify((q, qd, qdd, L), tau, "numpy")
-    M_f = sp.lambdify((q, L), M, "numpy")
+    M_f = sp.lambdify((q, L), M.subs(values), "numpy")
 
     def tau_of(a, b, c, lengths=(1.0, 3.0, 3.0)):
         """tau at states (..., 3)."""
@@ -373,3 +384,43 @@ def test_the_circle_runs_keep_the_hand_on_the_circle_and_their_least_manipulabil
                                                   abs=1e-12) and np.max(err) < 1e-9
         det = 3 * 3 * np.sin(q[:, 2]) * (3 * np.sin(q[:, 1]) + 3 * np.sin(q[:, 1] + q[:, 2]))
         assert run["min_manipulability"] == pytest.approx(np.min(np.abs(det)), rel=1e-12)
+
+
+def test_the_reports_equations_of_motion_wrong_exactly_where_the_report_section_says():
+    """The original report's M, V and G (its printed state-space model, transcribed in
+    data/report_derivation.toml) read here into sympy and compared with the Lagrangian derived here at
+    random states and parameter values: the entries found wrong are the ones ``kinedyn check-derivation
+    --report`` and the errata section call wrong, 8 of 15, and its M is not symmetric."""
+    import tomllib
+
+    from kinedyn.symbolic.check import check_derivation, report_derivation_path
+
+    M, V, G, (q, qd, L, m, g) = symbolic_lagrangian()
+    names = {"L1": L[0], "L2": L[1], "L3": L[2], "m1": m[0], "m2": m[1], "m3": m[2], "g": g}
+    for i in range(3):
+        names[f"q{i + 1}"], names[f"qd{i + 1}"] = q[i], qd[i]
+        names[f"s{i + 1}"], names[f"c{i + 1}"] = sp.sin(q[i]), sp.cos(q[i])
+    names["s23"], names["c23"] = sp.sin(q[1] + q[2]), sp.cos(q[1] + q[2])
+    report = tomllib.loads(report_derivation_path().read_text())
+    right = {"M": {(i + 1, j + 1): M[i, j] for i in range(3) for j in range(3)},
+             "V": {(i + 1,): V[i] for i in range(3)}, "G": {(i + 1,): G[i] for i in range(3)}}
+    rng = np.random.default_rng(9300)
+    points = [dict(zip([*q, *qd, *L, *m, g], rng.uniform(0.3, 2.5, 13), strict=True)) for _ in range(4)]
+    wrong = set()
+    for section, entries in report.items():
+        if section not in right:
+            continue
+        for key, text in entries.items():
+            index = tuple(int(k) for k in key.split(","))
+            theirs = sp.sympify(text.replace("^", "**"), locals=names)
+            diff = sp.lambdify(list(points[0]), theirs - right[section][index])
+            if any(abs(diff(*p.values())) > 1e-9 for p in points):
+                wrong.add((section, index))
+    assert len(wrong) == 8 and ("M", (2, 3)) in wrong and ("M", (3, 2)) in wrong and ("G", (3,)) not in wrong
+    res = check_derivation(report_derivation_path())
+    assert len(res.entries) == 15
+    assert {(e.section, tuple(e.index)) for e in res.entries if not e.correct} == wrong
+    assert sum(not (e.correct and not e.units) for e in res.entries) == 8  # "8 of 15 wrong"
+    sym = next(s for s in res.structure if s.name.startswith("M symmetric"))
+    assert sym.ok is False
+    assert (M - M.T).applyfunc(sp.expand) == sp.zeros(3, 3)  # ours is
