@@ -12,12 +12,13 @@
   of the derivative polynomial) and is met by some joint (the motion is not slower than it must be).
 - Cartesian lines, arcs and pose motions: the joint velocities and accelerations they sample are the
   time derivatives of their joint positions, and the hand velocity J(q) q' is the derivative of the hand
-  position, for a 3-joint arm, a 4-axis pitch arm and 6-joint arms.
+  position (and, on 6-joint arms, of its orientation: R' R^T), for a 3-joint arm, a 4-axis pitch arm and 6-joint arms.
 """
 
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -206,7 +207,12 @@ def test_a_limit_given_is_kept_and_met(make, rng):
 
 # -- Cartesian motions ----------------------------------------------------------------------------------
 def cartesian_cases():
+    from kinedyn.kinematics.inverse_lowdof import tool_pitch
+
     rrr = kd.rrr()
+    arm4 = kd.load_robot(Path(__file__).parent / "data" / "engineer_arm.toml")  # waist + three pitch axes
+    qa, qb = np.array([0.2, 0.5, -0.8, 0.3]), np.array([0.6, 0.7, -1.1, 0.5])
+    pitch = (float(tool_pitch(arm4, qa)), float(tool_pitch(arm4, qb)))
     ur5e = kd.ur5e()
     puma = kd.puma560()
     T_ur = kd.fk(ur5e, np.array([0.3, -1.2, 1.4, -1.6, -1.5, 0.2]))
@@ -218,6 +224,8 @@ def cartesian_cases():
                                                         profile="trapezoidal"),
         "rrr arc": lambda: kd.cartesian_arc(rrr, (1.5, 1.5, 2.0), 0.4, (0.2, 0.1, 1.0), 2.0, sweep=math.pi,
                                             profile="cubic"),
+        "pitch arm line, pitch turning": lambda: kd.cartesian_line(arm4, kd.fk(arm4, qa)[:3, 3], kd.fk(arm4, qb)[:3, 3],
+                                                                  1.0, pitch=pitch),
         "ur5e pose line": lambda: kd.cartesian_line(ur5e, T_ur, T_ur_end, 1.5),
         "ur5e arc through, turning": lambda: kd.trajectory.cartesian_arc_through(
             ur5e, T_ur, (T_ur[:3, 3] + T_ur_end[:3, 3]) / 2 + (0, 0, 0.05), T_ur_end, 1.5),
@@ -238,8 +246,13 @@ def test_cartesian_joint_rates_and_hand_velocity_are_derivatives(name):
     fd_check(traj, rng, count=12, rtol=1e-5)
     t = rng.uniform(0.05, traj.duration - 0.05, 6)
     q, qd, _ = traj.sample(t)
-    v = np.einsum("sij,sj->si", kd.jacobian(robot, q)[:, :3], qd)
-    fd = (kd.fk(robot, traj(t + H))[:, :3, 3] - kd.fk(robot, traj(t - H))[:, :3, 3]) / (2 * H)
-    np.testing.assert_allclose(v, fd, rtol=0, atol=1e-6)
+    J = kd.jacobian(robot, q)
+    plus, minus, now = kd.fk(robot, traj(t + H)), kd.fk(robot, traj(t - H)), kd.fk(robot, q)
+    v = np.einsum("sij,sj->si", J[:, :3], qd)
+    np.testing.assert_allclose(v, (plus[:, :3, 3] - minus[:, :3, 3]) / (2 * H), rtol=0, atol=1e-6)
+    if robot.dof == 6:  # the tool's angular velocity: R' R^T = [w]x
+        W = np.einsum("sij,skj->sik", (plus[:, :3, :3] - minus[:, :3, :3]) / (2 * H), now[:, :3, :3])
+        w = np.stack([W[:, 2, 1] - W[:, 1, 2], W[:, 0, 2] - W[:, 2, 0], W[:, 1, 0] - W[:, 0, 1]], axis=1) / 2
+        np.testing.assert_allclose(np.einsum("sij,sj->si", J[:, 3:], qd), w, rtol=0, atol=1e-6)
     # ends at rest, exactly
     assert not np.any(traj.sample(0.0)[1]) and not np.any(traj.sample(traj.duration)[1])
