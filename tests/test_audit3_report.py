@@ -424,3 +424,37 @@ def test_the_reports_equations_of_motion_wrong_exactly_where_the_report_section_
     sym = next(s for s in res.structure if s.name.startswith("M symmetric"))
     assert sym.ok is False
     assert (M - M.T).applyfunc(sp.expand) == sp.zeros(3, 3)  # ours is
+
+
+def test_erratum_2_the_pose_the_report_section_prints_is_the_dh_product(rng):
+    """The report section's symbolic tool pose (kinedyn's symbolic_fk with the report's L1..L3) equals the
+    product of table 1's DH matrices written here: entry (2,1) holds s1 (the report printed c1), and
+    (2,4), (3,4) are the closed form's y and z (the report's signs are wrong); T01's (3,3) entry is 1."""
+    import kinedyn as kd
+    from kinedyn.symbolic import REPORT_NAMES, symbolic_fk
+
+    T, _ = symbolic_fk(kd.rrr(), REPORT_NAMES)
+    by_name = {s.name: s for s in T.free_symbols}
+    assert set(by_name) == {"q1", "q2", "q3", "L1", "L2", "L3"}
+    q = [by_name[f"q{i}"] for i in (1, 2, 3)]
+    L = [by_name[f"L{i}"] for i in (1, 2, 3)]
+
+    def mdh_sym(alpha, a, d, theta):
+        ca, sa, ct, st = sp.cos(alpha), sp.sin(alpha), sp.cos(theta), sp.sin(theta)
+        return sp.Matrix([[ct, -st, 0, a], [st * ca, ct * ca, -sa, -sa * d], [st * sa, ct * sa, ca, ca * d],
+                          [0, 0, 0, 1]])
+
+    rows = [(0, 0, L[0], q[0]), (sp.pi / 2, 0, 0, q[1] + sp.pi / 2), (0, L[1], 0, q[2]), (0, L[2], 0, 0)]
+    mats = [mdh_sym(*r) for r in rows]
+    assert mats[0][2, 2] == 1
+    ours = sp.eye(4)
+    for m_ in mats:
+        ours = ours * m_
+    f = sp.lambdify([*q, *L], T - ours)
+    for x in rng.uniform(-3, 3, (10, 6)):
+        np.testing.assert_allclose(np.array(f(*x), dtype=float), 0, atol=1e-12)
+    s1 = sp.sin(q[0])
+    reach = L[1] * sp.sin(q[1]) + L[2] * sp.sin(q[1] + q[2])
+    assert sp.simplify(T[1, 0] + s1 * sp.sin(q[1] + q[2])) == 0  # -s1 s23: s1 there, not c1
+    assert sp.simplify(T[1, 3] + s1 * reach) == 0
+    assert sp.simplify(T[2, 3] - (L[0] + L[1] * sp.cos(q[1]) + L[2] * sp.cos(q[1] + q[2]))) == 0
