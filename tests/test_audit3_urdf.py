@@ -221,7 +221,12 @@ def test_each_axis_relation_on_every_joint(k):
 def test_kinedyns_export_of_an_imported_arm_reads_the_same_in_pinocchio(seed):
     rng = np.random.default_rng(7100 + seed)
     robot = robot_from_urdf(random_urdf(rng, int(rng.integers(3, 7)))).robot
+    if seed:  # a payload on top of the file's tool mass
+        m, (a, b, c) = rng.uniform(0.2, 2.0), rng.uniform(0.05, 0.3, 3)  # a box of that mass
+        I = m / 12 * np.diag([b * b + c * c, a * a + c * c, a * a + b * b])
+        robot = robot.with_payload(m, rng.uniform(-0.1, 0.1, 3), I)
     text = to_urdf(robot)
+    assert 'name="tool0"' in text
     model = pin.buildModelFromXML(text)
     back = robot_from_urdf(text).robot
     assert_dynamics_equal_pinocchio(robot, model, rng, count=5)
