@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import functools
 import math
+import re
 
 import numpy as np
 import pytest
@@ -390,11 +391,13 @@ def test_the_reports_equations_of_motion_wrong_exactly_where_the_report_section_
     """The original report's M, V and G (its printed state-space model, transcribed in
     data/report_derivation.toml) read here into sympy and compared with the Lagrangian derived here at
     random states and parameter values: the entries found wrong are the ones ``kinedyn check-derivation
-    --report`` and the errata section call wrong, 8 of 15, and its M is not symmetric."""
+    --report`` and the errata section call wrong, 8 of 15; its M is not symmetric, not positive definite
+    where the check says (by the smallest eigenvalue it prints), and no C with dM/dt - 2C skew gives its V."""
     import tomllib
 
     from kinedyn.symbolic.check import check_derivation, report_derivation_path
 
+    rng = np.random.default_rng(9310)
     M, V, G, (q, qd, L, m, g) = symbolic_lagrangian()
     names = {"L1": L[0], "L2": L[1], "L3": L[2], "m1": m[0], "m2": m[1], "m3": m[2], "g": g}
     for i in range(3):
@@ -421,8 +424,34 @@ def test_the_reports_equations_of_motion_wrong_exactly_where_the_report_section_
     assert len(res.entries) == 15
     assert {(e.section, tuple(e.index)) for e in res.entries if not e.correct} == wrong
     assert sum(not (e.correct and not e.units) for e in res.entries) == 8  # "8 of 15 wrong"
-    sym = next(s for s in res.structure if s.name.startswith("M symmetric"))
-    assert sym.ok is False
+    checks = {c.name: c for c in res.structure}
+    assert checks["M symmetric"].ok is False
+    # "not positive definite at q = (...): smallest eigenvalue ...": the report's M there, with the study's
+    # values, has a quadratic form (its symmetric part) of that smallest eigenvalue
+    pd = checks["M positive definite"]
+    where = re.search(r"q = \(([^)]*)\): smallest eigenvalue (\S+)", pd.message)
+    assert pd.ok is False and where
+    at = [float(x) for x in where.group(1).split(",")]
+    params = [*L, *m, g]
+    study_values = (1.0, 3.0, 3.0, MASS, MASS, MASS, G_ACC)
+    theirs_M = sp.Matrix(3, 3, lambda i, j: sp.sympify(report["M"][f"{i + 1},{j + 1}"].replace("^", "**"),
+                                                       locals=names))
+    theirs_V = [sp.sympify(report["V"][str(i)].replace("^", "**"), locals=names) for i in (1, 2, 3)]
+    M_of = {"ours": sp.lambdify([q, params], M), "theirs": sp.lambdify([q, params], theirs_M)}
+    V_of = {"ours": sp.lambdify([q, qd, params], V), "theirs": sp.lambdify([q, qd, params], theirs_V)}
+    Mt = np.array(M_of["theirs"](at, study_values), dtype=float)
+    smallest = np.min(np.linalg.eigvalsh((Mt + Mt.T) / 2))
+    assert smallest < 0 and f"{smallest:.4g}" == where.group(2)
+    assert np.min(np.linalg.eigvalsh(np.array(M_of["ours"](at, study_values), dtype=float))) > 0  # ours is
+    # no C with dM/dt - 2C skew gives the report's V: qd.V = qd.(dM/dt) qd / 2 fails (ours: holds), dM/dt
+    # as a central difference along qd
+    x, v = rng.uniform(-2, 2, (2, 3))
+    for who, same in (("ours", True), ("theirs", False)):
+        Mdot = (np.array(M_of[who](x + 1e-6 * v, study_values), dtype=float)
+                - np.array(M_of[who](x - 1e-6 * v, study_values), dtype=float)) / 2e-6
+        power = v @ np.array(V_of[who](x, v, study_values), dtype=float) - v @ Mdot @ v / 2
+        assert (abs(power) < 1e-7) == same, (who, power)
+    assert checks["qd.V = qd.(dM/dt)qd/2 (dM/dt - 2C skew)"].ok is False
     assert (M - M.T).applyfunc(sp.expand) == sp.zeros(3, 3)  # ours is
 
 
