@@ -1,4 +1,5 @@
-"""Every script in examples/ runs as a user would run it, and prints what it promises."""
+"""Every script in examples/ runs as a user would run it, and prints what it promises; docs/sizing.md's
+Python blocks run. (README's tours and every command in the docs: tests/test_doc_commands.py.)"""
 
 import subprocess
 import sys
@@ -27,39 +28,6 @@ def test_example_runs(name, tmp_path):
     assert proc.returncode == 0, proc.stderr
     for text in EXPECT[name]:
         assert text in proc.stdout, (text, proc.stdout)
-
-
-def test_the_readme_python_tour_runs(tmp_path):
-    """The README's Python block, run as it is written (a newcomer pastes it)."""
-    import re
-
-    text = (EXAMPLES.parent / "README.md").read_text()
-    blocks = re.findall(r"```python\n(.*?)```", text, re.S)
-    assert blocks
-    code = "\n".join(blocks) + "\nprint(sols.q.shape, sols.branches[0], sols.reaches.any(axis=-1).all())\n"
-    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300, cwd=tmp_path)
-    assert proc.returncode == 0, proc.stderr
-    assert "(1000, 8, 6) front-up-noflip True" in proc.stdout and "front-down" in proc.stdout
-
-
-def test_the_readme_command_line_tour_runs(tmp_path):
-    """Every command of the README's command-line tour, in order, in a fresh folder, exits 0. (The two
-    `kinedyn analyze` lines are left to tests/test_report.py, which runs them as they are written.)"""
-    import shlex
-
-    text = (EXAMPLES.parent / "README.md").read_text()
-    block = text.split("### Command line", 1)[1].split("```", 2)[1]
-    commands = [line.split("#")[0].strip() for line in block.strip().splitlines()]
-    commands = [c for c in commands if c]
-    assert len(commands) > 15 and all(c.startswith("kinedyn") for c in commands)
-    for cmd in commands:
-        if cmd.startswith("kinedyn analyze"):
-            continue
-        argv = shlex.split(cmd)
-        proc = subprocess.run([sys.executable, "-m", "kinedyn", *argv[1:]], capture_output=True, text=True,
-                              timeout=120, cwd=tmp_path)
-        assert proc.returncode == 0, (cmd, proc.stderr)
-    assert (tmp_path / "line.csv").exists() and (tmp_path / "my_arm.urdf").exists()
 
 
 def test_the_sizing_doc_python_blocks_run(tmp_path):
