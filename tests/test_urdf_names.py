@@ -99,9 +99,20 @@ def kept_by_the_file(text, arm):
             link = j.find("parent").get("link")
         if ok:
             links.append(name)
-            if name in parent_of and parent_of[name].get("type") == "fixed" and name != arm.tip:
+            if name in parent_of and parent_of[name].get("type") == "fixed":
                 joints.add(parent_of[name].get("name"))
     return links, joints
+
+
+def tree(text, kept):
+    """Each kept link's URDF parent link and the name of the joint between, and whether it is fixed, read
+    from the XML: a file's tree as the export must write it again."""
+    out = {}
+    for j in ET.fromstring(text).findall("joint"):
+        child = j.find("child").get("link")
+        if child in kept:
+            out[child] = (j.find("parent").get("link"), j.get("name"), j.get("type") == "fixed")
+    return out
 
 
 @pytest.mark.parametrize("name, names, tip, root_name, tip_name", CASES)
@@ -116,12 +127,22 @@ def test_export_keeps_root_tip_link_and_joint_names_and_their_frames(rng, name, 
     assert {arm.root, arm.tip} | {lk.name for lk in robot.links} <= set(kept)
     assert sorted(fl.name for fl in robot.fixed_links) == sorted(set(kept) - {arm.root, arm.tip} -
                                                               {lk.name for lk in robot.links})
-    out = to_urdf(robot)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        out = to_urdf(robot)
+    # the links behind moving joints off the chain: said once, on export as on import
+    assert [str(w.message).split(" of ")[0] for w in caught] == (
+        [f"not exported: the link{'s' if len(robot.source.left_out) > 1 else ''} {', '.join(robot.source.left_out)}"]
+        if robot.source.left_out else [])
+    assert set(robot.source.left_out) == {el.get("name") for el in ET.fromstring(text).findall("link")} - set(kept)
     # Pinocchio reads the export with the same joints, exactly the kept links, their fixed joints' names
     exported = pin.buildModelFromXML(out)
     assert list(exported.names[1:]) == list(arm.joints)
     assert body_frames(exported) == set(kept)
-    assert fixed_joint_names(exported) - {"tool_joint"} == fixed
+    assert fixed_joint_names(exported) == fixed
+    # the file's tree: every kept link under its own parent, on its own joint (fixed links between chain
+    # links, base_link_inertia and flange, are not flattened into the joint origins)
+    assert tree(out, kept) == tree(text, kept)
     # kinedyn reads it back with the same root, tip, links and joints
     back = robot_from_urdf(out, tip=tip)
     assert (back.root, back.tip) == (arm.root, arm.tip) and back.joints == arm.joints
@@ -161,10 +182,16 @@ def test_ros_industrial_ur_frames_are_the_files_own_not_the_dh_frames(rng):
     # base_link is the file's own, fixed to the world by the file's base_joint, not kinedyn's DH frame 0
     assert re.search(r'<joint name="base_joint" type="fixed">\s*<parent link="world"/>\s*<child link="base_link"/>\s*'
                      r'<origin xyz="0 0 0" rpy="0 0 0"/>', out)
-    # the first joint's origin is the file's base_link + base_link_inertia + shoulder_pan_joint origins
-    first = re.search(r'<joint name="shoulder_pan_joint".*?<origin xyz="([^"]*)" rpy="([^"]*)"/>', out, re.S)
-    np.testing.assert_allclose([float(v) for v in first.group(1).split()], [0, 0, 0.1625], atol=1e-15)
-    np.testing.assert_allclose(np.abs([float(v) for v in first.group(2).split()]), [0, 0, np.pi], atol=1e-15)
+    # the first joint hangs from base_link_inertia at the file's own origin (xyz="0 0 0.1625" rpy="0 0 0"),
+    # and base_link_inertia from base_link on the file's joint, turned by pi; so does tool0 from flange
+    for joint, parent, xyz, rpy in [("shoulder_pan_joint", "base_link_inertia", [0, 0, 0.1625], [0, 0, 0]),
+                                    ("base_link-base_link_inertia", "base_link", [0, 0, 0], [0, 0, np.pi]),
+                                    ("flange-tool0", "flange", [0, 0, 0], [np.pi / 2, 0, np.pi / 2])]:
+        found = re.search(f'<joint name="{joint}".*?<parent link="([^"]*)"/>.*?<origin xyz="([^"]*)" rpy="([^"]*)"/>',
+                          out, re.S)
+        assert found.group(1) == parent
+        np.testing.assert_allclose([float(v) for v in found.group(2).split()], xyz, rtol=0, atol=1e-15)
+        np.testing.assert_allclose(np.abs([float(v) for v in found.group(3).split()]), rpy, rtol=0, atol=1e-15)
 
 
 def test_a_robot_without_names_is_written_as_before(rng):
@@ -192,8 +219,8 @@ def test_names_that_clash_fall_back():
     # the tool 3 m beyond c's frame is not c, and the world took "tool"
     robot = robot.replace(world_name="tool", tool_name="c", payload=None)
     assert body_frames(pin.buildModelFromXML(to_urdf(robot))) == {"tool", "a", "b", "c", "tool_2"}
-    # a tool at c's own frame under c's name is c: no tool link
-    robot = robot.replace(tool=None)
+    # a tool at c's own frame under c's name is c: no tool link (a new tool drops the name unless given)
+    robot = robot.replace(tool=None, tool_name="c")
     assert body_frames(pin.buildModelFromXML(to_urdf(robot))) == {"tool", "a", "b", "c"}
 
 
@@ -317,6 +344,7 @@ def test_random_urdf_round_trip_keeps_names_frames_and_dynamics(rng, root, tip):
         kept, fixed = kept_by_the_file(text, arm)
         assert (back.root, back.tip, back.joints) == (root, tip, arm.joints)
         assert body_frames(pin.buildModelFromXML(out)) == set(kept)
+        assert tree(out, kept) == tree(text, kept)  # the fixed links between the joints where they were
         q, qd, qdd = random_states(rng, robot, 5)
         assert_export_equals_file(pin_model(text, arm), pin.buildModelFromXML(out), kept, q, qd, qdd,
                                   robot.has_inertia)

@@ -28,9 +28,12 @@ Optional keys beyond that: per link ``theta`` (fixed angle, used by prismatic jo
 ``name`` and ``joint_name`` (the joint's own name, as a URDF file names it) and ``frame`` (the link's
 own frame in its joint frame, as a URDF link has it: an inline table of the forms of ``[tool]``,
 ``frame = {xyz = [0.0, 0.0, 0.1], rpy = [1.5707963267948966, 0.0, 0.0]}``); top-level ``world_name`` and
-``tool_name`` (the names of the world and tool frames, a URDF's root and tip links); ``[[fixed_link]]``
-tables (``name``, ``parent`` (the world, a link, the tool or a fixed link before), ``joint_name`` and the
-pose in the parent in the forms of ``[tool]``: a URDF's ``flange`` or ``ft_frame``); a ``[base]`` table (same
+``tool_name`` (the names of the world and tool frames, a URDF's root and tip links), ``tool_parent`` and
+``tool_joint_name`` (the fixed link the tool hangs from and its joint's name: a URDF's ``flange`` and
+``flange-tool0``); ``[[fixed_link]]`` tables (``name``, ``parent`` (the world, a link, the tool or a fixed
+link before), ``joint_name`` and the pose in the parent in the forms of ``[tool]``: a URDF's ``flange`` or
+``ft_frame``), and per link ``parent`` (the fixed link its joint is mounted on, UR's
+``base_link_inertia``); a ``[base]`` table (same
 forms as ``[tool]``) and a ``[payload]`` table (``mass``, ``com`` and ``inertia``, by default a point
 mass at the tool point). Unknown keys are errors. Every error is a :class:`ConfigError` with one line
 that names the file, the table and the key, e.g. ``my_arm.toml: link 2: mass must be >= 0, got -1``.
@@ -61,11 +64,11 @@ class ConfigError(InputError):
     """A robot description is invalid. The one-line message names the file, the table and the key."""
 
 
-_TOP_KEYS = ("name", "convention", "angle_unit", "gravity", "world_name", "tool_name", "link", "tool", "base",
-             "payload", "fixed_link")
+_TOP_KEYS = ("name", "convention", "angle_unit", "gravity", "world_name", "tool_name", "tool_parent",
+             "tool_joint_name", "link", "tool", "base", "payload", "fixed_link")
 _LINK_KEYS = ("alpha", "a", "d", "offset", "joint", "direction", "limits", "mass", "com", "inertia", "theta",
               "viscous", "coulomb", "motor_inertia", "gear_ratio", "velocity_limit", "effort_limit", "name",
-              "joint_name", "frame")
+              "joint_name", "frame", "parent")
 _DH_KEYS = ("alpha", "a", "theta", "d")
 _FRAME_KEYS = _DH_KEYS + ("convention", "xyz", "rpy", "matrix")
 _PAYLOAD_KEYS = ("mass", "com", "inertia")
@@ -366,7 +369,7 @@ def _robot(ctx, data, default_name) -> Robot:
     base = _frame(ctx, data["base"], "base") if "base" in data else None
     payload = _payload(ctx, data["payload"]) if "payload" in data else None
     names = {}
-    for key in ("world_name", "tool_name"):
+    for key in ("world_name", "tool_name", "tool_parent", "tool_joint_name"):
         if key in data:
             if not isinstance(data[key], str):
                 ctx.fail(None, f"{key} must be a string, got {_show(data[key])}")
@@ -449,10 +452,11 @@ def _link(ctx, i, t) -> Link:
     name = t.get("name", where)
     if not isinstance(name, str):
         ctx.fail(where, f"name must be a string, got {_show(name)}")
-    if "joint_name" in t:
-        if not isinstance(t["joint_name"], str):
-            ctx.fail(where, f"joint_name must be a string, got {_show(t['joint_name'])}")
-        kw["joint_name"] = t["joint_name"]
+    for key in ("joint_name", "parent"):
+        if key in t:
+            if not isinstance(t[key], str):
+                ctx.fail(where, f"{key} must be a string, got {_show(t[key])}")
+            kw[key] = t[key]
     if "frame" in t:  # the link's own frame (a URDF link's) in its joint frame: the forms of [tool]
         if not isinstance(t["frame"], dict):
             ctx.fail(where, f"frame must be a table (frame = {{xyz = [x, y, z], rpy = [r, p, y]}}), "

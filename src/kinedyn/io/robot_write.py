@@ -27,7 +27,7 @@ def robot_to_dict(robot: Robot) -> dict:
         raise TypeError(f"robot must be a kinedyn Robot, got {type(robot).__name__}")
     out = {"name": robot.name, "convention": robot.convention, "angle_unit": "rad",
            "gravity": [float(g) for g in robot.gravity]}
-    for key in ("world_name", "tool_name"):
+    for key in ("world_name", "tool_name", "tool_parent", "tool_joint_name"):
         if getattr(robot, key):
             out[key] = getattr(robot, key)
     links = []
@@ -54,6 +54,8 @@ def robot_to_dict(robot: Robot) -> dict:
             row["name"] = lk.name
         if lk.joint_name:
             row["joint_name"] = lk.joint_name
+        if lk.parent:
+            row["parent"] = lk.parent
         if lk.frame is not None:
             row["frame"] = _frame_to_dict(lk.frame) or {"xyz": [0.0, 0.0, 0.0]}
         links.append(row)
@@ -123,7 +125,8 @@ def robot_to_toml(robot: Robot) -> str:
     lines += ["# " + "".join(ch if ch.isprintable() else " " for ch in line.strip())
               for line in _source_lines(robot.source)] + [""]
     lines += [f"{key} = {_toml_value(data[key])}" for key in ("name", "convention", "angle_unit",
-                                                                 "gravity", "world_name", "tool_name")
+                                                                 "gravity", "world_name", "tool_name",
+                                                                 "tool_parent", "tool_joint_name")
               if key in data]
     for row in data["link"]:
         lines += ["", "[[link]]"] + [f"{k} = {_toml_value(v)}" for k, v in row.items()]

@@ -26,8 +26,11 @@ declarations and entities (so no entity expansion and no external files), and bu
 - names and frames: DH link i is named after the child link of the chain's joint i, its
   ``joint_name`` is joint i's name and its ``frame`` is that URDF link's frame in the DH frame; the
   robot's ``world_name`` and ``tool_name`` are the root and tip links, and its ``fixed_links`` the links
-  on fixed joints that are not behind a moving joint off the chain (the URDF export writes all of them
-  back, each link at its own frame);
+  on fixed joints that are not behind a moving joint off the chain; a joint whose parent is such a fixed
+  link (UR's ``base_link_inertia``) has it as its ``Link.parent``, the tool's as ``tool_parent``, with the
+  tool joint's name as ``tool_joint_name`` (the URDF export writes all of them back, each link at its own
+  frame under its own parent: the same tree); the links that are not kept (behind moving joints off the
+  chain) are named in one note and in ``robot.source.left_out``;
 - ``robot.source`` (:class:`kinedyn.model.RobotSource`): the file, the chain root to tip, whether
   the tip was given, the joint names and the notes, so the arm says where it came from.
 
@@ -434,11 +437,13 @@ def _build(rd, root_el, links, joints, root, path, tip_given) -> URDFArm:
                     rd.fail(dyn, what, f"<dynamics {key}> must be >= 0, got {v:g}")
         rev = j.kind != "prismatic"
         own = _own_frame(link_frames[j.child][1], rev)
+        before = root if k == 1 else moving[k - 2].child  # the joint's parent, when not a fixed link between
         out.append(Link(alpha=alpha, a=a, d=d, offset=theta if rev else 0.0, theta=0.0 if rev else theta,
                         joint="revolute" if rev else "prismatic", direction=directions[k - 1], limits=limits,
                         inertial=inertials[k - 1], viscous=viscous, coulomb=coulomb,
                         gear_ratio=_reduction(rd, root_el, j.name), name=j.child, joint_name=j.name,
-                        velocity_limit=rated["velocity"], effort_limit=rated["effort"], frame=own))
+                        velocity_limit=rated["velocity"], effort_limit=rated["effort"], frame=own,
+                        parent="" if j.parent == before else j.parent))
     turned = [lk.name for lk in out if lk.frame is not None]
     if turned:
         many = len(turned) > 1
@@ -463,13 +468,26 @@ def _build(rd, root_el, links, joints, root, path, tip_given) -> URDFArm:
     soft = [j.name for j in moving if j.el.find("safety_controller") is not None]
     if soft:
         rd.notes.append(f"<safety_controller> soft limits ignored (the <limit> is read): {', '.join(soft)}")
+    fixed_links = _fixed_links(root, tip, children, link_frames, out)
+    kept = {root, tip} | {lk.name for lk in out} | {fl.name for fl in fixed_links}
+    left_out = tuple(name for name in links if name not in kept)
+    if left_out:
+        many = len(left_out) > 1
+        are, their, them = ("are", "their", "them") if many else ("is", "its", "it")
+        rd.notes.append(f"not kept: the link{'s' if many else ''} {', '.join(left_out)} behind moving joints off the "
+                        f"chain {are} not among the arm's own links and fixed links ({their} mass is in the chain "
+                        f"links, as the notes above say), so the URDF export leaves {them} out")
     name = root_el.get("name") or Path(rd.source).stem
     chain = (root,) + tuple(j.child for j in path)
     source = RobotSource("urdf", file=rd.source, chain=chain, tip_given=tip_given,
-                         joints=tuple(j.name for j in moving), notes=tuple(rd.notes))
+                         joints=tuple(j.name for j in moving), notes=tuple(rd.notes), left_out=left_out)
+    # the tip on a fixed joint: the joint's name, and its parent where that is a fixed link after the last link
+    on_fixed = path[-1].kind == "fixed"
     robot = Robot(out, convention="mdh", tool=_xyz_rpy(fit.tool), base=_xyz_rpy(fit.base), name=name,
                   source=source, world_name=root, tool_name=tip,
-                  fixed_links=_fixed_links(root, tip, children, link_frames, out))
+                  fixed_links=fixed_links,
+                  tool_parent=path[-1].parent if on_fixed and path[-1].parent != moving[-1].child else "",
+                  tool_joint_name=path[-1].name if on_fixed else "")
     return URDFArm(robot=robot, joints=tuple(j.name for j in moving), root=root, tip=tip,
                    link_frames=link_frames, notes=tuple(rd.notes), source=rd.source, held=held,
                    followers={name: (moving[k - 1].child if k else root) for name, k in followers.items()})

@@ -216,6 +216,14 @@ class Link:
         itself. A revolute joint's frame has its origin on the joint axis (x = y = 0 in the joint
         frame, to 1e-9 m), as URDF puts a joint at its child link's origin. Kinematics and dynamics
         do not use it.
+    parent : str
+        The fixed link the joint is mounted on, where it is not the previous link itself (a URDF joint's
+        parent link when that is a link on a fixed joint between the previous link and this one: UR's
+        ``base_link_inertia`` under the shoulder joint): a name among the robot's ``fixed_links`` that hangs
+        (through fixed links only) from the previous link, or from the world for link 1. Kept by the URDF
+        import and written back by the URDF export (the joint's parent, its origin taken from that link)
+        and the TOML writer; "" (default): the previous link (the world for link 1). Kinematics and
+        dynamics do not use it.
     """
 
     alpha: float = 0.0
@@ -237,10 +245,14 @@ class Link:
     effort_limit: float | None = None
     joint_name: str = ""
     frame: Frame | None = None
+    parent: str = ""
 
     def __post_init__(self):
         name_text(self.name, "link name")
-        name_text(self.joint_name, f"{self.name or 'link'}: joint_name")
+        for key in ("joint_name", "parent"):
+            if not isinstance(getattr(self, key), str):
+                raise ModelError(f"{self.name or 'link'}: {key} must be a string, got {getattr(self, key)!r}")
+            name_text(getattr(self, key), f"{self.name or 'link'}: {key}")
         where = self.name or "link"
         for key in ("alpha", "a", "d", "offset", "theta", "viscous", "coulomb", "motor_inertia",
                     "gear_ratio"):
@@ -318,7 +330,7 @@ class Link:
         return (self.alpha, self.a, self.d, self.offset, self.joint, self.limits, self.inertial,
                 self.theta, self.viscous, self.coulomb, self.motor_inertia, self.gear_ratio, self.name,
                 self.coulomb_negative, self.direction, self.velocity_limit, self.effort_limit, self.joint_name,
-                self.frame)
+                self.frame, self.parent)
 
     def __eq__(self, other):
         if not isinstance(other, Link):

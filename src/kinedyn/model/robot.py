@@ -63,6 +63,18 @@ class Robot:
         Named frames fixed to the arm (a URDF's ``flange``, ``base_link_inertia``, ``ft_frame``): kept by the
         URDF import, written back by the URDF export and the TOML writer; not used by the kinematics or
         dynamics. Default: none.
+    tool_parent, tool_joint_name : str
+        Where the tool frame hangs, where it is not the last link itself (a URDF's ``tool0`` under its
+        ``flange``): a fixed link on the last link (through fixed links only); and the name of the fixed
+        joint that holds the tool (UR's ``flange-tool0``). Kept by the URDF import and written back by the
+        URDF export and the TOML writer; "" (default): the tool hangs from the last link on a joint the
+        export calls ``tool_joint``.
+
+    :meth:`replace` keeps these names true: a new tool drops ``tool_name``, ``tool_parent`` and
+    ``tool_joint_name`` (they named the file's tip link) unless given again, and the fixed links on the old
+    tool stay where they were on the arm; a new base moves the fixed links the arm stands on with it; new
+    links, as many as before, take the fixed links, the link parents and a tool named after the last link
+    with them by position.
 
     Attributes ``alpha, a, d, theta, offset`` are (n,) arrays of the DH columns, ``direction`` an
     (n,) float array of +1 and -1 (the DH joint variable is ``offset + direction * q``, see
@@ -83,6 +95,8 @@ class Robot:
     world_name: str = ""
     tool_name: str = ""
     fixed_links: tuple = ()
+    tool_parent: str = ""
+    tool_joint_name: str = ""
 
     def __post_init__(self):
         if self.convention not in CONVENTIONS:
@@ -102,7 +116,7 @@ class Robot:
         object.__setattr__(self, "base", _as_frame(self.base, "base"))
         object.__setattr__(self, "gravity", finite_array(self.gravity, (3,), "gravity"))
         object.__setattr__(self, "name", name_text(str(self.name), "name"))
-        for key in ("world_name", "tool_name"):
+        for key in ("world_name", "tool_name", "tool_parent", "tool_joint_name"):
             if not isinstance(getattr(self, key), str):
                 raise ModelError(f"{key} must be a string, got {getattr(self, key)!r}")
             name_text(getattr(self, key), key)
@@ -112,6 +126,7 @@ class Robot:
             raise ModelError(f"source must be a RobotSource, got {type(self.source).__name__}")
         object.__setattr__(self, "fixed_links", _fixed_links(self.fixed_links, named, self.world_name,
                                                            self.tool_name))
+        _check_mounts(named, self.fixed_links, self.world_name, self.tool_name, self.tool_parent)
         for key in ("alpha", "a", "d", "theta", "offset", "direction"):
             object.__setattr__(self, key, readonly([float(getattr(lk, key)) for lk in named]))
         mask = np.array([lk.is_revolute for lk in named])
@@ -191,8 +206,37 @@ class Robot:
 
     # -- new robots from this one ------------------------------------------------------------------
     def replace(self, **changes) -> Robot:
-        """A new robot with some fields changed."""
-        return dataclasses.replace(self, **changes)
+        """A new robot with some fields changed (``dataclasses.replace``), the names and frames that
+        describe what changed kept true (see the class docstring):
+
+        - a new ``tool`` (another pose) drops ``tool_name``, ``tool_parent`` and ``tool_joint_name`` unless
+          they are given too: the tool is no longer the file's tip link. Fixed links hung on the old tool
+          are hung on the last link where they were (a camera on the old ``tool0`` stays on the arm);
+        - a new ``base`` moves the fixed links the arm stands on (``links[0].parent`` and the fixed links
+          it hangs from) with the arm; the world keeps its name (the root link is the world) and what else
+          is fixed to it;
+        - new ``links``, as many as before: fixed links on a link and a ``tool_name`` that named the last
+          link follow the renamed links by position (not when ``fixed_links`` or ``tool_name`` are given);
+          each new link brings its own ``frame`` and ``parent``. With another number of links, a
+          ``tool_name`` that named the last link is dropped.
+
+        ``robot.source`` then says what was changed since the file was read (:class:`RobotSource`).
+        """
+        return dataclasses.replace(self, **_kept_true(self, changes))
+
+    def named_anchor(self, name: str) -> tuple[str, np.ndarray]:
+        """Where a named frame is fixed: ``(anchor, T)``, ``anchor`` the world's, a link's or the tool's
+        name (as :attr:`world_name`, ``Link.name``, :attr:`tool_name`, with "world" and "tool" where those
+        are ""), and T (4, 4) the frame's pose in the anchor's frame (the world frame; a link's own frame,
+        ``Link.frame``; the tool frame), through the fixed links it hangs from. ``name`` is an anchor
+        itself or a fixed link's name."""
+        fixed = {fl.name: fl for fl in self.fixed_links}
+        T = np.eye(4)
+        while name in fixed:
+            fl = fixed[name]
+            T = np.asarray(fl.frame.matrix, dtype=float) @ T
+            name = fl.parent
+        return name, T
 
     def with_payload(self, mass, com=(0.0, 0.0, 0.0), inertia=None) -> Robot:
         """A new robot carrying a payload fixed to the tool frame.
@@ -282,7 +326,23 @@ class Robot:
         out.append(f"gravity: {_fmt_vec(self.gravity)} m/s^2")
         if self.payload is not None:
             out.append(f"payload: {self.payload.mass:g} kg at {_fmt_vec(self.payload.com)} (tool frame)")
-        return out
+        return out + self.frame_name_lines()
+
+    def frame_name_lines(self) -> list[str]:
+        """The world's, the tool's and the fixed links' own names (a URDF's root, tip, ``flange``...), as
+        :meth:`summary_lines` ends with them, wrapped at 106 characters; none for a robot without them."""
+        if not (self.world_name or self.tool_name or self.fixed_links):
+            return []
+        import textwrap
+
+        tool = self.tool_name or "tool"
+        if self.tool_parent or self.tool_joint_name:
+            tool += " (" + ", ".join(([f"on {self.tool_parent}"] if self.tool_parent else []) +
+                                     ([f"joint {self.tool_joint_name}"] if self.tool_joint_name else [])) + ")"
+        text = f"named frames: world = {self.world_name or 'world'}, tool = {tool}"
+        if self.fixed_links:
+            text += f"; fixed links: {', '.join(f'{fl.name} (on {fl.parent})' for fl in self.fixed_links)}"
+        return textwrap.wrap(text, width=106, subsequent_indent="  ", break_on_hyphens=False, break_long_words=False)
 
     def __str__(self) -> str:
         conv = "modified DH (Craig)" if self.convention == "mdh" else "standard DH"
@@ -310,7 +370,8 @@ class Robot:
     # -- equality --------------------------------------------------------------------------------
     def _key(self):  # source (where it came from) is not part of what the robot is
         return (self.links, self.convention, self.tool, self.base, self.gravity.tobytes(), self.name,
-                self.payload, self.world_name, self.tool_name, self.fixed_links)
+                self.payload, self.world_name, self.tool_name, self.fixed_links, self.tool_parent,
+                self.tool_joint_name)
 
     def __eq__(self, other):
         if not isinstance(other, Robot):
@@ -341,6 +402,103 @@ def _fixed_links(fixed, links, world_name, tool_name) -> tuple:
                              "fixed link before it")
         known.add(fl.name)
     return fixed
+
+
+def _check_mounts(links, fixed, world_name, tool_name, tool_parent) -> None:
+    """Each link's ``parent`` a fixed link hanging from the link before it (the world for link 1), the
+    ``tool_parent`` one hanging from the last link, or ModelError."""
+    by_name = {fl.name: fl for fl in fixed}
+
+    def anchor(name):
+        while name in by_name:
+            name = by_name[name].parent
+        return name
+
+    world, tool = world_name or "world", tool_name or "tool"
+    for i, lk in enumerate(links):
+        if not lk.parent:
+            continue
+        before = world if i == 0 else links[i - 1].name
+        what = "the world" if i == 0 else f"link {before!r}"
+        if lk.parent not in by_name or anchor(lk.parent) != before:
+            raise ModelError(f"link {i + 1} ({lk.name}): parent {lk.parent!r} must be a fixed link on {what} "
+                             "(the joint is mounted on it)")
+    if tool_parent:
+        last = links[-1].name
+        if tool_parent not in by_name or anchor(tool_parent) != last or last == tool:
+            raise ModelError(f"tool_parent {tool_parent!r} must be a fixed link on the last link {last!r} (the tool "
+                             "hangs from it), and the tool not the last link itself")
+
+
+def _kept_true(robot, changes) -> dict:
+    """``changes`` to ``robot`` (:meth:`Robot.replace`) with the names and frames that described what they
+    change brought along: see :meth:`Robot.replace`."""
+    changes = dict(changes)
+    fixed = list(changes.get("fixed_links", robot.fixed_links))
+    replaced = []
+    if "tool" in changes and not np.array_equal(_as_frame(changes["tool"], "tool").matrix, robot.T_tool):
+        replaced.append("tool")
+        for key in ("tool_name", "tool_parent", "tool_joint_name"):
+            changes.setdefault(key, "")
+        old = robot.tool_name or "tool"
+        if "fixed_links" not in changes and old not in {lk.name for lk in robot.links}:
+            last = robot.links[-1]
+            on_tool = _tool_in_own_frame(robot)  # the old tool in the last link's own frame
+            fixed = [FixedLink(fl.name, last.name, _pose(on_tool @ fl.frame.matrix), fl.joint_name)
+                     if fl.parent == old else fl for fl in fixed]
+    if "base" in changes and not np.array_equal(_as_frame(changes["base"], "base").matrix, robot.T_world_base):
+        replaced.append("base")
+        if "fixed_links" not in changes:
+            move = _as_frame(changes["base"], "base").matrix @ np.linalg.inv(robot.T_world_base)
+            carried = set()
+            name = robot.links[0].parent
+            by_name = {fl.name: fl for fl in fixed}
+            while name in by_name:
+                carried.add(name)
+                name = by_name[name].parent
+            fixed = [FixedLink(fl.name, fl.parent, _pose(move @ fl.frame.matrix), fl.joint_name)
+                     if fl.name in carried and fl.parent == name else fl for fl in fixed]
+    if "links" in changes:
+        new = list(changes["links"])
+        if len(new) == robot.dof and all(isinstance(lk, Link) for lk in new):
+            renamed = {old.name: (lk.name or f"link {i}")
+                       for i, (old, lk) in enumerate(zip(robot.links, new, strict=True), 1)
+                       if old.name != (lk.name or f"link {i}")}
+            if renamed:
+                replaced.append("links")
+                if "fixed_links" not in changes:
+                    fixed = [dataclasses.replace(fl, parent=renamed.get(fl.parent, fl.parent)) for fl in fixed]
+                if "tool_name" not in changes and robot.tool_name == robot.links[-1].name:
+                    changes["tool_name"] = renamed.get(robot.tool_name, robot.tool_name)
+        elif len(new) != robot.dof:
+            replaced.append("links")
+            if "tool_name" not in changes and robot.tool_name == robot.links[-1].name:
+                changes["tool_name"] = ""  # it named the last link, which is another one now
+    if fixed != list(robot.fixed_links) and "fixed_links" not in changes:
+        changes["fixed_links"] = tuple(fixed)
+    source = changes.get("source", robot.source)
+    if replaced and source is not None and "source" not in changes and source.kind == "urdf":
+        changes["source"] = dataclasses.replace(source, changed=tuple(dict.fromkeys(source.changed + tuple(replaced))))
+    return changes
+
+
+def _pose(T) -> Frame:
+    """A fixed link's new pose (4, 4) as a Frame written as xyz and rpy, as the URDF import writes them."""
+    from ..transforms import matrix_to_rpy
+
+    T = np.where(np.abs(T) < 1e-15, 0.0, T)
+    return Frame.from_xyz_rpy(T[:3, 3] + 0.0, matrix_to_rpy(T[:3, :3]) + 0.0, where="fixed link")
+
+
+def _tool_in_own_frame(robot) -> np.ndarray:
+    """The tool (4, 4) in the last link's own frame (``Link.frame``, or its joint frame: the frame a fixed link
+    on the last link is given in)."""
+    from ..transforms import dh_matrix, invert
+
+    lk = robot.links[-1]
+    own = np.eye(4) if lk.frame is None else np.asarray(lk.frame.matrix, dtype=float)
+    dh = np.eye(4) if robot.convention == "mdh" else dh_matrix(lk.alpha, lk.a, 0.0, 0.0, "dh")
+    return invert(own) @ dh @ robot.T_tool
 
 
 def pi_multiple(x: float) -> str:

@@ -35,6 +35,14 @@ class RobotSource:
         URDF: the names of the chain's moving joints, base to tip (joint i is q[i - 1]).
     notes : tuple of str
         URDF: what the import left out, held or changed (meshes, joints off the chain, ...).
+    left_out : tuple of str
+        URDF: the file's links that the arm does not keep as its own (those behind moving joints off the
+        chain: held, or following a chain joint; their mass is in the chain links), which the URDF export
+        leaves out and says so (a warning).
+    changed : tuple of str
+        URDF: what :meth:`Robot.replace` changed since the file was read, among ``"tool"`` (the tool is no
+        longer the tip link), ``"base"`` (the arm was moved in the root link's frame) and ``"links"``
+        (other links, or renamed ones); :meth:`lines` says so.
     warnings : tuple of str
         URDF: what the import warned of (axes taken as parallel where angles were written short, lengths
         that look like millimetres, ...), each once, without the file name; :meth:`lines` leaves them out
@@ -50,11 +58,13 @@ class RobotSource:
     joints: tuple = ()
     notes: tuple = ()
     warnings: tuple = ()
+    changed: tuple = ()
+    left_out: tuple = ()
 
     def __post_init__(self):
         if self.kind not in KINDS:
             raise ModelError(f"source: kind must be one of {', '.join(KINDS)}, got {self.kind!r}")
-        for key in ("chain", "joints", "notes", "warnings"):
+        for key in ("chain", "joints", "notes", "warnings", "changed", "left_out"):
             object.__setattr__(self, key, tuple(str(x) for x in getattr(self, key)))
 
     @property
@@ -82,7 +92,13 @@ class RobotSource:
 
         out = textwrap.wrap(f"read from {self.file} (URDF): chain {' -> '.join(links)}", width=110,
                             subsequent_indent="    ", break_on_hyphens=False, break_long_words=False)
-        out.append(f"  root link {self.root} is the world frame; tip link {self.tip} is the tool frame ({how})")
+        moved = " (the arm has been moved in it since: Robot.replace(base=...))" if "base" in self.changed else ""
+        tool = (f"tip link {self.tip} was the tool frame ({how}) until the tool was replaced (Robot.replace(tool=...))"
+                if "tool" in self.changed else f"tip link {self.tip} is the tool frame ({how})")
+        out += textwrap.wrap(f"  root link {self.root} is the world frame{moved}; {tool}", width=110,
+                             subsequent_indent="    ", break_on_hyphens=False, break_long_words=False)
+        if "links" in self.changed:
+            out.append("  the links have been changed since (Robot.replace(links=...)): the chain above is the file's")
         for note in self.notes:
             out += textwrap.wrap(f"  note: {note}", width=110, subsequent_indent="    ", break_on_hyphens=False,
                                  break_long_words=False)
