@@ -27,6 +27,7 @@ from kinedyn.viz import (
     html_fragment,
     line_figure,
     plot_arm,
+    plot_arms_side_by_side,
     plot_joints,
     plot_power,
     plot_torques,
@@ -787,3 +788,101 @@ def test_the_workspace_of_an_arm_whose_joint_1_turns_about_minus_z_is_drawn_stan
     lo, hi = fig.axes[0].get_ylim()
     assert hi > 1.0 and lo > -0.9, (lo, hi)
     plt.close(fig)
+
+
+# -- up is up: against gravity, on a ceiling-mounted arm too -------------------------------------------
+def _puma_arm(**changes):
+    """The PUMA 560's arm (its first three joints, the tool at the wrist centre): a waist-shoulder-elbow
+    arm with a shoulder offset, standing on the floor unless ``changes`` say otherwise."""
+    p = kinedyn.puma560()
+    arm = Robot(p.links[:3], convention="dh", tool=kinedyn.Frame.from_xyz_rpy([0.0, 0.0, 0.4318]),
+                name="PUMA 560 arm", gravity=p.gravity)
+    return arm.replace(**changes) if changes else arm
+
+
+CEILING = kinedyn.Frame.from_xyz_rpy([0.0, 0.0, 2.0], [math.pi, 0.0, 0.0])
+
+
+@pytest.mark.parametrize("mount", ["floor", "ceiling", "gravity up"])
+def test_branch_figure_draws_heights_upwards_and_up_branches_above_the_line(mount):
+    """The side view's height is the world's height (against gravity: a ceiling arm hangs from its base at
+    2 m, and with gravity along +z it is -z), and an "up" label's elbow is drawn above the dashed line from
+    the shoulder to the target, a "down" one below (the ceiling arm's labels are swapped against the floor
+    arm's for the same q, tests/test_ik_label_rule.py; the picture must agree with them)."""
+    from kinedyn.viz import plot_branches
+
+    arm = {"floor": _puma_arm(), "ceiling": _puma_arm(base=CEILING),
+           "gravity up": _puma_arm(gravity=(0.0, 0.0, 9.81))}[mount]
+    up = -arm.gravity / np.linalg.norm(arm.gravity)
+    q = np.array([0.3, -0.6, 0.4])
+    target = kinedyn.fk(arm, q)[:3, 3]
+    sols = kinedyn.ik(arm, target)
+    labels = [b for b, v in zip(sols.branches, sols.valid, strict=True) if v]
+    qs = sols.q[sols.valid]
+    assert sorted(labels) == ["front-down", "front-up"]
+    fig = plot_branches(arm, qs, labels, target)
+    ax = fig.axes[0]
+    F = kinedyn.fk_frames(arm, qs)
+    shoulder = F[0, 1, :3, 3]   # standard DH: joint 2's axis point is frame 1's origin, joint 3's frame 2's
+    line = [l for l in ax.lines if l.get_label() == "shoulder to target"][0].get_xydata()
+    np.testing.assert_allclose(line[:, 1], [shoulder @ up, target @ up], rtol=0, atol=1e-12)
+    base = ax.lines[2].get_xydata()[0]  # the first link's polyline starts at the base origin
+    np.testing.assert_allclose(base[1], arm.T_world_base[:3, 3] @ up, atol=1e-12)
+    for text, label, Fk in zip(ax.texts, labels, F, strict=True):
+        assert text.get_text() == label
+        elbow = Fk[2, :3, 3]
+        np.testing.assert_allclose(text.xy[1], elbow @ up, rtol=0, atol=1e-12)  # its height, counted upwards
+        x0, y0 = line[0]
+        (x1, y1) = line[1]
+        above = text.xy[1] > y0 + (y1 - y0) * (text.xy[0] - x0) / (x1 - x0)
+        assert above == label.endswith("up"), (mount, label, text.xy, line)
+    if mount == "ceiling":  # it hangs: the base above the shoulder, above the target
+        assert base[1] > line[0, 1] > line[1, 1]
+    assert_picture(png(fig), px((5.4, 4.6)))
+
+
+def _screen_up(ax, P):
+    """The screen height of the world points P (k, 3) in a drawn 3-D Axes (display coordinates)."""
+    from mpl_toolkits.mplot3d import proj3d
+
+    x, y, _ = proj3d.proj_transform(P[:, 0], P[:, 1], P[:, 2], ax.get_proj())
+    return ax.transData.transform(np.column_stack([x, y]))[:, 1]
+
+
+def _handedness(ax):
+    """The sign of the determinant of the Axes' view of the world (its projection's linear part): the
+    same sign for two views when neither is a mirror image of the other."""
+    return np.sign(np.linalg.det(ax.get_proj()[:3, :3]))
+
+
+@pytest.mark.parametrize("gravity", [(0, 0, -9.81), (0, 0, 9.81), (-9.81, 0, 0), (0, 9.81, 0)])
+def test_3d_figures_draw_against_gravity_upwards_and_not_mirrored(gravity, tmp_path):
+    """plot_arm, plot_arms_side_by_side and the animation's frames draw the world's up (against gravity)
+    upwards on the screen: a point 1 m up from the base is above it, 1 m down below it, whatever axis
+    gravity lies along, and the view is the default one turned, never its mirror image."""
+    import matplotlib.pyplot as plt
+
+    floor = _puma_arm()
+    arm = floor.replace(gravity=gravity)
+    up = -arm.gravity / np.linalg.norm(arm.gravity)
+    q = np.array([0.3, -0.6, 0.4])
+    reference = plot_arm(floor, q).axes[0]
+    reference.figure.canvas.draw()
+    anim = animate(arm, np.linspace(q, q + 0.3, 5), frames=2)
+    save_animation(anim, tmp_path / "a.gif", dpi=30)  # its frames drawn
+    anim._kinedyn_update(1)
+    figs = [plot_arm(arm, q), plot_arms_side_by_side(arm, [q, q + 0.2]), anim._fig]
+    for fig in figs:
+        fig.canvas.draw()
+        for ax in [a for a in fig.axes if a.name == "3d"]:
+            o = arm.T_world_base[:3, 3]
+            low, mid, high = _screen_up(ax, np.stack([o - up, o, o + up]))
+            assert low < mid < high, (gravity, ax.get_title())
+            assert _handedness(ax) == _handedness(reference)
+    plt.close("all")
+    if gravity == (0, 0, 9.81):  # the camera of the interactive figure is turned the same way
+        camera = arm_figure_dict(arm, np.linspace(q, q + 0.3, 5))["layout"]["scene"]["camera"]
+        eye, cam_up = (np.array([camera[k][a] for a in "xyz"]) for k in ("eye", "up"))
+        np.testing.assert_allclose(cam_up, up, atol=1e-15)
+        np.testing.assert_allclose(eye, [1.3, 1.85, -0.85], atol=1e-15)  # the default eye turned about x
+        assert "up" not in arm_figure_dict(floor, np.linspace(q, q + 0.3, 5))["layout"]["scene"]["camera"]

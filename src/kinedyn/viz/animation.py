@@ -26,7 +26,7 @@ from ._geometry import (
     trajectory_list,
 )
 from .arm import ArmArtists, draw_base
-from .figure import new_axes_3d, new_figure, style_axes_3d
+from .figure import new_axes_3d, new_figure, style_axes_3d, world_up
 
 #: Extensions :func:`save_animation` writes.
 FORMATS = (".gif", ".mp4")
@@ -36,7 +36,7 @@ _CLEAR = 255  # the GIF palette index that shows the frame before (unchanged pix
 class _Scene:
     """One 3-D panel of an animation: the arm, its hand trail, an optional reference path."""
 
-    def __init__(self, ax, geom, trail, reference, title, limits, legend, zoom=0.96):
+    def __init__(self, ax, geom, trail, reference, title, limits, legend, zoom=0.96, up=None):
         self.geom = geom
         self.trail = trail
         draw_base(ax, self.geom, labels=legend)
@@ -48,7 +48,7 @@ class _Scene:
         if trail:
             (self.trail_line,) = ax.plot([], [], [], color=style.TRAIL_COLOR, lw=1.8, zorder=1,
                                          label="hand path" if legend else None)
-        style_axes_3d(ax, limits, zoom=zoom)
+        style_axes_3d(ax, limits, zoom=zoom, up=up)
         if title:
             ax.set_title(title)
         if legend:
@@ -85,7 +85,8 @@ def _build(robot, q_list, t, fps, trail, reference, titles, frames, figsize, tit
         for j, geom in enumerate(geoms):
             ax = new_axes_3d(fig, 1, len(q_list), j + 1)
             scenes.append(_Scene(ax, geom, trail, reference, titles[j] if titles else None,
-                                 limits, legend=(j == 0), zoom=0.96 if len(geoms) == 1 else 0.86))
+                                 limits, legend=(j == 0), zoom=0.96 if len(geoms) == 1 else 0.86,
+                                 up=world_up(robot)))
         label = fig.suptitle(_time_label(t, 0, N) if title is None else f"{title}\n"
                              f"{_time_label(t, 0, N)}", fontsize=style.TITLE_SIZE)
 

@@ -12,7 +12,7 @@ import numpy as np
 from ..errors import InputError
 from . import style
 from ._geometry import arm_geometry, cube_limits, path_array
-from .figure import _check_3d, new_axes_3d, new_figure, place_single_3d, style_axes_3d
+from .figure import _check_3d, new_axes_3d, new_figure, place_single_3d, style_axes_3d, world_up
 
 LINK_WIDTH = 5.0  # pt
 JOINT_SIZE = 8.5  # marker size, pt
@@ -97,7 +97,10 @@ def plot_arm(robot, q, ax=None, frames=True, path=None, title=None, legend=True)
     -----
     Link k (the body that moves with joint k) is drawn in ``style.link_color(k)``, joint k's dot
     in the same colour; what sits before joint 1 is the fixed base, in grey. The axes have equal
-    data ranges and a cubic box, so lengths are true in every direction. Axis labels in m.
+    data ranges and a cubic box, so lengths are true in every direction. Axis labels in m. The world
+    axis nearest "up" (against gravity) is drawn upwards (:func:`kinedyn.viz.figure.orient_up`): with
+    gravity along -z, z as usual; along +z, z downwards (and y turned with it, so the picture is not a
+    mirror image).
     """
     geom = arm_geometry(robot, q)
     path = path_array(path, "path")
@@ -127,7 +130,7 @@ def plot_arm(robot, q, ax=None, frames=True, path=None, title=None, legend=True)
             ax.plot(*path.T, color=style.TRAIL_COLOR, lw=1.8, alpha=0.95, zorder=6,
                     path_effects=[pe.Stroke(linewidth=3.4, foreground="white", alpha=0.8), pe.Normal()],
                     label="hand path" if legend else None)
-        style_axes_3d(ax, cube_limits(geom.points, path, geom.frames[-1, :, :3, 3]))
+        style_axes_3d(ax, cube_limits(geom.points, path, geom.frames[-1, :, :3, 3]), up=world_up(robot))
         if title:
             ax.set_title(title)
         if legend:
@@ -173,7 +176,7 @@ def plot_arms_side_by_side(robot, qs, titles=None, path=None, title=None):
             ax = new_axes_3d(fig, 1, len(qs), j + 1)
             plot_arm(robot, q, ax=ax, frames=False, path=path, legend=j == 0,
                      title=None if titles is None else str(titles[j]))
-            style_axes_3d(ax, limits, zoom=0.9)
+            style_axes_3d(ax, limits, zoom=0.9, up=world_up(robot))
             ax.set_position([j / len(qs), 0.0, 1.0 / len(qs), top])
         if title:
             fig.suptitle(title, fontsize=style.TITLE_SIZE)
@@ -185,7 +188,9 @@ def plot_branches(robot, qs, names, target, title=None):
     labels mean.
 
     The view is the plane through the waist axis (joint 1's) and the target: across, the distance
-    from the waist axis towards the target (behind it negative); up, the height along the waist axis.
+    from the waist axis towards the target (behind it negative); up, the height along the waist axis
+    counted upwards, as the IK labels count it (``s w1``: against gravity, so a ceiling-mounted arm hangs
+    from its base, its elbow "up" above the line).
     The dashed line runs from the shoulder (where the waist and shoulder axes meet) to the target:
     "up" and "down" say on which side of it the elbow lies.
 
@@ -216,7 +221,8 @@ def plot_branches(robot, qs, names, target, title=None):
     if len(names) != geom.count:
         raise InputError(f"names must have one name per solution ({geom.count}), got {len(names)}")
     p = np.asarray(point_array(target, "target"), dtype=float).reshape(3)
-    w1, S = np.asarray(fam.w1, dtype=float), np.asarray(fam.S, dtype=float)
+    # the waist axis turned to point up as the IK labels take it (fam.up: -1 where it points down)
+    w1, S = fam.up * np.asarray(fam.w1, dtype=float), np.asarray(fam.S, dtype=float)
     across = (p - S) - ((p - S) @ w1) * w1
     u = across / np.linalg.norm(across) if np.linalg.norm(across) > 1e-12 * max(robot.reach, 1.0) else \
         np.cross(w1, [1.0, 0.0, 0.0] if abs(w1[0]) < 0.9 else [0.0, 1.0, 0.0])
@@ -265,7 +271,7 @@ def plot_branches(robot, qs, names, target, title=None):
         ax.set_ylim(*ylim)
         ax.set_aspect("equal", adjustable="box")
         ax.set_xlabel("distance from the waist axis towards the target (m)")
-        ax.set_ylabel("height along the waist axis (m)")
+        ax.set_ylabel("height along the waist axis, up (m)")
         fig.legend(loc="outside lower center", ncols=3, fontsize=style.LEGEND_SIZE - 0.5, frameon=False)
         if title:
             ax.set_title(title)

@@ -86,12 +86,39 @@ def new_axes_3d(fig, *args):
     return ax
 
 
-def style_axes_3d(ax, limits, zoom=0.96):
-    """Equal data ranges and a cubic box (so 1 m looks the same along x, y and z), unit labels."""
+def world_up(robot) -> np.ndarray:
+    """The world's up (3,), a unit vector: against gravity, or the world's z without gravity (as the IK labels
+    and ``robot.T_world_upright`` take it)."""
+    g = np.asarray(robot.gravity, dtype=float)
+    norm = float(np.linalg.norm(g))
+    return -g / norm if norm > 0 else np.array([0.0, 0.0, 1.0])
+
+
+def orient_up(ax, up) -> None:
+    """Turn a 3-D Axes so that the world axis nearest ``up`` (3,) is drawn upwards, pointing up: z with gravity
+    along -z (the default view); with gravity along +z, z and y both reversed (a half turn about x, so the
+    picture is the arm turned over, not its mirror image); x or y upwards where gravity lies along them
+    (reversed with y, or x for y, where it points the negative way).
+    Call it after the limits are set."""
+    up = np.asarray(up, dtype=float)
+    k = int(np.argmax(np.abs(up)))
+    if k != 2:
+        ax.view_init(elev=ax.elev, azim=ax.azim, vertical_axis="xyz"[k])
+    if up[k] < 0:
+        for axis in ("xyz"[k], "x" if k == 1 else "y"):
+            lo, hi = getattr(ax, f"get_{axis}lim")()
+            getattr(ax, f"set_{axis}lim")(max(lo, hi), min(lo, hi))
+
+
+def style_axes_3d(ax, limits, zoom=0.96, up=None):
+    """Equal data ranges and a cubic box (so 1 m looks the same along x, y and z), unit labels; with ``up``
+    (3,), the world's up (:func:`world_up`), drawn upwards (:func:`orient_up`)."""
     (x0, x1), (y0, y1), (z0, z1) = limits
     ax.set_xlim(x0, x1)
     ax.set_ylim(y0, y1)
     ax.set_zlim(z0, z1)
+    if up is not None:
+        orient_up(ax, up)
     ax.set_box_aspect((1, 1, 1), zoom=zoom)
     ax.set_xlabel("x (m)", labelpad=6)
     ax.set_ylabel("y (m)", labelpad=6)

@@ -25,6 +25,7 @@ from ._geometry import (
     trajectory_array,
     trajectory_list,
 )
+from .figure import world_up
 
 LINK_WIDTH = 9  # px
 JOINT_SIZE = 7  # px (plotly 3-D marker sizes are diameters in px)
@@ -182,6 +183,24 @@ def _axis(title, lo, hi, span):
                 backgroundcolor="#F3F5F8", gridcolor="#D5D9E0", zerolinecolor="#B0B6C0")
 
 
+def _camera(up) -> dict:
+    """The scene's camera: the default view (eye at (1.3, -1.85, 0.85), z up) turned so that the world's up
+    (3,) (:func:`kinedyn.viz.figure.world_up`) is up on the screen, as the matplotlib figures draw it."""
+    z = np.array([0.0, 0.0, 1.0])
+    up = np.asarray(up, dtype=float)
+    v, c = np.cross(z, up), float(z @ up)
+    if np.linalg.norm(v) < 1e-12:  # along z: as it is, or a half turn about x
+        R = np.eye(3) if c > 0 else np.diag([1.0, -1.0, -1.0])
+    else:
+        V = np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
+        R = np.eye(3) + V + V @ V / (1.0 + c)
+    eye = R @ np.array([1.3, -1.85, 0.85])
+    if c > 1 - 1e-12:
+        return dict(eye=dict(x=1.3, y=-1.85, z=0.85))
+    return dict(eye=dict(zip("xyz", (float(e) for e in eye), strict=True)),
+                up=dict(zip("xyz", (float(u) for u in up), strict=True)))
+
+
 def _figure_dict(robot, q_list, titles, t, hand_path, title, frames, trail, height) -> dict:
     N = q_list[0].shape[0]
     if t is not None:
@@ -244,7 +263,7 @@ def _figure_dict(robot, q_list, titles, t, hand_path, title, frames, trail, heig
             xaxis=_axis("x (m)", x0, x1, span), yaxis=_axis("y (m)", y0, y1, span),
             zaxis=_axis("z (m)", z0, z1, span),
             aspectmode="manual", aspectratio=dict(x=1, y=1, z=1),
-            camera=dict(eye=dict(x=1.3, y=-1.85, z=0.85)),
+            camera=_camera(world_up(robot)),
             domain=dict(x=[j / panels, (j + 1) / panels], y=[bottom, top]))
     if titles:
         layout["annotations"] = [dict(text=name, x=(j + 0.5) / panels, y=1.0, xref="paper", yref="paper",
