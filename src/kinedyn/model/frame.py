@@ -7,11 +7,12 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..transforms import dh_matrix, matrix_to_rpy, xyz_rpy_to_matrix
+from ._keyed import Keyed, exact
 from ._validate import ModelError, finite_array, finite_float, name_text, readonly
 
 
 @dataclass(frozen=True, eq=False)
-class Frame:
+class Frame(Keyed):
     """A fixed transform (the tool or the base), remembering how it was written.
 
     Build it with :meth:`from_dh`, :meth:`from_xyz_rpy` or :meth:`from_matrix`; ``.matrix`` is
@@ -62,14 +63,8 @@ class Frame:
     def is_identity(self) -> bool:
         return bool(np.array_equal(self.matrix, np.eye(4)))
 
-    def __eq__(self, other):
-        if not isinstance(other, Frame):
-            return NotImplemented
-        return self.kind == other.kind and self.values == other.values and np.array_equal(
-            self.matrix, other.matrix)
-
-    def __hash__(self):
-        return hash((self.kind, self.values, self.matrix.tobytes()))
+    def _key(self):
+        return (self.kind, self.values, exact(self.matrix))
 
 
 def _as_frame(value, where: str) -> Frame:
@@ -81,7 +76,7 @@ def _as_frame(value, where: str) -> Frame:
 
 
 @dataclass(frozen=True, eq=False)
-class FixedLink:
+class FixedLink(Keyed):
     """A named frame fixed to the arm (a URDF link on a fixed joint: ``flange``, ``base_link_inertia``,
     ``ft_frame``, a camera frame), kept by the URDF import and written back by the URDF export and the TOML
     writer (``[[fixed_link]]``). Kinematics and dynamics do not use it (its mass, if the file gave one, is in
@@ -117,11 +112,3 @@ class FixedLink:
 
     def _key(self):
         return (self.name, self.parent, self.frame, self.joint_name)
-
-    def __eq__(self, other):
-        if not isinstance(other, FixedLink):
-            return NotImplemented
-        return self._key() == other._key()
-
-    def __hash__(self):
-        return hash(self._key())

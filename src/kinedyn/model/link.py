@@ -8,6 +8,7 @@ from dataclasses import InitVar, dataclass, field
 
 import numpy as np
 
+from ._keyed import Keyed, exact
 from ._validate import ModelError, finite_array, finite_float, name_text, readonly
 from .frame import Frame
 
@@ -45,7 +46,7 @@ def _align_x_to(direction: np.ndarray) -> np.ndarray:
 
 
 @dataclass(frozen=True, eq=False)
-class Inertial:
+class Inertial(Keyed):
     """Mass properties of one link, expressed in that link's frame.
 
     Parameters
@@ -152,23 +153,12 @@ class Inertial:
             return {"cylinder": self.radius}
         return self.inertia.tolist()
 
-    def __eq__(self, other):
-        if not isinstance(other, Inertial):
-            return NotImplemented
-        return (
-            self.mass == other.mass
-            and np.array_equal(self.com, other.com)
-            and np.array_equal(self.inertia, other.inertia)
-            and self.model == other.model
-            and self.radius == other.radius
-        )
-
-    def __hash__(self):
-        return hash((self.mass, self.com.tobytes(), self.inertia.tobytes(), self.model, self.radius))
+    def _key(self):
+        return (self.mass, exact(self.com), exact(self.inertia), self.model, self.radius)
 
 
 @dataclass(frozen=True, eq=False)
-class Link:
+class Link(Keyed):
     """One row of a DH table: the joint and the link it moves.
 
     With modified (Craig) DH, row i is ``Rx(alpha) Tx(a) Rz(theta) Tz(d)`` (alpha, a belong to the
@@ -331,14 +321,6 @@ class Link:
                 self.theta, self.viscous, self.coulomb, self.motor_inertia, self.gear_ratio, self.name,
                 self.coulomb_negative, self.direction, self.velocity_limit, self.effort_limit, self.joint_name,
                 self.frame, self.parent)
-
-    def __eq__(self, other):
-        if not isinstance(other, Link):
-            return NotImplemented
-        return self._key() == other._key()
-
-    def __hash__(self):
-        return hash(self._key())
 
 
 def wrap_angle(x):

@@ -11,6 +11,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .._checks import MAX_JOINTS
+from ._keyed import Keyed
 from ._validate import ModelError, finite_array, name_text, readonly
 from .chain import joint_frames
 from .frame import FixedLink, Frame, _as_frame
@@ -32,7 +33,7 @@ _TOOLBOX_NAMES = {
 
 
 @dataclass(frozen=True, eq=False)
-class Robot:
+class Robot(Keyed):
     """A serial arm: links base to tip, a tool frame, a base frame and gravity.
 
     Parameters
@@ -367,19 +368,11 @@ class Robot:
         where = f": kinedyn calls functions, {call} (docs/tutorial.md)" if call else ""
         raise AttributeError(f"'Robot' object has no attribute {name!r}{where}")
 
-    # -- equality --------------------------------------------------------------------------------
+    # -- equality (Keyed: == and hash by this key) -------------------------------------------------
     def _key(self):  # source (where it came from) is not part of what the robot is
         return (self.links, self.convention, self.tool, self.base, self.gravity.tobytes(), self.name,
                 self.payload, self.world_name, self.tool_name, self.fixed_links, self.tool_parent,
                 self.tool_joint_name)
-
-    def __eq__(self, other):
-        if not isinstance(other, Robot):
-            return NotImplemented
-        return self._key() == other._key()
-
-    def __hash__(self):
-        return hash(self._key())
 
 
 def _fixed_links(fixed, links, world_name, tool_name) -> tuple:
