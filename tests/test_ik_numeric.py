@@ -727,3 +727,41 @@ def test_valley_curves_traced_together_give_each_seed_maker_what_it_gets_alone()
     for a, b in zip(alone, together, strict=True):
         for x, y in zip(a, b, strict=True):
             np.testing.assert_allclose(x, y, rtol=0, atol=1e-12)
+
+
+def test_starts_continued_over_several_solve_calls_end_as_in_one_call():
+    """A round's Levenberg-Marquardt call stops after a budget of iterations and the starts still iterating
+    go on in the next call (inverse_numeric.ROUND_ITER): continued call after call, every start ends where
+    one call of max_iter iterations takes it, to the bit (end point, converged, errors), on pose and
+    position targets, with weights."""
+    from kinedyn.kinematics.inverse_lm import solve
+
+    rng = np.random.default_rng(21)
+    robot = random_robot(rng, 6, prismatic=False, inertia=False)
+    T = kd.fk(robot, rng.uniform(-PI, PI, (40, 6)))
+    starts = rng.uniform(-PI, PI, (40, 6))
+    for tR, weights in ((T[:, :3, :3], None), (T[:, :3, :3], np.array([1.0, 2.0, 1.0, 0.5, 1.0, 1.0])),
+                        (None, None)):
+        one = solve(robot, T[:, :3, 3], tR, starts, 1e-10, 100, weights)
+        q, conv = starts.copy(), np.zeros(40, bool)
+        perr, oerr = np.zeros(40), np.zeros(40)
+        rows, state, calls = np.arange(40), None, 0
+        while rows.size:
+            got = solve(robot, T[rows, :3, 3], None if tR is None else tR[rows], q[rows], 1e-10, 100, weights,
+                        budget=7, state=state)
+            run = got[4]
+            ended = np.ones(rows.size, bool)
+            ended[run.rows] = False
+            q[rows[ended]], conv[rows[ended]], perr[rows[ended]] = got[0][ended], got[1][ended], got[2][ended]
+            if tR is not None:
+                oerr[rows[ended]] = got[3][ended]
+            q[rows[run.rows]] = run.q
+            rows = rows[run.rows]
+            state = type(run)(rows=np.arange(rows.size), q=run.q, lam=run.lam, stall=run.stall, iters=run.iters)
+            calls += 1
+        assert calls > 2                                  # some starts were continued, more than once
+        np.testing.assert_array_equal(q, one[0])
+        np.testing.assert_array_equal(conv, one[1])
+        np.testing.assert_array_equal(perr, one[2])
+        if tR is not None:
+            np.testing.assert_array_equal(oerr, one[3])

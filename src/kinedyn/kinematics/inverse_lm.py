@@ -224,7 +224,28 @@ def _task_columns(robot, q, tp, Ct, L, sw, scaling: _Scaling):
     return e, perr, np.sqrt(np.einsum("in,in->n", phi, phi)), J.transpose(2, 0, 1)
 
 
-def solve(robot, target_p, target_R, q, tol: float, max_iter: int, weights=None):
+@dataclass(frozen=True, eq=False)
+class Running:
+    """Starts still iterating when a :func:`solve` call's ``budget`` ran out, to be continued by another
+    call (``state``): ``rows`` (R,) their rows in the call, their points q (R, n) (not wrapped, so that
+    the next call goes on from the same numbers), damping ``lam``, iterations in a row without gain
+    ``stall`` and iterations done ``iters`` (R,)."""
+
+    rows: np.ndarray
+    q: np.ndarray
+    lam: np.ndarray
+    stall: np.ndarray
+    iters: np.ndarray
+
+    @staticmethod
+    def fresh(M: int) -> Running:
+        """The state of M new starts (their q is the caller's)."""
+        return Running(rows=np.arange(M), q=np.zeros((M, 0)), lam=np.full(M, 1e-2), stall=np.zeros(M, np.int64),
+                       iters=np.zeros(M, np.int64))
+
+
+def solve(robot, target_p, target_R, q, tol: float, max_iter: int, weights=None, budget: int | None = None,
+          state: Running | None = None):
     """Levenberg-Marquardt from every start, each on its own target: M independent problems.
 
     Each iteration solves ``(J^T J + lambda I) dq = J^T e`` (:func:`damped_step`; J the analytic
@@ -242,10 +263,17 @@ def solve(robot, target_p, target_R, q, tol: float, max_iter: int, weights=None)
     target_p : (M, 3) ; target_R : (M, 3, 3) or None (a position target)
     q : (M, n) start configurations
 
+    With ``budget``, the call stops after that many iterations and also returns the starts still
+    iterating (:class:`Running`; their slots of q, converged and the errors are those of their current
+    points, not end points); ``state`` (:class:`Running` over all M rows, its q unused) continues starts
+    from an earlier call: their damping, stall count and iterations done (``max_iter`` counts them
+    all). A start's iterations depend on its own numbers only, so it ends the same whether it runs
+    in one call or is continued in several.
+
     Returns
     -------
     q (M, n) end points (revolute angles wrapped to (-pi, pi]), converged (M,), weighted position
-    error (M,), weighted orientation error (M,) or None.
+    error (M,), weighted orientation error (M,) or None; and with ``budget`` the :class:`Running` starts.
     """
     M, n = q.shape
     L = arm_size(robot)
@@ -278,11 +306,12 @@ def solve(robot, target_p, target_R, q, tol: float, max_iter: int, weights=None)
     a_idx = np.flatnonzero(~conv)
     aq, aH, ag, acost, aerr = q[a_idx], H[a_idx], g[a_idx], cost[a_idx], err[:, a_idx]
     atp, aCt = tp[:, a_idx], None if Ct is None else Ct[..., a_idx]
-    alam = np.full(a_idx.size, 1e-2)
-    astall = np.zeros(a_idx.size, np.int64)
-    for _ in range(max_iter):
+    state = Running.fresh(M) if state is None else state
+    alam, astall, aiter = state.lam[a_idx], state.stall[a_idx], state.iters[a_idx]
+    for _ in range(max_iter if budget is None else budget):
         if a_idx.size == 0:
             break
+        aiter = aiter + 1
         Hd = aH.copy()
         Hd.reshape(-1, n * n)[:, :: n + 1] += alam[:, None]        # J^T J + lambda I
         step = damped_step(Hd, ag)
@@ -305,18 +334,21 @@ def solve(robot, target_p, target_R, q, tol: float, max_iter: int, weights=None)
         if coerr is not None:
             np.copyto(aerr[1], coerr, where=acc)
         now = acc & cok
-        keep = ~now & (astall < STALL) & (alam < 1e12)
+        keep = ~now & (astall < STALL) & (alam < 1e12) & (aiter < max_iter)
         if not keep.all():
             out = ~keep
             done = a_idx[out]
             q[done], err[:, done], conv[done] = aq[out], aerr[:, out], now[out]
             a_idx, aq, aH, ag, acost, aerr = a_idx[keep], aq[keep], aH[keep], ag[keep], acost[keep], aerr[:, keep]
-            alam, astall, atp = alam[keep], astall[keep], atp[:, keep]
+            alam, astall, aiter, atp = alam[keep], astall[keep], aiter[keep], atp[:, keep]
             if aCt is not None:
                 aCt = aCt[..., keep]
-    q[a_idx], err[:, a_idx] = aq, aerr                 # those still iterating at max_iter
+    q[a_idx], err[:, a_idx] = aq, aerr                 # those still iterating (budget)
     wrap_revolute(q, rev)
-    return q, conv, err[0], None if oerr is None else err[1]
+    if budget is None:
+        return q, conv, err[0], None if oerr is None else err[1]
+    return q, conv, err[0], None if oerr is None else err[1], Running(rows=a_idx, q=aq, lam=alam, stall=astall,
+                                                                   iters=aiter)
 
 
 def polish(robot, tp, tR, q, tol: float, L: float, weights=None):

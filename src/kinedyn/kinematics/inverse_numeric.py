@@ -23,7 +23,7 @@ import numpy as np
 from .. import _batch
 from .._checks import finite_array
 from ..errors import InputError
-from .inverse_lm import NEAR, _task, joint_distance, polish, root_weights, solve
+from .inverse_lm import NEAR, Running, _task, joint_distance, polish, root_weights, solve
 from .inverse_valley import FOLD_SIGMA, VALLEY_SIGMA, fold_seeds_maker, trace_together, valley_seeds_maker
 
 DEDUPE = 1e-6  # solutions closer than this (rad, or fraction of the arm's size) are the same one
@@ -32,6 +32,7 @@ FLAT_RADIUS = 10.0  # distance * sigma below this many tolerances
 SEED_NEAR = 1e-3  # a family seed this near a known solution would only find it again: not run
 VALLEY = 1e-5  # an end point that stopped short with a scaled residual below this is on a valley (valley_seeds)
 VALLEY_STARTS = 6  # valley end points traced per target and round, the lowest residuals first
+ROUND_ITER = 30  # Levenberg-Marquardt iterations per round; a start still iterating goes on in the next round
 
 
 def later_starts(n_starts: int) -> int:
@@ -235,7 +236,14 @@ def search_chunk(robot, tp, tR, q0, n_starts: int, seed: int, tol: float, max_it
     target depend on its own solutions only, so a batch gives what one target at a time does.
 
     All starts of all targets of a round go through one :func:`~kinedyn.kinematics.inverse_lm.solve`
-    call (flat arrays); end points that stopped within :data:`~kinedyn.kinematics.inverse_lm.NEAR` of
+    call (flat arrays) of at most :data:`ROUND_ITER` iterations (the last round: all that are left). Most
+    starts end within it; the few still iterating (slow starts along a near-singular valley, up to
+    ``max_iter``) go on in the next round's call from where they are, with the same iterations as in one
+    call, and their end points count in the round they end in. So a round's call does not run 100
+    iterations for a handful of rows (each costs about as much as for a thousand): the next round's starts
+    run alongside them. A target whose round found nothing new while starts of it are still iterating
+    waits for them (a round with no new starts, not counted in ``rounds``) and is done if they find
+    nothing new either. End points that stopped within :data:`~kinedyn.kinematics.inverse_lm.NEAR` of
     their target without converging are polished (:func:`~kinedyn.kinematics.inverse_lm.polish`), and
     the valley curves the next round's seeds need (fold, retrace and valley seeds) are traced in one call
     (:func:`~kinedyn.kinematics.inverse_valley.trace_together`).
@@ -269,19 +277,36 @@ def search_chunk(robot, tp, tR, q0, n_starts: int, seed: int, tol: float, max_it
         sigma = np.linalg.svd(J, compute_uv=False)[:, -1]
         return joint_distance(qa, qb, rev, L) * sigma < FLAT_RADIUS * tol / L
 
+    carry_q, carry_owner = np.zeros((0, n)), np.zeros(0, int)   # starts still iterating, and their targets
+    carry = Running.fresh(0)
+    waiting = np.zeros(B, bool)         # the last round found nothing new, but starts of it are still iterating
     for r in range(max_rounds):
-        # this round's starts, grouped by target: its seeds, then random starts up to n_starts
+        # this round's starts, grouped by target: the starts still iterating, its seeds, then random starts
+        # up to n_starts (none for a target that waits for its starts still iterating)
         n_seeds = np.bincount(seed_owner, minlength=B)[active]
         fill = np.full(active.size, n_starts) if r == 0 else np.maximum(0, later_starts(n_starts) - n_seeds)
+        fill[waiting[active]] = 0
         take = np.arange(n_starts) < fill[:, None]                   # (A, n_starts)
         rand = random_starts(robot, n_starts, (seed, r), L)
-        starts = np.concatenate([seeds, np.broadcast_to(rand, (active.size, n_starts, n))[take]])
-        owner = np.concatenate([seed_owner, np.broadcast_to(active[:, None], take.shape)[take]])
+        new = seeds.shape[0] + int(take.sum())
+        starts = np.concatenate([carry_q, seeds, np.broadcast_to(rand, (active.size, n_starts, n))[take]])
+        owner = np.concatenate([carry_owner, seed_owner, np.broadcast_to(active[:, None], take.shape)[take]])
+        fresh = Running.fresh(new)
         order = np.argsort(owner, kind="stable")
         starts, owner = starts[order], owner[order]
+        state = Running(rows=order, q=starts, lam=np.concatenate([carry.lam, fresh.lam])[order],
+                        stall=np.concatenate([carry.stall, fresh.stall])[order],
+                        iters=np.concatenate([carry.iters, fresh.iters])[order])
         sizes = n_seeds + fill
-        q, conv, perr, oerr = solve(robot, tp[owner], None if tR is None else tR[owner], starts, tol, max_iter,
-                                    weights)
+        # at most ROUND_ITER iterations (the last round: all that are left); the starts still iterating go on
+        # in the next round's call, from where they are
+        q, conv, perr, oerr, carry = solve(robot, tp[owner], None if tR is None else tR[owner], starts, tol, max_iter,
+                                           weights, budget=max_iter if r == max_rounds - 1 else ROUND_ITER, state=state)
+        carry_q, carry_owner = carry.q, owner[carry.rows]
+        ended = np.ones(owner.size, bool)
+        ended[carry.rows] = False
+        q, conv, perr, owner = q[ended], conv[ended], perr[ended], owner[ended]
+        oerr = None if oerr is None else oerr[ended]
         close = np.flatnonzero(~conv & (perr / L + (0.0 if oerr is None else oerr) < NEAR))
         if close.size:
             o = owner[close]
@@ -292,7 +317,7 @@ def search_chunk(robot, tp, tR, q0, n_starts: int, seed: int, tol: float, max_it
         # best residual per target (for the reason of a target with no solution)
         cost = perr / L + (0.0 if oerr is None else oerr)
         order = np.lexsort((cost, owner))
-        first = order[np.r_[True, owner[order][1:] != owner[order][:-1]]]
+        first = order[np.r_[True, owner[order][1:] != owner[order][:-1]]] if owner.size else order
         ob = owner[first]
         better = cost[first] < best_cost[ob]
         best_cost[ob[better]] = cost[first][better]
@@ -310,11 +335,14 @@ def search_chunk(robot, tp, tR, q0, n_starts: int, seed: int, tol: float, max_it
         grow = sols.shape[1] - sig.shape[1]
         sig = np.pad(sig, ((0, 0), (0, grow)), constant_values=np.inf)
         traced = np.pad(traced, ((0, 0), (0, grow)))
-        rounds[active] += 1
+        counted = ~waiting[active]                  # a round of new starts (not only waiting)
+        rounds[active[counted]] += 1
         starts_run[active] += sizes
-        last_round[active] = sizes
+        last_round[active[counted]] = sizes[counted]
         grew = count[active] > before[active]
-        done = ~grew if r > 0 else np.zeros(active.size, bool)
+        going = np.bincount(carry_owner, minlength=B)[active] > 0
+        done = ~grew & ~going if r > 0 else np.zeros(active.size, bool)
+        waiting[active] = ~grew & going & (r > 0)
         # near a fold the solutions come in pairs: an odd number near one says a twin is missing, and
         # the valley curves of those not yet traced the whole way are traced in one more round
         kept = np.arange(sig.shape[1]) < count[active, None]
@@ -330,7 +358,7 @@ def search_chunk(robot, tp, tR, q0, n_starts: int, seed: int, tol: float, max_it
         makers = [_next_seeds(sols, before, count, active, robot, L, tp, tR, weights, sig, traced)]
         if retrace.size:
             makers.append(_trace_seeds(sols, count, retrace, sig, traced, robot, L, tp, tR, weights))
-        short = short[np.isin(owner[short], active)]
+        short = short[np.isin(owner[short], active[~waiting[active]])]
         o = owner[short]
         if short.size:
             makers.append(valley_seeds_maker(robot, q[short], tp[o], None if tR is None else tR[o], L, weights))
