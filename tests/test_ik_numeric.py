@@ -765,3 +765,30 @@ def test_starts_continued_over_several_solve_calls_end_as_in_one_call():
         np.testing.assert_array_equal(perr, one[2])
         if tR is not None:
             np.testing.assert_array_equal(oerr, one[3])
+
+
+def test_a_batch_gives_what_one_target_at_a_time_gives_with_starts_continued_over_rounds(monkeypatch):
+    """PUMA 560 poses with the elbow nearly folded, whose slow starts outlast a round's ROUND_ITER
+    iterations and go on in the next rounds' calls (some do, the test checks): the batch's answers, starts
+    and rounds are those of each target searched alone, to the bit."""
+    from kinedyn.kinematics import inverse_numeric as nu
+
+    carried = []
+    real = nu.solve
+
+    def solve(*args, **kwargs):
+        out = real(*args, **kwargs)
+        carried.append(out[4].rows.size)
+        return out
+
+    monkeypatch.setattr(nu, "solve", solve)
+    robot, q, T, closed, num = _puma_elbow_poses(np.random.default_rng(41), 3, 0.3, puma_stretched_elbow_q3() + PI,
+                                                 (-3.7, -1.7), 0)
+    assert sum(carried) > 0
+    for i in range(len(q)):
+        one = kd.ik(robot, T[i], method="numeric")
+        k = one.q.shape[-2]
+        np.testing.assert_array_equal(one.q, num.q[i, :k])
+        np.testing.assert_array_equal(one.reaches, num.reaches[i, :k])
+        assert not num.reaches[i, k:].any()
+        assert one.search.starts == num.search.starts[i] and one.search.rounds == num.search.rounds[i]
