@@ -159,11 +159,20 @@ def plan_from_args(args, robot):
         if not exc.values:
             raise
         raise exc.shown(bool(getattr(args, "deg", False))) from None
+    except planning.JointLimitError as exc:  # --from-q/--to-q/--via-q past a joint's limits: as typed, in its unit
+        raise UsageError(exc.text(bool(getattr(args, "deg", False)), _typed_name(exc, args))) from None
     except planning.PlanError as exc:  # the planner names its keyword (and the study's key), branch: as typed here
         text = str(exc)
         if not text.startswith("branch "):
             raise
         raise UsageError("--" + text.replace("leave branch out", "leave --branch out")) from None
+
+
+def _typed_name(exc, args) -> str:
+    """The option a JointLimitError's argument was typed as: --from-q, --to-q, or the k-th --via-q."""
+    if exc.key == "via_q":
+        return f"--via-q {exc.index} of {len(args.via_q or ())}" if len(args.via_q or ()) > 1 else "--via-q"
+    return {"start_q": "--from-q", "end_q": "--to-q"}.get(exc.key, exc.key)
 
 
 def check_numbers(args, robot) -> None:

@@ -189,18 +189,12 @@ def check_bound(robot, name: str, values, bound: float, deg: bool, order: int = 
 def check_limits(robot, name: str, values, deg: bool) -> None:
     """Refuse SI joint values (n,) outside the robot's joint limits (to 1e-12 relative) with one line that names the
     option and gives the limits and the value in the unit typed (``--from-q is outside joint 1's limits [-100, 100]
-    deg: q1 = 150 deg``)."""
-    import numpy as np
-
+    deg: q1 = 150 deg``): the planner's check (:func:`kinedyn.planning.points.check_within_limits`), said as typed."""
+    from ..planning.motion import JointLimitError
+    from ..planning.points import check_within_limits
     from ._common import UsageError
 
-    q = np.asarray(values, dtype=float)
-    lim = np.asarray(robot.joint_limits, dtype=float)
-    slack = 1e-12 * np.maximum(1.0, np.where(np.isfinite(lim), np.abs(lim), 0.0))
-    out = np.flatnonzero((q < lim[:, 0] - slack[:, 0]) | (q > lim[:, 1] + slack[:, 1]))
-    if out.size:
-        i = int(out[0])
-        k = 180.0 / math.pi if deg and robot.revolute[i] else 1.0
-        unit = ("deg" if deg else "rad") if robot.revolute[i] else "m"
-        raise UsageError(f"{name} is outside joint {i + 1}'s limits [{lim[i, 0] * k:.6g}, {lim[i, 1] * k:.6g}] {unit}: "
-                         f"q{i + 1} = {q[i] * k:.6g} {unit}")
+    try:
+        check_within_limits(robot, values, name)
+    except JointLimitError as exc:
+        raise UsageError(exc.text(deg)) from None

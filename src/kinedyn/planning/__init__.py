@@ -29,7 +29,7 @@ from .compare import (
     holding_torque,
 )
 from .joint_space import plan
-from .motion import PROFILES, Plan, PlanError, Waypoint
+from .motion import PROFILES, JointLimitError, Plan, PlanError, Waypoint
 from .points import check_branch, check_pitch, solve_position
 from .study import (
     REPORT_COEFFS,
@@ -53,6 +53,7 @@ __all__ = [
     "BranchComparison",
     "BranchRun",
     "Holding",
+    "JointLimitError",
     "MotionComparison",
     "ProfileComparison",
     "ProfileRun",

@@ -9,10 +9,19 @@ import math
 
 import numpy as np
 
+from ..trajectory.cartesian.errors import JointValue
 from .branch import GIVEN_REASON, REST_REASON, choose_branch, rest_pose
 from .checks import motion_warnings
 from .motion import PROFILES, Plan, PlanError, Waypoint
-from .points import alias_list, check_branch, check_duration, check_joints, check_limits, solve_position
+from .points import (
+    alias_list,
+    check_branch,
+    check_duration,
+    check_joints,
+    check_limits,
+    check_within_limits,
+    solve_position,
+)
 
 #: How a numerically continued path's joints are chosen (``Plan.branch_reason``): non-redundant arms ...
 NUMERIC_REASON = ("the start's solution nearest the rest pose (q = 0 within the joint limits), continued along the "
@@ -85,13 +94,7 @@ def _start_at(robot, start, start_q, branch, pitch):
     q = check_joints(robot, start_q, "start_q")
     if branch is not None:
         raise PlanError("give branch or start_q (whose branch the line keeps), not both")
-    lim = np.asarray(robot.joint_limits, dtype=float)
-    slack = 1e-12 * np.maximum(1.0, np.where(np.isfinite(lim), np.abs(lim), 0.0))
-    out = np.flatnonzero((q < lim[:, 0] - slack[:, 0]) | (q > lim[:, 1] + slack[:, 1]))
-    if out.size:
-        i = int(out[0])
-        raise PlanError(f"start_q is outside joint {i + 1}'s limits [{lim[i, 0]:.6g}, {lim[i, 1]:.6g}]: "
-                        f"q{i + 1} = {q[i]:.6g}")
+    check_within_limits(robot, q, "start_q")
     F = fk(robot, q)
     pose = orientation_arm(robot)
     how = ("redundant" if robot.dof > 6 else "numeric") if numeric_path_arm(robot) else "branch"
@@ -107,8 +110,9 @@ def _start_at(robot, start, start_q, branch, pitch):
         turn = float(np.arctan2(0.5 * np.linalg.norm(skew), 0.5 * (np.trace(E) - 1)))
     if miss > 1e-6 or turn > 1e-6:
         at = ", ".join(f"{x:.6g}" for x in F[:3, 3])
-        raise PlanError(f"start_q puts the tool at ({at}) m, {miss:.3g} m and {turn:.3g} rad from start: leave start "
-                        "out (the line then starts where start_q puts the tool) or give that pose")
+        raise PlanError(f"start_q puts the tool at ({at}) m, {miss:.3g} m and {{0}} from start: leave start "
+                        "out (the line then starts where start_q puts the tool) or give that pose",
+                        (JointValue(turn, True, digits=3),))
     if pose and given.shape == (3,):  # a position: the orientation is start_q's
         return _pose(F[:3, :3], given), how
     return a, how

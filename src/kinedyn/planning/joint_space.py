@@ -13,7 +13,16 @@ from .branch import GIVEN_REASON, INHERITED_REASON
 from .cartesian import point_or_pose
 from .checks import motion_warnings
 from .motion import PROFILES, Plan, PlanError, Waypoint
-from .points import check_branch, check_duration, check_joints, check_limits, check_pitch, numbered_label, solve_point
+from .points import (
+    check_branch,
+    check_duration,
+    check_joints,
+    check_limits,
+    check_pitch,
+    check_within_limits,
+    numbered_label,
+    solve_point,
+)
 
 
 def plan(robot, start=None, end=None, *, via=(), start_q=None, end_q=None, via_q=(), profile="cubic",
@@ -27,10 +36,11 @@ def plan(robot, start=None, end=None, *, via=(), start_q=None, end_q=None, via_q
         Hand positions, m (IK on one branch), or tool poses ``T_world_tool`` (4, 4) (every solution
         of the pose: a 6-axis arm's eight labelled ones, a 4- or 5-axis pitch arm's four where it can
         hold the orientation, the numeric solver's elsewhere); or give ``start_q`` / ``end_q`` (n,)
-        joint values instead (rad, m), each end either way. A position alone on a 4- or 5-axis pitch
-        arm is solved as ``kinedyn.ik`` solves it: at the default tool pitch (-90 deg, the tool
-        pointing straight down; a branch that cannot point down there takes the nearest pitch it
-        can), four labelled solutions, so that the motion ends on the IK table's row of its label.
+        joint values instead (rad, m; within the joint limits), each end either way. A position alone
+        on a 4- or 5-axis pitch arm is solved as ``kinedyn.ik`` solves it: at the default tool pitch
+        (-90 deg, the tool pointing straight down; a branch that cannot point down there takes the
+        nearest pitch it can), four labelled solutions, so that the motion ends on the IK table's row
+        of its label.
     via, via_q : sequence of (3,) or of (n,), optional
         Points to pass between the ends: hand positions (with hand ends) or joint values (with
         joint ends). The motion is then a C2 cubic spline (``profile="cubic"``) or a quintic blend
@@ -71,9 +81,11 @@ def plan(robot, start=None, end=None, *, via=(), start_q=None, end_q=None, via_q
     Raises
     ------
     PlanError
-        Bad arguments (exit 2 on the command line).
+        Bad arguments (exit 2 on the command line); a :class:`~kinedyn.planning.JointLimitError` for joint
+        values (``start_q``, ``end_q``, ``via_q``) outside the joint limits.
     PathError
-        A hand point out of reach or without a solution on the branch (exit 1).
+        A hand point out of reach or without a solution on the branch; a spline through via points that
+        leaves a joint's limits between points within them (exit 1).
     """
     from ..kinematics import nearest_turn
 
@@ -82,7 +94,7 @@ def plan(robot, start=None, end=None, *, via=(), start_q=None, end_q=None, via_q
     for a, b, key in ((start, start_q, "start"), (end, end_q, "end")):
         if (a is None) == (b is None):
             raise PlanError(f"give {key} (a hand position) or {key}_q (joint values), one of them")
-    via, via_q = tuple(via or ()), tuple(via_q or ())
+    via, via_q = (() if v is None else tuple(v) for v in (via, via_q))  # a list, or an array (k, n)
     if via and via_q:
         raise PlanError("give via (hand positions) or via_q (joint values), not both")
     if via and (start is None or end is None):
@@ -117,9 +129,10 @@ def plan(robot, start=None, end=None, *, via=(), start_q=None, end_q=None, via_q
     # the points, in order: None where a hand position is still to be solved
     hand = [start, *via, end] if start is not None and end is not None else None
     if start_q is not None and end_q is not None:
-        rows = [check_joints(robot, start_q, "start_q"),
-                *(check_joints(robot, q, f"via point {i}") for i, q in enumerate(via_q, 1)),
-                check_joints(robot, end_q, "end_q")]
+        rows = [check_within_limits(robot, check_joints(robot, start_q, "start_q"), "start_q"),
+                *(check_within_limits(robot, check_joints(robot, q, f"via point {i}"), "via_q", i)
+                  for i, q in enumerate(via_q, 1)),
+                check_within_limits(robot, check_joints(robot, end_q, "end_q"), "end_q")]
         points = [Waypoint(q=r, how=GIVEN_REASON) for r in rows]
         label, reason = None, ""
     elif hand is not None:  # every point a hand position, each next the short way from the last
@@ -145,7 +158,8 @@ def plan(robot, start=None, end=None, *, via=(), start_q=None, end_q=None, via_q
                                    solutions=sol, family=family, pitch=tilt, orientation=_orientation(p)))
     else:  # one end in joints, the other a hand position: nearest the given joints unless a branch is named
         given_start = start_q is not None
-        q_given = check_joints(robot, start_q if given_start else end_q, "start_q" if given_start else "end_q")
+        key = "start_q" if given_start else "end_q"
+        q_given = check_within_limits(robot, check_joints(robot, start_q if given_start else end_q, key), key)
         p = end if given_start else start
         where = "the end point" if given_start else "the start point"
         q, lab, how, sol, family, tilt = solve_point(robot, p, where, branch, None if branch is not None else q_given,
@@ -166,10 +180,72 @@ def plan(robot, start=None, end=None, *, via=(), start_q=None, end_q=None, via_q
             raise PlanError("durations times the segments between via points; give via or via_q (or duration)")
         traj = _segment(pts[0], pts[1], profile, duration, vmax, amax)
         kind = "joint"
+    within_limits_between(robot, traj, profile if kind == "joint" else
+                          "cubic spline" if profile == "cubic" else "quintic blend")
     out = Plan(kind=kind, profile=profile, trajectory=traj, branch=label, branch_reason=reason,
                waypoints=tuple(points), name=name)
     checks = motion_warnings(robot, out)
     return dataclasses.replace(out, checks=checks, warnings=tuple(str(c) for c in checks)) if checks else out
+
+
+def joint_extremes(traj) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """The exact least and greatest value of each joint over a piecewise polynomial motion, and when:
+    ``(low (n,), t_low (n,), high (n,), t_high (n,))``, from the roots of q' on every piece and the
+    piece ends. Each piece is taken in its own time scaled to [0, 1], where a rounding-size leading
+    coefficient (a cubic spline's 7e-15 on a piece that is a parabola) is dropped before the roots are
+    found, so that it does not throw the real root away."""
+    c = np.asarray(traj.pieces, dtype=float)
+    b = np.asarray(traj.breakpoints, dtype=float)
+    m, n = c.shape[:2]
+    low, high = np.full(n, np.inf), np.full(n, -np.inf)
+    t_low, t_high = np.zeros(n), np.zeros(n)
+    powers = np.arange(c.shape[2])
+    for k in range(m):
+        h = b[k + 1] - b[k]
+        for i in range(n):
+            a = c[k, i] * h ** powers.astype(float)           # q on the piece as a polynomial of s = t' / h
+            d = a[1:] * powers[1:]                              # dq/ds
+            big = np.abs(d).max(initial=0.0)
+            keep = np.flatnonzero(np.abs(d) > 1e-12 * big)
+            cand = [0.0, 1.0]
+            if keep.size and keep[-1] >= 1:
+                r = np.polynomial.polynomial.polyroots(d[:keep[-1] + 1])
+                r = r.real[np.abs(r.imag) <= 1e-9]
+                cand.extend(r[(r > 0) & (r < 1)].tolist())
+            cand = np.asarray(cand)
+            vals = np.polynomial.polynomial.polyval(cand, a)
+            cand = cand * h
+            j, J = int(np.argmin(vals)), int(np.argmax(vals))
+            if vals[j] < low[i]:
+                low[i], t_low[i] = vals[j], b[k] + cand[j]
+            if vals[J] > high[i]:
+                high[i], t_high[i] = vals[J], b[k] + cand[J]
+    return low, t_low, high, t_high
+
+
+def within_limits_between(robot, traj, what) -> None:
+    """Refuse a joint-space motion whose points are within the joint limits but whose curve between them is
+    not (a spline through via points overshoots; a single rest-to-rest segment never leaves the box of its
+    ends): a PathError (exit 1) at the joint that leaves its limits first, its peak value and when, the
+    values as :class:`~kinedyn.trajectory.cartesian.errors.JointValue` so that a caller says them in degrees."""
+    from ..trajectory import PathError
+    from ..trajectory.cartesian.errors import JointValue
+
+    lim = np.asarray(robot.joint_limits, dtype=float)
+    if np.all(np.isinf(lim)) or not hasattr(traj, "pieces"):
+        return
+    slack = 1e-12 * np.maximum(1.0, np.where(np.isfinite(lim), np.abs(lim), 0.0))
+    low, t_low, high, t_high = joint_extremes(traj)
+    bad = [(float(t_low[i]), i, float(low[i])) for i in range(robot.dof) if low[i] < lim[i, 0] - slack[i, 0]]
+    bad += [(float(t_high[i]), i, float(high[i])) for i in range(robot.dof) if high[i] > lim[i, 1] + slack[i, 1]]
+    if not bad:
+        return
+    t, i, v = min(bad)
+    rev = bool(robot.revolute[i])
+    raise PathError(f"the {what} through the points leaves joint {i + 1}'s limits {{0}}, though every point is "
+                    f"within them: q{i + 1} = {{1}} at t = {t:.4g} s (move the via points away from the limit, or "
+                    "time the segments otherwise)", t, None, "leaves the joint limits",
+                    (JointValue((float(lim[i, 0]), float(lim[i, 1])), rev), JointValue(v, rev)))
 
 
 def check_near(robot, near, branch, given_start, given_end):

@@ -16,6 +16,7 @@ Which IK branch a hand point takes when none is named is decided in :mod:`kinedy
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -36,7 +37,75 @@ class PlanError(InputError):
 
     A motion that is well posed but cannot be carried out (a point out of reach, a path that leaves
     the workspace) is a :class:`~kinedyn.trajectory.PathError` instead (exit 1).
+
+    A message that gives angles has them as ``values`` (:class:`~kinedyn.trajectory.cartesian.errors.JointValue`,
+    SI) and ``template`` its text with ``{0}``, ``{1}``, ... where they go, as a PathError does: ``str()`` says
+    them in rad, :meth:`shown` in degrees, as a caller that took degrees says it.
     """
+
+    def __init__(self, message, values=(), deg=False):
+        self.template, self.values = str(message), tuple(values)
+        super().__init__(self.template.format(*(v.text(deg) for v in self.values)) if self.values else self.template)
+
+    def shown(self, deg: bool) -> PlanError:
+        """The same error with its angles in degrees (``deg``) or in rad."""
+        return PlanError(self.template, self.values, deg) if self.values else self
+
+    def __reduce__(self):  # picklable with its values (report workers hand errors back)
+        return PlanError, (self.template, self.values)
+
+
+class JointLimitError(PlanError):
+    """A joint value given for a motion (its start, its end or a via point, as joint values) outside that
+    joint's limits: bad input, exit 2 on the command line, as any argument the planner cannot use.
+
+    Attributes: ``key`` the argument (``"start_q"``, ``"end_q"``, ``"via_q"``), ``index`` the via point
+    (1-based; None for an end), ``joint`` (0-based), ``value`` and ``limits`` ``(lo, hi)`` in SI (rad, m),
+    ``revolute``. ``str()`` says it in rad (m); :meth:`text` in degrees and under the caller's name for the
+    argument (the command line's ``--to-q``, a study's ``to_q``), so that it reads in the unit typed.
+    """
+
+    def __init__(self, key, joint, value, limits, revolute=True, index=None, deg=False):
+        self.key, self.joint, self.value, self.index = key, int(joint), float(value), index
+        self.limits, self.revolute, self.deg = (float(limits[0]), float(limits[1])), bool(revolute), bool(deg)
+        super().__init__(self.text(deg))
+
+    @property
+    def name(self) -> str:
+        """The argument as the library names it: ``end_q``, ``via_q point 2``."""
+        return self.key if self.index is None else f"{self.key} point {self.index}"
+
+    def shown(self, deg: bool) -> JointLimitError:
+        """The same error with its values in degrees (``deg``) or in rad."""
+        return JointLimitError(self.key, self.joint, self.value, self.limits, self.revolute, self.index, deg)
+
+    def text(self, deg: bool = False, name: str | None = None) -> str:
+        """One line: ``name is outside joint 4's limits [-180, 180] deg: q4 = 200 deg``, in degrees for a revolute
+        joint with ``deg`` (else rad; m for a prismatic joint); and, where whole turns bring the same angle within
+        the limits, that angle (``(-160 deg, the same angle 1 turn less, is within them)``)."""
+        from ..trajectory.cartesian.errors import JointValue
+
+        i = self.joint + 1
+        out = (f"{name or self.name} is outside joint {i}'s limits {JointValue(self.limits, self.revolute).text(deg)}: "
+               f"q{i} = {JointValue(self.value, self.revolute).text(deg)}")
+        turned = self.turned()
+        if turned is not None:
+            k = round((turned - self.value) / math.tau)
+            turns = f"{abs(k)} turn{'s' * (abs(k) != 1)} {'more' if k > 0 else 'less'}"
+            out += f" ({JointValue(turned, True).text(deg)}, the same angle {turns}, is within them)"
+        return out
+
+    def turned(self) -> float | None:
+        """The value moved by the fewest whole turns into the limits (a revolute joint), else None."""
+        lo, hi = self.limits
+        if not self.revolute or not (math.isfinite(lo) and math.isfinite(hi)):
+            return None
+        k = math.ceil((lo - self.value) / math.tau) if self.value < lo else math.floor((hi - self.value) / math.tau)
+        v = self.value + k * math.tau
+        return v if k != 0 and lo <= v <= hi else None
+
+    def __reduce__(self):  # picklable (report workers hand errors back)
+        return JointLimitError, (self.key, self.joint, self.value, self.limits, self.revolute, self.index, self.deg)
 
 
 @dataclass(frozen=True, eq=False)

@@ -232,6 +232,22 @@ def check_joints(robot, q, name):
     return q
 
 
+def check_within_limits(robot, q, key, index=None):
+    """Refuse joint values ``q`` (n,), rad or m, outside the robot's joint limits (to 1e-12 relative): a
+    :class:`~kinedyn.planning.motion.JointLimitError` for the first joint outside, naming ``key`` (and the
+    via point ``index``). Returns ``q``."""
+    from .motion import JointLimitError
+
+    q = np.asarray(q, dtype=float)
+    lim = np.asarray(robot.joint_limits, dtype=float)
+    slack = 1e-12 * np.maximum(1.0, np.where(np.isfinite(lim), np.abs(lim), 0.0))
+    out = np.flatnonzero((q < lim[:, 0] - slack[:, 0]) | (q > lim[:, 1] + slack[:, 1]))
+    if out.size:
+        i = int(out[0])
+        raise JointLimitError(key, i, q[i], lim[i], bool(robot.revolute[i]), index)
+    return q
+
+
 def check_limits(vmax, amax):
     out = []
     for name, v in (("vmax", vmax), ("amax", amax)):

@@ -351,14 +351,20 @@ def check_study_branches(robot, motions, circle_branches=()) -> tuple[str, str] 
 
 
 # ------------------------------------------------------------------------------ planning
-def plan_motion(robot, m: Motion):
+def plan_motion(robot, m: Motion, angle_unit: str = "rad"):
     """The :class:`~kinedyn.planning.Plan` of one study motion; a motion that cannot be carried out
-    (or whose fields do not go together) is a :class:`StudyError` naming it."""
+    (or whose fields do not go together) is a :class:`StudyError` naming it, one whose values cannot
+    make a motion (a joint value past its limits, limits that cannot time it) a :class:`StudyInputError`.
+    The messages give angles in ``angle_unit`` (the study's: ``"rad"`` or ``"deg"``) and name the study's
+    keys (``from_q``, ``to_q``, ``points_q``, ``vmax``)."""
     from ..trajectory import PathError, TimingError
+    from ..trajectory.trapezoidal import TooShortError
     from ..transforms import homogeneous, rpy_to_matrix
     from .cartesian import plan_circle, plan_line
     from .joint_space import plan
-    from .motion import PlanError
+    from .motion import JointLimitError, PlanError
+
+    deg = angle_unit == "deg"
 
     try:
         if m.kind == "joint":
@@ -397,12 +403,27 @@ def plan_motion(robot, m: Motion):
         raise StudyError(f"{m.name}: unknown kind {m.kind!r} (known: {', '.join(MOTION_KINDS)})")
     except TimingError as exc:  # the file's own keys (vmax, hand_speed, ...) are named in the message
         raise StudyInputError(f"{m.name}: {exc}") from None
+    except JointLimitError as exc:  # a joint value of the file past its joint's limits: bad input, as the CLI's
+        raise StudyInputError(f"{m.name}: {exc.text(deg, _study_key(exc, m))}") from None
+    except TooShortError as exc:  # a duration too short for vmax/amax: in the study's unit
+        revolute = bool(robot.revolute[exc.args_[0]])
+        raise StudyInputError(f"{m.name}: " + str(exc.shown(
+            {}, math.degrees(1.0) if deg and revolute else 1.0, ("deg" if deg else "rad") if revolute else "m"))
+        ) from None
     except (PathError, PlanError) as exc:
-        raise StudyError(f"{m.name}: {' '.join(str(exc).split())}") from None
+        raise StudyError(f"{m.name}: {' '.join(str(exc.shown(deg)).split())}") from None
     except ValueError as exc:
         if m.hand_speed is not None or m.hand_acc is not None:  # no time within the hand's limits
             raise StudyError(f"{m.name}: {' '.join(str(exc).split())}") from None
         raise
+
+
+def _study_key(exc, m: Motion) -> str:
+    """The study key a JointLimitError's argument came from: ``from_q``, ``to_q``, or a point of ``points_q``."""
+    if m.kind == "via" and m.points_q is not None:
+        index = {"start_q": 1, "end_q": len(m.points_q)}.get(exc.key, (exc.index or 0) + 1)
+        return f"points_q point {index} of {len(m.points_q)}"
+    return {"start_q": "from_q", "end_q": "to_q"}.get(exc.key, exc.name)
 
 
 def _near(near):
@@ -420,7 +441,7 @@ def plan_study(study: Study) -> tuple:
     plans = []
     for j, m in enumerate(study.motions, 1):
         try:
-            plans.append(plan_motion(study.robot, m))
+            plans.append(plan_motion(study.robot, m, study.angle_unit))
         except (StudyError, StudyInputError) as exc:
             text = str(exc)
             raise type(exc)(text if text.startswith(f"motion {j}:") else f"motion {j}: {text}") from None
