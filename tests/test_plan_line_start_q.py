@@ -68,8 +68,17 @@ def test_a_start_given_with_start_q_must_be_where_it_puts_the_tool():
             PANDA, None, END, start_q=Q1, duration=2.0).trajectory.sample(t)[0], atol=1e-12)
     off = F0.copy()
     off[2, 3] += 0.01
-    with pytest.raises(PlanError, match=r"start_q puts the tool at \(0\.627.*, 0\.01 m and 0 rad from start"):
+    with pytest.raises(PlanError, match=r"start_q puts the tool at \(0\.627.*, 0\.01 m from start and turned 0 rad "
+                       "from its orientation: leave start out"):
         kd.plan_line(PANDA, off, END, start_q=Q1, duration=2.0)
+    with pytest.raises(PlanError, match=r" 1e-05 m from start: leave start out"):   # a position: no angle to say
+        kd.plan_line(PANDA, off[:3, 3] - [0, 0, 0.01 - 1e-5], END, start_q=Q1, duration=2.0)
+    turned = F0.copy()
+    turned[:3, :3] = F0[:3, :3] @ kd.transforms.rpy_to_matrix([0, 0, np.radians(2)])
+    with pytest.raises(PlanError) as info:
+        kd.plan_line(PANDA, turned, END, start_q=Q1, duration=2.0)
+    assert "0 m from start and turned 0.0349 rad from its orientation" in str(info.value)
+    assert "0 m from start and turned 2 deg from its orientation" in str(info.value.shown(True))   # the unit typed
 
 
 def test_a_closed_form_arm_keeps_the_branch_of_start_q():

@@ -162,9 +162,9 @@ def plan_from_args(args, robot):
     except planning.JointLimitError as exc:  # --from-q/--to-q/--via-q past a joint's limits: as typed, in its unit
         raise UsageError(exc.text(bool(getattr(args, "deg", False)), _typed_name(exc, args))) from None
     except planning.PlanError as exc:  # the planner names its keyword (and the study's key), branch: as typed here
-        text = str(exc)
+        text = str(exc.shown(bool(getattr(args, "deg", False))))
         if not text.startswith("branch "):
-            raise
+            raise exc.shown(bool(getattr(args, "deg", False))) from None
         raise UsageError("--" + text.replace("leave branch out", "leave --branch out")) from None
 
 
@@ -548,8 +548,8 @@ def _cartesian(args, robot, timing):
         return planning.plan_line(robot, a, b, **timing, **hand)
     try:
         return planning.plan_line(robot, a, b, start_q=start_q, **timing, **hand)
-    except planning.PlanError as exc:  # named as typed: --from-q, --branch, --from
-        text = str(exc).replace("start_q", "--from-q").replace("give branch", "give --branch")
+    except planning.PlanError as exc:  # named as typed: --from-q, --branch, --from; its angles in the unit typed
+        text = str(exc.shown(bool(args.deg))).replace("start_q", "--from-q").replace("give branch", "give --branch")
         text = text.replace("from start: leave start out", "from the line's start: give the line as --from-q and --to")
         raise UsageError(text) from None
 

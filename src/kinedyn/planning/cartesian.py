@@ -110,9 +110,10 @@ def _start_at(robot, start, start_q, branch, pitch):
         turn = float(np.arctan2(0.5 * np.linalg.norm(skew), 0.5 * (np.trace(E) - 1)))
     if miss > 1e-6 or turn > 1e-6:
         at = ", ".join(f"{x:.6g}" for x in F[:3, 3])
-        raise PlanError(f"start_q puts the tool at ({at}) m, {miss:.3g} m and {{0}} from start: leave start "
+        turned = " and turned {0} from its orientation" if given.shape == (4, 4) else ""
+        raise PlanError(f"start_q puts the tool at ({at}) m, {miss:.3g} m from start{turned}: leave start "
                         "out (the line then starts where start_q puts the tool) or give that pose",
-                        (JointValue(turn, True, digits=3),))
+                        (JointValue(turn, True, digits=3),) if turned else ())
     if pose and given.shape == (3,):  # a position: the orientation is start_q's
         return _pose(F[:3, :3], given), how
     return a, how

@@ -355,52 +355,15 @@ def plan_motion(robot, m: Motion, angle_unit: str = "rad"):
     """The :class:`~kinedyn.planning.Plan` of one study motion; a motion that cannot be carried out
     (or whose fields do not go together) is a :class:`StudyError` naming it, one whose values cannot
     make a motion (a joint value past its limits, limits that cannot time it) a :class:`StudyInputError`.
-    The messages give angles in ``angle_unit`` (the study's: ``"rad"`` or ``"deg"``) and name the study's
-    keys (``from_q``, ``to_q``, ``points_q``, ``vmax``)."""
+    The messages, and the plan's warnings, give angles in ``angle_unit`` (the study's: ``"rad"`` or
+    ``"deg"``) and name the study's keys (``from_q``, ``to_q``, ``points_q``, ``from``)."""
     from ..trajectory import PathError, TimingError
     from ..trajectory.trapezoidal import TooShortError
-    from ..transforms import homogeneous, rpy_to_matrix
-    from .cartesian import plan_circle, plan_line
-    from .joint_space import plan
     from .motion import JointLimitError, PlanError
 
     deg = angle_unit == "deg"
-
     try:
-        if m.kind == "joint":
-            start, end = m.start, m.end
-            if m.rpy is not None and start is not None:   # tool poses: the end keeps the start's orientation
-                start = homogeneous(rpy_to_matrix(m.rpy), start)
-            if (m.rpy is not None or m.to_rpy is not None) and end is not None:
-                end = homogeneous(rpy_to_matrix(m.rpy if m.to_rpy is None else m.to_rpy), end)
-            return plan(robot, start, end, start_q=m.start_q, end_q=m.end_q, profile=m.profile,
-                        duration=m.duration, vmax=m.vmax, amax=m.amax, branch=m.branch, pitch=m.pitch,
-                        near=_near(m.near), name=m.name)
-        if m.kind == "via":
-            profile = "cubic" if m.method == "spline" else "quintic"
-            if m.points_q is not None:
-                q = m.points_q
-                return plan(robot, start_q=q[0], end_q=q[-1], via_q=q[1:-1], profile=profile,
-                            durations=m.durations, branch=m.branch, name=m.name)
-            p = m.points
-            return plan(robot, p[0], p[-1], via=p[1:-1], profile=profile, durations=m.durations, branch=m.branch,
-                        pitch=m.pitch, near=_near(m.near), name=m.name)
-        timing = {"duration": m.duration, "profile": m.profile, "branch": m.branch, "hand_speed": m.hand_speed,
-                  "hand_acc": m.hand_acc, "name": m.name}
-        R0, R1 = (None if r is None else rpy_to_matrix(r) for r in (m.rpy, m.to_rpy))
-        if m.kind == "line":
-            if (m.start is None and m.start_q is None) or m.end is None:
-                raise StudyError(f"{m.name}: a line needs hand positions from (or joint values from_q) and to")
-            start, end = m.start, m.end
-            if R0 is not None:  # a 6-joint arm: the tool pose at the start (and the end)
-                start = homogeneous(R0, m.start)
-            if R1 is not None:
-                end = homogeneous(R1, m.end)
-            return plan_line(robot, start, end, start_q=m.start_q, pitch=m.pitch, **timing)
-        if m.kind == "circle":
-            return plan_circle(robot, m.center, m.radius, m.normal, start_angle=m.start_angle, sweep=m.sweep,
-                               orientation=R0, end_orientation=R1, pitch=m.pitch, **timing)
-        raise StudyError(f"{m.name}: unknown kind {m.kind!r} (known: {', '.join(MOTION_KINDS)})")
+        plan = _planned(robot, m)
     except TimingError as exc:  # the file's own keys (vmax, hand_speed, ...) are named in the message
         raise StudyInputError(f"{m.name}: {exc}") from None
     except JointLimitError as exc:  # a joint value of the file past its joint's limits: bad input, as the CLI's
@@ -411,11 +374,76 @@ def plan_motion(robot, m: Motion, angle_unit: str = "rad"):
             {}, math.degrees(1.0) if deg and revolute else 1.0, ("deg" if deg else "rad") if revolute else "m"))
         ) from None
     except (PathError, PlanError) as exc:
-        raise StudyError(f"{m.name}: {' '.join(str(exc.shown(deg)).split())}") from None
+        raise StudyError(f"{m.name}: {_study_words(str(exc.shown(deg)), m, deg)}") from None
     except ValueError as exc:
         if m.hand_speed is not None or m.hand_acc is not None:  # no time within the hand's limits
             raise StudyError(f"{m.name}: {' '.join(str(exc).split())}") from None
         raise
+    own = {" ".join(str(w).split()): " ".join(w.shown(deg).split())
+           for w in getattr(plan.trajectory, "warnings", ()) if hasattr(w, "shown")}
+    if deg and own:  # a path's near-singular passages: their joint speeds in deg/s
+        plan = dataclasses.replace(plan, warnings=tuple(own.get(w, w) for w in plan.warnings))
+    return plan
+
+
+def _planned(robot, m: Motion):
+    """One study motion planned by the library's planner (its errors as the library says them)."""
+    from ..transforms import homogeneous, rpy_to_matrix
+    from .cartesian import plan_circle, plan_line
+    from .joint_space import plan
+
+    if m.kind == "joint":
+        start, end = m.start, m.end
+        if m.rpy is not None and start is not None:   # tool poses: the end keeps the start's orientation
+            start = homogeneous(rpy_to_matrix(m.rpy), start)
+        if (m.rpy is not None or m.to_rpy is not None) and end is not None:
+            end = homogeneous(rpy_to_matrix(m.rpy if m.to_rpy is None else m.to_rpy), end)
+        return plan(robot, start, end, start_q=m.start_q, end_q=m.end_q, profile=m.profile,
+                    duration=m.duration, vmax=m.vmax, amax=m.amax, branch=m.branch, pitch=m.pitch,
+                    near=_near(m.near), name=m.name)
+    if m.kind == "via":
+        profile = "cubic" if m.method == "spline" else "quintic"
+        if m.points_q is not None:
+            q = m.points_q
+            return plan(robot, start_q=q[0], end_q=q[-1], via_q=q[1:-1], profile=profile,
+                        durations=m.durations, branch=m.branch, name=m.name)
+        p = m.points
+        return plan(robot, p[0], p[-1], via=p[1:-1], profile=profile, durations=m.durations, branch=m.branch,
+                    pitch=m.pitch, near=_near(m.near), name=m.name)
+    timing = {"duration": m.duration, "profile": m.profile, "branch": m.branch, "hand_speed": m.hand_speed,
+              "hand_acc": m.hand_acc, "name": m.name}
+    R0, R1 = (None if r is None else rpy_to_matrix(r) for r in (m.rpy, m.to_rpy))
+    if m.kind == "line":
+        if (m.start is None and m.start_q is None) or m.end is None:
+            raise StudyError(f"{m.name}: a line needs hand positions from (or joint values from_q) and to")
+        start, end = m.start, m.end
+        if R0 is not None:  # a 6-joint arm: the tool pose at the start (and the end)
+            start = homogeneous(R0, m.start)
+        if R1 is not None:
+            end = homogeneous(R1, m.end)
+        return plan_line(robot, start, end, start_q=m.start_q, pitch=m.pitch, **timing)
+    if m.kind == "circle":
+        return plan_circle(robot, m.center, m.radius, m.normal, start_angle=m.start_angle, sweep=m.sweep,
+                           orientation=R0, end_orientation=R1, pitch=m.pitch, **timing)
+    raise StudyError(f"{m.name}: unknown kind {m.kind!r} (known: {', '.join(MOTION_KINDS)})")
+
+
+def _study_words(text: str, m: Motion, deg: bool) -> str:
+    """A planner's message (its joint values already in the study's unit) as the study file says it: one
+    line; a tool pose's rpy in the study's unit (the planner says it in rad); the library's start_q as a
+    line's from_q."""
+    from ..transforms import homogeneous, rpy_to_matrix
+    from .points import point_text
+
+    text = " ".join(text.split())
+    if deg and m.rpy is not None:  # the tool poses at the hand points, as the file gives them
+        for p, r in ((m.start, m.rpy), (m.end, m.rpy if m.to_rpy is None else m.to_rpy)):
+            if p is not None:
+                shown = f"{point_text(p)} rpy ({', '.join(f'{math.degrees(x):.6g}' for x in r)}) deg"
+                text = text.replace(point_text(homogeneous(rpy_to_matrix(r), p)), shown)
+    if m.kind == "line" and m.start_q is not None:
+        text = text.replace("start_q", "from_q")
+    return text
 
 
 def _study_key(exc, m: Motion) -> str:
