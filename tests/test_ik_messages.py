@@ -76,7 +76,8 @@ def test_the_redundant_arm_note_names_q0_and_near(capsys):
     assert sol.note == REDUNDANT
     np.testing.assert_allclose(kd.fk(kd.panda(), sol.q[0])[:3, 3], p, atol=1e-9)
     assert main(["ik", "0.4", "0.2", "0.5", "--robot", "panda"]) == 0
-    assert capsys.readouterr().out.splitlines()[1] == "  " + REDUNDANT
+    assert capsys.readouterr().out.splitlines()[1] == "  " + REDUNDANT.replace(  # named as this command takes it
+        "the reference q0 (--near on the command line; 0", "--near's joint values (0")
     assert main(["robot", "panda"]) == 0
     assert ("inverse kinematics: positions numeric; poses numeric (redundant arm: the solution nearest --near)"
             in capsys.readouterr().out)

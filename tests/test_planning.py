@@ -134,7 +134,7 @@ def test_numerically_solved_arm_each_point_nearest_the_one_before():
     p = kd.plan(robot, a, b, via=[v])
     np.testing.assert_allclose(_hand(robot, p.points_q), [a, v, b], atol=1e-8)
     # a position on a 6-joint arm: a family of solutions, the first point's the one nearest the rest pose
-    assert p.start.family and p.start.how.endswith("the one nearest the rest pose (q = 0 within the joint limits)")
+    assert p.start.family and p.start.how.endswith("the one nearest the rest pose, q = 0 within the joint limits")
     for before, w in zip(p.waypoints, p.waypoints[1:], strict=False):
         dist = [np.abs(q - before.q).max() for q, ok in zip(w.solutions.q, w.solutions.valid, strict=True) if ok]
         assert np.abs(w.q - before.q).max() <= min(dist) + 1e-9
@@ -332,7 +332,7 @@ def test_study_motions_on_a_numerically_solved_arm_and_from_joint_values():
     a, b = plan_study(study)
     robot = study.robot
     np.testing.assert_allclose(_hand(robot, [a.q0, a.qf]), [(0.5, 0, 0.5), (0.4, 0.3, 0.6)], atol=1e-8)
-    assert a.start.family and a.start.how.endswith("nearest the rest pose (q = 0 within the joint limits)")
+    assert a.start.family and a.start.how.endswith("nearest the rest pose, q = 0 within the joint limits")
     assert a.end.family and a.end.how.endswith("the one nearest the start")
     np.testing.assert_allclose(_hand(robot, b.qf), (0.4, 0.3, 0.6), atol=1e-8)
     sol = b.end.solutions

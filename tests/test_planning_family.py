@@ -68,8 +68,8 @@ def test_a_redundant_target_is_a_family_and_the_plan_takes_the_nearest_solution(
     none is nearer."""
     plan = kd.plan(arm, PICK, PLACE, near=True)
     assert plan.start.family and plan.end.family
-    assert "the one nearest the rest pose (q = 0 within the joint limits) (tool pitch -103.2 deg)" in plan.start.how
-    assert "the one nearest the start (tool pitch -102.5 deg)" in plan.end.how
+    assert "the one nearest the rest pose, q = 0 within the joint limits; tool pitch -103.2 deg" in plan.start.how
+    assert "the one nearest the start; tool pitch -102.5 deg" in plan.end.how
     np.testing.assert_allclose(_pitch_of(arm, plan.points_q), [plan.start.pitch, plan.end.pitch], atol=1e-12)
     assert plan.start.how.startswith("one of a family of solutions")
     np.testing.assert_array_equal(rest_pose(arm), np.zeros(4))
@@ -250,7 +250,7 @@ def test_pick_and_place_with_the_gripper_down_stays_in_its_box_and_needs_the_low
     assert [w.branch for w in plan.waypoints] == ["front-up", "front-up"]
     assert [w.pitch for w in plan.waypoints] == [-np.pi / 2, -np.pi / 2]
     assert not plan.start.family
-    assert plan.start.how == "the solution nearest the rest pose (q = 0 within the joint limits)"
+    assert plan.start.how == "the solution nearest the rest pose, q = 0 within the joint limits"
     np.testing.assert_allclose(tool_position(arm, plan.points_q), [PICK, PLACE], atol=1e-12)
     np.testing.assert_allclose(_pitch_of(arm, plan.points_q), -np.pi / 2, atol=1e-12)
     np.testing.assert_allclose(plan.points_q[:, 1:].sum(1), -np.pi / 2, atol=1e-12)   # q2 + q3 + q4, by hand

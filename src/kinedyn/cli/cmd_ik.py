@@ -251,7 +251,7 @@ def run(args) -> int:
     if table.reason:
         lines.append(f"  {table.reason}")
     if table.note:
-        lines.append(f"  {table.note}")
+        lines.append(f"  {_typed_note(table.note, bool(args.deg))}")
     if pitch_arm and not pitched:
         lines.append(f"  (this arm also takes --pitch ANGLE ({angle_unit(args.deg)}), the tool's pitch: then every "
                      "solution, in closed form)")
@@ -288,3 +288,29 @@ def run(args) -> int:
     if failure:
         raise InfeasibleError(failure)
     return 0
+
+
+#: The library's words for the reference of a redundant or roll-free solution, as this command takes it (--near).
+_NOTE_WORDS = (
+    (" (--near on the command line; 0 where not given", " (0 where not given"),
+    ("the reference q0", "--near's joint values"),
+    ("q0's q5, --near's on the command line, or 0", "--near's q5, or 0"),
+    ("give a pitch with q0 (--pitch with --near on the command line)", "give --pitch with --near"),
+)
+
+
+def _typed_note(note: str, deg: bool) -> str:
+    """An IK note as a user of this command reads it: the reference named --near, as typed, not the library's
+    q0 with "on the command line" beside it; the free wrist roll's value in the command's unit (the library
+    gives it in rad, without a unit)."""
+    import math
+    import re
+
+    for old, new in _NOTE_WORDS:
+        note = note.replace(old, new)
+
+    def roll(m):
+        v = float(m.group(1))
+        return f"set to {math.degrees(v) if deg else v:.4g} {'deg' if deg else 'rad'} ("
+
+    return re.sub(r"set to (-?[0-9.]+(?:e[-+]?[0-9]+)?) \(", roll, note)

@@ -53,7 +53,7 @@ GIVEN_REASON = "as given"
 INHERITED_REASON = "the branch of the start"
 #: Why a redundant target's solution was taken: its solutions form a family, this one is nearest ...
 FAMILY = "one of a family of solutions (the arm has more joints than the target fixes): the one"
-REST_REASON = "the solution nearest the rest pose (q = 0 within the joint limits)"
+REST_REASON = "the solution nearest the rest pose, q = 0 within the joint limits"
 
 
 def branch_labels(robot) -> tuple | None:

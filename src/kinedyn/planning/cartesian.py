@@ -24,10 +24,10 @@ from .points import (
 )
 
 #: How a numerically continued path's joints are chosen (``Plan.branch_reason``): non-redundant arms ...
-NUMERIC_REASON = ("the start's solution nearest the rest pose (q = 0 within the joint limits), continued along the "
+NUMERIC_REASON = ("the start's solution nearest the rest pose, q = 0 within the joint limits, continued along the "
                   "path by the numeric IK (each instant solved from the one before)")
 #: ... and redundant ones (7 joints or more), whose solutions at each instant form a family.
-NUMERIC_REASON_REDUNDANT = ("the start's solution nearest the rest pose (q = 0 within the joint limits), continued "
+NUMERIC_REASON_REDUNDANT = ("the start's solution nearest the rest pose, q = 0 within the joint limits, continued "
                             "along the path with the least joint velocity (q' = J+ [p'; w]: of the family of "
                             "solutions at each instant the one nearest the instant before)")
 

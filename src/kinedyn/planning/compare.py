@@ -235,6 +235,20 @@ def _hand_solved(m: Motion) -> bool:
     return m.kind in ("line", "circle")
 
 
+def _unlabelled(robot, m: Motion) -> str:
+    """Why the hand points of ``m`` have no branch labels on ``robot`` (a clause, lower case)."""
+    from .branch import pitch_arm
+    from .cartesian import numeric_path_arm
+
+    if m.kind in ("line", "circle") and numeric_path_arm(robot):
+        return ("this arm's lines and circles are followed by numeric continuation from the start's solution, "
+                "without branch labels")
+    if pitch_arm(robot) and m.near:
+        return ("its hand points are chosen by nearness (near), each the nearest of its whole family of solutions "
+                "over the tool's pitch, which has no branch labels")
+    return "this arm's IK for a hand point is numeric, and numeric solutions have no branch labels"
+
+
 # --------------------------------------------------------------------------------- branches
 def compare_branches(robot, motion: Motion, dt: float, planned=None) -> BranchComparison:
     """The study motion ``motion`` on each closed-form IK branch of ``robot``.
@@ -265,8 +279,7 @@ def compare_branches(robot, motion: Motion, dt: float, planned=None) -> BranchCo
     _needs_inertia(robot)
     labels = motion_branch_labels(robot, motion)
     if labels is None:
-        raise PlanError(f"{robot.name}'s IK for a hand position is numeric: its solutions have no branch labels "
-                        "to compare")
+        raise PlanError(f"{motion.name}: {_unlabelled(robot, motion)}, so there are no branches to compare")
     if not _hand_solved(motion):
         raise PlanError(f"{motion.name}: it is given (at least in part) in joint values, not hand positions: no IK "
                         "branch to compare")
@@ -274,7 +287,8 @@ def compare_branches(robot, motion: Motion, dt: float, planned=None) -> BranchCo
     runs, unreached = [], []
     for b in labels:
         try:
-            p = own if b == own.branch else plan_motion(robot, dataclasses.replace(motion, branch=b))
+            # the branch named instead of the motion's own choice (a named branch goes without near)
+            p = own if b == own.branch else plan_motion(robot, dataclasses.replace(motion, branch=b, near=None))
         except StudyError as exc:
             why = str(exc)
             prefix = f"{motion.name}: "
@@ -406,8 +420,8 @@ def compare_motion(robot, motion: Motion, dt: float, planned=None) -> MotionComp
         notes.append("Its points are given (at least in part) as joint values, so it has no IK branches to "
                      "compare.")
     elif motion_branch_labels(robot, motion) is None:
-        notes.append("This arm's IK for a hand point is numeric, and numeric solutions have no branch labels, so "
-                     "there are no branches to compare.")
+        why = _unlabelled(robot, motion)
+        notes.append(f"{why[0].upper()}{why[1:]}, so there are no branches to compare.")
     else:
         branches = compare_branches(robot, motion, dt, p)
     if p.kind == "joint":

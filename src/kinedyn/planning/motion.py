@@ -211,6 +211,8 @@ class Plan:
     def __repr__(self) -> str:
         name = f"{self.name!r}: " if self.name else ""
         branch = f", branch {self.branch} ({self.branch_reason})" if self.branch else ""
+        if self.waypoints and self.waypoints[0].family:   # one of a family: no branch, the reason says which
+            branch = f", {self.branch_reason}"
         n = len(self.waypoints[0].q) if self.waypoints else 0
         return (f"Plan({name}{self.kind}, {self.profile}, {n} joint{'s' * (n != 1)}, {self.duration:.6g} s{branch}, "
                 f"{len(self.waypoints)} waypoints, {len(self.warnings)} warnings)")

@@ -101,11 +101,11 @@ def solve_point(robot, p, where, branch, near, how_near, how_branch=GIVEN_REASON
     family = family or is_family(sol)
     if branch is None and not default_rule:
         q, k = nearest_slot(robot, sol, np.asarray(ref, dtype=float))
-        what = "nearest the rest pose (q = 0 within the joint limits)" if near is None else how_near
+        what = "nearest the rest pose, q = 0 within the joint limits" if near is None else how_near
         if family:
             how = f"{FAMILY} {what}"
             if found is not None:
-                how += f" (tool pitch {math.degrees(found_pitch):.4g} deg)"
+                how += f"; tool pitch {math.degrees(found_pitch):.4g} deg"
         else:
             how = "the solution " + what
         lab = str(sol.branches[k])
