@@ -71,7 +71,7 @@ def test_a_limit_itself_is_within(capsys, arm):
 def test_via_q_past_a_limit_names_which(capsys, arm):
     err = fails(capsys, 2, "traj", "--robot", arm, "--from-q", 0, 30, -60, 0, "--via-q", 0, 30, -60, 90,
                 "--via-q", -185, 30, -60, 90, "--to-q", 0, 30, -60, 0)
-    assert err == ("--via-q 2 of 2 is outside joint 1's limits [-180, 180] deg: q1 = -185 deg "
+    assert err == ("--via-q of via point 2 is outside joint 1's limits [-180, 180] deg: q1 = -185 deg "
                    "(175 deg, the same angle 1 turn more, is within them)")
 
 

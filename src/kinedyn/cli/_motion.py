@@ -169,9 +169,10 @@ def plan_from_args(args, robot):
 
 
 def _typed_name(exc, args) -> str:
-    """The option a JointLimitError's argument was typed as: --from-q, --to-q, or the k-th --via-q."""
+    """The option a JointLimitError's argument was typed as: --from-q, --to-q, or the k-th --via-q (named as the
+    count check names it)."""
     if exc.key == "via_q":
-        return f"--via-q {exc.index} of {len(args.via_q or ())}" if len(args.via_q or ()) > 1 else "--via-q"
+        return f"--via-q of via point {exc.index}"
     return {"start_q": "--from-q", "end_q": "--to-q"}.get(exc.key, exc.key)
 
 
