@@ -26,7 +26,7 @@ from ._common import (
     parse_number,
     parse_whole_number,
 )
-from ._help import HelpFormatter, examples_epilog
+from ._help import HelpFormatter, examples_epilog, top_epilog
 
 # Order is the order shown in --help.
 COMMANDS = ["analyze", "init-study", "robot", "fk", "ik", "traj", "dynamics", "torques", "size", "simulate",
@@ -72,7 +72,8 @@ def build_parser() -> argparse.ArgumentParser:
     from .. import __version__
 
     parser = _Parser(prog="kinedyn", description="Kinematics, dynamics and trajectory analysis of "
-                     "robot arms. With no command, runs `kinedyn analyze` (the built-in study).")
+                     "robot arms. With no command, runs `kinedyn analyze` (the built-in study).",
+                     epilog=top_epilog(), formatter_class=HelpFormatter)
     parser.add_argument("--version", action="version", version=f"kinedyn {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     for name in COMMANDS:

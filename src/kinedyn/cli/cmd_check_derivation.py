@@ -17,6 +17,9 @@ def add_parser(subparsers) -> None:
     p.add_argument("--report", action="store_true",
                    help="check the original report's own M, V and G (shipped with kinedyn) instead of FILE")
     p.add_argument("--robot", metavar="FILE", help="override the file's robot (a robot TOML file or a built-in arm)")
+    p.add_argument("--write", metavar="NEW", help="write the original report's derivation (the one --report checks) "
+                   "to the file NEW, a derivation to correct and check as yours, and stop")
+    p.add_argument("--force", action="store_true", help="with --write: overwrite NEW if it exists")
     p.set_defaults(run=run)
 
 
@@ -24,6 +27,18 @@ def run(args) -> int:
     from ..symbolic.check import check_derivation, format_result, report_derivation_path
     from ._common import UsageError
 
+    if args.write is not None:
+        if args.file or args.report or args.robot:
+            raise UsageError("--write writes the report's derivation to a file and stops: give it alone")
+        from ._common import write_template
+
+        path = write_template(args.write, report_derivation_path().read_text(encoding="utf-8"), "my_derivation.toml",
+                              args.force)
+        print(f"wrote {path}: the original report's derivation (with its errors); correct it, then "
+              f"`kinedyn check-derivation {path}`")
+        return 0
+    if args.force:
+        raise UsageError("--force goes with --write")
     if args.report == bool(args.file):
         raise UsageError("give a derivation FILE or --report (one of them)")
     path = report_derivation_path() if args.report else args.file
