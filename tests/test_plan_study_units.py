@@ -96,3 +96,40 @@ def test_an_unreachable_tool_pose_s_rpy_on_a_degree_study(capsys, folder):
     err = error(capsys, 1)
     assert err.startswith("the end point (3, 0, 0.5) rpy (180, 0, 90) deg cannot be reached"), err
     assert " rad" not in err, err
+
+
+NARROW_LINE = dict(name="n", kind="line", start=(0.3, 0.1, 0.2), end=(0.3, -0.1, 0.2), pitch=-math.pi / 2,
+                   duration=1.0)
+
+
+def test_the_branches_not_reached_say_why_in_the_study_s_unit(tmp_path):
+    """The branch comparison plans each other branch; those that leave a joint's limits say so in degrees
+    on a degree study (compare_motion's angle_unit), in rad by default."""
+    import kinedyn as kd
+    from kinedyn.planning import Motion, compare_motion
+
+    path = tmp_path / "narrow.toml"
+    path.write_text((DATA / "engineer_arm.toml").read_text().replace("limits = [-180, 180]", "limits = [-150, 150]"))
+    robot, m = kd.load_robot(path), Motion(**NARROW_LINE)
+    deg = dict(compare_motion(robot, m, 0.01, angle_unit="deg").branches.unreached)
+    rad = dict(compare_motion(robot, m, 0.01).branches.unreached)
+    assert sorted(deg) == sorted(rad) == ["back-down", "back-up", "front-down"]
+    assert deg["back-up"] == ("the line leaves joint 1's limits [-150, 150] deg on branch back-up at t = 0 s, at p = "
+                              "(0.3, 0.1, 0.2) (q1 = -161.565 deg)")
+    assert rad["back-up"] == ("the line leaves joint 1's limits [-2.61799, 2.61799] rad on branch back-up at t = 0 s, "
+                              "at p = (0.3, 0.1, 0.2) (q1 = -2.81984 rad)")
+    assert math.degrees(-2.81984) == pytest.approx(-161.565, abs=1e-3)
+
+
+@pytest.mark.xfail(strict=True, reason="report/compute.py calls compare_motion without the study's angle_unit, so a "
+                   "degree study's readout gives the branches not reached in rad")
+def test_a_degree_study_s_readout_gives_the_branches_not_reached_in_degrees(capsys, folder):
+    Path("narrow150.toml").write_text(Path("arm_deg.toml").read_text().replace("limits = [-180, 180]",
+                                                                                 "limits = [-150, 150]"))
+    study("narrow150.toml", 'kind = "line"\nduration = 1.0\nfrom = [0.3, 0.1, 0.2]\nto = [0.3, -0.1, 0.2]\n'
+          "pitch = -90")
+    Path("study.toml").write_text(Path("study.toml").read_text().replace('include = ["trajectory"]',
+                                                                           'include = ["readout"]'))
+    analyze(capsys, 0)
+    report = Path("out/report.md").read_text()
+    assert "q1 = -161.565 deg" in report and "-2.81984 rad" not in report

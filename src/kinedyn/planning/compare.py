@@ -250,7 +250,7 @@ def _unlabelled(robot, m: Motion) -> str:
 
 
 # --------------------------------------------------------------------------------- branches
-def compare_branches(robot, motion: Motion, dt: float, planned=None) -> BranchComparison:
+def compare_branches(robot, motion: Motion, dt: float, planned=None, angle_unit: str = "rad") -> BranchComparison:
     """The study motion ``motion`` on each closed-form IK branch of ``robot``.
 
     Parameters
@@ -264,6 +264,8 @@ def compare_branches(robot, motion: Motion, dt: float, planned=None) -> BranchCo
         Sampling step, s (the study's).
     planned : Plan, optional
         The motion as already planned (its own branch); planned here when not given.
+    angle_unit : {"rad", "deg"}
+        The unit the reasons of the branches not reached give angles in (the study's).
 
     Returns
     -------
@@ -283,12 +285,13 @@ def compare_branches(robot, motion: Motion, dt: float, planned=None) -> BranchCo
     if not _hand_solved(motion):
         raise PlanError(f"{motion.name}: it is given (at least in part) in joint values, not hand positions: no IK "
                         "branch to compare")
-    own = plan_motion(robot, motion) if planned is None else planned
+    own = plan_motion(robot, motion, angle_unit) if planned is None else planned
     runs, unreached = [], []
     for b in labels:
         try:
             # the branch named instead of the motion's own choice (a named branch goes without near)
-            p = own if b == own.branch else plan_motion(robot, dataclasses.replace(motion, branch=b, near=None))
+            p = own if b == own.branch else plan_motion(robot, dataclasses.replace(motion, branch=b, near=None),
+                                                        angle_unit)
         except StudyError as exc:
             why = str(exc)
             prefix = f"{motion.name}: "
@@ -410,10 +413,11 @@ def compare_holding(robot, planned, dt: float) -> Holding:
 
 
 # ----------------------------------------------------------------------------------- motion
-def compare_motion(robot, motion: Motion, dt: float, planned=None) -> MotionComparison:
-    """The three comparisons for one study motion (planned here unless ``planned`` is given)."""
+def compare_motion(robot, motion: Motion, dt: float, planned=None, angle_unit: str = "rad") -> MotionComparison:
+    """The three comparisons for one study motion (planned here unless ``planned`` is given); the reasons of
+    branches not reached give angles in ``angle_unit`` (the study's)."""
     _needs_inertia(robot)
-    p = plan_motion(robot, motion) if planned is None else planned
+    p = plan_motion(robot, motion, angle_unit) if planned is None else planned
     notes = []
     branches = profiles = None
     if not _hand_solved(motion):
@@ -423,7 +427,7 @@ def compare_motion(robot, motion: Motion, dt: float, planned=None) -> MotionComp
         why = _unlabelled(robot, motion)
         notes.append(f"{why[0].upper()}{why[1:]}, so there are no branches to compare.")
     else:
-        branches = compare_branches(robot, motion, dt, p)
+        branches = compare_branches(robot, motion, dt, p, angle_unit)
     if p.kind == "joint":
         profiles = compare_profiles(robot, p, dt)
     else:
