@@ -133,3 +133,17 @@ def test_a_degree_study_s_readout_gives_the_branches_not_reached_in_degrees(caps
     analyze(capsys, 0)
     report = Path("out/report.md").read_text()
     assert "q1 = -161.565 deg" in report and "-2.81984 rad" not in report
+
+
+def test_limits_that_cannot_time_a_motion_are_said_as_typed(capsys, folder):
+    """vmax = 1e-9 deg/s is 1.74533e-11 rad/s to the library; the study (and the command line) say 1e-09, the
+    value in the file (it said 1.74533e-11, a number the user never wrote)."""
+    study("arm_deg.toml", 'kind = "joint"\nfrom_q = [0, 30, -60, 0]\nto_q = [90, 30, -60, 0]\n'
+          "vmax = [1e-9, 1e-9, 1e-9, 1e-9]")
+    assert error(capsys, 2) == ("vmax = [1e-09, 1e-09, 1e-09, 1e-09] would time the motion at 1.35e+11 s, longer "
+                                "than a motion can take (1e-06 s to 1e+09 s): give larger limits")
+    assert main(["traj", "--robot", "arm_deg.toml", "--from-q", "0", "30", "-60", "0", "--to-q", "90", "30", "-60", "0",
+                 "--vmax", "1e-9", "--amax", "1e-9", "1", "1", "1"]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("kinedyn: error: --vmax 1e-09 and --amax [1e-09, 1, 1, 1] would time the motion at "), err
+    assert math.radians(1e-9) == pytest.approx(1.74533e-11, rel=1e-5)

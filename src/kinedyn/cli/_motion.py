@@ -145,11 +145,12 @@ def plan_from_args(args, robot):
     from ..trajectory.trapezoidal import TooShortError
 
     check_numbers(args, robot)  # as typed, in the command's unit
+    typed = {key: _typed_limit(getattr(args, key)) for key in ("vmax", "amax") if getattr(args, key) is not None}
     motion_args_to_si(args, robot)
     try:
         return _plan(args, robot)
-    except TimingError as exc:  # limits that time the motion absurdly: named as the options given
-        raise exc.renamed(LIMIT_OPTIONS) from None
+    except TimingError as exc:  # limits that time the motion absurdly: named as the options given, as typed
+        raise exc.renamed(LIMIT_OPTIONS, typed) from None
     except TooShortError as exc:  # --duration too short for --vmax and/or --amax: as typed, in their unit
         revolute = bool(robot.revolute[exc.args_[0]])
         deg = bool(getattr(args, "deg", False)) and revolute
@@ -166,6 +167,11 @@ def plan_from_args(args, robot):
         if not text.startswith("branch "):
             raise exc.shown(bool(getattr(args, "deg", False))) from None
         raise UsageError("--" + text.replace("leave branch out", "leave --branch out")) from None
+
+
+def _typed_limit(values) -> str:
+    """--vmax/--amax as typed (in the command's unit, not the SI the library holds): ``1e-09``, ``[1, 2, 3]``."""
+    return f"{values[0]:g}" if len(values) == 1 else "[" + ", ".join(f"{v:g}" for v in values[:12]) + "]"
 
 
 def _typed_name(exc, args) -> str:

@@ -364,8 +364,8 @@ def plan_motion(robot, m: Motion, angle_unit: str = "rad"):
     deg = angle_unit == "deg"
     try:
         plan = _planned(robot, m)
-    except TimingError as exc:  # the file's own keys (vmax, hand_speed, ...) are named in the message
-        raise StudyInputError(f"{m.name}: {exc}") from None
+    except TimingError as exc:  # the file's own keys (vmax, hand_speed, ...), their values in the study's unit
+        raise StudyInputError(f"{m.name}: {exc.renamed({}, _study_limits(robot, m, deg))}") from None
     except JointLimitError as exc:  # a joint value of the file past its joint's limits: bad input, as the CLI's
         raise StudyInputError(f"{m.name}: {exc.text(deg, _study_key(exc, m))}") from None
     except TooShortError as exc:  # a duration too short for vmax/amax: in the study's unit
@@ -444,6 +444,21 @@ def _study_words(text: str, m: Motion, deg: bool) -> str:
     if m.kind == "line" and m.start_q is not None:
         text = text.replace("start_q", "from_q")
     return text
+
+
+def _study_limits(robot, m: Motion, deg: bool) -> dict:
+    """A motion's joint limits as its study file gives them: ``vmax`` and ``amax`` (one per joint), in deg/s and
+    deg/s^2 for the revolute joints of a degree study (the motion holds them in SI)."""
+    import numpy as np
+
+    out = {}
+    for key in ("vmax", "amax"):
+        if getattr(m, key) is not None:
+            v = np.asarray(getattr(m, key), dtype=float).reshape(-1)
+            rev = np.asarray(robot.revolute, dtype=bool)[:v.size] if v.size > 1 else np.array([all(robot.revolute)])
+            shown = np.where(rev & deg, np.degrees(v), v)
+            out[key] = f"{shown[0]:g}" if v.size == 1 else "[" + ", ".join(f"{x:g}" for x in shown[:12]) + "]"
+    return out
 
 
 def _study_key(exc, m: Motion) -> str:

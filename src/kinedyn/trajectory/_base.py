@@ -39,24 +39,28 @@ class TimingError(InputError):
 
     ``limits`` holds the ``(name, value)`` pairs that chose the time as the caller gave them and
     ``duration`` the time they gave; :meth:`renamed` says the same with the caller's own names for
-    them (the command line's ``--vmax`` for ``vmax``), so the message names what the user typed.
+    them (the command line's ``--vmax`` for ``vmax``) and, with ``shown``, the values as the user typed
+    them (``--vmax 1e-09`` in deg/s, where the library holds 1.74533e-11 rad/s), so the message reads as typed.
     """
 
-    def __init__(self, limits, duration, names=None):
+    def __init__(self, limits, duration, names=None, shown=None):
         self.limits, self.duration, self.names = tuple(limits), float(duration), dict(names or {})
-        named = ((self.names.get(k, k), v) for k, v in self.limits)  # an option reads "--vmax 2", a key "vmax = 2"
-        given = " and ".join(f"{k}{' ' if k.startswith('-') else ' = '}{_shown_limit(v)}" for k, v in named)
+        self.shown = dict(shown or {})
+        named = ((self.names.get(k, k), self.shown.get(k) or _shown_limit(v)) for k, v in self.limits)
+        # an option reads "--vmax 2", a key "vmax = 2"
+        given = " and ".join(f"{k}{' ' if k.startswith('-') else ' = '}{v}" for k, v in named)
         short = self.duration < MIN_DURATION
         super().__init__(f"{given} would time the motion at {self.duration:g} s, "
                          f"{'shorter' if short else 'longer'} than a motion can take ({MIN_DURATION:g} s to "
                          f"{MAX_DURATION:g} s): give {'smaller' if short else 'larger'} limits")
 
-    def renamed(self, names: dict) -> TimingError:
-        """The same error naming each limit ``names.get(name, name)``."""
-        return TimingError(self.limits, self.duration, names)
+    def renamed(self, names: dict, shown: dict | None = None) -> TimingError:
+        """The same error naming each limit ``names.get(name, name)``, its value ``shown[name]`` where given
+        (the text of the value as typed, in the caller's unit)."""
+        return TimingError(self.limits, self.duration, names, shown)
 
     def __reduce__(self):  # picklable (report workers hand errors back)
-        return TimingError, (self.limits, self.duration, self.names)
+        return TimingError, (self.limits, self.duration, self.names, self.shown)
 
 
 def _shown_limit(v) -> str:
