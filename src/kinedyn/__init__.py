@@ -89,14 +89,17 @@ __version__ = "0.1.0"
 
 def load_robot(path, tip=None):
     """Read a robot description from a TOML file (schema in docs/conventions.md and ``kinedyn init``),
-    or the serial chain of a ``.urdf`` file, ending at the link ``tip`` (default: the only leaf)."""
+    or the serial chain of a ``.urdf`` file, ending at the link ``tip`` (default: the only leaf).
+
+    The :class:`Robot` is in SI units (m, kg, angles in rad) whatever ``angle_unit`` the file is written in."""
     from .io.config import load_robot as _load
 
     return _load(path, tip=tip)
 
 
 def save_robot(robot, path):
-    """Write a robot description to a TOML file that :func:`load_robot` reads back exactly."""
+    """Write a robot description to a TOML file that :func:`load_robot` reads back exactly (SI units,
+    ``angle_unit = "rad"``)."""
     from .io.robot_write import save_robot as _save
 
     return _save(robot, path)

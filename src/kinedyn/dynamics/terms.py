@@ -163,7 +163,8 @@ def kinetic_energy(robot, q, qd):
     """Kinetic energy of the links, the payload and the rotors, J, shape (...,).
 
     Computed from each link's velocity (``sum m v_c^2 / 2 + w^T I_c w / 2``) plus the rotors'
-    ``motor_inertia * gear_ratio**2 * qd^2 / 2``; equals ``qd^T M(q) qd / 2``.
+    ``motor_inertia * gear_ratio**2 * qd^2 / 2``; equals ``qd^T M(q) qd / 2``. ``q``, ``qd``: shape
+    (..., n), rad and rad/s (m, m/s for a prismatic joint); batch shapes broadcast.
     """
     model = _Model(robot)
     batch, (q2, qd2) = _broadcast(robot, (("q", q), ("qd", qd)))
@@ -190,7 +191,8 @@ def potential_energy(robot, q, gravity=None):
     """Gravitational potential energy ``-sum_i m_i g . p_ci`` (world frame), J, shape (...,).
 
     The zero is the world origin; the payload counts. Computed from the frames of
-    :func:`kinedyn.fk_frames` (link frames as the DH table defines them).
+    :func:`kinedyn.fk_frames` (link frames as the DH table defines them). ``q``: shape (..., n) (rad,
+    m); ``gravity``: (3,) m/s^2, default ``robot.gravity``.
     """
     from ..kinematics.forward import fk_frames
 

@@ -192,12 +192,14 @@ def fk_frames(robot, q) -> np.ndarray:
     Parameters
     ----------
     q : array_like, shape (..., n)
+        Joint positions (rad for revolute, m for prismatic joints).
 
     Returns
     -------
     frames : ndarray, shape (..., n + 2, 4, 4)
-        Index 0 is the base, 1..n the frames that move with joints 1..n (for modified DH the frame
-        at joint i, for standard DH the frame at link i's far end), n + 1 the tool.
+        Poses ``T_world_frame``, translations in m. Index 0 is the base, 1..n the frames that move
+        with joints 1..n (for modified DH the frame at joint i, for standard DH the frame at link
+        i's far end), n + 1 the tool.
     """
     q = joint_array(robot, q)
     batch = q.shape[:-1]

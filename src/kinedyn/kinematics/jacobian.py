@@ -16,13 +16,14 @@ def jacobian(robot, q) -> np.ndarray:
     Parameters
     ----------
     q : array_like, shape (..., n)
+        Joint positions (rad for revolute, m for prismatic joints).
 
     Returns
     -------
     J : ndarray, shape (..., 6, n)
-        Rows [v; w]: ``[v; w] = J @ qd`` gives the tool point's linear velocity and the tool's
-        angular velocity, both in the world frame (the robot's base frame when ``base`` is the
-        identity).
+        Rows [v; w]: ``[v; w] = J @ qd`` gives the tool point's linear velocity (m/s) and the tool's
+        angular velocity (rad/s) for ``qd`` in rad/s (m/s), both in the world frame (the robot's
+        base frame when ``base`` is the identity).
     """
     q = joint_array(robot, q)
     batch = q.shape[:-1]
@@ -115,6 +116,7 @@ def manipulability(robot, q, which: str = "auto") -> np.ndarray:
 
     Equals ``sqrt(det(J J^T))`` for a redundant or square J and ``sqrt(det(J^T J))`` otherwise;
     for a 3-joint arm with ``which="translational"`` it is ``|det Jv|``. Zero at a singularity.
+    ``q``: joint positions, shape (..., n) (rad, m).
     """
     return np.prod(singular_values(robot, q, which), axis=-1)
 
@@ -124,6 +126,7 @@ def singularity_measure(robot, q, which: str = "auto", measure: str = "sigma_min
 
     ``measure="sigma_min"``: the smallest singular value of J (0 at a singularity, in m/rad for
     the translational rows). ``measure="condition"``: sigma_max / sigma_min (inf at a singularity).
+    ``q``: joint positions, shape (..., n) (rad, m).
     """
     sv = singular_values(robot, q, which)
     if measure == "sigma_min":

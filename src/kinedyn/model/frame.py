@@ -30,14 +30,15 @@ class Frame(Keyed):
 
     @classmethod
     def from_dh(cls, alpha=0.0, a=0.0, theta=0.0, d=0.0, convention="mdh", where="tool") -> Frame:
-        """One more DH row: MDH ``Rx(alpha) Tx(a) Rz(theta) Tz(d)`` (or standard DH)."""
+        """One more DH row: MDH ``Rx(alpha) Tx(a) Rz(theta) Tz(d)`` (or standard DH); angles in rad, lengths in m."""
         vals = tuple(finite_float(v, f"{where}: {k}") for k, v in
                      zip(("alpha", "a", "theta", "d"), (alpha, a, theta, d), strict=True))
         return cls("dh", vals + (convention,), readonly(dh_matrix(*vals, convention=convention)))
 
     @classmethod
     def from_xyz_rpy(cls, xyz=(0.0, 0.0, 0.0), rpy=(0.0, 0.0, 0.0), where="tool") -> Frame:
-        """Translation and URDF roll-pitch-yaw, ``R = Rz(yaw) Ry(pitch) Rx(roll)``."""
+        """Translation ``xyz`` (3,) in m and URDF roll-pitch-yaw ``rpy`` (3,) in rad,
+        ``R = Rz(yaw) Ry(pitch) Rx(roll)``."""
         p = finite_array(xyz, (3,), f"{where}: xyz")
         r = finite_array(rpy, (3,), f"{where}: rpy")
         return cls("xyz", (tuple(p.tolist()), tuple(r.tolist())), readonly(xyz_rpy_to_matrix(p, r)))

@@ -326,7 +326,7 @@ class Link(Keyed):
 def wrap_angle(x):
     """Angles wrapped to (-pi, pi], as the IK gives them (:func:`wrap_inplace` on a copy).
 
-    x : array_like, any shape (finite). Returns an ndarray of the same shape (a float for a scalar)."""
+    x : array_like, any shape (finite), rad. Returns an ndarray of the same shape (a float for a scalar)."""
     x = np.array(x, dtype=float)
     out = wrap_inplace(x.reshape(-1)).reshape(x.shape)
     return out if out.ndim else out[()]

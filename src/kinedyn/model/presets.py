@@ -52,7 +52,10 @@ def rrr(L1=1.0, L2=3.0, L3=3.0, masses=(0.05, 0.05, 0.05), inertia="isotropic",
 
 
 def planar_2r(L1=1.0, L2=1.0, masses=None) -> Robot:
-    """A planar two-link arm in the x-y plane (joint axes along z), tool at the end of link 2."""
+    """A planar two-link arm in the x-y plane (joint axes along z), tool at the end of link 2.
+
+    ``L1``, ``L2``: link lengths (m); ``masses``: None (kinematics only) or two masses (kg), each link a
+    rod with its centre of mass mid-link."""
     links = []
     for i, (a, L) in enumerate(((0.0, L1), (L1, L2))):
         inertial = None

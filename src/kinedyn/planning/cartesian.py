@@ -139,9 +139,9 @@ def _started_at(robot, plan, q, how):
 def plan_circle(robot, center, radius, normal=(0.0, 0.0, 1.0), *, start_angle=0.0, sweep=2 * math.pi,
                 duration=None, profile="cubic", branch=None, vmax=None, amax=None, hand_speed=None,
                 hand_acc=None, orientation=None, end_orientation=None, pitch=None, name="") -> Plan:
-    """The hand on a circle (or an arc of ``sweep`` rad from ``start_angle``) about ``center`` (m) in
-    the plane of ``normal`` (a positive sweep turns about it); timing and branch as
-    :func:`plan_line`. A 6-joint arm takes the tool ``orientation`` (3, 3) at the start (required),
+    """The hand on a circle (or an arc of ``sweep`` rad from ``start_angle``) about ``center`` (3,) (m,
+    world frame) of ``radius`` (m) in the plane of ``normal`` (3,) (a positive sweep turns about it);
+    timing and branch as :func:`plan_line`. A 6-joint arm takes the tool ``orientation`` (3, 3) at the start (required),
     held along the arc, or turned to ``end_orientation`` by the slerp; a 4-joint pitch arm the tool's
     ``pitch`` (rad: one angle held, or the start's and the end's)."""
     from ..trajectory.cartesian import plane_basis

@@ -52,10 +52,11 @@ def quintic(q0, qf, duration, qd0=0.0, qdf=0.0, qdd0=0.0, qddf=0.0) -> Polynomia
     Parameters
     ----------
     q0, qf : array_like, shape (n,)
+        Joint positions at t = 0 and t = duration (rad, m).
     duration : float
         T > 0, s.
     qd0, qdf, qdd0, qddf : float or array_like, shape (n,)
-        End velocities and accelerations (default 0).
+        End velocities (rad/s, m/s) and accelerations (rad/s^2, m/s^2), default 0.
 
     Returns
     -------
