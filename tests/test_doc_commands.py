@@ -248,3 +248,18 @@ def test_every_python_call_in_the_conventions_runs(tmp_path, monkeypatch):
             eval(c, env)
         except Exception as exc:
             raise AssertionError(f"docs/conventions.md: `{c}` fails: {exc!r}") from exc
+
+
+def test_the_conventions_python_blocks_print_what_the_page_shows(tmp_path, monkeypatch):
+    """docs/conventions.md's ```python blocks, run in order in one namespace; the ```text block after
+    ``<!-- output -->`` that follows each is what it prints (line by line, trailing spaces aside)."""
+    monkeypatch.chdir(tmp_path)
+    text = (ROOT / "docs" / "conventions.md").read_text()
+    pairs = re.findall(r"```python\n(.*?)```\n\n<!-- output -->\n```text\n(.*?)```", text, re.S)
+    assert len(pairs) == len(re.findall(r"```python\n", text)) >= 1  # every block shows its output
+    namespace: dict = {"__name__": "__conventions__"}
+    for code, shown in pairs:
+        with contextlib.redirect_stdout(io.StringIO()) as out:
+            exec(compile(code, "docs/conventions.md", "exec"), namespace)
+        printed = [line.rstrip() for line in out.getvalue().splitlines()]
+        assert printed == [line.rstrip() for line in shown.splitlines()], "\n".join(printed)

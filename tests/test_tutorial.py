@@ -141,7 +141,8 @@ def test_the_tutorial_runs_as_written(tmp_path):
         os.chdir(cwd)
     # what the walk leaves behind, as the page says
     assert (tmp_path / "pick-report" / "report.html").exists()
-    assert (tmp_path / "pick.csv").read_text().startswith("t,q1,q2,q3,")
+    header = "t,q1,q2,q3,qd1,qd2,qd3,qdd1,qdd2,qdd3,x,y,z"  # the columns the page names
+    assert (tmp_path / "pick.csv").read_text().splitlines()[0] == header and f"`{header}`" in DOC.read_text()
 
 
 def test_the_page_has_what_the_walk_needs():
