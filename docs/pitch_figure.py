@@ -68,8 +68,8 @@ def panel(ax, robot, p, pitch_deg, title):
 def main(out=Path(__file__).with_name("pitch.png")):
     robot = desk_arm()
     fig, axes = plt.subplots(1, 2, figsize=(10, 4.2), constrained_layout=True)
-    panel(axes[0], robot, np.array([0.45, 0.0, 0.35]), 30.0, "kd.ik(robot, p, pitch=radians(30)), front-up")
-    panel(axes[1], robot, np.array([0.40, 0.0, 0.10]), -90.0, "kinedyn ik 0.4 0 0.1 --pitch -90, front-up")
+    panel(axes[0], robot, np.array([0.45, 0.0, 0.35]), 30.0, "kd.ik(robot, p, pitch=math.radians(30)),\nfront-up")
+    panel(axes[1], robot, np.array([0.40, 0.0, 0.10]), -90.0, "kinedyn ik 0.4 0 0.1 --pitch -90 --deg --robot desk4.toml,\nfront-up")
     fig.suptitle("pitch: the angle of the tool's approach direction from the horizontal (positive up)", fontsize=11)
     fig.savefig(out, dpi=110)
     return out
