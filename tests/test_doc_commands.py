@@ -263,3 +263,42 @@ def test_the_conventions_python_blocks_print_what_the_page_shows(tmp_path, monke
             exec(compile(code, "docs/conventions.md", "exec"), namespace)
         printed = [line.rstrip() for line in out.getvalue().splitlines()]
         assert printed == [line.rstrip() for line in shown.splitlines()], "\n".join(printed)
+
+
+DOCS = ("README.md", "docs/tutorial.md", "docs/conventions.md", "docs/architecture.md", "docs/equations.md")
+REMOVED = {"kinedyn.forward_kinematics"}  # conventions.md, "Names": the page says it was removed
+
+
+def _resolves(name: str) -> bool:
+    import importlib
+
+    parts = name.split(".")
+    for i in range(len(parts), 0, -1):
+        try:
+            obj = importlib.import_module(".".join(parts[:i]))
+        except ImportError:
+            continue
+        for part in parts[i:]:
+            if not hasattr(obj, part):
+                return False
+            obj = getattr(obj, part)
+        return True
+    return False
+
+
+@pytest.mark.parametrize("page", DOCS)
+def test_every_file_and_name_a_page_points_to_exists(page):
+    """A path (tests/..., benchmarks/..., examples/..., docs/..., `kinematics/forward.py`) is a file of the
+    repository, and a dotted name (`kinedyn.planning.rest_pose`, `kd.viz.plot_arm`) is importable."""
+    text = (ROOT / page).read_text()
+    paths = set(re.findall(r"(?<![\w/.-])((?:tests|benchmarks|examples|docs|src/kinedyn)/[\w/.-]*\w)", text))
+    paths.discard("src/kinedyn/cli/cmd_")  # architecture.md's cmd_<name>.py
+    modules = set(re.findall(r"`((?:[a-z_]+/)+[a-z_]+\.py)`", text))
+    where = (ROOT, ROOT / "src", ROOT / "src" / "kinedyn", ROOT / "src" / "kinedyn" / "report")
+    missing = [p for p in sorted(paths | modules) if not any((base / p).exists() for base in where)]
+    assert not missing, missing
+    dotted = re.findall(r"(?<![\w.])((?:kinedyn|kd)(?:\.[A-Za-z_]\w*)+)", text)
+    names = {re.sub(r"^kd\.", "kinedyn.", n) for n in dotted}
+    assert names, page
+    unknown = [n for n in sorted(names - REMOVED) if not _resolves(n)]
+    assert not unknown, unknown
