@@ -296,6 +296,8 @@ def test_every_file_and_name_a_page_points_to_exists(page):
     modules = set(re.findall(r"`((?:[a-z_]+/)+[a-z_]+\.py)`", text))
     where = (ROOT, ROOT / "src", ROOT / "src" / "kinedyn", ROOT / "src" / "kinedyn" / "report")
     missing = [p for p in sorted(paths | modules) if not any((base / p).exists() for base in where)]
+    files = {p.name for d in ("src", "tests", "benchmarks", "examples", "docs") for p in (ROOT / d).rglob("*.py")}
+    missing += sorted(set(re.findall(r"`([a-z_]+\.py)`", text)) - files)  # a bare `inverse.py`
     assert not missing, missing
     dotted = re.findall(r"(?<![\w.])((?:kinedyn|kd)(?:\.[A-Za-z_]\w*)+)", text)
     names = {re.sub(r"^kd\.", "kinedyn.", n) for n in dotted}
