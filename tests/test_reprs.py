@@ -78,3 +78,26 @@ def test_ik_repr_is_one_line_and_html_a_table():
     assert "<table>" in batch._repr_html_()
     far = kd.ik(kd.rrr(), [0, 0, 9])
     assert "reason: out of reach" in far._repr_html_()
+
+
+def test_model_reprs_are_one_line_with_the_fields_that_are_set():
+    """Link, Inertial, Frame, FixedLink (kinedyn.model, one helper): one line, no raw array, the fields that
+    differ from their defaults with arrays to 6 digits, a frame as it was written."""
+    from pathlib import Path
+
+    robot = kd.load_robot(Path(__file__).parent / "data" / "ur5e_ros2.urdf")
+    link = robot.links[0]
+    text = repr(link)
+    assert "\n" not in text and "array(" not in text and "np.float64" not in text and "matrix" not in text
+    assert text.startswith("Link(d=0.1625, limits=(") and "name='shoulder_link'" in text
+    assert "inertia=[[0.0102675, 0, 0], [0, 0.0102675, 0], [0, 0, 0.00666]]" in text
+    assert "alpha=" not in text and "viscous=" not in text  # defaults left out
+    assert "parent='base_link_inertia'" in text and "joint_name='shoulder_pan_joint'" in text
+    assert repr(robot.fixed_links[0]) == "FixedLink(name='base_link', parent='world', frame=Frame.identity(), " \
+                                        "joint_name='base_joint')"
+    assert repr(kd.Frame.from_dh(0.5, 0.25)) == "Frame(kind='dh', values=(0.5, 0.25, 0.0, 0.0, 'mdh'))"
+    assert repr(kd.Frame.from_matrix(np.diag([1.0, -1.0, -1.0, 1.0]))) == \
+        "Frame.from_matrix([[1, 0, 0, 0], [0, -1, 0, 0], [0, 0, -1, 0], [0, 0, 0, 1]])"
+    assert repr(kd.Link()) == "Link()"
+    assert repr(kd.rrr().links[0].inertial) == "Inertial(mass=0.05, com=[0, 0, -0.5], inertia=[[0.00416667, 0, 0], " \
+                                              "[0, 0.00416667, 0], [0, 0, 0.00416667]], model='isotropic')"

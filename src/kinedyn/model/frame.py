@@ -2,16 +2,17 @@
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
 
 from ..transforms import dh_matrix, matrix_to_rpy, xyz_rpy_to_matrix
-from ._keyed import Keyed, exact
+from ._keyed import Keyed, _short, exact
 from ._validate import ModelError, finite_array, finite_float, name_text, readonly
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, repr=False)
 class Frame(Keyed):
     """A fixed transform (the tool or the base), remembering how it was written.
 
@@ -21,7 +22,14 @@ class Frame(Keyed):
 
     kind: str
     values: tuple
-    matrix: np.ndarray
+    matrix: np.ndarray = dataclasses.field(repr=False)  # in the repr only where it is how it was written
+
+    def __repr__(self) -> str:
+        if self.kind == "matrix":
+            return f"Frame.from_matrix({_short(self.matrix)})"
+        if self.kind == "identity":
+            return "Frame.identity()"
+        return super().__repr__()
 
     @classmethod
     def identity(cls) -> Frame:
@@ -76,7 +84,7 @@ def _as_frame(value, where: str) -> Frame:
     return Frame.from_matrix(value, where=where)
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, repr=False)
 class FixedLink(Keyed):
     """A named frame fixed to the arm (a URDF link on a fixed joint: ``flange``, ``base_link_inertia``,
     ``ft_frame``, a camera frame), kept by the URDF import and written back by the URDF export and the TOML

@@ -45,7 +45,7 @@ def _align_x_to(direction: np.ndarray) -> np.ndarray:
     return np.column_stack([x, y, z])
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, repr=False)
 class Inertial(Keyed):
     """Mass properties of one link, expressed in that link's frame.
 
@@ -157,7 +157,7 @@ class Inertial(Keyed):
         return (self.mass, exact(self.com), exact(self.inertia), self.model, self.radius)
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, repr=False)
 class Link(Keyed):
     """One row of a DH table: the joint and the link it moves.
 
