@@ -252,6 +252,94 @@ def test_one_pose_call_equals_the_batched_reference(seed, family, convention, ri
     assert plain >= 6 - 1   # (a random pose may fall on a boundary)
 
 
+def _equal_wrist_twists(robot, rng):
+    """The same arm with the twists either side of axis 5 of one size (not a right angle): axes 4 and 6
+    (2 and 6 for three parallel axes) can line up, so q5's double root is the wrist singularity."""
+    first = 3 if robot.convention == "dh" else 4
+    links = list(robot.links)
+    twist = rng.uniform(0.4, 1.3)
+    for i in (first, first + 1):
+        links[i] = dataclasses.replace(links[i], alpha=math.copysign(twist, links[i].alpha))
+    return robot.replace(links=links)
+
+
+def _pose_error(robot, q, T):
+    """The largest position error / (reach + base offset) and orientation error of the slots q (..., 6)."""
+    F = kd.fk(robot, q)
+    scale = robot.reach + np.linalg.norm(robot.T_world_base[:3, 3])
+    return max(np.abs(F[..., :3, 3] - T[:3, 3]).max(initial=0.0) / scale,
+               np.abs(F[..., :3, :3] - T[:3, :3]).max(initial=0.0))
+
+
+@pytest.mark.parametrize("family", list(FAMILIES))
+@pytest.mark.parametrize("convention", ["mdh", "dh"])
+def test_a_wrist_without_right_angles_beside_its_double_root_holds_the_pose(family, convention):
+    """q5 = phi5 +- 1e-7, +- 1e-9 (its two roots 2e-7 or 2e-9 apart) on random arms whose axis 5 is not at
+    right angles, its twists of any sizes or of one size (axes 4 and 6 can line up): every reaching slot
+    holds the pose to 1e-12, batched and one pose at a time, and the two agree. On the old code the
+    root width from its cosine lost half its digits where axes 4 and 6 line up (pose errors to 2e-7, the
+    median pose 5e-10), and where the shoulder and elbow are near their boundaries too, the wrist could
+    not make up for their rounding (8.7e-12, hypothesis's seed 441439, the first arm here)."""
+    rng = np.random.default_rng(441439)
+    arms = [_wrist_twists(opw_arm(rng, "dh"), False, rng)] if (family, convention) == ("spherical wrist", "dh") else []
+    rng = np.random.default_rng(17)
+    arms += [_wrist_twists(FAMILIES[family](rng, convention), False, rng) for _ in range(4)]
+    arms += [_equal_wrist_twists(FAMILIES[family](rng, convention), rng) for _ in range(4)]
+    for k, robot in enumerate(arms):
+        g = robot.ik_geometry.pose
+        assert g.family == family and not g.wrist_right_angles
+        if k == 0 and len(arms) == 9:   # the seed's draw: six random poses, then the wrist ones
+            q = rng_q = np.random.default_rng(441439)
+            _wrist_twists(opw_arm(rng_q, "dh"), False, rng_q)
+            q = rng_q.uniform(-PI, PI, (12, 6))[6:]
+        else:
+            q = rng.uniform(-PI, PI, (6, 6))
+        q = np.repeat(q, 4, axis=0)
+        q[:, 4] = g.k["phi5"] + np.tile([1e-7, -1e-7, 1e-9, -1e-9], len(q) // 4)
+        T = kd.fk(robot, q)
+        batch = kd.ik(robot, T)
+        assert batch.reachable.all()
+        for i in range(len(q)):
+            one = kd.ik(robot, T[i].copy())
+            np.testing.assert_array_equal(one.reaches, batch.reaches[i])
+            ok = one.reaches
+            assert _pose_error(robot, batch.q[i][ok], T[i]) <= 1e-12, (k, i)
+            assert _pose_error(robot, one.q[ok], T[i]) <= 1e-12, (k, i)
+            tol = 1e-10 + 1e-13 / smallest_singular_value(robot, batch.q[i])
+            assert np.all(wrapped(one.q - batch.q[i]).max(-1)[ok] <= tol[ok]), (k, i)
+        # the pose's own q is among them, to what the pose fixes there: next to the double root the pose
+        # fixes delta^2 (q5's roots phi5 -+ delta) to its rounding, delta to 1e-16 / delta (seen: 300 times that)
+        dist = check_solutions(robot, q, batch)
+        assert np.all(dist <= 1e-8 + 1e-13 / np.abs(q[:, 4] - g.k["phi5"])), (k, dist)
+
+
+def test_q5_roots_keep_their_digits_next_to_the_double_root():
+    """q5's roots phi5 -+ delta for the target axis w = Rot(h5, phi5 + d) h6: delta = |d| (d in (-pi, pi)) to
+    the rounding of w, on random non-right wrists of both families, twists of any sizes and of one size.
+    Where axes 4 and 6 line up at delta = 0 (twists of one size) delta keeps every digit (1e-14); from the
+    cosine alone it kept only about 1e-16 / delta there (1e-10 at d = 1e-6)."""
+    rng = np.random.default_rng(21)
+    for family in FAMILIES:
+        for equal in (False, True):
+            arm = FAMILIES[family](rng, "mdh")
+            g = (_equal_wrist_twists(arm, rng) if equal else _wrist_twists(arm, False, rng)).ik_geometry.pose
+            k = g.k
+            m = g.h[3] if family == "spherical wrist" else g.s4 * g.h[1]
+            # (delta^2 to the rounding: 1e-8 from a double root where beta is not next to 0 is at its edge)
+            cases = [c for t in (0.3, 2.0, 1e-3, 1e-6) for c in ((t, t), (-t, t), (PI - t, PI - t))]
+            for d5, delta in cases + ([(1e-8, 1e-8), (-1e-8, 1e-8)] if equal else []):
+                q5 = k["phi5"] + d5
+                w = k["P5"] * math.cos(q5) + k["Q5"] * math.sin(q5) + k["Z5"]     # Rot(h5, q5) h6
+                roots, ok, edge = _po._q5(g, tuple(m), tuple(np.array([x]) for x in w))
+                assert ok.all() and not edge.any()
+                got = roots.t[:, 0] - k["phi5"]
+                # to 1e-16 / delta next to a double root (delta^2 is what w fixes), but where axes 4 and 6 line
+                # up at delta = 0 (one size), w fixes delta itself there (the angle beta of w from h4)
+                tol = 1e-14 + 1e-15 / (PI - delta) + (0.0 if equal else 1e-15 / delta)
+                assert abs(got[1] - delta) <= tol and abs(got[0] + got[1]) <= 1e-15, (family, d5, got)
+                assert abs(roots.c[1, 0] - math.cos(q5 if d5 > 0 else 2 * k["phi5"] - q5)) <= tol
+
+
 @pytest.mark.parametrize("name", ["kr6_r900", "puma560", "ur5e"])
 def test_solutions_beside_a_wrist_singularity_hold_the_pose_on_a_tilted_base(name):
     """With the arm's axes off the world axes (a tilted base), a wrist 1e-9 ... 1e-5 rad from its

@@ -440,7 +440,7 @@ def _plain_pose(geom):
         elbow_gap=_const(-1.0, float, (1, 2)), elbow_far=f2, plane_distance=_const(0.0, float, (1, 2)),
         shoulder_free=f1, cylinder=f1, stretched=f2, folded=f2, q2_free=f2, wrist_ok=_const(True, shape=(1, 8)),
         wrist_singular=f8, free=_const(0.0, float, (1, 6)), distance=_const(0.0, float, (1,)), r_max=lu + lf,
-        r_min=abs(lu - lf), d1=geom.d1)
+        r_min=abs(lu - lf), d1=geom.d1, wrist_edge=f8)
 
 
 def _own_joints(robot, q):
@@ -570,6 +570,20 @@ def _readonly_array(values, shape):
     return a
 
 
+def _hold_pose_at_wrist_edge(robot, T, q, d):
+    """Where the closed form met a wrist at the edge of its reach (``d.wrist_edge``: q5's double root,
+    clipped), a Gauss-Newton polish (:func:`.inverse_lm.polish`) of those valid slots of q (N, 8, n), in
+    place, towards their poses T (N, 4, 4). The wrist takes what joints 1-3 leave it, and there it
+    cannot make up for their rounding in every direction: next to the shoulder's and the elbow's
+    boundaries (their roots close, the rounding amplified), a random pose lost up to 1e-11 of its
+    orientation. A wrist joint left free at a singularity keeps its value (those slots are not polished)."""
+    edge = d.valid & d.wrist_edge & ~d.wrist_singular
+    if not edge.any():
+        return
+    n, s = np.nonzero(edge)
+    q[n, s] = _lm.polish(robot, T[n, :3, 3], T[n, :3, :3], q[n, s], 0.0, _lm.arm_size(robot))[0]
+
+
 def _ik_pose(robot, geom, T, batch, q0, branch):
     labels = _po.POSE_BRANCHES
     if batch == () and branch is None and q0 is None:
@@ -580,6 +594,7 @@ def _ik_pose(robot, geom, T, batch, q0, branch):
     free = None if q0 is None else np.broadcast_to(q0, batch + (6,)).reshape(N, 6)
     q, d = _po.solve(geom, T.reshape(N, 4, 4), free)
     q, d = _own_joints(robot, q), _own_diag(robot, d)
+    _hold_pose_at_wrist_edge(robot, T.reshape(N, 4, 4), q, d)
     valid = d.valid
     if branch is not None:
         labels, sel = _select(labels, branch)

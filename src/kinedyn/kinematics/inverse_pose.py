@@ -21,9 +21,14 @@ steps, each a classical subproblem (Paden-Kahan; Elias and Wen's IK-Geo names th
    roots, **noflip** the lower one), then q4 and q6 each by a turn about their axis: q4 the angle
    about axis 4 of W h6 less that of Rot(h5, q5) h6, each from the vector's own components across
    the axis (so that next to the singularity, where both are short, the pose is still held to
-   rounding), q6 from what is left. Axes 4 and 6 in line (wrist singularity): only q4 + q6 (or
-   q4 - q6) is fixed, q4 takes the free value. With axis 5 at right angles to axes 4 and 6 the flip
-   is the noflip turned round, (q4 + pi, 2 phi5 - q5, q6 + pi), which the one-pose path uses.
+   rounding), q6 from what is left. q5's root width delta comes from the angle between axis 4 and
+   W h6 (an atan2), not from its cosine, so that it keeps its digits where axes 4 and 6 line up
+   (:func:`_q5`). Where the two roots are one (the orientation at the edge of the wrist's reach)
+   and rounding put the target a hair past it, the slot is flagged (``wrist_edge``) and ``kd.ik``
+   polishes it: the wrist cannot make up there for the rounding of joints 1-3. Axes 4 and 6 in
+   line (wrist singularity): only q4 + q6 (or q4 - q6) is fixed, q4 takes the free value. With
+   axis 5 at right angles to axes 4 and 6 the flip is the noflip turned round, (q4 + pi,
+   2 phi5 - q5, q6 + pi), which the one-pose path uses.
    *Three parallel axes*: turns about axes 2-4 all keep axis 2 where it is, so axis 2 against axis 6
    fixes q5 right after q1 (``(Rot(h5, q5) h6) . m = m(q1) . h6(target)``, m = s4 h2 the way of
    axis 4, so that noflip / flip do not follow the direction of axis 2), then q6, then the sum
@@ -62,8 +67,9 @@ POSE_BRANCHES = tuple(f"{arm}-{w}" for arm in BRANCHES for w in WRIST_LABELS)
 # (shoulder root, elbow root) of front-up, front-down, back-up, back-down; roots are (minus, plus)
 _ARM_SLOTS = ((0, 0), (0, 1), (1, 1), (1, 0))
 
-_SINGULAR = 1e-7  # |sin| of the angle between the two aligned axes below which a joint is free
-_EXACT = 1e-13    # the same where q5 comes from an atan2 (right-angle wrist)
+_SINGULAR = 1e-13  # |sin| of the angle between the two aligned axes below which a joint is free (q5 from
+#                    an atan2 and its root width from the axes' angle, :func:`_q5`, exact up to the singularity)
+_NEAR = 1e-7       # ... within which the one-pose path leaves the pose to the batched one
 #: Values a pose counted against the chunk budget: BUDGET / 256 = 2048 poses a chunk, so that an (8, Nc)
 #: slot array is 128 KB, below malloc's threshold for handing memory back to the system (larger ones
 #: are mapped and page-faulted anew for every temporary: 4096 poses a chunk is 1.3x slower).
@@ -82,8 +88,12 @@ class PoseDiagnostics:
     ``cylinder`` (N,): wrist point on axis 1 (q1 free) / on the cylinder (front and back coincide).
     ``stretched``, ``folded``, ``q2_free`` (N, 2). ``wrist_ok`` (N, 8): the wrist can turn to the
     orientation; ``wrist_singular`` (N, 8): the free wrist joint (q4, or q6 for three parallel
-    axes) took ``free``'s value. ``distance`` (N,): how far (m) the target is out of reach (0 if a
-    slot is valid or only the orientation is out of the wrist's reach).
+    axes) took ``free``'s value. ``wrist_edge`` (N, 8): q5's two roots are one (the orientation at
+    the edge of what the wrist reaches, there noflip = flip) and rounding put the target a hair past
+    it, so the wrist's turn was clipped: the slot holds the pose only to the rounding of the steps
+    before the wrist (amplified next to the shoulder's and elbow's boundaries), and ``kd.ik`` takes a
+    Gauss-Newton step there. ``distance`` (N,): how far (m) the target is out of reach (0 if a slot
+    is valid or only the orientation is out of the wrist's reach).
     """
 
     family: str
@@ -105,6 +115,7 @@ class PoseDiagnostics:
     r_min: float
     d1: float
     q6_moved: np.ndarray | None = None
+    wrist_edge: np.ndarray | None = None
 
 
 # -- batched -------------------------------------------------------------------------------------
@@ -146,7 +157,7 @@ def _DIAG_FIELDS(N):
     return (("valid", (N, 8), b), ("cylinder_gap", (N,), f), ("elbow_gap", (N, 2), f), ("elbow_far", (N, 2), b),
             ("plane_distance", (N, 2), f), ("shoulder_free", (N,), b), ("cylinder", (N,), b),
             ("stretched", (N, 2), b), ("folded", (N, 2), b), ("q2_free", (N, 2), b), ("wrist_ok", (N, 8), b),
-            ("wrist_singular", (N, 8), b), ("distance", (N,), f), ("q6_moved", (N,), f))
+            ("wrist_singular", (N, 8), b), ("distance", (N,), f), ("q6_moved", (N,), f), ("wrist_edge", (N, 8), b))
 
 
 class _Angle:
@@ -191,16 +202,43 @@ def _root_pair(phi, cd, sd, delta):
     return _Angle(st(t - delta, t + delta), st(a + b, a - b), st(c - d, c + d))
 
 
-def _two_roots(e, rho, phi, exact_sin=None, order=1.0):
+def _two_roots(e, rho, phi, width=None, order=1.0):
     """Roots phi -+ delta (..., 2, Nc) of rho cos(t - phi) = e (..., Nc), as an _Angle, and whether
-    they exist; clipped where they do not (delta = 0 or pi). ``order = -1``: phi + delta first."""
-    if exact_sin is not None:   # right angles: sin(delta) known directly, exact near delta = 0 or pi
-        d = _Angle.atan2(exact_sin, e)
-        return _root_pair(phi, d.c, d.s, d.t), np.ones(e.shape, bool)
+    they exist; clipped where they do not (delta = 0 or pi). ``width``: rho sin(delta) (>= 0, 0 where
+    there is no root) known directly, which keeps a near-double root's digits (delta from the
+    cosine alone loses half of them next to 0 or pi). ``order = -1``: phi + delta first."""
     cd = e / rho
     ok = np.abs(cd) <= 1.0 + 1e-10
+    if width is not None:
+        d = _Angle.atan2(width, e)
+        return _root_pair(phi, d.c, d.s, d.t), ok
     cd = np.clip(cd, -1.0, 1.0)
     return _root_pair(phi, cd, order * np.sqrt((1.0 - cd) * (1.0 + cd)), order * np.arccos(cd)), ok
+
+
+def _q5(g, m, w):
+    """q5's roots (noflip, flip) as an _Angle (..., 2, Nc), whether they exist, and whether they were
+    clipped to one by rounding (a target a hair past the edge of the wrist's reach), from the axis m that q5
+    is measured against and the target's axis 6 w, both turned into the wrist's frame (component arrays,
+    unit): ``(Rot(h5, q5) h6) . m = m . w``. The root width comes from the angle beta between m and w (an
+    atan2, exact for any beta) and the ends [lo, hi] of the range of beta (``beta5`` of
+    :func:`.inverse_pose_geometry._constants`), ``rho5 sin(delta) = 2 sqrt(sin((beta + lo) / 2)
+    sin((beta - lo) / 2) sin((hi + beta) / 2) sin((hi - beta) / 2))``, each factor exact where its
+    difference is small (with axis 5 at right angles, lo = 0 and hi = pi, it is sin(beta) = |m x w|);
+    from cos(delta) alone, delta would lose half its digits next to the double root delta = 0."""
+    k = g.k
+    e5 = _cdot(w, m)
+    cross = _cnorm(_ccross(m, w))
+    if g.wrist_right_angles:
+        width = cross
+    else:
+        lo, hi = k["beta5"]
+        beta = np.arctan2(cross, e5)
+        prod = (np.sin(0.5 * (beta + lo)) * np.sin(0.5 * (beta - lo))
+                * np.sin(0.5 * (hi + beta)) * np.sin(0.5 * (hi - beta)))
+        width = 2.0 * np.sqrt(np.maximum(prod, 0.0))
+    q5, ok = _two_roots(e5 - k["C5"], k["rho5"], k["phi5_cs"], width)
+    return q5, ok, ok & (width == 0.0) & (not g.wrist_right_angles)
 
 
 def _pair(x):
@@ -242,12 +280,13 @@ def _solve_chunk(g: PoseGeometry, T, free, q, d):
     Q[0] = q1.t[:, None, None]
     d["q6_moved"][:] = np.nan
     if g.family == "spherical wrist":
-        arm_ok, wrist_ok, sing = _arm_then_wrist(g, R, q1, tx, ty, free, Q, d)
+        arm_ok, wrist_ok, sing, edge = _arm_then_wrist(g, R, q1, tx, ty, free, Q, d)
     else:
-        arm_ok, wrist_ok, sing = _wrist_then_arm(g, R, q1, tx, ty, free, Q, d)
+        arm_ok, wrist_ok, sing, edge = _wrist_then_arm(g, R, q1, tx, ty, free, Q, d)
     slots = lambda x: np.broadcast_to(x, Q.shape[1:]).reshape(8, -1).T  # noqa: E731  (2, 2, 2, Nc) -> (Nc, 8)
     d["wrist_ok"][:] = slots(wrist_ok)
     d["wrist_singular"][:] = slots(sing)
+    d["wrist_edge"][:] = slots(edge)
     d["valid"][:] = slots(arm_ok & wrist_ok & (d["cylinder_gap"] <= tol))
     q[:] = wrap_inplace(Q.reshape(6, 8, -1)).transpose(2, 1, 0)
     reach = d["cylinder_gap"] > tol
@@ -362,7 +401,7 @@ def _rotate(R, v):
 
 def _arm_then_wrist(g, R, q1, tx, ty, free, Q, d):
     """Spherical wrist: joints 2, 3, then q5, q4, q6 into Q; returns the slots' (arm reached, wrist
-    turns, wrist singular), each broadcasting to (2, 2, 2, Nc)."""
+    turns, wrist singular, wrist at its edge), each broadcasting to (2, 2, 2, Nc)."""
     k = g.k
     h = g.h
     th3, q2, el = _elbow(g, tx, ty, free[1])        # (2 shoulder, 2 elbow, Nc)
@@ -375,39 +414,36 @@ def _arm_then_wrist(g, R, q1, tx, ty, free, Q, d):
     w6 = _cturn(h[1], psi.c, -psi.s, _pair(u6))                                # (2, 2, Nc)
     wx = _cturn(h[1], psi.c, -psi.s, _pair(ux))
     h4 = h[3]
-    e5 = _cdot(w6, h4)
-    exact = _cnorm(_ccross(h4, w6)) if g.wrist_right_angles else None
-    q5, wrist_ok = _two_roots(e5 - k["C5"], k["rho5"], k["phi5_cs"], exact)   # (2, 2, 2 wrist, Nc)
+    q5, wrist_ok, edge = _q5(g, h4, w6)                                        # (2, 2, 2 wrist, Nc)
     # a = Rot(h5, q5) h6; q4 turns a onto W h6 about h4
     a = _ccombo(q5.c, q5.s, k["P5"], k["Q5"], k["Z5"])
-    sing = _cnorm(_ccross(h4, a)) < (_EXACT if g.wrist_right_angles else _SINGULAR)
+    sing = _cnorm(_ccross(h4, a)) < _SINGULAR
     q4 = _turn_between(_pair(w6), a, k["xm"], k["ym"]).put(sing, free[3])
     # q6 from what is left: Rot(h6, q6) x6 = R5^T R4^T W x6
     y = _cturn(h[4], q5.c, -q5.s, _cturn(h4, q4.c, -q4.s, _pair(wx)))
     Q[1] = q2.t[..., None, :]
     Q[2] = g.s3 * th3.t[..., None, :]
     Q[3], Q[4], Q[5] = q4.t, q5.t, np.arctan2(_cdot(y, k["y6"]), _cdot(y, k["x6"]))
-    return (el["gap"] <= g.tol)[:, None, None], wrist_ok[..., None, :], sing
+    return (el["gap"] <= g.tol)[:, None, None], wrist_ok[..., None, :], sing, edge[..., None, :]
 
 
 def _wrist_then_arm(g, R, q1, tx, ty, free, Q, d):
     """Three parallel axes: q5, q6, theta = q2 + q3 + q4, then joints 2 and 3, into Q; returns the
-    slots' (arm reached, wrist turns, q6 free), each broadcasting to (2, 2, 2, Nc)."""
+    slots' (arm reached, wrist turns, q6 free, wrist at its edge), each broadcasting to (2, 2, 2, Nc)."""
     k = g.k
     h = g.h
     h1, h6 = h[0], h[5]
     # axis 2 at q1 (2, Nc), and the target's axis 6
     g2 = _ccombo(q1.c, q1.s, *k["T12"])
     g6 = _rotate(R, k["h6_tool"])
-    e5 = g.s4 * _cdot(g2, g6)            # against s4 h2, axis 4's way (see _constants)
-    exact = _cnorm(_ccross(g2, g6)) if g.wrist_right_angles else None
-    q5, wrist_ok = _two_roots(e5 - k["C5"], k["rho5"], k["phi5_cs"], exact)   # (2 shoulder, 2 wrist, Nc)
+    m = tuple(g.s4 * x for x in g2)      # against s4 h2, axis 4's way (see _constants)
+    q5, wrist_ok, edge = _q5(g, m, g6)                                        # (2 shoulder, 2 wrist, Nc)
     # q6 turns a = R0 R^T h2(q1) onto b = Rot(h5, -q5) h2 about h6; M = R R0^T
     R0 = g.R0
     M = [[_cdot(R[i], R0[j]) for j in range(3)] for i in range(3)]
     a = _pair(tuple(M[0][i] * g2[0] + M[1][i] * g2[1] + M[2][i] * g2[2] for i in range(3)))   # (2, 1, Nc)
     b = _ccombo(q5.c, -q5.s, *k["T52"])                                      # (2, 2, Nc)
-    sing = _cnorm(_ccross(h6, b)) < (_EXACT if g.wrist_right_angles else _SINGULAR)
+    sing = _cnorm(_ccross(h6, b)) < _SINGULAR
     q6 = _turn_between(b, a, k["x6"], k["y6"])
     q6 = q6.put(sing, free[5])
 
@@ -444,4 +480,4 @@ def _wrist_then_arm(g, R, q1, tx, ty, free, Q, d):
     Q[2] = g.s3 * th3.t.swapaxes(1, 2)
     Q[3] = g.s4 * (theta.t[..., None, :] - q2.t - th3.t).swapaxes(1, 2)
     Q[4], Q[5] = q5.t[:, None], q6.t[:, None]
-    return (el["gap"] <= g.tol)[:, None], wrist_ok[:, None, None], sing[:, None]
+    return (el["gap"] <= g.tol)[:, None], wrist_ok[:, None, None], sing[:, None], edge[:, None, None]

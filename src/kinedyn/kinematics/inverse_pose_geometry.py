@@ -290,6 +290,12 @@ def _constants(g: PoseGeometry) -> dict:
     A5, B5, C5 = float(P5 @ m), float(Q5 @ m), float(Z5 @ m)
     k.update(P5=P5, Q5=Q5, Z5=Z5, C5=C5, rho5=math.hypot(A5, B5), phi5=math.atan2(B5, A5))
     k["phi5_cs"] = (k["phi5"], math.cos(k["phi5"]), math.sin(k["phi5"]))
+    # the angle beta between Rot(h5, q5) h6 and m runs over [|mu - gamma|, mu + gamma] (mu = the angle of m
+    # from h5, gamma that of h6): C5 = cos mu cos gamma, rho5 = sin mu sin gamma, and q5's root width is
+    # rho5 sin(delta) = 2 sqrt(sin((beta + lo) / 2) sin((beta - lo) / 2) sin((hi + beta) / 2) sin((hi - beta) / 2))
+    mu = math.atan2(float(np.linalg.norm(np.cross(h5, m))), float(h5 @ m))
+    gamma = math.atan2(float(np.linalg.norm(np.cross(h5, h6))), kap)
+    k["beta5"] = (abs(mu - gamma), mu + gamma)
     # unit vectors across axis 6 (x6, y6 = h6 x x6), and the tool-frame versions of axis 6 and x6;
     # across the axis the wrist's first turn is about (axis 4, or axis 2 for three parallel axes)
     x6, y6 = _across(h6)

@@ -16,7 +16,7 @@ import math
 import numpy as np
 
 from .inverse_analytic import _wrap1
-from .inverse_pose import _ARM_SLOTS, _SINGULAR
+from .inverse_pose import _ARM_SLOTS, _NEAR
 from .inverse_pose_geometry import PoseGeometry
 
 
@@ -163,20 +163,25 @@ def _combo(c, s, V):
     return [c * a[0] + s * b[0] + z[0], c * a[1] + s * b[1] + z[1], c * a[2] + s * b[2] + z[2]]
 
 
-def _roots5(k, e5, sin_exact):
+def _roots5(k, e5, cross):
     """(noflip, flip, the wrist turns there) for q5, or None next to a singularity or the edge of
-    what the wrist can reach (as the batched path, the cosine is clipped beyond it)."""
-    ok = True
+    what the wrist can reach (where the batched path clips the cosine, or polishes; see
+    ``PoseDiagnostics.wrist_edge``). e5 and cross are m . w and |m x w| for the axis m q5 is measured
+    against and the target's axis 6 w; the root width comes from their angle beta as in
+    :func:`.inverse_pose._q5`."""
+    x = e5 - k["C5"]
+    ok = abs(x / k["rho5"]) <= 1.0 + 1e-10
     if k["right"]:
-        delta = math.atan2(sin_exact, e5)
-        if delta < 1e-6 or delta > math.pi - 1e-6:
-            return None
+        width = cross
     else:
-        cosd = (e5 - k["C5"]) / k["rho5"]
-        if 1.0 - 1e-12 < abs(cosd) <= 1.0 + 1e-10:
-            return None
-        ok = abs(cosd) <= 1.0
-        delta = math.acos(max(-1.0, min(1.0, cosd)))
+        lo, hi = k["beta5"]
+        beta = math.atan2(cross, e5)
+        prod = (math.sin(0.5 * (beta + lo)) * math.sin(0.5 * (beta - lo)) * math.sin(0.5 * (hi + beta))
+                * math.sin(0.5 * (hi - beta)))
+        width = 2.0 * math.sqrt(prod) if prod > 0.0 else 0.0
+    delta = math.atan2(width, x)
+    if ok and (delta < 1e-6 or delta > math.pi - 1e-6):
+        return None
     return (k["phi5"] - delta, k["phi5"] + delta), ok
 
 
@@ -213,7 +218,7 @@ def _spherical_wrist_one(k, psi, u6, ux):
     for q5 in roots:
         c5, s5 = math.cos(q5), math.sin(q5)
         ax, ay = c5 * XP + s5 * XQ + XZ, c5 * YP + s5 * YQ + YZ   # a across h4
-        if ax * ax + ay * ay < _SINGULAR * _SINGULAR:
+        if ax * ax + ay * ay < _NEAR * _NEAR:
             return None
         q4 = _wrap(angle_w - math.atan2(ay, ax))
         # q6 from what is left: Rot(h6, q6) x6 = R5^T R4^T W x6 (exact beside the singularity, where
@@ -249,7 +254,7 @@ def _parallel_wrist_one(k, M, g6, c1, s1):
     for q5 in roots:
         c5, s5 = math.cos(q5), math.sin(q5)
         bx, by = c5 * XP - s5 * XQ + XZ, c5 * YP - s5 * YQ + YZ  # b = R5^T h2 across h6
-        if bx * bx + by * by < _SINGULAR * _SINGULAR:
+        if bx * bx + by * by < _NEAR * _NEAR:
             return None
         q6 = _wrap(math.atan2(by, bx) - angle_a)                # the turn about h6 taking a onto b
         # theta from what is left: Rot(h2, theta) ex = R1^T M R6^T R5^T ex
@@ -279,7 +284,8 @@ def _floats(g: PoseGeometry) -> dict:
         "fore": g.fore.tolist(), "hand": g.hand.tolist(), "phi3": k["phi3"], "s3": g.s3, "s4": g.s4, "front": g.front,
         "up": g.up, "h1": h[0].tolist(), "h2": h[1].tolist(), "h4": h[3].tolist(), "h6": h[5].tolist(),
         "h6_tool": k["h6_tool"].tolist(), "C5": k["C5"], "rho5": k["rho5"], "phi5": k["phi5"],
-        "right": g.wrist_right_angles, "R0": g.R0.tolist(), "ex": g.ex.tolist(), "ey": g.ey.tolist(),
+        "right": g.wrist_right_angles, "beta5": k["beta5"], "R0": g.R0.tolist(), "ex": g.ex.tolist(),
+        "ey": g.ey.tolist(),
         "h5": h[4].tolist(), "x6": k["x6"].tolist(), "y6": k["y6"].tolist(), "x6_tool": k["x6_tool"].tolist(),
         "T12": _turn_parts(h[0], h[1]), "T56": _turn_parts(h[4], h[5]), "T52": _turn_parts(h[4], h[1]),
         "T5x": _turn_parts(h[4], g.ex), "xm": k["xm"].tolist(), "ym": k["ym"].tolist(),
