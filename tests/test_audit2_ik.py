@@ -12,7 +12,7 @@ import math
 
 import numpy as np
 import pytest
-from audit_arms import dh_frames
+from audit_arms import dh_fk, dh_frames
 from scipy.optimize import least_squares, minimize_scalar
 from test_ik_pose import _wrist_twists, opw_arm, parallel_arm
 
@@ -291,36 +291,73 @@ def test_out_of_reach_by_is_the_wrist_centres_distance_to_its_workspace(name):
             a1 = robot.links[0].a if robot.convention == "dh" else robot.links[1].a   # the shoulder offset
             rho = math.hypot(math.sqrt(wc[0] ** 2 + wc[1] ** 2 - d**2) - a1, wc[2] - z_sh)
             assert _numbers(sol.reason)[1] == pytest.approx(rho, rel=1e-3)
-            if d:   # a lateral offset: the nearest point is off the plane (see the xfail below)
-                assert sol.distance == pytest.approx(rho - L, rel=1e-9)
-                assert best == pytest.approx(math.hypot(rho, d) - math.hypot(L, d), rel=1e-6)
-                continue
+            if d:   # a lateral offset: the nearest point is off the arm's plane, nearer than rho' - L
+                assert best == pytest.approx(math.hypot(rho, d) - math.hypot(L, d), rel=1e-9)
+                assert best < rho - L - 1e-3
         assert sol.distance == pytest.approx(best, rel=1e-9)
         assert _numbers(sol.reason)[0] == pytest.approx(best, rel=2e-3)
-        # the slots hold the arm at the nearest reachable point: the wrist centre at that distance
-        wc_slots = np.array([dh_frames(robot, x)[4][:3, 3] for x in sol.q])
-        assert np.linalg.norm(wc_slots - wc, axis=-1).min() == pytest.approx(best, rel=1e-9)
+        if xy is None and not d:   # the slots hold the arm at the nearest reachable point (in its plane)
+            wc_slots = np.array([dh_frames(robot, x)[4][:3, 3] for x in sol.q])
+            assert np.linalg.norm(wc_slots - wc, axis=-1).min() == pytest.approx(best, rel=1e-9)
 
 
-@pytest.mark.xfail(strict=True, reason="with a lateral shoulder offset d the distance is rho' - L, not the wrist "
-                   "centre's distance to its workspace, sqrt(rho'^2 + d^2) - sqrt(L^2 + d^2) (0.0089 m less here)")
 def test_puma_out_of_reach_distance_is_the_distance_to_the_workspace():
+    """The PUMA (axes 1 and 2 meeting, lateral offset d = d2 + d3): the wrist centre reaches the shell
+    |x - S| <= sqrt(L^2 + d^2) about the shoulder point S, so a far one is out of reach by
+    sqrt(rho'^2 + d^2) - sqrt(L^2 + d^2) (1.9008 m here; rho' - L, in the arm's plane, is 1.9097 m),
+    found again by least squares over q1..q3 from many starts, and the pose's own distance by SLSQP
+    (the tool's position error least with its orientation held)."""
     robot = kd.puma560()
-    T = kd.fk(robot, np.array([0.3, 0.5, -0.4, 0.7, 0.6, 0.2]))
+    q = np.array([0.3, 0.5, -0.4, 0.7, 0.6, 0.2])
+    T = kd.fk(robot, q)
+    wc = dh_frames(robot, q)[4][:3, 3] + 1.5 * T[:3, 3]    # the wrist centre moves with the tool point
     T[:3, 3] *= 2.5
     sol = kd.ik(robot, T)
 
     def gap(x):
-        return dh_frames(robot, np.r_[x, 0.0, 0.0, 0.0])[4][:3, 3] - T[:3, 3]
+        return dh_frames(robot, np.r_[x, 0.0, 0.0, 0.0])[4][:3, 3] - wc
     rng = np.random.default_rng(3)
     best = min(np.linalg.norm(least_squares(gap, s, xtol=1e-14, ftol=1e-14).fun) for s in rng.uniform(-PI, PI, (12, 3)))
-    assert sol.distance == pytest.approx(best, rel=1e-6)
+    S = dh_frames(robot, np.zeros(6))[0][:3, 3]            # axes 1 and 2 meet at frame 1's origin
+    d = robot.links[1].d + robot.links[2].d
+    L = robot.links[1].a + math.hypot(robot.links[2].a, robot.links[3].d)
+    assert best == pytest.approx(np.linalg.norm(wc - S) - math.hypot(L, d), rel=1e-12)
+    assert sol.distance == pytest.approx(best, rel=1e-12)
+    assert sol.distance == pytest.approx(nearest_with_orientation(robot, T, sol.q), rel=1e-12)
+    assert f"out of reach by {best:.4g} m" in sol.reason
 
 
-def test_ur_out_of_reach_by_is_the_axis_4_points_excess():
+def nearest_with_orientation(robot, T, starts, extra=3, seed=0):
+    """How far the pose T's position is from the positions the arm reaches with T's orientation: the least
+    |p(q) - p| subject to R(q) = R, by SLSQP from each start (and ``extra`` random ones); p(q), R(q) from
+    the DH definitions here (audit_arms.dh_fk), kinedyn's Jacobian only as the search's gradient."""
+    from scipy.optimize import minimize
+
+    Rt, pt = T[:3, :3], T[:3, 3]
+
+    def turn(x):
+        S = dh_fk(robot, x)[:3, :3] @ Rt.T
+        return 0.5 * np.array([S[2, 1] - S[1, 2], S[0, 2] - S[2, 0], S[1, 0] - S[0, 1]])
+
+    def cost(x):
+        d = dh_fk(robot, x)[:3, 3] - pt
+        return 0.5 * d @ d, kd.jacobian(robot, x)[:3].T @ d
+
+    best = np.inf
+    for s in [*distinct(starts), *np.random.default_rng(seed).uniform(-PI, PI, (extra, robot.dof))]:
+        r = minimize(cost, s, jac=True, method="SLSQP", options={"ftol": 1e-20, "maxiter": 25},
+                     constraints=[{"type": "eq", "fun": turn, "jac": lambda x: kd.jacobian(robot, x)[3:]}])
+        if np.abs(turn(r.x)).max() < 1e-12:
+            best = min(best, math.sqrt(2.0 * r.fun))
+    return best
+
+
+def test_ur_out_of_reach_by_is_the_distance_to_what_the_arm_reaches_with_that_orientation():
     """UR: the pose fixes the wrist point wp = p - d6 z6; with axis 2's direction a2 from q1 (wp at the
-    lateral offset d4 along it) axis 5 is +-(a2 x z6), and the point of axis 4 is wp - d5 z5. The pose is
-    out of reach by that point's smallest in-plane distance from axis 2 minus a2 + a3."""
+    lateral offset d4 along it) axis 5 is +-(a2 x z6), and the point of axis 4 is wp - d5 z5, whose
+    in-plane distance from axis 2 less a2 + a3 is the gap at those q1 (the message's numbers). The
+    distance is less: the least over every q1 of the point's distance to what the arm reaches there
+    (out of that plane by the lateral offset d4), found again by SLSQP (1.0735 m; the in-plane gap 1.0874 m)."""
     robot = kd.ur5e()
     T = kd.fk(robot, np.array([0.3, 0.5, -0.4, 0.7, 0.6, 0.2]))
     T[:3, 3] *= 2.5
@@ -338,8 +375,10 @@ def test_ur_out_of_reach_by_is_the_axis_4_points_excess():
             v = wp - d5 * z5 / np.linalg.norm(z5) - np.array([0.0, 0.0, d1])
             excess.append(np.linalg.norm(v - (v @ ax2) * ax2) - (abs(a2) + abs(a3)))
     assert not sol.reachable
-    assert sol.distance == pytest.approx(min(excess), rel=1e-9)
-    assert _numbers(sol.reason)[0] == pytest.approx(min(excess), rel=2e-3)
+    best = nearest_with_orientation(robot, T, sol.q)
+    assert sol.distance == pytest.approx(best, rel=1e-12)
+    assert best < min(excess) - 1e-3
+    assert _numbers(sol.reason)[0] == pytest.approx(best, rel=2e-3)
     assert _numbers(sol.reason)[2] == pytest.approx(abs(a2) + abs(a3), rel=1e-3)
 
 
@@ -397,3 +436,58 @@ def test_a_free_q6_is_turned_until_the_arm_reaches(convention):
                 taken = float(plain.reason[i].split("q6 set to ")[1].split(",")[0])
                 assert np.abs(wrapped(plain.q[i][plain.valid[i]][:, 5] - taken)).min() < 1e-3
     assert moved > 0     # the case arises in this sample
+
+
+@pytest.mark.parametrize("convention", ["mdh", "dh"])
+def test_out_of_reach_by_on_random_offset_arms_is_the_distance_to_the_workspace(convention):
+    """Random spherical-wrist arms with a shoulder offset a1 and lateral offsets (axis 1 square to axis 2 or
+    not; right-angle wrists, so that any orientation turns about the wrist centre): wrist centres far out,
+    near axis 1 and next to the shoulder are out of reach by their distance to the points q1..q3 put the
+    wrist centre at, found again by least squares over q1..q3 from many starts (this file's DH frames)."""
+    rng = np.random.default_rng(23)
+    seen = 0
+    for k in range(4):
+        robot = _wrist_twists(opw_arm(rng, convention, square=k % 2 == 0), right=True)
+        q = rng.uniform(-PI, PI, 6)
+        T0 = kd.fk(robot, q)
+        wc0 = dh_frames(robot, q)[4][:3, 3]
+        o1 = dh_frames(robot, np.zeros(6))[0 if convention == "mdh" else 0]
+        z1 = (np.array(robot.T_world_base) if convention == "dh" else o1)[:3, 2]
+        base = (np.array(robot.T_world_base) if convention == "dh" else o1)[:3, 3]
+        shoulder = dh_frames(robot, q)[0 if convention == "dh" else 1][:3, 3]
+        moves = [wc0 + 2.5 * robot.reach * rng.normal(size=3) / 1.7,       # far out
+                 base + (wc0 - base) @ z1 * z1 + 0.01 * rng.normal(size=3),  # next to axis 1
+                 shoulder + 0.02 * rng.normal(size=3)]                      # next to the shoulder
+        for wc in moves:
+            T = T0.copy()
+            T[:3, 3] += wc - wc0
+            sol = kd.ik(robot, T)
+            starts = [*distinct(sol.q[:, :3]), *np.random.default_rng(1).uniform(-PI, PI, (4, 3))]
+
+            def gap(x, wc=wc, robot=robot):
+                return dh_frames(robot, np.r_[x, 0.0, 0.0, 0.0])[4][:3, 3] - wc
+            best = min(np.linalg.norm(least_squares(gap, s, xtol=1e-12, ftol=1e-12, gtol=1e-12).fun) for s in starts)
+            if best < 1e-9:
+                assert sol.reachable, (k, wc)
+                continue
+            seen += 1
+            # no farther than the search's nearest point (which the arm reaches), and short of it by no more
+            # than the search's own convergence (next to axis 1 the least over q1 lies in a flat valley)
+            assert not sol.reachable and best * (1 - 1e-6) <= sol.distance <= best * (1 + 1e-12), (k, wc)
+            assert _numbers(sol.reason)[0] == pytest.approx(best, rel=2e-3)
+    assert seen >= 8
+
+
+@pytest.mark.parametrize("convention", ["mdh", "dh"])
+def test_out_of_reach_by_on_random_ur_like_arms_is_the_distance_with_that_orientation(convention):
+    """Random arms of three parallel axes (right-angle wrists) with poses moved far out: out of reach by the
+    least distance of the target's position to what the arm reaches with its orientation (SLSQP)."""
+    rng = np.random.default_rng(29)
+    for _ in range(2):
+        robot = _wrist_twists(parallel_arm(rng, convention), right=True)
+        T = kd.fk(robot, rng.uniform(-PI, PI, 6))
+        T[:3, 3] += 2.0 * robot.reach * rng.normal(size=3) / 1.7
+        sol = kd.ik(robot, T)
+        assert not sol.reachable
+        best = nearest_with_orientation(robot, T, sol.q)
+        assert sol.distance == pytest.approx(best, rel=1e-9)

@@ -92,8 +92,9 @@ class PoseDiagnostics:
     the edge of what the wrist reaches, there noflip = flip) and rounding put the target a hair past
     it, so the wrist's turn was clipped: the slot holds the pose only to the rounding of the steps
     before the wrist (amplified next to the shoulder's and elbow's boundaries), and ``kd.ik`` takes a
-    Gauss-Newton step there. ``distance`` (N,): how far (m) the target is out of reach (0 if a slot
-    is valid or only the orientation is out of the wrist's reach).
+    Gauss-Newton step there. ``distance`` (N,): how far (m) the target is out of reach, the wrist
+    point's distance to the points the arm can put it at (:func:`_workspace_distance`; 0 if a slot is
+    valid or only the orientation is out of the wrist's reach).
     """
 
     family: str
@@ -269,13 +270,8 @@ def _solve_chunk(g: PoseGeometry, T, free, q, d):
     # two distinct roots, though it is flagged as on the boundary)
     q1, _ = _two_roots(e, np.where(rho > 0, rho, 1.0), phi, order=g.front)     # (2, Nc): front, back
     q1 = q1.put(on_axis, free[0])
-    c1, s1 = q1.c, q1.s
-    # the wrist point with q1 undone, in the arm's plane (relative to axis 2)
-    P = k["P"]
-    vp = [_cdot(v, P[:, j]) for j in range(5)]
-    vk = vp[4] * (1.0 - c1)
-    tx = c1 * vp[0] + s1 * vp[2] + vk * k["h1e"][0] + k["t0"][0]
-    ty = c1 * vp[1] + s1 * vp[3] + vk * k["h1e"][1] + k["t0"][1]
+    vp = [_cdot(v, k["P"][:, j]) for j in range(5)]
+    tx, ty = _in_plane(g, vp, q1)
     Q = np.empty((6, 2, 2, 2, T.shape[0]))   # joint, shoulder, elbow, wrist root, pose: slot order
     Q[0] = q1.t[:, None, None]
     d["q6_moved"][:] = np.nan
@@ -289,9 +285,84 @@ def _solve_chunk(g: PoseGeometry, T, free, q, d):
     d["wrist_edge"][:] = slots(edge)
     d["valid"][:] = slots(arm_ok & wrist_ok & (d["cylinder_gap"] <= tol))
     q[:] = wrap_inplace(Q.reshape(6, 8, -1)).transpose(2, 1, 0)
-    reach = d["cylinder_gap"] > tol
-    short = np.where(np.all(d["elbow_gap"] > tol, -1), np.min(d["elbow_gap"], -1), 0.0)
-    d["distance"][:] = np.where(d["valid"].any(-1), 0.0, np.where(reach, d["cylinder_gap"], short))
+    d["distance"][:] = 0.0
+    out = ~d["valid"].any(-1) & ((d["cylinder_gap"] > tol) | np.all(d["elbow_gap"] > tol, -1))
+    if out.any():    # (out of reach: rare in a batch, solved for those poses as a whole)
+        i = np.flatnonzero(out)
+        d["distance"][i] = _workspace_distance(g, [[x[i] for x in row] for row in R], [x[i] for x in vp],
+                                               (A[i], B[i], C[i]), tuple(f if np.ndim(f) == 0 else f[i] for f in free))
+
+
+def _in_plane(g, vp, q1):
+    """The wrist point with q1 (an _Angle) undone, in the arm's plane relative to axis 2: (tx, ty) of the
+    point's projection, from its components vp = v @ P (see _constants)."""
+    k = g.k
+    c1, s1 = q1.c, q1.s
+    vk = vp[4] * (1.0 - c1)
+    return (c1 * vp[0] + s1 * vp[2] + vk * k["h1e"][0] + k["t0"][0],
+            c1 * vp[1] + s1 * vp[3] + vk * k["h1e"][1] + k["t0"][1])
+
+
+_GRID = 72      # q1 values a turn that :func:`_workspace_distance` starts from
+_GOLDEN = 60    # golden-section steps from each of its 3 best (the bracket 0.618^60 = 3e-13 of a grid step)
+
+
+def _workspace_distance(g, R, vp, ABC, free):
+    """How far (m) the wrist point is from the points the arm can put it at (for three parallel axes: with the
+    target's orientation), for n poses (R, vp, ABC: the chunk's component arrays (n,) of those poses).
+
+    At a given q1 joints 2 and 3 move the wrist point in the plane across axis 2 at its offset d1 along axis 2,
+    over an annulus about axis 2 (r_min to r_max from it; for three parallel axes, the annulus that axis 4's
+    point sweeps, shifted by the hand that q1 and the orientation fix, one per root of q5). The point x is
+    z = h2(q1) . (x - o1) - d1 off that plane and its projection is rho from axis 2, so it is
+    hypot(z, max(rho - r_max, r_min - rho, 0)) from that q1's annulus: the least of that over q1 (a turn in
+    :data:`_GRID` steps, then golden-section search about the 3 best) is the distance. Only at the roots of z
+    = 0 (where the closed form's q1 lies) is it the gap in the arm's plane: a lateral offset d1 makes the
+    nearest point lie off it (the PUMA 560 at 2.5 times a pose: 1.9008 m, in the plane 1.9097 m). A q1
+    whose wrist cannot turn to the orientation (three parallel axes, axis 5 not at right angles) is not
+    counted; where none can, 0 (the orientation, not the point, is out of reach)."""
+    step = 2.0 * math.pi / _GRID
+    grid = np.arange(_GRID, dtype=float)[:, None] * step - math.pi + 0.0 * vp[0]       # (_GRID, n)
+    D = _distance_at(g, R, vp, ABC, free, grid)
+    best = np.argsort(D, axis=0)[:3]                                                     # (3, n)
+    a = np.take_along_axis(grid, best, 0) - step
+    b = a + 2.0 * step
+    r = (math.sqrt(5.0) - 1.0) / 2.0
+    c, e = b - r * (b - a), a + r * (b - a)
+    fc, fe = _distance_at(g, R, vp, ABC, free, c), _distance_at(g, R, vp, ABC, free, e)
+    for _ in range(_GOLDEN):
+        left = fc <= fe                       # the least lies in [a, e]: e <- c, else in [c, b]: c <- e
+        a, b = np.where(left, a, c), np.where(left, e, b)
+        c_new = np.where(left, b - r * (b - a), e)
+        e_new = np.where(left, c, a + r * (b - a))
+        t = np.where(left, c_new, e_new)       # the one new point
+        ft = _distance_at(g, R, vp, ABC, free, t)
+        fc, fe = np.where(left, ft, fe), np.where(left, fc, ft)
+        c, e = c_new, e_new
+    least = np.minimum(np.min(D, 0), np.min(np.minimum(fc, fe), 0))
+    return np.where(np.isfinite(least), least, 0.0)
+
+
+def _distance_at(g, R, vp, ABC, free, t):
+    """hypot(z, gap) of :func:`_workspace_distance` at the shoulder angles t (K, n): how far the wrist point is
+    from what the arm reaches at each (inf where the wrist cannot turn to the orientation there)."""
+    q1 = _Angle(t, np.cos(t), np.sin(t))
+    A, B, C = ABC
+    z = A * q1.c + B * q1.s + C - g.d1
+    tx, ty = _in_plane(g, vp, q1)
+    if g.family == "spherical wrist":
+        return np.hypot(z, _planar_gap(g, tx, ty))
+    q5, wrist_ok, _, q6, _, theta_of = _parallel_wrist(g, R, q1, free)
+    theta = theta_of(q6)                                                               # (K, 2 wrist, n)
+    hx, hy = g.hand
+    gap = _planar_gap(g, tx[:, None] - (hx * theta.c - hy * theta.s), ty[:, None] - (hx * theta.s + hy * theta.c))
+    return np.min(np.where(wrist_ok[:, None], np.hypot(z[:, None], gap), np.inf), 1)
+
+
+def _planar_gap(g, tx, ty):
+    """How far (m) the in-plane point (tx, ty) is from the annulus the planar arm reaches (0 inside it)."""
+    dist = np.hypot(tx, ty)
+    return np.maximum(np.maximum(dist - (g.l_upper + g.l_fore), abs(g.l_upper - g.l_fore) - dist), 0.0)
 
 
 def _reaching_free_q6(g, tx, ty, theta, q6, short, theta_of):
@@ -427,9 +498,10 @@ def _arm_then_wrist(g, R, q1, tx, ty, free, Q, d):
     return (el["gap"] <= g.tol)[:, None, None], wrist_ok[..., None, :], sing, edge[..., None, :]
 
 
-def _wrist_then_arm(g, R, q1, tx, ty, free, Q, d):
-    """Three parallel axes: q5, q6, theta = q2 + q3 + q4, then joints 2 and 3, into Q; returns the
-    slots' (arm reached, wrist turns, q6 free, wrist at its edge), each broadcasting to (2, 2, 2, Nc)."""
+def _parallel_wrist(g, R, q1, free):
+    """Three parallel axes, the wrist for the shoulder angles q1 (an _Angle (K, Nc)): q5's roots (K, 2 wrist, Nc)
+    with (wrist turns, at its edge) (K, Nc), q6 (K, 2, Nc) with whether it is free there (took ``free``'s
+    value), and theta_of(q6): theta = q2 + s3 q3 + s4 q4 (K, 2, Nc) as an _Angle."""
     k = g.k
     h = g.h
     h1, h6 = h[0], h[5]
@@ -453,6 +525,14 @@ def _wrist_then_arm(g, R, q1, tx, ty, free, Q, d):
         y = tuple(_cdot(M[i], y) for i in range(3))                          # R R0^T y
         y = _cturn(h1, q1.c[:, None], -q1.s[:, None], y)
         return _Angle.atan2(_cdot(y, g.ey), _cdot(y, g.ex))                 # (2 shoulder, 2 wrist, Nc)
+
+    return q5, wrist_ok, edge, q6, sing, theta_of
+
+
+def _wrist_then_arm(g, R, q1, tx, ty, free, Q, d):
+    """Three parallel axes: q5, q6, theta = q2 + q3 + q4, then joints 2 and 3, into Q; returns the
+    slots' (arm reached, wrist turns, q6 free, wrist at its edge), each broadcasting to (2, 2, 2, Nc)."""
+    q5, wrist_ok, edge, q6, sing, theta_of = _parallel_wrist(g, R, q1, free)
 
     def elbow(theta):
         """The planar arm reaching axis 4: the wrist point less the hand, turned by theta."""

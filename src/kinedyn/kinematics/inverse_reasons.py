@@ -163,18 +163,25 @@ def _pose_reasons(d: PoseDiagnostics, N) -> np.ndarray:
     for i in flagged:
         parts = []
         reach = d.valid[i].any()
+        # (the distance is to the nearest point the arm reaches, over every q1: PoseDiagnostics.distance;
+        # the numbers after it are those at the q1 that keeps the point at its offset along axis 2)
         if d.cylinder_gap[i] > 0 and not reach:
             away = abs(d.d1) - d.cylinder_gap[i]
+            more = ("" if d.distance[i] <= d.cylinder_gap[i] * (1 + 1e-9) + 1e-12 else
+                    " (and the arm falls short of the cylinder there)")
             parts.append(f"{point} is out of reach by {d.distance[i]:.4g} m: it is {away:.4g} m from axis 1, "
-                         f"inside the cylinder of radius {abs(d.d1):.4g} m that the shoulder offset leaves")
+                         f"inside the cylinder of radius {abs(d.d1):.4g} m that the shoulder offset leaves{more}")
         elif not reach and d.distance[i] > 0:
             side = int(np.argmin(d.elbow_gap[i]))
             dist = d.plane_distance[i, side]
             how = (f"the stretched arm reaches {d.r_max:.4g} m" if d.elbow_far[i, side] else
                    f"the folded arm comes no closer than {d.r_min:.4g} m")
             which = "it" if spherical else "the point of axis 4 that the pose fixes"
+            off = ("" if d.distance[i] >= d.elbow_gap[i, side] * (1 - 1e-9) - 1e-12 else
+                   f" (the nearest point it reaches lies off that plane, by the offset of {abs(d.d1):.4g} m along "
+                   f"axis 2: {d.elbow_gap[i, side]:.4g} m in the plane)")
             parts.append(f"{point} is out of reach by {d.distance[i]:.4g} m: {which} is {dist:.4g} m from the "
-                         f"shoulder axis (axis 2) in the arm's plane, {how}")
+                         f"shoulder axis (axis 2) in the arm's plane, {how}{off}")
         elif not reach and not d.wrist_ok[i].any():
             parts.append("the wrist cannot turn to this orientation")
         if reach:
