@@ -696,3 +696,38 @@ def test_builtin_arms_written_by_init_read_back_the_same(name, tmp_path, capsys)
     if b.has_inertia:
         np.testing.assert_allclose(kd.rnea(a, q, q, q), kd.rnea(b, q, q, q), rtol=1e-13, atol=1e-13)
     assert (a.ik_geometry.pose is None) == (b.ik_geometry.pose is None)
+
+
+def test_a_half_turn_reads_180_deg_not_minus_180(capsys):
+    """A half turn that the closed form finds as -pi + 4e-16 (rounding) reads pi: `kinedyn ik -0.4 -0.2 0.5
+    --rpy 0 180 0 --deg` on the PUMA printed q4 = -180.000000 on its flip rows (q4's limits, -110 to 170 deg,
+    hold neither turn, so the rule's (-pi, pi] decides); and over a grid of such poses no angle of any slot,
+    batched or one pose at a time, lies within 1e-14 of -pi but where the joint's limits hold it there (and
+    not at pi)."""
+    from kinedyn.cli import main
+    from kinedyn.transforms import rpy_to_matrix
+
+    assert main(["ik", "-0.4", "-0.2", "0.5", "--rpy", "0", "180", "0", "--deg", "--robot", "puma560"]) == 0
+    rows = [line.split() for line in capsys.readouterr().out.splitlines()[2:]]
+    assert len(rows) == 8 and all(len(r) >= 7 for r in rows)
+    q4 = [float(r[4]) for r in rows]
+    assert "-180.000000" not in " ".join(" ".join(r) for r in rows)
+    assert sorted(q4) == [0.0] * 4 + [180.0] * 4
+    robot = kd.puma560()
+    T = np.broadcast_to(np.eye(4), (13, 13, 3, 4, 4)).copy()
+    T[..., :3, :3] = rpy_to_matrix(np.radians([0.0, 180.0, 0.0]))
+    g = np.arange(-0.6, 0.61, 0.1)
+    T[..., :3, 3] = np.stack(np.broadcast_arrays(g[:, None, None], g[None, :, None], np.array([0.2, 0.5, 0.8])), -1)
+    T = T.reshape(-1, 4, 4)
+    batch = kd.ik(robot, T)
+    assert batch.reachable.sum() > 100
+    lo, hi = robot.joint_limits.T
+
+    def forced(q):   # a value at -pi (to 1e-14) only where the limits hold it and not its turn up, pi
+        at = np.abs(q + PI) <= 1e-14
+        return np.all(~at | ((q >= lo - 1e-9) & (q + 2 * PI > hi)))
+    assert forced(batch.q) and (batch.q == PI).sum() > 100 and np.all(batch.q[np.abs(batch.q) <= PI] > -PI)
+    for i in range(0, len(T), 7):
+        assert forced(kd.ik(robot, T[i].copy()).q)
+    F = kd.fk(robot, batch.q)
+    assert np.abs(F - T[:, None])[batch.reaches].max() < 1e-13

@@ -48,8 +48,8 @@ class LimitBounds:
 
     * ``lo``, ``hi``, ``revolute``;
     * ``keep_lo``, ``keep_hi``: a value x with keep_lo <= x <= keep_hi is its own answer (inside the
-      limits and, for an angle, in (-pi, pi]: the turn k = 0); the limits, narrowed to
-      [next float above -pi, pi] for a revolute joint;
+      limits and, for an angle, in (-pi + ROUNDING, pi]: the turn k = 0); the limits, narrowed to
+      [next float above -pi + ROUNDING, pi] for a revolute joint;
     * ``inner``: revolute joints whose limits lie inside (-pi, pi) with room to spare, so that no turn
       brings an angle w in (-pi, pi] inside (w + 2 pi > pi, w - 2 pi <= -pi): such a w stays.
     """
@@ -62,7 +62,7 @@ class LimitBounds:
         lo, hi = lim[:, 0] - slack[:, 0], lim[:, 1] + slack[:, 1]
         rev = np.asarray(revolute, dtype=bool)
         self.lo, self.hi, self.revolute = _readonly(lo), _readonly(hi), _readonly(rev)
-        keep_lo = np.where(rev, np.maximum(lo, np.nextafter(-math.pi, 0.0)), lo)
+        keep_lo = np.where(rev, np.maximum(lo, np.nextafter(-math.pi + ROUNDING, 0.0)), lo)
         keep_hi = np.where(rev, np.minimum(hi, math.pi), hi)
         inner = rev & (lo > -math.pi + 1e-9) & (hi < math.pi - 1e-9)
         self._plain = [a.tolist() for a in (lo, hi, rev, keep_lo, keep_hi, inner)]
@@ -84,13 +84,20 @@ def limit_bounds(robot) -> LimitBounds:
     return b
 
 
+#: An angle this close (rad, some 20 ulps of pi) above -pi is -pi to the rounding of the IK's arithmetic, so
+#: the angle rule takes it as pi: a half turn that the closed forms find as pi - 4e-16 or as -pi + 4e-16, by
+#: the rounding, reads 180 deg, not -180 deg (and stays in (-pi, pi]).
+ROUNDING = 1e-14
+
+
 def _angle_rule(q, lo, hi, revolute):
     """``(q, inside)`` for joint vectors q (m, n) by the one angle rule (see ``IKSolutions._limited``):
     the reference, batched; :func:`angle_rule_few` gives the same numbers in plain floats."""
-    # w in (-pi, pi]; the turns k with w + 2 pi k inside are kmin..kmax; |w + 2 pi k| grows
-    # with |k|, so the one nearest 0 is k = 0 clipped to them (none inside: w)
+    # w in (-pi, pi] (to the rounding: (-pi + ROUNDING, pi]); the turns k with w + 2 pi k inside are
+    # kmin..kmax; |w + 2 pi k| grows with |k|, so the one nearest 0 is k = 0 clipped to them (none inside: w)
     finite = np.isfinite(q)
     w = wrap_inplace(np.where(finite, q, 0.0))
+    w = np.where(w <= -math.pi + ROUNDING, math.pi, w)
     kmin, kmax = np.ceil((lo - w) / TWO_PI), np.floor((hi - w) / TWO_PI)
     k = np.where(kmin <= kmax, np.clip(0.0, kmin, kmax), 0.0)
     q = np.where(revolute & finite, w + TWO_PI * k, q)
@@ -116,7 +123,7 @@ def angle_rule_few(q, b: LimitBounds):
     out, moved = set(), q      # the vectors with a value outside its limits; q with the values moved
     for i in others:
         x = q[i]
-        if rev[i] and not (inner[i] and -math.pi < x <= math.pi):   # (an inner joint's angle in (-pi, pi] stays)
+        if rev[i] and not (inner[i] and -math.pi + ROUNDING < x <= math.pi):   # (an inner joint's w stays)
             x = _turn_inside(x, lo[i], hi[i])
             if x != q[i]:
                 moved = list(q) if moved is q else moved
@@ -128,10 +135,12 @@ def angle_rule_few(q, b: LimitBounds):
 
 def _turn_inside(x, lo, hi):
     """One angle by the rule of :func:`_angle_rule`, plain floats: of x's turns w + 2 pi k (w the one in
-    (-pi, pi]) the one inside [lo, hi] nearest 0, or w when none is; x itself if not finite."""
+    (-pi, pi], to the rounding) the one inside [lo, hi] nearest 0, or w when none is; x itself if not finite."""
     if not math.isfinite(x):
         return x
     w = _wrap1(x)           # the same bits as wrap_inplace (tests/test_ik_limits.py)
+    if w <= -math.pi + ROUNDING:
+        w = math.pi
     if lo <= w <= hi:
         return w
     if w < lo:       # the smallest turn up that reaches lo, if it is not past hi (kmin >= 0)
