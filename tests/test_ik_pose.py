@@ -332,12 +332,12 @@ def test_q5_roots_keep_their_digits_next_to_the_double_root():
                 w = k["P5"] * math.cos(q5) + k["Q5"] * math.sin(q5) + k["Z5"]     # Rot(h5, q5) h6
                 roots, ok, edge = _po._q5(g, tuple(m), tuple(np.array([x]) for x in w))
                 assert ok.all() and not edge.any()
-                got = roots.t[:, 0] - k["phi5"]
+                got = (roots.t[:, 0] - k["phi5"]) * k["s5"]    # (noflip first: phi5 - s5 delta)
                 # to 1e-16 / delta next to a double root (delta^2 is what w fixes), but where axes 4 and 6 line
                 # up at delta = 0 (one size), w fixes delta itself there (the angle beta of w from h4)
                 tol = 1e-14 + 1e-15 / (PI - delta) + (0.0 if equal else 1e-15 / delta)
                 assert abs(got[1] - delta) <= tol and abs(got[0] + got[1]) <= 1e-15, (family, d5, got)
-                assert abs(roots.c[1, 0] - math.cos(q5 if d5 > 0 else 2 * k["phi5"] - q5)) <= tol
+                assert abs(roots.c[1, 0] - math.cos(k["phi5"] + k["s5"] * delta)) <= tol
 
 
 @pytest.mark.parametrize("name", ["kr6_r900", "puma560", "ur5e"])

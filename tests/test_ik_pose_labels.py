@@ -253,3 +253,71 @@ def test_pitch_arm_labels_are_the_arm_shape_whatever_the_description(name):
 
 def _wrap(d):
     return np.abs((np.asarray(d) + np.pi) % (2 * np.pi) - np.pi)
+
+
+def _wrist_labels_hold(robot, q, sol):
+    """Every arm branch whose noflip and flip both reach, away from the wrist singularity: the two q5 (as the
+    table prints them) split the turn about phi, the midway of the two nearest 0; where |phi| >= 20 deg the
+    zero pose (q5 = 0) bends the wrist to one side and noflip is the root on that side, else noflip is
+    q5 - phi in [-pi, 0]. Returns how many branches were checked and how many took each rule."""
+    wrap = lambda x: (np.asarray(x) + math.pi) % (2 * math.pi) - math.pi  # noqa: E731
+    checked = Counter()
+    for i in range(len(q)):
+        for b in range(4):
+            if not (sol.reaches[i, 2 * b] and sol.reaches[i, 2 * b + 1]):
+                continue
+            a, f = sol.q[i, 2 * b, 4], sol.q[i, 2 * b + 1, 4]
+            if abs(wrap(a - f)) < 1e-3 or abs(abs(wrap(a - f)) - math.pi) < 1e-3:
+                continue       # (next to a double root: the two coincide)
+            mid = wrap((a + f) / 2)
+            phi = mid if abs(mid) <= math.pi / 2 else wrap(mid + math.pi)
+            if abs(abs(phi) - math.radians(20)) < 1e-6:
+                continue
+            if abs(phi) >= math.radians(20):
+                assert np.sign(wrap(a - phi)) == np.sign(-phi) != np.sign(wrap(f - phi)), (i, b, a, f, phi)
+                checked["zero pose"] += 1
+            else:
+                assert wrap(a - phi) <= 0 <= wrap(f - phi), (i, b, a, f, phi)
+                checked["count"] += 1
+    return checked
+
+
+def test_wrist_labels_follow_the_zero_pose_or_the_joints_count_whatever_the_description():
+    """noflip / flip on random arms of both families in both conventions (right-angle wrists and others),
+    joint 5 turning either way (direction = -1) and other joints reversed: noflip is the wrist bent the way
+    the zero pose bends it, where it does, else q5 below phi as the joint counts it (the PUMA's q5 <= 0).
+    The same arm with joint 5 reversed: the same shapes keep their labels by the zero pose, and swap them by
+    the count. On the old code the label followed which way the DH z axes of joints 4-6 were described
+    and ignored joint 5's direction (the PUMA with joint 5 reversed printed noflip at q5 = +1.6 rad)."""
+    import sys
+
+    sys.path.insert(0, str(Path(__file__).parent))
+    from test_ik_pose import FAMILIES, _wrist_twists
+
+    rng = np.random.default_rng(31)
+    seen = Counter()
+    arms = [kd.puma560(), kd.kr6_r900(), kd.ur5e()]
+    for family in FAMILIES:
+        for convention in ("mdh", "dh"):
+            for right in (True, False, False):
+                arms.append(_wrist_twists(FAMILIES[family](rng, convention), right, rng))
+    for robot in arms:
+        q = rng.uniform(-math.pi, math.pi, (40, 6))
+        sol = kd.ik(robot, kd.fk(robot, q))
+        seen += _wrist_labels_hold(robot, q, sol)
+        signs = np.where(rng.uniform(size=6) < 0.5, -1, 1)
+        signs[4] = -1
+        rev = robot.replace(links=[dataclasses.replace(lk, direction=int(s)) for lk, s in zip(robot.links, signs,
+                                                                                           strict=True)])
+        sol_r = kd.ik(rev, kd.fk(robot, q))         # the same poses
+        seen += _wrist_labels_hold(rev, q, sol_r)
+        np.testing.assert_allclose(kd.fk(rev, sol_r.q)[sol_r.reaches], kd.fk(robot, sol_r.q * signs)[sol_r.reaches],
+                                   atol=1e-12)
+        # the same shapes: by the zero pose the same label, by the count the other one
+        g = robot.ik_geometry.pose
+        by_zero = abs(math.remainder(g.k["phi5"], math.pi)) >= math.radians(20)
+        order = np.arange(8) if by_zero else np.arange(8) ^ 1
+        both = sol.reaches & sol_r.reaches[:, order]
+        d = np.abs(np.remainder(sol.q - (sol_r.q * signs)[:, order] + math.pi, 2 * math.pi) - math.pi).max(-1)
+        assert np.all(d[both] < 1e-6)
+    assert seen["zero pose"] > 50 and seen["count"] > 50, seen

@@ -61,7 +61,9 @@ def ik_geometry(robot) -> IKGeometry:
 
     It is the geometry of the arm with every joint's ``direction`` +1 (the same DH table, so the
     same arm shapes and branch labels): :func:`kinedyn.kinematics.inverse.ik` solves for those
-    joint values and maps them to the robot's own, ``q = direction * q_plus``."""
+    joint values and maps them to the robot's own, ``q = direction * q_plus``; the wrist's labels
+    where they read q5 as the joint counts it (``PoseGeometry.d5``) keep joint 5's direction."""
+    d5 = float(robot.links[4].direction) if robot.dof == 6 else 1.0
     if robot.has_reversed_joints:
         robot = robot.replace(links=[lk.replace(direction=1) for lk in robot.links])
     try:
@@ -69,7 +71,7 @@ def ik_geometry(robot) -> IKGeometry:
     except NotInFamilyError as exc:
         position, why_pos = None, str(exc)
     try:
-        pose, why_pose = pose_geometry(robot), ""
+        pose, why_pose = pose_geometry(robot, d5=d5), ""
     except NotInFamilyError as exc:
         pose, why_pose = None, str(exc)
     try:

@@ -18,7 +18,8 @@ steps, each a classical subproblem (Paden-Kahan; Elias and Wen's IK-Geo names th
 2. **The wrist (noflip / flip).**
    *Spherical wrist*: with joints 1-3 known, the wrist must turn frame 3 into the target:
    ``R4 R5 R6 = W``; axis 4 against axis 6 fixes q5 (``(Rot(h5, q5) h6) . h4 = h4 . W h6``, two
-   roots, **noflip** the lower one), then q4 and q6 each by a turn about their axis: q4 the angle
+   roots, **noflip** the wrist bent the way the zero pose bends it, else the lower one as joint 5
+   counts: :func:`.inverse_pose_geometry._wrist_order`), then q4 and q6 each by a turn about their axis: q4 the angle
    about axis 4 of W h6 less that of Rot(h5, q5) h6, each from the vector's own components across
    the axis (so that next to the singularity, where both are short, the pose is still held to
    rounding), q6 from what is left. q5's root width delta comes from the angle between axis 4 and
@@ -212,7 +213,7 @@ def _two_roots(e, rho, phi, width=None, order=1.0):
     ok = np.abs(cd) <= 1.0 + 1e-10
     if width is not None:
         d = _Angle.atan2(width, e)
-        return _root_pair(phi, d.c, d.s, d.t), ok
+        return _root_pair(phi, d.c, order * d.s, order * d.t), ok
     cd = np.clip(cd, -1.0, 1.0)
     return _root_pair(phi, cd, order * np.sqrt((1.0 - cd) * (1.0 + cd)), order * np.arccos(cd)), ok
 
@@ -238,7 +239,7 @@ def _q5(g, m, w):
         prod = (np.sin(0.5 * (beta + lo)) * np.sin(0.5 * (beta - lo))
                 * np.sin(0.5 * (hi + beta)) * np.sin(0.5 * (hi - beta)))
         width = 2.0 * np.sqrt(np.maximum(prod, 0.0))
-    q5, ok = _two_roots(e5 - k["C5"], k["rho5"], k["phi5_cs"], width)
+    q5, ok = _two_roots(e5 - k["C5"], k["rho5"], k["phi5_cs"], width, order=k["s5"])   # noflip first
     return q5, ok, ok & (width == 0.0) & (not g.wrist_right_angles)
 
 

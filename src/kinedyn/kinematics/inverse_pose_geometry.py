@@ -104,6 +104,9 @@ class PoseGeometry(PlanarArm):
     up : float
         +1, or -1 where axis 1 points down as the arm stands (:func:`~.inverse_analytic.up_sign`): **up**
         is the elbow above the line from the shoulder to the wrist point in the world, not towards +h1.
+    d5 : float
+        Joint 5's ``direction`` (+1, or -1 where it turns the other way about its DH z): the wrist's
+        labels read q5 as the joint counts it where the zero pose gives them no side (``k["s5"]``).
     """
 
     family: str
@@ -124,6 +127,7 @@ class PoseGeometry(PlanarArm):
     wrist_right_angles: bool
     scale: float
     up: float = 1.0
+    d5: float = 1.0
 
     def __post_init__(self):
         object.__setattr__(self, "k", _constants(self))
@@ -165,9 +169,9 @@ WHY = ("the closed form for tool poses needs 6 revolute joints with either a sph
        "axes 5 and 6 meeting")
 
 
-def pose_geometry(robot) -> PoseGeometry:
+def pose_geometry(robot, d5: float | None = None) -> PoseGeometry:
     """The closed-form pose-IK geometry of ``robot``, worked out afresh (use ``robot.ik_geometry``
-    to have it once per robot).
+    to have it once per robot). ``d5``: joint 5's direction for the wrist's labels (default the robot's).
 
     Raises
     ------
@@ -183,10 +187,10 @@ def pose_geometry(robot) -> PoseGeometry:
     ltol = _LENGTH_TOL * size
     why_sph = _why_not_spherical(h, o, ltol)
     if why_sph is None:
-        return _build(robot, "spherical wrist", h, o, T0, size)
+        return _build(robot, "spherical wrist", h, o, T0, size, d5)
     why_par = _why_not_parallel(h, o, ltol)
     if why_par is None:
-        return _build(robot, "three parallel axes", h, o, T0, size)
+        return _build(robot, "three parallel axes", h, o, T0, size, d5)
     raise NotInFamilyError(f"{WHY}; here {why_sph}, and {why_par}")
 
 
@@ -225,7 +229,7 @@ def _why_not_parallel(h, o, ltol):
     return None
 
 
-def _build(robot, family, h, o, T0, size) -> PoseGeometry:
+def _build(robot, family, h, o, T0, size, d5=None) -> PoseGeometry:
     R0, p0 = T0[:3, :3], T0[:3, 3]
     if family == "spherical wrist":
         _, c0 = _meet(h, o, 3, 4)
@@ -259,7 +263,8 @@ def _build(robot, family, h, o, T0, size) -> PoseGeometry:
         family=family, h=h, o=o, R0=R0, c_tool=R0.T @ (c0 - p0), c0=c0, d1=d1,
         ex=ex, ey=ey, upper=plane(up), fore=plane(fore), hand=plane(c0 - end), s3=1.0 if h[2] @ h2 > 0 else -1.0,
         s4=1.0 if h[3] @ h2 > 0 else -1.0, front=front,
-        wrist_right_angles=bool(right), scale=size, up=up_sign(robot, h[0]))
+        wrist_right_angles=bool(right), scale=size, up=up_sign(robot, h[0]),
+        d5=float(robot.links[4].direction if d5 is None else d5))
 
 
 def _constants(g: PoseGeometry) -> dict:
@@ -290,6 +295,7 @@ def _constants(g: PoseGeometry) -> dict:
     A5, B5, C5 = float(P5 @ m), float(Q5 @ m), float(Z5 @ m)
     k.update(P5=P5, Q5=Q5, Z5=Z5, C5=C5, rho5=math.hypot(A5, B5), phi5=math.atan2(B5, A5))
     k["phi5_cs"] = (k["phi5"], math.cos(k["phi5"]), math.sin(k["phi5"]))
+    k["s5"] = _wrist_order(k["phi5"], g.d5)
     # the angle beta between Rot(h5, q5) h6 and m runs over [|mu - gamma|, mu + gamma] (mu = the angle of m
     # from h5, gamma that of h6): C5 = cos mu cos gamma, rho5 = sin mu sin gamma, and q5's root width is
     # rho5 sin(delta) = 2 sqrt(sin((beta + lo) / 2) sin((beta - lo) / 2) sin((hi + beta) / 2) sin((hi - beta) / 2))
@@ -306,6 +312,27 @@ def _constants(g: PoseGeometry) -> dict:
         z = float(axis @ x) * axis
         k[name] = (x - z, np.cross(axis, x), z)
     return k
+
+
+WRIST_STRAIGHT = math.radians(20.0)   # the zero pose's q5 this near the midway of the roots gives no side
+
+
+def _wrist_order(phi5, d5) -> float:
+    """+1 where **noflip** is q5's root phi5 - delta, -1 where it is phi5 + delta.
+
+    Noflip is the wrist bent the way it is at q = 0: q5 on the side, of the q5 midway between the two
+    roots nearest 0 (phi, which is phi5 or phi5 + pi), where q5 = 0 lies; the same arm shape whichever
+    way the DH z axes of joints 4, 5 and 6 were described or turn (``direction``), as the front and up
+    labels are. Where q = 0 holds the wrist within :data:`WRIST_STRAIGHT` of phi (straight or nearly, as
+    on every built-in arm, whose zero pose is a wrist singularity), it gives no side, and noflip is
+    q5 - phi in [-pi, 0] in the joint's own count (its z axis and direction): the PUMA 560's q5 <= 0."""
+    phi = math.remainder(phi5, 2.0 * math.pi)
+    sigma = 1.0 if abs(phi) <= math.pi / 2 else -1.0       # phi = phi5 (+1) or phi5 + pi (-1)
+    phi_n = phi if sigma > 0 else math.remainder(phi5 + math.pi, 2.0 * math.pi)
+    # the root below phi (in the closed form's count) is phi5 - sigma delta
+    if abs(phi_n) >= WRIST_STRAIGHT:
+        return sigma if phi_n > 0 else -sigma                # q5 = 0 below phi: noflip the root below
+    return sigma * d5
 
 
 def _across(h):

@@ -182,6 +182,7 @@ def _roots5(k, e5, cross):
     delta = math.atan2(width, x)
     if ok and (delta < 1e-6 or delta > math.pi - 1e-6):
         return None
+    delta *= k["s5"]                 # noflip first (PoseGeometry's wrist order)
     return (k["phi5"] - delta, k["phi5"] + delta), ok
 
 
@@ -283,7 +284,7 @@ def _floats(g: PoseGeometry) -> dict:
         "spherical": g.family == "spherical wrist", "lu": g.l_upper, "lf": g.l_fore, "upper": g.upper.tolist(),
         "fore": g.fore.tolist(), "hand": g.hand.tolist(), "phi3": k["phi3"], "s3": g.s3, "s4": g.s4, "front": g.front,
         "up": g.up, "h1": h[0].tolist(), "h2": h[1].tolist(), "h4": h[3].tolist(), "h6": h[5].tolist(),
-        "h6_tool": k["h6_tool"].tolist(), "C5": k["C5"], "rho5": k["rho5"], "phi5": k["phi5"],
+        "h6_tool": k["h6_tool"].tolist(), "C5": k["C5"], "rho5": k["rho5"], "phi5": k["phi5"], "s5": k["s5"],
         "right": g.wrist_right_angles, "beta5": k["beta5"], "R0": g.R0.tolist(), "ex": g.ex.tolist(),
         "ey": g.ey.tolist(),
         "h5": h[4].tolist(), "x6": k["x6"].tolist(), "y6": k["y6"].tolist(), "x6_tool": k["x6_tool"].tolist(),
