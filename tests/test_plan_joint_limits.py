@@ -227,8 +227,6 @@ def test_one_segment_between_ends_within_the_limits_is_never_refused(values, pro
 
 
 # ------------------------------------------------------------------------------ noticed in another lane
-@pytest.mark.xfail(strict=True, reason="report/sections/trajectory.py describes a line by its 'from' point; a line "
-                   "given from_q alone has none, and the report ends in a TypeError traceback")
 def test_a_study_line_from_q_alone_is_reported(capsys, tmp_path, arm):
     study = tmp_path / "study.toml"
     study.write_text(STUDY.format(robot=arm.name, name="from q", motion='kind = "line"\nduration = 1.0\n'

@@ -121,8 +121,6 @@ def test_the_branches_not_reached_say_why_in_the_study_s_unit(tmp_path):
     assert math.degrees(-2.81984) == pytest.approx(-161.565, abs=1e-3)
 
 
-@pytest.mark.xfail(strict=True, reason="report/compute.py calls compare_motion without the study's angle_unit, so a "
-                   "degree study's readout gives the branches not reached in rad")
 def test_a_degree_study_s_readout_gives_the_branches_not_reached_in_degrees(capsys, folder):
     Path("narrow150.toml").write_text(Path("arm_deg.toml").read_text().replace("limits = [-180, 180]",
                                                                                  "limits = [-150, 150]"))

@@ -174,7 +174,8 @@ def _describe_tex(m, robot, units) -> str:
         law += (", timed so that the hand's peak " + " and ".join(limits)
                 + (" are" if len(limits) > 1 else " is") + " not exceeded")
     if m.kind == "line":
-        return (f"hand on a straight line from {vec(m.start, 3)} to {vec(m.end, 3)} m, {law}, "
-                f"IK branch {m.branch}")
+        start = (f"{vec(m.start, 3)}" if m.start is not None else   # a line given from its joint values
+                 f"{vec(m.hand[0], 3)} (the hand at $q_0$ = {_joint_values(m.q[0], robot, units)} {unit})")
+        return f"hand on a straight line from {start} to {vec(m.end, 3)} m, {law}, IK branch {m.branch}"
     return (f"hand on a circle, centre {vec(m.center, 3)} m, radius {m.radius:g} m, {law}, "
             f"IK branch {m.branch}")
