@@ -171,9 +171,6 @@ def test_the_written_study_analyzes(tmp_path, capsys, arm):
         assert "joint 3 is prismatic (its force in N is no motor's torque)" in md
 
 
-@pytest.mark.xfail(strict=True, reason="planning/study.py default_ik_points (another lane): a study with no [ik] on a "
-                                       "SCARA gets the report's points scaled by reach, (0.219, 0.274, 0.274) m is "
-                                       "above the top of its 0.21 m quill travel (z <= 0.167 m)")
 def test_the_study_models_default_points_are_reachable_on_a_scara():
     robot = kd.load_robot(DATA / "scara_cobra_like.urdf")
     points, _ = default_ik_points(robot)

@@ -126,50 +126,18 @@ def robot_study_template(robot: Robot, ref: str, tip: str | None = None, folder=
     short vertical travel or a planar arm's plane, say), the IK points are the hand at two joint
     vectors inside the joint limits (:func:`reachable_points`), and the motion goes between them; only
     when that fails too is the study written with no motion, and a comment saying so."""
-    from ..planning.study import default_ik_points
+    from ..planning.study import default_ik_choice, reachable_points
 
-    points, rpy = default_ik_points(robot)
-    text = _robot_study(robot, ref, tip, folder, deg, points, rpy, _IK_CHOSEN)
+    points, rpy, fractions = default_ik_choice(robot)
+    why = _IK_CHOSEN if fractions is None else _IK_REACHED.format(fa=fractions[0], fb=fractions[1])
+    text = _robot_study(robot, ref, tip, folder, deg, points, rpy, why)
     if text is not None:
         return text
     for (fa, fb), pair in reachable_points(robot):
         text = _robot_study(robot, ref, tip, folder, deg, pair, None, _IK_REACHED.format(fa=fa, fb=fb))
         if text is not None:
             return text
-    return _robot_study(robot, ref, tip, folder, deg, points, rpy, _IK_CHOSEN, none_ok=True)
-
-
-#: The fractions of each joint's range (lowest, highest) at which :func:`reachable_points` puts the two
-#: joint vectors, tried in this order.
-REACH_FRACTIONS = ((0.35, 0.65), (0.4, 0.6), (0.3, 0.7), (0.45, 0.55))
-
-
-def reachable_points(robot: Robot) -> list:
-    """Pairs of hand positions (m, world frame, to the millimetre) that the arm reaches inside its joint
-    limits, as ``((fa, fb), (p_a, p_b))``: the hand at the joint vectors q_a, q_b with each joint at the
-    fractions (fa, fb) of ``REACH_FRACTIONS`` of its range (a revolute joint without limits over
-    [-pi/2, pi/2], a prismatic one over 0.2 of the reach either way), kept where the point IK solves both
-    rounded points within the limits. On a SCARA: two points in front of it, mirrored left and right, the
-    quill part way down."""
-    import numpy as np
-
-    from ..kinematics import fk, ik
-
-    lim = np.asarray(robot.joint_limits, dtype=float)
-    rev = np.asarray(robot.revolute, dtype=bool)
-    free = np.where(rev, math.pi / 2, 0.2 * robot.reach)
-    lo = np.where(np.isfinite(lim[:, 0]), lim[:, 0], -free)
-    hi = np.where(np.isfinite(lim[:, 1]), lim[:, 1], free)
-    out = []
-    for fa, fb in REACH_FRACTIONS:
-        q = np.stack([lo + fa * (hi - lo), lo + fb * (hi - lo)])
-        pts = np.round(fk(robot, q)[:, :3, 3], 3) + 0.0
-        if np.linalg.norm(pts[0] - pts[1]) < 0.05 * robot.reach:  # the hand hardly moves
-            continue
-        sol = ik(robot, pts)
-        if np.asarray(sol.valid, dtype=bool).reshape(2, -1).any(axis=1).all():
-            out.append(((fa, fb), tuple(tuple(float(x) for x in p) for p in pts)))
-    return out
+    return _robot_study(robot, ref, tip, folder, deg, points, rpy, why, none_ok=True)
 
 
 def sweep_to(robot: Robot) -> list:

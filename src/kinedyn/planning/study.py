@@ -216,16 +216,76 @@ def default_ik_points(robot: Robot) -> tuple[tuple, tuple | None]:
       the earlier on a tie; positions to the millimetre, roll, pitch and yaw to the degree. When none of them
       has a valid solution, the arm gets the positions below.
     * Any other arm (or the fallback): the report's two points scaled by :func:`arm_scale` and carried by
-      the base (the report's arm: its own points).
+      the base (the report's arm: its own points); where either is out of the arm's reach inside its
+      joint limits (above a SCARA's short vertical travel), the hand at two joint vectors inside the
+      limits instead (:func:`reachable_points`; :func:`default_ik_choice` says which).
 
     "The base" is ``robot.T_world_upright``: the base frame, turned over when its z axis points down.
     """
+    points, rpy, _ = default_ik_choice(robot)
+    return points, rpy
+
+
+def default_ik_choice(robot: Robot) -> tuple[tuple, tuple | None, tuple | None]:
+    """:func:`default_ik_points` and how they were chosen, ``(points, rpy, fractions)``: ``fractions``
+    None for the poses or the report's points scaled to the arm; where those points are out of the
+    arm's reach inside its joint limits (above a SCARA's short vertical travel, off a planar arm's
+    plane), the first pair of :func:`reachable_points` instead, and ``fractions`` its (fa, fb)."""
     if robot.dof >= 6:
         posed = _default_poses(robot)
         if posed is not None:
-            return posed
+            return (*posed, None)
     fit = None if robot == rrr() else arm_scale(robot)
-    return _fitted((REPORT_START, REPORT_END), robot, fit), None
+    points = _fitted((REPORT_START, REPORT_END), robot, fit)
+    if fit is None or _reached(robot, points):
+        return points, None, None
+    pairs = reachable_points(robot)
+    if not pairs:
+        return points, None, None
+    fractions, pair = pairs[0]
+    return pair, None, fractions
+
+
+def _reached(robot: Robot, points) -> bool:
+    """Every hand position of points has an IK solution within the joint limits."""
+    import numpy as np
+
+    from ..kinematics import ik
+
+    sol = ik(robot, np.asarray(points, dtype=float))
+    return bool(np.asarray(sol.valid, dtype=bool).reshape(len(points), -1).any(axis=1).all())
+
+
+#: The fractions of each joint's range (lowest, highest) at which :func:`reachable_points` puts the two
+#: joint vectors, tried in this order.
+REACH_FRACTIONS = ((0.35, 0.65), (0.4, 0.6), (0.3, 0.7), (0.45, 0.55))
+
+
+def reachable_points(robot: Robot) -> list:
+    """Pairs of hand positions (m, world frame, to the millimetre) that the arm reaches inside its joint
+    limits, as ``((fa, fb), (p_a, p_b))``: the hand at the joint vectors q_a, q_b with each joint at the
+    fractions (fa, fb) of ``REACH_FRACTIONS`` of its range (a revolute joint without limits over
+    [-pi/2, pi/2], a prismatic one over 0.2 of the reach either way), kept where the point IK solves both
+    rounded points within the limits. On a SCARA: two points in front of it, mirrored left and right, the
+    quill part way down."""
+    import numpy as np
+
+    from ..kinematics import fk
+
+    lim = np.asarray(robot.joint_limits, dtype=float)
+    rev = np.asarray(robot.revolute, dtype=bool)
+    free = np.where(rev, math.pi / 2, 0.2 * robot.reach)
+    lo = np.where(np.isfinite(lim[:, 0]), lim[:, 0], -free)
+    hi = np.where(np.isfinite(lim[:, 1]), lim[:, 1], free)
+    out = []
+    for fa, fb in REACH_FRACTIONS:
+        q = np.stack([lo + fa * (hi - lo), lo + fb * (hi - lo)])
+        pts = np.round(fk(robot, q)[:, :3, 3], 3) + 0.0
+        if np.linalg.norm(pts[0] - pts[1]) < 0.05 * robot.reach:  # the hand hardly moves
+            continue
+        if _reached(robot, pts):
+            out.append(((fa, fb), tuple(tuple(float(x) for x in p) for p in pts)))
+    return out
 
 
 def _default_poses(robot: Robot):

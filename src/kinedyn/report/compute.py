@@ -203,7 +203,8 @@ def compute_study(study: Study) -> StudyResults:
     if robot.has_inertia and "readout" in study.sections:
         from ..planning.compare import compare_motion
 
-        readout = tuple(compare_motion(robot, m, study.dt, p, study.angle_unit) for m, p in zip(study.motions, plans, strict=True))
+        readout = tuple(compare_motion(robot, m, study.dt, p, study.angle_unit)
+                        for m, p in zip(study.motions, plans, strict=True))
     return StudyResults(study=study, robot=robot, hand_at_q0=hand_at_q0, assumptions=assumptions(robot),
                         sweep=sweep, ik=ik, circle=circle,
                         motions=motions, requirements=requirements(robot, motions), readout=readout,
