@@ -271,3 +271,24 @@ def test_torques_peak_table_rows_add_up_with_friction_and_rotors(capsys, tmp_pat
         *part_values, total = cells[2:]
         assert len(part_values) == 5 and sum(part_values) == pytest.approx(total, rel=1e-4, abs=1e-4)
         assert total == pytest.approx(tau[at, j], rel=1e-4)
+
+
+def test_dynamics_json_parts_add_up_to_tau_with_rotors(capsys, tmp_path):
+    """The JSON's parts named in its "sum" add up to tau; the rotors' part is inside M_qdd (listed apart it
+    was counted twice by a reader adding every part)."""
+    robot = kinedyn.rrr()
+    robot = robot.replace(links=[lk.replace(viscous=0.1 * (i + 1), motor_inertia=2e-4, gear_ratio=50.0)
+                                 for i, lk in enumerate(robot.links)])
+    path = tmp_path / "rotors.toml"
+    kinedyn.save_robot(robot, path)
+    q, qd, qdd = [0.3, -0.7, 1.1], [0.5, -0.4, 0.3], [1, 0.5, -0.2]
+    code, out, _ = _run(capsys, "dynamics", "--robot", str(path), "--q", *map(str, q), "--qd", *map(str, qd),
+                        "--qdd", *map(str, qdd), "--json")
+    assert code == 0
+    data = json.loads(out)
+    assert data["sum"].startswith("tau = M_qdd + C_qd + g + friction;") and "rotor" not in data
+    tau = rnea(robot, q, qd, qdd)
+    parts = np.array(data["M_qdd"]) + data["C_qd"] + np.array(data["g"]) + data["friction"]
+    np.testing.assert_allclose(parts, tau, rtol=1e-12)
+    np.testing.assert_allclose(data["M_qdd_rotor"], 2e-4 * 50.0**2 * np.array(qdd), rtol=1e-12)
+    np.testing.assert_allclose(np.array(data["M"]) @ qdd, data["M_qdd"], rtol=1e-12)

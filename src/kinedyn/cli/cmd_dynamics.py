@@ -112,9 +112,11 @@ def run(args) -> int:
     data = {"robot": robot.name, **JSON_ANGLE_UNIT, "q": q, "qd": qd, "qdd": qdd, "M": M,
             "min_eigenvalue": min_eig, "C": C,
             "C_qd": parts["coriolis"], "g": g, "M_qdd": parts["inertial"] + parts["rotor"],
-            "friction": parts["friction"], "rotor": parts["rotor"],
+            "friction": parts["friction"], "M_qdd_rotor": parts["rotor"],
             **({"f_tip": args.f_tip, "external": parts["external"]} if args.f_tip else {}),
             "tau": parts["total"],
+            "sum": "tau = M_qdd + C_qd + g + friction" + (" + external" if args.f_tip else "")
+                   + "; M_qdd_rotor is the rotors' part of M_qdd (Jm G^2 qdd), already in it",
             "units": "SI: N m (revolute) / N (prismatic); M in kg m^2 / kg"}
     if emit_json(args, data):
         return 0
