@@ -8,6 +8,7 @@ from robots import random_robot
 
 from kinedyn import jacobian
 from kinedyn.trajectory import (
+    PiecewiseTrajectory,
     cubic,
     limit_factor,
     minimum_time,
@@ -462,3 +463,17 @@ def test_sorted_and_shuffled_times_sample_the_same(rng, make):
         k = int(np.searchsorted(t, tk))
         for a, b in zip(one, traj.sample(t), strict=True):
             np.testing.assert_allclose(a, b[k], rtol=1e-13, atol=1e-13)
+
+
+@pytest.mark.parametrize("a", np.geomspace(1e-18, 1e-9, 28).tolist())
+def test_peaks_find_a_parabola_s_vertex_under_a_rounding_size_cubic(a):
+    """q' = 1 + t - t^2/2 + a t^3/3 on [0, 2]: its peak is at the root of q'' = 1 - t + a t^2 near t = 1. With
+    a at rounding size the companion matrix of [1, -1, a] lost that root (the peak said 1.0 at t = 0, not
+    1.5 at t = 1); checked against the samples of a fine grid."""
+    pieces = np.array([[[0.0, 1.0, 0.5, -1 / 6, a / 12]]])
+    traj = PiecewiseTrajectory(duration=2.0, breakpoints=np.array([0.0, 2.0]), pieces=pieces)
+    peak, when = traj.peaks(1)
+    t = np.linspace(0.0, 2.0, 200_001)
+    _, qd, _ = traj.sample(t)
+    assert peak[0] == pytest.approx(np.max(np.abs(qd[:, 0])), abs=1e-9)
+    assert when[0] == pytest.approx(t[np.argmax(np.abs(qd[:, 0]))], abs=1e-4)

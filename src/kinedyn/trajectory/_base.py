@@ -399,11 +399,8 @@ class PiecewiseTrajectory(Trajectory):
         for k in range(m):
             for i in range(n):
                 cand = [0.0, h[k]]
-                dci = np.trim_zeros(dc[k, i], "b")
-                if dci.size > 1:
-                    r = np.polynomial.polynomial.polyroots(dci)
-                    r = r.real[(np.abs(r.imag) <= 1e-12 * max(1.0, h[k]))]
-                    cand.extend(r[(r > 0) & (r < h[k])].tolist())
+                r = _roots_in_piece(dc[k, i], h[k])
+                cand.extend(r.tolist())
                 cand = np.asarray(cand)
                 vals = np.abs(np.polynomial.polynomial.polyval(cand, c[k, i]))
                 j = int(np.argmax(vals))
@@ -419,6 +416,29 @@ class PiecewiseTrajectory(Trajectory):
     def peak_acceleration(self) -> np.ndarray:
         """Exact max |q''| per joint, shape (n,)."""
         return self.peaks(2)[0]
+
+
+def _roots_in_piece(coef, h: float) -> np.ndarray:
+    """The real roots in (0, h) of the polynomial with ascending coefficients coef (local time).
+
+    Found in the piece's own time s = t / h (coefficients coef_j h^j), the leading ones that are
+    rounding next to the largest (below 1e-10 of it) dropped first and the roots polished by Newton
+    on the whole polynomial: a spline piece that is really a parabola carries a cubic term of 1e-16,
+    whose companion matrix loses the parabola's root (``polyroots([1, -1, 1e-16])`` gives 0 and 1e16,
+    not 1)."""
+    P = np.polynomial.polynomial
+    scaled = np.asarray(coef, dtype=float) * h ** np.arange(len(coef))
+    big = np.max(np.abs(scaled), initial=0.0)
+    keep = np.flatnonzero(np.abs(scaled) > 1e-10 * big)
+    if keep.size == 0 or keep[-1] == 0:
+        return np.zeros(0)
+    r = P.polyroots(scaled[: keep[-1] + 1])
+    r = r.real[np.abs(r.imag) <= 1e-12]
+    d = P.polyder(scaled)
+    for _ in range(2):   # Newton on the whole polynomial: the dropped terms' share of the root back
+        slope = P.polyval(r, d)
+        r = r - np.divide(P.polyval(r, scaled), slope, out=np.zeros_like(r), where=slope != 0)
+    return h * r[(r > 0) & (r < 1)]
 
 
 def _horner_scaled(G, loc, order):
