@@ -36,6 +36,8 @@ TUTORIAL = ROOT / "docs" / "tutorial.md"
 PLACEHOLDER = re.compile(r"\b[A-Z]{2,}\w*|(?<![\w.-])[A-Z](?![\w.])|\.\.\.|\[|\w/\w")
 # a command that fails on purpose: the original report's derivation has wrong entries (exit 1)
 EXIT = {"kinedyn check-derivation --report": 1}
+# the original report's derivation written out, to correct: the pages' way to start without the repository
+WRITE = "kinedyn check-derivation --write my_derivation.toml"
 # what the doc says a command prints (in a comment of the tour or the sentence around it)
 CLAIMS = {
     "kinedyn ik 0.4 0.2 0.5 --rpy 180 0 90 --deg --robot ur5e": "8 valid solutions (closed form, three parallel axes)",
@@ -152,8 +154,10 @@ def test_the_readme_runs_as_written(tmp_path, monkeypatch):
     shutil.copy(ROOT / "examples" / "derivation.toml", tmp_path / "my_derivation.toml")  # "start from it"
     check("kinedyn urdf ur5e -o ur5e.urdf")  # stands for the maker's URDF the prose reads
     prose = [c for c in inline_commands(text) if runnable(c) and c not in tour]  # not twice: `kinedyn init` refuses
-    assert len(prose) == 5, prose
+    assert len(prose) == 6, prose
     for command in prose:
+        if command == WRITE:   # "or from the original report's": instead of the example
+            (tmp_path / "my_derivation.toml").unlink()
         check(command)
 
 
@@ -164,7 +168,7 @@ def page_folder(folder: Path) -> None:
     shutil.copy(ROOT / "examples" / "derivation.toml", folder / "my_derivation.toml")
 
 
-@pytest.mark.parametrize(("page", "count"), [("tutorial.md", 6), ("conventions.md", 6), ("equations.md", 3)])
+@pytest.mark.parametrize(("page", "count"), [("tutorial.md", 6), ("conventions.md", 6), ("equations.md", 4)])
 def test_every_command_in_a_page_runs(page, count, tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     page_folder(tmp_path)
@@ -172,8 +176,8 @@ def test_every_command_in_a_page_runs(page, count, tmp_path, monkeypatch):
     assert len(commands) == count, commands
     printed = {}
     for c in commands:
-        if c == "kinedyn init my_arm.toml":  # the page tells the reader to make it; the folder had it already
-            (tmp_path / "my_arm.toml").unlink()
+        if c in ("kinedyn init my_arm.toml", WRITE):
+            (tmp_path / c.split()[-1]).unlink()  # the page tells the reader to make it; the folder had it already
         printed[c] = check(c)
     if page == "conventions.md":  # "... is `kinedyn fk 0 0.785398 -1.570796 --robot desk.toml --rad`"
         deg = printed["kinedyn fk 0 45 -90 --robot desk.toml"]
