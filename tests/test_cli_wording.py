@@ -123,9 +123,6 @@ def test_ik_s_free_roll_in_the_unit_typed(capsys, five):
     assert out.splitlines()[1].endswith("set to 0 deg (give --pitch with --near, or a full pose, to choose it)")
 
 
-@pytest.mark.xfail(strict=True, reason="kinematics/inverse_reasons.py and inverse_lowdof.py (another lane) write "
-                   "command-line options into the library's IK notes ('--near on the command line', '--pitch with "
-                   "--near'), which a library user and the report (no --near there) read as well")
 def test_the_library_s_ik_notes_name_no_command_line_option():
     sol = kd.ik(kd.panda(), np.array([0.4, 0.2, 0.5]))
     assert sol.note and not re.search(r"--[a-z]", sol.note), sol.note

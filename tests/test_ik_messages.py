@@ -66,8 +66,7 @@ def test_the_command_line_says_branch_as_typed(tmp_path, capsys):
 
 
 REDUNDANT = ("redundant arm: more than 3 joints for a 3-D position, so its solutions form a continuum; this is the "
-             "one nearest the reference q0 (--near on the command line; 0 where not given, moved into the joint "
-             "limits) within the joint limits")
+             "one nearest the reference q0 (0 where not given, moved into the joint limits) within the joint limits")
 
 
 def test_the_redundant_arm_note_names_q0_and_near(capsys):
@@ -77,7 +76,7 @@ def test_the_redundant_arm_note_names_q0_and_near(capsys):
     np.testing.assert_allclose(kd.fk(kd.panda(), sol.q[0])[:3, 3], p, atol=1e-9)
     assert main(["ik", "0.4", "0.2", "0.5", "--robot", "panda"]) == 0
     assert capsys.readouterr().out.splitlines()[1] == "  " + REDUNDANT.replace(  # named as this command takes it
-        "the reference q0 (--near on the command line; 0", "--near's joint values (0")
+        "the reference q0", "--near's joint values")
     assert main(["robot", "panda"]) == 0
     assert ("inverse kinematics: positions numeric; poses numeric (redundant arm: the solution nearest --near)"
             in capsys.readouterr().out)
@@ -94,7 +93,7 @@ def test_the_roll_note_names_q0_and_near():
 
     sol = kd.ik(arm, T[:3, 3], pitch=float(tool_pitch(arm, q)), q0=q)
     assert sol.note == ("the wrist roll (q5) turns the tool about its approach direction, so a pitch leaves it free: "
-                        "set to 0.4 (q0's q5, --near's on the command line, or 0; give a full pose to choose it)")
+                        "set to 0.4 (q0's q5, or 0; give a full pose to choose it)")
     assert np.any(np.all(np.abs(sol.q[sol.valid] - q) < 1e-9, axis=-1))
 
 
@@ -109,5 +108,4 @@ def test_a_point_alone_on_a_5_axis_arm_says_how_to_choose_its_roll():
     assert sol.valid.all() and np.all(sol.q[:, 4] == 0.0)
     np.testing.assert_allclose(kd.fk(arm, sol.q)[:, :3, 3], np.broadcast_to(p, (4, 3)), atol=1e-12)
     assert sol.note.endswith("the wrist roll (q5) turns the tool about its approach direction, so a pitch leaves it "
-                             "free: set to 0 (give a pitch with q0 (--pitch with --near on the command line), or a "
-                             "full pose, to choose it)")
+                             "free: set to 0 (give a pitch with q0, or a full pose, to choose it)")

@@ -292,16 +292,15 @@ def run(args) -> int:
 
 #: The library's words for the reference of a redundant or roll-free solution, as this command takes it (--near).
 _NOTE_WORDS = (
-    (" (--near on the command line; 0 where not given", " (0 where not given"),
     ("the reference q0", "--near's joint values"),
-    ("q0's q5, --near's on the command line, or 0", "--near's q5, or 0"),
-    ("give a pitch with q0 (--pitch with --near on the command line)", "give --pitch with --near"),
+    ("q0's q5, or 0", "--near's q5, or 0"),
+    ("give a pitch with q0", "give --pitch with --near"),
 )
 
 
 def _typed_note(note: str, deg: bool) -> str:
     """An IK note as a user of this command reads it: the reference named --near, as typed, not the library's
-    q0 with "on the command line" beside it; the free wrist roll's value in the command's unit (the library
+    q0; the free wrist roll's value in the command's unit (the library
     gives it in rad, without a unit)."""
     import math
     import re

@@ -438,8 +438,8 @@ def notes(d: LowDofDiagnostics) -> np.ndarray:
     if d.roll_free:
         q5 = np.broadcast_to(d.free, (N, d.dof))[:, 4]
         # a position alone has no q0 (with one it is the redundant arm's nearest solution): its roll is 0
-        choose = ("give a pitch with q0 (--pitch with --near on the command line), or a full pose, to choose it"
-                  if d.preferred else "q0's q5, --near's on the command line, or 0; give a full pose to choose it")
+        choose = ("give a pitch with q0, or a full pose, to choose it"
+                  if d.preferred else "q0's q5, or 0; give a full pose to choose it")
         for i in range(N):
             roll = (f"the wrist roll (q5) turns the tool about its approach direction, so a pitch leaves it free: "
                     f"set to {q5[i]:.4g} ({choose})")

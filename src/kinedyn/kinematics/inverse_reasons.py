@@ -26,7 +26,7 @@ def notes(diag, batch: tuple) -> np.ndarray:
         if diag.weights is not None:
             what = f"more joints than the {int(np.count_nonzero(diag.weights))} pose components its weights count"
         out[:] = (f"redundant arm: {what}, so its solutions form a continuum; this is "
-                  "the one nearest the reference q0 (--near on the command line; 0 where not given, moved into the "
+                  "the one nearest the reference q0 (0 where not given, moved into the "
                   "joint limits) within the joint limits")
         return out.reshape(batch)
     rounds = np.asarray(diag.rounds).reshape(-1)
