@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 import math
+import re
 
 import numpy as np
 import pytest
@@ -163,8 +164,16 @@ def _close(a, b, path=""):
             _close(x, y, f"{path}[{k}]")
     elif isinstance(a, float):
         assert b == pytest.approx(a, rel=1e-9, abs=1e-12), path
+    elif isinstance(a, str) and ".unreached" in path and a != b:
+        # why a branch is not reached is said in the study's unit: the degree twin's angles in degrees
+        assert _NUMBER.sub("#", a).replace(" rad", " deg") == _NUMBER.sub("#", b), path
+        for x, y in zip(map(float, _NUMBER.findall(a)), map(float, _NUMBER.findall(b)), strict=True):
+            assert y == pytest.approx(x, rel=1e-5) or y == pytest.approx(math.degrees(x), rel=1e-5), path
     else:
         assert a == b, path
+
+
+_NUMBER = re.compile(r"-?\d+(?:\.\d+)?(?:e[-+]?\d+)?")
 
 
 def test_the_twins_read_to_the_same_study():
