@@ -67,7 +67,7 @@ def test_plan_and_waypoint_reprs():
 def test_ik_repr_is_one_line_and_html_a_table():
     robot = kd.rrr(limits=[(-3.0, 3.0), (-2.0, 0.0), (-3.0, 3.0)])
     sol = kd.ik(robot, [1.3, 1.3, 1.3])
-    assert_short(repr(sol), "<IKSolutions: IK (analytic)", "3 joints", "1 valid solution of 4 slots",
+    assert_short(repr(sol), "<IKSolutions: IK (closed form)", "3 joints", "1 valid solution of 4 slots",
                  "3 outside the joint limits")
     html = sol._repr_html_()
     assert table_rows(html) == 4 and html.count("no (limits)") == 3 and "front-up" in html

@@ -512,15 +512,20 @@ class IKSolutions:
                 parts.append(f"{int(np.count_nonzero(self.boundary))} on the boundary")
             if np.any(self.waist_axis):
                 parts.append(f"{int(np.count_nonzero(self.waist_axis))} on the waist axis")
-            return (f"IK ({self.method}) for {total} targets, batch shape {self.batch_shape}, {n} joints, "
+            return (f"IK ({self._method_text}) for {total} targets, batch shape {self.batch_shape}, {n} joints, "
                     f"{len(self.branches)} slots each: " + ", ".join(parts))
         tgt = self.target[:3, 3] if self._pose else self.target
         nv = int(np.count_nonzero(self.valid))
         out = int(np.count_nonzero(self._reaches & ~self.valid))
-        return (f"IK ({self.method}) for target ({', '.join(f'{x:.6g}' for x in tgt)}) m"
+        return (f"IK ({self._method_text}) for target ({', '.join(f'{x:.6g}' for x in tgt)}) m"
                 f"{' (pose)' if self._pose else ''}, {n} joints: {nv} valid solution{'s' if nv != 1 else ''}"
                 f" of {len(self.branches)} slot{'s' if len(self.branches) != 1 else ''}"
                 + (f", {out} outside the joint limits" if out else ""))
+
+    @property
+    def _method_text(self) -> str:
+        """The method as ``kinedyn ik`` says it: "closed form" or "numeric"."""
+        return "closed form" if self.method == "analytic" else self.method
 
     def _rows(self):
         err = self.error
@@ -528,7 +533,7 @@ class IKSolutions:
                 for i, (lab, v) in enumerate(zip(self.branches, self._verdicts(), strict=True))]
 
     def _cols(self):
-        return ["branch"] + [f"q{j + 1}" for j in range(self._q.shape[-1])] + ["error (m)", "valid"]
+        return ["branch"] + [f"q{j + 1}" for j in range(self._q.shape[-1])] + ["FK residual (m)", "valid"]
 
     def _footer(self) -> list:
         lines = ["joint units: rad" + ("" if np.all(self._robot.revolute) else " (m for prismatic)")]
