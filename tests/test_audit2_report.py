@@ -82,18 +82,24 @@ def _pin_parts(robot, q, qd, qdd):
     return {k: np.array(v) for k, v in parts.items()}
 
 
-@pytest.fixture(scope="module")
-def motion():
-    """The report's motion from here: a rest-to-rest cubic between Craig's front-down solutions, 1 s."""
-    robot = kd.rrr()
+def report_cubic(robot):
+    """The report's motion, written here: t (101,) s and q, q', q'' (101, 3) of the rest-to-rest cubic in 1 s
+    between Craig's front-down solutions of (1.3, 1.3, 1.3) and (2, 2.5, 2.5)."""
     q0 = craig_ik(robot, (1.3, 1.3, 1.3))["front-down"]
     qf = craig_ik(robot, (2.0, 2.5, 2.5))["front-down"]
     t = np.linspace(0.0, 1.0, 101)
     s, d = t[:, None], qf - q0
-    q, qd, qdd = q0 + d * (3 * s**2 - 2 * s**3), d * (6 * s - 6 * s**2), d * (6 - 12 * s)
+    return t, q0 + d * (3 * s**2 - 2 * s**3), d * (6 * s - 6 * s**2), d * (6 - 12 * s)
+
+
+@pytest.fixture(scope="module")
+def motion():
+    """The report's motion from here: a rest-to-rest cubic between Craig's front-down solutions, 1 s."""
+    robot = kd.rrr()
+    t, q, qd, qdd = report_cubic(robot)
     parts = _pin_parts(robot, q, qd, qdd)
     tau = parts["inertial"] + parts["coriolis"] + parts["gravity"]
-    return dict(robot=robot, q0=q0, qf=qf, t=t, q=q, qd=qd, qdd=qdd, parts=parts, tau=tau)
+    return dict(robot=robot, q0=q[0], qf=q[-1], t=t, q=q, qd=qd, qdd=qdd, parts=parts, tau=tau)
 
 
 def _num(x):

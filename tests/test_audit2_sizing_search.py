@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 from audit_arms import pin_model
 from cli_run import cli
-from test_audit2_report import craig_ik
+from test_audit2_report import report_cubic
 from test_audit2_sizing import DATA, _read_csv, _trapz
 
 import kinedyn as kd
@@ -49,11 +49,7 @@ def _ok(t, tau, qd, qdd, g, motor, N, eta, safety=1.0):
 @pytest.fixture(scope="module")
 def report_cycle():
     robot = kd.rrr()
-    q0 = craig_ik(robot, (1.3, 1.3, 1.3))["front-down"]
-    qf = craig_ik(robot, (2.0, 2.5, 2.5))["front-down"]
-    t = np.linspace(0.0, 1.0, 101)
-    s, d = t[:, None], qf - q0
-    return robot, t, q0 + d * (3 * s**2 - 2 * s**3), d * (6 * s - 6 * s**2), d * (6 - 12 * s)
+    return (robot, *report_cubic(robot))
 
 
 def _bisect(ok, lo, hi, iters=40):
