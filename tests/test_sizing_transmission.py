@@ -91,12 +91,14 @@ def test_a_screw_after_a_gearbox_on_a_vertical_slider_by_hand(tmp_path, capsys):
     code, text, err = cli(capsys, "size", str(study), "--catalog", str(tmp_path / "one.csv"), "--ratios", "2",
                           "--efficiency", "0.9", "--screw", f"1:{lead}:{eta_s}:{J_s}")
     assert code == 0, err
-    assert "Joint 1: BIG + ratio 2 on a screw, lead 20 mm (314.2 rad/m), efficiency 0.85, inertia 4e-06 kg m^2" in text
+    assert ("Joint 1: BIG + ratio 2 on a screw, lead 20 mm (314.2 rad/m), efficiency 0.85, back-driven 0.824, "
+            "inertia 4e-06 kg m^2") in text  # back-driven 2 - 1 / 0.85
     speed = re.search(r"speed +([\d.]+) rad/s \(([\d.]+) rpm\)", text[text.index("Joint 1:"):])
     assert float(speed.group(1)) == pytest.approx(N * k * 15 * D / 8, rel=1e-3)
-    shaft = text[text.index("On each slider's screw"):].splitlines()[2].split()
+    shaft = re.split(r"\s{2,}", text[text.index("On each slider's screw"):].splitlines()[2].strip())
     # the shaft table: peak |T| on the screw alone, m (g + a_max) / (k eta_s) + J_s k a_max, and 15 D / 8 k rad/s
-    assert float(shaft[shaft.index("m^2") + 1]) == pytest.approx(
+    assert shaft[1:3] == ["screw, lead 20 mm", f"0.85/{2 - 1 / 0.85:.3g}"]
+    assert float(shaft[3]) == pytest.approx(
         (M_SLIDER * (G + a_max) / (k * eta_s) + J_s * k * a_max), rel=1e-3)
 
 
@@ -137,9 +139,9 @@ def _scara_study(tmp_path, extra=""):
 def test_the_scara_quill_through_a_screw_by_hand(tmp_path, capsys):
     """Every SCARA axis is vertical, so the quill and the flange below it (1.3 kg) accelerate vertically with
     the quill alone: the quill moves down (direction -1) and its joint force is F = m (q3'' - g) < 0, whatever
-    the other joints do. Going down, F v <= 0: the load drives back (F eta_s / k on the screw, then times eta
-    through the gearbox), except at the rest ends (v = 0) where the conservative F / (k eta_s), / (N eta)
-    holds."""
+    the other joints do. Going down, F v <= 0: the load drives back (F eta_s' / k on the screw with the back
+    efficiency eta_s' = 2 - 1 / eta_s of a screw given by its efficiency alone, then times eta through the
+    gearbox), except at the rest ends (v = 0) where the conservative F / (k eta_s), / (N eta) holds."""
     m = 1.0 + 0.3  # quill and flange link (tests/data/scara_cobra_like.urdf)
     study = _scara_study(tmp_path)
     lead, eta_s, J_s, N, eta = 0.02, 0.9, 2e-5, 4.0, 0.9
@@ -153,7 +155,7 @@ def test_the_scara_quill_through_a_screw_by_hand(tmp_path, capsys):
     t, x, v, a = quintic(0.16, 1.0, 0.01)
     F = m * (a - G)
     drive = F * v >= 0
-    tau_s = np.where(drive, F / (k * eta_s), F * eta_s / k) + J_s * k * a
+    tau_s = np.where(drive, F / (k * eta_s), F * (2 - 1 / eta_s) / k) + J_s * k * a
     Tm = np.where(tau_s * v >= 0, tau_s / (N * eta), tau_s * eta / N) + J_m * N * k * a
     assert drive[[0, -1]].all() and not drive[1:-1].any()
     assert j3["ratio"] == 4.0
@@ -164,8 +166,10 @@ def test_the_scara_quill_through_a_screw_by_hand(tmp_path, capsys):
     (shaft,) = data["shafts"]
     assert shaft["joint"] == 3 and shaft["load_inertia"] == pytest.approx(m / k**2 + J_s, rel=1e-9)
     assert shaft["peak_torque"] == pytest.approx(np.abs(tau_s).max(), rel=1e-9)
-    assert data["options"]["transmissions"] == [{"joint": 3, "kind": "screw", "lead": lead, "radius": None,
-                                                 "ratio": k, "efficiency": eta_s, "inertia": J_s}]
+    (tr,) = data["options"]["transmissions"]
+    assert {key: tr[key] for key in ("joint", "kind", "lead", "radius", "ratio", "efficiency", "inertia")} == {
+        "joint": 3, "kind": "screw", "lead": lead, "radius": None, "ratio": k, "efficiency": eta_s, "inertia": J_s}
+    assert tr["back_efficiency"] == pytest.approx(2 - 1 / eta_s, rel=1e-15) and tr["self_locking"] is False
     # the revolute joints do not depend on joint 3's screw
     code, out, err = cli(capsys, "size", str(study), "--catalog", "example", "--ratios", "4", "--efficiency", "0.9",
                          "--pinion", "3:0.01", "--json")
@@ -205,9 +209,10 @@ def test_a_study_table_gives_the_transmission_and_the_option_overrides_it(tmp_pa
     assert data["shafts"][0]["peak_speed"] == pytest.approx(15 / 8 * 0.16 / 0.015, rel=1e-12)
     code, out, err = cli(capsys, "size", str(study), "--json", "--screw", "3:0.01")
     assert code == 0, err
-    t = json.loads(out)["options"]["transmissions"]
-    assert t == [{"joint": 3, "kind": "screw", "lead": 0.01, "radius": None, "ratio": 2 * math.pi / 0.01,
-                  "efficiency": 0.9, "inertia": 0.0}]
+    (t,) = json.loads(out)["options"]["transmissions"]
+    assert {key: t[key] for key in ("joint", "kind", "lead", "radius", "ratio", "efficiency", "inertia")} == {
+        "joint": 3, "kind": "screw", "lead": 0.01, "radius": None, "ratio": 2 * math.pi / 0.01, "efficiency": 0.9,
+        "inertia": 0.0}
 
 
 def test_a_slider_without_a_transmission_is_refused_in_one_line_and_nothing_is_written(tmp_path, capsys):
@@ -231,7 +236,7 @@ def test_a_slider_without_a_transmission_is_refused_in_one_line_and_nothing_is_w
     (["--screw", "3:x"], "--screw must be JOINT:LEAD"),
     (["--screw", "3:0"], "--screw 3:0: lead must be a number > 0"),
     (["--screw", "3:0.01:1.5"], "efficiency must be a number from 0.01 to 1"),
-    (["--pinion", "3:0.01:0.9:-1"], "inertia must be a number >= 0 kg m^2"),
+    (["--pinion", "3:0.01:0.9:-1"], "inertia must be a number >= 0 and at most 1e+06 kg m^2, got -1"),
     (["--screw", "2:0.01"], "joint 2 is revolute: a screw or pinion drives a prismatic joint"),
     (["--screw", "5:0.01"], "--screw 5:0.01: joint 5: the arm has joints 1 to 4"),
     (["--screw", "3:0.01", "--pinion", "3:0.01"], "joint 3 is given twice"),
@@ -268,7 +273,7 @@ def test_the_shaft_history_by_hand():
     tr = sz.Transmission(radius=0.05, efficiency=0.8, inertia=1e-4)
     s = tr.shaft(load)
     k = 20.0
-    want = [10 / (k * 0.8), -4 * 0.8 / k, 6 * 0.8 / k, -2 / (k * 0.8)]
+    want = [10 / (k * 0.8), -4 * 0.8 / k, 6 * 0.8 / k, -2 / (k * 0.8)]  # a pinion: back efficiency = forward
     np.testing.assert_allclose(s.tau, np.array(want) + 1e-4 * k * a, rtol=1e-14)
     np.testing.assert_allclose(s.qd, k * v, rtol=1e-15)
     np.testing.assert_allclose(s.qdd, k * a, rtol=1e-15)

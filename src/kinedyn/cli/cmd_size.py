@@ -43,6 +43,12 @@ def add_parser(subparsers) -> None:
                         "revolution, optionally the screw's efficiency (default 0.9) and its inertia in kg m^2 "
                         "(default 0), e.g. 3:0.02:0.9; the gear ratio is then the gearbox's between motor and "
                         "screw (repeat for more joints; overrides the study's [[sizing.transmission]])")
+    p.add_argument("--screws", action="append", metavar="JOINT:CSV:LENGTH[:FIXITY]",
+                   help="choose a prismatic joint's screw from a screw catalogue ('example': the shipped "
+                        "illustrative one), each mounted LENGTH m between its bearings with FIXITY (fixed-fixed, "
+                        "fixed-supported (default), supported-supported, fixed-free); the screws over their critical "
+                        "speed, buckling load or load rating are ruled out, e.g. 3:example:0.4 (overrides the "
+                        "study's [[sizing.transmission]] for that joint)")
     p.add_argument("--pinion", action="append", metavar="JOINT:RADIUS[:EFF[:INERTIA]]",
                    help="a prismatic joint driven by a belt pulley or a rack pinion of this radius in m, e.g. "
                         "3:0.015:0.95 (as --screw)")
@@ -97,8 +103,42 @@ def _transmission_args(args):
             except InputError as exc:
                 raise UsageError(f"--{opt} {text}: {str(exc).removeprefix('transmission ')}") from None
             if joint in out:
-                raise UsageError(f"--screw/--pinion: joint {joint} is given twice")
+                raise UsageError(f"--screw/--pinion/--screws: joint {joint} is given twice")
             out[joint] = (f"{opt} {text}", tr)
+    return out
+
+
+def _screws_args(args, taken):
+    """{joint: (the option as typed, path, mount)} from --screws."""
+    from pathlib import Path
+
+    from ..errors import InputError
+    from ..io.catalog import EXAMPLE_SCREWS, example_path
+    from ..sizing.transmission import FIXITIES, Transmission
+
+    out = {}
+    for text in args.screws or ():
+        parts = text.split(":")
+        try:
+            joint, length = int(parts[0]), float(parts[2])
+        except (ValueError, IndexError):
+            joint = length = None
+        if joint is None or len(parts) > 4 or not parts[1]:
+            raise UsageError(f"--screws must be JOINT:CSV:LENGTH[:FIXITY] (LENGTH in m between the screw's bearings), "
+                             f"e.g. 3:example:0.4, got {text!r}")
+        mount = {"length": length}
+        if len(parts) == 4:
+            if parts[3] not in FIXITIES:
+                raise UsageError(f"--screws {text}: fixity must be one of {', '.join(FIXITIES)}, got {parts[3]!r}")
+            mount["fixity"] = parts[3]
+        try:
+            Transmission(lead=0.01, **mount)
+        except InputError as exc:
+            raise UsageError(f"--screws {text}: {str(exc).removeprefix('transmission ')}") from None
+        if joint in out or joint in taken:
+            raise UsageError(f"--screw/--pinion/--screws: joint {joint} is given twice")
+        path = example_path(EXAMPLE_SCREWS) if parts[1] == "example" else Path(parts[1])
+        out[joint] = (f"screws {text}", path, mount)
     return out
 
 
@@ -141,26 +181,31 @@ def _spec(args, study):
                    payload=_payload_arg(args.payload) if args.payload else None, fastest=True if args.fastest else None)
     spec = with_options(spec, **changes)
     given = _transmission_args(args)
+    cats = _screws_args(args, given)
     n = study.robot.dof
-    for j, (text, _) in given.items():
+    for j, (text, *_) in [*given.items(), *cats.items()]:
         if not 1 <= j <= n:
             raise UsageError(f"--{text}: joint {j}: the arm has joints 1 to {n}")
         if study.robot.revolute[j - 1]:
             raise UsageError(f"--{text}: joint {j} is revolute: a screw or pinion drives a prismatic joint")
     spec.transmission_list(n, str(study.source))  # the study's own: their joints exist
-    for j, _ in spec.transmissions:
-        if study.robot.revolute[j - 1] and j not in {g for g, _ in given}:
+    for j, *_ in [*spec.transmissions, *spec.screws]:
+        if not 1 <= j <= n:
+            raise UsageError(f"{study.source}: transmission: joint {j}: the arm has joints 1 to {n}")
+        if study.robot.revolute[j - 1] and j not in set(given) | set(cats):
             raise UsageError(f"{study.source}: transmission: joint {j} is revolute: a screw or pinion drives a "
                              "prismatic joint")
-    if given:  # the command line's wins, joint by joint
-        mine = set(given)
+    if given or cats:  # the command line's wins, joint by joint
+        mine = set(given) | set(cats)
         spec = replace(spec, transmissions=tuple(sorted([*((j, t) for j, (_, t) in given.items()),
                                                          *(p for p in spec.transmissions if p[0] not in mine)],
-                                                        key=lambda p: p[0])))
+                                                        key=lambda p: p[0])),
+                       screws=tuple(sorted([*((j, path, m) for j, (_, path, m) in cats.items()),
+                                            *(p for p in spec.screws if p[0] not in mine)], key=lambda p: p[0])))
     if spec.catalog is not None:  # a slider's N is no motor's N m: say what to give, before any work
         from ..sizing.transmission import slider_note
 
-        mine = {j for j, _ in spec.transmissions}
+        mine = {j for j, _ in spec.transmissions} | {j for j, *_ in spec.screws}
         bare = [i + 1 for i, r in enumerate(study.robot.revolute) if not r and i + 1 not in mine]
         if bare:
             raise UsageError(slider_note(bare[0]))
@@ -320,6 +365,9 @@ def render(study, result, deg: bool = False) -> str:
     shafts = _render_shafts(result)
     if shafts:
         out += shafts + [""]
+    screws = _render_screws(result)
+    if screws:
+        out += screws + [""]
     if result.selection is None:
         out += _render_intervals(result)
         return "\n".join(out)
@@ -372,13 +420,13 @@ def _render_shafts(result):
     rows = []
     for i, tr, peak, rms, hold, w, J in shaft_needs(result):
         peak, rms, hold = (float(x) for x in tidy([peak, rms, hold], peak))
-        rows.append([str(i + 1), tr.describe(), _g(peak), _g(rms), _g(hold), f"{_num(w)} ({_rpm(w)})",
-                     _g(J)])
+        eff = "self-locking" if tr.self_locking else f"{tr.efficiency:.3g}/{tr.back_efficiency:.3g}"
+        rows.append([str(i + 1), tr.label, eff, _g(peak), _g(rms), _g(hold), f"{_num(w)} ({_rpm(w)})", _g(J)])
     if not rows:
         return []
     return (["On each slider's screw or pinion shaft (its joint force through the transmission: the motor's job "
              "with no gearbox, N m and rad/s):"]
-            + _table(["joint", "transmission", "peak |T|", "RMS T", "holding", "peak speed rad/s (rpm)",
+            + _table(["joint", "transmission", "eff fwd/back", "peak |T|", "RMS T", "holding", "peak speed rad/s (rpm)",
                       "load inertia kg m^2"], rows))
 
 
@@ -441,10 +489,19 @@ def _render_joint(result, js, deg=False):
         return out
     price = f", price {c.price:g}" if c.price is not None else ""
     per = ""
-    tr = result.cycle.transmission(i)
+    tr = js.transmission or result.cycle.transmission(i)
     on = "" if tr is None else f" on a {tr.describe()}"
-    out.append(f"Joint {i + 1}: {_drive_name(c, per)}{on}, {c.mass:.3g} kg{price}  ({js.feasible_count} of "
-               f"{js.candidate_count} motors fit)")
+    fit = f"{js.feasible_count} of {js.candidate_count} motors fit"
+    if js.screw_count is not None:
+        fit += f" the chosen screw; {js.screw_count[0]} of {js.screw_count[1]} screws have a drive"
+    mass = f"{c.mass:.3g} kg"
+    if js.screw is not None and js.screw.transmission.mass:  # a catalogue's screw: its mass (and price) too
+        t = js.screw.transmission
+        both = None if c.price is None or t.price is None else c.price + t.price
+        mass += f" ({c.mass + t.mass:.3g} kg with the screw" + (f", price {both:g}" if both is not None else "") + ")"
+    out.append(f"Joint {i + 1}: {_drive_name(c, per)}{on}, {mass}{price}  ({fit})")
+    if js.screw is not None:
+        out.append("    screw: " + _screw_line(js.screw))
     from .._text import tidy
 
     m = c.margins
@@ -489,6 +546,61 @@ def _render_joint(result, js, deg=False):
     if js.runners_up:
         out.append("    runners-up: " + "; ".join(f"{_drive_name(r, per)} ({r.mass:.3g} kg, margin {r.margin:.3g})"
                                                   for r in js.runners_up))
+    if js.screw_runners_up:
+        out.append("    next screws: " + "; ".join(
+            f"{sc.transmission.label} with {_drive_name(d)} ({sc.transmission.mass + d.mass:.3g} kg, margin "
+            f"{min(sc.margin, d.margin):.3g})" for sc, d in js.screw_runners_up))
+    return out
+
+
+def _screw_line(sc) -> str:
+    """A screw's checks in one line: ``critical speed margin 1.73 (peak 1200 rpm, allowed 2036 rpm), ...``."""
+    m = sc.margins
+    parts = []
+    if "critical_speed" in m:
+        parts.append(f"critical speed margin {_g(m['critical_speed'], 3)} (peak {_rpm(sc.peak_speed)} rpm, allowed "
+                     f"{_rpm(sc.allowed_speed)} rpm = {sc.transmission.speed_factor:g} x {_rpm(sc.critical_speed)})")
+        parts.append(f"buckling margin {_g(m['buckling'], 3)} (peak {_num(sc.peak_force)} N, allowed "
+                     f"{_num(sc.allowed_force)} N = {sc.transmission.buckling_factor:g} x {_num(sc.buckling_load)})")
+    if "load_rating" in m:
+        life = "inf" if math.isinf(sc.life_hours) else f"{_num(sc.life_hours)} h"
+        parts.append(f"load rating margin {_g(m['load_rating'], 3)}, L10 life {life} (cubic mean load "
+                     f"{_num(sc.mean_load)} N, {_num(sc.revolutions)} rev per cycle)")
+    if "length" in m:
+        parts.append(f"length {sc.transmission.length:g} m of at most {sc.transmission.max_length:g} m")
+    if sc.unchecked:
+        parts.append("not checked: " + ", ".join(sc.unchecked))
+    return "; ".join(parts)
+
+
+_SCREW_CHECKS = {"critical_speed": "critical speed", "buckling": "buckling", "load_rating": "load rating",
+                 "life": "life", "length": "length"}
+
+
+def _render_screws(result):
+    """Each slider's screw (or every screw of its catalogue) against its own limits."""
+    checks = {i: scs for i, scs in result.screw_checks().items() if len(scs) > 1 or scs[0].margins}
+    if not checks:  # a screw given by its lead alone: its joint's line says what is not checked
+        return []
+    out = ["Each slider's screw against its own limits (critical speed, buckling under the peak axial force taken "
+           "as compressive, load rating; docs/sizing.md):"]
+    rows = []
+    for i, scs in checks.items():
+        for sc in scs:
+            t = sc.transmission
+            rows.append([str(i + 1), t.label, f"{t.lead * 1e3:.4g}", _g(t.root_diameter and t.root_diameter * 1e3),
+                         "-" if t.length is None else f"{t.length:g} {t.fixity}",
+                         "self-locking" if t.self_locking else f"{t.efficiency:.3g}/{t.back_efficiency:.3g}",
+                         _rpm(sc.peak_speed), "-" if sc.allowed_speed is None else _rpm(sc.allowed_speed),
+                         _num(sc.peak_force), "-" if sc.allowed_force is None else _num(sc.allowed_force),
+                         "-" if sc.life_hours is None else _g(sc.life_hours, 3),
+                         "ok" if sc.feasible else "over: " + ", ".join(
+                             f"{_SCREW_CHECKS[k]} (margin {sc.margins[k]:.2g})" for k in sc.failed)])
+    out += _table(["joint", "screw", "lead mm", "root mm", "length m, fixity", "eff fwd/back", "peak rpm",
+                   "allowed rpm", "peak N", "allowed N", "L10 h", "verdict"], rows)
+    if any(u for scs in checks.values() for sc in scs for u in sc.unchecked):
+        out.append("  (-: not checked; give root_diameter and length for the critical speed and buckling, "
+                   "load_rating for the life)")
     return out
 
 
@@ -569,6 +681,16 @@ def _check_json(c):
             "failures": list(c.failures), "extra": dict(c.motor.extra)}
 
 
+def _screw_json(sc):
+    if sc is None:
+        return None
+    return {"screw": sc.transmission.as_dict(), "feasible": sc.feasible, "margin": sc.margin, "margins": sc.margins,
+            "peak_speed": sc.peak_speed, "critical_speed": sc.critical_speed, "allowed_speed": sc.allowed_speed,
+            "peak_force": sc.peak_force, "buckling_load": sc.buckling_load, "allowed_force": sc.allowed_force,
+            "mean_load": sc.mean_load, "revolutions": sc.revolutions, "life_revolutions": sc.life_revolutions,
+            "life_hours": sc.life_hours, "failures": list(sc.failures), "unchecked": list(sc.unchecked)}
+
+
 def _clean(x):
     if isinstance(x, float) and math.isinf(x):
         return None
@@ -590,7 +712,8 @@ def as_json(study, result) -> dict:
                         "objective": spec.objective, "ratios": spec.ratios, "max_ratio": spec.max_ratio,
                         "catalog": result.catalog_label,
                         "gearboxes": None if spec.gearboxes is None else str(spec.gearboxes),
-                        "transmissions": [{"joint": j, **t.as_dict()} for j, t in spec.transmissions]},
+                        "transmissions": [{"joint": j, **t.as_dict()} for j, t in spec.transmissions],
+                        "screws": [{"joint": j, "catalog": str(path), **mount} for j, path, mount in spec.screws]},
             "requirements": result.requirements.as_dict()}
     use = _rated_use(study.robot, result.requirements)
     if use is not None:
@@ -601,6 +724,9 @@ def as_json(study, result) -> dict:
     if shafts:  # N m, rad/s, kg m^2 on each slider's screw (pinion) shaft
         data["shafts"] = [{"joint": i + 1, "peak_torque": peak, "rms_torque": rms, "holding_torque": hold,
                            "peak_speed": w, "load_inertia": J} for i, _, peak, rms, hold, w, J in shafts]
+    screws = result.screw_checks()
+    if screws:  # each slider's screw (or its catalogue's) against its own limits
+        data["screws"] = [{"joint": i + 1, **_screw_json(sc)} for i, scs in screws.items() for sc in scs]
     if result.selection is None:
         data["example_intervals"] = [{m.name: None if S is None else [list(iv) for iv in S.intervals]
                                       for m, S in joint} for joint in result.example_intervals]
@@ -611,7 +737,9 @@ def as_json(study, result) -> dict:
                            "runners_up": [_check_json(r) for r in js.runners_up],
                            "feasible_count": js.feasible_count, "candidate_count": js.candidate_count,
                            "rejected": [{"motor": nm, "why": why} for nm, why in js.rejected],
-                           "not_sized": js.note}
+                           "not_sized": js.note, "screw": _screw_json(js.screw),
+                           "screw_runners_up": [{"screw": sc.transmission.label, "drive": _check_json(d)}
+                                                for sc, d in js.screw_runners_up]}
                           for js in result.selection.joints]
     if result.fastest is not None:
         f = result.fastest

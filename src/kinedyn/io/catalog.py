@@ -15,6 +15,11 @@ an empty cell of an optional column means "not given".
 Gearbox catalogue: ``name,ratio,efficiency,max_torque,inertia,mass`` (-, 0..1, N m at the output,
 kg m^2 at the input, kg), optional ``price``, others kept.
 
+Screw catalogue: ``name,diameter,lead,root_diameter`` (m: nominal diameter, lead per revolution, root
+diameter), optional ``efficiency`` or ``friction`` (coefficient mu; one of the two, default efficiency 0.9),
+``inertia_per_length`` (kg m^2/m), ``mass_per_length`` (kg/m), ``max_length`` (m), ``load_rating`` (N, the
+dynamic axial load rating C_a), ``price``, others kept.
+
 Every error is a :class:`CatalogError` of one line naming the file, the row and the column.
 """
 
@@ -28,18 +33,23 @@ from pathlib import Path
 
 from ..errors import InputError
 
-__all__ = ["CatalogError", "EXAMPLE_GEARBOXES", "EXAMPLE_MOTORS", "SizingSpec", "example_path", "read_gearboxes",
-           "read_motors", "sizing_spec"]
+__all__ = ["CatalogError", "EXAMPLE_GEARBOXES", "EXAMPLE_MOTORS", "EXAMPLE_SCREWS", "SizingSpec", "example_path",
+           "read_gearboxes", "read_motors", "read_screws", "sizing_spec"]
 
 MOTOR_COLUMNS = ("name", "rated_torque", "peak_torque", "rated_speed", "no_load_speed", "rotor_inertia", "mass")
 MOTOR_OPTIONAL = ("price", "torque_constant", "resistance", "max_ratio", "max_speed", "friction_torque",
                   "viscous_friction", "curve")
 GEARBOX_COLUMNS = ("name", "ratio", "efficiency", "max_torque", "inertia", "mass")
 GEARBOX_OPTIONAL = ("price",)
-_ZERO_OK = {"rotor_inertia", "mass", "price", "resistance", "friction_torque", "viscous_friction", "inertia"}
+SCREW_COLUMNS = ("name", "diameter", "lead", "root_diameter")
+SCREW_OPTIONAL = ("efficiency", "friction", "inertia_per_length", "mass_per_length", "max_length", "load_rating",
+                  "price")
+_ZERO_OK = {"rotor_inertia", "mass", "price", "resistance", "friction_torque", "viscous_friction", "inertia",
+            "friction", "inertia_per_length", "mass_per_length"}
 
 EXAMPLE_MOTORS = "motors_example.csv"
 EXAMPLE_GEARBOXES = "gearboxes_example.csv"
+EXAMPLE_SCREWS = "screws_example.csv"
 
 
 class CatalogError(InputError):
@@ -188,11 +198,45 @@ def read_gearboxes(path) -> tuple:
     return tuple(out)
 
 
+def read_screws(path) -> tuple:
+    """The screws of a catalogue CSV, in file order (see the module docstring for the columns).
+
+    Returns
+    -------
+    tuple of :class:`kinedyn.sizing.transmission.Screw`
+    """
+    from ..sizing.transmission import Screw
+
+    label, header, rows = _rows(path, SCREW_COLUMNS, SCREW_OPTIONAL)
+    extra_cols = [h for h in header if h not in SCREW_COLUMNS + SCREW_OPTIONAL]
+    seen: dict = {}
+    out = []
+    for where, r in rows:
+        _names(where, r["name"], seen)
+        kw = {c: _num(where, c, r[c]) for c in SCREW_COLUMNS[1:]}
+        for c in SCREW_OPTIONAL:
+            if c in r:
+                v = _num(where, c, r[c], optional=True)
+                if v is not None:
+                    kw[c] = v
+        if "efficiency" in kw and "friction" in kw:
+            raise CatalogError(f"{where}, column friction: give efficiency or friction, not both")
+        try:
+            out.append(Screw(name=r["name"], extra=tuple((c, r[c]) for c in extra_cols), **kw))
+        except InputError as exc:
+            msg = str(exc).removeprefix("transmission ")
+            col = next((c for c in SCREW_COLUMNS + SCREW_OPTIONAL if msg.startswith(c + " ")), "?")
+            raise CatalogError(f"{where}, column {col}: {msg}") from None
+    return tuple(out)
+
+
 # --- the [sizing] table of a study file ---------------------------------------------------------------
 
 SIZING_KEYS = ("catalog", "gearboxes", "ratios", "efficiency", "gear_inertia", "safety", "objective", "dwell",
                "max_ratio", "inertia_ratio_limit", "payload", "fastest", "transmission")
-TRANSMISSION_KEYS = ("joint", "lead", "radius", "efficiency", "inertia")
+TRANSMISSION_KEYS = ("joint", "lead", "radius", "efficiency", "inertia", "friction", "diameter", "root_diameter",
+                     "length", "fixity", "load_rating", "min_life", "speed_factor", "buckling_factor", "screws")
+_SCREW_DATA = ("efficiency", "inertia", "friction", "diameter", "root_diameter", "load_rating")
 
 
 @dataclass(frozen=True)
@@ -218,10 +262,19 @@ class SizingSpec:
         joint = 3                     # 1-based, a prismatic joint
         lead = 0.02                   # m per revolution of a ball or lead screw; or radius = 0.015 (m) of a
                                       # belt pulley or rack pinion
-        efficiency = 0.9              # of the screw (pulley, pinion), default 0.9
+        efficiency = 0.9              # of the screw (pulley, pinion), default 0.9; or friction = 0.1 (mu,
+                                      # with diameter)
         inertia = 2.0e-5              # kg m^2 of the screw shaft (pulley, pinion) about its axis, default 0
+        diameter = 0.016              # a screw's limits (docs/sizing.md): nominal and root diameter (m),
+        root_diameter = 0.0135        # unsupported length (m), end fixity, dynamic load rating (N),
+        length = 1.0                  # the L10 life asked (h), the shares of the critical speed and
+        fixity = "fixed-supported"    # of the Euler load allowed (0.8, 0.5)
+        load_rating = 7500
+        # or screws = "screws.csv" (a screw catalogue, "example": the shipped one) with length and fixity
 
-    ``transmissions`` holds them as (joint, :class:`kinedyn.sizing.Transmission`) pairs, joint 1-based.
+    ``transmissions`` holds them as (joint, :class:`kinedyn.sizing.Transmission`) pairs, joint 1-based;
+    ``screws`` the screw catalogues as (joint, path, mount) with mount a dict of
+    :data:`kinedyn.sizing.transmission.MOUNT_KEYS`.
     """
 
     catalog: Path | None = None
@@ -237,6 +290,7 @@ class SizingSpec:
     payload: tuple | None = None
     fastest: bool = False
     transmissions: tuple = ()
+    screws: tuple = ()
 
     def transmission_list(self, n: int, source="") -> tuple | None:
         """The transmissions as one entry per joint of an ``n``-joint arm (None where none), or None when
@@ -250,6 +304,19 @@ class SizingSpec:
                                  f"1 to {n}")
             out[j - 1] = t
         return tuple(out)
+
+    def screw_catalogs(self, n: int, source="") -> dict:
+        """The screw catalogues as {joint (0-based): the catalogue's screws mounted as the study says}
+        (:func:`kinedyn.sizing.transmission.mounted`); a joint number past the arm is an InputError."""
+        from ..sizing.transmission import mounted
+
+        out = {}
+        for j, path, mount in self.screws:
+            if not 1 <= j <= n:
+                raise InputError(f"{source}{': ' if source else ''}transmission: joint {j}: the arm has joints "
+                                 f"1 to {n}")
+            out[j - 1] = mounted(read_screws(path), mount)
+        return out
 
 
 #: The values a sizing option may take, (lowest, highest), both included: beyond them the sizing's
@@ -324,12 +391,13 @@ def sizing_spec(ctx, table: dict, folder, motions: int) -> SizingSpec:
             ctx.fail(where, f"fastest must be true or false, got {_show(table['fastest'])}")
         kw["fastest"] = table["fastest"]
     if "transmission" in table:
-        kw["transmissions"] = _transmissions(ctx, table["transmission"])
+        kw["transmissions"], kw["screws"] = _transmissions(ctx, table["transmission"], folder)
     return SizingSpec(**kw)
 
 
-def _transmissions(ctx, items) -> tuple:
-    """``[[sizing.transmission]]`` tables as (joint, Transmission) pairs, joint 1-based."""
+def _transmissions(ctx, items, folder=".") -> tuple:
+    """``[[sizing.transmission]]`` tables as (joint, Transmission) pairs and (joint, path, mount) screw
+    catalogues, joint 1-based."""
     from ..sizing.transmission import Transmission
     from .config import _check_keys, _is_number, _show
 
@@ -337,7 +405,7 @@ def _transmissions(ctx, items) -> tuple:
         items = [items]
     if not isinstance(items, list) or not all(isinstance(t, dict) for t in items):
         ctx.fail("sizing", f"transmission must be tables ([[sizing.transmission]]), got {_show(items)}")
-    out, seen = [], set()
+    out, cats, seen = [], [], set()
     for k, t in enumerate(items, 1):
         where = f"sizing.transmission {k}"
         _check_keys(ctx, t, TRANSMISSION_KEYS, where)
@@ -347,6 +415,35 @@ def _transmissions(ctx, items) -> tuple:
         if j in seen:
             ctx.fail(where, f"joint {j} has two transmissions")
         seen.add(j)
+        for key in ("length", "min_life", "speed_factor", "buckling_factor", "load_rating", "diameter",
+                    "root_diameter", "friction"):
+            if key in t and not _is_number(t[key]):
+                ctx.fail(where, f"{key} must be a number, got {_show(t[key])}")
+        if "fixity" in t and not isinstance(t["fixity"], str):
+            ctx.fail(where, f"fixity must be a text such as \"fixed-supported\", got {_show(t['fixity'])}")
+        if "screws" in t:
+            v = t["screws"]
+            if not isinstance(v, str) or not v:
+                ctx.fail(where, f"screws must be a screw catalogue's file name (or \"example\"), got {_show(v)}")
+            clash = [key for key in ("lead", "radius", *_SCREW_DATA) if key in t]
+            if clash:
+                ctx.fail(where, f"{clash[0]} comes from the screw catalogue (screws = ...): give only joint, length, "
+                                "fixity, min_life, speed_factor, buckling_factor")
+            if "length" not in t:
+                ctx.fail(where, "screws needs length (m, the screw's unsupported length between its bearings)")
+            from ..sizing.transmission import MOUNT_KEYS
+
+            mount = {key: t[key] for key in MOUNT_KEYS if key in t}
+            try:  # the mount checked once on a made-up screw, so that a bad one is said here
+                Transmission(lead=0.01, **mount)
+            except InputError as exc:
+                ctx.fail(where, str(exc).removeprefix("transmission "))
+            if v == "example":
+                path = example_path(EXAMPLE_SCREWS)
+            else:
+                path = Path(v) if Path(v).is_absolute() else Path(folder) / v
+            cats.append((j, path, mount))
+            continue
         if ("lead" in t) == ("radius" in t):
             ctx.fail(where, "give lead (m per revolution of a screw) or radius (m, of a belt pulley or rack pinion), "
                             "one of the two")
@@ -354,8 +451,8 @@ def _transmissions(ctx, items) -> tuple:
             if key in t and not _is_number(t[key]):
                 ctx.fail(where, f"{key} must be a number, got {_show(t[key])}")
         try:
-            out.append((j, Transmission(**{key: float(t[key]) for key in ("lead", "radius", "efficiency", "inertia")
-                                            if key in t})))
+            out.append((j, Transmission(**{key: t[key] if key == "fixity" else float(t[key])
+                                            for key in TRANSMISSION_KEYS[1:] if key in t})))
         except InputError as exc:
             ctx.fail(where, str(exc).removeprefix("transmission "))
-    return tuple(out)
+    return tuple(out), tuple(cats)

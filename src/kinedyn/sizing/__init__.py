@@ -5,7 +5,9 @@ Sizing consumes sampled motions; it does not plan them. The layers, bottom up:
 - :mod:`.cycle`: :func:`duty_cycle` (motions in order with holds) -> :class:`DutyCycle`;
 - :mod:`.requirements`: :func:`requirements`, what each joint needs (peak, RMS with holding, speed,
   power, energy, worst static gravity);
-- :mod:`.transmission`: :class:`Transmission`, a slider's screw or pinion (its history on the shaft);
+- :mod:`.transmission`: :class:`Transmission`, a slider's screw or pinion (its history on the shaft, by
+  the power's direction, self-locking screws included), :func:`check_screw` (critical speed, buckling,
+  load rating and life) and :class:`Screw` (a screw catalogue's row);
 - :mod:`.drive`: :class:`Motor`, :class:`Gearbox`, :func:`check_drive` (one motor + ratio on one joint);
 - :mod:`.ratios`: :func:`feasible_ratios`, the exact interval(s) of feasible ratios per motor;
 - :mod:`.select`: :func:`select_drives`, the best drive per joint of a catalogue;
@@ -20,10 +22,10 @@ from .ratios import RatioSet, feasible_ratios
 from .requirements import Requirements, requirements, workspace_gravity
 from .search import FastestResult, PayloadResult, drives_feasible, fastest_scaling, max_payload
 from .select import OBJECTIVES, JointSelection, Selection, explain, select_drives
-from .transmission import Transmission
+from .transmission import FIXITIES, Screw, ScrewCheck, Transmission, check_screw
 
-__all__ = ["DriveCheck", "DutyCycle", "FastestResult", "PayloadResult", "drives_feasible", "fastest_scaling",
-           "max_payload", "Gearbox", "JointLoad", "JointSelection", "Motor", "OBJECTIVES", "RatioSet",
-           "Requirements", "Selection", "Transmission", "check_drive", "cycle_from_histories", "duty_cycle", "explain",
-           "feasible_ratios", "motor_torque", "requirements", "select_drives", "without_rotors",
-           "workspace_gravity"]
+__all__ = ["check_drive", "check_screw", "cycle_from_histories", "DriveCheck", "drives_feasible", "duty_cycle",
+           "DutyCycle", "explain", "fastest_scaling", "FastestResult", "feasible_ratios", "FIXITIES", "Gearbox",
+           "JointLoad", "JointSelection", "max_payload", "Motor", "motor_torque", "OBJECTIVES", "PayloadResult",
+           "RatioSet", "Requirements", "requirements", "Screw", "ScrewCheck", "select_drives", "Selection",
+           "Transmission", "without_rotors", "workspace_gravity"]

@@ -9,29 +9,42 @@ duration (or the payload step) finds the first change of verdict, and bisection 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
 from ..errors import InputError
 from .cycle import duty_cycle
 from .drive import check_drive
+from .transmission import check_screw
 
 __all__ = ["FastestResult", "PayloadResult", "drives_feasible", "fastest_scaling", "max_payload", "with_added_mass"]
 
 
-def drives_feasible(cycle, drives, safety=1.0):
-    """Check each joint's drive (a :class:`DriveCheck` as chosen, or None to skip the joint) on ``cycle``.
+def _screw_ok(side, tr):
+    """Whether a slider's screw (if ``tr`` is one) passes its own checks on the joint-side history ``side``."""
+    return tr is None or tr.kind != "screw" or check_screw(side, tr).feasible
 
-    Returns (all feasible, list of the new checks).
+
+def drives_feasible(cycle, drives, safety=1.0):
+    """Check each joint's drive (a :class:`DriveCheck` as chosen, or None to skip the joint) on ``cycle``,
+    and a slider's screw (its critical speed, buckling, load rating: :func:`check_screw`).
+
+    Returns (all feasible, list of the new checks); a joint whose screw fails has its check's ``feasible``
+    False and the screw's reasons first among its ``failures``.
     """
     out = []
     for i, d in enumerate(drives):
         if d is None:
             out.append(None)
             continue
-        out.append(check_drive(cycle.joint(i), d.motor, d.ratio, d.efficiency, d.gear_inertia, safety,
-                               gearbox=d.gearbox))
+        c = check_drive(cycle.joint(i), d.motor, d.ratio, d.efficiency, d.gear_inertia, safety, gearbox=d.gearbox)
+        tr = cycle.transmission(i)
+        if tr is not None and tr.kind == "screw":
+            sc = check_screw(cycle.joint_side(i), tr)
+            if not sc.feasible:
+                c = replace(c, feasible=False, failures=sc.failures + c.failures, failed=sc.failed + c.failed)
+        out.append(c)
     return all(c is None or c.feasible for c in out), out
 
 
@@ -82,6 +95,13 @@ class _Retimed:
         self.base = base
 
     def load(self, i, k):
+        """Joint ``i``'s history at factor k: on its shaft for a slider with a transmission."""
+        side = self.side(i, k)
+        tr = self.base.transmission(i)  # a slider's screw or pinion: its shaft's history
+        return side if tr is None else tr.shaft(side)
+
+    def side(self, i, k):
+        """Joint ``i``'s history at factor k at the joint itself (N for a slider)."""
         from .cycle import JointLoad
 
         b = self.base
@@ -91,12 +111,20 @@ class _Retimed:
                          qdd=b.qdd[:, i] * y * y, weights=np.where(self.moving, b.weights * k, b.weights),
                          hold=np.abs(b.hold_tau[:, i]), revolute=bool(b.revolute[i]),
                          load_inertia=None if b.load_inertia is None else float(b.load_inertia[i]))
-        tr = b.transmission(i)  # a slider's screw or pinion: its shaft's history
-        return load if tr is None else tr.shaft(load)
+        return load
 
     def checks(self, drives, k, safety):
-        return [None if d is None else check_drive(self.load(i, k), d.motor, d.ratio, d.efficiency, d.gear_inertia,
-                                                   safety, gearbox=d.gearbox) for i, d in enumerate(drives)]
+        out = []
+        for i, d in enumerate(drives):
+            c = None if d is None else check_drive(self.load(i, k), d.motor, d.ratio, d.efficiency, d.gear_inertia,
+                                                   safety, gearbox=d.gearbox)
+            tr = self.base.transmission(i)
+            if c is not None and tr is not None and tr.kind == "screw":
+                sc = check_screw(self.side(i, k), tr)
+                if not sc.feasible:
+                    c = replace(c, feasible=False, failures=sc.failures + c.failures, failed=sc.failed + c.failed)
+            out.append(c)
+        return out
 
     def ok(self, drives, k, safety):
         from .drive import feasible, margins
@@ -106,7 +134,7 @@ class _Retimed:
                 continue
             gmax = d.gearbox.max_torque if d.gearbox is not None else math.inf
             m = margins(self.load(i, k), [d.motor], np.array([[d.ratio]]), d.efficiency, d.gear_inertia, gmax)
-            if not bool(feasible(m, safety)[0, 0]):
+            if not bool(feasible(m, safety)[0, 0]) or not _screw_ok(self.side(i, k), self.base.transmission(i)):
                 return False
         return True
 

@@ -19,7 +19,7 @@ motors are then ranked by their best.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -27,7 +27,7 @@ from ..errors import InputError
 from .cycle import DutyCycle, JointLoad
 from .drive import CONSTRAINTS, TOL, DriveCheck, Motor, _Params, check_drive, margins, normalized
 from .ratios import RatioSet, best_ratio, feasible_ratios
-from .transmission import slider_note
+from .transmission import check_screw, slider_note
 
 __all__ = ["JointSelection", "OBJECTIVES", "Selection", "select_drives", "explain"]
 
@@ -53,11 +53,20 @@ class JointSelection:
     candidate_count: int
     rejected: tuple = ()
     note: str | None = None
+    screw: object = None
+    screw_runners_up: tuple = ()
+    screw_count: tuple | None = None
+
+    @property
+    def transmission(self):
+        """The chosen screw (a :class:`kinedyn.sizing.Transmission`), or None."""
+        return None if self.screw is None else self.screw.transmission
 
 
 @dataclass(frozen=True)
 class Selection:
-    """The drive per joint; ``feasible`` is True when every joint has one."""
+    """The drive per joint; ``feasible`` is True when every joint has one. A slider's screw, when checked or
+    chosen from a screw catalogue, is ``JointSelection.screw`` (a :class:`kinedyn.sizing.ScrewCheck`)."""
 
     joints: tuple
     objective: str
@@ -73,6 +82,16 @@ class Selection:
     @property
     def drives(self) -> tuple:
         return tuple(j.best for j in self.joints)
+
+    def transmissions(self, cycle) -> tuple | None:
+        """Per joint the screw chosen (from a screw catalogue) or ``cycle``'s transmission: what the chosen
+        drives run on, for re-checking them (fastest, payload)."""
+        out = tuple(j.transmission if j.transmission is not None else cycle.transmission(j.joint)
+                    for j in self.joints)
+        full = [cycle.transmission(i) for i in range(cycle.n)]
+        for j, t in zip(self.joints, out, strict=True):
+            full[j.joint] = t
+        return tuple(full) if any(t is not None for t in full) else None
 
     @property
     def unsized(self) -> tuple:
@@ -103,7 +122,7 @@ def _per_motor_best(objective, checks):
 
 def select_drives(cycle: DutyCycle, motors, *, ratios=None, gearboxes=None, efficiency=DEFAULT_EFFICIENCY,
                   gear_inertia=0.0, safety=1.0, objective="mass", max_ratio=DEFAULT_MAX_RATIO,
-                  runners_up=3, joints=None) -> Selection:
+                  runners_up=3, joints=None, screws=None) -> Selection:
     """The best drive of ``motors`` for each joint of ``cycle``.
 
     Parameters
@@ -125,6 +144,11 @@ def select_drives(cycle: DutyCycle, motors, *, ratios=None, gearboxes=None, effi
         How many next-best motors to keep per joint.
     joints : sequence of int, optional
         0-based joints to size (default all).
+    screws : dict, optional
+        0-based slider joint -> the screws (:class:`kinedyn.sizing.Transmission`, mounted: length and
+        fixity given) to choose from; each must pass :func:`kinedyn.sizing.check_screw`, then gets the best
+        drive on its shaft, and the pairs are ranked by the objective. A slider's single screw (the
+        cycle's transmission) is checked the same way: over its limits, the joint has no drive.
     """
     motors = tuple(motors)
     if not motors:
@@ -143,35 +167,97 @@ def select_drives(cycle: DutyCycle, motors, *, ratios=None, gearboxes=None, effi
             raise InputError(f"ratios must be numbers > 0, got {ratios!r}")
     mode = "gearboxes" if gearboxes is not None else "ratios" if ratios is not None else "continuous"
     params = _Params.of(motors)
+    sizing = (motors, params, ratios, gearboxes, efficiency, gear_inertia, safety, max_ratio, mode)
     out = []
     for i in range(cycle.n) if joints is None else joints:
-        if not cycle.revolute[i] and cycle.transmission(i) is None:  # N is no motor's N m: say what to give
+        if not cycle.revolute[i] and cycle.transmission(i) is None and not (screws and screws.get(i)):
+            # N is no motor's N m: say what to give
             out.append(JointSelection(joint=i, best=None, runners_up=(), interval=None, feasible_count=0,
                                       candidate_count=len(motors), note=slider_note(i + 1)))
             continue
-        load = cycle.joint(i)  # a slider's on its screw's (pinion's) shaft: N m, rad/s
-        unit = "N m"
-        if mode == "continuous":
-            checks = _continuous(load, motors, efficiency, gear_inertia, safety, max_ratio, unit)
-            ranked = sorted(_per_motor_best(objective, checks), key=_key(objective))
-            count = len(ranked)
-        else:
-            ranked, count = _discrete(load, motors, params, ratios, gearboxes, efficiency, gear_inertia, safety,
-                                      objective, unit, 1 + runners_up)
-            ranked = sorted(ranked, key=_key(objective))  # the same order, now from the full checks
-        best = ranked[0] if ranked else None
-        interval = None
-        if best is not None:
-            interval = feasible_ratios(load, best.motor, best.efficiency, best.gear_inertia, safety, low=1.0)
-        rejected = () if best is not None else tuple(
-            (m.name, explain(load, m, ratios=ratios, gearboxes=gearboxes, efficiency=efficiency,
-                             gear_inertia=gear_inertia, safety=safety, max_ratio=max_ratio, unit=unit))
-            for m in _closest(load, motors, params, ratios, gearboxes, efficiency, gear_inertia, safety, max_ratio))
-        out.append(JointSelection(joint=i, best=best, runners_up=tuple(ranked[1:1 + runners_up]),
-                                  interval=interval, feasible_count=count, candidate_count=len(motors),
-                                  rejected=rejected))
+        tr = cycle.transmission(i)
+        if screws is not None and screws.get(i):
+            out.append(_select_screw(cycle.joint_side(i), i, screws[i], objective, runners_up, sizing))
+            continue
+        screw = None
+        if tr is not None and tr.kind == "screw":  # the screw's own limits first: over them, no motor helps
+            screw = check_screw(cycle.joint_side(i), tr)
+            if not screw.feasible:
+                out.append(JointSelection(joint=i, best=None, runners_up=(), interval=None, feasible_count=0,
+                                          candidate_count=len(motors), screw=screw,
+                                          rejected=((tr.label, "; ".join(screw.failures)),)))
+                continue
+        out.append(replace(_select_joint(cycle.joint(i), i, objective, runners_up, sizing), screw=screw))
     return Selection(joints=tuple(out), objective=objective, safety=float(safety), mode=mode, ratios=ratios,
                      efficiency=float(efficiency))
+
+
+def _select_joint(load, i, objective, runners_up, sizing) -> JointSelection:
+    """The best drive of the catalogue on one joint's history ``load`` (a slider's on its shaft)."""
+    motors, params, ratios, gearboxes, efficiency, gear_inertia, safety, max_ratio, mode = sizing
+    unit = "N m"
+    if mode == "continuous":
+        checks = _continuous(load, motors, efficiency, gear_inertia, safety, max_ratio, unit)
+        ranked = sorted(_per_motor_best(objective, checks), key=_key(objective))
+        count = len(ranked)
+    else:
+        ranked, count = _discrete(load, motors, params, ratios, gearboxes, efficiency, gear_inertia, safety,
+                                  objective, unit, 1 + runners_up)
+        ranked = sorted(ranked, key=_key(objective))  # the same order, now from the full checks
+    best = ranked[0] if ranked else None
+    interval = None
+    if best is not None:
+        interval = feasible_ratios(load, best.motor, best.efficiency, best.gear_inertia, safety, low=1.0)
+    rejected = () if best is not None else tuple(
+        (m.name, explain(load, m, ratios=ratios, gearboxes=gearboxes, efficiency=efficiency,
+                         gear_inertia=gear_inertia, safety=safety, max_ratio=max_ratio, unit=unit))
+        for m in _closest(load, motors, params, ratios, gearboxes, efficiency, gear_inertia, safety, max_ratio))
+    return JointSelection(joint=i, best=best, runners_up=tuple(ranked[1:1 + runners_up]), interval=interval,
+                          feasible_count=count, candidate_count=len(motors), rejected=rejected)
+
+
+def _pair_key(objective):
+    """Rank (screw check, joint selection) pairs as drives are ranked, the screw's mass and price added and
+    its margin among the drive's."""
+    def total(p):
+        sc, js = p
+        price = js.best.price
+        price = math.inf if price is None or sc.transmission.price is None else price + sc.transmission.price
+        return js.best.mass + sc.transmission.mass, price, min(js.best.margin, sc.margin)
+
+    if objective == "mass":
+        return lambda p: (total(p)[0], -total(p)[2], total(p)[1], p[0].transmission.label)
+    if objective == "price":
+        return lambda p: (total(p)[1], total(p)[0], -total(p)[2], p[0].transmission.label)
+    return lambda p: (-total(p)[2], total(p)[0], total(p)[1], p[0].transmission.label)
+
+
+def _select_screw(side, i, candidates, objective, runners_up, sizing) -> JointSelection:
+    """A slider's screw from a catalogue (each candidate mounted as the study says) and the drive on it: every
+    screw that passes its own checks gets the catalogue's best drive on its shaft; the pairs are ranked by the
+    objective (mass and price of screw + motor + gearbox; margin the smallest of the screw's and the drive's)."""
+    pairs, rejected = [], []
+    for tr in candidates:
+        sc = check_screw(side, tr)
+        if not sc.feasible:
+            rejected.append((sc, tr.label, "; ".join(sc.failures)))
+            continue
+        js = _select_joint(tr.shaft(side), i, objective, runners_up, sizing)
+        if js.best is None:
+            why = f"no motor on it (closest, {js.rejected[0][0]}: {js.rejected[0][1]})" if js.rejected else "no motor"
+            rejected.append((sc, tr.label, why))
+        else:
+            pairs.append((sc, js))
+    count = (len(pairs), len(candidates))
+    if not pairs:  # the screws that come closest first: those whose own checks pass, then by margin
+        rejected.sort(key=lambda r: (not r[0].feasible, -r[0].margin))
+        return JointSelection(joint=i, best=None, runners_up=(), interval=None, feasible_count=0,
+                              candidate_count=len(sizing[0]), rejected=tuple((n, w) for _, n, w in rejected[:5]),
+                              screw_count=count)
+    pairs.sort(key=_pair_key(objective))
+    sc, js = pairs[0]
+    return replace(js, screw=sc, screw_count=count,
+                   screw_runners_up=tuple((s, j.best) for s, j in pairs[1:1 + runners_up]))
 
 
 def _discrete(load, motors, params, ratios, gearboxes, efficiency, gear_inertia, safety, objective, unit,

@@ -32,7 +32,8 @@ class StudySizing:
     ``selection`` is None without a catalogue; then ``example_intervals`` holds, per joint, the exact
     feasible ratio set of each motor of the example catalogue ((motor, RatioSet) pairs; the set is None
     on a slider without a transmission). A slider's ratio is its gearbox's, between the motor and the
-    screw (pinion) of ``cycle.transmissions``.
+    screw (pinion) of ``cycle.transmissions``; ``screws`` the sliders' screw catalogues, {joint (0-based):
+    mounted screws}, from which the selection chooses.
     """
 
     spec: object
@@ -47,6 +48,20 @@ class StudySizing:
     example_intervals: tuple | None = None
     fastest: FastestResult | None = None
     payload: PayloadResult | None = None
+    screws: dict | None = None
+
+    def screw_checks(self) -> dict:
+        """{joint (0-based): tuple of :class:`kinedyn.sizing.ScrewCheck`}: each slider's screw (the study's one
+        screw, or every screw of its catalogue) against its cycle."""
+        from .transmission import check_screw
+
+        out = {}
+        for i in range(self.cycle.n):
+            tr = self.cycle.transmission(i)
+            cands = (self.screws or {}).get(i) or ((tr,) if tr is not None and tr.kind == "screw" else ())
+            if cands:
+                out[i] = tuple(check_screw(self.cycle.joint_side(i), t) for t in cands)
+        return out
 
     @property
     def feasible(self) -> bool:
@@ -77,7 +92,8 @@ def size_study(study, spec=None, motors=None, gearboxes=None, catalog_label=None
     if not robot.has_inertia:
         raise InputError(f"{study.source}: the robot has links without mass properties: sizing needs them")
     transmissions = spec.transmission_list(robot.dof, str(study.source))
-    for j, t in enumerate(transmissions or ()):
+    screws = spec.screw_catalogs(robot.dof, str(study.source))
+    for j, t in [*enumerate(transmissions or ()), *((j, True) for j in screws)]:
         if t is not None and robot.revolute[j]:
             raise InputError(f"{study.source}: transmission: joint {j + 1} is revolute: a screw or pinion drives a "
                              "prismatic joint")
@@ -97,10 +113,11 @@ def size_study(study, spec=None, motors=None, gearboxes=None, catalog_label=None
         intervals = tuple(tuple((m, feasible_ratios(cycle.joint(i), m, spec.efficiency, spec.gear_inertia,
                                                     spec.safety, low=1.0) if sized(i) else None)
                                 for m in ex) for i in range(cycle.n))
-        return StudySizing(spec, cycle, req, tuple(names), None, None, None, None, ex, intervals)
-    sel = select_drives(cycle, motors, objective=spec.objective, max_ratio=spec.max_ratio, **common)
+        return StudySizing(spec, cycle, req, tuple(names), None, None, None, None, ex, intervals, screws=screws)
+    sel = select_drives(cycle, motors, objective=spec.objective, max_ratio=spec.max_ratio, screws=screws, **common)
     fast = pay = None
     drives = [j.best for j in sel.joints]
+    transmissions = sel.transmissions(cycle)  # a screw catalogue's chosen screws
     if spec.fastest and sel.feasible:
         fast = fastest_scaling(robot, hist, drives, spec.dwell, names, spec.safety, transmissions=transmissions)
     if spec.payload is not None and sel.feasible:
@@ -108,7 +125,7 @@ def size_study(study, spec=None, motors=None, gearboxes=None, catalog_label=None
         grid = np.arange(a, b + step * 1e-9, step)
         pay = max_payload(robot, hist, drives, grid, spec.dwell, names, spec.safety, transmissions=transmissions)
     return StudySizing(spec, cycle, req, tuple(names), tuple(motors), catalog_label, gearboxes, sel,
-                       fastest=fast, payload=pay)
+                       fastest=fast, payload=pay, screws=screws)
 
 
 def with_options(spec, **changes):
