@@ -140,17 +140,18 @@ def test_batches_and_other_limits():
 
 
 def test_one_wrap_to_minus_pi_pi():
-    """kinedyn.wrap_angle (the batched wrap the IK uses) and the closed forms' scalar wrap (exact,
-    by math.remainder) give the same bits, also next to the odd multiples of pi where a wrap can
-    land on either end."""
+    """The batched wrap the IK uses (wrap_inplace, under kinedyn.wrap_angle) and the closed forms' scalar
+    wrap (exact, by math.remainder) give the same bits, also next to the odd multiples of pi where a wrap
+    can land on either end (wrap_angle's half turn at -pi + 1e-14: tests/test_model.py)."""
     from kinedyn.kinematics.inverse_analytic import _wrap1
+    from kinedyn.model.link import wrap_inplace
 
     seam = [np.nextafter(PI * k, d) for k in range(-9, 10) for d in (-np.inf, np.inf)] + [PI * k for k in range(-9, 10)]
     x = np.concatenate([np.random.default_rng(1).uniform(-40, 40, 20000), seam, [0.0, 1e-300, -1e-300]])
-    a = kd.wrap_angle(x)
+    a = wrap_inplace(x.copy())
     assert np.all((a > -PI) & (a <= PI))
     np.testing.assert_array_equal(a, [_wrap1(float(v)) for v in x])
-    assert kd.wrap_angle(-PI) == PI and kd.wrap_angle(3 * PI) == _wrap1(3 * PI)
+    assert _wrap1(-PI) == PI and wrap_inplace(np.array([-PI, 3 * PI]))[0] == PI
 
 
 def test_the_puma_example_of_the_conventions():

@@ -324,3 +324,52 @@ def test_the_dh_table_writes_angles_and_limits_as_multiples_of_pi_where_they_are
     assert pi_multiples([-math.pi / 4, 1.0]) == ["-0.785398", "1"]  # one is not: every one in decimals
     head, rows = kd.ur5e().dh_table(deg=True)
     assert rows[0][head.index("limits")] == "[-360, 360]"
+
+
+def test_wrap_angle_at_the_edges_of_minus_pi_pi():
+    """kinedyn.wrap_angle's range is (-pi, pi] with a half turn read as pi: -pi itself, -pi + 1e-16 (which is
+    -pi in floats), the next floats above -pi and anything up to -pi + 1e-14 (rounding of the arithmetic) give
+    pi; -pi + 2e-14 stays; pi and the odd multiples of pi give pi; the float just past pi wraps to -pi + 4e-16,
+    a half turn, so pi."""
+    from kinedyn.model.link import HALF_TURN_ROUNDING
+
+    pi = math.pi
+    up = np.nextafter(-pi, 0.0)
+    below = np.nextafter(pi, 0.0)
+    cases = {-pi: pi, -pi + 1e-16: pi, up: pi, np.nextafter(up, 0.0): pi, -pi + 1e-14: pi, pi: pi, below: below,
+             3 * pi: pi, -3 * pi: pi, 5 * pi + 1e-15: pi,
+             np.nextafter(pi, 4.0): pi,             # wraps to -pi + 4.4e-16: a half turn
+             np.nextafter(-pi, -4.0): below}        # wraps to pi - 4.4e-16: itself a turn on
+    np.testing.assert_array_equal(kd.wrap_angle(list(cases)), list(cases.values()))
+    assert kd.wrap_angle(-pi) == pi and isinstance(kd.wrap_angle(-pi), float)
+    assert kd.wrap_angle(-pi + 2e-14) == -pi + 2e-14
+    assert kd.wrap_angle(np.nextafter(-pi + HALF_TURN_ROUNDING, 0.0)) > -pi + HALF_TURN_ROUNDING
+    # the range, and the shape kept, on random angles and every seam k pi (+- one float)
+    seam = [np.nextafter(pi * k, d) for k in range(-9, 10) for d in (-np.inf, np.inf)] + [pi * k for k in range(-9, 10)]
+    x = np.concatenate([np.random.default_rng(3).uniform(-40, 40, 5000), seam, [0.0, 1e-300, -1e-300]])
+    w = kd.wrap_angle(x)
+    assert np.all((w > -pi + HALF_TURN_ROUNDING) & (w <= pi))
+    # the same turn: x - w a whole number of turns (to the rounding of x)
+    k = (x - w) / (2 * pi)
+    np.testing.assert_allclose(k, np.round(k), atol=1e-13 * (1 + np.abs(x).max()))
+    # the bits of another route: math.remainder (exact, in [-pi, pi]) with its half turns near -pi taken as pi
+    exact = [math.remainder(v, 2 * pi) for v in x]
+    np.testing.assert_array_equal(w, [pi if r <= -pi + HALF_TURN_ROUNDING else r for r in exact])
+    assert kd.wrap_angle(x.reshape(2, -1)).shape == (2, x.size // 2)
+
+
+def test_wrap_angle_is_the_ik_angle_rule_of_a_joint_without_limits():
+    """One rule (docs/conventions.md, "Angles"): wrap_angle gives what IKSolutions' angle rule gives a joint without
+    limits, bit for bit, next to every seam too; and both use the same rounding at -pi."""
+    from kinedyn.kinematics import inverse_result
+    from kinedyn.model.link import HALF_TURN_ROUNDING
+
+    assert inverse_result.ROUNDING == HALF_TURN_ROUNDING
+    pi = math.pi
+    seam = [np.nextafter(pi * k + e, d) for k in range(-9, 10, 2) for e in (0.0, 5e-15, 9e-15, 2e-14)
+            for d in (-np.inf, np.inf)]
+    x = np.concatenate([np.random.default_rng(4).uniform(-20, 20, 3000), seam])
+    q = x.reshape(-1, 1)
+    ruled, inside = inverse_result._angle_rule(q, np.array([-np.inf]), np.array([np.inf]), np.array([True]))
+    assert inside.all()
+    np.testing.assert_array_equal(kd.wrap_angle(x), ruled[:, 0])

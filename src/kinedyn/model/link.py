@@ -323,12 +323,22 @@ class Link(Keyed):
                 self.frame, self.parent)
 
 
+#: An angle this close (rad, some 20 ulps of pi) above -pi is -pi to the rounding, and :func:`wrap_angle` gives
+#: it as pi: a half turn reads pi whichever side the arithmetic put it (-pi + 4e-16 or pi + 4e-16), as the IK's
+#: angle rule reads it (``kinematics.inverse_result.ROUNDING``, the same number; docs/conventions.md, "Angles").
+HALF_TURN_ROUNDING = 1e-14
+
+
 def wrap_angle(x):
-    """Angles wrapped to (-pi, pi], as the IK gives them (:func:`wrap_inplace` on a copy).
+    """Angles wrapped to (-pi, pi], as the IK gives them: :func:`wrap_inplace` on a copy, then an angle within
+    :data:`HALF_TURN_ROUNDING` (1e-14) above -pi, -pi itself included, taken as pi (a half turn reads pi); so
+    the result is in (-pi + 1e-14, pi], the angle rule's for a joint without limits (docs/conventions.md, "Angles").
 
     x : array_like, any shape (finite), rad. Returns an ndarray of the same shape (a float for a scalar)."""
     x = np.array(x, dtype=float)
-    out = wrap_inplace(x.reshape(-1)).reshape(x.shape)
+    out = wrap_inplace(x.reshape(-1))
+    out[out <= -math.pi + HALF_TURN_ROUNDING] = math.pi
+    out = out.reshape(x.shape)
     return out if out.ndim else out[()]
 
 
