@@ -267,8 +267,9 @@ def test_links_off_the_chain_are_said_to_be_left_out_when_read_and_when_exported
                                          r"off the chain \(their mass is in the chain links"):
         out = to_urdf(arm.robot)
     assert "not exported" not in out  # said, not written: the export of the saved TOML file is the same
-    with warnings.catch_warnings():
-        warnings.simplefilter("error")  # a robot read from a TOML file has nothing to say
+    # a robot read from the TOML file saved from it keeps them (left_out_links) and says the same
+    with pytest.warns(UserWarning, match=r"^not exported: the links cylinder, piston of the URDF file the arm was "
+                                         r"read from \(the left_out_links of <string>\), behind moving joints off"):
         assert to_urdf(robot_from_toml(robot_to_toml(arm.robot))) == out
     assert not {"cylinder", "piston"} & bodies(pin.buildModelFromXML(out))
     # an arm without such links says nothing

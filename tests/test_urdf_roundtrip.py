@@ -77,7 +77,7 @@ def test_toml_file_of_a_urdf_keeps_joint_names_and_says_where_it_came_from(tmp_p
     back = kinedyn.load_robot(toml)
     assert back == robot  # bit for bit, joint names included
     assert [lk.joint_name for lk in back.links] == [lk.joint_name for lk in robot.links]
-    assert back.source == RobotSource("toml", file=str(toml))
+    assert back.source == RobotSource("toml", file=str(toml), left_out=robot.source.left_out)  # (left_out_links)
     assert to_urdf(back) == to_urdf(robot)  # the URDF export of the TOML file is the URDF's
     q = rng.uniform(-1, 1, (5, robot.dof))
     np.testing.assert_allclose(kinedyn.fk(back, q), kinedyn.fk(robot, q), rtol=0, atol=0)

@@ -219,6 +219,15 @@ def _drive_lines(info: dict) -> list[str]:
         ["  " + line for line in text_table(head, body)]
 
 
+def source_lines(robot) -> list[str]:
+    """Where the arm came from and the import's notes (:meth:`RobotSource.lines`), for a URDF arm or a TOML file
+    that keeps a URDF's left-out links; [] for other arms (a built-in arm's source is in :func:`render`)."""
+    src = robot.source
+    if src is None or not (src.kind == "urdf" or src.notes or src.left_out):
+        return []
+    return src.lines()
+
+
 def run(args) -> int:
     from ._common import UsageError
 
@@ -242,11 +251,14 @@ def run(args) -> int:
         info["urdf"] = {"source": src.file, "root": src.root, "tip": src.tip, "tip_given": src.tip_given,
                         "chain": list(src.chain), "joints": list(src.joints), "notes": list(src.notes),
                         "warnings": list(src.warnings)}
+    if src is not None and src.left_out:  # a URDF's links off the chain (a TOML file's left_out_links)
+        info["left_out_links"] = list(src.left_out)
     if emit_json(args, info):
         return 0
     print(render(robot, info, deg=args.deg))
-    if src is not None and src.kind == "urdf":
-        print("\n" + "\n".join(src.lines()))
+    lines = source_lines(robot)
+    if lines:
+        print("\n" + "\n".join(lines))
     for line in wrote_lines(args):
         print(line)
     return 0

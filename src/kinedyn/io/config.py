@@ -30,7 +30,8 @@ own frame in its joint frame, as a URDF link has it: an inline table of the form
 ``frame = {xyz = [0.0, 0.0, 0.1], rpy = [1.5707963267948966, 0.0, 0.0]}``); top-level ``world_name`` and
 ``tool_name`` (the names of the world and tool frames, a URDF's root and tip links), ``tool_parent`` and
 ``tool_joint_name`` (the fixed link the tool hangs from and its joint's name: a URDF's ``flange`` and
-``flange-tool0``); ``[[fixed_link]]`` tables (``name``, ``parent`` (the world, a link, the tool or a fixed
+``flange-tool0``), ``left_out_links`` (the links of the URDF file the arm was read from that it does not keep,
+``robot.source.left_out``); ``[[fixed_link]]`` tables (``name``, ``parent`` (the world, a link, the tool or a fixed
 link before), ``joint_name`` and the pose in the parent in the forms of ``[tool]``: a URDF's ``flange`` or
 ``ft_frame``), and per link ``parent`` (the fixed link its joint is mounted on, UR's
 ``base_link_inertia``); a ``[base]`` table (same
@@ -65,7 +66,7 @@ class ConfigError(InputError):
 
 
 _TOP_KEYS = ("name", "convention", "angle_unit", "gravity", "world_name", "tool_name", "tool_parent",
-             "tool_joint_name", "link", "tool", "base", "payload", "fixed_link")
+             "tool_joint_name", "left_out_links", "link", "tool", "base", "payload", "fixed_link")
 _LINK_KEYS = ("alpha", "a", "d", "offset", "joint", "direction", "limits", "mass", "com", "inertia", "theta",
               "viscous", "coulomb", "motor_inertia", "gear_ratio", "velocity_limit", "effort_limit", "name",
               "joint_name", "frame", "parent")
@@ -125,7 +126,8 @@ def load_robot(path, tip: str | None = None) -> Robot:
     if tip is not None:
         raise ConfigError(f"{path}: tip is for URDF files (a TOML robot file is one chain already)")
     robot = robot_from_toml(read_text_file(path), source=str(path), default_name=printable(path.stem))
-    return robot.replace(source=RobotSource("toml", file=str(path)))
+    left_out = robot.source.left_out if robot.source is not None else ()   # (left_out_links)
+    return robot.replace(source=RobotSource("toml", file=str(path), left_out=left_out))
 
 
 
@@ -375,8 +377,21 @@ def _robot(ctx, data, default_name) -> Robot:
                 ctx.fail(None, f"{key} must be a string, got {_show(data[key])}")
             names[key] = data[key]
     fixed = _fixed_links(ctx, data["fixed_link"]) if "fixed_link" in data else ()
+    left_out = _left_out_links(ctx, data["left_out_links"]) if "left_out_links" in data else ()
+    source = RobotSource("toml", file=ctx.source, left_out=left_out) if left_out else None
     return Robot(links, convention=convention, tool=tool, base=base, gravity=gravity, name=name,
-                 payload=payload, fixed_links=fixed, **names)
+                 payload=payload, fixed_links=fixed, source=source, **names)
+
+
+def _left_out_links(ctx, v) -> tuple:
+    """``left_out_links``: the names of the links of the URDF file the arm was read from that it does not keep
+    (``RobotSource.left_out``), a list of distinct non-empty strings."""
+    if not isinstance(v, list) or not all(isinstance(x, str) and x.strip() for x in v):
+        ctx.fail(None, f"left_out_links must be a list of link names (non-empty strings), got {_show(v)}")
+    twice = sorted({x for x in v if v.count(x) > 1})
+    if twice:
+        ctx.fail(None, f"left_out_links names {_toml_str(twice[0])} twice")
+    return tuple(v)
 
 
 def _fixed_links(ctx, tables) -> list:

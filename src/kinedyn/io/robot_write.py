@@ -30,6 +30,8 @@ def robot_to_dict(robot: Robot) -> dict:
     for key in ("world_name", "tool_name", "tool_parent", "tool_joint_name"):
         if getattr(robot, key):
             out[key] = getattr(robot, key)
+    if robot.source is not None and robot.source.left_out:  # a URDF's links off the chain, left out
+        out["left_out_links"] = list(robot.source.left_out)
     links = []
     for i, lk in enumerate(robot.links, 1):
         row = {"alpha": lk.alpha, "a": lk.a, "d": lk.d, "offset": lk.offset, "joint": lk.joint}
@@ -126,7 +128,8 @@ def robot_to_toml(robot: Robot) -> str:
               for line in _source_lines(robot.source)] + [""]
     lines += [f"{key} = {_toml_value(data[key])}" for key in ("name", "convention", "angle_unit",
                                                                  "gravity", "world_name", "tool_name",
-                                                                 "tool_parent", "tool_joint_name")
+                                                                 "tool_parent", "tool_joint_name",
+                                                                 "left_out_links")
               if key in data]
     for row in data["link"]:
         lines += ["", "[[link]]"] + [f"{k} = {_toml_value(v)}" for k, v in row.items()]

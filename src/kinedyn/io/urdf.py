@@ -284,12 +284,16 @@ def to_urdf(robot) -> str:
 
 def _left_out(robot) -> str:
     """The note on the links of the URDF file the arm was read from that the export leaves out (behind moving
-    joints off the chain, ``robot.source.left_out``), or ""."""
+    joints off the chain, ``robot.source.left_out``; a TOML file keeps them as ``left_out_links``), or ""."""
     src = robot.source
-    if src is None or src.kind != "urdf" or not src.left_out:
+    if src is None or not src.left_out:
         return ""
     many = len(src.left_out) > 1
-    return (f"not exported: the link{'s' if many else ''} {', '.join(src.left_out)} of {src.file}, behind moving "
+    links = f"the link{'s' if many else ''} {', '.join(src.left_out)}"
+    if src.kind != "urdf":  # a TOML file saved from a URDF arm
+        return (f"not exported: {links} of the URDF file the arm was read from (the left_out_links of {src.file}), "
+                f"behind moving joints off the chain ({'their' if many else 'its'} mass is in the chain links)")
+    return (f"not exported: {links} of {src.file}, behind moving "
             f"joints off the chain ({'their' if many else 'its'} mass is in the chain links, as the import's notes "
             "say)")
 

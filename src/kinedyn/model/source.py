@@ -38,7 +38,8 @@ class RobotSource:
     left_out : tuple of str
         URDF: the file's links that the arm does not keep as its own (those behind moving joints off the
         chain: held, or following a chain joint; their mass is in the chain links), which the URDF export
-        leaves out and says so (a warning).
+        leaves out and says so (a warning). TOML: the same, kept by the file's ``left_out_links`` (which
+        :func:`kinedyn.save_robot` writes from them), so a TOML file saved from a URDF arm still says it.
     changed : tuple of str
         URDF: what :meth:`Robot.replace` changed since the file was read, among ``"tool"`` (the tool is no
         longer the tip link), ``"base"`` (the arm was moved in the root link's frame) and ``"links"``
@@ -84,12 +85,22 @@ class RobotSource:
         if self.kind == "builtin":
             out = [f"built-in arm {self.name}"]
             return out + ([f"  source: {self.citation}"] if self.citation else [])
-        if self.kind == "toml":
-            return [f"read from {self.file} (kinedyn robot file)"]
-        links = self.chain if len(self.chain) <= 12 else self.chain[:3] + ("...",) + self.chain[-3:]
-        how = "chosen with tip=" if self.tip_given else "the default"
         import textwrap
 
+        if self.kind == "toml":
+            out = [f"read from {self.file} (kinedyn robot file)"]
+            if self.left_out:  # (left_out_links: saved from a URDF arm)
+                many = len(self.left_out) > 1
+                are, their, them = ("are", "their", "them") if many else ("is", "its", "it")
+                note = (f"not kept: the link{'s' if many else ''} {', '.join(self.left_out)} of the URDF file the arm "
+                        f"was read from (left_out_links), behind moving joints off the chain, {are} not among the "
+                        f"arm's own links and fixed links ({their} mass is in the chain links), so the URDF export "
+                        f"leaves {them} out")
+                out += textwrap.wrap(f"  note: {note}", width=110, subsequent_indent="    ", break_on_hyphens=False,
+                                     break_long_words=False)
+            return out
+        links = self.chain if len(self.chain) <= 12 else self.chain[:3] + ("...",) + self.chain[-3:]
+        how = "chosen with tip=" if self.tip_given else "the default"
         out = textwrap.wrap(f"read from {self.file} (URDF): chain {' -> '.join(links)}", width=110,
                             subsequent_indent="    ", break_on_hyphens=False, break_long_words=False)
         moved = " (the arm has been moved in it since: Robot.replace(base=...))" if "base" in self.changed else ""
