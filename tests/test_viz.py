@@ -886,3 +886,142 @@ def test_3d_figures_draw_against_gravity_upwards_and_not_mirrored(gravity, tmp_p
         np.testing.assert_allclose(cam_up, up, atol=1e-15)
         np.testing.assert_allclose(eye, [1.3, 1.85, -0.85], atol=1e-15)  # the default eye turned about x
         assert "up" not in arm_figure_dict(floor, np.linspace(q, q + 0.3, 5))["layout"]["scene"]["camera"]
+
+
+# -- a prismatic quill drawn as the part ----------------------------------------------------------------------------
+SCARA = os.path.join(os.path.dirname(__file__), "data", "scara_cobra_like.urdf")
+
+
+def _plain_polyline(robot, q):
+    """The DH polyline every arm without a quill is drawn as: base, then each row's two offsets, the tool."""
+    F = kinedyn.fk_frames(robot, q)
+    o, x = F[..., :3, 3], F[..., :3, 0]
+    pts = [o[:, 0]]
+    for i, lk in enumerate(robot.links):
+        if robot.convention == "mdh":
+            pts += [o[:, i] + lk.a * x[:, i], o[:, i + 1]]
+        else:
+            pts += [o[:, i + 1] - lk.a * x[:, i + 1], o[:, i + 1]]
+    return np.stack(pts + [o[:, -1]], axis=1)
+
+
+def _runs(g, k):
+    return {link: g.points[k, s:e + 1] for link, s, e in g.groups}
+
+
+def _assert_dots_on_their_axes(robot, q, g):
+    F = kinedyn.fk_frames(robot, q)
+    for i in range(robot.dof):
+        f = i + 1 if robot.convention == "mdh" else i     # the frame whose z is joint i + 1's axis
+        off = np.cross(g.joints[:, i] - F[:, f, :3, 3], F[:, f, :3, 2])
+        np.testing.assert_allclose(off, 0.0, atol=1e-12)
+
+
+def test_the_scara_quill_hangs_from_its_joint_with_the_tool_at_its_lower_end():
+    """The SCARA (URDF; its DH frames all lie in z = 0, the tool 0.167 - q3 above them): joint 3 at the end of
+    link 2 where the tool is at q3 = 0 (its retracted limit), links 1 and 2 raised to it on a column up joint 1's
+    axis, and the quill (link 3) a shaft from 0.21 m (its travel) above the tool down to the tool, through
+    joint 3 at every q3 of its travel, in matplotlib's and plotly's figures alike."""
+    from kinedyn.viz._geometry import quill_joint
+
+    robot = kinedyn.load_robot(SCARA)
+    lo, hi = robot.links[2].limits
+    assert (lo, hi) == (0.0, 0.21)
+    q = np.array([[0.3, 0.5, q3, 0.2] for q3 in np.linspace(lo, hi, 5)] + [[-0.4, 1.2, 0.19, -2.5]])
+    tool = kinedyn.fk(robot, q)[:, :3, 3]
+    lower = kinedyn.fk(robot, q + [0, 0, 0.01, 0])[:, :3, 3]
+    np.testing.assert_allclose(lower - tool, [[0, 0, -0.01]] * len(q), atol=1e-12)   # q3 lowers the tool
+    retracted = kinedyn.fk(robot, np.where([0, 0, 1, 0], lo, q))[:, :3, 3]
+    g = arm_geometry(robot, q)
+    assert quill_joint(robot, kinedyn.fk_frames(robot, q)) == 3
+    np.testing.assert_allclose(g.tool, tool, atol=1e-15)
+    joint3 = g.joints[:, 2]
+    np.testing.assert_allclose(joint3, retracted, atol=1e-12)                   # 0.167 m, above the tool
+    np.testing.assert_allclose(joint3[:, 2], 0.167, atol=1e-9)
+    _assert_dots_on_their_axes(robot, q, g)
+    for k in range(len(q)):
+        runs = _runs(g, k)
+        assert sorted(runs) == [0, 1, 2, 3, 4]
+        shaft = runs[3]                      # joint 3, the shaft's top, joint 4 (at the tool): one vertical line
+        np.testing.assert_allclose(shaft, [joint3[k], tool[k] + [0, 0, hi - lo], tool[k]], atol=1e-12)
+        assert tool[k, 2] <= joint3[k, 2] + 1e-12 <= tool[k, 2] + (hi - lo) + 2e-12   # the joint on the shaft
+        np.testing.assert_allclose(runs[4], [tool[k], tool[k]], atol=1e-12)   # joint 4 at the tool, nothing below
+        for link in (3, 4):                  # the tool is the quill's lowest point
+            assert runs[link][:, 2].min() >= tool[k, 2] - 1e-12
+        # link 1: the column up joint 1's axis from the base, then across; link 2 across to joint 3, level
+        np.testing.assert_allclose(runs[1][:3], [[0, 0, 0], [0, 0, 0.167], [0, 0, 0.167]], atol=1e-9)
+        np.testing.assert_allclose(runs[1][:, 2].tolist() + runs[2][:, 2].tolist(), [0] + [0.167] * 6, atol=1e-9)
+        np.testing.assert_allclose(runs[2][-1], joint3[k], atol=1e-12)
+        np.testing.assert_allclose(g.joints[k, :2, 2], 0.167, atol=1e-9)
+    # what is drawn: the link-3 line of plot_arm and the plotly trace hold the same end points
+    from kinedyn.viz.arm import LINK_WIDTH
+
+    k = 2
+    fig = plot_arm(robot, q[k], frames=False)
+    (line,) = [ln for ln in fig.axes[0].lines
+               if ln.get_color() == style.link_color(3) and ln.get_linewidth() == LINK_WIDTH]
+    drawn = np.stack(line.get_data_3d(), axis=1)
+    np.testing.assert_allclose(drawn[[0, -1]], [joint3[k], tool[k]], atol=1e-12)
+    assert drawn[:, 2].max() == pytest.approx(tool[k, 2] + 0.21, abs=1e-12)
+    d = arm_figure_dict(robot, q[k:k + 1], frames=1)
+    (trace,) = [t for t in d["data"] if t.get("name") == "link 3"]
+    np.testing.assert_allclose(np.stack([trace["x"], trace["y"], trace["z"]], 1)[[0, -1]], [joint3[k], tool[k]],
+                               atol=1e-5)      # (the page's numbers rounded to 5 decimals)
+
+
+@pytest.mark.parametrize("convention", ["mdh", "dh"])
+def test_a_quill_written_by_hand_in_either_convention(convention):
+    """A SCARA written with its quill's z pointing down (q3 > 0 lowers it) and the tool 0.1 m below the wrist, in
+    either DH convention: the shaft hangs from joint 3 at the end of link 2 (which already sits above the tool,
+    so nothing is raised: links 1 and 2 as the table draws them), 0.45 m long (the 0.3 m travel and the 0.15 m
+    from joint 3 down to the tool retracted), so it holds joint 3 over the whole travel."""
+    from kinedyn.viz._geometry import quill_joint
+
+    if convention == "mdh":
+        links = [Link(alpha=0, a=0, d=0.4), Link(alpha=0, a=0.3, d=0),
+                 Link(alpha=math.pi, a=0.25, d=0.05, joint="prismatic", limits=(0.0, 0.3)), Link(alpha=0, a=0, d=0.1)]
+        tool = None
+    else:
+        links = [Link(alpha=0, a=0.3, d=0.4), Link(alpha=math.pi, a=0.25, d=0),
+                 Link(alpha=0, a=0, d=0.05, joint="prismatic", limits=(0.0, 0.3)), Link(alpha=0, a=0, d=0.1)]
+        tool = None
+    robot = Robot(links, convention=convention, tool=tool)
+    q = np.array([[0.2, -0.7, q3, 1.0] for q3 in (0.0, 0.1, 0.3)])
+    tool_at = kinedyn.fk(robot, q)[:, :3, 3]
+    np.testing.assert_allclose(tool_at[:, 2], 0.4 - 0.05 - q[:, 2] - 0.1, atol=1e-12)
+    g = arm_geometry(robot, q)
+    assert quill_joint(robot, kinedyn.fk_frames(robot, q)) == 3
+    plain = _plain_polyline(robot, q)
+    corner = 2 * 3 - 1 if convention == "mdh" else 2 * 2   # where link 2 reaches joint 3's axis: kept
+    np.testing.assert_allclose(g.points[:, :corner + 1], plain[:, :corner + 1], atol=1e-12)
+    _assert_dots_on_their_axes(robot, q, g)
+    for k in range(len(q)):
+        runs = _runs(g, k)
+        joint3 = g.joints[k, 2]
+        np.testing.assert_allclose(joint3, plain[k, corner], atol=1e-12)        # on link 2's end, z = 0.4
+        # joint 4's dot: MDH frame 4's origin, at the tool; standard DH frame 3's, d4 = 0.1 m above it
+        joint4 = tool_at[k] + ([0, 0, 0.0] if convention == "mdh" else [0, 0, 0.1])
+        np.testing.assert_allclose(g.joints[k, 3], joint4, atol=1e-12)
+        np.testing.assert_allclose(runs[3], [joint3, tool_at[k] + [0, 0, 0.45], joint4], atol=1e-12)
+        np.testing.assert_allclose(runs[4], [joint4, tool_at[k]], atol=1e-12)
+        assert runs[4][:, 2].min() >= tool_at[k, 2] - 1e-12 and tool_at[k, 2] < joint3[2]
+
+
+def test_no_other_arm_is_drawn_otherwise(rng):
+    """Arms without a quill keep the plain DH polyline, point for point: revolute arms, a gantry whose ram carries a
+    tilted wrist, a last prismatic joint with the tool off its axis, random arms."""
+    from kinedyn.viz._geometry import quill_joint
+
+    data = os.path.join(os.path.dirname(__file__), "data")
+    arms = [kinedyn.rrr(), kinedyn.puma560(), kinedyn.ur5e(), kinedyn.load_robot("kr6_r900"), kinedyn.panda(),
+            kinedyn.load_robot(os.path.join(os.path.dirname(kinedyn.__file__), "data", "desktop4_deg.toml")),
+            kinedyn.load_robot(os.path.join(data, "gantry_xyz.urdf")),
+            kinedyn.load_robot(os.path.join(data, "ur5e.urdf")),
+            Robot([Link(alpha=0, a=0, d=0.4), Link(alpha=0, a=0.3, d=0, joint="prismatic")],
+                  tool=kinedyn.Frame.from_xyz_rpy([0.1, 0, 0], [0, 0, 0]))]
+    arms += [random_robot(rng, 4, convention=c, prismatic=True, inertia=False, base=True) for c in ("mdh", "dh")]
+    for robot in arms:
+        q = rng.uniform(-0.5, 0.5, (4, robot.dof))
+        assert quill_joint(robot, kinedyn.fk_frames(robot, q)) is None, robot.name
+        g = arm_geometry(robot, q)
+        np.testing.assert_array_equal(g.points, _plain_polyline(robot, q))

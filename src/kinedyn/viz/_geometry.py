@@ -29,7 +29,8 @@ class ArmGeometry:
         Runs of the polyline drawn in one colour: points ``start .. stop`` (inclusive) belong to
         link ``link`` (1-based, the link that moves with that joint; 0 = the fixed base).
     joints : ndarray, shape (K, n, 3)
-        A point on each joint's axis (MDH: frame i's origin; standard DH: frame i-1's origin).
+        A point on each joint's axis (MDH: frame i's origin; standard DH: frame i-1's origin; a quill's
+        joint, :func:`quill_joint`, where the link before holds the shaft).
     axes : ndarray, shape (K, n, 3)
         Unit direction of each joint's axis.
     tool : ndarray, shape (K, 3)
@@ -81,6 +82,9 @@ def arm_geometry(robot, q, name: str = "q") -> ArmGeometry:
         joints, axes = o[:, 0:n], F[:, 0:n, :3, 2]
     pts.append(o[:, n + 1])
     seg.append(n)
+    j = quill_joint(robot, F)
+    if j is not None:
+        pts, seg, joints = _draw_quill(robot, q, F, j, pts, seg, joints)
     groups = []
     start = 0
     for j in range(1, len(seg) + 1):
@@ -89,6 +93,93 @@ def arm_geometry(robot, q, name: str = "q") -> ArmGeometry:
             start = j
     return ArmGeometry(frames=F, points=np.stack(pts, axis=1), groups=tuple(groups),
                        joints=joints, axes=axes, tool=o[:, n + 1], base=o[0, 0].copy())
+
+
+def _axis_of(robot, F, j):
+    """Joint j's (1-based) axis in every configuration: a point on it fixed to the link before (MDH: where
+    row j's a_{j-1} meets it; standard DH: frame j-1's origin), the point the joint's dot is drawn at, and
+    its direction (K, 3) each."""
+    o, z = F[..., :3, 3], F[..., :3, 2]
+    if robot.convention == "mdh":
+        return o[:, j - 1] + robot.links[j - 1].a * F[:, j - 1, :3, 0], o[:, j], z[:, j]
+    return o[:, j - 1], o[:, j - 1], z[:, j - 1]
+
+
+def quill_joint(robot, F) -> int | None:
+    """The joint (1-based) that is a quill, or None: a prismatic joint whose axis carries the rest of the arm,
+    every later joint turning or sliding along that same line and the tool point on it (a SCARA's joint 3, a
+    gantry's vertical ram without a wrist), in every configuration of ``F`` (``fk_frames``, (K, n + 2, 4, 4)).
+    The last such joint where there are several."""
+    n = robot.dof
+    tol = 1e-9 * max(robot.reach, 1.0)
+    tool = F[:, n + 1, :3, 3]
+    for j in range(n, 0, -1):
+        if robot.links[j - 1].joint != "prismatic":
+            continue
+        c, _, u = _axis_of(robot, F, j)
+
+        def off(p, c=c, u=u):  # distance of points p (K, 3) from the axis line
+            return np.linalg.norm(np.cross(p - c, u), axis=-1)
+
+        if np.any(off(tool) > tol):
+            continue
+        if all(np.all(np.linalg.norm(np.cross(w, u), axis=-1) < 1e-9) and np.all(off(p) < tol)
+               for p, w in (_axis_of(robot, F, m)[1:] for m in range(j + 1, n + 1))):
+            return j
+    return None
+
+
+def _draw_quill(robot, q, F, j, pts, seg, joints):
+    """The polyline from quill joint j on, drawn as the part: the shaft (link j, and the links after it
+    below their joints) along the axis from its top down to the tool at its lower end ("down" being the way
+    the joint pushes the tool out, q_j growing), through the joint (its dot) where the link before holds it.
+
+    The DH table fixes the joint axes, not where along an axis a link sits: a URDF SCARA's DH frames all lie
+    in one plane, with the tool above it. So the joint is drawn where the tool is at the joint's retracted
+    limit (or where the link before reaches the axis, when that is higher), and the run of joints just
+    before it whose axes are parallel to it (a SCARA's joints 1 and 2) is drawn raised by as much along them
+    (a column up joint 1's axis, in link 1's colour as a d offset is), so the arm holds the shaft from above;
+    without such a run, a post up the quill's axis in the colour of the link before. The shaft is long
+    enough to reach the joint over the whole travel (the joint's limits, and the configurations drawn).
+    Returns the new ``pts``, ``seg`` and ``joints``."""
+    n = robot.dof
+    c, _, z = _axis_of(robot, F, j)
+    lk = robot.links[j - 1]
+    u = -lk.direction * z                 # up the shaft: where the tool goes as q_j shrinks
+    tool = F[:, n + 1, :3, 3]
+    s_tool = np.einsum("ki,ki->k", tool - c, u)       # the tool's height on the axis above c
+    sigma = float(np.mean(s_tool + q[:, j - 1]))      # s_tool + q_j: the same in every configuration
+    lo, hi = lk.limits if lk.limits is not None else (-np.inf, np.inf)
+    top = max([float(s_tool.max())] + ([sigma - lo] if np.isfinite(lo) else []))      # the tool retracted
+    bottom = min([float(s_tool.min())] + ([sigma - hi] if np.isfinite(hi) else []))   # pushed out
+    lift = max(0.0, top)
+    length = max(lift - bottom, 0.1 * max(robot.reach, 1e-9))
+    mdh = robot.convention == "mdh"
+    kj = 2 * j - 1 if mdh else 2 * (j - 1)           # where the quill's axis is, on the link before it (c)
+    joints = joints.copy()
+    if lift > 0.0:
+        first = j      # the first joint of the run of axes parallel to the quill's, just before it
+        while first > 1 and np.all(np.linalg.norm(np.cross(_axis_of(robot, F, first - 1)[2], u), axis=-1) < 1e-9):
+            first -= 1
+        up = lift * u
+        k0 = 2 * first - 1 if mdh else 2 * (first - 1)   # where the run's first axis is reached (fixed before it)
+        pts = pts[:k0 + 1] + [pts[k0] + up] + [p + up for p in pts[k0 + 1:kj + 1]]
+        seg = seg[:k0] + [first if first < j else j - 1] + seg[k0:kj]
+        joints[:, first - 1:j - 1] += up[:, None]    # the run's dots stay on their axes
+    else:              # the link before reaches the axis above the tool already: drawn as its table says
+        pts, seg = pts[:kj + 1], seg[:kj]
+    joints[:, j - 1] = pts[-1]                       # where the link before holds the shaft
+    shaft_top = tool + length * u
+    pts.append(shaft_top)
+    seg.append(j)
+    for m in range(j + 1, n + 1):  # the later joints' dots on the shaft, each link from its joint down
+        h = np.clip(np.einsum("ki,ki->k", _axis_of(robot, F, m)[1] - tool, u), 0.0, length)
+        joints[:, m - 1] = tool + h[:, None] * u
+        pts.append(joints[:, m - 1])
+        seg.append(m - 1)
+    pts.append(tool)
+    seg.append(n)
+    return pts, seg, joints
 
 
 def cube_limits(*point_sets, pad: float = 0.06):

@@ -100,7 +100,10 @@ def plot_arm(robot, q, ax=None, frames=True, path=None, title=None, legend=True)
     data ranges and a cubic box, so lengths are true in every direction. Axis labels in m. The world
     axis nearest "up" (against gravity) is drawn upwards (:func:`kinedyn.viz.figure.orient_up`): with
     gravity along -z, z as usual; along +z, z downwards (and y turned with it, so the picture is not a
-    mirror image).
+    mirror image). A quill (a prismatic joint whose axis carries the rest of the arm and the tool: a SCARA's
+    joint 3) is drawn as the part: a shaft along its axis with the tool at its lower end, through its
+    joint where the link before holds it, the arm's parallel axes before it drawn raised to hold it from
+    above (:func:`kinedyn.viz._geometry.quill_joint`); the frame triads stay where the DH table puts them.
     """
     geom = arm_geometry(robot, q)
     path = path_array(path, "path")
