@@ -24,7 +24,9 @@ class ArmGeometry:
         World poses of base, joint frames and tool (``fk_frames``).
     points : ndarray, shape (K, P, 3)
         The arm's polyline: base origin, then for each link the corner where its DH offsets
-        meet, then the next frame origin, ending at the tool point (m).
+        meet, then the next frame origin, ending at the tool point (m). From a quill
+        (:func:`quill_joint`) on, the part instead: its joint, the shaft's top, the later joints
+        on the shaft, the tool at its lower end (:func:`_draw_quill`).
     groups : tuple of (link, start, stop)
         Runs of the polyline drawn in one colour: points ``start .. stop`` (inclusive) belong to
         link ``link`` (1-based, the link that moves with that joint; 0 = the fixed base).
