@@ -37,6 +37,15 @@ def test_a_robot_file_says_its_name():
     assert _said(arm) == "Where it comes from: the robot file `engineer_arm.toml`."
 
 
+def test_a_robot_file_saved_from_a_urdf_arm_says_the_links_left_out(tmp_path):
+    urdf = kd.load_robot(DATA / "abb_irb6700_like.urdf")
+    assert "not kept: the links cylinder, piston" in _said(urdf)
+    arm = kd.load_robot(kd.save_robot(urdf, tmp_path / "abb.toml"))
+    assert _said(arm) == ("Where it comes from: the robot file `abb.toml`. It was read from a URDF file, whose links "
+                          "`cylinder`, `piston` behind moving joints off the chain are not kept (`left_out_links`; "
+                          "their mass is in the chain links).")
+
+
 def test_a_urdf_arm_says_its_file_chain_tip_joints_and_the_imports_notes():
     arm = kd.load_robot(DATA / "panda.urdf", tip="panda_hand_tcp")
     text = _said(arm)

@@ -76,6 +76,13 @@ def origin_blocks(robot) -> list:
         return [Text(tuple(words), kind="note")]
     name = Path(src.file).name if src.file else "the robot file"
     if src.kind == "toml":
+        if src.left_out:  # saved from a URDF arm: its links off the chain, as the URDF arm's note says them
+            many = len(src.left_out) > 1
+            left = (f" It was read from a URDF file, whose link{'s' if many else ''} "
+                    + ", ".join(f"`{x}`" for x in src.left_out)
+                    + f" behind moving joints off the chain {'are' if many else 'is'} not kept "
+                    f"(`left_out_links`; {'their' if many else 'its'} mass is in the chain links).")
+            return [Text(("Where it comes from: the robot file `", name, "`.", left), kind="note")]
         return [Text(("Where it comes from: the robot file `", name, "`."), kind="note")]
     how = "chosen by the study's `tip`" if src.tip_given else "found by default, as no `tip` is given"
     words = [f"Where it comes from: the URDF file `{name}`, its chain from the root link `{src.root}` (the world "
