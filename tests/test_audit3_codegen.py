@@ -25,8 +25,9 @@ FUNCTIONS = (("M", "q", "matrix"), ("C", "q qd", "matrix"), ("V", "q qd", "vecto
              ("F", "qd", "vector"), ("tau", "q qd qdd", "vector"))
 
 
-def compiled(header: str, tmp_path, n: int, n_par: int = 0, prefix: str = "eom"):
-    """The header's functions in a shared library, as Python functions of numpy vectors."""
+def compiled(header: str, tmp_path, n: int, n_par: int = 0, prefix: str = "eom", opt: str = "-O0"):
+    """The header's functions in a shared library (``cc -std=c99 -Wall -Werror``, optimisation ``opt``),
+    as Python functions of numpy vectors."""
     wrappers = ['#include "eom.h"']
     for name, inputs, _ in FUNCTIONS:
         args = [f"const double *{x}" for x in inputs.split()] + (["const double *par"] if n_par else [])
@@ -35,7 +36,7 @@ def compiled(header: str, tmp_path, n: int, n_par: int = 0, prefix: str = "eom")
                         f"{{ {prefix}_{name}({', '.join(call)}, out); }}")
     (tmp_path / "eom.h").write_text(header)
     (tmp_path / "lib.c").write_text("\n".join(wrappers) + "\n")
-    subprocess.run([CC, "-std=c99", "-Wall", "-Werror", "-O0", "-shared", "-fPIC", "lib.c", "-o", "libeom.so",
+    subprocess.run([CC, "-std=c99", "-Wall", "-Werror", opt, "-shared", "-fPIC", "lib.c", "-o", "libeom.so",
                     "-lm"], cwd=tmp_path, check=True, capture_output=True, text=True)
     lib = ctypes.CDLL(str(tmp_path / "libeom.so"))
     vec = np.ctypeslib.ndpointer(dtype=np.float64, flags="C_CONTIGUOUS")
@@ -70,7 +71,8 @@ def random_state(rng, robot, at_rest=()):
     return q, qd, qdd
 
 
-def assert_c_equals_numeric(funcs, robot, rng, count=12, par=None):
+def assert_c_equals_numeric(funcs, robot, rng, count=12, par=None, rtol=1e-11):
+    """Every function at ``count`` random states, to ``rtol`` of each result's largest entry (at least 1)."""
     for k in range(count):
         q, qd, qdd = random_state(rng, robot, at_rest=[k % robot.dof] if k % 3 == 0 else ())
         want = numeric(robot, q, qd, qdd)
@@ -78,7 +80,7 @@ def assert_c_equals_numeric(funcs, robot, rng, count=12, par=None):
                "G": funcs["G"](q, par=par), "F": funcs["F"](qd, par=par), "tau": funcs["tau"](q, qd, qdd, par=par)}
         for name, value in want.items():
             scale = max(1.0, float(np.max(np.abs(value))))
-            np.testing.assert_allclose(got[name], value, rtol=0, atol=1e-11 * scale, err_msg=f"{name} at state {k}")
+            np.testing.assert_allclose(got[name], value, rtol=0, atol=rtol * scale, err_msg=f"{name} at state {k}")
 
 
 @pytest.mark.parametrize("n, convention, seed", [(3, "dh", 1), (3, "mdh", 2)])

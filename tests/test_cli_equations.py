@@ -67,8 +67,9 @@ def test_c_header_compiles_with_warnings_as_errors(capsys, tmp_path):
     assert code == 0, err
     text = path.read_text()
     assert "static inline void eom_tau(const double q[3], const double qd[3], const double qdd[3]" in text
-    assert "_x0" in text  # common subexpressions
-    subprocess.run([cc, "-c", "-Wall", "-Werror", "-x", "c", str(path), "-o", str(tmp_path / "eom.o")],
+    assert "const double c2 = cos(q2);" in text  # each joint's sine and cosine once
+    assert "const double w3_x = c3*w2_x + s3*w2_y;" in text  # then one value per link quantity
+    subprocess.run([cc, "-c", "-O2", "-Wall", "-Werror", "-x", "c", str(path), "-o", str(tmp_path / "eom.o")],
                    check=True, capture_output=True)
 
 

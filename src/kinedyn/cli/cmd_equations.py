@@ -11,8 +11,10 @@ def add_parser(subparsers) -> None:
         description="Derives the equations of motion by the Lagrangian route (per link: centre-of-mass "
         "velocity, angular velocity, K_i, U_i; then M(q), the Christoffel C(q, q'), V = C q', G(q), tau) "
         "and prints them with the shorthand s2 = sin(q2), c23 = cos(q2 + q3), in the syntax that "
-        "`kinedyn check-derivation` reads. --latex, --python (numpy, vectorized) and --c (a C99 header) "
-        "write them as code with common subexpressions eliminated. See docs/equations.md.")
+        "`kinedyn check-derivation` reads, or as LaTeX (--latex). --python (numpy, vectorized) and --c (a C99 "
+        "header) write the same M, C, V, G, F and tau as code, from the recursive Newton-Euler algorithm "
+        "run on symbols (one intermediate value per link quantity: seconds for a 6-axis arm). See "
+        "docs/equations.md.")
     add_robot_option(p)
     p.add_argument("--symbols", nargs="+", metavar="NAME",
                    help="parameters kept as symbols, e.g. L1 L2 L3 m1 m2 m3 g (masses m_i, lengths L_i, "
@@ -27,7 +29,8 @@ def add_parser(subparsers) -> None:
     p.add_argument("--force", action="store_true", help="overwrite FILE if it exists")
     p.add_argument("--expanded", action="store_true",
                    help="the expanded normal form (c^2 = 1 - s^2) instead of the readable forms: the same "
-                   "values, longer and no faster (the PUMA 560's text is 53 kB against 28 kB)")
+                   "values, longer and no faster (the PUMA 560's text is 53 kB against 28 kB); --python and --c "
+                   "do not depend on it")
     p.add_argument("-q", "--quiet", action="store_true", help="no progress lines on stderr")
     p.set_defaults(run=run)
 
@@ -61,7 +64,6 @@ def run(args) -> int:
         if loud:
             print(f"kinedyn: {time.perf_counter() - start:5.1f} s  {msg}", file=sys.stderr, flush=True)
 
-    sd = lagrange(robot, symbols_arg(args.symbols), simplify=not args.expanded, progress=progress)
     stem = "eom"
     if args.output and args.output != "-":
         import re
@@ -70,16 +72,16 @@ def run(args) -> int:
         stem = re.sub(r"\W", "_", Path(args.output).stem) or "eom"
         if stem[0].isdigit():
             stem = "eom_" + stem
-    if args.latex:
-        text = sd.latex()
-    elif args.python:
-        progress("numpy code (common subexpressions)")
-        text = sd.python_source()
-    elif args.c:
-        progress("C code (common subexpressions)")
-        text = sd.to_c(stem)
+    if args.python or args.c:  # no closed forms needed: the Newton-Euler program (symbolic/newton_euler.py)
+        from ..symbolic import codegen
+
+        progress("the Newton-Euler recursion on symbols")
+        code = codegen.generated(robot, symbols_arg(args.symbols))
+        progress("numpy code" if args.python else "C code")
+        text = codegen.python_source(code) if args.python else codegen.c_source(code, stem)
     else:
-        text = sd.text()
+        sd = lagrange(robot, symbols_arg(args.symbols), simplify=not args.expanded, progress=progress)
+        text = sd.latex() if args.latex else sd.text()
     progress("done")
     if args.output:
         emit(args.output, text, args.force)

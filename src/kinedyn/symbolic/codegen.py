@@ -1,5 +1,9 @@
-"""Code from the closed forms: a standalone numpy module and a C99 header, with common
-subexpressions eliminated (sympy's ``cse``) once per function.
+"""Code for the equations of motion: a standalone numpy module and a C99 header with M(q), C(q, qd),
+V, G, F and tau, written out from the recursive Newton-Euler algorithm run on symbols
+(:mod:`kinedyn.symbolic.newton_euler`: one intermediate value per link quantity, so a 6-joint arm
+takes a second or two, not the minutes that common subexpressions of the expanded closed forms took).
+The values are those of the closed forms of :func:`~kinedyn.symbolic.lagrange` (the tests hold both,
+and the compiled C, to :func:`kinedyn.rnea`).
 
 The numpy functions take joint arrays of shape (..., n) and broadcast over the leading axes;
 parameters kept as symbols are keyword arguments with the robot's values as defaults. The C
@@ -23,77 +27,140 @@ FUNCTIONS = (
 )
 
 
-def _exprs(sd, name):
-    if name == "M":
-        return list(sd.M)
-    if name == "C":
-        return list(sd.C)
-    if name == "tau":  # M's upper triangle, V, G, F: put together after their common subexpressions
-        n = sd.n
-        return [sd.M[i, j] for i in range(n) for j in range(i, n)] + list(sd.V) + list(sd.G) + list(sd.F)
-    return list(getattr(sd, name))
+def model(sd):
+    """The Newton-Euler program of ``sd``'s robot (:class:`~kinedyn.symbolic.newton_euler.Model`),
+    built once and kept on ``sd``: the numpy and C code share it."""
+    from .newton_euler import Model
+
+    if "_model" not in sd.__dict__:
+        sd.__dict__["_model"] = _Generated(Model(sd.robot, sd.parameters))
+    return sd.__dict__["_model"]
 
 
-def _tau_entries(sd, reduced):
-    """tau_i = sum_j M_ij qdd_j + V_i + G_i + F_i from the reduced pieces of ``_exprs(sd, "tau")``."""
-    n = sd.n
-    upper = {}
-    k = 0
-    for i in range(n):
-        for j in range(i, n):
-            upper[(i, j)] = upper[(j, i)] = reduced[k]
-            k += 1
-    V, G, F = reduced[k:k + n], reduced[k + n:k + 2 * n], reduced[k + 2 * n:k + 3 * n]
-    return [sp.Add(*(upper[(i, j)] * sd.qdd[j] for j in range(n)), V[i], G[i], F[i]) for i in range(n)]
+class _Generated:
+    """What the printers need of a robot: ``n``, ``robot``, ``parameters``, the joint symbols and, per
+    function, its entries and the program steps they need (``function(name)``, computed once)."""
+
+    def __init__(self, m):
+        self.m, self.n, self.robot, self.parameters = m, m.n, m.robot, m.params
+        self.q, self.qd, self.qdd = m.q, m.qd, m.qdd
+        self._done = {}
+        self.printed = {}  # printer -> {step: text}
+
+    def function(self, name):
+        if name not in self._done:
+            out = self.m.outputs(name)
+            self._done[name] = (self.m.program.needed(out), out)
+        return self._done[name]
+
+
+def generated(robot, symbols=None):
+    """The code generator of ``robot`` without the Lagrangian derivation (what ``kinedyn equations
+    --c`` and ``--python`` use): ``symbols`` as in :func:`~kinedyn.symbolic.lagrange`."""
+    from ..dynamics.rnea import require_inertia
+    from .newton_euler import Model
+    from .parameters import Parameters
+
+    require_inertia(robot)
+    return _Generated(Model(robot, Parameters(robot, symbols)))
 
 
 def _inputs(sd, kind):
     return {"q": sd.q, "qd": sd.qd, "qdd": sd.qdd}[kind]
 
 
-def _cse(sd, name, exprs):
-    """Common subexpressions of one function's entries (kept on ``sd``: the numpy and C code share them)."""
-    cache = sd.__dict__.setdefault("_cse", {})
-    if name not in cache:
-        cache[name] = sp.cse(exprs, symbols=sp.numbered_symbols("_x"), optimizations="basic")
-    return cache[name]
-
-
 def _param_list(sd):
     return [(name, s, sd.parameters.values[s]) for name, s in sd.parameters.symbols.items()]
 
 
+_WHAT = {"M": "mass matrix, each joint's reflected rotor inertia on its diagonal",
+         "C": "Coriolis and centrifugal matrix, Christoffel form (dM/dt - 2 C skew)",
+         "V": "C(q, qd) qd",
+         "G": "gravity torques (the torques that hold the arm still)",
+         "F": "joint friction, viscous qd + Coulomb (0 at rest)",
+         "tau": "the joint torques of the motion"}
+
+
+def _units(robot):
+    rev = list(robot.revolute)
+    if all(rev):
+        return "q rad, qd rad/s, qdd rad/s^2; torques N m; M and C in kg m^2 (C times qd: N m)"
+    kinds = ", ".join(f"{i}: {'revolute' if r else 'prismatic'}" for i, r in enumerate(rev, 1))
+    return (f"joints {kinds}; q rad or m, qd rad/s or m/s, qdd rad/s^2 or m/s^2; torques N m, forces N; "
+            "M_ij in kg m^2, kg m or kg by the kinds of joints i and j")
+
+
+def _description(g, lang, prefix="eom"):
+    """The header's lines (what the functions compute, argument order, units, frames)."""
+    robot, n = g.robot, g.n
+    conv = "modified DH (Craig)" if robot.convention == "mdh" else "standard DH"
+    rows = []
+    for i, lk in enumerate(robot.links, 1):
+        kind = "R" if lk.is_revolute else "P"
+        turn = ", turns the other way" if lk.direction < 0 else ""
+        rows.append(f"  {i}  {kind}  alpha {lk.alpha:.6g}  a {lk.a:.6g}  d {lk.d:.6g}  theta {lk.theta:.6g}  "
+                    f"offset {lk.offset:.6g}{turn}")
+    grav = ", ".join(f"{x:.6g}" for x in robot.gravity)
+    index = "out[i*n + j]" if lang == "c" else "out[..., i, j]"
+    lines = [f"Equations of motion of {robot.name} ({n} joints), generated by kinedyn:",
+             "",
+             "    tau = M(q) qdd + C(q, qd) qd + G(q) + F(qd)       (V = C qd)",
+             "",
+             "written out from the recursive Newton-Euler algorithm (one intermediate value per link",
+             "quantity); the same values as the closed-form Lagrange equations (kinedyn equations) and",
+             "kinedyn.rnea. Intermediate values are named by link quantity, in link i's frame: wi_x body i's",
+             "angular velocity, vi_ the velocity of its frame's origin, dwi_ dvi_ their rates (the base",
+             "accelerating upwards stands in for gravity), ni_ fi_ the net moment and force on body i, Ni_",
+             "Fi_ those from body i-1, ti joint i's torque; a tag (M2_, C4_, G, V) names the column of M",
+             "or C, or the function, they serve.",
+             "",
+             f"Joints 1..{n} from the base; q, qd, qdd in this order, each the joint's own motion (the DH",
+             "variable is theta + offset + direction q, direction -1 for a joint that turns the other way).",
+             "Units SI: " + _units(robot) + ".",
+             f"M and C are {n} x {n}, {index} = row i + 1, column j + 1 (0-based i, j).",
+             f"Gravity ({grav}) m/s^2 in the world frame; the base frame's pose in the world only",
+             f"turns it. Kinematics: {conv}, q = 0 as in this table (angles rad, lengths m):"]
+    lines += rows
+    lines.append("Functions" + (" (par, when there is one, comes just before out):" if lang == "c" else ":"))
+    for fname, inputs, _doc, _ in FUNCTIONS:
+        args = ", ".join(inputs) + (", out" if lang == "c" else "")
+        call = f"{prefix}_{fname}({args})" if lang == "c" else f"{fname}({args})"
+        lines.append(f"  {call:<{26 if lang == 'c' else 18}} {_WHAT[fname]}")
+    if robot.payload is not None:
+        lines.append(f"A payload of {robot.payload.mass:.6g} kg is part of the last link.")
+    return lines
+
+
+def _printed(g, printer, sym, expr):
+    """A step's expression as code, printed once per language (the functions share many steps)."""
+    cache = g.printed.setdefault(type(printer).__name__, {})
+    if sym not in cache:
+        cache[sym] = printer.doprint(expr)
+    return cache[sym]
+
+
 def python_source(sd, module_name="eom") -> str:
     """A standalone numpy module (imports numpy only) with M, C, V, G, F and tau."""
-    n, robot = sd.n, sd.robot
-    params = _param_list(sd)
+    g = model(sd) if not isinstance(sd, _Generated) else sd
+    n = g.n
+    params = _param_list(g)
     printer = NumPyPrinter({"fully_qualified_modules": True})
-    lines = [f'"""Equations of motion of {robot.name} ({n} joints), generated by kinedyn from the closed-form',
-             "Lagrange derivation. Needs numpy only.",
-             "",
-             "Every function takes joint arrays of shape (..., n) (any leading batch shape broadcasts) in SI",
-             "units (rad, m; rad/s; rad/s^2) and returns SI (kg m^2, N m; kg, N for prismatic joints).",
-             ]
+    lines = ['"""' + _description(g, "python")[0]] + _description(g, "python")[1:]
+    lines += ["", "Needs numpy only. Every function takes joint arrays of shape (..., n) (any leading batch shape",
+              "broadcasts) and returns arrays of shape (..., n) or (..., n, n)."]
     if params:
         lines.append("Parameters kept as symbols are keyword arguments, by default the robot's values:")
-        lines += [f"  {name} = {value!r} ({sd.parameters.where[name]})" for name, _, value in params]
+        lines += [f"  {name} = {value!r} ({g.parameters.where[name]})" for name, _, value in params]
     lines += ['"""', "", "import numpy", "", f"N_JOINTS = {n}", ""]
     pkw = "".join(f", {name}={value!r}" for name, _, value in params)
     for fname, inputs, doc, kind in FUNCTIONS:
-        exprs = _exprs(sd, fname)
-        if fname == "M":  # symmetric: the upper triangle only
-            idx = [(i, j) for i in range(n) for j in range(i, n)]
-            exprs = [sd.M[i, j] for i, j in idx]
-        reps, reduced = _cse(sd, fname + "_upper" if fname == "M" else fname, exprs)
-        if fname == "tau":
-            reduced = _tau_entries(sd, reduced)
-        used = set().union(*(e.free_symbols for e in reduced + [r for _, r in reps])) if exprs else set()
+        steps, exprs = g.function(fname)
+        used = set().union(*(sp.sympify(e).free_symbols for e in exprs), *(e.free_symbols for _, e in steps))
         lines.append(f"def {fname}({', '.join(inputs)}{pkw}):")
         lines.append(f'    """{doc}."""')
         for inp in inputs:
-            syms = _inputs(sd, inp)
             lines.append(f"    {inp} = numpy.asarray({inp}, dtype=float)")
-            for k, s in enumerate(syms):
+            for k, s in enumerate(_inputs(g, inp)):
                 if s in used:
                     lines.append(f"    {s.name} = {inp}[..., {k}]")
         shape = " + ".join(f"numpy.shape({inp})[:-1]" for inp in inputs)
@@ -101,21 +168,14 @@ def python_source(sd, module_name="eom") -> str:
             shape = f"numpy.broadcast_shapes({', '.join(f'numpy.shape({inp})[:-1]' for inp in inputs)})"
         if params:
             shape = f"numpy.broadcast_shapes({shape}, {', '.join(f'numpy.shape({p})' for p, _, _ in params)})"
-        for sym, e in reps:
-            lines.append(f"    {sym} = {printer.doprint(e)}")
+        for sym, e in steps:
+            lines.append(f"    {sym} = {_printed(g, printer, sym, e)}")
         out_shape = f"({n}, {n})" if kind == "matrix" else f"({n},)"
         lines.append(f"    out = numpy.zeros({shape} + {out_shape})")
-        if fname == "M":
-            for (i, j), e in zip(idx, reduced, strict=True):
-                if e != 0:
-                    lines.append(f"    out[..., {i}, {j}] = {printer.doprint(e)}")
-                    if i != j:
-                        lines.append(f"    out[..., {j}, {i}] = out[..., {i}, {j}]")
-        else:
-            for k, e in enumerate(reduced):
-                if e != 0:
-                    where = f"{k // n}, {k % n}" if kind == "matrix" else f"{k}"
-                    lines.append(f"    out[..., {where}] = {printer.doprint(e)}")
+        for k, e in enumerate(exprs):
+            if e != 0:
+                where = f"{k // n}, {k % n}" if kind == "matrix" else f"{k}"
+                lines.append(f"    out[..., {where}] = {printer.doprint(e)}")
         lines += ["    return out", "", ""]
     return "\n".join(lines).rstrip() + "\n"
 
@@ -144,16 +204,18 @@ def c_source(sd, prefix="eom") -> str:
     """A C99 header: ``static inline`` functions ``<prefix>_M``, ``_C``, ``_V``, ``_G``, ``_F``, ``_tau``."""
     import re
 
-    n, robot = sd.n, sd.robot
-    params = _param_list(sd)
+    g = model(sd) if not isinstance(sd, _Generated) else sd
+    n = g.n
+    params = _param_list(g)
     printer = _CPrinter()
     guard = re.sub(r"\W", "_", prefix).upper() + "_H"
-    lines = [f"/* Equations of motion of {robot.name} ({n} joints), generated by kinedyn from the",
-             " * closed-form Lagrange derivation. C99, math.h only; SI units.",
-             f" * M and C are row-major {n} x {n} arrays; q, qd, qdd and the vectors have {n} entries."]
+    desc = _description(g, "c", prefix)
+    lines = ["/* " + desc[0]] + [(" * " + x).rstrip() for x in desc[1:]]
+    lines += [" *", f" * C99, math.h only. q, qd, qdd: const double[{n}]; out: double[{n * n}] (M, C) or [{n}],",
+              " * filled; the functions keep no state and call no allocator."]
     if params:
         lines.append(" * par[] holds the parameters kept as symbols, in this order:")
-        lines += [f" *   par[{k}] = {name} ({sd.parameters.where[name]}; the robot's value {value!r})"
+        lines += [f" *   par[{k}] = {name} ({g.parameters.where[name]}; the robot's value {value!r})"
                   for k, (name, _, value) in enumerate(params)]
     lines += [" */", f"#ifndef {guard}", f"#define {guard}", "", "#include <math.h>", "",
               f"#define {prefix.upper()}_N_JOINTS {n}"]
@@ -161,11 +223,8 @@ def c_source(sd, prefix="eom") -> str:
         lines.append(f"#define {prefix.upper()}_N_PARAMETERS {len(params)}")
     lines.append("")
     for fname, inputs, doc, kind in FUNCTIONS:
-        exprs = _exprs(sd, fname)
-        reps, reduced = _cse(sd, fname, exprs)
-        if fname == "tau":
-            reduced = _tau_entries(sd, reduced)
-        used = set().union(*(e.free_symbols for e in reduced + [r for _, r in reps])) if exprs else set()
+        steps, exprs = g.function(fname)
+        used = set().union(*(sp.sympify(e).free_symbols for e in exprs), *(e.free_symbols for _, e in steps))
         args = [f"const double {inp}[{n}]" for inp in inputs]
         if params:
             args.append(f"const double par[{len(params)}]")
@@ -175,15 +234,15 @@ def c_source(sd, prefix="eom") -> str:
         lines.append(f"static inline void {prefix}_{fname}({', '.join(args)})")
         lines.append("{")
         for inp in inputs:
-            for k, s in enumerate(_inputs(sd, inp)):
+            for k, s in enumerate(_inputs(g, inp)):
                 if s in used:
                     lines.append(f"    const double {s.name} = {inp}[{k}];")
         for k, (name, s, _) in enumerate(params):
             if s in used:
                 lines.append(f"    const double {name} = par[{k}];")
-        for sym, e in reps:
-            lines.append(f"    const double {sym} = {printer.doprint(e)};")
-        for k, e in enumerate(reduced):
+        for sym, e in steps:
+            lines.append(f"    const double {sym} = {_printed(g, printer, sym, e)};")
+        for k, e in enumerate(exprs):
             lines.append(f"    out[{k}] = {printer.doprint(e)};")
         lines += ["}", ""]
     lines.append(f"#endif /* {guard} */")

@@ -117,7 +117,9 @@ class SymbolicDynamics:
         return latex(self, parts)
 
     def python_source(self, name: str = "eom") -> str:
-        """A standalone numpy module (no kinedyn needed): ``M(q)``, ``C(q, qd)``, ``V``, ``G``, ``tau``."""
+        """A standalone numpy module (no kinedyn needed): ``M(q)``, ``C(q, qd)``, ``V``, ``G``, ``F``,
+        ``tau``, the same values as these closed forms, written out from the recursive Newton-Euler
+        algorithm on symbols (:mod:`kinedyn.symbolic.newton_euler`; seconds for a 6-axis arm)."""
         from .codegen import python_source
 
         return python_source(self, name)
@@ -134,7 +136,12 @@ class SymbolicDynamics:
         return to_numpy(self)
 
     def to_c(self, name: str = "eom") -> str:
-        """A C99 header with static functions (common subexpressions eliminated), ``math.h`` only."""
+        """A C99 header, ``math.h`` only: ``static inline`` functions ``<name>_M(q, out)``, ``_C(q, qd, out)``,
+        ``_V``, ``_G``, ``_F``, ``_tau(q, qd, qdd, out)`` (``par`` before ``out`` when parameters are
+        symbols), M and C row-major. The same values as these closed forms, written out from the
+        recursive Newton-Euler algorithm on symbols, one intermediate value per link quantity
+        (:mod:`kinedyn.symbolic.newton_euler`; seconds for a 6-axis arm); the header's comment says
+        what each function computes, the argument order, the units and the frames."""
         from .codegen import c_source
 
         return c_source(self, name)
