@@ -234,9 +234,14 @@ def c_source(sd, prefix="eom") -> str:
         lines.append(f"static inline void {prefix}_{fname}({', '.join(args)})")
         lines.append("{")
         for inp in inputs:
+            syms = [s for s in _inputs(g, inp) if s in used]
+            if not syms:  # F without friction: no warning under -Wextra either
+                lines.append(f"    (void){inp};")
             for k, s in enumerate(_inputs(g, inp)):
                 if s in used:
                     lines.append(f"    const double {s.name} = {inp}[{k}];")
+        if params and not any(s in used for _, s, _ in params):
+            lines.append("    (void)par;")
         for k, (name, s, _) in enumerate(params):
             if s in used:
                 lines.append(f"    const double {name} = par[{k}];")

@@ -195,7 +195,7 @@ class Model:
             R = [[ct, -st * ca, st * sa], [st, ct * ca, -ct * sa], [ZERO, sa, ca]]
             p = (a * ct, a * st, d)
             u, o = (ZERO, sa, ca), (-a, ZERO, ZERO)
-        R = [[P.let(x, f"R{i}_{r}{c}") for c, x in enumerate(row, 1)] for r, row in enumerate(R, 1)]
+        R = [[P.let(x, f"R{i}_{r}{col}") for col, x in enumerate(row, 1)] for r, row in enumerate(R, 1)]
         p = P.vec(p, f"p{i}")
         u = scale(k, u)
         S = (u, P.vec(cross(o, u), f"S{i}v")) if lk.is_revolute else (Z3, u)
