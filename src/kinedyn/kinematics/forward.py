@@ -34,11 +34,11 @@ def _chain(robot, q2, frames_out=None, axes_out=None):
     N = q2.shape[0]
     chain = robot.joint_frames
     B = robot.T_world_base
-    c0, c1, c2 = (B[:3, j, None].copy() for j in range(3))
-    p = B[:3, 3, None].copy()
+    c0, c1, c2, p = B[:3, :, None].transpose(1, 0, 2).copy()   # (3, 1) columns, this walk's own
     if frames_out is not None:
         frames_out[:, 0] = B
     mdh = robot.convention == "mdh"
+    ct, st = _joint_cos_sin(robot, q2)
     for i, step in enumerate(chain.steps):
         # the fixed part Rx(alpha) Tx(a)
         if step.a:
@@ -47,27 +47,29 @@ def _chain(robot, q2, frames_out=None, axes_out=None):
         if not mdh and i > 0 and frames_out is not None:  # standard DH: link frame i - 1
             _store_cols(frames_out[:, i], np.broadcast_arrays(c0, c1, c2, p))
         if axes_out is not None:
-            axes_out[0][i] = c2 if step.direction > 0 else -c2
+            if step.direction > 0:
+                axes_out[0][i] = c2
+            else:
+                np.negative(c2, out=axes_out[0][i])
             axes_out[1][i] = p
         # the joint's motion Rz(theta) Tz(d)
-        qi = q2[:, i] if step.direction > 0 else -q2[:, i]
         if step.revolute:
-            theta = qi + step.theta0
-            ct, st = np.cos(theta), np.sin(theta)
+            c, s = ct[i], st[i]
             if c0.shape[1] == N and c1.shape[1] == N:   # in place (the columns are this walk's own)
-                t = c0 * st
-                c0 *= ct
-                c0 += c1 * st
-                c1 *= ct
+                t = c0 * s
+                c0 *= c
+                c0 += c1 * s
+                c1 *= c
                 c1 -= t
             else:
-                c0, c1 = c0 * ct + c1 * st, c1 * ct - c0 * st
+                c0, c1 = c0 * c + c1 * s, c1 * c - c0 * s
             if step.d0:
                 p = _add_scaled(p, step.d0, c2)
         else:
             if step.theta0:
-                ct, st = math.cos(step.theta0), math.sin(step.theta0)
-                c0, c1 = c0 * ct + c1 * st, c1 * ct - c0 * st
+                c, s = math.cos(step.theta0), math.sin(step.theta0)
+                c0, c1 = c0 * c + c1 * s, c1 * c - c0 * s
+            qi = q2[:, i] if step.direction > 0 else -q2[:, i]
             p = p + c2 * (qi + step.d0)
         if mdh and frames_out is not None:  # modified DH: link frame i + 1 is joint frame i + 1
             _store_cols(frames_out[:, i + 1], np.broadcast_arrays(c0, c1, c2, p))
@@ -78,17 +80,31 @@ def _chain(robot, q2, frames_out=None, axes_out=None):
         c1, c2 = _twist(c1, c2, ca, sa)
         if frames_out is not None:
             _store_cols(frames_out[:, -2], np.broadcast_arrays(c0, c1, c2, p))
-    T = robot.T_tool
-    if T[0, 3] or T[1, 3] or T[2, 3]:
-        p = p + c0 * T[0, 3] + c1 * T[1, 3] + c2 * T[2, 3]
-    if not np.array_equal(T[:3, :3], np.eye(3)):
-        c0, c1, c2 = (c0 * T[0, j] + c1 * T[1, j] + c2 * T[2, j] for j in range(3))
+    T = robot.T_tool.tolist()
+    if T[0][3] or T[1][3] or T[2][3]:
+        p = p + c0 * T[0][3] + c1 * T[1][3] + c2 * T[2][3]
+    if [row[:3] for row in T[:3]] != _EYE3:
+        c0, c1, c2 = (c0 * T[0][j] + c1 * T[1][j] + c2 * T[2][j] for j in range(3))
     cols = (c0, c1, c2, p)
     if any(c.shape != (3, N) for c in cols):   # a part of the chain that no joint moves
         cols = np.broadcast_arrays(c0, c1, c2, np.broadcast_to(p, (3, N)))
     if frames_out is not None:
         _store_cols(frames_out[:, -1], cols)
     return cols
+
+
+_EYE3 = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]
+
+
+def _joint_cos_sin(robot, q2):
+    """cos and sin (n, N) of every revolute joint's angle theta = theta0 + direction q for q2 (N, n),
+    in one call each (rows of prismatic joints 1 and 0: their turn theta0 is fixed)."""
+    sign, theta0 = np.array([(st.direction, st.theta0) for st in robot.joint_frames.steps]).T
+    theta = np.multiply(q2.T, sign[:, None], order="C")   # (n, N), each row contiguous
+    theta += theta0[:, None]
+    if not robot.revolute.all():
+        theta[~robot.revolute] = 0.0
+    return np.cos(theta), np.sin(theta)
 
 
 def _add_scaled(p, s: float, c):

@@ -70,11 +70,12 @@ def _near_half_turn(R, c, v, theta):
 _SKEW_PLUS, _SKEW_MINUS = np.array([5, 6, 1]), np.array([7, 2, 3])   # G[1,2], G[2,0], G[0,1] less their mirrors
 
 
-def rotation_error_columns(C: np.ndarray, Ct: np.ndarray) -> np.ndarray:
+def rotation_error_columns(C: np.ndarray, Ct: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
     """The rotation vector (3, N) of ``R_target R^T``, component-major: C and Ct (3, 3, N) hold the
     columns of R and of R_target (``C[k]`` is column k). :func:`rotation_vector`'s result from one
     product G = ``R R_target^T`` (3, 3, N) (the transpose of the error rotation), without forming
-    (N, 3, 3) matrices: v = vee of G's skew part, cos theta from its trace."""
+    (N, 3, 3) matrices: v = vee of G's skew part, cos theta from its trace. Written to ``out``
+    (3, N) where given."""
     G = np.einsum("kin,kjn->ijn", C, Ct).reshape(9, -1)
     v = G.take(_SKEW_PLUS, axis=0)                     # twice vee of the skew part
     v -= G.take(_SKEW_MINUS, axis=0)
@@ -86,7 +87,7 @@ def rotation_error_columns(C: np.ndarray, Ct: np.ndarray) -> np.ndarray:
     c *= 0.5
     np.minimum(np.maximum(c, -1.0, out=c), 1.0, out=c)
     theta = np.arctan2(s, c)
-    out = v * (theta / np.maximum(s, 1e-300))          # s = 0: v = 0, and so is the vector
+    out = np.multiply(v, theta / np.maximum(s, 1e-300, out=s), out=out)   # s = 0: v = 0, and so is the vector
     near_pi = c < -0.99                                # as in rotation_vector
     if near_pi.any():
         near_pi = np.flatnonzero(near_pi)
@@ -212,8 +213,7 @@ def _task_columns(robot, q, tp, Ct, L, sw, scaling: _Scaling):
     J[:3] *= scaling.lin
     if not pose:
         return e, perr, None, J.transpose(2, 0, 1)
-    phi = e[3:]
-    phi[...] = rotation_error_columns(C, Ct)
+    phi = rotation_error_columns(C, Ct, out=e[3:])
     if scaling.exact_log:
         Jv = J.transpose(2, 0, 1)
         Jv[:, 3:] = log_jacobian_inverse(phi.T, Jv[:, 3:])
@@ -291,7 +291,7 @@ def solve(robot, target_p, target_R, q, tol: float, max_iter: int, weights=None,
         ok = perr <= tol
         if oerr is not None:
             ok &= oerr <= ang_tol
-        H = np.swapaxes(J, -1, -2) @ J
+        H = J.transpose(0, 2, 1) @ J
         return np.einsum("in,in->n", e, e), perr, oerr, H, np.einsum("mji,jm->mi", J, e), ok
 
     q = np.array(q, dtype=float)
@@ -311,7 +311,7 @@ def solve(robot, target_p, target_R, q, tol: float, max_iter: int, weights=None,
     for _ in range(max_iter if budget is None else budget):
         if a_idx.size == 0:
             break
-        aiter = aiter + 1
+        aiter += 1                                                # (this call's own copy)
         Hd = aH.copy()
         Hd.reshape(-1, n * n)[:, :: n + 1] += alam[:, None]        # J^T J + lambda I
         step = damped_step(Hd, ag)
@@ -324,8 +324,8 @@ def solve(robot, target_p, target_R, q, tol: float, max_iter: int, weights=None,
         ccost, cperr, coerr, cH, cg, cok = evaluate(qc, atp, aCt)
         acc = ccost < acost
         # Accept: move, relax the damping; reject: stay, stiffen it.
-        astall = np.where(acc & (ccost < 0.99 * acost), 0, astall + 1)
-        alam = np.where(acc, np.maximum(alam * 0.3, 1e-15), alam * 3.0)
+        astall = np.where(ccost < 0.99 * acost, 0, astall + 1)   # a gain of 1 % (so accepted: costs are >= 0)
+        alam = np.maximum(alam * np.where(acc, 0.3, 3.0), 1e-15)  # (lambda >= 1e-15: the floor acts on acc only)
         np.copyto(aq, qc, where=acc[:, None])
         np.copyto(aH, cH, where=acc[:, None, None])
         np.copyto(ag, cg, where=acc[:, None])
@@ -336,13 +336,14 @@ def solve(robot, target_p, target_R, q, tol: float, max_iter: int, weights=None,
         now = acc & cok
         keep = ~now & (astall < STALL) & (alam < 1e12) & (aiter < max_iter)
         if not keep.all():
-            out = ~keep
+            out = np.flatnonzero(~keep)
             done = a_idx[out]
             q[done], err[:, done], conv[done] = aq[out], aerr[:, out], now[out]
-            a_idx, aq, aH, ag, acost, aerr = a_idx[keep], aq[keep], aH[keep], ag[keep], acost[keep], aerr[:, keep]
-            alam, astall, aiter, atp = alam[keep], astall[keep], aiter[keep], atp[:, keep]
+            k = np.flatnonzero(keep)                       # (take: faster than a boolean index)
+            a_idx, aq, aH, ag, acost = a_idx[k], aq.take(k, 0), aH.take(k, 0), ag.take(k, 0), acost[k]
+            aerr, alam, astall, aiter, atp = aerr.take(k, 1), alam[k], astall[k], aiter[k], atp.take(k, 1)
             if aCt is not None:
-                aCt = aCt[..., keep]
+                aCt = aCt.take(k, 2)
     q[a_idx], err[:, a_idx] = aq, aerr                 # those still iterating (budget)
     wrap_revolute(q, rev)
     if budget is None:

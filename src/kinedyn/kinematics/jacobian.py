@@ -69,8 +69,8 @@ def _pose_jacobian_columns(robot, q2, angular: bool = True):
     N, n = q2.shape
     z = np.empty((3, n, N))                                    # axis directions, component-major
     o = np.empty((3, n, N))
-    c0, c1, c2, p = _chain(robot, q2, axes_out=(z.transpose(1, 0, 2), o.transpose(1, 0, 2)))
-    C = np.stack([c0, c1, c2])
+    C = np.empty((3, 3, N))
+    C[0], C[1], C[2], p = _chain(robot, q2, axes_out=(z.transpose(1, 0, 2), o.transpose(1, 0, 2)))
     J = np.empty((6 if angular else 3, n, N))
     d = np.subtract(p[:, None], o, out=o)                      # (3, n, N) tool point from each axis
     np.multiply(z[1], d[2], out=J[0])
