@@ -286,13 +286,15 @@ def solve(robot, target_p, target_R, q, tol: float, max_iter: int, weights=None,
     scaling = _scaling(sw, L, colscale)
 
     def evaluate(qs, tp, Ct):
-        """Cost |e|^2, errors, normal matrix J^T J (A, n, n), gradient J^T e (A, n), converged."""
+        """Cost |e|^2, errors, normal matrix J^T J (n, n, A) and gradient J^T e (n, A) (component-major,
+        as :func:`damped_step_columns` takes them), converged."""
         e, perr, oerr, J = _task_columns(robot, qs, tp, Ct, L, sw, scaling)
         ok = perr <= tol
         if oerr is not None:
             ok &= oerr <= ang_tol
-        H = J.transpose(0, 2, 1) @ J
-        return np.einsum("in,in->n", e, e), perr, oerr, H, np.einsum("mji,jm->mi", J, e), ok
+        H = np.empty((n, n, qs.shape[0]))
+        np.matmul(J.transpose(0, 2, 1), J, out=H.transpose(2, 0, 1))
+        return np.einsum("in,in->n", e, e), perr, oerr, H, np.einsum("rin,rn->in", J.transpose(1, 2, 0), e), ok
 
     q = np.array(q, dtype=float)
     tp = np.ascontiguousarray(np.asarray(target_p, dtype=float).T)                     # (3, M)
@@ -304,7 +306,7 @@ def solve(robot, target_p, target_R, q, tol: float, max_iter: int, weights=None,
     # err when the problem leaves the set). The normal matrix and gradient are those of the
     # current point: a rejected step changes only the damping.
     a_idx = np.flatnonzero(~conv)
-    aq, aH, ag, acost, aerr = q[a_idx], H[a_idx], g[a_idx], cost[a_idx], err[:, a_idx]
+    aq, aH, ag, acost, aerr = q[a_idx], H.take(a_idx, 2), g.take(a_idx, 1), cost[a_idx], err[:, a_idx]
     atp, aCt = tp[:, a_idx], None if Ct is None else Ct[..., a_idx]
     state = Running.fresh(M) if state is None else state
     alam, astall, aiter = state.lam[a_idx], state.stall[a_idx], state.iters[a_idx]
@@ -312,9 +314,7 @@ def solve(robot, target_p, target_R, q, tol: float, max_iter: int, weights=None,
         if a_idx.size == 0:
             break
         aiter += 1                                                # (this call's own copy)
-        Hd = aH.copy()
-        Hd.reshape(-1, n * n)[:, :: n + 1] += alam[:, None]        # J^T J + lambda I
-        step = damped_step(Hd, ag)
+        step = damped_step_columns(aH, ag, alam)                    # (J^T J + lambda I)^-1 J^T e
         size = np.abs(step)
         if (size > math.pi).any():                                        # at most half a turn
             big = size.max(axis=-1)
@@ -327,8 +327,8 @@ def solve(robot, target_p, target_R, q, tol: float, max_iter: int, weights=None,
         astall = np.where(ccost < 0.99 * acost, 0, astall + 1)   # a gain of 1 % (so accepted: costs are >= 0)
         alam = np.maximum(alam * np.where(acc, 0.3, 3.0), 1e-15)  # (lambda >= 1e-15: the floor acts on acc only)
         np.copyto(aq, qc, where=acc[:, None])
-        np.copyto(aH, cH, where=acc[:, None, None])
-        np.copyto(ag, cg, where=acc[:, None])
+        np.copyto(aH, cH, where=acc)
+        np.copyto(ag, cg, where=acc)
         np.copyto(acost, ccost, where=acc)
         np.copyto(aerr[0], cperr, where=acc)
         if coerr is not None:
@@ -340,7 +340,7 @@ def solve(robot, target_p, target_R, q, tol: float, max_iter: int, weights=None,
             done = a_idx[out]
             q[done], err[:, done], conv[done] = aq[out], aerr[:, out], now[out]
             k = np.flatnonzero(keep)                       # (take: faster than a boolean index)
-            a_idx, aq, aH, ag, acost = a_idx[k], aq.take(k, 0), aH.take(k, 0), ag.take(k, 0), acost[k]
+            a_idx, aq, aH, ag, acost = a_idx[k], aq.take(k, 0), aH.take(k, 2), ag.take(k, 1), acost[k]
             aerr, alam, astall, aiter, atp = aerr.take(k, 1), alam[k], astall[k], aiter[k], atp.take(k, 1)
             if aCt is not None:
                 aCt = aCt.take(k, 2)
@@ -387,27 +387,42 @@ COLUMNS_MIN = 384
 
 
 def damped_step(A: np.ndarray, g: np.ndarray) -> np.ndarray:
-    """The Levenberg-Marquardt step ``A^-1 g``, (M, n), for A = J^T J + lambda I (M, n, n) and g (M, n).
+    """The Levenberg-Marquardt step ``A^-1 g``, (M, n), for A = J^T J + lambda I (M, n, n) and g (M, n):
+    :func:`damped_step_columns` on the component-major views."""
+    return damped_step_columns(A.transpose(1, 2, 0), g.T)
+
+
+def damped_step_columns(H: np.ndarray, g: np.ndarray, lam: np.ndarray | None = None) -> np.ndarray:
+    """The Levenberg-Marquardt step ``(H + lambda I)^-1 g``, (M, n), for H (n, n, M) and g (n, M)
+    (component-major: the problem index last) and lam (M,) (None: 0). H is not changed.
 
     ``np.linalg.solve`` (the reference: one LAPACK call per matrix) below :data:`COLUMNS_MIN`
     problems; from there :func:`cholesky_solve_columns`, 2-3x faster on thousands of 6 x 6 systems
     (tests/test_ik_numeric.py checks the two against each other).
 
-    In exact arithmetic A is positive definite, but lambda (down to 1e-15) can vanish in the rounding of a
-    large diagonal: with weights of 100 or more, two joints on one axis give two equal columns of J and an
-    exactly singular A, on which ``np.linalg.solve`` raises (and the Cholesky meets a pivot that is not
-    positive). Then the batch (the Cholesky: those problems) takes the least-squares step of least norm
-    (``pinv``), which is the same step wherever A is regular."""
-    if A.shape[0] >= COLUMNS_MIN:
-        x = cholesky_solve_columns(A.transpose(1, 2, 0).copy(), np.ascontiguousarray(g.T)).T
+    In exact arithmetic H + lambda I is positive definite, but lambda (down to 1e-15) can vanish in the
+    rounding of a large diagonal: with weights of 100 or more, two joints on one axis give two equal columns
+    of J and an exactly singular matrix, on which ``np.linalg.solve`` raises (and the Cholesky meets a pivot
+    that is not positive). Then the batch (the Cholesky: those problems) takes the least-squares step of
+    least norm (``pinv``), which is the same step wherever the matrix is regular."""
+    n, M = g.shape
+    A = H.copy()                                        # (n, n, M), contiguous
+    if lam is not None:
+        A.reshape(n * n, M)[:: n + 1] += lam            # the diagonal
+    if M >= COLUMNS_MIN:
+        x = cholesky_solve_columns(A, np.ascontiguousarray(g)).T    # (A now holds the factor)
         bad = ~np.all(np.isfinite(x), axis=-1)
         if bad.any():
-            x[bad] = (np.linalg.pinv(A[bad]) @ g[bad, :, None])[..., 0]
+            Ab = H.transpose(2, 0, 1)[bad]
+            if lam is not None:
+                Ab.reshape(-1, n * n)[:, :: n + 1] += lam[bad, None]
+            x[bad] = (np.linalg.pinv(Ab) @ g.T[bad, :, None])[..., 0]
         return x
+    A = A.transpose(2, 0, 1)
     try:
-        return np.linalg.solve(A, g[..., None])[..., 0]
+        return np.linalg.solve(A, g.T[..., None])[..., 0]
     except np.linalg.LinAlgError:
-        return (np.linalg.pinv(A) @ g[..., None])[..., 0]
+        return (np.linalg.pinv(A) @ g.T[..., None])[..., 0]
 
 
 def cholesky_solve_columns(A, b):

@@ -33,24 +33,18 @@ def jacobian(robot, q) -> np.ndarray:
 
 def _tool_and_jacobian(robot, q2, rotation: bool, angular: bool):
     """One walk of the chain for q2 (N, n): tool position (N, 3), tool rotation (N, 3, 3) or None, and
-    the Jacobian (N, 6, n) with ``angular`` rows, else (N, 3, n) (used by the numeric IK too)."""
+    the Jacobian (N, 6, n) with ``angular`` rows, else (N, 3, n) (used by the numeric IK too): the
+    component-major :func:`_pose_jacobian_columns`, chunk by chunk, transposed."""
     N, n = q2.shape
     pos = np.empty((N, 3))
     rot = np.empty((N, 3, 3)) if rotation else None
     J = np.empty((N, 6 if angular else 3, n))
-    rev = robot.revolute[:, None, None]
     for s in chunks(N, width=n):
-        B = s.stop - s.start
-        z = np.empty((n, 3, B))
-        o = np.empty((n, 3, B))
-        c0, c1, c2, p = _chain(robot, q2[s], axes_out=(z, o))
+        C, p, Jc = _pose_jacobian_columns(robot, q2[s], angular=angular)
         pos[s] = p.T
-        lin = np.where(rev, np.cross(z, p[None] - o, axis=1), z)  # (n, 3, B)
-        J[s, :3, :] = np.moveaxis(lin, (0, 1, 2), (2, 1, 0))
-        if angular:
-            J[s, 3:, :] = np.moveaxis(np.where(rev, z, 0.0), (0, 1, 2), (2, 1, 0))
+        J[s] = Jc.transpose(2, 0, 1)
         if rotation:
-            rot[s] = np.stack([c0, c1, c2], -1).transpose(1, 0, 2)
+            rot[s] = C.transpose(2, 1, 0)
     return pos, rot, J
 
 
