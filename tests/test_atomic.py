@@ -184,7 +184,15 @@ def _swallowed_sigterm(tmp):
         pass
 
 
-FAILURES = [(_raise, Boom), (_sigterm, SystemExit), (_sigint, KeyboardInterrupt), (_swallowed_sigterm, SystemExit)]
+def _swallowed_sigint(tmp):
+    try:
+        signal.getsignal(signal.SIGINT)(signal.SIGINT, None)  # as an after-fork hook that swallows it
+    except KeyboardInterrupt:
+        pass
+
+
+FAILURES = [(_raise, Boom), (_sigterm, SystemExit), (_sigint, KeyboardInterrupt), (_swallowed_sigterm, SystemExit),
+            (_swallowed_sigint, KeyboardInterrupt)]
 
 
 @pytest.mark.parametrize("existing", ["none", "report"])
@@ -201,7 +209,8 @@ def test_a_failing_folder_write_leaves_everything_as_it_was(tmp_path, existing, 
     if exc is SystemExit:
         assert info.value.code == 128 + signal.SIGTERM
     assert tree(tmp_path) == before
-    assert signal.getsignal(signal.SIGTERM) is signal.SIG_DFL  # the handler is given back
+    assert signal.getsignal(signal.SIGTERM) is signal.SIG_DFL  # the handlers are given back
+    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
 
 
 @pytest.mark.parametrize("existing, which", [("none", 0), ("report", 0), ("report", 1)])

@@ -38,22 +38,28 @@ class OutputError(InputError):
 
 class _TerminationUnwinds:
     """While active, SIGTERM raises ``SystemExit(128 + 15)`` like Ctrl-C raises KeyboardInterrupt, so the
-    temporary files are removed on the way out; the previous handler comes back at the end.
+    temporary files are removed on the way out; the previous handlers come back at the end.
 
-    Installed only in the main thread and only over the default handler (a program with its own SIGTERM
-    handler keeps it). Nested uses share the outermost one. The signal is also remembered: if Python
-    swallows the exit (raised inside a finalizer), :meth:`check` raises it again before anything is
-    published.
+    Installed only in the main thread and only over the default handlers (a program with its own
+    SIGTERM or SIGINT handler keeps it). Nested uses share the outermost one. Both signals are also
+    remembered: if Python swallows the exception (raised inside a finalizer or an after-fork hook,
+    which only print "Exception ignored"), :meth:`check` raises it again before anything is published.
+    Inside :func:`signals_held` the handler only remembers the signal, raised when the held steps end.
     """
 
     def __init__(self):
         self.signum = None
-        self._previous = None
+        self.held = 0  # how many signals_held() blocks are open
+        self.pending = None  # a signal that came while held
+        self._previous = {}
         self._owner = None
 
     def _handler(self, signum, frame):
         self.signum = signum
-        raise SystemExit(128 + signum)
+        if self.held:
+            self.pending = signum
+            return
+        _raise_for(signum)
 
     def __enter__(self):
         import signal
@@ -61,40 +67,79 @@ class _TerminationUnwinds:
 
         if threading.current_thread() is not threading.main_thread():
             return self
-        current = signal.getsignal(signal.SIGTERM)
-        if isinstance(getattr(current, "__self__", None), _TerminationUnwinds):
-            self._owner = current.__self__
-        elif current in (signal.SIG_DFL, None):
-            self._previous = signal.signal(signal.SIGTERM, self._handler)
+        current = _active()
+        if current is not None:
+            self._owner = current
+            return self
+        for signum, default in ((signal.SIGTERM, (signal.SIG_DFL, None)),
+                                (signal.SIGINT, (signal.default_int_handler,))):
+            if signal.getsignal(signum) in default:
+                self._previous[signum] = signal.signal(signum, self._handler)
         return self
 
     def check(self) -> None:
-        """Raise the termination if one arrived (and was swallowed)."""
+        """Raise the termination or interruption if one arrived (and was swallowed)."""
         got = self.signum if self._owner is None else self._owner.signum
         if got is not None:
-            raise SystemExit(128 + got)
+            _raise_for(got)
 
     def __exit__(self, *exc):
-        if self._previous is not None:
-            import signal
+        import signal
 
-            signal.signal(signal.SIGTERM, self._previous)
-            self._previous = None
+        while self._previous:
+            signum, previous = self._previous.popitem()
+            signal.signal(signum, previous)
         return False
 
 
-@contextmanager
-def _signals_held():
-    """Hold SIGINT and SIGTERM back for a few system calls that must not be cut apart; a signal that
-    arrives meanwhile is delivered at the end."""
+def _raise_for(signum):
     import signal
 
+    if signum == signal.SIGINT:
+        raise KeyboardInterrupt
+    raise SystemExit(128 + signum)
+
+
+def _active():
+    """The :class:`_TerminationUnwinds` whose handler is installed, or None."""
+    import signal
+
+    for signum in (signal.SIGTERM, signal.SIGINT):
+        owner = getattr(signal.getsignal(signum), "__self__", None)
+        if isinstance(owner, _TerminationUnwinds):
+            return owner
+    return None
+
+
+@contextmanager
+def signals_held():
+    """Hold SIGINT and SIGTERM back for a few steps that must not be cut apart; a signal that arrives
+    meanwhile is raised at the end (when the block ends without an exception of its own; else it is
+    remembered, for :meth:`_TerminationUnwinds.check`).
+
+    Under :class:`_TerminationUnwinds` (every write here) its handler only remembers the signal while
+    held: that works whichever thread the system delivers the signal to (numpy's BLAS threads take it
+    as well as the main thread). The signals are also blocked in this thread, so that processes and
+    threads started meanwhile begin with them blocked (a worker unblocks them when it is set up).
+    """
+    import signal
+
+    owner = _active()
     held = {signal.SIGINT, signal.SIGTERM}
-    previous = signal.pthread_sigmask(signal.SIG_BLOCK, held)
+    if owner is not None:
+        owner.held += 1
     try:
-        yield
+        previous = signal.pthread_sigmask(signal.SIG_BLOCK, held)
+        try:
+            yield
+        finally:
+            signal.pthread_sigmask(signal.SIG_SETMASK, previous)
     finally:
-        signal.pthread_sigmask(signal.SIG_SETMASK, previous)
+        if owner is not None:
+            owner.held -= 1
+    if owner is not None and not owner.held and owner.pending is not None:
+        got, owner.pending = owner.pending, None
+        _raise_for(got)
 
 
 # --- names and errors ----------------------------------------------------------------------------
@@ -171,7 +216,8 @@ def atomic_path(path):
             except OSError as exc:
                 raise _named(exc, path, [tmp]) from None
         except BaseException:
-            _remove(tmp)
+            with signals_held():  # a second Ctrl-C does not cut the removal short
+                _remove(tmp)
             raise
 
 
@@ -310,7 +356,7 @@ def atomic_folder(out, *, force: bool = False, marker: str = ".kinedyn", header:
                         from None
                 check_folder_output(out, force=True, marker=marker, what=what)  # still only ours?
                 old = out.parent / _temp_name(out, "old")  # beside out: its file system, its parent
-                with _signals_held():  # no Ctrl-C or SIGTERM between the two renames
+                with signals_held():  # no Ctrl-C or SIGTERM between the two renames
                     os.rename(out, old)
                     try:
                         os.rename(tmp, out)
@@ -320,11 +366,12 @@ def atomic_folder(out, *, force: bool = False, marker: str = ".kinedyn", header:
                         raise _named(exc2, out, [tmp]) from None
                 _remove(old)
         except BaseException:
-            if tmp is not None:
-                _remove(tmp)
-            if reserved:
-                try:
-                    os.rmdir(out)  # our reservation, if still empty
-                except OSError:
-                    pass
+            with signals_held():  # a second Ctrl-C does not cut the removal short
+                if tmp is not None:
+                    _remove(tmp)
+                if reserved:
+                    try:
+                        os.rmdir(out)  # our reservation, if still empty
+                    except OSError:
+                        pass
             raise

@@ -107,8 +107,15 @@ def figure_workers(wanted: bool = True, workers: int = 2):
     Rendering figures is most of a report's time and uses one core, so a second core halves it. The
     workers are forked (they start at once, with everything this process has imported); that is safe
     only while this process runs no other thread, so in a threaded program (a notebook kernel, a
-    server) and on one core the sections are built here instead. On an error, Ctrl-C or SIGTERM the
-    jobs not started are cancelled and the running ones finish before the temporary folder goes.
+    server) and on one core the sections are built here instead.
+
+    On an error, Ctrl-C or SIGTERM the workers are killed and waited for (a bounded time), so none
+    writes into the temporary folder after it is removed, and the pool is let go without waiting on
+    it: the exception may have been raised anywhere, even inside the pool's own bookkeeping, and a
+    shutdown that waits for workers it never told to stop waits forever. The workers start with
+    SIGINT and SIGTERM held, so a signal cannot cut a start short and leave a worker the pool does not
+    know of; in a worker Ctrl-C is ignored (a terminal sends it to the whole job: this process
+    handles it) and SIGTERM ends it.
     """
     import multiprocessing
     import threading
@@ -119,13 +126,47 @@ def figure_workers(wanted: bool = True, workers: int = 2):
         return
     from concurrent.futures import ProcessPoolExecutor
 
-    pool = ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("fork"))
+    from ..io._atomic import signals_held
+
+    before = set(multiprocessing.active_children())
+    pool = ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("fork"),
+                               initializer=_worker_signals)
     try:
+        with signals_held():
+            pool.submit(int)  # the pool forks its workers and starts its thread at the first job: now
         yield pool
+        pool.shutdown(wait=True)
     except BaseException:
-        pool.shutdown(wait=True, cancel_futures=True)
+        with signals_held():  # a second Ctrl-C does not cut the clean-up short
+            _stop_workers(pool, before)
         raise
-    pool.shutdown(wait=True)
+
+
+#: Seconds to wait for a killed worker to be gone.
+STOP_WAIT = 10.0
+
+
+def _stop_workers(pool, before) -> None:
+    """Kill the pool's workers (the processes started since ``before``), wait up to :data:`STOP_WAIT`
+    for each, and shut the pool down without waiting on it."""
+    import multiprocessing
+
+    ours = [p for p in multiprocessing.active_children() if p not in before]
+    for p in ours:
+        p.kill()
+    for p in ours:
+        p.join(STOP_WAIT)
+    pool.shutdown(wait=False, cancel_futures=True)
+
+
+def _worker_signals() -> None:
+    """A worker's signals: Ctrl-C is the parent's to handle, SIGTERM ends it at once (the parent held
+    both while forking it)."""
+    import signal
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT, signal.SIGTERM})
 
 
 def report_sections(study) -> list[str]:
