@@ -30,18 +30,25 @@ def add_parser(subparsers) -> None:
         description="Integrate M(q) q'' + C q' + g + friction = tau with scipy's solve_ivp. "
         "Controllers: zero torque (the arm falls), gravity compensation, PD to --target, computed "
         "torque tracking --track FILE (a CSV with columns t, q1..qn and optionally qd1..qn, as "
-        "written by `kinedyn traj --csv` or `kinedyn torques --csv`).")
+        "written by `kinedyn traj --csv` or `kinedyn torques --csv`). Tracking a file, the simulation "
+        "starts at the file's first sample and lasts its time span unless --q0, --qd0 or --duration say "
+        "otherwise.")
     add_robot_option(p)
-    p.add_argument("--q0", nargs="+", type=float, required=True, metavar="Q",
+    p.add_argument("--q0", nargs="+", type=float, metavar="Q",
                    help="the start state's q, in the robot file's angle_unit (rad, or deg with --deg; m for "
-                   "prismatic joints)")
+                   "prismatic joints); needed unless --track FILE, whose first sample is the default")
     p.add_argument("--qd0", nargs="+", type=float, metavar="QD",
-                   help="the start state's q' (rad/s, or deg/s in degrees; m/s; default 0)")
-    p.add_argument("--duration", type=float, required=True, help="simulated time, s")
+                   help="the start state's q' (rad/s, or deg/s in degrees; m/s; default 0, with --track the "
+                   "file's q' at its first sample)")
+    p.add_argument("--duration", type=float,
+                   help="simulated time, s; needed unless --track FILE, whose time span is the default "
+                   "(longer: the arm is held at the file's last sample)")
     p.add_argument("--controller", choices=CONTROLLERS, default="zero", help="default zero torque")
     p.add_argument("--target", nargs="+", type=float, metavar="Q",
                    help="PD target joint positions (rad, or deg in degrees; m)")
-    p.add_argument("--track", metavar="FILE", help="CSV trajectory for computed-torque (or PD) tracking")
+    p.add_argument("--track", metavar="FILE",
+                   help="CSV trajectory for computed-torque (or PD) tracking (t, q1..qn, optionally qd1..qn, SI); "
+                   "the simulation starts at its first sample and lasts its time span by default")
     p.add_argument("--kp", nargs="+", type=float, metavar="KP",
                    help="proportional gain(s): N m/rad for PD (default 50; per rad also with --deg), "
                    "1/s^2 for computed torque (default 100)")
@@ -174,6 +181,17 @@ def energy_remark(robot, kind, res, energy) -> str:
            "to split the two (a smaller --dt would)"
 
 
+def _track_lines(args, track, duration) -> list[str]:
+    """What the simulation took from the --track file, and where the file ends before it does."""
+    start = {(True, True): "the start state (its first sample)", (True, False): "q(0) (its first sample)",
+             (False, True): "q'(0) (its first sample)"}.get((args.q0 is None, args.qd0 is None))
+    taken = [w for w in (start, "the duration (its time span)" if args.duration is None else None) if w]
+    lines = [f"  from {printable(args.track)}: {' and '.join(taken)}"] if taken else []
+    if duration > track.duration * (1 + 1e-12):
+        lines.append(f"  {printable(args.track)} ends at t = {track.duration:g} s: held at its last sample after")
+    return lines
+
+
 def run(args) -> int:
     import numpy as np
 
@@ -184,44 +202,58 @@ def run(args) -> int:
 
     robot = load_robot_warn(args)
     n = robot.dof
-    q0 = joint_vector(robot, args.q0, "--q0", deg=args.deg)
-    qd0 = joint_vector(robot, args.qd0, "--qd0", deg=args.deg, order=1)
+    kind = args.controller
+    if kind in ("zero", "gravity") and (args.target or args.track or args.kp or args.kd):
+        how = "the default" if kind == "zero" else kind
+        raise UsageError(f"--target/--track/--kp/--kd do not apply to --controller {kind} ({how}): give --controller "
+                         "pd (to --target or along --track) or computed-torque (along --track)")
+    if kind == "pd" and (args.target is None) == (args.track is None):
+        raise UsageError("--controller pd needs --target Q... or --track FILE")
+    if kind == "computed-torque":
+        if args.track is None:
+            raise UsageError("--controller computed-torque needs --track FILE (CSV with t, q1..qn)")
+        if args.target:
+            raise UsageError("--target is for --controller pd")
+    track = None if args.track is None else read_track(args.track, n)
+    for name, given in (("--q0", args.q0), ("--duration", args.duration)):
+        if given is None and track is None:
+            what = "the start state's q" if name == "--q0" else "the simulated time, s"
+            raise UsageError(f"{name} is needed ({what}) unless --track FILE gives it")
+    start = None if track is None else [row[0] for row in track.sample(0.0)[:2]]  # the file's q, q' at its start
+    q0 = start[0] if args.q0 is None else joint_vector(robot, args.q0, "--q0", deg=args.deg)
+    qd0 = start[1] if args.qd0 is None and track is not None else \
+        joint_vector(robot, args.qd0, "--qd0", deg=args.deg, order=1)
+    duration = track.duration if args.duration is None else args.duration
     target = None if args.target is None else joint_vector(robot, args.target, "--target", deg=args.deg)
-    for name, val, unit in (("--duration", args.duration, " s"), ("--dt", args.dt, " s"), ("--rtol", args.rtol, ""),
+    for name, val, unit in (("--duration", duration, " s"), ("--dt", args.dt, " s"), ("--rtol", args.rtol, ""),
                             ("--atol", args.atol, "")):
         if not (math.isfinite(val) and val > 0):
             raise UsageError(f"{name} must be > 0{unit}, got {val:g}")
     for name, val, (lo, hi) in (("--rtol", args.rtol, RTOL_RANGE), ("--atol", args.atol, ATOL_RANGE)):
         if not lo <= val <= hi:
             raise UsageError(f"{name} must be from {lo:g} to {hi:g}, got {val:g}")
-    for name, vals, bound, order in (("--q0", q0, JOINT_BOUND, 0), ("--qd0", qd0, MAX_SPEED, 1),
-                                     ("--target", () if target is None else target, JOINT_BOUND, 0)):
+    for name, vals, bound, order, typed in (
+            ("--q0", q0, JOINT_BOUND, 0, args.q0 is not None or track is None),
+            ("--qd0", qd0, MAX_SPEED, 1, args.qd0 is not None or track is None),
+            ("--target", () if target is None else target, JOINT_BOUND, 0, True)):
         why = " (a joint speed beyond it counts as diverged)" if name == "--qd0" else ""
-        check_bound(robot, name, vals, bound, args.deg, order, why)
+        if typed:
+            check_bound(robot, name, vals, bound, args.deg, order, why)
+        else:  # from the file, in SI
+            check_bound(robot, f"{printable(args.track)}: the first sample's {'q' if order == 0 else 'qd'} (the "
+                        f"start without {name})", vals, bound, False, order, why)
     output_formats(args, ("csv", "json"))  # -o FILE.csv is --csv FILE.csv
     check_outputs(args)
-    kind = args.controller
-    if kind in ("zero", "gravity") and (args.target or args.track or args.kp or args.kd):
-        how = "the default" if kind == "zero" else kind
-        raise UsageError(f"--target/--track/--kp/--kd do not apply to --controller {kind} ({how}): give --controller "
-                         "pd (to --target or along --track) or computed-torque (along --track)")
     if kind == "pd":
-        if (args.target is None) == (args.track is None):
-            raise UsageError("--controller pd needs --target Q... or --track FILE")
-        target = target if args.target else read_track(args.track, n)
-        controller = PD(_gains(args.kp, n, 50.0, "--kp"), _gains(args.kd, n, 10.0, "--kd"), target)
+        controller = PD(_gains(args.kp, n, 50.0, "--kp"), _gains(args.kd, n, 10.0, "--kd"),
+                        target if args.target else track)
     elif kind == "computed-torque":
-        if args.track is None:
-            raise UsageError("--controller computed-torque needs --track FILE (CSV with t, q1..qn)")
-        if args.target:
-            raise UsageError("--target is for --controller pd")
-        controller = ComputedTorque(read_track(args.track, n), _gains(args.kp, n, 100.0, "--kp"),
-                                    _gains(args.kd, n, 20.0, "--kd"))
+        controller = ComputedTorque(track, _gains(args.kp, n, 100.0, "--kp"), _gains(args.kd, n, 20.0, "--kd"))
     else:
         controller = kind
     # a progress line on a terminal once it takes a while (--quiet: none)
     with Progress("simulating", enabled=False if args.quiet else None) as show:
-        res = simulate(robot, q0, qd0, args.duration, controller=controller, dt=args.dt, rtol=args.rtol,
+        res = simulate(robot, q0, qd0, duration, controller=controller, dt=args.dt, rtol=args.rtol,
                        atol=args.atol, progress=lambda t, total: show(t, total, f"(t = {t:.3g} of {total:g} s)"))
     from ..dynamics import kinetic_energy, potential_energy
 
@@ -254,8 +286,11 @@ def run(args) -> int:
         return ("(" + ", ".join(f"{round(float(e), 4) + 0.0:.4f}" for e in x) + ") "
                 + joint_unit(robot, args.deg, order))
 
-    lines = [f"Simulated {robot.name} for {args.duration:g} s, controller {kind}, "
-             f"{res.t.size} samples (dt = {args.dt:g} s, rtol {args.rtol:g}, atol {args.atol:g})",
+    lines = [f"Simulated {robot.name} for {duration:g} s, controller {kind}, "
+             f"{res.t.size} samples (dt = {args.dt:g} s, rtol {args.rtol:g}, atol {args.atol:g})"]
+    if track is not None:
+        lines += _track_lines(args, track, duration)
+    lines += [
              f"  q(0)  = {v(res.q[0], 0)}", f"  q(T)  = {v(res.q[-1], 0)}", f"  q'(T) = {v(res.qd[-1], 1)}",
              f"  peak |tau| = {v(np.abs(res.tau).max(axis=0))} "
              + ("N m" if np.all(robot.revolute) else "N" if not np.any(robot.revolute) else "N m or N"),
