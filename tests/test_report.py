@@ -114,13 +114,44 @@ def test_html_equation_uses_the_shorthand_and_a_math_font(report):
     assert '"DejaVu Math TeX Gyre"' in html  # a font with a MATH table: the brackets stretch
 
 
+def _browser_wait_ms() -> float:
+    """How long the browser may take to start, load the page and draw its plots: Playwright's 30 s,
+    stretched by the machine's load (runnable processes per core, up to 10 times). The page is one
+    offline file (file://, nothing fetched), so a wait is CPU time only: unpacking 2 MB of plotly and
+    drawing the plots, which a 2-core machine at load 13 does six times slower. Still bounded: a page
+    that never loads or never draws fails."""
+    import os
+
+    busy = os.getloadavg()[0] / (os.cpu_count() or 1)
+    return 30_000 * min(max(1.0, busy), 10.0)
+
+
 def _chromium(playwright):
     """Debian's headless Chromium, started as this closed, root-run machine needs it."""
     exe = shutil.which("chromium") or shutil.which("chromium-browser")
     assert exe, "Debian's chromium is needed for this test (apt-get install chromium; .ci/run installs it)"
-    return playwright.chromium.launch(executable_path=exe, args=[
+    return playwright.chromium.launch(executable_path=exe, timeout=_browser_wait_ms(), args=[
         "--no-sandbox", "--disable-gpu", "--disable-background-networking", "--disable-component-update",
         "--no-first-run", "--disable-sync"])
+
+
+def _open(browser, url, width, requests=None):
+    """A new page of ``width`` px with the report at ``url``: loaded (the "load" event: the page and the
+    images in it) and its first plotly view drawn, each within :func:`_browser_wait_ms`, as every later
+    wait on the page. Returns the page and the errors its console and scripts reported; ``requests``
+    (a list) gets every URL the page asked for."""
+    page = browser.new_page(viewport={"width": width, "height": 900})
+    wait = _browser_wait_ms()
+    page.set_default_timeout(wait)
+    page.set_default_navigation_timeout(wait)
+    errors = []
+    page.on("console", lambda m: errors.append(m.text) if m.type == "error" else None)
+    page.on("pageerror", lambda exc: errors.append(str(exc)))
+    if requests is not None:
+        page.on("request", lambda r: requests.append(r.url))
+    page.goto(url, wait_until="load")
+    page.wait_for_selector(".js-plotly-plot .main-svg")
+    return page, errors
 
 
 def test_html_report_in_headless_chromium(report, tmp_path):
@@ -130,13 +161,8 @@ def test_html_report_in_headless_chromium(report, tmp_path):
     with sync_playwright() as p:
         browser = _chromium(p)
         try:
-            page = browser.new_page(viewport={"width": 1280, "height": 900})
-            errors, requests = [], []
-            page.on("console", lambda m: errors.append(m.text) if m.type == "error" else None)
-            page.on("pageerror", lambda exc: errors.append(str(exc)))
-            page.on("request", lambda r: requests.append(r.url))
-            page.goto(url)
-            page.wait_for_selector(".js-plotly-plot .main-svg", timeout=30_000)
+            requests = []
+            page, errors = _open(browser, url, 1280, requests)
             assert errors == []
             assert [u for u in requests if not u.startswith(("file:", "data:", "blob:"))] == []
             assert page.locator(".js-plotly-plot").count() >= 1
@@ -576,12 +602,7 @@ def test_html_report_fits_narrow_windows_and_prints_without_nav(report, tmp_path
         browser = _chromium(p)
         try:
             for width in (800, 390):
-                page = browser.new_page(viewport={"width": width, "height": 900})
-                errors = []
-                page.on("console", lambda m, e=errors: e.append(m.text) if m.type == "error" else None)
-                page.on("pageerror", lambda exc, e=errors: e.append(str(exc)))
-                page.goto(url)
-                page.wait_for_selector(".js-plotly-plot .main-svg", timeout=30_000)
+                page, errors = _open(browser, url, width)
                 assert errors == []
                 assert page.evaluate("document.documentElement.scrollWidth") <= width
                 if width == 800:  # the maths is laid out as maths: a fraction's numerator above its denominator
