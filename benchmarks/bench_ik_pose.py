@@ -3,6 +3,10 @@ shoulder offset; PUMA 560: spherical wrist), all eight branches, beside EAIK (su
 C++) in the same run. Run: ``python benchmarks/bench_ik_pose.py [--before OLD_PKG_PARENT]`` (needs ``eaik``;
 without it, its columns are left out).
 
+Also a batch of the same 200,000 poses with every tenth moved out of reach (its position three times as far
+from the base: those slots then hold each branch's nearest configuration, found by a search over q1), the
+cost of a batch in which some poses cannot be reached; EAIK is not timed on it.
+
 What a user does, timed whole: ``sol = kd.ik(robot, T)`` and then reading ``sol.q`` and ``sol.valid`` (the
 joint limits and the angle rule are applied on that first read). Batched: 200,000 poses (input checks,
 solve, result, q and valid) against EAIK's per-pose ``IK`` in a loop and its 2-thread ``IK_batched`` (on
@@ -77,12 +81,18 @@ def measure(name, eaik=True, old=None):
     poses = kd.fk(robot, q)
     assert kd.ik(robot, poses[:10]).reaches.any(-1).all()   # (valid also asks for the joint limits)
     T = poses[7].copy()
+    far = poses.copy()
+    far[::10, :3, 3] *= 3.0 + 2.0 * robot.reach / np.maximum(np.linalg.norm(far[::10, :3, 3], axis=-1, keepdims=True),
+                                                             1e-9)
+    assert not kd.ik(robot, far[:10]).reachable[0] and kd.ik(robot, far[:10]).reachable[1:].all()
     batch, one = {"kinedyn": _read(kd, robot, poses)}, {"kinedyn": _read(kd, robot, T)}
+    outside = {"kinedyn": _read(kd, robot, far)}
     if old is not None:
         old_robot = getattr(old, name)()
         assert np.allclose(old.fk(old_robot, q[:50]), poses[:50], atol=1e-12), "the old tree's arm differs"
         assert np.array_equal(old.ik(old_robot, T).valid, kd.ik(robot, T).valid)
         batch["before"], one["before"] = _read(old, old_robot, poses), _read(old, old_robot, T)
+        outside["before"] = _read(old, old_robot, far)
     if eaik:
         bot, R0 = eaik_robot(robot)
         pe = poses[:N_EAIK].copy()
@@ -98,6 +108,8 @@ def measure(name, eaik=True, old=None):
 
     for impl, (wall, cpu) in _race(batch, 4).items():
         put("batch", impl, N / wall, N / cpu)
+    for impl, (wall, cpu) in _race(outside, 2).items():
+        put("outside", impl, N / wall, N / cpu)
     if eaik:
         for impl, (wall, cpu) in _race({"EAIK loop": lambda: [bot.IK(x).Q for x in pe],
                                         "EAIK IK_batched (2 threads)": lambda: bot.IK_batched(pe, 2)}, 3).items():
@@ -145,6 +157,11 @@ def main(before: str | None = None) -> str:
                          f"{k:,.0f} | {_num(b, ',.0f')} | {_num(r.get('EAIK loop'), ',.0f')} | "
                          f"{_num(r.get('EAIK IK_batched (2 threads)'), ',.0f')} | {_vs(k, r.get('EAIK loop'), True)} | "
                          f"{'-' if b is None else f'{k / b:.2f}x'} | {RATE_TARGET:,} ({ok}) |")
+        for clock, cname in (("cpu", "per CPU second"), ("wall", "wall clock")):
+            r = res[("outside", clock)]
+            k, b = r["kinedyn"], r.get("before")
+            lines.append(f"| {label} | batch of 200k, every tenth out of reach: poses/s {cname} | {k:,.0f} | "
+                         f"{_num(b, ',.0f')} | - | - | - | {'-' if b is None else f'{k / b:.2f}x'} | - |")
         for clock, cname in (("cpu", "CPU"), ("wall", "wall clock")):
             r = res[("one", clock)]
             k, b, e = r["kinedyn"], r.get("before"), r.get("EAIK loop")

@@ -409,7 +409,7 @@ def test_large_batches_are_solved_in_chunks_with_the_same_answers(name, monkeypa
     monkeypatch.setattr(_po, "chunks", spy)
     monkeypatch.setattr(_batch, "BUDGET", 7 * _po._WIDTH)
     part = kd.ik(robot, T)
-    assert seen == [9]        # 60 poses in chunks of 7
+    assert seen == [9, 1]     # 60 poses in chunks of 7, then the one out of reach (gathered from them all)
     np.testing.assert_array_equal(part.q, whole.q)
     np.testing.assert_array_equal(part.valid, whole.valid)
     np.testing.assert_array_equal(part.reason, whole.reason)

@@ -154,6 +154,32 @@ def _closest(robot, rows, pitch, deg: bool) -> str:
     return f"; closest: {best.branch} q = (" + ", ".join(f"{v:.6g}" for v in q) + (") deg" if deg else ") rad")
 
 
+def _nearest(robot, rows, deg: bool) -> str:
+    """'; nearest: front-up-noflip q = (...) rad, 1.07 m from the target': the row whose tool point comes nearest
+    the target (a closed form's slots of a target out of reach each hold their branch's nearest configuration);
+    its orientation error too where it has one."""
+    import math
+
+    import numpy as np
+
+    res = [math.inf if r.residual is None else r.residual for r in rows]
+    if not rows or not math.isfinite(min(res)):
+        return ""
+    best = rows[res.index(min(res))]
+    q = np.asarray(best.q, dtype=float)
+    if deg:
+        q = np.where(robot.revolute, np.degrees(q), q)
+    unit = "deg" if deg else "rad"
+    text = (f"; nearest: {best.branch} q = (" + ", ".join(f"{v:.6g}" for v in q) + f") {unit}, its tool point "
+            f"{best.residual:.4g} m off")
+    turn = best.orientation_residual
+    if turn is not None and turn > 1e-9:
+        text += f", its orientation {math.degrees(turn) if deg else turn:.4g} {unit} off"
+    elif turn is not None:
+        text += ", orientation held"
+    return text
+
+
 def run(args) -> int:
     import math
 
@@ -228,6 +254,8 @@ def run(args) -> int:
             # "not reachable[ with this orientation]: the closest ..." says it once: "is unreachable[ ...]: ..."
             failure = f"{robot.name}: {what} at {where} is un{table.reason[len('not '):]}"
             failure += _closest(robot, rows, pitch, args.deg)
+        elif table.method == "analytic":   # each slot holds its branch's nearest configuration: name the nearest
+            failure += _nearest(robot, rows, args.deg)
     elif not ok:
         failure = f"{robot.name}: {what} at {where}: no solution" + (
             " within the joint limits" if any(r.reaches for r in rows) else "")

@@ -31,6 +31,11 @@ can take at a point form a circle of turns (about axis 2, or of axis 5's directi
 the nearest is the one nearest the unconstrained best that the elbow can reach, an end of the arc of
 turns it reaches.
 
+A point out of the arm's reach: the distance is the least over q1 of the held point's distance to what
+the arm reaches there (:func:`_least_over_waist`; a lateral offset along axis 2 puts the nearest point off
+the arm's plane through the target), and each slot holds its branch's nearest configuration (its side's q1
+from that search, the arm stretched or folded towards the point).
+
 Slots are in :data:`~kinedyn.kinematics.inverse_analytic.BRANCHES` order (front-up, front-down, back-up,
 back-down). Every slot holds finite numbers. Batched over N targets (numpy, (N, 4) slots).
 """
@@ -219,8 +224,31 @@ def _assemble(g, q1, theta, q2, phi3, extra=None):
     return wrap_inplace(np.stack(q, -1))
 
 
+def _least_over_waist(g: LowDofGeometry, v, d, hand, roots):
+    """Targets out of reach: how far (m) the held point v (n, 3) (less o1; at the offset d (n,) along axis 2 in
+    the arm's plane) is from every point the arm can put it at, and each side's nearest q1 (n, 2) (front,
+    back): :func:`.inverse_pose_reach.least_over_q1` of the distance at a q1, hypot(z, shortfall), z the point's
+    offset from the arm's plane there and shortfall how far its projection is from what the planar arm with
+    the hand ``hand`` (n, 2) reaches (:func:`_reach_arc`). At the roots of z = 0 (the closed form's q1) that is
+    the gap in the plane; a lateral offset d puts the nearest point off it."""
+    from .inverse_pose_reach import least_over_q1
+
+    A, B = v @ g.h, v @ g.r0
+
+    def f(t, sel):
+        i = slice(None) if sel is None else sel
+        t = t[:, 0].T                                         # (m, K)
+        z = np.cos(t) * A[i, None] + np.sin(t) * B[i, None] - d[i, None]
+        P = _in_plane(g, v[i], t)                             # (m, K, 2)
+        short = _reach_arc(g, P, np.broadcast_to(hand[i, None], P.shape))[4]
+        return np.hypot(z, short).T[:, None]                  # (K, 1, m)
+
+    least, q1 = least_over_q1(f, np.asarray(roots, dtype=float).T)
+    return least, q1[:, 0].T
+
+
 # -- position and pitch ----------------------------------------------------------------------------
-def solve_pitch(g: LowDofGeometry, p, pitch, free, preferred: bool = False):
+def solve_pitch(g: LowDofGeometry, p, pitch, free, preferred: bool = False, _q1=None):
     """Every solution for tool points ``p`` (N, 3) with the approach direction at ``pitch`` (N,) rad
     from the horizontal (the plane across the waist axis; positive towards world up, as :func:`tool_pitch`).
 
@@ -246,6 +274,8 @@ def solve_pitch(g: LowDofGeometry, p, pitch, free, preferred: bool = False):
         hand = np.stack([(tip - g.o[3]) @ g.r0, (tip - g.o[3]) @ g.h1], -1)
     v = p - g.o1
     q1r, gap, on_axis = _waist(g, v, d, free[:, 0])
+    if _q1 is not None:
+        q1r = _q1
     q1 = q1r[:, _ROOT]                                    # (N, 4)
     P = _in_plane(g, v, q1)                               # (N, 4, 2): the tool point from axis 2
     out = _FRONT * g.front                                # the sign of "outward" along r0(q1) per slot
@@ -262,7 +292,11 @@ def solve_pitch(g: LowDofGeometry, p, pitch, free, preferred: bool = False):
     pos_ok = (gap <= g.tol)[:, None] & reach & (el_gap <= g.tol)
     valid = pos_ok if preferred else pos_ok & (ang <= ANGLE_TOL)
     plane_gap = np.min(short, axis=-1)
-    distance = np.where(valid.any(-1) | pos_ok.any(-1), 0.0, np.where(gap > g.tol, gap, plane_gap))
+    distance = np.zeros(N)
+    far = np.flatnonzero(~pos_ok.any(-1))
+    if far.size and _q1 is None:   # out of reach: the least over q1, and the slots at each side's nearest q1
+        distance[far], q1n = _least_over_waist(g, v[far], d[far], hand[far], q1r[far])
+        q[far] = solve_pitch(g, p[far], pitch[far], free[far], preferred, _q1=q1n)[0]
     return q, LowDofDiagnostics(
         family=g.family, target="pitch", dof=g.dof, valid=valid, position_ok=pos_ok, distance=distance,
         cylinder=gap > g.tol, cylinder_gap=gap, plane_gap=plane_gap, angle=ang, shift=np.zeros((N, 4)),
@@ -304,7 +338,7 @@ def _best_turn(k, M):
     return np.arctan2(b, a)
 
 
-def solve_pose(g: LowDofGeometry, T, free):
+def solve_pose(g: LowDofGeometry, T, free, _q1=None):
     """Every solution for tool poses ``T`` (N, 4, 4), or the closest pose the arm can take there.
 
     The tool point (5 joints: the point of axis 5 nearest it) is held; where the orientation cannot
@@ -324,6 +358,8 @@ def solve_pose(g: LowDofGeometry, T, free):
         off, K = np.full(N, g.d5), g.roll_hand
     v = x - g.o1
     q1r, gap, on_axis = _waist(g, v, off, free[:, 0])
+    if _q1 is not None:
+        q1r = _q1
     q1 = q1r[:, _ROOT]
     P = _in_plane(g, v, q1)
     H = np.broadcast_to(K, P.shape)
@@ -360,7 +396,11 @@ def solve_pose(g: LowDofGeometry, T, free):
     pos_ok = (gap <= g.tol)[:, None] & reach & (el_gap <= g.tol)
     valid = pos_ok & (ang <= ANGLE_TOL)
     plane_gap = np.min(short, axis=-1)
-    distance = np.where(pos_ok.any(-1), 0.0, np.where(gap > g.tol, gap, plane_gap))
+    distance = np.zeros(N)
+    far = np.flatnonzero(~pos_ok.any(-1))
+    if far.size and _q1 is None:   # out of reach: the least over q1, and the slots at each side's nearest q1
+        distance[far], q1n = _least_over_waist(g, v[far], off[far], np.broadcast_to(K, (N, 2))[far], q1r[far])
+        q[far] = solve_pose(g, T[far], free[far], _q1=q1n)[0]
     return q, LowDofDiagnostics(
         family=g.family, target="pose", dof=g.dof, valid=valid, position_ok=pos_ok, distance=distance,
         cylinder=gap > g.tol, cylinder_gap=gap, plane_gap=plane_gap, angle=ang, shift=shift, pitch=None,
@@ -401,8 +441,10 @@ def reasons(d: LowDofDiagnostics) -> np.ndarray:
                 parts.append(f"out of reach by {d.distance[i]:.4g} m: {point} is inside the cylinder that the "
                              "lateral offset along axis 2 leaves around axis 1")
             else:
-                parts.append(f"out of reach by {d.distance[i]:.4g} m: {point} is beyond what the arm reaches in "
-                             f"its plane (upper arm and forearm {d.r_max:.4g} m stretched, with the hand)")
+                parts.append(f"out of reach by {d.distance[i]:.4g} m: {point} is beyond what the arm reaches "
+                             f"(upper arm and forearm {d.r_max:.4g} m stretched, with the hand)")
+            if d.dof > 3:
+                parts.append("each slot holds its branch's nearest configuration")
         elif not any_valid:
             k = int(best[i])
             if d.target == "pitch":

@@ -42,7 +42,12 @@ steps, each a classical subproblem (Paden-Kahan; Elias and Wen's IK-Geo names th
    Stretched or folded elbow: up and down coincide; beyond it, out of reach by how much.
 
 Slots are in :data:`POSE_BRANCHES` order. Every slot holds finite numbers: where a step has no root
-the nearest configuration is kept (the cosine clipped) and the slot is invalid.
+the nearest configuration is kept (the cosine clipped) and the slot is invalid. A pose with no valid slot
+whose wrist point is out of reach gets each branch's nearest configuration (:func:`_out_of_reach`): nearest
+means the wrist point as near the target's as the arm puts it, then the orientation as near as the wrist
+turns there (the target's, for a wrist whose axis 5 is at right angles: the tool point is then
+``distance`` from the target's); each side's q1 is the least over q1 of that distance reached from its
+root (:func:`.inverse_pose_reach.least_over_q1`), the planar arm stretched or folded towards the point.
 
 :func:`solve` is the batched version (numpy, in chunks, so a huge batch needs no huge scratch
 arrays); :func:`.inverse_pose_one.solve_one` does one pose in plain Python floats, the same formulas
@@ -60,6 +65,7 @@ import numpy as np
 from .._batch import chunks
 from .inverse_analytic import BRANCHES, wrap_inplace
 from .inverse_pose_geometry import PoseGeometry
+from .inverse_pose_reach import least_over_q1
 
 WRIST_LABELS = ("noflip", "flip")
 #: Slot labels of the pose closed forms: each arm branch, then each wrist solution.
@@ -75,6 +81,8 @@ _NEAR = 1e-7       # ... within which the one-pose path leaves the pose to the b
 #: slot array is 128 KB, below malloc's threshold for handing memory back to the system (larger ones
 #: are mapped and page-faulted anew for every temporary: 4096 poses a chunk is 1.3x slower).
 _WIDTH = 256
+#: ... and a pose out of reach, whose search (:func:`_workspace_distance`) holds arrays of 36 q1 values per pose.
+_FAR_WIDTH = 4 * _WIDTH
 
 
 @dataclass(frozen=True, eq=False)
@@ -95,7 +103,8 @@ class PoseDiagnostics:
     before the wrist (amplified next to the shoulder's and elbow's boundaries), and ``kd.ik`` takes a
     Gauss-Newton step there. ``distance`` (N,): how far (m) the target is out of reach, the wrist
     point's distance to the points the arm can put it at (:func:`_workspace_distance`; 0 if a slot is
-    valid or only the orientation is out of the wrist's reach).
+    valid or only the orientation is out of the wrist's reach); where it is > 0, each slot holds its branch's
+    nearest configuration (:func:`_out_of_reach`).
     """
 
     family: str
@@ -149,6 +158,13 @@ def solve(g: PoseGeometry, T: np.ndarray, free=None):
     for s in chunks(N, width=_WIDTH):
         f = (0.0,) * 6 if free is None else tuple(free[s].T)
         _solve_chunk(g, T[s], f, q[s], {k: v[s] for k, v in out.items()})
+    # out of reach (rare in a batch): gathered from every chunk, the distance and the nearest slots
+    tol = g.tol
+    far = np.flatnonzero(~out["valid"].any(-1) & ((out["cylinder_gap"] > tol) | np.all(out["elbow_gap"] > tol, -1)))
+    for s in chunks(far.size, width=_FAR_WIDTH):
+        i = far[s]
+        f = (0.0,) * 6 if free is None else tuple(free[i].T)
+        out["distance"][i], q[i] = _out_of_reach(g, T[i], f)
     lu, lf = g.l_upper, g.l_fore
     return q, PoseDiagnostics(family=g.family, free=np.zeros((1, 6)) if free is None else free, r_max=lu + lf,
                               r_min=abs(lu - lf), d1=g.d1, **out)
@@ -248,14 +264,16 @@ def _pair(x):
     return tuple(c[..., None, :] for c in x)
 
 
-def _solve_chunk(g: PoseGeometry, T, free, q, d):
+def _shoulder(g: PoseGeometry, T, free):
+    """Step 1 for the chunk's poses T (Nc, 4, 4): the rotations R (3 x 3 nested component arrays), (A, B, C)
+    of q1's equation, the wrist point's components vp (see _constants), q1's roots (front, back) as an
+    _Angle (2, Nc), the cylinder gap and whether the wrist point is on axis 1 (Nc,)."""
     k = g.k
     tol = g.tol
     Tt = np.ascontiguousarray(np.moveaxis(T[:, :3], 0, -1))   # (3, 4, Nc): rows of R, then p
     R = [[Tt[i, j] for j in range(3)] for i in range(3)]
     o1 = g.o[0]
     v = tuple(_cdot(R[i], g.c_tool) + (Tt[i, 3] - o1[i]) for i in range(3))   # the wrist point less o1
-    # -- 1. q1 ----------------------------------------------------------------------------------
     K1 = k["K1"]
     A, B, C = (_cdot(v, K1[:, j]) for j in range(3))
     phi = _Angle.atan2(B, A)
@@ -264,14 +282,29 @@ def _solve_chunk(g: PoseGeometry, T, free, q, d):
     s12 = k["s12"]
     gap = (np.abs(e) - rho) / s12            # > 0: inside the cylinder around axis 1
     on_axis = (rho / s12 <= tol) & (np.abs(e) / s12 <= tol)
-    d["cylinder_gap"][:] = np.where(on_axis, 0.0, gap)
-    d["shoulder_free"][:] = on_axis
-    d["cylinder"][:] = ~on_axis & (np.abs(gap) <= tol)
     # (a target a hair inside the cylinder, by rounding, is put on it; one a hair outside keeps its
     # two distinct roots, though it is flagged as on the boundary)
     q1, _ = _two_roots(e, np.where(rho > 0, rho, 1.0), phi, order=g.front)     # (2, Nc): front, back
     q1 = q1.put(on_axis, free[0])
     vp = [_cdot(v, k["P"][:, j]) for j in range(5)]
+    return R, (A, B, C), vp, q1, gap, on_axis
+
+
+def _out_of_reach(g: PoseGeometry, T, free):
+    """Poses T (n, 4, 4) out of reach: their distance (n,) (:func:`_workspace_distance`) and slots q (n, 8, 6),
+    each side's arm at its nearest q1 (:func:`_nearest`)."""
+    R, ABC, vp, q1, _, _ = _shoulder(g, T, free)
+    dist, near = _workspace_distance(g, R, vp, ABC, free, q1.t)
+    return dist, wrap_inplace(_nearest(g, R, vp, free, near).reshape(6, 8, -1)).transpose(2, 1, 0)
+
+
+def _solve_chunk(g: PoseGeometry, T, free, q, d):
+    tol = g.tol
+    # -- 1. q1 ----------------------------------------------------------------------------------
+    R, _, vp, q1, gap, on_axis = _shoulder(g, T, free)
+    d["cylinder_gap"][:] = np.where(on_axis, 0.0, gap)
+    d["shoulder_free"][:] = on_axis
+    d["cylinder"][:] = ~on_axis & (np.abs(gap) <= tol)
     tx, ty = _in_plane(g, vp, q1)
     Q = np.empty((6, 2, 2, 2, T.shape[0]))   # joint, shoulder, elbow, wrist root, pose: slot order
     Q[0] = q1.t[:, None, None]
@@ -286,12 +319,7 @@ def _solve_chunk(g: PoseGeometry, T, free, q, d):
     d["wrist_edge"][:] = slots(edge)
     d["valid"][:] = slots(arm_ok & wrist_ok & (d["cylinder_gap"] <= tol))
     q[:] = wrap_inplace(Q.reshape(6, 8, -1)).transpose(2, 1, 0)
-    d["distance"][:] = 0.0
-    out = ~d["valid"].any(-1) & ((d["cylinder_gap"] > tol) | np.all(d["elbow_gap"] > tol, -1))
-    if out.any():    # (out of reach: rare in a batch, solved for those poses as a whole)
-        i = np.flatnonzero(out)
-        d["distance"][i] = _workspace_distance(g, [[x[i] for x in row] for row in R], [x[i] for x in vp],
-                                               (A[i], B[i], C[i]), tuple(f if np.ndim(f) == 0 else f[i] for f in free))
+    d["distance"][:] = 0.0     # (out of reach: :func:`solve` sets it, and those poses' slots)
 
 
 def _in_plane(g, vp, q1):
@@ -304,60 +332,73 @@ def _in_plane(g, vp, q1):
             c1 * vp[1] + s1 * vp[3] + vk * k["h1e"][1] + k["t0"][1])
 
 
-_GRID = 72      # q1 values a turn that :func:`_workspace_distance` starts from
-_GOLDEN = 60    # golden-section steps from each of its 3 best (the bracket 0.618^60 = 3e-13 of a grid step)
-
-
-def _workspace_distance(g, R, vp, ABC, free):
+def _workspace_distance(g, R, vp, ABC, free, roots):
     """How far (m) the wrist point is from the points the arm can put it at (for three parallel axes: with the
-    target's orientation), for n poses (R, vp, ABC: the chunk's component arrays (n,) of those poses).
+    target's orientation), and where the arm comes nearest, for n poses (R, vp, ABC: the chunk's component
+    arrays (n,) of those poses; ``roots`` (2, n) the q1 roots, front and back, that the closed form took).
 
     At a given q1 joints 2 and 3 move the wrist point in the plane across axis 2 at its offset d1 along axis 2,
     over an annulus about axis 2 (r_min to r_max from it; for three parallel axes, the annulus that axis 4's
     point sweeps, shifted by the hand that q1 and the orientation fix, one per root of q5). The point x is
     z = h2(q1) . (x - o1) - d1 off that plane and its projection is rho from axis 2, so it is
-    hypot(z, max(rho - r_max, r_min - rho, 0)) from that q1's annulus: the least of that over q1 (a turn in
-    :data:`_GRID` steps, then golden-section search about the 3 best) is the distance. Only at the roots of z
-    = 0 (where the closed form's q1 lies) is it the gap in the arm's plane: a lateral offset d1 makes the
-    nearest point lie off it (the PUMA 560 at 2.5 times a pose: 1.9008 m, in the plane 1.9097 m). A q1
-    whose wrist cannot turn to the orientation (three parallel axes, axis 5 not at right angles) is not
-    counted; where none can, 0 (the orientation, not the point, is out of reach)."""
-    step = 2.0 * math.pi / _GRID
-    grid = np.arange(_GRID, dtype=float)[:, None] * step - math.pi + 0.0 * vp[0]       # (_GRID, n)
-    D = _distance_at(g, R, vp, ABC, free, grid)
-    best = np.argsort(D, axis=0)[:3]                                                     # (3, n)
-    a = np.take_along_axis(grid, best, 0) - step
-    b = a + 2.0 * step
-    r = (math.sqrt(5.0) - 1.0) / 2.0
-    c, e = b - r * (b - a), a + r * (b - a)
-    fc, fe = _distance_at(g, R, vp, ABC, free, c), _distance_at(g, R, vp, ABC, free, e)
-    for _ in range(_GOLDEN):
-        left = fc <= fe                       # the least lies in [a, e]: e <- c, else in [c, b]: c <- e
-        a, b = np.where(left, a, c), np.where(left, e, b)
-        c_new = np.where(left, b - r * (b - a), e)
-        e_new = np.where(left, c, a + r * (b - a))
-        t = np.where(left, c_new, e_new)       # the one new point
-        ft = _distance_at(g, R, vp, ABC, free, t)
-        fc, fe = np.where(left, ft, fe), np.where(left, fc, ft)
-        c, e = c_new, e_new
-    least = np.minimum(np.min(D, 0), np.min(np.minimum(fc, fe), 0))
-    return np.where(np.isfinite(least), least, 0.0)
+    hypot(z, max(rho - r_max, r_min - rho, 0)) from that q1's annulus (:func:`_distance_at`): the least of that
+    over q1 (:func:`.inverse_pose_reach.least_over_q1`) is the distance. Only at the roots of z = 0 (where the
+    closed form's q1 lies) is it the gap in the arm's plane: a lateral offset d1 makes the nearest point lie off
+    it (the PUMA 560 at 2.5 times a pose: 1.9008 m, in the plane 1.9097 m). A q1 whose wrist cannot turn to the
+    orientation (three parallel axes, axis 5 not at right angles) is not counted; where none can, 0 (the
+    orientation, not the point, is out of reach).
+
+    Returns ``(least (n,), q1 (2, W, n))``: q1 per shoulder side (front, back) and wrist root (W = 1 for a
+    spherical wrist, whose wrist point does not depend on it; 2 for three parallel axes), the side's nearest
+    (see :func:`.inverse_pose_reach.least_over_q1`)."""
+    return least_over_q1(lambda t, sel: _distance_per_root(g, R, vp, ABC, free, t, sel), roots)
 
 
-def _distance_at(g, R, vp, ABC, free, t):
+def _distance_per_root(g, R, vp, ABC, free, t, sel=None):
+    """:func:`_distance_at` at shoulder angles t (B, 1, m) (every wrist root at the same t) or (B, W, m) (wrist
+    root w at t[:, w]): (B, W, m), for the poses ``sel`` (indices, or None: all)."""
+    if sel is not None:
+        R, vp, ABC = [[x[sel] for x in row] for row in R], [x[sel] for x in vp], tuple(x[sel] for x in ABC)
+        free = tuple(f if np.ndim(f) == 0 else f[sel] for f in free)
+    if t.shape[1] == 1:
+        return _distance_at(g, R, vp, ABC, free, t[:, 0])
+    return np.concatenate([_distance_at(g, R, vp, ABC, free, t[:, w], root=w) for w in range(t.shape[1])], 1)
+
+
+def _distance_at(g, R, vp, ABC, free, t, root=None):
     """hypot(z, gap) of :func:`_workspace_distance` at the shoulder angles t (K, n): how far the wrist point is
-    from what the arm reaches at each (inf where the wrist cannot turn to the orientation there)."""
+    from what the arm reaches at each, (K, W, n) per wrist root (W = 1 for a spherical wrist, or for the one
+    ``root`` of three parallel axes, else 2; inf where the wrist cannot turn to the orientation there)."""
     q1 = _Angle(t, np.cos(t), np.sin(t))
     A, B, C = ABC
     z = A * q1.c + B * q1.s + C - g.d1
     tx, ty = _in_plane(g, vp, q1)
     if g.family == "spherical wrist":
-        return np.hypot(z, _planar_gap(g, tx, ty))
-    q5, wrist_ok, _, q6, _, theta_of = _parallel_wrist(g, R, q1, free)
-    theta = theta_of(q6)                                                               # (K, 2 wrist, n)
+        return np.hypot(z, _planar_gap(g, tx, ty))[:, None]
+    q5, wrist_ok, _, q6, _, theta_of = _parallel_wrist(g, R, q1, free, root)
+    theta = theta_of(q6)                                                               # (K, W, n)
     hx, hy = g.hand
     gap = _planar_gap(g, tx[:, None] - (hx * theta.c - hy * theta.s), ty[:, None] - (hx * theta.s + hy * theta.c))
-    return np.min(np.where(wrist_ok[:, None], np.hypot(z[:, None], gap), np.inf), 1)
+    return np.where(wrist_ok[:, None], np.hypot(z[:, None], gap), np.inf)
+
+
+def _nearest(g, R, vp, free, q1):
+    """The slots (6, 2, 2, 2, n) of n poses out of reach: each side's arm at its nearest q1 (2, W, n) of
+    :func:`_workspace_distance`, the planar arm pointing at the point it must reach (stretched beyond it,
+    folded inside it: the nearest point of its annulus), the wrist turned to the target as at any q1."""
+    n = vp[0].shape[-1]
+    Q = np.empty((6, 2, 2, 2, n))
+    scratch = {name: np.empty(shape, dtype) for name, shape, dtype in _DIAG_FIELDS(n)}
+    for w in range(q1.shape[1]):
+        a = _Angle(q1[:, w], np.cos(q1[:, w]), np.sin(q1[:, w]))
+        tx, ty = _in_plane(g, vp, a)
+        Qw = np.empty_like(Q)
+        Qw[0] = a.t[:, None, None]
+        (_arm_then_wrist if g.family == "spherical wrist" else _wrist_then_arm)(g, R, a, tx, ty, free, Qw, scratch)
+        if q1.shape[1] == 1:
+            return Qw
+        Q[:, :, :, w] = Qw[:, :, :, w]
+    return Q
 
 
 def _planar_gap(g, tx, ty):
@@ -499,10 +540,11 @@ def _arm_then_wrist(g, R, q1, tx, ty, free, Q, d):
     return (el["gap"] <= g.tol)[:, None, None], wrist_ok[..., None, :], sing, edge[..., None, :]
 
 
-def _parallel_wrist(g, R, q1, free):
+def _parallel_wrist(g, R, q1, free, root=None):
     """Three parallel axes, the wrist for the shoulder angles q1 (an _Angle (K, Nc)): q5's roots (K, 2 wrist, Nc)
     with (wrist turns, at its edge) (K, Nc), q6 (K, 2, Nc) with whether it is free there (took ``free``'s
-    value), and theta_of(q6): theta = q2 + s3 q3 + s4 q4 (K, 2, Nc) as an _Angle."""
+    value), and theta_of(q6): theta = q2 + s3 q3 + s4 q4 (K, 2, Nc) as an _Angle. ``root`` (0 noflip, 1 flip):
+    that root of q5 alone (a wrist axis of length 1 in its place)."""
     k = g.k
     h = g.h
     h1, h6 = h[0], h[5]
@@ -511,6 +553,8 @@ def _parallel_wrist(g, R, q1, free):
     g6 = _rotate(R, k["h6_tool"])
     m = tuple(g.s4 * x for x in g2)      # against s4 h2, axis 4's way (see _constants)
     q5, wrist_ok, edge = _q5(g, m, g6)                                        # (2 shoulder, 2 wrist, Nc)
+    if root is not None:
+        q5 = _Angle(q5.t[:, root:root + 1], q5.c[:, root:root + 1], q5.s[:, root:root + 1])
     # q6 turns a = R0 R^T h2(q1) onto b = Rot(h5, -q5) h2 about h6; M = R R0^T
     R0 = g.R0
     M = [[_cdot(R[i], R0[j]) for j in range(3)] for i in range(3)]
