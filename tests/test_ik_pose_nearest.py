@@ -126,3 +126,118 @@ def test_random_arms_out_of_reach_slots_hold_the_nearest_configuration(family, c
             seen += 1
             found += check_nearest(robot, T, sol, rng, rel=1e-7)[1]
     assert seen >= 3 and found >= seen / 2
+
+
+@pytest.mark.parametrize("name", ["ur5e", "ur10e"])
+def test_ur_pose_with_the_wrist_singular_out_of_reach_takes_the_free_q6_that_comes_nearest(name):
+    """Three parallel axes, the target's axis 6 along axis 2 at some q1 (q5 singular there, q6 free: it turns
+    the hand about the wrist point), moved out of reach along axis 1: the distance is the least over that free
+    turn too, less in these poses than the least over the other q1 (where the orientation fixes q6), the
+    nearest slot sits at that singular q1 with q6 turned off the free value 0, and SLSQP from random starts
+    and from the slots finds nothing nearer."""
+    from test_audit2_ik import _axis_6_along_axis_2
+
+    robot = BUILTINS[name]()
+    rng = np.random.default_rng(0)
+    cut = 0
+    for _ in range(40):
+        q = _axis_6_along_axis_2(robot, rng.uniform(-PI, PI, 6))
+        T = kd.fk(robot, q)
+        T[2, 3] += rng.uniform(-3.0, 3.0)      # along axis 1: axis 2 at the pose's q1 still along axis 6
+        sol = kd.ik(robot, T)
+        if sol.reachable:
+            continue
+        g = robot.ik_geometry.pose
+        from kinedyn.kinematics import inverse_pose as po
+
+        R, ABC, vp, q1, _, _ = po._shoulder(g, T[None], (0.0,) * 6)
+        regular = po._least_over_q1(g, R, vp, ABC, (0.0,) * 6, q1.t)[0][0]     # over q1, q6 where the pose puts it
+        if sol.distance >= regular * (1 - 1e-9):
+            continue
+        cut += 1
+        err, _ = check_nearest(robot, T, sol, rng, n_random=4)
+        best = int(np.argmin(err))
+        w = kd.jacobian(robot, sol.q[best])[3:]
+        assert np.linalg.norm(np.cross(w[:, 1], w[:, 5])) < 1e-9           # axis 6 along axis 2 there
+        assert abs(math.remainder(sol.q[best][5], 2 * PI)) > 1e-3          # q6 turned from the free value
+        if cut >= 3:
+            break
+    assert cut >= 3
+
+
+def test_the_searchs_distance_at_a_q1_is_the_solvers_own_wrist_and_arm():
+    """Three parallel axes: the search's distance at a q1 (theta straight from axis 6, without q6) equals the one
+    through the solver's own wrist (q5, q6, then theta, :func:`inverse_pose._parallel_wrist`), on random arms,
+    poses and q1, per wrist root."""
+    from kinedyn.kinematics import inverse_pose as po
+
+    rng = np.random.default_rng(8)
+    for convention in ("mdh", "dh"):
+        for right in (True, False):
+            robot = _wrist_twists(parallel_arm(rng, convention), right=right, rng=rng)
+            g = robot.ik_geometry.pose
+            T = kd.fk(robot, rng.uniform(-PI, PI, (50, 6)))
+            T[:, :3, 3] += robot.reach * rng.normal(size=(50, 3))
+            R, ABC, vp, _, _, _ = po._shoulder(g, T, (0.0,) * 6)
+            t = rng.uniform(-PI, PI, (7, 50))
+            D = po._distance_at(g, R, vp, ABC, (0.0,) * 6, t)
+            q1 = po._Angle(t, np.cos(t), np.sin(t))
+            _, ok, _, q6, _, theta_of = po._parallel_wrist(g, R, q1, (0.0,) * 6)
+            theta = theta_of(q6)
+            tx, ty = po._in_plane(g, vp, q1)
+            hx, hy = g.hand
+            gap = po._planar_gap(g, tx[:, None] - (hx * theta.c - hy * theta.s),
+                                 ty[:, None] - (hx * theta.s + hy * theta.c))
+            z = ABC[0] * q1.c + ABC[1] * q1.s + ABC[2] - g.d1
+            ref = np.where(ok[:, None], np.hypot(z[:, None], gap), np.inf)
+            assert np.array_equal(np.isinf(D), np.isinf(ref))
+            fin = np.isfinite(ref)
+            np.testing.assert_allclose(D[fin], ref[fin], rtol=1e-12, atol=1e-13 * robot.reach)
+            for w in (0, 1):
+                one = po._distance_at(g, R, vp, ABC, (0.0,) * 6, t, root=w)
+                np.testing.assert_array_equal(one, D[:, w])
+
+
+@pytest.mark.parametrize("family", list(FAMILIES))
+def test_the_search_over_q1_finds_the_least_of_a_dense_scan(family):
+    """The distance (a grid of 36 q1 a turn, then Newton steps) is no more than the least of the same function
+    scanned at 7200 q1 values a turn and polished by a bounded scalar minimisation (scipy) about the scan's three
+    least (the search misses no lower valley),
+    for many random poses, near and far, on random arms of each family (both conventions, wrists at right
+    angles or not)."""
+    from scipy.optimize import minimize_scalar
+
+    from kinedyn.kinematics import inverse_pose as po
+
+    rng = np.random.default_rng(17)
+    for convention in ("mdh", "dh"):
+        for right in (True, False):
+            robot = _wrist_twists(FAMILIES[family](rng, convention), right=right, rng=rng)
+            g = robot.ik_geometry.pose
+            T = kd.fk(robot, rng.uniform(-PI, PI, (40, 6)))
+            T[:, :3, 3] += rng.uniform(0.0, 2.0, (40, 1)) * robot.reach * rng.normal(size=(40, 3))
+            R, ABC, vp, q1, _, _ = po._shoulder(g, T, (0.0,) * 6)
+            least, _ = po._least_over_q1(g, R, vp, ABC, (0.0,) * 6, q1.t)
+            scan = np.linspace(-PI, PI, 7200, endpoint=False)
+            for j in range(40):
+                one = ([[x[j:j + 1] for x in row] for row in R], [x[j:j + 1] for x in vp],
+                       tuple(x[j:j + 1] for x in ABC))
+
+                def dist(t, one=one, g=g):
+                    v = float(np.min(po._distance_at(g, *one, (0.0,) * 6, np.array([[t]]))))
+                    return v if math.isfinite(v) else 1e300    # (where the wrist cannot turn)
+
+                D = np.min(po._distance_at(g, *one, (0.0,) * 6, scan[:, None]), axis=1)[:, 0]
+                if not np.isfinite(D).any():
+                    assert least[j] == 0.0
+                    continue
+                best = D.min()
+                for i in np.argsort(D)[:3]:
+                    r = minimize_scalar(dist, bounds=(scan[i] - 1e-3, scan[i] + 1e-3), method="bounded",
+                                        options={"xatol": 1e-12})
+                    best = min(best, r.fun)
+                # (least is a value of the function at a q1 the search found, so never below its least; a least at
+                # the edge of the q1 where a wrist without right angles turns, where the distance rises as the root
+                # of the angle from it (the edge's rounding, 1e-16, moves it by 1e-8), to 1e-7)
+                rel = 1e-10 if right else 1e-7
+                assert least[j] <= best * (1 + rel) + 1e-10 * robot.reach, (j, least[j], best)

@@ -235,13 +235,14 @@ def _least_over_waist(g: LowDofGeometry, v, d, hand, roots):
 
     A, B = v @ g.h, v @ g.r0
 
-    def f(t, sel):
+    def f(t, sel, root):
         i = slice(None) if sel is None else sel
-        t = t[:, 0].T                                         # (m, K)
+        t = t.T                                               # (m, K)
         z = np.cos(t) * A[i, None] + np.sin(t) * B[i, None] - d[i, None]
         P = _in_plane(g, v[i], t)                             # (m, K, 2)
         short = _reach_arc(g, P, np.broadcast_to(hand[i, None], P.shape))[4]
-        return np.hypot(z, short).T[:, None]                  # (K, 1, m)
+        D = np.hypot(z, short).T                              # (K, m)
+        return D if root is not None else D[:, None]
 
     least, q1 = least_over_q1(f, np.asarray(roots, dtype=float).T)
     return least, q1[:, 0].T

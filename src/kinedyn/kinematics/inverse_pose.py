@@ -351,35 +351,136 @@ def _workspace_distance(g, R, vp, ABC, free, roots):
     Returns ``(least (n,), q1 (2, W, n))``: q1 per shoulder side (front, back) and wrist root (W = 1 for a
     spherical wrist, whose wrist point does not depend on it; 2 for three parallel axes), the side's nearest
     (see :func:`.inverse_pose_reach.least_over_q1`)."""
-    return least_over_q1(lambda t, sel: _distance_per_root(g, R, vp, ABC, free, t, sel), roots)
+    least, q1 = _least_over_q1(g, R, vp, ABC, free, roots)
+    if g.family != "spherical wrist":   # the q1 (if any) where axis 6 lies along axis 2 and q6 is free
+        for t, D in _singular_distance(g, R, vp, ABC):
+            nearer = D < least
+            if nearer.any():
+                least = np.where(nearer, D, least)
+                front = np.abs(wrap_inplace(t - roots[0])) <= np.abs(wrap_inplace(t - roots[1]))
+                q1[0] = np.where(nearer & front, t, q1[0])
+                q1[1] = np.where(nearer & ~front, t, q1[1])
+    return least, q1
 
 
-def _distance_per_root(g, R, vp, ABC, free, t, sel=None):
-    """:func:`_distance_at` at shoulder angles t (B, 1, m) (every wrist root at the same t) or (B, W, m) (wrist
-    root w at t[:, w]): (B, W, m), for the poses ``sel`` (indices, or None: all)."""
-    if sel is not None:
-        R, vp, ABC = [[x[sel] for x in row] for row in R], [x[sel] for x in vp], tuple(x[sel] for x in ABC)
-        free = tuple(f if np.ndim(f) == 0 else f[sel] for f in free)
-    if t.shape[1] == 1:
-        return _distance_at(g, R, vp, ABC, free, t[:, 0])
-    return np.concatenate([_distance_at(g, R, vp, ABC, free, t[:, w], root=w) for w in range(t.shape[1])], 1)
+def _least_over_q1(g, R, vp, ABC, free, roots):
+    """:func:`.inverse_pose_reach.least_over_q1` of :func:`_distance_at` (extended past the edge of the wrist's
+    reach, so that a least at that edge is found): (least (n,), q1 (2, W, n)). The least only over the q1 at
+    which the wrist turns to the orientation; 0 where it turns at none of those the search ended at (the
+    orientation, not the point, is out of reach)."""
+    def f(t, sel, root):
+        if sel is None:
+            return _distance_at(g, R, vp, ABC, free, t, root, extended=True)
+        sub = [[x[sel] for x in row] for row in R], [x[sel] for x in vp], tuple(x[sel] for x in ABC)
+        return _distance_at(g, sub[0], sub[1], sub[2], tuple(x if np.ndim(x) == 0 else x[sel] for x in free), t, root,
+                            extended=True)
+
+    least, q1 = least_over_q1(f, roots)
+    if g.family != "spherical wrist" and not g.wrist_right_angles:
+        # the least over the q1 at which the wrist turns: the search's where it turns there, or an edge of those q1
+        W = q1.shape[1]
+        D = np.stack([_distance_at(g, R, vp, ABC, free, q1[:, w], root=w) for w in range(W)], 1)   # (2, W, n)
+        least = np.min(D, (0, 1))
+        for t in _wrist_edges(g, R):
+            De = np.min(_distance_at(g, R, vp, ABC, free, t[None]), 1)[0]   # (the two roots are one there)
+            nearer = De < least
+            least = np.where(nearer, De, least)
+            front = np.abs(wrap_inplace(t - roots[0])) <= np.abs(wrap_inplace(t - roots[1]))
+            for side, here in ((0, front), (1, ~front)):
+                q1[side] = np.where(nearer & here, t, q1[side])
+        least = np.where(np.isfinite(least), least, 0.0)
+    return least, q1
 
 
-def _distance_at(g, R, vp, ABC, free, t, root=None):
+def _wrist_edges(g, R):
+    """Three parallel axes, axis 5 not at right angles: the q1 (n,) at the edges of those at which the wrist turns
+    to the target's orientation, where the angle beta between axis 2 (the way of axis 4) and the target's axis 6
+    with q1 undone, cos(beta) = m . Rot(h1, -q1) g6 = a cos q1 + b sin q1 + c, reaches an end of its range
+    (``beta5``): up to four (NaN where there is none)."""
+    k = g.k
+    m = tuple(g.s4 * x for x in g.h[1])
+    P, Q, Z = _parts(g.h[0], _rotate(R, k["h6_tool"]))
+    a, b, c = _cdot(P, m), -_cdot(Q, m), _cdot(Z, m)
+    rho, phi = np.hypot(a, b), np.arctan2(b, a)
+    out = []
+    for end in k["beta5"]:
+        with np.errstate(invalid="ignore", divide="ignore"):
+            delta = np.arccos((math.cos(end) - c) / rho)
+        out += [phi - delta, phi + delta]
+    return out
+
+
+def _singular_distance(g, R, vp, ABC):
+    """Three parallel axes: the q1 (n,) at which axis 2 (the way of axis 4) lies along the target's axis 6 or
+    against it, and the distance there (n,), for each of the two (inf where there is none). There q5 has one
+    root (noflip = flip) and q6 is free: it turns theta = q2 + q3 + q4 through a whole turn, and with it the
+    hand about the wrist point's projection t, so axis 4's point comes anywhere from ||t| - |hand|| to
+    |t| + |hand| from axis 2: the distance is hypot(z, the gap of the nearest of those) (a search over q1
+    meets such a q1 only by chance, and the q1 next to it hold theta where the orientation puts it)."""
+    k = g.k
+    g6 = _rotate(R, k["h6_tool"])
+    P, Q, Z = k["T12"]                    # axis 2 at q1: cos q1 P + sin q1 Q + Z
+    hn = math.hypot(*g.hand)
+    lu, lf = g.l_upper, g.l_fore
+    out = []
+    for sign in (1.0, -1.0):
+        w = tuple(sign * g.s4 * x for x in g6)      # m(q1) = s4 h2(q1) must be this
+        t = np.arctan2(_cdot(w, Q), _cdot(w, P))
+        q1 = _Angle(t, np.cos(t), np.sin(t))
+        m = _ccombo(q1.c, q1.s, P, Q, Z)
+        sing = _cnorm(_ccross(tuple(g.s4 * x for x in m), w)) < _SINGULAR
+        A, B, C = ABC
+        z = A * q1.c + B * q1.s + C - g.d1
+        tx, ty = _in_plane(g, vp, q1)
+        tn = np.hypot(tx, ty)
+        gap = np.maximum(np.maximum(np.abs(tn - hn) - (lu + lf), abs(lu - lf) - (tn + hn)), 0.0)
+        out.append((t, np.where(sing, np.hypot(z, gap), np.inf)))
+    return out
+
+
+def _distance_at(g, R, vp, ABC, free, t, root=None, extended=False):
     """hypot(z, gap) of :func:`_workspace_distance` at the shoulder angles t (K, n): how far the wrist point is
-    from what the arm reaches at each, (K, W, n) per wrist root (W = 1 for a spherical wrist, or for the one
-    ``root`` of three parallel axes, else 2; inf where the wrist cannot turn to the orientation there)."""
+    from what the arm reaches at each, (K, W, n) per wrist root (W = 1 for a spherical wrist, 2 for three
+    parallel axes; inf where the wrist cannot turn to the orientation there), or (K, n) for the one wrist root
+    ``root`` (0 noflip, 1 flip; a spherical wrist's reach does not depend on it). ``extended``: where the wrist
+    cannot turn, not inf but the distance with q5 at its nearest (the edge of its reach) plus
+    :data:`_PAST_EDGE` times how far (rad) the orientation is past that edge: continuous, and far above
+    any distance once past it, so that a search finds a least that lies at the edge."""
     q1 = _Angle(t, np.cos(t), np.sin(t))
     A, B, C = ABC
     z = A * q1.c + B * q1.s + C - g.d1
     tx, ty = _in_plane(g, vp, q1)
     if g.family == "spherical wrist":
-        return np.hypot(z, _planar_gap(g, tx, ty))[:, None]
-    q5, wrist_ok, _, q6, _, theta_of = _parallel_wrist(g, R, q1, free, root)
-    theta = theta_of(q6)                                                               # (K, W, n)
+        D = np.hypot(z, _planar_gap(g, tx, ty))
+        return D if root is not None else D[:, None]
+    # the orientation fixes q5 (from axis 6 against axis 2) and theta = q2 + s3 q3 + s4 q4, which turns
+    # v = Rot(h5, q5) h6 onto u = Rot(h1, -q1) g6 (the target's axis 6 with q1 undone) about axis 2: theta is
+    # u's angle about axis 2 less v's (the solver's q6 is not needed for it; at the singularity, where v lies
+    # along axis 2, theta is free and :func:`_singular_distance` counts it)
+    k = g.k
+    u = _cturn(g.h[0], q1.c, -q1.s, _rotate(R, k["h6_tool"]))                      # (K, n)
+    q5, wrist_ok, _ = _q5(g, tuple(g.s4 * x for x in g.h[1]), u)                    # (K, 2, n)
+    if root is not None:
+        q5 = _Angle(q5.t[:, root:root + 1], q5.c[:, root:root + 1], q5.s[:, root:root + 1])
+    v = _ccombo(q5.c, q5.s, k["P5"], k["Q5"], k["Z5"])                               # (K, W, n)
+    theta = _turn_between(_pair(u), v, g.ex, g.ey)
     hx, hy = g.hand
     gap = _planar_gap(g, tx[:, None] - (hx * theta.c - hy * theta.s), ty[:, None] - (hx * theta.s + hy * theta.c))
-    return np.where(wrist_ok[:, None], np.hypot(z[:, None], gap), np.inf)
+    D = np.hypot(z[:, None], gap)
+    if extended and not g.wrist_right_angles:
+        m = tuple(g.s4 * x for x in g.h[1])
+        beta = np.arctan2(_cnorm(_ccross(m, u)), _cdot(u, m))
+        lo, hi = k["beta5"]
+        past = np.maximum(np.maximum(lo - beta, beta - hi), 0.0)
+        D = D + (_PAST_EDGE * (g.scale + np.hypot(*vp[:2]))) * past[:, None]
+    elif not g.wrist_right_angles:
+        D = np.where(wrist_ok[:, None], D, np.inf)
+    return D if root is None else D[:, 0]
+
+
+#: m per rad (times the arm's size and the wrist point's distance from axis 1, m) that :func:`_distance_at`'s
+#: extended distance grows by past the edge of the wrist's reach
+_PAST_EDGE = 1e6
 
 
 def _nearest(g, R, vp, free, q1):

@@ -31,12 +31,11 @@ _DONE = 1e-9   # rad: a Newton step this small ends the search for that target (
 def least_over_q1(f, roots):
     """The least of ``f`` over q1, and each side's nearest q1.
 
-    ``f(t, sel)`` gives the distance (m, inf where the arm cannot take the orientation) at shoulder angles t of
-    shape (B, 1, m) (every wrist root at the same t) or (B, W, m) (wrist root w at t[:, w]), as (B, W, m), for
-    the targets ``sel`` (indices, m of them; None: all n): W wrist roots, each a separate function of q1 (1 for
-    an arm whose reach does not depend on it).
-    ``roots`` (2, n): the q1 roots, front and back, that the closed form took (the q1 that keep the point
-    in the arm's plane, or the nearest to that where there is none).
+    ``f(t, sel, root)`` gives the distance (m, inf where the arm cannot take the orientation) at shoulder angles
+    t (K, m) for the targets ``sel`` (indices, m of them; None: all n), as (K, W, m) for every wrist root
+    (``root`` None) or (K, m) for wrist root ``root``: W wrist roots, each a separate function of q1 (1 for an
+    arm whose reach does not depend on it). ``roots`` (2, n): the q1 roots, front and back, that the closed
+    form took (the q1 that keep the point in the arm's plane, or the nearest to that where there is none).
 
     Returns ``(least, q1)``: the least distance (n,) (0 where f is inf everywhere: the orientation, not the
     point, is out of reach), and q1 (2, W, n) per side (front, back) and wrist root: the side's nearest, its
@@ -46,11 +45,11 @@ def least_over_q1(f, roots):
     roots = np.asarray(roots, dtype=float)
     n = roots.shape[-1]
     step = 2.0 * math.pi / GRID
-    grid = np.arange(GRID, dtype=float)[:, None, None] * step - math.pi + np.zeros((1, 1, n))   # (GRID, 1, n)
-    D = f(grid, None)                                                                               # (GRID, W, n)
+    grid = np.arange(GRID, dtype=float)[:, None] * step - math.pi + np.zeros(n)            # (GRID, n)
+    D = f(grid, None, None)                                                                 # (GRID, W, n)
     W = D.shape[1]
     at = np.rint((wrap_inplace(roots.copy()) + math.pi) / step).astype(np.intp) % GRID
-    idx = np.repeat(at[:, None], W, 1)                                                        # (2, W, n)
+    idx = np.repeat(at[:, None], W, 1)                                                      # (2, W, n)
     take = lambda i: np.take_along_axis(D, i, 0)  # noqa: E731
     for _ in range(GRID // 2):           # downhill over the grid, a step at a time
         left, right = (idx - 1) % GRID, (idx + 1) % GRID
@@ -59,20 +58,28 @@ def least_over_q1(f, roots):
         if np.array_equal(new, idx):
             break
         idx = new
-    idx = np.concatenate([idx, np.argmin(D, 0)[None]])                                       # (3, W, n)
+    idx = np.concatenate([idx, np.argmin(D, 0)[None]])                                     # (3, W, n)
     t0 = idx * step - math.pi
     # the start: the vertex of the parabola through the grid minimum's squares and its neighbours'
     fl, f0, fr = (take(i) ** 2 for i in ((idx - 1) % GRID, idx, (idx + 1) % GRID))
     with np.errstate(divide="ignore", invalid="ignore"):
         shift = 0.5 * step * (fl - fr) / (fl - 2.0 * f0 + fr)
     ts = np.where(np.isfinite(shift) & (np.abs(shift) < step), t0 + shift, t0)
-    fs = f(ts, None)
-    ts, fs = np.where(fs < take(idx), ts, t0), np.minimum(fs, take(idx))
-    skip = np.zeros(idx.shape, bool)
-    skip[2] = (idx[2] == idx[0]) | (idx[2] == idx[1])       # the least of all is a side's: polished once
-    t, fb = _newton(f, ts, fs, t0 - step, t0 + step, np.isfinite(fs) & ~skip)
+    # each distinct grid minimum polished once, one item a (bracket, wrist root, target)
+    dup1 = idx[1] == idx[0]
+    dup2 = (idx[2] == idx[0]) | (idx[2] == idx[1])
+    keep = np.isfinite(take(idx)) & ~np.stack([np.zeros_like(dup1), dup1, dup2])
+    item = np.flatnonzero(keep)
+    _, w_of, j_of = np.unravel_index(item, idx.shape)
+    t = t0.reshape(-1).copy()
+    fb = take(idx).reshape(-1).copy()
+    tb, fv = _newton(lambda x, k: _per_item(f, x, j_of[k], w_of[k], W), ts.reshape(-1)[item], t0.reshape(-1)[item])
+    better = fv < fb[item]
+    t[item], fb[item] = np.where(better, tb, t[item]), np.where(better, fv, fb[item])
+    t, fb = t.reshape(idx.shape), fb.reshape(idx.shape)
+    t[1], fb[1] = np.where(dup1, t[0], t[1]), np.where(dup1, fb[0], fb[1])
     least = np.min(fb, axis=(0, 1))
-    better = fb[2] < np.minimum(fb[0], fb[1])                                                # (W, n)
+    better = fb[2] < np.minimum(fb[0], fb[1])                                              # (W, n)
     near_front = np.abs(wrap_inplace(t[2] - roots[0])) <= np.abs(wrap_inplace(t[2] - roots[1]))
     q1 = t[:2].copy()
     q1[0] = np.where(better & near_front, t[2], q1[0])
@@ -81,35 +88,46 @@ def least_over_q1(f, roots):
     return np.where(np.isfinite(least), least, 0.0), q1
 
 
-def _newton(f, t, ft, a, b, active):
-    """Safeguarded Newton steps on f^2 from t (shape (B, W, n)) with f(t) = ft, inside [a, b]: the best point
-    seen and its f. A step leaving the bracket (or with no positive curvature) bisects it instead. Only the
-    ``active`` ones (bool, t's shape) step, and only the targets still stepping are evaluated (``f(t, sel)``, sel
-    their indices along the last axis)."""
-    best_t, best_f = t.copy(), ft.copy()
+def _per_item(f, t, j, w, W):
+    """f at t (K, M) for items of target j (M,) and wrist root w (M,): (K, M)."""
+    out = np.empty(t.shape)
+    for r in range(W):
+        m = w == r
+        if m.any():
+            out[:, m] = f(t[:, m], j[m], r)
+    return out
+
+
+def _newton(f, t, t_grid):
+    """Safeguarded Newton steps on f^2 for M items from t (M,), each inside the grid steps either side of its
+    grid point t_grid: the best point seen and its f (inf where f is not finite there). A step leaving the
+    bracket (or with no positive curvature) bisects it instead. Each step evaluates only the items still
+    stepping (``f(x, k)``: x (3, m) for the items k)."""
+    step = 2.0 * math.pi / GRID
+    a, b = t_grid - step, t_grid + step
+    best_t, best_f = t.copy(), np.full(t.shape, np.inf)
+    active = np.arange(t.size)
     for _ in range(NEWTON):
-        sel = np.flatnonzero(active.any(axis=(0, 1)))
-        if sel.size == 0:
+        if active.size == 0:
             break
-        ts, As, Bs = t[..., sel], a[..., sel], b[..., sel]
-        pts = np.stack([ts - _H, ts, ts + _H])                              # (3, B, W, m)
-        v = f(pts.reshape(-1, *ts.shape[1:]), sel).reshape(pts.shape)
+        ts, As, Bs = t[active], a[active], b[active]
+        pts = np.stack([ts - _H, ts, ts + _H])                              # (3, m)
+        v = f(pts, active)
         fm, f0, fp = v * v
         ok = np.isfinite(fm) & np.isfinite(f0) & np.isfinite(fp)
-        bt, bf = best_t[..., sel], best_f[..., sel]
+        bt, bf = best_t[active], best_f[active]
         for k in range(3):
             better = np.isfinite(v[k]) & (v[k] < bf)
             bt, bf = np.where(better, pts[k], bt), np.where(better, v[k], bf)
-        best_t[..., sel], best_f[..., sel] = bt, bf
-        g = (fp - fm) / (2.0 * _H)
-        H = (fp - 2.0 * f0 + fm) / (_H * _H)
+        best_t[active], best_f[active] = bt, bf
+        with np.errstate(divide="ignore", invalid="ignore"):    # (not ok: an inf among the three)
+            g = (fp - fm) / (2.0 * _H)
+            H = (fp - 2.0 * f0 + fm) / (_H * _H)
+            nt = ts - g / H
         As = np.where(ok & (g < 0), ts, As)      # the least lies where f^2 falls
         Bs = np.where(ok & (g > 0), ts, Bs)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            nt = ts - g / H
         inside = ok & (H > 0) & (nt > As) & (nt < Bs)
         nt = np.where(inside, nt, 0.5 * (As + Bs))
-        act = active[..., sel] & ok & (np.abs(nt - ts) > _DONE) & (Bs - As > _DONE)
-        t[..., sel], a[..., sel], b[..., sel] = np.where(act, nt, ts), As, Bs
-        active[..., sel] = act
+        t[active], a[active], b[active] = nt, As, Bs
+        active = active[ok & (np.abs(nt - ts) > _DONE) & (Bs - As > _DONE)]
     return best_t, best_f
