@@ -90,9 +90,10 @@ def test_desktop4_out_of_reach_pose_point_and_pitch(tmp_path, capsys):
     err = capsys.readouterr().err.strip().splitlines()
     sol = kd.ik(robot, np.array([float(x), float(y), float(z)]))
     assert len(err) == 1 and f"is unreachable: out of reach by {sol.distance:.4g} m" in err[0]
-    best = int(np.argmin(sol.error))
+    best = int(np.flatnonzero(sol.error <= sol.error.min() * (1 + 1e-9) + 1e-12)[0])   # (front and back tie here)
+    assert sol.branches[best] == "front-up"
     q = np.degrees(sol.q[best])
-    assert (f"; nearest: {sol.branches[best]} q = (" + ", ".join(f"{v:.6g}" for v in q) + ") deg, its tool point "
+    assert (f"; nearest: {sol.branches[best]} q = (" + ", ".join(f"{v:.6g}" for v in q) + ") deg, "
             f"{sol.error[best]:.4g} m off") in err[0]
     out = tmp_path / "ik.json"
     assert main(["ik", x, y, z, "--robot", str(path), "--json", str(out)]) == 1

@@ -241,3 +241,34 @@ def test_the_search_over_q1_finds_the_least_of_a_dense_scan(family):
                 # of the angle from it (the edge's rounding, 1e-16, moves it by 1e-8), to 1e-7)
                 rel = 1e-10 if right else 1e-7
                 assert least[j] <= best * (1 + rel) + 1e-10 * robot.reach, (j, least[j], best)
+
+
+@pytest.mark.parametrize("name", ["ur5e", "kr6_r900", "puma560"])
+def test_cli_out_of_reach_pose_says_the_distance_and_the_nearest_q_in_one_line(name, capsys):
+    """`kinedyn ik X Y Z --rpy ... --deg` on a pose out of reach: exit 1 and one line, the distance in m, the
+    nearest slot's joints in degrees, its tool point that far off with the orientation held; --json gives
+    every slot at its branch's nearest configuration (the least residual the distance)."""
+    import json
+
+    from kinedyn.cli import main
+    from kinedyn.transforms import rpy_to_matrix
+
+    robot = BUILTINS[name]()
+    T = np.eye(4)
+    T[:3, :3], T[:3, 3] = rpy_to_matrix(np.radians([180.0, 0.0, 90.0])), [2.0, 0.2, 0.5]
+    sol = kd.ik(robot, T)
+    argv = ["ik", "2", "0.2", "0.5", "--rpy", "180", "0", "90", "--deg", "--robot", name]
+    assert main(argv) == 1
+    out, err = capsys.readouterr()
+    assert out == "" and len(err.strip().splitlines()) == 1
+    best = int(np.flatnonzero(sol.error <= sol.error.min() * (1 + 1e-9) + 1e-12)[0])   # (the first of a tie)
+    assert f"is unreachable: the wrist {'point' if name == 'ur5e' else 'centre'}" in err
+    assert f"out of reach by {sol.distance:.4g} m" in err
+    q = ", ".join(f"{v:.6g}" for v in np.degrees(sol.q[best]))
+    assert f"; nearest: {sol.branches[best]} q = ({q}) deg, {sol.distance:.4g} m off, orientation held" in err
+    assert "each slot holds" not in err and len(err) < 500    # (said by "nearest:"; and not cut short)
+    assert main([*argv, "--json"]) == 1
+    data = json.loads(capsys.readouterr().out)
+    res = [r["residual"] for r in data["solutions"]]
+    assert not any(r["valid"] for r in data["solutions"]) and min(res) == pytest.approx(sol.distance, rel=1e-9)
+    assert max(r["orientation_residual"] for r in data["solutions"]) < 1e-12

@@ -165,13 +165,16 @@ def _nearest(robot, rows, deg: bool) -> str:
     res = [math.inf if r.residual is None else r.residual for r in rows]
     if not rows or not math.isfinite(min(res)):
         return ""
-    best = rows[res.index(min(res))]
+    # position first; among rows as near (to rounding), the orientation nearest, then the first
+    turn = [0.0 if r.orientation_residual is None else r.orientation_residual for r in rows]
+    tied = [i for i, x in enumerate(res) if x <= min(res) * (1 + 1e-9) + 1e-12]
+    least = min(turn[i] for i in tied)
+    best = rows[next(i for i in tied if turn[i] <= least + 1e-9)]
     q = np.asarray(best.q, dtype=float)
     if deg:
         q = np.where(robot.revolute, np.degrees(q), q)
     unit = "deg" if deg else "rad"
-    text = (f"; nearest: {best.branch} q = (" + ", ".join(f"{v:.6g}" for v in q) + f") {unit}, its tool point "
-            f"{best.residual:.4g} m off")
+    text = f"; nearest: {best.branch} q = (" + ", ".join(f"{v:.6g}" for v in q) + f") {unit}, {best.residual:.4g} m off"
     turn = best.orientation_residual
     if turn is not None and turn > 1e-9:
         text += f", its orientation {math.degrees(turn) if deg else turn:.4g} {unit} off"
@@ -255,7 +258,11 @@ def run(args) -> int:
             failure = f"{robot.name}: {what} at {where} is un{table.reason[len('not '):]}"
             failure += _closest(robot, rows, pitch, args.deg)
         elif table.method == "analytic":   # each slot holds its branch's nearest configuration: name the nearest
-            failure += _nearest(robot, rows, args.deg)
+            from ..kinematics.inverse_lowdof import NEAREST_SLOTS
+
+            near = _nearest(robot, rows, args.deg)
+            if near:   # (said by it: the reason's closing clause, each slot its branch's nearest, goes)
+                failure = failure.replace("; " + NEAREST_SLOTS, "") + near
     elif not ok:
         failure = f"{robot.name}: {what} at {where}: no solution" + (
             " within the joint limits" if any(r.reaches for r in rows) else "")

@@ -50,6 +50,9 @@ import numpy as np
 from .inverse_analytic import wrap_inplace
 from .inverse_lowdof_geometry import LowDofGeometry
 
+#: The clause a closed form's reason for a target out of reach ends with (each slot is then its branch's nearest).
+NEAREST_SLOTS = "each slot holds its branch's nearest configuration"
+
 #: |angle| (rad) within which a pose's orientation counts as held.
 ANGLE_TOL = 1e-9
 
@@ -445,7 +448,7 @@ def reasons(d: LowDofDiagnostics) -> np.ndarray:
                 parts.append(f"out of reach by {d.distance[i]:.4g} m: {point} is beyond what the arm reaches "
                              f"(upper arm and forearm {d.r_max:.4g} m stretched, with the hand)")
             if d.dof > 3:
-                parts.append("each slot holds its branch's nearest configuration")
+                parts.append(NEAREST_SLOTS)
         elif not any_valid:
             k = int(best[i])
             if d.target == "pitch":

@@ -178,14 +178,13 @@ def _pose_reasons(d: PoseDiagnostics, N) -> np.ndarray:
                    f"the folded arm comes no closer than {d.r_min:.4g} m")
             which = "it" if spherical else "the point of axis 4 that the pose fixes"
             off = ("" if d.distance[i] >= d.elbow_gap[i, side] * (1 - 1e-9) - 1e-12 else
-                   f" ({d.elbow_gap[i, side]:.4g} m short in that plane, nearer off it by the {abs(d.d1):.4g} m "
-                   "offset along axis 2)")
+                   f" (nearer off that plane: offset {abs(d.d1):.4g} m along axis 2)")
             parts.append(f"{point} is out of reach by {d.distance[i]:.4g} m: {which} is {dist:.4g} m from the "
                          f"shoulder axis (axis 2) in the arm's plane, {how}{off}")
         elif not reach and not d.wrist_ok[i].any():
             parts.append("the wrist cannot turn to this orientation")
         if not reach and d.distance[i] > 0:
-            parts.append("each slot holds its branch's nearest configuration")
+            parts.append(_lo.NEAREST_SLOTS)
         if reach:
             if d.shoulder_free[i]:
                 parts.append(f"on the waist axis: {point} is on axis 1 (shoulder singularity), q1 is free, set "
