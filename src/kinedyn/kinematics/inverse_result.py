@@ -164,8 +164,12 @@ class IKSolutions:
         in (-pi, pi] (so (-pi, pi] for a joint without limits, or whose limits contain it).
         Never NaN: a slot that does not reach the target holds the closest configuration the
         method found. For the closed form that is the exact solution for the *nearest reachable
-        point* (an out-of-reach target gets the arm stretched, or folded, towards it); for the
-        numeric solver it is the start's end point with the lowest residual.
+        point* (an out-of-reach target gets the arm stretched, or folded, towards it): where no slot
+        reaches a target out of reach, each slot holds its branch's nearest configuration (a 6R pose:
+        the wrist point as near as the arm puts it, then the orientation as near as the wrist turns,
+        the target's for a right-angle wrist; a pitch arm: the held point as near; the least of the
+        slots' ``error`` is ``distance``; docs/conventions.md); for the numeric solver it is the
+        start's end point with the lowest residual.
     valid : ndarray of bool, shape (..., k)
         Which slots are solutions the robot can take: they reach the target **and** lie within
         the joint limits (``reaches & within_limits``), as ``kinedyn ik`` marks them ("yes";
