@@ -792,3 +792,71 @@ def test_a_batch_gives_what_one_target_at_a_time_gives_with_starts_continued_ove
         np.testing.assert_array_equal(one.reaches, num.reaches[i, :k])
         assert not num.reaches[i, k:].any()
         assert one.search.starts == num.search.starts[i] and one.search.rounds == num.search.rounds[i]
+
+
+def _traced_curves(robot, T):
+    """The valley curves (inverse_valley.Curves, with L and the root weights) that ``kd.ik(robot, T,
+    method="numeric")`` traces, one entry per trace_valley call."""
+    from kinedyn.kinematics import inverse_valley as va
+
+    calls, real = [], va.trace_valley
+
+    def record(robot, curves, L, sw):
+        calls.append((curves, L, sw))
+        return real(robot, curves, L, sw)
+
+    va.trace_valley = record
+    try:
+        kd.ik(robot, T, method="numeric")
+    finally:
+        va.trace_valley = real
+    return calls
+
+
+def _curve_rows(curves, rows):
+    from kinedyn.kinematics.inverse_valley import Curves
+
+    return Curves(**{name: None if getattr(curves, name) is None else getattr(curves, name)[rows]
+                     for name in ("q", "tp", "tR", "u", "direction", "first", "steps", "zero", "solution", "flat")})
+
+
+def test_a_valley_curve_traced_among_others_ends_as_traced_alone_in_as_many_evaluations_as_its_longest():
+    """trace_valley refines the brackets of the curves that crossed while the other curves still step along
+    theirs: on the curves of a PUMA 560 search (benchmark poses: fold and near-flat valley curves, some
+    crossing in their first step, some stepping to the step limit, some refined to the end), every row ends
+    where it ends traced alone (to rounding: numpy's products on a batch of one round differently), and the
+    trace takes as many evaluations as the row alone that takes the most (every row here is on a near-flat
+    valley: two evaluations a step), but for the midpoints of the first step."""
+    from kinedyn.kinematics import inverse_valley as va
+
+    robot = kd.puma560()
+    T = kd.fk(robot, np.random.default_rng(1).uniform(-PI, PI, (40, 6)))
+    calls = _traced_curves(robot, T)
+    assert calls
+    evaluations, real = [0], va._task_columns
+
+    def counted(*args, **kwargs):
+        evaluations[0] += 1
+        return real(*args, **kwargs)
+
+    va._task_columns = counted
+    ends = []
+    try:
+        for curves, L, sw in calls:
+            assert curves.flat.all()
+            evaluations[0] = 0
+            out, found = va.trace_valley(robot, curves, L, sw)
+            together = evaluations[0]
+            alone = []
+            for k in range(curves.size):
+                evaluations[0] = 0
+                one = va.trace_valley(robot, _curve_rows(curves, [k]), L, sw)
+                alone.append(evaluations[0])
+                np.testing.assert_allclose(one[0][0], out[k], rtol=0, atol=1e-12)   # rounding: a batch of 1
+                assert one[1][0] == found[k]
+            assert together <= max(alone) + 2       # + 2: the first step's midpoints, evaluated on their own
+            ends.append(found)
+    finally:
+        va._task_columns = real
+    ends = np.concatenate(ends)
+    assert ends.any() and not ends.all()          # curves that crossed, and curves stepped to the limit

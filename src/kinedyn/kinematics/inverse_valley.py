@@ -63,6 +63,13 @@ class Curves:
                       solution=cat("solution"), flat=cat("flat"))
 
 
+def _smallest_singular_values(J: np.ndarray) -> np.ndarray:
+    """The smallest singular value (P,) of each matrix J (P, m, n): the singular values alone (no vectors,
+    about half the cost of the whole decomposition), which decide which rows are near a fold; the vectors
+    are computed for those only."""
+    return np.linalg.svd(J, compute_uv=False)[:, -1]
+
+
 def trace_together(robot, L: float, weights, makers: list) -> list:
     """Run seed makers with all their valley curves in one :func:`trace_valley` call, and return what each
     returns, in order.
@@ -132,11 +139,13 @@ def fold_seeds_maker(robot, q, tp, tR, L: float, weights=None, steps: int = TRAC
     sw = root_weights(weights, pose)
     colscale = np.where(robot.revolute, 1.0, L)
     J = _task(robot, q, tp, tR, L, sw)[3] * colscale
-    U, S, Vt = np.linalg.svd(J)
-    near = S[..., -1] < FOLD_SIGMA
+    sigma = _smallest_singular_values(J)
+    near = sigma < FOLD_SIGMA
     if not near.any():
-        return seeds, made, dist, S[..., -1]
-    un, vn, sn = U[near][..., -1], Vt[near][:, -1], S[near][:, -1]
+        return seeds, made, dist, sigma
+    U, S, Vt = np.linalg.svd(J[near])
+    un, vn, sn = U[..., -1], Vt[:, -1], S[:, -1]
+    sigma[near] = sn
     qn, tpn, tRn = q[near], tp[near], None if tR is None else tR[near]
     Jh = _task(robot, qn + FOLD_STEP * vn / colscale, tpn, tRn, L, sw)[3] * colscale
     slope = np.einsum("pi,pij,pj->p", un, Jh, vn) - sn
@@ -165,7 +174,7 @@ def fold_seeds_maker(robot, q, tp, tR, L: float, weights=None, steps: int = TRAC
         made[idx[rows], col] = ok
         dist[idx[rows], col] = np.where(ok, joint_distance(out, qn[rows], robot.revolute, L), 0.0)
     wrap_revolute(seeds.reshape(-1, n), robot.revolute)
-    return seeds, made, dist, S[..., -1]
+    return seeds, made, dist, sigma
 
 
 def valley_seeds(robot, q, tp, tR, L: float, weights=None):
@@ -192,15 +201,16 @@ def valley_seeds_maker(robot, q, tp, tR, L: float, weights=None):
     sw = root_weights(weights, pose)
     colscale = np.where(robot.revolute, 1.0, L)
     J = _task(robot, q, tp, tR, L, sw)[3] * colscale
-    U, S, Vt = np.linalg.svd(J)
-    near = np.flatnonzero(S[:, -1] < FOLD_SIGMA)
+    near = np.flatnonzero(_smallest_singular_values(J) < FOLD_SIGMA)
     out, made = np.concatenate([q, q]), np.zeros(2 * P, bool)
     if near.size == 0:
         return out, made
+    U, _, Vt = np.linalg.svd(J[near])
     two = lambda x: np.concatenate([x[near], x[near]])  # noqa: E731
     k = 2 * near.size
-    ends, found = yield Curves(q=two(q), tp=two(tp), tR=None if tR is None else two(tR), u=two(U[..., -1]),
-                               direction=np.concatenate([Vt[near, -1], -Vt[near, -1]]), first=np.full(k, TRACE_STEP),
+    ends, found = yield Curves(q=two(q), tp=two(tp), tR=None if tR is None else two(tR),
+                               u=np.concatenate([U[..., -1], U[..., -1]]),
+                               direction=np.concatenate([Vt[:, -1], -Vt[:, -1]]), first=np.full(k, TRACE_STEP),
                                steps=np.full(k, TRACE_STEPS), zero=np.full(k, TRACE_ZERO),
                                solution=np.zeros(k, bool), flat=np.ones(k, bool))
     both = np.concatenate([near, near + P])
@@ -227,8 +237,8 @@ def trace_valley(robot, curves: Curves, L: float, sw):
     where Levenberg-Marquardt stalls and the start must be the solution itself, at most
     :data:`TRACE_REFINE` steps; elsewhere, where a point of the twin's basin does, at most
     :data:`TRACE_REFINE_FOLD`. The end of the bracket with the smaller true ``|s|`` is the start. Each row's
-    trace is its own (the rows only share the loop). Returns the starts (P, n) and which were found (P,) within
-    ``steps`` (P,) steps."""
+    trace is its own (the rows only share the loop, a row's bracket refined while other rows still step).
+    Returns the starts (P, n) and which were found (P,) within ``steps`` (P,) steps."""
     P, tp, tR, steps, zero = curves.size, curves.tp, curves.tR, curves.steps, curves.zero
     colscale = np.where(robot.revolute, 1.0, L)
     t = np.array(curves.direction)
@@ -275,12 +285,47 @@ def trace_valley(robot, curves: Curves, L: float, sw):
     ua = np.array(u)
     bracket, found = np.zeros(P, bool), np.zeros(P, bool)
     pending = np.zeros_like(qc)     # the correction onto the curve at qc, taken with the next step
-    for k in range(TRACE_STEPS):
-        i = ar[live]
-        # a step from the point last reached: its correction onto the curve (taken here off a near-flat
-        # valley, where one evaluation a step does) and the predictor along the tangent
-        qp, s, tn, un, pending[i] = on_curve(qc[i] + np.where(flat[i, None], 0.0, pending[i]) + (h[i, None] * t[i])
-                                             / colscale, i, u[i], every=flat[i])
+    # the bracketed zero of s, by regula falsi on the curve (Illinois: the s of an end kept twice in a row is
+    # halved for the next secant; ta, tb are the true values)
+    refine = np.where(flat, TRACE_REFINE, TRACE_REFINE_FOLD)
+    ta, tb = np.zeros(P), np.zeros(P)
+    last = np.zeros(P, int)           # the end the last step replaced: 1 a, -1 b
+    refined = np.zeros(P, int)        # regula falsi steps taken
+    none = ar[:0]
+    # One loop for both: a row whose curve crossed is refined while the others still step along theirs, in
+    # the steps that take a correction anyway (a curve on a near-flat valley among them: two evaluations) and
+    # after the last step, so that the trace takes no more evaluations in a row than stepping every curve
+    # first and refining after, and on near-flat valleys as many as its longest row needs; each row's numbers
+    # are its own, the same either way.
+    for k in range(TRACE_STEPS + TRACE_REFINE):
+        i = ar[live] if k < TRACE_STEPS else none
+        j = none
+        if i.size == 0 or flat[i].any():
+            j = np.flatnonzero(bracket & (refined < refine) & (np.minimum(np.abs(ta), np.abs(tb)) > zero))
+        if i.size == 0 and j.size == 0:
+            break
+        # in one evaluation: a step from the point last reached for each curve still stepping (its correction
+        # onto the curve, taken here off a near-flat valley, where one evaluation a step does, and the
+        # predictor along the tangent), and the secant point of each bracket
+        f = sa[j] / (sa[j] - sb[j])
+        qp, s, tn, un, dq = on_curve(np.concatenate([qc[i] + np.where(flat[i, None], 0.0, pending[i])
+                                                     + (h[i, None] * t[i]) / colscale,
+                                                     qa[j] + f[:, None] * (qb[j] - qa[j])]),
+                                     np.concatenate([i, j]), np.concatenate([u[i], ua[j]]),
+                                     every=np.concatenate([flat[i], np.ones(j.size, bool)]))
+        # a regula falsi step on each bracket
+        qm, sm = qp[i.size:], s[i.size:]
+        left = sm * ta[j] > 0
+        ja, jb = j[left], j[~left]
+        sb[ja[last[ja] == 1]] *= 0.5
+        sa[jb[last[jb] == -1]] *= 0.5
+        qa[ja], sa[ja], ta[ja], last[ja] = qm[left], sm[left], sm[left], 1
+        qb[jb], sb[jb], tb[jb], last[jb] = qm[~left], sm[~left], sm[~left], -1
+        refined[j] += 1
+        if i.size == 0:
+            continue
+        # a step along each curve still stepping
+        qp, s, tn, un, pending[i] = qp[:i.size], s[:i.size], tn[:i.size], un[:i.size], dq[:i.size]
         tn *= np.where(np.einsum("pi,pi->p", tn, t[i]) < 0, -1.0, 1.0)[:, None]
         cross = s * sign[i] < 0
         j = i[cross]
@@ -298,30 +343,12 @@ def trace_valley(robot, curves: Curves, L: float, sw):
         jo = j[~early]
         qa[jo], sa[jo], ua[jo], qb[jo], sb[jo] = qc[jo], s_prev[jo], u[jo], qp[cross][~early], s[cross][~early]
         bracket[jo] = True
+        jn = j[bracket[j]]
+        ta[jn], tb[jn] = sa[jn], sb[jn]
         live[j], found[j] = False, True
         qc[i], t[i], s_prev[i], u[i] = qp, tn, s, un
         live &= k + 1 < steps
         h = np.minimum(2 * h, TRACE_STEP)
-        if not live.any():
-            break
-    # the bracketed zero of s, by regula falsi on the curve (Illinois: the s of an end kept twice in a row is
-    # halved for the next secant; ta, tb are the true values)
-    refine = np.where(flat, TRACE_REFINE, TRACE_REFINE_FOLD)
-    ta, tb = np.array(sa), np.array(sb)
-    last = np.zeros(P, int)           # the end the last step replaced: 1 a, -1 b
-    j = np.flatnonzero(bracket)
-    for it in range(TRACE_REFINE):
-        j = j[(it < refine[j]) & (np.minimum(np.abs(ta[j]), np.abs(tb[j])) > zero[j])]
-        if j.size == 0:
-            break
-        f = sa[j] / (sa[j] - sb[j])
-        qm, sm = on_curve(qa[j] + f[:, None] * (qb[j] - qa[j]), j, ua[j])[:2]
-        left = sm * ta[j] > 0
-        ja, jb = j[left], j[~left]
-        sb[ja[last[ja] == 1]] *= 0.5
-        sa[jb[last[jb] == -1]] *= 0.5
-        qa[ja], sa[ja], ta[ja], last[ja] = qm[left], sm[left], sm[left], 1
-        qb[jb], sb[jb], tb[jb], last[jb] = qm[~left], sm[~left], sm[~left], -1
     j = np.flatnonzero(bracket)
     out[j] = np.where((np.abs(ta[j]) < np.abs(tb[j]))[:, None], qa[j], qb[j])
     wrap_revolute(out, robot.revolute)
