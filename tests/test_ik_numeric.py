@@ -860,3 +860,47 @@ def test_a_valley_curve_traced_among_others_ends_as_traced_alone_in_as_many_eval
         va._task_columns = real
     ends = np.concatenate(ends)
     assert ends.any() and not ends.all()          # curves that crossed, and curves stepped to the limit
+
+
+def test_distinct_solutions_are_added_as_one_end_point_at_a_time_in_start_order_adds_them():
+    """_add_distinct (end points near a known solution set aside first, the rest added rank by rank) keeps
+    what the plain rule keeps: each end point, in start order, added unless within DEDUPE of one of its
+    target's solutions (the known ones and those added before it), or within FLAT_BAND of the nearest and
+    ``flat`` says they are one. Clustered end points (spread 1e-9 to 3e-2 about a few centres, some on known
+    solutions), 30 targets."""
+    from kinedyn.kinematics.inverse_lm import joint_distance
+    from kinedyn.kinematics.inverse_numeric import DEDUPE, FLAT_BAND, _add_distinct
+
+    rng = np.random.default_rng(8)
+    rev, L, B, n = np.ones(6, bool), 1.0, 30, 6
+    centres = rng.uniform(-PI, PI, (B, 5, n))
+    count = rng.integers(0, 4, B)
+    sols = np.zeros((B, 8, n))
+    sols[:, :3] = centres[:, :3]
+    owner = np.sort(rng.integers(0, B, 400))
+    q = centres[owner, rng.integers(0, 5, owner.size)] + 10 ** rng.uniform(-9, -1.5, (owner.size, 1)) * \
+        rng.normal(size=(owner.size, n))
+
+    def flat(qa, qb, o):                  # any rule of the points will do: here, by the pair's distance
+        return joint_distance(qa, qb, rev, L) < 3e-3
+
+    want_sols, want_count = sols.copy(), count.copy()
+    for x, b in zip(q, owner, strict=True):
+        have = want_sols[b, :want_count[b]]
+        d = joint_distance(x[None], have, rev, L) if len(have) else np.zeros(0)
+        if len(d) and (d.min() < DEDUPE or (d.min() < FLAT_BAND and flat(x[None], have[np.argmin(d)][None], b)[0])):
+            continue
+        if want_count[b] == want_sols.shape[1]:
+            want_sols = np.concatenate([want_sols, np.zeros_like(want_sols)], axis=1)
+        want_sols[b, want_count[b]] = x
+        want_count[b] += 1
+    got_count = count.copy()
+    got_sols = _add_distinct(sols.copy(), got_count, q, owner, rev, L, flat)
+    np.testing.assert_array_equal(got_count, want_count)
+    K = int(want_count.max())
+    kept = np.arange(K) < want_count[:, None]
+    np.testing.assert_array_equal(got_sols[:, :K][kept], want_sols[:, :K][kept])
+    assert (want_count > count).sum() > 10 and want_count.max() > 5        # many added
+    d_known = joint_distance(q[:, None], sols[owner, :3], rev, L)
+    d_known[np.arange(3) >= count[owner, None]] = np.inf
+    assert (d_known.min(-1) < DEDUPE).sum() > 10                          # some set aside first

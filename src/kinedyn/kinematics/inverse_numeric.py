@@ -448,8 +448,18 @@ def _add_distinct(sols, count, q, owner, rev, L, flat=None):
     and ``flat`` says they are one: on a near-flat valley (a Jacobian's smallest singular value below
     about 1e-6) the configurations that hold the target to the tolerance spread over more than DEDUPE
     (up to a milliradian at 1e-8). ``count`` (B,) is updated in place.
-    Returns ``sols``."""
+    Returns ``sols``.
+
+    An end point within DEDUPE of a solution known before the call is no new one whatever comes before it
+    (found first, in one measure of all of them); the others are added in start order, each measured
+    against its target's solutions, those added before it included."""
     B, K, n = sols.shape
+    known = int(count[owner].max()) if owner.size else 0
+    if known:
+        d = joint_distance(q[:, None], sols[owner, :known], rev, L)
+        d[np.arange(known) >= count[owner, None]] = np.inf
+        maybe = np.min(d, axis=-1) >= DEDUPE
+        q, owner = q[maybe], owner[maybe]
     # rank of each end point among its target's (they arrive grouped by target, in start order)
     rank = np.arange(owner.size) - np.searchsorted(owner, owner)
     for k in range(int(rank.max()) + 1 if rank.size else 0):

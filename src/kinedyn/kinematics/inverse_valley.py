@@ -63,13 +63,6 @@ class Curves:
                       solution=cat("solution"), flat=cat("flat"))
 
 
-def _smallest_singular_values(J: np.ndarray) -> np.ndarray:
-    """The smallest singular value (P,) of each matrix J (P, m, n): the singular values alone (no vectors,
-    about half the cost of the whole decomposition), which decide which rows are near a fold; the vectors
-    are computed for those only."""
-    return np.linalg.svd(J, compute_uv=False)[:, -1]
-
-
 def trace_together(robot, L: float, weights, makers: list) -> list:
     """Run seed makers with all their valley curves in one :func:`trace_valley` call, and return what each
     returns, in order.
@@ -139,13 +132,11 @@ def fold_seeds_maker(robot, q, tp, tR, L: float, weights=None, steps: int = TRAC
     sw = root_weights(weights, pose)
     colscale = np.where(robot.revolute, 1.0, L)
     J = _task(robot, q, tp, tR, L, sw)[3] * colscale
-    sigma = _smallest_singular_values(J)
-    near = sigma < FOLD_SIGMA
+    U, S, Vt = np.linalg.svd(J)
+    near = S[..., -1] < FOLD_SIGMA
     if not near.any():
-        return seeds, made, dist, sigma
-    U, S, Vt = np.linalg.svd(J[near])
-    un, vn, sn = U[..., -1], Vt[:, -1], S[:, -1]
-    sigma[near] = sn
+        return seeds, made, dist, S[..., -1]
+    un, vn, sn = U[near][..., -1], Vt[near][:, -1], S[near][:, -1]
     qn, tpn, tRn = q[near], tp[near], None if tR is None else tR[near]
     Jh = _task(robot, qn + FOLD_STEP * vn / colscale, tpn, tRn, L, sw)[3] * colscale
     slope = np.einsum("pi,pij,pj->p", un, Jh, vn) - sn
@@ -174,7 +165,7 @@ def fold_seeds_maker(robot, q, tp, tR, L: float, weights=None, steps: int = TRAC
         made[idx[rows], col] = ok
         dist[idx[rows], col] = np.where(ok, joint_distance(out, qn[rows], robot.revolute, L), 0.0)
     wrap_revolute(seeds.reshape(-1, n), robot.revolute)
-    return seeds, made, dist, sigma
+    return seeds, made, dist, S[..., -1]
 
 
 def valley_seeds(robot, q, tp, tR, L: float, weights=None):
@@ -201,16 +192,15 @@ def valley_seeds_maker(robot, q, tp, tR, L: float, weights=None):
     sw = root_weights(weights, pose)
     colscale = np.where(robot.revolute, 1.0, L)
     J = _task(robot, q, tp, tR, L, sw)[3] * colscale
-    near = np.flatnonzero(_smallest_singular_values(J) < FOLD_SIGMA)
+    U, S, Vt = np.linalg.svd(J)
+    near = np.flatnonzero(S[:, -1] < FOLD_SIGMA)
     out, made = np.concatenate([q, q]), np.zeros(2 * P, bool)
     if near.size == 0:
         return out, made
-    U, _, Vt = np.linalg.svd(J[near])
     two = lambda x: np.concatenate([x[near], x[near]])  # noqa: E731
     k = 2 * near.size
-    ends, found = yield Curves(q=two(q), tp=two(tp), tR=None if tR is None else two(tR),
-                               u=np.concatenate([U[..., -1], U[..., -1]]),
-                               direction=np.concatenate([Vt[:, -1], -Vt[:, -1]]), first=np.full(k, TRACE_STEP),
+    ends, found = yield Curves(q=two(q), tp=two(tp), tR=None if tR is None else two(tR), u=two(U[..., -1]),
+                               direction=np.concatenate([Vt[near, -1], -Vt[near, -1]]), first=np.full(k, TRACE_STEP),
                                steps=np.full(k, TRACE_STEPS), zero=np.full(k, TRACE_ZERO),
                                solution=np.zeros(k, bool), flat=np.ones(k, bool))
     both = np.concatenate([near, near + P])
