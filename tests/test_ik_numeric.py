@@ -904,3 +904,35 @@ def test_distinct_solutions_are_added_as_one_end_point_at_a_time_in_start_order_
     d_known = joint_distance(q[:, None], sols[owner, :3], rev, L)
     d_known[np.arange(3) >= count[owner, None]] = np.inf
     assert (d_known.min(-1) < DEDUPE).sum() > 10                          # some set aside first
+
+
+
+def test_a_round_of_only_starts_still_iterating_runs_them_to_the_end(monkeypatch):
+    """Folded-elbow PUMA 560 poses, whose slow starts outlast a round's ROUND_ITER iterations: a round whose
+    starts are all still iterating from earlier rounds (no new one to run alongside them) runs them to the
+    end (max_iter) and leaves none iterating; such a round happens here, and the answers are those of the
+    search that splits such a round into calls of ROUND_ITER iterations too."""
+    from kinedyn.kinematics import inverse_numeric as nu
+    from kinedyn.kinematics.inverse_numeric_solutions import MAX_ROUNDS
+
+    calls, real = [], nu.solve
+
+    def solve(*args, split=False, **kwargs):
+        only = bool(np.all(kwargs["state"].iters > 0))
+        if split and only and len(calls) < MAX_ROUNDS - 1:
+            kwargs["budget"] = nu.ROUND_ITER
+        out = real(*args, **kwargs)
+        calls.append((only, kwargs["budget"], out[4].rows.size))
+        return out
+
+    rng = np.random.default_rng(41)
+    monkeypatch.setattr(nu, "solve", solve)
+    robot, q, T, closed, num = _puma_elbow_poses(rng, 3, 0.3, puma_stretched_elbow_q3() + PI, (-3.7, -1.7), 0)
+    carried_only = [(budget, left) for only, budget, left in calls if only]
+    assert carried_only and all(budget == 100 and left == 0 for budget, left in carried_only)
+    calls.clear()
+    monkeypatch.setattr(nu, "solve", lambda *args, **kwargs: solve(*args, split=True, **kwargs))
+    split = kd.ik(robot, T, method="numeric")
+    assert sum(only for only, _, _ in calls) > len(carried_only)            # more rounds of them, split
+    np.testing.assert_array_equal(split.q, num.q)
+    np.testing.assert_array_equal(split.reaches, num.reaches)

@@ -236,7 +236,8 @@ def search_chunk(robot, tp, tR, q0, n_starts: int, seed: int, tol: float, max_it
     target depend on its own solutions only, so a batch gives what one target at a time does.
 
     All starts of all targets of a round go through one :func:`~kinedyn.kinematics.inverse_lm.solve`
-    call (flat arrays) of at most :data:`ROUND_ITER` iterations (the last round: all that are left). Most
+    call (flat arrays) of at most :data:`ROUND_ITER` iterations (the last round, and a round of only starts
+    still iterating: all that are left). Most
     starts end within it; the few still iterating (slow starts along a near-singular valley, up to
     ``max_iter``) go on in the next round's call from where they are, with the same iterations as in one
     call, and their end points count in the round they end in. So a round's call does not run 100
@@ -299,9 +300,11 @@ def search_chunk(robot, tp, tR, q0, n_starts: int, seed: int, tol: float, max_it
                         iters=np.concatenate([carry.iters, fresh.iters])[order])
         sizes = n_seeds + fill
         # at most ROUND_ITER iterations (the last round: all that are left); the starts still iterating go on
-        # in the next round's call, from where they are
+        # in the next round's call, from where they are. A round of only such starts (no new ones to run
+        # alongside them) runs them to the end: more calls would only add rounds
         q, conv, perr, oerr, carry = solve(robot, tp[owner], None if tR is None else tR[owner], starts, tol, max_iter,
-                                           weights, budget=max_iter if r == max_rounds - 1 else ROUND_ITER, state=state)
+                                           weights, budget=max_iter if r == max_rounds - 1 or new == 0 else ROUND_ITER,
+                                           state=state)
         carry_q, carry_owner = carry.q, owner[carry.rows]
         ended = np.ones(owner.size, bool)
         ended[carry.rows] = False
