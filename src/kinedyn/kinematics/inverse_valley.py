@@ -297,21 +297,23 @@ def trace_valley(robot, curves: Curves, L: float, sw):
         # in one evaluation: a step from the point last reached for each curve still stepping (its correction
         # onto the curve, taken here off a near-flat valley, where one evaluation a step does, and the
         # predictor along the tangent), and the secant point of each bracket
-        f = sa[j] / (sa[j] - sb[j])
-        qp, s, tn, un, dq = on_curve(np.concatenate([qc[i] + np.where(flat[i, None], 0.0, pending[i])
-                                                     + (h[i, None] * t[i]) / colscale,
-                                                     qa[j] + f[:, None] * (qb[j] - qa[j])]),
-                                     np.concatenate([i, j]), np.concatenate([u[i], ua[j]]),
-                                     every=np.concatenate([flat[i], np.ones(j.size, bool)]))
-        # a regula falsi step on each bracket
-        qm, sm = qp[i.size:], s[i.size:]
-        left = sm * ta[j] > 0
-        ja, jb = j[left], j[~left]
-        sb[ja[last[ja] == 1]] *= 0.5
-        sa[jb[last[jb] == -1]] *= 0.5
-        qa[ja], sa[ja], ta[ja], last[ja] = qm[left], sm[left], sm[left], 1
-        qb[jb], sb[jb], tb[jb], last[jb] = qm[~left], sm[~left], sm[~left], -1
-        refined[j] += 1
+        points = qc[i] + np.where(flat[i, None], 0.0, pending[i]) + (h[i, None] * t[i]) / colscale
+        rows, refs, every = i, u[i], flat[i]
+        if j.size:
+            f = sa[j] / (sa[j] - sb[j])
+            points = np.concatenate([points, qa[j] + f[:, None] * (qb[j] - qa[j])])
+            rows, refs, every = np.r_[i, j], np.concatenate([refs, ua[j]]), np.r_[every, np.ones(j.size, bool)]
+        qp, s, tn, un, dq = on_curve(points, rows, refs, every=every)
+        if j.size:
+            # a regula falsi step on each bracket
+            qm, sm = qp[i.size:], s[i.size:]
+            left = sm * ta[j] > 0
+            ja, jb = j[left], j[~left]
+            sb[ja[last[ja] == 1]] *= 0.5
+            sa[jb[last[jb] == -1]] *= 0.5
+            qa[ja], sa[ja], ta[ja], last[ja] = qm[left], sm[left], sm[left], 1
+            qb[jb], sb[jb], tb[jb], last[jb] = qm[~left], sm[~left], sm[~left], -1
+            refined[j] += 1
         if i.size == 0:
             continue
         # a step along each curve still stepping
