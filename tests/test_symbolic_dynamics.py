@@ -188,6 +188,21 @@ def test_generated_numpy_is_batched_and_matches_rnea(rng):
     assert f["tau"](q[0, 0], qd[0, 0], qdd[0, 0]).shape == (3,)
 
 
+def test_generated_numpy_runs_large_batches_in_blocks(report, rng):
+    """Past BLOCK states the body runs block by block (the last one short), with broadcast inputs and
+    the leading shape kept; parameters given as arrays run in one pass: the same values either way."""
+    f = report.to_numpy()
+    robot = kd.rrr(1.0, 2.0, 3.0, masses=(0.05, 0.05, 0.5))
+    q, qd = rng.uniform(-2, 2, (2, 3, 6001, 3))        # 18003 states: two full blocks and a short one
+    qdd = rng.uniform(-2, 2, (6001, 3))                  # broadcast over the first axis
+    tau = f["tau"](q, qd, qdd, L2=2.0, m3=0.5)
+    assert tau.shape == (3, 6001, 3)
+    np.testing.assert_allclose(tau, kd.rnea(robot, q, qd, qdd), atol=1e-12)
+    np.testing.assert_allclose(f["M"](q, L2=2.0, m3=0.5), kd.mass_matrix(robot, q), atol=1e-12)
+    L2 = np.full((3, 1), 2.0)                            # a parameter as an array: one pass, broadcast
+    np.testing.assert_allclose(f["tau"](q, qd, qdd, L2=L2, m3=0.5), tau, atol=1e-12)
+
+
 def test_generated_module_runs_without_kinedyn(report, tmp_path, rng):
     (tmp_path / "eom.py").write_text(report.python_source())
     q, qd, qdd = rng.uniform(-2, 2, (3, 7, 3))

@@ -153,13 +153,18 @@ def python_source(sd, module_name="eom") -> str:
     if params:
         lines.append("Parameters kept as symbols are keyword arguments, by default the robot's values:")
         lines += [f"  {name} = {value!r} ({g.parameters.where[name]})" for name, _, value in params]
-    lines += ['"""', "", "import numpy", "", f"N_JOINTS = {n}", ""]
+    lines += ['"""', "", "import numpy", "", f"N_JOINTS = {n}", _BLOCKS]
     pkw = "".join(f", {name}={value!r}" for name, _, value in params)
+    pnames = "".join(f", {name}={name}" for name, _, _ in params)
     for fname, inputs, doc, kind in FUNCTIONS:
         steps, exprs = g.function(fname)
         used = set().union(*(sp.sympify(e).free_symbols for e in exprs), *(e.free_symbols for _, e in steps))
+        tail = f"({n}, {n})" if kind == "matrix" else f"({n},)"
         lines.append(f"def {fname}({', '.join(inputs)}{pkw}):")
         lines.append(f'    """{doc}."""')
+        lines.append(f"    return _in_blocks(_{fname}, ({', '.join(inputs)},), dict({pnames[2:]}), {tail})")
+        lines += ["", ""]
+        lines.append(f"def _{fname}({', '.join(inputs)}{pkw}):")
         for inp in inputs:
             lines.append(f"    {inp} = numpy.asarray({inp}, dtype=float)")
             for k, s in enumerate(_inputs(g, inp)):
@@ -180,6 +185,29 @@ def python_source(sd, module_name="eom") -> str:
                 lines.append(f"    out[..., {where}] = {printer.doprint(e)}")
         lines += ["    return out", "", ""]
     return "\n".join(lines).rstrip() + "\n"
+
+
+# The generated module's driver: each function's body runs on BLOCK states at a time, so that its many
+# intermediate arrays stay in the processor's cache (a 1e6-state batch in one pass runs 2-3x slower).
+_BLOCKS = '''
+BLOCK = 8192  # states per pass of a function's body
+
+
+def _in_blocks(body, arrays, params, tail):
+    """body(*arrays, **params) over the arrays' broadcast leading axes, BLOCK states at a time; the
+    result has shape leading + tail. Parameters given as arrays are broadcast by the body in one pass."""
+    arrays = [numpy.asarray(a, dtype=float) for a in arrays]
+    lead = numpy.broadcast_shapes(*(numpy.shape(a)[:-1] for a in arrays))
+    count = int(numpy.prod(lead))
+    if count <= BLOCK or any(numpy.ndim(p) for p in params.values()):
+        return body(*arrays, **params)
+    flat = [numpy.broadcast_to(a, lead + numpy.shape(a)[-1:]).reshape(count, -1) for a in arrays]
+    out = numpy.empty((count,) + tail)
+    for start in range(0, count, BLOCK):
+        out[start:start + BLOCK] = body(*(f[start:start + BLOCK] for f in flat), **params)
+    return out.reshape(lead + tail)
+
+'''
 
 
 def to_numpy(sd) -> dict:
