@@ -412,3 +412,86 @@ def test_bad_screw_catalogues_name_row_and_column(tmp_path, row, words):
     p.write_text("name,diameter,lead,root_diameter,efficiency,friction\n" + row + "\n")
     with pytest.raises(CatalogError, match=re.escape(words)):
         read_screws(p)
+
+
+def test_the_fastest_duration_stops_at_the_screws_critical_speed(tmp_path, capsys):
+    """An 8 mm screw (root 6.6 mm, 4 mm lead) 0.45 m fixed-supported allows 0.8 x 15.418 x 0.0066 / (4 x 0.45^2)
+    sqrt(E / rho) = 514.9 rad/s; played k times faster the quill's screw turns at w_peak / k, so the shortest
+    duration the screw allows is k = w_peak / 514.9 (0.915), and 1 % shorter fails on the screw's critical speed."""
+    table = ('\n[[sizing.transmission]]\njoint = 3\nlead = 0.004\ndiameter = 0.008\nroot_diameter = 0.0066\n'
+             'length = 0.45\n')
+    study = _scara_study(tmp_path, table)
+    code, out, err = cli(capsys, "size", str(study), "--catalog", "example", "--json")
+    assert code == 0, err
+    sc = json.loads(out)["joints"][2]["screw"]
+    allowed = 0.8 * 15.4182057 * 0.0066 / (4 * 0.45**2) * math.sqrt(E / RHO)
+    assert sc["allowed_speed"] == pytest.approx(allowed, rel=1e-8) == pytest.approx(514.9, abs=0.05)
+    code, out, err = cli(capsys, "size", str(study), "--catalog", "example", "--fastest", "--json")
+    assert code == 0, err
+    fast = json.loads(out)["fastest"]
+    assert fast["factor"] == pytest.approx(sc["peak_speed"] / allowed, rel=1e-7)
+    code, text, err = cli(capsys, "size", str(study), "--catalog", "example", "--fastest")
+    assert "1 % shorter fails: joint 3: peak screw speed" in text and "0.45 m fixed-supported" in text
+
+
+def test_the_report_names_the_chosen_screw_and_its_margins(tmp_path):
+    from dataclasses import replace
+
+    from kinedyn.io.study import load_study
+    from kinedyn.report.build import build_report
+
+    table = ('\n[sizing]\ncatalog = "' + example_path("motors_example.csv").as_posix() + '"\n'
+             '\n[[sizing.transmission]]\njoint = 3\nscrews = "example"\nlength = 0.4\n')
+    study = replace(load_study(_scara_study(tmp_path, table)), sections=("sizing",), formats=("md",))
+    md = (build_report(study, tmp_path / "r", animation=False, parallel=False) / "report.md").read_text()
+    row = next(line for line in md.splitlines() if line.startswith("| 3 | EX-"))  # the chosen drives' table
+    name = re.search(r" on (BS-\d+|TR-\d+) \|", row).group(1)
+    assert f"Joint 3's screw, {name}: screw, lead" in md
+    assert re.search(r"critical speed margin [\d.]+ \(peak \d+ rpm, allowed \d+ rpm = 0\.8 x \d+\)", md)
+
+
+def test_a_catalogue_screws_drive_is_checked_on_that_screws_shaft(tmp_path, capsys):
+    """The chosen screw's shaft history is what the drive (and a gearbox's max torque, the report's figure) is
+    checked on: the gearbox margin is max_torque over the peak shaft torque of that screw, not the joint's N."""
+    study = _scara_study(tmp_path)
+    code, out, err = cli(capsys, "size", str(study), "--catalog", "example", "--gearboxes", "example", "--screws",
+                         "3:example:0.4", "--json")
+    assert code == 0, err
+    data = json.loads(out)
+    j3 = data["joints"][2]
+    from kinedyn.io.catalog import read_gearboxes
+    from kinedyn.io.study import load_study
+    from kinedyn.sizing.study import size_study
+
+    gb = {g.name: g for g in read_gearboxes(example_path("gearboxes_example.csv"))}[j3["best"]["gearbox"]]
+    result = size_study(load_study(study), replace_spec(load_study(study)))
+    tr = result.selection.joints[2].transmission
+    assert tr.name == j3["screw"]["screw"]["name"]
+    peak = float(np.abs(tr.shaft(result.cycle.joint_side(2)).tau).max())
+    assert result.drive_load(2).tau.max() == pytest.approx(tr.shaft(result.cycle.joint_side(2)).tau.max(), rel=1e-15)
+    assert j3["best"]["margins"]["gearbox"] == pytest.approx(gb.max_torque / peak, rel=1e-12)
+    code, text, err = cli(capsys, "size", str(study), "--catalog", "example", "--gearboxes", "example", "--screws",
+                          "3:example:0.4")
+    part = text[text.index("Joint 3:"):text.index("Joint 4:")]
+    assert re.search(rf"gearbox torque +{peak:.4g} N m", part)
+
+
+def replace_spec(study):
+    from dataclasses import replace
+
+    from kinedyn.io.catalog import EXAMPLE_GEARBOXES, EXAMPLE_MOTORS, EXAMPLE_SCREWS, SizingSpec
+
+    return replace(SizingSpec(), catalog=example_path(EXAMPLE_MOTORS), gearboxes=example_path(EXAMPLE_GEARBOXES),
+                   screws=((3, example_path(EXAMPLE_SCREWS), {"length": 0.4}),))
+
+
+def test_an_operating_point_past_the_no_load_speed_is_said_so_not_as_a_negative_margin():
+    """The straight envelope through (rated 60 rad/s, 0.1 N m) and (no-load 80 rad/s, 0) gives -0.1 N m at
+    100 rad/s: the point is past the no-load speed, which the reason says (it used to print 'margin -10')."""
+    load = sz.JointLoad(tau=np.array([0.01, 0.01]), qd=np.array([0.0, 100.0]), qdd=np.zeros(2),
+                        weights=np.array([0.5, 0.5]), hold=np.zeros(0))
+    motor = sz.Motor("M", rated_torque=0.1, peak_torque=0.3, rated_speed=60, no_load_speed=80, rotor_inertia=0.0,
+                     mass=1.0)
+    c = sz.check_drive(load, motor, 1.0)
+    assert c.margins["envelope"] == pytest.approx(0.1 * (80 - 100) / (80 - 60) / 0.01, rel=1e-12)  # -10
+    assert "operating points outside the torque-speed envelope (beyond the no-load speed 80 rad/s)" in c.failures

@@ -501,7 +501,7 @@ def _render_joint(result, js, deg=False):
         mass += f" ({c.mass + t.mass:.3g} kg with the screw" + (f", price {both:g}" if both is not None else "") + ")"
     out.append(f"Joint {i + 1}: {_drive_name(c, per)}{on}, {mass}{price}  ({fit})")
     if js.screw is not None:
-        out.append("    screw: " + _screw_line(js.screw))
+        out.append("    screw: " + js.screw.summary())
     from .._text import tidy
 
     m = c.margins
@@ -522,7 +522,7 @@ def _render_joint(result, js, deg=False):
             ["envelope", "every operating point", "intermittent zone", f"{m['envelope']:.3g}"],
             ["thermal", "copper losses ~ RMS^2", "", f"{m['thermal']:.3g}"]]
     if c.gearbox is not None:  # at its output: the joint's torque, or a slider's screw (pinion) shaft torque
-        peak = float(abs(result.cycle.joint(i).tau).max())
+        peak = float(abs(result.drive_load(i).tau).max())
         tu = "N m"
         rows.append(["gearbox torque", f"{peak:.4g} {tu}", f"max {c.gearbox.max_torque:.4g} {tu}",
                      f"{m['gearbox']:.3g}"])
@@ -551,26 +551,6 @@ def _render_joint(result, js, deg=False):
             f"{sc.transmission.label} with {_drive_name(d)} ({sc.transmission.mass + d.mass:.3g} kg, margin "
             f"{min(sc.margin, d.margin):.3g})" for sc, d in js.screw_runners_up))
     return out
-
-
-def _screw_line(sc) -> str:
-    """A screw's checks in one line: ``critical speed margin 1.73 (peak 1200 rpm, allowed 2036 rpm), ...``."""
-    m = sc.margins
-    parts = []
-    if "critical_speed" in m:
-        parts.append(f"critical speed margin {_g(m['critical_speed'], 3)} (peak {_rpm(sc.peak_speed)} rpm, allowed "
-                     f"{_rpm(sc.allowed_speed)} rpm = {sc.transmission.speed_factor:g} x {_rpm(sc.critical_speed)})")
-        parts.append(f"buckling margin {_g(m['buckling'], 3)} (peak {_num(sc.peak_force)} N, allowed "
-                     f"{_num(sc.allowed_force)} N = {sc.transmission.buckling_factor:g} x {_num(sc.buckling_load)})")
-    if "load_rating" in m:
-        life = "inf" if math.isinf(sc.life_hours) else f"{_num(sc.life_hours)} h"
-        parts.append(f"load rating margin {_g(m['load_rating'], 3)}, L10 life {life} (cubic mean load "
-                     f"{_num(sc.mean_load)} N, {_num(sc.revolutions)} rev per cycle)")
-    if "length" in m:
-        parts.append(f"length {sc.transmission.length:g} m of at most {sc.transmission.max_length:g} m")
-    if sc.unchecked:
-        parts.append("not checked: " + ", ".join(sc.unchecked))
-    return "; ".join(parts)
 
 
 _SCREW_CHECKS = {"critical_speed": "critical speed", "buckling": "buckling", "load_rating": "load rating",
@@ -621,7 +601,10 @@ def _render_intervals(result):
     from ..sizing.transmission import slider_note
 
     for i in range(result.cycle.n):
-        if result.example_intervals[i][0][1] is None:
+        if (result.screws or {}).get(i):  # its screw is chosen with a motor, from a motor catalogue
+            out.append(f"No ratios for joint {i + 1}: its screw is chosen from its catalogue together with a motor; "
+                       "give --catalog FILE (or --catalog example).")
+        elif result.example_intervals[i][0][1] is None:
             out.append(f"No ratios for joint {i + 1}: {slider_note(i + 1)}.")
     out.append("Take the table above (N m, rpm, W) to a vendor, or give --catalog FILE (or --catalog example).")
     return out

@@ -252,7 +252,9 @@ def _sizing_comment(robot) -> str:
     many = len(sliders) > 1
     return (f"\n# Motor sizing (kinedyn size, the report's \"Motor selection\"): joint{'s' if many else ''} "
             f"{joints} slide{'' if many else 's'}; a motor drives a slider\n"
-            "# through a screw or a belt pulley / rack pinion. Give yours (docs/sizing.md), else it is not sized:\n"
+            "# through a screw or a belt pulley / rack pinion. Give yours (docs/sizing.md), else it is not sized; a\n"
+            "# screw's critical speed, buckling and life are checked with diameter, root_diameter, length (m),\n"
+            "# fixity and load_rating (N) in its table; screws = \"example\" with length picks it from a catalogue:\n"
             f"{tables}\n")
 
 

@@ -324,7 +324,10 @@ def check_drive(load: JointLoad, motor: Motor, ratio: float, efficiency: float =
     if marg["peak"] * (1 + TOL) < s:
         fail.append(("peak", f"peak torque {m['T_peak'] * s:.4g} N m > {motor.peak_torque:.4g} N m"))
     if marg["envelope"] * (1 + TOL) < s:
-        fail.append(("envelope", f"operating points outside the torque-speed envelope (margin {marg['envelope']:.3g})"))
+        # a negative margin is a speed past the no-load speed (the straight line gives a negative torque there)
+        what = (f"beyond the no-load speed {motor.no_load_speed:.4g} rad/s" if marg["envelope"] < 0
+                else f"margin {marg['envelope']:.3g}")
+        fail.append(("envelope", f"operating points outside the torque-speed envelope ({what})"))
     if marg["speed"] * (1 + TOL) < 1:
         fail.append(("speed", f"speed {m['w_peak']:.4g} rad/s ({m['w_peak'] * 30 / math.pi:.0f} rpm) > "
                               f"{motor.speed_limit:.4g} rad/s"))

@@ -50,6 +50,14 @@ class StudySizing:
     payload: PayloadResult | None = None
     screws: dict | None = None
 
+    def drive_load(self, i: int):
+        """The history joint ``i``'s (0-based) chosen drive runs on: a slider's on the shaft of the screw chosen
+        from its catalogue, else :meth:`DutyCycle.joint` (N m, rad/s)."""
+        js = None if self.selection is None else next((j for j in self.selection.joints if j.joint == i), None)
+        if js is not None and js.transmission is not None:
+            return js.transmission.shaft(self.cycle.joint_side(i))
+        return self.cycle.joint(i)
+
     def screw_checks(self) -> dict:
         """{joint (0-based): tuple of :class:`kinedyn.sizing.ScrewCheck`}: each slider's screw (the study's one
         screw, or every screw of its catalogue) against its cycle."""

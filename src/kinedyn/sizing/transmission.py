@@ -323,6 +323,30 @@ class ScrewCheck:
         """The smallest margin (>= 1 passes; inf when nothing is checked)."""
         return min(self.margins.values(), default=math.inf)
 
+    def summary(self) -> str:
+        """The checks in one line: ``critical speed margin 5.88 (peak 1980 rpm, allowed 11645 rpm = 0.8 x
+        14556); buckling margin 444 (...); ...``, and what is not checked."""
+        m, t = self.margins, self.transmission
+
+        def n(x):
+            return "inf" if math.isinf(x) else f"{x:.0f}" if 1e4 <= abs(x) < 1e7 else f"{x:.4g}"
+
+        parts = []
+        if "critical_speed" in m:
+            parts.append(f"critical speed margin {m['critical_speed']:.3g} (peak {n(_rpm(self.peak_speed))} rpm, "
+                         f"allowed {n(_rpm(self.allowed_speed))} rpm = {t.speed_factor:g} x "
+                         f"{n(_rpm(self.critical_speed))})")
+            parts.append(f"buckling margin {m['buckling']:.3g} (peak {n(self.peak_force)} N, allowed "
+                         f"{n(self.allowed_force)} N = {t.buckling_factor:g} x {n(self.buckling_load)})")
+        if "load_rating" in m:
+            parts.append(f"load rating margin {m['load_rating']:.3g}, L10 life {n(self.life_hours)} h (cubic mean "
+                         f"load {n(self.mean_load)} N, {n(self.revolutions)} rev per cycle)")
+        if "length" in m:
+            parts.append(f"length {t.length:g} m of at most {t.max_length:g} m")
+        if self.unchecked:
+            parts.append("not checked: " + ", ".join(self.unchecked))
+        return "; ".join(parts)
+
 
 REST = 1e-9  # |v| and |v'| at most this share of the cycle's largest: at rest (sampling noise of a zero)
 

@@ -113,6 +113,8 @@ def _selection(page, result):
         m = c.margins
         drive = f"{c.motor.name} + " + (f"{c.gearbox.name} (N = {c.ratio:g})" if c.gearbox
                                         else f"N = {c.ratio:.4g}")
+        if js.screw is not None:  # a slider's screw: the catalogue's chosen one, or the study's
+            drive += f" on {js.screw.transmission.label}"
         g = lambda x: "-" if math.isinf(x) else f"{x:.3g}"  # noqa: E731  (inf: nothing to hold)
         # a need the requirements table shows as 0 (rounding noise of an exact zero, e.g. a joint whose
         # axis is vertical holds nothing) has no margin to speak of, not rating / 1e-17
@@ -125,7 +127,12 @@ def _selection(page, result):
                   "(thermal: the RMS margin squared); the feasible ratios are the chosen motor's exact set."),
              Table(["joint", "drive", "mass (kg)", "RMS", "holding", "peak", "speed", "thermal", "feasible ratios"],
                    rows, caption="Chosen drives and their margins"))
-    drives = [(f"Joint {js.joint + 1}: {js.best.motor.name}", result.cycle.joint(js.joint), js.best)
+    screws = [js for js in sel.joints if js.screw is not None]
+    if screws:  # the screw's own limits (critical speed, buckling, load rating), in one sentence each
+        page.add(Text(" ".join(f"Joint {js.joint + 1}'s screw, {js.screw.transmission.describe()}: "
+                               f"{js.screw.summary() if js.screw.feasible else '; '.join(js.screw.failures)}."
+                               for js in screws)))
+    drives = [(f"Joint {js.joint + 1}: {js.best.motor.name}", result.drive_load(js.joint), js.best)
               for js in sel.joints if js.best is not None]
     if drives:
         fig = plot_drives(drives, title=page.titled("the chosen drives"))
