@@ -14,6 +14,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 from cli_run import cli
+from test_sizing_transmission import M_SLIDER as M  # the vertical slider: its carriage (kg) and robot file
+from test_sizing_transmission import SLIDER
 
 from kinedyn import sizing as sz
 from kinedyn.errors import InputError
@@ -69,19 +71,6 @@ def test_lead_angle_efficiencies_by_hand():
 
 
 # ------------------------------------------------------------------ a vertical slider lifted and lowered
-M = 2.0  # kg, the carriage
-SLIDER = f"""name = "vertical slider"
-[[link]]
-alpha = 0.0
-a = 0.0
-d = 0.0
-theta = 0.0
-joint = "prismatic"
-limits = [0.0, 0.5]
-mass = {M}
-com = [0.0, 0.0, 0.0]
-inertia = [[0.001, 0.0, 0.0], [0.0, 0.001, 0.0], [0.0, 0.0, 0.001]]
-"""
 
 
 def _up_down(tmp_path, table="", dwell=0.5):

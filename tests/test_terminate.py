@@ -61,6 +61,17 @@ def _running(out: Path) -> list[int]:
     return found
 
 
+def _reap(running) -> list[int]:
+    """The processes ``running()`` still finds 10 s on (killed, so that none outlives the test)."""
+    deadline = time.monotonic() + 10
+    while running() and time.monotonic() < deadline:
+        time.sleep(0.05)
+    left = running()
+    for pid in left:
+        os.kill(pid, signal.SIGKILL)
+    return left
+
+
 def stop_analyze(folder: Path, signum: int, delay: float, *, group: bool = False, prior: dict | None = None,
                  animation: bool = False, src: Path = SRC) -> tuple[str, float]:
     """Run ``kinedyn analyze -o folder/r``, send ``signum`` ``delay`` seconds after its temporary folder
@@ -102,13 +113,7 @@ def _stop(proc, folder, out, signum, delay, group):
         proc.wait()
         pytest.fail(f"analyze still running {PROMPT:g} s after signal {signum} at {delay:.3f} s")
     took = time.monotonic() - sent
-    deadline = time.monotonic() + 10
-    while _running(out) and time.monotonic() < deadline:
-        time.sleep(0.05)
-    left_running = _running(out)
-    for pid in left_running:
-        os.kill(pid, signal.SIGKILL)
-    assert not left_running, f"a worker outlived analyze (signal {signum} at {delay:.3f} s)"
+    assert not _reap(lambda: _running(out)), f"a worker outlived analyze (signal {signum} at {delay:.3f} s)"
     return code, took
 
 
@@ -214,13 +219,7 @@ def test_a_signal_while_the_workers_start_stops_the_run(tmp_path, where, how, si
     assert rc == EXIT[signum], (rc, err)
     assert err == ("kinedyn: interrupted\n" if signum == signal.SIGINT else ""), err
     assert list(tmp_path.iterdir()) == []
-    deadline = time.monotonic() + 10
-    while _running_in(tmp_path) and time.monotonic() < deadline:
-        time.sleep(0.05)
-    left = _running_in(tmp_path)
-    for pid in left:
-        os.kill(pid, signal.SIGKILL)
-    assert not left, "a worker outlived the run"
+    assert not _reap(lambda: _running_in(tmp_path)), "a worker outlived the run"
 
 
 def main(argv=None) -> int:
