@@ -9,13 +9,12 @@ from __future__ import annotations
 import json
 import math
 import re
-from pathlib import Path
 
 import numpy as np
 import pytest
 from cli_run import cli
 from test_sizing_transmission import M_SLIDER as M  # the vertical slider: its carriage (kg) and robot file
-from test_sizing_transmission import SLIDER
+from test_sizing_transmission import SLIDER, _scara_study  # and the SCARA's study (its quill's motion)
 
 from kinedyn import sizing as sz
 from kinedyn.errors import InputError
@@ -23,7 +22,6 @@ from kinedyn.io.catalog import CatalogError, example_path, read_screws
 
 G = 9.81
 E, RHO = 2.06e11, 7850.0  # steel, as in the catalogues
-SCARA = Path(__file__).parent / "data" / "scara_cobra_like.urdf"
 HEADER = "name,rated_torque,peak_torque,rated_speed,no_load_speed,rotor_inertia,mass"
 
 
@@ -273,12 +271,6 @@ def test_check_screw_margins_life_and_the_one_line_reasons():
 
 
 # ------------------------------------------------------------------ through kinedyn size
-def _scara_study(tmp_path, table=""):
-    study = tmp_path / "scara.toml"
-    study.write_text(f'robot = "{SCARA.as_posix()}"\ndt = 0.01\n\n[[motion]]\nkind = "joint"\n'
-                     'from_q = [0.0, 0.5, 0.02, 0.0]\nto_q = [1.0, -0.5, 0.18, 1.0]\nduration = 1.0\n'
-                     'profile = "quintic"\n' + table)
-    return study
 
 
 def test_a_screw_over_its_critical_speed_is_rejected_in_one_line(tmp_path, capsys):
